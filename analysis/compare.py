@@ -35,11 +35,12 @@ from model.cli import add_parameter_arguments, parameters_from_args, run_main
 from model.compiled import CompileOptions
 from model.files import atomic_write_bytes, package_versions, write_json
 from model.parameters import Parameters
-from model.roads import RoadProfile, bump_road, iso8608_road, step_road, time_grid
+from model.roads import RoadProfile, bump_road, iso8608_road, step_road, time_grid, training_road
 from model.simulation import SimulationError, SimulationResult
-from tuning.closed_loop import training_road
 
-from .contenders import Contender, abcf, load_abc_result, passive
+from tuning.results import load_abc_result
+
+from .contenders import Contender, abcf, passive
 from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
 

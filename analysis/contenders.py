@@ -4,31 +4,28 @@ A :class:`Contender` names a plant configuration and its feedback law; it
 builds the compiled :class:`model.simulation.Simulator` (trajectories) and
 :class:`model.batch.BatchCostRunner` (batched costs) for it. The ABCF
 centres come from an ``abc_result.json`` written by ``python -m tuning.abc``
-(:func:`load_abc_result`), or from the paper's Table 3.
+(read by :func:`tuning.results.read_result`), or from the paper's Table 3.
 """
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from fuzzy import FuzzySettings
 from model.batch import BatchCostRunner
 from model.compiled import CompileOptions
 from model.dynamics import build_plant
 from model.feedback import controlled_signals
 from model.integrator import Controller
 from model.simulation import Simulator
-from tuning.closed_loop import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
+from fuzzy.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
-__all__ = ["Contender", "passive", "abcf", "lqr", "load_abc_result", "CONTROLLED_SIGNALS"]
+__all__ = ["Contender", "passive", "abcf", "lqr", "CONTROLLED_SIGNALS"]
 
-CONTROLLED_SIGNALS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")
+CONTROLLED_SIGNALS = CONTROLLED_POINTS
 """The five points the controllers regulate; eq. 20's cost sums their squares."""
 
 
@@ -110,45 +107,3 @@ def lqr(design: Any = None, parameters: Any = None) -> Contender:
     ctrl = lqr_module.lqr_controller(design)
     return Contender("LQR", True, ctrl, "force",
                      info={"source": "analysis.lqr", "weights": design.weights_dict()})
-
-
-def load_abc_result(path: str | Path) -> tuple[np.ndarray, ClosedLoopSettings]:
-    """Centres (5, 7) [N] and closed-loop settings from an ``abc_result.json``.
-
-    Raises
-    ------
-    ValueError
-        When the file is missing, not JSON, or not an abc_result of this
-        project (the message says which entry is wrong).
-    """
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{path} does not exist (make one with python -m tuning.abc)") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path} is not JSON: {exc}") from None
-    if not isinstance(data, dict) or "centres_table3_layout" not in data:
-        raise ValueError(f"{path} is not an abc_result.json: no 'centres_table3_layout' entry")
-    centres = np.asarray(data["centres_table3_layout"], dtype=float).T if _is_7x5(
-        data["centres_table3_layout"]) else None
-    if centres is None:
-        raise ValueError(f"{path}: 'centres_table3_layout' must be 7 rows of 5 numbers")
-    if not np.all(np.isfinite(centres)):
-        raise ValueError(f"{path}: centres contain NaN or inf")
-    cl = data.get("settings", {}).get("closed_loop", {})
-    try:
-        settings = ClosedLoopSettings(
-            fuzzy=FuzzySettings(**cl.get("fuzzy", {})),
-            **{k: v for k, v in cl.items() if k != "fuzzy"})
-    except TypeError as exc:
-        raise ValueError(f"{path}: unexpected closed-loop settings: {exc}") from None
-    return centres, settings
-
-
-def _is_7x5(value: Any) -> bool:
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        return False
-    return arr.shape == (7, 5)

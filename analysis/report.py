@@ -176,7 +176,7 @@ def _modal_text(parameters: Parameters) -> tuple[str, str | None]:
 
 
 def _abc_summary(abc: str | Path | None, responses: dict) -> str:
-    from tuning.closed_loop import TABLE3
+    from fuzzy.abcf import TABLE3
     from tuning.report import format_centres_table
     lines = []
     if abc is None:
@@ -284,7 +284,7 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
     Report
     """
     from model.simulation import SimulationError
-    from tuning.closed_loop import training_road
+    from model.roads import training_road
     t0 = time.perf_counter()
     parameters = parameters or Parameters()
     out = Path(out_dir)

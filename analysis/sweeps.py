@@ -65,7 +65,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
     from model.batch import BatchCostRunner
-    from tuning.closed_loop import ClosedLoopSettings
+    from fuzzy.abcf import ClosedLoopSettings
 
     from .contenders import Contender
 
@@ -650,7 +650,7 @@ def contender_specs(kinds: Sequence[str] = CONTENDER_KINDS, abc: str | Path | No
         For an unknown kind, a bad ``abc`` file, or LQR without
         :mod:`analysis.lqr`.
     """
-    from tuning.closed_loop import TABLE3, ClosedLoopSettings
+    from fuzzy.abcf import TABLE3, ClosedLoopSettings
     kinds = [k.strip().lower() for k in (kinds.split(",") if isinstance(kinds, str) else kinds)
              if k.strip()]
     if not kinds:
@@ -664,7 +664,7 @@ def contender_specs(kinds: Sequence[str] = CONTENDER_KINDS, abc: str | Path | No
                 centres, settings, source = TABLE3, ClosedLoopSettings(), \
                     "paper Table 3 (no --abc file given)"
             else:
-                from .contenders import load_abc_result
+                from tuning.results import load_abc_result
                 if Path(abc).is_dir():
                     raise ValueError(f"--abc {abc} is a folder; expected an abc_result.json file")
                 centres, settings = load_abc_result(abc)

@@ -112,7 +112,7 @@ def main() -> None:
     print(f"one 10 s run, h = {h * 1e3:.4f} ms ({road.t.size} steps), square road; "
           f"medians over {args.repeats} repeats (SciPy: {args.scipy_repeats})")
     from analysis.contenders import abcf
-    from tuning.closed_loop import TABLE3, ClosedLoopSettings
+    from fuzzy.abcf import TABLE3, ClosedLoopSettings
     cl = ClosedLoopSettings()
     contender = abcf(TABLE3, cl)
     cases = [("passive", False, None, None),

@@ -30,7 +30,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import median_time  # noqa: E402
 
 from model.compiled import CompileOptions  # noqa: E402
-from tuning.closed_loop import TABLE3, TrainingLoop  # noqa: E402
+from fuzzy.abcf import TABLE3  # noqa: E402
+from tuning.closed_loop import TrainingLoop  # noqa: E402
 from tuning.tune import TuningSettings, tune  # noqa: E402
 
 

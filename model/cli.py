@@ -8,19 +8,51 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Callable, Sequence
+from typing import Callable, Sequence, Union
 
 from .parameters import Parameters, flat_names, load_toml, parse_assignments
 
-__all__ = ["add_parameter_arguments", "parameters_from_args", "run_main", "UserError"]
+__all__ = ["add_parameter_arguments", "add_plant_arguments", "add_output_argument",
+           "add_quiet_argument", "add_workers_argument", "parameters_from_args", "run_main",
+           "DEFAULT_WORKERS"]
+
+DEFAULT_WORKERS = 2
+"""Default number of threads for batches of simulations (the machines have 2 cores)."""
+
+Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
 
-class UserError(ValueError):
-    """A problem with what the user asked for, reported without a traceback."""
+def add_output_argument(parser: Parser, default: str) -> None:
+    """Add ``--out DIR``, the output folder, with this command's default."""
+    parser.add_argument("--out", default=default, help="output folder")
+
+
+def add_quiet_argument(parser: Parser, help: str = "no progress bar") -> None:
+    """Add ``--quiet``."""
+    parser.add_argument("--quiet", action="store_true", help=help)
+
+
+def add_workers_argument(parser: Parser, help: str = "threads per batch") -> None:
+    """Add ``--workers N``, the threads used for batches of simulations."""
+    parser.add_argument("--workers", type=int, default=DEFAULT_WORKERS, help=help)
+
+
+def add_plant_arguments(parser: Parser, actuator_help: str = "active plant input: desired "
+                        "force (force-tracking law) or valve opening",
+                        lag_and_compensation: bool = True) -> None:
+    """Add the options of the active plant: ``--actuator`` and, optionally,
+    ``--valve-lag`` and ``--no-compensation`` (see :func:`model.dynamics.build_plant`)."""
+    from .dynamics import ACTUATORS
+    parser.add_argument("--actuator", choices=ACTUATORS, default=ACTUATORS[0], help=actuator_help)
+    if lag_and_compensation:
+        parser.add_argument("--valve-lag", action="store_true",
+                            help="add the first-order servo-valve lag")
+        parser.add_argument("--no-compensation", action="store_true",
+                            help="drop the piston-flow compensation of the force-tracking law")
 
 
 def add_parameter_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``--config FILE`` and ``--set NAME=VALUE`` to a parser."""
+    """Add ``--config FILE`` and ``--set NAME=VALUE`` (the vehicle parameters) to a parser."""
     group = parser.add_argument_group("vehicle parameters")
     group.add_argument("--config", metavar="FILE",
                        help="TOML file of parameter overrides (flat names, e.g. k_s1 = 21000)")

@@ -12,24 +12,31 @@ import casadi as ca
 from .dynamics import Plant
 from .integrator import Controller
 
-__all__ = ["controlled_signals", "corner_feedback"]
+__all__ = ["CONTROLLED_POINTS", "CONTROLLED_RATES", "N_CONTROLLED", "controlled_signals",
+           "corner_feedback"]
+
+CONTROLLED_POINTS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")
+"""The points the controllers regulate to zero: the body above corners 1..4 (P1..P4,
+``z_s,i``) and the seat (P5, ``z_us5``); the paper's eq. 20 sums their squares."""
+CONTROLLED_RATES = ("v_s1", "v_s2", "v_s3", "v_s4", "v_us5")
+"""The rates of :data:`CONTROLLED_POINTS` [m/s], in the same order."""
+N_CONTROLLED = len(CONTROLLED_POINTS)
+"""Number of controlled points (and of actuators and controllers): 5."""
 
 
 def controlled_signals(plant: Plant, m: ca.SX) -> tuple[ca.SX, ca.SX]:
     """Displacements and rates of the five controlled points from a measurement vector.
 
     Corners 1..4 are the body points ``z_s,i``; point 5 is the seat
-    ``z_us5`` (SPEC section 5).
+    ``z_us5`` (docs/fuzzy.md, the sign convention of the seat).
 
     Returns
     -------
     z, v : casadi.SX, shape (5, 1)
         [m], [m/s].
     """
-    z = ca.vertcat(*[m[plant.measurement_index(f"z_s{i}")] for i in range(1, 5)],
-                   m[plant.measurement_index("z_us5")])
-    v = ca.vertcat(*[m[plant.measurement_index(f"v_s{i}")] for i in range(1, 5)],
-                   m[plant.measurement_index("v_us5")])
+    z = ca.vertcat(*[m[plant.measurement_index(n)] for n in CONTROLLED_POINTS])
+    v = ca.vertcat(*[m[plant.measurement_index(n)] for n in CONTROLLED_RATES])
     return z, v
 
 
@@ -39,7 +46,7 @@ def corner_feedback(plant: Plant, name: str = "corner_pd",
 
     The command is a desired actuator force [N] (``actuator="force"``); for
     the seat ``F_d,5 = -u_5`` so that a positive ``u_5`` pushes the seat up
-    (SPEC section 5).
+    (docs/fuzzy.md, the sign convention of the seat).
 
     Parameters
     ----------
@@ -54,5 +61,5 @@ def corner_feedback(plant: Plant, name: str = "corner_pd",
     th = ca.SX.sym("theta", 2)
     z, v = controlled_signals(plant, m)
     u = -(th[0] * z + th[1] * v)
-    u[4] = -u[4]
+    u[-1] = -u[-1]
     return Controller(ca.Function(name, [m, th], [u]), theta=tuple(gains), name=name)

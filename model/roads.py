@@ -52,6 +52,12 @@ __all__ = [
     "ISO8608_N0",
     "ISO8608_BAND",
     "DEFAULT_WHEELBASE",
+    "TRAINING_FREQUENCY",
+    "TRAINING_AMPLITUDE",
+    "TRAINING_STEPS_PER_PERIOD",
+    "TRAINING_PERIODS",
+    "training_road",
+    "training_step",
 ]
 
 DEFAULT_WHEELBASE = 1.011 + 1.803
@@ -69,6 +75,17 @@ ISO8608_GD_N0: Mapping[str, float] = MappingProxyType(
 )
 """Geometric-mean displacement PSD ``G_d(n0)`` of ISO 8608 classes A..H
 [m^3] (16e-6 m^3 for A, times 4 per class; *not* the class upper bounds)."""
+
+TRAINING_FREQUENCY = 0.3334
+"""Frequency of the paper's training square road [Hz]."""
+TRAINING_AMPLITUDE = 0.01
+"""Amplitude of the paper's training square road [m] (steps of 1 cm, then 2 cm)."""
+TRAINING_STEPS_PER_PERIOD = 3000
+"""RK4 steps per period of the training road: h = 0.9998 ms with the switches on grid
+points (the integrator study in docs/model.md)."""
+TRAINING_PERIODS = 3.0
+"""Default training horizon in periods (about 9 s: a 1 cm first step and five 2 cm steps)."""
+
 
 _SWITCH_TOL = 1e-6
 """A switch closer than this fraction of the grid step to a grid point is
@@ -308,7 +325,8 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
 # --------------------------------------------------------------------------
 # deterministic profiles
 # --------------------------------------------------------------------------
-def square_road(t: Any, amplitude: float = 0.01, frequency: float = 0.3334, *,
+def square_road(t: Any, amplitude: float = TRAINING_AMPLITUDE,
+                frequency: float = TRAINING_FREQUENCY, *,
                 wheelbase: float | None = None, speed: float | None = None) -> RoadProfile:
     r"""Periodic square wave, the paper's training road (SPEC section 6).
 
@@ -368,6 +386,43 @@ def square_road(t: Any, amplitude: float = 0.01, frequency: float = 0.3334, *,
     height, rate = _assemble(tt, front, delay)
     settings = {"amplitude": amplitude, "frequency": frequency, **extra}
     return RoadProfile(tt, height, rate, "square", settings)
+
+
+def training_step(frequency: float = TRAINING_FREQUENCY,
+                  steps_per_period: int = TRAINING_STEPS_PER_PERIOD) -> float:
+    """The RK4 step [s] of square roads: a whole number of steps per period.
+
+    Parameters
+    ----------
+    frequency : float
+        Square-wave frequency [Hz] (default the training road's 0.3334 Hz).
+    steps_per_period : int
+        Steps per period (default 3000: h = 0.9998 ms).
+    """
+    return 1.0 / frequency / steps_per_period
+
+
+def training_road(periods: float = TRAINING_PERIODS, frequency: float = TRAINING_FREQUENCY,
+                  amplitude: float = TRAINING_AMPLITUDE,
+                  steps_per_period: int = TRAINING_STEPS_PER_PERIOD) -> RoadProfile:
+    """The paper's training road: a square wave on all four wheels in phase.
+
+    Parameters
+    ----------
+    periods : float
+        Horizon in periods (default 3, about 9 s: a 1 cm first step and
+        five 2 cm steps).
+    frequency : float
+        [Hz], paper: 0.3334.
+    amplitude : float
+        [m], paper: 0.01.
+    steps_per_period : int
+        RK4 steps per period; 3000 gives h = 0.9998 ms with the switches on
+        grid points.
+    """
+    period = 1.0 / frequency
+    return square_road(time_grid(periods * period, training_step(frequency, steps_per_period)),
+                       amplitude=amplitude, frequency=frequency)
 
 
 def sine_road(t: Any, amplitude: float = 0.01, frequency: float = 0.1, *,

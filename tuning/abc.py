@@ -22,7 +22,10 @@ from fuzzy import FuzzySettings
 from model.cli import add_parameter_arguments, parameters_from_args, run_main
 from model.files import package_versions, write_csv, write_json, write_mat
 
-from .closed_loop import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, TrainingLoop, training_road
+from fuzzy.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings
+from model.roads import training_road
+
+from .closed_loop import TrainingLoop
 from .tune import MODES, TuningSettings, evaluate_centres, tune
 
 __all__ = ["main", "build_parser", "settings_from_args"]

@@ -19,7 +19,7 @@ from model.simulation import SimulationResult  # noqa: E402
 
 from fuzzy.plots import plot_control_surface, plot_memberships  # noqa: E402
 
-from .closed_loop import CONTROLLED_POINTS, ClosedLoopSettings  # noqa: E402
+from fuzzy.abcf import CONTROLLED_POINTS, ClosedLoopSettings  # noqa: E402
 
 __all__ = ["write_report", "plot_convergence", "format_centres_table"]
 

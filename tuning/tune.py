@@ -38,8 +38,10 @@ from model.files import jsonable, write_json
 from model.parameters import Parameters
 from model.roads import RoadProfile, time_grid
 
-from .closed_loop import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
-                          TrainingLoop, training_road)
+from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
+from model.roads import training_road
+
+from .closed_loop import TrainingLoop
 from .colony import ABCState, minimize_abc
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "MODES", "evaluate_centres"]

@@ -18,7 +18,8 @@ from analysis.contenders import passive
 from model.cli import run_main
 from model.parameters import Parameters
 from model.simulation import Simulator
-from tuning.closed_loop import TABLE3, training_road
+from fuzzy.abcf import TABLE3
+from model.roads import training_road
 
 HAVE_LQR = importlib.util.find_spec("analysis.lqr") is not None
 DURATION = 1.5

@@ -15,7 +15,7 @@ from analysis.lqr import (LQRWeights, closed_loop_poles, design_lqr, design_mode
 from model.dynamics import PRESSURE_SCALE, build_plant
 from model.parameters import Parameters
 from model.simulation import Simulator
-from tuning.closed_loop import training_road
+from model.roads import training_road
 
 P = Parameters()
 PLANT = build_plant(True, "force")

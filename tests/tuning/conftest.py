@@ -2,7 +2,8 @@
 
 import pytest
 
-from tuning.closed_loop import TrainingLoop, training_road
+from model.roads import training_road
+from tuning.closed_loop import TrainingLoop
 
 
 @pytest.fixture(scope="session")

@@ -5,8 +5,9 @@ import pytest
 
 from model.roads import RoadProfile, time_grid
 from model.simulation import Simulator
-from tuning.closed_loop import (CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, TrainingLoop,
-                                pack_theta, training_road)
+from fuzzy.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, pack_theta
+from model.roads import training_road
+from tuning.closed_loop import TrainingLoop
 
 
 def flat(duration=2.0, dt=1e-3):

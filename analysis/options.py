@@ -1,0 +1,35 @@
+"""Command-line options shared by the analysis commands (compare, sweeps, report).
+
+Options that every command of the project uses (``--out``, ``--quiet``,
+``--workers``, the vehicle's ``--set/--config``, plant options) are in
+:mod:`model.cli`; this module adds the ones about the vehicles compared.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+__all__ = ["add_abc_argument", "add_contenders_argument", "add_cache_arguments"]
+
+CONTENDER_KINDS = ("passive", "abcf", "lqr")
+"""The vehicles an analysis can compare, in the order they are listed."""
+
+
+def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+                     help: str = "abc_result.json of python -m tuning.abc (default: the paper's "
+                                 "Table 3 centres)") -> None:
+    """Add ``--abc FILE``: the tuned ABCF centres (:func:`tuning.results.read_result`)."""
+    parser.add_argument("--abc", metavar="FILE", help=help)
+
+
+def add_contenders_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--contenders LIST``: comma-separated vehicles among :data:`CONTENDER_KINDS`."""
+    parser.add_argument("--contenders", default=",".join(CONTENDER_KINDS),
+                        help="comma-separated vehicles: " + ", ".join(CONTENDER_KINDS))
+
+
+def add_cache_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+                        default_help: str) -> None:
+    """Add ``--cache DIR`` and ``--no-cache`` (the sweep cache)."""
+    parser.add_argument("--cache", metavar="DIR", help=default_help)
+    parser.add_argument("--no-cache", action="store_true", help="recompute every sweep")

@@ -1,0 +1,135 @@
+"""Validation helpers shared by every settings object and command line.
+
+Each function returns the value converted to its plain Python type or raises
+:class:`ValueError` with a message that names the quantity, the value received
+and what was expected, for example
+``ValueError: sprung mass M_s must be positive, got -3.0 kg``.
+The messages never show NumPy reprs (``np.float64(...)``).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Any, Sequence
+
+__all__ = ["require_real", "require_finite", "require_positive", "require_non_negative",
+           "require_int", "require_choice", "require_range", "require_settle_time",
+           "format_value"]
+
+
+def _unit(unit: str) -> str:
+    return f" {unit}" if unit else ""
+
+
+def format_value(value: Any) -> str:
+    """A value as a user reads it: ``-3.0`` rather than ``np.float64(-3.0)``."""
+    if isinstance(value, bool):
+        return repr(value)
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))
+    return repr(value)
+
+
+def require_real(name: str, value: Any, unit: str = "") -> float:
+    """``value`` as a float; NaN and infinity are allowed.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a real number (a bool, a string, None ...).
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a real number{f' [{unit}]' if unit else ''}, "
+                         f"got {format_value(value)}")
+    return float(value)
+
+
+def require_finite(name: str, value: Any, unit: str = "") -> float:
+    """``value`` as a finite float.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a real number, or is NaN or infinite.
+    """
+    v = require_real(name, value, unit)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {v}{_unit(unit)}")
+    return v
+
+
+def require_positive(name: str, value: Any, unit: str = "") -> float:
+    """``value`` as a finite float > 0."""
+    v = require_finite(name, value, unit)
+    if v <= 0.0:
+        raise ValueError(f"{name} must be positive, got {v}{_unit(unit)}")
+    return v
+
+
+def require_non_negative(name: str, value: Any, unit: str = "") -> float:
+    """``value`` as a finite float >= 0."""
+    v = require_finite(name, value, unit)
+    if v < 0.0:
+        raise ValueError(f"{name} must be non-negative, got {v}{_unit(unit)}")
+    return v
+
+
+def require_int(name: str, value: Any, low: int | None = None, high: int | None = None) -> int:
+    """``value`` as an int in ``[low, high]`` (either bound optional).
+
+    Floats, even integral ones such as ``3.0``, are refused: a count is an
+    integer.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be an integer{_bounds_text(low, high)}, "
+                         f"got {format_value(value)}")
+    v = int(value)
+    if (low is not None and v < low) or (high is not None and v > high):
+        raise ValueError(f"{name} must be an integer{_bounds_text(low, high)}, got {v}")
+    return v
+
+
+def _bounds_text(low: int | None, high: int | None) -> str:
+    if low is not None and high is not None:
+        return f" in [{low}, {high}]"
+    if low is not None:
+        return f" >= {low}"
+    if high is not None:
+        return f" <= {high}"
+    return ""
+
+
+def require_choice(name: str, value: Any, choices: Sequence[str], *,
+                   case_sensitive: bool = True) -> str:
+    """``value`` if it is one of ``choices`` (lower-cased unless ``case_sensitive``)."""
+    key = value.lower() if isinstance(value, str) and not case_sensitive else value
+    if not isinstance(key, str) or key not in choices:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}, "
+                         f"got {format_value(value)}")
+    return key
+
+
+def require_range(name: str, bounds: Any, unit: str = "") -> tuple[float, float]:
+    """Two finite numbers ``(low, high)`` with ``high > low``."""
+    try:
+        lo, hi = bounds
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be two numbers (low, high)"
+                         f"{f' [{unit}]' if unit else ''}, got {bounds!r}") from None
+    lo = require_finite(f"{name} low", lo, unit)
+    hi = require_finite(f"{name} high", hi, unit)
+    if not hi > lo:
+        raise ValueError(f"{name}: empty range {lo:g} .. {hi:g}{_unit(unit)}: the high end "
+                         f"must exceed the low end")
+    return lo, hi
+
+
+def require_settle_time(name: str, value: Any, duration: float) -> float:
+    """A settle time [s] in ``[0, duration)``: measurements start after it."""
+    v = require_finite(name, value, "s")
+    if not 0.0 <= v < duration:
+        raise ValueError(f"{name} must be in [0, {duration:g}) s, got {v} s")
+    return v
