@@ -38,6 +38,7 @@ from .comfort import weighted_rms
 
 __all__ = [
     "ride_metrics",
+    "eq20_cost",
     "flatten",
     "metric_unit",
     "DISPLACEMENTS",
@@ -71,6 +72,31 @@ _SUFFIX_UNITS = (
     ("_s", "s"),
 )
 
+
+
+def eq20_cost(ise: Any, h: float) -> Any:
+    r"""The paper's eq. (20), :math:`J = \tfrac12 \sum_k \sum_i z_i(t_k)^2` [m^2].
+
+    The sum runs over the samples ``t_k`` of a run on a fixed grid of step
+    ``h`` and over the five controlled points (:data:`model.feedback.CONTROLLED_POINTS`,
+    or another choice of point 5). It is computed from each point's
+    integral of squares, ``ISE_i`` [m^2 s], as :math:`\tfrac12 \sum_i ISE_i / h`
+    (the rectangle rule the integrator uses), so it depends on ``h``: compare
+    only runs on the same step.
+
+    Parameters
+    ----------
+    ise : array_like, shape (..., n_points)
+        ISE of each point [m^2 s]; the last axis is summed.
+    h : float
+        Sample step [s].
+
+    Returns
+    -------
+    float or ndarray
+        J [m^2], one per leading index.
+    """
+    return 0.5 * np.sum(np.asarray(ise, float), axis=-1) / h
 
 def _check_settle_time(settle_time: Any, t: np.ndarray) -> int:
     """Index of the first sample at or after ``t[0] + settle_time``."""
