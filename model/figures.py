@@ -20,7 +20,7 @@ from matplotlib.figure import Figure
 from .files import atomic_write_bytes
 
 __all__ = ["A4_PORTRAIT", "A4_LANDSCAPE", "new_figure", "text_page", "text_pages",
-           "write_pdf", "LINES_PER_PAGE", "CHARS_PER_LINE"]
+           "write_pdf", "overflowing_text", "LINES_PER_PAGE", "CHARS_PER_LINE"]
 
 A4_PORTRAIT = (8.27, 11.69)
 """A4 page size [in], portrait."""
@@ -120,3 +120,52 @@ def write_pdf(path: str | Path, pages: Iterable[PageSource],
             fig = page() if callable(page) and not isinstance(page, Figure) else page
             pdf.savefig(fig)
     return atomic_write_bytes(path, buf.getvalue())
+
+
+def overflowing_text(fig: Figure, tolerance: float = 1.0) -> list[str]:
+    """The visible text of a figure that extends past the page, as descriptions.
+
+    Draws the figure (Agg) and compares the window extent of every visible,
+    non-empty :class:`matplotlib.text.Text` (titles, labels, tick labels,
+    legend entries, annotations, figure text) with the figure's own extent.
+
+    Parameters
+    ----------
+    fig : Figure
+    tolerance : float
+        Pixels a text may overhang before it counts (anti-aliasing) [px].
+
+    Returns
+    -------
+    list of str
+        One ``"'text...' extends past the left/right/bottom/top edge by N px"``
+        per offending artist; empty when everything fits.
+    """
+    from matplotlib.text import Text
+
+    if fig.canvas is None or not hasattr(fig.canvas, "get_renderer"):
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    page = fig.bbox
+    boxes = []
+    tick_labels = set()
+    for ax in fig.axes:
+        for name, axis in (("x", ax.xaxis), ("y", ax.yaxis)):
+            tick_labels.update(id(t) for t in axis.get_ticklabels(which="both"))
+            box = axis.get_tightbbox(renderer) if axis.get_visible() else None
+            if box is not None:
+                title = ax.get_title() or ax.get_ylabel() or "axes"
+                boxes.append((f"{name} axis of {title[:30]!r}", box))
+    for artist in fig.findobj(Text):
+        if id(artist) in tick_labels or not artist.get_visible() or not artist.get_text().strip():
+            continue
+        boxes.append((repr(artist.get_text().strip().splitlines()[0][:40]),
+                      artist.get_window_extent(renderer)))
+    out = []
+    for label, box in boxes:
+        over = {"left": page.x0 - box.x0, "right": box.x1 - page.x1,
+                "bottom": page.y0 - box.y0, "top": box.y1 - page.y1}
+        out += [f"{label} extends past the {edge} edge by {px:.0f} px"
+                for edge, px in over.items() if px > tolerance]
+    return out
