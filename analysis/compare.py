@@ -20,54 +20,51 @@ import argparse
 import csv
 import hashlib
 import io
-import json
 import math
 import shlex
 import sys
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from model.cli import add_parameter_arguments, parameters_from_args, run_main
+from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
+                       parameters_from_args, run_main)
 from model.compiled import CompileOptions
+from model.figures import A4_PORTRAIT, new_figure, text_page, text_pages
+from model.figures import write_pdf as write_pages
 from model.files import atomic_write_bytes, package_versions, write_json
 from model.parameters import Parameters
-from model.roads import RoadProfile, bump_road, iso8608_road, step_road, time_grid, training_road
+from model.plots import RESPONSE_OUTPUTS, plot_responses
+from model.roads import RoadProfile
 from model.simulation import SimulationError, SimulationResult
+from model.validation import require_int
 
-from tuning.results import load_abc_result
+from tuning.results import read_result
 
+from .cases import CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, Case, default_cases
 from .contenders import Contender, abcf, passive
 from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
+from .options import add_abc_argument
 
 __all__ = [
-    "Case",
     "ComparisonResult",
-    "CASE_NAMES",
     "HEADLINE",
-    "square_case",
-    "bump_case",
-    "random_case",
-    "torque_case",
-    "default_cases",
+    "RIDE_OUTPUTS",
     "default_contenders",
     "compare",
     "format_table",
+    "summary_text",
+    "comparison_pages",
     "write_comparison",
     "write_pdf",
     "build_parser",
     "main",
 ]
-
-CASE_NAMES = ("square", "bump", "iso_c", "roll_torque", "pitch_torque")
-"""Names of the default cases, in the order of :func:`default_cases`."""
-
-DEFAULT_DT = 1e-3
-"""Integration step of the cases other than the square road [s] (docs/model.md)."""
 
 PAPER_CENTRES_NOTE = ("ABCF uses the paper's Table 3 centres, NOT a tuned result of this "
                       "project (pass --abc abc_result.json from python -m tuning.abc)")
@@ -79,7 +76,7 @@ HEADLINE: tuple[tuple[str, str], ...] = (
     ("z_c RMS", "displacement.z_c.rms_m"),
     ("pitch peak", "displacement.pitch.peak_rad"),
     ("roll peak", "displacement.roll.peak_rad"),
-    ("J (eq. 20)", "cost.J_eq20_m2s"),
+    ("J (eq. 20)", "cost.J_eq20_m2"),
     ("body Wk RMS", "acceleration.body.wk_rms_m_s2"),
     ("seat Wk RMS", "acceleration.seat.wk_rms_m_s2"),
     ("travel defl1 peak", "suspension_travel.defl1.peak_m"),
@@ -93,259 +90,16 @@ _SKIP_GROUPS = ("window", "reference")
 
 
 # --------------------------------------------------------------------------
-# cases
-# --------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
-class Case:
-    """One road-and-torque history that every contender drives.
-
-    Parameters
-    ----------
-    name : str
-        Short identifier (CSV rows, JSON keys), e.g. ``"bump"``.
-    description : str
-        One line for tables and figure titles.
-    road : RoadProfile
-        Road under the four wheels; its time step is the integration step.
-    torque_x, torque_y : float or ndarray of shape (N,)
-        Roll and pitch torques [N m] on the body, per road sample.
-    settle_time : float
-        Leading time [s] left out of the measures (see
-        :func:`analysis.metrics.ride_metrics`).
-    settings : dict
-        How the case was made (JSON-serialisable): road and torque recipes.
-    """
-
-    name: str
-    description: str
-    road: RoadProfile
-    torque_x: float | np.ndarray = 0.0
-    torque_y: float | np.ndarray = 0.0
-    settle_time: float = 0.0
-    settings: dict = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or not self.name or any(c in self.name for c in ",\n"):
-            raise ValueError(f"case name must be a non-empty string without commas, "
-                             f"got {self.name!r}")
-        if not isinstance(self.road, RoadProfile):
-            raise ValueError(f"case {self.name!r}: road must be a RoadProfile, "
-                             f"got {type(self.road).__name__}")
-        n = self.road.t.size
-        for label in ("torque_x", "torque_y"):
-            value = np.asarray(getattr(self, label), dtype=float)
-            if value.ndim and value.shape != (n,):
-                raise ValueError(f"case {self.name!r}: {label} must be a number or have one "
-                                 f"value per road sample ({n}), got shape {value.shape}")
-            if not np.all(np.isfinite(value)):
-                raise ValueError(f"case {self.name!r}: {label} is not finite")
-        if not (math.isfinite(self.settle_time) and 0.0 <= self.settle_time < self.road.duration):
-            raise ValueError(f"case {self.name!r}: settle_time must be in [0, "
-                             f"{self.road.duration:g}) s, got {self.settle_time} s")
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON description: road, grid, torques and settle time."""
-        return {"name": self.name, "description": self.description,
-                "road": self.road.name, "road_settings": dict(self.road.settings),
-                "dt_s": self.road.dt, "duration_s": self.road.duration,
-                "samples": int(self.road.t.size), "settle_time_s": self.settle_time,
-                **self.settings}
-
-
-def _duration(value: float | None, default: float) -> float:
-    if value is None:
-        return default
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or value < 0.1:
-        raise ValueError(f"duration must be a number of seconds >= 0.1, got {value!r}")
-    return float(value)
-
-
-def square_case(duration: float | None = None, amplitude: float = 0.01,
-                frequency: float = 0.3334) -> Case:
-    """The paper's training road (:func:`tuning.closed_loop.training_road`).
-
-    Parameters
-    ----------
-    duration : float, optional
-        Simulated time [s] (default three periods, 9.0 s: a 1 cm first step
-        and five 2 cm steps).
-    amplitude : float
-        Half the peak-to-peak height [m] (paper: 0.01).
-    frequency : float
-        [Hz] (paper: 0.3334).
-
-    Returns
-    -------
-    Case
-        Named ``"square"``; all four wheels in phase, step ``period/3000``
-        (0.9998 ms) with the switches on grid points.
-    """
-    duration = _duration(duration, 3.0 / frequency)
-    road = training_road(periods=duration * frequency, frequency=frequency, amplitude=amplitude)
-    return Case("square", f"training square road, {amplitude * 100:g} cm at {frequency:g} Hz, "
-                f"wheels in phase", road)
-
-
-def bump_case(duration: float | None = None, amplitude: float = 0.05, length: float = 5.0,
-              speed: float = 10.0, start: float = 0.5, dt: float = DEFAULT_DT) -> Case:
-    """A half-cosine bump across both tracks (:func:`model.roads.bump_road`).
-
-    Parameters
-    ----------
-    duration : float, optional
-        Simulated time [s] (default 3.0).
-    amplitude : float
-        Bump height [m] (default 0.05).
-    length : float
-        Bump length [m] (default 5.0: 0.5 s under each wheel at 10 m/s).
-    speed : float
-        Forward speed [m/s] (default 10); the rear wheels meet the bump
-        ``wheelbase / speed`` = 0.281 s after the front ones.
-    start : float
-        Time the front wheels reach the bump [s].
-    dt : float
-        Integration step [s].
-
-    Returns
-    -------
-    Case
-        Named ``"bump"``.
-    """
-    duration = _duration(duration, 3.0)
-    road = bump_road(time_grid(duration, dt), amplitude, length, speed, start)
-    return Case("bump", f"half-cosine bump {amplitude * 100:g} cm x {length:g} m at "
-                f"{speed:g} m/s", road)
-
-
-def random_case(duration: float | None = None, iso_class: str = "C", speed: float = 20.0,
-                seed: int = 0, dt: float = DEFAULT_DT) -> Case:
-    """An ISO 8608 random road (:func:`model.roads.iso8608_road`).
-
-    Parameters
-    ----------
-    duration : float, optional
-        Simulated time [s] (default 10.0, 200 m at 20 m/s).
-    iso_class : str
-        ISO 8608 class letter (default ``"C"``, 15 mm RMS per track).
-    speed : float
-        Forward speed [m/s] (default 20).
-    seed : int
-        Seed of the road's phases; left and right tracks independent, rear
-        wheels delayed by ``wheelbase / speed``.
-    dt : float
-        Integration step [s].
-
-    Returns
-    -------
-    Case
-        Named ``"iso_c"`` for class C (``"iso_<class>"`` otherwise). The road
-        fades in over ``min(1, duration/4)`` s of travel (raised cosine) so
-        that the vehicle, at rest on a flat road, meets no jump; the first
-        ``min(2, duration/2)`` s (fade-in and the body's response to it) are
-        left out of the measures.
-    """
-    duration = _duration(duration, 10.0)
-    fade = min(1.0, duration / 4.0)
-    road = iso8608_road(time_grid(duration, dt), iso_class, speed, seed, fade_in=fade)
-    cls = road.settings["iso_class"]
-    return Case(f"iso_{cls.lower()}", f"ISO 8608 class {cls} random road at {speed:g} m/s, "
-                f"seed {seed}", road, settle_time=min(2.0, duration / 2.0))
-
-
-def torque_case(axis: str, magnitude: float = 3000.0, duration: float | None = None,
-                start: float = 0.5, dt: float = DEFAULT_DT) -> Case:
-    """A step torque on the body on a flat road (cornering or braking).
-
-    Parameters
-    ----------
-    axis : {"roll", "pitch"}
-        ``"roll"``: ``T_x = +magnitude`` (left side down, as in a right-hand
-        turn); ``"pitch"``: ``T_y = -magnitude`` (nose down, as in braking;
-        positive pitch lifts the front, SPEC section 1).
-    magnitude : float
-        Torque [N m], positive (default 3000).
-    duration : float, optional
-        Simulated time [s] (default 5.0).
-    start : float
-        Time of the step [s]; the torque is then held to the end.
-    dt : float
-        Integration step [s].
-
-    Returns
-    -------
-    Case
-        Named ``"roll_torque"`` or ``"pitch_torque"``.
-    """
-    if axis not in ("roll", "pitch"):
-        raise ValueError(f"torque axis must be 'roll' or 'pitch', got {axis!r}")
-    if isinstance(magnitude, bool) or not isinstance(magnitude, (int, float)) \
-            or not math.isfinite(magnitude) or magnitude <= 0:
-        raise ValueError(f"torque magnitude must be positive and finite, got {magnitude!r} N m")
-    duration = _duration(duration, 5.0)
-    t = time_grid(duration, dt)
-    road = step_road(t, amplitude=0.0)  # flat road (a step of zero height)
-    sign = 1.0 if axis == "roll" else -1.0
-    torque = np.where(t >= start - 1e-9 * dt, sign * float(magnitude), 0.0)
-    label = "T_x" if axis == "roll" else "T_y"
-    what = "cornering, left side down" if axis == "roll" else "braking, nose down"
-    kw = {"torque_x": torque} if axis == "roll" else {"torque_y": torque}
-    return Case(f"{axis}_torque", f"{label} = {sign * magnitude:+g} N m step at {start:g} s "
-                f"({what}), flat road", road, settle_time=0.0,
-                settings={"torque": {"axis": label, "value_Nm": sign * float(magnitude),
-                                     "start_s": start, "shape": "step, held"}}, **kw)
-
-
-def default_cases(duration: float | None = None, seed: int = 0, torque: float = 3000.0,
-                  names: Sequence[str] | None = None) -> tuple[Case, ...]:
-    """The comparison cases of ``docs/comparison.md``.
-
-    Parameters
-    ----------
-    duration : float, optional
-        Simulated time of every case [s]; default each case's own (square
-        9.0, bump 3.0, random 10.0, torques 5.0 s).
-    seed : int
-        Seed of the random road.
-    torque : float
-        Magnitude of the roll and pitch torque steps [N m].
-    names : sequence of str, optional
-        Subset of :data:`CASE_NAMES` (default all), in the given order.
-
-    Returns
-    -------
-    tuple of Case
-    """
-    builders: dict[str, Callable[[], Case]] = {
-        "square": lambda: square_case(duration),
-        "bump": lambda: bump_case(duration),
-        "iso_c": lambda: random_case(duration, seed=seed),
-        "roll_torque": lambda: torque_case("roll", torque, duration),
-        "pitch_torque": lambda: torque_case("pitch", torque, duration),
-    }
-    names = CASE_NAMES if names is None else tuple(names)
-    unknown = [n for n in names if n not in builders]
-    if unknown:
-        raise ValueError(f"unknown case {unknown[0]!r}; valid: {', '.join(CASE_NAMES)}")
-    if not names:
-        raise ValueError("at least one case is needed")
-    return tuple(builders[n]() for n in dict.fromkeys(names))
-
-
-# --------------------------------------------------------------------------
 # contenders
 # --------------------------------------------------------------------------
 def _abc_contender(path: str | Path, parameters: Parameters) -> Contender:
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"--abc {path} is a folder; expected an abc_result.json file")
-    centres, settings = load_abc_result(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise ValueError(f"cannot read {path}: {exc.strerror}") from None
-    info: dict[str, Any] = {"abc_file": str(path), "abc_sha256": hashlib.sha256(raw).hexdigest()}
-    tuned_with = json.loads(raw).get("parameters")
+    result = read_result(path)
+    info: dict[str, Any] = {"abc_file": str(path),
+                            "abc_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+    tuned_with = result.data.get("parameters")
     if isinstance(tuned_with, Mapping):
         now = parameters.to_flat()
         diff = {k: (tuned_with[k], now[k]) for k in now
@@ -354,7 +108,7 @@ def _abc_contender(path: str | Path, parameters: Parameters) -> Contender:
         if diff:
             info["note"] = ("ABCF centres were tuned with other parameters: "
                             + ", ".join(f"{k} {a:g} (tuned) vs {b:g}" for k, (a, b) in diff.items()))
-    c = abcf(centres, settings, source=f"tuned centres from {path}")
+    c = abcf(result.centres, result.closed_loop, source=f"tuned centres from {path}")
     return replace(c, info={**c.info, **info})
 
 
@@ -382,8 +136,7 @@ def default_contenders(parameters: Parameters | None = None, abc: str | Path | N
     ------
     ValueError
         A missing or malformed ``abc`` file (from
-        :func:`analysis.contenders.load_abc_result`), or ``lqr=True`` when
-        :mod:`analysis.lqr` cannot be imported.
+        :func:`tuning.results.read_result`).
     """
     parameters = parameters or Parameters()
     if abc is not None:
@@ -393,11 +146,7 @@ def default_contenders(parameters: Parameters | None = None, abc: str | Path | N
         abcf_c = replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})
     out = [passive(), abcf_c]
     if lqr:
-        try:
-            out.append(lqr_contender(parameters=parameters))
-        except ImportError as exc:
-            raise ValueError(f"the LQR contender is unavailable ({exc}); "
-                             f"leave it out with --no-lqr") from None
+        out.append(lqr_contender(parameters=parameters))
     return tuple(out)
 
 
@@ -504,7 +253,7 @@ class ComparisonResult:
                          "reference": self.reference,
                          "parameters": self.parameters.to_flat(),
                          "metric_definitions": "docs/comparison.md; units are the suffixes "
-                                               "of the keys (_m, _rad, _m2s, _m_s2, _N; "
+                                               "of the keys (_m, _rad, _m2, _m2s, _m_s2, _N; "
                                                "_ratio and _fraction dimensionless)"},
             "contenders": [_provenance(c) for c in self.contenders],
             "metrics": self.metrics,
@@ -600,6 +349,7 @@ def compare(contenders: Sequence[Contender], cases: Sequence[Case],
 # tables and files
 # --------------------------------------------------------------------------
 _DISPLAY = {"m": (1e3, "mm"), "rad": (1e3, "mrad"), "m^2 s": (1e6, "mm^2 s"),
+            "m^2": (1e6, "mm^2"),
             "rad^2 s": (1e6, "mrad^2 s"), "-": (1.0, "-")}
 
 
@@ -608,7 +358,7 @@ def _label(key: str) -> tuple[str, float, str]:
     parts = key.split(".")
     unit = metric_unit(key)
     leaf = parts[-1]
-    for suffix in ("_m2s", "_rad2s", "_m_s2", "_rad", "_N", "_m"):
+    for suffix in ("_m2s", "_rad2s", "_m_s2", "_m2", "_rad", "_N", "_m"):
         if leaf.endswith(suffix):
             leaf = leaf[: -len(suffix)]
             break
@@ -675,15 +425,26 @@ def _csv_bytes(rows: list[dict[str, Any]]) -> bytes:
     return buf.getvalue().encode()
 
 
-def _text_page(text: str, title: str, fontsize: float = 6.3):
-    import matplotlib.pyplot as plt
-    fig = plt.figure(figsize=(8.27, 11.69))
-    fig.text(0.05, 0.975, title, fontsize=12, weight="bold", va="top")
-    fig.text(0.05, 0.95, text, family="monospace", fontsize=fontsize, va="top")
-    return fig
+_TABLE_FONTSIZE = 6.3
+"""Font size of the table pages [pt]: a case's full table (about 90 rows) fits one page."""
+
+LINES_PER_PAGE = 85
+"""Lines of a text page at the default size that fit above the bottom margin
+(:data:`model.figures.LINES_PER_PAGE`, 100, runs about 11 lines past the page)."""
 
 
-def _summary_text(result: ComparisonResult) -> str:
+def summary_text(result: ComparisonResult) -> str:
+    """The contenders, notes, cases and the headline table of every case, as text.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+
+    Returns
+    -------
+    str
+        What ``python -m analysis.compare`` prints and the PDF's first page shows.
+    """
     lines = ["Contenders:"]
     for c in result.contenders:
         lines.append(f"  {c.name:8s} {c.info.get('source', '')}")
@@ -700,46 +461,66 @@ def _summary_text(result: ComparisonResult) -> str:
     return "\n".join(lines)
 
 
-_BAR_FLOOR = 100.0
-"""Bars of the reduction chart are clipped at -100 % (a cross-axis response that the
-passive vehicle hardly has makes huge negative reductions); the value is printed."""
+BAR_FLOOR = 100.0
+"""Bars of the reduction chart are clipped at -100 % [%] (a cross-axis response that the
+passive vehicle hardly has makes huge negative reductions); their value is written at
+the axis edge with an arrow."""
+
+REDUCTION_MEASURES: tuple[tuple[str, str], ...] = (
+    ("seat Wk RMS", "acceleration.seat.wk_rms_m_s2"),
+    ("body Wk RMS", "acceleration.body.wk_rms_m_s2"),
+    ("J (eq. 20)", "cost.J_eq20_m2"),
+    ("z_s1 peak", "displacement.z_s1.peak_m"),
+    ("roll peak", "displacement.roll.peak_rad"),
+    ("pitch peak", "displacement.pitch.peak_rad"),
+)
+"""Measures ``(label, flattened key)`` of the reduction chart."""
 
 
-def _reduction_figure(result: ComparisonResult):
-    import matplotlib.pyplot as plt
-    keys = [("seat Wk RMS", "acceleration.seat.wk_rms_m_s2"),
-            ("body Wk RMS", "acceleration.body.wk_rms_m_s2"),
-            ("J (eq. 20)", "cost.J_eq20_m2s"),
-            ("z_s1 peak", "displacement.z_s1.peak_m"),
-            ("roll peak", "displacement.roll.peak_rad"),
-            ("pitch peak", "displacement.pitch.peak_rad")]
+def reduction_figure(result: ComparisonResult) -> Figure:
+    """Bar chart of the reductions against the reference, one panel per case.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+
+    Returns
+    -------
+    Figure
+        Bars below ``-BAR_FLOOR`` % are clipped; their value is written
+        horizontally just above the floor with an arrow pointing down.
+    """
     red = result.reductions()
     others = [n for n in result.names if n != result.reference]
-    fig, axes = plt.subplots(len(result.cases), 1, figsize=(8.27, 2.0 * len(result.cases) + 1.2),
-                             squeeze=False)
+    fig = new_figure((A4_PORTRAIT[0], 2.0 * len(result.cases) + 1.4), layout="constrained")
+    axes = fig.subplots(len(result.cases), 1, squeeze=False)
     width = 0.8 / max(1, len(others))
-    x = np.arange(len(keys))
+    x = np.arange(len(REDUCTION_MEASURES))
     for ax, case in zip(axes[:, 0], result.cases):
         for j, name in enumerate(others):
             vals = np.array([100 * red.get(case.name, {}).get(name, {}).get(k, np.nan)
-                             for _, k in keys])
+                             for _, k in REDUCTION_MEASURES])
             xs = x + (j - (len(others) - 1) / 2) * width
-            ax.bar(xs, np.clip(vals, -_BAR_FLOOR, 100.0), width, label=name)
+            ax.bar(xs, np.clip(vals, -BAR_FLOOR, 100.0), width, label=name, color=f"C{j}")
             for xi, v in zip(xs, vals):
-                if v < -_BAR_FLOOR:  # clipped bar: print its value
-                    ax.text(xi, -_BAR_FLOOR, f"{v:.0f}", ha="center", va="bottom",
-                            fontsize=6, rotation=90)
-        ax.set_ylim(-_BAR_FLOOR * 1.05, 105.0)
+                if v < -BAR_FLOOR:  # clipped bar: its value at the edge, with an arrow
+                    ax.annotate(f"{v:.0f}", xy=(xi, -BAR_FLOOR), xytext=(xi, -BAR_FLOOR * 0.45),
+                                ha="center", va="bottom", fontsize=6.5, color=f"C{j}",
+                                arrowprops={"arrowstyle": "->", "lw": 0.6, "color": f"C{j}"})
+        ax.set_ylim(-BAR_FLOOR * 1.05, 105.0)
         ax.axhline(0.0, color="k", lw=0.6)
-        ax.set_xticks(x, [lab for lab, _ in keys], fontsize=8)
+        ax.set_xticks(x, [lab for lab, _ in REDUCTION_MEASURES], fontsize=8)
         ax.set_ylabel("reduction [%]")
         ax.set_title(case.description, fontsize=9)
         ax.grid(True, axis="y", alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
     axes[-1, 0].set_xlabel("measure")
-    fig.suptitle(f"Reduction against the {result.reference} vehicle (positive = smaller; "
-                 f"clipped at -{_BAR_FLOOR:g} %)")
-    fig.tight_layout()
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if labels:
+        fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=8,
+                   frameon=False)
+    fig.suptitle(f"Reduction against the {result.reference} vehicle (positive = smaller;\n"
+                 f"bars clipped at -{BAR_FLOOR:g} %, their value written above the arrow)",
+                 fontsize=11)
     return fig
 
 
@@ -747,8 +528,59 @@ RIDE_OUTPUTS = ("acc_body", "acc_seat", "defl1", "defl3", "tyre_load1", "tyre_lo
 """Outputs of the second figure per case: accelerations, travel, tyre loads, forces."""
 
 
+def plotted_span(road: RoadProfile) -> tuple[float, float]:
+    """The time span [s] the response figures show: the run, less a final road step.
+
+    A case whose last sample falls on a switch of a square road ends on a jump
+    of the road height that the vehicle has had no time to answer (the tyre
+    load shows a one-sample spike); the figures end one sample before it. The
+    measures (:func:`analysis.metrics.ride_metrics`) keep every sample.
+    """
+    t, h = road.t, road.height
+    step = np.abs(h[-1] - h[-2])
+    smooth = 2.0 * road.dt * np.maximum(np.abs(road.rate[-1]), np.abs(road.rate[-2])) + 1e-12
+    end = t[-2] if np.any(step > smooth) else t[-1]
+    return float(t[0]), float(end)
+
+
+def comparison_pages(result: ComparisonResult) -> list[Figure]:
+    """The pages of ``comparison.pdf``, in order.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+        With its time histories (``compare(keep_results=True)``) for the
+        response figures.
+
+    Returns
+    -------
+    list of Figure
+        The summary (one or more text pages); reductions (bar chart); per case
+        a table page, the displacement responses (P1..P5, Pc, pitch, roll,
+        with the road height) and the accelerations, travels, tyre loads and
+        forces. The time before a case's settle time is shaded as not measured.
+    """
+    pages = [fig for _, fig in text_pages("Passive vs ABCF vs LQR: summary",
+                                          summary_text(result), LINES_PER_PAGE)]
+    pages.append(reduction_figure(result))
+    for case in result.cases:
+        runs = result.results.get(case.name, {})
+        span = plotted_span(case.road)
+        pages.append(text_page(f"{case.name}: {case.description}",
+                               format_table(result, case.name), fontsize=_TABLE_FONTSIZE))
+        pages.append(plot_responses(runs, RESPONSE_OUTPUTS,
+                                    title=f"{case.description}: displacements",
+                                    road=case.road, measured_from=case.settle_time,
+                                    t_range=span))
+        pages.append(plot_responses(
+            runs, RIDE_OUTPUTS,
+            title=f"{case.description}: accelerations, travel, tyre loads, forces",
+            measured_from=case.settle_time, t_range=span))
+    return pages
+
+
 def write_pdf(result: ComparisonResult, path: str | Path) -> Path:
-    """Write the comparison report PDF atomically.
+    """Write the comparison report PDF (:func:`comparison_pages`) atomically.
 
     Parameters
     ----------
@@ -760,34 +592,10 @@ def write_pdf(result: ComparisonResult, path: str | Path) -> Path:
     Returns
     -------
     Path
-        The file written. Pages: summary; reductions (bar chart); per case a
-        table page, the displacement responses (P1..P5, Pc, pitch, roll) and
-        the accelerations, travels, tyre loads and forces.
+        The file written.
     """
-    import matplotlib.pyplot as plt
-    from matplotlib.backends.backend_pdf import PdfPages
-
-    from model.plots import RESPONSE_OUTPUTS, plot_responses
-
-    buf = io.BytesIO()
-    with PdfPages(buf) as pdf:
-        figures = [lambda: _text_page(_summary_text(result), "Passive vs ABCF vs LQR: summary"),
-                   lambda: _reduction_figure(result)]
-        for case in result.cases:
-            runs = result.results.get(case.name, {})
-            figures.append(lambda case=case: _text_page(
-                format_table(result, case.name), f"{case.name}: {case.description}"))
-            figures.append(lambda case=case, runs=runs: plot_responses(
-                runs, RESPONSE_OUTPUTS,
-                title=f"{case.description}: displacements"))
-            figures.append(lambda case=case, runs=runs: plot_responses(
-                runs, RIDE_OUTPUTS,
-                title=f"{case.description}: accelerations, travel, tyre loads, forces"))
-        for make in figures:
-            fig = make()
-            pdf.savefig(fig)
-            plt.close(fig)
-    return atomic_write_bytes(path, buf.getvalue())
+    return write_pages(path, comparison_pages(result),
+                       {"Title": "Passive vs ABCF vs LQR: comparison"})
 
 
 def write_comparison(result: ComparisonResult, out: str | Path, command: str | None = None,
@@ -833,27 +641,32 @@ def build_parser() -> argparse.ArgumentParser:
                     "bump, an ISO 8608 class C road and roll/pitch torque steps; writes "
                     "comparison.json, comparison.csv and comparison.pdf.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    p.add_argument("--abc", metavar="FILE",
-                   help="abc_result.json of python -m tuning.abc (default: the paper's Table 3 "
-                        "centres, which are not a tuned result)")
-    p.add_argument("--out", default="reports/compare", help="output folder")
+    add_abc_argument(p, help="abc_result.json of python -m tuning.abc (default: the paper's "
+                             "Table 3 centres, which are not a tuned result)")
+    add_output_argument(p, "reports/compare")
     p.add_argument("--duration", type=float, default=None,
                    help="simulated time of every case [s] (default: square 9, bump 3, "
                         "random 10, torques 5)")
     p.add_argument("--case", dest="cases", action="append", choices=CASE_NAMES, default=None,
                    help="run only this case (repeatable; default all)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random road")
-    p.add_argument("--torque", type=float, default=3000.0,
+    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the random road")
+    p.add_argument("--torque", type=float, default=DEFAULT_TORQUE,
                    help="magnitude of the roll and pitch torque steps [N m]")
     p.add_argument("--no-lqr", action="store_true", help="leave the LQR contender out")
     p.add_argument("--no-pdf", action="store_true", help="skip comparison.pdf")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_quiet_argument(p)
     add_parameter_arguments(p)
     return p
 
 
+def _progress_bar(total: int, quiet: bool):
+    from tqdm import tqdm
+    return tqdm(total=total, desc="compare", unit="run", file=sys.stderr, disable=quiet,
+                dynamic_ncols=True)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``python -m analysis.compare``.
+    """Entry point of ``python -m analysis.compare``: parse, call the library, write.
 
     Parameters
     ----------
@@ -868,14 +681,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
-    if args.seed < 0:
-        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    require_int("--seed", args.seed, low=0)
     params = parameters_from_args(args)
     cases = default_cases(args.duration, args.seed, args.torque, args.cases)
     contenders = default_contenders(params, args.abc, lqr=not args.no_lqr)
-    from tqdm import tqdm
-    with tqdm(total=len(contenders) * (1 + len(cases)), desc="compare", unit="run",
-              file=sys.stderr, disable=args.quiet, dynamic_ncols=True) as bar:
+    with _progress_bar(len(contenders) * (1 + len(cases)), args.quiet) as bar:
         def progress(done: int, total: int, label: str) -> None:
             bar.set_postfix_str(label)
             bar.update(done - bar.n)
@@ -883,7 +693,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                          keep_results=not args.no_pdf)
     command = "python -m analysis.compare " + " ".join(shlex.quote(a) for a in argv)
     files = write_comparison(result, args.out, command, pdf=not args.no_pdf)
-    print(_summary_text(result))
+    print(summary_text(result))
     print(f"\nwrote {', '.join(str(f) for f in files.values())}; builds and runs took "
           f"{result.wall_time_s['total']:.1f} s")
     return 0

@@ -18,15 +18,13 @@ import numpy as np
 from model.batch import BatchCostRunner
 from model.compiled import CompileOptions
 from model.dynamics import build_plant
-from model.feedback import controlled_signals
+from model.cli import DEFAULT_WORKERS
+from model.feedback import CONTROLLED_POINTS
 from model.integrator import Controller
 from model.simulation import Simulator
-from fuzzy.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
+from fuzzy.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
-__all__ = ["Contender", "passive", "abcf", "lqr", "CONTROLLED_SIGNALS"]
-
-CONTROLLED_SIGNALS = CONTROLLED_POINTS
-"""The five points the controllers regulate; eq. 20's cost sums their squares."""
+__all__ = ["Contender", "passive", "abcf", "lqr"]
 
 
 @dataclass(frozen=True)
@@ -60,7 +58,8 @@ class Contender:
         return Simulator(self.active, self.actuator, self.valve_lag, self.compensation,
                          self.controller, compile, outputs=outputs)
 
-    def cost_runner(self, signals: tuple[str, ...] = CONTROLLED_SIGNALS, workers: int = 2,
+    def cost_runner(self, signals: tuple[str, ...] = CONTROLLED_POINTS,
+                    workers: int = DEFAULT_WORKERS,
                     compile: CompileOptions | None = None) -> BatchCostRunner:
         """Batched cost runs integrating the squares of named measurements."""
         plant = build_plant(self.active, self.actuator, self.valve_lag, self.compensation)

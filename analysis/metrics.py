@@ -1,11 +1,12 @@
-"""Ride, handling and actuator measures of one simulation (SPEC sections 7 and 8).
+"""Ride, handling and actuator measures of one simulation (docs/comparison.md).
 
 :func:`ride_metrics` turns any :class:`model.simulation.SimulationResult`
 (passive or active) into a nested, JSON-serialisable dictionary:
 
 * ``displacement``: peak, RMS and ISE of the body points ``z_s1..z_s5``, the
   seat ``z_us5``, the centre ``z_c``, ``pitch`` and ``roll``;
-* ``cost``: the paper's eq. 20 over the five controlled points;
+* ``cost``: the paper's eq. 20 over the five controlled points
+  (:func:`eq20_cost`, the one definition the sweeps use as well);
 * ``acceleration``: peak, RMS and ISO 2631-1 ``Wk``-weighted RMS of the body
   heave acceleration (``acc_body``) and of the seat (``acc_seat``);
 * ``suspension_travel``: peak and RMS of the working space ``defl1..defl5``;
@@ -16,7 +17,7 @@
   time saturated) and the saturation / square-root floor / over-pressure
   fractions of :meth:`SimulationResult.flags`.
 
-Units are part of every leaf key (``peak_m``, ``rms_rad``, ``ise_m2s``,
+Units are part of every leaf key (``peak_m``, ``rms_rad``, ``ise_m2s``, ``J_eq20_m2``,
 ``wk_rms_m_s2``, ``peak_N``; ``*_ratio`` and ``*_fraction`` are
 dimensionless), so they survive :func:`flatten` into CSV columns;
 :func:`metric_unit` reads them back. ``docs/comparison.md`` lists the
@@ -31,8 +32,10 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from model.feedback import CONTROLLED_POINTS, N_CONTROLLED
 from model.parameters import Parameters
 from model.simulation import SimulationResult
+from model.validation import require_non_negative
 
 from .comfort import weighted_rms
 
@@ -42,7 +45,6 @@ __all__ = [
     "flatten",
     "metric_unit",
     "DISPLACEMENTS",
-    "CONTROLLED_POINTS",
     "ACCELERATIONS",
     "N_SUSPENSIONS",
     "N_TYRES",
@@ -51,14 +53,11 @@ __all__ = [
 DISPLACEMENTS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_s5", "z_us5", "z_c", "pitch", "roll")
 """Displacement outputs measured: body points P1..P5, seat, centre [m]; pitch, roll [rad]."""
 
-CONTROLLED_POINTS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")
-"""The five points the controllers regulate (corners P1..P4 and the seat P5)."""
-
 ACCELERATIONS = {"body": "acc_body", "seat": "acc_seat"}
 """Acceleration groups and the outputs they read: body heave and seat [m/s^2]."""
 
-N_SUSPENSIONS = 5
-"""Suspensions (four corners and the seat) and actuators."""
+N_SUSPENSIONS = N_CONTROLLED
+"""Suspensions (four corners and the seat) and actuators: one per controlled point."""
 
 N_TYRES = 4
 """Tyres (corners 1..4)."""
@@ -67,7 +66,8 @@ _ANGLES = ("pitch", "roll")
 
 # suffix of a leaf key -> unit (longest suffixes first)
 _SUFFIX_UNITS = (
-    ("_m2s", "m^2 s"), ("_rad2s", "rad^2 s"), ("_m_s2", "m/s^2"), ("_rad", "rad"),
+    ("_m2s", "m^2 s"), ("_rad2s", "rad^2 s"), ("_m_s2", "m/s^2"), ("_m2", "m^2"),
+    ("_rad", "rad"),
     ("_ratio", "-"), ("_fraction", "-"), ("_N", "N"), ("_Pa", "Pa"), ("_m", "m"),
     ("_s", "s"),
 )
@@ -98,13 +98,10 @@ def eq20_cost(ise: Any, h: float) -> Any:
     """
     return 0.5 * np.sum(np.asarray(ise, float), axis=-1) / h
 
+
 def _check_settle_time(settle_time: Any, t: np.ndarray) -> int:
     """Index of the first sample at or after ``t[0] + settle_time``."""
-    if isinstance(settle_time, bool) or not isinstance(settle_time, numbers.Real):
-        raise ValueError(f"settle_time must be a number of seconds, got {settle_time!r}")
-    settle_time = float(settle_time)
-    if not math.isfinite(settle_time) or settle_time < 0.0:
-        raise ValueError(f"settle_time must be finite and non-negative, got {settle_time} s")
+    settle_time = require_non_negative("settle_time", settle_time, "s")
     dt = float(t[1] - t[0])
     start = int(math.ceil(settle_time / dt - 1e-9))
     if t.size - start < 2:
@@ -157,9 +154,10 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
             For each name of :data:`DISPLACEMENTS`: ``peak_m``, ``rms_m``,
             ``ise_m2s`` (``_rad``, ``_rad2s`` for pitch and roll).
         ``cost``
-            ``J_eq20_m2s``: the paper's eq. 20, ``0.5 sum_i ISE_i`` over the
-            five controlled points :data:`CONTROLLED_POINTS`, integrated
-            (samples times ``h``), not summed per sample.
+            ``J_eq20_m2``: the paper's eq. 20 over the five controlled points
+            :data:`model.feedback.CONTROLLED_POINTS`, summed per sample
+            (:func:`eq20_cost`: ``0.5 sum_i ISE_i / h`` [m^2]); compare it
+            only between runs on the same step ``h``.
         ``acceleration``
             ``body`` (``acc_body``) and ``seat`` (``acc_seat``): ``peak_m_s2``,
             ``rms_m_s2`` and ``wk_rms_m_s2`` (ISO 2631-1 ``Wk``).
@@ -255,8 +253,8 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
     out["displacement"] = {
         name: _series_stats(y(name), dt, "rad" if name in _ANGLES else "m")
         for name in DISPLACEMENTS}
-    out["cost"] = {"J_eq20_m2s": 0.5 * sum(out["displacement"][n]["ise_m2s"]
-                                           for n in CONTROLLED_POINTS)}
+    out["cost"] = {"J_eq20_m2": float(eq20_cost(
+        [out["displacement"][n]["ise_m2s"] for n in CONTROLLED_POINTS], dt))}
     acc = {}
     for group, name in ACCELERATIONS.items():
         stats = _series_stats(y(name), dt, "m_s2", ise=False)

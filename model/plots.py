@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Mapping, Sequence
 
+import numpy as np
 from matplotlib.figure import Figure
 
 from .dynamics import output_units
@@ -33,6 +34,14 @@ def _scale(unit: str) -> tuple[float, str]:
     return 1.0, unit
 
 
+def _in_range(t: np.ndarray, t_range: tuple[float, float] | None) -> np.ndarray:
+    """Mask of the samples inside ``t_range`` (all of them without one)."""
+    t = np.asarray(t)
+    if t_range is None:
+        return np.ones(t.shape, dtype=bool)
+    return (t >= t_range[0]) & (t <= t_range[1])
+
+
 def plot_responses(results: Mapping[str, SimulationResult],
                    outputs: Sequence[str] = RESPONSE_OUTPUTS, title: str = "", *,
                    road: RoadProfile | None = None, measured_from: float | None = None,
@@ -55,7 +64,8 @@ def plot_responses(results: Mapping[str, SimulationResult],
         Time [s] from which measures are taken; the earlier part of every
         panel is shaded and labelled "not measured".
     t_range : (float, float), optional
-        Time span shown [s] (default: the whole run).
+        Time span shown [s] (default: the whole run); only the samples inside
+        it are drawn, so the vertical scale fits what is shown.
 
     Returns
     -------
@@ -72,10 +82,13 @@ def plot_responses(results: Mapping[str, SimulationResult],
         scale, shown = _scale(output_units(name))
         for j, (label, res) in enumerate(results.items()):
             if name in res.output_names:
-                ax.plot(res.t, res.output(name) * scale, label=label, lw=1.1, color=f"C{j}")
+                keep = _in_range(res.t, t_range)
+                ax.plot(res.t[keep], res.output(name)[keep] * scale, label=label, lw=1.1,
+                        color=f"C{j}")
         if road is not None and shown == "mm" and name in _ROAD_TRACK:
-            ax.plot(road.t, road.height[:, _ROAD_TRACK[name]] * 1e3, color="0.5", ls="--",
-                    lw=0.8, label="road height")
+            keep = _in_range(road.t, t_range)
+            ax.plot(road.t[keep], road.height[keep, _ROAD_TRACK[name]] * 1e3, color="0.5",
+                    ls="--", lw=0.8, label="road height")
         if measured_from is not None and measured_from > 0:
             start = min(float(res.t[0]) for res in results.values()) if results else 0.0
             ax.axvspan(start if t_range is None else t_range[0], measured_from,

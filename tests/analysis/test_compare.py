@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import importlib.util
 import json
 import re
 import subprocess
@@ -12,24 +11,25 @@ import sys
 import numpy as np
 import pytest
 
-from analysis.compare import (CASE_NAMES, PAPER_CENTRES_NOTE, compare, default_cases,
-                              default_contenders, format_table, main, square_case, torque_case)
+from analysis.cases import CASE_NAMES, default_cases, square_case, torque_case
+from analysis.compare import (BAR_FLOOR, PAPER_CENTRES_NOTE, RIDE_OUTPUTS, compare,
+                              comparison_pages, default_contenders, format_table, main,
+                              plotted_span, reduction_figure)
 from analysis.contenders import passive
 from model.cli import run_main
+from model.figures import overflowing_text
 from model.parameters import Parameters
 from model.simulation import Simulator
 from fuzzy.abcf import TABLE3
 from model.roads import training_road
 
-HAVE_LQR = importlib.util.find_spec("analysis.lqr") is not None
 DURATION = 1.5
-NAMES = ("passive", "ABCF") + (("LQR",) if HAVE_LQR else ())
-LQR_ARGS = [] if HAVE_LQR else ["--no-lqr"]
+NAMES = ("passive", "ABCF", "LQR")
 
 
 @pytest.fixture(scope="module")
 def comparison():
-    return compare(default_contenders(lqr=HAVE_LQR), default_cases(DURATION))
+    return compare(default_contenders(), default_cases(DURATION))
 
 
 @pytest.fixture
@@ -110,7 +110,7 @@ def test_cli_writes_three_files(tmp_path, abc_file):
     out = tmp_path / "cmp"
     cases = ["square", "pitch_torque"]  # two cases keep the PDF (matplotlib) fast
     assert main(["--abc", str(abc_file), "--duration", "1.0", "--out", str(out), "--quiet",
-                 *[a for c in cases for a in ("--case", c)], *LQR_ARGS]) == 0
+                 *[a for c in cases for a in ("--case", c)]]) == 0
     data = json.loads((out / "comparison.json").read_text())
     assert set(data) >= {"command", "notes", "settings", "contenders", "metrics",
                          "reduction_vs_passive", "versions"}
@@ -129,8 +129,10 @@ def test_cli_writes_three_files(tmp_path, abc_file):
     assert len(rows) == 1 + len(cases) * len(NAMES)
     assert [r[:2] for r in rows[1:3]] == [["square", "passive"], ["square", "ABCF"]]
     pdf = (out / "comparison.pdf").read_bytes()
-    # summary, reduction chart, then per case: table, displacements, ride figure
+    # summary (one page for two cases), reduction chart, then per case: table,
+    # displacements, ride figure
     assert len(re.findall(rb"/Type\s*/Page[^s]", pdf)) == 2 + 3 * len(cases)
+    assert data["metrics"]["square"]["ABCF"]["cost"]["J_eq20_m2"] > 0
 
 
 def test_cli_paper_centres_note_and_no_pdf(tmp_path, capsys):
@@ -178,7 +180,6 @@ def test_pdf_panels_keep_one_colour_per_contender(comparison):
     """Passive has no actuator force; ABCF and LQR keep their colours in that panel."""
     from matplotlib.colors import to_hex
 
-    from analysis.compare import RIDE_OUTPUTS
     from model.plots import plot_responses
     runs = comparison.results["bump"]
     assert list(runs) == list(NAMES)
@@ -188,3 +189,33 @@ def test_pdf_panels_keep_one_colour_per_contender(comparison):
     full, force = colour(panels[0]), colour(panels[RIDE_OUTPUTS.index("F1")])
     assert "passive" not in force
     assert all(force[n] == full[n] for n in force)
+
+
+def test_every_page_fits(comparison):
+    """No title, label or table line of comparison.pdf extends past its page."""
+    pages = comparison_pages(comparison)
+    assert len(pages) >= 2 + 3 * len(CASE_NAMES)
+    for k, fig in enumerate(pages):
+        assert overflowing_text(fig) == [], f"page {k + 1}"
+
+
+def test_clipped_bars_carry_a_horizontal_value(comparison, monkeypatch):
+    """A reduction below the floor is drawn at the floor with its value, written level."""
+    red = comparison.reductions()
+    red["bump"]["LQR"]["cost.J_eq20_m2"] = -12.34       # -1234 %
+    monkeypatch.setattr(type(comparison), "reductions", lambda self: red)
+    fig = reduction_figure(comparison)
+    notes = [t for ax in fig.axes for t in ax.texts if t.get_text() == "-1234"]
+    assert len(notes) == 1 and notes[0].get_rotation() == 0.0
+    assert notes[0].xy[1] == -BAR_FLOOR and notes[0].arrow_patch is not None
+    assert overflowing_text(fig) == []
+
+
+def test_plots_end_before_a_final_road_switch():
+    """Three periods of the square road end on a switch: the figures stop one sample early,
+    the measures keep it."""
+    square = square_case()
+    assert abs(square.road.height[-1, 0] - square.road.height[-2, 0]) > 0.01
+    assert plotted_span(square.road) == (0.0, square.road.t[-2])
+    bump = default_cases(names=["bump"])[0]
+    assert plotted_span(bump.road) == (0.0, bump.road.t[-1])

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from analysis.comfort import weighted_rms, weighting_response
-from analysis.metrics import (CONTROLLED_POINTS, DISPLACEMENTS, flatten, metric_unit,
-                              ride_metrics)
+from analysis.metrics import DISPLACEMENTS, eq20_cost, flatten, metric_unit, ride_metrics
+from model.feedback import CONTROLLED_POINTS
 from model.parameters import Parameters
 from model.simulation import SimulationResult
 
@@ -56,7 +56,12 @@ def test_sine_peak_rms_ise_are_closed_forms():
         assert d[f"peak_{unit}"] == pytest.approx(A, rel=1e-12)
         assert d[f"rms_{unit}"] == pytest.approx(A / math.sqrt(2), rel=1e-12)
         assert d[f"ise_{unit}2s"] == pytest.approx(A**2 / 2 * N * DT, rel=1e-12)
-    assert m["cost"]["J_eq20_m2s"] == pytest.approx(0.5 * len(CONTROLLED_POINTS) * A**2 / 2 * 10)
+    # eq. 20 sums per sample (m^2): 0.5 * sum_i sum_k z_i(t_k)^2 = 0.5 * 5 * N * A^2 / 2
+    assert m["cost"]["J_eq20_m2"] == pytest.approx(0.5 * len(CONTROLLED_POINTS) * A**2 / 2 * N,
+                                                   rel=1e-12)
+    assert m["cost"]["J_eq20_m2"] == pytest.approx(
+        eq20_cost([m["displacement"][n]["ise_m2s"] for n in CONTROLLED_POINTS], DT), rel=1e-15)
+    assert metric_unit("cost.J_eq20_m2") == "m^2"
     assert m["acceleration"]["seat"]["peak_m_s2"] == pytest.approx(2.0, rel=1e-12)
     assert m["acceleration"]["body"]["rms_m_s2"] == pytest.approx(1 / math.sqrt(2), rel=1e-12)
     assert m["suspension_travel"]["defl3"] == pytest.approx(
