@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import argparse
 
-__all__ = ["add_abc_argument", "add_contenders_argument", "add_cache_arguments"]
+__all__ = ["add_abc_argument", "add_contenders_argument", "add_cache_arguments",
+           "CONTENDER_KINDS", "parse_contenders"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
@@ -25,11 +26,16 @@ def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
 def add_contenders_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
     """Add ``--contenders LIST``: comma-separated vehicles among :data:`CONTENDER_KINDS`."""
     parser.add_argument("--contenders", default=",".join(CONTENDER_KINDS),
-                        help="comma-separated vehicles: " + ", ".join(CONTENDER_KINDS))
+                        help="comma-separated: " + ", ".join(CONTENDER_KINDS))
+
+
+def parse_contenders(value: str) -> list[str]:
+    """The kinds of a ``--contenders`` value: stripped, empty entries dropped."""
+    return [c.strip() for c in value.split(",") if c.strip()]
 
 
 def add_cache_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
-                        default_help: str) -> None:
+                        default_help: str, no_cache_help: str = "recompute every sweep") -> None:
     """Add ``--cache DIR`` and ``--no-cache`` (the sweep cache)."""
     parser.add_argument("--cache", metavar="DIR", help=default_help)
-    parser.add_argument("--no-cache", action="store_true", help="recompute every sweep")
+    parser.add_argument("--no-cache", action="store_true", help=no_cache_help)

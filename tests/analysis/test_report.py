@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
-import importlib.util
+import json
 import re
-import sys
 
+import numpy as np
 import pytest
 
 from analysis import report as rp
 from analysis.sweeps import SweepSettings
+from fuzzy.abcf import TABLE3
+from model.figures import overflowing_text
+from tuning.results import read_result
+
+QUICK = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
 
 
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
-    settings = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
-    return rp.build_report(out, None, quick=True, sweep_settings=settings,
+    return rp.build_report(out, None, quick=True, sweep_settings=QUICK,
                            command="pytest quick report")
 
 
@@ -25,11 +29,9 @@ def test_report_pages_and_titles(quick_report):
     assert quick_report.path.name == rp.REPORT_NAME and pdf[:4] == b"%PDF"
     n_pages = len(re.findall(rb"/Type\s*/Page(?!s)", pdf))
     assert n_pages == len(quick_report.pages)
-    has_lqr = importlib.util.find_spec("analysis.lqr") is not None
     expected = ["ABCF active suspension: analysis report", "Vehicle and actuator parameters",
-                "Linear model: modes at rest", "ABCF tuning summary"]
-    expected += ["LQR design summary"] if has_lqr else []
-    expected += ["Time responses on the training square road (Fig. 11 analogue)",
+                "Linear model: modes at rest", "ABCF tuning summary", "LQR design summary",
+                "Time responses on the training square road (Fig. 11 analogue)",
                  "Time responses on the training square road (Fig. 12 analogue)",
                  "Fig. 13 a-d: robustness sweeps", "Fig. 13 a-d relative to passive",
                  "Parametric uncertainty sweeps", "Parametric uncertainty relative to passive",
@@ -42,8 +44,7 @@ def test_report_pages_and_titles(quick_report):
     # page titles are in the PDF's metadata (uncompressed Info dictionary)
     assert b"Fig. 13 a-d: robustness sweeps" in pdf
     assert any("Table 3" in n for n in quick_report.notes)
-    assert set(quick_report.sweeps.contenders) == {"passive", "ABCF"} | ({"LQR"} if has_lqr
-                                                                        else set())
+    assert set(quick_report.sweeps.contenders) == {"passive", "ABCF", "LQR"}
 
 
 def test_report_reuses_cached_sweeps(quick_report, monkeypatch):
@@ -63,14 +64,40 @@ def test_report_reuses_cached_sweeps(quick_report, monkeypatch):
     assert all(k.cached for d in result.costs.values() for k in d.values())
 
 
-def test_missing_modules_become_notes(monkeypatch):
-    from model.parameters import Parameters
-    monkeypatch.setitem(sys.modules, "analysis.linearize", None)
-    monkeypatch.setitem(sys.modules, "analysis.compare", None)
-    text, missing = rp._modal_text(Parameters())
-    assert "not available" in text and "analysis.linearize" in missing
-    pages, missing = rp._comparison_pages([], Parameters(), quick=True)
-    assert pages[0][0] == "Comparison tables" and "analysis.compare" in missing
+def test_every_page_fits(quick_report):
+    """No text of the report's own pages extends past the page (the sweep figures are
+    checked by tests/analysis/test_sweeps.py)."""
+    out = quick_report.path.parent
+    data = rp.collect_report(out, None, quick=True, sweep_settings=QUICK)
+    from analysis import sweeps as sw
+    sweep_titles = {t for t, _ in sw.sweep_figures(data.sweeps)}
+    pages = rp.report_pages(data)
+    assert [t for t, _ in pages] == list(quick_report.pages)
+    for title, fig in pages:
+        if title not in sweep_titles:
+            assert overflowing_text(fig) == [], title
+    # the Fig. 11 and 12 analogues carry a time axis under every column
+    for title, fig in pages:
+        if "analogue" in title:
+            bottoms = [ax for ax in fig.axes if ax.get_visible() and ax.get_xlabel()]
+            assert len(bottoms) == 2, title
+            assert all(t.get_text() for ax in bottoms for t in ax.get_xticklabels()), title
+
+
+def test_abc_summary_reads_the_result_file(tmp_path):
+    path = tmp_path / "abc_result.json"
+    outputs = {"z_s1": {"ise_reduction": 0.5, "peak_reduction": 0.25}}
+    path.write_text(json.dumps({
+        "centres_table3_layout": (TABLE3 * 2).T.tolist(), "command": "python -m tuning.abc",
+        "message": "done", "stats": {"simulations": 12, "note": "x" * 300},
+        "improvement_over_passive": {"outputs": outputs},
+        "paper_table3_in_this_loop": {"outputs": outputs}}))
+    text = rp.abc_summary(read_result(path), {})
+    assert "command: python -m tuning.abc" in text and "message: done" in text
+    assert '"simulations": 12' in text and "x" * 300 in text      # not cut short
+    assert rp.format_centres_table(2 * TABLE3, TABLE3) in text
+    assert "z_s1 50.0% 25.0% 50.0% 25.0%" in " ".join(text.split())
+    np.testing.assert_array_equal(read_result(path).centres, 2 * TABLE3)
 
 
 def test_parameter_table_has_units_and_marks_overrides():
@@ -81,9 +108,8 @@ def test_parameter_table_has_units_and_marks_overrides():
     assert "N s/m" in next(line for line in text.splitlines() if " c_s1 " in line)
 
 
-def test_text_pages_split_long_text():
-    pages = rp.text_pages("T", "\n".join(map(str, range(200))), lines_per_page=80)
-    assert [t for t, _ in pages] == ["T (1/3)", "T (2/3)", "T (3/3)"]
-    import matplotlib.pyplot as plt
-    for _, f in pages:
-        plt.close(f)
+def test_centres_table_layout():
+    text = rp.format_centres_table(TABLE3)
+    lines = text.splitlines()
+    assert len(lines) == 1 + TABLE3.shape[1] and lines[1].startswith("c1")
+    assert f"{TABLE3[4, 6]:14.4f}" == lines[-1][-14:]
