@@ -2,8 +2,8 @@
 
 The weightings ``Wk`` (vertical, z) and ``Wd`` (horizontal, x and y) of
 ISO 2631-1:1997 are built from the filter parameters of its Annex A
-(normative, "Mathematical definition of the frequency weightings"), which
-SPEC section 8 repeats; no tabulated response is used anywhere in this
+(normative, "Mathematical definition of the frequency weightings"), listed
+in docs/comfort.md; no tabulated response is used anywhere in this
 module. Each weighting is the product of
 
 * a band-limiting high-pass (2nd-order Butterworth, ``f1`` = 0.4 Hz),
@@ -30,6 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy import signal
+
+from model.validation import require_non_negative, require_positive
 
 __all__ = [
     "WEIGHTINGS",
@@ -100,7 +102,7 @@ class WeightingParameters:
         return self.f5 is not None
 
 
-# ISO 2631-1:1997 Annex A parameters (also SPEC section 8); gain K = 1.
+# ISO 2631-1:1997 Annex A parameters (docs/comfort.md); gain K = 1.
 WEIGHTINGS: dict[str, WeightingParameters] = {
     "Wk": WeightingParameters(
         f1=0.4, f2=100.0, f3=12.5, f4=12.5, q4=0.63, f5=2.37, q5=0.91, f6=3.35, q6=0.91
@@ -244,12 +246,7 @@ def weighting_response(name: str, f: ArrayLike) -> np.ndarray:
 
 
 def _check_dt(dt: float) -> float:
-    if isinstance(dt, bool) or not isinstance(dt, (int, float, np.integer, np.floating)):
-        raise ValueError(f"time step dt must be a number, got {dt!r}")
-    value = float(dt)
-    if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"time step dt must be positive and finite, got {value} s")
-    return value
+    return require_positive("time step dt", dt, "s")
 
 
 def _discrete_sections(name: str, dt: float) -> tuple[list[tuple[np.ndarray, np.ndarray]], float]:
@@ -411,12 +408,7 @@ def weight_signal(acc: ArrayLike, dt: float, name: str = "Wk") -> np.ndarray:
 
 def _weighted_tail(acc: ArrayLike, dt: float, name: str, settle_time: float) -> np.ndarray:
     step = _check_dt(dt)
-    if isinstance(settle_time, bool) or not isinstance(
-        settle_time, (int, float, np.integer, np.floating)
-    ):
-        raise ValueError(f"settle_time must be a number, got {settle_time!r}")
-    if not math.isfinite(settle_time) or settle_time < 0:
-        raise ValueError(f"settle_time must be finite and non-negative, got {settle_time} s")
+    settle_time = require_non_negative("settle_time", settle_time, "s")
     aw = weight_signal(acc, step, name)
     start = int(math.ceil(settle_time / step - 1e-9))
     if aw.size - start < 2:
@@ -527,9 +519,8 @@ def total_value(
         the value :func:`comfort_label` is meant for.
     """
     values = (a_wx, a_wy, a_wz)
-    for label, v in zip(("a_wx", "a_wy", "a_wz"), values):
-        if not math.isfinite(v) or v < 0:
-            raise ValueError(f"{label} must be finite and non-negative, got {v} m/s^2")
+    values = tuple(require_non_negative(label, v, "m/s^2")
+                   for label, v in zip(("a_wx", "a_wy", "a_wz"), values))
     if len(k) != 3 or not all(math.isfinite(c) and c >= 0 for c in k):
         raise ValueError(f"k must be three finite non-negative factors, got {k!r}")
     return float(math.sqrt(sum((c * v) ** 2 for c, v in zip(k, values))))
@@ -573,8 +564,5 @@ def comfort_label(a_w: float) -> str:
     >>> comfort_label(0.9)
     'fairly uncomfortable / uncomfortable'
     """
-    if isinstance(a_w, bool) or not isinstance(a_w, (int, float, np.integer, np.floating)):
-        raise ValueError(f"a_w must be a number, got {a_w!r}")
-    if not math.isfinite(a_w) or a_w < 0:
-        raise ValueError(f"a_w must be finite and non-negative, got {a_w} m/s^2")
+    a_w = require_non_negative("a_w", a_w, "m/s^2")
     return " / ".join(label for lo, hi, label in _COMFORT_BANDS if lo <= a_w < hi)

@@ -40,9 +40,12 @@ import control
 import numpy as np
 
 from model.dynamics import PRESSURE_SCALE, build_plant
+from model.feedback import N_CONTROLLED
 from model.integrator import Controller
+from model.files import jsonable
 from model.linear import linearize
 from model.parameters import Parameters
+from model.validation import require_real
 
 __all__ = [
     "LQRWeights",
@@ -63,7 +66,11 @@ DesignModel = Literal["reduced", "full"]
 _MECH_MEAS = ("z_c", "roll", "pitch", "tyre_defl1", "tyre_defl2", "tyre_defl3", "tyre_defl4",
               "z_us5", "dz_c", "droll", "dpitch", "v_us1", "v_us2", "v_us3", "v_us4", "v_us5")
 """Measurements that give the 16 mechanical LQR states, in plant-state order."""
-_PRESSURE = tuple(f"p_L{i}" for i in range(1, 6))
+_PRESSURE = tuple(f"p_L{i}" for i in range(1, N_CONTROLLED + 1))
+N_CORNERS = N_CONTROLLED - 1
+"""The corner suspensions 1..4 (the fifth controlled point is the seat)."""
+INF = jsonable(math.inf)
+"""How a weight that is not penalised is written in JSON: ``"inf"``."""
 
 
 @dataclass(frozen=True)
@@ -180,8 +187,9 @@ class LQRWeights:
             "acc_body": ("acc_body",), "acc_pitch": ("acc_pitch",), "acc_roll": ("acc_roll",),
             "heave": ("z_c",), "pitch": ("pitch",), "roll": ("roll",),
             "seat_acc": ("acc_seat",), "seat": ("z_us5",),
-            "travel": tuple(f"defl{i}" for i in range(1, 5)), "seat_travel": ("defl5",),
-            "tyre": tuple(f"tyre_defl{i}" for i in range(1, 5)),
+            "travel": tuple(f"defl{i}" for i in range(1, N_CORNERS + 1)),
+            "seat_travel": (f"defl{N_CONTROLLED}",),
+            "tyre": tuple(f"tyre_defl{i}" for i in range(1, N_CORNERS + 1)),
         }
         out: dict[str, float] = {}
         pairs = [(n, getattr(self, f)) for f, names in groups.items() for n in names]
@@ -191,27 +199,28 @@ class LQRWeights:
         return out
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-serialisable values (``None`` = not penalised); ``LQRWeights(**d)`` rebuilds."""
+        """JSON-serialisable values; ``LQRWeights(**d)`` rebuilds.
+
+        A signal that is not penalised is written ``"inf"``, the one encoding
+        of infinity in the project's JSON files (:func:`model.files.jsonable`).
+        """
         out: dict[str, Any] = {}
         for f in fields(self):
             v = getattr(self, f.name)
             if f.name == "outputs":
-                out[f.name] = [[n, None if math.isinf(s) else s] for n, s in v]
+                out[f.name] = [[n, jsonable(s)] for n, s in v]
             else:
-                out[f.name] = None if math.isinf(v) else v
+                out[f.name] = jsonable(v)
         return out
 
 
 def _max_value(name: str, value: Any) -> float:
-    if value is None:
+    if value is None or value == INF:
         return math.inf
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ValueError(f"LQR weight {name} must be a number (largest acceptable value), "
-                         f"got {value!r}")
-    v = float(value)
+    v = require_real(f"LQR weight {name} (largest acceptable value)", value)
     if math.isnan(v) or v <= 0:
         raise ValueError(f"LQR weight {name} must be a positive largest acceptable value "
-                         f"(inf or None: not penalised), got {v}")
+                         f"(inf, \"inf\" or None: not penalised), got {v}")
     return v
 
 
@@ -334,7 +343,8 @@ def _design_model(parameters: Parameters, model: str, friction: bool) -> _Design
     A, B, C, D = lin.A, lin.B, lin.C, lin.D
     names = _MECH_MEAS + _PRESSURE
     if model == "reduced":
-        m, r = slice(0, 16), slice(16, 21)
+        n_mech = len(_MECH_MEAS)      # 16 mechanical states, then the 5 pressures
+        m, r = slice(0, n_mech), slice(n_mech, n_mech + len(_PRESSURE))
         Arr_inv = np.linalg.inv(A[r, r])
         A_, B_ = A[m, m] - A[m, r] @ Arr_inv @ A[r, m], B[m] - A[m, r] @ Arr_inv @ B[r]
         C_, D_ = C[:, m] - C[:, r] @ Arr_inv @ A[r, m], D - C[:, r] @ Arr_inv @ B[r]
@@ -524,13 +534,15 @@ def closed_loop_poles(design: LQRDesign, parameters: Parameters | None = None,
     """
     parameters = parameters or design.parameters
     full = _design_model(parameters, "full", friction)
-    K = np.zeros((design.K.shape[0], 21))
+    n_x, n_u = full.B.shape
+    K = np.zeros((n_u, n_x))
     K[:, [full.state_names.index(s) for s in design.state_names]] = design.K
     if sample_time is None:
         E = np.linalg.eigvals(full.A - full.B @ K)
     else:
         from scipy.signal import cont2discrete
-        Ad, Bd, *_ = cont2discrete((full.A, full.B, np.eye(21), np.zeros((21, 5))), sample_time)
+        Ad, Bd, *_ = cont2discrete((full.A, full.B, np.eye(n_x), np.zeros((n_x, n_u))),
+                                   sample_time)
         E = np.log(np.linalg.eigvals(Ad - Bd @ K).astype(complex)) / sample_time
     return E[np.lexsort((E.imag, np.abs(E)))]
 
@@ -550,7 +562,7 @@ def design_summary(design: LQRDesign) -> str:
              f"friction {'linearised' if design.friction else 'left out'}), "
              f"saturation +-{design.max_force:.0f} N"]
     lines.append("largest acceptable values: " + ", ".join(
-        f"{k}={'-' if v is None else f'{v:g}'}" for k, v in design.weights.to_dict().items()
+        f"{k}={'-' if v == INF else f'{v:g}'}" for k, v in design.weights.to_dict().items()
         if k != "outputs") + "".join(f", {n}={v}" for n, v in design.weights.to_dict()["outputs"]))
     lines.append("")
     lines.append("gain K [N per state unit] (rows F_d1..F_d5):")

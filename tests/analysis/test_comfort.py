@@ -167,7 +167,7 @@ def test_non_finite_sample_names_index_and_time(bad):
 
 @pytest.mark.parametrize("dt", [0.0, -1e-3, np.nan, np.inf])
 def test_bad_dt_rejected(dt):
-    with pytest.raises(ValueError, match="time step dt must be positive"):
+    with pytest.raises(ValueError, match="time step dt must be (positive|finite)"):
         weight_signal(np.zeros(10), dt)
 
 
@@ -178,7 +178,7 @@ def test_short_or_malformed_signal_rejected():
         weight_signal(np.zeros((10, 2)), DT)
     with pytest.raises(ValueError, match="too short for settle_time = 5 s"):
         weighted_rms(np.zeros(1000), DT, settle_time=5.0)
-    with pytest.raises(ValueError, match="settle_time must be finite and non-negative"):
+    with pytest.raises(ValueError, match="settle_time must be non-negative"):
         vdv(np.zeros(1000), DT, settle_time=-1.0)
 
 
@@ -218,7 +218,7 @@ def test_comfort_label_annex_c(a_w, label):
 def test_comfort_label_and_total_value_validation():
     with pytest.raises(ValueError, match="non-negative"):
         comfort_label(-0.1)
-    with pytest.raises(ValueError, match="non-negative"):
+    with pytest.raises(ValueError, match="a_w must be finite"):
         comfort_label(float("nan"))
     assert total_value(0.3, 0.4, 1.2) == pytest.approx(1.3)
     assert total_value(1.0, 1.0, 1.0, k=(1.4, 1.4, 1.0)) == pytest.approx(np.sqrt(4.92))

@@ -89,7 +89,7 @@ def test_design_uses_the_output_weights():
     ({"acc_body": -1.0}, "acc_body must be a positive largest acceptable value"),
     ({"travel": float("nan")}, "travel must be a positive"),
     ({"force": 0.0}, "force must be a positive"),
-    ({"tyre": "1 cm"}, "tyre must be a number"),
+    ({"tyre": "1 cm"}, "tyre (largest acceptable value) must be a real number"),
     ({"outputs": (("defl1", -0.1),)}, "outputs['defl1'] must be a positive"),
     ({"outputs": ("defl1",)}, "outputs must be (name, value) pairs"),
 ])
@@ -123,6 +123,7 @@ def test_weights_dict_is_json_and_round_trips(design):
     assert LQRWeights(**d["weights"]) == design.weights
     w = LQRWeights(heave=None, outputs=(("defl1", 0.03),))
     assert LQRWeights(**json.loads(json.dumps(w.to_dict()))) == w
+    assert w.to_dict()["heave"] == "inf"          # one encoding of infinity in JSON
     assert design_lqr(weights=design.weights.to_dict()).K == pytest.approx(design.K)
 
 
