@@ -34,11 +34,13 @@ from typing import Any, Literal, Mapping, Sequence
 import control
 import numpy as np
 
-from model.cli import add_parameter_arguments, parameters_from_args, run_main
-from model.dynamics import ACTUATORS, Plant, build_plant
+from model.cli import (add_output_argument, add_parameter_arguments, add_plant_arguments,
+                       parameters_from_args, run_main)
+from model.dynamics import Plant, build_plant
 from model.files import atomic_write_bytes, write_json, write_mat
 from model.linear import LinearModel, linearize
 from model.parameters import Parameters
+from model.validation import require_choice, require_finite
 
 __all__ = [
     "INPUT_SETS",
@@ -52,9 +54,13 @@ __all__ = [
     "format_modal_table",
     "write_linear_system",
     "read_linear_system",
+    "export_linear_system",
     "build_parser",
     "main",
 ]
+
+PLANTS = ("passive", "active")
+"""Vehicles :func:`main` linearises (``--plant``)."""
 
 INPUT_SETS = ("all", "control", "disturbance")
 """Input selections of :func:`linear_system`."""
@@ -109,12 +115,7 @@ def _vector(value: Any, names: Sequence[str], what: str) -> np.ndarray:
 
 
 def _number(value: Any, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{what} must be a number, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{what} must be finite, got {v}")
-    return v
+    return require_finite(what, value)
 
 
 def operating_point(plant: Plant, spec: Mapping[str, Any] | None = None) -> OperatingPoint:
@@ -505,27 +506,57 @@ def build_parser() -> argparse.ArgumentParser:
         description="Linearise the passive or active vehicle (exact CasADi Jacobians), write "
                     "A, B, C, D with the signal names and print the modal table.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    p.add_argument("--plant", choices=("passive", "active"), default="passive",
+    p.add_argument("--plant", choices=PLANTS, default=PLANTS[0],
                    help="which vehicle to linearise")
-    p.add_argument("--actuator", choices=ACTUATORS, default="force",
-                   help="active plant input: desired force (force-tracking law) or valve opening")
-    p.add_argument("--valve-lag", action="store_true", help="add the first-order servo-valve lag")
-    p.add_argument("--no-compensation", action="store_true",
-                   help="drop the piston-flow compensation of the force-tracking law")
-    p.add_argument("--inputs", choices=INPUT_SETS, default="all",
+    add_plant_arguments(p)
+    p.add_argument("--inputs", choices=INPUT_SETS, default=INPUT_SETS[0],
                    help="plant inputs and disturbances, or only one of them")
     p.add_argument("--at", metavar="FILE", default=None,
                    help='operating point, JSON: {"x": [...], "u": [...], "d": [...]} (lists or '
                         'name->value mappings, missing = 0) or a mapping of state names '
                         '(pressures in MPa); default: rest')
-    p.add_argument("--format", choices=FORMATS, default="npz", help="file format")
+    p.add_argument("--format", choices=FORMATS, default=FORMATS[0], help="file format")
     add_parameter_arguments(p)
-    p.add_argument("--out", default="reports/linearize", help="output folder")
+    add_output_argument(p, "reports/linearize")
     return p
 
 
+def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
+                         format: str = FORMATS[0], point: OperatingPoint | None = None,
+                         inputs: str = INPUT_SETS[0]) -> tuple[control.StateSpace, Path]:
+    """Linearise a plant and write ``OUT/linear_model.<format>`` with its provenance.
+
+    Parameters
+    ----------
+    plant : Plant
+        Passive or active plant (:func:`model.dynamics.build_plant`).
+    parameters : Parameters
+    out : str or Path
+        Output folder.
+    format : {"npz", "mat", "json"}
+    point : OperatingPoint, optional
+        Where to linearise (default: at rest, :func:`operating_point`).
+    inputs : {"all", "control", "disturbance"}
+
+    Returns
+    -------
+    control.StateSpace, Path
+        The model and the file written.
+    """
+    format = require_choice("format", format, FORMATS)
+    point = point or operating_point(plant)
+    sys = linear_system(plant, parameters, point.x, point.u, point.d, inputs=inputs)
+    path = Path(out) / f"{FILE_STEM}.{format}"
+    meta = {"plant": "active" if plant.active else "passive", "actuator": plant.actuator,
+            "valve_lag": plant.valve_lag, "compensation": plant.compensation,
+            "inputs": inputs, "operating_point": point.to_dict(),
+            "parameters": parameters.to_flat(),
+            "units": "states as model.dynamics (pressures in MPa); outputs SI"}
+    return sys, write_linear_system(sys, path, format, meta)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``python -m analysis.linearize``.
+    """Entry point of ``python -m analysis.linearize``: parse, export, print the modes.
 
     Parameters
     ----------
@@ -538,17 +569,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         Exit code.
     """
     args = build_parser().parse_args(argv)
-    params = parameters_from_args(args)
     plant = build_plant(args.plant == "active", args.actuator, args.valve_lag,
                         not args.no_compensation)
-    point = load_operating_point(args.at, plant) if args.at else operating_point(plant)
-    sys = linear_system(plant, params, point.x, point.u, point.d, inputs=args.inputs)
-    path = Path(args.out) / f"{FILE_STEM}.{args.format}"
-    meta = {"plant": args.plant, "actuator": plant.actuator, "valve_lag": plant.valve_lag,
-            "compensation": plant.compensation, "inputs": args.inputs,
-            "operating_point": point.to_dict(), "parameters": params.to_flat(),
-            "units": "states as model.dynamics (pressures in MPa); outputs SI"}
-    write_linear_system(sys, path, args.format, meta)
+    point = load_operating_point(args.at, plant) if args.at else None
+    sys, path = export_linear_system(plant, parameters_from_args(args), args.out, args.format,
+                                     point, args.inputs)
     print(f"{sys.name}: {sys.nstates} states, {sys.ninputs} inputs, {sys.noutputs} outputs "
           f"-> {path}")
     print(format_modal_table(modal_table(sys)))

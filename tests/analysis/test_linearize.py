@@ -237,7 +237,7 @@ def test_operating_point_forms(passive_plant):
     ({"x": [0.0] * 15}, "state x must have 16 entries"),
     ({"z_q": 1.0}, "unknown state name 'z_q'; valid: z_c"),
     ({"x": {"pitch": float("nan")}}, "state x pitch must be finite"),
-    ({"z_c": "high"}, "state z_c must be a number"),
+    ({"z_c": "high"}, "state z_c must be a real number"),
     ({"x": [0.0] * 16, "z_c": 1.0}, "not both"),
     ({"d": [0.0] * 3}, "disturbance d must have 10 entries"),
     ([1, 2], "must be a JSON object"),
