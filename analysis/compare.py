@@ -349,7 +349,7 @@ def compare(contenders: Sequence[Contender], cases: Sequence[Case],
 # tables and files
 # --------------------------------------------------------------------------
 _DISPLAY = {"m": (1e3, "mm"), "rad": (1e3, "mrad"), "m^2 s": (1e6, "mm^2 s"),
-            "m^2": (1e6, "mm^2"),
+            "m^2": (1.0, "m^2"),
             "rad^2 s": (1e6, "mrad^2 s"), "-": (1.0, "-")}
 
 
