@@ -49,7 +49,7 @@ from .cases import CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, Case, default_cases
 from .contenders import Contender, abcf, passive
 from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
-from .options import add_abc_argument
+from .options import add_abc_argument, command_parser
 
 __all__ = [
     "ComparisonResult",
@@ -635,12 +635,11 @@ def build_parser() -> argparse.ArgumentParser:
     -------
     argparse.ArgumentParser
     """
-    p = argparse.ArgumentParser(
-        prog="python -m analysis.compare",
-        description="Compare the passive, ABCF and LQR vehicles on the training square road, a "
-                    "bump, an ISO 8608 class C road and roll/pitch torque steps; writes "
-                    "comparison.json, comparison.csv and comparison.pdf.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p = command_parser(
+        "analysis.compare",
+        "Compare the passive, ABCF and LQR vehicles on the training square road, a "
+        "bump, an ISO 8608 class C road and roll/pitch torque steps; writes "
+        "comparison.json, comparison.csv and comparison.pdf.")
     add_abc_argument(p, help="abc_result.json of python -m tuning.abc (default: the paper's "
                              "Table 3 centres, which are not a tuned result)")
     add_output_argument(p, "reports/compare")

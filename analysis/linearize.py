@@ -42,6 +42,8 @@ from model.linear import LinearModel, linearize
 from model.parameters import Parameters
 from model.validation import require_choice, require_finite
 
+from .options import command_parser
+
 __all__ = [
     "INPUT_SETS",
     "FORMATS",
@@ -501,11 +503,10 @@ def build_parser() -> argparse.ArgumentParser:
     -------
     argparse.ArgumentParser
     """
-    p = argparse.ArgumentParser(
-        prog="python -m analysis.linearize",
-        description="Linearise the passive or active vehicle (exact CasADi Jacobians), write "
-                    "A, B, C, D with the signal names and print the modal table.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p = command_parser(
+        "analysis.linearize",
+        "Linearise the passive or active vehicle (exact CasADi Jacobians), write "
+        "A, B, C, D with the signal names and print the modal table.")
     p.add_argument("--plant", choices=PLANTS, default=PLANTS[0],
                    help="which vehicle to linearise")
     add_plant_arguments(p)

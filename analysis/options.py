@@ -9,11 +9,17 @@ from __future__ import annotations
 
 import argparse
 
-__all__ = ["add_abc_argument", "add_contenders_argument", "add_cache_arguments",
+__all__ = ["command_parser", "add_abc_argument", "add_contenders_argument", "add_cache_arguments",
            "CONTENDER_KINDS", "parse_contenders"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
+
+
+def command_parser(module: str, description: str) -> argparse.ArgumentParser:
+    """The parser of ``python -m <module>``, showing every option's default in ``--help``."""
+    return argparse.ArgumentParser(prog=f"python -m {module}", description=description,
+                                   formatter_class=argparse.ArgumentDefaultsHelpFormatter)
 
 
 def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,

@@ -52,7 +52,7 @@ from . import linearize as lin
 from . import lqr as lqr_module
 from . import sweeps as sw
 from .cases import default_cases
-from .options import (CONTENDER_KINDS, add_abc_argument, add_cache_arguments,
+from .options import (CONTENDER_KINDS, add_abc_argument, add_cache_arguments, command_parser,
                       add_contenders_argument, parse_contenders)
 
 __all__ = ["Report", "ReportData", "build_report", "collect_report", "report_pages",
@@ -455,12 +455,11 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
 # --------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m analysis.report``."""
-    p = argparse.ArgumentParser(
-        prog="python -m analysis.report",
-        description="Write one PDF with the parameters, modes, ABCF tuning summary, time "
-                    "responses (Figs 11-12), robustness and uncertainty sweeps (Fig. 13) and "
-                    "comparison tables.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p = command_parser(
+        "analysis.report",
+        "Write one PDF with the parameters, modes, ABCF tuning summary, time "
+        "responses (Figs 11-12), robustness and uncertainty sweeps (Fig. 13) and "
+        "comparison tables.")
     add_abc_argument(p, help="abc_result.json of python -m tuning.abc (default: paper's "
                              "Table 3)")
     add_output_argument(p, "reports")
