@@ -59,7 +59,11 @@ __all__ = [
     "compare",
     "format_table",
     "summary_text",
+    "reduction_figure",
+    "plotted_span",
     "comparison_pages",
+    "BAR_FLOOR",
+    "REDUCTION_MEASURES",
     "write_comparison",
     "write_pdf",
     "build_parser",
@@ -535,6 +539,17 @@ def plotted_span(road: RoadProfile) -> tuple[float, float]:
     of the road height that the vehicle has had no time to answer (the tyre
     load shows a one-sample spike); the figures end one sample before it. The
     measures (:func:`analysis.metrics.ride_metrics`) keep every sample.
+
+    Parameters
+    ----------
+    road : RoadProfile
+
+    Returns
+    -------
+    (float, float)
+        First and last time shown [s]: the last sample is left out when the
+        road height jumps there (a step larger than twice what its rate
+        explains).
     """
     t, h = road.t, road.height
     step = np.abs(h[-1] - h[-2])

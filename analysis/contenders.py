@@ -71,7 +71,13 @@ class Contender:
 
 
 def passive() -> Contender:
-    """The passive vehicle: springs and dampers, no actuator."""
+    """The passive vehicle: springs and dampers, no actuator.
+
+    Returns
+    -------
+    Contender
+        Named ``"passive"``.
+    """
     return Contender("passive", active=False, info={"source": "passive plant"})
 
 
@@ -86,6 +92,11 @@ def abcf(centres: np.ndarray | None = None, settings: ClosedLoopSettings | None 
     settings : ClosedLoopSettings, optional
     source : str
         Where the centres come from, for result files.
+
+    Returns
+    -------
+    Contender
+        Named ``"ABCF"``, the force actuator of ``settings``.
     """
     settings = settings or ClosedLoopSettings()
     centres = TABLE3 if centres is None else np.asarray(centres, float)
@@ -100,7 +111,20 @@ def abcf(centres: np.ndarray | None = None, settings: ClosedLoopSettings | None 
 
 
 def lqr(design: Any = None, parameters: Any = None) -> Contender:
-    """LQR state feedback designed on the linearised active plant (:mod:`analysis.lqr`)."""
+    """LQR state feedback designed on the linearised active plant (:mod:`analysis.lqr`).
+
+    Parameters
+    ----------
+    design : LQRDesign, optional
+        Default: :func:`analysis.lqr.design_lqr` for ``parameters``.
+    parameters : Parameters, optional
+        Nominal parameters of the default design (default: the paper's).
+
+    Returns
+    -------
+    Contender
+        Named ``"LQR"``, force actuator.
+    """
     from . import lqr as lqr_module
     design = design if design is not None else lqr_module.design_lqr(parameters)
     ctrl = lqr_module.lqr_controller(design)

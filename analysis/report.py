@@ -162,7 +162,18 @@ def _units_from_docstring(cls: type) -> dict[str, str]:
 
 
 def parameter_table(parameters: Parameters | None = None) -> str:
-    """Plain-text table of every flat parameter: group, name, value, unit, default."""
+    """Plain-text table of every flat parameter: group, name, value, unit, default.
+
+    Parameters
+    ----------
+    parameters : Parameters, optional
+        Default: the paper's.
+
+    Returns
+    -------
+    str
+        One row per flat parameter; overridden values are marked ``*``.
+    """
     parameters = parameters or Parameters()
     default = Parameters().to_flat()
     lines = [f"{'group':12s}{'name':18s}{'value':>16s}  {'unit':18s}{'default':>14s}"]
@@ -225,7 +236,17 @@ def _title_text(command: str, versions: dict, notes: Sequence[str], quick: bool)
 
 
 def modal_text(parameters: Parameters) -> str:
-    """The modal tables of the passive and the open-loop active vehicle at rest."""
+    """The modal tables of the passive and the open-loop active vehicle at rest.
+
+    Parameters
+    ----------
+    parameters : Parameters
+
+    Returns
+    -------
+    str
+        :func:`analysis.linearize.format_modal_table` of each vehicle.
+    """
     parts = []
     for label, plant in (("Passive vehicle", build_plant(False)),
                          ("Active vehicle, force-tracking actuators, open loop",
@@ -296,7 +317,16 @@ def abc_summary(abc: AbcResult | None, responses: dict[str, SimulationResult]) -
 
 
 def comparison_text(result: Any) -> str:
-    """The headline table of every comparison case (:func:`analysis.compare.format_table`)."""
+    """The headline table of every comparison case (:func:`analysis.compare.format_table`).
+
+    Parameters
+    ----------
+    result : ComparisonResult
+
+    Returns
+    -------
+    str
+    """
     keys = [k for _, k in cmp.HEADLINE]
     lines = ["Headline measures per case (values in display units; red. = reduction against "
              "passive). Cases and measures: docs/comparison.md.", ""]
@@ -319,7 +349,11 @@ def collect_report(out_dir: str | Path = "reports", abc: str | Path | None = Non
                    sweep_settings: "sw.SweepSettings | None" = None) -> ReportData:
     """Run (or read from the sweep cache) everything the report shows.
 
-    Parameters are those of :func:`build_report`.
+    Parameters
+    ----------
+    out_dir, abc, quick, parameters, cache_dir, use_cache, workers, command, progress, \
+contenders, sweep_settings : see :func:`build_report`
+        The same arguments.
 
     Returns
     -------
@@ -405,6 +439,9 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
                  sweep_settings: "sw.SweepSettings | None" = None) -> Report:
     """Run (or read from the cache) everything and write the report PDF.
 
+    :func:`collect_report` computes what the pages show, :func:`report_pages`
+    draws them and :func:`model.figures.write_pdf` writes them.
+
     Parameters
     ----------
     out_dir : path
@@ -454,7 +491,12 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
 # command line
 # --------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m analysis.report``."""
+    """The argument parser of ``python -m analysis.report``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     p = command_parser(
         "analysis.report",
         "Write one PDF with the parameters, modes, ABCF tuning summary, time "
@@ -474,7 +516,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m analysis.report``: parse and call :func:`build_report`."""
+    """``python -m analysis.report``: parse and call :func:`build_report`.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit code 0 (errors raise; :func:`model.cli.run_main` turns them into
+        one line and exit code 2).
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
     report = build_report(args.out, args.abc, quick=args.quick,

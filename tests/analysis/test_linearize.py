@@ -354,7 +354,9 @@ def _documented(doc):
     return names
 
 
-@pytest.mark.parametrize("module", ["analysis.linearize", "analysis.lqr"])
+@pytest.mark.parametrize("module", ["analysis.linearize", "analysis.lqr", "analysis.cases",
+                                    "analysis.compare", "analysis.report", "analysis.metrics",
+                                    "analysis.comfort", "analysis.contenders"])
 def test_public_functions_document_their_parameters(module):
     mod = importlib.import_module(module)
     for name in mod.__all__:
