@@ -37,6 +37,7 @@ from matplotlib.figure import Figure
 from model.cli import (DEFAULT_WORKERS, add_output_argument, add_parameter_arguments,
                        add_quiet_argument, add_workers_argument, parameters_from_args, run_main)
 from model.dynamics import build_plant
+from model.feedback import CONTROLLED_POINTS
 from model.figures import text_page, text_pages, write_pdf
 from model.files import package_versions
 from model.parameters import Hydraulics, Parameters, Uncertainty, Vehicle
@@ -76,7 +77,7 @@ QUICK_PERIODS = 1.0
 QUICK_CASE_DURATION = 2.0
 """Simulated time of every comparison case in a quick report [s]."""
 
-FIG11_OUTPUTS = RESPONSE_OUTPUTS[:5]
+FIG11_OUTPUTS = CONTROLLED_POINTS
 """The paper's Fig. 11: the corner points P1..P4 and the seat P5."""
 FIG12_OUTPUTS = ("z_c", "pitch", "roll")
 """The paper's Fig. 12: the centre Pc, pitch and roll."""

@@ -219,3 +219,15 @@ def test_plots_end_before_a_final_road_switch():
     assert plotted_span(square.road) == (0.0, square.road.t[-2])
     bump = default_cases(names=["bump"])[0]
     assert plotted_span(bump.road) == (0.0, bump.road.t[-1])
+
+
+def test_plotted_span_drops_the_final_spike_from_the_figure():
+    """plot_responses draws only the samples inside t_range: the trace ends before the jump."""
+    from model.plots import plot_responses
+    square = square_case()
+    run = Simulator(active=False).run(square.road, Parameters())
+    load = run.output("tyre_load1")
+    assert abs(load[-1]) > 10 * np.max(np.abs(load[-100:-1]))      # the one-sample spike
+    fig = plot_responses({"passive": run}, ("tyre_load1",), t_range=plotted_span(square.road))
+    line = fig.axes[0].get_lines()[0]
+    assert line.get_xdata()[-1] == run.t[-2] and line.get_ydata()[-1] == load[-2]
