@@ -508,9 +508,11 @@ def reduction_figure(result: ComparisonResult) -> Figure:
             ax.bar(xs, np.clip(vals, -BAR_FLOOR, 100.0), width, label=name, color=f"C{j}")
             for xi, v in zip(xs, vals):
                 if v < -BAR_FLOOR:  # clipped bar: its value at the edge, with an arrow
-                    ax.annotate(f"{v:.0f}", xy=(xi, -BAR_FLOOR), xytext=(xi, -BAR_FLOOR * 0.45),
-                                ha="center", va="bottom", fontsize=6.5, color=f"C{j}",
-                                arrowprops={"arrowstyle": "->", "lw": 0.6, "color": f"C{j}"})
+                    ax.annotate(f"{v:.0f} %", xy=(xi, -BAR_FLOOR), xytext=(xi, -BAR_FLOOR * 0.45),
+                                ha="center", va="bottom", fontsize=7, color="k",
+                                bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                                      "alpha": 0.9},
+                                arrowprops={"arrowstyle": "->", "lw": 0.8, "color": "k"})
         ax.set_ylim(-BAR_FLOOR * 1.05, 105.0)
         ax.axhline(0.0, color="k", lw=0.6)
         ax.set_xticks(x, [lab for lab, _ in REDUCTION_MEASURES], fontsize=8)

@@ -205,7 +205,7 @@ def test_clipped_bars_carry_a_horizontal_value(comparison, monkeypatch):
     red["bump"]["LQR"]["cost.J_eq20_m2"] = -12.34       # -1234 %
     monkeypatch.setattr(type(comparison), "reductions", lambda self: red)
     fig = reduction_figure(comparison)
-    notes = [t for ax in fig.axes for t in ax.texts if t.get_text() == "-1234"]
+    notes = [t for ax in fig.axes for t in ax.texts if t.get_text() == "-1234 %"]
     assert len(notes) == 1 and notes[0].get_rotation() == 0.0
     assert notes[0].xy[1] == -BAR_FLOOR and notes[0].arrow_patch is not None
     assert overflowing_text(fig) == []
