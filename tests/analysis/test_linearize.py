@@ -43,7 +43,7 @@ def passive_modes(passive_sys):
 
 # --------------------------------------------------------------------------- the model
 def _hand_derived_passive(p: Parameters):
-    """M, C, K of the passive vehicle from SPEC section 1 (J = [1, a_i, p_i])."""
+    """M, C, K of the passive vehicle from the arms of docs/model.md (J = [1, a_i, p_i])."""
     v = p.vehicle
     Jb = np.column_stack([np.ones(5), v.roll_arms, v.pitch_arms])
     M = np.diag([v.M_s, v.J_x, v.J_y, *v.M_us])
