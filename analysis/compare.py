@@ -59,6 +59,7 @@ __all__ = [
     "compare",
     "format_table",
     "summary_text",
+    "headline_tables",
     "reduction_figure",
     "plotted_span",
     "comparison_pages",
@@ -458,10 +459,30 @@ def summary_text(result: ComparisonResult) -> str:
     for c in result.cases:
         lines.append(f"  {c.name:13s} {c.description}; {c.road.duration:g} s, "
                      f"h = {c.road.dt * 1e3:.4g} ms, measures after {c.settle_time:g} s")
-    lines += ["", "Headline measures (red. = reduction vs passive):", ""]
+    lines += ["", "Headline measures (red. = reduction vs passive):", "",
+              headline_tables(result)]
+    return "\n".join(lines)
+
+
+def headline_tables(result: ComparisonResult, describe: bool = False) -> str:
+    """The :data:`HEADLINE` table of every case, each under its name.
+
+    Parameters
+    ----------
+    result : ComparisonResult
+    describe : bool
+        Add each case's description to its name.
+
+    Returns
+    -------
+    str
+        :func:`format_table` of every case, separated by blank lines.
+    """
     keys = [k for _, k in HEADLINE]
+    lines = []
     for case in result.cases:
-        lines += [f"{case.name}:", format_table(result, case.name, keys), ""]
+        lines += [f"{case.name}: {case.description}" if describe else f"{case.name}:",
+                  format_table(result, case.name, keys), ""]
     return "\n".join(lines)
 
 

@@ -328,12 +328,9 @@ def comparison_text(result: Any) -> str:
     -------
     str
     """
-    keys = [k for _, k in cmp.HEADLINE]
     lines = ["Headline measures per case (values in display units; red. = reduction against "
-             "passive). Cases and measures: docs/comparison.md.", ""]
-    for case in result.cases:
-        lines += [f"{case.name}: {case.description}",
-                  cmp.format_table(result, case.name, keys), ""]
+             "passive). Cases and measures: docs/comparison.md.", "",
+             cmp.headline_tables(result, describe=True)]
     if result.notes:
         lines += ["Notes:"] + [f"  - {n}" for n in result.notes]
     return "\n".join(lines)
