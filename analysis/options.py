@@ -24,7 +24,7 @@ def command_parser(module: str, description: str) -> argparse.ArgumentParser:
 
 def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
                      help: str = "abc_result.json of python -m tuning.abc (default: the paper's "
-                                 "Table 3 centres)") -> None:
+                                 "Table 3)") -> None:
     """Add ``--abc FILE``: the tuned ABCF centres (:func:`tuning.results.read_result`)."""
     parser.add_argument("--abc", metavar="FILE", help=help)
 
