@@ -1,0 +1,90 @@
+"""Output folders: checks, locks, sealed documents and result sets (model/outputs.py)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from model.outputs import (FolderLock, check_output_folder, seal, unseal, verify_file_set,
+                           write_file_set)
+
+
+def test_output_folder_that_is_a_file_or_under_a_file_is_refused(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(ValueError, match="is a file, not a folder"):
+        check_output_folder(f)
+    with pytest.raises(ValueError, match="lies under .* which is a file"):
+        check_output_folder(f / "sub" / "dir")
+    assert check_output_folder(tmp_path / "new" / "dir").is_dir()
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root can write anywhere")
+def test_unwritable_output_folder_is_refused(tmp_path):
+    d = tmp_path / "ro"
+    d.mkdir(mode=0o500)
+    with pytest.raises(ValueError, match="not writable"):
+        check_output_folder(d)
+
+
+def test_second_lock_on_a_folder_is_refused_and_released_on_exit(tmp_path):
+    with FolderLock(tmp_path):
+        # another process cannot take it
+        code = textwrap.dedent(f"""
+            from model.outputs import FolderLock
+            try:
+                with FolderLock({str(tmp_path)!r}):
+                    print("got it")
+            except ValueError as exc:
+                print(exc)
+        """)
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             check=True).stdout
+        assert "in use by another run" in out and f"pid {os.getpid()}" in out
+    with FolderLock(tmp_path):  # released: can be taken again
+        pass
+
+
+def test_lock_of_a_killed_process_does_not_block(tmp_path):
+    code = textwrap.dedent(f"""
+        import os, signal
+        from model.outputs import FolderLock
+        lock = FolderLock({str(tmp_path)!r}).__enter__()
+        os.kill(os.getpid(), signal.SIGKILL)
+    """)
+    subprocess.run([sys.executable, "-c", code], capture_output=True)
+    with FolderLock(tmp_path):
+        pass
+
+
+def test_seal_detects_any_edit():
+    doc = seal({"population": [[1.0, 2.0]], "cycle": 3, "rng": {"state": 12}})
+    assert unseal(json.loads(json.dumps(doc)), "ck.json")["cycle"] == 3
+    for key, value in (("cycle", 4), ("population", [[1e9, 2.0]]), ("rng", {"state": 13})):
+        edited = dict(doc, **{key: value})
+        with pytest.raises(ValueError, match="ck.json: content does not match its digest"):
+            unseal(edited, "ck.json")
+    with pytest.raises(ValueError, match="no content digest"):
+        unseal({"cycle": 3}, "ck.json")
+    with pytest.raises(ValueError, match="expected a JSON object, got list"):
+        unseal([1, 2], "ck.json")
+
+
+def test_result_set_mixture_is_detected(tmp_path):
+    write_file_set(tmp_path, {"a.json": b"{}\n", "b.csv": b"x\n1\n"}, "manifest.json",
+                   info={"seed": 0})
+    assert verify_file_set(tmp_path, "manifest.json")["seed"] == 0
+    # a later run killed after rewriting only b.csv
+    (tmp_path / "b.csv").write_bytes(b"x\n2\n")
+    with pytest.raises(ValueError, match="b.csv does not belong to the result set"):
+        verify_file_set(tmp_path, "manifest.json")
+    (tmp_path / "b.csv").unlink()
+    with pytest.raises(ValueError, match="b.csv of the result set is missing"):
+        verify_file_set(tmp_path, "manifest.json")
+    with pytest.raises(ValueError, match="holds no complete result set"):
+        verify_file_set(tmp_path / "nothing", "manifest.json")
