@@ -98,7 +98,7 @@ def test_cache_hit_returns_identical_results_without_recomputing(tmp_path, monke
     def refuse(*args, **kwargs):
         raise AssertionError("recomputed a cached sweep")
 
-    monkeypatch.setattr(sw, "evaluate_sweep", refuse)
+    monkeypatch.setattr(sw.run, "evaluate_sweep", refuse)
     monkeypatch.setattr(ContenderSpec, "cost_runner", refuse)
     second = run_sweeps(specs, contenders, cache_dir=tmp_path)
     for s in specs:
@@ -190,7 +190,7 @@ def test_monte_carlo_is_seeded_and_summarised(passive_runner, abcf_runner):
 
 def test_dask_local_cluster_equals_local_run():
     distributed = pytest.importorskip("distributed")
-    from analysis.distributed import evaluate_on_cluster
+    from analysis.sweeps.distributed import evaluate_on_cluster
     specs = define_sweeps(["fig13a", "fig13c", "damper"],
                           SweepSettings.quick(points=3, uncertainty_points=3, duration=2.0,
                                               training_periods=0.5))
@@ -213,7 +213,7 @@ def test_dask_local_cluster_equals_local_run():
 
 def test_scheduler_without_distributed_gives_clear_error(monkeypatch):
     import sys
-    from analysis.distributed import require_distributed
+    from analysis.sweeps.distributed import require_distributed
     monkeypatch.setitem(sys.modules, "distributed", None)
     with pytest.raises(ValueError, match=r"pip install 'abcf-suspension\[dask\]'"):
         require_distributed()

@@ -12,6 +12,10 @@ its results are joined in index order, so the numbers equal a local run.
 Workers must have this project installed (the same source and package
 versions as the client: a mismatch is warned about, since the cache key is
 made on the client).
+
+Dependencies point one way: this module uses the specifications, the batch
+(:func:`analysis.sweeps.evaluate.evaluate_sweep`) and the code hash of the
+cache; :func:`analysis.sweeps.run.run_sweeps` calls it, never the reverse.
 """
 
 from __future__ import annotations
@@ -24,9 +28,14 @@ import warnings
 from functools import lru_cache
 from typing import Any, Callable, Sequence
 
+from model.cli import DEFAULT_WORKERS
 from model.files import package_versions
 
-from .sweeps import ContenderSpec, SweepCosts, SweepSpec, code_fingerprint, evaluate_sweep
+from .cache import code_fingerprint
+from .contenders import ContenderSpec
+from .evaluate import evaluate_sweep
+from .results import SweepCosts
+from .spec import SweepSpec
 
 __all__ = ["require_distributed", "worker_runner", "evaluate_points", "evaluate_on_cluster"]
 
@@ -69,7 +78,7 @@ def evaluate_points(sweep: SweepSpec, contender: ContenderSpec, indices: Sequenc
     -------
     dict
         ``costs`` (:class:`analysis.sweeps.SweepCosts`), ``versions``,
-        ``code`` (the worker's :func:`analysis.sweeps.code_fingerprint`),
+        ``code`` (the worker's :func:`analysis.sweeps.cache.code_fingerprint`),
         ``host`` and ``pid``.
     """
     runner = worker_runner(contender, workers)
@@ -87,7 +96,7 @@ def _chunks(n: int, size: int) -> list[tuple[int, ...]]:
 
 
 def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], scheduler: Any, *,
-                        workers: int = 2, points_per_task: int | None = None,
+                        workers: int = DEFAULT_WORKERS, points_per_task: int | None = None,
                         progress: Callable[[int], Any] | None = None) -> list[SweepCosts]:
     """Evaluate sweeps on a Dask cluster.
 

@@ -1,0 +1,110 @@
+r"""Robustness sweeps of the paper's section 7 (Fig. 13) and parametric uncertainty.
+
+Every point of a sweep is one run of the nonlinear vehicle; the cost is the
+paper's eq. (20) summed over the samples of the run
+(:func:`analysis.metrics.eq20_cost`),
+
+.. math::
+
+    J = \frac{1}{2} \sum_{k=0}^{N-1} \sum_{i=1}^{5} z_i(t_k)^2
+      = \frac{1}{2 h} \sum_{i=1}^{5} \mathrm{ISE}_i ,
+    \qquad \mathrm{ISE}_i = \sum_k h\, z_i(t_k)^2 ,
+
+with ``z_1..z_4`` the body corners ``z_s1..z_s4`` and ``z_5`` the seat
+``z_us5`` (``point5="seat"``, default) or the body point under the seat
+``z_s5`` (``point5="body"``); both are integrated in every run, so the choice
+costs nothing. ``J`` is in m^2 (a sum of squared metres over samples) and the
+step ``h`` is fixed (1 ms in Fig. 13), so that the sums of different cases
+compare. ``docs/sweeps.md`` gives every definition and the measured results.
+
+Sweeps (names for :func:`select_sweeps`):
+
+* ``fig13a`` / ``fig13b``: sine / square road at 0.1 Hz on all four wheels in
+  phase, amplitude 0.01 to 0.1 m;
+* ``fig13c`` / ``fig13d``: constant roll torque ``T_x`` / pitch torque ``T_y``,
+  1 000 to 10 000 N m from t = 0, on one seeded ISO 8608 road;
+* ``spring``, ``damper``, ``actuator``: the uncertainty factors of
+  :class:`model.parameters.Uncertainty`, 0.7 to 1.3, and ``friction``: ``mu``,
+  0 to 200 N, on the training square road (:func:`model.roads.training_road`);
+* ``montecarlo``: all four drawn at random together (seeded), the spread of J.
+
+One module per job; dependencies point down this list, never up:
+
+* :mod:`~analysis.sweeps.spec`: what a sweep is (roads, points, settings,
+  the named sweeps);
+* :mod:`~analysis.sweeps.contenders`: the vehicles compared, as picklable
+  specifications;
+* :mod:`~analysis.sweeps.stats`: Monte Carlo statistics and text tables;
+* :mod:`~analysis.sweeps.results`: the costs of a sweep and of a run;
+* :mod:`~analysis.sweeps.evaluate`: one batch of points for one contender;
+* :mod:`~analysis.sweeps.cache`: the cache key and files;
+* :mod:`~analysis.sweeps.distributed`: batches on a Dask cluster;
+* :mod:`~analysis.sweeps.run`: :func:`run_sweeps`, cache first, then here or on Dask;
+* :mod:`~analysis.sweeps.plots`: the figures (pyplot-free);
+* :mod:`~analysis.sweeps.files`: ``sweeps.json``, ``.csv`` and ``.pdf``;
+* :mod:`~analysis.sweeps.cli`: ``python -m analysis.sweeps``.
+"""
+
+from ..options import CONTENDER_KINDS  # noqa: F401  (read by analysis.report as sw.CONTENDER_KINDS)
+from .cache import CACHE_VERSION, cache_key, code_fingerprint
+from .cli import build_parser, main, settings_from_args
+from .contenders import ContenderSpec, contender_specs
+from .evaluate import evaluate_sweep
+from .files import write_outputs
+from .plots import plot_fig13, plot_fig13_relative, plot_monte_carlo, plot_uncertainty, sweep_figures
+from .results import SweepCosts, SweepsResult
+from .run import run_sweeps
+from .spec import (
+    FIG13_SWEEPS,
+    MONTE_CARLO,
+    POINT5_SIGNALS,
+    SIGNALS,
+    SWEEP_GROUPS,
+    SWEEP_NAMES,
+    UNCERTAINTY_SWEEPS,
+    RoadSpec,
+    SweepPoint,
+    SweepSettings,
+    SweepSpec,
+    define_sweeps,
+    parameter_overrides,
+    select_sweeps,
+)
+from .stats import format_summary, monte_carlo_stats
+
+__all__ = [
+    "SIGNALS",
+    "POINT5_SIGNALS",
+    "FIG13_SWEEPS",
+    "UNCERTAINTY_SWEEPS",
+    "MONTE_CARLO",
+    "SWEEP_NAMES",
+    "SWEEP_GROUPS",
+    "CACHE_VERSION",
+    "RoadSpec",
+    "SweepPoint",
+    "SweepSpec",
+    "SweepSettings",
+    "ContenderSpec",
+    "SweepCosts",
+    "SweepsResult",
+    "select_sweeps",
+    "define_sweeps",
+    "contender_specs",
+    "parameter_overrides",
+    "evaluate_sweep",
+    "run_sweeps",
+    "cache_key",
+    "code_fingerprint",
+    "monte_carlo_stats",
+    "format_summary",
+    "sweep_figures",
+    "plot_fig13",
+    "plot_fig13_relative",
+    "plot_uncertainty",
+    "plot_monte_carlo",
+    "write_outputs",
+    "build_parser",
+    "settings_from_args",
+    "main",
+]

@@ -1,0 +1,195 @@
+"""Figures of a sweep result: the pages of ``sweeps.pdf``.
+
+Every figure is a :class:`matplotlib.figure.Figure` made by
+:func:`model.figures.new_figure` (no pyplot, no backend chosen at import),
+A4 landscape with a constrained layout. A rejected run (diverged, or
+``|P_L| > P_s``) has no cost, so it is not drawn on the cost axes: it is an
+``x`` in a strip below the panel labelled "rejected", one row per contender,
+with the count in the legend (``docs/sweeps.md``, "Outputs").
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Sequence
+
+import numpy as np
+
+from model.figures import A4_LANDSCAPE, new_figure
+
+from .spec import FIG13_SWEEPS, MONTE_CARLO, UNCERTAINTY_SWEEPS
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+    from .results import SweepsResult
+
+__all__ = ["STYLE", "REJECTED", "plot_fig13", "plot_fig13_relative", "plot_uncertainty",
+           "plot_monte_carlo", "sweep_figures"]
+
+STYLE = {"passive": dict(color="0.35", marker="o", ls="-"),
+         "ABCF": dict(color="tab:red", marker="s", ls="-"),
+         "LQR": dict(color="tab:blue", marker="^", ls="-")}
+"""Line style of each contender in every sweep figure."""
+
+REJECTED = "|P_L| > P_s or diverged"
+"""Why a run is rejected, as the legends say it."""
+
+_STRIP_HEIGHT = 0.22  # height of the rejection strip relative to its cost panel [-]
+
+
+def _series(result: "SweepsResult", name: str, relative: bool
+            ) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """(contender, y, finite mask) of one panel; y is J or J / J_passive."""
+    base = result.J(name, "passive") if relative else None
+    out = []
+    for c in result.contenders:
+        if relative and c == "passive":
+            continue
+        J = result.J(name, c)
+        y = J / base if relative else J
+        out.append((c, y, np.isfinite(y)))
+    return out
+
+
+def _panel(fig: "Figure", cell: Any, result: "SweepsResult", name: str, relative: bool,
+           log: bool) -> None:
+    """One sweep: cost (or ratio) against the swept value, rejections in a strip below."""
+    s = result.spec(name)
+    x = np.asarray(s.values)
+    series = _series(result, name, relative)
+    rejecting = [(c, ok) for c, _, ok in series if (~ok).any()]
+    if rejecting:
+        sub = cell.subgridspec(2, 1, height_ratios=(1.0, _STRIP_HEIGHT), hspace=0.0)
+        ax = fig.add_subplot(sub[0])
+        strip = fig.add_subplot(sub[1], sharex=ax)
+    else:
+        ax, strip = fig.add_subplot(cell), None
+    for c, y, ok in series:
+        ax.plot(x[ok], y[ok], label=c, ms=4, lw=1.3, **STYLE.get(c, {}))
+    if relative:
+        ax.axhline(1.0, color="0.35", lw=1, ls="--", label="passive")
+    ax.set_ylabel("J / J_passive [-]" if relative else "J [m^2]")
+    ax.set_title(s.title, fontsize=9)
+    ax.grid(True, alpha=0.3)
+    if log:
+        ax.set_yscale("log")
+    handles, labels = ax.get_legend_handles_labels()
+    bottom = ax
+    if strip is not None:
+        for row, (c, ok) in enumerate(rejecting):
+            (h,) = strip.plot(x[~ok], np.full((~ok).sum(), row), ls="none", marker="x", ms=7,
+                              mew=1.5, color=STYLE.get(c, {}).get("color"))
+            handles.append(h)
+            labels.append(f"{c}: {(~ok).sum()} of {ok.size} rejected ({REJECTED})")
+        strip.set_ylim(-0.7, len(rejecting) - 0.3)
+        strip.set_yticks(range(len(rejecting)), [c for c, _ in rejecting], fontsize=7)
+        strip.set_ylabel("rejected", fontsize=7)
+        strip.grid(True, axis="x", alpha=0.3)
+        ax.tick_params(labelbottom=False)
+        bottom = strip
+    bottom.set_xlabel(f"{s.axis} [{s.unit}]")
+    ax.legend(handles, labels, fontsize=7, loc="best")
+
+
+def _grid_figure(result: "SweepsResult", names: Sequence[str], title: str,
+                 relative: bool = False, log: bool = False) -> "Figure":
+    names = [n for n in names if n in result.costs]
+    ncol = 2 if len(names) > 1 else 1
+    nrow = max(1, -(-len(names) // ncol))
+    fig = new_figure(A4_LANDSCAPE, layout="constrained")
+    grid = fig.add_gridspec(nrow, ncol)
+    for k, n in enumerate(names):
+        _panel(fig, grid[k // ncol, k % ncol], result, n, relative, log)
+    fig.suptitle(title)
+    return fig
+
+
+def plot_fig13(result: "SweepsResult") -> "Figure":
+    """The paper's Fig. 13 a-d: J against amplitude and torque, all contenders."""
+    return _grid_figure(result, FIG13_SWEEPS,
+                        "Fig. 13 analogue: cost J of eq. (20) against the disturbance")
+
+
+def plot_fig13_relative(result: "SweepsResult") -> "Figure":
+    """Fig. 13 a-d as ratios of each active contender's J to the passive J."""
+    return _grid_figure(result, FIG13_SWEEPS,
+                        "Fig. 13 analogue relative to the passive vehicle", relative=True)
+
+
+def plot_uncertainty(result: "SweepsResult", relative: bool = False) -> "Figure":
+    """J against the spring, damper and actuator factors and the friction mu
+    (logarithmic J axis: the contenders differ by orders of magnitude)."""
+    what = "relative to passive" if relative else "cost J (log scale)"
+    return _grid_figure(result, UNCERTAINTY_SWEEPS,
+                        f"Parametric uncertainty on the training square road: {what}", relative,
+                        log=not relative)
+
+
+def _monte_carlo_boxes(ax: Any, result: "SweepsResult") -> None:
+    """Box plots of J over the draws, with the draws themselves."""
+    names = list(result.contenders)
+    data = [result.J(MONTE_CARLO, n) for n in names]
+    ax.boxplot([d[np.isfinite(d)] for d in data], tick_labels=names, whis=(5, 95))
+    for k, (n, d) in enumerate(zip(names, data), 1):
+        ok = np.isfinite(d)
+        jitter = np.linspace(-0.12, 0.12, max(ok.sum(), 1))[:ok.sum()]
+        ax.plot(k + jitter, d[ok], ls="none", marker=".", ms=4, alpha=0.6,
+                color=STYLE.get(n, {}).get("color"),
+                label=f"{n} ({ok.sum()} of {d.size}; {d.size - ok.sum()} rejected)")
+    ax.set_yscale("log")
+    ax.set_ylabel("J [m^2] (log scale)")
+    ax.set_xlabel("contender")
+    ax.set_title("J over the draws (box: quartiles, whiskers: 5-95 %)", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+
+
+def _monte_carlo_ratios(ax: Any, result: "SweepsResult") -> None:
+    """Histograms of the paired ratio J / J_passive on the same draw."""
+    names = list(result.contenders)
+    if "passive" in names:
+        p = result.J(MONTE_CARLO, "passive")
+        ratios = {n: result.J(MONTE_CARLO, n) / p for n in names if n != "passive"}
+        ratios = {n: r[np.isfinite(r) & (r > 0)] for n, r in ratios.items()}
+        every = np.concatenate([r for r in ratios.values()] + [np.array([1.0])])
+        bins = np.geomspace(every.min() / 1.05, every.max() * 1.05, 30)
+        for n, r in ratios.items():
+            if r.size:
+                ax.hist(r, bins=bins, alpha=0.6, label=f"{n} ({r.size} finite)",
+                        color=STYLE.get(n, {}).get("color"))
+        ax.axvline(1.0, color="0.35", ls="--", label="passive")
+        ax.set_xscale("log")
+    ax.set_xlabel("J / J_passive on the same draw [-] (log scale)")
+    ax.set_ylabel("number of draws [-]")
+    ax.set_title("Paired ratio to the passive vehicle", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+
+
+def plot_monte_carlo(result: "SweepsResult") -> "Figure":
+    """Spread of J over the Monte Carlo draws: box plots and paired ratios."""
+    fig = new_figure(A4_LANDSCAPE, layout="constrained")
+    a1, a2 = fig.subplots(1, 2)
+    _monte_carlo_boxes(a1, result)
+    _monte_carlo_ratios(a2, result)
+    fig.suptitle(result.spec(MONTE_CARLO).title, fontsize=10)
+    return fig
+
+
+def sweep_figures(result: "SweepsResult") -> list[tuple[str, "Figure"]]:
+    """(page title, figure) of every plot the result supports, in report order."""
+    names = {s.name for s in result.specs}
+    compared = "passive" in result.contenders and len(result.contenders) > 1
+    figs: list[tuple[str, Any]] = []
+    if names & set(FIG13_SWEEPS):
+        figs.append(("Fig. 13 a-d: robustness sweeps", plot_fig13(result)))
+        if compared:
+            figs.append(("Fig. 13 a-d relative to passive", plot_fig13_relative(result)))
+    if names & set(UNCERTAINTY_SWEEPS):
+        figs.append(("Parametric uncertainty sweeps", plot_uncertainty(result)))
+        if compared:
+            figs.append(("Parametric uncertainty relative to passive",
+                         plot_uncertainty(result, relative=True)))
+    if MONTE_CARLO in names:
+        figs.append(("Monte Carlo over combined uncertainty", plot_monte_carlo(result)))
+    return figs

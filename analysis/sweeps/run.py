@@ -1,0 +1,130 @@
+"""Running sweeps: the cache first, then the pending batches here or on Dask.
+
+All points of one sweep for one contender go to one
+:meth:`model.batch.BatchCostRunner.run` call (threads over the points), or,
+given a Dask scheduler, to the cluster (:mod:`analysis.sweeps.distributed`).
+Results are cached per sweep and contender (:mod:`analysis.sweeps.cache`). A
+diverged or over-pressured run (``|P_L| > P_s``) gets ``J = inf`` and a flag;
+it never stops a sweep.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+from typing import Any, Sequence
+
+from model.cli import DEFAULT_WORKERS
+from model.files import package_versions
+from model.validation import require_int
+
+from . import cache
+from .contenders import ContenderSpec
+from .distributed import evaluate_on_cluster
+from .evaluate import evaluate_sweep
+from .results import SweepCosts, SweepsResult
+from .spec import SweepSettings, SweepSpec, check_point5
+
+__all__ = ["run_sweeps"]
+
+
+def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], *,
+               cache_dir: str | Path | None = None, use_cache: bool = True,
+               workers: int = DEFAULT_WORKERS, scheduler: Any = None, progress: bool = False,
+               point5: str = "seat", settings: SweepSettings | None = None,
+               notes: Sequence[str] = ()) -> SweepsResult:
+    """Evaluate sweeps for contenders, reading and writing the cache.
+
+    Parameters
+    ----------
+    specs : sequence of SweepSpec
+        From :func:`analysis.sweeps.define_sweeps`.
+    contenders : sequence of ContenderSpec
+        From :func:`analysis.sweeps.contender_specs`.
+    cache_dir : path, optional
+        Folder of cached results (none: no cache).
+    use_cache : bool
+        Read cached results (``False``: recompute; new results are still written).
+    workers : int
+        Threads of one batch (:class:`model.batch.BatchCostRunner`), on this
+        machine or on each Dask worker.
+    scheduler : str or distributed.Client, optional
+        Address of a Dask scheduler (or a client): run the points there
+        (:func:`analysis.sweeps.distributed.evaluate_on_cluster`).
+    progress : bool
+        Show a tqdm bar of the points.
+    point5 : {"seat", "body"}
+    settings : SweepSettings, optional
+        Recorded in the result.
+    notes : sequence of str
+        Recorded in the result.
+
+    Returns
+    -------
+    SweepsResult
+    """
+    check_point5(point5)
+    if not specs:
+        raise ValueError("no sweep to run")
+    if not contenders:
+        raise ValueError("no contender to compare")
+    require_int("workers", workers, 1)
+    t0 = time.perf_counter()
+    versions, code = package_versions(), cache.code_fingerprint()
+    folder = Path(cache_dir) if cache_dir is not None else None
+    costs: dict[str, dict[str, SweepCosts]] = {s.name: {} for s in specs}
+    pending: list[tuple[SweepSpec, ContenderSpec, str]] = []
+    for c in contenders:
+        for s in specs:
+            key = cache.cache_key(s, c, versions, code)
+            hit = cache.load_cached(cache.cache_path(folder, s, c, key), s, key) if (
+                folder is not None and use_cache) else None
+            if hit is not None:
+                costs[s.name][c.name] = hit
+            else:
+                pending.append((s, c, key))
+    if pending:
+        done = _evaluate([(s, c) for s, c, _ in pending], workers, scheduler, progress)
+        for (s, c, key), result in zip(pending, done):
+            costs[s.name][c.name] = result
+            if folder is not None:
+                cache.store(cache.cache_path(folder, s, c, key), key, s, c, result, versions,
+                            code)
+    names = tuple(c.name for c in contenders)
+    costs = {s: {n: costs[s][n] for n in names} for s in costs}
+    return SweepsResult(
+        specs=tuple(specs), contenders=names,
+        provenance={c.name: c.provenance() for c in contenders}, costs=costs,
+        settings={**(settings.to_dict() if settings else {}), "workers": workers,
+                  "scheduler": None if scheduler is None else str(scheduler),
+                  "cache": None if folder is None else str(folder), "code": code},
+        versions=versions, notes=tuple(notes), wall_time=time.perf_counter() - t0,
+        point5=point5)
+
+
+def _evaluate(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int, scheduler: Any,
+              progress: bool) -> list[SweepCosts]:
+    """Evaluate tasks with a progress bar, on Dask when a scheduler is given."""
+    from tqdm.auto import tqdm
+    bar = tqdm(total=sum(s.n for s, _ in tasks), unit="run", desc="sweeps",
+               disable=not progress, file=sys.stderr)
+    try:
+        if scheduler is not None:
+            return evaluate_on_cluster(tasks, scheduler, workers=workers, progress=bar.update)
+        return _evaluate_locally(tasks, workers, bar)
+    finally:
+        bar.close()
+
+
+def _evaluate_locally(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int,
+                      bar: Any) -> list[SweepCosts]:
+    """Evaluate tasks on this machine, one compiled runner per contender."""
+    runners: dict[ContenderSpec, Any] = {}
+    out = []
+    for s, c in tasks:
+        if c not in runners:
+            runners[c] = c.cost_runner(workers)
+        out.append(evaluate_sweep(s, runners[c], c.name))
+        bar.update(s.n)
+    return out
