@@ -1,0 +1,95 @@
+"""Tests of analysis.sweeps.cache and run_sweeps' use of it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analysis import sweeps as sw
+from analysis.sweeps import ContenderSpec, SweepSettings, contender_specs, define_sweeps, run_sweeps
+
+
+def test_cache_hit_returns_identical_results_without_recomputing(tmp_path, monkeypatch):
+    specs = define_sweeps(["fig13d", "spring"], SweepSettings.quick(duration=2.0,
+                                                                    training_periods=0.5))
+    contenders = contender_specs(["passive"])
+    built = []
+    real = ContenderSpec.cost_runner
+
+    def counting(self, workers=2):
+        built.append(self.kind)
+        return real(self, workers)
+
+    monkeypatch.setattr(ContenderSpec, "cost_runner", counting)
+    first = run_sweeps(specs, contenders, cache_dir=tmp_path)
+    assert built == ["passive"]
+    assert len(list(tmp_path.glob("*.json"))) == 2
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("recomputed a cached sweep")
+
+    monkeypatch.setattr(sw.run, "evaluate_sweep", refuse)
+    monkeypatch.setattr(ContenderSpec, "cost_runner", refuse)
+    second = run_sweeps(specs, contenders, cache_dir=tmp_path)
+    for s in specs:
+        a, b = first.costs[s.name]["passive"], second.costs[s.name]["passive"]
+        assert b.cached and not a.cached
+        for k in ("ise", "peak", "pressure_ratio", "saturated_fraction", "diverged"):
+            assert np.array_equal(getattr(a, k), getattr(b, k))
+    # another setting is another key; --no-cache recomputes
+    with pytest.raises(AssertionError, match="recomputed"):
+        run_sweeps(specs, contenders, cache_dir=tmp_path, use_cache=False)
+    other = define_sweeps(["fig13d"], SweepSettings.quick(duration=2.0, road_seed=1))
+    with pytest.raises(AssertionError, match="recomputed"):
+        run_sweeps(other, contenders, cache_dir=tmp_path)
+
+
+def test_cache_key_depends_on_settings_and_provenance():
+    (a,) = define_sweeps(["fig13a"], SweepSettings(points=3))
+    (b,) = define_sweeps(["fig13a"], SweepSettings(points=4))
+    p, q = ContenderSpec("passive"), contender_specs(["abcf"])[0]
+    v, code = {"casadi": "1"}, "x"
+    assert sw.cache_key(a, p, v, code) == sw.cache_key(a, p, v, code)
+    keys = {sw.cache_key(a, p, v, code), sw.cache_key(b, p, v, code),
+            sw.cache_key(a, q, v, code), sw.cache_key(a, p, {"casadi": "2"}, code),
+            sw.cache_key(a, p, v, "y")}
+    assert len(keys) == 5
+
+
+def test_code_fingerprint_hashes_the_model_and_the_abcf_controller(tmp_path, monkeypatch):
+    """The fingerprint reads model/, fuzzy/ (with fuzzy/abcf.py) and the contenders."""
+    from analysis.sweeps import cache
+    root = cache._ROOT
+    assert (root / "model" / "dynamics.py").exists() and (root / "fuzzy" / "abcf.py").exists()
+    before = sw.code_fingerprint()
+    fake = tmp_path / "root"
+    for sub in ("model", "fuzzy", "analysis"):
+        (fake / sub).mkdir(parents=True)
+    for f in ("model/dynamics.py", "fuzzy/abcf.py", "analysis/contenders.py"):
+        (fake / f).write_bytes((root / f).read_bytes())
+    monkeypatch.setattr(cache, "_ROOT", fake)
+    a = sw.code_fingerprint()
+    (fake / "fuzzy" / "abcf.py").write_text("# changed\n")
+    assert sw.code_fingerprint() != a
+    monkeypatch.undo()
+    assert sw.code_fingerprint() == before
+
+
+def test_a_stale_or_broken_cache_file_is_a_miss(tmp_path):
+    from analysis.sweeps import cache
+    (spec,) = define_sweeps(["fig13a"], SweepSettings(points=2))
+    c = ContenderSpec("passive")
+    key = sw.cache_key(spec, c, {}, "x")
+    path = cache.cache_path(tmp_path, spec, c, key)
+    assert cache.load_cached(path, spec, key) is None  # missing
+    path.write_text("{not json")
+    assert cache.load_cached(path, spec, key) is None
+    ise = np.full((2, 6), 1e-4)
+    z = np.zeros(2)
+    costs = sw.SweepCosts("fig13a", "passive", 1e-3, ise, ise, z, z, z, z > 0, z > 0)
+    cache.store(path, key, spec, c, costs, {}, "x")
+    back = cache.load_cached(path, spec, key)
+    assert back is not None and back.cached and np.array_equal(back.ise, ise)
+    assert cache.load_cached(path, spec, "another key") is None
+    (longer,) = define_sweeps(["fig13a"], SweepSettings(points=3))
+    assert cache.load_cached(path, longer, key) is None  # another number of points
