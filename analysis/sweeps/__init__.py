@@ -46,65 +46,20 @@ One module per job; dependencies point down this list, never up:
 """
 
 from ..options import CONTENDER_KINDS  # noqa: F401  (read by analysis.report as sw.CONTENDER_KINDS)
-from .cache import CACHE_VERSION, cache_key, code_fingerprint
-from .cli import build_parser, main, settings_from_args
-from .contenders import ContenderSpec, contender_specs
-from .evaluate import evaluate_sweep
-from .files import write_outputs
-from .plots import plot_fig13, plot_fig13_relative, plot_monte_carlo, plot_uncertainty, sweep_figures
-from .results import SweepCosts, SweepsResult
-from .run import run_sweeps
-from .spec import (
-    FIG13_SWEEPS,
-    MONTE_CARLO,
-    POINT5_SIGNALS,
-    SIGNALS,
-    SWEEP_GROUPS,
-    SWEEP_NAMES,
-    UNCERTAINTY_SWEEPS,
-    RoadSpec,
-    SweepPoint,
-    SweepSettings,
-    SweepSpec,
-    define_sweeps,
-    parameter_overrides,
-    select_sweeps,
-)
-from .stats import format_summary, monte_carlo_stats
+from . import cache, cli, contenders, distributed, evaluate, files, plots, results, run, spec, stats
+from .cache import *  # noqa: F401,F403
+from .cli import *  # noqa: F401,F403
+from .contenders import *  # noqa: F401,F403
+from .distributed import *  # noqa: F401,F403
+from .evaluate import *  # noqa: F401,F403
+from .files import *  # noqa: F401,F403
+from .plots import *  # noqa: F401,F403
+from .results import *  # noqa: F401,F403
+from .run import *  # noqa: F401,F403
+from .spec import *  # noqa: F401,F403
+from .stats import *  # noqa: F401,F403
 
-__all__ = [
-    "SIGNALS",
-    "POINT5_SIGNALS",
-    "FIG13_SWEEPS",
-    "UNCERTAINTY_SWEEPS",
-    "MONTE_CARLO",
-    "SWEEP_NAMES",
-    "SWEEP_GROUPS",
-    "CACHE_VERSION",
-    "RoadSpec",
-    "SweepPoint",
-    "SweepSpec",
-    "SweepSettings",
-    "ContenderSpec",
-    "SweepCosts",
-    "SweepsResult",
-    "select_sweeps",
-    "define_sweeps",
-    "contender_specs",
-    "parameter_overrides",
-    "evaluate_sweep",
-    "run_sweeps",
-    "cache_key",
-    "code_fingerprint",
-    "monte_carlo_stats",
-    "format_summary",
-    "sweep_figures",
-    "plot_fig13",
-    "plot_fig13_relative",
-    "plot_uncertainty",
-    "plot_monte_carlo",
-    "write_outputs",
-    "build_parser",
-    "settings_from_args",
-    "main",
-]
+__all__ = [*spec.__all__, *contenders.__all__, *stats.__all__, *results.__all__,
+           *evaluate.__all__, *cache.__all__, *distributed.__all__, *run.__all__,
+           *plots.__all__, *files.__all__, *cli.__all__]
+"""The public API: each module's own ``__all__``, from the bottom up."""

@@ -125,6 +125,15 @@ def plot_uncertainty(result: "SweepsResult", relative: bool = False) -> "Figure"
                         log=not relative)
 
 
+def _label(ax: Any, xlabel: str, ylabel: str, title: str) -> None:
+    """Axis labels (with units), a small title, a light grid and the legend."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+
+
 def _monte_carlo_boxes(ax: Any, result: "SweepsResult") -> None:
     """Box plots of J over the draws, with the draws themselves."""
     names = list(result.contenders)
@@ -137,11 +146,8 @@ def _monte_carlo_boxes(ax: Any, result: "SweepsResult") -> None:
                 color=STYLE.get(n, {}).get("color"),
                 label=f"{n} ({ok.sum()} of {d.size}; {d.size - ok.sum()} rejected)")
     ax.set_yscale("log")
-    ax.set_ylabel("J [m^2] (log scale)")
-    ax.set_xlabel("contender")
-    ax.set_title("J over the draws (box: quartiles, whiskers: 5-95 %)", fontsize=9)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    _label(ax, "contender", "J [m^2] (log scale)",
+           "J over the draws (box: quartiles, whiskers: 5-95 %)")
 
 
 def _monte_carlo_ratios(ax: Any, result: "SweepsResult") -> None:
@@ -159,11 +165,8 @@ def _monte_carlo_ratios(ax: Any, result: "SweepsResult") -> None:
                         color=STYLE.get(n, {}).get("color"))
         ax.axvline(1.0, color="0.35", ls="--", label="passive")
         ax.set_xscale("log")
-    ax.set_xlabel("J / J_passive on the same draw [-] (log scale)")
-    ax.set_ylabel("number of draws [-]")
-    ax.set_title("Paired ratio to the passive vehicle", fontsize=9)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    _label(ax, "J / J_passive on the same draw [-] (log scale)", "number of draws [-]",
+           "Paired ratio to the passive vehicle")
 
 
 def plot_monte_carlo(result: "SweepsResult") -> "Figure":
