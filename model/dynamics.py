@@ -1,8 +1,17 @@
 """Equations of motion of the 8-DOF vehicle, symbolically in CasADi.
 
-One set of equations (SPEC sections 1 and 2) gives both plants: the active
-plant adds five hydraulic actuators (eqs 4-7) to the springs and dampers of
-the passive plant. All parameters enter as a symbolic vector ordered as
+One set of equations (docs/model.md) gives both plants: the active plant adds
+five hydraulic actuators (eqs 4-7) to the springs and dampers of the passive
+plant. Each equation has one home, and :func:`build_plant` wires them:
+
+=====================================  ===========================================
+kinematics, body points (eqs 8-9)      :mod:`model.kinematics`
+springs and dampers (eqs 2-3), tyres   :mod:`model.forces`
+actuator (eqs 4-7), force tracking     :mod:`model.actuator`
+equations of motion (eqs 1, 10)        :func:`equations_of_motion` (this module)
+=====================================  ===========================================
+
+All parameters enter as a symbolic vector ordered as
 :func:`model.parameters.flat_names`, so a compiled plant serves every
 parameter set without recompilation.
 
@@ -14,9 +23,9 @@ State of the active plant (21, or 26 with the servo-valve lag)::
     x_v = valve openings 1..5 [m] (only with the servo-valve lag)
 
 Inputs (5): desired actuator forces F_d,i [N] (``actuator="force"``, the
-force-tracking reading of SPEC section 5) or valve commands x_v,i [m]
-(``actuator="valve"``). A positive F_i pushes the body up and the unsprung
-mass (wheel or seat) down.
+force-tracking law of docs/model.md, actuator readings) or valve commands
+x_v,i [m] (``actuator="valve"``). A positive F_i pushes the body up and the
+unsprung mass (wheel or seat) down.
 
 Disturbances (10): road heights u_r1..u_r4 [m], their rates [m/s],
 roll torque T_x [N m], pitch torque T_y [N m].
@@ -29,33 +38,38 @@ from typing import Literal
 
 import casadi as ca
 
-from .parameters import flat_names
+from . import actuator as hydraulic
+from .actuator import ACTUATORS, PRESSURE_SCALE, SQRT_FLOOR
+from .forces import damper_force, spring_force, spring_energy, tyre_energy, tyre_force
+from .kinematics import N_BODY_DOF, attachment_jacobian, body_generalised_force, body_points
+from .parameters import N_SUSPENSIONS, N_WHEELS, flat_names
 
 __all__ = [
     "Plant",
     "build_plant",
+    "equations_of_motion",
     "POSITION_NAMES",
     "DISTURBANCE_NAMES",
+    "N_POSITIONS",
+    "N_ACTUATORS",
+    "N_DISTURBANCES",
     "PRESSURE_SCALE",
     "SQRT_FLOOR",
     "ACTUATORS",
     "output_units",
 ]
 
-POSITION_NAMES = ("z_c", "roll", "pitch", "z_us1", "z_us2", "z_us3", "z_us4", "z_us5")
-DISTURBANCE_NAMES = ("u_r1", "u_r2", "u_r3", "u_r4",
-                     "du_r1", "du_r2", "du_r3", "du_r4", "T_x", "T_y")
-PRESSURE_SCALE = 1e6
-"""Load pressures are states in MPa: ``P_L [Pa] = PRESSURE_SCALE * p_L``."""
-SQRT_FLOOR = 1e-3
-"""Floor of the valve's square-root argument ``P_s - sgn(x_v) P_L`` [Pa].
-
-It keeps the derivative of the square root finite. It must be small enough
-that the floored flow ``gamma x_v,max sqrt(SQRT_FLOOR)`` (1.5e5 Pa/s with the
-defaults) stays below the leakage ``beta P_s`` (1.0e7 Pa/s), or the floor
-itself would pump the load pressure beyond supply; the bound is about 5 Pa
-and the floor sits 5000 times below it."""
-ACTUATORS = ("force", "valve")
+POSITION_NAMES = ("z_c", "roll", "pitch") + tuple(f"z_us{i}" for i in range(1, N_SUSPENSIONS + 1))
+"""Generalised coordinates: body heave, roll, pitch, wheels 1..4 and the seat."""
+N_POSITIONS = len(POSITION_NAMES)
+"""Number of generalised coordinates (8): the passive plant has ``2 N_POSITIONS`` states."""
+N_ACTUATORS = N_SUSPENSIONS
+"""Number of hydraulic actuators, one per suspension (5): the active plant's inputs."""
+DISTURBANCE_NAMES = (tuple(f"u_r{i}" for i in range(1, N_WHEELS + 1))
+                     + tuple(f"du_r{i}" for i in range(1, N_WHEELS + 1)) + ("T_x", "T_y"))
+"""Road heights and rates under wheels 1..4, then roll and pitch torques."""
+N_DISTURBANCES = len(DISTURBANCE_NAMES)
+"""Number of disturbance inputs (10)."""
 
 Actuator = Literal["force", "valve"]
 
@@ -148,10 +162,85 @@ class _P:
         return ca.vertcat(*[getattr(self, f"{base}{i}") for i in range(1, n + 1)])
 
 
-def _signed_sqrt_flow(x_v: ca.SX, P_L: ca.SX, P_s: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """``sqrt(P_s - sgn(x_v) P_L)`` floored at :data:`SQRT_FLOOR`, and the clamp flag."""
-    arg = P_s - ca.sign(x_v) * P_L
-    return ca.sqrt(ca.fmax(arg, SQRT_FLOOR)), arg < SQRT_FLOOR
+class _ActiveSuspension:
+    """The actuator part of the active plant: states, inputs, force and outputs."""
+
+    def __init__(self, P: _P, actuator: str, valve_lag: bool, compensation: bool,
+                 v_d: ca.SX) -> None:
+        n = N_ACTUATORS
+        p_L = ca.SX.sym("p_L", n)
+        self.states = [p_L]
+        self.state_names = [f"p_L{i}" for i in range(1, n + 1)]
+        P_L = PRESSURE_SCALE * p_L
+        self.u = ca.SX.sym("u", n)
+        F_h = hydraulic.hydraulic_force(P.A_p, P_L)
+        if actuator == "force":
+            x_cmd = hydraulic.force_tracking_opening(
+                self.u, F_h, P_L, v_d, A_p=P.A_p, tau_F=P.tau_F, sigma=P.sigma,
+                gamma=P.gamma, P_s=P.P_s, compensation=compensation)
+            self.input_names = [f"F_d{i}" for i in range(1, n + 1)]
+        else:
+            x_cmd = self.u
+            self.input_names = [f"x_v{i}" for i in range(1, n + 1)]
+        x_cmd_sat, saturated = hydraulic.saturate_opening(x_cmd, P.x_v_max)
+        if valve_lag:
+            x_v = ca.SX.sym("x_v", n)
+            self.states.append(x_v)
+            self.state_names += [f"x_v{i}" for i in range(1, n + 1)]
+            xdot_v = hydraulic.valve_lag_rate(x_cmd_sat, x_v, P.tau_v)
+        else:
+            x_v = x_cmd_sat
+        root, clamped = hydraulic.signed_sqrt_flow(x_v, P_L, P.P_s)
+        gamma = P.gamma * P.actuator_factor
+        dP_L = hydraulic.load_pressure_rate(P.beta, P.sigma, P.A_p, gamma, P_L, v_d, x_v, root)
+        F_f = hydraulic.friction_force(P.mu, v_d)
+        self.force = F_h - F_f  # F_i = F_h,i - F_f,i [N] (eq. 4), pushing the body up
+        self.xdot = [dP_L / PRESSURE_SCALE]
+        if valve_lag:
+            self.xdot.append(xdot_v)
+        self.outputs = (_named("F", self.force) + _named("F_h", F_h) + _named("F_f", F_f)
+                        + _named("P_L", P_L) + _named("x_v", x_v)
+                        + _named("valve_saturated", saturated)
+                        + _named("sqrt_clamped", clamped)
+                        + _named("overpressure", ca.fabs(P_L) > P.P_s))
+        self.measurements = _named("F_h", F_h)
+
+
+def equations_of_motion(J: ca.SX, F_susp: ca.SX, F_tyre: ca.SX, T_x: ca.SX, T_y: ca.SX,
+                        M_body: ca.SX, M_us: ca.SX) -> ca.SX:
+    """Accelerations of the 8 generalised coordinates (eqs 1 and 10).
+
+    .. math::
+
+        \mathrm{diag}(M_s, J_x, J_y)\, \ddot q_{body} = J^T (-F_{susp}) + (0, T_x, T_y),
+        \qquad M_{us,i} \ddot z_{us,i} = F_{susp,i} - F_{tyre,i}
+
+    with no tyre under the seat (docs/model.md, equations of motion).
+
+    Parameters
+    ----------
+    J : casadi.SX, shape (5, 3)
+        Attachment Jacobian (:func:`model.kinematics.attachment_jacobian`).
+    F_susp : casadi.SX, shape (5, 1)
+        ``F_ks + F_cs - F`` [N]: pulls body point ``i`` down and the unsprung
+        mass (wheel or seat) up.
+    F_tyre : casadi.SX, shape (4, 1)
+        Tyre forces pushing wheels 1..4 down [N] (:func:`model.forces.tyre_force`).
+    T_x, T_y : casadi.SX
+        Roll and pitch torques on the body [N m].
+    M_body : casadi.SX, shape (3, 1)
+        ``(M_s, J_x, J_y)`` [kg, kg m^2, kg m^2].
+    M_us : casadi.SX, shape (5, 1)
+        Unsprung masses 1..4 and the seat mass [kg].
+
+    Returns
+    -------
+    casadi.SX, shape (8, 1)
+        ``(z_c'', alpha'', eta'', z_us1'' .. z_us5'')`` [m/s^2, rad/s^2 ...].
+    """
+    Q_body = body_generalised_force(J, F_susp, T_x, T_y)
+    Q_us = F_susp - ca.vertcat(F_tyre, 0)
+    return ca.vertcat(Q_body / M_body, Q_us / M_us)
 
 
 def build_plant(
@@ -168,9 +257,11 @@ def build_plant(
         ``False`` gives the passive vehicle: the same springs and dampers and
         no actuator at all (no force, no friction, no pressure state).
     actuator : {"force", "valve"}
-        Meaning of the five inputs of the active plant (SPEC section 5):
-        ``"force"``: desired actuator forces F_d,i [N], turned into valve
-        openings by the force-tracking law; ``"valve"``: valve openings [m].
+        Meaning of the five inputs of the active plant (docs/model.md,
+        actuator readings): ``"force"``: desired actuator forces F_d,i [N],
+        turned into valve openings by the force-tracking law
+        (:func:`model.actuator.force_tracking_opening`); ``"valve"``: valve
+        openings [m].
     valve_lag : bool
         Add first-order servo-valve states ``x_v' = (x_v,cmd - x_v) / tau_v``.
     compensation : bool
@@ -182,10 +273,11 @@ def build_plant(
 
     Notes
     -----
-    Body point ``i`` moves as ``z_s,i = z_c + a_i roll + p_i pitch`` and every
-    force acts through the same arms (generalised force ``J^T F``), so the
-    linearised mass, stiffness and damping matrices are symmetric. With
-    ``x_i = z_s,i - z_us,i`` and ``v_i = dx_i/dt``::
+    Body point ``i`` moves as ``z_s,i = z_c + a_i roll + p_i pitch`` (eqs 8-9,
+    :mod:`model.kinematics`) and every force acts through the same arms
+    (generalised force ``J^T F``), so the linearised mass, stiffness and
+    damping matrices are symmetric. With ``x_i = z_s,i - z_us,i`` and
+    ``v_i = dx_i/dt``::
 
         F_ks,i = k_s,i x_i (1 + zeta x_i^2)               (eq. 2)
         F_cs,i = c_s,i v_i (1 + zeta |v_i|)               (eq. 3)
@@ -193,41 +285,40 @@ def build_plant(
         dP_L,i/dt = -beta P_L,i - sigma A_p v_i
                     + gamma x_v,i sqrt(P_s - sgn(x_v,i) P_L,i)   (eq. 6)
 
-    The friction form is exactly eq. 7: ``sin(pi sat(v)/0.02)`` equals
-    ``sgn(v)`` for ``|v| >= 0.01`` m/s. The force-tracking law is
+    (:mod:`model.forces`, :mod:`model.actuator`). The friction form is
+    exactly eq. 7: ``sin(pi sat(v)/0.02)`` equals ``sgn(v)`` for
+    ``|v| >= 0.01`` m/s. The force-tracking law is
 
         q_i   = (F_d,i - A_p P_L,i) / (A_p tau_F) + sigma A_p v_i
         x_v,i = sat(q_i / (gamma sqrt(P_s - sgn(q_i) P_L,i)), x_v,max)
 
     i.e. the valve opening that makes ``dF_h/dt = (F_d - F_h)/tau_F`` (up to
-    the leakage ``beta``); at ``P_L = 0`` it is SPEC section 5's formula
-    term by term. It uses the nominal ``gamma``; the plant's ``gamma`` is
+    the leakage ``beta``); at ``P_L = 0`` it equals term by term the
+    proportional-plus-compensation law recorded in docs/model.md (actuator
+    readings). It uses the nominal ``gamma``; the plant's ``gamma`` is
     multiplied by ``actuator_factor``.
     """
     if actuator not in ACTUATORS:
         raise ValueError(f"unknown actuator {actuator!r}; valid: {', '.join(ACTUATORS)}")
     P = _P()
-    n_q = 8
-    q = ca.SX.sym("q", n_q)
-    dq = ca.SX.sym("dq", n_q)
-    d = ca.SX.sym("d", len(DISTURBANCE_NAMES))
-    u_r, du_r, T_x, T_y = d[0:4], d[4:8], d[8], d[9]
+    nb, nw = N_BODY_DOF, N_WHEELS
+    q = ca.SX.sym("q", N_POSITIONS)
+    dq = ca.SX.sym("dq", N_POSITIONS)
+    d = ca.SX.sym("d", N_DISTURBANCES)
+    u_r, du_r = d[0:nw], d[nw:2 * nw]
+    T_x, T_y = d[2 * nw], d[2 * nw + 1]
 
-    # kinematics: rows of J map (z_c, roll, pitch) to the five body points
-    h = P.b / 2
-    a = ca.vertcat(-h, h, -h, h, -P.b_s)
-    pa = ca.vertcat(P.l1, P.l1, -P.l2, -P.l2, -P.l_s)
-    J = ca.horzcat(ca.SX.ones(5), a, pa)
-    z_s = ca.mtimes(J, q[0:3])
-    v_s = ca.mtimes(J, dq[0:3])
-    z_us, v_us = q[3:8], dq[3:8]
+    J = attachment_jacobian(P.b, P.b_s, P.l1, P.l2, P.l_s)
+    z_s = body_points(J, q[0:nb])
+    v_s = body_points(J, dq[0:nb])
+    z_us, v_us = q[nb:N_POSITIONS], dq[nb:N_POSITIONS]
     x_d = z_s - z_us
     v_d = v_s - v_us
 
-    k_s = P.vec("k_s", 5) * P.spring_factor
-    c_s = P.vec("c_s", 5) * P.damper_factor
-    F_ks = k_s * x_d + P.zeta * k_s * x_d**3
-    F_cs = c_s * v_d + P.zeta * c_s * v_d * ca.fabs(v_d)
+    k_s = P.vec("k_s", N_SUSPENSIONS) * P.spring_factor
+    c_s = P.vec("c_s", N_SUSPENSIONS) * P.damper_factor
+    F_ks = spring_force(k_s, P.zeta, x_d)
+    F_cs = damper_force(c_s, P.zeta, v_d)
 
     x_sym = [q, dq]
     state_names = list(POSITION_NAMES) + ["d" + n for n in POSITION_NAMES]
@@ -236,74 +327,39 @@ def build_plant(
     xdot_extra: list[ca.SX] = []
 
     if active:
-        p_L = ca.SX.sym("p_L", 5)
-        x_sym.append(p_L)
-        state_names += [f"p_L{i}" for i in range(1, 6)]
-        P_L = PRESSURE_SCALE * p_L
-        u = ca.SX.sym("u", 5)
-        F_h = P.A_p * P_L
-        if actuator == "force":
-            F_d = u
-            q_flow = (F_d - F_h) / (P.A_p * P.tau_F)
-            if compensation:
-                q_flow = q_flow + P.sigma * P.A_p * v_d
-            root_cmd, _ = _signed_sqrt_flow(q_flow, P_L, P.P_s)
-            x_cmd = q_flow / (P.gamma * root_cmd)
-            input_names = [f"F_d{i}" for i in range(1, 6)]
-        else:
-            x_cmd = u
-            input_names = [f"x_v{i}" for i in range(1, 6)]
-        x_cmd_sat = ca.fmin(ca.fmax(x_cmd, -P.x_v_max), P.x_v_max)
-        saturated = ca.fabs(x_cmd) > P.x_v_max
-        if valve_lag:
-            x_v = ca.SX.sym("x_v", 5)
-            x_sym.append(x_v)
-            state_names += [f"x_v{i}" for i in range(1, 6)]
-            xdot_v = (x_cmd_sat - x_v) / P.tau_v
-        else:
-            x_v = x_cmd_sat
-        root, clamped = _signed_sqrt_flow(x_v, P_L, P.P_s)
-        gamma = P.gamma * P.actuator_factor
-        dP_L = -P.beta * P_L - P.sigma * P.A_p * v_d + gamma * x_v * root
-        F_f = P.mu * ca.sin(ca.pi * ca.fmin(ca.fmax(v_d, -0.01), 0.01) / 0.02)
-        F_act = F_h - F_f
-        xdot_extra.append(dP_L / PRESSURE_SCALE)
-        if valve_lag:
-            xdot_extra.append(xdot_v)
-        extra_outputs += _named("F", F_act) + _named("F_h", F_h) + _named("F_f", F_f)
-        extra_outputs += _named("P_L", P_L) + _named("x_v", x_v)
-        extra_outputs += _named("valve_saturated", saturated)
-        extra_outputs += _named("sqrt_clamped", clamped)
-        extra_outputs += _named("overpressure", ca.fabs(P_L) > P.P_s)
-        extra_meas += _named("F_h", F_h)
+        act = _ActiveSuspension(P, actuator, valve_lag, compensation, v_d)
+        x_sym += act.states
+        state_names += act.state_names
+        u, input_names, F_act = act.u, act.input_names, act.force
+        xdot_extra += act.xdot
+        extra_outputs += act.outputs
+        extra_meas += act.measurements
     else:
         u = ca.SX.sym("u", 0)
         input_names = []
-        F_act = ca.SX.zeros(5)
+        F_act = ca.SX.zeros(N_SUSPENSIONS)
 
     F_susp = F_ks + F_cs - F_act  # force pulling body point down / unsprung mass up
-    # body: generalised forces J^T (-F_susp) + torques
-    Q_body = ca.mtimes(J.T, -F_susp) + ca.vertcat(0, T_x, T_y)
     M_body = ca.vertcat(P.M_s, P.J_x, P.J_y)
-    k_t, c_t = P.vec("k_t", 4), P.vec("c_t", 4)
-    F_tyre = k_t * (z_us[0:4] - u_r) + c_t * (v_us[0:4] - du_r)
-    Q_us = F_susp - ca.vertcat(F_tyre, 0)
-    M_us = P.vec("M_us", 5)
-    ddq = ca.vertcat(Q_body / M_body, Q_us / M_us)
+    k_t, c_t = P.vec("k_t", nw), P.vec("c_t", nw)
+    F_tyre = tyre_force(k_t, c_t, z_us[0:nw] - u_r, v_us[0:nw] - du_r)
+    M_us = P.vec("M_us", N_SUSPENSIONS)
+    ddq = equations_of_motion(J, F_susp, F_tyre, T_x, T_y, M_body, M_us)
 
     x = ca.vertcat(*x_sym)
     xdot = ca.vertcat(dq, ddq, *xdot_extra)
     p = P.sym
 
+    seat = N_POSITIONS - 1
     outputs = (
         _named("z_s", z_s) + [("z_c", q[0]), ("roll", q[1]), ("pitch", q[2])]
         + _named("z_us", z_us) + _named("v_s", v_s) + _named("v_us", v_us)
         + [("acc_body", ddq[0]), ("acc_roll", ddq[1]), ("acc_pitch", ddq[2])]
-        + _named("acc_us", ddq[3:8])
-        + [("acc_seat", ddq[7])]
+        + _named("acc_us", ddq[nb:N_POSITIONS])
+        + [("acc_seat", ddq[seat])]
         + _named("defl", x_d) + _named("defl_rate", v_d)
         + _named("F_ks", F_ks) + _named("F_cs", F_cs)
-        + _named("tyre_defl", z_us[0:4] - u_r) + _named("tyre_load", F_tyre)
+        + _named("tyre_defl", z_us[0:nw] - u_r) + _named("tyre_load", F_tyre)
         + extra_outputs
     )
     measurements = (
@@ -311,12 +367,11 @@ def build_plant(
         + [("z_c", q[0]), ("roll", q[1]), ("pitch", q[2])]
         + [("dz_c", dq[0]), ("droll", dq[1]), ("dpitch", dq[2])]
         + _named("defl", x_d) + _named("defl_rate", v_d)
-        + _named("tyre_defl", z_us[0:4] - u_r)
+        + _named("tyre_defl", z_us[0:nw] - u_r)
         + extra_meas
     )
     kinetic = 0.5 * ca.sum1(ca.vertcat(M_body, M_us) * dq**2)
-    potential = (ca.sum1(0.5 * k_s * x_d**2 + 0.25 * P.zeta * k_s * x_d**4)
-                 + ca.sum1(0.5 * k_t * (z_us[0:4] - u_r) ** 2))
+    potential = spring_energy(k_s, P.zeta, x_d) + tyre_energy(k_t, z_us[0:nw] - u_r)
 
     y = ca.vertcat(*[ca.SX(e) for _, e in outputs])
     m = ca.vertcat(*[ca.SX(e) for _, e in measurements])

@@ -1,8 +1,9 @@
 """Physical parameters of the 8-DOF vehicle and its hydraulic actuators.
 
-Defaults are the paper's appendix (SI units, typos read as SPEC section 3
-says) plus the hydraulic table of SPEC section 4, whose values come from the
-Alleyne-Hedrick / Lin-Kanellakopoulos actuator literature, not from the paper.
+Defaults are the paper's appendix (SI units, its typos read as the table
+"Parameters and sources" of ``docs/model.md`` says) plus the hydraulic data of
+that table, whose values come from the Alleyne-Hedrick / Lin-Kanellakopoulos
+actuator literature, not from the paper.
 
 Every parameter has a *flat name* (``k_s1``, ``M_us5``, ``A_p``,
 ``spring_factor``...) used by ``--set NAME=VALUE``, by TOML files and by the
@@ -11,7 +12,6 @@ run-time parameter vector of the compiled simulation.
 
 from __future__ import annotations
 
-import math
 import tomllib
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
@@ -19,32 +19,51 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from .validation import require_non_negative, require_positive
+
 __all__ = [
     "Vehicle",
     "Hydraulics",
     "Uncertainty",
     "Parameters",
     "GRAVITY",
+    "N_WHEELS",
+    "N_SUSPENSIONS",
+    "roll_arms",
+    "pitch_arms",
     "flat_names",
     "parse_assignments",
     "load_toml",
 ]
 
 GRAVITY = 9.81
-"""Standard gravity used for static loads [m/s^2] (SPEC section 8)."""
+"""Standard gravity used for static loads [m/s^2] (docs/model.md, derived facts)."""
 
 
-def _check(name: str, value: float, unit: str, *, allow_zero: bool = False) -> None:
-    """Raise ``ValueError`` unless ``value`` is finite and positive (or >= 0)."""
-    if not isinstance(value, (int, float, np.floating, np.integer)) or isinstance(value, bool):
-        raise ValueError(f"{name} must be a number, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {v} {unit}".rstrip())
-    if allow_zero and v < 0:
-        raise ValueError(f"{name} must be non-negative, got {v} {unit}".rstrip())
-    if not allow_zero and v <= 0:
-        raise ValueError(f"{name} must be positive, got {v} {unit}".rstrip())
+N_WHEELS = 4
+"""Number of wheels (corners 1..4: front-left, front-right, rear-left, rear-right)."""
+N_SUSPENSIONS = N_WHEELS + 1
+"""Number of suspensions: one per wheel and the passenger seat (point 5); each
+active suspension has one hydraulic actuator."""
+
+
+def roll_arms(b, b_s) -> tuple:
+    """Roll arms ``a_i`` of the five attachment points (docs/model.md, kinematics).
+
+    ``a = (-b/2, +b/2, -b/2, +b/2, -b_s)`` [m]: corners 1..4, then the seat.
+    Works on floats and on CasADi symbols alike (the one definition of the arms).
+    """
+    h = b / 2
+    return (-h, h, -h, h, -b_s)
+
+
+def pitch_arms(l1, l2, l_s) -> tuple:
+    """Pitch arms ``p_i`` of the five attachment points (docs/model.md, kinematics).
+
+    ``p = (+l1, +l1, -l2, -l2, -l_s)`` [m]: corners 1..4, then the seat.
+    Works on floats and on CasADi symbols alike.
+    """
+    return (l1, l1, -l2, -l2, -l_s)
 
 
 def _as_tuple(name: str, values: Any, n: int) -> tuple[float, ...]:
@@ -62,7 +81,7 @@ class Vehicle:
     """Mechanical parameters of the 8-DOF vehicle with passenger seat.
 
     Index convention for the tuples: 1 front-left, 2 front-right, 3 rear-left,
-    4 rear-right, 5 passenger seat (SPEC section 1). Values from the paper's
+    4 rear-right, 5 passenger seat (docs/model.md, coordinates). Values from the paper's
     appendix.
 
     Parameters
@@ -109,35 +128,35 @@ class Vehicle:
     zeta: float = 0.1
 
     def __post_init__(self) -> None:
-        for name, n in (("M_us", 5), ("k_s", 5), ("c_s", 5), ("k_t", 4), ("c_t", 4)):
+        for name, n in (("M_us", N_SUSPENSIONS), ("k_s", N_SUSPENSIONS),
+                        ("c_s", N_SUSPENSIONS), ("k_t", N_WHEELS), ("c_t", N_WHEELS)):
             object.__setattr__(self, name, _as_tuple(name, getattr(self, name), n))
-        _check("sprung mass M_s", self.M_s, "kg")
-        _check("roll inertia J_x", self.J_x, "kg m^2")
-        _check("pitch inertia J_y", self.J_y, "kg m^2")
+        require_positive("sprung mass M_s", self.M_s, "kg")
+        require_positive("roll inertia J_x", self.J_x, "kg m^2")
+        require_positive("pitch inertia J_y", self.J_y, "kg m^2")
         for i, m in enumerate(self.M_us, 1):
-            _check(f"unsprung mass M_us{i}", m, "kg")
+            require_positive(f"unsprung mass M_us{i}", m, "kg")
         for i, k in enumerate(self.k_s, 1):
-            _check(f"spring stiffness k_s{i}", k, "N/m")
+            require_positive(f"spring stiffness k_s{i}", k, "N/m")
         for i, c in enumerate(self.c_s, 1):
-            _check(f"damping c_s{i}", c, "N s/m", allow_zero=True)
+            require_non_negative(f"damping c_s{i}", c, "N s/m")
         for i, k in enumerate(self.k_t, 1):
-            _check(f"tyre stiffness k_t{i}", k, "N/m")
+            require_positive(f"tyre stiffness k_t{i}", k, "N/m")
         for i, c in enumerate(self.c_t, 1):
-            _check(f"tyre damping c_t{i}", c, "N s/m", allow_zero=True)
+            require_non_negative(f"tyre damping c_t{i}", c, "N s/m")
         for name in ("l1", "l2", "l_s", "b", "b_s"):
-            _check(f"length {name}", getattr(self, name), "m")
-        _check("nonlinearity zeta", self.zeta, "", allow_zero=True)
+            require_positive(f"length {name}", getattr(self, name), "m")
+        require_non_negative("nonlinearity zeta", self.zeta, "")
 
     @property
     def roll_arms(self) -> np.ndarray:
-        """Roll arms ``a_i`` of the five attachment points [m] (SPEC 1)."""
-        h = self.b / 2
-        return np.array([-h, h, -h, h, -self.b_s])
+        """Roll arms ``a_i`` of the five attachment points [m] (:func:`roll_arms`)."""
+        return np.array(roll_arms(self.b, self.b_s))
 
     @property
     def pitch_arms(self) -> np.ndarray:
-        """Pitch arms ``p_i`` of the five attachment points [m] (SPEC 1)."""
-        return np.array([self.l1, self.l1, -self.l2, -self.l2, -self.l_s])
+        """Pitch arms ``p_i`` of the five attachment points [m] (:func:`pitch_arms`)."""
+        return np.array(pitch_arms(self.l1, self.l2, self.l_s))
 
     @property
     def wheelbase(self) -> float:
@@ -147,14 +166,14 @@ class Vehicle:
     @property
     def static_tyre_loads(self) -> np.ndarray:
         """Static vertical load on each tyre 1..4 [N] (body split by lever rule)."""
-        front = (self.M_s * self.l2 / self.wheelbase / 2 + np.array(self.M_us[:2])) * GRAVITY
-        rear = (self.M_s * self.l1 / self.wheelbase / 2 + np.array(self.M_us[2:4])) * GRAVITY
+        front = (self.M_s * self.l2 / self.wheelbase / 2 + np.array(self.M_us[0:2])) * GRAVITY
+        rear = (self.M_s * self.l1 / self.wheelbase / 2 + np.array(self.M_us[2:N_WHEELS])) * GRAVITY
         return np.concatenate([front, rear])
 
 
 @dataclass(frozen=True)
 class Hydraulics:
-    """Hydraulic actuator, valve and friction data (SPEC section 4).
+    """Hydraulic actuator, valve and friction data (docs/model.md, parameters and sources).
 
     None of these values is in the paper. Sources: Alleyne and Hedrick (1995),
     Lin and Kanellakopoulos (1997) and the public implementations that share
@@ -181,7 +200,7 @@ class Hydraulics:
         (1/30 s in Lin & Kanellakopoulos; only used when the lag is enabled).
     tau_F : float
         Time constant of the force-tracking loop of the ``force`` actuator
-        reading (SPEC section 5) [s]. Assumed.
+        reading (docs/model.md, actuator readings) [s]. Assumed.
     """
 
     A_p: float = 3.35e-4
@@ -195,15 +214,15 @@ class Hydraulics:
     tau_F: float = 1e-3
 
     def __post_init__(self) -> None:
-        _check("piston area A_p", self.A_p, "m^2")
-        _check("hydraulic coefficient sigma", self.sigma, "N/m^5")
-        _check("leakage beta", self.beta, "1/s", allow_zero=True)
-        _check("valve gain gamma", self.gamma, "N/(m^2.5 kg^0.5)")
-        _check("supply pressure P_s", self.P_s, "Pa")
-        _check("friction mu", self.mu, "N", allow_zero=True)
-        _check("valve limit x_v_max", self.x_v_max, "m")
-        _check("valve time constant tau_v", self.tau_v, "s")
-        _check("force-loop time constant tau_F", self.tau_F, "s")
+        require_positive("piston area A_p", self.A_p, "m^2")
+        require_positive("hydraulic coefficient sigma", self.sigma, "N/m^5")
+        require_non_negative("leakage beta", self.beta, "1/s")
+        require_positive("valve gain gamma", self.gamma, "N/(m^2.5 kg^0.5)")
+        require_positive("supply pressure P_s", self.P_s, "Pa")
+        require_non_negative("friction mu", self.mu, "N")
+        require_positive("valve limit x_v_max", self.x_v_max, "m")
+        require_positive("valve time constant tau_v", self.tau_v, "s")
+        require_positive("force-loop time constant tau_F", self.tau_F, "s")
 
     @property
     def max_force(self) -> float:
@@ -233,7 +252,7 @@ class Uncertainty:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            _check(f.name, getattr(self, f.name), "")
+            require_positive(f.name, getattr(self, f.name), "")
 
 
 @dataclass(frozen=True)
