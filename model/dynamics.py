@@ -208,7 +208,7 @@ class _ActiveSuspension:
 
 def equations_of_motion(J: ca.SX, F_susp: ca.SX, F_tyre: ca.SX, T_x: ca.SX, T_y: ca.SX,
                         M_body: ca.SX, M_us: ca.SX) -> ca.SX:
-    """Accelerations of the 8 generalised coordinates (eqs 1 and 10).
+    r"""Accelerations of the 8 generalised coordinates (eqs 1 and 10).
 
     .. math::
 

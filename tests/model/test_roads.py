@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
-from model import roads
+from model import iso8608, roads
 from model.roads import (
     DEFAULT_WHEELBASE,
     ISO8608_GD_N0,
@@ -100,7 +100,7 @@ def test_profile_arrays_are_read_only_copies():
 
 
 # --------------------------------------------------------------------------
-# square wave (SPEC 6)
+# square wave (docs/roads.md, the training road)
 # --------------------------------------------------------------------------
 def test_square_wave_period_amplitude_start_and_rate():
     f = 0.3334
@@ -241,7 +241,7 @@ def test_bump_rear_delay_by_default():
 
 
 # --------------------------------------------------------------------------
-# ISO 8608 (SPEC 8)
+# ISO 8608 (docs/roads.md, ISO 8608 random road)
 # --------------------------------------------------------------------------
 SPEED = 20.0
 DX = 0.1                      # spatial sample [m]; Nyquist 5 cycle/m > 2.83
@@ -330,7 +330,7 @@ def test_iso8608_rear_delay_and_rate():
     num = _central_difference(lambda tt: iso8608_road(tt, "D", speed=speed, seed=2, n_waves=300), t)
     np.testing.assert_allclose(num, road.rate, atol=1e-6 * np.abs(road.rate).max())
     # and the blocked evaluation equals the plain cosine sum
-    plain = roads._cosine_sum(0.0, dt, 7, np.array([3.0, 50.0]), np.array([[1 + 2j], [0.5j]]))
+    plain = iso8608._cosine_sum(0.0, dt, 7, np.array([3.0, 50.0]), np.array([[1 + 2j], [0.5j]]))
     tt = np.arange(7) * dt
     direct = (np.cos(3 * tt) - 2 * np.sin(3 * tt) - 0.5 * np.sin(50 * tt))
     np.testing.assert_allclose(plain[:, 0], direct, atol=1e-13)
@@ -468,12 +468,24 @@ def test_bad_arguments_rejected_with_clear_message(call, match):
 
 def test_default_wheelbase_is_the_vehicle_one():
     from model.parameters import Vehicle
-    assert DEFAULT_WHEELBASE == pytest.approx(Vehicle().wheelbase, abs=1e-12)
+    assert DEFAULT_WHEELBASE == Vehicle().wheelbase == pytest.approx(2.814, abs=1e-12)
 
 
-def test_public_functions_document_every_parameter():
-    for name in roads.__all__:
-        obj = getattr(roads, name)
+def test_every_road_module_is_reachable_from_model_roads():
+    """The split modules' public names are all importable from model.roads."""
+    from model import road_files, road_profile
+    for module in (iso8608, road_files, road_profile):
+        for name in module.__all__:
+            if name != "check_time_grid":
+                assert name in roads.__all__ and getattr(roads, name) is getattr(module, name)
+
+
+@pytest.mark.parametrize("module", ["roads", "iso8608", "road_files", "road_profile"])
+def test_public_functions_document_every_parameter(module):
+    import importlib
+    mod = importlib.import_module(f"model.{module}")
+    for name in mod.__all__:
+        obj = getattr(mod, name)
         if not callable(obj) or isinstance(obj, type):
             continue
         doc = inspect.getdoc(obj) or ""
