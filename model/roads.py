@@ -63,6 +63,7 @@ __all__ = [
     "TRAINING_PERIODS",
     "training_road",
     "training_step",
+    "aligned_step",
 ]
 
 TRAINING_FREQUENCY = 0.3334
@@ -192,6 +193,21 @@ def training_step(frequency: float = TRAINING_FREQUENCY,
         Steps per period (default 3000: h = 0.9998 ms).
     """
     return 1.0 / frequency / steps_per_period
+
+
+def aligned_step(frequency: float, step: float) -> float:
+    """The time step [s] nearest to ``step`` with a whole number of steps per
+    half period of a square wave, so that every switch falls on a grid point.
+
+    Parameters
+    ----------
+    frequency : float
+        Square-wave frequency [Hz].
+    step : float
+        Wanted step [s] (e.g. :data:`model.integrator.DEFAULT_STEP`).
+    """
+    half = 0.5 / frequency
+    return half / max(1, round(half / step))
 
 
 def training_road(periods: float = TRAINING_PERIODS, frequency: float = TRAINING_FREQUENCY,

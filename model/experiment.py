@@ -1,0 +1,245 @@
+"""One simulation experiment: a road, the passive and/or active plant, the
+result files and a printed summary (what ``python -m model.simulate`` does).
+
+Each step is a function a notebook user can call: :func:`experiment_road`
+builds the road with the command line's defaults, :func:`run_plants`
+simulates, :func:`experiment_summary` gathers the JSON record,
+:func:`write_experiment` writes the files and :func:`summary_lines` formats
+the table that the command prints.
+"""
+
+from __future__ import annotations
+
+import inspect
+import io
+import json
+import time
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from .compiled import CompileOptions
+from .dynamics import Actuator, build_plant
+from .feedback import corner_feedback
+from .files import atomic_write_bytes, package_versions, write_csv, write_json, write_mat
+from .integrator import DEFAULT_STEP
+from .parameters import Parameters
+from .road_profile import DEFAULT_WHEELBASE
+from .roads import (TRAINING_PERIODS, RoadProfile, aligned_step, bump_road, make_road, sine_road,
+                    square_road, time_grid)
+from .simulation import SimulationResult, Simulator
+
+__all__ = ["PLANT_CHOICES", "CONTROLLER_CHOICES", "DEFAULT_GAINS", "DEFAULT_DURATION",
+           "SUMMARY_OUTPUTS", "default_frequency", "default_amplitude",
+           "experiment_road", "run_plants", "experiment_summary", "write_experiment",
+           "summary_lines"]
+
+PLANT_CHOICES = ("passive", "active", "both")
+"""Which vehicle to simulate; ``"both"`` runs the passive then the active plant."""
+CONTROLLER_CHOICES = ("none", "pd")
+"""Active plant: open loop with zero command, or :func:`model.feedback.corner_feedback`."""
+DEFAULT_GAINS = (2e4, 3e3)
+"""Gains ``(k_p [N/m], k_d [N s/m])`` of the ``pd`` controller."""
+DEFAULT_DURATION = 10.0
+"""Simulated time of every road but the square one [s]."""
+SUMMARY_OUTPUTS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5", "z_c", "pitch", "roll",
+                   "acc_body", "acc_seat")
+"""Outputs whose peak and RMS :func:`summary_lines` prints."""
+
+
+def _default(func: Any, name: str) -> Any:
+    return inspect.signature(func).parameters[name].default
+
+
+def default_frequency(road: str) -> float | None:
+    """Frequency [Hz] of a periodic road when none is given (square, sine), else None."""
+    return {"square": _default(square_road, "frequency"),
+            "sine": _default(sine_road, "frequency")}.get(road)
+
+
+def default_amplitude(road: str) -> float:
+    """Amplitude [m] the road generator uses when none is given."""
+    func = bump_road if road == "bump" else square_road
+    return _default(func, "amplitude")
+
+
+def experiment_road(road: str = "square", *, amplitude: float | None = None,
+                    frequency: float | None = None, duration: float | None = None,
+                    dt: float | None = None, speed: float | None = None,
+                    iso_class: str = "C", seed: int = 0,
+                    wheelbase: float = DEFAULT_WHEELBASE) -> RoadProfile:
+    """The road of an experiment, with the command line's defaults.
+
+    Parameters
+    ----------
+    road : str
+        A name of :data:`model.roads.ROAD_NAMES`.
+    amplitude : float, optional
+        Road amplitude [m] (default: the generator's).
+    frequency : float, optional
+        Square or sine frequency [Hz] (default: :func:`default_frequency`).
+    duration : float, optional
+        Simulated time [s] (default: :data:`model.roads.TRAINING_PERIODS`
+        periods of the square road, else :data:`DEFAULT_DURATION`).
+    dt : float, optional
+        Time step [s] (default: :data:`model.integrator.DEFAULT_STEP`, for the
+        square road aligned with its switches by :func:`model.roads.aligned_step`).
+    speed : float, optional
+        Forward speed [m/s] (random and bump roads; with square, sine and step
+        it delays the rear wheels by ``wheelbase / speed``).
+    iso_class : str
+        ISO 8608 class of the random road.
+    seed : int
+        Seed of the random road.
+    wheelbase : float
+        Wheelbase [m] for the rear-wheel delay.
+
+    Returns
+    -------
+    RoadProfile
+    """
+    name = road
+    kw: dict = {}
+    freq = frequency if frequency is not None else default_frequency(name)
+    if name in ("square", "sine"):
+        kw["frequency"] = freq
+    if amplitude is not None:
+        kw["amplitude"] = amplitude
+    if name in ("square", "sine", "step") and speed is not None:
+        kw.update(wheelbase=wheelbase, speed=speed)
+    if name == "bump":
+        kw["wheelbase"] = wheelbase
+        if speed is not None:
+            kw["speed"] = speed
+    if name == "random":
+        kw.update(iso_class=iso_class, seed=seed, wheelbase=wheelbase)
+        if speed is not None:
+            kw["speed"] = speed
+    if freq is not None and name in ("square", "sine") and not (np.isfinite(freq) and freq > 0):
+        raise ValueError(f"--frequency must be positive and finite, got {freq}")
+    if duration is None:
+        duration = TRAINING_PERIODS / freq if name == "square" else DEFAULT_DURATION
+    if dt is None:
+        dt = DEFAULT_STEP
+        if name == "square":
+            dt = aligned_step(freq, DEFAULT_STEP)
+    return make_road(name, time_grid(duration, dt), **kw)
+
+
+def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str], *,
+               actuator: Actuator = "force", valve_lag: bool = False,
+               compensation: bool = True, controller: str = "none",
+               gains: Sequence[float] = DEFAULT_GAINS, torque_x: float = 0.0,
+               torque_y: float = 0.0, compile: CompileOptions | None = None
+               ) -> tuple[dict[str, SimulationResult], dict[str, dict[str, float]]]:
+    """Simulate each plant over the road.
+
+    Parameters
+    ----------
+    road : RoadProfile
+    parameters : Parameters
+    plants : sequence of {"passive", "active"}
+    actuator, valve_lag, compensation
+        Options of the active plant (:func:`model.dynamics.build_plant`).
+    controller : {"none", "pd"}
+        Open loop with zero command, or the linear corner feedback.
+    gains : (float, float)
+        ``(k_p [N/m], k_d [N s/m])`` of the ``pd`` controller.
+    torque_x, torque_y : float
+        Roll and pitch torques [N m].
+    compile : CompileOptions, optional
+
+    Returns
+    -------
+    results : dict of str to SimulationResult
+    timings : dict of str to dict
+        ``{"build_s", "run_s"}`` per plant [s].
+    """
+    results: dict[str, SimulationResult] = {}
+    timings = {}
+    for label in plants:
+        active = label == "active"
+        law = None
+        if active and controller == "pd":
+            if actuator != "force":
+                raise ValueError("--controller pd commands forces: use --actuator force")
+            law = corner_feedback(build_plant(True, actuator, valve_lag, compensation),
+                                  gains=tuple(gains))
+        t0 = time.perf_counter()
+        sim = Simulator(active, actuator, valve_lag, compensation, law, compile)
+        t1 = time.perf_counter()
+        results[label] = sim.run(road, parameters, torque_x=torque_x, torque_y=torque_y)
+        timings[label] = {"build_s": t1 - t0, "run_s": time.perf_counter() - t1}
+    return results, timings
+
+
+def experiment_summary(command: str, road: RoadProfile, results: dict[str, SimulationResult],
+                       timings: dict[str, dict[str, float]], parameters: Parameters,
+                       torque_x: float = 0.0, torque_y: float = 0.0) -> dict[str, Any]:
+    """The JSON record of an experiment: command, road, torques, per-plant settings,
+    metrics, flags and timings, parameters and package versions."""
+    return {
+        "command": command,
+        "road": {"name": road.name, "settings": road.settings, "dt": road.dt,
+                 "duration": road.duration},
+        "torques": {"T_x": torque_x, "T_y": torque_y},
+        "results": {label: {"settings": {k: v for k, v in r.settings.items() if k != "parameters"},
+                            "metrics": r.metrics(), "flags": r.flags(), "timing": timings[label]}
+                    for label, r in results.items()},
+        "parameters": parameters.to_flat(),
+        "versions": package_versions(),
+    }
+
+
+def _columns(results: dict[str, SimulationResult]) -> dict[str, np.ndarray]:
+    first = next(iter(results.values()))
+    cols = {"t": first.t}
+    for label, res in results.items():
+        prefix = f"{label}_" if len(results) > 1 else ""
+        for j, name in enumerate(res.output_names):
+            cols[prefix + name] = res.outputs[:, j]
+    return cols
+
+
+def write_experiment(out: str | Path, summary: dict[str, Any],
+                     results: dict[str, SimulationResult], plot_title: str | None = None) -> Path:
+    """Write ``result.json``, ``timeseries.csv``, ``timeseries.mat`` and, with a
+    ``plot_title``, ``responses.png`` into the folder ``out``; returns it."""
+    out = Path(out)
+    write_json(out / "result.json", summary)
+    cols = _columns(results)
+    write_csv(out / "timeseries.csv", cols)
+    write_mat(out / "timeseries.mat", {k.replace(".", "_"): v for k, v in cols.items()})
+    if plot_title is not None:
+        from .plots import plot_responses
+        fig = plot_responses(results, title=plot_title)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+        atomic_write_bytes(out / "responses.png", buf.getvalue())
+    return out
+
+
+def summary_lines(road: RoadProfile, results: dict[str, SimulationResult],
+                  timings: dict[str, dict[str, float]]) -> list[str]:
+    """The printed summary: the road, peak and RMS of :data:`SUMMARY_OUTPUTS`,
+    valve warnings and timings per plant."""
+    lines = [f"road {road.name} {json.dumps(road.settings)}, {road.duration:.3f} s at "
+             f"h = {road.dt * 1e3:.4f} ms"]
+    lines.append(f"{'output':10s}" + "".join(f" {lab + ' peak':>14s} {lab + ' rms':>14s}"
+                                             for lab in results))
+    for name in SUMMARY_OUTPUTS:
+        row = f"{name:10s}"
+        for r in results.values():
+            m = r.metrics([name])[name]
+            row += f" {m['peak']:14.5g} {m['rms']:14.5g}"
+        lines.append(row)
+    for label, r in results.items():
+        flags = r.flags()
+        if any(flags.values()):
+            lines.append(f"warning ({label}): fraction of time valve saturated "
+                         f"{flags['valve_saturated']:.3f}, sqrt floored "
+                         f"{flags['sqrt_clamped']:.3f}, |P_L| > P_s {flags['overpressure']:.3f}")
+        lines.append(f"{label}: built in {timings[label]['build_s']:.2f} s, ran in "
+                     f"{timings[label]['run_s']:.3f} s")
+    return lines
