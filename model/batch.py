@@ -25,7 +25,7 @@ from .dynamics import Plant
 from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
-from .simulation import DIVERGENCE_LIMITS, _disturbance_matrix
+from .simulation import disturbance_matrix, divergence_bounds
 
 __all__ = ["CostBatch", "BatchCostRunner"]
 
@@ -103,10 +103,7 @@ class BatchCostRunner:
         self.stepper = make_cost_stepper(plant, signals, controller, n_steps=chunk_steps,
                                          name=name)
         self.chunk = compile_function(self.stepper.chunk, compile)
-        bound = np.full(plant.nx, np.inf)
-        bound[[0, 3, 4, 5, 6, 7]] = DIVERGENCE_LIMITS["position"]
-        bound[[1, 2]] = DIVERGENCE_LIMITS["angle"]
-        self._bound = bound
+        self._bound = divergence_bounds(plant.nx)
 
     def run(self, roads: RoadProfile | Sequence[RoadProfile],
             parameters: Parameters | Sequence[Parameters] | None = None,
@@ -159,7 +156,7 @@ class BatchCostRunner:
         shared = len({id(r) for r in roads}) == 1 and len(set(tx)) == 1 and len(set(ty)) == 1
         blocks = []
         for r, a, b in (zip(roads[:1], tx[:1], ty[:1]) if shared else zip(roads, tx, ty)):
-            D = np.vstack([_disturbance_matrix(r, a, b), np.ones((1, N))])
+            D = np.vstack([disturbance_matrix(r, a, b), np.ones((1, N))])
             D = np.pad(D, ((0, 0), (0, pad)), mode="edge")
             D[-1, N:] = 0.0  # padded steps are integrated but weigh nothing
             blocks.append(D)

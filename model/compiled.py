@@ -29,7 +29,7 @@ DEFAULT_FLAGS = ("-O3", "-std=gnu89", "-fno-math-errno", "-fno-semantic-interpos
 """gcc flags, each measured in docs/performance.md and docs/fuzzy.md:
 
 - ``-std=gnu89`` makes CasADi's generated code use its own branch-free
-  fmin/fmax instead of libm's (SPEC section 9);
+  fmin/fmax instead of libm's (docs/performance.md);
 - ``-fno-semantic-interposition``: those helpers are global functions, which
   in a ``-fPIC`` library gcc would otherwise call through the PLT instead of
   inlining them as one ``minsd``/``maxsd``;

@@ -17,13 +17,15 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from .dynamics import Plant
+from .dynamics import N_ACTUATORS, Plant
 
 __all__ = ["Controller", "Stepper", "CostStepper", "rk4_step", "make_stepper", "make_cost_stepper",
            "plant_parameter_index", "DEFAULT_STEP", "CHUNK_STEPS"]
 
 DEFAULT_STEP = 1e-3
-"""Default integration step [s] (see docs/model.md)."""
+"""The one default integration step, 1 ms [s] (the integrator study in docs/model.md);
+square roads align it with their switches (:func:`model.roads.aligned_step`,
+:func:`model.roads.training_step`)."""
 CHUNK_STEPS = 1000
 """Steps per compiled chunk; a simulation calls the chunk repeatedly."""
 _CSE = {"cse": True}
@@ -234,7 +236,8 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
     if plant.active:
         y = plant.outputs(x, u, d, p)
         names = plant.output_names
-        pick = lambda base: ca.vertcat(*[y[names.index(f"{base}{i}")] for i in range(1, 6)])  # noqa: E731
+        pick = lambda base: ca.vertcat(*[y[names.index(f"{base}{i}")]  # noqa: E731
+                                         for i in range(1, N_ACTUATORS + 1)])
         P_s = p[plant_parameter_index("P_s")]
         acc.append(ca.fmax(a[2 * k], w * ca.mmax(ca.fabs(pick("P_L"))) / P_s))
         acc.append(a[2 * k + 1] + w * ca.mmax(pick("valve_saturated")))

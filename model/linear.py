@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .dynamics import Plant
+from .dynamics import N_POSITIONS, Plant
 from .parameters import Parameters
 
 __all__ = ["LinearModel", "linearize", "mechanical_matrices"]
@@ -95,8 +95,9 @@ def mechanical_matrices(plant: Plant, parameters: Parameters | None = None
     zeros_d = np.zeros(len(plant.disturbance_names))
     energy = plant.energy(xs, zeros_d, p)
     H = ca.Function("H", [xs], [ca.hessian(energy, xs)[0]])
-    M = np.array(H(np.zeros(plant.nx)))[8:16, 8:16]
+    q, dq = slice(0, N_POSITIONS), slice(N_POSITIONS, 2 * N_POSITIONS)
+    M = np.array(H(np.zeros(plant.nx)))[dq, dq]
     lin = linearize(plant, parameters)
-    acc_q = lin.A[8:16, 0:8]
-    acc_dq = lin.A[8:16, 8:16]
+    acc_q = lin.A[dq, q]
+    acc_dq = lin.A[dq, dq]
     return M, -M @ acc_dq, -M @ acc_q

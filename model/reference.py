@@ -19,7 +19,7 @@ from .dynamics import Plant
 from .integrator import Controller
 from .parameters import Parameters
 from .roads import RoadProfile
-from .simulation import _disturbance_matrix
+from .simulation import disturbance_matrix
 
 __all__ = ["reference_states"]
 
@@ -54,18 +54,18 @@ def reference_states(plant: Plant, road: RoadProfile, parameters: Parameters | N
     p = parameters.to_vector()
     N = road.t.size
     h = float(road.t[1] - road.t[0])
-    D = _disturbance_matrix(road, torque_x, torque_y)
-    nx, nu = plant.nx, plant.nu
+    D = disturbance_matrix(road, torque_x, torque_y)
+    nx, nu, nd = plant.nx, plant.nu, len(plant.disturbance_names)
     U = np.zeros((nu, N)) if inputs is None else np.asarray(inputs, float).T
 
     x = ca.MX.sym("x", nx)
-    w = ca.MX.sym("w", nu + 10)  # held input and disturbance
+    w = ca.MX.sym("w", nu + nd)  # held input and disturbance
     ode = plant.ode(x, w[:nu], w[nu:], p)
     integ = ca.integrator("ref", "cvodes", {"x": x, "p": w, "ode": ode}, 0.0, h,
                           {"abstol": atol, "reltol": rtol, "max_num_steps": 100000})
     xs = ca.MX.sym("xs", nx)
     us = ca.MX.sym("us", nu)
-    ds = ca.MX.sym("ds", 10)
+    ds = ca.MX.sym("ds", nd)
     u_total = us
     if controller is not None:
         th = np.asarray(controller.theta if theta is None else theta, float)

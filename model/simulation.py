@@ -15,15 +15,30 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from .compiled import CompileOptions, compile_function
-from .dynamics import Actuator, Plant, build_plant
+from .dynamics import N_DISTURBANCES, POSITION_NAMES, Actuator, Plant, build_plant
 from .integrator import CHUNK_STEPS, Controller, make_stepper
-from .parameters import Parameters
+from .parameters import N_WHEELS, Parameters
 from .roads import RoadProfile
 
-__all__ = ["SimulationError", "SimulationResult", "Simulator", "simulate", "DIVERGENCE_LIMITS"]
+__all__ = ["SimulationError", "SimulationResult", "Simulator", "simulate", "DIVERGENCE_LIMITS",
+           "divergence_bounds", "disturbance_matrix"]
 
 DIVERGENCE_LIMITS = {"position": 1.0, "angle": 1.0}
 """A displacement beyond 1 m or an angle beyond 1 rad counts as divergence."""
+_ANGLES = ("roll", "pitch")
+
+
+def divergence_bounds(n_states: int) -> np.ndarray:
+    """Largest ``|x_i|`` of each state before a run counts as diverged.
+
+    :data:`DIVERGENCE_LIMITS` on the positions (``"position"`` [m]) and
+    angles (``"angle"`` [rad]) of :data:`model.dynamics.POSITION_NAMES`;
+    rates, pressures and valve states are unbounded (``inf``).
+    """
+    bound = np.full(n_states, np.inf)
+    for i, name in enumerate(POSITION_NAMES):
+        bound[i] = DIVERGENCE_LIMITS["angle" if name in _ANGLES else "position"]
+    return bound
 
 
 class SimulationError(RuntimeError):
@@ -113,12 +128,23 @@ class SimulationResult:
         return out
 
 
-def _disturbance_matrix(road: RoadProfile, torque_x: Any, torque_y: Any) -> np.ndarray:
+def disturbance_matrix(road: RoadProfile, torque_x: Any, torque_y: Any) -> np.ndarray:
+    """The disturbance inputs, one column per road sample.
+
+    Rows as :data:`model.dynamics.DISTURBANCE_NAMES`: road heights [m] and
+    rates [m/s] under wheels 1..4, then the roll and pitch torques [N m]
+    (each a number or one value per sample).
+
+    Returns
+    -------
+    ndarray, shape (10, N)
+    """
     n = road.t.size
-    D = np.empty((10, n))
-    D[0:4] = road.height.T
-    D[4:8] = road.rate.T
-    for row, value, name in ((8, torque_x, "torque_x"), (9, torque_y, "torque_y")):
+    nw = N_WHEELS
+    D = np.empty((N_DISTURBANCES, n))
+    D[0:nw] = road.height.T
+    D[nw:2 * nw] = road.rate.T
+    for row, value, name in ((2 * nw, torque_x, "torque_x"), (2 * nw + 1, torque_y, "torque_y")):
         arr = np.broadcast_to(np.asarray(value, dtype=float), (n,)) if np.ndim(value) == 0 \
             else np.asarray(value, dtype=float)
         if arr.shape != (n,):
@@ -204,7 +230,7 @@ class Simulator:
         if N < 2:
             raise ValueError("the road needs at least two samples")
         h = float(t[1] - t[0])
-        D = _disturbance_matrix(road, torque_x, torque_y)
+        D = disturbance_matrix(road, torque_x, torque_y)
         U = np.zeros((plant.nu, N))
         if inputs is not None:
             inputs = np.asarray(inputs, dtype=float)
@@ -227,7 +253,7 @@ class Simulator:
         n_chunks = -(-N // n)
         n_pad = n_chunks * n
         # C-ordered (steps, signals) arrays are CasADi's column-major (signals, steps):
-        # bind row blocks as zero-copy buffers (no DM conversion, SPEC section 9)
+        # bind row blocks as zero-copy buffers (no DM conversion; docs/model.md, compilation)
         D = np.ascontiguousarray(np.pad(D, ((0, 0), (0, n_pad - N)), mode="edge").T)
         U = np.ascontiguousarray(np.pad(U, ((0, 0), (0, n_pad - N)), mode="edge").T)
         states = np.empty((n_pad + 1, plant.nx))
@@ -265,10 +291,7 @@ class Simulator:
         ``X`` has one row per step: the states after steps ``start, start+1...``.
         """
         names = self.plant.state_names
-        bound = np.full(len(names), np.inf)
-        bound[[0, 3, 4, 5, 6, 7]] = DIVERGENCE_LIMITS["position"]
-        bound[[1, 2]] = DIVERGENCE_LIMITS["angle"]
-        bad = ~np.isfinite(X) | (np.abs(X) > bound)
+        bad = ~np.isfinite(X) | (np.abs(X) > divergence_bounds(len(names)))
         if not bad.any():
             return
         col = int(np.flatnonzero(bad.any(axis=1))[0])
