@@ -1,4 +1,4 @@
-"""Physical facts of the equations of motion (SPEC sections 1 and 2)."""
+"""Physical facts of the equations of motion (docs/model.md: coordinates, forces, equations of motion)."""
 
 import casadi as ca
 import numpy as np
@@ -55,7 +55,7 @@ def test_stiffness_equals_hessian_of_potential_energy(plant):
 
 
 def test_hand_derived_passive_stiffness():
-    """K = J^T k_s J on the body block, k_s + k_t on the wheels, from SPEC section 1."""
+    """K = J^T k_s J on the body block, k_s + k_t on the wheels, from the kinematics of docs/model.md."""
     v = P.vehicle
     _, C, K = mechanical_matrices(build_plant(active=False), P)
     Jb = np.column_stack([np.ones(5), v.roll_arms, v.pitch_arms])
@@ -145,7 +145,7 @@ def test_valve_saturates_and_flags():
 
 
 def test_force_tracking_law_gives_first_order_force_loop():
-    """At rest with compensation, dF_h/dt = (F_d - F_h)/tau_F - beta F_h (SPEC section 5)."""
+    """At rest with compensation, dF_h/dt = (F_d - F_h)/tau_F - beta F_h (docs/model.md, actuator readings)."""
     plant = build_plant(active=True, actuator="force")
     h = P.hydraulics
     x = np.zeros(21)

@@ -22,7 +22,7 @@ def test_hydraulic_consequences_of_spec_section_4():
     h = Hydraulics()
     assert h.max_force == pytest.approx(3.46e3, rel=2e-3)
     # force slew rate per metre of valve opening at P_L = 0
-    assert h.A_p * h.gamma * math.sqrt(h.P_s) == pytest.approx(1.66e9, rel=5e-3)  # SPEC rounds to 3 digits
+    assert h.A_p * h.gamma * math.sqrt(h.P_s) == pytest.approx(1.66e9, rel=5e-3)  # docs/model.md rounds to 3 digits
     # stiffness of the locked actuator (Maxwell element)
     assert h.sigma * h.A_p**2 == pytest.approx(5.07e6, rel=2e-3)
 
