@@ -8,8 +8,11 @@ from typing import Callable
 import numpy as np
 
 
-def median_time(fn: Callable[[], object], repeats: int) -> float:
-    """Median wall time of ``fn()`` over ``repeats`` calls [s]."""
+def median_time(fn: Callable[[], object], repeats: int, warmup: bool = False) -> float:
+    """Median wall time of ``fn()`` over ``repeats`` calls [s], after one
+    untimed call when ``warmup`` is true."""
+    if warmup:
+        fn()
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()

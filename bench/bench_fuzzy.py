@@ -23,38 +23,24 @@ from __future__ import annotations
 
 import argparse
 import platform
-import statistics
-import sys
 import time
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
+from _timing import median_time
+from fuzzy.abcf import TABLE3
+from fuzzy.controller import count_operations, mamdani_function
+from fuzzy.reference import reference_output, skfuzzy_simulation
+from fuzzy.settings import FuzzySettings, all_settings
+from model.compiled import DEFAULT_FLAGS, CompileOptions, compile_function
+
 ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
 
-from model.compiled import DEFAULT_FLAGS, CompileOptions, compile_function  # noqa: E402
-from fuzzy.controller import count_operations, mamdani_function  # noqa: E402
-from fuzzy.reference import reference_output, skfuzzy_simulation  # noqa: E402
-from fuzzy.settings import FuzzySettings, all_settings  # noqa: E402
-
-CENTRES = np.array([0.0, -30.1142, -220.6008, -0.0382, 220.4156, 29.7895, 0.0])  # Table 3
+CENTRES = TABLE3[0]  # controller 1 of Table 3 [N]
 GAINS = np.array([25.0, 4.0])  # g_e [1/m], g_de [s/m]: |e| = 4 cm, |de| = 0.25 m/s saturate
-
-
-def median_time(run: Callable[[], object], repeats: int) -> float:
-    """Median wall time [s] of ``run()`` over ``repeats`` calls, after one warm-up."""
-    run()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def inputs(n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -93,7 +79,7 @@ def _buffered_time(mapped: ca.Function, n: int, repeats: int) -> float:
     for k, a in enumerate(arrays):
         buf.set_arg(k, memoryview(a))
     buf.set_res(0, memoryview(out))
-    return median_time(trigger, repeats) / n
+    return median_time(trigger, repeats, warmup=True) / n
 
 
 def numpy_time(settings: FuzzySettings, n: int, repeats: int) -> float:
@@ -104,7 +90,7 @@ def numpy_time(settings: FuzzySettings, n: int, repeats: int) -> float:
         for a, b in zip(e, de):
             reference_output(a, b, CENTRES, GAINS, settings)
 
-    return median_time(run, repeats) / n
+    return median_time(run, repeats, warmup=True) / n
 
 
 def skfuzzy_times(n_scalar: int, n_array: int, repeats: int) -> tuple[float, float] | None:
@@ -129,8 +115,8 @@ def skfuzzy_times(n_scalar: int, n_array: int, repeats: int) -> tuple[float, flo
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
-        t_scalar = median_time(scalar, repeats) / n_scalar
-        t_array = median_time(array, repeats) / n_array
+        t_scalar = median_time(scalar, repeats, warmup=True) / n_scalar
+        t_array = median_time(array, repeats, warmup=True) / n_array
     return t_scalar, t_array
 
 

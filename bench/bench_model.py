@@ -16,7 +16,6 @@ Run: python bench/bench_model.py [--repeats 5] [--scipy-repeats 1]
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -24,27 +23,26 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import solve_ivp
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _timing import median_time  # noqa: E402
+from _timing import median_time
 
-from model.compiled import CompileOptions  # noqa: E402
-from model.parameters import Parameters  # noqa: E402
-from model.roads import square_road, time_grid  # noqa: E402
-from model.simulation import Simulator  # noqa: E402
-
-PERIOD = 1 / 0.3334
-
+from fuzzy.rules import N_SETS
+from model.actuator import FRICTION_SMOOTHING_RATE, FRICTION_SMOOTHING_SPAN, PRESSURE_SCALE, SQRT_FLOOR
+from model.compiled import CompileOptions
+from model.dynamics import N_POSITIONS
+from model.parameters import Parameters
+from model.roads import square_road, time_grid, training_step
+from model.simulation import Simulator
 
 def numpy_fuzzy_forces(centres: np.ndarray, gains: tuple[float, float]):
     """Hand-written NumPy ABCF law (product/product/COG): (z, v) of the 5 points -> F_d [N]."""
     from fuzzy.rules import RULE_TABLE
     C = np.asarray(centres)[:, np.asarray(RULE_TABLE)]  # (5, 7, 7): C[i, a, b] = c_i[T[a, b]]
-    apex = np.arange(7) - 3.0
+    half = (N_SETS - 1) / 2
+    apex = np.arange(N_SETS) - half
 
     def memberships(x, g):
-        p = 3.0 * np.clip(g * x, -1.0, 1.0)
+        p = half * np.clip(g * x, -1.0, 1.0)
         return np.maximum(0.0, 1.0 - np.abs(p[:, None] - apex[None, :]))
 
     def law(z, v):
@@ -55,7 +53,7 @@ def numpy_fuzzy_forces(centres: np.ndarray, gains: tuple[float, float]):
 
 
 def numpy_rhs(params: Parameters, active: bool, road_fn, force_law=None):
-    """A hand-written NumPy right-hand side of SPEC section 2.
+    """A hand-written NumPy right-hand side of the equations of docs/model.md (eqs 1-10).
 
     ``force_law(z, v) -> F_d`` closes the loop continuously on the five
     controlled points; without it the force command is zero.
@@ -68,30 +66,32 @@ def numpy_rhs(params: Parameters, active: bool, road_fn, force_law=None):
     M_us = np.array(v.M_us)
 
     def rhs(t, x):
-        q, dq = x[:8], x[8:16]
+        n = N_POSITIONS
+        q, dq = x[:n], x[n:2 * n]
         u_r, du_r = road_fn(t)
         xd = J @ q[:3] - q[3:]
         vd = J @ dq[:3] - dq[3:]
         F = k_s * xd * (1 + v.zeta * xd**2) + c_s * vd * (1 + v.zeta * np.abs(vd))
         out = [dq]
         if active:
-            P_L = x[16:21] * 1e6
+            P_L = x[2 * n:2 * n + 5] * PRESSURE_SCALE
             F_h = hy.A_p * P_L
             F_d = 0.0
             if force_law is not None:
                 z_s, v_s = J @ q[:3], J @ dq[:3]
                 F_d = force_law(np.r_[z_s[:4], q[7]], np.r_[v_s[:4], dq[7]])
             qf = (F_d - F_h) / (hy.A_p * hy.tau_F) + hy.sigma * hy.A_p * vd
-            root = np.sqrt(np.maximum(hy.P_s - np.sign(qf) * P_L, 1e-3))
+            root = np.sqrt(np.maximum(hy.P_s - np.sign(qf) * P_L, SQRT_FLOOR))
             x_v = np.clip(qf / (hy.gamma * root), -hy.x_v_max, hy.x_v_max)
-            root_v = np.sqrt(np.maximum(hy.P_s - np.sign(x_v) * P_L, 1e-3))
+            root_v = np.sqrt(np.maximum(hy.P_s - np.sign(x_v) * P_L, SQRT_FLOOR))
             dP = -hy.beta * P_L - hy.sigma * hy.A_p * vd + hy.gamma * x_v * root_v
-            F = F - (F_h - hy.mu * np.sin(np.pi * np.clip(vd, -0.01, 0.01) / 0.02))
+            v_sat = np.clip(vd, -FRICTION_SMOOTHING_RATE, FRICTION_SMOOTHING_RATE)
+            F = F - (F_h - hy.mu * np.sin(np.pi * v_sat / FRICTION_SMOOTHING_SPAN))
         F_tyre = k_t * (q[3:7] - u_r) + c_t * (dq[3:7] - du_r)
         ddq = np.concatenate([J.T @ (-F) / M_b, (F - np.r_[F_tyre, 0.0]) / M_us])
         out.append(ddq)
         if active:
-            out.append(dP / 1e6)
+            out.append(dP / PRESSURE_SCALE)
         return np.concatenate(out)
     return rhs
 
@@ -101,7 +101,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--scipy-repeats", type=int, default=3)
     args = ap.parse_args()
-    h = PERIOD / 3000
+    h = training_step()
     road = square_road(time_grid(10.0, h))
     params = Parameters()
 

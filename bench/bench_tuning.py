@@ -17,22 +17,19 @@ Run: python bench/bench_tuning.py [--repeats 5] [--skip-tuning]
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _timing import median_time  # noqa: E402
+from _timing import median_time
 
-from model.compiled import CompileOptions  # noqa: E402
-from fuzzy.abcf import TABLE3  # noqa: E402
-from tuning.closed_loop import TrainingLoop  # noqa: E402
-from tuning.tune import TuningSettings, tune  # noqa: E402
+from model.compiled import CompileOptions
+from fuzzy.abcf import TABLE3
+from tuning.closed_loop import TrainingLoop
+from tuning.tune import TuningSettings, tune
 
 
 def main() -> None:

@@ -11,21 +11,18 @@ Run: python bench/stiffness_study.py
 
 from __future__ import annotations
 
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from model.dynamics import PRESSURE_SCALE, build_plant  # noqa: E402
-from model.linear import linearize  # noqa: E402
-from model.parameters import Parameters  # noqa: E402
-from model.reference import reference_states  # noqa: E402
-from model.roads import square_road, time_grid  # noqa: E402
-from model.simulation import Simulator  # noqa: E402
-from model.feedback import corner_feedback  # noqa: E402
+from model.dynamics import N_POSITIONS, PRESSURE_SCALE, build_plant
+from model.linear import linearize
+from model.parameters import Parameters
+from model.reference import reference_states
+from model.roads import TRAINING_FREQUENCY, square_road, time_grid
+from model.simulation import Simulator
+from model.feedback import corner_feedback
 
 RK4_LIMIT = 2.785  # |h lambda| on the negative real axis
 
@@ -59,8 +56,9 @@ def eigen_table() -> None:
 
 
 def accuracy_table() -> None:
-    print("\n== RK4 (compiled) vs CVODES rtol 1e-10, square road 0.3334 Hz, one period ==")
-    period = 1 / 0.3334
+    print(f"\n== RK4 (compiled) vs CVODES rtol 1e-10, square road {TRAINING_FREQUENCY} Hz, "
+          "one period ==")
+    period = 1 / TRAINING_FREQUENCY
     plant = build_plant(active=True)
     sims = {"passive": Simulator(active=False),
             "active open loop": Simulator(active=True),
@@ -74,10 +72,12 @@ def accuracy_table() -> None:
             res = sim.run(road)
             t_rk4 = time.perf_counter() - t0
             ref = reference_states(sim.plant, road, controller=sim.controller)
-            pos = np.abs(res.states[:, :8] - ref[:, :8]).max() / np.abs(ref[:, :8]).max()
+            q = slice(0, N_POSITIONS)
+            pos = np.abs(res.states[:, q] - ref[:, q]).max() / np.abs(ref[:, q]).max()
             extra = ""
             if sim.plant.active:
-                f_err = np.abs(res.states[:, 16:21] - ref[:, 16:21]).max() * PRESSURE_SCALE * A_p
+                p_L = [sim.plant.state_index(n) for n in sim.plant.state_names if n.startswith("p_L")]
+                f_err = np.abs(res.states[:, p_L] - ref[:, p_L]).max() * PRESSURE_SCALE * A_p
                 extra = f"  force err {f_err:9.3g} N"
             print(f"{label:26s} h = {h * 1e3:6.4f} ms  position err / peak {pos:9.3g}{extra}"
                   f"  ({t_rk4 * 1e3:.0f} ms wall)")
