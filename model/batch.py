@@ -26,8 +26,12 @@ from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
 from .simulation import disturbance_matrix, divergence_bounds
+from .validation import require_int
 
-__all__ = ["CostBatch", "BatchCostRunner"]
+__all__ = ["CostBatch", "BatchCostRunner", "DEFAULT_WORKERS"]
+
+DEFAULT_WORKERS = 2
+"""Default number of threads for batches of simulations (the machines have 2 cores)."""
 
 
 @dataclass(frozen=True)
@@ -93,10 +97,9 @@ class BatchCostRunner:
     """
 
     def __init__(self, plant: Plant, signals: ca.Function, controller: Controller | None = None,
-                 workers: int = 2, compile: CompileOptions | None = None,
+                 workers: int = DEFAULT_WORKERS, compile: CompileOptions | None = None,
                  chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost") -> None:
-        if not (isinstance(workers, int) and workers >= 1):
-            raise ValueError(f"workers must be a positive integer, got {workers!r}")
+        workers = require_int("workers", workers, 1)
         self.plant = plant
         self.controller = controller
         self.workers = workers

@@ -10,14 +10,12 @@ import argparse
 import sys
 from typing import Callable, Sequence, Union
 
+from .batch import DEFAULT_WORKERS
 from .parameters import Parameters, flat_names, load_toml, parse_assignments
 
 __all__ = ["add_parameter_arguments", "add_plant_arguments", "add_output_argument",
            "add_quiet_argument", "add_workers_argument", "parameters_from_args", "run_main",
            "DEFAULT_WORKERS"]
-
-DEFAULT_WORKERS = 2
-"""Default number of threads for batches of simulations (the machines have 2 cores)."""
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
