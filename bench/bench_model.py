@@ -27,7 +27,8 @@ from scipy.integrate import solve_ivp
 from _timing import median_time
 
 from fuzzy.rules import N_SETS
-from model.actuator import FRICTION_SMOOTHING_RATE, FRICTION_SMOOTHING_SPAN, PRESSURE_SCALE, SQRT_FLOOR
+from model.actuator import (FRICTION_SMOOTHING_RATE, FRICTION_SMOOTHING_SPAN, PRESSURE_SCALE,
+                            SQRT_FLOOR)
 from model.compiled import CompileOptions
 from model.dynamics import N_POSITIONS
 from model.parameters import Parameters

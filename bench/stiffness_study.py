@@ -76,7 +76,7 @@ def accuracy_table() -> None:
             pos = np.abs(res.states[:, q] - ref[:, q]).max() / np.abs(ref[:, q]).max()
             extra = ""
             if sim.plant.active:
-                p_L = [sim.plant.state_index(n) for n in sim.plant.state_names if n.startswith("p_L")]
+                p_L = [i for i, n in enumerate(sim.plant.state_names) if n.startswith("p_L")]
                 f_err = np.abs(res.states[:, p_L] - ref[:, p_L]).max() * PRESSURE_SCALE * A_p
                 extra = f"  force err {f_err:9.3g} N"
             print(f"{label:26s} h = {h * 1e3:6.4f} ms  position err / peak {pos:9.3g}{extra}"

@@ -25,7 +25,10 @@ def spring_force(k_s: ca.SX, zeta: ca.SX, x: ca.SX) -> ca.SX:
 
 
 def damper_force(c_s: ca.SX, zeta: ca.SX, v: ca.SX) -> ca.SX:
-    """Nonlinear damper force ``c_s v + zeta c_s v |v|`` [N] (eq. 3); ``c_s`` [N s/m], ``v`` [m/s]."""
+    """Nonlinear damper force ``c_s v + zeta c_s v |v|`` [N] (eq. 3).
+
+    ``c_s`` [N s/m], ``v`` [m/s].
+    """
     return c_s * v + zeta * c_s * v * ca.fabs(v)
 
 

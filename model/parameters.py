@@ -118,8 +118,8 @@ class Vehicle:
     M_us: tuple[float, ...] = (40.0, 40.0, 35.5, 35.5, 100.0)
     k_s: tuple[float, ...] = (19960.0, 19960.0, 17500.0, 17500.0, 100000.0)
     c_s: tuple[float, ...] = (1290.0, 1290.0, 1620.0, 1620.0, 500.0)
-    k_t: tuple[float, ...] = (175500.0,) * 4
-    c_t: tuple[float, ...] = (14.6,) * 4
+    k_t: tuple[float, ...] = (175500.0,) * N_WHEELS
+    c_t: tuple[float, ...] = (14.6,) * N_WHEELS
     l1: float = 1.011
     l2: float = 1.803
     l_s: float = 0.234

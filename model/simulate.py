@@ -27,7 +27,7 @@ from .roads import ROAD_NAMES, TRAINING_PERIODS, RoadProfile
 
 __all__ = ["main", "build_parser", "road_from_args"]
 
-_PERIODS = {2.0: "two", 3.0: "three", 4.0: "four"}
+_PERIODS = {2.0: "two", 3.0: "three", 4.0: "four"}  # the help spells the period count
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -46,9 +46,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--frequency", type=float, default=None,
                    help=f"square/sine frequency [Hz] (default: {default_frequency('square'):g} "
                         f"square, {default_frequency('sine'):g} sine)")
+    periods = _PERIODS.get(TRAINING_PERIODS, f"{TRAINING_PERIODS:g}")
     p.add_argument("--duration", type=float, default=None,
-                   help=f"simulated time [s] (default: {_PERIODS.get(TRAINING_PERIODS, TRAINING_PERIODS)}"
-                        f" periods of the square road, else {DEFAULT_DURATION:g})")
+                   help=f"simulated time [s] (default: {periods} periods of the square road, "
+                        f"else {DEFAULT_DURATION:g})")
     step = f"{DEFAULT_STEP * 1e3:g} ms"
     p.add_argument("--dt", type=float, default=None,
                    help=f"integration step [s] (default: {step}, aligned with the square wave's "

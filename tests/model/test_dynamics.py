@@ -1,4 +1,5 @@
-"""Physical facts of the equations of motion (docs/model.md: coordinates, forces, equations of motion)."""
+"""Physical facts of the equations of motion (docs/model.md: coordinates, forces,
+equations of motion)."""
 
 import casadi as ca
 import numpy as np

@@ -65,3 +65,22 @@ def test_unknown_road_and_option():
 def test_help_lists_parameter_names():
     res = run_cli("--help")
     assert res.returncode == 0 and "k_s1" in res.stdout and "--iso-class" in res.stdout
+
+
+def test_experiment_road_defaults_come_from_the_library():
+    """The command's road defaults are the generators' and the integrator's, not retyped."""
+    from model.experiment import default_amplitude, default_frequency, experiment_road
+    from model.integrator import DEFAULT_STEP
+    from model.roads import TRAINING_FREQUENCY, TRAINING_PERIODS, aligned_step
+    assert default_frequency("square") == TRAINING_FREQUENCY
+    assert default_frequency("sine") == 0.1 and default_frequency("bump") is None
+    assert default_amplitude("bump") == 0.05 and default_amplitude("square") == 0.01
+    road = experiment_road("square")
+    assert road.dt == pytest.approx(aligned_step(TRAINING_FREQUENCY, DEFAULT_STEP), rel=1e-12)
+    assert road.duration == pytest.approx(TRAINING_PERIODS / TRAINING_FREQUENCY, abs=road.dt)
+    # a whole number of steps per half period: every switch falls on a grid point
+    half = 0.5 / TRAINING_FREQUENCY
+    assert half / road.dt == pytest.approx(round(half / road.dt), abs=1e-9)
+    assert experiment_road("bump").dt == DEFAULT_STEP
+    with pytest.raises(ValueError, match="--frequency must be positive"):
+        experiment_road("sine", frequency=-1.0)
