@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from model.validation import require_choice, require_int
+
 from .rules import N_SETS, RULE_TABLE
 from .settings import (
     AND_OPS,
@@ -316,11 +318,7 @@ def _settings_from(
 
 
 def _check_formulation(formulation: str) -> None:
-    if formulation not in FORMULATIONS:
-        raise ValueError(
-            f"formulation must be one of {', '.join(map(repr, FORMULATIONS))}; "
-            f"got {formulation!r}"
-        )
+    require_choice("formulation", formulation, FORMULATIONS)
 
 
 def mamdani_expression(
@@ -475,8 +473,7 @@ def mamdani_bank(
         ``u`` [N] (n x 1).  Plain SX: no call nodes, so it inlines and code
         generates like hand-written expressions.
     """
-    if not isinstance(n, int) or n < 1:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
+    require_int("n", n, 1)
     s = settings if settings is not None else FuzzySettings()
     e = ca.SX.sym("e", n)
     de = ca.SX.sym("de", n)

@@ -1,6 +1,7 @@
 """Figures of the fuzzy controller: membership functions, control surface.
 
-Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas,
+Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas
+(:func:`model.figures.new_figure`),
 never through ``pyplot``, so nothing global changes and no window opens;
 nothing is written unless a ``path`` is given.
 """
@@ -11,21 +12,25 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
+
+from model.figures import new_figure
+from model.validation import require_choice
 
 from .controller import mamdani_function
 from .rules import N_SETS, SET_NAMES
 from .settings import FuzzySettings
 
-__all__ = ["output_display_half_width", "plot_memberships", "plot_control_surface"]
+__all__ = ["output_display_half_width", "plot_memberships", "plot_control_surface",
+           "SURFACE_KINDS"]
+
+SURFACE_KINDS = ("surface", "contour")
+"""Valid ``kind`` of :func:`plot_control_surface`: a 3-D surface or filled contours."""
 
 
 def _new_figure(size: tuple[float, float]) -> Figure:
-    fig = Figure(figsize=size, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
+    return new_figure(size, layout="constrained")
 
 
 def _finish(fig: Figure, path: str | os.PathLike[str] | None, dpi: int) -> Figure:
@@ -167,8 +172,7 @@ def plot_control_surface(
     matplotlib.figure.Figure
         The figure, evaluated with the CasADi controller.
     """
-    if kind not in ("surface", "contour"):
-        raise ValueError(f"kind must be 'surface' or 'contour', got {kind!r}")
+    require_choice("kind", kind, SURFACE_KINDS)
     s = settings if settings is not None else FuzzySettings()
     g = np.asarray(gains, dtype=float).reshape(-1)
     if g.shape != (2,) or np.any(g <= 0):

@@ -1,18 +1,23 @@
 """Settings of the Mamdani controllers: inference operators and constants.
 
 Kept apart from :mod:`fuzzy.controller` so that the NumPy reference can use
-the same validated settings without importing CasADi.
+the same validated settings without importing CasADi. Validation goes
+through :mod:`model.validation`, the project's one set of checks (plain
+Python, it imports nothing of the vehicle model).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+from model.validation import format_value, require_choice, require_real
+
 __all__ = [
     "AND_OPS",
     "IMPLICATIONS",
     "DEFUZZIFIERS",
     "DEFAULT_TIE_TOL",
+    "MAX_TIE_TOL",
     "TINY",
     "FuzzySettings",
     "all_settings",
@@ -28,6 +33,11 @@ DEFUZZIFIERS: tuple[str, ...] = ("cog", "mom")
 #: Default absolute tolerance under which two rule strengths count as tied
 #: in mean-of-maximum defuzzification (strengths lie in [0, 1]).
 DEFAULT_TIE_TOL: float = 1e-9
+
+#: Upper end (excluded) of the tie tolerance: the strength of a fired rule at
+#: the maximum is at least 1/4, so a tolerance of 1/4 or more would merge
+#: unrelated rules.
+MAX_TIE_TOL: float = 0.25
 
 #: Floor of a denominator that can only be zero when no rule fires; the
 #: numerator is then zero too, so the output is 0 without a NaN.
@@ -71,29 +81,18 @@ class FuzzySettings:
     tie_tol: float = DEFAULT_TIE_TOL
 
     def __post_init__(self) -> None:
-        _check_choice("and_op", self.and_op, AND_OPS)
-        _check_choice("implication", self.implication, IMPLICATIONS)
-        _check_choice("defuzz", self.defuzz, DEFUZZIFIERS)
-        tol = self.tie_tol
-        if not isinstance(tol, (int, float)) or not (0.0 <= float(tol) < 0.25):
-            # Strengths of fired rules are >= 1/4 at the maximum, so a
-            # tolerance of 1/4 or more would merge unrelated rules.
-            raise ValueError(
-                f"tie_tol must be a number in [0, 0.25), got {tol!r}"
-            )
+        require_choice("and_op", self.and_op, AND_OPS)
+        require_choice("implication", self.implication, IMPLICATIONS)
+        require_choice("defuzz", self.defuzz, DEFUZZIFIERS)
+        tol = require_real("tie_tol", self.tie_tol)
+        if not 0.0 <= tol < MAX_TIE_TOL:
+            raise ValueError(f"tie_tol must be a number in [0, {MAX_TIE_TOL:g}), "
+                             f"got {format_value(self.tie_tol)}")
 
     @property
     def label(self) -> str:
         """Short name such as ``"prod-prod-cog"`` for tables and file names."""
         return f"{self.and_op}-{self.implication}-{self.defuzz}"
-
-
-def _check_choice(field: str, value: object, valid: tuple[str, ...]) -> None:
-    if value not in valid:
-        raise ValueError(
-            f"{field} must be one of {', '.join(repr(v) for v in valid)}; "
-            f"got {value!r}"
-        )
 
 
 def all_settings(tie_tol: float = DEFAULT_TIE_TOL) -> tuple[FuzzySettings, ...]:

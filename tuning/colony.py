@@ -3,8 +3,8 @@
 One public function, :func:`minimize_abc`, in the style of
 ``scipy.optimize.differential_evolution``: bounds in, an :class:`ABCResult`
 out, randomness from one :class:`numpy.random.Generator` made from ``seed``.
-The algorithm is Karaboga's basic ABC as in his reference C code (SPEC
-section 6): FS food sources, FS employed bees, FS onlookers, at most one scout
+The algorithm is Karaboga's basic ABC as in his reference C code (the
+reading recorded in docs/abc.md): FS food sources, FS employed bees, FS onlookers, at most one scout
 per cycle.  ``docs/abc.md`` describes it with the equations and the order of
 the random draws.
 
@@ -29,6 +29,8 @@ from typing import Any, Callable, Mapping
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from model.validation import require_choice, require_int, require_real
+
 __all__ = [
     "ABCResult",
     "ABCState",
@@ -39,6 +41,9 @@ __all__ = [
     "UPDATE_MODES",
     "FITNESS_NAMES",
     "STATE_FORMAT",
+    "MIN_FOOD_SOURCES",
+    "MIN_COLONIES",
+    "INF_TEXT",
 ]
 
 #: Valid values of ``onlooker``: eq. (16) roulette, or the reference code's rule.
@@ -47,6 +52,10 @@ ONLOOKER_SCHEMES: tuple[str, ...] = ("roulette", "karaboga")
 UPDATE_MODES: tuple[str, ...] = ("sequential", "batch")
 #: Valid names for ``fitness`` (a callable is accepted too).
 FITNESS_NAMES: tuple[str, ...] = ("standard",)
+#: Smallest number of food sources: a move needs a neighbour k != i (eq. 15).
+MIN_FOOD_SOURCES: int = 2
+#: Smallest number of lock-step colonies.
+MIN_COLONIES: int = 1
 #: Tag written into :meth:`ABCState.to_dict`; :meth:`ABCState.from_dict` checks it.
 STATE_FORMAT = "abc-state/1"
 
@@ -101,42 +110,53 @@ def onlooker_probabilities(fitness: ArrayLike, scheme: str = "roulette") -> NDAr
         non-finite) the sources are treated as equally fit: ``1/FS`` each for
         ``"roulette"``, ``1`` each for ``"karaboga"``.
     """
+    require_choice("onlooker", scheme, ONLOOKER_SCHEMES)
     fit = np.asarray(fitness, dtype=float)
     n = fit.shape[-1]
     if scheme == "roulette":
         total = fit.sum(axis=-1, keepdims=True)
         ok = total > 0.0
         return np.where(ok, fit / np.where(ok, total, 1.0), 1.0 / n)
-    if scheme == "karaboga":
-        top = fit.max(axis=-1, keepdims=True)
-        ok = top > 0.0
-        return np.where(ok, 0.9 * fit / np.where(ok, top, 1.0) + 0.1, 1.0)
-    raise ValueError(f"onlooker must be one of {ONLOOKER_SCHEMES}, got {scheme!r}")
+    top = fit.max(axis=-1, keepdims=True)  # "karaboga"
+    ok = top > 0.0
+    return np.where(ok, 0.9 * fit / np.where(ok, top, 1.0) + 0.1, 1.0)
 
 
 # --------------------------------------------------------------------------
-# JSON helpers: +inf <-> None
+# JSON helpers: +inf <-> "inf"
 # --------------------------------------------------------------------------
+INF_TEXT = "inf"
+"""How +inf is written in JSON, the project's one encoding (as :func:`model.files.jsonable`)."""
+
+
 def _enc(a: NDArray[Any]) -> Any:
-    """Nested lists; +inf (the only non-finite value ever stored) becomes None."""
+    """Nested lists; +inf (the only non-finite value ever stored) becomes ``"inf"``."""
     if a.dtype.kind in "iu":
         return a.tolist()
     obj = a.astype(object)
-    obj[~np.isfinite(a)] = None
+    obj[~np.isfinite(a)] = INF_TEXT
     return obj.tolist()
 
 
 def _dec(x: Any, dtype: type = float) -> NDArray[Any]:
-    """Inverse of :func:`_enc`: None becomes +inf."""
+    """Inverse of :func:`_enc`: ``"inf"`` (and ``None``, as earlier states wrote it) become +inf."""
     if dtype is float:
-        return np.array(_none_to_inf(x), dtype=float)
+        return np.array(_to_inf(x), dtype=float)
     return np.array(x, dtype=dtype)
 
 
-def _none_to_inf(x: Any) -> Any:
+def _to_inf(x: Any) -> Any:
     if isinstance(x, list):
-        return [_none_to_inf(v) for v in x]
-    return math.inf if x is None else x
+        return [_to_inf(v) for v in x]
+    return math.inf if x is None or x == INF_TEXT else x
+
+
+def _enc_limit(limit: float) -> Any:
+    return INF_TEXT if math.isinf(limit) else limit
+
+
+def _dec_limit(limit: Any) -> float:
+    return math.inf if limit is None or limit == INF_TEXT else limit
 
 
 def _readonly(a: NDArray[Any]) -> NDArray[Any]:
@@ -207,10 +227,12 @@ class ABCState:
     config: Mapping[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-JSON form: nested lists, floats, ints, strings, None.
+        """Plain-JSON form: nested lists, floats, ints and strings.
 
-        Non-finite costs are stored as +inf and encoded as ``None``; the limit
-        ``inf`` (scouts disabled) is encoded as ``None`` too.  Floats pass
+        Non-finite costs are stored as +inf and encoded as the string
+        ``"inf"``, as everywhere in the project's JSON; the limit ``inf``
+        (scouts disabled) likewise.  :meth:`from_dict` also reads ``None``
+        for +inf, the encoding of earlier checkpoints.  Floats pass
         through ``json`` exactly (shortest round-trip repr), so
         ``ABCState.from_dict(json.loads(json.dumps(s.to_dict())))`` restores
         ``s`` bit for bit.  The generator's state keeps Python ints (128-bit for
@@ -219,7 +241,7 @@ class ABCState:
         cfg = dict(self.config)
         cfg["lower"] = _enc(np.asarray(cfg["lower"]))
         cfg["upper"] = _enc(np.asarray(cfg["upper"]))
-        cfg["limit"] = None if math.isinf(cfg["limit"]) else cfg["limit"]
+        cfg["limit"] = _enc_limit(cfg["limit"])
         return {
             "format": STATE_FORMAT,
             "population": _enc(self.population),
@@ -255,7 +277,7 @@ class ABCState:
         cfg = dict(data["config"])
         cfg["lower"] = _readonly(_dec(cfg["lower"]))
         cfg["upper"] = _readonly(_dec(cfg["upper"]))
-        cfg["limit"] = math.inf if cfg["limit"] is None else cfg["limit"]
+        cfg["limit"] = _dec_limit(cfg["limit"])
         K, FS, D = int(cfg["n_colonies"]), int(cfg["n_food"]), int(cfg["dim"])
         cycle = int(data["cycle"])
         arrays = {
@@ -391,12 +413,12 @@ def _where(idx: tuple[int, int], n_colonies: int) -> str:
     return f"dimension {j}" if n_colonies == 1 else f"colony {k}, dimension {j}"
 
 
-def _check_int(name: str, value: Any, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value}")
-    return int(value)
+def _check_limit(limit: Any) -> Any:
+    """A positive limit, ``math.inf`` allowed (no scouts); returned with its type."""
+    v = require_real("limit (or None for n_food * D)", limit)
+    if math.isnan(v) or v <= 0:
+        raise ValueError(f"limit must be positive (or None for n_food * D), got {v}")
+    return limit
 
 
 # --------------------------------------------------------------------------
@@ -788,13 +810,11 @@ def minimize_abc(
     >>> bool(res.fun < 1e-6)
     True
     """
-    K = _check_int("n_colonies", n_colonies, 1)
-    FS = _check_int("n_food", n_food, 2)
-    MCN = _check_int("max_cycles", max_cycles, 0)
-    if onlooker not in ONLOOKER_SCHEMES:
-        raise ValueError(f"onlooker must be one of {ONLOOKER_SCHEMES}, got {onlooker!r}")
-    if update not in UPDATE_MODES:
-        raise ValueError(f"update must be one of {UPDATE_MODES}, got {update!r}")
+    K = require_int("n_colonies", n_colonies, MIN_COLONIES)
+    FS = require_int("n_food", n_food, MIN_FOOD_SOURCES)
+    MCN = require_int("max_cycles", max_cycles, 0)
+    require_choice("onlooker", onlooker, ONLOOKER_SCHEMES)
+    require_choice("update", update, UPDATE_MODES)
     if not callable(fun):
         raise ValueError(f"fun must be callable, got {type(fun).__name__}")
     if callable(fitness):
@@ -808,10 +828,7 @@ def minimize_abc(
     if limit is None:
         lim: float = FS * D
     else:
-        if isinstance(limit, bool) or not isinstance(limit, (int, float, np.integer, np.floating)):
-            raise ValueError(f"limit must be a positive number (or None for n_food * D), got {limit!r}")
-        if math.isnan(limit) or limit <= 0:
-            raise ValueError(f"limit must be positive (or None for n_food * D), got {limit}")
+        limit = _check_limit(limit)
         lim = limit if math.isinf(limit) else (int(limit) if float(limit).is_integer() else float(limit))
 
     config = {

@@ -21,12 +21,13 @@ def test_frozen():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"and_op": "max"}, r"and_op must be one of 'min', 'prod'; got 'max'"),
+        ({"and_op": "max"}, r"and_op must be one of 'min', 'prod', got 'max'"),
         ({"implication": "lukasiewicz"}, r"implication must be one of 'min', 'prod'"),
-        ({"defuzz": "centroid"}, r"defuzz must be one of 'cog', 'mom'; got 'centroid'"),
+        ({"defuzz": "centroid"}, r"defuzz must be one of 'cog', 'mom', got 'centroid'"),
         ({"tie_tol": -1e-3}, r"tie_tol must be a number in \[0, 0.25\)"),
         ({"tie_tol": 0.3}, r"tie_tol"),
-        ({"tie_tol": "small"}, r"tie_tol"),
+        ({"tie_tol": "small"}, r"tie_tol must be a real number, got 'small'"),
+        ({"tie_tol": float("nan")}, r"tie_tol must be a number in \[0, 0.25\)"),
     ],
 )
 def test_invalid_values_raise_with_valid_choices(kwargs, message):

@@ -326,8 +326,20 @@ def test_all_nonfinite_does_not_crash(onlooker, update):
     assert res.fun == math.inf and not res.success
     assert res.n_nonfinite == res.nfev == 20 + 5 * 40 + res.n_scouts
     assert "No finite cost" in res.message
-    json.dumps(res.state.to_dict())  # inf encoded as None, strict JSON
-    assert "Infinity" not in json.dumps(res.state.to_dict())
+    text = json.dumps(res.state.to_dict(), allow_nan=False)  # strict JSON
+    assert "Infinity" not in text and "null" not in text
+    assert res.state.to_dict()["best_f"] == ["inf"]  # the project's one encoding of +inf
+    restored = ABCState.from_dict(json.loads(text))
+    np.testing.assert_array_equal(restored.costs, res.state.costs)
+
+
+def test_state_of_earlier_layout_with_none_for_inf_is_read():
+    """Checkpoints written before the "inf" encoding stored +inf as null."""
+    res = minimize_abc(lambda x: math.nan, [(-1.0, 1.0)] * 2, seed=0, max_cycles=1, limit=math.inf)
+    data = json.loads(json.dumps(res.state.to_dict()).replace('"inf"', "null"))
+    assert data["config"]["limit"] is None and data["best_f"] == [None]
+    old = ABCState.from_dict(data)
+    assert old.config["limit"] == math.inf and np.all(np.isinf(old.costs))
 
 
 def test_negative_costs_use_fitness_one_plus_abs():
@@ -449,8 +461,8 @@ def test_bad_bounds_rejected(bounds, message):
         (dict(max_cycles=-1), r"max_cycles must be an integer >= 0, got -1"),
         (dict(limit=0), r"limit must be positive"),
         (dict(limit=-3.0), r"limit must be positive"),
-        (dict(onlooker="wheel"), r"onlooker must be one of \('roulette', 'karaboga'\), got 'wheel'"),
-        (dict(update="async"), r"update must be one of \('sequential', 'batch'\), got 'async'"),
+        (dict(onlooker="wheel"), r"onlooker must be one of 'roulette', 'karaboga', got 'wheel'"),
+        (dict(update="async"), r"update must be one of 'sequential', 'batch', got 'async'"),
         (dict(fitness="raw"), r"fitness must be one of \('standard',\)"),
         (dict(n_colonies=0), r"n_colonies must be an integer >= 1"),
     ],
