@@ -25,13 +25,14 @@ import numpy as np
 from model.dynamics import ACTUATORS, Plant, build_plant
 from model.feedback import CONTROLLED_POINTS, N_CONTROLLED, controlled_signals
 from model.integrator import Controller
+from model.validation import require_choice, require_positive
 
 from .controller import mamdani_bank
 from .rules import N_SETS
 from .settings import FuzzySettings
 
-__all__ = ["ClosedLoopSettings", "abcf_controller", "pack_theta", "N_CONTROLLERS",
-           "N_CENTRES", "N_THETA", "CONTROLLED_POINTS", "TABLE3"]
+__all__ = ["ClosedLoopSettings", "abcf_controller", "pack_theta", "format_centres_table",
+           "N_CONTROLLERS", "N_CENTRES", "N_THETA", "CONTROLLED_POINTS", "TABLE3"]
 
 N_CONTROLLERS = N_CONTROLLED
 """Number of fuzzy controllers: one per controlled point (4 corners and the seat)."""
@@ -84,12 +85,9 @@ class ClosedLoopSettings:
     valve_lag: bool = False
 
     def __post_init__(self) -> None:
-        if self.actuator not in ACTUATORS:
-            raise ValueError(f"unknown actuator {self.actuator!r}; valid: {', '.join(ACTUATORS)}")
-        for name in ("gain_e", "gain_de", "valve_gain"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be positive and finite, got {v}")
+        require_choice("actuator", self.actuator, ACTUATORS)
+        for name, unit in (("gain_e", "1/m"), ("gain_de", "s/m"), ("valve_gain", "m/N")):
+            require_positive(name, getattr(self, name), unit)
 
     def plant(self) -> Plant:
         """The active plant these settings drive."""
@@ -107,6 +105,23 @@ def pack_theta(centres: np.ndarray, gains: np.ndarray) -> np.ndarray:
         raise ValueError(f"centres must have shape ({N_CONTROLLERS}, {N_CENTRES}), "
                          f"got {centres.shape}")
     return np.concatenate([centres.ravel(), np.asarray(gains, float).ravel(order="F")])
+
+
+def format_centres_table(centres: np.ndarray, reference: np.ndarray | None = None) -> str:
+    """Centres (5, 7) [N] as text in the layout of the paper's Table 3.
+
+    Rows c1..c7, one column per controller; with ``reference`` (5, 7) [N],
+    each row is followed by the reference's, labelled ``(paper)``.
+    """
+    lines = ["Center " + "".join(f"{'Controller ' + str(i + 1):>14s}"
+                                 for i in range(N_CONTROLLERS))]
+    for k in range(centres.shape[1]):
+        lines.append(f"c{k + 1:<6d}" + "".join(f"{centres[i, k]:14.4f}"
+                                               for i in range(N_CONTROLLERS)))
+        if reference is not None:
+            lines.append(f"{'(paper)':7s}" + "".join(f"{reference[i, k]:14.4f}"
+                                                     for i in range(N_CONTROLLERS)))
+    return "\n".join(lines)
 
 
 def abcf_controller(plant: Plant, settings: ClosedLoopSettings,

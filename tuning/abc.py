@@ -1,11 +1,13 @@
 """The main job: ``python -m tuning.abc`` tunes the ABCF controllers on the training road.
 
-Defaults reproduce the paper's training (Table 2, SPEC section 6): colony 40
+Defaults reproduce the paper's training (Table 2, docs/tuning.md): colony 40
 (20 food sources), 30 cycles, lock-step colonies, 1 220 closed-loop
 simulations of the 1 cm square road at 0.3334 Hz. Writes, under ``--out``:
-``abc_result.json``, ``centres.csv`` and ``abc_result.mat``,
-``abc_report.pdf`` and ``checkpoint.json`` (rewritten after every cycle;
-``--resume`` continues from it).
+``abc_result.json``, ``centres.csv`` and ``abc_result.mat``
+(:mod:`tuning.results`), ``abc_report.pdf`` (:mod:`tuning.report`) and
+``checkpoint.json`` (rewritten after every cycle; ``--resume`` continues from
+it). This module only parses the arguments; the job is
+:func:`tuning.job.run_job`.
 """
 
 from __future__ import annotations
@@ -16,23 +18,32 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-import numpy as np
+from fuzzy.abcf import ClosedLoopSettings
+from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings
+from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
+                       add_workers_argument, parameters_from_args, run_main)
+from model.dynamics import ACTUATORS
+from model.roads import TRAINING_FREQUENCY
+from model.validation import require_int, require_positive, require_range
 
-from fuzzy import FuzzySettings
-from model.cli import add_parameter_arguments, parameters_from_args, run_main
-from model.files import package_versions, write_csv, write_json, write_mat
-
-from fuzzy.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings
-from model.roads import training_road
-
-from .closed_loop import TrainingLoop
-from .tune import MODES, TuningSettings, evaluate_centres, tune
+from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
+from .job import run_job, summary_text
+from .results import CENTRES_CSV_NAME, RESULT_MAT_NAME, RESULT_NAME, write_result_files
+from .tune import MODES, OBJECTIVES, TuningSettings
 
 __all__ = ["main", "build_parser", "settings_from_args"]
 
+CHECKPOINT_NAME = "checkpoint.json"
+"""File name of the checkpoint in ``--out``."""
+
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m tuning.abc``."""
+    """The argument parser of ``python -m tuning.abc``.
+
+    Defaults and choices come from :class:`tuning.tune.TuningSettings`,
+    :class:`fuzzy.abcf.ClosedLoopSettings` and the modules' constants.
+    """
+    d, cl = TuningSettings(), ClosedLoopSettings()
     p = argparse.ArgumentParser(
         prog="python -m tuning.abc",
         description="Tune the output centres of the five fuzzy controllers (4 corners + seat) "
@@ -40,80 +51,82 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     g = p.add_argument_group("ABC (Table 2)")
     g.add_argument("--colony", type=int, default=None,
-                   help="colony size = employed + onlookers (default 40); sets --food-sources "
-                        "to colony/2")
-    g.add_argument("--food-sources", type=int, default=None, help="food sources FS (default 20)")
-    g.add_argument("--cycles", type=int, default=30, help="maximum cycle number MCN")
-    g.add_argument("--limit", type=float, default=None,
+                   help=f"colony size = employed + onlookers (default {2 * d.n_food}); sets "
+                        "--food-sources to colony/2")
+    g.add_argument("--food-sources", type=int, default=None,
+                   help=f"food sources FS (default {d.n_food})")
+    g.add_argument("--cycles", type=int, default=d.cycles, help="maximum cycle number MCN")
+    g.add_argument("--limit", type=float, default=d.limit,
                    help="abandonment limit (default onlookers x D, eq. 18)")
-    g.add_argument("--seed", type=int, default=0, help="random seed")
-    g.add_argument("--mode", choices=MODES, default="lockstep",
+    g.add_argument("--seed", type=int, default=d.seed, help="random seed")
+    g.add_argument("--mode", choices=MODES, default=d.mode,
                    help="how five controllers are tuned (see docs/abc.md)")
-    g.add_argument("--update", choices=("batch", "sequential"), default="batch",
+    g.add_argument("--update", choices=UPDATE_MODES, default=d.update,
                    help="phase candidates evaluated together on all workers, or one by one "
                         "(the original ABC)")
-    g.add_argument("--onlooker", choices=("roulette", "karaboga"), default="roulette",
+    g.add_argument("--onlooker", choices=ONLOOKER_SCHEMES, default=d.onlooker,
                    help="onlooker probabilities: eq. 16 or the reference code's 0.9 fit/max + 0.1")
-    g.add_argument("--bounds", type=float, nargs=2, metavar=("LO", "HI"), default=(-500, 500),
+    g.add_argument("--bounds", type=float, nargs=2, metavar=("LO", "HI"), default=d.bounds,
                    help="bounds of every output centre [N]")
     g.add_argument("--fix-c4", action="store_true", help="keep the ZE centre c4 at 0")
     g.add_argument("--symmetric", action="store_true",
                    help="left and right controllers share centres (1 = 2, 3 = 4): three colonies; "
                         "not in the paper, removes the left/right asymmetry that rolls the body")
-    g.add_argument("--objective", choices=("normalised", "raw"), default="normalised",
-                   help="ISE divided by the passive vehicle's (SPEC 6) or raw ISE (eq. 14)")
+    g.add_argument("--objective", choices=OBJECTIVES, default=d.objective,
+                   help="ISE divided by the passive vehicle's (docs/tuning.md) or raw ISE "
+                        "(eq. 14)")
     f = p.add_argument_group("fuzzy controllers and actuator")
-    f.add_argument("--defuzz", choices=("cog", "mom"), default="cog",
+    f.add_argument("--defuzz", choices=DEFUZZIFIERS, default=cl.fuzzy.defuzz,
                    help="centre of gravity (eq. 11) or mean of maximum (eq. 12)")
-    f.add_argument("--and", dest="and_op", choices=("min", "prod"), default="prod",
+    f.add_argument("--and", dest="and_op", choices=AND_OPS, default=cl.fuzzy.and_op,
                    help="premise AND operator")
-    f.add_argument("--implication", choices=("min", "prod"), default="prod",
+    f.add_argument("--implication", choices=IMPLICATIONS, default=cl.fuzzy.implication,
                    help="implication operator")
-    f.add_argument("--gain-e", type=float, default=50.0, help="error gain g_e [1/m]")
-    f.add_argument("--gain-de", type=float, default=5.0, help="error-rate gain g_de [s/m]")
-    f.add_argument("--actuator", choices=("force", "valve"), default="force",
+    f.add_argument("--gain-e", type=float, default=cl.gain_e, help="error gain g_e [1/m]")
+    f.add_argument("--gain-de", type=float, default=cl.gain_de,
+                   help="error-rate gain g_de [s/m]")
+    f.add_argument("--actuator", choices=ACTUATORS, default=cl.actuator,
                    help="controller output is a desired force (force-tracking law) or, times "
                         "--valve-gain, a valve opening")
-    f.add_argument("--valve-gain", type=float, default=1e-5,
+    f.add_argument("--valve-gain", type=float, default=cl.valve_gain,
                    help="valve opening per unit of output with --actuator valve [m/N]")
     r = p.add_argument_group("training run")
     r.add_argument("--horizon", type=float, default=None,
-                   help="training horizon [s] (default three periods of the square road, 9.0 s)")
-    r.add_argument("--workers", type=int, default=2, help="threads for batches of simulations")
+                   help=f"training horizon [s] (default {d.periods:g} periods of the square "
+                        f"road, {d.periods / TRAINING_FREQUENCY:.1f} s)")
+    add_workers_argument(r, help="threads for batches of simulations")
     add_parameter_arguments(p)
-    p.add_argument("--out", default="reports/abc", help="output folder")
+    add_output_argument(p, "reports/abc")
     p.add_argument("--resume", action="store_true",
-                   help="continue the run whose checkpoint.json is in --out")
+                   help=f"continue the run whose {CHECKPOINT_NAME} is in --out")
     p.add_argument("--no-pdf", action="store_true", help="skip the PDF report")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_quiet_argument(p)
     return p
 
 
 def settings_from_args(args: argparse.Namespace) -> TuningSettings:
-    """TuningSettings from parsed arguments (validated)."""
-    n_food = 20
+    """TuningSettings from parsed arguments (validated; errors name the option)."""
+    d = TuningSettings()
+    n_food = d.n_food
     if args.colony is not None:
-        if args.colony < 4 or args.colony % 2:
-            raise ValueError(f"--colony must be an even number >= 4, got {args.colony}")
+        require_int("--colony", args.colony, 2 * MIN_FOOD_SOURCES)
+        if args.colony % 2:
+            raise ValueError(f"--colony must be an even number >= {2 * MIN_FOOD_SOURCES}, "
+                             f"got {args.colony}")
         n_food = args.colony // 2
         if args.food_sources is not None and args.food_sources != n_food:
             raise ValueError(f"--colony {args.colony} means {n_food} food sources, "
                              f"but --food-sources {args.food_sources} was given")
     elif args.food_sources is not None:
-        n_food = args.food_sources
-    if n_food < 2:
-        raise ValueError(f"--food-sources must be at least 2, got {n_food}")
-    if args.cycles < 0:
-        raise ValueError(f"--cycles must be >= 0, got {args.cycles}")
-    if args.limit is not None and not args.limit > 0:
-        raise ValueError(f"--limit must be positive, got {args.limit}")
-    if args.workers < 1:
-        raise ValueError(f"--workers must be >= 1, got {args.workers}")
-    periods = 3.0
+        n_food = require_int("--food-sources", args.food_sources, MIN_FOOD_SOURCES)
+    require_int("--cycles", args.cycles, 0)
+    if args.limit is not None:
+        check_limit(args.limit, "--limit")
+    require_int("--workers", args.workers, 1)
+    require_range("--bounds", args.bounds, "N")
+    periods = d.periods
     if args.horizon is not None:
-        if not (np.isfinite(args.horizon) and args.horizon > 0):
-            raise ValueError(f"--horizon must be positive, got {args.horizon}")
-        periods = args.horizon * 0.3334
+        periods = require_positive("--horizon", args.horizon, "s") * TRAINING_FREQUENCY
     cl = ClosedLoopSettings(
         fuzzy=FuzzySettings(and_op=args.and_op, implication=args.implication, defuzz=args.defuzz),
         actuator=args.actuator, gain_e=args.gain_e, gain_de=args.gain_de,
@@ -145,94 +158,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     settings = settings_from_args(args)
     params = parameters_from_args(args)
     out = Path(args.out)
-    loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), params,
-                        workers=args.workers)
-    t_build = time.perf_counter() - t0
     bar, progress = _progress_bar(settings.cycles, args.quiet)
     try:
-        result = tune(settings, params, workers=args.workers, checkpoint=out / "checkpoint.json",
-                      resume=args.resume, progress=progress, loop=loop)
+        job = run_job(settings, params, workers=args.workers, checkpoint=out / CHECKPOINT_NAME,
+                      resume=args.resume, progress=progress, start=t0)
     finally:
         if bar is not None:
             bar.close()
-    t_tune = time.perf_counter() - t0
-
-    tuned = evaluate_centres(loop, result.centres)
-    paper = evaluate_centres(loop, TABLE3)
-    passive = loop.passive_response()
-    summary = {
-        "command": "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:]),
-        "centres": {f"controller_{i + 1}": {f"c{k + 1}": float(result.centres[i, k])
-                                            for k in range(7)} for i in range(5)},
-        "centres_table3_layout": result.centres.T.tolist(),
-        "history_best_cost": result.history.tolist(),
-        "objective": settings.objective,
-        "passive_ise": dict(zip(CONTROLLED_POINTS, result.passive_ise.tolist())),
-        "tuned_ise": dict(zip(CONTROLLED_POINTS, result.ise.tolist())),
-        "improvement_over_passive": tuned,
-        "paper_table3_in_this_loop": paper,
-        "stats": result.stats,
-        "message": result.message,
-        "settings": settings.to_dict(),
-        "parameters": params.to_flat(),
-        "seed": settings.seed,
-        "versions": package_versions(),
-        "wall_time_s": {"build": t_build, "tuning_total": t_tune},
-    }
-    cols = {"centre": np.arange(1, 8)}
-    cols.update({f"controller_{i + 1}": result.centres[i] for i in range(5)})
-    write_csv(out / "centres.csv", cols)
-    write_mat(out / "abc_result.mat", {"centres": result.centres.T,
-                                       "history": result.history,
-                                       "passive_ise": result.passive_ise, "tuned_ise": result.ise})
-
-    text = _summary_text(result, tuned, paper)
+    text = summary_text(job)
+    report = None
     if not args.no_pdf:
-        from .report import write_report
-        first = loop.simulate(result.best_per_cycle[min(1, len(result.best_per_cycle) - 1)])
-        last = loop.simulate(result.centres)
-        write_report(out / "abc_report.pdf", text, result.history,
-                     "ISE / passive ISE" if settings.objective == "normalised" else "ISE [m^2 s]",
-                     first, last, {"passive": passive, "ABCF (tuned)": last,
-                                   "ABCF (paper's Table 3)": loop.simulate(TABLE3)},
-                     centres=result.centres, settings=settings.closed_loop)
-    summary["wall_time_s"]["total"] = time.perf_counter() - t0
-    write_json(out / "abc_result.json", summary)
+        from .report import REPORT_NAME, write_report  # matplotlib only when needed
+        report = write_report(out / REPORT_NAME, job, text)
+    wall = {"build": job.build_time, "tuning_total": job.tuning_time,
+            "total": time.perf_counter() - t0}
+    command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
+    write_result_files(out, job, command, wall)
     print(text)
-    print(f"\nwall time {summary['wall_time_s']['total']:.1f} s (compile/build {t_build:.1f} s); "
-          f"wrote {out}/abc_result.json, centres.csv, abc_result.mat"
-          + ("" if args.no_pdf else ", abc_report.pdf"))
+    print(f"\nwall time {wall['total']:.1f} s (compile/build {job.build_time:.1f} s); "
+          f"wrote {out}/{RESULT_NAME}, {CENTRES_CSV_NAME}, {RESULT_MAT_NAME}"
+          + ("" if report is None else f", {report.name}"))
     return 0
-
-
-def _summary_text(result, tuned, paper) -> str:
-    from .report import format_centres_table
-    s = result.stats
-    lines = ["Optimal output centres [N] (Table 3 layout; '(paper)' = the paper's Table 3)",
-             format_centres_table(result.centres, TABLE3), "",
-             "Improvement over passive on the training road, five bests together:",
-             f"{'output':8s} {'ISE red.':>9s} {'peak red.':>10s} {'Table 3 ISE':>12s} "
-             f"{'Table 3 peak':>13s} {'rest offset':>12s}"]
-    for n in CONTROLLED_POINTS + ("z_c", "pitch", "roll"):
-        t, p = tuned["outputs"][n], paper["outputs"][n]
-        rest = tuned["rest_offset"].get(n)
-        lines.append(f"{n:8s} {100 * t['ise_reduction']:8.1f}% {100 * t['peak_reduction']:9.1f}% "
-                     f"{100 * p['ise_reduction']:11.1f}% {100 * p['peak_reduction']:12.1f}% "
-                     + (f"{rest * 1e3:9.3f} mm" if rest is not None else ""))
-    lines += ["", f"closed-loop simulations {s['closed_loop_simulations']}, ABC evaluations "
-              f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}, "
-              f"|P_L| > P_s {s['overpressure']}), scouts per colony {s['scouts']}",
-              f"final run: max |P_L|/P_s {s['final_pressure_ratio']:.3f}, steps with valve "
-              f"saturated {s['final_saturated_steps']}, with sqrt floored "
-              f"{s['final_clamped_steps']}", result.message]
-    if s["rejected"] == s["closed_loop_simulations"]:
-        lines.append("WARNING: every candidate was rejected (diverged or |P_L| > P_s): the "
-                     "centres above are not a tuning result.")
-    for label, ev in (("tuned", tuned), ("Table 3", paper)):
-        if ev["flags"]["overpressure"] > 0:
-            lines.append(f"WARNING: the {label} run has |P_L| > P_s during "
-                         f"{100 * ev['flags']['overpressure']:.1f} % of the time: not physical.")
-    return "\n".join(lines)
 
 
 if __name__ == "__main__":

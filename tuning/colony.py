@@ -44,12 +44,13 @@ __all__ = [
     "MIN_FOOD_SOURCES",
     "MIN_COLONIES",
     "INF_TEXT",
+    "check_limit",
 ]
 
 #: Valid values of ``onlooker``: eq. (16) roulette, or the reference code's rule.
 ONLOOKER_SCHEMES: tuple[str, ...] = ("roulette", "karaboga")
 #: Valid values of ``update``.
-UPDATE_MODES: tuple[str, ...] = ("sequential", "batch")
+UPDATE_MODES: tuple[str, ...] = ("batch", "sequential")
 #: Valid names for ``fitness`` (a callable is accepted too).
 FITNESS_NAMES: tuple[str, ...] = ("standard",)
 #: Smallest number of food sources: a move needs a neighbour k != i (eq. 15).
@@ -413,11 +414,15 @@ def _where(idx: tuple[int, int], n_colonies: int) -> str:
     return f"dimension {j}" if n_colonies == 1 else f"colony {k}, dimension {j}"
 
 
-def _check_limit(limit: Any) -> Any:
-    """A positive limit, ``math.inf`` allowed (no scouts); returned with its type."""
-    v = require_real("limit (or None for n_food * D)", limit)
+def check_limit(limit: Any, name: str = "limit") -> Any:
+    """An abandonment limit: a number > 0, ``math.inf`` allowed (no scouts).
+
+    Returns ``limit`` unchanged; raises :class:`ValueError` naming ``name``
+    otherwise.
+    """
+    v = require_real(name, limit)
     if math.isnan(v) or v <= 0:
-        raise ValueError(f"limit must be positive (or None for n_food * D), got {v}")
+        raise ValueError(f"{name} must be positive (or None for n_food * D), got {v}")
     return limit
 
 
@@ -828,7 +833,7 @@ def minimize_abc(
     if limit is None:
         lim: float = FS * D
     else:
-        limit = _check_limit(limit)
+        limit = check_limit(limit)
         lim = limit if math.isinf(limit) else (int(limit) if float(limit).is_integer() else float(limit))
 
     config = {

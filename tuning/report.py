@@ -1,97 +1,133 @@
-"""PDF report of a tuning run: convergence, training responses, ABCF vs passive."""
+"""PDF report of a tuning job: summary, convergence, training responses, ABCF vs passive.
+
+:func:`report_pages` builds the pages (figures, no file written) and
+:func:`write_report` writes them as one PDF (:func:`model.figures.write_pdf`).
+Every page is a :class:`matplotlib.figure.Figure` built without pyplot.
+"""
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
-from typing import Mapping
+from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+from fuzzy.abcf import CONTROLLED_POINTS, TABLE3
+from fuzzy.plots import plot_control_surface, plot_memberships
+from model.figures import new_figure, text_page, write_pdf
+from model.plots import plot_responses
 
-from model.files import atomic_write_bytes  # noqa: E402
-from model.plots import plot_responses  # noqa: E402
-from model.simulation import SimulationResult  # noqa: E402
+from .tune import cost_label, final_costs
 
-from fuzzy.plots import plot_control_surface, plot_memberships  # noqa: E402
+# analysis/report.py still imports format_centres_table from here; its home is
+# fuzzy.abcf (the Table 3 layout). Drop this line once that import is changed.
+from fuzzy.abcf import format_centres_table  # noqa: E402,F401
 
-from fuzzy.abcf import CONTROLLED_POINTS, ClosedLoopSettings  # noqa: E402
+if TYPE_CHECKING:
+    from .job import TuningJob
 
-__all__ = ["write_report", "plot_convergence", "format_centres_table"]
+__all__ = ["report_pages", "write_report", "plot_convergence", "REPORT_NAME"]
+
+REPORT_NAME = "abc_report.pdf"
+"""File name of the report in a run's output folder."""
+
+_CONVERGENCE_CAPTION = (
+    "Lines: each colony's best cost so far, as ABC saw it (each candidate simulated with the "
+    "other colonies' candidates of the same moment).\nStars: the reported result, the five "
+    "bests simulated together; the controllers interact, so these differ from the lines' ends.")
 
 
-def format_centres_table(centres: np.ndarray, reference: np.ndarray | None = None) -> str:
-    """Centres in the layout of the paper's Table 3 (rows c1..c7, columns controllers)."""
-    lines = ["Center " + "".join(f"{'Controller ' + str(i + 1):>14s}" for i in range(5))]
-    for k in range(centres.shape[1]):
-        lines.append(f"c{k + 1:<6d}" + "".join(f"{centres[i, k]:14.4f}" for i in range(5)))
-        if reference is not None:
-            lines.append(f"{'(paper)':7s}" + "".join(f"{reference[i, k]:14.4f}" for i in range(5)))
-    return "\n".join(lines)
+def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None = None
+                     ) -> Figure:
+    """Best cost per cycle of each controller's colony, and the reported result.
 
-
-def plot_convergence(history: np.ndarray, ylabel: str) -> plt.Figure:
-    """Best cost per cycle of each controller's colony."""
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    Parameters
+    ----------
+    history : ndarray, shape (cycles + 1, 5)
+        Best cost so far per colony (:attr:`tuning.tune.TuningResult.history`).
+    ylabel : str
+        The cost's name and unit.
+    final : ndarray, shape (5,), optional
+        The cost of each controller with the five bests simulated together
+        (:func:`tuning.tune.final_costs`), drawn as stars at the last cycle.
+    """
+    fig = new_figure((8, 5), layout="constrained")
+    ax = fig.subplots()
     cycles = np.arange(history.shape[0])
     for i in range(history.shape[1]):
-        label = f"controller {i + 1} ({'P' + str(i + 1)})"
-        ax.plot(cycles, history[:, i], marker="o", ms=3, label=label)
+        ax.plot(cycles, history[:, i], marker="o", ms=3, color=f"C{i}",
+                label=f"controller {i + 1} (P{i + 1})")
+    if final is not None:
+        ax.plot(np.full(len(final), cycles[-1]), final, ls="none", marker="*", ms=11,
+                mec="k", mew=0.6, color="none", label="five bests together (reported)")
+        for i, f in enumerate(final):
+            ax.plot(cycles[-1], f, ls="none", marker="*", ms=11, mec="k", mew=0.6,
+                    color=f"C{i}")
     ax.set_xlabel("cycle (0 = initial population)")
     ax.set_ylabel(ylabel)
     ax.set_title("ABC convergence: best cost so far per colony")
     ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
+    ax.legend(fontsize=8)
+    if final is not None:
+        fig.get_layout_engine().set(rect=(0, 0.1, 1, 0.9))
+        fig.text(0.02, 0.02, _CONVERGENCE_CAPTION, fontsize=7.5, va="bottom", wrap=False)
     return fig
 
 
-def _text_page(lines: str, title: str) -> plt.Figure:
-    fig = plt.figure(figsize=(8.27, 11.69))
-    fig.text(0.06, 0.96, title, fontsize=14, weight="bold", va="top")
-    fig.text(0.06, 0.92, lines, family="monospace", fontsize=7.5, va="top")
-    return fig
+def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
+    """The pages of the tuning report of ``job``, in order.
 
-
-def write_report(path: str | Path, summary_text: str, history: np.ndarray, ylabel: str,
-                 first: SimulationResult, last: SimulationResult,
-                 comparison: Mapping[str, SimulationResult], centres: np.ndarray | None = None,
-                 settings: ClosedLoopSettings | None = None) -> Path:
-    """Write the tuning report PDF atomically.
-
-    Pages: summary text; convergence; responses with the best centres after
-    the first and after the last cycle (the paper's Figs 5-10 analogue);
-    ABCF vs passive on the training road (Figs 11 and 12 analogue); with
-    ``centres`` (5, 7) [N], the tuned output sets of controller 1 (Fig. 4
+    Summary text; convergence (per-colony bests and the reported result);
+    the displacements at P1..P5 and Pc with the best centres after the first
+    and after the last cycle, with the passive vehicle and the road height
+    (the paper's Figs 5-10 analogue); ABCF vs passive on the training road
+    (Figs 11 and 12 analogue); the tuned output sets of controller 1 (Fig. 4
     analogue) and its control surface over the physical error and rate.
+
+    Parameters
+    ----------
+    job : TuningJob
+    summary : str, optional
+        The summary text (default :func:`tuning.job.summary_text` of ``job``).
+
+    Returns
+    -------
+    list of Figure
     """
-    extra = []
-    if centres is not None:
-        settings = settings or ClosedLoopSettings()
-        fig = plot_memberships(centres[0])
-        fig.suptitle("Controller 1 (P1): tuned output membership functions (Fig. 4 analogue)")
-        extra.append(fig)
-        fig = plot_control_surface(centres[0], settings=settings.fuzzy,
-                                   gains=(settings.gain_e, settings.gain_de), kind="contour")
-        fig.suptitle("Controller 1 (P1): control surface u(e, de) of the tuned centres")
-        extra.append(fig)
-    buf = io.BytesIO()
-    with PdfPages(buf) as pdf:
-        for fig in (
-            _text_page(summary_text, "ABCF tuning summary"),
-            plot_convergence(history, ylabel),
-            plot_responses({"best after cycle 1": first, "best after last cycle": last},
-                           CONTROLLED_POINTS + ("z_c",),
-                           title="Training road: displacement at P1..P5 and Pc, first vs last "
-                                 "cycle (Figs 5-10 analogue)"),
-            plot_responses(comparison, title="ABCF vs passive on the training square road "
-                                             "(Figs 11 and 12 analogue)"),
-            *extra,
-        ):
-            pdf.savefig(fig)
-            plt.close(fig)
-    return atomic_write_bytes(path, buf.getvalue())
+    from .job import summary_text
+
+    result, loop, settings = job.result, job.loop, job.settings.closed_loop
+    summary = summary_text(job) if summary is None else summary
+    passive = loop.passive_response()
+    first = loop.simulate(result.best_per_cycle[min(1, len(result.best_per_cycle) - 1)])
+    last = loop.simulate(result.centres)
+    pages = [
+        text_page("ABCF tuning summary", summary),
+        plot_convergence(result.history, cost_label(job.settings.objective),
+                         final_costs(result)),
+        plot_responses({"passive": passive, "best after cycle 1": first,
+                        "best after last cycle": last},
+                       CONTROLLED_POINTS + ("z_c",), road=loop.road,
+                       title="Training road: displacement at P1..P5 and Pc, first vs last "
+                             "cycle (Figs 5-10 analogue)"),
+        plot_responses({"passive": passive, "ABCF (tuned)": last,
+                        "ABCF (paper's Table 3)": loop.simulate(TABLE3)}, road=loop.road,
+                       title="ABCF vs passive on the training square road "
+                             "(Figs 11 and 12 analogue)"),
+    ]
+    fig = plot_memberships(result.centres[0])
+    fig.suptitle("Controller 1 (P1): tuned output membership functions (Fig. 4 analogue)")
+    pages.append(fig)
+    fig = plot_control_surface(result.centres[0], settings=settings.fuzzy,
+                               gains=(settings.gain_e, settings.gain_de), kind="contour")
+    fig.suptitle("Controller 1 (P1): control surface u(e, de) of the tuned centres")
+    pages.append(fig)
+    return pages
+
+
+def write_report(path: str | Path, job: "TuningJob", summary: str | None = None) -> Path:
+    """Write the tuning report of ``job`` as a PDF, atomically; returns the path."""
+    return write_pdf(path, report_pages(job, summary),
+                     metadata={"Title": "ABCF tuning report",
+                               "Subject": job.result.message})

@@ -1,4 +1,4 @@
-"""ABC tuning of the output centres of the five fuzzy controllers (SPEC section 6).
+"""ABC tuning of the output centres of the five fuzzy controllers (docs/tuning.md).
 
 :func:`tune` runs the canonical ABC of :mod:`tuning.colony` on the compiled
 closed loop of :mod:`tuning.closed_loop` in one of three modes:
@@ -12,11 +12,11 @@ closed loop of :mod:`tuning.closed_loop` in one of three modes:
     each candidate of colony i is simulated with the other controllers at
     their colonies' best so far: five simulations per evaluation set.
 ``joint``
-    one colony over all 35 centres minimising the mean of the five
+    one colony over all 5 x 7 = 35 centres minimising the mean of the five
     normalised ISEs.
 
 With ``symmetric=True`` the left and right controllers share their centres
-(three colonies, or 21 centres in ``joint``).
+(three colonies, or 3 x 7 = 21 centres in ``joint``).
 
 The cost of controller i is its ISE divided by the passive vehicle's ISE of
 the same output on the same road (``objective="normalised"``; ``"raw"``
@@ -34,25 +34,40 @@ from typing import Any, Callable
 
 import numpy as np
 
+from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
+from fuzzy.rules import SET_NAMES
 from model.files import jsonable, write_json
 from model.parameters import Parameters
-from model.roads import RoadProfile, time_grid
-
-from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
-from model.roads import training_road
+from model.roads import TRAINING_PERIODS, RoadProfile, time_grid, training_road
+from model.validation import require_choice, require_int, require_positive, require_range
 
 from .closed_loop import TrainingLoop
-from .colony import ABCState, minimize_abc
+from .colony import (MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, ABCState, check_limit,
+                     minimize_abc)
 
-__all__ = ["TuningSettings", "TuningResult", "tune", "MODES", "evaluate_centres"]
+__all__ = ["TuningSettings", "TuningResult", "tune", "MODES", "OBJECTIVES", "evaluate_centres",
+           "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
+           "DEFAULT_BOUNDS"]
 
 MODES = ("lockstep", "cooperative", "joint")
+"""How the five controllers are tuned (see the module docstring and docs/abc.md)."""
 OBJECTIVES = ("normalised", "raw")
+"""Cost of a controller: ISE / passive ISE, or the raw ISE of eq. 14."""
+DEFAULT_BOUNDS = (-500.0, 500.0)
+"""Bounds of every output centre [N] (docs/tuning.md: about 15 % of the actuator's force)."""
+SYMMETRIC_GROUPS = ((0, 1), (2, 3), (4,))
+"""Controllers (0-based) tuned together with ``symmetric``: front pair, rear pair, seat."""
+ZE_CENTRE = SET_NAMES.index("ZE")
+"""Index of the centre of the ZE output set (c4), held at 0 by ``fix_c4``."""
+EVALUATED_OUTPUTS = CONTROLLED_POINTS + ("z_c", "pitch", "roll")
+"""Outputs whose ISE and peak :func:`evaluate_centres` reports."""
+SETTLE_TIME = 5.0
+"""Time on a flat road after which :func:`evaluate_centres` reads the rest offset [s]."""
 
 
 @dataclass(frozen=True)
 class TuningSettings:
-    """Settings of one tuning run (defaults: the paper's Table 2 and SPEC section 6).
+    """Settings of one tuning run (defaults: the paper's Table 2 and docs/tuning.md).
 
     Parameters
     ----------
@@ -91,37 +106,38 @@ class TuningSettings:
     seed: int = 0
     onlooker: str = "roulette"
     update: str = "batch"
-    bounds: tuple[float, float] = (-500.0, 500.0)
+    bounds: tuple[float, float] = DEFAULT_BOUNDS
     fix_c4: bool = False
     objective: str = "normalised"
-    periods: float = 3.0
+    periods: float = TRAINING_PERIODS
     symmetric: bool = False
     closed_loop: ClosedLoopSettings = field(default_factory=ClosedLoopSettings)
 
     def __post_init__(self) -> None:
-        for name, valid in (("mode", MODES), ("objective", OBJECTIVES),
-                            ("onlooker", ("roulette", "karaboga")),
-                            ("update", ("batch", "sequential"))):
-            if getattr(self, name) not in valid:
-                raise ValueError(f"unknown {name} {getattr(self, name)!r}; valid: {', '.join(valid)}")
-        lo, hi = (float(b) for b in self.bounds)
-        if not (np.isfinite(lo) and np.isfinite(hi) and lo < hi):
-            raise ValueError(f"bounds must be finite with lower < upper, got {self.bounds}")
+        require_choice("mode", self.mode, MODES)
+        require_choice("objective", self.objective, OBJECTIVES)
+        require_choice("onlooker", self.onlooker, ONLOOKER_SCHEMES)
+        require_choice("update", self.update, UPDATE_MODES)
+        require_int("n_food", self.n_food, MIN_FOOD_SOURCES)
+        require_int("cycles", self.cycles, 0)
+        require_int("seed", self.seed, 0)
+        if self.limit is not None:
+            check_limit(self.limit)
+        lo, hi = require_range("bounds", self.bounds, "N")
         object.__setattr__(self, "bounds", (lo, hi))
         if self.fix_c4 and not lo <= 0.0 <= hi:
-            raise ValueError("--fix-c4 needs bounds that contain 0")
-        if not (np.isfinite(self.periods) and self.periods > 0):
-            raise ValueError(f"periods must be positive, got {self.periods}")
+            raise ValueError(f"fix_c4 needs bounds that contain 0, got {lo:g} .. {hi:g} N")
+        require_positive("periods", self.periods)
 
     @property
     def groups(self) -> tuple[tuple[int, ...], ...]:
         """Controllers (0-based) tuned by each colony."""
-        return ((0, 1), (2, 3), (4,)) if self.symmetric else tuple((k,) for k in range(5))
+        return SYMMETRIC_GROUPS if self.symmetric else tuple((k,) for k in range(N_CONTROLLERS))
 
     @property
     def free_centres(self) -> np.ndarray:
         """Indices (0-based) of the centres that ABC moves."""
-        return np.array([k for k in range(N_CENTRES) if not (self.fix_c4 and k == 3)])
+        return np.array([k for k in range(N_CENTRES) if not (self.fix_c4 and k == ZE_CENTRE)])
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -178,7 +194,7 @@ class _Objective:
         self.s = settings
         self.groups = settings.groups
         self.passive = loop.passive_ise()
-        self.scale = self.passive if settings.objective == "normalised" else np.ones(5)
+        self.scale = self.passive if settings.objective == "normalised" else np.ones(N_CONTROLLERS)
         self.counts = {"simulations": 0, "rejected": 0, "diverged": 0, "overpressure": 0}
         # cooperative mode: the colonies' best so far, as this objective has seen them
         self.coop_best = np.zeros((N_CONTROLLERS, N_CENTRES))
@@ -231,12 +247,13 @@ class _Objective:
 
     def state(self) -> dict:
         return {"counts": dict(self.counts), "coop_best": self.coop_best.tolist(),
-                "coop_cost": [None if not np.isfinite(c) else float(c) for c in self.coop_cost]}
+                "coop_cost": jsonable(self.coop_cost)}
 
     def restore(self, data: dict) -> None:
         self.counts = {k: int(v) for k, v in data["counts"].items()}
         self.coop_best = np.array(data["coop_best"], float)
-        self.coop_cost = np.array([np.inf if c is None else c for c in data["coop_cost"]])
+        # +inf is "inf" (model.files.jsonable); checkpoints of earlier versions wrote None
+        self.coop_cost = np.array([np.inf if c is None else float(c) for c in data["coop_cost"]])
 
 
 def _best_centres(obj: _Objective, state: ABCState, mode: str) -> np.ndarray:
@@ -342,7 +359,30 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
                         message=res.message)
 
 
-def evaluate_centres(loop: TrainingLoop, centres: np.ndarray, settle: float = 5.0
+def final_costs(result: TuningResult) -> np.ndarray:
+    """The reported result's cost per controller, in the layout of ``result.history``.
+
+    The costs ABC would give the five bests simulated together: ISE / passive
+    ISE (or the raw ISE), averaged over each colony's controllers (``joint``:
+    over all five), one entry per controller. They differ from the last row
+    of the history, where each colony's best was scored with the other
+    colonies' candidates of the same moment.
+    """
+    s = result.settings
+    cost = result.ise / (result.passive_ise if s.objective == "normalised" else 1.0)
+    groups = (tuple(range(N_CONTROLLERS)),) if s.mode == "joint" else s.groups
+    out = np.empty(N_CONTROLLERS)
+    for members in groups:
+        out[list(members)] = cost[list(members)].mean()
+    return out
+
+
+def cost_label(objective: str) -> str:
+    """Axis label of a cost of this objective."""
+    return "ISE / passive ISE" if objective == "normalised" else "ISE [m^2 s]"
+
+
+def evaluate_centres(loop: TrainingLoop, centres: np.ndarray, settle: float = SETTLE_TIME
                      ) -> dict[str, Any]:
     """Closed-loop figures of one set of centres on the training road.
 
@@ -353,7 +393,7 @@ def evaluate_centres(loop: TrainingLoop, centres: np.ndarray, settle: float = 5.
     res = loop.simulate(centres)
     passive = loop.passive_response()
     out: dict[str, Any] = {"outputs": {}}
-    for name in CONTROLLED_POINTS + ("z_c", "pitch", "roll"):
+    for name in EVALUATED_OUTPUTS:
         a, p = res.metrics([name])[name], passive.metrics([name])[name]
         out["outputs"][name] = {
             "ise": a["ise"], "passive_ise": p["ise"], "ise_reduction": 1 - a["ise"] / p["ise"],

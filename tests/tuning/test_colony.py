@@ -462,7 +462,7 @@ def test_bad_bounds_rejected(bounds, message):
         (dict(limit=0), r"limit must be positive"),
         (dict(limit=-3.0), r"limit must be positive"),
         (dict(onlooker="wheel"), r"onlooker must be one of 'roulette', 'karaboga', got 'wheel'"),
-        (dict(update="async"), r"update must be one of 'sequential', 'batch', got 'async'"),
+        (dict(update="async"), r"update must be one of 'batch', 'sequential', got 'async'"),
         (dict(fitness="raw"), r"fitness must be one of \('standard',\)"),
         (dict(n_colonies=0), r"n_colonies must be an integer >= 1"),
     ],

@@ -1,0 +1,135 @@
+"""One tuning job, as ``python -m tuning.abc`` runs it, callable from a notebook.
+
+:func:`run_job` compiles the training loop, tunes the centres
+(:func:`tuning.tune.tune`) and evaluates, in the same loop, the tuned centres
+and the paper's Table 3 (:func:`tuning.tune.evaluate_centres`). The
+:class:`TuningJob` it returns is what the result files
+(:func:`tuning.results.write_result_files`), the summary text
+(:func:`summary_text`) and the PDF report (:func:`tuning.report.report_pages`)
+are made from.
+
+Examples
+--------
+>>> from tuning.job import run_job, summary_text                  # doctest: +SKIP
+>>> job = run_job(TuningSettings(cycles=5))                        # doctest: +SKIP
+>>> print(summary_text(job))                                       # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from fuzzy.abcf import TABLE3, format_centres_table
+from model.cli import DEFAULT_WORKERS
+from model.parameters import Parameters
+from model.roads import training_road
+
+from .closed_loop import TrainingLoop
+from .colony import ABCState
+from .tune import EVALUATED_OUTPUTS, TuningResult, TuningSettings, evaluate_centres, tune
+
+__all__ = ["TuningJob", "run_job", "summary_text"]
+
+
+@dataclass(frozen=True)
+class TuningJob:
+    """A finished tuning job.
+
+    Attributes
+    ----------
+    settings : TuningSettings
+    parameters : Parameters
+        Plant parameters of the training runs.
+    result : TuningResult
+        The tuned centres, history and statistics.
+    tuned, table3 : dict
+        :func:`tuning.tune.evaluate_centres` of the tuned centres and of the
+        paper's Table 3 in the same closed loop.
+    loop : TrainingLoop
+        The compiled loop (for further simulations, e.g. the report's).
+    build_time, tuning_time : float
+        Wall time [s] from the start of :func:`run_job` to the compiled
+        loop, and to the end of the tuning (``start`` included when given).
+    """
+
+    settings: TuningSettings
+    parameters: Parameters
+    result: TuningResult
+    tuned: dict[str, Any]
+    table3: dict[str, Any]
+    loop: TrainingLoop
+    build_time: float
+    tuning_time: float
+
+
+def run_job(settings: TuningSettings | None = None, parameters: Parameters | None = None, *,
+            workers: int = DEFAULT_WORKERS, checkpoint: str | Path | None = None,
+            resume: bool = False,
+            progress: Callable[[ABCState, np.ndarray], None] | None = None,
+            start: float | None = None) -> TuningJob:
+    """Tune the centres on the training road and evaluate them against Table 3.
+
+    Parameters
+    ----------
+    settings : TuningSettings, optional
+    parameters : Parameters, optional
+    workers : int
+        Threads for batches of closed-loop simulations.
+    checkpoint, resume, progress
+        As for :func:`tuning.tune.tune`.
+    start : float, optional
+        ``time.perf_counter()`` at which the job's clock starts (default: now).
+
+    Returns
+    -------
+    TuningJob
+    """
+    t0 = time.perf_counter() if start is None else start
+    settings = settings or TuningSettings()
+    parameters = parameters or Parameters()
+    loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
+                        workers=workers)
+    t_build = time.perf_counter() - t0
+    result = tune(settings, parameters, workers=workers, checkpoint=checkpoint, resume=resume,
+                  progress=progress, loop=loop)
+    t_tune = time.perf_counter() - t0
+    return TuningJob(settings=settings, parameters=parameters, result=result,
+                     tuned=evaluate_centres(loop, result.centres),
+                     table3=evaluate_centres(loop, TABLE3), loop=loop,
+                     build_time=t_build, tuning_time=t_tune)
+
+
+def summary_text(job: TuningJob) -> str:
+    """The text summary of a job: centres, improvement over passive, counts, warnings."""
+    result, tuned, paper = job.result, job.tuned, job.table3
+    s = result.stats
+    lines = ["Optimal output centres [N] (Table 3 layout; '(paper)' = the paper's Table 3)",
+             format_centres_table(result.centres, TABLE3), "",
+             "Improvement over passive on the training road, five bests together:",
+             f"{'output':8s} {'ISE red.':>9s} {'peak red.':>10s} {'Table 3 ISE':>12s} "
+             f"{'Table 3 peak':>13s} {'rest offset':>12s}"]
+    for n in EVALUATED_OUTPUTS:
+        t, p = tuned["outputs"][n], paper["outputs"][n]
+        rest = tuned["rest_offset"].get(n)
+        lines.append(f"{n:8s} {100 * t['ise_reduction']:8.1f}% {100 * t['peak_reduction']:9.1f}% "
+                     f"{100 * p['ise_reduction']:11.1f}% {100 * p['peak_reduction']:12.1f}% "
+                     + (f"{rest * 1e3:9.3f} mm" if rest is not None else ""))
+    lines += ["", f"closed-loop simulations {s['closed_loop_simulations']}, ABC evaluations "
+              f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}, "
+              f"|P_L| > P_s {s['overpressure']}), scouts per colony {s['scouts']}",
+              f"final run: max |P_L|/P_s {s['final_pressure_ratio']:.3f}, steps with valve "
+              f"saturated {s['final_saturated_steps']}, with sqrt floored "
+              f"{s['final_clamped_steps']}", result.message]
+    if s["rejected"] == s["closed_loop_simulations"]:
+        lines.append("WARNING: every candidate was rejected (diverged or |P_L| > P_s): the "
+                     "centres above are not a tuning result.")
+    for label, ev in (("tuned", tuned), ("Table 3", paper)):
+        if ev["flags"]["overpressure"] > 0:
+            lines.append(f"WARNING: the {label} run has |P_L| > P_s during "
+                         f"{100 * ev['flags']['overpressure']:.1f} % of the time: not physical.")
+    return "\n".join(lines)
