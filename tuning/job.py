@@ -71,7 +71,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
             workers: int = DEFAULT_WORKERS, checkpoint: str | Path | None = None,
             resume: bool = False,
             progress: Callable[[ABCState, np.ndarray], None] | None = None,
-            start: float | None = None) -> TuningJob:
+            start: float | None = None, loop: TrainingLoop | None = None) -> TuningJob:
     """Tune the centres on the training road and evaluate them against Table 3.
 
     Parameters
@@ -84,6 +84,9 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
         As for :func:`tuning.tune.tune`.
     start : float, optional
         ``time.perf_counter()`` at which the job's clock starts (default: now).
+    loop : TrainingLoop, optional
+        An already compiled loop of these settings, road and parameters
+        (default: one is built).
 
     Returns
     -------
@@ -92,8 +95,9 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     t0 = time.perf_counter() if start is None else start
     settings = settings or TuningSettings()
     parameters = parameters or Parameters()
-    loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
-                        workers=workers)
+    if loop is None:
+        loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
+                            workers=workers)
     t_build = time.perf_counter() - t0
     result = tune(settings, parameters, workers=workers, checkpoint=checkpoint, resume=resume,
                   progress=progress, loop=loop)

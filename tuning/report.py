@@ -33,9 +33,10 @@ REPORT_NAME = "abc_report.pdf"
 """File name of the report in a run's output folder."""
 
 _CONVERGENCE_CAPTION = (
-    "Lines: each colony's best cost so far, as ABC saw it (each candidate simulated with the "
-    "other colonies' candidates of the same moment).\nStars: the reported result, the five "
-    "bests simulated together; the controllers interact, so these differ from the lines' ends.")
+    "Left: each colony's best cost so far, as ABC saw it (each candidate simulated with the "
+    "other colonies' candidates of the same moment).\nRight: the last cycle's per-colony bests "
+    "(circles) and the reported result, the five bests simulated together (stars); the "
+    "controllers\ninteract, so the two differ.")
 
 
 def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None = None
@@ -50,28 +51,38 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
         The cost's name and unit.
     final : ndarray, shape (5,), optional
         The cost of each controller with the five bests simulated together
-        (:func:`tuning.tune.final_costs`), drawn as stars at the last cycle.
+        (:func:`tuning.tune.final_costs`): a second panel sets it beside the
+        last row of ``history``, and a caption explains the difference.
     """
     fig = new_figure((8, 5), layout="constrained")
-    ax = fig.subplots()
+    if final is None:
+        ax = fig.subplots()
+    else:
+        ax, side = fig.subplots(1, 2, width_ratios=(3, 1))
     cycles = np.arange(history.shape[0])
-    for i in range(history.shape[1]):
+    n = history.shape[1]
+    for i in range(n):
         ax.plot(cycles, history[:, i], marker="o", ms=3, color=f"C{i}",
                 label=f"controller {i + 1} (P{i + 1})")
-    if final is not None:
-        ax.plot(np.full(len(final), cycles[-1]), final, ls="none", marker="*", ms=11,
-                mec="k", mew=0.6, color="none", label="five bests together (reported)")
-        for i, f in enumerate(final):
-            ax.plot(cycles[-1], f, ls="none", marker="*", ms=11, mec="k", mew=0.6,
-                    color=f"C{i}")
     ax.set_xlabel("cycle (0 = initial population)")
     ax.set_ylabel(ylabel)
     ax.set_title("ABC convergence: best cost so far per colony")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     if final is not None:
+        x = np.arange(1, n + 1)
+        side.scatter(x, history[-1], marker="o", s=25, c=[f"C{i}" for i in range(n)])
+        side.scatter(x, final, marker="*", s=110, c=[f"C{i}" for i in range(n)],
+                     edgecolors="k", linewidths=0.6)
+        for i in range(n):
+            side.plot([x[i], x[i]], [history[-1, i], final[i]], color=f"C{i}", lw=0.8)
+        side.set_xticks(x, [f"P{i}" for i in x])
+        side.set_xlim(0.4, n + 0.6)
+        side.set_xlabel("controller")
+        side.set_title("o colony best, * reported", fontsize=9)
+        side.grid(True, alpha=0.3)
         fig.get_layout_engine().set(rect=(0, 0.1, 1, 0.9))
-        fig.text(0.02, 0.02, _CONVERGENCE_CAPTION, fontsize=7.5, va="bottom", wrap=False)
+        fig.text(0.02, 0.015, _CONVERGENCE_CAPTION, fontsize=7.5, va="bottom")
     return fig
 
 

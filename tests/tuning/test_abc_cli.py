@@ -22,6 +22,9 @@ def test_small_run_writes_everything(tmp_path, capsys):
     assert "rest_offset" in data["improvement_over_passive"]
     assert data["seed"] == 4 and data["versions"]["casadi"]
     assert len(data["history_best_cost"]) == 2
+    assert data["schema"] == "abcf-suspension/abc_result" and data["schema_version"] == 1
+    assert data["command"].startswith("python -m tuning.abc --food-sources 3")
+    assert set(data["wall_time_s"]) == {"build", "tuning_total", "total"}
     pdf = (out / "abc_report.pdf").read_bytes()
     # summary, convergence, first/last cycle, vs passive, output sets, control surface
     assert len(re.findall(rb"/Type\s*/Page[^s]", pdf)) == 6
@@ -39,7 +42,11 @@ def run_cli(*args):
 @pytest.mark.parametrize("args,message", [
     (["--colony", "41"], "--colony must be an even number"),
     (["--colony", "40", "--food-sources", "10"], "means 20 food sources"),
-    (["--bounds", "5", "1"], "lower < upper"),
+    (["--bounds", "5", "1"], "--bounds: empty range 5 .. 1 N"),
+    (["--food-sources", "1"], "--food-sources must be an integer >= 2, got 1"),
+    (["--cycles", "-1"], "--cycles must be an integer >= 0, got -1"),
+    (["--limit", "0"], "--limit must be positive"),
+    (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
     (["--horizon", "-2"], "--horizon must be positive"),
     (["--set", "nope=1"], "unknown parameter 'nope'"),
     (["--gain-e", "0"], "gain_e must be positive"),
@@ -49,6 +56,23 @@ def test_bad_input_is_one_clear_line(args, message):
     res = run_cli(*args, "--quiet")
     assert res.returncode == 2, res.stderr
     assert message in res.stderr and "Traceback" not in res.stderr
+
+
+def test_help_defaults_come_from_the_settings():
+    """The parser reads its defaults and choices from the dataclasses, not retyped values."""
+    from fuzzy.abcf import ClosedLoopSettings
+    from tuning.abc import build_parser
+    from tuning.tune import TuningSettings
+
+    args = build_parser().parse_args([])
+    d, cl = TuningSettings(), ClosedLoopSettings()
+    assert (args.cycles, args.seed, args.mode, args.update, args.onlooker, args.objective) == (
+        d.cycles, d.seed, d.mode, d.update, d.onlooker, d.objective)
+    assert tuple(args.bounds) == d.bounds and args.limit == d.limit
+    assert (args.gain_e, args.gain_de, args.valve_gain, args.actuator) == (
+        cl.gain_e, cl.gain_de, cl.valve_gain, cl.actuator)
+    from tuning.abc import settings_from_args
+    assert settings_from_args(args) == d
 
 
 def test_unknown_mode_and_help():

@@ -69,7 +69,7 @@ def test_table3_beats_passive(short_loop):
 def test_positive_output_pushes_its_mass_up(short_loop, controller, output, sign):
     """A constant +100 N output (all centres 100: partition of unity) lifts the controlled point.
 
-    For the seat this checks the sign flip F_d,5 = -u_5 of SPEC section 5.
+    For the seat this checks the sign flip F_d,5 = -u_5 (docs/fuzzy.md, docs/tuning.md).
     """
     centres = np.zeros((5, 7))
     centres[controller] = 100.0
@@ -98,7 +98,7 @@ def test_bad_centres_rejected(short_loop):
 
 
 def test_settings_validated():
-    with pytest.raises(ValueError, match="unknown actuator"):
+    with pytest.raises(ValueError, match="actuator must be one of 'force', 'valve'"):
         ClosedLoopSettings(actuator="magic")
     with pytest.raises(ValueError, match="gain_e must be positive"):
         ClosedLoopSettings(gain_e=-1.0)

@@ -80,10 +80,16 @@ def test_resume_with_other_settings_is_refused(tmp_path, short_loop):
 
 
 @pytest.mark.parametrize("kwargs,match", [
-    (dict(mode="greedy"), "unknown mode"),
-    (dict(bounds=(5, 1)), "lower < upper"),
+    (dict(mode="greedy"), "mode must be one of 'lockstep', 'cooperative', 'joint'"),
+    (dict(bounds=(5, 1)), "bounds: empty range 5 .. 1 N"),
+    (dict(bounds=(0, float("inf"))), "bounds high must be finite"),
     (dict(bounds=(10, 20), fix_c4=True), "contain 0"),
-    (dict(update="parallel"), "unknown update"),
+    (dict(update="parallel"), "update must be one of 'batch', 'sequential'"),
+    (dict(n_food=1), "n_food must be an integer >= 2, got 1"),
+    (dict(cycles=-1), "cycles must be an integer >= 0"),
+    (dict(limit=0), "limit must be positive"),
+    (dict(periods=0.0), "periods must be positive"),
+    (dict(objective="mean"), "objective must be one of 'normalised', 'raw'"),
 ])
 def test_bad_settings(kwargs, match):
     with pytest.raises(ValueError, match=match):
