@@ -18,8 +18,10 @@ import numpy as np
 from fuzzy.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
                         abcf_controller, pack_theta)
 from model.batch import BatchCostRunner, CostBatch
+from model.cli import DEFAULT_WORKERS
 from model.compiled import CompileOptions
 from model.feedback import controlled_signals
+from model.integrator import CHUNK_STEPS
 from model.parameters import Parameters
 from model.roads import RoadProfile, training_road
 from model.simulation import SimulationResult, Simulator
@@ -39,12 +41,14 @@ class TrainingLoop:
     workers : int
         Threads used for a batch of candidates (:class:`model.batch.BatchCostRunner`).
     compile : CompileOptions, optional
+    chunk_steps : int
+        Steps per compiled chunk of the cost integration.
     """
 
     def __init__(self, settings: ClosedLoopSettings | None = None,
                  road: RoadProfile | None = None, parameters: Parameters | None = None,
-                 workers: int = 2, compile: CompileOptions | None = None,
-                 chunk_steps: int = 1000) -> None:
+                 workers: int = DEFAULT_WORKERS, compile: CompileOptions | None = None,
+                 chunk_steps: int = CHUNK_STEPS) -> None:
         self.settings = settings or ClosedLoopSettings()
         self.road = road or training_road()
         self.parameters = parameters or Parameters()
@@ -79,7 +83,8 @@ class TrainingLoop:
         if centres.ndim == 2:
             centres = centres[None]
         if centres.ndim != 3 or centres.shape[1:] != (N_CONTROLLERS, N_CENTRES):
-            raise ValueError(f"centres must have shape (n, 5, 7), got {centres.shape}")
+            raise ValueError(f"centres must have shape (n, {N_CONTROLLERS}, {N_CENTRES}), "
+                             f"got {centres.shape}")
         if not np.all(np.isfinite(centres)):
             raise ValueError("centres contain NaN or inf")
         theta = np.array([self.theta(c) for c in centres])

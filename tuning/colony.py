@@ -41,6 +41,8 @@ __all__ = [
     "UPDATE_MODES",
     "FITNESS_NAMES",
     "STATE_FORMAT",
+    "DEFAULT_FOOD_SOURCES",
+    "DEFAULT_CYCLES",
     "MIN_FOOD_SOURCES",
     "MIN_COLONIES",
     "INF_TEXT",
@@ -53,6 +55,10 @@ ONLOOKER_SCHEMES: tuple[str, ...] = ("roulette", "karaboga")
 UPDATE_MODES: tuple[str, ...] = ("batch", "sequential")
 #: Valid names for ``fitness`` (a callable is accepted too).
 FITNESS_NAMES: tuple[str, ...] = ("standard",)
+#: Default number of food sources FS (colony 40 = 20 employed + 20 onlookers, Table 2).
+DEFAULT_FOOD_SOURCES: int = 20
+#: Default maximum cycle number MCN (Table 2).
+DEFAULT_CYCLES: int = 30
 #: Smallest number of food sources: a move needs a neighbour k != i (eq. 15).
 MIN_FOOD_SOURCES: int = 2
 #: Smallest number of lock-step colonies.
@@ -656,8 +662,8 @@ def minimize_abc(
     *,
     args: tuple[Any, ...] = (),
     seed: int | np.random.Generator | np.random.SeedSequence | None = None,
-    n_food: int = 20,
-    max_cycles: int = 30,
+    n_food: int = DEFAULT_FOOD_SOURCES,
+    max_cycles: int = DEFAULT_CYCLES,
     limit: float | None = None,
     onlooker: str = "roulette",
     update: str = "sequential",

@@ -27,6 +27,7 @@ bests simulated together.
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -36,14 +37,15 @@ import numpy as np
 
 from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.rules import SET_NAMES
+from model.cli import DEFAULT_WORKERS
 from model.files import jsonable, write_json
 from model.parameters import Parameters
 from model.roads import TRAINING_PERIODS, RoadProfile, time_grid, training_road
 from model.validation import require_choice, require_int, require_positive, require_range
 
 from .closed_loop import TrainingLoop
-from .colony import (MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, ABCState, check_limit,
-                     minimize_abc)
+from .colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES, ONLOOKER_SCHEMES,
+                     UPDATE_MODES, ABCState, check_limit, minimize_abc)
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
@@ -100,8 +102,8 @@ class TuningSettings:
     """
 
     mode: str = "lockstep"
-    n_food: int = 20
-    cycles: int = 30
+    n_food: int = DEFAULT_FOOD_SOURCES
+    cycles: int = DEFAULT_CYCLES
     limit: float | None = None
     seed: int = 0
     onlooker: str = "roulette"
@@ -263,7 +265,7 @@ def _best_centres(obj: _Objective, state: ABCState, mode: str) -> np.ndarray:
 
 
 def tune(settings: TuningSettings | None = None, parameters: Parameters | None = None, *,
-         workers: int = 2, checkpoint: str | Path | None = None, resume: bool = False,
+         workers: int = DEFAULT_WORKERS, checkpoint: str | Path | None = None, resume: bool = False,
          progress: Callable[[ABCState, np.ndarray], None] | None = None,
          loop: TrainingLoop | None = None) -> TuningResult:
     """Tune the 5 x 7 output centres by ABC on the training road.
@@ -312,7 +314,6 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     if resume:
         if ck is None or not ck.exists():
             raise ValueError(f"--resume: no checkpoint at {ck}")
-        import json
         data = json.loads(ck.read_text())
         if data.get("settings") != jsonable(s.to_dict()):
             raise ValueError(f"--resume: checkpoint {ck} was made with other settings; "
