@@ -14,8 +14,14 @@ reference
 plots
     Membership functions and control surface (import it explicitly; it
     loads matplotlib).
+abcf
+    The ABCF controller: the five controllers wired to the vehicle plant,
+    their settings and parameter vector, the paper's Table 3 (import it
+    explicitly; it is the one module here that loads the vehicle model).
 
-Compilation to C goes through :mod:`model.compiled`, shared with the plant.
+The core imports nothing of the vehicle model (only the plain-Python
+checks of :mod:`model.validation`). Compilation to C goes through
+:mod:`model.compiled`, shared with the plant.
 """
 
 from .controller import (
