@@ -54,7 +54,7 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
         (:func:`tuning.tune.final_costs`): a second panel sets it beside the
         last row of ``history``, and a caption explains the difference.
     """
-    fig = new_figure((8, 5), layout="constrained")
+    fig = new_figure((8, 5.5), layout="constrained")
     if final is None:
         ax = fig.subplots()
     else:
@@ -68,21 +68,26 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
     ax.set_ylabel(ylabel)
     ax.set_title("ABC convergence: best cost so far per colony")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
     if final is not None:
         x = np.arange(1, n + 1)
-        side.scatter(x, history[-1], marker="o", s=25, c=[f"C{i}" for i in range(n)])
-        side.scatter(x, final, marker="*", s=110, c=[f"C{i}" for i in range(n)],
-                     edgecolors="k", linewidths=0.6)
+        colours = [f"C{i}" for i in range(n)]
         for i in range(n):
-            side.plot([x[i], x[i]], [history[-1, i], final[i]], color=f"C{i}", lw=0.8)
+            side.plot([x[i], x[i]], [history[-1, i], final[i]], color=colours[i], lw=0.8)
+        side.scatter(x, history[-1], marker="o", s=25, c=colours)
+        side.scatter(x, final, marker="*", s=110, c=colours, edgecolors="k", linewidths=0.6)
+        # legend entries in grey: the colour is the controller's, as on the left
+        ax.plot([], [], ls="none", marker="o", ms=5, color="0.5",
+                label="colony best after the last cycle")
+        ax.plot([], [], ls="none", marker="*", ms=10, mec="k", mew=0.6, color="0.5",
+                label="reported: the five bests simulated together")
         side.set_xticks(x, [f"P{i}" for i in x])
         side.set_xlim(0.4, n + 0.6)
         side.set_xlabel("controller")
-        side.set_title("o colony best, * reported", fontsize=9)
+        side.set_title("after the last cycle", fontsize=10)
         side.grid(True, alpha=0.3)
-        fig.get_layout_engine().set(rect=(0, 0.1, 1, 0.9))
-        fig.text(0.02, 0.015, _CONVERGENCE_CAPTION, fontsize=7.5, va="bottom")
+    fig.legend(loc="outside lower center", ncol=4, fontsize=8)
+    if final is not None:  # the caption, above the panels (constrained layout keeps it clear)
+        fig.suptitle(_CONVERGENCE_CAPTION, x=0.02, ha="left", fontsize=7.5)
     return fig
 
 

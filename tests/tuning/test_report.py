@@ -36,7 +36,9 @@ def test_convergence_shows_the_reported_result(job):
     shown = np.concatenate([c.get_offsets()[:, 1] for c in side.collections])
     np.testing.assert_array_equal(np.sort(shown),
                                   np.sort(np.concatenate([job.result.history[-1], final])))
-    assert any("five bests simulated together" in t.get_text() for t in fig.texts)
+    assert "five bests simulated together" in fig.get_suptitle()
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert "reported: the five bests simulated together" in labels
 
 
 def test_responses_page_has_passive_and_road(job):
