@@ -125,11 +125,13 @@ def plot_memberships(
 
     for k, name in enumerate(SET_NAMES):
         ax_out.plot([c[k] - w, c[k], c[k] + w], [0.0, 1.0, 0.0], label=f"{name} ({c[k]:.4g})")
-    ax_out.set_ylim(-0.05, 1.45)
+    ax_out.set_ylim(-0.05, 1.35)
     ax_out.set_xlabel("controller output u [N]")
     ax_out.set_ylabel("membership")
     ax_out.set_title(f"Output sets (display half-width {w:.3g} N; it cancels in COG)")
-    ax_out.legend(ncol=4, fontsize="small", loc="upper right")
+    # one row above the apexes (at 1), like the input sets: it never covers a triangle
+    ax_out.legend(ncol=N_SETS, fontsize="x-small", loc="upper center", columnspacing=1.0,
+                  handlelength=1.5)
     return _finish(fig, path, dpi)
 
 

@@ -40,3 +40,13 @@ def test_plot_arguments_validated():
 def test_display_width():
     assert output_display_half_width(np.linspace(-3, 3, 7)) == pytest.approx(1.0)
     assert output_display_half_width(np.zeros(7)) == 1.0
+
+
+def test_legends_sit_above_the_apexes():
+    """No legend covers a triangle: each lies wholly above membership 1."""
+    fig = plot_memberships(TABLE_3)
+    fig.canvas.draw()
+    for ax in fig.axes:
+        box = ax.get_legend().get_window_extent()
+        apex = ax.transData.transform((0.0, 1.0))[1]
+        assert box.y0 > apex
