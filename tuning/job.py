@@ -30,7 +30,7 @@ from model.parameters import Parameters
 from model.roads import training_road
 
 from .closed_loop import TrainingLoop
-from .colony import ABCState
+from .state import ABCState
 from .tune import EVALUATED_OUTPUTS, TuningResult, TuningSettings, evaluate_centres, tune
 
 __all__ = ["TuningJob", "run_job", "summary_text"]

@@ -45,7 +45,8 @@ from model.validation import require_choice, require_int, require_positive, requ
 
 from .closed_loop import TrainingLoop
 from .colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES, ONLOOKER_SCHEMES,
-                     UPDATE_MODES, ABCState, check_limit, minimize_abc)
+                     UPDATE_MODES, check_limit, minimize_abc)
+from .state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
