@@ -218,7 +218,7 @@ def read_result(path: str | Path) -> AbcResult:
         settings = ClosedLoopSettings(
             fuzzy=FuzzySettings(**cl.get("fuzzy", {})),
             **{k: v for k, v in cl.items() if k != "fuzzy"})
-    except TypeError as exc:
+    except (TypeError, ValueError) as exc:
         raise ValueError(f"{path}: unexpected closed-loop settings: {exc}") from None
     return AbcResult(centres=centres, closed_loop=settings,
                      command=str(data.get("command", "")), message=str(data.get("message", "")),

@@ -56,6 +56,7 @@ def test_file_without_schema_is_the_earlier_layout(tmp_path):
     ({"schema": "someone-else/result", "schema_version": 1}, "schema 'someone-else/result'"),
     ({"schema": SCHEMA, "schema_version": SCHEMA_VERSION + 1}, "newer than this program"),
     ({"schema": SCHEMA, "schema_version": "one"}, "schema_version must be"),
+    ({"settings": {"closed_loop": {"gain_e": -1.0}}}, "closed-loop settings: gain_e must be"),
 ])
 def test_other_schema_or_newer_version_refused_naming_the_file(tmp_path, extra, message):
     path = _write(tmp_path, {**extra, "centres_table3_layout": TABLE3.T.tolist()})

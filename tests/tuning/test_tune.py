@@ -62,11 +62,29 @@ def test_resume_after_interruption_equals_uninterrupted(tmp_path, short_loop):
     with pytest.raises(KeyboardInterrupt):
         tune(settings, loop=short_loop, checkpoint=ck, progress=stop_after_two)
     assert json.loads(ck.read_text())["abc_state"]["cycle"] == 2
+    saved = json.loads(ck.read_text())
+    assert saved["objective"]["coop_cost"] == ["inf"] * 5  # lockstep: never set, +inf as "inf"
     resumed = tune(settings, loop=short_loop, checkpoint=ck, resume=True)
     np.testing.assert_array_equal(resumed.centres, full.centres)
     np.testing.assert_array_equal(resumed.history, full.history)
     np.testing.assert_array_equal(resumed.best_per_cycle, full.best_per_cycle)
     assert resumed.stats == full.stats
+
+
+def test_checkpoint_of_earlier_layout_with_null_for_inf_resumes(tmp_path, short_loop):
+    settings = TuningSettings(n_food=4, cycles=3, periods=0.5, seed=5)
+    full = tune(settings, loop=short_loop)
+    ck = tmp_path / "checkpoint.json"
+
+    def stop_after_one(state, best):
+        if state.cycle == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        tune(settings, loop=short_loop, checkpoint=ck, progress=stop_after_one)
+    ck.write_text(ck.read_text().replace('"inf"', "null"))  # as earlier versions wrote +inf
+    resumed = tune(settings, loop=short_loop, checkpoint=ck, resume=True)
+    np.testing.assert_array_equal(resumed.centres, full.centres)
 
 
 def test_resume_with_other_settings_is_refused(tmp_path, short_loop):
