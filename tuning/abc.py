@@ -120,6 +120,7 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     elif args.food_sources is not None:
         n_food = require_int("--food-sources", args.food_sources, MIN_FOOD_SOURCES)
     require_int("--cycles", args.cycles, 0)
+    require_int("--seed", args.seed, 0)
     if args.limit is not None:
         check_limit(args.limit, "--limit")
     require_int("--workers", args.workers, 1)

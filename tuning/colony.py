@@ -177,7 +177,7 @@ def check_limit(limit: Any, name: str = "limit") -> Any:
     """
     v = require_real(name, limit)
     if math.isnan(v) or v <= 0:
-        raise ValueError(f"{name} must be positive (or None for n_food * D), got {v}")
+        raise ValueError(f"{name} must be positive (inf: no scouts), got {v}")
     return limit
 
 

@@ -46,6 +46,7 @@ def run_cli(*args):
     (["--food-sources", "1"], "--food-sources must be an integer >= 2, got 1"),
     (["--cycles", "-1"], "--cycles must be an integer >= 0, got -1"),
     (["--limit", "0"], "--limit must be positive"),
+    (["--seed", "-1"], "--seed must be an integer >= 0, got -1"),
     (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
     (["--horizon", "-2"], "--horizon must be positive"),
     (["--set", "nope=1"], "unknown parameter 'nope'"),
