@@ -1,6 +1,7 @@
 """Figures of the fuzzy controller: membership functions, control surface.
 
-Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas,
+Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas
+(:func:`model.figures.new_figure`),
 never through ``pyplot``, so nothing global changes and no window opens;
 nothing is written unless a ``path`` is given.
 """
@@ -11,21 +12,25 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
+
+from model.figures import new_figure
+from model.validation import require_choice
 
 from .controller import mamdani_function
 from .rules import N_SETS, SET_NAMES
 from .settings import FuzzySettings
 
-__all__ = ["output_display_half_width", "plot_memberships", "plot_control_surface"]
+__all__ = ["output_display_half_width", "plot_memberships", "plot_control_surface",
+           "SURFACE_KINDS"]
+
+SURFACE_KINDS = ("surface", "contour")
+"""Valid ``kind`` of :func:`plot_control_surface`: a 3-D surface or filled contours."""
 
 
 def _new_figure(size: tuple[float, float]) -> Figure:
-    fig = Figure(figsize=size, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
+    return new_figure(size, layout="constrained")
 
 
 def _finish(fig: Figure, path: str | os.PathLike[str] | None, dpi: int) -> Figure:
@@ -120,11 +125,13 @@ def plot_memberships(
 
     for k, name in enumerate(SET_NAMES):
         ax_out.plot([c[k] - w, c[k], c[k] + w], [0.0, 1.0, 0.0], label=f"{name} ({c[k]:.4g})")
-    ax_out.set_ylim(-0.05, 1.45)
+    ax_out.set_ylim(-0.05, 1.35)
     ax_out.set_xlabel("controller output u [N]")
     ax_out.set_ylabel("membership")
     ax_out.set_title(f"Output sets (display half-width {w:.3g} N; it cancels in COG)")
-    ax_out.legend(ncol=4, fontsize="small", loc="upper right")
+    # one row above the apexes (at 1), like the input sets: it never covers a triangle
+    ax_out.legend(ncol=N_SETS, fontsize="x-small", loc="upper center", columnspacing=1.0,
+                  handlelength=1.5)
     return _finish(fig, path, dpi)
 
 
@@ -167,8 +174,7 @@ def plot_control_surface(
     matplotlib.figure.Figure
         The figure, evaluated with the CasADi controller.
     """
-    if kind not in ("surface", "contour"):
-        raise ValueError(f"kind must be 'surface' or 'contour', got {kind!r}")
+    require_choice("kind", kind, SURFACE_KINDS)
     s = settings if settings is not None else FuzzySettings()
     g = np.asarray(gains, dtype=float).reshape(-1)
     if g.shape != (2,) or np.any(g <= 0):
