@@ -1,7 +1,6 @@
 """Figures of the fuzzy controller: membership functions, control surface.
 
-Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas
-(:func:`model.figures.new_figure`),
+Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas,
 never through ``pyplot``, so nothing global changes and no window opens;
 nothing is written unless a ``path`` is given.
 """
@@ -12,10 +11,10 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
-from model.figures import new_figure
 from model.validation import require_choice
 
 from .controller import mamdani_function
@@ -30,7 +29,11 @@ SURFACE_KINDS = ("surface", "contour")
 
 
 def _new_figure(size: tuple[float, float]) -> Figure:
-    return new_figure(size, layout="constrained")
+    # the fuzzy core depends on no other package of the project, so it does not use
+    # model.figures.new_figure; this is the same two lines
+    fig = Figure(figsize=size, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def _finish(fig: Figure, path: str | os.PathLike[str] | None, dpi: int) -> Figure:

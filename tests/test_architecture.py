@@ -57,15 +57,19 @@ def test_fuzzy_core_is_independent_of_the_plant():
     for p in _modules("fuzzy"):
         if p.name == "abcf.py":
             continue
-        others = sorted(m for m in _imported(p) if not m.startswith("fuzzy"))
+        others = sorted(m for m in _imported(p) if not m.startswith("fuzzy")
+                        and not m.startswith("model.validation"))
         if others:
             bad[str(p.relative_to(ROOT))] = others
     assert not bad
-    # and importing the package does not pull the plant in
-    code = "import sys, fuzzy; print(any(m == 'model' or m.startswith('model.') for m in sys.modules))"
+    # and importing the package pulls in nothing of the plant (model.validation is the
+    # standard-library-only helper module every settings object shares)
+    assert not _imported(ROOT / "model" / "validation.py")
+    code = ("import sys, fuzzy; print(sorted(m for m in sys.modules if m.startswith('model.')"
+            " and m != 'model.validation'))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True)
-    assert out.stdout.strip() == "False"
+    assert out.stdout.strip() == "[]"
 
 
 def test_analysis_reads_tuning_only_through_its_results_module():
