@@ -25,9 +25,13 @@ from .dynamics import Plant
 from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
-from .simulation import DIVERGENCE_LIMITS, _disturbance_matrix
+from .simulation import disturbance_matrix, divergence_bounds
+from .validation import require_int
 
-__all__ = ["CostBatch", "BatchCostRunner"]
+__all__ = ["CostBatch", "BatchCostRunner", "DEFAULT_WORKERS"]
+
+DEFAULT_WORKERS = 2
+"""Default number of threads for batches of simulations (the machines have 2 cores)."""
 
 
 @dataclass(frozen=True)
@@ -93,20 +97,16 @@ class BatchCostRunner:
     """
 
     def __init__(self, plant: Plant, signals: ca.Function, controller: Controller | None = None,
-                 workers: int = 2, compile: CompileOptions | None = None,
+                 workers: int = DEFAULT_WORKERS, compile: CompileOptions | None = None,
                  chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost") -> None:
-        if not (isinstance(workers, int) and workers >= 1):
-            raise ValueError(f"workers must be a positive integer, got {workers!r}")
+        workers = require_int("workers", workers, 1)
         self.plant = plant
         self.controller = controller
         self.workers = workers
         self.stepper = make_cost_stepper(plant, signals, controller, n_steps=chunk_steps,
                                          name=name)
         self.chunk = compile_function(self.stepper.chunk, compile)
-        bound = np.full(plant.nx, np.inf)
-        bound[[0, 3, 4, 5, 6, 7]] = DIVERGENCE_LIMITS["position"]
-        bound[[1, 2]] = DIVERGENCE_LIMITS["angle"]
-        self._bound = bound
+        self._bound = divergence_bounds(plant.nx)
 
     def run(self, roads: RoadProfile | Sequence[RoadProfile],
             parameters: Parameters | Sequence[Parameters] | None = None,
@@ -159,7 +159,7 @@ class BatchCostRunner:
         shared = len({id(r) for r in roads}) == 1 and len(set(tx)) == 1 and len(set(ty)) == 1
         blocks = []
         for r, a, b in (zip(roads[:1], tx[:1], ty[:1]) if shared else zip(roads, tx, ty)):
-            D = np.vstack([_disturbance_matrix(r, a, b), np.ones((1, N))])
+            D = np.vstack([disturbance_matrix(r, a, b), np.ones((1, N))])
             D = np.pad(D, ((0, 0), (0, pad)), mode="edge")
             D[-1, N:] = 0.0  # padded steps are integrated but weigh nothing
             blocks.append(D)
