@@ -44,7 +44,7 @@ from model.parameters import Hydraulics, Parameters, Uncertainty, Vehicle
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 from model.roads import TRAINING_PERIODS, RoadProfile, training_road
 from model.simulation import SimulationError, SimulationResult
-from fuzzy.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
+from fuzzy.abcf import TABLE3, format_centres_table
 
 from tuning.results import AbcResult, read_result
 
@@ -57,7 +57,7 @@ from .options import (CONTENDER_KINDS, add_abc_argument, add_cache_arguments, co
                       add_contenders_argument, parse_contenders)
 
 __all__ = ["Report", "ReportData", "build_report", "collect_report", "report_pages",
-           "parameter_table", "format_centres_table", "build_parser", "main", "REPORT_NAME"]
+           "parameter_table", "build_parser", "main", "REPORT_NAME"]
 
 REPORT_NAME = "analysis_report.pdf"
 """File name of the report inside the output folder."""
@@ -193,32 +193,6 @@ def parameter_table(parameters: Parameters | None = None) -> str:
                              f"{default[n]:>14.6g}{mark}")
     lines += ["", "* = overridden (--set / --config). Sources: docs/model.md (the paper's "
                   "appendix and the values this project chose)."]
-    return "\n".join(lines)
-
-
-def format_centres_table(centres: np.ndarray, reference: np.ndarray | None = None) -> str:
-    """Output centres in the layout of the paper's Table 3.
-
-    Parameters
-    ----------
-    centres : ndarray, shape (5, 7)
-        Centres [N], controller by controller (a row per controller).
-    reference : ndarray, shape (5, 7), optional
-        Printed under each row as ``(paper)``, e.g. :data:`fuzzy.abcf.TABLE3`.
-
-    Returns
-    -------
-    str
-        Rows c1..c7, a column per controller.
-    """
-    lines = ["Center " + "".join(f"{'Controller ' + str(i + 1):>14s}"
-                                 for i in range(N_CONTROLLERS))]
-    for k in range(N_CENTRES):
-        lines.append(f"c{k + 1:<6d}" + "".join(f"{centres[i, k]:14.4f}"
-                                               for i in range(N_CONTROLLERS)))
-        if reference is not None:
-            lines.append(f"{'(paper)':7s}" + "".join(f"{reference[i, k]:14.4f}"
-                                                     for i in range(N_CONTROLLERS)))
     return "\n".join(lines)
 
 

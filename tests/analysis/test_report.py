@@ -10,7 +10,7 @@ import pytest
 
 from analysis import report as rp
 from analysis.sweeps import SweepSettings
-from fuzzy.abcf import TABLE3
+from fuzzy.abcf import TABLE3, format_centres_table
 from model.figures import overflowing_text
 from tuning.results import read_result
 
@@ -95,7 +95,7 @@ def test_abc_summary_reads_the_result_file(tmp_path):
     text = rp.abc_summary(read_result(path), {})
     assert "command: python -m tuning.abc" in text and "message: done" in text
     assert '"simulations": 12' in text and "x" * 300 in text      # not cut short
-    assert rp.format_centres_table(2 * TABLE3, TABLE3) in text
+    assert format_centres_table(2 * TABLE3, TABLE3) in text
     assert "z_s1 50.0% 25.0% 50.0% 25.0%" in " ".join(text.split())
     np.testing.assert_array_equal(read_result(path).centres, 2 * TABLE3)
 
@@ -106,10 +106,3 @@ def test_parameter_table_has_units_and_marks_overrides():
     k_s1 = next(line for line in text.splitlines() if line.split()[1:2] == ["k_s1"])
     assert "N/m" in k_s1 and k_s1.rstrip().endswith("*")
     assert "N s/m" in next(line for line in text.splitlines() if " c_s1 " in line)
-
-
-def test_centres_table_layout():
-    text = rp.format_centres_table(TABLE3)
-    lines = text.splitlines()
-    assert len(lines) == 1 + TABLE3.shape[1] and lines[1].startswith("c1")
-    assert f"{TABLE3[4, 6]:14.4f}" == lines[-1][-14:]
