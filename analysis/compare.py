@@ -433,9 +433,6 @@ def _csv_bytes(rows: list[dict[str, Any]]) -> bytes:
 _TABLE_FONTSIZE = 6.3
 """Font size of the table pages [pt]: a case's full table (about 90 rows) fits one page."""
 
-LINES_PER_PAGE = 85
-"""Lines of a text page at the default size that fit above the bottom margin
-(:data:`model.figures.LINES_PER_PAGE`, 100, runs about 11 lines past the page)."""
 
 
 def summary_text(result: ComparisonResult) -> str:
@@ -599,7 +596,7 @@ def comparison_pages(result: ComparisonResult) -> list[Figure]:
         forces. The time before a case's settle time is shaded as not measured.
     """
     pages = [fig for _, fig in text_pages("Passive vs ABCF vs LQR: summary",
-                                          summary_text(result), LINES_PER_PAGE)]
+                                          summary_text(result))]
     pages.append(reduction_figure(result))
     for case in result.cases:
         runs = result.results.get(case.name, {})

@@ -68,8 +68,6 @@ REPORT_TITLE = "ABCF active suspension: analysis report"
 PAPER_TITLE = ("Reproduction of 'Design of ABCF Control Scheme for Full Vehicle Nonlinear "
                "Active Suspension System with Passenger Seat'")
 
-LINES_PER_PAGE = 85
-"""Lines of a text page (:data:`model.figures.LINES_PER_PAGE`, 100, runs past the page)."""
 
 QUICK_PERIODS = 1.0
 """Periods of the training road in a quick report (a full report: three)."""
@@ -377,7 +375,7 @@ def report_pages(data: ReportData) -> list[tuple[str, Figure]]:
     list of (str, Figure)
     """
     def texts(title: str, text: str) -> list[tuple[str, Figure]]:
-        return text_pages(title, text, LINES_PER_PAGE)
+        return text_pages(title, text)
 
     pages = [(REPORT_TITLE, text_page(REPORT_TITLE, _title_text(
         data.command, package_versions(), data.notes, data.quick), subtitle=PAPER_TITLE))]

@@ -27,8 +27,8 @@ A4_PORTRAIT = (8.27, 11.69)
 A4_LANDSCAPE = (11.69, 8.27)
 """A4 page size [in], landscape."""
 
-LINES_PER_PAGE = 100
-"""Lines of monospace text that fit an A4 text page at the default font size."""
+LINES_PER_PAGE = 85
+"""Lines of monospace text that fit an A4 text page at the default font size (7 pt)."""
 CHARS_PER_LINE = 118
 """Characters of monospace text that fit the width of an A4 text page at the default size."""
 
