@@ -2,26 +2,136 @@
 
 They only parse arguments and report errors; the work is done by library
 functions that a notebook user can call directly.
+
+Negative numbers as option values
+    argparse takes ``-1`` and ``-1.5`` for values but ``-1e6`` for an option
+    (``--bounds -1e6 1e6`` is "expected 2 arguments"). :class:`ArgumentParser`
+    and :func:`accept_negative_numbers` make a parser read every number,
+    scientific notation and ``-inf`` included, as a value;
+    :func:`add_parameter_arguments` and :func:`add_output_argument` apply it
+    to the parser they are given, so every command that uses them gets it.
+
+Signals and errors (:func:`run_main`)
+    Expected errors become one line ``error: ...`` and exit code 2. Ctrl-C
+    (SIGINT) prints ``interrupted`` and exits 130. SIGTERM (``kill PID``)
+    raises :class:`Terminated`, a subclass of ``KeyboardInterrupt``, in the
+    main thread: code that checkpoints on ``KeyboardInterrupt`` does so on
+    SIGTERM as well; then ``terminated`` is printed and the exit code is 143
+    (128 + 15), as for a process killed by SIGTERM. Compiler warnings
+    (:class:`model.compiled.CompilerWarning`) are printed as one line
+    ``warning: ...``.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
+import re
+import signal
 import sys
-from typing import Callable, Sequence, Union
+import threading
+import warnings
+from typing import Any, Callable, Sequence, Union
 
 from .batch import DEFAULT_WORKERS
 from .parameters import Parameters, flat_names, load_toml, parse_assignments
 
 __all__ = ["add_parameter_arguments", "add_plant_arguments", "add_output_argument",
            "add_quiet_argument", "add_workers_argument", "parameters_from_args", "run_main",
-           "DEFAULT_WORKERS"]
+           "DEFAULT_WORKERS", "ArgumentParser", "accept_negative_numbers", "Terminated",
+           "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "finite_float", "positive_float",
+           "non_negative_float", "non_negative_int"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
+
+EXIT_ERROR = 2
+"""Exit code of bad input and expected errors."""
+EXIT_INTERRUPTED = 130
+"""Exit code after Ctrl-C (128 + SIGINT)."""
+EXIT_TERMINATED = 143
+"""Exit code after SIGTERM (128 + SIGTERM)."""
+
+NEGATIVE_NUMBER = re.compile(r"^-(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)$",
+                             re.IGNORECASE)
+"""What a parser made by :class:`ArgumentParser` reads as a negative number
+(``-1``, ``-1.5``, ``-.5``, ``-1e6``, ``-2.5E-3``, ``-inf``), not as an option."""
+
+
+def accept_negative_numbers(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """Make ``parser`` read negative numbers in scientific notation as values.
+
+    argparse only takes ``-1`` / ``-1.5`` for values; with this, ``-1e6`` and
+    ``-inf`` are values too (the latter to be refused with a clear message by
+    the option's checks). A parser with an option that itself looks like a
+    negative number (``-1``) is left as it is. Returns ``parser``.
+    """
+    if isinstance(parser, argparse.ArgumentParser) and not parser._has_negative_number_optionals:
+        parser._negative_number_matcher = NEGATIVE_NUMBER
+    return parser
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """``argparse.ArgumentParser`` that reads ``-1e6`` and ``-inf`` as values
+    (:func:`accept_negative_numbers`)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        accept_negative_numbers(self)
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def finite_float(text: str) -> float:
+    """argparse ``type``: a finite number (NaN and infinity are refused)."""
+    value = _number(text)
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """argparse ``type``: a finite number > 0."""
+    value = finite_float(text)
+    if value <= 0.0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return value
+
+
+def non_negative_float(text: str) -> float:
+    """argparse ``type``: a finite number >= 0."""
+    value = finite_float(text)
+    if value < 0.0:
+        raise argparse.ArgumentTypeError(f"must be non-negative, got {text!r}")
+    return value
+
+
+def non_negative_int(text: str) -> int:
+    """argparse ``type``: an integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
+    return value
+
+
+class Terminated(KeyboardInterrupt):
+    """Raised in the main thread by SIGTERM while :func:`run_main` runs.
+
+    A subclass of ``KeyboardInterrupt``: code that checkpoints and re-raises
+    on Ctrl-C does the same on ``kill PID``.
+    """
 
 
 def add_output_argument(parser: Parser, default: str) -> None:
     """Add ``--out DIR``, the output folder, with this command's default."""
+    accept_negative_numbers(parser)
     parser.add_argument("--out", default=default, help="output folder")
 
 
@@ -50,7 +160,12 @@ def add_plant_arguments(parser: Parser, actuator_help: str = "active plant input
 
 
 def add_parameter_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``--config FILE`` and ``--set NAME=VALUE`` (the vehicle parameters) to a parser."""
+    """Add ``--config FILE`` and ``--set NAME=VALUE`` (the vehicle parameters) to a parser.
+
+    Also makes the parser read negative numbers such as ``-1e6`` as values
+    (:func:`accept_negative_numbers`).
+    """
+    accept_negative_numbers(parser)
     group = parser.add_argument_group("vehicle parameters")
     group.add_argument("--config", metavar="FILE",
                        help="TOML file of parameter overrides (flat names, e.g. k_s1 = 21000)")
@@ -68,14 +183,62 @@ def parameters_from_args(args: argparse.Namespace) -> Parameters:
     return Parameters().with_overrides(overrides)
 
 
+def _one_line_warning(message: Any, category: type, filename: str, lineno: int,
+                      file: Any = None, line: str | None = None) -> None:
+    print(f"warning: {message}", file=sys.stderr if file is None else file)
+
+
+def _raise_terminated(signum: int, frame: Any) -> None:
+    raise Terminated()
+
+
 def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> int:
-    """Run ``main`` and turn expected errors into a one-line message and exit code 2."""
+    """Run ``main`` and turn expected errors into a one-line message.
+
+    ``ValueError``, :class:`model.simulation.SimulationError`,
+    ``FileNotFoundError``, other ``OSError`` and ``MemoryError`` print
+    ``error: ...`` and return :data:`EXIT_ERROR` (2). Ctrl-C prints
+    ``interrupted`` and returns :data:`EXIT_INTERRUPTED` (130). While ``main``
+    runs in the main thread, SIGTERM raises :class:`Terminated` (a
+    ``KeyboardInterrupt``) there, so a long run can checkpoint as on Ctrl-C;
+    then ``terminated`` is printed and :data:`EXIT_TERMINATED` (143) returned.
+    The previous SIGTERM handler is restored afterwards. Compiler warnings
+    are printed as one line ``warning: ...``.
+    """
+    from .compiled import CompilerWarning
     from .simulation import SimulationError
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
-        return main(argv)
+        with warnings.catch_warnings():
+            default_show = warnings.showwarning
+
+            def show(message: Any, category: type, *rest: Any, **kw: Any) -> None:
+                if issubclass(category, CompilerWarning):
+                    _one_line_warning(message, category, *rest, **kw)
+                else:
+                    default_show(message, category, *rest, **kw)
+
+            warnings.showwarning = show
+            return main(argv)
     except (ValueError, SimulationError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_ERROR
+    except OSError as exc:
+        where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return EXIT_ERROR
+    except MemoryError:
+        print("error: out of memory (ask for a shorter run or a larger time step)",
+              file=sys.stderr)
+        return EXIT_ERROR
+    except Terminated:
+        print("terminated", file=sys.stderr)
+        return EXIT_TERMINATED
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)

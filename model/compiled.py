@@ -3,18 +3,25 @@
 Compiled libraries are cached on disk under a key made of the CasADi
 version, the generated source, the compiler and its flags, so a second run
 loads the library without compiling. A library is never rebuilt in place
-(``dlopen`` caches by path): a changed source gets a new file name. Without
-a C compiler the Function is returned as it is (CasADi's virtual machine)
-with a warning.
+(``dlopen`` caches by path): a changed source gets a new file name. Beside
+each library a record (``{name}.so.sha256.json``) keeps its size and SHA-256
+at build time; a library that does not match it (truncated, emptied,
+swapped) is rebuilt instead of loaded. Builds are made in a temporary folder
+and renamed into place. When compiling is impossible (no compiler, a
+compiler that fails, an unusable cache folder) the Function is returned as
+it is (CasADi's virtual machine) with one warning.
 """
 
 from __future__ import annotations
 
+import errno
 import hashlib
+import json
 import os
 import shutil
 import subprocess
 import tempfile
+import time
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +29,8 @@ from pathlib import Path
 import casadi as ca
 
 __all__ = ["CompileOptions", "compile_function", "library_path", "generate_source", "cache_dir",
-           "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS"]
+           "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS", "record_path", "library_problem",
+           "clean_stale_builds", "RECORD_SUFFIX", "STALE_BUILD_AGE_S"]
 
 DEFAULT_FLAGS = ("-O3", "-std=gnu89", "-fno-math-errno", "-fno-semantic-interposition",
                  "-fPIC", "-shared")
@@ -41,8 +49,16 @@ STRICT_FLAGS = DEFAULT_FLAGS + ("-Wall", "-Werror", "-Wno-unused-but-set-variabl
 wrapper sets a scratch pointer it never reads, hence the one exception)."""
 
 
+RECORD_SUFFIX = ".sha256.json"
+"""Suffix of the record written beside each cached library (its size and SHA-256)."""
+STALE_BUILD_AGE_S = 600.0
+"""Temporary build folders older than this [s] are leftovers of killed builds."""
+
+
 class CompilerWarning(UserWarning):
-    """No C compiler: falling back to CasADi's virtual machine."""
+    """Compilation impossible (no compiler, a failing compiler, an unusable cache)
+    or a damaged cached library: falling back to CasADi's virtual machine, or
+    rebuilding."""
 
 
 @dataclass(frozen=True)
@@ -59,12 +75,17 @@ class CompileOptions:
         Cache directory; ``None`` uses :func:`cache_dir`.
     enabled : bool
         ``False`` skips compilation and returns the virtual-machine Function.
+    fallback : bool
+        When the compiler fails: ``True`` warns and returns the
+        virtual-machine Function, ``False`` raises ``RuntimeError`` with the
+        compiler's messages (the tests of warning-free code use it).
     """
 
     compiler: str = os.environ.get("CC", "gcc")
     flags: tuple[str, ...] = DEFAULT_FLAGS
     cache: Path | None = None
     enabled: bool = True
+    fallback: bool = True
 
 
 def cache_dir() -> Path:
@@ -105,8 +126,110 @@ def library_path(f: ca.Function, options: CompileOptions | None = None) -> Path:
     return (options.cache or cache_dir()) / _library_name(f, generate_source(f), options)
 
 
+def _warn(message: str) -> None:
+    warnings.warn(message, CompilerWarning, stacklevel=3)
+
+
+def _file_digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def record_path(lib: Path) -> Path:
+    """The sidecar file beside a cached library: its size and SHA-256 at build time."""
+    return lib.with_name(lib.name + RECORD_SUFFIX)
+
+
+def library_problem(lib: Path) -> str | None:
+    """Why the cached library ``lib`` must not be loaded, or ``None`` if it is sound.
+
+    The library is sound when it exists and its size and SHA-256 equal those
+    recorded beside it at build time (:func:`record_path`). A truncated,
+    emptied or swapped library would otherwise crash the process on load (a
+    bus error) or load the wrong code.
+    """
+    if not lib.is_file():
+        return "missing"
+    try:
+        record = json.loads(record_path(lib).read_text())
+        size, digest = int(record["bytes"]), str(record["sha256"])
+    except FileNotFoundError:
+        return "no record of its size and digest"
+    except (OSError, ValueError, TypeError, KeyError):
+        return "its record of size and digest is damaged"
+    actual = lib.stat().st_size
+    if actual != size:
+        return f"{actual} bytes, {size} recorded at build"
+    if _file_digest(lib) != digest:
+        return "its SHA-256 differs from the one recorded at build"
+    return None
+
+
+def clean_stale_builds(directory: Path, age_s: float = STALE_BUILD_AGE_S) -> list[Path]:
+    """Remove the temporary build folders (``tmp*``) of killed builds.
+
+    Only folders older than ``age_s`` seconds are removed, so a build under
+    way in another process is not disturbed. Returns the folders removed.
+    """
+    removed = []
+    now = time.time()
+    try:
+        entries = list(directory.glob("tmp*"))
+    except OSError:
+        return removed
+    for entry in entries:
+        try:
+            if entry.is_dir() and not entry.is_symlink() and now - entry.stat().st_mtime > age_s:
+                shutil.rmtree(entry, ignore_errors=True)
+                removed.append(entry)
+        except OSError:
+            continue
+    return removed
+
+
+def _build(f: ca.Function, source: str, lib: Path, options: CompileOptions) -> str | None:
+    """Compile into a temporary folder, record size and digest, rename into place.
+
+    Returns ``None`` on success, else why the build failed (one line).
+    """
+    directory = lib.parent
+    with tempfile.TemporaryDirectory(dir=directory) as tmp:
+        c_path = Path(tmp) / f"{f.name()}.c"
+        c_path.write_text(source)
+        tmp_lib = Path(tmp) / lib.name
+        cmd = [options.compiler, *options.flags, str(c_path), "-o", str(tmp_lib), "-lm"]
+        try:
+            res = subprocess.run(cmd, capture_output=True, text=True)
+        except OSError as exc:
+            return f"{options.compiler!r} could not be run: {exc.strerror or exc}"
+        if res.returncode != 0 or not tmp_lib.is_file() or tmp_lib.stat().st_size == 0:
+            if not options.fallback:
+                raise RuntimeError(f"compiling generated code failed ({' '.join(cmd)}):\n"
+                                   f"{res.stderr[-2000:]}")
+            lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+            why = f": {lines[-1].strip()[:200]}" if lines else ""
+            return f"{options.compiler!r} failed (exit code {res.returncode}){why}"
+        record = {"bytes": tmp_lib.stat().st_size, "sha256": _file_digest(tmp_lib)}
+        tmp_record = Path(tmp) / record_path(lib).name
+        tmp_record.write_text(json.dumps(record) + "\n")
+        # the record first, then the library: each rename is atomic, and a
+        # library whose record does not match is rebuilt, never loaded
+        os.replace(tmp_record, record_path(lib))
+        os.replace(tmp_lib, lib)
+    return None
+
+
 def compile_function(f: ca.Function, options: CompileOptions | None = None) -> ca.Function:
     """Return ``f`` compiled to a shared library and loaded with ``casadi.external``.
+
+    The cached library is checked against the size and SHA-256 recorded at
+    build time before it is loaded; a damaged one is rebuilt (one
+    :class:`CompilerWarning`). Builds happen in a temporary folder of the
+    cache and are renamed into place; temporary folders of killed builds
+    (older than :data:`STALE_BUILD_AGE_S`) are removed.
 
     Parameters
     ----------
@@ -118,40 +241,51 @@ def compile_function(f: ca.Function, options: CompileOptions | None = None) -> c
     Returns
     -------
     casadi.Function
-        The external function, or ``f`` itself (with a
-        :class:`CompilerWarning`) when no compiler is available or
-        compilation is disabled.
+        The external function, or ``f`` itself (with one
+        :class:`CompilerWarning`) when compilation is impossible: no
+        compiler, a compiler that fails, an unusable cache folder, a library
+        that does not load. ``CompileOptions(enabled=False)`` returns ``f``
+        without a warning.
 
     Raises
     ------
     RuntimeError
-        When the compiler fails (its messages are included).
+        When the compiler fails and ``options.fallback`` is ``False`` (its
+        messages are included).
     """
     options = options or CompileOptions()
     if not options.enabled:
         return f
     if shutil.which(options.compiler) is None:
-        warnings.warn(
-            f"C compiler {options.compiler!r} not found: using CasADi's virtual machine "
-            "(several times slower). Install gcc to get the compiled path.",
-            CompilerWarning,
-            stacklevel=2,
-        )
+        _warn(f"C compiler {options.compiler!r} not found: using CasADi's virtual machine "
+              "(several times slower). Install gcc to get the compiled path.")
         return f
     directory = options.cache or cache_dir()
-    directory.mkdir(parents=True, exist_ok=True)
     source = generate_source(f)
     lib = directory / _library_name(f, source, options)
-    if not lib.exists():
-        with tempfile.TemporaryDirectory(dir=directory) as tmp:
-            c_path = Path(tmp) / f"{f.name()}.c"
-            c_path.write_text(source)
-            tmp_lib = Path(tmp) / lib.name
-            cmd = [options.compiler, *options.flags, str(c_path), "-o", str(tmp_lib), "-lm"]
-            res = subprocess.run(cmd, capture_output=True, text=True)
-            if res.returncode != 0:
-                raise RuntimeError(
-                    f"compiling generated code failed ({' '.join(cmd)}):\n{res.stderr[-2000:]}"
-                )
-            os.replace(tmp_lib, lib)  # atomic: another process sees all or nothing
-    return ca.external(f.name(), str(lib))
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        if not directory.is_dir() or not os.access(directory, os.W_OK | os.X_OK):
+            raise PermissionError(errno.EACCES, "not a writable folder")
+        clean_stale_builds(directory)
+        problem = library_problem(lib)
+        if problem is not None:
+            if problem != "missing":
+                _warn(f"cached library {lib} is damaged ({problem}): rebuilding it")
+            failure = _build(f, source, lib, options)
+            if failure is not None:
+                _warn(f"compiling generated code failed, {failure}: using CasADi's virtual "
+                      "machine (several times slower)")
+                return f
+    except OSError as exc:
+        _warn(f"compile cache {directory} is unusable ({exc.strerror or exc}): using "
+              "CasADi's virtual machine (several times slower); set ABCF_CACHE_DIR to a "
+              "writable folder")
+        return f
+    try:
+        return ca.external(f.name(), str(lib))
+    except RuntimeError as exc:
+        lines = [ln for ln in str(exc).splitlines() if ln.strip()]
+        _warn(f"compiled library {lib} does not load ({lines[-1].strip()[:200] if lines else exc}): "
+              "using CasADi's virtual machine (several times slower)")
+        return f

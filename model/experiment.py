@@ -20,20 +20,27 @@ from typing import Any, Sequence
 import numpy as np
 
 from .compiled import CompileOptions
-from .dynamics import Actuator, build_plant
+from .dynamics import N_DISTURBANCES, Actuator, build_plant
 from .feedback import corner_feedback
-from .files import atomic_write_bytes, package_versions, write_csv, write_json, write_mat
+from .files import csv_bytes, json_bytes, mat_bytes, package_versions
+from .outputs import FolderLock, write_file_set
 from .integrator import DEFAULT_STEP
+from .memory import ROAD_COLUMNS, check_memory
 from .parameters import Parameters
 from .road_profile import DEFAULT_WHEELBASE
 from .roads import (TRAINING_PERIODS, RoadProfile, aligned_step, bump_road, make_road, sine_road,
                     square_road, time_grid)
 from .simulation import SimulationResult, Simulator
+from .validation import require_non_negative
 
 __all__ = ["PLANT_CHOICES", "CONTROLLER_CHOICES", "DEFAULT_GAINS", "DEFAULT_DURATION",
            "SUMMARY_OUTPUTS", "default_frequency", "default_amplitude",
-           "experiment_road", "run_plants", "experiment_summary", "write_experiment",
-           "summary_lines"]
+           "experiment_road", "experiment_memory", "run_plants", "experiment_summary", "write_experiment",
+           "summary_lines", "MANIFEST"]
+
+MANIFEST = "manifest.json"
+"""Written last into an experiment's folder: the size and SHA-256 of each file
+of the result set (:func:`model.outputs.verify_file_set` checks them)."""
 
 PLANT_CHOICES = ("passive", "active", "both")
 """Which vehicle to simulate; ``"both"`` runs the passive then the active plant."""
@@ -127,6 +134,35 @@ def experiment_road(road: str = "square", *, amplitude: float | None = None,
     return make_road(name, time_grid(duration, dt), **kw)
 
 
+CSV_TEXT_VALUES = 3
+"""Memory of one value of ``timeseries.csv`` while it is written, in float64
+values (its text, up to 24 characters, is held in memory before the atomic write)."""
+
+
+def experiment_memory(samples: int, plants: Sequence[str], *, actuator: Actuator = "force",
+                      valve_lag: bool = False, compensation: bool = True) -> int:
+    """Estimate [bytes] of the memory an experiment needs, and refuse it above the limit.
+
+    ``samples x (road columns + per plant (states + outputs + inputs and
+    disturbances, twice) + CSV text) x 8`` bytes; see :mod:`model.memory`.
+
+    Raises
+    ------
+    ValueError
+        When the estimate exceeds :func:`model.memory.memory_limit` (the
+        message says how much was asked for).
+    """
+    columns = ROAD_COLUMNS
+    csv_columns = 1
+    for label in plants:
+        plant = build_plant(label == "active", actuator, valve_lag, compensation)
+        columns += plant.nx + len(plant.output_names) + 2 * (N_DISTURBANCES + plant.nu)
+        csv_columns += len(plant.output_names)
+    columns += CSV_TEXT_VALUES * csv_columns
+    return check_memory("this run", samples, columns,
+                        "shorten --duration or enlarge --dt")
+
+
 def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str], *,
                actuator: Actuator = "force", valve_lag: bool = False,
                compensation: bool = True, controller: str = "none",
@@ -155,13 +191,22 @@ def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str],
     results : dict of str to SimulationResult
     timings : dict of str to dict
         ``{"build_s", "run_s"}`` per plant [s].
+
+    Raises
+    ------
+    ValueError
+        For non-finite or negative gains, or a run above the memory limit
+        (:func:`experiment_memory`), before anything is simulated.
     """
+    experiment_memory(road.t.size, plants, actuator=actuator, valve_lag=valve_lag,
+                      compensation=compensation)
     results: dict[str, SimulationResult] = {}
     timings = {}
     for label in plants:
         active = label == "active"
         law = None
         if active and controller == "pd":
+            gains = _check_gains(gains)
             if actuator != "force":
                 raise ValueError("--controller pd commands forces: use --actuator force")
             law = corner_feedback(build_plant(True, actuator, valve_lag, compensation),
@@ -172,6 +217,15 @@ def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str],
         results[label] = sim.run(road, parameters, torque_x=torque_x, torque_y=torque_y)
         timings[label] = {"build_s": t1 - t0, "run_s": time.perf_counter() - t1}
     return results, timings
+
+
+def _check_gains(gains: Sequence[float]) -> tuple[float, float]:
+    try:
+        kp, kd = gains
+    except (TypeError, ValueError):
+        raise ValueError(f"--gains expects two numbers KP KD, got {gains!r}") from None
+    return (require_non_negative("--gains KP", kp, "N/m"),
+            require_non_negative("--gains KD", kd, "N s/m"))
 
 
 def experiment_summary(command: str, road: RoadProfile, results: dict[str, SimulationResult],
@@ -203,20 +257,37 @@ def _columns(results: dict[str, SimulationResult]) -> dict[str, np.ndarray]:
 
 
 def write_experiment(out: str | Path, summary: dict[str, Any],
-                     results: dict[str, SimulationResult], plot_title: str | None = None) -> Path:
+                     results: dict[str, SimulationResult], plot_title: str | None = None,
+                     lock: bool = True) -> Path:
     """Write ``result.json``, ``timeseries.csv``, ``timeseries.mat`` and, with a
-    ``plot_title``, ``responses.png`` into the folder ``out``; returns it."""
+    ``plot_title``, ``responses.png`` into the folder ``out`` as one result set:
+    each file atomically, then :data:`MANIFEST` (their sizes and digests) last,
+    so a reader never takes a mixture of two runs for one. Returns ``out``.
+
+    With ``lock`` (default) the folder is locked while writing
+    (:class:`model.outputs.FolderLock`); pass ``False`` when the caller holds
+    the lock.
+
+    Raises
+    ------
+    ValueError
+        If ``out`` is a file, lies under a file, is not writable, or is in use
+        by another run.
+    """
+    if lock:
+        with FolderLock(out):
+            return write_experiment(out, summary, results, plot_title, lock=False)
     out = Path(out)
-    write_json(out / "result.json", summary)
     cols = _columns(results)
-    write_csv(out / "timeseries.csv", cols)
-    write_mat(out / "timeseries.mat", {k.replace(".", "_"): v for k, v in cols.items()})
+    files = {"result.json": json_bytes(summary), "timeseries.csv": csv_bytes(cols),
+             "timeseries.mat": mat_bytes({k.replace(".", "_"): v for k, v in cols.items()})}
     if plot_title is not None:
         from .plots import plot_responses
         fig = plot_responses(results, title=plot_title)
         buf = io.BytesIO()
         fig.savefig(buf, format="png", dpi=110)
-        atomic_write_bytes(out / "responses.png", buf.getvalue())
+        files["responses.png"] = buf.getvalue()
+    write_file_set(out, files, MANIFEST, {"command": summary.get("command")})
     return out
 
 

@@ -20,7 +20,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 __all__ = ["atomic_write_bytes", "write_json", "write_csv", "write_mat", "package_versions",
-           "jsonable"]
+           "jsonable", "json_bytes", "csv_bytes", "mat_bytes"]
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
@@ -63,14 +63,24 @@ def jsonable(obj: Any) -> Any:
     return obj
 
 
+def json_bytes(data: Any) -> bytes:
+    """``data`` as indented JSON (the content :func:`write_json` writes)."""
+    text = json.dumps(jsonable(data), indent=2, allow_nan=False)
+    return (text + "\n").encode()
+
+
 def write_json(path: str | Path, data: Any) -> Path:
     """Write ``data`` as indented JSON, atomically."""
-    text = json.dumps(jsonable(data), indent=2, allow_nan=False)
-    return atomic_write_bytes(path, (text + "\n").encode())
+    return atomic_write_bytes(path, json_bytes(data))
 
 
 def write_csv(path: str | Path, columns: Mapping[str, Sequence[float]]) -> Path:
     """Write equal-length columns with a header row, atomically (full precision)."""
+    return atomic_write_bytes(path, csv_bytes(columns))
+
+
+def csv_bytes(columns: Mapping[str, Sequence[float]]) -> bytes:
+    """Equal-length columns with a header row as CSV (the content :func:`write_csv` writes)."""
     names = list(columns)
     data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
     buf = io.StringIO()
@@ -78,15 +88,20 @@ def write_csv(path: str | Path, columns: Mapping[str, Sequence[float]]) -> Path:
     writer.writerow(names)
     for row in data:
         writer.writerow([repr(float(v)) for v in row])
-    return atomic_write_bytes(path, buf.getvalue().encode())
+    return buf.getvalue().encode()
 
 
 def write_mat(path: str | Path, variables: Mapping[str, Any]) -> Path:
     """Write a MATLAB ``.mat`` (v5) file atomically with ``scipy.io.savemat``."""
+    return atomic_write_bytes(path, mat_bytes(variables))
+
+
+def mat_bytes(variables: Mapping[str, Any]) -> bytes:
+    """A MATLAB ``.mat`` (v5) file's content (what :func:`write_mat` writes)."""
     from scipy.io import savemat
     buf = io.BytesIO()
     savemat(buf, dict(variables), do_compression=True, oned_as="column")
-    return atomic_write_bytes(path, buf.getvalue())
+    return buf.getvalue()
 
 
 def package_versions() -> dict[str, str]:

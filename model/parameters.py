@@ -34,6 +34,8 @@ __all__ = [
     "flat_names",
     "parse_assignments",
     "load_toml",
+    "MAX_CONFIG_BYTES",
+    "read_text_file",
 ]
 
 GRAVITY = 9.81
@@ -365,6 +367,44 @@ def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, float]:
     return out
 
 
+MAX_CONFIG_BYTES = 2**20
+"""Largest configuration file read (1 MiB): a parameter file is a few hundred bytes,
+and ``--config /dev/zero`` must not fill the memory."""
+
+
+def read_text_file(path: str | Path, what: str, limit: int = MAX_CONFIG_BYTES) -> str:
+    """The UTF-8 text of a small file, or a one-line error naming it.
+
+    At most ``limit`` bytes are read (a larger file, or an endless one such
+    as ``/dev/zero``, is refused); a UTF-8 byte-order mark is dropped.
+
+    Raises
+    ------
+    ValueError
+        If the file is missing, a folder, unreadable, larger than ``limit``
+        or not UTF-8 text; the message names ``what`` and the path.
+    """
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(limit + 1)
+    except FileNotFoundError:
+        raise ValueError(f"{what} {path} does not exist") from None
+    except IsADirectoryError:
+        raise ValueError(f"{what} {path} is a folder, not a file") from None
+    except OSError as exc:
+        raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
+    if len(data) > limit:
+        raise ValueError(f"{what} {path} is larger than {limit // 1024} KiB: not a parameter "
+                         f"file (only the first {limit // 1024} KiB are read)")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{what} {path} is not UTF-8 text (byte {exc.start}: "
+                         f"{data[exc.start:exc.start + 1]!r})") from None
+    return text[1:] if text.startswith("\ufeff") else text
+
+
 def load_toml(path: str | Path) -> dict[str, float]:
     """Read flat parameter overrides from a TOML file.
 
@@ -375,13 +415,14 @@ def load_toml(path: str | Path) -> dict[str, float]:
     Raises
     ------
     ValueError
-        For a missing or malformed file, an unknown name or a non-number.
+        For a missing, unreadable, too large (over :data:`MAX_CONFIG_BYTES`)
+        or malformed file, an unknown name or a non-number; the message
+        names the file.
     """
     path = Path(path)
+    text = read_text_file(path, "config file")
     try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"config file {path} does not exist") from None
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"config file {path} is not valid TOML: {exc}") from None
 
@@ -400,4 +441,7 @@ def load_toml(path: str | Path) -> dict[str, float]:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ValueError(f"config file {path}: {key} must be a number, got {value!r}")
         items.append(f"{key}={value!r}")
-    return parse_assignments(items)
+    try:
+        return parse_assignments(items)
+    except ValueError as exc:
+        raise ValueError(f"config file {path}: {exc}") from None

@@ -76,17 +76,34 @@ def load_road_csv(path: str | Path) -> RoadProfile:
     Raises
     ------
     ValueError
-        If the file is missing, a column is missing, a value is not a number,
+        If the file is missing, a folder, not UTF-8 text (a byte-order mark
+        is accepted), not readable as CSV (a field over the csv module's
+        131 072 characters), a column is missing, a value is not a number,
         or any value is NaN or infinite (the message names the file, the
         column, the line and the time), or if the time grid is not uniform.
     """
     path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"road CSV file {str(path)!r} is a folder, not a file")
     if not path.is_file():
         raise ValueError(f"road CSV file {str(path)!r} does not exist")
+    try:
+        return _read_road_csv(path)
+    except csv.Error as exc:
+        raise ValueError(f"road CSV {str(path)!r} is not a readable CSV file: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"road CSV {str(path)!r} is not UTF-8 text: {exc.reason} "
+                         f"({exc.object[exc.start:exc.start + 1]!r})") from None
+    except OSError as exc:
+        raise ValueError(f"road CSV {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+
+
+def _read_road_csv(path: Path) -> RoadProfile:
     meta: dict[str, Any] = {}
     rows: list[tuple[int, list[str]]] = []
     header: list[str] | None = None
-    with path.open(newline="") as fh:
+    # utf-8-sig: a byte-order mark (spreadsheet exports) is not part of the first column's name
+    with path.open(newline="", encoding="utf-8-sig") as fh:
         for lineno, row in enumerate(csv.reader(fh), 1):
             if not row or not "".join(row).strip():
                 continue

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from .parameters import N_WHEELS, Vehicle
+from .memory import ROAD_COLUMNS, check_memory
 from .validation import require_positive
 
 __all__ = ["RoadProfile", "time_grid", "check_time_grid", "DEFAULT_WHEELBASE"]
@@ -171,6 +172,12 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
         The step is exactly ``dt`` (as the integrator uses it); the last point
         is the multiple of ``dt`` nearest to ``duration``.
 
+    Raises
+    ------
+    ValueError
+        For a non-positive or non-finite ``duration`` or ``dt``, or a grid
+        whose road would exceed the memory limit (:mod:`model.memory`).
+
     Examples
     --------
     >>> period = 1 / 0.3334
@@ -180,7 +187,13 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
     """
     duration = require_positive("duration", duration, "s")
     dt = require_positive("time step dt", dt, "s")
-    n_steps = round(duration / dt)
+    ratio = duration / dt
+    if not np.isfinite(ratio):
+        raise ValueError(f"duration {duration:g} s at time step dt {dt:g} s is too many steps")
+    n_steps = round(ratio)
     if n_steps < 1:
         raise ValueError(f"duration must be at least one time step dt = {dt} s, got {duration} s")
+    check_memory("the road", n_steps + 1, ROAD_COLUMNS,
+                 f"duration {duration:g} s at time step dt {dt:g} s; shorten the duration or "
+                 "enlarge the step")
     return np.arange(n_steps + 1, dtype=float) * dt

@@ -6,8 +6,10 @@ Example::
 
 Writes ``result.json`` (settings, metrics, flags, package versions),
 ``timeseries.csv`` and ``timeseries.mat`` (time and every named output) and,
-with ``--plot``, ``responses.png``; prints a short summary. The work is done
-by :mod:`model.experiment`.
+with ``--plot``, ``responses.png``, then ``manifest.json`` (their sizes and
+digests) last; prints a short summary. The output folder is checked before
+anything is simulated and locked during the run (docs/model.md,
+Reliability). The work is done by :mod:`model.experiment`.
 """
 
 from __future__ import annotations
@@ -16,13 +18,15 @@ import argparse
 import sys
 from typing import Sequence
 
-from .cli import (add_output_argument, add_parameter_arguments, add_plant_arguments,
-                  parameters_from_args, run_main)
+from .cli import (ArgumentParser, add_output_argument, add_parameter_arguments,
+                  add_plant_arguments, finite_float, non_negative_float, non_negative_int,
+                  parameters_from_args, positive_float, run_main)
 from .compiled import CompileOptions
 from .experiment import (CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAINS, PLANT_CHOICES,
                          default_amplitude, default_frequency, experiment_road,
                          experiment_summary, run_plants, summary_lines, write_experiment)
 from .integrator import DEFAULT_STEP
+from .outputs import FolderLock, check_output_folder
 from .roads import ROAD_NAMES, TRAINING_PERIODS, RoadProfile
 
 __all__ = ["main", "build_parser", "road_from_args"]
@@ -32,7 +36,7 @@ _PERIODS = {2.0: "two", 3.0: "three", 4.0: "four"}  # the help spells the period
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m model.simulate``."""
-    p = argparse.ArgumentParser(
+    p = ArgumentParser(
         prog="python -m model.simulate",
         description="Simulate the 8-DOF vehicle (passive, active or both) over a road and "
                     "write result.json, timeseries.csv/.mat and an optional plot.",
@@ -40,32 +44,32 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plant", choices=PLANT_CHOICES, default=PLANT_CHOICES[-1],
                    help="which vehicle to simulate")
     p.add_argument("--road", choices=ROAD_NAMES, default=ROAD_NAMES[0], help="road profile")
-    p.add_argument("--amplitude", type=float, default=None,
+    p.add_argument("--amplitude", type=finite_float, default=None,
                    help=f"road amplitude [m] (default: {default_amplitude('square'):g}, or "
                         f"{default_amplitude('bump'):g} for the bump)")
-    p.add_argument("--frequency", type=float, default=None,
+    p.add_argument("--frequency", type=positive_float, default=None,
                    help=f"square/sine frequency [Hz] (default: {default_frequency('square'):g} "
                         f"square, {default_frequency('sine'):g} sine)")
     periods = _PERIODS.get(TRAINING_PERIODS, f"{TRAINING_PERIODS:g}")
-    p.add_argument("--duration", type=float, default=None,
+    p.add_argument("--duration", type=positive_float, default=None,
                    help=f"simulated time [s] (default: {periods} periods of the square road, "
                         f"else {DEFAULT_DURATION:g})")
     step = f"{DEFAULT_STEP * 1e3:g} ms"
-    p.add_argument("--dt", type=float, default=None,
+    p.add_argument("--dt", type=positive_float, default=None,
                    help=f"integration step [s] (default: {step}, aligned with the square wave's "
                         f"switches as period/round(period/{step}))")
-    p.add_argument("--speed", type=float, default=None,
+    p.add_argument("--speed", type=positive_float, default=None,
                    help="forward speed [m/s] (random and bump roads; with square/sine/step it "
                         "delays the rear wheels by wheelbase/speed)")
     p.add_argument("--iso-class", default="C", help="ISO 8608 class A..H of the random road")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random road")
-    p.add_argument("--tx", type=float, default=0.0, help="roll (cornering) torque T_x [N m]")
-    p.add_argument("--ty", type=float, default=0.0, help="pitch (braking) torque T_y [N m]")
+    p.add_argument("--seed", type=non_negative_int, default=0, help="seed of the random road")
+    p.add_argument("--tx", type=finite_float, default=0.0, help="roll (cornering) torque T_x [N m]")
+    p.add_argument("--ty", type=finite_float, default=0.0, help="pitch (braking) torque T_y [N m]")
     add_plant_arguments(p)
     p.add_argument("--controller", choices=CONTROLLER_CHOICES, default=CONTROLLER_CHOICES[0],
                    help="active plant: open loop with zero command, or the linear corner "
                         "feedback baseline of model.feedback (force actuator)")
-    p.add_argument("--gains", type=float, nargs=2, metavar=("KP", "KD"), default=DEFAULT_GAINS,
+    p.add_argument("--gains", type=non_negative_float, nargs=2, metavar=("KP", "KD"), default=DEFAULT_GAINS,
                    help="gains of --controller pd [N/m, N s/m]")
     p.add_argument("--vm", action="store_true",
                    help="run on CasADi's virtual machine instead of compiled C")
@@ -85,8 +89,14 @@ def road_from_args(args: argparse.Namespace, wheelbase: float) -> RoadProfile:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     args = build_parser().parse_args(argv)
+    check_output_folder(args.out)  # before any work: a bad --out costs nothing
     params = parameters_from_args(args)
     road = road_from_args(args, params.vehicle.wheelbase)
+    with FolderLock(args.out):
+        return _run(args, argv, params, road)
+
+
+def _run(args: argparse.Namespace, argv: Sequence[str] | None, params, road: RoadProfile) -> int:
     plants = ("passive", "active") if args.plant == "both" else (args.plant,)
     results, timings = run_plants(
         road, params, plants, actuator=args.actuator, valve_lag=args.valve_lag,
@@ -100,7 +110,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 if args.controller == "none" else f"active = linear corner feedback {args.gains}")
         title = (f"{road.name} road: " + " vs ".join(results)
                  + (f"\n{what}" if "active" in results else ""))
-    out = write_experiment(args.out, summary, results, title)
+    out = write_experiment(args.out, summary, results, title, lock=False)
     for line in summary_lines(road, results, timings):
         print(line)
     print(f"wrote {out}/result.json, timeseries.csv, timeseries.mat"

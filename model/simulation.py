@@ -17,6 +17,7 @@ import numpy as np
 from .compiled import CompileOptions, compile_function
 from .dynamics import N_DISTURBANCES, POSITION_NAMES, Actuator, Plant, build_plant
 from .integrator import CHUNK_STEPS, Controller, make_stepper
+from .memory import check_memory
 from .parameters import N_WHEELS, Parameters
 from .roads import RoadProfile
 
@@ -230,6 +231,9 @@ class Simulator:
         if N < 2:
             raise ValueError("the road needs at least two samples")
         h = float(t[1] - t[0])
+        n_out = len(plant.output_names) if self.stepper.outputs else 0
+        check_memory("this simulation", N + n, 2 * (N_DISTURBANCES + plant.nu) + plant.nx + n_out,
+                     f"{N:,} steps of {h:g} s; shorten the road or enlarge its step")
         D = disturbance_matrix(road, torque_x, torque_y)
         U = np.zeros((plant.nu, N))
         if inputs is not None:

@@ -1,0 +1,94 @@
+"""Memory a run will need, estimated before anything is allocated.
+
+A run of ``N`` samples holds arrays of ``N x columns`` float64 values (the
+road: time, 4 heights, 4 rates; each plant: its states, outputs, inputs and
+disturbances). :func:`check_memory` refuses, with a line saying how much was
+asked for, a run whose arrays would exceed :func:`memory_limit` instead of
+letting it allocate until the machine runs out (``--duration 1e9``,
+``--dt 1e-12``).
+"""
+
+from __future__ import annotations
+
+import os
+
+__all__ = ["DEFAULT_MEMORY_LIMIT", "MEMORY_LIMIT_ENV", "ROAD_COLUMNS", "memory_limit",
+           "array_bytes", "format_bytes", "check_memory"]
+
+DEFAULT_MEMORY_LIMIT = 4 * 2**30
+"""Largest memory [bytes] a run's arrays may take (4 GiB) unless
+:data:`MEMORY_LIMIT_ENV` says otherwise."""
+MEMORY_LIMIT_ENV = "ABCF_MEMORY_LIMIT_GIB"
+"""Environment variable overriding the limit, in GiB (e.g. ``16``)."""
+ROAD_COLUMNS = 9
+"""Float columns of a road: time, 4 heights, 4 rates."""
+_BYTES_PER_VALUE = 8
+
+
+def memory_limit() -> int:
+    """The limit [bytes]: ``$ABCF_MEMORY_LIMIT_GIB`` GiB or :data:`DEFAULT_MEMORY_LIMIT`.
+
+    Raises
+    ------
+    ValueError
+        If the variable is set but not a positive number.
+    """
+    text = os.environ.get(MEMORY_LIMIT_ENV, "").strip()
+    if not text:
+        return DEFAULT_MEMORY_LIMIT
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise ValueError(f"{MEMORY_LIMIT_ENV} must be a positive number of GiB, got {text!r}")
+    return int(value * 2**30)
+
+
+def array_bytes(samples: int, columns: int) -> int:
+    """Bytes of ``samples x columns`` float64 values."""
+    return int(samples) * int(columns) * _BYTES_PER_VALUE
+
+
+def format_bytes(n: float) -> str:
+    """``n`` bytes as a reader takes it in: ``1.5 GiB``, ``7.3 TiB``."""
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if abs(n) < 1024 or unit == "PiB":
+            return f"{n:.0f} {unit}" if unit == "B" else f"{n:.3g} {unit}"
+        n /= 1024
+    return f"{n:.3g} EiB"  # pragma: no cover
+
+
+def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
+    """Refuse a run whose arrays would exceed :func:`memory_limit`.
+
+    Parameters
+    ----------
+    what : str
+        What is estimated, for the message (``"the road"``, ``"this run"``).
+    samples : int
+        Number of time samples.
+    columns : int
+        Float64 values per sample.
+    hint : str, optional
+        What to change, appended to the message.
+
+    Returns
+    -------
+    int
+        The estimate [bytes].
+
+    Raises
+    ------
+    ValueError
+        Saying how much was asked for and the limit.
+    """
+    need = array_bytes(samples, columns)
+    limit = memory_limit()
+    if need > limit:
+        raise ValueError(
+            f"{what} needs about {format_bytes(need)} ({samples:,} samples x {columns} values x "
+            f"{_BYTES_PER_VALUE} bytes), above the limit of {format_bytes(limit)}"
+            + (f"; {hint}" if hint else "")
+            + f" (or raise the limit with {MEMORY_LIMIT_ENV})")
+    return need
