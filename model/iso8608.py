@@ -13,7 +13,7 @@ import numpy as np
 
 from .parameters import N_WHEELS
 from .road_profile import DEFAULT_WHEELBASE, RoadProfile, check_time_grid
-from .validation import (require_choice, require_int, require_non_negative,
+from .validation import (format_values, require_choice, require_int, require_non_negative,
                          require_positive)
 
 __all__ = ["iso8608_road", "iso8608_psd", "ISO8608_GD_N0", "ISO8608_N0", "ISO8608_BAND"]
@@ -181,7 +181,7 @@ def iso8608_road(t: Any, iso_class: str = "C", speed: float = 20.0, seed: int = 
     try:
         lo, hi = band
     except (TypeError, ValueError):
-        raise ValueError(f"band must be a pair (n_min, n_max) in cycle/m, got {band!r}") from None
+        raise ValueError(f"band must be a pair (n_min, n_max) in cycle/m, got {format_values(band)}") from None
     lo = require_positive("band lower limit n_min", lo, "cycle/m")
     hi = require_positive("band upper limit n_max", hi, "cycle/m")
     if not lo < hi:

@@ -19,7 +19,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .validation import require_non_negative, require_positive
+from .validation import format_value, require_non_negative, require_positive
 
 __all__ = [
     "Vehicle",
@@ -72,7 +72,7 @@ def _as_tuple(name: str, values: Any, n: int) -> tuple[float, ...]:
     try:
         out = tuple(float(v) for v in values)
     except TypeError as exc:
-        raise ValueError(f"{name} must be a sequence of {n} numbers, got {values!r}") from exc
+        raise ValueError(f"{name} must be a sequence of {n} numbers, got {format_value(values)}") from None
     if len(out) != n:
         raise ValueError(f"{name} must have {n} entries, got {len(out)}")
     return out

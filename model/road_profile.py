@@ -19,7 +19,7 @@ import numpy as np
 
 from .parameters import N_WHEELS, Vehicle
 from .memory import ROAD_COLUMNS, check_memory
-from .validation import require_positive
+from .validation import format_value, require_positive
 
 __all__ = ["RoadProfile", "time_grid", "check_time_grid", "DEFAULT_WHEELBASE"]
 
@@ -57,19 +57,19 @@ def check_time_grid(t: Any, what: str = "time t") -> tuple[np.ndarray, float]:
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
         i = int(bad[0])
-        raise ValueError(f"{what} has {arr[i]} at index {i}")
+        raise ValueError(f"{what} has {format_value(arr[i])} at index {i}")
     step = np.diff(arr)
     if np.any(step <= 0.0):
         i = int(np.flatnonzero(step <= 0.0)[0])
-        raise ValueError(f"{what} must be strictly increasing: t[{i + 1}] = {arr[i + 1]!r} s "
-                         f"<= t[{i}] = {arr[i]!r} s")
+        raise ValueError(f"{what} must be strictly increasing: t[{i + 1}] = {format_value(arr[i + 1])} s "
+                         f"<= t[{i}] = {format_value(arr[i])} s")
     dt = float((arr[-1] - arr[0]) / (arr.size - 1))
     tol = 1e-6 * dt + 16.0 * np.finfo(float).eps * float(np.max(np.abs(arr)))
     dev = np.abs(step - dt)
     if np.any(dev > tol):
         i = int(np.argmax(dev))
         raise ValueError(f"{what} must be uniformly spaced: step t[{i + 1}] - t[{i}] = "
-                         f"{step[i]!r} s, expected {dt!r} s")
+                         f"{format_value(step[i])} s, expected {format_value(dt)} s")
     return arr, dt
 
 

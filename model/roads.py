@@ -38,7 +38,7 @@ import numpy as np
 from .iso8608 import ISO8608_BAND, ISO8608_GD_N0, ISO8608_N0, iso8608_psd, iso8608_road
 from .road_files import load_road_csv, save_road_csv
 from .road_profile import DEFAULT_WHEELBASE, RoadProfile, check_time_grid, time_grid
-from .validation import require_choice, require_finite, require_non_negative, require_positive
+from .validation import format_value, require_choice, require_finite, require_non_negative, require_positive
 
 __all__ = [
     "RoadProfile",
@@ -90,7 +90,7 @@ def _delay(wheelbase: Any, speed: Any) -> tuple[float, dict[str, float | None]]:
     """Rear-wheel delay [s] from an optional wheelbase [m] and speed [m/s]."""
     if (wheelbase is None) != (speed is None):
         raise ValueError("wheelbase and speed must be given together (both or neither), got "
-                         f"wheelbase={wheelbase!r}, speed={speed!r}")
+                         f"wheelbase={format_value(wheelbase)}, speed={format_value(speed)}")
     if wheelbase is None:
         return 0.0, {"wheelbase": None, "speed": None}
     wheelbase = require_non_negative("wheelbase", wheelbase, "m")

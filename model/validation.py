@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 __all__ = ["require_real", "require_finite", "require_positive", "require_non_negative",
            "require_int", "require_choice", "require_range", "require_settle_time",
-           "format_value"]
+           "format_value", "format_values"]
 
 
 def _unit(unit: str) -> str:
@@ -31,6 +31,17 @@ def format_value(value: Any) -> str:
     if isinstance(value, numbers.Real):
         return repr(float(value))
     return repr(value)
+
+
+def format_values(values: Any) -> str:
+    """A sequence as a user reads it: ``(1.0, -2.0)`` rather than NumPy reprs."""
+    try:
+        items = list(values)
+    except TypeError:
+        return format_value(values)
+    if isinstance(values, (str, bytes)):
+        return format_value(values)
+    return "(" + ", ".join(format_value(v) for v in items) + ")"
 
 
 def require_real(name: str, value: Any, unit: str = "") -> float:
@@ -118,7 +129,7 @@ def require_range(name: str, bounds: Any, unit: str = "") -> tuple[float, float]
         lo, hi = bounds
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be two numbers (low, high)"
-                         f"{f' [{unit}]' if unit else ''}, got {bounds!r}") from None
+                         f"{f' [{unit}]' if unit else ''}, got {format_values(bounds)}") from None
     lo = require_finite(f"{name} low", lo, unit)
     hi = require_finite(f"{name} high", hi, unit)
     if not hi > lo:

@@ -44,9 +44,9 @@ def test_random_road_with_torque(tmp_path):
 @pytest.mark.parametrize("args,message", [
     (["--set", "k_s9=1"], "unknown parameter 'k_s9'; valid names are"),
     (["--set", "M_s=-3"], "sprung mass M_s must be positive, got -3.0 kg"),
-    (["--amplitude", "nan"], "amplitude must be finite"),
+    (["--amplitude", "nan"], "argument --amplitude: must be a finite number"),
     (["--iso-class", "Z", "--road", "random"], "class"),
-    (["--duration", "-1"], "duration must be positive"),
+    (["--duration", "-1"], "argument --duration: must be positive"),
 ])
 def test_bad_input_is_one_clear_line(args, message):
     res = run_cli(*args, "--out", "/tmp/never-written")
