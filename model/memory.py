@@ -59,6 +59,10 @@ def format_bytes(n: float) -> str:
     return f"{n:.3g} EiB"  # pragma: no cover
 
 
+def _count(n: int) -> str:
+    return f"{n:,}" if n < 10**15 else f"{float(n):.3g}"
+
+
 def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
     """Refuse a run whose arrays would exceed :func:`memory_limit`.
 
@@ -87,7 +91,7 @@ def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
     limit = memory_limit()
     if need > limit:
         raise ValueError(
-            f"{what} needs about {format_bytes(need)} ({samples:,} samples x {columns} values x "
+            f"{what} needs about {format_bytes(need)} ({_count(samples)} samples x {columns} values x "
             f"{_BYTES_PER_VALUE} bytes), above the limit of {format_bytes(limit)}"
             + (f"; {hint}" if hint else "")
             + f" (or raise the limit with {MEMORY_LIMIT_ENV})")

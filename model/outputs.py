@@ -42,8 +42,11 @@ def check_output_folder(path: str | Path, option: str = "--out") -> Path:
     ------
     ValueError
         If ``path`` is an existing file, lies under a file, or cannot be
-        created or written (the message names ``option`` and the reason).
+        created or written, or is empty (the message names ``option`` and
+        the reason).
     """
+    if not str(path).strip():
+        raise ValueError(f"{option} is empty: give a folder")
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise ValueError(f"{option} {path} is a file, not a folder")

@@ -26,12 +26,22 @@ from .experiment import (CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAINS, PL
                          default_amplitude, default_frequency, experiment_road,
                          experiment_summary, run_plants, summary_lines, write_experiment)
 from .integrator import DEFAULT_STEP
+from .iso8608 import iso8608_psd
 from .outputs import FolderLock, check_output_folder
 from .roads import ROAD_NAMES, TRAINING_PERIODS, RoadProfile
 
 __all__ = ["main", "build_parser", "road_from_args"]
 
 _PERIODS = {2.0: "two", 3.0: "three", 4.0: "four"}  # the help spells the period count
+
+
+def _iso_class(text: str) -> str:
+    """argparse ``type`` of ``--iso-class``: the library's check, naming the option."""
+    try:
+        iso8608_psd(0.1, text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -61,7 +71,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=positive_float, default=None,
                    help="forward speed [m/s] (random and bump roads; with square/sine/step it "
                         "delays the rear wheels by wheelbase/speed)")
-    p.add_argument("--iso-class", default="C", help="ISO 8608 class A..H of the random road")
+    p.add_argument("--iso-class", type=_iso_class, default="C", help="ISO 8608 class A..H of the random road")
     p.add_argument("--seed", type=non_negative_int, default=0, help="seed of the random road")
     p.add_argument("--tx", type=finite_float, default=0.0, help="roll (cornering) torque T_x [N m]")
     p.add_argument("--ty", type=finite_float, default=0.0, help="pitch (braking) torque T_y [N m]")

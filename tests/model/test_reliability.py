@@ -200,6 +200,8 @@ def test_simulate_cli_warns_once_in_one_line(tmp_path):
     (["--tx", "nan"], "argument --tx: must be a finite number"),
     (["--ty", "-inf"], "argument --ty: must be a finite number"),
     (["--amplitude", "1e999"], "argument --amplitude: must be a finite number"),
+    (["--iso-class", "Z"], "argument --iso-class: ISO 8608 class must be one of"),
+    (["--frequency", "1e-300"], "above the limit of 4 GiB"),
     (["--set", "mu=nan"], "must be finite"),
     (["--set", "k_s1=inf"], "must be finite"),
     (["--set", "spring_factor=-1"], "spring_factor must be positive"),
@@ -243,6 +245,12 @@ def test_bad_out_refused_before_simulating(tmp_path, kind):
     res = run_cli("--plant", "passive", "--out", str(out), cache=tmp_path / "c")
     _assert_refused_before_simulating(res, f"error: --out {out}")
     assert message in res.stderr
+
+
+def test_empty_out_is_refused_not_the_current_folder(tmp_path):
+    res = run_cli("--plant", "passive", "--out", "", cache=tmp_path / "c")
+    _assert_refused_before_simulating(res, "error: --out is empty")
+    assert not (ROOT / "result.json").exists()
 
 
 def test_out_in_use_by_another_run_is_refused(tmp_path):
