@@ -30,7 +30,7 @@ import casadi as ca
 
 __all__ = ["CompileOptions", "compile_function", "library_path", "generate_source", "cache_dir",
            "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS", "record_path", "library_problem",
-           "clean_stale_builds", "RECORD_SUFFIX", "STALE_BUILD_AGE_S"]
+           "clean_stale_builds", "RECORD_SUFFIX", "STALE_BUILD_AGE_S", "BUILD_TIMEOUT_S"]
 
 DEFAULT_FLAGS = ("-O3", "-std=gnu89", "-fno-math-errno", "-fno-semantic-interposition",
                  "-fPIC", "-shared")
@@ -51,6 +51,8 @@ wrapper sets a scratch pointer it never reads, hence the one exception)."""
 
 RECORD_SUFFIX = ".sha256.json"
 """Suffix of the record written beside each cached library (its size and SHA-256)."""
+BUILD_TIMEOUT_S = 1200.0
+"""A compiler still running after this [s] is given up (fallback to the virtual machine)."""
 STALE_BUILD_AGE_S = 600.0
 """Temporary build folders older than this [s] are leftovers of killed builds."""
 
@@ -202,9 +204,11 @@ def _build(f: ca.Function, source: str, lib: Path, options: CompileOptions) -> s
         tmp_lib = Path(tmp) / lib.name
         cmd = [options.compiler, *options.flags, str(c_path), "-o", str(tmp_lib), "-lm"]
         try:
-            res = subprocess.run(cmd, capture_output=True, text=True)
+            res = subprocess.run(cmd, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S)
         except OSError as exc:
             return f"{options.compiler!r} could not be run: {exc.strerror or exc}"
+        except subprocess.TimeoutExpired:
+            return f"{options.compiler!r} did not finish within {BUILD_TIMEOUT_S:g} s"
         if res.returncode != 0 or not tmp_lib.is_file() or tmp_lib.stat().st_size == 0:
             if not options.fallback:
                 raise RuntimeError(f"compiling generated code failed ({' '.join(cmd)}):\n"

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .files import atomic_write_bytes
 from .road_profile import RoadProfile, check_time_grid
 
 __all__ = ["load_road_csv", "save_road_csv"]
@@ -22,7 +24,8 @@ def save_road_csv(road: RoadProfile, path: str | Path) -> Path:
 
     Columns ``t, z1..z4, dz1..dz4`` (time [s], heights [m], rates [m/s]) with
     17 significant digits, so that a round trip is exact; two ``#`` comment
-    lines record the road's name and settings (JSON).
+    lines record the road's name and settings (JSON). The file is written
+    atomically (a temporary file renamed into place).
 
     Parameters
     ----------
@@ -42,12 +45,12 @@ def save_road_csv(road: RoadProfile, path: str | Path) -> Path:
     data = np.column_stack([road.t, road.height, road.rate])
     header = (f"name: {road.name}\nsettings: {json.dumps(road.settings)}\n"
               + ",".join(("t",) + _CSV_HEIGHTS + _CSV_RATES))
-    np.savetxt(path, data, delimiter=",", fmt="%.17g", header=header, comments="# ")
+    buf = io.StringIO()
+    np.savetxt(buf, data, delimiter=",", fmt="%.17g", header=header, comments="# ")
     # np.savetxt prefixes the column line with "# " too; rewrite it as a plain header.
-    lines = path.read_text().splitlines()
+    lines = buf.getvalue().splitlines()
     lines[2] = lines[2][2:]
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return atomic_write_bytes(path, ("\n".join(lines) + "\n").encode())
 
 
 def load_road_csv(path: str | Path) -> RoadProfile:

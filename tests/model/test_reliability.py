@@ -226,6 +226,13 @@ def test_gains_checked_by_the_library(tmp_path):
         run_plants(road, Parameters(), ("active",), controller="pd", gains=(1.0, -1.0))
 
 
+def test_simulator_refuses_non_finite_controller_parameters(closed_loop_sim):
+    from model.roads import square_road, time_grid
+    road = square_road(time_grid(0.1, 1e-3))
+    with pytest.raises(ValueError, match=r"theta\[0\] must be finite, got nan"):
+        closed_loop_sim.run(road, theta=[float("nan"), 1.0])
+
+
 # ---------------------------------------------------------------- output folder (item 10)
 
 def _assert_refused_before_simulating(res, message):
