@@ -268,6 +268,8 @@ def compile_function(f: ca.Function, options: CompileOptions | None = None) -> c
     source = generate_source(f)
     lib = directory / _library_name(f, source, options)
     try:
+        if directory.exists() and not directory.is_dir():
+            raise NotADirectoryError(errno.ENOTDIR, "a file, not a folder")
         directory.mkdir(parents=True, exist_ok=True)
         if not directory.is_dir() or not os.access(directory, os.W_OK | os.X_OK):
             raise PermissionError(errno.EACCES, "not a writable folder")

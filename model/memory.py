@@ -3,7 +3,8 @@
 A run of ``N`` samples holds arrays of ``N x columns`` float64 values (the
 road: time, 4 heights, 4 rates; each plant: its states, outputs, inputs and
 disturbances). :func:`check_memory` refuses, with a line saying how much was
-asked for, a run whose arrays would exceed :func:`memory_limit` instead of
+asked for, a run whose arrays would exceed :func:`memory_limit` (half the
+machine's physical memory, or ``$ABCF_MEMORY_LIMIT_GIB``) instead of
 letting it allocate until the machine runs out (``--duration 1e9``,
 ``--dt 1e-12``).
 """
@@ -12,12 +13,13 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["DEFAULT_MEMORY_LIMIT", "MEMORY_LIMIT_ENV", "ROAD_COLUMNS", "memory_limit",
+__all__ = ["FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "default_memory_limit", "MEMORY_LIMIT_ENV", "ROAD_COLUMNS", "memory_limit",
            "array_bytes", "format_bytes", "check_memory"]
 
-DEFAULT_MEMORY_LIMIT = 4 * 2**30
-"""Largest memory [bytes] a run's arrays may take (4 GiB) unless
-:data:`MEMORY_LIMIT_ENV` says otherwise."""
+FALLBACK_MEMORY_LIMIT = 4 * 2**30
+"""The limit [bytes] when the machine's memory is unknown (4 GiB)."""
+MEMORY_FRACTION = 0.5
+"""Default limit: this fraction of the machine's physical memory."""
 MEMORY_LIMIT_ENV = "ABCF_MEMORY_LIMIT_GIB"
 """Environment variable overriding the limit, in GiB (e.g. ``16``)."""
 ROAD_COLUMNS = 9
@@ -25,8 +27,18 @@ ROAD_COLUMNS = 9
 _BYTES_PER_VALUE = 8
 
 
+def default_memory_limit() -> int:
+    """Half the machine's physical memory [bytes] (:data:`MEMORY_FRACTION`), or
+    :data:`FALLBACK_MEMORY_LIMIT` where the system does not say."""
+    try:
+        total = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):
+        return FALLBACK_MEMORY_LIMIT
+    return int(total * MEMORY_FRACTION) if total > 0 else FALLBACK_MEMORY_LIMIT
+
+
 def memory_limit() -> int:
-    """The limit [bytes]: ``$ABCF_MEMORY_LIMIT_GIB`` GiB or :data:`DEFAULT_MEMORY_LIMIT`.
+    """The limit [bytes]: ``$ABCF_MEMORY_LIMIT_GIB`` GiB or :func:`default_memory_limit`.
 
     Raises
     ------
@@ -35,7 +47,7 @@ def memory_limit() -> int:
     """
     text = os.environ.get(MEMORY_LIMIT_ENV, "").strip()
     if not text:
-        return DEFAULT_MEMORY_LIMIT
+        return default_memory_limit()
     try:
         value = float(text)
     except ValueError:

@@ -201,7 +201,7 @@ def test_simulate_cli_warns_once_in_one_line(tmp_path):
     (["--ty", "-inf"], "argument --ty: must be a finite number"),
     (["--amplitude", "1e999"], "argument --amplitude: must be a finite number"),
     (["--iso-class", "Z"], "argument --iso-class: ISO 8608 class must be one of"),
-    (["--frequency", "1e-300"], "above the limit of 4 GiB"),
+    (["--frequency", "1e-300"], "above the limit of"),
     (["--set", "mu=nan"], "must be finite"),
     (["--set", "k_s1=inf"], "must be finite"),
     (["--set", "spring_factor=-1"], "spring_factor must be positive"),
@@ -353,7 +353,10 @@ def test_huge_runs_refused_before_allocating(tmp_path, args):
 
 
 def test_memory_estimate_says_how_much(monkeypatch):
-    from model.memory import MEMORY_LIMIT_ENV, check_memory, memory_limit
+    from model.memory import MEMORY_LIMIT_ENV, check_memory, default_memory_limit, memory_limit
+    monkeypatch.delenv(MEMORY_LIMIT_ENV, raising=False)
+    assert memory_limit() == default_memory_limit() > 2**28
+    monkeypatch.setenv(MEMORY_LIMIT_ENV, "4")
     assert check_memory("x", 1000, 10) == 80_000
     with pytest.raises(ValueError, match=r"needs about 7.45 GiB \(100,000,000 samples x 10 "
                                          r"values x 8 bytes\), above the limit of 4 GiB"):
