@@ -292,6 +292,7 @@ def compile_function(f: ca.Function, options: CompileOptions | None = None) -> c
         return ca.external(f.name(), str(lib))
     except RuntimeError as exc:
         lines = [ln for ln in str(exc).splitlines() if ln.strip()]
-        _warn(f"compiled library {lib} does not load ({lines[-1].strip()[:200] if lines else exc}): "
+        why = lines[-1].strip()[:200] if lines else exc
+        _warn(f"compiled library {lib} does not load ({why}): "
               "using CasADi's virtual machine (several times slower)")
         return f

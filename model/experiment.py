@@ -35,7 +35,8 @@ from .validation import require_non_negative
 
 __all__ = ["PLANT_CHOICES", "CONTROLLER_CHOICES", "DEFAULT_GAINS", "DEFAULT_DURATION",
            "SUMMARY_OUTPUTS", "default_frequency", "default_amplitude",
-           "experiment_road", "experiment_memory", "run_plants", "experiment_summary", "write_experiment",
+           "experiment_road", "experiment_memory", "run_plants", "experiment_summary",
+           "write_experiment",
            "summary_lines", "MANIFEST"]
 
 MANIFEST = "manifest.json"

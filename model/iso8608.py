@@ -181,7 +181,8 @@ def iso8608_road(t: Any, iso_class: str = "C", speed: float = 20.0, seed: int = 
     try:
         lo, hi = band
     except (TypeError, ValueError):
-        raise ValueError(f"band must be a pair (n_min, n_max) in cycle/m, got {format_values(band)}") from None
+        raise ValueError(f"band must be a pair (n_min, n_max) in cycle/m, "
+                         f"got {format_values(band)}") from None
     lo = require_positive("band lower limit n_min", lo, "cycle/m")
     hi = require_positive("band upper limit n_max", hi, "cycle/m")
     if not lo < hi:

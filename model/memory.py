@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "default_memory_limit", "MEMORY_LIMIT_ENV", "ROAD_COLUMNS", "memory_limit",
+__all__ = ["FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "default_memory_limit", "MEMORY_LIMIT_ENV",
+           "ROAD_COLUMNS", "memory_limit",
            "array_bytes", "format_bytes", "check_memory"]
 
 FALLBACK_MEMORY_LIMIT = 4 * 2**30
@@ -103,8 +104,8 @@ def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
     limit = memory_limit()
     if need > limit:
         raise ValueError(
-            f"{what} needs about {format_bytes(need)} ({_count(samples)} samples x {columns} values x "
-            f"{_BYTES_PER_VALUE} bytes), above the limit of {format_bytes(limit)}"
+            f"{what} needs about {format_bytes(need)} ({_count(samples)} samples x {columns} "
+            f"values x {_BYTES_PER_VALUE} bytes), above the limit of {format_bytes(limit)}"
             + (f"; {hint}" if hint else "")
             + f" (or raise the limit with {MEMORY_LIMIT_ENV})")
     return need

@@ -72,7 +72,8 @@ def _as_tuple(name: str, values: Any, n: int) -> tuple[float, ...]:
     try:
         out = tuple(float(v) for v in values)
     except TypeError as exc:
-        raise ValueError(f"{name} must be a sequence of {n} numbers, got {format_value(values)}") from None
+        raise ValueError(f"{name} must be a sequence of {n} numbers, "
+                         f"got {format_value(values)}") from None
     if len(out) != n:
         raise ValueError(f"{name} must have {n} entries, got {len(out)}")
     return out

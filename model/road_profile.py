@@ -61,7 +61,8 @@ def check_time_grid(t: Any, what: str = "time t") -> tuple[np.ndarray, float]:
     step = np.diff(arr)
     if np.any(step <= 0.0):
         i = int(np.flatnonzero(step <= 0.0)[0])
-        raise ValueError(f"{what} must be strictly increasing: t[{i + 1}] = {format_value(arr[i + 1])} s "
+        raise ValueError(f"{what} must be strictly increasing: "
+                         f"t[{i + 1}] = {format_value(arr[i + 1])} s "
                          f"<= t[{i}] = {format_value(arr[i])} s")
     dt = float((arr[-1] - arr[0]) / (arr.size - 1))
     tol = 1e-6 * dt + 16.0 * np.finfo(float).eps * float(np.max(np.abs(arr)))

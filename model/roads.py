@@ -38,7 +38,8 @@ import numpy as np
 from .iso8608 import ISO8608_BAND, ISO8608_GD_N0, ISO8608_N0, iso8608_psd, iso8608_road
 from .road_files import load_road_csv, save_road_csv
 from .road_profile import DEFAULT_WHEELBASE, RoadProfile, check_time_grid, time_grid
-from .validation import format_value, require_choice, require_finite, require_non_negative, require_positive
+from .validation import (format_value, require_choice, require_finite, require_non_negative,
+                         require_positive)
 
 __all__ = [
     "RoadProfile",

@@ -71,7 +71,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=positive_float, default=None,
                    help="forward speed [m/s] (random and bump roads; with square/sine/step it "
                         "delays the rear wheels by wheelbase/speed)")
-    p.add_argument("--iso-class", type=_iso_class, default="C", help="ISO 8608 class A..H of the random road")
+    p.add_argument("--iso-class", type=_iso_class, default="C",
+                   help="ISO 8608 class A..H of the random road")
     p.add_argument("--seed", type=non_negative_int, default=0, help="seed of the random road")
     p.add_argument("--tx", type=finite_float, default=0.0, help="roll (cornering) torque T_x [N m]")
     p.add_argument("--ty", type=finite_float, default=0.0, help="pitch (braking) torque T_y [N m]")
@@ -79,7 +80,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--controller", choices=CONTROLLER_CHOICES, default=CONTROLLER_CHOICES[0],
                    help="active plant: open loop with zero command, or the linear corner "
                         "feedback baseline of model.feedback (force actuator)")
-    p.add_argument("--gains", type=non_negative_float, nargs=2, metavar=("KP", "KD"), default=DEFAULT_GAINS,
+    p.add_argument("--gains", type=non_negative_float, nargs=2, metavar=("KP", "KD"),
+                   default=DEFAULT_GAINS,
                    help="gains of --controller pd [N/m, N s/m]")
     p.add_argument("--vm", action="store_true",
                    help="run on CasADi's virtual machine instead of compiled C")

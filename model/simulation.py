@@ -251,7 +251,8 @@ class Simulator:
             raise ValueError(f"controller expects {n_th} parameters, got {theta.size}")
         if not np.all(np.isfinite(theta)):
             i = int(np.flatnonzero(~np.isfinite(theta))[0])
-            raise ValueError(f"controller parameter theta[{i}] must be finite, got {float(theta[i])}")
+            raise ValueError(f"controller parameter theta[{i}] must be finite, "
+                             f"got {float(theta[i])}")
         c = np.concatenate([parameters.to_vector(), theta, [h]])
         x = np.zeros(plant.nx) if x0 is None else np.asarray(x0, dtype=float).copy()
         if x.shape != (plant.nx,):

@@ -18,7 +18,8 @@ pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
 def test_compiled_controller_equals_virtual_machine(settings, tmp_path):
     n = 2000
     f = mamdani_function(settings=settings, name="fz_ctl").map(n)
-    compiled = compile_function(f, CompileOptions(cache=tmp_path, flags=STRICT_FLAGS, fallback=False))
+    strict = CompileOptions(cache=tmp_path, flags=STRICT_FLAGS, fallback=False)
+    compiled = compile_function(f, strict)
     rng = np.random.default_rng(7)
     e = rng.uniform(-0.08, 0.08, (1, n))
     de = rng.uniform(-0.5, 0.5, (1, n))
@@ -32,7 +33,8 @@ def test_compiled_controller_equals_virtual_machine(settings, tmp_path):
 def test_plant_step_compiles_warning_free_and_matches_vm(tmp_path):
     plant = build_plant(active=True)
     st = make_stepper(plant, n_steps=50, name="strict_plant")
-    ext = compile_function(st.chunk, CompileOptions(cache=tmp_path, flags=STRICT_FLAGS, fallback=False))
+    strict = CompileOptions(cache=tmp_path, flags=STRICT_FLAGS, fallback=False)
+    ext = compile_function(st.chunk, strict)
     rng = np.random.default_rng(1)
     x0 = rng.normal(size=plant.nx) * 1e-2
     U = rng.normal(size=(5, 50)) * 100
