@@ -202,9 +202,12 @@ def _build(f: ca.Function, source: str, lib: Path, options: CompileOptions) -> s
         c_path = Path(tmp) / f"{f.name()}.c"
         c_path.write_text(source)
         tmp_lib = Path(tmp) / lib.name
-        cmd = [options.compiler, *options.flags, str(c_path), "-o", str(tmp_lib), "-lm"]
+        # relative names, run in the build folder: the library does not embed the
+        # temporary path, so two builds of one source give the same bytes
+        cmd = [options.compiler, *options.flags, c_path.name, "-o", tmp_lib.name, "-lm"]
         try:
-            res = subprocess.run(cmd, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S)
+            res = subprocess.run(cmd, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S,
+                                 cwd=tmp)
         except OSError as exc:
             return f"{options.compiler!r} could not be run: {exc.strerror or exc}"
         except subprocess.TimeoutExpired:

@@ -522,3 +522,27 @@ def test_run_main_restores_the_sigterm_handler():
     assert run_main(lambda argv: 0, []) == 0
     assert signal.getsignal(signal.SIGTERM) == before
     assert issubclass(Terminated, KeyboardInterrupt)
+
+
+@needs_gcc
+def test_concurrent_builds_of_one_library_both_succeed(tmp_path):
+    procs = [subprocess.Popen([sys.executable, "-c", _PROBE, "relconc"], cwd=ROOT, text=True,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=_env(tmp_path))
+             for _ in range(2)]
+    for p in procs:
+        out, err = p.communicate(timeout=300)
+        assert p.returncode == 0 and out.split() == ["ok", "True"], err
+        assert "Warning" not in err
+    from model.compiled import library_problem
+    lib = next(tmp_path.glob("relconc_*.so"))
+    assert library_problem(lib) is None
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith("tmp")]
+
+
+@needs_gcc
+def test_two_builds_give_the_same_bytes(tmp_path):
+    """Why concurrent builds are safe: record and library of either build agree."""
+    for d in ("a", "b"):
+        assert probe(tmp_path / d, "reldet").returncode == 0
+    a, b = (next((tmp_path / d).glob("reldet_*.so")) for d in ("a", "b"))
+    assert a.name == b.name and a.read_bytes() == b.read_bytes()
