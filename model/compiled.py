@@ -159,7 +159,7 @@ def library_problem(lib: Path) -> str | None:
         record = json.loads(record_path(lib).read_text())
         size, digest = int(record["bytes"]), str(record["sha256"])
     except FileNotFoundError:
-        return "no record of its size and digest"
+        return "no record of its size and digest, built by an older version or damaged"
     except (OSError, ValueError, TypeError, KeyError):
         return "its record of size and digest is damaged"
     actual = lib.stat().st_size
