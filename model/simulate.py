@@ -101,8 +101,8 @@ def road_from_args(args: argparse.Namespace, wheelbase: float) -> RoadProfile:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     args = build_parser().parse_args(argv)
-    check_output_folder(args.out)  # before any work: a bad --out costs nothing
     params = parameters_from_args(args)
+    check_output_folder(args.out)  # before any work: a bad --out costs nothing
     road = road_from_args(args, params.vehicle.wheelbase)
     with FolderLock(args.out):
         return _run(args, argv, params, road)
