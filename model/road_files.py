@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .files import atomic_write_bytes
 from .road_profile import RoadProfile, check_time_grid
 
 __all__ = ["load_road_csv", "save_road_csv"]
@@ -22,7 +24,8 @@ def save_road_csv(road: RoadProfile, path: str | Path) -> Path:
 
     Columns ``t, z1..z4, dz1..dz4`` (time [s], heights [m], rates [m/s]) with
     17 significant digits, so that a round trip is exact; two ``#`` comment
-    lines record the road's name and settings (JSON).
+    lines record the road's name and settings (JSON). The file is written
+    atomically (a temporary file renamed into place).
 
     Parameters
     ----------
@@ -42,12 +45,12 @@ def save_road_csv(road: RoadProfile, path: str | Path) -> Path:
     data = np.column_stack([road.t, road.height, road.rate])
     header = (f"name: {road.name}\nsettings: {json.dumps(road.settings)}\n"
               + ",".join(("t",) + _CSV_HEIGHTS + _CSV_RATES))
-    np.savetxt(path, data, delimiter=",", fmt="%.17g", header=header, comments="# ")
+    buf = io.StringIO()
+    np.savetxt(buf, data, delimiter=",", fmt="%.17g", header=header, comments="# ")
     # np.savetxt prefixes the column line with "# " too; rewrite it as a plain header.
-    lines = path.read_text().splitlines()
+    lines = buf.getvalue().splitlines()
     lines[2] = lines[2][2:]
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return atomic_write_bytes(path, ("\n".join(lines) + "\n").encode())
 
 
 def load_road_csv(path: str | Path) -> RoadProfile:
@@ -76,17 +79,34 @@ def load_road_csv(path: str | Path) -> RoadProfile:
     Raises
     ------
     ValueError
-        If the file is missing, a column is missing, a value is not a number,
+        If the file is missing, a folder, not UTF-8 text (a byte-order mark
+        is accepted), not readable as CSV (a field over the csv module's
+        131 072 characters), a column is missing, a value is not a number,
         or any value is NaN or infinite (the message names the file, the
         column, the line and the time), or if the time grid is not uniform.
     """
     path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"road CSV file {str(path)!r} is a folder, not a file")
     if not path.is_file():
         raise ValueError(f"road CSV file {str(path)!r} does not exist")
+    try:
+        return _read_road_csv(path)
+    except csv.Error as exc:
+        raise ValueError(f"road CSV {str(path)!r} is not a readable CSV file: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"road CSV {str(path)!r} is not UTF-8 text: {exc.reason} "
+                         f"({exc.object[exc.start:exc.start + 1]!r})") from None
+    except OSError as exc:
+        raise ValueError(f"road CSV {str(path)!r} cannot be read: {exc.strerror or exc}") from None
+
+
+def _read_road_csv(path: Path) -> RoadProfile:
     meta: dict[str, Any] = {}
     rows: list[tuple[int, list[str]]] = []
     header: list[str] | None = None
-    with path.open(newline="") as fh:
+    # utf-8-sig: a byte-order mark (spreadsheet exports) is not part of the first column's name
+    with path.open(newline="", encoding="utf-8-sig") as fh:
         for lineno, row in enumerate(csv.reader(fh), 1):
             if not row or not "".join(row).strip():
                 continue

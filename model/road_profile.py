@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 
 from .parameters import N_WHEELS, Vehicle
-from .validation import require_positive
+from .memory import ROAD_COLUMNS, check_memory
+from .validation import format_value, require_positive
 
 __all__ = ["RoadProfile", "time_grid", "check_time_grid", "DEFAULT_WHEELBASE"]
 
@@ -56,19 +57,20 @@ def check_time_grid(t: Any, what: str = "time t") -> tuple[np.ndarray, float]:
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
         i = int(bad[0])
-        raise ValueError(f"{what} has {arr[i]} at index {i}")
+        raise ValueError(f"{what} has {format_value(arr[i])} at index {i}")
     step = np.diff(arr)
     if np.any(step <= 0.0):
         i = int(np.flatnonzero(step <= 0.0)[0])
-        raise ValueError(f"{what} must be strictly increasing: t[{i + 1}] = {arr[i + 1]!r} s "
-                         f"<= t[{i}] = {arr[i]!r} s")
+        raise ValueError(f"{what} must be strictly increasing: "
+                         f"t[{i + 1}] = {format_value(arr[i + 1])} s "
+                         f"<= t[{i}] = {format_value(arr[i])} s")
     dt = float((arr[-1] - arr[0]) / (arr.size - 1))
     tol = 1e-6 * dt + 16.0 * np.finfo(float).eps * float(np.max(np.abs(arr)))
     dev = np.abs(step - dt)
     if np.any(dev > tol):
         i = int(np.argmax(dev))
         raise ValueError(f"{what} must be uniformly spaced: step t[{i + 1}] - t[{i}] = "
-                         f"{step[i]!r} s, expected {dt!r} s")
+                         f"{format_value(step[i])} s, expected {format_value(dt)} s")
     return arr, dt
 
 
@@ -171,6 +173,12 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
         The step is exactly ``dt`` (as the integrator uses it); the last point
         is the multiple of ``dt`` nearest to ``duration``.
 
+    Raises
+    ------
+    ValueError
+        For a non-positive or non-finite ``duration`` or ``dt``, or a grid
+        whose road would exceed the memory limit (:mod:`model.memory`).
+
     Examples
     --------
     >>> period = 1 / 0.3334
@@ -180,7 +188,13 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
     """
     duration = require_positive("duration", duration, "s")
     dt = require_positive("time step dt", dt, "s")
-    n_steps = round(duration / dt)
+    ratio = duration / dt
+    if not np.isfinite(ratio):
+        raise ValueError(f"duration {duration:g} s at time step dt {dt:g} s is too many steps")
+    n_steps = round(ratio)
     if n_steps < 1:
         raise ValueError(f"duration must be at least one time step dt = {dt} s, got {duration} s")
+    check_memory("the road", n_steps + 1, ROAD_COLUMNS,
+                 f"duration {duration:g} s at time step dt {dt:g} s; shorten the duration or "
+                 "enlarge the step")
     return np.arange(n_steps + 1, dtype=float) * dt
