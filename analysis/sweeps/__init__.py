@@ -30,6 +30,7 @@ Sweeps (names for :func:`select_sweeps`):
 
 One module per job; dependencies point down this list, never up:
 
+* :mod:`~analysis.sweeps.budget`: the memory a run needs, checked before it starts;
 * :mod:`~analysis.sweeps.spec`: what a sweep is (roads, points, settings,
   the named sweeps);
 * :mod:`~analysis.sweeps.contenders`: the vehicles compared, as picklable
@@ -46,7 +47,8 @@ One module per job; dependencies point down this list, never up:
 """
 
 from ..options import CONTENDER_KINDS  # noqa: F401  (read by analysis.report as sw.CONTENDER_KINDS)
-from . import cache, cli, contenders, distributed, evaluate, files, plots, results, run, spec, stats
+from . import budget, cache, cli, contenders, distributed, evaluate, files, plots, results, run, spec, stats
+from .budget import *  # noqa: F401,F403
 from .cache import *  # noqa: F401,F403
 from .cli import *  # noqa: F401,F403
 from .contenders import *  # noqa: F401,F403
@@ -59,7 +61,7 @@ from .run import *  # noqa: F401,F403
 from .spec import *  # noqa: F401,F403
 from .stats import *  # noqa: F401,F403
 
-__all__ = [*spec.__all__, *contenders.__all__, *stats.__all__, *results.__all__,
+__all__ = [*budget.__all__, *spec.__all__, *contenders.__all__, *stats.__all__, *results.__all__,
            *evaluate.__all__, *cache.__all__, *distributed.__all__, *run.__all__,
            *plots.__all__, *files.__all__, *cli.__all__]
 """The public API: each module's own ``__all__``, from the bottom up."""

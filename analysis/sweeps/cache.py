@@ -5,27 +5,31 @@ provenance (without labels), the package versions, a hash of the source that
 shapes the numbers (:func:`code_fingerprint`) and :data:`CACHE_VERSION`
 (``docs/sweeps.md``, "Cache"). Floats are written with ``repr`` precision and
 ``inf`` as the string "inf" (:func:`model.files.write_json`), and read back
-bit-identical.
+bit-identical. Every file is sealed (a SHA-256 of its content,
+:func:`model.outputs.seal`): a file edited by hand or damaged is a miss,
+recomputed, with a warning that names it, never a different result.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import warnings
 from pathlib import Path
 from typing import Any, Mapping
 
 from model.files import package_versions, write_json
+from model.outputs import seal, unseal
 
 from .contenders import ContenderSpec
 from .results import SweepCosts
 from .spec import SIGNALS, SweepSpec
 
-__all__ = ["CACHE_VERSION", "code_fingerprint", "cache_key", "cache_path", "load_cached",
-           "store"]
+__all__ = ["CACHE_VERSION", "CacheWarning", "code_fingerprint", "cache_key", "cache_path",
+           "load_cached", "store"]
 
-CACHE_VERSION = 1
-"""Bumped whenever the meaning of a cached result changes."""
+CACHE_VERSION = 2
+"""Bumped whenever the meaning of a cached result changes (2: sealed files)."""
 
 _ROOT = Path(__file__).resolve().parents[2]
 
@@ -60,25 +64,50 @@ def cache_path(cache_dir: Path, spec: SweepSpec, contender: ContenderSpec, key: 
     return cache_dir / f"{spec.name}_{contender.kind}_{key}.json"
 
 
+class CacheWarning(UserWarning):
+    """A cache file was damaged or edited and is recomputed."""
+
+
+def _refuse(path: Path, why: str) -> None:
+    warnings.warn(f"cache file {path} {why}; recomputing it", CacheWarning, stacklevel=3)
+    return None
+
+
 def load_cached(path: Path, spec: SweepSpec, key: str) -> SweepCosts | None:
-    """The cached costs in ``path``, or None when missing, unreadable, of
-    another key or of another number of points."""
+    """The cached costs in ``path``, or None (a miss).
+
+    A missing file is a silent miss. A file that cannot be read, is not
+    JSON, does not match its content digest (edited by hand or damaged), or
+    holds another key or another number of points is a miss with a
+    :class:`CacheWarning` naming the file.
+    """
     try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError):
+        text = path.read_text()
+    except FileNotFoundError:
         return None
+    except (OSError, UnicodeDecodeError) as exc:
+        return _refuse(path, f"cannot be read ({getattr(exc, 'strerror', None) or exc})")
+    try:
+        data = unseal(json.loads(text), path)
+    except json.JSONDecodeError:
+        return _refuse(path, "is not JSON (damaged)")
+    except ValueError as exc:
+        return _refuse(path, "was edited or damaged: " + str(exc).split(": ", 1)[-1])
     if data.get("key") != key:
-        return None
+        return _refuse(path, "holds another sweep (its key differs from its name)")
     try:
         costs = SweepCosts.from_dict(data["costs"], cached=True)
-    except (KeyError, TypeError, ValueError):
-        return None
-    return costs if costs.ise.shape[0] == spec.n else None
+    except (KeyError, TypeError, ValueError, AttributeError):
+        return _refuse(path, "has no valid costs")
+    if costs.ise.shape[0] != spec.n:
+        return _refuse(path, f"holds {costs.ise.shape[0]} points, not {spec.n}")
+    return costs
 
 
 def store(path: Path, key: str, spec: SweepSpec, contender: ContenderSpec, costs: SweepCosts,
           versions: Mapping[str, Any], code: str) -> Path:
-    """Write one cache file atomically (what :func:`load_cached` reads back)."""
-    return write_json(path, {"key": key, "sweep": spec.to_dict(),
-                             "contender": contender.provenance(), "versions": dict(versions),
-                             "code": code, "costs": costs.to_dict()})
+    """Write one sealed cache file atomically (what :func:`load_cached` reads back)."""
+    return write_json(path, seal({"key": key, "sweep": spec.to_dict(),
+                                  "contender": contender.provenance(),
+                                  "versions": dict(versions), "code": code,
+                                  "costs": costs.to_dict()}))

@@ -3,15 +3,27 @@
 The parser reads its defaults and choices from :class:`SweepSettings` and the
 module constants; the options shared with other commands come from
 :mod:`model.cli` and :mod:`analysis.options`.
+
+Bad input is one ``error:`` line naming the option (exit 2), checked before
+any simulation runs: the values, the memory a run needs, the ``--out`` and
+``--cache`` folders. The output folder is locked for the run. SIGINT and
+SIGTERM stop a run with one line and exit 130 and 143; the sweeps finished by
+then are in the cache, so the same command resumes (``docs/sweeps.md``,
+"Reliability").
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import shlex
+import signal
 import sys
+import threading
+import warnings
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Iterator, NoReturn, Sequence
 
 from model.cli import (
     add_output_argument,
@@ -20,10 +32,13 @@ from model.cli import (
     add_workers_argument,
     parameters_from_args,
 )
+from model.outputs import FolderLock, check_output_folder
+from model.validation import require_int, require_positive
 
 from ..options import add_abc_argument, add_cache_arguments, add_contenders_argument
 from .contenders import contender_specs
-from .files import write_outputs
+from .distributed import SCHEDULER_TIMEOUT
+from .files import MANIFEST, write_outputs
 from .run import run_sweeps
 from .spec import (
     DISTRIBUTIONS,
@@ -38,9 +53,40 @@ from .spec import (
 )
 from .stats import format_summary
 
-__all__ = ["build_parser", "settings_from_args", "main"]
+__all__ = ["CONFIG_MAX_BYTES", "build_parser", "settings_from_args", "main"]
 
 PROG = "python -m analysis.sweeps"
+
+CONFIG_MAX_BYTES = 1 << 20
+"""Largest ``--config`` file read [bytes] (1 MiB: a parameter file is a few hundred)."""
+
+_OPTIONS = {"points": "--points", "uncertainty_points": "--uncertainty-points",
+            "monte_carlo": "--monte-carlo", "seed": "--seed", "distribution": "--distribution",
+            "duration": "--duration", "amplitude_range": "--amplitudes",
+            "torque_range": "--torques", "factor_range": "--factors", "mu_range": "--mu",
+            "iso_class": "--iso-class", "speed": "--speed", "road_seed": "--road-seed",
+            "point5": "--point5"}
+"""The option of each :class:`SweepSettings` field, for messages."""
+
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$",
+                              re.IGNORECASE)
+"""Arguments that are negative numbers, not options (``-1e3``, ``-.5``, ``-inf``)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line and whose option values may
+    be negative numbers in any notation."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER  # argparse knows only -1 and -1.5
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"error: {message} (see {self.prog} --help)\n")
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread like KeyboardInterrupt for SIGINT."""
 
 _QUICK_FLAGS = {k: "--" + k.replace("_", "-") for k in QUICK}
 """Options that override ``--quick`` when given explicitly (``training_periods``
@@ -50,7 +96,7 @@ has no option: ``--quick`` always sets it)."""
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m analysis.sweeps``."""
     d = SweepSettings()
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog=PROG,
         description="Robustness sweeps of the paper's Fig. 13 (sine and square road amplitude, "
                     "roll and pitch torque) and parametric uncertainty (spring, damper, "
@@ -93,6 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="Dask scheduler address (e.g. tcp://host:8786): run there "
                         "(needs the optional extra dask[distributed])")
+    p.add_argument("--scheduler-timeout", type=float, default=SCHEDULER_TIMEOUT, metavar="S",
+                   help="seconds to wait for the scheduler to accept and to answer")
     add_quiet_argument(p, help="no progress bar or tables")
     add_parameter_arguments(p)
     return p
@@ -107,36 +155,127 @@ def settings_from_args(args: argparse.Namespace, argv: Sequence[str]) -> SweepSe
                   torque_range=tuple(args.torques), factor_range=tuple(args.factors),
                   mu_range=tuple(args.mu), iso_class=args.iso_class, speed=args.speed,
                   road_seed=args.road_seed, point5=args.point5)
-    if not args.quick:
-        return SweepSettings(**values)
-    return SweepSettings.quick(**{k: v for k, v in values.items()
-                                  if k not in _QUICK_FLAGS or _QUICK_FLAGS[k] in given})
+    try:
+        if not args.quick:
+            return SweepSettings(**values)
+        return SweepSettings.quick(**{k: v for k, v in values.items()
+                                      if k not in _QUICK_FLAGS or _QUICK_FLAGS[k] in given})
+    except ValueError as exc:
+        raise ValueError(_name_option(str(exc))) from None
+
+
+def _name_option(message: str) -> str:
+    """A :class:`SweepSettings` message with its leading field name replaced by the option."""
+    head, sep, rest = message.partition(" ")
+    field = head.rstrip(":")
+    if field in _OPTIONS:
+        return _OPTIONS[field] + head[len(field):] + sep + rest
+    return message
+
+
+def _check_config(path: str | None) -> None:
+    """Refuse a ``--config`` that is not a regular file of at most :data:`CONFIG_MAX_BYTES`
+    (a folder, ``/dev/zero``, a FIFO) before :func:`model.parameters.load_toml` reads it."""
+    if path is None:
+        return
+    p = Path(path)
+    if not p.exists():
+        raise ValueError(f"--config {path} does not exist")
+    if p.is_dir():
+        raise ValueError(f"--config {path} is a folder; expected a TOML file")
+    if not p.is_file():
+        raise ValueError(f"--config {path} is not a regular file (a device or a pipe?); "
+                         "expected a TOML file")
+    size = p.stat().st_size
+    if size > CONFIG_MAX_BYTES:
+        raise ValueError(f"--config {path} is {size} bytes; a parameter file is at most "
+                         f"{CONFIG_MAX_BYTES} bytes")
+    try:
+        p.read_bytes().decode("utf-8")
+    except OSError as exc:
+        raise ValueError(f"--config {path} cannot be read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"--config {path} is not UTF-8 text (byte {exc.start})") from None
+
+
+@contextmanager
+def _stop_signals() -> Iterator[None]:
+    """SIGTERM raises :class:`_Terminated` (SIGINT raises KeyboardInterrupt) in the
+    main thread while the block runs; the previous handler is restored after."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def terminate(signum: int, frame: Any) -> None:
+        raise _Terminated()
+
+    previous = signal.signal(signal.SIGTERM, terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+@contextmanager
+def _warnings_as_lines() -> Iterator[None]:
+    """Warnings while the block runs are one ``warning:`` line each on stderr."""
+    def show(message: Any, category: Any, filename: Any, lineno: Any, file: Any = None,
+             line: Any = None) -> None:
+        print(f"warning: {message}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        warnings.showwarning = show
+        yield
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m analysis.sweeps``: parse, run the sweeps, write the files."""
+    """``python -m analysis.sweeps``: parse, check, run the sweeps, write the files.
+
+    Returns
+    -------
+    int
+        0, or 130 / 143 when stopped by SIGINT / SIGTERM (the finished sweeps
+        are in the cache).
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
     settings = settings_from_args(args, argv)
+    require_int("--workers", args.workers, 1)
+    timeout = require_positive("--scheduler-timeout", args.scheduler_timeout, "s")
+    _check_config(args.config)
     parameters = parameters_from_args(args)
     names = select_sweeps(args.sweeps)
     specs = define_sweeps(names, settings, parameter_overrides(parameters))
     contenders = contender_specs(args.contenders, args.abc, parameters)
+    out = check_output_folder(args.out, "--out")
+    cache_dir = check_output_folder(args.cache, "--cache") if args.cache else out / "cache"
     notes = []
     if args.abc is None and any(c.kind == "abcf" for c in contenders):
         notes.append("no --abc file: ABCF uses the paper's Table 3 centres with the default "
                      "closed-loop settings")
         print("note: " + notes[-1], file=sys.stderr)
-    out = Path(args.out)
-    result = run_sweeps(specs, contenders, cache_dir=Path(args.cache) if args.cache
-                        else out / "cache", use_cache=not args.no_cache, workers=args.workers,
-                        scheduler=args.scheduler, progress=not args.quiet,
-                        point5=settings.point5, settings=settings, notes=notes)
-    paths = write_outputs(result, out, f"{PROG} " + shlex.join(argv))
+    with FolderLock(out, "--out"):
+        if not args.cache:
+            check_output_folder(cache_dir, "--out")
+        try:
+            with _stop_signals(), _warnings_as_lines():
+                result = run_sweeps(specs, contenders, cache_dir=cache_dir,
+                                    use_cache=not args.no_cache, workers=args.workers,
+                                    scheduler=args.scheduler, progress=not args.quiet,
+                                    point5=settings.point5, settings=settings, notes=notes,
+                                    scheduler_timeout=timeout)
+                paths = write_outputs(result, out, f"{PROG} " + shlex.join(argv))
+        except (KeyboardInterrupt, _Terminated) as exc:
+            name, code = ("SIGTERM", 143) if isinstance(exc, _Terminated) else ("SIGINT", 130)
+            print(f"interrupted ({name}): the sweeps finished so far are kept in the cache "
+                  f"{cache_dir}; run the same command again to resume", file=sys.stderr)
+            return code
     if not args.quiet:
         print(format_summary(result))
     n_cached = sum(k.cached for d in result.costs.values() for k in d.values())
     n_all = sum(len(d) for d in result.costs.values())
     print(f"wall time {result.wall_time:.1f} s ({n_cached} of {n_all} sweep runs from the "
-          f"cache); wrote {paths['json']}, {paths['csv'].name}, {paths['pdf'].name}")
+          f"cache); wrote {paths['json']}, {paths['csv'].name}, {paths['pdf'].name}, "
+          f"{MANIFEST}")
     return 0

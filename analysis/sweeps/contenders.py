@@ -115,7 +115,11 @@ def _abcf_spec(abc: str | Path | None) -> ContenderSpec:
         from tuning.results import load_abc_result
         if Path(abc).is_dir():
             raise ValueError(f"--abc {abc} is a folder; expected an abc_result.json file")
-        centres, settings = load_abc_result(abc)
+        try:
+            centres, settings = load_abc_result(abc)
+        except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError) as exc:
+            why = getattr(exc, "strerror", None) or f"{type(exc).__name__}: {exc}"
+            raise ValueError(f"--abc {abc} cannot be read as an abc_result.json: {why}") from None
         source = str(abc)
     return ContenderSpec("abcf", tuple(map(tuple, np.asarray(centres, float).tolist())),
                          settings, source)

@@ -23,7 +23,9 @@ from __future__ import annotations
 import math
 import os
 import socket
+import struct
 import threading
+import time
 import warnings
 from functools import lru_cache
 from typing import Any, Callable, Sequence
@@ -37,7 +39,18 @@ from .evaluate import evaluate_sweep
 from .results import SweepCosts
 from .spec import SweepSpec
 
-__all__ = ["require_distributed", "worker_runner", "evaluate_points", "evaluate_on_cluster"]
+__all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
+           "probe_scheduler", "worker_runner", "evaluate_points", "evaluate_on_cluster"]
+
+SCHEDULER_TIMEOUT = 5.0
+"""Seconds to wait for a Dask scheduler to accept and to answer (``--scheduler-timeout``)."""
+
+DEFAULT_PORT = 8786
+"""Port of a scheduler address given without one (Dask's default)."""
+
+_MAX_FIRST_MESSAGE = 64 * 2**20
+"""A Dask scheduler's first message (its handshake) is a few hundred bytes; a
+first 8-byte length above this is not the Dask protocol."""
 
 _BUILD_LOCK = threading.Lock()
 
@@ -50,6 +63,113 @@ def require_distributed() -> Any:
         raise ValueError("--scheduler needs Dask's distributed package, which is not installed: "
                          "pip install 'abcf-suspension[dask]' (or 'dask[distributed]')") from None
     return distributed
+
+
+def parse_address(address: str) -> tuple[str, int]:
+    """``(host, port)`` of a scheduler address ``[tcp://]HOST[:PORT]``.
+
+    Raises
+    ------
+    ValueError
+        For another protocol, an empty host or a port that is not in 1..65535.
+    """
+    text = str(address).strip()
+    rest = text[len("tcp://"):] if text.startswith("tcp://") else text
+    if "://" in rest:
+        raise ValueError(f"--scheduler {text!r}: only tcp://HOST:PORT addresses are supported")
+    if rest.startswith("["):  # [IPv6]:port
+        host, _, tail = rest[1:].partition("]")
+        port_text = tail[1:] if tail.startswith(":") else ""
+    else:
+        host, sep, port_text = rest.rpartition(":")
+        if not sep:
+            host, port_text = rest, ""
+    if not host or "/" in host or " " in host:
+        raise ValueError(f"--scheduler {text!r} is not an address of the form tcp://HOST:PORT")
+    try:
+        port = int(port_text) if port_text else DEFAULT_PORT
+    except ValueError:
+        raise ValueError(f"--scheduler {text!r}: the port {port_text!r} is not a number") from None
+    if not 1 <= port <= 65535:
+        raise ValueError(f"--scheduler {text!r}: the port must be in 1..65535, got {port}")
+    return host, port
+
+
+def _recv_some(sock: socket.socket, deadline: float, n: int = 8) -> bytes:
+    """Up to ``n`` bytes received before ``deadline`` (fewer if the peer closes)."""
+    data = b""
+    while len(data) < n:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            break
+        sock.settimeout(left)
+        try:
+            chunk = sock.recv(n - len(data))
+        except socket.timeout:
+            break
+        if not chunk:
+            break
+        data += chunk
+    return data
+
+
+def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
+    """Check that a Dask scheduler answers at ``address`` before a client connects.
+
+    A Dask server speaks first: on accepting a connection it sends its
+    handshake, a message that starts with its length (8 bytes, little
+    endian). The probe connects, waits up to ``timeout`` for those bytes and
+    checks them, so that a closed port, a server that never answers and a
+    server of another protocol (HTTP ...) each give a clear error instead of
+    a hang or a MemoryError inside ``distributed``.
+
+    Parameters
+    ----------
+    address : str
+        ``[tcp://]HOST[:PORT]``.
+    timeout : float
+        Seconds for the connection and for the first answer, each.
+
+    Returns
+    -------
+    str
+        The address as ``tcp://HOST:PORT``.
+
+    Raises
+    ------
+    ValueError
+        ``no Dask scheduler at tcp://HOST:PORT: <what was found>``.
+    """
+    host, port = parse_address(address)
+    where = f"tcp://{host}:{port}" if ":" not in host else f"tcp://[{host}]:{port}"
+    head = f"no Dask scheduler at {where}"
+    try:
+        sock = socket.create_connection((host, port), timeout=timeout)
+    except socket.timeout:
+        raise ValueError(f"{head}: no answer to the connection within {timeout:g} s") from None
+    except ConnectionRefusedError:
+        raise ValueError(f"{head}: connection refused") from None
+    except OSError as exc:
+        raise ValueError(f"{head}: {exc.strerror or exc}") from None
+    with sock:
+        data = _recv_some(sock, time.monotonic() + timeout)
+        if not data:
+            # Silent: an HTTP (or other request-driven) server waits for a request.
+            try:
+                sock.sendall(b"GET / HTTP/1.0\r\n\r\n")
+                data = _recv_some(sock, time.monotonic() + min(1.0, timeout))
+            except OSError:
+                data = b""
+            if not data:
+                raise ValueError(f"{head}: the server accepted the connection but did not "
+                                 f"answer within {timeout:g} s")
+    if data.startswith(b"HTTP/"):
+        raise ValueError(f"{head}: the server speaks HTTP, not the Dask protocol (is this the "
+                         f"dashboard's port? the scheduler's is usually {DEFAULT_PORT})")
+    if len(data) < 8 or not 0 < struct.unpack("<Q", data[:8])[0] <= _MAX_FIRST_MESSAGE:
+        raise ValueError(f"{head}: the server's first bytes {data[:8]!r} are not the Dask "
+                         f"protocol")
+    return where
 
 
 @lru_cache(maxsize=16)
@@ -97,7 +217,9 @@ def _chunks(n: int, size: int) -> list[tuple[int, ...]]:
 
 def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], scheduler: Any, *,
                         workers: int = DEFAULT_WORKERS, points_per_task: int | None = None,
-                        progress: Callable[[int], Any] | None = None) -> list[SweepCosts]:
+                        progress: Callable[[int], Any] | None = None,
+                        done: Callable[[int, SweepCosts], Any] | None = None,
+                        timeout: float = SCHEDULER_TIMEOUT) -> list[SweepCosts]:
     """Evaluate sweeps on a Dask cluster.
 
     Parameters
@@ -112,6 +234,12 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
         workers).
     progress : callable, optional
         Called with the number of points of each finished task.
+    done : callable, optional
+        Called as ``done(k, costs)`` as soon as every point of ``tasks[k]``
+        is back (the caller caches it, so an interrupted run keeps it).
+    timeout : float
+        Seconds to wait for the scheduler to accept and to answer
+        (:func:`probe_scheduler`, then the client's connection).
 
     Returns
     -------
@@ -121,14 +249,19 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
     Raises
     ------
     ValueError
-        When ``distributed`` is missing or the scheduler cannot be reached.
+        When ``distributed`` is missing or no Dask scheduler answers at the
+        address (:func:`probe_scheduler`).
     """
     distributed = require_distributed()
     own = not isinstance(scheduler, distributed.Client)
-    try:
-        client = distributed.Client(scheduler, timeout="20s") if own else scheduler
-    except (OSError, TimeoutError) as exc:
-        raise ValueError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
+    if own:
+        address = probe_scheduler(scheduler, timeout)
+        try:
+            client = distributed.Client(address, timeout=f"{timeout:g}s")
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"no Dask scheduler at {address}: {exc}") from None
+    else:
+        client = scheduler
     try:
         n_workers = max(1, len(client.scheduler_info().get("workers", {})))
         futures, where = [], []
@@ -140,11 +273,15 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
                 where.append(k)
         index = {f.key: i for i, f in enumerate(futures)}
         parts: dict[int, dict] = {}
+        missing = [where.count(k) for k in range(len(tasks))]
         for fut in distributed.as_completed(futures):
             i = index[fut.key]
             parts[i] = fut.result()
             if progress is not None:
                 progress(parts[i]["costs"].ise.shape[0])
+            missing[where[i]] -= 1
+            if done is not None and missing[where[i]] == 0:
+                done(where[i], _joined(parts, where, where[i]))
     finally:
         if own:
             client.close()
@@ -155,8 +292,10 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
                           "package versions than this client; the cache is keyed by the "
                           "client's", stacklevel=2)
             break
-    out = []
-    for k in range(len(tasks)):
-        out.append(SweepCosts.concatenate([parts[i]["costs"] for i in range(len(futures))
-                                           if where[i] == k]))
-    return out
+    return [_joined(parts, where, k) for k in range(len(tasks))]
+
+
+def _joined(parts: dict[int, dict], where: list[int], k: int) -> SweepCosts:
+    """The costs of task ``k``: its parts in index order."""
+    return SweepCosts.concatenate([parts[i]["costs"] for i in range(len(where))
+                                   if where[i] == k])

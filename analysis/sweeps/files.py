@@ -1,6 +1,9 @@
 """The files of a sweep run: ``sweeps.json``, ``sweeps.csv`` and ``sweeps.pdf``.
 
-Each is written atomically; floats keep ``repr`` precision and ``inf`` (a
+They are one result set (:func:`model.outputs.write_file_set`): each file is
+written atomically, then the manifest :data:`MANIFEST` (the size and SHA-256
+of each) last, so :func:`read_outputs` tells a complete set from one a killed
+run left half old, half new. Floats keep ``repr`` precision and ``inf`` (a
 rejected run) is the string "inf" in the JSON (:func:`model.files.jsonable`)
 and ``inf`` in the CSV. Column and field meanings: ``docs/sweeps.md``,
 "Outputs".
@@ -10,16 +13,25 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 from pathlib import Path
+from typing import Any, Iterable
 
-from model.figures import write_pdf
-from model.files import atomic_write_bytes, write_json
+from model.files import jsonable
+from model.outputs import verify_file_set, write_file_set
 
 from .plots import sweep_figures
 from .results import SweepsResult
 from .spec import UNCERTAIN_PARAMETERS
 
-__all__ = ["CSV_COLUMNS", "PDF_METADATA", "csv_bytes", "write_outputs"]
+__all__ = ["CSV_COLUMNS", "PDF_METADATA", "OUTPUT_NAMES", "MANIFEST", "csv_bytes",
+           "write_outputs", "read_outputs"]
+
+OUTPUT_NAMES = {"json": "sweeps.json", "csv": "sweeps.csv", "pdf": "sweeps.pdf"}
+"""The files of a run, in the order they are written."""
+
+MANIFEST = "sweeps.manifest.json"
+"""The manifest of the result set, written after the files."""
 
 CSV_COLUMNS = ("sweep", "axis", "unit", "index", "value", "contender", "J", "J_seat_point5",
                "J_body_point5", "rejected", "diverged", "overpressure", "pressure_ratio",
@@ -51,9 +63,20 @@ def csv_bytes(result: SweepsResult) -> bytes:
     return buf.getvalue().encode()
 
 
+def _pdf_bytes(pages: Iterable[Any], metadata: dict[str, str]) -> bytes:
+    """The PDF of ``pages`` in memory (as :func:`model.figures.write_pdf` renders it)."""
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    buf = io.BytesIO()
+    with PdfPages(buf, metadata=dict(metadata)) as pdf:
+        for fig in pages:
+            pdf.savefig(fig)
+    return buf.getvalue()
+
+
 def write_outputs(result: SweepsResult, out_dir: str | Path,
                   command: str | None = None) -> dict[str, Path]:
-    """Write ``sweeps.json``, ``sweeps.csv`` and ``sweeps.pdf`` atomically.
+    """Write ``sweeps.json``, ``sweeps.csv``, ``sweeps.pdf`` and, last, :data:`MANIFEST`.
 
     Parameters
     ----------
@@ -65,13 +88,30 @@ def write_outputs(result: SweepsResult, out_dir: str | Path,
     Returns
     -------
     dict
-        ``{"json": path, "csv": path, "pdf": path}``.
+        ``{"json": path, "csv": path, "pdf": path, "manifest": path}``.
     """
     out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
     data = result.to_dict()
     if command:
         data["command"] = command
-    return {"json": write_json(out / "sweeps.json", data),
-            "csv": atomic_write_bytes(out / "sweeps.csv", csv_bytes(result)),
-            "pdf": write_pdf(out / "sweeps.pdf", [fig for _, fig in sweep_figures(result)],
-                             PDF_METADATA)}
+    text = json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n"
+    files = {OUTPUT_NAMES["json"]: text.encode(), OUTPUT_NAMES["csv"]: csv_bytes(result),
+             OUTPUT_NAMES["pdf"]: _pdf_bytes([fig for _, fig in sweep_figures(result)],
+                                             PDF_METADATA)}
+    manifest = write_file_set(out, files, MANIFEST, {"command": command or ""})
+    return {**{k: out / name for k, name in OUTPUT_NAMES.items()}, "manifest": manifest}
+
+
+def read_outputs(out_dir: str | Path) -> dict[str, Any]:
+    """The content of ``sweeps.json`` of a complete result set.
+
+    Raises
+    ------
+    ValueError
+        If the manifest is missing or damaged, or a file is missing or is not
+        the one the manifest records (an interrupted write or a changed file).
+    """
+    out = Path(out_dir)
+    verify_file_set(out, MANIFEST)
+    return json.loads((out / OUTPUT_NAMES["json"]).read_text())

@@ -3,7 +3,9 @@
 All points of one sweep for one contender go to one
 :meth:`model.batch.BatchCostRunner.run` call (threads over the points), or,
 given a Dask scheduler, to the cluster (:mod:`analysis.sweeps.distributed`).
-Results are cached per sweep and contender (:mod:`analysis.sweeps.cache`). A
+Results are cached per sweep and contender (:mod:`analysis.sweeps.cache`), each
+as soon as it is finished, so an interrupted run keeps what it finished and a
+rerun resumes from there. A
 diverged or over-pressured run (``|P_L| > P_s``) gets ``J = inf`` and a flag;
 it never stops a sweep.
 """
@@ -13,7 +15,7 @@ from __future__ import annotations
 import sys
 import time
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from model.cli import DEFAULT_WORKERS
 from model.files import package_versions
@@ -21,7 +23,7 @@ from model.validation import require_int
 
 from . import cache
 from .contenders import ContenderSpec
-from .distributed import evaluate_on_cluster
+from .distributed import SCHEDULER_TIMEOUT, evaluate_on_cluster
 from .evaluate import evaluate_sweep
 from .results import SweepCosts, SweepsResult
 from .spec import SweepSettings, SweepSpec, check_point5
@@ -33,7 +35,8 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
                cache_dir: str | Path | None = None, use_cache: bool = True,
                workers: int = DEFAULT_WORKERS, scheduler: Any = None, progress: bool = False,
                point5: str = "seat", settings: SweepSettings | None = None,
-               notes: Sequence[str] = ()) -> SweepsResult:
+               notes: Sequence[str] = (),
+               scheduler_timeout: float = SCHEDULER_TIMEOUT) -> SweepsResult:
     """Evaluate sweeps for contenders, reading and writing the cache.
 
     Parameters
@@ -59,6 +62,8 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
         Recorded in the result.
     notes : sequence of str
         Recorded in the result.
+    scheduler_timeout : float
+        Seconds to wait for the scheduler to accept and to answer.
 
     Returns
     -------
@@ -85,12 +90,15 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
             else:
                 pending.append((s, c, key))
     if pending:
-        done = _evaluate([(s, c) for s, c, _ in pending], workers, scheduler, progress)
-        for (s, c, key), result in zip(pending, done):
+        def finished(k: int, result: SweepCosts) -> None:
+            s, c, key = pending[k]
             costs[s.name][c.name] = result
-            if folder is not None:
+            if folder is not None:  # at once: an interrupted run keeps it
                 cache.store(cache.cache_path(folder, s, c, key), key, s, c, result, versions,
                             code)
+
+        _evaluate([(s, c) for s, c, _ in pending], workers, scheduler, progress, finished,
+                  scheduler_timeout)
     names = tuple(c.name for c in contenders)
     costs = {s: {n: costs[s][n] for n in names} for s in costs}
     return SweepsResult(
@@ -103,28 +111,32 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
         point5=point5)
 
 
+Done = Callable[[int, SweepCosts], Any]
+
+
 def _evaluate(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int, scheduler: Any,
-              progress: bool) -> list[SweepCosts]:
-    """Evaluate tasks with a progress bar, on Dask when a scheduler is given."""
+              progress: bool, done: Done, timeout: float) -> None:
+    """Evaluate tasks with a progress bar, on Dask when a scheduler is given;
+    ``done(k, costs)`` is called as each task finishes."""
     from tqdm.auto import tqdm
     bar = tqdm(total=sum(s.n for s, _ in tasks), unit="run", desc="sweeps",
                disable=not progress, file=sys.stderr)
     try:
         if scheduler is not None:
-            return evaluate_on_cluster(tasks, scheduler, workers=workers, progress=bar.update)
-        return _evaluate_locally(tasks, workers, bar)
+            evaluate_on_cluster(tasks, scheduler, workers=workers, progress=bar.update,
+                                done=done, timeout=timeout)
+        else:
+            _evaluate_locally(tasks, workers, bar, done)
     finally:
         bar.close()
 
 
 def _evaluate_locally(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int,
-                      bar: Any) -> list[SweepCosts]:
+                      bar: Any, done: Done) -> None:
     """Evaluate tasks on this machine, one compiled runner per contender."""
     runners: dict[ContenderSpec, Any] = {}
-    out = []
-    for s, c in tasks:
+    for k, (s, c) in enumerate(tasks):
         if c not in runners:
             runners[c] = c.cost_runner(workers)
-        out.append(evaluate_sweep(s, runners[c], c.name))
+        done(k, evaluate_sweep(s, runners[c], c.name))
         bar.update(s.n)
-    return out

@@ -27,12 +27,15 @@ from model.roads import (
     training_step,
 )
 from model.validation import (
+    format_value,
     require_choice,
     require_int,
     require_non_negative,
     require_positive,
     require_range,
 )
+
+from .budget import MEMORY_LIMIT, batch_bytes, check_memory
 
 __all__ = [
     "SIGNALS",
@@ -52,6 +55,7 @@ __all__ = [
     "check_point5",
     "select_sweeps",
     "define_sweeps",
+    "sweep_memory",
     "parameter_overrides",
 ]
 
@@ -301,31 +305,32 @@ class SweepSettings:
     def __post_init__(self) -> None:
         require_int("points", self.points, 1)
         require_int("uncertainty_points", self.uncertainty_points, 1)
-        require_int("monte_carlo samples", self.monte_carlo, 0)
+        require_int("monte_carlo", self.monte_carlo, 0)
         require_int("seed", self.seed, 0)
         require_int("road_seed", self.road_seed, 0)
         if not isinstance(self.iso_class, str) or self.iso_class.upper() not in ISO8608_GD_N0:
             raise ValueError(f"iso_class must be one of {', '.join(ISO8608_GD_N0)}, got "
-                             f"{self.iso_class!r}")
+                             f"{format_value(self.iso_class)}")
         require_choice("distribution", self.distribution, DISTRIBUTIONS)
         check_point5(self.point5)
         for name, unit in (("duration", "s"), ("dt", "s"), ("frequency", "Hz"),
                            ("speed", "m/s"), ("training_periods", "")):
             require_positive(name, getattr(self, name), unit)
         if self.duration < self.dt:
-            raise ValueError(f"duration {self.duration} s is shorter than the step {self.dt} s")
+            raise ValueError(f"duration must be at least the step dt = {self.dt:g} s, got "
+                             f"{self.duration:g} s")
         require_non_negative("fade_in", self.fade_in, "s")
-        object.__setattr__(self, "amplitude_range", require_range("amplitude range",
+        object.__setattr__(self, "amplitude_range", require_range("amplitude_range",
                                                                   self.amplitude_range, "m"))
         object.__setattr__(self, "torque_range",
-                           require_range("torque range", self.torque_range, "N m"))
-        lo, hi = require_range("factor range", self.factor_range, "-")
+                           require_range("torque_range", self.torque_range, "N m"))
+        lo, hi = require_range("factor_range", self.factor_range, "-")
         if lo <= 0:
-            raise ValueError(f"factor range must be positive, got {lo:g} .. {hi:g}")
+            raise ValueError(f"factor_range must be positive, got {lo:g} .. {hi:g}")
         object.__setattr__(self, "factor_range", (lo, hi))
-        lo, hi = require_range("mu range", self.mu_range, "N")
+        lo, hi = require_range("mu_range", self.mu_range, "N")
         if lo < 0:
-            raise ValueError(f"mu range must be non-negative, got {lo:g} .. {hi:g} N")
+            raise ValueError(f"mu_range must be non-negative, got {lo:g} .. {hi:g} N")
         object.__setattr__(self, "mu_range", (lo, hi))
 
     @classmethod
@@ -457,8 +462,35 @@ def _monte_carlo_sweep(s: SweepSettings, base: Items) -> SweepSpec:
               for row in draws), base)
 
 
+def _samples(duration: float, dt: float) -> float:
+    """Samples of a run (as :func:`model.roads.time_grid` makes them), as a float."""
+    return float(round(duration / dt)) + 1.0
+
+
+def sweep_memory(names: str | Sequence[str],
+                 settings: SweepSettings | None = None) -> list[tuple[str, float]]:
+    """Estimated peak memory of each named sweep's batch [bytes], computed from the
+    settings alone (nothing is allocated; :mod:`analysis.sweeps.budget`)."""
+    s = settings or SweepSettings()
+    fig13 = _samples(s.duration, s.dt)
+    training = _training_road_spec(s.training_periods)
+    train = _samples(training.duration, training.dt)
+    out = []
+    for name in select_sweeps(names):
+        if name in ("fig13a", "fig13b"):  # one road per amplitude
+            out.append((name, batch_bytes(fig13, s.points, s.points, s.points)))
+        elif name in ("fig13c", "fig13d"):  # one road, one block per torque
+            out.append((name, batch_bytes(fig13, 1, s.points, s.points)))
+        elif name in UNCERTAINTY_SWEEPS:
+            out.append((name, batch_bytes(train, 1, 1, s.uncertainty_points)))
+        else:
+            out.append((name, batch_bytes(train, 1, 1, s.monte_carlo)))
+    return out
+
+
 def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = None,
-                  overrides: Mapping[str, float] | None = None) -> tuple[SweepSpec, ...]:
+                  overrides: Mapping[str, float] | None = None,
+                  memory_limit: float = MEMORY_LIMIT) -> tuple[SweepSpec, ...]:
     """The specifications of the named sweeps.
 
     Parameters
@@ -469,6 +501,10 @@ def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = N
     overrides : mapping, optional
         Parameter overrides (flat names, SI units) of every point; a sweep's
         own parameter (e.g. ``spring_factor``) wins over them.
+    memory_limit : float
+        Bytes a sweep's batch may need (:func:`sweep_memory`; default
+        :data:`analysis.sweeps.budget.MEMORY_LIMIT`), checked before anything
+        is built.
 
     Returns
     -------
@@ -477,10 +513,11 @@ def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = N
     Raises
     ------
     ValueError
-        For an unknown sweep name, an empty range or a Monte Carlo sweep
-        with no sample.
+        For an unknown sweep name, an empty range, a Monte Carlo sweep
+        with no sample, or a run that would need more than ``memory_limit``.
     """
     s = settings or SweepSettings()
+    check_memory(sweep_memory(names, s), memory_limit)
     base = as_items(overrides)
     Parameters().with_overrides(dict(base))  # validate names and values now
     specs = []

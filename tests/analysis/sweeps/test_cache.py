@@ -81,15 +81,18 @@ def test_a_stale_or_broken_cache_file_is_a_miss(tmp_path):
     c = ContenderSpec("passive")
     key = sw.cache_key(spec, c, {}, "x")
     path = cache.cache_path(tmp_path, spec, c, key)
-    assert cache.load_cached(path, spec, key) is None  # missing
+    assert cache.load_cached(path, spec, key) is None  # missing: a silent miss
     path.write_text("{not json")
-    assert cache.load_cached(path, spec, key) is None
+    with pytest.warns(cache.CacheWarning, match="is not JSON"):
+        assert cache.load_cached(path, spec, key) is None
     ise = np.full((2, 6), 1e-4)
     z = np.zeros(2)
     costs = sw.SweepCosts("fig13a", "passive", 1e-3, ise, ise, z, z, z, z > 0, z > 0)
     cache.store(path, key, spec, c, costs, {}, "x")
     back = cache.load_cached(path, spec, key)
     assert back is not None and back.cached and np.array_equal(back.ise, ise)
-    assert cache.load_cached(path, spec, "another key") is None
+    with pytest.warns(cache.CacheWarning, match="another sweep"):
+        assert cache.load_cached(path, spec, "another key") is None
     (longer,) = define_sweeps(["fig13a"], SweepSettings(points=3))
-    assert cache.load_cached(path, longer, key) is None  # another number of points
+    with pytest.warns(cache.CacheWarning, match="holds 2 points, not 3"):
+        assert cache.load_cached(path, longer, key) is None  # another number of points

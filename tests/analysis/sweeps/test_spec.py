@@ -17,7 +17,7 @@ def test_unknown_sweep_and_empty_range_raise_clear_errors():
     assert select_sweeps("all") == sw.SWEEP_NAMES
     with pytest.raises(ValueError, match="empty range 0.1 .. 0.01 m"):
         SweepSettings(amplitude_range=(0.1, 0.01))
-    with pytest.raises(ValueError, match="torque range: empty range 10000 .. 10000 N m"):
+    with pytest.raises(ValueError, match="torque_range: empty range 10000 .. 10000 N m"):
         SweepSettings(torque_range=(1e4, 1e4))
     with pytest.raises(ValueError, match="points must be an integer >= 1, got 0"):
         SweepSettings(points=0)
@@ -32,8 +32,8 @@ def test_unknown_sweep_and_empty_range_raise_clear_errors():
     ({"fade_in": -0.5}, "fade_in must be non-negative, got -0.5 s"),
     ({"distribution": "cauchy"}, "distribution must be one of 'uniform', 'normal'"),
     ({"point5": "wheel"}, "point5 must be 'seat' (z_us5) or 'body' (z_s5)"),
-    ({"factor_range": (0.0, 1.3)}, "factor range must be positive"),
-    ({"mu_range": (-1.0, 200.0)}, "mu range must be non-negative"),
+    ({"factor_range": (0.0, 1.3)}, "factor_range must be positive"),
+    ({"mu_range": (-1.0, 200.0)}, "mu_range must be non-negative"),
     ({"seed": 1.5}, "seed must be an integer >= 0, got 1.5"),
 ])
 def test_settings_name_the_bad_value(changes, text):

@@ -1,0 +1,94 @@
+"""What a sweep run needs in memory, estimated before anything is allocated.
+
+A run's memory grows with the samples of its roads (duration / step) times
+the roads and disturbance blocks a batch holds at once, plus a little per
+point (specifications, cache-key text, results, table rows). A request such
+as ``--duration 1e9`` or ``--monte-carlo 100000000`` is refused with one line
+that says how much it needs, instead of allocating until the machine fails.
+The constants below are deliberately generous upper bounds of what
+:mod:`model.roads` and :meth:`model.batch.BatchCostRunner.run` allocate.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+__all__ = ["MEMORY_LIMIT", "ROAD_BYTES_PER_SAMPLE", "BLOCK_BYTES_PER_SAMPLE",
+           "POINT_BYTES", "batch_bytes", "check_memory", "format_bytes"]
+
+MEMORY_LIMIT = 4 * 2**30
+"""Largest estimated need of a sweep run [bytes] (4 GiB); above it the run is refused."""
+
+ROAD_BYTES_PER_SAMPLE = 8 * 9 * 3
+"""One road profile per sample [bytes]: time, four heights and four rates
+(float64), times 3 for the generator's temporaries and copies."""
+
+BLOCK_BYTES_PER_SAMPLE = 8 * 11 * 3
+"""One disturbance block of a batch per sample [bytes]: 11 rows (float64),
+stacked, padded and transposed (3 copies)."""
+
+POINT_BYTES = 4096
+"""Per point of a sweep [bytes]: its specification, its share of the cache
+key, result arrays, CSV rows and plot data."""
+
+
+def batch_bytes(n_samples: float, n_roads: int, n_blocks: int, n_points: int) -> float:
+    """Estimated peak memory of one sweep's batch [bytes].
+
+    Parameters
+    ----------
+    n_samples : float
+        Samples of each road (duration / step + 1).
+    n_roads : int
+        Distinct road profiles built for the batch.
+    n_blocks : int
+        Disturbance blocks the batch holds (1 when every point shares one
+        road and one torque, else one per point).
+    n_points : int
+        Points of the sweep.
+    """
+    return (float(n_samples) * (n_roads * ROAD_BYTES_PER_SAMPLE
+                                + n_blocks * BLOCK_BYTES_PER_SAMPLE)
+            + float(n_points) * POINT_BYTES)
+
+
+def format_bytes(n: float) -> str:
+    """``n`` bytes as a short text (``"3.2 GiB"``, ``"7.5e+06 TiB"``)."""
+    for unit, size in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if n >= size:
+            v = n / size
+            return f"{v:.3g} {unit}" if v < 1e6 else f"{v:.2g} {unit}"
+    return f"{n:.0f} bytes"
+
+
+def check_memory(needs: Iterable[tuple[str, float]], limit: float = MEMORY_LIMIT) -> float:
+    """Refuse a run whose largest batch would need more than ``limit`` bytes.
+
+    Parameters
+    ----------
+    needs : iterable of (str, float)
+        Sweep name and estimated bytes of its batch (:func:`batch_bytes`).
+        Batches run one after the other, so the largest one counts.
+    limit : float
+        Bytes (default :data:`MEMORY_LIMIT`).
+
+    Returns
+    -------
+    float
+        The largest need [bytes].
+
+    Raises
+    ------
+    ValueError
+        Naming the sweep, what it needs and the limit.
+    """
+    worst_name, worst = "", 0.0
+    for name, n in needs:
+        if n > worst:
+            worst_name, worst = name, float(n)
+    if worst > limit:
+        raise ValueError(f"sweep {worst_name} would need about {format_bytes(worst)} of memory, "
+                         f"more than the limit of {format_bytes(limit)} "
+                         f"(analysis.sweeps.budget.MEMORY_LIMIT): use a shorter --duration, "
+                         f"fewer --points/--uncertainty-points/--monte-carlo, or fewer sweeps")
+    return worst
