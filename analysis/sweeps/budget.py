@@ -13,11 +13,20 @@ from __future__ import annotations
 
 from typing import Iterable
 
-__all__ = ["MEMORY_LIMIT", "ROAD_BYTES_PER_SAMPLE", "BLOCK_BYTES_PER_SAMPLE",
+__all__ = ["MEMORY_LIMIT", "POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE", "BLOCK_BYTES_PER_SAMPLE",
            "POINT_BYTES", "batch_bytes", "check_memory", "format_bytes"]
 
 MEMORY_LIMIT = 4 * 2**30
 """Largest estimated need of a sweep run [bytes] (4 GiB); above it the run is refused."""
+
+POINTS_PER_CALL = 32
+"""Points per :meth:`model.batch.BatchCostRunner.run` call
+(:func:`analysis.sweeps.evaluate_sweep`): a call holds at most this many
+roads and disturbance blocks, and a SIGINT or SIGTERM stops a sweep within
+one call."""
+
+ROADS_KEPT = 8
+"""Road profiles :class:`analysis.sweeps.RoadSpec` keeps for reuse (``lru_cache``)."""
 
 ROAD_BYTES_PER_SAMPLE = 8 * 9 * 3
 """One road profile per sample [bytes]: time, four heights and four rates
@@ -32,23 +41,25 @@ POINT_BYTES = 4096
 key, result arrays, CSV rows and plot data."""
 
 
-def batch_bytes(n_samples: float, n_roads: int, n_blocks: int, n_points: int) -> float:
+def batch_bytes(n_samples: float, n_points: int, own_road: bool, own_block: bool) -> float:
     """Estimated peak memory of one sweep's batch [bytes].
 
     Parameters
     ----------
     n_samples : float
         Samples of each road (duration / step + 1).
-    n_roads : int
-        Distinct road profiles built for the batch.
-    n_blocks : int
-        Disturbance blocks the batch holds (1 when every point shares one
-        road and one torque, else one per point).
     n_points : int
         Points of the sweep.
+    own_road : bool
+        Each point has its own road (else all share one).
+    own_block : bool
+        Each point has its own disturbance block (its own road or torque;
+        else one block is shared).
     """
-    return (float(n_samples) * (n_roads * ROAD_BYTES_PER_SAMPLE
-                                + n_blocks * BLOCK_BYTES_PER_SAMPLE)
+    per_call = min(int(n_points), POINTS_PER_CALL)
+    roads = (per_call if own_road else 1) + ROADS_KEPT
+    blocks = per_call if own_block else 1
+    return (float(n_samples) * (roads * ROAD_BYTES_PER_SAMPLE + blocks * BLOCK_BYTES_PER_SAMPLE)
             + float(n_points) * POINT_BYTES)
 
 

@@ -167,8 +167,8 @@ def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
         raise ValueError(f"{head}: the server speaks HTTP, not the Dask protocol (is this the "
                          f"dashboard's port? the scheduler's is usually {DEFAULT_PORT})")
     if len(data) < 8 or not 0 < struct.unpack("<Q", data[:8])[0] <= _MAX_FIRST_MESSAGE:
-        raise ValueError(f"{head}: the server's first bytes {data[:8]!r} are not the Dask "
-                         f"protocol")
+        raise ValueError(f"{head}: the server answered, but not in the Dask protocol "
+                         f"(first bytes {data[:8]!r})")
     return where
 
 

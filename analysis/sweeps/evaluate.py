@@ -2,11 +2,16 @@
 
 The same function runs on this machine (:mod:`analysis.sweeps.run`) and on a
 Dask worker (:mod:`analysis.sweeps.distributed`), so both give the same
-numbers.
+numbers. The points go to the runner
+:data:`analysis.sweeps.budget.POINTS_PER_CALL` at a time (each
+run is independent, so the numbers do not depend on it): a SIGINT or SIGTERM
+stops a long sweep within one call, and a call holds the disturbance blocks
+of at most that many points.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import TYPE_CHECKING, Sequence
 
@@ -14,6 +19,7 @@ import numpy as np
 
 from model.roads import RoadProfile
 
+from .budget import POINTS_PER_CALL
 from .results import SweepCosts
 from .spec import Items, SweepSpec
 
@@ -44,7 +50,18 @@ def evaluate_sweep(spec: SweepSpec, runner: "BatchCostRunner", contender: str = 
         Rejected runs have ``ise = inf`` and a flag; nothing is raised for them.
     """
     idx = list(range(spec.n)) if indices is None else [int(i) for i in indices]
+    if not idx:
+        raise ValueError(f"sweep {spec.name}: no point to evaluate")
     t0 = time.perf_counter()
+    parts = [_evaluate_call(spec, runner, contender, idx[a:a + POINTS_PER_CALL])
+             for a in range(0, len(idx), POINTS_PER_CALL)]
+    out = parts[0] if len(parts) == 1 else SweepCosts.concatenate(parts)
+    return dataclasses.replace(out, wall_time=time.perf_counter() - t0)
+
+
+def _evaluate_call(spec: SweepSpec, runner: "BatchCostRunner", contender: str,
+                   idx: Sequence[int]) -> SweepCosts:
+    """One runner call: the points ``idx`` of a sweep."""
     roads: dict[Items, RoadProfile] = {}
     for i in idx:
         key = spec.points[i].road
@@ -62,5 +79,4 @@ def evaluate_sweep(spec: SweepSpec, runner: "BatchCostRunner", contender: str = 
         pressure_ratio=np.asarray(batch.pressure_ratio, float),
         saturated_fraction=np.asarray(batch.saturated_steps, float) / n_samples,
         clamped_fraction=np.asarray(batch.clamped_steps, float) / n_samples,
-        diverged=np.asarray(batch.diverged, bool), overpressure=np.asarray(batch.overpressure, bool),
-        wall_time=time.perf_counter() - t0)
+        diverged=np.asarray(batch.diverged, bool), overpressure=np.asarray(batch.overpressure, bool))

@@ -478,13 +478,13 @@ def sweep_memory(names: str | Sequence[str],
     out = []
     for name in select_sweeps(names):
         if name in ("fig13a", "fig13b"):  # one road per amplitude
-            out.append((name, batch_bytes(fig13, s.points, s.points, s.points)))
+            out.append((name, batch_bytes(fig13, s.points, True, True)))
         elif name in ("fig13c", "fig13d"):  # one road, one block per torque
-            out.append((name, batch_bytes(fig13, 1, s.points, s.points)))
+            out.append((name, batch_bytes(fig13, s.points, False, True)))
         elif name in UNCERTAINTY_SWEEPS:
-            out.append((name, batch_bytes(train, 1, 1, s.uncertainty_points)))
+            out.append((name, batch_bytes(train, s.uncertainty_points, False, False)))
         else:
-            out.append((name, batch_bytes(train, 1, 1, s.monte_carlo)))
+            out.append((name, batch_bytes(train, s.monte_carlo, False, False)))
     return out
 
 
