@@ -23,8 +23,6 @@ import pytest
 
 from analysis import sweeps as sw
 from analysis.sweeps import ContenderSpec, SweepSettings, contender_specs, define_sweeps
-from analysis.sweeps.budget import MEMORY_LIMIT, batch_bytes
-from analysis.sweeps.distributed import probe_scheduler
 from model.cli import run_main
 from model.outputs import FolderLock
 
@@ -149,12 +147,14 @@ def test_scheduler_on_a_closed_port_is_connection_refused(tmp_path, capsys):
     ("tcp://:8786", "is not an address"),
 ])
 def test_scheduler_address_that_cannot_be_parsed(address, text):
+    from analysis.sweeps.distributed import probe_scheduler
     with pytest.raises(ValueError, match=text):
         probe_scheduler(address, 0.5)
 
 
 def test_probe_accepts_a_real_scheduler_and_sweeps_run_there():
     distributed = pytest.importorskip("distributed")
+    from analysis.sweeps.distributed import probe_scheduler
     specs = define_sweeps(["fig13a"], SweepSettings.quick(points=2, duration=1.0))
     contenders = contender_specs(["passive"])
     local = sw.run_sweeps(specs, contenders)
@@ -280,6 +280,7 @@ def test_runs_too_large_for_memory_are_refused_before_allocating(argv, sweep, ca
 
 def test_the_estimate_bounds_what_a_batch_allocates(passive_runner):
     """The estimate is an upper bound of the NumPy memory a batch really takes."""
+    from analysis.sweeps.budget import MEMORY_LIMIT, batch_bytes
     settings = SweepSettings.quick(points=3, duration=5.0)
     for name in ("fig13a", "fig13c"):
         (spec,) = define_sweeps([name], settings)
