@@ -240,6 +240,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
+    for option in ("out", "cache", "abc", "config", "scheduler"):
+        if getattr(args, option) is not None and not str(getattr(args, option)).strip():
+            raise ValueError(f"--{option} must not be empty")
     settings = settings_from_args(args, argv)
     require_int("--workers", args.workers, 1)
     timeout = require_positive("--scheduler-timeout", args.scheduler_timeout, "s")

@@ -84,8 +84,10 @@ def parse_address(address: str) -> tuple[str, int]:
         host, sep, port_text = rest.rpartition(":")
         if not sep:
             host, port_text = rest, ""
-    if not host or "/" in host or " " in host:
-        raise ValueError(f"--scheduler {text!r} is not an address of the form tcp://HOST:PORT")
+    bracketed = rest.startswith("[")
+    if not host or any(c in host for c in "/ []@?#") or (":" in host and not bracketed):
+        raise ValueError(f"--scheduler {text!r} is not an address of the form tcp://HOST:PORT "
+                         f"(an IPv6 host in brackets: tcp://[::1]:8786)")
     try:
         port = int(port_text) if port_text else DEFAULT_PORT
     except ValueError:

@@ -145,6 +145,8 @@ def test_scheduler_on_a_closed_port_is_connection_refused(tmp_path, capsys):
     ("tcp://127.0.0.1:http", "is not a number"),
     ("tcp://127.0.0.1:0", "must be in 1..65535"),
     ("tcp://:8786", "is not an address"),
+    ("nonsense::::", "is not an address"),
+    ("tcp://host/path:8786", "is not an address"),
 ])
 def test_scheduler_address_that_cannot_be_parsed(address, text):
     from analysis.sweeps.distributed import probe_scheduler
@@ -337,6 +339,11 @@ def test_chunked_calls_give_the_same_numbers(passive_runner, monkeypatch):
     (["--distribution", "cauchy"], "argument --distribution: invalid choice: 'cauchy'"),
     (["--torques", "1"], "argument --torques: expected 2 arguments"),
     (["--sweeps", ","], "no sweep selected"),
+    (["--out", ""], "--out must not be empty"),
+    (["--cache", " "], "--cache must not be empty"),
+    (["--abc", ""], "--abc must not be empty"),
+    (["--config", ""], "--config must not be empty"),
+    (["--scheduler", ""], "--scheduler must not be empty"),
     (["--sweeps", "fig13e"], "unknown sweep 'fig13e'"),
     (["--contenders", ","], "no contender selected"),
     (["--contenders", "pid"], "unknown contender 'pid'"),
@@ -346,7 +353,7 @@ def test_chunked_calls_give_the_same_numbers(passive_runner, monkeypatch):
 def test_every_bad_option_value_is_one_line_naming_the_option(argv, text, capsys,
                                                               no_simulation, tmp_path):
     try:
-        rc = run_main(sw.main, argv + ["--out", str(tmp_path / "o"), "--quiet"])
+        rc = run_main(sw.main, ["--out", str(tmp_path / "o"), "--quiet"] + argv)
     except SystemExit as exc:  # argparse's own errors
         rc = exc.code
     err = capsys.readouterr().err.strip().splitlines()
