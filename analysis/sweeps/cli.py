@@ -38,7 +38,7 @@ from model.validation import require_int, require_positive
 from ..options import add_abc_argument, add_cache_arguments, add_contenders_argument
 from .contenders import contender_specs
 from .distributed import SCHEDULER_TIMEOUT
-from .files import MANIFEST, write_outputs
+from .files import MANIFEST, OUTPUT_NAMES, write_outputs
 from .run import run_sweeps
 from .spec import (
     DISTRIBUTIONS,
@@ -252,6 +252,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     specs = define_sweeps(names, settings, parameter_overrides(parameters))
     contenders = contender_specs(args.contenders, args.abc, parameters)
     out = check_output_folder(args.out, "--out")
+    for name in (*OUTPUT_NAMES.values(), MANIFEST):
+        if (out / name).is_dir():
+            raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
+                             f"another --out")
     cache_dir = check_output_folder(args.cache, "--cache") if args.cache else out / "cache"
     notes = []
     if args.abc is None and any(c.kind == "abcf" for c in contenders):
@@ -268,7 +272,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                                     scheduler=args.scheduler, progress=not args.quiet,
                                     point5=settings.point5, settings=settings, notes=notes,
                                     scheduler_timeout=timeout)
-                paths = write_outputs(result, out, f"{PROG} " + shlex.join(argv))
+                try:
+                    paths = write_outputs(result, out, f"{PROG} " + shlex.join(argv))
+                except OSError as exc:
+                    raise ValueError(f"cannot write the results into --out {out}: "
+                                     f"{exc.strerror or exc} (the sweeps are in the cache "
+                                     f"{cache_dir}: rerun to write them)") from None
         except (KeyboardInterrupt, _Terminated) as exc:
             name, code = ("SIGTERM", 143) if isinstance(exc, _Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): the sweeps finished so far are kept in the cache "

@@ -28,7 +28,10 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..contenders import Contender
 
-__all__ = ["ContenderSpec", "contender_specs"]
+__all__ = ["ABC_MAX_BYTES", "ContenderSpec", "contender_specs"]
+
+ABC_MAX_BYTES = 64 << 20
+"""Largest ``--abc`` file read [bytes] (64 MiB; a result is a few hundred KiB)."""
 
 _NAMES = {"passive": "passive", "abcf": "ABCF", "lqr": "LQR"}
 _SOURCES = {"passive": "passive plant", "abcf": "paper Table 3", "lqr": "analysis.lqr defaults"}
@@ -113,8 +116,15 @@ def _abcf_spec(abc: str | Path | None) -> ContenderSpec:
             "paper Table 3 (no --abc file given)"
     else:
         from tuning.results import load_abc_result
-        if Path(abc).is_dir():
+        path = Path(abc)
+        if path.is_dir():
             raise ValueError(f"--abc {abc} is a folder; expected an abc_result.json file")
+        if path.exists() and not path.is_file():
+            raise ValueError(f"--abc {abc} is not a regular file (a device or a pipe?); "
+                             "expected an abc_result.json file")
+        if path.exists() and path.stat().st_size > ABC_MAX_BYTES:
+            raise ValueError(f"--abc {abc} is {path.stat().st_size} bytes; an abc_result.json "
+                             f"is at most {ABC_MAX_BYTES} bytes")
         try:
             centres, settings = load_abc_result(abc)
         except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError) as exc:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import sys
 import time
+import warnings
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -94,8 +95,13 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
             s, c, key = pending[k]
             costs[s.name][c.name] = result
             if folder is not None:  # at once: an interrupted run keeps it
-                cache.store(cache.cache_path(folder, s, c, key), key, s, c, result, versions,
-                            code)
+                path = cache.cache_path(folder, s, c, key)
+                try:
+                    cache.store(path, key, s, c, result, versions, code)
+                except OSError as exc:  # a full disk, a folder in the way: not fatal
+                    warnings.warn(f"cache file {path} cannot be written "
+                                  f"({exc.strerror or exc}); this sweep is not cached",
+                                  cache.CacheWarning, stacklevel=2)
 
         _evaluate([(s, c) for s, c, _ in pending], workers, scheduler, progress, finished,
                   scheduler_timeout)

@@ -466,3 +466,43 @@ def test_a_signal_stops_the_sweep_with_one_line_and_the_cache_resumes(sig, code,
     text, err = again.communicate(timeout=120)
     assert again.returncode == 0, err
     assert "4 of 4 sweep runs from the cache" in text
+
+
+# ---------------------------------------------------------------- 6. more faults
+
+def test_a_folder_in_place_of_an_output_file_is_refused_before_any_simulation(tmp_path, capsys,
+                                                                              no_simulation):
+    out = tmp_path / "out"
+    (out / "sweeps.json").mkdir(parents=True)
+    assert run_main(sw.main, QUICK + ["--out", str(out)]) == 2
+    assert "sweeps.json there is a folder" in one_error_line(capsys)
+
+
+def test_a_cache_file_that_cannot_be_written_is_a_warning_not_a_failure(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    path = _only_cache_file(out)
+    path.unlink()
+    path.mkdir()  # a folder where the cache file goes: it cannot be read or written
+    capsys.readouterr()
+    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert f"warning: cache file {path} cannot be read" in err
+    assert f"warning: cache file {path} cannot be written" in err
+    assert sw.read_outputs(out)["sweeps"]["fig13a"]["cached"] == {"passive": False}
+
+
+@pytest.mark.parametrize("kind", ["dev_zero", "fifo", "huge"])
+def test_an_abc_file_that_is_not_a_regular_small_file_is_refused_at_once(kind, tmp_path, capsys,
+                                                                         no_simulation):
+    path = {"dev_zero": Path("/dev/zero"), "fifo": tmp_path / "fifo",
+            "huge": tmp_path / "huge.json"}[kind]
+    if kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "huge":
+        with open(path, "wb") as fh:
+            fh.truncate(sw.ABC_MAX_BYTES + 1)  # sparse: no disk used
+    t0 = time.monotonic()
+    assert run_main(sw.main, ["--abc", str(path), "--out", str(tmp_path / "o")]) == 2
+    assert time.monotonic() - t0 < 10.0
+    assert f"--abc {path}" in one_error_line(capsys)
