@@ -36,6 +36,7 @@ from model.outputs import FolderLock, check_output_folder
 from model.validation import require_int, require_positive
 
 from ..options import add_abc_argument, add_cache_arguments, add_contenders_argument
+from .cache import CacheWarning
 from .contenders import contender_specs
 from .distributed import SCHEDULER_TIMEOUT
 from .files import MANIFEST, OUTPUT_NAMES, write_outputs
@@ -224,7 +225,7 @@ def _warnings_as_lines() -> Iterator[None]:
         print(f"warning: {message}", file=sys.stderr)
 
     with warnings.catch_warnings():
-        warnings.simplefilter("always")
+        warnings.simplefilter("always", CacheWarning)  # one per file, every time
         warnings.showwarning = show
         yield
 

@@ -251,8 +251,9 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
     Raises
     ------
     ValueError
-        When ``distributed`` is missing or no Dask scheduler answers at the
-        address (:func:`probe_scheduler`).
+        When ``distributed`` is missing, no Dask scheduler answers at the
+        address (:func:`probe_scheduler`), or the scheduler has no worker
+        within ``timeout``.
     """
     distributed = require_distributed()
     own = not isinstance(scheduler, distributed.Client)
@@ -265,7 +266,15 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
     else:
         client = scheduler
     try:
-        n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        n_workers = len(client.scheduler_info().get("workers", {}))
+        if n_workers == 0:  # tasks would wait for a worker forever
+            try:
+                client.wait_for_workers(1, timeout=timeout)
+            except (TimeoutError, OSError):
+                raise ValueError(f"the Dask scheduler at {client.scheduler.address} has no "
+                                 f"worker (none joined within {timeout:g} s): start one with "
+                                 f"dask worker ADDRESS --nthreads 1") from None
+            n_workers = max(1, len(client.scheduler_info().get("workers", {})))
         futures, where = [], []
         for k, (sweep, contender) in enumerate(tasks):
             size = points_per_task or math.ceil(sweep.n / n_workers)

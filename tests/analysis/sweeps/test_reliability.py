@@ -172,6 +172,18 @@ def test_probe_accepts_a_real_scheduler_and_sweeps_run_there():
                           remote.costs["fig13a"]["passive"].ise)
 
 
+def test_a_scheduler_without_workers_is_an_error_not_a_wait():
+    distributed = pytest.importorskip("distributed")
+    specs = define_sweeps(["fig13a"], SweepSettings.quick(points=2, duration=1.0))
+    with distributed.LocalCluster(n_workers=0, processes=False, protocol="tcp",
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        t0 = time.monotonic()
+        with pytest.raises(ValueError, match="has no worker .none joined within 1 s."):
+            sw.run_sweeps(specs, contender_specs(["passive"]),
+                          scheduler=cluster.scheduler_address, scheduler_timeout=1.0)
+        assert time.monotonic() - t0 < 10.0
+
+
 # ---------------------------------------------------------------- 2. folders and lock
 
 @pytest.fixture
