@@ -22,6 +22,7 @@ import sys
 import threading
 import warnings
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator, NoReturn, Sequence
 
@@ -230,6 +231,50 @@ def _warnings_as_lines() -> Iterator[None]:
         yield
 
 
+@dataclass(frozen=True)
+class _Plan:
+    """A checked run: everything :func:`main` needs, made before any simulation."""
+
+    settings: SweepSettings
+    specs: tuple
+    contenders: tuple
+    out: Path
+    cache_dir: Path
+    timeout: float
+    notes: tuple[str, ...]
+
+
+def _plan(args: argparse.Namespace, argv: Sequence[str]) -> _Plan:
+    """Check every input (values, files, folders, memory) and build the run's specifications.
+
+    Raises
+    ------
+    ValueError
+        One line naming the option at fault.
+    """
+    for option in ("out", "cache", "abc", "config", "scheduler"):
+        if getattr(args, option) is not None and not str(getattr(args, option)).strip():
+            raise ValueError(f"--{option} must not be empty")
+    settings = settings_from_args(args, argv)
+    require_int("--workers", args.workers, 1)
+    timeout = require_positive("--scheduler-timeout", args.scheduler_timeout, "s")
+    _check_config(args.config)
+    parameters = parameters_from_args(args)
+    specs = define_sweeps(select_sweeps(args.sweeps), settings, parameter_overrides(parameters))
+    contenders = contender_specs(args.contenders, args.abc, parameters)
+    out = check_output_folder(args.out, "--out")
+    for name in (*OUTPUT_NAMES.values(), MANIFEST):
+        if (out / name).is_dir():
+            raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
+                             f"another --out")
+    cache_dir = check_output_folder(args.cache, "--cache") if args.cache else out / "cache"
+    notes = ()
+    if args.abc is None and any(c.kind == "abcf" for c in contenders):
+        notes = ("no --abc file: ABCF uses the paper's Table 3 centres with the default "
+                 "closed-loop settings",)
+    return _Plan(settings, specs, contenders, out, cache_dir, timeout, notes)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.sweeps``: parse, check, run the sweeps, write the files.
 
@@ -241,48 +286,29 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
-    for option in ("out", "cache", "abc", "config", "scheduler"):
-        if getattr(args, option) is not None and not str(getattr(args, option)).strip():
-            raise ValueError(f"--{option} must not be empty")
-    settings = settings_from_args(args, argv)
-    require_int("--workers", args.workers, 1)
-    timeout = require_positive("--scheduler-timeout", args.scheduler_timeout, "s")
-    _check_config(args.config)
-    parameters = parameters_from_args(args)
-    names = select_sweeps(args.sweeps)
-    specs = define_sweeps(names, settings, parameter_overrides(parameters))
-    contenders = contender_specs(args.contenders, args.abc, parameters)
-    out = check_output_folder(args.out, "--out")
-    for name in (*OUTPUT_NAMES.values(), MANIFEST):
-        if (out / name).is_dir():
-            raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
-                             f"another --out")
-    cache_dir = check_output_folder(args.cache, "--cache") if args.cache else out / "cache"
-    notes = []
-    if args.abc is None and any(c.kind == "abcf" for c in contenders):
-        notes.append("no --abc file: ABCF uses the paper's Table 3 centres with the default "
-                     "closed-loop settings")
-        print("note: " + notes[-1], file=sys.stderr)
-    with FolderLock(out, "--out"):
+    plan = _plan(args, argv)
+    for note in plan.notes:
+        print("note: " + note, file=sys.stderr)
+    with FolderLock(plan.out, "--out"):
         if not args.cache:
-            check_output_folder(cache_dir, "--out")
+            check_output_folder(plan.cache_dir, "--out")
         try:
             with _stop_signals(), _warnings_as_lines():
-                result = run_sweeps(specs, contenders, cache_dir=cache_dir,
+                result = run_sweeps(plan.specs, plan.contenders, cache_dir=plan.cache_dir,
                                     use_cache=not args.no_cache, workers=args.workers,
                                     scheduler=args.scheduler, progress=not args.quiet,
-                                    point5=settings.point5, settings=settings, notes=notes,
-                                    scheduler_timeout=timeout)
+                                    point5=plan.settings.point5, settings=plan.settings,
+                                    notes=plan.notes, scheduler_timeout=plan.timeout)
                 try:
-                    paths = write_outputs(result, out, f"{PROG} " + shlex.join(argv))
+                    paths = write_outputs(result, plan.out, f"{PROG} " + shlex.join(argv))
                 except OSError as exc:
-                    raise ValueError(f"cannot write the results into --out {out}: "
+                    raise ValueError(f"cannot write the results into --out {plan.out}: "
                                      f"{exc.strerror or exc} (the sweeps are in the cache "
-                                     f"{cache_dir}: rerun to write them)") from None
+                                     f"{plan.cache_dir}: rerun to write them)") from None
         except (KeyboardInterrupt, _Terminated) as exc:
             name, code = ("SIGTERM", 143) if isinstance(exc, _Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): the sweeps finished so far are kept in the cache "
-                  f"{cache_dir}; run the same command again to resume", file=sys.stderr)
+                  f"{plan.cache_dir}; run the same command again to resume", file=sys.stderr)
             return code
     if not args.quiet:
         print(format_summary(result))
