@@ -13,8 +13,9 @@ from __future__ import annotations
 
 from typing import Iterable
 
-__all__ = ["MEMORY_LIMIT", "POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE", "BLOCK_BYTES_PER_SAMPLE",
-           "POINT_BYTES", "batch_bytes", "check_memory", "format_bytes"]
+__all__ = ["MEMORY_LIMIT", "POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE",
+           "BLOCK_BYTES_PER_SAMPLE", "POINT_BYTES", "batch_bytes", "check_memory",
+           "format_bytes"]
 
 MEMORY_LIMIT = 4 * 2**30
 """Largest estimated need of a sweep run [bytes] (4 GiB); above it the run is refused."""

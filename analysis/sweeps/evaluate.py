@@ -79,4 +79,5 @@ def _evaluate_call(spec: SweepSpec, runner: "BatchCostRunner", contender: str,
         pressure_ratio=np.asarray(batch.pressure_ratio, float),
         saturated_fraction=np.asarray(batch.saturated_steps, float) / n_samples,
         clamped_fraction=np.asarray(batch.clamped_steps, float) / n_samples,
-        diverged=np.asarray(batch.diverged, bool), overpressure=np.asarray(batch.overpressure, bool))
+        diverged=np.asarray(batch.diverged, bool),
+        overpressure=np.asarray(batch.overpressure, bool))
