@@ -448,7 +448,8 @@ def _wait_for_files(folder: Path, n: int, proc: subprocess.Popen, limit: float =
 
 
 @pytest.mark.parametrize("sig, code, name", [(signal.SIGTERM, 143, "SIGTERM"),
-                                             (signal.SIGINT, 130, "SIGINT")])
+                                             (signal.SIGINT, 130, "SIGINT"),
+                                             (signal.SIGKILL, -9, None)])
 def test_a_signal_stops_the_sweep_with_one_line_and_the_cache_resumes(sig, code, name,
                                                                       tmp_path):
     out = tmp_path / "out"
@@ -469,8 +470,11 @@ def test_a_signal_stops_the_sweep_with_one_line_and_the_cache_resumes(sig, code,
     assert time.monotonic() - t0 < 20.0
     assert proc.returncode == code, err
     lines = [e for e in err.strip().splitlines()]
-    assert len(lines) == 1 and lines[0].startswith(f"interrupted ({name})"), lines
-    assert "run the same command again to resume" in lines[0]
+    if name is None:  # kill -9: no word, but nothing finished is lost
+        assert lines == [], lines
+    else:
+        assert len(lines) == 1 and lines[0].startswith(f"interrupted ({name})"), lines
+        assert "run the same command again to resume" in lines[0]
     assert len(list((out / "cache").glob("*.json"))) == 4
     assert not (out / sw.MANIFEST).exists()
     # the same sweeps again come from the cache
