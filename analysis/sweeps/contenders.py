@@ -130,6 +130,10 @@ def _abcf_spec(abc: str | Path | None) -> ContenderSpec:
         except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError) as exc:
             why = getattr(exc, "strerror", None) or f"{type(exc).__name__}: {exc}"
             raise ValueError(f"--abc {abc} cannot be read as an abc_result.json: {why}") from None
+        except ValueError as exc:  # the file's settings: say which file
+            if str(abc) in str(exc):
+                raise
+            raise ValueError(f"--abc {abc}: {exc}") from None
         source = str(abc)
     return ContenderSpec("abcf", tuple(map(tuple, np.asarray(centres, float).tolist())),
                          settings, source)

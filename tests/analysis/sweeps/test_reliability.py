@@ -393,14 +393,19 @@ def abc_files(tmp_path):
                                                "settings": None}).encode(),
              "closed_loop_int.json": json.dumps({"centres_table3_layout": good,
                                                  "settings": {"closed_loop": 5}}).encode(),
-             "nan.json": json.dumps({"centres_table3_layout": [[float("nan")] * 5] * 7}).encode()}
+             "nan.json": json.dumps({"centres_table3_layout": [[float("nan")] * 5] * 7}).encode(),
+             "gain_nan.json": json.dumps({"centres_table3_layout": good, "settings": {
+                 "closed_loop": {"gain_e": float("nan")}}}).encode(),
+             "stats_list.json": json.dumps({"centres_table3_layout": good,
+                                            "stats": [1, 2]}).encode()}
     for name, data in files.items():
         (tmp_path / name).write_bytes(data)
     return tmp_path
 
 
 @pytest.mark.parametrize("name", ["truncated.json", "binary.json", "list.json",
-                                  "closed_loop_int.json", "nan.json"])
+                                  "closed_loop_int.json", "nan.json", "gain_nan.json",
+                                  "stats_list.json"])
 def test_a_corrupt_abc_file_is_one_line_naming_the_file(name, abc_files, capsys, no_simulation):
     path = abc_files / name
     assert run_main(sw.main, ["--abc", str(path), "--out", str(abc_files / "o")]) == 2
