@@ -31,7 +31,8 @@ import signal
 import sys
 import threading
 import warnings
-from typing import Any, Callable, Sequence, Union
+from contextlib import contextmanager
+from typing import Any, Callable, Iterator, Sequence, Union
 
 from .batch import DEFAULT_WORKERS
 from .parameters import Parameters, flat_names, load_toml, parse_assignments
@@ -40,7 +41,7 @@ __all__ = ["add_parameter_arguments", "add_plant_arguments", "add_output_argumen
            "add_quiet_argument", "add_workers_argument", "parameters_from_args", "run_main",
            "DEFAULT_WORKERS", "ArgumentParser", "accept_negative_numbers", "Terminated",
            "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "finite_float", "positive_float",
-           "non_negative_float", "non_negative_int"]
+           "non_negative_float", "non_negative_int", "one_line_warnings"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
@@ -188,6 +189,30 @@ def _one_line_warning(message: Any, category: type, filename: str, lineno: int,
     print(f"warning: {message}", file=sys.stderr if file is None else file)
 
 
+@contextmanager
+def one_line_warnings() -> Iterator[None]:
+    """While the block runs, user-facing warnings print as one line ``warning: ...``.
+
+    Compiler warnings (:class:`model.compiled.CompilerWarning`) and other
+    ``UserWarning`` s (a cache file recomputed, ...) are what a command's user
+    should read; other warnings keep Python's two-line format. The warning
+    filters and ``warnings.showwarning`` are restored afterwards.
+    """
+    from .compiled import CompilerWarning
+
+    with warnings.catch_warnings():
+        default_show = warnings.showwarning
+
+        def show(message: Any, category: type, *rest: Any, **kw: Any) -> None:
+            if issubclass(category, (CompilerWarning, UserWarning)):
+                _one_line_warning(message, category, *rest, **kw)
+            else:
+                default_show(message, category, *rest, **kw)
+
+        warnings.showwarning = show
+        yield
+
+
 def _raise_terminated(signum: int, frame: Any) -> None:
     raise Terminated()
 
@@ -203,24 +228,15 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     ``KeyboardInterrupt``) there, so a long run can checkpoint as on Ctrl-C;
     then ``terminated`` is printed and :data:`EXIT_TERMINATED` (143) returned.
     The previous SIGTERM handler is restored afterwards. Compiler warnings
-    are printed as one line ``warning: ...``.
+    and other ``UserWarning`` s (cache notices, ...) are printed as one line
+    ``warning: ...``; library-internal warnings keep Python's format.
     """
-    from .compiled import CompilerWarning
     from .simulation import SimulationError
     previous = None
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
-        with warnings.catch_warnings():
-            default_show = warnings.showwarning
-
-            def show(message: Any, category: type, *rest: Any, **kw: Any) -> None:
-                if issubclass(category, CompilerWarning):
-                    _one_line_warning(message, category, *rest, **kw)
-                else:
-                    default_show(message, category, *rest, **kw)
-
-            warnings.showwarning = show
+        with one_line_warnings():
             return main(argv)
     except (ValueError, SimulationError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -20,7 +20,7 @@ from matplotlib.figure import Figure
 from .files import atomic_write_bytes
 
 __all__ = ["A4_PORTRAIT", "A4_LANDSCAPE", "new_figure", "text_page", "text_pages",
-           "write_pdf", "overflowing_text", "LINES_PER_PAGE", "CHARS_PER_LINE"]
+           "write_pdf", "pdf_bytes", "overflowing_text", "LINES_PER_PAGE", "CHARS_PER_LINE"]
 
 A4_PORTRAIT = (8.27, 11.69)
 """A4 page size [in], portrait."""
@@ -93,6 +93,18 @@ def text_pages(title: str, text: str, lines_per_page: int = LINES_PER_PAGE
 PageSource = Union[Figure, Callable[[], Figure]]
 
 
+def pdf_bytes(pages: Iterable[PageSource], metadata: Mapping[str, str] | None = None) -> bytes:
+    """The PDF of ``pages`` rendered in memory (see :func:`write_pdf` for the arguments)."""
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    buf = io.BytesIO()
+    with PdfPages(buf, metadata=dict(metadata or {})) as pdf:
+        for page in pages:
+            fig = page() if callable(page) and not isinstance(page, Figure) else page
+            pdf.savefig(fig)
+    return buf.getvalue()
+
+
 def write_pdf(path: str | Path, pages: Iterable[PageSource],
               metadata: Mapping[str, str] | None = None) -> Path:
     """Write figures as the pages of one PDF, atomically.
@@ -112,14 +124,7 @@ def write_pdf(path: str | Path, pages: Iterable[PageSource],
     Path
         The file written.
     """
-    from matplotlib.backends.backend_pdf import PdfPages
-
-    buf = io.BytesIO()
-    with PdfPages(buf, metadata=dict(metadata or {})) as pdf:
-        for page in pages:
-            fig = page() if callable(page) and not isinstance(page, Figure) else page
-            pdf.savefig(fig)
-    return atomic_write_bytes(path, buf.getvalue())
+    return atomic_write_bytes(path, pdf_bytes(pages, metadata))
 
 
 def overflowing_text(fig: Figure, tolerance: float = 1.0) -> list[str]:

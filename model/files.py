@@ -23,12 +23,28 @@ __all__ = ["atomic_write_bytes", "write_json", "write_csv", "write_mat", "packag
            "jsonable", "json_bytes", "csv_bytes", "mat_bytes"]
 
 
+def _umask() -> int:
+    """The process's file-creation mask, read from ``/proc/self/status`` (Linux).
+
+    ``os.umask`` can only be read by setting it, which would race with other
+    threads creating files; where ``/proc`` does not say, 0o022 is assumed.
+    """
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    return 0o022
+
+
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
     """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; results are ordinary files
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()

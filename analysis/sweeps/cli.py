@@ -15,22 +15,21 @@ then are in the cache, so the same command resumes (``docs/sweeps.md``,
 from __future__ import annotations
 
 import argparse
-import re
 import shlex
-import signal
 import sys
-import threading
 import warnings
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator, NoReturn, Sequence
+from typing import NoReturn, Sequence
 
 from model.cli import (
+    ArgumentParser,
+    Terminated,
     add_output_argument,
     add_parameter_arguments,
     add_quiet_argument,
     add_workers_argument,
+    one_line_warnings,
     parameters_from_args,
 )
 from model.outputs import FolderLock, check_output_folder
@@ -70,25 +69,13 @@ _OPTIONS = {"points": "--points", "uncertainty_points": "--uncertainty-points",
             "point5": "--point5"}
 """The option of each :class:`SweepSettings` field, for messages."""
 
-_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$",
-                              re.IGNORECASE)
-"""Arguments that are negative numbers, not options (``-1e3``, ``-.5``, ``-inf``)."""
-
-
-class _Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line and whose option values may
-    be negative numbers in any notation."""
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = _NEGATIVE_NUMBER  # argparse knows only -1 and -1.5
+class _Parser(ArgumentParser):
+    """The shared parser (negative numbers in any notation are values) with
+    one-line errors."""
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"error: {message} (see {self.prog} --help)\n")
 
-
-class _Terminated(BaseException):
-    """SIGTERM, raised in the main thread like KeyboardInterrupt for SIGINT."""
 
 _QUICK_FLAGS = {k: "--" + k.replace("_", "-") for k in QUICK}
 """Options that override ``--quick`` when given explicitly (``training_periods``
@@ -200,37 +187,6 @@ def _check_config(path: str | None) -> None:
         raise ValueError(f"--config {path} is not UTF-8 text (byte {exc.start})") from None
 
 
-@contextmanager
-def _stop_signals() -> Iterator[None]:
-    """SIGTERM raises :class:`_Terminated` (SIGINT raises KeyboardInterrupt) in the
-    main thread while the block runs; the previous handler is restored after."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def terminate(signum: int, frame: Any) -> None:
-        raise _Terminated()
-
-    previous = signal.signal(signal.SIGTERM, terminate)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
-@contextmanager
-def _warnings_as_lines() -> Iterator[None]:
-    """Warnings while the block runs are one ``warning:`` line each on stderr."""
-    def show(message: Any, category: Any, filename: Any, lineno: Any, file: Any = None,
-             line: Any = None) -> None:
-        print(f"warning: {message}", file=sys.stderr)
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("always", CacheWarning)  # one per file, every time
-        warnings.showwarning = show
-        yield
-
-
 @dataclass(frozen=True)
 class _Plan:
     """A checked run: everything :func:`main` needs, made before any simulation."""
@@ -293,7 +249,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not args.cache:
             check_output_folder(plan.cache_dir, "--out")
         try:
-            with _stop_signals(), _warnings_as_lines():
+            with one_line_warnings():
+                warnings.simplefilter("always", CacheWarning)  # one line per file, every time
                 result = run_sweeps(plan.specs, plan.contenders, cache_dir=plan.cache_dir,
                                     use_cache=not args.no_cache, workers=args.workers,
                                     scheduler=args.scheduler, progress=not args.quiet,
@@ -305,8 +262,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                     raise ValueError(f"cannot write the results into --out {plan.out}: "
                                      f"{exc.strerror or exc} (the sweeps are in the cache "
                                      f"{plan.cache_dir}: rerun to write them)") from None
-        except (KeyboardInterrupt, _Terminated) as exc:
-            name, code = ("SIGTERM", 143) if isinstance(exc, _Terminated) else ("SIGINT", 130)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
+            name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): the sweeps finished so far are kept in the cache "
                   f"{plan.cache_dir}; run the same command again to resume", file=sys.stderr)
             return code

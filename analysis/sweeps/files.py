@@ -17,6 +17,7 @@ import json
 from pathlib import Path
 from typing import Any, Iterable
 
+from model.figures import pdf_bytes
 from model.files import jsonable
 from model.outputs import verify_file_set, write_file_set
 
@@ -63,17 +64,6 @@ def csv_bytes(result: SweepsResult) -> bytes:
     return buf.getvalue().encode()
 
 
-def _pdf_bytes(pages: Iterable[Any], metadata: dict[str, str]) -> bytes:
-    """The PDF of ``pages`` in memory (as :func:`model.figures.write_pdf` renders it)."""
-    from matplotlib.backends.backend_pdf import PdfPages
-
-    buf = io.BytesIO()
-    with PdfPages(buf, metadata=dict(metadata)) as pdf:
-        for fig in pages:
-            pdf.savefig(fig)
-    return buf.getvalue()
-
-
 def write_outputs(result: SweepsResult, out_dir: str | Path,
                   command: str | None = None) -> dict[str, Path]:
     """Write ``sweeps.json``, ``sweeps.csv``, ``sweeps.pdf`` and, last, :data:`MANIFEST`.
@@ -97,7 +87,7 @@ def write_outputs(result: SweepsResult, out_dir: str | Path,
         data["command"] = command
     text = json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n"
     files = {OUTPUT_NAMES["json"]: text.encode(), OUTPUT_NAMES["csv"]: csv_bytes(result),
-             OUTPUT_NAMES["pdf"]: _pdf_bytes([fig for _, fig in sweep_figures(result)],
+             OUTPUT_NAMES["pdf"]: pdf_bytes([fig for _, fig in sweep_figures(result)],
                                              PDF_METADATA)}
     manifest = write_file_set(out, files, MANIFEST, {"command": command or ""})
     return {**{k: out / name for k, name in OUTPUT_NAMES.items()}, "manifest": manifest}

@@ -88,3 +88,9 @@ def test_result_set_mixture_is_detected(tmp_path):
         verify_file_set(tmp_path, "manifest.json")
     with pytest.raises(ValueError, match="holds no complete result set"):
         verify_file_set(tmp_path / "nothing", "manifest.json")
+
+
+def test_result_files_are_ordinary_readable_files(tmp_path):
+    from model.files import atomic_write_bytes, _umask
+    path = atomic_write_bytes(tmp_path / "a.json", b"{}")
+    assert path.stat().st_mode & 0o777 == 0o666 & ~_umask()  # not mkstemp's 0600
