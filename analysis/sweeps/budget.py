@@ -13,12 +13,10 @@ from __future__ import annotations
 
 from typing import Iterable
 
-__all__ = ["MEMORY_LIMIT", "POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE",
-           "BLOCK_BYTES_PER_SAMPLE", "POINT_BYTES", "batch_bytes", "check_memory",
-           "format_bytes"]
+from model.memory import MEMORY_LIMIT_ENV, format_bytes, memory_limit
 
-MEMORY_LIMIT = 4 * 2**30
-"""Largest estimated need of a sweep run [bytes] (4 GiB); above it the run is refused."""
+__all__ = ["POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE",
+           "BLOCK_BYTES_PER_SAMPLE", "POINT_BYTES", "batch_bytes", "check_memory"]
 
 POINTS_PER_CALL = 32
 """Points per :meth:`model.batch.BatchCostRunner.run` call
@@ -64,16 +62,7 @@ def batch_bytes(n_samples: float, n_points: int, own_road: bool, own_block: bool
             + float(n_points) * POINT_BYTES)
 
 
-def format_bytes(n: float) -> str:
-    """``n`` bytes as a short text (``"3.2 GiB"``, ``"7.5e+06 TiB"``)."""
-    for unit, size in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
-        if n >= size:
-            v = n / size
-            return f"{v:.3g} {unit}" if v < 1e6 else f"{v:.2g} {unit}"
-    return f"{n:.0f} bytes"
-
-
-def check_memory(needs: Iterable[tuple[str, float]], limit: float = MEMORY_LIMIT) -> float:
+def check_memory(needs: Iterable[tuple[str, float]], limit: float | None = None) -> float:
     """Refuse a run whose largest batch would need more than ``limit`` bytes.
 
     Parameters
@@ -82,7 +71,8 @@ def check_memory(needs: Iterable[tuple[str, float]], limit: float = MEMORY_LIMIT
         Sweep name and estimated bytes of its batch (:func:`batch_bytes`).
         Batches run one after the other, so the largest one counts.
     limit : float
-        Bytes (default :data:`MEMORY_LIMIT`).
+        Bytes (default :func:`model.memory.memory_limit`: half the machine's
+        memory, or ``$ABCF_MEMORY_LIMIT_GIB``, the limit every command uses).
 
     Returns
     -------
@@ -94,6 +84,7 @@ def check_memory(needs: Iterable[tuple[str, float]], limit: float = MEMORY_LIMIT
     ValueError
         Naming the sweep, what it needs and the limit.
     """
+    limit = memory_limit() if limit is None else float(limit)
     worst_name, worst = "", 0.0
     for name, n in needs:
         if n > worst:
@@ -101,6 +92,7 @@ def check_memory(needs: Iterable[tuple[str, float]], limit: float = MEMORY_LIMIT
     if worst > limit:
         raise ValueError(f"sweep {worst_name} would need about {format_bytes(worst)} of memory, "
                          f"more than the limit of {format_bytes(limit)} "
-                         f"(analysis.sweeps.budget.MEMORY_LIMIT): use a shorter --duration, "
+                         f"(model.memory.memory_limit, ${MEMORY_LIMIT_ENV} GiB to change it): "
+                         f"use a shorter --duration, "
                          f"fewer --points/--uncertainty-points/--monte-carlo, or fewer sweeps")
     return worst

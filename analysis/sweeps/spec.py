@@ -35,7 +35,7 @@ from model.validation import (
     require_range,
 )
 
-from .budget import MEMORY_LIMIT, batch_bytes, check_memory
+from .budget import batch_bytes, check_memory
 
 __all__ = [
     "SIGNALS",
@@ -490,7 +490,7 @@ def sweep_memory(names: str | Sequence[str],
 
 def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = None,
                   overrides: Mapping[str, float] | None = None,
-                  memory_limit: float = MEMORY_LIMIT) -> tuple[SweepSpec, ...]:
+                  memory_limit: float | None = None) -> tuple[SweepSpec, ...]:
     """The specifications of the named sweeps.
 
     Parameters
@@ -501,9 +501,9 @@ def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = N
     overrides : mapping, optional
         Parameter overrides (flat names, SI units) of every point; a sweep's
         own parameter (e.g. ``spring_factor``) wins over them.
-    memory_limit : float
+    memory_limit : float, optional
         Bytes a sweep's batch may need (:func:`sweep_memory`; default
-        :data:`analysis.sweeps.budget.MEMORY_LIMIT`), checked before anything
+        :func:`model.memory.memory_limit`, the limit of every command), checked before anything
         is built.
 
     Returns

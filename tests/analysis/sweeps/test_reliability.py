@@ -279,7 +279,9 @@ def test_outputs_are_a_result_set_with_a_manifest_written_last(tmp_path):
     (["--uncertainty-points", "10000000", "--sweeps", "spring"], "spring"),
 ])
 def test_runs_too_large_for_memory_are_refused_before_allocating(argv, sweep, capsys,
-                                                                 no_simulation, tmp_path):
+                                                                 no_simulation, tmp_path,
+                                                                 monkeypatch):
+    monkeypatch.setenv("ABCF_MEMORY_LIMIT_GIB", "4")
     tracemalloc.start()
     try:
         t0 = time.monotonic()
@@ -294,7 +296,8 @@ def test_runs_too_large_for_memory_are_refused_before_allocating(argv, sweep, ca
 
 def test_the_estimate_bounds_what_a_batch_allocates(passive_runner):
     """The estimate is an upper bound of the NumPy memory a batch really takes."""
-    from analysis.sweeps.budget import MEMORY_LIMIT, batch_bytes
+    from analysis.sweeps.budget import batch_bytes
+    from model.memory import FALLBACK_MEMORY_LIMIT
     settings = SweepSettings.quick(points=3, duration=5.0)
     for name in ("fig13a", "fig13c"):
         (spec,) = define_sweeps([name], settings)
@@ -309,7 +312,7 @@ def test_the_estimate_bounds_what_a_batch_allocates(passive_runner):
         assert estimate[1] > peak > 0.2 * estimate[1] / 10, (name, peak, estimate)
     with pytest.raises(ValueError, match="would need about"):
         define_sweeps(["fig13a"], settings, memory_limit=1e5)
-    assert batch_bytes(20001, 10, True, True) < MEMORY_LIMIT
+    assert batch_bytes(20001, 10, True, True) < FALLBACK_MEMORY_LIMIT
 
 
 def test_chunked_calls_give_the_same_numbers(passive_runner, monkeypatch):
