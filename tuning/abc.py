@@ -8,33 +8,52 @@ simulations of the 1 cm square road at 0.3334 Hz. Writes, under ``--out``:
 ``checkpoint.json`` (rewritten after every cycle; ``--resume`` continues from
 it). This module only parses the arguments; the job is
 :func:`tuning.job.run_job`.
+
+Reliability (docs/tuning.md, "Reliability"): ``--out`` is checked and locked
+for the whole run (a second run into it is refused); the checkpoint is
+fingerprinted, sealed and validated (:mod:`tuning.checkpoint`); the result
+files are one set with a manifest written last (:mod:`tuning.results`); a
+run of another setting never overwrites the folder's ``checkpoint.json``
+before its own set is complete; Ctrl-C or SIGTERM leaves a checkpoint and
+prints ``interrupted at cycle N; continue with --resume`` (exit 130 / 143);
+a run in which a colony found no finite cost writes a result saying so and
+exits with :data:`EXIT_NO_FINITE_COST`.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Sequence
 
 from fuzzy.abcf import ClosedLoopSettings
 from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings
+from model import cli as _cli
 from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
                        add_workers_argument, parameters_from_args, run_main)
 from model.dynamics import ACTUATORS
+from model.outputs import FolderLock
 from model.roads import TRAINING_FREQUENCY
 from model.validation import require_int, require_positive, require_range
 
 from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
-from .job import run_job, summary_text
-from .results import CENTRES_CSV_NAME, RESULT_MAT_NAME, RESULT_NAME, write_result_files
-from .tune import MODES, OBJECTIVES, TuningSettings
+from .checkpoint import CHECKPOINT_NAME, promote_checkpoint
+from .job import check_training_memory, run_job, summary_text
+from .results import (MANIFEST_NAME, RESULT_NAME,
+                      write_result_files)
+from .tune import MODES, OBJECTIVES, STATUS_OK, TuningSettings
 
-__all__ = ["main", "build_parser", "settings_from_args"]
+__all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
+           "EXIT_NO_FINITE_COST"]
 
-CHECKPOINT_NAME = "checkpoint.json"
-"""File name of the checkpoint in ``--out``."""
+EXIT_NO_FINITE_COST = 3
+"""Exit code of a run in which a colony never received a finite cost (its result says so)."""
+EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
+"""Exit codes after Ctrl-C (SIGINT) and SIGTERM, as :func:`model.cli.run_main`'s."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -152,33 +171,74 @@ def _progress_bar(total: int, quiet: bool):
     return bar, update
 
 
+def _report_bytes(out: Path, job, text: str) -> bytes:
+    """The PDF report's content (rendered through a temporary file in ``out``)."""
+    from .report import write_report  # matplotlib only when needed
+    fd, tmp = tempfile.mkstemp(dir=out, prefix=".abc_report.pdf.", suffix=".tmp")
+    os.close(fd)
+    try:
+        return write_report(tmp, job, text).read_bytes()
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     args = build_parser().parse_args(argv)
     t0 = time.perf_counter()
     settings = settings_from_args(args)
     params = parameters_from_args(args)
+    if not str(args.out).strip():
+        raise ValueError("--out must name a folder, got an empty string")
+    check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
-    bar, progress = _progress_bar(settings.cycles, args.quiet)
-    try:
-        job = run_job(settings, params, workers=args.workers, checkpoint=out / CHECKPOINT_NAME,
-                      resume=args.resume, progress=progress, start=t0)
-    finally:
-        if bar is not None:
-            bar.close()
-    text = summary_text(job)
-    report = None
-    if not args.no_pdf:
-        from .report import REPORT_NAME, write_report  # matplotlib only when needed
-        report = write_report(out / REPORT_NAME, job, text)
-    wall = {"build": job.build_time, "tuning_total": job.tuning_time,
-            "total": time.perf_counter() - t0}
-    command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
-    write_result_files(out, job, command, wall)
+    with FolderLock(out):  # checks --out (a file, under a file, unwritable) and locks it
+        done = {"cycle": None}
+        bar, progress = _progress_bar(settings.cycles, args.quiet)
+
+        def track(state, best):
+            done["cycle"] = state.cycle
+            if progress is not None:
+                progress(state, best)
+
+        try:
+            try:
+                job = run_job(settings, params, workers=args.workers, folder=out,
+                              resume=args.resume, progress=track, start=t0)
+            finally:
+                if bar is not None:
+                    bar.close()
+            ok = job.result.status == STATUS_OK
+            text = summary_text(job)
+            report = None if args.no_pdf or not ok else _report_bytes(out, job, text)
+            this = time.perf_counter() - t0
+            tuning_here = job.tuning_time - job.build_time
+            wall = {"build": job.build_time, "tuning_total": job.result.wall_time,
+                    "total": job.result.wall_time + this - tuning_here, "this_process": this,
+                    "processes": job.result.processes}
+            command = "python -m tuning.abc " + " ".join(argv if argv is not None
+                                                          else sys.argv[1:])
+            files = write_result_files(out, job, command, wall, report=report)
+        except KeyboardInterrupt as exc:
+            terminated = getattr(_cli, "Terminated", None)
+            code = (EXIT_TERMINATED if terminated is not None and isinstance(exc, terminated)
+                    else EXIT_INTERRUPTED)
+            where = ("before the first checkpoint; rerun" if done["cycle"] is None
+                     else f"at cycle {done['cycle']}; continue with --resume")
+            print(f"interrupted {where}", file=sys.stderr)
+            return code
+        promote_checkpoint(job.result.checkpoint)
     print(text)
+    names = ", ".join(f.name for f in files)
+    if not ok:
+        print(f"error: no finite cost: every candidate of colony "
+              f"{job.result.stats.get('colonies_without_finite_cost')} was rejected (diverged "
+              f"or |P_L| > P_s); wrote {out}/{RESULT_NAME} with \"status\": "
+              f"\"{job.result.status}\" and no centres", file=sys.stderr)
+        return EXIT_NO_FINITE_COST
     print(f"\nwall time {wall['total']:.1f} s (compile/build {job.build_time:.1f} s); "
-          f"wrote {out}/{RESULT_NAME}, {CENTRES_CSV_NAME}, {RESULT_MAT_NAME}"
-          + ("" if report is None else f", {report.name}"))
+          f"wrote {out}/{names} and {MANIFEST_NAME}")
     return 0
 
 

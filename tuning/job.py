@@ -27,13 +27,62 @@ import numpy as np
 from fuzzy.abcf import TABLE3, format_centres_table
 from model.cli import DEFAULT_WORKERS
 from model.parameters import Parameters
-from model.roads import training_road
+from model.roads import TRAINING_STEPS_PER_PERIOD, training_road
+from model.simulation import SimulationError
 
+from .checkpoint import plan_checkpoint, run_fingerprint
 from .closed_loop import TrainingLoop
 from .state import ABCState
-from .tune import EVALUATED_OUTPUTS, TuningResult, TuningSettings, evaluate_centres, tune
+from .tune import (EVALUATED_OUTPUTS, STATUS_OK, TuningResult, TuningSettings, evaluate_centres,
+                   tune)
 
-__all__ = ["TuningJob", "run_job", "summary_text"]
+__all__ = ["TuningJob", "run_job", "summary_text", "training_memory", "check_training_memory",
+           "MAX_TRAINING_MEMORY"]
+
+MAX_TRAINING_MEMORY = 2 * 1024 ** 3
+"""Largest memory [bytes] a tuning job may need by :func:`training_memory` (2 GiB):
+about a 340 s horizon. A longer ``--horizon`` is refused before anything is allocated."""
+_BYTES_PER_STEP = 6 * 1000 + 72
+"""Memory per road step [bytes]: the road (9 doubles) and up to six full closed-loop
+trajectories at once (states and outputs, about 1 kB each) for the evaluation and report."""
+
+
+def training_memory(periods: float, steps_per_period: int = TRAINING_STEPS_PER_PERIOD) -> float:
+    """Estimated peak memory [bytes] of a tuning job with this horizon [periods]."""
+    return float(periods) * steps_per_period * _BYTES_PER_STEP
+
+
+def _size(n: float) -> str:
+    for unit in ("bytes", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if n < 1024 or unit == "PiB":
+            return f"{n:.0f} {unit}" if unit == "bytes" else f"{n:.1f} {unit}"
+        n /= 1024
+    return f"{n:.1f} PiB"
+
+
+def check_training_memory(periods: float, option: str = "--horizon", frequency: float = 1.0
+                          ) -> None:
+    """Refuse a horizon whose job would need more than :data:`MAX_TRAINING_MEMORY`.
+
+    Parameters
+    ----------
+    periods : float
+        Horizon in periods of the training road.
+    option : str
+        Name used in the message.
+    frequency : float
+        Periods per second, to state the horizon in seconds.
+
+    Raises
+    ------
+    ValueError
+    """
+    need = training_memory(periods)
+    if need > MAX_TRAINING_MEMORY:
+        longest = MAX_TRAINING_MEMORY / training_memory(1.0) / frequency
+        raise ValueError(f"{option} {periods / frequency:g} s would need about {_size(need)} "
+                         f"of memory (limit {_size(MAX_TRAINING_MEMORY)}: a horizon up to "
+                         f"{longest:.0f} s)")
 
 
 @dataclass(frozen=True)
@@ -54,7 +103,8 @@ class TuningJob:
         The compiled loop (for further simulations, e.g. the report's).
     build_time, tuning_time : float
         Wall time [s] from the start of :func:`run_job` to the compiled
-        loop, and to the end of the tuning (``start`` included when given).
+        loop, and to the end of the tuning (``start`` included when given),
+        in this process.
     """
 
     settings: TuningSettings
@@ -71,7 +121,8 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
             workers: int = DEFAULT_WORKERS, checkpoint: str | Path | None = None,
             resume: bool = False,
             progress: Callable[[ABCState, np.ndarray], None] | None = None,
-            start: float | None = None, loop: TrainingLoop | None = None) -> TuningJob:
+            start: float | None = None, loop: TrainingLoop | None = None,
+            folder: str | Path | None = None) -> TuningJob:
     """Tune the centres on the training road and evaluate them against Table 3.
 
     Parameters
@@ -82,6 +133,11 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
         Threads for batches of closed-loop simulations.
     checkpoint, resume, progress
         As for :func:`tuning.tune.tune`.
+    folder : path, optional
+        The run's output folder: the checkpoint is chosen there by
+        :func:`tuning.checkpoint.plan_checkpoint` (``checkpoint`` is then
+        ignored): ``checkpoint.json``, or ``checkpoint-<run id>.json`` when
+        the folder already holds another run's.
     start : float, optional
         ``time.perf_counter()`` at which the job's clock starts (default: now).
     loop : TrainingLoop, optional
@@ -91,20 +147,35 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     Returns
     -------
     TuningJob
+        With ``tuned`` None when a colony found no finite cost
+        (``result.status``), and ``table3`` None when the paper's centres
+        cannot be simulated in this loop either.
     """
     t0 = time.perf_counter() if start is None else start
     settings = settings or TuningSettings()
     parameters = parameters or Parameters()
+    check_training_memory(settings.periods, "horizon")
     if loop is None:
         loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
                             workers=workers)
     t_build = time.perf_counter() - t0
-    result = tune(settings, parameters, workers=workers, checkpoint=checkpoint, resume=resume,
-                  progress=progress, loop=loop)
+    fingerprint = run_fingerprint(settings, parameters, loop)
+    resume_from = None
+    if folder is not None:
+        resume_from, checkpoint = plan_checkpoint(folder, fingerprint, resume, settings.cycles)
+    result = tune(settings, parameters, workers=workers, checkpoint=checkpoint,
+                  resume=resume and folder is None, progress=progress, loop=loop,
+                  fingerprint=fingerprint, resume_from=resume_from)
     t_tune = time.perf_counter() - t0
+    tuned = evaluate_centres(loop, result.centres) if result.status == STATUS_OK else None
+    try:
+        table3 = evaluate_centres(loop, TABLE3)
+    except SimulationError:
+        if tuned is not None:
+            raise
+        table3 = None
     return TuningJob(settings=settings, parameters=parameters, result=result,
-                     tuned=evaluate_centres(loop, result.centres),
-                     table3=evaluate_centres(loop, TABLE3), loop=loop,
+                     tuned=tuned, table3=table3, loop=loop,
                      build_time=t_build, tuning_time=t_tune)
 
 
@@ -112,6 +183,15 @@ def summary_text(job: TuningJob) -> str:
     """The text summary of a job: centres, improvement over passive, counts, warnings."""
     result, tuned, paper = job.result, job.tuned, job.table3
     s = result.stats
+    if tuned is None:
+        return "\n".join([
+            f"NO RESULT: {result.status}. Every candidate of colony/colonies "
+            f"{s.get('colonies_without_finite_cost')} was rejected (diverged, non-finite or "
+            "|P_L| > P_s): there are no tuned centres.",
+            f"closed-loop simulations {s['closed_loop_simulations']}, ABC evaluations "
+            f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}, "
+            f"|P_L| > P_s {s['overpressure']}), non-finite costs per colony "
+            f"{s['nonfinite_costs']}", result.message])
     lines = ["Optimal output centres [N] (Table 3 layout; '(paper)' = the paper's Table 3)",
              format_centres_table(result.centres, TABLE3), "",
              "Improvement over passive on the training road, five bests together:",

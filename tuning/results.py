@@ -11,11 +11,27 @@ earlier layout (version 0, the same entries) and is read; a file of another
 schema or of a newer version is refused with a one-line message naming it.
 Non-finite numbers are written as the strings ``"inf"``, ``"-inf"`` and
 ``"nan"`` (:func:`model.files.jsonable`), as everywhere in the project.
+
+The files of a run are one **result set** (:data:`RESULT_SET`): written by
+:func:`write_result_files` each atomically, then the manifest
+``abc_manifest.json`` (size and SHA-256 of every file, sealed) last
+(:func:`model.outputs.write_file_set`); a manifest marked incomplete is
+written first. :func:`read_result` checks the set when the file's folder has
+a manifest, so a file of a run killed between its writes, or a file changed
+afterwards, is refused; a lone ``abc_result.json`` (an older version's, or a
+copy elsewhere) is read as before.
+
+A run in which a colony found no finite cost writes ``"status": "no finite
+cost"`` with ``centres`` and ``centres_table3_layout`` null (and no CSV,
+MAT or PDF); :func:`read_result` refuses it with that reason.
 """
 
 from __future__ import annotations
 
+import csv
+import io
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -24,14 +40,15 @@ import numpy as np
 
 from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
-from model.files import package_versions, write_csv, write_json, write_mat
+from model.files import atomic_write_bytes, jsonable, package_versions
+from model.outputs import seal, verify_file_set, write_file_set
 
 if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning machinery
     from .job import TuningJob
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
-           "SCHEMA_VERSION"]
+           "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -43,6 +60,14 @@ SCHEMA = "abcf-suspension/abc_result"
 """Value of the ``"schema"`` entry of an ``abc_result.json``."""
 SCHEMA_VERSION = 1
 """Layout version written; 0 stands for files written before the field existed."""
+REPORT_NAME = "abc_report.pdf"
+"""File name of the PDF report (:mod:`tuning.report`)."""
+MANIFEST_NAME = "abc_manifest.json"
+"""File name of the result set's manifest, written last."""
+RESULT_SET = (RESULT_NAME, CENTRES_CSV_NAME, RESULT_MAT_NAME, REPORT_NAME)
+"""The files of a run's result set; those a run does not write this time are removed."""
+STATUS_OK = "ok"
+"""``"status"`` of a run with tuned centres (files without the entry are such runs)."""
 
 
 @dataclass(frozen=True)
@@ -107,7 +132,7 @@ def result_record(job: "TuningJob", command: str = "",
     Returns
     -------
     dict
-        The entries in the order written: ``schema``, ``schema_version``,
+        The entries in the order written: ``schema``, ``schema_version``, ``status``,
         ``command``, ``centres`` (by controller and centre name),
         ``centres_table3_layout`` (7 rows of 5), ``history_best_cost``,
         ``objective``, ``passive_ise``, ``tuned_ise``,
@@ -118,14 +143,17 @@ def result_record(job: "TuningJob", command: str = "",
     result, settings = job.result, job.settings
     if wall_time is None:
         wall_time = {"build": job.build_time, "tuning_total": job.tuning_time}
+    status = getattr(result, "status", STATUS_OK)
+    ok = status == STATUS_OK
     return {
         "schema": SCHEMA,
         "schema_version": SCHEMA_VERSION,
+        "status": status,
         "command": command,
         "centres": {f"controller_{i + 1}": {f"c{k + 1}": float(result.centres[i, k])
                                             for k in range(N_CENTRES)}
-                    for i in range(N_CONTROLLERS)},
-        "centres_table3_layout": result.centres.T.tolist(),
+                    for i in range(N_CONTROLLERS)} if ok else None,
+        "centres_table3_layout": result.centres.T.tolist() if ok else None,
         "history_best_cost": result.history.tolist(),
         "objective": settings.objective,
         "passive_ise": dict(zip(CONTROLLED_POINTS, result.passive_ise.tolist())),
@@ -139,32 +167,72 @@ def result_record(job: "TuningJob", command: str = "",
         "seed": settings.seed,
         "versions": package_versions(),
         "wall_time_s": dict(wall_time),
+        "processes": int(getattr(result, "processes", 1)),
     }
 
 
-def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
-                       wall_time: dict[str, float] | None = None) -> list[Path]:
-    """Write ``abc_result.json``, ``centres.csv`` and ``abc_result.mat`` into ``out``.
+def _csv_bytes(columns: dict[str, Any]) -> bytes:
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(names)
+    for row in data:
+        writer.writerow([repr(float(v)) for v in row])
+    return buf.getvalue().encode()
 
-    Each file is written atomically; ``out`` is created. The arguments are
-    those of :func:`result_record`.
+
+def _mat_bytes(variables: dict[str, Any]) -> bytes:
+    from scipy.io import savemat
+    buf = io.BytesIO()
+    savemat(buf, variables, do_compression=True, oned_as="column")
+    return buf.getvalue()
+
+
+def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
+                       wall_time: dict[str, float] | None = None,
+                       report: bytes | None = None) -> list[Path]:
+    """Write the result set into ``out``: ``abc_result.json``, ``centres.csv``,
+    ``abc_result.mat``, ``abc_report.pdf`` (when ``report`` is given), then
+    the manifest.
+
+    A manifest marked incomplete is written first; each file is written
+    atomically; members of :data:`RESULT_SET` not written this time (the PDF
+    without ``report``; CSV, MAT and PDF of a run without a finite cost) are
+    removed; the complete manifest comes last. A reader therefore sees the
+    whole new set, or is told the set is incomplete. The arguments are those
+    of :func:`result_record`; ``report`` is the PDF's content.
 
     Returns
     -------
     list of Path
-        The files written, in the order above.
+        The files written, in the order above (manifest excluded).
     """
     out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
     result = job.result
-    cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
-    cols.update({f"controller_{i + 1}": result.centres[i] for i in range(N_CONTROLLERS)})
-    csv = write_csv(out / CENTRES_CSV_NAME, cols)
-    mat = write_mat(out / RESULT_MAT_NAME, {"centres": result.centres.T,
-                                            "history": result.history,
-                                            "passive_ise": result.passive_ise,
-                                            "tuned_ise": result.ise})
-    js = write_json(out / RESULT_NAME, result_record(job, command, wall_time))
-    return [js, csv, mat]
+    record = result_record(job, command, wall_time)
+    files: dict[str, bytes] = {
+        RESULT_NAME: (json.dumps(jsonable(record), indent=2, allow_nan=False) + "\n").encode()}
+    if record["status"] == STATUS_OK:
+        cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
+        cols.update({f"controller_{i + 1}": result.centres[i] for i in range(N_CONTROLLERS)})
+        files[CENTRES_CSV_NAME] = _csv_bytes(cols)
+        files[RESULT_MAT_NAME] = _mat_bytes({"centres": result.centres.T,
+                                             "history": result.history,
+                                             "passive_ise": result.passive_ise,
+                                             "tuned_ise": result.ise})
+        if report is not None:
+            files[REPORT_NAME] = report
+    info = {"command": command, "seed": job.settings.seed, "status": record["status"]}
+    pending = seal(jsonable({"complete": False, "files": {}, **info}))
+    atomic_write_bytes(out / MANIFEST_NAME,
+                       (json.dumps(pending, indent=2, allow_nan=False) + "\n").encode())
+    for name in RESULT_SET:
+        if name not in files and (out / name).is_file():
+            os.unlink(out / name)
+    write_file_set(out, files, MANIFEST_NAME, {"complete": True, **info})
+    return [out / name for name in files]
 
 
 def _check_schema(path: Path, data: dict) -> None:
@@ -181,50 +249,114 @@ def _check_schema(path: Path, data: dict) -> None:
                          f"reads ({SCHEMA_VERSION}); update abcf-suspension")
 
 
+def _fail(path: Path, what: str) -> ValueError:
+    return ValueError(f"{path}: {what}")
+
+
+def _kind(v: Any) -> str:
+    return "null" if v is None else type(v).__name__
+
+
+def _check_set(path: Path) -> None:
+    """Refuse a file whose folder's result set is incomplete or mixed."""
+    folder = path.parent
+    if not (folder / MANIFEST_NAME).exists():
+        return  # a lone file: an older version's, or a copy
+    try:
+        doc = verify_file_set(folder, MANIFEST_NAME)
+    except ValueError as exc:
+        raise ValueError(f"{path} is refused: the result set of {folder} is incomplete or mixed "
+                         f"(the run that wrote it was interrupted, or a file was changed): "
+                         f"{exc}") from None
+    if doc.get("complete") is False:
+        raise ValueError(f"{path} is refused: the run writing the result set of {folder} was "
+                         f"interrupted before it finished; rerun it")
+    if path.name in RESULT_SET and path.name not in (doc.get("files") or {}):
+        raise ValueError(f"{path} is refused: it is not part of the result set recorded in "
+                         f"{folder / MANIFEST_NAME} (left over from another run)")
+
+
+def _number_table(value: Any) -> bool:
+    return (isinstance(value, list) and len(value) == N_CENTRES
+            and all(isinstance(r, list) and len(r) == N_CONTROLLERS
+                    and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in r)
+                    for r in value))
+
+
 def read_result(path: str | Path) -> AbcResult:
     """Read and check an ``abc_result.json``.
 
     Files without ``schema``/``schema_version`` (written before they existed)
-    are read as version 0, which has the same entries.
+    are read as version 0, which has the same entries. When the file's folder
+    holds a result-set manifest (:data:`MANIFEST_NAME`), the set is checked
+    first; a lone file is read as it is.
 
     Raises
     ------
     ValueError
-        When the file is missing, a folder, not JSON, not an abc_result of
-        this project, of a newer schema version than this reader, or has a
-        wrong entry (the message names the file and the entry).
+        When the file is missing, a folder, unreadable, not UTF-8 JSON, not an
+        abc_result of this project, of a newer schema version than this
+        reader, part of an incomplete or mixed result set, of a run without a
+        finite cost, or has an entry of a wrong type or value (the message
+        names the file and the entry).
     """
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"{path} is a folder; expected an {RESULT_NAME} file")
     try:
-        data = json.loads(path.read_text())
+        raw = path.read_bytes()
     except FileNotFoundError:
         raise ValueError(f"{path} does not exist (make one with python -m tuning.abc)") from None
+    except OSError as exc:
+        raise ValueError(f"{path} cannot be read: {exc.strerror or exc}") from None
+    try:
+        data = json.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path} is not a UTF-8 text file: {exc.reason} at byte "
+                         f"{exc.start}") from None
     except json.JSONDecodeError as exc:
         raise ValueError(f"{path} is not JSON: {exc}") from None
-    if isinstance(data, dict):
-        _check_schema(path, data)
-    if not isinstance(data, dict) or "centres_table3_layout" not in data:
+    except RecursionError:
+        raise ValueError(f"{path} is not an abc_result.json: nested too deeply") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path} is not an abc_result.json: expected a JSON object, got "
+                         f"{_kind(data)}")
+    _check_schema(path, data)
+    _check_set(path)
+    status = data.get("status", STATUS_OK)
+    if status != STATUS_OK:
+        raise _fail(path, f"the run has no tuned centres (status {status!r}): every candidate "
+                          "of a colony was rejected; rerun with other settings")
+    if "centres_table3_layout" not in data:
         raise ValueError(f"{path} is not an abc_result.json: no 'centres_table3_layout' entry")
-    if not _is_table3_layout(data["centres_table3_layout"]):
-        raise ValueError(f"{path}: 'centres_table3_layout' must be {N_CENTRES} rows of "
-                         f"{N_CONTROLLERS} numbers")
+    if not _number_table(data["centres_table3_layout"]):
+        raise _fail(path, f"'centres_table3_layout' must be {N_CENTRES} rows of "
+                          f"{N_CONTROLLERS} numbers")
     centres = np.asarray(data["centres_table3_layout"], dtype=float).T
     if not np.all(np.isfinite(centres)):
-        raise ValueError(f"{path}: centres contain NaN or inf")
-    cl = (data.get("settings") or {}).get("closed_loop") or {}
+        raise _fail(path, "centres contain NaN or inf")
+    for key, typ, name in (("command", str, "a string"), ("message", str, "a string"),
+                           ("stats", dict, "an object"), ("settings", dict, "an object"),
+                           ("improvement_over_passive", dict, "an object"),
+                           ("paper_table3_in_this_loop", dict, "an object")):
+        if key in data and not isinstance(data[key], typ):
+            raise _fail(path, f"'{key}' must be {name}, got {_kind(data[key])}")
+    cl = data.get("settings", {}).get("closed_loop", {})
+    if not isinstance(cl, dict):
+        raise _fail(path, f"'settings.closed_loop' must be an object, got {_kind(cl)}")
+    fz = cl.get("fuzzy", {})
+    if not isinstance(fz, dict):
+        raise _fail(path, f"'settings.closed_loop.fuzzy' must be an object, got {_kind(fz)}")
     try:
         settings = ClosedLoopSettings(
-            fuzzy=FuzzySettings(**cl.get("fuzzy", {})),
-            **{k: v for k, v in cl.items() if k != "fuzzy"})
+            fuzzy=FuzzySettings(**fz), **{k: v for k, v in cl.items() if k != "fuzzy"})
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{path}: unexpected closed-loop settings: {exc}") from None
+        raise _fail(path, f"unexpected closed-loop settings: {exc}") from None
     return AbcResult(centres=centres, closed_loop=settings,
-                     command=str(data.get("command", "")), message=str(data.get("message", "")),
-                     stats=dict(data.get("stats") or {}),
-                     improvement=dict(data.get("improvement_over_passive") or {}),
-                     table3=dict(data.get("paper_table3_in_this_loop") or {}),
+                     command=data.get("command", ""), message=data.get("message", ""),
+                     stats=dict(data.get("stats", {})),
+                     improvement=dict(data.get("improvement_over_passive", {})),
+                     table3=dict(data.get("paper_table3_in_this_loop", {})),
                      data=data, path=path, schema_version=int(data.get("schema_version", 0)))
 
 

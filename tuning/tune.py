@@ -27,7 +27,6 @@ bests simulated together.
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -38,7 +37,7 @@ import numpy as np
 from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.rules import SET_NAMES
 from model.cli import DEFAULT_WORKERS
-from model.files import jsonable, write_json
+from model.files import jsonable
 from model.parameters import Parameters
 from model.roads import TRAINING_PERIODS, RoadProfile, time_grid, training_road
 from model.validation import require_choice, require_int, require_positive, require_range
@@ -46,11 +45,18 @@ from model.validation import require_choice, require_int, require_positive, requ
 from .closed_loop import TrainingLoop
 from .colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES, ONLOOKER_SCHEMES,
                      UPDATE_MODES, check_limit, minimize_abc)
+from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
 from .state import ABCState
 
-__all__ = ["TuningSettings", "TuningResult", "tune", "MODES", "OBJECTIVES", "evaluate_centres",
+__all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
            "DEFAULT_BOUNDS"]
+
+STATUS_OK = "ok"
+""":attr:`TuningResult.status` of a run whose every colony found a finite cost."""
+STATUS_NO_FINITE_COST = "no finite cost"
+""":attr:`TuningResult.status` of a run in which a colony never received a finite cost
+(every candidate diverged or was rejected): its centres mean nothing."""
 
 MODES = ("lockstep", "cooperative", "joint")
 """How the five controllers are tuned (see the module docstring and docs/abc.md)."""
@@ -168,9 +174,16 @@ class TuningResult:
     stats : dict
         Evaluation, scout, divergence and over-pressure counts.
     wall_time : float
-        [s], this process only (a resumed run adds to the checkpoint's).
+        [s], the tuning in every process that ran it (a resumed run adds
+        this process's time to the checkpoint's).
     settings : TuningSettings
     message : str
+    status : str
+        :data:`STATUS_OK` or :data:`STATUS_NO_FINITE_COST`.
+    processes : int
+        Processes that ran the tuning (1 + the number of resumes).
+    checkpoint : Path or None
+        The checkpoint file this run wrote.
     """
 
     centres: np.ndarray
@@ -182,6 +195,9 @@ class TuningResult:
     wall_time: float
     settings: TuningSettings
     message: str
+    status: str = STATUS_OK
+    processes: int = 1
+    checkpoint: Path | None = None
 
 
 class _Objective:
@@ -268,7 +284,8 @@ def _best_centres(obj: _Objective, state: ABCState, mode: str) -> np.ndarray:
 def tune(settings: TuningSettings | None = None, parameters: Parameters | None = None, *,
          workers: int = DEFAULT_WORKERS, checkpoint: str | Path | None = None, resume: bool = False,
          progress: Callable[[ABCState, np.ndarray], None] | None = None,
-         loop: TrainingLoop | None = None) -> TuningResult:
+         loop: TrainingLoop | None = None, fingerprint: dict | None = None,
+         resume_from: Checkpoint | None = None) -> TuningResult:
     """Tune the 5 x 7 output centres by ABC on the training road.
 
     Parameters
@@ -280,14 +297,24 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
         Threads for batches of closed-loop simulations.
     checkpoint : path, optional
         JSON file written atomically after every cycle (ABC state, counters,
-        per-cycle bests, elapsed time).
+        per-cycle bests, elapsed time), fingerprinted and sealed
+        (:mod:`tuning.checkpoint`).
     resume : bool
         Continue from ``checkpoint``; the result equals that of an
-        uninterrupted run with the same settings and seed.
+        uninterrupted run with the same settings and seed. A checkpoint of
+        another run (any setting, parameter, the road or the compiled code
+        differs), edited or damaged is refused (:class:`ValueError` naming
+        the file and the setting or entry).
     progress : callable, optional
         ``progress(state, best_costs)`` after initialisation and every cycle.
     loop : TrainingLoop, optional
         Reuse an already compiled closed loop (its settings must match).
+    fingerprint : dict, optional
+        :func:`tuning.checkpoint.run_fingerprint` of this run (default:
+        computed from ``settings``, ``parameters`` and ``loop``).
+    resume_from : Checkpoint, optional
+        An already read and checked checkpoint to continue from (instead of
+        reading ``checkpoint`` with ``resume``).
 
     Returns
     -------
@@ -295,8 +322,11 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     """
     s = settings or TuningSettings()
     t_start = time.perf_counter()
+    parameters = parameters or (loop.parameters if loop is not None else Parameters())
     if loop is None:
         loop = TrainingLoop(s.closed_loop, training_road(s.periods), parameters, workers=workers)
+    if fingerprint is None:
+        fingerprint = run_fingerprint(s, parameters, loop)
     obj = _Objective(loop, s)
     n_free = len(s.free_centres)
     lo, hi = s.bounds
@@ -310,27 +340,27 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
 
     best_per_cycle: list[np.ndarray] = []
     elapsed_before = 0.0
+    processes = 1
     state = None
     ck = Path(checkpoint) if checkpoint else None
-    if resume:
-        if ck is None or not ck.exists():
-            raise ValueError(f"--resume: no checkpoint at {ck}")
-        data = json.loads(ck.read_text())
-        if data.get("settings") != jsonable(s.to_dict()):
-            raise ValueError(f"--resume: checkpoint {ck} was made with other settings; "
-                             "rerun with the same options or without --resume")
-        state = ABCState.from_dict(data["abc_state"])
-        obj.restore(data["objective"])
-        best_per_cycle = [np.array(b) for b in data["best_per_cycle"]]
-        elapsed_before = float(data.get("elapsed", 0.0))
+    if resume and resume_from is None:
+        if ck is None:
+            raise ValueError("--resume: no checkpoint given")
+        resume_from = read_checkpoint(ck, fingerprint, s.cycles)
+    if resume_from is not None:
+        if resume_from.fingerprint != fingerprint:  # an already read one: check it too
+            read_checkpoint(resume_from.path, fingerprint, s.cycles)
+        state = resume_from.state
+        obj.restore(resume_from.objective)
+        best_per_cycle = [np.array(b) for b in resume_from.best_per_cycle]
+        elapsed_before = resume_from.elapsed
+        processes = resume_from.processes + 1
 
     def callback(st: ABCState) -> bool:
         best_per_cycle.append(_best_centres(obj, st, s.mode))
         if ck is not None:
-            write_json(ck, {"settings": s.to_dict(), "abc_state": st.to_dict(),
-                            "objective": obj.state(),
-                            "best_per_cycle": [b.tolist() for b in best_per_cycle],
-                            "elapsed": elapsed_before + time.perf_counter() - t_start})
+            write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
+                             elapsed_before + time.perf_counter() - t_start, processes)
         if progress is not None:
             progress(st, np.broadcast_to(st.best_f, (K,)))
         return False
@@ -339,6 +369,7 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
                        limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
                        n_colonies=K, callback=callback, state=state)
     centres = _best_centres(obj, res.state, s.mode)
+    status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
     final = loop.costs(centres)
     history = np.asarray(res.history, float).reshape(len(res.history), -1)
     if history.shape[1] == 1:
@@ -355,10 +386,14 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
              "final_pressure_ratio": float(final.pressure_ratio[0]),
              "final_saturated_steps": int(final.saturated_steps[0]),
              "final_clamped_steps": int(final.clamped_steps[0])}
+    if status != STATUS_OK:
+        stats["colonies_without_finite_cost"] = [
+            int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
     return TuningResult(centres=centres, ise=final.ise[0], passive_ise=obj.passive,
                         history=history, best_per_cycle=np.array(best_per_cycle), stats=stats,
                         wall_time=elapsed_before + time.perf_counter() - t_start, settings=s,
-                        message=res.message)
+                        message=res.message, status=status, processes=processes,
+                        checkpoint=ck)
 
 
 def final_costs(result: TuningResult) -> np.ndarray:

@@ -24,7 +24,10 @@ def test_small_run_writes_everything(tmp_path, capsys):
     assert len(data["history_best_cost"]) == 2
     assert data["schema"] == "abcf-suspension/abc_result" and data["schema_version"] == 1
     assert data["command"].startswith("python -m tuning.abc --food-sources 3")
-    assert set(data["wall_time_s"]) == {"build", "tuning_total", "total"}
+    assert set(data["wall_time_s"]) == {"build", "tuning_total", "total", "this_process",
+                                        "processes"}
+    assert data["status"] == "ok" and data["processes"] == 1
+    assert (out / "abc_manifest.json").is_file() and (out / "checkpoint.json").is_file()
     pdf = (out / "abc_report.pdf").read_bytes()
     # summary, convergence, first/last cycle, vs passive, output sets, control surface
     assert len(re.findall(rb"/Type\s*/Page[^s]", pdf)) == 6

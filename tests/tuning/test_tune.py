@@ -71,7 +71,11 @@ def test_resume_after_interruption_equals_uninterrupted(tmp_path, short_loop):
     assert resumed.stats == full.stats
 
 
-def test_checkpoint_of_earlier_layout_with_null_for_inf_resumes(tmp_path, short_loop):
+def test_edited_checkpoint_is_refused_and_null_for_inf_still_decodes(tmp_path, short_loop):
+    """Any edit breaks the seal; a sealed state with null for +inf (as earlier versions
+    wrote it) still decodes to the uninterrupted result."""
+    from model.outputs import seal
+
     settings = TuningSettings(n_food=4, cycles=3, periods=0.5, seed=5)
     full = tune(settings, loop=short_loop)
     ck = tmp_path / "checkpoint.json"
@@ -82,15 +86,21 @@ def test_checkpoint_of_earlier_layout_with_null_for_inf_resumes(tmp_path, short_
 
     with pytest.raises(KeyboardInterrupt):
         tune(settings, loop=short_loop, checkpoint=ck, progress=stop_after_one)
-    ck.write_text(ck.read_text().replace('"inf"', "null"))  # as earlier versions wrote +inf
+    edited = json.loads(ck.read_text().replace('"inf"', "null"))
+    ck.write_text(json.dumps(edited))
+    with pytest.raises(ValueError, match="does not match its digest"):
+        tune(settings, loop=short_loop, checkpoint=ck, resume=True)
+    ck.write_text(json.dumps(seal(edited)))
     resumed = tune(settings, loop=short_loop, checkpoint=ck, resume=True)
     np.testing.assert_array_equal(resumed.centres, full.centres)
+    assert resumed.processes == 2
 
 
 def test_resume_with_other_settings_is_refused(tmp_path, short_loop):
     ck = tmp_path / "checkpoint.json"
     tune(TuningSettings(**SMALL), loop=short_loop, checkpoint=ck)
-    with pytest.raises(ValueError, match="other settings"):
+    with pytest.raises(ValueError, match=r"--resume refused: seed is 99 here but 0 in the "
+                                         r"checkpoint"):
         tune(TuningSettings(**{**SMALL, "seed": 99}), loop=short_loop, checkpoint=ck, resume=True)
     with pytest.raises(ValueError, match="no checkpoint"):
         tune(TuningSettings(**SMALL), loop=short_loop, checkpoint=tmp_path / "none.json",
