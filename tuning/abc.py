@@ -37,7 +37,7 @@ from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_a
                        add_workers_argument, parameters_from_args, run_main)
 from model.dynamics import ACTUATORS
 from model.outputs import FolderLock
-from model.roads import TRAINING_FREQUENCY
+from model.roads import TRAINING_FREQUENCY, training_step
 from model.validation import require_int, require_positive, require_range
 
 from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
@@ -45,7 +45,7 @@ from .checkpoint import CHECKPOINT_NAME, promote_checkpoint
 from .job import check_training_memory, run_job, summary_text
 from .results import (MANIFEST_NAME, RESULT_NAME,
                       write_result_files)
-from .tune import MODES, OBJECTIVES, STATUS_OK, TuningSettings
+from .tune import MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, TuningSettings
 
 __all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
            "EXIT_NO_FINITE_COST"]
@@ -128,7 +128,7 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     d = TuningSettings()
     n_food = d.n_food
     if args.colony is not None:
-        require_int("--colony", args.colony, 2 * MIN_FOOD_SOURCES)
+        require_int("--colony", args.colony, 2 * MIN_FOOD_SOURCES, 2 * MAX_FOOD_SOURCES)
         if args.colony % 2:
             raise ValueError(f"--colony must be an even number >= {2 * MIN_FOOD_SOURCES}, "
                              f"got {args.colony}")
@@ -137,8 +137,9 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
             raise ValueError(f"--colony {args.colony} means {n_food} food sources, "
                              f"but --food-sources {args.food_sources} was given")
     elif args.food_sources is not None:
-        n_food = require_int("--food-sources", args.food_sources, MIN_FOOD_SOURCES)
-    require_int("--cycles", args.cycles, 0)
+        n_food = require_int("--food-sources", args.food_sources, MIN_FOOD_SOURCES,
+                             MAX_FOOD_SOURCES)
+    require_int("--cycles", args.cycles, 0, MAX_CYCLES)
     require_int("--seed", args.seed, 0)
     if args.limit is not None:
         check_limit(args.limit, "--limit")
@@ -146,7 +147,12 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     require_range("--bounds", args.bounds, "N")
     periods = d.periods
     if args.horizon is not None:
-        periods = require_positive("--horizon", args.horizon, "s") * TRAINING_FREQUENCY
+        horizon = require_positive("--horizon", args.horizon, "s")
+        step = training_step()
+        if horizon < 2 * step:
+            raise ValueError(f"--horizon must be at least two steps of the training road "
+                             f"({2 * step:.4g} s), got {horizon:g} s")
+        periods = horizon * TRAINING_FREQUENCY
     cl = ClosedLoopSettings(
         fuzzy=FuzzySettings(and_op=args.and_op, implication=args.implication, defuzz=args.defuzz),
         actuator=args.actuator, gain_e=args.gain_e, gain_de=args.gain_de,
@@ -193,6 +199,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ValueError("--out must name a folder, got an empty string")
     check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
+    if args.resume and not out.is_dir():
+        raise ValueError(f"--resume: no checkpoint at {out / CHECKPOINT_NAME} ({out} is not a "
+                         "folder)" if out.exists() else
+                         f"--resume: no checkpoint at {out / CHECKPOINT_NAME}")
     with FolderLock(out):  # checks --out (a file, under a file, unwritable) and locks it
         done = {"cycle": None}
         bar, progress = _progress_bar(settings.cycles, args.quiet)
@@ -228,7 +238,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                      else f"at cycle {done['cycle']}; continue with --resume")
             print(f"interrupted {where}", file=sys.stderr)
             return code
-        promote_checkpoint(job.result.checkpoint)
+        if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
+            promote_checkpoint(job.result.checkpoint)
     print(text)
     names = ", ".join(f.name for f in files)
     if not ok:

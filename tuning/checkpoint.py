@@ -63,15 +63,14 @@ _LABELS = {"road.steps": "training road length (steps)", "road.dt": "training ro
 # --------------------------------------------------------------------------
 # fingerprint
 # --------------------------------------------------------------------------
-def run_fingerprint(settings: Any, parameters: Any, loop: Any) -> dict[str, Any]:
+def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
     """Everything that changes the result of a tuning run, as plain JSON.
 
     Parameters
     ----------
     settings : TuningSettings
-    parameters : Parameters
     loop : TrainingLoop
-        The compiled loop of the run (its road and code).
+        The compiled loop of the run: its plant parameters, road and code.
 
     Returns
     -------
@@ -94,7 +93,7 @@ def run_fingerprint(settings: Any, parameters: Any, loop: Any) -> dict[str, Any]
     t = np.asarray(road.t, float)
     return jsonable({
         "settings": settings.to_dict(),
-        "parameters": dict(parameters.to_flat()),
+        "parameters": dict(loop.parameters.to_flat()),
         "road": {"steps": int(t.size), "dt": float(t[1] - t[0]) if t.size > 1 else 0.0,
                  "sha256": h.hexdigest()},
         "loop_code_sha256": code,
@@ -309,7 +308,7 @@ def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int 
     _need(bool(np.all(best_f <= costs.min(axis=1))), "abc_state.best_f",
           "is worse than a cost of the population (best so far must be the lowest)")
     hist = _array(st, "history", "abc_state", (cyc + 1, K), lo=0.0, inf_ok=True)
-    _need(bool(np.all(np.diff(hist, axis=0) <= 0) if cyc else True), "abc_state.history",
+    _need(bool(np.all(hist[1:] <= hist[:-1])), "abc_state.history",
           "must never increase (best so far)")
     _need(bool(np.array_equal(hist[-1], best_f)), "abc_state.history",
           "last row must equal best_f")

@@ -159,7 +159,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
         loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
                             workers=workers)
     t_build = time.perf_counter() - t0
-    fingerprint = run_fingerprint(settings, parameters, loop)
+    fingerprint = run_fingerprint(settings, loop)
     resume_from = None
     if folder is not None:
         resume_from, checkpoint = plan_checkpoint(folder, fingerprint, resume, settings.cycles)

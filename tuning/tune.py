@@ -50,13 +50,20 @@ from .state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
-           "DEFAULT_BOUNDS"]
+           "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES"]
 
 STATUS_OK = "ok"
 """:attr:`TuningResult.status` of a run whose every colony found a finite cost."""
 STATUS_NO_FINITE_COST = "no finite cost"
 """:attr:`TuningResult.status` of a run in which a colony never received a finite cost
 (every candidate diverged or was rejected): its centres mean nothing."""
+
+MAX_FOOD_SOURCES = 10_000
+"""Largest number of food sources of a tuning run (the population of 5 colonies of 10 000
+sources and a batch of 10 000 closed-loop runs stay within memory; the paper uses 20)."""
+MAX_CYCLES = 10_000
+"""Largest cycle number of a tuning run (the checkpoint holds a best per cycle; the paper
+uses 30)."""
 
 MODES = ("lockstep", "cooperative", "joint")
 """How the five controllers are tuned (see the module docstring and docs/abc.md)."""
@@ -127,8 +134,8 @@ class TuningSettings:
         require_choice("objective", self.objective, OBJECTIVES)
         require_choice("onlooker", self.onlooker, ONLOOKER_SCHEMES)
         require_choice("update", self.update, UPDATE_MODES)
-        require_int("n_food", self.n_food, MIN_FOOD_SOURCES)
-        require_int("cycles", self.cycles, 0)
+        require_int("n_food", self.n_food, MIN_FOOD_SOURCES, MAX_FOOD_SOURCES)
+        require_int("cycles", self.cycles, 0, MAX_CYCLES)
         require_int("seed", self.seed, 0)
         if self.limit is not None:
             check_limit(self.limit)
@@ -322,11 +329,10 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     """
     s = settings or TuningSettings()
     t_start = time.perf_counter()
-    parameters = parameters or (loop.parameters if loop is not None else Parameters())
     if loop is None:
         loop = TrainingLoop(s.closed_loop, training_road(s.periods), parameters, workers=workers)
     if fingerprint is None:
-        fingerprint = run_fingerprint(s, parameters, loop)
+        fingerprint = run_fingerprint(s, loop)
     obj = _Objective(loop, s)
     n_free = len(s.free_centres)
     lo, hi = s.bounds
