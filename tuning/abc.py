@@ -23,9 +23,7 @@ exits with :data:`EXIT_NO_FINITE_COST`.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Sequence
@@ -36,15 +34,13 @@ from model import cli as _cli
 from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
                        add_workers_argument, parameters_from_args, run_main)
 from model.dynamics import ACTUATORS
-from model.outputs import FolderLock
 from model.roads import TRAINING_FREQUENCY, training_step
 from model.validation import require_int, require_positive, require_range
 
 from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
-from .checkpoint import CHECKPOINT_NAME, promote_checkpoint
-from .job import check_training_memory, run_job, summary_text
-from .results import (MANIFEST_NAME, RESULT_NAME,
-                      write_result_files)
+from .checkpoint import CHECKPOINT_NAME
+from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
+from .results import MANIFEST_NAME, RESULT_NAME
 from .tune import MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, TuningSettings
 
 __all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
@@ -177,18 +173,6 @@ def _progress_bar(total: int, quiet: bool):
     return bar, update
 
 
-def _report_bytes(out: Path, job, text: str) -> bytes:
-    """The PDF report's content (rendered through a temporary file in ``out``)."""
-    from .report import write_report  # matplotlib only when needed
-    fd, tmp = tempfile.mkstemp(dir=out, prefix=".abc_report.pdf.", suffix=".tmp")
-    os.close(fd)
-    try:
-        return write_report(tmp, job, text).read_bytes()
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     args = build_parser().parse_args(argv)
@@ -199,58 +183,45 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ValueError("--out must name a folder, got an empty string")
     check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
-    if args.resume and not out.is_dir():
-        raise ValueError(f"--resume: no checkpoint at {out / CHECKPOINT_NAME} ({out} is not a "
-                         "folder)" if out.exists() else
-                         f"--resume: no checkpoint at {out / CHECKPOINT_NAME}")
-    with FolderLock(out):  # checks --out (a file, under a file, unwritable) and locks it
-        done = {"cycle": None}
-        bar, progress = _progress_bar(settings.cycles, args.quiet)
+    done = {"cycle": None}
+    bar, progress = _progress_bar(settings.cycles, args.quiet)
 
-        def track(state, best):
-            done["cycle"] = state.cycle
-            if progress is not None:
-                progress(state, best)
+    def track(state, best):
+        done["cycle"] = state.cycle
+        if progress is not None:
+            progress(state, best)
 
-        try:
-            try:
-                job = run_job(settings, params, workers=args.workers, folder=out,
-                              resume=args.resume, progress=track, start=t0)
-            finally:
-                if bar is not None:
-                    bar.close()
-            ok = job.result.status == STATUS_OK
-            text = summary_text(job)
-            report = None if args.no_pdf or not ok else _report_bytes(out, job, text)
-            this = time.perf_counter() - t0
-            tuning_here = job.tuning_time - job.build_time
-            wall = {"build": job.build_time, "tuning_total": job.result.wall_time,
-                    "total": job.result.wall_time + this - tuning_here, "this_process": this,
-                    "processes": job.result.processes}
-            command = "python -m tuning.abc " + " ".join(argv if argv is not None
-                                                          else sys.argv[1:])
-            files = write_result_files(out, job, command, wall, report=report)
-        except KeyboardInterrupt as exc:
-            terminated = getattr(_cli, "Terminated", None)
-            code = (EXIT_TERMINATED if terminated is not None and isinstance(exc, terminated)
-                    else EXIT_INTERRUPTED)
-            where = ("before the first checkpoint; rerun" if done["cycle"] is None
-                     else f"at cycle {done['cycle']}; continue with --resume")
-            print(f"interrupted {where}", file=sys.stderr)
-            return code
-        if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
-            promote_checkpoint(job.result.checkpoint)
-    print(text)
-    names = ", ".join(f.name for f in files)
-    if not ok:
+    command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
+    try:
+        job, files = run_into_folder(out, settings, params, command=command,
+                                     workers=args.workers, resume=args.resume, progress=track,
+                                     start=t0, pdf=not args.no_pdf, on_tuned=bar_closer(bar))
+    except KeyboardInterrupt as exc:
+        terminated = getattr(_cli, "Terminated", None)
+        where = ("before the first checkpoint; rerun" if done["cycle"] is None
+                 else f"at cycle {done['cycle']}; continue with --resume")
+        print(f"interrupted {where}", file=sys.stderr)
+        return (EXIT_TERMINATED if terminated is not None and isinstance(exc, terminated)
+                else EXIT_INTERRUPTED)
+    finally:
+        if bar is not None:
+            bar.close()
+    print(summary_text(job))
+    if job.result.status != STATUS_OK:
         print(f"error: no finite cost: every candidate of colony "
               f"{job.result.stats.get('colonies_without_finite_cost')} was rejected (diverged "
               f"or |P_L| > P_s); wrote {out}/{RESULT_NAME} with \"status\": "
               f"\"{job.result.status}\" and no centres", file=sys.stderr)
         return EXIT_NO_FINITE_COST
+    wall = job_wall_time(job)
     print(f"\nwall time {wall['total']:.1f} s (compile/build {job.build_time:.1f} s); "
-          f"wrote {out}/{names} and {MANIFEST_NAME}")
+          f"wrote {out}/{', '.join(f.name for f in files)} and {MANIFEST_NAME}")
     return 0
+
+
+def bar_closer(bar):
+    """A callable closing the progress bar (before the summary is printed)."""
+    return None if bar is None else bar.close
 
 
 if __name__ == "__main__":

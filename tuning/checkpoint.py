@@ -45,12 +45,14 @@ from .state import ABCState, STATE_FORMAT
 
 __all__ = ["CHECKPOINT_NAME", "CHECKPOINT_FORMAT", "Checkpoint", "run_fingerprint",
            "fingerprint_difference", "write_checkpoint", "read_checkpoint", "plan_checkpoint",
-           "promote_checkpoint", "run_id"]
+           "promote_checkpoint", "run_id", "read_limited", "MAX_CHECKPOINT_BYTES"]
 
 CHECKPOINT_NAME = "checkpoint.json"
 """File name of the checkpoint of the folder's latest finished (or first) run."""
 CHECKPOINT_FORMAT = "abcf-suspension/abc_checkpoint/2"
 """Tag of the checkpoint layout (version 2: fingerprinted and sealed)."""
+MAX_CHECKPOINT_BYTES = 256 * 1024 ** 2
+"""Largest checkpoint read (256 MiB; one of 10 000 cycles of 10 000 food sources is ~30 MB)."""
 _BIT_GENERATOR = "PCG64"
 """The bit generator of :func:`numpy.random.default_rng`, the only one a run uses."""
 _COUNTS = ("simulations", "rejected", "diverged", "overpressure")
@@ -152,6 +154,36 @@ def fingerprint_difference(here: Mapping[str, Any], there: Mapping[str, Any]) ->
 # --------------------------------------------------------------------------
 # writing and reading
 # --------------------------------------------------------------------------
+def read_limited(path: Path, limit: int, what: str) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes, or a one-line ValueError.
+
+    A folder, a device, a FIFO (which would block) or a larger file is refused
+    before reading; a missing file is "no <what> at <path>".
+    """
+    import stat
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise ValueError(f"no {what} at {path}") from None
+    except OSError as exc:
+        raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ValueError(f"{what} {path} is a folder, not a file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{what} {path} is not a regular file")
+    if st.st_size > limit:
+        raise ValueError(f"{what} {path} is {st.st_size} bytes, more than a {what} can be "
+                         f"({limit} bytes)")
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read(limit + 1)
+    except OSError as exc:
+        raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
+    if len(raw) > limit:
+        raise ValueError(f"{what} {path} is more than {limit} bytes")
+    return raw
+
+
 @dataclass(frozen=True)
 class Checkpoint:
     """A checkpoint as read and validated.
@@ -369,14 +401,7 @@ def read_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | None = No
         One line naming the file (and the entry, or the setting that differs).
     """
     path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"checkpoint {path} is a folder, not a file")
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ValueError(f"no checkpoint at {path}") from None
-    except OSError as exc:
-        raise ValueError(f"checkpoint {path} cannot be read: {exc.strerror or exc}") from None
+    raw = read_limited(path, MAX_CHECKPOINT_BYTES, "checkpoint")
     try:
         data = json.loads(raw.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
@@ -446,5 +471,8 @@ def promote_checkpoint(path: str | Path) -> Path:
     path = Path(path)
     main = path.parent / CHECKPOINT_NAME
     if path != main and path.exists():
-        os.replace(path, main)
+        try:
+            os.replace(path, main)
+        except OSError:  # checkpoint.json is a folder or cannot be replaced: keep this one
+            return path
     return main

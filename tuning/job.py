@@ -17,6 +17,8 @@ Examples
 
 from __future__ import annotations
 
+import os
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,16 +30,17 @@ from fuzzy.abcf import TABLE3, format_centres_table
 from model.cli import DEFAULT_WORKERS
 from model.parameters import Parameters
 from model.roads import TRAINING_STEPS_PER_PERIOD, training_road
+from model.outputs import FolderLock
 from model.simulation import SimulationError
 
-from .checkpoint import plan_checkpoint, run_fingerprint
+from .checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint, run_fingerprint
 from .closed_loop import TrainingLoop
 from .state import ABCState
 from .tune import (EVALUATED_OUTPUTS, STATUS_OK, TuningResult, TuningSettings, evaluate_centres,
                    tune)
 
-__all__ = ["TuningJob", "run_job", "summary_text", "training_memory", "check_training_memory",
-           "MAX_TRAINING_MEMORY"]
+__all__ = ["TuningJob", "run_job", "run_into_folder", "job_wall_time", "summary_text",
+           "training_memory", "check_training_memory", "MAX_TRAINING_MEMORY"]
 
 MAX_TRAINING_MEMORY = 2 * 1024 ** 3
 """Largest memory [bytes] a tuning job may need by :func:`training_memory` (2 GiB):
@@ -105,6 +108,8 @@ class TuningJob:
         Wall time [s] from the start of :func:`run_job` to the compiled
         loop, and to the end of the tuning (``start`` included when given),
         in this process.
+    start : float
+        ``time.perf_counter()`` at which the job's clock started.
     """
 
     settings: TuningSettings
@@ -115,6 +120,7 @@ class TuningJob:
     loop: TrainingLoop
     build_time: float
     tuning_time: float
+    start: float = 0.0
 
 
 def run_job(settings: TuningSettings | None = None, parameters: Parameters | None = None, *,
@@ -176,7 +182,107 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
         table3 = None
     return TuningJob(settings=settings, parameters=parameters, result=result,
                      tuned=tuned, table3=table3, loop=loop,
-                     build_time=t_build, tuning_time=t_tune)
+                     build_time=t_build, tuning_time=t_tune, start=t0)
+
+
+def job_wall_time(job: TuningJob, now: float | None = None) -> dict[str, float]:
+    """The ``wall_time_s`` of a job [s], over every process that ran it.
+
+    ``build`` and ``this_process`` are this process's; ``tuning_total`` and
+    ``total`` add the time of the processes that ran the run before a
+    ``--resume`` (kept in the checkpoint); ``processes`` counts them all.
+    ``now`` is the ``time.perf_counter()`` at which the job ends (default:
+    now), measured from the ``start`` given to :func:`run_job`.
+    """
+    this = (time.perf_counter() if now is None else now) - job.start
+    tuning_here = job.tuning_time - job.build_time
+    return {"build": job.build_time, "tuning_total": job.result.wall_time,
+            "total": job.result.wall_time + this - tuning_here, "this_process": this,
+            "processes": job.result.processes}
+
+
+def _report_bytes(out: Path, job: TuningJob) -> bytes:
+    """The PDF report's content (rendered through a temporary file in ``out``)."""
+    from .report import write_report  # matplotlib only when needed
+    fd, tmp = tempfile.mkstemp(dir=out, prefix=".abc_report.pdf.", suffix=".tmp")
+    os.close(fd)
+    try:
+        return write_report(tmp, job, summary_text(job)).read_bytes()
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
+                    parameters: Parameters | None = None, *, command: str = "",
+                    workers: int = DEFAULT_WORKERS, resume: bool = False,
+                    progress: Callable[[ABCState, np.ndarray], None] | None = None,
+                    start: float | None = None, pdf: bool = True,
+                    on_tuned: Callable[[], None] | None = None,
+                    loop: TrainingLoop | None = None) -> tuple[TuningJob, list[Path]]:
+    """Run a job into an output folder as ``python -m tuning.abc`` does.
+
+    ``out`` is checked and locked for the whole run
+    (:class:`model.outputs.FolderLock`: a second run is refused); the
+    checkpoint is chosen there (:func:`tuning.checkpoint.plan_checkpoint`);
+    the result set is written with its manifest
+    (:func:`tuning.results.write_result_files`), with the PDF report when
+    ``pdf`` and the run found finite costs; then, for such a run, its
+    checkpoint becomes the folder's ``checkpoint.json``. A run in which a
+    colony found no finite cost writes its set (``"status": "no finite
+    cost"``) and leaves ``checkpoint.json`` as it was.
+
+    Parameters
+    ----------
+    out : path
+    settings, parameters, workers, resume, progress, start, loop
+        As for :func:`run_job`.
+    command : str
+        The command line, recorded in the result.
+    pdf : bool
+        Write ``abc_report.pdf``.
+    on_tuned : callable, optional
+        Called once the tuning and evaluation are done (e.g. to close a
+        progress bar).
+
+    Returns
+    -------
+    (TuningJob, list of Path)
+        The job and the files of the result set written.
+
+    Raises
+    ------
+    ValueError
+        Bad ``out``, a folder in use, a refused checkpoint, or an OSError
+        while running (disk full, folder removed ...), in one line.
+    KeyboardInterrupt
+        Ctrl-C (or SIGTERM turned into it): the checkpoint of the last cycle
+        is kept; nothing of the folder's earlier set was replaced.
+    """
+    from .results import write_result_files
+
+    out = Path(out)
+    if resume and not out.is_dir():
+        raise ValueError(f"--resume: no checkpoint at {out / CHECKPOINT_NAME}"
+                         + (f" ({out} is not a folder)" if out.exists() else ""))
+    t0 = time.perf_counter() if start is None else start
+    try:
+        with FolderLock(out):  # checks out (a file, under a file, unwritable) and locks it
+            job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
+                          progress=progress, start=t0, loop=loop)
+            if on_tuned is not None:
+                on_tuned()
+            ok = job.result.status == STATUS_OK
+            report = _report_bytes(out, job) if pdf and ok else None
+            files = write_result_files(out, job, command, job_wall_time(job), report=report)
+            if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
+                promote_checkpoint(job.result.checkpoint)
+    except OSError as exc:  # disk full, folder removed or made read-only meanwhile ...
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        raise ValueError(f"the run into {out} failed: {exc.strerror or exc}{where}; every file "
+                         "is written atomically, so none is partial: fix the cause and rerun, "
+                         "or continue with --resume") from None
+    return job, files
 
 
 def summary_text(job: TuningJob) -> str:

@@ -66,6 +66,8 @@ MANIFEST_NAME = "abc_manifest.json"
 """File name of the result set's manifest, written last."""
 RESULT_SET = (RESULT_NAME, CENTRES_CSV_NAME, RESULT_MAT_NAME, REPORT_NAME)
 """The files of a run's result set; those a run does not write this time are removed."""
+MAX_RESULT_BYTES = 256 * 1024 ** 2
+"""Largest ``abc_result.json`` read (256 MiB; a run of 10 000 cycles writes about 2 MB)."""
 STATUS_OK = "ok"
 """``"status"`` of a run with tuned centres (files without the entry are such runs)."""
 
@@ -303,12 +305,10 @@ def read_result(path: str | Path) -> AbcResult:
     path = Path(path)
     if path.is_dir():
         raise ValueError(f"{path} is a folder; expected an {RESULT_NAME} file")
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ValueError(f"{path} does not exist (make one with python -m tuning.abc)") from None
-    except OSError as exc:
-        raise ValueError(f"{path} cannot be read: {exc.strerror or exc}") from None
+    if not path.exists():
+        raise ValueError(f"{path} does not exist (make one with python -m tuning.abc)")
+    from .checkpoint import read_limited
+    raw = read_limited(path, MAX_RESULT_BYTES, "result file")
     try:
         data = json.loads(raw.decode("utf-8"))
     except UnicodeDecodeError as exc:
