@@ -435,8 +435,9 @@ def plan_checkpoint(folder: str | Path, fingerprint: Mapping[str, Any], resume: 
     A new run writes ``checkpoint.json`` in a folder without one, else
     ``checkpoint-<run id>.json``. With ``resume``, of these two files those
     made with ``fingerprint`` are candidates and the one further on is taken
-    (and then written); none is an error naming the first setting in which
-    ``checkpoint.json`` differs, or saying there is no checkpoint.
+    (and then written); when none is, the error of this run's own file (it is
+    damaged or edited), else of ``checkpoint.json`` (it names the first
+    setting that differs), else "no checkpoint", is raised.
 
     Raises
     ------
@@ -448,19 +449,17 @@ def plan_checkpoint(folder: str | Path, fingerprint: Mapping[str, Any], resume: 
     if not resume:
         return None, (main if not (main.exists() or main.is_symlink()) else side)
     found: list[Checkpoint] = []
-    refusal: ValueError | None = None
+    errors: list[ValueError] = []
     for p in (side, main):
         if not (p.exists() or p.is_symlink()):
             continue
         try:
             found.append(read_checkpoint(p, fingerprint, max_cycles))
         except ValueError as exc:
-            if p == side or "--resume refused" not in str(exc):
-                raise
-            refusal = exc
-    if not found:
-        if refusal is not None:
-            raise refusal
+            errors.append(exc)
+    if not found:  # this run's own checkpoint's error first, else checkpoint.json's
+        if errors:
+            raise errors[0]
         raise ValueError(f"--resume: no checkpoint at {main}")
     ck = max(found, key=lambda c: c.state.cycle)
     return ck, ck.path

@@ -240,21 +240,21 @@ def test_run_killed_between_its_writes_is_refused_by_the_reader(finished, tmp_pa
             (out / f.name).write_bytes(f.read_bytes())
     assert read_result(out / RESULT_NAME).centres.shape == (5, 7)  # the old set: fine
 
-    import model.files
     calls = []
-    real = model.files.atomic_write_bytes
+    real = os.replace
 
-    def die_after_first(path, data):
-        calls.append(Path(path).name)
-        if len(calls) == 3:  # the pending manifest, abc_result.json, then killed
+    def die_after_first(src, dst):
+        calls.append(Path(dst).name)
+        if len(calls) == 3:  # the pending manifest, abc_result.json renamed, then killed
             raise KeyboardInterrupt
-        return real(path, data)
+        return real(src, dst)
 
-    monkeypatch.setattr("model.outputs.atomic_write_bytes", die_after_first)
-    monkeypatch.setattr("tuning.results.atomic_write_bytes", die_after_first)
+    monkeypatch.setattr("os.replace", die_after_first)
     with pytest.raises(KeyboardInterrupt):
         write_result_files(out, finished[1], "newer run")
     monkeypatch.undo()
+    assert calls == [MANIFEST_NAME, RESULT_NAME, "centres.csv"]
+    assert not [f for f in out.iterdir() if f.name.endswith(".tmp")]  # staged files removed
     with pytest.raises(ValueError, match="interrupted") as info:
         read_result(out / RESULT_NAME)
     assert str(out / RESULT_NAME) in str(info.value)
@@ -432,18 +432,19 @@ def _interrupt(tmp_path, sig):
     return proc.returncode, err, out, args
 
 
-@pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+@pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143),
+                                      (signal.SIGKILL, -9)])
 def test_interrupt_checkpoints_says_one_line_and_resumes_bit_for_bit(tmp_path, sig, code):
     import model.cli
     if sig == signal.SIGTERM and not hasattr(model.cli, "Terminated"):
         pytest.skip("model.cli does not turn SIGTERM into KeyboardInterrupt yet")
     rc, err, out, args = _interrupt(tmp_path, sig)
     assert rc == code, err
-    lines = [ln for ln in err.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("interrupted at cycle ")
-    assert lines[0].endswith("; continue with --resume") and "Traceback" not in err
-    cycle = int(lines[0].split()[3].rstrip(";"))
-    assert json.loads((out / CHECKPOINT_NAME).read_text())["abc_state"]["cycle"] == cycle < 60
+    cycle = json.loads((out / CHECKPOINT_NAME).read_text())["abc_state"]["cycle"]
+    assert cycle < 60
+    if sig != signal.SIGKILL:
+        lines = [ln for ln in err.splitlines() if ln.strip()]
+        assert lines == [f"interrupted at cycle {cycle}; continue with --resume"], err
     assert not (out / RESULT_NAME).exists()
     assert run_cli(*args, "--resume").returncode == 0
     resumed = json.loads((out / RESULT_NAME).read_text())
@@ -480,3 +481,84 @@ def test_parameters_of_the_loop_are_fingerprinted(tmp_path, short_loop):
     tune(TuningSettings(**SMALL), loop=short_loop, checkpoint=ck)
     with pytest.raises(ValueError, match="k_s1 is 40000.0 here but 19960.0 in the checkpoint"):
         tune(TuningSettings(**SMALL), loop=stiff, checkpoint=ck, resume=True)
+
+
+# --------------------------------------------------------------------------
+# beyond the issue: special files, oversized files, OSErrors while running
+# --------------------------------------------------------------------------
+def test_fifo_or_device_as_checkpoint_or_result_is_refused_without_blocking(tmp_path):
+    fifo = tmp_path / CHECKPOINT_NAME
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="is not a regular file"):
+        read_checkpoint(fifo)
+    fifo2 = tmp_path / "r" / RESULT_NAME
+    fifo2.parent.mkdir()
+    os.mkfifo(fifo2)
+    with pytest.raises(ValueError, match="is not a regular file"):
+        read_result(fifo2)
+    with pytest.raises(ValueError, match="/dev/zero is not a regular file"):
+        read_result("/dev/zero")
+    link = tmp_path / "z" / CHECKPOINT_NAME
+    link.parent.mkdir()
+    link.symlink_to("/dev/zero")
+    with pytest.raises(ValueError, match="is not a regular file"):
+        read_checkpoint(link)
+
+
+def test_oversized_checkpoint_is_refused_before_reading(tmp_path, monkeypatch):
+    monkeypatch.setattr("tuning.checkpoint.MAX_CHECKPOINT_BYTES", 10)
+    ck = tmp_path / CHECKPOINT_NAME
+    ck.write_text("{" + " " * 100 + "}")
+    with pytest.raises(ValueError, match="is 102 bytes, more than a checkpoint can be"):
+        read_checkpoint(ck)
+
+
+def test_lock_file_that_is_a_folder_is_one_line(tmp_path):
+    out = tmp_path / "o"
+    (out / ".lock").mkdir(parents=True)
+    line = one_line_error(run_cli(*CLI_SMALL, "--out", str(out)))
+    assert str(out) in line and "Is a directory" in line
+
+
+def test_disk_full_while_writing_is_one_line_and_keeps_the_earlier_set(finished, short_loop,
+                                                                       tmp_path, monkeypatch):
+    import errno
+
+    from tuning.job import run_into_folder
+    out = tmp_path / "full"
+    out.mkdir()
+    for f in finished[0].iterdir():
+        if f.is_file():
+            (out / f.name).write_bytes(f.read_bytes())
+    before = {f.name: f.read_bytes() for f in out.iterdir()}
+
+    import tuning.results
+    real = tuning.results._stage
+
+    def full(folder, name, data):
+        if name == "centres.csv":  # abc_result.json staged, then the disk is full
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real(folder, name, data)
+
+    monkeypatch.setattr("tuning.results._stage", full)
+    with pytest.raises(ValueError, match="No space left on device") as info:
+        run_into_folder(out, TuningSettings(**SMALL, seed=3), loop=short_loop, pdf=False)
+    assert str(out) in str(info.value) and "\n" not in str(info.value)
+    monkeypatch.undo()
+    after = {f.name: f.read_bytes() for f in out.iterdir()}
+    assert [n for n in after if n.endswith(".tmp")] == []  # no staged file left
+    assert {n: b for n, b in after.items()
+            if not n.startswith("checkpoint-") and n != ".lock"} == before
+    assert read_result(out / RESULT_NAME).centres.shape == (5, 7)
+
+
+def test_checkpoint_json_a_folder_does_not_stop_a_new_run(short_loop, tmp_path):
+    from tuning.job import run_into_folder
+    out = tmp_path / "d"
+    (out / CHECKPOINT_NAME).mkdir(parents=True)
+    job, files = run_into_folder(out, TuningSettings(**SMALL), loop=short_loop, pdf=False)
+    assert job.result.checkpoint.name.startswith("checkpoint-")
+    assert job.result.checkpoint.is_file() and read_result(out / RESULT_NAME)
+    again, _ = run_into_folder(out, TuningSettings(**SMALL), loop=short_loop, pdf=False,
+                               resume=True)
+    np.testing.assert_array_equal(again.result.centres, job.result.centres)
