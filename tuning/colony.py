@@ -244,12 +244,18 @@ class _Colonies:
         self.n_scouts = np.array(s.n_scouts, dtype=np.int64)
         self.n_nonfinite = np.array(s.n_nonfinite, dtype=np.int64)
         self.history = [np.array(h, dtype=float) for h in s.history]
-        name = s.rng_state["bit_generator"]
-        bitgen_cls = getattr(np.random, name, None)
-        if bitgen_cls is None:
-            raise ValueError(f"state's bit generator {name!r} is not in numpy.random")
+        name = s.rng_state.get("bit_generator") if isinstance(s.rng_state, Mapping) else None
+        bitgen_cls = getattr(np.random, name, None) if isinstance(name, str) else None
+        if bitgen_cls is None or not (isinstance(bitgen_cls, type)
+                                      and issubclass(bitgen_cls, np.random.BitGenerator)):
+            raise ValueError(f"state's bit generator {name!r} is not a bit generator of "
+                             "numpy.random")
         bitgen = bitgen_cls()
-        bitgen.state = plain_copy(s.rng_state)
+        try:
+            bitgen.state = plain_copy(s.rng_state)
+        except (TypeError, ValueError, KeyError, OverflowError) as exc:
+            raise ValueError(f"state's generator state is not a valid {name} state ({exc})"
+                             ) from None
         self.rng = np.random.Generator(bitgen)
 
     def snapshot(self) -> ABCState:

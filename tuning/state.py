@@ -173,10 +173,23 @@ class ABCState:
             If ``data`` is not a state of this format or its arrays do not fit
             together.
         """
+        if not isinstance(data, Mapping):
+            raise ValueError(f"not an ABC state: expected a mapping, got {type(data).__name__}")
         if data.get("format") != STATE_FORMAT:
             raise ValueError(
                 f"not an ABC state: format must be {STATE_FORMAT!r}, got {data.get('format')!r}"
             )
+        try:
+            return cls._from_checked(data)
+        except KeyError as exc:
+            raise ValueError(f"not an ABC state: entry {exc} is missing") from None
+        except (TypeError, AttributeError, OverflowError) as exc:
+            raise ValueError(f"not an ABC state: an entry has the wrong type ({exc})") from None
+        except ValueError as exc:
+            raise ValueError(f"not an ABC state: {exc}") from None
+
+    @classmethod
+    def _from_checked(cls, data: Mapping[str, Any]) -> "ABCState":
         cfg = dict(data["config"])
         cfg["lower"] = readonly_copy(_dec(cfg["lower"]))
         cfg["upper"] = readonly_copy(_dec(cfg["upper"]))

@@ -562,3 +562,26 @@ def test_checkpoint_json_a_folder_does_not_stop_a_new_run(short_loop, tmp_path):
     again, _ = run_into_folder(out, TuningSettings(**SMALL), loop=short_loop, pdf=False,
                                resume=True)
     np.testing.assert_array_equal(again.result.centres, job.result.centres)
+
+
+def _sphere(x):
+    return (np.asarray(x) ** 2).sum(axis=-1)
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda d: d.pop("config"), "entry 'config' is missing"),
+    (lambda d: d.update(population="x"), "not an ABC state"),
+    (lambda d: d.update(rng_state=[]), "is not a bit generator of numpy.random"),
+    (lambda d: d["rng_state"].update(bit_generator="Generator"), "is not a bit generator"),
+    (lambda d: d["rng_state"].update(bit_generator="__name__"), "is not a bit generator"),
+    (lambda d: d["rng_state"].update(state=None), "is not a valid PCG64 state"),
+])
+def test_damaged_state_given_to_minimize_abc_is_a_value_error(edit, message):
+    from tuning.colony import minimize_abc
+    first = minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=1, n_food=3)
+    d = json.loads(json.dumps(first.state.to_dict()))
+    edit(d)
+    with pytest.raises(ValueError, match=message):
+        minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=d)
+    with pytest.raises(ValueError, match="expected a mapping, got list"):
+        minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=[])
