@@ -23,6 +23,7 @@ exits with :data:`EXIT_NO_FINITE_COST`.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -140,7 +141,9 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     if args.limit is not None:
         check_limit(args.limit, "--limit")
     require_int("--workers", args.workers, 1)
-    require_range("--bounds", args.bounds, "N")
+    lo, hi = require_range("--bounds", args.bounds, "N")
+    if not math.isfinite(float(hi) - float(lo)):
+        raise ValueError(f"--bounds too wide: {hi:g} - ({lo:g}) N overflows")
     periods = d.periods
     if args.horizon is not None:
         horizon = require_positive("--horizon", args.horizon, "s")

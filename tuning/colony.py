@@ -161,6 +161,14 @@ def _as_bounds(bounds: Any, n_colonies: int) -> tuple[NDArray[np.float64], NDArr
             f"bounds need lower < upper, got lower = {lo[idx]} >= upper = {hi[idx]} for "
             f"{_where(idx, n_colonies)}"
         )
+    with np.errstate(over="ignore"):
+        bad = ~np.isfinite(hi - lo)
+    if bad.any():
+        idx = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(
+            f"bounds too wide: upper - lower = {hi[idx]} - ({lo[idx]}) overflows for "
+            f"{_where(idx, n_colonies)}"
+        )
     return np.array(lo, dtype=float), np.array(hi, dtype=float)
 
 

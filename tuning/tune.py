@@ -27,6 +27,7 @@ bests simulated together.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -140,6 +141,8 @@ class TuningSettings:
         if self.limit is not None:
             check_limit(self.limit)
         lo, hi = require_range("bounds", self.bounds, "N")
+        if not math.isfinite(float(hi) - float(lo)):
+            raise ValueError(f"bounds too wide: {hi:g} - ({lo:g}) N overflows")
         object.__setattr__(self, "bounds", (lo, hi))
         if self.fix_c4 and not lo <= 0.0 <= hi:
             raise ValueError(f"fix_c4 needs bounds that contain 0, got {lo:g} .. {hi:g} N")

@@ -585,3 +585,16 @@ def test_damaged_state_given_to_minimize_abc_is_a_value_error(edit, message):
         minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=d)
     with pytest.raises(ValueError, match="expected a mapping, got list"):
         minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=[])
+
+
+def test_bounds_whose_width_overflows_are_refused(tmp_path):
+    from tuning.abc import build_parser, settings_from_args
+    from tuning.colony import minimize_abc
+    with pytest.raises(ValueError, match="bounds too wide"):
+        TuningSettings(bounds=(-1e308, 1e308))
+    with pytest.raises(ValueError, match="bounds too wide: upper - lower"):
+        minimize_abc(_sphere, [(-1e308, 1e308)], max_cycles=1, n_food=3)
+    args = build_parser().parse_args(["--out", str(tmp_path)])
+    args.bounds = [-1e308, 1e308]  # argparse takes -1e308 once model.cli reads it as a number
+    with pytest.raises(ValueError, match="--bounds too wide"):
+        settings_from_args(args)
