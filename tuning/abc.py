@@ -114,7 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_parameter_arguments(p)
     add_output_argument(p, "reports/abc")
     p.add_argument("--resume", action="store_true",
-                   help=f"continue the run whose {CHECKPOINT_NAME} is in --out")
+                   help=f"continue the run of these settings from its checkpoint in --out "
+                        f"({CHECKPOINT_NAME}, or checkpoint-<run id>.json when the folder "
+                        "holds another run's); any other setting is refused, naming it")
     p.add_argument("--no-pdf", action="store_true", help="skip the PDF report")
     add_quiet_argument(p)
     return p
