@@ -362,19 +362,23 @@ def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int 
               f"must be a non-negative integer, got {counts[k]!r}")
     _need(counts["rejected"] <= counts["simulations"], "objective.counts.rejected",
           "exceeds the simulations")
-    coop_best = _array(obj, "coop_best", "objective", (5, 7))
+    _array(obj, "coop_best", "objective", (5, 7))
     coop_cost = obj.get("coop_cost")
     _need(isinstance(coop_cost, list), "objective.coop_cost", "must be a list")
     _array(obj, "coop_cost", "objective", (len(coop_cost),), lo=0.0, inf_ok=True)
     bpc = doc["best_per_cycle"]
     _need(len(bpc) == cyc + 1, "best_per_cycle", f"must have {cyc + 1} entries, got {len(bpc)}")
     best = _array(doc, "best_per_cycle", "", (cyc + 1, 5, 7))
+    outside = ((best < lo_) | (best > hi_)) & (best != 0.0)  # 0: a fixed c4
+    if outside.any():
+        idx = [int(i) for i in np.argwhere(outside)[0]]
+        raise _Bad(f"best_per_cycle{idx} = {float(best[tuple(idx)])!r} is outside the run's "
+                   f"bounds {lo_!r} .. {hi_!r}")
     el = doc.get("elapsed")
     _need(_num(el) and math.isfinite(el) and el >= 0, "elapsed",
           f"must be a non-negative number of seconds, got {el!r}")
     pr = doc.get("processes", 1)
     _need(_int(pr) and pr >= 1, "processes", f"must be a positive integer, got {pr!r}")
-    del coop_best
     try:
         state = ABCState.from_dict(st)
     except (KeyError, TypeError, ValueError) as exc:

@@ -145,6 +145,7 @@ EDITS = [
     (("abc_state",), [], "abc_state must be an object, got list"),
     (("best_per_cycle",), [], "best_per_cycle must have 3 entries, got 0"),
     (("elapsed",), float("inf"), "elapsed must be a non-negative number"),
+    (("best_per_cycle", 1, 2, 3), -600.0, "best_per_cycle[1, 2, 3] = -600.0 is outside"),
     (("format",), "abc-state/0", "format must be"),
 ]
 
