@@ -39,10 +39,15 @@ def run_cli(*args, timeout=300):
                           text=True, timeout=timeout, cwd=ROOT, env=env)
 
 
+def _lines(stderr):
+    """The lines of stderr, without compiler-cache warnings (model.compiled's ``warning:``)."""
+    return [ln for ln in stderr.splitlines() if ln.strip() and not ln.startswith("warning:")]
+
+
 def one_line_error(res, code=2):
     assert res.returncode == code, (res.returncode, res.stderr)
     assert "Traceback" not in res.stderr
-    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    lines = _lines(res.stderr)
     assert len(lines) == 1, res.stderr
     return lines[0]
 
@@ -444,7 +449,7 @@ def test_interrupt_checkpoints_says_one_line_and_resumes_bit_for_bit(tmp_path, s
     cycle = json.loads((out / CHECKPOINT_NAME).read_text())["abc_state"]["cycle"]
     assert cycle < 60
     if sig != signal.SIGKILL:
-        lines = [ln for ln in err.splitlines() if ln.strip()]
+        lines = _lines(err)
         assert lines == [f"interrupted at cycle {cycle}; continue with --resume"], err
     assert not (out / RESULT_NAME).exists()
     assert run_cli(*args, "--resume").returncode == 0
