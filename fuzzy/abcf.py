@@ -88,6 +88,11 @@ class ClosedLoopSettings:
         require_choice("actuator", self.actuator, ACTUATORS)
         for name, unit in (("gain_e", "1/m"), ("gain_de", "s/m"), ("valve_gain", "m/N")):
             require_positive(name, getattr(self, name), unit)
+        for name in ("compensation", "valve_lag"):  # e.g. read from a hand-edited file
+            value = getattr(self, name)
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError(f"{name} must be true or false, got {value!r}")
+            object.__setattr__(self, name, bool(value))
 
     def plant(self) -> Plant:
         """The active plant these settings drive."""
