@@ -266,22 +266,29 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
         raise ValueError(f"--resume: no checkpoint at {out / CHECKPOINT_NAME}"
                          + (f" ({out} is not a folder)" if out.exists() else ""))
     t0 = time.perf_counter() if start is None else start
+    lock = FolderLock(out)  # checks out: a file, under a file, not creatable, not writable
     try:
-        with FolderLock(out):  # checks out (a file, under a file, unwritable) and locks it
-            job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
-                          progress=progress, start=t0, loop=loop)
-            if on_tuned is not None:
-                on_tuned()
-            ok = job.result.status == STATUS_OK
-            report = _report_bytes(out, job) if pdf and ok else None
-            files = write_result_files(out, job, command, job_wall_time(job), report=report)
-            if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
-                promote_checkpoint(job.result.checkpoint)
+        lock.__enter__()
+    except OSError as exc:
+        raise ValueError(f"--out {out} cannot be locked for this run: "
+                         f"{exc.strerror or exc}") from None
+    try:
+        job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
+                      progress=progress, start=t0, loop=loop)
+        if on_tuned is not None:
+            on_tuned()
+        ok = job.result.status == STATUS_OK
+        report = _report_bytes(out, job) if pdf and ok else None
+        files = write_result_files(out, job, command, job_wall_time(job), report=report)
+        if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
+            promote_checkpoint(job.result.checkpoint)
     except OSError as exc:  # disk full, folder removed or made read-only meanwhile ...
         where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
         raise ValueError(f"the run into {out} failed: {exc.strerror or exc}{where}; every file "
                          "is written atomically, so none is partial: fix the cause and rerun, "
                          "or continue with --resume") from None
+    finally:
+        lock.__exit__(None, None, None)
     return job, files
 
 

@@ -527,7 +527,7 @@ def test_lock_file_that_is_a_folder_is_one_line(tmp_path):
     out = tmp_path / "o"
     (out / ".lock").mkdir(parents=True)
     line = one_line_error(run_cli(*CLI_SMALL, "--out", str(out)))
-    assert str(out) in line and "Is a directory" in line
+    assert f"--out {out} cannot be locked for this run: Is a directory" in line
 
 
 def test_disk_full_while_writing_is_one_line_and_keeps_the_earlier_set(finished, short_loop,
