@@ -436,8 +436,7 @@ def _interrupt(tmp_path, sig):
     deadline = time.time() + 240
     while not ck.exists() and proc.poll() is None and time.time() < deadline:
         time.sleep(0.01)
-    time.sleep(0.2)
-    proc.send_signal(sig)
+    proc.send_signal(sig)  # at once: the run is at cycle 0 or 1 of 60
     _, err = proc.communicate(timeout=240)
     return proc.returncode, err, out, args
 
@@ -451,7 +450,7 @@ def test_interrupt_checkpoints_says_one_line_and_resumes_bit_for_bit(tmp_path, s
     rc, err, out, args = _interrupt(tmp_path, sig)
     assert rc == code, err
     cycle = json.loads((out / CHECKPOINT_NAME).read_text())["abc_state"]["cycle"]
-    assert cycle < 60
+    assert cycle < 60, err
     if sig != signal.SIGKILL:
         lines = _lines(err)
         assert lines == [f"interrupted at cycle {cycle}; continue with --resume"], err
