@@ -200,11 +200,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         job, files = run_into_folder(out, settings, params, command=command,
                                      workers=args.workers, resume=args.resume, progress=track,
-                                     start=t0, pdf=not args.no_pdf, on_tuned=bar_closer(bar))
+                                     start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar))
     except KeyboardInterrupt as exc:
         terminated = getattr(_cli, "Terminated", None)
-        where = ("before the first checkpoint; rerun" if done["cycle"] is None
-                 else f"at cycle {done['cycle']}; continue with --resume")
+        if done["cycle"] is not None:
+            where = f"at cycle {done['cycle']}; continue with --resume"
+        elif args.resume:
+            where = "before a new cycle was completed; continue with --resume"
+        else:
+            where = "before the first checkpoint; rerun"
         print(f"interrupted {where}", file=sys.stderr)
         return (EXIT_TERMINATED if terminated is not None and isinstance(exc, terminated)
                 else EXIT_INTERRUPTED)
@@ -224,7 +228,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
-def bar_closer(bar):
+def _bar_closer(bar):
     """A callable closing the progress bar (before the summary is printed)."""
     return None if bar is None else bar.close
 
