@@ -295,8 +295,8 @@ def _check_rng(rng: Any, where: str) -> None:
     u = rng.get("uinteger")
     _need(_int(u) and 0 <= u < 2 ** 32, f"{where}.uinteger",
           f"must be an integer in [0, 2**32), got {u!r}")
-    _need(set(rng) == {"bit_generator", "state", "has_uint32", "uinteger"}, where,
-          f"has unexpected entries {sorted(set(rng) - {'bit_generator', 'state', 'has_uint32', 'uinteger'})}")
+    known = {"bit_generator", "state", "has_uint32", "uinteger"}
+    _need(set(rng) == known, where, f"has unexpected entries {sorted(set(rng) - known)}")
 
 
 def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int | None) -> tuple:
@@ -319,7 +319,8 @@ def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int 
     cyc = st.get("cycle")
     _need(_int(cyc) and cyc >= 0, "abc_state.cycle", f"must be a non-negative integer, got {cyc!r}")
     if max_cycles is not None:
-        _need(cyc <= max_cycles, "abc_state.cycle", f"= {cyc} exceeds the run's {max_cycles} cycles")
+        _need(cyc <= max_cycles, "abc_state.cycle",
+              f"= {cyc} exceeds the run's {max_cycles} cycles")
     lower = _array(cfg, "lower", "abc_state.config", (K, D))
     upper = _array(cfg, "upper", "abc_state.config", (K, D))
     _need(bool(np.all(lower < upper)), "abc_state.config", "bounds need lower < upper")
@@ -347,8 +348,9 @@ def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int 
     n_scouts = _array(st, "n_scouts", "abc_state", (K,), kind="int", lo=0)
     n_eval = _array(st, "n_evaluations", "abc_state", (K,), kind="int", lo=0)
     _array(st, "n_nonfinite", "abc_state", (K,), kind="int", lo=0)
-    _need(bool(np.array_equal(n_eval, FS + 2 * FS * cyc + n_scouts)), "abc_state.n_evaluations",
-          f"must be FS + 2 FS cycles + scouts = {(FS + 2 * FS * cyc + n_scouts).astype(int).tolist()}")
+    expected = FS + 2 * FS * cyc + n_scouts
+    _need(bool(np.array_equal(n_eval, expected)), "abc_state.n_evaluations",
+          f"must be FS + 2 FS cycles + scouts = {expected.astype(int).tolist()}")
     for k in ("nfev", "n_calls"):
         _need(_int(st.get(k)) and st[k] >= 0, f"abc_state.{k}",
               f"must be a non-negative integer, got {st.get(k)!r}")
