@@ -296,7 +296,7 @@ def _check_rng(rng: Any, where: str) -> None:
     _need(_int(u) and 0 <= u < 2 ** 32, f"{where}.uinteger",
           f"must be an integer in [0, 2**32), got {u!r}")
     known = {"bit_generator", "state", "has_uint32", "uinteger"}
-    _need(set(rng) == known, where, f"has unexpected entries {sorted(set(rng) - known)}")
+    _need(set(rng) == known, where, f"must have exactly the entries {sorted(known)}")
 
 
 def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int | None) -> tuple:
