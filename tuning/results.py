@@ -312,8 +312,9 @@ def _check_set(path: Path) -> None:
                          f"(the run that wrote it was interrupted, or a file was changed): "
                          f"{exc}") from None
     if doc.get("complete") is False:
-        raise ValueError(f"{path} is refused: the run writing the result set of {folder} was "
-                         f"interrupted before it finished; rerun it")
+        raise ValueError(f"{path} is refused: the result set of {folder} is incomplete (a run "
+                         f"is writing it now, or was interrupted while writing it: then rerun "
+                         f"it)")
     if path.name in RESULT_SET and path.name not in (doc.get("files") or {}):
         raise ValueError(f"{path} is refused: it is not part of the result set recorded in "
                          f"{folder / MANIFEST_NAME} (left over from another run)")
