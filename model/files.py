@@ -19,7 +19,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-__all__ = ["atomic_write_bytes", "write_json", "write_csv", "write_mat", "package_versions",
+__all__ = ["atomic_write_bytes", "stage_bytes", "write_json", "write_csv", "write_mat", "package_versions",
            "jsonable", "json_bytes", "csv_bytes", "mat_bytes"]
 
 
@@ -38,8 +38,13 @@ def _umask() -> int:
     return 0o022
 
 
-def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
+def stage_bytes(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` to a temporary file beside ``path`` (synced, ordinary file mode).
+
+    The caller renames it onto ``path`` (``os.replace``) or removes it; this
+    is the first half of :func:`atomic_write_bytes`, for writers that must
+    have several files ready before replacing any (a result set).
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -49,10 +54,22 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
-        os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        raise
+    return Path(tmp)
+
+
+def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
+    path = Path(path)
+    tmp = stage_bytes(path, data)
+    try:
+        os.replace(tmp, path)
+    except BaseException:
+        if tmp.exists():
+            tmp.unlink()
         raise
     return path
 

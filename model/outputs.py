@@ -8,8 +8,9 @@
 * :func:`seal` and :func:`unseal` add and check a SHA-256 digest of a JSON
   document's content (checkpoints), so a hand-edited or damaged file is
   refused instead of producing a different result.
-* :func:`write_file_set` writes several files as one result set: each file
-  atomically, then a manifest with the digest of every file, last.
+* :func:`write_file_set` writes several files as one result set: all of
+  them under temporary names, a manifest marked incomplete, the renames,
+  then the manifest with the digest of every file, last.
   :func:`verify_file_set` checks the files against it, so a reader never
   takes a mixture of two runs (for example after a run was killed between
   two of its writes) for one result.
@@ -22,9 +23,9 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
-from .files import atomic_write_bytes, jsonable
+from .files import atomic_write_bytes, jsonable, stage_bytes
 
 __all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_digest",
            "write_file_set", "verify_file_set", "LOCK_NAME", "DIGEST_KEY"]
@@ -93,7 +94,11 @@ class FolderLock:
         import fcntl
 
         path = self.folder / LOCK_NAME
-        fh = open(path, "a+")
+        try:
+            fh = open(path, "a+")
+        except OSError as exc:
+            raise ValueError(f"{self.option} {self.folder} cannot be locked: "
+                             f"{exc.strerror or exc}") from None
         try:
             fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
@@ -104,7 +109,8 @@ class FolderLock:
                 raise ValueError(f"{self.option} {self.folder} is in use by another run "
                                  f"(pid {holder}); wait for it to finish or choose another "
                                  f"{self.option}") from None
-            raise
+            raise ValueError(f"{self.option} {self.folder} cannot be locked: "
+                             f"{exc.strerror or exc}") from None
         fh.seek(0)
         fh.truncate()
         fh.write(str(os.getpid()))
@@ -159,20 +165,36 @@ def _file_digest(path: Path) -> str:
     return h.hexdigest()
 
 
+def _write_manifest(path: Path, doc: Mapping[str, Any]) -> Path:
+    text = json.dumps(jsonable(seal(jsonable(dict(doc)))), indent=2, allow_nan=False) + "\n"
+    return atomic_write_bytes(path, text.encode())
+
+
 def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str,
-                   info: Mapping[str, Any] | None = None) -> Path:
-    """Write files as one result set: each atomically, the manifest last.
+                   info: Mapping[str, Any] | None = None, members: Iterable[str] = ()) -> Path:
+    """Write files as one result set that a reader sees whole, old or new, or refuses.
+
+    1. Every file is written under a temporary name in ``folder`` (a full
+       disk or any error stops here: the earlier set is intact).
+    2. The manifest is replaced by one marked incomplete.
+    3. The files are renamed into place; ``members`` of the set not written
+       this time are removed (no stale file of another run stays beside the
+       new ones).
+    4. The complete manifest is written last: the size and SHA-256 of every
+       file, sealed (:func:`seal`).
+
+    :func:`verify_file_set` accepts the set only after step 4.
 
     Parameters
     ----------
     folder : str or Path
     files : mapping of file name to content
-        Written in this order, each through a temporary file and a rename.
     manifest : str
-        Name of the manifest file, written last (sealed JSON: the size and
-        SHA-256 of every file, plus ``info``).
+        Name of the manifest file.
     info : mapping, optional
         Extra entries of the manifest (the command, the seed ...).
+    members : iterable of str
+        Every file name that can belong to this kind of set.
 
     Returns
     -------
@@ -180,13 +202,26 @@ def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str
         The manifest.
     """
     folder = Path(folder)
-    entries = {}
-    for name, data in files.items():
-        atomic_write_bytes(folder / name, data)
-        entries[name] = {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
-    doc = seal({"files": entries, **dict(info or {})})
-    text = json.dumps(jsonable(doc), indent=2, allow_nan=False) + "\n"
-    return atomic_write_bytes(folder / manifest, text.encode())
+    folder.mkdir(parents=True, exist_ok=True)
+    info = dict(info or {})
+    staged: dict[str, Path] = {}
+    try:
+        for name, data in files.items():
+            staged[name] = stage_bytes(folder / name, data)
+        _write_manifest(folder / manifest, {**info, "complete": False, "files": {}})
+        for name, tmp in staged.items():
+            os.replace(tmp, folder / name)
+        staged.clear()
+        for name in members:
+            if name not in files and (folder / name).is_file():
+                (folder / name).unlink()
+    finally:
+        for tmp in staged.values():
+            if tmp.exists():
+                tmp.unlink()
+    entries = {name: {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+               for name, data in files.items()}
+    return _write_manifest(folder / manifest, {**info, "complete": True, "files": entries})
 
 
 def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:
@@ -207,6 +242,9 @@ def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:
         raise ValueError(f"{path} is missing: {folder} holds no complete result set") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise ValueError(f"{path} is not JSON: {exc}") from None
+    if doc.get("complete") is False:
+        raise ValueError(f"{folder}: the result set is incomplete: a run is writing it now, "
+                         f"or was interrupted while writing it (then rerun it)")
     files = doc.get("files")
     if not isinstance(files, dict):
         raise ValueError(f"{path}: no 'files' entry")

@@ -71,7 +71,7 @@ def pitch_arms(l1, l2, l_s) -> tuple:
 def _as_tuple(name: str, values: Any, n: int) -> tuple[float, ...]:
     try:
         out = tuple(float(v) for v in values)
-    except TypeError as exc:
+    except TypeError:
         raise ValueError(f"{name} must be a sequence of {n} numbers, "
                          f"got {format_value(values)}") from None
     if len(out) != n:

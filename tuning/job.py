@@ -259,19 +259,23 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
         Ctrl-C (or SIGTERM turned into it): the checkpoint of the last cycle
         is kept; nothing of the folder's earlier set was replaced.
     """
-    from .results import write_result_files
-
     out = Path(out)
     if resume and not out.is_dir():
         raise ValueError(f"--resume: no checkpoint at {out / CHECKPOINT_NAME}"
                          + (f" ({out} is not a folder)" if out.exists() else ""))
     t0 = time.perf_counter() if start is None else start
-    lock = FolderLock(out)  # checks out: a file, under a file, not creatable, not writable
-    try:
-        lock.__enter__()
-    except OSError as exc:
-        raise ValueError(f"--out {out} cannot be locked for this run: "
-                         f"{exc.strerror or exc}") from None
+    with FolderLock(out):  # checks out: a file, under a file, not creatable, not writable
+        return _run_locked(out, settings, parameters, workers=workers, resume=resume,
+                           progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
+                           on_tuned=on_tuned)
+
+
+def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
+                pdf, on_tuned):
+    """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
+    from .results import write_result_files
+
+    t0 = start
     try:
         job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
                       progress=progress, start=t0, loop=loop)
@@ -287,8 +291,6 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
         raise ValueError(f"the run into {out} failed: {exc.strerror or exc}{where}; every file "
                          "is written atomically, so none is partial: fix the cause and rerun, "
                          "or continue with --resume") from None
-    finally:
-        lock.__exit__(None, None, None)
     return job, files
 
 

@@ -20,10 +20,6 @@ from model.plots import plot_responses
 
 from .tune import cost_label, final_costs
 
-# analysis/report.py still imports format_centres_table from here; its home is
-# fuzzy.abcf (the Table 3 layout). Drop this line once that import is changed.
-from fuzzy.abcf import format_centres_table  # noqa: E402,F401
-
 if TYPE_CHECKING:
     from .job import TuningJob
 

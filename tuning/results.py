@@ -29,11 +29,8 @@ MAT or PDF); :func:`read_result` refuses it with that reason.
 from __future__ import annotations
 
 import csv
-import hashlib
 import io
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -42,8 +39,8 @@ import numpy as np
 
 from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
-from model.files import atomic_write_bytes, jsonable, package_versions
-from model.outputs import seal, verify_file_set
+from model.files import jsonable, package_versions
+from model.outputs import verify_file_set, write_file_set
 
 if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning machinery
     from .job import TuningJob
@@ -200,17 +197,15 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
     ``abc_result.mat``, ``abc_report.pdf`` (when ``report`` is given), then
     the manifest.
 
-    Every new file is first written under a temporary name in ``out`` (a
-    full disk or any error stops there, the earlier set intact); then a
-    manifest marked incomplete is written, the files are renamed into place,
-    members of :data:`RESULT_SET` not written this time (the PDF without
-    ``report``; CSV, MAT and PDF of a run without a finite cost) are
-    removed, and the complete manifest (the layout of
-    :func:`model.outputs.write_file_set`: size and SHA-256 of every file,
-    sealed) comes last. A reader therefore sees the whole earlier set, the
-    whole new one, or (killed during the renames) is told the set is
-    incomplete. The arguments are those
-    of :func:`result_record`; ``report`` is the PDF's content.
+    Written by :func:`model.outputs.write_file_set`: every new file under a
+    temporary name first (a full disk or any error stops there, the earlier
+    set intact), a manifest marked incomplete, the renames, members of
+    :data:`RESULT_SET` not written this time removed (the PDF without
+    ``report``; CSV, MAT and PDF of a run without a finite cost), and the
+    complete manifest last. A reader therefore sees the whole earlier set,
+    the whole new one, or (killed during the renames) is told the set is
+    incomplete. The arguments are those of :func:`result_record`;
+    ``report`` is the PDF's content.
 
     Returns
     -------
@@ -234,48 +229,8 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
         if report is not None:
             files[REPORT_NAME] = report
     info = {"command": command, "seed": job.settings.seed, "status": record["status"]}
-    staged: dict[str, str] = {}
-    try:  # 1. every new file under a temporary name: a full disk stops here, nothing replaced
-        for name, data in files.items():
-            staged[name] = _stage(out, name, data)
-        # 2. the set is being replaced: a reader refuses it until step 4
-        _write_manifest(out, {"complete": False, "files": {}, **info})
-        # 3. the renames (and stale members removed)
-        for name, tmp in staged.items():
-            os.replace(tmp, out / name)
-        staged.clear()
-        for name in RESULT_SET:
-            if name not in files and (out / name).is_file():
-                os.unlink(out / name)
-    finally:
-        for tmp in staged.values():
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-    # 4. the manifest, last (the layout of model.outputs.write_file_set)
-    _write_manifest(out, {"files": {name: {"bytes": len(data),
-                                           "sha256": hashlib.sha256(data).hexdigest()}
-                                    for name, data in files.items()},
-                          "complete": True, **info})
+    write_file_set(out, files, MANIFEST_NAME, info, members=RESULT_SET)
     return [out / name for name in files]
-
-
-def _stage(folder: Path, name: str, data: bytes) -> str:
-    """Write ``data`` to a temporary file beside ``folder / name`` (synced); its path."""
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return tmp
-
-
-def _write_manifest(folder: Path, doc: dict[str, Any]) -> Path:
-    text = json.dumps(jsonable(seal(jsonable(doc))), indent=2, allow_nan=False) + "\n"
-    return atomic_write_bytes(folder / MANIFEST_NAME, text.encode())
 
 
 def _check_schema(path: Path, data: dict) -> None:
@@ -308,13 +263,7 @@ def _check_set(path: Path) -> None:
     try:
         doc = verify_file_set(folder, MANIFEST_NAME)
     except ValueError as exc:
-        raise ValueError(f"{path} is refused: the result set of {folder} is incomplete or mixed "
-                         f"(the run that wrote it was interrupted, or a file was changed): "
-                         f"{exc}") from None
-    if doc.get("complete") is False:
-        raise ValueError(f"{path} is refused: the result set of {folder} is incomplete (a run "
-                         f"is writing it now, or was interrupted while writing it: then rerun "
-                         f"it)")
+        raise ValueError(f"{path} is refused: {exc}") from None
     if path.name in RESULT_SET and path.name not in (doc.get("files") or {}):
         raise ValueError(f"{path} is refused: it is not part of the result set recorded in "
                          f"{folder / MANIFEST_NAME} (left over from another run)")

@@ -46,7 +46,6 @@ One module per job; dependencies point down this list, never up:
 * :mod:`~analysis.sweeps.cli`: ``python -m analysis.sweeps``.
 """
 
-from ..options import CONTENDER_KINDS  # noqa: F401  (read by analysis.report as sw.CONTENDER_KINDS)
 from . import budget, cache, cli, contenders, distributed, evaluate, files, plots, results, run, spec, stats
 from .budget import *  # noqa: F401,F403
 from .cache import *  # noqa: F401,F403

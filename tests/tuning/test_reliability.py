@@ -526,7 +526,7 @@ def test_lock_file_that_is_a_folder_is_one_line(tmp_path):
     out = tmp_path / "o"
     (out / ".lock").mkdir(parents=True)
     line = one_line_error(run_cli(*CLI_SMALL, "--out", str(out)))
-    assert f"--out {out} cannot be locked for this run: Is a directory" in line
+    assert f"--out {out} cannot be locked: Is a directory" in line
 
 
 def test_disk_full_while_writing_is_one_line_and_keeps_the_earlier_set(finished, short_loop,
@@ -541,15 +541,15 @@ def test_disk_full_while_writing_is_one_line_and_keeps_the_earlier_set(finished,
             (out / f.name).write_bytes(f.read_bytes())
     before = {f.name: f.read_bytes() for f in out.iterdir()}
 
-    import tuning.results
-    real = tuning.results._stage
+    import model.outputs
+    real = model.outputs.stage_bytes
 
-    def full(folder, name, data):
-        if name == "centres.csv":  # abc_result.json staged, then the disk is full
+    def full(path, data):
+        if path.name == "centres.csv":  # abc_result.json staged, then the disk is full
             raise OSError(errno.ENOSPC, "No space left on device")
-        return real(folder, name, data)
+        return real(path, data)
 
-    monkeypatch.setattr("tuning.results._stage", full)
+    monkeypatch.setattr("model.outputs.stage_bytes", full)
     with pytest.raises(ValueError, match="No space left on device") as info:
         run_into_folder(out, TuningSettings(**SMALL, seed=3), loop=short_loop, pdf=False)
     assert str(out) in str(info.value) and "\n" not in str(info.value)

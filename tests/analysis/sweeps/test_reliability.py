@@ -415,9 +415,11 @@ def test_a_corrupt_abc_file_is_one_line_naming_the_file(name, abc_files, capsys,
     assert str(path) in one_error_line(capsys)
 
 
-def test_abc_file_with_null_settings_uses_the_default_closed_loop(abc_files):
-    (c,) = contender_specs(["abcf"], abc_files / "settings_null.json")
-    assert c.closed_loop == contender_specs(["abcf"])[0].closed_loop
+def test_abc_file_with_null_settings_is_refused_naming_the_file(abc_files):
+    # centres tuned with unknown closed-loop settings must not be run with the defaults
+    path = abc_files / "settings_null.json"
+    with pytest.raises(ValueError, match=f"{path}: 'settings' must be an object, got null"):
+        contender_specs(["abcf"], path)
 
 
 @pytest.mark.parametrize("kind", ["folder", "dev_zero", "missing", "binary", "huge", "fifo"])
