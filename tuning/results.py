@@ -28,8 +28,6 @@ MAT or PDF); :func:`read_result` refuses it with that reason.
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,7 +37,7 @@ import numpy as np
 
 from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
-from model.files import jsonable, package_versions
+from model.files import csv_bytes, jsonable, mat_bytes, package_versions
 from model.outputs import verify_file_set, write_file_set
 
 if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning machinery
@@ -172,24 +170,6 @@ def result_record(job: "TuningJob", command: str = "",
     }
 
 
-def _csv_bytes(columns: dict[str, Any]) -> bytes:
-    names = list(columns)
-    data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(names)
-    for row in data:
-        writer.writerow([repr(float(v)) for v in row])
-    return buf.getvalue().encode()
-
-
-def _mat_bytes(variables: dict[str, Any]) -> bytes:
-    from scipy.io import savemat
-    buf = io.BytesIO()
-    savemat(buf, variables, do_compression=True, oned_as="column")
-    return buf.getvalue()
-
-
 def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
                        wall_time: dict[str, float] | None = None,
                        report: bytes | None = None) -> list[Path]:
@@ -221,8 +201,8 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
     if record["status"] == STATUS_OK:
         cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
         cols.update({f"controller_{i + 1}": result.centres[i] for i in range(N_CONTROLLERS)})
-        files[CENTRES_CSV_NAME] = _csv_bytes(cols)
-        files[RESULT_MAT_NAME] = _mat_bytes({"centres": result.centres.T,
+        files[CENTRES_CSV_NAME] = csv_bytes(cols)
+        files[RESULT_MAT_NAME] = mat_bytes({"centres": result.centres.T,
                                              "history": result.history,
                                              "passive_ise": result.passive_ise,
                                              "tuned_ise": result.ise})
