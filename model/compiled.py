@@ -30,10 +30,12 @@ import casadi as ca
 
 __all__ = ["CompileOptions", "compile_function", "library_path", "generate_source", "cache_dir",
            "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS", "record_path", "library_problem",
-           "clean_stale_builds", "RECORD_SUFFIX", "STALE_BUILD_AGE_S", "BUILD_TIMEOUT_S"]
+           "clean_stale_builds", "RECORD_SUFFIX", "STALE_BUILD_AGE_S", "BUILD_TIMEOUT_S",
+           "compile_source", "source_library_path", "SINE_POLYNOMIAL", "polynomial_sine_source",
+           "KERNELS", "SINES"]
 
 DEFAULT_FLAGS = ("-O3", "-std=gnu89", "-fno-math-errno", "-fno-semantic-interposition",
-                 "-fPIC", "-shared")
+                 "-ffp-contract=off", "-fPIC", "-shared")
 """gcc flags, each measured in docs/performance.md and docs/fuzzy.md:
 
 - ``-std=gnu89`` makes CasADi's generated code use its own branch-free
@@ -42,7 +44,10 @@ DEFAULT_FLAGS = ("-O3", "-std=gnu89", "-fno-math-errno", "-fno-semantic-interpos
   in a ``-fPIC`` library gcc would otherwise call through the PLT instead of
   inlining them as one ``minsd``/``maxsd``;
 - ``-fno-math-errno`` lets gcc inline ``sqrt`` as one instruction (it only
-  stops libm from setting ``errno``; results, NaN included, are unchanged).
+  stops libm from setting ``errno``; results, NaN included, are unchanged);
+- ``-ffp-contract=off``: no ``a*b+c`` is fused into one FMA (none is on the
+  baseline x86-64 anyway), so the scalar and the vectorised kernels
+  (:mod:`model.simd`, built for AVX2/AVX-512 which have FMA) round alike.
 """
 STRICT_FLAGS = DEFAULT_FLAGS + ("-Wall", "-Werror", "-Wno-unused-but-set-variable")
 """The defaults with warnings as errors (used by the tests; CasADi's own map
@@ -81,6 +86,18 @@ class CompileOptions:
         When the compiler fails: ``True`` warns and returns the
         virtual-machine Function, ``False`` raises ``RuntimeError`` with the
         compiler's messages (the tests of warning-free code use it).
+    kernel : {"auto", "simd", "scalar"}
+        Batches of cost runs (:class:`model.batch.BatchCostRunner`): the
+        vectorised kernel of :mod:`model.simd` (``"simd"``, an error if this
+        CPU has no AVX2 nor AVX-512), the scalar one (``"scalar"``), or the
+        vectorised one when the CPU has it, else scalar (``"auto"``). Both
+        give the same numbers to the last bit.
+    sine : {"libm", "polynomial"}
+        ``sin`` in the generated code: libm's (the default), or
+        :data:`SINE_POLYNOMIAL`, a degree-21 odd polynomial exact to about an
+        ulp on [-pi/2, pi/2] (the friction law's range), in both kernels.
+        It changes the model's arithmetic at the last-bit level (and the
+        tuned centres), hence an option, not the default.
     """
 
     compiler: str = os.environ.get("CC", "gcc")
@@ -88,6 +105,47 @@ class CompileOptions:
     cache: Path | None = None
     enabled: bool = True
     fallback: bool = True
+    kernel: str = "auto"
+    sine: str = "libm"
+
+    def __post_init__(self) -> None:
+        if self.kernel not in KERNELS:
+            raise ValueError(f"kernel must be one of {', '.join(KERNELS)}, got {self.kernel!r}")
+        if self.sine not in SINES:
+            raise ValueError(f"sine must be one of {', '.join(SINES)}, got {self.sine!r}")
+
+
+KERNELS = ("auto", "simd", "scalar")
+"""Choices of :attr:`CompileOptions.kernel`."""
+SINES = ("libm", "polynomial")
+"""Choices of :attr:`CompileOptions.sine`."""
+
+
+def _sine_coefficients() -> list[str]:
+    from math import factorial
+    return [repr((-1.0) ** k / factorial(2 * k + 1)) for k in range(1, 11)]
+
+
+SINE_POLYNOMIAL = (
+    "\n/* sin(x) for |x| <= pi/2: Taylor to degree 21 (truncation < 2e-18), Horner in x^2 */\n"
+    "static casadi_real casadi_sinpoly(casadi_real x) {\n"
+    "  casadi_real x2 = x*x, p;\n"
+    f"  p = {_sine_coefficients()[-1]};\n"
+    + "".join(f"  p = p*x2 + {c};\n" for c in reversed(_sine_coefficients()[:-1]))
+    + "  return x + (x*x2)*p;\n}\n")
+"""C of the polynomial sine (:attr:`CompileOptions.sine`); the vectorised
+kernel compiles the same text with a vector ``casadi_real``, so both kernels
+round alike."""
+
+
+def polynomial_sine_source(source: str) -> str:
+    """``source`` with every ``sin(`` call replaced by :data:`SINE_POLYNOMIAL`'s."""
+    head = "#include <math.h>\n"
+    if head not in source:
+        raise ValueError("generated source without '#include <math.h>'")
+    body = source.replace("=sin(", "=casadi_sinpoly(")
+    define = "#ifndef casadi_real\n#define casadi_real double\n#endif\n"
+    return body.replace(head, head + define + SINE_POLYNOMIAL, 1)
 
 
 def cache_dir() -> Path:
@@ -111,11 +169,25 @@ def generate_source(f: ca.Function) -> str:
     return cgen.dump()
 
 
-def _library_name(f: ca.Function, source: str, options: CompileOptions) -> str:
+def _library_name(name: str, source: str, options: CompileOptions,
+                  flags: tuple[str, ...] | None = None) -> str:
+    flags = options.flags if flags is None else flags
     key = hashlib.sha256(b"\0".join([
         ca.__version__.encode(), source.encode(), _compiler_id(options.compiler).encode(),
-        " ".join(options.flags).encode()])).hexdigest()[:16]
-    return f"{f.name()}_{key}.so"
+        " ".join(flags).encode()])).hexdigest()[:16]
+    return f"{name}_{key}.so"
+
+
+def _source(f: ca.Function, options: CompileOptions) -> str:
+    source = generate_source(f)
+    return polynomial_sine_source(source) if options.sine == "polynomial" else source
+
+
+def source_library_path(name: str, source: str, options: CompileOptions | None = None,
+                        flags: tuple[str, ...] | None = None) -> Path:
+    """Where :func:`compile_source` keeps the library of ``source`` (``{name}_{hash}.so``)."""
+    options = options or CompileOptions()
+    return (options.cache or cache_dir()) / _library_name(name, source, options, flags)
 
 
 def library_path(f: ca.Function, options: CompileOptions | None = None) -> Path:
@@ -125,7 +197,7 @@ def library_path(f: ca.Function, options: CompileOptions | None = None) -> Path:
     version, the generated source, the compiler's version line and the flags.
     """
     options = options or CompileOptions()
-    return (options.cache or cache_dir()) / _library_name(f, generate_source(f), options)
+    return source_library_path(f.name(), _source(f, options), options)
 
 
 def _warn(message: str) -> None:
@@ -192,19 +264,20 @@ def clean_stale_builds(directory: Path, age_s: float = STALE_BUILD_AGE_S) -> lis
     return removed
 
 
-def _build(f: ca.Function, source: str, lib: Path, options: CompileOptions) -> str | None:
+def _build(name: str, source: str, lib: Path, options: CompileOptions,
+           flags: tuple[str, ...]) -> str | None:
     """Compile into a temporary folder, record size and digest, rename into place.
 
     Returns ``None`` on success, else why the build failed (one line).
     """
     directory = lib.parent
     with tempfile.TemporaryDirectory(dir=directory) as tmp:
-        c_path = Path(tmp) / f"{f.name()}.c"
+        c_path = Path(tmp) / f"{name}.c"
         c_path.write_text(source)
         tmp_lib = Path(tmp) / lib.name
         # relative names, run in the build folder: the library does not embed the
         # temporary path, so two builds of one source give the same bytes
-        cmd = [options.compiler, *options.flags, c_path.name, "-o", tmp_lib.name, "-lm"]
+        cmd = [options.compiler, *flags, c_path.name, "-o", tmp_lib.name, "-lm"]
         try:
             res = subprocess.run(cmd, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S,
                                  cwd=tmp)
@@ -227,6 +300,65 @@ def _build(f: ca.Function, source: str, lib: Path, options: CompileOptions) -> s
         os.replace(tmp_record, record_path(lib))
         os.replace(tmp_lib, lib)
     return None
+
+
+def compile_source(name: str, source: str, options: CompileOptions | None = None,
+                   flags: tuple[str, ...] | None = None) -> Path | None:
+    """Compile C ``source`` into the checked cache; the library's path, or ``None``.
+
+    The library is ``{name}_{hash}.so`` (:func:`source_library_path`); a
+    cached one is loaded only when its size and SHA-256 match the record
+    written at build time, else it is rebuilt (one :class:`CompilerWarning`).
+    ``None`` (with one :class:`CompilerWarning`) means compiling is
+    impossible: no compiler, a failing compiler, an unusable cache folder;
+    the caller then falls back (the virtual machine, or the scalar kernel).
+
+    Parameters
+    ----------
+    name : str
+        Stem of the library name (and of the C file).
+    source : str
+    options : CompileOptions, optional
+        Compiler, cache and fallback (``enabled`` is not consulted).
+    flags : tuple of str, optional
+        Compiler flags instead of ``options.flags`` (a vector build adds its
+        instruction set); they are part of the hash.
+
+    Raises
+    ------
+    RuntimeError
+        When the compiler fails and ``options.fallback`` is ``False``.
+    """
+    options = options or CompileOptions()
+    flags = options.flags if flags is None else tuple(flags)
+    if shutil.which(options.compiler) is None:
+        _warn(f"C compiler {options.compiler!r} not found: using CasADi's virtual machine "
+              "(several times slower). Install gcc to get the compiled path.")
+        return None
+    directory = options.cache or cache_dir()
+    lib = directory / _library_name(name, source, options, flags)
+    try:
+        if directory.exists() and not directory.is_dir():
+            raise NotADirectoryError(errno.ENOTDIR, "a file, not a folder")
+        directory.mkdir(parents=True, exist_ok=True)
+        if not directory.is_dir() or not os.access(directory, os.W_OK | os.X_OK):
+            raise PermissionError(errno.EACCES, "not a writable folder")
+        clean_stale_builds(directory)
+        problem = library_problem(lib)
+        if problem is not None:
+            if problem != "missing":
+                _warn(f"cached library {lib} is damaged ({problem}): rebuilding it")
+            failure = _build(name, source, lib, options, flags)
+            if failure is not None:
+                _warn(f"compiling generated code failed, {failure}: using CasADi's virtual "
+                      "machine (several times slower)")
+                return None
+    except OSError as exc:
+        _warn(f"compile cache {directory} is unusable ({exc.strerror or exc}): using "
+              "CasADi's virtual machine (several times slower); set ABCF_CACHE_DIR to a "
+              "writable folder")
+        return None
+    return lib
 
 
 def compile_function(f: ca.Function, options: CompileOptions | None = None) -> ca.Function:
@@ -263,33 +395,8 @@ def compile_function(f: ca.Function, options: CompileOptions | None = None) -> c
     options = options or CompileOptions()
     if not options.enabled:
         return f
-    if shutil.which(options.compiler) is None:
-        _warn(f"C compiler {options.compiler!r} not found: using CasADi's virtual machine "
-              "(several times slower). Install gcc to get the compiled path.")
-        return f
-    directory = options.cache or cache_dir()
-    source = generate_source(f)
-    lib = directory / _library_name(f, source, options)
-    try:
-        if directory.exists() and not directory.is_dir():
-            raise NotADirectoryError(errno.ENOTDIR, "a file, not a folder")
-        directory.mkdir(parents=True, exist_ok=True)
-        if not directory.is_dir() or not os.access(directory, os.W_OK | os.X_OK):
-            raise PermissionError(errno.EACCES, "not a writable folder")
-        clean_stale_builds(directory)
-        problem = library_problem(lib)
-        if problem is not None:
-            if problem != "missing":
-                _warn(f"cached library {lib} is damaged ({problem}): rebuilding it")
-            failure = _build(f, source, lib, options)
-            if failure is not None:
-                _warn(f"compiling generated code failed, {failure}: using CasADi's virtual "
-                      "machine (several times slower)")
-                return f
-    except OSError as exc:
-        _warn(f"compile cache {directory} is unusable ({exc.strerror or exc}): using "
-              "CasADi's virtual machine (several times slower); set ABCF_CACHE_DIR to a "
-              "writable folder")
+    lib = compile_source(f.name(), _source(f, options), options)
+    if lib is None:
         return f
     try:
         return ca.external(f.name(), str(lib))
