@@ -9,6 +9,12 @@ Converting inputs to ``DM`` for an ordinary call cost more than the
 integration itself, and CasADi's ``map('thread')`` scaled worse
 (docs/performance.md). A run that diverges stops early.
 Runs that diverge or over-pressure are flagged, never raised.
+
+With the vectorised kernel (:mod:`model.simd`, ``kernel="auto"`` on a CPU
+with AVX2 or AVX-512) one call advances L runs (4 or 8) in lock-step; a
+batch is padded to whole vectors (the padding lanes repeat the last run and
+are dropped) and the groups of L runs share the thread pool. Costs, peaks
+and flags equal the scalar kernel's to the last bit.
 """
 
 from __future__ import annotations
@@ -17,14 +23,19 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Sequence
 
+import warnings
+from functools import cached_property
+
 import casadi as ca
 import numpy as np
 
-from .compiled import CompileOptions, compile_function
+from .compiled import KERNELS, CompileOptions, CompilerWarning, compile_function
+from .cpu import VectorISA, best_isa
 from .dynamics import Plant
 from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
+from .simd import KernelUnavailable, LaneKernel, aligned_zeros, arithmetic_of
 from .simulation import disturbance_matrix, divergence_bounds
 from .validation import require_int
 
@@ -94,19 +105,64 @@ class BatchCostRunner:
         Steps per compiled chunk.
     name : str
         Prefix of the generated function names.
+    kernel : {"auto", "simd", "scalar"}, optional
+        Overrides ``compile.kernel`` (:class:`model.compiled.CompileOptions`):
+        ``"simd"`` requires AVX2 or AVX-512 (``ValueError`` otherwise),
+        ``"auto"`` uses it when the CPU has it. A vectorised build that fails
+        warns once and the scalar kernel is used.
+    isa : VectorISA, optional
+        Instruction set of the vectorised kernel (default: the widest this
+        CPU has, :func:`model.cpu.best_isa`).
+
+    Attributes
+    ----------
+    kernel : str
+        The kernel in use, ``"simd"`` or ``"scalar"``.
+    lanes : int
+        Runs per kernel call (1 for the scalar kernel).
     """
 
     def __init__(self, plant: Plant, signals: ca.Function, controller: Controller | None = None,
                  workers: int = DEFAULT_WORKERS, compile: CompileOptions | None = None,
-                 chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost") -> None:
+                 chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost",
+                 kernel: str | None = None, isa: VectorISA | None = None) -> None:
         workers = require_int("workers", workers, 1)
         self.plant = plant
         self.controller = controller
         self.workers = workers
+        self._compile = compile or CompileOptions()
+        kernel = self._compile.kernel if kernel is None else kernel
+        if kernel not in KERNELS:
+            raise ValueError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}")
         self.stepper = make_cost_stepper(plant, signals, controller, n_steps=chunk_steps,
                                          name=name)
-        self.chunk = compile_function(self.stepper.chunk, compile)
         self._bound = divergence_bounds(plant.nx)
+        self._vector: LaneKernel | None = None
+        isa = isa or best_isa()
+        if kernel == "simd" and isa is None:
+            raise ValueError("kernel 'simd' needs a CPU with AVX2 or AVX-512; this one has "
+                             "neither (use 'auto' or 'scalar')")
+        exact = arithmetic_of(self._compile).exact
+        if not self._compile.enabled and not exact:
+            raise ValueError("sine='polynomial' and reciprocals=True need compiled kernels")
+        if kernel != "scalar" and isa is not None and self._compile.enabled:
+            try:
+                self._vector = LaneKernel(self.stepper, isa, self._compile)
+            except KernelUnavailable as exc:
+                warnings.warn(f"vectorised kernel unavailable ({exc}): using the scalar "
+                              "kernel", CompilerWarning, stacklevel=2)
+        if self._vector is None and not exact:
+            # CasADi's chunk cannot compute the changed arithmetic: the scalar twin can
+            self._vector = LaneKernel(self.stepper, None, self._compile)
+        self.kernel = "simd" if self._vector is not None and self._vector.lanes > 1 else "scalar"
+        self.lanes = self._vector.lanes if self._vector is not None else 1
+        if self._vector is None:
+            self.chunk  # noqa: B018  (build the scalar chunk now, not in the first batch)
+
+    @cached_property
+    def chunk(self) -> ca.Function:
+        """The scalar kernel: the compiled cost chunk (built on first use with ``"simd"``)."""
+        return compile_function(self.stepper.chunk, self._compile)
 
     def run(self, roads: RoadProfile | Sequence[RoadProfile],
             parameters: Parameters | Sequence[Parameters] | None = None,
@@ -166,23 +222,11 @@ class BatchCostRunner:
         return self._integrate(blocks, C, n_chunks)
 
     def _integrate(self, blocks: list[np.ndarray], C: np.ndarray, n_chunks: int) -> CostBatch:
-        n = C.shape[1]
-        k = self.stepper.n_signals
-        # C-ordered (steps, rows) arrays are CasADi's column-major (rows, steps)
-        Ds = [np.ascontiguousarray(B.T) for B in blocks]
-        Cs = [np.ascontiguousarray(C[:, i]) for i in range(n)]
-
-        def one(i: int) -> tuple[np.ndarray, bool]:
-            return self._run_one(Ds[0] if len(Ds) == 1 else Ds[i], Cs[i], n_chunks)
-
-        if self.workers == 1 or n == 1:
-            out = [one(i) for i in range(n)]
+        if self._vector is not None:
+            acc, diverged = self._integrate_vector(blocks, C, n_chunks)
         else:
-            # buffered CasADi calls release the GIL: plain threads run in parallel
-            with ThreadPoolExecutor(max_workers=min(self.workers, n)) as pool:
-                out = list(pool.map(one, range(n)))
-        acc = np.array([o[0] for o in out])
-        diverged = np.array([o[1] for o in out], bool)
+            acc, diverged = self._integrate_scalar(blocks, C, n_chunks)
+        k = self.stepper.n_signals
         ise, peak = acc[:, :k].copy(), acc[:, k:2 * k].copy()
         ratio = acc[:, 2 * k].copy()
         over = ratio > 1.0
@@ -191,6 +235,79 @@ class BatchCostRunner:
                          saturated_steps=acc[:, 2 * k + 1].copy(),
                          clamped_steps=acc[:, 2 * k + 2].copy(), diverged=diverged,
                          overpressure=over)
+
+    def _map(self, fn, n: int) -> list:
+        if self.workers == 1 or n == 1:
+            return [fn(i) for i in range(n)]
+        # buffered CasADi calls and ctypes calls release the GIL: threads run in parallel
+        with ThreadPoolExecutor(max_workers=min(self.workers, n)) as pool:
+            return list(pool.map(fn, range(n)))
+
+    def _integrate_vector(self, blocks: list[np.ndarray], C: np.ndarray,
+                          n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+        n, L = C.shape[1], self.lanes
+        groups = -(-n // L)
+        lane = np.minimum(np.arange(groups * L), n - 1)  # padding lanes repeat the last run
+        Cv = []
+        for g in range(groups):
+            c = aligned_zeros((C.shape[0], L))
+            c[:] = C[:, lane[g * L:(g + 1) * L]]
+            Cv.append(c)
+
+        def disturbances(g: int) -> np.ndarray:
+            rows, steps = blocks[0].shape
+            D = aligned_zeros((steps, rows, L))
+            if len(blocks) == 1:
+                D[:] = blocks[0].T[:, :, None]
+            else:
+                for i, run in enumerate(lane[g * L:(g + 1) * L]):
+                    D[:, :, i] = blocks[run].T
+            return D
+
+        shared = disturbances(0) if len(blocks) == 1 else None
+
+        def one(g: int) -> tuple[np.ndarray, np.ndarray]:
+            return self._run_group(shared if shared is not None else disturbances(g), Cv[g],
+                                   n_chunks)
+
+        out = self._map(one, groups)
+        acc = np.concatenate([o[0].T for o in out])[:n]
+        diverged = np.concatenate([o[1] for o in out])[:n]
+        return acc, diverged
+
+    def _run_group(self, D: np.ndarray, c: np.ndarray,
+                   n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+        """Integrate L runs chunk by chunk: (accumulators (na, L), diverged (L,))."""
+        kern, L, steps = self._vector, self.lanes, self.stepper.n_steps
+        x, x_next = aligned_zeros((kern.nx, L)), aligned_zeros((kern.nx, L))
+        a, a_next = aligned_zeros((kern.na, L)), aligned_zeros((kern.na, L))
+        diverged = np.zeros(L, bool)
+        bound = self._bound[:, None]
+        for j in range(n_chunks):
+            kern.advance(x, a, D[j * steps:(j + 1) * steps], c, x_next, a_next)
+            # the scalar kernel's test, lane by lane, at the same steps
+            diverged |= (~np.all(np.isfinite(x_next), axis=0)
+                         | np.any(np.abs(x_next) > bound, axis=0)
+                         | ~np.all(np.isfinite(a_next), axis=0))
+            if diverged.any():  # a diverged lane goes on harmlessly from zero, ignored
+                x_next[:, diverged] = 0.0
+                a_next[:, diverged] = 0.0
+            x, x_next = x_next, x
+            a, a_next = a_next, a
+        return a, diverged
+
+    def _integrate_scalar(self, blocks: list[np.ndarray], C: np.ndarray,
+                          n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+        n = C.shape[1]
+        # C-ordered (steps, rows) arrays are CasADi's column-major (rows, steps)
+        Ds = [np.ascontiguousarray(B.T) for B in blocks]
+        Cs = [np.ascontiguousarray(C[:, i]) for i in range(n)]
+
+        def one(i: int) -> tuple[np.ndarray, bool]:
+            return self._run_one(Ds[0] if len(Ds) == 1 else Ds[i], Cs[i], n_chunks)
+
+        out = self._map(one, n)
+        return np.array([o[0] for o in out]), np.array([o[1] for o in out], bool)
 
     def _run_one(self, D: np.ndarray, c: np.ndarray, n_chunks: int) -> tuple[np.ndarray, bool]:
         """Integrate one run chunk by chunk: (accumulators, diverged)."""

@@ -98,6 +98,11 @@ class CompileOptions:
         ulp on [-pi/2, pi/2] (the friction law's range), in both kernels.
         It changes the model's arithmetic at the last-bit level (and the
         tuned centres), hence an option, not the default.
+    reciprocals : bool
+        In batches of cost runs (both kernels, :mod:`model.kernel_source`):
+        divisions by run constants (masses, the pressure scale, ...) become
+        multiplications by reciprocals computed once per run. A last-bit
+        change of the model's arithmetic like ``sine``, hence off by default.
     """
 
     compiler: str = os.environ.get("CC", "gcc")
@@ -107,6 +112,7 @@ class CompileOptions:
     fallback: bool = True
     kernel: str = "auto"
     sine: str = "libm"
+    reciprocals: bool = False
 
     def __post_init__(self) -> None:
         if self.kernel not in KERNELS:
