@@ -145,7 +145,7 @@ _COMPARE = {"<": "casadi_vlt", "<=": "casadi_vle", "==": "casadi_veq", "!=": "ca
 _CALL = {"sqrt": "casadi_vsqrt", "sin": "casadi_vsin"}
 
 
-def _expr(v: _Value, name, sine: str) -> str:
+def _expr(v: _Value, name, sine: str, site: int = 0) -> str:
     if v.op == "in":
         return f"arg{v.args[0]}[{v.args[1]}]"
     if v.op == "num":
@@ -156,42 +156,106 @@ def _expr(v: _Value, name, sine: str) -> str:
         return f"{_COMPARE[v.op]}({name(v.args[0])},{name(v.args[1])})"
     if v.op in _BINARY:
         return f"({name(v.args[0])}{v.op}{name(v.args[1])})"
-    fn = "casadi_sinpoly" if v.op == "sin" and sine == "polynomial" else _CALL.get(v.op, v.op)
-    return f"{fn}({', '.join(name(a) for a in v.args)})"
+    if v.op == "sin" and sine == "polynomial":
+        return f"casadi_sinpoly({name(v.args[0])})"
+    if v.op == "sin":
+        return f"casadi_vsin({name(v.args[0])}, memo + {2 * site})"
+    return f"{_CALL.get(v.op, v.op)}({', '.join(name(a) for a in v.args)})"
+
+
+_SCALAR_TYPES = """typedef double casadi_real;
+static inline casadi_real casadi_vset(double x) { return x; }
+static inline casadi_real casadi_vsqrt(casadi_real x) { return sqrt(x); }
+/* sin, remembered per call site: m = {last argument, its sine} (bits compared) */
+static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
+  union { double d; long long i; } a, b;
+  a.d = x; b.d = m[0];
+  if (a.i != b.i) { m[0] = x; m[1] = sin(x); }
+  return m[1];
+}
+/* CasADi's gnu89 helpers */
+static inline casadi_real casadi_fmax(casadi_real x, casadi_real y) { return x>y ? x : y; }
+static inline casadi_real casadi_fmin(casadi_real x, casadi_real y) { return x<y ? x : y; }
+static inline casadi_real casadi_fabs(casadi_real x) { return x>0 ? x : -x; }
+static inline casadi_real casadi_sign(casadi_real x) { return x<0 ? -1 : x>0 ? 1 : x; }
+static inline casadi_real casadi_vlt(casadi_real x, casadi_real y) { return x<y; }
+static inline casadi_real casadi_vle(casadi_real x, casadi_real y) { return x<=y; }
+static inline casadi_real casadi_veq(casadi_real x, casadi_real y) { return x==y; }
+static inline casadi_real casadi_vne(casadi_real x, casadi_real y) { return x!=y; }
+"""
+
+_LANE_SIN = """typedef long long casadi_vmask __attribute__((vector_size(8 * LANES)));
+/* libm's sin lane by lane, remembered per call site and lane: m = {last
+   arguments, their sines}; a saturated friction law repeats its argument */
+static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
+  casadi_vmask a = (casadi_vmask)x, b = (casadi_vmask)m[0];
+  casadi_real r = m[1];
+  int i;
+  for (i=0; i<LANES; ++i) if (a[i] != b[i]) r[i] = sin(x[i]);
+  m[0] = x; m[1] = r;
+  return r;
+}
+"""
+# MAXPD/MINPD return the second operand unless the first is greater/less
+# (ties of zeros, NaN): exactly x>y ? x : y and x<y ? x : y; fabs is
+# x>0 ? x : -x = max(x, -x) (so fabs(+0.) = -0. as in CasADi's helper).
+# Ordered, non-signalling comparisons are C's <, <=, ==; != is unordered.
+_VECTOR_TYPES = {
+    8: """#include <immintrin.h>
+#define LANES 8
+typedef double casadi_real __attribute__((vector_size(64)));
+static inline casadi_real casadi_vset(double x) { return (casadi_real)_mm512_set1_pd(x); }
+static inline casadi_real casadi_vsqrt(casadi_real x) {
+  return (casadi_real)_mm512_sqrt_pd((__m512d)x); }
+static inline casadi_real casadi_fmax(casadi_real x, casadi_real y) {
+  return (casadi_real)_mm512_max_pd((__m512d)x, (__m512d)y); }
+static inline casadi_real casadi_fmin(casadi_real x, casadi_real y) {
+  return (casadi_real)_mm512_min_pd((__m512d)x, (__m512d)y); }
+static inline casadi_real casadi_fabs(casadi_real x) { return casadi_fmax(x, -x); }
+static inline casadi_real casadi_sign(casadi_real x) {
+  __m512d v = (__m512d)x, z = _mm512_setzero_pd();
+  __m512d r = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(v, z, _CMP_GT_OQ), v, _mm512_set1_pd(1.));
+  return (casadi_real)_mm512_mask_blend_pd(_mm512_cmp_pd_mask(v, z, _CMP_LT_OQ), r,
+                                           _mm512_set1_pd(-1.)); }
+#define CASADI_VCMP(NAME, PRED) static inline casadi_real NAME(casadi_real x, casadi_real y) { \\
+  return (casadi_real)_mm512_maskz_mov_pd(_mm512_cmp_pd_mask((__m512d)x, (__m512d)y, PRED), \\
+                                          _mm512_set1_pd(1.)); }
+CASADI_VCMP(casadi_vlt, _CMP_LT_OQ)
+CASADI_VCMP(casadi_vle, _CMP_LE_OQ)
+CASADI_VCMP(casadi_veq, _CMP_EQ_OQ)
+CASADI_VCMP(casadi_vne, _CMP_NEQ_UQ)
+""" + _LANE_SIN,
+    4: """#include <immintrin.h>
+#define LANES 4
+typedef double casadi_real __attribute__((vector_size(32)));
+static inline casadi_real casadi_vset(double x) { return (casadi_real)_mm256_set1_pd(x); }
+static inline casadi_real casadi_vsqrt(casadi_real x) {
+  return (casadi_real)_mm256_sqrt_pd((__m256d)x); }
+static inline casadi_real casadi_fmax(casadi_real x, casadi_real y) {
+  return (casadi_real)_mm256_max_pd((__m256d)x, (__m256d)y); }
+static inline casadi_real casadi_fmin(casadi_real x, casadi_real y) {
+  return (casadi_real)_mm256_min_pd((__m256d)x, (__m256d)y); }
+static inline casadi_real casadi_fabs(casadi_real x) { return casadi_fmax(x, -x); }
+static inline casadi_real casadi_sign(casadi_real x) {
+  __m256d v = (__m256d)x, z = _mm256_setzero_pd();
+  __m256d r = _mm256_blendv_pd(v, _mm256_set1_pd(1.), _mm256_cmp_pd(v, z, _CMP_GT_OQ));
+  return (casadi_real)_mm256_blendv_pd(r, _mm256_set1_pd(-1.), _mm256_cmp_pd(v, z, _CMP_LT_OQ)); }
+#define CASADI_VCMP(NAME, PRED) static inline casadi_real NAME(casadi_real x, casadi_real y) { \\
+  return (casadi_real)_mm256_and_pd(_mm256_cmp_pd((__m256d)x, (__m256d)y, PRED), \\
+                                    _mm256_set1_pd(1.)); }
+CASADI_VCMP(casadi_vlt, _CMP_LT_OQ)
+CASADI_VCMP(casadi_vle, _CMP_LE_OQ)
+CASADI_VCMP(casadi_veq, _CMP_EQ_OQ)
+CASADI_VCMP(casadi_vne, _CMP_NEQ_UQ)
+""" + _LANE_SIN,
+}
 
 
 def _prelude(lanes: int, sine: str) -> str:
     if lanes == 1:
-        types = """typedef double casadi_real;
-typedef long long casadi_vmask;
-static inline casadi_real casadi_vset(double x) { return x; }
-#define CASADI_SEL(c, x, y) ((c) ? (x) : (y))
-static inline casadi_real casadi_vsqrt(casadi_real x) { return sqrt(x); }
-static inline casadi_real casadi_vsin(casadi_real x) { return sin(x); }
-#define CASADI_VCMP(NAME, OP) static inline casadi_real NAME(casadi_real x, casadi_real y) { \\
-  return (casadi_real)(x OP y); }
-"""
+        types = _SCALAR_TYPES
     else:
-        sqrt = {8: "_mm512_sqrt_pd((__m512d)x)", 4: "_mm256_sqrt_pd((__m256d)x)"}[lanes]
-        ones = ", ".join(["x"] * lanes)
-        types = f"""#include <immintrin.h>
-typedef double casadi_real __attribute__((vector_size({8 * lanes})));
-typedef long long casadi_vmask __attribute__((vector_size({8 * lanes})));
-static inline casadi_real casadi_vset(double x) {{ casadi_real v = {{{ones}}}; return v; }}
-static inline casadi_real casadi_vsel(casadi_vmask m, casadi_real a, casadi_real b) {{
-  return (casadi_real)((m & (casadi_vmask)a) | (~m & (casadi_vmask)b));
-}}
-#define CASADI_SEL(c, x, y) casadi_vsel((casadi_vmask)(c), x, y)
-static inline casadi_real casadi_vsqrt(casadi_real x) {{ return (casadi_real){sqrt}; }}
-static inline casadi_real casadi_vsin(casadi_real x) {{
-  casadi_real r; int i;
-  for (i=0; i<{lanes}; ++i) r[i] = sin(x[i]);
-  return r;
-}}
-/* comparisons give 1.0 or 0.0, as (double)(x<y) does */
-#define CASADI_VCMP(NAME, OP) static inline casadi_real NAME(casadi_real x, casadi_real y) {{ \\
-  return (casadi_real)((casadi_vmask)(x OP y) & (casadi_vmask)casadi_vset(1.)); }}
-"""
+        types = _VECTOR_TYPES[lanes]
     poly = ""
     if sine == "polynomial":
         first = re.search(r"p = (\S+);", SINE_POLYNOMIAL)[1]
@@ -200,25 +264,7 @@ static inline casadi_real casadi_vsin(casadi_real x) {{
 #include <math.h>
 #define casadi_int long long int
 {types}
-/* CasADi's gnu89 helpers, lane by lane: x>y ? x : y, x<y ? x : y, x>0 ? x : -x, ... */
-static inline casadi_real casadi_fmax(casadi_real x, casadi_real y) {{
-  return CASADI_SEL(x>y, x, y);
-}}
-static inline casadi_real casadi_fmin(casadi_real x, casadi_real y) {{
-  return CASADI_SEL(x<y, x, y);
-}}
-static inline casadi_real casadi_fabs(casadi_real x) {{
-  return CASADI_SEL(x>casadi_vset(0.), x, -x);
-}}
-static inline casadi_real casadi_sign(casadi_real x) {{
-  return CASADI_SEL(x<casadi_vset(0.), casadi_vset(-1.),
-                    CASADI_SEL(x>casadi_vset(0.), casadi_vset(1.), x));
-}}
 static inline casadi_real casadi_sq(casadi_real x) {{ return x*x; }}
-CASADI_VCMP(casadi_vlt, <)
-CASADI_VCMP(casadi_vle, <=)
-CASADI_VCMP(casadi_veq, ==)
-CASADI_VCMP(casadi_vne, !=)
 {poly}"""
 
 
@@ -271,7 +317,8 @@ def kernel_source(step: ca.Function, lanes: int,
     slot = {v: i for i, v in enumerate(used_by_step)}
     live = _live_constants(values, used_by_step)
     pre_name = lambda i: f"k{i}"  # noqa: E731
-    pre = [f"  casadi_real k{i} = {_expr(values[i], pre_name, arithmetic.sine)};"
+    sites = {i: j for j, i in enumerate(i for i, v in enumerate(values) if v.op == "sin")}
+    pre = [f"  casadi_real k{i} = {_expr(values[i], pre_name, arithmetic.sine, sites.get(i, 0))};"
            for i in range(len(values)) if i in live]
     pre += [f"  K[{slot[v]}] = k{v};" for v in used_by_step]
 
@@ -282,7 +329,7 @@ def kernel_source(step: ca.Function, lanes: int,
             return f"K[{slot[i]}]"
         return f"v{i}"
 
-    body = [f"  const casadi_real v{i} = {_expr(v, step_name, arithmetic.sine)};"
+    body = [f"  const casadi_real v{i} = {_expr(v, step_name, arithmetic.sine, sites.get(i, 0))};"
             for i, v in enumerate(values) if not v.const]
     body += [f"  res{r}[{k}] = {step_name(v)};" for r, k, v in outputs]
     nx, na, nd, nc = n_in
@@ -290,27 +337,28 @@ def kernel_source(step: ca.Function, lanes: int,
     name = step.name()
     return _prelude(lanes, arithmetic.sine) + f"""
 /* run constants of the step ({len(used_by_step)} values) */
-static void casadi_pre(const casadi_real* arg3, casadi_real* K) {{
+static void casadi_pre(const casadi_real* arg3, casadi_real* K, casadi_real* memo) {{
 {chr(10).join(pre)}
 }}
 
 static void casadi_step(const casadi_real* arg0, const casadi_real* arg1,
                         const casadi_real* arg2, const casadi_real* K,
-                        casadi_real* res0, casadi_real* res1) {{
+                        casadi_real* res0, casadi_real* res1, casadi_real* memo) {{
 {chr(10).join(body)}
 }}
 
 int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const casadi_real* D,
                  const casadi_real* c, casadi_real* x, casadi_real* a, casadi_int n_steps) {{
-  casadi_real xa[{nx}], xb[{nx}], aa[{na}], ab[{na}], K[{nk}];
+  casadi_real xa[{nx}], xb[{nx}], aa[{na}], ab[{na}], K[{nk}], memo[{2 * max(1, len(sites))}];
   casadi_real *xi = xa, *xo = xb, *ai = aa, *ao = ab, *t;
   casadi_int j;
   int i;
   for (i=0; i<{nx}; ++i) xa[i] = x0[i];
   for (i=0; i<{na}; ++i) aa[i] = a0[i];
-  casadi_pre(c, K);
+  for (i=0; i<{2 * max(1, len(sites))}; ++i) memo[i] = casadi_vset(NAN);
+  casadi_pre(c, K, memo);
   for (j=0; j<n_steps; ++j) {{
-    casadi_step(xi, ai, D + j*{nd}, K, xo, ao);
+    casadi_step(xi, ai, D + j*{nd}, K, xo, ao, memo);
     t = xi; xi = xo; xo = t;
     t = ai; ai = ao; ao = t;
   }}
