@@ -146,11 +146,7 @@ class BatchCostRunner:
         if not self._compile.enabled and not exact:
             raise ValueError("sine='polynomial' and reciprocals=True need compiled kernels")
         if kernel != "scalar" and isa is not None and self._compile.enabled:
-            try:
-                self._vector = LaneKernel(self.stepper, isa, self._compile)
-            except KernelUnavailable as exc:
-                warnings.warn(f"vectorised kernel unavailable ({exc}): using the scalar "
-                              "kernel", CompilerWarning, stacklevel=2)
+            self._vector = self._build_vector(isa)
         if self._vector is None and not exact:
             # CasADi's chunk cannot compute the changed arithmetic: the scalar twin can
             self._vector = LaneKernel(self.stepper, None, self._compile)
@@ -158,6 +154,38 @@ class BatchCostRunner:
         self.lanes = self._vector.lanes if self._vector is not None else 1
         if self._vector is None:
             self.chunk  # noqa: B018  (build the scalar chunk now, not in the first batch)
+
+    def _build_vector(self, isa: VectorISA) -> LaneKernel | None:
+        """The vectorised kernel, or ``None``; at most one warning either way.
+
+        A failed vector build is reported once: as such when the scalar
+        kernel compiles, else by the scalar kernel's own fallback warning.
+        """
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", CompilerWarning)
+            try:
+                kernel = LaneKernel(self.stepper, isa, self._compile)
+            except KernelUnavailable as exc:
+                kernel, why = None, str(exc)
+        others = [w for w in caught if not issubclass(w.category, CompilerWarning)]
+        for w in others:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        ours = [w for w in caught if issubclass(w.category, CompilerWarning)]
+        if kernel is not None:
+            for w in ours:  # a damaged library rebuilt: say it
+                warnings.warn(str(w.message), CompilerWarning, stacklevel=3)
+            return kernel
+        with warnings.catch_warnings(record=True) as scalar_caught:
+            warnings.simplefilter("always", CompilerWarning)
+            self.chunk  # noqa: B018
+        if scalar_caught:  # the scalar kernel's own fallback says it all
+            for w in scalar_caught:
+                warnings.warn(str(w.message), w.category, stacklevel=3)
+        else:
+            detail = str(ours[-1].message) if ours else why
+            warnings.warn(f"vectorised {isa.name} kernel unavailable ({detail}): using the "
+                          "scalar kernel", CompilerWarning, stacklevel=3)
+        return None
 
     @cached_property
     def chunk(self) -> ca.Function:
