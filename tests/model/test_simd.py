@@ -198,3 +198,19 @@ def test_lane_arrays_are_checked(training):
     with pytest.raises(ValueError, match="boundary"):
         raw = aligned_zeros((k.nx * L + 1,))
         k.advance(raw[1:].reshape(k.nx, L), *good[1:])
+
+
+def test_kernel_argument_helper():
+    import argparse
+    from model.kernel_option import add_kernel_argument, kernel_compile_options
+    p = argparse.ArgumentParser()
+    add_kernel_argument(p)
+    default = kernel_compile_options(p.parse_args([]))
+    assert (default.kernel, default.sine, default.reciprocals) == ("auto", "libm", False)
+    fast = kernel_compile_options(p.parse_args(["--kernel", "scalar", "--arithmetic", "fast"]))
+    assert (fast.kernel, fast.sine, fast.reciprocals) == ("scalar", "polynomial", True)
+    with pytest.raises(SystemExit):
+        p.parse_args(["--kernel", "gpu"])
+    q = argparse.ArgumentParser()
+    add_kernel_argument(q, arithmetic=False)
+    assert not hasattr(q.parse_args([]), "arithmetic")
