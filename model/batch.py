@@ -285,14 +285,12 @@ class BatchCostRunner:
         def disturbances(g: int) -> np.ndarray:
             rows, steps = blocks[0].shape
             D = aligned_zeros((steps, rows, L))
-            if len(blocks) == 1:
-                D[:] = blocks[0].T[:, :, None]
-            else:
-                for i, run in enumerate(lane[g * L:(g + 1) * L]):
-                    D[:, :, i] = blocks[run].T
+            for i, run in enumerate(lane[g * L:(g + 1) * L]):
+                D[:, :, i] = blocks[run].T
             return D
 
-        shared = disturbances(0) if len(blocks) == 1 else None
+        # one road for all: (steps, rows) doubles, broadcast to the lanes in the kernel
+        shared = np.ascontiguousarray(blocks[0].T) if len(blocks) == 1 else None
 
         def one(g: int) -> tuple[np.ndarray, np.ndarray]:
             return self._run_group(shared if shared is not None else disturbances(g), Cv[g],

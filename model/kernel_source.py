@@ -284,9 +284,10 @@ def kernel_source(step: ca.Function, lanes: int,
     Returns
     -------
     str
-        A C file exporting ``{step name}_lanes(x0, a0, D, c, x, a, n_steps)``:
-        arrays of vectors (lane-interleaved: ``n`` entries of L runs are an
-        array (n, L)), ``D`` holding ``n_steps`` columns of ``d``.
+        A C file exporting ``{step name}_lanes(x0, a0, D, c, x, a, n_steps,
+        shared)``: arrays of vectors (lane-interleaved: ``n`` entries of L
+        runs are an array (n, L)), ``D`` holding ``n_steps`` columns of
+        ``d``, or with ``shared`` one column of doubles per step for all lanes.
 
     Raises
     ------
@@ -347,9 +348,11 @@ static void casadi_step(const casadi_real* arg0, const casadi_real* arg1,
 {chr(10).join(body)}
 }}
 
-int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const casadi_real* D,
-                 const casadi_real* c, casadi_real* x, casadi_real* a, casadi_int n_steps) {{
+int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const double* D,
+                 const casadi_real* c, casadi_real* x, casadi_real* a, casadi_int n_steps,
+                 int shared) {{
   casadi_real xa[{nx}], xb[{nx}], aa[{na}], ab[{na}], K[{nk}], memo[{2 * max(1, len(sites))}];
+  casadi_real dv[{nd}];
   casadi_real *xi = xa, *xo = xb, *ai = aa, *ao = ab, *t;
   casadi_int j;
   int i;
@@ -358,7 +361,14 @@ int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const casadi_real
   for (i=0; i<{2 * max(1, len(sites))}; ++i) memo[i] = casadi_vset(NAN);
   casadi_pre(c, K, memo);
   for (j=0; j<n_steps; ++j) {{
-    casadi_step(xi, ai, D + j*{nd}, K, xo, ao, memo);
+    const casadi_real* d;
+    if (shared) {{  /* one road for all lanes: (n_steps, nd) doubles */
+      for (i=0; i<{nd}; ++i) dv[i] = casadi_vset(D[j*{nd} + i]);
+      d = dv;
+    }} else {{
+      d = (const casadi_real*)D + j*{nd};
+    }}
+    casadi_step(xi, ai, d, K, xo, ao, memo);
     t = xi; xi = xo; xo = t;
     t = ai; ai = ao; ao = t;
   }}

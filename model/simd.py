@@ -80,7 +80,7 @@ class LaneKernel:
                           stacklevel=2)
             raise KernelUnavailable(str(exc)) from exc
         ptr = ctypes.POINTER(ctypes.c_double)
-        fn.argtypes = [ptr] * 6 + [ctypes.c_longlong]
+        fn.argtypes = [ptr] * 6 + [ctypes.c_longlong, ctypes.c_int]
         fn.restype = ctypes.c_int
         self._fn = fn
         self.library = lib
@@ -93,8 +93,9 @@ class LaneKernel:
         ----------
         x, a : ndarray, shape (nx, L), (na, L)
             States and accumulators at the start.
-        D : ndarray, shape (n_steps, nd, L)
-            Disturbances and weights of each step.
+        D : ndarray, shape (n_steps, nd, L) or (n_steps, nd)
+            Disturbances and weights of each step, of each lane or shared
+            by all lanes.
         c : ndarray, shape (nc, L)
             Constants ``[p; theta; h]`` of each lane.
         x_out, a_out : ndarray
@@ -107,13 +108,15 @@ class LaneKernel:
         for name, arr, rows in (("x", x, self.nx), ("a", a, self.na), ("c", c, self.nc),
                                 ("x_out", x_out, self.nx), ("a_out", a_out, self.na)):
             _check(name, arr, (rows, L), 8 * L)
-        if D.ndim != 3 or D.shape[1:] != (self.nd, L):
-            raise ValueError(f"D must have shape (n, {self.nd}, {L}), got {D.shape}")
-        _check("D", D, D.shape, 8 * L)
+        shared = D.ndim == 2
+        if D.shape[1:] != ((self.nd,) if shared else (self.nd, L)):
+            raise ValueError(f"D must have shape (n, {self.nd}, {L}) or (n, {self.nd}), "
+                             f"got {D.shape}")
+        _check("D", D, D.shape, 8 if shared else 8 * L)
         p = ctypes.POINTER(ctypes.c_double)
         self._fn(x.ctypes.data_as(p), a.ctypes.data_as(p), D.ctypes.data_as(p),
                  c.ctypes.data_as(p), x_out.ctypes.data_as(p), a_out.ctypes.data_as(p),
-                 D.shape[0])
+                 D.shape[0], int(shared))
 
 
 def _check(name: str, arr: np.ndarray, shape: tuple[int, ...], align: int) -> None:

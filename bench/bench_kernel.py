@@ -1,0 +1,176 @@
+"""Benchmark of the batch kernels: scalar vs vectorised vs threads, side by side.
+
+Prints, measured in this one process with the configurations interleaved
+repeat by repeat (so a neighbour's load hits them alike), medians over
+repeats:
+
+- per-core throughput (simulations per second, one thread) of the scalar
+  kernel (CasADi's compiled chunk) and of the vectorised kernels (AVX2, 4
+  lanes; AVX-512, 8 lanes), on the default tuning's batch shape: batches of
+  20 candidates of the 9 s training road (9 001 steps), 61 of which make the
+  1 220 runs of ``python -m tuning.abc``; in the exact arithmetic (the
+  default, bit-identical across kernels) and the fast one (polynomial sine,
+  reciprocals of run constants);
+- the same on two threads, and the parallel efficiency;
+- the default tuning run (1 220 simulations) per kernel, and the wall time
+  of the main job ``python -m tuning.abc`` with a warm cache;
+- SciPy ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-9, the NumPy right-hand side
+  of bench/bench_model.py) on one Table 3 training run against the time per
+  simulation in a batch of 20 Table 3 runs.
+
+Run: python bench/bench_kernel.py [--repeats 7] [--tuning-repeats 1] [--skip-tuning]
+     [--skip-scipy]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from _timing import median_time
+
+from fuzzy.abcf import TABLE3
+from model.compiled import CompileOptions
+from model.cpu import isa_by_name, vector_isas
+from model.parameters import Parameters
+from tuning.closed_loop import TrainingLoop
+from tuning.tune import TuningSettings, tune
+
+BATCH = 20
+"""Candidates per batch in the default tuning (lock-step colonies)."""
+FAST = dict(sine="polynomial", reciprocals=True)
+
+
+def _loop(kernel: str, isa: str | None, workers: int, fast: bool) -> TrainingLoop:
+    """The training loop with a given kernel, instruction set, threads and arithmetic."""
+    loop = TrainingLoop(workers=workers,
+                        compile=CompileOptions(kernel=kernel, **(FAST if fast else {})))
+    if isa is not None and loop.runner.lanes != isa_by_name(isa).lanes:
+        import casadi as ca
+
+        from model.batch import BatchCostRunner
+        from model.feedback import controlled_signals
+        r = loop.runner
+        m = ca.SX.sym("m", len(r.plant.measurement_names))
+        z, _ = controlled_signals(r.plant, m)
+        loop.runner = BatchCostRunner(r.plant, ca.Function("abcf_errors", [m], [-z]),
+                                      r.controller, workers=workers, name="abcf_cost",
+                                      kernel="simd", isa=isa_by_name(isa),
+                                      compile=CompileOptions(**(FAST if fast else {})))
+    return loop
+
+
+def interleaved(fns: dict[str, callable], repeats: int) -> dict[str, float]:
+    """Median wall time [s] of each function, the functions called in turn each repeat."""
+    times: dict[str, list[float]] = {k: [] for k in fns}
+    for f in fns.values():
+        f()  # warm-up: pages, caches
+    for _ in range(repeats):
+        for k, f in fns.items():
+            t0 = time.perf_counter()
+            f()
+            times[k].append(time.perf_counter() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--tuning-repeats", type=int, default=1)
+    ap.add_argument("--skip-tuning", action="store_true")
+    ap.add_argument("--skip-scipy", action="store_true")
+    args = ap.parse_args()
+    isas = [i.name for i in reversed(vector_isas())]  # avx2 first
+    print(f"CPU vector sets: {', '.join(isas) or 'none'}; {os.cpu_count()} cores; "
+          f"medians over {args.repeats} interleaved repeats")
+    rng = np.random.default_rng(0)
+    batch = rng.uniform(-500, 500, (BATCH, 5, 7))
+
+    configs: dict[str, TrainingLoop] = {}
+    for fast in (False, True):
+        tag = "fast" if fast else "exact"
+        for workers in (1, 2):
+            configs[f"scalar {tag} {workers}T"] = _loop("scalar", None, workers, fast)
+            for isa in isas:
+                configs[f"{isa} {tag} {workers}T"] = _loop("simd", isa, workers, fast)
+    steps = configs["scalar exact 1T"].road.t.size
+    step = configs["scalar exact 1T"].runner.stepper.step
+    print(f"batch: {BATCH} candidates x {steps} steps; closed-loop cost step "
+          f"{step.n_instructions()} CasADi instructions")
+    t = interleaved({k: (lambda lp=lp: lp.costs(batch)) for k, lp in configs.items()},
+                    args.repeats)
+    base = t["scalar exact 1T"]
+    print(f"\n{'kernel':22s} {'batch [ms]':>10s} {'sims/s':>8s} {'sims/s/core':>11s} "
+          f"{'x scalar exact 1T':>17s} {'parallel eff.':>13s} {'ns/step/sim':>11s}")
+    for k, v in t.items():
+        workers = int(k.split()[-1][0])
+        eff = ""
+        if workers == 2:
+            eff = f"{t[k.replace('2T', '1T')] / v / 2:.2f}"
+        print(f"{k:22s} {v * 1e3:10.1f} {BATCH / v:8.0f} {BATCH / v / workers:11.0f} "
+              f"{base / v:17.2f} {eff:>13s} {v / BATCH / steps * workers * 1e9:11.0f}")
+
+    if not args.skip_tuning:
+        print(f"\ndefault tuning run, 1 220 simulations (tune(), 2 threads, compile cached), "
+              f"median of {args.tuning_repeats}:")
+        best = isas[-1] if isas else None
+        runs = {"scalar exact": configs["scalar exact 2T"]}
+        if best:
+            runs[f"{best} exact"] = configs[f"{best} exact 2T"]
+            runs[f"{best} fast"] = configs[f"{best} fast 2T"]
+        tt = interleaved({k: (lambda lp=lp: tune(TuningSettings(), loop=lp))
+                          for k, lp in runs.items()}, args.tuning_repeats)
+        for k, v in tt.items():
+            print(f"  {k:14s} {v:6.2f} s  ({v / 1220 * 1e3:.2f} ms per simulation)")
+        with tempfile.TemporaryDirectory() as out:
+            cmd = [sys.executable, "-m", "tuning.abc", "--out", out]
+            subprocess.run(cmd, check=True, capture_output=True)  # warm the cache
+            wall = median_time(lambda: subprocess.run(cmd, check=True, capture_output=True),
+                               args.tuning_repeats)
+        print(f"  main job `python -m tuning.abc` (kernel auto = "
+              f"{configs['scalar exact 1T'].runner.kernel if not best else best}, exact), "
+              f"warm cache: {wall:.2f} s wall")
+
+    if not args.skip_scipy:
+        scipy_ratio(configs, isas, args.repeats)
+
+
+def scipy_ratio(configs: dict[str, TrainingLoop], isas: list[str], repeats: int) -> None:
+    """SciPy RK45 on one Table 3 training run against a batch of 20 Table 3 runs."""
+    from scipy.integrate import solve_ivp
+
+    from bench_model import numpy_fuzzy_forces, numpy_rhs
+    from fuzzy.abcf import ClosedLoopSettings
+    loop = configs["scalar exact 1T"]
+    road, cl = loop.road, ClosedLoopSettings()
+    h = road.dt
+
+    def road_fn(tt):
+        k = min(int(tt / h + 1e-9), road.t.size - 1)
+        return road.height[k], road.rate[k]
+
+    rhs = numpy_rhs(Parameters(), True, road_fn, numpy_fuzzy_forces(TABLE3, (cl.gain_e,
+                                                                             cl.gain_de)))
+    x0 = np.zeros(loop.plant.nx)
+    t0 = time.perf_counter()
+    sol = solve_ivp(rhs, (0, road.t[-1]), x0, method="RK45", rtol=1e-6, atol=1e-9)
+    t_scipy = time.perf_counter() - t0
+    table3 = np.repeat(TABLE3[None], BATCH, axis=0)
+    keys = ["scalar exact 1T", "scalar exact 2T"] + [f"{i} {a} {w}T" for i in isas[-1:]
+                                                      for a in ("exact", "fast") for w in (1, 2)]
+    t = interleaved({k: (lambda lp=configs[k]: lp.costs(table3)) for k in keys}, repeats)
+    print(f"\nSciPy solve_ivp RK45 (rtol 1e-6), one Table 3 training run: {t_scipy:.2f} s "
+          f"({sol.nfev} RHS calls); per simulation in a batch of {BATCH}:")
+    for k in keys:
+        per = t[k] / BATCH
+        print(f"  {k:18s} {per * 1e3:7.3f} ms per simulation   SciPy / this {t_scipy / per:7.0f}x")
+
+
+if __name__ == "__main__":
+    main()
