@@ -30,12 +30,13 @@ import casadi as ca
 import numpy as np
 
 from .compiled import KERNELS, CompileOptions, CompilerWarning, compile_function
-from .cpu import VectorISA, best_isa
+from .cpu import VectorISA, best_isa, vector_isas
 from .dynamics import Plant
 from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
-from .simd import KernelUnavailable, LaneKernel, aligned_zeros, arithmetic_of
+from .simd import (NARROW_COST, KernelUnavailable, LaneKernel, aligned_zeros, arithmetic_of,
+                   plan_groups)
 from .simulation import disturbance_matrix, divergence_bounds
 from .validation import require_int
 
@@ -113,6 +114,9 @@ class BatchCostRunner:
     isa : VectorISA, optional
         Instruction set of the vectorised kernel (default: the widest this
         CPU has, :func:`model.cpu.best_isa`).
+    narrow : bool
+        Also build the next narrower instruction set's kernel (AVX2 beside
+        AVX-512) for the rest of a batch (:func:`model.simd.plan_groups`).
 
     Attributes
     ----------
@@ -125,7 +129,8 @@ class BatchCostRunner:
     def __init__(self, plant: Plant, signals: ca.Function, controller: Controller | None = None,
                  workers: int = DEFAULT_WORKERS, compile: CompileOptions | None = None,
                  chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost",
-                 kernel: str | None = None, isa: VectorISA | None = None) -> None:
+                 kernel: str | None = None, isa: VectorISA | None = None,
+                 narrow: bool = True) -> None:
         workers = require_int("workers", workers, 1)
         self.plant = plant
         self.controller = controller
@@ -138,6 +143,7 @@ class BatchCostRunner:
                                          name=name)
         self._bound = divergence_bounds(plant.nx)
         self._vector: LaneKernel | None = None
+        self._narrow: LaneKernel | None = None
         isa = isa or best_isa()
         if kernel == "simd" and isa is None:
             raise ValueError("kernel 'simd' needs a CPU with AVX2 or AVX-512; this one has "
@@ -147,6 +153,9 @@ class BatchCostRunner:
             raise ValueError("sine='polynomial' and reciprocals=True need compiled kernels")
         if kernel != "scalar" and isa is not None and self._compile.enabled:
             self._vector = self._build_vector(isa)
+            narrower = [i for i in vector_isas() if i.lanes < isa.lanes]
+            if self._vector is not None and narrower and narrow:
+                self._narrow = self._build_narrow(narrower[0])
         if self._vector is None and not exact:
             # CasADi's chunk cannot compute the changed arithmetic: the scalar twin can
             self._vector = LaneKernel(self.stepper, None, self._compile)
@@ -154,6 +163,18 @@ class BatchCostRunner:
         self.lanes = self._vector.lanes if self._vector is not None else 1
         if self._vector is None:
             self.chunk  # noqa: B018  (build the scalar chunk now, not in the first batch)
+
+    def _build_narrow(self, isa: VectorISA) -> LaneKernel | None:
+        """The narrower kernel for the rest of a batch, or ``None`` (silently: the wide works)."""
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", CompilerWarning)
+            try:
+                kernel = LaneKernel(self.stepper, isa, self._compile)
+            except KernelUnavailable:
+                return None
+        for w in caught:  # a damaged library rebuilt: say it
+            warnings.warn(str(w.message), w.category, stacklevel=3)
+        return kernel
 
     def _build_vector(self, isa: VectorISA) -> LaneKernel | None:
         """The vectorised kernel, or ``None``; at most one warning either way.
@@ -273,38 +294,38 @@ class BatchCostRunner:
 
     def _integrate_vector(self, blocks: list[np.ndarray], C: np.ndarray,
                           n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
-        n, L = C.shape[1], self.lanes
-        groups = -(-n // L)
-        lane = np.minimum(np.arange(groups * L), n - 1)  # padding lanes repeat the last run
-        Cv = []
-        for g in range(groups):
-            c = aligned_zeros((C.shape[0], L))
-            c[:] = C[:, lane[g * L:(g + 1) * L]]
-            Cv.append(c)
-
-        def disturbances(g: int) -> np.ndarray:
-            rows, steps = blocks[0].shape
-            D = aligned_zeros((steps, rows, L))
-            for i, run in enumerate(lane[g * L:(g + 1) * L]):
-                D[:, :, i] = blocks[run].T
-            return D
-
+        n = C.shape[1]
+        kernels = [self._vector] + ([self._narrow] if self._narrow is not None else [])
+        calls = plan_groups(n, tuple(k.lanes for k in kernels),
+                            (1.0, NARROW_COST)[:len(kernels)], self.workers)
         # one road for all: (steps, rows) doubles, broadcast to the lanes in the kernel
         shared = np.ascontiguousarray(blocks[0].T) if len(blocks) == 1 else None
 
         def one(g: int) -> tuple[np.ndarray, np.ndarray]:
-            return self._run_group(shared if shared is not None else disturbances(g), Cv[g],
-                                   n_chunks)
+            kern, first, count = kernels[calls[g][0]], calls[g][1], calls[g][2]
+            L = kern.lanes
+            lane = np.minimum(first + np.arange(L), first + count - 1)  # padding repeats
+            c = aligned_zeros((C.shape[0], L))
+            c[:] = C[:, lane]
+            if shared is not None:
+                D = shared
+            else:
+                rows, steps = blocks[0].shape
+                D = aligned_zeros((steps, rows, L))
+                for i, run in enumerate(lane):
+                    D[:, :, i] = blocks[run].T
+            acc, diverged = self._run_group(kern, D, c, n_chunks)
+            return acc[:, :count], diverged[:count]
 
-        out = self._map(one, groups)
-        acc = np.concatenate([o[0].T for o in out])[:n]
-        diverged = np.concatenate([o[1] for o in out])[:n]
+        out = self._map(one, len(calls))
+        acc = np.concatenate([o[0].T for o in out])
+        diverged = np.concatenate([o[1] for o in out])
         return acc, diverged
 
-    def _run_group(self, D: np.ndarray, c: np.ndarray,
+    def _run_group(self, kern: LaneKernel, D: np.ndarray, c: np.ndarray,
                    n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
         """Integrate L runs chunk by chunk: (accumulators (na, L), diverged (L,))."""
-        kern, L, steps = self._vector, self.lanes, self.stepper.n_steps
+        L, steps = kern.lanes, self.stepper.n_steps
         x, x_next = aligned_zeros((kern.nx, L)), aligned_zeros((kern.nx, L))
         a, a_next = aligned_zeros((kern.na, L)), aligned_zeros((kern.na, L))
         diverged = np.zeros(L, bool)

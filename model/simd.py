@@ -22,7 +22,8 @@ from .cpu import VectorISA
 from .integrator import CostStepper
 from .kernel_source import KernelArithmetic, KernelUnavailable, kernel_source
 
-__all__ = ["KernelUnavailable", "LaneKernel", "aligned_zeros", "arithmetic_of"]
+__all__ = ["KernelUnavailable", "LaneKernel", "aligned_zeros", "arithmetic_of", "plan_groups",
+           "NARROW_COST"]
 
 _ALIGN = 64
 """Byte alignment of the arrays :func:`aligned_zeros` makes (one AVX-512 vector)."""
@@ -124,3 +125,58 @@ def _check(name: str, arr: np.ndarray, shape: tuple[int, ...], align: int) -> No
         raise ValueError(f"{name} must be a C-ordered float64 array of shape {shape}")
     if arr.ctypes.data % align:
         raise ValueError(f"{name} must start on a {align}-byte boundary (aligned_zeros)")
+
+
+NARROW_COST = 0.55
+"""Time of one call of the narrower kernel (AVX2, 4 lanes) over one of the wider
+(AVX-512, 8 lanes), measured by bench/bench_kernel.py (0.5 to 0.6): the
+divisions and square roots cost the same per lane in both."""
+
+
+def plan_groups(n: int, lanes: tuple[int, ...], cost: tuple[float, ...],
+                workers: int) -> list[tuple[int, int, int]]:
+    """Split ``n`` runs into kernel calls for the shortest wall time on ``workers`` threads.
+
+    Parameters
+    ----------
+    n : int
+        Runs in the batch.
+    lanes : tuple of int
+        Lanes of each available kernel, widest first (one or two kernels).
+    cost : tuple of float
+        Relative time of one call of each kernel.
+    workers : int
+        Threads taking the calls longest first, each the next when it is free.
+
+    Returns
+    -------
+    list of (kernel index, first run, runs)
+        Calls covering runs ``0 .. n-1`` in order, the costliest first. With
+        two kernels, some wide calls are traded for narrow ones when that
+        shortens the estimated wall time (20 runs: 8 + 8 + 4 instead of
+        8 + 8 + 8 with 4 padding lanes).
+    """
+    wide = lanes[0]
+    best = None
+    for k in range(-(-n // wide), -1, -1):
+        rest = max(0, n - k * wide)
+        if rest and len(lanes) == 1:
+            continue
+        m = -(-rest // lanes[1]) if rest else 0
+        costs = [cost[0]] * k + ([cost[1]] * m if m else [])
+        finish = [0.0] * max(1, workers)
+        for c in costs:  # longest first onto the first free thread
+            i = finish.index(min(finish))
+            finish[i] += c
+        key = (round(max(finish), 9), round(sum(costs), 9))
+        if best is None or key < best[0]:
+            best = (key, k, m)
+    _, k, m = best
+    calls, start = [], 0
+    for _ in range(k):
+        calls.append((0, start, min(wide, n - start)))
+        start += wide
+    for _ in range(m):
+        calls.append((1, start, min(lanes[1], n - start)))
+        start += lanes[1]
+    return calls

@@ -214,3 +214,17 @@ def test_kernel_argument_helper():
     q = argparse.ArgumentParser()
     add_kernel_argument(q, arithmetic=False)
     assert not hasattr(q.parse_args([]), "arithmetic")
+
+
+def test_plan_groups_covers_every_run_once_and_balances_threads():
+    from model.simd import plan_groups
+    for n in (1, 5, 11, 20, 37):
+        for workers in (1, 2, 3):
+            for lanes, cost in (((8, 4), (1.0, 0.55)), ((8,), (1.0,)), ((4,), (1.0,))):
+                calls = plan_groups(n, lanes, cost, workers)
+                runs = [r for _, first, count in calls for r in range(first, first + count)]
+                assert runs == list(range(n))
+                assert all(0 < count <= lanes[k] for k, _, count in calls)
+    # 20 candidates, AVX-512 and AVX2, 2 threads: 8 + 8 + 4, not 8 + 8 + 8 (4 lanes wasted)
+    assert [c for _, _, c in plan_groups(20, (8, 4), (1.0, 0.55), 2)] == [8, 8, 4]
+    assert [k for k, _, _ in plan_groups(20, (8, 4), (1.0, 0.55), 2)] == [0, 0, 1]
