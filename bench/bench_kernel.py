@@ -6,7 +6,8 @@ repeats:
 
 - per-core throughput (simulations per second, one thread) of the scalar
   kernel (CasADi's compiled chunk) and of the vectorised kernels (AVX2, 4
-  lanes; AVX-512, 8 lanes), on the default tuning's batch shape: batches of
+  lanes; AVX-512, 8 lanes, alone or with the rest of a batch on AVX2, the
+  default "avx512+2"), on the default tuning's batch shape: batches of
   20 candidates of the 9 s training road (9 001 steps), 61 of which make the
   1 220 runs of ``python -m tuning.abc``; in the exact arithmetic (the
   default, bit-identical across kernels) and the fast one (polynomial sine,
@@ -47,11 +48,12 @@ BATCH = 20
 FAST = dict(sine="polynomial", reciprocals=True)
 
 
-def _loop(kernel: str, isa: str | None, workers: int, fast: bool) -> TrainingLoop:
+def _loop(kernel: str, isa: str | None, workers: int, fast: bool,
+          narrow: bool = True) -> TrainingLoop:
     """The training loop with a given kernel, instruction set, threads and arithmetic."""
     loop = TrainingLoop(workers=workers,
                         compile=CompileOptions(kernel=kernel, **(FAST if fast else {})))
-    if isa is not None and loop.runner.lanes != isa_by_name(isa).lanes:
+    if isa is not None and (loop.runner.lanes != isa_by_name(isa).lanes or not narrow):
         import casadi as ca
 
         from model.batch import BatchCostRunner
@@ -61,7 +63,7 @@ def _loop(kernel: str, isa: str | None, workers: int, fast: bool) -> TrainingLoo
         z, _ = controlled_signals(r.plant, m)
         loop.runner = BatchCostRunner(r.plant, ca.Function("abcf_errors", [m], [-z]),
                                       r.controller, workers=workers, name="abcf_cost",
-                                      kernel="simd", isa=isa_by_name(isa),
+                                      kernel="simd", isa=isa_by_name(isa), narrow=narrow,
                                       compile=CompileOptions(**(FAST if fast else {})))
     return loop
 
@@ -98,7 +100,12 @@ def main() -> None:
         for workers in (1, 2):
             configs[f"scalar {tag} {workers}T"] = _loop("scalar", None, workers, fast)
             for isa in isas:
-                configs[f"{isa} {tag} {workers}T"] = _loop("simd", isa, workers, fast)
+                if isa == "avx512" and "avx2" in isas:
+                    configs[f"avx512 only {tag} {workers}T"] = _loop("simd", isa, workers, fast,
+                                                                     narrow=False)
+                    configs[f"avx512+2 {tag} {workers}T"] = _loop("simd", isa, workers, fast)
+                else:
+                    configs[f"{isa} {tag} {workers}T"] = _loop("simd", isa, workers, fast)
     steps = configs["scalar exact 1T"].road.t.size
     step = configs["scalar exact 1T"].runner.stepper.step
     print(f"batch: {BATCH} candidates x {steps} steps; closed-loop cost step "
@@ -119,7 +126,8 @@ def main() -> None:
     if not args.skip_tuning:
         print(f"\ndefault tuning run, 1 220 simulations (tune(), 2 threads, compile cached), "
               f"median of {args.tuning_repeats}:")
-        best = isas[-1] if isas else None
+        best = ("avx512+2" if "avx2" in isas else "avx512") if "avx512" in isas else (
+            isas[-1] if isas else None)
         runs = {"scalar exact": configs["scalar exact 2T"]}
         if best:
             runs[f"{best} exact"] = configs[f"{best} exact 2T"]
@@ -162,8 +170,9 @@ def scipy_ratio(configs: dict[str, TrainingLoop], isas: list[str], repeats: int)
     sol = solve_ivp(rhs, (0, road.t[-1]), x0, method="RK45", rtol=1e-6, atol=1e-9)
     t_scipy = time.perf_counter() - t0
     table3 = np.repeat(TABLE3[None], BATCH, axis=0)
-    keys = ["scalar exact 1T", "scalar exact 2T"] + [f"{i} {a} {w}T" for i in isas[-1:]
-                                                      for a in ("exact", "fast") for w in (1, 2)]
+    best = [k.rsplit(" ", 2)[0] for k in configs][-1]
+    keys = ["scalar exact 1T", "scalar exact 2T"] + [f"{best} {a} {w}T" for a in ("exact", "fast")
+                                                      for w in (1, 2)]
     t = interleaved({k: (lambda lp=configs[k]: lp.costs(table3)) for k in keys}, repeats)
     print(f"\nSciPy solve_ivp RK45 (rtol 1e-6), one Table 3 training run: {t_scipy:.2f} s "
           f"({sol.nfev} RHS calls); per simulation in a batch of {BATCH}:")
