@@ -228,3 +228,22 @@ def test_plan_groups_covers_every_run_once_and_balances_threads():
     # 20 candidates, AVX-512 and AVX2, 2 threads: 8 + 8 + 4, not 8 + 8 + 8 (4 lanes wasted)
     assert [c for _, _, c in plan_groups(20, (8, 4), (1.0, 0.55), 2)] == [8, 8, 4]
     assert [k for k, _, _ in plan_groups(20, (8, 4), (1.0, 0.55), 2)] == [0, 0, 1]
+
+
+def test_polynomial_sine_is_accurate_and_used_by_compiled_simulations(tmp_path):
+    from model.compiled import SINE_POLYNOMIAL, compile_function, polynomial_sine_source
+    from model.integrator import make_stepper
+    assert "casadi_sinpoly" in polynomial_sine_source("#include <math.h>\nx=sin(y);\n")
+    x = ca.SX.sym("x")
+    f = ca.Function("sine_probe", [x], [ca.sin(x)])
+    poly = compile_function(f, CompileOptions(cache=tmp_path, sine="polynomial", fallback=False))
+    libm = compile_function(f, CompileOptions(cache=tmp_path, fallback=False))
+    grid = np.linspace(-np.pi / 2, np.pi / 2, 2001)
+    p = np.array([float(poly(v)) for v in grid])
+    exact = np.array([float(libm(v)) for v in grid])
+    assert np.max(np.abs(p - exact) / np.maximum(np.abs(exact), 1e-300)) < 4e-16
+    assert not np.array_equal(p, exact)  # another arithmetic, by an ulp here and there
+    assert "p = p*x2" in SINE_POLYNOMIAL
+    st = make_stepper(build_plant(active=True), n_steps=20, name="poly_plant")
+    assert compile_function(st.chunk, CompileOptions(cache=tmp_path, sine="polynomial",
+                                                     fallback=False)) is not st.chunk
