@@ -109,8 +109,9 @@ def test_other_roads_parameters_and_torques_per_lane():
     kw = dict(chunk_steps=400, name="lanes_misc")
     t = np.arange(3001) * 1e-3
     roads = [sine_road(t, 0.01, 1.0), step_road(t, 0.02), sine_road(t, 0.005, 2.0)]
-    params = [Parameters(), Parameters().with_overrides({"M_s": 1.1 * Parameters().to_flat()["M_s"]}),
-              Parameters().with_overrides({"k_s1": 0.8 * Parameters().to_flat()["k_s1"]})]
+    flat = Parameters().to_flat()
+    params = [Parameters(), Parameters().with_overrides({"M_s": 1.1 * flat["M_s"]}),
+              Parameters().with_overrides({"k_s1": 0.8 * flat["k_s1"]})]
     scalar = BatchCostRunner(plant, signals, ctl, kernel="scalar", **kw)
     vector = BatchCostRunner(plant, signals, ctl, kernel="simd", **kw)
     a = scalar.run(roads, params, torque_x=[0.0, 300.0, -200.0], torque_y=[10.0, 0.0, 0.0])
