@@ -173,6 +173,11 @@ static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
   if (a.i != b.i) { m[0] = x; m[1] = sin(x); }
   return m[1];
 }
+/* n of them at once (sites m, m + 2, ...) */
+static void casadi_vsin_n(int n, const casadi_real* x, casadi_real* r, casadi_real* m) {
+  int k;
+  for (k=0; k<n; ++k) r[k] = casadi_vsin(x[k], m + 2*k);
+}
 /* CasADi's gnu89 helpers */
 static inline casadi_real casadi_fmax(casadi_real x, casadi_real y) { return x>y ? x : y; }
 static inline casadi_real casadi_fmin(casadi_real x, casadi_real y) { return x<y ? x : y; }
@@ -194,6 +199,13 @@ static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
   for (i=0; i<LANES; ++i) if (a[i] != b[i]) r[i] = sin(x[i]);
   m[0] = x; m[1] = r;
   return r;
+}
+/* n of them at once (sites m, m + 2, ...), out of line: the step saves its
+   vector registers once around this call instead of around every sin */
+static __attribute__((noinline)) void casadi_vsin_n(int n, const casadi_real* x, casadi_real* r,
+                                                    casadi_real* m) {
+  int k;
+  for (k=0; k<n; ++k) r[k] = casadi_vsin(x[k], m + 2*k);
 }
 """
 # MAXPD/MINPD return the second operand unless the first is greater/less
@@ -318,7 +330,11 @@ def kernel_source(step: ca.Function, lanes: int,
     slot = {v: i for i, v in enumerate(used_by_step)}
     live = _live_constants(values, used_by_step)
     pre_name = lambda i: f"k{i}"  # noqa: E731
-    sites = {i: j for j, i in enumerate(i for i, v in enumerate(values) if v.op == "sin")}
+    step_sines = [i for i, v in enumerate(values) if v.op == "sin" and not v.const]
+    # memo slots: the step's sines (numbered as they are batched), then the constant ones
+    sites = {i: len(step_sines) + j
+             for j, i in enumerate(i for i, v in enumerate(values) if v.op == "sin" and v.const)}
+    n_sines = len(step_sines) + len(sites)
     pre = [f"  casadi_real k{i} = {_expr(values[i], pre_name, arithmetic.sine, sites.get(i, 0))};"
            for i in range(len(values)) if i in live]
     pre += [f"  K[{slot[v]}] = k{v};" for v in used_by_step]
@@ -330,8 +346,7 @@ def kernel_source(step: ca.Function, lanes: int,
             return f"K[{slot[i]}]"
         return f"v{i}"
 
-    body = [f"  const casadi_real v{i} = {_expr(v, step_name, arithmetic.sine, sites.get(i, 0))};"
-            for i, v in enumerate(values) if not v.const]
+    body = _step_lines(values, step_name, arithmetic.sine)
     body += [f"  res{r}[{k}] = {step_name(v)};" for r, k, v in outputs]
     nx, na, nd, nc = n_in
     nk = max(1, len(used_by_step))
@@ -351,14 +366,14 @@ static void casadi_step(const casadi_real* arg0, const casadi_real* arg1,
 int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const double* D,
                  const casadi_real* c, casadi_real* x, casadi_real* a, casadi_int n_steps,
                  int shared) {{
-  casadi_real xa[{nx}], xb[{nx}], aa[{na}], ab[{na}], K[{nk}], memo[{2 * max(1, len(sites))}];
+  casadi_real xa[{nx}], xb[{nx}], aa[{na}], ab[{na}], K[{nk}], memo[{2 * max(1, n_sines)}];
   casadi_real dv[{nd}];
   casadi_real *xi = xa, *xo = xb, *ai = aa, *ao = ab, *t;
   casadi_int j;
   int i;
   for (i=0; i<{nx}; ++i) xa[i] = x0[i];
   for (i=0; i<{na}; ++i) aa[i] = a0[i];
-  for (i=0; i<{2 * max(1, len(sites))}; ++i) memo[i] = casadi_vset(NAN);
+  for (i=0; i<{2 * max(1, n_sines)}; ++i) memo[i] = casadi_vset(NAN);
   casadi_pre(c, K, memo);
   for (j=0; j<n_steps; ++j) {{
     const casadi_real* d;
@@ -377,6 +392,49 @@ int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const double* D,
   return 0;
 }}
 """
+
+
+def _step_lines(values: list[_Value], name, sine: str) -> list[str]:
+    """C lines of the varying values; libm sines batched until one is needed.
+
+    The sines whose arguments are ready (the five actuators' of one RK
+    stage) go into one out-of-line call, so the vector registers are saved
+    once per batch instead of once per sine.
+    """
+    lines: list[str] = []
+    pending: list[int] = []
+    batches = site = 0
+
+    def flush() -> None:
+        nonlocal batches, site
+        if not pending:
+            return
+        b, n = batches, len(pending)
+        batches += 1
+        lines.append(f"  casadi_real sx{b}[{n}], sr{b}[{n}];")
+        lines.extend(f"  sx{b}[{j}] = {name(values[i].args[0])};" for j, i in enumerate(pending))
+        lines.append(f"  casadi_vsin_n({n}, sx{b}, sr{b}, memo + {2 * site});")
+        site += n
+        lines.extend(f"  const casadi_real v{i} = sr{b}[{j}];" for j, i in enumerate(pending))
+        pending.clear()
+
+    todo = [i for i, v in enumerate(values) if not v.const]
+    while todo:  # one round per batch of sines: what does not wait for them goes first
+        waiting: set[int] = set()
+        later = []
+        for i in todo:
+            v = values[i]
+            if any(a in waiting for a in v.args):
+                waiting.add(i)
+                later.append(i)
+            elif v.op == "sin" and sine == "libm":
+                pending.append(i)
+                waiting.add(i)
+            else:
+                lines.append(f"  const casadi_real v{i} = {_expr(v, name, sine)};")
+        flush()
+        todo = later
+    return lines
 
 
 def _live_constants(values: list[_Value], roots: list[int]) -> set[int]:
