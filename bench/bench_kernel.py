@@ -19,8 +19,12 @@ repeats:
   of bench/bench_model.py) on one Table 3 training run against the time per
   simulation in a batch of 20 Table 3 runs.
 
+- what the exact AVX-512 kernel's time is made of: the same source compiled
+  with its divisions made multiplications, without square roots, without
+  sines, without all three (wrong numbers, timing only).
+
 Run: python bench/bench_kernel.py [--repeats 7] [--tuning-repeats 1] [--skip-tuning]
-     [--skip-scipy]
+     [--skip-scipy] [--skip-breakdown]
 """
 
 from __future__ import annotations
@@ -87,6 +91,7 @@ def main() -> None:
     ap.add_argument("--tuning-repeats", type=int, default=1)
     ap.add_argument("--skip-tuning", action="store_true")
     ap.add_argument("--skip-scipy", action="store_true")
+    ap.add_argument("--skip-breakdown", action="store_true")
     args = ap.parse_args()
     isas = [i.name for i in reversed(vector_isas())]  # avx2 first
     print(f"CPU vector sets: {', '.join(isas) or 'none'}; {os.cpu_count()} cores; "
@@ -147,6 +152,60 @@ def main() -> None:
 
     if not args.skip_scipy:
         scipy_ratio(configs, isas, args.repeats)
+    if not args.skip_breakdown and isas:
+        breakdown(configs["scalar exact 1T"], isas[-1], args.repeats)
+
+
+def breakdown(loop: TrainingLoop, isa_name: str, repeats: int) -> None:
+    """Time of the exact kernel's source with its costly operations removed (timing only)."""
+    import ctypes
+    import re
+    from pathlib import Path
+
+    from model.compiled import DEFAULT_FLAGS
+    from model.kernel_source import kernel_source
+    from model.simd import aligned_zeros
+    from model.simulation import disturbance_matrix
+    isa = isa_by_name(isa_name)
+    step = loop.runner.stepper.step
+    src = kernel_source(step, isa.lanes)
+    sqrt = re.search(r"return \(casadi_real\)_mm\d+_sqrt_pd\(\(__m\d+d\)x\);", src)[0]
+    no_div = re.sub(r"\((v\d+|K\[\d+\])/", r"(\1*", src)
+    def no_sin(text: str) -> str:
+        return text.replace("r[k] = casadi_vsin(x[k], m + 2*k);", "r[k] = x[k];")
+
+    variants = {"exact": src, "divisions as multiplications": no_div,
+                "no square roots": src.replace(sqrt, "return x;"), "no sines": no_sin(src),
+                "none of the three": no_sin(no_div).replace(sqrt, "return x;")}
+    N = loop.road.t.size
+    D = np.ascontiguousarray(np.vstack([disturbance_matrix(loop.road, 0, 0),
+                                        np.ones((1, N))]).T[:1000])
+    nx, na, nd, nc = (int(step.nnz_in(j)) for j in range(4))
+    L = isa.lanes
+    rng = np.random.default_rng(0)
+    c = aligned_zeros((nc, L))
+    c[:] = np.column_stack([np.r_[loop.parameters.to_vector(),
+                                  loop.theta(rng.uniform(-500, 500, (5, 7))), loop.road.dt]
+                            for _ in range(L)])
+    bufs = [aligned_zeros((n, L)) for n in (nx, na, nx, na)]
+    p = ctypes.POINTER(ctypes.c_double)
+    calls = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for i, (k, text) in enumerate(variants.items()):
+            c_file, so = Path(tmp) / f"v{i}.c", Path(tmp) / f"v{i}.so"
+            c_file.write_text(text)
+            subprocess.run(["gcc", *DEFAULT_FLAGS, *isa.flags, str(c_file), "-o", str(so), "-lm"],
+                           check=True)
+            fn = getattr(ctypes.CDLL(str(so)), f"{step.name()}_lanes")
+            fn.argtypes = [p] * 6 + [ctypes.c_longlong, ctypes.c_int]
+            ptrs = [bufs[0], bufs[1], D, c, bufs[2], bufs[3]]
+            calls[k] = (lambda fn=fn: fn(*[a.ctypes.data_as(p) for a in ptrs], D.shape[0], 1))
+        t = interleaved(calls, repeats)
+    print(f"\nwhat the exact {isa_name} kernel's step is made of ({L} lanes, 1 000 steps; "
+          f"117 divisions, 40 square roots, 20 sines per step):")
+    for k, v in t.items():
+        print(f"  {k:30s} {v / 1000 * 1e9:6.0f} ns per {L}-lane step "
+              f"({v / t['exact'] * 100:3.0f} %)")
 
 
 def scipy_ratio(configs: dict[str, TrainingLoop], isas: list[str], repeats: int) -> None:
