@@ -144,6 +144,9 @@ class BatchCostRunner:
         self._bound = divergence_bounds(plant.nx)
         self._vector: LaneKernel | None = None
         self._narrow: LaneKernel | None = None
+        if isa is not None and isa not in vector_isas():
+            raise ValueError(f"this CPU has no {isa.name.upper()} (its vector sets: "
+                             f"{', '.join(i.name for i in vector_isas()) or 'none'})")
         isa = isa or best_isa()
         if kernel == "simd" and isa is None:
             raise ValueError("kernel 'simd' needs a CPU with AVX2 or AVX-512; this one has "

@@ -13,8 +13,10 @@ and writes it again for ``casadi_real`` a GCC vector of L doubles (L = 4 or
   signed zeros and NaN; a comparison gives 1.0 or 0.0 as ``(double)(x<y)``;
 - values that depend only on the constants ``c = [p; theta; h]`` are
   computed once per call (hoisting: same operations, same bits);
-- ``sin`` is libm's on each lane, or with ``sine="polynomial"``
-  :data:`model.compiled.SINE_POLYNOMIAL`;
+- ``sin`` is libm's on each lane, remembered per call site and lane (an
+  argument whose bits repeat, as a saturated friction law's does, reuses
+  its sine), the sines of one RK stage in one out-of-line call; or with
+  ``sine="polynomial"`` :data:`model.compiled.SINE_POLYNOMIAL`;
 - with ``reciprocals=True`` a division by a run constant becomes a
   multiplication by its reciprocal, computed once per call (93 of the 117
   divisions of the closed-loop step). This and the polynomial change the

@@ -248,3 +248,9 @@ def test_polynomial_sine_is_accurate_and_used_by_compiled_simulations(tmp_path):
     st = make_stepper(build_plant(active=True), n_steps=20, name="poly_plant")
     assert compile_function(st.chunk, CompileOptions(cache=tmp_path, sine="polynomial",
                                                      fallback=False)) is not st.chunk
+
+
+def test_an_instruction_set_the_cpu_lacks_is_refused(monkeypatch, training):
+    monkeypatch.setattr("model.batch.vector_isas", lambda: ())
+    with pytest.raises(ValueError, match="this CPU has no AVX512"):
+        _runner(training[0], kernel="simd", isa=isa_by_name("avx512"))
