@@ -75,7 +75,8 @@ class LaneKernel:
         if lib is None:
             raise KernelUnavailable(f"the {tag} lane kernel could not be compiled")
         try:
-            fn = getattr(ctypes.CDLL(str(lib)), f"{step.name()}_lanes")
+            self._library = ctypes.CDLL(str(lib))  # kept: the handle owns the code
+            fn = getattr(self._library, f"{step.name()}_lanes")
         except (OSError, AttributeError) as exc:
             warnings.warn(f"compiled library {lib} does not load ({exc})", CompilerWarning,
                           stacklevel=2)
