@@ -254,3 +254,18 @@ def test_an_instruction_set_the_cpu_lacks_is_refused(monkeypatch, training):
     monkeypatch.setattr("model.batch.vector_isas", lambda: ())
     with pytest.raises(ValueError, match="this CPU has no AVX512"):
         _runner(training[0], kernel="simd", isa=isa_by_name("avx512"))
+
+
+def test_fast_arithmetic_keeps_the_seed0_centres():
+    """The fast arithmetic moves costs by ~1e-11 but, measured, not one bit of the
+    default tuning's centres: the fact a decision to make it the default needs."""
+    import json
+    from pathlib import Path
+
+    from tuning.closed_loop import TrainingLoop
+    from tuning.tune import TuningSettings, tune
+    pin = Path(__file__).parents[1] / "tuning" / "data" / "abc_seed0_centres.json"
+    pinned = np.array(json.loads(pin.read_text())["centres_table3_layout"])
+    loop = TrainingLoop(compile=CompileOptions(sine="polynomial", reciprocals=True))
+    result = tune(TuningSettings(), loop=loop)
+    np.testing.assert_array_equal(result.centres.T, pinned)
