@@ -36,7 +36,7 @@ from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
 from .simd import (NARROW_COST, KernelUnavailable, LaneKernel, aligned_zeros, arithmetic_of,
-                   plan_groups)
+                   plan_groups, prebuild)
 from .simulation import disturbance_matrix, divergence_bounds
 from .validation import require_int
 
@@ -155,8 +155,9 @@ class BatchCostRunner:
         if not self._compile.enabled and not exact:
             raise ValueError("sine='polynomial' and reciprocals=True need compiled kernels")
         if kernel != "scalar" and isa is not None and self._compile.enabled:
-            self._vector = self._build_vector(isa)
             narrower = [i for i in vector_isas() if i.lanes < isa.lanes]
+            prebuild(self.stepper, [isa] + narrower[:1 if narrow else 0], self._compile)
+            self._vector = self._build_vector(isa)
             if self._vector is not None and narrower and narrow:
                 self._narrow = self._build_narrow(narrower[0])
         if self._vector is None and not exact:

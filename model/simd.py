@@ -14,16 +14,18 @@ from __future__ import annotations
 
 import ctypes
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from .compiled import CompileOptions, CompilerWarning, compile_source
+from .compiled import (CompileOptions, CompilerWarning, compile_source, library_problem,
+                       source_library_path)
 from .cpu import VectorISA
 from .integrator import CostStepper
 from .kernel_source import KernelArithmetic, KernelUnavailable, kernel_source
 
 __all__ = ["KernelUnavailable", "LaneKernel", "aligned_zeros", "arithmetic_of", "plan_groups",
-           "NARROW_COST"]
+           "NARROW_COST", "lane_build", "prebuild"]
 
 _ALIGN = 64
 """Byte alignment of the arrays :func:`aligned_zeros` makes (one AVX-512 vector)."""
@@ -40,6 +42,41 @@ def aligned_zeros(shape: tuple[int, ...]) -> np.ndarray:
     raw = np.zeros(n + _ALIGN // 8, dtype=np.float64)
     start = (-raw.ctypes.data % _ALIGN) // 8
     return raw[start:start + n].reshape(shape)
+
+
+def lane_build(stepper: CostStepper, isa: VectorISA | None,
+               options: CompileOptions) -> tuple[str, str, tuple[str, ...]]:
+    """Library name stem, C source and compiler flags of a lane kernel."""
+    tag = isa.name if isa is not None else "scalar"
+    lanes = isa.lanes if isa is not None else 1
+    flags = options.flags + (isa.flags if isa is not None else ())
+    return (f"{stepper.step.name()}_{tag}", kernel_source(stepper.step, lanes,
+                                                          arithmetic_of(options)), flags)
+
+
+def prebuild(stepper: CostStepper, isas: list[VectorISA], options: CompileOptions) -> None:
+    """Compile the lane kernels missing from the cache side by side (one gcc per core).
+
+    Only speeds up a cold cache: whatever fails here, or is damaged, is left
+    to :class:`LaneKernel`, which checks, rebuilds and warns as usual (the
+    warnings of this pass are dropped).
+    """
+    jobs = [lane_build(stepper, isa, options) for isa in isas]
+    jobs = [j for j in jobs if library_problem(source_library_path(*j[:2], options,
+                                                                   j[2])) == "missing"]
+    if len(jobs) < 2:
+        return
+
+    def build(job: tuple[str, str, tuple[str, ...]]) -> None:
+        try:
+            compile_source(job[0], job[1], options, flags=job[2])
+        except Exception:  # noqa: BLE001  (reported by LaneKernel's own attempt)
+            pass
+
+    with warnings.catch_warnings(record=True):
+        warnings.simplefilter("always")
+        with ThreadPoolExecutor(max_workers=len(jobs)) as pool:
+            list(pool.map(build, jobs))
 
 
 class LaneKernel:
@@ -68,10 +105,9 @@ class LaneKernel:
         self.lanes = isa.lanes if isa is not None else 1
         step = stepper.step
         self.nx, self.na, self.nd, self.nc = (int(step.nnz_in(i)) for i in range(4))
-        source = kernel_source(step, self.lanes, arithmetic_of(options))
+        name, source, flags = lane_build(stepper, isa, options)
         tag = isa.name if isa is not None else "scalar"
-        flags = options.flags + (isa.flags if isa is not None else ())
-        lib = compile_source(f"{step.name()}_{tag}", source, options, flags=flags)
+        lib = compile_source(name, source, options, flags=flags)
         if lib is None:
             raise KernelUnavailable(f"the {tag} lane kernel could not be compiled")
         try:
