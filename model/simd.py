@@ -61,7 +61,10 @@ def prebuild(stepper: CostStepper, isas: list[VectorISA], options: CompileOption
     to :class:`LaneKernel`, which checks, rebuilds and warns as usual (the
     warnings of this pass are dropped).
     """
-    jobs = [lane_build(stepper, isa, options) for isa in isas]
+    try:
+        jobs = [lane_build(stepper, isa, options) for isa in isas]
+    except KernelUnavailable:
+        return  # LaneKernel says why
     jobs = [j for j in jobs if library_problem(source_library_path(*j[:2], options,
                                                                    j[2])) == "missing"]
     if len(jobs) < 2:
