@@ -13,18 +13,18 @@ Runs that diverge or over-pressure are flagged, never raised.
 With the vectorised kernel (:mod:`model.simd`, ``kernel="auto"`` on a CPU
 with AVX2 or AVX-512) one call advances L runs (4 or 8) in lock-step; a
 batch is padded to whole vectors (the padding lanes repeat the last run and
-are dropped) and the groups of L runs share the thread pool. Costs, peaks
-and flags equal the scalar kernel's to the last bit.
+are dropped), its rest may go to the narrower kernel (AVX2 beside AVX-512,
+:func:`model.simd.plan_groups`), and the calls share the thread pool. Costs,
+peaks and flags equal the scalar kernel's to the last bit.
 """
 
 from __future__ import annotations
 
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import Sequence
-
-import warnings
 from functools import cached_property
+from typing import Sequence
 
 import casadi as ca
 import numpy as np

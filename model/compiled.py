@@ -96,8 +96,9 @@ class CompileOptions:
         ``sin`` in the generated code: libm's (the default), or
         :data:`SINE_POLYNOMIAL`, a degree-21 odd polynomial exact to about an
         ulp on [-pi/2, pi/2] (the friction law's range), in both kernels.
-        It changes the model's arithmetic at the last-bit level (and the
-        tuned centres), hence an option, not the default.
+        It changes the model's arithmetic at the last-bit level (training
+        costs move by about 1e-11; the seed-0 centres, measured, do not),
+        hence an option, not the default.
     reciprocals : bool
         In batches of cost runs (both kernels, :mod:`model.kernel_source`):
         divisions by run constants (masses, the pressure scale, ...) become
