@@ -32,6 +32,7 @@ __all__ = ["CompileOptions", "compile_function", "library_path", "generate_sourc
            "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS", "record_path", "library_problem",
            "clean_stale_builds", "RECORD_SUFFIX", "STALE_BUILD_AGE_S", "BUILD_TIMEOUT_S",
            "compile_source", "source_library_path", "SINE_POLYNOMIAL", "polynomial_sine_source",
+           "SINE_HORNER", "SINE_RANGE2",
            "KERNELS", "SINES"]
 
 DEFAULT_FLAGS = ("-O3", "-std=gnu89", "-fno-math-errno", "-fno-semantic-interposition",
@@ -95,7 +96,8 @@ class CompileOptions:
     sine : {"libm", "polynomial"}
         ``sin`` in the generated code: libm's (the default), or
         :data:`SINE_POLYNOMIAL`, a degree-21 odd polynomial exact to about an
-        ulp on [-pi/2, pi/2] (the friction law's range), in both kernels.
+        ulp on [-1.6, 1.6] (the friction law's range is [-pi/2, pi/2]; libm's
+        sine outside), in both kernels.
         It changes the model's arithmetic at the last-bit level (training
         costs move by about 1e-11; the seed-0 centres, measured, do not),
         hence an option, not the default.
@@ -133,15 +135,22 @@ def _sine_coefficients() -> list[str]:
     return [repr((-1.0) ** k / factorial(2 * k + 1)) for k in range(1, 11)]
 
 
+SINE_RANGE2 = 2.56
+"""The polynomial sine is used where ``x^2 <= SINE_RANGE2`` (|x| <= 1.6, the
+friction law's arguments being within pi/2); elsewhere, and for NaN, libm's."""
+SINE_HORNER = (
+    f"  p = {_sine_coefficients()[-1]};\n"
+    + "".join(f"  p = p*x2 + {c};\n" for c in reversed(_sine_coefficients()[:-1])))
+"""The Horner steps of the polynomial in ``x2 = x*x`` (the same text in both kernels)."""
 SINE_POLYNOMIAL = (
-    "\n/* sin(x) for |x| <= pi/2: Taylor to degree 21 (truncation < 2e-18), Horner in x^2 */\n"
+    "\n/* sin(x) for |x| <= 1.6: Taylor to degree 21 (truncation < 2e-18), Horner in x^2 */\n"
     "static casadi_real casadi_sinpoly(casadi_real x) {\n"
     "  casadi_real x2 = x*x, p;\n"
-    f"  p = {_sine_coefficients()[-1]};\n"
-    + "".join(f"  p = p*x2 + {c};\n" for c in reversed(_sine_coefficients()[:-1]))
-    + "  return x + (x*x2)*p;\n}\n")
-"""C of the polynomial sine (:attr:`CompileOptions.sine`); the vectorised
-kernel compiles the same text with a vector ``casadi_real``, so both kernels
+    f"  if (!(x2 <= {SINE_RANGE2!r})) return sin(x);\n"
+    + SINE_HORNER + "  return x + (x*x2)*p;\n}\n")
+"""C of the polynomial sine (:attr:`CompileOptions.sine`) for scalar code; the
+vectorised kernel (:mod:`model.kernel_source`) evaluates :data:`SINE_HORNER`
+on every lane and libm's sine on the lanes out of range, so both kernels
 round alike."""
 
 

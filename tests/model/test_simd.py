@@ -244,6 +244,9 @@ def test_polynomial_sine_is_accurate_and_used_by_compiled_simulations(tmp_path):
     exact = np.array([float(libm(v)) for v in grid])
     assert np.max(np.abs(p - exact) / np.maximum(np.abs(exact), 1e-300)) < 4e-16
     assert not np.array_equal(p, exact)  # another arithmetic, by an ulp here and there
+    for far in (1.7, -3.0, 40.0):  # outside its range: libm's sine, bit for bit
+        assert float(poly(far)) == float(libm(far))
+    assert np.isnan(float(poly(np.nan)))
     assert "p = p*x2" in SINE_POLYNOMIAL
     st = make_stepper(build_plant(active=True), n_steps=20, name="poly_plant")
     assert compile_function(st.chunk, CompileOptions(cache=tmp_path, sine="polynomial",
