@@ -9,22 +9,34 @@ Converting inputs to ``DM`` for an ordinary call cost more than the
 integration itself, and CasADi's ``map('thread')`` scaled worse
 (docs/performance.md). A run that diverges stops early.
 Runs that diverge or over-pressure are flagged, never raised.
+
+With the vectorised kernel (:mod:`model.simd`, ``kernel="auto"`` on a CPU
+with AVX2 or AVX-512) one call advances L runs (4 or 8) in lock-step; a
+batch is padded to whole vectors (the padding lanes repeat the last run and
+are dropped), its rest may go to the narrower kernel (AVX2 beside AVX-512,
+:func:`model.simd.plan_groups`), and the calls share the thread pool. Costs,
+peaks and flags equal the scalar kernel's to the last bit.
 """
 
 from __future__ import annotations
 
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Sequence
 
 import casadi as ca
 import numpy as np
 
-from .compiled import CompileOptions, compile_function
+from .compiled import KERNELS, CompileOptions, CompilerWarning, compile_function
+from .cpu import VectorISA, best_isa, vector_isas
 from .dynamics import Plant
 from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
+from .simd import (NARROW_COST, KernelUnavailable, LaneKernel, aligned_zeros, arithmetic_of,
+                   plan_groups, prebuild)
 from .simulation import disturbance_matrix, divergence_bounds
 from .validation import require_int
 
@@ -94,19 +106,116 @@ class BatchCostRunner:
         Steps per compiled chunk.
     name : str
         Prefix of the generated function names.
+    kernel : {"auto", "simd", "scalar"}, optional
+        Overrides ``compile.kernel`` (:class:`model.compiled.CompileOptions`):
+        ``"simd"`` requires AVX2 or AVX-512 (``ValueError`` otherwise),
+        ``"auto"`` uses it when the CPU has it. A vectorised build that fails
+        warns once and the scalar kernel is used.
+    isa : VectorISA, optional
+        Instruction set of the vectorised kernel (default: the widest this
+        CPU has, :func:`model.cpu.best_isa`).
+    narrow : bool
+        Also build the next narrower instruction set's kernel (AVX2 beside
+        AVX-512) for the rest of a batch (:func:`model.simd.plan_groups`).
+
+    Attributes
+    ----------
+    kernel : str
+        The kernel in use, ``"simd"`` or ``"scalar"``.
+    lanes : int
+        Runs per kernel call (1 for the scalar kernel).
     """
 
     def __init__(self, plant: Plant, signals: ca.Function, controller: Controller | None = None,
                  workers: int = DEFAULT_WORKERS, compile: CompileOptions | None = None,
-                 chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost") -> None:
+                 chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost",
+                 kernel: str | None = None, isa: VectorISA | None = None,
+                 narrow: bool = True) -> None:
         workers = require_int("workers", workers, 1)
         self.plant = plant
         self.controller = controller
         self.workers = workers
+        self._compile = compile or CompileOptions()
+        kernel = self._compile.kernel if kernel is None else kernel
+        if kernel not in KERNELS:
+            raise ValueError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}")
         self.stepper = make_cost_stepper(plant, signals, controller, n_steps=chunk_steps,
                                          name=name)
-        self.chunk = compile_function(self.stepper.chunk, compile)
         self._bound = divergence_bounds(plant.nx)
+        self._vector: LaneKernel | None = None
+        self._narrow: LaneKernel | None = None
+        if isa is not None and isa not in vector_isas():
+            raise ValueError(f"this CPU has no {isa.name.upper()} (its vector sets: "
+                             f"{', '.join(i.name for i in vector_isas()) or 'none'})")
+        isa = isa or best_isa()
+        if kernel == "simd" and isa is None:
+            raise ValueError("kernel 'simd' needs a CPU with AVX2 or AVX-512; this one has "
+                             "neither (use 'auto' or 'scalar')")
+        exact = arithmetic_of(self._compile).exact
+        if not self._compile.enabled and not exact:
+            raise ValueError("sine='polynomial' and reciprocals=True need compiled kernels")
+        if kernel != "scalar" and isa is not None and self._compile.enabled:
+            narrower = [i for i in vector_isas() if i.lanes < isa.lanes]
+            prebuild(self.stepper, [isa] + narrower[:1 if narrow else 0], self._compile)
+            self._vector = self._build_vector(isa)
+            if self._vector is not None and narrower and narrow:
+                self._narrow = self._build_narrow(narrower[0])
+        if self._vector is None and not exact:
+            # CasADi's chunk cannot compute the changed arithmetic: the scalar twin can
+            self._vector = LaneKernel(self.stepper, None, self._compile)
+        self.kernel = "simd" if self._vector is not None and self._vector.lanes > 1 else "scalar"
+        self.lanes = self._vector.lanes if self._vector is not None else 1
+        if self._vector is None:
+            self.chunk  # noqa: B018  (build the scalar chunk now, not in the first batch)
+
+    def _build_narrow(self, isa: VectorISA) -> LaneKernel | None:
+        """The narrower kernel for the rest of a batch, or ``None`` (silently: the wide works)."""
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", CompilerWarning)
+            try:
+                kernel = LaneKernel(self.stepper, isa, self._compile)
+            except KernelUnavailable:
+                return None
+        for w in caught:  # a damaged library rebuilt: say it
+            warnings.warn(str(w.message), w.category, stacklevel=3)
+        return kernel
+
+    def _build_vector(self, isa: VectorISA) -> LaneKernel | None:
+        """The vectorised kernel, or ``None``; at most one warning either way.
+
+        A failed vector build is reported once: as such when the scalar
+        kernel compiles, else by the scalar kernel's own fallback warning.
+        """
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", CompilerWarning)
+            try:
+                kernel = LaneKernel(self.stepper, isa, self._compile)
+            except KernelUnavailable as exc:
+                kernel, why = None, str(exc)
+        others = [w for w in caught if not issubclass(w.category, CompilerWarning)]
+        for w in others:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        ours = [w for w in caught if issubclass(w.category, CompilerWarning)]
+        if kernel is not None:
+            for w in ours:  # a damaged library rebuilt: say it
+                warnings.warn(str(w.message), CompilerWarning, stacklevel=3)
+            return kernel
+        with warnings.catch_warnings(record=True) as scalar_caught:
+            warnings.simplefilter("always", CompilerWarning)
+            self.chunk  # noqa: B018
+        if scalar_caught:  # the scalar kernel's own fallback says it all
+            for w in scalar_caught:
+                warnings.warn(str(w.message), w.category, stacklevel=3)
+        else:
+            detail = str(ours[-1].message) if ours else why
+            warnings.warn(f"vectorised {isa.name} kernel unavailable ({detail}): using the "
+                          "scalar kernel", CompilerWarning, stacklevel=3)
+        return None
+
+    @cached_property
+    def chunk(self) -> ca.Function:
+        """The scalar kernel: the compiled cost chunk (built on first use with ``"simd"``)."""
+        return compile_function(self.stepper.chunk, self._compile)
 
     def run(self, roads: RoadProfile | Sequence[RoadProfile],
             parameters: Parameters | Sequence[Parameters] | None = None,
@@ -166,23 +275,11 @@ class BatchCostRunner:
         return self._integrate(blocks, C, n_chunks)
 
     def _integrate(self, blocks: list[np.ndarray], C: np.ndarray, n_chunks: int) -> CostBatch:
-        n = C.shape[1]
-        k = self.stepper.n_signals
-        # C-ordered (steps, rows) arrays are CasADi's column-major (rows, steps)
-        Ds = [np.ascontiguousarray(B.T) for B in blocks]
-        Cs = [np.ascontiguousarray(C[:, i]) for i in range(n)]
-
-        def one(i: int) -> tuple[np.ndarray, bool]:
-            return self._run_one(Ds[0] if len(Ds) == 1 else Ds[i], Cs[i], n_chunks)
-
-        if self.workers == 1 or n == 1:
-            out = [one(i) for i in range(n)]
+        if self._vector is not None:
+            acc, diverged = self._integrate_vector(blocks, C, n_chunks)
         else:
-            # buffered CasADi calls release the GIL: plain threads run in parallel
-            with ThreadPoolExecutor(max_workers=min(self.workers, n)) as pool:
-                out = list(pool.map(one, range(n)))
-        acc = np.array([o[0] for o in out])
-        diverged = np.array([o[1] for o in out], bool)
+            acc, diverged = self._integrate_scalar(blocks, C, n_chunks)
+        k = self.stepper.n_signals
         ise, peak = acc[:, :k].copy(), acc[:, k:2 * k].copy()
         ratio = acc[:, 2 * k].copy()
         over = ratio > 1.0
@@ -191,6 +288,77 @@ class BatchCostRunner:
                          saturated_steps=acc[:, 2 * k + 1].copy(),
                          clamped_steps=acc[:, 2 * k + 2].copy(), diverged=diverged,
                          overpressure=over)
+
+    def _map(self, fn, n: int) -> list:
+        if self.workers == 1 or n == 1:
+            return [fn(i) for i in range(n)]
+        # buffered CasADi calls and ctypes calls release the GIL: threads run in parallel
+        with ThreadPoolExecutor(max_workers=min(self.workers, n)) as pool:
+            return list(pool.map(fn, range(n)))
+
+    def _integrate_vector(self, blocks: list[np.ndarray], C: np.ndarray,
+                          n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+        n = C.shape[1]
+        kernels = [self._vector] + ([self._narrow] if self._narrow is not None else [])
+        calls = plan_groups(n, tuple(k.lanes for k in kernels),
+                            (1.0, NARROW_COST)[:len(kernels)], self.workers)
+        # one road for all: (steps, rows) doubles, broadcast to the lanes in the kernel
+        shared = np.ascontiguousarray(blocks[0].T) if len(blocks) == 1 else None
+
+        def one(g: int) -> tuple[np.ndarray, np.ndarray]:
+            kern, first, count = kernels[calls[g][0]], calls[g][1], calls[g][2]
+            L = kern.lanes
+            lane = np.minimum(first + np.arange(L), first + count - 1)  # padding repeats
+            c = aligned_zeros((C.shape[0], L))
+            c[:] = C[:, lane]
+            if shared is not None:
+                D = shared
+            else:
+                rows, steps = blocks[0].shape
+                D = aligned_zeros((steps, rows, L))
+                for i, run in enumerate(lane):
+                    D[:, :, i] = blocks[run].T
+            acc, diverged = self._run_group(kern, D, c, n_chunks)
+            return acc[:, :count], diverged[:count]
+
+        out = self._map(one, len(calls))
+        acc = np.concatenate([o[0].T for o in out])
+        diverged = np.concatenate([o[1] for o in out])
+        return acc, diverged
+
+    def _run_group(self, kern: LaneKernel, D: np.ndarray, c: np.ndarray,
+                   n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+        """Integrate L runs chunk by chunk: (accumulators (na, L), diverged (L,))."""
+        L, steps = kern.lanes, self.stepper.n_steps
+        x, x_next = aligned_zeros((kern.nx, L)), aligned_zeros((kern.nx, L))
+        a, a_next = aligned_zeros((kern.na, L)), aligned_zeros((kern.na, L))
+        diverged = np.zeros(L, bool)
+        bound = self._bound[:, None]
+        for j in range(n_chunks):
+            kern.advance(x, a, D[j * steps:(j + 1) * steps], c, x_next, a_next)
+            # the scalar kernel's test, lane by lane, at the same steps
+            diverged |= (~np.all(np.isfinite(x_next), axis=0)
+                         | np.any(np.abs(x_next) > bound, axis=0)
+                         | ~np.all(np.isfinite(a_next), axis=0))
+            if diverged.any():  # a diverged lane goes on harmlessly from zero, ignored
+                x_next[:, diverged] = 0.0
+                a_next[:, diverged] = 0.0
+            x, x_next = x_next, x
+            a, a_next = a_next, a
+        return a, diverged
+
+    def _integrate_scalar(self, blocks: list[np.ndarray], C: np.ndarray,
+                          n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+        n = C.shape[1]
+        # C-ordered (steps, rows) arrays are CasADi's column-major (rows, steps)
+        Ds = [np.ascontiguousarray(B.T) for B in blocks]
+        Cs = [np.ascontiguousarray(C[:, i]) for i in range(n)]
+
+        def one(i: int) -> tuple[np.ndarray, bool]:
+            return self._run_one(Ds[0] if len(Ds) == 1 else Ds[i], Cs[i], n_chunks)
+
+        out = self._map(one, n)
+        return np.array([o[0] for o in out]), np.array([o[1] for o in out], bool)
 
     def _run_one(self, D: np.ndarray, c: np.ndarray, n_chunks: int) -> tuple[np.ndarray, bool]:
         """Integrate one run chunk by chunk: (accumulators, diverged)."""
