@@ -34,6 +34,7 @@ from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings
 from model import cli as _cli
 from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
                        add_workers_argument, parameters_from_args, run_main)
+from model.kernel_option import add_kernel_argument, kernel_compile_options
 from model.dynamics import ACTUATORS
 from model.roads import TRAINING_FREQUENCY, training_step
 from model.validation import require_int, require_positive, require_range
@@ -111,6 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"training horizon [s] (default {d.periods:g} periods of the square "
                         f"road, {d.periods / TRAINING_FREQUENCY:.1f} s)")
     add_workers_argument(r, help="threads for batches of simulations")
+    add_kernel_argument(r, arithmetic=False)
     add_parameter_arguments(p)
     add_output_argument(p, "reports/abc")
     p.add_argument("--resume", action="store_true",
@@ -200,7 +202,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         job, files = run_into_folder(out, settings, params, command=command,
                                      workers=args.workers, resume=args.resume, progress=track,
-                                     start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar))
+                                     start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar),
+                                     compile=kernel_compile_options(args))
     except KeyboardInterrupt as exc:
         terminated = getattr(_cli, "Terminated", None)
         if done["cycle"] is not None:

@@ -28,6 +28,7 @@ import numpy as np
 
 from fuzzy.abcf import TABLE3, format_centres_table
 from model.cli import DEFAULT_WORKERS
+from model.compiled import CompileOptions
 from model.parameters import Parameters
 from model.roads import TRAINING_STEPS_PER_PERIOD, training_road
 from model.outputs import FolderLock
@@ -128,7 +129,8 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
             resume: bool = False,
             progress: Callable[[ABCState, np.ndarray], None] | None = None,
             start: float | None = None, loop: TrainingLoop | None = None,
-            folder: str | Path | None = None) -> TuningJob:
+            folder: str | Path | None = None,
+            compile: CompileOptions | None = None) -> TuningJob:
     """Tune the centres on the training road and evaluate them against Table 3.
 
     Parameters
@@ -149,6 +151,10 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     loop : TrainingLoop, optional
         An already compiled loop of these settings, road and parameters
         (default: one is built).
+    compile : CompileOptions, optional
+        How the loop is compiled when it is built here (the batch kernel:
+        ``kernel="auto"|"simd"|"scalar"``, all giving the same results to
+        the last bit).
 
     Returns
     -------
@@ -163,7 +169,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     check_training_memory(settings.periods, "horizon")
     if loop is None:
         loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
-                            workers=workers)
+                            workers=workers, compile=compile)
     t_build = time.perf_counter() - t0
     fingerprint = run_fingerprint(settings, loop)
     resume_from = None
@@ -219,7 +225,8 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
                     progress: Callable[[ABCState, np.ndarray], None] | None = None,
                     start: float | None = None, pdf: bool = True,
                     on_tuned: Callable[[], None] | None = None,
-                    loop: TrainingLoop | None = None) -> tuple[TuningJob, list[Path]]:
+                    loop: TrainingLoop | None = None,
+                    compile: CompileOptions | None = None) -> tuple[TuningJob, list[Path]]:
     """Run a job into an output folder as ``python -m tuning.abc`` does.
 
     ``out`` is checked and locked for the whole run
@@ -235,7 +242,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     Parameters
     ----------
     out : path
-    settings, parameters, workers, resume, progress, start, loop
+    settings, parameters, workers, resume, progress, start, loop, compile
         As for :func:`run_job`.
     command : str
         The command line, recorded in the result.
@@ -267,18 +274,18 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     with FolderLock(out):  # checks out: a file, under a file, not creatable, not writable
         return _run_locked(out, settings, parameters, workers=workers, resume=resume,
                            progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
-                           on_tuned=on_tuned)
+                           on_tuned=on_tuned, compile=compile)
 
 
 def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
-                pdf, on_tuned):
+                pdf, on_tuned, compile):
     """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
     from .results import write_result_files
 
     t0 = start
     try:
         job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
-                      progress=progress, start=t0, loop=loop)
+                      progress=progress, start=t0, loop=loop, compile=compile)
         if on_tuned is not None:
             on_tuned()
         ok = job.result.status == STATUS_OK

@@ -32,6 +32,7 @@ from model.cli import (
     one_line_warnings,
     parameters_from_args,
 )
+from model.kernel_option import add_kernel_argument, kernel_compile_options
 from model.outputs import FolderLock, check_output_folder
 from model.validation import require_int, require_positive
 
@@ -125,6 +126,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_output_argument(p, "reports/sweeps")
     add_cache_arguments(p, "cache folder (default OUT/cache)")
     add_workers_argument(p)
+    add_kernel_argument(p, arithmetic=False)
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="Dask scheduler address (e.g. tcp://host:8786): run there "
                         "(needs the optional extra dask[distributed])")
@@ -255,7 +257,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                                     use_cache=not args.no_cache, workers=args.workers,
                                     scheduler=args.scheduler, progress=not args.quiet,
                                     point5=plan.settings.point5, settings=plan.settings,
-                                    notes=plan.notes, scheduler_timeout=plan.timeout)
+                                    notes=plan.notes, scheduler_timeout=plan.timeout,
+                                    compile=kernel_compile_options(args))
                 try:
                     paths = write_outputs(result, plan.out, f"{PROG} " + shlex.join(argv))
                 except OSError as exc:

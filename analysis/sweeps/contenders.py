@@ -25,6 +25,7 @@ from .spec import SIGNALS, Items, as_items, parameter_overrides
 
 if TYPE_CHECKING:  # pragma: no cover
     from model.batch import BatchCostRunner
+    from model.compiled import CompileOptions
 
     from ..contenders import Contender
 
@@ -90,9 +91,10 @@ class ContenderSpec:
         weights = dict(self.lqr_weights) if self.lqr_weights is not None else None
         return contenders.lqr(design_lqr(params, weights))
 
-    def cost_runner(self, workers: int = DEFAULT_WORKERS) -> "BatchCostRunner":
+    def cost_runner(self, workers: int = DEFAULT_WORKERS,
+                    compile: CompileOptions | None = None) -> BatchCostRunner:
         """Compiled batch runner of this contender integrating :data:`SIGNALS`."""
-        return self.build().cost_runner(SIGNALS, workers)
+        return self.build().cost_runner(SIGNALS, workers, compile)
 
     def key_material(self) -> dict[str, Any]:
         """What identifies the contender's numbers (provenance without labels)."""

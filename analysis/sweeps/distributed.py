@@ -175,11 +175,11 @@ def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
 
 
 @lru_cache(maxsize=16)
-def _cached_runner(spec: ContenderSpec, workers: int) -> Any:
-    return spec.cost_runner(workers)
+def _cached_runner(spec: ContenderSpec, workers: int, compile: Any) -> Any:
+    return spec.cost_runner(workers, compile)
 
 
-def worker_runner(spec: ContenderSpec, workers: int) -> Any:
+def worker_runner(spec: ContenderSpec, workers: int, compile: Any = None) -> Any:
     """The compiled cost runner of a contender, built once per process.
 
     Parameters
@@ -187,13 +187,15 @@ def worker_runner(spec: ContenderSpec, workers: int) -> Any:
     spec : ContenderSpec
     workers : int
         Threads of one batch.
+    compile : CompileOptions, optional
+        How the runner is compiled (the batch kernel); part of the cache key.
     """
     with _BUILD_LOCK:  # two tasks of one worker must not build the same runner twice
-        return _cached_runner(spec, workers)
+        return _cached_runner(spec, workers, compile)
 
 
 def evaluate_points(sweep: SweepSpec, contender: ContenderSpec, indices: Sequence[int],
-                    workers: int) -> dict[str, Any]:
+                    workers: int, compile: Any = None) -> dict[str, Any]:
     """A task: some points of a sweep, on the worker that runs it.
 
     Returns
@@ -203,7 +205,7 @@ def evaluate_points(sweep: SweepSpec, contender: ContenderSpec, indices: Sequenc
         ``code`` (the worker's :func:`analysis.sweeps.cache.code_fingerprint`),
         ``host`` and ``pid``.
     """
-    runner = worker_runner(contender, workers)
+    runner = worker_runner(contender, workers, compile)
     return {"costs": evaluate_sweep(sweep, runner, contender.name, indices),
             "versions": package_versions(), "code": code_fingerprint(),
             "host": socket.gethostname(), "pid": os.getpid()}
@@ -221,7 +223,8 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
                         workers: int = DEFAULT_WORKERS, points_per_task: int | None = None,
                         progress: Callable[[int], Any] | None = None,
                         done: Callable[[int, SweepCosts], Any] | None = None,
-                        timeout: float = SCHEDULER_TIMEOUT) -> list[SweepCosts]:
+                        timeout: float = SCHEDULER_TIMEOUT,
+                        compile: Any = None) -> list[SweepCosts]:
     """Evaluate sweeps on a Dask cluster.
 
     Parameters
@@ -280,7 +283,7 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
             size = points_per_task or math.ceil(sweep.n / n_workers)
             for idx in _chunks(sweep.n, max(1, int(size))):
                 futures.append(client.submit(evaluate_points, sweep, contender, idx, workers,
-                                             pure=False))
+                                             compile, pure=False))
                 where.append(k)
         index = {f.key: i for i, f in enumerate(futures)}
         parts: dict[int, dict] = {}

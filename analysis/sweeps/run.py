@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from model.cli import DEFAULT_WORKERS
+from model.compiled import CompileOptions
 from model.files import package_versions
 from model.validation import require_int
 
@@ -37,7 +38,8 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
                workers: int = DEFAULT_WORKERS, scheduler: Any = None, progress: bool = False,
                point5: str = "seat", settings: SweepSettings | None = None,
                notes: Sequence[str] = (),
-               scheduler_timeout: float = SCHEDULER_TIMEOUT) -> SweepsResult:
+               scheduler_timeout: float = SCHEDULER_TIMEOUT,
+               compile: CompileOptions | None = None) -> SweepsResult:
     """Evaluate sweeps for contenders, reading and writing the cache.
 
     Parameters
@@ -65,6 +67,10 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
         Recorded in the result.
     scheduler_timeout : float
         Seconds to wait for the scheduler to accept and to answer.
+    compile : CompileOptions, optional
+        How the runners are compiled (the batch kernel, ``--kernel``: every
+        kernel gives the same results to the last bit, so it is not part of
+        the cache key).
 
     Returns
     -------
@@ -104,7 +110,7 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
                                   cache.CacheWarning, stacklevel=2)
 
         _evaluate([(s, c) for s, c, _ in pending], workers, scheduler, progress, finished,
-                  scheduler_timeout)
+                  scheduler_timeout, compile)
     names = tuple(c.name for c in contenders)
     costs = {s: {n: costs[s][n] for n in names} for s in costs}
     return SweepsResult(
@@ -121,7 +127,7 @@ Done = Callable[[int, SweepCosts], Any]
 
 
 def _evaluate(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int, scheduler: Any,
-              progress: bool, done: Done, timeout: float) -> None:
+              progress: bool, done: Done, timeout: float, compile: Any = None) -> None:
     """Evaluate tasks with a progress bar, on Dask when a scheduler is given;
     ``done(k, costs)`` is called as each task finishes."""
     from tqdm.auto import tqdm
@@ -130,19 +136,19 @@ def _evaluate(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int, sc
     try:
         if scheduler is not None:
             evaluate_on_cluster(tasks, scheduler, workers=workers, progress=bar.update,
-                                done=done, timeout=timeout)
+                                done=done, timeout=timeout, compile=compile)
         else:
-            _evaluate_locally(tasks, workers, bar, done)
+            _evaluate_locally(tasks, workers, bar, done, compile)
     finally:
         bar.close()
 
 
 def _evaluate_locally(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int,
-                      bar: Any, done: Done) -> None:
+                      bar: Any, done: Done, compile: Any = None) -> None:
     """Evaluate tasks on this machine, one compiled runner per contender."""
     runners: dict[ContenderSpec, Any] = {}
     for k, (s, c) in enumerate(tasks):
         if c not in runners:
-            runners[c] = c.cost_runner(workers)
+            runners[c] = c.cost_runner(workers, compile)
         done(k, evaluate_sweep(s, runners[c], c.name))
         bar.update(s.n)

@@ -16,9 +16,9 @@ def test_cache_hit_returns_identical_results_without_recomputing(tmp_path, monke
     built = []
     real = ContenderSpec.cost_runner
 
-    def counting(self, workers=2):
+    def counting(self, workers=2, compile=None):
         built.append(self.kind)
-        return real(self, workers)
+        return real(self, workers, compile)
 
     monkeypatch.setattr(ContenderSpec, "cost_runner", counting)
     first = run_sweeps(specs, contenders, cache_dir=tmp_path)

@@ -59,3 +59,17 @@ def test_python_dash_m_runs_the_package():
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith("usage: python -m analysis.sweeps")
     assert "--scheduler ADDRESS" in run.stdout and "vehicle parameters:" in run.stdout
+
+
+def test_kernel_option_gives_the_same_sweep_to_the_bit(tmp_path):
+    """``--kernel scalar`` and ``--kernel auto`` (SIMD where the CPU has it) agree exactly."""
+    import json
+
+    from analysis.sweeps.cli import main
+    base = ["--quick", "--sweeps", "fig13a", "--contenders", "passive,abcf", "--quiet",
+            "--no-cache"]
+    out = {}
+    for kernel in ("scalar", "auto"):
+        assert main(base + ["--kernel", kernel, "--out", str(tmp_path / kernel)]) == 0
+        out[kernel] = json.loads((tmp_path / kernel / "sweeps.json").read_text())["sweeps"]
+    assert out["scalar"]["fig13a"]["J"] == out["auto"]["fig13a"]["J"]
