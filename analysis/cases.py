@@ -19,7 +19,7 @@ from model.roads import (TRAINING_AMPLITUDE, TRAINING_FREQUENCY, TRAINING_PERIOD
 from model.validation import require_finite, require_positive, require_settle_time
 
 __all__ = ["Case", "CASE_NAMES", "DEFAULT_DT", "DEFAULT_SEED", "DEFAULT_TORQUE",
-           "MIN_DURATION", "square_case", "bump_case", "random_case", "torque_case",
+           "DEFAULT_DURATIONS", "MIN_DURATION", "case_samples", "square_case", "bump_case", "random_case", "torque_case",
            "default_cases"]
 
 CASE_NAMES = ("square", "bump", "iso_c", "roll_torque", "pitch_torque")
@@ -36,6 +36,10 @@ DEFAULT_SEED = 0
 
 MIN_DURATION = 0.1
 """Shortest simulated time of a case [s]."""
+
+DEFAULT_DURATIONS = {"square": TRAINING_PERIODS / TRAINING_FREQUENCY, "bump": 3.0,
+                     "iso_c": 10.0, "roll_torque": 5.0, "pitch_torque": 5.0}
+"""Simulated time of each default case when no duration is given [s]."""
 
 TORQUE_AXES = ("roll", "pitch")
 """Axes of :func:`torque_case`."""
@@ -95,6 +99,30 @@ class Case:
                 "dt_s": self.road.dt, "duration_s": self.road.duration,
                 "samples": int(self.road.t.size), "settle_time_s": self.settle_time,
                 **self.settings}
+
+
+def case_samples(name: str, duration: float | None = None) -> int:
+    """Number of time samples of a default case, known before its road is made.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`CASE_NAMES`.
+    duration : float, optional
+        Simulated time [s] (default :data:`DEFAULT_DURATIONS`).
+
+    Returns
+    -------
+    int
+        An upper bound of the road's samples (the square road's step is
+        ``1 / (3000 f)``, the others' :data:`DEFAULT_DT`), for
+        :func:`model.memory.check_memory`.
+    """
+    if name not in DEFAULT_DURATIONS:
+        raise ValueError(f"unknown case {name!r}; valid: {', '.join(CASE_NAMES)}")
+    duration = DEFAULT_DURATIONS[name] if duration is None else float(duration)
+    dt = 1.0 / (3000 * TRAINING_FREQUENCY) if name == "square" else DEFAULT_DT
+    return int(duration / dt) + 2
 
 
 def _duration(value: float | None, default: float) -> float:

@@ -31,25 +31,28 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
-                       parameters_from_args, run_main)
+from model.cli import (Terminated, add_output_argument, add_parameter_arguments,
+                       add_quiet_argument, non_negative_int, parameters_from_args,
+                       positive_float, run_main)
 from model.compiled import CompileOptions
-from model.figures import A4_PORTRAIT, new_figure, text_page, text_pages
+from model.dynamics import N_DISTURBANCES, build_plant
+from model.figures import A4_PORTRAIT, new_figure, pdf_bytes, text_page, text_pages
 from model.figures import write_pdf as write_pages
-from model.files import atomic_write_bytes, package_versions, write_json
+from model.files import json_bytes, package_versions
+from model.memory import ROAD_COLUMNS, check_memory
+from model.outputs import FolderLock, check_output_folder, write_file_set
 from model.parameters import Parameters
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 from model.roads import RoadProfile
 from model.simulation import SimulationError, SimulationResult
-from model.validation import require_int
-
 from tuning.results import read_result
 
-from .cases import CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, Case, default_cases
+from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
+                    default_cases)
 from .contenders import Contender, abcf, passive
 from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
-from .options import add_abc_argument, command_parser
+from .options import add_abc_argument, check_abc_file, command_parser, require_not_empty
 
 __all__ = [
     "ComparisonResult",
@@ -67,6 +70,9 @@ __all__ = [
     "REDUCTION_MEASURES",
     "write_comparison",
     "write_pdf",
+    "comparison_memory",
+    "OUTPUT_NAMES",
+    "MANIFEST",
     "build_parser",
     "main",
 ]
@@ -629,13 +635,72 @@ def write_pdf(result: ComparisonResult, path: str | Path) -> Path:
     Path
         The file written.
     """
-    return write_pages(path, comparison_pages(result),
-                       {"Title": "Passive vs ABCF vs LQR: comparison"})
+    return write_pages(path, comparison_pages(result), {"Title": PDF_TITLE})
+
+
+PDF_TITLE = "Passive vs ABCF vs LQR: comparison"
+"""Title of ``comparison.pdf`` (PDF metadata)."""
+
+OUTPUT_NAMES = {"csv": "comparison.csv", "pdf": "comparison.pdf", "json": "comparison.json"}
+"""Files of a comparison's result set, in the order they are written."""
+
+MANIFEST = "comparison.manifest.json"
+"""Manifest of the result set, written last (:func:`model.outputs.write_file_set`)."""
+
+
+def _plant_columns(active: bool) -> int:
+    """Float64 values per sample a kept run of this plant holds (as :meth:`Simulator.run`
+    estimates it: states, outputs, inputs and disturbances twice)."""
+    plant = build_plant(active, "force")
+    return plant.nx + len(plant.output_names) + 2 * (N_DISTURBANCES + plant.nu)
+
+
+def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
+                      lqr: bool = True, keep_results: bool = True) -> int:
+    """Estimate [bytes] of what :func:`compare` holds, and refuse it above the memory limit.
+
+    Every case's road (9 values a sample) and torques (2) are made first; with
+    ``keep_results`` every run's time histories are kept (per contender its
+    states, outputs, inputs and disturbances twice), otherwise one run at a
+    time. Checked before any road is made (:func:`model.memory.check_memory`).
+
+    Parameters
+    ----------
+    duration : float or None
+        Simulated time of every case [s] (None: each case's default).
+    names : sequence of str
+        Cases (:data:`analysis.cases.CASE_NAMES`).
+    lqr : bool
+        The LQR contender is included (passive and ABCF always are).
+    keep_results : bool
+        The time histories are kept (for the PDF).
+
+    Returns
+    -------
+    int
+        The estimate [bytes].
+
+    Raises
+    ------
+    ValueError
+        When the estimate exceeds :func:`model.memory.memory_limit`; the
+        message says how much was asked for.
+    """
+    samples = [case_samples(n, duration) for n in dict.fromkeys(names)]
+    runs = [_plant_columns(False)] + [_plant_columns(True)] * (2 if lqr else 1)
+    columns = ROAD_COLUMNS + 2 + (sum(runs) if keep_results else max(runs))
+    return check_memory("this comparison", sum(samples), columns,
+                        "shorten --duration, run fewer cases (--case) or add --no-pdf")
 
 
 def write_comparison(result: ComparisonResult, out: str | Path, command: str | None = None,
                      pdf: bool = True) -> dict[str, Path]:
-    """Write ``comparison.json``, ``comparison.csv`` and ``comparison.pdf``.
+    """Write ``comparison.csv``, ``comparison.pdf`` and ``comparison.json`` as one result set.
+
+    Each file is written atomically, then ``comparison.manifest.json`` with
+    the size and SHA-256 of each (:func:`model.outputs.write_file_set`), last:
+    :func:`model.outputs.verify_file_set` tells a complete set from a mixture
+    of two runs (one killed between its writes).
 
     Parameters
     ----------
@@ -650,14 +715,18 @@ def write_comparison(result: ComparisonResult, out: str | Path, command: str | N
     Returns
     -------
     dict of str to Path
-        ``{"json": ..., "csv": ..., "pdf": ...}`` of the files written.
+        ``{"csv": ..., "pdf": ..., "json": ...}`` of the files written (the
+        manifest is not listed).
     """
     out = Path(out)
-    files = {"csv": atomic_write_bytes(out / "comparison.csv", _csv_bytes(result.rows()))}
+    contents = {OUTPUT_NAMES["csv"]: _csv_bytes(result.rows())}
     if pdf:
-        files["pdf"] = write_pdf(result, out / "comparison.pdf")
-    files["json"] = write_json(out / "comparison.json", result.to_dict(command))
-    return files
+        contents[OUTPUT_NAMES["pdf"]] = pdf_bytes(comparison_pages(result),
+                                                  {"Title": PDF_TITLE})
+    contents[OUTPUT_NAMES["json"]] = json_bytes(result.to_dict(command))
+    write_file_set(out, contents, MANIFEST, {"command": command})
+    return {kind: out / OUTPUT_NAMES[kind] for kind in ("csv", "pdf", "json")
+            if OUTPUT_NAMES[kind] in contents}
 
 
 # --------------------------------------------------------------------------
@@ -678,13 +747,14 @@ def build_parser() -> argparse.ArgumentParser:
     add_abc_argument(p, help="abc_result.json of python -m tuning.abc (default: the paper's "
                              "Table 3 centres, which are not a tuned result)")
     add_output_argument(p, "reports/compare")
-    p.add_argument("--duration", type=float, default=None,
+    p.add_argument("--duration", type=positive_float, default=None,
                    help="simulated time of every case [s] (default: square 9, bump 3, "
                         "random 10, torques 5)")
     p.add_argument("--case", dest="cases", action="append", choices=CASE_NAMES, default=None,
                    help="run only this case (repeatable; default all)")
-    p.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the random road")
-    p.add_argument("--torque", type=float, default=DEFAULT_TORQUE,
+    p.add_argument("--seed", type=non_negative_int, default=DEFAULT_SEED,
+                   help="seed of the random road")
+    p.add_argument("--torque", type=positive_float, default=DEFAULT_TORQUE,
                    help="magnitude of the roll and pitch torque steps [N m]")
     p.add_argument("--no-lqr", action="store_true", help="leave the LQR contender out")
     p.add_argument("--no-pdf", action="store_true", help="skip comparison.pdf")
@@ -699,8 +769,48 @@ def _progress_bar(total: int, quiet: bool):
                 dynamic_ncols=True)
 
 
+@dataclass(frozen=True, eq=False)
+class _Plan:
+    """A checked comparison: everything :func:`main` needs, made before any simulation."""
+
+    parameters: Parameters
+    cases: tuple[Case, ...]
+    contenders: tuple[Contender, ...]
+    out: Path
+
+
+def _plan(args: argparse.Namespace) -> _Plan:
+    """Check every input (values, files, memory, the output folder) and build the cases.
+
+    Raises
+    ------
+    ValueError
+        One line naming the option or file at fault.
+    """
+    require_not_empty(args, "--out", "--config")
+    check_abc_file(args.abc)
+    params = parameters_from_args(args)
+    if args.duration is not None and args.duration < MIN_DURATION:
+        raise ValueError(f"--duration must be at least {MIN_DURATION:g} s, got {args.duration:g} s")
+    names = tuple(args.cases) if args.cases else CASE_NAMES
+    comparison_memory(args.duration, names, lqr=not args.no_lqr, keep_results=not args.no_pdf)
+    cases = default_cases(args.duration, args.seed, args.torque, names)
+    contenders = default_contenders(params, args.abc, lqr=not args.no_lqr)
+    out = check_output_folder(args.out, "--out")
+    for name in (*OUTPUT_NAMES.values(), MANIFEST):
+        if (out / name).is_dir():
+            raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
+                             f"another --out")
+    return _Plan(params, cases, contenders, out)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``python -m analysis.compare``: parse, call the library, write.
+    """Entry point of ``python -m analysis.compare``: parse, check, call the library, write.
+
+    Every input is checked before any simulation (:func:`_plan`); the output
+    folder is locked during the run (:class:`model.outputs.FolderLock`) and
+    the files are written as one result set with ``comparison.manifest.json``
+    last (:func:`write_comparison`).
 
     Parameters
     ----------
@@ -710,26 +820,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit code 0 (errors raise; :func:`model.cli.run_main` turns them into
+        0, or 130 / 143 when stopped by SIGINT / SIGTERM before the files
+        are written (errors raise; :func:`model.cli.run_main` turns them into
         one line and exit code 2).
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
-    require_int("--seed", args.seed, low=0)
-    params = parameters_from_args(args)
-    cases = default_cases(args.duration, args.seed, args.torque, args.cases)
-    contenders = default_contenders(params, args.abc, lqr=not args.no_lqr)
-    with _progress_bar(len(contenders) * (1 + len(cases)), args.quiet) as bar:
-        def progress(done: int, total: int, label: str) -> None:
-            bar.set_postfix_str(label)
-            bar.update(done - bar.n)
-        result = compare(contenders, cases, params, progress=progress,
-                         keep_results=not args.no_pdf)
+    plan = _plan(args)
     command = "python -m analysis.compare " + " ".join(shlex.quote(a) for a in argv)
-    files = write_comparison(result, args.out, command, pdf=not args.no_pdf)
+    with FolderLock(plan.out, "--out"):
+        try:
+            with _progress_bar(len(plan.contenders) * (1 + len(plan.cases)), args.quiet) as bar:
+                def progress(done: int, total: int, label: str) -> None:
+                    bar.set_postfix_str(label)
+                    bar.update(done - bar.n)
+                result = compare(plan.contenders, plan.cases, plan.parameters,
+                                 progress=progress, keep_results=not args.no_pdf)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
+            name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            print(f"interrupted ({name}): nothing was written; the result set in --out "
+                  f"{plan.out}, if any, is unchanged", file=sys.stderr)
+            return code
+        files = write_comparison(result, plan.out, command, pdf=not args.no_pdf)
     print(summary_text(result))
-    print(f"\nwrote {', '.join(str(f) for f in files.values())}; builds and runs took "
-          f"{result.wall_time_s['total']:.1f} s")
+    print(f"\nwrote {', '.join(str(f) for f in files.values())} and {MANIFEST}; builds and "
+          f"runs took {result.wall_time_s['total']:.1f} s")
     return 0
 
 

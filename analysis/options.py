@@ -8,18 +8,85 @@ Options that every command of the project uses (``--out``, ``--quiet``,
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
+from typing import NoReturn
+
+from model.cli import ArgumentParser
 
 __all__ = ["command_parser", "add_abc_argument", "add_contenders_argument", "add_cache_arguments",
-           "CONTENDER_KINDS", "parse_contenders"]
+           "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "require_not_empty"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
 
 
+class _OneLineParser(ArgumentParser):
+    """:class:`model.cli.ArgumentParser` (``-1e6`` is a value) whose errors are one line."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"error: {message} (see {self.prog} --help)\n")
+
+
 def command_parser(module: str, description: str) -> argparse.ArgumentParser:
-    """The parser of ``python -m <module>``, showing every option's default in ``--help``."""
-    return argparse.ArgumentParser(prog=f"python -m {module}", description=description,
-                                   formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    """The parser of ``python -m <module>``, showing every option's default in ``--help``.
+
+    Negative numbers in any notation (``-1e6``) are read as values, and a bad
+    option is one line ``error: argument --x: ... (see python -m <module> --help)``
+    with exit status 2.
+    """
+    return _OneLineParser(prog=f"python -m {module}", description=description,
+                          formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+
+
+def require_not_empty(args: argparse.Namespace, *options: str) -> None:
+    """Refuse an option given as an empty string (``--out ''`` would mean the working folder).
+
+    Raises
+    ------
+    ValueError
+        ``--out must not be empty``.
+    """
+    for option in options:
+        value = getattr(args, option.lstrip("-").replace("-", "_"))
+        if value is not None and not str(value).strip():
+            raise ValueError(f"{option} must not be empty")
+
+
+def check_abc_file(path: str | Path | None) -> Path | None:
+    """Refuse an ``--abc`` that cannot be an ``abc_result.json``, before it is read.
+
+    The same checks and messages as the sweeps
+    (:func:`analysis.sweeps.contenders.contender_specs`): a folder, a device or
+    pipe (``/dev/zero`` would be read until the memory runs out), a file over
+    :data:`analysis.sweeps.contenders.ABC_MAX_BYTES`. A missing file is left to
+    :func:`tuning.results.read_result`, which says so.
+
+    Returns
+    -------
+    Path or None
+        ``path``, or None when no file was given.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``--abc`` and the file.
+    """
+    if path is None:
+        return None
+    from .sweeps.contenders import ABC_MAX_BYTES
+
+    p = Path(path)
+    if not str(path).strip():
+        raise ValueError("--abc must not be empty")
+    if p.is_dir():
+        raise ValueError(f"--abc {path} is a folder; expected an abc_result.json file")
+    if p.exists() and not p.is_file():
+        raise ValueError(f"--abc {path} is not a regular file (a device or a pipe?); "
+                         "expected an abc_result.json file")
+    if p.exists() and p.stat().st_size > ABC_MAX_BYTES:
+        raise ValueError(f"--abc {path} is {p.stat().st_size} bytes; an abc_result.json "
+                         f"is at most {ABC_MAX_BYTES} bytes")
+    return p
 
 
 def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
