@@ -45,14 +45,13 @@ from model.parameters import Parameters
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 from model.roads import RoadProfile
 from model.simulation import SimulationError, SimulationResult
-from tuning.results import read_result
-
 from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
                     default_cases)
 from .contenders import Contender, abcf, passive
 from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
-from .options import add_abc_argument, check_abc_file, command_parser, require_not_empty
+from .options import (add_abc_argument, check_abc_file, command_parser, read_abc_file,
+                      require_not_empty)
 
 __all__ = [
     "ComparisonResult",
@@ -105,9 +104,7 @@ _SKIP_GROUPS = ("window", "reference")
 # --------------------------------------------------------------------------
 def _abc_contender(path: str | Path, parameters: Parameters) -> Contender:
     path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"--abc {path} is a folder; expected an abc_result.json file")
-    result = read_result(path)
+    result = read_abc_file(path)
     info: dict[str, Any] = {"abc_file": str(path),
                             "abc_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
     tuned_with = result.data.get("parameters")

@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 from model.cli import ArgumentParser
 
+if TYPE_CHECKING:
+    from tuning.results import AbcResult
+
 __all__ = ["command_parser", "add_abc_argument", "add_contenders_argument", "add_cache_arguments",
-           "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "require_not_empty"]
+           "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "read_abc_file", "require_not_empty"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
@@ -112,3 +115,35 @@ def add_cache_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGrou
     """Add ``--cache DIR`` and ``--no-cache`` (the sweep cache)."""
     parser.add_argument("--cache", metavar="DIR", help=default_help)
     parser.add_argument("--no-cache", action="store_true", help=no_cache_help)
+
+
+def read_abc_file(path: str | Path) -> "AbcResult":
+    """:func:`tuning.results.read_result` of an ``--abc`` file, every error one line naming it.
+
+    :func:`check_abc_file` first; then the errors of the reader that are not
+    already a ``ValueError`` naming the file (a JSON value of the wrong type,
+    bytes that are not UTF-8) are turned into one, as the sweeps do.
+
+    Returns
+    -------
+    tuning.results.AbcResult
+
+    Raises
+    ------
+    ValueError
+        ``--abc FILE cannot be read as an abc_result.json: ...`` and the
+        reader's own messages (which name the file).
+    """
+    from tuning.results import read_result
+
+    check_abc_file(path)
+    try:
+        return read_result(path)
+    except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError,
+            IndexError) as exc:
+        why = getattr(exc, "strerror", None) or f"{type(exc).__name__}: {exc}"
+        raise ValueError(f"--abc {path} cannot be read as an abc_result.json: {why}") from None
+    except ValueError as exc:
+        if str(path) in str(exc):
+            raise
+        raise ValueError(f"--abc {path}: {exc}") from None

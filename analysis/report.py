@@ -2,7 +2,7 @@
 
 :func:`build_report` runs (or reads from the sweep cache) everything the
 report shows, collected in a :class:`ReportData` by :func:`collect_report`;
-:func:`report_pages` turns it into the pages and :func:`model.figures.write_pdf`
+:func:`report_pages` turns it into the pages and :func:`model.outputs.write_file_set`
 writes ``analysis_report.pdf`` atomically. The pages, in order: a title page
 (command, date, package versions), the parameter table, the linear model's
 modes (:mod:`analysis.linearize`), the ABCF tuning summary (from an
@@ -34,16 +34,18 @@ from typing import Any, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from model.cli import (DEFAULT_WORKERS, add_output_argument, add_parameter_arguments,
+from model.cli import (DEFAULT_WORKERS, Terminated, add_output_argument, add_parameter_arguments,
                        add_quiet_argument, add_workers_argument, parameters_from_args, run_main)
 from model.dynamics import build_plant
 from model.feedback import CONTROLLED_POINTS
-from model.figures import text_page, text_pages, write_pdf
+from model.figures import pdf_bytes, text_page, text_pages
 from model.files import package_versions
+from model.outputs import FolderLock, check_output_folder, write_file_set
 from model.parameters import Hydraulics, Parameters, Uncertainty, Vehicle
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 from model.roads import TRAINING_PERIODS, RoadProfile, training_road
 from model.simulation import SimulationError, SimulationResult
+from model.validation import require_int
 from fuzzy.abcf import TABLE3, format_centres_table
 
 from tuning.results import AbcResult, read_result
@@ -53,14 +55,19 @@ from . import linearize as lin
 from . import lqr as lqr_module
 from . import sweeps as sw
 from .cases import default_cases
-from .options import (CONTENDER_KINDS, add_abc_argument, add_cache_arguments, command_parser,
-                      add_contenders_argument, parse_contenders)
+from .options import (CONTENDER_KINDS, add_abc_argument, add_cache_arguments,
+                      command_parser, add_contenders_argument, parse_contenders,
+                      read_abc_file, require_not_empty)
 
 __all__ = ["Report", "ReportData", "build_report", "collect_report", "report_pages",
-           "parameter_table", "build_parser", "main", "REPORT_NAME"]
+           "parameter_table", "build_parser", "main", "REPORT_NAME", "MANIFEST"]
 
 REPORT_NAME = "analysis_report.pdf"
 """File name of the report inside the output folder."""
+
+MANIFEST = "report.manifest.json"
+"""Manifest of the report's result set, written after the PDF
+(:func:`model.outputs.write_file_set`)."""
 
 REPORT_TITLE = "ABCF active suspension: analysis report"
 """Title of the report (first page and PDF metadata)."""
@@ -333,10 +340,10 @@ contenders, sweep_settings : see :func:`build_report`
     out = Path(out_dir)
     notes: list[str] = []
     kinds = [k.strip().lower() for k in contenders if k.strip()]
+    specs_c = sw.contender_specs(kinds, abc, parameters)  # checks the --abc file first
     result = read_result(abc) if abc is not None else None
     if abc is None and "abcf" in kinds:
         notes.append("no --abc file: ABCF uses the paper's Table 3 centres")
-    specs_c = sw.contender_specs(kinds, abc, parameters)
     settings = sweep_settings or (sw.SweepSettings.quick() if quick else sw.SweepSettings())
     specs = sw.define_sweeps("all", settings, sw.parameter_overrides(parameters))
     sweeps = sw.run_sweeps(specs, specs_c,
@@ -410,7 +417,8 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
     """Run (or read from the cache) everything and write the report PDF.
 
     :func:`collect_report` computes what the pages show, :func:`report_pages`
-    draws them and :func:`model.figures.write_pdf` writes them.
+    draws them and :func:`model.outputs.write_file_set` writes the PDF
+    atomically, then :data:`MANIFEST` (its size and SHA-256) last.
 
     Parameters
     ----------
@@ -451,9 +459,12 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
                           sweep_settings=sweep_settings)
     pages = report_pages(data)
     titles = tuple(t for t, _ in pages)
-    path = write_pdf(Path(out_dir) / REPORT_NAME, [fig for _, fig in pages],
-                     {"Title": REPORT_TITLE, "Subject": " | ".join(titles)[:2000]})
-    return Report(path=path, pages=titles, notes=data.notes, sweeps=data.sweeps,
+    pdf = pdf_bytes([fig for _, fig in pages],
+                    {"Title": REPORT_TITLE, "Subject": " | ".join(titles)[:2000]})
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    write_file_set(out, {REPORT_NAME: pdf}, MANIFEST, {"command": data.command})
+    return Report(path=out / REPORT_NAME, pages=titles, notes=data.notes, sweeps=data.sweeps,
                   wall_time=time.perf_counter() - t0)
 
 
@@ -485,8 +496,43 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _check(args: argparse.Namespace) -> tuple[Parameters, list[str], Path, Path | None]:
+    """Check every input before anything is computed: values, files, folders.
+
+    Returns
+    -------
+    (Parameters, list of str, Path, Path or None)
+        The parameters, the contender kinds, the output folder and the
+        ``--cache`` folder.
+
+    Raises
+    ------
+    ValueError
+        One line naming the option or file at fault.
+    """
+    require_not_empty(args, "--out", "--cache", "--config")
+    require_int("--workers", args.workers, 1)
+    if args.abc is not None:
+        read_abc_file(args.abc)  # a bad --abc file: one line naming it
+    parameters = parameters_from_args(args)
+    kinds = parse_contenders(args.contenders)
+    sw.contender_specs(kinds, args.abc, parameters)  # unknown kinds
+    out = check_output_folder(args.out, "--out")
+    for name in (REPORT_NAME, MANIFEST):
+        if (out / name).is_dir():
+            raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
+                             f"another --out")
+    cache = check_output_folder(args.cache, "--cache") if args.cache else None
+    if cache is None:
+        check_output_folder(out / "sweeps" / "cache", "--out")
+    return parameters, kinds, out, cache
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m analysis.report``: parse and call :func:`build_report`.
+    """``python -m analysis.report``: parse, check and call :func:`build_report`.
+
+    Every input is checked before anything is computed; the output folder is
+    locked while the report is made (:class:`model.outputs.FolderLock`).
 
     Parameters
     ----------
@@ -496,20 +542,29 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit code 0 (errors raise; :func:`model.cli.run_main` turns them into
-        one line and exit code 2).
+        0, or 130 / 143 when stopped by SIGINT / SIGTERM (errors raise;
+        :func:`model.cli.run_main` turns them into one line and exit code 2).
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
-    report = build_report(args.out, args.abc, quick=args.quick,
-                          parameters=parameters_from_args(args), cache_dir=args.cache,
-                          use_cache=not args.no_cache, workers=args.workers,
-                          command="python -m analysis.report " + shlex.join(argv),
-                          progress=not args.quiet,
-                          contenders=parse_contenders(args.contenders))
+    parameters, kinds, out, cache = _check(args)
+    with FolderLock(out, "--out"):
+        try:
+            report = build_report(out, args.abc, quick=args.quick, parameters=parameters,
+                                  cache_dir=cache, use_cache=not args.no_cache,
+                                  workers=args.workers,
+                                  command="python -m analysis.report " + shlex.join(argv),
+                                  progress=not args.quiet, contenders=kinds)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
+            name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            print(f"interrupted ({name}): the report was not written (the one in --out {out}, "
+                  f"if any, is unchanged); the sweeps finished so far are kept in the cache, "
+                  f"so the same command resumes from there", file=sys.stderr)
+            return code
     for n in report.notes:
         print(f"note: {n}", file=sys.stderr)
-    print(f"wrote {report.path} ({len(report.pages)} pages) in {report.wall_time:.1f} s")
+    print(f"wrote {report.path} ({len(report.pages)} pages) and {MANIFEST} in "
+          f"{report.wall_time:.1f} s")
     return 0
 
 
