@@ -37,12 +37,13 @@ import numpy as np
 from model.cli import (add_output_argument, add_parameter_arguments, add_plant_arguments,
                        parameters_from_args, run_main)
 from model.dynamics import Plant, build_plant
-from model.files import atomic_write_bytes, write_json, write_mat
+from model.files import atomic_write_bytes, json_bytes, mat_bytes
 from model.linear import LinearModel, linearize
-from model.parameters import Parameters
+from model.outputs import FolderLock, check_output_folder, write_file_set
+from model.parameters import Parameters, read_text_file
 from model.validation import require_choice, require_finite
 
-from .options import command_parser
+from .options import command_parser, require_not_empty
 
 __all__ = [
     "INPUT_SETS",
@@ -55,6 +56,8 @@ __all__ = [
     "modal_table",
     "format_modal_table",
     "write_linear_system",
+    "linear_system_bytes",
+    "MANIFEST",
     "read_linear_system",
     "export_linear_system",
     "build_parser",
@@ -71,6 +74,9 @@ FORMATS = ("npz", "mat", "json")
 InputSet = Literal["all", "control", "disturbance"]
 FILE_STEM = "linear_model"
 """Name (without extension) of the file the command line writes."""
+MANIFEST = "linear.manifest.json"
+"""Manifest of the command line's result set, written after the model file
+(:func:`model.outputs.write_file_set`)."""
 
 
 # --------------------------------------------------------------------------- operating point
@@ -182,12 +188,17 @@ def load_operating_point(path: str | Path, plant: Plant) -> OperatingPoint:
         When the file is missing, is not JSON, or the point is invalid.
     """
     path = Path(path)
+    if path.exists() and not path.is_dir() and not path.is_file():
+        raise ValueError(f"operating-point file {path} is not a regular file (a device or a "
+                         "pipe?); expected a JSON file")
+    text = read_text_file(path, "operating-point file")  # missing, folder, large, not UTF-8
     try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"operating-point file {path} does not exist") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
         raise ValueError(f"operating-point file {path} is not JSON: {exc}") from None
+    except RecursionError:
+        raise ValueError(f"operating-point file {path} is not an operating point: nested "
+                         "too deeply") from None
     try:
         return operating_point(plant, data)
     except ValueError as exc:
@@ -266,6 +277,11 @@ def linear_system(plant: Plant, parameters: Parameters | None = None,
     """
     lin = linearize(plant, parameters, x, u, d)
     A, B, C, D, input_names = linear_model_matrices(lin, inputs)
+    bad = [k for k, M in zip("ABCD", (A, B, C, D)) if not np.all(np.isfinite(M))]
+    if bad:
+        raise ValueError(f"the linearised model is not finite at this operating point "
+                         f"({', '.join(bad)} hold NaN or infinity): choose a point nearer "
+                         f"the vehicle's working range")
     if name is None:
         name = "passive" if not plant.active else f"active_{plant.actuator}" + (
             "_lag" if plant.valve_lag else "")
@@ -427,20 +443,37 @@ def write_linear_system(sys: control.StateSpace, path: str | Path, format: str |
     'OutputName', OutputName)`` takes them as they are.
     """
     path = Path(path)
-    format = format or path.suffix.lstrip(".")
+    return atomic_write_bytes(path, linear_system_bytes(sys, format or path.suffix.lstrip("."),
+                                                        metadata))
+
+
+def linear_system_bytes(sys: control.StateSpace, format: str,
+                        metadata: Mapping[str, Any] | None = None) -> bytes:
+    """The content of the file :func:`write_linear_system` writes.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+    format : {"npz", "mat", "json"}
+    metadata : mapping, optional
+
+    Returns
+    -------
+    bytes
+    """
     if format not in FORMATS:
         raise ValueError(f"unknown format {format!r}; valid: {', '.join(FORMATS)}")
     data = _payload(sys)
     meta = json.dumps(dict(metadata or {}), allow_nan=False, default=str)
     if format == "json":
-        return write_json(path, {**data, "metadata": dict(metadata or {})})
+        return json_bytes({**data, "metadata": dict(metadata or {})})
     if format == "mat":
         cell = lambda names: np.array(list(names), dtype=object).reshape(-1, 1)  # noqa: E731
-        return write_mat(path, {"A": data["A"], "B": data["B"], "C": data["C"], "D": data["D"],
-                                "StateName": cell(data["state_names"]),
-                                "InputName": cell(data["input_names"]),
-                                "OutputName": cell(data["output_names"]),
-                                "Name": data["name"], "metadata": meta})
+        return mat_bytes({"A": data["A"], "B": data["B"], "C": data["C"], "D": data["D"],
+                          "StateName": cell(data["state_names"]),
+                          "InputName": cell(data["input_names"]),
+                          "OutputName": cell(data["output_names"]),
+                          "Name": data["name"], "metadata": meta})
     import io
     buf = io.BytesIO()
     np.savez(buf, A=data["A"], B=data["B"], C=data["C"], D=data["D"],
@@ -448,7 +481,7 @@ def write_linear_system(sys: control.StateSpace, path: str | Path, format: str |
              input_names=np.array(data["input_names"], dtype=str),
              output_names=np.array(data["output_names"], dtype=str),
              name=np.array(data["name"]), metadata=np.array(meta))
-    return atomic_write_bytes(path, buf.getvalue())
+    return buf.getvalue()
 
 
 def read_linear_system(path: str | Path) -> control.StateSpace:
@@ -527,6 +560,9 @@ def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
                          inputs: str = INPUT_SETS[0]) -> tuple[control.StateSpace, Path]:
     """Linearise a plant and write ``OUT/linear_model.<format>`` with its provenance.
 
+    The file is written atomically, then :data:`MANIFEST` (its size and
+    SHA-256) last (:func:`model.outputs.write_file_set`).
+
     Parameters
     ----------
     plant : Plant
@@ -547,13 +583,17 @@ def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
     format = require_choice("format", format, FORMATS)
     point = point or operating_point(plant)
     sys = linear_system(plant, parameters, point.x, point.u, point.d, inputs=inputs)
-    path = Path(out) / f"{FILE_STEM}.{format}"
+    name = f"{FILE_STEM}.{format}"
     meta = {"plant": "active" if plant.active else "passive", "actuator": plant.actuator,
             "valve_lag": plant.valve_lag, "compensation": plant.compensation,
             "inputs": inputs, "operating_point": point.to_dict(),
             "parameters": parameters.to_flat(),
             "units": "states as model.dynamics (pressures in MPa); outputs SI"}
-    return sys, write_linear_system(sys, path, format, meta)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    write_file_set(out, {name: linear_system_bytes(sys, format, meta)}, MANIFEST,
+                   {"command": "analysis.linearize", "plant": meta["plant"]})
+    return sys, out / name
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -570,11 +610,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         Exit code.
     """
     args = build_parser().parse_args(argv)
+    require_not_empty(args, "--out", "--at", "--config")
     plant = build_plant(args.plant == "active", args.actuator, args.valve_lag,
                         not args.no_compensation)
-    point = load_operating_point(args.at, plant) if args.at else None
-    sys, path = export_linear_system(plant, parameters_from_args(args), args.out, args.format,
-                                     point, args.inputs)
+    point = load_operating_point(args.at, plant) if args.at is not None else None
+    parameters = parameters_from_args(args)
+    out = check_output_folder(args.out, "--out")
+    for name in (f"{FILE_STEM}.{args.format}", MANIFEST):
+        if (out / name).is_dir():
+            raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
+                             f"another --out")
+    with FolderLock(out, "--out"):
+        sys, path = export_linear_system(plant, parameters, out, args.format, point,
+                                         args.inputs)
     print(f"{sys.name}: {sys.nstates} states, {sys.ninputs} inputs, {sys.noutputs} outputs "
           f"-> {path}")
     print(format_modal_table(modal_table(sys)))
