@@ -150,14 +150,18 @@ def test_cli_paper_centres_note_and_no_pdf(tmp_path, capsys):
     (["--abc", "{wrong}"], "is not an abc_result.json"),
     (["--set", "M_s=-3"], "sprung mass M_s must be positive"),
     (["--set", "nope=1"], "unknown parameter 'nope'"),
-    (["--duration", "0"], "duration must be"),
-    (["--torque", "nan"], "torque magnitude"),
+    (["--duration", "0"], "argument --duration: must be positive"),
+    (["--torque", "nan"], "argument --torque: must be a finite number"),
 ])
 def test_bad_input_is_one_clear_line(tmp_path, capsys, args, message):
     wrong = tmp_path / "wrong.json"
     wrong.write_text(json.dumps({"best": [1, 2, 3]}))
     args = [a.format(missing=tmp_path / "nothing.json", wrong=wrong) for a in args]
-    assert run_main(main, [*args, "--out", str(tmp_path / "o"), "--quiet", "--no-pdf"]) == 2
+    try:
+        code = run_main(main, [*args, "--out", str(tmp_path / "o"), "--quiet", "--no-pdf"])
+    except SystemExit as exc:  # an option value refused by the parser
+        code = exc.code
+    assert code == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
     assert not (tmp_path / "o").exists()
