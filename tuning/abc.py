@@ -8,11 +8,22 @@ simulations of the 1 cm square road at 0.3334 Hz. Writes, under ``--out``:
 ``checkpoint.json`` (rewritten after every cycle; ``--resume`` continues from
 it). This module only parses the arguments; the job is
 :func:`tuning.job.run_job`.
+
+Reliability (docs/tuning.md, "Reliability"): ``--out`` is checked and locked
+for the whole run (a second run into it is refused); the checkpoint is
+fingerprinted, sealed and validated (:mod:`tuning.checkpoint`); the result
+files are one set with a manifest written last (:mod:`tuning.results`); a
+run of another setting never overwrites the folder's ``checkpoint.json``
+before its own set is complete; Ctrl-C or SIGTERM leaves a checkpoint and
+prints ``interrupted at cycle N; continue with --resume`` (exit 130 / 143);
+a run in which a colony found no finite cost writes a result saying so and
+exits with :data:`EXIT_NO_FINITE_COST`.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -20,21 +31,26 @@ from typing import Sequence
 
 from fuzzy.abcf import ClosedLoopSettings
 from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings
+from model import cli as _cli
 from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
                        add_workers_argument, parameters_from_args, run_main)
 from model.dynamics import ACTUATORS
-from model.roads import TRAINING_FREQUENCY
+from model.roads import TRAINING_FREQUENCY, training_step
 from model.validation import require_int, require_positive, require_range
 
 from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
-from .job import run_job, summary_text
-from .results import CENTRES_CSV_NAME, RESULT_MAT_NAME, RESULT_NAME, write_result_files
-from .tune import MODES, OBJECTIVES, TuningSettings
+from .checkpoint import CHECKPOINT_NAME
+from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
+from .results import MANIFEST_NAME, RESULT_NAME
+from .tune import MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, TuningSettings
 
-__all__ = ["main", "build_parser", "settings_from_args"]
+__all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
+           "EXIT_NO_FINITE_COST"]
 
-CHECKPOINT_NAME = "checkpoint.json"
-"""File name of the checkpoint in ``--out``."""
+EXIT_NO_FINITE_COST = 3
+"""Exit code of a run in which a colony never received a finite cost (its result says so)."""
+EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
+"""Exit codes after Ctrl-C (SIGINT) and SIGTERM, as :func:`model.cli.run_main`'s."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -98,7 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_parameter_arguments(p)
     add_output_argument(p, "reports/abc")
     p.add_argument("--resume", action="store_true",
-                   help=f"continue the run whose {CHECKPOINT_NAME} is in --out")
+                   help=f"continue the run of these settings from its checkpoint in --out "
+                        f"({CHECKPOINT_NAME}, or checkpoint-<run id>.json when the folder "
+                        "holds another run's); any other setting is refused, naming it")
     p.add_argument("--no-pdf", action="store_true", help="skip the PDF report")
     add_quiet_argument(p)
     return p
@@ -109,7 +127,7 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     d = TuningSettings()
     n_food = d.n_food
     if args.colony is not None:
-        require_int("--colony", args.colony, 2 * MIN_FOOD_SOURCES)
+        require_int("--colony", args.colony, 2 * MIN_FOOD_SOURCES, 2 * MAX_FOOD_SOURCES)
         if args.colony % 2:
             raise ValueError(f"--colony must be an even number >= {2 * MIN_FOOD_SOURCES}, "
                              f"got {args.colony}")
@@ -118,16 +136,24 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
             raise ValueError(f"--colony {args.colony} means {n_food} food sources, "
                              f"but --food-sources {args.food_sources} was given")
     elif args.food_sources is not None:
-        n_food = require_int("--food-sources", args.food_sources, MIN_FOOD_SOURCES)
-    require_int("--cycles", args.cycles, 0)
+        n_food = require_int("--food-sources", args.food_sources, MIN_FOOD_SOURCES,
+                             MAX_FOOD_SOURCES)
+    require_int("--cycles", args.cycles, 0, MAX_CYCLES)
     require_int("--seed", args.seed, 0)
     if args.limit is not None:
         check_limit(args.limit, "--limit")
     require_int("--workers", args.workers, 1)
-    require_range("--bounds", args.bounds, "N")
+    lo, hi = require_range("--bounds", args.bounds, "N")
+    if not math.isfinite(float(hi) - float(lo)):
+        raise ValueError(f"--bounds too wide: {hi:g} - ({lo:g}) N overflows")
     periods = d.periods
     if args.horizon is not None:
-        periods = require_positive("--horizon", args.horizon, "s") * TRAINING_FREQUENCY
+        horizon = require_positive("--horizon", args.horizon, "s")
+        step = training_step()
+        if horizon < 2 * step:
+            raise ValueError(f"--horizon must be at least two steps of the training road "
+                             f"({2 * step:.4g} s), got {horizon:g} s")
+        periods = horizon * TRAINING_FREQUENCY
     cl = ClosedLoopSettings(
         fuzzy=FuzzySettings(and_op=args.and_op, implication=args.implication, defuzz=args.defuzz),
         actuator=args.actuator, gain_e=args.gain_e, gain_de=args.gain_de,
@@ -158,28 +184,53 @@ def main(argv: Sequence[str] | None = None) -> int:
     t0 = time.perf_counter()
     settings = settings_from_args(args)
     params = parameters_from_args(args)
+    if not str(args.out).strip():
+        raise ValueError("--out must name a folder, got an empty string")
+    check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
+    done = {"cycle": None}
     bar, progress = _progress_bar(settings.cycles, args.quiet)
+
+    def track(state, best):
+        done["cycle"] = state.cycle
+        if progress is not None:
+            progress(state, best)
+
+    command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
     try:
-        job = run_job(settings, params, workers=args.workers, checkpoint=out / CHECKPOINT_NAME,
-                      resume=args.resume, progress=progress, start=t0)
+        job, files = run_into_folder(out, settings, params, command=command,
+                                     workers=args.workers, resume=args.resume, progress=track,
+                                     start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar))
+    except KeyboardInterrupt as exc:
+        terminated = getattr(_cli, "Terminated", None)
+        if done["cycle"] is not None:
+            where = f"at cycle {done['cycle']}; continue with --resume"
+        elif args.resume:
+            where = "before a new cycle was completed; continue with --resume"
+        else:
+            where = "before the first checkpoint; rerun"
+        print(f"interrupted {where}", file=sys.stderr)
+        return (EXIT_TERMINATED if terminated is not None and isinstance(exc, terminated)
+                else EXIT_INTERRUPTED)
     finally:
         if bar is not None:
             bar.close()
-    text = summary_text(job)
-    report = None
-    if not args.no_pdf:
-        from .report import REPORT_NAME, write_report  # matplotlib only when needed
-        report = write_report(out / REPORT_NAME, job, text)
-    wall = {"build": job.build_time, "tuning_total": job.tuning_time,
-            "total": time.perf_counter() - t0}
-    command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
-    write_result_files(out, job, command, wall)
-    print(text)
+    print(summary_text(job))
+    if job.result.status != STATUS_OK:
+        print(f"error: no finite cost: every candidate of colony "
+              f"{job.result.stats.get('colonies_without_finite_cost')} was rejected (diverged "
+              f"or |P_L| > P_s); wrote {out}/{RESULT_NAME} with \"status\": "
+              f"\"{job.result.status}\" and no centres", file=sys.stderr)
+        return EXIT_NO_FINITE_COST
+    wall = job_wall_time(job)
     print(f"\nwall time {wall['total']:.1f} s (compile/build {job.build_time:.1f} s); "
-          f"wrote {out}/{RESULT_NAME}, {CENTRES_CSV_NAME}, {RESULT_MAT_NAME}"
-          + ("" if report is None else f", {report.name}"))
+          f"wrote {out}/{', '.join(f.name for f in files)} and {MANIFEST_NAME}")
     return 0
+
+
+def _bar_closer(bar):
+    """A callable closing the progress bar (before the summary is printed)."""
+    return None if bar is None else bar.close
 
 
 if __name__ == "__main__":

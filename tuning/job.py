@@ -17,6 +17,8 @@ Examples
 
 from __future__ import annotations
 
+import os
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,13 +29,63 @@ import numpy as np
 from fuzzy.abcf import TABLE3, format_centres_table
 from model.cli import DEFAULT_WORKERS
 from model.parameters import Parameters
-from model.roads import training_road
+from model.roads import TRAINING_STEPS_PER_PERIOD, training_road
+from model.outputs import FolderLock
+from model.simulation import SimulationError
 
+from .checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint, run_fingerprint
 from .closed_loop import TrainingLoop
 from .state import ABCState
-from .tune import EVALUATED_OUTPUTS, TuningResult, TuningSettings, evaluate_centres, tune
+from .tune import (EVALUATED_OUTPUTS, STATUS_OK, TuningResult, TuningSettings, evaluate_centres,
+                   tune)
 
-__all__ = ["TuningJob", "run_job", "summary_text"]
+__all__ = ["TuningJob", "run_job", "run_into_folder", "job_wall_time", "summary_text",
+           "training_memory", "check_training_memory", "MAX_TRAINING_MEMORY"]
+
+MAX_TRAINING_MEMORY = 2 * 1024 ** 3
+"""Largest memory [bytes] a tuning job may need by :func:`training_memory` (2 GiB):
+about a 340 s horizon. A longer ``--horizon`` is refused before anything is allocated."""
+_BYTES_PER_STEP = 6 * 1000 + 72
+"""Memory per road step [bytes]: the road (9 doubles) and up to six full closed-loop
+trajectories at once (states and outputs, about 1 kB each) for the evaluation and report."""
+
+
+def training_memory(periods: float, steps_per_period: int = TRAINING_STEPS_PER_PERIOD) -> float:
+    """Estimated peak memory [bytes] of a tuning job with this horizon [periods]."""
+    return float(periods) * steps_per_period * _BYTES_PER_STEP
+
+
+def _size(n: float) -> str:
+    for unit in ("bytes", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if n < 1024 or unit == "PiB":
+            return f"{n:.0f} {unit}" if unit == "bytes" else f"{n:.1f} {unit}"
+        n /= 1024
+    return f"{n:.1f} PiB"
+
+
+def check_training_memory(periods: float, option: str = "--horizon", frequency: float = 1.0
+                          ) -> None:
+    """Refuse a horizon whose job would need more than :data:`MAX_TRAINING_MEMORY`.
+
+    Parameters
+    ----------
+    periods : float
+        Horizon in periods of the training road.
+    option : str
+        Name used in the message.
+    frequency : float
+        Periods per second, to state the horizon in seconds.
+
+    Raises
+    ------
+    ValueError
+    """
+    need = training_memory(periods)
+    if need > MAX_TRAINING_MEMORY:
+        longest = MAX_TRAINING_MEMORY / training_memory(1.0) / frequency
+        raise ValueError(f"{option} {periods / frequency:g} s would need about {_size(need)} "
+                         f"of memory (limit {_size(MAX_TRAINING_MEMORY)}: a horizon up to "
+                         f"{longest:.0f} s)")
 
 
 @dataclass(frozen=True)
@@ -54,7 +106,10 @@ class TuningJob:
         The compiled loop (for further simulations, e.g. the report's).
     build_time, tuning_time : float
         Wall time [s] from the start of :func:`run_job` to the compiled
-        loop, and to the end of the tuning (``start`` included when given).
+        loop, and to the end of the tuning (``start`` included when given),
+        in this process.
+    start : float
+        ``time.perf_counter()`` at which the job's clock started.
     """
 
     settings: TuningSettings
@@ -65,13 +120,15 @@ class TuningJob:
     loop: TrainingLoop
     build_time: float
     tuning_time: float
+    start: float = 0.0
 
 
 def run_job(settings: TuningSettings | None = None, parameters: Parameters | None = None, *,
             workers: int = DEFAULT_WORKERS, checkpoint: str | Path | None = None,
             resume: bool = False,
             progress: Callable[[ABCState, np.ndarray], None] | None = None,
-            start: float | None = None, loop: TrainingLoop | None = None) -> TuningJob:
+            start: float | None = None, loop: TrainingLoop | None = None,
+            folder: str | Path | None = None) -> TuningJob:
     """Tune the centres on the training road and evaluate them against Table 3.
 
     Parameters
@@ -82,6 +139,11 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
         Threads for batches of closed-loop simulations.
     checkpoint, resume, progress
         As for :func:`tuning.tune.tune`.
+    folder : path, optional
+        The run's output folder: the checkpoint is chosen there by
+        :func:`tuning.checkpoint.plan_checkpoint` (``checkpoint`` is then
+        ignored): ``checkpoint.json``, or ``checkpoint-<run id>.json`` when
+        the folder already holds another run's.
     start : float, optional
         ``time.perf_counter()`` at which the job's clock starts (default: now).
     loop : TrainingLoop, optional
@@ -91,27 +153,160 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     Returns
     -------
     TuningJob
+        With ``tuned`` None when a colony found no finite cost
+        (``result.status``), and ``table3`` None when the paper's centres
+        cannot be simulated in this loop either.
     """
     t0 = time.perf_counter() if start is None else start
     settings = settings or TuningSettings()
     parameters = parameters or Parameters()
+    check_training_memory(settings.periods, "horizon")
     if loop is None:
         loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
                             workers=workers)
     t_build = time.perf_counter() - t0
-    result = tune(settings, parameters, workers=workers, checkpoint=checkpoint, resume=resume,
-                  progress=progress, loop=loop)
+    fingerprint = run_fingerprint(settings, loop)
+    resume_from = None
+    if folder is not None:
+        resume_from, checkpoint = plan_checkpoint(folder, fingerprint, resume, settings.cycles)
+    result = tune(settings, parameters, workers=workers, checkpoint=checkpoint,
+                  resume=resume and folder is None, progress=progress, loop=loop,
+                  fingerprint=fingerprint, resume_from=resume_from)
     t_tune = time.perf_counter() - t0
+    tuned = evaluate_centres(loop, result.centres) if result.status == STATUS_OK else None
+    try:
+        table3 = evaluate_centres(loop, TABLE3)
+    except SimulationError:
+        if tuned is not None:
+            raise
+        table3 = None
     return TuningJob(settings=settings, parameters=parameters, result=result,
-                     tuned=evaluate_centres(loop, result.centres),
-                     table3=evaluate_centres(loop, TABLE3), loop=loop,
-                     build_time=t_build, tuning_time=t_tune)
+                     tuned=tuned, table3=table3, loop=loop,
+                     build_time=t_build, tuning_time=t_tune, start=t0)
+
+
+def job_wall_time(job: TuningJob, now: float | None = None) -> dict[str, float]:
+    """The ``wall_time_s`` of a job [s], over every process that ran it.
+
+    ``build`` and ``this_process`` are this process's; ``tuning_total`` and
+    ``total`` add the time of the processes that ran the run before a
+    ``--resume`` (kept in the checkpoint); ``processes`` counts them all.
+    ``now`` is the ``time.perf_counter()`` at which the job ends (default:
+    now), measured from the ``start`` given to :func:`run_job`.
+    """
+    this = (time.perf_counter() if now is None else now) - job.start
+    tuning_here = job.tuning_time - job.build_time
+    return {"build": job.build_time, "tuning_total": job.result.wall_time,
+            "total": job.result.wall_time + this - tuning_here, "this_process": this,
+            "processes": job.result.processes}
+
+
+def _report_bytes(out: Path, job: TuningJob) -> bytes:
+    """The PDF report's content (rendered through a temporary file in ``out``)."""
+    from .report import write_report  # matplotlib only when needed
+    fd, tmp = tempfile.mkstemp(dir=out, prefix=".abc_report.pdf.", suffix=".tmp")
+    os.close(fd)
+    try:
+        return write_report(tmp, job, summary_text(job)).read_bytes()
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
+                    parameters: Parameters | None = None, *, command: str = "",
+                    workers: int = DEFAULT_WORKERS, resume: bool = False,
+                    progress: Callable[[ABCState, np.ndarray], None] | None = None,
+                    start: float | None = None, pdf: bool = True,
+                    on_tuned: Callable[[], None] | None = None,
+                    loop: TrainingLoop | None = None) -> tuple[TuningJob, list[Path]]:
+    """Run a job into an output folder as ``python -m tuning.abc`` does.
+
+    ``out`` is checked and locked for the whole run
+    (:class:`model.outputs.FolderLock`: a second run is refused); the
+    checkpoint is chosen there (:func:`tuning.checkpoint.plan_checkpoint`);
+    the result set is written with its manifest
+    (:func:`tuning.results.write_result_files`), with the PDF report when
+    ``pdf`` and the run found finite costs; then, for such a run, its
+    checkpoint becomes the folder's ``checkpoint.json``. A run in which a
+    colony found no finite cost writes its set (``"status": "no finite
+    cost"``) and leaves ``checkpoint.json`` as it was.
+
+    Parameters
+    ----------
+    out : path
+    settings, parameters, workers, resume, progress, start, loop
+        As for :func:`run_job`.
+    command : str
+        The command line, recorded in the result.
+    pdf : bool
+        Write ``abc_report.pdf``.
+    on_tuned : callable, optional
+        Called once the tuning and evaluation are done (e.g. to close a
+        progress bar).
+
+    Returns
+    -------
+    (TuningJob, list of Path)
+        The job and the files of the result set written.
+
+    Raises
+    ------
+    ValueError
+        Bad ``out``, a folder in use, a refused checkpoint, or an OSError
+        while running (disk full, folder removed ...), in one line.
+    KeyboardInterrupt
+        Ctrl-C (or SIGTERM turned into it): the checkpoint of the last cycle
+        is kept; nothing of the folder's earlier set was replaced.
+    """
+    out = Path(out)
+    if resume and not out.is_dir():
+        raise ValueError(f"--resume: no checkpoint at {out / CHECKPOINT_NAME}"
+                         + (f" ({out} is not a folder)" if out.exists() else ""))
+    t0 = time.perf_counter() if start is None else start
+    with FolderLock(out):  # checks out: a file, under a file, not creatable, not writable
+        return _run_locked(out, settings, parameters, workers=workers, resume=resume,
+                           progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
+                           on_tuned=on_tuned)
+
+
+def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
+                pdf, on_tuned):
+    """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
+    from .results import write_result_files
+
+    t0 = start
+    try:
+        job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
+                      progress=progress, start=t0, loop=loop)
+        if on_tuned is not None:
+            on_tuned()
+        ok = job.result.status == STATUS_OK
+        report = _report_bytes(out, job) if pdf and ok else None
+        files = write_result_files(out, job, command, job_wall_time(job), report=report)
+        if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
+            promote_checkpoint(job.result.checkpoint)
+    except OSError as exc:  # disk full, folder removed or made read-only meanwhile ...
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        raise ValueError(f"the run into {out} failed: {exc.strerror or exc}{where}; every file "
+                         "is written atomically, so none is partial: fix the cause and rerun, "
+                         "or continue with --resume") from None
+    return job, files
 
 
 def summary_text(job: TuningJob) -> str:
     """The text summary of a job: centres, improvement over passive, counts, warnings."""
     result, tuned, paper = job.result, job.tuned, job.table3
     s = result.stats
+    if tuned is None:
+        return "\n".join([
+            f"NO RESULT: {result.status}. Every candidate of colony/colonies "
+            f"{s.get('colonies_without_finite_cost')} was rejected (diverged, non-finite or "
+            "|P_L| > P_s): there are no tuned centres.",
+            f"closed-loop simulations {s['closed_loop_simulations']}, ABC evaluations "
+            f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}, "
+            f"|P_L| > P_s {s['overpressure']}), non-finite costs per colony "
+            f"{s['nonfinite_costs']}", result.message])
     lines = ["Optimal output centres [N] (Table 3 layout; '(paper)' = the paper's Table 3)",
              format_centres_table(result.centres, TABLE3), "",
              "Improvement over passive on the training road, five bests together:",

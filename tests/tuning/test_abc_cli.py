@@ -24,7 +24,10 @@ def test_small_run_writes_everything(tmp_path, capsys):
     assert len(data["history_best_cost"]) == 2
     assert data["schema"] == "abcf-suspension/abc_result" and data["schema_version"] == 1
     assert data["command"].startswith("python -m tuning.abc --food-sources 3")
-    assert set(data["wall_time_s"]) == {"build", "tuning_total", "total"}
+    assert set(data["wall_time_s"]) == {"build", "tuning_total", "total", "this_process",
+                                        "processes"}
+    assert data["status"] == "ok" and data["processes"] == 1
+    assert (out / "abc_manifest.json").is_file() and (out / "checkpoint.json").is_file()
     pdf = (out / "abc_report.pdf").read_bytes()
     # summary, convergence, first/last cycle, vs passive, output sets, control surface
     assert len(re.findall(rb"/Type\s*/Page[^s]", pdf)) == 6
@@ -43,8 +46,8 @@ def run_cli(*args):
     (["--colony", "41"], "--colony must be an even number"),
     (["--colony", "40", "--food-sources", "10"], "means 20 food sources"),
     (["--bounds", "5", "1"], "--bounds: empty range 5 .. 1 N"),
-    (["--food-sources", "1"], "--food-sources must be an integer >= 2, got 1"),
-    (["--cycles", "-1"], "--cycles must be an integer >= 0, got -1"),
+    (["--food-sources", "1"], "--food-sources must be an integer in [2, 10000], got 1"),
+    (["--cycles", "-1"], "--cycles must be an integer in [0, 10000], got -1"),
     (["--limit", "0"], "--limit must be positive"),
     (["--seed", "-1"], "--seed must be an integer >= 0, got -1"),
     (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
