@@ -70,6 +70,7 @@ __all__ = [
     "write_comparison",
     "write_pdf",
     "comparison_memory",
+    "EXIT_NOTHING_MEASURED",
     "OUTPUT_NAMES",
     "MANIFEST",
     "build_parser",
@@ -635,6 +636,9 @@ def write_pdf(result: ComparisonResult, path: str | Path) -> Path:
     return write_pages(path, comparison_pages(result), {"Title": PDF_TITLE})
 
 
+EXIT_NOTHING_MEASURED = 3
+"""Exit code of a comparison in which every run diverged (its files say so)."""
+
 PDF_TITLE = "Passive vs ABCF vs LQR: comparison"
 """Title of ``comparison.pdf`` (PDF metadata)."""
 
@@ -694,10 +698,11 @@ def write_comparison(result: ComparisonResult, out: str | Path, command: str | N
                      pdf: bool = True) -> dict[str, Path]:
     """Write ``comparison.csv``, ``comparison.pdf`` and ``comparison.json`` as one result set.
 
-    Each file is written atomically, then ``comparison.manifest.json`` with
-    the size and SHA-256 of each (:func:`model.outputs.write_file_set`), last:
-    :func:`model.outputs.verify_file_set` tells a complete set from a mixture
-    of two runs (one killed between its writes).
+    The files are staged, renamed into place, then ``comparison.manifest.json``
+    with the size and SHA-256 of each is written last
+    (:func:`model.outputs.write_file_set`); a ``comparison.pdf`` of an earlier
+    run is removed when ``pdf`` is False. :func:`model.outputs.verify_file_set`
+    tells a complete set from a mixture of two runs (one killed while writing).
 
     Parameters
     ----------
@@ -721,7 +726,8 @@ def write_comparison(result: ComparisonResult, out: str | Path, command: str | N
         contents[OUTPUT_NAMES["pdf"]] = pdf_bytes(comparison_pages(result),
                                                   {"Title": PDF_TITLE})
     contents[OUTPUT_NAMES["json"]] = json_bytes(result.to_dict(command))
-    write_file_set(out, contents, MANIFEST, {"command": command})
+    write_file_set(out, contents, MANIFEST, {"command": command},
+                   members=OUTPUT_NAMES.values())
     return {kind: out / OUTPUT_NAMES[kind] for kind in ("csv", "pdf", "json")
             if OUTPUT_NAMES[kind] in contents}
 
@@ -817,8 +823,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        0, or 130 / 143 when stopped by SIGINT / SIGTERM before the files
-        are written (errors raise; :func:`model.cli.run_main` turns them into
+        0; 3 (:data:`EXIT_NOTHING_MEASURED`) when every run diverged (the
+        files are written and say so); 130 / 143 when stopped by SIGINT /
+        SIGTERM before the files are written (errors raise; :func:`model.cli.run_main` turns them into
         one line and exit code 2).
     """
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -842,6 +849,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(summary_text(result))
     print(f"\nwrote {', '.join(str(f) for f in files.values())} and {MANIFEST}; builds and "
           f"runs took {result.wall_time_s['total']:.1f} s")
+    if all("error" in m for row in result.metrics.values() for m in row.values()):
+        print(f"error: every run diverged, nothing was measured (the files in --out "
+              f"{plan.out} say why)", file=sys.stderr)
+        return EXIT_NOTHING_MEASURED
     return 0
 
 

@@ -561,7 +561,8 @@ def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
     """Linearise a plant and write ``OUT/linear_model.<format>`` with its provenance.
 
     The file is written atomically, then :data:`MANIFEST` (its size and
-    SHA-256) last (:func:`model.outputs.write_file_set`).
+    SHA-256) last (:func:`model.outputs.write_file_set`); a model file of
+    another format left by an earlier run is removed.
 
     Parameters
     ----------
@@ -592,7 +593,8 @@ def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     write_file_set(out, {name: linear_system_bytes(sys, format, meta)}, MANIFEST,
-                   {"command": "analysis.linearize", "plant": meta["plant"]})
+                   {"command": "analysis.linearize", "plant": meta["plant"]},
+                   members=[f"{FILE_STEM}.{f}" for f in FORMATS])
     return sys, out / name
 
 

@@ -327,3 +327,52 @@ def test_comparison_json_is_the_result_as_before(tmp_path):
                          keep_results=False)
     cmp.write_comparison(result, tmp_path, "cmd", pdf=False)
     assert (tmp_path / "comparison.json").read_bytes() == json_bytes(result.to_dict("cmd"))
+
+
+# ---------------------------------------------------------------- more faults
+
+def test_a_comparison_in_which_every_run_diverged_says_so_and_exits_3(tmp_path, capsys,
+                                                                      monkeypatch):
+    from model.simulation import SimulationError, Simulator
+
+    def diverge(self, *args, **kwargs):
+        raise SimulationError("simulation diverged at t = 0.0010 s: state z_c = 2 (test)",
+                              0.001, "z_c")
+    monkeypatch.setattr(Simulator, "run", diverge)
+    assert run_main(cmp.main, [*SMALL, "--out", str(tmp_path)]) == cmp.EXIT_NOTHING_MEASURED
+    assert "error: every run diverged" in capsys.readouterr().err
+    data = json.loads((tmp_path / "comparison.json").read_text())
+    assert all("diverged" in m["error"] for m in data["metrics"]["square"].values())
+    verify_file_set(tmp_path, cmp.MANIFEST)
+
+
+def test_no_pdf_removes_the_pdf_of_an_earlier_run_from_the_set(tmp_path):
+    assert cmp.main([*SMALL[:-2], "--quiet", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "comparison.pdf").exists()
+    assert cmp.main([*SMALL, "--out", str(tmp_path)]) == 0
+    assert not (tmp_path / "comparison.pdf").exists()
+    assert list(verify_file_set(tmp_path, cmp.MANIFEST)["files"]) == ["comparison.csv",
+                                                                      "comparison.json"]
+
+
+def test_linearize_in_another_format_replaces_the_earlier_model_file(tmp_path):
+    assert lin.main(["--format", "npz", "--out", str(tmp_path)]) == 0
+    assert lin.main(["--format", "mat", "--out", str(tmp_path)]) == 0
+    assert not (tmp_path / "linear_model.npz").exists()
+    assert list(verify_file_set(tmp_path, lin.MANIFEST)["files"]) == ["linear_model.mat"]
+
+
+@pytest.mark.parametrize("exc, code, name", [(KeyboardInterrupt, 130, "SIGINT"),
+                                             (Terminated, 143, "SIGTERM")])
+def test_an_interrupted_report_is_one_line_and_writes_nothing(exc, code, name, tmp_path,
+                                                              capsys, monkeypatch):
+    (tmp_path / rep.REPORT_NAME).write_bytes(b"%PDF earlier")
+
+    def interrupted(*args, **kwargs):
+        raise exc()
+    monkeypatch.setattr(rep, "collect_report", interrupted)
+    assert run_main(rep.main, [*QUICK_REPORT, "--out", str(tmp_path)]) == code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"interrupted ({name}): the report was not "
+                                               "written"), err
+    assert (tmp_path / rep.REPORT_NAME).read_bytes() == b"%PDF earlier"
