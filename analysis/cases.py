@@ -19,7 +19,8 @@ from model.roads import (TRAINING_AMPLITUDE, TRAINING_FREQUENCY, TRAINING_PERIOD
 from model.validation import require_finite, require_positive, require_settle_time
 
 __all__ = ["Case", "CASE_NAMES", "DEFAULT_DT", "DEFAULT_SEED", "DEFAULT_TORQUE",
-           "DEFAULT_DURATIONS", "MIN_DURATION", "case_samples", "square_case", "bump_case", "random_case", "torque_case",
+           "DEFAULT_DURATIONS", "MIN_DURATION", "case_samples", "square_case", "bump_case",
+           "random_case", "torque_case",
            "default_cases"]
 
 CASE_NAMES = ("square", "bump", "iso_c", "roll_torque", "pitch_torque")

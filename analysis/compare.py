@@ -825,7 +825,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         0; 3 (:data:`EXIT_NOTHING_MEASURED`) when every run diverged (the
         files are written and say so); 130 / 143 when stopped by SIGINT /
-        SIGTERM before the files are written (errors raise; :func:`model.cli.run_main` turns them into
+        SIGTERM before the files are written (errors raise;
+        :func:`model.cli.run_main` turns them into
         one line and exit code 2).
     """
     argv = list(sys.argv[1:] if argv is None else argv)

@@ -17,7 +17,8 @@ if TYPE_CHECKING:
     from tuning.results import AbcResult
 
 __all__ = ["command_parser", "add_abc_argument", "add_contenders_argument", "add_cache_arguments",
-           "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "read_abc_file", "require_not_empty"]
+           "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "read_abc_file",
+           "require_not_empty"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""

@@ -240,6 +240,7 @@ def abc_files(tmp_path) -> dict[str, Path]:
     good = {"centres_table3_layout": TABLE3.T.tolist(), "settings": {"closed_loop": {}}}
     files = {}
     for name, content in (("settings_list", json.dumps({**good, "settings": [1]})),
+                          ("settings_null", json.dumps({**good, "settings": None})),
                           ("a_list", "[1, 2]"),
                           ("truncated", json.dumps(good)[:40]),
                           ("centres_null", json.dumps({**good, "centres_table3_layout": None}))):
@@ -255,7 +256,8 @@ def abc_files(tmp_path) -> dict[str, Path]:
 
 
 @pytest.mark.parametrize("command", ["compare", "report"])
-@pytest.mark.parametrize("name", ["settings_list", "a_list", "truncated", "centres_null",
+@pytest.mark.parametrize("name", ["settings_list", "settings_null", "a_list", "truncated",
+                                  "centres_null",
                                   "latin1", "folder", "device", "empty"])
 def test_a_bad_abc_file_is_one_line_naming_it(command, name, abc_files, tmp_path, capsys,
                                               no_work):
