@@ -297,7 +297,7 @@ def test_sigterm_to_a_running_comparison_is_one_line_and_exit_143(tmp_path):
     assert cmp.main([*SMALL, "--out", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir() if p.name != ".lock"}
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "analysis.compare", "--duration", "60",
+    proc = subprocess.Popen([sys.executable, "-m", "analysis.compare", "--duration", "120",
                              "--no-pdf", "--quiet", "--out", str(out)], cwd=ROOT, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
