@@ -50,8 +50,8 @@ from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case
 from .contenders import Contender, abcf, passive
 from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
-from .options import (add_abc_argument, check_abc_file, command_parser, read_abc_file,
-                      require_not_empty)
+from .options import (add_abc_argument, check_abc_file, check_config_file, command_parser,
+                      read_abc_file, require_not_empty)
 
 __all__ = [
     "ComparisonResult",
@@ -792,6 +792,7 @@ def _plan(args: argparse.Namespace) -> _Plan:
     """
     require_not_empty(args, "--out", "--config")
     check_abc_file(args.abc)
+    check_config_file(args.config)
     params = parameters_from_args(args)
     if args.duration is not None and args.duration < MIN_DURATION:
         raise ValueError(f"--duration must be at least {MIN_DURATION:g} s, got {args.duration:g} s")

@@ -43,7 +43,7 @@ from model.outputs import FolderLock, check_output_folder, write_file_set
 from model.parameters import Parameters, read_text_file
 from model.validation import require_choice, require_finite
 
-from .options import command_parser, require_not_empty
+from .options import check_config_file, command_parser, require_not_empty
 
 __all__ = [
     "INPUT_SETS",
@@ -613,6 +613,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     args = build_parser().parse_args(argv)
     require_not_empty(args, "--out", "--at", "--config")
+    check_config_file(args.config)
     plant = build_plant(args.plant == "active", args.actuator, args.valve_lag,
                         not args.no_compensation)
     point = load_operating_point(args.at, plant) if args.at is not None else None

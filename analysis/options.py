@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
 __all__ = ["command_parser", "add_abc_argument", "add_contenders_argument", "add_cache_arguments",
            "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "read_abc_file",
-           "require_not_empty"]
+           "check_config_file", "require_not_empty"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
@@ -54,6 +54,26 @@ def require_not_empty(args: argparse.Namespace, *options: str) -> None:
         value = getattr(args, option.lstrip("-").replace("-", "_"))
         if value is not None and not str(value).strip():
             raise ValueError(f"{option} must not be empty")
+
+
+def check_config_file(path: str | None) -> None:
+    """Refuse a ``--config`` that is a device or a pipe before it is opened.
+
+    :func:`model.parameters.load_toml` caps what it reads and names the file
+    for a folder, a missing, large or non-UTF-8 file, but opening a FIFO
+    waits for a writer for ever; this refuses it at once, as the sweeps do.
+
+    Raises
+    ------
+    ValueError
+        ``--config F is not a regular file (a device or a pipe?) ...``.
+    """
+    if path is None:
+        return
+    p = Path(path)
+    if p.exists() and not p.is_dir() and not p.is_file():
+        raise ValueError(f"--config {path} is not a regular file (a device or a pipe?); "
+                         "expected a TOML file")
 
 
 def check_abc_file(path: str | Path | None) -> Path | None:

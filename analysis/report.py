@@ -57,7 +57,7 @@ from . import sweeps as sw
 from .cases import default_cases
 from .options import (CONTENDER_KINDS, add_abc_argument, add_cache_arguments,
                       command_parser, add_contenders_argument, parse_contenders,
-                      read_abc_file, require_not_empty)
+                      check_config_file, read_abc_file, require_not_empty)
 
 __all__ = ["Report", "ReportData", "build_report", "collect_report", "report_pages",
            "parameter_table", "build_parser", "main", "REPORT_NAME", "MANIFEST"]
@@ -514,6 +514,7 @@ def _check(args: argparse.Namespace) -> tuple[Parameters, list[str], Path, Path 
     require_int("--workers", args.workers, 1)
     if args.abc is not None:
         read_abc_file(args.abc)  # a bad --abc file: one line naming it
+    check_config_file(args.config)
     parameters = parameters_from_args(args)
     kinds = parse_contenders(args.contenders)
     sw.contender_specs(kinds, args.abc, parameters)  # unknown kinds

@@ -378,3 +378,20 @@ def test_an_interrupted_report_is_one_line_and_writes_nothing(exc, code, name, t
     assert len(err) == 1 and err[0].startswith(f"interrupted ({name}): the report was not "
                                                "written"), err
     assert (tmp_path / rep.REPORT_NAME).read_bytes() == b"%PDF earlier"
+
+
+@pytest.mark.parametrize("command, extra", [("compare", SMALL), ("report", QUICK_REPORT),
+                                            ("linearize", [])])
+def test_a_config_or_input_that_is_a_pipe_is_refused_not_waited_on(command, extra, tmp_path):
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    options = [["--config", str(fifo)]] + ([["--at", str(fifo)]] if command == "linearize"
+                                           else [["--abc", str(fifo)]])
+    for option in options:
+        res = subprocess.run([sys.executable, "-m", f"analysis.{command}", *extra, *option,
+                              "--out", str(tmp_path / "o")], cwd=ROOT, env=env,
+                             capture_output=True, text=True, timeout=60)
+        assert res.returncode == 2, res.stderr
+        assert "is not a regular file (a device or a pipe?)" in res.stderr, res.stderr
+        assert str(fifo) in res.stderr and "Traceback" not in res.stderr
