@@ -451,8 +451,9 @@ def design_lqr(parameters: Parameters | None = None,
     dm = _design_model(parameters, model, friction)
     Q, N, R = weight_matrices(dm.C, dm.D, dm.output_names, weights)
     if np.min(np.linalg.eigvalsh(R)) <= 1e-12 * max(1.0, np.max(np.abs(R))):
-        raise ValueError("the LQR input weight R is not positive definite: give the force a "
-                         "finite largest acceptable value")
+        raise ValueError("the LQR input weight R is not positive definite with these "
+                         "parameters and weights: give the force a finite largest acceptable "
+                         "value, or check the parameters (--set/--config)")
     try:
         K, S, E = control.lqr(dm.A, dm.B, Q, R, N, method="scipy")
     except (np.linalg.LinAlgError, ValueError) as exc:
