@@ -395,3 +395,30 @@ def test_a_config_or_input_that_is_a_pipe_is_refused_not_waited_on(command, extr
         assert res.returncode == 2, res.stderr
         assert "is not a regular file (a device or a pipe?)" in res.stderr, res.stderr
         assert str(fifo) in res.stderr and "Traceback" not in res.stderr
+
+
+def test_sigterm_to_a_running_report_is_one_line_and_writes_no_report(tmp_path):
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-m", "analysis.report", "--quick", "--quiet",
+                             "--no-cache", "--out", str(out)], cwd=ROOT, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        t0 = time.monotonic()
+        while not (out / ".lock").exists() or \
+                (out / ".lock").read_text().strip() != str(proc.pid):
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() - t0 < 60, "the report did not start"
+            time.sleep(0.05)
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 143, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("interrupted (SIGTERM): the report was not "
+                                                   "written"), lines
+    assert not (out / rep.REPORT_NAME).exists() and not (out / rep.MANIFEST).exists()
