@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
 __all__ = ["command_parser", "add_abc_argument", "add_contenders_argument", "add_cache_arguments",
            "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "read_abc_file",
-           "check_config_file", "require_not_empty"]
+           "check_config_file", "require_not_empty", "ABC_MAX_BYTES"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
@@ -76,13 +76,17 @@ def check_config_file(path: str | None) -> None:
                          "expected a TOML file")
 
 
+ABC_MAX_BYTES = 64 << 20
+"""Largest ``--abc`` file read [bytes] (64 MiB; a result is a few hundred KiB)."""
+
+
 def check_abc_file(path: str | Path | None) -> Path | None:
     """Refuse an ``--abc`` that cannot be an ``abc_result.json``, before it is read.
 
     The same checks and messages as the sweeps
     (:func:`analysis.sweeps.contenders.contender_specs`): a folder, a device or
     pipe (``/dev/zero`` would be read until the memory runs out), a file over
-    :data:`analysis.sweeps.contenders.ABC_MAX_BYTES`. A missing file is left to
+    :data:`ABC_MAX_BYTES`. A missing file is left to
     :func:`tuning.results.read_result`, which says so.
 
     Returns
@@ -97,8 +101,6 @@ def check_abc_file(path: str | Path | None) -> Path | None:
     """
     if path is None:
         return None
-    from .sweeps.contenders import ABC_MAX_BYTES
-
     p = Path(path)
     if not str(path).strip():
         raise ValueError("--abc must not be empty")

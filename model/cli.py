@@ -41,7 +41,7 @@ __all__ = ["add_parameter_arguments", "add_plant_arguments", "add_output_argumen
            "add_quiet_argument", "add_workers_argument", "parameters_from_args", "run_main",
            "DEFAULT_WORKERS", "ArgumentParser", "accept_negative_numbers", "Terminated",
            "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "finite_float", "positive_float",
-           "non_negative_float", "non_negative_int", "one_line_warnings"]
+           "non_negative_float", "non_negative_int", "positive_int", "one_line_warnings"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
@@ -111,15 +111,24 @@ def non_negative_float(text: str) -> float:
     return value
 
 
-def non_negative_int(text: str) -> int:
-    """argparse ``type``: an integer >= 0."""
+def _int_at_least(text: str, low: int) -> int:
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {text!r}")
     return value
+
+
+def non_negative_int(text: str) -> int:
+    """argparse ``type``: an integer >= 0."""
+    return _int_at_least(text, 0)
+
+
+def positive_int(text: str) -> int:
+    """argparse ``type``: an integer >= 1 (a count of threads, points ...)."""
+    return _int_at_least(text, 1)
 
 
 class Terminated(KeyboardInterrupt):
@@ -143,7 +152,7 @@ def add_quiet_argument(parser: Parser, help: str = "no progress bar") -> None:
 
 def add_workers_argument(parser: Parser, help: str = "threads per batch") -> None:
     """Add ``--workers N``, the threads used for batches of simulations."""
-    parser.add_argument("--workers", type=int, default=DEFAULT_WORKERS, help=help)
+    parser.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS, help=help)
 
 
 def add_plant_arguments(parser: Parser, actuator_help: str = "active plant input: desired "

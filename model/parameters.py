@@ -12,6 +12,7 @@ run-time parameter vector of the compiled simulation.
 
 from __future__ import annotations
 
+import stat
 import tomllib
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
@@ -387,6 +388,13 @@ def read_text_file(path: str | Path, what: str, limit: int = MAX_CONFIG_BYTES) -
     """
     path = Path(path)
     try:
+        mode = path.stat().st_mode
+    except OSError:
+        mode = 0  # missing or unreadable: open() below says which
+    if stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode):
+        raise ValueError(f"{what} {path} is a pipe or a socket, not a file (reading it could "
+                         f"wait for ever)")
+    try:
         with open(path, "rb") as fh:
             data = fh.read(limit + 1)
     except FileNotFoundError:
@@ -396,8 +404,8 @@ def read_text_file(path: str | Path, what: str, limit: int = MAX_CONFIG_BYTES) -
     except OSError as exc:
         raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
     if len(data) > limit:
-        raise ValueError(f"{what} {path} is larger than {limit // 1024} KiB: not a parameter "
-                         f"file (only the first {limit // 1024} KiB are read)")
+        raise ValueError(f"{what} {path} is larger than {limit // 1024} KiB: too large for "
+                         f"{what} (only the first {limit // 1024} KiB are read)")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

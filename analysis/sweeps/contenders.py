@@ -29,10 +29,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..contenders import Contender
 
-__all__ = ["ABC_MAX_BYTES", "ContenderSpec", "contender_specs"]
-
-ABC_MAX_BYTES = 64 << 20
-"""Largest ``--abc`` file read [bytes] (64 MiB; a result is a few hundred KiB)."""
+__all__ = ["ContenderSpec", "contender_specs"]
 
 _NAMES = {"passive": "passive", "abcf": "ABCF", "lqr": "LQR"}
 _SOURCES = {"passive": "passive plant", "abcf": "paper Table 3", "lqr": "analysis.lqr defaults"}
@@ -117,25 +114,9 @@ def _abcf_spec(abc: str | Path | None) -> ContenderSpec:
         centres, settings, source = TABLE3, ClosedLoopSettings(), \
             "paper Table 3 (no --abc file given)"
     else:
-        from tuning.results import load_abc_result
-        path = Path(abc)
-        if path.is_dir():
-            raise ValueError(f"--abc {abc} is a folder; expected an abc_result.json file")
-        if path.exists() and not path.is_file():
-            raise ValueError(f"--abc {abc} is not a regular file (a device or a pipe?); "
-                             "expected an abc_result.json file")
-        if path.exists() and path.stat().st_size > ABC_MAX_BYTES:
-            raise ValueError(f"--abc {abc} is {path.stat().st_size} bytes; an abc_result.json "
-                             f"is at most {ABC_MAX_BYTES} bytes")
-        try:
-            centres, settings = load_abc_result(abc)
-        except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError) as exc:
-            why = getattr(exc, "strerror", None) or f"{type(exc).__name__}: {exc}"
-            raise ValueError(f"--abc {abc} cannot be read as an abc_result.json: {why}") from None
-        except ValueError as exc:  # the file's settings: say which file
-            if str(abc) in str(exc):
-                raise
-            raise ValueError(f"--abc {abc}: {exc}") from None
+        from ..options import read_abc_file
+        result = read_abc_file(abc)
+        centres, settings = result.centres, result.closed_loop
         source = str(abc)
     return ContenderSpec("abcf", tuple(map(tuple, np.asarray(centres, float).tolist())),
                          settings, source)

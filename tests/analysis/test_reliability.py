@@ -226,12 +226,12 @@ def test_every_bad_compare_option_is_one_line_naming_it(argv, text, tmp_path, ca
 
 
 @pytest.mark.parametrize("argv, text", [
-    (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
+    (["--workers", "0"], "argument --workers: must be an integer >= 1, got '0'"),
     (["--contenders", "passive,bogus"], "unknown contender 'bogus'"),
     (["--contenders", ","], "no contender selected"),
 ])
 def test_every_bad_report_option_is_one_line_naming_it(argv, text, tmp_path, capsys, no_work):
-    assert run_main(rep.main, [*QUICK_REPORT, *argv, "--out", str(tmp_path / "o")]) == 2
+    assert exit_code(rep.main, [*QUICK_REPORT, *argv, "--out", str(tmp_path / "o")]) == 2
     assert text in one_error_line(capsys)
 
 

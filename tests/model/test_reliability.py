@@ -546,3 +546,24 @@ def test_two_builds_give_the_same_bytes(tmp_path):
         assert probe(tmp_path / d, "reldet").returncode == 0
     a, b = (next((tmp_path / d).glob("reldet_*.so")) for d in ("a", "b"))
     assert a.name == b.name and a.read_bytes() == b.read_bytes()
+
+
+def test_a_config_that_is_a_pipe_is_refused_without_waiting(tmp_path):
+    import os
+
+    from model.parameters import load_toml
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="is a pipe or a socket, not a file"):
+        load_toml(fifo)  # open() would block until a writer came
+
+
+def test_workers_zero_is_refused_when_parsed():
+    import argparse
+
+    from model.cli import add_workers_argument
+    p = argparse.ArgumentParser()
+    add_workers_argument(p)
+    assert p.parse_args(["--workers", "3"]).workers == 3
+    with pytest.raises(SystemExit):
+        p.parse_args(["--workers", "0"])

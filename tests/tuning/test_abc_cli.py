@@ -50,7 +50,7 @@ def run_cli(*args):
     (["--cycles", "-1"], "--cycles must be an integer in [0, 10000], got -1"),
     (["--limit", "0"], "--limit must be positive"),
     (["--seed", "-1"], "--seed must be an integer >= 0, got -1"),
-    (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
+    (["--workers", "0"], "argument --workers: must be an integer >= 1, got '0'"),
     (["--horizon", "-2"], "--horizon must be positive"),
     (["--set", "nope=1"], "unknown parameter 'nope'"),
     (["--gain-e", "0"], "gain_e must be positive"),

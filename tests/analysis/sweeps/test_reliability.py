@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from analysis import sweeps as sw
+from analysis.options import ABC_MAX_BYTES
 from analysis.sweeps import ContenderSpec, SweepSettings, contender_specs, define_sweeps
 from model.cli import run_main
 from model.outputs import FolderLock
@@ -346,7 +347,7 @@ def test_chunked_calls_give_the_same_numbers(passive_runner, monkeypatch):
     (["--mu", "-5", "5"], "--mu must be non-negative, got -5 .. 5 N"),
     (["--mu", "nan", "5"], "--mu low must be finite"),
     (["--iso-class", "Z"], "--iso-class must be one of A, B"),
-    (["--workers", "0"], "--workers must be an integer >= 1, got 0"),
+    (["--workers", "0"], "argument --workers: must be an integer >= 1, got '0'"),
     (["--scheduler-timeout", "0"], "--scheduler-timeout must be positive"),
     (["--scheduler-timeout", "nan"], "--scheduler-timeout must be finite"),
     (["--points", "nan"], "argument --points: invalid int value: 'nan'"),
@@ -527,7 +528,7 @@ def test_an_abc_file_that_is_not_a_regular_small_file_is_refused_at_once(kind, t
         os.mkfifo(path)
     elif kind == "huge":
         with open(path, "wb") as fh:
-            fh.truncate(sw.ABC_MAX_BYTES + 1)  # sparse: no disk used
+            fh.truncate(ABC_MAX_BYTES + 1)  # sparse: no disk used
     t0 = time.monotonic()
     assert run_main(sw.main, ["--abc", str(path), "--out", str(tmp_path / "o")]) == 2
     assert time.monotonic() - t0 < 10.0
