@@ -43,7 +43,7 @@ from model.dynamics import PRESSURE_SCALE, build_plant
 from model.feedback import N_CONTROLLED
 from model.integrator import Controller
 from model.files import jsonable
-from model.linear import linearize
+from model.linear import LinearModel, linearize
 from model.parameters import Parameters
 from model.validation import require_real
 
@@ -292,17 +292,6 @@ class LQRDesign:
                 "friction": self.friction, "max_force_N": self.max_force}
 
 
-@dataclass(frozen=True)
-class _DesignModel:
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    state_names: tuple[str, ...]
-    input_names: tuple[str, ...]
-    output_names: tuple[str, ...]
-
-
 def design_model(parameters: Parameters | None = None, model: DesignModel = "reduced",
                  friction: bool = False) -> control.StateSpace:
     """The linear model the LQR is designed on, as a named python-control model.
@@ -334,13 +323,14 @@ def design_model(parameters: Parameters | None = None, model: DesignModel = "red
                       name=f"lqr_design_{model}")
 
 
-def _design_model(parameters: Parameters, model: str, friction: bool) -> _DesignModel:
+def _design_model(parameters: Parameters, model: str, friction: bool) -> LinearModel:
+    """The design model as a :class:`model.linear.LinearModel` (states named for the LQR)."""
     if model not in DESIGN_MODELS:
         raise ValueError(f"unknown design model {model!r}; valid: {', '.join(DESIGN_MODELS)}")
     plant = build_plant(True, "force")
     p = parameters if friction else parameters.with_overrides({"mu": 0.0})
     lin = linearize(plant, p)
-    A, B, C, D = lin.A, lin.B, lin.C, lin.D
+    A, B, E, C, D, F = lin.A, lin.B, lin.E, lin.C, lin.D, lin.F
     names = _MECH_MEAS + _PRESSURE
     if model == "reduced":
         n_mech = len(_MECH_MEAS)      # 16 mechanical states, then the 5 pressures
@@ -348,9 +338,11 @@ def _design_model(parameters: Parameters, model: str, friction: bool) -> _Design
         Arr_inv = np.linalg.inv(A[r, r])
         A_, B_ = A[m, m] - A[m, r] @ Arr_inv @ A[r, m], B[m] - A[m, r] @ Arr_inv @ B[r]
         C_, D_ = C[:, m] - C[:, r] @ Arr_inv @ A[r, m], D - C[:, r] @ Arr_inv @ B[r]
-        A, B, C, D = A_, B_, C_, D_
+        E_, F_ = E[m] - A[m, r] @ Arr_inv @ E[r], F - C[:, r] @ Arr_inv @ E[r]
+        A, B, E, C, D, F = A_, B_, E_, C_, D_, F_
         names = _MECH_MEAS
-    return _DesignModel(A, B, C, D, names, plant.input_names, plant.output_names)
+    return LinearModel(A, B, E, C, D, F, names, plant.input_names, plant.disturbance_names,
+                       plant.output_names)
 
 
 def weight_matrices(C: np.ndarray, D: np.ndarray, output_names: tuple[str, ...] | list[str],
