@@ -79,8 +79,12 @@ def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
     dict
         ``settings`` (:meth:`TuningSettings.to_dict`), ``parameters`` (flat
         names, SI units), ``road`` (``steps``, ``dt`` [s], ``sha256``),
-        ``loop_code_sha256`` and ``versions`` (``casadi``, ``numpy``).
+        ``loop_code_sha256``, ``arithmetic`` (the compiled kernels' sine and
+        reciprocal options, which move costs in their last digits; the batch
+        kernel itself, scalar or SIMD, gives identical results and is not
+        recorded) and ``versions`` (``casadi``, ``numpy``).
     """
+    from model.compiled import CompileOptions
     import hashlib
 
     import casadi as ca
@@ -93,12 +97,15 @@ def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
             h.update(np.ascontiguousarray(a, dtype=float).tobytes())
     code = hashlib.sha256(loop.runner.stepper.chunk.serialize().encode()).hexdigest()
     t = np.asarray(road.t, float)
+    options = getattr(loop, "compile_options", None) or CompileOptions()
     return jsonable({
         "settings": settings.to_dict(),
         "parameters": dict(loop.parameters.to_flat()),
         "road": {"steps": int(t.size), "dt": float(t[1] - t[0]) if t.size > 1 else 0.0,
                  "sha256": h.hexdigest()},
         "loop_code_sha256": code,
+        "arithmetic": {"sine": str(getattr(options, "sine", "libm")),
+                       "reciprocals": bool(getattr(options, "reciprocals", False))},
         "versions": {"casadi": ca.__version__, "numpy": np.__version__},
     })
 

@@ -94,7 +94,8 @@ def test_resume_refuses_every_tuning_setting(short_loop, tmp_path, change, name)
 
 def test_fingerprint_covers_road_code_and_versions(short_loop):
     fp = run_fingerprint(TuningSettings(**SMALL), short_loop)
-    assert set(fp) == {"settings", "parameters", "road", "loop_code_sha256", "versions"}
+    assert set(fp) == {"settings", "parameters", "road", "loop_code_sha256", "arithmetic",
+                       "versions"}
     assert fp["parameters"]["k_s1"] == 19960.0 and fp["road"]["steps"] == short_loop.road.t.size
     assert set(fp["versions"]) == {"casadi", "numpy"} and len(fp["loop_code_sha256"]) == 64
     from tuning.checkpoint import fingerprint_difference
@@ -607,3 +608,28 @@ def test_bounds_whose_width_overflows_are_refused(tmp_path):
     args.bounds = [-1e308, 1e308]  # argparse takes -1e308 once model.cli reads it as a number
     with pytest.raises(ValueError, match="--bounds too wide"):
         settings_from_args(args)
+
+
+def test_resume_refuses_another_arithmetic_of_the_compiled_loop():
+    """The fast arithmetic moves costs in their last digits: a resume must not mix it in."""
+    from types import SimpleNamespace
+
+    from model.compiled import CompileOptions
+    from tuning.checkpoint import run_fingerprint
+
+    class Loop(SimpleNamespace):
+        pass
+
+    from model.roads import training_road
+    from model.parameters import Parameters
+    from tuning.tune import TuningSettings
+    chunk = SimpleNamespace(serialize=lambda: "code")
+    base = dict(road=training_road(0.1), parameters=Parameters(),
+                runner=SimpleNamespace(stepper=SimpleNamespace(chunk=chunk)))
+    exact = run_fingerprint(TuningSettings(), Loop(**base, compile_options=None))
+    fast = run_fingerprint(TuningSettings(), Loop(
+        **base, compile_options=CompileOptions(sine="polynomial", reciprocals=True)))
+    simd = run_fingerprint(TuningSettings(), Loop(**base, compile_options=CompileOptions(
+        kernel="scalar")))
+    assert exact["arithmetic"] != fast["arithmetic"]
+    assert exact == simd  # the kernel gives the same numbers: resuming across it is fine
