@@ -1,0 +1,108 @@
+"""Benchmark of the main job ``python -m tuning.abc`` (defaults, warm compile cache).
+
+Prints, measured side by side in this one run:
+- the wall time of the whole job as a user runs it (a fresh interpreter,
+  ``--quiet``, a new ``--out`` each time), for each source tree given with
+  ``--tree`` (e.g. the main branch and this worktree: before/after), the
+  runs of the trees interleaved so that the machine's load hits both alike;
+- the load average before and after.
+
+With ``--parts`` it also times the parts of the job in this process: the
+imports, the tuning, the evaluation runs, the report's figures and their
+rendering page by page, the result files.
+
+Medians over ``--repeats``; the machine is shared, so compare only numbers of
+one run. The compile cache is warmed by one untimed job per tree first.
+
+Run: python bench/bench_main_job.py [--repeats 5] [--tree /work/main --tree .] [--parts]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def job_wall(tree: Path, out: Path) -> float:
+    """Wall time [s] of one ``python -m tuning.abc --quiet`` from ``tree``."""
+    env = dict(os.environ, PYTHONPATH=str(tree))
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "tuning.abc", "--out", str(out), "--quiet"],
+                   cwd=tree, env=env, check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+
+
+def parts() -> None:
+    """Time the parts of the job in this process (the current tree)."""
+    import io
+    t0 = time.perf_counter()
+    import tuning.abc  # noqa: F401
+    t1 = time.perf_counter()
+    import matplotlib.backends.backend_pdf  # noqa: F401
+    import tuning.report  # noqa: F401
+    t2 = time.perf_counter()
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    from tuning.job import job_wall_time, run_job
+    from tuning.report import report_pages
+    from tuning.results import write_result_files
+    from tuning.tune import TuningSettings
+    job = run_job(TuningSettings())
+    t3 = time.perf_counter()
+    pages = report_pages(job)
+    t4 = time.perf_counter()
+    page_times = []
+    buf = io.BytesIO()
+    with PdfPages(buf) as pdf:
+        for fig in pages:
+            s = time.perf_counter()
+            pdf.savefig(fig)
+            page_times.append(time.perf_counter() - s)
+    t5 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        write_result_files(tmp, job, "bench", job_wall_time(job), report=buf.getvalue())
+    t6 = time.perf_counter()
+    print(f"  imports of tuning.abc {t1 - t0:.2f} s, of matplotlib and the report {t2 - t1:.2f} s")
+    print(f"  run_job {t3 - t2:.2f} s (build {job.build_time:.2f} s, tuning "
+          f"{job.tuning_time - job.build_time:.2f} s, evaluation "
+          f"{t3 - t2 - job.tuning_time:.2f} s)")
+    print(f"  report figures {t4 - t3:.2f} s, PDF rendering {t5 - t4:.2f} s (pages "
+          + ", ".join(f"{p:.2f}" for p in page_times) + f"), {len(buf.getvalue()) / 1024:.0f} KiB")
+    print(f"  result files {t6 - t5:.2f} s")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--tree", action="append", type=Path,
+                    help="source tree to run the job from (repeatable; default: this one)")
+    ap.add_argument("--parts", action="store_true", help="also time the parts in-process")
+    args = ap.parse_args()
+    trees = [t.resolve() for t in (args.tree or [Path(__file__).resolve().parents[1]])]
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}, "
+          f"{os.cpu_count()} CPUs")
+    times: dict[Path, list[float]] = {t: [] for t in trees}
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, tree in enumerate(trees):  # warm the compile cache
+            job_wall(tree, Path(tmp) / f"warm{k}")
+        for r in range(args.repeats):
+            for k, tree in enumerate(trees):
+                times[tree].append(job_wall(tree, Path(tmp) / f"run{k}-{r}"))
+    for tree, ts in times.items():
+        print(f"{tree}: median {np.median(ts):.2f} s, min {min(ts):.2f} s over {len(ts)} runs ("
+              + ", ".join(f"{t:.2f}" for t in ts) + ")")
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    if args.parts:
+        print("parts, this tree, in-process:")
+        parts()
+
+
+if __name__ == "__main__":
+    main()
