@@ -12,11 +12,7 @@ from .figures import new_figure
 from .roads import RoadProfile
 from .simulation import SimulationResult
 
-__all__ = ["plot_responses", "RESPONSE_OUTPUTS", "decimate_extrema", "MAX_PLOT_POINTS"]
-
-MAX_PLOT_POINTS = 2000
-"""Most samples drawn per trace (:func:`decimate_extrema`): a response panel is about
-5 in wide, so 2 000 points are several per printed point and the page looks the same."""
+__all__ = ["plot_responses", "RESPONSE_OUTPUTS"]
 
 RESPONSE_OUTPUTS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5", "z_c", "pitch", "roll")
 """The paper's Figs 11 and 12: corner points P1..P4, seat P5, centre Pc, pitch, roll."""
@@ -44,51 +40,6 @@ def _in_range(t: np.ndarray, t_range: tuple[float, float] | None) -> np.ndarray:
     if t_range is None:
         return np.ones(t.shape, dtype=bool)
     return (t >= t_range[0]) & (t <= t_range[1])
-
-
-def decimate_extrema(y: np.ndarray, max_points: int = MAX_PLOT_POINTS) -> np.ndarray:
-    """Indices of the samples of ``y`` to draw, at most about ``max_points``, for plots only.
-
-    The series is cut into ``max_points // 2`` buckets of consecutive
-    samples; each keeps its smallest and its largest sample (in time
-    order), and the first and last samples are always kept, so peaks, the
-    envelope and the axis limits are those of the full series. NaNs are
-    kept where the bucket's extrema are NaN (a gap stays a gap).
-
-    Parameters
-    ----------
-    y : ndarray, shape (n,)
-    max_points : int
-
-    Returns
-    -------
-    ndarray of int
-        Sorted, unique indices (all of them when ``n <= max_points``).
-    """
-    y = np.asarray(y)
-    n = y.size
-    if n <= max_points or max_points < 4:
-        return np.arange(n)
-    buckets = max_points // 2
-    size = -(-n // buckets)
-    buckets = -(-n // size)
-    padded = np.empty(buckets * size, dtype=float)
-    padded[:n] = y
-    padded[n:] = y[-1]
-    rows = padded.reshape(buckets, size)
-    base = np.arange(buckets) * size
-    with np.errstate(invalid="ignore"):
-        lo = base + np.argmin(rows, axis=1)
-        hi = base + np.argmax(rows, axis=1)
-    idx = np.unique(np.concatenate(([0, n - 1], lo, hi)))
-    return idx[idx < n]
-
-
-def _trace(t: np.ndarray, y: np.ndarray, keep: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The samples of one trace inside the shown span, decimated for drawing."""
-    t, y = t[keep], y[keep]
-    idx = decimate_extrema(y)
-    return t[idx], y[idx]
 
 
 def plot_responses(results: Mapping[str, SimulationResult],
@@ -131,12 +82,13 @@ def plot_responses(results: Mapping[str, SimulationResult],
         scale, shown = _scale(output_units(name))
         for j, (label, res) in enumerate(results.items()):
             if name in res.output_names:
-                x, y = _trace(res.t, res.output(name) * scale, _in_range(res.t, t_range))
-                ax.plot(x, y, label=label, lw=1.1, color=f"C{j}")
+                keep = _in_range(res.t, t_range)
+                ax.plot(res.t[keep], res.output(name)[keep] * scale, label=label, lw=1.1,
+                        color=f"C{j}")
         if road is not None and shown == "mm" and name in _ROAD_TRACK:
-            x, y = _trace(road.t, road.height[:, _ROAD_TRACK[name]] * 1e3,
-                          _in_range(road.t, t_range))
-            ax.plot(x, y, color="0.5", ls="--", lw=0.8, label="road height")
+            keep = _in_range(road.t, t_range)
+            ax.plot(road.t[keep], road.height[keep, _ROAD_TRACK[name]] * 1e3, color="0.5",
+                    ls="--", lw=0.8, label="road height")
         if measured_from is not None and measured_from > 0:
             start = min(float(res.t[0]) for res in results.values()) if results else 0.0
             ax.axvspan(start if t_range is None else t_range[0], measured_from,

@@ -252,7 +252,8 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
                     start: float | None = None, pdf: bool = True,
                     on_tuned: Callable[[], None] | None = None,
                     loop: TrainingLoop | None = None,
-                    compile: CompileOptions | None = None) -> tuple[TuningJob, list[Path]]:
+                    compile: CompileOptions | None = None,
+                    prefetch: bool = True) -> tuple[TuningJob, list[Path]]:
     """Run a job into an output folder as ``python -m tuning.abc`` does.
 
     ``out`` is checked and locked for the whole run
@@ -277,6 +278,10 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     on_tuned : callable, optional
         Called once the tuning and evaluation are done (e.g. to close a
         progress bar).
+    prefetch : bool
+        With ``pdf``, import the report's modules in a background thread
+        while the job tunes (:func:`prefetch_report_modules`); False imports
+        them when the report is written (same files either way).
 
     Returns
     -------
@@ -300,24 +305,24 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     with FolderLock(out):  # checks out: a file, under a file, not creatable, not writable
         return _run_locked(out, settings, parameters, workers=workers, resume=resume,
                            progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
-                           on_tuned=on_tuned, compile=compile)
+                           on_tuned=on_tuned, compile=compile, prefetch=prefetch)
 
 
 def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
-                pdf, on_tuned, compile):
+                pdf, on_tuned, compile, prefetch):
     """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
     from .results import write_result_files
 
     t0 = start
-    prefetch = prefetch_report_modules() if pdf else None
+    importer = prefetch_report_modules() if pdf and prefetch else None
     try:
         job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
                       progress=progress, start=t0, loop=loop, compile=compile)
         if on_tuned is not None:
             on_tuned()
         ok = job.result.status == STATUS_OK
-        if prefetch is not None:
-            prefetch.join()
+        if importer is not None:
+            importer.join()
         report = _report_bytes(out, job) if pdf and ok else None
         files = write_result_files(out, job, command, job_wall_time(job), report=report)
         if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
