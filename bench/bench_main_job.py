@@ -14,10 +14,9 @@ rendering page by page, the result files.
 Medians over ``--repeats``; the machine is shared, so compare only numbers of
 one run. The compile cache is warmed by one untimed job per tree first.
 
-With ``--no-prefetch`` the last tree's job also runs without the report's
-modules imported during the tuning; ``--parts`` times the parts in this process.
+With ``--no-pdf`` the last tree's job also runs without its PDF report.
 
-Run: python bench/bench_main_job.py [--repeats 5] [--tree BEFORE --tree .] [--no-prefetch]
+Run: python bench/bench_main_job.py [--repeats 5] [--tree BEFORE --tree .] [--no-pdf]
 [--parts]
 """
 
@@ -34,18 +33,10 @@ from pathlib import Path
 import numpy as np
 
 
-_NO_PREFETCH = ("import sys, time; t0 = time.perf_counter(); "
-                "from tuning.job import run_into_folder; "
-                "run_into_folder(sys.argv[1], start=t0, prefetch=False)")
-"""The job as ``python -m tuning.abc --quiet`` runs it, without the report's modules
-imported in a background thread (files the same)."""
-
-
-def job_wall(tree: Path, out: Path, prefetch: bool = True) -> float:
+def job_wall(tree: Path, out: Path, pdf: bool = True) -> float:
     """Wall time [s] of one ``python -m tuning.abc --quiet`` from ``tree``."""
     env = dict(os.environ, PYTHONPATH=str(tree))
-    cmd = (["-m", "tuning.abc", "--out", str(out), "--quiet"] if prefetch
-           else ["-c", _NO_PREFETCH, str(out)])
+    cmd = ["-m", "tuning.abc", "--out", str(out), "--quiet"] + ([] if pdf else ["--no-pdf"])
     t0 = time.perf_counter()
     subprocess.run([sys.executable, *cmd], cwd=tree, env=env, check=True,
                    stdout=subprocess.DEVNULL)
@@ -96,23 +87,23 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--tree", action="append", type=Path,
                     help="source tree to run the job from (repeatable; default: this one)")
-    ap.add_argument("--no-prefetch", action="store_true",
-                    help="also run the last tree's job without the background import")
+    ap.add_argument("--no-pdf", action="store_true",
+                    help="also run the last tree's job with --no-pdf (the job without its report)")
     ap.add_argument("--parts", action="store_true", help="also time the parts in-process")
     args = ap.parse_args()
     trees = [t.resolve() for t in (args.tree or [Path(__file__).resolve().parents[1]])]
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}, "
           f"{os.cpu_count()} CPUs")
     variants = [(str(t), t, True) for t in trees]
-    if args.no_prefetch:
-        variants += [(f"{trees[-1]} without prefetch", trees[-1], False)]
+    if args.no_pdf:
+        variants += [(f"{trees[-1]} --no-pdf", trees[-1], False)]
     times: dict[str, list[float]] = {v[0]: [] for v in variants}
     with tempfile.TemporaryDirectory() as tmp:
         for k, tree in enumerate(trees):  # warm the compile cache
             job_wall(tree, Path(tmp) / f"warm{k}")
         for r in range(args.repeats):
-            for k, (name, tree, prefetch) in enumerate(variants):
-                times[name].append(job_wall(tree, Path(tmp) / f"run{k}-{r}", prefetch))
+            for k, (name, tree, pdf) in enumerate(variants):
+                times[name].append(job_wall(tree, Path(tmp) / f"run{k}-{r}", pdf))
     for name, ts in times.items():
         print(f"{name}: median {np.median(ts):.2f} s, min {min(ts):.2f} s over {len(ts)} runs ("
               + ", ".join(f"{t:.2f}" for t in ts) + ")")

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import os
 import tempfile
-import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -208,31 +207,6 @@ def job_wall_time(job: TuningJob, now: float | None = None) -> dict[str, float]:
             "processes": job.result.processes}
 
 
-def _import_report_modules() -> None:
-    """Import the report's modules (matplotlib, the PDF backend): about 0.5 s of start-up."""
-    import matplotlib.backends.backend_pdf  # noqa: F401
-    from . import report  # noqa: F401
-
-
-def prefetch_report_modules() -> threading.Thread:
-    """Start importing the report's modules in a background thread; returns it (join it).
-
-    The tuning spends most of its time in compiled batches that release the
-    GIL, so the import overlaps it instead of adding to the job's wall time.
-    Python's import lock makes an import of the same modules by the main
-    thread wait for this one, so joining is only needed to surface nothing:
-    an ImportError here is raised again by the main thread's own import.
-    """
-    def work():
-        try:
-            _import_report_modules()
-        except Exception:  # the main thread's import reports it
-            pass
-    thread = threading.Thread(target=work, name="import-report", daemon=True)
-    thread.start()
-    return thread
-
-
 def _report_bytes(out: Path, job: TuningJob) -> bytes:
     """The PDF report's content (rendered through a temporary file in ``out``)."""
     from .report import write_report  # matplotlib only when needed
@@ -252,8 +226,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
                     start: float | None = None, pdf: bool = True,
                     on_tuned: Callable[[], None] | None = None,
                     loop: TrainingLoop | None = None,
-                    compile: CompileOptions | None = None,
-                    prefetch: bool = True) -> tuple[TuningJob, list[Path]]:
+                    compile: CompileOptions | None = None) -> tuple[TuningJob, list[Path]]:
     """Run a job into an output folder as ``python -m tuning.abc`` does.
 
     ``out`` is checked and locked for the whole run
@@ -278,10 +251,6 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     on_tuned : callable, optional
         Called once the tuning and evaluation are done (e.g. to close a
         progress bar).
-    prefetch : bool
-        With ``pdf``, import the report's modules in a background thread
-        while the job tunes (:func:`prefetch_report_modules`); False imports
-        them when the report is written (same files either way).
 
     Returns
     -------
@@ -305,24 +274,21 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     with FolderLock(out):  # checks out: a file, under a file, not creatable, not writable
         return _run_locked(out, settings, parameters, workers=workers, resume=resume,
                            progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
-                           on_tuned=on_tuned, compile=compile, prefetch=prefetch)
+                           on_tuned=on_tuned, compile=compile)
 
 
 def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
-                pdf, on_tuned, compile, prefetch):
+                pdf, on_tuned, compile):
     """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
     from .results import write_result_files
 
     t0 = start
-    importer = prefetch_report_modules() if pdf and prefetch else None
     try:
         job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
                       progress=progress, start=t0, loop=loop, compile=compile)
         if on_tuned is not None:
             on_tuned()
         ok = job.result.status == STATUS_OK
-        if importer is not None:
-            importer.join()
         report = _report_bytes(out, job) if pdf and ok else None
         files = write_result_files(out, job, command, job_wall_time(job), report=report)
         if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was

@@ -58,11 +58,3 @@ def test_report_module_does_not_import_pyplot():
     code = ("import sys, tuning.report, tuning.abc, fuzzy.plots; "
             "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'")
     subprocess.run([sys.executable, "-c", code], check=True)
-
-
-def test_report_modules_are_prefetched_in_a_thread():
-    import subprocess
-    code = ("import sys, tuning.job as j; assert 'matplotlib' not in sys.modules; "
-            "t = j.prefetch_report_modules(); t.join(); "
-            "assert 'tuning.report' in sys.modules and 'matplotlib.pyplot' not in sys.modules")
-    subprocess.run([sys.executable, "-c", code], check=True)
