@@ -28,6 +28,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from .files import file_digest
+
 __all__ = ["CompileOptions", "compile_function", "library_path", "generate_source", "cache_dir",
            "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS", "record_path", "library_problem",
            "clean_stale_builds", "RECORD_SUFFIX", "STALE_BUILD_AGE_S", "BUILD_TIMEOUT_S",
@@ -220,14 +222,6 @@ def _warn(message: str) -> None:
     warnings.warn(message, CompilerWarning, stacklevel=3)
 
 
-def _file_digest(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def record_path(lib: Path) -> Path:
     """The sidecar file beside a cached library: its size and SHA-256 at build time."""
     return lib.with_name(lib.name + RECORD_SUFFIX)
@@ -253,7 +247,7 @@ def library_problem(lib: Path) -> str | None:
     actual = lib.stat().st_size
     if actual != size:
         return f"{actual} bytes, {size} recorded at build"
-    if _file_digest(lib) != digest:
+    if file_digest(lib) != digest:
         return "its SHA-256 differs from the one recorded at build"
     return None
 
@@ -308,7 +302,7 @@ def _build(name: str, source: str, lib: Path, options: CompileOptions,
             lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
             why = f": {lines[-1].strip()[:200]}" if lines else ""
             return f"{options.compiler!r} failed (exit code {res.returncode}){why}"
-        record = {"bytes": tmp_lib.stat().st_size, "sha256": _file_digest(tmp_lib)}
+        record = {"bytes": tmp_lib.stat().st_size, "sha256": file_digest(tmp_lib)}
         tmp_record = Path(tmp) / record_path(lib).name
         tmp_record.write_text(json.dumps(record) + "\n")
         # the record first, then the library: each rename is atomic, and a

@@ -7,6 +7,7 @@ into place, so a reader (or a run killed half-way) never sees a partial file.
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import math
@@ -19,7 +20,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-__all__ = ["atomic_write_bytes", "stage_bytes", "write_json", "write_csv", "write_mat", "package_versions",
+__all__ = ["atomic_write_bytes", "stage_bytes", "file_digest", "write_json", "write_csv", "write_mat", "package_versions",
            "jsonable", "json_bytes", "csv_bytes", "mat_bytes"]
 
 
@@ -72,6 +73,15 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
             tmp.unlink()
         raise
     return path
+
+
+def file_digest(path: str | Path) -> str:
+    """SHA-256 of a file's content, read in 1 MiB blocks (hex)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
 
 
 def jsonable(obj: Any) -> Any:

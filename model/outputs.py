@@ -25,7 +25,7 @@ import os
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from .files import atomic_write_bytes, jsonable, stage_bytes
+from .files import atomic_write_bytes, file_digest, jsonable, stage_bytes
 
 __all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_digest",
            "write_file_set", "verify_file_set", "LOCK_NAME", "DIGEST_KEY"]
@@ -157,14 +157,6 @@ def unseal(data: Any, source: str | Path) -> dict[str, Any]:
     return body
 
 
-def _file_digest(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def _write_manifest(path: Path, doc: Mapping[str, Any]) -> Path:
     text = json.dumps(jsonable(seal(jsonable(dict(doc)))), indent=2, allow_nan=False) + "\n"
     return atomic_write_bytes(path, text.encode())
@@ -252,7 +244,7 @@ def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:
         f = folder / name
         if not f.is_file():
             raise ValueError(f"{folder}: {name} of the result set is missing")
-        if f.stat().st_size != entry.get("bytes") or _file_digest(f) != entry.get("sha256"):
+        if f.stat().st_size != entry.get("bytes") or file_digest(f) != entry.get("sha256"):
             raise ValueError(f"{folder}: {name} does not belong to the result set recorded in "
                              f"{manifest} (a run was interrupted while writing, or the file "
                              f"was changed); rerun or restore the folder")
