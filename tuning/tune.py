@@ -28,10 +28,13 @@ bests simulated together.
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
@@ -291,6 +294,31 @@ def _best_centres(obj: _Objective, state: ABCState, mode: str) -> np.ndarray:
     return obj.full(state.best_x[None])[0]
 
 
+@contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back while the block runs (main thread only).
+
+    A signal that arrives meanwhile is recorded and raised again when the
+    block ends, so its usual handler (``KeyboardInterrupt``,
+    :class:`model.cli.Terminated`) acts after the block. Python handlers are
+    swapped rather than the thread's signal mask, since the process's other
+    threads (the batch pool) could receive a masked signal.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    previous = {sig: signal.signal(sig, lambda signum, frame: pending.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, signal.SIG_DFL if handler is None else handler)
+        if pending:
+            signal.raise_signal(pending[0])
+
+
 def tune(settings: TuningSettings | None = None, parameters: Parameters | None = None, *,
          workers: int = DEFAULT_WORKERS, checkpoint: str | Path | None = None, resume: bool = False,
          progress: Callable[[ABCState, np.ndarray], None] | None = None,
@@ -367,11 +395,15 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
 
     def callback(st: ABCState) -> bool:
         best_per_cycle.append(_best_centres(obj, st, s.mode))
-        if ck is not None:
-            write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
-                             elapsed_before + time.perf_counter() - t_start, processes)
-        if progress is not None:
-            progress(st, np.broadcast_to(st.best_f, (K,)))
+        # the checkpoint and the progress report of a cycle go together: a Ctrl-C or
+        # SIGTERM arriving in between is delivered after both, so what the command
+        # says about the last checkpoint is always true
+        with _signals_deferred():
+            if ck is not None:
+                write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
+                                 elapsed_before + time.perf_counter() - t_start, processes)
+            if progress is not None:
+                progress(st, np.broadcast_to(st.best_f, (K,)))
         return False
 
     res = minimize_abc(fun, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,

@@ -633,3 +633,16 @@ def test_resume_refuses_another_arithmetic_of_the_compiled_loop():
         kernel="scalar")))
     assert exact["arithmetic"] != fast["arithmetic"]
     assert exact == simd  # the kernel gives the same numbers: resuming across it is fine
+
+
+def test_a_signal_between_checkpoint_and_progress_is_delivered_after_both():
+    """The message about the last checkpoint must be true: Ctrl-C waits for the pair."""
+    from tuning.tune import _signals_deferred
+    reached = []
+    with pytest.raises(KeyboardInterrupt):
+        with _signals_deferred():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+            reached.append("checkpoint")
+            reached.append("progress")
+    assert reached == ["checkpoint", "progress"]
