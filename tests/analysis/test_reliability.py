@@ -292,19 +292,19 @@ def test_an_interrupted_comparison_leaves_the_previous_result_set_whole(exc, cod
     verify_file_set(out, cmp.MANIFEST)
 
 
-def test_sigterm_to_a_running_comparison_is_one_line_and_exit_143(tmp_path):
-    out = tmp_path / "out"
-    assert cmp.main([*SMALL, "--out", str(out)]) == 0
-    before = {p.name: p.read_bytes() for p in out.iterdir() if p.name != ".lock"}
+def _sigterm_once_locked(command: str, args: list[str], out: Path) -> tuple[int, str]:
+    """Run ``python -m analysis.COMMAND``, send SIGTERM a second after it holds ``out``'s
+    lock, and return its exit code and standard error."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "analysis.compare", "--duration", "120",
-                             "--no-pdf", "--quiet", "--out", str(out)], cwd=ROOT, env=env,
+    proc = subprocess.Popen([sys.executable, "-m", f"analysis.{command}", *args,
+                             "--out", str(out)], cwd=ROOT, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         t0 = time.monotonic()
-        while (out / ".lock").read_text().strip() != str(proc.pid):  # the run holds the lock
+        lock = out / ".lock"
+        while not lock.exists() or lock.read_text().strip() != str(proc.pid):
             assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() - t0 < 60, "the run did not start"
+            assert time.monotonic() - t0 < 60, f"analysis.{command} did not start"
             time.sleep(0.05)
         time.sleep(1.0)
         proc.send_signal(signal.SIGTERM)
@@ -313,7 +313,15 @@ def test_sigterm_to_a_running_comparison_is_one_line_and_exit_143(tmp_path):
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    assert proc.returncode == 143, err
+    return proc.returncode, err
+
+
+def test_sigterm_to_a_running_comparison_is_one_line_and_exit_143(tmp_path):
+    out = tmp_path / "out"
+    assert cmp.main([*SMALL, "--out", str(out)]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.name != ".lock"}
+    rc, err = _sigterm_once_locked("compare", ["--duration", "120", "--no-pdf", "--quiet"], out)
+    assert rc == 143, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("interrupted (SIGTERM)"), lines
     assert {p.name: p.read_bytes() for p in out.iterdir() if p.name != ".lock"} == before
@@ -399,25 +407,8 @@ def test_a_config_or_input_that_is_a_pipe_is_refused_not_waited_on(command, extr
 
 def test_sigterm_to_a_running_report_is_one_line_and_writes_no_report(tmp_path):
     out = tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "analysis.report", "--quick", "--quiet",
-                             "--no-cache", "--out", str(out)], cwd=ROOT, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        t0 = time.monotonic()
-        while not (out / ".lock").exists() or \
-                (out / ".lock").read_text().strip() != str(proc.pid):
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() - t0 < 60, "the report did not start"
-            time.sleep(0.05)
-        time.sleep(1.0)
-        proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 143, err
+    rc, err = _sigterm_once_locked("report", ["--quick", "--quiet", "--no-cache"], out)
+    assert rc == 143, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("interrupted (SIGTERM): the report was not "
                                                    "written"), lines
