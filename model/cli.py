@@ -27,15 +27,14 @@ from __future__ import annotations
 import argparse
 import math
 import re
-import signal
 import sys
-import threading
 import warnings
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, Sequence, Union
 
 from .batch import DEFAULT_WORKERS
 from .parameters import Parameters, flat_names, load_toml, parse_assignments
+from .signals import Terminated, interrupts_raised
 
 __all__ = ["add_parameter_arguments", "add_plant_arguments", "add_output_argument",
            "add_quiet_argument", "add_workers_argument", "parameters_from_args", "run_main",
@@ -131,14 +130,6 @@ def positive_int(text: str) -> int:
     return _int_at_least(text, 1)
 
 
-class Terminated(KeyboardInterrupt):
-    """Raised in the main thread by SIGTERM while :func:`run_main` runs.
-
-    A subclass of ``KeyboardInterrupt``: code that checkpoints and re-raises
-    on Ctrl-C does the same on ``kill PID``.
-    """
-
-
 def add_output_argument(parser: Parser, default: str) -> None:
     """Add ``--out DIR``, the output folder, with this command's default."""
     accept_negative_numbers(parser)
@@ -222,10 +213,6 @@ def one_line_warnings() -> Iterator[None]:
         yield
 
 
-def _raise_terminated(signum: int, frame: Any) -> None:
-    raise Terminated()
-
-
 def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> int:
     """Run ``main`` and turn expected errors into a one-line message.
 
@@ -236,16 +223,15 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     runs in the main thread, SIGTERM raises :class:`Terminated` (a
     ``KeyboardInterrupt``) there, so a long run can checkpoint as on Ctrl-C;
     then ``terminated`` is printed and :data:`EXIT_TERMINATED` (143) returned.
-    The previous SIGTERM handler is restored afterwards. Compiler warnings
+    Neither signal is raised inside CasADi's wrappers, which would drop it
+    (:func:`model.signals.interrupts_raised`); the previous handlers are
+    restored afterwards. Compiler warnings
     and other ``UserWarning`` s (cache notices, ...) are printed as one line
     ``warning: ...``; library-internal warnings keep Python's format.
     """
     from .simulation import SimulationError
-    previous = None
-    if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGTERM, _raise_terminated)
     try:
-        with one_line_warnings():
+        with interrupts_raised(), one_line_warnings():
             return main(argv)
     except (ValueError, SimulationError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -264,6 +250,3 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)

@@ -293,8 +293,9 @@ def test_an_interrupted_comparison_leaves_the_previous_result_set_whole(exc, cod
 
 
 def _sigterm_once_locked(command: str, args: list[str], out: Path) -> tuple[int, str]:
-    """Run ``python -m analysis.COMMAND``, send SIGTERM a second after it holds ``out``'s
-    lock, and return its exit code and standard error."""
+    """Run ``python -m analysis.COMMAND``, send SIGTERM 0.2 s after it holds ``out``'s
+    lock, and return its exit code and standard error (with the times seen, so that a
+    run which finished before the signal says so)."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.Popen([sys.executable, "-m", f"analysis.{command}", *args,
                              "--out", str(out)], cwd=ROOT, env=env,
@@ -306,9 +307,15 @@ def _sigterm_once_locked(command: str, args: list[str], out: Path) -> tuple[int,
             assert proc.poll() is None, proc.communicate()
             assert time.monotonic() - t0 < 60, f"analysis.{command} did not start"
             time.sleep(0.05)
-        time.sleep(1.0)
+        t_lock = time.monotonic()
+        time.sleep(0.2)
+        finished_before = proc.poll() is not None
         proc.send_signal(signal.SIGTERM)
         _, err = proc.communicate(timeout=60)
+        if proc.returncode != 143:
+            err += (f"\n[test: lock seen {t_lock - t0:.2f} s after start, exit "
+                    f"{time.monotonic() - t_lock:.2f} s after that; finished before the "
+                    f"signal: {finished_before}]")
     finally:
         if proc.poll() is None:
             proc.kill()

@@ -1,0 +1,77 @@
+"""model.signals: SIGINT / SIGTERM are raised, and never inside CasADi's wrappers."""
+
+import signal
+import time
+
+import casadi as ca
+import pytest
+
+from model.signals import Terminated, interrupts_raised
+
+# Code that runs with a CasADi module's globals, the way SWIG calls back into
+# casadi.py, and drops any exception, the way SWIG's overload resolution does.
+WRAPPER = compile("""
+def busy(sig):
+    try:
+        signal.raise_signal(sig)
+        for _ in range(1000):
+            pass
+        return "finished"
+    except BaseException:
+        return "dropped"
+""", "<casadi wrapper>", "exec")
+
+
+def _wrapper_function():
+    scope = {"__name__": "casadi.casadi", "signal": signal}
+    exec(WRAPPER, scope)
+    return scope["busy"]
+
+
+@pytest.mark.parametrize("sig, kind", [(signal.SIGTERM, Terminated),
+                                       (signal.SIGINT, KeyboardInterrupt)])
+def test_a_signal_inside_a_wrapper_is_raised_after_it(sig, kind):
+    busy = _wrapper_function()
+    with pytest.raises(kind):
+        with interrupts_raised():
+            assert busy(sig) == "finished"          # not raised (and dropped) in there
+            t0 = time.monotonic()
+            while time.monotonic() - t0 < 5:        # raised here, a few ms later
+                time.sleep(0.001)
+    assert time.monotonic() - t0 < 1
+
+
+def test_without_the_guard_the_wrapper_drops_the_signal():
+    """The fault the guard exists for: Python's own handler raises in there."""
+    busy = _wrapper_function()
+    previous = signal.signal(signal.SIGTERM, lambda *a: (_ for _ in ()).throw(Terminated()))
+    try:
+        assert busy(signal.SIGTERM) == "dropped"
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def test_a_signal_in_other_code_is_raised_at_once():
+    with pytest.raises(Terminated):
+        with interrupts_raised():
+            signal.raise_signal(signal.SIGTERM)
+            for _ in range(100):
+                pass
+            raise AssertionError("not raised")
+
+
+def test_handlers_and_timer_are_restored():
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGALRM)}
+    signal.setitimer(signal.ITIMER_REAL, 100)
+    signal.signal(signal.SIGALRM, lambda *a: None)
+    alarm = signal.getsignal(signal.SIGALRM)
+    try:
+        with interrupts_raised():
+            ca.SX.sym("x") * 2
+        assert signal.getsignal(signal.SIGINT) is before[signal.SIGINT]
+        assert signal.getsignal(signal.SIGTERM) is before[signal.SIGTERM]
+        assert signal.getsignal(signal.SIGALRM) is alarm
+        assert 90 < signal.getitimer(signal.ITIMER_REAL)[0] <= 100
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, before[signal.SIGALRM])
