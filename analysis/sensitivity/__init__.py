@@ -1,0 +1,15 @@
+"""Sensitivity of the tuned controllers to the settings the paper does not give.
+
+``python -m analysis.sensitivity`` re-tunes ABCF and the LQR with
+``python -m tuning.abc`` at several values of the fuzzy input gains, the
+centre (force) bound, the valve opening limit, the friction and the
+force-loop time constant, over seeds, and writes the ISE reduction and the
+ABCF-against-LQR verdict at each value (``docs/sensitivity.md``).
+
+Modules: :mod:`.study` (the jobs, running them, the summary), :mod:`.plots`
+(the PDF pages), :mod:`.files` (the result set), :mod:`.cli`.
+"""
+
+from .study import PARAMETERS, Job, Outcome, Summary, plan_jobs, run_jobs, summarise
+
+__all__ = ["PARAMETERS", "Job", "Outcome", "Summary", "plan_jobs", "run_jobs", "summarise"]

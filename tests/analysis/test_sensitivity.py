@@ -1,0 +1,120 @@
+"""analysis.sensitivity: the jobs, their statistics, the files, the command line."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from analysis.sensitivity.cli import parse_seeds, parse_values
+from analysis.sensitivity.study import (PARAMETERS, Job, Outcome, job_key, plan_jobs, run_jobs,
+                                        summarise)
+from model.outputs import verify_file_set
+
+ROOT = Path(__file__).resolve().parents[2]
+TINY = ["--cycles", "1", "--food-sources", "2", "--quiet"]
+
+
+def test_seeds_are_ranges_and_lists():
+    assert parse_seeds("0-4") == (0, 1, 2, 3, 4)
+    assert parse_seeds("0,2,7") == (0, 2, 7)
+    assert parse_seeds("0-2,5,1") == (0, 1, 2, 5)
+    for bad in ("", "a", "3-1", "-1", "0-5000", "1.5"):
+        with pytest.raises(ValueError, match="--seeds"):
+            parse_seeds(bad)
+
+
+def test_values_name_a_setting_and_are_positive():
+    assert parse_values(["mu=5,10"]) == {"mu": (5.0, 10.0)}
+    for bad in (["nope=1"], ["mu"], ["mu=-1"], ["mu=nan"], ["mu=x"]):
+        with pytest.raises(ValueError, match="--values"):
+            parse_values(bad)
+
+
+def test_the_nominal_run_is_shared_and_lqr_ignores_the_fuzzy_gains():
+    values = {p: PARAMETERS[p].values((0.5, 1.0)) for p in ("g_e", "mu")}
+    jobs = plan_jobs(["g_e", "mu"], values, [0], ["abcf", "lqr"], code="c", versions={})
+    nominal = {j.key for j in jobs if j.value == PARAMETERS[j.parameter].nominal
+               and j.controller == "abcf"}
+    assert len(nominal) == 1                                   # g_e = 50 and mu = 20: one run
+    lqr_ge = {j.key for j in jobs if j.controller == "lqr" and j.parameter == "g_e"}
+    assert len(lqr_ge) == 1                                    # g_e does not apply to the LQR
+    assert len({j.key for j in jobs}) == 5                     # abcf: 3, lqr: nominal + mu/2
+    assert job_key(("--seed", "0"), "c", {}) != job_key(("--seed", "0"), "d", {})
+
+
+def _outcome(objective, z1):
+    return Outcome("ok", {"z_s1": z1}, objective)
+
+
+def test_summary_statistics_are_those_of_the_seeds():
+    jobs = [Job(c, "mu", 10.0, s, (), f"{c}{s}") for c in ("abcf", "lqr") for s in (0, 1, 2)]
+    a, b = [10.0, 20.0, 60.0], [30.0, 31.0, 32.0]
+    outcomes = {f"abcf{s}": _outcome(a[s], 2 * a[s]) for s in range(3)}
+    outcomes.update({f"lqr{s}": _outcome(b[s], b[s]) for s in range(3)})
+    summary = summarise(jobs, outcomes)
+    row = next(r for r in summary.rows if r["controller"] == "abcf")
+    assert row["objective"]["mean"] == pytest.approx(np.mean(a))
+    assert row["objective"]["std"] == pytest.approx(np.std(a, ddof=1))
+    assert (row["objective"]["min"], row["objective"]["max"]) == (10.0, 60.0)
+    assert row["z_s1"]["mean"] == pytest.approx(2 * np.mean(a))
+    (verdict,) = summary.verdicts
+    assert verdict["difference"] == pytest.approx(np.mean(a) - np.mean(b))
+    assert verdict["winner"] == "tie"                          # 0 pp apart, std 26 pp
+    outcomes["abcf2"] = Outcome("failed", error="boom")
+    summary = summarise(jobs, outcomes)
+    row = next(r for r in summary.rows if r["controller"] == "abcf")
+    assert row["failed"] == {"2": "boom"} and row["objective"]["mean"] == 15.0
+    assert summary.verdicts[0]["winner"] == "lqr"              # 15 against 31, std 7 and 1
+
+
+def test_a_job_that_fails_is_an_outcome_and_the_others_run(tmp_path):
+    good = plan_jobs(["mu"], {"mu": (20.0,)}, [0], ["abcf"], ["--cycles", "1",
+                                                               "--food-sources", "2"])[0]
+    bad = Job("abcf", "mu", 1.0, 0, ("--set", "mu=-5"), "bad")
+    seen = []
+    out = run_jobs([good, bad], tmp_path, workers=2, progress=lambda d, t: seen.append((d, t)))
+    assert out["bad"].status == "failed" and "mu" in out["bad"].error
+    assert out[good.key].status == "ok" and np.isfinite(out[good.key].objective)
+    assert seen[-1] == (2, 2)
+    again = run_jobs([good], tmp_path)                          # read back, not rerun
+    assert again[good.key] == out[good.key]
+
+
+def _cli(*args, cwd):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "analysis.sensitivity", *args], cwd=cwd,
+                          env=env, capture_output=True, text=True, timeout=600)
+
+
+def test_the_command_writes_a_result_set_and_resumes_from_its_jobs(tmp_path):
+    args = ["--parameters", "mu", "--factors", "0.5,1", "--seeds", "0", "--controllers", "abcf",
+            *TINY, "--out", str(tmp_path / "out")]
+    res = _cli(*args, cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    manifest = verify_file_set(tmp_path / "out", "sensitivity.manifest.json")
+    assert set(manifest["files"]) == {"sensitivity.json", "sensitivity.csv", "sensitivity.mat",
+                                      "sensitivity.pdf"}
+    data = json.loads((tmp_path / "out" / "sensitivity.json").read_text())
+    assert [r["value"] for r in data["rows"]] == [10.0, 20.0]
+    assert all(j["status"] == "ok" for j in data["jobs"])
+    jobs = sorted((tmp_path / "out" / "jobs").iterdir())
+    stamps = [p.joinpath("abc_result.json").stat().st_mtime_ns for p in jobs]
+    assert _cli(*args, cwd=tmp_path).returncode == 0
+    assert [p.joinpath("abc_result.json").stat().st_mtime_ns for p in jobs] == stamps
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--parameters", "k_s1"], "--parameters"),
+    (["--controllers", "pid"], "--controllers"),
+    (["--factors", "0,1"], "--factors"),
+    (["--seeds", "x"], "--seeds"),
+    (["--bogus"], "unrecognized"),
+])
+def test_bad_options_are_one_line(tmp_path, args, words):
+    res = _cli(*args, "--out", str(tmp_path / "o"), cwd=tmp_path)
+    assert res.returncode == 2 and words in res.stderr and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
