@@ -43,7 +43,8 @@ from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limi
 from .checkpoint import CHECKPOINT_NAME
 from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
 from .results import MANIFEST_NAME, RESULT_NAME
-from .tune import MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, TuningSettings
+from .tune import (MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, STRUCTURES,
+                   TuningSettings)
 
 __all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
            "EXIT_NO_FINITE_COST"]
@@ -89,6 +90,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--symmetric", action="store_true",
                    help="left and right controllers share centres (1 = 2, 3 = 4): three colonies; "
                         "not in the paper, removes the left/right asymmetry that rolls the body")
+    g.add_argument("--structure", choices=STRUCTURES, default=d.structure,
+                   help="each controller's seven centres free, or antisymmetric (c7 = -c1, "
+                        "c6 = -c2, c5 = -c3, c4 = 0: three free centres, the structure of "
+                        "Table 3); combines with --symmetric")
     g.add_argument("--objective", choices=OBJECTIVES, default=d.objective,
                    help="ISE divided by the passive vehicle's (docs/tuning.md) or raw ISE "
                         "(eq. 14)")
@@ -163,7 +168,8 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     return TuningSettings(mode=args.mode, n_food=n_food, cycles=args.cycles, limit=args.limit,
                           seed=args.seed, onlooker=args.onlooker, update=args.update,
                           bounds=tuple(args.bounds), fix_c4=args.fix_c4, objective=args.objective,
-                          periods=periods, symmetric=args.symmetric, closed_loop=cl)
+                          periods=periods, symmetric=args.symmetric, closed_loop=cl,
+                          structure=args.structure)
 
 
 def _progress_bar(total: int, quiet: bool):

@@ -77,7 +77,9 @@ def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``settings`` (:meth:`TuningSettings.to_dict`), ``parameters`` (flat
+        ``settings`` (:meth:`TuningSettings.to_dict`; its ``structure``
+        only when not ``"free"``, so the fingerprints, run ids and checkpoints
+        of the free runs of earlier versions stay valid), ``parameters`` (flat
         names, SI units), ``road`` (``steps``, ``dt`` [s], ``sha256``),
         ``loop_code_sha256``, ``arithmetic`` (the compiled kernels' sine and
         reciprocal options, which move costs in their last digits; the batch
@@ -98,8 +100,11 @@ def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
     code = hashlib.sha256(loop.runner.stepper.chunk.serialize().encode()).hexdigest()
     t = np.asarray(road.t, float)
     options = getattr(loop, "compile_options", None) or CompileOptions()
+    recorded = settings.to_dict()
+    if recorded.get("structure", _FREE) == _FREE:  # the earlier versions' only structure
+        recorded.pop("structure", None)
     return jsonable({
-        "settings": settings.to_dict(),
+        "settings": recorded,
         "parameters": dict(loop.parameters.to_flat()),
         "road": {"steps": int(t.size), "dt": float(t[1] - t[0]) if t.size > 1 else 0.0,
                  "sha256": h.hexdigest()},
@@ -143,6 +148,10 @@ def _show(v: Any) -> str:
 
 
 _ABSENT = object()
+_FREE = "free"
+"""The centre structure of every run of earlier versions; absent from a fingerprint."""
+_IMPLIED = {"settings.structure": _FREE}
+"""Fingerprint entries whose absence means a value (shown so in a refusal)."""
 
 
 def fingerprint_difference(here: Mapping[str, Any], there: Mapping[str, Any]) -> str | None:
@@ -152,7 +161,7 @@ def fingerprint_difference(here: Mapping[str, Any], there: Mapping[str, Any]) ->
     """
     a, b = _flatten(here), _flatten(there)
     for key in list(a) + [k for k in b if k not in a]:
-        va, vb = a.get(key, _ABSENT), b.get(key, _ABSENT)
+        va, vb = a.get(key, _IMPLIED.get(key, _ABSENT)), b.get(key, _IMPLIED.get(key, _ABSENT))
         if va is _ABSENT or vb is _ABSENT or va != vb:
             return f"{_label(key)} is {_show(va)} here but {_show(vb)} in the checkpoint"
     return None

@@ -16,7 +16,10 @@ closed loop of :mod:`tuning.closed_loop` in one of three modes:
     normalised ISEs.
 
 With ``symmetric=True`` the left and right controllers share their centres
-(three colonies, or 3 x 7 = 21 centres in ``joint``).
+(three colonies, or 3 x 7 = 21 centres in ``joint``). With
+``structure="antisymmetric"`` each controller's centres are odd about ZE,
+``c_{8-k} = -c_k`` and ``c4 = 0``: three free centres per controller (the
+structure of the paper's Table 3, docs/tuning.md); the two combine.
 
 The cost of controller i is its ISE divided by the passive vehicle's ISE of
 the same output on the same road (``objective="normalised"``; ``"raw"``
@@ -54,6 +57,7 @@ from .state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
+           "STRUCTURES",
            "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES"]
 
 STATUS_OK = "ok"
@@ -79,6 +83,9 @@ SYMMETRIC_GROUPS = ((0, 1), (2, 3), (4,))
 """Controllers (0-based) tuned together with ``symmetric``: front pair, rear pair, seat."""
 ZE_CENTRE = SET_NAMES.index("ZE")
 """Index of the centre of the ZE output set (c4), held at 0 by ``fix_c4``."""
+STRUCTURES = ("free", "antisymmetric")
+"""Structure of each controller's seven centres: all free, or odd about ZE
+(``c_{8-k} = -c_k``, ``c4 = 0``: c1..c3 free)."""
 EVALUATED_OUTPUTS = CONTROLLED_POINTS + ("z_c", "pitch", "roll")
 """Outputs whose ISE and peak :func:`evaluate_centres` reports."""
 SETTLE_TIME = 5.0
@@ -117,6 +124,12 @@ class TuningSettings:
         judged by the mean normalised ISE of its controllers. Not in the
         paper; it removes the left/right asymmetry that makes the body roll.
     closed_loop : ClosedLoopSettings
+    structure : {"free", "antisymmetric"}
+        ``"free"``: ABC moves each controller's seven centres (c4 only with
+        ``fix_c4`` False). ``"antisymmetric"``: ABC moves c1, c2, c3; then
+        c7 = -c1, c6 = -c2, c5 = -c3 and c4 = 0 exactly, the structure of the
+        paper's Table 3 (left/right equal and odd to 0.2 %). Needs bounds
+        symmetric about 0. Not in the paper as a constraint (docs/tuning.md).
     """
 
     mode: str = "lockstep"
@@ -132,9 +145,11 @@ class TuningSettings:
     periods: float = TRAINING_PERIODS
     symmetric: bool = False
     closed_loop: ClosedLoopSettings = field(default_factory=ClosedLoopSettings)
+    structure: str = "free"
 
     def __post_init__(self) -> None:
         require_choice("mode", self.mode, MODES)
+        require_choice("structure", self.structure, STRUCTURES)
         require_choice("objective", self.objective, OBJECTIVES)
         require_choice("onlooker", self.onlooker, ONLOOKER_SCHEMES)
         require_choice("update", self.update, UPDATE_MODES)
@@ -150,6 +165,9 @@ class TuningSettings:
         if self.fix_c4 and not lo <= 0.0 <= hi:
             raise ValueError(f"fix_c4 needs bounds that contain 0, got {lo:g} .. {hi:g} N")
         require_positive("periods", self.periods)
+        if self.structure == "antisymmetric" and lo != -hi:
+            raise ValueError(f"structure 'antisymmetric' (c7 = -c1 ...) needs bounds symmetric "
+                             f"about 0, got {lo:g} .. {hi:g} N")
 
     @property
     def groups(self) -> tuple[tuple[int, ...], ...]:
@@ -159,7 +177,16 @@ class TuningSettings:
     @property
     def free_centres(self) -> np.ndarray:
         """Indices (0-based) of the centres that ABC moves."""
+        if self.structure == "antisymmetric":
+            return np.arange(ZE_CENTRE)
         return np.array([k for k in range(N_CENTRES) if not (self.fix_c4 and k == ZE_CENTRE)])
+
+    @property
+    def mirrored_centres(self) -> np.ndarray:
+        """Indices (0-based) set to minus the free centres (antisymmetric: c7, c6, c5), or none."""
+        if self.structure == "antisymmetric":
+            return N_CENTRES - 1 - self.free_centres
+        return np.array([], dtype=int)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -235,9 +262,12 @@ class _Objective:
     def full(self, free: np.ndarray) -> np.ndarray:
         """(S, groups, n_free) free centres -> (S, 5, 7) centres."""
         out = np.zeros((free.shape[0], N_CONTROLLERS, N_CENTRES))
+        mirror = self.s.mirrored_centres
         for g, members in enumerate(self.groups):
             for k in members:
                 out[:, k, self.s.free_centres] = free[:, g]
+                if mirror.size:  # antisymmetric: c_{8-k} = -c_k, c4 stays 0
+                    out[:, k, mirror] = -free[:, g]
         return out
 
     def _group_mean(self, cost: np.ndarray) -> np.ndarray:
