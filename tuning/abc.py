@@ -77,6 +77,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--limit", type=float, default=d.limit,
                    help="abandonment limit (default onlookers x D, eq. 18)")
     g.add_argument("--seed", type=int, default=d.seed, help="random seed")
+    g.add_argument("--seeds", metavar="LIST", default=None,
+                   help="run each of these seeds (0-4, 0,2,7, 0-2,5) into --out/seed_N/, "
+                        "--workers at a time, and write seeds_summary.json (mean, std, min, "
+                        "max) and seeds_report.pdf in --out (docs/tuning.md)")
     g.add_argument("--mode", choices=MODES, default=d.mode,
                    help="how five controllers are tuned (see docs/abc.md)")
     g.add_argument("--update", choices=UPDATE_MODES, default=d.update,
@@ -196,6 +200,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ValueError("--out must name a folder, got an empty string")
     check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
+    if args.seeds is not None:  # several seeds in parallel: tuning.seeds
+        from .seeds_cli import run_seeds_command
+        return run_seeds_command(args, settings, params, argv)
     done = {"cycle": None}
     bar, progress = _progress_bar(settings.cycles, args.quiet)
 

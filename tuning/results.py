@@ -45,7 +45,8 @@ if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
-           "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK"]
+           "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
+           "load_seeds", "result_kind", "RESULT_KINDS"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -338,3 +339,42 @@ def load_abc_result(path: str | Path) -> tuple[np.ndarray, ClosedLoopSettings]:
     """
     r = read_result(path)
     return r.centres, r.closed_loop
+
+
+# --------------------------------------------------------------------------
+# seeds runs (python -m tuning.abc --seeds): the per-seed results and their summary
+# --------------------------------------------------------------------------
+RESULT_KINDS = ("result", "seeds")
+"""What :func:`result_kind` tells apart: one ``abc_result.json``, or a seeds run's folder."""
+
+
+def result_kind(path: str | Path) -> str:
+    """Whether ``path`` is a single result file (``"result"``) or a seeds folder (``"seeds"``).
+
+    A folder holding ``seeds_summary.json`` (the ``--out`` of
+    ``python -m tuning.abc --seeds``) is ``"seeds"``; anything else is
+    ``"result"``, left to :func:`read_result` to accept or refuse (a
+    folder without a summary is refused there, saying so).
+    """
+    from .seeds_summary import is_seeds_folder
+    return "seeds" if is_seeds_folder(path) else "result"
+
+
+def load_seeds(folder: str | Path):
+    """The per-seed results and the summary of a seeds folder, checked against each other.
+
+    Returns
+    -------
+    tuning.seeds_summary.SeedsResult
+        ``.results`` (seed -> :class:`AbcResult`), ``.seeds``,
+        ``.failed_seeds`` and ``.summary`` (``seeds_summary.json``).
+
+    Raises
+    ------
+    ValueError
+        A folder that is not a complete seeds run, a seed's file changed
+        since the summary was made, or a summary whose statistics differ
+        from those of its seeds (:func:`tuning.seeds_summary.read_seeds`).
+    """
+    from .seeds_summary import read_seeds
+    return read_seeds(folder)
