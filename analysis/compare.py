@@ -52,6 +52,7 @@ from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
 from .options import (add_abc_argument, check_abc_file, check_config_file, command_parser,
                       read_abc_file, require_not_empty)
+from . import spread as _spread
 
 __all__ = [
     "ComparisonResult",
@@ -132,7 +133,8 @@ def default_contenders(parameters: Parameters | None = None, abc: str | Path | N
     abc : str or Path, optional
         An ``abc_result.json`` of ``python -m tuning.abc``: the ABCF centres
         and closed-loop settings come from it. Without it ABCF uses the
-        paper's Table 3 centres and its ``info["note"]`` says so.
+        paper's Table 3 centres and its ``info["note"]`` says so. A seeds
+        folder gives one ABCF per seed (:func:`analysis.spread.seeds_contenders`).
     lqr : bool
         Include the LQR contender (:func:`analysis.contenders.lqr`).
 
@@ -148,6 +150,8 @@ def default_contenders(parameters: Parameters | None = None, abc: str | Path | N
         :func:`tuning.results.read_result`).
     """
     parameters = parameters or Parameters()
+    if abc is not None and _spread.is_seeds(abc):
+        return _spread.with_seeds(abc, parameters, passive(), lqr_contender if lqr else None)
     if abc is not None:
         abcf_c = _abc_contender(abc, parameters)
     else:
@@ -267,6 +271,7 @@ class ComparisonResult:
             "contenders": [_provenance(c) for c in self.contenders],
             "metrics": self.metrics,
             "reduction_vs_passive": self.reductions(),
+            **_spread.spread_entry(self),
             "versions": package_versions(),
             "wall_time_s": self.wall_time_s,
         }
@@ -451,6 +456,8 @@ def summary_text(result: ComparisonResult) -> str:
     str
         What ``python -m analysis.compare`` prints and the PDF's first page shows.
     """
+    if _spread.has_seeds(result):  # ABCF as mean +- std over the seeds
+        return _spread.spread_summary_text(result)
     lines = ["Contenders:"]
     for c in result.contenders:
         lines.append(f"  {c.name:8s} {c.info.get('source', '')}")
@@ -599,6 +606,8 @@ def comparison_pages(result: ComparisonResult) -> list[Figure]:
         with the road height) and the accelerations, travels, tyre loads and
         forces. The time before a case's settle time is shaded as not measured.
     """
+    if _spread.has_seeds(result):  # ABCF as mean and spread over the seeds
+        return _spread.spread_pages(result)
     pages = [fig for _, fig in text_pages("Passive vs ABCF vs LQR: summary",
                                           summary_text(result))]
     pages.append(reduction_figure(result))
@@ -657,7 +666,7 @@ def _plant_columns(active: bool) -> int:
 
 
 def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
-                      lqr: bool = True, keep_results: bool = True) -> int:
+                      lqr: bool = True, keep_results: bool = True, abcf_runs: int = 1) -> int:
     """Estimate [bytes] of what :func:`compare` holds, and refuse it above the memory limit.
 
     Every case's road (9 values a sample) and torques (2) are made first; with
@@ -675,6 +684,8 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
         The LQR contender is included (passive and ABCF always are).
     keep_results : bool
         The time histories are kept (for the PDF).
+    abcf_runs : int
+        ABCF contenders (one per seed of a seeds folder).
 
     Returns
     -------
@@ -688,7 +699,7 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
         message says how much was asked for.
     """
     samples = [case_samples(n, duration) for n in dict.fromkeys(names)]
-    runs = [_plant_columns(False)] + [_plant_columns(True)] * (2 if lqr else 1)
+    runs = [_plant_columns(False)] + [_plant_columns(True)] * (int(abcf_runs) + bool(lqr))
     columns = ROAD_COLUMNS + 2 + (sum(runs) if keep_results else max(runs))
     return check_memory("this comparison", sum(samples), columns,
                         "shorten --duration, run fewer cases (--case) or add --no-pdf")
@@ -747,8 +758,9 @@ def build_parser() -> argparse.ArgumentParser:
         "Compare the passive, ABCF and LQR vehicles on the training square road, a "
         "bump, an ISO 8608 class C road and roll/pitch torque steps; writes "
         "comparison.json, comparison.csv and comparison.pdf.")
-    add_abc_argument(p, help="abc_result.json of python -m tuning.abc (default: the paper's "
-                             "Table 3 centres, which are not a tuned result)")
+    add_abc_argument(p, help="abc_result.json of python -m tuning.abc, or a seeds folder of "
+                             "tuning.abc --seeds (ABCF as mean and spread over the seeds) "
+                             "(default: the paper's Table 3 centres, not a tuned result)")
     add_output_argument(p, "reports/compare")
     p.add_argument("--duration", type=positive_float, default=None,
                    help="simulated time of every case [s] (default: square 9, bump 3, "
@@ -791,13 +803,16 @@ def _plan(args: argparse.Namespace) -> _Plan:
         One line naming the option or file at fault.
     """
     require_not_empty(args, "--out", "--config")
-    check_abc_file(args.abc)
+    n_abcf = _spread.seed_count(args.abc)  # 0 unless --abc is a seeds folder
+    if not n_abcf:
+        check_abc_file(args.abc)
     check_config_file(args.config)
     params = parameters_from_args(args)
     if args.duration is not None and args.duration < MIN_DURATION:
         raise ValueError(f"--duration must be at least {MIN_DURATION:g} s, got {args.duration:g} s")
     names = tuple(args.cases) if args.cases else CASE_NAMES
-    comparison_memory(args.duration, names, lqr=not args.no_lqr, keep_results=not args.no_pdf)
+    comparison_memory(args.duration, names, lqr=not args.no_lqr, keep_results=not args.no_pdf,
+                      abcf_runs=max(1, n_abcf))
     cases = default_cases(args.duration, args.seed, args.torque, names)
     contenders = default_contenders(params, args.abc, lqr=not args.no_lqr)
     out = check_output_folder(args.out, "--out")

@@ -46,7 +46,7 @@ if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning
 __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
            "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
-           "load_seeds", "result_kind", "RESULT_KINDS"]
+           "load_seeds", "result_kind", "RESULT_KINDS", "SEEDS_SUMMARY_NAME"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -344,6 +344,8 @@ def load_abc_result(path: str | Path) -> tuple[np.ndarray, ClosedLoopSettings]:
 # --------------------------------------------------------------------------
 # seeds runs (python -m tuning.abc --seeds): the per-seed results and their summary
 # --------------------------------------------------------------------------
+SEEDS_SUMMARY_NAME = "seeds_summary.json"
+"""File name of the summary of a seeds run in its ``--out`` (:mod:`tuning.seeds_summary`)."""
 RESULT_KINDS = ("result", "seeds")
 """What :func:`result_kind` tells apart: one ``abc_result.json``, or a seeds run's folder."""
 

@@ -52,15 +52,13 @@ import numpy as np
 from model.files import jsonable, mat_bytes, package_versions
 from model.outputs import verify_file_set
 
-from .results import RESULT_NAME, STATUS_OK, AbcResult, read_result
+from .results import RESULT_NAME, SEEDS_SUMMARY_NAME, STATUS_OK, AbcResult, read_result
 
 __all__ = ["SEEDS_SUMMARY_NAME", "SEEDS_CSV_NAME", "SEEDS_MAT_NAME", "SEEDS_REPORT_NAME",
            "SEEDS_MANIFEST_NAME", "SEEDS_SET", "SEEDS_SCHEMA", "SEEDS_SCHEMA_VERSION",
            "STATISTICS", "SeedsResult", "seed_folder_name", "statistics", "seeds_record",
            "summary_files", "read_seeds", "is_seeds_folder"]
 
-SEEDS_SUMMARY_NAME = "seeds_summary.json"
-"""File name of the summary of a seeds run in its ``--out``."""
 SEEDS_CSV_NAME = "seeds_summary.csv"
 """File name of the summary as CSV."""
 SEEDS_MAT_NAME = "seeds_summary.mat"
