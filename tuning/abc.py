@@ -43,7 +43,8 @@ from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limi
 from .checkpoint import CHECKPOINT_NAME
 from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
 from .results import MANIFEST_NAME, RESULT_NAME
-from .tune import MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, TuningSettings
+from .tune import (MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, STRUCTURES,
+                   TuningSettings)
 
 __all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
            "EXIT_NO_FINITE_COST"]
@@ -76,6 +77,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--limit", type=float, default=d.limit,
                    help="abandonment limit (default onlookers x D, eq. 18)")
     g.add_argument("--seed", type=int, default=d.seed, help="random seed")
+    g.add_argument("--seeds", metavar="LIST", default=None,
+                   help="run each of these seeds (0-4, 0,2,7, 0-2,5) into --out/seed_N/, "
+                        "--workers at a time, and write seeds_summary.json (mean, std, min, "
+                        "max) and seeds_report.pdf in --out (docs/tuning.md)")
     g.add_argument("--mode", choices=MODES, default=d.mode,
                    help="how five controllers are tuned (see docs/abc.md)")
     g.add_argument("--update", choices=UPDATE_MODES, default=d.update,
@@ -89,6 +94,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--symmetric", action="store_true",
                    help="left and right controllers share centres (1 = 2, 3 = 4): three colonies; "
                         "not in the paper, removes the left/right asymmetry that rolls the body")
+    g.add_argument("--structure", choices=STRUCTURES, default=d.structure,
+                   help="each controller's seven centres free, or antisymmetric (c7 = -c1, "
+                        "c6 = -c2, c5 = -c3, c4 = 0: three free centres, the structure of "
+                        "Table 3); combines with --symmetric")
     g.add_argument("--objective", choices=OBJECTIVES, default=d.objective,
                    help="ISE divided by the passive vehicle's (docs/tuning.md) or raw ISE "
                         "(eq. 14)")
@@ -163,7 +172,8 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     return TuningSettings(mode=args.mode, n_food=n_food, cycles=args.cycles, limit=args.limit,
                           seed=args.seed, onlooker=args.onlooker, update=args.update,
                           bounds=tuple(args.bounds), fix_c4=args.fix_c4, objective=args.objective,
-                          periods=periods, symmetric=args.symmetric, closed_loop=cl)
+                          periods=periods, symmetric=args.symmetric, closed_loop=cl,
+                          structure=args.structure)
 
 
 def _progress_bar(total: int, quiet: bool):
@@ -190,6 +200,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ValueError("--out must name a folder, got an empty string")
     check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
+    if args.seeds is not None:  # several seeds in parallel: tuning.seeds
+        from .seeds_cli import run_seeds_command
+        return run_seeds_command(args, settings, params, argv)
     done = {"cycle": None}
     bar, progress = _progress_bar(settings.cycles, args.quiet)
 
