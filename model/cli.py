@@ -39,7 +39,7 @@ from .signals import Terminated, interrupts_raised
 __all__ = ["add_parameter_arguments", "add_plant_arguments", "add_output_argument",
            "add_quiet_argument", "add_workers_argument", "parameters_from_args", "run_main",
            "DEFAULT_WORKERS", "ArgumentParser", "accept_negative_numbers", "Terminated",
-           "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "finite_float", "positive_float",
+           "parse_seeds", "MAX_SEEDS", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "finite_float", "positive_float",
            "non_negative_float", "non_negative_int", "positive_int", "one_line_warnings"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
@@ -250,3 +250,47 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+MAX_SEEDS = 10_000
+"""Most seeds one ``--seeds`` option takes."""
+
+
+def parse_seeds(text: str, option: str = "--seeds") -> tuple[int, ...]:
+    """Seeds from a list of numbers and ranges: ``"0-4"``, ``"0,2,7"``, ``"0-2,5"``.
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated non-negative integers or inclusive ranges ``a-b``
+        (``a <= b``); spaces are ignored.
+    option : str
+        Name used in messages.
+
+    Returns
+    -------
+    tuple of int
+        The seeds, increasing, each once.
+
+    Raises
+    ------
+    ValueError
+        One line naming the option, the bad entry and the expected form.
+    """
+    form = "expected numbers and ranges such as 0-4, 0,2,7 or 0-2,5"
+    text = str(text).replace(" ", "")
+    if not text:
+        raise ValueError(f"{option} is empty; {form}")
+    seeds: set[int] = set()
+    for entry in text.split(","):
+        parts = entry.split("-")
+        if not entry or len(parts) > 2 or not all(p.isdigit() and p.isascii() for p in parts):
+            raise ValueError(f"{option} {text!r}: bad entry {entry!r}; {form}")
+        lo, hi = int(parts[0]), int(parts[-1])
+        if lo > hi:
+            raise ValueError(f"{option} {text!r}: range {entry!r} runs backwards; write "
+                             f"{hi}-{lo}")
+        if hi - lo + 1 > MAX_SEEDS or len(seeds) + hi - lo + 1 > MAX_SEEDS:
+            raise ValueError(f"{option} {text!r}: more than {MAX_SEEDS} seeds")
+        seeds.update(range(lo, hi + 1))
+    return tuple(sorted(seeds))

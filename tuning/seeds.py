@@ -36,7 +36,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from model.cli import DEFAULT_WORKERS
+from model.cli import DEFAULT_WORKERS, MAX_SEEDS, parse_seeds
 from model.compiled import CompileOptions
 from model.files import jsonable
 from model.outputs import FolderLock, verify_file_set, write_file_set
@@ -48,50 +48,6 @@ from .seeds_summary import (SEEDS_MANIFEST_NAME, SEEDS_SET, SeedsResult, seed_fo
 from .tune import TuningSettings
 
 __all__ = ["parse_seeds", "run_seeds", "SeedsRun", "seed_status", "MAX_SEEDS"]
-
-MAX_SEEDS = 10_000
-"""Most seeds one seeds run takes."""
-
-
-def parse_seeds(text: str, option: str = "--seeds") -> tuple[int, ...]:
-    """Seeds from a list of numbers and ranges: ``"0-4"``, ``"0,2,7"``, ``"0-2,5"``.
-
-    Parameters
-    ----------
-    text : str
-        Comma-separated non-negative integers or inclusive ranges ``a-b``
-        (``a <= b``); spaces are ignored.
-    option : str
-        Name used in messages.
-
-    Returns
-    -------
-    tuple of int
-        The seeds, increasing, each once.
-
-    Raises
-    ------
-    ValueError
-        One line naming the option, the bad entry and the expected form.
-    """
-    form = "expected numbers and ranges such as 0-4, 0,2,7 or 0-2,5"
-    text = str(text).replace(" ", "")
-    if not text:
-        raise ValueError(f"{option} is empty; {form}")
-    seeds: set[int] = set()
-    for entry in text.split(","):
-        parts = entry.split("-")
-        if not entry or len(parts) > 2 or not all(p.isdigit() and p.isascii() for p in parts):
-            raise ValueError(f"{option} {text!r}: bad entry {entry!r}; {form}")
-        lo, hi = int(parts[0]), int(parts[-1])
-        if lo > hi:
-            raise ValueError(f"{option} {text!r}: range {entry!r} runs backwards; write "
-                             f"{hi}-{lo}")
-        if hi - lo + 1 > MAX_SEEDS or len(seeds) + hi - lo + 1 > MAX_SEEDS:
-            raise ValueError(f"{option} {text!r}: more than {MAX_SEEDS} seeds")
-        seeds.update(range(lo, hi + 1))
-    return tuple(sorted(seeds))
-
 
 @dataclass(frozen=True)
 class SeedsRun:

@@ -10,48 +10,21 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 import shlex
 import sys
 from typing import Sequence
 
-from model.cli import Terminated, add_output_argument, add_quiet_argument, positive_int
+from model.cli import (Terminated, add_output_argument, add_quiet_argument, parse_seeds,
+                       positive_int)
 from model.outputs import FolderLock, check_output_folder
 
 from ..options import command_parser
-from .files import MANIFEST, OUTPUT_NAMES, write_outputs
+from .files import MANIFEST, write_outputs
 from .study import CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, plan_jobs, run_jobs, summarise
 
-__all__ = ["build_parser", "parse_seeds", "parse_values", "main"]
+__all__ = ["build_parser", "parse_values", "main"]
 
 PROG = "analysis.sensitivity"
-MAX_SEEDS = 1000
-"""Most seeds a study takes (a typo such as ``0-99999`` is refused)."""
-
-
-def parse_seeds(text: str, option: str = "--seeds") -> tuple[int, ...]:
-    """Seeds from ``"0-4"``, ``"0,2,7"`` or ``"0-2,5"`` (sorted, without repeats).
-
-    Raises
-    ------
-    ValueError
-        For anything else, naming ``option``.
-    """
-    seeds: set[int] = set()
-    for part in str(text).split(","):
-        part = part.strip()
-        m = re.fullmatch(r"(\d+)(?:-(\d+))?", part)
-        if not m:
-            raise ValueError(f"{option} {text!r}: expected seeds such as 0-4, 0,2,7 or 0-2,5")
-        lo, hi = int(m[1]), int(m[2] if m[2] is not None else m[1])
-        if hi < lo:
-            raise ValueError(f"{option} {text!r}: range {part} runs backwards")
-        if hi - lo + 1 + len(seeds) > MAX_SEEDS:
-            raise ValueError(f"{option} {text!r}: more than {MAX_SEEDS} seeds")
-        seeds.update(range(lo, hi + 1))
-    return tuple(sorted(seeds))
-
-
 def _numbers(text: str, option: str) -> tuple[float, ...]:
     try:
         values = tuple(float(v) for v in text.split(",") if v.strip())

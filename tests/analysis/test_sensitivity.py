@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.sensitivity.cli import parse_seeds, parse_values
+from analysis.sensitivity.cli import parse_values
+from model.cli import parse_seeds
 from analysis.sensitivity.study import (PARAMETERS, Job, Outcome, job_key, plan_jobs, run_jobs,
                                         summarise)
 from model.outputs import verify_file_set
@@ -22,7 +23,7 @@ def test_seeds_are_ranges_and_lists():
     assert parse_seeds("0-4") == (0, 1, 2, 3, 4)
     assert parse_seeds("0,2,7") == (0, 2, 7)
     assert parse_seeds("0-2,5,1") == (0, 1, 2, 5)
-    for bad in ("", "a", "3-1", "-1", "0-5000", "1.5"):
+    for bad in ("", "a", "3-1", "-1", "0-50000", "1.5"):
         with pytest.raises(ValueError, match="--seeds"):
             parse_seeds(bad)
 
