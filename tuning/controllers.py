@@ -1,0 +1,287 @@
+"""The five tuned controllers as one object, and their neutral JSON form ``controllers.json``.
+
+:class:`ControllerSet` holds everything needed to rebuild the ABCF controller
+(centres, per-controller input gains, the inference and closed-loop
+settings) and where it came from. It is made from an ``abc_result.json``
+(:func:`from_abc_result`), from the paper's Table 3 (:func:`table3_set`), from
+``.fis`` files (:func:`tuning.export.import_fis`) or from its JSON form
+(:func:`read_controllers_json`), and gives the parameter vector and the
+:class:`model.integrator.Controller` of the closed loop, so an imported
+controller can be simulated with :class:`model.simulation.Simulator`.
+
+This module is the one writer and reader of ``controllers.json``
+(:data:`SCHEMA`, :data:`SCHEMA_VERSION`); docs/export.md lists its entries.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fuzzy.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3, ClosedLoopSettings,
+                        abcf_controller, pack_theta)
+from fuzzy.reference import INPUT_CENTRES, INPUT_HALF_WIDTH
+from fuzzy.rules import RULE_TABLE, SET_NAMES
+from fuzzy.settings import FuzzySettings
+from model.feedback import CONTROLLED_RATES
+from model.files import jsonable
+from model.integrator import Controller
+
+from .results import read_result
+
+__all__ = ["ControllerSet", "from_abc_result", "table3_set", "controllers_record",
+           "controllers_json_bytes", "parse_controllers", "read_controllers_json",
+           "SCHEMA", "SCHEMA_VERSION", "JSON_NAME", "COMMAND_SIGNS"]
+
+SCHEMA = "abcf-suspension/controllers"
+"""Value of the ``"schema"`` entry of a ``controllers.json``."""
+SCHEMA_VERSION = 1
+"""Layout version written and read."""
+JSON_NAME = "controllers.json"
+"""File name of the neutral form."""
+COMMAND_SIGNS = (1, 1, 1, 1, -1)
+"""Actuator command per controller: ``F_d = sign * u`` (the seat's pushes it up, fuzzy/abcf.py)."""
+MAX_JSON_BYTES = 16 * 1024 ** 2
+"""Largest ``controllers.json`` read (ours are about 4 kB)."""
+
+
+@dataclass(frozen=True)
+class ControllerSet:
+    """The five fuzzy controllers of the ABCF vehicle, ready to rebuild.
+
+    Attributes
+    ----------
+    centres : ndarray, shape (5, 7)
+        Output centres [N], controller by controller (c1..c7).
+    gains : ndarray, shape (2, 5)
+        Row 0 ``g_e`` [1/m], row 1 ``g_de`` [s/m], one column per controller.
+    closed_loop : ClosedLoopSettings
+        Inference (AND, implication, defuzzifier) and actuator settings; its
+        ``gain_e``/``gain_de`` are controller 1's.
+    source : str
+        Where the controllers come from (a file, "paper Table 3").
+    """
+
+    centres: np.ndarray
+    gains: np.ndarray
+    closed_loop: ClosedLoopSettings = field(default_factory=ClosedLoopSettings)
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        c = np.array(self.centres, dtype=float)
+        g = np.array(self.gains, dtype=float)
+        if c.shape != (N_CONTROLLERS, N_CENTRES):
+            raise ValueError(f"centres must have shape ({N_CONTROLLERS}, {N_CENTRES}), "
+                             f"got {c.shape}")
+        if g.shape != (2, N_CONTROLLERS):
+            raise ValueError(f"gains must have shape (2, {N_CONTROLLERS}), got {g.shape}")
+        if not np.all(np.isfinite(c)):
+            raise ValueError("centres must be finite")
+        if not np.all(np.isfinite(g)) or not np.all(g > 0):
+            raise ValueError(f"input gains must be positive and finite, got {g.tolist()}")
+        c.flags.writeable = False
+        g.flags.writeable = False
+        object.__setattr__(self, "centres", c)
+        object.__setattr__(self, "gains", g)
+
+    @property
+    def fuzzy(self) -> FuzzySettings:
+        """AND, implication and defuzzifier of all five controllers."""
+        return self.closed_loop.fuzzy
+
+    def theta(self) -> np.ndarray:
+        """The closed loop's parameter vector (:func:`fuzzy.abcf.pack_theta`)."""
+        return pack_theta(self.centres, self.gains)
+
+    def controller(self) -> Controller:
+        """The five controllers wired to the active plant of :attr:`closed_loop`, with
+        :meth:`theta` as their parameters (give it to :class:`model.simulation.Simulator`)."""
+        ctrl = abcf_controller(self.closed_loop.plant(), self.closed_loop)
+        return replace(ctrl, theta=tuple(self.theta()))
+
+
+def _with_gains(settings: ClosedLoopSettings, gains: np.ndarray) -> ClosedLoopSettings:
+    return replace(settings, gain_e=float(gains[0, 0]), gain_de=float(gains[1, 0]))
+
+
+def from_abc_result(path: str | Path) -> ControllerSet:
+    """The tuned controllers of an ``abc_result.json`` (:func:`tuning.results.read_result`).
+
+    Parameters
+    ----------
+    path : str or Path
+        A result file of ``python -m tuning.abc``.
+
+    Returns
+    -------
+    ControllerSet
+        Its centres, with the gains and settings it was tuned with.
+    """
+    r = read_result(path)
+    return ControllerSet(r.centres, r.closed_loop.gains(), r.closed_loop, source=str(path))
+
+
+def table3_set(settings: ClosedLoopSettings | None = None) -> ControllerSet:
+    """The paper's Table 3 centres with the default (or given) closed-loop settings.
+
+    Parameters
+    ----------
+    settings : ClosedLoopSettings, optional
+        Gains and inference settings (the defaults: 50 1/m, 5 s/m, product,
+        product, COG).
+
+    Returns
+    -------
+    ControllerSet
+    """
+    s = settings or ClosedLoopSettings()
+    return ControllerSet(TABLE3, s.gains(), s, source="paper Table 3")
+
+
+def controllers_record(cs: ControllerSet) -> dict[str, Any]:
+    """The content of ``controllers.json`` for a controller set.
+
+    Parameters
+    ----------
+    cs : ControllerSet
+
+    Returns
+    -------
+    dict
+        ``schema``, ``schema_version``, ``source``, ``units``, ``fuzzy``
+        (and_op, implication, defuzz, tie_tol), ``closed_loop`` (actuator,
+        valve_gain, compensation, valve_lag), ``sets`` (names, normalised
+        input apexes and half-width, saturation), ``rule_table`` (Table 1,
+        0-based set indices, rows ``e``), and ``controllers``: per
+        controller its name, point, rate, ``centres`` (c1..c7), ``gain_e``,
+        ``gain_de`` and ``command_sign``.
+    """
+    cl = cs.closed_loop
+    return {
+        "schema": SCHEMA,
+        "schema_version": SCHEMA_VERSION,
+        "source": cs.source,
+        "units": {"e": "m", "de": "m/s", "u": "N", "centres": "N", "gain_e": "1/m",
+                  "gain_de": "s/m", "valve_gain": "m/N"},
+        "fuzzy": {"and_op": cl.fuzzy.and_op, "implication": cl.fuzzy.implication,
+                  "defuzz": cl.fuzzy.defuzz, "tie_tol": cl.fuzzy.tie_tol},
+        "closed_loop": {"actuator": cl.actuator, "valve_gain": cl.valve_gain,
+                        "compensation": cl.compensation, "valve_lag": cl.valve_lag},
+        "sets": {"names": list(SET_NAMES), "input_apexes": list(INPUT_CENTRES),
+                 "input_half_width": INPUT_HALF_WIDTH, "input_saturation": [-1.0, 1.0],
+                 "output": "symmetric triangles of one common half-width at the centres"},
+        "rule_table": [list(r) for r in RULE_TABLE],
+        "controllers": [
+            {"name": f"controller_{i + 1}", "point": CONTROLLED_POINTS[i],
+             "rate": CONTROLLED_RATES[i], "error": f"e = 0 - {CONTROLLED_POINTS[i]}",
+             "centres": [float(v) for v in cs.centres[i]],
+             "gain_e": float(cs.gains[0, i]), "gain_de": float(cs.gains[1, i]),
+             "command_sign": COMMAND_SIGNS[i]}
+            for i in range(N_CONTROLLERS)],
+    }
+
+
+def controllers_json_bytes(cs: ControllerSet) -> bytes:
+    """``controllers.json`` as bytes (indented, ``"inf"`` never occurs: all finite)."""
+    return (json.dumps(jsonable(controllers_record(cs)), indent=2, allow_nan=False)
+            + "\n").encode()
+
+
+def _fail(source: str, what: str) -> ValueError:
+    return ValueError(f"{source}: {what}")
+
+
+def _require(data: dict, key: str, kind: type | tuple[type, ...], source: str) -> Any:
+    if key not in data:
+        raise _fail(source, f"no {key!r} entry")
+    value = data[key]
+    if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+        raise _fail(source, f"{key!r} has the wrong type ({type(value).__name__})")
+    return value
+
+
+def parse_controllers(data: Any, source: str = "controllers.json") -> ControllerSet:
+    """Rebuild a controller set from the content of a ``controllers.json``.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed JSON.
+    source : str
+        Name used in messages.
+
+    Returns
+    -------
+    ControllerSet
+
+    Raises
+    ------
+    ValueError
+        One line naming the file and the entry: another schema, a newer
+        version, a rule table or set layout other than ours, missing or
+        wrong entries.
+    """
+    if not isinstance(data, dict):
+        raise _fail(source, "expected a JSON object")
+    if data.get("schema") != SCHEMA:
+        raise _fail(source, f"not a controllers.json: schema {data.get('schema')!r}, "
+                            f"expected {SCHEMA!r}")
+    version = data.get("schema_version")
+    if not isinstance(version, int) or isinstance(version, bool) or not 1 <= version:
+        raise _fail(source, f"schema_version must be a positive integer, got {version!r}")
+    if version > SCHEMA_VERSION:
+        raise _fail(source, f"schema_version {version} is newer than this program reads "
+                            f"({SCHEMA_VERSION}); update abcf-suspension")
+    if _require(data, "rule_table", list, source) != [list(r) for r in RULE_TABLE]:
+        raise _fail(source, "rule_table is not Table 1: not a controller this program builds")
+    sets = _require(data, "sets", dict, source)
+    if (sets.get("names") != list(SET_NAMES)
+            or not np.allclose(sets.get("input_apexes", []) if len(sets.get("input_apexes", []))
+                               == len(INPUT_CENTRES) else [np.nan], INPUT_CENTRES, atol=1e-12)
+            or sets.get("input_saturation") != [-1.0, 1.0]):
+        raise _fail(source, "sets are not the seven evenly spaced, saturating sets NB..PB")
+    fz = _require(data, "fuzzy", dict, source)
+    cl = _require(data, "closed_loop", dict, source)
+    rows = _require(data, "controllers", list, source)
+    if len(rows) != N_CONTROLLERS or not all(isinstance(r, dict) for r in rows):
+        raise _fail(source, f"'controllers' must list {N_CONTROLLERS} controllers")
+    try:
+        fuzzy = FuzzySettings(**fz)
+        centres = np.array([r["centres"] for r in rows], dtype=float)
+        gains = np.array([[r["gain_e"] for r in rows], [r["gain_de"] for r in rows]],
+                         dtype=float)
+        settings = _with_gains(ClosedLoopSettings(fuzzy=fuzzy, **cl), gains)
+        for i, r in enumerate(rows):
+            if r.get("command_sign", COMMAND_SIGNS[i]) != COMMAND_SIGNS[i]:
+                raise ValueError(f"controller {i + 1}: command_sign must be "
+                                 f"{COMMAND_SIGNS[i]} (the plant's wiring)")
+        return ControllerSet(centres, gains, settings, source=str(data.get("source", source)))
+    except (TypeError, ValueError, KeyError) as exc:
+        raise _fail(source, f"bad controller entry: {exc}") from None
+
+
+def read_controllers_json(path: str | Path) -> ControllerSet:
+    """Read a ``controllers.json`` (see :func:`parse_controllers`).
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    ControllerSet
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path} does not exist or is not a file")
+    if path.stat().st_size > MAX_JSON_BYTES:
+        raise ValueError(f"{path} is too large for a controllers.json")
+    try:
+        data = json.loads(path.read_bytes().decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path} is not JSON: {exc}") from None
+    return parse_controllers(data, str(path))
