@@ -77,6 +77,19 @@ def fis_files(cs: ControllerSet, num_points: int = FIS_NUM_POINTS,
               end_sets: str = "trapmf") -> dict[str, bytes]:
     """The five ``.fis`` files of a controller set (:func:`fuzzy.fis.fis_text`).
 
+    Parameters
+    ----------
+    cs : ControllerSet
+    num_points : int
+        The toolbox's output samples the files are exact for (default 101).
+    end_sets : {"trapmf", "trimf"}
+        NB and PB as saturating shoulders or as triangles.
+
+    Returns
+    -------
+    dict of str to bytes
+        ``controller_1.fis`` .. ``controller_5.fis``.
+
     Raises
     ------
     ValueError
@@ -190,6 +203,10 @@ def export_files(cs: ControllerSet, fmt: str, *, num_points: int = FIS_NUM_POINT
         ``fis`` only: the toolbox's output samples the files are exact for.
     end_sets : {"trapmf", "trimf"}
         ``fis`` only: NB and PB as saturating shoulders or as triangles.
+
+    Returns
+    -------
+    dict of str to bytes
     """
     require_choice("format", fmt, FORMATS)
     if fmt == "fis":
@@ -202,6 +219,17 @@ def export_files(cs: ControllerSet, fmt: str, *, num_points: int = FIS_NUM_POINT
 def write_export(out: str | Path, cs: ControllerSet, fmt: str, *, command: str = "",
                  num_points: int = FIS_NUM_POINTS, end_sets: str = "trapmf") -> list[Path]:
     """Write one format's files into ``out`` as a result set, the manifest last.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output folder (created; locked while written, :class:`model.outputs.FolderLock`).
+    cs : ControllerSet
+    fmt : {"fis", "c", "json"}
+    command : str
+        Command line recorded in the manifest.
+    num_points, end_sets
+        ``fis`` only, see :func:`export_files`.
 
     Returns
     -------
