@@ -43,7 +43,9 @@ from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limi
 from .checkpoint import CHECKPOINT_NAME
 from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
 from .results import MANIFEST_NAME, RESULT_NAME
-from .tune import MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK, TuningSettings
+from .lqr_loop import LQRTuningSettings
+from .tune import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK,
+                   TuningSettings)
 
 __all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
            "EXIT_NO_FINITE_COST"]
@@ -66,6 +68,12 @@ def build_parser() -> argparse.ArgumentParser:
         description="Tune the output centres of the five fuzzy controllers (4 corners + seat) "
                     "by the Artificial Bee Colony algorithm on the paper's training road.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("--controller", choices=CONTROLLERS, default=d.controller,
+                   help="what ABC tunes: the ABCF output centres, or the weights of the LQR "
+                        "(same ABC, budget and objective as --mode joint; docs/tuning.md)")
+    p.add_argument("--force-bound", type=float, default=None, metavar="N",
+                   help="--controller lqr: saturation of the commanded forces [N] (default: "
+                        "the largest |--bounds|, 500 N, the ABCF's authority)")
     g = p.add_argument_group("ABC (Table 2)")
     g.add_argument("--colony", type=int, default=None,
                    help=f"colony size = employed + onlookers (default {2 * d.n_food}); sets "
@@ -76,8 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--limit", type=float, default=d.limit,
                    help="abandonment limit (default onlookers x D, eq. 18)")
     g.add_argument("--seed", type=int, default=d.seed, help="random seed")
-    g.add_argument("--mode", choices=MODES, default=d.mode,
-                   help="how five controllers are tuned (see docs/abc.md)")
+    g.add_argument("--mode", choices=MODES, default=None,
+                   help=f"how five controllers are tuned (see docs/abc.md; default {d.mode}, "
+                        "joint with --controller lqr)")
     g.add_argument("--update", choices=UPDATE_MODES, default=d.update,
                    help="phase candidates evaluated together on all workers, or one by one "
                         "(the original ABC)")
@@ -160,7 +169,27 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
         fuzzy=FuzzySettings(and_op=args.and_op, implication=args.implication, defuzz=args.defuzz),
         actuator=args.actuator, gain_e=args.gain_e, gain_de=args.gain_de,
         valve_gain=args.valve_gain)
-    return TuningSettings(mode=args.mode, n_food=n_food, cycles=args.cycles, limit=args.limit,
+    controller = getattr(args, "controller", "abcf")
+    mode = args.mode if args.mode is not None else ("joint" if controller == "lqr" else d.mode)
+    lqr = LQRTuningSettings()
+    if controller == "lqr":
+        if mode != "joint":
+            raise ValueError(f"--controller lqr tunes one colony on the mean normalised ISE "
+                             f"(--mode joint), got --mode {mode}")
+        for flag, on in (("--fix-c4", args.fix_c4), ("--symmetric", args.symmetric)):
+            if on:
+                raise ValueError(f"{flag} is an ABCF option; --controller lqr has no centres")
+        if args.actuator != "force":
+            raise ValueError("--controller lqr drives the force actuator; drop --actuator "
+                             f"{args.actuator}")
+        bound = args.force_bound if args.force_bound is not None \
+            else max(abs(float(lo)), abs(float(hi)))
+        bound = require_positive("--force-bound", bound, "N")
+        lqr = LQRTuningSettings(force_bound=bound)
+    elif args.force_bound is not None:
+        raise ValueError("--force-bound applies to --controller lqr (the ABCF's force is "
+                         "bounded by its centres, --bounds)")
+    return TuningSettings(mode=mode, controller=controller, lqr=lqr, n_food=n_food, cycles=args.cycles, limit=args.limit,
                           seed=args.seed, onlooker=args.onlooker, update=args.update,
                           bounds=tuple(args.bounds), fix_c4=args.fix_c4, objective=args.objective,
                           periods=periods, symmetric=args.symmetric, closed_loop=cl)

@@ -204,6 +204,7 @@ class Checkpoint:
     objective : dict
         The objective's counters and cooperative-mode bests.
     best_per_cycle : list of ndarray, shape (5, 7) each
+        (an LQR run's: its best decision vector, log10 weights, each)
     elapsed : float
         Wall time [s] of the processes that ran it so far.
     processes : int
@@ -331,10 +332,18 @@ def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int 
     lower = _array(cfg, "lower", "abc_state.config", (K, D))
     upper = _array(cfg, "upper", "abc_state.config", (K, D))
     _need(bool(np.all(lower < upper)), "abc_state.config", "bounds need lower < upper")
+    run_settings = doc["run"].get("settings") if isinstance(doc["run"], dict) else None
+    lqr = isinstance(run_settings, dict) and run_settings.get("controller") == "lqr"
     if fingerprint is not None:
-        lo, hi = fingerprint["settings"]["bounds"]
-        _need(bool(np.all(lower == lo) and np.all(upper == hi)), "abc_state.config",
-              f"bounds differ from the run's {lo} .. {hi} N")
+        if lqr:  # per-weight bounds of log10 values (tuning.lqr_loop)
+            rows = np.array([r[1:] for r in fingerprint["settings"]["lqr"]["log_bounds"]], float)
+            _need(lower.shape == (1, len(rows)) and bool(np.all(lower[0] == rows[:, 0])
+                                                         and np.all(upper[0] == rows[:, 1])),
+                  "abc_state.config", "bounds differ from the run's LQR weight bounds")
+        else:
+            lo, hi = fingerprint["settings"]["bounds"]
+            _need(bool(np.all(lower == lo) and np.all(upper == hi)), "abc_state.config",
+                  f"bounds differ from the run's {lo} .. {hi} N")
     lo_, hi_ = float(lower.min()), float(upper.max())
     pop = _array(st, "population", "abc_state", (K, FS, D), lo=lo_, hi=hi_)
     if np.any(pop < lower[:, None, :]) or np.any(pop > upper[:, None, :]):
@@ -377,8 +386,12 @@ def _validate(doc: dict, fingerprint: Mapping[str, Any] | None, max_cycles: int 
     _array(obj, "coop_cost", "objective", (len(coop_cost),), lo=0.0, inf_ok=True)
     bpc = doc["best_per_cycle"]
     _need(len(bpc) == cyc + 1, "best_per_cycle", f"must have {cyc + 1} entries, got {len(bpc)}")
-    best = _array(doc, "best_per_cycle", "", (cyc + 1, 5, 7))
-    outside = ((best < lo_) | (best > hi_)) & (best != 0.0)  # 0: a fixed c4
+    if lqr:  # the best decision vector (log10 weights) of each cycle
+        best = _array(doc, "best_per_cycle", "", (cyc + 1, D))
+        outside = (best < lower[0]) | (best > upper[0])
+    else:
+        best = _array(doc, "best_per_cycle", "", (cyc + 1, 5, 7))
+        outside = ((best < lo_) | (best > hi_)) & (best != 0.0)  # 0: a fixed c4
     if outside.any():
         idx = [int(i) for i in np.argwhere(outside)[0]]
         raise _Bad(f"best_per_cycle{idx} = {float(best[tuple(idx)])!r} is outside the run's "

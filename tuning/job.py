@@ -30,7 +30,7 @@ from fuzzy.abcf import TABLE3, format_centres_table
 from model.cli import DEFAULT_WORKERS
 from model.compiled import CompileOptions
 from model.parameters import Parameters
-from model.roads import TRAINING_STEPS_PER_PERIOD, training_road
+from model.roads import TRAINING_STEPS_PER_PERIOD
 from model.outputs import FolderLock
 from model.simulation import SimulationError
 
@@ -38,7 +38,7 @@ from .checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint, ru
 from .closed_loop import TrainingLoop
 from .state import ABCState
 from .tune import (EVALUATED_OUTPUTS, STATUS_OK, TuningResult, TuningSettings, evaluate_centres,
-                   tune)
+                   make_loop, tune)
 
 __all__ = ["TuningJob", "run_job", "run_into_folder", "job_wall_time", "summary_text",
            "training_memory", "check_training_memory", "MAX_TRAINING_MEMORY"]
@@ -102,7 +102,8 @@ class TuningJob:
         The tuned centres, history and statistics.
     tuned, table3 : dict
         :func:`tuning.tune.evaluate_centres` of the tuned centres and of the
-        paper's Table 3 in the same closed loop.
+        paper's Table 3 in the same closed loop (an LQR run: of the tuned
+        weights and of the Bryson weights of docs/lqr.md).
     loop : TrainingLoop
         The compiled loop (for further simulations, e.g. the report's).
     build_time, tuning_time : float
@@ -168,8 +169,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     parameters = parameters or Parameters()
     check_training_memory(settings.periods, "horizon")
     if loop is None:
-        loop = TrainingLoop(settings.closed_loop, training_road(settings.periods), parameters,
-                            workers=workers, compile=compile)
+        loop = make_loop(settings, parameters, workers=workers, compile=compile)
     t_build = time.perf_counter() - t0
     fingerprint = run_fingerprint(settings, loop)
     resume_from = None
@@ -179,9 +179,11 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
                   resume=resume and folder is None, progress=progress, loop=loop,
                   fingerprint=fingerprint, resume_from=resume_from)
     t_tune = time.perf_counter() - t0
-    tuned = evaluate_centres(loop, result.centres) if result.status == STATUS_OK else None
+    lqr = settings.controller == "lqr"
+    best = result.best_per_cycle[-1] if lqr else result.centres
+    tuned = evaluate_centres(loop, best) if result.status == STATUS_OK else None
     try:
-        table3 = evaluate_centres(loop, TABLE3)
+        table3 = evaluate_centres(loop, _bryson() if lqr else TABLE3)
     except SimulationError:
         if tuned is not None:
             raise
@@ -189,6 +191,12 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     return TuningJob(settings=settings, parameters=parameters, result=result,
                      tuned=tuned, table3=table3, loop=loop,
                      build_time=t_build, tuning_time=t_tune, start=t0)
+
+
+def _bryson():
+    """The hand-set Bryson weights of docs/lqr.md: the LQR run's reference."""
+    from model.lqr import LQRWeights
+    return LQRWeights()
 
 
 def job_wall_time(job: TuningJob, now: float | None = None) -> dict[str, float]:
@@ -305,6 +313,7 @@ def summary_text(job: TuningJob) -> str:
     """The text summary of a job: centres, improvement over passive, counts, warnings."""
     result, tuned, paper = job.result, job.tuned, job.table3
     s = result.stats
+    lqr = job.settings.controller == "lqr"
     if tuned is None:
         return "\n".join([
             f"NO RESULT: {result.status}. Every candidate of colony/colonies "
@@ -314,11 +323,18 @@ def summary_text(job: TuningJob) -> str:
             f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}, "
             f"|P_L| > P_s {s['overpressure']}), non-finite costs per colony "
             f"{s['nonfinite_costs']}", result.message])
-    lines = ["Optimal output centres [N] (Table 3 layout; '(paper)' = the paper's Table 3)",
-             format_centres_table(result.centres, TABLE3), "",
-             "Improvement over passive on the training road, five bests together:",
-             f"{'output':8s} {'ISE red.':>9s} {'peak red.':>10s} {'Table 3 ISE':>12s} "
-             f"{'Table 3 peak':>13s} {'rest offset':>12s}"]
+    if lqr:
+        lines = _lqr_weights_text(job) + [
+            "", "Improvement over passive on the training road (Bryson = the hand-set "
+            "weights of docs/lqr.md):",
+            f"{'output':8s} {'ISE red.':>9s} {'peak red.':>10s} {'Bryson ISE':>12s} "
+            f"{'Bryson peak':>13s} {'rest offset':>12s}"]
+    else:
+        lines = ["Optimal output centres [N] (Table 3 layout; '(paper)' = the paper's Table 3)",
+                 format_centres_table(result.centres, TABLE3), "",
+                 "Improvement over passive on the training road, five bests together:",
+                 f"{'output':8s} {'ISE red.':>9s} {'peak red.':>10s} {'Table 3 ISE':>12s} "
+                 f"{'Table 3 peak':>13s} {'rest offset':>12s}"]
     for n in EVALUATED_OUTPUTS:
         t, p = tuned["outputs"][n], paper["outputs"][n]
         rest = tuned["rest_offset"].get(n)
@@ -331,11 +347,28 @@ def summary_text(job: TuningJob) -> str:
               f"final run: max |P_L|/P_s {s['final_pressure_ratio']:.3f}, steps with valve "
               f"saturated {s['final_saturated_steps']}, with sqrt floored "
               f"{s['final_clamped_steps']}", result.message]
+    if lqr:
+        lines.insert(-1, f"LQR designs refused as unstable on the nominal plant (cost inf, "
+                         f"counted as diverged): {s.get('unstable_designs', 0)}")
     if s["rejected"] == s["closed_loop_simulations"]:
         lines.append("WARNING: every candidate was rejected (diverged or |P_L| > P_s): the "
                      "centres above are not a tuning result.")
-    for label, ev in (("tuned", tuned), ("Table 3", paper)):
+    for label, ev in (("tuned", tuned), ("Bryson" if lqr else "Table 3", paper)):
         if ev["flags"]["overpressure"] > 0:
             lines.append(f"WARNING: the {label} run has |P_L| > P_s during "
                          f"{100 * ev['flags']['overpressure']:.1f} % of the time: not physical.")
     return "\n".join(lines)
+
+
+def _lqr_weights_text(job: TuningJob) -> list[str]:
+    """The tuned LQR weights beside the Bryson ones, and the run's force bound."""
+    from model.lqr import LQRWeights
+    st = job.settings.lqr
+    tuned, ref = job.result.weights, LQRWeights()
+    lines = [f"Tuned LQR largest acceptable values (Bryson's rule; force bound "
+             f"+-{st.force_bound:g} N, {st.model} design model)",
+             f"{'weight':10s} {'tuned':>11s} {'Bryson':>11s} {'log10 range':>14s}"]
+    for name, lo, hi in st.log_bounds:
+        lines.append(f"{name:10s} {getattr(tuned, name):11.4g} {getattr(ref, name):11.4g} "
+                     f"{lo:6.2f}..{hi:5.2f}")
+    return lines

@@ -23,7 +23,8 @@ from .tune import cost_label, final_costs
 if TYPE_CHECKING:
     from .job import TuningJob
 
-__all__ = ["report_pages", "write_report", "plot_convergence", "REPORT_NAME"]
+__all__ = ["report_pages", "write_report", "plot_convergence", "plot_weights_history",
+           "lqr_report_pages", "REPORT_NAME"]
 
 REPORT_NAME = "abc_report.pdf"
 """File name of the report in a run's output folder."""
@@ -35,8 +36,8 @@ _CONVERGENCE_CAPTION = (
     "controllers\ninteract, so the two differ.")
 
 
-def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None = None
-                     ) -> Figure:
+def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None = None,
+                     labels: tuple[str, ...] | None = None) -> Figure:
     """Best cost per cycle of each controller's colony, and the reported result.
 
     Parameters
@@ -49,6 +50,8 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
         The cost of each controller with the five bests simulated together
         (:func:`tuning.tune.final_costs`): a second panel sets it beside the
         last row of ``history``, and a caption explains the difference.
+    labels : tuple of str, optional
+        Legend label of each column (default ``controller i (Pi)``).
     """
     fig = new_figure((8, 5.5), layout="constrained")
     if final is None:
@@ -59,7 +62,7 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
     n = history.shape[1]
     for i in range(n):
         ax.plot(cycles, history[:, i], marker="o", ms=3, color=f"C{i}",
-                label=f"controller {i + 1} (P{i + 1})")
+                label=labels[i] if labels else f"controller {i + 1} (P{i + 1})")
     ax.set_xlabel("cycle (0 = initial population)")
     ax.set_ylabel(ylabel)
     ax.set_title("ABC convergence: best cost so far per colony")
@@ -76,7 +79,8 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
                 label="colony best after the last cycle")
         ax.plot([], [], ls="none", marker="*", ms=10, mec="k", mew=0.6, color="0.5",
                 label="reported: the five bests simulated together")
-        side.set_xticks(x, [f"P{i}" for i in x])
+        side.set_xticks(x, [lab.split(" ")[0] for lab in labels] if labels
+                        else [f"P{i}" for i in x])
         side.set_xlim(0.4, n + 0.6)
         side.set_xlabel("controller")
         side.set_title("after the last cycle", fontsize=10)
@@ -109,6 +113,8 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     """
     from .job import summary_text
 
+    if job.settings.controller == "lqr":
+        return lqr_report_pages(job, summary_text(job) if summary is None else summary)
     result, loop, settings = job.result, job.loop, job.settings.closed_loop
     summary = summary_text(job) if summary is None else summary
     passive = loop.passive_response()
@@ -138,8 +144,71 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     return pages
 
 
+def plot_weights_history(best_per_cycle: np.ndarray, names: tuple[str, ...],
+                         bounds: np.ndarray) -> Figure:
+    """The best LQR weights (log10 of the largest acceptable values) after each cycle.
+
+    Parameters
+    ----------
+    best_per_cycle : ndarray, shape (cycles + 1, n)
+        Best decision vector after initialisation and each cycle (log10, SI units).
+    names : tuple of str
+        The tuned weights (:attr:`tuning.lqr_loop.LQRTuningSettings.names`).
+    bounds : ndarray, shape (n, 2)
+        Their log10 bounds, drawn as the ends of each panel's axis.
+    """
+    best = np.atleast_2d(np.asarray(best_per_cycle, float))
+    n = len(names)
+    cols = 3
+    rows = -(-n // cols)
+    fig = new_figure((8.27, 2.0 * rows + 1.2), layout="constrained")
+    axes = np.atleast_2d(fig.subplots(rows, cols, squeeze=False))
+    cycles = np.arange(best.shape[0])
+    for j, ax in enumerate(axes.ravel()):
+        if j >= n:
+            ax.set_visible(False)
+            continue
+        ax.plot(cycles, best[:, j], marker="o", ms=2.5, color=f"C{j % 10}")
+        ax.set_ylim(bounds[j, 0], bounds[j, 1])
+        ax.set_title(f"log10 {names[j]}", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("cycle", fontsize=8)
+    fig.suptitle("LQR tuning: best weights after each cycle (log10 of the largest acceptable "
+                 "value, SI units; axis = bounds)", fontsize=10)
+    return fig
+
+
+def lqr_report_pages(job: "TuningJob", summary: str) -> list[Figure]:
+    """The pages of the report of an LQR tuning job: summary, convergence, weights, responses."""
+    from model.lqr import LQRWeights
+
+    result, loop = job.result, job.loop
+    passive = loop.passive_response()
+    tuned = loop.simulate(result.best_per_cycle[-1])
+    first = loop.simulate(result.best_per_cycle[min(1, len(result.best_per_cycle) - 1)])
+    bryson = loop.simulate(LQRWeights())
+    st = job.settings.lqr
+    return [
+        text_page("LQR tuning summary", summary),
+        plot_convergence(result.history[:, :1], cost_label(job.settings.objective)
+                         + " (mean of the five points)", final_costs(result)[:1],
+                         labels=("LQR (one colony, mean of P1..P5)",)),
+        plot_weights_history(result.best_per_cycle, st.names, st.bounds),
+        plot_responses({"passive": passive, "LQR best after cycle 1": first,
+                        "LQR best after last cycle": tuned},
+                       CONTROLLED_POINTS + ("z_c",), road=loop.road,
+                       title="Training road: displacement at P1..P5 and Pc, first vs last cycle"),
+        plot_responses({"passive": passive, "LQR (tuned)": tuned, "LQR (Bryson weights)": bryson},
+                       road=loop.road, title="Tuned vs Bryson LQR vs passive on the training "
+                                             f"square road (force bound +-{st.force_bound:g} N)"),
+    ]
+
+
 def write_report(path: str | Path, job: "TuningJob", summary: str | None = None) -> Path:
     """Write the tuning report of ``job`` as a PDF, atomically; returns the path."""
     return write_pdf(path, report_pages(job, summary),
-                     metadata={"Title": "ABCF tuning report",
+                     metadata={"Title": ("LQR" if job.settings.controller == "lqr" else "ABCF")
+                               + " tuning report",
                                "Subject": job.result.message})

@@ -24,6 +24,16 @@ copy elsewhere) is read as before.
 A run in which a colony found no finite cost writes ``"status": "no finite
 cost"`` with ``centres`` and ``centres_table3_layout`` null (and no CSV,
 MAT or PDF); :func:`read_result` refuses it with that reason.
+
+Version 2 adds ``"controller"``: ``"abcf"`` (files of versions 0 and 1 are
+such runs) or ``"lqr"`` (``python -m tuning.abc --controller lqr``). An LQR
+result has ``centres`` null and holds ``lqr_weights`` (the tuned
+:class:`model.lqr.LQRWeights`), ``lqr_log10_weights``, ``lqr_gain``,
+``lqr_state_names``, ``force_bound_N`` and ``lqr_design_model``, with
+``bryson_in_this_loop`` (the hand-set weights) in place of
+``paper_table3_in_this_loop``; :func:`read_lqr_result` reads it, and
+:func:`read_result` refuses it (and the other way round), naming the option
+to use.
 """
 
 from __future__ import annotations
@@ -45,7 +55,8 @@ if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
-           "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK"]
+           "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
+           "LqrResult", "read_lqr_result", "result_controller"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -55,8 +66,9 @@ RESULT_MAT_NAME = "abc_result.mat"
 """File name of the MATLAB copy (centres in Table 3 layout, history, ISEs)."""
 SCHEMA = "abcf-suspension/abc_result"
 """Value of the ``"schema"`` entry of an ``abc_result.json``."""
-SCHEMA_VERSION = 1
-"""Layout version written; 0 stands for files written before the field existed."""
+SCHEMA_VERSION = 2
+"""Layout version written; 0 stands for files written before the field existed (2 adds
+``controller`` and the LQR entries)."""
 REPORT_NAME = "abc_report.pdf"
 """File name of the PDF report (:mod:`tuning.report`)."""
 MANIFEST_NAME = "abc_manifest.json"
@@ -143,22 +155,26 @@ def result_record(job: "TuningJob", command: str = "",
     if wall_time is None:
         wall_time = {"build": job.build_time, "tuning_total": job.tuning_time}
     status = getattr(result, "status", STATUS_OK)
+    controller = getattr(settings, "controller", "abcf")
     ok = status == STATUS_OK
-    return {
+    abcf = ok and controller == "abcf"
+    record = {
         "schema": SCHEMA,
         "schema_version": SCHEMA_VERSION,
         "status": status,
+        "controller": controller,
         "command": command,
         "centres": {f"controller_{i + 1}": {f"c{k + 1}": float(result.centres[i, k])
                                             for k in range(N_CENTRES)}
-                    for i in range(N_CONTROLLERS)} if ok else None,
-        "centres_table3_layout": result.centres.T.tolist() if ok else None,
+                    for i in range(N_CONTROLLERS)} if abcf else None,
+        "centres_table3_layout": result.centres.T.tolist() if abcf else None,
         "history_best_cost": result.history.tolist(),
         "objective": settings.objective,
         "passive_ise": dict(zip(CONTROLLED_POINTS, result.passive_ise.tolist())),
         "tuned_ise": dict(zip(CONTROLLED_POINTS, result.ise.tolist())),
         "improvement_over_passive": job.tuned,
-        "paper_table3_in_this_loop": job.table3,
+        ("bryson_in_this_loop" if controller == "lqr" else "paper_table3_in_this_loop"):
+            job.table3,
         "stats": result.stats,
         "message": result.message,
         "settings": settings.to_dict(),
@@ -167,6 +183,24 @@ def result_record(job: "TuningJob", command: str = "",
         "versions": package_versions(),
         "wall_time_s": dict(wall_time),
         "processes": int(getattr(result, "processes", 1)),
+    }
+    if controller == "lqr":
+        record.update(_lqr_entries(job, ok))
+    return record
+
+
+def _lqr_entries(job: "TuningJob", ok: bool) -> dict[str, Any]:
+    """The LQR entries of a result (weights, their log10 values, gain, force bound)."""
+    result, st = job.result, job.settings.lqr
+    gain = result.gain if ok else None
+    return {
+        "lqr_weights": result.weights.to_dict() if ok and result.weights is not None else None,
+        "lqr_log10_weights": (dict(zip(st.names, np.asarray(result.best_per_cycle[-1],
+                                                            float).tolist())) if ok else None),
+        "lqr_gain": None if gain is None else np.asarray(gain).tolist(),
+        "lqr_state_names": list(job.loop.designer.state_names),
+        "lqr_design_model": st.model,
+        "force_bound_N": st.force_bound,
     }
 
 
@@ -198,7 +232,16 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
     record = result_record(job, command, wall_time)
     files: dict[str, bytes] = {
         RESULT_NAME: (json.dumps(jsonable(record), indent=2, allow_nan=False) + "\n").encode()}
-    if record["status"] == STATUS_OK:
+    if record["status"] == STATUS_OK and record["controller"] == "lqr":
+        files[RESULT_MAT_NAME] = mat_bytes({"K": np.asarray(result.gain, float),
+                                             "log10_weights": result.best_per_cycle[-1],
+                                             "history": result.history,
+                                             "best_per_cycle": result.best_per_cycle,
+                                             "passive_ise": result.passive_ise,
+                                             "tuned_ise": result.ise})
+        if report is not None:
+            files[REPORT_NAME] = report
+    elif record["status"] == STATUS_OK:
         cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
         cols.update({f"controller_{i + 1}": result.centres[i] for i in range(N_CONTROLLERS)})
         files[CENTRES_CSV_NAME] = csv_bytes(cols)
@@ -208,7 +251,8 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
                                              "tuned_ise": result.ise})
         if report is not None:
             files[REPORT_NAME] = report
-    info = {"command": command, "seed": job.settings.seed, "status": record["status"]}
+    info = {"command": command, "seed": job.settings.seed, "status": record["status"],
+            "controller": record["controller"]}
     write_file_set(out, files, MANIFEST_NAME, info, members=RESULT_SET)
     return [out / name for name in files]
 
@@ -256,24 +300,16 @@ def _number_table(value: Any) -> bool:
                     for r in value))
 
 
-def read_result(path: str | Path) -> AbcResult:
-    """Read and check an ``abc_result.json``.
+def result_controller(path: Path, data: dict) -> str:
+    """``"abcf"`` or ``"lqr"``: what a result file's run tuned (absent: ``"abcf"``)."""
+    controller = data.get("controller", "abcf")
+    if controller not in ("abcf", "lqr"):
+        raise _fail(path, f"'controller' must be 'abcf' or 'lqr', got {controller!r}")
+    return controller
 
-    Files without ``schema``/``schema_version`` (written before they existed)
-    are read as version 0, which has the same entries. When the file's folder
-    holds a result-set manifest (:data:`MANIFEST_NAME`), the set is checked
-    first; a lone file is read as it is.
 
-    Raises
-    ------
-    ValueError
-        When the file is missing, a folder, unreadable, not UTF-8 JSON, not an
-        abc_result of this project, of a newer schema version than this
-        reader, part of an incomplete or mixed result set, of a run without a
-        finite cost, or has an entry of a wrong type or value (the message
-        names the file and the entry).
-    """
-    path = Path(path)
+def _load(path: Path) -> dict:
+    """The checked JSON object of a result file of a run that found a finite cost."""
     if path.is_dir():
         raise ValueError(f"{path} is a folder; expected an {RESULT_NAME} file")
     if not path.exists():
@@ -298,6 +334,31 @@ def read_result(path: str | Path) -> AbcResult:
     if status != STATUS_OK:
         raise _fail(path, f"the run has no tuned centres (status {status!r}): every candidate "
                           "of a colony was rejected; rerun with other settings")
+    return data
+
+
+def read_result(path: str | Path) -> AbcResult:
+    """Read and check an ``abc_result.json``.
+
+    Files without ``schema``/``schema_version`` (written before they existed)
+    are read as version 0, which has the same entries. When the file's folder
+    holds a result-set manifest (:data:`MANIFEST_NAME`), the set is checked
+    first; a lone file is read as it is.
+
+    Raises
+    ------
+    ValueError
+        When the file is missing, a folder, unreadable, not UTF-8 JSON, not an
+        abc_result of this project, of a newer schema version than this
+        reader, part of an incomplete or mixed result set, of a run without a
+        finite cost, or has an entry of a wrong type or value (the message
+        names the file and the entry).
+    """
+    path = Path(path)
+    data = _load(path)
+    if result_controller(path, data) != "abcf":
+        raise _fail(path, "is a tuned LQR result (\"controller\": \"lqr\"), not ABCF centres: "
+                          "pass it with --lqr (tuning.results.read_lqr_result)")
     if "centres_table3_layout" not in data:
         raise ValueError(f"{path} is not an abc_result.json: no 'centres_table3_layout' entry")
     if not _number_table(data["centres_table3_layout"]):
@@ -338,3 +399,90 @@ def load_abc_result(path: str | Path) -> tuple[np.ndarray, ClosedLoopSettings]:
     """
     r = read_result(path)
     return r.centres, r.closed_loop
+
+
+@dataclass(frozen=True)
+class LqrResult:
+    """What the ``abc_result.json`` of an LQR tuning run holds, read and checked.
+
+    Attributes
+    ----------
+    weights : dict
+        The tuned largest acceptable values, as :meth:`model.lqr.LQRWeights.to_dict`
+        (``LQRWeights(**weights)`` rebuilds them).
+    force_bound : float
+        Saturation of the commanded forces in the training runs [N].
+    design_model : str
+        ``"reduced"`` or ``"full"`` (:func:`model.lqr.design_model`).
+    gain : ndarray, shape (5, n)
+        The tuned gain as written (the analysis re-designs it from ``weights``
+        and the parameters it compares with).
+    command, message : str
+    stats, improvement, bryson : dict
+        Run statistics; the tuned and the Bryson weights' improvement over
+        passive on the training road.
+    data : dict
+    path : Path or None
+    schema_version : int
+    """
+
+    weights: dict
+    force_bound: float
+    design_model: str = "reduced"
+    gain: np.ndarray | None = None
+    command: str = ""
+    message: str = ""
+    stats: dict = field(default_factory=dict)
+    improvement: dict = field(default_factory=dict)
+    bryson: dict = field(default_factory=dict)
+    data: dict = field(default_factory=dict)
+    path: Path | None = None
+    schema_version: int = SCHEMA_VERSION
+
+
+def read_lqr_result(path: str | Path) -> LqrResult:
+    """Read and check the ``abc_result.json`` of ``python -m tuning.abc --controller lqr``.
+
+    Raises
+    ------
+    ValueError
+        The errors of :func:`read_result` (missing, not JSON, newer schema,
+        incomplete set, no finite cost), an ABCF result (use ``--abc``), or
+        an entry of a wrong type or value, naming the file and the entry.
+    """
+    from model.lqr import DESIGN_MODELS, LQRWeights
+
+    path = Path(path)
+    data = _load(path)
+    if result_controller(path, data) != "lqr":
+        raise _fail(path, "holds ABCF centres, not a tuned LQR (no \"controller\": \"lqr\"): "
+                          "pass it with --abc, or tune the LQR with python -m tuning.abc "
+                          "--controller lqr")
+    w = data.get("lqr_weights")
+    if not isinstance(w, dict):
+        raise _fail(path, f"'lqr_weights' must be an object, got {_kind(w)}")
+    try:
+        LQRWeights(**w)
+    except (TypeError, ValueError) as exc:
+        raise _fail(path, f"'lqr_weights' are not LQR weights: {exc}") from None
+    fb = data.get("force_bound_N")
+    if not (isinstance(fb, (int, float)) and not isinstance(fb, bool) and np.isfinite(fb)
+            and fb > 0):
+        raise _fail(path, f"'force_bound_N' must be a positive number of newtons, got {fb!r}")
+    model = data.get("lqr_design_model", "reduced")
+    if model not in DESIGN_MODELS:
+        raise _fail(path, f"'lqr_design_model' must be one of {DESIGN_MODELS}, got {model!r}")
+    gain = data.get("lqr_gain")
+    try:
+        gain = None if gain is None else np.asarray(gain, dtype=float)
+    except (TypeError, ValueError):
+        raise _fail(path, "'lqr_gain' must be rows of numbers") from None
+    for key in ("stats", "improvement_over_passive", "bryson_in_this_loop"):
+        if key in data and not isinstance(data[key], dict):
+            raise _fail(path, f"'{key}' must be an object, got {_kind(data[key])}")
+    return LqrResult(weights=dict(w), force_bound=float(fb), design_model=model, gain=gain,
+                     command=str(data.get("command", "")), message=str(data.get("message", "")),
+                     stats=dict(data.get("stats", {})),
+                     improvement=dict(data.get("improvement_over_passive") or {}),
+                     bryson=dict(data.get("bryson_in_this_loop") or {}), data=data, path=path,
+                     schema_version=int(data.get("schema_version", 0)))

@@ -47,6 +47,7 @@ from model.roads import TRAINING_PERIODS, RoadProfile, time_grid, training_road
 from model.validation import require_choice, require_int, require_positive, require_range
 
 from .closed_loop import TrainingLoop
+from .lqr_loop import LQRTrainingLoop, LQRTuningSettings
 from .colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES, ONLOOKER_SCHEMES,
                      UPDATE_MODES, check_limit, minimize_abc)
 from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
@@ -54,7 +55,7 @@ from .state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
-           "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES"]
+           "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES", "CONTROLLERS", "make_loop"]
 
 STATUS_OK = "ok"
 """:attr:`TuningResult.status` of a run whose every colony found a finite cost."""
@@ -69,6 +70,9 @@ MAX_CYCLES = 10_000
 """Largest cycle number of a tuning run (the checkpoint holds a best per cycle; the paper
 uses 30)."""
 
+CONTROLLERS = ("abcf", "lqr")
+"""What ``python -m tuning.abc`` tunes: the ABCF centres, or the LQR's weights
+(:mod:`tuning.lqr_loop`; one colony on the mean normalised ISE, as ``joint``)."""
 MODES = ("lockstep", "cooperative", "joint")
 """How the five controllers are tuned (see the module docstring and docs/abc.md)."""
 OBJECTIVES = ("normalised", "raw")
@@ -117,6 +121,12 @@ class TuningSettings:
         judged by the mean normalised ISE of its controllers. Not in the
         paper; it removes the left/right asymmetry that makes the body roll.
     closed_loop : ClosedLoopSettings
+    controller : {"abcf", "lqr"}
+        What is tuned: the ABCF output centres, or the weights of the LQR
+        (``lqr``; requires ``mode="joint"``, the force actuator, and neither
+        ``fix_c4`` nor ``symmetric``; ``bounds`` do not apply).
+    lqr : LQRTuningSettings
+        The LQR's decision variables, their bounds and its force bound.
     """
 
     mode: str = "lockstep"
@@ -132,9 +142,21 @@ class TuningSettings:
     periods: float = TRAINING_PERIODS
     symmetric: bool = False
     closed_loop: ClosedLoopSettings = field(default_factory=ClosedLoopSettings)
+    controller: str = "abcf"
+    lqr: LQRTuningSettings = field(default_factory=LQRTuningSettings)
 
     def __post_init__(self) -> None:
         require_choice("mode", self.mode, MODES)
+        require_choice("controller", self.controller, CONTROLLERS)
+        if self.controller == "lqr":
+            if self.mode != "joint":
+                raise ValueError(f"the LQR is tuned as one colony on the mean normalised ISE "
+                                 f"(mode 'joint'), got mode {self.mode!r}")
+            if self.fix_c4 or self.symmetric:
+                raise ValueError("fix_c4 and symmetric are ABCF settings; the LQR has none")
+            if self.closed_loop.actuator != "force":
+                raise ValueError("the LQR drives the force actuator; got actuator "
+                                 f"{self.closed_loop.actuator!r}")
         require_choice("objective", self.objective, OBJECTIVES)
         require_choice("onlooker", self.onlooker, ONLOOKER_SCHEMES)
         require_choice("update", self.update, UPDATE_MODES)
@@ -161,11 +183,32 @@ class TuningSettings:
         """Indices (0-based) of the centres that ABC moves."""
         return np.array([k for k in range(N_CENTRES) if not (self.fix_c4 and k == ZE_CENTRE)])
 
+    @property
+    def free_dim(self) -> int:
+        """Dimension of the decision vector of one colony (LQR: its tuned weights)."""
+        return len(self.lqr.log_bounds) if self.controller == "lqr" else len(self.free_centres)
+
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form (the ``lqr`` entry only for an LQR run, so an ABCF run's
+        fingerprint is that of earlier versions plus ``controller``)."""
         d = asdict(self)
         d["closed_loop"]["fuzzy"] = asdict(self.closed_loop.fuzzy)
+        if self.controller == "lqr":
+            d["lqr"] = {"force_bound": self.lqr.force_bound, "model": self.lqr.model,
+                        "log_bounds": [list(r) for r in self.lqr.log_bounds]}
+        else:
+            del d["lqr"]
         return d
+
+
+def make_loop(settings: "TuningSettings", parameters: Parameters | None = None,
+              workers: int = DEFAULT_WORKERS, compile: Any = None
+              ) -> TrainingLoop | LQRTrainingLoop:
+    """The compiled training loop of a run: ABCF (:class:`TrainingLoop`) or LQR."""
+    road = training_road(settings.periods)
+    if settings.controller == "lqr":
+        return LQRTrainingLoop(settings.lqr, road, parameters, workers=workers, compile=compile)
+    return TrainingLoop(settings.closed_loop, road, parameters, workers=workers, compile=compile)
 
 
 @dataclass(frozen=True)
@@ -197,6 +240,13 @@ class TuningResult:
         Processes that ran the tuning (1 + the number of resumes).
     checkpoint : Path or None
         The checkpoint file this run wrote.
+    controller : str
+        ``"abcf"`` or ``"lqr"``.
+    weights : LQRWeights or None
+        LQR runs: the tuned weights (``centres`` is then None and
+        ``best_per_cycle`` holds the best decision vectors, log10 values).
+    gain : ndarray or None
+        LQR runs: the tuned gain ``K`` [N per state unit].
     """
 
     centres: np.ndarray
@@ -211,6 +261,9 @@ class TuningResult:
     status: str = STATUS_OK
     processes: int = 1
     checkpoint: Path | None = None
+    controller: str = "abcf"
+    weights: Any = None
+    gain: np.ndarray | None = None
 
 
 class _Objective:
@@ -231,6 +284,7 @@ class _Objective:
         # cooperative mode: the colonies' best so far, as this objective has seen them
         self.coop_best = np.zeros((N_CONTROLLERS, N_CENTRES))
         self.coop_cost = np.full(len(self.groups), np.inf)
+        self.unstable = 0
 
     def full(self, free: np.ndarray) -> np.ndarray:
         """(S, groups, n_free) free centres -> (S, 5, 7) centres."""
@@ -277,11 +331,24 @@ class _Objective:
         cand = self.full(X.reshape(X.shape[0], len(self.groups), -1))
         return self._score(cand).mean(axis=1)
 
+    def lqr(self, X: np.ndarray) -> np.ndarray:
+        """LQR candidates (log10 weights): mean normalised ISE; unstable designs cost inf
+        and count as diverged simulations."""
+        out = self.loop.costs(X)
+        batch = out.batch
+        self.counts["simulations"] += X.shape[0]
+        self.counts["rejected"] += int(batch.rejected.sum())
+        self.counts["diverged"] += int(batch.diverged.sum())
+        self.counts["overpressure"] += int(batch.overpressure.sum())
+        self.unstable += int(out.unstable.sum())
+        return (batch.ise / self.scale).mean(axis=1)
+
     def state(self) -> dict:
         return {"counts": dict(self.counts), "coop_best": self.coop_best.tolist(),
-                "coop_cost": jsonable(self.coop_cost)}
+                "coop_cost": jsonable(self.coop_cost), "unstable": int(self.unstable)}
 
     def restore(self, data: dict) -> None:
+        self.unstable = int(data.get("unstable", 0))
         self.counts = {k: int(v) for k, v in data["counts"].items()}
         self.coop_best = np.array(data["coop_best"], float)
         # +inf is "inf" (model.files.jsonable); checkpoints of earlier versions wrote None
@@ -289,6 +356,8 @@ class _Objective:
 
 
 def _best_centres(obj: _Objective, state: ABCState, mode: str) -> np.ndarray:
+    if obj.s.controller == "lqr":
+        return np.asarray(state.best_x, float).reshape(-1).copy()
     if mode == "joint":
         return obj.full(state.best_x.reshape(1, len(obj.groups), -1))[0]
     return obj.full(state.best_x[None])[0]
@@ -361,14 +430,17 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     s = settings or TuningSettings()
     t_start = time.perf_counter()
     if loop is None:
-        loop = TrainingLoop(s.closed_loop, training_road(s.periods), parameters, workers=workers)
+        loop = make_loop(s, parameters, workers=workers)
     if fingerprint is None:
         fingerprint = run_fingerprint(s, loop)
     obj = _Objective(loop, s)
     n_free = len(s.free_centres)
     lo, hi = s.bounds
     n_groups = len(s.groups)
-    if s.mode == "joint":
+    if s.controller == "lqr":
+        bounds = s.lqr.bounds
+        fun, K = obj.lqr, 1
+    elif s.mode == "joint":
         bounds = np.tile([lo, hi], (n_groups * n_free, 1))
         fun, K = obj.joint, 1
     else:
@@ -411,7 +483,14 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
                        n_colonies=K, callback=callback, state=state)
     centres = _best_centres(obj, res.state, s.mode)
     status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
-    final = loop.costs(centres)
+    weights = gain = None
+    if s.controller == "lqr":
+        final = loop.costs(centres[None]).batch
+        weights = s.lqr.weights(centres)
+        design = loop.design(centres)
+        gain = None if design is None else design.K
+    else:
+        final = loop.costs(centres)
     history = np.asarray(res.history, float).reshape(len(res.history), -1)
     if history.shape[1] == 1:
         history = np.repeat(history, N_CONTROLLERS, axis=1)
@@ -427,14 +506,17 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
              "final_pressure_ratio": float(final.pressure_ratio[0]),
              "final_saturated_steps": int(final.saturated_steps[0]),
              "final_clamped_steps": int(final.clamped_steps[0])}
+    if s.controller == "lqr":
+        stats["unstable_designs"] = int(obj.unstable)
     if status != STATUS_OK:
         stats["colonies_without_finite_cost"] = [
             int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
-    return TuningResult(centres=centres, ise=final.ise[0], passive_ise=obj.passive,
-                        history=history, best_per_cycle=np.array(best_per_cycle), stats=stats,
+    return TuningResult(centres=None if s.controller == "lqr" else centres, ise=final.ise[0],
+                        passive_ise=obj.passive, history=history,
+                        best_per_cycle=np.array(best_per_cycle), stats=stats,
                         wall_time=elapsed_before + time.perf_counter() - t_start, settings=s,
                         message=res.message, status=status, processes=processes,
-                        checkpoint=ck)
+                        checkpoint=ck, controller=s.controller, weights=weights, gain=gain)
 
 
 def final_costs(result: TuningResult) -> np.ndarray:
