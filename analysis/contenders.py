@@ -4,7 +4,15 @@ A :class:`Contender` names a plant configuration and its feedback law; it
 builds the compiled :class:`model.simulation.Simulator` (trajectories) and
 :class:`model.batch.BatchCostRunner` (batched costs) for it. The ABCF
 centres come from an ``abc_result.json`` written by ``python -m tuning.abc``
-(read by :func:`tuning.results.read_result`), or from the paper's Table 3.
+(read by :func:`tuning.results.read_result`), or from the paper's Table 3;
+a tuned LQR from one written by ``python -m tuning.abc --controller lqr``
+(:func:`tuning.results.read_lqr_result`), the hand-set Bryson LQR otherwise.
+
+Equal authority (docs/comparison.md): every controller's commanded forces
+can be limited to one bound (:func:`bounded`; default
+:data:`model.lqr.DEFAULT_FORCE_BOUND`, the ABCF centre bound). Start at
+rest: :func:`rest_state` is a contender's own equilibrium on a flat road,
+force bias included, from which the comparisons start.
 """
 
 from __future__ import annotations
@@ -24,7 +32,14 @@ from model.integrator import Controller
 from model.simulation import Simulator
 from fuzzy.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
-__all__ = ["Contender", "passive", "abcf", "lqr"]
+__all__ = ["Contender", "passive", "abcf", "lqr", "bounded", "rest_state", "REST_TOLERANCE",
+           "MAX_REST_TIME"]
+
+REST_TOLERANCE = 1e-10
+"""A state is at rest when no state moves by more than this over the last second of a flat
+road (m, rad, m/s, rad/s, MPa)."""
+MAX_REST_TIME = 60.0
+"""Longest flat road [s] :func:`rest_state` simulates before it gives up."""
 
 
 @dataclass(frozen=True)
@@ -81,8 +96,28 @@ def passive() -> Contender:
     return Contender("passive", active=False, info={"source": "passive plant"})
 
 
+def bounded(controller: Controller, bound: float | None) -> Controller:
+    """A controller whose commanded forces are clipped to ``+-bound`` [N] (None: unchanged).
+
+    The parameters ``theta`` and their default are the wrapped controller's;
+    inside the bound the output is the controller's own, bit for bit.
+    """
+    if bound is None:
+        return controller
+    bound = float(bound)
+    if not (np.isfinite(bound) and bound > 0):
+        raise ValueError(f"force bound must be a positive finite force, got {bound:g} N")
+    law = controller.law
+    m = ca.SX.sym("m", law.size1_in(0))
+    th = ca.SX.sym("theta", law.size1_in(1))
+    u = ca.fmin(ca.fmax(law(m, th), -bound), bound)
+    name = f"{controller.name}_bounded"
+    return replace(controller, law=ca.Function(name, [m, th], [u], ["m", "theta"], ["F_d"]),
+                   name=name)
+
+
 def abcf(centres: np.ndarray | None = None, settings: ClosedLoopSettings | None = None,
-         source: str = "paper Table 3") -> Contender:
+         source: str = "paper Table 3", force_bound: float | None = None) -> Contender:
     """Five fuzzy controllers with given output centres (default: the paper's Table 3).
 
     Parameters
@@ -92,6 +127,9 @@ def abcf(centres: np.ndarray | None = None, settings: ClosedLoopSettings | None 
     settings : ClosedLoopSettings, optional
     source : str
         Where the centres come from, for result files.
+    force_bound : float, optional
+        Clip the commanded forces to ``+-force_bound`` [N] (:func:`bounded`;
+        with the force actuator only: a valve reading's output is not a force).
 
     Returns
     -------
@@ -103,14 +141,20 @@ def abcf(centres: np.ndarray | None = None, settings: ClosedLoopSettings | None 
     plant = settings.plant()
     ctrl = replace(abcf_controller(plant, settings),
                    theta=tuple(pack_theta(centres, settings.gains())))
+    if settings.actuator == "force":
+        ctrl = bounded(ctrl, force_bound)
+    else:
+        force_bound = None
     return Contender("ABCF", True, ctrl, settings.actuator, settings.valve_lag,
                      settings.compensation,
                      info={"source": source, "centres": centres.tolist(),
                            "gain_e": settings.gain_e, "gain_de": settings.gain_de,
-                           "fuzzy": vars(settings.fuzzy).copy()})
+                           "fuzzy": vars(settings.fuzzy).copy(), "force_bound_N": force_bound})
 
 
-def lqr(design: Any = None, parameters: Any = None) -> Contender:
+def lqr(design: Any = None, parameters: Any = None, force_bound: float | None = None,
+        name: str = "LQR", source: str = "analysis.lqr (Bryson weights of docs/lqr.md)"
+        ) -> Contender:
     """LQR state feedback designed on the linearised active plant (:mod:`analysis.lqr`).
 
     Parameters
@@ -119,14 +163,75 @@ def lqr(design: Any = None, parameters: Any = None) -> Contender:
         Default: :func:`analysis.lqr.design_lqr` for ``parameters``.
     parameters : Parameters, optional
         Nominal parameters of the default design (default: the paper's).
+    force_bound : float, optional
+        Saturation of the commanded forces [N] (default ``A_p P_s``).
+    name : str
+        Label ("LQR"; "LQR-Bryson" for the hand-set reference beside a tuned one).
+    source : str
+        Where the weights come from, for result files.
 
     Returns
     -------
     Contender
-        Named ``"LQR"``, force actuator.
+        Force actuator.
     """
     from . import lqr as lqr_module
     design = design if design is not None else lqr_module.design_lqr(parameters)
-    ctrl = lqr_module.lqr_controller(design)
-    return Contender("LQR", True, ctrl, "force",
-                     info={"source": "analysis.lqr", "weights": design.weights_dict()})
+    tag = "lqr" if name == "LQR" else name.lower().replace("-", "_").replace(" ", "_")
+    ctrl = lqr_module.lqr_controller(design, tag, force_bound=force_bound)
+    return Contender(name, True, ctrl, "force",
+                     info={"source": source, "weights": design.weights_dict(),
+                           "force_bound_N": force_bound})
+
+
+def rest_state(contender: Contender, parameters: Any = None, dt: float = 1e-3,
+               simulator: Simulator | None = None, tolerance: float = REST_TOLERANCE,
+               max_time: float = MAX_REST_TIME) -> np.ndarray:
+    """The contender's own equilibrium on a flat road, its force bias included.
+
+    Simulates the contender on a flat road from the zero state, one second at
+    a time, until no state moves by more than ``tolerance`` over a second. A
+    passive vehicle and an LQR are at rest at the zero state; an ABCF whose
+    ZE centre ``c4`` is not 0 commands a constant force at zero error and
+    settles elsewhere.
+
+    Parameters
+    ----------
+    contender : Contender
+    parameters : Parameters, optional
+    dt : float
+        Step [s] (an equilibrium of the plant is one of the RK4 map for every step).
+    simulator : Simulator, optional
+        The contender's compiled simulator (default: built).
+    tolerance : float
+        See :data:`REST_TOLERANCE`.
+    max_time : float
+        Longest flat road [s].
+
+    Returns
+    -------
+    ndarray, shape (nx,)
+        The state at rest (pressures in MPa).
+
+    Raises
+    ------
+    ValueError
+        When the contender does not settle within ``max_time`` (a limit cycle
+        or a drift), naming it.
+    """
+    from model.roads import RoadProfile, time_grid
+
+    sim = simulator if simulator is not None else contender.simulator(outputs=False)
+    t = time_grid(1.0, dt)
+    flat = RoadProfile(t, np.zeros((t.size, 4)), np.zeros((t.size, 4)), "flat")
+    x = None
+    moved = np.inf
+    for _ in range(max(1, int(np.ceil(max_time)))):
+        res = sim.run(flat, parameters, x0=x)
+        x_new = np.asarray(res.states[-1], float)
+        moved = float(np.max(np.abs(res.states - x_new)))
+        x = x_new
+        if moved <= tolerance:
+            return x
+    raise ValueError(f"{contender.name} does not come to rest on a flat road within "
+                     f"{max_time:g} s (its states still move by {moved:.3g} in a second)")

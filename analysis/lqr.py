@@ -9,12 +9,12 @@ public name of this module is still importable from here.
 
 from __future__ import annotations
 
-from model.lqr import (DESIGN_MODELS, INF, N_CORNERS, LQRDesign, LQRDesigner, LQRWeights,
+from model.lqr import (DEFAULT_FORCE_BOUND, DESIGN_MODELS, INF, N_CORNERS, LQRDesign, LQRDesigner, LQRWeights,
                        closed_loop_poles, design_lqr, design_model, design_summary, is_stable,
                        lqr_controller, weight_matrices)
 from model.lqr import __all__ as _MODEL_ALL
 
 __all__ = list(_MODEL_ALL)
 
-_ = (DESIGN_MODELS, INF, N_CORNERS, LQRDesign, LQRDesigner, LQRWeights, closed_loop_poles,
+_ = (DEFAULT_FORCE_BOUND, DESIGN_MODELS, INF, N_CORNERS, LQRDesign, LQRDesigner, LQRWeights, closed_loop_poles,
      design_lqr, design_model, design_summary, is_stable, lqr_controller, weight_matrices)

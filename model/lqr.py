@@ -65,6 +65,7 @@ __all__ = [
     "design_summary",
     "LQRDesigner",
     "is_stable",
+    "DEFAULT_FORCE_BOUND",
 ]
 
 DESIGN_MODELS = ("reduced", "full")
@@ -77,6 +78,10 @@ _MECH_MEAS = ("z_c", "roll", "pitch", "tyre_defl1", "tyre_defl2", "tyre_defl3", 
 _PRESSURE = tuple(f"p_L{i}" for i in range(1, N_CONTROLLED + 1))
 N_CORNERS = N_CONTROLLED - 1
 """The corner suspensions 1..4 (the fifth controlled point is the seat)."""
+DEFAULT_FORCE_BOUND = 500.0
+"""Largest commanded force [N] of a controller in the comparisons and of the tuned LQR: the
+ABCF's output-centre bound (docs/tuning.md; ``tuning.tune.DEFAULT_BOUNDS`` is built from it),
+so that ABCF and LQR have equal authority (docs/comparison.md)."""
 INF = jsonable(math.inf)
 """How a weight that is not penalised is written in JSON: ``"inf"``."""
 

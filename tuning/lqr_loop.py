@@ -32,7 +32,8 @@ from model.compiled import CompileOptions
 from model.dynamics import build_plant
 from model.feedback import CONTROLLED_POINTS, controlled_signals
 from model.integrator import CHUNK_STEPS
-from model.lqr import DESIGN_MODELS, LQRDesign, LQRDesigner, LQRWeights, is_stable, lqr_controller
+from model.lqr import (DEFAULT_FORCE_BOUND, DESIGN_MODELS, LQRDesign, LQRDesigner, LQRWeights,
+                       is_stable, lqr_controller)
 from model.parameters import Parameters
 from model.roads import RoadProfile, training_road
 from model.simulation import SimulationResult, Simulator
@@ -60,9 +61,6 @@ DEFAULT_LOG_BOUNDS = (
 units: m, rad, m/s^2, N). Four decades around the Bryson defaults of docs/lqr.md
 (0.01 m, 0.01 rad, 1 m/s^2, 0.05 m, 0.01 m, 1000 N), each default inside its range."""
 
-DEFAULT_FORCE_BOUND = 500.0
-"""Largest commanded LQR force [N]: the ABCF centre bound (tuning.tune.DEFAULT_BOUNDS), so
-both controllers have the same authority (docs/comparison.md)."""
 
 
 @dataclass(frozen=True)

@@ -42,6 +42,7 @@ from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSe
 from fuzzy.rules import SET_NAMES
 from model.cli import DEFAULT_WORKERS
 from model.files import jsonable
+from model.lqr import DEFAULT_FORCE_BOUND
 from model.parameters import Parameters
 from model.roads import TRAINING_PERIODS, RoadProfile, time_grid, training_road
 from model.validation import require_choice, require_int, require_positive, require_range
@@ -77,7 +78,7 @@ MODES = ("lockstep", "cooperative", "joint")
 """How the five controllers are tuned (see the module docstring and docs/abc.md)."""
 OBJECTIVES = ("normalised", "raw")
 """Cost of a controller: ISE / passive ISE, or the raw ISE of eq. 14."""
-DEFAULT_BOUNDS = (-500.0, 500.0)
+DEFAULT_BOUNDS = (-DEFAULT_FORCE_BOUND, DEFAULT_FORCE_BOUND)
 """Bounds of every output centre [N] (docs/tuning.md: about 15 % of the actuator's force)."""
 SYMMETRIC_GROUPS = ((0, 1), (2, 3), (4,))
 """Controllers (0-based) tuned together with ``symmetric``: front pair, rear pair, seat."""
