@@ -24,7 +24,7 @@ import math
 import shlex
 import sys
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
@@ -47,11 +47,13 @@ from model.roads import RoadProfile
 from model.simulation import SimulationError, SimulationResult
 from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
                     default_cases)
-from .contenders import Contender, abcf, passive
+from .contenders import Contender, abcf, passive, rest_state
 from .contenders import lqr as lqr_contender
 from .metrics import flatten, metric_unit, ride_metrics
-from .options import (add_abc_argument, check_abc_file, check_config_file, command_parser,
-                      read_abc_file, require_not_empty)
+from .options import (DEFAULT_FORCE_BOUND, add_abc_argument, add_force_bound_argument,
+                      add_lqr_argument, check_abc_file, check_config_file, command_parser,
+                      force_bound_from_args, read_abc_file, read_lqr_file,
+                      require_not_empty)
 
 __all__ = [
     "ComparisonResult",
@@ -93,6 +95,9 @@ HEADLINE: tuple[tuple[str, str], ...] = (
     ("travel defl1 peak", "suspension_travel.defl1.peak_m"),
     ("tyre load 1 RMS/static", "tyre_load.tyre_load1.rms_ratio"),
     ("F1 peak / (A_p P_s)", "actuator.F1.peak_ratio"),
+    ("F peak (max of 5)", "authority.force.peak_N"),
+    ("F RMS (all 5)", "authority.force.rms_N"),
+    ("x_v peak / x_v,max", "authority.valve.peak_ratio"),
     ("valve saturated", "actuator.all.valve_saturated_fraction"),
 )
 """Headline measures ``(label, flattened key)`` of the summary tables."""
@@ -103,7 +108,8 @@ _SKIP_GROUPS = ("window", "reference")
 # --------------------------------------------------------------------------
 # contenders
 # --------------------------------------------------------------------------
-def _abc_contender(path: str | Path, parameters: Parameters) -> Contender:
+def _abc_contender(path: str | Path, parameters: Parameters,
+                   force_bound: float | None = None) -> Contender:
     path = Path(path)
     result = read_abc_file(path)
     info: dict[str, Any] = {"abc_file": str(path),
@@ -117,13 +123,34 @@ def _abc_contender(path: str | Path, parameters: Parameters) -> Contender:
         if diff:
             info["note"] = ("ABCF centres were tuned with other parameters: "
                             + ", ".join(f"{k} {a:g} (tuned) vs {b:g}" for k, (a, b) in diff.items()))
-    c = abcf(result.centres, result.closed_loop, source=f"tuned centres from {path}")
+    c = abcf(result.centres, result.closed_loop, source=f"tuned centres from {path}",
+             force_bound=force_bound)
+    return replace(c, info={**c.info, **info})
+
+
+def _lqr_tuned_contender(path: str | Path, parameters: Parameters,
+                         force_bound: float | None) -> Contender:
+    """The LQR of a ``tuning.abc --controller lqr`` result, designed for ``parameters``."""
+    from .lqr import design_lqr
+
+    path = Path(path)
+    result = read_lqr_file(path)
+    design = design_lqr(parameters, result.weights, model=result.design_model)
+    c = lqr_contender(design, force_bound=force_bound,
+                      source=f"tuned weights from {path} (trained with force bound "
+                             f"+-{result.force_bound:g} N)")
+    info = {"lqr_file": str(path), "lqr_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+    if force_bound is not None and abs(result.force_bound - force_bound) > 1e-9:
+        info["note"] = (f"the LQR weights were tuned with force bound +-{result.force_bound:g} N, "
+                        f"compared at +-{force_bound:g} N")
     return replace(c, info={**c.info, **info})
 
 
 def default_contenders(parameters: Parameters | None = None, abc: str | Path | None = None,
-                       lqr: bool = True) -> tuple[Contender, ...]:
-    """Passive, ABCF and (optionally) LQR.
+                       lqr: bool = True, lqr_file: str | Path | None = None,
+                       force_bound: float | None = DEFAULT_FORCE_BOUND
+                       ) -> tuple[Contender, ...]:
+    """Passive, ABCF and (optionally) LQR, at equal authority.
 
     Parameters
     ----------
@@ -135,11 +162,21 @@ def default_contenders(parameters: Parameters | None = None, abc: str | Path | N
         paper's Table 3 centres and its ``info["note"]`` says so.
     lqr : bool
         Include the LQR contender (:func:`analysis.contenders.lqr`).
+    lqr_file : str or Path, optional
+        An ``abc_result.json`` of ``python -m tuning.abc --controller lqr``:
+        the ``"LQR"`` contender uses its tuned weights, and the hand-set
+        Bryson LQR is shown beside it as ``"LQR-Bryson"``. Without it
+        ``"LQR"`` is the Bryson design.
+    force_bound : float or None
+        Every controller's commanded forces are clipped to ``+-force_bound``
+        [N] (default :data:`analysis.options.DEFAULT_FORCE_BOUND`, the ABCF
+        centre bound); None leaves the LQR at ``A_p P_s`` and the ABCF
+        unclipped.
 
     Returns
     -------
     tuple of Contender
-        ``(passive, ABCF[, LQR])``.
+        ``(passive, ABCF[, LQR[, LQR-Bryson]])``.
 
     Raises
     ------
@@ -149,13 +186,17 @@ def default_contenders(parameters: Parameters | None = None, abc: str | Path | N
     """
     parameters = parameters or Parameters()
     if abc is not None:
-        abcf_c = _abc_contender(abc, parameters)
+        abcf_c = _abc_contender(abc, parameters, force_bound)
     else:
-        c = abcf(source="paper Table 3 (not a tuned result)")
+        c = abcf(source="paper Table 3 (not a tuned result)", force_bound=force_bound)
         abcf_c = replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})
     out = [passive(), abcf_c]
-    if lqr:
-        out.append(lqr_contender(parameters=parameters))
+    if lqr and lqr_file is not None:
+        out.append(_lqr_tuned_contender(lqr_file, parameters, force_bound))
+        out.append(lqr_contender(parameters=parameters, force_bound=force_bound,
+                                 name="LQR-Bryson"))
+    elif lqr:
+        out.append(lqr_contender(parameters=parameters, force_bound=force_bound))
     return tuple(out)
 
 
@@ -190,6 +231,10 @@ class ComparisonResult:
         Contender the reductions refer to (``"passive"``).
     wall_time_s : dict
         Build time of each contender's simulator and total time [s].
+    rest : dict
+        ``rest[contender]``: its state at rest on a flat road
+        (:func:`analysis.contenders.rest_state`), from which every run
+        started (empty with ``compare(start_at_rest=False)``).
     """
 
     cases: tuple[Case, ...]
@@ -199,6 +244,7 @@ class ComparisonResult:
     results: dict
     reference: str | None
     wall_time_s: dict
+    rest: dict = field(default_factory=dict)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -260,6 +306,10 @@ class ComparisonResult:
             "notes": list(self.notes),
             "settings": {"cases": [c.to_dict() for c in self.cases],
                          "reference": self.reference,
+                         "start": ("every contender starts at its own rest on a flat road "
+                                   "(analysis.contenders.rest_state)" if self.rest
+                                   else "zero state"),
+                         "rest_state": {n: x.tolist() for n, x in self.rest.items()},
                          "parameters": self.parameters.to_flat(),
                          "metric_definitions": "docs/comparison.md; units are the suffixes "
                                                "of the keys (_m, _rad, _m2, _m2s, _m_s2, _N; "
@@ -275,8 +325,8 @@ class ComparisonResult:
 def compare(contenders: Sequence[Contender], cases: Sequence[Case],
             parameters: Parameters | None = None, *, reference: str | None = "passive",
             progress: Callable[[int, int, str], None] | None = None,
-            compile: CompileOptions | None = None, keep_results: bool = True
-            ) -> ComparisonResult:
+            compile: CompileOptions | None = None, keep_results: bool = True,
+            start_at_rest: bool = True) -> ComparisonResult:
     """Run every case for every contender and measure each run.
 
     Parameters
@@ -298,6 +348,11 @@ def compare(contenders: Sequence[Contender], cases: Sequence[Case],
         Passed to :meth:`Contender.simulator`.
     keep_results : bool
         Keep the time histories (needed for the PDF figures).
+    start_at_rest : bool
+        Start every run of a contender from its own rest on a flat road
+        (:func:`analysis.contenders.rest_state`, a force bias included), so
+        that no start-up transient enters a measure (default); False starts
+        from the zero state.
 
     Returns
     -------
@@ -328,30 +383,66 @@ def compare(contenders: Sequence[Contender], cases: Sequence[Case],
     wall: dict[str, Any] = {"build": {}}
     metrics: dict[str, dict[str, dict]] = {case.name: {} for case in cases}
     results: dict[str, dict[str, SimulationResult]] = {case.name: {} for case in cases}
+    rest: dict[str, np.ndarray] = {}
     for contender in contenders:
         t0 = time.perf_counter()
         sim = contender.simulator(compile)
+        x0 = None
+        if start_at_rest:
+            try:
+                x0 = rest[contender.name] = rest_state(contender, parameters, simulator=sim)
+            except (SimulationError, ValueError) as exc:
+                x0 = None
+                for case in cases:
+                    metrics[case.name][contender.name] = {
+                        "error": f"no rest state on a flat road: {exc}"}
         wall["build"][contender.name] = time.perf_counter() - t0
         done += 1
         if progress:
             progress(done, total, f"built {contender.name}")
         for case in cases:
+            if start_at_rest and x0 is None:
+                done += 1
+                continue
             try:
                 res = sim.run(case.road, parameters, torque_x=case.torque_x,
-                              torque_y=case.torque_y,
+                              torque_y=case.torque_y, x0=x0,
                               settings={"case": case.name, "contender": contender.name})
             except SimulationError as exc:
                 metrics[case.name][contender.name] = {"error": str(exc)}
             else:
-                metrics[case.name][contender.name] = ride_metrics(res, parameters,
-                                                                  case.settle_time)
+                metrics[case.name][contender.name] = _with_authority(
+                    ride_metrics(res, parameters, case.settle_time))
                 if keep_results:
                     results[case.name][contender.name] = res
             done += 1
             if progress:
                 progress(done, total, f"{contender.name} on {case.name}")
     wall["total"] = time.perf_counter() - t_start
-    return ComparisonResult(cases, contenders, parameters, metrics, results, reference, wall)
+    return ComparisonResult(cases, contenders, parameters, metrics, results, reference, wall,
+                            rest)
+
+
+def _with_authority(m: dict) -> dict:
+    """Add the ``authority`` group: the force and valve opening a controller used.
+
+    ``force.peak_N``: the largest ``|F_i|`` of the five actuators [N];
+    ``force.rms_N``: the RMS over the five forces together,
+    ``sqrt(mean_i RMS_i^2)`` [N]; ``valve.peak_ratio``: the largest
+    ``|x_v,i| / x_v,max``. Over the measured window, as the other measures
+    (from the ``actuator`` group of :func:`analysis.metrics.ride_metrics`;
+    a passive run has none).
+    """
+    act = m.get("actuator")
+    if not act:
+        return m
+    forces = [v for k, v in act.items() if k.startswith("F")]
+    valves = [v for k, v in act.items() if k.startswith("x_v")]
+    m["authority"] = {
+        "force": {"peak_N": float(max(f["peak_N"] for f in forces)),
+                  "rms_N": float(np.sqrt(np.mean([f["rms_N"] ** 2 for f in forces])))},
+        "valve": {"peak_ratio": float(max(v["peak_ratio"] for v in valves))}}
+    return m
 
 
 # --------------------------------------------------------------------------
@@ -453,7 +544,11 @@ def summary_text(result: ComparisonResult) -> str:
     """
     lines = ["Contenders:"]
     for c in result.contenders:
-        lines.append(f"  {c.name:8s} {c.info.get('source', '')}")
+        bound = c.info.get("force_bound_N")
+        lines.append(f"  {c.name:10s} {c.info.get('source', '')}"
+                     + (f"; forces within +-{bound:g} N" if bound is not None else ""))
+    lines.append("  start: " + ("each contender at its own rest on a flat road (no start-up "
+                                "transient in a measure)" if result.rest else "zero state"))
     if result.notes:
         lines += ["", "Notes:"] + [f"  - {n}" for n in result.notes]
     lines += ["", "Cases:"]
@@ -657,7 +752,7 @@ def _plant_columns(active: bool) -> int:
 
 
 def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
-                      lqr: bool = True, keep_results: bool = True) -> int:
+                      lqr: bool | int = True, keep_results: bool = True) -> int:
     """Estimate [bytes] of what :func:`compare` holds, and refuse it above the memory limit.
 
     Every case's road (9 values a sample) and torques (2) are made first; with
@@ -671,8 +766,9 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
         Simulated time of every case [s] (None: each case's default).
     names : sequence of str
         Cases (:data:`analysis.cases.CASE_NAMES`).
-    lqr : bool
-        The LQR contender is included (passive and ABCF always are).
+    lqr : bool or int
+        The LQR contender is included (passive and ABCF always are); an int
+        counts the LQR contenders (2: a tuned one and the Bryson one).
     keep_results : bool
         The time histories are kept (for the PDF).
 
@@ -688,7 +784,7 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
         message says how much was asked for.
     """
     samples = [case_samples(n, duration) for n in dict.fromkeys(names)]
-    runs = [_plant_columns(False)] + [_plant_columns(True)] * (2 if lqr else 1)
+    runs = [_plant_columns(False)] + [_plant_columns(True)] * (1 + int(lqr))
     columns = ROAD_COLUMNS + 2 + (sum(runs) if keep_results else max(runs))
     return check_memory("this comparison", sum(samples), columns,
                         "shorten --duration, run fewer cases (--case) or add --no-pdf")
@@ -760,6 +856,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--torque", type=positive_float, default=DEFAULT_TORQUE,
                    help="magnitude of the roll and pitch torque steps [N m]")
     p.add_argument("--no-lqr", action="store_true", help="leave the LQR contender out")
+    add_lqr_argument(p)
+    add_force_bound_argument(p)
+    p.add_argument("--start", choices=("rest", "zero"), default="rest",
+                   help="each contender starts at its own rest on a flat road (no start-up "
+                        "transient in a measure), or from the zero state")
     p.add_argument("--no-pdf", action="store_true", help="skip comparison.pdf")
     add_quiet_argument(p)
     add_parameter_arguments(p)
@@ -792,14 +893,19 @@ def _plan(args: argparse.Namespace) -> _Plan:
     """
     require_not_empty(args, "--out", "--config")
     check_abc_file(args.abc)
+    check_abc_file(args.lqr, "--lqr")
+    if args.lqr is not None and args.no_lqr:
+        raise ValueError("--lqr and --no-lqr contradict each other")
     check_config_file(args.config)
     params = parameters_from_args(args)
     if args.duration is not None and args.duration < MIN_DURATION:
         raise ValueError(f"--duration must be at least {MIN_DURATION:g} s, got {args.duration:g} s")
     names = tuple(args.cases) if args.cases else CASE_NAMES
-    comparison_memory(args.duration, names, lqr=not args.no_lqr, keep_results=not args.no_pdf)
+    n_lqr = 0 if args.no_lqr else (2 if args.lqr is not None else 1)
+    comparison_memory(args.duration, names, lqr=n_lqr, keep_results=not args.no_pdf)
     cases = default_cases(args.duration, args.seed, args.torque, names)
-    contenders = default_contenders(params, args.abc, lqr=not args.no_lqr)
+    contenders = default_contenders(params, args.abc, lqr=not args.no_lqr, lqr_file=args.lqr,
+                                    force_bound=force_bound_from_args(args))
     out = check_output_folder(args.out, "--out")
     for name in (*OUTPUT_NAMES.values(), MANIFEST):
         if (out / name).is_dir():
@@ -841,7 +947,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                     bar.set_postfix_str(label)
                     bar.update(done - bar.n)
                 result = compare(plan.contenders, plan.cases, plan.parameters,
-                                 progress=progress, keep_results=not args.no_pdf)
+                                 progress=progress, keep_results=not args.no_pdf,
+                                 start_at_rest=args.start == "rest")
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): nothing was written; the result set in --out "

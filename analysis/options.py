@@ -12,13 +12,16 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from model.cli import ArgumentParser
+from model.lqr import DEFAULT_FORCE_BOUND
 
 if TYPE_CHECKING:
-    from tuning.results import AbcResult
+    from tuning.results import AbcResult, LqrResult
 
 __all__ = ["command_parser", "add_abc_argument", "add_contenders_argument", "add_cache_arguments",
            "CONTENDER_KINDS", "parse_contenders", "check_abc_file", "read_abc_file",
-           "check_config_file", "require_not_empty", "ABC_MAX_BYTES"]
+           "check_config_file", "require_not_empty", "ABC_MAX_BYTES", "DEFAULT_FORCE_BOUND",
+           "add_lqr_argument", "add_force_bound_argument", "force_bound_from_args",
+           "read_lqr_file"]
 
 CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
@@ -80,7 +83,7 @@ ABC_MAX_BYTES = 64 << 20
 """Largest ``--abc`` file read [bytes] (64 MiB; a result is a few hundred KiB)."""
 
 
-def check_abc_file(path: str | Path | None) -> Path | None:
+def check_abc_file(path: str | Path | None, option: str = "--abc") -> Path | None:
     """Refuse an ``--abc`` that cannot be an ``abc_result.json``, before it is read.
 
     The same checks and messages as the sweeps
@@ -88,6 +91,12 @@ def check_abc_file(path: str | Path | None) -> Path | None:
     pipe (``/dev/zero`` would be read until the memory runs out), a file over
     :data:`ABC_MAX_BYTES`. A missing file is left to
     :func:`tuning.results.read_result`, which says so.
+
+    Parameters
+    ----------
+    path : path or None
+    option : str
+        The option named in the messages (``--abc``, ``--lqr``).
 
     Returns
     -------
@@ -97,20 +106,20 @@ def check_abc_file(path: str | Path | None) -> Path | None:
     Raises
     ------
     ValueError
-        One line naming ``--abc`` and the file.
+        One line naming the option and the file.
     """
     if path is None:
         return None
     p = Path(path)
     if not str(path).strip():
-        raise ValueError("--abc must not be empty")
+        raise ValueError(f"{option} must not be empty")
     if p.is_dir():
-        raise ValueError(f"--abc {path} is a folder; expected an abc_result.json file")
+        raise ValueError(f"{option} {path} is a folder; expected an abc_result.json file")
     if p.exists() and not p.is_file():
-        raise ValueError(f"--abc {path} is not a regular file (a device or a pipe?); "
+        raise ValueError(f"{option} {path} is not a regular file (a device or a pipe?); "
                          "expected an abc_result.json file")
     if p.exists() and p.stat().st_size > ABC_MAX_BYTES:
-        raise ValueError(f"--abc {path} is {p.stat().st_size} bytes; an abc_result.json "
+        raise ValueError(f"{option} {path} is {p.stat().st_size} bytes; an abc_result.json "
                          f"is at most {ABC_MAX_BYTES} bytes")
     return p
 
@@ -120,6 +129,44 @@ def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
                                  "Table 3)") -> None:
     """Add ``--abc FILE``: the tuned ABCF centres (:func:`tuning.results.read_result`)."""
     parser.add_argument("--abc", metavar="FILE", help=help)
+
+
+def add_lqr_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--lqr FILE``: a tuned LQR (:func:`tuning.results.read_lqr_result`).
+
+    With it the ``LQR`` contender uses the tuned weights and the hand-set
+    Bryson LQR is shown beside it as ``LQR-Bryson``.
+    """
+    parser.add_argument("--lqr", metavar="FILE",
+                        help="abc_result.json of python -m tuning.abc --controller lqr: the LQR "
+                             "contender uses its tuned weights, the Bryson LQR is shown beside "
+                             "it as LQR-Bryson (default: the Bryson LQR alone)")
+
+
+def add_force_bound_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--force-bound N`` (equal authority) and ``--no-force-bound``."""
+    parser.add_argument("--force-bound", type=float, default=DEFAULT_FORCE_BOUND, metavar="N",
+                        help="every controller's commanded forces are clipped to +-N [N] "
+                             "(equal authority; default the ABCF centre bound)")
+    parser.add_argument("--no-force-bound", action="store_true",
+                        help="no common bound: the LQR saturates at A_p P_s, the ABCF at its "
+                             "centres")
+
+
+def force_bound_from_args(args: argparse.Namespace) -> float | None:
+    """The checked ``--force-bound`` [N], or None with ``--no-force-bound``.
+
+    Raises
+    ------
+    ValueError
+        ``--force-bound must be a positive finite force ...``.
+    """
+    if getattr(args, "no_force_bound", False):
+        return None
+    v = float(args.force_bound)
+    if not (v > 0 and v < float("inf")):
+        raise ValueError(f"--force-bound must be a positive finite force, got {v:g} N")
+    return v
 
 
 def add_contenders_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
@@ -170,3 +217,27 @@ def read_abc_file(path: str | Path) -> "AbcResult":
         if str(path) in str(exc):
             raise
         raise ValueError(f"--abc {path}: {exc}") from None
+
+
+def read_lqr_file(path: str | Path) -> "LqrResult":
+    """:func:`tuning.results.read_lqr_result` of an ``--lqr`` file, every error one line.
+
+    The checks of :func:`check_abc_file` (naming ``--lqr``) first.
+
+    Raises
+    ------
+    ValueError
+    """
+    from tuning.results import read_lqr_result
+
+    check_abc_file(path, "--lqr")
+    try:
+        return read_lqr_result(path)
+    except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError,
+            IndexError) as exc:
+        why = getattr(exc, "strerror", None) or f"{type(exc).__name__}: {exc}"
+        raise ValueError(f"--lqr {path} cannot be read as an abc_result.json: {why}") from None
+    except ValueError as exc:
+        if str(path) in str(exc):
+            raise
+        raise ValueError(f"--lqr {path}: {exc}") from None
