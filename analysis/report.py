@@ -55,9 +55,12 @@ from . import linearize as lin
 from . import lqr as lqr_module
 from . import sweeps as sw
 from .cases import default_cases
-from .options import (CONTENDER_KINDS, add_abc_argument, add_cache_arguments,
+from .contenders import rest_state
+from .options import (CONTENDER_KINDS, DEFAULT_FORCE_BOUND, add_abc_argument,
+                      add_cache_arguments, add_force_bound_argument, add_lqr_argument,
                       command_parser, add_contenders_argument, parse_contenders,
-                      check_config_file, read_abc_file, require_not_empty)
+                      check_config_file, force_bound_from_args, read_abc_file, read_lqr_file,
+                      require_not_empty)
 
 __all__ = ["Report", "ReportData", "build_report", "collect_report", "report_pages",
            "parameter_table", "build_parser", "main", "REPORT_NAME", "MANIFEST"]
@@ -323,7 +326,9 @@ def collect_report(out_dir: str | Path = "reports", abc: str | Path | None = Non
                    cache_dir: str | Path | None = None, use_cache: bool = True,
                    workers: int = DEFAULT_WORKERS, command: str | None = None,
                    progress: bool = False, contenders: Sequence[str] = CONTENDER_KINDS,
-                   sweep_settings: "sw.SweepSettings | None" = None) -> ReportData:
+                   sweep_settings: "sw.SweepSettings | None" = None,
+                   lqr: str | Path | None = None,
+                   force_bound: float | None = DEFAULT_FORCE_BOUND) -> ReportData:
     """Run (or read from the sweep cache) everything the report shows.
 
     Parameters
@@ -340,7 +345,8 @@ contenders, sweep_settings : see :func:`build_report`
     out = Path(out_dir)
     notes: list[str] = []
     kinds = [k.strip().lower() for k in contenders if k.strip()]
-    specs_c = sw.contender_specs(kinds, abc, parameters)  # checks the --abc file first
+    specs_c = sw.contender_specs(kinds, abc, parameters, lqr=lqr,
+                                 force_bound=force_bound)  # checks the --abc file first
     result = read_result(abc) if abc is not None else None
     if abc is None and "abcf" in kinds:
         notes.append("no --abc file: ABCF uses the paper's Table 3 centres")
@@ -355,15 +361,20 @@ contenders, sweep_settings : see :func:`build_report`
     responses = {}
     for c in built:
         try:
-            responses[c.name] = c.simulator().run(road, parameters)
-        except SimulationError as exc:
+            sim = c.simulator()
+            responses[c.name] = sim.run(road, parameters,
+                                        x0=rest_state(c, parameters, simulator=sim))
+        except (SimulationError, ValueError) as exc:
             notes.append(f"{c.name} diverged on the training road: {exc}")
     comparison = cmp.compare(built, default_cases(duration=QUICK_CASE_DURATION if quick
                                                   else None),
                              parameters, keep_results=False)
     cmd = command or f"analysis.report.build_report(out_dir={str(out)!r}, abc={abc!r}, " \
                      f"quick={quick})"
-    design = lqr_module.design_lqr(parameters) if "LQR" in [c.name for c in built] else None
+    lqr_spec = next((c for c in specs_c if c.name == "LQR"), None)
+    design = None if lqr_spec is None else lqr_module.design_lqr(
+        parameters, None if lqr_spec.lqr_weights is None else dict(lqr_spec.lqr_weights),
+        model=lqr_spec.lqr_model)
     return ReportData(command=cmd, quick=quick, parameters=parameters, abc=result, road=road,
                       responses=responses, modal=modal_text(parameters), lqr=design,
                       sweeps=sweeps, comparison=comparison, notes=tuple(notes))
@@ -413,7 +424,9 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
                  cache_dir: str | Path | None = None, use_cache: bool = True,
                  workers: int = DEFAULT_WORKERS, command: str | None = None,
                  progress: bool = False, contenders: Sequence[str] = CONTENDER_KINDS,
-                 sweep_settings: "sw.SweepSettings | None" = None) -> Report:
+                 sweep_settings: "sw.SweepSettings | None" = None,
+                 lqr: str | Path | None = None,
+                 force_bound: float | None = DEFAULT_FORCE_BOUND) -> Report:
     """Run (or read from the cache) everything and write the report PDF.
 
     :func:`collect_report` computes what the pages show, :func:`report_pages`
@@ -447,6 +460,11 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
         Kinds (:data:`analysis.options.CONTENDER_KINDS`).
     sweep_settings : SweepSettings, optional
         Overrides the sweep settings chosen by ``quick``.
+    lqr : path, optional
+        A tuned LQR (``python -m tuning.abc --controller lqr``): the LQR
+        contender uses it, the Bryson LQR is shown beside it as ``LQR-Bryson``.
+    force_bound : float or None
+        Equal authority: every controller's forces within ``+-force_bound`` [N].
 
     Returns
     -------
@@ -456,7 +474,7 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
     data = collect_report(out_dir, abc, quick=quick, parameters=parameters,
                           cache_dir=cache_dir, use_cache=use_cache, workers=workers,
                           command=command, progress=progress, contenders=contenders,
-                          sweep_settings=sweep_settings)
+                          sweep_settings=sweep_settings, lqr=lqr, force_bound=force_bound)
     pages = report_pages(data)
     titles = tuple(t for t, _ in pages)
     pdf = pdf_bytes([fig for _, fig in pages],
@@ -488,6 +506,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_output_argument(p, "reports")
     p.add_argument("--quick", action="store_true", help="short runs and few points")
     add_contenders_argument(p)
+    add_lqr_argument(p)
+    add_force_bound_argument(p)
     add_cache_arguments(p, "sweep cache (default OUT/sweeps/cache)",
                         no_cache_help="recompute the sweeps")
     add_workers_argument(p)
@@ -517,7 +537,10 @@ def _check(args: argparse.Namespace) -> tuple[Parameters, list[str], Path, Path 
     check_config_file(args.config)
     parameters = parameters_from_args(args)
     kinds = parse_contenders(args.contenders)
-    sw.contender_specs(kinds, args.abc, parameters)  # unknown kinds
+    if args.lqr is not None:
+        read_lqr_file(args.lqr)  # a bad --lqr file: one line naming it
+    force_bound_from_args(args)
+    sw.contender_specs(kinds, args.abc, parameters, lqr=args.lqr)  # unknown kinds
     out = check_output_folder(args.out, "--out")
     for name in (REPORT_NAME, MANIFEST):
         if (out / name).is_dir():
@@ -555,7 +578,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                                   cache_dir=cache, use_cache=not args.no_cache,
                                   workers=args.workers,
                                   command="python -m analysis.report " + shlex.join(argv),
-                                  progress=not args.quiet, contenders=kinds)
+                                  progress=not args.quiet, contenders=kinds, lqr=args.lqr,
+                                  force_bound=force_bound_from_args(args))
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): the report was not written (the one in --out {out}, "

@@ -36,7 +36,8 @@ from model.kernel_option import add_kernel_argument, kernel_compile_options
 from model.outputs import FolderLock, check_output_folder
 from model.validation import require_int, require_positive
 
-from ..options import add_abc_argument, add_cache_arguments, add_contenders_argument
+from ..options import (add_abc_argument, add_cache_arguments, add_contenders_argument,
+                       add_force_bound_argument, add_lqr_argument, force_bound_from_args)
 from .cache import CacheWarning
 from .contenders import contender_specs
 from .distributed import SCHEDULER_TIMEOUT
@@ -93,6 +94,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "actuator, friction, Monte Carlo) for the passive, ABCF and LQR vehicles.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_abc_argument(p)
+    add_lqr_argument(p)
+    add_force_bound_argument(p)
     p.add_argument("--sweeps", default="all",
                    help="comma-separated: " + ", ".join(SWEEP_NAMES) + ", or "
                         + ", ".join(SWEEP_GROUPS))
@@ -210,7 +213,7 @@ def _plan(args: argparse.Namespace, argv: Sequence[str]) -> _Plan:
     ValueError
         One line naming the option at fault.
     """
-    for option in ("out", "cache", "abc", "config", "scheduler"):
+    for option in ("out", "cache", "abc", "lqr", "config", "scheduler"):
         if getattr(args, option) is not None and not str(getattr(args, option)).strip():
             raise ValueError(f"--{option} must not be empty")
     settings = settings_from_args(args, argv)
@@ -219,7 +222,8 @@ def _plan(args: argparse.Namespace, argv: Sequence[str]) -> _Plan:
     _check_config(args.config)
     parameters = parameters_from_args(args)
     specs = define_sweeps(select_sweeps(args.sweeps), settings, parameter_overrides(parameters))
-    contenders = contender_specs(args.contenders, args.abc, parameters)
+    contenders = contender_specs(args.contenders, args.abc, parameters, lqr=args.lqr,
+                                 force_bound=force_bound_from_args(args))
     out = check_output_folder(args.out, "--out")
     for name in (*OUTPUT_NAMES.values(), MANIFEST):
         if (out / name).is_dir():

@@ -22,7 +22,7 @@ def test_small_run_writes_everything(tmp_path, capsys):
     assert "rest_offset" in data["improvement_over_passive"]
     assert data["seed"] == 4 and data["versions"]["casadi"]
     assert len(data["history_best_cost"]) == 2
-    assert data["schema"] == "abcf-suspension/abc_result" and data["schema_version"] == 1
+    assert data["schema"] == "abcf-suspension/abc_result" and data["schema_version"] == 2 and data["controller"] == "abcf"
     assert data["command"].startswith("python -m tuning.abc --food-sources 3")
     assert set(data["wall_time_s"]) == {"build", "tuning_total", "total", "this_process",
                                         "processes"}
