@@ -18,15 +18,13 @@ from __future__ import annotations
 
 import argparse
 import csv
-import hashlib
 import io
-import math
 import shlex
 import sys
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -47,12 +45,10 @@ from model.roads import RoadProfile
 from model.simulation import SimulationError, SimulationResult
 from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
                     default_cases)
-from .contenders import Contender, abcf, passive, rest_state
-from .contenders import lqr as lqr_contender
+from .contenders import PAPER_CENTRES_NOTE, Contender, default_contenders, rest_state
 from .metrics import flatten, metric_unit, ride_metrics
-from .options import (DEFAULT_FORCE_BOUND, add_abc_argument, add_force_bound_argument,
-                      add_lqr_argument, check_abc_file, check_config_file, command_parser,
-                      force_bound_from_args, read_abc_file, read_lqr_file,
+from .options import (add_abc_argument, add_force_bound_argument, add_lqr_argument,
+                      check_abc_file, check_config_file, command_parser, force_bound_from_args,
                       require_not_empty)
 
 __all__ = [
@@ -78,9 +74,6 @@ __all__ = [
     "build_parser",
     "main",
 ]
-
-PAPER_CENTRES_NOTE = ("ABCF uses the paper's Table 3 centres, NOT a tuned result of this "
-                      "project (pass --abc abc_result.json from python -m tuning.abc)")
 
 HEADLINE: tuple[tuple[str, str], ...] = (
     ("z_s1 peak", "displacement.z_s1.peak_m"),
@@ -108,98 +101,6 @@ _SKIP_GROUPS = ("window", "reference")
 # --------------------------------------------------------------------------
 # contenders
 # --------------------------------------------------------------------------
-def _abc_contender(path: str | Path, parameters: Parameters,
-                   force_bound: float | None = None) -> Contender:
-    path = Path(path)
-    result = read_abc_file(path)
-    info: dict[str, Any] = {"abc_file": str(path),
-                            "abc_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
-    tuned_with = result.data.get("parameters")
-    if isinstance(tuned_with, Mapping):
-        now = parameters.to_flat()
-        diff = {k: (tuned_with[k], now[k]) for k in now
-                if k in tuned_with and isinstance(tuned_with[k], (int, float))
-                and not math.isclose(float(tuned_with[k]), now[k], rel_tol=1e-12)}
-        if diff:
-            info["note"] = ("ABCF centres were tuned with other parameters: "
-                            + ", ".join(f"{k} {a:g} (tuned) vs {b:g}" for k, (a, b) in diff.items()))
-    c = abcf(result.centres, result.closed_loop, source=f"tuned centres from {path}",
-             force_bound=force_bound)
-    return replace(c, info={**c.info, **info})
-
-
-def _lqr_tuned_contender(path: str | Path, parameters: Parameters,
-                         force_bound: float | None) -> Contender:
-    """The LQR of a ``tuning.abc --controller lqr`` result, designed for ``parameters``."""
-    from .lqr import design_lqr
-
-    path = Path(path)
-    result = read_lqr_file(path)
-    design = design_lqr(parameters, result.weights, model=result.design_model)
-    c = lqr_contender(design, force_bound=force_bound,
-                      source=f"tuned weights from {path} (trained with force bound "
-                             f"+-{result.force_bound:g} N)")
-    info = {"lqr_file": str(path), "lqr_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
-    if force_bound is not None and abs(result.force_bound - force_bound) > 1e-9:
-        info["note"] = (f"the LQR weights were tuned with force bound +-{result.force_bound:g} N, "
-                        f"compared at +-{force_bound:g} N")
-    return replace(c, info={**c.info, **info})
-
-
-def default_contenders(parameters: Parameters | None = None, abc: str | Path | None = None,
-                       lqr: bool = True, lqr_file: str | Path | None = None,
-                       force_bound: float | None = DEFAULT_FORCE_BOUND
-                       ) -> tuple[Contender, ...]:
-    """Passive, ABCF and (optionally) LQR, at equal authority.
-
-    Parameters
-    ----------
-    parameters : Parameters, optional
-        Plant parameters (default: the paper's); the LQR is designed for them.
-    abc : str or Path, optional
-        An ``abc_result.json`` of ``python -m tuning.abc``: the ABCF centres
-        and closed-loop settings come from it. Without it ABCF uses the
-        paper's Table 3 centres and its ``info["note"]`` says so.
-    lqr : bool
-        Include the LQR contender (:func:`analysis.contenders.lqr`).
-    lqr_file : str or Path, optional
-        An ``abc_result.json`` of ``python -m tuning.abc --controller lqr``:
-        the ``"LQR"`` contender uses its tuned weights, and the hand-set
-        Bryson LQR is shown beside it as ``"LQR-Bryson"``. Without it
-        ``"LQR"`` is the Bryson design.
-    force_bound : float or None
-        Every controller's commanded forces are clipped to ``+-force_bound``
-        [N] (default :data:`analysis.options.DEFAULT_FORCE_BOUND`, the ABCF
-        centre bound); None leaves the LQR at ``A_p P_s`` and the ABCF
-        unclipped.
-
-    Returns
-    -------
-    tuple of Contender
-        ``(passive, ABCF[, LQR[, LQR-Bryson]])``.
-
-    Raises
-    ------
-    ValueError
-        A missing or malformed ``abc`` file (from
-        :func:`tuning.results.read_result`).
-    """
-    parameters = parameters or Parameters()
-    if abc is not None:
-        abcf_c = _abc_contender(abc, parameters, force_bound)
-    else:
-        c = abcf(source="paper Table 3 (not a tuned result)", force_bound=force_bound)
-        abcf_c = replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})
-    out = [passive(), abcf_c]
-    if lqr and lqr_file is not None:
-        out.append(_lqr_tuned_contender(lqr_file, parameters, force_bound))
-        out.append(lqr_contender(parameters=parameters, force_bound=force_bound,
-                                 name="LQR-Bryson"))
-    elif lqr:
-        out.append(lqr_contender(parameters=parameters, force_bound=force_bound))
-    return tuple(out)
-
-
 def _provenance(c: Contender) -> dict[str, Any]:
     ctrl = c.controller
     return {"name": c.name, "active": c.active, "actuator": c.actuator if c.active else None,

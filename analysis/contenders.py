@@ -17,8 +17,11 @@ force bias included, from which the comparisons start.
 
 from __future__ import annotations
 
+import hashlib
+import math
 from dataclasses import dataclass, field, replace
-from typing import Any
+from pathlib import Path
+from typing import Any, Mapping
 
 import casadi as ca
 import numpy as np
@@ -29,11 +32,12 @@ from model.dynamics import build_plant
 from model.cli import DEFAULT_WORKERS
 from model.feedback import CONTROLLED_POINTS
 from model.integrator import Controller
+from model.lqr import DEFAULT_FORCE_BOUND
 from model.simulation import Simulator
 from fuzzy.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
 __all__ = ["Contender", "passive", "abcf", "lqr", "bounded", "rest_state", "REST_TOLERANCE",
-           "MAX_REST_TIME"]
+           "MAX_REST_TIME", "default_contenders", "PAPER_CENTRES_NOTE"]
 
 REST_TOLERANCE = 1e-10
 """A state is at rest when no state moves by more than this over the last second of a flat
@@ -235,3 +239,105 @@ def rest_state(contender: Contender, parameters: Any = None, dt: float = 1e-3,
             return x
     raise ValueError(f"{contender.name} does not come to rest on a flat road within "
                      f"{max_time:g} s (its states still move by {moved:.3g} in a second)")
+
+
+PAPER_CENTRES_NOTE = ("ABCF uses the paper's Table 3 centres, NOT a tuned result of this "
+                      "project (pass --abc abc_result.json from python -m tuning.abc)")
+
+_LQR = lqr  # default_contenders has an argument named lqr
+
+
+def _abc_contender(path: str | Path, parameters: Any,
+                   force_bound: float | None = None) -> Contender:
+    from .options import read_abc_file
+
+    path = Path(path)
+    result = read_abc_file(path)
+    info: dict[str, Any] = {"abc_file": str(path),
+                            "abc_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+    tuned_with = result.data.get("parameters")
+    if isinstance(tuned_with, Mapping):
+        now = parameters.to_flat()
+        diff = {k: (tuned_with[k], now[k]) for k in now
+                if k in tuned_with and isinstance(tuned_with[k], (int, float))
+                and not math.isclose(float(tuned_with[k]), now[k], rel_tol=1e-12)}
+        if diff:
+            info["note"] = ("ABCF centres were tuned with other parameters: "
+                            + ", ".join(f"{k} {a:g} (tuned) vs {b:g}" for k, (a, b) in diff.items()))
+    c = abcf(result.centres, result.closed_loop, source=f"tuned centres from {path}",
+             force_bound=force_bound)
+    return replace(c, info={**c.info, **info})
+
+
+def _lqr_tuned_contender(path: str | Path, parameters: Any,
+                         force_bound: float | None) -> Contender:
+    """The LQR of a ``tuning.abc --controller lqr`` result, designed for ``parameters``."""
+    from .lqr import design_lqr
+    from .options import read_lqr_file
+
+    path = Path(path)
+    result = read_lqr_file(path)
+    design = design_lqr(parameters, result.weights, model=result.design_model)
+    c = _LQR(design, force_bound=force_bound,
+                      source=f"tuned weights from {path} (trained with force bound "
+                             f"+-{result.force_bound:g} N)")
+    info = {"lqr_file": str(path), "lqr_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+    if force_bound is not None and abs(result.force_bound - force_bound) > 1e-9:
+        info["note"] = (f"the LQR weights were tuned with force bound +-{result.force_bound:g} N, "
+                        f"compared at +-{force_bound:g} N")
+    return replace(c, info={**c.info, **info})
+
+
+def default_contenders(parameters: Any = None, abc: str | Path | None = None,
+                       lqr: bool = True, lqr_file: str | Path | None = None,
+                       force_bound: float | None = DEFAULT_FORCE_BOUND
+                       ) -> tuple["Contender", ...]:
+    """Passive, ABCF and (optionally) LQR, at equal authority.
+
+    Parameters
+    ----------
+    parameters : Parameters, optional
+        Plant parameters (default: the paper's); the LQR is designed for them.
+    abc : str or Path, optional
+        An ``abc_result.json`` of ``python -m tuning.abc``: the ABCF centres
+        and closed-loop settings come from it. Without it ABCF uses the
+        paper's Table 3 centres and its ``info["note"]`` says so.
+    lqr : bool
+        Include the LQR contender (:func:`lqr`).
+    lqr_file : str or Path, optional
+        An ``abc_result.json`` of ``python -m tuning.abc --controller lqr``:
+        the ``"LQR"`` contender uses its tuned weights, and the hand-set
+        Bryson LQR is shown beside it as ``"LQR-Bryson"``. Without it
+        ``"LQR"`` is the Bryson design.
+    force_bound : float or None
+        Every controller's commanded forces are clipped to ``+-force_bound``
+        [N] (default :data:`analysis.options.DEFAULT_FORCE_BOUND`, the ABCF
+        centre bound); None leaves the LQR at ``A_p P_s`` and the ABCF
+        unclipped.
+
+    Returns
+    -------
+    tuple of Contender
+        ``(passive, ABCF[, LQR[, LQR-Bryson]])``.
+
+    Raises
+    ------
+    ValueError
+        A missing or malformed ``abc`` file (from
+        :func:`tuning.results.read_result`).
+    """
+    from model.parameters import Parameters
+
+    parameters = parameters or Parameters()
+    if abc is not None:
+        abcf_c = _abc_contender(abc, parameters, force_bound)
+    else:
+        c = abcf(source="paper Table 3 (not a tuned result)", force_bound=force_bound)
+        abcf_c = replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})
+    out = [passive(), abcf_c]
+    if lqr and lqr_file is not None:
+        out.append(_lqr_tuned_contender(lqr_file, parameters, force_bound))
+        out.append(_LQR(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))
+    elif lqr:
+        out.append(_LQR(parameters=parameters, force_bound=force_bound))
+    return tuple(out)

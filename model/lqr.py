@@ -42,7 +42,6 @@ from dataclasses import dataclass, fields
 from typing import Any, Literal, Mapping
 
 import casadi as ca
-import control
 import numpy as np
 
 from model.dynamics import PRESSURE_SCALE, build_plant
@@ -330,6 +329,8 @@ def design_model(parameters: Parameters | None = None, model: DesignModel = "red
         Inputs ``F_d1..5`` [N], outputs the active plant's outputs, states
         named as in :attr:`LQRDesign.state_names`.
     """
+    import control  # python-control imports pyplot: only when a model is asked for
+
     m = _design_model(parameters or Parameters(), model, friction)
     return control.ss(m.A, m.B, m.C, m.D, states=list(m.state_names),
                       inputs=list(m.input_names), outputs=list(m.output_names),
@@ -501,6 +502,8 @@ class LQRDesigner:
             Bad weights, ``R`` not positive definite, or no stabilising
             solution of the Riccati equation.
         """
+        import control  # python-control imports pyplot: only when a design is made
+
         weights = _as_weights(weights)
         dm = self._dm
         Q, N, R = weight_matrices(dm.C, dm.D, dm.output_names, weights)

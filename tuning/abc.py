@@ -84,9 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--limit", type=float, default=d.limit,
                    help="abandonment limit (default onlookers x D, eq. 18)")
     g.add_argument("--seed", type=int, default=d.seed, help="random seed")
-    g.add_argument("--mode", choices=MODES, default=None,
-                   help=f"how five controllers are tuned (see docs/abc.md; default {d.mode}, "
-                        "joint with --controller lqr)")
+    g.add_argument("--mode", choices=MODES, default=d.mode,
+                   help="how five controllers are tuned (see docs/abc.md); --controller lqr "
+                        "is always joint (the default lockstep is read as joint)")
     g.add_argument("--update", choices=UPDATE_MODES, default=d.update,
                    help="phase candidates evaluated together on all workers, or one by one "
                         "(the original ABC)")
@@ -170,7 +170,7 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
         actuator=args.actuator, gain_e=args.gain_e, gain_de=args.gain_de,
         valve_gain=args.valve_gain)
     controller = getattr(args, "controller", "abcf")
-    mode = args.mode if args.mode is not None else ("joint" if controller == "lqr" else d.mode)
+    mode = "joint" if controller == "lqr" and args.mode == d.mode else args.mode
     lqr = LQRTuningSettings()
     if controller == "lqr":
         if mode != "joint":

@@ -162,7 +162,6 @@ def result_record(job: "TuningJob", command: str = "",
         "schema": SCHEMA,
         "schema_version": SCHEMA_VERSION,
         "status": status,
-        "controller": controller,
         "command": command,
         "centres": {f"controller_{i + 1}": {f"c{k + 1}": float(result.centres[i, k])
                                             for k in range(N_CENTRES)}
@@ -183,6 +182,7 @@ def result_record(job: "TuningJob", command: str = "",
         "versions": package_versions(),
         "wall_time_s": dict(wall_time),
         "processes": int(getattr(result, "processes", 1)),
+        "controller": controller,
     }
     if controller == "lqr":
         record.update(_lqr_entries(job, ok))

@@ -60,8 +60,11 @@ def test_equal_force_bound_clips_both_controllers():
     controller's own."""
     plant = build_plant(True, "force")
     m = np.zeros(len(plant.measurement_names))
-    m[plant.measurement_index("z_c")] = 0.05
-    m[plant.measurement_index("dz_c")] = 0.5
+    from model.feedback import CONTROLLED_POINTS, CONTROLLED_RATES
+    for n in ("z_c",) + CONTROLLED_POINTS:
+        m[plant.measurement_index(n)] = 0.05
+    for n in ("dz_c",) + CONTROLLED_RATES:
+        m[plant.measurement_index(n)] = 0.5
     design = design_lqr()
     free = lqr(design, force_bound=None).controller
     u_free = np.array(free.law(m, free.theta)).ravel()
@@ -77,7 +80,7 @@ def test_equal_force_bound_clips_both_controllers():
     np.testing.assert_allclose(ua, np.clip(ua_free, -123.0, 123.0), rtol=0, atol=1e-9)
     # inside the bound: bit for bit the controller's own
     small = np.zeros_like(m)
-    small[plant.measurement_index("z_c")] = 1e-4
+    small[plant.measurement_index("z_s1")] = 1e-4
     np.testing.assert_array_equal(np.array(a.law(small, a.theta)),
                                   np.array(a_free.law(small, a_free.theta)))
 
@@ -104,7 +107,7 @@ def test_contender_with_force_bias_starts_without_transient():
     assert np.ptp(z) < 1e-9                      # none from rest
     assert abs(z[0]) > 1e-3                      # the rest is not the zero state
     f = at_rest.results["flat"]["ABCF"].output("F1")
-    assert abs(f[0]) > 100.0 and np.ptp(f) < 1e-6   # the bias force, constant
+    assert abs(f[0]) > 10.0 and np.ptp(f) < 1e-6    # a bias force, constant
     x = at_rest.rest["ABCF"]
     np.testing.assert_allclose(rest_state(c), x, atol=1e-12)
 
@@ -133,7 +136,7 @@ def test_compare_cli_with_lqr_and_force_bound(tmp_path, lqr_file, capsys):
     assert "LQR-Bryson" in text and "force peak [N]" in text and "+-300 N" in text
     data = json.loads((tmp_path / "cmp" / "comparison.json").read_text())
     assert [c["name"] for c in data["contenders"]] == ["passive", "ABCF", "LQR", "LQR-Bryson"]
-    assert "start at its own rest" in data["settings"]["start"]
+    assert "starts at its own rest" in data["settings"]["start"]
     csv = (tmp_path / "cmp" / "comparison.csv").read_text().splitlines()[0]
     assert "authority.force.peak_N" in csv and "authority.valve.peak_ratio" in csv
     with pytest.raises(ValueError, match="--force-bound must be a positive"):

@@ -166,7 +166,7 @@ def test_cli_end_to_end_tiny_budget(tmp_path, capsys):
 
 def test_cli_refuses_abcf_options_with_lqr(tmp_path):
     for extra, msg in ((["--symmetric"], "--symmetric is an ABCF option"),
-                       (["--mode", "lockstep"], "--mode joint"),
+                       (["--mode", "cooperative"], "--mode joint"),
                        (["--force-bound", "-1"], "--force-bound")):
         with pytest.raises(ValueError, match=msg):
             main(["--controller", "lqr", *extra, "--out", str(tmp_path / "x"), "--quiet"])

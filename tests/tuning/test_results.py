@@ -35,7 +35,8 @@ def test_record_keeps_every_entry_of_the_earlier_layout(job):
                "passive_ise", "tuned_ise", "improvement_over_passive",
                "paper_table3_in_this_loop", "stats", "message", "settings", "parameters",
                "seed", "versions", "wall_time_s"]
-    assert list(record) == ["schema", "schema_version", "status"] + earlier + ["processes"]
+    assert list(record) == ["schema", "schema_version", "status"] + earlier + ["processes",
+                                                                                "controller"]
     assert record["status"] == "ok"
     assert record["schema"] == SCHEMA
     assert record["centres"]["controller_5"]["c7"] == job.result.centres[4, 6]
