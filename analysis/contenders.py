@@ -105,6 +105,17 @@ def bounded(controller: Controller, bound: float | None) -> Controller:
 
     The parameters ``theta`` and their default are the wrapped controller's;
     inside the bound the output is the controller's own, bit for bit.
+
+    Parameters
+    ----------
+    controller : Controller
+    bound : float or None
+        Largest commanded force [N].
+
+    Returns
+    -------
+    Controller
+        Named ``<name>_bounded`` (``controller`` itself for ``bound=None``).
     """
     if bound is None:
         return controller

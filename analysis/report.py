@@ -334,7 +334,7 @@ def collect_report(out_dir: str | Path = "reports", abc: str | Path | None = Non
     Parameters
     ----------
     out_dir, abc, quick, parameters, cache_dir, use_cache, workers, command, progress, \
-contenders, sweep_settings : see :func:`build_report`
+contenders, sweep_settings, lqr, force_bound : see :func:`build_report`
         The same arguments.
 
     Returns
