@@ -18,15 +18,13 @@ from __future__ import annotations
 
 import argparse
 import csv
-import hashlib
 import io
-import math
 import shlex
 import sys
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -47,11 +45,11 @@ from model.roads import RoadProfile
 from model.simulation import SimulationError, SimulationResult
 from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
                     default_cases)
-from .contenders import Contender, abcf, passive
-from .contenders import lqr as lqr_contender
+from .contenders import PAPER_CENTRES_NOTE, Contender, default_contenders, rest_state
 from .metrics import flatten, metric_unit, ride_metrics
-from .options import (add_abc_argument, check_abc_file, check_config_file, command_parser,
-                      read_abc_file, require_not_empty)
+from .options import (add_abc_argument, add_force_bound_argument, add_lqr_argument,
+                      check_abc_file, check_config_file, command_parser, force_bound_from_args,
+                      require_not_empty)
 from . import spread as _spread
 
 __all__ = [
@@ -78,9 +76,6 @@ __all__ = [
     "main",
 ]
 
-PAPER_CENTRES_NOTE = ("ABCF uses the paper's Table 3 centres, NOT a tuned result of this "
-                      "project (pass --abc abc_result.json from python -m tuning.abc)")
-
 HEADLINE: tuple[tuple[str, str], ...] = (
     ("z_s1 peak", "displacement.z_s1.peak_m"),
     ("seat z_us5 peak", "displacement.z_us5.peak_m"),
@@ -94,6 +89,9 @@ HEADLINE: tuple[tuple[str, str], ...] = (
     ("travel defl1 peak", "suspension_travel.defl1.peak_m"),
     ("tyre load 1 RMS/static", "tyre_load.tyre_load1.rms_ratio"),
     ("F1 peak / (A_p P_s)", "actuator.F1.peak_ratio"),
+    ("F peak (max of 5)", "authority.force.peak_N"),
+    ("F RMS (all 5)", "authority.force.rms_N"),
+    ("x_v peak / x_v,max", "authority.valve.peak_ratio"),
     ("valve saturated", "actuator.all.valve_saturated_fraction"),
 )
 """Headline measures ``(label, flattened key)`` of the summary tables."""
@@ -104,65 +102,6 @@ _SKIP_GROUPS = ("window", "reference")
 # --------------------------------------------------------------------------
 # contenders
 # --------------------------------------------------------------------------
-def _abc_contender(path: str | Path, parameters: Parameters) -> Contender:
-    path = Path(path)
-    result = read_abc_file(path)
-    info: dict[str, Any] = {"abc_file": str(path),
-                            "abc_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
-    tuned_with = result.data.get("parameters")
-    if isinstance(tuned_with, Mapping):
-        now = parameters.to_flat()
-        diff = {k: (tuned_with[k], now[k]) for k in now
-                if k in tuned_with and isinstance(tuned_with[k], (int, float))
-                and not math.isclose(float(tuned_with[k]), now[k], rel_tol=1e-12)}
-        if diff:
-            info["note"] = ("ABCF centres were tuned with other parameters: "
-                            + ", ".join(f"{k} {a:g} (tuned) vs {b:g}" for k, (a, b) in diff.items()))
-    c = abcf(result.centres, result.closed_loop, source=f"tuned centres from {path}")
-    return replace(c, info={**c.info, **info})
-
-
-def default_contenders(parameters: Parameters | None = None, abc: str | Path | None = None,
-                       lqr: bool = True) -> tuple[Contender, ...]:
-    """Passive, ABCF and (optionally) LQR.
-
-    Parameters
-    ----------
-    parameters : Parameters, optional
-        Plant parameters (default: the paper's); the LQR is designed for them.
-    abc : str or Path, optional
-        An ``abc_result.json`` of ``python -m tuning.abc``: the ABCF centres
-        and closed-loop settings come from it. Without it ABCF uses the
-        paper's Table 3 centres and its ``info["note"]`` says so. A seeds
-        folder gives one ABCF per seed (:func:`analysis.spread.seeds_contenders`).
-    lqr : bool
-        Include the LQR contender (:func:`analysis.contenders.lqr`).
-
-    Returns
-    -------
-    tuple of Contender
-        ``(passive, ABCF[, LQR])``.
-
-    Raises
-    ------
-    ValueError
-        A missing or malformed ``abc`` file (from
-        :func:`tuning.results.read_result`).
-    """
-    parameters = parameters or Parameters()
-    if abc is not None and _spread.is_seeds(abc):
-        return _spread.with_seeds(abc, parameters, passive(), lqr_contender if lqr else None)
-    if abc is not None:
-        abcf_c = _abc_contender(abc, parameters)
-    else:
-        c = abcf(source="paper Table 3 (not a tuned result)")
-        abcf_c = replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})
-    out = [passive(), abcf_c]
-    if lqr:
-        out.append(lqr_contender(parameters=parameters))
-    return tuple(out)
-
-
 def _provenance(c: Contender) -> dict[str, Any]:
     ctrl = c.controller
     return {"name": c.name, "active": c.active, "actuator": c.actuator if c.active else None,
@@ -194,6 +133,10 @@ class ComparisonResult:
         Contender the reductions refer to (``"passive"``).
     wall_time_s : dict
         Build time of each contender's simulator and total time [s].
+    rest : dict
+        ``rest[contender]``: its state at rest on a flat road
+        (:func:`analysis.contenders.rest_state`), from which every run
+        started (empty with ``compare(start_at_rest=False)``).
     """
 
     cases: tuple[Case, ...]
@@ -203,6 +146,7 @@ class ComparisonResult:
     results: dict
     reference: str | None
     wall_time_s: dict
+    rest: dict = field(default_factory=dict)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -264,6 +208,10 @@ class ComparisonResult:
             "notes": list(self.notes),
             "settings": {"cases": [c.to_dict() for c in self.cases],
                          "reference": self.reference,
+                         "start": ("every contender starts at its own rest on a flat road "
+                                   "(analysis.contenders.rest_state)" if self.rest
+                                   else "zero state"),
+                         "rest_state": {n: x.tolist() for n, x in self.rest.items()},
                          "parameters": self.parameters.to_flat(),
                          "metric_definitions": "docs/comparison.md; units are the suffixes "
                                                "of the keys (_m, _rad, _m2, _m2s, _m_s2, _N; "
@@ -280,8 +228,8 @@ class ComparisonResult:
 def compare(contenders: Sequence[Contender], cases: Sequence[Case],
             parameters: Parameters | None = None, *, reference: str | None = "passive",
             progress: Callable[[int, int, str], None] | None = None,
-            compile: CompileOptions | None = None, keep_results: bool = True
-            ) -> ComparisonResult:
+            compile: CompileOptions | None = None, keep_results: bool = True,
+            start_at_rest: bool = True) -> ComparisonResult:
     """Run every case for every contender and measure each run.
 
     Parameters
@@ -303,6 +251,11 @@ def compare(contenders: Sequence[Contender], cases: Sequence[Case],
         Passed to :meth:`Contender.simulator`.
     keep_results : bool
         Keep the time histories (needed for the PDF figures).
+    start_at_rest : bool
+        Start every run of a contender from its own rest on a flat road
+        (:func:`analysis.contenders.rest_state`, a force bias included), so
+        that no start-up transient enters a measure (default); False starts
+        from the zero state.
 
     Returns
     -------
@@ -333,30 +286,66 @@ def compare(contenders: Sequence[Contender], cases: Sequence[Case],
     wall: dict[str, Any] = {"build": {}}
     metrics: dict[str, dict[str, dict]] = {case.name: {} for case in cases}
     results: dict[str, dict[str, SimulationResult]] = {case.name: {} for case in cases}
+    rest: dict[str, np.ndarray] = {}
     for contender in contenders:
         t0 = time.perf_counter()
         sim = contender.simulator(compile)
+        x0 = None
+        if start_at_rest:
+            try:
+                x0 = rest[contender.name] = rest_state(contender, parameters, simulator=sim)
+            except (SimulationError, ValueError) as exc:
+                x0 = None
+                for case in cases:
+                    metrics[case.name][contender.name] = {
+                        "error": f"no rest state on a flat road: {exc}"}
         wall["build"][contender.name] = time.perf_counter() - t0
         done += 1
         if progress:
             progress(done, total, f"built {contender.name}")
         for case in cases:
+            if start_at_rest and x0 is None:
+                done += 1
+                continue
             try:
                 res = sim.run(case.road, parameters, torque_x=case.torque_x,
-                              torque_y=case.torque_y,
+                              torque_y=case.torque_y, x0=x0,
                               settings={"case": case.name, "contender": contender.name})
             except SimulationError as exc:
                 metrics[case.name][contender.name] = {"error": str(exc)}
             else:
-                metrics[case.name][contender.name] = ride_metrics(res, parameters,
-                                                                  case.settle_time)
+                metrics[case.name][contender.name] = _with_authority(
+                    ride_metrics(res, parameters, case.settle_time))
                 if keep_results:
                     results[case.name][contender.name] = res
             done += 1
             if progress:
                 progress(done, total, f"{contender.name} on {case.name}")
     wall["total"] = time.perf_counter() - t_start
-    return ComparisonResult(cases, contenders, parameters, metrics, results, reference, wall)
+    return ComparisonResult(cases, contenders, parameters, metrics, results, reference, wall,
+                            rest)
+
+
+def _with_authority(m: dict) -> dict:
+    """Add the ``authority`` group: the force and valve opening a controller used.
+
+    ``force.peak_N``: the largest ``|F_i|`` of the five actuators [N];
+    ``force.rms_N``: the RMS over the five forces together,
+    ``sqrt(mean_i RMS_i^2)`` [N]; ``valve.peak_ratio``: the largest
+    ``|x_v,i| / x_v,max``. Over the measured window, as the other measures
+    (from the ``actuator`` group of :func:`analysis.metrics.ride_metrics`;
+    a passive run has none).
+    """
+    act = m.get("actuator")
+    if not act:
+        return m
+    forces = [v for k, v in act.items() if k.startswith("F")]
+    valves = [v for k, v in act.items() if k.startswith("x_v")]
+    m["authority"] = {
+        "force": {"peak_N": float(max(f["peak_N"] for f in forces)),
+                  "rms_N": float(np.sqrt(np.mean([f["rms_N"] ** 2 for f in forces])))},
+        "valve": {"peak_ratio": float(max(v["peak_ratio"] for v in valves))}}
+    return m
 
 
 # --------------------------------------------------------------------------
@@ -460,7 +449,11 @@ def summary_text(result: ComparisonResult) -> str:
         return _spread.spread_summary_text(result)
     lines = ["Contenders:"]
     for c in result.contenders:
-        lines.append(f"  {c.name:8s} {c.info.get('source', '')}")
+        bound = c.info.get("force_bound_N")
+        lines.append(f"  {c.name:10s} {c.info.get('source', '')}"
+                     + (f"; forces within +-{bound:g} N" if bound is not None else ""))
+    lines.append("  start: " + ("each contender at its own rest on a flat road (no start-up "
+                                "transient in a measure)" if result.rest else "zero state"))
     if result.notes:
         lines += ["", "Notes:"] + [f"  - {n}" for n in result.notes]
     lines += ["", "Cases:"]
@@ -666,7 +659,7 @@ def _plant_columns(active: bool) -> int:
 
 
 def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
-                      lqr: bool = True, keep_results: bool = True, abcf_runs: int = 1) -> int:
+                      lqr: bool | int = True, keep_results: bool = True, abcf_runs: int = 1) -> int:
     """Estimate [bytes] of what :func:`compare` holds, and refuse it above the memory limit.
 
     Every case's road (9 values a sample) and torques (2) are made first; with
@@ -680,8 +673,9 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
         Simulated time of every case [s] (None: each case's default).
     names : sequence of str
         Cases (:data:`analysis.cases.CASE_NAMES`).
-    lqr : bool
-        The LQR contender is included (passive and ABCF always are).
+    lqr : bool or int
+        The LQR contender is included (passive and ABCF always are); an int
+        counts the LQR contenders (2: a tuned one and the Bryson one).
     keep_results : bool
         The time histories are kept (for the PDF).
     abcf_runs : int
@@ -699,7 +693,7 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
         message says how much was asked for.
     """
     samples = [case_samples(n, duration) for n in dict.fromkeys(names)]
-    runs = [_plant_columns(False)] + [_plant_columns(True)] * (int(abcf_runs) + bool(lqr))
+    runs = [_plant_columns(False)] + [_plant_columns(True)] * (int(abcf_runs) + int(lqr))
     columns = ROAD_COLUMNS + 2 + (sum(runs) if keep_results else max(runs))
     return check_memory("this comparison", sum(samples), columns,
                         "shorten --duration, run fewer cases (--case) or add --no-pdf")
@@ -772,6 +766,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--torque", type=positive_float, default=DEFAULT_TORQUE,
                    help="magnitude of the roll and pitch torque steps [N m]")
     p.add_argument("--no-lqr", action="store_true", help="leave the LQR contender out")
+    add_lqr_argument(p)
+    add_force_bound_argument(p)
+    p.add_argument("--start", choices=("rest", "zero"), default="rest",
+                   help="each contender starts at its own rest on a flat road (no start-up "
+                        "transient in a measure), or from the zero state")
     p.add_argument("--no-pdf", action="store_true", help="skip comparison.pdf")
     add_quiet_argument(p)
     add_parameter_arguments(p)
@@ -806,15 +805,20 @@ def _plan(args: argparse.Namespace) -> _Plan:
     n_abcf = _spread.seed_count(args.abc)  # 0 unless --abc is a seeds folder
     if not n_abcf:
         check_abc_file(args.abc)
+    check_abc_file(args.lqr, "--lqr")
+    if args.lqr is not None and args.no_lqr:
+        raise ValueError("--lqr and --no-lqr contradict each other")
     check_config_file(args.config)
     params = parameters_from_args(args)
     if args.duration is not None and args.duration < MIN_DURATION:
         raise ValueError(f"--duration must be at least {MIN_DURATION:g} s, got {args.duration:g} s")
     names = tuple(args.cases) if args.cases else CASE_NAMES
-    comparison_memory(args.duration, names, lqr=not args.no_lqr, keep_results=not args.no_pdf,
+    n_lqr = 0 if args.no_lqr else (2 if args.lqr is not None else 1)
+    comparison_memory(args.duration, names, lqr=n_lqr, keep_results=not args.no_pdf,
                       abcf_runs=max(1, n_abcf))
     cases = default_cases(args.duration, args.seed, args.torque, names)
-    contenders = default_contenders(params, args.abc, lqr=not args.no_lqr)
+    contenders = default_contenders(params, args.abc, lqr=not args.no_lqr, lqr_file=args.lqr,
+                                    force_bound=force_bound_from_args(args))
     out = check_output_folder(args.out, "--out")
     for name in (*OUTPUT_NAMES.values(), MANIFEST):
         if (out / name).is_dir():
@@ -856,7 +860,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                     bar.set_postfix_str(label)
                     bar.update(done - bar.n)
                 result = compare(plan.contenders, plan.cases, plan.parameters,
-                                 progress=progress, keep_results=not args.no_pdf)
+                                 progress=progress, keep_results=not args.no_pdf,
+                                 start_at_rest=args.start == "rest")
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): nothing was written; the result set in --out "

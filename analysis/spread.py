@@ -30,7 +30,8 @@ from model.plots import RESPONSE_OUTPUTS, plot_responses
 
 from .contenders import Contender, abcf
 
-__all__ = ["is_seeds", "seed_count", "with_seeds", "spread_entry", "seeds_contenders", "seed_contender_names", "has_seeds", "seeds_spread",
+__all__ = ["is_seeds", "seed_count", "spread_entry", "seeds_contenders", "seed_contender_names",
+           "has_seeds", "seeds_spread",
            "spread_table", "spread_summary_text", "spread_reduction_figure", "spread_pages",
            "ABCF_SEEDS", "STATISTICS"]
 
@@ -63,19 +64,6 @@ def seed_count(abc: str | Path | None) -> int:
         return 1  # the loader says what is wrong
 
 
-def with_seeds(abc: str | Path, parameters: Parameters, passive: Contender,
-               lqr: Any = None) -> tuple[Contender, ...]:
-    """``(passive, ABCF s<N> ..., [LQR])``: the contenders of a comparison with a seeds folder.
-
-    ``lqr`` is the LQR contender's factory (:func:`analysis.contenders.lqr`),
-    called with ``parameters=parameters``, or None.
-    """
-    out = [passive, *seeds_contenders(abc, parameters)]
-    if lqr is not None:
-        out.append(lqr(parameters=parameters))
-    return tuple(out)
-
-
 def spread_entry(result: Any) -> dict[str, Any]:
     """``{"abcf_over_seeds": seeds_spread(result)}`` with seed contenders, else ``{}``."""
     return {"abcf_over_seeds": seeds_spread(result)} if has_seeds(result) else {}
@@ -85,8 +73,8 @@ def _seed_name(seed: int) -> str:
     return f"ABCF s{seed}"
 
 
-def seeds_contenders(folder: str | Path, parameters: Parameters | None = None
-                     ) -> list[Contender]:
+def seeds_contenders(folder: str | Path, parameters: Parameters | None = None,
+                     force_bound: float | None = None) -> list[Contender]:
     """One ABCF contender per seed of a seeds folder, named ``"ABCF s<N>"``.
 
     Parameters
@@ -97,6 +85,9 @@ def seeds_contenders(folder: str | Path, parameters: Parameters | None = None
     parameters : Parameters, optional
         The comparison's plant parameters: a seed tuned with others gets an
         ``info["note"]`` naming them.
+    force_bound : float, optional
+        Clip of the commanded forces [N] (equal authority, as
+        :func:`analysis.contenders.abcf`).
 
     Returns
     -------
@@ -123,7 +114,8 @@ def seeds_contenders(folder: str | Path, parameters: Parameters | None = None
     out = []
     for s in seeds.seeds:
         r = seeds.results[s]
-        c = abcf(r.centres, r.closed_loop, source=f"tuned centres of seed {s} from {folder}")
+        c = abcf(r.centres, r.closed_loop, source=f"tuned centres of seed {s} from {folder}",
+                 force_bound=force_bound)
         info: dict[str, Any] = {"seed": s, "seeds_folder": str(folder),
                                 "abc_file": str(r.path),
                                 "abc_sha256": hashlib.sha256(Path(r.path).read_bytes()
