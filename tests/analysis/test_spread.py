@@ -26,8 +26,21 @@ def seeds_folder(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def comparison(seeds_folder):
+    # from the zero state: one cycle of two food sources leaves near-random centres, and
+    # seed 1's closed loop has no rest state on a flat road (a limit cycle; see
+    # test_a_seed_without_a_rest_state_is_left_out_and_named)
     return compare(default_contenders(abc=seeds_folder),
-                   default_cases(1.0, names=("square", "roll_torque")))
+                   default_cases(1.0, names=("square", "roll_torque")), start_at_rest=False)
+
+
+def test_a_seed_without_a_rest_state_is_left_out_and_named(seeds_folder):
+    result = compare(default_contenders(abc=seeds_folder), default_cases(1.0, names=("square",)))
+    errors = {n: m.get("error") for n, m in result.metrics["square"].items()}
+    failed = [s for s in SEEDS if errors[f"ABCF s{s}"]]
+    assert all("no rest state" in errors[f"ABCF s{s}"] for s in failed)
+    spread = seeds_spread(result)["square"]
+    assert spread["diverged"] == failed
+    assert spread["seeds"] == [s for s in SEEDS if s not in failed]
 
 
 def test_one_abcf_contender_per_seed(seeds_folder, comparison):
@@ -73,7 +86,7 @@ def test_pages_fit_and_show_every_seed(comparison):
 def test_cli_with_a_seeds_folder(seeds_folder, tmp_path, capsys):
     out = tmp_path / "cmp"
     assert main(["--abc", str(seeds_folder), "--case", "square", "--duration", "1.0",
-                 "--no-pdf", "--quiet", "--out", str(out)]) == 0
+                 "--no-pdf", "--quiet", "--start", "zero", "--out", str(out)]) == 0
     data = json.loads((out / "comparison.json").read_text())
     spread = data["abcf_over_seeds"]["square"]
     assert spread["seeds"] == list(SEEDS)
