@@ -9,13 +9,16 @@
   (:func:`eq20_cost`, the one definition the sweeps use as well);
 * ``acceleration``: peak, RMS and ISO 2631-1 ``Wk``-weighted RMS of the body
   heave acceleration (``acc_body``) and of the seat (``acc_seat``);
-* ``suspension_travel``: peak and RMS of the working space ``defl1..defl5``;
+* ``suspension_travel``: peak and RMS of the working space ``defl1..defl5``,
+  the share of the free travel used and the time on the bump and rebound
+  stops (docs/model.md, limits);
 * ``tyre_load``: dynamic tyre load ``tyre_load1..4`` over the static load
-  (peak and RMS ratio, fraction of time the wheel would lift off);
+  (peak and RMS ratio, fraction of time above it) and the time each wheel
+  was off the road;
 * ``actuator`` (active results only): force ``F1..F5`` (peak, RMS, peak over
   ``A_p P_s``), valve opening ``x_v1..5`` (peak over ``x_v,max``, fraction of
-  time saturated) and the saturation / square-root floor / over-pressure
-  fractions of :meth:`SimulationResult.flags`.
+  time saturated), the saturation / square-root floor / relief-valve
+  fractions of :meth:`SimulationResult.flags` and the peak relief flow.
 
 Units are part of every leaf key (``peak_m``, ``rms_rad``, ``ise_m2s``, ``J_eq20_m2``,
 ``wk_rms_m_s2``, ``peak_N``; ``*_ratio`` and ``*_fraction`` are
@@ -66,7 +69,7 @@ _ANGLES = ("pitch", "roll")
 
 # suffix of a leaf key -> unit (longest suffixes first)
 _SUFFIX_UNITS = (
-    ("_m2s", "m^2 s"), ("_rad2s", "rad^2 s"), ("_m_s2", "m/s^2"), ("_m2", "m^2"),
+    ("_m3_s", "m^3/s"), ("_m2s", "m^2 s"), ("_rad2s", "rad^2 s"), ("_m_s2", "m/s^2"), ("_m2", "m^2"),
     ("_rad", "rad"),
     ("_ratio", "-"), ("_fraction", "-"), ("_N", "N"), ("_Pa", "Pa"), ("_m", "m"),
     ("_s", "s"),
@@ -162,17 +165,23 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
             ``body`` (``acc_body``) and ``seat`` (``acc_seat``): ``peak_m_s2``,
             ``rms_m_s2`` and ``wk_rms_m_s2`` (ISO 2631-1 ``Wk``).
         ``suspension_travel``
-            ``defl1..defl5``: ``peak_m``, ``rms_m``.
+            ``defl1..defl5``: ``peak_m``, ``rms_m``, ``free_travel_ratio``
+            (the larger of peak compression over ``travel_bump`` and peak
+            extension over ``travel_rebound``: above 1 the stop was reached),
+            ``stop_fraction`` and ``stop_s`` (time on a stop).
         ``tyre_load``
             ``tyre_load1..4``: ``peak_ratio``, ``rms_ratio`` (dynamic load
-            over static load) and ``lift_off_fraction``.
+            over static load), ``lift_off_fraction`` (ratio above 1),
+            ``airborne_fraction`` and ``airborne_s`` (time with no contact
+            force; 0 when lift-off is switched off).
         ``actuator`` (active results only)
             ``F1..F5``: ``peak_N``, ``rms_N``, ``peak_ratio`` (over
             ``A_p P_s``); ``x_v1..x_v5``: ``peak_ratio`` (over ``x_v,max``)
             and ``saturated_fraction``; ``all``: ``valve_saturated_fraction``,
-            ``sqrt_clamped_fraction``, ``overpressure_fraction`` (any of the
-            five, as :meth:`SimulationResult.flags`) and
-            ``pressure_peak_ratio`` (largest ``|P_L,i| / P_s``).
+            ``sqrt_clamped_fraction``, ``relief_active_fraction`` (any of
+            the five, as :meth:`SimulationResult.flags`),
+            ``pressure_peak_ratio`` (largest ``|P_L,i| / P_s``) and
+            ``relief_peak_flow_m3_s``.
 
     Raises
     ------
@@ -203,10 +212,12 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
     lead-in that is not part of what is measured.
 
     The dynamic tyre load ``k_t (z_us - u_r) + c_t (z_us' - u_r')`` is
-    positive when the tyre extends, i.e. when the load on the road drops;
-    a value above the static load would lift the wheel off (the model keeps
-    the tyre glued, so ``lift_off_fraction`` > 0 flags a run that leaves the
-    model's validity).
+    positive when the tyre extends, i.e. when the load on the road drops.
+    ``lift_off_fraction`` compares it with the static load of
+    :attr:`model.parameters.Vehicle.static_tyre_loads` (no seat); the
+    plant's own lift-off threshold includes the seat's weight
+    (:attr:`model.parameters.Vehicle.tyre_preloads`), and
+    ``airborne_fraction`` is the time the plant had the wheel in the air.
 
     Examples
     --------
@@ -262,15 +273,25 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
                                             settle_time=float(t[start] - t[0]))
         acc[group] = stats
     out["acceleration"] = acc
-    out["suspension_travel"] = {
-        f"defl{i}": _series_stats(y(f"defl{i}"), dt, "m", ise=False)
-        for i in range(1, N_SUSPENSIONS + 1)}
+    limits = parameters.limits
+    travel = {}
+    for i in range(1, N_SUSPENSIONS + 1):
+        x = y(f"defl{i}")
+        stats = _series_stats(x, dt, "m", ise=False)
+        stats["free_travel_ratio"] = float(max(np.max(-x) / limits.travel_bump[i - 1],
+                                               np.max(x) / limits.travel_rebound[i - 1], 0.0))
+        stats["stop_fraction"] = _flag_fraction(result, "on_stop", start, i)
+        stats["stop_s"] = stats["stop_fraction"] * x.size * dt
+        travel[f"defl{i}"] = stats
+    out["suspension_travel"] = travel
     tyre = {}
     for i in range(1, N_TYRES + 1):
         ratio = y(f"tyre_load{i}") / static[i - 1]
         tyre[f"tyre_load{i}"] = {"peak_ratio": float(np.max(np.abs(ratio))),
                                  "rms_ratio": float(np.sqrt(np.mean(ratio**2))),
                                  "lift_off_fraction": float(np.mean(ratio > 1.0))}
+        air = _flag_fraction(result, "airborne", start, i)
+        tyre[f"tyre_load{i}"].update(airborne_fraction=air, airborne_s=air * ratio.size * dt)
     out["tyre_load"] = tyre
     if active:
         out["actuator"] = _actuator_metrics(result, start, f_max, x_v_max,
@@ -281,7 +302,7 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
 def _flag_fraction(result: SimulationResult, base: str, start: int,
                    index: int | None = None) -> float:
     """Fraction of samples after ``start`` with flag ``base`` (one actuator or any)."""
-    names = [n for n in result.output_names if n.startswith(base)]
+    names = [n for n in result.output_names if n.startswith(base) and n[len(base):].isdigit()]
     if index is not None:
         names = [n for n in names if n == f"{base}{index}"]
     if not names:
@@ -309,9 +330,12 @@ def _actuator_metrics(result: SimulationResult, start: int, f_max: float, x_v_ma
     out["all"] = {
         "valve_saturated_fraction": _flag_fraction(result, "valve_saturated", start),
         "sqrt_clamped_fraction": _flag_fraction(result, "sqrt_clamped", start),
-        "overpressure_fraction": _flag_fraction(result, "overpressure", start),
+        "relief_active_fraction": _flag_fraction(result, "relief_active", start),
         "pressure_peak_ratio": (float(max(np.max(np.abs(p)) for p in pressures)) / p_s
                                 if pressures else 0.0),
+        "relief_peak_flow_m3_s": float(max((np.max(np.abs(result.output(n)[start:]))
+                                            for n in result.output_names
+                                            if n.startswith("relief_flow")), default=0.0)),
     }
     return out
 

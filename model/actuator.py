@@ -13,7 +13,9 @@ Each active suspension has a double-acting cylinder fed by a servo-valve
     F_{f,i} = \\mu \\sin\\left(\\pi\\, \\mathrm{sat}(v_i, v_f) / (2 v_f)\\right)
     \\quad \\text{(eq. 7)},
 
-with ``v_f`` = :data:`FRICTION_SMOOTHING_RATE`. The ``force`` reading of the
+with ``v_f`` = :data:`FRICTION_SMOOTHING_RATE`. A cross-port relief valve
+(:func:`relief_flow`, not in the paper; docs/model.md, limits) adds
+``-sigma Q_r`` to eq. 6. The ``force`` reading of the
 inputs turns a desired force ``F_d,i`` into a valve opening with
 :func:`force_tracking_opening`. All functions are element-wise on CasADi
 column vectors.
@@ -26,7 +28,7 @@ import casadi as ca
 __all__ = ["PRESSURE_SCALE", "SQRT_FLOOR", "FRICTION_SMOOTHING_RATE", "FRICTION_SMOOTHING_SPAN",
            "ACTUATORS", "signed_sqrt_flow", "hydraulic_force", "friction_force",
            "load_pressure_rate", "force_tracking_opening", "saturate_opening",
-           "valve_lag_rate"]
+           "valve_lag_rate", "relief_flow"]
 
 PRESSURE_SCALE = 1e6
 """Load pressures are states in MPa: ``P_L [Pa] = PRESSURE_SCALE * p_L``."""
@@ -84,13 +86,41 @@ def friction_force(mu: ca.SX, v: ca.SX) -> ca.SX:
 
 
 def load_pressure_rate(beta: ca.SX, sigma: ca.SX, A_p: ca.SX, gamma: ca.SX, P_L: ca.SX,
-                       v: ca.SX, x_v: ca.SX, root: ca.SX) -> ca.SX:
-    """``dP_L/dt = -beta P_L - sigma A_p v + gamma x_v root`` [Pa/s] (eq. 6).
+                       v: ca.SX, x_v: ca.SX, root: ca.SX, Q_r: ca.SX | float = 0.0) -> ca.SX:
+    """``dP_L/dt = -beta P_L - sigma A_p v + gamma x_v root - sigma Q_r`` [Pa/s] (eq. 6).
 
     ``root`` is :func:`signed_sqrt_flow` of ``(x_v, P_L, P_s)``; ``gamma`` is
-    the plant's valve gain (nominal times ``actuator_factor``).
+    the plant's valve gain (nominal times ``actuator_factor``); ``Q_r`` the
+    relief flow [m^3/s] of :func:`relief_flow` (omitted: eq. 6 as printed).
     """
-    return -beta * P_L - sigma * A_p * v + gamma * x_v * root
+    rate = -beta * P_L - sigma * A_p * v + gamma * x_v * root
+    if isinstance(Q_r, float) and Q_r == 0.0:
+        return rate
+    return rate - sigma * Q_r
+
+
+def relief_flow(P_L: ca.SX, P_s: ca.SX, *, crack: ca.SX, band: ca.SX, gain: ca.SX,
+                on: ca.SX) -> tuple[ca.SX, ca.SX]:
+    r"""Flow through the cross-port relief valve [m^3/s], and the open flag.
+
+    .. math::
+
+        e = \max(|P_L| - r_c P_s, 0), \quad e_1 = \min(e, w), \quad
+        Q_r = \mathrm{on}\, K_r \operatorname{sgn}(P_L)
+              \left(\frac{e_1^2}{2 w} + e - e_1\right)
+
+    with ``w = band P_s``: exactly zero below the cracking pressure
+    ``r_c P_s``, a quadratic onset (continuous slope) over ``w``, then the
+    linear pressure-flow line of gain ``K_r`` [m^3/(s Pa)]. The flow runs
+    from the high- to the low-pressure chamber, so ``P_L Q_r >= 0``: it only
+    dissipates. ``crack`` = ``r_c`` and ``band`` are ratios to ``P_s`` [-];
+    ``on`` is 1 or 0 (docs/model.md, limits).
+    """
+    w = band * P_s
+    e = ca.fmax(ca.fabs(P_L) - crack * P_s, 0)
+    e1 = ca.fmin(e, w)
+    Q = on * gain * ca.sign(P_L) * (e1 * e1 / (2 * w) + (e - e1))
+    return Q, on * (e > 0)
 
 
 def force_tracking_opening(F_d: ca.SX, F_h: ca.SX, P_L: ca.SX, v: ca.SX, *, A_p: ca.SX,

@@ -8,7 +8,8 @@ releases the GIL while the C code runs, and no trajectory is stored.
 Converting inputs to ``DM`` for an ordinary call cost more than the
 integration itself, and CasADi's ``map('thread')`` scaled worse
 (docs/performance.md). A run that diverges stops early.
-Runs that diverge or over-pressure are flagged, never raised.
+Runs that diverge are flagged (rejected), never raised; the physical limits
+(relief valve, stops, lift-off; docs/model.md, limits) are counted, not rejected.
 
 With the vectorised kernel (:mod:`model.simd`, ``kernel="auto"`` on a CPU
 with AVX2 or AVX-512) one call advances L runs (4 or 8) in lock-step; a
@@ -32,7 +33,7 @@ import numpy as np
 from .compiled import KERNELS, CompileOptions, CompilerWarning, compile_function
 from .cpu import VectorISA, best_isa, vector_isas
 from .dynamics import Plant
-from .integrator import CHUNK_STEPS, Controller, make_cost_stepper
+from .integrator import ACCUMULATOR_FLAGS, CHUNK_STEPS, Controller, make_cost_stepper
 from .parameters import Parameters
 from .roads import RoadProfile
 from .simd import (NARROW_COST, KernelUnavailable, LaneKernel, aligned_zeros, arithmetic_of,
@@ -61,10 +62,14 @@ class CostBatch:
         Largest ``|P_L| / P_s`` over the run (0 for a passive plant).
     saturated_steps, clamped_steps : ndarray, shape (n,)
         Steps with a saturated valve / a floored square root.
+    relief_steps : ndarray, shape (n,)
+        Steps with any relief valve open (0 for a passive plant).
+    stop_steps : ndarray, shape (n,)
+        Steps with any suspension (corner or seat) on a bump or rebound stop.
+    airborne_steps : ndarray, shape (n,)
+        Steps with any wheel off the road.
     diverged : ndarray of bool, shape (n,)
-        Non-finite or runaway state.
-    overpressure : ndarray of bool, shape (n,)
-        ``|P_L| > P_s`` at some step (not physical: rejected).
+        Non-finite or runaway state: the only rejection.
     """
 
     ise: np.ndarray
@@ -73,12 +78,26 @@ class CostBatch:
     saturated_steps: np.ndarray
     clamped_steps: np.ndarray
     diverged: np.ndarray
-    overpressure: np.ndarray
+    relief_steps: np.ndarray | None = None
+    stop_steps: np.ndarray | None = None
+    airborne_steps: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        zeros = np.zeros(np.shape(self.diverged))
+        for name in ("relief_steps", "stop_steps", "airborne_steps"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, zeros.copy())
 
     @property
     def rejected(self) -> np.ndarray:
-        """Diverged or over-pressured runs."""
-        return self.diverged | self.overpressure
+        """Diverged runs (their ISE is inf)."""
+        return np.asarray(self.diverged, bool)
+
+    @property
+    def overpressure(self) -> np.ndarray:
+        """``|P_L| > P_s`` at some step: informative only (the relief valve, if on,
+        limits it; such a run is no longer rejected)."""
+        return np.asarray(self.pressure_ratio) > 1.0
 
 
 def _broadcast(name: str, values, n: int) -> list:
@@ -282,12 +301,13 @@ class BatchCostRunner:
         k = self.stepper.n_signals
         ise, peak = acc[:, :k].copy(), acc[:, k:2 * k].copy()
         ratio = acc[:, 2 * k].copy()
-        over = ratio > 1.0
-        ise[diverged | over] = np.inf
+        ise[diverged] = np.inf
+        flags = {f: acc[:, 2 * k + 1 + j].copy() for j, f in enumerate(ACCUMULATOR_FLAGS)}
         return CostBatch(ise=ise, peak=peak, pressure_ratio=ratio,
-                         saturated_steps=acc[:, 2 * k + 1].copy(),
-                         clamped_steps=acc[:, 2 * k + 2].copy(), diverged=diverged,
-                         overpressure=over)
+                         saturated_steps=flags["valve_saturated"],
+                         clamped_steps=flags["sqrt_clamped"], diverged=diverged,
+                         relief_steps=flags["relief_active"], stop_steps=flags["on_stop"],
+                         airborne_steps=flags["airborne"])
 
     def _map(self, fn, n: int) -> list:
         if self.workers == 1 or n == 1:

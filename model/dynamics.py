@@ -40,9 +40,10 @@ import casadi as ca
 
 from . import actuator as hydraulic
 from .actuator import ACTUATORS, PRESSURE_SCALE, SQRT_FLOOR
-from .forces import damper_force, spring_force, spring_energy, tyre_energy, tyre_force
+from .forces import (damper_force, spring_energy, spring_force, stop_energy, stop_force,
+                     stop_penetration, tyre_contact, tyre_force, tyre_lift_energy)
 from .kinematics import N_BODY_DOF, attachment_jacobian, body_generalised_force, body_points
-from .parameters import N_SUSPENSIONS, N_WHEELS, flat_names
+from .parameters import N_SUSPENSIONS, N_WHEELS, flat_names, static_tyre_preloads
 
 __all__ = [
     "Plant",
@@ -99,7 +100,8 @@ class Plant:
         named :attr:`measurement_names`.
     energy : casadi.Function
         ``(x, d, p) -> E``: mechanical energy [J] (kinetic, spring incl. the
-        cubic term, tyre); hydraulic energy is not included.
+        cubic term, tyre with its lift-off branch, stops); hydraulic energy
+        is not included.
     state_names, input_names, disturbance_names, output_names, measurement_names : tuple of str
     """
 
@@ -192,7 +194,11 @@ class _ActiveSuspension:
             x_v = x_cmd_sat
         root, clamped = hydraulic.signed_sqrt_flow(x_v, P_L, P.P_s)
         gamma = P.gamma * P.actuator_factor
-        dP_L = hydraulic.load_pressure_rate(P.beta, P.sigma, P.A_p, gamma, P_L, v_d, x_v, root)
+        Q_r, relief = hydraulic.relief_flow(P_L, P.P_s, crack=P.relief_crack,
+                                            band=P.relief_band, gain=P.relief_gain,
+                                            on=P.relief_on)
+        dP_L = hydraulic.load_pressure_rate(P.beta, P.sigma, P.A_p, gamma, P_L, v_d, x_v, root,
+                                            Q_r)
         F_f = hydraulic.friction_force(P.mu, v_d)
         self.force = F_h - F_f  # F_i = F_h,i - F_f,i [N] (eq. 4), pushing the body up
         self.xdot = [dP_L / PRESSURE_SCALE]
@@ -202,7 +208,7 @@ class _ActiveSuspension:
                         + _named("P_L", P_L) + _named("x_v", x_v)
                         + _named("valve_saturated", saturated)
                         + _named("sqrt_clamped", clamped)
-                        + _named("overpressure", ca.fabs(P_L) > P.P_s))
+                        + _named("relief_flow", Q_r) + _named("relief_active", relief))
         self.measurements = _named("F_h", F_h)
 
 
@@ -339,11 +345,23 @@ def build_plant(
         input_names = []
         F_act = ca.SX.zeros(N_SUSPENSIONS)
 
+    # bump and rebound stops (docs/model.md, limits): F_stop pushes the body point up
+    e_bump, e_reb = stop_penetration(x_d, P.vec("travel_bump", N_SUSPENSIONS),
+                                     P.vec("travel_rebound", N_SUSPENSIONS))
+    k_stop, c_stop = P.vec("k_stop", N_SUSPENSIONS), P.vec("c_stop", N_SUSPENSIONS)
+    F_stop = P.stops_on * (
+        stop_force(e_bump, -v_d, k_stop, P.stop_progression, c_stop, P.stop_damping_depth)
+        - stop_force(e_reb, v_d, k_stop, P.stop_progression, c_stop, P.stop_damping_depth))
+    on_stop = P.stops_on * ((e_bump > 0) + (e_reb > 0))
     F_susp = F_ks + F_cs - F_act  # force pulling body point down / unsprung mass up
+    F_susp = F_susp - F_stop
     M_body = ca.vertcat(P.M_s, P.J_x, P.J_y)
     k_t, c_t = P.vec("k_t", nw), P.vec("c_t", nw)
-    F_tyre = tyre_force(k_t, c_t, z_us[0:nw] - u_r, v_us[0:nw] - du_r)
     M_us = P.vec("M_us", N_SUSPENSIONS)
+    preload = ca.vertcat(*static_tyre_preloads(P.M_s, [M_us[i] for i in range(N_SUSPENSIONS)],
+                                               P.l1, P.l2, P.l_s, P.b, P.b_s))
+    F_dyn = tyre_force(k_t, c_t, z_us[0:nw] - u_r, v_us[0:nw] - du_r)
+    F_tyre, airborne = tyre_contact(F_dyn, preload, P.lift_off_on)
     ddq = equations_of_motion(J, F_susp, F_tyre, T_x, T_y, M_body, M_us)
 
     x = ca.vertcat(*x_sym)
@@ -360,6 +378,8 @@ def build_plant(
         + _named("defl", x_d) + _named("defl_rate", v_d)
         + _named("F_ks", F_ks) + _named("F_cs", F_cs)
         + _named("tyre_defl", z_us[0:nw] - u_r) + _named("tyre_load", F_tyre)
+        + _named("F_stop", F_stop) + _named("on_stop", on_stop)
+        + _named("contact", preload - F_tyre) + _named("airborne", airborne)
         + extra_outputs
     )
     measurements = (
@@ -371,7 +391,10 @@ def build_plant(
         + extra_meas
     )
     kinetic = 0.5 * ca.sum1(ca.vertcat(M_body, M_us) * dq**2)
-    potential = spring_energy(k_s, P.zeta, x_d) + tyre_energy(k_t, z_us[0:nw] - u_r)
+    potential = (spring_energy(k_s, P.zeta, x_d)
+                 + tyre_lift_energy(k_t, z_us[0:nw] - u_r, preload, P.lift_off_on)
+                 + P.stops_on * (stop_energy(e_bump, k_stop, P.stop_progression)
+                                 + stop_energy(e_reb, k_stop, P.stop_progression)))
 
     y = ca.vertcat(*[ca.SX(e) for _, e in outputs])
     m = ca.vertcat(*[ca.SX(e) for _, e in measurements])
@@ -411,5 +434,6 @@ _UNITS = (
     ("droll", "rad/s"), ("dpitch", "rad/s"), ("roll", "rad"), ("pitch", "rad"),
     ("defl_rate", "m/s"), ("v_", "m/s"), ("dz", "m/s"), ("defl", "m"), ("tyre_defl", "m"),
     ("tyre_load", "N"), ("F", "N"), ("P_L", "Pa"), ("x_v", "m"), ("z", "m"),
-    ("valve_saturated", "-"), ("sqrt_clamped", "-"), ("overpressure", "-"),
+    ("valve_saturated", "-"), ("sqrt_clamped", "-"), ("relief_flow", "m^3/s"),
+    ("relief_active", "-"), ("on_stop", "-"), ("contact", "N"), ("airborne", "-"),
 )

@@ -308,10 +308,15 @@ def summary_lines(road: RoadProfile, results: dict[str, SimulationResult],
         lines.append(row)
     for label, r in results.items():
         flags = r.flags()
-        if any(flags.values()):
+        if any(flags[k] for k in ("valve_saturated", "sqrt_clamped")):
             lines.append(f"warning ({label}): fraction of time valve saturated "
                          f"{flags['valve_saturated']:.3f}, sqrt floored "
-                         f"{flags['sqrt_clamped']:.3f}, |P_L| > P_s {flags['overpressure']:.3f}")
+                         f"{flags['sqrt_clamped']:.3f}")
+        if any(flags[k] for k in ("relief_active", "on_stop", "airborne")):
+            lines.append(f"limits ({label}): fraction of time relief open "
+                         f"{flags['relief_active']:.3f} (peak |P_L|/P_s "
+                         f"{flags['pressure_peak_ratio']:.3f}), on a stop {flags['on_stop']:.3f}, "
+                         f"a wheel airborne {flags['airborne']:.3f}")
         lines.append(f"{label}: built in {timings[label]['build_s']:.2f} s, ran in "
                      f"{timings[label]['run_s']:.3f} s")
     return lines

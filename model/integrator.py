@@ -17,10 +17,10 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from .dynamics import N_ACTUATORS, Plant
+from .dynamics import Plant
 
 __all__ = ["Controller", "Stepper", "CostStepper", "rk4_step", "make_stepper", "make_cost_stepper",
-           "plant_parameter_index", "DEFAULT_STEP", "CHUNK_STEPS"]
+           "plant_parameter_index", "DEFAULT_STEP", "CHUNK_STEPS", "ACCUMULATOR_FLAGS"]
 
 DEFAULT_STEP = 1e-3
 """The one default integration step, 1 ms [s] (the integrator study in docs/model.md);
@@ -28,6 +28,10 @@ square roads align it with their switches (:func:`model.roads.aligned_step`,
 :func:`model.roads.training_step`)."""
 CHUNK_STEPS = 1000
 """Steps per compiled chunk; a simulation calls the chunk repeatedly."""
+ACCUMULATOR_FLAGS = ("valve_saturated", "sqrt_clamped", "relief_active", "on_stop", "airborne")
+"""Output flags whose steps a cost chunk counts (any actuator, corner or wheel), after
+the peak pressure ratio; the first three exist only on the active plant."""
+_ACTIVE_FLAGS = ACCUMULATOR_FLAGS[:3]
 _CSE = {"cse": True}
 """Common-subexpression elimination: the outputs, the controller and the four
 RK4 stages share terms (about 12 % fewer operations, identical results)."""
@@ -168,7 +172,9 @@ class CostStepper:
         disturbances plus a last row of sample weights (1 counts the step, 0
         ignores it: padding beyond the end of a run), and the
         accumulator ``a = [ISE of each signal; peak |signal|; max |P_L|/P_s;
-        steps with valve saturation; steps with the square-root floor]``.
+        steps with valve saturation; steps with the square-root floor;
+        steps with a relief valve open; steps with a suspension on a stop;
+        steps with a wheel off the road]`` (:data:`ACCUMULATOR_FLAGS`).
     n_signals : int
         Number of integrated signals.
     plant, controller, n_steps
@@ -184,7 +190,7 @@ class CostStepper:
     @property
     def n_accumulators(self) -> int:
         """Length of the accumulator vector."""
-        return 2 * self.n_signals + 3
+        return 2 * self.n_signals + 1 + len(ACCUMULATOR_FLAGS)
 
 
 def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller | None = None,
@@ -212,7 +218,9 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
     Per step, with the signals ``s_k`` at the step start: ``ISE_k += h s_k^2``
     (rectangle rule, exact for the held samples), ``peak_k = max(peak_k,
     |s_k|)``; for an active plant also ``max |P_L,i| / P_s`` and the number
-    of steps in which any valve saturated or any square root was floored.
+    of steps in which any valve saturated, any square root was floored or
+    any relief valve was open; for both plants the number of steps with any
+    suspension on a stop and with any wheel off the road.
     The ISE sum matches :meth:`model.simulation.SimulationResult.metrics`
     over the same samples.
     """
@@ -222,7 +230,8 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
     n_th = controller.n_theta if controller else 0
     k = int(signals.size1_out(0))
     x = ca.SX.sym("x", nx)
-    a = ca.SX.sym("a", 2 * k + 3)
+    n_flags = len(ACCUMULATOR_FLAGS)
+    a = ca.SX.sym("a", 2 * k + 1 + n_flags)
     dw = ca.SX.sym("d", nd + 1)
     d, w = dw[:nd], dw[nd]
     c = ca.SX.sym("c", n_p + n_th + 1)
@@ -233,17 +242,24 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
 
     x_next = rk4_step(plant, x, u, d, p, h)
     acc = [a[:k] + w * h * s**2, ca.fmax(a[k:2 * k], w * ca.fabs(s))]
+    y = plant.outputs(x, u, d, p)
+    names = plant.output_names
+
+    def pick(base: str) -> ca.SX:
+        return ca.vertcat(*[y[i] for i, n in enumerate(names)
+                            if n.startswith(base) and n[len(base):].isdigit()])
+
     if plant.active:
-        y = plant.outputs(x, u, d, p)
-        names = plant.output_names
-        pick = lambda base: ca.vertcat(*[y[names.index(f"{base}{i}")]  # noqa: E731
-                                         for i in range(1, N_ACTUATORS + 1)])
         P_s = p[plant_parameter_index("P_s")]
         acc.append(ca.fmax(a[2 * k], w * ca.mmax(ca.fabs(pick("P_L"))) / P_s))
-        acc.append(a[2 * k + 1] + w * ca.mmax(pick("valve_saturated")))
-        acc.append(a[2 * k + 2] + w * ca.mmax(pick("sqrt_clamped")))
     else:
-        acc += [a[2 * k:2 * k + 3]]
+        acc.append(a[2 * k])
+    for j, flag in enumerate(ACCUMULATOR_FLAGS):
+        slot = a[2 * k + 1 + j]
+        if flag in _ACTIVE_FLAGS and not plant.active:
+            acc.append(slot)
+        else:
+            acc.append(slot + w * ca.mmax(pick(flag)))
     step = ca.Function(f"{name}_rk4", [x, a, dw, c], [x_next, ca.vertcat(*acc)], _CSE)
     fold = step.mapaccum(f"{name}_acc", n_steps, 2)
     x0 = ca.MX.sym("x0", nx)

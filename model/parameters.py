@@ -26,12 +26,15 @@ __all__ = [
     "Vehicle",
     "Hydraulics",
     "Uncertainty",
+    "Limits",
     "Parameters",
     "GRAVITY",
     "N_WHEELS",
     "N_SUSPENSIONS",
     "roll_arms",
     "pitch_arms",
+    "static_tyre_preloads",
+    "LIMIT_SWITCHES",
     "flat_names",
     "parse_assignments",
     "load_toml",
@@ -67,6 +70,26 @@ def pitch_arms(l1, l2, l_s) -> tuple:
     Works on floats and on CasADi symbols alike.
     """
     return (l1, l1, -l2, -l2, -l_s)
+
+
+def static_tyre_preloads(M_s, M_us, l1, l2, l_s, b, b_s, g=GRAVITY) -> tuple:
+    """Static contact force of tyres 1..4 with the seat on board [N] (docs/model.md, limits).
+
+    The weights of the body ``M_s g`` (at the centre of gravity) and of the
+    seat ``M_us5 g`` (``l_s`` behind it and ``b_s`` to the left) are shared
+    between the corners by the lever rule lengthwise and crosswise (the
+    bilinear share, which meets the force, roll-moment and pitch-moment
+    balances), and each wheel adds its own weight ``M_us,i g``. Works on
+    floats and on CasADi symbols alike (``M_us`` a sequence of 5).
+    """
+    L = l1 + l2
+    front_body, rear_body = M_s * l2 / L / 2, M_s * l1 / L / 2
+    front_seat, rear_seat = M_us[4] * (l2 - l_s) / L, M_us[4] * (l1 + l_s) / L
+    left, right = 0.5 + b_s / b, 0.5 - b_s / b
+    return ((front_body + front_seat * left + M_us[0]) * g,
+            (front_body + front_seat * right + M_us[1]) * g,
+            (rear_body + rear_seat * left + M_us[2]) * g,
+            (rear_body + rear_seat * right + M_us[3]) * g)
 
 
 def _as_tuple(name: str, values: Any, n: int) -> tuple[float, ...]:
@@ -174,6 +197,13 @@ class Vehicle:
         rear = (self.M_s * self.l1 / self.wheelbase / 2 + np.array(self.M_us[2:N_WHEELS])) * GRAVITY
         return np.concatenate([front, rear])
 
+    @property
+    def tyre_preloads(self) -> np.ndarray:
+        """Static contact force of tyres 1..4 with the seat on board [N]
+        (:func:`static_tyre_preloads`; the lift-off threshold)."""
+        return np.array(static_tyre_preloads(self.M_s, self.M_us, self.l1, self.l2, self.l_s,
+                                             self.b, self.b_s), dtype=float)
+
 
 @dataclass(frozen=True)
 class Hydraulics:
@@ -259,13 +289,102 @@ class Uncertainty:
             require_positive(f.name, getattr(self, f.name), "")
 
 
+LIMIT_SWITCHES = ("relief_on", "stops_on", "lift_off_on")
+"""The switches of the three physical limits (1 on, 0 off; docs/model.md, limits)."""
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Physical limits: relief valve, bump and rebound stops, tyre lift-off.
+
+    None of them is in the paper; sources and assumptions are in
+    docs/model.md (limits). Each limit has a switch (1 on, 0 off): with all
+    three off the plant is the paper's model exactly. Index convention of the
+    tuples as :class:`Vehicle` (corners 1..4, then the seat).
+
+    Parameters
+    ----------
+    relief_on : float
+        Cross-port relief valve of each actuator (1) or none (0).
+    relief_crack : float
+        Cracking pressure over the supply pressure ``P_cr / P_s`` [-].
+    relief_band : float
+        Width of the relief's quadratic onset over ``P_s`` [-]: the relief flow
+        grows as ``e^2 / (2 w)`` for the first ``w = relief_band P_s`` past
+        cracking, then linearly.
+    relief_gain : float
+        Flow gain ``K_r`` of the open relief [m^3/(s Pa)]: the largest the RK4
+        step of 1 ms integrates stably and accurately (``sigma K_r h`` = 1).
+    stops_on : float
+        Bump and rebound stops (1) or free travel without end (0).
+    travel_bump, travel_rebound : tuple of 5 float
+        Free travel in compression (bump) and extension (rebound) from the
+        static position before the stop engages [m].
+    k_stop : tuple of 5 float
+        Initial stiffness of each stop [N/m].
+    stop_progression : float
+        Penetration at which the stop's stiffness has doubled its secant
+        value: ``F = k e (1 + (e / e_p)^2)`` [m].
+    c_stop : tuple of 5 float
+        Damping of a fully engaged stop [N s/m].
+    stop_damping_depth : float
+        Penetration over which the stop's damping grows from 0 to ``c_stop``
+        [m] (so the force is continuous at contact).
+    lift_off_on : float
+        Tyres that leave the road (1) or glued to it (0).
+    """
+
+    relief_on: float = 1.0
+    relief_crack: float = 1.0
+    relief_band: float = 0.05
+    relief_gain: float = 2.2e-11
+    stops_on: float = 1.0
+    travel_bump: tuple[float, ...] = (0.08,) * N_WHEELS + (0.05,)
+    travel_rebound: tuple[float, ...] = (0.10,) * N_WHEELS + (0.05,)
+    k_stop: tuple[float, ...] = (2.0e5,) * N_WHEELS + (1.0e5,)
+    stop_progression: float = 0.02
+    c_stop: tuple[float, ...] = (1000.0,) * N_WHEELS + (500.0,)
+    stop_damping_depth: float = 0.005
+    lift_off_on: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("travel_bump", "travel_rebound", "k_stop", "c_stop"):
+            object.__setattr__(self, name, _as_tuple(name, getattr(self, name), N_SUSPENSIONS))
+        for name in LIMIT_SWITCHES:
+            value = getattr(self, name)
+            if value not in (0.0, 1.0):
+                raise ValueError(f"switch {name} must be 0 (off) or 1 (on), "
+                                 f"got {format_value(value)}")
+        require_positive("relief cracking ratio relief_crack", self.relief_crack, "")
+        require_positive("relief onset band relief_band", self.relief_band, "")
+        require_positive("relief flow gain relief_gain", self.relief_gain, "m^3/(s Pa)")
+        for name, unit in (("travel_bump", "m"), ("travel_rebound", "m"), ("k_stop", "N/m")):
+            for i, v in enumerate(getattr(self, name), 1):
+                require_positive(f"{name}{i}", v, unit)
+        for i, v in enumerate(self.c_stop, 1):
+            require_non_negative(f"c_stop{i}", v, "N s/m")
+        require_positive("stop_progression", self.stop_progression, "m")
+        require_positive("stop_damping_depth", self.stop_damping_depth, "m")
+
+    @classmethod
+    def off(cls) -> "Limits":
+        """All three limits switched off: the paper's model."""
+        return cls(relief_on=0.0, stops_on=0.0, lift_off_on=0.0)
+
+
 @dataclass(frozen=True)
 class Parameters:
-    """All plant parameters: vehicle, hydraulics and uncertainty factors."""
+    """All plant parameters: vehicle, hydraulics, uncertainty factors and limits."""
 
     vehicle: Vehicle = field(default_factory=Vehicle)
     hydraulics: Hydraulics = field(default_factory=Hydraulics)
     uncertainty: Uncertainty = field(default_factory=Uncertainty)
+    limits: Limits = field(default_factory=Limits)
+
+    @classmethod
+    def without_limits(cls) -> "Parameters":
+        """The defaults with relief, stops and lift-off switched off (the paper's model)."""
+        return cls(limits=Limits.off())
 
     def to_flat(self) -> dict[str, float]:
         """Return ``{flat name: value}`` in the order of :func:`flat_names`."""
@@ -322,7 +441,7 @@ class Parameters:
 
     def _groups(self):
         return (("vehicle", self.vehicle), ("hydraulics", self.hydraulics),
-                ("uncertainty", self.uncertainty))
+                ("uncertainty", self.uncertainty), ("limits", self.limits))
 
 
 def _flat_index() -> dict[str, tuple[str, str, int | None]]:

@@ -4,7 +4,9 @@
 runs it for any road, parameter set and controller parameters without
 recompiling; :func:`simulate` is the one-call convenience. Results carry
 time, states, named outputs and per-output metrics. A run that diverges
-raises :class:`SimulationError` naming the time and the state.
+raises :class:`SimulationError` naming the time and the state; the physical
+limits (relief valve, stops, lift-off) are reported by
+:meth:`SimulationResult.flags`, never rejected.
 """
 
 from __future__ import annotations
@@ -22,7 +24,11 @@ from .parameters import N_WHEELS, Parameters
 from .roads import RoadProfile
 
 __all__ = ["SimulationError", "SimulationResult", "Simulator", "simulate", "DIVERGENCE_LIMITS",
-           "divergence_bounds", "disturbance_matrix"]
+           "divergence_bounds", "disturbance_matrix", "FLAG_OUTPUTS"]
+
+FLAG_OUTPUTS = ("valve_saturated", "sqrt_clamped", "relief_active", "on_stop", "airborne")
+"""Per-actuator, per-suspension or per-wheel flag outputs (1 or 0) that
+:meth:`SimulationResult.flags` reports as fractions of time."""
 
 DIVERGENCE_LIMITS = {"position": 1.0, "angle": 1.0}
 """A displacement beyond 1 m or an angle beyond 1 rad counts as divergence."""
@@ -120,12 +126,20 @@ class SimulationResult:
         return out
 
     def flags(self) -> dict[str, float]:
-        """Fractions of time the valve saturated, the square root was floored,
-        and ``|P_L| > P_s`` (all 0 for the passive plant)."""
+        """Fractions of time any valve saturated, any square root was floored,
+        any relief valve was open (these three 0 for the passive plant), any
+        suspension was on a stop and any wheel was off the road; and
+        ``pressure_peak_ratio``, the largest ``|P_L| / P_s`` (0 when passive)."""
         out = {}
-        for base in ("valve_saturated", "sqrt_clamped", "overpressure"):
-            cols = [i for i, n in enumerate(self.output_names) if n.startswith(base)]
+        for base in FLAG_OUTPUTS:
+            cols = [i for i, n in enumerate(self.output_names)
+                    if n.startswith(base) and n[len(base):].isdigit()]
             out[base] = float(np.mean(np.any(self.outputs[:, cols] > 0.5, axis=1))) if cols else 0.0
+        cols = [i for i, n in enumerate(self.output_names)
+                if n.startswith("P_L") and n[3:].isdigit()]
+        p_s = float(self.settings.get("parameters", {}).get("P_s", Parameters().hydraulics.P_s))
+        out["pressure_peak_ratio"] = (float(np.max(np.abs(self.outputs[:, cols]))) / p_s
+                                      if cols and self.outputs.size else 0.0)
         return out
 
 

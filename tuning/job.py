@@ -335,7 +335,8 @@ def summary_text(job: TuningJob) -> str:
         lines.append("WARNING: every candidate was rejected (diverged or |P_L| > P_s): the "
                      "centres above are not a tuning result.")
     for label, ev in (("tuned", tuned), ("Table 3", paper)):
-        if ev["flags"]["overpressure"] > 0:
-            lines.append(f"WARNING: the {label} run has |P_L| > P_s during "
-                         f"{100 * ev['flags']['overpressure']:.1f} % of the time: not physical.")
+        if ev["flags"].get("relief_active", 0) > 0:
+            lines.append(f"note: the {label} run has a relief valve open during "
+                         f"{100 * ev['flags']['relief_active']:.1f} % of the time "
+                         f"(docs/model.md, limits).")
     return "\n".join(lines)

@@ -28,7 +28,7 @@ from .spec import SIGNALS, SweepSpec
 __all__ = ["CACHE_VERSION", "CacheWarning", "code_fingerprint", "cache_key", "cache_path",
            "load_cached", "store"]
 
-CACHE_VERSION = 2
+CACHE_VERSION = 3
 """Bumped whenever the meaning of a cached result changes (2: sealed files)."""
 
 _ROOT = Path(__file__).resolve().parents[2]

@@ -67,7 +67,8 @@ _OPTIONS = {"points": "--points", "uncertainty_points": "--uncertainty-points",
             "duration": "--duration", "amplitude_range": "--amplitudes",
             "torque_range": "--torques", "factor_range": "--factors", "mu_range": "--mu",
             "iso_class": "--iso-class", "speed": "--speed", "road_seed": "--road-seed",
-            "point5": "--point5"}
+            "point5": "--point5", "valve_range": "--valve-range",
+            "supply_range": "--supply-range", "capacity_amplitude": "--capacity-amplitude"}
 """The option of each :class:`SweepSettings` field, for messages."""
 
 class _Parser(ArgumentParser):
@@ -89,8 +90,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog=PROG,
         description="Robustness sweeps of the paper's Fig. 13 (sine and square road amplitude, "
-                    "roll and pitch torque) and parametric uncertainty (spring, damper, "
-                    "actuator, friction, Monte Carlo) for the passive, ABCF and LQR vehicles.",
+                    "roll and pitch torque), parametric uncertainty (spring, damper, "
+                    "actuator, friction, Monte Carlo) and valve capacity (x_v_max, P_s) for "
+                    "the passive, ABCF and LQR vehicles.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_abc_argument(p)
     p.add_argument("--sweeps", default="all",
@@ -120,6 +122,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--road-seed", type=int, default=d.road_seed, help="seed of the random road")
     p.add_argument("--point5", choices=tuple(POINT5_SIGNALS), default=d.point5,
                    help="fifth point of eq. 20: the seat z_us5 or the body under it z_s5")
+    p.add_argument("--valve-range", type=float, nargs=2, metavar=("LO", "HI"),
+                   default=d.valve_range, help="valve limits x_v_max of the valve sweep [m]")
+    p.add_argument("--supply-range", type=float, nargs=2, metavar=("LO", "HI"),
+                   default=d.supply_range, help="supply pressures P_s of the supply sweep [Pa]")
+    p.add_argument("--capacity-amplitude", type=float, default=d.capacity_amplitude,
+                   help="square-road amplitude of the valve and supply sweeps [m]")
     p.add_argument("--quick", action="store_true",
                    help=f"{QUICK['points']} points, {QUICK['duration']:g} s runs, "
                         f"{QUICK['monte_carlo']} Monte Carlo samples (explicit options win)")
@@ -145,7 +153,9 @@ def settings_from_args(args: argparse.Namespace, argv: Sequence[str]) -> SweepSe
                   duration=args.duration, amplitude_range=tuple(args.amplitudes),
                   torque_range=tuple(args.torques), factor_range=tuple(args.factors),
                   mu_range=tuple(args.mu), iso_class=args.iso_class, speed=args.speed,
-                  road_seed=args.road_seed, point5=args.point5)
+                  road_seed=args.road_seed, point5=args.point5,
+                  valve_range=tuple(args.valve_range), supply_range=tuple(args.supply_range),
+                  capacity_amplitude=args.capacity_amplitude)
     try:
         if not args.quick:
             return SweepSettings(**values)

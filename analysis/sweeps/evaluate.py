@@ -47,7 +47,7 @@ def evaluate_sweep(spec: SweepSpec, runner: "BatchCostRunner", contender: str = 
     Returns
     -------
     SweepCosts
-        Rejected runs have ``ise = inf`` and a flag; nothing is raised for them.
+        Diverged runs have ``ise = inf`` and a flag; nothing is raised for them.
     """
     idx = list(range(spec.n)) if indices is None else [int(i) for i in indices]
     if not idx:
@@ -80,4 +80,6 @@ def _evaluate_call(spec: SweepSpec, runner: "BatchCostRunner", contender: str,
         saturated_fraction=np.asarray(batch.saturated_steps, float) / n_samples,
         clamped_fraction=np.asarray(batch.clamped_steps, float) / n_samples,
         diverged=np.asarray(batch.diverged, bool),
-        overpressure=np.asarray(batch.overpressure, bool))
+        relief_fraction=np.asarray(batch.relief_steps, float) / n_samples,
+        stop_fraction=np.asarray(batch.stop_steps, float) / n_samples,
+        airborne_fraction=np.asarray(batch.airborne_steps, float) / n_samples)

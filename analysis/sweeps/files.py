@@ -35,8 +35,9 @@ MANIFEST = "sweeps.manifest.json"
 """The manifest of the result set, written after the files."""
 
 CSV_COLUMNS = ("sweep", "axis", "unit", "index", "value", "contender", "J", "J_seat_point5",
-               "J_body_point5", "rejected", "diverged", "overpressure", "pressure_ratio",
-               "saturated_fraction", "torque_x", "torque_y", "amplitude", *UNCERTAIN_PARAMETERS)
+               "J_body_point5", "rejected", "diverged", "pressure_ratio",
+               "saturated_fraction", "relief_fraction", "stop_fraction", "airborne_fraction",
+               "torque_x", "torque_y", "amplitude", *UNCERTAIN_PARAMETERS)
 """Header of ``sweeps.csv``: one row per sweep x point x contender."""
 
 PDF_METADATA = {"Title": "Robustness sweeps (Fig. 13 analogue)"}
@@ -57,9 +58,10 @@ def csv_bytes(result: SweepsResult) -> bytes:
                 amp = dict(s.road.kwargs, **dict(pt.road)).get("amplitude", "")
                 w.writerow([s.name, s.axis, s.unit, i, repr(float(v)), c, repr(float(J[i])),
                             repr(float(Js[i])), repr(float(Jb[i])), int(k.rejected[i]),
-                            int(k.diverged[i]), int(k.overpressure[i]),
-                            repr(float(k.pressure_ratio[i])),
-                            repr(float(k.saturated_fraction[i])), pt.torque_x, pt.torque_y, amp,
+                            int(k.diverged[i]), repr(float(k.pressure_ratio[i])),
+                            repr(float(k.saturated_fraction[i])),
+                            repr(float(k.relief_fraction[i])), repr(float(k.stop_fraction[i])),
+                            repr(float(k.airborne_fraction[i])), pt.torque_x, pt.torque_y, amp,
                             *[repr(flat[n]) for n in UNCERTAIN_PARAMETERS]])
     return buf.getvalue().encode()
 

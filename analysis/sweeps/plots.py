@@ -2,8 +2,8 @@
 
 Every figure is a :class:`matplotlib.figure.Figure` made by
 :func:`model.figures.new_figure` (no pyplot, no backend chosen at import),
-A4 landscape with a constrained layout. A rejected run (diverged, or
-``|P_L| > P_s``) has no cost, so it is not drawn on the cost axes: it is an
+A4 landscape with a constrained layout. A rejected run (diverged)
+has no cost, so it is not drawn on the cost axes: it is an
 ``x`` in a strip below the panel labelled "rejected", one row per contender,
 with the count in the legend (``docs/sweeps.md``, "Outputs").
 """
@@ -16,7 +16,7 @@ import numpy as np
 
 from model.figures import A4_LANDSCAPE, new_figure
 
-from .spec import FIG13_SWEEPS, MONTE_CARLO, UNCERTAINTY_SWEEPS
+from .spec import CAPACITY_SWEEPS, FIG13_SWEEPS, MONTE_CARLO, UNCERTAINTY_SWEEPS
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -24,14 +24,14 @@ if TYPE_CHECKING:  # pragma: no cover
     from .results import SweepsResult
 
 __all__ = ["STYLE", "REJECTED", "plot_fig13", "plot_fig13_relative", "plot_uncertainty",
-           "plot_monte_carlo", "sweep_figures"]
+           "plot_monte_carlo", "plot_capacity", "sweep_figures"]
 
 STYLE = {"passive": dict(color="0.35", marker="o", ls="-"),
          "ABCF": dict(color="tab:red", marker="s", ls="-"),
          "LQR": dict(color="tab:blue", marker="^", ls="-")}
 """Line style of each contender in every sweep figure."""
 
-REJECTED = "|P_L| > P_s or diverged"
+REJECTED = "diverged"
 """Why a run is rejected, as the legends say it."""
 
 _STRIP_HEIGHT = 0.22  # height of the rejection strip relative to its cost panel [-]
@@ -125,6 +125,13 @@ def plot_uncertainty(result: "SweepsResult", relative: bool = False) -> "Figure"
                         log=not relative)
 
 
+def plot_capacity(result: "SweepsResult", relative: bool = False) -> "Figure":
+    """J against the valve limit ``x_v_max`` and the supply pressure ``P_s`` on the
+    large square road (docs/sweeps.md, valve capacity)."""
+    what = "relative to passive" if relative else "cost J"
+    return _grid_figure(result, CAPACITY_SWEEPS, f"Valve capacity: {what}", relative)
+
+
 def _label(ax: Any, xlabel: str, ylabel: str, title: str) -> None:
     """Axis labels (with units), a small title, a light grid and the legend."""
     ax.set_xlabel(xlabel)
@@ -195,4 +202,8 @@ def sweep_figures(result: "SweepsResult") -> list[tuple[str, "Figure"]]:
                          plot_uncertainty(result, relative=True)))
     if MONTE_CARLO in names:
         figs.append(("Monte Carlo over combined uncertainty", plot_monte_carlo(result)))
+    if names & set(CAPACITY_SWEEPS):
+        figs.append(("Valve capacity sweeps", plot_capacity(result)))
+        if compared:
+            figs.append(("Valve capacity relative to passive", plot_capacity(result, True)))
     return figs

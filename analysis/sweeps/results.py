@@ -44,7 +44,11 @@ class SweepCosts:
         Largest ``|P_L| / P_s`` [-] (0 for the passive vehicle).
     saturated_fraction, clamped_fraction : ndarray, shape (n,)
         Fraction of the steps with a saturated valve / a floored square root.
-    diverged, overpressure : ndarray of bool, shape (n,)
+    diverged : ndarray of bool, shape (n,)
+        Runaway or non-finite runs: the only rejection.
+    relief_fraction, stop_fraction, airborne_fraction : ndarray, shape (n,)
+        Fraction of the steps with any relief valve open, any suspension on
+        a stop, any wheel off the road (docs/model.md, limits).
     wall_time : float
         Time spent computing [s] (0 when read from the cache).
     cached : bool
@@ -60,14 +64,16 @@ class SweepCosts:
     saturated_fraction: np.ndarray
     clamped_fraction: np.ndarray
     diverged: np.ndarray
-    overpressure: np.ndarray
+    relief_fraction: np.ndarray
+    stop_fraction: np.ndarray
+    airborne_fraction: np.ndarray
     wall_time: float = 0.0
     cached: bool = False
 
     @property
     def rejected(self) -> np.ndarray:
-        """Diverged or over-pressured runs (their J is inf)."""
-        return self.diverged | self.overpressure
+        """Diverged runs (their J is inf)."""
+        return np.asarray(self.diverged, bool)
 
     def J(self, point5: str = "seat") -> np.ndarray:
         r"""Eq. (20) summed over the samples, :func:`analysis.metrics.eq20_cost` [m^2];
@@ -83,7 +89,8 @@ class SweepCosts:
                 "ise": self.ise, "peak": self.peak, "pressure_ratio": self.pressure_ratio,
                 "saturated_fraction": self.saturated_fraction,
                 "clamped_fraction": self.clamped_fraction,
-                "diverged": self.diverged.tolist(), "overpressure": self.overpressure.tolist(),
+                "diverged": self.diverged.tolist(), "relief_fraction": self.relief_fraction,
+                "stop_fraction": self.stop_fraction, "airborne_fraction": self.airborne_fraction,
                 "wall_time": self.wall_time}
 
     @classmethod
@@ -97,7 +104,8 @@ class SweepCosts:
                    pressure_ratio=f("pressure_ratio"), saturated_fraction=f("saturated_fraction"),
                    clamped_fraction=f("clamped_fraction"),
                    diverged=np.array(data["diverged"], bool),
-                   overpressure=np.array(data["overpressure"], bool),
+                   relief_fraction=f("relief_fraction"), stop_fraction=f("stop_fraction"),
+                   airborne_fraction=f("airborne_fraction"),
                    wall_time=float(data.get("wall_time", 0.0)), cached=cached)
 
     @classmethod
@@ -109,7 +117,8 @@ class SweepCosts:
             return np.concatenate([getattr(p, k) for p in parts])
         return cls(first.sweep, first.contender, first.h, cat("ise"), cat("peak"),
                    cat("pressure_ratio"), cat("saturated_fraction"), cat("clamped_fraction"),
-                   cat("diverged"), cat("overpressure"),
+                   cat("diverged"), cat("relief_fraction"), cat("stop_fraction"),
+                   cat("airborne_fraction"),
                    wall_time=float(sum(p.wall_time for p in parts)))
 
 

@@ -6,7 +6,7 @@ given a Dask scheduler, to the cluster (:mod:`analysis.sweeps.distributed`).
 Results are cached per sweep and contender (:mod:`analysis.sweeps.cache`), each
 as soon as it is finished, so an interrupted run keeps what it finished and a
 rerun resumes from there. A
-diverged or over-pressured run (``|P_L| > P_s``) gets ``J = inf`` and a flag;
+diverged run gets ``J = inf`` and a flag (the physical limits are counted, not rejected);
 it never stops a sweep.
 """
 

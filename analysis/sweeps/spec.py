@@ -42,6 +42,7 @@ __all__ = [
     "POINT5_SIGNALS",
     "FIG13_SWEEPS",
     "UNCERTAINTY_SWEEPS",
+    "CAPACITY_SWEEPS",
     "MONTE_CARLO",
     "SWEEP_NAMES",
     "SWEEP_GROUPS",
@@ -69,11 +70,15 @@ POINT5_SIGNALS = {"seat": "z_us5", "body": "z_s5"}
 FIG13_SWEEPS = ("fig13a", "fig13b", "fig13c", "fig13d")
 UNCERTAINTY_SWEEPS = ("spring", "damper", "actuator", "friction")
 MONTE_CARLO = "montecarlo"
-SWEEP_NAMES = FIG13_SWEEPS + UNCERTAINTY_SWEEPS + (MONTE_CARLO,)
+CAPACITY_SWEEPS = ("valve", "supply")
+"""Valve capacity: the valve limit ``x_v_max`` and the supply pressure ``P_s`` along a
+range, on the Fig. 13b square road at :attr:`SweepSettings.capacity_amplitude`."""
+SWEEP_NAMES = FIG13_SWEEPS + UNCERTAINTY_SWEEPS + (MONTE_CARLO,) + CAPACITY_SWEEPS
 """Every sweep :func:`define_sweeps` knows."""
 
 SWEEP_GROUPS = {"all": SWEEP_NAMES, "fig13": FIG13_SWEEPS,
-                "uncertainty": UNCERTAINTY_SWEEPS + (MONTE_CARLO,)}
+                "uncertainty": UNCERTAINTY_SWEEPS + (MONTE_CARLO,),
+                "capacity": CAPACITY_SWEEPS}
 """Names that stand for several sweeps in :func:`select_sweeps`."""
 
 DISTRIBUTIONS = ("uniform", "normal")
@@ -281,6 +286,14 @@ class SweepSettings:
         (default :data:`model.roads.TRAINING_PERIODS`).
     point5 : {"seat", "body"}
         Fifth point of eq. (20): the seat ``z_us5`` or the body ``z_s5``.
+    valve_range : (float, float)
+        Valve limit ``x_v_max`` of the ``valve`` sweep [m].
+    supply_range : (float, float)
+        Supply pressure ``P_s`` of the ``supply`` sweep [Pa] (the relief
+        cracks at ``relief_crack P_s``, so it follows).
+    capacity_amplitude : float
+        Amplitude of the 0.1 Hz square road of the capacity sweeps [m]
+        (default 0.1 m, the largest step of Fig. 13b).
     """
 
     points: int = 10
@@ -301,6 +314,9 @@ class SweepSettings:
     mu_range: tuple[float, float] = (0.0, 200.0)
     training_periods: float = TRAINING_PERIODS
     point5: str = "seat"
+    valve_range: tuple[float, float] = (1e-3, 1e-2)
+    supply_range: tuple[float, float] = (5e6, 3e7)
+    capacity_amplitude: float = 0.1
 
     def __post_init__(self) -> None:
         require_int("points", self.points, 1)
@@ -332,6 +348,12 @@ class SweepSettings:
         if lo < 0:
             raise ValueError(f"mu_range must be non-negative, got {lo:g} .. {hi:g} N")
         object.__setattr__(self, "mu_range", (lo, hi))
+        for name, unit in (("valve_range", "m"), ("supply_range", "Pa")):
+            lo, hi = require_range(name, getattr(self, name), unit)
+            if lo <= 0:
+                raise ValueError(f"{name} must be positive, got {lo:g} .. {hi:g} {unit}")
+            object.__setattr__(self, name, (lo, hi))
+        require_positive("capacity_amplitude", self.capacity_amplitude, "m")
 
     @classmethod
     def quick(cls, **changes: Any) -> "SweepSettings":
@@ -462,6 +484,21 @@ def _monte_carlo_sweep(s: SweepSettings, base: Items) -> SweepSpec:
               for row in draws), base)
 
 
+_CAPACITY = {"valve": ("x_v_max", "valve_range", "valve limit x_v_max", "m"),
+             "supply": ("P_s", "supply_range", "supply pressure P_s", "Pa")}
+
+
+def _capacity_sweep(name: str, s: SweepSettings, base: Items) -> SweepSpec:
+    """The valve limit or the supply pressure along its range on the large square road."""
+    par, attr, label, unit = _CAPACITY[name]
+    vals = _linspace(f"{name} ({par})", getattr(s, attr), s.points)
+    road = RoadSpec("square", s.duration, s.dt,
+                    as_items({"frequency": s.frequency, "amplitude": s.capacity_amplitude}))
+    return SweepSpec(name, f"Valve capacity: {label} on the {s.capacity_amplitude * 100:g} cm, "
+                     f"{s.frequency:g} Hz square road", label, unit, vals, road,
+                     tuple(SweepPoint(overrides=((par, v),)) for v in vals), base)
+
+
 def _samples(duration: float, dt: float) -> float:
     """Samples of a run (as :func:`model.roads.time_grid` makes them), as a float."""
     return float(round(duration / dt)) + 1.0
@@ -483,6 +520,8 @@ def sweep_memory(names: str | Sequence[str],
             out.append((name, batch_bytes(fig13, s.points, False, True)))
         elif name in UNCERTAINTY_SWEEPS:
             out.append((name, batch_bytes(train, s.uncertainty_points, False, False)))
+        elif name in CAPACITY_SWEEPS:  # one road, one block
+            out.append((name, batch_bytes(fig13, s.points, False, False)))
         else:
             out.append((name, batch_bytes(train, s.monte_carlo, False, False)))
     return out
@@ -528,6 +567,8 @@ def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = N
             specs.append(_fig13_torque_sweep(name, s, base))
         elif name in UNCERTAINTY_SWEEPS:
             specs.append(_uncertainty_sweep(name, s, base))
+        elif name in CAPACITY_SWEEPS:
+            specs.append(_capacity_sweep(name, s, base))
         else:
             specs.append(_monte_carlo_sweep(s, base))
     return tuple(specs)

@@ -101,7 +101,7 @@ def _monte_carlo_table(result: "SweepsResult") -> list[str]:
 def format_summary(result: "SweepsResult") -> str:
     """Plain-text tables: J per sweep point and contender, ratios to passive."""
     lines = [f"Cost J = 0.5 sum_k sum_i z_i^2 [m^2] (eq. 20 per sample; point 5 = "
-             f"{POINT5_SIGNALS[result.point5]}); 'rejected' = diverged or |P_L| > P_s"]
+             f"{POINT5_SIGNALS[result.point5]}); 'rejected' = diverged"]
     for s in result.specs:
         if s.name != MONTE_CARLO:
             lines += _sweep_table(result, s.name)

@@ -19,7 +19,7 @@ from model.simd import LaneKernel, aligned_zeros
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
 
 FIELDS = ("ise", "peak", "pressure_ratio", "saturated_steps", "clamped_steps", "diverged",
-          "overpressure")
+          "overpressure", "relief_steps", "stop_steps", "airborne_steps")
 
 
 def _isa_params():
@@ -83,7 +83,10 @@ def test_changed_arithmetic_is_the_same_in_both_kernels(training, isa):
     a = scalar.run(loop.road, loop.parameters, theta)
     b = vector.run(loop.road, loop.parameters, theta)
     _assert_same(a, b)
-    ok = ~ref.rejected
+    # runs beyond supply pressure are kept now (relief valve) but are chaotic: a change in
+    # the last bits grows to percent, so the closeness check takes the well-behaved runs
+    ok = ~ref.rejected & ~ref.overpressure
+    assert ok.sum() >= 5
     np.testing.assert_array_equal(a.rejected, ref.rejected)
     np.testing.assert_allclose(a.ise[ok], ref.ise[ok], rtol=1e-9)
     assert not np.array_equal(a.ise[ok], ref.ise[ok])  # it is another arithmetic
