@@ -64,11 +64,18 @@ class SweepCosts:
     saturated_fraction: np.ndarray
     clamped_fraction: np.ndarray
     diverged: np.ndarray
-    relief_fraction: np.ndarray
-    stop_fraction: np.ndarray
-    airborne_fraction: np.ndarray
+    relief_fraction: np.ndarray | None = None
+    stop_fraction: np.ndarray | None = None
+    airborne_fraction: np.ndarray | None = None
     wall_time: float = 0.0
     cached: bool = False
+
+    def __post_init__(self) -> None:
+        n = np.shape(self.diverged)
+        for name in ("relief_fraction", "stop_fraction", "airborne_fraction"):
+            value = getattr(self, name)
+            object.__setattr__(self, name, np.zeros(n) if value is None
+                               else np.asarray(value, float))
 
     @property
     def rejected(self) -> np.ndarray:

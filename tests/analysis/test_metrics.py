@@ -40,7 +40,8 @@ def _result(active: bool, extra: dict | None = None) -> SimulationResult:
             cols[f"P_L{i}"] = _sine(2e6)
             cols[f"valve_saturated{i}"] = np.zeros(N)
             cols[f"sqrt_clamped{i}"] = np.zeros(N)
-            cols[f"overpressure{i}"] = np.zeros(N)
+            cols[f"relief_active{i}"] = np.zeros(N)
+            cols[f"relief_flow{i}"] = np.zeros(N)
     cols.update(extra or {})
     names = tuple(cols)
     return SimulationResult(t=T, states=np.zeros((N, 1)),
@@ -65,7 +66,8 @@ def test_sine_peak_rms_ise_are_closed_forms():
     assert m["acceleration"]["seat"]["peak_m_s2"] == pytest.approx(2.0, rel=1e-12)
     assert m["acceleration"]["body"]["rms_m_s2"] == pytest.approx(1 / math.sqrt(2), rel=1e-12)
     assert m["suspension_travel"]["defl3"] == pytest.approx(
-        {"peak_m": 0.03, "rms_m": 0.03 / math.sqrt(2)}, rel=1e-12)
+        {"peak_m": 0.03, "rms_m": 0.03 / math.sqrt(2), "free_travel_ratio": 0.03 / 0.08,
+         "stop_fraction": 0.0, "stop_s": 0.0}, rel=1e-12)
     # equal to SimulationResult.metrics without a settle time
     r = _result(False)
     ref = r.metrics(["z_s1"])["z_s1"]
@@ -83,6 +85,44 @@ def test_tyre_load_ratio_uses_static_loads():
         assert tyre[f"tyre_load{i}"]["lift_off_fraction"] == 0.0
     lifted = _result(False, {"tyre_load3": np.full(N, 1.5 * static[2])})
     assert ride_metrics(lifted, PARAMS)["tyre_load"]["tyre_load3"]["lift_off_fraction"] == 1.0
+
+
+def test_travel_used_time_on_stops_and_airborne_time():
+    lim = PARAMS.limits
+    defl = np.full(N, -0.5 * lim.travel_bump[1])
+    defl[:100] = -1.25 * lim.travel_bump[1]                # 0.1 s a quarter into the bump stop
+    defl[5000:5300] = 1.1 * lim.travel_rebound[1]          # 0.3 s into the rebound stop
+    on = ((defl < -lim.travel_bump[1]) | (defl > lim.travel_rebound[1])).astype(float)
+    air = np.zeros(N)
+    air[2000:2040] = 1.0                                   # wheel 4 off the road for 40 ms
+    m = ride_metrics(_result(False, {"defl2": defl, "on_stop2": on, "airborne4": air}), PARAMS)
+    d2 = m["suspension_travel"]["defl2"]
+    assert d2["free_travel_ratio"] == pytest.approx(1.25, rel=1e-12)
+    assert d2["stop_fraction"] == pytest.approx(0.04) and d2["stop_s"] == pytest.approx(0.4)
+    assert m["suspension_travel"]["defl1"]["stop_fraction"] == 0.0
+    assert m["tyre_load"]["tyre_load4"]["airborne_fraction"] == pytest.approx(0.004)
+    assert m["tyre_load"]["tyre_load4"]["airborne_s"] == pytest.approx(0.04)
+    assert m["tyre_load"]["tyre_load1"]["airborne_s"] == 0.0
+    assert metric_unit("suspension_travel.defl2.stop_s") == "s"
+    assert metric_unit("actuator.all.relief_peak_flow_m3_s") == "m^3/s"
+
+
+def test_real_run_over_a_large_step_reports_the_limits():
+    from model.roads import square_road, time_grid
+    from model.simulation import Simulator
+    road = square_road(time_grid(12.0, DT), amplitude=0.1, frequency=0.1)
+    r = Simulator(active=True).run(road, PARAMS)
+    m = ride_metrics(r, PARAMS)
+    flags = r.flags()
+    travel = m["suspension_travel"]
+    assert max(travel[f"defl{i}"]["free_travel_ratio"] for i in range(1, 6)) > 1.0
+    assert max(travel[f"defl{i}"]["stop_fraction"] for i in range(1, 6)) <= flags["on_stop"]
+    assert max(travel[f"defl{i}"]["stop_fraction"] for i in range(1, 6)) > 0
+    assert max(m["tyre_load"][f"tyre_load{i}"]["airborne_fraction"] for i in range(1, 5)) > 0
+    assert m["actuator"]["all"]["relief_active_fraction"] == pytest.approx(flags["relief_active"])
+    assert m["actuator"]["all"]["relief_peak_flow_m3_s"] > 0
+    assert m["actuator"]["all"]["pressure_peak_ratio"] == pytest.approx(
+        flags["pressure_peak_ratio"])
 
 
 def test_weighted_rms_matches_comfort_module():

@@ -141,7 +141,9 @@ def test_valve_saturates_and_flags():
     assert get("x_v1") == P.hydraulics.x_v_max and get("x_v2") == -P.hydraulics.x_v_max
     assert get("valve_saturated1") == 1 and get("valve_saturated3") == 0
     assert get("sqrt_clamped3") == 1 and get("sqrt_clamped1") == 0
-    assert get("overpressure3") == 1 and get("overpressure1") == 0
+    # the over-pressure flag became the relief valve's (docs/model.md, limits): it cracks at P_s
+    assert get("relief_active3") == 1 and get("relief_active1") == 0
+    assert get("relief_flow3") > 0 and get("relief_flow1") == 0
     assert SQRT_FLOOR * 0 == 0
 
 

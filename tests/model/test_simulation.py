@@ -136,7 +136,8 @@ def test_blocked_piston_with_open_valve_settles_at_supply_force():
                                          np.zeros(plant.nx - i_p - 1)],
                                    u, np.zeros(10), P.to_vector())).ravel()
         assert y[plant.output_index("sqrt_clamped1")] == (1 if clamp_expected else 0)
-        assert y[plant.output_index("overpressure1")] == (1 if clamp_expected else 0)
+        # the relief valve cracks at P_s (docs/model.md, limits): open above supply only
+        assert y[plant.output_index("relief_active1")] == (1 if clamp_expected else 0)
 
 
 def test_result_metrics_and_names(passive_sim):
@@ -150,7 +151,12 @@ def test_result_metrics_and_names(passive_sim):
     assert 0.01 < m["peak"] < 0.03  # a 1 cm step overshoots but stays below 3 cm
     with pytest.raises(ValueError, match="unknown output 'z_s9'"):
         res.output("z_s9")
-    assert res.flags() == {"valve_saturated": 0.0, "sqrt_clamped": 0.0, "overpressure": 0.0}
+    flags = res.flags()
+    assert {k: flags[k] for k in ("valve_saturated", "sqrt_clamped", "relief_active",
+                                  "on_stop", "pressure_peak_ratio")} == dict.fromkeys(
+        ("valve_saturated", "sqrt_clamped", "relief_active", "on_stop", "pressure_peak_ratio"), 0.0)
+    # the rear tyres leave the road for a few ms after each 2 cm drop of the square road
+    assert 0 < flags["airborne"] < 0.01
 
 
 def test_parameters_change_without_recompiling(passive_sim):

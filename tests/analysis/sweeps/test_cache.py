@@ -87,7 +87,7 @@ def test_a_stale_or_broken_cache_file_is_a_miss(tmp_path):
         assert cache.load_cached(path, spec, key) is None
     ise = np.full((2, 6), 1e-4)
     z = np.zeros(2)
-    costs = sw.SweepCosts("fig13a", "passive", 1e-3, ise, ise, z, z, z, z > 0, z > 0)
+    costs = sw.SweepCosts("fig13a", "passive", 1e-3, ise, ise, z, z, z, z > 0)
     cache.store(path, key, spec, c, costs, {}, "x")
     back = cache.load_cached(path, spec, key)
     assert back is not None and back.cached and np.array_equal(back.ise, ise)

@@ -28,7 +28,7 @@ def test_dask_local_cluster_equals_local_run():
         for c in local.contenders:
             a, b = local.costs[s.name][c], remote.costs[s.name][c]
             for k in ("ise", "peak", "pressure_ratio", "saturated_fraction", "diverged",
-                      "overpressure"):
+                      "relief_fraction", "stop_fraction", "airborne_fraction"):
                 assert np.array_equal(getattr(a, k), getattr(b, k)), (s.name, c, k)
     assert np.array_equal(split.ise, local.costs["fig13a"]["ABCF"].ise)
 

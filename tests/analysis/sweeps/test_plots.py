@@ -23,11 +23,10 @@ def _result() -> sw.SweepsResult:
         for k, c in enumerate(NAMES):
             ise = rng.uniform(1e-4, 1e-3, (s.n, len(sw.SIGNALS))) / (1 + k)
             z = np.zeros(s.n)
-            over = np.zeros(s.n, bool)
+            diverged = np.zeros(s.n, bool)
             if s.name in ("fig13b", "spring") and c != "passive":
-                over[-1] = True  # an over-pressured run: J = inf
-            costs[s.name][c] = sw.SweepCosts(s.name, c, s.road.dt, ise, ise, z, z, z,
-                                             np.zeros(s.n, bool), over)
+                diverged[-1] = True  # a diverged run: J = inf
+            costs[s.name][c] = sw.SweepCosts(s.name, c, s.road.dt, ise, ise, z, z, z, diverged)
     return sw.SweepsResult(specs, NAMES, {}, costs)
 
 
@@ -40,7 +39,8 @@ def test_every_page_of_sweeps_pdf_fits(pages):
     assert [t for t, _ in pages] == [
         "Fig. 13 a-d: robustness sweeps", "Fig. 13 a-d relative to passive",
         "Parametric uncertainty sweeps", "Parametric uncertainty relative to passive",
-        "Monte Carlo over combined uncertainty"]
+        "Monte Carlo over combined uncertainty", "Valve capacity sweeps",
+        "Valve capacity relative to passive"]
     for title, fig in pages:
         assert overflowing_text(fig) == [], title
 
@@ -67,7 +67,7 @@ def test_rejected_runs_have_no_cost_and_sit_in_their_own_strip(pages):
         [spec.values[1]] * 2
     assert [t.get_text() for t in strips[0].get_yticklabels()] == ["ABCF", "LQR"]
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "ABCF: 1 of 2 rejected (|P_L| > P_s or diverged)" in legend
+    assert "ABCF: 1 of 2 rejected (diverged)" in legend
     # a panel without rejections has no strip and its own x label
     a = _panel(fig, result.spec("fig13a").title)
     assert a.get_xlabel() == "road amplitude [m]"

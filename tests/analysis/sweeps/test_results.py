@@ -31,19 +31,19 @@ def test_passive_J_equals_direct_simulation(passive_runner):
         assert not costs.rejected.any()
 
 
-def _costs(ise, diverged=(), overpressure=()):
+def _costs(ise, diverged=(), relief=()):
     ise = np.asarray(ise, float)
     n = ise.shape[0]
     flag = lambda idx: np.isin(np.arange(n), idx)  # noqa: E731
     zeros = np.zeros(n)
     return sw.SweepCosts("fig13a", "ABCF", 1e-3, ise, np.abs(ise), zeros, zeros, zeros,
-                         flag(diverged), flag(overpressure))
+                         flag(diverged), 0.1 * flag(relief), zeros, zeros)
 
 
 def test_J_is_eq20_cost_of_the_five_points_and_inf_when_rejected():
     rng = np.random.default_rng(1)
     ise = rng.uniform(0.0, 1e-3, (4, len(sw.SIGNALS)))
-    k = _costs(ise, diverged=[2], overpressure=[3])
+    k = _costs(ise, diverged=[2, 3], relief=[1])
     seat = [sw.SIGNALS.index(n) for n in FIVE]
     body = [sw.SIGNALS.index(n) for n in FIVE[:4] + ("z_s5",)]
     assert np.array_equal(k.J("seat")[:2], eq20_cost(ise[:2, seat], 1e-3))
@@ -55,7 +55,7 @@ def test_J_is_eq20_cost_of_the_five_points_and_inf_when_rejected():
 
 def test_costs_round_trip_through_json_with_inf_as_a_string():
     ise = np.array([[1e-4] * 6, [np.inf] * 6])
-    k = _costs(ise, overpressure=[1])
+    k = _costs(ise, diverged=[1])
     text = json.dumps(sw.SweepsResult((), (), {}, {}).to_dict())  # an empty result is JSON-able
     assert '"sweeps": {}' in text
     from model.files import jsonable
@@ -81,21 +81,24 @@ def test_J_grows_with_amplitude_nearly_quadratically(passive_runner):
         assert lo < J[-1] / J[0] < hi, (name, J[-1] / J[0])
 
 
-def test_overpressure_is_flagged_not_raised(abcf_runner, tmp_path):
-    """A 20 cm road step drives |P_L| past P_s: J = inf, rejected, files still written."""
+def test_a_road_beyond_supply_pressure_is_simulated_with_its_limits(abcf_runner, tmp_path):
+    """A 20 cm road step drives |P_L| past P_s: the relief opens, the wheels leave the
+    road and hit their stops, and J is finite (the limits are counted, not rejected)."""
     s = SweepSettings(points=2, amplitude_range=(0.01, 0.1), duration=6.0)
     (spec,) = define_sweeps(["fig13b"], s)
     costs = evaluate_sweep(spec, abcf_runner, "ABCF")
-    assert np.isfinite(costs.J()[0]) and not costs.rejected[0]
-    assert costs.overpressure[1] and costs.rejected[1] and np.isinf(costs.J()[1])
+    assert np.all(np.isfinite(costs.J())) and not costs.rejected.any()
+    assert costs.pressure_ratio[1] > 1 and costs.relief_fraction[1] > 0
+    assert costs.stop_fraction[1] > 0 and costs.airborne_fraction[1] > 0
+    assert costs.relief_fraction[0] == 0 and costs.stop_fraction[0] == 0
     result = sw.SweepsResult((spec,), ("ABCF",), {}, {"fig13b": {"ABCF": costs}})
     paths = sw.write_outputs(result, tmp_path)
     data = json.loads(paths["json"].read_text())
-    assert data["sweeps"]["fig13b"]["J"]["ABCF"][1] == "inf"
-    assert data["sweeps"]["fig13b"]["rejected"]["ABCF"] == [False, True]
+    assert data["sweeps"]["fig13b"]["rejected"]["ABCF"] == [False, False]
     rows = paths["csv"].read_text().splitlines()
-    assert rows[0].split(",") == list(sw.files.CSV_COLUMNS)
-    assert rows[2].split(",")[6] == "inf" and rows[2].split(",")[9] == "1"
+    head = rows[0].split(",")
+    assert head == list(sw.files.CSV_COLUMNS)
+    assert float(rows[2].split(",")[head.index("relief_fraction")]) == costs.relief_fraction[1]
     assert paths["pdf"].read_bytes()[:4] == b"%PDF"
 
 
