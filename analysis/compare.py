@@ -434,8 +434,9 @@ def _csv_bytes(rows: list[dict[str, Any]]) -> bytes:
     return buf.getvalue().encode()
 
 
-_TABLE_FONTSIZE = 6.3
-"""Font size of the table pages [pt]: a case's full table (about 90 rows) fits one page."""
+_TABLE_FONTSIZE = 5.6
+"""Font size of the table pages [pt]: a case's full table (about 105 rows with the
+travel, stop, lift-off and relief measures of the physical limits) fits one page."""
 
 
 

@@ -167,13 +167,13 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
         ``suspension_travel``
             ``defl1..defl5``: ``peak_m``, ``rms_m``, ``free_travel_ratio``
             (the larger of peak compression over ``travel_bump`` and peak
-            extension over ``travel_rebound``: above 1 the stop was reached),
-            ``stop_fraction`` and ``stop_s`` (time on a stop).
+            extension over ``travel_rebound``: above 1 the stop was reached) and
+            ``stop_fraction`` (fraction of the window's time on a stop).
         ``tyre_load``
             ``tyre_load1..4``: ``peak_ratio``, ``rms_ratio`` (dynamic load
-            over static load), ``lift_off_fraction`` (ratio above 1),
-            ``airborne_fraction`` and ``airborne_s`` (time with no contact
-            force; 0 when lift-off is switched off).
+            over static load), ``lift_off_fraction`` (ratio above 1) and
+            ``airborne_fraction`` (fraction of the window's time with no
+            contact force; 0 when lift-off is switched off).
         ``actuator`` (active results only)
             ``F1..F5``: ``peak_N``, ``rms_N``, ``peak_ratio`` (over
             ``A_p P_s``); ``x_v1..x_v5``: ``peak_ratio`` (over ``x_v,max``)
@@ -281,7 +281,6 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
         stats["free_travel_ratio"] = float(max(np.max(-x) / limits.travel_bump[i - 1],
                                                np.max(x) / limits.travel_rebound[i - 1], 0.0))
         stats["stop_fraction"] = _flag_fraction(result, "on_stop", start, i)
-        stats["stop_s"] = stats["stop_fraction"] * x.size * dt
         travel[f"defl{i}"] = stats
     out["suspension_travel"] = travel
     tyre = {}
@@ -290,8 +289,7 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
         tyre[f"tyre_load{i}"] = {"peak_ratio": float(np.max(np.abs(ratio))),
                                  "rms_ratio": float(np.sqrt(np.mean(ratio**2))),
                                  "lift_off_fraction": float(np.mean(ratio > 1.0))}
-        air = _flag_fraction(result, "airborne", start, i)
-        tyre[f"tyre_load{i}"].update(airborne_fraction=air, airborne_s=air * ratio.size * dt)
+        tyre[f"tyre_load{i}"]["airborne_fraction"] = _flag_fraction(result, "airborne", start, i)
     out["tyre_load"] = tyre
     if active:
         out["actuator"] = _actuator_metrics(result, start, f_max, x_v_max,

@@ -67,7 +67,7 @@ def test_sine_peak_rms_ise_are_closed_forms():
     assert m["acceleration"]["body"]["rms_m_s2"] == pytest.approx(1 / math.sqrt(2), rel=1e-12)
     assert m["suspension_travel"]["defl3"] == pytest.approx(
         {"peak_m": 0.03, "rms_m": 0.03 / math.sqrt(2), "free_travel_ratio": 0.03 / 0.08,
-         "stop_fraction": 0.0, "stop_s": 0.0}, rel=1e-12)
+         "stop_fraction": 0.0}, rel=1e-12)
     # equal to SimulationResult.metrics without a settle time
     r = _result(False)
     ref = r.metrics(["z_s1"])["z_s1"]
@@ -98,12 +98,11 @@ def test_travel_used_time_on_stops_and_airborne_time():
     m = ride_metrics(_result(False, {"defl2": defl, "on_stop2": on, "airborne4": air}), PARAMS)
     d2 = m["suspension_travel"]["defl2"]
     assert d2["free_travel_ratio"] == pytest.approx(1.25, rel=1e-12)
-    assert d2["stop_fraction"] == pytest.approx(0.04) and d2["stop_s"] == pytest.approx(0.4)
+    assert d2["stop_fraction"] == pytest.approx(0.04)                 # 0.4 s of 10 s
     assert m["suspension_travel"]["defl1"]["stop_fraction"] == 0.0
     assert m["tyre_load"]["tyre_load4"]["airborne_fraction"] == pytest.approx(0.004)
-    assert m["tyre_load"]["tyre_load4"]["airborne_s"] == pytest.approx(0.04)
-    assert m["tyre_load"]["tyre_load1"]["airborne_s"] == 0.0
-    assert metric_unit("suspension_travel.defl2.stop_s") == "s"
+    assert m["tyre_load"]["tyre_load1"]["airborne_fraction"] == 0.0
+    assert metric_unit("suspension_travel.defl2.stop_fraction") == "-"
     assert metric_unit("actuator.all.relief_peak_flow_m3_s") == "m^3/s"
 
 
