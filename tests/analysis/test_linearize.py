@@ -251,13 +251,14 @@ def test_nonlinear_operating_point_changes_the_model(tmp_path):
     """Away from rest the cubic spring stiffens: k (1 + 3 zeta x^2)."""
     plant = build_plant(active=False)
     path = tmp_path / "at.json"
-    path.write_text(json.dumps({"z_us1": -0.1}))  # corner 1 deflected by 10 cm
+    # corner 1 extended by 5 cm (at 10 cm it would sit on its rebound stop, docs/model.md)
+    path.write_text(json.dumps({"z_us1": -0.05}))
     op = load_operating_point(path, plant)
     A0 = np.asarray(linear_system(plant).A)
     A1 = np.asarray(linear_system(plant, x=op.x).A)
     k = P.vehicle.k_s[0]
     dk = (A1 - A0)[11, 3] * P.vehicle.M_us[0]
-    assert dk == pytest.approx(-3 * 0.1 * k * 0.1**2, rel=1e-9)
+    assert dk == pytest.approx(-3 * 0.1 * k * 0.05**2, rel=1e-9)
 
 
 # --------------------------------------------------------------------------- files

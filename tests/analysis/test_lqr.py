@@ -271,7 +271,7 @@ def test_lqr_beats_passive_on_the_training_road(runs):
 def test_nonlinear_closed_loop_is_bounded_and_physical(runs):
     res = runs["lqr"]
     flags = res.flags()
-    assert flags["overpressure"] == 0.0 and flags["sqrt_clamped"] == 0.0
+    assert flags["relief_active"] == 0.0 and flags["sqrt_clamped"] == 0.0
     assert flags["valve_saturated"] < 0.02                  # measured 0.4 % of the time
     F = np.column_stack([res.output(f"F_h{i}") for i in range(1, 6)])
     assert np.abs(F).max() < 0.3 * P.hydraulics.max_force  # measured 628 N

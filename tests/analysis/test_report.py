@@ -35,7 +35,8 @@ def test_report_pages_and_titles(quick_report):
                  "Time responses on the training square road (Fig. 12 analogue)",
                  "Fig. 13 a-d: robustness sweeps", "Fig. 13 a-d relative to passive",
                  "Parametric uncertainty sweeps", "Parametric uncertainty relative to passive",
-                 "Monte Carlo over combined uncertainty"]
+                 "Monte Carlo over combined uncertainty", "Valve capacity sweeps",
+                 "Valve capacity relative to passive"]
     pages = list(quick_report.pages)
     assert pages[:len(expected)] == expected
     rest = pages[len(expected):]
