@@ -291,7 +291,11 @@ def build_plant(
         dP_L,i/dt = -beta P_L,i - sigma A_p v_i
                     + gamma x_v,i sqrt(P_s - sgn(x_v,i) P_L,i)   (eq. 6)
 
-    (:mod:`model.forces`, :mod:`model.actuator`). The friction form is
+    (:mod:`model.forces`, :mod:`model.actuator`). Not in the paper, and
+    each switched by a parameter (docs/model.md, physical limits): a
+    cross-port relief flow ``-sigma Q_r`` in eq. 6, bump and rebound stops
+    ``F_stop`` beside ``F_ks + F_cs - F``, and tyres that never pull,
+    ``F_tyre = min(F_dyn, F_static)``. The friction form is
     exactly eq. 7: ``sin(pi sat(v)/0.02)`` equals ``sgn(v)`` for
     ``|v| >= 0.01`` m/s. The force-tracking law is
 
