@@ -317,11 +317,12 @@ def summary_text(job: TuningJob) -> str:
     if tuned is None:
         return "\n".join([
             f"NO RESULT: {result.status}. Every candidate of colony/colonies "
-            f"{s.get('colonies_without_finite_cost')} was rejected (diverged, non-finite or "
-            "|P_L| > P_s): there are no tuned centres.",
+            f"{s.get('colonies_without_finite_cost')} was rejected (diverged, non-finite or, "
+            "for the LQR, unstable): there are no tuned centres.",
             f"closed-loop simulations {s['closed_loop_simulations']}, ABC evaluations "
-            f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}, "
-            f"|P_L| > P_s {s['overpressure']}), non-finite costs per colony "
+            f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}); "
+            f"runs with |P_L| > P_s at some step {s['overpressure']} (kept: the relief "
+            f"valve limits the pressure), non-finite costs per colony "
             f"{s['nonfinite_costs']}", result.message])
     if lqr:
         lines = _lqr_weights_text(job) + [
@@ -342,8 +343,9 @@ def summary_text(job: TuningJob) -> str:
                      f"{100 * p['ise_reduction']:11.1f}% {100 * p['peak_reduction']:12.1f}% "
                      + (f"{rest * 1e3:9.3f} mm" if rest is not None else ""))
     lines += ["", f"closed-loop simulations {s['closed_loop_simulations']}, ABC evaluations "
-              f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}, "
-              f"|P_L| > P_s {s['overpressure']}), scouts per colony {s['scouts']}",
+              f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}); "
+              f"runs with |P_L| > P_s at some step {s['overpressure']} (kept), scouts per "
+              f"colony {s['scouts']}",
               f"final run: max |P_L|/P_s {s['final_pressure_ratio']:.3f}, steps with valve "
               f"saturated {s['final_saturated_steps']}, with sqrt floored "
               f"{s['final_clamped_steps']}", result.message]
@@ -354,9 +356,10 @@ def summary_text(job: TuningJob) -> str:
         lines.append("WARNING: every candidate was rejected (diverged or |P_L| > P_s): the "
                      "centres above are not a tuning result.")
     for label, ev in (("tuned", tuned), ("Bryson" if lqr else "Table 3", paper)):
-        if ev["flags"]["overpressure"] > 0:
-            lines.append(f"WARNING: the {label} run has |P_L| > P_s during "
-                         f"{100 * ev['flags']['overpressure']:.1f} % of the time: not physical.")
+        if ev["flags"].get("relief_active", 0) > 0:
+            lines.append(f"note: the {label} run has a relief valve open during "
+                         f"{100 * ev['flags']['relief_active']:.1f} % of the time "
+                         f"(docs/model.md, limits).")
     return "\n".join(lines)
 
 

@@ -208,15 +208,18 @@ class LQRTrainingLoop:
         n, k = X.shape[0], len(CONTROLLED_POINTS)
         ise, peak = np.full((n, k), np.inf), np.zeros((n, k))
         ratio, sat, clamp = np.zeros(n), np.zeros(n), np.zeros(n)
-        diverged, over = unstable.copy(), np.zeros(n, bool)
+        relief, stop, airborne = np.zeros(n), np.zeros(n), np.zeros(n)
+        diverged = unstable.copy()
         ok = np.flatnonzero(~unstable)
         if ok.size:
             b = self.runner.run(self.road, self.parameters, np.array([thetas[i] for i in ok]))
             ise[ok], peak[ok], ratio[ok] = b.ise, b.peak, b.pressure_ratio
             sat[ok], clamp[ok] = b.saturated_steps, b.clamped_steps
-            diverged[ok], over[ok] = b.diverged, b.overpressure
+            relief[ok], stop[ok], airborne[ok] = b.relief_steps, b.stop_steps, b.airborne_steps
+            diverged[ok] = b.diverged
         batch = CostBatch(ise=ise, peak=peak, pressure_ratio=ratio, saturated_steps=sat,
-                          clamped_steps=clamp, diverged=diverged, overpressure=over)
+                          clamped_steps=clamp, diverged=diverged, relief_steps=relief,
+                          stop_steps=stop, airborne_steps=airborne)
         return LQRCosts(batch, unstable)
 
     # ------------------------------------------------------------------
