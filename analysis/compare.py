@@ -428,9 +428,12 @@ def _csv_bytes(rows: list[dict[str, Any]]) -> bytes:
     return buf.getvalue().encode()
 
 
-_TABLE_FONTSIZE = 5.6
-"""Font size of the table pages [pt]: a case's full table (about 105 rows with the
-travel, stop, lift-off and relief measures of the physical limits) fits one page."""
+_TABLE_FONTSIZE = 6.3
+"""Font size of the table pages [pt]."""
+_TABLE_ROWS = 88
+"""Measures per table page at :data:`_TABLE_FONTSIZE` (94 lines fit an A4 text page);
+a case's full table (about 103 measures with the travel, stop, lift-off, relief and
+authority measures) takes two pages."""
 
 
 
@@ -583,6 +586,17 @@ def plotted_span(road: RoadProfile) -> tuple[float, float]:
     return float(t[0]), float(end)
 
 
+def table_pages(title: str, table: str, rows_per_page: int = _TABLE_ROWS) -> list[Figure]:
+    """A measure table as A4 pages of at most ``rows_per_page`` measures, each page with
+    the table's two header lines; pages after the first are titled ``"<title> (k/n)"``."""
+    lines = table.splitlines()
+    head, body = lines[:2], lines[2:]
+    chunks = [body[i:i + rows_per_page] for i in range(0, len(body), rows_per_page)] or [[]]
+    return [text_page(title if len(chunks) == 1 else f"{title} ({k}/{len(chunks)})",
+                      "\n".join(head + chunk), fontsize=_TABLE_FONTSIZE)
+            for k, chunk in enumerate(chunks, 1)]
+
+
 def comparison_pages(result: ComparisonResult) -> list[Figure]:
     """The pages of ``comparison.pdf``, in order.
 
@@ -608,8 +622,8 @@ def comparison_pages(result: ComparisonResult) -> list[Figure]:
     for case in result.cases:
         runs = result.results.get(case.name, {})
         span = plotted_span(case.road)
-        pages.append(text_page(f"{case.name}: {case.description}",
-                               format_table(result, case.name), fontsize=_TABLE_FONTSIZE))
+        pages.extend(table_pages(f"{case.name}: {case.description}",
+                                 format_table(result, case.name)))
         pages.append(plot_responses(runs, RESPONSE_OUTPUTS,
                                     title=f"{case.description}: displacements",
                                     road=case.road, measured_from=case.settle_time,

@@ -131,7 +131,7 @@ def test_cli_writes_three_files(tmp_path, abc_file):
     pdf = (out / "comparison.pdf").read_bytes()
     # summary (one page for two cases), reduction chart, then per case: table,
     # displacements, ride figure
-    assert len(re.findall(rb"/Type\s*/Page[^s]", pdf)) == 2 + 3 * len(cases)
+    assert len(re.findall(rb"/Type\s*/Page[^s]", pdf)) == 2 + 4 * len(cases)  # a case: two table pages, two figures
     assert data["metrics"]["square"]["ABCF"]["cost"]["J_eq20_m2"] > 0
 
 
