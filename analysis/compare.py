@@ -586,11 +586,12 @@ def plotted_span(road: RoadProfile) -> tuple[float, float]:
     return float(t[0]), float(end)
 
 
-def table_pages(title: str, table: str, rows_per_page: int = _TABLE_ROWS) -> list[Figure]:
+def table_pages(title: str, table: str, rows_per_page: int = _TABLE_ROWS,
+                header: int = 2) -> list[Figure]:
     """A measure table as A4 pages of at most ``rows_per_page`` measures, each page with
-    the table's two header lines; pages after the first are titled ``"<title> (k/n)"``."""
+    the table's first ``header`` lines; pages after the first are titled ``"<title> (k/n)"``."""
     lines = table.splitlines()
-    head, body = lines[:2], lines[2:]
+    head, body = lines[:header], lines[header:]
     chunks = [body[i:i + rows_per_page] for i in range(0, len(body), rows_per_page)] or [[]]
     return [text_page(title if len(chunks) == 1 else f"{title} ({k}/{len(chunks)})",
                       "\n".join(head + chunk), fontsize=_TABLE_FONTSIZE)

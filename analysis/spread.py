@@ -24,7 +24,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from model.figures import A4_PORTRAIT, new_figure, text_page, text_pages
+from model.figures import A4_PORTRAIT, new_figure, text_pages
 from model.parameters import Parameters
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 
@@ -343,7 +343,7 @@ def spread_reduction_figure(result: Any) -> Figure:
 
 def spread_pages(result: Any) -> list[Figure]:
     """The pages of ``comparison.pdf`` with seeds: summary, reductions, per case table and runs."""
-    from .compare import _TABLE_FONTSIZE, RIDE_OUTPUTS, plotted_span
+    from .compare import RIDE_OUTPUTS, plotted_span, table_pages
 
     spread = seeds_spread(result)
     pages = [fig for _, fig in text_pages("Passive vs ABCF (over seeds) vs LQR: summary",
@@ -352,9 +352,8 @@ def spread_pages(result: Any) -> list[Figure]:
     for case in result.cases:
         runs = result.results.get(case.name, {})
         span = plotted_span(case.road)
-        pages.append(text_page(f"{case.name}: {case.description}",
-                               spread_table(result, case.name, spread=spread),
-                               fontsize=_TABLE_FONTSIZE))
+        pages.extend(table_pages(f"{case.name}: {case.description}",
+                                 spread_table(result, case.name, spread=spread), header=3))
         pages.append(plot_responses(runs, RESPONSE_OUTPUTS,
                                     title=f"{case.description}: displacements (ABCF: each seed)",
                                     road=case.road, measured_from=case.settle_time,

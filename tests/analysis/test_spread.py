@@ -78,7 +78,7 @@ def test_spread_equals_statistics_of_the_seed_runs(comparison):
 
 def test_pages_fit_and_show_every_seed(comparison):
     pages = comparison_pages(comparison)
-    assert len(pages) == 1 + 1 + 2 * 3
+    assert len(pages) == 1 + 1 + 2 * 4  # a case: two table pages, two figures
     for fig in pages:
         assert overflowing_text(fig) == [], fig
 
