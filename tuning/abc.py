@@ -100,13 +100,18 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--bounds", type=float, nargs=2, metavar=("LO", "HI"), default=d.bounds,
                    help="bounds of every output centre [N]")
     g.add_argument("--fix-c4", action="store_true", help="keep the ZE centre c4 at 0")
-    g.add_argument("--symmetric", action="store_true",
-                   help="left and right controllers share centres (1 = 2, 3 = 4): three colonies; "
-                        "not in the paper, removes the left/right asymmetry that rolls the body")
-    g.add_argument("--structure", choices=STRUCTURES, default=d.structure,
-                   help="each controller's seven centres free, or antisymmetric (c7 = -c1, "
-                        "c6 = -c2, c5 = -c3, c4 = 0: three free centres, the structure of "
-                        "Table 3); combines with --symmetric")
+    g.add_argument("--symmetric", action=argparse.BooleanOptionalAction,
+                   default=argparse.SUPPRESS,
+                   help="left and right controllers share centres (1 = 2, 3 = 4): three "
+                        "colonies (default on for ABCF: the paper's Table 3 is left/right "
+                        "equal; docs/results.md)")
+    g.add_argument("--structure", choices=STRUCTURES, default=argparse.SUPPRESS,
+                   help=f"each controller's seven centres free, or antisymmetric (c7 = -c1, "
+                        f"c6 = -c2, c5 = -c3, c4 = 0: three free centres, the structure of "
+                        f"Table 3) (default {MAIN_STRUCTURE} for ABCF; docs/results.md)")
+    g.add_argument("--literal", action="store_true",
+                   help="the paper's setting taken literally: five independent controllers "
+                        "with seven free centres each (= --structure free --no-symmetric)")
     g.add_argument("--objective", choices=OBJECTIVES, default=d.objective,
                    help="ISE divided by the passive vehicle's (docs/tuning.md) or raw ISE "
                         "(eq. 14)")
@@ -140,6 +145,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-pdf", action="store_true", help="skip the PDF report")
     add_quiet_argument(p)
     return p
+
+
+MAIN_STRUCTURE = "antisymmetric"
+"""Structure of the centres in the main job: that of the paper's own Table 3 (odd about ZE
+and left/right equal, with ``--symmetric``), which measured better than the literal free,
+independent controllers over five seeds (docs/results.md). ``--literal`` goes back."""
+
+
+def _structure(args: argparse.Namespace, controller: str) -> tuple[str, bool]:
+    """``(structure, symmetric)`` from ``--structure``, ``--symmetric`` and ``--literal``:
+    the main job's defaults for ABCF, the literal setting with ``--literal``, none for the LQR."""
+    structure, symmetric = getattr(args, "structure", None), getattr(args, "symmetric", None)
+    if getattr(args, "literal", False):
+        if structure == "antisymmetric" or symmetric:
+            raise ValueError("--literal means --structure free --no-symmetric; drop "
+                             "--structure antisymmetric / --symmetric")
+        return "free", False
+    if controller == "lqr":
+        if structure == "antisymmetric":
+            raise ValueError("--structure is an ABCF option; --controller lqr has no centres")
+        return "free", bool(symmetric)
+    return structure or MAIN_STRUCTURE, True if symmetric is None else symmetric
 
 
 def settings_from_args(args: argparse.Namespace) -> TuningSettings:
@@ -179,13 +206,18 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
         actuator=args.actuator, gain_e=args.gain_e, gain_de=args.gain_de,
         valve_gain=args.valve_gain)
     controller = getattr(args, "controller", "abcf")
+    structure, symmetric = _structure(args, controller)
+    if structure == "antisymmetric" and float(lo) != -float(hi):
+        raise ValueError(f"--bounds {lo:g} {hi:g} are not symmetric about 0, which the "
+                         f"antisymmetric structure (c7 = -c1 ...) needs; give -LO = HI, or "
+                         f"--structure free (--literal for the paper's literal setting)")
     mode = "joint" if controller == "lqr" and args.mode == d.mode else args.mode
     lqr = LQRTuningSettings()
     if controller == "lqr":
         if mode != "joint":
             raise ValueError(f"--controller lqr tunes one colony on the mean normalised ISE "
                              f"(--mode joint), got --mode {mode}")
-        for flag, on in (("--fix-c4", args.fix_c4), ("--symmetric", args.symmetric)):
+        for flag, on in (("--fix-c4", args.fix_c4), ("--symmetric", symmetric)):
             if on:
                 raise ValueError(f"{flag} is an ABCF option; --controller lqr has no centres")
         if args.actuator != "force":
@@ -201,8 +233,8 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     return TuningSettings(mode=mode, controller=controller, lqr=lqr, n_food=n_food, cycles=args.cycles, limit=args.limit,
                           seed=args.seed, onlooker=args.onlooker, update=args.update,
                           bounds=tuple(args.bounds), fix_c4=args.fix_c4, objective=args.objective,
-                          periods=periods, symmetric=args.symmetric, closed_loop=cl,
-                          structure=args.structure)
+                          periods=periods, symmetric=symmetric, closed_loop=cl,
+                          structure=structure)
 
 
 def _progress_bar(total: int, quiet: bool):

@@ -75,8 +75,29 @@ def test_help_defaults_come_from_the_settings():
     assert tuple(args.bounds) == d.bounds and args.limit == d.limit
     assert (args.gain_e, args.gain_de, args.valve_gain, args.actuator) == (
         cl.gain_e, cl.gain_de, cl.valve_gain, cl.actuator)
-    from tuning.abc import settings_from_args
-    assert settings_from_args(args) == d
+    from dataclasses import replace
+
+    from tuning.abc import MAIN_STRUCTURE, settings_from_args
+    # the main job: Table 3's structure (antisymmetric, left/right equal) unless --literal
+    assert settings_from_args(args) == replace(d, structure=MAIN_STRUCTURE, symmetric=True)
+    assert settings_from_args(build_parser().parse_args(["--literal"])) == d
+    assert settings_from_args(build_parser().parse_args(
+        ["--structure", "free", "--no-symmetric"])) == d
+    lqr = settings_from_args(build_parser().parse_args(["--controller", "lqr"]))
+    assert (lqr.structure, lqr.symmetric) == ("free", False)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--literal", "--symmetric"], "--literal means"),
+    (["--literal", "--structure", "antisymmetric"], "--literal means"),
+    (["--bounds", "-100", "500"], "not symmetric about 0"),
+    (["--controller", "lqr", "--structure", "antisymmetric"], "ABCF option"),
+    (["--controller", "lqr", "--symmetric"], "ABCF option"),
+])
+def test_structure_options_that_contradict_are_refused(argv, words):
+    from tuning.abc import build_parser, settings_from_args
+    with pytest.raises(ValueError, match=words):
+        settings_from_args(build_parser().parse_args(argv))
 
 
 def test_unknown_mode_and_help():
