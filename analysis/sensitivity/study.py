@@ -236,16 +236,18 @@ class Outcome:
 
 def read_outcome(folder: Path) -> Outcome | None:
     """The outcome of a finished job folder, or None when it holds no finished run."""
-    from tuning.results import read_result
+    import json
+
+    from tuning.results import read_lqr_result, read_result
 
     path = folder / "abc_result.json"
     if not path.is_file():
         return None
     try:
-        result = read_result(path)
-    except ValueError:
-        return None
-    data = result.data
+        lqr = json.loads(path.read_text(encoding="utf-8")).get("controller") == "lqr"
+        data = (read_lqr_result(path) if lqr else read_result(path)).data
+    except (OSError, ValueError, AttributeError):
+        return None   # not a finished, complete result set: run (or resume) the job
     if data.get("status", "ok") != "ok":
         return Outcome(str(data.get("status")), error=str(data.get("message", "")))
     passive, tuned = data["passive_ise"], data["tuned_ise"]

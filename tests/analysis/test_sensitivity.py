@@ -73,14 +73,17 @@ def test_summary_statistics_are_those_of_the_seeds():
 
 
 def test_a_job_that_fails_is_an_outcome_and_the_others_run(tmp_path):
-    good = plan_jobs(["mu"], {"mu": (20.0,)}, [0], ["abcf"], ["--cycles", "1",
-                                                               "--food-sources", "2"])[0]
+    good, lqr = plan_jobs(["mu"], {"mu": (20.0,)}, [0], ["abcf", "lqr"],
+                          ["--cycles", "1", "--food-sources", "2"])
     bad = Job("abcf", "mu", 1.0, 0, ("--set", "mu=-5"), "bad")
     seen = []
-    out = run_jobs([good, bad], tmp_path, workers=2, progress=lambda d, t: seen.append((d, t)))
+    out = run_jobs([good, bad, lqr], tmp_path, workers=2,
+                   progress=lambda d, t: seen.append((d, t)))
     assert out["bad"].status == "failed" and "mu" in out["bad"].error
-    assert out[good.key].status == "ok" and np.isfinite(out[good.key].objective)
-    assert seen[-1] == (2, 2)
+    for job in (good, lqr):                                   # the LQR result is read too
+        assert out[job.key].status == "ok" and np.isfinite(out[job.key].objective)
+        assert set(out[job.key].reduction) == {"z_s1", "z_s2", "z_s3", "z_s4", "z_us5"}
+    assert seen[-1] == (3, 3)
     again = run_jobs([good], tmp_path)                          # read back, not rerun
     assert again[good.key] == out[good.key]
 
