@@ -7,7 +7,9 @@ compiled chunk through CasADi's zero-copy ``Function.buffer()`` API, which
 releases the GIL while the C code runs, and no trajectory is stored.
 Converting inputs to ``DM`` for an ordinary call cost more than the
 integration itself, and CasADi's ``map('thread')`` scaled worse
-(docs/performance.md). A run that diverges stops early.
+(docs/performance.md). A run that diverges stops early. Every run starts from
+its own initial state (``x0``, default the zero state; the sweeps start each
+contender at rest, docs/sweeps.md) and reports its final state.
 Runs that diverge are flagged (rejected), never raised; the physical limits
 (relief valve, stops, lift-off; docs/model.md, limits) are counted, not rejected.
 
@@ -70,6 +72,9 @@ class CostBatch:
         Steps with any wheel off the road.
     diverged : ndarray of bool, shape (n,)
         Non-finite or runaway state: the only rejection.
+    final_state : ndarray, shape (n, nx), optional
+        State at the end of the last chunk (after the padded steps; pressures
+        in MPa); ``nan`` for a rejected run.
     """
 
     ise: np.ndarray
@@ -81,6 +86,7 @@ class CostBatch:
     relief_steps: np.ndarray | None = None
     stop_steps: np.ndarray | None = None
     airborne_steps: np.ndarray | None = None
+    final_state: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         zeros = np.zeros(np.shape(self.diverged))
@@ -239,7 +245,8 @@ class BatchCostRunner:
     def run(self, roads: RoadProfile | Sequence[RoadProfile],
             parameters: Parameters | Sequence[Parameters] | None = None,
             theta: np.ndarray | None = None, torque_x: float | Sequence[float] = 0.0,
-            torque_y: float | Sequence[float] = 0.0) -> CostBatch:
+            torque_y: float | Sequence[float] = 0.0,
+            x0: np.ndarray | None = None) -> CostBatch:
         """Evaluate a batch of runs; every argument is one value or one per run.
 
         Parameters
@@ -251,6 +258,10 @@ class BatchCostRunner:
             Controller parameters (default: the controller's own).
         torque_x, torque_y : float or sequence of float
             Constant roll and pitch torques [N m].
+        x0 : ndarray, shape (nx,) or (n, nx), optional
+            Initial state of each run (pressures in MPa, as
+            :func:`analysis.contenders.rest_state` gives it); default the
+            zero state. Both kernels start every lane from it.
 
         Returns
         -------
@@ -275,6 +286,7 @@ class BatchCostRunner:
         params = _broadcast("parameters", params, n)
         th = np.asarray(_broadcast("theta", list(th), n))
         tx, ty = _broadcast("torque_x", tx, n), _broadcast("torque_y", ty, n)
+        X0 = self._initial_states(x0, n)
         N = roads[0].t.size
         h = roads[0].dt
         for r in roads:
@@ -291,13 +303,28 @@ class BatchCostRunner:
             D = np.pad(D, ((0, 0), (0, pad)), mode="edge")
             D[-1, N:] = 0.0  # padded steps are integrated but weigh nothing
             blocks.append(D)
-        return self._integrate(blocks, C, n_chunks)
+        return self._integrate(blocks, C, n_chunks, X0)
 
-    def _integrate(self, blocks: list[np.ndarray], C: np.ndarray, n_chunks: int) -> CostBatch:
+    def _initial_states(self, x0: np.ndarray | None, n: int) -> np.ndarray:
+        """Initial states, shape (nx, n) (zeros without ``x0``)."""
+        nx = self.plant.nx
+        if x0 is None:
+            return np.zeros((nx, n))
+        X = np.asarray(x0, float)
+        X = X.reshape(1, -1) if X.ndim == 1 else X
+        if X.ndim != 2 or X.shape[1] != nx:
+            raise ValueError(f"x0 must have {nx} entries per run, got shape {np.shape(x0)}")
+        if not np.all(np.isfinite(X)):
+            raise ValueError("x0 must be finite")
+        return np.asarray(_broadcast("x0", list(X), n)).T.copy()
+
+    def _integrate(self, blocks: list[np.ndarray], C: np.ndarray, n_chunks: int,
+                   X0: np.ndarray) -> CostBatch:
         if self._vector is not None:
-            acc, diverged = self._integrate_vector(blocks, C, n_chunks)
+            acc, diverged, xf = self._integrate_vector(blocks, C, n_chunks, X0)
         else:
-            acc, diverged = self._integrate_scalar(blocks, C, n_chunks)
+            acc, diverged, xf = self._integrate_scalar(blocks, C, n_chunks, X0)
+        xf[diverged] = np.nan
         k = self.stepper.n_signals
         ise, peak = acc[:, :k].copy(), acc[:, k:2 * k].copy()
         ratio = acc[:, 2 * k].copy()
@@ -307,7 +334,7 @@ class BatchCostRunner:
                          saturated_steps=flags["valve_saturated"],
                          clamped_steps=flags["sqrt_clamped"], diverged=diverged,
                          relief_steps=flags["relief_active"], stop_steps=flags["on_stop"],
-                         airborne_steps=flags["airborne"])
+                         airborne_steps=flags["airborne"], final_state=xf)
 
     def _map(self, fn, n: int) -> list:
         if self.workers == 1 or n == 1:
@@ -316,8 +343,8 @@ class BatchCostRunner:
         with ThreadPoolExecutor(max_workers=min(self.workers, n)) as pool:
             return list(pool.map(fn, range(n)))
 
-    def _integrate_vector(self, blocks: list[np.ndarray], C: np.ndarray,
-                          n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+    def _integrate_vector(self, blocks: list[np.ndarray], C: np.ndarray, n_chunks: int,
+                          X0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = C.shape[1]
         kernels = [self._vector] + ([self._narrow] if self._narrow is not None else [])
         calls = plan_groups(n, tuple(k.lanes for k in kernels),
@@ -338,19 +365,23 @@ class BatchCostRunner:
                 D = aligned_zeros((steps, rows, L))
                 for i, run in enumerate(lane):
                     D[:, :, i] = blocks[run].T
-            acc, diverged = self._run_group(kern, D, c, n_chunks)
-            return acc[:, :count], diverged[:count]
+            x = aligned_zeros((X0.shape[0], L))
+            x[:] = X0[:, lane]
+            acc, diverged, xf = self._run_group(kern, D, c, n_chunks, x)
+            return acc[:, :count], diverged[:count], xf[:, :count]
 
         out = self._map(one, len(calls))
         acc = np.concatenate([o[0].T for o in out])
         diverged = np.concatenate([o[1] for o in out])
-        return acc, diverged
+        xf = np.concatenate([o[2].T for o in out])
+        return acc, diverged, xf
 
-    def _run_group(self, kern: LaneKernel, D: np.ndarray, c: np.ndarray,
-                   n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
-        """Integrate L runs chunk by chunk: (accumulators (na, L), diverged (L,))."""
+    def _run_group(self, kern: LaneKernel, D: np.ndarray, c: np.ndarray, n_chunks: int,
+                   x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Integrate L runs chunk by chunk from the aligned states ``x`` (nx, L):
+        (accumulators (na, L), diverged (L,), final states (nx, L))."""
         L, steps = kern.lanes, self.stepper.n_steps
-        x, x_next = aligned_zeros((kern.nx, L)), aligned_zeros((kern.nx, L))
+        x_next = aligned_zeros((kern.nx, L))
         a, a_next = aligned_zeros((kern.na, L)), aligned_zeros((kern.na, L))
         diverged = np.zeros(L, bool)
         bound = self._bound[:, None]
@@ -365,25 +396,28 @@ class BatchCostRunner:
                 a_next[:, diverged] = 0.0
             x, x_next = x_next, x
             a, a_next = a_next, a
-        return a, diverged
+        return a, diverged, x.copy()
 
-    def _integrate_scalar(self, blocks: list[np.ndarray], C: np.ndarray,
-                          n_chunks: int) -> tuple[np.ndarray, np.ndarray]:
+    def _integrate_scalar(self, blocks: list[np.ndarray], C: np.ndarray, n_chunks: int,
+                          X0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = C.shape[1]
         # C-ordered (steps, rows) arrays are CasADi's column-major (rows, steps)
         Ds = [np.ascontiguousarray(B.T) for B in blocks]
         Cs = [np.ascontiguousarray(C[:, i]) for i in range(n)]
 
-        def one(i: int) -> tuple[np.ndarray, bool]:
-            return self._run_one(Ds[0] if len(Ds) == 1 else Ds[i], Cs[i], n_chunks)
+        def one(i: int) -> tuple[np.ndarray, bool, np.ndarray]:
+            return self._run_one(Ds[0] if len(Ds) == 1 else Ds[i], Cs[i], n_chunks,
+                                 X0[:, i])
 
         out = self._map(one, n)
-        return np.array([o[0] for o in out]), np.array([o[1] for o in out], bool)
+        return (np.array([o[0] for o in out]), np.array([o[1] for o in out], bool),
+                np.array([o[2] for o in out]))
 
-    def _run_one(self, D: np.ndarray, c: np.ndarray, n_chunks: int) -> tuple[np.ndarray, bool]:
-        """Integrate one run chunk by chunk: (accumulators, diverged)."""
+    def _run_one(self, D: np.ndarray, c: np.ndarray, n_chunks: int,
+                 x0: np.ndarray) -> tuple[np.ndarray, bool, np.ndarray]:
+        """Integrate one run chunk by chunk from ``x0``: (accumulators, diverged, final state)."""
         nx, steps = self.plant.nx, self.stepper.n_steps
-        x, x_next = np.zeros(nx), np.zeros(nx)
+        x, x_next = np.array(x0, float), np.zeros(nx)
         acc = np.zeros(self.stepper.n_accumulators)
         a_next = np.zeros_like(acc)
         buf, evaluate = self.chunk.buffer()
@@ -397,7 +431,7 @@ class BatchCostRunner:
             evaluate()
             if (not np.all(np.isfinite(x_next)) or np.any(np.abs(x_next) > self._bound)
                     or not np.all(np.isfinite(a_next))):
-                return np.zeros_like(acc), True
+                return np.zeros_like(acc), True, np.full(nx, np.nan)
             x[:] = x_next
             acc[:] = a_next
-        return acc, False
+        return acc, False, x.copy()
