@@ -35,8 +35,10 @@ One module per job; dependencies point down this list, never up:
   the named sweeps);
 * :mod:`~analysis.sweeps.contenders`: the vehicles compared, as picklable
   specifications;
-* :mod:`~analysis.sweeps.stats`: Monte Carlo statistics and text tables;
+* :mod:`~analysis.sweeps.stats`: Monte Carlo statistics, the spread over
+  seeds and text tables;
 * :mod:`~analysis.sweeps.results`: the costs of a sweep and of a run;
+* :mod:`~analysis.sweeps.rest`: where every run starts (the contender's rest state);
 * :mod:`~analysis.sweeps.evaluate`: one batch of points for one contender;
 * :mod:`~analysis.sweeps.cache`: the cache key and files;
 * :mod:`~analysis.sweeps.distributed`: batches on a Dask cluster;
@@ -46,7 +48,8 @@ One module per job; dependencies point down this list, never up:
 * :mod:`~analysis.sweeps.cli`: ``python -m analysis.sweeps``.
 """
 
-from . import budget, cache, cli, contenders, distributed, evaluate, files, plots, results, run, spec, stats
+from . import (budget, cache, cli, contenders, distributed, evaluate, files, plots, rest,
+               results, run, spec, stats)
 from .budget import *  # noqa: F401,F403
 from .cache import *  # noqa: F401,F403
 from .cli import *  # noqa: F401,F403
@@ -55,12 +58,13 @@ from .distributed import *  # noqa: F401,F403
 from .evaluate import *  # noqa: F401,F403
 from .files import *  # noqa: F401,F403
 from .plots import *  # noqa: F401,F403
+from .rest import *  # noqa: F401,F403
 from .results import *  # noqa: F401,F403
 from .run import *  # noqa: F401,F403
 from .spec import *  # noqa: F401,F403
 from .stats import *  # noqa: F401,F403
 
 __all__ = [*budget.__all__, *spec.__all__, *contenders.__all__, *stats.__all__, *results.__all__,
-           *evaluate.__all__, *cache.__all__, *distributed.__all__, *run.__all__,
+           *rest.__all__, *evaluate.__all__, *cache.__all__, *distributed.__all__, *run.__all__,
            *plots.__all__, *files.__all__, *cli.__all__]
 """The public API: each module's own ``__all__``, from the bottom up."""

@@ -22,14 +22,16 @@ from model.files import package_versions, write_json
 from model.outputs import seal, unseal
 
 from .contenders import ContenderSpec
+from .rest import rest_key
 from .results import SweepCosts
 from .spec import SIGNALS, SweepSpec
 
 __all__ = ["CACHE_VERSION", "CacheWarning", "code_fingerprint", "cache_key", "cache_path",
            "load_cached", "store"]
 
-CACHE_VERSION = 3
-"""Bumped whenever the meaning of a cached result changes (2: sealed files)."""
+CACHE_VERSION = 4
+"""Bumped whenever the meaning of a cached result changes (2: sealed files; 4: runs
+start at the contender's rest state)."""
 
 _ROOT = Path(__file__).resolve().parents[2]
 
@@ -37,9 +39,11 @@ _ROOT = Path(__file__).resolve().parents[2]
 def code_fingerprint() -> str:
     """Hash of the source that shapes the numbers: ``model/``, ``fuzzy/`` (with
     the ABCF closed loop, ``fuzzy/abcf.py``) and the contenders
-    (``analysis/contenders.py``, ``lqr.py``, ``linearize.py``)."""
+    (``analysis/contenders.py``, ``lqr.py``, ``linearize.py``) and where the runs
+    start (``analysis/sweeps/rest.py``)."""
     files = (sorted((_ROOT / "model").glob("*.py")) + sorted((_ROOT / "fuzzy").glob("*.py"))
-             + [_ROOT / "analysis" / f for f in ("contenders.py", "lqr.py", "linearize.py")])
+             + [_ROOT / "analysis" / f for f in ("contenders.py", "lqr.py", "linearize.py")]
+             + [_ROOT / "analysis" / "sweeps" / "rest.py"])
     h = hashlib.sha256()
     for f in files:
         if f.exists():
@@ -52,7 +56,7 @@ def cache_key(spec: SweepSpec, contender: ContenderSpec, versions: Mapping[str, 
               code: str | None = None) -> str:
     """Hash of a sweep's settings, a contender's provenance, package versions and code."""
     material = {"cache_version": CACHE_VERSION, "signals": SIGNALS, "sweep": spec.to_dict(),
-                "contender": contender.key_material(),
+                "contender": contender.key_material(), "start": rest_key(),
                 "versions": dict(versions if versions is not None else package_versions()),
                 "code": code if code is not None else code_fingerprint()}
     text = json.dumps(material, sort_keys=True, default=str)

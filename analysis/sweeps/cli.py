@@ -39,7 +39,7 @@ from model.validation import require_int, require_positive
 from ..options import (add_abc_argument, add_cache_arguments, add_contenders_argument,
                        add_force_bound_argument, add_lqr_argument, force_bound_from_args)
 from .cache import CacheWarning
-from .contenders import contender_specs
+from .contenders import contender_specs, is_seeds_folder, seed_specs
 from .distributed import SCHEDULER_TIMEOUT
 from .files import MANIFEST, OUTPUT_NAMES, write_outputs
 from .run import run_sweeps
@@ -95,7 +95,9 @@ def build_parser() -> argparse.ArgumentParser:
                     "actuator, friction, Monte Carlo) and valve capacity (x_v_max, P_s) for "
                     "the passive, ABCF and LQR vehicles.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    add_abc_argument(p)
+    add_abc_argument(p, help="abc_result.json of python -m tuning.abc, or the --out folder of "
+                             "python -m tuning.abc --seeds: every seed is swept and shown as "
+                             "mean and spread (default: the paper's Table 3)")
     add_lqr_argument(p)
     add_force_bound_argument(p)
     p.add_argument("--sweeps", default="all",
@@ -240,11 +242,28 @@ def _plan(args: argparse.Namespace, argv: Sequence[str]) -> _Plan:
             raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
                              f"another --out")
     cache_dir = check_output_folder(args.cache, "--cache") if args.cache else out / "cache"
-    notes = ()
+    notes: tuple[str, ...] = ()
     if args.abc is None and any(c.kind == "abcf" for c in contenders):
         notes = ("no --abc file: ABCF uses the paper's Table 3 centres with the default "
                  "closed-loop settings",)
+    notes += _seed_notes(contenders, (("abcf", args.abc), ("lqr", args.lqr)))
     return _Plan(settings, specs, contenders, out, cache_dir, timeout, notes)
+
+
+def _seed_notes(contenders: Sequence, sources: Sequence[tuple[str, str | None]]
+                ) -> tuple[str, ...]:
+    """Notes on the contenders over seeds: which seeds, and those left out."""
+    notes = []
+    for kind, folder in sources:
+        seeded = [c for c in contenders if c.kind == kind and c.group]
+        if not seeded or folder is None or not is_seeds_folder(folder):
+            continue
+        notes.append(f"{seeded[0].group} over seeds {[c.seed for c in seeded]} of {folder}: "
+                     "each seed is swept, the tables and plots show mean and spread")
+        left_out = seed_specs(folder, kind)[1]
+        if left_out:
+            notes.append(left_out)
+    return tuple(notes)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -4,7 +4,11 @@ A :class:`ContenderSpec` is what a worker needs to build a vehicle of
 :mod:`analysis.contenders` (passive, ABCF, LQR): plain, hashable data, never
 CasADi objects. The ABCF centres come from an ``abc_result.json``
 (:func:`tuning.results.load_abc_result`) or the paper's Table 3
-(:data:`fuzzy.abcf.TABLE3`).
+(:data:`fuzzy.abcf.TABLE3`). A seeds folder (``python -m tuning.abc --seeds``,
+:func:`tuning.results.load_seeds`) gives one contender per seed, labelled
+``"ABCF s<N>"`` (``"LQR s<N>"`` for a tuned-LQR seeds folder) with its
+``group`` and ``seed``; the sweeps show each group as mean and spread over its
+seeds (:func:`analysis.sweeps.stats.seeds_spread`).
 """
 
 from __future__ import annotations
@@ -29,7 +33,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..contenders import Contender
 
-__all__ = ["ContenderSpec", "contender_specs"]
+__all__ = ["ContenderSpec", "contender_specs", "seed_specs", "is_seeds_folder"]
 
 _NAMES = {"passive": "passive", "abcf": "ABCF", "lqr": "LQR"}
 _SOURCES = {"passive": "passive plant", "abcf": "paper Table 3", "lqr": "analysis.lqr defaults"}
@@ -65,6 +69,11 @@ class ContenderSpec:
         the hand-set LQR beside a tuned one).
     lqr_model : str
         Design model of the LQR (:func:`analysis.lqr.design_model`).
+    seed : int, optional
+        The tuning seed of a contender read from a seeds folder.
+    group : str
+        The contender over the seeds it belongs to (``"ABCF"``, ``"LQR"``),
+        or "" for a single contender.
     """
 
     kind: str
@@ -76,6 +85,8 @@ class ContenderSpec:
     force_bound: float | None = None
     label: str = ""
     lqr_model: str = "reduced"
+    seed: int | None = None
+    group: str = ""
 
     def __post_init__(self) -> None:
         if self.kind not in CONTENDER_KINDS:
@@ -123,7 +134,83 @@ class ContenderSpec:
         out = self.key_material()
         out["name"] = self.name
         out["source"] = self.source or _SOURCES[self.kind]
+        if self.group:
+            out["group"] = self.group
+            out["seed"] = self.seed
         return out
+
+
+def is_seeds_folder(path: str | Path | None) -> bool:
+    """Whether ``path`` names a seeds folder (:func:`tuning.results.result_kind`)."""
+    if path is None or not str(path).strip():
+        return False
+    from tuning.results import result_kind
+    return result_kind(path) == "seeds"
+
+
+def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None = None,
+               design_overrides: Items = ()) -> tuple[tuple[ContenderSpec, ...], str | None]:
+    """One contender per seed of a seeds folder, in increasing seed order.
+
+    Parameters
+    ----------
+    folder : path
+        The ``--out`` of ``python -m tuning.abc --seeds`` (ABCF) or of
+        ``--controller lqr --seeds`` (LQR, when :func:`tuning.results.load_seeds`
+        reads it: each seed's result then has ``weights``).
+    kind : {"abcf", "lqr"}
+    force_bound : float, optional
+    design_overrides : tuple of (str, float)
+        Parameters the LQR is designed for.
+
+    Returns
+    -------
+    specs : tuple of ContenderSpec
+        Labelled ``"<GROUP> s<N>"``, ``group`` ``"ABCF"`` or ``"LQR"``.
+    note : str or None
+        The seeds left out (no finite cost), if any.
+
+    Raises
+    ------
+    ValueError
+        The loader's one-line messages, prefixed by the option.
+    """
+    from tuning.results import load_seeds
+
+    option, group = ("--abc", "ABCF") if kind == "abcf" else ("--lqr", "LQR")
+    try:
+        seeds = load_seeds(folder)
+    except ValueError as exc:
+        raise ValueError(f"{option} {folder}: {exc}") from None
+    if not seeds.seeds:
+        raise ValueError(f"{option} {folder}: no seed of this run has a tuned result "
+                         f"(seeds {list(seeds.failed_seeds)} found no finite cost)")
+    out = []
+    for s in seeds.seeds:
+        r = seeds.results[s]
+        source = f"seed {s} of {folder}"
+        label = f"{group} s{s}"
+        if kind == "abcf":
+            centres = getattr(r, "centres", None)
+            if centres is None:
+                raise ValueError(f"{option} {folder}: seed {s} holds no ABCF centres")
+            out.append(ContenderSpec("abcf", tuple(map(tuple, np.asarray(centres, float)
+                                                       .tolist())),
+                                     r.closed_loop, source, force_bound=force_bound,
+                                     label=label, seed=int(s), group=group))
+        else:
+            weights = getattr(r, "weights", None)
+            if not isinstance(weights, Mapping):
+                raise ValueError(f"{option} {folder}: seed {s} holds no tuned LQR weights")
+            out.append(ContenderSpec("lqr", lqr_weights=as_items(
+                {n: v for n, v in weights.items() if n != "outputs"}),
+                design_overrides=design_overrides, force_bound=force_bound,
+                source=f"tuned weights of {source}",
+                lqr_model=getattr(r, "design_model", "reduced"), label=label, seed=int(s),
+                group=group))
+    note = (f"{option} {folder}: seeds {list(seeds.failed_seeds)} found no finite cost and "
+            "are left out") if seeds.failed_seeds else None
+    return tuple(out), note
 
 
 def _abcf_spec(abc: str | Path | None, force_bound: float | None = None) -> ContenderSpec:
@@ -154,7 +241,8 @@ def contender_specs(kinds: str | Sequence[str] = CONTENDER_KINDS, abc: str | Pat
         Some of :data:`analysis.options.CONTENDER_KINDS` (a comma-separated
         string or a sequence).
     abc : path, optional
-        ``abc_result.json`` of ``python -m tuning.abc``; without it ABCF uses
+        ``abc_result.json`` of ``python -m tuning.abc``, or a seeds folder
+        (one ABCF contender per seed, :func:`seed_specs`); without it ABCF uses
         the paper's Table 3 centres with the default closed-loop settings.
     parameters : Parameters, optional
         Parameters the LQR is designed for (default: the paper's).
@@ -163,7 +251,7 @@ def contender_specs(kinds: str | Sequence[str] = CONTENDER_KINDS, abc: str | Pat
     lqr : path, optional
         ``abc_result.json`` of ``python -m tuning.abc --controller lqr``: the
         ``LQR`` contender uses its tuned weights and the Bryson LQR is added
-        beside it as ``LQR-Bryson``.
+        beside it as ``LQR-Bryson``; a seeds folder gives one LQR per seed.
     force_bound : float or None
         Equal authority: every controller's forces within ``+-force_bound`` [N]
         (default :data:`analysis.options.DEFAULT_FORCE_BOUND`).
@@ -181,11 +269,18 @@ def contender_specs(kinds: str | Sequence[str] = CONTENDER_KINDS, abc: str | Pat
     for k in dict.fromkeys(kinds):
         if k == "passive":
             out.append(ContenderSpec("passive"))
+        elif k == "abcf" and is_seeds_folder(abc):
+            out.extend(seed_specs(abc, "abcf", force_bound)[0])
         elif k == "abcf":
             out.append(_abcf_spec(abc, force_bound))
         elif k == "lqr":
             design = as_items(parameter_overrides(parameters))
-            if lqr is not None:
+            if lqr is not None and is_seeds_folder(lqr):
+                out.extend(seed_specs(lqr, "lqr", force_bound, design)[0])
+                out.append(ContenderSpec("lqr", lqr_weights=None if lqr_weights is None
+                                         else as_items(lqr_weights), design_overrides=design,
+                                         force_bound=force_bound, label="LQR-Bryson"))
+            elif lqr is not None:
                 from ..options import read_lqr_file
                 tuned = read_lqr_file(lqr)
                 out.append(ContenderSpec("lqr", lqr_weights=as_items(

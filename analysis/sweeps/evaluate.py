@@ -6,7 +6,8 @@ numbers. The points go to the runner
 :data:`analysis.sweeps.budget.POINTS_PER_CALL` at a time (each
 run is independent, so the numbers do not depend on it): a SIGINT or SIGTERM
 stops a long sweep within one call, and a call holds the disturbance blocks
-of at most that many points.
+of at most that many points. Every run starts at the contender's rest state
+for its parameters (:func:`analysis.sweeps.rest.rest_states`).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import numpy as np
 from model.roads import RoadProfile
 
 from .budget import POINTS_PER_CALL
+from .rest import rest_states
 from .results import SweepCosts
 from .spec import Items, SweepSpec
 
@@ -71,7 +73,8 @@ def _evaluate_call(spec: SweepSpec, runner: "BatchCostRunner", contender: str,
     params = [spec.parameters(i) for i in idx]
     tx = [spec.points[i].torque_x for i in idx]
     ty = [spec.points[i].torque_y for i in idx]
-    batch = runner.run(road_list, params, None, tx, ty)
+    x0, settled = rest_states(runner, params, road_list[0].dt)
+    batch = runner.run(road_list, params, None, tx, ty, x0=x0)
     n_samples = road_list[0].t.size
     return SweepCosts(
         sweep=spec.name, contender=contender, h=road_list[0].dt,
@@ -82,4 +85,5 @@ def _evaluate_call(spec: SweepSpec, runner: "BatchCostRunner", contender: str,
         diverged=np.asarray(batch.diverged, bool),
         relief_fraction=np.asarray(batch.relief_steps, float) / n_samples,
         stop_fraction=np.asarray(batch.stop_steps, float) / n_samples,
-        airborne_fraction=np.asarray(batch.airborne_steps, float) / n_samples)
+        airborne_fraction=np.asarray(batch.airborne_steps, float) / n_samples,
+        at_rest=settled)

@@ -5,7 +5,11 @@ Every figure is a :class:`matplotlib.figure.Figure` made by
 A4 landscape with a constrained layout. A rejected run (diverged)
 has no cost, so it is not drawn on the cost axes: it is an
 ``x`` in a strip below the panel labelled "rejected", one row per contender,
-with the count in the legend (``docs/sweeps.md``, "Outputs").
+with the count in the legend (``docs/sweeps.md``, "Outputs"). A contender over
+seeds (a seeds folder, :func:`analysis.sweeps.stats.seed_groups`) is one line:
+the mean over its seeds, a band from the smallest to the largest seed and
+error bars of one sample standard deviation
+(:func:`analysis.sweeps.stats.seeds_spread`).
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import numpy as np
 from model.figures import A4_LANDSCAPE, new_figure
 
 from .spec import CAPACITY_SWEEPS, FIG13_SWEEPS, MONTE_CARLO, UNCERTAINTY_SWEEPS
+from .stats import seed_groups, seeds_spread
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -38,17 +43,37 @@ _STRIP_HEIGHT = 0.22  # height of the rejection strip relative to its cost panel
 
 
 def _series(result: "SweepsResult", name: str, relative: bool
-            ) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """(contender, y, finite mask) of one panel; y is J or J / J_passive."""
+            ) -> list[tuple[str, np.ndarray, np.ndarray, dict | None]]:
+    """(label, y, finite mask, spread) of one panel; y is J or J / J_passive.
+
+    A contender over seeds is one entry: y the mean over its seeds, spread
+    the per-point statistics of :func:`seeds_spread` (None for the others).
+    """
+    groups = seed_groups(result)
+    member = {n: g for g, names in groups.items() for n in names}
+    spread = seeds_spread(result)[name] if groups else {}
     base = result.J(name, "passive") if relative else None
     out = []
     for c in result.contenders:
         if relative and c == "passive":
             continue
+        if c in member:
+            g = member[c]
+            if c != groups[g][0] or g not in spread:
+                continue
+            st = spread[g]["ratio_to_passive" if relative else "J"]
+            st = {k: np.asarray(v, float) for k, v in st.items()}
+            y = st["mean"]
+            out.append((f"{g} (mean of {len(groups[g])} seeds)", y, np.isfinite(y), st))
+            continue
         J = result.J(name, c)
         y = J / base if relative else J
-        out.append((c, y, np.isfinite(y)))
+        out.append((c, y, np.isfinite(y), None))
     return out
+
+
+def _style(label: str) -> dict:
+    return STYLE.get(label.split(" (")[0], {})
 
 
 def _panel(fig: "Figure", cell: Any, result: "SweepsResult", name: str, relative: bool,
@@ -57,15 +82,23 @@ def _panel(fig: "Figure", cell: Any, result: "SweepsResult", name: str, relative
     s = result.spec(name)
     x = np.asarray(s.values)
     series = _series(result, name, relative)
-    rejecting = [(c, ok) for c, _, ok in series if (~ok).any()]
+    rejecting = [(c, ok) for c, _, ok, _ in series if (~ok).any()]
     if rejecting:
         sub = cell.subgridspec(2, 1, height_ratios=(1.0, _STRIP_HEIGHT), hspace=0.0)
         ax = fig.add_subplot(sub[0])
         strip = fig.add_subplot(sub[1], sharex=ax)
     else:
         ax, strip = fig.add_subplot(cell), None
-    for c, y, ok in series:
-        ax.plot(x[ok], y[ok], label=c, ms=4, lw=1.3, **STYLE.get(c, {}))
+    for c, y, ok, st in series:
+        style = _style(c)
+        if st is None:
+            ax.plot(x[ok], y[ok], label=c, ms=4, lw=1.3, **style)
+            continue
+        color = style.get("color")
+        ax.fill_between(x[ok], st["min"][ok], st["max"][ok], color=color, alpha=0.18, lw=0,
+                        label=f"{c.split(' (')[0]}: min..max over seeds")
+        ax.errorbar(x[ok], y[ok], yerr=st["std"][ok], label=c + " +- std", ms=4, lw=1.3,
+                    capsize=2, elinewidth=0.8, **style)
     if relative:
         ax.axhline(1.0, color="0.35", lw=1, ls="--", label="passive")
     ax.set_ylabel("J / J_passive [-]" if relative else "J [m^2]")
@@ -78,11 +111,13 @@ def _panel(fig: "Figure", cell: Any, result: "SweepsResult", name: str, relative
     if strip is not None:
         for row, (c, ok) in enumerate(rejecting):
             (h,) = strip.plot(x[~ok], np.full((~ok).sum(), row), ls="none", marker="x", ms=7,
-                              mew=1.5, color=STYLE.get(c, {}).get("color"))
+                              mew=1.5, color=_style(c).get("color"))
             handles.append(h)
-            labels.append(f"{c}: {(~ok).sum()} of {ok.size} rejected ({REJECTED})")
+            what = "no seed counted" if " seeds)" in c else "rejected"
+            labels.append(f"{c}: {(~ok).sum()} of {ok.size} {what} ({REJECTED})")
         strip.set_ylim(-0.7, len(rejecting) - 0.3)
-        strip.set_yticks(range(len(rejecting)), [c for c, _ in rejecting], fontsize=7)
+        strip.set_yticks(range(len(rejecting)), [c.split(" (")[0] for c, _ in rejecting],
+                         fontsize=7)
         strip.set_ylabel("rejected", fontsize=7)
         strip.grid(True, axis="x", alpha=0.3)
         ax.tick_params(labelbottom=False)

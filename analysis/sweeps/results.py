@@ -21,7 +21,7 @@ import numpy as np
 
 from ..metrics import eq20_cost
 from .spec import MONTE_CARLO, POINT5_SIGNALS, SIGNALS, SweepSpec, check_point5
-from .stats import monte_carlo_stats
+from .stats import monte_carlo_stats, seed_groups, seeds_spread
 
 __all__ = ["SweepCosts", "SweepsResult"]
 
@@ -49,6 +49,10 @@ class SweepCosts:
     relief_fraction, stop_fraction, airborne_fraction : ndarray, shape (n,)
         Fraction of the steps with any relief valve open, any suspension on
         a stop, any wheel off the road (docs/model.md, limits).
+    at_rest : ndarray of bool, shape (n,)
+        The run started at the contender's rest state for its parameters
+        (:mod:`analysis.sweeps.rest`); False: it did not settle, the run
+        started from the zero state.
     wall_time : float
         Time spent computing [s] (0 when read from the cache).
     cached : bool
@@ -67,6 +71,7 @@ class SweepCosts:
     relief_fraction: np.ndarray | None = None
     stop_fraction: np.ndarray | None = None
     airborne_fraction: np.ndarray | None = None
+    at_rest: np.ndarray | None = None
     wall_time: float = 0.0
     cached: bool = False
 
@@ -76,6 +81,8 @@ class SweepCosts:
             value = getattr(self, name)
             object.__setattr__(self, name, np.zeros(n) if value is None
                                else np.asarray(value, float))
+        object.__setattr__(self, "at_rest", np.ones(n, bool) if self.at_rest is None
+                           else np.asarray(self.at_rest, bool))
 
     @property
     def rejected(self) -> np.ndarray:
@@ -98,7 +105,7 @@ class SweepCosts:
                 "clamped_fraction": self.clamped_fraction,
                 "diverged": self.diverged.tolist(), "relief_fraction": self.relief_fraction,
                 "stop_fraction": self.stop_fraction, "airborne_fraction": self.airborne_fraction,
-                "wall_time": self.wall_time}
+                "at_rest": self.at_rest.tolist(), "wall_time": self.wall_time}
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], cached: bool = True) -> "SweepCosts":
@@ -113,6 +120,7 @@ class SweepCosts:
                    diverged=np.array(data["diverged"], bool),
                    relief_fraction=f("relief_fraction"), stop_fraction=f("stop_fraction"),
                    airborne_fraction=f("airborne_fraction"),
+                   at_rest=np.array(data["at_rest"], bool),
                    wall_time=float(data.get("wall_time", 0.0)), cached=cached)
 
     @classmethod
@@ -125,7 +133,7 @@ class SweepCosts:
         return cls(first.sweep, first.contender, first.h, cat("ise"), cat("peak"),
                    cat("pressure_ratio"), cat("saturated_fraction"), cat("clamped_fraction"),
                    cat("diverged"), cat("relief_fraction"), cat("stop_fraction"),
-                   cat("airborne_fraction"),
+                   cat("airborne_fraction"), cat("at_rest"),
                    wall_time=float(sum(p.wall_time for p in parts)))
 
 
@@ -197,4 +205,8 @@ class SweepsResult:
                "wall_time_s": self.wall_time, "sweeps": sweeps}
         if any(s.name == MONTE_CARLO for s in self.specs):
             out["monte_carlo"] = monte_carlo_stats(self)
+        groups = seed_groups(self)
+        if groups:
+            out["seed_groups"] = groups
+            out["seeds_spread"] = seeds_spread(self)
         return out

@@ -17,10 +17,14 @@ from .spec import MONTE_CARLO, POINT5_SIGNALS
 if TYPE_CHECKING:  # pragma: no cover
     from .results import SweepsResult
 
-__all__ = ["PERCENTILES", "monte_carlo_stats", "format_summary"]
+__all__ = ["PERCENTILES", "SPREAD_STATISTICS", "monte_carlo_stats", "seed_groups",
+           "seeds_spread", "format_summary"]
 
 PERCENTILES = (5, 25, 50, 75, 95)
 """Percentiles of J reported for the Monte Carlo draws [%]."""
+SPREAD_STATISTICS = ("mean", "std", "min", "max")
+"""Statistics over the seeds of a contender, per sweep point (sample std, ``ddof = 1``,
+0 for one seed; as ``seeds_summary.json`` and ``analysis.compare``)."""
 
 
 def _stats(x: np.ndarray) -> dict[str, float]:
@@ -60,24 +64,130 @@ def monte_carlo_stats(result: "SweepsResult", sweep: str = MONTE_CARLO) -> dict[
     return out
 
 
+def seed_groups(result: "SweepsResult") -> dict[str, list[str]]:
+    """Contenders over seeds: group (``"ABCF"``, ``"LQR"``) -> its seed contenders' names,
+    in legend order (from the provenance's ``group``)."""
+    out: dict[str, list[str]] = {}
+    for name in result.contenders:
+        group = result.provenance.get(name, {}).get("group")
+        if group:
+            out.setdefault(group, []).append(name)
+    return out
+
+
+def _point_stats(values: np.ndarray, use: np.ndarray) -> dict[str, list[float]]:
+    """Per point (column) statistics of ``values`` (seeds, points) over the rows ``use``."""
+    out: dict[str, list[float]] = {k: [] for k in (*SPREAD_STATISTICS, "n")}
+    for j in range(values.shape[1]):
+        v = values[use[:, j], j]
+        out["n"].append(int(v.size))
+        if v.size == 0:
+            for k in SPREAD_STATISTICS:
+                out[k].append(math.nan)
+            continue
+        out["mean"].append(float(np.mean(v)))
+        out["std"].append(float(np.std(v, ddof=1)) if v.size > 1 else 0.0)
+        out["min"].append(float(np.min(v)))
+        out["max"].append(float(np.max(v)))
+    return out
+
+
+def seeds_spread(result: "SweepsResult") -> dict[str, dict[str, Any]]:
+    """J and J / J_passive of every contender over seeds, point by point, per sweep.
+
+    A seed's run counts at a point when it did not diverge and started at
+    rest (:attr:`analysis.sweeps.results.SweepCosts.at_rest`); the others are
+    listed per point.
+
+    Returns
+    -------
+    dict
+        ``[sweep][group]`` -> ``{"contenders", "seeds", "J", "ratio_to_passive",
+        "left_out"}``: ``J`` and ``ratio_to_passive`` hold lists over the
+        points of :data:`SPREAD_STATISTICS` and ``n`` (seeds counted) [m^2
+        for J, - for ratios; ``nan`` where no seed counts];
+        ``ratio_to_passive`` only with a passive contender; ``left_out``:
+        per point, the seeds that did not count.
+    """
+    groups = seed_groups(result)
+    out: dict[str, dict[str, Any]] = {}
+    for spec in result.specs:
+        costs = result.costs[spec.name]
+        passive = result.J(spec.name, "passive") if "passive" in costs else None
+        entry: dict[str, Any] = {}
+        for group, names in groups.items():
+            names = [n for n in names if n in costs]
+            if not names:
+                continue
+            seeds = [result.provenance[n].get("seed") for n in names]
+            J = np.array([result.J(spec.name, n) for n in names])
+            at_rest = np.array([costs[n].at_rest for n in names])
+            use = np.isfinite(J) & at_rest
+            e: dict[str, Any] = {"contenders": names, "seeds": seeds,
+                                 "J": _point_stats(J, use)}
+            if passive is not None:
+                ratio = J / passive
+                e["ratio_to_passive"] = _point_stats(ratio, use & np.isfinite(ratio))
+            e["left_out"] = [[seeds[i] for i in range(len(names)) if not use[i, j]]
+                             for j in range(J.shape[1])]
+            entry[group] = e
+        out[spec.name] = entry
+    return out
+
+
 def _fmt(v: float) -> str:
     return "rejected" if not np.isfinite(v) else f"{v:.4g}"
 
 
+def _columns(result: "SweepsResult") -> list[tuple[str, list[str]]]:
+    """(column label, contenders) of the tables: a contender over seeds is one column."""
+    groups = seed_groups(result)
+    member = {n: g for g, names in groups.items() for n in names}
+    out: list[tuple[str, list[str]]] = []
+    for n in result.contenders:
+        if n not in member:
+            out.append((n, [n]))
+        elif n == groups[member[n]][0]:
+            out.append((f"{member[n]} ({len(groups[member[n]])} seeds)", groups[member[n]]))
+    return out
+
+
+def _cell(values: np.ndarray, use: np.ndarray, width: int) -> str:
+    """One value, or ``mean +- std`` over the seeds that count."""
+    if values.size == 1:
+        return f"{_fmt(values[0]):>{width}s}"
+    v = values[use]
+    if v.size == 0:
+        return f"{'rejected':>{width}s}"
+    std = float(np.std(v, ddof=1)) if v.size > 1 else 0.0
+    return f"{_fmt(float(np.mean(v))) + ' +- ' + _fmt(std):>{width}s}"
+
+
 def _sweep_table(result: "SweepsResult", name: str) -> list[str]:
-    """Lines of one sweep: J per point and contender, then the ratios to passive."""
+    """Lines of one sweep: J per point and contender, then the ratios to passive
+    (a contender over seeds: mean +- std over its seeds that did not diverge and
+    started at rest, :func:`seeds_spread`)."""
     s = result.spec(name)
+    cols = _columns(result)
+    width = {label: (24 if len(members) > 1 else 12) for label, members in cols}
     names = result.contenders
-    head = f"{s.axis + ' [' + s.unit + ']':>28s}" + "".join(f"{n:>12s}" for n in names)
+    head = f"{s.axis + ' [' + s.unit + ']':>28s}" + "".join(
+        f"{label:>{width[label]}s}" for label, _ in cols)
     if "passive" in names:
-        head += "".join(f"{n + '/pas':>12s}" for n in names if n != "passive")
+        head += "".join(f"{label.split(' (')[0] + '/pas':>{width[label]}s}"
+                        for label, _ in cols if label != "passive")
     lines = ["", s.title, head]
-    Js = {n: result.J(s.name, n) for n in names}
+    costs = result.costs[s.name]
+    Js = {label: np.array([result.J(s.name, n) for n in members]) for label, members in cols}
+    ok = {label: np.array([np.isfinite(result.J(s.name, n)) & costs[n].at_rest
+                           for n in members]) for label, members in cols}
     for i, v in enumerate(s.values):
-        row = f"{v:28.4g}" + "".join(f"{_fmt(Js[n][i]):>12s}" for n in names)
+        row = f"{v:28.4g}" + "".join(
+            _cell(Js[label][:, i], ok[label][:, i], width[label]) for label, _ in cols)
         if "passive" in names:
-            row += "".join(f"{_fmt(Js[n][i] / Js['passive'][i]):>12s}"
-                           for n in names if n != "passive")
+            p = Js["passive"][0, i]
+            row += "".join(_cell(Js[label][:, i] / p, ok[label][:, i], width[label])
+                           for label, _ in cols if label != "passive")
         lines.append(row)
     return lines
 
