@@ -12,6 +12,13 @@ road (the paper's Figs 11 and 12), the robustness sweeps (Fig. 13 a-d) and the
 uncertainty sweeps (:mod:`analysis.sweeps`), their tables, and the comparison
 tables (:mod:`analysis.compare`).
 
+``--abc`` may name a seeds folder (``python -m tuning.abc --seeds``): every
+seed's ABCF is simulated, swept and compared; the tuning summary lists the
+seeds' spread (``seeds_summary.json``), the sweep pages show ABCF as the mean
+over the seeds with a min..max band and std error bars
+(:mod:`analysis.sweeps.plots`), and the comparison pages are the spread pages
+of :mod:`analysis.spread` (mean +- std tables, reductions with error bars).
+
 Command line (only parses arguments and calls :func:`build_report`)::
 
     python -m analysis.report --abc reports/abc/abc_result.json --out reports/
@@ -53,6 +60,7 @@ from tuning.results import AbcResult, read_result
 from . import compare as cmp
 from . import linearize as lin
 from . import lqr as lqr_module
+from . import spread as spread_module
 from . import sweeps as sw
 from .cases import default_cases
 from .contenders import rest_state
@@ -141,6 +149,8 @@ class ReportData:
     comparison : analysis.compare.ComparisonResult
         Without time histories.
     notes : tuple of str
+    seeds : tuning.seeds_summary.SeedsResult, optional
+        The seeds folder given as ``--abc`` (then ``abc`` is None).
     """
 
     command: str
@@ -154,6 +164,7 @@ class ReportData:
     sweeps: Any
     comparison: Any
     notes: tuple[str, ...]
+    seeds: Any = None
 
 
 # --------------------------------------------------------------------------
@@ -299,6 +310,42 @@ def abc_summary(abc: AbcResult | None, responses: dict[str, SimulationResult]) -
     return "\n".join(lines)
 
 
+def seeds_summary_text(seeds: Any) -> str:
+    """The ABCF tuning summary of a seeds folder: seeds, and each output's reductions over them.
+
+    Parameters
+    ----------
+    seeds : tuning.seeds_summary.SeedsResult
+        :func:`tuning.results.load_seeds` of the ``--abc`` folder.
+
+    Returns
+    -------
+    str
+        The reductions of ISE and peak on the training road (from the tuning
+        runs, ``seeds_summary.json``) as mean +- std [min, max] over the seeds.
+    """
+    summary = seeds.summary
+    lines = [f"ABC seeds folder: {seeds.folder}", f"command: {summary.get('command') or '?'}",
+             f"seeds with a result: {list(seeds.seeds)}"
+             + (f"; no finite cost: {list(seeds.failed_seeds)}" if seeds.failed_seeds else ""),
+             f"statistics: {summary.get('statistics', '')}", "",
+             "Improvement over passive on the training road (from the ABC runs), over the seeds:",
+             f"{'output':8s}{'ISE red. mean +- std':>24s}{'[min, max]':>20s}"
+             f"{'peak red. mean +- std':>24s}{'[min, max]':>20s}"]
+
+    def cell(st: Any) -> str:
+        if not isinstance(st, dict):
+            return f"{'-':>24s}{'':>20s}"
+        span = f"[{100 * st['min']:.1f}, {100 * st['max']:.1f}] %"
+        return f"{100 * st['mean']:>13.1f} +- {100 * st['std']:5.1f} %{span:>20s}"
+
+    for name, m in (summary.get("outputs") or {}).items():
+        lines.append(f"{name:8s}{cell(m.get('ise_reduction'))}{cell(m.get('peak_reduction'))}")
+    lines += ["", "Each seed's centres: seed_N/abc_result.json; the comparison and sweeps "
+                  "below show every seed's ABCF as mean and spread."]
+    return "\n".join(lines)
+
+
 def comparison_text(result: Any) -> str:
     """The headline table of every comparison case (:func:`analysis.compare.format_table`).
 
@@ -347,7 +394,17 @@ contenders, sweep_settings, lqr, force_bound : see :func:`build_report`
     kinds = [k.strip().lower() for k in contenders if k.strip()]
     specs_c = sw.contender_specs(kinds, abc, parameters, lqr=lqr,
                                  force_bound=force_bound)  # checks the --abc file first
-    result = read_result(abc) if abc is not None else None
+    seeded = sw.is_seeds_folder(abc)
+    result = read_result(abc) if abc is not None and not seeded else None
+    seeds = None
+    if seeded:
+        from tuning.results import load_seeds
+        seeds = load_seeds(abc)
+        notes.append(f"ABCF over seeds {list(seeds.seeds)} of {abc}: every seed simulated, "
+                     "swept and compared; shown as mean and spread")
+        if seeds.failed_seeds:
+            notes.append(f"seeds {list(seeds.failed_seeds)} of {abc} found no finite cost "
+                         "and are left out")
     if abc is None and "abcf" in kinds:
         notes.append("no --abc file: ABCF uses the paper's Table 3 centres")
     settings = sweep_settings or (sw.SweepSettings.quick() if quick else sw.SweepSettings())
@@ -364,8 +421,10 @@ contenders, sweep_settings, lqr, force_bound : see :func:`build_report`
             sim = c.simulator()
             responses[c.name] = sim.run(road, parameters,
                                         x0=rest_state(c, parameters, simulator=sim))
-        except (SimulationError, ValueError) as exc:
+        except SimulationError as exc:
             notes.append(f"{c.name} diverged on the training road: {exc}")
+        except ValueError as exc:  # no rest state (a limit cycle): not run
+            notes.append(f"{c.name} is not shown on the training road: {exc}")
     comparison = cmp.compare(built, default_cases(duration=QUICK_CASE_DURATION if quick
                                                   else None),
                              parameters, keep_results=False)
@@ -377,7 +436,7 @@ contenders, sweep_settings, lqr, force_bound : see :func:`build_report`
         model=lqr_spec.lqr_model)
     return ReportData(command=cmd, quick=quick, parameters=parameters, abc=result, road=road,
                       responses=responses, modal=modal_text(parameters), lqr=design,
-                      sweeps=sweeps, comparison=comparison, notes=tuple(notes))
+                      sweeps=sweeps, comparison=comparison, notes=tuple(notes), seeds=seeds)
 
 
 def report_pages(data: ReportData) -> list[tuple[str, Figure]]:
@@ -399,7 +458,10 @@ def report_pages(data: ReportData) -> list[tuple[str, Figure]]:
         data.command, package_versions(), data.notes, data.quick), subtitle=PAPER_TITLE))]
     pages += texts("Vehicle and actuator parameters", parameter_table(data.parameters))
     pages += texts("Linear model: modes at rest", data.modal)
-    pages += texts("ABCF tuning summary", abc_summary(data.abc, data.responses))
+    if data.seeds is not None:
+        pages += texts("ABCF tuning summary over the seeds", seeds_summary_text(data.seeds))
+    else:
+        pages += texts("ABCF tuning summary", abc_summary(data.abc, data.responses))
     if data.lqr is not None:
         pages += texts("LQR design summary", lqr_module.design_summary(data.lqr))
     if data.responses:
@@ -415,7 +477,14 @@ def report_pages(data: ReportData) -> list[tuple[str, Figure]]:
                                            f"training square road ({span})")))
     pages += sw.sweep_figures(data.sweeps)
     pages += texts("Sweep tables", sw.format_summary(data.sweeps))
-    pages += texts("Comparison tables (analysis.compare)", comparison_text(data.comparison))
+    if spread_module.has_seeds(data.comparison):  # ABCF as mean and spread over the seeds
+        pages += texts("Comparison over the seeds (analysis.compare)",
+                       spread_module.spread_summary_text(data.comparison))
+        pages.append(("Reductions against passive over the seeds",
+                      spread_module.spread_reduction_figure(data.comparison)))
+    else:
+        pages += texts("Comparison tables (analysis.compare)",
+                       comparison_text(data.comparison))
     return pages
 
 
@@ -439,7 +508,8 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
         Folder of ``analysis_report.pdf``.
     abc : path, optional
         ``abc_result.json`` of ``python -m tuning.abc`` (default: the
-        paper's Table 3 centres, with a note).
+        paper's Table 3 centres, with a note), or the folder of
+        ``python -m tuning.abc --seeds`` (every seed, shown as mean and spread).
     quick : bool
         Short runs and few points (:meth:`analysis.sweeps.SweepSettings.quick`,
         one period of the training road, 2 s comparison cases).
@@ -501,8 +571,9 @@ def build_parser() -> argparse.ArgumentParser:
         "Write one PDF with the parameters, modes, ABCF tuning summary, time "
         "responses (Figs 11-12), robustness and uncertainty sweeps (Fig. 13) and "
         "comparison tables.")
-    add_abc_argument(p, help="abc_result.json of python -m tuning.abc (default: paper's "
-                             "Table 3)")
+    add_abc_argument(p, help="abc_result.json of python -m tuning.abc, or the --out folder "
+                             "of python -m tuning.abc --seeds (every seed, shown as mean and "
+                             "spread) (default: paper's Table 3)")
     add_output_argument(p, "reports")
     p.add_argument("--quick", action="store_true", help="short runs and few points")
     add_contenders_argument(p)
@@ -532,12 +603,12 @@ def _check(args: argparse.Namespace) -> tuple[Parameters, list[str], Path, Path 
     """
     require_not_empty(args, "--out", "--cache", "--config")
     require_int("--workers", args.workers, 1)
-    if args.abc is not None:
+    if args.abc is not None and not sw.is_seeds_folder(args.abc):
         read_abc_file(args.abc)  # a bad --abc file: one line naming it
     check_config_file(args.config)
     parameters = parameters_from_args(args)
     kinds = parse_contenders(args.contenders)
-    if args.lqr is not None:
+    if args.lqr is not None and not sw.is_seeds_folder(args.lqr):
         read_lqr_file(args.lqr)  # a bad --lqr file: one line naming it
     force_bound_from_args(args)
     sw.contender_specs(kinds, args.abc, parameters, lqr=args.lqr)  # unknown kinds

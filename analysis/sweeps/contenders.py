@@ -74,6 +74,8 @@ class ContenderSpec:
     group : str
         The contender over the seeds it belongs to (``"ABCF"``, ``"LQR"``),
         or "" for a single contender.
+    seeds_folder : str
+        The seeds folder it was read from (shown, not in the cache key).
     """
 
     kind: str
@@ -87,6 +89,7 @@ class ContenderSpec:
     lqr_model: str = "reduced"
     seed: int | None = None
     group: str = ""
+    seeds_folder: str = ""
 
     def __post_init__(self) -> None:
         if self.kind not in CONTENDER_KINDS:
@@ -98,7 +101,15 @@ class ContenderSpec:
         return self.label or _NAMES[self.kind]
 
     def build(self) -> "Contender":
-        """The :class:`analysis.contenders.Contender` (builds CasADi functions)."""
+        """The :class:`analysis.contenders.Contender` (builds CasADi functions); a seed's
+        is named by its label and has ``info["seed"]`` (as :mod:`analysis.spread` reads it)."""
+        c = self._build()
+        if self.seed is None:
+            return c
+        return dataclasses.replace(c, name=self.name, info={
+            **c.info, "seed": self.seed, "seeds_folder": self.seeds_folder})
+
+    def _build(self) -> "Contender":
         from .. import contenders
         if self.kind == "passive":
             return contenders.passive()
@@ -197,7 +208,8 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
             out.append(ContenderSpec("abcf", tuple(map(tuple, np.asarray(centres, float)
                                                        .tolist())),
                                      r.closed_loop, source, force_bound=force_bound,
-                                     label=label, seed=int(s), group=group))
+                                     label=label, seed=int(s), group=group,
+                                     seeds_folder=str(folder)))
         else:
             weights = getattr(r, "weights", None)
             if not isinstance(weights, Mapping):
@@ -207,7 +219,7 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
                 design_overrides=design_overrides, force_bound=force_bound,
                 source=f"tuned weights of {source}",
                 lqr_model=getattr(r, "design_model", "reduced"), label=label, seed=int(s),
-                group=group))
+                group=group, seeds_folder=str(folder)))
     note = (f"{option} {folder}: seeds {list(seeds.failed_seeds)} found no finite cost and "
             "are left out") if seeds.failed_seeds else None
     return tuple(out), note

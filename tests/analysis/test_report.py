@@ -107,3 +107,55 @@ def test_parameter_table_has_units_and_marks_overrides():
     k_s1 = next(line for line in text.splitlines() if line.split()[1:2] == ["k_s1"])
     assert "N/m" in k_s1 and k_s1.rstrip().endswith("*")
     assert "N s/m" in next(line for line in text.splitlines() if " c_s1 " in line)
+
+
+SEEDS = (3, 4)
+
+
+@pytest.fixture(scope="module")
+def seeds_report(tmp_path_factory):
+    from tuning.seeds import run_seeds
+    from tuning.tune import TuningSettings
+    folder = tmp_path_factory.mktemp("report_seeds") / "run"
+    run_seeds(folder, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS,
+              processes=2, pdf=False)
+    out = tmp_path_factory.mktemp("report_seeds_out")
+    settings = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=2)
+    data = rp.collect_report(out, folder, quick=True, sweep_settings=settings,
+                             command="pytest seeds report")
+    return folder, out, data
+
+
+def test_report_accepts_a_seeds_folder_and_shows_the_spread(seeds_report):
+    from analysis.spread import seeds_spread
+    from analysis.sweeps import seeds_spread as sweeps_spread
+    folder, out, data = seeds_report
+    names = [f"ABCF s{s}" for s in SEEDS]
+    assert [n for n in data.sweeps.contenders if n.startswith("ABCF")] == names
+    assert [c.name for c in data.comparison.contenders if "seed" in c.info] == names
+    assert data.abc is None and data.seeds.seeds == SEEDS
+    assert any(n.startswith(f"ABCF over seeds {list(SEEDS)}") for n in data.notes)
+    spread = sweeps_spread(data.sweeps)["fig13b"]["ABCF"]
+    J = np.array([data.sweeps.J("fig13b", n) for n in names])
+    np.testing.assert_allclose(spread["J"]["mean"], J.mean(axis=0), rtol=1e-12)
+    assert seeds_spread(data.comparison)["square"]["seeds"] == list(SEEDS)
+    pages = rp.report_pages(data)
+    titles = [t for t, _ in pages]
+    assert "ABCF tuning summary over the seeds" in titles
+    assert "Reductions against passive over the seeds" in titles
+    assert any(t.startswith("Comparison over the seeds") for t in titles)
+    assert not any(t.startswith("Comparison tables") for t in titles)
+    for title, fig in pages:
+        if title.startswith(("ABCF tuning summary", "Comparison over")):
+            assert overflowing_text(fig) == [], title
+    text = rp.seeds_summary_text(data.seeds)
+    assert f"seeds with a result: {list(SEEDS)}" in text and "+-" in text
+
+
+def test_report_cli_accepts_a_seeds_folder(seeds_report, capsys):
+    folder, out, _ = seeds_report
+    code = rp.main(["--abc", str(folder), "--quick", "--out", str(out), "--quiet",
+                    "--contenders", "passive,abcf"])
+    assert code == 0
+    assert (out / rp.REPORT_NAME).read_bytes()[:4] == b"%PDF"
+    assert f"ABCF over seeds {list(SEEDS)}" in capsys.readouterr().err
