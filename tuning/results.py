@@ -57,7 +57,8 @@ __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
            "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
            "LqrResult", "read_lqr_result", "result_controller",
-           "load_seeds", "result_kind", "RESULT_KINDS", "SEEDS_SUMMARY_NAME"]
+           "load_seeds", "result_kind", "RESULT_KINDS", "SEEDS_SUMMARY_NAME",
+           "read_tuned_result", "tuned_controller"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -510,14 +511,43 @@ def result_kind(path: str | Path) -> str:
     return "seeds" if is_seeds_folder(path) else "result"
 
 
+def tuned_controller(result: "AbcResult | LqrResult") -> str:
+    """``"abcf"`` for an :class:`AbcResult`, ``"lqr"`` for an :class:`LqrResult`."""
+    if isinstance(result, LqrResult):
+        return "lqr"
+    if isinstance(result, AbcResult):
+        return "abcf"
+    raise TypeError(f"not a tuning result: {type(result).__name__}")
+
+
+def read_tuned_result(path: str | Path) -> "AbcResult | LqrResult":
+    """Read an ``abc_result.json`` of either controller: :func:`read_result` or :func:`read_lqr_result`.
+
+    The file's ``"controller"`` entry (absent: ``"abcf"``) chooses the
+    reader; every check of that reader applies.
+
+    Raises
+    ------
+    ValueError
+        The reader's one-line messages, naming the file.
+    """
+    path = Path(path)
+    data = _load(path)
+    return read_lqr_result(path) if result_controller(path, data) == "lqr" else read_result(path)
+
+
 def load_seeds(folder: str | Path):
     """The per-seed results and the summary of a seeds folder, checked against each other.
+
+    The folder may hold ABCF runs (``python -m tuning.abc --seeds``) or tuned
+    LQR runs (``--controller lqr --seeds``); ``.controller`` says which.
 
     Returns
     -------
     tuning.seeds_summary.SeedsResult
-        ``.results`` (seed -> :class:`AbcResult`), ``.seeds``,
-        ``.failed_seeds`` and ``.summary`` (``seeds_summary.json``).
+        ``.controller`` (``"abcf"`` or ``"lqr"``), ``.results`` (seed ->
+        :class:`AbcResult`, or :class:`LqrResult` for an LQR folder),
+        ``.seeds``, ``.failed_seeds`` and ``.summary`` (``seeds_summary.json``).
 
     Raises
     ------

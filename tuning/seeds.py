@@ -2,6 +2,7 @@
 
 :func:`run_seeds` runs the job of ``python -m tuning.abc`` once per seed,
 each into ``OUT/seed_N/`` exactly as ``--seed N --out OUT/seed_N`` would
+(the ABCF centres, or with ``controller="lqr"`` the LQR's weights)
 (:func:`tuning.job.run_into_folder`; the same centres, costs and evaluation
 to the last bit, since the tuning never depends on the number of threads),
 ``processes`` at a time in a :class:`concurrent.futures.ProcessPoolExecutor`
@@ -42,7 +43,7 @@ from model.files import jsonable
 from model.outputs import FolderLock, verify_file_set, write_file_set
 from model.parameters import Parameters
 
-from .results import MANIFEST_NAME, RESULT_NAME, STATUS_OK, read_result
+from .results import MANIFEST_NAME, RESULT_NAME, STATUS_OK, read_tuned_result
 from .seeds_summary import (SEEDS_MANIFEST_NAME, SEEDS_SET, SeedsResult, seed_folder_name,
                             seeds_record, summary_files, read_seeds)
 from .tune import TuningSettings
@@ -275,17 +276,21 @@ def _run_parallel(out, settings, parameters, todo, status, n_proc, pdf, command,
 
 def _write_summary(out: Path, seeds: Sequence[int], command: str, pdf: bool) -> list[Path]:
     """Read each seed's result and write the summary set in ``out``."""
-    results, failed, digests = {}, [], {}
+    results, failed, digests, controllers = {}, [], {}, set()
     for s in seeds:
         folder = out / seed_folder_name(s)
         data = json.loads((folder / RESULT_NAME).read_text(encoding="utf-8"))
+        controllers.add(data.get("controller", "abcf") if isinstance(data, dict) else "abcf")
         if data.get("status", STATUS_OK) != STATUS_OK:
             verify_file_set(folder, MANIFEST_NAME)
             failed.append(s)
             continue
-        results[s] = read_result(folder / RESULT_NAME)
+        results[s] = read_tuned_result(folder / RESULT_NAME)  # ABCF centres or a tuned LQR
         digests[s] = hashlib.sha256((folder / RESULT_NAME).read_bytes()).hexdigest()
-    record = seeds_record(results, failed, command, digests)
+    if len(controllers) > 1:
+        raise ValueError(f"{out}: the seed folders hold results of {sorted(controllers)}; "
+                         "a seeds run tunes one controller")
+    record = seeds_record(results, failed, command, digests, controllers.pop())
     report = None
     if pdf and results:
         from .seeds_report import seeds_report_bytes

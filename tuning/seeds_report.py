@@ -5,8 +5,10 @@ shows; :func:`plot_reduction_spread` the ISE and peak reduction of every
 evaluated output over the seeds (mean with a standard-deviation error bar,
 the min-max range, each seed a dot, the paper's Table 3 in the same loop a
 cross); :func:`plot_centre_spread` each controller's centres over the seeds
-(mean, std, min-max, Table 3). Built on :class:`matplotlib.figure.Figure`
-without pyplot.
+(mean, std, min-max, Table 3). For a tuned LQR's seeds the reference in the
+same loop is the hand-set Bryson LQR and :func:`plot_weight_spread` shows
+the log10 weights in place of the centres. Built on
+:class:`matplotlib.figure.Figure` without pyplot.
 """
 
 from __future__ import annotations
@@ -20,10 +22,21 @@ from fuzzy.abcf import TABLE3
 from fuzzy.rules import SET_NAMES
 from model.figures import A4_PORTRAIT, new_figure, pdf_bytes, text_page
 
-from .results import AbcResult
+from .results import AbcResult, LqrResult
 
 __all__ = ["seeds_summary_text", "plot_reduction_spread", "plot_centre_spread",
-           "seeds_report_pages", "seeds_report_bytes"]
+           "plot_weight_spread", "seeds_report_pages", "seeds_report_bytes"]
+
+
+def _is_lqr(record: Mapping[str, Any]) -> bool:
+    return record.get("controller", "abcf") == "lqr"
+
+
+def _reference(record: Mapping[str, Any]) -> tuple[str, dict]:
+    """Label and per-output reductions of the reference in the same loop (Table 3 / Bryson)."""
+    if _is_lqr(record):
+        return "Bryson", dict(record.get("bryson_in_this_loop") or {})
+    return "Table 3", dict(record.get("paper_table3_in_this_loop") or {})
 
 
 def seeds_summary_text(record: Mapping[str, Any]) -> str:
@@ -35,14 +48,16 @@ def seeds_summary_text(record: Mapping[str, Any]) -> str:
         A ``seeds_summary.json`` (:func:`tuning.seeds_summary.seeds_record`).
     """
     seeds = record.get("seeds_with_result", [])
+    ref, t3 = _reference(record)
     lines = [f"Seeds with a result: {', '.join(map(str, seeds)) or 'none'}"
              + (f"; without a finite cost: {', '.join(map(str, record['failed_seeds']))}"
                 if record.get("failed_seeds") else ""),
-             "Improvement over passive on the training road, the five bests together;",
-             "mean +- sample std over the seeds [min, max]; Table 3 = the paper's centres in "
-             "the same loop.", "",
-             f"{'output':8s} {'ISE red. [%]':>30s} {'peak red. [%]':>30s} {'Table 3 ISE':>12s}"]
-    t3 = record.get("paper_table3_in_this_loop") or {}
+             ("Tuned LQR: improvement over passive on the training road;" if _is_lqr(record)
+              else "Improvement over passive on the training road, the five bests together;"),
+             "mean +- sample std over the seeds [min, max]; "
+             + ("Bryson = the hand-set Bryson weights in the same loop." if _is_lqr(record)
+                else "Table 3 = the paper's centres in the same loop."), "",
+             f"{'output':8s} {'ISE red. [%]':>30s} {'peak red. [%]':>30s} {ref + ' ISE':>12s}"]
     for name, m in (record.get("outputs") or {}).items():
         cells = []
         for key in ("ise_reduction", "peak_reduction"):
@@ -68,8 +83,21 @@ def seeds_summary_text(record: Mapping[str, Any]) -> str:
         for k in range(mean.shape[1]):
             lines.append(f"  c{k + 1}  " + "".join(f"{mean[i, k]:10.1f} +- {std[i, k]:6.1f}"
                                                    for i in range(mean.shape[0])))
+    w = record.get("lqr_log10_weights")
+    if w:
+        lines += ["", "Tuned LQR weights, log10 of the largest acceptable value (m, rad, m/s^2, N), "
+                      "mean +- std [min, max]:"]
+        for name, st in w.items():
+            lines.append(f"  {name:9s} {st['mean']:7.3f} +- {st['std']:6.3f} "
+                         f"[{st['min']:7.3f}, {st['max']:7.3f}]")
+        if record.get("force_bound_N") is not None:
+            lines.append(f"  forces within +-{record['force_bound_N']:g} N; design model "
+                         f"{record.get('lqr_design_model')}")
     s = record.get("settings") or {}
-    if s:
+    if s and _is_lqr(record):
+        lines += ["", f"settings: controller lqr, mode {s.get('mode')}, {s.get('n_food')} food "
+                      f"sources, {s.get('cycles')} cycles"]
+    elif s:
         lines += ["", f"settings: mode {s.get('mode')}, structure {s.get('structure', 'free')}, "
                       f"symmetric {s.get('symmetric')}, fix_c4 {s.get('fix_c4')}, "
                       f"{s.get('n_food')} food sources, {s.get('cycles')} cycles"]
@@ -78,11 +106,14 @@ def seeds_summary_text(record: Mapping[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def plot_reduction_spread(record: Mapping[str, Any], results: Mapping[int, AbcResult]
-                          ) -> Figure:
-    """ISE and peak reduction per output over the seeds: mean, std bars, range, seeds, Table 3."""
+def plot_reduction_spread(record: Mapping[str, Any],
+                          results: Mapping[int, AbcResult | LqrResult]) -> Figure:
+    """ISE and peak reduction per output over the seeds: mean, std bars, range, seeds, Table 3.
+
+    For a tuned LQR's seeds the cross is the Bryson LQR in the same loop.
+    """
     names = list(record.get("outputs") or {})
-    t3 = record.get("paper_table3_in_this_loop") or {}
+    ref, t3 = _reference(record)
     fig = new_figure((A4_PORTRAIT[0], 8.0), layout="constrained")
     axes = fig.subplots(2, 1)
     x = np.arange(len(names))
@@ -99,7 +130,8 @@ def plot_reduction_spread(record: Mapping[str, Any], results: Mapping[int, AbcRe
             ax.plot(x + 0.18, vals, ls="none", marker=".", ms=4, color="C1",
                     label="each seed" if j == 0 else None)
         paper = [100 * t3[n][key] if n in t3 else np.nan for n in names]
-        ax.plot(x - 0.18, paper, ls="none", marker="x", color="k", label="paper's Table 3")
+        ax.plot(x - 0.18, paper, ls="none", marker="x", color="k",
+                label="Bryson LQR" if ref == "Bryson" else "paper's Table 3")
         ax.axhline(0.0, color="k", lw=0.6)
         lo = float(np.nanmin([st["min"].min(), np.nanmin(paper) if names else 0.0]))
         ax.set_ylim(max(lo - 5.0, -200.0), 105.0)
@@ -107,7 +139,8 @@ def plot_reduction_spread(record: Mapping[str, Any], results: Mapping[int, AbcRe
         ax.set_ylabel(label)
         ax.grid(True, axis="y", alpha=0.3)
     axes[0].legend(fontsize=7, loc="lower left")
-    axes[1].set_xlabel("output (training road, five bests together)")
+    axes[1].set_xlabel("output (training road)" if _is_lqr(record)
+                       else "output (training road, five bests together)")
     n = len(record.get("seeds_with_result", []))
     fig.suptitle(f"Improvement over passive over {n} seed(s); axis floor -200 %", fontsize=11)
     return fig
@@ -135,17 +168,54 @@ def plot_centre_spread(record: Mapping[str, Any]) -> Figure:
     return fig
 
 
-def seeds_report_pages(record: Mapping[str, Any], results: Mapping[int, AbcResult]
+def plot_weight_spread(record: Mapping[str, Any]) -> Figure:
+    """The tuned LQR's log10 weights over the seeds: mean, std bars, range, each seed's search bounds.
+
+    The Bryson values (:class:`model.lqr.LQRWeights` defaults) are a cross.
+    """
+    from model.lqr import LQRWeights
+
+    w = record["lqr_log10_weights"]
+    names = list(w)
+    st = {k: np.array([w[n][k] for n in names]) for k in ("mean", "std", "min", "max")}
+    bounds = {b[0]: (b[1], b[2]) for b in ((record.get("settings") or {}).get("lqr") or {})
+              .get("log_bounds", []) if isinstance(b, (list, tuple)) and len(b) == 3}
+    bryson = LQRWeights()
+    fig = new_figure((A4_PORTRAIT[0], 5.5), layout="constrained")
+    ax = fig.subplots(1, 1)
+    x = np.arange(len(names))
+    for j, n in enumerate(names):
+        if n in bounds:
+            ax.hlines(bounds[n], j - 0.3, j + 0.3, color="C2", lw=1.0,
+                      label="search bounds" if j == 0 else None)
+    ax.vlines(x, st["min"], st["max"], color="0.6", lw=6, alpha=0.5, label="min .. max")
+    ax.errorbar(x, st["mean"], yerr=st["std"], fmt="o", color="C0", capsize=5,
+                label="mean +- std")
+    ref = [np.log10(getattr(bryson, n)) if hasattr(bryson, n) else np.nan for n in names]
+    ax.plot(x + 0.2, ref, ls="none", marker="x", color="k", label="Bryson (hand-set)")
+    ax.set_xticks(x, names, fontsize=8)
+    ax.set_ylabel("log10 of the largest acceptable value")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    fig.suptitle(f"Tuned LQR weights over {len(record.get('seeds_with_result', []))} seed(s)",
+                 fontsize=11)
+    return fig
+
+
+def seeds_report_pages(record: Mapping[str, Any], results: Mapping[int, AbcResult | LqrResult]
                        ) -> list[Figure]:
-    """The pages of ``seeds_report.pdf``: summary text, reduction spread, centre spread."""
-    pages = [text_page("ABCF tuning over seeds: summary", seeds_summary_text(record))]
+    """The pages of ``seeds_report.pdf``: summary text, reduction spread, centre (or weight) spread."""
+    what = "Tuned LQR" if _is_lqr(record) else "ABCF tuning"
+    pages = [text_page(f"{what} over seeds: summary", seeds_summary_text(record))]
     if record.get("outputs"):
         pages.append(plot_reduction_spread(record, results))
-        pages.append(plot_centre_spread(record))
+        pages.append(plot_weight_spread(record) if _is_lqr(record)
+                     else plot_centre_spread(record))
     return pages
 
 
-def seeds_report_bytes(record: Mapping[str, Any], results: Mapping[int, AbcResult]) -> bytes:
+def seeds_report_bytes(record: Mapping[str, Any], results: Mapping[int, AbcResult | LqrResult]
+                       ) -> bytes:
     """The content of ``seeds_report.pdf``."""
-    return pdf_bytes(seeds_report_pages(record, results),
-                     {"Title": "ABCF tuning over seeds"})
+    what = "Tuned LQR" if _is_lqr(record) else "ABCF tuning"
+    return pdf_bytes(seeds_report_pages(record, results), {"Title": f"{what} over seeds"})
