@@ -48,7 +48,7 @@ from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case
 from .contenders import PAPER_CENTRES_NOTE, Contender, default_contenders, rest_state
 from .metrics import flatten, metric_unit, ride_metrics
 from .options import (add_abc_argument, add_force_bound_argument, add_lqr_argument,
-                      check_abc_file, check_config_file, command_parser, force_bound_from_args,
+                      check_config_file, command_parser, force_bound_from_args,
                       require_not_empty)
 from . import spread as _spread
 
@@ -742,7 +742,7 @@ def write_comparison(result: ComparisonResult, out: str | Path, command: str | N
         manifest is not listed).
     """
     out = Path(out)
-    contents = {OUTPUT_NAMES["csv"]: _csv_bytes(result.rows())}
+    contents = {OUTPUT_NAMES["csv"]: _csv_bytes(result.rows() + _spread.spread_rows(result))}
     if pdf:
         contents[OUTPUT_NAMES["pdf"]] = pdf_bytes(comparison_pages(result),
                                                   {"Title": PDF_TITLE})
@@ -818,10 +818,7 @@ def _plan(args: argparse.Namespace) -> _Plan:
         One line naming the option or file at fault.
     """
     require_not_empty(args, "--out", "--config")
-    n_abcf = _spread.seed_count(args.abc)  # 0 unless --abc is a seeds folder
-    if not n_abcf:
-        check_abc_file(args.abc)
-    check_abc_file(args.lqr, "--lqr")
+    n_abcf, n_tuned = _spread.check_seeds_or_files(args.abc, args.lqr)  # files or seeds folders
     if args.lqr is not None and args.no_lqr:
         raise ValueError("--lqr and --no-lqr contradict each other")
     check_config_file(args.config)
@@ -829,9 +826,9 @@ def _plan(args: argparse.Namespace) -> _Plan:
     if args.duration is not None and args.duration < MIN_DURATION:
         raise ValueError(f"--duration must be at least {MIN_DURATION:g} s, got {args.duration:g} s")
     names = tuple(args.cases) if args.cases else CASE_NAMES
-    n_lqr = 0 if args.no_lqr else (2 if args.lqr is not None else 1)
+    n_lqr = 0 if args.no_lqr else n_tuned + 1  # the tuned LQR(s) and the Bryson LQR
     comparison_memory(args.duration, names, lqr=n_lqr, keep_results=not args.no_pdf,
-                      abcf_runs=max(1, n_abcf))
+                      abcf_runs=n_abcf)
     cases = default_cases(args.duration, args.seed, args.torque, names)
     contenders = default_contenders(params, args.abc, lqr=not args.no_lqr, lqr_file=args.lqr,
                                     force_bound=force_bound_from_args(args))

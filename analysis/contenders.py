@@ -36,7 +36,7 @@ from model.lqr import DEFAULT_FORCE_BOUND
 from model.simulation import Simulator
 from fuzzy.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
-__all__ = ["Contender", "passive", "abcf", "lqr", "bounded", "rest_state", "REST_TOLERANCE",
+__all__ = ["Contender", "passive", "abcf", "lqr", "tuned_lqr", "bounded", "rest_state", "REST_TOLERANCE",
            "MAX_REST_TIME", "default_contenders", "PAPER_CENTRES_NOTE"]
 
 REST_TOLERANCE = 1e-10
@@ -280,22 +280,49 @@ def _abc_contender(path: str | Path, parameters: Any,
     return replace(c, info={**c.info, **info})
 
 
-def _lqr_tuned_contender(path: str | Path, parameters: Any,
-                         force_bound: float | None) -> Contender:
-    """The LQR of a ``tuning.abc --controller lqr`` result, designed for ``parameters``."""
-    from .lqr import design_lqr
-    from .options import read_lqr_file
+def tuned_lqr(result: Any, parameters: Any, force_bound: float | None, source: str,
+              name: str = "LQR") -> Contender:
+    """The LQR of a tuned result (:class:`tuning.results.LqrResult`), designed for ``parameters``.
 
-    path = Path(path)
-    result = read_lqr_file(path)
+    Parameters
+    ----------
+    result : LqrResult
+        From :func:`tuning.results.read_lqr_result`.
+    parameters : Parameters
+        The comparison's plant: the gain is re-designed from the tuned
+        weights for it (:func:`analysis.lqr.design_lqr`, the result's design model).
+    force_bound : float or None
+        Clip of the commanded forces [N]; a bound other than the training
+        one gets an ``info["note"]``.
+    source : str
+        Where the weights come from, for result files.
+    name : str
+        Label ("LQR"; "LQR s<N>" for a seed of a seeds folder).
+
+    Returns
+    -------
+    Contender
+    """
+    from .lqr import design_lqr
+
     design = design_lqr(parameters, result.weights, model=result.design_model)
-    c = _LQR(design, force_bound=force_bound,
-                      source=f"tuned weights from {path} (trained with force bound "
-                             f"+-{result.force_bound:g} N)")
-    info = {"lqr_file": str(path), "lqr_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+    c = _LQR(design, force_bound=force_bound, name=name,
+             source=f"{source} (trained with force bound +-{result.force_bound:g} N)")
+    info: dict[str, Any] = {}
     if force_bound is not None and abs(result.force_bound - force_bound) > 1e-9:
         info["note"] = (f"the LQR weights were tuned with force bound +-{result.force_bound:g} N, "
                         f"compared at +-{force_bound:g} N")
+    return replace(c, info={**c.info, **info})
+
+
+def _lqr_tuned_contender(path: str | Path, parameters: Any,
+                         force_bound: float | None) -> Contender:
+    """The LQR of a ``tuning.abc --controller lqr`` result, designed for ``parameters``."""
+    from .options import read_lqr_file
+
+    path = Path(path)
+    c = tuned_lqr(read_lqr_file(path), parameters, force_bound, f"tuned weights from {path}")
+    info = {"lqr_file": str(path), "lqr_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
     return replace(c, info={**c.info, **info})
 
 
@@ -320,8 +347,10 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
     lqr_file : str or Path, optional
         An ``abc_result.json`` of ``python -m tuning.abc --controller lqr``:
         the ``"LQR"`` contender uses its tuned weights, and the hand-set
-        Bryson LQR is shown beside it as ``"LQR-Bryson"``. Without it
-        ``"LQR"`` is the Bryson design.
+        Bryson LQR is shown beside it as ``"LQR-Bryson"``. A seeds folder of
+        ``--controller lqr --seeds`` gives one tuned LQR per seed, ``"LQR
+        s<N>"`` (:func:`analysis.spread.lqr_seeds_contenders`), with the
+        Bryson LQR once beside them. Without it ``"LQR"`` is the Bryson design.
     force_bound : float or None
         Every controller's commanded forces are clipped to ``+-force_bound``
         [N] (default :data:`analysis.options.DEFAULT_FORCE_BOUND`, the ABCF
@@ -331,8 +360,8 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
     Returns
     -------
     tuple of Contender
-        ``(passive, ABCF[, LQR[, LQR-Bryson]])``, or with a seeds folder
-        ``(passive, ABCF s<N> ..., ...)``.
+        ``(passive, ABCF[, LQR[, LQR-Bryson]])``, or with seeds folders
+        ``(passive, ABCF s<N> ..., LQR s<N> ..., LQR-Bryson)``.
 
     Raises
     ------
@@ -342,7 +371,7 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
     """
     from model.parameters import Parameters
 
-    from .spread import is_seeds, seeds_contenders
+    from .spread import is_seeds, lqr_seeds_contenders, seeds_contenders
 
     parameters = parameters or Parameters()
     if abc is not None and is_seeds(abc):
@@ -353,7 +382,10 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
         c = abcf(source="paper Table 3 (not a tuned result)", force_bound=force_bound)
         abcf_cs = [replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})]
     out = [passive(), *abcf_cs]
-    if lqr and lqr_file is not None:
+    if lqr and lqr_file is not None and is_seeds(lqr_file):
+        out.extend(lqr_seeds_contenders(lqr_file, parameters, force_bound))
+        out.append(_LQR(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))
+    elif lqr and lqr_file is not None:
         out.append(_lqr_tuned_contender(lqr_file, parameters, force_bound))
         out.append(_LQR(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))
     elif lqr:
