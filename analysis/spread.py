@@ -385,11 +385,26 @@ def spread_rows(result: Any) -> list[dict[str, Any]]:
     return rows
 
 
-def _pm(st: Mapping[str, float] | None, scale: float, width: int, fmt: str = ".4g") -> str:
+def _pm_text(st: Mapping[str, float] | None, scale: float, fmt: str) -> str:
+    """``"mean +- std"`` of a statistic in display units (``"-"`` without one)."""
     if st is None:
-        return f"{'-':>{width}s}"
-    text = f"{format(st['mean'] * scale, fmt)} +- {format(st['std'] * scale, fmt)}"
-    return " " + text.rjust(width - 1)
+        return "-"
+    return f"{format(st['mean'] * scale, fmt)} +- {format(st['std'] * scale, fmt)}"
+
+
+_RED_HEAD = "red. +- std"
+"""Head of a group's reduction column: the mean reduction against the reference [%] +- its
+sample std over the seeds."""
+
+
+def _red_fmt(st: Mapping[str, float] | None) -> str:
+    """One decimal of a percentage, none from 1000 % on (keeps the columns on the page)."""
+    big = st is not None and max(abs(st["mean"]), abs(st["std"])) >= 10.0
+    return ".0f" if big else ".1f"
+
+
+def _pm(st: Mapping[str, float] | None, scale: float, width: int, fmt: str = ".4g") -> str:
+    return " " + _pm_text(st, scale, fmt).rjust(width - 1)
 
 
 def spread_table(result: Any, case: str, keys: Sequence[str] | None = None,
@@ -433,8 +448,17 @@ def spread_table(result: Any, case: str, keys: Sequence[str] | None = None,
                                   + [k for sp in sps.values() for k in sp["values"]]))
         keys = [k for k in keys if not k.startswith(_SKIP_GROUPS)]
     ref = result.reference
-    group_head = "".join(f"{g.label + ' mean +- std':>20s}{'red. mean +- std':>18s}"
-                         for g in groups)
+    labels = {key: _label(key) for key in keys}
+    widths = {}  # a group's value and reduction columns, as wide as their widest cell
+    for g in groups:
+        sp = sps[g.label]
+        values = [_pm_text(sp["values"].get(k), labels[k][1], ".3g") for k in keys]
+        reds = [_pm_text(sp["reduction_vs_passive"].get(k), 100.0, _red_fmt(
+            sp["reduction_vs_passive"].get(k))) for k in keys]
+        widths[g.label] = (1 + max(len(t) for t in [f"{g.label} mean +- std", *values]),
+                           1 + max(len(t) for t in [_RED_HEAD, *reds]))
+    group_head = "".join(f"{g.label + ' mean +- std':>{widths[g.label][0]}s}"
+                         f"{_RED_HEAD:>{widths[g.label][1]}s}" for g in groups)
     head = f"{'measure':30s}"
     for n in others:
         head += f"{n:>11s}" + ("" if n == ref or ref is None else f"{'red.':>8s}")
@@ -445,13 +469,18 @@ def spread_table(result: Any, case: str, keys: Sequence[str] | None = None,
     lines = ["; ".join(f"{g.label} over {len(sps[g.label]['seeds'])} seed(s) "
                        f"{sps[g.label]['seeds']}"
                        + (f", diverged: {sps[g.label]['diverged']}" if sps[g.label]["diverged"]
-                          else "") for g in groups), head, "-" * len(head)]
+                          else "") for g in groups)
+             + ": mean +- std; red. = % reduction vs reference", head,
+             "-" * len(head)]
     for key in keys:
-        label, scale, shown = _label(key)
+        label, scale, shown = labels[key]
         row = f"{(label + ' [' + shown + ']')[:30]:30s}"
-        group_cells = "".join(_pm(sps[g.label]["values"].get(key), scale, 20, ".3g")
-                              + _pm(sps[g.label]["reduction_vs_passive"].get(key), 100.0, 18,
-                                    ".1f") for g in groups)
+        group_cells = "".join(_pm(sps[g.label]["values"].get(key), scale, widths[g.label][0],
+                                  ".3g")
+                              + _pm(sps[g.label]["reduction_vs_passive"].get(key), 100.0,
+                                    widths[g.label][1],
+                                    _red_fmt(sps[g.label]["reduction_vs_passive"].get(key)))
+                              for g in groups)
         for n in others:
             v = flats[n].get(key)
             row += f"{v * scale:11.4g}" if v is not None else f"{'-':>11s}"
