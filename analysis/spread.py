@@ -33,7 +33,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from model.figures import A4_PORTRAIT, new_figure, text_pages
+from model.figures import A4_PORTRAIT, new_figure
 from model.parameters import Parameters
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 
@@ -597,14 +597,20 @@ def spread_reduction_figure(result: Any) -> Figure:
     return fig
 
 
+_SUMMARY_LINES = 80
+"""Lines of the summary a page (the table pages' font holds 91)."""
+
+
 def spread_pages(result: Any) -> list[Figure]:
     """The pages of ``comparison.pdf`` with seeds: summary, reductions, per case table and runs."""
     from .compare import RIDE_OUTPUTS, plotted_span, table_pages
 
     spread = _spreads(result)
     over = " and ".join(g.label for g in seeds_groups(result))
-    pages = [fig for _, fig in text_pages(f"Passive vs ABCF vs LQR ({over} over seeds): summary",
-                                          spread_summary_text(result))]
+    # the summary in the tables' font, so that the side-by-side columns fit without wrapping
+    # (a few lines a page left for the wrapped provenance lines)
+    pages = table_pages(f"Passive vs ABCF vs LQR ({over} over seeds): summary",
+                        spread_summary_text(result), rows_per_page=_SUMMARY_LINES, header=0)
     pages.append(spread_reduction_figure(result))
     for case in result.cases:
         runs = result.results.get(case.name, {})
