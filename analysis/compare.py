@@ -449,7 +449,7 @@ def summary_text(result: ComparisonResult) -> str:
     str
         What ``python -m analysis.compare`` prints and the PDF's first page shows.
     """
-    if _spread.has_seeds(result):  # ABCF as mean +- std over the seeds
+    if _spread.has_seeds(result):  # ABCF and/or the tuned LQR as mean +- std over seeds
         return _spread.spread_summary_text(result)
     lines = ["Contenders:"]
     for c in result.contenders:
@@ -615,7 +615,7 @@ def comparison_pages(result: ComparisonResult) -> list[Figure]:
         with the road height) and the accelerations, travels, tyre loads and
         forces. The time before a case's settle time is shaded as not measured.
     """
-    if _spread.has_seeds(result):  # ABCF as mean and spread over the seeds
+    if _spread.has_seeds(result):  # ABCF and/or the tuned LQR as mean and spread
         return _spread.spread_pages(result)
     pages = [fig for _, fig in text_pages("Passive vs ABCF vs LQR: summary",
                                           summary_text(result))]

@@ -1,4 +1,4 @@
-"""Tuned controllers over several seeds in a comparison: one contender per seed, measures as mean and spread.
+"""Tuned controllers over seeds in a comparison: a contender per seed, measures as mean and spread.
 
 ``python -m analysis.compare --abc SEEDS_FOLDER`` (the ``--out`` of
 ``python -m tuning.abc --seeds 0-4``) compares the passive vehicle, the ABCF
@@ -87,7 +87,7 @@ _GROUP_COLOURS = {ABCF_SEEDS: "C0", LQR_SEEDS: "C1"}
 
 
 def is_seeds(abc: str | Path | None) -> bool:
-    """Whether an ``--abc`` (or ``--lqr``) value names a seeds folder (:func:`tuning.results.result_kind`)."""
+    """Whether an ``--abc`` or ``--lqr`` value is a seeds folder (:func:`tuning.results.result_kind`)."""
     from tuning.results import result_kind
     return abc is not None and bool(str(abc).strip()) and result_kind(abc) == "seeds"
 
@@ -139,7 +139,7 @@ def check_seeds_or_files(abc: str | Path | None, lqr: str | Path | None) -> tupl
 
 
 def spread_entry(result: Any) -> dict[str, Any]:
-    """``{"abcf_over_seeds": ..., "lqr_over_seeds": ...}`` for the seeds groups present (else ``{}``)."""
+    """``{"abcf_over_seeds": ..., "lqr_over_seeds": ...}`` of the groups present (else ``{}``)."""
     return {g.json_key: seeds_spread(result, g) for g in seeds_groups(result)}
 
 
@@ -287,7 +287,7 @@ def _group_of(contender: Contender) -> str | None:
 
 
 def seed_contender_names(result: Any, group: SeedsGroup | str | None = None) -> list[str]:
-    """Names of a comparison's seed contenders: those of ``group`` (``"ABCF"``, ``"LQR"``), or all."""
+    """Names of a comparison's seed contenders: of ``group`` (``"ABCF"``, ``"LQR"``), or all."""
     label = group.label if isinstance(group, SeedsGroup) else group
     return [c.name for c in result.contenders
             if _group_of(c) is not None and (label is None or _group_of(c) == label)]
@@ -496,7 +496,7 @@ def spread_table(result: Any, case: str, keys: Sequence[str] | None = None,
 
 
 def spread_summary_text(result: Any) -> str:
-    """Contenders, notes, cases and every case's headline table with each seeds group as mean +- std."""
+    """Contenders, notes, cases and every case's headline table, each seeds group as mean +- std."""
     from .compare import HEADLINE
 
     seeds = set(seed_contender_names(result))
@@ -543,7 +543,7 @@ def _annotate_clipped(ax: Any, xs: np.ndarray, vals: np.ndarray, floor: float) -
 
 
 def spread_reduction_figure(result: Any) -> Figure:
-    """Reductions against the reference per case: each seeds group's mean with std bars and range, others."""
+    """Reductions against the reference per case: each group's mean, std bars and range; others."""
     from .compare import BAR_FLOOR, REDUCTION_MEASURES
 
     spread = _spreads(result)
