@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
@@ -84,7 +85,8 @@ class Contender:
         plant = build_plant(self.active, self.actuator, self.valve_lag, self.compensation)
         m = ca.SX.sym("m", len(plant.measurement_names))
         s = ca.vertcat(*[m[plant.measurement_index(n)] for n in signals])
-        tag = self.name.lower().replace(" ", "_")
+        # a C identifier (CasADi refuses "-", "__" ...): "LQR-Bryson" -> "lqr_bryson"
+        tag = "_".join(re.findall(r"[a-z0-9]+", self.name.lower())) or "contender"
         return BatchCostRunner(plant, ca.Function(f"signals_{tag}", [m], [s]), self.controller,
                                workers=workers, compile=compile, name=f"cost_{tag}")
 

@@ -141,3 +141,13 @@ def test_compare_cli_with_lqr_and_force_bound(tmp_path, lqr_file, capsys):
     assert "authority.force.peak_N" in csv and "authority.valve.peak_ratio" in csv
     with pytest.raises(ValueError, match="--force-bound must be a positive"):
         compare_main(["--force-bound", "0", "--quiet", "--out", str(tmp_path / "c2")])
+
+
+def test_every_contender_name_gives_a_valid_compiled_function_name():
+    """'LQR-Bryson' once made CasADi refuse the sweep's cost function (a traceback)."""
+    from dataclasses import replace
+
+    from analysis.contenders import passive
+    for name in ("LQR-Bryson", "ABCF s3", "a--b__c", "-"):
+        runner = replace(passive(), name=name).cost_runner(workers=1)
+        assert runner is not None
