@@ -456,6 +456,11 @@ def report_pages(data: ReportData) -> list[tuple[str, Figure]]:
 
     pages = [(REPORT_TITLE, text_page(REPORT_TITLE, _title_text(
         data.command, package_versions(), data.notes, data.quick), subtitle=PAPER_TITLE))]
+    from .diagrams import diagram_figures
+    titles = {"fig1_vehicle": "Fig. 1 analogue: the vehicle model",
+              "fig2_fuzzy": "Fig. 2 analogue: the fuzzy controller",
+              "fig3_abcf_loop": "Fig. 3 analogue: the ABCF scheme"}
+    pages += [(titles[name], fig) for name, fig in diagram_figures(data.parameters)]
     pages += texts("Vehicle and actuator parameters", parameter_table(data.parameters))
     pages += texts("Linear model: modes at rest", data.modal)
     if data.seeds is not None:

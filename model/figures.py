@@ -158,7 +158,8 @@ def overflowing_text(fig: Figure, tolerance: float = 1.0) -> list[str]:
     for ax in fig.axes:
         for name, axis in (("x", ax.xaxis), ("y", ax.yaxis)):
             tick_labels.update(id(t) for t in axis.get_ticklabels(which="both"))
-            box = axis.get_tightbbox(renderer) if axis.get_visible() else None
+            shown = axis.get_visible() and ax.axison  # ax.axis('off') hides both axes
+            box = axis.get_tightbbox(renderer) if shown else None
             if box is not None:
                 title = ax.get_title() or ax.get_ylabel() or "axes"
                 boxes.append((f"{name} axis of {title[:30]!r}", box))

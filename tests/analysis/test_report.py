@@ -29,7 +29,9 @@ def test_report_pages_and_titles(quick_report):
     assert quick_report.path.name == rp.REPORT_NAME and pdf[:4] == b"%PDF"
     n_pages = len(re.findall(rb"/Type\s*/Page(?!s)", pdf))
     assert n_pages == len(quick_report.pages)
-    expected = ["ABCF active suspension: analysis report", "Vehicle and actuator parameters",
+    expected = ["ABCF active suspension: analysis report", "Fig. 1 analogue: the vehicle model",
+                "Fig. 2 analogue: the fuzzy controller", "Fig. 3 analogue: the ABCF scheme",
+                "Vehicle and actuator parameters",
                 "Linear model: modes at rest", "ABCF tuning summary", "LQR design summary",
                 "Time responses on the training square road (Fig. 11 analogue)",
                  "Time responses on the training square road (Fig. 12 analogue)",
@@ -79,7 +81,7 @@ def test_every_page_fits(quick_report):
             assert overflowing_text(fig) == [], title
     # the Fig. 11 and 12 analogues carry a time axis under every column
     for title, fig in pages:
-        if "analogue" in title:
+        if "analogue" in title and "Time responses" in title:
             bottoms = [ax for ax in fig.axes if ax.get_visible() and ax.get_xlabel()]
             assert len(bottoms) == 2, title
             assert all(t.get_text() for ax in bottoms for t in ax.get_xticklabels()), title
