@@ -89,6 +89,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run each of these seeds (0-4, 0,2,7, 0-2,5) into --out/seed_N/, "
                         "--workers at a time, and write seeds_summary.json (mean, std, min, "
                         "max) and seeds_report.pdf in --out (docs/tuning.md)")
+    # --seeds on a Dask cluster (tuning.distributed)
+    g.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="with --seeds: run each seed as one task on the Dask cluster of this "
+                        "scheduler (tcp://HOST:8786) instead of local processes; needs "
+                        "'dask[distributed]' (docs/tuning.md)")
+    g.add_argument("--scheduler-timeout", type=_cli.positive_float, default=5.0, metavar="S",
+                   help="seconds for the scheduler to answer and for a worker to join")
     g.add_argument("--mode", choices=MODES, default=d.mode,
                    help="how five controllers are tuned (see docs/abc.md); --controller lqr "
                         "is always joint (the default lockstep is read as joint)")
@@ -261,6 +268,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ValueError("--out must name a folder, got an empty string")
     check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
+    if args.scheduler is not None and args.seeds is None:
+        raise ValueError("--scheduler runs --seeds on a Dask cluster: give --seeds too")
     if args.seeds is not None:  # several seeds in parallel: tuning.seeds
         from .seeds_cli import run_seeds_command
         return run_seeds_command(args, settings, params, argv)

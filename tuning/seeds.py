@@ -163,7 +163,8 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
               processes: int = DEFAULT_WORKERS, resume: bool = False, pdf: bool = True,
               command: str = "", compile: CompileOptions | None = None,
               on_cycle: Callable[[int, int], None] | None = None,
-              on_seed: Callable[[int, str], None] | None = None) -> SeedsRun:
+              on_seed: Callable[[int, str], None] | None = None,
+              scheduler: Any = None, scheduler_timeout: float = 5.0) -> SeedsRun:
     """Tune ``settings`` with each seed into ``out/seed_N/`` and write the summary in ``out``.
 
     Parameters
@@ -192,6 +193,13 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
         (called from a thread of this process).
     on_seed : callable, optional
         ``on_seed(seed, "ran" | "kept" | status)`` when a seed is done.
+    scheduler : str or distributed.Client, optional
+        Run each seed as one task on this Dask cluster instead of local
+        processes (:mod:`tuning.distributed`; ``processes`` and ``on_cycle``
+        are then unused). The scheduler and every worker's compiler are
+        checked before anything is written.
+    scheduler_timeout : float
+        [s] for the scheduler to answer and for a worker to join.
 
     Returns
     -------
@@ -217,6 +225,21 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
     if int(processes) < 1:
         raise ValueError(f"processes must be at least 1, got {processes}")
     out = Path(out)
+    cluster = None
+    if scheduler is not None:  # checked before anything is written
+        from .distributed import prepare_cluster
+        cluster = prepare_cluster(scheduler, settings, parameters, compile, scheduler_timeout)
+    try:
+        return _run_seeds_locked(out, settings, parameters, seeds, int(processes), resume, pdf,
+                                 command, compile, on_cycle, on_seed,
+                                 cluster[0] if cluster else None, t0)
+    finally:
+        if cluster is not None and cluster[1]:
+            cluster[0].close()
+
+
+def _run_seeds_locked(out, settings, parameters, seeds, processes, resume, pdf, command, compile,
+                      on_cycle, on_seed, client, t0) -> SeedsRun:
     with FolderLock(out):
         status = {s: (seed_status(out / seed_folder_name(s), settings, parameters, s)
                       if resume else "empty") for s in seeds}
@@ -225,12 +248,33 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
         for s in kept:
             if on_seed is not None:
                 on_seed(s, "kept")
-        if todo:
+        if todo and client is not None:
+            _run_on_cluster(client, out, settings, parameters, todo, status, pdf, command,
+                            compile, on_seed)
+        elif todo:
             _run_parallel(out, settings, parameters, todo, status, min(int(processes), len(todo)),
                           pdf, command, compile, on_cycle, on_seed)
         files = _write_summary(out, seeds, command, pdf)
     return SeedsRun(out=out, seeds=seeds, ran=tuple(todo), kept=kept, result=read_seeds(out),
                     files=files, wall_time=time.perf_counter() - t0)
+
+
+def _run_on_cluster(client, out, settings, parameters, todo, status, pdf, command, compile,
+                    on_seed) -> None:
+    from .distributed import run_on_cluster
+
+    checkpoints = {s: {p.name: p.read_bytes()
+                       for p in sorted((out / seed_folder_name(s)).glob("checkpoint*.json"))
+                       if p.is_file()}
+                   for s in todo}
+
+    def done(s: int, st: str) -> None:
+        if on_seed is not None:
+            on_seed(s, "ran" if st == STATUS_OK else st)
+
+    run_on_cluster(client, out, settings, parameters, todo, checkpoints,
+                   {s: status[s] == "checkpoint" for s in todo}, pdf, command, compile,
+                   seed_folder_name, done)
 
 
 def _run_parallel(out, settings, parameters, todo, status, n_proc, pdf, command, compile,

@@ -28,12 +28,12 @@ EXIT_NO_FINITE_COST, EXIT_INTERRUPTED, EXIT_TERMINATED = 3, 130, 143
 """Exit codes, as those of :mod:`tuning.abc`."""
 
 
-def _bar(total: int, quiet: bool):
+def _bar(total: int, quiet: bool, unit: str = "cycle"):
     if quiet:
         return None
     from tqdm import tqdm
-    return tqdm(total=total, desc="ABC cycles over seeds", unit="cycle", file=sys.stderr,
-                dynamic_ncols=True)
+    desc = "ABC cycles over seeds" if unit == "cycle" else "seeds on the Dask cluster"
+    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, dynamic_ncols=True)
 
 
 def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params: Parameters,
@@ -44,7 +44,8 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
     recorded in the summary.
 
     ``--workers`` is the number of seeds run at the same time (processes,
-    one simulation thread each). A run in which a seed found no finite cost
+    one simulation thread each); with ``--scheduler`` each seed is a task of
+    that Dask cluster and the bar counts seeds. A run in which a seed found no finite cost
     writes everything and returns 3, as a single run does.
     """
     if args.seed != TuningSettings().seed:
@@ -52,7 +53,10 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
     seeds = parse_seeds(args.seeds)
     command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
     out = Path(args.out)
-    bar = _bar(len(seeds) * settings.cycles, args.quiet)
+    scheduler = getattr(args, "scheduler", None)
+    per_seed = scheduler is not None  # a cluster's tasks report when they end, not per cycle
+    bar = _bar(len(seeds) if per_seed else len(seeds) * settings.cycles, args.quiet,
+               "seed" if per_seed else "cycle")
     lock = threading.Lock()
     reached: dict[int, int] = {}
     finished: list[int] = []
@@ -65,9 +69,12 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
                 bar.update(step)
 
     def on_seed(seed: int, how: str) -> None:
-        on_cycle(seed, settings.cycles)
+        if not per_seed:
+            on_cycle(seed, settings.cycles)
         with lock:
             finished.append(seed)
+            if bar is not None and per_seed:
+                bar.update(1)
             if bar is not None:
                 bar.set_postfix_str(f"seeds done {len(finished)}/{len(seeds)}")
 
@@ -75,13 +82,16 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
         run = run_seeds(out, settings, params, seeds, processes=args.workers,
                         resume=args.resume, pdf=not args.no_pdf, command=command,
                         compile=kernel_compile_options(args), on_cycle=on_cycle,
-                        on_seed=on_seed)
+                        on_seed=on_seed, scheduler=scheduler,
+                        scheduler_timeout=getattr(args, "scheduler_timeout", 5.0))
     except KeyboardInterrupt as exc:
         if bar is not None:
             bar.close()
         terminated = getattr(_cli, "Terminated", None)
-        print(f"interrupted: seeds finished {sorted(finished) or 'none'}; the others stopped "
-              "at their last checkpoint; continue with --resume", file=sys.stderr)
+        where = ("were cancelled on the cluster" if per_seed
+                 else "stopped at their last checkpoint")
+        print(f"interrupted: seeds finished {sorted(finished) or 'none'}; the others {where}; "
+              "continue with --resume", file=sys.stderr)
         return (EXIT_TERMINATED if terminated is not None and isinstance(exc, terminated)
                 else EXIT_INTERRUPTED)
     if bar is not None:
