@@ -254,9 +254,10 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
             except KeyboardInterrupt:
                 raise
             except Exception as exc:  # KilledWorker, a worker out of memory ...
+                first = (str(exc).splitlines() or [""])[0]
                 raise ValueError(f"seed {s}: the run on the Dask cluster failed "
-                                 f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
-                                 "); finished seeds are kept: continue with --resume") from None
+                                 f"({type(exc).__name__}: {first}); finished seeds are kept: "
+                                 "continue with --resume") from None
             write_seed_folder(out / folder_name(s), got["files"])
             if on_seed is not None:
                 on_seed(s, got["status"])

@@ -33,7 +33,8 @@ def _free_port() -> int:
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp",
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  protocol="tcp",
                                   host="127.0.0.1", dashboard_address=None) as c, \
             distributed.Client(c) as client:
         yield c, client
@@ -162,7 +163,8 @@ def test_a_failed_task_is_one_line_naming_the_seed_and_keeps_finished_ones(clust
 
     monkeypatch.setattr(td, "seed_task", dies_on_seed_1)
     with pytest.raises(ValueError, match=r"^seed 1: the run on the Dask cluster failed "
-                                         r"\(RuntimeError: worker tcp://127.0.0.1:1 died\); finished seeds are kept: continue with --resume$"):
+                                         r"\(RuntimeError: worker tcp://127.0.0.1:1 died\); "
+                                         r"finished seeds are kept: continue with --resume$"):
         run_seeds(tmp_path / "out", SMALL, seeds=(0, 1), scheduler=cluster[1], pdf=False)
     assert not (tmp_path / "out" / SEEDS_MANIFEST_NAME).exists()
     assert not (tmp_path / "out" / "seed_1").exists()
