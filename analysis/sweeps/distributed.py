@@ -23,14 +23,15 @@ from __future__ import annotations
 import math
 import os
 import socket
-import struct
 import threading
-import time
 import warnings
 from functools import lru_cache
 from typing import Any, Callable, Sequence
 
 from model.cli import DEFAULT_WORKERS
+from model.dask_client import (DEFAULT_PORT, SCHEDULER_TIMEOUT, parse_address,
+                               require_distributed)
+from model.dask_client import probe_scheduler as _probe_scheduler
 from model.files import package_versions
 
 from .cache import code_fingerprint
@@ -42,139 +43,15 @@ from .spec import SweepSpec
 __all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
            "probe_scheduler", "worker_runner", "evaluate_points", "evaluate_on_cluster"]
 
-SCHEDULER_TIMEOUT = 5.0
-"""Seconds to wait for a Dask scheduler to accept and to answer (``--scheduler-timeout``)."""
-
-DEFAULT_PORT = 8786
-"""Port of a scheduler address given without one (Dask's default)."""
-
-_MAX_FIRST_MESSAGE = 64 * 2**20
-"""A Dask scheduler's first message (its handshake) is a few hundred bytes; a
-first 8-byte length above this is not the Dask protocol."""
-
 _BUILD_LOCK = threading.Lock()
 
 
-def require_distributed() -> Any:
-    """Import ``distributed`` or raise a ValueError that says how to install it."""
-    try:
-        import distributed
-    except ImportError:
-        raise ValueError("--scheduler needs Dask's distributed package, which is not installed: "
-                         "pip install 'abcf-suspension[dask]' (or 'dask[distributed]')") from None
-    return distributed
-
-
-def parse_address(address: str) -> tuple[str, int]:
-    """``(host, port)`` of a scheduler address ``[tcp://]HOST[:PORT]``.
-
-    Raises
-    ------
-    ValueError
-        For another protocol, an empty host or a port that is not in 1..65535.
-    """
-    text = str(address).strip()
-    rest = text[len("tcp://"):] if text.startswith("tcp://") else text
-    if "://" in rest:
-        raise ValueError(f"--scheduler {text!r}: only tcp://HOST:PORT addresses are supported")
-    if rest.startswith("["):  # [IPv6]:port
-        host, _, tail = rest[1:].partition("]")
-        port_text = tail[1:] if tail.startswith(":") else ""
-    else:
-        host, sep, port_text = rest.rpartition(":")
-        if not sep:
-            host, port_text = rest, ""
-    bracketed = rest.startswith("[")
-    if not host or any(c in host for c in "/ []@?#") or (":" in host and not bracketed):
-        raise ValueError(f"--scheduler {text!r} is not an address of the form tcp://HOST:PORT "
-                         f"(an IPv6 host in brackets: tcp://[::1]:8786)")
-    try:
-        port = int(port_text) if port_text else DEFAULT_PORT
-    except ValueError:
-        raise ValueError(f"--scheduler {text!r}: the port {port_text!r} is not a number") from None
-    if not 1 <= port <= 65535:
-        raise ValueError(f"--scheduler {text!r}: the port must be in 1..65535, got {port}")
-    return host, port
-
-
-def _recv_some(sock: socket.socket, deadline: float, n: int = 8) -> bytes:
-    """Up to ``n`` bytes received before ``deadline`` (fewer if the peer closes)."""
-    data = b""
-    while len(data) < n:
-        left = deadline - time.monotonic()
-        if left <= 0:
-            break
-        sock.settimeout(left)
-        try:
-            chunk = sock.recv(n - len(data))
-        except socket.timeout:
-            break
-        if not chunk:
-            break
-        data += chunk
-    return data
-
-
-def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
-    """Check that a Dask scheduler answers at ``address`` before a client connects.
-
-    A Dask server speaks first: on accepting a connection it sends its
-    handshake, a message that starts with its length (8 bytes, little
-    endian). The probe connects, waits up to ``timeout`` for those bytes and
-    checks them, so that a closed port, a server that never answers and a
-    server of another protocol (HTTP ...) each give a clear error instead of
-    a hang or a MemoryError inside ``distributed``.
-
-    Parameters
-    ----------
-    address : str
-        ``[tcp://]HOST[:PORT]``.
-    timeout : float
-        Seconds for the connection and for the first answer, each.
-
-    Returns
-    -------
-    str
-        The address as ``tcp://HOST:PORT``.
-
-    Raises
-    ------
-    ValueError
-        ``no Dask scheduler at tcp://HOST:PORT: <what was found>``.
-    """
-    host, port = parse_address(address)
-    where = f"tcp://{host}:{port}" if ":" not in host else f"tcp://[{host}]:{port}"
-    head = f"no Dask scheduler at {where}"
-    try:
-        sock = socket.create_connection((host, port), timeout=timeout)
-    except socket.timeout:
-        raise ValueError(f"{head}: no answer to the connection within {timeout:g} s") from None
-    except ConnectionRefusedError:
-        raise ValueError(f"{head}: connection refused") from None
-    except OSError as exc:
-        raise ValueError(f"{head}: {exc.strerror or exc}") from None
-    with sock:
-        data = _recv_some(sock, time.monotonic() + timeout)
-        if not data:
-            # Silent: an HTTP (or other request-driven) server waits for a request.
-            try:
-                sock.sendall(b"GET / HTTP/1.0\r\n\r\n")
-                data = _recv_some(sock, time.monotonic() + min(1.0, timeout))
-            except OSError:
-                data = b""
-            if not data:
-                raise ValueError(f"{head}: the server accepted the connection but did not "
-                                 f"answer within {timeout:g} s")
-    if data.startswith(b"HTTP/"):
-        raise ValueError(f"{head}: the server speaks HTTP, not the Dask protocol (is this the "
-                         f"dashboard's port? the scheduler's is usually {DEFAULT_PORT})")
-    if len(data) < 8 or not 0 < struct.unpack("<Q", data[:8])[0] <= _MAX_FIRST_MESSAGE:
-        raise ValueError(f"{head}: the server answered, but not in the Dask protocol "
-                         f"(first bytes {data[:8]!r})")
-    return where
-
-
 @lru_cache(maxsize=16)
+def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
+    """:func:`model.dask_client.probe_scheduler`, remembered per address and timeout."""
+    return _probe_scheduler(address, timeout)
+
+
 def _cached_runner(spec: ContenderSpec, workers: int, compile: Any) -> Any:
     return spec.cost_runner(workers, compile)
 
