@@ -65,7 +65,7 @@ _LABELS = {"road.steps": "training road length (steps)", "road.dt": "training ro
 # --------------------------------------------------------------------------
 # fingerprint
 # --------------------------------------------------------------------------
-def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
+def run_fingerprint(settings: Any, loop: Any, training: str = "offline") -> dict[str, Any]:
     """Everything that changes the result of a tuning run, as plain JSON.
 
     Parameters
@@ -73,6 +73,10 @@ def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
     settings : TuningSettings
     loop : TrainingLoop
         The compiled loop of the run: its plant parameters, road and code.
+    training : {"offline", "online"}
+        The training mode (:mod:`tuning.online`); recorded as
+        ``settings.training`` only when ``"online"``, so the offline
+        fingerprints of earlier versions stay valid.
 
     Returns
     -------
@@ -103,6 +107,8 @@ def run_fingerprint(settings: Any, loop: Any) -> dict[str, Any]:
     recorded = settings.to_dict()
     if recorded.get("structure", _FREE) == _FREE:  # the earlier versions' only structure
         recorded.pop("structure", None)
+    if training != "offline":
+        recorded["training"] = training
     return jsonable({
         "settings": recorded,
         "parameters": dict(loop.parameters.to_flat()),
@@ -150,7 +156,7 @@ def _show(v: Any) -> str:
 _ABSENT = object()
 _FREE = "free"
 """The centre structure of every run of earlier versions; absent from a fingerprint."""
-_IMPLIED = {"settings.structure": _FREE}
+_IMPLIED = {"settings.structure": _FREE, "settings.training": "offline"}
 """Fingerprint entries whose absence means a value (shown so in a refusal)."""
 
 

@@ -1,0 +1,409 @@
+"""The paper's online training (eq. 19): one continuing simulation, period by period.
+
+``python -m tuning.abc --training online`` (docs/tuning.md, "Online training").
+The same colony as the offline mode (:func:`tuning.colony.minimize_abc`, the
+same settings, budget and seed) proposes centres; but every ABC evaluation is
+one *training period* (one period, 3 000 steps, of the 0.3334 Hz square road)
+of a single simulation that continues from the state where the previous
+period ended. Before period ``k`` the colony's candidate ``x`` is turned into
+the adaptation ``p(kT) = x - c(kT - T)`` on the output centres whose sets are
+the consequents of rules that fired (strength > 0) at some sample of period
+``k - 1``, and 0 on the others; the controller's centres become, by eq. (19),
+
+    c_m(kT) = c_m(kT - T) + p_m(kT),
+
+the period is simulated with them, and its ISE per controller (divided by the
+passive vehicle's ISE over the same period) scores the candidate. The centres
+start at zero, as the paper's do.
+
+:func:`active_centres` (the rules active over a period) and :func:`eq19` are
+the two pieces of the paper; :class:`OnlineObjective` is the offline
+objective of :mod:`tuning.tune` with its batch scoring replaced by the
+continuing simulation; :func:`tune_online` is :func:`tuning.tune.tune`'s
+driver (checkpoint after every cycle, resume bit for bit).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS
+from fuzzy.rules import RULE_TABLE
+from model.feedback import CONTROLLED_RATES
+from model.parameters import Parameters
+from model.roads import training_road
+from model.simulation import SimulationError, SimulationResult
+
+from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
+from .closed_loop import TrainingLoop
+from .colony import minimize_abc
+from .state import ABCState
+from .tune import (STATUS_NO_FINITE_COST, STATUS_OK, TuningResult, TuningSettings,
+                   _best_centres, _Objective, _signals_deferred, make_loop)
+
+__all__ = ["TRAINING_MODES", "FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS",
+           "PASSIVE_PERIODS", "OnlineRecord", "active_centres", "eq19", "OnlineObjective",
+           "tune_online"]
+
+TRAINING_MODES = ("offline", "online")
+"""``offline``: every candidate on a fresh run from rest (:func:`tuning.tune.tune`);
+``online``: one continuing simulation, one period per candidate (this module)."""
+FIGURE_PERIODS = 7
+"""Training periods shown at each end of the training (the paper's Figs 5-10)."""
+TRACE_STRIDE = 5
+"""Every this many steps are kept of a recorded period (5 ms: 600 samples a period)."""
+TRACE_OUTPUTS = CONTROLLED_POINTS + ("z_c",)
+"""Displacements recorded for the Figs 5-10 analogues: P1..P5 and the centre Pc [m]."""
+PASSIVE_PERIODS = 16
+"""Periods of the passive vehicle simulated from rest; later periods reuse the last one,
+since the passive response is periodic to rounding by then (docs/tuning.md)."""
+
+
+def active_centres(errors: np.ndarray, rates: np.ndarray, gains: np.ndarray) -> np.ndarray:
+    """Output sets that are the consequent of a rule firing at some sample.
+
+    A rule "IF e is set i AND de is set j" fires when both memberships are
+    positive (for the product and the minimum AND alike), with the inputs
+    scaled by the gains and saturated at the ends of the universe, computed
+    as the controller computes them (:mod:`fuzzy.controller`).
+
+    Parameters
+    ----------
+    errors, rates : ndarray, shape (N, 5)
+        Controller inputs ``e`` [m] and ``de`` [m/s] of the five controllers.
+    gains : ndarray, shape (2, 5)
+        ``g_e`` [1/m] and ``g_de`` [s/m] of each controller.
+
+    Returns
+    -------
+    ndarray of bool, shape (5, 7)
+        ``True`` where output centre ``m`` of controller ``i`` belongs to an
+        active rule.
+    """
+    errors, rates = np.atleast_2d(errors), np.atleast_2d(rates)
+    half = (N_CENTRES - 1) // 2
+    steps = np.arange(N_CENTRES - 1, dtype=float) - half + 1
+
+    def fired(x: np.ndarray, g: float) -> np.ndarray:  # (N, 7): membership > 0
+        # the controller's own arithmetic (fuzzy.controller: p = 3 g x, cumulative ramps),
+        # so that an input on a set's foot gives exactly 0 there, as in the controller
+        p = (float(half) * g) * x
+        S = np.clip(steps[None, :] - p[:, None], 0.0, 1.0)
+        mu = np.concatenate([S[:, :1], np.diff(S, axis=1), 1.0 - S[:, -1:]], axis=1)
+        return mu > 0.0
+
+    table = np.asarray(RULE_TABLE)
+    out = np.zeros((N_CONTROLLERS, N_CENTRES), bool)
+    for i in range(N_CONTROLLERS):
+        fe, fd = fired(errors[:, i], gains[0, i]), fired(rates[:, i], gains[1, i])
+        pairs = (fe.astype(np.int64).T @ fd.astype(np.int64)) > 0  # (7, 7): rule fired
+        out[i, np.unique(table[pairs])] = True
+    return out
+
+
+def eq19(centres: np.ndarray, target: np.ndarray, active: np.ndarray
+         ) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. (19): ``c(kT) = c(kT - T) + p(kT)`` with ``p`` nonzero only on active centres.
+
+    Parameters
+    ----------
+    centres : ndarray, shape (5, 7)
+        ``c(kT - T)`` [N].
+    target : ndarray, shape (5, 7)
+        The colony's candidate [N]: ``p = target - c`` on the active centres.
+    active : ndarray of bool, shape (5, 7)
+        :func:`active_centres` of the previous period.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        ``c(kT)`` and ``p(kT)`` [N]; inactive centres are unchanged bit for bit.
+    """
+    p = np.where(active, np.asarray(target, float) - centres, 0.0)
+    return centres + p, p
+
+
+@dataclass(frozen=True)
+class OnlineRecord:
+    """What an online training leaves for its result file and figures.
+
+    Attributes
+    ----------
+    periods : int
+        Training periods simulated (= closed-loop simulations).
+    period_cost : ndarray, shape (periods, 5)
+        Each period's cost per controller (ISE / passive ISE of the period, or raw).
+    active_count : ndarray, shape (periods,)
+        Output centres (of 35) moved by eq. (19) before each period.
+    first, last : list of (int, ndarray of shape (n, 6))
+        Period index and the displacements :data:`TRACE_OUTPUTS` [m] of the
+        first and the last :data:`FIGURE_PERIODS` periods, every
+        :data:`TRACE_STRIDE` steps.
+    passive_first, passive_last : ndarray, shape (FIGURE_PERIODS, n, 6)
+        The passive vehicle over the same periods [m].
+    road : ndarray, shape (n,)
+        The road height of a period [m] (the same every period), and ``t`` its
+        time within the period [s].
+    t : ndarray, shape (n,)
+    final_centres_applied : ndarray, shape (5, 7)
+        The controller's centres after the last period, before the colony's
+        best was applied to the active rules (the result's centres).
+    """
+
+    periods: int
+    period_cost: np.ndarray
+    active_count: np.ndarray
+    first: list
+    last: list
+    passive_first: np.ndarray
+    passive_last: np.ndarray
+    road: np.ndarray
+    t: np.ndarray
+    final_centres_applied: np.ndarray
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (the ``online`` entry of ``abc_result.json``)."""
+        return {"periods": self.periods, "trace_stride": TRACE_STRIDE,
+                "trace_outputs": list(TRACE_OUTPUTS), "t": self.t.tolist(),
+                "road": self.road.tolist(),
+                "period_cost": self.period_cost.tolist(),
+                "active_centres": self.active_count.tolist(),
+                "first_periods": [k for k, _ in self.first],
+                "first": [tr.T.tolist() for _, tr in self.first],
+                "last_periods": [k for k, _ in self.last],
+                "last": [tr.T.tolist() for _, tr in self.last],
+                "passive_first": np.transpose(self.passive_first, (0, 2, 1)).tolist(),
+                "passive_last": np.transpose(self.passive_last, (0, 2, 1)).tolist(),
+                "final_centres_applied": self.final_centres_applied.tolist()}
+
+
+class OnlineObjective(_Objective):
+    """The offline objective with each candidate scored on the next training period.
+
+    The candidates of one call are simulated one after another, each period
+    starting from the state where the previous one ended, with centres moved
+    by :func:`eq19`. A period that diverges costs inf and is rolled back (the
+    next period starts again from its initial state and centres).
+    """
+
+    def __init__(self, loop: TrainingLoop, settings: TuningSettings) -> None:
+        super().__init__(loop, settings)
+        self.period_road = training_road(1.0)
+        self.n = self.period_road.t.size - 1  # steps of a period; the last sample starts the next
+        names = loop._simulator.plant.output_names
+        self._z = [names.index(n) for n in CONTROLLED_POINTS]
+        self._v = [names.index(n) for n in CONTROLLED_RATES]
+        self._trace = [names.index(n) for n in TRACE_OUTPUTS]
+        self.x = np.zeros(loop._simulator.plant.nx)
+        self.c = np.zeros((N_CONTROLLERS, N_CENTRES))
+        self.active = active_centres(np.zeros((1, N_CONTROLLERS)), np.zeros((1, N_CONTROLLERS)),
+                                     loop.settings.gains())  # at rest before the first period
+        self.k = 0
+        self.period_cost: list[list[float]] = []
+        self.active_count: list[int] = []
+        self.first: list[tuple[int, np.ndarray]] = []
+        self.last: deque = deque(maxlen=FIGURE_PERIODS)
+        self._passive_ise, self._passive_traces = self._passive()
+
+    def _passive(self) -> tuple[np.ndarray, np.ndarray]:
+        """ISE (PASSIVE_PERIODS, 5) and traces of the passive vehicle period by period."""
+        from model.simulation import Simulator
+        sim = Simulator(active=False, compile=self.loop.compile_options)
+        x, ise, traces = None, [], []
+        for _ in range(PASSIVE_PERIODS):
+            res = sim.run(self.period_road, self.loop.parameters, x0=x)
+            x = res.states[-1]
+            ise.append(self._ise(res))
+            traces.append(self._traces(res))
+        return np.array(ise), np.array(traces)
+
+    def _ise(self, res: SimulationResult) -> np.ndarray:
+        z = res.outputs[:self.n][:, self._z]
+        return np.sum(z ** 2, axis=0) * res.dt
+
+    def _traces(self, res: SimulationResult) -> np.ndarray:
+        return res.outputs[:self.n:TRACE_STRIDE][:, self._trace].copy()
+
+    def passive_period(self, k: int) -> np.ndarray:
+        """ISE per controller of the passive vehicle over period ``k`` [m^2 s]."""
+        return self._passive_ise[min(k, PASSIVE_PERIODS - 1)]
+
+    def passive_traces(self, periods: list[int]) -> np.ndarray:
+        """The passive displacements of these periods, shape (len, n, 6) [m]."""
+        return np.array([self._passive_traces[min(k, PASSIVE_PERIODS - 1)] for k in periods])
+
+    def _score(self, centres: np.ndarray) -> np.ndarray:
+        out = np.empty((centres.shape[0], N_CONTROLLERS))
+        for s in range(centres.shape[0]):
+            out[s] = self.period(centres[s])
+        return out
+
+    def period(self, target: np.ndarray) -> np.ndarray:
+        """Simulate the next training period with eq. (19) towards ``target``; its cost."""
+        c_new, _ = eq19(self.c, target, self.active)
+        self.counts["simulations"] += 1
+        self.active_count.append(int(self.active.sum()))
+        try:
+            res = self.loop.simulate(c_new, road=self.period_road, x0=self.x)
+        except SimulationError:
+            self.counts["rejected"] += 1
+            self.counts["diverged"] += 1
+            cost = np.full(N_CONTROLLERS, np.inf)
+            self._record(cost, None)
+            return cost
+        if res.flags().get("pressure_peak_ratio", 0.0) > 1.0:
+            self.counts["overpressure"] += 1
+        z = res.outputs[:self.n][:, self._z]
+        v = res.outputs[:self.n][:, self._v]
+        ise = self._ise(res)
+        scale = self.passive_period(self.k) if self.s.objective == "normalised" else 1.0
+        cost = ise / scale
+        self.x = res.states[-1].copy()
+        self.c = c_new
+        self.active = active_centres(-z, -v, self.loop.settings.gains())  # the controller's e, de
+        self._record(cost, self._traces(res))
+        return cost
+
+    def _record(self, cost: np.ndarray, traces: np.ndarray | None) -> None:
+        if traces is None:  # a rolled-back period: nothing of it is drawn
+            traces = np.full((len(range(0, self.n, TRACE_STRIDE)), len(TRACE_OUTPUTS)), np.nan)
+        self.period_cost.append(cost.tolist())
+        if len(self.first) < FIGURE_PERIODS:
+            self.first.append((self.k, traces))
+        self.last.append((self.k, traces))
+        self.k += 1
+
+    # checkpoint ---------------------------------------------------------
+    def state(self) -> dict:
+        d = super().state()
+        d["online"] = {"x": self.x.tolist(), "c": self.c.tolist(),
+                       "active": self.active.astype(int).tolist(), "k": self.k,
+                       "period_cost": self.period_cost, "active_count": self.active_count,
+                       "first": [[k, tr.tolist()] for k, tr in self.first],
+                       "last": [[k, tr.tolist()] for k, tr in self.last]}
+        return d
+
+    def restore(self, data: dict) -> None:
+        super().restore(data)
+        on = data.get("online")
+        if not isinstance(on, dict):
+            raise ValueError("the checkpoint has no online-training state")
+        self.x = np.array(on["x"], float)
+        self.c = np.array(on["c"], float).reshape(N_CONTROLLERS, N_CENTRES)
+        self.active = np.array(on["active"], bool).reshape(N_CONTROLLERS, N_CENTRES)
+        self.k = int(on["k"])
+        self.period_cost = [[float(v) for v in row] for row in on["period_cost"]]
+        self.active_count = [int(v) for v in on["active_count"]]
+        self.first = [(int(k), np.array(tr, float)) for k, tr in on["first"]]
+        self.last = deque(((int(k), np.array(tr, float)) for k, tr in on["last"]),
+                          maxlen=FIGURE_PERIODS)
+
+    def record(self, final_applied: np.ndarray) -> OnlineRecord:
+        """The :class:`OnlineRecord` of the training so far."""
+        first, last = list(self.first), list(self.last)
+        return OnlineRecord(
+            periods=self.k, period_cost=np.array(self.period_cost, float).reshape(-1, N_CONTROLLERS),
+            active_count=np.array(self.active_count, int), first=first, last=last,
+            passive_first=self.passive_traces([k for k, _ in first]),
+            passive_last=self.passive_traces([k for k, _ in last]),
+            road=self.period_road.height[:self.n:TRACE_STRIDE, 0].copy(),
+            t=self.period_road.t[:self.n:TRACE_STRIDE].copy(),
+            final_centres_applied=final_applied)
+
+
+def tune_online(settings: TuningSettings | None = None, parameters: Parameters | None = None,
+                *, workers: int = 1, checkpoint: str | Path | None = None,
+                progress: Callable[[ABCState, np.ndarray], None] | None = None,
+                loop: TrainingLoop | None = None, fingerprint: dict | None = None,
+                resume_from: Checkpoint | None = None, resume: bool = False
+                ) -> tuple[TuningResult, OnlineRecord]:
+    """Tune the centres by the online training; arguments as :func:`tuning.tune.tune`.
+
+    The budget is the offline one (``n_food`` initial sources, then ``2 n_food``
+    evaluations a cycle), each evaluation one training period. The result's
+    centres are the colony's best applied by eq. (19) to the centres active
+    in the last period (``record.final_centres_applied`` are those before it).
+
+    Returns
+    -------
+    (TuningResult, OnlineRecord)
+    """
+    s = settings or TuningSettings()
+    if s.controller != "abcf":
+        raise ValueError("--training online adapts the ABCF centres; --controller lqr is "
+                         "trained offline only")
+    t_start = time.perf_counter()
+    if loop is None:
+        loop = make_loop(s, parameters, workers=workers)
+    if fingerprint is None:
+        fingerprint = run_fingerprint(s, loop, training="online")
+    obj = OnlineObjective(loop, s)
+    n_free, (lo, hi), n_groups = len(s.free_centres), s.bounds, len(s.groups)
+    if s.mode == "joint":
+        bounds, fun, K = np.tile([lo, hi], (n_groups * n_free, 1)), obj.joint, 1
+    else:
+        bounds = np.tile([lo, hi], (n_free, 1))
+        fun, K = (obj.lockstep if s.mode == "lockstep" else obj.cooperative), n_groups
+    best_per_cycle: list[np.ndarray] = []
+    elapsed_before, processes, state = 0.0, 1, None
+    ck = Path(checkpoint) if checkpoint else None
+    if resume and resume_from is None:
+        if ck is None:
+            raise ValueError("--resume: no checkpoint given")
+        resume_from = read_checkpoint(ck, fingerprint, s.cycles)
+    if resume_from is not None:
+        if resume_from.fingerprint != fingerprint:
+            read_checkpoint(resume_from.path, fingerprint, s.cycles)
+        state = resume_from.state
+        obj.restore(resume_from.objective)
+        best_per_cycle = [np.array(b) for b in resume_from.best_per_cycle]
+        elapsed_before, processes = resume_from.elapsed, resume_from.processes + 1
+
+    def callback(st: ABCState) -> bool:
+        best_per_cycle.append(_best_centres(obj, st, s.mode))
+        with _signals_deferred():
+            if ck is not None:
+                write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
+                                 elapsed_before + time.perf_counter() - t_start, processes)
+            if progress is not None:
+                progress(st, np.broadcast_to(st.best_f, (K,)))
+        return False
+
+    res = minimize_abc(fun, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
+                       limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
+                       n_colonies=K, callback=callback, state=state)
+    applied = obj.c.copy()
+    centres, _ = eq19(applied, _best_centres(obj, res.state, s.mode), obj.active)
+    status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
+    final = loop.costs(centres)
+    history = np.asarray(res.history, float).reshape(len(res.history), -1)
+    if history.shape[1] == 1:
+        history = np.repeat(history, N_CONTROLLERS, axis=1)
+    elif history.shape[1] != N_CONTROLLERS:
+        group_of = {k: g for g, members in enumerate(s.groups) for k in members}
+        history = history[:, [group_of[k] for k in range(N_CONTROLLERS)]]
+    stats = {"abc_evaluations": int(res.nfev), "objective_calls": int(res.n_calls),
+             "closed_loop_simulations": obj.counts["simulations"],
+             "training_periods": obj.k,
+             "rejected": obj.counts["rejected"], "diverged": obj.counts["diverged"],
+             "overpressure": obj.counts["overpressure"],
+             "scouts": np.atleast_1d(res.n_scouts).tolist(),
+             "nonfinite_costs": np.atleast_1d(res.n_nonfinite).tolist(),
+             "final_pressure_ratio": float(final.pressure_ratio[0]),
+             "final_saturated_steps": int(final.saturated_steps[0]),
+             "final_clamped_steps": int(final.clamped_steps[0])}
+    if status != STATUS_OK:
+        stats["colonies_without_finite_cost"] = [
+            int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
+    result = TuningResult(centres=centres, ise=final.ise[0], passive_ise=obj.passive,
+                          history=history, best_per_cycle=np.array(best_per_cycle), stats=stats,
+                          wall_time=elapsed_before + time.perf_counter() - t_start, settings=s,
+                          message=res.message + " (online training, eq. 19)", status=status,
+                          processes=processes, checkpoint=ck, controller="abcf")
+    return result, obj.record(applied)
