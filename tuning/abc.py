@@ -44,6 +44,7 @@ from .checkpoint import CHECKPOINT_NAME
 from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
 from .results import MANIFEST_NAME, RESULT_NAME
 from .lqr_loop import LQRTuningSettings
+from .online import TRAINING_MODES
 from .tune import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK,
                    STRUCTURES,
                    TuningSettings)
@@ -131,6 +132,10 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--valve-gain", type=float, default=cl.valve_gain,
                    help="valve opening per unit of output with --actuator valve [m/N]")
     r = p.add_argument_group("training run")
+    r.add_argument("--training", choices=TRAINING_MODES, default="offline",  # tuning.online
+                   help="offline: every candidate on a fresh run from rest; online: the "
+                        "paper's eq. 19, one continuing simulation, each candidate scored on "
+                        "the next period of the road (docs/tuning.md, online training)")
     r.add_argument("--horizon", type=float, default=None,
                    help=f"training horizon [s] (default {d.periods:g} periods of the square "
                         f"road, {d.periods / TRAINING_FREQUENCY:.1f} s)")
@@ -261,6 +266,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ValueError("--out must name a folder, got an empty string")
     check_training_memory(settings.periods, "--horizon", TRAINING_FREQUENCY)
     out = Path(args.out)
+    if args.training == "online" and (args.seeds is not None or settings.controller != "abcf"):
+        raise ValueError("--training online: run one --seed at a time, ABCF only (not "
+                         "--seeds, not --controller lqr)")
     if args.seeds is not None:  # several seeds in parallel: tuning.seeds
         from .seeds_cli import run_seeds_command
         return run_seeds_command(args, settings, params, argv)
@@ -277,7 +285,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         job, files = run_into_folder(out, settings, params, command=command,
                                      workers=args.workers, resume=args.resume, progress=track,
                                      start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar),
-                                     compile=kernel_compile_options(args))
+                                     compile=kernel_compile_options(args),
+                                     training=args.training)
     except KeyboardInterrupt as exc:
         terminated = getattr(_cli, "Terminated", None)
         if done["cycle"] is not None:

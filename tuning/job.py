@@ -33,9 +33,11 @@ from model.parameters import Parameters
 from model.roads import TRAINING_STEPS_PER_PERIOD
 from model.outputs import FolderLock
 from model.simulation import SimulationError
+from model.validation import require_choice
 
 from .checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint, run_fingerprint
 from .closed_loop import TrainingLoop
+from .online import TRAINING_MODES, tune_online
 from .state import ABCState
 from .tune import (EVALUATED_OUTPUTS, STATUS_OK, TuningResult, TuningSettings, evaluate_centres,
                    make_loop, tune)
@@ -112,6 +114,9 @@ class TuningJob:
         in this process.
     start : float
         ``time.perf_counter()`` at which the job's clock started.
+    online : OnlineRecord or None
+        The online training's periods and traces (:mod:`tuning.online`);
+        None for the offline training.
     """
 
     settings: TuningSettings
@@ -123,6 +128,12 @@ class TuningJob:
     build_time: float
     tuning_time: float
     start: float = 0.0
+    online: Any = None
+
+    @property
+    def training(self) -> str:
+        """``"online"`` (eq. 19, :mod:`tuning.online`) or ``"offline"``."""
+        return "offline" if self.online is None else "online"
 
 
 def run_job(settings: TuningSettings | None = None, parameters: Parameters | None = None, *,
@@ -131,7 +142,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
             progress: Callable[[ABCState, np.ndarray], None] | None = None,
             start: float | None = None, loop: TrainingLoop | None = None,
             folder: str | Path | None = None,
-            compile: CompileOptions | None = None) -> TuningJob:
+            compile: CompileOptions | None = None, training: str = "offline") -> TuningJob:
     """Tune the centres on the training road and evaluate them against Table 3.
 
     Parameters
@@ -156,6 +167,9 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
         How the loop is compiled when it is built here (the batch kernel:
         ``kernel="auto"|"simd"|"scalar"``, all giving the same results to
         the last bit).
+    training : {"offline", "online"}
+        Every candidate on a fresh run (:func:`tuning.tune.tune`), or the
+        paper's online training, eq. 19 (:func:`tuning.online.tune_online`).
 
     Returns
     -------
@@ -171,13 +185,20 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     if loop is None:
         loop = make_loop(settings, parameters, workers=workers, compile=compile)
     t_build = time.perf_counter() - t0
-    fingerprint = run_fingerprint(settings, loop)
+    require_choice("training", training, TRAINING_MODES)
+    fingerprint = run_fingerprint(settings, loop, training=training)
     resume_from = None
     if folder is not None:
         resume_from, checkpoint = plan_checkpoint(folder, fingerprint, resume, settings.cycles)
-    result = tune(settings, parameters, workers=workers, checkpoint=checkpoint,
-                  resume=resume and folder is None, progress=progress, loop=loop,
-                  fingerprint=fingerprint, resume_from=resume_from)
+    online = None
+    if training == "online":
+        result, online = tune_online(settings, parameters, checkpoint=checkpoint,
+                                     resume=resume and folder is None, progress=progress,
+                                     loop=loop, fingerprint=fingerprint, resume_from=resume_from)
+    else:
+        result = tune(settings, parameters, workers=workers, checkpoint=checkpoint,
+                      resume=resume and folder is None, progress=progress, loop=loop,
+                      fingerprint=fingerprint, resume_from=resume_from)
     t_tune = time.perf_counter() - t0
     lqr = settings.controller == "lqr"
     best = result.best_per_cycle[-1] if lqr else result.centres
@@ -190,7 +211,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
         table3 = None
     return TuningJob(settings=settings, parameters=parameters, result=result,
                      tuned=tuned, table3=table3, loop=loop,
-                     build_time=t_build, tuning_time=t_tune, start=t0)
+                     build_time=t_build, tuning_time=t_tune, start=t0, online=online)
 
 
 def _bryson():
@@ -234,7 +255,8 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
                     start: float | None = None, pdf: bool = True,
                     on_tuned: Callable[[], None] | None = None,
                     loop: TrainingLoop | None = None,
-                    compile: CompileOptions | None = None) -> tuple[TuningJob, list[Path]]:
+                    compile: CompileOptions | None = None,
+                    training: str = "offline") -> tuple[TuningJob, list[Path]]:
     """Run a job into an output folder as ``python -m tuning.abc`` does.
 
     ``out`` is checked and locked for the whole run
@@ -250,7 +272,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     Parameters
     ----------
     out : path
-    settings, parameters, workers, resume, progress, start, loop, compile
+    settings, parameters, workers, resume, progress, start, loop, compile, training
         As for :func:`run_job`.
     command : str
         The command line, recorded in the result.
@@ -282,18 +304,19 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     with FolderLock(out):  # checks out: a file, under a file, not creatable, not writable
         return _run_locked(out, settings, parameters, workers=workers, resume=resume,
                            progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
-                           on_tuned=on_tuned, compile=compile)
+                           on_tuned=on_tuned, compile=compile, training=training)
 
 
 def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
-                pdf, on_tuned, compile):
+                pdf, on_tuned, compile, training="offline"):
     """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
     from .results import write_result_files
 
     t0 = start
     try:
         job = run_job(settings, parameters, workers=workers, folder=out, resume=resume,
-                      progress=progress, start=t0, loop=loop, compile=compile)
+                      progress=progress, start=t0, loop=loop, compile=compile,
+                      training=training)
         if on_tuned is not None:
             on_tuned()
         ok = job.result.status == STATUS_OK

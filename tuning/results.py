@@ -151,7 +151,9 @@ def result_record(job: "TuningJob", command: str = "",
         ``objective``, ``passive_ise``, ``tuned_ise``,
         ``improvement_over_passive``, ``paper_table3_in_this_loop``,
         ``stats``, ``message``, ``settings``, ``parameters``, ``seed``,
-        ``versions``, ``wall_time_s``.
+        ``versions``, ``wall_time_s``; an online training (:mod:`tuning.online`)
+        adds ``settings.training = "online"`` and ``online`` (the periods'
+        costs and the displacement traces of the first and last periods).
     """
     result, settings = job.result, job.settings
     if wall_time is None:
@@ -188,6 +190,10 @@ def result_record(job: "TuningJob", command: str = "",
     }
     if controller == "lqr":
         record.update(_lqr_entries(job, ok))
+    online = getattr(job, "online", None)
+    if online is not None:  # the online training (eq. 19): its mode, periods and traces
+        record["settings"]["training"] = "online"
+        record["online"] = online.to_dict()
     return record
 
 
