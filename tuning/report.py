@@ -17,6 +17,7 @@ from fuzzy.abcf import CONTROLLED_POINTS, TABLE3
 from fuzzy.plots import plot_control_surface, plot_memberships
 from model.figures import new_figure, text_page, write_pdf
 from model.plots import plot_responses
+from model.roads import TRAINING_FREQUENCY
 
 from .tune import cost_label, final_costs
 
@@ -24,7 +25,8 @@ if TYPE_CHECKING:
     from .job import TuningJob
 
 __all__ = ["report_pages", "write_report", "plot_convergence", "plot_weights_history",
-           "lqr_report_pages", "REPORT_NAME"]
+           "lqr_report_pages", "plot_training_periods", "plot_period_costs", "online_pages",
+           "REPORT_NAME"]
 
 REPORT_NAME = "abc_report.pdf"
 """File name of the report in a run's output folder."""
@@ -124,11 +126,16 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
         text_page("ABCF tuning summary", summary),
         plot_convergence(result.history, cost_label(job.settings.objective),
                          final_costs(result)),
-        plot_responses({"passive": passive, "best after cycle 1": first,
+    ]
+    if job.online is not None:  # the online training: its own Figs 5-10 analogues
+        pages += online_pages(job.online, cost_label(job.settings.objective))
+    else:
+        pages.append(plot_responses({"passive": passive, "best after cycle 1": first,
                         "best after last cycle": last},
                        CONTROLLED_POINTS + ("z_c",), road=loop.road,
                        title="Training road: displacement at P1..P5 and Pc, first vs last "
-                             "cycle (Figs 5-10 analogue)"),
+                             "cycle (Figs 5-10 analogue)"))
+    pages += [
         plot_responses({"passive": passive, "ABCF (tuned)": last,
                         "ABCF (paper's Table 3)": loop.simulate(TABLE3)}, road=loop.road,
                        title="ABCF vs passive on the training square road "
@@ -142,6 +149,85 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     fig.suptitle("Controller 1 (P1): control surface u(e, de) of the tuned centres")
     pages.append(fig)
     return pages
+
+
+_POINT_LABELS = ("P1 (z_s1)", "P2 (z_s2)", "P3 (z_s3)", "P4 (z_s4)", "P5 (seat, z_us5)",
+                 "Pc (centre, z_c)")
+
+
+def plot_training_periods(record, j: int, figure: int | None = None) -> Figure:
+    """Displacement at one point in the first and the last training periods (Figs 5-10).
+
+    Parameters
+    ----------
+    record : OnlineRecord
+        :attr:`tuning.job.TuningJob.online`.
+    j : int
+        Index into :data:`tuning.online.TRACE_OUTPUTS` (0..4: P1..P5, 5: Pc).
+    figure : int, optional
+        The paper's figure number, for the title.
+
+    Returns
+    -------
+    Figure
+        Panel (a) the first periods, (b) the last: ABCF during the online
+        training, the passive vehicle over the same periods and the road
+        height, each with its own legend entry [mm against s].
+    """
+    period = 1.0 / TRAINING_FREQUENCY
+    fig = new_figure((8.27, 6.5), layout="constrained")
+    axes = fig.subplots(2, 1)
+    for ax, (tag, traces, passive) in zip(axes, (("a", record.first, record.passive_first),
+                                                 ("b", record.last, record.passive_last))):
+        if not traces:
+            ax.set_visible(False)
+            continue
+        ks = [k for k, _ in traces]
+        t = np.concatenate([k * period + record.t for k in ks])
+        ax.plot(t, 1e3 * np.concatenate([tr[:, j] for _, tr in traces]), color="C0", lw=1.0,
+                label="ABCF during the online training (eq. 19)")
+        ax.plot(t, 1e3 * np.concatenate([p[:, j] for p in passive]), color="C1", lw=0.9,
+                ls="--", label="passive vehicle")
+        ax.plot(t, 1e3 * np.tile(record.road, len(ks)), color="0.45", lw=0.8, ls=":",
+                label="road height")
+        for k in ks[1:]:
+            ax.axvline(k * period, color="0.85", lw=0.6, zorder=0)
+        which = "first" if tag == "a" else "last"
+        ax.set_title(f"({tag}) {which} {len(ks)} training periods (periods {ks[0] + 1}-"
+                     f"{ks[-1] + 1} of {record.periods})", fontsize=10)
+        ax.set_xlabel("time in the training [s]")
+        ax.set_ylabel(f"{_POINT_LABELS[j]} [mm]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7.5, ncol=3, framealpha=0.9)
+    title = f"Vertical displacement at {_POINT_LABELS[j].split()[0]} during the online training"
+    fig.suptitle(title + (f" (Fig. {figure} analogue)" if figure else ""), fontsize=11)
+    return fig
+
+
+def plot_period_costs(record, ylabel: str) -> Figure:
+    """Each training period's cost per controller, and the centres eq. (19) moved."""
+    fig = new_figure((8.27, 6.0), layout="constrained")
+    ax, bx = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1))
+    k = np.arange(1, record.periods + 1)
+    for i in range(record.period_cost.shape[1]):
+        ax.semilogy(k, record.period_cost[:, i], lw=0.7, color=f"C{i}",
+                    label=f"controller {i + 1} (P{i + 1})")
+    ax.set_ylabel(ylabel + " of the period")
+    ax.set_title("Online training: the cost of every training period (one per ABC "
+                 "evaluation)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7.5, ncol=3)
+    bx.step(k, record.active_count, where="mid", color="0.3", lw=0.8)
+    bx.set_ylabel("centres moved\n(of 35)", fontsize=8)
+    bx.set_xlabel("training period")
+    bx.grid(True, alpha=0.3)
+    return fig
+
+
+def online_pages(record, ylabel: str) -> list[Figure]:
+    """The online training's pages: period costs, then Figs 5-10 analogues (P1..P5, Pc)."""
+    return [plot_period_costs(record, ylabel)] + [
+        plot_training_periods(record, j, figure=5 + j) for j in range(len(_POINT_LABELS))]
 
 
 def plot_weights_history(best_per_cycle: np.ndarray, names: tuple[str, ...],
