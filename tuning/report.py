@@ -120,21 +120,22 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     result, loop, settings = job.result, job.loop, job.settings.closed_loop
     summary = summary_text(job) if summary is None else summary
     passive = loop.passive_response()
-    first = loop.simulate(result.best_per_cycle[min(1, len(result.best_per_cycle) - 1)])
     last = loop.simulate(result.centres)
     pages = [
         text_page("ABCF tuning summary", summary),
         plot_convergence(result.history, cost_label(job.settings.objective),
                          final_costs(result)),
     ]
-    if job.online is not None:  # the online training: its own Figs 5-10 analogues
-        pages += online_pages(job.online, cost_label(job.settings.objective))
+    online = getattr(job, "online", None)
+    if online is not None:  # the online training: its own Figs 5-10 analogues
+        pages += online_pages(online, cost_label(job.settings.objective))
     else:
-        pages.append(plot_responses({"passive": passive, "best after cycle 1": first,
-                        "best after last cycle": last},
-                       CONTROLLED_POINTS + ("z_c",), road=loop.road,
-                       title="Training road: displacement at P1..P5 and Pc, first vs last "
-                             "cycle (Figs 5-10 analogue)"))
+        first = loop.simulate(result.best_per_cycle[min(1, len(result.best_per_cycle) - 1)])
+        pages.append(plot_responses(
+            {"passive": passive, "best after cycle 1": first, "best after last cycle": last},
+            CONTROLLED_POINTS + ("z_c",), road=loop.road,
+            title="Training road: displacement at P1..P5 and Pc, first vs last cycle "
+                  "(Figs 5-10 analogue)"))
     pages += [
         plot_responses({"passive": passive, "ABCF (tuned)": last,
                         "ABCF (paper's Table 3)": loop.simulate(TABLE3)}, road=loop.road,
