@@ -99,7 +99,9 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     Summary text; convergence (per-colony bests and the reported result);
     the displacements at P1..P5 and Pc with the best centres after the first
     and after the last cycle, with the passive vehicle and the road height
-    (the paper's Figs 5-10 analogue); ABCF vs passive on the training road
+    (the paper's Figs 5-10 analogue; for an online training, :func:`online_pages`
+    instead: the period costs and the first and last seven training periods);
+    ABCF vs passive on the training road
     (Figs 11 and 12 analogue); the tuned output sets of controller 1 (Fig. 4
     analogue) and its control surface over the physical error and rate.
 
