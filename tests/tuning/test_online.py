@@ -162,3 +162,10 @@ def test_cli_end_to_end(tmp_path):
         assert overflowing_text(p) == []
     legend = pages[3].axes[0].get_legend()
     assert len(legend.get_texts()) == 3   # ABCF, passive, road: no trace hidden
+
+
+def test_cli_refuses_seeds_and_lqr_online(tmp_path):
+    from tuning.abc import main
+    for extra in (["--seeds", "0-1"], ["--controller", "lqr"]):
+        with pytest.raises(ValueError, match="--training online: run one --seed at a time"):
+            main(["--training", "online", "--out", str(tmp_path / "x"), "--quiet"] + extra)
