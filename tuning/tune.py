@@ -55,6 +55,7 @@ from .lqr_loop import LQRTrainingLoop, LQRTuningSettings
 from .colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES, ONLOOKER_SCHEMES,
                      UPDATE_MODES, check_limit, minimize_abc)
 from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
+from .lockstep_opt import OPTIMISERS, SimulationTrace, minimize_lockstep
 from .state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
@@ -141,6 +142,12 @@ class TuningSettings:
         ``fix_c4`` nor ``symmetric``; ``bounds`` do not apply).
     lqr : LQRTuningSettings
         The LQR's decision variables, their bounds and its force bound.
+    optimiser : {"abc", "pso", "de", "cmaes", "random"}
+        ABC (:mod:`tuning.colony`), or another optimiser of
+        :mod:`tuning.lockstep_opt` at ABC's budget of ``n_food + 2 n_food
+        cycles`` simulations, one population of ``n_food`` per colony (not in
+        the paper; docs/tuning.md, "Other optimisers"). Only ABC is
+        checkpointed and resumable.
     """
 
     mode: str = "lockstep"
@@ -159,8 +166,10 @@ class TuningSettings:
     controller: str = "abcf"
     lqr: LQRTuningSettings = field(default_factory=LQRTuningSettings)
     structure: str = "free"
+    optimiser: str = "abc"
 
     def __post_init__(self) -> None:
+        require_choice("optimiser", self.optimiser, OPTIMISERS)
         require_choice("mode", self.mode, MODES)
         require_choice("controller", self.controller, CONTROLLERS)
         require_choice("structure", self.structure, STRUCTURES)
@@ -225,7 +234,15 @@ class TuningSettings:
                         "log_bounds": [list(r) for r in self.lqr.log_bounds]}
         else:
             del d["lqr"]
+        if self.optimiser == "abc":  # ABC runs keep the fingerprints of earlier versions
+            del d["optimiser"]
         return d
+
+    @property
+    def budget(self) -> int:
+        """Simulations of a run without scouts: FS + 2 FS x MCN (ABC adds one per cycle
+        in which a colony scouts; the other optimisers spend exactly this)."""
+        return self.n_food * (1 + 2 * self.cycles)
 
 
 def make_loop(settings: "TuningSettings", parameters: Parameters | None = None,
@@ -274,6 +291,10 @@ class TuningResult:
         ``best_per_cycle`` holds the best decision vectors, log10 values).
     gain : ndarray or None
         LQR runs: the tuned gain ``K`` [N per state unit].
+    trace : ndarray or None
+        (simulations, colonies): each colony's best cost seen after each
+        closed-loop simulation of the search (``inf`` before its first
+        finite cost); not written to the result files.
     """
 
     centres: np.ndarray
@@ -291,6 +312,7 @@ class TuningResult:
     controller: str = "abcf"
     weights: Any = None
     gain: np.ndarray | None = None
+    trace: np.ndarray | None = None
 
 
 class _Objective:
@@ -482,6 +504,15 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     processes = 1
     state = None
     ck = Path(checkpoint) if checkpoint else None
+    trace = SimulationTrace(fun, K)
+    if s.optimiser != "abc":
+        if resume or resume_from is not None:
+            raise ValueError(f"--resume: only ABC runs are checkpointed; --optimiser "
+                             f"{s.optimiser} keeps no state to continue from (rerun)")
+        res = _minimize_other(s, trace, bounds, K, progress)
+        per_cycle = [_best_centres(obj, b, s.mode) for b in res.best_per_cycle]
+        # no checkpoint is written: ck names the file that tuning.job may promote (absent)
+        return _result(s, obj, loop, res, per_cycle, trace, 0.0, t_start, 1, ck)
     if resume and resume_from is None:
         if ck is None:
             raise ValueError("--resume: no checkpoint given")
@@ -508,9 +539,17 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
                 progress(st, np.broadcast_to(st.best_f, (K,)))
         return False
 
-    res = minimize_abc(fun, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
+    res = minimize_abc(trace, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
                        limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
                        n_colonies=K, callback=callback, state=state)
+    return _result(s, obj, loop, res, best_per_cycle, trace, elapsed_before, t_start, processes,
+                   ck)
+
+
+def _result(s: TuningSettings, obj: _Objective, loop: Any, res: Any, best_per_cycle: list,
+            trace: SimulationTrace, elapsed_before: float, t_start: float, processes: int,
+            ck: Path | None) -> TuningResult:
+    """The :class:`TuningResult` of a finished search ``res`` (ABC or another optimiser)."""
     centres = _best_centres(obj, res.state, s.mode)
     status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
     weights = gain = None
@@ -538,6 +577,9 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
              "final_clamped_steps": int(final.clamped_steps[0])}
     if s.controller == "lqr":
         stats["unstable_designs"] = int(obj.unstable)
+    if s.optimiser != "abc":
+        stats["optimiser"] = s.optimiser
+        stats["restarts"] = np.atleast_1d(res.restarts).tolist()
     if status != STATUS_OK:
         stats["colonies_without_finite_cost"] = [
             int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
@@ -546,7 +588,58 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
                         best_per_cycle=np.array(best_per_cycle), stats=stats,
                         wall_time=elapsed_before + time.perf_counter() - t_start, settings=s,
                         message=res.message, status=status, processes=processes,
-                        checkpoint=ck, controller=s.controller, weights=weights, gain=gain)
+                        checkpoint=ck, controller=s.controller, weights=weights, gain=gain,
+                        trace=trace.trace())
+
+
+@dataclass(frozen=True)
+class _OtherRun:
+    """A finished run of :func:`tuning.lockstep_opt.minimize_lockstep` in the form
+    :func:`_result` reads from an ABC result."""
+
+    state: Any
+    history: np.ndarray
+    best_per_cycle: list
+    nfev: int
+    n_calls: int
+    n_scouts: np.ndarray
+    n_nonfinite: np.ndarray
+    message: str
+    restarts: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Best:
+    """Best candidates and costs (the fields of :class:`ABCState` that :func:`_result` reads),
+    with the cycle reached for the progress report."""
+
+    best_x: np.ndarray
+    best_f: np.ndarray
+    cycle: int = 0
+
+
+def _minimize_other(s: TuningSettings, fun: Callable, bounds: np.ndarray, K: int,
+                    progress: Callable | None) -> _OtherRun:
+    """Run ``s.optimiser`` on the lock-step objective at the budget ``s.budget``; the history
+    and per-cycle bests are read at the simulation counts at which ABC ends its cycles."""
+    b = np.asarray(bounds, float)
+    lo, hi = np.broadcast_to(b[..., 0], (K, b.shape[-2])), np.broadcast_to(b[..., 1], (K, b.shape[-2]))
+    call = fun if K > 1 else (lambda X: fun(X[:, 0]))  # one colony: fun takes (S, D)
+    marks = tuple(s.n_food * (1 + 2 * c) for c in range(s.cycles + 1))
+    report = None
+    if progress is not None:
+        def report(used: int, best_f: np.ndarray) -> None:
+            cycle = sum(m <= used for m in marks) - 1
+            progress(_Best(best_f=best_f, best_x=best_f, cycle=max(cycle, 0)),
+                     np.broadcast_to(best_f, (K,)))
+    res = minimize_lockstep(s.optimiser, call, lo, hi, budget=s.budget, seed=s.seed,
+                            pop_size=s.n_food, at=marks, progress=report)
+    best = _Best(best_x=res.best_x, best_f=res.best_f)
+    per_cycle = [_Best(best_x=x, best_f=f) for x, f in res.checkpoints]
+    return _OtherRun(state=best, history=np.array([f for _, f in res.checkpoints]),
+                     best_per_cycle=per_cycle, nfev=res.nfev, n_calls=res.n_calls,
+                     n_scouts=np.zeros(K, int), n_nonfinite=res.n_nonfinite,
+                     message=res.message, restarts=res.restarts)
 
 
 def final_costs(result: TuningResult) -> np.ndarray:
