@@ -44,6 +44,7 @@ from .checkpoint import CHECKPOINT_NAME
 from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
 from .results import MANIFEST_NAME, RESULT_NAME
 from .lqr_loop import LQRTuningSettings
+from .lockstep_opt import OPTIMISERS
 from .tune import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK,
                    STRUCTURES,
                    TuningSettings)
@@ -115,6 +116,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--objective", choices=OBJECTIVES, default=d.objective,
                    help="ISE divided by the passive vehicle's (docs/tuning.md) or raw ISE "
                         "(eq. 14)")
+    g.add_argument("--optimiser", choices=OPTIMISERS, default=d.optimiser,
+                   help="ABC, or pymoo's PSO, DE, CMA-ES or uniform random search at ABC's "
+                        "budget (FS + 2 FS x MCN simulations), one population of FS per colony; "
+                        "only ABC is resumable (docs/tuning.md, Other optimisers)")
     f = p.add_argument_group("fuzzy controllers and actuator")
     f.add_argument("--defuzz", choices=DEFUZZIFIERS, default=cl.fuzzy.defuzz,
                    help="centre of gravity (eq. 11) or mean of maximum (eq. 12)")
@@ -234,7 +239,7 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
                           seed=args.seed, onlooker=args.onlooker, update=args.update,
                           bounds=tuple(args.bounds), fix_c4=args.fix_c4, objective=args.objective,
                           periods=periods, symmetric=symmetric, closed_loop=cl,
-                          structure=structure)
+                          structure=structure, optimiser=getattr(args, "optimiser", "abc"))
 
 
 def _progress_bar(total: int, quiet: bool):
