@@ -1,0 +1,174 @@
+"""Other optimisers at equal budget: tuning.lockstep_opt, tune(optimiser=...), tuning.optimisers."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from model.outputs import verify_file_set
+from tuning.lockstep_opt import PENALTY, minimize_lockstep
+from tuning.optimisers import main as study_main
+from tuning.tune import TuningSettings, tune
+
+OTHERS = ("pso", "de", "cmaes", "random")
+K, D = 3, 4
+LO = np.tile([-2.0, -1.0, 0.0, -5.0], (K, 1))
+HI = np.tile([1.0, 3.0, 0.5, 5.0], (K, 1))
+OPT = np.array([[0.3, -0.5, 0.25, 1.0], [-1.0, 2.0, 0.1, -4.0], [0.9, 0.0, 0.4, 0.0]])
+
+
+class Recorder:
+    """A lock-step objective (a shifted sphere per colony plus a small coupling between
+    colonies) that keeps every row it is given."""
+
+    def __init__(self, nan_every=0):
+        self.rows = []
+        self.nan_every = nan_every
+
+    def __call__(self, X):
+        assert X.ndim == 3 and X.shape[1:] == (K, D)
+        self.rows.extend(np.array(X))
+        cost = ((X - OPT) ** 2).sum(axis=2) + 0.01 * X[:, ::-1, 0] ** 2
+        if self.nan_every:
+            idx = np.arange(len(self.rows) - len(X), len(self.rows))
+            cost[idx % self.nan_every == 0] = np.inf
+        return cost
+
+
+@pytest.mark.parametrize("name", OTHERS)
+@pytest.mark.parametrize("budget", [1, 37, 300])
+def test_budget_exact_and_bounds_respected(name, budget):
+    f = Recorder()
+    res = minimize_lockstep(name, f, LO, HI, budget=budget, seed=5, pop_size=8, at=(1, 20, 1000))
+    assert res.nfev == budget and len(f.rows) == budget
+    rows = np.array(f.rows)
+    assert np.all(rows >= LO) and np.all(rows <= HI)
+    assert np.all(res.best_x >= LO) and np.all(res.best_x <= HI)
+    # best_f is the true minimum over what was evaluated, and best_x achieves it
+    cost = ((rows - OPT) ** 2).sum(axis=2) + 0.01 * rows[:, ::-1, 0] ** 2
+    np.testing.assert_array_equal(res.best_f, cost.min(axis=0))
+    assert len(res.checkpoints) == 3
+
+
+@pytest.mark.parametrize("name", OTHERS)
+def test_same_seed_same_result_other_seed_differs(name):
+    a = minimize_lockstep(name, Recorder(), LO, HI, budget=150, seed=3, pop_size=10)
+    b = minimize_lockstep(name, Recorder(), LO, HI, budget=150, seed=3, pop_size=10)
+    c = minimize_lockstep(name, Recorder(), LO, HI, budget=150, seed=4, pop_size=10)
+    np.testing.assert_array_equal(a.best_x, b.best_x)
+    np.testing.assert_array_equal(a.best_f, b.best_f)
+    assert not np.array_equal(a.best_x, c.best_x)
+
+
+@pytest.mark.parametrize("name", ("pso", "de", "cmaes"))
+def test_pymoo_optimisers_beat_random_search_on_a_sphere(name):
+    """At 800 evaluations per colony each real optimiser gets far below random search."""
+    r = minimize_lockstep("random", Recorder(), LO, HI, budget=800, seed=0, pop_size=20)
+    o = minimize_lockstep(name, Recorder(), LO, HI, budget=800, seed=0, pop_size=20)
+    assert np.all(o.best_f < 0.1 * r.best_f)
+    # the minimiser of colony k's own term (coupling 0.01 x0^2 of another colony aside)
+    np.testing.assert_allclose(o.best_x, OPT, atol=0.05)
+
+
+def test_rejected_runs_are_penalised_not_kept():
+    f = Recorder(nan_every=3)
+    res = minimize_lockstep("de", f, LO, HI, budget=200, seed=1, pop_size=10)
+    assert np.all(np.isfinite(res.best_f)) and np.all(res.n_nonfinite == np.ceil(200 / 3))
+    assert np.all(res.best_f < PENALTY)
+
+
+def test_random_search_is_uniform_within_bounds():
+    f = Recorder()
+    minimize_lockstep("random", f, LO, HI, budget=4000, seed=11, pop_size=64)
+    rows = np.array(f.rows)
+    for k in range(K):
+        for j in range(D):
+            u = (rows[:, k, j] - LO[k, j]) / (HI[k, j] - LO[k, j])
+            assert stats.kstest(u, "uniform").pvalue > 1e-3
+    # columns are independent (no shared draws between colonies or dimensions)
+    corr = np.corrcoef(rows.reshape(len(rows), -1).T)
+    assert np.max(np.abs(corr - np.eye(K * D))) < 0.08
+
+
+@pytest.mark.parametrize("name", OTHERS)
+def test_tune_with_other_optimiser_on_the_closed_loop(short_loop, name):
+    s = TuningSettings(optimiser=name, n_food=3, cycles=2, periods=0.5, seed=2,
+                       structure="antisymmetric", symmetric=True)
+    r = tune(s, loop=short_loop, workers=1)
+    assert r.stats["closed_loop_simulations"] == s.budget == 15
+    assert r.trace.shape == (15, 3) and r.history.shape == (3, 5)
+    lo, hi = s.bounds
+    assert np.all(r.centres >= lo) and np.all(r.centres <= hi)
+    np.testing.assert_array_equal(r.centres[:, 3], 0.0)  # c4 = 0 (antisymmetric)
+    np.testing.assert_array_equal(r.centres[:, 4:], -r.centres[:, 2::-1])
+    np.testing.assert_array_equal(r.centres[0], r.centres[1])  # left = right (symmetric)
+    # the history's last row is the best seen over the whole budget
+    np.testing.assert_array_equal(r.history[-1, [0, 2, 4]], r.trace[-1])
+    again = tune(s, loop=short_loop, workers=1)
+    np.testing.assert_array_equal(r.centres, again.centres)
+    with pytest.raises(ValueError, match="only ABC runs are checkpointed"):
+        tune(s, loop=short_loop, workers=1, resume=True, checkpoint="x.json")
+
+
+def test_abc_trace_and_fingerprint_unchanged(short_loop):
+    s = TuningSettings(n_food=3, cycles=2, periods=0.5, seed=2)
+    assert "optimiser" not in s.to_dict()
+    assert TuningSettings(optimiser="pso").to_dict()["optimiser"] == "pso"
+    r = tune(s, loop=short_loop, workers=1)
+    n = r.stats["closed_loop_simulations"]
+    assert r.trace.shape == (n, 5)
+    # ABC keeps the best of every evaluation (greedy selection), so its history's last row
+    # is the best seen by the trace
+    np.testing.assert_array_equal(r.history[-1], r.trace[-1])
+    with pytest.raises(ValueError, match="optimiser must be one of"):
+        TuningSettings(optimiser="ga")
+
+
+def test_study_cli_end_to_end(tmp_path, capsys):
+    out = tmp_path / "opt"
+    assert study_main(["--seeds", "0-1", "--optimisers", "abc,random,cmaes", "--food-sources",
+                       "2", "--cycles", "1", "--horizon", "1.5", "--workers", "1", "--quiet",
+                       "--out", str(out)]) == 0
+    verify_file_set(out, "optimisers_manifest.json")
+    doc = json.loads((out / "optimisers.json").read_text())
+    assert doc["budget_simulations"] == 6
+    assert [(r["optimiser"], r["seed"]) for r in doc["runs"]] == [
+        ("abc", 0), ("abc", 1), ("random", 0), ("random", 1), ("cmaes", 0), ("cmaes", 1)]
+    for r in doc["runs"]:
+        c = np.array(r["curve"], float)
+        assert c.size == 6 and np.all(np.diff(c[np.isfinite(c)]) <= 0)
+    summ = doc["summary"]
+    abc_final = np.mean([r["curve"][-1] for r in doc["runs"] if r["optimiser"] == "abc"])
+    assert summ["target"] == pytest.approx(1.05 * abc_final)
+    assert summ["optimisers"]["abc"]["seeds_reaching_target"] == 2  # ABC reaches its own mean
+    rows = list(csv.DictReader((out / "optimisers.csv").open()))
+    assert [r["optimiser"] for r in rows] == ["abc", "random", "cmaes"]
+    assert float(rows[1]["final_best_mean"]) == pytest.approx(
+        summ["optimisers"]["random"]["final_best"]["mean"])
+    assert (out / "convergence.png").read_bytes()[:4] == b"\x89PNG"
+    assert "sims to target" in capsys.readouterr().out
+
+
+def test_abc_cli_optimiser_option(tmp_path):
+    from tuning.abc import main
+    out = tmp_path / "pso"
+    assert main(["--optimiser", "pso", "--food-sources", "3", "--cycles", "1", "--horizon",
+                 "1.5", "--quiet", "--no-pdf", "--out", str(out)]) == 0
+    data = json.loads((out / "abc_result.json").read_text())
+    assert data["stats"]["closed_loop_simulations"] == 9
+    assert data["stats"]["optimiser"] == "pso" and data["settings"]["optimiser"] == "pso"
+
+
+@pytest.mark.parametrize("module,args,message", [
+    ("tuning.optimisers", ["--optimisers", "abc,ga"], "error: --optimisers 'abc,ga'"),
+    ("tuning.optimisers", ["--seeds", "3-1"], "error: --seeds"),
+    ("tuning.abc", ["--optimiser", "ga"], "invalid choice: 'ga'"),
+])
+def test_bad_input_is_one_line(module, args, message):
+    res = subprocess.run([sys.executable, "-m", module, *args, "--quiet"], capture_output=True,
+                         text=True, timeout=300)
+    assert res.returncode != 0 and message in res.stderr and "Traceback" not in res.stderr
