@@ -168,10 +168,9 @@ def _csv(summary: dict[str, Any]) -> bytes:
 
 
 def _plot(study: Study, summary: dict[str, Any]) -> bytes:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(7.5, 4.5))
+    ax = fig.subplots()
     sims = np.arange(1, study.budget + 1)
     for i, n in enumerate(summary["optimisers"]):
         c = np.array([r.curve for r in study.runs if r.optimiser == n])
@@ -192,7 +191,6 @@ def _plot(study: Study, summary: dict[str, Any]) -> bytes:
     buf = io.BytesIO()
     fig.tight_layout()
     fig.savefig(buf, format="png", dpi=120, metadata={"Software": None})
-    plt.close(fig)
     return buf.getvalue()
 
 
