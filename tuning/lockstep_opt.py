@@ -122,8 +122,10 @@ def make_algorithm(name: str, pop_size: int) -> Any:
 
     ``pso``: pymoo's PSO (adaptive inertia and coefficients, w = 0.9, c1 = c2
     = 2 to start, Latin hypercube start) with ``pop_size`` particles.
-    ``de``: DE/rand/1/bin, ``pop_size`` vectors, CR = 0.9, F dithered in
-    [0.5, 1] (pymoo's default dither), a common setting (Storn and Price 1997).
+    ``de``: DE/rand/1/bin, ``pop_size`` vectors, F = 0.5 (pymoo's default),
+    CR = 0.9 (Storn and Price 1997's recommendation for non-separable
+    problems; pymoo's default is 0.2), and pymoo's polynomial mutation
+    after the crossover (probability 0.1, eta 20).
     ``cmaes``: pymoo's wrapper of ``cma`` with its default population
     4 + 3 ln D, sigma 0.1 of the box (normalised), no early stop on
     tolerances (a stop restarts it anyway).

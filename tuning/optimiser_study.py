@@ -57,6 +57,8 @@ class StudyRun:
         Simulations the run spent (ABC: the budget plus one per scouting cycle).
     wall_time : float
         [s]
+    restarts : int
+        Restarts of the colonies' algorithms, summed (CMA-ES stopped by its own criteria).
     """
 
     optimiser: str
@@ -65,6 +67,7 @@ class StudyRun:
     final_together: float
     simulations: int
     wall_time: float
+    restarts: int = 0
 
 
 @dataclass(frozen=True)
@@ -102,7 +105,8 @@ def run_study(settings: TuningSettings, seeds: Sequence[int],
             runs.append(StudyRun(optimiser=name, seed=int(seed), curve=curve,
                                  final_together=float(final_costs(r)[first].mean()),
                                  simulations=int(r.stats["closed_loop_simulations"]),
-                                 wall_time=time.perf_counter() - t))
+                                 wall_time=time.perf_counter() - t,
+                                 restarts=int(sum(r.stats.get("restarts", [0])))))
             if progress is not None:
                 progress(name, int(seed))
     return Study(settings=settings, runs=tuple(runs), budget=budget,
@@ -144,6 +148,7 @@ def summarise(study: Study) -> dict[str, Any]:
             "simulations_to_target_median": float(np.median(reached)) if reached else None,
             "seeds_reaching_target": len(reached),
             "simulations_spent": [r.simulations for r in runs],
+            "restarts": [r.restarts for r in runs],
             "wall_time_s": float(sum(r.wall_time for r in runs))}
     return out
 
@@ -206,7 +211,8 @@ def study_files(study: Study) -> tuple[dict[str, bytes], dict[str, Any]]:
            "wall_time_s": study.wall_time,
            "runs": [{"optimiser": r.optimiser, "seed": r.seed,
                      "final_together": r.final_together, "simulations": r.simulations,
-                     "wall_time_s": r.wall_time, "curve": r.curve.tolist()}
+                     "wall_time_s": r.wall_time, "restarts": r.restarts,
+                     "curve": r.curve.tolist()}
                     for r in study.runs]}
     files = {STUDY_NAME: json.dumps(jsonable(doc), indent=1).encode(),
              STUDY_CSV: _csv(summary), STUDY_PLOT: _plot(study, summary)}
