@@ -30,7 +30,7 @@ import numpy as np
 
 from model.validation import require_choice, require_int
 
-__all__ = ["OPTIMISERS", "PYMOO_OPTIMISERS", "PENALTY", "LockstepResult", "SimulationTrace",
+__all__ = ["MAX_TRACE_ROWS", "OPTIMISERS", "PYMOO_OPTIMISERS", "PENALTY", "LockstepResult", "SimulationTrace",
            "minimize_lockstep", "clip_to_bounds"]
 
 OPTIMISERS = ("abc", "pso", "de", "cmaes", "random")
@@ -42,6 +42,10 @@ PENALTY = 1.0e6
 are of order 1, so it ranks below every finite cost without overflowing CMA-ES's update."""
 
 
+MAX_TRACE_ROWS = 1_000_000
+"""Simulations a :class:`SimulationTrace` records at most (40 MB for five colonies)."""
+
+
 class SimulationTrace:
     """Wraps a lock-step objective and records each colony's best cost after every row.
 
@@ -51,23 +55,26 @@ class SimulationTrace:
         ``fun(X) -> (S, K)`` for X of shape (S, K, D), or ``(S,)`` for
         (S, D) when ``n_colonies`` is 1 and ``squeeze`` is True.
     n_colonies : int
-    squeeze : bool
-        The objective takes (S, D) and returns (S,) (K = 1, as
-        :func:`tuning.colony.minimize_abc` calls a one-colony objective).
+    max_rows : int
+        Rows recorded at most (:data:`MAX_TRACE_ROWS`); later simulations are
+        passed through unrecorded, so a very long run keeps bounded memory.
+
+    The objective may take (S, D) and return (S,) when K = 1, as
+    :func:`tuning.colony.minimize_abc` calls a one-colony objective.
     """
 
     def __init__(self, fun: Callable[[np.ndarray], np.ndarray], n_colonies: int,
-                 squeeze: bool = False) -> None:
+                 max_rows: int | None = None) -> None:
         self.fun = fun
         self.K = n_colonies
-        self.squeeze = squeeze
+        self.max_rows = MAX_TRACE_ROWS if max_rows is None else max_rows
         self.best = np.full(n_colonies, np.inf)
         self.rows: list[np.ndarray] = []
 
     def __call__(self, X: np.ndarray) -> np.ndarray:
         out = np.asarray(self.fun(X), float)
         cost = out.reshape(-1, self.K)
-        for row in cost:
+        for row in cost[:max(self.max_rows - len(self.rows), 0)]:
             with np.errstate(invalid="ignore"):
                 self.best = np.where(np.isfinite(row) & (row < self.best), row, self.best)
             self.rows.append(self.best.copy())

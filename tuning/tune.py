@@ -294,7 +294,9 @@ class TuningResult:
     trace : ndarray or None
         (simulations, colonies): each colony's best cost seen after each
         closed-loop simulation of the search (``inf`` before its first
-        finite cost); not written to the result files.
+        finite cost); not written to the result files. A resumed ABC run
+        holds this process's simulations only; at most
+        :data:`tuning.lockstep_opt.MAX_TRACE_ROWS` rows.
     """
 
     centres: np.ndarray
@@ -630,7 +632,7 @@ def _minimize_other(s: TuningSettings, fun: Callable, bounds: np.ndarray, K: int
     if progress is not None:
         def report(used: int, best_f: np.ndarray) -> None:
             cycle = sum(m <= used for m in marks) - 1
-            progress(_Best(best_f=best_f, best_x=best_f, cycle=max(cycle, 0)),
+            progress(_Best(best_x=np.empty(0), best_f=best_f, cycle=max(cycle, 0)),
                      np.broadcast_to(best_f, (K,)))
     res = minimize_lockstep(s.optimiser, call, lo, hi, budget=s.budget, seed=s.seed,
                             pop_size=s.n_food, at=marks, progress=report)

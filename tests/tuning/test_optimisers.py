@@ -172,3 +172,10 @@ def test_bad_input_is_one_line(module, args, message):
     res = subprocess.run([sys.executable, "-m", module, *args, "--quiet"], capture_output=True,
                          text=True, timeout=300)
     assert res.returncode != 0 and message in res.stderr and "Traceback" not in res.stderr
+
+
+def test_trace_memory_is_bounded():
+    from tuning.lockstep_opt import SimulationTrace
+    f = SimulationTrace(Recorder(), K, max_rows=10)
+    out = f(np.zeros((25, K, D)))
+    assert out.shape == (25, K) and f.trace().shape == (10, K)
