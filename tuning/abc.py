@@ -280,6 +280,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.out)
     if args.scheduler is not None and args.seeds is None:
         raise ValueError("--scheduler runs --seeds on a Dask cluster: give --seeds too")
+    if args.training == "online" and settings.optimiser != "abc":
+        raise ValueError(f"--training online moves the centres by the bee colony (eq. 19); "
+                         f"--optimiser {settings.optimiser} works offline only")
     if args.training == "online" and (args.seeds is not None or settings.controller != "abcf"):
         raise ValueError("--training online: run one --seed at a time, ABCF only (not "
                          "--seeds, not --controller lqr)")

@@ -169,3 +169,13 @@ def test_cli_refuses_seeds_and_lqr_online(tmp_path):
     for extra in (["--seeds", "0-1"], ["--controller", "lqr"]):
         with pytest.raises(ValueError, match="--training online: run one --seed at a time"):
             main(["--training", "online", "--out", str(tmp_path / "x"), "--quiet"] + extra)
+
+
+def test_online_training_with_another_optimiser_is_refused(tmp_path, capsys):
+    """The online mode is the bee colony's (eq. 19); --optimiser pso must not be ignored."""
+    from model.cli import run_main
+    from tuning.abc import main as abc_main
+    assert run_main(abc_main, ["--training", "online", "--optimiser", "pso",
+                               "--out", str(tmp_path / "o")]) == 2
+    assert "works offline only" in capsys.readouterr().err
+    assert not (tmp_path / "o" / "abc_result.json").exists()
