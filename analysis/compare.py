@@ -456,14 +456,7 @@ def summary_text(result: ComparisonResult) -> str:
         bound = c.info.get("force_bound_N")
         lines.append(f"  {c.name:10s} {c.info.get('source', '')}"
                      + (f"; forces within +-{bound:g} N" if bound is not None else ""))
-    lines.append("  start: " + ("each contender at its own rest on a flat road (no start-up "
-                                "transient in a measure)" if result.rest else "zero state"))
-    if result.notes:
-        lines += ["", "Notes:"] + [f"  - {n}" for n in result.notes]
-    lines += ["", "Cases:"]
-    for c in result.cases:
-        lines.append(f"  {c.name:13s} {c.description}; {c.road.duration:g} s, "
-                     f"h = {c.road.dt * 1e3:.4g} ms, measures after {c.settle_time:g} s")
+    lines += _spread.run_description(result)
     lines += ["", "Headline measures (red. = reduction vs passive):", "",
               headline_tables(result)]
     return "\n".join(lines)

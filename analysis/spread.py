@@ -495,6 +495,19 @@ def spread_table(result: Any, case: str, keys: Sequence[str] | None = None,
     return "\n".join(lines)
 
 
+def run_description(result: Any) -> list[str]:
+    """The summary's lines on the start state, the notes and the cases."""
+    lines = ["  start: " + ("each contender at its own rest on a flat road (no start-up "
+                            "transient in a measure)" if result.rest else "zero state")]
+    if result.notes:
+        lines += ["", "Notes:"] + [f"  - {n}" for n in result.notes]
+    lines += ["", "Cases:"]
+    for c in result.cases:
+        lines.append(f"  {c.name:13s} {c.description}; {c.road.duration:g} s, "
+                     f"h = {c.road.dt * 1e3:.4g} ms, measures after {c.settle_time:g} s")
+    return lines
+
+
 def spread_summary_text(result: Any) -> str:
     """Contenders, notes, cases and every case's headline table, each seeds group as mean +- std."""
     from .compare import HEADLINE
@@ -515,14 +528,7 @@ def spread_summary_text(result: Any) -> str:
                      f"{members[0].info.get('seeds_folder')}: "
                      + ", ".join(str(c.info["seed"]) for c in members)
                      + (f"; forces within +-{bound:g} N" if bound is not None else ""))
-    lines.append("  start: " + ("each contender at its own rest on a flat road (no start-up "
-                                "transient in a measure)" if result.rest else "zero state"))
-    if result.notes:
-        lines += ["", "Notes:"] + [f"  - {n}" for n in result.notes]
-    lines += ["", "Cases:"]
-    for c in result.cases:
-        lines.append(f"  {c.name:13s} {c.description}; {c.road.duration:g} s, "
-                     f"h = {c.road.dt * 1e3:.4g} ms, measures after {c.settle_time:g} s")
+    lines += run_description(result)
     lines += ["", "Headline measures (red. = reduction vs passive; "
                   + " and ".join(g.label for g in groups)
                   + ": mean +- sample std over the seeds):", ""]

@@ -26,10 +26,35 @@ from model.parameters import Parameters
 from model.roads import RoadProfile, training_road
 from model.simulation import SimulationResult, Simulator
 
-__all__ = ["TrainingLoop"]
+__all__ = ["PassiveReference", "TrainingLoop"]
 
 
-class TrainingLoop:
+class PassiveReference:
+    """The passive vehicle on a training loop's road: the reference of the normalised ISE.
+
+    Mixed into :class:`TrainingLoop` and :class:`tuning.lqr_loop.LQRTrainingLoop`, which
+    set ``road``, ``parameters`` and ``compile_options``.
+    """
+
+    road: RoadProfile
+    parameters: Parameters
+    compile_options: CompileOptions | None
+
+    def passive_ise(self) -> np.ndarray:
+        """ISE of the five controlled outputs of the passive vehicle on the training road."""
+        res = self.passive_response()
+        return np.array([res.metrics([n])[n]["ise"] for n in CONTROLLED_POINTS])
+
+    def passive_response(self) -> SimulationResult:
+        """Trajectories of the passive vehicle on the training road (computed once)."""
+        return self._passive_result
+
+    @cached_property
+    def _passive_result(self) -> SimulationResult:
+        return Simulator(active=False, compile=self.compile_options).run(self.road, self.parameters)
+
+
+class TrainingLoop(PassiveReference):
     """Compiled closed loop that scores candidate centres by each controller's ISE.
 
     Parameters
@@ -90,19 +115,6 @@ class TrainingLoop:
         theta = np.array([self.theta(c) for c in centres])
         return self.runner.run(self.road, self.parameters, theta)
 
-    # ------------------------------------------------------------------
-    def passive_ise(self) -> np.ndarray:
-        """ISE of the five controlled outputs of the passive vehicle on the training road."""
-        res = self.passive_response()
-        return np.array([res.metrics([n])[n]["ise"] for n in CONTROLLED_POINTS])
-
-    def passive_response(self) -> SimulationResult:
-        """Trajectories of the passive vehicle on the training road (computed once)."""
-        return self._passive_result
-
-    @cached_property
-    def _passive_result(self) -> SimulationResult:
-        return Simulator(active=False, compile=self.compile_options).run(self.road, self.parameters)
 
     def simulate(self, centres: np.ndarray, road: RoadProfile | None = None,
                  parameters: Parameters | None = None, **run_kwargs) -> SimulationResult:

@@ -39,6 +39,8 @@ from model.roads import RoadProfile, training_road
 from model.simulation import SimulationResult, Simulator
 from model.validation import require_choice, require_real
 
+from .closed_loop import PassiveReference
+
 __all__ = ["LQR_TUNED_WEIGHTS", "DEFAULT_LOG_BOUNDS", "DEFAULT_FORCE_BOUND", "LQRTuningSettings",
            "LQRTrainingLoop", "LQRCosts"]
 
@@ -148,7 +150,7 @@ class LQRCosts:
     unstable: np.ndarray
 
 
-class LQRTrainingLoop:
+class LQRTrainingLoop(PassiveReference):
     """Compiled LQR closed loop that scores candidate weightings by each point's ISE.
 
     Parameters
@@ -222,19 +224,6 @@ class LQRTrainingLoop:
                           stop_steps=stop, airborne_steps=airborne)
         return LQRCosts(batch, unstable)
 
-    # ------------------------------------------------------------------
-    def passive_ise(self) -> np.ndarray:
-        """ISE of the five controlled outputs of the passive vehicle on the training road."""
-        res = self.passive_response()
-        return np.array([res.metrics([n])[n]["ise"] for n in CONTROLLED_POINTS])
-
-    def passive_response(self) -> SimulationResult:
-        """Trajectories of the passive vehicle on the training road (computed once)."""
-        return self._passive_result
-
-    @cached_property
-    def _passive_result(self) -> SimulationResult:
-        return Simulator(active=False, compile=self.compile_options).run(self.road, self.parameters)
 
     def simulate(self, candidate: np.ndarray | LQRWeights, road: RoadProfile | None = None,
                  parameters: Parameters | None = None, **run_kwargs) -> SimulationResult:

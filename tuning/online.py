@@ -40,12 +40,12 @@ from model.parameters import Parameters
 from model.roads import training_road
 from model.simulation import SimulationError, SimulationResult
 
-from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
+from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint
 from .closed_loop import TrainingLoop
 from .colony import minimize_abc
 from .state import ABCState
 from .tune import (STATUS_NO_FINITE_COST, STATUS_OK, TuningResult, TuningSettings,
-                   _best_centres, _Objective, _signals_deferred, make_loop)
+                   _best_centres, _Objective, cycle_callback, make_loop)
 
 __all__ = ["TRAINING_MODES", "FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS",
            "PASSIVE_PERIODS", "OnlineRecord", "active_centres", "eq19", "OnlineObjective",
@@ -365,16 +365,8 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
         best_per_cycle = [np.array(b) for b in resume_from.best_per_cycle]
         elapsed_before, processes = resume_from.elapsed, resume_from.processes + 1
 
-    def callback(st: ABCState) -> bool:
-        best_per_cycle.append(_best_centres(obj, st, s.mode))
-        with _signals_deferred():
-            if ck is not None:
-                write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
-                                 elapsed_before + time.perf_counter() - t_start, processes)
-            if progress is not None:
-                progress(st, np.broadcast_to(st.best_f, (K,)))
-        return False
-
+    callback = cycle_callback(obj, s.mode, ck, fingerprint, best_per_cycle,
+                              elapsed_before, t_start, processes, progress, K)
     res = minimize_abc(fun, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
                        limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
                        n_colonies=K, callback=callback, state=state)

@@ -417,6 +417,29 @@ def _best_centres(obj: _Objective, state: ABCState, mode: str) -> np.ndarray:
     return obj.full(state.best_x[None])[0]
 
 
+def cycle_callback(obj: _Objective, mode: str, ck: Path | None, fingerprint: Any,
+                   best_per_cycle: list, elapsed_before: float, t_start: float,
+                   processes: int, progress: Callable | None, K: int
+                   ) -> Callable[[ABCState], bool]:
+    """The ABC callback of a tuning run (offline and online): after each cycle, record its
+    best centres, write the checkpoint and report progress.
+
+    The checkpoint and the progress report of a cycle go together: a Ctrl-C or SIGTERM
+    arriving in between is delivered after both, so what the command says about the last
+    checkpoint is always true.
+    """
+    def callback(st: ABCState) -> bool:
+        best_per_cycle.append(_best_centres(obj, st, mode))
+        with _signals_deferred():
+            if ck is not None:
+                write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
+                                 elapsed_before + time.perf_counter() - t_start, processes)
+            if progress is not None:
+                progress(st, np.broadcast_to(st.best_f, (K,)))
+        return False
+    return callback
+
+
 @contextmanager
 def _signals_deferred() -> Iterator[None]:
     """Hold SIGINT and SIGTERM back while the block runs (main thread only).
@@ -528,19 +551,8 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
         elapsed_before = resume_from.elapsed
         processes = resume_from.processes + 1
 
-    def callback(st: ABCState) -> bool:
-        best_per_cycle.append(_best_centres(obj, st, s.mode))
-        # the checkpoint and the progress report of a cycle go together: a Ctrl-C or
-        # SIGTERM arriving in between is delivered after both, so what the command
-        # says about the last checkpoint is always true
-        with _signals_deferred():
-            if ck is not None:
-                write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
-                                 elapsed_before + time.perf_counter() - t_start, processes)
-            if progress is not None:
-                progress(st, np.broadcast_to(st.best_f, (K,)))
-        return False
-
+    callback = cycle_callback(obj, s.mode, ck, fingerprint, best_per_cycle,
+                              elapsed_before, t_start, processes, progress, K)
     res = minimize_abc(trace, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
                        limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
                        n_colonies=K, callback=callback, state=state)
