@@ -43,10 +43,10 @@ from model.parameters import Parameters
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 from model.roads import RoadProfile
 from model.simulation import SimulationError, SimulationResult
-from .cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
+from model.cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
                     default_cases)
 from .contenders import PAPER_CENTRES_NOTE, Contender, default_contenders, rest_state
-from .metrics import flatten, metric_unit, ride_metrics
+from model.metrics import flatten, metric_unit, ride_metrics
 from .options import (add_abc_argument, add_force_bound_argument, add_lqr_argument,
                       check_config_file, command_parser, force_bound_from_args,
                       require_not_empty)

@@ -62,7 +62,7 @@ from . import linearize as lin
 from . import lqr as lqr_module
 from . import spread as spread_module
 from . import sweeps as sw
-from .cases import default_cases
+from model.cases import default_cases
 from .contenders import rest_state
 from .options import (CONTENDER_KINDS, DEFAULT_FORCE_BOUND, add_abc_argument,
                       add_cache_arguments, add_force_bound_argument, add_lqr_argument,

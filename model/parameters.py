@@ -35,6 +35,7 @@ __all__ = [
     "pitch_arms",
     "static_tyre_preloads",
     "LIMIT_SWITCHES",
+    "UNCERTAINTY_RANGE",
     "flat_names",
     "parse_assignments",
     "load_toml",
@@ -287,6 +288,12 @@ class Uncertainty:
     def __post_init__(self) -> None:
         for f in fields(self):
             require_positive(f.name, getattr(self, f.name), "")
+
+
+UNCERTAINTY_RANGE = (0.7, 1.3)
+"""Range of the spring, damper and actuator factors of :class:`Uncertainty` that the
+robustness sweeps cover and the robust training (``tuning.abc --robust N``) draws from
+[-] (docs/sweeps.md, the uncertainty sweeps: +-30 %)."""
 
 
 LIMIT_SWITCHES = ("relief_on", "stops_on", "lift_off_on")

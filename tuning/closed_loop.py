@@ -119,11 +119,12 @@ class TrainingLoop(PassiveReference):
     def simulate(self, centres: np.ndarray, road: RoadProfile | None = None,
                  parameters: Parameters | None = None, **run_kwargs) -> SimulationResult:
         """Full trajectories of the closed loop with the given centres (5, 7) [N]."""
-        return self._simulator.run(road or self.road, parameters or self.parameters,
+        return self.simulator.run(road or self.road, parameters or self.parameters,
                                    theta=self.theta(centres), **run_kwargs)
 
     @cached_property
-    def _simulator(self) -> Simulator:
+    def simulator(self) -> Simulator:
+        """The compiled ABCF closed loop with full trajectories (centres as ``theta``)."""
         s = self.settings
         return Simulator(True, s.actuator, s.valve_lag, s.compensation, self.controller,
                          self.compile_options)

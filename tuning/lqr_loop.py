@@ -239,9 +239,10 @@ class LQRTrainingLoop(PassiveReference):
         if theta is None:
             raise SimulationError("the LQR design of these weights is not stable on the "
                                   "nominal plant", 0.0, "")
-        return self._simulator.run(road or self.road, parameters or self.parameters,
+        return self.simulator.run(road or self.road, parameters or self.parameters,
                                    theta=theta, **run_kwargs)
 
     @cached_property
-    def _simulator(self) -> Simulator:
+    def simulator(self) -> Simulator:
+        """The compiled LQR closed loop with full trajectories (gain as ``theta``)."""
         return Simulator(True, "force", controller=self.controller, compile=self.compile_options)

@@ -196,11 +196,11 @@ class OnlineObjective(_Objective):
         super().__init__(loop, settings)
         self.period_road = training_road(1.0)
         self.n = self.period_road.t.size - 1  # steps of a period; the last sample starts the next
-        names = loop._simulator.plant.output_names
+        names = loop.simulator.plant.output_names
         self._z = [names.index(n) for n in CONTROLLED_POINTS]
         self._v = [names.index(n) for n in CONTROLLED_RATES]
         self._trace = [names.index(n) for n in TRACE_OUTPUTS]
-        self.x = np.zeros(loop._simulator.plant.nx)
+        self.x = np.zeros(loop.simulator.plant.nx)
         self.c = np.zeros((N_CONTROLLERS, N_CENTRES))
         self.active = active_centres(np.zeros((1, N_CONTROLLERS)), np.zeros((1, N_CONTROLLERS)),
                                      loop.settings.gains())  # at rest before the first period

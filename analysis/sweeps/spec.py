@@ -15,7 +15,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from model.parameters import Parameters
+from model.parameters import UNCERTAINTY_RANGE, Parameters
 from model.roads import (
     ISO8608_GD_N0,
     TRAINING_AMPLITUDE,
@@ -310,7 +310,7 @@ class SweepSettings:
     speed: float = 20.0
     road_seed: int = 0
     fade_in: float = 1.0
-    factor_range: tuple[float, float] = (0.7, 1.3)
+    factor_range: tuple[float, float] = UNCERTAINTY_RANGE
     mu_range: tuple[float, float] = (0.0, 200.0)
     training_periods: float = TRAINING_PERIODS
     point5: str = "seat"

@@ -1,4 +1,4 @@
-"""Tests of analysis.comfort: ISO 2631-1 weightings and comfort measures."""
+"""Tests of model.comfort: ISO 2631-1 weightings and comfort measures."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from analysis import comfort
-from analysis.comfort import (
+from model import comfort
+from model.comfort import (
     comfort_label,
     discrete_weighting_response,
     total_value,

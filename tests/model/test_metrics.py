@@ -1,4 +1,4 @@
-"""analysis.metrics: closed forms on hand-built results, and a real passive run."""
+"""model.metrics: closed forms on hand-built results, and a real passive run."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from analysis.comfort import weighted_rms, weighting_response
-from analysis.metrics import DISPLACEMENTS, eq20_cost, flatten, metric_unit, ride_metrics
+from model.comfort import weighted_rms, weighting_response
+from model.metrics import DISPLACEMENTS, eq20_cost, flatten, metric_unit, ride_metrics
 from model.feedback import CONTROLLED_POINTS
 from model.parameters import Parameters
 from model.simulation import SimulationResult
