@@ -60,7 +60,7 @@ from .state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
-           "STRUCTURES",
+           "STRUCTURES", "expand_centres",
            "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES", "CONTROLLERS", "make_loop"]
 
 STATUS_OK = "ok"
@@ -245,6 +245,33 @@ class TuningSettings:
         return self.n_food * (1 + 2 * self.cycles)
 
 
+def expand_centres(settings: TuningSettings, free: np.ndarray) -> np.ndarray:
+    """The 5 x 7 centres [N] of free centres, in the settings' structure.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        Its groups (``symmetric``) and structure (free centres, mirrored ones).
+    free : ndarray, shape (S, groups, n_free) or (S, groups * n_free)
+        The decision vectors ABC moves (:meth:`TuningSettings.free_dim` per group).
+
+    Returns
+    -------
+    ndarray, shape (S, 5, 7)
+        Centres of the free ones; the others 0 (``fix_c4``) or mirrored
+        (``antisymmetric``: ``c_{8-k} = -c_k``, ``c4 = 0``).
+    """
+    groups, idx, mirror = settings.groups, settings.free_centres, settings.mirrored_centres
+    free = np.asarray(free, float).reshape(-1, len(groups), len(idx))
+    out = np.zeros((free.shape[0], N_CONTROLLERS, N_CENTRES))
+    for g, members in enumerate(groups):
+        for k in members:
+            out[:, k, idx] = free[:, g]
+            if mirror.size:
+                out[:, k, mirror] = -free[:, g]
+    return out
+
+
 def make_loop(settings: "TuningSettings", parameters: Parameters | None = None,
               workers: int = DEFAULT_WORKERS, compile: Any = None
               ) -> TrainingLoop | LQRTrainingLoop:
@@ -339,14 +366,7 @@ class _Objective:
 
     def full(self, free: np.ndarray) -> np.ndarray:
         """(S, groups, n_free) free centres -> (S, 5, 7) centres."""
-        out = np.zeros((free.shape[0], N_CONTROLLERS, N_CENTRES))
-        mirror = self.s.mirrored_centres
-        for g, members in enumerate(self.groups):
-            for k in members:
-                out[:, k, self.s.free_centres] = free[:, g]
-                if mirror.size:  # antisymmetric: c_{8-k} = -c_k, c4 stays 0
-                    out[:, k, mirror] = -free[:, g]
-        return out
+        return expand_centres(self.s, free)
 
     def _group_mean(self, cost: np.ndarray) -> np.ndarray:
         """(..., 5) costs per controller -> (..., groups) mean per group."""
