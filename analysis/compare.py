@@ -47,7 +47,8 @@ from model.cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION,
                     default_cases)
 from .contenders import PAPER_CENTRES_NOTE, Contender, default_contenders, rest_state
 from model.metrics import flatten, metric_unit, ride_metrics
-from .options import (add_abc_argument, add_force_bound_argument, add_lqr_argument,
+from .options import (add_abc_also_argument, add_abc_argument, add_force_bound_argument,
+                      add_lqr_argument, check_abc_file,
                       check_config_file, command_parser, force_bound_from_args,
                       require_not_empty)
 from . import spread as _spread
@@ -396,16 +397,17 @@ def format_table(result: ComparisonResult, case: str, keys: Sequence[str] | None
         keys = list(dict.fromkeys(k for f in flats.values() for k in f
                                   if not k.startswith(_SKIP_GROUPS)))
     red = result.reductions().get(case, {})
+    w = {n: max(11, len(n) + 1) for n in result.names}  # a long name widens its column
     header = f"{'measure':34s}" + "".join(
-        f"{n:>11s}" + ("" if n == result.reference or result.reference is None else f"{'red.':>9s}")
-        for n in result.names)
+        f"{n:>{w[n]}s}" + ("" if n == result.reference or result.reference is None
+                           else f"{'red.':>9s}") for n in result.names)
     lines = [header, "-" * len(header)]
     for key in keys:
         label, scale, shown = _label(key)
         row = f"{(label + ' [' + shown + ']')[:34]:34s}"
         for n in result.names:
             v = flats[n].get(key)
-            row += f"{v * scale:11.4g}" if v is not None else f"{'-':>11s}"
+            row += f"{v * scale:{w[n]}.4g}" if v is not None else f"{'-':>{w[n]}s}"
             if n != result.reference and result.reference is not None:
                 r = red.get(n, {}).get(key)
                 row += f"{100 * r:8.1f}%" if r is not None else f"{'-':>9s}"
@@ -775,6 +777,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--torque", type=positive_float, default=DEFAULT_TORQUE,
                    help="magnitude of the roll and pitch torque steps [N m]")
     p.add_argument("--no-lqr", action="store_true", help="leave the LQR contender out")
+    add_abc_also_argument(p)
     add_lqr_argument(p)
     add_force_bound_argument(p)
     p.add_argument("--start", choices=("rest", "zero"), default="rest",
@@ -812,6 +815,7 @@ def _plan(args: argparse.Namespace) -> _Plan:
     """
     require_not_empty(args, "--out", "--config")
     n_abcf, n_tuned = _spread.check_seeds_or_files(args.abc, args.lqr)  # files or seeds folders
+    n_abcf += len([check_abc_file(f, "--abc-also") for f in args.abc_also])
     if args.lqr is not None and args.no_lqr:
         raise ValueError("--lqr and --no-lqr contradict each other")
     check_config_file(args.config)
@@ -824,7 +828,7 @@ def _plan(args: argparse.Namespace) -> _Plan:
                       abcf_runs=n_abcf)
     cases = default_cases(args.duration, args.seed, args.torque, names)
     contenders = default_contenders(params, args.abc, lqr=not args.no_lqr, lqr_file=args.lqr,
-                                    force_bound=force_bound_from_args(args))
+                                    force_bound=force_bound_from_args(args), also=args.abc_also)
     out = check_output_folder(args.out, "--out")
     for name in (*OUTPUT_NAMES.values(), MANIFEST):
         if (out / name).is_dir():

@@ -22,7 +22,7 @@ import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import casadi as ca
 import numpy as np
@@ -330,8 +330,8 @@ def _lqr_tuned_contender(path: str | Path, parameters: Any,
 
 def default_contenders(parameters: Any = None, abc: str | Path | None = None,
                        lqr: bool = True, lqr_file: str | Path | None = None,
-                       force_bound: float | None = DEFAULT_FORCE_BOUND
-                       ) -> tuple["Contender", ...]:
+                       force_bound: float | None = DEFAULT_FORCE_BOUND,
+                       also: Sequence[str | Path] = ()) -> tuple["Contender", ...]:
     """Passive, ABCF and (optionally) LQR, at equal authority.
 
     Parameters
@@ -358,6 +358,9 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
         [N] (default :data:`analysis.options.DEFAULT_FORCE_BOUND`, the ABCF
         centre bound); None leaves the LQR at ``A_p P_s`` and the ABCF
         unclipped.
+    also : sequence of str or Path
+        More ``abc_result.json`` files (``--abc-also``), one ABCF contender each
+        after the first, named ``"ABCF (<folder>)"`` (e.g. a composite-cost tuning).
 
     Returns
     -------
@@ -384,6 +387,12 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
         c = abcf(source="paper Table 3 (not a tuned result)", force_bound=force_bound)
         abcf_cs = [replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})]
     out = [passive(), *abcf_cs]
+    for path in also:
+        c = _abc_contender(path, parameters, force_bound)
+        out.append(replace(c, name=f"ABCF ({Path(path).resolve().parent.name})"))
+    if len({c.name for c in out}) != len(out):
+        raise ValueError("--abc-also: two ABCF results from folders of the same name; "
+                         "give each its own folder name")
     if lqr and lqr_file is not None and is_seeds(lqr_file):
         out.extend(lqr_seeds_contenders(lqr_file, parameters, force_bound))
         out.append(_LQR(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))

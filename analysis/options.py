@@ -131,6 +131,14 @@ def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
     parser.add_argument("--abc", metavar="FILE", help=help)
 
 
+def add_abc_also_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--abc-also FILE`` (repeatable): more tuned ABCF results beside ``--abc``, each a
+    contender named after its folder (e.g. a composite-cost tuning, docs/tuning.md)."""
+    parser.add_argument("--abc-also", metavar="FILE", action="append", default=[],
+                        help="another abc_result.json compared beside --abc (repeatable), "
+                             "e.g. a tuning with --cost/--roads; named 'ABCF (<its folder>)'")
+
+
 def add_lqr_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
     """Add ``--lqr FILE``: a tuned LQR (:func:`tuning.results.read_lqr_result`).
 

@@ -36,9 +36,11 @@ from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_a
                        add_workers_argument, parameters_from_args, run_main)
 from model.kernel_option import add_kernel_argument, kernel_compile_options
 from model.dynamics import ACTUATORS
+from model.parameters import UNCERTAINTY_RANGE
 from model.roads import TRAINING_FREQUENCY, training_step
 from model.validation import require_int, require_positive, require_range
 
+from .costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
 from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
 from .checkpoint import CHECKPOINT_NAME
 from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
@@ -128,6 +130,23 @@ def build_parser() -> argparse.ArgumentParser:
                    help="ABC, or pymoo's PSO, DE, CMA-ES or uniform random search at ABC's "
                         "budget (FS + 2 FS x MCN simulations), one population of FS per colony; "
                         "only ABC is resumable (docs/tuning.md, Other optimisers)")
+    c = p.add_argument_group("cost and training set (docs/tuning.md, Composite costs)")
+    c.add_argument("--cost", default=d.cost.text, metavar="TERM=W,...",
+                   help="cost of a candidate: weighted sum of terms, each over the passive "
+                        "vehicle's value in the same scenario (default the paper's ISE). "
+                        "Terms: " + cost_help())
+    c.add_argument("--roads", default=",".join(d.training.roads), metavar="LIST",
+                   help="training roads, each candidate scored on all and the costs "
+                        f"averaged: {', '.join(TRAINING_CASES)} (iso-c = iso_c; 'square' is "
+                        "the paper's training road, the others the comparison cases)")
+    c.add_argument("--robust", type=int, default=d.training.robust, metavar="N",
+                   help="also score each candidate on N seeded draws of the spring, damper "
+                        f"and actuator factors (uniform {UNCERTAINTY_RANGE[0]:g} to "
+                        f"{UNCERTAINTY_RANGE[1]:g})")
+    c.add_argument("--robust-stat", choices=ROBUST_STATS, default=d.training.robust_stat,
+                   help="combine the nominal plant and the draws by their mean or the worst")
+    c.add_argument("--robust-seed", type=int, default=d.training.robust_seed,
+                   help="seed of the --robust draws")
     f = p.add_argument_group("fuzzy controllers and actuator")
     f.add_argument("--defuzz", choices=DEFUZZIFIERS, default=cl.fuzzy.defuzz,
                    help="centre of gravity (eq. 11) or mean of maximum (eq. 12)")
@@ -247,24 +266,51 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     elif args.force_bound is not None:
         raise ValueError("--force-bound applies to --controller lqr (the ABCF's force is "
                          "bounded by its centres, --bounds)")
+    cost, training = _cost_from_args(args)
     return TuningSettings(mode=mode, controller=controller, lqr=lqr, n_food=n_food, cycles=args.cycles, limit=args.limit,
                           seed=args.seed, onlooker=args.onlooker, update=args.update,
                           bounds=tuple(args.bounds), fix_c4=args.fix_c4, objective=args.objective,
                           periods=periods, symmetric=symmetric, closed_loop=cl,
-                          structure=structure, optimiser=getattr(args, "optimiser", "abc"))
+                          structure=structure, optimiser=getattr(args, "optimiser", "abc"),
+                          cost=cost, training=training)
 
 
-def _progress_bar(total: int, quiet: bool):
+def _cost_from_args(args: argparse.Namespace) -> tuple[CostWeights, TrainingSet]:
+    """``--cost``, ``--roads``, ``--robust``, ``--robust-stat``, ``--robust-seed`` (errors name
+    the option)."""
+    d = TrainingSet()
+    try:
+        cost = CostWeights.parse(getattr(args, "cost", CostWeights().text))
+    except ValueError as exc:
+        raise ValueError(f"--cost: {exc}") from None
+    try:
+        training = TrainingSet.parse(getattr(args, "roads", ",".join(d.roads)),
+                                     getattr(args, "robust", d.robust),
+                                     getattr(args, "robust_stat", d.robust_stat),
+                                     getattr(args, "robust_seed", d.robust_seed))
+    except ValueError as exc:
+        raise ValueError(f"--roads/--robust: {exc}") from None
+    if (cost != CostWeights() or training != d) and args.objective != "normalised":
+        raise ValueError("--cost/--roads/--robust are normalised by the passive vehicle "
+                         "term by term; drop --objective raw")
+    return cost, training
+
+
+def _progress_bar(total: int, quiet: bool, settings: TuningSettings | None = None):
     if quiet:
         return None, None
     from tqdm import tqdm
     bar = tqdm(total=total, desc="ABC cycles", unit="cycle", file=sys.stderr,
                dynamic_ncols=True)
+    per = settings.training.size if settings is not None else 1
+    what = "cost" if settings is not None and settings.composite else "ISE/passive"
 
     def update(state, best):
         if state.cycle > bar.n:
             bar.update(state.cycle - bar.n)
-        bar.set_postfix_str("best ISE/passive " + " ".join(f"{b:.3f}" for b in best))
+        sims = getattr(state, "nfev", None)
+        done = f"{sims * per:,} sims, " if isinstance(sims, int) else ""
+        bar.set_postfix_str(done + f"best {what} " + " ".join(f"{b:.3f}" for b in best))
     return bar, update
 
 
@@ -280,6 +326,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.out)
     if args.scheduler is not None and args.seeds is None:
         raise ValueError("--scheduler runs --seeds on a Dask cluster: give --seeds too")
+    if args.training == "online" and settings.composite:
+        raise ValueError("--training online scores each candidate on the next period of one "
+                         "continuing run (eq. 19): --cost, --roads and --robust work offline only")
     if args.training == "online" and settings.optimiser != "abc":
         raise ValueError(f"--training online moves the centres by the bee colony (eq. 19); "
                          f"--optimiser {settings.optimiser} works offline only")
@@ -290,7 +339,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         from .seeds_cli import run_seeds_command
         return run_seeds_command(args, settings, params, argv)
     done = {"cycle": None}
-    bar, progress = _progress_bar(settings.cycles, args.quiet)
+    bar, progress = _progress_bar(settings.cycles, args.quiet, settings)
 
     def track(state, best):
         done["cycle"] = state.cycle

@@ -103,7 +103,7 @@ the tuning's own training road, ``iso-c`` may be written for ``iso_c``)."""
 
 def cost_help() -> str:
     """One line per cost term, for ``--help`` and docs/tuning.md."""
-    return "; ".join(f"{t.name}: {t.description} / {t.reference}" for t in COST_TERMS.values())
+    return "; ".join(f"{t.name} = {t.description}, over {t.reference}" for t in COST_TERMS.values())
 
 
 @dataclass(frozen=True)

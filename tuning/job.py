@@ -365,6 +365,7 @@ def summary_text(job: TuningJob) -> str:
         lines.append(f"{n:8s} {100 * t['ise_reduction']:8.1f}% {100 * t['peak_reduction']:9.1f}% "
                      f"{100 * p['ise_reduction']:11.1f}% {100 * p['peak_reduction']:12.1f}% "
                      + (f"{rest * 1e3:9.3f} mm" if rest is not None else ""))
+    lines += _composite_text(job)
     lines += ["", f"closed-loop simulations {s['closed_loop_simulations']}, ABC evaluations "
               f"{s['abc_evaluations']}, rejected {s['rejected']} (diverged {s['diverged']}); "
               f"runs with |P_L| > P_s at some step {s['overpressure']} (kept), scouts per "
@@ -384,6 +385,31 @@ def summary_text(job: TuningJob) -> str:
                          f"{100 * ev['flags']['relief_active']:.1f} % of the time "
                          f"(docs/model.md, limits).")
     return "\n".join(lines)
+
+
+def _composite_text(job: TuningJob) -> list[str]:
+    """A composite cost's lines (tuning.costs): the cost and set, each term over the set."""
+    st, s = job.settings, job.result.stats
+    if "final_cost_terms" not in s:
+        return []
+    tr = st.training
+    draws = f"{tr.robust} draw{'s' if tr.robust > 1 else ''}"
+    where = ", ".join(tr.roads) + (f"; nominal plant and {draws} of the factors (seed "
+                                   f"{tr.robust_seed}), {tr.robust_stat}" if tr.robust
+                                   else "; nominal plant")
+    ref = s.get("table3_cost_terms")
+    lines = ["", f"Composite cost {st.cost.text} on {where} "
+             f"({s['training_simulations_per_candidate']} simulations per candidate).",
+             "Each term over the passive vehicle's (force over A_p P_s), mean of the five "
+             "controllers, over the set:",
+             f"{'term':8s} {'tuned':>8s}" + (f" {'Table 3':>8s}" if ref else "")]
+    for name, v in s["final_cost_terms"].items():
+        lines.append(f"{name:8s} {v:8.3f}" + (f" {ref[name]:8.3f}" if ref else ""))
+    cost = " ".join(f"{float(c):.3f}" for c in s["final_composite_cost"])
+    lines.append(f"composite cost per controller: {cost}" + (
+        "  (Table 3: " + " ".join(f"{float(c):.3f}" for c in s["table3_composite_cost"]) + ")"
+        if ref else ""))
+    return lines
 
 
 def _lqr_weights_text(job: TuningJob) -> list[str]:

@@ -125,7 +125,7 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     last = loop.simulate(result.centres)
     pages = [
         text_page("ABCF tuning summary", summary),
-        plot_convergence(result.history, cost_label(job.settings.objective),
+        plot_convergence(result.history, cost_label(job.settings.objective, job.settings.cost),
                          final_costs(result)),
     ]
     online = getattr(job, "online", None)
@@ -281,7 +281,7 @@ def lqr_report_pages(job: "TuningJob", summary: str) -> list[Figure]:
     st = job.settings.lqr
     return [
         text_page("LQR tuning summary", summary),
-        plot_convergence(result.history[:, :1], cost_label(job.settings.objective)
+        plot_convergence(result.history[:, :1], cost_label(job.settings.objective, job.settings.cost)
                          + " (mean of the five points)", final_costs(result)[:1],
                          labels=("LQR (one colony, mean of P1..P5)",)),
         plot_weights_history(result.best_per_cycle, st.names, st.bounds),

@@ -41,7 +41,7 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
+from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3, ClosedLoopSettings
 from fuzzy.rules import SET_NAMES
 from model.cli import DEFAULT_WORKERS
 from model.files import jsonable
@@ -51,6 +51,7 @@ from model.roads import TRAINING_PERIODS, RoadProfile, time_grid, training_road
 from model.validation import require_choice, require_int, require_positive, require_range
 
 from .closed_loop import TrainingLoop
+from .costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from .lqr_loop import LQRTrainingLoop, LQRTuningSettings
 from .colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES, ONLOOKER_SCHEMES,
                      UPDATE_MODES, check_limit, minimize_abc)
@@ -59,7 +60,7 @@ from .lockstep_opt import OPTIMISERS, SimulationTrace, minimize_lockstep
 from .state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
-           "final_costs", "cost_label", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
+           "final_costs", "cost_label", "composite_summary", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
            "STRUCTURES", "expand_centres",
            "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES", "CONTROLLERS", "make_loop"]
 
@@ -148,6 +149,14 @@ class TuningSettings:
         cycles`` simulations, one population of ``n_food`` per colony (not in
         the paper; docs/tuning.md, "Other optimisers"). Only ABC is
         checkpointed and resumable.
+    cost : CostWeights
+        The cost of a candidate: the paper's ISE (default) or a weighted sum of
+        the terms of :data:`tuning.costs.COST_TERMS`, each over the passive
+        vehicle's value (docs/tuning.md, "Composite costs"; needs ``objective``
+        ``"normalised"``).
+    training : TrainingSet
+        The roads and plants every candidate is scored on (default the square
+        road, nominal plant); a candidate costs ``training.size`` simulations.
     """
 
     mode: str = "lockstep"
@@ -167,8 +176,17 @@ class TuningSettings:
     lqr: LQRTuningSettings = field(default_factory=LQRTuningSettings)
     structure: str = "free"
     optimiser: str = "abc"
+    cost: CostWeights = field(default_factory=CostWeights)
+    training: TrainingSet = field(default_factory=TrainingSet)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.cost, CostWeights) or not isinstance(self.training, TrainingSet):
+            raise ValueError("cost must be a tuning.costs.CostWeights and training a "
+                             "tuning.costs.TrainingSet")
+        if self.composite and self.objective != "normalised":
+            raise ValueError("a composite cost or training set is normalised by the passive "
+                             "vehicle term by term: it needs objective 'normalised', got "
+                             f"{self.objective!r}")
         require_choice("optimiser", self.optimiser, OPTIMISERS)
         require_choice("mode", self.mode, MODES)
         require_choice("controller", self.controller, CONTROLLERS)
@@ -236,12 +254,24 @@ class TuningSettings:
             del d["lqr"]
         if self.optimiser == "abc":  # ABC runs keep the fingerprints of earlier versions
             del d["optimiser"]
+        del d["cost"], d["training"]
+        if self.cost != CostWeights():
+            d["cost"] = self.cost.text
+        if self.training != TrainingSet():
+            d["training_set"] = self.training.to_dict()
         return d
 
     @property
+    def composite(self) -> bool:
+        """True when candidates are scored by :class:`tuning.costs.CompositeCost` (any cost
+        or training set other than the paper's ISE on the square road)."""
+        return self.cost != CostWeights() or self.training != TrainingSet()
+
+    @property
     def budget(self) -> int:
-        """Simulations of a run without scouts: FS + 2 FS x MCN (ABC adds one per cycle
-        in which a colony scouts; the other optimisers spend exactly this)."""
+        """Candidates of a run without scouts: FS + 2 FS x MCN (ABC adds one per cycle
+        in which a colony scouts; the other optimisers spend exactly this); each costs
+        ``training.size`` simulations."""
         return self.n_food * (1 + 2 * self.cycles)
 
 
@@ -352,11 +382,14 @@ class _Objective:
     normalised ISE of its group.
     """
 
-    def __init__(self, loop: TrainingLoop, settings: TuningSettings) -> None:
+    def __init__(self, loop: TrainingLoop, settings: TuningSettings,
+                 workers: int = DEFAULT_WORKERS) -> None:
         self.loop = loop
         self.s = settings
         self.groups = settings.groups
         self.passive = loop.passive_ise()
+        self.composite = (CompositeCost(loop, settings.cost, settings.training, workers)
+                          if settings.composite else None)
         self.scale = self.passive if settings.objective == "normalised" else np.ones(N_CONTROLLERS)
         self.counts = {"simulations": 0, "rejected": 0, "diverged": 0, "overpressure": 0}
         # cooperative mode: the colonies' best so far, as this objective has seen them
@@ -372,7 +405,18 @@ class _Objective:
         """(..., 5) costs per controller -> (..., groups) mean per group."""
         return np.stack([cost[..., list(m)].mean(axis=-1) for m in self.groups], axis=-1)
 
+    def _score_composite(self, candidates: np.ndarray) -> np.ndarray:
+        """(n, 5) composite costs (:class:`tuning.costs.CompositeCost`), counted."""
+        cost, batch = self.composite.costs(list(candidates))
+        self.counts["simulations"] += batch.simulations
+        self.counts["rejected"] += int(batch.rejected.sum())
+        self.counts["diverged"] += int(batch.rejected[~batch.unstable].sum())
+        self.unstable += int(batch.unstable.sum())
+        return cost
+
     def _score(self, centres: np.ndarray) -> np.ndarray:
+        if self.composite is not None:
+            return self._score_composite(centres)
         batch = self.loop.costs(centres)
         self.counts["simulations"] += centres.shape[0]
         self.counts["rejected"] += int(batch.rejected.sum())
@@ -408,6 +452,8 @@ class _Objective:
     def lqr(self, X: np.ndarray) -> np.ndarray:
         """LQR candidates (log10 weights): mean normalised ISE; unstable designs cost inf
         and count as diverged simulations."""
+        if self.composite is not None:
+            return self._score_composite(X).mean(axis=1)
         out = self.loop.costs(X)
         batch = out.batch
         self.counts["simulations"] += X.shape[0]
@@ -530,7 +576,7 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
         loop = make_loop(s, parameters, workers=workers)
     if fingerprint is None:
         fingerprint = run_fingerprint(s, loop)
-    obj = _Objective(loop, s)
+    obj = _Objective(loop, s, workers)
     n_free = len(s.free_centres)
     lo, hi = s.bounds
     n_groups = len(s.groups)
@@ -609,8 +655,14 @@ def _result(s: TuningSettings, obj: _Objective, loop: Any, res: Any, best_per_cy
              "final_pressure_ratio": float(final.pressure_ratio[0]),
              "final_saturated_steps": int(final.saturated_steps[0]),
              "final_clamped_steps": int(final.clamped_steps[0])}
-    if s.controller == "lqr":
+    if s.controller == "lqr" or obj.composite is not None:
         stats["unstable_designs"] = int(obj.unstable)
+    if obj.composite is not None:
+        stats.update(composite_summary(obj.composite, centres))
+        if s.controller == "abcf":  # the paper's centres on the same set, for reference
+            ref = composite_summary(obj.composite, np.asarray(TABLE3, float))
+            stats["table3_composite_cost"] = ref["final_composite_cost"]
+            stats["table3_cost_terms"] = ref["final_cost_terms"]
     if s.optimiser != "abc":
         stats["optimiser"] = s.optimiser
         stats["restarts"] = np.atleast_1d(res.restarts).tolist()
@@ -676,6 +728,16 @@ def _minimize_other(s: TuningSettings, fun: Callable, bounds: np.ndarray, K: int
                      message=res.message, restarts=res.restarts)
 
 
+def composite_summary(composite: CompositeCost, candidate: np.ndarray) -> dict[str, Any]:
+    """The composite cost of the reported result, per controller, and every term over the
+    training set (vehicle level: mean of the five controllers), for ``stats``."""
+    cost, batch = composite.costs([candidate])
+    terms = composite.objectives(batch, TERM_NAMES)[0]
+    return {"final_composite_cost": jsonable(cost[0]),
+            "final_cost_terms": {n: float(v) for n, v in zip(TERM_NAMES, terms)},
+            "training_simulations_per_candidate": composite.training.size}
+
+
 def final_costs(result: TuningResult) -> np.ndarray:
     """The reported result's cost per controller, in the layout of ``result.history``.
 
@@ -686,7 +748,10 @@ def final_costs(result: TuningResult) -> np.ndarray:
     colonies' candidates of the same moment.
     """
     s = result.settings
-    cost = result.ise / (result.passive_ise if s.objective == "normalised" else 1.0)
+    if "final_composite_cost" in result.stats:  # a composite cost (tuning.costs)
+        cost = np.array(result.stats["final_composite_cost"], float)
+    else:
+        cost = result.ise / (result.passive_ise if s.objective == "normalised" else 1.0)
     groups = (tuple(range(N_CONTROLLERS)),) if s.mode == "joint" else s.groups
     out = np.empty(N_CONTROLLERS)
     for members in groups:
@@ -694,8 +759,10 @@ def final_costs(result: TuningResult) -> np.ndarray:
     return out
 
 
-def cost_label(objective: str) -> str:
-    """Axis label of a cost of this objective."""
+def cost_label(objective: str, cost: CostWeights | None = None) -> str:
+    """Axis label of a cost of this objective (and composite cost, if not the paper's)."""
+    if cost is not None and cost != CostWeights():
+        return f"composite cost ({cost.text}) / passive"
     return "ISE / passive ISE" if objective == "normalised" else "ISE [m^2 s]"
 
 
