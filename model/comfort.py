@@ -23,6 +23,7 @@ of Annex C (informative, clause C.2.3).
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -249,8 +250,12 @@ def _check_dt(dt: float) -> float:
     return require_positive("time step dt", dt, "s")
 
 
-def _discrete_sections(name: str, dt: float) -> tuple[list[tuple[np.ndarray, np.ndarray]], float]:
+@functools.lru_cache(maxsize=64)
+def _discrete_sections(name: str, dt: float) -> tuple[tuple[tuple[np.ndarray, np.ndarray], ...],
+                                                     float]:
     """Parallel real sections ``(b, a)`` in ``z^-1`` and feedthrough ``d``.
+
+    Computed once per weighting and step (cached; the arrays are read-only).
 
     Impulse invariance term by term of the partial-fraction expansion
     ``W(s) = sum r_i / (s - p_i)`` (distinct poles, relative degree >= 2 so
@@ -280,10 +285,12 @@ def _discrete_sections(name: str, dt: float) -> tuple[list[tuple[np.ndarray, np.
             # dt r/(1 - e z^-1) + conj  ->  real biquad
             b = np.array([2 * dt * r.real, -2 * dt * (r * np.conj(e)).real, 0.0])
             a = np.array([1.0, -2 * e.real, abs(e) ** 2])
+        b.setflags(write=False)
+        a.setflags(write=False)
         out.append((b, a))
         dc += np.sum(b) / np.sum(a)
     # W(0) = 0 (high-pass double zero at s = 0): cancel the small aliasing leak.
-    return out, -dc
+    return tuple(out), -dc
 
 
 def discrete_weighting_response(name: str, f: ArrayLike, dt: float) -> np.ndarray:

@@ -300,13 +300,13 @@ def ride_metrics(result: SimulationResult, parameters: Parameters,
 def _flag_fraction(result: SimulationResult, base: str, start: int,
                    index: int | None = None) -> float:
     """Fraction of samples after ``start`` with flag ``base`` (one actuator or any)."""
-    names = [n for n in result.output_names if n.startswith(base) and n[len(base):].isdigit()]
-    if index is not None:
-        names = [n for n in names if n == f"{base}{index}"]
-    if not names:
+    cols = [k for k, n in enumerate(result.output_names)
+            if n.startswith(base) and n[len(base):].isdigit()
+            and (index is None or n == f"{base}{index}")]
+    if not cols:
         return 0.0
-    cols = np.column_stack([result.output(n)[start:] for n in names])
-    return float(np.mean(np.any(cols > 0.5, axis=1)))
+    on = result.outputs[start:, cols] > 0.5
+    return float(np.mean(on[:, 0] if len(cols) == 1 else np.any(on, axis=1)))
 
 
 def _actuator_metrics(result: SimulationResult, start: int, f_max: float, x_v_max: float,
