@@ -1,0 +1,75 @@
+"""python -m tuning.pareto: one-line errors, --help, reproducibility by seed, overlay and plot."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from model.cli import run_main
+from tuning.costs import TERM_NAMES
+from tuning.pareto_cli import main
+
+SMALL = ["--budget", "16", "--pop-size", "8", "--horizon", "1.5", "--quiet", "--workers", "2"]
+
+
+@pytest.mark.parametrize("args,match", [
+    (["--objectives", "ise,comfort"], "objective"),
+    (["--objectives", "ise"], "at least two objectives"),
+    (["--budget", "4", "--pop-size", "8"], "less than one generation"),
+    (["--roads", "square,bump", "--budget", "25"], "multiple of 2"),
+    (["--roads", "moon"], "training road"),
+    (["--pop-size", "2"], "pop_size"),
+    (["--controller", "abcf", "--force-bound", "300"], "--force-bound"),
+    (["--scheduler", "tcp://127.0.0.1:1"], "give --seeds too"),
+])
+def test_bad_input_is_one_line_and_exit_2(args, match, capsys, tmp_path):
+    code = run_main(main, args + ["--out", str(tmp_path / "x"), "--quiet"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and err[0].startswith("error: ")
+    assert match in err[0]
+    assert not (tmp_path / "x").exists()
+
+
+def test_help_lists_objectives_and_their_definitions():
+    text = subprocess.run([sys.executable, "-m", "tuning.pareto", "--help"], capture_output=True,
+                          text=True, check=True).stdout
+    for name in TERM_NAMES:
+        assert f"{name}:" in text
+    assert "Wk-weighted" in text and "A_p P_s" in text
+
+
+def test_same_seed_same_front_overlay_and_plot_command(tmp_path, capsys):
+    a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
+    assert run_main(main, SMALL + ["--seed", "2", "--out", str(a)]) == 0
+    assert run_main(main, SMALL + ["--seed", "2", "--out", str(b)]) == 0
+    fa, fb = (json.loads((p / "pareto.json").read_text()) for p in (a, b))
+    assert fa["front"] == fb["front"] and fa["counts"] == fb["counts"]
+    assert (a / "pareto.csv").read_bytes() == (b / "pareto.csv").read_bytes()
+    assert fa["paper"]["terms"]["ise"] > 0
+    # the LQR with the ABCF front overlaid
+    assert run_main(main, SMALL + ["--controller", "lqr", "--out", str(c), "--overlay",
+                                   str(a / "pareto.json")]) == 0
+    assert (c / "pareto.png").read_bytes()[:4] == b"\x89PNG"
+    assert json.loads((c / "pareto.json").read_text())["controller"] == "lqr"
+    out = tmp_path / "both.pdf"
+    assert run_main(main, ["plot", str(a / "pareto.json"), str(c), "--out", str(out),
+                           "--objectives", "ise,travel"]) == 0
+    assert out.read_bytes()[:4] == b"%PDF"
+    capsys.readouterr()
+    assert run_main(main, ["plot", str(tmp_path / "none.json"), "--out", str(out)]) == 2
+    assert "no Pareto file" in capsys.readouterr().err
+
+
+def test_resume_by_command_line_after_an_interrupted_run(tmp_path, capsys):
+    """A finished run resumed replays everything and rewrites the same front."""
+    out = tmp_path / "r"
+    assert run_main(main, SMALL + ["--out", str(out)]) == 0
+    first = (out / "pareto.csv").read_bytes()
+    assert run_main(main, SMALL + ["--out", str(out), "--resume"]) == 0
+    assert (out / "pareto.csv").read_bytes() == first
+    doc = json.loads((out / "pareto.json").read_text())
+    assert doc["counts"]["replayed_generations"] == 2 and doc["counts"]["processes"] == 2
+    capsys.readouterr()
+    assert run_main(main, SMALL + ["--out", str(out), "--resume", "--seed", "5"]) == 2
+    assert "seed is 5 here but 0 in the checkpoint" in capsys.readouterr().err
