@@ -98,6 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="another front to draw on pareto.png (repeatable)")
     p.add_argument("--plot-format", choices=FIGURE_FORMATS, default=FIGURE_FORMATS[0],
                    help="file type of the plot")
+    p.add_argument("--log", action="store_true", help="logarithmic axes on the plot")
     add_quiet_argument(p)
     return p
 
@@ -113,6 +114,7 @@ def build_plot_parser() -> argparse.ArgumentParser:
                    help="the two terms on the axes (default the first file's first two)")
     p.add_argument("--labels", default=None,
                    help="legend entries, comma-separated, one per file")
+    p.add_argument("--log", action="store_true", help="logarithmic axes")
     return p
 
 
@@ -158,11 +160,11 @@ def summary_text(result: ParetoResult) -> str:
     return "\n".join(lines)
 
 
-def _bar(total: int, quiet: bool, initial: str):
+def _bar(total: int, quiet: bool, initial: str, unit: str = "sim"):
     if quiet:
         return None
     from tqdm import tqdm
-    return tqdm(total=total, desc=initial, unit="sim", file=sys.stderr, dynamic_ncols=True)
+    return tqdm(total=total, desc=initial, unit=unit, file=sys.stderr, dynamic_ncols=True)
 
 
 def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
@@ -194,7 +196,8 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
         bar.close()
     files = write_pareto(out, result, command)
     fronts = [load_pareto(files[0])] + [load_pareto(o) for o in args.overlay]
-    files.append(write_figure(pareto_figure(fronts), out / f"pareto.{args.plot_format}"))
+    files.append(write_figure(pareto_figure(fronts, log=args.log),
+                              out / f"pareto.{args.plot_format}"))
     print(summary_text(result))
     print(f"wrote {', '.join(str(f) for f in files)}")
     return result, 0
@@ -207,7 +210,7 @@ def plot_main(argv: Sequence[str]) -> int:
     objectives = None if args.objectives is None else \
         [o.strip() for o in args.objectives.split(",")]
     labels = None if args.labels is None else [s.strip() for s in args.labels.split(",")]
-    path = write_figure(pareto_figure(fronts, objectives, labels), args.out)
+    path = write_figure(pareto_figure(fronts, objectives, labels, args.log), args.out)
     print(f"wrote {path}")
     return 0
 
@@ -221,11 +224,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(str(args.out).replace("<controller>", args.controller))
     if not str(args.out).strip():
         raise ValueError("--out must name a folder, got an empty string")
+    if args.scheduler is not None and args.seeds is None:
+        raise ValueError("--scheduler runs --seeds on a Dask cluster: give --seeds too")
     for o in args.overlay:
         load_pareto(o)  # a bad overlay is refused before the run, not after it
     command = "python -m tuning.pareto " + " ".join(argv)
-    if args.scheduler is not None and args.seeds is None:
-        raise ValueError("--scheduler runs --seeds on a Dask cluster: give --seeds too")
     if args.seeds is None:
         return run_one(args, settings_from_args(args), out, command)[1]
     if args.seed != ParetoSettings().seed:
@@ -233,14 +236,29 @@ def main(argv: Sequence[str] | None = None) -> int:
     seeds = parse_seeds(args.seeds)
     all_settings = [settings_from_args(args, s) for s in seeds]
     if args.scheduler is not None:
-        from .pareto_dask import run_seeds_on_cluster
-        return run_seeds_on_cluster(args, all_settings, out, command)
-    for s in all_settings:
-        _, code = run_one(args, s, out / f"seed_{s.seed}", command)
-        if code:
-            return code
+        from .pareto_dask import run_seeds_distributed
+        bar = _bar(len(seeds), args.quiet, "seeds on the Dask cluster", "seed")
+        try:
+            run_seeds_distributed(args.scheduler, all_settings, out, parameters_from_args(args),
+                                  resume=args.resume, compile=kernel_compile_options(args),
+                                  command=command, timeout=args.scheduler_timeout,
+                                  on_seed=lambda r: bar.update(1) if bar is not None else None)
+        finally:
+            if bar is not None:
+                bar.close()
+        for s in seeds:
+            folder = out / f"seed_{s}"
+            write_figure(pareto_figure([load_pareto(folder)] + [load_pareto(o) for o in
+                                                               args.overlay], log=args.log),
+                         folder / f"pareto.{args.plot_format}")
+    else:
+        for s in all_settings:
+            _, code = run_one(args, s, out / f"seed_{s.seed}", command)
+            if code:
+                return code
     fronts = [load_pareto(out / f"seed_{s}" / JSON_NAME) for s in seeds]
-    path = write_figure(pareto_figure(fronts), out / f"pareto_seeds.{args.plot_format}")
+    path = write_figure(pareto_figure(fronts, log=args.log),
+                        out / f"pareto_seeds.{args.plot_format}")
     print(f"wrote {path}")
     return 0
 

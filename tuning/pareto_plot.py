@@ -48,7 +48,7 @@ def _label(f: ParetoFile) -> str:
 
 
 def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None = None,
-                  labels: Sequence[str] | None = None) -> Figure:
+                  labels: Sequence[str] | None = None, log: bool = False) -> Figure:
     """Fronts overlaid in two objectives, with the passive vehicle and the paper's point.
 
     Parameters
@@ -59,6 +59,8 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
         The terms on the x and y axes (default the first file's first two objectives).
     labels : sequence of str, optional
         Legend entries of the fronts (default: controller, size, seed, budget, roads).
+    log : bool
+        Logarithmic axes (fronts far below the passive vehicle's 1 stay apart).
 
     Returns
     -------
@@ -91,6 +93,9 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
                 label=f"paper's operating point, Table 3 ({paper[ix]:.3f}, {paper[iy]:.3f})")
     ax.axvline(1.0, color="0.7", lw=0.6, ls=":")
     ax.axhline(1.0, color="0.7", lw=0.6, ls=":")
+    if log:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
     ax.set_xlabel(axis_label(names[0]))
     ax.set_ylabel(axis_label(names[1]))
     ax.set_title("Pareto fronts (NSGA-II); lower left is better")

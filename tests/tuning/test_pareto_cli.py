@@ -73,3 +73,11 @@ def test_resume_by_command_line_after_an_interrupted_run(tmp_path, capsys):
     capsys.readouterr()
     assert run_main(main, SMALL + ["--out", str(out), "--resume", "--seed", "5"]) == 2
     assert "seed is 5 here but 0 in the checkpoint" in capsys.readouterr().err
+
+
+def test_seeds_run_into_seed_folders_with_an_overlay_of_all(tmp_path):
+    out = tmp_path / "s"
+    assert run_main(main, SMALL + ["--seeds", "0,1", "--out", str(out), "--log"]) == 0
+    docs = [json.loads((out / f"seed_{s}" / "pareto.json").read_text()) for s in (0, 1)]
+    assert [d["seed"] for d in docs] == [0, 1] and docs[0]["front"] != docs[1]["front"]
+    assert (out / "pareto_seeds.png").read_bytes()[:4] == b"\x89PNG"
