@@ -31,7 +31,7 @@ from model.validation import require_positive
 from .costs import ROBUST_STATS, TERM_NAMES, TRAINING_CASES, TrainingSet, cost_help
 from .pareto import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, PENALTY, ParetoProgress,
                      ParetoResult, ParetoSettings, default_tuning, run_pareto)
-from .pareto_files import CSV_NAME, JSON_NAME, load_pareto, write_pareto
+from .pareto_files import JSON_NAME, load_pareto, write_pareto
 from .pareto_plot import FIGURE_FORMATS, pareto_figure, write_figure
 from .tune import CONTROLLERS
 
@@ -153,9 +153,8 @@ def summary_text(result: ParetoResult) -> str:
         if len(F):
             lines.append(f"  {n:8s} / passive: {F[:, j].min():.4f} .. {F[:, j].max():.4f}")
     if result.paper is not None:
-        from .costs import TERM_NAMES as T
         lines.append("  paper's Table 3: " + ", ".join(
-            f"{n} {result.paper[T.index(n)]:.4f}" for n in s.objectives))
+            f"{n} {result.paper[TERM_NAMES.index(n)]:.4f}" for n in s.objectives))
     lines.append(f"  wall time {result.wall_time:.1f} s")
     return "\n".join(lines)
 
