@@ -25,6 +25,7 @@ from model.cli import (ArgumentParser, add_output_argument, add_parameter_argume
                        add_quiet_argument, add_workers_argument, parameters_from_args,
                        parse_seeds)
 from model.kernel_option import add_kernel_argument, kernel_compile_options
+from model.outputs import FolderLock
 from model.roads import TRAINING_FREQUENCY, training_step
 from model.validation import require_positive
 
@@ -181,9 +182,11 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
                                 f"rejected {p.rejected}" + (" (replay)" if p.replaying else ""))
 
     try:
-        result = run_pareto(settings, params, out=out, workers=args.workers,
-                            compile=kernel_compile_options(args), resume=args.resume,
-                            callback=progress)
+        with FolderLock(out, "--out"):  # a second run into the same folder is refused
+            result = run_pareto(settings, params, out=out, workers=args.workers,
+                                compile=kernel_compile_options(args), resume=args.resume,
+                                callback=progress)
+            files = write_pareto(out, result, command)
     except KeyboardInterrupt as exc:
         if bar is not None:
             bar.close()
@@ -193,7 +196,6 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
         return None, (EXIT_TERMINATED if isinstance(exc, _cli.Terminated) else EXIT_INTERRUPTED)
     if bar is not None:
         bar.close()
-    files = write_pareto(out, result, command)
     fronts = [load_pareto(files[0])] + [load_pareto(o) for o in args.overlay]
     files.append(write_figure(pareto_figure(fronts, log=args.log),
                               out / f"pareto.{args.plot_format}"))

@@ -34,8 +34,9 @@ def test_bad_input_is_one_line_and_exit_2(args, match, capsys, tmp_path):
 def test_help_lists_objectives_and_their_definitions():
     text = subprocess.run([sys.executable, "-m", "tuning.pareto", "--help"], capture_output=True,
                           text=True, check=True).stdout
+    text = " ".join(text.split())  # argparse wraps lines
     for name in TERM_NAMES:
-        assert f"{name}:" in text
+        assert f"{name} = " in text
     assert "Wk-weighted" in text and "A_p P_s" in text
 
 
@@ -81,3 +82,13 @@ def test_seeds_run_into_seed_folders_with_an_overlay_of_all(tmp_path):
     docs = [json.loads((out / f"seed_{s}" / "pareto.json").read_text()) for s in (0, 1)]
     assert [d["seed"] for d in docs] == [0, 1] and docs[0]["front"] != docs[1]["front"]
     assert (out / "pareto_seeds.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_a_second_run_into_a_locked_folder_is_refused(tmp_path, capsys):
+    from model.outputs import FolderLock
+    out = tmp_path / "busy"
+    with FolderLock(out):
+        assert run_main(main, SMALL + ["--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "in use by another run" in err[0]
+    assert not (out / "pareto.json").exists()
