@@ -18,13 +18,15 @@ Examples
 
 from __future__ import annotations
 
+import argparse
+import math
 import socket
 import struct
 import time
 from typing import Any
 
 __all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
-           "probe_scheduler", "connect", "wait_for_a_worker"]
+           "probe_scheduler", "connect", "wait_for_a_worker", "add_scheduler_arguments"]
 
 SCHEDULER_TIMEOUT = 5.0
 """Seconds to wait for a Dask scheduler to accept and to answer (``--scheduler-timeout``)."""
@@ -205,3 +207,32 @@ def wait_for_a_worker(client: Any, timeout: float = SCHEDULER_TIMEOUT) -> list[s
                              f"dask worker ADDRESS --nthreads 1") from None
         workers = sorted(client.scheduler_info().get("workers", {}))
     return workers
+
+
+def _timeout(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return value
+
+
+def add_scheduler_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+                            what: str = "each run") -> None:
+    """Add ``--scheduler ADDRESS`` and ``--scheduler-timeout S`` to a parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+    what : str
+        What one task of the cluster is, for the help text ("each seed").
+    """
+    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                        help=f"run {what} as one task on the Dask cluster of this scheduler "
+                             "(tcp://HOST:8786) instead of locally, with the same results; "
+                             "needs 'dask[distributed]'")
+    parser.add_argument("--scheduler-timeout", type=_timeout, default=SCHEDULER_TIMEOUT,
+                        metavar="S",
+                        help="seconds for the scheduler to answer and for a worker to join")

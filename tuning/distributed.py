@@ -50,7 +50,7 @@ from .results import MANIFEST_NAME, RESULT_SET
 from .tune import TuningSettings, make_loop
 
 __all__ = ["SCHEDULER_TIMEOUT", "TASK_RETRIES", "worker_loop", "check_worker", "seed_task",
-           "write_seed_folder", "prepare_cluster", "run_on_cluster"]
+           "write_seed_folder", "prepare_cluster", "gather_tasks", "run_on_cluster"]
 
 TASK_RETRIES = 1
 """Times a seed's task is submitted again after it failed (a worker died ...)."""
@@ -63,7 +63,9 @@ _MANIFEST_KEYS = ("complete", "files", "seal", "sha256")
 def _loop_key(settings: TuningSettings, parameters: Parameters, compile: Any) -> bytes:
     import pickle
     from dataclasses import replace
-    return pickle.dumps((replace(settings, seed=0), parameters.to_flat(), compile))
+    # the loop depends on neither the seed nor the optimiser: one loop serves every run
+    return pickle.dumps((replace(settings, seed=0, optimiser="abc"), parameters.to_flat(),
+                         compile))
 
 
 def _where() -> str:
@@ -221,6 +223,50 @@ def prepare_cluster(scheduler: Any, settings: TuningSettings, parameters: Parame
     return client, own
 
 
+def gather_tasks(client: Any, futures: Mapping[Any, Any], what: Callable[[Any], str],
+                 on_result: Callable[[Any, Any], None],
+                 kept: str = "finished runs are kept: continue with --resume") -> None:
+    """Wait for ``futures`` (future -> label) and call ``on_result(label, value)`` as each ends.
+
+    Parameters
+    ----------
+    client : distributed.Client
+    futures : mapping of future to label
+    what : callable
+        ``what(label)``: how an error names the task (``"seed 3"``).
+    on_result : callable
+        Called in the order the tasks finish.
+    kept : str
+        The end of the error of a failed task: what is kept and what to do.
+
+    Raises
+    ------
+    ValueError
+        A task raising ValueError, or failing otherwise (a worker that died
+        again after the retries): one line naming the task; the results
+        already handed to ``on_result`` are kept.
+    KeyboardInterrupt
+        The unfinished tasks are cancelled.
+    """
+    distributed = require_distributed()
+    try:
+        for fut in distributed.as_completed(list(futures)):
+            label = futures[fut]
+            try:
+                got = fut.result()
+            except ValueError as exc:
+                raise ValueError(f"{what(label)}: {exc}") from None
+            except KeyboardInterrupt:
+                raise
+            except Exception as exc:  # KilledWorker, a worker out of memory ...
+                first = (str(exc).splitlines() or [""])[0]
+                raise ValueError(f"{what(label)}: the run on the Dask cluster failed "
+                                 f"({type(exc).__name__}: {first}); {kept}") from None
+            on_result(label, got)
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+
+
 def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters: Parameters,
                    todo: Sequence[int], checkpoints: Mapping[int, Mapping[str, bytes]],
                    resume: Mapping[int, bool], pdf: bool, command: str,
@@ -239,27 +285,15 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
     """
     from dataclasses import replace
 
-    distributed = require_distributed()
     futures = {client.submit(seed_task, replace(settings, seed=s), parameters,
                              dict(checkpoints.get(s, {})), bool(resume.get(s, False)), pdf,
                              f"{command} [seed {s}]".strip(), compile, pure=False,
                              retries=TASK_RETRIES): s for s in todo}
-    try:
-        for fut in distributed.as_completed(list(futures)):
-            s = futures[fut]
-            try:
-                got = fut.result()
-            except ValueError as exc:
-                raise ValueError(f"seed {s}: {exc}") from None
-            except KeyboardInterrupt:
-                raise
-            except Exception as exc:  # KilledWorker, a worker out of memory ...
-                first = (str(exc).splitlines() or [""])[0]
-                raise ValueError(f"seed {s}: the run on the Dask cluster failed "
-                                 f"({type(exc).__name__}: {first}); finished seeds are kept: "
-                                 "continue with --resume") from None
-            write_seed_folder(out / folder_name(s), got["files"])
-            if on_seed is not None:
-                on_seed(s, got["status"])
-    finally:
-        client.cancel([f for f in futures if not f.done()])
+
+    def write(s: int, got: dict[str, Any]) -> None:
+        write_seed_folder(out / folder_name(s), got["files"])
+        if on_seed is not None:
+            on_seed(s, got["status"])
+
+    gather_tasks(client, futures, lambda s: f"seed {s}", write,
+                 kept="finished seeds are kept: continue with --resume")

@@ -9,6 +9,13 @@ curve of a run is the mean over the colonies of each colony's best cost seen
 after each simulation. :func:`study_files` makes the result set: the JSON
 (every curve), a CSV table, and the convergence plot (mean and min-max
 spread over seeds, one line per optimiser).
+
+With ``scheduler`` (``--scheduler ADDRESS``) every (optimiser, seed) run is
+one task on a Dask cluster (:func:`run_task`), the way
+:mod:`tuning.distributed` runs seeds: each worker compiles the loop once
+(:func:`tuning.distributed.worker_loop`) and runs with one thread; the runs
+come back as :class:`StudyRun` and are put in the local order, so every
+file equals that of the local run but for the recorded wall times.
 """
 
 from __future__ import annotations
@@ -23,13 +30,15 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from model.cli import DEFAULT_WORKERS
+from model.compiled import CompileOptions
+from model.dask_client import SCHEDULER_TIMEOUT
 from model.files import jsonable
 from model.parameters import Parameters
 
 from .lockstep_opt import OPTIMISERS
 from .tune import TuningSettings, cost_label, final_costs, make_loop, tune
 
-__all__ = ["StudyRun", "Study", "run_study", "summarise", "study_files", "TARGET_FACTOR",
+__all__ = ["StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files", "TARGET_FACTOR",
            "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST", "STUDY_MEMBERS"]
 
 TARGET_FACTOR = 1.05
@@ -80,37 +89,106 @@ class Study:
     wall_time: float
 
 
-def run_study(settings: TuningSettings, seeds: Sequence[int],
-              optimisers: Sequence[str] = OPTIMISERS, parameters: Parameters | None = None, *,
-              workers: int = DEFAULT_WORKERS,
-              progress: Callable[[str, int], None] | None = None) -> Study:
-    """Run every optimiser with every seed on ``settings`` (its ``optimiser`` and ``seed``
-    replaced), on one compiled loop.
-
-    ``progress(optimiser, seed)`` is called after each run.
-    """
-    t0 = time.perf_counter()
-    loop = make_loop(settings, parameters, workers=workers)
+def run_one(settings: TuningSettings, parameters: Parameters | None, loop: Any,
+            workers: int = DEFAULT_WORKERS) -> StudyRun:
+    """One run of the study: ``settings.optimiser`` with ``settings.seed`` on ``loop``."""
     groups = (tuple(range(5)),) if settings.mode == "joint" or settings.controller == "lqr" \
         else settings.groups
     first = [m[0] for m in groups]
-    budget = settings.budget
-    runs = []
-    for name in optimisers:
-        for seed in seeds:
-            t = time.perf_counter()
-            r = tune(replace(settings, optimiser=name, seed=int(seed)), parameters, loop=loop,
-                     workers=workers)
-            curve = r.trace.mean(axis=1)[:budget]
-            runs.append(StudyRun(optimiser=name, seed=int(seed), curve=curve,
-                                 final_together=float(final_costs(r)[first].mean()),
-                                 simulations=int(r.stats["closed_loop_simulations"]),
-                                 wall_time=time.perf_counter() - t,
-                                 restarts=int(sum(r.stats.get("restarts", [0])))))
+    t = time.perf_counter()
+    r = tune(settings, parameters, loop=loop, workers=workers)
+    return StudyRun(optimiser=settings.optimiser, seed=int(settings.seed),
+                    curve=r.trace.mean(axis=1)[:settings.budget],
+                    final_together=float(final_costs(r)[first].mean()),
+                    simulations=int(r.stats["closed_loop_simulations"]),
+                    wall_time=time.perf_counter() - t,
+                    restarts=int(sum(r.stats.get("restarts", [0]))))
+
+
+def run_task(settings: TuningSettings, parameters: Parameters | None,
+             compile: CompileOptions | None = None) -> StudyRun:
+    """A Dask task: :func:`run_one` on this worker's loop (built once, one thread)."""
+    from .distributed import worker_loop
+    params = parameters if parameters is not None else Parameters()
+    return run_one(settings, parameters, worker_loop(settings, params, compile), workers=1)
+
+
+def run_study(settings: TuningSettings, seeds: Sequence[int],
+              optimisers: Sequence[str] = OPTIMISERS, parameters: Parameters | None = None, *,
+              workers: int = DEFAULT_WORKERS,
+              progress: Callable[[str, int], None] | None = None,
+              compile: CompileOptions | None = None, scheduler: Any = None,
+              scheduler_timeout: float = SCHEDULER_TIMEOUT) -> Study:
+    """Run every optimiser with every seed on ``settings`` (its ``optimiser`` and ``seed``
+    replaced), on one compiled loop.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+    seeds : sequence of int
+    optimisers : sequence of str
+        Of :data:`tuning.lockstep_opt.OPTIMISERS`.
+    parameters : Parameters, optional
+    workers : int
+        Threads for batches of simulations (local runs only).
+    progress : callable, optional
+        ``progress(optimiser, seed)`` after each run (on a cluster: as each ends).
+    compile : CompileOptions, optional
+        How the loop is compiled (``--kernel``: every kernel gives the same
+        results to the last bit).
+    scheduler : str or distributed.Client, optional
+        Run each (optimiser, seed) as one task on this Dask cluster; the
+        scheduler and every worker's compiler are checked first.
+    scheduler_timeout : float
+        [s] for the scheduler to answer and for a worker to join.
+
+    Returns
+    -------
+    Study
+        Runs in the order optimiser, then seed, wherever they ran.
+    """
+    t0 = time.perf_counter()
+    pairs = [(name, int(seed)) for name in optimisers for seed in seeds]
+    if scheduler is None:
+        loop = make_loop(settings, parameters, workers=workers, compile=compile)
+        runs = []
+        for name, seed in pairs:
+            runs.append(run_one(replace(settings, optimiser=name, seed=seed), parameters, loop,
+                                workers))
             if progress is not None:
-                progress(name, int(seed))
-    return Study(settings=settings, runs=tuple(runs), budget=budget,
+                progress(name, seed)
+    else:
+        runs = _run_on_cluster(settings, pairs, parameters, progress, compile, scheduler,
+                               scheduler_timeout)
+    return Study(settings=settings, runs=tuple(runs), budget=settings.budget,
                  wall_time=time.perf_counter() - t0)
+
+
+def _run_on_cluster(settings: TuningSettings, pairs: Sequence[tuple[str, int]],
+                    parameters: Parameters | None,
+                    progress: Callable[[str, int], None] | None,
+                    compile: CompileOptions | None, scheduler: Any,
+                    timeout: float) -> list[StudyRun]:
+    from .distributed import TASK_RETRIES, gather_tasks, prepare_cluster
+    params = parameters if parameters is not None else Parameters()
+    client, own = prepare_cluster(scheduler, settings, params, compile, timeout)
+    try:
+        futures = {client.submit(run_task, replace(settings, optimiser=n, seed=s), parameters,
+                                 compile, pure=False, retries=TASK_RETRIES): (n, s)
+                   for n, s in pairs}
+        got: dict[tuple[str, int], StudyRun] = {}
+
+        def keep(pair: tuple[str, int], run: StudyRun) -> None:
+            got[pair] = run
+            if progress is not None:
+                progress(*pair)
+
+        gather_tasks(client, futures, lambda p: f"{p[0]} seed {p[1]}", keep,
+                     kept="nothing was written: rerun")
+    finally:
+        if own:
+            client.close()
+    return [got[p] for p in pairs]
 
 
 def _stats(x: np.ndarray) -> dict[str, float]:

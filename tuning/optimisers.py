@@ -5,8 +5,9 @@ Runs :func:`tuning.optimiser_study.run_study` on the main job's settings
 five free controllers) for every seed and optimiser, and writes into
 ``--out`` one result set (:func:`model.outputs.write_file_set`):
 ``optimisers.json``, ``optimisers.csv``, ``convergence.png`` and
-``optimisers_manifest.json`` (docs/tuning.md, "Other optimisers"). This
-module only parses the arguments.
+``optimisers_manifest.json`` (docs/tuning.md, "Other optimisers"). With
+``--scheduler ADDRESS`` each (optimiser, seed) run is one task on a Dask
+cluster, with the same files. This module only parses the arguments.
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ from typing import Sequence
 
 from model.cli import (add_output_argument, add_quiet_argument, add_workers_argument,
                        parse_seeds, run_main)
+from model.dask_client import add_scheduler_arguments
+from model.kernel_option import add_kernel_argument, kernel_compile_options
 from model.outputs import FolderLock, check_output_folder, write_file_set
 from model.roads import TRAINING_FREQUENCY
 from model.validation import require_int, require_positive
@@ -58,7 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "the main job's antisymmetric, left/right-equal structure)")
     p.add_argument("--horizon", type=float, default=None,
                    help=f"training horizon [s] (default {d.periods / TRAINING_FREQUENCY:.1f})")
-    add_workers_argument(p, help="threads for batches of simulations")
+    add_workers_argument(p, help="threads for batches of simulations (local runs)")
+    add_kernel_argument(p, arithmetic=False)
+    add_scheduler_arguments(p, what="each (optimiser, seed) run")
     add_output_argument(p, "reports/optimisers")
     add_quiet_argument(p)
     return p
@@ -104,7 +109,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             study = run_study(settings, seeds, names, workers=args.workers,
                               progress=None if bar is None else
-                              (lambda n, s: (bar.set_postfix_str(f"{n} seed {s}"), bar.update())))
+                              (lambda n, s: (bar.set_postfix_str(f"{n} seed {s}"), bar.update())),
+                              compile=kernel_compile_options(args), scheduler=args.scheduler,
+                              scheduler_timeout=args.scheduler_timeout)
         finally:
             if bar is not None:
                 bar.close()

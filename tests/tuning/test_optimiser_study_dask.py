@@ -1,0 +1,111 @@
+"""tuning.optimisers on a Dask LocalCluster (loopback only): the same study as the local run."""
+
+from __future__ import annotations
+
+import json
+import socket
+import subprocess
+import sys
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from model.compiled import CompileOptions
+from model.outputs import verify_file_set
+from tuning.optimiser_study import run_study, study_files
+from tuning.optimisers import main as study_main
+from tuning.tune import TuningSettings
+
+distributed = pytest.importorskip("distributed")
+
+SMALL = TuningSettings(n_food=2, cycles=1, periods=0.5, structure="antisymmetric",
+                       symmetric=True)
+SEEDS = (0, 3)
+NAMES = ("abc", "pso", "de", "cmaes", "random")
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  protocol="tcp", host="127.0.0.1",
+                                  dashboard_address=None) as c, \
+            distributed.Client(c) as client:
+        yield c, client
+
+
+def _without_wall_times(files):
+    doc = json.loads(files["optimisers.json"])
+    doc.pop("wall_time_s")
+    for r in doc["runs"]:
+        r.pop("wall_time_s")
+    for o in doc["summary"]["optimisers"].values():
+        o.pop("wall_time_s")
+    return doc
+
+
+def test_the_cluster_study_equals_the_local_one(cluster):
+    seen = []
+    remote = run_study(SMALL, SEEDS, NAMES, scheduler=cluster[1],
+                       progress=lambda n, s: seen.append((n, s)))
+    local = run_study(SMALL, SEEDS, NAMES, workers=2)
+    assert sorted(seen) == sorted((n, s) for n in NAMES for s in SEEDS)
+    assert [(r.optimiser, r.seed) for r in remote.runs] == \
+        [(r.optimiser, r.seed) for r in local.runs] == [(n, s) for n in NAMES for s in SEEDS]
+    for a, b in zip(remote.runs, local.runs):
+        np.testing.assert_array_equal(a.curve, b.curve)  # to the last bit
+        assert (a.final_together, a.simulations, a.restarts) == \
+            (b.final_together, b.simulations, b.restarts)
+    # different seeds gave different runs (the comparison is not vacuous)
+    assert not np.array_equal(remote.runs[0].curve, remote.runs[1].curve)
+    fa, _ = study_files(remote)
+    fb, _ = study_files(local)
+    assert _without_wall_times(fa) == _without_wall_times(fb)
+    assert fa["optimisers.csv"] == fb["optimisers.csv"]
+
+
+def test_the_command_on_the_cluster_with_a_kernel(cluster, tmp_path):
+    address = cluster[0].scheduler_address
+    assert address.startswith("tcp://127.0.0.1:")
+    common = ["--seeds", "1", "--optimisers", "abc,random", "--food-sources", "2", "--cycles",
+              "1", "--horizon", "1.5", "--quiet"]
+    assert study_main([*common, "--scheduler", address, "--kernel", "scalar",
+                       "--out", str(tmp_path / "remote")]) == 0
+    assert study_main([*common, "--kernel", "auto", "--workers", "1",
+                       "--out", str(tmp_path / "local")]) == 0
+    verify_file_set(tmp_path / "remote", "optimisers_manifest.json")
+    a, b = ({"optimisers.json": (tmp_path / f / "optimisers.json").read_bytes()}
+            for f in ("remote", "local"))
+    assert _without_wall_times(a) == _without_wall_times(b)
+
+
+def test_the_kernel_reaches_the_loop(monkeypatch):
+    import tuning.optimiser_study as study
+    from model.kernel_option import kernel_compile_options
+    from tuning.optimisers import build_parser
+    got = []
+    real = study.make_loop
+    monkeypatch.setattr(study, "make_loop",
+                        lambda *a, **k: (got.append(k.get("compile")), real(*a, **k))[1])
+    args = build_parser().parse_args(["--kernel", "scalar"])
+    assert kernel_compile_options(args) == CompileOptions(kernel="scalar")
+    run_study(replace(SMALL, cycles=0), (0,), ("random",), workers=1,
+              compile=kernel_compile_options(args))
+    assert got == [CompileOptions(kernel="scalar")]
+
+
+def test_no_scheduler_is_one_line(tmp_path):
+    port = _free_port()
+    res = subprocess.run([sys.executable, "-m", "tuning.optimisers", "--quick", "--quiet",
+                          "--scheduler", f"tcp://127.0.0.1:{port}", "--scheduler-timeout", "1",
+                          "--out", str(tmp_path / "o")],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert f"no Dask scheduler at tcp://127.0.0.1:{port}: connection refused" in res.stderr
+    assert not (tmp_path / "o" / "optimisers.json").exists()
