@@ -7,7 +7,8 @@ force-loop time constant, over seeds, and writes the ISE reduction and the
 ABCF-against-LQR verdict at each value (``docs/sensitivity.md``).
 
 Modules: :mod:`.study` (the jobs, running them, the summary), :mod:`.plots`
-(the PDF pages), :mod:`.files` (the result set), :mod:`.cli`.
+(the PDF pages), :mod:`.files` (the result set), :mod:`.distributed` (the jobs
+on a Dask cluster), :mod:`.cli`.
 """
 
 from .study import PARAMETERS, Job, Outcome, Summary, plan_jobs, run_jobs, summarise

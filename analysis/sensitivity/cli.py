@@ -4,6 +4,8 @@ Every option is checked before any tuning run starts; the output folder is
 locked for the study. SIGINT and SIGTERM stop it with one line (exit 130 /
 143): the running tuning jobs write their checkpoints, the finished ones stay
 in the job folders, and the same command resumes (``docs/sensitivity.md``).
+``--scheduler ADDRESS`` runs each tuning job as one task on a Dask cluster
+(:mod:`.distributed`); ``--kernel`` is passed to every job.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from typing import Sequence
 
 from model.cli import (Terminated, add_output_argument, add_quiet_argument, parse_seeds,
                        positive_int)
+from model.dask_client import add_scheduler_arguments
+from model.kernel_option import add_kernel_argument
 from model.outputs import FolderLock, check_output_folder
 
 from ..options import command_parser
@@ -76,7 +80,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="folder of the tuning jobs (default OUT/jobs); finished jobs are "
                         "reused, stopped ones resumed")
     p.add_argument("--workers", type=positive_int, default=2,
-                   help="tuning processes at once")
+                   help="tuning processes at once (local runs)")
+    add_kernel_argument(p, arithmetic=False)
+    add_scheduler_arguments(p, what="each tuning run (the same tuning.abc command)")
     p.add_argument("--no-pdf", action="store_true", help="skip sensitivity.pdf")
     add_quiet_argument(p)
     return p
@@ -121,7 +127,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = f"python -m {PROG} " + shlex.join(argv)
     with FolderLock(out, "--out"):
         try:
-            outcomes = _run(jobs, cache, args.workers, args.quiet)
+            outcomes = _run(jobs, cache, args.workers, args.quiet, kernel=args.kernel,
+                            scheduler=args.scheduler, scheduler_timeout=args.scheduler_timeout)
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): the finished tuning runs are kept in {cache} and "
@@ -139,11 +146,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
-def _run(jobs, cache, workers, quiet):
+def _run(jobs, cache, workers, quiet, **options):
     from tqdm import tqdm
 
     with tqdm(total=len({j.key for j in jobs}), disable=quiet, unit="run",
               desc="tuning runs", file=sys.stderr) as bar:
         def progress(done: int, total: int) -> None:
             bar.update(done - bar.n)
-        return run_jobs(jobs, cache, workers, progress)
+        return run_jobs(jobs, cache, workers, progress, **options)

@@ -38,8 +38,9 @@ from model.files import package_versions
 from model.parameters import Parameters
 
 __all__ = ["Setting", "PARAMETERS", "CONTROLLERS", "DEFAULT_FACTORS", "QUICK", "Job",
-           "Outcome", "plan_jobs", "job_key", "run_jobs", "read_outcome", "Summary",
-           "summarise", "code_fingerprint", "EXIT_NO_FINITE_COST"]
+           "Outcome", "plan_jobs", "job_key", "job_command", "job_outcome", "run_jobs",
+           "read_outcome", "Summary", "summarise", "code_fingerprint", "EXIT_NO_FINITE_COST",
+           "environment"]
 
 _ROOT = Path(__file__).resolve().parents[2]
 
@@ -256,14 +257,39 @@ def read_outcome(folder: Path) -> Outcome | None:
                    100.0 * (1.0 - float(np.mean(list(ratio.values())))))
 
 
-def _environment() -> dict[str, str]:
+def environment() -> dict[str, str]:
+    """This process's environment with the repository first on ``PYTHONPATH``."""
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(_ROOT), *filter(None, [env.get("PYTHONPATH")])])
     return env
 
 
+def job_command(job: Job, resume: bool, kernel: str = "auto") -> list[str]:
+    """The ``tuning.abc`` command of ``job``, run in the folder holding its job folder.
+
+    ``--out`` is the job's key, relative, so that the command a run records
+    is the same wherever it runs (here or on a Dask worker); ``--kernel``
+    is not part of the key (every kernel gives the same results to the last bit).
+    """
+    return [sys.executable, "-m", "tuning.abc", *job.arguments, "--workers", "1",
+            "--no-pdf", "--quiet", "--kernel", str(kernel), "--out", job.key,
+            *(("--resume",) if resume else ())]
+
+
+def job_outcome(folder: Path, returncode: int, stderr: str) -> Outcome:
+    """The outcome of a job whose process ended with ``returncode`` and ``stderr``."""
+    if returncode in (0, EXIT_NO_FINITE_COST):
+        got = read_outcome(folder)
+        if got is not None:
+            return got
+    lines = [ln for ln in stderr.splitlines() if ln.strip()]
+    return Outcome("failed", error=(lines[-1] if lines else f"exit code {returncode}"))
+
+
 def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
-             progress: Callable[[int, int], None] | None = None) -> dict[str, Outcome]:
+             progress: Callable[[int, int], None] | None = None, *, kernel: str = "auto",
+             scheduler: Any = None, scheduler_timeout: float | None = None
+             ) -> dict[str, Outcome]:
     """Run the jobs not yet finished in ``cache_dir``, ``workers`` at a time.
 
     Parameters
@@ -275,6 +301,13 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
         Tuning processes at once (each with one thread).
     progress : callable, optional
         ``progress(done, total)`` after each job.
+    kernel : {"auto", "simd", "scalar"}
+        ``--kernel`` of every run (not part of the job key).
+    scheduler : str or distributed.Client, optional
+        Run each job as one task on this Dask cluster
+        (:mod:`analysis.sensitivity.distributed`); ``workers`` is then unused.
+    scheduler_timeout : float, optional
+        [s] for the scheduler to answer and for a worker to join.
 
     Returns
     -------
@@ -298,6 +331,12 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
         else:
             todo.append(job)
     total, count = len(unique), len(outcomes)
+    if scheduler is not None:
+        from .distributed import run_on_cluster
+        outcomes.update(run_on_cluster(todo, cache_dir, scheduler, kernel=kernel,
+                                       timeout=scheduler_timeout, done=count, total=total,
+                                       progress=progress))
+        return outcomes
     if progress:
         progress(count, total)
     running: set[subprocess.Popen] = set()
@@ -307,26 +346,20 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
     def run(job: Job) -> Outcome:
         folder = cache_dir / job.key
         folder.mkdir(parents=True, exist_ok=True)
-        resume = ("--resume",) if any(folder.glob("checkpoint*.json")) else ()
-        cmd = [sys.executable, "-m", "tuning.abc", *job.arguments, "--workers", "1",
-               "--no-pdf", "--quiet", "--out", str(folder), *resume]
+        cmd = job_command(job, any(folder.glob("checkpoint*.json")), kernel)
         with lock:
             if stopping.is_set():
                 return Outcome("failed", error="stopped")
             proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                    text=True, env=_environment(), start_new_session=True)
+                                    text=True, env=environment(), start_new_session=True,
+                                    cwd=cache_dir)
             running.add(proc)
         try:
             _, err = proc.communicate()
         finally:
             with lock:
                 running.discard(proc)
-        if proc.returncode in (0, EXIT_NO_FINITE_COST):
-            got = read_outcome(folder)
-            if got is not None:
-                return got
-        lines = [ln for ln in err.splitlines() if ln.strip()]
-        return Outcome("failed", error=(lines[-1] if lines else f"exit code {proc.returncode}"))
+        return job_outcome(folder, proc.returncode, err)
 
     pool = ThreadPoolExecutor(max_workers=max(1, int(workers)))
     try:

@@ -1,0 +1,176 @@
+"""The sensitivity study's tuning jobs on a Dask ``distributed`` cluster (``--scheduler``).
+
+Each job is one task (:func:`job_task`) that runs, on the worker that takes
+it, the same ``python -m tuning.abc`` command as a local run
+(:func:`analysis.sensitivity.study.job_command`, ``--out`` the job's key
+relative to the working folder) in a temporary folder, and returns that
+job folder's files as bytes. The client (:func:`run_on_cluster`) writes
+them into ``CACHE/<key>/`` as each task ends (checkpoints first, the
+result set's manifest last, each file atomically) and reads the outcome
+back with :func:`analysis.sensitivity.study.read_outcome`, so a job's files
+equal those of a local run but for the recorded wall times.
+
+The client sends the job folder's ``checkpoint*.json`` with the task, so a
+stopped job resumes on the worker as it would locally. Only arguments and
+bytes travel; the worker runs the command with its own interpreter and its
+own copy of the workbench. The connection and the worker check are those of
+:mod:`model.dask_client` (analysis imports nothing of ``tuning`` but
+:mod:`tuning.results`).
+
+A task that fails on the cluster (its worker died twice ...) is the job's
+outcome ``"failed"`` with a one-line error, as a failing local run is; the
+other jobs go on. On SIGINT / SIGTERM the tasks not yet started are
+cancelled; the commands already running on workers finish there, but their
+files are not written (a rerun runs or resumes them).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import tempfile
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+from model.dask_client import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
+from model.files import atomic_write_bytes
+from tuning.results import MANIFEST_NAME
+
+from .study import Job, Outcome, environment, job_command, job_outcome
+
+__all__ = ["TASK_RETRIES", "job_task", "write_job_folder", "run_on_cluster"]
+
+TASK_RETRIES = 1
+"""Times a job's task is submitted again after it failed (a worker died ...)."""
+
+
+def _where() -> str:
+    try:
+        from distributed import get_worker
+        return f"Dask worker {get_worker().address}"
+    except (ImportError, ValueError):
+        return "this process"
+
+
+def job_task(job: Job, checkpoints: Mapping[str, bytes], kernel: str = "auto") -> dict[str, Any]:
+    """A task: run ``job``'s command on this worker in a temporary folder.
+
+    Parameters
+    ----------
+    job : Job
+    checkpoints : mapping of file name to bytes
+        The client's ``checkpoint*.json`` of the job folder (resume).
+    kernel : str
+        ``--kernel`` of the run.
+
+    Returns
+    -------
+    dict
+        ``returncode``, ``stderr`` (the run's standard error), ``files``
+        (every file of the job folder: name to bytes) and ``where``.
+    """
+    with tempfile.TemporaryDirectory(prefix="abcf-sensitivity-") as tmp:
+        folder = Path(tmp) / job.key
+        folder.mkdir()
+        for name, data in checkpoints.items():
+            (folder / Path(name).name).write_bytes(data)
+        proc = subprocess.run(job_command(job, bool(checkpoints), kernel), cwd=tmp,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                              env=environment())
+        files = {p.name: p.read_bytes() for p in sorted(folder.iterdir())
+                 if p.is_file() and not p.name.startswith(".")}
+    return {"returncode": proc.returncode, "stderr": proc.stderr, "files": files,
+            "where": _where()}
+
+
+def write_job_folder(folder: Path, files: Mapping[str, bytes]) -> None:
+    """Write a job's files from :func:`job_task` into ``folder``.
+
+    Checkpoints first (the folder's other ``checkpoint*.json`` removed, as
+    the run promoted or replaced them), then the other files, the result
+    set's manifest last; each atomically.
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    checkpoints = {n: d for n, d in files.items()
+                   if n.startswith("checkpoint") and n.endswith(".json")}
+    for name, data in checkpoints.items():
+        atomic_write_bytes(folder / name, data)
+    for old in folder.glob("checkpoint*.json"):
+        if old.name not in checkpoints:
+            old.unlink()
+    for name, data in files.items():
+        if name not in checkpoints and name != MANIFEST_NAME:
+            atomic_write_bytes(folder / name, data)
+    if MANIFEST_NAME in files:
+        atomic_write_bytes(folder / MANIFEST_NAME, files[MANIFEST_NAME])
+
+
+def _checkpoints(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.glob("checkpoint*.json"))} \
+        if folder.is_dir() else {}
+
+
+def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
+                   kernel: str = "auto", timeout: float | None = None, done: int = 0,
+                   total: int | None = None,
+                   progress: Callable[[int, int], None] | None = None) -> dict[str, Outcome]:
+    """Run ``jobs`` as tasks on ``scheduler``'s cluster, writing each job folder as it ends.
+
+    Parameters
+    ----------
+    jobs : sequence of Job
+        The jobs to run (not yet finished in ``cache_dir``).
+    cache_dir : Path
+    scheduler : str or distributed.Client
+    kernel : str
+        ``--kernel`` of every run.
+    timeout : float, optional
+        [s] for the scheduler to answer and for a worker to join (default
+        :data:`model.dask_client.SCHEDULER_TIMEOUT`).
+    done, total : int
+        Jobs already finished and all jobs, for ``progress(done, total)``.
+
+    Returns
+    -------
+    dict
+        Outcome by job key.
+
+    Raises
+    ------
+    ValueError
+        ``distributed`` missing, no scheduler at the address or no worker
+        (one line; nothing was run).
+    """
+    timeout = SCHEDULER_TIMEOUT if timeout is None else float(timeout)
+    total = len(jobs) + done if total is None else total
+    distributed = require_distributed()
+    client, own = connect(scheduler, timeout)
+    outcomes: dict[str, Outcome] = {}
+    futures: dict[Any, Job] = {}
+    try:
+        wait_for_a_worker(client, timeout)
+        if progress:
+            progress(done, total)
+        futures = {client.submit(job_task, job, _checkpoints(cache_dir / job.key), kernel,
+                                 pure=False, retries=TASK_RETRIES): job for job in jobs}
+        for fut in distributed.as_completed(list(futures)):
+            job = futures[fut]
+            folder = cache_dir / job.key
+            try:
+                got = fut.result()
+            except KeyboardInterrupt:
+                raise
+            except Exception as exc:  # KilledWorker, a worker out of memory ...
+                first = (str(exc).splitlines() or [""])[0]
+                outcomes[job.key] = Outcome("failed", error=(
+                    f"the run on the Dask cluster failed ({type(exc).__name__}: {first})"))
+            else:
+                write_job_folder(folder, got["files"])
+                outcomes[job.key] = job_outcome(folder, got["returncode"], got["stderr"])
+            done += 1
+            if progress:
+                progress(done, total)
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+        if own:
+            client.close()
+    return outcomes

@@ -1,0 +1,117 @@
+"""analysis.sensitivity on a Dask LocalCluster (loopback only): the same jobs as local runs."""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from analysis.sensitivity.study import Job, job_command, plan_jobs, run_jobs
+from model.outputs import verify_file_set
+from tuning.results import MANIFEST_NAME
+
+distributed = pytest.importorskip("distributed")
+
+ROOT = Path(__file__).resolve().parents[3]
+TINY = ("--cycles", "1", "--food-sources", "2", "--horizon", "1.5")
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  protocol="tcp", host="127.0.0.1",
+                                  dashboard_address=None) as c, \
+            distributed.Client(c) as client:
+        yield c, client
+
+
+def _without_wall_time(path: Path) -> dict:
+    data = json.loads(path.read_text())
+    data.pop("wall_time_s")
+    return data
+
+
+def test_the_jobs_on_the_cluster_equal_the_local_runs(cluster, tmp_path):
+    jobs = plan_jobs(["mu"], {"mu": (10.0, 20.0)}, [1], ["abcf", "lqr"], TINY)
+    bad = Job("abcf", "mu", 1.0, 0, ("--set", "mu=-5", *TINY), "bad")
+    jobs.append(bad)
+    seen = []
+    remote = run_jobs(jobs, tmp_path / "remote", scheduler=cluster[1], kernel="scalar",
+                      progress=lambda d, t: seen.append((d, t)))
+    local = run_jobs(jobs, tmp_path / "local", workers=2)
+    assert remote == local and len(remote) == 5       # mu = 20 is the nominal: 4 + the bad one
+    assert remote["bad"].status == "failed" and "mu" in remote["bad"].error
+    assert sum(o.status == "ok" for o in remote.values()) == 4
+    assert seen[0] == (0, 5) and seen[-1] == (5, 5)
+    for key in remote:
+        if key == "bad":
+            continue
+        r, l = tmp_path / "remote" / key, tmp_path / "local" / key
+        verify_file_set(r, MANIFEST_NAME)
+        names = [sorted(p.name for p in f.iterdir() if not p.name.startswith(".")) for f in (r, l)]
+        assert names[0] == names[1] and "checkpoint.json" in names[0]
+        a, b = _without_wall_time(r / "abc_result.json"), _without_wall_time(l / "abc_result.json")
+        # the same command but for the kernel (scalar there, auto here: the same numbers)
+        assert a.pop("command").replace("--kernel scalar", "--kernel auto") == b.pop("command")
+        assert a == b
+        if (l / "centres.csv").exists():                       # ABCF runs
+            assert (r / "centres.csv").read_bytes() == (l / "centres.csv").read_bytes()
+        ca, cb = (json.loads((f / "checkpoint.json").read_text()) for f in (r, l))
+        assert {k: v for k, v in ca.items() if k not in ("elapsed", "sha256")} == \
+            {k: v for k, v in cb.items() if k not in ("elapsed", "sha256")}
+    # finished jobs are read back, not rerun (neither locally nor on the cluster)
+    stamps = {p: p.stat().st_mtime_ns for p in (tmp_path / "remote").glob("*/abc_result.json")}
+    again = run_jobs(jobs[:-1], tmp_path / "remote", scheduler=cluster[1])
+    assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
+    assert all(again[k] == remote[k] for k in again)
+
+
+def test_the_kernel_is_in_the_command_not_in_the_key():
+    jobs = plan_jobs(["mu"], {"mu": (10.0,)}, [0], ["abcf"], TINY, code="c", versions={})
+    cmd = job_command(jobs[0], resume=True, kernel="simd")
+    assert cmd[cmd.index("--kernel") + 1] == "simd" and cmd[-1] == "--resume"
+    assert cmd[cmd.index("--out") + 1] == jobs[0].key       # relative: the same everywhere
+    assert plan_jobs(["mu"], {"mu": (10.0,)}, [0], ["abcf"], TINY, code="c",
+                     versions={})[0].key == jobs[0].key
+
+
+def _cli(*args, cwd):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "analysis.sensitivity", *args], cwd=cwd,
+                          env=env, capture_output=True, text=True, timeout=300)
+
+
+def test_the_command_on_the_cluster(cluster, tmp_path):
+    address = cluster[0].scheduler_address
+    assert address.startswith("tcp://127.0.0.1:")
+    res = _cli("--parameters", "mu", "--factors", "0.5", "--seeds", "0", "--controllers",
+               "abcf", "--cycles", "1", "--food-sources", "2", "--quiet", "--no-pdf",
+               "--kernel", "scalar", "--scheduler", address, "--out", str(tmp_path / "out"),
+               cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    data = json.loads((tmp_path / "out" / "sensitivity.json").read_text())
+    assert [j["status"] for j in data["jobs"]] == ["ok"]
+    (job,) = (tmp_path / "out" / "jobs").iterdir()
+    command = json.loads((job / "abc_result.json").read_text())["command"]
+    assert "--kernel scalar" in command and f"--out {job.name}" in command
+
+
+def test_no_scheduler_is_one_line(tmp_path):
+    port = _free_port()
+    res = _cli("--quick", "--quiet", "--scheduler", f"tcp://127.0.0.1:{port}",
+               "--scheduler-timeout", "1", "--out", str(tmp_path / "o"), cwd=tmp_path)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert res.stderr.strip() == \
+        f"error: no Dask scheduler at tcp://127.0.0.1:{port}: connection refused"
+    assert not (tmp_path / "o" / "jobs").exists()
