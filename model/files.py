@@ -15,6 +15,7 @@ import os
 import platform
 import tempfile
 from importlib import metadata
+from json.encoder import encode_basestring_ascii as _encode_string
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -84,32 +85,151 @@ def file_digest(path: str | Path) -> str:
     return h.hexdigest()
 
 
+def _float(v: float) -> Any:
+    return v if math.isfinite(v) else ("nan" if math.isnan(v) else ("inf" if v > 0 else "-inf"))
+
+
+def _list(items: Any) -> list:
+    """:func:`jsonable` of each element, plain numbers and strings without a call each."""
+    out = []
+    append = out.append
+    for v in items:
+        t = type(v)
+        if t is float:
+            append(v if v - v == 0.0 else _float(v))  # v - v is 0.0 exactly when v is finite
+        elif t is str or t is int or t is bool or v is None:
+            append(v)
+        elif t is list:
+            append(_list(v))
+        else:
+            append(jsonable(v))
+    return out
+
+
 def jsonable(obj: Any) -> Any:
     """Convert NumPy scalars/arrays and non-finite floats into plain JSON values.
 
     ``inf`` and ``nan`` become the strings ``"inf"``, ``"-inf"`` and ``"nan"``
     (JSON has no such numbers).
+
+    Notes
+    -----
+    Plain values (``str``, ``int``, ``bool``, ``None`` and finite ``float``)
+    are taken without a call each, and a float or integer array with only
+    finite values is ``ndarray.tolist()`` as it is: the same values as the
+    element-by-element conversion, an order of magnitude faster on the large
+    lists of a checkpoint.
     """
-    if isinstance(obj, Mapping):
+    t = type(obj)
+    if t is float:
+        return obj if obj - obj == 0.0 else _float(obj)
+    if t is str or t is int or t is bool or obj is None:
+        return obj
+    if t is list or t is tuple:
+        return _list(obj)
+    if t is dict or isinstance(obj, Mapping):
         return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
+        return _list(obj)
     if isinstance(obj, np.ndarray):
+        if obj.dtype.kind in "iub" or (obj.dtype.kind == "f" and bool(np.isfinite(obj).all())):
+            return obj.tolist()  # Python ints, bools or finite floats, nested as jsonable's
         return jsonable(obj.tolist())
     if isinstance(obj, (np.integer,)):
         return int(obj)
     if isinstance(obj, (float, np.floating)):
-        v = float(obj)
-        return v if math.isfinite(v) else ("nan" if math.isnan(v) else ("inf" if v > 0 else "-inf"))
+        return _float(float(obj))
     if isinstance(obj, Path):
         return str(obj)
     return obj
 
 
+class _NotPlain(Exception):
+    """A value :func:`_indented` leaves to :func:`json.dumps`."""
+
+
+def _number_list(items: Any) -> bool:
+    for v in items:
+        t = type(v)
+        if not (t is int or (t is float and v - v == 0.0)):
+            return False
+    return True
+
+
+def _emit(obj: Any, level: int, out: list) -> None:
+    t = type(obj)
+    if t is str:
+        out.append(_encode_string(obj))
+    elif obj is None:
+        out.append("null")
+    elif obj is True:
+        out.append("true")
+    elif obj is False:
+        out.append("false")
+    elif t is int:
+        out.append(int.__repr__(obj))
+    elif t is float:
+        if obj - obj != 0.0:
+            raise _NotPlain  # json.dumps raises its own ValueError (allow_nan=False)
+        out.append(float.__repr__(obj))
+    elif t is list or t is tuple:
+        if not obj:
+            out.append("[]")
+            return
+        inner = "\n" + "  " * (level + 1)
+        if _number_list(obj):
+            out.append("[" + inner + ("," + inner).join(map(repr, obj)) + "\n"
+                       + "  " * level + "]")
+            return
+        out.append("[")
+        sep = inner
+        for v in obj:
+            out.append(sep)
+            sep = "," + inner
+            _emit(v, level + 1, out)
+        out.append("\n" + "  " * level + "]")
+    elif t is dict:
+        if not obj:
+            out.append("{}")
+            return
+        inner = "\n" + "  " * (level + 1)
+        sep = "{" + inner
+        for k, v in obj.items():
+            if type(k) is not str:
+                raise _NotPlain
+            out.append(sep)
+            sep = "," + inner
+            out.append(_encode_string(k))
+            out.append(": ")
+            _emit(v, level + 1, out)
+        out.append("\n" + "  " * level + "}")
+    else:
+        raise _NotPlain
+
+
+def _indented(data: Any) -> str:
+    """``json.dumps(data, indent=2, allow_nan=False)``, character for character.
+
+    The standard library's encoder is pure Python once ``indent`` is given;
+    this writes the same text with a list of numbers joined in one step (the
+    bulk of a checkpoint). Anything but plain JSON values (what
+    :func:`jsonable` returns) is left to :func:`json.dumps`.
+    """
+    out: list = []
+    try:
+        _emit(data, 0, out)
+    except (_NotPlain, RecursionError):
+        return json.dumps(data, indent=2, allow_nan=False)
+    return "".join(out)
+
+
 def json_bytes(data: Any) -> bytes:
-    """``data`` as indented JSON (the content :func:`write_json` writes)."""
-    text = json.dumps(jsonable(data), indent=2, allow_nan=False)
-    return (text + "\n").encode()
+    """``data`` as indented JSON (the content :func:`write_json` writes).
+
+    The text of ``json.dumps(jsonable(data), indent=2, allow_nan=False)``
+    plus a newline, written by :func:`_indented` (faster, the same bytes).
+    """
+    return (_indented(jsonable(data)) + "\n").encode()
 
 
 def write_json(path: str | Path, data: Any) -> Path:
