@@ -38,8 +38,8 @@ from model.parameters import Parameters
 from .lockstep_opt import OPTIMISERS
 from .tune import TuningSettings, cost_label, final_costs, make_loop, tune
 
-__all__ = ["StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files", "TARGET_FACTOR",
-           "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST", "STUDY_MEMBERS"]
+__all__ = ["StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files",
+           "TARGET_FACTOR", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST", "STUDY_MEMBERS"]
 
 TARGET_FACTOR = 1.05
 """Target of the "simulations to reach" column: this factor times ABC's final mean cost."""

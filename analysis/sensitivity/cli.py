@@ -131,9 +131,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                             scheduler=args.scheduler, scheduler_timeout=args.scheduler_timeout)
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            running = ("the running ones checkpointed" if args.scheduler is None else
+                       "the tasks not started cancelled (running ones finish on their workers, "
+                       "unwritten)")
             print(f"interrupted ({name}): the finished tuning runs are kept in {cache} and "
-                  f"the running ones checkpointed; run the same command again to resume",
-                  file=sys.stderr)
+                  f"{running}; run the same command again to resume", file=sys.stderr)
             return code
         summary = summarise(jobs, outcomes)
         paths = write_outputs(out, summary, jobs, outcomes, settings, command,

@@ -33,6 +33,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 from model.dask_client import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
 from model.files import atomic_write_bytes
+from model.outputs import FolderLock
 from tuning.results import MANIFEST_NAME
 
 from .study import Job, Outcome, environment, job_command, job_outcome
@@ -87,21 +88,23 @@ def write_job_folder(folder: Path, files: Mapping[str, bytes]) -> None:
 
     Checkpoints first (the folder's other ``checkpoint*.json`` removed, as
     the run promoted or replaced them), then the other files, the result
-    set's manifest last; each atomically.
+    set's manifest last; each atomically, with the folder locked (as a local
+    run locks it).
     """
     folder.mkdir(parents=True, exist_ok=True)
     checkpoints = {n: d for n, d in files.items()
                    if n.startswith("checkpoint") and n.endswith(".json")}
-    for name, data in checkpoints.items():
-        atomic_write_bytes(folder / name, data)
-    for old in folder.glob("checkpoint*.json"):
-        if old.name not in checkpoints:
-            old.unlink()
-    for name, data in files.items():
-        if name not in checkpoints and name != MANIFEST_NAME:
+    with FolderLock(folder):
+        for name, data in checkpoints.items():
             atomic_write_bytes(folder / name, data)
-    if MANIFEST_NAME in files:
-        atomic_write_bytes(folder / MANIFEST_NAME, files[MANIFEST_NAME])
+        for old in folder.glob("checkpoint*.json"):
+            if old.name not in checkpoints:
+                old.unlink()
+        for name, data in files.items():
+            if name not in checkpoints and name != MANIFEST_NAME:
+                atomic_write_bytes(folder / name, data)
+        if MANIFEST_NAME in files:
+            atomic_write_bytes(folder / MANIFEST_NAME, files[MANIFEST_NAME])
 
 
 def _checkpoints(folder: Path) -> dict[str, bytes]:

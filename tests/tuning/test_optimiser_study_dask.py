@@ -35,7 +35,7 @@ def _free_port() -> int:
 def cluster():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=None) as c, \
+                                  dashboard_address="127.0.0.1:0") as c, \
             distributed.Client(c) as client:
         yield c, client
 
@@ -109,3 +109,16 @@ def test_no_scheduler_is_one_line(tmp_path):
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert f"no Dask scheduler at tcp://127.0.0.1:{port}: connection refused" in res.stderr
     assert not (tmp_path / "o" / "optimisers.json").exists()
+
+
+def test_worker_processes_give_the_local_study():
+    """Across processes (settings, parameters and runs pickled), one worker."""
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  protocol="tcp", host="127.0.0.1",
+                                  dashboard_address="127.0.0.1:0") as c, \
+            distributed.Client(c) as client:
+        remote = run_study(SMALL, (5,), ("abc", "de"), scheduler=client)
+    local = run_study(SMALL, (5,), ("abc", "de"), workers=1)
+    fa, _ = study_files(remote)
+    fb, _ = study_files(local)
+    assert _without_wall_times(fa) == _without_wall_times(fb)

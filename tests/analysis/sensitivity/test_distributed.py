@@ -31,7 +31,7 @@ def _free_port() -> int:
 def cluster():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   protocol="tcp", host="127.0.0.1",
-                                  dashboard_address=None) as c, \
+                                  dashboard_address="127.0.0.1:0") as c, \
             distributed.Client(c) as client:
         yield c, client
 
