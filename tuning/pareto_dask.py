@@ -22,6 +22,7 @@ from model.dask_client import SCHEDULER_TIMEOUT, connect, require_distributed, w
 from model.files import atomic_write_bytes
 from model.parameters import Parameters
 
+from .distributed import gather_tasks
 from .pareto import CHECKPOINT_NAME, ParetoResult, ParetoSettings, run_pareto
 from .pareto_files import write_pareto
 
@@ -79,7 +80,7 @@ def run_seeds_distributed(scheduler: Any, runs: Sequence[ParetoSettings], out: s
     ValueError
         No scheduler or worker, or a seed's run failing (one line naming the seed).
     """
-    distributed = require_distributed()
+    require_distributed()
     out = Path(out)
     seeds = [r.seed for r in runs]
     if len(set(seeds)) != len(seeds):
@@ -94,26 +95,17 @@ def run_seeds_distributed(scheduler: Any, runs: Sequence[ParetoSettings], out: s
             futures[client.submit(seed_task, r, parameters, compile, data, pure=False,
                                   retries=TASK_RETRIES)] = r.seed
         done: dict[int, ParetoResult] = {}
-        try:
-            for fut in distributed.as_completed(list(futures)):
-                s = futures[fut]
-                try:
-                    got = fut.result()
-                except ValueError as exc:
-                    raise ValueError(f"seed {s}: {exc}") from None
-                except Exception as exc:  # KilledWorker ...
-                    first = (str(exc).splitlines() or [""])[0]
-                    raise ValueError(f"seed {s}: the run on the Dask cluster failed "
-                                     f"({type(exc).__name__}: {first}); finished seeds are "
-                                     f"kept") from None
-                folder = out / f"seed_{s}"
-                atomic_write_bytes(folder / CHECKPOINT_NAME, got["checkpoint"])
-                write_pareto(folder, got["result"], f"{command or ''} [seed {s}]".strip())
-                done[s] = got["result"]
-                if on_seed is not None:
-                    on_seed(got["result"])
-        finally:
-            client.cancel([f for f in futures if not f.done()])
+
+        def write(s: int, got: dict) -> None:
+            folder = out / f"seed_{s}"
+            atomic_write_bytes(folder / CHECKPOINT_NAME, got["checkpoint"])
+            write_pareto(folder, got["result"], f"{command or ''} [seed {s}]".strip())
+            done[s] = got["result"]
+            if on_seed is not None:
+                on_seed(got["result"])
+
+        gather_tasks(client, futures, lambda s: f"seed {s}", write,
+                     kept="finished seeds are kept")
         return [done[s] for s in seeds]
     finally:
         if owned:

@@ -408,9 +408,11 @@ class _Objective:
     def _score_composite(self, candidates: np.ndarray) -> np.ndarray:
         """(n, 5) composite costs (:class:`tuning.costs.CompositeCost`), counted."""
         cost, batch = self.composite.costs(list(candidates))
-        self.counts["simulations"] += batch.simulations
+        # as on the paper's path, an unstable LQR design counts as simulated and diverged
+        # (in every scenario): a candidate costs training.size simulations of the budget
+        self.counts["simulations"] += batch.rejected.size
         self.counts["rejected"] += int(batch.rejected.sum())
-        self.counts["diverged"] += int(batch.rejected[~batch.unstable].sum())
+        self.counts["diverged"] += int(batch.rejected.sum())
         self.unstable += int(batch.unstable.sum())
         return cost
 
@@ -712,14 +714,13 @@ def _minimize_other(s: TuningSettings, fun: Callable, bounds: np.ndarray, K: int
     lo, hi = np.broadcast_to(b[..., 0], (K, b.shape[-2])), np.broadcast_to(b[..., 1], (K, b.shape[-2]))
     call = fun if K > 1 else (lambda X: fun(X[:, 0]))  # one colony: fun takes (S, D)
     marks = tuple(s.n_food * (1 + 2 * c) for c in range(s.cycles + 1))
-    report = None
-    if progress is not None:
-        def report(used: int, best_f: np.ndarray) -> None:
-            cycle = sum(m <= used for m in marks) - 1
-            progress(_Best(best_x=np.empty(0), best_f=best_f, cycle=max(cycle, 0)),
-                     np.broadcast_to(best_f, (K,)))
+    def report(used: int, best_f: np.ndarray) -> None:
+        cycle = sum(m <= used for m in marks) - 1
+        progress(_Best(best_x=np.empty(0), best_f=best_f, cycle=max(cycle, 0)),
+                 np.broadcast_to(best_f, (K,)))
     res = minimize_lockstep(s.optimiser, call, lo, hi, budget=s.budget, seed=s.seed,
-                            pop_size=s.n_food, at=marks, progress=report)
+                            pop_size=s.n_food, at=marks,
+                            progress=report if progress is not None else None)
     best = _Best(best_x=res.best_x, best_f=res.best_f)
     per_cycle = [_Best(best_x=x, best_f=f) for x, f in res.checkpoints]
     return _OtherRun(state=best, history=np.array([f for _, f in res.checkpoints]),

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import socket
 import subprocess
 import sys
 from dataclasses import replace
@@ -16,6 +15,7 @@ from model.outputs import verify_file_set
 from tuning.optimiser_study import run_study, study_files
 from tuning.optimisers import main as study_main
 from tuning.tune import TuningSettings
+from tests.loopback import free_port, local_cluster
 
 distributed = pytest.importorskip("distributed")
 
@@ -25,19 +25,10 @@ SEEDS = (0, 3)
 NAMES = ("abc", "pso", "de", "cmaes", "random")
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  protocol="tcp", host="127.0.0.1",
-                                  dashboard_address="127.0.0.1:0") as c, \
-            distributed.Client(c) as client:
-        yield c, client
+    with local_cluster() as pair:
+        yield pair
 
 
 def _without_wall_times(files):
@@ -101,7 +92,7 @@ def test_the_kernel_reaches_the_loop(monkeypatch):
 
 
 def test_no_scheduler_is_one_line(tmp_path):
-    port = _free_port()
+    port = free_port()
     res = subprocess.run([sys.executable, "-m", "tuning.optimisers", "--quick", "--quiet",
                           "--scheduler", f"tcp://127.0.0.1:{port}", "--scheduler-timeout", "1",
                           "--out", str(tmp_path / "o")],

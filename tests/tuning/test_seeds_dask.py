@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import socket
 import subprocess
 import sys
 
@@ -18,6 +17,7 @@ from tuning.results import MANIFEST_NAME, RESULT_NAME, read_result
 from tuning.seeds import run_seeds, seed_status
 from tuning.seeds_summary import SEEDS_MANIFEST_NAME, read_seeds
 from tuning.tune import TuningSettings
+from tests.loopback import free_port, local_cluster
 
 distributed = pytest.importorskip("distributed")
 
@@ -25,19 +25,10 @@ SMALL = TuningSettings(n_food=2, cycles=1, periods=0.5)
 SEEDS = (0, 2)
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  protocol="tcp",
-                                  host="127.0.0.1", dashboard_address=None) as c, \
-            distributed.Client(c) as client:
-        yield c, client
+    with local_cluster() as pair:
+        yield pair
 
 
 def _without_wall_time(path):
@@ -114,7 +105,7 @@ def test_resume_keeps_finished_seeds_and_continues_a_checkpoint_on_the_cluster(c
 
 
 def test_an_unreachable_scheduler_is_one_error_naming_it_and_writes_nothing(tmp_path):
-    port = _free_port()
+    port = free_port()
     with pytest.raises(ValueError, match=rf"no Dask scheduler at tcp://127.0.0.1:{port}: "
                                          "connection refused"):
         run_seeds(tmp_path / "out", SMALL, seeds=(0,), scheduler=f"127.0.0.1:{port}")
@@ -122,7 +113,7 @@ def test_an_unreachable_scheduler_is_one_error_naming_it_and_writes_nothing(tmp_
 
 
 def test_the_cli_with_an_unreachable_scheduler_exits_2_in_one_line(tmp_path):
-    port = _free_port()
+    port = free_port()
     res = subprocess.run([sys.executable, "-m", "tuning.abc", "--seeds", "0-1", "--scheduler",
                           f"tcp://127.0.0.1:{port}", "--scheduler-timeout", "1", "--quiet",
                           "--out", str(tmp_path / "out")],

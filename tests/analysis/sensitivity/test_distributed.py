@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -14,6 +13,7 @@ import pytest
 from analysis.sensitivity.study import Job, job_command, plan_jobs, run_jobs
 from model.outputs import verify_file_set
 from tuning.results import MANIFEST_NAME
+from tests.loopback import free_port, local_cluster
 
 distributed = pytest.importorskip("distributed")
 
@@ -21,19 +21,10 @@ ROOT = Path(__file__).resolve().parents[3]
 TINY = ("--cycles", "1", "--food-sources", "2", "--horizon", "1.5")
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  protocol="tcp", host="127.0.0.1",
-                                  dashboard_address="127.0.0.1:0") as c, \
-            distributed.Client(c) as client:
-        yield c, client
+    with local_cluster() as pair:
+        yield pair
 
 
 def _without_wall_time(path: Path) -> dict:
@@ -108,7 +99,7 @@ def test_the_command_on_the_cluster(cluster, tmp_path):
 
 
 def test_no_scheduler_is_one_line(tmp_path):
-    port = _free_port()
+    port = free_port()
     res = _cli("--quick", "--quiet", "--scheduler", f"tcp://127.0.0.1:{port}",
                "--scheduler-timeout", "1", "--out", str(tmp_path / "o"), cwd=tmp_path)
     assert res.returncode == 2 and "Traceback" not in res.stderr
