@@ -75,16 +75,17 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
     if labels is not None and len(labels) != len(fronts):
         raise ValueError(f"{len(labels)} labels for {len(fronts)} fronts")
     ix, iy = TERM_NAMES.index(names[0]), TERM_NAMES.index(names[1])
-    fig = Figure(figsize=(7.0, 5.2))
+    fig = Figure(figsize=(7.0, 6.0), layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
     for k, f in enumerate(fronts):
         colour = _COLOURS[k % len(_COLOURS)]
         pts = f.front[:, [ix, iy]]
         pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]
         label = labels[k] if labels is not None else _label(f)
-        if tuple(names) != tuple(f.objectives[:2]):
+        if tuple(names) != tuple(f.objectives):  # a projection: points only, no front line
             label += f" [searched in {', '.join(f.objectives)}]"
-        ax.step(pts[:, 0], pts[:, 1], where="post", color=colour, lw=1.0, alpha=0.6)
+        else:
+            ax.step(pts[:, 0], pts[:, 1], where="post", color=colour, lw=1.0, alpha=0.6)
         ax.plot(pts[:, 0], pts[:, 1], "o", color=colour, ms=4, label=label)
     ax.plot([1.0], [1.0], "ks", ms=8, label="passive vehicle (1, 1)")
     paper = next((f.paper for f in fronts if f.paper is not None), None)
@@ -100,8 +101,9 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
     ax.set_ylabel(axis_label(names[1]))
     ax.set_title("Pareto fronts (NSGA-II); lower left is better")
     ax.grid(True, lw=0.3, alpha=0.5)
-    ax.legend(fontsize=7, loc="best")
-    fig.tight_layout()
+    # below the axes: a front can fill any corner of them
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=1,
+              frameon=False)
     return fig
 
 
