@@ -19,9 +19,9 @@ Each candidate is scored by :class:`tuning.costs.CompositeCost` on a training
 set (:class:`tuning.costs.TrainingSet`: roads and robust draws): every
 objective is a term averaged over the five controllers and divided by the
 passive vehicle's value in the same scenario, so the passive vehicle is 1 on
-every axis (``force`` is over ``A_p P_s``). A rejected candidate (diverged,
-``|P_L| > P_s``, an unstable LQR design) has ``inf`` objectives; NSGA-II is
-told :data:`tuning.pareto_search.PENALTY` instead and it is counted.
+every axis (``force`` is over ``A_p P_s``). A rejected candidate (a diverged
+run, or an unstable LQR design) has ``inf`` objectives; NSGA-II is told
+:data:`tuning.pareto_search.PENALTY` instead and it is counted.
 
 The budget is counted in simulations: a candidate costs
 :attr:`TrainingSet.size` of them, and the run evaluates exactly
