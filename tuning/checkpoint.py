@@ -45,7 +45,8 @@ from .state import ABCState, STATE_FORMAT
 
 __all__ = ["CHECKPOINT_NAME", "CHECKPOINT_FORMAT", "Checkpoint", "run_fingerprint",
            "fingerprint_difference", "write_checkpoint", "read_checkpoint", "plan_checkpoint",
-           "promote_checkpoint", "run_id", "read_limited", "MAX_CHECKPOINT_BYTES"]
+           "promote_checkpoint", "run_id", "read_limited", "read_checkpoint_json",
+           "MAX_CHECKPOINT_BYTES"]
 
 CHECKPOINT_NAME = "checkpoint.json"
 """File name of the checkpoint of the folder's latest finished (or first) run."""
@@ -204,6 +205,16 @@ def read_limited(path: Path, limit: int, what: str) -> bytes:
     if len(raw) > limit:
         raise ValueError(f"{what} {path} is more than {limit} bytes")
     return raw
+
+
+def read_checkpoint_json(path: Path, limit: int | None = None) -> Any:
+    """The parsed JSON of a checkpoint file of at most ``limit`` bytes (default
+    :data:`MAX_CHECKPOINT_BYTES`; :func:`read_limited`), or a one-line ValueError."""
+    raw = read_limited(path, MAX_CHECKPOINT_BYTES if limit is None else limit, "checkpoint")
+    try:
+        return json.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"checkpoint {path} is not JSON (damaged?): {exc}") from None
 
 
 @dataclass(frozen=True)
@@ -442,11 +453,7 @@ def read_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | None = No
         One line naming the file (and the entry, or the setting that differs).
     """
     path = Path(path)
-    raw = read_limited(path, MAX_CHECKPOINT_BYTES, "checkpoint")
-    try:
-        data = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"checkpoint {path} is not JSON (damaged?): {exc}") from None
+    data = read_checkpoint_json(path)
     if not isinstance(data, dict):
         raise ValueError(f"checkpoint {path}: expected a JSON object, got "
                          f"{'null' if data is None else type(data).__name__}")

@@ -34,7 +34,6 @@ first setting that differs.
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -51,7 +50,7 @@ from model.roads import TRAINING_PERIODS
 from model.validation import require_choice, require_int
 
 from .abc import MAIN_STRUCTURE
-from .checkpoint import fingerprint_difference, read_limited, run_fingerprint
+from .checkpoint import fingerprint_difference, read_checkpoint_json, run_fingerprint
 from .costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from .lqr_loop import LQRTuningSettings
 from .pareto_search import MIN_POP_SIZE, PENALTY, Archive, minimize_nsga2
@@ -333,11 +332,7 @@ def read_pareto_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | No
         differs from ``fingerprint``.
     """
     path = Path(path)
-    raw = read_limited(path, MAX_CHECKPOINT_BYTES, "checkpoint")
-    try:
-        data = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"checkpoint {path} is not JSON (damaged?): {exc}") from None
+    data = read_checkpoint_json(path, MAX_CHECKPOINT_BYTES)
     body = unseal(data, f"checkpoint {path}")
     if body.get("format") != CHECKPOINT_FORMAT:
         raise ValueError(f"checkpoint {path}: format must be {CHECKPOINT_FORMAT!r}, got "
