@@ -30,7 +30,7 @@ from typing import Any, Callable, Sequence
 
 from model.cli import DEFAULT_WORKERS
 from model.dask_client import (DEFAULT_PORT, SCHEDULER_TIMEOUT, parse_address,
-                               require_distributed)
+                               require_distributed, wait_for_a_worker)
 from model.dask_client import probe_scheduler as _probe_scheduler
 from model.files import package_versions
 
@@ -146,15 +146,8 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
     else:
         client = scheduler
     try:
-        n_workers = len(client.scheduler_info().get("workers", {}))
-        if n_workers == 0:  # tasks would wait for a worker forever
-            try:
-                client.wait_for_workers(1, timeout=timeout)
-            except (TimeoutError, OSError):
-                raise ValueError(f"the Dask scheduler at {client.scheduler.address} has no "
-                                 f"worker (none joined within {timeout:g} s): start one with "
-                                 f"dask worker ADDRESS --nthreads 1") from None
-            n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+        # tasks would wait for a worker forever: wait for one, or say there is none
+        n_workers = max(1, len(wait_for_a_worker(client, timeout)))
         futures, where = [], []
         for k, (sweep, contender) in enumerate(tasks):
             size = points_per_task or math.ceil(sweep.n / n_workers)
