@@ -92,3 +92,49 @@ def test_a_second_run_into_a_locked_folder_is_refused(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "in use by another run" in err[0]
     assert not (out / "pareto.json").exists()
+
+
+@pytest.mark.parametrize("damage,match", [
+    (lambda p: p.write_text(p.read_text().replace('"generations"', '"generationz"', 1)),
+     "digest"),
+    (lambda p: p.write_bytes(p.read_bytes()[:200]), "not JSON"),
+    (lambda p: (p.unlink(), p.mkdir()), "is a folder"),
+    (lambda p: p.write_text("null"), "checkpoint"),
+])
+def test_a_damaged_checkpoint_is_refused_in_one_line(damage, match, tmp_path, capsys):
+    from tuning.pareto import CHECKPOINT_NAME
+    out = tmp_path / "run"
+    assert run_main(main, SMALL + ["--out", str(out)]) == 0
+    before = (out / "pareto.json").read_bytes()
+    damage(out / CHECKPOINT_NAME)
+    capsys.readouterr()
+    assert run_main(main, SMALL + ["--out", str(out), "--resume"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ") and match in err[0], err
+    assert (out / "pareto.json").read_bytes() == before  # the finished run's files untouched
+
+
+def test_sigterm_leaves_a_checkpoint_and_the_resume_equals_an_uninterrupted_run(tmp_path):
+    import os
+    import signal
+    import time
+
+    from tuning.pareto import CHECKPOINT_NAME
+    args = [sys.executable, "-m", "tuning.pareto", "--budget", "480", "--pop-size", "8",
+            "--horizon", "1.5", "--quiet", "--workers", "1"]
+    cut, whole = tmp_path / "cut", tmp_path / "whole"
+    proc = subprocess.Popen(args + ["--out", str(cut)], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not (cut / CHECKPOINT_NAME).exists() and proc.poll() is None \
+            and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.2)
+    os.kill(proc.pid, signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the run finished before the signal arrived")
+    assert proc.returncode == 143, err
+    assert "interrupted at generation" in err and "--resume" in err and "Traceback" not in err
+    subprocess.run(args + ["--out", str(cut), "--resume"], check=True, timeout=300)
+    subprocess.run(args + ["--out", str(whole)], check=True, timeout=300)
+    assert (cut / "pareto.csv").read_bytes() == (whole / "pareto.csv").read_bytes()
