@@ -60,6 +60,13 @@ def test_same_seed_same_front_overlay_and_plot_command(tmp_path, capsys):
     capsys.readouterr()
     assert run_main(main, ["plot", str(tmp_path / "none.json"), "--out", str(out)]) == 2
     assert "no Pareto file" in capsys.readouterr().err
+    # every text of the plot fits its page, overlaid and projected, linear and log
+    from model.figures import overflowing_text
+    from tuning.pareto_files import load_pareto
+    from tuning.pareto_plot import pareto_figure
+    fronts = [load_pareto(a / "pareto.json"), load_pareto(c / "pareto.json")]
+    for objectives, log in ((None, False), (("ise", "travel"), True)):
+        assert overflowing_text(pareto_figure(fronts, objectives, log=log)) == []
 
 
 def test_resume_by_command_line_after_an_interrupted_run(tmp_path, capsys):
