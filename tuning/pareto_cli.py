@@ -1,15 +1,17 @@
 """``python -m tuning.pareto``: the command line of :func:`tuning.pareto.run_pareto`.
 
-Two forms::
+Three forms::
 
     python -m tuning.pareto --controller abcf|lqr --objectives ise,seat_wk --budget N ...
     python -m tuning.pareto plot A/pareto.json B/pareto.json --out fronts.png
+    python -m tuning.pareto pick A/pareto.json --index K | --min TERM --out DIR
 
 The first searches a front and writes ``pareto.json``, ``pareto.csv``,
 ``pareto.png`` (with ``--overlay`` fronts) and ``pareto_checkpoint.json``
 into ``--out``; ``--seeds LIST`` runs each seed into ``--out/seed_N`` (with
 ``--scheduler``, one Dask task per seed: :mod:`tuning.pareto_dask`). The
-second only redraws existing fronts. This module parses and calls; the work
+second only redraws existing fronts; the third writes one point of a front as an
+``abc_result.json`` for ``analysis.compare``. This module parses and calls; the work
 is in :mod:`tuning.pareto`, :mod:`tuning.pareto_files`, :mod:`tuning.pareto_plot`.
 """
 
@@ -32,7 +34,7 @@ from model.validation import require_positive
 from .costs import ROBUST_STATS, TERM_NAMES, TRAINING_CASES, TrainingSet, cost_help
 from .pareto import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, PENALTY, ParetoProgress,
                      ParetoResult, ParetoSettings, default_tuning, run_pareto)
-from .pareto_files import JSON_NAME, load_pareto, write_pareto
+from .pareto_files import JSON_NAME, load_pareto, write_pareto, write_pick
 from .pareto_plot import FIGURE_FORMATS, pareto_figure, write_figure
 from .tune import CONTROLLERS
 
@@ -55,7 +57,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m tuning.pareto",
         description="Pareto front of the ABCF or the LQR by NSGA-II (pymoo) over the decision "
                     "variables of tuning.abc. 'python -m tuning.pareto plot FILES --out X.png' "
-                    "redraws existing fronts.",
+                    "redraws existing fronts; 'python -m tuning.pareto pick FILE --index K "
+                    "--out DIR' writes one point as an abc_result.json for analysis.compare.",
         epilog="Objectives: " + _objective_help(),
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--controller", choices=CONTROLLERS, default=d.controller,
@@ -117,6 +120,31 @@ def build_plot_parser() -> argparse.ArgumentParser:
                    help="legend entries, comma-separated, one per file")
     p.add_argument("--log", action="store_true", help="logarithmic axes")
     return p
+
+
+def build_pick_parser() -> argparse.ArgumentParser:
+    """The parser of ``python -m tuning.pareto pick``."""
+    p = ArgumentParser(prog="python -m tuning.pareto pick",
+                       description="Write one point of a front as an abc_result.json that "
+                                   "analysis.compare takes (--abc/--abc-also for ABCF, --lqr "
+                                   "for the LQR).")
+    p.add_argument("file", metavar="PARETO_JSON", help="pareto.json (or its folder)")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--index", type=int, help="the point's row in the front (pareto.csv), from 0")
+    g.add_argument("--min", dest="minimum", choices=TERM_NAMES,
+                   help="the point with the smallest value of this term")
+    p.add_argument("--out", required=True, help="folder of the result set")
+    return p
+
+
+def pick_main(argv: Sequence[str]) -> int:
+    """``python -m tuning.pareto pick``."""
+    args = build_pick_parser().parse_args(argv)
+    with FolderLock(args.out, "--out"):
+        index, files = write_pick(args.file, args.out, args.index, args.minimum,
+                                  "python -m tuning.pareto pick " + " ".join(argv))
+    print(f"point {index} of {args.file}: wrote {', '.join(str(f) for f in files)}")
+    return 0
 
 
 def _training(args: argparse.Namespace) -> TrainingSet:
@@ -221,6 +249,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "plot":
         return plot_main(argv[1:])
+    if argv and argv[0] == "pick":
+        return pick_main(argv[1:])
     args = build_parser().parse_args(argv)
     out = Path(str(args.out).replace("<controller>", args.controller))
     if not str(args.out).strip():

@@ -31,7 +31,7 @@ from .costs import COST_TERMS, TERM_NAMES
 from .pareto import ParetoResult, candidates_of
 
 __all__ = ["PARETO_FORMAT", "SCHEMA_VERSION", "JSON_NAME", "CSV_NAME", "ParetoFile",
-           "pareto_record", "write_pareto", "load_pareto"]
+           "pareto_record", "write_pareto", "load_pareto", "write_pick"]
 
 PARETO_FORMAT = "abcf-suspension/pareto"
 """Tag of ``pareto.json``."""
@@ -192,3 +192,59 @@ def load_pareto(path: str | Path) -> ParetoFile:
                       budget=int(doc.get("budget", 0)),
                       front=np.array(rows, float).reshape(-1, len(TERM_NAMES)), paper=ref,
                       record=doc)
+
+
+def write_pick(path: str | Path, out: str | Path, index: int | None = None,
+               minimum: str | None = None, command: str = "") -> tuple[int, list[Path]]:
+    """Write one point of a front as a result set (``abc_result.json``) that
+    ``analysis.compare --abc`` / ``--abc-also`` (ABCF) or ``--lqr`` (LQR) take.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``pareto.json`` (or its folder).
+    out : str or Path
+        Folder of the result set (:func:`tuning.results.write_point_result`).
+    index : int, optional
+        The point's row in ``pareto.json``'s ``front`` (and in ``pareto.csv``), from 0.
+    minimum : str, optional
+        Instead of ``index``: the point with the smallest value of this term.
+    command : str
+
+    Returns
+    -------
+    (int, list of Path)
+        The index picked and the files written.
+    """
+    from .results import write_point_result
+
+    pf = load_pareto(path)
+    front = pf.record["front"]
+    if (index is None) == (minimum is None):
+        raise ValueError("give --index K or --min TERM (one of them)")
+    if minimum is not None:
+        if minimum not in TERM_NAMES:
+            raise ValueError(f"--min must be one of {', '.join(TERM_NAMES)}, got {minimum!r}")
+        index = int(np.argmin(pf.column(minimum)))
+    if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(front):
+        raise ValueError(f"--index must be an integer in 0..{len(front) - 1} (the rows of "
+                         f"{pf.path.name}'s front), got {index!r}")
+    point = front[index]
+    tuning = pf.record["settings"]["tuning"]
+    source = {"kind": "Pareto point", "pareto": str(pf.path), "index": index,
+              "run_id": pf.record.get("run_id"), "x": point.get("x"),
+              "objectives": point.get("objectives"), "terms": point.get("terms"),
+              "pareto_settings": pf.record["settings"].get("pareto")}
+    if pf.controller == "abcf":
+        c = np.asarray(point.get("centres"), float)
+        if c.shape != (N_CONTROLLERS, N_CENTRES):
+            raise ValueError(f"{pf.path}: point {index} has no 5 x 7 'centres'")
+        files = write_point_result(out, "abcf", tuning, source, centres=c, command=command)
+    else:
+        weights, lqr = point.get("weights"), tuning.get("lqr") or {}
+        if not isinstance(weights, Mapping):
+            raise ValueError(f"{pf.path}: point {index} has no LQR 'weights'")
+        files = write_point_result(out, "lqr", tuning, source, lqr={
+            "weights": dict(weights), "force_bound_N": lqr.get("force_bound"),
+            "design_model": lqr.get("model", "reduced")}, command=command)
+    return index, files

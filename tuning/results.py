@@ -58,7 +58,7 @@ __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
            "LqrResult", "read_lqr_result", "result_controller",
            "load_seeds", "result_kind", "RESULT_KINDS", "SEEDS_SUMMARY_NAME",
-           "read_tuned_result", "tuned_controller"]
+           "read_tuned_result", "tuned_controller", "write_point_result"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -262,6 +262,72 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
     info = {"command": command, "seed": job.settings.seed, "status": record["status"],
             "controller": record["controller"]}
     write_file_set(out, files, MANIFEST_NAME, info, members=RESULT_SET)
+    return [out / name for name in files]
+
+
+def write_point_result(out: str | Path, controller: str, settings: dict[str, Any],
+                       source: dict[str, Any], centres: np.ndarray | None = None,
+                       lqr: dict[str, Any] | None = None, command: str = "") -> list[Path]:
+    """Write one chosen design (e.g. a Pareto point) as a result set the readers take.
+
+    The ``abc_result.json`` holds what :func:`read_result` (ABCF) or
+    :func:`read_lqr_result` (LQR) read: the centres, or the LQR weights, force
+    bound and design model, the tuning settings, and ``source`` (where the
+    design comes from, e.g. the Pareto file, the point's index and its terms);
+    no history or training statistics, since no tuning run made it. Written as
+    :func:`write_result_files` writes a run's set (with ``centres.csv`` for
+    ABCF), the manifest last.
+
+    Parameters
+    ----------
+    out : str or Path
+    controller : {"abcf", "lqr"}
+    settings : dict
+        The tuning settings of the design (``TuningSettings.to_dict()``).
+    source : dict
+        JSON-ready description of the design's origin.
+    centres : ndarray, shape (5, 7), optional
+        ABCF output centres [N].
+    lqr : dict, optional
+        ``{"weights": {name: value}, "force_bound_N": float, "design_model": str}``.
+    command : str
+
+    Returns
+    -------
+    list of Path
+        The files written (manifest excluded).
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    record: dict[str, Any] = {"schema": SCHEMA, "schema_version": SCHEMA_VERSION,
+                              "status": STATUS_OK, "command": command,
+                              "controller": controller, "source": source,
+                              "message": f"a chosen design ({source.get('kind', 'design')}), "
+                                         f"not a tuning run", "settings": settings,
+                              "seed": settings.get("seed"), "versions": package_versions()}
+    files: dict[str, bytes] = {}
+    if controller == "abcf":
+        c = np.asarray(centres, float)
+        if c.shape != (N_CONTROLLERS, N_CENTRES) or not np.all(np.isfinite(c)):
+            raise ValueError(f"centres must be finite, shape ({N_CONTROLLERS}, {N_CENTRES})")
+        record["centres"] = {f"controller_{i + 1}": {f"c{k + 1}": float(c[i, k])
+                                                     for k in range(N_CENTRES)}
+                             for i in range(N_CONTROLLERS)}
+        record["centres_table3_layout"] = c.T.tolist()
+        cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
+        cols.update({f"controller_{i + 1}": c[i] for i in range(N_CONTROLLERS)})
+        files[CENTRES_CSV_NAME] = csv_bytes(cols)
+    elif controller == "lqr" and lqr is not None:
+        record.update({"lqr_weights": dict(lqr["weights"]),
+                       "force_bound_N": float(lqr["force_bound_N"]),
+                       "lqr_design_model": lqr.get("design_model", "reduced")})
+    else:
+        raise ValueError(f"controller must be 'abcf' (with centres) or 'lqr' (with lqr), "
+                         f"got {controller!r}")
+    files[RESULT_NAME] = (json.dumps(jsonable(record), indent=2, allow_nan=False)
+                          + "\n").encode()
+    write_file_set(out, files, MANIFEST_NAME, {"command": command, "status": STATUS_OK,
+                                               "controller": controller}, members=RESULT_SET)
     return [out / name for name in files]
 
 

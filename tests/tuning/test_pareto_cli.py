@@ -145,3 +145,40 @@ def test_sigterm_leaves_a_checkpoint_and_the_resume_equals_an_uninterrupted_run(
     subprocess.run(args + ["--out", str(cut), "--resume"], check=True, timeout=300)
     subprocess.run(args + ["--out", str(whole)], check=True, timeout=300)
     assert (cut / "pareto.csv").read_bytes() == (whole / "pareto.csv").read_bytes()
+
+
+def test_pick_writes_a_point_the_comparison_takes(tmp_path, capsys):
+    import numpy as np
+
+    from analysis.compare import main as compare_main
+    from tuning.results import read_lqr_result, read_result
+    a, c = tmp_path / "a", tmp_path / "c"
+    assert run_main(main, SMALL + ["--out", str(a)]) == 0
+    assert run_main(main, SMALL + ["--controller", "lqr", "--out", str(c)]) == 0
+    fa, fc = (json.loads((p / "pareto.json").read_text()) for p in (a, c))
+    best = int(np.argmin([p["terms"]["seat_wk"] for p in fa["front"]]))
+    assert run_main(main, ["pick", str(a), "--min", "seat_wk", "--out", str(tmp_path / "pa")]) == 0
+    got = read_result(tmp_path / "pa" / "abc_result.json")
+    np.testing.assert_array_equal(got.centres, np.array(fa["front"][best]["centres"]))
+    assert got.data["source"]["index"] == best and got.data["source"]["kind"] == "Pareto point"
+    assert run_main(main, ["pick", str(c / "pareto.json"), "--index", "0", "--out",
+                           str(tmp_path / "pl")]) == 0
+    lq = read_lqr_result(tmp_path / "pl" / "abc_result.json")
+    assert lq.weights == fc["front"][0]["weights"] and lq.force_bound == 500.0
+    capsys.readouterr()
+    # the comparison takes both: the picked ABCF beside the Table 3 one, the picked LQR
+    out = tmp_path / "cmp"
+    assert compare_main(["--abc-also", str(tmp_path / "pa" / "abc_result.json"), "--lqr",
+                         str(tmp_path / "pl" / "abc_result.json"), "--case", "bump",
+                         "--duration", "0.6", "--no-pdf", "--quiet", "--out", str(out)]) == 0
+    names = list(json.loads((out / "comparison.json").read_text())["metrics"]["bump"])
+    assert names == ["passive", "ABCF", "ABCF (pa)", "LQR", "LQR-Bryson"]
+    capsys.readouterr()
+    assert run_main(main, ["pick", str(a), "--index", "9999", "--out", str(tmp_path / "px")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--index must be an integer in 0.." in err[0], err
+    for args, msg in ((["--index", "0", "--min", "ise"], "not allowed with argument"),
+                      ([], "one of the arguments --index --min is required")):
+        with pytest.raises(SystemExit) as exc:  # argparse: usage and one error line, exit 2
+            main(["pick", str(a)] + args + ["--out", str(tmp_path / "px")])
+        assert exc.value.code == 2 and msg in capsys.readouterr().err
