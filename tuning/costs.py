@@ -169,11 +169,6 @@ class CostWeights:
         d = dict(self.weights)
         return np.array([d.get(n, 0.0) for n in TERM_NAMES])
 
-    @property
-    def is_paper(self) -> bool:
-        """True for the paper's cost: ISE alone (any positive weight)."""
-        return [n for n, w in self.weights if w > 0] == ["ise"]
-
 
 @dataclass(frozen=True)
 class TrainingSet:
@@ -217,11 +212,6 @@ class TrainingSet:
               robust_seed: int = 0) -> "TrainingSet":
         """From ``--roads square,iso-c,bump`` and the robust options."""
         return cls(tuple(r for r in str(roads).split(",")), robust, robust_stat, robust_seed)
-
-    @property
-    def is_paper(self) -> bool:
-        """True for the paper's training: the square road, the nominal plant."""
-        return self.roads == ("square",) and self.robust == 0
 
     @property
     def n_draws(self) -> int:

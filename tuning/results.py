@@ -167,9 +167,7 @@ def result_record(job: "TuningJob", command: str = "",
         "schema_version": SCHEMA_VERSION,
         "status": status,
         "command": command,
-        "centres": {f"controller_{i + 1}": {f"c{k + 1}": float(result.centres[i, k])
-                                            for k in range(N_CENTRES)}
-                    for i in range(N_CONTROLLERS)} if abcf else None,
+        "centres": _centres_by_controller(result.centres) if abcf else None,
         "centres_table3_layout": result.centres.T.tolist() if abcf else None,
         "history_best_cost": result.history.tolist(),
         "objective": settings.objective,
@@ -212,6 +210,19 @@ def _lqr_entries(job: "TuningJob", ok: bool) -> dict[str, Any]:
     }
 
 
+def _centres_by_controller(centres: np.ndarray) -> dict[str, dict[str, float]]:
+    """(5, 7) centres [N] as ``{"controller_i": {"ck": value}}``."""
+    return {f"controller_{i + 1}": {f"c{k + 1}": float(centres[i, k]) for k in range(N_CENTRES)}
+            for i in range(N_CONTROLLERS)}
+
+
+def _centres_csv(centres: np.ndarray) -> bytes:
+    """``centres.csv``: one row per centre, one column per controller."""
+    cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
+    cols.update({f"controller_{i + 1}": centres[i] for i in range(N_CONTROLLERS)})
+    return csv_bytes(cols)
+
+
 def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
                        wall_time: dict[str, float] | None = None,
                        report: bytes | None = None) -> list[Path]:
@@ -250,9 +261,7 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
         if report is not None:
             files[REPORT_NAME] = report
     elif record["status"] == STATUS_OK:
-        cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
-        cols.update({f"controller_{i + 1}": result.centres[i] for i in range(N_CONTROLLERS)})
-        files[CENTRES_CSV_NAME] = csv_bytes(cols)
+        files[CENTRES_CSV_NAME] = _centres_csv(result.centres)
         files[RESULT_MAT_NAME] = mat_bytes({"centres": result.centres.T,
                                              "history": result.history,
                                              "passive_ise": result.passive_ise,
@@ -310,13 +319,9 @@ def write_point_result(out: str | Path, controller: str, settings: dict[str, Any
         c = np.asarray(centres, float)
         if c.shape != (N_CONTROLLERS, N_CENTRES) or not np.all(np.isfinite(c)):
             raise ValueError(f"centres must be finite, shape ({N_CONTROLLERS}, {N_CENTRES})")
-        record["centres"] = {f"controller_{i + 1}": {f"c{k + 1}": float(c[i, k])
-                                                     for k in range(N_CENTRES)}
-                             for i in range(N_CONTROLLERS)}
+        record["centres"] = _centres_by_controller(c)
         record["centres_table3_layout"] = c.T.tolist()
-        cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
-        cols.update({f"controller_{i + 1}": c[i] for i in range(N_CONTROLLERS)})
-        files[CENTRES_CSV_NAME] = csv_bytes(cols)
+        files[CENTRES_CSV_NAME] = _centres_csv(c)
     elif controller == "lqr" and lqr is not None:
         record.update({"lqr_weights": dict(lqr["weights"]),
                        "force_bound_N": float(lqr["force_bound_N"]),

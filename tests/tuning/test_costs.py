@@ -76,17 +76,20 @@ def test_ise_term_equals_the_batch_kernels_normalised_ise(short_loop):
     assert batch.simulations == 2 and not batch.rejected.any()
 
 
-def test_lqr_candidates_score_the_same_way():
+def test_lqr_candidates_score_the_same_way(monkeypatch):
     from model.roads import training_road
     loop = LQRTrainingLoop(road=training_road(0.5))
     x = np.array([-2, -2, -2, -2, 0, 0, -1.3, -2, 3.0])
-    cost, batch = CompositeCost(loop).costs([x])
+    cc = CompositeCost(loop)
+    cost, batch = cc.costs([x])
     ref = loop.costs(x[None]).batch.ise / loop.passive_ise()
     np.testing.assert_allclose(cost, ref, rtol=1e-12)
-    unstable = np.array([0, 0, 0, 0, 2, 2, 0, 0, 1.0])  # may or may not be stable
-    if loop.theta(unstable) is None:
-        c2, b2 = CompositeCost(loop).costs([unstable])
-        assert np.all(np.isinf(c2)) and b2.unstable[0] and b2.simulations == 0
+    # a design with no stabilising gain (loop.theta is None) is rejected unsimulated
+    monkeypatch.setattr(loop, "theta", lambda c: None if c[0] > 0 else loop.design(c).K.ravel())
+    c2, b2 = cc.costs([x, np.abs(x)])
+    np.testing.assert_array_equal(c2[0], cost[0])
+    assert np.all(np.isinf(c2[1])) and b2.unstable.tolist() == [False, True]
+    assert b2.simulations == 1 and b2.rejected.tolist() == [[False], [True]]
 
 
 def test_passive_references_and_force():
@@ -122,7 +125,7 @@ def test_cost_weights_parse_and_refuse():
     w = CostWeights.parse(" ise=1, seat_wk=0.5,tyre")
     assert w.text == "ise=1,seat_wk=0.5,tyre=1"
     assert w.vector[ROW["seat_wk"]] == 0.5 and w.vector[ROW["force"]] == 0
-    assert CostWeights().is_paper and not w.is_paper
+    assert CostWeights() == CostWeights.parse("ise=1") and w != CostWeights()
     for bad, msg in [("ise=1,nope=2", "cost term must be one of"), ("ise=-1", ">= 0"),
                      ("ise=nan", "finite"), ("ise=0", "positive weight"), ("ise=1,ise=2", "once"),
                      ("ise=x", "a number"), ("ise=1,,", "empty term")]:
@@ -133,7 +136,7 @@ def test_cost_weights_parse_and_refuse():
 
 def test_training_set_roads_and_seeded_draws():
     tr = TrainingSet.parse("square,iso-c,bump", robust=4, robust_seed=7)
-    assert tr.roads == ("square", "iso_c", "bump") and tr.size == 15 and not tr.is_paper
+    assert tr.roads == ("square", "iso_c", "bump") and tr.size == 15 and tr != TrainingSet()
     f = tr.factors()
     assert f.shape == (4, 3) and np.all((f >= UNCERTAINTY_RANGE[0]) & (f <= UNCERTAINTY_RANGE[1]))
     np.testing.assert_array_equal(f, TrainingSet.parse("square", 4, robust_seed=7).factors())
