@@ -2,7 +2,7 @@
 
 Library: :func:`default_cases` builds the comparison cases, :func:`default_contenders`
 the three vehicles, :func:`compare` runs every case for every contender and
-returns a :class:`ComparisonResult` with :func:`analysis.metrics.ride_metrics`
+returns a :class:`ComparisonResult` with :func:`model.evaluation.metrics.ride_metrics`
 per run; :func:`write_comparison` writes ``comparison.json``,
 ``comparison.csv`` and ``comparison.pdf``.
 
@@ -29,29 +29,29 @@ from typing import Any, Callable, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from model.cli import (Terminated, add_output_argument, add_parameter_arguments,
-                       add_quiet_argument, non_negative_int, parameters_from_args,
-                       positive_float, run_main)
-from model.compiled import CompileOptions
+from model.workbench.signals import Terminated
+from model.workbench.cli import (add_output_argument, add_quiet_argument, non_negative_int,
+                                 positive_float, run_main)
+from model.options import add_parameter_arguments, parameters_from_args
+from model.compute.compiled import CompileOptions
 from model.dynamics import N_DISTURBANCES, build_plant
-from model.figures import A4_PORTRAIT, new_figure, pdf_bytes, text_page, text_pages
-from model.figures import write_pdf as write_pages
-from model.files import json_bytes, package_versions
-from model.memory import ROAD_COLUMNS, check_memory
-from model.outputs import FolderLock, check_output_folder, write_file_set
+from model.workbench.figures import A4_PORTRAIT, new_figure, pdf_bytes, text_page, text_pages
+from model.workbench.figures import write_pdf as write_pages
+from model.workbench.files import json_bytes, package_versions
+from model.workbench.memory import ROAD_COLUMNS, check_memory
+from model.workbench.outputs import FolderLock, check_output_folder, write_file_set
 from model.parameters import Parameters
 from model.plots import RESPONSE_OUTPUTS, plot_responses
-from model.roads import RoadProfile
+from model.roads.profiles import RoadProfile
 from model.simulation import SimulationError, SimulationResult
-from model.cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case, case_samples,
-                    default_cases)
-from .contenders import PAPER_CENTRES_NOTE, Contender, default_contenders, rest_state
-from model.metrics import flatten, metric_unit, ride_metrics
-from .options import (add_abc_also_argument, add_abc_argument, add_force_bound_argument,
-                      add_lqr_argument, check_abc_file,
-                      check_config_file, command_parser, force_bound_from_args,
-                      require_not_empty)
-from . import spread as _spread
+from model.evaluation.cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MIN_DURATION, Case,
+                                    case_samples, default_cases)
+from analysis.contenders import PAPER_CENTRES_NOTE, Contender, default_contenders, rest_state
+from model.evaluation.metrics import flatten, metric_unit, ride_metrics
+from analysis.options import (add_abc_also_argument, add_abc_argument, add_force_bound_argument,
+                              add_lqr_argument, check_abc_file, check_config_file, command_parser,
+                              force_bound_from_args, require_not_empty)
+from analysis import spread as _spread
 
 __all__ = [
     "ComparisonResult",
@@ -125,7 +125,7 @@ class ComparisonResult:
     parameters : Parameters
         Plant parameters of every run.
     metrics : dict
-        ``metrics[case][contender]``: :func:`analysis.metrics.ride_metrics`
+        ``metrics[case][contender]``: :func:`model.evaluation.metrics.ride_metrics`
         of the run, or ``{"error": message}`` when it diverged.
     results : dict
         ``results[case][contender]``: the :class:`SimulationResult` (absent
@@ -334,7 +334,7 @@ def _with_authority(m: dict) -> dict:
     ``force.rms_N``: the RMS over the five forces together,
     ``sqrt(mean_i RMS_i^2)`` [N]; ``valve.peak_ratio``: the largest
     ``|x_v,i| / x_v,max``. Over the measured window, as the other measures
-    (from the ``actuator`` group of :func:`analysis.metrics.ride_metrics`;
+    (from the ``actuator`` group of :func:`model.evaluation.metrics.ride_metrics`;
     a passive run has none).
     """
     act = m.get("actuator")
@@ -561,7 +561,7 @@ def plotted_span(road: RoadProfile) -> tuple[float, float]:
     A case whose last sample falls on a switch of a square road ends on a jump
     of the road height that the vehicle has had no time to answer (the tyre
     load shows a one-sample spike); the figures end one sample before it. The
-    measures (:func:`analysis.metrics.ride_metrics`) keep every sample.
+    measures (:func:`model.evaluation.metrics.ride_metrics`) keep every sample.
 
     Parameters
     ----------
@@ -659,7 +659,7 @@ OUTPUT_NAMES = {"csv": "comparison.csv", "pdf": "comparison.pdf", "json": "compa
 """Files of a comparison's result set, in the order they are written."""
 
 MANIFEST = "comparison.manifest.json"
-"""Manifest of the result set, written last (:func:`model.outputs.write_file_set`)."""
+"""Manifest of the result set, written last (:func:`model.workbench.outputs.write_file_set`)."""
 
 
 def _plant_columns(active: bool) -> int:
@@ -676,14 +676,14 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
     Every case's road (9 values a sample) and torques (2) are made first; with
     ``keep_results`` every run's time histories are kept (per contender its
     states, outputs, inputs and disturbances twice), otherwise one run at a
-    time. Checked before any road is made (:func:`model.memory.check_memory`).
+    time. Checked before any road is made (:func:`model.workbench.memory.check_memory`).
 
     Parameters
     ----------
     duration : float or None
         Simulated time of every case [s] (None: each case's default).
     names : sequence of str
-        Cases (:data:`analysis.cases.CASE_NAMES`).
+        Cases (:data:`model.evaluation.cases.CASE_NAMES`).
     lqr : bool or int
         The LQR contender is included (passive and ABCF always are); an int
         counts the LQR contenders (2: a tuned one and the Bryson one).
@@ -700,7 +700,7 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
     Raises
     ------
     ValueError
-        When the estimate exceeds :func:`model.memory.memory_limit`; the
+        When the estimate exceeds :func:`model.workbench.memory.memory_limit`; the
         message says how much was asked for.
     """
     samples = [case_samples(n, duration) for n in dict.fromkeys(names)]
@@ -716,8 +716,8 @@ def write_comparison(result: ComparisonResult, out: str | Path, command: str | N
 
     The files are staged, renamed into place, then ``comparison.manifest.json``
     with the size and SHA-256 of each is written last
-    (:func:`model.outputs.write_file_set`); a ``comparison.pdf`` of an earlier
-    run is removed when ``pdf`` is False. :func:`model.outputs.verify_file_set`
+    (:func:`model.workbench.outputs.write_file_set`); a ``comparison.pdf`` of an earlier
+    run is removed when ``pdf`` is False. :func:`model.workbench.outputs.verify_file_set`
     tells a complete set from a mixture of two runs (one killed while writing).
 
     Parameters
@@ -841,7 +841,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m analysis.compare``: parse, check, call the library, write.
 
     Every input is checked before any simulation (:func:`_plan`); the output
-    folder is locked during the run (:class:`model.outputs.FolderLock`) and
+    folder is locked during the run (:class:`model.workbench.outputs.FolderLock`) and
     the files are written as one result set with ``comparison.manifest.json``
     last (:func:`write_comparison`).
 
@@ -856,7 +856,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         0; 3 (:data:`EXIT_NOTHING_MEASURED`) when every run diverged (the
         files are written and say so); 130 / 143 when stopped by SIGINT /
         SIGTERM before the files are written (errors raise;
-        :func:`model.cli.run_main` turns them into
+        :func:`model.workbench.cli.run_main` turns them into
         one line and exit code 2).
     """
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -872,7 +872,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 result = compare(plan.contenders, plan.cases, plan.parameters,
                                  progress=progress, keep_results=not args.no_pdf,
                                  start_at_rest=args.start == "rest")
-        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): nothing was written; the result set in --out "
                   f"{plan.out}, if any, is unchanged", file=sys.stderr)

@@ -2,7 +2,7 @@
 
 A :class:`Contender` names a plant configuration and its feedback law; it
 builds the compiled :class:`model.simulation.Simulator` (trajectories) and
-:class:`model.batch.BatchCostRunner` (batched costs) for it. The ABCF
+:class:`model.compute.batch.BatchCostRunner` (batched costs) for it. The ABCF
 centres come from an ``abc_result.json`` written by ``python -m tuning.abc``
 (read by :func:`tuning.results.read_result`), or from the paper's Table 3;
 a tuned LQR from one written by ``python -m tuning.abc --controller lqr``
@@ -10,7 +10,7 @@ a tuned LQR from one written by ``python -m tuning.abc --controller lqr``
 
 Equal authority (docs/comparison.md): every controller's commanded forces
 can be limited to one bound (:func:`bounded`; default
-:data:`model.lqr.DEFAULT_FORCE_BOUND`, the ABCF centre bound). Start at
+:data:`model.controllers.lqr.DEFAULT_FORCE_BOUND`, the ABCF centre bound). Start at
 rest: :func:`rest_state` is a contender's own equilibrium on a flat road,
 force bias included, from which the comparisons start.
 """
@@ -27,15 +27,15 @@ from typing import Any, Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from model.batch import BatchCostRunner
-from model.compiled import CompileOptions
+from model.compute.batch import BatchCostRunner
+from model.compute.compiled import CompileOptions
 from model.dynamics import build_plant
-from model.cli import DEFAULT_WORKERS
+from model.compute.batch import DEFAULT_WORKERS
 from model.feedback import CONTROLLED_POINTS
 from model.integrator import Controller
-from model.lqr import DEFAULT_FORCE_BOUND
+from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.simulation import Simulator
-from fuzzy.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
+from model.controllers.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
 __all__ = ["Contender", "passive", "abcf", "lqr", "tuned_lqr", "bounded", "rest_state", "REST_TOLERANCE",
            "MAX_REST_TIME", "default_contenders", "PAPER_CENTRES_NOTE"]
@@ -170,14 +170,14 @@ def abcf(centres: np.ndarray | None = None, settings: ClosedLoopSettings | None 
 
 
 def lqr(design: Any = None, parameters: Any = None, force_bound: float | None = None,
-        name: str = "LQR", source: str = "analysis.lqr (Bryson weights of docs/lqr.md)"
+        name: str = "LQR", source: str = "model.controllers.lqr (Bryson weights of docs/lqr.md)"
         ) -> Contender:
-    """LQR state feedback designed on the linearised active plant (:mod:`analysis.lqr`).
+    """LQR state feedback designed on the linearised active plant (:mod:`model.controllers.lqr`).
 
     Parameters
     ----------
     design : LQRDesign, optional
-        Default: :func:`analysis.lqr.design_lqr` for ``parameters``.
+        Default: :func:`model.controllers.lqr.design_lqr` for ``parameters``.
     parameters : Parameters, optional
         Nominal parameters of the default design (default: the paper's).
     force_bound : float, optional
@@ -192,7 +192,7 @@ def lqr(design: Any = None, parameters: Any = None, force_bound: float | None = 
     Contender
         Force actuator.
     """
-    from . import lqr as lqr_module
+    from model.controllers import lqr as lqr_module
     design = design if design is not None else lqr_module.design_lqr(parameters)
     tag = "lqr" if name == "LQR" else name.lower().replace("-", "_").replace(" ", "_")
     ctrl = lqr_module.lqr_controller(design, tag, force_bound=force_bound)
@@ -236,7 +236,7 @@ def rest_state(contender: Contender, parameters: Any = None, dt: float = 1e-3,
         When the contender does not settle within ``max_time`` (a limit cycle
         or a drift), naming it.
     """
-    from model.roads import RoadProfile, time_grid
+    from model.roads.profiles import RoadProfile, time_grid
 
     sim = simulator if simulator is not None else contender.simulator(outputs=False)
     t = time_grid(1.0, dt)
@@ -262,7 +262,7 @@ _LQR = lqr  # default_contenders has an argument named lqr
 
 def _abc_contender(path: str | Path, parameters: Any,
                    force_bound: float | None = None) -> Contender:
-    from .options import read_abc_file
+    from analysis.options import read_abc_file
 
     path = Path(path)
     result = read_abc_file(path)
@@ -292,7 +292,7 @@ def tuned_lqr(result: Any, parameters: Any, force_bound: float | None, source: s
         From :func:`tuning.results.read_lqr_result`.
     parameters : Parameters
         The comparison's plant: the gain is re-designed from the tuned
-        weights for it (:func:`analysis.lqr.design_lqr`, the result's design model).
+        weights for it (:func:`model.controllers.lqr.design_lqr`, the result's design model).
     force_bound : float or None
         Clip of the commanded forces [N]; a bound other than the training
         one gets an ``info["note"]``.
@@ -305,7 +305,7 @@ def tuned_lqr(result: Any, parameters: Any, force_bound: float | None, source: s
     -------
     Contender
     """
-    from .lqr import design_lqr
+    from model.controllers.lqr import design_lqr
 
     design = design_lqr(parameters, result.weights, model=result.design_model)
     c = _LQR(design, force_bound=force_bound, name=name,
@@ -320,7 +320,7 @@ def tuned_lqr(result: Any, parameters: Any, force_bound: float | None, source: s
 def _lqr_tuned_contender(path: str | Path, parameters: Any,
                          force_bound: float | None) -> Contender:
     """The LQR of a ``tuning.abc --controller lqr`` result, designed for ``parameters``."""
-    from .options import read_lqr_file
+    from analysis.options import read_lqr_file
 
     path = Path(path)
     c = tuned_lqr(read_lqr_file(path), parameters, force_bound, f"tuned weights from {path}")
@@ -376,7 +376,7 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
     """
     from model.parameters import Parameters
 
-    from .spread import is_seeds, lqr_seeds_contenders, seeds_contenders
+    from analysis.spread import is_seeds, lqr_seeds_contenders, seeds_contenders
 
     parameters = parameters or Parameters()
     if abc is not None and is_seeds(abc):

@@ -1,7 +1,7 @@
 """The paper's Figs 1-3 drawn by code: the vehicle, the fuzzy controller, the ABCF loop.
 
 Each function returns an A4-landscape :class:`matplotlib.figure.Figure` made by
-:func:`model.figures.new_figure` (no pyplot). The vehicle is drawn from the
+:func:`model.workbench.figures.new_figure` (no pyplot). The vehicle is drawn from the
 parameters it is given (arms ``l1``, ``l2``, ``l_s``, half-track ``b`` and the
 seat's lateral offset ``b_s``, to scale), so a changed vehicle is drawn as it
 is simulated. ``python -m analysis.diagrams --out DIR`` writes them as PNG and
@@ -15,8 +15,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
-from model.figures import A4_LANDSCAPE, new_figure, pdf_bytes
-from model.files import atomic_write_bytes
+from model.workbench.figures import A4_LANDSCAPE, new_figure, pdf_bytes
+from model.workbench.files import atomic_write_bytes
 from model.parameters import Parameters
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -212,7 +212,7 @@ def loop_figure() -> "Figure":
     _box(ax, 0.86, 0.55, "displacements\nz_s1..z_s4 (P1..P4)\nz_us5 (seat)")
     _box(ax, 0.50, 0.20, "5 fuzzy controllers (Fig. 2)\none per point, inputs e = -z, de/dt\n"
                          "(left = right and odd centres\nin the main job)")
-    _box(ax, 0.50, 0.88, "Artificial Bee Colony (tuning/colony.py)\nemployed, onlooker, scout "
+    _box(ax, 0.50, 0.88, "Artificial Bee Colony (tuning/optimisers/colony.py)\nemployed, onlooker, scout "
                          "bees; FS 20, MCN 30\nmoves the output centres c1..c7 of each "
                          "controller", bbox={"fc": "#fdf1d6"})
     _box(ax, 0.86, 0.88, "cost per controller:\nISE of its point over the\n9 s training road, "
@@ -242,7 +242,7 @@ def diagram_figures(parameters: Parameters | None = None) -> list[tuple[str, "Fi
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.diagrams --out DIR``: write Figs 1-3 as PNG and one PDF."""
-    from .options import command_parser
+    from analysis.options import command_parser
 
     p = command_parser("analysis.diagrams", "Draw the paper's Figs 1-3 (vehicle, fuzzy "
                                             "controller, ABCF loop) as PNG files and one PDF.")
@@ -266,5 +266,5 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    from model.cli import run_main
+    from model.workbench.cli import run_main
     raise SystemExit(run_main(main))

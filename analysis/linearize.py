@@ -34,16 +34,16 @@ from typing import Any, Literal, Mapping, Sequence
 import control
 import numpy as np
 
-from model.cli import (add_output_argument, add_parameter_arguments, add_plant_arguments,
-                       parameters_from_args, run_main)
+from model.workbench.cli import add_output_argument, run_main
+from model.options import add_parameter_arguments, add_plant_arguments, parameters_from_args
 from model.dynamics import Plant, build_plant
-from model.files import atomic_write_bytes, json_bytes, mat_bytes
+from model.workbench.files import atomic_write_bytes, json_bytes, mat_bytes
 from model.linear import LinearModel, linearize
-from model.outputs import FolderLock, check_output_folder, write_file_set
+from model.workbench.outputs import FolderLock, check_output_folder, write_file_set
 from model.parameters import Parameters, read_text_file
-from model.validation import require_choice, require_finite
+from model.workbench.validation import require_choice, require_finite
 
-from .options import check_config_file, command_parser, require_not_empty
+from analysis.options import check_config_file, command_parser, require_not_empty
 
 __all__ = [
     "INPUT_SETS",
@@ -76,7 +76,7 @@ FILE_STEM = "linear_model"
 """Name (without extension) of the file the command line writes."""
 MANIFEST = "linear.manifest.json"
 """Manifest of the command line's result set, written after the model file
-(:func:`model.outputs.write_file_set`)."""
+(:func:`model.workbench.outputs.write_file_set`)."""
 
 
 # --------------------------------------------------------------------------- operating point
@@ -561,7 +561,7 @@ def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
     """Linearise a plant and write ``OUT/linear_model.<format>`` with its provenance.
 
     The file is written atomically, then :data:`MANIFEST` (its size and
-    SHA-256) last (:func:`model.outputs.write_file_set`); a model file of
+    SHA-256) last (:func:`model.workbench.outputs.write_file_set`); a model file of
     another format left by an earlier run is removed.
 
     Parameters

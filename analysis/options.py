@@ -2,7 +2,7 @@
 
 Options that every command of the project uses (``--out``, ``--quiet``,
 ``--workers``, the vehicle's ``--set/--config``, plant options) are in
-:mod:`model.cli`; this module adds the ones about the vehicles compared.
+:mod:`model.workbench.cli`; this module adds the ones about the vehicles compared.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
-from model.cli import ArgumentParser
-from model.lqr import DEFAULT_FORCE_BOUND
+from model.workbench.cli import ArgumentParser
+from model.controllers.lqr import DEFAULT_FORCE_BOUND
 
 if TYPE_CHECKING:
     from tuning.results import AbcResult, LqrResult
@@ -28,7 +28,7 @@ CONTENDER_KINDS = ("passive", "abcf", "lqr")
 
 
 class _OneLineParser(ArgumentParser):
-    """:class:`model.cli.ArgumentParser` (``-1e6`` is a value) whose errors are one line."""
+    """:class:`model.workbench.cli.ArgumentParser` (``-1e6`` is a value) whose errors are one line."""
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"error: {message} (see {self.prog} --help)\n")

@@ -2,7 +2,7 @@
 
 :func:`build_report` runs (or reads from the sweep cache) everything the
 report shows, collected in a :class:`ReportData` by :func:`collect_report`;
-:func:`report_pages` turns it into the pages and :func:`model.outputs.write_file_set`
+:func:`report_pages` turns it into the pages and :func:`model.workbench.outputs.write_file_set`
 writes ``analysis_report.pdf`` atomically. The pages, in order: a title page
 (command, date, package versions), the parameter table, the linear model's
 modes (:mod:`analysis.linearize`), the ABCF tuning summary (from an
@@ -41,34 +41,36 @@ from typing import Any, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from model.cli import (DEFAULT_WORKERS, Terminated, add_output_argument, add_parameter_arguments,
-                       add_quiet_argument, add_workers_argument, parameters_from_args, run_main)
+from model.compute.batch import DEFAULT_WORKERS
+from model.workbench.signals import Terminated
+from model.workbench.cli import add_output_argument, add_quiet_argument, run_main
+from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.dynamics import build_plant
 from model.feedback import CONTROLLED_POINTS
-from model.figures import pdf_bytes, text_page, text_pages
-from model.files import package_versions
-from model.outputs import FolderLock, check_output_folder, write_file_set
+from model.workbench.figures import pdf_bytes, text_page, text_pages
+from model.workbench.files import package_versions
+from model.workbench.outputs import FolderLock, check_output_folder, write_file_set
 from model.parameters import Hydraulics, Parameters, Uncertainty, Vehicle
 from model.plots import RESPONSE_OUTPUTS, plot_responses
-from model.roads import TRAINING_PERIODS, RoadProfile, training_road
+from model.roads.profiles import TRAINING_PERIODS, RoadProfile, training_road
 from model.simulation import SimulationError, SimulationResult
-from model.validation import require_int
-from fuzzy.abcf import TABLE3, format_centres_table
+from model.workbench.validation import require_int
+from model.controllers.abcf import TABLE3, format_centres_table
 
 from tuning.results import AbcResult, read_result
 
-from . import compare as cmp
-from . import linearize as lin
-from . import lqr as lqr_module
-from . import spread as spread_module
-from . import sweeps as sw
-from model.cases import default_cases
-from .contenders import rest_state
-from .options import (CONTENDER_KINDS, DEFAULT_FORCE_BOUND, add_abc_argument,
-                      add_cache_arguments, add_force_bound_argument, add_lqr_argument,
-                      command_parser, add_contenders_argument, parse_contenders,
-                      check_config_file, force_bound_from_args, read_abc_file, read_lqr_file,
-                      require_not_empty)
+from analysis import compare as cmp
+from analysis import linearize as lin
+from model.controllers import lqr as lqr_module
+from analysis import spread as spread_module
+from analysis import sweeps as sw
+from model.evaluation.cases import default_cases
+from analysis.contenders import rest_state
+from analysis.options import (CONTENDER_KINDS, DEFAULT_FORCE_BOUND, add_abc_argument,
+                              add_cache_arguments, add_force_bound_argument, add_lqr_argument,
+                              command_parser, add_contenders_argument, parse_contenders,
+                              check_config_file, force_bound_from_args, read_abc_file,
+                              read_lqr_file, require_not_empty)
 
 __all__ = ["Report", "ReportData", "build_report", "collect_report", "report_pages",
            "parameter_table", "build_parser", "main", "REPORT_NAME", "MANIFEST"]
@@ -78,7 +80,7 @@ REPORT_NAME = "analysis_report.pdf"
 
 MANIFEST = "report.manifest.json"
 """Manifest of the report's result set, written after the PDF
-(:func:`model.outputs.write_file_set`)."""
+(:func:`model.workbench.outputs.write_file_set`)."""
 
 REPORT_TITLE = "ABCF active suspension: analysis report"
 """Title of the report (first page and PDF metadata)."""
@@ -149,7 +151,7 @@ class ReportData:
     comparison : analysis.compare.ComparisonResult
         Without time histories.
     notes : tuple of str
-    seeds : tuning.seeds_summary.SeedsResult, optional
+    seeds : tuning.seeds.summary.SeedsResult, optional
         The seeds folder given as ``--abc`` (then ``abc`` is None).
     """
 
@@ -315,7 +317,7 @@ def seeds_summary_text(seeds: Any) -> str:
 
     Parameters
     ----------
-    seeds : tuning.seeds_summary.SeedsResult
+    seeds : tuning.seeds.summary.SeedsResult
         :func:`tuning.results.load_seeds` of the ``--abc`` folder.
 
     Returns
@@ -456,7 +458,7 @@ def report_pages(data: ReportData) -> list[tuple[str, Figure]]:
 
     pages = [(REPORT_TITLE, text_page(REPORT_TITLE, _title_text(
         data.command, package_versions(), data.notes, data.quick), subtitle=PAPER_TITLE))]
-    from .diagrams import diagram_figures
+    from analysis.diagrams import diagram_figures
     titles = {"fig1_vehicle": "Fig. 1 analogue: the vehicle model",
               "fig2_fuzzy": "Fig. 2 analogue: the fuzzy controller",
               "fig3_abcf_loop": "Fig. 3 analogue: the ABCF scheme"}
@@ -504,7 +506,7 @@ def build_report(out_dir: str | Path = "reports", abc: str | Path | None = None,
     """Run (or read from the cache) everything and write the report PDF.
 
     :func:`collect_report` computes what the pages show, :func:`report_pages`
-    draws them and :func:`model.outputs.write_file_set` writes the PDF
+    draws them and :func:`model.workbench.outputs.write_file_set` writes the PDF
     atomically, then :data:`MANIFEST` (its size and SHA-256) last.
 
     Parameters
@@ -632,7 +634,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.report``: parse, check and call :func:`build_report`.
 
     Every input is checked before anything is computed; the output folder is
-    locked while the report is made (:class:`model.outputs.FolderLock`).
+    locked while the report is made (:class:`model.workbench.outputs.FolderLock`).
 
     Parameters
     ----------
@@ -643,7 +645,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         0, or 130 / 143 when stopped by SIGINT / SIGTERM (errors raise;
-        :func:`model.cli.run_main` turns them into one line and exit code 2).
+        :func:`model.workbench.cli.run_main` turns them into one line and exit code 2).
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
@@ -656,7 +658,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                   command="python -m analysis.report " + shlex.join(argv),
                                   progress=not args.quiet, contenders=kinds, lqr=args.lqr,
                                   force_bound=force_bound_from_args(args))
-        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): the report was not written (the one in --out {out}, "
                   f"if any, is unchanged); the sweeps finished so far are kept in the cache, "

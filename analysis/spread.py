@@ -33,11 +33,11 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from model.figures import A4_PORTRAIT, new_figure
+from model.workbench.figures import A4_PORTRAIT, new_figure
 from model.parameters import Parameters
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 
-from .contenders import Contender, abcf, tuned_lqr
+from analysis.contenders import Contender, abcf, tuned_lqr
 
 __all__ = ["is_seeds", "seed_count", "spread_entry", "seeds_contenders", "lqr_seeds_contenders",
            "seed_contender_names", "has_seeds", "seeds_spread", "seeds_groups", "spread_rows",
@@ -127,7 +127,7 @@ def check_seeds_or_files(abc: str | Path | None, lqr: str | Path | None) -> tupl
     ValueError
         One line naming the option and the file.
     """
-    from .options import check_abc_file
+    from analysis.options import check_abc_file
 
     n_abcf = seed_count(abc)
     if not n_abcf:
@@ -429,7 +429,7 @@ def spread_table(result: Any, case: str, keys: Sequence[str] | None = None,
         Values in display units (mm, mrad, %); ``red.`` = reduction against
         the reference in percent, for a group its mean +- std over the seeds.
     """
-    from .compare import _SKIP_GROUPS, _label
+    from analysis.compare import _SKIP_GROUPS, _label
 
     if case not in result.metrics:
         raise ValueError(f"unknown case {case!r}; valid: {', '.join(result.metrics)}")
@@ -510,7 +510,7 @@ def run_description(result: Any) -> list[str]:
 
 def spread_summary_text(result: Any) -> str:
     """Contenders, notes, cases and every case's headline table, each seeds group as mean +- std."""
-    from .compare import HEADLINE
+    from analysis.compare import HEADLINE
 
     seeds = set(seed_contender_names(result))
     groups = seeds_groups(result)
@@ -550,7 +550,7 @@ def _annotate_clipped(ax: Any, xs: np.ndarray, vals: np.ndarray, floor: float) -
 
 def spread_reduction_figure(result: Any) -> Figure:
     """Reductions against the reference per case: each group's mean, std bars and range; others."""
-    from .compare import BAR_FLOOR, REDUCTION_MEASURES
+    from analysis.compare import BAR_FLOOR, REDUCTION_MEASURES
 
     spread = _spreads(result)
     groups = [g.label for g in seeds_groups(result)]
@@ -609,7 +609,7 @@ _SUMMARY_LINES = 80
 
 def spread_pages(result: Any) -> list[Figure]:
     """The pages of ``comparison.pdf`` with seeds: summary, reductions, per case table and runs."""
-    from .compare import RIDE_OUTPUTS, plotted_span, table_pages
+    from analysis.compare import RIDE_OUTPUTS, plotted_span, table_pages
 
     spread = _spreads(result)
     over = " and ".join(g.label for g in seeds_groups(result))

@@ -31,11 +31,11 @@ import casadi as ca
 import numpy as np
 
 from _timing import median_time
-from fuzzy.abcf import TABLE3
+from model.controllers.abcf import TABLE3
 from fuzzy.controller import count_operations, mamdani_function
 from fuzzy.reference import reference_output, skfuzzy_simulation
 from fuzzy.settings import FuzzySettings, all_settings
-from model.compiled import DEFAULT_FLAGS, CompileOptions, compile_function
+from model.compute.compiled import DEFAULT_FLAGS, CompileOptions, compile_function
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -40,9 +40,9 @@ import numpy as np
 
 from _timing import median_time
 
-from fuzzy.abcf import TABLE3
-from model.compiled import CompileOptions
-from model.cpu import isa_by_name, vector_isas
+from model.controllers.abcf import TABLE3
+from model.compute.compiled import CompileOptions
+from model.compute.cpu import isa_by_name, vector_isas
 from model.parameters import Parameters
 from tuning.closed_loop import TrainingLoop
 from tuning.tune import TuningSettings, tune
@@ -60,7 +60,7 @@ def _loop(kernel: str, isa: str | None, workers: int, fast: bool,
     if isa is not None and (loop.runner.lanes != isa_by_name(isa).lanes or not narrow):
         import casadi as ca
 
-        from model.batch import BatchCostRunner
+        from model.compute.batch import BatchCostRunner
         from model.feedback import controlled_signals
         r = loop.runner
         m = ca.SX.sym("m", len(r.plant.measurement_names))
@@ -162,9 +162,9 @@ def breakdown(loop: TrainingLoop, isa_name: str, repeats: int) -> None:
     import re
     from pathlib import Path
 
-    from model.compiled import DEFAULT_FLAGS
-    from model.kernel_source import kernel_source
-    from model.simd import aligned_zeros
+    from model.compute.compiled import DEFAULT_FLAGS
+    from model.compute.kernel_source import kernel_source
+    from model.compute.simd import aligned_zeros
     from model.simulation import disturbance_matrix
     isa = isa_by_name(isa_name)
     step = loop.runner.stepper.step
@@ -213,7 +213,7 @@ def scipy_ratio(configs: dict[str, TrainingLoop], isas: list[str], repeats: int)
     from scipy.integrate import solve_ivp
 
     from bench_model import numpy_fuzzy_forces, numpy_rhs
-    from fuzzy.abcf import ClosedLoopSettings
+    from model.controllers.abcf import ClosedLoopSettings
     loop = configs["scalar exact 1T"]
     road, cl = loop.road, ClosedLoopSettings()
     h = road.dt

@@ -29,10 +29,10 @@ from _timing import median_time
 from fuzzy.rules import N_SETS
 from model.actuator import (FRICTION_SMOOTHING_RATE, FRICTION_SMOOTHING_SPAN, PRESSURE_SCALE,
                             SQRT_FLOOR)
-from model.compiled import CompileOptions
+from model.compute.compiled import CompileOptions
 from model.dynamics import N_POSITIONS
 from model.parameters import Parameters
-from model.roads import square_road, time_grid, training_step
+from model.roads.profiles import square_road, time_grid, training_step
 from model.simulation import Simulator
 
 def numpy_fuzzy_forces(centres: np.ndarray, gains: tuple[float, float]):
@@ -113,7 +113,7 @@ def main() -> None:
     print(f"one 10 s run, h = {h * 1e3:.4f} ms ({road.t.size} steps), square road; "
           f"medians over {args.repeats} repeats (SciPy: {args.scipy_repeats})")
     from analysis.contenders import abcf
-    from fuzzy.abcf import TABLE3, ClosedLoopSettings
+    from model.controllers.abcf import TABLE3, ClosedLoopSettings
     cl = ClosedLoopSettings()
     contender = abcf(TABLE3, cl)
     cases = [("passive", False, None, None),

@@ -26,8 +26,8 @@ import numpy as np
 
 from _timing import median_time
 
-from model.compiled import CompileOptions
-from fuzzy.abcf import TABLE3
+from model.compute.compiled import CompileOptions
+from model.controllers.abcf import TABLE3
 from tuning.closed_loop import TrainingLoop
 from tuning.tune import TuningSettings, tune
 

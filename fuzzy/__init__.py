@@ -20,20 +20,14 @@ abcf
     explicitly; it is the one module here that loads the vehicle model).
 
 The core imports nothing of the vehicle model (only the plain-Python
-checks of :mod:`model.validation`). Compilation to C goes through
-:mod:`model.compiled`, shared with the plant.
+checks of :mod:`model.workbench.validation`). Compilation to C goes through
+:mod:`model.compute.compiled`, shared with the plant.
 """
 
-from .controller import (
-    FORMULATIONS,
-    OperationCount,
-    count_operations,
-    mamdani_bank,
-    mamdani_expression,
-    mamdani_function,
-)
-from .rules import RULE_TABLE, SET_NAMES, antisymmetry_defects, is_antisymmetric, rule_table
-from .settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings, all_settings
+from fuzzy.controller import (FORMULATIONS, OperationCount, count_operations, mamdani_bank,
+                              mamdani_expression, mamdani_function)
+from fuzzy.rules import RULE_TABLE, SET_NAMES, antisymmetry_defects, is_antisymmetric, rule_table
+from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings, all_settings
 
 __all__ = [
     "AND_OPS",

@@ -32,18 +32,11 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from model.validation import require_choice, require_int
+from model.workbench.validation import require_choice, require_int
 
-from .rules import N_SETS, RULE_TABLE
-from .settings import (
-    AND_OPS,
-    DEFAULT_TIE_TOL,
-    DEFUZZIFIERS,
-    IMPLICATIONS,
-    TINY,
-    FuzzySettings,
-    all_settings,
-)
+from fuzzy.rules import N_SETS, RULE_TABLE
+from fuzzy.settings import (AND_OPS, DEFAULT_TIE_TOL, DEFUZZIFIERS, IMPLICATIONS, TINY,
+                            FuzzySettings, all_settings)
 
 __all__ = [
     "FORMULATIONS",

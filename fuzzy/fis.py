@@ -44,10 +44,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from model.validation import require_choice, require_finite, require_int, require_positive
+from model.workbench.validation import require_choice, require_finite, require_int, require_positive
 
-from .rules import N_SETS, RULE_TABLE, SET_NAMES
-from .settings import AND_OPS, FuzzySettings
+from fuzzy.rules import N_SETS, RULE_TABLE, SET_NAMES
+from fuzzy.settings import AND_OPS, FuzzySettings
 
 __all__ = [
     "FIS_NUM_POINTS",

@@ -15,11 +15,11 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike
 
-from model.validation import require_choice
+from model.workbench.validation import require_choice
 
-from .controller import mamdani_function
-from .rules import N_SETS, SET_NAMES
-from .settings import FuzzySettings
+from fuzzy.controller import mamdani_function
+from fuzzy.rules import N_SETS, SET_NAMES
+from fuzzy.settings import FuzzySettings
 
 __all__ = ["output_display_half_width", "plot_memberships", "plot_control_surface",
            "SURFACE_KINDS"]
@@ -30,7 +30,7 @@ SURFACE_KINDS = ("surface", "contour")
 
 def _new_figure(size: tuple[float, float]) -> Figure:
     # the fuzzy core depends on no other package of the project, so it does not use
-    # model.figures.new_figure; this is the same two lines
+    # model.workbench.figures.new_figure; this is the same two lines
     fig = Figure(figsize=size, layout="constrained")
     FigureCanvasAgg(fig)
     return fig

@@ -13,8 +13,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .rules import N_SETS, RULE_TABLE, SET_NAMES
-from .settings import FuzzySettings
+from fuzzy.rules import N_SETS, RULE_TABLE, SET_NAMES
+from fuzzy.settings import FuzzySettings
 
 __all__ = [
     "INPUT_CENTRES",

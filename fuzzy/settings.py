@@ -2,7 +2,7 @@
 
 Kept apart from :mod:`fuzzy.controller` so that the NumPy reference can use
 the same validated settings without importing CasADi. Validation goes
-through :mod:`model.validation`, the project's one set of checks (plain
+through :mod:`model.workbench.validation`, the project's one set of checks (plain
 Python, it imports nothing of the vehicle model).
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from model.validation import format_value, require_choice, require_real
+from model.workbench.validation import format_value, require_choice, require_real
 
 __all__ = [
     "AND_OPS",

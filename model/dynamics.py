@@ -38,12 +38,12 @@ from typing import Literal
 
 import casadi as ca
 
-from . import actuator as hydraulic
-from .actuator import ACTUATORS, PRESSURE_SCALE, SQRT_FLOOR
-from .forces import (damper_force, spring_energy, spring_force, stop_energy, stop_force,
-                     stop_penetration, tyre_contact, tyre_force, tyre_lift_energy)
-from .kinematics import N_BODY_DOF, attachment_jacobian, body_generalised_force, body_points
-from .parameters import N_SUSPENSIONS, N_WHEELS, flat_names, static_tyre_preloads
+from model import actuator as hydraulic
+from model.actuator import ACTUATORS, PRESSURE_SCALE, SQRT_FLOOR
+from model.forces import (damper_force, spring_energy, spring_force, stop_energy, stop_force,
+                          stop_penetration, tyre_contact, tyre_force, tyre_lift_energy)
+from model.kinematics import N_BODY_DOF, attachment_jacobian, body_generalised_force, body_points
+from model.parameters import N_SUSPENSIONS, N_WHEELS, flat_names, static_tyre_preloads
 
 __all__ = [
     "Plant",

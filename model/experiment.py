@@ -19,19 +19,19 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .compiled import CompileOptions
-from .dynamics import N_DISTURBANCES, Actuator, build_plant
-from .feedback import corner_feedback
-from .files import csv_bytes, json_bytes, mat_bytes, package_versions
-from .outputs import FolderLock, write_file_set
-from .integrator import DEFAULT_STEP
-from .memory import ROAD_COLUMNS, check_memory
-from .parameters import Parameters
-from .road_profile import DEFAULT_WHEELBASE
-from .roads import (TRAINING_PERIODS, RoadProfile, aligned_step, bump_road, make_road, sine_road,
-                    square_road, time_grid)
-from .simulation import SimulationResult, Simulator
-from .validation import require_non_negative
+from model.compute.compiled import CompileOptions
+from model.dynamics import N_DISTURBANCES, Actuator, build_plant
+from model.feedback import corner_feedback
+from model.workbench.files import csv_bytes, json_bytes, mat_bytes, package_versions
+from model.workbench.outputs import FolderLock, write_file_set
+from model.integrator import DEFAULT_STEP
+from model.workbench.memory import ROAD_COLUMNS, check_memory
+from model.parameters import Parameters
+from model.roads.profile import DEFAULT_WHEELBASE
+from model.roads.profiles import (TRAINING_PERIODS, RoadProfile, aligned_step, bump_road, make_road,
+                                  sine_road, square_road, time_grid)
+from model.simulation import SimulationResult, Simulator
+from model.workbench.validation import require_non_negative
 
 __all__ = ["PLANT_CHOICES", "CONTROLLER_CHOICES", "DEFAULT_GAINS", "DEFAULT_DURATION",
            "SUMMARY_OUTPUTS", "default_frequency", "default_amplitude",
@@ -41,7 +41,7 @@ __all__ = ["PLANT_CHOICES", "CONTROLLER_CHOICES", "DEFAULT_GAINS", "DEFAULT_DURA
 
 MANIFEST = "manifest.json"
 """Written last into an experiment's folder: the size and SHA-256 of each file
-of the result set (:func:`model.outputs.verify_file_set` checks them)."""
+of the result set (:func:`model.workbench.outputs.verify_file_set` checks them)."""
 
 PLANT_CHOICES = ("passive", "active", "both")
 """Which vehicle to simulate; ``"both"`` runs the passive then the active plant."""
@@ -82,17 +82,17 @@ def experiment_road(road: str = "square", *, amplitude: float | None = None,
     Parameters
     ----------
     road : str
-        A name of :data:`model.roads.ROAD_NAMES`.
+        A name of :data:`model.roads.profiles.ROAD_NAMES`.
     amplitude : float, optional
         Road amplitude [m] (default: the generator's).
     frequency : float, optional
         Square or sine frequency [Hz] (default: :func:`default_frequency`).
     duration : float, optional
-        Simulated time [s] (default: :data:`model.roads.TRAINING_PERIODS`
+        Simulated time [s] (default: :data:`model.roads.profiles.TRAINING_PERIODS`
         periods of the square road, else :data:`DEFAULT_DURATION`).
     dt : float, optional
         Time step [s] (default: :data:`model.integrator.DEFAULT_STEP`, for the
-        square road aligned with its switches by :func:`model.roads.aligned_step`).
+        square road aligned with its switches by :func:`model.roads.profiles.aligned_step`).
     speed : float, optional
         Forward speed [m/s] (random and bump roads; with square, sine and step
         it delays the rear wheels by ``wheelbase / speed``).
@@ -145,12 +145,12 @@ def experiment_memory(samples: int, plants: Sequence[str], *, actuator: Actuator
     """Estimate [bytes] of the memory an experiment needs, and refuse it above the limit.
 
     ``samples x (road columns + per plant (states + outputs + inputs and
-    disturbances, twice) + CSV text) x 8`` bytes; see :mod:`model.memory`.
+    disturbances, twice) + CSV text) x 8`` bytes; see :mod:`model.workbench.memory`.
 
     Raises
     ------
     ValueError
-        When the estimate exceeds :func:`model.memory.memory_limit` (the
+        When the estimate exceeds :func:`model.workbench.memory.memory_limit` (the
         message says how much was asked for).
     """
     columns = ROAD_COLUMNS
@@ -266,7 +266,7 @@ def write_experiment(out: str | Path, summary: dict[str, Any],
     so a reader never takes a mixture of two runs for one. Returns ``out``.
 
     With ``lock`` (default) the folder is locked while writing
-    (:class:`model.outputs.FolderLock`); pass ``False`` when the caller holds
+    (:class:`model.workbench.outputs.FolderLock`); pass ``False`` when the caller holds
     the lock.
 
     Raises
@@ -283,7 +283,7 @@ def write_experiment(out: str | Path, summary: dict[str, Any],
     files = {"result.json": json_bytes(summary), "timeseries.csv": csv_bytes(cols),
              "timeseries.mat": mat_bytes({k.replace(".", "_"): v for k, v in cols.items()})}
     if plot_title is not None:
-        from .plots import plot_responses
+        from model.plots import plot_responses
         fig = plot_responses(results, title=plot_title)
         buf = io.BytesIO()
         fig.savefig(buf, format="png", dpi=110)

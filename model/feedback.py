@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from .dynamics import Plant
-from .integrator import Controller
+from model.dynamics import Plant
+from model.integrator import Controller
 
 __all__ = ["CONTROLLED_POINTS", "CONTROLLED_RATES", "N_CONTROLLED", "controlled_signals",
            "corner_feedback"]

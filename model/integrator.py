@@ -17,15 +17,15 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from .dynamics import Plant
+from model.dynamics import Plant
 
 __all__ = ["Controller", "Stepper", "CostStepper", "rk4_step", "make_stepper", "make_cost_stepper",
            "plant_parameter_index", "DEFAULT_STEP", "CHUNK_STEPS", "ACCUMULATOR_FLAGS"]
 
 DEFAULT_STEP = 1e-3
 """The one default integration step, 1 ms [s] (the integrator study in docs/model.md);
-square roads align it with their switches (:func:`model.roads.aligned_step`,
-:func:`model.roads.training_step`)."""
+square roads align it with their switches (:func:`model.roads.profiles.aligned_step`,
+:func:`model.roads.profiles.training_step`)."""
 CHUNK_STEPS = 1000
 """Steps per compiled chunk; a simulation calls the chunk repeatedly."""
 ACCUMULATOR_FLAGS = ("valve_saturated", "sqrt_clamped", "relief_active", "on_stop", "airborne")
@@ -275,5 +275,5 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
 
 def plant_parameter_index(name: str) -> int:
     """Index of a flat parameter name in the plant's parameter vector."""
-    from .parameters import flat_names
+    from model.parameters import flat_names
     return flat_names().index(name)

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from .parameters import N_SUSPENSIONS, pitch_arms, roll_arms
+from model.parameters import N_SUSPENSIONS, pitch_arms, roll_arms
 
 __all__ = ["N_BODY_DOF", "attachment_jacobian", "body_points", "body_generalised_force"]
 

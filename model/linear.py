@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .dynamics import N_POSITIONS, Plant
-from .parameters import Parameters
+from model.dynamics import N_POSITIONS, Plant
+from model.parameters import Parameters
 
 __all__ = ["LinearModel", "linearize", "mechanical_matrices"]
 

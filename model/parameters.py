@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .validation import format_value, require_non_negative, require_positive
+from model.workbench.validation import format_value, require_non_negative, require_positive
 
 __all__ = [
     "Vehicle",

@@ -7,10 +7,10 @@ from typing import Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from .dynamics import output_units
-from .figures import new_figure
-from .roads import RoadProfile
-from .simulation import SimulationResult
+from model.dynamics import output_units
+from model.workbench.figures import new_figure
+from model.roads.profiles import RoadProfile
+from model.simulation import SimulationResult
 
 __all__ = ["plot_responses", "RESPONSE_OUTPUTS"]
 

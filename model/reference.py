@@ -15,11 +15,11 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
-from .dynamics import Plant
-from .integrator import Controller
-from .parameters import Parameters
-from .roads import RoadProfile
-from .simulation import disturbance_matrix
+from model.dynamics import Plant
+from model.integrator import Controller
+from model.parameters import Parameters
+from model.roads.profiles import RoadProfile
+from model.simulation import disturbance_matrix
 
 __all__ = ["reference_states"]
 

@@ -18,17 +18,17 @@ import argparse
 import sys
 from typing import Sequence
 
-from .cli import (ArgumentParser, add_output_argument, add_parameter_arguments,
-                  add_plant_arguments, finite_float, non_negative_float, non_negative_int,
-                  parameters_from_args, positive_float, run_main)
-from .compiled import CompileOptions
-from .experiment import (CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAINS, PLANT_CHOICES,
-                         default_amplitude, default_frequency, experiment_road,
-                         experiment_summary, run_plants, summary_lines, write_experiment)
-from .integrator import DEFAULT_STEP
-from .iso8608 import iso8608_psd
-from .outputs import FolderLock, check_output_folder
-from .roads import ROAD_NAMES, TRAINING_PERIODS, RoadProfile
+from model.workbench.cli import (ArgumentParser, add_output_argument, finite_float,
+                                 non_negative_float, non_negative_int, positive_float, run_main)
+from model.options import add_parameter_arguments, add_plant_arguments, parameters_from_args
+from model.compute.compiled import CompileOptions
+from model.experiment import (CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAINS, PLANT_CHOICES,
+                              default_amplitude, default_frequency, experiment_road,
+                              experiment_summary, run_plants, summary_lines, write_experiment)
+from model.integrator import DEFAULT_STEP
+from model.roads.iso8608 import iso8608_psd
+from model.workbench.outputs import FolderLock, check_output_folder
+from model.roads.profiles import ROAD_NAMES, TRAINING_PERIODS, RoadProfile
 
 __all__ = ["main", "build_parser", "road_from_args"]
 

@@ -16,12 +16,13 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from .compiled import CompileOptions, compile_function
-from .dynamics import N_DISTURBANCES, POSITION_NAMES, Actuator, Plant, build_plant
-from .integrator import CHUNK_STEPS, Controller, make_stepper
-from .memory import check_memory
-from .parameters import N_WHEELS, Parameters
-from .roads import RoadProfile
+from model.compute.compiled import CompileOptions, compile_function
+from model.dynamics import N_DISTURBANCES, POSITION_NAMES, Actuator, Plant, build_plant
+from model.integrator import CHUNK_STEPS, Controller, make_stepper
+from model.workbench.memory import check_memory
+from model.parameters import N_WHEELS, Parameters
+from model.roads.profiles import RoadProfile
+from model.workbench.errors import RunError
 
 __all__ = ["SimulationError", "SimulationResult", "Simulator", "simulate", "DIVERGENCE_LIMITS",
            "divergence_bounds", "disturbance_matrix", "FLAG_OUTPUTS"]
@@ -48,7 +49,7 @@ def divergence_bounds(n_states: int) -> np.ndarray:
     return bound
 
 
-class SimulationError(RuntimeError):
+class SimulationError(RunError):
     """The simulation diverged or produced a non-finite value.
 
     Attributes

@@ -29,28 +29,27 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from fuzzy.abcf import ClosedLoopSettings
+from model.controllers.abcf import ClosedLoopSettings
 from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings
-from model import cli as _cli
-from model.cli import (add_output_argument, add_parameter_arguments, add_quiet_argument,
-                       add_workers_argument, parameters_from_args, run_main)
-from model.kernel_option import add_kernel_argument, kernel_compile_options
+from model.workbench import cli as _cli
+from model.workbench.cli import add_output_argument, add_quiet_argument, run_main
+from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
+from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.dynamics import ACTUATORS
 from model.parameters import UNCERTAINTY_RANGE
-from model.roads import TRAINING_FREQUENCY, training_step
-from model.validation import require_int, require_positive, require_range
+from model.roads.profiles import TRAINING_FREQUENCY, training_step
+from model.workbench.validation import require_int, require_positive, require_range
 
-from .costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
-from .colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
-from .checkpoint import CHECKPOINT_NAME
-from .job import check_training_memory, job_wall_time, run_into_folder, summary_text
-from .results import MANIFEST_NAME, RESULT_NAME
-from .lqr_loop import LQRTuningSettings
-from .lockstep_opt import OPTIMISERS
-from .online import TRAINING_MODES
-from .tune import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK,
-                   STRUCTURES,
-                   TuningSettings)
+from tuning.costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
+from tuning.optimisers.colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
+from tuning.checkpoint import CHECKPOINT_NAME
+from tuning.job import check_training_memory, job_wall_time, run_into_folder, summary_text
+from tuning.results import MANIFEST_NAME, RESULT_NAME
+from tuning.lqr_loop import LQRTuningSettings
+from tuning.optimisers.lockstep import OPTIMISERS
+from tuning.online import TRAINING_MODES
+from tuning.tune import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK,
+                         STRUCTURES, TuningSettings)
 
 __all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
            "EXIT_NO_FINITE_COST"]
@@ -58,14 +57,14 @@ __all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
 EXIT_NO_FINITE_COST = 3
 """Exit code of a run in which a colony never received a finite cost (its result says so)."""
 EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
-"""Exit codes after Ctrl-C (SIGINT) and SIGTERM, as :func:`model.cli.run_main`'s."""
+"""Exit codes after Ctrl-C (SIGINT) and SIGTERM, as :func:`model.workbench.cli.run_main`'s."""
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m tuning.abc``.
 
     Defaults and choices come from :class:`tuning.tune.TuningSettings`,
-    :class:`fuzzy.abcf.ClosedLoopSettings` and the modules' constants.
+    :class:`model.controllers.abcf.ClosedLoopSettings` and the modules' constants.
     """
     d, cl = TuningSettings(), ClosedLoopSettings()
     p = argparse.ArgumentParser(
@@ -336,7 +335,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise ValueError("--training online: run one --seed at a time, ABCF only (not "
                          "--seeds, not --controller lqr)")
     if args.seeds is not None:  # several seeds in parallel: tuning.seeds
-        from .seeds_cli import run_seeds_command
+        from tuning.seeds.cli import run_seeds_command
         return run_seeds_command(args, settings, params, argv)
     done = {"cycle": None}
     bar, progress = _progress_bar(settings.cycles, args.quiet, settings)

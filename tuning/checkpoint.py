@@ -11,7 +11,7 @@ run to the same result bit for bit. Three things guard it:
   and the CasADi and NumPy versions. A resume whose fingerprint differs is
   refused with the first setting that differs named
   (:func:`fingerprint_difference`);
-* a **content digest** (:func:`model.outputs.seal`): a hand-edited or damaged
+* a **content digest** (:func:`model.workbench.outputs.seal`): a hand-edited or damaged
   file is refused;
 * **validation** on load (:func:`read_checkpoint`): structure, shapes,
   counts, finite values, bounds and the generator's name and state; messages
@@ -38,10 +38,10 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from model.files import jsonable, write_json
-from model.outputs import content_digest, seal, unseal
+from model.workbench.files import jsonable, write_json
+from model.workbench.outputs import content_digest, seal, unseal
 
-from .state import ABCState, STATE_FORMAT
+from tuning.optimisers.state import ABCState, STATE_FORMAT
 
 __all__ = ["CHECKPOINT_NAME", "CHECKPOINT_FORMAT", "Checkpoint", "run_fingerprint",
            "fingerprint_difference", "write_checkpoint", "read_checkpoint", "plan_checkpoint",
@@ -91,7 +91,7 @@ def run_fingerprint(settings: Any, loop: Any, training: str = "offline") -> dict
         kernel itself, scalar or SIMD, gives identical results and is not
         recorded) and ``versions`` (``casadi``, ``numpy``).
     """
-    from model.compiled import CompileOptions
+    from model.compute.compiled import CompileOptions
     import hashlib
 
     import casadi as ca

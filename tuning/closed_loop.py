@@ -1,9 +1,9 @@
 """The compiled ABCF closed loop on the training road, scoring candidate centres.
 
 The controller itself (the five Mamdani controllers wired to the plant, its
-parameter vector and the paper's Table 3) is :mod:`fuzzy.abcf`.
+parameter vector and the paper's Table 3) is :mod:`model.controllers.abcf`.
 :class:`TrainingLoop` evaluates batches of candidate centres on a thread pool
-of compiled, GIL-free buffered calls (:class:`model.batch.BatchCostRunner`)
+of compiled, GIL-free buffered calls (:class:`model.compute.batch.BatchCostRunner`)
 and returns each controller's ISE; :meth:`TrainingLoop.simulate` gives the
 full trajectories of one candidate.
 """
@@ -15,15 +15,15 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from fuzzy.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
-                        abcf_controller, pack_theta)
-from model.batch import BatchCostRunner, CostBatch
-from model.cli import DEFAULT_WORKERS
-from model.compiled import CompileOptions
+from model.controllers.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
+                                    abcf_controller, pack_theta)
+from model.compute.batch import BatchCostRunner, CostBatch
+from model.compute.batch import DEFAULT_WORKERS
+from model.compute.compiled import CompileOptions
 from model.feedback import controlled_signals
 from model.integrator import CHUNK_STEPS
 from model.parameters import Parameters
-from model.roads import RoadProfile, training_road
+from model.roads.profiles import RoadProfile, training_road
 from model.simulation import SimulationResult, Simulator
 
 __all__ = ["PassiveReference", "TrainingLoop"]
@@ -64,7 +64,7 @@ class TrainingLoop(PassiveReference):
         Training road (default :func:`training_road`).
     parameters : Parameters, optional
     workers : int
-        Threads used for a batch of candidates (:class:`model.batch.BatchCostRunner`).
+        Threads used for a batch of candidates (:class:`model.compute.batch.BatchCostRunner`).
     compile : CompileOptions, optional
     chunk_steps : int
         Steps per compiled chunk of the cost integration.

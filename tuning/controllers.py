@@ -22,16 +22,16 @@ from typing import Any
 
 import numpy as np
 
-from fuzzy.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3, ClosedLoopSettings,
-                        abcf_controller, pack_theta)
+from model.controllers.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3,
+                                    ClosedLoopSettings, abcf_controller, pack_theta)
 from fuzzy.reference import INPUT_CENTRES, INPUT_HALF_WIDTH
 from fuzzy.rules import RULE_TABLE, SET_NAMES
 from fuzzy.settings import FuzzySettings
 from model.feedback import CONTROLLED_RATES
-from model.files import jsonable
+from model.workbench.files import jsonable
 from model.integrator import Controller
 
-from .results import read_result
+from tuning.results import read_result
 
 __all__ = ["ControllerSet", "from_abc_result", "table3_set", "controllers_record",
            "controllers_json_bytes", "parse_controllers", "read_controllers_json",
@@ -44,7 +44,7 @@ SCHEMA_VERSION = 1
 JSON_NAME = "controllers.json"
 """File name of the neutral form."""
 COMMAND_SIGNS = (1, 1, 1, 1, -1)
-"""Actuator command per controller: ``F_d = sign * u`` (the seat's pushes it up, fuzzy/abcf.py)."""
+"""Actuator command per controller: ``F_d = sign * u`` (the seat's pushes it up, model/controllers/abcf.py)."""
 MAX_JSON_BYTES = 16 * 1024 ** 2
 """Largest ``controllers.json`` read (ours are about 4 kB)."""
 
@@ -94,7 +94,7 @@ class ControllerSet:
         return self.closed_loop.fuzzy
 
     def theta(self) -> np.ndarray:
-        """The closed loop's parameter vector (:func:`fuzzy.abcf.pack_theta`)."""
+        """The closed loop's parameter vector (:func:`model.controllers.abcf.pack_theta`)."""
         return pack_theta(self.centres, self.gains)
 
     def controller(self) -> Controller:

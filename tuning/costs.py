@@ -15,7 +15,7 @@ and actuator factors besides the nominal plant:
 
 with ``stat`` the mean or the maximum over the draws ``d`` (the nominal plant
 included) and ``mean`` over the roads ``r``. Every term is read from
-:func:`model.metrics.ride_metrics` of the full simulation, so a cost term is
+:func:`model.evaluation.metrics.ride_metrics` of the full simulation, so a cost term is
 exactly the measure the comparisons print. :class:`CompositeCost` scores
 candidates of either training loop (:class:`tuning.closed_loop.TrainingLoop`,
 :class:`tuning.lqr_loop.LQRTrainingLoop`) this way; :meth:`CompositeCost.objectives`
@@ -32,14 +32,14 @@ from typing import Any, Mapping, Protocol, Sequence
 
 import numpy as np
 
-from model.cases import CASE_NAMES, Case, default_cases
-from model.cli import DEFAULT_WORKERS
+from model.evaluation.cases import CASE_NAMES, Case, default_cases
+from model.compute.batch import DEFAULT_WORKERS
 from model.feedback import CONTROLLED_POINTS, N_CONTROLLED
-from model.metrics import N_TYRES, ride_metrics
+from model.evaluation.metrics import N_TYRES, ride_metrics
 from model.parameters import UNCERTAINTY_RANGE, Parameters
-from model.roads import RoadProfile
+from model.roads.profiles import RoadProfile
 from model.simulation import SimulationError, SimulationResult, Simulator
-from model.validation import require_choice, require_int
+from model.workbench.validation import require_choice, require_int
 
 __all__ = ["CostTerm", "COST_TERMS", "TERM_NAMES", "CostWeights", "TrainingSet",
            "ROBUST_STATS", "MAX_ROBUST", "TRAINING_CASES", "Scenario", "TermBatch",
@@ -57,7 +57,7 @@ class CostTerm:
     description : str
         What it measures, per controller.
     metric : str
-        Where it is read in :func:`model.metrics.ride_metrics` (``{i}`` is the
+        Where it is read in :func:`model.evaluation.metrics.ride_metrics` (``{i}`` is the
         controller's corner or wheel, 1-based).
     reference : str
         What it is divided by: ``"passive"`` (the passive vehicle's value in
@@ -97,7 +97,7 @@ MAX_ROBUST = 1000
 """Largest number of robust draws."""
 
 TRAINING_CASES = CASE_NAMES
-"""Roads of a training set: the comparison cases of :mod:`model.cases` (``square`` is
+"""Roads of a training set: the comparison cases of :mod:`model.evaluation.cases` (``square`` is
 the tuning's own training road, ``iso-c`` may be written for ``iso_c``)."""
 
 
@@ -240,7 +240,7 @@ class TrainingSet:
 
     def cases(self, square_road: RoadProfile) -> tuple[Case, ...]:
         """The cases of :attr:`roads`; ``square`` is ``square_road`` (the run's own
-        training road, e.g. a shorter ``--horizon``), the others :func:`model.cases.default_cases`."""
+        training road, e.g. a shorter ``--horizon``), the others :func:`model.evaluation.cases.default_cases`."""
         out = []
         for name in self.roads:
             if name == "square":
@@ -276,7 +276,7 @@ def term_values(result: SimulationResult, parameters: Parameters,
     parameters : Parameters
         Its plant parameters.
     settle_time : float
-        Leading time left out [s] (:func:`model.metrics.ride_metrics`).
+        Leading time left out [s] (:func:`model.evaluation.metrics.ride_metrics`).
 
     Returns
     -------

@@ -4,10 +4,10 @@
 Dask task (:func:`seed_task`) that runs exactly the run of ``--seed N``
 (:func:`tuning.job.run_into_folder`, one simulation thread) into a
 temporary folder on its worker and returns that folder's files as bytes.
-The client (:func:`run_on_cluster`, called by :func:`tuning.seeds.run_seeds`
+The client (:func:`run_on_cluster`, called by :func:`tuning.seeds.run.run_seeds`
 with ``OUT`` locked) writes them into ``OUT/seed_N/`` as each task finishes:
 the checkpoints first, then the result set through
-:func:`model.outputs.write_file_set` (atomic, manifest last, the same
+:func:`model.workbench.outputs.write_file_set` (atomic, manifest last, the same
 manifest content as the worker's), with ``seed_N/`` locked meanwhile. So a
 seed's files equal those of a local run but for the recorded wall times.
 
@@ -40,14 +40,14 @@ import warnings
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
-from model.compiled import CompileOptions, CompilerWarning
-from model.dask_client import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
-from model.files import atomic_write_bytes
-from model.outputs import LOCK_NAME, FolderLock, unseal, write_file_set
+from model.compute.compiled import CompileOptions, CompilerWarning
+from model.workbench.dask import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
+from model.workbench.files import atomic_write_bytes
+from model.workbench.outputs import LOCK_NAME, FolderLock, unseal, write_file_set
 from model.parameters import Parameters
 
-from .results import MANIFEST_NAME, RESULT_SET
-from .tune import TuningSettings, make_loop
+from tuning.results import MANIFEST_NAME, RESULT_SET
+from tuning.tune import TuningSettings, make_loop
 
 __all__ = ["SCHEDULER_TIMEOUT", "TASK_RETRIES", "worker_loop", "check_worker", "seed_task",
            "write_seed_folder", "prepare_cluster", "gather_tasks", "run_on_cluster"]
@@ -141,7 +141,7 @@ def seed_task(settings: TuningSettings, parameters: Parameters, checkpoints: Map
         ``seed``, ``status``, ``files`` (every file of the run's folder:
         name to bytes) and ``where`` (the worker).
     """
-    from .job import run_into_folder
+    from tuning.job import run_into_folder
 
     loop = worker_loop(settings, parameters, compile)
     with tempfile.TemporaryDirectory(prefix=f"abcf-seed{settings.seed}-") as tmp:
@@ -161,7 +161,7 @@ def write_seed_folder(folder: str | Path, files: Mapping[str, bytes]) -> list[Pa
 
     Its checkpoints first (each atomically; the folder's other
     ``checkpoint*.json`` removed, as the worker's run promoted or replaced
-    them), then the result set by :func:`model.outputs.write_file_set` with
+    them), then the result set by :func:`model.workbench.outputs.write_file_set` with
     the worker's manifest entries, the complete manifest last.
 
     Returns

@@ -19,7 +19,7 @@ tuning.abc``), from ``--import`` (one ``.fis`` for all five controllers or
 five, or a ``controllers.json``), or else the paper's Table 3. Each
 format's files are one result set with its manifest
 ``export_<format>_manifest.json`` written last
-(:func:`model.outputs.write_file_set`).
+(:func:`model.workbench.outputs.write_file_set`).
 """
 
 from __future__ import annotations
@@ -34,15 +34,16 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from fuzzy.abcf import N_CENTRES, N_CONTROLLERS, ClosedLoopSettings, format_centres_table
+from model.controllers.abcf import (N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
+                                    format_centres_table)
 from fuzzy.controller import mamdani_bank
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, check_exportable, fis_text, read_fis
-from model.cli import add_output_argument, run_main
-from model.outputs import FolderLock, write_file_set
-from model.validation import require_choice
+from model.workbench.cli import add_output_argument, run_main
+from model.workbench.outputs import FolderLock, write_file_set
+from model.workbench.validation import require_choice
 
-from .controllers import (COMMAND_SIGNS, JSON_NAME, ControllerSet, controllers_json_bytes,
-                          from_abc_result, read_controllers_json, table3_set)
+from tuning.controllers import (COMMAND_SIGNS, JSON_NAME, ControllerSet, controllers_json_bytes,
+                                from_abc_result, read_controllers_json, table3_set)
 
 __all__ = ["FORMATS", "C_NAME", "fis_names", "manifest_name", "fis_files", "c_function",
            "c_files", "json_files", "export_files", "write_export", "import_fis",
@@ -223,7 +224,7 @@ def write_export(out: str | Path, cs: ControllerSet, fmt: str, *, command: str =
     Parameters
     ----------
     out : str or Path
-        Output folder (created; locked while written, :class:`model.outputs.FolderLock`).
+        Output folder (created; locked while written, :class:`model.workbench.outputs.FolderLock`).
     cs : ControllerSet
     fmt : {"fis", "c", "json"}
     command : str

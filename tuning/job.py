@@ -26,21 +26,21 @@ from typing import Any, Callable
 
 import numpy as np
 
-from fuzzy.abcf import TABLE3, format_centres_table
-from model.cli import DEFAULT_WORKERS
-from model.compiled import CompileOptions
+from model.controllers.abcf import TABLE3, format_centres_table
+from model.compute.batch import DEFAULT_WORKERS
+from model.compute.compiled import CompileOptions
 from model.parameters import Parameters
-from model.roads import TRAINING_STEPS_PER_PERIOD
-from model.outputs import FolderLock
+from model.roads.profiles import TRAINING_STEPS_PER_PERIOD
+from model.workbench.outputs import FolderLock
 from model.simulation import SimulationError
-from model.validation import require_choice
+from model.workbench.validation import require_choice
 
-from .checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint, run_fingerprint
-from .closed_loop import TrainingLoop
-from .online import TRAINING_MODES, tune_online
-from .state import ABCState
-from .tune import (EVALUATED_OUTPUTS, STATUS_OK, TuningResult, TuningSettings, evaluate_centres,
-                   make_loop, tune)
+from tuning.checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint, run_fingerprint
+from tuning.closed_loop import TrainingLoop
+from tuning.online import TRAINING_MODES, tune_online
+from tuning.optimisers.state import ABCState
+from tuning.tune import (EVALUATED_OUTPUTS, STATUS_OK, TuningResult, TuningSettings,
+                         evaluate_centres, make_loop, tune)
 
 __all__ = ["TuningJob", "run_job", "run_into_folder", "job_wall_time", "summary_text",
            "training_memory", "check_training_memory", "MAX_TRAINING_MEMORY"]
@@ -216,7 +216,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
 
 def _bryson():
     """The hand-set Bryson weights of docs/lqr.md: the LQR run's reference."""
-    from model.lqr import LQRWeights
+    from model.controllers.lqr import LQRWeights
     return LQRWeights()
 
 
@@ -238,7 +238,7 @@ def job_wall_time(job: TuningJob, now: float | None = None) -> dict[str, float]:
 
 def _report_bytes(out: Path, job: TuningJob) -> bytes:
     """The PDF report's content (rendered through a temporary file in ``out``)."""
-    from .report import write_report  # matplotlib only when needed
+    from tuning.report import write_report  # matplotlib only when needed
     fd, tmp = tempfile.mkstemp(dir=out, prefix=".abc_report.pdf.", suffix=".tmp")
     os.close(fd)
     try:
@@ -260,7 +260,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     """Run a job into an output folder as ``python -m tuning.abc`` does.
 
     ``out`` is checked and locked for the whole run
-    (:class:`model.outputs.FolderLock`: a second run is refused); the
+    (:class:`model.workbench.outputs.FolderLock`: a second run is refused); the
     checkpoint is chosen there (:func:`tuning.checkpoint.plan_checkpoint`);
     the result set is written with its manifest
     (:func:`tuning.results.write_result_files`), with the PDF report when
@@ -310,7 +310,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
 def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
                 pdf, on_tuned, compile, training="offline"):
     """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
-    from .results import write_result_files
+    from tuning.results import write_result_files
 
     t0 = start
     try:
@@ -414,7 +414,7 @@ def _composite_text(job: TuningJob) -> list[str]:
 
 def _lqr_weights_text(job: TuningJob) -> list[str]:
     """The tuned LQR weights beside the Bryson ones, and the run's force bound."""
-    from model.lqr import LQRWeights
+    from model.controllers.lqr import LQRWeights
     st = job.settings.lqr
     tuned, ref = job.result.weights, LQRWeights()
     lines = [f"Tuned LQR largest acceptable values (Bryson's rule; force bound "

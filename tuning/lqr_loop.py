@@ -1,15 +1,15 @@
 """The compiled LQR closed loop on the training road, scoring candidate weightings.
 
-``python -m tuning.abc --controller lqr`` tunes the LQR of :mod:`model.lqr`
+``python -m tuning.abc --controller lqr`` tunes the LQR of :mod:`model.controllers.lqr`
 with the same ABC, objective and budget as the ABCF (docs/tuning.md, "Tuning
 the LQR"). A candidate is a vector of ``log10`` largest acceptable values
-(Bryson's rule, :class:`model.lqr.LQRWeights`) of the signals in
+(Bryson's rule, :class:`model.controllers.lqr.LQRWeights`) of the signals in
 :data:`LQR_TUNED_WEIGHTS`; :class:`LQRTrainingLoop` designs each candidate's
-gain on the linearised plant (:class:`model.lqr.LQRDesigner`, one Riccati
+gain on the linearised plant (:class:`model.controllers.lqr.LQRDesigner`, one Riccati
 solution, no new linearisation), passes it as the run-time parameter
 ``theta`` of one compiled closed loop, and integrates the ISE of the five
 controlled points on the training road in batches
-(:class:`model.batch.BatchCostRunner`), exactly as the ABCF candidates are.
+(:class:`model.compute.batch.BatchCostRunner`), exactly as the ABCF candidates are.
 
 A design that is not stable on the nominal plant (no stabilising Riccati
 solution, or a pole of the full 21-state linearised plant, friction
@@ -26,27 +26,27 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from model.batch import BatchCostRunner, CostBatch
-from model.cli import DEFAULT_WORKERS
-from model.compiled import CompileOptions
+from model.compute.batch import BatchCostRunner, CostBatch
+from model.compute.batch import DEFAULT_WORKERS
+from model.compute.compiled import CompileOptions
 from model.dynamics import build_plant
 from model.feedback import CONTROLLED_POINTS, controlled_signals
 from model.integrator import CHUNK_STEPS
-from model.lqr import (DEFAULT_FORCE_BOUND, DESIGN_MODELS, LQRDesign, LQRDesigner, LQRWeights,
-                       is_stable, lqr_controller)
+from model.controllers.lqr import (DEFAULT_FORCE_BOUND, DESIGN_MODELS, LQRDesign, LQRDesigner,
+                                   LQRWeights, is_stable, lqr_controller)
 from model.parameters import Parameters
-from model.roads import RoadProfile, training_road
+from model.roads.profiles import RoadProfile, training_road
 from model.simulation import SimulationResult, Simulator
-from model.validation import require_choice, require_real
+from model.workbench.validation import require_choice, require_real
 
-from .closed_loop import PassiveReference
+from tuning.closed_loop import PassiveReference
 
 __all__ = ["LQR_TUNED_WEIGHTS", "DEFAULT_LOG_BOUNDS", "DEFAULT_FORCE_BOUND", "LQRTuningSettings",
            "LQRTrainingLoop", "LQRCosts"]
 
 LQR_TUNED_WEIGHTS = ("heave", "pitch", "roll", "seat", "acc_body", "seat_acc", "travel", "tyre",
                      "force")
-"""Fields of :class:`model.lqr.LQRWeights` that ABC tunes (the others keep their defaults)."""
+"""Fields of :class:`model.controllers.lqr.LQRWeights` that ABC tunes (the others keep their defaults)."""
 
 DEFAULT_LOG_BOUNDS = (
     ("heave", -4.0, 0.0),      # 0.1 mm .. 1 m
@@ -75,11 +75,11 @@ class LQRTuningSettings:
         Saturation of the commanded forces [N] in the training runs (and in
         the comparisons of the result), at most ``A_p P_s``.
     model : {"reduced", "full"}
-        Design model (:func:`model.lqr.design_model`).
+        Design model (:func:`model.controllers.lqr.design_model`).
     log_bounds : tuple of (str, float, float)
         ``(weight, lo, hi)`` bounds of ``log10`` of each tuned largest
         acceptable value; the names are fields of
-        :class:`model.lqr.LQRWeights`, in the order of the decision vector.
+        :class:`model.controllers.lqr.LQRWeights`, in the order of the decision vector.
     """
 
     force_bound: float = DEFAULT_FORCE_BOUND
@@ -121,7 +121,7 @@ class LQRTuningSettings:
         return np.array([[r[1], r[2]] for r in self.log_bounds], float)
 
     def weights(self, x: np.ndarray) -> LQRWeights:
-        """The :class:`model.lqr.LQRWeights` of a decision vector ``x`` (log10 values)."""
+        """The :class:`model.controllers.lqr.LQRWeights` of a decision vector ``x`` (log10 values)."""
         x = np.asarray(x, float).ravel()
         if x.size != len(self.log_bounds):
             raise ValueError(f"an LQR candidate has {len(self.log_bounds)} entries, got {x.size}")
@@ -157,7 +157,7 @@ class LQRTrainingLoop(PassiveReference):
     ----------
     settings : LQRTuningSettings, optional
     road : RoadProfile, optional
-        Training road (default :func:`model.roads.training_road`).
+        Training road (default :func:`model.roads.profiles.training_road`).
     parameters : Parameters, optional
         Plant parameters of the runs and nominal parameters of the designs.
     workers : int

@@ -1,7 +1,7 @@
 """The paper's online training (eq. 19): one continuing simulation, period by period.
 
 ``python -m tuning.abc --training online`` (docs/tuning.md, "Online training").
-The same colony as the offline mode (:func:`tuning.colony.minimize_abc`, the
+The same colony as the offline mode (:func:`tuning.optimisers.colony.minimize_abc`, the
 same settings, budget and seed) proposes centres; but every ABC evaluation is
 one *training period* (one period, 3 000 steps, of the 0.3334 Hz square road)
 of a single simulation that continues from the state where the previous
@@ -33,19 +33,19 @@ from typing import Any, Callable
 
 import numpy as np
 
-from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS
+from model.controllers.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS
 from fuzzy.rules import RULE_TABLE
 from model.feedback import CONTROLLED_RATES
 from model.parameters import Parameters
-from model.roads import training_road
+from model.roads.profiles import training_road
 from model.simulation import SimulationError, SimulationResult
 
-from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint
-from .closed_loop import TrainingLoop
-from .colony import minimize_abc
-from .state import ABCState
-from .tune import (STATUS_NO_FINITE_COST, STATUS_OK, TuningResult, TuningSettings,
-                   _best_centres, _Objective, cycle_callback, make_loop)
+from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint
+from tuning.closed_loop import TrainingLoop
+from tuning.optimisers.colony import minimize_abc
+from tuning.optimisers.state import ABCState
+from tuning.tune import (STATUS_NO_FINITE_COST, STATUS_OK, TuningResult, TuningSettings,
+                         _best_centres, _Objective, cycle_callback, make_loop)
 
 __all__ = ["TRAINING_MODES", "FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS",
            "PASSIVE_PERIODS", "OnlineRecord", "active_centres", "eq19", "OnlineObjective",

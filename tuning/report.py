@@ -1,7 +1,7 @@
 """PDF report of a tuning job: summary, convergence, training responses, ABCF vs passive.
 
 :func:`report_pages` builds the pages (figures, no file written) and
-:func:`write_report` writes them as one PDF (:func:`model.figures.write_pdf`).
+:func:`write_report` writes them as one PDF (:func:`model.workbench.figures.write_pdf`).
 Every page is a :class:`matplotlib.figure.Figure` built without pyplot.
 """
 
@@ -13,16 +13,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.figure import Figure
 
-from fuzzy.abcf import CONTROLLED_POINTS, TABLE3
+from model.controllers.abcf import CONTROLLED_POINTS, TABLE3
 from fuzzy.plots import plot_control_surface, plot_memberships
-from model.figures import new_figure, text_page, write_pdf
+from model.workbench.figures import new_figure, text_page, write_pdf
 from model.plots import plot_responses
-from model.roads import TRAINING_FREQUENCY
+from model.roads.profiles import TRAINING_FREQUENCY
 
-from .tune import cost_label, final_costs
+from tuning.tune import cost_label, final_costs
 
 if TYPE_CHECKING:
-    from .job import TuningJob
+    from tuning.job import TuningJob
 
 __all__ = ["report_pages", "write_report", "plot_convergence", "plot_weights_history",
            "lqr_report_pages", "plot_training_periods", "plot_period_costs", "online_pages",
@@ -115,7 +115,7 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     -------
     list of Figure
     """
-    from .job import summary_text
+    from tuning.job import summary_text
 
     if job.settings.controller == "lqr":
         return lqr_report_pages(job, summary_text(job) if summary is None else summary)
@@ -271,7 +271,7 @@ def plot_weights_history(best_per_cycle: np.ndarray, names: tuple[str, ...],
 
 def lqr_report_pages(job: "TuningJob", summary: str) -> list[Figure]:
     """The pages of the report of an LQR tuning job: summary, convergence, weights, responses."""
-    from model.lqr import LQRWeights
+    from model.controllers.lqr import LQRWeights
 
     result, loop = job.result, job.loop
     passive = loop.passive_response()

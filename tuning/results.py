@@ -10,12 +10,12 @@ The file carries ``"schema": "abcf-suspension/abc_result"`` and
 earlier layout (version 0, the same entries) and is read; a file of another
 schema or of a newer version is refused with a one-line message naming it.
 Non-finite numbers are written as the strings ``"inf"``, ``"-inf"`` and
-``"nan"`` (:func:`model.files.jsonable`), as everywhere in the project.
+``"nan"`` (:func:`model.workbench.files.jsonable`), as everywhere in the project.
 
 The files of a run are one **result set** (:data:`RESULT_SET`): written by
 :func:`write_result_files` each atomically, then the manifest
 ``abc_manifest.json`` (size and SHA-256 of every file, sealed) last
-(:func:`model.outputs.write_file_set`); a manifest marked incomplete is
+(:func:`model.workbench.outputs.write_file_set`); a manifest marked incomplete is
 written first. :func:`read_result` checks the set when the file's folder has
 a manifest, so a file of a run killed between its writes, or a file changed
 afterwards, is refused; a lone ``abc_result.json`` (an older version's, or a
@@ -28,7 +28,7 @@ MAT or PDF); :func:`read_result` refuses it with that reason.
 Version 2 adds ``"controller"``: ``"abcf"`` (files of versions 0 and 1 are
 such runs) or ``"lqr"`` (``python -m tuning.abc --controller lqr``). An LQR
 result has ``centres`` null and holds ``lqr_weights`` (the tuned
-:class:`model.lqr.LQRWeights`), ``lqr_log10_weights``, ``lqr_gain``,
+:class:`model.controllers.lqr.LQRWeights`), ``lqr_log10_weights``, ``lqr_gain``,
 ``lqr_state_names``, ``force_bound_N`` and ``lqr_design_model``, with
 ``bryson_in_this_loop`` (the hand-set weights) in place of
 ``paper_table3_in_this_loop``; :func:`read_lqr_result` reads it, and
@@ -45,13 +45,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
+from model.controllers.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
-from model.files import csv_bytes, jsonable, mat_bytes, package_versions
-from model.outputs import verify_file_set, write_file_set
+from model.workbench.files import csv_bytes, jsonable, mat_bytes, package_versions
+from model.workbench.outputs import verify_file_set, write_file_set
 
 if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning machinery
-    from .job import TuningJob
+    from tuning.job import TuningJob
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
@@ -230,7 +230,7 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
     ``abc_result.mat``, ``abc_report.pdf`` (when ``report`` is given), then
     the manifest.
 
-    Written by :func:`model.outputs.write_file_set`: every new file under a
+    Written by :func:`model.workbench.outputs.write_file_set`: every new file under a
     temporary name first (a full disk or any error stops there, the earlier
     set intact), a manifest marked incomplete, the renames, members of
     :data:`RESULT_SET` not written this time removed (the PDF without
@@ -393,7 +393,7 @@ def _load(path: Path) -> dict:
         raise ValueError(f"{path} is a folder; expected an {RESULT_NAME} file")
     if not path.exists():
         raise ValueError(f"{path} does not exist (make one with python -m tuning.abc)")
-    from .checkpoint import read_limited
+    from tuning.checkpoint import read_limited
     raw = read_limited(path, MAX_RESULT_BYTES, "result file")
     try:
         data = json.loads(raw.decode("utf-8"))
@@ -487,12 +487,12 @@ class LqrResult:
     Attributes
     ----------
     weights : dict
-        The tuned largest acceptable values, as :meth:`model.lqr.LQRWeights.to_dict`
+        The tuned largest acceptable values, as :meth:`model.controllers.lqr.LQRWeights.to_dict`
         (``LQRWeights(**weights)`` rebuilds them).
     force_bound : float
         Saturation of the commanded forces in the training runs [N].
     design_model : str
-        ``"reduced"`` or ``"full"`` (:func:`model.lqr.design_model`).
+        ``"reduced"`` or ``"full"`` (:func:`model.controllers.lqr.design_model`).
     gain : ndarray, shape (5, n)
         The tuned gain as written (the analysis re-designs it from ``weights``
         and the parameters it compares with).
@@ -529,7 +529,7 @@ def read_lqr_result(path: str | Path) -> LqrResult:
         incomplete set, no finite cost), an ABCF result (use ``--abc``), or
         an entry of a wrong type or value, naming the file and the entry.
     """
-    from model.lqr import DESIGN_MODELS, LQRWeights
+    from model.controllers.lqr import DESIGN_MODELS, LQRWeights
 
     path = Path(path)
     data = _load(path)
@@ -571,7 +571,7 @@ def read_lqr_result(path: str | Path) -> LqrResult:
 # seeds runs (python -m tuning.abc --seeds): the per-seed results and their summary
 # --------------------------------------------------------------------------
 SEEDS_SUMMARY_NAME = "seeds_summary.json"
-"""File name of the summary of a seeds run in its ``--out`` (:mod:`tuning.seeds_summary`)."""
+"""File name of the summary of a seeds run in its ``--out`` (:mod:`tuning.seeds.summary`)."""
 RESULT_KINDS = ("result", "seeds")
 """What :func:`result_kind` tells apart: one ``abc_result.json``, or a seeds run's folder."""
 
@@ -584,7 +584,7 @@ def result_kind(path: str | Path) -> str:
     ``"result"``, left to :func:`read_result` to accept or refuse (a
     folder without a summary is refused there, saying so).
     """
-    from .seeds_summary import is_seeds_folder
+    from tuning.seeds.summary import is_seeds_folder
     return "seeds" if is_seeds_folder(path) else "result"
 
 
@@ -621,7 +621,7 @@ def load_seeds(folder: str | Path):
 
     Returns
     -------
-    tuning.seeds_summary.SeedsResult
+    tuning.seeds.summary.SeedsResult
         ``.controller`` (``"abcf"`` or ``"lqr"``), ``.results`` (seed ->
         :class:`AbcResult`, or :class:`LqrResult` for an LQR folder),
         ``.seeds``, ``.failed_seeds`` and ``.summary`` (``seeds_summary.json``).
@@ -631,7 +631,7 @@ def load_seeds(folder: str | Path):
     ValueError
         A folder that is not a complete seeds run, a seed's file changed
         since the summary was made, or a summary whose statistics differ
-        from those of its seeds (:func:`tuning.seeds_summary.read_seeds`).
+        from those of its seeds (:func:`tuning.seeds.summary.read_seeds`).
     """
-    from .seeds_summary import read_seeds
+    from tuning.seeds.summary import read_seeds
     return read_seeds(folder)

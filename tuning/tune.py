@@ -1,6 +1,6 @@
 """ABC tuning of the output centres of the five fuzzy controllers (docs/tuning.md).
 
-:func:`tune` runs the canonical ABC of :mod:`tuning.colony` on the compiled
+:func:`tune` runs the canonical ABC of :mod:`tuning.optimisers.colony` on the compiled
 closed loop of :mod:`tuning.closed_loop` in one of three modes:
 
 ``lockstep`` (default)
@@ -41,23 +41,24 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from fuzzy.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3, ClosedLoopSettings
+from model.controllers.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3,
+                                    ClosedLoopSettings)
 from fuzzy.rules import SET_NAMES
-from model.cli import DEFAULT_WORKERS
-from model.files import jsonable
-from model.lqr import DEFAULT_FORCE_BOUND
+from model.compute.batch import DEFAULT_WORKERS
+from model.workbench.files import jsonable
+from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.parameters import Parameters
-from model.roads import TRAINING_PERIODS, RoadProfile, time_grid, training_road
-from model.validation import require_choice, require_int, require_positive, require_range
+from model.roads.profiles import TRAINING_PERIODS, RoadProfile, time_grid, training_road
+from model.workbench.validation import require_choice, require_int, require_positive, require_range
 
-from .closed_loop import TrainingLoop
-from .costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
-from .lqr_loop import LQRTrainingLoop, LQRTuningSettings
-from .colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES, ONLOOKER_SCHEMES,
-                     UPDATE_MODES, check_limit, minimize_abc)
-from .checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
-from .lockstep_opt import OPTIMISERS, SimulationTrace, minimize_lockstep
-from .state import ABCState
+from tuning.closed_loop import TrainingLoop
+from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
+from tuning.lqr_loop import LQRTrainingLoop, LQRTuningSettings
+from tuning.optimisers.colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES,
+                                      ONLOOKER_SCHEMES, UPDATE_MODES, check_limit, minimize_abc)
+from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
+from tuning.optimisers.lockstep import OPTIMISERS, SimulationTrace, minimize_lockstep
+from tuning.optimisers.state import ABCState
 
 __all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
            "final_costs", "cost_label", "composite_summary", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
@@ -144,8 +145,8 @@ class TuningSettings:
     lqr : LQRTuningSettings
         The LQR's decision variables, their bounds and its force bound.
     optimiser : {"abc", "pso", "de", "cmaes", "random"}
-        ABC (:mod:`tuning.colony`), or another optimiser of
-        :mod:`tuning.lockstep_opt` at ABC's budget of ``n_food + 2 n_food
+        ABC (:mod:`tuning.optimisers.colony`), or another optimiser of
+        :mod:`tuning.optimisers.lockstep` at ABC's budget of ``n_food + 2 n_food
         cycles`` simulations, one population of ``n_food`` per colony (not in
         the paper; docs/tuning.md, "Other optimisers"). Only ABC is
         checkpointed and resumable.
@@ -353,7 +354,7 @@ class TuningResult:
         closed-loop simulation of the search (``inf`` before its first
         finite cost); not written to the result files. A resumed ABC run
         holds this process's simulations only; at most
-        :data:`tuning.lockstep_opt.MAX_TRACE_ROWS` rows.
+        :data:`tuning.optimisers.lockstep.MAX_TRACE_ROWS` rows.
     """
 
     centres: np.ndarray
@@ -473,7 +474,7 @@ class _Objective:
         self.unstable = int(data.get("unstable", 0))
         self.counts = {k: int(v) for k, v in data["counts"].items()}
         self.coop_best = np.array(data["coop_best"], float)
-        # +inf is "inf" (model.files.jsonable); checkpoints of earlier versions wrote None
+        # +inf is "inf" (model.workbench.files.jsonable); checkpoints of earlier versions wrote None
         self.coop_cost = np.array([np.inf if c is None else float(c) for c in data["coop_cost"]])
 
 
@@ -514,7 +515,7 @@ def _signals_deferred() -> Iterator[None]:
 
     A signal that arrives meanwhile is recorded and raised again when the
     block ends, so its usual handler (``KeyboardInterrupt``,
-    :class:`model.cli.Terminated`) acts after the block. Python handlers are
+    :class:`model.workbench.cli.Terminated`) acts after the block. Python handlers are
     swapped rather than the thread's signal mask, since the process's other
     threads (the batch pool) could receive a masked signal.
     """
@@ -682,7 +683,7 @@ def _result(s: TuningSettings, obj: _Objective, loop: Any, res: Any, best_per_cy
 
 @dataclass(frozen=True)
 class _OtherRun:
-    """A finished run of :func:`tuning.lockstep_opt.minimize_lockstep` in the form
+    """A finished run of :func:`tuning.optimisers.lockstep.minimize_lockstep` in the form
     :func:`_result` reads from an ABC result."""
 
     state: Any

@@ -11,6 +11,7 @@ Modules: :mod:`.study` (the jobs, running them, the summary), :mod:`.plots`
 on a Dask cluster), :mod:`.cli`.
 """
 
-from .study import PARAMETERS, Job, Outcome, Summary, plan_jobs, run_jobs, summarise
+from analysis.sensitivity.study import (PARAMETERS, Job, Outcome, Summary, plan_jobs, run_jobs,
+                                        summarise)
 
 __all__ = ["PARAMETERS", "Job", "Outcome", "Summary", "plan_jobs", "run_jobs", "summarise"]

@@ -1,7 +1,7 @@
 """``python -m analysis.sensitivity`` (see :mod:`analysis.sensitivity.cli`)."""
 
-from model.cli import run_main
+from model.workbench.cli import run_main
 
-from .cli import main
+from analysis.sensitivity.cli import main
 
 raise SystemExit(run_main(main))

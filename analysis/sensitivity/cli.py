@@ -16,15 +16,16 @@ import shlex
 import sys
 from typing import Sequence
 
-from model.cli import (Terminated, add_output_argument, add_quiet_argument, parse_seeds,
-                       positive_int)
-from model.dask_client import add_scheduler_arguments
-from model.kernel_option import add_kernel_argument
-from model.outputs import FolderLock, check_output_folder
+from model.workbench.signals import Terminated
+from model.workbench.cli import add_output_argument, add_quiet_argument, parse_seeds, positive_int
+from model.workbench.dask import add_scheduler_arguments
+from model.compute.kernel_option import add_kernel_argument
+from model.workbench.outputs import FolderLock, check_output_folder
 
-from ..options import command_parser
-from .files import MANIFEST, write_outputs
-from .study import CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, plan_jobs, run_jobs, summarise
+from analysis.options import command_parser
+from analysis.sensitivity.files import MANIFEST, write_outputs
+from analysis.sensitivity.study import (CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, plan_jobs,
+                                        run_jobs, summarise)
 
 __all__ = ["build_parser", "parse_values", "main"]
 
@@ -129,7 +130,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             outcomes = _run(jobs, cache, args.workers, args.quiet, kernel=args.kernel,
                             scheduler=args.scheduler, scheduler_timeout=args.scheduler_timeout)
-        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             running = ("the running ones checkpointed" if args.scheduler is None else
                        "the tasks not started cancelled (running ones finish on their workers, "
@@ -141,7 +142,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         paths = write_outputs(out, summary, jobs, outcomes, settings, command,
                               pdf=not args.no_pdf)
     if not args.quiet:
-        from .plots import verdict_text
+        from analysis.sensitivity.plots import verdict_text
         print(verdict_text(summary))
     print(f"wrote {', '.join(str(p) for p in paths.values())} and {MANIFEST} "
           f"({len({j.key for j in jobs})} tuning runs in {cache})")

@@ -14,7 +14,7 @@ The client sends the job folder's ``checkpoint*.json`` with the task, so a
 stopped job resumes on the worker as it would locally. Only arguments and
 bytes travel; the worker runs the command with its own interpreter and its
 own copy of the workbench. The connection and the worker check are those of
-:mod:`model.dask_client` (analysis imports nothing of ``tuning`` but
+:mod:`model.workbench.dask` (analysis imports nothing of ``tuning`` but
 :mod:`tuning.results`).
 
 A task that fails on the cluster (its worker died twice ...) is the job's
@@ -31,12 +31,12 @@ import tempfile
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
-from model.dask_client import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
-from model.files import atomic_write_bytes
-from model.outputs import FolderLock
+from model.workbench.dask import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
+from model.workbench.files import atomic_write_bytes
+from model.workbench.outputs import FolderLock
 from tuning.results import MANIFEST_NAME
 
-from .study import Job, Outcome, environment, job_command, job_outcome
+from analysis.sensitivity.study import Job, Outcome, environment, job_command, job_outcome
 
 __all__ = ["TASK_RETRIES", "job_task", "write_job_folder", "run_on_cluster"]
 
@@ -128,7 +128,7 @@ def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
         ``--kernel`` of every run.
     timeout : float, optional
         [s] for the scheduler to answer and for a worker to join (default
-        :data:`model.dask_client.SCHEDULER_TIMEOUT`).
+        :data:`model.workbench.dask.SCHEDULER_TIMEOUT`).
     done, total : int
         Jobs already finished and all jobs, for ``progress(done, total)``.
 

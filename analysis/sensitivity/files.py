@@ -1,6 +1,6 @@
 """The files of a sensitivity study: ``sensitivity.json``, ``.csv``, ``.mat`` and ``.pdf``.
 
-One result set (:func:`model.outputs.write_file_set`): the files first, then
+One result set (:func:`model.workbench.outputs.write_file_set`): the files first, then
 the manifest :data:`MANIFEST` with their sizes and digests.
 """
 
@@ -14,12 +14,12 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from model.figures import pdf_bytes
-from model.files import json_bytes, jsonable, mat_bytes
-from model.outputs import write_file_set
+from model.workbench.figures import pdf_bytes
+from model.workbench.files import json_bytes, jsonable, mat_bytes
+from model.workbench.outputs import write_file_set
 
-from .plots import sensitivity_pages
-from .study import Job, Outcome, Summary
+from analysis.sensitivity.plots import sensitivity_pages
+from analysis.sensitivity.study import Job, Outcome, Summary
 
 __all__ = ["OUTPUT_NAMES", "MANIFEST", "summary_columns", "write_outputs"]
 

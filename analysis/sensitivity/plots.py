@@ -1,6 +1,6 @@
 """Pages of ``sensitivity.pdf``: the ISE reduction against each setting, and the verdicts.
 
-Each figure is made by :func:`model.figures.new_figure` (no pyplot). A point
+Each figure is made by :func:`model.workbench.figures.new_figure` (no pyplot). A point
 is the mean over seeds; the thick bar is +- one standard deviation, the thin
 bar the range (min to max). The nominal value is marked by a dotted line.
 """
@@ -12,9 +12,9 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from model.figures import A4_LANDSCAPE, new_figure, text_pages
+from model.workbench.figures import A4_LANDSCAPE, new_figure, text_pages
 
-from .study import PARAMETERS, Summary
+from analysis.sensitivity.study import PARAMETERS, Summary
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure

@@ -33,8 +33,8 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from fuzzy.abcf import ClosedLoopSettings
-from model.files import package_versions
+from model.controllers.abcf import ClosedLoopSettings
+from model.workbench.files import package_versions
 from model.parameters import Parameters
 
 __all__ = ["Setting", "PARAMETERS", "CONTROLLERS", "DEFAULT_FACTORS", "QUICK", "Job",
@@ -127,7 +127,7 @@ PARAMETERS: Mapping[str, Setting] = _settings()
 
 def code_fingerprint() -> str:
     """Hash of the source that shapes a tuning result: ``model/``, ``fuzzy/``,
-    ``tuning/`` and the LQR design (``analysis/lqr.py``, ``linearize.py``)."""
+    ``tuning/`` and the LQR design (``model/controllers/lqr.py``, ``linearize.py``)."""
     files = [f for d in ("model", "fuzzy", "tuning") for f in sorted((_ROOT / d).glob("*.py"))]
     files += [_ROOT / "analysis" / f for f in ("lqr.py", "linearize.py")]
     h = hashlib.sha256()
@@ -332,7 +332,7 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
             todo.append(job)
     total, count = len(unique), len(outcomes)
     if scheduler is not None:
-        from .distributed import run_on_cluster
+        from analysis.sensitivity.distributed import run_on_cluster
         outcomes.update(run_on_cluster(todo, cache_dir, scheduler, kernel=kernel,
                                        timeout=scheduler_timeout, done=count, total=total,
                                        progress=progress))

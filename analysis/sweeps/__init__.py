@@ -2,7 +2,7 @@ r"""Robustness sweeps of the paper's section 7 (Fig. 13) and parametric uncertai
 
 Every point of a sweep is one run of the nonlinear vehicle; the cost is the
 paper's eq. (20) summed over the samples of the run
-(:func:`analysis.metrics.eq20_cost`),
+(:func:`model.evaluation.metrics.eq20_cost`),
 
 .. math::
 
@@ -25,7 +25,7 @@ Sweeps (names for :func:`select_sweeps`):
   1 000 to 10 000 N m from t = 0, on one seeded ISO 8608 road;
 * ``spring``, ``damper``, ``actuator``: the uncertainty factors of
   :class:`model.parameters.Uncertainty`, 0.7 to 1.3, and ``friction``: ``mu``,
-  0 to 200 N, on the training square road (:func:`model.roads.training_road`);
+  0 to 200 N, on the training square road (:func:`model.roads.profiles.training_road`);
 * ``montecarlo``: all four drawn at random together (seeded), the spread of J.
 
 One module per job; dependencies point down this list, never up:
@@ -48,21 +48,21 @@ One module per job; dependencies point down this list, never up:
 * :mod:`~analysis.sweeps.cli`: ``python -m analysis.sweeps``.
 """
 
-from . import (budget, cache, cli, contenders, distributed, evaluate, files, plots, rest,
-               results, run, spec, stats)
-from .budget import *  # noqa: F401,F403
-from .cache import *  # noqa: F401,F403
-from .cli import *  # noqa: F401,F403
-from .contenders import *  # noqa: F401,F403
-from .distributed import *  # noqa: F401,F403
-from .evaluate import *  # noqa: F401,F403
-from .files import *  # noqa: F401,F403
-from .plots import *  # noqa: F401,F403
-from .rest import *  # noqa: F401,F403
-from .results import *  # noqa: F401,F403
-from .run import *  # noqa: F401,F403
-from .spec import *  # noqa: F401,F403
-from .stats import *  # noqa: F401,F403
+from analysis.sweeps import (budget, cache, cli, contenders, distributed, evaluate, files, plots,
+                             rest, results, run, spec, stats)
+from analysis.sweeps.budget import *  # noqa: F401,F403
+from analysis.sweeps.cache import *  # noqa: F401,F403
+from analysis.sweeps.cli import *  # noqa: F401,F403
+from analysis.sweeps.contenders import *  # noqa: F401,F403
+from analysis.sweeps.distributed import *  # noqa: F401,F403
+from analysis.sweeps.evaluate import *  # noqa: F401,F403
+from analysis.sweeps.files import *  # noqa: F401,F403
+from analysis.sweeps.plots import *  # noqa: F401,F403
+from analysis.sweeps.rest import *  # noqa: F401,F403
+from analysis.sweeps.results import *  # noqa: F401,F403
+from analysis.sweeps.run import *  # noqa: F401,F403
+from analysis.sweeps.spec import *  # noqa: F401,F403
+from analysis.sweeps.stats import *  # noqa: F401,F403
 
 __all__ = [*budget.__all__, *spec.__all__, *contenders.__all__, *stats.__all__, *results.__all__,
            *rest.__all__, *evaluate.__all__, *cache.__all__, *distributed.__all__, *run.__all__,

@@ -2,7 +2,7 @@
 
 import sys
 
-from model.cli import run_main
+from model.workbench.cli import run_main
 
 from analysis.sweeps.cli import main
 

@@ -6,20 +6,20 @@ point (specifications, cache-key text, results, table rows). A request such
 as ``--duration 1e9`` or ``--monte-carlo 100000000`` is refused with one line
 that says how much it needs, instead of allocating until the machine fails.
 The constants below are deliberately generous upper bounds of what
-:mod:`model.roads` and :meth:`model.batch.BatchCostRunner.run` allocate.
+:mod:`model.roads` and :meth:`model.compute.batch.BatchCostRunner.run` allocate.
 """
 
 from __future__ import annotations
 
 from typing import Iterable
 
-from model.memory import MEMORY_LIMIT_ENV, format_bytes, memory_limit
+from model.workbench.memory import MEMORY_LIMIT_ENV, format_bytes, memory_limit
 
 __all__ = ["POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE",
            "BLOCK_BYTES_PER_SAMPLE", "POINT_BYTES", "batch_bytes", "check_memory"]
 
 POINTS_PER_CALL = 32
-"""Points per :meth:`model.batch.BatchCostRunner.run` call
+"""Points per :meth:`model.compute.batch.BatchCostRunner.run` call
 (:func:`analysis.sweeps.evaluate_sweep`): a call holds at most this many
 roads and disturbance blocks, and a SIGINT or SIGTERM stops a sweep within
 one call."""
@@ -71,7 +71,7 @@ def check_memory(needs: Iterable[tuple[str, float]], limit: float | None = None)
         Sweep name and estimated bytes of its batch (:func:`batch_bytes`).
         Batches run one after the other, so the largest one counts.
     limit : float
-        Bytes (default :func:`model.memory.memory_limit`: half the machine's
+        Bytes (default :func:`model.workbench.memory.memory_limit`: half the machine's
         memory, or ``$ABCF_MEMORY_LIMIT_GIB``, the limit every command uses).
 
     Returns
@@ -92,7 +92,7 @@ def check_memory(needs: Iterable[tuple[str, float]], limit: float | None = None)
     if worst > limit:
         raise ValueError(f"sweep {worst_name} would need about {format_bytes(worst)} of memory, "
                          f"more than the limit of {format_bytes(limit)} "
-                         f"(model.memory.memory_limit, ${MEMORY_LIMIT_ENV} GiB to change it): "
+                         f"(model.workbench.memory.memory_limit, ${MEMORY_LIMIT_ENV} GiB to change it): "
                          f"use a shorter --duration, "
                          f"fewer --points/--uncertainty-points/--monte-carlo, or fewer sweeps")
     return worst

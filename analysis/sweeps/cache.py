@@ -4,9 +4,9 @@ The key is a SHA-256 of the sweep's full specification, the contender's
 provenance (without labels), the package versions, a hash of the source that
 shapes the numbers (:func:`code_fingerprint`) and :data:`CACHE_VERSION`
 (``docs/sweeps.md``, "Cache"). Floats are written with ``repr`` precision and
-``inf`` as the string "inf" (:func:`model.files.write_json`), and read back
+``inf`` as the string "inf" (:func:`model.workbench.files.write_json`), and read back
 bit-identical. Every file is sealed (a SHA-256 of its content,
-:func:`model.outputs.seal`): a file edited by hand or damaged is a miss,
+:func:`model.workbench.outputs.seal`): a file edited by hand or damaged is a miss,
 recomputed, with a warning that names it, never a different result.
 """
 
@@ -18,13 +18,13 @@ import warnings
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.files import package_versions, write_json
-from model.outputs import seal, unseal
+from model.workbench.files import package_versions, write_json
+from model.workbench.outputs import seal, unseal
 
-from .contenders import ContenderSpec
-from .rest import rest_key
-from .results import SweepCosts
-from .spec import SIGNALS, SweepSpec
+from analysis.sweeps.contenders import ContenderSpec
+from analysis.sweeps.rest import rest_key
+from analysis.sweeps.results import SweepCosts
+from analysis.sweeps.spec import SIGNALS, SweepSpec
 
 __all__ = ["CACHE_VERSION", "CacheWarning", "code_fingerprint", "cache_key", "cache_path",
            "load_cached", "store"]
@@ -38,7 +38,7 @@ _ROOT = Path(__file__).resolve().parents[2]
 
 def code_fingerprint() -> str:
     """Hash of the source that shapes the numbers: ``model/``, ``fuzzy/`` (with
-    the ABCF closed loop, ``fuzzy/abcf.py``) and the contenders
+    the ABCF closed loop, ``model/controllers/abcf.py``) and the contenders
     (``analysis/contenders.py``, ``lqr.py``, ``linearize.py``) and where the runs
     start (``analysis/sweeps/rest.py``)."""
     files = (sorted((_ROOT / "model").glob("*.py")) + sorted((_ROOT / "fuzzy").glob("*.py"))

@@ -2,7 +2,7 @@
 
 The parser reads its defaults and choices from :class:`SweepSettings` and the
 module constants; the options shared with other commands come from
-:mod:`model.cli` and :mod:`analysis.options`.
+:mod:`model.workbench.cli` and :mod:`analysis.options`.
 
 Bad input is one ``error:`` line naming the option (exit 2), checked before
 any simulation runs: the values, the memory a run needs, the ``--out`` and
@@ -22,39 +22,24 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn, Sequence
 
-from model.cli import (
-    ArgumentParser,
-    Terminated,
-    add_output_argument,
-    add_parameter_arguments,
-    add_quiet_argument,
-    add_workers_argument,
-    one_line_warnings,
-    parameters_from_args,
-)
-from model.kernel_option import add_kernel_argument, kernel_compile_options
-from model.outputs import FolderLock, check_output_folder
-from model.validation import require_int, require_positive
+from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
+                                 one_line_warnings)
+from model.workbench.signals import Terminated
+from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
+from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
+from model.workbench.outputs import FolderLock, check_output_folder
+from model.workbench.validation import require_int, require_positive
 
-from ..options import (add_abc_argument, add_cache_arguments, add_contenders_argument,
-                       add_force_bound_argument, add_lqr_argument, force_bound_from_args)
-from .cache import CacheWarning
-from .contenders import contender_specs, is_seeds_folder, seed_specs
-from .distributed import SCHEDULER_TIMEOUT
-from .files import MANIFEST, OUTPUT_NAMES, write_outputs
-from .run import run_sweeps
-from .spec import (
-    DISTRIBUTIONS,
-    POINT5_SIGNALS,
-    QUICK,
-    SWEEP_GROUPS,
-    SWEEP_NAMES,
-    SweepSettings,
-    define_sweeps,
-    parameter_overrides,
-    select_sweeps,
-)
-from .stats import format_summary
+from analysis.options import (add_abc_argument, add_cache_arguments, add_contenders_argument,
+                              add_force_bound_argument, add_lqr_argument, force_bound_from_args)
+from analysis.sweeps.cache import CacheWarning
+from analysis.sweeps.contenders import contender_specs, is_seeds_folder, seed_specs
+from analysis.sweeps.distributed import SCHEDULER_TIMEOUT
+from analysis.sweeps.files import MANIFEST, OUTPUT_NAMES, write_outputs
+from analysis.sweeps.run import run_sweeps
+from analysis.sweeps.spec import (DISTRIBUTIONS, POINT5_SIGNALS, QUICK, SWEEP_GROUPS, SWEEP_NAMES,
+                                  SweepSettings, define_sweeps, parameter_overrides, select_sweeps)
+from analysis.sweeps.stats import format_summary
 
 __all__ = ["CONFIG_MAX_BYTES", "build_parser", "settings_from_args", "main"]
 
@@ -298,7 +283,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     raise ValueError(f"cannot write the results into --out {plan.out}: "
                                      f"{exc.strerror or exc} (the sweeps are in the cache "
                                      f"{plan.cache_dir}: rerun to write them)") from None
-        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.cli.Terminated (run_main)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
             print(f"interrupted ({name}): the sweeps finished so far are kept in the cache "
                   f"{plan.cache_dir}; run the same command again to resume", file=sys.stderr)

@@ -4,7 +4,7 @@ A :class:`ContenderSpec` is what a worker needs to build a vehicle of
 :mod:`analysis.contenders` (passive, ABCF, LQR): plain, hashable data, never
 CasADi objects. The ABCF centres come from an ``abc_result.json``
 (:func:`tuning.results.load_abc_result`) or the paper's Table 3
-(:data:`fuzzy.abcf.TABLE3`). A seeds folder (``python -m tuning.abc --seeds``,
+(:data:`model.controllers.abcf.TABLE3`). A seeds folder (``python -m tuning.abc --seeds``,
 :func:`tuning.results.load_seeds`) gives one contender per seed, labelled
 ``"ABCF s<N>"`` (``"LQR s<N>"`` for a tuned-LQR seeds folder) with its
 ``group`` and ``seed``; the sweeps show each group as mean and spread over its
@@ -20,23 +20,23 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
-from fuzzy.abcf import TABLE3, ClosedLoopSettings
-from model.cli import DEFAULT_WORKERS
+from model.controllers.abcf import TABLE3, ClosedLoopSettings
+from model.compute.batch import DEFAULT_WORKERS
 from model.parameters import Parameters
 
-from ..options import CONTENDER_KINDS, DEFAULT_FORCE_BOUND
-from .spec import SIGNALS, Items, as_items, parameter_overrides
+from analysis.options import CONTENDER_KINDS, DEFAULT_FORCE_BOUND
+from analysis.sweeps.spec import SIGNALS, Items, as_items, parameter_overrides
 
 if TYPE_CHECKING:  # pragma: no cover
-    from model.batch import BatchCostRunner
-    from model.compiled import CompileOptions
+    from model.compute.batch import BatchCostRunner
+    from model.compute.compiled import CompileOptions
 
-    from ..contenders import Contender
+    from analysis.contenders import Contender
 
 __all__ = ["ContenderSpec", "contender_specs", "seed_specs", "is_seeds_folder"]
 
 _NAMES = {"passive": "passive", "abcf": "ABCF", "lqr": "LQR"}
-_SOURCES = {"passive": "passive plant", "abcf": "paper Table 3", "lqr": "analysis.lqr defaults"}
+_SOURCES = {"passive": "passive plant", "abcf": "paper Table 3", "lqr": "model.controllers.lqr defaults"}
 
 
 def _unknown(kind: Any) -> ValueError:
@@ -58,7 +58,7 @@ class ContenderSpec:
     source : str
         Where the centres come from (shown in results, not in the cache key).
     lqr_weights : tuple of (str, float), optional
-        Weights passed to :func:`analysis.lqr.design_lqr` (default: its own).
+        Weights passed to :func:`model.controllers.lqr.design_lqr` (default: its own).
     design_overrides : tuple of (str, float)
         Parameters (flat names) the LQR is designed for.
     force_bound : float, optional
@@ -68,7 +68,7 @@ class ContenderSpec:
         Name in tables and legends (default by kind; ``"LQR-Bryson"`` for
         the hand-set LQR beside a tuned one).
     lqr_model : str
-        Design model of the LQR (:func:`analysis.lqr.design_model`).
+        Design model of the LQR (:func:`model.controllers.lqr.design_model`).
     seed : int, optional
         The tuning seed of a contender read from a seeds folder.
     group : str
@@ -110,14 +110,14 @@ class ContenderSpec:
             **c.info, "seed": self.seed, "seeds_folder": self.seeds_folder})
 
     def _build(self) -> "Contender":
-        from .. import contenders
+        from analysis import contenders
         if self.kind == "passive":
             return contenders.passive()
         if self.kind == "abcf":
             centres = None if self.centres is None else np.asarray(self.centres, float)
             return contenders.abcf(centres, self.closed_loop, self.source or _SOURCES["abcf"],
                                    force_bound=self.force_bound)
-        from ..lqr import design_lqr
+        from model.controllers.lqr import design_lqr
         params = Parameters().with_overrides(dict(self.design_overrides))
         weights = dict(self.lqr_weights) if self.lqr_weights is not None else None
         return contenders.lqr(design_lqr(params, weights, model=self.lqr_model),
@@ -231,7 +231,7 @@ def _abcf_spec(abc: str | Path | None, force_bound: float | None = None) -> Cont
         centres, settings, source = TABLE3, ClosedLoopSettings(), \
             "paper Table 3 (no --abc file given)"
     else:
-        from ..options import read_abc_file
+        from analysis.options import read_abc_file
         result = read_abc_file(abc)
         centres, settings = result.centres, result.closed_loop
         source = str(abc)
@@ -259,7 +259,7 @@ def contender_specs(kinds: str | Sequence[str] = CONTENDER_KINDS, abc: str | Pat
     parameters : Parameters, optional
         Parameters the LQR is designed for (default: the paper's).
     lqr_weights : mapping, optional
-        Weights of :func:`analysis.lqr.design_lqr` (default: its own).
+        Weights of :func:`model.controllers.lqr.design_lqr` (default: its own).
     lqr : path, optional
         ``abc_result.json`` of ``python -m tuning.abc --controller lqr``: the
         ``LQR`` contender uses its tuned weights and the Bryson LQR is added
@@ -293,7 +293,7 @@ def contender_specs(kinds: str | Sequence[str] = CONTENDER_KINDS, abc: str | Pat
                                          else as_items(lqr_weights), design_overrides=design,
                                          force_bound=force_bound, label="LQR-Bryson"))
             elif lqr is not None:
-                from ..options import read_lqr_file
+                from analysis.options import read_lqr_file
                 tuned = read_lqr_file(lqr)
                 out.append(ContenderSpec("lqr", lqr_weights=as_items(
                     {n: v for n, v in tuned.weights.items() if n != "outputs"}),

@@ -6,7 +6,7 @@ objects. Each worker process builds the contender and compiles (or loads
 from its disk cache) the generated code itself, once: :func:`worker_runner`
 keeps the runners of the process. The points of a sweep are split into
 tasks of consecutive indices; each task is one
-:meth:`model.batch.BatchCostRunner.run` call on that worker's threads, and
+:meth:`model.compute.batch.BatchCostRunner.run` call on that worker's threads, and
 its results are joined in index order, so the numbers equal a local run.
 
 Workers must have this project installed (the same source and package
@@ -28,17 +28,17 @@ import warnings
 from functools import lru_cache
 from typing import Any, Callable, Sequence
 
-from model.cli import DEFAULT_WORKERS
-from model.dask_client import (DEFAULT_PORT, SCHEDULER_TIMEOUT, parse_address,
-                               require_distributed, wait_for_a_worker)
-from model.dask_client import probe_scheduler as _probe_scheduler
-from model.files import package_versions
+from model.compute.batch import DEFAULT_WORKERS
+from model.workbench.dask import (DEFAULT_PORT, SCHEDULER_TIMEOUT, parse_address,
+                                  require_distributed, wait_for_a_worker)
+from model.workbench.dask import probe_scheduler as _probe_scheduler
+from model.workbench.files import package_versions
 
-from .cache import code_fingerprint
-from .contenders import ContenderSpec
-from .evaluate import evaluate_sweep
-from .results import SweepCosts
-from .spec import SweepSpec
+from analysis.sweeps.cache import code_fingerprint
+from analysis.sweeps.contenders import ContenderSpec
+from analysis.sweeps.evaluate import evaluate_sweep
+from analysis.sweeps.results import SweepCosts
+from analysis.sweeps.spec import SweepSpec
 
 __all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
            "probe_scheduler", "worker_runner", "evaluate_points", "evaluate_on_cluster"]
@@ -48,7 +48,7 @@ _BUILD_LOCK = threading.Lock()
 
 @lru_cache(maxsize=16)
 def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
-    """:func:`model.dask_client.probe_scheduler`, remembered per address and timeout."""
+    """:func:`model.workbench.dask.probe_scheduler`, remembered per address and timeout."""
     return _probe_scheduler(address, timeout)
 
 

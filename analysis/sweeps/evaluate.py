@@ -18,15 +18,15 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from model.roads import RoadProfile
+from model.roads.profiles import RoadProfile
 
-from .budget import POINTS_PER_CALL
-from .rest import rest_states
-from .results import SweepCosts
-from .spec import Items, SweepSpec
+from analysis.sweeps.budget import POINTS_PER_CALL
+from analysis.sweeps.rest import rest_states
+from analysis.sweeps.results import SweepCosts
+from analysis.sweeps.spec import Items, SweepSpec
 
 if TYPE_CHECKING:  # pragma: no cover
-    from model.batch import BatchCostRunner
+    from model.compute.batch import BatchCostRunner
 
 __all__ = ["evaluate_sweep"]
 

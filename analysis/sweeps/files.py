@@ -1,11 +1,11 @@
 """The files of a sweep run: ``sweeps.json``, ``sweeps.csv`` and ``sweeps.pdf`` (and
 ``sweeps_spread.csv`` with contenders over seeds).
 
-They are one result set (:func:`model.outputs.write_file_set`): each file is
+They are one result set (:func:`model.workbench.outputs.write_file_set`): each file is
 written atomically, then the manifest :data:`MANIFEST` (the size and SHA-256
 of each) last, so :func:`read_outputs` tells a complete set from one a killed
 run left half old, half new. Floats keep ``repr`` precision and ``inf`` (a
-rejected run) is the string "inf" in the JSON (:func:`model.files.jsonable`)
+rejected run) is the string "inf" in the JSON (:func:`model.workbench.files.jsonable`)
 and ``inf`` in the CSV. Column and field meanings: ``docs/sweeps.md``,
 "Outputs".
 """
@@ -18,14 +18,14 @@ import json
 from pathlib import Path
 from typing import Any, Iterable
 
-from model.figures import pdf_bytes
-from model.files import jsonable
-from model.outputs import verify_file_set, write_file_set
+from model.workbench.figures import pdf_bytes
+from model.workbench.files import jsonable
+from model.workbench.outputs import verify_file_set, write_file_set
 
-from .plots import sweep_figures
-from .results import SweepsResult
-from .spec import UNCERTAIN_PARAMETERS
-from .stats import seed_groups, seeds_spread
+from analysis.sweeps.plots import sweep_figures
+from analysis.sweeps.results import SweepsResult
+from analysis.sweeps.spec import UNCERTAIN_PARAMETERS
+from analysis.sweeps.stats import seed_groups, seeds_spread
 
 __all__ = ["CSV_COLUMNS", "SPREAD_COLUMNS", "SPREAD_CSV", "PDF_METADATA", "OUTPUT_NAMES",
            "MANIFEST", "csv_bytes", "spread_csv_bytes", "write_outputs", "read_outputs"]

@@ -1,7 +1,7 @@
 """Figures of a sweep result: the pages of ``sweeps.pdf``.
 
 Every figure is a :class:`matplotlib.figure.Figure` made by
-:func:`model.figures.new_figure` (no pyplot, no backend chosen at import),
+:func:`model.workbench.figures.new_figure` (no pyplot, no backend chosen at import),
 A4 landscape with a constrained layout. A rejected run (diverged)
 has no cost, so it is not drawn on the cost axes: it is an
 ``x`` in a strip below the panel labelled "rejected", one row per contender,
@@ -18,15 +18,15 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from model.figures import A4_LANDSCAPE, new_figure
+from model.workbench.figures import A4_LANDSCAPE, new_figure
 
-from .spec import CAPACITY_SWEEPS, FIG13_SWEEPS, MONTE_CARLO, UNCERTAINTY_SWEEPS
-from .stats import seed_groups, seeds_spread
+from analysis.sweeps.spec import CAPACITY_SWEEPS, FIG13_SWEEPS, MONTE_CARLO, UNCERTAINTY_SWEEPS
+from analysis.sweeps.stats import seed_groups, seeds_spread
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-    from .results import SweepsResult
+    from analysis.sweeps.results import SweepsResult
 
 __all__ = ["STYLE", "REJECTED", "plot_fig13", "plot_fig13_relative", "plot_uncertainty",
            "plot_monte_carlo", "plot_capacity", "sweep_figures"]

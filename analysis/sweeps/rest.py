@@ -23,12 +23,12 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 
 from model.parameters import Parameters
-from model.roads import RoadProfile
+from model.roads.profiles import RoadProfile
 
-from ..contenders import MAX_REST_TIME, REST_TOLERANCE
+from analysis.contenders import MAX_REST_TIME, REST_TOLERANCE
 
 if TYPE_CHECKING:  # pragma: no cover
-    from model.batch import BatchCostRunner
+    from model.compute.batch import BatchCostRunner
 
 __all__ = ["REST_METHOD", "rest_key", "rest_states"]
 

@@ -1,7 +1,7 @@
 r"""The numbers of a sweep: per-point costs and the result of a whole run.
 
 The cost of one run is the paper's eq. (20) summed over the samples,
-:func:`analysis.metrics.eq20_cost`,
+:func:`model.evaluation.metrics.eq20_cost`,
 
 .. math::
 
@@ -19,9 +19,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ..metrics import eq20_cost
-from .spec import MONTE_CARLO, POINT5_SIGNALS, SIGNALS, SweepSpec, check_point5
-from .stats import monte_carlo_stats, seed_groups, seeds_spread
+from model.evaluation.metrics import eq20_cost
+from analysis.sweeps.spec import MONTE_CARLO, POINT5_SIGNALS, SIGNALS, SweepSpec, check_point5
+from analysis.sweeps.stats import monte_carlo_stats, seed_groups, seeds_spread
 
 __all__ = ["SweepCosts", "SweepsResult"]
 
@@ -90,7 +90,7 @@ class SweepCosts:
         return np.asarray(self.diverged, bool)
 
     def J(self, point5: str = "seat") -> np.ndarray:
-        r"""Eq. (20) summed over the samples, :func:`analysis.metrics.eq20_cost` [m^2];
+        r"""Eq. (20) summed over the samples, :func:`model.evaluation.metrics.eq20_cost` [m^2];
         ``inf`` for a rejected run."""
         check_point5(point5)
         cols = [SIGNALS.index(n) for n in SIGNALS[:4] + (POINT5_SIGNALS[point5],)]
@@ -98,7 +98,7 @@ class SweepCosts:
         return np.where(self.rejected | ~np.isfinite(J), np.inf, J)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able arrays (``inf`` as the string "inf", by :func:`model.files.jsonable`)."""
+        """JSON-able arrays (``inf`` as the string "inf", by :func:`model.workbench.files.jsonable`)."""
         return {"sweep": self.sweep, "contender": self.contender, "h": self.h,
                 "ise": self.ise, "peak": self.peak, "pressure_ratio": self.pressure_ratio,
                 "saturated_fraction": self.saturated_fraction,
@@ -153,7 +153,7 @@ class SweepsResult:
     settings : dict
         :class:`SweepSettings` (when given) and how the run was made.
     versions : dict
-        :func:`model.files.package_versions`.
+        :func:`model.workbench.files.package_versions`.
     notes : tuple of str
         Remarks for the reader (e.g. which centres ABCF uses).
     wall_time : float

@@ -1,7 +1,7 @@
 """Running sweeps: the cache first, then the pending batches here or on Dask.
 
 All points of one sweep for one contender go to one
-:meth:`model.batch.BatchCostRunner.run` call (threads over the points), or,
+:meth:`model.compute.batch.BatchCostRunner.run` call (threads over the points), or,
 given a Dask scheduler, to the cluster (:mod:`analysis.sweeps.distributed`).
 Results are cached per sweep and contender (:mod:`analysis.sweeps.cache`), each
 as soon as it is finished, so an interrupted run keeps what it finished and a
@@ -18,17 +18,17 @@ import warnings
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from model.cli import DEFAULT_WORKERS
-from model.compiled import CompileOptions
-from model.files import package_versions
-from model.validation import require_int
+from model.compute.batch import DEFAULT_WORKERS
+from model.compute.compiled import CompileOptions
+from model.workbench.files import package_versions
+from model.workbench.validation import require_int
 
-from . import cache
-from .contenders import ContenderSpec
-from .distributed import SCHEDULER_TIMEOUT, evaluate_on_cluster
-from .evaluate import evaluate_sweep
-from .results import SweepCosts, SweepsResult
-from .spec import SweepSettings, SweepSpec, check_point5
+from analysis.sweeps import cache
+from analysis.sweeps.contenders import ContenderSpec
+from analysis.sweeps.distributed import SCHEDULER_TIMEOUT, evaluate_on_cluster
+from analysis.sweeps.evaluate import evaluate_sweep
+from analysis.sweeps.results import SweepCosts, SweepsResult
+from analysis.sweeps.spec import SweepSettings, SweepSpec, check_point5
 
 __all__ = ["run_sweeps"]
 
@@ -53,7 +53,7 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
     use_cache : bool
         Read cached results (``False``: recompute; new results are still written).
     workers : int
-        Threads of one batch (:class:`model.batch.BatchCostRunner`), on this
+        Threads of one batch (:class:`model.compute.batch.BatchCostRunner`), on this
         machine or on each Dask worker.
     scheduler : str or distributed.Client, optional
         Address of a Dask scheduler (or a client): run the points there

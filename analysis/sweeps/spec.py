@@ -16,26 +16,13 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 
 from model.parameters import UNCERTAINTY_RANGE, Parameters
-from model.roads import (
-    ISO8608_GD_N0,
-    TRAINING_AMPLITUDE,
-    TRAINING_FREQUENCY,
-    TRAINING_PERIODS,
-    RoadProfile,
-    make_road,
-    time_grid,
-    training_step,
-)
-from model.validation import (
-    format_value,
-    require_choice,
-    require_int,
-    require_non_negative,
-    require_positive,
-    require_range,
-)
+from model.roads.profiles import (ISO8608_GD_N0, TRAINING_AMPLITUDE, TRAINING_FREQUENCY,
+                                  TRAINING_PERIODS, RoadProfile, make_road, time_grid,
+                                  training_step)
+from model.workbench.validation import (format_value, require_choice, require_int,
+                                        require_non_negative, require_positive, require_range)
 
-from .budget import batch_bytes, check_memory
+from analysis.sweeps.budget import batch_bytes, check_memory
 
 __all__ = [
     "SIGNALS",
@@ -129,7 +116,7 @@ class RoadSpec:
     Parameters
     ----------
     name : str
-        Generator name of :func:`model.roads.make_road` ("sine", "square",
+        Generator name of :func:`model.roads.profiles.make_road` ("sine", "square",
         "random").
     duration : float
         Length of the run [s].
@@ -276,14 +263,14 @@ class SweepSettings:
         Torques of Fig. 13c/d [N m].
     iso_class, speed, road_seed, fade_in
         The random road of Fig. 13c/d: ISO 8608 class, speed [m/s], seed and
-        raised-cosine fade-in [s] (:func:`model.roads.iso8608_road`).
+        raised-cosine fade-in [s] (:func:`model.roads.profiles.iso8608_road`).
     factor_range : (float, float)
         Range of the spring, damper and actuator factors [-].
     mu_range : (float, float)
         Range of the friction ``mu`` [N].
     training_periods : float
         Periods of the training square road in the uncertainty sweeps
-        (default :data:`model.roads.TRAINING_PERIODS`).
+        (default :data:`model.roads.profiles.TRAINING_PERIODS`).
     point5 : {"seat", "body"}
         Fifth point of eq. (20): the seat ``z_us5`` or the body ``z_s5``.
     valve_range : (float, float)
@@ -411,8 +398,8 @@ def parameter_overrides(parameters: Parameters | None) -> dict[str, float]:
 
 
 def _training_road_spec(periods: float) -> RoadSpec:
-    """The training square road (:func:`model.roads.training_road`) as a RoadSpec."""
-    period = 1.0 / TRAINING_FREQUENCY  # the same arithmetic as model.roads.training_road
+    """The training square road (:func:`model.roads.profiles.training_road`) as a RoadSpec."""
+    period = 1.0 / TRAINING_FREQUENCY  # the same arithmetic as model.roads.profiles.training_road
     return RoadSpec("square", periods * period, training_step(),
                     as_items({"amplitude": TRAINING_AMPLITUDE, "frequency": TRAINING_FREQUENCY}))
 
@@ -500,7 +487,7 @@ def _capacity_sweep(name: str, s: SweepSettings, base: Items) -> SweepSpec:
 
 
 def _samples(duration: float, dt: float) -> float:
-    """Samples of a run (as :func:`model.roads.time_grid` makes them), as a float."""
+    """Samples of a run (as :func:`model.roads.profiles.time_grid` makes them), as a float."""
     return float(round(duration / dt)) + 1.0
 
 
@@ -542,7 +529,7 @@ def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = N
         own parameter (e.g. ``spring_factor``) wins over them.
     memory_limit : float, optional
         Bytes a sweep's batch may need (:func:`sweep_memory`; default
-        :func:`model.memory.memory_limit`, the limit of every command), checked before anything
+        :func:`model.workbench.memory.memory_limit`, the limit of every command), checked before anything
         is built.
 
     Returns

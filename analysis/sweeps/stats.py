@@ -12,10 +12,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .spec import MONTE_CARLO, POINT5_SIGNALS
+from analysis.sweeps.spec import MONTE_CARLO, POINT5_SIGNALS
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .results import SweepsResult
+    from analysis.sweeps.results import SweepsResult
 
 __all__ = ["PERCENTILES", "SPREAD_STATISTICS", "monte_carlo_stats", "seed_groups",
            "seeds_spread", "format_summary"]

@@ -11,17 +11,17 @@ import sys
 import numpy as np
 import pytest
 
-from analysis.cases import CASE_NAMES, default_cases, square_case, torque_case
+from model.evaluation.cases import CASE_NAMES, default_cases, square_case, torque_case
 from analysis.compare import (BAR_FLOOR, PAPER_CENTRES_NOTE, RIDE_OUTPUTS, compare,
                               comparison_pages, default_contenders, format_table, main,
                               plotted_span, reduction_figure)
 from analysis.contenders import passive
-from model.cli import run_main
-from model.figures import overflowing_text
+from model.workbench.cli import run_main
+from model.workbench.figures import overflowing_text
 from model.parameters import Parameters
 from model.simulation import Simulator
-from fuzzy.abcf import TABLE3
-from model.roads import training_road
+from model.controllers.abcf import TABLE3
+from model.roads.profiles import training_road
 
 DURATION = 1.5
 NAMES = ("passive", "ABCF", "LQR")

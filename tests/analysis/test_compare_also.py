@@ -7,8 +7,8 @@ import json
 import numpy as np
 
 from analysis.compare import main
-from fuzzy.abcf import TABLE3
-from model.cli import run_main
+from model.controllers.abcf import TABLE3
+from model.workbench.cli import run_main
 
 
 def _result(folder, centres):

@@ -3,7 +3,7 @@
 import pytest
 
 from analysis.diagrams import diagram_figures, main, vehicle_figure
-from model.figures import overflowing_text
+from model.workbench.figures import overflowing_text
 from model.parameters import Parameters
 
 

@@ -4,14 +4,14 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from analysis.cases import Case, torque_case
+from model.evaluation.cases import Case, torque_case
 from analysis.compare import compare, default_contenders, main as compare_main
 from analysis.contenders import abcf, bounded, lqr, rest_state
-from analysis.lqr import LQRWeights, design_lqr
+from model.controllers.lqr import LQRWeights, design_lqr
 from analysis.sweeps.contenders import contender_specs
-from fuzzy.abcf import TABLE3
+from model.controllers.abcf import TABLE3
 from model.dynamics import build_plant
-from model.roads import RoadProfile, time_grid
+from model.roads.profiles import RoadProfile, time_grid
 
 
 @pytest.fixture(scope="module")

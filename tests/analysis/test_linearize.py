@@ -17,10 +17,10 @@ from scipy.io import loadmat
 from analysis import linearize as L
 from analysis.linearize import (linear_system, load_operating_point, main, modal_table,
                                 operating_point, read_linear_system, write_linear_system)
-from model.cli import run_main
+from model.workbench.cli import run_main
 from model.dynamics import DISTURBANCE_NAMES, POSITION_NAMES, build_plant
 from model.parameters import Parameters
-from model.roads import bump_road, time_grid
+from model.roads.profiles import bump_road, time_grid
 from model.simulation import Simulator
 
 P = Parameters()
@@ -355,9 +355,9 @@ def _documented(doc):
     return names
 
 
-@pytest.mark.parametrize("module", ["analysis.linearize", "analysis.lqr", "analysis.cases",
-                                    "analysis.compare", "analysis.report", "analysis.metrics",
-                                    "analysis.comfort", "analysis.contenders"])
+@pytest.mark.parametrize("module", ["analysis.linearize", "model.controllers.lqr", "model.evaluation.cases",
+                                    "analysis.compare", "analysis.report", "model.evaluation.metrics",
+                                    "model.evaluation.comfort", "analysis.contenders"])
 def test_public_functions_document_their_parameters(module):
     mod = importlib.import_module(module)
     for name in mod.__all__:

@@ -1,4 +1,4 @@
-"""analysis.lqr: weights, Riccati solution, the CasADi law and the nonlinear closed loop."""
+"""model.controllers.lqr: weights, Riccati solution, the CasADi law and the nonlinear closed loop."""
 
 from __future__ import annotations
 
@@ -10,12 +10,12 @@ import control
 import numpy as np
 import pytest
 
-from analysis.lqr import (LQRWeights, closed_loop_poles, design_lqr, design_model,
-                          design_summary, lqr_controller, weight_matrices)
+from model.controllers.lqr import (LQRWeights, closed_loop_poles, design_lqr, design_model,
+                                   design_summary, lqr_controller, weight_matrices)
 from model.dynamics import PRESSURE_SCALE, build_plant
 from model.parameters import Parameters
 from model.simulation import Simulator
-from model.roads import training_road
+from model.roads.profiles import training_road
 
 P = Parameters()
 PLANT = build_plant(True, "force")

@@ -23,9 +23,10 @@ from analysis import compare as cmp
 from analysis import linearize as lin
 from analysis import report as rep
 from analysis.contenders import Contender
-from model.cli import Terminated, run_main
-from model.outputs import FolderLock, verify_file_set
-from fuzzy.abcf import TABLE3
+from model.workbench.signals import Terminated
+from model.workbench.cli import run_main
+from model.workbench.outputs import FolderLock, verify_file_set
+from model.controllers.abcf import TABLE3
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL = ["--case", "square", "--duration", "0.5", "--no-lqr", "--no-pdf", "--quiet"]
@@ -33,7 +34,7 @@ QUICK_REPORT = ["--quick", "--quiet"]
 
 
 def exit_code(main, argv) -> int:
-    """:func:`model.cli.run_main`'s exit code, or argparse's for an option it refuses."""
+    """:func:`model.workbench.cli.run_main`'s exit code, or argparse's for an option it refuses."""
     try:
         return run_main(main, argv)
     except SystemExit as exc:
@@ -162,7 +163,7 @@ def test_linearize_writes_a_result_set(tmp_path):
 
 def test_report_writes_the_pdf_and_its_manifest(tmp_path, monkeypatch):
     """The report's pages are replaced by one page: the test is about the files."""
-    from model.figures import text_page
+    from model.workbench.figures import text_page
 
     data = object()
     monkeypatch.setattr(rep, "collect_report", lambda *a, **k: _FakeData())
@@ -338,7 +339,7 @@ def test_sigterm_to_a_running_comparison_is_one_line_and_exit_143(tmp_path):
 
 def test_comparison_json_is_the_result_as_before(tmp_path):
     """The result set holds exactly what ``to_dict`` gives (no value changed by the set)."""
-    from model.files import json_bytes
+    from model.workbench.files import json_bytes
 
     result = cmp.compare(cmp.default_contenders(lqr=False), cmp.default_cases(0.5, names=["bump"]),
                          keep_results=False)

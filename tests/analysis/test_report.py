@@ -10,8 +10,8 @@ import pytest
 
 from analysis import report as rp
 from analysis.sweeps import SweepSettings
-from fuzzy.abcf import TABLE3, format_centres_table
-from model.figures import overflowing_text
+from model.controllers.abcf import TABLE3, format_centres_table
+from model.workbench.figures import overflowing_text
 from tuning.results import read_result
 
 QUICK = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
@@ -116,7 +116,7 @@ SEEDS = (3, 4)
 
 @pytest.fixture(scope="module")
 def seeds_report(tmp_path_factory):
-    from tuning.seeds import run_seeds
+    from tuning.seeds.run import run_seeds
     from tuning.tune import TuningSettings
     folder = tmp_path_factory.mktemp("report_seeds") / "run"
     run_seeds(folder, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS,

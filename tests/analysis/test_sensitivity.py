@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from analysis.sensitivity.cli import parse_values
-from model.cli import parse_seeds
+from model.workbench.cli import parse_seeds
 from analysis.sensitivity.study import (PARAMETERS, Job, Outcome, job_key, plan_jobs, run_jobs,
                                         summarise)
-from model.outputs import verify_file_set
+from model.workbench.outputs import verify_file_set
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ["--cycles", "1", "--food-sources", "2", "--quiet"]

@@ -6,11 +6,11 @@ import statistics as pystats
 import numpy as np
 import pytest
 
-from analysis.cases import default_cases
+from model.evaluation.cases import default_cases
 from analysis.compare import compare, comparison_pages, default_contenders, main, summary_text
 from analysis.spread import is_seeds, seed_count, seeds_spread, spread_table
-from model.figures import overflowing_text
-from tuning.seeds import run_seeds
+from model.workbench.figures import overflowing_text
+from tuning.seeds.run import run_seeds
 from tuning.tune import TuningSettings
 
 SEEDS = (1, 4)
@@ -101,7 +101,7 @@ def test_cli_refuses_a_seeds_folder_that_does_not_match(seeds_folder, tmp_path, 
     copy = tmp_path / "bad"
     shutil.copytree(seeds_folder, copy)
     (copy / "seed_4" / "abc_result.json").write_text("{}")
-    from model.cli import run_main
+    from model.workbench.cli import run_main
     assert run_main(main, ["--abc", str(copy), "--case", "square", "--duration", "1.0",
                            "--no-pdf", "--quiet", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err

@@ -8,13 +8,13 @@ import statistics as pystats
 import numpy as np
 import pytest
 
-from analysis.cases import default_cases
+from model.evaluation.cases import default_cases
 from analysis.compare import compare, comparison_pages, default_contenders, main, summary_text
 from analysis.spread import (LQR_GROUP, seed_contender_names, seeds_groups, seeds_spread,
                              spread_reduction_figure, spread_table)
-from model.figures import overflowing_text
+from model.workbench.figures import overflowing_text
 from tuning.results import read_lqr_result
-from tuning.seeds import run_seeds
+from tuning.seeds.run import run_seeds
 from tuning.tune import TuningSettings
 
 ABCF_SEEDS = (1, 4)
@@ -151,7 +151,7 @@ def test_lqr_seeds_alone_beside_table3(folders):
 ])
 def test_a_seeds_folder_of_the_other_controller_is_refused(folders, tmp_path, capsys, option,
                                                            which, message):
-    from model.cli import run_main
+    from model.workbench.cli import run_main
     folder = folders[which]
     assert run_main(main, [option, str(folder), "--case", "square", "--duration", "1.0",
                            "--no-pdf", "--quiet", "--out", str(tmp_path / "o")]) == 2

@@ -4,14 +4,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from fuzzy.controller import (
-    FuzzySettings,
-    all_settings,
-    count_operations,
-    mamdani_bank,
-    mamdani_expression,
-    mamdani_function,
-)
+from fuzzy.controller import (FuzzySettings, all_settings, count_operations, mamdani_bank,
+                              mamdani_expression, mamdani_function)
 from fuzzy.reference import reference_output
 from fuzzy.rules import RULE_TABLE
 

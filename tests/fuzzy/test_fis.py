@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 
 from fuzzy import FuzzySettings, mamdani_function
-from fuzzy.abcf import TABLE3
+from model.controllers.abcf import TABLE3
 from fuzzy.fis import (FIS_NUM_POINTS, FisWarning, check_exportable, fis_text, output_layout,
                        parse_fis, read_fis)
 from fuzzy.rules import RULE_TABLE

@@ -3,16 +3,8 @@
 import numpy as np
 import pytest
 
-from fuzzy.reference import (
-    INPUT_CENTRES,
-    implied_area,
-    input_memberships,
-    reference_output,
-    reference_outputs,
-    rule_strengths,
-    skfuzzy_simulation,
-    triangle,
-)
+from fuzzy.reference import (INPUT_CENTRES, implied_area, input_memberships, reference_output,
+                             reference_outputs, rule_strengths, skfuzzy_simulation, triangle)
 from fuzzy.rules import RULE_TABLE
 from fuzzy.settings import FuzzySettings
 

@@ -3,15 +3,8 @@
 import numpy as np
 import pytest
 
-from fuzzy.rules import (
-    N_SETS,
-    RULE_TABLE,
-    SET_NAMES,
-    antisymmetry_defects,
-    format_table,
-    is_antisymmetric,
-    rule_table,
-)
+from fuzzy.rules import (N_SETS, RULE_TABLE, SET_NAMES, antisymmetry_defects, format_table,
+                         is_antisymmetric, rule_table)
 
 # Table 1 exactly as it appears in the paper's text (tab-separated, "Z" for
 # zero; the header row is the error rate, the first column the error).

@@ -1,4 +1,4 @@
-"""Tests of model.comfort: ISO 2631-1 weightings and comfort measures."""
+"""Tests of model.evaluation.comfort: ISO 2631-1 weightings and comfort measures."""
 
 from __future__ import annotations
 
@@ -10,18 +10,10 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from model import comfort
-from model.comfort import (
-    comfort_label,
-    discrete_weighting_response,
-    total_value,
-    vdv,
-    weight_signal,
-    weighted_rms,
-    weighting_parameters,
-    weighting_response,
-    weighting_tf,
-)
+from model.evaluation import comfort
+from model.evaluation.comfort import (comfort_label, discrete_weighting_response, total_value, vdv,
+                                      weight_signal, weighted_rms, weighting_parameters,
+                                      weighting_response, weighting_tf)
 
 # ISO 2631-1:1997 Table 3, principal frequency weightings in one-third
 # octaves (factor x 1000 in the standard, printed to 3 significant figures).

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fuzzy.controller import FuzzySettings, mamdani_bank, mamdani_function
-from model.compiled import STRICT_FLAGS, CompileOptions, compile_function, library_path
+from model.compute.compiled import STRICT_FLAGS, CompileOptions, compile_function, library_path
 from model.dynamics import build_plant
 from model.integrator import make_stepper
 
@@ -65,7 +65,7 @@ def test_disabled_compilation_returns_the_vm_function():
 
 
 def test_missing_compiler_warns_and_falls_back():
-    from model.compiled import CompilerWarning
+    from model.compute.compiled import CompilerWarning
     f = mamdani_bank(5, name="fz_nocc")
     with pytest.warns(CompilerWarning, match="not found"):
         assert compile_function(f, CompileOptions(compiler="no-such-cc-here")) is f

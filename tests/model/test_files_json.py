@@ -1,4 +1,4 @@
-"""model.files: jsonable and json_bytes against the plain reference conversion and json.dumps."""
+"""model.workbench.files: jsonable and json_bytes against the plain reference conversion and json.dumps."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from model.files import json_bytes, jsonable
+from model.workbench.files import json_bytes, jsonable
 
 
 def reference_jsonable(obj):

@@ -7,7 +7,7 @@ from model.dynamics import PRESSURE_SCALE, build_plant
 from model.linear import linearize
 from model.parameters import GRAVITY, LIMIT_SWITCHES, Limits, Parameters
 from model.reference import reference_states
-from model.roads import RoadProfile, sine_road, square_road, time_grid
+from model.roads.profiles import RoadProfile, sine_road, square_road, time_grid
 from model.simulation import Simulator
 
 P = Parameters()

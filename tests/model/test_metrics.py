@@ -1,4 +1,4 @@
-"""model.metrics: closed forms on hand-built results, and a real passive run."""
+"""model.evaluation.metrics: closed forms on hand-built results, and a real passive run."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from model.comfort import weighted_rms, weighting_response
-from model.metrics import DISPLACEMENTS, eq20_cost, flatten, metric_unit, ride_metrics
+from model.evaluation.comfort import weighted_rms, weighting_response
+from model.evaluation.metrics import DISPLACEMENTS, eq20_cost, flatten, metric_unit, ride_metrics
 from model.feedback import CONTROLLED_POINTS
 from model.parameters import Parameters
 from model.simulation import SimulationResult
@@ -107,7 +107,7 @@ def test_travel_used_time_on_stops_and_airborne_time():
 
 
 def test_real_run_over_a_large_step_reports_the_limits():
-    from model.roads import square_road, time_grid
+    from model.roads.profiles import square_road, time_grid
     from model.simulation import Simulator
     road = square_road(time_grid(12.0, DT), amplitude=0.1, frequency=0.1)
     r = Simulator(active=True).run(road, PARAMS)
@@ -195,7 +195,7 @@ def test_flatten_is_json_and_units_are_in_the_keys():
 
 
 def test_real_passive_run():
-    from model.roads import bump_road, time_grid
+    from model.roads.profiles import bump_road, time_grid
     from model.simulation import Simulator
     r = Simulator(active=False).run(bump_road(time_grid(1.5, DT)), PARAMS)
     m = ride_metrics(r, PARAMS)

@@ -1,4 +1,4 @@
-"""Output folders: checks, locks, sealed documents and result sets (model/outputs.py)."""
+"""Output folders: checks, locks, sealed documents and result sets (model/workbench/outputs.py)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import textwrap
 
 import pytest
 
-from model.outputs import (FolderLock, check_output_folder, seal, unseal, verify_file_set,
-                           write_file_set)
+from model.workbench.outputs import (FolderLock, check_output_folder, seal, unseal, verify_file_set,
+                                     write_file_set)
 
 
 def test_output_folder_that_is_a_file_or_under_a_file_is_refused(tmp_path):
@@ -36,7 +36,7 @@ def test_second_lock_on_a_folder_is_refused_and_released_on_exit(tmp_path):
     with FolderLock(tmp_path):
         # another process cannot take it
         code = textwrap.dedent(f"""
-            from model.outputs import FolderLock
+            from model.workbench.outputs import FolderLock
             try:
                 with FolderLock({str(tmp_path)!r}):
                     print("got it")
@@ -53,7 +53,7 @@ def test_second_lock_on_a_folder_is_refused_and_released_on_exit(tmp_path):
 def test_lock_of_a_killed_process_does_not_block(tmp_path):
     code = textwrap.dedent(f"""
         import os, signal
-        from model.outputs import FolderLock
+        from model.workbench.outputs import FolderLock
         lock = FolderLock({str(tmp_path)!r}).__enter__()
         os.kill(os.getpid(), signal.SIGKILL)
     """)
@@ -91,6 +91,6 @@ def test_result_set_mixture_is_detected(tmp_path):
 
 
 def test_result_files_are_ordinary_readable_files(tmp_path):
-    from model.files import atomic_write_bytes, _umask
+    from model.workbench.files import atomic_write_bytes, _umask
     path = atomic_write_bytes(tmp_path / "a.json", b"{}")
     assert path.stat().st_mode & 0o777 == 0o666 & ~_umask()  # not mkstemp's 0600

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from model.parameters import (Hydraulics, Parameters, Uncertainty, Vehicle, flat_names,
-                              load_toml, parse_assignments)
+from model.parameters import (Hydraulics, Parameters, Uncertainty, Vehicle, flat_names, load_toml,
+                              parse_assignments)
 
 
 def test_defaults_are_the_papers_appendix():

@@ -40,7 +40,7 @@ def run_cli(*args: str, cache: Path | str, timeout: float = 300, **env: str):
 # the old code crashes the process with a bus error).
 _PROBE = textwrap.dedent("""
     import casadi as ca, numpy as np, sys
-    from model.compiled import compile_function, CompileOptions
+    from model.compute.compiled import compile_function, CompileOptions
     x = ca.SX.sym("x", 3)
     f = ca.Function(sys.argv[1], [x], [ca.sin(x) * 2 + x ** 2])
     g = compile_function(f)
@@ -93,7 +93,7 @@ def test_damaged_cached_library_is_rebuilt(tmp_path, damage):
 
 @needs_gcc
 def test_library_problem_reports_size_and_digest(tmp_path):
-    from model.compiled import library_problem
+    from model.compute.compiled import library_problem
     assert probe(tmp_path).returncode == 0
     lib = next(tmp_path.glob("relprobe_*.so"))
     assert library_problem(lib) is None
@@ -106,7 +106,7 @@ def test_library_problem_reports_size_and_digest(tmp_path):
 
 
 def test_stale_build_folders_are_cleaned_fresh_ones_kept(tmp_path):
-    from model.compiled import STALE_BUILD_AGE_S, clean_stale_builds
+    from model.compute.compiled import STALE_BUILD_AGE_S, clean_stale_builds
     old, fresh = tmp_path / "tmpold123", tmp_path / "tmpnew456"
     for d in (old, fresh):
         d.mkdir()
@@ -122,7 +122,7 @@ def test_stale_build_folders_are_cleaned_fresh_ones_kept(tmp_path):
 
 @needs_gcc
 def test_killed_build_leftovers_removed_by_next_build(tmp_path):
-    from model.compiled import STALE_BUILD_AGE_S
+    from model.compute.compiled import STALE_BUILD_AGE_S
     left = tmp_path / "tmpkilled"
     left.mkdir()
     (left / "relprobe.c").write_text("/* half */")
@@ -167,7 +167,7 @@ def test_unusable_cache_folder_falls_back_with_one_warning(tmp_path, where):
 
 def test_fallback_false_keeps_the_compiler_error(tmp_path):
     import casadi as ca
-    from model.compiled import CompileOptions, compile_function
+    from model.compute.compiled import CompileOptions, compile_function
     x = ca.SX.sym("x")
     f = ca.Function("relstrict", [x], [2 * x])
     with pytest.raises(RuntimeError, match="compiling generated code failed"):
@@ -227,7 +227,7 @@ def test_gains_checked_by_the_library(tmp_path):
 
 
 def test_simulator_refuses_non_finite_controller_parameters(closed_loop_sim):
-    from model.roads import square_road, time_grid
+    from model.roads.profiles import square_road, time_grid
     road = square_road(time_grid(0.1, 1e-3))
     with pytest.raises(ValueError, match=r"theta\[0\] must be finite, got nan"):
         closed_loop_sim.run(road, theta=[float("nan"), 1.0])
@@ -261,7 +261,7 @@ def test_empty_out_is_refused_not_the_current_folder(tmp_path):
 
 
 def test_out_in_use_by_another_run_is_refused(tmp_path):
-    from model.outputs import FolderLock
+    from model.workbench.outputs import FolderLock
     from model.simulate import main
     with FolderLock(tmp_path / "o"):
         with pytest.raises(ValueError, match="is in use by another run"):
@@ -271,7 +271,7 @@ def test_out_in_use_by_another_run_is_refused(tmp_path):
 
 def test_result_set_written_with_manifest_last(tmp_path):
     from model.experiment import MANIFEST
-    from model.outputs import verify_file_set
+    from model.workbench.outputs import verify_file_set
     from model.simulate import main
     out = tmp_path / "o"
     assert main(["--plant", "passive", "--duration", "0.5", "--out", str(out), "--plot"]) == 0
@@ -287,7 +287,7 @@ def test_result_set_written_with_manifest_last(tmp_path):
 
 def test_result_files_unchanged_for_good_input(tmp_path):
     """The same bytes as the individual writers produce (good input unchanged)."""
-    from model.files import write_csv, write_json
+    from model.workbench.files import write_csv, write_json
     from model.simulate import main
     out = tmp_path / "o"
     assert main(["--plant", "passive", "--duration", "0.3", "--out", str(out)]) == 0
@@ -353,7 +353,8 @@ def test_huge_runs_refused_before_allocating(tmp_path, args):
 
 
 def test_memory_estimate_says_how_much(monkeypatch):
-    from model.memory import MEMORY_LIMIT_ENV, check_memory, default_memory_limit, memory_limit
+    from model.workbench.memory import (MEMORY_LIMIT_ENV, check_memory, default_memory_limit,
+                                        memory_limit)
     monkeypatch.delenv(MEMORY_LIMIT_ENV, raising=False)
     assert memory_limit() == default_memory_limit() > 2**28
     monkeypatch.setenv(MEMORY_LIMIT_ENV, "4")
@@ -371,7 +372,7 @@ def test_memory_estimate_says_how_much(monkeypatch):
 
 def test_experiment_memory_counts_every_plant(monkeypatch):
     from model.experiment import experiment_memory
-    from model.memory import MEMORY_LIMIT_ENV
+    from model.workbench.memory import MEMORY_LIMIT_ENV
     one = experiment_memory(100_000, ("passive",))
     both = experiment_memory(100_000, ("passive", "active"))
     assert both > 2 * one > 0
@@ -381,8 +382,8 @@ def test_experiment_memory_counts_every_plant(monkeypatch):
 
 
 def test_simulator_checks_memory_before_allocating(monkeypatch, passive_sim):
-    from model.memory import MEMORY_LIMIT_ENV
-    from model.roads import square_road, time_grid
+    from model.workbench.memory import MEMORY_LIMIT_ENV
+    from model.roads.profiles import square_road, time_grid
     road = square_road(time_grid(10.0, 1e-3))
     monkeypatch.setenv(MEMORY_LIMIT_ENV, "0.001")
     with pytest.raises(ValueError, match="this simulation needs about"):
@@ -392,7 +393,7 @@ def test_simulator_checks_memory_before_allocating(monkeypatch, passive_sim):
 # ---------------------------------------------------------------- road CSV files (item 13)
 
 def test_road_csv_with_huge_header_field_names_the_file(tmp_path):
-    from model.roads import load_road_csv
+    from model.roads.profiles import load_road_csv
     path = tmp_path / "road.csv"
     path.write_text("t," + "z" * 140_000 + "\n0,0\n")
     with pytest.raises(ValueError, match=r"road CSV '.*road.csv' is not a readable CSV file"):
@@ -400,7 +401,7 @@ def test_road_csv_with_huge_header_field_names_the_file(tmp_path):
 
 
 def test_road_csv_with_byte_order_mark_is_read(tmp_path):
-    from model.roads import load_road_csv, save_road_csv, square_road, time_grid
+    from model.roads.profiles import load_road_csv, save_road_csv, square_road, time_grid
     road = square_road(time_grid(1.0, 1e-2))
     path = save_road_csv(road, tmp_path / "road.csv")
     bom = tmp_path / "bom.csv"
@@ -419,7 +420,7 @@ def test_road_csv_with_byte_order_mark_is_read(tmp_path):
     ("empty", "expected 5 columns"),
 ])
 def test_bad_road_csv_names_the_file(tmp_path, kind, message):
-    from model.roads import load_road_csv
+    from model.roads.profiles import load_road_csv
     path = tmp_path / "road.csv"
     if kind == "folder":
         path.mkdir()
@@ -436,7 +437,7 @@ def test_bad_road_csv_names_the_file(tmp_path, kind, message):
 
 
 def test_time_grid_messages_show_plain_numbers():
-    from model.road_profile import check_time_grid
+    from model.roads.profile import check_time_grid
     with pytest.raises(ValueError) as info:
         check_time_grid(np.array([0.0, 0.2, 0.1]))
     assert "np.float64" not in str(info.value) and "0.2" in str(info.value)
@@ -446,7 +447,7 @@ def test_time_grid_messages_show_plain_numbers():
 
 
 def test_range_messages_show_plain_numbers():
-    from model.validation import require_range
+    from model.workbench.validation import require_range
     with pytest.raises(ValueError) as info:
         require_range("bounds", (np.float64(1.0), np.float64(2.0), np.float64(3.0)))
     assert "np.float64" not in str(info.value) and "(1.0, 2.0, 3.0)" in str(info.value)
@@ -455,7 +456,7 @@ def test_range_messages_show_plain_numbers():
 # ---------------------------------------------------------------- shared CLI helpers
 
 def test_parser_accepts_negative_numbers_in_scientific_notation():
-    from model.cli import ArgumentParser
+    from model.workbench.cli import ArgumentParser
     p = ArgumentParser()
     p.add_argument("--bounds", type=float, nargs=2)
     p.add_argument("--x", type=float)
@@ -467,7 +468,8 @@ def test_parser_accepts_negative_numbers_in_scientific_notation():
 
 
 def test_every_cli_using_the_shared_groups_gets_negative_numbers():
-    from model.cli import add_output_argument, add_parameter_arguments
+    from model.workbench.cli import add_output_argument
+    from model.options import add_parameter_arguments
     for add in (add_parameter_arguments, lambda p: add_output_argument(p, "out")):
         p = argparse.ArgumentParser()
         p.add_argument("--bounds", type=float, nargs=2)
@@ -476,7 +478,7 @@ def test_every_cli_using_the_shared_groups_gets_negative_numbers():
 
 
 def test_run_main_os_and_memory_errors_are_one_line(capsys):
-    from model.cli import run_main
+    from model.workbench.cli import run_main
 
     def directory(argv):
         raise IsADirectoryError(21, "Is a directory", "/tmp/x")
@@ -492,7 +494,7 @@ def test_run_main_os_and_memory_errors_are_one_line(capsys):
 
 _SIGTERM_SCRIPT = textwrap.dedent("""
     import sys, time
-    from model.cli import run_main
+    from model.workbench.cli import run_main
     def main(argv):
         try:
             print("ready", flush=True)
@@ -517,7 +519,8 @@ def test_sigterm_is_an_interrupt_then_exit_143(tmp_path):
 
 
 def test_run_main_restores_the_sigterm_handler():
-    from model.cli import Terminated, run_main
+    from model.workbench.signals import Terminated
+    from model.workbench.cli import run_main
     before = signal.getsignal(signal.SIGTERM)
     assert run_main(lambda argv: 0, []) == 0
     assert signal.getsignal(signal.SIGTERM) == before
@@ -533,7 +536,7 @@ def test_concurrent_builds_of_one_library_both_succeed(tmp_path):
         out, err = p.communicate(timeout=300)
         assert p.returncode == 0 and out.split() == ["ok", "True"], err
         assert "Warning" not in err
-    from model.compiled import library_problem
+    from model.compute.compiled import library_problem
     lib = next(tmp_path.glob("relconc_*.so"))
     assert library_problem(lib) is None
     assert not [p for p in tmp_path.iterdir() if p.name.startswith("tmp")]
@@ -561,7 +564,7 @@ def test_a_config_that_is_a_pipe_is_refused_without_waiting(tmp_path):
 def test_workers_zero_is_refused_when_parsed():
     import argparse
 
-    from model.cli import add_workers_argument
+    from model.options import add_workers_argument
     p = argparse.ArgumentParser()
     add_workers_argument(p)
     assert p.parse_args(["--workers", "3"]).workers == 3

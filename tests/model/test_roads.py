@@ -11,23 +11,10 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
-from model import iso8608, roads
-from model.roads import (
-    DEFAULT_WHEELBASE,
-    ISO8608_GD_N0,
-    ROAD_NAMES,
-    RoadProfile,
-    bump_road,
-    iso8608_psd,
-    iso8608_road,
-    load_road_csv,
-    make_road,
-    save_road_csv,
-    sine_road,
-    square_road,
-    step_road,
-    time_grid,
-)
+from model.roads import iso8608, profiles as roads
+from model.roads.profiles import (DEFAULT_WHEELBASE, ISO8608_GD_N0, ROAD_NAMES, RoadProfile,
+                                  bump_road, iso8608_psd, iso8608_road, load_road_csv, make_road,
+                                  save_road_csv, sine_road, square_road, step_road, time_grid)
 
 
 def _central_difference(make, t, h=1e-6):
@@ -473,7 +460,7 @@ def test_default_wheelbase_is_the_vehicle_one():
 
 def test_every_road_module_is_reachable_from_model_roads():
     """The split modules' public names are all importable from model.roads."""
-    from model import road_files, road_profile
+    from model.roads import files as road_files, profile as road_profile
     for module in (iso8608, road_files, road_profile):
         for name in module.__all__:
             if name != "check_time_grid":

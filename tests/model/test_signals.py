@@ -1,4 +1,4 @@
-"""model.signals: SIGINT / SIGTERM are raised, and never inside CasADi's wrappers."""
+"""model.workbench.signals: SIGINT / SIGTERM are raised, and never inside CasADi's wrappers."""
 
 import signal
 import time
@@ -6,7 +6,7 @@ import time
 import casadi as ca
 import pytest
 
-from model.signals import Terminated, interrupts_raised
+from model.workbench.signals import Terminated, interrupts_raised
 
 # Code that runs with a CasADi module's globals, the way SWIG calls back into
 # casadi.py, and drops any exception, the way SWIG's overload resolution does.

@@ -7,14 +7,14 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from model.batch import BatchCostRunner
-from model.compiled import CompileOptions, CompilerWarning
-from model.cpu import ISAS, best_isa, cpu_flags, isa_by_name, vector_isas
+from model.compute.batch import BatchCostRunner
+from model.compute.compiled import CompileOptions, CompilerWarning
+from model.compute.cpu import ISAS, best_isa, cpu_flags, isa_by_name, vector_isas
 from model.dynamics import build_plant
 from model.feedback import controlled_signals, corner_feedback
-from model.kernel_source import KernelUnavailable, kernel_source
-from model.roads import sine_road, step_road
-from model.simd import LaneKernel, aligned_zeros
+from model.compute.kernel_source import KernelUnavailable, kernel_source
+from model.roads.profiles import sine_road, step_road
+from model.compute.simd import LaneKernel, aligned_zeros
 
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
 
@@ -130,7 +130,7 @@ def test_kernel_choice(monkeypatch, training):
         _runner(loop, kernel="vector")
     with pytest.raises(ValueError, match="kernel must be one of"):
         CompileOptions(kernel="fast")
-    monkeypatch.setattr("model.batch.best_isa", lambda: None)
+    monkeypatch.setattr("model.compute.batch.best_isa", lambda: None)
     with pytest.raises(ValueError, match="AVX2 or AVX-512"):
         _runner(loop, kernel="simd")
     assert _runner(loop, kernel="auto").kernel == "scalar"
@@ -206,7 +206,7 @@ def test_lane_arrays_are_checked(training):
 
 def test_kernel_argument_helper():
     import argparse
-    from model.kernel_option import add_kernel_argument, kernel_compile_options
+    from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
     p = argparse.ArgumentParser()
     add_kernel_argument(p)
     default = kernel_compile_options(p.parse_args([]))
@@ -221,7 +221,7 @@ def test_kernel_argument_helper():
 
 
 def test_plan_groups_covers_every_run_once_and_balances_threads():
-    from model.simd import plan_groups
+    from model.compute.simd import plan_groups
     for n in (1, 5, 11, 20, 37):
         for workers in (1, 2, 3):
             for lanes, cost in (((8, 4), (1.0, 0.55)), ((8,), (1.0,)), ((4,), (1.0,))):
@@ -235,7 +235,7 @@ def test_plan_groups_covers_every_run_once_and_balances_threads():
 
 
 def test_polynomial_sine_is_accurate_and_used_by_compiled_simulations(tmp_path):
-    from model.compiled import SINE_POLYNOMIAL, compile_function, polynomial_sine_source
+    from model.compute.compiled import SINE_POLYNOMIAL, compile_function, polynomial_sine_source
     from model.integrator import make_stepper
     assert "casadi_sinpoly" in polynomial_sine_source("#include <math.h>\nx=sin(y);\n")
     x = ca.SX.sym("x")
@@ -257,7 +257,7 @@ def test_polynomial_sine_is_accurate_and_used_by_compiled_simulations(tmp_path):
 
 
 def test_an_instruction_set_the_cpu_lacks_is_refused(monkeypatch, training):
-    monkeypatch.setattr("model.batch.vector_isas", lambda: ())
+    monkeypatch.setattr("model.compute.batch.vector_isas", lambda: ())
     with pytest.raises(ValueError, match="this CPU has no AVX512"):
         _runner(training[0], kernel="simd", isa=isa_by_name("avx512"))
 

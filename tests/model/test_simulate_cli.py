@@ -71,7 +71,7 @@ def test_experiment_road_defaults_come_from_the_library():
     """The command's road defaults are the generators' and the integrator's, not retyped."""
     from model.experiment import default_amplitude, default_frequency, experiment_road
     from model.integrator import DEFAULT_STEP
-    from model.roads import TRAINING_FREQUENCY, TRAINING_PERIODS, aligned_step
+    from model.roads.profiles import TRAINING_FREQUENCY, TRAINING_PERIODS, aligned_step
     assert default_frequency("square") == TRAINING_FREQUENCY
     assert default_frequency("sine") == 0.1 and default_frequency("bump") is None
     assert default_amplitude("bump") == 0.05 and default_amplitude("square") == 0.01

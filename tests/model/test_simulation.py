@@ -4,12 +4,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from model.compiled import CompileOptions
+from model.compute.compiled import CompileOptions
 from model.dynamics import PRESSURE_SCALE, build_plant
 from model.linear import linearize
 from model.parameters import Parameters
 from model.reference import reference_states
-from model.roads import RoadProfile, sine_road, square_road, time_grid
+from model.roads.profiles import RoadProfile, sine_road, square_road, time_grid
 from model.simulation import SimulationError, Simulator
 
 P = Parameters()

@@ -2,7 +2,7 @@
 
 import pytest
 
-from model.roads import training_road
+from model.roads.profiles import training_road
 from tuning.closed_loop import TrainingLoop
 
 

@@ -64,7 +64,7 @@ def test_bad_input_is_one_clear_line(args, message):
 
 def test_help_defaults_come_from_the_settings():
     """The parser reads its defaults and choices from the dataclasses, not retyped values."""
-    from fuzzy.abcf import ClosedLoopSettings
+    from model.controllers.abcf import ClosedLoopSettings
     from tuning.abc import build_parser
     from tuning.tune import TuningSettings
 

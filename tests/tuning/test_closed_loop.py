@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from model.roads import RoadProfile, time_grid
+from model.roads.profiles import RoadProfile, time_grid
 from model.simulation import Simulator
-from fuzzy.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, pack_theta
-from model.roads import training_road
+from model.controllers.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, pack_theta
+from model.roads.profiles import training_road
 from tuning.closed_loop import TrainingLoop
 
 
@@ -81,7 +81,7 @@ def test_positive_output_pushes_its_mass_up(short_loop, controller, output, sign
 
 def test_diverging_candidate_costs_inf_and_is_flagged():
     """RK4 at h = 10 ms is unstable for the force loop: flagged, never a crash."""
-    from model.roads import square_road
+    from model.roads.profiles import square_road
     road = square_road(time_grid(3.0, 1e-2))
     loop = TrainingLoop(road=road)
     cost = loop.costs(np.stack([TABLE3, TABLE3]))

@@ -1,4 +1,4 @@
-"""Tests of the canonical ABC optimiser (tuning.colony)."""
+"""Tests of the canonical ABC optimiser (tuning.optimisers.colony)."""
 
 from __future__ import annotations
 
@@ -8,14 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from tuning.benchmarks import ackley, griewank, rastrigin, rosenbrock, shifted_sphere, sphere
-from tuning.colony import (
-    ABCResult,
-    ABCState,
-    abc_fitness,
-    minimize_abc,
-    onlooker_probabilities,
-)
+from tuning.optimisers.benchmarks import (ackley, griewank, rastrigin, rosenbrock, shifted_sphere,
+                                          sphere)
+from tuning.optimisers.colony import (ABCResult, ABCState, abc_fitness, minimize_abc,
+                                      onlooker_probabilities)
 
 
 class Recorder:

@@ -9,16 +9,15 @@ import sys
 import numpy as np
 import pytest
 
-from analysis.metrics import ride_metrics
-from fuzzy.abcf import TABLE3
-from model.cases import bump_case
-from model.comfort import weighted_rms
+from model.evaluation.metrics import ride_metrics
+from model.controllers.abcf import TABLE3
+from model.evaluation.cases import bump_case
+from model.evaluation.comfort import weighted_rms
 from model.feedback import CONTROLLED_POINTS
 from model.parameters import UNCERTAINTY_RANGE, Parameters
 from model.simulation import Simulator
 from tuning.checkpoint import run_fingerprint
-from tuning.costs import (TERM_NAMES, CompositeCost, CostWeights, TrainingSet, cost_help,
-                          term_values)
+from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet, cost_help, term_values
 from tuning.lqr_loop import LQRTrainingLoop
 from tuning.tune import TuningSettings, final_costs, tune
 
@@ -77,7 +76,7 @@ def test_ise_term_equals_the_batch_kernels_normalised_ise(short_loop):
 
 
 def test_lqr_candidates_score_the_same_way(monkeypatch):
-    from model.roads import training_road
+    from model.roads.profiles import training_road
     loop = LQRTrainingLoop(road=training_road(0.5))
     x = np.array([-2, -2, -2, -2, 0, 0, -1.3, -2, 3.0])
     cc = CompositeCost(loop)

@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from fuzzy import FuzzySettings, mamdani_function
-from fuzzy.abcf import TABLE3, ClosedLoopSettings, pack_theta
+from model.controllers.abcf import TABLE3, ClosedLoopSettings, pack_theta
 from fuzzy.reference import reference_output
-from model.cli import run_main
-from model.outputs import verify_file_set
-from tuning.controllers import (COMMAND_SIGNS, ControllerSet, controllers_record,
-                                parse_controllers, read_controllers_json, table3_set)
+from model.workbench.cli import run_main
+from model.workbench.outputs import verify_file_set
+from tuning.controllers import (COMMAND_SIGNS, ControllerSet, controllers_record, parse_controllers,
+                                read_controllers_json, table3_set)
 from tuning.export import (C_NAME, c_function, fis_names, import_fis, load_controllers, main,
                            manifest_name, write_export)
 

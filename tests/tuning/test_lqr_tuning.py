@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from model.lqr import LQRWeights, closed_loop_poles, design_lqr
-from model.roads import training_road
+from model.controllers.lqr import LQRWeights, closed_loop_poles, design_lqr
+from model.roads.profiles import training_road
 from tuning.abc import main
 from tuning.lqr_loop import LQRTrainingLoop, LQRTuningSettings
 from tuning.results import read_lqr_result, read_result
@@ -32,7 +32,7 @@ def test_candidate_is_log10_of_the_bryson_values():
 def test_bryson_candidate_costs_equal_an_independent_simulation(lqr_loop):
     """The batch cost of the Bryson weights equals the ISE of a trajectory simulated with
     the gain of design_lqr and the same force bound."""
-    from model.lqr import lqr_controller
+    from model.controllers.lqr import lqr_controller
     from model.simulation import Simulator
 
     x = lqr_loop.settings.vector(LQRWeights())

@@ -5,10 +5,10 @@ import json
 import numpy as np
 import pytest
 
-from fuzzy.abcf import TABLE3
+from model.controllers.abcf import TABLE3
 from fuzzy.reference import rule_strengths
-from model.figures import overflowing_text
-from model.roads import training_road
+from model.workbench.figures import overflowing_text
+from model.roads.profiles import training_road
 from tuning.checkpoint import run_fingerprint
 from tuning.online import OnlineObjective, active_centres, eq19, tune_online
 from tuning.tune import TuningSettings
@@ -173,7 +173,7 @@ def test_cli_refuses_seeds_and_lqr_online(tmp_path):
 
 def test_online_training_with_another_optimiser_is_refused(tmp_path, capsys):
     """The online mode is the bee colony's (eq. 19); --optimiser pso must not be ignored."""
-    from model.cli import run_main
+    from model.workbench.cli import run_main
     from tuning.abc import main as abc_main
     assert run_main(abc_main, ["--training", "online", "--optimiser", "pso",
                                "--out", str(tmp_path / "o")]) == 2

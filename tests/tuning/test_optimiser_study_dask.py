@@ -10,10 +10,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from model.compiled import CompileOptions
-from model.outputs import verify_file_set
-from tuning.optimiser_study import run_study, study_files
-from tuning.optimisers import main as study_main
+from model.compute.compiled import CompileOptions
+from model.workbench.outputs import verify_file_set
+from tuning.studies.optimisers import run_study, study_files
+from tuning.optimisers.cli import main as study_main
 from tuning.tune import TuningSettings
 from tests.loopback import free_port, local_cluster
 
@@ -77,9 +77,9 @@ def test_the_command_on_the_cluster_with_a_kernel(cluster, tmp_path):
 
 
 def test_the_kernel_reaches_the_loop(monkeypatch):
-    import tuning.optimiser_study as study
-    from model.kernel_option import kernel_compile_options
-    from tuning.optimisers import build_parser
+    import tuning.studies.optimisers as study
+    from model.compute.kernel_option import kernel_compile_options
+    from tuning.optimisers.cli import build_parser
     got = []
     real = study.make_loop
     monkeypatch.setattr(study, "make_loop",

@@ -1,4 +1,4 @@
-"""Other optimisers at equal budget: tuning.lockstep_opt, tune(optimiser=...), tuning.optimisers."""
+"""Other optimisers at equal budget: tuning.optimisers.lockstep, tune(optimiser=...), tuning.optimisers."""
 
 import csv
 import json
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from model.outputs import verify_file_set
-from tuning.lockstep_opt import PENALTY, minimize_lockstep
-from tuning.optimisers import main as study_main
+from model.workbench.outputs import verify_file_set
+from tuning.optimisers.lockstep import PENALTY, minimize_lockstep
+from tuning.optimisers.cli import main as study_main
 from tuning.tune import TuningSettings, tune
 
 OTHERS = ("pso", "de", "cmaes", "random")
@@ -175,7 +175,7 @@ def test_bad_input_is_one_line(module, args, message):
 
 
 def test_trace_memory_is_bounded():
-    from tuning.lockstep_opt import SimulationTrace
+    from tuning.optimisers.lockstep import SimulationTrace
     f = SimulationTrace(Recorder(), K, max_rows=10)
     out = f(np.zeros((25, K, D)))
     assert out.shape == (25, K) and f.trace().shape == (10, K)

@@ -6,11 +6,11 @@ import json
 import numpy as np
 import pytest
 
-from fuzzy.abcf import TABLE3
+from model.controllers.abcf import TABLE3
 from tuning.costs import TERM_NAMES, CompositeCost, TrainingSet
-from tuning.pareto import (CHECKPOINT_NAME, ParetoSettings, candidates_of, decision_bounds,
-                           default_tuning, run_pareto)
-from tuning.pareto_files import load_pareto, write_pareto
+from tuning.pareto.run import (CHECKPOINT_NAME, ParetoSettings, candidates_of, decision_bounds,
+                               default_tuning, run_pareto)
+from tuning.pareto.files import load_pareto, write_pareto
 from tuning.tune import expand_centres, make_loop
 
 PERIODS = 0.5  # 1.5 s of the square road: quick, the same code as the default

@@ -6,9 +6,9 @@ import sys
 
 import pytest
 
-from model.cli import run_main
+from model.workbench.cli import run_main
 from tuning.costs import TERM_NAMES
-from tuning.pareto_cli import main
+from tuning.pareto.cli import main
 
 SMALL = ["--budget", "16", "--pop-size", "8", "--horizon", "1.5", "--quiet", "--workers", "2"]
 
@@ -61,9 +61,9 @@ def test_same_seed_same_front_overlay_and_plot_command(tmp_path, capsys):
     assert run_main(main, ["plot", str(tmp_path / "none.json"), "--out", str(out)]) == 2
     assert "no Pareto file" in capsys.readouterr().err
     # every text of the plot fits its page, overlaid and projected, linear and log
-    from model.figures import overflowing_text
-    from tuning.pareto_files import load_pareto
-    from tuning.pareto_plot import pareto_figure
+    from model.workbench.figures import overflowing_text
+    from tuning.pareto.files import load_pareto
+    from tuning.pareto.plot import pareto_figure
     fronts = [load_pareto(a / "pareto.json"), load_pareto(c / "pareto.json")]
     for objectives, log in ((None, False), (("ise", "travel"), True)):
         assert overflowing_text(pareto_figure(fronts, objectives, log=log)) == []
@@ -92,7 +92,7 @@ def test_seeds_run_into_seed_folders_with_an_overlay_of_all(tmp_path):
 
 
 def test_a_second_run_into_a_locked_folder_is_refused(tmp_path, capsys):
-    from model.outputs import FolderLock
+    from model.workbench.outputs import FolderLock
     out = tmp_path / "busy"
     with FolderLock(out):
         assert run_main(main, SMALL + ["--out", str(out)]) == 2
@@ -109,7 +109,7 @@ def test_a_second_run_into_a_locked_folder_is_refused(tmp_path, capsys):
     (lambda p: p.write_text("null"), "checkpoint"),
 ])
 def test_a_damaged_checkpoint_is_refused_in_one_line(damage, match, tmp_path, capsys):
-    from tuning.pareto import CHECKPOINT_NAME
+    from tuning.pareto.run import CHECKPOINT_NAME
     out = tmp_path / "run"
     assert run_main(main, SMALL + ["--out", str(out)]) == 0
     before = (out / "pareto.json").read_bytes()
@@ -126,7 +126,7 @@ def test_sigterm_leaves_a_checkpoint_and_the_resume_equals_an_uninterrupted_run(
     import signal
     import time
 
-    from tuning.pareto import CHECKPOINT_NAME
+    from tuning.pareto.run import CHECKPOINT_NAME
     args = [sys.executable, "-m", "tuning.pareto", "--budget", "480", "--pop-size", "8",
             "--horizon", "1.5", "--quiet", "--workers", "1"]
     cut, whole = tmp_path / "cut", tmp_path / "whole"

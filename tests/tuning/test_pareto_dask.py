@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from tuning.pareto import CHECKPOINT_NAME, ParetoSettings, default_tuning, run_pareto
-from tuning.pareto_dask import run_seeds_distributed
+from tuning.pareto.run import CHECKPOINT_NAME, ParetoSettings, default_tuning, run_pareto
+from tuning.pareto.distributed import run_seeds_distributed
 
 distributed = pytest.importorskip("distributed")
 

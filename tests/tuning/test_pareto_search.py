@@ -1,11 +1,11 @@
-"""tuning.pareto_search: NSGA-II at an exact budget, non-dominated fronts, bit-identical resume."""
+"""tuning.pareto.search: NSGA-II at an exact budget, non-dominated fronts, bit-identical resume."""
 
 import itertools
 
 import numpy as np
 import pytest
 
-from tuning.pareto_search import PENALTY, Archive, minimize_nsga2, non_dominated
+from tuning.pareto.search import PENALTY, Archive, minimize_nsga2, non_dominated
 
 D = 4
 LO, HI = np.array([0.0, -1.0, -1.0, 0.0]), np.array([1.0, 1.0, 2.0, 3.0])

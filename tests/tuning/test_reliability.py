@@ -18,11 +18,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzy.abcf import TABLE3
-from model.outputs import FolderLock, seal
+from model.controllers.abcf import TABLE3
+from model.workbench.outputs import FolderLock, seal
 from model.parameters import Parameters
-from model.roads import training_road
-from tuning.checkpoint import (CHECKPOINT_NAME, read_checkpoint, run_fingerprint, run_id)
+from model.roads.profiles import training_road
+from tuning.checkpoint import CHECKPOINT_NAME, read_checkpoint, run_fingerprint, run_id
 from tuning.closed_loop import TrainingLoop
 from tuning.job import run_job
 from tuning.results import MANIFEST_NAME, RESULT_NAME, read_result, write_result_files
@@ -40,7 +40,7 @@ def run_cli(*args, timeout=300):
 
 
 def _lines(stderr):
-    """The lines of stderr, without compiler-cache warnings (model.compiled's ``warning:``)."""
+    """The lines of stderr, without compiler-cache warnings (model.compute.compiled's ``warning:``)."""
     return [ln for ln in stderr.splitlines() if ln.strip() and not ln.startswith("warning:")]
 
 
@@ -445,9 +445,9 @@ def _interrupt(tmp_path, sig):
 @pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143),
                                       (signal.SIGKILL, -9)])
 def test_interrupt_checkpoints_says_one_line_and_resumes_bit_for_bit(tmp_path, sig, code):
-    import model.cli
-    if sig == signal.SIGTERM and not hasattr(model.cli, "Terminated"):
-        pytest.skip("model.cli does not turn SIGTERM into KeyboardInterrupt yet")
+    import model.workbench.cli
+    if sig == signal.SIGTERM and not hasattr(model.workbench.cli, "Terminated"):
+        pytest.skip("model.workbench.cli does not turn SIGTERM into KeyboardInterrupt yet")
     rc, err, out, args = _interrupt(tmp_path, sig)
     assert rc == code, err
     cycle = json.loads((out / CHECKPOINT_NAME).read_text())["abc_state"]["cycle"]
@@ -542,15 +542,15 @@ def test_disk_full_while_writing_is_one_line_and_keeps_the_earlier_set(finished,
             (out / f.name).write_bytes(f.read_bytes())
     before = {f.name: f.read_bytes() for f in out.iterdir()}
 
-    import model.outputs
-    real = model.outputs.stage_bytes
+    import model.workbench.outputs
+    real = model.workbench.outputs.stage_bytes
 
     def full(path, data):
         if path.name == "centres.csv":  # abc_result.json staged, then the disk is full
             raise OSError(errno.ENOSPC, "No space left on device")
         return real(path, data)
 
-    monkeypatch.setattr("model.outputs.stage_bytes", full)
+    monkeypatch.setattr("model.workbench.outputs.stage_bytes", full)
     with pytest.raises(ValueError, match="No space left on device") as info:
         run_into_folder(out, TuningSettings(**SMALL, seed=3), loop=short_loop, pdf=False)
     assert str(out) in str(info.value) and "\n" not in str(info.value)
@@ -587,7 +587,7 @@ def _sphere(x):
     (lambda d: d["rng_state"].update(state=None), "is not a valid PCG64 state"),
 ])
 def test_damaged_state_given_to_minimize_abc_is_a_value_error(edit, message):
-    from tuning.colony import minimize_abc
+    from tuning.optimisers.colony import minimize_abc
     first = minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=1, n_food=3)
     d = json.loads(json.dumps(first.state.to_dict()))
     edit(d)
@@ -599,13 +599,13 @@ def test_damaged_state_given_to_minimize_abc_is_a_value_error(edit, message):
 
 def test_bounds_whose_width_overflows_are_refused(tmp_path):
     from tuning.abc import build_parser, settings_from_args
-    from tuning.colony import minimize_abc
+    from tuning.optimisers.colony import minimize_abc
     with pytest.raises(ValueError, match="bounds too wide"):
         TuningSettings(bounds=(-1e308, 1e308))
     with pytest.raises(ValueError, match="bounds too wide: upper - lower"):
         minimize_abc(_sphere, [(-1e308, 1e308)], max_cycles=1, n_food=3)
     args = build_parser().parse_args(["--out", str(tmp_path)])
-    args.bounds = [-1e308, 1e308]  # argparse takes -1e308 once model.cli reads it as a number
+    args.bounds = [-1e308, 1e308]  # argparse takes -1e308 once model.workbench.cli reads it as a number
     with pytest.raises(ValueError, match="--bounds too wide"):
         settings_from_args(args)
 
@@ -614,13 +614,13 @@ def test_resume_refuses_another_arithmetic_of_the_compiled_loop():
     """The fast arithmetic moves costs in their last digits: a resume must not mix it in."""
     from types import SimpleNamespace
 
-    from model.compiled import CompileOptions
+    from model.compute.compiled import CompileOptions
     from tuning.checkpoint import run_fingerprint
 
     class Loop(SimpleNamespace):
         pass
 
-    from model.roads import training_road
+    from model.roads.profiles import training_road
     from model.parameters import Parameters
     from tuning.tune import TuningSettings
     chunk = SimpleNamespace(serialize=lambda: "code")

@@ -5,7 +5,7 @@ import sys
 import numpy as np
 import pytest
 
-from model.figures import overflowing_text
+from model.workbench.figures import overflowing_text
 from tuning.job import run_job
 from tuning.report import plot_convergence, report_pages, write_report
 from tuning.tune import TuningSettings, final_costs

@@ -5,10 +5,9 @@ import json
 import numpy as np
 import pytest
 
-from fuzzy.abcf import TABLE3
+from model.controllers.abcf import TABLE3
 from tuning.job import run_job, summary_text
-from tuning.results import (SCHEMA, SCHEMA_VERSION, read_result, result_record,
-                            write_result_files)
+from tuning.results import SCHEMA, SCHEMA_VERSION, read_result, result_record, write_result_files
 from tuning.tune import TuningSettings
 
 

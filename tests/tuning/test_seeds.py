@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 from scipy.io import loadmat
 
-from model.outputs import FolderLock
+from model.workbench.outputs import FolderLock
 from model.parameters import Parameters
 from tuning.job import run_into_folder
 from tuning.results import load_seeds, read_result, result_kind
-from tuning.seeds import parse_seeds, run_seeds, seed_status
-from tuning.seeds_report import seeds_report_pages
+from tuning.seeds.run import parse_seeds, run_seeds, seed_status
+from tuning.seeds.report import seeds_report_pages
 from tuning.tune import TuningSettings
 
 SMALL = TuningSettings(n_food=2, cycles=1, periods=0.5)
@@ -144,7 +144,7 @@ def test_loader_refuses_a_summary_that_does_not_match_its_seeds(seeds_run, tmp_p
     shutil.copytree(out, copy2)
     data = json.loads((copy2 / "seeds_summary.json").read_text())
     data["outputs"]["z_s1"]["ise_reduction"]["mean"] += 1e-9
-    from model.outputs import write_file_set
+    from model.workbench.outputs import write_file_set
     files = {n: (copy2 / n).read_bytes() for n in ("seeds_summary.csv", "seeds_summary.mat")}
     files["seeds_summary.json"] = json.dumps(data).encode()
     write_file_set(copy2, files, "seeds_manifest.json")
@@ -192,7 +192,7 @@ def test_the_folder_lock_holds_on_out(tmp_path):
 
 
 def test_seeds_report_pages_fit(seeds_run):
-    from model.figures import overflowing_text
+    from model.workbench.figures import overflowing_text
     out, run, _ = seeds_run
     pages = seeds_report_pages(run.result.summary, run.result.results)
     assert len(pages) == 3

@@ -9,13 +9,13 @@ import sys
 import numpy as np
 import pytest
 
-from model.compiled import CompileOptions
-from model.outputs import verify_file_set
+from model.compute.compiled import CompileOptions
+from model.workbench.outputs import verify_file_set
 from model.parameters import Parameters
 from tuning.job import run_into_folder
 from tuning.results import MANIFEST_NAME, RESULT_NAME, read_result
-from tuning.seeds import run_seeds, seed_status
-from tuning.seeds_summary import SEEDS_MANIFEST_NAME, read_seeds
+from tuning.seeds.run import run_seeds, seed_status
+from tuning.seeds.summary import SEEDS_MANIFEST_NAME, read_seeds
 from tuning.tune import TuningSettings
 from tests.loopback import free_port, local_cluster
 

@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from scipy.io import loadmat
 
-from fuzzy.abcf import ClosedLoopSettings
-from model.outputs import write_file_set
+from model.controllers.abcf import ClosedLoopSettings
+from model.workbench.outputs import write_file_set
 from tuning.abc import main
 from tuning.results import AbcResult, LqrResult, load_seeds, read_lqr_result
-from tuning.seeds import run_seeds
-from tuning.seeds_report import seeds_report_pages, seeds_summary_text
-from tuning.seeds_summary import seeds_controller
+from tuning.seeds.run import run_seeds
+from tuning.seeds.report import seeds_report_pages, seeds_summary_text
+from tuning.seeds.summary import seeds_controller
 from tuning.tune import TuningSettings
 
 SMALL = TuningSettings(controller="lqr", mode="joint", n_food=2, cycles=1, periods=0.5)
@@ -150,7 +150,7 @@ def test_resume_keeps_finished_lqr_seeds_and_runs_the_others(lqr_seeds, tmp_path
 
 
 def test_seeds_report_shows_the_weights(lqr_seeds):
-    from model.figures import overflowing_text
+    from model.workbench.figures import overflowing_text
     _, run = lqr_seeds
     text = seeds_summary_text(run.result.summary)
     assert "Tuned LQR weights, log10" in text and "Bryson ISE" in text and "force" in text

@@ -74,7 +74,7 @@ def test_resume_after_interruption_equals_uninterrupted(tmp_path, short_loop):
 def test_edited_checkpoint_is_refused_and_null_for_inf_still_decodes(tmp_path, short_loop):
     """Any edit breaks the seal; a sealed state with null for +inf (as earlier versions
     wrote it) still decodes to the uninterrupted result."""
-    from model.outputs import seal
+    from model.workbench.outputs import seal
 
     settings = TuningSettings(n_food=4, cycles=3, periods=0.5, seed=5)
     full = tune(settings, loop=short_loop)

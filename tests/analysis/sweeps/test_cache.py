@@ -57,7 +57,7 @@ def test_cache_key_depends_on_settings_and_provenance():
 
 
 def test_code_fingerprint_hashes_the_model_and_the_abcf_controller(tmp_path, monkeypatch):
-    """The fingerprint reads model/, fuzzy/ (with fuzzy/abcf.py) and the contenders."""
+    """The fingerprint reads model/, fuzzy/ (with model/controllers/abcf.py) and the contenders."""
     from analysis.sweeps import cache
     root = cache._ROOT
     assert (root / "model" / "dynamics.py").exists() and (root / "fuzzy" / "abcf.py").exists()
@@ -65,7 +65,7 @@ def test_code_fingerprint_hashes_the_model_and_the_abcf_controller(tmp_path, mon
     fake = tmp_path / "root"
     for sub in ("model", "fuzzy", "analysis"):
         (fake / sub).mkdir(parents=True)
-    for f in ("model/dynamics.py", "fuzzy/abcf.py", "analysis/contenders.py"):
+    for f in ("model/dynamics.py", "model/controllers/abcf.py", "analysis/contenders.py"):
         (fake / f).write_bytes((root / f).read_bytes())
     monkeypatch.setattr(cache, "_ROOT", fake)
     a = sw.code_fingerprint()

@@ -11,7 +11,7 @@ import pytest
 
 from analysis import sweeps as sw
 from analysis.sweeps import SweepSettings
-from model.cli import run_main
+from model.workbench.cli import run_main
 
 ROOT = Path(__file__).resolve().parents[3]
 

@@ -7,7 +7,7 @@ import pytest
 
 from analysis import sweeps as sw
 from analysis.sweeps import SweepSettings, define_sweeps
-from model.figures import overflowing_text
+from model.workbench.figures import overflowing_text
 
 NAMES = ("passive", "ABCF", "LQR")
 

@@ -24,8 +24,8 @@ import pytest
 from analysis import sweeps as sw
 from analysis.options import ABC_MAX_BYTES
 from analysis.sweeps import ContenderSpec, SweepSettings, contender_specs, define_sweeps
-from model.cli import run_main
-from model.outputs import FolderLock
+from model.workbench.cli import run_main
+from model.workbench.outputs import FolderLock
 
 ROOT = Path(__file__).resolve().parents[3]
 QUICK = ["--quick", "--sweeps", "fig13a", "--contenders", "passive", "--duration", "1",
@@ -298,7 +298,7 @@ def test_runs_too_large_for_memory_are_refused_before_allocating(argv, sweep, ca
 def test_the_estimate_bounds_what_a_batch_allocates(passive_runner):
     """The estimate is an upper bound of the NumPy memory a batch really takes."""
     from analysis.sweeps.budget import batch_bytes
-    from model.memory import FALLBACK_MEMORY_LIMIT
+    from model.workbench.memory import FALLBACK_MEMORY_LIMIT
     settings = SweepSettings.quick(points=3, duration=5.0)
     for name in ("fig13a", "fig13c"):
         (spec,) = define_sweeps([name], settings)

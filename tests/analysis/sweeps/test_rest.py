@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from analysis.contenders import rest_state
-from analysis.sweeps import (ContenderSpec, SweepSettings, cache_key, define_sweeps,
-                             evaluate_sweep, rest_key, rest_states)
-from fuzzy.abcf import TABLE3
+from analysis.sweeps import (ContenderSpec, SweepSettings, cache_key, define_sweeps, evaluate_sweep,
+                             rest_key, rest_states)
+from model.controllers.abcf import TABLE3
 from model.parameters import Parameters
-from model.roads import RoadProfile
+from model.roads.profiles import RoadProfile
 
 DT = 1e-3
 

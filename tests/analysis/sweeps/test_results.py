@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from analysis import sweeps as sw
-from analysis.metrics import eq20_cost
+from model.evaluation.metrics import eq20_cost
 from analysis.sweeps import SweepSettings, define_sweeps, evaluate_sweep, monte_carlo_stats
 from model.simulation import Simulator
 
@@ -58,7 +58,7 @@ def test_costs_round_trip_through_json_with_inf_as_a_string():
     k = _costs(ise, diverged=[1])
     text = json.dumps(sw.SweepsResult((), (), {}, {}).to_dict())  # an empty result is JSON-able
     assert '"sweeps": {}' in text
-    from model.files import jsonable
+    from model.workbench.files import jsonable
     data = json.loads(json.dumps(jsonable(k.to_dict()), allow_nan=False))
     assert data["ise"][1][0] == "inf"
     back = sw.SweepCosts.from_dict(data)

@@ -7,7 +7,7 @@ import pytest
 
 from analysis import sweeps as sw
 from analysis.sweeps import SweepSettings, define_sweeps, select_sweeps
-from model.roads import training_road
+from model.roads.profiles import training_road
 
 
 def test_unknown_sweep_and_empty_range_raise_clear_errors():
@@ -48,7 +48,7 @@ def test_quick_settings_and_explicit_changes():
 
 
 def test_uncertainty_road_is_the_training_road():
-    """The uncertainty sweeps run on model.roads.training_road's grid, to the bit."""
+    """The uncertainty sweeps run on model.roads.profiles.training_road's grid, to the bit."""
     (spec,) = define_sweeps(["spring"], SweepSettings(uncertainty_points=3))
     road, ref = spec.road.build(), training_road()
     assert road.dt == ref.dt and np.array_equal(road.t, ref.t)

@@ -1,0 +1,1 @@
+"""The compute backend: generated C, the compile cache, the vectorised kernels, batched runs."""

@@ -1,0 +1,257 @@
+"""Command-line helpers shared by the project's ``python -m`` entry points.
+
+They only parse arguments and report errors; the work is done by library
+functions that a notebook user can call directly.
+
+Negative numbers as option values
+    argparse takes ``-1`` and ``-1.5`` for values but ``-1e6`` for an option
+    (``--bounds -1e6 1e6`` is "expected 2 arguments"). :class:`ArgumentParser`
+    and :func:`accept_negative_numbers` make a parser read every number,
+    scientific notation and ``-inf`` included, as a value;
+    :func:`model.options.add_parameter_arguments` and :func:`add_output_argument` apply it
+    to the parser they are given, so every command that uses them gets it.
+
+Signals and errors (:func:`run_main`)
+    Expected errors become one line ``error: ...`` and exit code 2. Ctrl-C
+    (SIGINT) prints ``interrupted`` and exits 130. SIGTERM (``kill PID``)
+    raises :class:`Terminated`, a subclass of ``KeyboardInterrupt``, in the
+    main thread: code that checkpoints on ``KeyboardInterrupt`` does so on
+    SIGTERM as well; then ``terminated`` is printed and the exit code is 143
+    (128 + 15), as for a process killed by SIGTERM. Compiler warnings
+    (:class:`model.compute.compiled.CompilerWarning`) are printed as one line
+    ``warning: ...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+import warnings
+from contextlib import contextmanager
+from typing import Any, Callable, Iterator, Sequence, Union
+
+from model.workbench.errors import RunError
+from model.workbench.signals import Terminated, interrupts_raised
+
+__all__ = ["add_output_argument", "add_quiet_argument", "run_main", "ArgumentParser",
+           "accept_negative_numbers", "parse_seeds", "MAX_SEEDS", "EXIT_ERROR", "EXIT_INTERRUPTED",
+           "EXIT_TERMINATED", "finite_float", "positive_float", "non_negative_float",
+           "non_negative_int", "positive_int", "one_line_warnings"]
+
+Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
+
+EXIT_ERROR = 2
+"""Exit code of bad input and expected errors."""
+EXIT_INTERRUPTED = 130
+"""Exit code after Ctrl-C (128 + SIGINT)."""
+EXIT_TERMINATED = 143
+"""Exit code after SIGTERM (128 + SIGTERM)."""
+
+NEGATIVE_NUMBER = re.compile(r"^-(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)$",
+                             re.IGNORECASE)
+"""What a parser made by :class:`ArgumentParser` reads as a negative number
+(``-1``, ``-1.5``, ``-.5``, ``-1e6``, ``-2.5E-3``, ``-inf``), not as an option."""
+
+
+def accept_negative_numbers(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """Make ``parser`` read negative numbers in scientific notation as values.
+
+    argparse only takes ``-1`` / ``-1.5`` for values; with this, ``-1e6`` and
+    ``-inf`` are values too (the latter to be refused with a clear message by
+    the option's checks). A parser with an option that itself looks like a
+    negative number (``-1``) is left as it is. Returns ``parser``.
+    """
+    if isinstance(parser, argparse.ArgumentParser) and not parser._has_negative_number_optionals:
+        parser._negative_number_matcher = NEGATIVE_NUMBER
+    return parser
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """``argparse.ArgumentParser`` that reads ``-1e6`` and ``-inf`` as values
+    (:func:`accept_negative_numbers`)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        accept_negative_numbers(self)
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def finite_float(text: str) -> float:
+    """argparse ``type``: a finite number (NaN and infinity are refused)."""
+    value = _number(text)
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """argparse ``type``: a finite number > 0."""
+    value = finite_float(text)
+    if value <= 0.0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return value
+
+
+def non_negative_float(text: str) -> float:
+    """argparse ``type``: a finite number >= 0."""
+    value = finite_float(text)
+    if value < 0.0:
+        raise argparse.ArgumentTypeError(f"must be non-negative, got {text!r}")
+    return value
+
+
+def _int_at_least(text: str, low: int) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {text!r}")
+    return value
+
+
+def non_negative_int(text: str) -> int:
+    """argparse ``type``: an integer >= 0."""
+    return _int_at_least(text, 0)
+
+
+def positive_int(text: str) -> int:
+    """argparse ``type``: an integer >= 1 (a count of threads, points ...)."""
+    return _int_at_least(text, 1)
+
+
+def add_output_argument(parser: Parser, default: str) -> None:
+    """Add ``--out DIR``, the output folder, with this command's default."""
+    accept_negative_numbers(parser)
+    parser.add_argument("--out", default=default, help="output folder")
+
+
+def add_quiet_argument(parser: Parser, help: str = "no progress bar") -> None:
+    """Add ``--quiet``."""
+    parser.add_argument("--quiet", action="store_true", help=help)
+
+
+
+
+
+
+
+
+
+
+def _one_line_warning(message: Any, category: type, filename: str, lineno: int,
+                      file: Any = None, line: str | None = None) -> None:
+    print(f"warning: {message}", file=sys.stderr if file is None else file)
+
+
+@contextmanager
+def one_line_warnings() -> Iterator[None]:
+    """While the block runs, user-facing warnings print as one line ``warning: ...``.
+
+    Compiler warnings (:class:`model.compute.compiled.CompilerWarning`) and other
+    ``UserWarning`` s (a cache file recomputed, ...) are what a command's user
+    should read; other warnings keep Python's two-line format. The warning
+    filters and ``warnings.showwarning`` are restored afterwards.
+    """
+    with warnings.catch_warnings():
+        default_show = warnings.showwarning
+
+        def show(message: Any, category: type, *rest: Any, **kw: Any) -> None:
+            if issubclass(category, UserWarning):  # CompilerWarning is one
+                _one_line_warning(message, category, *rest, **kw)
+            else:
+                default_show(message, category, *rest, **kw)
+
+        warnings.showwarning = show
+        yield
+
+
+def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> int:
+    """Run ``main`` and turn expected errors into a one-line message.
+
+    ``ValueError``, :class:`model.workbench.errors.RunError` (such as
+    :class:`model.simulation.SimulationError`),
+    ``FileNotFoundError``, other ``OSError`` and ``MemoryError`` print
+    ``error: ...`` and return :data:`EXIT_ERROR` (2). Ctrl-C prints
+    ``interrupted`` and returns :data:`EXIT_INTERRUPTED` (130). While ``main``
+    runs in the main thread, SIGTERM raises :class:`Terminated` (a
+    ``KeyboardInterrupt``) there, so a long run can checkpoint as on Ctrl-C;
+    then ``terminated`` is printed and :data:`EXIT_TERMINATED` (143) returned.
+    Neither signal is raised inside CasADi's wrappers, which would drop it
+    (:func:`model.workbench.signals.interrupts_raised`); the previous handlers are
+    restored afterwards. Compiler warnings
+    and other ``UserWarning`` s (cache notices, ...) are printed as one line
+    ``warning: ...``; library-internal warnings keep Python's format.
+    """
+    try:
+        with interrupts_raised(), one_line_warnings():
+            return main(argv)
+    except (ValueError, RunError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except OSError as exc:
+        where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return EXIT_ERROR
+    except MemoryError:
+        print("error: out of memory (ask for a shorter run or a larger time step)",
+              file=sys.stderr)
+        return EXIT_ERROR
+    except Terminated:
+        print("terminated", file=sys.stderr)
+        return EXIT_TERMINATED
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+MAX_SEEDS = 10_000
+"""Most seeds one ``--seeds`` option takes."""
+
+
+def parse_seeds(text: str, option: str = "--seeds") -> tuple[int, ...]:
+    """Seeds from a list of numbers and ranges: ``"0-4"``, ``"0,2,7"``, ``"0-2,5"``.
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated non-negative integers or inclusive ranges ``a-b``
+        (``a <= b``); spaces are ignored.
+    option : str
+        Name used in messages.
+
+    Returns
+    -------
+    tuple of int
+        The seeds, increasing, each once.
+
+    Raises
+    ------
+    ValueError
+        One line naming the option, the bad entry and the expected form.
+    """
+    form = "expected numbers and ranges such as 0-4, 0,2,7 or 0-2,5"
+    text = str(text).replace(" ", "")
+    if not text:
+        raise ValueError(f"{option} is empty; {form}")
+    seeds: set[int] = set()
+    for entry in text.split(","):
+        parts = entry.split("-")
+        if not entry or len(parts) > 2 or not all(p.isdigit() and p.isascii() for p in parts):
+            raise ValueError(f"{option} {text!r}: bad entry {entry!r}; {form}")
+        lo, hi = int(parts[0]), int(parts[-1])
+        if lo > hi:
+            raise ValueError(f"{option} {text!r}: range {entry!r} runs backwards; write "
+                             f"{hi}-{lo}")
+        if hi - lo + 1 > MAX_SEEDS or len(seeds) + hi - lo + 1 > MAX_SEEDS:
+            raise ValueError(f"{option} {text!r}: more than {MAX_SEEDS} seeds")
+        seeds.update(range(lo, hi + 1))
+    return tuple(sorted(seeds))

@@ -1,0 +1,238 @@
+"""Connecting to a Dask ``distributed`` scheduler (optional extra ``dask[distributed]``).
+
+The parts every Dask path of the workbench shares: importing ``distributed``
+with a one-line error when it is missing (:func:`require_distributed`),
+reading an address (:func:`parse_address`), checking that a Dask scheduler
+answers there within a timeout before a client connects
+(:func:`probe_scheduler`), and a connected client with at least one worker
+(:func:`connect`, :func:`wait_for_a_worker`). :mod:`tuning.distributed`
+uses them; the functions of the same name in
+:mod:`analysis.sweeps.distributed` are the same code (written first there;
+that module can import them from here, since analysis may import model).
+
+Examples
+--------
+>>> from model.workbench.dask import connect            # doctest: +SKIP
+>>> client = connect("tcp://127.0.0.1:8786", timeout=5.0)
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import socket
+import struct
+import time
+from typing import Any
+
+__all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
+           "probe_scheduler", "connect", "wait_for_a_worker", "add_scheduler_arguments"]
+
+SCHEDULER_TIMEOUT = 5.0
+"""Seconds to wait for a Dask scheduler to accept and to answer (``--scheduler-timeout``)."""
+
+DEFAULT_PORT = 8786
+"""Port of a scheduler address given without one (Dask's default)."""
+
+_MAX_FIRST_MESSAGE = 64 * 2**20
+"""A Dask scheduler's first message (its handshake) is a few hundred bytes; a
+first 8-byte length above this is not the Dask protocol."""
+
+
+def require_distributed() -> Any:
+    """Import ``distributed`` or raise a ValueError that says how to install it."""
+    try:
+        import distributed
+    except ImportError:
+        raise ValueError("--scheduler needs Dask's distributed package, which is not installed: "
+                         "pip install 'abcf-suspension[dask]' (or 'dask[distributed]')") from None
+    return distributed
+
+
+def parse_address(address: str) -> tuple[str, int]:
+    """``(host, port)`` of a scheduler address ``[tcp://]HOST[:PORT]``.
+
+    Raises
+    ------
+    ValueError
+        For another protocol, an empty host or a port that is not in 1..65535.
+    """
+    text = str(address).strip()
+    rest = text[len("tcp://"):] if text.startswith("tcp://") else text
+    if "://" in rest:
+        raise ValueError(f"--scheduler {text!r}: only tcp://HOST:PORT addresses are supported")
+    if rest.startswith("["):  # [IPv6]:port
+        host, _, tail = rest[1:].partition("]")
+        port_text = tail[1:] if tail.startswith(":") else ""
+    else:
+        host, sep, port_text = rest.rpartition(":")
+        if not sep:
+            host, port_text = rest, ""
+    bracketed = rest.startswith("[")
+    if not host or any(c in host for c in "/ []@?#") or (":" in host and not bracketed):
+        raise ValueError(f"--scheduler {text!r} is not an address of the form tcp://HOST:PORT "
+                         f"(an IPv6 host in brackets: tcp://[::1]:8786)")
+    try:
+        port = int(port_text) if port_text else DEFAULT_PORT
+    except ValueError:
+        raise ValueError(f"--scheduler {text!r}: the port {port_text!r} is not a number") from None
+    if not 1 <= port <= 65535:
+        raise ValueError(f"--scheduler {text!r}: the port must be in 1..65535, got {port}")
+    return host, port
+
+
+def _recv_some(sock: socket.socket, deadline: float, n: int = 8) -> bytes:
+    """Up to ``n`` bytes received before ``deadline`` (fewer if the peer closes)."""
+    data = b""
+    while len(data) < n:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            break
+        sock.settimeout(left)
+        try:
+            chunk = sock.recv(n - len(data))
+        except socket.timeout:
+            break
+        if not chunk:
+            break
+        data += chunk
+    return data
+
+
+def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
+    """Check that a Dask scheduler answers at ``address`` before a client connects.
+
+    A Dask server speaks first: on accepting a connection it sends its
+    handshake, a message that starts with its length (8 bytes, little
+    endian). The probe connects, waits up to ``timeout`` for those bytes and
+    checks them, so that a closed port, a server that never answers and a
+    server of another protocol (HTTP ...) each give a clear error instead of
+    a hang or a MemoryError inside ``distributed``.
+
+    Parameters
+    ----------
+    address : str
+        ``[tcp://]HOST[:PORT]``.
+    timeout : float
+        Seconds for the connection and for the first answer, each.
+
+    Returns
+    -------
+    str
+        The address as ``tcp://HOST:PORT``.
+
+    Raises
+    ------
+    ValueError
+        ``no Dask scheduler at tcp://HOST:PORT: <what was found>``.
+    """
+    host, port = parse_address(address)
+    where = f"tcp://{host}:{port}" if ":" not in host else f"tcp://[{host}]:{port}"
+    head = f"no Dask scheduler at {where}"
+    try:
+        sock = socket.create_connection((host, port), timeout=timeout)
+    except socket.timeout:
+        raise ValueError(f"{head}: no answer to the connection within {timeout:g} s") from None
+    except ConnectionRefusedError:
+        raise ValueError(f"{head}: connection refused") from None
+    except OSError as exc:
+        raise ValueError(f"{head}: {exc.strerror or exc}") from None
+    with sock:
+        data = _recv_some(sock, time.monotonic() + timeout)
+        if not data:
+            # Silent: an HTTP (or other request-driven) server waits for a request.
+            try:
+                sock.sendall(b"GET / HTTP/1.0\r\n\r\n")
+                data = _recv_some(sock, time.monotonic() + min(1.0, timeout))
+            except OSError:
+                data = b""
+            if not data:
+                raise ValueError(f"{head}: the server accepted the connection but did not "
+                                 f"answer within {timeout:g} s")
+    if data.startswith(b"HTTP/"):
+        raise ValueError(f"{head}: the server speaks HTTP, not the Dask protocol (is this the "
+                         f"dashboard's port? the scheduler's is usually {DEFAULT_PORT})")
+    if len(data) < 8 or not 0 < struct.unpack("<Q", data[:8])[0] <= _MAX_FIRST_MESSAGE:
+        raise ValueError(f"{head}: the server answered, but not in the Dask protocol "
+                         f"(first bytes {data[:8]!r})")
+    return where
+
+
+def connect(scheduler: Any, timeout: float = SCHEDULER_TIMEOUT) -> tuple[Any, bool]:
+    """A client of ``scheduler`` (an address or an already connected client).
+
+    Parameters
+    ----------
+    scheduler : str or distributed.Client
+    timeout : float
+        Seconds for the probe (:func:`probe_scheduler`) and the connection [s].
+
+    Returns
+    -------
+    (distributed.Client, bool)
+        The client and whether it was made here (the caller then closes it).
+
+    Raises
+    ------
+    ValueError
+        ``distributed`` missing, or no Dask scheduler at the address (one line
+        naming it).
+    """
+    distributed = require_distributed()
+    if isinstance(scheduler, distributed.Client):
+        return scheduler, False
+    address = probe_scheduler(scheduler, timeout)
+    try:
+        client = distributed.Client(address, timeout=f"{timeout:g}s")
+    except (OSError, TimeoutError) as exc:
+        raise ValueError(f"no Dask scheduler at {address}: {exc}") from None
+    return client, True
+
+
+def wait_for_a_worker(client: Any, timeout: float = SCHEDULER_TIMEOUT) -> list[str]:
+    """The addresses of the scheduler's workers, waiting up to ``timeout`` for one.
+
+    Raises
+    ------
+    ValueError
+        When no worker joins within ``timeout`` (tasks would wait forever).
+    """
+    workers = sorted(client.scheduler_info().get("workers", {}))
+    if not workers:
+        try:
+            client.wait_for_workers(1, timeout=timeout)
+        except (TimeoutError, OSError):
+            raise ValueError(f"the Dask scheduler at {client.scheduler.address} has no "
+                             f"worker (none joined within {timeout:g} s): start one with "
+                             f"dask worker ADDRESS --nthreads 1") from None
+        workers = sorted(client.scheduler_info().get("workers", {}))
+    return workers
+
+
+def _timeout(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return value
+
+
+def add_scheduler_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
+                            what: str = "each run") -> None:
+    """Add ``--scheduler ADDRESS`` and ``--scheduler-timeout S`` to a parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+    what : str
+        What one task of the cluster is, for the help text ("each seed").
+    """
+    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                        help=f"run {what} as one task on the Dask cluster of this scheduler "
+                             "(tcp://HOST:8786) instead of locally, with the same results; "
+                             "needs 'dask[distributed]'")
+    parser.add_argument("--scheduler-timeout", type=_timeout, default=SCHEDULER_TIMEOUT,
+                        metavar="S",
+                        help="seconds for the scheduler to answer and for a worker to join")

@@ -1,0 +1,251 @@
+"""Output folders that cannot be silently wrong: checked, locked, sealed and written as a set.
+
+* :func:`check_output_folder` refuses, before any work is done, an output
+  folder that is a file, lies under a file, or cannot be written.
+* :class:`FolderLock` gives one process at a time the right to write into a
+  folder; a second run into the same folder is refused with the first run's
+  process id.
+* :func:`seal` and :func:`unseal` add and check a SHA-256 digest of a JSON
+  document's content (checkpoints), so a hand-edited or damaged file is
+  refused instead of producing a different result.
+* :func:`write_file_set` writes several files as one result set: all of
+  them under temporary names, a manifest marked incomplete, the renames,
+  then the manifest with the digest of every file, last.
+  :func:`verify_file_set` checks the files against it, so a reader never
+  takes a mixture of two runs (for example after a run was killed between
+  two of its writes) for one result.
+"""
+
+from __future__ import annotations
+
+import errno
+import hashlib
+import json
+import os
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+from model.workbench.files import atomic_write_bytes, file_digest, jsonable, stage_bytes
+
+__all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_digest",
+           "write_file_set", "verify_file_set", "LOCK_NAME", "DIGEST_KEY"]
+
+LOCK_NAME = ".lock"
+"""Name of the lock file a run holds in its output folder."""
+DIGEST_KEY = "sha256"
+"""Key of the content digest in a sealed JSON document."""
+
+
+def check_output_folder(path: str | Path, option: str = "--out") -> Path:
+    """The output folder, created if needed, or a clear error.
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is an existing file, lies under a file, or cannot be
+        created or written, or is empty (the message names ``option`` and
+        the reason).
+    """
+    if not str(path).strip():
+        raise ValueError(f"{option} is empty: give a folder")
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{option} {path} is a file, not a folder")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise ValueError(f"{option} {path} lies under {parent}, which is a file")
+            break
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"{option} {path} cannot be created: {exc.strerror or exc}") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise ValueError(f"{option} {path} is not writable")
+    return path
+
+
+class FolderLock:
+    """Exclusive right to write into an output folder (``fcntl.flock`` on ``.lock``).
+
+    The lock is advisory and held by an open file, so the system releases it
+    when the process ends, even on ``kill -9``: a stale lock never blocks a
+    later run.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The output folder (created if needed).
+    option : str
+        Name of the command-line option, for messages.
+
+    Examples
+    --------
+    >>> with FolderLock("reports/abc"):          # doctest: +SKIP
+    ...     write_results()
+    """
+
+    def __init__(self, folder: str | Path, option: str = "--out") -> None:
+        self.folder = check_output_folder(folder, option)
+        self.option = option
+        self._fh = None
+
+    def __enter__(self) -> "FolderLock":
+        import fcntl
+
+        path = self.folder / LOCK_NAME
+        try:
+            fh = open(path, "a+")
+        except OSError as exc:
+            raise ValueError(f"{self.option} {self.folder} cannot be locked: "
+                             f"{exc.strerror or exc}") from None
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            fh.seek(0)
+            holder = fh.read().strip() or "unknown"
+            fh.close()
+            if exc.errno in (errno.EAGAIN, errno.EACCES):
+                raise ValueError(f"{self.option} {self.folder} is in use by another run "
+                                 f"(pid {holder}); wait for it to finish or choose another "
+                                 f"{self.option}") from None
+            raise ValueError(f"{self.option} {self.folder} cannot be locked: "
+                             f"{exc.strerror or exc}") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(str(os.getpid()))
+        fh.flush()
+        self._fh = fh
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+
+
+def content_digest(data: Any) -> str:
+    """SHA-256 of a JSON value in canonical form (sorted keys, no spaces)."""
+    text = json.dumps(jsonable(data), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def seal(data: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of ``data`` with the digest of its content under :data:`DIGEST_KEY`."""
+    body = {k: v for k, v in data.items() if k != DIGEST_KEY}
+    return {**body, DIGEST_KEY: content_digest(body)}
+
+
+def unseal(data: Any, source: str | Path) -> dict[str, Any]:
+    """Check the digest of a sealed document and return it without the digest.
+
+    Raises
+    ------
+    ValueError
+        If ``data`` is not an object, has no digest, or its content does not
+        match the digest (the file was edited or damaged).
+    """
+    if not isinstance(data, dict):
+        raise ValueError(f"{source}: expected a JSON object, got {type(data).__name__}")
+    if DIGEST_KEY not in data:
+        raise ValueError(f"{source}: no content digest ({DIGEST_KEY!r}); the file was not "
+                         f"written by this version or was edited")
+    body = {k: v for k, v in data.items() if k != DIGEST_KEY}
+    if content_digest(body) != data[DIGEST_KEY]:
+        raise ValueError(f"{source}: content does not match its digest: the file was edited "
+                         f"or damaged")
+    return body
+
+
+def _write_manifest(path: Path, doc: Mapping[str, Any]) -> Path:
+    text = json.dumps(jsonable(seal(jsonable(dict(doc)))), indent=2, allow_nan=False) + "\n"
+    return atomic_write_bytes(path, text.encode())
+
+
+def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str,
+                   info: Mapping[str, Any] | None = None, members: Iterable[str] = ()) -> Path:
+    """Write files as one result set that a reader sees whole, old or new, or refuses.
+
+    1. Every file is written under a temporary name in ``folder`` (a full
+       disk or any error stops here: the earlier set is intact).
+    2. The manifest is replaced by one marked incomplete.
+    3. The files are renamed into place; ``members`` of the set not written
+       this time are removed (no stale file of another run stays beside the
+       new ones).
+    4. The complete manifest is written last: the size and SHA-256 of every
+       file, sealed (:func:`seal`).
+
+    :func:`verify_file_set` accepts the set only after step 4.
+
+    Parameters
+    ----------
+    folder : str or Path
+    files : mapping of file name to content
+    manifest : str
+        Name of the manifest file.
+    info : mapping, optional
+        Extra entries of the manifest (the command, the seed ...).
+    members : iterable of str
+        Every file name that can belong to this kind of set.
+
+    Returns
+    -------
+    Path
+        The manifest.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    info = dict(info or {})
+    staged: dict[str, Path] = {}
+    try:
+        for name, data in files.items():
+            staged[name] = stage_bytes(folder / name, data)
+        _write_manifest(folder / manifest, {**info, "complete": False, "files": {}})
+        for name, tmp in staged.items():
+            os.replace(tmp, folder / name)
+        staged.clear()
+        for name in members:
+            if name not in files and (folder / name).is_file():
+                (folder / name).unlink()
+    finally:
+        for tmp in staged.values():
+            if tmp.exists():
+                tmp.unlink()
+    entries = {name: {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+               for name, data in files.items()}
+    return _write_manifest(folder / manifest, {**info, "complete": True, "files": entries})
+
+
+def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:
+    """Check a result set against its manifest; return the manifest's content.
+
+    Raises
+    ------
+    ValueError
+        If the manifest is missing, damaged, or a file is missing or differs
+        from what the manifest records (a run was interrupted between its
+        writes, or a file was changed afterwards).
+    """
+    folder = Path(folder)
+    path = folder / manifest
+    try:
+        doc = unseal(json.loads(path.read_text()), path)
+    except FileNotFoundError:
+        raise ValueError(f"{path} is missing: {folder} holds no complete result set") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path} is not JSON: {exc}") from None
+    if doc.get("complete") is False:
+        raise ValueError(f"{folder}: the result set is incomplete: a run is writing it now, "
+                         f"or was interrupted while writing it (then rerun it)")
+    files = doc.get("files")
+    if not isinstance(files, dict):
+        raise ValueError(f"{path}: no 'files' entry")
+    for name, entry in files.items():
+        f = folder / name
+        if not f.is_file():
+            raise ValueError(f"{folder}: {name} of the result set is missing")
+        if f.stat().st_size != entry.get("bytes") or file_digest(f) != entry.get("sha256"):
+            raise ValueError(f"{folder}: {name} does not belong to the result set recorded in "
+                             f"{manifest} (a run was interrupted while writing, or the file "
+                             f"was changed); rerun or restore the folder")
+    return doc

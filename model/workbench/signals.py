@@ -1,0 +1,90 @@
+"""Delivery of SIGINT and SIGTERM to a command line as exceptions that are not lost.
+
+Python runs a signal handler between two bytecodes of the main thread, so the
+exception it raises can land inside Python code that a C extension called
+back: CasADi's SWIG wrappers call ``shape``, ``size2``, ... while converting
+arguments, and an exception raised there is taken as "this overload does not
+fit" and dropped. A ``kill PID`` during ``build_plant`` was lost that way and
+the command ran on to the end (seen in a CI run of
+``tests/analysis/test_reliability.py``; the stack of the dropped raise ended in
+``casadi.py``, ``GenSX.size2``).
+
+:func:`interrupts_raised` therefore does not raise while the innermost frame
+belongs to CasADi's Python wrappers: it raises the signal again
+:data:`RETRY_S` later (``SIGALRM``), through whatever handler is installed
+then, until it arrives in other code. The state lives in the context manager;
+none is global.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from contextlib import contextmanager
+from types import FrameType
+from typing import Any, Iterator
+
+RETRY_S = 0.005
+"""Delay before a signal that arrived inside CasADi's wrappers is raised [s]."""
+
+_WRAPPER_PACKAGES = ("casadi",)
+"""Top-level packages whose Python frames may be called back from C code that
+drops exceptions."""
+
+
+class Terminated(KeyboardInterrupt):
+    """Raised in the main thread by SIGTERM while :func:`model.workbench.cli.run_main` runs.
+
+    A subclass of ``KeyboardInterrupt``: code that checkpoints and re-raises
+    on Ctrl-C does the same on ``kill PID``.
+    """
+
+
+def _in_wrapper(frame: FrameType | None) -> bool:
+    """Whether ``frame`` is in a package whose C code may drop exceptions."""
+    if frame is None:
+        return False
+    module = frame.f_globals.get("__name__", "")
+    return module.split(".", 1)[0] in _WRAPPER_PACKAGES
+
+
+@contextmanager
+def interrupts_raised() -> Iterator[None]:
+    """While the block runs, SIGINT raises ``KeyboardInterrupt`` and SIGTERM
+    :class:`Terminated` in the main thread, never inside CasADi's wrappers.
+
+    Outside the main thread this does nothing. The previous SIGINT, SIGTERM
+    and SIGALRM handlers and the real-time interval timer are restored on
+    exit.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    deferred: list[int] = []   # signals that arrived inside a wrapper
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        if _in_wrapper(frame):
+            deferred.append(signum)
+            signal.setitimer(signal.ITIMER_REAL, RETRY_S)
+            return
+        raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+    def on_alarm(signum: int, frame: FrameType | None) -> None:
+        if deferred:
+            # through the handler installed now (a section that defers signals
+            # itself, such as a checkpoint, keeps doing so)
+            signal.raise_signal(deferred.pop(0))
+
+    previous: dict[int, Any] = {}
+    for sig, handler in ((signal.SIGINT, on_signal), (signal.SIGTERM, on_signal),
+                         (signal.SIGALRM, on_alarm)):
+        previous[sig] = signal.signal(sig, handler)
+    timer = signal.setitimer(signal.ITIMER_REAL, 0)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        for sig, handler in previous.items():
+            signal.signal(sig, signal.SIG_DFL if handler is None else handler)
+        if timer[0] > 0:
+            signal.setitimer(signal.ITIMER_REAL, *timer)

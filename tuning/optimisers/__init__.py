@@ -1,0 +1,1 @@
+"""The optimisers: the Artificial Bee Colony and the pymoo ones (PSO, DE, CMA-ES) at equal budget."""

@@ -1,0 +1,250 @@
+"""``pareto.json`` and ``pareto.csv``: the one writer and the one reader of a Pareto front.
+
+``pareto.json`` (schema :data:`SCHEMA_VERSION`, tag :data:`PARETO_FORMAT`)
+holds the run's settings, seed, budget and counts, the passive reference (1
+on every term), the paper's operating point (Table 3 centres under the same
+cost, or null) and every non-dominated point with its decision vector, its
+5 x 7 centres (ABCF) or its LQR weights, its objectives and every term of
+:data:`tuning.costs.TERM_NAMES`. ``pareto.csv`` holds the same points, one
+row each: decision variables, centres (``centre_<controller>_<k>``, [N]) or
+weights (``weight_<name>``, SI units), then the terms. Both are written
+atomically (:mod:`model.workbench.files`); :func:`load_pareto` reads the JSON back
+(for overlays and ``python -m tuning.pareto plot``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
+from model.workbench.files import package_versions, write_csv, write_json
+
+from tuning.checkpoint import read_limited, run_id
+from tuning.costs import COST_TERMS, TERM_NAMES
+from tuning.pareto.run import ParetoResult, candidates_of
+
+__all__ = ["PARETO_FORMAT", "SCHEMA_VERSION", "JSON_NAME", "CSV_NAME", "ParetoFile",
+           "pareto_record", "write_pareto", "load_pareto", "write_pick"]
+
+PARETO_FORMAT = "abcf-suspension/pareto"
+"""Tag of ``pareto.json``."""
+SCHEMA_VERSION = 1
+"""Version of the layout of ``pareto.json``."""
+JSON_NAME, CSV_NAME = "pareto.json", "pareto.csv"
+MAX_BYTES = 64 * 1024 ** 2
+"""Largest ``pareto.json`` read [bytes]."""
+
+
+def _terms(row: np.ndarray) -> dict[str, float]:
+    return {n: float(v) for n, v in zip(TERM_NAMES, row)}
+
+
+def pareto_record(result: ParetoResult, command: str | None = None) -> dict[str, Any]:
+    """The content of ``pareto.json`` for a result (plain JSON values)."""
+    s = result.settings
+    tuning = s.tuning
+    points = []
+    for x, v in zip(result.front_X, result.front_values):
+        p: dict[str, Any] = {"x": [float(e) for e in x]}
+        if s.controller == "abcf":
+            p["centres"] = candidates_of(tuning, x)[0].tolist()
+        else:
+            w = tuning.lqr.weights(x)
+            p["weights"] = {n: float(getattr(w, n)) for n in tuning.lqr.names}
+        p["objectives"] = {n: float(v[TERM_NAMES.index(n)]) for n in s.objectives}
+        p["terms"] = _terms(v)
+        points.append(p)
+    versions = package_versions()
+    versions["pymoo"] = metadata.version("pymoo")
+    return {
+        "format": PARETO_FORMAT, "schema_version": SCHEMA_VERSION,
+        "controller": s.controller, "objectives": list(s.objectives),
+        "terms": list(TERM_NAMES),
+        "term_definitions": {n: f"{t.description} / {t.reference}"
+                             for n, t in COST_TERMS.items()},
+        "decision_names": list(result.decision_names),
+        "seed": s.seed, "budget": s.budget, "pop_size": s.pop_size,
+        "settings": {"pareto": s.to_dict(), "tuning": tuning.to_dict()},
+        "counts": dict(result.counts), "finished": bool(result.finished),
+        "passive": {n: 1.0 for n in TERM_NAMES},
+        "paper": None if result.paper is None else
+        {"centres": np.asarray(TABLE3, float).tolist(), "terms": _terms(result.paper)},
+        "front": points,
+        "run_id": run_id(result.fingerprint),
+        "wall_time_s": float(result.wall_time),
+        "command": command,
+        "versions": versions,
+    }
+
+
+def _csv_columns(result: ParetoResult) -> dict[str, list[float]]:
+    s = result.settings
+    X, V = result.front_X, result.front_values
+    cols: dict[str, list[float]] = {n: X[:, j].tolist() for j, n in
+                                    enumerate(result.decision_names)}
+    if s.controller == "abcf":
+        C = np.array(candidates_of(s.tuning, X)).reshape(-1, N_CONTROLLERS, N_CENTRES)
+        for i in range(N_CONTROLLERS):
+            for k in range(N_CENTRES):
+                cols[f"centre_{i + 1}_{k + 1}"] = C[:, i, k].tolist()
+    else:
+        for j, n in enumerate(s.tuning.lqr.names):
+            cols[f"weight_{n}"] = (10.0 ** X[:, j]).tolist()
+    for t, n in enumerate(TERM_NAMES):
+        cols[n] = V[:, t].tolist()
+    return cols
+
+
+def write_pareto(folder: str | Path, result: ParetoResult,
+                 command: str | None = None) -> list[Path]:
+    """Write ``pareto.json`` and ``pareto.csv`` into ``folder`` (atomically); their paths."""
+    folder = Path(folder)
+    return [write_json(folder / JSON_NAME, pareto_record(result, command)),
+            write_csv(folder / CSV_NAME, _csv_columns(result))]
+
+
+@dataclass(frozen=True)
+class ParetoFile:
+    """A ``pareto.json`` as read.
+
+    Attributes
+    ----------
+    path : Path
+    controller : str
+    objectives : tuple of str
+    seed : int
+    budget : int
+    front : ndarray, shape (n, len(TERM_NAMES))
+        Every term of each point of the front.
+    paper : ndarray, shape (len(TERM_NAMES),) or None
+    record : dict
+        The whole document.
+    """
+
+    path: Path
+    controller: str
+    objectives: tuple
+    seed: int
+    budget: int
+    front: np.ndarray
+    paper: np.ndarray | None
+    record: dict
+
+    def column(self, name: str) -> np.ndarray:
+        """(n,) one term over the front."""
+        return self.front[:, TERM_NAMES.index(name)]
+
+
+def _term_row(d: Any, where: str) -> np.ndarray:
+    if not isinstance(d, Mapping) or set(d) != set(TERM_NAMES):
+        raise ValueError(f"{where} must hold the terms {', '.join(TERM_NAMES)}")
+    row = []
+    for n in TERM_NAMES:
+        v = d[n]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ValueError(f"{where}.{n} must be a finite number, got {v!r}")
+        row.append(float(v))
+    return np.array(row)
+
+
+def load_pareto(path: str | Path) -> ParetoFile:
+    """Read and check a ``pareto.json`` (a folder means its ``pareto.json``).
+
+    Raises
+    ------
+    ValueError
+        One line naming the file and what is wrong.
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / JSON_NAME
+    raw = read_limited(path, MAX_BYTES, "Pareto file")
+    try:
+        doc = json.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"Pareto file {path} is not JSON: {exc}") from None
+    if not isinstance(doc, dict) or doc.get("format") != PARETO_FORMAT:
+        raise ValueError(f"{path} is not a pareto.json (format {PARETO_FORMAT!r})")
+    if doc.get("schema_version") != SCHEMA_VERSION:
+        raise ValueError(f"{path}: schema_version {doc.get('schema_version')!r}, this version "
+                         f"reads {SCHEMA_VERSION}")
+    objectives = doc.get("objectives")
+    if not (isinstance(objectives, list) and len(objectives) >= 2
+            and all(o in TERM_NAMES for o in objectives)):
+        raise ValueError(f"{path}: objectives must name at least two of {', '.join(TERM_NAMES)}")
+    front = doc.get("front")
+    if not isinstance(front, list):
+        raise ValueError(f"{path}: front must be a list of points")
+    rows = [_term_row(p.get("terms") if isinstance(p, dict) else None, f"{path}: front[{i}]")
+            for i, p in enumerate(front)]
+    paper = doc.get("paper")
+    ref = None if paper is None else _term_row(paper.get("terms") if isinstance(paper, dict)
+                                               else None, f"{path}: paper")
+    return ParetoFile(path=path, controller=str(doc.get("controller")),
+                      objectives=tuple(objectives), seed=int(doc.get("seed", 0)),
+                      budget=int(doc.get("budget", 0)),
+                      front=np.array(rows, float).reshape(-1, len(TERM_NAMES)), paper=ref,
+                      record=doc)
+
+
+def write_pick(path: str | Path, out: str | Path, index: int | None = None,
+               minimum: str | None = None, command: str = "") -> tuple[int, list[Path]]:
+    """Write one point of a front as a result set (``abc_result.json``) that
+    ``analysis.compare --abc`` / ``--abc-also`` (ABCF) or ``--lqr`` (LQR) take.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``pareto.json`` (or its folder).
+    out : str or Path
+        Folder of the result set (:func:`tuning.results.write_point_result`).
+    index : int, optional
+        The point's row in ``pareto.json``'s ``front`` (and in ``pareto.csv``), from 0.
+    minimum : str, optional
+        Instead of ``index``: the point with the smallest value of this term.
+    command : str
+
+    Returns
+    -------
+    (int, list of Path)
+        The index picked and the files written.
+    """
+    from tuning.results import write_point_result
+
+    pf = load_pareto(path)
+    front = pf.record["front"]
+    if (index is None) == (minimum is None):
+        raise ValueError("give --index K or --min TERM (one of them)")
+    if minimum is not None:
+        if minimum not in TERM_NAMES:
+            raise ValueError(f"--min must be one of {', '.join(TERM_NAMES)}, got {minimum!r}")
+        index = int(np.argmin(pf.column(minimum)))
+    if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(front):
+        raise ValueError(f"--index must be an integer in 0..{len(front) - 1} (the rows of "
+                         f"{pf.path.name}'s front), got {index!r}")
+    point = front[index]
+    tuning = pf.record["settings"]["tuning"]
+    source = {"kind": "Pareto point", "pareto": str(pf.path), "index": index,
+              "run_id": pf.record.get("run_id"), "x": point.get("x"),
+              "objectives": point.get("objectives"), "terms": point.get("terms"),
+              "pareto_settings": pf.record["settings"].get("pareto")}
+    if pf.controller == "abcf":
+        c = np.asarray(point.get("centres"), float)
+        if c.shape != (N_CONTROLLERS, N_CENTRES):
+            raise ValueError(f"{pf.path}: point {index} has no 5 x 7 'centres'")
+        files = write_point_result(out, "abcf", tuning, source, centres=c, command=command)
+    else:
+        weights, lqr = point.get("weights"), tuning.get("lqr") or {}
+        if not isinstance(weights, Mapping):
+            raise ValueError(f"{pf.path}: point {index} has no LQR 'weights'")
+        files = write_point_result(out, "lqr", tuning, source, lqr={
+            "weights": dict(weights), "force_bound_N": lqr.get("force_bound"),
+            "design_model": lqr.get("model", "reduced")}, command=command)
+    return index, files

@@ -1,0 +1,1 @@
+"""Several seeds of one tuning run, their summary and its report."""

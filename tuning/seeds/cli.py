@@ -1,0 +1,107 @@
+"""``python -m tuning.abc --seeds LIST``: the command-line side of :func:`tuning.seeds.run.run_seeds`.
+
+:func:`tuning.abc.main` parses the arguments and hands them here; this
+module only shows progress (one tqdm bar over every seed's cycles), calls the
+library and prints the summary (:func:`tuning.seeds.report.seeds_summary_text`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import threading
+from pathlib import Path
+from typing import Sequence
+
+from model.workbench import cli as _cli
+from model.compute.kernel_option import kernel_compile_options
+from model.parameters import Parameters
+
+from tuning.seeds.run import parse_seeds, run_seeds
+from tuning.seeds.summary import SEEDS_MANIFEST_NAME
+from tuning.seeds.report import seeds_summary_text
+from tuning.tune import TuningSettings
+
+__all__ = ["run_seeds_command"]
+
+EXIT_NO_FINITE_COST, EXIT_INTERRUPTED, EXIT_TERMINATED = 3, 130, 143
+"""Exit codes, as those of :mod:`tuning.abc`."""
+
+
+def _bar(total: int, quiet: bool, unit: str = "cycle"):
+    if quiet:
+        return None
+    from tqdm import tqdm
+    desc = "ABC cycles over seeds" if unit == "cycle" else "seeds on the Dask cluster"
+    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, dynamic_ncols=True)
+
+
+def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params: Parameters,
+                      argv: Sequence[str] | None = None) -> int:
+    """Run ``--seeds`` with the parsed options; returns the exit code.
+
+    ``argv`` is the command line's arguments (default ``sys.argv[1:]``),
+    recorded in the summary.
+
+    ``--workers`` is the number of seeds run at the same time (processes,
+    one simulation thread each); with ``--scheduler`` each seed is a task of
+    that Dask cluster and the bar counts seeds. A run in which a seed found no finite cost
+    writes everything and returns 3, as a single run does.
+    """
+    if args.seed != TuningSettings().seed:
+        raise ValueError("give --seed or --seeds, not both")
+    seeds = parse_seeds(args.seeds)
+    command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
+    out = Path(args.out)
+    scheduler = getattr(args, "scheduler", None)
+    per_seed = scheduler is not None  # a cluster's tasks report when they end, not per cycle
+    bar = _bar(len(seeds) if per_seed else len(seeds) * settings.cycles, args.quiet,
+               "seed" if per_seed else "cycle")
+    lock = threading.Lock()
+    reached: dict[int, int] = {}
+    finished: list[int] = []
+
+    def on_cycle(seed: int, cycle: int) -> None:
+        with lock:
+            step = max(0, cycle - reached.get(seed, 0))
+            reached[seed] = max(cycle, reached.get(seed, 0))
+            if bar is not None and step:
+                bar.update(step)
+
+    def on_seed(seed: int, how: str) -> None:
+        if not per_seed:
+            on_cycle(seed, settings.cycles)
+        with lock:
+            finished.append(seed)
+            if bar is not None and per_seed:
+                bar.update(1)
+            if bar is not None:
+                bar.set_postfix_str(f"seeds done {len(finished)}/{len(seeds)}")
+
+    try:
+        run = run_seeds(out, settings, params, seeds, processes=args.workers,
+                        resume=args.resume, pdf=not args.no_pdf, command=command,
+                        compile=kernel_compile_options(args), on_cycle=on_cycle,
+                        on_seed=on_seed, scheduler=scheduler,
+                        scheduler_timeout=getattr(args, "scheduler_timeout", 5.0))
+    except KeyboardInterrupt as exc:
+        if bar is not None:
+            bar.close()
+        terminated = getattr(_cli, "Terminated", None)
+        where = ("were cancelled on the cluster" if per_seed
+                 else "stopped at their last checkpoint")
+        print(f"interrupted: seeds finished {sorted(finished) or 'none'}; the others {where}; "
+              "continue with --resume", file=sys.stderr)
+        return (EXIT_TERMINATED if terminated is not None and isinstance(exc, terminated)
+                else EXIT_INTERRUPTED)
+    if bar is not None:
+        bar.close()
+    print(seeds_summary_text(run.result.summary))
+    kept = f" (kept {len(run.kept)} finished: {list(run.kept)})" if run.kept else ""
+    print(f"\nwall time {run.wall_time:.1f} s for {len(run.ran)} seed(s){kept}; wrote "
+          f"{out}/seed_N/ and {', '.join(f.name for f in run.files)} and {SEEDS_MANIFEST_NAME}")
+    if run.result.failed_seeds:
+        print(f"error: no finite cost with seed(s) {list(run.result.failed_seeds)} (their "
+              "results say so); the statistics are over the others", file=sys.stderr)
+        return EXIT_NO_FINITE_COST
+    return 0

@@ -1,0 +1,1 @@
+"""Studies that re-tune: the optimiser comparison."""

@@ -1,0 +1,297 @@
+"""ABC against other optimisers at equal budget: convergence over seeds (docs/tuning.md).
+
+:func:`run_study` tunes the same settings with every optimiser of
+:data:`tuning.optimisers.lockstep.OPTIMISERS` and every seed on one compiled loop,
+each run in lock-step over the colonies and cut at the same number of
+closed-loop simulations (ABC's FS + 2 FS x MCN; an ABC run that scouted
+spends a few more, and its curve is read at the budget). The convergence
+curve of a run is the mean over the colonies of each colony's best cost seen
+after each simulation. :func:`study_files` makes the result set: the JSON
+(every curve), a CSV table, and the convergence plot (mean and min-max
+spread over seeds, one line per optimiser).
+
+With ``scheduler`` (``--scheduler ADDRESS``) every (optimiser, seed) run is
+one task on a Dask cluster (:func:`run_task`), the way
+:mod:`tuning.distributed` runs seeds: each worker compiles the loop once
+(:func:`tuning.distributed.worker_loop`) and runs with one thread; the runs
+come back as :class:`StudyRun` and are put in the local order, so every
+file equals that of the local run but for the recorded wall times.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import time
+import warnings
+from dataclasses import dataclass, replace
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from model.compute.batch import DEFAULT_WORKERS
+from model.compute.compiled import CompileOptions
+from model.workbench.dask import SCHEDULER_TIMEOUT
+from model.workbench.files import jsonable
+from model.parameters import Parameters
+
+from tuning.optimisers.lockstep import OPTIMISERS
+from tuning.tune import TuningSettings, cost_label, final_costs, make_loop, tune
+
+__all__ = ["StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files",
+           "TARGET_FACTOR", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST", "STUDY_MEMBERS"]
+
+TARGET_FACTOR = 1.05
+"""Target of the "simulations to reach" column: this factor times ABC's final mean cost."""
+STUDY_NAME, STUDY_CSV, STUDY_PLOT = "optimisers.json", "optimisers.csv", "convergence.png"
+STUDY_MANIFEST = "optimisers_manifest.json"
+STUDY_MEMBERS = (STUDY_NAME, STUDY_CSV, STUDY_PLOT)
+
+
+@dataclass(frozen=True)
+class StudyRun:
+    """One optimiser and seed.
+
+    Attributes
+    ----------
+    optimiser : str
+    seed : int
+    curve : ndarray, shape (budget,)
+        Mean over colonies of each colony's best cost seen after each
+        simulation (``inf`` while a colony has none finite).
+    final_together : float
+        Mean over colonies of the cost of the run's bests simulated together
+        (:func:`tuning.tune.final_costs`), the result the job reports.
+    simulations : int
+        Simulations the run spent (ABC: the budget plus one per scouting cycle).
+    wall_time : float
+        [s]
+    restarts : int
+        Restarts of the colonies' algorithms, summed (CMA-ES stopped by its own criteria).
+    """
+
+    optimiser: str
+    seed: int
+    curve: np.ndarray
+    final_together: float
+    simulations: int
+    wall_time: float
+    restarts: int = 0
+
+
+@dataclass(frozen=True)
+class Study:
+    """Every run of :func:`run_study` with the settings they share."""
+
+    settings: TuningSettings
+    runs: tuple[StudyRun, ...]
+    budget: int
+    wall_time: float
+
+
+def run_one(settings: TuningSettings, parameters: Parameters | None, loop: Any,
+            workers: int = DEFAULT_WORKERS) -> StudyRun:
+    """One run of the study: ``settings.optimiser`` with ``settings.seed`` on ``loop``."""
+    groups = (tuple(range(5)),) if settings.mode == "joint" or settings.controller == "lqr" \
+        else settings.groups
+    first = [m[0] for m in groups]
+    t = time.perf_counter()
+    r = tune(settings, parameters, loop=loop, workers=workers)
+    return StudyRun(optimiser=settings.optimiser, seed=int(settings.seed),
+                    curve=r.trace.mean(axis=1)[:settings.budget],
+                    final_together=float(final_costs(r)[first].mean()),
+                    simulations=int(r.stats["closed_loop_simulations"]),
+                    wall_time=time.perf_counter() - t,
+                    restarts=int(sum(r.stats.get("restarts", [0]))))
+
+
+def run_task(settings: TuningSettings, parameters: Parameters | None,
+             compile: CompileOptions | None = None) -> StudyRun:
+    """A Dask task: :func:`run_one` on this worker's loop (built once, one thread)."""
+    from tuning.distributed import worker_loop
+    params = parameters if parameters is not None else Parameters()
+    return run_one(settings, parameters, worker_loop(settings, params, compile), workers=1)
+
+
+def run_study(settings: TuningSettings, seeds: Sequence[int],
+              optimisers: Sequence[str] = OPTIMISERS, parameters: Parameters | None = None, *,
+              workers: int = DEFAULT_WORKERS,
+              progress: Callable[[str, int], None] | None = None,
+              compile: CompileOptions | None = None, scheduler: Any = None,
+              scheduler_timeout: float = SCHEDULER_TIMEOUT) -> Study:
+    """Run every optimiser with every seed on ``settings`` (its ``optimiser`` and ``seed``
+    replaced), on one compiled loop.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+    seeds : sequence of int
+    optimisers : sequence of str
+        Of :data:`tuning.optimisers.lockstep.OPTIMISERS`.
+    parameters : Parameters, optional
+    workers : int
+        Threads for batches of simulations (local runs only).
+    progress : callable, optional
+        ``progress(optimiser, seed)`` after each run (on a cluster: as each ends).
+    compile : CompileOptions, optional
+        How the loop is compiled (``--kernel``: every kernel gives the same
+        results to the last bit).
+    scheduler : str or distributed.Client, optional
+        Run each (optimiser, seed) as one task on this Dask cluster; the
+        scheduler and every worker's compiler are checked first.
+    scheduler_timeout : float
+        [s] for the scheduler to answer and for a worker to join.
+
+    Returns
+    -------
+    Study
+        Runs in the order optimiser, then seed, wherever they ran.
+    """
+    t0 = time.perf_counter()
+    pairs = [(name, int(seed)) for name in optimisers for seed in seeds]
+    if scheduler is None:
+        loop = make_loop(settings, parameters, workers=workers, compile=compile)
+        runs = []
+        for name, seed in pairs:
+            runs.append(run_one(replace(settings, optimiser=name, seed=seed), parameters, loop,
+                                workers))
+            if progress is not None:
+                progress(name, seed)
+    else:
+        runs = _run_on_cluster(settings, pairs, parameters, progress, compile, scheduler,
+                               scheduler_timeout)
+    return Study(settings=settings, runs=tuple(runs), budget=settings.budget,
+                 wall_time=time.perf_counter() - t0)
+
+
+def _run_on_cluster(settings: TuningSettings, pairs: Sequence[tuple[str, int]],
+                    parameters: Parameters | None,
+                    progress: Callable[[str, int], None] | None,
+                    compile: CompileOptions | None, scheduler: Any,
+                    timeout: float) -> list[StudyRun]:
+    from tuning.distributed import TASK_RETRIES, gather_tasks, prepare_cluster
+    params = parameters if parameters is not None else Parameters()
+    client, own = prepare_cluster(scheduler, settings, params, compile, timeout)
+    try:
+        futures = {client.submit(run_task, replace(settings, optimiser=n, seed=s), parameters,
+                                 compile, pure=False, retries=TASK_RETRIES): (n, s)
+                   for n, s in pairs}
+        got: dict[tuple[str, int], StudyRun] = {}
+
+        def keep(pair: tuple[str, int], run: StudyRun) -> None:
+            got[pair] = run
+            if progress is not None:
+                progress(*pair)
+
+        gather_tasks(client, futures, lambda p: f"{p[0]} seed {p[1]}", keep,
+                     kept="nothing was written: rerun")
+    finally:
+        if own:
+            client.close()
+    return [got[p] for p in pairs]
+
+
+def _stats(x: np.ndarray) -> dict[str, float]:
+    x = np.asarray(x, float)
+    return {"mean": float(x.mean()), "std": float(x.std(ddof=1)) if x.size > 1 else 0.0,
+            "min": float(x.min()), "max": float(x.max())}
+
+
+def _first_at(curve: np.ndarray, target: float) -> int | None:
+    """Simulations (1-based) after which ``curve`` is at or below ``target``, or None."""
+    hit = np.flatnonzero(curve <= target)
+    return int(hit[0]) + 1 if hit.size else None
+
+
+def summarise(study: Study) -> dict[str, Any]:
+    """Per optimiser: final best cost seen (at the budget) and of the bests simulated
+    together, mean/std/min/max over seeds; simulations to reach ``TARGET_FACTOR`` x ABC's
+    final mean (of the mean curve, and per seed: median of those that reach it)."""
+    names = list(dict.fromkeys(r.optimiser for r in study.runs))
+    by = {n: [r for r in study.runs if r.optimiser == n] for n in names}
+    ref = by.get("abc") or by[names[0]]
+    target = TARGET_FACTOR * float(np.mean([r.curve[-1] for r in ref]))
+    out: dict[str, Any] = {"target": target, "target_reference": ref[0].optimiser,
+                           "optimisers": {}}
+    for n, runs in by.items():
+        curves = np.array([r.curve for r in runs])
+        per_seed = [_first_at(c, target) for c in curves]
+        reached = [k for k in per_seed if k is not None]
+        out["optimisers"][n] = {
+            "seeds": [r.seed for r in runs],
+            "final_best": _stats(curves[:, -1]),
+            "final_together": _stats([r.final_together for r in runs]),
+            "simulations_to_target_mean_curve": _first_at(curves.mean(axis=0), target),
+            "simulations_to_target_per_seed": per_seed,
+            "simulations_to_target_median": float(np.median(reached)) if reached else None,
+            "seeds_reaching_target": len(reached),
+            "simulations_spent": [r.simulations for r in runs],
+            "restarts": [r.restarts for r in runs],
+            "wall_time_s": float(sum(r.wall_time for r in runs))}
+    return out
+
+
+def _csv(summary: dict[str, Any]) -> bytes:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["optimiser", "final_best_mean", "final_best_std", "final_best_min",
+                "final_best_max", "final_together_mean", "final_together_std",
+                "simulations_to_target_mean_curve", "simulations_to_target_median",
+                "seeds_reaching_target", "n_seeds", "target"])
+    for n, o in summary["optimisers"].items():
+        fb, ft = o["final_best"], o["final_together"]
+        w.writerow([n, repr(fb["mean"]), repr(fb["std"]), repr(fb["min"]), repr(fb["max"]),
+                    repr(ft["mean"]), repr(ft["std"]),
+                    "" if o["simulations_to_target_mean_curve"] is None
+                    else o["simulations_to_target_mean_curve"],
+                    "" if o["simulations_to_target_median"] is None
+                    else o["simulations_to_target_median"],
+                    o["seeds_reaching_target"], len(o["seeds"]), repr(summary["target"])])
+    return buf.getvalue().encode()
+
+
+def _plot(study: Study, summary: dict[str, Any]) -> bytes:
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(7.5, 4.5))
+    ax = fig.subplots()
+    sims = np.arange(1, study.budget + 1)
+    for i, n in enumerate(summary["optimisers"]):
+        c = np.array([r.curve for r in study.runs if r.optimiser == n])
+        c = np.where(np.isfinite(c), c, np.nan)
+        with warnings.catch_warnings():  # all-NaN columns (no finite cost yet) stay NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            mean, lo, hi = np.nanmean(c, 0), np.nanmin(c, 0), np.nanmax(c, 0)
+        ax.plot(sims, mean, color=f"C{i}", lw=1.4, label=f"{n} (mean of {len(c)} seeds)")
+        ax.fill_between(sims, lo, hi, color=f"C{i}", alpha=0.15, lw=0)
+    ax.axhline(summary["target"], color="k", ls=":", lw=0.8,
+               label=f"{TARGET_FACTOR:g} x {summary['target_reference']} final mean")
+    ax.set_yscale("log")
+    ax.set_xlabel("closed-loop simulations")
+    ax.set_ylabel("best " + cost_label(study.settings.objective) + ", mean over colonies")
+    ax.set_title("Best cost against simulations (band: min-max over seeds)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    buf = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buf, format="png", dpi=120, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def study_files(study: Study) -> tuple[dict[str, bytes], dict[str, Any]]:
+    """The files of the result set (name -> bytes) and the summary."""
+    import json
+    summary = summarise(study)
+    settings = study.settings.to_dict()
+    settings.pop("optimiser", None)
+    settings.pop("seed", None)
+    doc = {"schema": "abcf-suspension/optimiser_study", "version": 1,
+           "budget_simulations": study.budget, "settings": settings, "summary": summary,
+           "wall_time_s": study.wall_time,
+           "runs": [{"optimiser": r.optimiser, "seed": r.seed,
+                     "final_together": r.final_together, "simulations": r.simulations,
+                     "wall_time_s": r.wall_time, "restarts": r.restarts,
+                     "curve": r.curve.tolist()}
+                    for r in study.runs]}
+    files = {STUDY_NAME: json.dumps(jsonable(doc), indent=1).encode(),
+             STUDY_CSV: _csv(summary), STUDY_PLOT: _plot(study, summary)}
+    return files, summary
