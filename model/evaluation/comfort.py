@@ -30,7 +30,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import signal
 
 from model.workbench.validation import require_non_negative, require_positive
 
@@ -407,9 +406,11 @@ def weight_signal(acc: ArrayLike, dt: float, name: str = "Wk") -> np.ndarray:
             UserWarning,
             stacklevel=2,
         )
+    from scipy.signal import lfilter  # imported here: scipy.signal takes seconds to import
+
     y = d * x
     for b, a in sections:
-        y = y + signal.lfilter(b, a, x)
+        y = y + lfilter(b, a, x)
     return y
 
 
