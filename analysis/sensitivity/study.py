@@ -36,6 +36,7 @@ import numpy as np
 from model.controllers.abcf import ClosedLoopSettings
 from model.workbench.files import package_versions
 from model.parameters import Parameters
+from model.workbench.fingerprint import source_fingerprint
 
 __all__ = ["Setting", "PARAMETERS", "CONTROLLERS", "DEFAULT_FACTORS", "QUICK", "Job",
            "Outcome", "plan_jobs", "job_key", "job_command", "job_outcome", "run_jobs",
@@ -126,16 +127,15 @@ PARAMETERS: Mapping[str, Setting] = _settings()
 
 
 def code_fingerprint() -> str:
-    """Hash of the source that shapes a tuning result: ``model/``, ``fuzzy/``,
-    ``tuning/`` and the LQR design (``model/controllers/lqr.py``, ``linearize.py``)."""
-    files = [f for d in ("model", "fuzzy", "tuning") for f in sorted((_ROOT / d).glob("*.py"))]
-    files += [_ROOT / "analysis" / f for f in ("lqr.py", "linearize.py")]
-    h = hashlib.sha256()
-    for f in files:
-        if f.exists():
-            h.update(f.relative_to(_ROOT).as_posix().encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()[:16]
+    """Hash of the source that shapes a tuning result: ``model/`` (with the LQR
+    design, ``model/controllers/lqr.py``), ``fuzzy/``, ``tuning/`` and ``analysis/linearize.py``.
+
+    Returns
+    -------
+    str
+        16 hexadecimal digits (:func:`model.workbench.fingerprint.source_fingerprint`).
+    """
+    return source_fingerprint(_ROOT, ("model", "fuzzy", "tuning"), ("analysis/linearize.py",))
 
 
 def job_key(arguments: Sequence[str], code: str, versions: Mapping[str, str]) -> str:

@@ -20,6 +20,7 @@ from typing import Any, Mapping
 
 from model.workbench.files import package_versions, write_json
 from model.workbench.outputs import seal, unseal
+from model.workbench.fingerprint import source_fingerprint
 
 from analysis.sweeps.contenders import ContenderSpec
 from analysis.sweeps.rest import rest_key
@@ -37,19 +38,19 @@ _ROOT = Path(__file__).resolve().parents[2]
 
 
 def code_fingerprint() -> str:
-    """Hash of the source that shapes the numbers: ``model/``, ``fuzzy/`` (with
-    the ABCF closed loop, ``model/controllers/abcf.py``) and the contenders
-    (``analysis/contenders.py``, ``lqr.py``, ``linearize.py``) and where the runs
-    start (``analysis/sweeps/rest.py``)."""
-    files = (sorted((_ROOT / "model").glob("*.py")) + sorted((_ROOT / "fuzzy").glob("*.py"))
-             + [_ROOT / "analysis" / f for f in ("contenders.py", "lqr.py", "linearize.py")]
-             + [_ROOT / "analysis" / "sweeps" / "rest.py"])
-    h = hashlib.sha256()
-    for f in files:
-        if f.exists():
-            h.update(f.relative_to(_ROOT).as_posix().encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()[:16]
+    """Hash of the source that shapes the numbers: ``model/`` (the vehicle, its
+    compute backend and the controllers, ``model/controllers/``), ``fuzzy/``, the
+    contenders (``analysis/contenders.py``, ``linearize.py``) and where the runs
+    start (``analysis/sweeps/rest.py``).
+
+    Returns
+    -------
+    str
+        16 hexadecimal digits (:func:`model.workbench.fingerprint.source_fingerprint`).
+    """
+    return source_fingerprint(_ROOT, ("model", "fuzzy"),
+                              ("analysis/contenders.py", "analysis/linearize.py",
+                               "analysis/sweeps/rest.py"))
 
 
 def cache_key(spec: SweepSpec, contender: ContenderSpec, versions: Mapping[str, str] | None = None,
