@@ -24,6 +24,8 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any, Iterator
 
+__all__ = ["RETRY_S", "Terminated", "interrupts_raised"]
+
 RETRY_S = 0.005
 """Delay before a signal that arrived inside CasADi's wrappers is raised [s]."""
 
