@@ -71,15 +71,40 @@ def signed_sqrt_flow(x_v: ca.SX, P_L: ca.SX, P_s: ca.SX) -> tuple[ca.SX, ca.SX]:
 
 
 def hydraulic_force(A_p: ca.SX, P_L: ca.SX) -> ca.SX:
-    """Hydraulic force ``F_h = A_p P_L`` [N] (eq. 5); ``A_p`` [m^2], ``P_L`` [Pa]."""
+    """Hydraulic force ``F_h = A_p P_L`` (eq. 5).
+
+    Parameters
+    ----------
+    A_p : casadi.SX
+        Piston area [m^2].
+    P_L : casadi.SX
+        Load pressure [Pa].
+
+    Returns
+    -------
+    casadi.SX
+        The hydraulic force [N].
+    """
     return A_p * P_L
 
 
 def friction_force(mu: ca.SX, v: ca.SX) -> ca.SX:
-    """Friction ``F_f = mu sin(pi sat(v, v_f) / (2 v_f))`` [N] (eq. 7).
+    """Friction ``F_f = mu sin(pi sat(v, v_f) / (2 v_f))`` (eq. 7).
 
     Equal to ``mu sgn(v)`` for ``|v| >= v_f`` (:data:`FRICTION_SMOOTHING_RATE`)
-    and continuous through ``v = 0``. ``mu`` [N], ``v`` [m/s].
+    and continuous through ``v = 0``.
+
+    Parameters
+    ----------
+    mu : casadi.SX
+        Friction force amplitude [N].
+    v : casadi.SX
+        Piston (suspension deflection) rate [m/s].
+
+    Returns
+    -------
+    casadi.SX
+        The friction force [N].
     """
     v_sat = ca.fmin(ca.fmax(v, -FRICTION_SMOOTHING_RATE), FRICTION_SMOOTHING_RATE)
     return mu * ca.sin(ca.pi * v_sat / FRICTION_SMOOTHING_SPAN)
@@ -87,11 +112,34 @@ def friction_force(mu: ca.SX, v: ca.SX) -> ca.SX:
 
 def load_pressure_rate(beta: ca.SX, sigma: ca.SX, A_p: ca.SX, gamma: ca.SX, P_L: ca.SX,
                        v: ca.SX, x_v: ca.SX, root: ca.SX, Q_r: ca.SX | float = 0.0) -> ca.SX:
-    """``dP_L/dt = -beta P_L - sigma A_p v + gamma x_v root - sigma Q_r`` [Pa/s] (eq. 6).
+    """``dP_L/dt = -beta P_L - sigma A_p v + gamma x_v root - sigma Q_r`` (eq. 6).
 
-    ``root`` is :func:`signed_sqrt_flow` of ``(x_v, P_L, P_s)``; ``gamma`` is
-    the plant's valve gain (nominal times ``actuator_factor``); ``Q_r`` the
-    relief flow [m^3/s] of :func:`relief_flow` (omitted: eq. 6 as printed).
+    Parameters
+    ----------
+    beta : casadi.SX
+        Leakage coefficient [1/s].
+    sigma : casadi.SX
+        Hydraulic coefficient [N/m^5].
+    A_p : casadi.SX
+        Piston area [m^2].
+    gamma : casadi.SX
+        The plant's valve flow gain (nominal times ``actuator_factor``)
+        [N/(m^2.5 kg^0.5)].
+    P_L : casadi.SX
+        Load pressure [Pa].
+    v : casadi.SX
+        Piston (suspension deflection) rate [m/s].
+    x_v : casadi.SX
+        Valve opening [m].
+    root : casadi.SX
+        :func:`signed_sqrt_flow` of ``(x_v, P_L, P_s)`` [Pa^0.5].
+    Q_r : casadi.SX or float
+        Relief flow of :func:`relief_flow` [m^3/s]; omitted (0.0), eq. 6 as printed.
+
+    Returns
+    -------
+    casadi.SX
+        The load-pressure rate [Pa/s].
     """
     rate = -beta * P_L - sigma * A_p * v + gamma * x_v * root
     if isinstance(Q_r, float) and Q_r == 0.0:
@@ -101,7 +149,7 @@ def load_pressure_rate(beta: ca.SX, sigma: ca.SX, A_p: ca.SX, gamma: ca.SX, P_L:
 
 def relief_flow(P_L: ca.SX, P_s: ca.SX, *, crack: ca.SX, band: ca.SX, gain: ca.SX,
                 on: ca.SX) -> tuple[ca.SX, ca.SX]:
-    r"""Flow through the cross-port relief valve [m^3/s], and the open flag.
+    r"""Flow through the cross-port relief valve, and the open flag.
 
     .. math::
 
@@ -111,10 +159,31 @@ def relief_flow(P_L: ca.SX, P_s: ca.SX, *, crack: ca.SX, band: ca.SX, gain: ca.S
 
     with ``w = band P_s``: exactly zero below the cracking pressure
     ``r_c P_s``, a quadratic onset (continuous slope) over ``w``, then the
-    linear pressure-flow line of gain ``K_r`` [m^3/(s Pa)]. The flow runs
-    from the high- to the low-pressure chamber, so ``P_L Q_r >= 0``: it only
-    dissipates. ``crack`` = ``r_c`` and ``band`` are ratios to ``P_s`` [-];
-    ``on`` is 1 or 0 (docs/model.md, limits).
+    linear pressure-flow line of gain ``K_r``. The flow runs from the high- to
+    the low-pressure chamber, so ``P_L Q_r >= 0``: it only dissipates
+    (docs/model.md, limits).
+
+    Parameters
+    ----------
+    P_L : casadi.SX
+        Load pressure [Pa].
+    P_s : casadi.SX
+        Supply pressure [Pa].
+    crack : casadi.SX
+        Cracking pressure over the supply pressure ``r_c`` [-].
+    band : casadi.SX
+        Width of the quadratic onset over the supply pressure [-].
+    gain : casadi.SX
+        Flow gain ``K_r`` of the open relief [m^3/(s Pa)].
+    on : casadi.SX
+        1 with the relief valve, 0 without.
+
+    Returns
+    -------
+    Q_r : casadi.SX
+        The relief flow [m^3/s].
+    open : casadi.SX
+        1 where the relief is open, else 0.
     """
     w = band * P_s
     e = ca.fmax(ca.fabs(P_L) - crack * P_s, 0)
@@ -126,17 +195,43 @@ def relief_flow(P_L: ca.SX, P_s: ca.SX, *, crack: ca.SX, band: ca.SX, gain: ca.S
 def force_tracking_opening(F_d: ca.SX, F_h: ca.SX, P_L: ca.SX, v: ca.SX, *, A_p: ca.SX,
                            tau_F: ca.SX, sigma: ca.SX, gamma: ca.SX, P_s: ca.SX,
                            compensation: bool = True) -> ca.SX:
-    """Valve opening [m] (before saturation) that tracks a desired force.
+    r"""Valve opening (before saturation) that tracks a desired force.
 
     .. math::
 
-        q_i = \\frac{F_{d,i} - A_p P_{L,i}}{A_p \\tau_F} + \\sigma A_p v_i, \\qquad
-        x_{v,i} = \\frac{q_i}{\\gamma \\sqrt{P_s - \\operatorname{sgn}(q_i) P_{L,i}}}
+        q_i = \frac{F_{d,i} - A_p P_{L,i}}{A_p \tau_F} + \sigma A_p v_i, \qquad
+        x_{v,i} = \frac{q_i}{\gamma \sqrt{P_s - \operatorname{sgn}(q_i) P_{L,i}}}
 
     the opening that makes ``dF_h/dt = (F_d - F_h)/tau_F`` up to the leakage
     ``beta`` (the exact inversion of eq. 6; docs/model.md, actuator readings).
-    ``compensation=False`` drops the piston-flow term ``sigma A_p v``. The law
-    uses the nominal ``gamma``.
+
+    Parameters
+    ----------
+    F_d : casadi.SX
+        Desired actuator force [N].
+    F_h : casadi.SX
+        Hydraulic force ``A_p P_L`` [N].
+    P_L : casadi.SX
+        Load pressure [Pa].
+    v : casadi.SX
+        Piston (suspension deflection) rate [m/s].
+    A_p : casadi.SX
+        Piston area [m^2].
+    tau_F : casadi.SX
+        Time constant of the force-tracking loop [s].
+    sigma : casadi.SX
+        Hydraulic coefficient [N/m^5].
+    gamma : casadi.SX
+        Valve flow gain; the law uses the nominal one [N/(m^2.5 kg^0.5)].
+    P_s : casadi.SX
+        Supply pressure [Pa].
+    compensation : bool
+        Keep the piston-flow term ``sigma A_p v`` (default); ``False`` drops it.
+
+    Returns
+    -------
+    casadi.SX
+        The commanded valve opening [m].
     """
     q_flow = (F_d - F_h) / (A_p * tau_F)
     if compensation:
@@ -146,10 +241,40 @@ def force_tracking_opening(F_d: ca.SX, F_h: ca.SX, P_L: ca.SX, v: ca.SX, *, A_p:
 
 
 def saturate_opening(x_cmd: ca.SX, x_v_max: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """The opening clipped to ``[-x_v_max, x_v_max]`` [m], and the saturation flag."""
+    """The opening clipped to ``[-x_v_max, x_v_max]``, and the saturation flag.
+
+    Parameters
+    ----------
+    x_cmd : casadi.SX
+        Commanded valve opening [m].
+    x_v_max : casadi.SX
+        Valve opening limit [m].
+
+    Returns
+    -------
+    opening : casadi.SX
+        The clipped opening [m].
+    saturated : casadi.SX
+        1 where ``|x_cmd| > x_v_max``, else 0.
+    """
     return ca.fmin(ca.fmax(x_cmd, -x_v_max), x_v_max), ca.fabs(x_cmd) > x_v_max
 
 
 def valve_lag_rate(x_cmd: ca.SX, x_v: ca.SX, tau_v: ca.SX) -> ca.SX:
-    """First-order servo-valve ``x_v' = (x_v,cmd - x_v) / tau_v`` [m/s]."""
+    """First-order servo-valve ``x_v' = (x_v,cmd - x_v) / tau_v``.
+
+    Parameters
+    ----------
+    x_cmd : casadi.SX
+        Commanded valve opening [m].
+    x_v : casadi.SX
+        Valve opening [m].
+    tau_v : casadi.SX
+        Valve time constant [s].
+
+    Returns
+    -------
+    casadi.SX
+        The opening rate [m/s].
+    """
     return (x_cmd - x_v) / tau_v

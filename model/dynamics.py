@@ -103,6 +103,7 @@ class Plant:
         cubic term, tyre with its lift-off branch, stops); hydraulic energy
         is not included.
     state_names, input_names, disturbance_names, output_names, measurement_names : tuple of str
+        Names of the entries of ``x``, ``u``, ``d``, ``y`` and ``m``, in order.
     """
 
     active: bool
@@ -130,15 +131,63 @@ class Plant:
         return len(self.input_names)
 
     def state_index(self, name: str) -> int:
-        """Index of a named state, with a clear error for a wrong name."""
+        """Index of a named state, with a clear error for a wrong name.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`state_names`.
+
+        Returns
+        -------
+        int
+            Its position in the state vector.
+
+        Raises
+        ------
+        ValueError
+            For an unknown name; the message lists the valid ones.
+        """
         return _index(self.state_names, name, "state")
 
     def output_index(self, name: str) -> int:
-        """Index of a named output, with a clear error for a wrong name."""
+        """Index of a named output, with a clear error for a wrong name.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`output_names`.
+
+        Returns
+        -------
+        int
+            Its position in the output vector.
+
+        Raises
+        ------
+        ValueError
+            For an unknown name; the message lists the valid ones.
+        """
         return _index(self.output_names, name, "output")
 
     def measurement_index(self, name: str) -> int:
-        """Index of a named measurement, with a clear error for a wrong name."""
+        """Index of a named measurement, with a clear error for a wrong name.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`measurement_names`.
+
+        Returns
+        -------
+        int
+            Its position in the measurement vector.
+
+        Raises
+        ------
+        ValueError
+            For an unknown name; the message lists the valid ones.
+        """
         return _index(self.measurement_names, name, "measurement")
 
 
@@ -426,7 +475,18 @@ def _named(base: str, expr: ca.SX) -> list[tuple[str, ca.SX]]:
 
 
 def output_units(name: str) -> str:
-    """Unit of a named output or measurement, for files and plot labels."""
+    """Unit of a named output or measurement, for files and plot labels.
+
+    Parameters
+    ----------
+    name : str
+        An output or measurement name (``"z_s1"``, ``"acc_pitch"``, ``"P_L3"``...).
+
+    Returns
+    -------
+    str
+        Its SI unit (``"m"``, ``"rad/s^2"``, ``"Pa"``...), or ``""`` for a flag or an unknown name.
+    """
     for prefix, unit in _UNITS:
         if name.startswith(prefix):
             return unit

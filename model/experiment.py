@@ -61,13 +61,35 @@ def _default(func: Any, name: str) -> Any:
 
 
 def default_frequency(road: str) -> float | None:
-    """Frequency [Hz] of a periodic road when none is given (square, sine), else None."""
+    """Frequency of a periodic road when none is given.
+
+    Parameters
+    ----------
+    road : str
+        A name of :data:`model.roads.profiles.ROAD_NAMES`.
+
+    Returns
+    -------
+    float or None
+        The generator's default frequency [Hz] for ``"square"`` and ``"sine"``, else ``None``.
+    """
     return {"square": _default(square_road, "frequency"),
             "sine": _default(sine_road, "frequency")}.get(road)
 
 
 def default_amplitude(road: str) -> float:
-    """Amplitude [m] the road generator uses when none is given."""
+    """Amplitude the road generator uses when none is given.
+
+    Parameters
+    ----------
+    road : str
+        A name of :data:`model.roads.profiles.ROAD_NAMES`.
+
+    Returns
+    -------
+    float
+        The bump road's default height for ``"bump"``, else the square road's amplitude [m].
+    """
     func = bump_road if road == "bump" else square_road
     return _default(func, "amplitude")
 
@@ -106,6 +128,7 @@ def experiment_road(road: str = "square", *, amplitude: float | None = None,
     Returns
     -------
     RoadProfile
+        The road.
     """
     name = road
     kw: dict = {}
@@ -142,10 +165,26 @@ values (its text, up to 24 characters, is held in memory before the atomic write
 
 def experiment_memory(samples: int, plants: Sequence[str], *, actuator: Actuator = "force",
                       valve_lag: bool = False, compensation: bool = True) -> int:
-    """Estimate [bytes] of the memory an experiment needs, and refuse it above the limit.
+    """Estimate the memory an experiment needs, and refuse it above the limit.
 
     ``samples x (road columns + per plant (states + outputs + inputs and
     disturbances, twice) + CSV text) x 8`` bytes; see :mod:`model.workbench.memory`.
+
+    Parameters
+    ----------
+    samples : int
+        Road samples.
+    plants : sequence of {"passive", "active"}
+        The plants to run.
+    actuator : {"force", "valve"}
+        Input meaning of the active plant.
+    valve_lag, compensation : bool
+        Options of :func:`model.dynamics.build_plant`.
+
+    Returns
+    -------
+    int
+        The estimate [bytes].
 
     Raises
     ------
@@ -175,8 +214,11 @@ def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str],
     Parameters
     ----------
     road : RoadProfile
+        Road heights and rates; its uniform time step is the integration step.
     parameters : Parameters
+        Plant parameters.
     plants : sequence of {"passive", "active"}
+        The plants to run, in order.
     actuator, valve_lag, compensation
         Options of the active plant (:func:`model.dynamics.build_plant`).
     controller : {"none", "pd"}
@@ -186,10 +228,12 @@ def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str],
     torque_x, torque_y : float
         Roll and pitch torques [N m].
     compile : CompileOptions, optional
+        How to compile the plants (default: to C, cached).
 
     Returns
     -------
     results : dict of str to SimulationResult
+        One run per plant label.
     timings : dict of str to dict
         ``{"build_s", "run_s"}`` per plant [s].
 
@@ -232,8 +276,29 @@ def _check_gains(gains: Sequence[float]) -> tuple[float, float]:
 def experiment_summary(command: str, road: RoadProfile, results: dict[str, SimulationResult],
                        timings: dict[str, dict[str, float]], parameters: Parameters,
                        torque_x: float = 0.0, torque_y: float = 0.0) -> dict[str, Any]:
-    """The JSON record of an experiment: command, road, torques, per-plant settings,
-    metrics, flags and timings, parameters and package versions."""
+    """The JSON record of an experiment.
+
+    Parameters
+    ----------
+    command : str
+        The command line that ran it.
+    road : RoadProfile
+        The road.
+    results : dict of str to SimulationResult
+        The runs by plant label, as :func:`run_plants` returns them.
+    timings : dict of str to dict
+        ``{"build_s", "run_s"}`` per plant [s], as :func:`run_plants` returns them.
+    parameters : Parameters
+        The plant parameters.
+    torque_x, torque_y : float
+        Roll and pitch torques [N m].
+
+    Returns
+    -------
+    dict
+        JSON-serialisable: command, road, torques, per-plant settings, metrics,
+        flags and timings, parameters and package versions.
+    """
     return {
         "command": command,
         "road": {"name": road.name, "settings": road.settings, "dt": road.dt,
@@ -260,14 +325,31 @@ def _columns(results: dict[str, SimulationResult]) -> dict[str, np.ndarray]:
 def write_experiment(out: str | Path, summary: dict[str, Any],
                      results: dict[str, SimulationResult], plot_title: str | None = None,
                      lock: bool = True) -> Path:
-    """Write ``result.json``, ``timeseries.csv``, ``timeseries.mat`` and, with a
-    ``plot_title``, ``responses.png`` into the folder ``out`` as one result set:
-    each file atomically, then :data:`MANIFEST` (their sizes and digests) last,
-    so a reader never takes a mixture of two runs for one. Returns ``out``.
+    """Write an experiment's files into one result set.
 
-    With ``lock`` (default) the folder is locked while writing
-    (:class:`model.workbench.outputs.FolderLock`); pass ``False`` when the caller holds
-    the lock.
+    ``result.json``, ``timeseries.csv``, ``timeseries.mat`` and, with a
+    ``plot_title``, ``responses.png`` go into the folder ``out``, each file
+    atomically, then :data:`MANIFEST` (their sizes and digests) last, so a
+    reader never takes a mixture of two runs for one.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        The folder (created if missing).
+    summary : dict
+        :func:`experiment_summary`, written as ``result.json``.
+    results : dict of str to SimulationResult
+        The runs by plant label, as :func:`run_plants` returns them.
+    plot_title : str, optional
+        Title of ``responses.png``; without it no figure is drawn.
+    lock : bool
+        Lock the folder while writing (:class:`model.workbench.outputs.FolderLock`,
+        default); pass ``False`` when the caller holds the lock.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out``.
 
     Raises
     ------
@@ -294,8 +376,23 @@ def write_experiment(out: str | Path, summary: dict[str, Any],
 
 def summary_lines(road: RoadProfile, results: dict[str, SimulationResult],
                   timings: dict[str, dict[str, float]]) -> list[str]:
-    """The printed summary: the road, peak and RMS of :data:`SUMMARY_OUTPUTS`,
-    valve warnings and timings per plant."""
+    """The printed summary of an experiment.
+
+    Parameters
+    ----------
+    road : RoadProfile
+        The road.
+    results : dict of str to SimulationResult
+        The runs by plant label, as :func:`run_plants` returns them.
+    timings : dict of str to dict
+        ``{"build_s", "run_s"}`` per plant [s], as :func:`run_plants` returns them.
+
+    Returns
+    -------
+    list of str
+        The road, peak and RMS of :data:`SUMMARY_OUTPUTS`, valve and limit warnings
+        and timings per plant.
+    """
     lines = [f"road {road.name} {json.dumps(road.settings)}, {road.duration:.3f} s at "
              f"h = {road.dt * 1e3:.4f} ms"]
     lines.append(f"{'output':10s}" + "".join(f" {lab + ' peak':>14s} {lab + ' rms':>14s}"

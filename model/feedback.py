@@ -30,10 +30,17 @@ def controlled_signals(plant: Plant, m: ca.SX) -> tuple[ca.SX, ca.SX]:
     Corners 1..4 are the body points ``z_s,i``; point 5 is the seat
     ``z_us5`` (docs/fuzzy.md, the sign convention of the seat).
 
+    Parameters
+    ----------
+    plant : Plant
+        The plant whose measurements ``m`` are.
+    m : casadi.SX
+        Measurement vector (:attr:`model.dynamics.Plant.measurement_names`).
+
     Returns
     -------
     z, v : casadi.SX, shape (5, 1)
-        [m], [m/s].
+        Displacements [m] and rates [m/s] of :data:`CONTROLLED_POINTS`.
     """
     z = ca.vertcat(*[m[plant.measurement_index(n)] for n in CONTROLLED_POINTS])
     v = ca.vertcat(*[m[plant.measurement_index(n)] for n in CONTROLLED_RATES])
@@ -56,6 +63,11 @@ def corner_feedback(plant: Plant, name: str = "corner_pd",
         Function name (C symbol).
     gains : (float, float)
         Default ``theta = (k_p [N/m], k_d [N s/m])``.
+
+    Returns
+    -------
+    Controller
+        The law ``(m, theta) -> u``, ``theta = (k_p, k_d)``.
     """
     m = ca.SX.sym("m", len(plant.measurement_names))
     th = ca.SX.sym("theta", 2)

@@ -78,7 +78,13 @@ class Stepper:
         ``D`` hold one column per step, ``X`` the state after each step, ``Y``
         the outputs at the start of each step (absent when ``outputs`` is false).
     plant : Plant
+        The discretised plant.
     controller : Controller or None
+        The feedback law closing the loop, or ``None`` (open loop).
+    n_steps : int
+        Steps per chunk.
+    outputs : bool
+        Whether ``chunk`` returns the outputs ``Y``.
     """
 
     step: ca.Function
@@ -95,7 +101,29 @@ class Stepper:
 
 
 def rk4_step(plant: Plant, x: ca.SX, u: ca.SX, d: ca.SX, p: ca.SX, h: ca.SX) -> ca.SX:
-    """One classical Runge-Kutta step of the plant with ``u`` and ``d`` held over it."""
+    """One classical Runge-Kutta step of the plant with ``u`` and ``d`` held over it.
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant whose ``ode`` is integrated.
+    x : casadi.SX
+        State at the step start (SI units, pressures in MPa).
+    u : casadi.SX
+        Inputs: desired forces [N] or valve openings [m].
+    d : casadi.SX
+        Disturbances (:data:`model.dynamics.DISTURBANCE_NAMES`): road heights [m]
+        and rates [m/s], roll and pitch torques [N m].
+    p : casadi.SX
+        Plant parameter vector (:meth:`model.parameters.Parameters.to_vector`).
+    h : casadi.SX
+        Step [s].
+
+    Returns
+    -------
+    casadi.SX
+        The state after the step.
+    """
     k1 = plant.ode(x, u, d, p)
     k2 = plant.ode(x + h / 2 * k1, u, d, p)
     k3 = plant.ode(x + h / 2 * k2, u, d, p)
@@ -111,6 +139,7 @@ def make_stepper(plant: Plant, controller: Controller | None = None,
     Parameters
     ----------
     plant : Plant
+        The plant to discretise (:func:`model.dynamics.build_plant`).
     controller : Controller, optional
         Feedback law evaluated once per step on the measurements at the step
         start (a digital controller with the step as sample time).
@@ -126,6 +155,7 @@ def make_stepper(plant: Plant, controller: Controller | None = None,
     Returns
     -------
     Stepper
+        The step and chunk Functions.
     """
     nx, nu = plant.nx, plant.nu
     nd = len(plant.disturbance_names)
@@ -175,9 +205,16 @@ class CostStepper:
         steps with valve saturation; steps with the square-root floor;
         steps with a relief valve open; steps with a suspension on a stop;
         steps with a wheel off the road]`` (:data:`ACCUMULATOR_FLAGS`).
+    step : casadi.Function
+        ``(x, a, d, c) -> (x_next, a_next)``: one step of ``chunk``.
     n_signals : int
         Number of integrated signals.
-    plant, controller, n_steps
+    plant : Plant
+        The discretised plant.
+    controller : Controller or None
+        The feedback law closing the loop, or ``None`` (zero input).
+    n_steps : int
+        Steps per chunk.
     """
 
     chunk: ca.Function
@@ -200,10 +237,13 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
     Parameters
     ----------
     plant : Plant
+        The plant to discretise (:func:`model.dynamics.build_plant`).
     signals : casadi.Function
         ``(m) -> s`` mapping the measurement vector to ``k`` signals (for
         instance the five controllers' errors).
     controller : Controller, optional
+        Feedback law on the measurements at each step start; without it the
+        inputs are zero.
     n_steps : int
         Steps per chunk.
     name : str
@@ -212,6 +252,7 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
     Returns
     -------
     CostStepper
+        The chunk Function and its sizes.
 
     Notes
     -----
@@ -274,6 +315,17 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
 
 
 def plant_parameter_index(name: str) -> int:
-    """Index of a flat parameter name in the plant's parameter vector."""
+    """Index of a flat parameter name in the plant's parameter vector.
+
+    Parameters
+    ----------
+    name : str
+        A flat name (:func:`model.parameters.flat_names`).
+
+    Returns
+    -------
+    int
+        Its position in :meth:`model.parameters.Parameters.to_vector`.
+    """
     from model.parameters import flat_names
     return flat_names().index(name)

@@ -50,7 +50,17 @@ def attachment_jacobian(b: ca.SX, b_s: ca.SX, l1: ca.SX, l2: ca.SX, l_s: ca.SX) 
 def body_points(J: ca.SX, q_body: ca.SX) -> ca.SX:
     """Heights (eq. 8) or, given the body rates, velocities (eq. 9) of the body points.
 
-    ``z_s = J q_body`` [m] (or [m/s]) for ``q_body = (z_c, alpha, eta)``.
+    Parameters
+    ----------
+    J : casadi.SX, shape (5, 3)
+        :func:`attachment_jacobian` [-, m, m].
+    q_body : casadi.SX, shape (3,)
+        ``(z_c, alpha, eta)`` [m, rad, rad], or their rates [m/s, rad/s, rad/s].
+
+    Returns
+    -------
+    casadi.SX, shape (5,)
+        ``z_s = J q_body``: the heights [m] (or velocities [m/s]) of the five body points.
     """
     return ca.mtimes(J, q_body)
 
@@ -58,8 +68,20 @@ def body_points(J: ca.SX, q_body: ca.SX) -> ca.SX:
 def body_generalised_force(J: ca.SX, F_down: ca.SX, T_x: ca.SX, T_y: ca.SX) -> ca.SX:
     """Generalised force on ``(z_c, alpha, eta)`` from forces at the body points.
 
-    ``Q = J^T (-F_down) + (0, T_x, T_y)`` [N, N m, N m], where ``F_down,i`` [N]
-    pulls body point ``i`` down and ``T_x``, ``T_y`` are the roll and pitch
-    torques [N m] of the disturbance.
+    ``Q = J^T (-F_down) + (0, T_x, T_y)``.
+
+    Parameters
+    ----------
+    J : casadi.SX, shape (5, 3)
+        :func:`attachment_jacobian` [-, m, m].
+    F_down : casadi.SX, shape (5,)
+        Forces pulling body points 1..5 down [N].
+    T_x, T_y : casadi.SX
+        Roll and pitch torques of the disturbance [N m].
+
+    Returns
+    -------
+    casadi.SX, shape (3,)
+        The generalised force [N, N m, N m].
     """
     return ca.mtimes(J.T, -F_down) + ca.vertcat(0, T_x, T_y)

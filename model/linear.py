@@ -32,6 +32,7 @@ class LinearModel:
     C, D, F : ndarray
         The same for the outputs.
     state_names, input_names, disturbance_names, output_names : tuple of str
+        Names of the entries of ``x``, ``u``, ``d`` and ``y``, in order.
     """
 
     A: np.ndarray
@@ -53,13 +54,17 @@ def linearize(plant: Plant, parameters: Parameters | None = None, x: np.ndarray 
     Parameters
     ----------
     plant : Plant
+        The plant (:func:`model.dynamics.build_plant`).
     parameters : Parameters, optional
+        Plant parameters (default: the paper's).
     x, u, d : ndarray, optional
-        Operating point: state, input, disturbance (zeros by default).
+        Operating point: state, input, disturbance (zeros by default; SI units,
+        pressures in MPa).
 
     Returns
     -------
     LinearModel
+        The Jacobians at the operating point.
     """
     p = (parameters or Parameters()).to_vector()
     nd = len(plant.disturbance_names)
@@ -83,6 +88,13 @@ def mechanical_matrices(plant: Plant, parameters: Parameters | None = None
     ``M`` is the Hessian of the kinetic energy in the velocities; ``K`` and
     ``C`` are read from the equations of motion, ``M ddq = -C dq - K q + ...``
     (for the active plant with the pressures held at zero).
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant (:func:`model.dynamics.build_plant`).
+    parameters : Parameters, optional
+        Plant parameters (default: the paper's).
 
     Returns
     -------

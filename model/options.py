@@ -19,14 +19,31 @@ __all__ = ["add_workers_argument", "add_plant_arguments", "add_parameter_argumen
 
 
 def add_workers_argument(parser: Parser, help: str = "threads per batch") -> None:
-    """Add ``--workers N``, the threads used for batches of simulations."""
+    """Add ``--workers N``, the threads used for batches of simulations.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the options go.
+    help : str
+        The option's help text.
+    """
     parser.add_argument("--workers", type=positive_int, default=DEFAULT_WORKERS, help=help)
 
 def add_plant_arguments(parser: Parser, actuator_help: str = "active plant input: desired "
                         "force (force-tracking law) or valve opening",
                         lag_and_compensation: bool = True) -> None:
-    """Add the options of the active plant: ``--actuator`` and, optionally,
-    ``--valve-lag`` and ``--no-compensation`` (see :func:`model.dynamics.build_plant`)."""
+    """Add the options of the active plant (see :func:`model.dynamics.build_plant`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the options go.
+    actuator_help : str
+        Help text of ``--actuator``.
+    lag_and_compensation : bool
+        Also add ``--valve-lag`` and ``--no-compensation`` (default).
+    """
     from model.dynamics import ACTUATORS
     parser.add_argument("--actuator", choices=ACTUATORS, default=ACTUATORS[0], help=actuator_help)
     if lag_and_compensation:
@@ -39,7 +56,12 @@ def add_parameter_arguments(parser: argparse.ArgumentParser) -> None:
     """Add ``--config FILE`` and ``--set NAME=VALUE`` (the vehicle parameters) to a parser.
 
     Also makes the parser read negative numbers such as ``-1e6`` as values
-    (:func:`accept_negative_numbers`).
+    (:func:`model.workbench.cli.accept_negative_numbers`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The parser.
     """
     accept_negative_numbers(parser)
     group = parser.add_argument_group("vehicle parameters")
@@ -50,7 +72,23 @@ def add_parameter_arguments(parser: argparse.ArgumentParser) -> None:
                             + ", ".join(flat_names()))
 
 def parameters_from_args(args: argparse.Namespace) -> Parameters:
-    """Build :class:`Parameters` from ``--config`` then ``--set`` (which wins)."""
+    """Build :class:`Parameters` from ``--config`` then ``--set`` (which wins).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of a parser given :func:`add_parameter_arguments`.
+
+    Returns
+    -------
+    Parameters
+        The paper's parameters with the overrides.
+
+    Raises
+    ------
+    ValueError
+        For an unreadable configuration file, an unknown name or a non-physical value.
+    """
     overrides: dict[str, float] = {}
     if args.config:
         overrides.update(load_toml(args.config))

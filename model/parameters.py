@@ -57,8 +57,19 @@ active suspension has one hydraulic actuator."""
 def roll_arms(b, b_s) -> tuple:
     """Roll arms ``a_i`` of the five attachment points (docs/model.md, kinematics).
 
-    ``a = (-b/2, +b/2, -b/2, +b/2, -b_s)`` [m]: corners 1..4, then the seat.
     Works on floats and on CasADi symbols alike (the one definition of the arms).
+
+    Parameters
+    ----------
+    b : float or casadi.SX
+        Track width [m].
+    b_s : float or casadi.SX
+        Lateral distance of the seat (to the left) from the centre of gravity [m].
+
+    Returns
+    -------
+    tuple of 5
+        ``(-b/2, +b/2, -b/2, +b/2, -b_s)`` [m]: corners 1..4, then the seat.
     """
     h = b / 2
     return (-h, h, -h, h, -b_s)
@@ -67,21 +78,54 @@ def roll_arms(b, b_s) -> tuple:
 def pitch_arms(l1, l2, l_s) -> tuple:
     """Pitch arms ``p_i`` of the five attachment points (docs/model.md, kinematics).
 
-    ``p = (+l1, +l1, -l2, -l2, -l_s)`` [m]: corners 1..4, then the seat.
     Works on floats and on CasADi symbols alike.
+
+    Parameters
+    ----------
+    l1, l2 : float or casadi.SX
+        Distance from the centre of gravity to the front and rear axle [m].
+    l_s : float or casadi.SX
+        Longitudinal distance of the seat behind the centre of gravity [m].
+
+    Returns
+    -------
+    tuple of 5
+        ``(+l1, +l1, -l2, -l2, -l_s)`` [m]: corners 1..4, then the seat.
     """
     return (l1, l1, -l2, -l2, -l_s)
 
 
 def static_tyre_preloads(M_s, M_us, l1, l2, l_s, b, b_s, g=GRAVITY) -> tuple:
-    """Static contact force of tyres 1..4 with the seat on board [N] (docs/model.md, limits).
+    """Static contact force of tyres 1..4 with the seat on board (docs/model.md, limits).
 
     The weights of the body ``M_s g`` (at the centre of gravity) and of the
     seat ``M_us5 g`` (``l_s`` behind it and ``b_s`` to the left) are shared
     between the corners by the lever rule lengthwise and crosswise (the
     bilinear share, which meets the force, roll-moment and pitch-moment
     balances), and each wheel adds its own weight ``M_us,i g``. Works on
-    floats and on CasADi symbols alike (``M_us`` a sequence of 5).
+    floats and on CasADi symbols alike.
+
+    Parameters
+    ----------
+    M_s : float or casadi.SX
+        Sprung (body) mass [kg].
+    M_us : sequence of 5
+        Unsprung masses 1..4 and seat mass 5 [kg].
+    l1, l2 : float or casadi.SX
+        Distance from the centre of gravity to the front and rear axle [m].
+    l_s : float or casadi.SX
+        Longitudinal distance of the seat behind the centre of gravity [m].
+    b : float or casadi.SX
+        Track width [m].
+    b_s : float or casadi.SX
+        Lateral distance of the seat (to the left) from the centre of gravity [m].
+    g : float
+        Gravity [m/s^2] (default :data:`GRAVITY`).
+
+    Returns
+    -------
+    tuple of 4
+        The contact forces of tyres 1..4 [N].
     """
     L = l1 + l2
     front_body, rear_body = M_s * l2 / L / 2, M_s * l1 / L / 2
@@ -375,13 +419,31 @@ class Limits:
 
     @classmethod
     def off(cls) -> "Limits":
-        """All three limits switched off: the paper's model."""
+        """All three limits switched off: the paper's model.
+
+        Returns
+        -------
+        Limits
+            The defaults with ``relief_on``, ``stops_on`` and ``lift_off_on`` at 0.
+        """
         return cls(relief_on=0.0, stops_on=0.0, lift_off_on=0.0)
 
 
 @dataclass(frozen=True)
 class Parameters:
-    """All plant parameters: vehicle, hydraulics, uncertainty factors and limits."""
+    """All plant parameters: vehicle, hydraulics, uncertainty factors and limits.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Mechanical parameters (default: the paper's appendix).
+    hydraulics : Hydraulics
+        Actuator, valve and friction data.
+    uncertainty : Uncertainty
+        Multiplicative factors on springs, dampers and the valve gain (default 1).
+    limits : Limits
+        Relief valve, stops and tyre lift-off (default: all on).
+    """
 
     vehicle: Vehicle = field(default_factory=Vehicle)
     hydraulics: Hydraulics = field(default_factory=Hydraulics)
@@ -390,11 +452,23 @@ class Parameters:
 
     @classmethod
     def without_limits(cls) -> "Parameters":
-        """The defaults with relief, stops and lift-off switched off (the paper's model)."""
+        """The defaults with relief, stops and lift-off switched off (the paper's model).
+
+        Returns
+        -------
+        Parameters
+            ``Parameters(limits=Limits.off())``.
+        """
         return cls(limits=Limits.off())
 
     def to_flat(self) -> dict[str, float]:
-        """Return ``{flat name: value}`` in the order of :func:`flat_names`."""
+        """The parameters by flat name.
+
+        Returns
+        -------
+        dict of str to float
+            ``{flat name: value}`` in the order of :func:`flat_names`, SI units.
+        """
         out: dict[str, float] = {}
         for group, obj in self._groups():
             for f in fields(obj):
@@ -407,7 +481,13 @@ class Parameters:
         return out
 
     def to_vector(self) -> np.ndarray:
-        """Return the flat values as an array, ordered as :func:`flat_names`."""
+        """The flat values as one array (the run-time parameter vector of the compiled plant).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The values of :meth:`to_flat`, ordered as :func:`flat_names`.
+        """
         return np.array(list(self.to_flat().values()), dtype=float)
 
     def with_overrides(self, overrides: Mapping[str, float]) -> "Parameters":
@@ -417,6 +497,11 @@ class Parameters:
         ----------
         overrides : mapping of str to float
             Flat names (see :func:`flat_names`) and new values in SI units.
+
+        Returns
+        -------
+        Parameters
+            The copy; ``self`` is unchanged.
 
         Raises
         ------
@@ -465,12 +550,28 @@ def _flat_index() -> dict[str, tuple[str, str, int | None]]:
 
 
 def flat_names() -> tuple[str, ...]:
-    """Names of all parameters, in the order of :meth:`Parameters.to_vector`."""
+    """Names of all parameters, in the order of :meth:`Parameters.to_vector`.
+
+    Returns
+    -------
+    tuple of str
+        ``("M_s", "J_x", ..., "k_s1", ...)``: a tuple field ``k_s`` gives ``k_s1..k_s5``.
+    """
     return tuple(_flat_index())
 
 
 def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, float]:
     """Parse ``["k_s1=21000", "mu=50"]`` into ``{"k_s1": 21000.0, "mu": 50.0}``.
+
+    Parameters
+    ----------
+    items : list or tuple of str
+        ``NAME=NUMBER`` items, each name a flat name (:func:`flat_names`), values in SI units.
+
+    Returns
+    -------
+    dict of str to float
+        The overrides, for :meth:`Parameters.with_overrides`.
 
     Raises
     ------
@@ -506,11 +607,25 @@ def read_text_file(path: str | Path, what: str, limit: int = MAX_CONFIG_BYTES) -
     At most ``limit`` bytes are read (a larger file, or an endless one such
     as ``/dev/zero``, is refused); a UTF-8 byte-order mark is dropped.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    what : str
+        What the file is, for the messages (``"config file"``).
+    limit : int
+        Largest size read [bytes] (default :data:`MAX_CONFIG_BYTES`).
+
+    Returns
+    -------
+    str
+        The file's text.
+
     Raises
     ------
     ValueError
-        If the file is missing, a folder, unreadable, larger than ``limit``
-        or not UTF-8 text; the message names ``what`` and the path.
+        If the file is missing, a folder, a pipe or a socket, unreadable, larger
+        than ``limit`` or not UTF-8 text; the message names ``what`` and the path.
     """
     path = Path(path)
     try:
@@ -546,6 +661,16 @@ def load_toml(path: str | Path) -> dict[str, float]:
     Keys may sit at the top level or inside any table (``[vehicle]``,
     ``[hydraulics]``...); tables are only for the reader's convenience, the
     key itself must be a flat name such as ``k_s1``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The TOML file.
+
+    Returns
+    -------
+    dict of str to float
+        The overrides, for :meth:`Parameters.with_overrides`.
 
     Raises
     ------

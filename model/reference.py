@@ -34,8 +34,11 @@ def reference_states(plant: Plant, road: RoadProfile, parameters: Parameters | N
     Parameters
     ----------
     plant : Plant
+        The plant (:func:`model.dynamics.build_plant`).
     road : RoadProfile
+        Road heights and rates; its uniform time step is the step of the restarts.
     parameters : Parameters, optional
+        Plant parameters (default: the paper's).
     controller, theta : optional
         Feedback law and its parameters, sampled at each step start.
     inputs : ndarray, shape (N, nu), optional
@@ -43,12 +46,14 @@ def reference_states(plant: Plant, road: RoadProfile, parameters: Parameters | N
     torque_x, torque_y : float
         Constant torques [N m].
     x0 : ndarray, optional
+        Initial state (default: rest).
     rtol, atol : float
         CVODES tolerances (states are in m, rad, m/s, rad/s and MPa).
 
     Returns
     -------
     ndarray, shape (N, nx)
+        The state at every sample of the road.
     """
     parameters = parameters or Parameters()
     p = parameters.to_vector()

@@ -45,7 +45,13 @@ def _iso_class(text: str) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m model.simulate``."""
+    """The argument parser of ``python -m model.simulate``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser, its defaults read from the library.
+    """
     p = ArgumentParser(
         prog="python -m model.simulate",
         description="Simulate the 8-DOF vehicle (passive, active or both) over a road and "
@@ -92,14 +98,38 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def road_from_args(args: argparse.Namespace, wheelbase: float) -> RoadProfile:
-    """Build the road (and its time grid) that the arguments describe."""
+    """Build the road (and its time grid) that the arguments describe.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of :func:`build_parser`.
+    wheelbase : float
+        Wheelbase for the rear-wheel delay [m].
+
+    Returns
+    -------
+    RoadProfile
+        :func:`model.experiment.experiment_road` of the options.
+    """
     return experiment_road(args.road, amplitude=args.amplitude, frequency=args.frequency,
                            duration=args.duration, dt=args.dt, speed=args.speed,
                            iso_class=args.iso_class, seed=args.seed, wheelbase=wheelbase)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code."""
+    """Entry point: simulate, print the summary and write the result set.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code, 0 on success.
+    """
     args = build_parser().parse_args(argv)
     params = parameters_from_args(args)
     check_output_folder(args.out)  # before any work: a bad --out costs nothing

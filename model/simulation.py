@@ -39,9 +39,17 @@ _ANGLES = ("roll", "pitch")
 def divergence_bounds(n_states: int) -> np.ndarray:
     """Largest ``|x_i|`` of each state before a run counts as diverged.
 
-    :data:`DIVERGENCE_LIMITS` on the positions (``"position"`` [m]) and
-    angles (``"angle"`` [rad]) of :data:`model.dynamics.POSITION_NAMES`;
-    rates, pressures and valve states are unbounded (``inf``).
+    Parameters
+    ----------
+    n_states : int
+        Number of states of the plant.
+
+    Returns
+    -------
+    ndarray, shape (n_states,)
+        :data:`DIVERGENCE_LIMITS` on the positions (``"position"`` [m]) and
+        angles (``"angle"`` [rad]) of :data:`model.dynamics.POSITION_NAMES`;
+        rates, pressures and valve states are unbounded (``inf``).
     """
     bound = np.full(n_states, np.inf)
     for i, name in enumerate(POSITION_NAMES):
@@ -52,8 +60,10 @@ def divergence_bounds(n_states: int) -> np.ndarray:
 class SimulationError(RunError):
     """The simulation diverged or produced a non-finite value.
 
-    Attributes
+    Parameters
     ----------
+    message : str
+        What diverged, when and how.
     time : float
         Time of the first bad sample [s].
     state : str
@@ -79,6 +89,7 @@ class SimulationResult:
     outputs : ndarray, shape (N, ny)
         Named outputs at each time, SI units.
     state_names, output_names : tuple of str
+        Names of the columns of ``states`` and ``outputs``.
     settings : dict
         What produced the run (plant, road, parameters), JSON-serialisable.
     """
@@ -91,7 +102,23 @@ class SimulationResult:
     settings: dict = field(default_factory=dict)
 
     def output(self, name: str) -> np.ndarray:
-        """Time history of one named output."""
+        """Time history of one named output.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`output_names`.
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            The output at every sample, SI units (:func:`model.dynamics.output_units`).
+
+        Raises
+        ------
+        ValueError
+            For an unknown name; the message lists the valid ones.
+        """
         try:
             return self.outputs[:, self.output_names.index(name)]
         except ValueError:
@@ -99,7 +126,23 @@ class SimulationResult:
                 f"unknown output {name!r}; valid: {', '.join(self.output_names)}") from None
 
     def state(self, name: str) -> np.ndarray:
-        """Time history of one named state."""
+        """Time history of one named state.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`state_names`.
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            The state at every sample (SI units, pressures in MPa).
+
+        Raises
+        ------
+        ValueError
+            For an unknown name; the message lists the valid ones.
+        """
         try:
             return self.states[:, self.state_names.index(name)]
         except ValueError:
@@ -116,6 +159,16 @@ class SimulationResult:
 
         ISE is the integral of the squared signal, ``sum(y^2) * dt`` [unit^2 s];
         RMS is ``sqrt(mean(y^2))``; peak is ``max |y|``.
+
+        Parameters
+        ----------
+        names : sequence of str, optional
+            Output names (default: all of :attr:`output_names`).
+
+        Returns
+        -------
+        dict of str to dict
+            ``{name: {"ise": ..., "rms": ..., "peak": ...}}`` in the output's unit.
         """
         names = self.output_names if names is None else names
         out = {}
@@ -127,10 +180,17 @@ class SimulationResult:
         return out
 
     def flags(self) -> dict[str, float]:
-        """Fractions of time any valve saturated, any square root was floored,
-        any relief valve was open (these three 0 for the passive plant), any
-        suspension was on a stop and any wheel was off the road; and
-        ``pressure_peak_ratio``, the largest ``|P_L| / P_s`` (0 when passive)."""
+        """How often the physical limits acted.
+
+        Returns
+        -------
+        dict of str to float
+            Fractions of time [-] any valve saturated, any square root was floored,
+            any relief valve was open (these three 0 for the passive plant), any
+            suspension was on a stop and any wheel was off the road (the names of
+            :data:`FLAG_OUTPUTS`); and ``pressure_peak_ratio``, the largest
+            ``|P_L| / P_s`` [-] (0 when passive).
+        """
         out = {}
         for base in FLAG_OUTPUTS:
             cols = [i for i, n in enumerate(self.output_names)
@@ -147,13 +207,23 @@ class SimulationResult:
 def disturbance_matrix(road: RoadProfile, torque_x: Any, torque_y: Any) -> np.ndarray:
     """The disturbance inputs, one column per road sample.
 
-    Rows as :data:`model.dynamics.DISTURBANCE_NAMES`: road heights [m] and
-    rates [m/s] under wheels 1..4, then the roll and pitch torques [N m]
-    (each a number or one value per sample).
+    Parameters
+    ----------
+    road : RoadProfile
+        Road heights and rates under wheels 1..4.
+    torque_x, torque_y : float or ndarray of shape (N,)
+        Roll and pitch torques [N m], a number or one value per road sample.
 
     Returns
     -------
     ndarray, shape (10, N)
+        Rows as :data:`model.dynamics.DISTURBANCE_NAMES`: road heights [m] and
+        rates [m/s] under wheels 1..4, then the roll and pitch torques [N m].
+
+    Raises
+    ------
+    ValueError
+        For a torque of the wrong length or not finite.
     """
     n = road.t.size
     nw = N_WHEELS
@@ -232,6 +302,11 @@ class Simulator:
             Initial state (default: rest).
         settings : mapping, optional
             Extra entries for :attr:`SimulationResult.settings`.
+
+        Returns
+        -------
+        SimulationResult
+            The time, states and outputs at every sample of the road.
 
         Raises
         ------
@@ -333,6 +408,32 @@ def simulate(road: RoadProfile, *, active: bool = True, parameters: Parameters |
              actuator: Actuator = "force", valve_lag: bool = False, compensation: bool = True,
              controller: Controller | None = None, compile: CompileOptions | None = None,
              **run_kwargs: Any) -> SimulationResult:
-    """Build a :class:`Simulator` and run it once (see :meth:`Simulator.run`)."""
+    """Build a :class:`Simulator` and run it once.
+
+    Parameters
+    ----------
+    road : RoadProfile
+        Road heights and rates; its uniform time step is the integration step.
+    active : bool
+        Active (hydraulic actuators) or passive plant.
+    parameters : Parameters, optional
+        Plant parameters (default: the paper's).
+    actuator : {"force", "valve"}
+        Input meaning of the active plant (see :func:`model.dynamics.build_plant`).
+    valve_lag, compensation : bool
+        Options of :func:`model.dynamics.build_plant`.
+    controller : Controller, optional
+        Feedback law; without it the inputs are open-loop commands.
+    compile : CompileOptions, optional
+        ``CompileOptions(enabled=False)`` runs on CasADi's virtual machine.
+    **run_kwargs
+        Keywords of :meth:`Simulator.run` (``theta``, ``inputs``, ``torque_x``,
+        ``torque_y``, ``x0``, ``settings``).
+
+    Returns
+    -------
+    SimulationResult
+        The run.
+    """
     sim = Simulator(active, actuator, valve_lag, compensation, controller, compile)
     return sim.run(road, parameters, **run_kwargs)
