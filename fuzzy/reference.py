@@ -92,7 +92,8 @@ def implied_area(strength: float, half_width: float, implication: str) -> float:
     strength : float
         Rule strength (premise value) in [0, 1].
     half_width : float
-        Half-width of the output triangle (apex of height 1), any unit.
+        Half-width of the output triangle (apex of height 1), in the output's
+        unit ([N] for the ABCF controllers).
     implication : {"prod", "min"}
         "prod" scales the triangle to height ``strength``; "min" clips it at
         that height, leaving a trapezoid.

@@ -150,7 +150,7 @@ def _problems(module: str) -> tuple[str, ...]:
         if name.startswith("_") or getattr(obj, "__module__", None) != module:
             continue
         where = f"{module}.{name}"
-        if inspect.isfunction(obj):
+        if inspect.isfunction(inspect.unwrap(obj)) and not inspect.isclass(obj):
             problems += _check_callable(where, obj, inspect.getdoc(obj) or "", skip_first=False)
         elif inspect.isclass(obj):
             doc = obj.__doc__ or ""

@@ -121,12 +121,15 @@ class BatchCostRunner:
     Parameters
     ----------
     plant : Plant
+        The plant (:func:`model.dynamics.build_plant`).
     signals : casadi.Function
         ``(m) -> s``: the signals whose squares are integrated.
     controller : Controller, optional
+        Feedback law on the measurements; without it the inputs are zero.
     workers : int
         Threads for a batch.
     compile : CompileOptions, optional
+        Compiler, cache, kernel and arithmetic (default :class:`CompileOptions`).
     chunk_steps : int
         Steps per compiled chunk.
     name : str
@@ -254,6 +257,7 @@ class BatchCostRunner:
         roads : RoadProfile or sequence
             All on the same time grid.
         parameters : Parameters or sequence, optional
+            Plant parameters, one set for all runs or one per run (default: the paper's).
         theta : ndarray, shape (n_theta,) or (n, n_theta), optional
             Controller parameters (default: the controller's own).
         torque_x, torque_y : float or sequence of float

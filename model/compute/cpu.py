@@ -48,6 +48,11 @@ def cpu_flags() -> frozenset[str]:
 
     The kernel lists ``avx512f`` only when it also saves the AVX-512 state,
     so a listed set is usable by processes.
+
+    Returns
+    -------
+    frozenset of str
+        The flags of ``/proc/cpuinfo`` (``"avx2"``, ``"fma"``, ``"avx512f"``...).
     """
     if platform.system() != "Linux":
         return frozenset()
@@ -62,19 +67,57 @@ def cpu_flags() -> frozenset[str]:
 
 
 def vector_isas(flags: frozenset[str] | None = None) -> tuple[VectorISA, ...]:
-    """The instruction sets of :data:`ISAS` this CPU has, widest first."""
+    """The instruction sets of :data:`ISAS` this CPU has, widest first.
+
+    Parameters
+    ----------
+    flags : frozenset of str, optional
+        CPU feature flags (default :func:`cpu_flags`).
+
+    Returns
+    -------
+    tuple of VectorISA
+        Those whose flags are all in ``flags``.
+    """
     flags = cpu_flags() if flags is None else flags
     return tuple(i for i in ISAS if set(i.cpu_flags) <= flags)
 
 
 def best_isa(flags: frozenset[str] | None = None) -> VectorISA | None:
-    """The widest instruction set this CPU has, or ``None`` (scalar kernel only)."""
+    """The widest instruction set this CPU has.
+
+    Parameters
+    ----------
+    flags : frozenset of str, optional
+        CPU feature flags (default :func:`cpu_flags`).
+
+    Returns
+    -------
+    VectorISA or None
+        The first of :func:`vector_isas`, or ``None`` (scalar kernel only).
+    """
     found = vector_isas(flags)
     return found[0] if found else None
 
 
 def isa_by_name(name: str) -> VectorISA:
-    """The :class:`VectorISA` called ``name`` (``"avx512"``, ``"avx2"``)."""
+    """The :class:`VectorISA` called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        ``"avx512"`` or ``"avx2"``.
+
+    Returns
+    -------
+    VectorISA
+        The instruction set of :data:`ISAS` of that name.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name.
+    """
     for isa in ISAS:
         if isa.name == name:
             return isa

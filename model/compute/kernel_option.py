@@ -28,6 +28,7 @@ def add_kernel_argument(parser: argparse.ArgumentParser | argparse._ArgumentGrou
     Parameters
     ----------
     parser : argparse.ArgumentParser or argument group
+        Where the options go.
     arithmetic : bool
         Whether to add ``--arithmetic`` too.
     """
@@ -52,10 +53,17 @@ def kernel_compile_options(args: argparse.Namespace,
         From a parser given :func:`add_kernel_argument`; a missing option
         keeps ``base``'s value.
     base : CompileOptions, optional
+        The options to change (default :class:`CompileOptions`).
 
     Returns
     -------
     CompileOptions
+        ``base`` with ``kernel``, ``sine`` and ``reciprocals`` from the arguments.
+
+    Raises
+    ------
+    ValueError
+        For an ``arithmetic`` not in :data:`ARITHMETICS`.
     """
     base = base or CompileOptions()
     changes: dict[str, object] = {}

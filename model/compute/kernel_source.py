@@ -54,6 +54,7 @@ class KernelArithmetic:
     Parameters
     ----------
     sine : {"libm", "polynomial"}
+        The sine of the generated code (:attr:`model.compute.compiled.CompileOptions.sine`).
     reciprocals : bool
         Divisions by run constants as multiplications by reciprocals.
     """
@@ -316,6 +317,7 @@ def kernel_source(step: ca.Function, lanes: int,
     lanes : int
         1 (scalar twin), 4 (AVX2) or 8 (AVX-512).
     arithmetic : KernelArithmetic, optional
+        Sine and reciprocals (default: exactly CasADi's arithmetic).
 
     Returns
     -------

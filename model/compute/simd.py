@@ -32,12 +32,34 @@ _ALIGN = 64
 
 
 def arithmetic_of(options: CompileOptions) -> KernelArithmetic:
-    """The kernel arithmetic chosen by compile options."""
+    """The kernel arithmetic chosen by compile options.
+
+    Parameters
+    ----------
+    options : CompileOptions
+        The options; ``sine`` and ``reciprocals`` are read.
+
+    Returns
+    -------
+    KernelArithmetic
+        The same choices for the lane kernel.
+    """
     return KernelArithmetic(sine=options.sine, reciprocals=options.reciprocals)
 
 
 def aligned_zeros(shape: tuple[int, ...]) -> np.ndarray:
-    """A C-ordered float64 array of zeros whose data start on a 64-byte boundary."""
+    """A C-ordered float64 array of zeros whose data start on a 64-byte boundary.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The array's shape.
+
+    Returns
+    -------
+    ndarray
+        The zeros, a view into a slightly larger buffer.
+    """
     n = int(np.prod(shape))
     raw = np.zeros(n + _ALIGN // 8, dtype=np.float64)
     start = (-raw.ctypes.data % _ALIGN) // 8
@@ -46,7 +68,31 @@ def aligned_zeros(shape: tuple[int, ...]) -> np.ndarray:
 
 def lane_build(stepper: CostStepper, isa: VectorISA | None,
                options: CompileOptions) -> tuple[str, str, tuple[str, ...]]:
-    """Library name stem, C source and compiler flags of a lane kernel."""
+    """Library name stem, C source and compiler flags of a lane kernel.
+
+    Parameters
+    ----------
+    stepper : CostStepper
+        The cost step (:func:`model.integrator.make_cost_stepper`).
+    isa : VectorISA or None
+        Instruction set; ``None`` for the scalar twin.
+    options : CompileOptions
+        Compiler, flags, cache and arithmetic.
+
+    Returns
+    -------
+    name : str
+        ``{step name}_{isa}`` (``_scalar`` without one).
+    source : str
+        The kernel's C (:func:`model.compute.kernel_source.kernel_source`).
+    flags : tuple of str
+        ``options.flags`` and the instruction set's flags.
+
+    Raises
+    ------
+    KernelUnavailable
+        When the step's source is not lane-wise.
+    """
     tag = isa.name if isa is not None else "scalar"
     lanes = isa.lanes if isa is not None else 1
     flags = options.flags + (isa.flags if isa is not None else ())
@@ -60,6 +106,15 @@ def prebuild(stepper: CostStepper, isas: list[VectorISA], options: CompileOption
     Only speeds up a cold cache: whatever fails here, or is damaged, is left
     to :class:`LaneKernel`, which checks, rebuilds and warns as usual (the
     warnings of this pass are dropped).
+
+    Parameters
+    ----------
+    stepper : CostStepper
+        The cost step (:func:`model.integrator.make_cost_stepper`).
+    isas : list of VectorISA
+        The instruction sets to build.
+    options : CompileOptions
+        Compiler, flags, cache and arithmetic.
     """
     try:
         jobs = [lane_build(stepper, isa, options) for isa in isas]
@@ -88,6 +143,7 @@ class LaneKernel:
     Parameters
     ----------
     stepper : CostStepper
+        The cost step to run lane-wise (:func:`model.integrator.make_cost_stepper`).
     isa : VectorISA or None
         Instruction set (its flags are added to ``options.flags`` and so to
         the compile-cache key); ``None`` builds the scalar twin (L = 1).

@@ -95,16 +95,46 @@ class ClosedLoopSettings:
             object.__setattr__(self, name, bool(value))
 
     def plant(self) -> Plant:
-        """The active plant these settings drive."""
+        """The active plant these settings drive.
+
+        Returns
+        -------
+        Plant
+            ``build_plant(True, actuator, valve_lag, compensation)``.
+        """
         return build_plant(True, self.actuator, self.valve_lag, self.compensation)
 
     def gains(self) -> np.ndarray:
-        """Input gains, shape (2, 5): row 0 ``g_e`` [1/m], row 1 ``g_de`` [s/m]."""
+        """Input gains of the five controllers.
+
+        Returns
+        -------
+        ndarray, shape (2, 5)
+            Row 0 ``g_e`` [1/m], row 1 ``g_de`` [s/m].
+        """
         return np.tile([[self.gain_e], [self.gain_de]], (1, N_CONTROLLERS))
 
 
 def pack_theta(centres: np.ndarray, gains: np.ndarray) -> np.ndarray:
-    """Controller parameter vector from centres (5, 7) [N] and gains (2, 5)."""
+    """Controller parameter vector from centres and gains.
+
+    Parameters
+    ----------
+    centres : ndarray, shape (5, 7)
+        Output centres of the five controllers [N].
+    gains : ndarray, shape (2, 5)
+        Input gains (:meth:`ClosedLoopSettings.gains`): ``g_e`` [1/m], ``g_de`` [s/m].
+
+    Returns
+    -------
+    ndarray, shape (45,)
+        The centres row by row, then the gains column by column.
+
+    Raises
+    ------
+    ValueError
+        For centres of another shape.
+    """
     centres = np.asarray(centres, float)
     if centres.shape != (N_CONTROLLERS, N_CENTRES):
         raise ValueError(f"centres must have shape ({N_CONTROLLERS}, {N_CENTRES}), "
@@ -113,10 +143,19 @@ def pack_theta(centres: np.ndarray, gains: np.ndarray) -> np.ndarray:
 
 
 def format_centres_table(centres: np.ndarray, reference: np.ndarray | None = None) -> str:
-    """Centres (5, 7) [N] as text in the layout of the paper's Table 3.
+    """Centres as text in the layout of the paper's Table 3.
 
-    Rows c1..c7, one column per controller; with ``reference`` (5, 7) [N],
-    each row is followed by the reference's, labelled ``(paper)``.
+    Parameters
+    ----------
+    centres : ndarray, shape (5, 7)
+        Output centres of the five controllers [N].
+    reference : ndarray, shape (5, 7), optional
+        Centres to print under each row, labelled ``(paper)`` [N].
+
+    Returns
+    -------
+    str
+        Rows c1..c7, one column per controller.
     """
     lines = ["Center " + "".join(f"{'Controller ' + str(i + 1):>14s}"
                                  for i in range(N_CONTROLLERS))]
@@ -133,8 +172,22 @@ def abcf_controller(plant: Plant, settings: ClosedLoopSettings,
                     name: str = "abcf") -> Controller:
     """The five Mamdani controllers as one :class:`model.integrator.Controller`.
 
-    ``theta`` = centres (5 x 7, row-major: controller by controller) then
-    gains (2 x 5, column by column); see :func:`pack_theta`.
+    Parameters
+    ----------
+    plant : Plant
+        The active plant whose measurements the controllers read
+        (:meth:`ClosedLoopSettings.plant`).
+    settings : ClosedLoopSettings
+        Fuzzy operators, actuator reading and input gains.
+    name : str
+        Function name (C symbol).
+
+    Returns
+    -------
+    Controller
+        ``law(m, theta) -> u``, ``theta`` = centres (5 x 7, row-major: controller by
+        controller) then gains (2 x 5, column by column); see :func:`pack_theta`.
+        The default ``theta`` has zero centres and the settings' gains.
     """
     bank = mamdani_bank(N_CONTROLLERS, settings.fuzzy, name=f"{name}_bank")
     m = ca.SX.sym("m", len(plant.measurement_names))

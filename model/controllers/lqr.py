@@ -215,6 +215,11 @@ class LQRWeights:
 
         A signal that is not penalised is written ``"inf"``, the one encoding
         of infinity in the project's JSON files (:func:`model.workbench.files.jsonable`).
+
+        Returns
+        -------
+        dict of str to float or str
+            One entry per field, in the field's unit.
         """
         out: dict[str, Any] = {}
         for f in fields(self):
@@ -261,6 +266,7 @@ class LQRDesign:
     frequencies_hz, damping : ndarray
         Their natural frequencies ``|p| / 2 pi`` [Hz] and damping ratios.
     weights : LQRWeights
+        The weights of the design.
     model : str
         ``"reduced"`` or ``"full"``.
     friction : bool
@@ -366,10 +372,13 @@ def weight_matrices(C: np.ndarray, D: np.ndarray, output_names: tuple[str, ...] 
     Parameters
     ----------
     C : ndarray, shape (ny, n)
+        Output matrix of the design model.
     D : ndarray, shape (ny, m)
+        Feed-through matrix of the design model.
     output_names : sequence of str
         Names of the ``ny`` outputs.
     weights : LQRWeights
+        Largest acceptable values of the outputs and the force.
 
     Returns
     -------
@@ -496,6 +505,17 @@ class LQRDesigner:
     def design(self, weights: LQRWeights | Mapping[str, Any] | None = None) -> LQRDesign:
         """The LQR design of these weights (see :func:`design_lqr`).
 
+        Parameters
+        ----------
+        weights : LQRWeights or mapping, optional
+            Largest acceptable values (default :class:`LQRWeights`); a mapping is
+            passed to ``LQRWeights(**weights)``.
+
+        Returns
+        -------
+        LQRDesign
+            The gain, the Riccati solution and the design model's closed-loop poles.
+
         Raises
         ------
         ValueError
@@ -531,14 +551,38 @@ class LQRDesigner:
                          parameters=self.parameters)
 
     def closed_loop_poles(self, design: LQRDesign) -> np.ndarray:
-        """:func:`closed_loop_poles` of ``design`` on these nominal parameters, with friction."""
+        """:func:`closed_loop_poles` of ``design`` on these nominal parameters, with friction.
+
+        Parameters
+        ----------
+        design : LQRDesign
+            A design of this designer (:meth:`design`).
+
+        Returns
+        -------
+        ndarray of complex
+            The poles of the full 21-state closed loop, sorted by magnitude [1/s].
+        """
         if self._check is None:
             self._check = _design_model(self.parameters, "full", True)
         return _poles(self._check, design, None)
 
 
 def is_stable(poles: np.ndarray, margin: float = 0.0) -> bool:
-    """Whether every pole has a real part below ``-margin`` [1/s] (and is finite)."""
+    """Whether every pole has a real part below ``-margin`` (and is finite).
+
+    Parameters
+    ----------
+    poles : ndarray of complex
+        Closed-loop poles [1/s].
+    margin : float
+        Stability margin [1/s] (default 0).
+
+    Returns
+    -------
+    bool
+        ``True`` when all poles are finite with real parts below ``-margin``.
+    """
     poles = np.asarray(poles)
     return bool(np.all(np.isfinite(poles)) and np.all(poles.real < -margin))
 
@@ -550,6 +594,7 @@ def lqr_controller(design: LQRDesign, name: str = "lqr",
     Parameters
     ----------
     design : LQRDesign
+        The design (:func:`design_lqr`).
     name : str
         Function name (C symbol).
     force_bound : float, optional
@@ -602,6 +647,7 @@ def closed_loop_poles(design: LQRDesign, parameters: Parameters | None = None,
     Parameters
     ----------
     design : LQRDesign
+        The design (:func:`design_lqr`).
     parameters : Parameters, optional
         Plant parameters (default: the design's).
     friction : bool
@@ -641,10 +687,12 @@ def design_summary(design: LQRDesign) -> str:
     Parameters
     ----------
     design : LQRDesign
+        The design (:func:`design_lqr`).
 
     Returns
     -------
     str
+        The report, several lines.
     """
     lines = [f"LQR design on the {design.model} model ({len(design.state_names)} states, "
              f"friction {'linearised' if design.friction else 'left out'}), "

@@ -95,7 +95,14 @@ class Case:
                             self.road.duration)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON description: road, grid, torques and settle time."""
+        """JSON description: road, grid, torques and settle time.
+
+        Returns
+        -------
+        dict
+            ``name``, ``description``, ``road``, ``road_settings``, ``dt_s`` [s],
+            ``duration_s`` [s], ``samples``, ``settle_time_s`` [s] and the case's settings.
+        """
         return {"name": self.name, "description": self.description,
                 "road": self.road.name, "road_settings": dict(self.road.settings),
                 "dt_s": self.road.dt, "duration_s": self.road.duration,

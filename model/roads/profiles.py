@@ -192,6 +192,11 @@ def training_step(frequency: float = TRAINING_FREQUENCY,
         Square-wave frequency [Hz] (default the training road's 0.3334 Hz).
     steps_per_period : int
         Steps per period (default 3000: h = 0.9998 ms).
+
+    Returns
+    -------
+    float
+        ``1 / (frequency steps_per_period)`` [s].
     """
     return 1.0 / frequency / steps_per_period
 
@@ -206,6 +211,11 @@ def aligned_step(frequency: float, step: float) -> float:
         Square-wave frequency [Hz].
     step : float
         Wanted step [s] (e.g. :data:`model.integrator.DEFAULT_STEP`).
+
+    Returns
+    -------
+    float
+        The aligned step [s].
     """
     half = 0.5 / frequency
     return half / max(1, round(half / step))
@@ -228,6 +238,11 @@ def training_road(periods: float = TRAINING_PERIODS, frequency: float = TRAINING
     steps_per_period : int
         RK4 steps per period; 3000 gives h = 0.9998 ms with the switches on
         grid points.
+
+    Returns
+    -------
+    RoadProfile
+        The square road on its time grid.
     """
     period = 1.0 / frequency
     return square_road(time_grid(periods * period, training_step(frequency, steps_per_period)),
