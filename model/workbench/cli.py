@@ -61,7 +61,17 @@ def accept_negative_numbers(parser: argparse.ArgumentParser) -> argparse.Argumen
     argparse only takes ``-1`` / ``-1.5`` for values; with this, ``-1e6`` and
     ``-inf`` are values too (the latter to be refused with a clear message by
     the option's checks). A parser with an option that itself looks like a
-    negative number (``-1``) is left as it is. Returns ``parser``.
+    negative number (``-1``) is left as it is.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The parser to change (an argument group is left as it is).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        ``parser``.
     """
     if isinstance(parser, argparse.ArgumentParser) and not parser._has_negative_number_optionals:
         parser._negative_number_matcher = NEGATIVE_NUMBER
@@ -69,8 +79,14 @@ def accept_negative_numbers(parser: argparse.ArgumentParser) -> argparse.Argumen
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """``argparse.ArgumentParser`` that reads ``-1e6`` and ``-inf`` as values
-    (:func:`accept_negative_numbers`)."""
+    """``argparse.ArgumentParser`` that reads ``-1e6`` and ``-inf`` as values.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        Those of ``argparse.ArgumentParser``; :func:`accept_negative_numbers`
+        is applied to the new parser.
+    """
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -85,7 +101,23 @@ def _number(text: str) -> float:
 
 
 def finite_float(text: str) -> float:
-    """argparse ``type``: a finite number (NaN and infinity are refused)."""
+    """argparse ``type``: a finite number (NaN and infinity are refused).
+
+    Parameters
+    ----------
+    text : str
+        The option's value as typed.
+
+    Returns
+    -------
+    float
+        The value.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For text that is not a finite number.
+    """
     value = _number(text)
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
@@ -93,7 +125,23 @@ def finite_float(text: str) -> float:
 
 
 def positive_float(text: str) -> float:
-    """argparse ``type``: a finite number > 0."""
+    """argparse ``type``: a finite number > 0.
+
+    Parameters
+    ----------
+    text : str
+        The option's value as typed.
+
+    Returns
+    -------
+    float
+        The value.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For text that is not a finite number above 0.
+    """
     value = finite_float(text)
     if value <= 0.0:
         raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
@@ -101,7 +149,23 @@ def positive_float(text: str) -> float:
 
 
 def non_negative_float(text: str) -> float:
-    """argparse ``type``: a finite number >= 0."""
+    """argparse ``type``: a finite number >= 0.
+
+    Parameters
+    ----------
+    text : str
+        The option's value as typed.
+
+    Returns
+    -------
+    float
+        The value.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For text that is not a finite number, or a negative one.
+    """
     value = finite_float(text)
     if value < 0.0:
         raise argparse.ArgumentTypeError(f"must be non-negative, got {text!r}")
@@ -119,32 +183,74 @@ def _int_at_least(text: str, low: int) -> int:
 
 
 def non_negative_int(text: str) -> int:
-    """argparse ``type``: an integer >= 0."""
+    """argparse ``type``: an integer >= 0.
+
+    Parameters
+    ----------
+    text : str
+        The option's value as typed.
+
+    Returns
+    -------
+    int
+        The value.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For text that is not an integer >= 0.
+    """
     return _int_at_least(text, 0)
 
 
 def positive_int(text: str) -> int:
-    """argparse ``type``: an integer >= 1 (a count of threads, points ...)."""
+    """argparse ``type``: an integer >= 1 (a count of threads, points ...).
+
+    Parameters
+    ----------
+    text : str
+        The option's value as typed.
+
+    Returns
+    -------
+    int
+        The value.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For text that is not an integer >= 1.
+    """
     return _int_at_least(text, 1)
 
 
 def add_output_argument(parser: Parser, default: str) -> None:
-    """Add ``--out DIR``, the output folder, with this command's default."""
+    """Add ``--out DIR``, the output folder, with this command's default.
+
+    Also makes the parser read negative numbers as values (:func:`accept_negative_numbers`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option goes.
+    default : str
+        The command's default folder.
+    """
     accept_negative_numbers(parser)
     parser.add_argument("--out", default=default, help="output folder")
 
 
 def add_quiet_argument(parser: Parser, help: str = "no progress bar") -> None:
-    """Add ``--quiet``."""
+    """Add ``--quiet``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option goes.
+    help : str
+        The option's help text.
+    """
     parser.add_argument("--quiet", action="store_true", help=help)
-
-
-
-
-
-
-
-
 
 
 def _one_line_warning(message: Any, category: type, filename: str, lineno: int,
@@ -160,6 +266,11 @@ def one_line_warnings() -> Iterator[None]:
     ``UserWarning`` s (a cache file recomputed, ...) are what a command's user
     should read; other warnings keep Python's two-line format. The warning
     filters and ``warnings.showwarning`` are restored afterwards.
+
+    Yields
+    ------
+    None
+        Control to the block.
     """
     with warnings.catch_warnings():
         default_show = warnings.showwarning
@@ -190,6 +301,18 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     restored afterwards. Compiler warnings
     and other ``UserWarning`` s (cache notices, ...) are printed as one line
     ``warning: ...``; library-internal warnings keep Python's format.
+
+    Parameters
+    ----------
+    main : callable
+        A command's ``main(argv) -> int``.
+    argv : sequence of str, optional
+        Its arguments (default: ``sys.argv[1:]``, as ``main`` reads them).
+
+    Returns
+    -------
+    int
+        ``main``'s exit code, or the exit code of the error or signal.
     """
     try:
         with interrupts_raised(), one_line_warnings():

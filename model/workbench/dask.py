@@ -40,7 +40,18 @@ first 8-byte length above this is not the Dask protocol."""
 
 
 def require_distributed() -> Any:
-    """Import ``distributed`` or raise a ValueError that says how to install it."""
+    """Import ``distributed`` or raise a ValueError that says how to install it.
+
+    Returns
+    -------
+    module
+        The ``distributed`` package.
+
+    Raises
+    ------
+    ValueError
+        When ``distributed`` is not installed.
+    """
     try:
         import distributed
     except ImportError:
@@ -51,6 +62,19 @@ def require_distributed() -> Any:
 
 def parse_address(address: str) -> tuple[str, int]:
     """``(host, port)`` of a scheduler address ``[tcp://]HOST[:PORT]``.
+
+    Parameters
+    ----------
+    address : str
+        The address; an IPv6 host in brackets (``tcp://[::1]:8786``), the port
+        :data:`DEFAULT_PORT` when none is given.
+
+    Returns
+    -------
+    host : str
+        The host, without brackets.
+    port : int
+        The port.
 
     Raises
     ------
@@ -114,7 +138,7 @@ def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
     address : str
         ``[tcp://]HOST[:PORT]``.
     timeout : float
-        Seconds for the connection and for the first answer, each.
+        Seconds for the connection and for the first answer, each [s].
 
     Returns
     -------
@@ -164,6 +188,7 @@ def connect(scheduler: Any, timeout: float = SCHEDULER_TIMEOUT) -> tuple[Any, bo
     Parameters
     ----------
     scheduler : str or distributed.Client
+        ``[tcp://]HOST[:PORT]``, or a client (returned as it is).
     timeout : float
         Seconds for the probe (:func:`probe_scheduler`) and the connection [s].
 
@@ -191,6 +216,18 @@ def connect(scheduler: Any, timeout: float = SCHEDULER_TIMEOUT) -> tuple[Any, bo
 
 def wait_for_a_worker(client: Any, timeout: float = SCHEDULER_TIMEOUT) -> list[str]:
     """The addresses of the scheduler's workers, waiting up to ``timeout`` for one.
+
+    Parameters
+    ----------
+    client : distributed.Client
+        A connected client (:func:`connect`).
+    timeout : float
+        Longest wait for a first worker [s].
+
+    Returns
+    -------
+    list of str
+        The workers' addresses, sorted.
 
     Raises
     ------
@@ -226,6 +263,7 @@ def add_scheduler_arguments(parser: argparse.ArgumentParser | argparse._Argument
     Parameters
     ----------
     parser : argparse.ArgumentParser or argument group
+        Where the options go.
     what : str
         What one task of the cluster is, for the help text ("each seed").
     """

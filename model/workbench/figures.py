@@ -36,7 +36,20 @@ _TEXT_FONTSIZE = 7.0  # [pt]; 118 characters of DejaVu Sans Mono fit 8.27 in min
 
 
 def new_figure(figsize: tuple[float, float] = A4_PORTRAIT, **kwargs) -> Figure:
-    """A :class:`Figure` with an Agg canvas attached (no pyplot, no global state)."""
+    """A :class:`Figure` with an Agg canvas attached (no pyplot, no global state).
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Width and height [inch] (default :data:`A4_PORTRAIT`).
+    **kwargs
+        Other keywords of :class:`matplotlib.figure.Figure`.
+
+    Returns
+    -------
+    Figure
+        The empty figure.
+    """
     fig = Figure(figsize=figsize, **kwargs)
     FigureCanvasAgg(fig)
     return fig
@@ -62,6 +75,22 @@ def text_page(title: str, text: str, *, subtitle: str | None = None,
     Lines longer than the page is wide are wrapped (continuation lines
     indented), so no text runs off the page; use :func:`text_pages` for text
     longer than one page.
+
+    Parameters
+    ----------
+    title : str
+        The page title.
+    text : str
+        The body, in monospace.
+    subtitle : str, optional
+        An italic line under the title.
+    fontsize : float
+        Font size of the body [pt]; the wrapping width follows it.
+
+    Returns
+    -------
+    Figure
+        The page.
     """
     fig = new_figure(A4_PORTRAIT)
     width = int(CHARS_PER_LINE * _TEXT_FONTSIZE / fontsize)
@@ -76,10 +105,24 @@ def text_page(title: str, text: str, *, subtitle: str | None = None,
 
 def text_pages(title: str, text: str, lines_per_page: int = LINES_PER_PAGE
                ) -> list[tuple[str, Figure]]:
-    """A long text as titled A4 pages: ``[(page title, figure), ...]``.
+    """A long text as titled A4 pages.
 
     Lines are wrapped to the page width first; pages after the first are
     titled ``"<title> (k/n)"``.
+
+    Parameters
+    ----------
+    title : str
+        The title of the first page.
+    text : str
+        The text, in monospace.
+    lines_per_page : int
+        Lines on a page (default :data:`LINES_PER_PAGE`).
+
+    Returns
+    -------
+    list of (str, Figure)
+        ``[(page title, figure), ...]``.
     """
     lines = _wrap(text, CHARS_PER_LINE).splitlines() or [""]
     chunks = [lines[i:i + lines_per_page] for i in range(0, len(lines), lines_per_page)]
@@ -94,7 +137,20 @@ PageSource = Union[Figure, Callable[[], Figure]]
 
 
 def pdf_bytes(pages: Iterable[PageSource], metadata: Mapping[str, str] | None = None) -> bytes:
-    """The PDF of ``pages`` rendered in memory (see :func:`write_pdf` for the arguments)."""
+    """The PDF of ``pages`` rendered in memory.
+
+    Parameters
+    ----------
+    pages : iterable of Figure or callable returning a Figure
+        The pages in order (see :func:`write_pdf`).
+    metadata : mapping, optional
+        PDF document information (``Title``, ``Subject`` ...).
+
+    Returns
+    -------
+    bytes
+        The PDF file.
+    """
     from matplotlib.backends.backend_pdf import PdfPages
 
     buf = io.BytesIO()
@@ -137,6 +193,7 @@ def overflowing_text(fig: Figure, tolerance: float = 1.0) -> list[str]:
     Parameters
     ----------
     fig : Figure
+        The figure to check.
     tolerance : float
         Pixels a text may overhang before it counts (anti-aliasing) [px].
 

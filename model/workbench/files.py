@@ -46,6 +46,18 @@ def stage_bytes(path: str | Path, data: bytes) -> Path:
     The caller renames it onto ``path`` (``os.replace``) or removes it; this
     is the first half of :func:`atomic_write_bytes`, for writers that must
     have several files ready before replacing any (a result set).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (its folder is created if missing).
+    data : bytes
+        The content.
+
+    Returns
+    -------
+    pathlib.Path
+        The temporary file, ``.{name}.*.tmp`` in the folder of ``path``.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -64,7 +76,20 @@ def stage_bytes(path: str | Path, data: bytes) -> Path:
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
+    """Write ``data`` to ``path`` through a temporary file and ``os.replace``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (its folder is created if missing).
+    data : bytes
+        The content.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     path = Path(path)
     tmp = stage_bytes(path, data)
     try:
@@ -77,7 +102,18 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
 
 
 def file_digest(path: str | Path) -> str:
-    """SHA-256 of a file's content, read in 1 MiB blocks (hex)."""
+    """SHA-256 of a file's content, read in 1 MiB blocks.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    str
+        The digest in hexadecimal.
+    """
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
@@ -111,6 +147,16 @@ def jsonable(obj: Any) -> Any:
 
     ``inf`` and ``nan`` become the strings ``"inf"``, ``"-inf"`` and ``"nan"``
     (JSON has no such numbers).
+
+    Parameters
+    ----------
+    obj : object
+        A value, nested dicts, lists and tuples included; paths become strings.
+
+    Returns
+    -------
+    object
+        The same structure in plain Python values (dict keys as strings, tuples as lists).
 
     Notes
     -----
@@ -226,24 +272,69 @@ def _indented(data: Any) -> str:
 def json_bytes(data: Any) -> bytes:
     """``data`` as indented JSON (the content :func:`write_json` writes).
 
-    The text of ``json.dumps(jsonable(data), indent=2, allow_nan=False)``
-    plus a newline, written by :func:`_indented` (faster, the same bytes).
+    Parameters
+    ----------
+    data : object
+        Any value :func:`jsonable` converts: dicts, lists, numbers, strings, NumPy arrays.
+
+    Returns
+    -------
+    bytes
+        The text of ``json.dumps(jsonable(data), indent=2, allow_nan=False)``
+        plus a newline, written by :func:`_indented` (faster, the same bytes).
     """
     return (_indented(jsonable(data)) + "\n").encode()
 
 
 def write_json(path: str | Path, data: Any) -> Path:
-    """Write ``data`` as indented JSON, atomically."""
+    """Write ``data`` as indented JSON, atomically.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (its folder is created if missing).
+    data : object
+        Any value :func:`jsonable` converts: dicts, lists, numbers, strings, NumPy arrays.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     return atomic_write_bytes(path, json_bytes(data))
 
 
 def write_csv(path: str | Path, columns: Mapping[str, Sequence[float]]) -> Path:
-    """Write equal-length columns with a header row, atomically (full precision)."""
+    """Write equal-length columns with a header row, atomically (full precision).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (its folder is created if missing).
+    columns : mapping of str to sequence of float
+        Column name to values, all of one length.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     return atomic_write_bytes(path, csv_bytes(columns))
 
 
 def csv_bytes(columns: Mapping[str, Sequence[float]]) -> bytes:
-    """Equal-length columns with a header row as CSV (the content :func:`write_csv` writes)."""
+    """Equal-length columns with a header row as CSV (the content :func:`write_csv` writes).
+
+    Parameters
+    ----------
+    columns : mapping of str to sequence of float
+        Column name to values, all of one length.
+
+    Returns
+    -------
+    bytes
+        The CSV text, every value as ``repr(float)``.
+    """
     names = list(columns)
     data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
     buf = io.StringIO()
@@ -255,12 +346,36 @@ def csv_bytes(columns: Mapping[str, Sequence[float]]) -> bytes:
 
 
 def write_mat(path: str | Path, variables: Mapping[str, Any]) -> Path:
-    """Write a MATLAB ``.mat`` (v5) file atomically with ``scipy.io.savemat``."""
+    """Write a MATLAB ``.mat`` (v5) file atomically with ``scipy.io.savemat``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (its folder is created if missing).
+    variables : mapping of str to array_like
+        Variable name to value (1-D arrays are written as columns).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     return atomic_write_bytes(path, mat_bytes(variables))
 
 
 def mat_bytes(variables: Mapping[str, Any]) -> bytes:
-    """A MATLAB ``.mat`` (v5) file's content (what :func:`write_mat` writes)."""
+    """A MATLAB ``.mat`` (v5) file's content (what :func:`write_mat` writes).
+
+    Parameters
+    ----------
+    variables : mapping of str to array_like
+        Variable name to value (1-D arrays are written as columns).
+
+    Returns
+    -------
+    bytes
+        The compressed file.
+    """
     from scipy.io import savemat
     buf = io.BytesIO()
     savemat(buf, dict(variables), do_compression=True, oned_as="column")
@@ -268,7 +383,13 @@ def mat_bytes(variables: Mapping[str, Any]) -> bytes:
 
 
 def package_versions() -> dict[str, str]:
-    """Versions of Python and of the packages that shape the results."""
+    """Versions of Python and of the packages that shape the results.
+
+    Returns
+    -------
+    dict of str to str
+        ``python``, ``platform`` and each package's version (``"not installed"`` if absent).
+    """
     out = {"python": platform.python_version(), "platform": platform.platform()}
     for name in ("abcf-suspension", "casadi", "numpy", "scipy", "control", "matplotlib"):
         try:

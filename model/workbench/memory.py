@@ -29,8 +29,14 @@ _BYTES_PER_VALUE = 8
 
 
 def default_memory_limit() -> int:
-    """Half the machine's physical memory [bytes] (:data:`MEMORY_FRACTION`), or
-    :data:`FALLBACK_MEMORY_LIMIT` where the system does not say."""
+    """The default memory limit.
+
+    Returns
+    -------
+    int
+        Half the machine's physical memory [bytes] (:data:`MEMORY_FRACTION`), or
+        :data:`FALLBACK_MEMORY_LIMIT` where the system does not say.
+    """
     try:
         total = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
     except (AttributeError, ValueError, OSError):
@@ -39,7 +45,12 @@ def default_memory_limit() -> int:
 
 
 def memory_limit() -> int:
-    """The limit [bytes]: ``$ABCF_MEMORY_LIMIT_GIB`` GiB or :func:`default_memory_limit`.
+    """The memory limit of a run.
+
+    Returns
+    -------
+    int
+        ``$ABCF_MEMORY_LIMIT_GIB`` GiB, or :func:`default_memory_limit` [bytes].
 
     Raises
     ------
@@ -59,12 +70,36 @@ def memory_limit() -> int:
 
 
 def array_bytes(samples: int, columns: int) -> int:
-    """Bytes of ``samples x columns`` float64 values."""
+    """Bytes of ``samples x columns`` float64 values.
+
+    Parameters
+    ----------
+    samples : int
+        Number of time samples.
+    columns : int
+        Float64 values per sample.
+
+    Returns
+    -------
+    int
+        The size [bytes].
+    """
     return int(samples) * int(columns) * _BYTES_PER_VALUE
 
 
 def format_bytes(n: float) -> str:
-    """``n`` bytes as a reader takes it in: ``1.5 GiB``, ``7.3 TiB``."""
+    """A size as a reader takes it in: ``1.5 GiB``, ``7.3 TiB``.
+
+    Parameters
+    ----------
+    n : float
+        The size [bytes].
+
+    Returns
+    -------
+    str
+        Three significant digits and a binary unit (whole bytes below 1 KiB).
+    """
     for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
         if abs(n) < 1024 or unit == "PiB":
             return f"{n:.0f} {unit}" if unit == "B" else f"{n:.3g} {unit}"

@@ -39,6 +39,18 @@ DIGEST_KEY = "sha256"
 def check_output_folder(path: str | Path, option: str = "--out") -> Path:
     """The output folder, created if needed, or a clear error.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The folder.
+    option : str
+        The option that named it, for the messages (default ``"--out"``).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder, existing and writable.
+
     Raises
     ------
     ValueError
@@ -125,19 +137,53 @@ class FolderLock:
 
 
 def content_digest(data: Any) -> str:
-    """SHA-256 of a JSON value in canonical form (sorted keys, no spaces)."""
+    """SHA-256 of a JSON value in canonical form (sorted keys, no spaces).
+
+    Parameters
+    ----------
+    data : object
+        A value :func:`model.workbench.files.jsonable` converts.
+
+    Returns
+    -------
+    str
+        The digest in hexadecimal.
+    """
     text = json.dumps(jsonable(data), sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
 def seal(data: Mapping[str, Any]) -> dict[str, Any]:
-    """A copy of ``data`` with the digest of its content under :data:`DIGEST_KEY`."""
+    """A copy of ``data`` with the digest of its content under :data:`DIGEST_KEY`.
+
+    Parameters
+    ----------
+    data : mapping of str to object
+        A JSON document (an earlier digest in it is replaced).
+
+    Returns
+    -------
+    dict
+        The document and its :func:`content_digest`.
+    """
     body = {k: v for k, v in data.items() if k != DIGEST_KEY}
     return {**body, DIGEST_KEY: content_digest(body)}
 
 
 def unseal(data: Any, source: str | Path) -> dict[str, Any]:
     """Check the digest of a sealed document and return it without the digest.
+
+    Parameters
+    ----------
+    data : object
+        The document as read (:func:`json.loads`).
+    source : str or pathlib.Path
+        Where it was read from, for the messages.
+
+    Returns
+    -------
+    dict
+        The document without :data:`DIGEST_KEY`.
 
     Raises
     ------
@@ -180,7 +226,9 @@ def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str
     Parameters
     ----------
     folder : str or Path
+        The folder of the set (created if missing).
     files : mapping of file name to content
+        The files of the set, as bytes.
     manifest : str
         Name of the manifest file.
     info : mapping, optional
@@ -218,6 +266,19 @@ def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str
 
 def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:
     """Check a result set against its manifest; return the manifest's content.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        The folder of the set.
+    manifest : str
+        Name of the manifest file.
+
+    Returns
+    -------
+    dict
+        The manifest, unsealed: ``complete``, ``files`` (size and SHA-256 of each) and the
+        extra entries given to :func:`write_file_set`.
 
     Raises
     ------

@@ -58,6 +58,11 @@ def interrupts_raised() -> Iterator[None]:
     Outside the main thread this does nothing. The previous SIGINT, SIGTERM
     and SIGALRM handlers and the real-time interval timer are restored on
     exit.
+
+    Yields
+    ------
+    None
+        Control to the block.
     """
     if threading.current_thread() is not threading.main_thread():
         yield

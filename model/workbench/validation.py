@@ -23,7 +23,18 @@ def _unit(unit: str) -> str:
 
 
 def format_value(value: Any) -> str:
-    """A value as a user reads it: ``-3.0`` rather than ``np.float64(-3.0)``."""
+    """A value as a user reads it: ``-3.0`` rather than ``np.float64(-3.0)``.
+
+    Parameters
+    ----------
+    value : object
+        The value.
+
+    Returns
+    -------
+    str
+        Integers as ``int``, reals as ``float``, anything else by ``repr``.
+    """
     if isinstance(value, bool):
         return repr(value)
     if isinstance(value, numbers.Integral):
@@ -34,7 +45,18 @@ def format_value(value: Any) -> str:
 
 
 def format_values(values: Any) -> str:
-    """A sequence as a user reads it: ``(1.0, -2.0)`` rather than NumPy reprs."""
+    """A sequence as a user reads it: ``(1.0, -2.0)`` rather than NumPy reprs.
+
+    Parameters
+    ----------
+    values : object
+        A sequence (anything else is shown by :func:`format_value`).
+
+    Returns
+    -------
+    str
+        ``(a, b, ...)`` with each item as :func:`format_value` shows it.
+    """
     try:
         items = list(values)
     except TypeError:
@@ -46,6 +68,20 @@ def format_values(values: Any) -> str:
 
 def require_real(name: str, value: Any, unit: str = "") -> float:
     """``value`` as a float; NaN and infinity are allowed.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    value : object
+        The value to check.
+    unit : str
+        Its unit, for the message (``"kg"``; empty: none).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
 
     Raises
     ------
@@ -61,6 +97,20 @@ def require_real(name: str, value: Any, unit: str = "") -> float:
 def require_finite(name: str, value: Any, unit: str = "") -> float:
     """``value`` as a finite float.
 
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    value : object
+        The value to check.
+    unit : str
+        Its unit, for the message (``"kg"``; empty: none).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
     Raises
     ------
     ValueError
@@ -73,7 +123,27 @@ def require_finite(name: str, value: Any, unit: str = "") -> float:
 
 
 def require_positive(name: str, value: Any, unit: str = "") -> float:
-    """``value`` as a finite float > 0."""
+    """``value`` as a finite float > 0.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    value : object
+        The value to check.
+    unit : str
+        Its unit, for the message (``"kg"``; empty: none).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite real number above zero.
+    """
     v = require_finite(name, value, unit)
     if v <= 0.0:
         raise ValueError(f"{name} must be positive, got {v}{_unit(unit)}")
@@ -81,7 +151,27 @@ def require_positive(name: str, value: Any, unit: str = "") -> float:
 
 
 def require_non_negative(name: str, value: Any, unit: str = "") -> float:
-    """``value`` as a finite float >= 0."""
+    """``value`` as a finite float >= 0.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    value : object
+        The value to check.
+    unit : str
+        Its unit, for the message (``"kg"``; empty: none).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite real number, or is negative.
+    """
     v = require_finite(name, value, unit)
     if v < 0.0:
         raise ValueError(f"{name} must be non-negative, got {v}{_unit(unit)}")
@@ -93,6 +183,25 @@ def require_int(name: str, value: Any, low: int | None = None, high: int | None 
 
     Floats, even integral ones such as ``3.0``, are refused: a count is an
     integer.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    value : object
+        The value to check.
+    low, high : int, optional
+        Smallest and largest value allowed (default: unbounded).
+
+    Returns
+    -------
+    int
+        ``int(value)``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not an integer (a bool or a float included) or lies outside the bounds.
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise ValueError(f"{name} must be an integer{_bounds_text(low, high)}, "
@@ -115,7 +224,29 @@ def _bounds_text(low: int | None, high: int | None) -> str:
 
 def require_choice(name: str, value: Any, choices: Sequence[str], *,
                    case_sensitive: bool = True) -> str:
-    """``value`` if it is one of ``choices`` (lower-cased unless ``case_sensitive``)."""
+    """``value`` if it is one of ``choices`` (lower-cased unless ``case_sensitive``).
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    value : object
+        The value to check.
+    choices : sequence of str
+        The accepted values.
+    case_sensitive : bool
+        Compare as given (default); ``False`` lower-cases ``value`` first.
+
+    Returns
+    -------
+    str
+        The value, lower-cased unless ``case_sensitive``.
+
+    Raises
+    ------
+    ValueError
+        If the value is not one of ``choices``; the message lists them.
+    """
     key = value.lower() if isinstance(value, str) and not case_sensitive else value
     if not isinstance(key, str) or key not in choices:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))}, "
@@ -124,7 +255,27 @@ def require_choice(name: str, value: Any, choices: Sequence[str], *,
 
 
 def require_range(name: str, bounds: Any, unit: str = "") -> tuple[float, float]:
-    """Two finite numbers ``(low, high)`` with ``high > low``."""
+    """Two finite numbers ``(low, high)`` with ``high > low``.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    bounds : object
+        The pair to check.
+    unit : str
+        Its unit, for the message (``"kg"``; empty: none).
+
+    Returns
+    -------
+    low, high : float
+        The bounds.
+
+    Raises
+    ------
+    ValueError
+        If ``bounds`` is not two finite numbers or the range is empty.
+    """
     try:
         lo, hi = bounds
     except (TypeError, ValueError):
@@ -139,7 +290,27 @@ def require_range(name: str, bounds: Any, unit: str = "") -> tuple[float, float]
 
 
 def require_settle_time(name: str, value: Any, duration: float) -> float:
-    """A settle time [s] in ``[0, duration)``: measurements start after it."""
+    """A settle time in ``[0, duration)``: measurements start after it.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the message (``"sprung mass M_s"``).
+    value : object
+        The settle time to check [s].
+    duration : float
+        Length of the run [s].
+
+    Returns
+    -------
+    float
+        The settle time [s].
+
+    Raises
+    ------
+    ValueError
+        If the value is not finite or lies outside ``[0, duration)``.
+    """
     v = require_finite(name, value, "s")
     if not 0.0 <= v < duration:
         raise ValueError(f"{name} must be in [0, {duration:g}) s, got {v} s")
