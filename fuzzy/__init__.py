@@ -14,13 +14,14 @@ reference
 plots
     Membership functions and control surface (import it explicitly; it
     loads matplotlib).
-abcf
-    The ABCF controller: the five controllers wired to the vehicle plant,
-    their settings and parameter vector, the paper's Table 3 (import it
-    explicitly; it is the one module here that loads the vehicle model).
+fis
+    MATLAB Fuzzy Logic Toolbox ``.fis`` files of one controller: writer and
+    reader (import it explicitly).
 
-The core imports nothing of the vehicle model (only the plain-Python
-checks of :mod:`model.workbench.validation`). Compilation to C goes through
+The package imports nothing of the vehicle model (only the plain-Python
+checks of :mod:`model.workbench.validation`). The ABCF controller, the five
+controllers wired to the vehicle plant with the paper's Table 3, is
+:mod:`model.controllers.abcf`; compilation to C goes through
 :mod:`model.compute.compiled`, shared with the plant.
 """
 

@@ -110,3 +110,28 @@ def test_lazy_exports_refuses_a_name_from_two_modules():
 
     with pytest.raises(ValueError, match="'x' from both a and b"):
         lazy_exports("model.workbench", {"a": ("x",), "b": ("x",)})
+
+
+LIBRARIES = ("model", "fuzzy")
+"""Packages whose modules are held to importing from modules, never from a package's
+namespace (so that no import cycle goes through an ``__init__``)."""
+
+
+def test_library_modules_import_names_from_modules_not_from_packages():
+    bad = []
+    for library in LIBRARIES:
+        for path in sorted((ROOT / library).rglob("*.py")):
+            if path.name == "__init__.py":
+                continue
+            for node in ast.walk(ast.parse(path.read_text())):
+                if not isinstance(node, ast.ImportFrom) or node.level or not node.module:
+                    continue
+                package = _directory(node.module)
+                if not (package / "__init__.py").exists():
+                    continue
+                names = [a.name for a in node.names if not (package / f"{a.name}.py").exists()
+                         and not (package / a.name / "__init__.py").exists()]
+                if names:
+                    bad.append(f"{path.relative_to(ROOT)}: from {node.module} import "
+                               f"{', '.join(names)}")
+    assert not bad, "\n".join(bad)

@@ -13,9 +13,9 @@ method (and property) a public class defines:
 3. each entry of ``Parameters`` has a description line under its ``name : type`` line;
 4. a function or method that returns something (an annotation other than ``None``) has a
    ``Returns`` or ``Yields`` section; properties are exempt, their summary says what they are;
-5. a number (its type says float, int or array) named in :data:`UNIT_PARAMETERS` shows its
-   unit in its entry, in brackets
-   (``[s]``, ``[m/s]``, ``[-]``) or in words (``seconds``, ``metres``...).
+5. a parameter named in :data:`UNIT_PARAMETERS` shows its unit in its entry, in brackets
+   (``[s]``, ``[m/s]``, ``[-]``) or in words (``seconds``, ``metres``...), unless its type
+   says it is no quantity (``step : casadi.Function``).
 """
 
 from __future__ import annotations
@@ -36,22 +36,32 @@ PACKAGES_TO_ADD = ("tuning", "analysis")
 """The packages that join :data:`PACKAGES` once their docstrings pass."""
 
 UNIT_PARAMETERS = frozenset({
-    "dt", "step", "duration", "t_end", "settle", "settle_time", "frequency", "amplitude",
-    "wheelbase", "speed", "velocity", "height", "length", "delay", "torque", "torque_x",
-    "torque_y", "mass", "stiffness", "damping", "pressure", "force", "force_bound", "time",
-    "half_width", "period", "bump_height", "bump_length", "step_height",
+    # time, frequency, length and speed
+    "t", "dt", "h", "step", "duration", "time", "settle_time", "sample_time", "timeout",
+    "age_s", "frequency", "amplitude", "height", "length", "wheelbase", "speed",
+    # forces and torques
+    "force", "force_bound", "torque", "torque_x", "torque_y", "T_x", "T_y", "F_d", "F_h",
+    "F_dyn", "F_down", "preload", "mu",
+    # the vehicle (the paper's symbols)
+    "M_s", "M_us", "J_x", "J_y", "k_s", "c_s", "k_t", "c_t", "l1", "l2", "l_s", "b", "b_s",
+    "g", "deflection", "travel_bump", "travel_rebound", "k_stop", "c_stop", "e_p", "e_d",
+    # the hydraulics
+    "A_p", "P_L", "P_s", "Q_r", "x_v", "x_v_max", "x_cmd", "beta", "sigma", "gamma", "tau_F",
+    "tau_v", "relief_gain", "gain_e", "gain_de", "valve_gain",
 })
-"""Parameters that are physical quantities wherever they appear: their entry must show a unit."""
+"""Parameters that are physical quantities wherever they appear in :data:`PACKAGES`: their
+entry must show a unit."""
 
 _UNIT = re.compile(
     r"\[[^\]]+\]|\b(seconds?|metres?|meters?|hertz|Hz|newtons?|pascals?|radians?|"
     r"dimensionless|per second|m/s|rad/s|N m|N|Pa|MPa|kg)\b")
-_NUMBER = re.compile(r"float|int|array|^$|number")
+_NOT_A_NUMBER = re.compile(r"Function|Stepper|\bstr\b|\bbool\b")
+"""Types of a parameter that, named as a quantity (``step``), is not one."""
 _SECTION = re.compile(r"^([A-Z][A-Za-z ]+)\n-{3,}\s*$", re.M)
-_EXEMPT_METHODS = frozenset({"__init__", "__post_init__"})
 
 
 def _modules(package: str) -> list[str]:
+    """The public modules of a package (no ``__init__``, no part starting with ``_``)."""
     out = []
     for path in sorted((ROOT / package).rglob("*.py")):
         parts = path.relative_to(ROOT).with_suffix("").parts
@@ -113,8 +123,10 @@ def _parameters(func, *, skip_first: bool) -> list[str]:
     return [p.name for p in params if p.name not in ("self", "cls")]
 
 
-def _check_callable(where: str, func, doc: str, *, skip_first: bool, constructor=None,
-                    is_property: bool = False) -> list[str]:
+def _check_callable(where: str, func, doc: str, *, skip_first: bool,
+                    constructor=None) -> list[str]:
+    """What ``doc``, the docstring of ``func`` (a class when ``constructor`` is given),
+    breaks of the rules."""
     problems = []
     if not doc.strip():
         return [f"{where}: no docstring"]
@@ -124,7 +136,7 @@ def _check_callable(where: str, func, doc: str, *, skip_first: bool, constructor
         if heading in parts:
             documented.update(entries(parts[heading]))
     target = constructor if constructor is not None else func
-    params = [] if is_property else _parameters(target, skip_first=skip_first)
+    params = _parameters(target, skip_first=skip_first)
     missing = [p for p in params if p not in documented]
     if missing:
         problems.append(f"{where}: parameters not documented: {missing}")
@@ -134,9 +146,9 @@ def _check_callable(where: str, func, doc: str, *, skip_first: bool, constructor
         kind, text = documented[name]
         if not text:
             problems.append(f"{where}: parameter {name!r} has no description")
-        elif name in UNIT_PARAMETERS and _NUMBER.search(kind) and not _UNIT.search(text):
+        elif name in UNIT_PARAMETERS and not _NOT_A_NUMBER.search(kind) and not _UNIT.search(text):
             problems.append(f"{where}: parameter {name!r} shows no unit")
-    if not is_property and constructor is None and _returns_something(func) \
+    if constructor is None and _returns_something(func) \
             and not ({"Returns", "Yields"} & parts.keys()):
         problems.append(f"{where}: returns a value but has no Returns section")
     return problems
@@ -144,6 +156,7 @@ def _check_callable(where: str, func, doc: str, *, skip_first: bool, constructor
 
 @cache
 def _problems(module: str) -> tuple[str, ...]:
+    """Every rule broken in a module, one line each."""
     mod = importlib.import_module(module)
     problems = []
     for name, obj in vars(mod).items():
@@ -154,16 +167,14 @@ def _problems(module: str) -> tuple[str, ...]:
             problems += _check_callable(where, obj, inspect.getdoc(obj) or "", skip_first=False)
         elif inspect.isclass(obj):
             doc = obj.__doc__ or ""
-            init = obj.__dict__.get("__init__")
-            if init is None and "__dataclass_fields__" in obj.__dict__:
-                init = obj.__init__
-            if init is not None and (inspect.isfunction(init)):
+            init = obj.__dict__.get("__init__")  # a dataclass's own, generated one included
+            if inspect.isfunction(init):
                 problems += _check_callable(where, obj, inspect.cleandoc(doc), skip_first=True,
                                             constructor=init)
             elif not doc.strip():
                 problems.append(f"{where}: no docstring")
             for attr, member in obj.__dict__.items():
-                if attr.startswith("_") or attr in _EXEMPT_METHODS:
+                if attr.startswith("_"):
                     continue
                 mwhere = f"{where}.{attr}"
                 if isinstance(member, property):
@@ -179,10 +190,6 @@ def _problems(module: str) -> tuple[str, ...]:
                 problems += _check_callable(mwhere, func, inspect.getdoc(func) or "",
                                             skip_first=skip)
     return tuple(problems)
-
-
-def _package_modules() -> list[tuple[str, str]]:
-    return [(package, module) for package in PACKAGES for module in _modules(package)]
 
 
 @pytest.mark.parametrize("package", PACKAGES)
@@ -212,3 +219,35 @@ def test_the_section_parser():
                                             "b": ("float", "Lengths [m]."),
                                             "args": ("float", "More."), "c": ("int", "")}
     assert _UNIT.search("Lengths [m].") and not _UNIT.search("How many.")
+
+
+def test_the_rules_catch_what_they_promise():
+    def bad(dt: float, step, name: str, flag: bool = False) -> float:
+        """Summary.
+
+        Parameters
+        ----------
+        dt : float
+            The step.
+        step : casadi.Function
+        flag : bool
+            A switch.
+        """
+
+    def good(dt: float, *args: float, **kwargs: float) -> None:
+        """Summary.
+
+        Parameters
+        ----------
+        dt : float
+            The step [s].
+        *args, **kwargs : float
+            More.
+        """
+
+    problems = _check_callable("bad", bad, inspect.getdoc(bad), skip_first=False)
+    assert problems == ["bad: parameters not documented: ['name']",
+                        "bad: parameter 'dt' shows no unit",
+                        "bad: parameter 'step' has no description",
+                        "bad: returns a value but has no Returns section"]
+    assert not _check_callable("good", good, inspect.getdoc(good), skip_first=False)

@@ -467,10 +467,10 @@ def test_every_road_module_is_reachable_from_model_roads():
                 assert name in roads.__all__ and getattr(roads, name) is getattr(module, name)
 
 
-@pytest.mark.parametrize("module", ["roads", "iso8608", "road_files", "road_profile"])
+@pytest.mark.parametrize("module", ["profiles", "iso8608", "files", "profile"])
 def test_public_functions_document_every_parameter(module):
     import importlib
-    mod = importlib.import_module(f"model.{module}")
+    mod = importlib.import_module(f"model.roads.{module}")
     for name in mod.__all__:
         obj = getattr(mod, name)
         if not callable(obj) or isinstance(obj, type):
