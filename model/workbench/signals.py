@@ -24,6 +24,8 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any, Iterator
 
+__all__ = ["RETRY_S", "Terminated", "interrupts_raised"]
+
 RETRY_S = 0.005
 """Delay before a signal that arrived inside CasADi's wrappers is raised [s]."""
 
@@ -56,6 +58,11 @@ def interrupts_raised() -> Iterator[None]:
     Outside the main thread this does nothing. The previous SIGINT, SIGTERM
     and SIGALRM handlers and the real-time interval timer are restored on
     exit.
+
+    Yields
+    ------
+    None
+        Control to the block.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
