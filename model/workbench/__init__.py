@@ -72,6 +72,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
         "parse_address", "probe_scheduler", "require_distributed", "wait_for_a_worker"),
     "model.workbench.errors": ("RunError",),
+    "model.workbench.fingerprint": ("source_fingerprint",),
     "model.workbench.figures": (
         "A4_LANDSCAPE", "A4_PORTRAIT", "CHARS_PER_LINE", "LINES_PER_PAGE", "new_figure",
         "overflowing_text", "pdf_bytes", "text_page", "text_pages", "write_pdf"),
