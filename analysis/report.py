@@ -318,7 +318,7 @@ def seeds_summary_text(seeds: Any) -> str:
     Parameters
     ----------
     seeds : tuning.seeds.summary.SeedsResult
-        :func:`tuning.results.load_seeds` of the ``--abc`` folder.
+        :func:`tuning.seeds.summary.read_seeds` of the ``--abc`` folder.
 
     Returns
     -------
@@ -400,7 +400,7 @@ contenders, sweep_settings, lqr, force_bound : see :func:`build_report`
     result = read_result(abc) if abc is not None and not seeded else None
     seeds = None
     if seeded:
-        from tuning.results import load_seeds
+        from tuning.seeds.summary import read_seeds as load_seeds
         seeds = load_seeds(abc)
         notes.append(f"ABCF over seeds {list(seeds.seeds)} of {abc}: every seed simulated, "
                      "swept and compared; shown as mean and spread")

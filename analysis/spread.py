@@ -5,7 +5,7 @@
 vehicle of every seed and the LQR on the same cases; ``--lqr SEEDS_FOLDER``
 (``--controller lqr --seeds``) does the same for the tuned LQR, with the
 hand-set Bryson LQR once beside the seeds (``"LQR-Bryson"``); both may be
-given at once. The seeds are read through :func:`tuning.results.load_seeds`
+given at once. The seeds are read through :func:`tuning.seeds.summary.read_seeds`
 (each seed's result, and the summary checked against them). The passive and
 Bryson vehicles are simulated once; each seed's controller once. Then, for
 every measure of every case, each seeds group's value and its reduction
@@ -155,7 +155,7 @@ def seeds_contenders(folder: str | Path, parameters: Parameters | None = None,
     ----------
     folder : path
         The ``--out`` of ``python -m tuning.abc --seeds`` (checked by
-        :func:`tuning.results.load_seeds`).
+        :func:`tuning.seeds.summary.read_seeds`).
     parameters : Parameters, optional
         The comparison's plant parameters: a seed tuned with others gets an
         ``info["note"]`` naming them.
@@ -174,7 +174,7 @@ def seeds_contenders(folder: str | Path, parameters: Parameters | None = None,
     ValueError
         The loader's one-line messages, prefixed by ``--abc FOLDER``.
     """
-    from tuning.results import load_seeds
+    from tuning.seeds.summary import read_seeds as load_seeds
 
     folder = Path(folder)
     try:
@@ -224,7 +224,7 @@ def lqr_seeds_contenders(folder: str | Path, parameters: Parameters | None = Non
     ----------
     folder : path
         The ``--out`` of ``python -m tuning.abc --controller lqr --seeds``
-        (checked by :func:`tuning.results.load_seeds`).
+        (checked by :func:`tuning.seeds.summary.read_seeds`).
     parameters : Parameters, optional
         The comparison's plant: each seed's gain is re-designed from its
         tuned weights for it (:func:`analysis.contenders.tuned_lqr`); a seed
@@ -244,7 +244,7 @@ def lqr_seeds_contenders(folder: str | Path, parameters: Parameters | None = Non
         The loader's one-line messages, prefixed by ``--lqr FOLDER``; an
         ABCF seeds folder.
     """
-    from tuning.results import load_seeds
+    from tuning.seeds.summary import read_seeds as load_seeds
 
     folder = Path(folder)
     try:

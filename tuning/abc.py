@@ -66,7 +66,7 @@ def build_parser() -> argparse.ArgumentParser:
     Defaults and choices come from :class:`tuning.tune.TuningSettings`,
     :class:`model.controllers.abcf.ClosedLoopSettings` and the modules' constants.
     """
-    d, cl = TuningSettings(), ClosedLoopSettings()
+    d, main_job, cl = TuningSettings(), TuningSettings.main_job(), ClosedLoopSettings()
     p = argparse.ArgumentParser(
         prog="python -m tuning.abc",
         description="Tune the output centres of the five fuzzy controllers (4 corners + seat) "
@@ -118,7 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--structure", choices=STRUCTURES, default=argparse.SUPPRESS,
                    help=f"each controller's seven centres free, or antisymmetric (c7 = -c1, "
                         f"c6 = -c2, c5 = -c3, c4 = 0: three free centres, the structure of "
-                        f"Table 3) (default {MAIN_STRUCTURE} for ABCF; docs/results.md)")
+                        f"Table 3) (default {main_job.structure} for ABCF; docs/results.md)")
     g.add_argument("--literal", action="store_true",
                    help="the paper's setting taken literally: five independent controllers "
                         "with seven free centres each (= --structure free --no-symmetric)")
@@ -182,30 +182,32 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-MAIN_STRUCTURE = "antisymmetric"
-"""Structure of the centres in the main job: that of the paper's own Table 3 (odd about ZE
-and left/right equal, with ``--symmetric``), which measured better than the literal free,
-independent controllers over five seeds (docs/results.md). ``--literal`` goes back."""
-
-
 def _structure(args: argparse.Namespace, controller: str) -> tuple[str, bool]:
     """``(structure, symmetric)`` from ``--structure``, ``--symmetric`` and ``--literal``:
-    the main job's defaults for ABCF, the literal setting with ``--literal``, none for the LQR."""
+    :meth:`TuningSettings.main_job`'s for ABCF, :meth:`TuningSettings.literal`'s with
+    ``--literal`` or for the LQR (whose settings refuse the others)."""
     structure, symmetric = getattr(args, "structure", None), getattr(args, "symmetric", None)
+    literal, main_job = TuningSettings.literal(), TuningSettings.main_job()
     if getattr(args, "literal", False):
-        if structure == "antisymmetric" or symmetric:
-            raise ValueError("--literal means --structure free --no-symmetric; drop "
-                             "--structure antisymmetric / --symmetric")
-        return "free", False
-    if controller == "lqr":
-        if structure == "antisymmetric":
-            raise ValueError("--structure is an ABCF option; --controller lqr has no centres")
-        return "free", bool(symmetric)
-    return structure or MAIN_STRUCTURE, True if symmetric is None else symmetric
+        given = ([f"--structure {structure}"] if structure not in (None, literal.structure)
+                 else []) + (["--symmetric"] if symmetric else [])
+        if given:
+            raise ValueError(f"--literal means --structure {literal.structure} --no-symmetric; "
+                             f"drop {' and '.join(given)}")
+        return literal.structure, literal.symmetric
+    base = literal if controller == "lqr" else main_job
+    return (structure or base.structure,
+            base.symmetric if symmetric is None else bool(symmetric))
 
 
 def settings_from_args(args: argparse.Namespace) -> TuningSettings:
-    """TuningSettings from parsed arguments (validated; errors name the option)."""
+    """TuningSettings from parsed arguments.
+
+    A value that cannot be read is refused naming its option; the rules
+    between settings are :class:`TuningSettings`'s, refused in its words.
+    Without ``--structure``, ``--symmetric`` and ``--literal``: the settings of
+    :meth:`TuningSettings.main_job` (ABCF) or :meth:`TuningSettings.literal` (LQR).
+    """
     d = TuningSettings()
     n_food = d.n_food
     if args.colony is not None:
@@ -242,29 +244,13 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
         valve_gain=args.valve_gain)
     controller = getattr(args, "controller", "abcf")
     structure, symmetric = _structure(args, controller)
-    if structure == "antisymmetric" and float(lo) != -float(hi):
-        raise ValueError(f"--bounds {lo:g} {hi:g} are not symmetric about 0, which the "
-                         f"antisymmetric structure (c7 = -c1 ...) needs; give -LO = HI, or "
-                         f"--structure free (--literal for the paper's literal setting)")
+    # the LQR is tuned jointly: the default mode is read as joint for it
     mode = "joint" if controller == "lqr" and args.mode == d.mode else args.mode
     lqr = LQRTuningSettings()
-    if controller == "lqr":
-        if mode != "joint":
-            raise ValueError(f"--controller lqr tunes one colony on the mean normalised ISE "
-                             f"(--mode joint), got --mode {mode}")
-        for flag, on in (("--fix-c4", args.fix_c4), ("--symmetric", symmetric)):
-            if on:
-                raise ValueError(f"{flag} is an ABCF option; --controller lqr has no centres")
-        if args.actuator != "force":
-            raise ValueError("--controller lqr drives the force actuator; drop --actuator "
-                             f"{args.actuator}")
+    if args.force_bound is not None or controller == "lqr":
         bound = args.force_bound if args.force_bound is not None \
             else max(abs(float(lo)), abs(float(hi)))
-        bound = require_positive("--force-bound", bound, "N")
-        lqr = LQRTuningSettings(force_bound=bound)
-    elif args.force_bound is not None:
-        raise ValueError("--force-bound applies to --controller lqr (the ABCF's force is "
-                         "bounded by its centres, --bounds)")
+        lqr = LQRTuningSettings(force_bound=require_positive("--force-bound", bound, "N"))
     cost, training = _cost_from_args(args)
     return TuningSettings(mode=mode, controller=controller, lqr=lqr, n_food=n_food, cycles=args.cycles, limit=args.limit,
                           seed=args.seed, onlooker=args.onlooker, update=args.update,
@@ -289,9 +275,6 @@ def _cost_from_args(args: argparse.Namespace) -> tuple[CostWeights, TrainingSet]
                                      getattr(args, "robust_seed", d.robust_seed))
     except ValueError as exc:
         raise ValueError(f"--roads/--robust: {exc}") from None
-    if (cost != CostWeights() or training != d) and args.objective != "normalised":
-        raise ValueError("--cost/--roads/--robust are normalised by the passive vehicle "
-                         "term by term; drop --objective raw")
     return cost, training
 
 
@@ -325,15 +308,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.out)
     if args.scheduler is not None and args.seeds is None:
         raise ValueError("--scheduler runs --seeds on a Dask cluster: give --seeds too")
-    if args.training == "online" and settings.composite:
-        raise ValueError("--training online scores each candidate on the next period of one "
-                         "continuing run (eq. 19): --cost, --roads and --robust work offline only")
-    if args.training == "online" and settings.optimiser != "abc":
-        raise ValueError(f"--training online moves the centres by the bee colony (eq. 19); "
-                         f"--optimiser {settings.optimiser} works offline only")
-    if args.training == "online" and (args.seeds is not None or settings.controller != "abcf"):
-        raise ValueError("--training online: run one --seed at a time, ABCF only (not "
-                         "--seeds, not --controller lqr)")
+    if args.training == "online" and args.seeds is not None:
+        raise ValueError("--training online: run one --seed at a time (a seeds run trains "
+                         "offline), not --seeds")
     if args.seeds is not None:  # several seeds in parallel: tuning.seeds
         from tuning.seeds.cli import run_seeds_command
         return run_seeds_command(args, settings, params, argv)

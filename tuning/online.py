@@ -18,9 +18,12 @@ start at zero, as the paper's do.
 
 :func:`active_centres` (the rules active over a period) and :func:`eq19` are
 the two pieces of the paper; :class:`OnlineObjective` is the offline
-objective of :mod:`tuning.tune` with its batch scoring replaced by the
-continuing simulation; :func:`tune_online` is :func:`tuning.tune.tune`'s
-driver (checkpoint after every cycle, resume bit for bit).
+objective (:class:`tuning.tune.TuningObjective`) with its scoring
+(:meth:`~tuning.tune.TuningObjective.score`) replaced by the continuing
+simulation; :func:`tune_online` runs it through the offline driver,
+:func:`tuning.tune.search_colonies` (checkpoint after every cycle, resume bit
+for bit). :func:`tuning.settings.check_training` says which settings the
+online training takes.
 """
 
 from __future__ import annotations
@@ -40,20 +43,18 @@ from model.parameters import Parameters
 from model.roads.profiles import training_road
 from model.simulation import SimulationError, SimulationResult
 
-from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint
+from tuning.checkpoint import Checkpoint, run_fingerprint
 from tuning.closed_loop import TrainingLoop
-from tuning.optimisers.colony import minimize_abc
 from tuning.optimisers.state import ABCState
-from tuning.tune import (STATUS_NO_FINITE_COST, STATUS_OK, TuningResult, TuningSettings,
-                         _best_centres, _Objective, cycle_callback, make_loop)
+from tuning.settings import TRAINING_MODES, check_training
+from tuning.tune import (STATUS_NO_FINITE_COST, STATUS_OK, TuningObjective, TuningResult,
+                         TuningSettings, controller_history, make_loop, search_colonies,
+                         search_stats)
 
 __all__ = ["TRAINING_MODES", "FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS",
            "PASSIVE_PERIODS", "OnlineRecord", "active_centres", "eq19", "OnlineObjective",
            "tune_online"]
 
-TRAINING_MODES = ("offline", "online")
-"""``offline``: every candidate on a fresh run from rest (:func:`tuning.tune.tune`);
-``online``: one continuing simulation, one period per candidate (this module)."""
 FIGURE_PERIODS = 7
 """Training periods shown at each end of the training (the paper's Figs 5-10)."""
 TRACE_STRIDE = 5
@@ -183,7 +184,7 @@ class OnlineRecord:
                 "final_centres_applied": self.final_centres_applied.tolist()}
 
 
-class OnlineObjective(_Objective):
+class OnlineObjective(TuningObjective):
     """The offline objective with each candidate scored on the next training period.
 
     The candidates of one call are simulated one after another, each period
@@ -238,7 +239,8 @@ class OnlineObjective(_Objective):
         """The passive displacements of these periods, shape (len, n, 6) [m]."""
         return np.array([self._passive_traces[min(k, PASSIVE_PERIODS - 1)] for k in periods])
 
-    def _score(self, centres: np.ndarray) -> np.ndarray:
+    def score(self, centres: np.ndarray) -> np.ndarray:
+        """Costs (S, 5) of S candidates, each on the next training period in turn."""
         out = np.empty((centres.shape[0], N_CONTROLLERS))
         for s in range(centres.shape[0]):
             out[s] = self.period(centres[s])
@@ -330,72 +332,39 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
     centres are the colony's best applied by eq. (19) to the centres active
     in the last period (``record.final_centres_applied`` are those before it).
 
+    Raises
+    ------
+    ValueError
+        Settings the online training does not take
+        (:func:`tuning.settings.check_training`), or a refused checkpoint.
+
     Returns
     -------
     (TuningResult, OnlineRecord)
     """
     s = settings or TuningSettings()
-    if s.controller != "abcf":
-        raise ValueError("--training online adapts the ABCF centres; --controller lqr is "
-                         "trained offline only")
+    check_training(s, "online", resume=resume or resume_from is not None)
     t_start = time.perf_counter()
     if loop is None:
         loop = make_loop(s, parameters, workers=workers)
     if fingerprint is None:
         fingerprint = run_fingerprint(s, loop, training="online")
     obj = OnlineObjective(loop, s)
-    n_free, (lo, hi), n_groups = len(s.free_centres), s.bounds, len(s.groups)
-    if s.mode == "joint":
-        bounds, fun, K = np.tile([lo, hi], (n_groups * n_free, 1)), obj.joint, 1
-    else:
-        bounds = np.tile([lo, hi], (n_free, 1))
-        fun, K = (obj.lockstep if s.mode == "lockstep" else obj.cooperative), n_groups
-    best_per_cycle: list[np.ndarray] = []
-    elapsed_before, processes, state = 0.0, 1, None
-    ck = Path(checkpoint) if checkpoint else None
-    if resume and resume_from is None:
-        if ck is None:
-            raise ValueError("--resume: no checkpoint given")
-        resume_from = read_checkpoint(ck, fingerprint, s.cycles)
-    if resume_from is not None:
-        if resume_from.fingerprint != fingerprint:
-            read_checkpoint(resume_from.path, fingerprint, s.cycles)
-        state = resume_from.state
-        obj.restore(resume_from.objective)
-        best_per_cycle = [np.array(b) for b in resume_from.best_per_cycle]
-        elapsed_before, processes = resume_from.elapsed, resume_from.processes + 1
-
-    callback = cycle_callback(obj, s.mode, ck, fingerprint, best_per_cycle,
-                              elapsed_before, t_start, processes, progress, K)
-    res = minimize_abc(fun, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
-                       limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
-                       n_colonies=K, callback=callback, state=state)
+    fun, bounds, K = obj.search_space()
+    search = search_colonies(obj, fun, bounds, K, checkpoint=checkpoint, resume=resume,
+                             resume_from=resume_from, fingerprint=fingerprint,
+                             progress=progress, t_start=t_start)
+    res = search.result
     applied = obj.c.copy()
-    centres, _ = eq19(applied, _best_centres(obj, res.state, s.mode), obj.active)
+    centres, _ = eq19(applied, obj.best_centres(res.state), obj.active)
     status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
     final = loop.costs(centres)
-    history = np.asarray(res.history, float).reshape(len(res.history), -1)
-    if history.shape[1] == 1:
-        history = np.repeat(history, N_CONTROLLERS, axis=1)
-    elif history.shape[1] != N_CONTROLLERS:
-        group_of = {k: g for g, members in enumerate(s.groups) for k in members}
-        history = history[:, [group_of[k] for k in range(N_CONTROLLERS)]]
-    stats = {"abc_evaluations": int(res.nfev), "objective_calls": int(res.n_calls),
-             "closed_loop_simulations": obj.counts["simulations"],
-             "training_periods": obj.k,
-             "rejected": obj.counts["rejected"], "diverged": obj.counts["diverged"],
-             "overpressure": obj.counts["overpressure"],
-             "scouts": np.atleast_1d(res.n_scouts).tolist(),
-             "nonfinite_costs": np.atleast_1d(res.n_nonfinite).tolist(),
-             "final_pressure_ratio": float(final.pressure_ratio[0]),
-             "final_saturated_steps": int(final.saturated_steps[0]),
-             "final_clamped_steps": int(final.clamped_steps[0])}
-    if status != STATUS_OK:
-        stats["colonies_without_finite_cost"] = [
-            int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
+    stats = search_stats(obj, res, final, training_periods=obj.k)
     result = TuningResult(centres=centres, ise=final.ise[0], passive_ise=obj.passive,
-                          history=history, best_per_cycle=np.array(best_per_cycle), stats=stats,
-                          wall_time=elapsed_before + time.perf_counter() - t_start, settings=s,
-                          message=res.message + " (online training, eq. 19)", status=status,
-                          processes=processes, checkpoint=ck, controller="abcf")
+                          history=controller_history(res.history, s),
+                          best_per_cycle=np.array(search.best_per_cycle), stats=stats,
+                          wall_time=search.elapsed_before + time.perf_counter() - t_start,
+                          settings=s, message=res.message + " (online training, eq. 19)",
+                          status=status, processes=search.processes,
+                          checkpoint=search.checkpoint, controller="abcf")
     return result, obj.record(applied)

@@ -8,7 +8,6 @@ Every page is a :class:`matplotlib.figure.Figure` built without pyplot.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -19,10 +18,8 @@ from model.workbench.figures import new_figure, text_page, write_pdf
 from model.plots import plot_responses
 from model.roads.profiles import TRAINING_FREQUENCY
 
+from tuning.outcome import TuningJob, summary_text
 from tuning.tune import cost_label, final_costs
-
-if TYPE_CHECKING:
-    from tuning.job import TuningJob
 
 __all__ = ["report_pages", "write_report", "plot_convergence", "plot_weights_history",
            "lqr_report_pages", "plot_training_periods", "plot_period_costs", "online_pages",
@@ -109,14 +106,12 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     ----------
     job : TuningJob
     summary : str, optional
-        The summary text (default :func:`tuning.job.summary_text` of ``job``).
+        The summary text (default :func:`tuning.outcome.summary_text` of ``job``).
 
     Returns
     -------
     list of Figure
     """
-    from tuning.job import summary_text
-
     if job.settings.controller == "lqr":
         return lqr_report_pages(job, summary_text(job) if summary is None else summary)
     result, loop, settings = job.result, job.loop, job.settings.closed_loop
@@ -164,7 +159,7 @@ def plot_training_periods(record, j: int, figure: int | None = None) -> Figure:
     Parameters
     ----------
     record : OnlineRecord
-        :attr:`tuning.job.TuningJob.online`.
+        :attr:`tuning.outcome.TuningJob.online`.
     j : int
         Index into :data:`tuning.online.TRACE_OUTPUTS` (0..4: P1..P5, 5: Pc).
     figure : int, optional

@@ -51,13 +51,13 @@ from model.workbench.files import csv_bytes, jsonable, mat_bytes, package_versio
 from model.workbench.outputs import verify_file_set, write_file_set
 
 if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning machinery
-    from tuning.job import TuningJob
+    from tuning.outcome import TuningJob
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
            "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
            "LqrResult", "read_lqr_result", "result_controller",
-           "load_seeds", "result_kind", "RESULT_KINDS", "SEEDS_SUMMARY_NAME",
+           "result_kind", "is_seeds_folder", "RESULT_KINDS", "SEEDS_SUMMARY_NAME",
            "read_tuned_result", "tuned_controller", "write_point_result"]
 
 RESULT_NAME = "abc_result.json"
@@ -582,10 +582,16 @@ def result_kind(path: str | Path) -> str:
     A folder holding ``seeds_summary.json`` (the ``--out`` of
     ``python -m tuning.abc --seeds``) is ``"seeds"``; anything else is
     ``"result"``, left to :func:`read_result` to accept or refuse (a
-    folder without a summary is refused there, saying so).
+    folder without a summary is refused there, saying so). A seeds folder is
+    read by :func:`tuning.seeds.summary.read_seeds`.
     """
-    from tuning.seeds.summary import is_seeds_folder
     return "seeds" if is_seeds_folder(path) else "result"
+
+
+def is_seeds_folder(path: str | Path) -> bool:
+    """Whether ``path`` is a folder holding a ``seeds_summary.json`` (a seeds run's ``--out``)."""
+    p = Path(path)
+    return p.is_dir() and (p / SEEDS_SUMMARY_NAME).exists()
 
 
 def tuned_controller(result: "AbcResult | LqrResult") -> str:
@@ -611,27 +617,3 @@ def read_tuned_result(path: str | Path) -> "AbcResult | LqrResult":
     path = Path(path)
     data = _load(path)
     return read_lqr_result(path) if result_controller(path, data) == "lqr" else read_result(path)
-
-
-def load_seeds(folder: str | Path):
-    """The per-seed results and the summary of a seeds folder, checked against each other.
-
-    The folder may hold ABCF runs (``python -m tuning.abc --seeds``) or tuned
-    LQR runs (``--controller lqr --seeds``); ``.controller`` says which.
-
-    Returns
-    -------
-    tuning.seeds.summary.SeedsResult
-        ``.controller`` (``"abcf"`` or ``"lqr"``), ``.results`` (seed ->
-        :class:`AbcResult`, or :class:`LqrResult` for an LQR folder),
-        ``.seeds``, ``.failed_seeds`` and ``.summary`` (``seeds_summary.json``).
-
-    Raises
-    ------
-    ValueError
-        A folder that is not a complete seeds run, a seed's file changed
-        since the summary was made, or a summary whose statistics differ
-        from those of its seeds (:func:`tuning.seeds.summary.read_seeds`).
-    """
-    from tuning.seeds.summary import read_seeds
-    return read_seeds(folder)

@@ -30,278 +30,40 @@ bests simulated together.
 
 from __future__ import annotations
 
-import math
 import signal
 import threading
 import time
 from contextlib import contextmanager
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from model.controllers.abcf import (CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3,
-                                    ClosedLoopSettings)
-from fuzzy.rules import SET_NAMES
+from model.controllers.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, TABLE3
 from model.compute.batch import DEFAULT_WORKERS
 from model.workbench.files import jsonable
-from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.parameters import Parameters
-from model.roads.profiles import TRAINING_PERIODS, RoadProfile, time_grid, training_road
-from model.workbench.validation import require_choice, require_int, require_positive, require_range
+from model.roads.profiles import RoadProfile, time_grid, training_road
 
 from tuning.closed_loop import TrainingLoop
-from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
-from tuning.lqr_loop import LQRTrainingLoop, LQRTuningSettings
-from tuning.optimisers.colony import (DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_FOOD_SOURCES,
-                                      ONLOOKER_SCHEMES, UPDATE_MODES, check_limit, minimize_abc)
+from tuning.costs import TERM_NAMES, CompositeCost, CostWeights
+from tuning.lqr_loop import LQRTrainingLoop
+from tuning.optimisers.colony import minimize_abc
 from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
-from tuning.optimisers.lockstep import OPTIMISERS, SimulationTrace, minimize_lockstep
+from tuning.optimisers.lockstep import SimulationTrace, minimize_lockstep
 from tuning.optimisers.state import ABCState
+from tuning.settings import (CONTROLLERS, DEFAULT_BOUNDS, EVALUATED_OUTPUTS, MAX_CYCLES,
+                             MAX_FOOD_SOURCES, MODES, OBJECTIVES, SETTLE_TIME, STATUS_NO_FINITE_COST,
+                             STATUS_OK, STRUCTURES, SYMMETRIC_GROUPS, TuningSettings,
+                             check_training, expand_centres)
 
-__all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST", "MODES", "OBJECTIVES", "evaluate_centres",
-           "final_costs", "cost_label", "composite_summary", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
-           "STRUCTURES", "expand_centres",
-           "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES", "CONTROLLERS", "make_loop"]
-
-STATUS_OK = "ok"
-""":attr:`TuningResult.status` of a run whose every colony found a finite cost."""
-STATUS_NO_FINITE_COST = "no finite cost"
-""":attr:`TuningResult.status` of a run in which a colony never received a finite cost
-(every candidate diverged or was rejected): its centres mean nothing."""
-
-MAX_FOOD_SOURCES = 10_000
-"""Largest number of food sources of a tuning run (the population of 5 colonies of 10 000
-sources and a batch of 10 000 closed-loop runs stay within memory; the paper uses 20)."""
-MAX_CYCLES = 10_000
-"""Largest cycle number of a tuning run (the checkpoint holds a best per cycle; the paper
-uses 30)."""
-
-CONTROLLERS = ("abcf", "lqr")
-"""What ``python -m tuning.abc`` tunes: the ABCF centres, or the LQR's weights
-(:mod:`tuning.lqr_loop`; one colony on the mean normalised ISE, as ``joint``)."""
-MODES = ("lockstep", "cooperative", "joint")
-"""How the five controllers are tuned (see the module docstring and docs/abc.md)."""
-OBJECTIVES = ("normalised", "raw")
-"""Cost of a controller: ISE / passive ISE, or the raw ISE of eq. 14."""
-DEFAULT_BOUNDS = (-DEFAULT_FORCE_BOUND, DEFAULT_FORCE_BOUND)
-"""Bounds of every output centre [N] (docs/tuning.md: about 15 % of the actuator's force)."""
-SYMMETRIC_GROUPS = ((0, 1), (2, 3), (4,))
-"""Controllers (0-based) tuned together with ``symmetric``: front pair, rear pair, seat."""
-ZE_CENTRE = SET_NAMES.index("ZE")
-"""Index of the centre of the ZE output set (c4), held at 0 by ``fix_c4``."""
-STRUCTURES = ("free", "antisymmetric")
-"""Structure of each controller's seven centres: all free, or odd about ZE
-(``c_{8-k} = -c_k``, ``c4 = 0``: c1..c3 free)."""
-EVALUATED_OUTPUTS = CONTROLLED_POINTS + ("z_c", "pitch", "roll")
-"""Outputs whose ISE and peak :func:`evaluate_centres` reports."""
-SETTLE_TIME = 5.0
-"""Time on a flat road after which :func:`evaluate_centres` reads the rest offset [s]."""
-
-
-@dataclass(frozen=True)
-class TuningSettings:
-    """Settings of one tuning run (defaults: the paper's Table 2 and docs/tuning.md).
-
-    Parameters
-    ----------
-    mode : {"lockstep", "cooperative", "joint"}
-    n_food : int
-        Food sources FS = employed = onlookers (colony 40 -> 20).
-    cycles : int
-        MCN (30).
-    limit : float or None
-        Abandonment limit; ``None`` = onlookers x D (eq. 18).
-    seed : int
-    onlooker : {"roulette", "karaboga"}
-    update : {"batch", "sequential"}
-        ``batch``: a phase's 20 candidates are built from the population at
-        the phase start and simulated together on all workers; ``sequential``
-        is the original one-by-one update (no parallelism).
-    bounds : (float, float)
-        Lower and upper bound of every centre [N].
-    fix_c4 : bool
-        Keep the centre of ZE at 0 (no static force bias).
-    objective : {"normalised", "raw"}
-    periods : float
-        Training horizon in periods of the square road (3 = 9.0 s).
-    symmetric : bool
-        Tie the left and right controllers: 1 = 2 (front) and 3 = 4 (rear), so
-        three colonies (front pair, rear pair, seat) tune 3 x 7 centres, each
-        judged by the mean normalised ISE of its controllers. Not in the
-        paper; it removes the left/right asymmetry that makes the body roll.
-    closed_loop : ClosedLoopSettings
-    structure : {"free", "antisymmetric"}
-        ``"free"``: ABC moves each controller's seven centres (c4 only with
-        ``fix_c4`` False). ``"antisymmetric"``: ABC moves c1, c2, c3; then
-        c7 = -c1, c6 = -c2, c5 = -c3 and c4 = 0 exactly, the structure of the
-        paper's Table 3 (left/right equal and odd to 0.2 %). Needs bounds
-        symmetric about 0. Not in the paper as a constraint (docs/tuning.md).
-    controller : {"abcf", "lqr"}
-        What is tuned: the ABCF output centres, or the weights of the LQR
-        (``lqr``; requires ``mode="joint"``, the force actuator, and neither
-        ``fix_c4`` nor ``symmetric``; ``bounds`` do not apply).
-    lqr : LQRTuningSettings
-        The LQR's decision variables, their bounds and its force bound.
-    optimiser : {"abc", "pso", "de", "cmaes", "random"}
-        ABC (:mod:`tuning.optimisers.colony`), or another optimiser of
-        :mod:`tuning.optimisers.lockstep` at ABC's budget of ``n_food + 2 n_food
-        cycles`` simulations, one population of ``n_food`` per colony (not in
-        the paper; docs/tuning.md, "Other optimisers"). Only ABC is
-        checkpointed and resumable.
-    cost : CostWeights
-        The cost of a candidate: the paper's ISE (default) or a weighted sum of
-        the terms of :data:`tuning.costs.COST_TERMS`, each over the passive
-        vehicle's value (docs/tuning.md, "Composite costs"; needs ``objective``
-        ``"normalised"``).
-    training : TrainingSet
-        The roads and plants every candidate is scored on (default the square
-        road, nominal plant); a candidate costs ``training.size`` simulations.
-    """
-
-    mode: str = "lockstep"
-    n_food: int = DEFAULT_FOOD_SOURCES
-    cycles: int = DEFAULT_CYCLES
-    limit: float | None = None
-    seed: int = 0
-    onlooker: str = "roulette"
-    update: str = "batch"
-    bounds: tuple[float, float] = DEFAULT_BOUNDS
-    fix_c4: bool = False
-    objective: str = "normalised"
-    periods: float = TRAINING_PERIODS
-    symmetric: bool = False
-    closed_loop: ClosedLoopSettings = field(default_factory=ClosedLoopSettings)
-    controller: str = "abcf"
-    lqr: LQRTuningSettings = field(default_factory=LQRTuningSettings)
-    structure: str = "free"
-    optimiser: str = "abc"
-    cost: CostWeights = field(default_factory=CostWeights)
-    training: TrainingSet = field(default_factory=TrainingSet)
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.cost, CostWeights) or not isinstance(self.training, TrainingSet):
-            raise ValueError("cost must be a tuning.costs.CostWeights and training a "
-                             "tuning.costs.TrainingSet")
-        if self.composite and self.objective != "normalised":
-            raise ValueError("a composite cost or training set is normalised by the passive "
-                             "vehicle term by term: it needs objective 'normalised', got "
-                             f"{self.objective!r}")
-        require_choice("optimiser", self.optimiser, OPTIMISERS)
-        require_choice("mode", self.mode, MODES)
-        require_choice("controller", self.controller, CONTROLLERS)
-        require_choice("structure", self.structure, STRUCTURES)
-        if self.controller == "lqr":
-            if self.mode != "joint":
-                raise ValueError(f"the LQR is tuned as one colony on the mean normalised ISE "
-                                 f"(mode 'joint'), got mode {self.mode!r}")
-            if self.fix_c4 or self.symmetric:
-                raise ValueError("fix_c4 and symmetric are ABCF settings; the LQR has none")
-            if self.closed_loop.actuator != "force":
-                raise ValueError("the LQR drives the force actuator; got actuator "
-                                 f"{self.closed_loop.actuator!r}")
-        require_choice("objective", self.objective, OBJECTIVES)
-        require_choice("onlooker", self.onlooker, ONLOOKER_SCHEMES)
-        require_choice("update", self.update, UPDATE_MODES)
-        require_int("n_food", self.n_food, MIN_FOOD_SOURCES, MAX_FOOD_SOURCES)
-        require_int("cycles", self.cycles, 0, MAX_CYCLES)
-        require_int("seed", self.seed, 0)
-        if self.limit is not None:
-            check_limit(self.limit)
-        lo, hi = require_range("bounds", self.bounds, "N")
-        if not math.isfinite(float(hi) - float(lo)):
-            raise ValueError(f"bounds too wide: {hi:g} - ({lo:g}) N overflows")
-        object.__setattr__(self, "bounds", (lo, hi))
-        if self.fix_c4 and not lo <= 0.0 <= hi:
-            raise ValueError(f"fix_c4 needs bounds that contain 0, got {lo:g} .. {hi:g} N")
-        require_positive("periods", self.periods)
-        if self.structure == "antisymmetric" and lo != -hi:
-            raise ValueError(f"structure 'antisymmetric' (c7 = -c1 ...) needs bounds symmetric "
-                             f"about 0, got {lo:g} .. {hi:g} N")
-
-    @property
-    def groups(self) -> tuple[tuple[int, ...], ...]:
-        """Controllers (0-based) tuned by each colony."""
-        return SYMMETRIC_GROUPS if self.symmetric else tuple((k,) for k in range(N_CONTROLLERS))
-
-    @property
-    def free_centres(self) -> np.ndarray:
-        """Indices (0-based) of the centres that ABC moves."""
-        if self.structure == "antisymmetric":
-            return np.arange(ZE_CENTRE)
-        return np.array([k for k in range(N_CENTRES) if not (self.fix_c4 and k == ZE_CENTRE)])
-
-    @property
-    def mirrored_centres(self) -> np.ndarray:
-        """Indices (0-based) set to minus the free centres (antisymmetric: c7, c6, c5), or none."""
-        if self.structure == "antisymmetric":
-            return N_CENTRES - 1 - self.free_centres
-        return np.array([], dtype=int)
-
-    def free_dim(self) -> int:
-        """Dimension of the decision vector of one colony (LQR: its tuned weights)."""
-        return len(self.lqr.log_bounds) if self.controller == "lqr" else len(self.free_centres)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (the ``lqr`` entry only for an LQR run, so an ABCF run's
-        fingerprint is that of earlier versions plus ``controller``)."""
-        d = asdict(self)
-        d["closed_loop"]["fuzzy"] = asdict(self.closed_loop.fuzzy)
-        if self.controller == "lqr":
-            d["lqr"] = {"force_bound": self.lqr.force_bound, "model": self.lqr.model,
-                        "log_bounds": [list(r) for r in self.lqr.log_bounds]}
-        else:
-            del d["lqr"]
-        if self.optimiser == "abc":  # ABC runs keep the fingerprints of earlier versions
-            del d["optimiser"]
-        del d["cost"], d["training"]
-        if self.cost != CostWeights():
-            d["cost"] = self.cost.text
-        if self.training != TrainingSet():
-            d["training_set"] = self.training.to_dict()
-        return d
-
-    @property
-    def composite(self) -> bool:
-        """True when candidates are scored by :class:`tuning.costs.CompositeCost` (any cost
-        or training set other than the paper's ISE on the square road)."""
-        return self.cost != CostWeights() or self.training != TrainingSet()
-
-    @property
-    def budget(self) -> int:
-        """Candidates of a run without scouts: FS + 2 FS x MCN (ABC adds one per cycle
-        in which a colony scouts; the other optimisers spend exactly this); each costs
-        ``training.size`` simulations."""
-        return self.n_food * (1 + 2 * self.cycles)
-
-
-def expand_centres(settings: TuningSettings, free: np.ndarray) -> np.ndarray:
-    """The 5 x 7 centres [N] of free centres, in the settings' structure.
-
-    Parameters
-    ----------
-    settings : TuningSettings
-        Its groups (``symmetric``) and structure (free centres, mirrored ones).
-    free : ndarray, shape (S, groups, n_free) or (S, groups * n_free)
-        The decision vectors ABC moves (:meth:`TuningSettings.free_dim` per group).
-
-    Returns
-    -------
-    ndarray, shape (S, 5, 7)
-        Centres of the free ones; the others 0 (``fix_c4``) or mirrored
-        (``antisymmetric``: ``c_{8-k} = -c_k``, ``c4 = 0``).
-    """
-    groups, idx, mirror = settings.groups, settings.free_centres, settings.mirrored_centres
-    free = np.asarray(free, float).reshape(-1, len(groups), len(idx))
-    out = np.zeros((free.shape[0], N_CONTROLLERS, N_CENTRES))
-    for g, members in enumerate(groups):
-        for k in members:
-            out[:, k, idx] = free[:, g]
-            if mirror.size:
-                out[:, k, mirror] = -free[:, g]
-    return out
-
+__all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST",
+           "MODES", "OBJECTIVES", "evaluate_centres", "final_costs", "cost_label",
+           "composite_summary", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
+           "STRUCTURES", "expand_centres", "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES",
+           "CONTROLLERS", "make_loop", "TuningObjective", "ColonySearch", "search_colonies",
+           "cycle_callback", "controller_history", "search_stats"]
 
 def make_loop(settings: "TuningSettings", parameters: Parameters | None = None,
               workers: int = DEFAULT_WORKERS, compile: Any = None
@@ -375,12 +137,24 @@ class TuningResult:
     trace: np.ndarray | None = None
 
 
-class _Objective:
+class TuningObjective:
     """Maps ABC candidates to closed-loop costs, counting what happens.
 
     Colony ``g`` tunes the controllers of group ``g`` (one controller each, or
     the left/right pairs with ``symmetric``) and is judged by the mean
-    normalised ISE of its group.
+    normalised ISE of its group. :meth:`search_space` gives the function ABC
+    minimises in the settings' mode; :meth:`score` is how a set of centres is
+    costed (:class:`tuning.online.OnlineObjective` replaces it by the next
+    training period); :meth:`state` and :meth:`restore` are its part of a
+    checkpoint.
+
+    Parameters
+    ----------
+    loop : TrainingLoop or LQRTrainingLoop
+        The compiled training loop.
+    settings : TuningSettings
+    workers : int
+        Threads for the batches of a composite cost.
     """
 
     def __init__(self, loop: TrainingLoop, settings: TuningSettings,
@@ -402,6 +176,43 @@ class _Objective:
         """(S, groups, n_free) free centres -> (S, 5, 7) centres."""
         return expand_centres(self.s, free)
 
+    def search_space(self) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray, int]:
+        """What ABC minimises in the settings' mode.
+
+        Returns
+        -------
+        fun : callable
+            ``lockstep``/``cooperative`` (K colonies, (S, K, D) -> (S, K)), ``joint`` or the
+            LQR's (one colony, (S, D) -> (S,)).
+        bounds : ndarray, shape (D, 2)
+            Of a centre [N] (LQR: of a log10 weight).
+        n_colonies : int
+            K, the number of colonies.
+        """
+        s = self.s
+        lo, hi = s.bounds
+        n_free, n_groups = len(s.free_centres), len(self.groups)
+        if s.controller == "lqr":
+            return self.lqr, s.lqr.bounds, 1
+        if s.mode == "joint":
+            return self.joint, np.tile([lo, hi], (n_groups * n_free, 1)), 1
+        return ((self.lockstep if s.mode == "lockstep" else self.cooperative),
+                np.tile([lo, hi], (n_free, 1)), n_groups)
+
+    def best_centres(self, state: Any) -> np.ndarray:
+        """The 5 x 7 centres [N] of a search state's best (LQR: its decision vector).
+
+        Parameters
+        ----------
+        state : ABCState
+            Or any object with ``best_x`` in the layout of :meth:`search_space`.
+        """
+        if self.s.controller == "lqr":
+            return np.asarray(state.best_x, float).reshape(-1).copy()
+        if self.s.mode == "joint":
+            return self.full(state.best_x.reshape(1, len(self.groups), -1))[0]
+        return self.full(state.best_x[None])[0]
+
     def _group_mean(self, cost: np.ndarray) -> np.ndarray:
         """(..., 5) costs per controller -> (..., groups) mean per group."""
         return np.stack([cost[..., list(m)].mean(axis=-1) for m in self.groups], axis=-1)
@@ -417,7 +228,9 @@ class _Objective:
         self.unstable += int(batch.unstable.sum())
         return cost
 
-    def _score(self, centres: np.ndarray) -> np.ndarray:
+    def score(self, centres: np.ndarray) -> np.ndarray:
+        """Costs (S, 5) of S sets of 5 x 7 centres [N], counted (the one place a subclass
+        changes how a candidate is simulated)."""
         if self.composite is not None:
             return self._score_composite(centres)
         batch = self.loop.costs(centres)
@@ -428,7 +241,7 @@ class _Objective:
         return batch.ise / self.scale
 
     def lockstep(self, X: np.ndarray) -> np.ndarray:
-        return self._group_mean(self._score(self.full(X)))
+        return self._group_mean(self.score(self.full(X)))
 
     def cooperative(self, X: np.ndarray) -> np.ndarray:
         S, G = X.shape[0], len(self.groups)
@@ -437,7 +250,7 @@ class _Objective:
             S, G, N_CONTROLLERS, N_CENTRES)
         for g, members in enumerate(self.groups):
             sets[:, g, list(members)] = cand[:, list(members)]
-        cost = self._score(sets.reshape(-1, N_CONTROLLERS, N_CENTRES)).reshape(
+        cost = self.score(sets.reshape(-1, N_CONTROLLERS, N_CENTRES)).reshape(
             S, G, N_CONTROLLERS)
         own = np.stack([cost[:, g, list(m)].mean(axis=-1) for g, m in enumerate(self.groups)],
                        axis=-1)
@@ -450,7 +263,7 @@ class _Objective:
 
     def joint(self, X: np.ndarray) -> np.ndarray:
         cand = self.full(X.reshape(X.shape[0], len(self.groups), -1))
-        return self._score(cand).mean(axis=1)
+        return self.score(cand).mean(axis=1)
 
     def lqr(self, X: np.ndarray) -> np.ndarray:
         """LQR candidates (log10 weights): mean normalised ISE; unstable designs cost inf
@@ -478,15 +291,7 @@ class _Objective:
         self.coop_cost = np.array([np.inf if c is None else float(c) for c in data["coop_cost"]])
 
 
-def _best_centres(obj: _Objective, state: ABCState, mode: str) -> np.ndarray:
-    if obj.s.controller == "lqr":
-        return np.asarray(state.best_x, float).reshape(-1).copy()
-    if mode == "joint":
-        return obj.full(state.best_x.reshape(1, len(obj.groups), -1))[0]
-    return obj.full(state.best_x[None])[0]
-
-
-def cycle_callback(obj: _Objective, mode: str, ck: Path | None, fingerprint: Any,
+def cycle_callback(obj: TuningObjective, ck: Path | None, fingerprint: Any,
                    best_per_cycle: list, elapsed_before: float, t_start: float,
                    processes: int, progress: Callable | None, K: int
                    ) -> Callable[[ABCState], bool]:
@@ -496,9 +301,29 @@ def cycle_callback(obj: _Objective, mode: str, ck: Path | None, fingerprint: Any
     The checkpoint and the progress report of a cycle go together: a Ctrl-C or SIGTERM
     arriving in between is delivered after both, so what the command says about the last
     checkpoint is always true.
+
+    Parameters
+    ----------
+    obj : TuningObjective
+    ck : Path or None
+        The checkpoint file written after each cycle (none: not written).
+    fingerprint : dict
+        :func:`tuning.checkpoint.run_fingerprint` of the run.
+    best_per_cycle : list
+        Appended to: :meth:`TuningObjective.best_centres` after each cycle.
+    elapsed_before : float
+        Tuning time [s] of the processes that ran the run before this one.
+    t_start : float
+        ``time.perf_counter()`` at which this process's tuning started.
+    processes : int
+        Processes that ran the run, this one included.
+    progress : callable or None
+        ``progress(state, best_costs)``, best costs of shape (K,).
+    K : int
+        Number of colonies.
     """
     def callback(st: ABCState) -> bool:
-        best_per_cycle.append(_best_centres(obj, st, mode))
+        best_per_cycle.append(obj.best_centres(st))
         with _signals_deferred():
             if ck is not None:
                 write_checkpoint(ck, fingerprint, st, obj.state(), best_per_cycle,
@@ -574,42 +399,97 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     TuningResult
     """
     s = settings or TuningSettings()
+    check_training(s, "offline", resume=resume or resume_from is not None)
     t_start = time.perf_counter()
     if loop is None:
         loop = make_loop(s, parameters, workers=workers)
     if fingerprint is None:
         fingerprint = run_fingerprint(s, loop)
-    obj = _Objective(loop, s, workers)
-    n_free = len(s.free_centres)
-    lo, hi = s.bounds
-    n_groups = len(s.groups)
-    if s.controller == "lqr":
-        bounds = s.lqr.bounds
-        fun, K = obj.lqr, 1
-    elif s.mode == "joint":
-        bounds = np.tile([lo, hi], (n_groups * n_free, 1))
-        fun, K = obj.joint, 1
-    else:
-        bounds = np.tile([lo, hi], (n_free, 1))
-        fun, K = (obj.lockstep if s.mode == "lockstep" else obj.cooperative), n_groups
-
-    best_per_cycle: list[np.ndarray] = []
-    elapsed_before = 0.0
-    processes = 1
-    state = None
-    ck = Path(checkpoint) if checkpoint else None
+    obj = TuningObjective(loop, s, workers)
+    fun, bounds, K = obj.search_space()
     trace = SimulationTrace(fun, K)
     if s.optimiser != "abc":
-        if resume or resume_from is not None:
-            raise ValueError(f"--resume: only ABC runs are checkpointed; --optimiser "
-                             f"{s.optimiser} keeps no state to continue from (rerun)")
         res = _minimize_other(s, trace, bounds, K, progress)
-        per_cycle = [_best_centres(obj, b, s.mode) for b in res.best_per_cycle]
-        # no checkpoint is written: ck names the file that tuning.job may promote (absent)
-        return _result(s, obj, loop, res, per_cycle, trace, 0.0, t_start, 1, ck)
+        per_cycle = [obj.best_centres(b) for b in res.best_per_cycle]
+        # no checkpoint is written: the path names the file that tuning.job may promote (absent)
+        search = ColonySearch(res, per_cycle, 0.0, 1, Path(checkpoint) if checkpoint else None)
+    else:
+        search = search_colonies(obj, trace, bounds, K, checkpoint=checkpoint, resume=resume,
+                                 resume_from=resume_from, fingerprint=fingerprint,
+                                 progress=progress, t_start=t_start)
+    return _result(s, obj, loop, search, trace, t_start)
+
+
+@dataclass(frozen=True)
+class ColonySearch:
+    """A finished search of a :class:`TuningObjective`, with what its result records.
+
+    Attributes
+    ----------
+    result : ABCResult
+        Of :func:`tuning.optimisers.colony.minimize_abc` (or a result of another
+        optimiser with the same fields).
+    best_per_cycle : list of ndarray
+        :meth:`TuningObjective.best_centres` after initialisation and after each
+        cycle, those of a resumed checkpoint first.
+    elapsed_before : float
+        Tuning time [s] of the processes that ran the run before this one.
+    processes : int
+        Processes that ran the run, this one included.
+    checkpoint : Path or None
+        The checkpoint file written after each cycle.
+    """
+
+    result: Any
+    best_per_cycle: list
+    elapsed_before: float
+    processes: int
+    checkpoint: Path | None
+
+
+def search_colonies(obj: TuningObjective, fun: Callable[[np.ndarray], np.ndarray],
+                    bounds: np.ndarray, n_colonies: int, *,
+                    checkpoint: str | Path | None = None, resume: bool = False,
+                    resume_from: Checkpoint | None = None, fingerprint: dict | None = None,
+                    progress: Callable[[ABCState, np.ndarray], None] | None = None,
+                    t_start: float | None = None) -> ColonySearch:
+    """Run the ABC colonies of a tuning run, checkpointed after every cycle and resumable.
+
+    The driver of both trainings: :func:`tune` (every candidate on a fresh
+    run) and :func:`tuning.online.tune_online` (each candidate on the next
+    training period) differ only in ``obj`` and ``fun``.
+
+    Parameters
+    ----------
+    obj : TuningObjective
+        Its settings give ABC's (seed, food sources, cycles, limit, onlooker,
+        update); restored from the checkpoint when the run is resumed.
+    fun, bounds, n_colonies
+        :meth:`TuningObjective.search_space` (``fun`` possibly wrapped, e.g. by
+        :class:`tuning.optimisers.lockstep.SimulationTrace`).
+    checkpoint, resume, resume_from, fingerprint, progress
+        As for :func:`tune`; ``fingerprint`` is required with a checkpoint.
+    t_start : float, optional
+        ``time.perf_counter()`` at which this process's tuning started (default: now).
+
+    Returns
+    -------
+    ColonySearch
+
+    Raises
+    ------
+    ValueError
+        ``resume`` without a checkpoint file, or a checkpoint refused by
+        :func:`tuning.checkpoint.read_checkpoint`.
+    """
+    s = obj.s
+    t_start = time.perf_counter() if t_start is None else t_start
+    ck = Path(checkpoint) if checkpoint else None
+    best_per_cycle: list[np.ndarray] = []
+    elapsed_before, processes, state = 0.0, 1, None
     if resume and resume_from is None:
         if ck is None:
-            raise ValueError("--resume: no checkpoint given")
+            raise ValueError("cannot resume: no checkpoint file given")
         resume_from = read_checkpoint(ck, fingerprint, s.cycles)
     if resume_from is not None:
         if resume_from.fingerprint != fingerprint:  # an already read one: check it too
@@ -617,23 +497,81 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
         state = resume_from.state
         obj.restore(resume_from.objective)
         best_per_cycle = [np.array(b) for b in resume_from.best_per_cycle]
-        elapsed_before = resume_from.elapsed
-        processes = resume_from.processes + 1
-
-    callback = cycle_callback(obj, s.mode, ck, fingerprint, best_per_cycle,
-                              elapsed_before, t_start, processes, progress, K)
-    res = minimize_abc(trace, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
+        elapsed_before, processes = resume_from.elapsed, resume_from.processes + 1
+    callback = cycle_callback(obj, ck, fingerprint, best_per_cycle, elapsed_before, t_start,
+                              processes, progress, n_colonies)
+    res = minimize_abc(fun, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
                        limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
-                       n_colonies=K, callback=callback, state=state)
-    return _result(s, obj, loop, res, best_per_cycle, trace, elapsed_before, t_start, processes,
-                   ck)
+                       n_colonies=n_colonies, callback=callback, state=state)
+    return ColonySearch(res, best_per_cycle, elapsed_before, processes, ck)
 
 
-def _result(s: TuningSettings, obj: _Objective, loop: Any, res: Any, best_per_cycle: list,
-            trace: SimulationTrace, elapsed_before: float, t_start: float, processes: int,
-            ck: Path | None) -> TuningResult:
-    """The :class:`TuningResult` of a finished search ``res`` (ABC or another optimiser)."""
-    centres = _best_centres(obj, res.state, s.mode)
+def controller_history(history: Any, settings: TuningSettings) -> np.ndarray:
+    """A search's best cost per cycle, one column per controller.
+
+    Parameters
+    ----------
+    history : array_like, shape (cycles + 1,) or (cycles + 1, colonies)
+        The optimiser's history (one colony, or one column per group).
+    settings : TuningSettings
+        Its groups map a colony's column to its controllers.
+
+    Returns
+    -------
+    ndarray, shape (cycles + 1, 5)
+    """
+    history = np.asarray(history, float).reshape(len(history), -1)
+    if history.shape[1] == 1:
+        return np.repeat(history, N_CONTROLLERS, axis=1)
+    if history.shape[1] != N_CONTROLLERS:  # one column per group -> per controller
+        group_of = {k: g for g, members in enumerate(settings.groups) for k in members}
+        return history[:, [group_of[k] for k in range(N_CONTROLLERS)]]
+    return history
+
+
+def search_stats(obj: TuningObjective, res: Any, final: Any,
+                 training_periods: int | None = None) -> dict[str, Any]:
+    """The counts of a finished search, for :attr:`TuningResult.stats`.
+
+    Parameters
+    ----------
+    obj : TuningObjective
+        Its simulation, rejection, divergence and over-pressure counts.
+    res : ABCResult
+        Evaluations, objective calls, scouts and non-finite costs per colony,
+        and the best costs (which colonies found none finite).
+    final : BatchCosts
+        The reported result's run: its pressure ratio and saturated and
+        clamped steps.
+    training_periods : int, optional
+        The online training's periods (recorded after the simulations).
+
+    Returns
+    -------
+    dict
+    """
+    stats = {"abc_evaluations": int(res.nfev), "objective_calls": int(res.n_calls),
+             "closed_loop_simulations": obj.counts["simulations"]}
+    if training_periods is not None:
+        stats["training_periods"] = int(training_periods)
+    stats.update({"rejected": obj.counts["rejected"], "diverged": obj.counts["diverged"],
+                  "overpressure": obj.counts["overpressure"],
+                  "scouts": np.atleast_1d(res.n_scouts).tolist(),
+                  "nonfinite_costs": np.atleast_1d(res.n_nonfinite).tolist(),
+                  "final_pressure_ratio": float(final.pressure_ratio[0]),
+                  "final_saturated_steps": int(final.saturated_steps[0]),
+                  "final_clamped_steps": int(final.clamped_steps[0])})
+    if not np.all(np.isfinite(res.state.best_f)):
+        stats["colonies_without_finite_cost"] = [
+            int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
+    return stats
+
+
+def _result(s: TuningSettings, obj: TuningObjective, loop: Any, search: ColonySearch,
+            trace: SimulationTrace, t_start: float) -> TuningResult:
+    """The :class:`TuningResult` of a finished search (ABC or another optimiser)."""
+    res = search.result
+    centres = obj.best_centres(res.state)
     status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
     weights = gain = None
     if s.controller == "lqr":
@@ -643,21 +581,8 @@ def _result(s: TuningSettings, obj: _Objective, loop: Any, res: Any, best_per_cy
         gain = None if design is None else design.K
     else:
         final = loop.costs(centres)
-    history = np.asarray(res.history, float).reshape(len(res.history), -1)
-    if history.shape[1] == 1:
-        history = np.repeat(history, N_CONTROLLERS, axis=1)
-    elif history.shape[1] != N_CONTROLLERS:  # one column per group -> per controller
-        group_of = {k: g for g, members in enumerate(s.groups) for k in members}
-        history = history[:, [group_of[k] for k in range(N_CONTROLLERS)]]
-    stats = {"abc_evaluations": int(res.nfev), "objective_calls": int(res.n_calls),
-             "closed_loop_simulations": obj.counts["simulations"],
-             "rejected": obj.counts["rejected"], "diverged": obj.counts["diverged"],
-             "overpressure": obj.counts["overpressure"],
-             "scouts": np.atleast_1d(res.n_scouts).tolist(),
-             "nonfinite_costs": np.atleast_1d(res.n_nonfinite).tolist(),
-             "final_pressure_ratio": float(final.pressure_ratio[0]),
-             "final_saturated_steps": int(final.saturated_steps[0]),
-             "final_clamped_steps": int(final.clamped_steps[0])}
+    stats = search_stats(obj, res, final)
+    without = stats.pop("colonies_without_finite_cost", None)  # written last
     if s.controller == "lqr" or obj.composite is not None:
         stats["unstable_designs"] = int(obj.unstable)
     if obj.composite is not None:
@@ -669,15 +594,15 @@ def _result(s: TuningSettings, obj: _Objective, loop: Any, res: Any, best_per_cy
     if s.optimiser != "abc":
         stats["optimiser"] = s.optimiser
         stats["restarts"] = np.atleast_1d(res.restarts).tolist()
-    if status != STATUS_OK:
-        stats["colonies_without_finite_cost"] = [
-            int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
+    if without is not None:
+        stats["colonies_without_finite_cost"] = without
     return TuningResult(centres=None if s.controller == "lqr" else centres, ise=final.ise[0],
-                        passive_ise=obj.passive, history=history,
-                        best_per_cycle=np.array(best_per_cycle), stats=stats,
-                        wall_time=elapsed_before + time.perf_counter() - t_start, settings=s,
-                        message=res.message, status=status, processes=processes,
-                        checkpoint=ck, controller=s.controller, weights=weights, gain=gain,
+                        passive_ise=obj.passive, history=controller_history(res.history, s),
+                        best_per_cycle=np.array(search.best_per_cycle), stats=stats,
+                        wall_time=search.elapsed_before + time.perf_counter() - t_start,
+                        settings=s, message=res.message, status=status,
+                        processes=search.processes, checkpoint=search.checkpoint,
+                        controller=s.controller, weights=weights, gain=gain,
                         trace=trace.trace())
 
 

@@ -5,7 +5,7 @@ A :class:`ContenderSpec` is what a worker needs to build a vehicle of
 CasADi objects. The ABCF centres come from an ``abc_result.json``
 (:func:`tuning.results.load_abc_result`) or the paper's Table 3
 (:data:`model.controllers.abcf.TABLE3`). A seeds folder (``python -m tuning.abc --seeds``,
-:func:`tuning.results.load_seeds`) gives one contender per seed, labelled
+:func:`tuning.seeds.summary.read_seeds`) gives one contender per seed, labelled
 ``"ABCF s<N>"`` (``"LQR s<N>"`` for a tuned-LQR seeds folder) with its
 ``group`` and ``seed``; the sweeps show each group as mean and spread over its
 seeds (:func:`analysis.sweeps.stats.seeds_spread`).
@@ -167,7 +167,7 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
     ----------
     folder : path
         The ``--out`` of ``python -m tuning.abc --seeds`` (ABCF) or of
-        ``--controller lqr --seeds`` (LQR, when :func:`tuning.results.load_seeds`
+        ``--controller lqr --seeds`` (LQR, when :func:`tuning.seeds.summary.read_seeds`
         reads it: each seed's result then has ``weights``).
     kind : {"abcf", "lqr"}
     force_bound : float, optional
@@ -186,7 +186,7 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
     ValueError
         The loader's one-line messages, prefixed by the option.
     """
-    from tuning.results import load_seeds
+    from tuning.seeds.summary import read_seeds as load_seeds
 
     option, group = ("--abc", "ABCF") if kind == "abcf" else ("--lqr", "LQR")
     try:

@@ -77,10 +77,12 @@ def test_help_defaults_come_from_the_settings():
         cl.gain_e, cl.gain_de, cl.valve_gain, cl.actuator)
     from dataclasses import replace
 
-    from tuning.abc import MAIN_STRUCTURE, settings_from_args
+    from tuning.abc import settings_from_args
     # the main job: Table 3's structure (antisymmetric, left/right equal) unless --literal
-    assert settings_from_args(args) == replace(d, structure=MAIN_STRUCTURE, symmetric=True)
-    assert settings_from_args(build_parser().parse_args(["--literal"])) == d
+    assert settings_from_args(args) == TuningSettings.main_job()
+    assert TuningSettings.main_job() == replace(d, structure="antisymmetric", symmetric=True)
+    assert settings_from_args(build_parser().parse_args(["--literal"])) == d \
+        == TuningSettings.literal()
     assert settings_from_args(build_parser().parse_args(
         ["--structure", "free", "--no-symmetric"])) == d
     lqr = settings_from_args(build_parser().parse_args(["--controller", "lqr"]))
@@ -90,9 +92,9 @@ def test_help_defaults_come_from_the_settings():
 @pytest.mark.parametrize("argv, words", [
     (["--literal", "--symmetric"], "--literal means"),
     (["--literal", "--structure", "antisymmetric"], "--literal means"),
-    (["--bounds", "-100", "500"], "not symmetric about 0"),
-    (["--controller", "lqr", "--structure", "antisymmetric"], "ABCF option"),
-    (["--controller", "lqr", "--symmetric"], "ABCF option"),
+    (["--bounds", "-100", "500"], "needs bounds symmetric about 0"),
+    (["--controller", "lqr", "--structure", "antisymmetric"], "structure is an ABCF setting"),
+    (["--controller", "lqr", "--symmetric"], "symmetric are ABCF settings"),
 ])
 def test_structure_options_that_contradict_are_refused(argv, words):
     from tuning.abc import build_parser, settings_from_args

@@ -185,7 +185,7 @@ def _cli(*args):
     (["--cost", "ise=1,comfort=2"], "--cost: cost term must be one of"),
     (["--roads", "square,moon"], "--roads/--robust: training road must be one of"),
     (["--robust", "-2"], "--roads/--robust: robust must be an integer"),
-    (["--cost", "ise=1,tyre=1", "--objective", "raw"], "drop --objective raw"),
+    (["--cost", "ise=1,tyre=1", "--objective", "raw"], "needs objective 'normalised'"),
     (["--roads", "bump", "--training", "online"], "work offline only"),
 ])
 def test_bad_cost_options_are_one_clear_line(args, message, tmp_path):

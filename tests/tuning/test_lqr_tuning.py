@@ -165,10 +165,10 @@ def test_cli_end_to_end_tiny_budget(tmp_path, capsys):
 
 
 def test_cli_refuses_abcf_options_with_lqr(tmp_path):
-    for extra, msg in ((["--symmetric"], "--symmetric is an ABCF option"),
-                       (["--mode", "cooperative"], "--mode joint"),
+    for extra, msg in ((["--symmetric"], "symmetric are ABCF settings"),
+                       (["--mode", "cooperative"], "mode 'joint'"),
                        (["--force-bound", "-1"], "--force-bound")):
         with pytest.raises(ValueError, match=msg):
             main(["--controller", "lqr", *extra, "--out", str(tmp_path / "x"), "--quiet"])
-    with pytest.raises(ValueError, match="applies to --controller lqr"):
+    with pytest.raises(ValueError, match="apply to controller 'lqr'"):
         main(["--force-bound", "300", "--out", str(tmp_path / "y"), "--quiet"])

@@ -166,9 +166,11 @@ def test_cli_end_to_end(tmp_path):
 
 def test_cli_refuses_seeds_and_lqr_online(tmp_path):
     from tuning.abc import main
-    for extra in (["--seeds", "0-1"], ["--controller", "lqr"]):
-        with pytest.raises(ValueError, match="--training online: run one --seed at a time"):
+    for extra, words in ((["--seeds", "0-1"], "--training online: run one --seed at a time"),
+                         (["--controller", "lqr"], "controller 'lqr' is trained offline only")):
+        with pytest.raises(ValueError, match=words):
             main(["--training", "online", "--out", str(tmp_path / "x"), "--quiet"] + extra)
+    assert not (tmp_path / "x").exists()
 
 
 def test_online_training_with_another_optimiser_is_refused(tmp_path, capsys):

@@ -13,7 +13,8 @@ from scipy.io import loadmat
 from model.workbench.outputs import FolderLock
 from model.parameters import Parameters
 from tuning.job import run_into_folder
-from tuning.results import load_seeds, read_result, result_kind
+from tuning.results import read_result, result_kind
+from tuning.seeds.summary import read_seeds
 from tuning.seeds.run import parse_seeds, run_seeds, seed_status
 from tuning.seeds.report import seeds_report_pages
 from tuning.tune import TuningSettings
@@ -101,7 +102,7 @@ def test_summary_statistics_equal_those_of_the_per_seed_files(seeds_run):
         v = [r["improvement_over_passive"]["rest_offset"][n] for r in per_seed]
         assert (st["min"], st["max"]) == (min(v), max(v))
     # the loader checks the same, and gives the per-seed results
-    loaded = load_seeds(out)
+    loaded = read_seeds(out)
     assert loaded.seeds == SEEDS and set(loaded.results) == set(SEEDS)
     np.testing.assert_array_equal(loaded.results[2].centres,
                                   read_result(out / "seed_2" / "abc_result.json").centres)
@@ -124,7 +125,7 @@ def test_result_kind_tells_a_seeds_folder_from_a_file(seeds_run, tmp_path):
     assert result_kind(out / "seed_0" / "abc_result.json") == "result"
     assert result_kind(tmp_path) == "result" and result_kind(tmp_path / "none.json") == "result"
     with pytest.raises(ValueError, match="holds no seeds_summary.json"):
-        load_seeds(tmp_path)
+        read_seeds(tmp_path)
 
 
 def test_loader_refuses_a_summary_that_does_not_match_its_seeds(seeds_run, tmp_path):
@@ -138,7 +139,7 @@ def test_loader_refuses_a_summary_that_does_not_match_its_seeds(seeds_run, tmp_p
     shutil.rmtree(copy / "seed_2")
     shutil.copytree(other, copy / "seed_2")
     with pytest.raises(ValueError, match="digest differs"):
-        load_seeds(copy)
+        read_seeds(copy)
     # a summary edited (and its manifest re-made so the set itself is intact)
     copy2 = tmp_path / "copy2"
     shutil.copytree(out, copy2)
@@ -149,11 +150,11 @@ def test_loader_refuses_a_summary_that_does_not_match_its_seeds(seeds_run, tmp_p
     files["seeds_summary.json"] = json.dumps(data).encode()
     write_file_set(copy2, files, "seeds_manifest.json")
     with pytest.raises(ValueError, match="'outputs' does not match the per-seed files"):
-        load_seeds(copy2)
+        read_seeds(copy2)
     # a file of the set changed behind the manifest
     (copy2 / "seeds_summary.csv").write_text("x")
     with pytest.raises(ValueError, match="refused"):
-        load_seeds(copy2)
+        read_seeds(copy2)
 
 
 def test_resume_keeps_finished_seeds_and_runs_the_others(seeds_run, tmp_path):
@@ -221,6 +222,6 @@ def test_sigterm_stops_every_seed_at_a_checkpoint_and_resume_finishes(tmp_path):
     assert not (out / "seeds_summary.json").exists()
     res = subprocess.run(args + ["--resume"], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
-    loaded = load_seeds(out)
+    loaded = read_seeds(out)
     assert loaded.seeds == (0, 1, 2)
     assert any(r.data["processes"] == 2 for r in loaded.results.values())  # one was resumed

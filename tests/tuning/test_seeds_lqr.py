@@ -11,10 +11,10 @@ from scipy.io import loadmat
 from model.controllers.abcf import ClosedLoopSettings
 from model.workbench.outputs import write_file_set
 from tuning.abc import main
-from tuning.results import AbcResult, LqrResult, load_seeds, read_lqr_result
+from tuning.results import AbcResult, LqrResult, read_lqr_result
 from tuning.seeds.run import run_seeds
 from tuning.seeds.report import seeds_report_pages, seeds_summary_text
-from tuning.seeds.summary import seeds_controller
+from tuning.seeds.summary import read_seeds, seeds_controller
 from tuning.tune import TuningSettings
 
 SMALL = TuningSettings(controller="lqr", mode="joint", n_food=2, cycles=1, periods=0.5)
@@ -85,7 +85,7 @@ def test_summary_statistics_equal_those_of_the_per_seed_files(lqr_seeds):
 
 def test_the_loader_reads_an_lqr_seeds_folder_and_says_so(lqr_seeds):
     out, run = lqr_seeds
-    loaded = load_seeds(out)
+    loaded = read_seeds(out)
     assert loaded.controller == "lqr" and run.result.controller == "lqr"
     assert loaded.seeds == SEEDS
     for s in SEEDS:
@@ -109,7 +109,7 @@ def test_the_loader_refuses_edited_weights_or_controller(lqr_seeds, tmp_path):
     _rewrite_summary(a, lambda d: d["lqr_log10_weights"]["force"].update(
         mean=d["lqr_log10_weights"]["force"]["mean"] + 1e-9))
     with pytest.raises(ValueError, match="'lqr_log10_weights' does not match"):
-        load_seeds(a)
+        read_seeds(a)
     b = tmp_path / "b"
     shutil.copytree(out, b)
 
@@ -118,7 +118,7 @@ def test_the_loader_refuses_edited_weights_or_controller(lqr_seeds, tmp_path):
         d.pop("controller")
     _rewrite_summary(b, as_abcf_v1)
     with pytest.raises(ValueError, match="says its seeds tuned abcf, but they hold lqr"):
-        load_seeds(b)
+        read_seeds(b)
 
 
 def test_seeds_of_two_controllers_are_not_one_run():
@@ -169,5 +169,5 @@ def test_cli_lqr_seeds_writes_the_summary(tmp_path, capsys):
                  "2", "--horizon", "1.5", "--out", str(out), "--quiet", "--no-pdf"]) == 0
     printed = capsys.readouterr().out
     assert "Tuned LQR weights" in printed and "Seeds with a result: 0, 1" in printed
-    assert load_seeds(out).controller == "lqr"
+    assert read_seeds(out).controller == "lqr"
     assert not (out / "seeds_report.pdf").exists()

@@ -38,7 +38,7 @@ QUICK = {"seeds": "0-2", "n_food": 10, "cycles": 5}
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m tuning.optimisers``."""
-    d = TuningSettings()
+    d = TuningSettings.main_job()
     p = argparse.ArgumentParser(
         prog="python -m tuning.optimisers",
         description="Tune the ABCF centres with ABC, PSO, DE, CMA-ES and uniform random search "
@@ -71,8 +71,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def settings_from_args(args: argparse.Namespace) -> tuple[TuningSettings, tuple[int, ...],
                                                          tuple[str, ...]]:
-    """Settings, seeds and optimisers from parsed arguments (errors name the option)."""
-    d = TuningSettings()
+    """Settings, seeds and optimisers from parsed arguments (errors name the option): those of
+    :meth:`TuningSettings.main_job` (:meth:`TuningSettings.literal` with ``--literal``) with
+    the budget and horizon given."""
+    d = TuningSettings.main_job()
     seeds = parse_seeds(args.seeds if args.seeds is not None
                         else (QUICK["seeds"] if args.quick else "0-9"))
     names = tuple(n.strip() for n in str(args.optimisers).split(",") if n.strip())
@@ -90,9 +92,8 @@ def settings_from_args(args: argparse.Namespace) -> tuple[TuningSettings, tuple[
     periods = d.periods
     if args.horizon is not None:
         periods = require_positive("--horizon", args.horizon, "s") * TRAINING_FREQUENCY
-    structure, symmetric = ("free", False) if args.literal else ("antisymmetric", True)
-    s = TuningSettings(n_food=n_food, cycles=cycles, periods=periods, structure=structure,
-                       symmetric=symmetric)
+    setting = TuningSettings.literal if args.literal else TuningSettings.main_job
+    s = setting(n_food=n_food, cycles=cycles, periods=periods)
     return s, seeds, tuple(dict.fromkeys(names))
 
 

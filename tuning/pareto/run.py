@@ -49,7 +49,6 @@ from model.parameters import Parameters
 from model.roads.profiles import TRAINING_PERIODS
 from model.workbench.validation import require_choice, require_int
 
-from tuning.abc import MAIN_STRUCTURE
 from tuning.checkpoint import fingerprint_difference, read_checkpoint_json, run_fingerprint
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from tuning.lqr_loop import LQRTuningSettings
@@ -79,8 +78,8 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
                    force_bound: float | None = None) -> TuningSettings:
     """The run settings whose decision variables and loop a front uses.
 
-    ABCF: the main job's structure (:data:`tuning.abc.MAIN_STRUCTURE`, left/right
-    symmetric), as ``python -m tuning.abc`` builds it by default. LQR: one joint
+    ABCF: the main job's structure (:meth:`tuning.tune.TuningSettings.main_job`:
+    antisymmetric, left/right symmetric), what ``python -m tuning.abc`` tunes by default. LQR: one joint
     colony over the tuned weights (``force_bound`` [N], default the ABCF's
     500 N authority).
 
@@ -100,7 +99,7 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
     if force_bound is not None:
         raise ValueError("--force-bound applies to --controller lqr (the ABCF's force is "
                          "bounded by its centres)")
-    return TuningSettings(structure=MAIN_STRUCTURE, symmetric=True, periods=periods)
+    return TuningSettings.main_job(periods=periods)
 
 
 @dataclass(frozen=True)

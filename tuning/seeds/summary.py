@@ -41,7 +41,7 @@ knows the layout of what it adds in ``OUT``:
     (:func:`model.workbench.outputs.write_file_set`).
 
 The standard deviation is the sample one (``ddof = 1``); for a single seed
-it is 0. :func:`read_seeds` (``tuning.results.load_seeds``) reads the
+it is 0. :func:`read_seeds` reads the
 per-seed results through :func:`tuning.results.read_tuned_result`, checks each
 against its recorded digest and recomputes the statistics: a summary that
 does not match its seeds' files is refused.
@@ -63,7 +63,7 @@ from model.workbench.files import jsonable, mat_bytes, package_versions
 from model.workbench.outputs import verify_file_set
 
 from tuning.results import (RESULT_NAME, SEEDS_SUMMARY_NAME, STATUS_OK, AbcResult, LqrResult,
-                            read_tuned_result, tuned_controller)
+                            is_seeds_folder, read_tuned_result, tuned_controller)
 
 __all__ = ["SEEDS_SUMMARY_NAME", "SEEDS_CSV_NAME", "SEEDS_MAT_NAME", "SEEDS_REPORT_NAME",
            "SEEDS_MANIFEST_NAME", "SEEDS_SET", "SEEDS_SCHEMA", "SEEDS_SCHEMA_VERSION",
@@ -394,12 +394,6 @@ class SeedsResult:
     failed_seeds: tuple[int, ...] = ()
     summary: dict = field(default_factory=dict)
     controller: str = "abcf"
-
-
-def is_seeds_folder(path: str | Path) -> bool:
-    """Whether ``path`` is a folder holding a ``seeds_summary.json`` (a seeds run's ``--out``)."""
-    p = Path(path)
-    return p.is_dir() and (p / SEEDS_SUMMARY_NAME).exists()
 
 
 def _same(a: Any, b: Any) -> bool:

@@ -113,7 +113,7 @@ def run_task(settings: TuningSettings, parameters: Parameters | None,
     return run_one(settings, parameters, worker_loop(settings, params, compile), workers=1)
 
 
-def run_study(settings: TuningSettings, seeds: Sequence[int],
+def run_study(settings: TuningSettings | None, seeds: Sequence[int],
               optimisers: Sequence[str] = OPTIMISERS, parameters: Parameters | None = None, *,
               workers: int = DEFAULT_WORKERS,
               progress: Callable[[str, int], None] | None = None,
@@ -124,7 +124,8 @@ def run_study(settings: TuningSettings, seeds: Sequence[int],
 
     Parameters
     ----------
-    settings : TuningSettings
+    settings : TuningSettings or None
+        None: the main job's, :meth:`TuningSettings.main_job`.
     seeds : sequence of int
     optimisers : sequence of str
         Of :data:`tuning.optimisers.lockstep.OPTIMISERS`.
@@ -148,6 +149,7 @@ def run_study(settings: TuningSettings, seeds: Sequence[int],
         Runs in the order optimiser, then seed, wherever they ran.
     """
     t0 = time.perf_counter()
+    settings = TuningSettings.main_job() if settings is None else settings
     pairs = [(name, int(seed)) for name in optimisers for seed in seeds]
     if scheduler is None:
         loop = make_loop(settings, parameters, workers=workers, compile=compile)
