@@ -42,7 +42,7 @@ from model.workbench.validation import require_int, require_positive, require_ra
 
 from tuning.costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
 from tuning.optimisers.colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
-from tuning.checkpoint import CHECKPOINT_NAME
+from tuning.checkpoint import CHECKPOINT_NAME, CheckpointRefused
 from tuning.job import check_training_memory, job_wall_time, run_into_folder, summary_text
 from tuning.results import MANIFEST_NAME, RESULT_NAME
 from tuning.lqr_loop import LQRTuningSettings
@@ -329,6 +329,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                                      start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar),
                                      compile=kernel_compile_options(args),
                                      training=args.training)
+    except CheckpointRefused as exc:
+        raise ValueError(f"--resume refused: {exc.difference} ({exc.path}); rerun with the "
+                         "same settings or without --resume") from None
     except KeyboardInterrupt as exc:
         terminated = getattr(_cli, "Terminated", None)
         if done["cycle"] is not None:

@@ -46,7 +46,7 @@ from tuning.optimisers.state import ABCState, STATE_FORMAT
 __all__ = ["CHECKPOINT_NAME", "CHECKPOINT_FORMAT", "Checkpoint", "run_fingerprint",
            "fingerprint_difference", "write_checkpoint", "read_checkpoint", "plan_checkpoint",
            "promote_checkpoint", "run_id", "read_limited", "read_checkpoint_json",
-           "MAX_CHECKPOINT_BYTES"]
+           "MAX_CHECKPOINT_BYTES", "CheckpointRefused"]
 
 CHECKPOINT_NAME = "checkpoint.json"
 """File name of the checkpoint of the folder's latest finished (or first) run."""
@@ -159,6 +159,27 @@ _FREE = "free"
 """The centre structure of every run of earlier versions; absent from a fingerprint."""
 _IMPLIED = {"settings.structure": _FREE, "settings.training": "offline"}
 """Fingerprint entries whose absence means a value (shown so in a refusal)."""
+
+
+class CheckpointRefused(ValueError):
+    """A checkpoint of another run, refused for a resume.
+
+    Parameters
+    ----------
+    difference : str
+        The first setting that differs (:func:`fingerprint_difference`), e.g.
+        ``"seed is 1 here but 0 in the checkpoint"``.
+    path : path
+        The checkpoint file.
+    """
+
+    def __init__(self, difference: str, path: str | Path) -> None:
+        self.difference, self.path = difference, Path(path)
+        super().__init__(f"resume refused: {difference} ({self.path}); rerun with the same "
+                         "settings or without resuming")
+
+    def __reduce__(self) -> tuple:  # picklable from a worker process
+        return (type(self), (self.difference, self.path))
 
 
 def fingerprint_difference(here: Mapping[str, Any], there: Mapping[str, Any]) -> str | None:
@@ -464,8 +485,7 @@ def read_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | None = No
             if isinstance(run, dict):
                 diff = fingerprint_difference(fingerprint, run)
                 if diff is not None:
-                    raise ValueError(f"--resume refused: {diff} ({path}); rerun with the same "
-                                     "settings or without --resume")
+                    raise CheckpointRefused(diff, path)
         state, obj, best, elapsed, processes = _validate(body, fingerprint, max_cycles)
     except _Bad as exc:
         raise ValueError(f"checkpoint {path}: {str(exc).lstrip('.')}") from None
@@ -508,7 +528,7 @@ def plan_checkpoint(folder: str | Path, fingerprint: Mapping[str, Any], resume: 
     if not found:  # this run's own checkpoint's error first, else checkpoint.json's
         if errors:
             raise errors[0]
-        raise ValueError(f"--resume: no checkpoint at {main}")
+        raise ValueError(f"cannot resume: no checkpoint at {main}")
     ck = max(found, key=lambda c: c.state.cycle)
     return ck, ck.path
 

@@ -84,9 +84,9 @@ def test_resume_after_generation_k_is_bit_identical(abcf_run, tmp_path):
 
 def test_resume_with_other_settings_is_refused_naming_the_setting(abcf_run):
     out, _ = abcf_run
-    with pytest.raises(ValueError, match=r"--resume refused: .*seed is 4 here but 3"):
+    with pytest.raises(ValueError, match=r"^resume refused: .*seed is 4 here but 3"):
         run_pareto(settings(seed=4), out=out, resume=True)
-    with pytest.raises(ValueError, match=r"--resume refused: .*objectives"):
+    with pytest.raises(ValueError, match=r"^resume refused: .*objectives"):
         run_pareto(settings(objectives=("ise", "travel")), out=out, resume=True)
 
 

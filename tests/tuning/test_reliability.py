@@ -87,7 +87,7 @@ def test_resume_with_other_vehicle_parameters_is_refused_naming_them(tmp_path):
 def test_resume_refuses_every_tuning_setting(short_loop, tmp_path, change, name):
     ck = tmp_path / CHECKPOINT_NAME
     tune(TuningSettings(**SMALL), loop=short_loop, checkpoint=ck)
-    with pytest.raises(ValueError, match="--resume refused") as info:
+    with pytest.raises(ValueError, match="^resume refused") as info:
         tune(TuningSettings(**{**SMALL, **change}), loop=short_loop, checkpoint=ck, resume=True)
     assert name in str(info.value)
 

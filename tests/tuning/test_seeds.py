@@ -179,7 +179,7 @@ def test_resume_keeps_finished_seeds_and_runs_the_others(seeds_run, tmp_path):
     b = json.loads((copy / "seeds_summary.json").read_text())
     assert a["outputs"] == b["outputs"] and a["centres"] == b["centres"]
     # a resume with other settings runs every seed again and is refused by the checkpoints
-    with pytest.raises(ValueError, match="seed 0: --resume refused: cycles is 2 here but 1"):
+    with pytest.raises(ValueError, match="seed 0: resume refused: cycles is 2 here but 1"):
         run_seeds(copy, TuningSettings(n_food=2, cycles=2, periods=0.5), seeds=(0,),
                   processes=1, resume=True)
 

@@ -80,7 +80,7 @@ def test_fingerprint_has_structure_only_when_not_free(short_loop):
 def test_resume_refuses_another_structure(short_loop, tmp_path, first, second, name):
     ck = tmp_path / CHECKPOINT_NAME
     tune(TuningSettings(**SMALL, structure=first), loop=short_loop, checkpoint=ck)
-    with pytest.raises(ValueError, match="--resume refused") as info:
+    with pytest.raises(ValueError, match="^resume refused") as info:
         tune(TuningSettings(**SMALL, structure=second), loop=short_loop, checkpoint=ck,
              resume=True)
     assert name in str(info.value)

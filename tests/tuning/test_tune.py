@@ -99,7 +99,7 @@ def test_edited_checkpoint_is_refused_and_null_for_inf_still_decodes(tmp_path, s
 def test_resume_with_other_settings_is_refused(tmp_path, short_loop):
     ck = tmp_path / "checkpoint.json"
     tune(TuningSettings(**SMALL), loop=short_loop, checkpoint=ck)
-    with pytest.raises(ValueError, match=r"--resume refused: seed is 99 here but 0 in the "
+    with pytest.raises(ValueError, match=r"^resume refused: seed is 99 here but 0 in the "
                                          r"checkpoint"):
         tune(TuningSettings(**{**SMALL, "seed": 99}), loop=short_loop, checkpoint=ck, resume=True)
     with pytest.raises(ValueError, match="no checkpoint"):

@@ -30,6 +30,7 @@ from model.workbench.outputs import FolderLock
 from model.roads.profiles import TRAINING_FREQUENCY, training_step
 from model.workbench.validation import require_positive
 
+from tuning.checkpoint import CheckpointRefused
 from tuning.costs import ROBUST_STATS, TERM_NAMES, TRAINING_CASES, TrainingSet, cost_help
 from tuning.pareto.run import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, PENALTY, ParetoProgress,
                                ParetoResult, ParetoSettings, default_tuning, run_pareto)
@@ -214,6 +215,9 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
                                 compile=kernel_compile_options(args), resume=args.resume,
                                 callback=progress)
             files = write_pareto(out, result, command)
+    except CheckpointRefused as exc:
+        raise ValueError(f"--resume refused: {exc.difference} ({exc.path}); rerun with the "
+                         "same settings or without --resume") from None
     except KeyboardInterrupt as exc:
         if bar is not None:
             bar.close()

@@ -49,7 +49,8 @@ from model.parameters import Parameters
 from model.roads.profiles import TRAINING_PERIODS
 from model.workbench.validation import require_choice, require_int
 
-from tuning.checkpoint import fingerprint_difference, read_checkpoint_json, run_fingerprint
+from tuning.checkpoint import (CheckpointRefused, fingerprint_difference, read_checkpoint_json,
+                               run_fingerprint)
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from tuning.lqr_loop import LQRTuningSettings
 from tuning.pareto.search import MIN_POP_SIZE, PENALTY, Archive, minimize_nsga2
@@ -97,7 +98,7 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
             else LQRTuningSettings(force_bound=force_bound)
         return TuningSettings(controller="lqr", mode="joint", lqr=lqr, periods=periods)
     if force_bound is not None:
-        raise ValueError("--force-bound applies to --controller lqr (the ABCF's force is "
+        raise ValueError("force_bound applies to controller 'lqr' (the ABCF's force is "
                          "bounded by its centres)")
     return TuningSettings.main_job(periods=periods)
 
@@ -339,8 +340,7 @@ def read_pareto_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | No
     if fingerprint is not None:
         diff = fingerprint_difference(fingerprint, body.get("run") or {})
         if diff is not None:
-            raise ValueError(f"--resume refused: {diff} ({path}); rerun with the same "
-                             f"settings or without --resume")
+            raise CheckpointRefused(diff, path)
     gens = body.get("generations")
     if not isinstance(gens, list):
         raise ValueError(f"checkpoint {path}: generations must be a list")

@@ -220,9 +220,9 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
     parameters = parameters or Parameters()
     seeds = tuple(int(s) for s in seeds)
     if not seeds:
-        raise ValueError("--seeds: no seed given")
+        raise ValueError("seeds: none given")
     if len(set(seeds)) != len(seeds) or any(s < 0 for s in seeds):
-        raise ValueError(f"--seeds must be distinct non-negative integers, got {list(seeds)}")
+        raise ValueError(f"seeds must be distinct non-negative integers, got {list(seeds)}")
     if int(processes) < 1:
         raise ValueError(f"processes must be at least 1, got {processes}")
     out = Path(out)
