@@ -8,7 +8,7 @@ decision variables as ``python -m tuning.abc``:
 
 ``abcf``
     the free output centres of every colony of the main job's structure
-    (:data:`tuning.abc.MAIN_STRUCTURE`, left/right symmetric: 3 groups x c1..c3,
+    (:meth:`tuning.tune.TuningSettings.main_job`, left/right symmetric: 3 groups x c1..c3,
     9 variables in ``[-500, 500]`` N), mapped to the 5 x 7 centres by
     :func:`tuning.tune.expand_centres`;
 ``lqr``
@@ -79,10 +79,10 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
                    force_bound: float | None = None) -> TuningSettings:
     """The run settings whose decision variables and loop a front uses.
 
-    ABCF: the main job's structure (:meth:`tuning.tune.TuningSettings.main_job`:
-    antisymmetric, left/right symmetric), what ``python -m tuning.abc`` tunes by default. LQR: one joint
-    colony over the tuned weights (``force_bound`` [N], default the ABCF's
-    500 N authority).
+    ABCF: the main job's (:meth:`tuning.tune.TuningSettings.main_job`:
+    antisymmetric, left/right symmetric), what ``python -m tuning.abc`` tunes by
+    default. LQR: one joint colony over the tuned weights (``force_bound`` [N],
+    default the ABCF's 500 N authority).
 
     Parameters
     ----------
