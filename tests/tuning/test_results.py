@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from model.controllers.abcf import TABLE3
-from tuning.job import run_job, summary_text
+from tuning.job import run_job
 from tuning.results import SCHEMA, SCHEMA_VERSION, read_result, result_record, write_result_files
 from tuning.tune import TuningSettings
 
@@ -64,10 +64,3 @@ def test_other_schema_or_newer_version_refused_naming_the_file(tmp_path, extra, 
     with pytest.raises(ValueError, match=message) as info:
         read_result(path)
     assert str(path) in str(info.value) and "\n" not in str(info.value)
-
-
-def test_summary_text_names_the_outputs(job):
-    text = summary_text(job)
-    assert "Controller 5" in text and "(paper)" in text
-    for name in ("z_s1", "z_us5", "z_c", "pitch", "roll"):
-        assert f"\n{name}" in text

@@ -1,0 +1,102 @@
+"""One tuning job (tuning.job): its rules, checked before anything is compiled or written; the
+job's outcome and summary; the folder it runs into (in-process)."""
+
+import pytest
+
+from model.roads.profiles import TRAINING_FREQUENCY
+from tuning.costs import CostWeights, TrainingSet
+from tuning.job import (MAX_TRAINING_MEMORY, TuningJob, check_job, check_training_memory,
+                        job_wall_time, run_into_folder, run_job, summary_text, training_memory)
+from tuning.lqr_loop import LQRTuningSettings
+from tuning.results import CENTRES_CSV_NAME, MANIFEST_NAME, RESULT_NAME
+from tuning.tune import TuningSettings
+
+SMALL = dict(n_food=2, cycles=1, periods=0.5)
+
+
+@pytest.fixture(scope="module")
+def job(short_loop):
+    return run_job(TuningSettings(**SMALL), loop=short_loop)
+
+
+def test_job_holds_the_tuned_and_the_paper_centres_in_one_loop(job):
+    assert isinstance(job, TuningJob) and job.training == "offline" and job.online is None
+    assert job.result.stats["closed_loop_simulations"] == 2 + 2 * 2 * 1
+    assert set(job.tuned) == set(job.table3) == {"outputs", "rest_offset", "flags"}
+    assert 0.0 <= job.build_time <= job.tuning_time
+    wall = job_wall_time(job)
+    assert set(wall) == {"build", "tuning_total", "total", "this_process", "processes"}
+    assert wall["processes"] == 1 and wall["total"] >= wall["tuning_total"]
+
+
+def test_summary_text_names_the_outputs(job):
+    text = summary_text(job)
+    assert "Controller 5" in text and "(paper)" in text
+    for name in ("z_s1", "z_us5", "z_c", "pitch", "roll"):
+        assert f"\n{name}" in text
+
+
+@pytest.mark.parametrize("settings,training,words", [
+    (TuningSettings(**SMALL, optimiser="pso"), "online",
+     "optimiser 'pso' works offline only"),
+    (TuningSettings(**SMALL, cost=CostWeights.parse("ise=1,tyre=1")), "online",
+     "composite costs and training sets"),
+    (TuningSettings(**SMALL, training=TrainingSet.parse("square,bump")), "online",
+     "roads square, bump"),
+    (TuningSettings(**SMALL, controller="lqr", mode="joint"), "online",
+     "controller 'lqr' is trained offline only"),
+    (TuningSettings(**SMALL), "sideways", "training must be one of 'offline', 'online'"),
+])
+def test_the_library_refuses_what_the_training_cannot_run(settings, training, words, tmp_path):
+    """The settings ``python -m tuning.abc`` refuses are refused by the library, in words
+    about settings, before any loop is compiled or folder made."""
+    with pytest.raises(ValueError, match=words) as info:
+        check_job(settings, training)
+    assert "--" not in str(info.value)
+    with pytest.raises(ValueError, match=words):
+        run_job(settings, training=training)  # no loop given: refused before compiling
+    with pytest.raises(ValueError, match=words):
+        run_into_folder(tmp_path / "out", settings, training=training)
+    assert not (tmp_path / "out").exists()
+
+
+def test_only_abc_runs_resume(short_loop, tmp_path):
+    with pytest.raises(ValueError, match="^cannot resume: only ABC runs are checkpointed; "
+                                         "optimiser 'de'"):
+        run_job(TuningSettings(**SMALL, optimiser="de"), loop=short_loop, resume=True,
+                checkpoint=tmp_path / "x.json")
+    with pytest.raises(ValueError, match="^cannot resume: no checkpoint at"):
+        run_into_folder(tmp_path / "none", TuningSettings(**SMALL), resume=True)
+    with pytest.raises(ValueError, match="output folder must be named"):
+        run_into_folder(" ", TuningSettings(**SMALL))
+
+
+def test_settings_rules_between_controller_and_its_settings():
+    with pytest.raises(ValueError, match="structure is an ABCF setting"):
+        TuningSettings(controller="lqr", mode="joint", structure="antisymmetric")
+    with pytest.raises(ValueError, match="apply to controller 'lqr'"):
+        TuningSettings(lqr=LQRTuningSettings(force_bound=300.0))
+    with pytest.raises(ValueError, match="symmetric about 0"):
+        TuningSettings.main_job(bounds=(-100.0, 500.0))
+    main = TuningSettings.main_job(cycles=3)
+    assert (main.structure, main.symmetric, main.cycles) == ("antisymmetric", True, 3)
+    assert TuningSettings.literal() == TuningSettings()
+
+
+def test_memory_of_a_long_horizon_is_refused_in_seconds():
+    assert training_memory(2.0) == 2 * training_memory(1.0)
+    check_training_memory(3.0)
+    longest = MAX_TRAINING_MEMORY / training_memory(1.0)  # periods
+    with pytest.raises(ValueError, match=r"^training horizon 3000 s would need about"):
+        check_training_memory(3000 * TRAINING_FREQUENCY)
+    with pytest.raises(ValueError, match="training horizon"):
+        check_job(TuningSettings(periods=2 * longest))
+
+
+def test_run_into_folder_writes_one_result_set(short_loop, tmp_path):
+    out = tmp_path / "run"
+    job, files = run_into_folder(out, TuningSettings(**SMALL), loop=short_loop, pdf=False,
+                                 command="test")
+    assert [f.name for f in files][:2] == [RESULT_NAME, CENTRES_CSV_NAME]
+    assert (out / MANIFEST_NAME).is_file() and (out / "checkpoint.json").is_file()
+    assert job.result.checkpoint is not None
