@@ -58,7 +58,7 @@ def parts() -> None:
     from tuning.report import report_pages
     from tuning.results import write_result_files
     from tuning.tune import TuningSettings
-    job = run_job(TuningSettings())
+    job = run_job(TuningSettings.main_job())  # the settings of python -m tuning.abc
     t3 = time.perf_counter()
     pages = report_pages(job)
     t4 = time.perf_counter()
