@@ -19,7 +19,7 @@ import numpy as np
 from model.controllers.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.rules import SET_NAMES
 from model.controllers.lqr import DEFAULT_FORCE_BOUND
-from model.roads.profiles import TRAINING_PERIODS
+from model.roads.profiles import TRAINING_PERIODS, TRAINING_STEPS_PER_PERIOD, training_step
 from model.workbench.validation import require_choice, require_int, require_positive, require_range
 
 from tuning.costs import CostWeights, TrainingSet
@@ -98,7 +98,8 @@ class TuningSettings:
         Keep the centre of ZE at 0 (no static force bias).
     objective : {"normalised", "raw"}
     periods : float
-        Training horizon in periods of the square road (3 = 9.0 s).
+        Training horizon in periods of the square road (3 = 9.0 s); at least
+        two steps of the road.
     symmetric : bool
         Tie the left and right controllers: 1 = 2 (front) and 3 = 4 (rear), so
         three colonies (front pair, rear pair, seat) tune 3 x 7 centres, each
@@ -198,6 +199,10 @@ class TuningSettings:
         if self.fix_c4 and not lo <= 0.0 <= hi:
             raise ValueError(f"fix_c4 needs bounds that contain 0, got {lo:g} .. {hi:g} N")
         require_positive("periods", self.periods)
+        if self.periods * TRAINING_STEPS_PER_PERIOD < 2.0 * (1.0 - 1e-12):
+            raise ValueError(f"periods {self.periods:g} is shorter than two steps of the training "
+                             f"road ({2.0 / TRAINING_STEPS_PER_PERIOD:.4g} periods, "
+                             f"{2.0 * training_step():.4g} s)")
         if self.structure == "antisymmetric" and lo != -hi:
             raise ValueError(f"structure 'antisymmetric' (c7 = -c1 ...) needs bounds symmetric "
                              f"about 0, got {lo:g} .. {hi:g} N (or structure 'free')")

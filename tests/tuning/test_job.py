@@ -78,6 +78,8 @@ def test_settings_rules_between_controller_and_its_settings():
         TuningSettings(lqr=LQRTuningSettings(force_bound=300.0))
     with pytest.raises(ValueError, match="symmetric about 0"):
         TuningSettings.main_job(bounds=(-100.0, 500.0))
+    with pytest.raises(ValueError, match="shorter than two steps of the training road"):
+        TuningSettings(periods=1e-4)  # python -m tuning.abc --horizon 0.0003 likewise
     main = TuningSettings.main_job(cycles=3)
     assert (main.structure, main.symmetric, main.cycles) == ("antisymmetric", True, 3)
     assert TuningSettings.literal() == TuningSettings()
