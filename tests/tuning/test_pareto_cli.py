@@ -20,7 +20,7 @@ SMALL = ["--budget", "16", "--pop-size", "8", "--horizon", "1.5", "--quiet", "--
     (["--roads", "square,bump", "--budget", "25"], "multiple of 2"),
     (["--roads", "moon"], "training road"),
     (["--pop-size", "2"], "pop_size"),
-    (["--controller", "abcf", "--force-bound", "300"], "--force-bound"),
+    (["--controller", "abcf", "--force-bound", "300"], "force_bound applies to controller 'lqr'"),
     (["--scheduler", "tcp://127.0.0.1:1"], "give --seeds too"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, match, capsys, tmp_path):
