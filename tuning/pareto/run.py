@@ -8,7 +8,7 @@ decision variables as ``python -m tuning.abc``:
 
 ``abcf``
     the free output centres of every colony of the main job's structure
-    (:data:`tuning.abc.MAIN_STRUCTURE`, left/right symmetric: 3 groups x c1..c3,
+    (:meth:`tuning.tune.TuningSettings.main_job`, left/right symmetric: 3 groups x c1..c3,
     9 variables in ``[-500, 500]`` N), mapped to the 5 x 7 centres by
     :func:`tuning.tune.expand_centres`;
 ``lqr``
@@ -49,8 +49,8 @@ from model.parameters import Parameters
 from model.roads.profiles import TRAINING_PERIODS
 from model.workbench.validation import require_choice, require_int
 
-from tuning.abc import MAIN_STRUCTURE
-from tuning.checkpoint import fingerprint_difference, read_checkpoint_json, run_fingerprint
+from tuning.checkpoint import (CheckpointRefused, fingerprint_difference, read_checkpoint_json,
+                               run_fingerprint)
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from tuning.lqr_loop import LQRTuningSettings
 from tuning.pareto.search import MIN_POP_SIZE, PENALTY, Archive, minimize_nsga2
@@ -79,10 +79,10 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
                    force_bound: float | None = None) -> TuningSettings:
     """The run settings whose decision variables and loop a front uses.
 
-    ABCF: the main job's structure (:data:`tuning.abc.MAIN_STRUCTURE`, left/right
-    symmetric), as ``python -m tuning.abc`` builds it by default. LQR: one joint
-    colony over the tuned weights (``force_bound`` [N], default the ABCF's
-    500 N authority).
+    ABCF: the main job's (:meth:`tuning.tune.TuningSettings.main_job`:
+    antisymmetric, left/right symmetric), what ``python -m tuning.abc`` tunes by
+    default. LQR: one joint colony over the tuned weights (``force_bound`` [N],
+    default the ABCF's 500 N authority).
 
     Parameters
     ----------
@@ -98,9 +98,9 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
             else LQRTuningSettings(force_bound=force_bound)
         return TuningSettings(controller="lqr", mode="joint", lqr=lqr, periods=periods)
     if force_bound is not None:
-        raise ValueError("--force-bound applies to --controller lqr (the ABCF's force is "
+        raise ValueError("force_bound applies to controller 'lqr' (the ABCF's force is "
                          "bounded by its centres)")
-    return TuningSettings(structure=MAIN_STRUCTURE, symmetric=True, periods=periods)
+    return TuningSettings.main_job(periods=periods)
 
 
 @dataclass(frozen=True)
@@ -340,8 +340,7 @@ def read_pareto_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | No
     if fingerprint is not None:
         diff = fingerprint_difference(fingerprint, body.get("run") or {})
         if diff is not None:
-            raise ValueError(f"--resume refused: {diff} ({path}); rerun with the same "
-                             f"settings or without --resume")
+            raise CheckpointRefused(diff, path)
     gens = body.get("generations")
     if not isinstance(gens, list):
         raise ValueError(f"checkpoint {path}: generations must be a list")
