@@ -13,15 +13,17 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from model.workbench.files import atomic_write_bytes
 
 from tuning.costs import COST_TERMS, TERM_NAMES
 from tuning.pareto.files import ParetoFile
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["pareto_figure", "write_figure", "FIGURE_FORMATS", "axis_label"]
 
@@ -75,6 +77,8 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
     if labels is not None and len(labels) != len(fronts):
         raise ValueError(f"{len(labels)} labels for {len(fronts)} fronts")
     ix, iy = TERM_NAMES.index(names[0]), TERM_NAMES.index(names[1])
+    from matplotlib.figure import Figure  # imported here: matplotlib takes a second to import
+
     fig = Figure(figsize=(7.0, 6.0), layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
     for k, f in enumerate(fronts):
