@@ -102,7 +102,7 @@ class CostBatch:
     @property
     def overpressure(self) -> np.ndarray:
         """``|P_L| > P_s`` at some step: informative only (the relief valve, if on,
-        limits it; such a run is no longer rejected)."""
+        limits it; such a run is kept, not rejected)."""
         return np.asarray(self.pressure_ratio) > 1.0
 
 

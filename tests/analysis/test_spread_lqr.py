@@ -68,7 +68,7 @@ def test_a_seed_equals_the_same_result_passed_as_one_file(folders, both):
 
 def test_lqr_spread_equals_statistics_of_the_seed_runs(both):
     spread = seeds_spread(both, LQR_GROUP)
-    abcf_spread = seeds_spread(both)  # default: ABCF's, as before
+    abcf_spread = seeds_spread(both)  # default: ABCF's
     red = both.reductions()
     for case in ("square", "pitch_torque"):
         assert spread[case]["seeds"] == list(LQR_SEEDS) and spread[case]["diverged"] == []
