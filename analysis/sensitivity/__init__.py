@@ -6,12 +6,12 @@ centre (force) bound, the valve opening limit, the friction and the
 force-loop time constant, over seeds, and writes the ISE reduction and the
 ABCF-against-LQR verdict at each value (``docs/sensitivity.md``).
 
-Modules: :mod:`.study` (the jobs, running them, the summary), :mod:`.plots`
-(the PDF pages), :mod:`.files` (the result set), :mod:`.distributed` (the jobs
-on a Dask cluster), :mod:`.cli`.
+Modules: :mod:`.study` (the jobs and the summary), :mod:`.run` (running the
+jobs), :mod:`.distributed` (the jobs on a Dask cluster), :mod:`.plots` (the
+PDF pages), :mod:`.files` (the result set), :mod:`.cli`.
 """
 
-from analysis.sensitivity.study import (PARAMETERS, Job, Outcome, Summary, plan_jobs, run_jobs,
-                                        summarise)
+from analysis.sensitivity.run import run_jobs
+from analysis.sensitivity.study import PARAMETERS, Job, Outcome, Summary, plan_jobs, summarise
 
 __all__ = ["PARAMETERS", "Job", "Outcome", "Summary", "plan_jobs", "run_jobs", "summarise"]

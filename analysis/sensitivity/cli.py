@@ -24,8 +24,9 @@ from model.workbench.outputs import FolderLock, check_output_folder
 
 from analysis.options import command_parser
 from analysis.sensitivity.files import MANIFEST, write_outputs
+from analysis.sensitivity.run import run_jobs
 from analysis.sensitivity.study import (CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, plan_jobs,
-                                        run_jobs, summarise)
+                                        summarise)
 
 __all__ = ["build_parser", "parse_values", "main"]
 

@@ -45,14 +45,14 @@ One module per job; dependencies point down this list, never up:
 * :mod:`~analysis.sweeps.run`: :func:`run_sweeps`, cache first, then here or on Dask;
 * :mod:`~analysis.sweeps.plots`: the figures (pyplot-free);
 * :mod:`~analysis.sweeps.files`: ``sweeps.json``, ``.csv`` and ``.pdf``;
-* :mod:`~analysis.sweeps.cli`: ``python -m analysis.sweeps``.
+* :mod:`~analysis.sweeps.cli`: ``python -m analysis.sweeps`` (a command line, not
+  part of this namespace: ``from analysis.sweeps.cli import main``).
 """
 
-from analysis.sweeps import (budget, cache, cli, contenders, distributed, evaluate, files, plots,
-                             rest, results, run, spec, stats)
+from analysis.sweeps import (budget, cache, contenders, distributed, evaluate, files, plots, rest,
+                             results, run, spec, stats)
 from analysis.sweeps.budget import *  # noqa: F401,F403
 from analysis.sweeps.cache import *  # noqa: F401,F403
-from analysis.sweeps.cli import *  # noqa: F401,F403
 from analysis.sweeps.contenders import *  # noqa: F401,F403
 from analysis.sweeps.distributed import *  # noqa: F401,F403
 from analysis.sweeps.evaluate import *  # noqa: F401,F403
@@ -66,5 +66,5 @@ from analysis.sweeps.stats import *  # noqa: F401,F403
 
 __all__ = [*budget.__all__, *spec.__all__, *contenders.__all__, *stats.__all__, *results.__all__,
            *rest.__all__, *evaluate.__all__, *cache.__all__, *distributed.__all__, *run.__all__,
-           *plots.__all__, *files.__all__, *cli.__all__]
+           *plots.__all__, *files.__all__]
 """The public API: each module's own ``__all__``, from the bottom up."""

@@ -23,7 +23,8 @@ from model.compute.compiled import CompileOptions
 from model.workbench.files import package_versions
 from model.workbench.validation import require_int
 
-from analysis.sweeps import cache
+from analysis.sweeps.cache import (CacheWarning, cache_key, cache_path, code_fingerprint,
+                                   load_cached, store)
 from analysis.sweeps.contenders import ContenderSpec
 from analysis.sweeps.distributed import SCHEDULER_TIMEOUT, evaluate_on_cluster
 from analysis.sweeps.evaluate import evaluate_sweep
@@ -83,14 +84,14 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
         raise ValueError("no contender to compare")
     require_int("workers", workers, 1)
     t0 = time.perf_counter()
-    versions, code = package_versions(), cache.code_fingerprint()
+    versions, code = package_versions(), code_fingerprint()
     folder = Path(cache_dir) if cache_dir is not None else None
     costs: dict[str, dict[str, SweepCosts]] = {s.name: {} for s in specs}
     pending: list[tuple[SweepSpec, ContenderSpec, str]] = []
     for c in contenders:
         for s in specs:
-            key = cache.cache_key(s, c, versions, code)
-            hit = cache.load_cached(cache.cache_path(folder, s, c, key), s, key) if (
+            key = cache_key(s, c, versions, code)
+            hit = load_cached(cache_path(folder, s, c, key), s, key) if (
                 folder is not None and use_cache) else None
             if hit is not None:
                 costs[s.name][c.name] = hit
@@ -101,13 +102,13 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
             s, c, key = pending[k]
             costs[s.name][c.name] = result
             if folder is not None:  # at once: an interrupted run keeps it
-                path = cache.cache_path(folder, s, c, key)
+                path = cache_path(folder, s, c, key)
                 try:
-                    cache.store(path, key, s, c, result, versions, code)
+                    store(path, key, s, c, result, versions, code)
                 except OSError as exc:  # a full disk, a folder in the way: not fatal
                     warnings.warn(f"cache file {path} cannot be written "
                                   f"({exc.strerror or exc}); this sweep is not cached",
-                                  cache.CacheWarning, stacklevel=2)
+                                  CacheWarning, stacklevel=2)
 
         _evaluate([(s, c) for s, c, _ in pending], workers, scheduler, progress, finished,
                   scheduler_timeout, compile)

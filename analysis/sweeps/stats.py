@@ -8,14 +8,11 @@ over the samples [m^2] (``docs/sweeps.md``).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from analysis.sweeps.spec import MONTE_CARLO, POINT5_SIGNALS
-
-if TYPE_CHECKING:  # pragma: no cover
-    from analysis.sweeps.results import SweepsResult
 
 __all__ = ["PERCENTILES", "SPREAD_STATISTICS", "monte_carlo_stats", "seed_groups",
            "seeds_spread", "format_summary"]
@@ -38,7 +35,7 @@ def _stats(x: np.ndarray) -> dict[str, float]:
     return out
 
 
-def monte_carlo_stats(result: "SweepsResult", sweep: str = MONTE_CARLO) -> dict[str, Any]:
+def monte_carlo_stats(result: Any, sweep: str = MONTE_CARLO) -> dict[str, Any]:
     """Spread of J over the Monte Carlo samples, per contender.
 
     Returns
@@ -64,7 +61,7 @@ def monte_carlo_stats(result: "SweepsResult", sweep: str = MONTE_CARLO) -> dict[
     return out
 
 
-def seed_groups(result: "SweepsResult") -> dict[str, list[str]]:
+def seed_groups(result: Any) -> dict[str, list[str]]:
     """Contenders over seeds: group (``"ABCF"``, ``"LQR"``) -> its seed contenders' names,
     in legend order (from the provenance's ``group``)."""
     out: dict[str, list[str]] = {}
@@ -92,7 +89,7 @@ def _point_stats(values: np.ndarray, use: np.ndarray) -> dict[str, list[float]]:
     return out
 
 
-def seeds_spread(result: "SweepsResult") -> dict[str, dict[str, Any]]:
+def seeds_spread(result: Any) -> dict[str, dict[str, Any]]:
     """J and J / J_passive of every contender over seeds, point by point, per sweep.
 
     A seed's run counts at a point when it did not diverge and started at
@@ -139,7 +136,7 @@ def _fmt(v: float) -> str:
     return "rejected" if not np.isfinite(v) else f"{v:.4g}"
 
 
-def _columns(result: "SweepsResult") -> list[tuple[str, list[str]]]:
+def _columns(result: Any) -> list[tuple[str, list[str]]]:
     """(column label, contenders) of the tables: a contender over seeds is one column."""
     groups = seed_groups(result)
     member = {n: g for g, names in groups.items() for n in names}
@@ -163,7 +160,7 @@ def _cell(values: np.ndarray, use: np.ndarray, width: int) -> str:
     return f"{_fmt(float(np.mean(v))) + ' +- ' + _fmt(std):>{width}s}"
 
 
-def _sweep_table(result: "SweepsResult", name: str) -> list[str]:
+def _sweep_table(result: Any, name: str) -> list[str]:
     """Lines of one sweep: J per point and contender, then the ratios to passive
     (a contender over seeds: mean +- std over its seeds that did not diverge and
     started at rest, :func:`seeds_spread`)."""
@@ -192,7 +189,7 @@ def _sweep_table(result: "SweepsResult", name: str) -> list[str]:
     return lines
 
 
-def _monte_carlo_table(result: "SweepsResult") -> list[str]:
+def _monte_carlo_table(result: Any) -> list[str]:
     """Lines of the Monte Carlo statistics (mean, spread, ratio to passive)."""
     lines = ["", result.spec(MONTE_CARLO).title,
              f"{'':10s}{'mean':>10s}{'std':>10s}{'p5':>10s}{'p50':>10s}{'p95':>10s}"
@@ -208,7 +205,7 @@ def _monte_carlo_table(result: "SweepsResult") -> list[str]:
     return lines
 
 
-def format_summary(result: "SweepsResult") -> str:
+def format_summary(result: Any) -> str:
     """Plain-text tables: J per sweep point and contender, ratios to passive."""
     lines = [f"Cost J = 0.5 sum_k sum_i z_i^2 [m^2] (eq. 20 per sample; point 5 = "
              f"{POINT5_SIGNALS[result.point5]}); 'rejected' = diverged"]

@@ -11,8 +11,8 @@ import pytest
 
 from analysis.sensitivity.cli import parse_values
 from model.workbench.cli import parse_seeds
-from analysis.sensitivity.study import (PARAMETERS, Job, Outcome, job_key, plan_jobs, run_jobs,
-                                        summarise)
+from analysis.sensitivity.run import run_jobs
+from analysis.sensitivity.study import PARAMETERS, Job, Outcome, job_key, plan_jobs, summarise
 from model.workbench.outputs import verify_file_set
 
 ROOT = Path(__file__).resolve().parents[2]

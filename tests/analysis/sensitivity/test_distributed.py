@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from analysis.sensitivity.study import Job, job_command, plan_jobs, run_jobs
+from analysis.sensitivity.run import run_jobs
+from analysis.sensitivity.study import Job, job_command, plan_jobs
 from model.workbench.outputs import verify_file_set
 from tuning.results import MANIFEST_NAME
 from tests.loopback import free_port, local_cluster

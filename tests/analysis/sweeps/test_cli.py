@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from analysis import sweeps as sw
+from analysis.sweeps import cli
 from analysis.sweeps import SweepSettings
 from model.workbench.cli import run_main
 
@@ -20,14 +21,14 @@ def test_cli_errors_are_one_line_and_exit_2(capsys):
     for argv, text in ((["--sweeps", "fig13e"], "unknown sweep 'fig13e'"),
                        (["--sweeps", "fig13a", "--amplitudes", "0.1", "0.1"], "empty range"),
                        (["--abc", "/nonexistent/abc_result.json"], "does not exist")):
-        assert run_main(sw.main, argv) == 2
+        assert run_main(cli.main, argv) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith("error: ") and text in err[0], err
 
 
 def test_cli_writes_json_csv_pdf(tmp_path, capsys):
     out = tmp_path / "out"
-    assert sw.main(["--quick", "--sweeps", "fig13a,friction", "--contenders", "passive",
+    assert cli.main(["--quick", "--sweeps", "fig13a,friction", "--contenders", "passive",
                     "--duration", "2", "--out", str(out), "--quiet"]) == 0
     assert "Table 3" not in capsys.readouterr().err  # no ABCF, no note
     data = json.loads((out / "sweeps.json").read_text())
@@ -42,13 +43,13 @@ def test_cli_writes_json_csv_pdf(tmp_path, capsys):
 
 def test_parser_defaults_come_from_the_settings():
     d = SweepSettings()
-    args = sw.build_parser().parse_args([])
+    args = cli.build_parser().parse_args([])
     assert (args.points, args.uncertainty_points, args.monte_carlo, args.duration) == \
         (d.points, d.uncertainty_points, d.monte_carlo, d.duration)
     assert tuple(args.amplitudes) == d.amplitude_range and tuple(args.mu) == d.mu_range
-    assert sw.settings_from_args(args, []) == d
+    assert cli.settings_from_args(args, []) == d
     argv = ["--quick", "--points", "5"]
-    q = sw.settings_from_args(sw.build_parser().parse_args(argv), argv)
+    q = cli.settings_from_args(cli.build_parser().parse_args(argv), argv)
     assert q == SweepSettings.quick(points=5)
 
 

@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from analysis import sweeps as sw
+from analysis.sweeps import cli
 from analysis.options import ABC_MAX_BYTES
 from analysis.sweeps import ContenderSpec, SweepSettings, contender_specs, define_sweeps
 from model.workbench.cli import run_main
@@ -123,7 +124,7 @@ def test_scheduler_that_is_not_dask_is_one_line_within_seconds(behaviour, text, 
     pytest.importorskip("distributed")
     with fake_server(behaviour) as address:
         t0 = time.monotonic()
-        rc = run_main(sw.main, QUICK + ["--scheduler", address, "--scheduler-timeout", "0.5",
+        rc = run_main(cli.main, QUICK + ["--scheduler", address, "--scheduler-timeout", "0.5",
                                         "--out", str(tmp_path / "out")])
         elapsed = time.monotonic() - t0
     line = one_error_line(capsys)
@@ -135,7 +136,7 @@ def test_scheduler_on_a_closed_port_is_connection_refused(tmp_path, capsys):
     pytest.importorskip("distributed")
     address = f"tcp://127.0.0.1:{closed_port()}"
     t0 = time.monotonic()
-    assert run_main(sw.main, QUICK + ["--scheduler", address, "--out",
+    assert run_main(cli.main, QUICK + ["--scheduler", address, "--out",
                                       str(tmp_path / "out")]) == 2
     assert time.monotonic() - t0 < 5.0
     assert f"no Dask scheduler at {address}: connection refused" in one_error_line(capsys)
@@ -192,7 +193,7 @@ def no_simulation(monkeypatch):
     """Fail the test if any sweep is computed."""
     def refuse(*args, **kwargs):
         raise AssertionError("a simulation ran before the input was checked")
-    monkeypatch.setattr(sw.cli, "run_sweeps", refuse)
+    monkeypatch.setattr(cli, "run_sweeps", refuse)
     monkeypatch.setattr(ContenderSpec, "cost_runner", refuse)
 
 
@@ -206,14 +207,14 @@ def test_bad_output_and_cache_folders_are_refused_before_any_simulation(tmp_path
             (["--out", "/proc/nope/out"], "--out /proc/nope/out cannot be created"),
             (["--out", str(tmp_path / "o"), "--cache", str(a_file)],
              f"--cache {a_file} is a file, not a folder")):
-        assert run_main(sw.main, QUICK + argv) == 2, argv
+        assert run_main(cli.main, QUICK + argv) == 2, argv
         assert text in one_error_line(capsys)
 
 
 def test_a_second_run_into_a_locked_output_folder_is_refused(tmp_path, capsys, no_simulation):
     out = tmp_path / "out"
     with FolderLock(out):
-        assert run_main(sw.main, QUICK + ["--out", str(out)]) == 2
+        assert run_main(cli.main, QUICK + ["--out", str(out)]) == 2
     line = one_error_line(capsys)
     assert f"--out {out} is in use by another run (pid {os.getpid()})" in line
 
@@ -228,14 +229,14 @@ def _only_cache_file(out: Path) -> Path:
 def test_an_edited_or_damaged_cache_file_is_recomputed_with_a_warning(tmp_path, capsys):
     out = tmp_path / "out"
     argv = QUICK + ["--out", str(out)]
-    assert sw.main(argv) == 0
+    assert cli.main(argv) == 0
     first = sw.read_outputs(out)
     capsys.readouterr()
     path = _only_cache_file(out)
     data = json.loads(path.read_text())
     data["costs"]["ise"][0][0] *= 2.0  # valid JSON, one number changed
     path.write_text(json.dumps(data))
-    assert sw.main(argv) == 0
+    assert cli.main(argv) == 0
     err = capsys.readouterr()
     assert f"warning: cache file {path} was edited or damaged" in err.err
     assert "0 of 1 sweep runs from the cache" in err.out
@@ -243,11 +244,11 @@ def test_an_edited_or_damaged_cache_file_is_recomputed_with_a_warning(tmp_path, 
     assert again["sweeps"]["fig13a"]["J"] == first["sweeps"]["fig13a"]["J"]
     assert again["sweeps"]["fig13a"]["cached"] == {"passive": False}
     # the rewritten file is sealed again: a hit
-    assert sw.main(argv) == 0
+    assert cli.main(argv) == 0
     assert "1 of 1 sweep runs from the cache" in capsys.readouterr().out
     # damaged (truncated): a warned miss too
     path.write_bytes(path.read_bytes()[:100])
-    assert sw.main(argv) == 0
+    assert cli.main(argv) == 0
     err = capsys.readouterr()
     assert f"warning: cache file {path} is not JSON" in err.err
     assert sw.read_outputs(out)["sweeps"]["fig13a"]["J"] == first["sweeps"]["fig13a"]["J"]
@@ -255,7 +256,7 @@ def test_an_edited_or_damaged_cache_file_is_recomputed_with_a_warning(tmp_path, 
 
 def test_outputs_are_a_result_set_with_a_manifest_written_last(tmp_path):
     out = tmp_path / "out"
-    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    assert cli.main(QUICK + ["--out", str(out)]) == 0
     manifest = json.loads((out / sw.MANIFEST).read_text())
     assert set(manifest["files"]) == {"sweeps.json", "sweeps.csv", "sweeps.pdf"}
     assert manifest["command"].startswith("python -m analysis.sweeps --quick")
@@ -286,7 +287,7 @@ def test_runs_too_large_for_memory_are_refused_before_allocating(argv, sweep, ca
     tracemalloc.start()
     try:
         t0 = time.monotonic()
-        assert run_main(sw.main, argv + ["--out", str(tmp_path / "o"), "--quiet"]) == 2
+        assert run_main(cli.main, argv + ["--out", str(tmp_path / "o"), "--quiet"]) == 2
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
@@ -369,7 +370,7 @@ def test_chunked_calls_give_the_same_numbers(passive_runner, monkeypatch):
 def test_every_bad_option_value_is_one_line_naming_the_option(argv, text, capsys,
                                                               no_simulation, tmp_path):
     try:
-        rc = run_main(sw.main, ["--out", str(tmp_path / "o"), "--quiet"] + argv)
+        rc = run_main(cli.main, ["--out", str(tmp_path / "o"), "--quiet"] + argv)
     except SystemExit as exc:  # argparse's own errors
         rc = exc.code
     err = capsys.readouterr().err.strip().splitlines()
@@ -383,8 +384,8 @@ def test_negative_numbers_in_any_notation_are_values():
                                (["--torques", "-.5", "-1E-1"], "torque_range", (-0.5, -0.1)),
                                (["--amplitudes", "-0.1", "0.1"], "amplitude_range",
                                 (-0.1, 0.1))):
-        args = sw.build_parser().parse_args(argv)
-        assert getattr(sw.settings_from_args(args, argv), field) == value
+        args = cli.build_parser().parse_args(argv)
+        assert getattr(cli.settings_from_args(args, argv), field) == value
 
 
 @pytest.fixture
@@ -412,7 +413,7 @@ def abc_files(tmp_path):
                                   "stats_list.json"])
 def test_a_corrupt_abc_file_is_one_line_naming_the_file(name, abc_files, capsys, no_simulation):
     path = abc_files / name
-    assert run_main(sw.main, ["--abc", str(path), "--out", str(abc_files / "o")]) == 2
+    assert run_main(cli.main, ["--abc", str(path), "--out", str(abc_files / "o")]) == 2
     assert str(path) in one_error_line(capsys)
 
 
@@ -435,7 +436,7 @@ def test_config_that_is_not_a_small_toml_file_is_one_line(kind, tmp_path, capsys
     elif kind == "fifo":
         os.mkfifo(path)
     t0 = time.monotonic()
-    assert run_main(sw.main, QUICK + ["--config", str(path), "--out", str(tmp_path / "o")]) == 2
+    assert run_main(cli.main, QUICK + ["--config", str(path), "--out", str(tmp_path / "o")]) == 2
     assert time.monotonic() - t0 < 10.0
     line = one_error_line(capsys)
     assert f"--config {path}" in line, line
@@ -501,18 +502,18 @@ def test_a_folder_in_place_of_an_output_file_is_refused_before_any_simulation(tm
                                                                               no_simulation):
     out = tmp_path / "out"
     (out / "sweeps.json").mkdir(parents=True)
-    assert run_main(sw.main, QUICK + ["--out", str(out)]) == 2
+    assert run_main(cli.main, QUICK + ["--out", str(out)]) == 2
     assert "sweeps.json there is a folder" in one_error_line(capsys)
 
 
 def test_a_cache_file_that_cannot_be_written_is_a_warning_not_a_failure(tmp_path, capsys):
     out = tmp_path / "out"
-    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    assert cli.main(QUICK + ["--out", str(out)]) == 0
     path = _only_cache_file(out)
     path.unlink()
     path.mkdir()  # a folder where the cache file goes: it cannot be read or written
     capsys.readouterr()
-    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    assert cli.main(QUICK + ["--out", str(out)]) == 0
     err = capsys.readouterr().err
     assert f"warning: cache file {path} cannot be read" in err
     assert f"warning: cache file {path} cannot be written" in err
@@ -530,6 +531,6 @@ def test_an_abc_file_that_is_not_a_regular_small_file_is_refused_at_once(kind, t
         with open(path, "wb") as fh:
             fh.truncate(ABC_MAX_BYTES + 1)  # sparse: no disk used
     t0 = time.monotonic()
-    assert run_main(sw.main, ["--abc", str(path), "--out", str(tmp_path / "o")]) == 2
+    assert run_main(cli.main, ["--abc", str(path), "--out", str(tmp_path / "o")]) == 2
     assert time.monotonic() - t0 < 10.0
     assert f"--abc {path}" in one_error_line(capsys)

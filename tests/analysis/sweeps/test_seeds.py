@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import analysis.sweeps as sw
+from analysis.sweeps import cli
 from analysis.sweeps import (SweepCosts, SweepSettings, SweepsResult, contender_specs,
                              define_sweeps, run_sweeps, seed_groups, seeds_spread)
 from tuning.results import read_result
@@ -153,7 +154,7 @@ def test_every_seed_is_cached_and_read_back(swept):
 
 def test_cli_accepts_a_seeds_folder(seeds_folder, tmp_path, capsys):
     out = tmp_path / "out"
-    code = sw.main(["--abc", str(seeds_folder), "--quick", "--sweeps", "fig13b", "--points",
+    code = cli.main(["--abc", str(seeds_folder), "--quick", "--sweeps", "fig13b", "--points",
                     "2", "--contenders", "passive,abcf", "--out", str(out), "--quiet"])
     assert code == 0
     err = capsys.readouterr().err
