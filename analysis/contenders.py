@@ -12,17 +12,16 @@ Equal authority (docs/comparison.md): every controller's commanded forces
 can be limited to one bound (:func:`bounded`; default
 :data:`model.controllers.lqr.DEFAULT_FORCE_BOUND`, the ABCF centre bound). Start at
 rest: :func:`rest_state` is a contender's own equilibrium on a flat road,
-force bias included, from which the comparisons start.
+force bias included, from which the comparisons start. The contenders of a
+comparison, from result files or the paper, are made by
+:func:`analysis.comparison.lineup.default_contenders`.
 """
 
 from __future__ import annotations
 
-import hashlib
-import math
 import re
 from dataclasses import dataclass, field, replace
-from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -37,8 +36,8 @@ from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.simulation import Simulator
 from model.controllers.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
-__all__ = ["Contender", "passive", "abcf", "lqr", "tuned_lqr", "bounded", "rest_state", "REST_TOLERANCE",
-           "MAX_REST_TIME", "default_contenders", "PAPER_CENTRES_NOTE"]
+__all__ = ["Contender", "passive", "abcf", "lqr", "tuned_lqr", "bounded", "rest_state",
+           "REST_TOLERANCE", "MAX_REST_TIME"]
 
 REST_TOLERANCE = 1e-10
 """A state is at rest when no state moves by more than this over the last second of a flat
@@ -254,34 +253,6 @@ def rest_state(contender: Contender, parameters: Any = None, dt: float = 1e-3,
                      f"{max_time:g} s (its states still move by {moved:.3g} in a second)")
 
 
-PAPER_CENTRES_NOTE = ("ABCF uses the paper's Table 3 centres, NOT a tuned result of this "
-                      "project (pass --abc abc_result.json from python -m tuning.abc)")
-
-_LQR = lqr  # default_contenders has an argument named lqr
-
-
-def _abc_contender(path: str | Path, parameters: Any,
-                   force_bound: float | None = None) -> Contender:
-    from analysis.options import read_abc_file
-
-    path = Path(path)
-    result = read_abc_file(path)
-    info: dict[str, Any] = {"abc_file": str(path),
-                            "abc_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
-    tuned_with = result.data.get("parameters")
-    if isinstance(tuned_with, Mapping):
-        now = parameters.to_flat()
-        diff = {k: (tuned_with[k], now[k]) for k in now
-                if k in tuned_with and isinstance(tuned_with[k], (int, float))
-                and not math.isclose(float(tuned_with[k]), now[k], rel_tol=1e-12)}
-        if diff:
-            info["note"] = ("ABCF centres were tuned with other parameters: "
-                            + ", ".join(f"{k} {a:g} (tuned) vs {b:g}" for k, (a, b) in diff.items()))
-    c = abcf(result.centres, result.closed_loop, source=f"tuned centres from {path}",
-             force_bound=force_bound)
-    return replace(c, info={**c.info, **info})
-
-
 def tuned_lqr(result: Any, parameters: Any, force_bound: float | None, source: str,
               name: str = "LQR") -> Contender:
     """The LQR of a tuned result (:class:`tuning.results.LqrResult`), designed for ``parameters``.
@@ -308,97 +279,10 @@ def tuned_lqr(result: Any, parameters: Any, force_bound: float | None, source: s
     from model.controllers.lqr import design_lqr
 
     design = design_lqr(parameters, result.weights, model=result.design_model)
-    c = _LQR(design, force_bound=force_bound, name=name,
-             source=f"{source} (trained with force bound +-{result.force_bound:g} N)")
+    c = lqr(design, force_bound=force_bound, name=name,
+            source=f"{source} (trained with force bound +-{result.force_bound:g} N)")
     info: dict[str, Any] = {}
     if force_bound is not None and abs(result.force_bound - force_bound) > 1e-9:
         info["note"] = (f"the LQR weights were tuned with force bound +-{result.force_bound:g} N, "
                         f"compared at +-{force_bound:g} N")
     return replace(c, info={**c.info, **info})
-
-
-def _lqr_tuned_contender(path: str | Path, parameters: Any,
-                         force_bound: float | None) -> Contender:
-    """The LQR of a ``tuning.abc --controller lqr`` result, designed for ``parameters``."""
-    from analysis.options import read_lqr_file
-
-    path = Path(path)
-    c = tuned_lqr(read_lqr_file(path), parameters, force_bound, f"tuned weights from {path}")
-    info = {"lqr_file": str(path), "lqr_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
-    return replace(c, info={**c.info, **info})
-
-
-def default_contenders(parameters: Any = None, abc: str | Path | None = None,
-                       lqr: bool = True, lqr_file: str | Path | None = None,
-                       force_bound: float | None = DEFAULT_FORCE_BOUND,
-                       also: Sequence[str | Path] = ()) -> tuple["Contender", ...]:
-    """Passive, ABCF and (optionally) LQR, at equal authority.
-
-    Parameters
-    ----------
-    parameters : Parameters, optional
-        Plant parameters (default: the paper's); the LQR is designed for them.
-    abc : str or Path, optional
-        An ``abc_result.json`` of ``python -m tuning.abc``: the ABCF centres
-        and closed-loop settings come from it. Without it ABCF uses the
-        paper's Table 3 centres and its ``info["note"]`` says so. A seeds
-        folder (``python -m tuning.abc --seeds``) gives one ABCF per seed
-        (:func:`analysis.spread.seeds_contenders`).
-    lqr : bool
-        Include the LQR contender (:func:`lqr`).
-    lqr_file : str or Path, optional
-        An ``abc_result.json`` of ``python -m tuning.abc --controller lqr``:
-        the ``"LQR"`` contender uses its tuned weights, and the hand-set
-        Bryson LQR is shown beside it as ``"LQR-Bryson"``. A seeds folder of
-        ``--controller lqr --seeds`` gives one tuned LQR per seed, ``"LQR
-        s<N>"`` (:func:`analysis.spread.lqr_seeds_contenders`), with the
-        Bryson LQR once beside them. Without it ``"LQR"`` is the Bryson design.
-    force_bound : float or None
-        Every controller's commanded forces are clipped to ``+-force_bound``
-        [N] (default :data:`analysis.options.DEFAULT_FORCE_BOUND`, the ABCF
-        centre bound); None leaves the LQR at ``A_p P_s`` and the ABCF
-        unclipped.
-    also : sequence of str or Path
-        More ``abc_result.json`` files (``--abc-also``), one ABCF contender each
-        after the first, named ``"ABCF (<folder>)"`` (e.g. a composite-cost tuning).
-
-    Returns
-    -------
-    tuple of Contender
-        ``(passive, ABCF[, LQR[, LQR-Bryson]])``, or with seeds folders
-        ``(passive, ABCF s<N> ..., LQR s<N> ..., LQR-Bryson)``.
-
-    Raises
-    ------
-    ValueError
-        A missing or malformed ``abc`` file (from
-        :func:`tuning.results.read_result`).
-    """
-    from model.parameters import Parameters
-
-    from analysis.spread import is_seeds, lqr_seeds_contenders, seeds_contenders
-
-    parameters = parameters or Parameters()
-    if abc is not None and is_seeds(abc):
-        abcf_cs = seeds_contenders(abc, parameters, force_bound)
-    elif abc is not None:
-        abcf_cs = [_abc_contender(abc, parameters, force_bound)]
-    else:
-        c = abcf(source="paper Table 3 (not a tuned result)", force_bound=force_bound)
-        abcf_cs = [replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})]
-    out = [passive(), *abcf_cs]
-    for path in also:
-        c = _abc_contender(path, parameters, force_bound)
-        out.append(replace(c, name=f"ABCF ({Path(path).resolve().parent.name})"))
-    if len({c.name for c in out}) != len(out):
-        raise ValueError("--abc-also: two ABCF results from folders of the same name; "
-                         "give each its own folder name")
-    if lqr and lqr_file is not None and is_seeds(lqr_file):
-        out.extend(lqr_seeds_contenders(lqr_file, parameters, force_bound))
-        out.append(_LQR(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))
-    elif lqr and lqr_file is not None:
-        out.append(_lqr_tuned_contender(lqr_file, parameters, force_bound))
-        out.append(_LQR(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))
-    elif lqr:
-        out.append(_LQR(parameters=parameters, force_bound=force_bound))
-    return tuple(out)

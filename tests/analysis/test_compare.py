@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 from model.evaluation.cases import CASE_NAMES, default_cases, square_case, torque_case
-from analysis.compare import (BAR_FLOOR, PAPER_CENTRES_NOTE, RIDE_OUTPUTS, compare,
-                              comparison_pages, default_contenders, format_table, main,
-                              plotted_span, reduction_figure)
+from analysis.compare import main
+from analysis.comparison import (BAR_FLOOR, PAPER_CENTRES_NOTE, RIDE_OUTPUTS, compare,
+                                 comparison_pages, default_contenders, format_table,
+                                 plotted_span, reduction_figure)
 from analysis.contenders import passive
 from model.workbench.cli import run_main
 from model.workbench.figures import overflowing_text

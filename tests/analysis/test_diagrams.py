@@ -2,7 +2,8 @@
 
 import pytest
 
-from analysis.diagrams import diagram_figures, main, vehicle_figure
+from analysis.diagrams import diagram_figures, vehicle_figure
+from analysis.diagrams.cli import main
 from model.workbench.figures import overflowing_text
 from model.parameters import Parameters
 

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from model.evaluation.cases import Case, torque_case
-from analysis.compare import compare, default_contenders, main as compare_main
+from analysis.compare import main as compare_main
+from analysis.comparison import compare, default_contenders
 from analysis.contenders import abcf, bounded, lqr, rest_state
 from model.controllers.lqr import LQRWeights, design_lqr
 from analysis.sweeps.contenders import contender_specs

@@ -14,9 +14,10 @@ import numpy as np
 import pytest
 from scipy.io import loadmat
 
-from analysis import linearize as L
-from analysis.linearize import (linear_system, load_operating_point, main, modal_table,
-                                operating_point, read_linear_system, write_linear_system)
+from analysis import linear as L
+from analysis.linear import (linear_system, load_operating_point, modal_table, operating_point,
+                             read_linear_system, write_linear_system)
+from analysis.linearize import main
 from model.workbench.cli import run_main
 from model.dynamics import DISTURBANCE_NAMES, POSITION_NAMES, build_plant
 from model.parameters import Parameters
@@ -355,9 +356,15 @@ def _documented(doc):
     return names
 
 
-@pytest.mark.parametrize("module", ["analysis.linearize", "model.controllers.lqr", "model.evaluation.cases",
-                                    "analysis.compare", "analysis.report", "model.evaluation.metrics",
-                                    "model.evaluation.comfort", "analysis.contenders"])
+@pytest.mark.parametrize("module", [
+    "analysis.linearize", "analysis.linear.point", "analysis.linear.system",
+    "analysis.linear.modes", "analysis.linear.files", "model.controllers.lqr",
+    "model.evaluation.cases", "analysis.compare", "analysis.comparison.budget",
+    "analysis.comparison.seeds", "analysis.comparison.lineup", "analysis.comparison.spread",
+    "analysis.comparison.run", "analysis.comparison.tables", "analysis.comparison.figures",
+    "analysis.comparison.pages", "analysis.comparison.files", "analysis.report",
+    "analysis.reporting.texts", "analysis.reporting.collect", "analysis.reporting.build",
+    "model.evaluation.metrics", "model.evaluation.comfort", "analysis.contenders"])
 def test_public_functions_document_their_parameters(module):
     mod = importlib.import_module(module)
     for name in mod.__all__:

@@ -21,7 +21,9 @@ import pytest
 
 from analysis import compare as cmp
 from analysis import linearize as lin
+from analysis.linear import read_linear_system
 from analysis import report as rep
+from analysis.reporting import build as report_build
 from analysis.contenders import Contender
 from model.workbench.signals import Terminated
 from model.workbench.cli import run_main
@@ -157,7 +159,7 @@ def test_linearize_writes_a_result_set(tmp_path):
     assert lin.main(["--format", "json", "--out", str(out)]) == 0
     doc = verify_file_set(out, lin.MANIFEST)
     assert list(doc["files"]) == ["linear_model.json"]
-    sys_ = lin.read_linear_system(out / "linear_model.json")
+    sys_ = read_linear_system(out / "linear_model.json")
     assert sys_.nstates == 16
 
 
@@ -166,8 +168,8 @@ def test_report_writes_the_pdf_and_its_manifest(tmp_path, monkeypatch):
     from model.workbench.figures import text_page
 
     data = object()
-    monkeypatch.setattr(rep, "collect_report", lambda *a, **k: _FakeData())
-    monkeypatch.setattr(rep, "report_pages", lambda d: [("t", text_page("t", "x"))])
+    monkeypatch.setattr(report_build, "collect_report", lambda *a, **k: _FakeData())
+    monkeypatch.setattr(report_build, "report_pages", lambda d: [("t", text_page("t", "x"))])
     assert rep.main([*QUICK_REPORT, "--out", str(tmp_path)]) == 0
     doc = verify_file_set(tmp_path, rep.MANIFEST)
     assert list(doc["files"]) == [rep.REPORT_NAME] and data

@@ -8,7 +8,8 @@ import re
 import numpy as np
 import pytest
 
-from analysis import report as rp
+from analysis import reporting as rp
+from analysis.report import main
 from analysis.sweeps import SweepSettings
 from model.controllers.abcf import TABLE3, format_centres_table
 from model.workbench.figures import overflowing_text
@@ -129,7 +130,7 @@ def seeds_report(tmp_path_factory):
 
 
 def test_report_accepts_a_seeds_folder_and_shows_the_spread(seeds_report):
-    from analysis.spread import seeds_spread
+    from analysis.comparison import seeds_spread
     from analysis.sweeps import seeds_spread as sweeps_spread
     folder, out, data = seeds_report
     names = [f"ABCF s{s}" for s in SEEDS]
@@ -156,7 +157,7 @@ def test_report_accepts_a_seeds_folder_and_shows_the_spread(seeds_report):
 
 def test_report_cli_accepts_a_seeds_folder(seeds_report, capsys):
     folder, out, _ = seeds_report
-    code = rp.main(["--abc", str(folder), "--quick", "--out", str(out), "--quiet",
+    code = main(["--abc", str(folder), "--quick", "--out", str(out), "--quiet",
                     "--contenders", "passive,abcf"])
     assert code == 0
     assert (out / rp.REPORT_NAME).read_bytes()[:4] == b"%PDF"

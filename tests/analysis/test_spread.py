@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from model.evaluation.cases import default_cases
-from analysis.compare import compare, comparison_pages, default_contenders, main, summary_text
-from analysis.spread import is_seeds, seed_count, seeds_spread, spread_table
+from analysis.compare import main
+from analysis.comparison import (compare, comparison_pages, default_contenders, is_seeds,
+                                 seed_count, seeds_spread, spread_table, summary_text)
 from model.workbench.figures import overflowing_text
 from tuning.seeds.run import run_seeds
 from tuning.tune import TuningSettings

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from model.evaluation.cases import default_cases
-from analysis.compare import compare, comparison_pages, default_contenders, main, summary_text
-from analysis.spread import (LQR_GROUP, seed_contender_names, seeds_groups, seeds_spread,
-                             spread_reduction_figure, spread_table)
+from analysis.compare import main
+from analysis.comparison import (LQR_GROUP, compare, comparison_pages, default_contenders,
+                                 seed_contender_names, seeds_groups, seeds_spread,
+                                 spread_reduction_figure, spread_table, summary_text)
 from model.workbench.figures import overflowing_text
 from tuning.results import read_lqr_result
 from tuning.seeds.run import run_seeds

@@ -5,25 +5,22 @@ Each function returns an A4-landscape :class:`matplotlib.figure.Figure` made by
 parameters it is given (arms ``l1``, ``l2``, ``l_s``, half-track ``b`` and the
 seat's lateral offset ``b_s``, to scale), so a changed vehicle is drawn as it
 is simulated. ``python -m analysis.diagrams --out DIR`` writes them as PNG and
-PDF; the analysis report starts with them (:mod:`analysis.report`).
+PDF (:mod:`analysis.diagrams.cli`); the analysis report starts with them
+(:mod:`analysis.reporting`).
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
-from pathlib import Path
-from typing import TYPE_CHECKING, Sequence
+from typing import TYPE_CHECKING
 
-from model.workbench.figures import A4_LANDSCAPE, new_figure, pdf_bytes
-from model.workbench.files import atomic_write_bytes
+from model.workbench.figures import A4_LANDSCAPE, new_figure
 from model.parameters import Parameters
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["vehicle_figure", "fuzzy_figure", "loop_figure", "diagram_figures", "main"]
+__all__ = ["vehicle_figure", "fuzzy_figure", "loop_figure", "diagram_figures"]
 
 _BOX = dict(boxstyle="round,pad=0.4", fc="#eef3fa", ec="0.25", lw=1.0)
 _ARROW = dict(arrowstyle="-|>", lw=1.1, color="0.15", shrinkA=2, shrinkB=2)
@@ -143,7 +140,13 @@ def vehicle_figure(parameters: Parameters | None = None) -> "Figure":
     Parameters
     ----------
     parameters : Parameters, optional
-        The vehicle drawn (default: the paper's); the arms are drawn to scale.
+        The vehicle drawn (default: the paper's); the arms ``l1``, ``l2``,
+        ``l_s``, the half-track ``b`` and the seat offset ``b_s`` [m] to scale.
+
+    Returns
+    -------
+    Figure
+        A4 landscape.
     """
     p = (parameters or Parameters()).to_flat()
     fig = new_figure(A4_LANDSCAPE, layout="constrained")
@@ -165,7 +168,13 @@ def vehicle_figure(parameters: Parameters | None = None) -> "Figure":
 
 
 def fuzzy_figure() -> "Figure":
-    """Fig. 2 analogue: one Mamdani fuzzy controller (docs/fuzzy.md)."""
+    """Fig. 2 analogue: one Mamdani fuzzy controller (docs/fuzzy.md).
+
+    Returns
+    -------
+    Figure
+        A4 landscape.
+    """
     fig = new_figure(A4_LANDSCAPE)
     ax = fig.add_axes((0.02, 0.05, 0.96, 0.85))
     ax.set_xlim(0, 1)
@@ -199,7 +208,13 @@ def fuzzy_figure() -> "Figure":
 
 
 def loop_figure() -> "Figure":
-    """Fig. 3 analogue: the ABCF loop (the five controllers, the plant, the colony)."""
+    """Fig. 3 analogue: the ABCF loop (the five controllers, the plant, the colony).
+
+    Returns
+    -------
+    Figure
+        A4 landscape.
+    """
     fig = new_figure(A4_LANDSCAPE)
     ax = fig.add_axes((0.02, 0.05, 0.96, 0.85))
     ax.set_xlim(0, 1)
@@ -235,36 +250,17 @@ def loop_figure() -> "Figure":
 
 
 def diagram_figures(parameters: Parameters | None = None) -> list[tuple[str, "Figure"]]:
-    """``[(name, figure), ...]`` of Figs 1-3 in order."""
+    """Figs 1-3 in order.
+
+    Parameters
+    ----------
+    parameters : Parameters, optional
+        The vehicle of Fig. 1 (default: the paper's).
+
+    Returns
+    -------
+    list of (str, Figure)
+        ``("fig1_vehicle", ...)``, ``("fig2_fuzzy", ...)``, ``("fig3_abcf_loop", ...)``.
+    """
     return [("fig1_vehicle", vehicle_figure(parameters)), ("fig2_fuzzy", fuzzy_figure()),
             ("fig3_abcf_loop", loop_figure())]
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m analysis.diagrams --out DIR``: write Figs 1-3 as PNG and one PDF."""
-    from analysis.options import command_parser
-
-    p = command_parser("analysis.diagrams", "Draw the paper's Figs 1-3 (vehicle, fuzzy "
-                                            "controller, ABCF loop) as PNG files and one PDF.")
-    p.add_argument("--out", default="reports/diagrams", help="output folder")
-    p.add_argument("--dpi", type=int, default=110, help="resolution of the PNG files")
-    args = p.parse_args(sys.argv[1:] if argv is None else argv)
-    if not 20 <= args.dpi <= 600:
-        raise ValueError(f"--dpi must be between 20 and 600, got {args.dpi}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    figures = diagram_figures()
-    import io
-    for name, fig in figures:
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=args.dpi)
-        atomic_write_bytes(out / f"{name}.png", buf.getvalue())
-    atomic_write_bytes(out / "diagrams.pdf", pdf_bytes([f for _, f in figures],
-                                                      {"Title": "Figs 1-3 analogues"}))
-    print(f"wrote {', '.join(n + '.png' for n, _ in figures)} and diagrams.pdf in {out}")
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    from model.workbench.cli import run_main
-    raise SystemExit(run_main(main))
