@@ -124,10 +124,17 @@ PARAMETERS: Mapping[str, Setting] = _settings()
 
 
 def code_fingerprint() -> str:
-    """Hash of the source that shapes a tuning result: ``model/``, ``fuzzy/``,
-    ``tuning/`` and the LQR design (``model/controllers/lqr.py``, ``linearize.py``)."""
-    files = [f for d in ("model", "fuzzy", "tuning") for f in sorted((_ROOT / d).glob("*.py"))]
-    files += [_ROOT / "analysis" / f for f in ("lqr.py", "linearize.py")]
+    """Hash of the source that shapes a tuning result.
+
+    Returns
+    -------
+    str
+        The first 16 hex digits of a SHA-256 of ``model/``, ``fuzzy/`` and
+        ``tuning/`` with their subpackages (the LQR design
+        ``model/controllers/lqr.py`` among them): names and contents, in a
+        fixed order.
+    """
+    files = [f for d in ("model", "fuzzy", "tuning") for f in sorted((_ROOT / d).rglob("*.py"))]
     h = hashlib.sha256()
     for f in files:
         if f.exists():

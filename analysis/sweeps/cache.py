@@ -37,13 +37,20 @@ _ROOT = Path(__file__).resolve().parents[2]
 
 
 def code_fingerprint() -> str:
-    """Hash of the source that shapes the numbers: ``model/``, ``fuzzy/`` (with
-    the ABCF closed loop, ``model/controllers/abcf.py``) and the contenders
-    (``analysis/contenders.py``, ``lqr.py``, ``linearize.py``) and where the runs
-    start (``analysis/sweeps/rest.py``)."""
-    files = (sorted((_ROOT / "model").glob("*.py")) + sorted((_ROOT / "fuzzy").glob("*.py"))
-             + [_ROOT / "analysis" / f for f in ("contenders.py", "lqr.py", "linearize.py")]
-             + [_ROOT / "analysis" / "sweeps" / "rest.py"])
+    """Hash of the source that shapes the numbers.
+
+    Returns
+    -------
+    str
+        The first 16 hex digits of a SHA-256 of ``model/`` with its subpackages
+        (the ABCF closed loop ``model/controllers/abcf.py``, the LQR
+        ``model/controllers/lqr.py``, the roads, the compiled kernels, eq. 20),
+        ``fuzzy/``, the contenders
+        (``analysis/contenders.py``) and where the runs start
+        (``analysis/sweeps/rest.py``): names and contents, in a fixed order.
+    """
+    files = (sorted((_ROOT / "model").rglob("*.py")) + sorted((_ROOT / "fuzzy").rglob("*.py"))
+             + [_ROOT / "analysis" / "contenders.py", _ROOT / "analysis" / "sweeps" / "rest.py"])
     h = hashlib.sha256()
     for f in files:
         if f.exists():

@@ -57,20 +57,25 @@ def test_cache_key_depends_on_settings_and_provenance():
 
 
 def test_code_fingerprint_hashes_the_model_and_the_abcf_controller(tmp_path, monkeypatch):
-    """The fingerprint reads model/, fuzzy/ (with model/controllers/abcf.py) and the contenders."""
+    """The fingerprint reads model/ with its subpackages (model/controllers/abcf.py),
+    fuzzy/ and the contenders."""
     from analysis.sweeps import cache
     root = cache._ROOT
-    assert (root / "model" / "dynamics.py").exists() and (root / "fuzzy" / "abcf.py").exists()
+    assert (root / "model" / "dynamics.py").exists()
+    assert (root / "model" / "controllers" / "abcf.py").exists()
     before = sw.code_fingerprint()
     fake = tmp_path / "root"
-    for sub in ("model", "fuzzy", "analysis"):
-        (fake / sub).mkdir(parents=True)
-    for f in ("model/dynamics.py", "model/controllers/abcf.py", "analysis/contenders.py"):
+    for f in ("model/dynamics.py", "model/controllers/abcf.py", "fuzzy/rules.py",
+              "analysis/contenders.py"):
+        (fake / f).parent.mkdir(parents=True, exist_ok=True)
         (fake / f).write_bytes((root / f).read_bytes())
     monkeypatch.setattr(cache, "_ROOT", fake)
     a = sw.code_fingerprint()
-    (fake / "fuzzy" / "abcf.py").write_text("# changed\n")
-    assert sw.code_fingerprint() != a
+    (fake / "model" / "controllers" / "abcf.py").write_text("# changed\n")
+    b = sw.code_fingerprint()
+    assert b != a
+    (fake / "fuzzy" / "rules.py").write_text("# changed\n")
+    assert sw.code_fingerprint() != b
     monkeypatch.undo()
     assert sw.code_fingerprint() == before
 
