@@ -102,7 +102,8 @@ class ContenderSpec:
 
     def build(self) -> "Contender":
         """The :class:`analysis.contenders.Contender` (builds CasADi functions); a seed's
-        is named by its label and has ``info["seed"]`` (as :mod:`analysis.spread` reads it)."""
+        is named by its label and has ``info["seed"]`` (as
+        :mod:`analysis.comparison.seeds` reads it)."""
         c = self._build()
         if self.seed is None:
             return c

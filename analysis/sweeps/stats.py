@@ -38,6 +38,12 @@ def _stats(x: np.ndarray) -> dict[str, float]:
 def monte_carlo_stats(result: Any, sweep: str = MONTE_CARLO) -> dict[str, Any]:
     """Spread of J over the Monte Carlo samples, per contender.
 
+    Parameters
+    ----------
+    result : analysis.sweeps.results.SweepsResult
+    sweep : str
+        The Monte Carlo sweep's name.
+
     Returns
     -------
     dict
@@ -62,8 +68,18 @@ def monte_carlo_stats(result: Any, sweep: str = MONTE_CARLO) -> dict[str, Any]:
 
 
 def seed_groups(result: Any) -> dict[str, list[str]]:
-    """Contenders over seeds: group (``"ABCF"``, ``"LQR"``) -> its seed contenders' names,
-    in legend order (from the provenance's ``group``)."""
+    """The contenders over seeds, by group.
+
+    Parameters
+    ----------
+    result : analysis.sweeps.results.SweepsResult
+
+    Returns
+    -------
+    dict of str to list of str
+        Group (``"ABCF"``, ``"LQR"``, from the provenance's ``group``) -> its
+        seed contenders' names, in legend order.
+    """
     out: dict[str, list[str]] = {}
     for name in result.contenders:
         group = result.provenance.get(name, {}).get("group")
@@ -95,6 +111,10 @@ def seeds_spread(result: Any) -> dict[str, dict[str, Any]]:
     A seed's run counts at a point when it did not diverge and started at
     rest (:attr:`analysis.sweeps.results.SweepCosts.at_rest`); the others are
     listed per point.
+
+    Parameters
+    ----------
+    result : analysis.sweeps.results.SweepsResult
 
     Returns
     -------
@@ -206,7 +226,18 @@ def _monte_carlo_table(result: Any) -> list[str]:
 
 
 def format_summary(result: Any) -> str:
-    """Plain-text tables: J per sweep point and contender, ratios to passive."""
+    """Plain-text tables: J per sweep point and contender, ratios to passive.
+
+    Parameters
+    ----------
+    result : analysis.sweeps.results.SweepsResult
+
+    Returns
+    -------
+    str
+        J [m^2] per point and contender (a contender over seeds as mean +- std),
+        the ratios to passive [-] and the Monte Carlo statistics.
+    """
     lines = [f"Cost J = 0.5 sum_k sum_i z_i^2 [m^2] (eq. 20 per sample; point 5 = "
              f"{POINT5_SIGNALS[result.point5]}); 'rejected' = diverged"]
     for s in result.specs:
