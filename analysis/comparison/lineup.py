@@ -121,10 +121,12 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
                          "give each its own folder name")
     if lqr and lqr_file is not None and is_seeds(lqr_file):
         out.extend(lqr_seeds_contenders(lqr_file, parameters, force_bound))
-        out.append(lqr_contender(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))
+        out.append(lqr_contender(parameters=parameters, force_bound=force_bound,
+                                 name="LQR-Bryson"))
     elif lqr and lqr_file is not None:
         out.append(_lqr_tuned_contender(lqr_file, parameters, force_bound))
-        out.append(lqr_contender(parameters=parameters, force_bound=force_bound, name="LQR-Bryson"))
+        out.append(lqr_contender(parameters=parameters, force_bound=force_bound,
+                                 name="LQR-Bryson"))
     elif lqr:
         out.append(lqr_contender(parameters=parameters, force_bound=force_bound))
     return tuple(out)

@@ -72,6 +72,7 @@ LQR_GROUP = SeedsGroup(LQR_SEEDS, "lqr_over_seeds", "--lqr")
 
 GROUPS = (ABCF_GROUP, LQR_GROUP)
 """Every seeds group, in the order shown."""
+
 GROUP_COLOURS = {ABCF_SEEDS: "C0", LQR_SEEDS: "C1"}
 """Bar colour of each group's label in the reduction chart (matplotlib colour names)."""
 

@@ -16,7 +16,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from analysis.comparison.seeds import ABCF_GROUP, SeedsGroup, find_group, seed_contender_names, seeds_groups
+from analysis.comparison.seeds import (ABCF_GROUP, SeedsGroup, find_group, seed_contender_names,
+                                       seeds_groups)
 
 __all__ = ["STATISTICS", "seeds_spread", "group_spreads", "spread_entry", "spread_rows"]
 

@@ -390,7 +390,7 @@ def test_an_interrupted_report_is_one_line_and_writes_nothing(exc, code, name, t
 
     def interrupted(*args, **kwargs):
         raise exc()
-    monkeypatch.setattr(rep, "collect_report", interrupted)
+    monkeypatch.setattr(report_build, "collect_report", interrupted)
     assert run_main(rep.main, [*QUICK_REPORT, "--out", str(tmp_path)]) == code
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"interrupted ({name}): the report was not "
