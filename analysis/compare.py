@@ -134,7 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Every input is checked before any simulation (:func:`_plan`); the output
     folder is locked during the run (:class:`model.workbench.outputs.FolderLock`) and
     the files are written as one result set with ``comparison.manifest.json``
-    last (:func:`write_comparison`).
+    last (:func:`analysis.comparison.write_comparison`).
 
     Parameters
     ----------

@@ -97,7 +97,9 @@ def _check(args: argparse.Namespace) -> tuple[Parameters, list[str], Path, Path 
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m analysis.report``: parse, check and call :func:`build_report`.
+    """``python -m analysis.report``: parse, check and call the library.
+
+    The library is :func:`analysis.reporting.build_report`.
 
     Every input is checked before anything is computed; the output folder is
     locked while the report is made (:class:`model.workbench.outputs.FolderLock`).
