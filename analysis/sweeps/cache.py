@@ -38,19 +38,19 @@ _ROOT = Path(__file__).resolve().parents[2]
 
 
 def code_fingerprint() -> str:
-    """Hash of the source that shapes the numbers: ``model/`` (the vehicle, its
-    compute backend and the controllers, ``model/controllers/``), ``fuzzy/``, the
-    contenders (``analysis/contenders.py``, ``linearize.py``) and where the runs
-    start (``analysis/sweeps/rest.py``).
+    """Hash of the source that shapes the numbers.
 
     Returns
     -------
     str
-        16 hexadecimal digits (:func:`model.workbench.fingerprint.source_fingerprint`).
+        16 hexadecimal digits of :func:`model.workbench.fingerprint.source_fingerprint`
+        over ``model/`` with its subpackages (the ABCF closed loop
+        ``model/controllers/abcf.py``, the LQR ``model/controllers/lqr.py``, the roads,
+        the compiled kernels, eq. 20), ``fuzzy/``, the contenders
+        (``analysis/contenders.py``) and where the runs start (``analysis/sweeps/rest.py``).
     """
     return source_fingerprint(_ROOT, ("model", "fuzzy"),
-                              ("analysis/contenders.py", "analysis/linearize.py",
-                               "analysis/sweeps/rest.py"))
+                              ("analysis/contenders.py", "analysis/sweeps/rest.py"))
 
 
 def cache_key(spec: SweepSpec, contender: ContenderSpec, versions: Mapping[str, str] | None = None,
