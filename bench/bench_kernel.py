@@ -45,7 +45,8 @@ from model.compute.compiled import CompileOptions
 from model.compute.cpu import isa_by_name, vector_isas
 from model.parameters import Parameters
 from tuning.closed_loop import TrainingLoop
-from tuning.tune import TuningSettings, tune
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 BATCH = 20
 """Candidates per batch in the default tuning (lock-step colonies)."""

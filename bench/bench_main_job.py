@@ -54,10 +54,11 @@ def parts() -> None:
     t2 = time.perf_counter()
     from matplotlib.backends.backend_pdf import PdfPages
 
-    from tuning.job import job_wall_time, run_job
+    from tuning.job import run_job
+    from tuning.outcome import job_wall_time
     from tuning.report import report_pages
     from tuning.results import write_result_files
-    from tuning.tune import TuningSettings
+    from tuning.settings import TuningSettings
     job = run_job(TuningSettings.main_job())  # the settings of python -m tuning.abc
     t3 = time.perf_counter()
     pages = report_pages(job)

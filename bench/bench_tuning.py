@@ -29,7 +29,8 @@ from _timing import median_time
 from model.compute.compiled import CompileOptions
 from model.controllers.abcf import TABLE3
 from tuning.closed_loop import TrainingLoop
-from tuning.tune import TuningSettings, tune
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 
 def main() -> None:

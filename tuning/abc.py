@@ -40,19 +40,18 @@ from model.parameters import UNCERTAINTY_RANGE
 from model.roads.profiles import TRAINING_FREQUENCY, training_step
 from model.workbench.validation import require_int, require_positive, require_range
 
-from tuning.costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
-from tuning.optimisers.colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
 from tuning.checkpoint import CHECKPOINT_NAME, CheckpointRefused
-from tuning.job import check_training_memory, job_wall_time, run_into_folder, summary_text
-from tuning.results import MANIFEST_NAME, RESULT_NAME
+from tuning.costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
+from tuning.job import check_training_memory, run_into_folder
 from tuning.lqr_loop import LQRTuningSettings
+from tuning.optimisers.colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
 from tuning.optimisers.lockstep import OPTIMISERS
-from tuning.online import TRAINING_MODES
-from tuning.tune import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK,
-                         STRUCTURES, TuningSettings)
+from tuning.outcome import job_wall_time, summary_text
+from tuning.results import MANIFEST_NAME, RESULT_NAME
+from tuning.settings import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES,
+                             STATUS_OK, STRUCTURES, TRAINING_MODES, TuningSettings)
 
-__all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
-           "EXIT_NO_FINITE_COST"]
+__all__ = ["main", "build_parser", "settings_from_args", "EXIT_NO_FINITE_COST"]
 
 EXIT_NO_FINITE_COST = 3
 """Exit code of a run in which a colony never received a finite cost (its result says so)."""
@@ -63,7 +62,7 @@ EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m tuning.abc``.
 
-    Defaults and choices come from :class:`tuning.tune.TuningSettings`,
+    Defaults and choices come from :class:`tuning.settings.TuningSettings`,
     :class:`model.controllers.abcf.ClosedLoopSettings` and the modules' constants.
     """
     d, main_job, cl = TuningSettings(), TuningSettings.main_job(), ClosedLoopSettings()

@@ -47,10 +47,11 @@ from model.workbench.outputs import LOCK_NAME, FolderLock, unseal, write_file_se
 from model.parameters import Parameters
 
 from tuning.results import MANIFEST_NAME, RESULT_SET
-from tuning.tune import TuningSettings, make_loop
+from tuning.settings import TuningSettings
+from tuning.tune import make_loop
 
-__all__ = ["SCHEDULER_TIMEOUT", "TASK_RETRIES", "worker_loop", "check_worker", "seed_task",
-           "write_seed_folder", "prepare_cluster", "gather_tasks", "run_on_cluster"]
+__all__ = ["TASK_RETRIES", "worker_loop", "check_worker", "seed_task", "write_seed_folder",
+           "prepare_cluster", "gather_tasks", "run_on_cluster"]
 
 TASK_RETRIES = 1
 """Times a seed's task is submitted again after it failed (a worker died ...)."""

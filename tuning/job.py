@@ -39,11 +39,11 @@ from tuning.online import tune_online
 from tuning.optimisers.state import ABCState
 from tuning.outcome import TuningJob, job_wall_time, summary_text
 from tuning.results import write_result_files
-from tuning.settings import check_training
-from tuning.tune import STATUS_OK, TuningSettings, evaluate_centres, make_loop, tune
+from tuning.settings import STATUS_OK, TuningSettings, check_training
+from tuning.tune import evaluate_centres, make_loop, tune
 
-__all__ = ["TuningJob", "run_job", "run_into_folder", "check_job", "job_wall_time",
-           "summary_text", "training_memory", "check_training_memory", "MAX_TRAINING_MEMORY"]
+__all__ = ["run_job", "run_into_folder", "check_job", "training_memory", "check_training_memory",
+           "MAX_TRAINING_MEMORY"]
 
 MAX_TRAINING_MEMORY = 2 * 1024 ** 3
 """Largest memory [bytes] a tuning job may need by :func:`training_memory` (2 GiB):

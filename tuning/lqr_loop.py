@@ -41,8 +41,8 @@ from model.workbench.validation import require_choice, require_real
 
 from tuning.closed_loop import PassiveReference
 
-__all__ = ["LQR_TUNED_WEIGHTS", "DEFAULT_LOG_BOUNDS", "DEFAULT_FORCE_BOUND", "LQRTuningSettings",
-           "LQRTrainingLoop", "LQRCosts"]
+__all__ = ["LQR_TUNED_WEIGHTS", "DEFAULT_LOG_BOUNDS", "LQRTuningSettings", "LQRTrainingLoop",
+           "LQRCosts"]
 
 LQR_TUNED_WEIGHTS = ("heave", "pitch", "roll", "seat", "acc_body", "seat_acc", "travel", "tyre",
                      "force")

@@ -46,14 +46,12 @@ from model.simulation import SimulationError, SimulationResult
 from tuning.checkpoint import Checkpoint, run_fingerprint
 from tuning.closed_loop import TrainingLoop
 from tuning.optimisers.state import ABCState
-from tuning.settings import TRAINING_MODES, check_training
-from tuning.tune import (STATUS_NO_FINITE_COST, STATUS_OK, TuningObjective, TuningResult,
-                         TuningSettings, controller_history, make_loop, search_colonies,
-                         search_stats)
+from tuning.settings import STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings, check_training
+from tuning.tune import (TuningObjective, TuningResult, controller_history, make_loop,
+                         search_colonies, search_stats)
 
-__all__ = ["TRAINING_MODES", "FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS",
-           "PASSIVE_PERIODS", "OnlineRecord", "active_centres", "eq19", "OnlineObjective",
-           "tune_online"]
+__all__ = ["FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS", "PASSIVE_PERIODS", "OnlineRecord",
+           "active_centres", "eq19", "OnlineObjective", "tune_online"]
 
 FIGURE_PERIODS = 7
 """Training periods shown at each end of the training (the paper's Figs 5-10)."""

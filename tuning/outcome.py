@@ -16,7 +16,8 @@ from model.controllers.abcf import TABLE3, format_centres_table
 from model.parameters import Parameters
 
 from tuning.closed_loop import TrainingLoop
-from tuning.tune import EVALUATED_OUTPUTS, TuningResult, TuningSettings
+from tuning.settings import EVALUATED_OUTPUTS, TuningSettings
+from tuning.tune import TuningResult
 
 __all__ = ["TuningJob", "job_wall_time", "summary_text"]
 

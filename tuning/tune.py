@@ -53,16 +53,11 @@ from tuning.optimisers.colony import minimize_abc
 from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
 from tuning.optimisers.lockstep import SimulationTrace, minimize_lockstep
 from tuning.optimisers.state import ABCState
-from tuning.settings import (CONTROLLERS, DEFAULT_BOUNDS, EVALUATED_OUTPUTS, MAX_CYCLES,
-                             MAX_FOOD_SOURCES, MODES, OBJECTIVES, SETTLE_TIME, STATUS_NO_FINITE_COST,
-                             STATUS_OK, STRUCTURES, SYMMETRIC_GROUPS, TuningSettings,
-                             check_training, expand_centres)
+from tuning.settings import (EVALUATED_OUTPUTS, SETTLE_TIME, STATUS_NO_FINITE_COST, STATUS_OK,
+                             TuningSettings, check_training, expand_centres)
 
-__all__ = ["TuningSettings", "TuningResult", "tune", "STATUS_OK", "STATUS_NO_FINITE_COST",
-           "MODES", "OBJECTIVES", "evaluate_centres", "final_costs", "cost_label",
-           "composite_summary", "EVALUATED_OUTPUTS", "SETTLE_TIME", "SYMMETRIC_GROUPS",
-           "STRUCTURES", "expand_centres", "DEFAULT_BOUNDS", "MAX_FOOD_SOURCES", "MAX_CYCLES",
-           "CONTROLLERS", "make_loop", "TuningObjective", "ColonySearch", "search_colonies",
+__all__ = ["TuningResult", "tune", "evaluate_centres", "final_costs", "cost_label",
+           "composite_summary", "make_loop", "TuningObjective", "ColonySearch", "search_colonies",
            "cycle_callback", "controller_history", "search_stats"]
 
 def make_loop(settings: "TuningSettings", parameters: Parameters | None = None,

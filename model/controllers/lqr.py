@@ -79,7 +79,7 @@ N_CORNERS = N_CONTROLLED - 1
 """The corner suspensions 1..4 (the fifth controlled point is the seat)."""
 DEFAULT_FORCE_BOUND = 500.0
 """Largest commanded force [N] of a controller in the comparisons and of the tuned LQR: the
-ABCF's output-centre bound (docs/tuning.md; ``tuning.tune.DEFAULT_BOUNDS`` is built from it),
+ABCF's output-centre bound (docs/tuning.md; ``tuning.settings.DEFAULT_BOUNDS`` is built from it),
 so that ABCF and LQR have equal authority (docs/comparison.md)."""
 INF = jsonable(math.inf)
 """How a weight that is not penalised is written in JSON: ``"inf"``."""

@@ -117,7 +117,7 @@ SEEDS = (3, 4)
 @pytest.fixture(scope="module")
 def seeds_report(tmp_path_factory):
     from tuning.seeds.run import run_seeds
-    from tuning.tune import TuningSettings
+    from tuning.settings import TuningSettings
     folder = tmp_path_factory.mktemp("report_seeds") / "run"
     run_seeds(folder, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS,
               processes=2, pdf=False)

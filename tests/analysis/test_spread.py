@@ -11,7 +11,7 @@ from analysis.compare import compare, comparison_pages, default_contenders, main
 from analysis.spread import is_seeds, seed_count, seeds_spread, spread_table
 from model.workbench.figures import overflowing_text
 from tuning.seeds.run import run_seeds
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SEEDS = (1, 4)
 

@@ -15,7 +15,7 @@ from analysis.spread import (LQR_GROUP, seed_contender_names, seeds_groups, seed
 from model.workbench.figures import overflowing_text
 from tuning.results import read_lqr_result
 from tuning.seeds.run import run_seeds
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 ABCF_SEEDS = (1, 4)
 LQR_SEEDS = (0, 2)

@@ -269,7 +269,8 @@ def test_fast_arithmetic_keeps_the_seed0_centres():
     from pathlib import Path
 
     from tuning.closed_loop import TrainingLoop
-    from tuning.tune import TuningSettings, tune
+    from tuning.settings import TuningSettings
+    from tuning.tune import tune
     pin = Path(__file__).parents[1] / "tuning" / "data" / "abc_seed0_centres.json"
     pinned = np.array(json.loads(pin.read_text())["centres_table3_layout"])
     loop = TrainingLoop(compile=CompileOptions(sine="polynomial", reciprocals=True))

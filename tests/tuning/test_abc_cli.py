@@ -66,7 +66,7 @@ def test_help_defaults_come_from_the_settings():
     """The parser reads its defaults and choices from the dataclasses, not retyped values."""
     from model.controllers.abcf import ClosedLoopSettings
     from tuning.abc import build_parser
-    from tuning.tune import TuningSettings
+    from tuning.settings import TuningSettings
 
     args = build_parser().parse_args([])
     d, cl = TuningSettings(), ClosedLoopSettings()

@@ -8,7 +8,8 @@ import pytest
 from tuning.checkpoint import (CHECKPOINT_NAME, CheckpointRefused, fingerprint_difference,
                                plan_checkpoint, promote_checkpoint, read_checkpoint, run_fingerprint,
                                run_id)
-from tuning.tune import TuningSettings, tune
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 SMALL = dict(n_food=2, cycles=2, periods=0.5)
 

@@ -10,8 +10,8 @@ import pytest
 
 from tuning.optimisers.benchmarks import (ackley, griewank, rastrigin, rosenbrock, shifted_sphere,
                                           sphere)
-from tuning.optimisers.colony import (ABCResult, ABCState, abc_fitness, minimize_abc,
-                                      onlooker_probabilities)
+from tuning.optimisers.colony import abc_fitness, minimize_abc, onlooker_probabilities
+from tuning.optimisers.state import ABCResult, ABCState
 
 
 class Recorder:

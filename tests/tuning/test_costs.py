@@ -19,7 +19,8 @@ from model.simulation import Simulator
 from tuning.checkpoint import run_fingerprint
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet, cost_help, term_values
 from tuning.lqr_loop import LQRTrainingLoop
-from tuning.tune import TuningSettings, final_costs, tune
+from tuning.settings import TuningSettings
+from tuning.tune import final_costs, tune
 
 ROW = {n: k for k, n in enumerate(TERM_NAMES)}
 

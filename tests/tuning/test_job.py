@@ -5,11 +5,12 @@ import pytest
 
 from model.roads.profiles import TRAINING_FREQUENCY
 from tuning.costs import CostWeights, TrainingSet
-from tuning.job import (MAX_TRAINING_MEMORY, TuningJob, check_job, check_training_memory,
-                        job_wall_time, run_into_folder, run_job, summary_text, training_memory)
+from tuning.job import (MAX_TRAINING_MEMORY, check_job, check_training_memory, run_into_folder,
+                        run_job, training_memory)
 from tuning.lqr_loop import LQRTuningSettings
+from tuning.outcome import TuningJob, job_wall_time, summary_text
 from tuning.results import CENTRES_CSV_NAME, MANIFEST_NAME, RESULT_NAME
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SMALL = dict(n_food=2, cycles=1, periods=0.5)
 

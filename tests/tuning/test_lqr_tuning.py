@@ -10,7 +10,8 @@ from model.roads.profiles import training_road
 from tuning.abc import main
 from tuning.lqr_loop import LQRTrainingLoop, LQRTuningSettings
 from tuning.results import read_lqr_result, read_result
-from tuning.tune import TuningSettings, tune
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 SMALL = dict(controller="lqr", mode="joint", n_food=4, cycles=2, periods=0.5)
 

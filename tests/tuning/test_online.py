@@ -11,7 +11,7 @@ from model.workbench.figures import overflowing_text
 from model.roads.profiles import training_road
 from tuning.checkpoint import run_fingerprint
 from tuning.online import OnlineObjective, active_centres, eq19, tune_online
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SMALL = dict(n_food=3, cycles=2, periods=0.5, symmetric=True, structure="antisymmetric")
 GAINS = np.tile([[50.0], [5.0]], (1, 5))

@@ -12,9 +12,9 @@ import pytest
 
 from model.compute.compiled import CompileOptions
 from model.workbench.outputs import verify_file_set
-from tuning.studies.optimisers import run_study, study_files
 from tuning.optimisers.cli import main as study_main
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
+from tuning.studies.optimisers import run_study, study_files
 from tests.loopback import free_port, local_cluster
 
 distributed = pytest.importorskip("distributed")

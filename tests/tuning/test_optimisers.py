@@ -10,9 +10,10 @@ import pytest
 from scipy import stats
 
 from model.workbench.outputs import verify_file_set
-from tuning.optimisers.lockstep import PENALTY, minimize_lockstep
 from tuning.optimisers.cli import main as study_main
-from tuning.tune import TuningSettings, tune
+from tuning.optimisers.lockstep import PENALTY, minimize_lockstep
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 OTHERS = ("pso", "de", "cmaes", "random")
 K, D = 3, 4

@@ -11,7 +11,8 @@ from tuning.costs import TERM_NAMES, CompositeCost, TrainingSet
 from tuning.pareto.run import (CHECKPOINT_NAME, ParetoSettings, candidates_of, decision_bounds,
                                default_tuning, run_pareto)
 from tuning.pareto.files import load_pareto, write_pareto
-from tuning.tune import expand_centres, make_loop
+from tuning.settings import expand_centres
+from tuning.tune import make_loop
 
 PERIODS = 0.5  # 1.5 s of the square road: quick, the same code as the default
 

@@ -5,7 +5,8 @@ import itertools
 import numpy as np
 import pytest
 
-from tuning.pareto.search import PENALTY, Archive, minimize_nsga2, non_dominated
+from tuning.optimisers.lockstep import PENALTY
+from tuning.pareto.search import Archive, minimize_nsga2, non_dominated
 
 D = 4
 LO, HI = np.array([0.0, -1.0, -1.0, 0.0]), np.array([1.0, 1.0, 2.0, 3.0])

@@ -3,11 +3,11 @@ bit for bit.
 
 ``data/main_job_seed0_centres.json`` and ``data/main_job_seed0_centres.csv``
 hold the centres and ``centres.csv`` of the main job, the default
-``python -m tuning.abc`` (seed 0, :meth:`tuning.tune.TuningSettings.main_job`:
+``python -m tuning.abc`` (seed 0, :meth:`tuning.settings.TuningSettings.main_job`:
 antisymmetric centres, left and right controllers equal).
 ``data/abc_seed0_centres.json`` holds the centres of the paper's setting taken
-literally (:meth:`tuning.tune.TuningSettings.literal`, the defaults of
-:class:`~tuning.tune.TuningSettings`: five independent controllers, seven
+literally (:meth:`tuning.settings.TuningSettings.literal`, the defaults of
+:class:`~tuning.settings.TuningSettings`: five independent controllers, seven
 free centres each; ``python -m tuning.abc --literal``). Any change to the
 optimiser, the closed loop, the training road or the settings that moves a
 single bit of them fails here: if the change is meant, re-record the files
@@ -21,7 +21,8 @@ import numpy as np
 
 from tuning.job import run_into_folder
 from tuning.results import CENTRES_CSV_NAME, RESULT_NAME
-from tuning.tune import TuningSettings, tune
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 DATA = Path(__file__).parent / "data"
 LITERAL_PIN = DATA / "abc_seed0_centres.json"

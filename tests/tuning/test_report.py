@@ -8,7 +8,8 @@ import pytest
 from model.workbench.figures import overflowing_text
 from tuning.job import run_job
 from tuning.report import plot_convergence, report_pages, write_report
-from tuning.tune import TuningSettings, final_costs
+from tuning.settings import TuningSettings
+from tuning.tune import final_costs
 
 
 @pytest.fixture(scope="module")

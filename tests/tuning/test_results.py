@@ -8,7 +8,7 @@ import pytest
 from model.controllers.abcf import TABLE3
 from tuning.job import run_job
 from tuning.results import SCHEMA, SCHEMA_VERSION, read_result, result_record, write_result_files
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 
 @pytest.fixture(scope="module")

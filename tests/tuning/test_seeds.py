@@ -14,10 +14,11 @@ from model.workbench.outputs import FolderLock
 from model.parameters import Parameters
 from tuning.job import run_into_folder
 from tuning.results import read_result, result_kind
+from tuning.seeds.run import run_seeds, seed_status
 from tuning.seeds.summary import read_seeds
-from tuning.seeds.run import parse_seeds, run_seeds, seed_status
+from model.workbench.cli import parse_seeds
 from tuning.seeds.report import seeds_report_pages
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SMALL = TuningSettings(n_food=2, cycles=1, periods=0.5)
 SEEDS = (0, 2, 3)

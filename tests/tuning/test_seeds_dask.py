@@ -16,7 +16,7 @@ from tuning.job import run_into_folder
 from tuning.results import MANIFEST_NAME, RESULT_NAME, read_result
 from tuning.seeds.run import run_seeds, seed_status
 from tuning.seeds.summary import SEEDS_MANIFEST_NAME, read_seeds
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 from tests.loopback import free_port, local_cluster
 
 distributed = pytest.importorskip("distributed")

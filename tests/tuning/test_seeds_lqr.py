@@ -12,10 +12,10 @@ from model.controllers.abcf import ClosedLoopSettings
 from model.workbench.outputs import write_file_set
 from tuning.abc import main
 from tuning.results import AbcResult, LqrResult, read_lqr_result
-from tuning.seeds.run import run_seeds
 from tuning.seeds.report import seeds_report_pages, seeds_summary_text
+from tuning.seeds.run import run_seeds
 from tuning.seeds.summary import read_seeds, seeds_controller
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SMALL = TuningSettings(controller="lqr", mode="joint", n_food=2, cycles=1, periods=0.5)
 SEEDS = (0, 2)

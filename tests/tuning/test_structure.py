@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from tuning.checkpoint import CHECKPOINT_NAME, run_fingerprint
-from tuning.tune import TuningSettings, tune
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 SMALL = dict(n_food=4, cycles=2, periods=0.5)
 

@@ -5,7 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from tuning.tune import TuningSettings, tune
+from tuning.settings import TuningSettings
+from tuning.tune import tune
 
 SMALL = dict(n_food=4, cycles=2, periods=0.5)
 

@@ -27,8 +27,8 @@ from model.workbench.validation import require_int, require_positive
 
 from tuning.optimisers.colony import MIN_FOOD_SOURCES
 from tuning.optimisers.lockstep import OPTIMISERS
+from tuning.settings import MAX_CYCLES, MAX_FOOD_SOURCES, TuningSettings
 from tuning.studies.optimisers import STUDY_MANIFEST, STUDY_MEMBERS, run_study, study_files
-from tuning.tune import MAX_CYCLES, MAX_FOOD_SOURCES, TuningSettings
 
 __all__ = ["main", "build_parser", "settings_from_args", "QUICK"]
 

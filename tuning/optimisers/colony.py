@@ -33,21 +33,9 @@ from model.workbench.validation import require_choice, require_int, require_real
 
 from tuning.optimisers.state import ABCResult, ABCState, plain_copy, readonly_copy
 
-__all__ = [
-    "ABCResult",
-    "ABCState",
-    "abc_fitness",
-    "minimize_abc",
-    "onlooker_probabilities",
-    "ONLOOKER_SCHEMES",
-    "UPDATE_MODES",
-    "FITNESS_NAMES",
-    "DEFAULT_FOOD_SOURCES",
-    "DEFAULT_CYCLES",
-    "MIN_FOOD_SOURCES",
-    "MIN_COLONIES",
-    "check_limit",
-]
+__all__ = ["abc_fitness", "minimize_abc", "onlooker_probabilities", "ONLOOKER_SCHEMES",
+           "UPDATE_MODES", "FITNESS_NAMES", "DEFAULT_FOOD_SOURCES", "DEFAULT_CYCLES",
+           "MIN_FOOD_SOURCES", "MIN_COLONIES", "check_limit"]
 
 #: Valid values of ``onlooker``: eq. (16) roulette, or the reference code's rule.
 ONLOOKER_SCHEMES: tuple[str, ...] = ("roulette", "karaboga")

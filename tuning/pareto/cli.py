@@ -32,11 +32,12 @@ from model.workbench.validation import require_positive
 
 from tuning.checkpoint import CheckpointRefused
 from tuning.costs import ROBUST_STATS, TERM_NAMES, TRAINING_CASES, TrainingSet, cost_help
-from tuning.pareto.run import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, PENALTY, ParetoProgress,
-                               ParetoResult, ParetoSettings, default_tuning, run_pareto)
+from tuning.optimisers.lockstep import PENALTY
+from tuning.pareto.run import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, ParetoProgress, ParetoResult,
+                               ParetoSettings, default_tuning, run_pareto)
 from tuning.pareto.files import JSON_NAME, load_pareto, write_pareto, write_pick
 from tuning.pareto.plot import FIGURE_FORMATS, pareto_figure, write_figure
-from tuning.tune import CONTROLLERS
+from tuning.settings import CONTROLLERS
 
 __all__ = ["main", "build_parser", "build_plot_parser", "settings_from_args", "summary_text"]
 

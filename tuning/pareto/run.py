@@ -8,9 +8,9 @@ decision variables as ``python -m tuning.abc``:
 
 ``abcf``
     the free output centres of every colony of the main job's structure
-    (:meth:`tuning.tune.TuningSettings.main_job`, left/right symmetric: 3 groups x c1..c3,
+    (:meth:`tuning.settings.TuningSettings.main_job`, left/right symmetric: 3 groups x c1..c3,
     9 variables in ``[-500, 500]`` N), mapped to the 5 x 7 centres by
-    :func:`tuning.tune.expand_centres`;
+    :func:`tuning.settings.expand_centres`;
 ``lqr``
     the log10 Bryson values of :data:`tuning.lqr_loop.LQR_TUNED_WEIGHTS`
     within :attr:`tuning.lqr_loop.LQRTuningSettings.bounds`.
@@ -21,7 +21,7 @@ objective is a term averaged over the five controllers and divided by the
 passive vehicle's value in the same scenario, so the passive vehicle is 1 on
 every axis (``force`` is over ``A_p P_s``). A rejected candidate (a diverged
 run, or an unstable LQR design) has ``inf`` objectives; NSGA-II is told
-:data:`tuning.pareto.search.PENALTY` instead and it is counted.
+:data:`tuning.optimisers.lockstep.PENALTY` instead and it is counted.
 
 The budget is counted in simulations: a candidate costs
 :attr:`TrainingSet.size` of them, and the run evaluates exactly
@@ -53,13 +53,14 @@ from tuning.checkpoint import (CheckpointRefused, fingerprint_difference, read_c
                                run_fingerprint)
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from tuning.lqr_loop import LQRTuningSettings
-from tuning.pareto.search import MIN_POP_SIZE, PENALTY, Archive, minimize_nsga2
-from tuning.tune import CONTROLLERS, TuningSettings, expand_centres, make_loop
+from tuning.optimisers.lockstep import PENALTY
+from tuning.pareto.search import MIN_POP_SIZE, Archive, minimize_nsga2
+from tuning.settings import CONTROLLERS, TuningSettings, expand_centres
+from tuning.tune import make_loop
 
 __all__ = ["ParetoSettings", "ParetoProgress", "ParetoResult", "run_pareto", "default_tuning",
-           "decision_bounds", "decision_names", "candidates_of", "paper_terms",
-           "CHECKPOINT_NAME", "CHECKPOINT_FORMAT", "PENALTY", "DEFAULT_OBJECTIVES",
-           "GROUP_NAMES", "read_pareto_checkpoint"]
+           "decision_bounds", "decision_names", "candidates_of", "paper_terms", "CHECKPOINT_NAME",
+           "CHECKPOINT_FORMAT", "DEFAULT_OBJECTIVES", "GROUP_NAMES", "read_pareto_checkpoint"]
 
 CHECKPOINT_NAME = "pareto_checkpoint.json"
 """File name of the checkpoint in ``--out``."""
@@ -79,7 +80,7 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
                    force_bound: float | None = None) -> TuningSettings:
     """The run settings whose decision variables and loop a front uses.
 
-    ABCF: the main job's (:meth:`tuning.tune.TuningSettings.main_job`:
+    ABCF: the main job's (:meth:`tuning.settings.TuningSettings.main_job`:
     antisymmetric, left/right symmetric), what ``python -m tuning.abc`` tunes by
     default. LQR: one joint colony over the tuned weights (``force_bound`` [N],
     default the ABCF's 500 N authority).

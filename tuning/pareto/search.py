@@ -37,8 +37,7 @@ from model.workbench.validation import require_int
 
 from tuning.optimisers.lockstep import PENALTY, clip_to_bounds
 
-__all__ = ["PENALTY", "MIN_POP_SIZE", "Archive", "SearchResult", "minimize_nsga2",
-           "non_dominated"]
+__all__ = ["MIN_POP_SIZE", "Archive", "SearchResult", "minimize_nsga2", "non_dominated"]
 
 MIN_POP_SIZE = 4
 """Smallest NSGA-II population (binary tournaments of two pairs)."""

@@ -14,13 +14,14 @@ from pathlib import Path
 from typing import Sequence
 
 from model.workbench import cli as _cli
+from model.workbench.cli import parse_seeds
 from model.compute.kernel_option import kernel_compile_options
 from model.parameters import Parameters
 
-from tuning.seeds.run import parse_seeds, run_seeds
-from tuning.seeds.summary import SEEDS_MANIFEST_NAME
+from tuning.seeds.run import run_seeds
 from tuning.seeds.report import seeds_summary_text
-from tuning.tune import TuningSettings
+from tuning.seeds.summary import SEEDS_MANIFEST_NAME
+from tuning.settings import TuningSettings
 
 __all__ = ["run_seeds_command"]
 

@@ -20,7 +20,8 @@ at its last checkpoint; ``--resume`` then continues.
 
 Examples
 --------
->>> from tuning.seeds import parse_seeds, run_seeds              # doctest: +SKIP
+>>> from model.workbench.cli import parse_seeds                 # doctest: +SKIP
+>>> from tuning.seeds import run_seeds
 >>> run = run_seeds("reports/abc_seeds", TuningSettings(), seeds=parse_seeds("0-4"))
 """
 
@@ -38,7 +39,6 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from model.compute.batch import DEFAULT_WORKERS
-from model.workbench.cli import MAX_SEEDS, parse_seeds
 from model.compute.compiled import CompileOptions
 from model.workbench.files import jsonable
 from model.workbench.outputs import FolderLock, verify_file_set, write_file_set
@@ -47,9 +47,9 @@ from model.parameters import Parameters
 from tuning.results import MANIFEST_NAME, RESULT_NAME, STATUS_OK, read_tuned_result
 from tuning.seeds.summary import (SEEDS_MANIFEST_NAME, SEEDS_SET, SeedsResult, seed_folder_name,
                                   seeds_record, summary_files, read_seeds)
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
-__all__ = ["parse_seeds", "run_seeds", "SeedsRun", "seed_status", "MAX_SEEDS"]
+__all__ = ["run_seeds", "SeedsRun", "seed_status"]
 
 @dataclass(frozen=True)
 class SeedsRun:
@@ -176,7 +176,7 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
         Every setting but the seed, which each run replaces.
     parameters : Parameters, optional
     seeds : sequence of int
-        Non-negative, distinct (:func:`parse_seeds`).
+        Non-negative, distinct (:func:`model.workbench.cli.parse_seeds`).
     processes : int
         Seeds run at the same time (worker processes, one simulation thread
         each); at most the number of seeds to run.

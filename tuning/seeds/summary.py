@@ -63,13 +63,12 @@ from model.workbench.files import jsonable, mat_bytes, package_versions
 from model.workbench.outputs import verify_file_set
 
 from tuning.results import (RESULT_NAME, SEEDS_SUMMARY_NAME, STATUS_OK, AbcResult, LqrResult,
-                            is_seeds_folder, read_tuned_result, tuned_controller)
+                            read_tuned_result, tuned_controller)
 
-__all__ = ["SEEDS_SUMMARY_NAME", "SEEDS_CSV_NAME", "SEEDS_MAT_NAME", "SEEDS_REPORT_NAME",
-           "SEEDS_MANIFEST_NAME", "SEEDS_SET", "SEEDS_SCHEMA", "SEEDS_SCHEMA_VERSION",
-           "STATISTICS", "CONTROLLERS", "SeedsResult", "seed_folder_name", "statistics",
-           "seeds_record", "seeds_controller",
-           "summary_files", "read_seeds", "is_seeds_folder"]
+__all__ = ["SEEDS_CSV_NAME", "SEEDS_MAT_NAME", "SEEDS_REPORT_NAME", "SEEDS_MANIFEST_NAME",
+           "SEEDS_SET", "SEEDS_SCHEMA", "SEEDS_SCHEMA_VERSION", "STATISTICS", "CONTROLLERS",
+           "SeedsResult", "seed_folder_name", "statistics", "seeds_record", "seeds_controller",
+           "summary_files", "read_seeds"]
 
 SEEDS_CSV_NAME = "seeds_summary.csv"
 """File name of the summary as CSV."""

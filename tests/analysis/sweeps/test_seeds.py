@@ -15,7 +15,7 @@ from analysis.sweeps import (SweepCosts, SweepSettings, SweepsResult, contender_
                              define_sweeps, run_sweeps, seed_groups, seeds_spread)
 from tuning.results import read_result
 from tuning.seeds.run import run_seeds
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SEEDS = (1, 3, 4)  # with this tiny tuning seed 1 has no rest state (a limit cycle)
 
