@@ -13,16 +13,20 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 LAZY_PACKAGES = ("model", "model.workbench", "model.compute", "model.roads", "model.evaluation",
-                 "model.controllers")
+                 "model.controllers", "tuning", "tuning.optimisers", "tuning.pareto", "tuning.seeds",
+                 "tuning.studies")
 """Packages whose names load on first access (:func:`model.workbench.lazy_exports`)."""
 PACKAGES = LAZY_PACKAGES + ("fuzzy",)
 
-CURATED = ("model", "fuzzy")
-"""Packages exporting a chosen selection; every other package exports each of its modules'
-``__all__`` whole."""
-NOT_EXPORTED = {"model.compute": {"kernel_source"}}
-"""Names of a module's ``__all__`` that its package leaves out, because they are also the
-name of a submodule (the import system would replace the package attribute by the module)."""
+CURATED = ("model", "fuzzy", "tuning")
+"""Packages exporting a chosen selection; every other package exports each of its library
+modules' ``__all__`` whole (not those of a command's module: ``__main__`` or a module with a
+top-level ``main``, which parses arguments and calls the library)."""
+
+NOT_EXPORTED = {"model.compute": {"kernel_source"}, "tuning.seeds": {"run_seeds_command"}}
+"""Names of a module's ``__all__`` that its package leaves out: ``kernel_source`` is also the
+name of a submodule (the import system would replace the package attribute by the module),
+``run_seeds_command`` takes the parsed arguments of ``python -m tuning.abc --seeds``."""
 EXTRA = {"model.workbench": {"lazy_exports"}}
 """Names a package defines itself rather than taking from a module."""
 
@@ -36,6 +40,13 @@ def _module_all(path: Path) -> list[str]:
 
 def _directory(package: str) -> Path:
     return ROOT.joinpath(*package.split("."))
+
+
+def _is_command(path: Path) -> bool:
+    """``__main__``, or a module with a top-level ``main`` (tests/test_architecture.py's rule)."""
+    body = ast.parse(path.read_text()).body
+    return path.stem == "__main__" or any(isinstance(n, ast.FunctionDef) and n.name == "main"
+                                          for n in body)
 
 
 @pytest.mark.parametrize("package", PACKAGES)
@@ -67,7 +78,7 @@ def test_no_exported_name_is_also_a_submodule(package):
 def test_a_package_exports_its_modules_all(package):
     expected = set()
     for path in sorted(_directory(package).glob("*.py")):
-        if path.stem != "__init__":
+        if path.stem != "__init__" and not _is_command(path):
             expected.update(_module_all(path))
     expected -= NOT_EXPORTED.get(package, set())
     expected |= EXTRA.get(package, set())
@@ -90,9 +101,9 @@ def test_no_name_is_exported_by_two_packages_as_different_objects():
 def test_importing_the_packages_loads_no_casadi_and_no_module():
     code = ("import sys; import " + ", ".join(LAZY_PACKAGES) + "; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in "
-            "('casadi', 'numpy', 'scipy', 'matplotlib', 'control'))); "
-            "print(sorted(m for m in sys.modules if m.startswith('model.') and m not in "
-            + repr(LAZY_PACKAGES) + "))")
+            "('casadi', 'numpy', 'scipy', 'matplotlib', 'control', 'pymoo'))); "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('model', 'tuning') "
+            "and m not in " + repr(LAZY_PACKAGES) + "))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True)
     assert out.stdout.split("\n")[:2] == ["[]", "[]"]
@@ -105,6 +116,16 @@ def test_a_name_is_cached_after_its_first_access():
     subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True)
 
 
+def test_the_main_job_is_two_names_away():
+    """``python -m tuning.abc``'s job from the package namespace, as docs/api.md shows it."""
+    import tuning
+    from tuning.job import run_job
+    from tuning.settings import TuningSettings
+
+    assert tuning.run_job is run_job and tuning.TuningSettings is TuningSettings
+    assert tuning.TuningSettings.main_job() == TuningSettings.main_job()
+
+
 def test_lazy_exports_refuses_a_name_from_two_modules():
     from model.workbench import lazy_exports
 
@@ -112,7 +133,7 @@ def test_lazy_exports_refuses_a_name_from_two_modules():
         lazy_exports("model.workbench", {"a": ("x",), "b": ("x",)})
 
 
-LIBRARIES = ("model", "fuzzy")
+LIBRARIES = ("model", "fuzzy", "tuning")
 """Packages whose modules are held to importing from modules, never from a package's
 namespace (so that no import cycle goes through an ``__init__``)."""
 

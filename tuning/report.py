@@ -22,11 +22,7 @@ from tuning.outcome import TuningJob, summary_text
 from tuning.tune import cost_label, final_costs
 
 __all__ = ["report_pages", "write_report", "plot_convergence", "plot_weights_history",
-           "lqr_report_pages", "plot_training_periods", "plot_period_costs", "online_pages",
-           "REPORT_NAME"]
-
-REPORT_NAME = "abc_report.pdf"
-"""File name of the report in a run's output folder."""
+           "lqr_report_pages", "plot_training_periods", "plot_period_costs", "online_pages"]
 
 _CONVERGENCE_CAPTION = (
     "Left: each colony's best cost so far, as ABC saw it (each candidate simulated with the "

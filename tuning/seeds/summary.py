@@ -64,9 +64,10 @@ from model.workbench.outputs import verify_file_set
 
 from tuning.results import (RESULT_NAME, SEEDS_SUMMARY_NAME, STATUS_OK, AbcResult, LqrResult,
                             read_tuned_result, tuned_controller)
+from tuning.settings import CONTROLLERS
 
 __all__ = ["SEEDS_CSV_NAME", "SEEDS_MAT_NAME", "SEEDS_REPORT_NAME", "SEEDS_MANIFEST_NAME",
-           "SEEDS_SET", "SEEDS_SCHEMA", "SEEDS_SCHEMA_VERSION", "STATISTICS", "CONTROLLERS",
+           "SEEDS_SET", "SEEDS_SCHEMA", "SEEDS_SCHEMA_VERSION", "STATISTICS",
            "SeedsResult", "seed_folder_name", "statistics", "seeds_record", "seeds_controller",
            "summary_files", "read_seeds"]
 
@@ -84,8 +85,6 @@ SEEDS_SCHEMA = "abcf-suspension/abc_seeds"
 """Value of the ``"schema"`` entry of a ``seeds_summary.json``."""
 SEEDS_SCHEMA_VERSION = 2
 """Layout version written (2 adds ``controller`` and the LQR entries; 1 is read as ABCF)."""
-CONTROLLERS = ("abcf", "lqr")
-"""What a seeds run tunes (``"controller"`` of ``seeds_summary.json``)."""
 STATISTICS = ("mean", "std", "min", "max")
 """The statistics over the seeds, in the order written."""
 MEASURES = ("ise_reduction", "peak_reduction", "ise", "peak")
