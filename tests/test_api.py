@@ -13,8 +13,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 LAZY_PACKAGES = ("model", "model.workbench", "model.compute", "model.roads", "model.evaluation",
-                 "model.controllers", "tuning", "tuning.optimisers", "tuning.pareto", "tuning.seeds",
-                 "tuning.studies")
+                 "model.controllers", "tuning", "tuning.optimisers", "tuning.pareto",
+                 "tuning.seeds", "tuning.studies")
 """Packages whose names load on first access (:func:`model.workbench.lazy_exports`)."""
 PACKAGES = LAZY_PACKAGES + ("fuzzy",)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -21,9 +22,9 @@ def test_the_page_has_snippets_and_a_tuning_section():
     assert "\n## Tuning and analysis\n" in text
 
 
-def test_the_snippets_import_only_the_two_packages():
+def test_the_snippets_import_only_the_package_namespaces():
     imported = {m for block in python_blocks(PAGE.read_text()) for m in IMPORTS.findall(block)}
-    assert imported == {"model", "fuzzy"}
+    assert imported - sys.stdlib_module_names == {"model", "fuzzy", "tuning"}
 
 
 def test_the_snippets_run(capsys):
@@ -33,3 +34,4 @@ def test_the_snippets_run(capsys):
     out = capsys.readouterr().out
     assert "ABCF with Table 3" in out
     assert namespace["closed"].t.size == namespace["road"].t.size
+    assert "ISE" in out and namespace["result"].centres.shape == (5, 7)
