@@ -18,8 +18,8 @@ The files of a run are one **result set** (:data:`RESULT_SET`): written by
 (:func:`model.workbench.outputs.write_file_set`); a manifest marked incomplete is
 written first. :func:`read_result` checks the set when the file's folder has
 a manifest, so a file of a run killed between its writes, or a file changed
-afterwards, is refused; a lone ``abc_result.json`` (an older version's, or a
-copy elsewhere) is read as before.
+afterwards, is refused; a lone ``abc_result.json`` (no manifest in its
+folder, e.g. a copy elsewhere) is read on its own.
 
 A run in which a colony found no finite cost writes ``"status": "no finite
 cost"`` with ``centres`` and ``centres_table3_layout`` null (and no CSV,

@@ -69,7 +69,7 @@ CHECKPOINT_FORMAT = "abcf-suspension/pareto_checkpoint/1"
 MAX_CHECKPOINT_BYTES = 256 * 1024 ** 2
 """Largest checkpoint read [bytes]."""
 DEFAULT_OBJECTIVES = ("ise", "seat_wk")
-"""The trade-off of issue 11: the paper's ISE against seat comfort."""
+"""The default trade-off: the paper's ISE against seat comfort."""
 GROUP_NAMES = {(0, 1): "front", (2, 3): "rear", (4,): "seat"}
 """Names of the symmetric groups of controllers in decision-variable names."""
 
