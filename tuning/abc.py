@@ -64,6 +64,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     Defaults and choices come from :class:`tuning.settings.TuningSettings`,
     :class:`model.controllers.abcf.ClosedLoopSettings` and the modules' constants.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser, with its defaults from the settings.
     """
     d, main_job, cl = TuningSettings(), TuningSettings.main_job(), ClosedLoopSettings()
     p = argparse.ArgumentParser(
@@ -206,6 +211,16 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     between settings are :class:`TuningSettings`'s, refused in its words.
     Without ``--structure``, ``--symmetric`` and ``--literal``: the settings of
     :meth:`TuningSettings.main_job` (ABCF) or :meth:`TuningSettings.literal` (LQR).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Arguments parsed by :func:`build_parser`.
+
+    Returns
+    -------
+    TuningSettings
+        The run's settings, checked.
     """
     d = TuningSettings()
     n_food = d.n_food
@@ -296,7 +311,19 @@ def _progress_bar(total: int, quiet: bool, settings: TuningSettings | None = Non
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code."""
+    """Entry point; returns the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, :data:`EXIT_NO_FINITE_COST` when a colony found no finite cost,
+        :data:`EXIT_INTERRUPTED` or :data:`EXIT_TERMINATED` after Ctrl-C or SIGTERM.
+    """
     args = build_parser().parse_args(argv)
     t0 = time.perf_counter()
     settings = settings_from_args(args)

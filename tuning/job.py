@@ -54,7 +54,20 @@ trajectories at once (states and outputs, about 1 kB each) for the evaluation an
 
 
 def training_memory(periods: float, steps_per_period: int = TRAINING_STEPS_PER_PERIOD) -> float:
-    """Estimated peak memory [bytes] of a tuning job with this horizon [periods]."""
+    """Estimated peak memory [bytes] of a tuning job with this horizon [periods].
+
+    Parameters
+    ----------
+    periods : float
+        Training horizon [periods of the square road].
+    steps_per_period : int
+        Integration steps per period of the road.
+
+    Returns
+    -------
+    float
+        The estimated peak memory [bytes].
+    """
     return float(periods) * steps_per_period * _BYTES_PER_STEP
 
 
@@ -100,6 +113,7 @@ def check_job(settings: TuningSettings, training: str = "offline", *,
     settings : TuningSettings
         Already checked on their own when made (:class:`TuningSettings`).
     training : {"offline", "online"}
+        Every candidate on a fresh run, or the paper's online training (eq. 19).
     resume : bool
         Whether the run continues from a checkpoint.
 
@@ -125,7 +139,9 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     Parameters
     ----------
     settings : TuningSettings, optional
+        The run's settings (default :class:`TuningSettings`'s defaults).
     parameters : Parameters, optional
+        Plant parameters of the training runs (default the paper's).
     workers : int
         Threads for batches of closed-loop simulations.
     checkpoint, resume, progress
@@ -232,6 +248,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     Parameters
     ----------
     out : path
+        The output folder (made if missing).
     settings, parameters, workers, resume, progress, start, loop, compile, training
         As for :func:`run_job`.
     command : str

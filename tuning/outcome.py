@@ -29,6 +29,7 @@ class TuningJob:
     Attributes
     ----------
     settings : TuningSettings
+        The settings the job tuned with.
     parameters : Parameters
         Plant parameters of the training runs.
     result : TuningResult
@@ -75,6 +76,19 @@ def job_wall_time(job: TuningJob, now: float | None = None) -> dict[str, float]:
     ``--resume`` (kept in the checkpoint); ``processes`` counts them all.
     ``now`` is the ``time.perf_counter()`` at which the job ends (default:
     now), measured from the ``start`` given to :func:`run_job`.
+
+    Parameters
+    ----------
+    job : TuningJob
+        The finished job.
+    now : float, optional
+        ``time.perf_counter()`` at which the job ends [s] (default: now).
+
+    Returns
+    -------
+    dict of str to float
+        ``build``, ``this_process``, ``tuning_total`` and ``total`` [s], and ``processes`` (a
+        count).
     """
     this = (time.perf_counter() if now is None else now) - job.start
     tuning_here = job.tuning_time - job.build_time
@@ -84,7 +98,18 @@ def job_wall_time(job: TuningJob, now: float | None = None) -> dict[str, float]:
 
 
 def summary_text(job: TuningJob) -> str:
-    """The text summary of a job: centres, improvement over passive, counts, warnings."""
+    """The text summary of a job: centres, improvement over passive, counts, warnings.
+
+    Parameters
+    ----------
+    job : TuningJob
+        The finished job.
+
+    Returns
+    -------
+    str
+        The summary, several lines, as ``python -m tuning.abc`` prints it.
+    """
     result, tuned, paper = job.result, job.tuned, job.table3
     s = result.stats
     lqr = job.settings.controller == "lqr"

@@ -80,6 +80,10 @@ class TuningSettings:
     Parameters
     ----------
     mode : {"lockstep", "cooperative", "joint"}
+        How the five controllers are tuned: one colony per controller, their candidates simulated
+        together (``lockstep``), each candidate simulated with the other controllers at their
+        colonies' best (``cooperative``), or one colony over all the centres (``joint``;
+        :mod:`tuning.tune`, docs/abc.md).
     n_food : int
         Food sources FS = employed = onlookers (colony 40 -> 20).
     cycles : int
@@ -87,7 +91,10 @@ class TuningSettings:
     limit : float or None
         Abandonment limit; ``None`` = onlookers x D (eq. 18).
     seed : int
+        Seed of the colony's random generator.
     onlooker : {"roulette", "karaboga"}
+        Onlooker probabilities: eq. 16 (``roulette``) or the reference code's 0.9 fit / max + 0.1
+        (``karaboga``).
     update : {"batch", "sequential"}
         ``batch``: a phase's 20 candidates are built from the population at
         the phase start and simulated together on all workers; ``sequential``
@@ -97,6 +104,8 @@ class TuningSettings:
     fix_c4 : bool
         Keep the centre of ZE at 0 (no static force bias).
     objective : {"normalised", "raw"}
+        Cost of a controller: its ISE over the passive vehicle's (``normalised``) or the raw ISE of
+        eq. 14 [m^2 s] (``raw``).
     periods : float
         Training horizon in periods of the square road (3 = 9.0 s); at least
         two steps of the road.
@@ -106,6 +115,7 @@ class TuningSettings:
         judged by the mean normalised ISE of its controllers. Not in the
         paper; it removes the left/right asymmetry that makes the body roll.
     closed_loop : ClosedLoopSettings
+        How the fuzzy controllers close the loop (actuator, input gains, inference).
     structure : {"free", "antisymmetric"}
         ``"free"``: ABC moves each controller's seven centres (c4 only with
         ``fix_c4`` False). ``"antisymmetric"``: ABC moves c1, c2, c3; then
@@ -266,12 +276,23 @@ class TuningSettings:
         return np.array([], dtype=int)
 
     def free_dim(self) -> int:
-        """Dimension of the decision vector of one colony (LQR: its tuned weights)."""
+        """Dimension of the decision vector of one colony (LQR: its tuned weights).
+
+        Returns
+        -------
+        int
+            The number of free variables per colony.
+        """
         return len(self.lqr.log_bounds) if self.controller == "lqr" else len(self.free_centres)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (the ``lqr`` entry only for an LQR run, so an ABCF run's
-        fingerprint is that of earlier versions plus ``controller``)."""
+        """JSON-ready form (the ``lqr`` entry only for an LQR run: an ABCF run's fingerprint
+        holds no LQR settings).
+
+        Returns
+        -------
+        dict
+            The settings as JSON values, nested settings as dicts."""
         d = asdict(self)
         d["closed_loop"]["fuzzy"] = asdict(self.closed_loop.fuzzy)
         if self.controller == "lqr":
@@ -348,7 +369,9 @@ def check_training(settings: TuningSettings, training: str = "offline", *,
     Parameters
     ----------
     settings : TuningSettings
+        The run's settings.
     training : {"offline", "online"}
+        Every candidate on a fresh run (``offline``) or the paper's online training (``online``).
     resume : bool
         Whether the run continues from a checkpoint.
 

@@ -37,7 +37,13 @@ QUICK = {"seeds": "0-2", "n_food": 10, "cycles": 5}
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m tuning.optimisers``."""
+    """The argument parser of ``python -m tuning.optimisers``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser, with its defaults from the settings.
+    """
     d = TuningSettings.main_job()
     p = argparse.ArgumentParser(
         prog="python -m tuning.optimisers",
@@ -73,7 +79,22 @@ def settings_from_args(args: argparse.Namespace) -> tuple[TuningSettings, tuple[
                                                          tuple[str, ...]]:
     """Settings, seeds and optimisers from parsed arguments (errors name the option): those of
     :meth:`TuningSettings.main_job` (:meth:`TuningSettings.literal` with ``--literal``) with
-    the budget and horizon given."""
+    the budget and horizon given.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Arguments parsed by :func:`build_parser`.
+
+    Returns
+    -------
+    settings : TuningSettings
+        The settings every run tunes.
+    seeds : tuple of int
+        The seeds, each run by every optimiser.
+    optimisers : tuple of str
+        The optimisers, in the order given, each once.
+    """
     d = TuningSettings.main_job()
     seeds = parse_seeds(args.seeds if args.seeds is not None
                         else (QUICK["seeds"] if args.quick else "0-9"))
@@ -98,7 +119,18 @@ def settings_from_args(args: argparse.Namespace) -> tuple[TuningSettings, tuple[
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code."""
+    """Entry point; returns the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0 on success, otherwise the code of the failure.
+    """
     args = build_parser().parse_args(argv)
     settings, seeds, names = settings_from_args(args)
     out = check_output_folder(Path(args.out))

@@ -170,6 +170,18 @@ def check_limit(limit: Any, name: str = "limit") -> Any:
 
     Returns ``limit`` unchanged; raises :class:`ValueError` naming ``name``
     otherwise.
+
+    Parameters
+    ----------
+    limit : float
+        The abandonment limit [trials].
+    name : str
+        Its name in the error message.
+
+    Returns
+    -------
+    float
+        ``limit`` unchanged.
     """
     v = require_real(name, limit)
     if math.isnan(v) or v <= 0:

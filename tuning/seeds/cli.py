@@ -48,6 +48,22 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
     one simulation thread each); with ``--scheduler`` each seed is a task of
     that Dask cluster and the bar counts seeds. A run in which a seed found no finite cost
     writes everything and returns 3, as a single run does.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``python -m tuning.abc``.
+    settings : TuningSettings
+        The settings of every seed's run (their ``seed`` replaced).
+    params : Parameters
+        Plant parameters of the training runs.
+    argv : sequence of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, 3 when a seed found no finite cost, or that of an interruption.
     """
     if args.seed != TuningSettings().seed:
         raise ValueError("give --seed or --seeds, not both")
