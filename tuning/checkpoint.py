@@ -72,6 +72,7 @@ def run_fingerprint(settings: Any, loop: Any, training: str = "offline") -> dict
     Parameters
     ----------
     settings : TuningSettings
+        The run's settings.
     loop : TrainingLoop
         The compiled loop of the run: its plant parameters, road and code.
     training : {"offline", "online"}
@@ -123,7 +124,18 @@ def run_fingerprint(settings: Any, loop: Any, training: str = "offline") -> dict
 
 
 def run_id(fingerprint: Mapping[str, Any]) -> str:
-    """Short id of a run's fingerprint (12 hex digits of its SHA-256)."""
+    """Short id of a run's fingerprint (12 hex digits of its SHA-256).
+
+    Parameters
+    ----------
+    fingerprint : mapping
+        A :func:`run_fingerprint`.
+
+    Returns
+    -------
+    str
+        12 hexadecimal digits.
+    """
     return content_digest(fingerprint)[:12]
 
 
@@ -186,6 +198,18 @@ def fingerprint_difference(here: Mapping[str, Any], there: Mapping[str, Any]) ->
     """The first setting in which two fingerprints differ, as a phrase, or None.
 
     Example: ``"k_s1 is 40000.0 here but 19960.0 in the checkpoint"``.
+
+    Parameters
+    ----------
+    here : mapping
+        This run's fingerprint.
+    there : mapping
+        The checkpoint's fingerprint.
+
+    Returns
+    -------
+    str or None
+        The phrase, or None when the fingerprints are equal.
     """
     a, b = _flatten(here), _flatten(there)
     for key in list(a) + [k for k in b if k not in a]:
@@ -203,6 +227,20 @@ def read_limited(path: Path, limit: int, what: str) -> bytes:
 
     A folder, a device, a FIFO (which would block) or a larger file is refused
     before reading; a missing file is "no <what> at <path>".
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+    limit : int
+        Largest size read [bytes].
+    what : str
+        What the file is, for the messages (``checkpoint``).
+
+    Returns
+    -------
+    bytes
+        The file's content.
     """
     import stat
     try:
@@ -230,7 +268,20 @@ def read_limited(path: Path, limit: int, what: str) -> bytes:
 
 def read_checkpoint_json(path: Path, limit: int | None = None) -> Any:
     """The parsed JSON of a checkpoint file of at most ``limit`` bytes (default
-    :data:`MAX_CHECKPOINT_BYTES`; :func:`read_limited`), or a one-line ValueError."""
+    :data:`MAX_CHECKPOINT_BYTES`; :func:`read_limited`), or a one-line ValueError.
+
+    Parameters
+    ----------
+    path : Path
+        The checkpoint file.
+    limit : int, optional
+        Largest size read [bytes].
+
+    Returns
+    -------
+    object
+        The parsed JSON document.
+    """
     raw = read_limited(path, MAX_CHECKPOINT_BYTES if limit is None else limit, "checkpoint")
     try:
         return json.loads(raw.decode("utf-8"))
@@ -245,9 +296,11 @@ class Checkpoint:
     Attributes
     ----------
     path : Path
+        The file it was read from.
     fingerprint : dict
         :func:`run_fingerprint` of the run that wrote it.
     state : ABCState
+        The colony state at the end of the last completed cycle.
     objective : dict
         The objective's counters and cooperative-mode bests.
     best_per_cycle : list of ndarray, shape (5, 7) each
@@ -270,7 +323,31 @@ class Checkpoint:
 def write_checkpoint(path: str | Path, fingerprint: Mapping[str, Any], state: ABCState,
                      objective: Mapping[str, Any], best_per_cycle: list,
                      elapsed: float, processes: int) -> Path:
-    """Write a sealed checkpoint atomically; returns the path."""
+    """Write a sealed checkpoint atomically; returns the path.
+
+    Parameters
+    ----------
+    path : str or Path
+        The checkpoint file.
+    fingerprint : mapping
+        The run's :func:`run_fingerprint`.
+    state : ABCState
+        The colony state at the end of a cycle.
+    objective : mapping
+        The objective's counters and cooperative-mode bests.
+    best_per_cycle : list of ndarray
+        The best centres (shape (5, 7) [N]) or, for an LQR run, the best decision vector, after each
+        cycle.
+    elapsed : float
+        Wall time [s] of the processes that ran the run so far.
+    processes : int
+        Number of processes that ran the run so far.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     doc = jsonable({"format": CHECKPOINT_FORMAT, "run": dict(fingerprint),
                     "abc_state": state.to_dict(), "objective": dict(objective),
                     "best_per_cycle": [np.asarray(b).tolist() for b in best_per_cycle],
@@ -462,11 +539,17 @@ def read_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | None = No
     Parameters
     ----------
     path : str or Path
+        The checkpoint file.
     fingerprint : dict, optional
         The resuming run's :func:`run_fingerprint`: a checkpoint made with a
         different one is refused, naming the first setting that differs.
     max_cycles : int, optional
         The run's cycles; a checkpoint further on is refused.
+
+    Returns
+    -------
+    Checkpoint
+        The validated checkpoint.
 
     Raises
     ------
@@ -507,6 +590,24 @@ def plan_checkpoint(folder: str | Path, fingerprint: Mapping[str, Any], resume: 
     damaged or edited), else of ``checkpoint.json`` (it names the first
     setting that differs), else "no checkpoint", is raised.
 
+    Parameters
+    ----------
+    folder : str or Path
+        The run's output folder.
+    fingerprint : mapping
+        The run's :func:`run_fingerprint`.
+    resume : bool
+        Whether the run continues from a checkpoint.
+    max_cycles : int, optional
+        The run's cycles; a checkpoint further on is refused.
+
+    Returns
+    -------
+    resume_from : Checkpoint or None
+        The checkpoint to continue from (None without ``resume``).
+    path : Path
+        The checkpoint file this run writes.
+
     Raises
     ------
     ValueError
@@ -534,7 +635,18 @@ def plan_checkpoint(folder: str | Path, fingerprint: Mapping[str, Any], resume: 
 
 
 def promote_checkpoint(path: str | Path) -> Path:
-    """Make a finished run's ``checkpoint-<run id>.json`` the folder's ``checkpoint.json``."""
+    """Make a finished run's ``checkpoint-<run id>.json`` the folder's ``checkpoint.json``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The run's checkpoint file.
+
+    Returns
+    -------
+    Path
+        The folder's ``checkpoint.json``, or ``path`` when it cannot be replaced.
+    """
     path = Path(path)
     main = path.parent / CHECKPOINT_NAME
     if path != main and path.exists():

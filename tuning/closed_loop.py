@@ -41,12 +41,24 @@ class PassiveReference:
     compile_options: CompileOptions | None
 
     def passive_ise(self) -> np.ndarray:
-        """ISE of the five controlled outputs of the passive vehicle on the training road."""
+        """ISE of the five controlled outputs of the passive vehicle on the training road.
+
+        Returns
+        -------
+        ndarray, shape (5,)
+            The ISE of each controlled output [m^2 s].
+        """
         res = self.passive_response()
         return np.array([res.metrics([n])[n]["ise"] for n in CONTROLLED_POINTS])
 
     def passive_response(self) -> SimulationResult:
-        """Trajectories of the passive vehicle on the training road (computed once)."""
+        """Trajectories of the passive vehicle on the training road (computed once).
+
+        Returns
+        -------
+        SimulationResult
+            The passive run.
+        """
         return self._passive_result
 
     @cached_property
@@ -60,12 +72,15 @@ class TrainingLoop(PassiveReference):
     Parameters
     ----------
     settings : ClosedLoopSettings
+        How the controllers close the loop (default :class:`ClosedLoopSettings`).
     road : RoadProfile, optional
         Training road (default :func:`training_road`).
     parameters : Parameters, optional
+        Plant parameters (default the paper's).
     workers : int
         Threads used for a batch of candidates (:class:`model.compute.batch.BatchCostRunner`).
     compile : CompileOptions, optional
+        How the plant and the batch kernel are compiled (default :class:`CompileOptions`).
     chunk_steps : int
         Steps per compiled chunk of the cost integration.
     """
@@ -88,7 +103,19 @@ class TrainingLoop(PassiveReference):
         self._gains = self.settings.gains()
 
     def theta(self, centres: np.ndarray) -> np.ndarray:
-        """Controller parameters for centres of shape (5, 7) [N]."""
+        """Controller parameters for centres of shape (5, 7) [N].
+
+        Parameters
+        ----------
+        centres : ndarray, shape (5, 7)
+            Output centres of the five controllers [N].
+
+        Returns
+        -------
+        ndarray
+            The parameter vector of the closed loop (:func:`model.controllers.abcf.pack_theta`, with
+            the loop's gains).
+        """
         return pack_theta(centres, self._gains)
 
     def costs(self, centres: np.ndarray) -> CostBatch:
@@ -118,7 +145,24 @@ class TrainingLoop(PassiveReference):
 
     def simulate(self, centres: np.ndarray, road: RoadProfile | None = None,
                  parameters: Parameters | None = None, **run_kwargs) -> SimulationResult:
-        """Full trajectories of the closed loop with the given centres (5, 7) [N]."""
+        """Full trajectories of the closed loop with the given centres (5, 7) [N].
+
+        Parameters
+        ----------
+        centres : ndarray, shape (5, 7)
+            Output centres of the five controllers [N].
+        road : RoadProfile, optional
+            The road (default the training road).
+        parameters : Parameters, optional
+            Plant parameters (default the loop's).
+        **run_kwargs
+            Passed to :meth:`model.simulation.Simulator.run`.
+
+        Returns
+        -------
+        SimulationResult
+            The closed-loop run.
+        """
         return self.simulator.run(road or self.road, parameters or self.parameters,
                                    theta=self.theta(centres), **run_kwargs)
 

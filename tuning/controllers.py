@@ -94,12 +94,24 @@ class ControllerSet:
         return self.closed_loop.fuzzy
 
     def theta(self) -> np.ndarray:
-        """The closed loop's parameter vector (:func:`model.controllers.abcf.pack_theta`)."""
+        """The closed loop's parameter vector (:func:`model.controllers.abcf.pack_theta`).
+
+        Returns
+        -------
+        ndarray
+            The parameter vector: centres [N] and input gains.
+        """
         return pack_theta(self.centres, self.gains)
 
     def controller(self) -> Controller:
         """The five controllers wired to the active plant of :attr:`closed_loop`, with
-        :meth:`theta` as their parameters (give it to :class:`model.simulation.Simulator`)."""
+        :meth:`theta` as their parameters (give it to :class:`model.simulation.Simulator`).
+
+        Returns
+        -------
+        Controller
+            The feedback law of the closed loop.
+        """
         ctrl = abcf_controller(self.closed_loop.plant(), self.closed_loop)
         return replace(ctrl, theta=tuple(self.theta()))
 
@@ -148,6 +160,7 @@ def controllers_record(cs: ControllerSet) -> dict[str, Any]:
     Parameters
     ----------
     cs : ControllerSet
+        The controller set.
 
     Returns
     -------
@@ -186,7 +199,18 @@ def controllers_record(cs: ControllerSet) -> dict[str, Any]:
 
 
 def controllers_json_bytes(cs: ControllerSet) -> bytes:
-    """``controllers.json`` as bytes (indented, ``"inf"`` never occurs: all finite)."""
+    """``controllers.json`` as bytes (indented, ``"inf"`` never occurs: all finite).
+
+    Parameters
+    ----------
+    cs : ControllerSet
+        The controller set.
+
+    Returns
+    -------
+    bytes
+        UTF-8 JSON of :func:`controllers_record`.
+    """
     return (json.dumps(jsonable(controllers_record(cs)), indent=2, allow_nan=False)
             + "\n").encode()
 
@@ -270,6 +294,7 @@ def read_controllers_json(path: str | Path) -> ControllerSet:
     Parameters
     ----------
     path : str or Path
+        The file.
 
     Returns
     -------

@@ -102,7 +102,13 @@ the tuning's own training road, ``iso-c`` may be written for ``iso_c``)."""
 
 
 def cost_help() -> str:
-    """One line per cost term, for ``--help`` and docs/tuning.md."""
+    """One line per cost term, for ``--help`` and docs/tuning.md.
+
+    Returns
+    -------
+    str
+        The terms and what each measures, one per line.
+    """
     return "; ".join(f"{t.name} = {t.description}, over {t.reference}" for t in COST_TERMS.values())
 
 
@@ -148,7 +154,18 @@ class CostWeights:
 
     @classmethod
     def parse(cls, text: str) -> "CostWeights":
-        """From ``"ise=1,seat_wk=0.5"`` (a term without ``=`` has weight 1)."""
+        """From ``"ise=1,seat_wk=0.5"`` (a term without ``=`` has weight 1).
+
+        Parameters
+        ----------
+        text : str
+            Comma-separated ``term=weight`` entries (``--cost``).
+
+        Returns
+        -------
+        CostWeights
+            The weights, checked.
+        """
         pairs = []
         for part in str(text).split(","):
             part = part.strip()
@@ -210,7 +227,24 @@ class TrainingSet:
     @classmethod
     def parse(cls, roads: str, robust: int = 0, robust_stat: str = "mean",
               robust_seed: int = 0) -> "TrainingSet":
-        """From ``--roads square,iso-c,bump`` and the robust options."""
+        """From ``--roads square,iso-c,bump`` and the robust options.
+
+        Parameters
+        ----------
+        roads : str
+            Comma-separated road names (``--roads``).
+        robust : int
+            Seeded draws of the plant's factors besides the nominal plant.
+        robust_stat : {"mean", "max"}
+            How the nominal plant and the draws combine.
+        robust_seed : int
+            Seed of the draws.
+
+        Returns
+        -------
+        TrainingSet
+            The training set, checked.
+        """
         return cls(tuple(r for r in str(roads).split(",")), robust, robust_stat, robust_seed)
 
     @property
@@ -224,12 +258,29 @@ class TrainingSet:
         return len(self.roads) * self.n_draws
 
     def factors(self) -> np.ndarray:
-        """(robust, 3) spring, damper and actuator factors of the draws [-]."""
+        """(robust, 3) spring, damper and actuator factors of the draws [-].
+
+        Returns
+        -------
+        ndarray, shape (robust, 3)
+            One row per draw: spring, damper and actuator factor [-].
+        """
         lo, hi = UNCERTAINTY_RANGE
         return np.random.default_rng(self.robust_seed).uniform(lo, hi, (self.robust, 3))
 
     def parameter_sets(self, nominal: Parameters) -> tuple[Parameters, ...]:
-        """The nominal parameters and one copy per draw, factors multiplied in."""
+        """The nominal parameters and one copy per draw, factors multiplied in.
+
+        Parameters
+        ----------
+        nominal : Parameters
+            The nominal plant.
+
+        Returns
+        -------
+        tuple of Parameters
+            ``nominal`` first, then one per draw (:meth:`factors` multiplying its own factors).
+        """
         u = nominal.uncertainty
         out = [nominal]
         for ks, cs, ga in self.factors():
@@ -240,7 +291,18 @@ class TrainingSet:
 
     def cases(self, square_road: RoadProfile) -> tuple[Case, ...]:
         """The cases of :attr:`roads`; ``square`` is ``square_road`` (the run's own
-        training road, e.g. a shorter ``--horizon``), the others :func:`model.evaluation.cases.default_cases`."""
+        training road, e.g. a shorter ``--horizon``), the others :func:`model.evaluation.cases.default_cases`.
+
+        Parameters
+        ----------
+        square_road : RoadProfile
+            The run's training road.
+
+        Returns
+        -------
+        tuple of Case
+            One case per road, in the order of :attr:`roads`.
+        """
         out = []
         for name in self.roads:
             if name == "square":
@@ -250,14 +312,32 @@ class TrainingSet:
         return tuple(out)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict
+            ``roads``, ``robust``, ``robust_stat`` and ``robust_seed``.
+        """
         return {"roads": list(self.roads), "robust": self.robust,
                 "robust_stat": self.robust_stat, "robust_seed": self.robust_seed}
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """One road and one plant of a training set."""
+    """One road and one plant of a training set.
+
+    Parameters
+    ----------
+    case : Case
+        The road case (road and the torques on the body).
+    parameters : Parameters
+        The plant: the nominal one or a draw.
+    road : int
+        Index of the road in :attr:`TrainingSet.roads`.
+    draw : int
+        Index of the plant: 0 the nominal one, then the draws.
+    """
 
     case: Case
     parameters: Parameters
@@ -346,7 +426,9 @@ class CompositeCost:
         compiled closed loop (``loop.simulator``), the square road and the
         nominal parameters.
     weights : CostWeights
+        The cost's terms and weights (default the paper's ISE).
     training : TrainingSet
+        The scenarios each candidate is scored on (default the square road alone).
     workers : int
         Threads for the simulations of a batch.
     """
@@ -384,7 +466,18 @@ class CompositeCost:
                        torque_y=c.torque_y)
 
     def terms(self, candidates: Sequence[Any]) -> TermBatch:
-        """Normalised terms of each candidate in every scenario (:class:`TermBatch`)."""
+        """Normalised terms of each candidate in every scenario (:class:`TermBatch`).
+
+        Parameters
+        ----------
+        candidates : sequence
+            Candidates of the loop: centres (5, 7) [N] or LQR decision vectors.
+
+        Returns
+        -------
+        TermBatch
+            The terms, the rejected scenarios and the simulations run.
+        """
         thetas = [self.loop.theta(c) for c in candidates]
         n, S = len(thetas), len(self.scenarios)
         out = np.full((n, S, len(TERM_NAMES), N_CONTROLLED), np.inf)
@@ -415,7 +508,18 @@ class CompositeCost:
 
     def aggregate(self, per_scenario: np.ndarray) -> np.ndarray:
         """(n, scenarios, ...) -> (n, ...): the draws by :attr:`TrainingSet.robust_stat`,
-        then the mean over the roads. A rejected scenario (``inf``) makes the result inf."""
+        then the mean over the roads. A rejected scenario (``inf``) makes the result inf.
+
+        Parameters
+        ----------
+        per_scenario : ndarray, shape (n, scenarios, ...)
+            Values per candidate and scenario, the scenarios road by road, the draws inside.
+
+        Returns
+        -------
+        ndarray, shape (n, ...)
+            The values over the training set.
+        """
         x = np.asarray(per_scenario, float)
         R, D = len(self.training.roads), self.training.n_draws
         x = x.reshape((x.shape[0], R, D) + x.shape[2:])
@@ -423,7 +527,18 @@ class CompositeCost:
         return x.mean(axis=1)
 
     def controller_costs(self, batch: TermBatch) -> np.ndarray:
-        """(n, 5): each controller's composite cost ``sum_t w_t term_t`` over the set."""
+        """(n, 5): each controller's composite cost ``sum_t w_t term_t`` over the set.
+
+        Parameters
+        ----------
+        batch : TermBatch
+            The terms of a batch (:meth:`terms`).
+
+        Returns
+        -------
+        ndarray, shape (n, 5)
+            The composite costs [-], ``inf`` for a candidate rejected in a scenario.
+        """
         w = self.weights.vector
         used = w > 0
         cost = np.einsum("nstc,t->nsc", np.where(used[None, None, :, None], batch.terms, 0.0),
@@ -432,13 +547,39 @@ class CompositeCost:
         return self.aggregate(cost)
 
     def costs(self, candidates: Sequence[Any]) -> tuple[np.ndarray, TermBatch]:
-        """Composite cost of each controller for each candidate, and the terms behind it."""
+        """Composite cost of each controller for each candidate, and the terms behind it.
+
+        Parameters
+        ----------
+        candidates : sequence
+            Candidates of the loop: centres (5, 7) [N] or LQR decision vectors.
+
+        Returns
+        -------
+        costs : ndarray, shape (n, 5)
+            Each controller's composite cost [-] (:meth:`controller_costs`).
+        batch : TermBatch
+            The terms behind them (:meth:`terms`).
+        """
         batch = self.terms(candidates)
         return self.controller_costs(batch), batch
 
     def objectives(self, batch: TermBatch, names: Sequence[str]) -> np.ndarray:
         """(n, len(names)): vehicle-level terms (mean over the five controllers) over the set,
-        ``inf`` for a candidate rejected in any scenario."""
+        ``inf`` for a candidate rejected in any scenario.
+
+        Parameters
+        ----------
+        batch : TermBatch
+            The terms of a batch (:meth:`terms`).
+        names : sequence of str
+            Names of :data:`TERM_NAMES`.
+
+        Returns
+        -------
+        ndarray, shape (n, len(names))
+            The normalised terms [-] over the set.
+        """
         idx = [TERM_NAMES.index(require_choice("objective", n, TERM_NAMES)) for n in names]
         per = batch.terms[:, :, idx].mean(axis=-1)
         per[batch.rejected] = np.inf

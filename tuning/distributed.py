@@ -84,6 +84,20 @@ def worker_loop(settings: TuningSettings, parameters: Parameters,
     The loop does not depend on the seed (the seed only draws the colony's
     candidates), so every seed a worker runs reuses it.
 
+    Parameters
+    ----------
+    settings : TuningSettings
+        The run's settings (the seed does not change the loop).
+    parameters : Parameters
+        Plant parameters of the training runs.
+    compile : CompileOptions, optional
+        How the loop is compiled (default :class:`CompileOptions`).
+
+    Returns
+    -------
+    TrainingLoop or LQRTrainingLoop
+        The loop (:func:`tuning.tune.make_loop`, one thread), cached in this process.
+
     Raises
     ------
     ValueError
@@ -108,7 +122,22 @@ def worker_loop(settings: TuningSettings, parameters: Parameters,
 
 def check_worker(settings: TuningSettings, parameters: Parameters,
                  compile: CompileOptions | None = None) -> str | None:
-    """A task: build the loop on this worker; ``None``, or the one-line problem."""
+    """A task: build the loop on this worker; ``None``, or the one-line problem.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        The run's settings (the seed does not change the loop).
+    parameters : Parameters
+        Plant parameters of the training runs.
+    compile : CompileOptions, optional
+        How the loop is compiled (default :class:`CompileOptions`).
+
+    Returns
+    -------
+    str or None
+        None when the loop compiles, else the problem in one line.
+    """
     try:
         worker_loop(settings, parameters, compile)
     except ValueError as exc:
@@ -131,6 +160,7 @@ def seed_task(settings: TuningSettings, parameters: Parameters, checkpoints: Map
     settings : TuningSettings
         With the seed of this run.
     parameters : Parameters
+        Plant parameters of the training runs.
     checkpoints : mapping of file name to bytes
         The client's ``checkpoint*.json`` of this seed's folder.
     resume, pdf, command, compile
@@ -165,6 +195,13 @@ def write_seed_folder(folder: str | Path, files: Mapping[str, bytes]) -> list[Pa
     them), then the result set by :func:`model.workbench.outputs.write_file_set` with
     the worker's manifest entries, the complete manifest last.
 
+    Parameters
+    ----------
+    folder : str or Path
+        The seed's folder.
+    files : mapping of str to bytes
+        The ``files`` of :func:`seed_task`'s result.
+
     Returns
     -------
     list of Path
@@ -197,6 +234,19 @@ def prepare_cluster(scheduler: Any, settings: TuningSettings, parameters: Parame
                     compile: CompileOptions | None = None,
                     timeout: float = SCHEDULER_TIMEOUT) -> tuple[Any, bool]:
     """Connect, wait for a worker, and check that every worker compiles the loop.
+
+    Parameters
+    ----------
+    scheduler : str or distributed.Client
+        The scheduler's address (``tcp://HOST:8786``), or a client.
+    settings : TuningSettings
+        The run's settings (the seed does not change the loop).
+    parameters : Parameters
+        Plant parameters of the training runs.
+    compile : CompileOptions, optional
+        How the loop is compiled (default :class:`CompileOptions`).
+    timeout : float
+        Seconds [s] for the scheduler to answer and for a worker to join.
 
     Returns
     -------
@@ -232,7 +282,9 @@ def gather_tasks(client: Any, futures: Mapping[Any, Any], what: Callable[[Any], 
     Parameters
     ----------
     client : distributed.Client
+        The cluster's client.
     futures : mapping of future to label
+        The tasks, each with the label handed to ``what`` and ``on_result``.
     what : callable
         ``what(label)``: how an error names the task (``"seed 3"``).
     on_result : callable
@@ -275,6 +327,33 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
                    folder_name: Callable[[int], str],
                    on_seed: Callable[[int, str], None] | None = None) -> None:
     """Run the seeds ``todo`` on ``client``'s cluster, writing each seed's folder as it ends.
+
+    Parameters
+    ----------
+    client : distributed.Client
+        The cluster's client (:func:`prepare_cluster`).
+    out : Path
+        The seeds run's folder.
+    settings : TuningSettings
+        The settings of every seed's run (their ``seed`` replaced).
+    parameters : Parameters
+        Plant parameters of the training runs.
+    todo : sequence of int
+        The seeds to run.
+    checkpoints : mapping of int to mapping
+        Per seed, its folder's ``checkpoint*.json`` (file name to bytes).
+    resume : mapping of int to bool
+        Per seed, whether it continues from its checkpoint.
+    pdf : bool
+        Write each seed's PDF report.
+    command : str
+        The command line, recorded in each result (with the seed).
+    compile : CompileOptions or None
+        How each worker compiles the loop.
+    folder_name : callable
+        ``folder_name(seed)``: the seed's folder in ``out``.
+    on_seed : callable, optional
+        ``on_seed(seed, status)``, called as each seed's folder is written.
 
     Raises
     ------
