@@ -57,12 +57,29 @@ _MAIN_C = "main.c"
 
 
 def fis_names() -> tuple[str, ...]:
-    """File names of the five ``.fis`` files, controller by controller."""
+    """File names of the five ``.fis`` files, controller by controller.
+
+    Returns
+    -------
+    tuple of str
+        ``controller_1.fis`` .. ``controller_5.fis``.
+    """
     return tuple(f"controller_{i + 1}.fis" for i in range(N_CONTROLLERS))
 
 
 def manifest_name(fmt: str) -> str:
-    """The manifest of one format's result set: ``export_<format>_manifest.json``."""
+    """The manifest of one format's result set: ``export_<format>_manifest.json``.
+
+    Parameters
+    ----------
+    fmt : {"fis", "c", "json"}
+        The format.
+
+    Returns
+    -------
+    str
+        The manifest's file name.
+    """
     return f"export_{fmt}_manifest.json"
 
 
@@ -81,6 +98,7 @@ def fis_files(cs: ControllerSet, num_points: int = FIS_NUM_POINTS,
     Parameters
     ----------
     cs : ControllerSet
+        The controllers: centres, gains and settings.
     num_points : int
         The toolbox's output samples the files are exact for (default 101).
     end_sets : {"trapmf", "trimf"}
@@ -109,6 +127,16 @@ def c_function(cs: ControllerSet) -> ca.Function:
     ``u`` the controllers' outputs, ``command`` the actuator inputs of the
     closed loop (``F_d = u`` at the corners, ``-u`` at the seat, in N; times
     ``valve_gain`` [m/N] for the valve reading).
+
+    Parameters
+    ----------
+    cs : ControllerSet
+        The controllers: centres, gains and settings.
+
+    Returns
+    -------
+    casadi.Function
+        ``abcf_controllers``.
     """
     bank = mamdani_bank(N_CONTROLLERS, cs.fuzzy, name=f"{C_NAME}_bank")
     e = ca.SX.sym("e", N_CONTROLLERS)
@@ -175,6 +203,16 @@ def c_files(cs: ControllerSet) -> dict[str, bytes]:
 
     The generated code is C89 with CasADi's own ``fmin``/``fmax``; it needs
     only ``math.h`` and builds with ``gcc -std=gnu89`` (docs/export.md).
+
+    Parameters
+    ----------
+    cs : ControllerSet
+        The controllers: centres, gains and settings.
+
+    Returns
+    -------
+    dict of str to bytes
+        The three files, name to content.
     """
     f = c_function(cs)
     with tempfile.TemporaryDirectory(prefix="abcf_export_") as tmp:
@@ -188,7 +226,18 @@ def c_files(cs: ControllerSet) -> dict[str, bytes]:
 
 
 def json_files(cs: ControllerSet) -> dict[str, bytes]:
-    """``controllers.json``, the neutral form (:func:`tuning.controllers.controllers_record`)."""
+    """``controllers.json``, the neutral form (:func:`tuning.controllers.controllers_record`).
+
+    Parameters
+    ----------
+    cs : ControllerSet
+        The controllers: centres, gains and settings.
+
+    Returns
+    -------
+    dict of str to bytes
+        ``controllers.json``, name to content.
+    """
     return {JSON_NAME: controllers_json_bytes(cs)}
 
 
@@ -199,7 +248,9 @@ def export_files(cs: ControllerSet, fmt: str, *, num_points: int = FIS_NUM_POINT
     Parameters
     ----------
     cs : ControllerSet
+        The controllers: centres, gains and settings.
     fmt : {"fis", "c", "json"}
+        The format: MATLAB ``.fis`` files, C code, or ``controllers.json``.
     num_points : int
         ``fis`` only: the toolbox's output samples the files are exact for.
     end_sets : {"trapmf", "trimf"}
@@ -226,7 +277,9 @@ def write_export(out: str | Path, cs: ControllerSet, fmt: str, *, command: str =
     out : str or Path
         Output folder (created; locked while written, :class:`model.workbench.outputs.FolderLock`).
     cs : ControllerSet
+        The controllers: centres, gains and settings.
     fmt : {"fis", "c", "json"}
+        The format: MATLAB ``.fis`` files, C code, or ``controllers.json``.
     command : str
         Command line recorded in the manifest.
     num_points, end_sets
@@ -318,7 +371,13 @@ def load_controllers(paths: Sequence[str | Path] | str | Path | None = None,
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m tuning.export``."""
+    """The argument parser of ``python -m tuning.export``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+    """
     p = argparse.ArgumentParser(
         prog="python -m tuning.export",
         description="Export the five fuzzy controllers as MATLAB .fis files, C code or JSON, "
@@ -342,7 +401,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``python -m tuning.export`` (see :func:`build_parser`)."""
+    """Run ``python -m tuning.export`` (see :func:`build_parser`).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code, 0 (errors are raised, as one line, to :func:`model.workbench.cli.run_main`).
+    """
     args = build_parser().parse_args(argv)
     cs = load_controllers(args.imports, args.abc)
     command = "python -m tuning.export " + " ".join(sys.argv[1:] if argv is None else argv)

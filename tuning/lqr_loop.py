@@ -121,14 +121,36 @@ class LQRTuningSettings:
         return np.array([[r[1], r[2]] for r in self.log_bounds], float)
 
     def weights(self, x: np.ndarray) -> LQRWeights:
-        """The :class:`model.controllers.lqr.LQRWeights` of a decision vector ``x`` (log10 values)."""
+        """The :class:`model.controllers.lqr.LQRWeights` of a decision vector ``x`` (log10 values).
+
+        Parameters
+        ----------
+        x : ndarray
+            The decision vector, one entry per name of :attr:`names` [log10 of the SI unit].
+
+        Returns
+        -------
+        LQRWeights
+            The weights (10 ** x), the others at their defaults.
+        """
         x = np.asarray(x, float).ravel()
         if x.size != len(self.log_bounds):
             raise ValueError(f"an LQR candidate has {len(self.log_bounds)} entries, got {x.size}")
         return LQRWeights(**{n: float(10.0 ** v) for n, v in zip(self.names, x)})
 
     def vector(self, weights: LQRWeights) -> np.ndarray:
-        """The decision vector (log10 values) of ``weights``."""
+        """The decision vector (log10 values) of ``weights``.
+
+        Parameters
+        ----------
+        weights : LQRWeights
+            The weights.
+
+        Returns
+        -------
+        ndarray
+            log10 of the tuned weights, in the order of :attr:`names`.
+        """
         return np.array([math.log10(getattr(weights, n)) for n in self.names])
 
 
@@ -156,13 +178,17 @@ class LQRTrainingLoop(PassiveReference):
     Parameters
     ----------
     settings : LQRTuningSettings, optional
+        The decision variables and the force bound (default :class:`LQRTuningSettings`).
     road : RoadProfile, optional
         Training road (default :func:`model.roads.profiles.training_road`).
     parameters : Parameters, optional
         Plant parameters of the runs and nominal parameters of the designs.
     workers : int
+        Threads used for a batch of candidates.
     compile : CompileOptions, optional
+        How the plant and the batch kernel are compiled.
     chunk_steps : int
+        Steps per compiled chunk of the cost integration.
     """
 
     def __init__(self, settings: LQRTuningSettings | None = None,
@@ -185,7 +211,18 @@ class LQRTrainingLoop(PassiveReference):
                                       chunk_steps=chunk_steps, name="lqr_cost")
 
     def design(self, candidate: np.ndarray | LQRWeights) -> LQRDesign | None:
-        """The design of a candidate (log10 vector or weights), or None when not stable."""
+        """The design of a candidate (log10 vector or weights), or None when not stable.
+
+        Parameters
+        ----------
+        candidate : ndarray or LQRWeights
+            A decision vector (log10 of the weights in their SI units) or the weights.
+
+        Returns
+        -------
+        LQRDesign or None
+            The design on the nominal parameters; None when it is not stable.
+        """
         weights = candidate if isinstance(candidate, LQRWeights) \
             else self.settings.weights(candidate)
         try:
@@ -195,12 +232,34 @@ class LQRTrainingLoop(PassiveReference):
         return design if is_stable(self.designer.closed_loop_poles(design)) else None
 
     def theta(self, candidate: np.ndarray | LQRWeights) -> np.ndarray | None:
-        """The gain ``K`` flattened row by row, or None for an unstable design."""
+        """The gain ``K`` flattened row by row, or None for an unstable design.
+
+        Parameters
+        ----------
+        candidate : ndarray or LQRWeights
+            A decision vector (log10 of the weights in their SI units) or the weights.
+
+        Returns
+        -------
+        ndarray or None
+            The controller parameters of the closed loop.
+        """
         d = self.design(candidate)
         return None if d is None else d.K.ravel().copy()
 
     def costs(self, candidates: np.ndarray) -> LQRCosts:
-        """Score candidates (shape (n, len(log_bounds)), log10 values) on the training road."""
+        """Score candidates (shape (n, len(log_bounds)), log10 values) on the training road.
+
+        Parameters
+        ----------
+        candidates : ndarray, shape (n, len(log_bounds))
+            Decision vectors [log10 of the SI unit].
+
+        Returns
+        -------
+        LQRCosts
+            ISE and peak of each controlled point per candidate, ``inf`` for the unstable designs.
+        """
         X = np.atleast_2d(np.asarray(candidates, float))
         if X.shape[1] != len(self.settings.log_bounds) or not np.all(np.isfinite(X)):
             raise ValueError(f"LQR candidates must be finite, shape (n, "
@@ -228,6 +287,22 @@ class LQRTrainingLoop(PassiveReference):
     def simulate(self, candidate: np.ndarray | LQRWeights, road: RoadProfile | None = None,
                  parameters: Parameters | None = None, **run_kwargs) -> SimulationResult:
         """Full trajectories of the closed loop of one candidate (log10 vector or weights).
+
+        Parameters
+        ----------
+        candidate : ndarray or LQRWeights
+            A decision vector (log10 of the weights in their SI units) or the weights.
+        road : RoadProfile, optional
+            The road (default the training road).
+        parameters : Parameters, optional
+            Plant parameters (default the loop's).
+        **run_kwargs
+            Passed to :meth:`model.simulation.Simulator.run`.
+
+        Returns
+        -------
+        SimulationResult
+            The closed-loop run.
 
         Raises
         ------
