@@ -150,6 +150,7 @@ class OnlineRecord:
         The road height of a period [m] (the same every period), and ``t`` its
         time within the period [s].
     t : ndarray, shape (n,)
+        Time within the period of each sample of ``road`` and the traces [s].
     final_centres_applied : ndarray, shape (5, 7)
         The controller's centres after the last period, before the colony's
         best was applied to the active rules (the result's centres).
@@ -167,7 +168,13 @@ class OnlineRecord:
     final_centres_applied: np.ndarray
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form (the ``online`` entry of ``abc_result.json``)."""
+        """JSON-ready form (the ``online`` entry of ``abc_result.json``).
+
+        Returns
+        -------
+        dict
+            Every attribute as JSON values.
+        """
         return {"periods": self.periods, "trace_stride": TRACE_STRIDE,
                 "trace_outputs": list(TRACE_OUTPUTS), "t": self.t.tolist(),
                 "road": self.road.tolist(),
@@ -189,6 +196,13 @@ class OnlineObjective(TuningObjective):
     starting from the state where the previous one ended, with centres moved
     by :func:`eq19`. A period that diverges costs inf and is rolled back (the
     next period starts again from its initial state and centres).
+
+    Parameters
+    ----------
+    loop : TrainingLoop
+        The compiled ABCF closed loop.
+    settings : TuningSettings
+        The run's settings (checked for the online training).
     """
 
     def __init__(self, loop: TrainingLoop, settings: TuningSettings) -> None:
@@ -230,22 +244,67 @@ class OnlineObjective(TuningObjective):
         return res.outputs[:self.n:TRACE_STRIDE][:, self._trace].copy()
 
     def passive_period(self, k: int) -> np.ndarray:
-        """ISE per controller of the passive vehicle over period ``k`` [m^2 s]."""
+        """ISE per controller of the passive vehicle over period ``k`` [m^2 s].
+
+        Parameters
+        ----------
+        k : int
+            The period (0-based); beyond the periods computed, the last one's.
+
+        Returns
+        -------
+        ndarray, shape (5,)
+            The ISE of each controlled output [m^2 s].
+        """
         return self._passive_ise[min(k, PASSIVE_PERIODS - 1)]
 
     def passive_traces(self, periods: list[int]) -> np.ndarray:
-        """The passive displacements of these periods, shape (len, n, 6) [m]."""
+        """The passive displacements of these periods, shape (len, n, 6) [m].
+
+        Parameters
+        ----------
+        periods : list of int
+            The periods (0-based).
+
+        Returns
+        -------
+        ndarray, shape (len(periods), n, 6)
+            The displacements :data:`TRACE_OUTPUTS` [m], every :data:`TRACE_STRIDE` steps.
+        """
         return np.array([self._passive_traces[min(k, PASSIVE_PERIODS - 1)] for k in periods])
 
     def score(self, centres: np.ndarray) -> np.ndarray:
-        """Costs (S, 5) of S candidates, each on the next training period in turn."""
+        """Costs (S, 5) of S candidates, each on the next training period in turn.
+
+        Parameters
+        ----------
+        centres : ndarray, shape (S, 5, 7)
+            The candidates' target centres [N].
+
+        Returns
+        -------
+        ndarray, shape (S, 5)
+            Each period's cost per controller (``inf`` for a diverged period).
+        """
         out = np.empty((centres.shape[0], N_CONTROLLERS))
         for s in range(centres.shape[0]):
             out[s] = self.period(centres[s])
         return out
 
     def period(self, target: np.ndarray) -> np.ndarray:
-        """Simulate the next training period with eq. (19) towards ``target``; its cost."""
+        """Simulate the next training period with eq. (19) towards ``target``; its cost.
+
+        Parameters
+        ----------
+        target : ndarray, shape (5, 7)
+            The candidate's centres [N], applied to the active rules by eq. (19).
+
+        Returns
+        -------
+        ndarray, shape (5,)
+            The period's ISE per controller, over the passive vehicle's of the same period with
+            ``objective="normalised"`` (``inf`` when the period diverged).
+        """
         c_new, _ = eq19(self.c, target, self.active)
         self.counts["simulations"] += 1
         self.active_count.append(int(self.active.sum()))
@@ -281,6 +340,15 @@ class OnlineObjective(TuningObjective):
 
     # checkpoint ---------------------------------------------------------
     def state(self) -> dict:
+        """The objective's part of a checkpoint: the offline one and the continuing run.
+
+        Returns
+        -------
+        dict
+            :meth:`TuningObjective.state` with ``online``: the plant state ``x``, the applied
+            centres ``c`` [N], the active rules, the period index ``k`` and the recorded
+            period costs and traces.
+        """
         d = super().state()
         d["online"] = {"x": self.x.tolist(), "c": self.c.tolist(),
                        "active": self.active.astype(int).tolist(), "k": self.k,
@@ -290,6 +358,18 @@ class OnlineObjective(TuningObjective):
         return d
 
     def restore(self, data: dict) -> None:
+        """Continue from a checkpoint's objective state.
+
+        Parameters
+        ----------
+        data : dict
+            What :meth:`state` returned.
+
+        Raises
+        ------
+        ValueError
+            When ``data`` holds no online-training state.
+        """
         super().restore(data)
         on = data.get("online")
         if not isinstance(on, dict):
@@ -305,7 +385,18 @@ class OnlineObjective(TuningObjective):
                           maxlen=FIGURE_PERIODS)
 
     def record(self, final_applied: np.ndarray) -> OnlineRecord:
-        """The :class:`OnlineRecord` of the training so far."""
+        """The :class:`OnlineRecord` of the training so far.
+
+        Parameters
+        ----------
+        final_applied : ndarray, shape (5, 7)
+            The controller's centres after the last period [N].
+
+        Returns
+        -------
+        OnlineRecord
+            The periods, their costs and the traces for the figures.
+        """
         first, last = list(self.first), list(self.last)
         return OnlineRecord(
             periods=self.k, period_cost=np.array(self.period_cost, float).reshape(-1, N_CONTROLLERS),
@@ -329,6 +420,28 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
     evaluations a cycle), each evaluation one training period. The result's
     centres are the colony's best applied by eq. (19) to the centres active
     in the last period (``record.final_centres_applied`` are those before it).
+
+    Parameters
+    ----------
+    settings : TuningSettings, optional
+        The run's settings (checked by :func:`tuning.settings.check_training`).
+    parameters : Parameters, optional
+        Plant parameters of the training runs.
+    workers : int
+        Threads of the loop when it is built here (the periods run one after another).
+    checkpoint : path, optional
+        JSON file written after every cycle (:mod:`tuning.checkpoint`).
+    progress : callable, optional
+        ``progress(state, best_costs)`` after initialisation and every cycle.
+    loop : TrainingLoop, optional
+        An already compiled loop of these settings.
+    fingerprint : dict, optional
+        :func:`tuning.checkpoint.run_fingerprint` of this run (default computed,
+        ``training="online"``).
+    resume_from : Checkpoint, optional
+        An already read and checked checkpoint to continue from.
+    resume : bool
+        Continue from ``checkpoint``.
 
     Raises
     ------

@@ -33,7 +33,18 @@ def _out(value: NDArray[np.float64]) -> NDArray[np.float64] | float:
 
 
 def sphere(x: ArrayLike) -> NDArray[np.float64] | float:
-    r"""Sphere :math:`f(x) = \sum_j x_j^2`; minimum 0 at the origin."""
+    r"""Sphere :math:`f(x) = \sum_j x_j^2`; minimum 0 at the origin.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., D)
+        Points, one per row of the last axis.
+
+    Returns
+    -------
+    ndarray or float
+        The value at each point (a float for one point).
+    """
     x = _points(x)
     return _out(np.sum(x * x, axis=-1))
 
@@ -43,13 +54,36 @@ def shifted_sphere(x: ArrayLike, centre: ArrayLike) -> NDArray[np.float64] | flo
 
     ``centre`` broadcasts against ``x``; with ``x`` of shape ``(K, D)`` and
     ``centre`` of shape ``(K, D)`` row k is scored against its own centre.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., D)
+        Points, one per row of the last axis.
+    centre : array_like
+        The minimum, broadcast against ``x``.
+
+    Returns
+    -------
+    ndarray or float
+        The value at each point (a float for one point).
     """
     d = _points(x) - np.asarray(centre, dtype=float)
     return _out(np.sum(d * d, axis=-1))
 
 
 def rosenbrock(x: ArrayLike) -> NDArray[np.float64] | float:
-    r"""Rosenbrock :math:`\sum_{j<D} 100 (x_{j+1} - x_j^2)^2 + (x_j - 1)^2`; minimum 0 at ones."""
+    r"""Rosenbrock :math:`\sum_{j<D} 100 (x_{j+1} - x_j^2)^2 + (x_j - 1)^2`; minimum 0 at ones.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., D)
+        Points, one per row of the last axis.
+
+    Returns
+    -------
+    ndarray or float
+        The value at each point (a float for one point).
+    """
     x = _points(x)
     a = x[..., 1:] - x[..., :-1] ** 2
     b = x[..., :-1] - 1.0
@@ -57,7 +91,18 @@ def rosenbrock(x: ArrayLike) -> NDArray[np.float64] | float:
 
 
 def rastrigin(x: ArrayLike) -> NDArray[np.float64] | float:
-    r"""Rastrigin :math:`\sum_j x_j^2 - 10 \cos(2 \pi x_j) + 10`; minimum 0 at the origin."""
+    r"""Rastrigin :math:`\sum_j x_j^2 - 10 \cos(2 \pi x_j) + 10`; minimum 0 at the origin.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., D)
+        Points, one per row of the last axis.
+
+    Returns
+    -------
+    ndarray or float
+        The value at each point (a float for one point).
+    """
     x = _points(x)
     return _out(np.sum(x * x - 10.0 * np.cos(2.0 * np.pi * x) + 10.0, axis=-1))
 
@@ -67,6 +112,16 @@ def griewank(x: ArrayLike) -> NDArray[np.float64] | float:
 
     The standard form, with the cosine's argument in radians (the reference C
     code divides it by 180/pi, which makes the function nearly a sphere).
+
+    Parameters
+    ----------
+    x : array_like, shape (..., D)
+        Points, one per row of the last axis.
+
+    Returns
+    -------
+    ndarray or float
+        The value at each point (a float for one point).
     """
     x = _points(x)
     j = np.sqrt(np.arange(1, x.shape[-1] + 1, dtype=float))
@@ -74,7 +129,18 @@ def griewank(x: ArrayLike) -> NDArray[np.float64] | float:
 
 
 def ackley(x: ArrayLike) -> NDArray[np.float64] | float:
-    r"""Ackley :math:`20 + e - 20 e^{-0.2 \sqrt{\overline{x^2}}} - e^{\overline{\cos 2\pi x}}`; minimum 0 at the origin."""
+    r"""Ackley :math:`20 + e - 20 e^{-0.2 \sqrt{\overline{x^2}}} - e^{\overline{\cos 2\pi x}}`; minimum 0 at the origin.
+
+    Parameters
+    ----------
+    x : array_like, shape (..., D)
+        Points, one per row of the last axis.
+
+    Returns
+    -------
+    ndarray or float
+        The value at each point (a float for one point).
+    """
     x = _points(x)
     r = np.sqrt(np.mean(x * x, axis=-1))
     c = np.mean(np.cos(2.0 * np.pi * x), axis=-1)

@@ -55,6 +55,7 @@ class SimulationTrace:
         ``fun(X) -> (S, K)`` for X of shape (S, K, D), or ``(S,)`` for
         (S, D) when ``n_colonies`` is 1 and ``squeeze`` is True.
     n_colonies : int
+        K, the colonies of the objective.
     max_rows : int
         Rows recorded at most (:data:`MAX_TRACE_ROWS`); later simulations are
         passed through unrecorded, so a very long run keeps bounded memory.
@@ -82,7 +83,13 @@ class SimulationTrace:
 
     def trace(self) -> np.ndarray:
         """(simulations, K): each colony's best cost after each simulation (``inf`` before
-        its first finite cost)."""
+        its first finite cost).
+
+        Returns
+        -------
+        ndarray, shape (simulations, K)
+            The best costs so far.
+        """
         return np.array(self.rows, float).reshape(-1, self.K)
 
 
@@ -107,6 +114,7 @@ class LockstepResult:
     checkpoints : tuple of (ndarray (K, D), ndarray (K,))
         Best candidates and costs after each simulation count in ``at``.
     message : str
+        Why the run stopped.
     """
 
     best_x: np.ndarray
@@ -120,7 +128,20 @@ class LockstepResult:
 
 
 def clip_to_bounds(X: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Candidates clipped into ``[lo, hi]`` (broadcast over the leading axes)."""
+    """Candidates clipped into ``[lo, hi]`` (broadcast over the leading axes).
+
+    Parameters
+    ----------
+    X : ndarray, shape (..., K, D)
+        Candidates.
+    lo, hi : ndarray, shape (K, D)
+        Lower and upper bounds.
+
+    Returns
+    -------
+    ndarray
+        ``X`` clipped, a new array.
+    """
     return np.minimum(np.maximum(X, lo), hi)
 
 
@@ -136,6 +157,18 @@ def make_algorithm(name: str, pop_size: int) -> Any:
     ``cmaes``: pymoo's wrapper of ``cma`` with its default population
     4 + 3 ln D, sigma 0.1 of the box (normalised), no early stop on
     tolerances (a stop restarts it anyway).
+
+    Parameters
+    ----------
+    name : {"pso", "de", "cmaes"}
+        The algorithm.
+    pop_size : int
+        Population of PSO and DE (CMA-ES: its own).
+
+    Returns
+    -------
+    pymoo.core.algorithm.Algorithm
+        The algorithm, not yet set up.
     """
     require_choice("optimiser", name, PYMOO_OPTIMISERS)
     if name == "pso":
@@ -190,6 +223,7 @@ def minimize_lockstep(name: str, fun: Callable[[np.ndarray], np.ndarray], lower:
     Parameters
     ----------
     name : {"pso", "de", "cmaes", "random"}
+        The optimiser: pymoo's PSO, DE, CMA-ES, or uniform random search.
     fun : callable
         ``fun(X) -> (S, K)`` for X of shape (S, K, D).
     lower, upper : ndarray, shape (K, D)
@@ -197,6 +231,7 @@ def minimize_lockstep(name: str, fun: Callable[[np.ndarray], np.ndarray], lower:
     budget : int
         Simulations (rows of X) to spend, >= 1.
     seed : int
+        Seed of every random choice (one child per colony and restart).
     pop_size : int
         Population of PSO and DE, and batch of random search (CMA-ES: its own).
     at : tuple of int

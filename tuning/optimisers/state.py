@@ -62,7 +62,18 @@ def _dec_limit(limit: Any) -> float:
 
 
 def readonly_copy(a: NDArray[Any]) -> NDArray[Any]:
-    """A read-only copy of an array (a state is a snapshot, never a view)."""
+    """A read-only copy of an array (a state is a snapshot, never a view).
+
+    Parameters
+    ----------
+    a : ndarray
+        The array.
+
+    Returns
+    -------
+    ndarray
+        A copy with ``writeable`` False.
+    """
     a = np.array(a, copy=True)
     a.flags.writeable = False
     return a
@@ -140,6 +151,11 @@ class ABCState:
         ``ABCState.from_dict(json.loads(json.dumps(s.to_dict())))`` restores
         ``s`` bit for bit.  The generator's state keeps Python ints (128-bit for
         PCG64), which ``json`` round-trips exactly.
+
+        Returns
+        -------
+        dict
+            The state as JSON values.
         """
         cfg = dict(self.config)
         cfg["lower"] = _enc(np.asarray(cfg["lower"]))
@@ -166,6 +182,16 @@ class ABCState:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "ABCState":
         """Inverse of :meth:`to_dict`.
+
+        Parameters
+        ----------
+        data : mapping
+            What :meth:`to_dict` returned (or its JSON round trip).
+
+        Returns
+        -------
+        ABCState
+            The state.
 
         Raises
         ------
@@ -221,7 +247,19 @@ class ABCState:
 
 
 def plain_copy(obj: Any) -> Any:
-    """Deep copy of a generator state into dicts, lists, ints, floats, strings."""
+    """Deep copy of a generator state into dicts, lists, ints, floats, strings.
+
+    Parameters
+    ----------
+    obj : object
+        A generator state (``numpy.random.Generator.bit_generator.state``) or any nest of dicts,
+        lists and scalars.
+
+    Returns
+    -------
+    object
+        The copy, of plain Python types.
+    """
     if isinstance(obj, Mapping):
         return {str(k): plain_copy(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
