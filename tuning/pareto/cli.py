@@ -52,7 +52,13 @@ def _objective_help() -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The parser of ``python -m tuning.pareto`` (defaults from :class:`ParetoSettings`)."""
+    """The parser of ``python -m tuning.pareto`` (defaults from :class:`ParetoSettings`).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+    """
     d, t = ParetoSettings(), TrainingSet()
     p = ArgumentParser(
         prog="python -m tuning.pareto",
@@ -109,7 +115,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def build_plot_parser() -> argparse.ArgumentParser:
-    """The parser of ``python -m tuning.pareto plot``."""
+    """The parser of ``python -m tuning.pareto plot``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+    """
     p = ArgumentParser(prog="python -m tuning.pareto plot",
                        description="Overlay the fronts of existing pareto.json files.")
     p.add_argument("files", nargs="+", metavar="PARETO_JSON",
@@ -124,7 +136,13 @@ def build_plot_parser() -> argparse.ArgumentParser:
 
 
 def build_pick_parser() -> argparse.ArgumentParser:
-    """The parser of ``python -m tuning.pareto pick``."""
+    """The parser of ``python -m tuning.pareto pick``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+    """
     p = ArgumentParser(prog="python -m tuning.pareto pick",
                        description="Write one point of a front as an abc_result.json that "
                                    "analysis.compare takes (--abc/--abc-also for ABCF, --lqr "
@@ -139,7 +157,18 @@ def build_pick_parser() -> argparse.ArgumentParser:
 
 
 def pick_main(argv: Sequence[str]) -> int:
-    """``python -m tuning.pareto pick``."""
+    """``python -m tuning.pareto pick``.
+
+    Parameters
+    ----------
+    argv : sequence of str
+        The arguments after the sub-command.
+
+    Returns
+    -------
+    int
+        The exit code, 0.
+    """
     args = build_pick_parser().parse_args(argv)
     with FolderLock(args.out, "--out"):
         index, files = write_pick(args.file, args.out, args.index, args.minimum,
@@ -153,7 +182,20 @@ def _training(args: argparse.Namespace) -> TrainingSet:
 
 
 def settings_from_args(args: argparse.Namespace, seed: int | None = None) -> ParetoSettings:
-    """ParetoSettings from parsed arguments (errors name the option)."""
+    """ParetoSettings from parsed arguments (errors name the option).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Arguments parsed by :func:`build_parser`.
+    seed : int, optional
+        The seed instead of ``--seed`` (one run of ``--seeds``).
+
+    Returns
+    -------
+    ParetoSettings
+        The settings, checked.
+    """
     periods = default_tuning(args.controller).periods
     if args.horizon is not None:
         horizon = require_positive("--horizon", args.horizon, "s")
@@ -172,7 +214,18 @@ def settings_from_args(args: argparse.Namespace, seed: int | None = None) -> Par
 
 
 def summary_text(result: ParetoResult) -> str:
-    """A few lines: counts, the front's extent, the paper's point."""
+    """A few lines: counts, the front's extent, the paper's point.
+
+    Parameters
+    ----------
+    result : ParetoResult
+        A finished front.
+
+    Returns
+    -------
+    str
+        The summary, one line per objective after the counts.
+    """
     s, c = result.settings, result.counts
     F = result.front_objectives
     lines = [f"{s.controller.upper()} Pareto front, seed {s.seed}: {len(F)} non-dominated "
@@ -198,7 +251,26 @@ def _bar(total: int, quiet: bool, initial: str, unit: str = "sim"):
 
 def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
             command: str) -> tuple[ParetoResult | None, int]:
-    """Run one front into ``out`` with a progress bar; (result, exit code)."""
+    """Run one front into ``out`` with a progress bar; (result, exit code).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Arguments parsed by :func:`build_parser`.
+    settings : ParetoSettings
+        The front's settings.
+    out : Path
+        The output folder (locked while the front runs).
+    command : str
+        The command line, recorded in ``pareto.json``.
+
+    Returns
+    -------
+    result : ParetoResult or None
+        The front; None when interrupted.
+    code : int
+        The exit code: 0, or that of Ctrl-C or SIGTERM.
+    """
     params = parameters_from_args(args)
     bar = _bar(settings.budget, args.quiet, f"NSGA-II seed {settings.seed}")
     done = {"generation": None}
@@ -237,7 +309,18 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
 
 
 def plot_main(argv: Sequence[str]) -> int:
-    """``python -m tuning.pareto plot``."""
+    """``python -m tuning.pareto plot``.
+
+    Parameters
+    ----------
+    argv : sequence of str
+        The arguments after the sub-command.
+
+    Returns
+    -------
+    int
+        The exit code, 0.
+    """
     args = build_plot_parser().parse_args(argv)
     fronts = [load_pareto(f) for f in args.files]
     objectives = None if args.objectives is None else \
@@ -249,7 +332,18 @@ def plot_main(argv: Sequence[str]) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code."""
+    """Entry point; returns the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, or that of an interruption.
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] == "plot":
         return plot_main(argv[1:])

@@ -37,6 +37,23 @@ def seed_task(settings: ParetoSettings, parameters: Parameters | None,
     """Run one seed on this worker; ``{"result": ParetoResult, "checkpoint": bytes}``.
 
     ``checkpoint``: the bytes of the seed's checkpoint to resume from, or None.
+
+    Parameters
+    ----------
+    settings : ParetoSettings
+        The seed's settings.
+    parameters : Parameters or None
+        Plant parameters of the training runs (None: the paper's).
+    compile : CompileOptions or None
+        How the loop is compiled on the worker.
+    checkpoint : bytes or None
+        The seed's checkpoint to resume from, or None.
+
+    Returns
+    -------
+    dict
+        ``result`` (the :class:`ParetoResult`) and ``checkpoint`` (the bytes of its last
+        checkpoint).
     """
     with tempfile.TemporaryDirectory(prefix="pareto_seed_") as tmp:
         folder = Path(tmp)
@@ -69,6 +86,12 @@ def run_seeds_distributed(scheduler: Any, runs: Sequence[ParetoSettings], out: s
         Seconds for the scheduler to answer and a worker to join [s].
     on_seed : callable, optional
         Called with each seed's result once its folder is written.
+    parameters : Parameters or None
+        Plant parameters of the training runs (None: the paper's).
+    compile : CompileOptions, optional
+        How each worker compiles the loop.
+    command : str, optional
+        The command line, recorded in each ``pareto.json`` (with the seed).
 
     Returns
     -------

@@ -47,7 +47,20 @@ def _terms(row: np.ndarray) -> dict[str, float]:
 
 
 def pareto_record(result: ParetoResult, command: str | None = None) -> dict[str, Any]:
-    """The content of ``pareto.json`` for a result (plain JSON values)."""
+    """The content of ``pareto.json`` for a result (plain JSON values).
+
+    Parameters
+    ----------
+    result : ParetoResult
+        A finished front.
+    command : str, optional
+        The command line that ran it.
+
+    Returns
+    -------
+    dict
+        The document (docs/pareto.md lists its entries).
+    """
     s = result.settings
     tuning = s.tuning
     points = []
@@ -104,7 +117,22 @@ def _csv_columns(result: ParetoResult) -> dict[str, list[float]]:
 
 def write_pareto(folder: str | Path, result: ParetoResult,
                  command: str | None = None) -> list[Path]:
-    """Write ``pareto.json`` and ``pareto.csv`` into ``folder`` (atomically); their paths."""
+    """Write ``pareto.json`` and ``pareto.csv`` into ``folder`` (atomically); their paths.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The output folder.
+    result : ParetoResult
+        A finished front.
+    command : str, optional
+        The command line that ran it.
+
+    Returns
+    -------
+    list of Path
+        ``pareto.json`` and ``pareto.csv``.
+    """
     folder = Path(folder)
     return [write_json(folder / JSON_NAME, pareto_record(result, command)),
             write_csv(folder / CSV_NAME, _csv_columns(result))]
@@ -117,13 +145,19 @@ class ParetoFile:
     Attributes
     ----------
     path : Path
+        The file read.
     controller : str
+        ``abcf`` or ``lqr``.
     objectives : tuple of str
+        The terms the front trades off.
     seed : int
+        The run's seed.
     budget : int
+        The run's budget [simulations].
     front : ndarray, shape (n, len(TERM_NAMES))
         Every term of each point of the front.
     paper : ndarray, shape (len(TERM_NAMES),) or None
+        Every term of the paper's Table 3 centres (ABCF loop, same training set), or None.
     record : dict
         The whole document.
     """
@@ -138,7 +172,18 @@ class ParetoFile:
     record: dict
 
     def column(self, name: str) -> np.ndarray:
-        """(n,) one term over the front."""
+        """(n,) one term over the front.
+
+        Parameters
+        ----------
+        name : str
+            A name of :data:`tuning.costs.TERM_NAMES`.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The term's value [-] at each point of the front.
+        """
         return self.front[:, TERM_NAMES.index(name)]
 
 
@@ -156,6 +201,16 @@ def _term_row(d: Any, where: str) -> np.ndarray:
 
 def load_pareto(path: str | Path) -> ParetoFile:
     """Read and check a ``pareto.json`` (a folder means its ``pareto.json``).
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``pareto.json`` or its folder.
+
+    Returns
+    -------
+    ParetoFile
+        The front as read.
 
     Raises
     ------
@@ -210,6 +265,7 @@ def write_pick(path: str | Path, out: str | Path, index: int | None = None,
     minimum : str, optional
         Instead of ``index``: the point with the smallest value of this term.
     command : str
+        The command line, recorded in the result set.
 
     Returns
     -------

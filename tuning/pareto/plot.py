@@ -36,7 +36,18 @@ _SHORT = {"ise": "ISE", "seat_wk": "seat Wk RMS", "body_wk": "body Wk RMS",
 
 
 def axis_label(name: str) -> str:
-    """Axis label of a term: what it is, over what."""
+    """Axis label of a term: what it is, over what.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`tuning.costs.TERM_NAMES`.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     ref = COST_TERMS[name].reference
     return f"{_SHORT.get(name, name)} / {'passive' if ref == 'passive' else ref}"
 
@@ -112,7 +123,22 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
 
 
 def write_figure(fig: Figure, path: str | Path, dpi: int = 130) -> Path:
-    """Save ``fig`` atomically as PNG or PDF (from ``path``'s suffix)."""
+    """Save ``fig`` atomically as PNG or PDF (from ``path``'s suffix).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or Path
+        The file, ``.png`` or ``.pdf``.
+    dpi : int
+        Resolution of a PNG [dots per inch].
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path = Path(path)
     kind = path.suffix.lower().lstrip(".")
     if kind not in FIGURE_FORMATS:
