@@ -88,10 +88,16 @@ def default_tuning(controller: str = "abcf", periods: float = TRAINING_PERIODS,
     Parameters
     ----------
     controller : {"abcf", "lqr"}
+        What the front tunes: the ABCF centres or the LQR's weights.
     periods : float
         Training horizon in periods of the square road.
     force_bound : float, optional
         LQR only: saturation of the commanded forces [N].
+
+    Returns
+    -------
+    TuningSettings
+        The settings of the loop and the decision variables.
     """
     require_choice("controller", controller, CONTROLLERS)
     if controller == "lqr":
@@ -111,6 +117,7 @@ class ParetoSettings:
     Parameters
     ----------
     controller : {"abcf", "lqr"}
+        What the front tunes: the ABCF centres or the LQR's weights.
     objectives : tuple of str
         At least two distinct names of :data:`tuning.costs.TERM_NAMES`.
     budget : int
@@ -121,6 +128,7 @@ class ParetoSettings:
         NSGA-II's population and offspring per generation (default the
         colony's 20 food sources).
     seed : int
+        Seed of NSGA-II's random choices.
     training : TrainingSet
         Roads and robust draws each candidate is scored on.
     tuning : TuningSettings, optional
@@ -178,7 +186,13 @@ class ParetoSettings:
         return [TERM_NAMES.index(n) for n in self.objectives]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form.
+
+        Returns
+        -------
+        dict
+            The settings as JSON values, ``training`` and ``tuning`` as dicts.
+        """
         return {"controller": self.controller, "objectives": list(self.objectives),
                 "budget": self.budget, "pop_size": self.pop_size, "seed": self.seed,
                 "candidates": self.candidates, "training": self.training.to_dict(),
@@ -186,7 +200,18 @@ class ParetoSettings:
 
 
 def decision_bounds(tuning: TuningSettings) -> tuple[np.ndarray, np.ndarray]:
-    """(lower, upper) of the decision vector: [N] for ABCF centres, log10 for LQR weights."""
+    """(lower, upper) of the decision vector: [N] for ABCF centres, log10 for LQR weights.
+
+    Parameters
+    ----------
+    tuning : TuningSettings
+        The run settings of the front (:attr:`ParetoSettings.tuning`).
+
+    Returns
+    -------
+    lower, upper : ndarray, shape (D,)
+        The bounds.
+    """
     if tuning.controller == "lqr":
         b = tuning.lqr.bounds
         return b[:, 0].copy(), b[:, 1].copy()
@@ -196,7 +221,18 @@ def decision_bounds(tuning: TuningSettings) -> tuple[np.ndarray, np.ndarray]:
 
 
 def decision_names(tuning: TuningSettings) -> tuple[str, ...]:
-    """Names of the decision variables (``front_c1`` ... or ``log10_heave`` ...)."""
+    """Names of the decision variables (``front_c1`` ... or ``log10_heave`` ...).
+
+    Parameters
+    ----------
+    tuning : TuningSettings
+        The run settings of the front (:attr:`ParetoSettings.tuning`).
+
+    Returns
+    -------
+    tuple of str
+        One name per decision variable.
+    """
     if tuning.controller == "lqr":
         return tuple(f"log10_{n}" for n in tuning.lqr.names)
     out = []
@@ -207,7 +243,20 @@ def decision_names(tuning: TuningSettings) -> tuple[str, ...]:
 
 
 def candidates_of(tuning: TuningSettings, X: np.ndarray) -> list:
-    """Decision vectors -> what the loop's ``theta`` takes: (5, 7) centres or log10 vectors."""
+    """Decision vectors -> what the loop's ``theta`` takes: (5, 7) centres or log10 vectors.
+
+    Parameters
+    ----------
+    tuning : TuningSettings
+        The run settings of the front (:attr:`ParetoSettings.tuning`).
+    X : ndarray, shape (n, D)
+        Decision vectors.
+
+    Returns
+    -------
+    list
+        One candidate per row: the (5, 7) centres [N] (ABCF) or the log10 vector (LQR).
+    """
     X = np.atleast_2d(np.asarray(X, float))
     if tuning.controller == "lqr":
         return [x.copy() for x in X]
@@ -216,7 +265,23 @@ def candidates_of(tuning: TuningSettings, X: np.ndarray) -> list:
 
 @dataclass(frozen=True)
 class ParetoProgress:
-    """What the callback of :func:`run_pareto` is told after each generation."""
+    """What the callback of :func:`run_pareto` is told after each generation.
+
+    Parameters
+    ----------
+    generation : int
+        Generations done.
+    candidates : int
+        Candidates evaluated so far.
+    simulations : int
+        Simulations budgeted so far (candidates x training-set size).
+    front_size : int
+        Points of the current non-dominated front.
+    rejected : int
+        Candidates rejected so far (``inf`` objectives).
+    replaying : bool
+        Whether the generation was replayed from a checkpoint.
+    """
 
     generation: int
     candidates: int
@@ -233,6 +298,7 @@ class ParetoResult:
     Attributes
     ----------
     settings : ParetoSettings
+        The front's settings.
     X : ndarray, shape (candidates, D)
         Every candidate evaluated, in order.
     values : ndarray, shape (candidates, len(TERM_NAMES))
@@ -240,6 +306,7 @@ class ParetoResult:
     front : ndarray of int
         Rows of the non-dominated candidates, by increasing first objective.
     decision_names : tuple of str
+        One name per column of ``X`` (:func:`decision_names`).
     counts : dict
         ``candidates``, ``simulations`` (budgeted: candidates x size),
         ``simulations_run`` (unstable LQR designs are not simulated),
@@ -252,6 +319,7 @@ class ParetoResult:
     wall_time : float
         [s] of the search in every process that ran it.
     fingerprint : dict
+        Everything that changes the front (settings, loop, code), as in the checkpoint.
     """
 
     settings: ParetoSettings
@@ -288,7 +356,18 @@ def _cost(tuning: TuningSettings, parameters: Parameters | None, training: Train
 
 
 def paper_terms(cost: CompositeCost) -> np.ndarray:
-    """Every term (len(TERM_NAMES),) of the paper's Table 3 centres under an ABCF ``cost``."""
+    """Every term (len(TERM_NAMES),) of the paper's Table 3 centres under an ABCF ``cost``.
+
+    Parameters
+    ----------
+    cost : CompositeCost
+        A composite cost of an ABCF loop.
+
+    Returns
+    -------
+    ndarray, shape (len(TERM_NAMES),)
+        The normalised terms [-] over the cost's training set.
+    """
     return cost.objectives(cost.terms([np.asarray(TABLE3, float)]), TERM_NAMES)[0]
 
 
@@ -325,6 +404,26 @@ def read_pareto_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | No
                            lower: np.ndarray, upper: np.ndarray
                            ) -> tuple[Archive, dict, float, int]:
     """Read, unseal and validate a checkpoint: (archive, counts, elapsed [s], processes).
+
+    Parameters
+    ----------
+    path : str or Path
+        The checkpoint file.
+    fingerprint : mapping or None
+        The resuming run's fingerprint; a checkpoint of another run is refused.
+    lower, upper : ndarray, shape (D,)
+        The bounds of the decision vector; a candidate outside is refused.
+
+    Returns
+    -------
+    archive : Archive
+        The candidates and values of the generations done.
+    counts : dict
+        The run's counters.
+    elapsed : float
+        Wall time of the processes that ran it so far [s].
+    processes : int
+        Number of processes that ran it so far.
 
     Raises
     ------
@@ -382,6 +481,7 @@ def run_pareto(settings: ParetoSettings, parameters: Parameters | None = None, *
     Parameters
     ----------
     settings : ParetoSettings
+        The front's settings.
     parameters : Parameters, optional
         Plant parameters (default the nominal vehicle).
     out : str or Path, optional

@@ -69,11 +69,33 @@ class Archive:
         return int(sum(len(x) for x in self.X))
 
     def all_X(self, dim: int) -> np.ndarray:
-        """(candidates, D) every candidate, in the order evaluated."""
+        """(candidates, D) every candidate, in the order evaluated.
+
+        Parameters
+        ----------
+        dim : int
+            D, the shape's second axis when the archive is empty.
+
+        Returns
+        -------
+        ndarray, shape (candidates, D)
+            The candidates.
+        """
         return np.concatenate(self.X) if self.X else np.zeros((0, dim))
 
     def all_values(self, n_values: int) -> np.ndarray:
-        """(candidates, T) their values."""
+        """(candidates, T) their values.
+
+        Parameters
+        ----------
+        n_values : int
+            T, the shape's second axis when the archive is empty.
+
+        Returns
+        -------
+        ndarray, shape (candidates, T)
+            The values.
+        """
         return np.concatenate(self.values) if self.values else np.zeros((0, n_values))
 
 
@@ -84,6 +106,7 @@ class SearchResult:
     Attributes
     ----------
     archive : Archive
+        Every candidate evaluated and its values.
     front : ndarray of int
         Indices (into the archive's rows) of the non-dominated candidates with
         finite objectives, by increasing first objective.
@@ -109,6 +132,7 @@ def non_dominated(F: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     F : ndarray, shape (n, k)
+        Objective values, one row per point.
 
     Returns
     -------
@@ -171,6 +195,7 @@ def minimize_nsga2(evaluate: Callable[[np.ndarray], np.ndarray], lower: np.ndarr
     pop_size : int
         NSGA-II's population and offspring per generation, >= :data:`MIN_POP_SIZE`.
     seed : int
+        Seed of NSGA-II's random choices.
     archive : Archive, optional
         The archive of an interrupted run of the same settings: replayed
         (checked candidate by candidate), then continued.
