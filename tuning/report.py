@@ -47,6 +47,11 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
         last row of ``history``, and a caption explains the difference.
     labels : tuple of str, optional
         Legend label of each column (default ``controller i (Pi)``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
     """
     fig = new_figure((8, 5.5), layout="constrained")
     if final is None:
@@ -101,6 +106,7 @@ def report_pages(job: "TuningJob", summary: str | None = None) -> list[Figure]:
     Parameters
     ----------
     job : TuningJob
+        A finished job (:func:`tuning.job.run_job`).
     summary : str, optional
         The summary text (default :func:`tuning.outcome.summary_text` of ``job``).
 
@@ -199,7 +205,20 @@ def plot_training_periods(record, j: int, figure: int | None = None) -> Figure:
 
 
 def plot_period_costs(record, ylabel: str) -> Figure:
-    """Each training period's cost per controller, and the centres eq. (19) moved."""
+    """Each training period's cost per controller, and the centres eq. (19) moved.
+
+    Parameters
+    ----------
+    record : OnlineRecord
+        The online training's record (:attr:`TuningJob.online`).
+    ylabel : str
+        The cost's name and unit.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fig = new_figure((8.27, 6.0), layout="constrained")
     ax, bx = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1))
     k = np.arange(1, record.periods + 1)
@@ -219,7 +238,20 @@ def plot_period_costs(record, ylabel: str) -> Figure:
 
 
 def online_pages(record, ylabel: str) -> list[Figure]:
-    """The online training's pages: period costs, then Figs 5-10 analogues (P1..P5, Pc)."""
+    """The online training's pages: period costs, then Figs 5-10 analogues (P1..P5, Pc).
+
+    Parameters
+    ----------
+    record : OnlineRecord
+        The online training's record (:attr:`TuningJob.online`).
+    ylabel : str
+        The cost's name and unit.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        The pages.
+    """
     return [plot_period_costs(record, ylabel)] + [
         plot_training_periods(record, j, figure=5 + j) for j in range(len(_POINT_LABELS))]
 
@@ -236,6 +268,11 @@ def plot_weights_history(best_per_cycle: np.ndarray, names: tuple[str, ...],
         The tuned weights (:attr:`tuning.lqr_loop.LQRTuningSettings.names`).
     bounds : ndarray, shape (n, 2)
         Their log10 bounds, drawn as the ends of each panel's axis.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
     """
     best = np.atleast_2d(np.asarray(best_per_cycle, float))
     n = len(names)
@@ -261,7 +298,20 @@ def plot_weights_history(best_per_cycle: np.ndarray, names: tuple[str, ...],
 
 
 def lqr_report_pages(job: "TuningJob", summary: str) -> list[Figure]:
-    """The pages of the report of an LQR tuning job: summary, convergence, weights, responses."""
+    """The pages of the report of an LQR tuning job: summary, convergence, weights, responses.
+
+    Parameters
+    ----------
+    job : TuningJob
+        A finished LQR tuning job.
+    summary : str
+        The summary text of the first page.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        The pages, in order.
+    """
     from model.controllers.lqr import LQRWeights
 
     result, loop = job.result, job.loop
@@ -287,7 +337,22 @@ def lqr_report_pages(job: "TuningJob", summary: str) -> list[Figure]:
 
 
 def write_report(path: str | Path, job: "TuningJob", summary: str | None = None) -> Path:
-    """Write the tuning report of ``job`` as a PDF, atomically; returns the path."""
+    """Write the tuning report of ``job`` as a PDF, atomically; returns the path.
+
+    Parameters
+    ----------
+    path : str or Path
+        The PDF file.
+    job : TuningJob
+        A finished job (:func:`tuning.job.run_job`).
+    summary : str, optional
+        The summary text (default :func:`tuning.outcome.summary_text` of ``job``).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return write_pdf(path, report_pages(job, summary),
                      metadata={"Title": ("LQR" if job.settings.controller == "lqr" else "ABCF")
                                + " tuning report",

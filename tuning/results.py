@@ -240,6 +240,19 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
     incomplete. The arguments are those of :func:`result_record`;
     ``report`` is the PDF's content.
 
+    Parameters
+    ----------
+    out : str or Path
+        The output folder (made if missing).
+    job : TuningJob
+        A finished job (:func:`tuning.job.run_job`).
+    command : str
+        The command line that ran the job.
+    wall_time : dict, optional
+        Wall times [s], as for :func:`result_record`.
+    report : bytes, optional
+        The content of ``abc_report.pdf``.
+
     Returns
     -------
     list of Path
@@ -290,7 +303,9 @@ def write_point_result(out: str | Path, controller: str, settings: dict[str, Any
     Parameters
     ----------
     out : str or Path
+        The output folder (made if missing).
     controller : {"abcf", "lqr"}
+        What the design is: ABCF centres or LQR weights.
     settings : dict
         The tuning settings of the design (``TuningSettings.to_dict()``).
     source : dict
@@ -300,6 +315,7 @@ def write_point_result(out: str | Path, controller: str, settings: dict[str, Any
     lqr : dict, optional
         ``{"weights": {name: value}, "force_bound_N": float, "design_model": str}``.
     command : str
+        The command line, recorded in the result.
 
     Returns
     -------
@@ -380,7 +396,20 @@ def _number_table(value: Any) -> bool:
 
 
 def result_controller(path: Path, data: dict) -> str:
-    """``"abcf"`` or ``"lqr"``: what a result file's run tuned (absent: ``"abcf"``)."""
+    """``"abcf"`` or ``"lqr"``: what a result file's run tuned (absent: ``"abcf"``).
+
+    Parameters
+    ----------
+    path : Path
+        The file, for the message.
+    data : dict
+        Its parsed JSON.
+
+    Returns
+    -------
+    str
+        ``"abcf"`` or ``"lqr"``.
+    """
     controller = data.get("controller", "abcf")
     if controller not in ("abcf", "lqr"):
         raise _fail(path, f"'controller' must be 'abcf' or 'lqr', got {controller!r}")
@@ -423,6 +452,16 @@ def read_result(path: str | Path) -> AbcResult:
     are read as version 0, which has the same entries. When the file's folder
     holds a result-set manifest (:data:`MANIFEST_NAME`), the set is checked
     first; a lone file is read as it is.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``abc_result.json``.
+
+    Returns
+    -------
+    AbcResult
+        The centres, settings and records of the run.
 
     Raises
     ------
@@ -475,6 +514,18 @@ def load_abc_result(path: str | Path) -> tuple[np.ndarray, ClosedLoopSettings]:
     """Centres (5, 7) [N] and closed-loop settings from an ``abc_result.json``.
 
     A shortcut for ``r = read_result(path); r.centres, r.closed_loop``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``abc_result.json``.
+
+    Returns
+    -------
+    centres : ndarray, shape (5, 7)
+        The tuned output centres [N].
+    closed_loop : ClosedLoopSettings
+        The closed-loop settings they were tuned with.
     """
     r = read_result(path)
     return r.centres, r.closed_loop
@@ -497,12 +548,16 @@ class LqrResult:
         The tuned gain as written (the analysis re-designs it from ``weights``
         and the parameters it compares with).
     command, message : str
+        The command line that ran the tuning, and why it stopped.
     stats, improvement, bryson : dict
         Run statistics; the tuned and the Bryson weights' improvement over
         passive on the training road.
     data : dict
+        The whole document.
     path : Path or None
+        The file read (None when not read from a file).
     schema_version : int
+        Layout version of the file.
     """
 
     weights: dict
@@ -521,6 +576,16 @@ class LqrResult:
 
 def read_lqr_result(path: str | Path) -> LqrResult:
     """Read and check the ``abc_result.json`` of ``python -m tuning.abc --controller lqr``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``abc_result.json``.
+
+    Returns
+    -------
+    LqrResult
+        The weights, force bound and records of the run.
 
     Raises
     ------
@@ -584,18 +649,50 @@ def result_kind(path: str | Path) -> str:
     ``"result"``, left to :func:`read_result` to accept or refuse (a
     folder without a summary is refused there, saying so). A seeds folder is
     read by :func:`tuning.seeds.summary.read_seeds`.
+
+    Parameters
+    ----------
+    path : str or Path
+        A result file or a folder.
+
+    Returns
+    -------
+    str
+        ``"seeds"`` or ``"result"``.
     """
     return "seeds" if is_seeds_folder(path) else "result"
 
 
 def is_seeds_folder(path: str | Path) -> bool:
-    """Whether ``path`` is a folder holding a ``seeds_summary.json`` (a seeds run's ``--out``)."""
+    """Whether ``path`` is a folder holding a ``seeds_summary.json`` (a seeds run's ``--out``).
+
+    Parameters
+    ----------
+    path : str or Path
+        Any path.
+
+    Returns
+    -------
+    bool
+        True for a seeds folder.
+    """
     p = Path(path)
     return p.is_dir() and (p / SEEDS_SUMMARY_NAME).exists()
 
 
 def tuned_controller(result: "AbcResult | LqrResult") -> str:
-    """``"abcf"`` for an :class:`AbcResult`, ``"lqr"`` for an :class:`LqrResult`."""
+    """``"abcf"`` for an :class:`AbcResult`, ``"lqr"`` for an :class:`LqrResult`.
+
+    Parameters
+    ----------
+    result : AbcResult or LqrResult
+        A result as read.
+
+    Returns
+    -------
+    str
+        ``"abcf"`` or ``"lqr"``.
+    """
     if isinstance(result, LqrResult):
         return "lqr"
     if isinstance(result, AbcResult):
@@ -608,6 +705,16 @@ def read_tuned_result(path: str | Path) -> "AbcResult | LqrResult":
 
     The file's ``"controller"`` entry (absent: ``"abcf"``) chooses the
     reader; every check of that reader applies.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``abc_result.json``.
+
+    Returns
+    -------
+    AbcResult or LqrResult
+        The result as its reader gives it.
 
     Raises
     ------
