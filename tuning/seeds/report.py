@@ -46,6 +46,11 @@ def seeds_summary_text(record: Mapping[str, Any]) -> str:
     ----------
     record : dict
         A ``seeds_summary.json`` (:func:`tuning.seeds.summary.seeds_record`).
+
+    Returns
+    -------
+    str
+        The summary, several lines.
     """
     seeds = record.get("seeds_with_result", [])
     ref, t3 = _reference(record)
@@ -111,6 +116,18 @@ def plot_reduction_spread(record: Mapping[str, Any],
     """ISE and peak reduction per output over the seeds: mean, std bars, range, seeds, Table 3.
 
     For a tuned LQR's seeds the cross is the Bryson LQR in the same loop.
+
+    Parameters
+    ----------
+    record : mapping
+        A ``seeds_summary.json`` (:func:`tuning.seeds.summary.seeds_record`).
+    results : mapping of int to AbcResult or LqrResult
+        Each seed's result, by seed.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
     """
     names = list(record.get("outputs") or {})
     ref, t3 = _reference(record)
@@ -147,7 +164,18 @@ def plot_reduction_spread(record: Mapping[str, Any],
 
 
 def plot_centre_spread(record: Mapping[str, Any]) -> Figure:
-    """Each controller's seven centres over the seeds: mean, std bars, range, Table 3."""
+    """Each controller's seven centres over the seeds: mean, std bars, range, Table 3.
+
+    Parameters
+    ----------
+    record : mapping
+        A ``seeds_summary.json`` (:func:`tuning.seeds.summary.seeds_record`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     c = record["centres"]
     mean, std = np.asarray(c["mean"]), np.asarray(c["std"])
     lo, hi = np.asarray(c["min"]), np.asarray(c["max"])
@@ -172,6 +200,16 @@ def plot_weight_spread(record: Mapping[str, Any]) -> Figure:
     """The tuned LQR's log10 weights over the seeds: mean, std bars, range, each seed's search bounds.
 
     The Bryson values (:class:`model.controllers.lqr.LQRWeights` defaults) are a cross.
+
+    Parameters
+    ----------
+    record : mapping
+        A ``seeds_summary.json`` (:func:`tuning.seeds.summary.seeds_record`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
     """
     from model.controllers.lqr import LQRWeights
 
@@ -204,7 +242,20 @@ def plot_weight_spread(record: Mapping[str, Any]) -> Figure:
 
 def seeds_report_pages(record: Mapping[str, Any], results: Mapping[int, AbcResult | LqrResult]
                        ) -> list[Figure]:
-    """The pages of ``seeds_report.pdf``: summary text, reduction spread, centre (or weight) spread."""
+    """The pages of ``seeds_report.pdf``: summary text, reduction spread, centre (or weight) spread.
+
+    Parameters
+    ----------
+    record : mapping
+        A ``seeds_summary.json`` (:func:`tuning.seeds.summary.seeds_record`).
+    results : mapping of int to AbcResult or LqrResult
+        Each seed's result, by seed.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        The pages, in order.
+    """
     what = "Tuned LQR" if _is_lqr(record) else "ABCF tuning"
     pages = [text_page(f"{what} over seeds: summary", seeds_summary_text(record))]
     if record.get("outputs"):
@@ -216,6 +267,19 @@ def seeds_report_pages(record: Mapping[str, Any], results: Mapping[int, AbcResul
 
 def seeds_report_bytes(record: Mapping[str, Any], results: Mapping[int, AbcResult | LqrResult]
                        ) -> bytes:
-    """The content of ``seeds_report.pdf``."""
+    """The content of ``seeds_report.pdf``.
+
+    Parameters
+    ----------
+    record : mapping
+        A ``seeds_summary.json`` (:func:`tuning.seeds.summary.seeds_record`).
+    results : mapping of int to AbcResult or LqrResult
+        Each seed's result, by seed.
+
+    Returns
+    -------
+    bytes
+        The PDF.
+    """
     what = "Tuned LQR" if _is_lqr(record) else "ABCF tuning"
     return pdf_bytes(seeds_report_pages(record, results), {"Title": f"{what} over seeds"})

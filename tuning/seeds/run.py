@@ -58,7 +58,9 @@ class SeedsRun:
     Attributes
     ----------
     out : Path
+        The seeds run's folder.
     seeds : tuple of int
+        Every seed of the run, in the order given.
     ran, kept : tuple of int
         Seeds run (or continued) now, and finished seeds kept (``resume``).
     result : SeedsResult
@@ -91,6 +93,22 @@ def seed_status(folder: str | Path, settings: TuningSettings, parameters: Parame
     these settings with this seed and these parameters, with or without a
     finite cost. ``"checkpoint"``: anything else with a checkpoint (the
     resumed run accepts or refuses it). ``"empty"``: nothing to continue.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The seed's folder.
+    settings : TuningSettings
+        The settings of the seeds run (their ``seed`` replaced).
+    parameters : Parameters
+        Plant parameters of the training runs.
+    seed : int
+        The seed.
+
+    Returns
+    -------
+    str
+        ``"finished"``, ``"checkpoint"`` or ``"empty"``.
     """
     folder = Path(folder)
     if (folder / MANIFEST_NAME).is_file() and (folder / RESULT_NAME).is_file():
@@ -175,6 +193,7 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
     settings : TuningSettings, optional
         Every setting but the seed, which each run replaces.
     parameters : Parameters, optional
+        Plant parameters of the training runs (default the paper's).
     seeds : sequence of int
         Non-negative, distinct (:func:`model.workbench.cli.parse_seeds`).
     processes : int

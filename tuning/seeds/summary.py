@@ -93,7 +93,18 @@ _MAX_SUMMARY_BYTES = 64 * 1024 ** 2
 
 
 def seed_folder_name(seed: int) -> str:
-    """The sub-folder of a seed in a seeds run's ``--out``: ``seed_N``."""
+    """The sub-folder of a seed in a seeds run's ``--out``: ``seed_N``.
+
+    Parameters
+    ----------
+    seed : int
+        The seed.
+
+    Returns
+    -------
+    str
+        ``seed_N``.
+    """
     return f"seed_{int(seed)}"
 
 
@@ -125,6 +136,16 @@ def _sha256(path: Path) -> str:
 
 def seeds_controller(results: Mapping[int, AbcResult | LqrResult]) -> str:
     """``"abcf"`` or ``"lqr"``: the controller every result tuned (``"abcf"`` for none).
+
+    Parameters
+    ----------
+    results : mapping of int to AbcResult or LqrResult
+        Each seed's result, by seed.
+
+    Returns
+    -------
+    str
+        ``"abcf"`` or ``"lqr"``.
 
     Raises
     ------
@@ -333,6 +354,20 @@ def summary_files(record: Mapping[str, Any], results: Mapping[int, AbcResult | L
 
     ``seeds_summary.json`` always; CSV and MAT when a seed has a result; the
     PDF when ``report`` is given.
+
+    Parameters
+    ----------
+    record : mapping
+        A ``seeds_summary.json`` (:func:`tuning.seeds.summary.seeds_record`).
+    results : mapping of int to AbcResult or LqrResult
+        Each seed's result, by seed.
+    report : bytes, optional
+        The content of ``seeds_report.pdf``.
+
+    Returns
+    -------
+    dict of str to bytes
+        File name to content.
     """
     files = {SEEDS_SUMMARY_NAME: (json.dumps(jsonable(dict(record)), indent=2,
                                              allow_nan=False) + "\n").encode()}
@@ -374,6 +409,7 @@ class SeedsResult:
     Attributes
     ----------
     folder : Path
+        The seeds folder read.
     seeds : tuple of int
         The seeds with tuned centres (or weights), increasing.
     results : dict of int to AbcResult or LqrResult
@@ -406,6 +442,16 @@ def read_seeds(folder: str | Path) -> SeedsResult:
     is read by :func:`tuning.results.read_tuned_result` (its own set checked), its
     ``abc_result.json`` must have the digest the summary records, and the
     statistics recomputed from the seeds must equal the summary's.
+
+    Parameters
+    ----------
+    folder : str or Path
+        A seeds run's folder (``--out`` of ``python -m tuning.abc --seeds``).
+
+    Returns
+    -------
+    SeedsResult
+        The folder's seeds, results and summary.
 
     Raises
     ------
