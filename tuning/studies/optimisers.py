@@ -56,7 +56,9 @@ class StudyRun:
     Attributes
     ----------
     optimiser : str
+        A name of :data:`tuning.optimisers.lockstep.OPTIMISERS`.
     seed : int
+        The run's seed.
     curve : ndarray, shape (budget,)
         Mean over colonies of each colony's best cost seen after each
         simulation (``inf`` while a colony has none finite).
@@ -82,7 +84,19 @@ class StudyRun:
 
 @dataclass(frozen=True)
 class Study:
-    """Every run of :func:`run_study` with the settings they share."""
+    """Every run of :func:`run_study` with the settings they share.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        The settings every run shares (their ``optimiser`` and ``seed`` replaced).
+    runs : tuple of StudyRun
+        The runs, optimiser by optimiser, then seed by seed.
+    budget : int
+        Simulations each run is cut at (ABC's FS + 2 FS x MCN).
+    wall_time : float
+        Wall time of the whole study [s].
+    """
 
     settings: TuningSettings
     runs: tuple[StudyRun, ...]
@@ -92,7 +106,24 @@ class Study:
 
 def run_one(settings: TuningSettings, parameters: Parameters | None, loop: Any,
             workers: int = DEFAULT_WORKERS) -> StudyRun:
-    """One run of the study: ``settings.optimiser`` with ``settings.seed`` on ``loop``."""
+    """One run of the study: ``settings.optimiser`` with ``settings.seed`` on ``loop``.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        The run's settings, with its optimiser and seed.
+    parameters : Parameters or None
+        Plant parameters of the training runs (None: the paper's).
+    loop : TrainingLoop or LQRTrainingLoop
+        The compiled loop of these settings.
+    workers : int
+        Threads for batches of simulations.
+
+    Returns
+    -------
+    StudyRun
+        The run's convergence curve and final costs.
+    """
     groups = (tuple(range(5)),) if settings.mode == "joint" or settings.controller == "lqr" \
         else settings.groups
     first = [m[0] for m in groups]
@@ -108,7 +139,22 @@ def run_one(settings: TuningSettings, parameters: Parameters | None, loop: Any,
 
 def run_task(settings: TuningSettings, parameters: Parameters | None,
              compile: CompileOptions | None = None) -> StudyRun:
-    """A Dask task: :func:`run_one` on this worker's loop (built once, one thread)."""
+    """A Dask task: :func:`run_one` on this worker's loop (built once, one thread).
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        The run's settings, with its optimiser and seed.
+    parameters : Parameters or None
+        Plant parameters of the training runs (None: the paper's).
+    compile : CompileOptions, optional
+        How the worker compiles the loop.
+
+    Returns
+    -------
+    StudyRun
+        The run's convergence curve and final costs.
+    """
     from tuning.distributed import worker_loop
     params = parameters if parameters is not None else Parameters()
     return run_one(settings, parameters, worker_loop(settings, params, compile), workers=1)
@@ -128,9 +174,11 @@ def run_study(settings: TuningSettings | None, seeds: Sequence[int],
     settings : TuningSettings or None
         None: the main job's, :meth:`TuningSettings.main_job`.
     seeds : sequence of int
+        The seeds, each run by every optimiser.
     optimisers : sequence of str
         Of :data:`tuning.optimisers.lockstep.OPTIMISERS`.
     parameters : Parameters, optional
+        Plant parameters of the training runs (default the paper's).
     workers : int
         Threads for batches of simulations (local runs only).
     progress : callable, optional
@@ -209,7 +257,18 @@ def _first_at(curve: np.ndarray, target: float) -> int | None:
 def summarise(study: Study) -> dict[str, Any]:
     """Per optimiser: final best cost seen (at the budget) and of the bests simulated
     together, mean/std/min/max over seeds; simulations to reach ``TARGET_FACTOR`` x ABC's
-    final mean (of the mean curve, and per seed: median of those that reach it)."""
+    final mean (of the mean curve, and per seed: median of those that reach it).
+
+    Parameters
+    ----------
+    study : Study
+        A finished study.
+
+    Returns
+    -------
+    dict
+        Per optimiser, its statistics (JSON values).
+    """
     names = list(dict.fromkeys(r.optimiser for r in study.runs))
     by = {n: [r for r in study.runs if r.optimiser == n] for n in names}
     ref = by.get("abc") or by[names[0]]
@@ -281,7 +340,20 @@ def _plot(study: Study, summary: dict[str, Any]) -> bytes:
 
 
 def study_files(study: Study) -> tuple[dict[str, bytes], dict[str, Any]]:
-    """The files of the result set (name -> bytes) and the summary."""
+    """The files of the result set (name -> bytes) and the summary.
+
+    Parameters
+    ----------
+    study : Study
+        A finished study.
+
+    Returns
+    -------
+    files : dict of str to bytes
+        The study's JSON, CSV and plot.
+    summary : dict
+        :func:`summarise` of the study.
+    """
     import json
     summary = summarise(study)
     settings = study.settings.to_dict()
