@@ -63,7 +63,24 @@ __all__ = ["TuningResult", "tune", "evaluate_centres", "final_costs", "cost_labe
 def make_loop(settings: "TuningSettings", parameters: Parameters | None = None,
               workers: int = DEFAULT_WORKERS, compile: Any = None
               ) -> TrainingLoop | LQRTrainingLoop:
-    """The compiled training loop of a run: ABCF (:class:`TrainingLoop`) or LQR."""
+    """The compiled training loop of a run: ABCF (:class:`TrainingLoop`) or LQR.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        The run's settings: controller, closed loop (or LQR settings) and horizon.
+    parameters : Parameters, optional
+        Plant parameters (default the paper's).
+    workers : int
+        Threads for batches of closed-loop simulations.
+    compile : CompileOptions, optional
+        How the plant and the batch kernel are compiled.
+
+    Returns
+    -------
+    TrainingLoop or LQRTrainingLoop
+        The loop on the training road of ``settings.periods`` periods.
+    """
     road = training_road(settings.periods)
     if settings.controller == "lqr":
         return LQRTrainingLoop(settings.lqr, road, parameters, workers=workers, compile=compile)
@@ -81,6 +98,7 @@ class TuningResult:
     ise : ndarray, shape (5,)
         ISE of each controller's error with the five bests together [m^2 s].
     passive_ise : ndarray, shape (5,)
+        ISE of each controlled output of the passive vehicle [m^2 s].
     history : ndarray, shape (cycles + 1, 5)
         Best cost per cycle per controller as ABC saw it (lockstep and
         cooperative: each colony's; joint: the mean, repeated).
@@ -92,7 +110,9 @@ class TuningResult:
         [s], the tuning in every process that ran it (a resumed run adds
         this process's time to the checkpoint's).
     settings : TuningSettings
+        The settings the run tuned with.
     message : str
+        Why the search stopped.
     status : str
         :data:`STATUS_OK` or :data:`STATUS_NO_FINITE_COST`.
     processes : int
@@ -148,6 +168,7 @@ class TuningObjective:
     loop : TrainingLoop or LQRTrainingLoop
         The compiled training loop.
     settings : TuningSettings
+        The run's settings.
     workers : int
         Threads for the batches of a composite cost.
     """
@@ -168,7 +189,18 @@ class TuningObjective:
         self.unstable = 0
 
     def full(self, free: np.ndarray) -> np.ndarray:
-        """(S, groups, n_free) free centres -> (S, 5, 7) centres."""
+        """(S, groups, n_free) free centres -> (S, 5, 7) centres.
+
+        Parameters
+        ----------
+        free : ndarray, shape (S, groups, n_free)
+            Free centres [N] of each group.
+
+        Returns
+        -------
+        ndarray, shape (S, 5, 7)
+            All the centres [N] (:func:`tuning.settings.expand_centres`).
+        """
         return expand_centres(self.s, free)
 
     def search_space(self) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray, int]:
@@ -201,6 +233,11 @@ class TuningObjective:
         ----------
         state : ABCState
             Or any object with ``best_x`` in the layout of :meth:`search_space`.
+
+        Returns
+        -------
+        ndarray
+            The centres, shape (5, 7) [N]; for the LQR the decision vector [log10 of the SI unit].
         """
         if self.s.controller == "lqr":
             return np.asarray(state.best_x, float).reshape(-1).copy()
@@ -225,7 +262,19 @@ class TuningObjective:
 
     def score(self, centres: np.ndarray) -> np.ndarray:
         """Costs (S, 5) of S sets of 5 x 7 centres [N], counted (the one place a subclass
-        changes how a candidate is simulated)."""
+        changes how a candidate is simulated).
+
+        Parameters
+        ----------
+        centres : ndarray, shape (S, 5, 7)
+            Output centres [N] of the five controllers, one set per row.
+
+        Returns
+        -------
+        ndarray, shape (S, 5)
+            Each controller's cost: its ISE over the passive vehicle's (or raw [m^2 s]), or the
+            composite cost; ``inf`` for a rejected run.
+        """
         if self.composite is not None:
             return self._score_composite(centres)
         batch = self.loop.costs(centres)
@@ -236,9 +285,35 @@ class TuningObjective:
         return batch.ise / self.scale
 
     def lockstep(self, X: np.ndarray) -> np.ndarray:
+        """``lockstep``: row s's candidates of every colony simulated together.
+
+        Parameters
+        ----------
+        X : ndarray, shape (S, K, n_free)
+            Free centres [N] of each colony's candidate, row by row.
+
+        Returns
+        -------
+        ndarray, shape (S, K)
+            Each colony's cost: the mean over its controllers.
+        """
         return self._group_mean(self.score(self.full(X)))
 
     def cooperative(self, X: np.ndarray) -> np.ndarray:
+        """``cooperative``: each candidate simulated with the other colonies at their best.
+
+        A candidate better than its colony's best so far becomes that best.
+
+        Parameters
+        ----------
+        X : ndarray, shape (S, K, n_free)
+            Free centres [N] of each colony's candidate, row by row.
+
+        Returns
+        -------
+        ndarray, shape (S, K)
+            Each colony's cost: the mean over its controllers.
+        """
         S, G = X.shape[0], len(self.groups)
         cand = self.full(X)
         sets = np.repeat(self.coop_best[None, None], S * G, axis=0).reshape(
@@ -257,12 +332,35 @@ class TuningObjective:
         return own
 
     def joint(self, X: np.ndarray) -> np.ndarray:
+        """``joint``: one colony over the free centres of every group.
+
+        Parameters
+        ----------
+        X : ndarray, shape (S, groups x n_free)
+            Free centres [N], group after group.
+
+        Returns
+        -------
+        ndarray, shape (S,)
+            The mean cost over the five controllers.
+        """
         cand = self.full(X.reshape(X.shape[0], len(self.groups), -1))
         return self.score(cand).mean(axis=1)
 
     def lqr(self, X: np.ndarray) -> np.ndarray:
         """LQR candidates (log10 weights): mean normalised ISE; unstable designs cost inf
-        and count as diverged simulations."""
+        and count as diverged simulations.
+
+        Parameters
+        ----------
+        X : ndarray, shape (S, D)
+            Decision vectors [log10 of the SI unit].
+
+        Returns
+        -------
+        ndarray, shape (S,)
+            The mean cost over the five controlled points.
+        """
         if self.composite is not None:
             return self._score_composite(X).mean(axis=1)
         out = self.loop.costs(X)
@@ -275,14 +373,29 @@ class TuningObjective:
         return (batch.ise / self.scale).mean(axis=1)
 
     def state(self) -> dict:
+        """The objective's part of a checkpoint.
+
+        Returns
+        -------
+        dict
+            ``counts``, the cooperative mode's bests ``coop_best`` [N] and ``coop_cost``, and
+            the count of unstable LQR designs.
+        """
         return {"counts": dict(self.counts), "coop_best": self.coop_best.tolist(),
                 "coop_cost": jsonable(self.coop_cost), "unstable": int(self.unstable)}
 
     def restore(self, data: dict) -> None:
+        """Continue from a checkpoint's objective state.
+
+        Parameters
+        ----------
+        data : dict
+            What :meth:`state` returned.
+        """
         self.unstable = int(data.get("unstable", 0))
         self.counts = {k: int(v) for k, v in data["counts"].items()}
         self.coop_best = np.array(data["coop_best"], float)
-        # +inf is "inf" (model.workbench.files.jsonable); checkpoints of earlier versions wrote None
+        # +inf is written "inf" (model.workbench.files.jsonable); None is read as +inf too
         self.coop_cost = np.array([np.inf if c is None else float(c) for c in data["coop_cost"]])
 
 
@@ -300,6 +413,7 @@ def cycle_callback(obj: TuningObjective, ck: Path | None, fingerprint: Any,
     Parameters
     ----------
     obj : TuningObjective
+        The run's objective (its counters and state go into the checkpoint).
     ck : Path or None
         The checkpoint file written after each cycle (none: not written).
     fingerprint : dict
@@ -316,6 +430,11 @@ def cycle_callback(obj: TuningObjective, ck: Path | None, fingerprint: Any,
         ``progress(state, best_costs)``, best costs of shape (K,).
     K : int
         Number of colonies.
+
+    Returns
+    -------
+    callable
+        ``callback(state) -> False`` (the run never stops through it).
     """
     def callback(st: ABCState) -> bool:
         best_per_cycle.append(obj.best_centres(st))
@@ -364,6 +483,7 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     Parameters
     ----------
     settings : TuningSettings, optional
+        The run's settings (default :class:`TuningSettings`'s defaults).
     parameters : Parameters, optional
         Plant parameters of the training runs.
     workers : int
@@ -652,7 +772,21 @@ def _minimize_other(s: TuningSettings, fun: Callable, bounds: np.ndarray, K: int
 
 def composite_summary(composite: CompositeCost, candidate: np.ndarray) -> dict[str, Any]:
     """The composite cost of the reported result, per controller, and every term over the
-    training set (vehicle level: mean of the five controllers), for ``stats``."""
+    training set (vehicle level: mean of the five controllers), for ``stats``.
+
+    Parameters
+    ----------
+    composite : CompositeCost
+        The run's composite cost.
+    candidate : ndarray
+        The reported result: centres (5, 7) [N] or an LQR decision vector.
+
+    Returns
+    -------
+    dict
+        ``final_composite_cost`` (per controller), ``final_cost_terms`` (by term) and
+        ``training_simulations_per_candidate``.
+    """
     cost, batch = composite.costs([candidate])
     terms = composite.objectives(batch, TERM_NAMES)[0]
     return {"final_composite_cost": jsonable(cost[0]),
@@ -668,6 +802,16 @@ def final_costs(result: TuningResult) -> np.ndarray:
     over all five), one entry per controller. They differ from the last row
     of the history, where each colony's best was scored with the other
     colonies' candidates of the same moment.
+
+    Parameters
+    ----------
+    result : TuningResult
+        A finished run.
+
+    Returns
+    -------
+    ndarray, shape (5,)
+        The costs, one per controller.
     """
     s = result.settings
     if "final_composite_cost" in result.stats:  # a composite cost (tuning.costs)
@@ -682,7 +826,20 @@ def final_costs(result: TuningResult) -> np.ndarray:
 
 
 def cost_label(objective: str, cost: CostWeights | None = None) -> str:
-    """Axis label of a cost of this objective (and composite cost, if not the paper's)."""
+    """Axis label of a cost of this objective (and composite cost, if not the paper's).
+
+    Parameters
+    ----------
+    objective : {"normalised", "raw"}
+        The run's objective.
+    cost : CostWeights, optional
+        The run's composite cost.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     if cost is not None and cost != CostWeights():
         return f"composite cost ({cost.text}) / passive"
     return "ISE / passive ISE" if objective == "normalised" else "ISE [m^2 s]"
@@ -695,6 +852,23 @@ def evaluate_centres(loop: TrainingLoop, centres: np.ndarray, settle: float = SE
     Returns ISE and peak of each controlled output with the ratio to
     passive, and the rest offset: where the corners settle on a flat road
     after ``settle`` seconds [m] (a free ``c4`` can build in a static bias).
+
+    Parameters
+    ----------
+    loop : TrainingLoop
+        The compiled closed loop (its training road and parameters).
+    centres : ndarray, shape (5, 7)
+        Output centres [N]; for an LQR loop its decision vector.
+    settle : float
+        Time on the flat road before the rest offset is read [s].
+
+    Returns
+    -------
+    dict
+        ``outputs`` (per output of :data:`EVALUATED_OUTPUTS`: ``ise``, ``peak`` and ``rms`` in
+        the output's unit, m or rad for pitch and roll (ISE: its square times s), the passive
+        vehicle's and the reductions [-]), ``rest_offset`` [m] per controlled point and the
+        run's ``flags``.
     """
     res = loop.simulate(centres)
     passive = loop.passive_response()
