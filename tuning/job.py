@@ -10,9 +10,9 @@ are made from.
 
 Examples
 --------
->>> from tuning.job import run_job, summary_text                  # doctest: +SKIP
->>> job = run_job(TuningSettings(cycles=5))                        # doctest: +SKIP
->>> print(summary_text(job))                                       # doctest: +SKIP
+>>> import tuning                                                  # doctest: +SKIP
+>>> job = tuning.run_job(tuning.TuningSettings.main_job(cycles=5))  # doctest: +SKIP
+>>> print(tuning.summary_text(job))                                # doctest: +SKIP
 """
 
 from __future__ import annotations

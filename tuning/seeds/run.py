@@ -21,7 +21,8 @@ at its last checkpoint; ``--resume`` then continues.
 Examples
 --------
 >>> from model.workbench.cli import parse_seeds                 # doctest: +SKIP
->>> from tuning.seeds import run_seeds
+>>> from tuning.seeds import run_seeds                          # doctest: +SKIP
+>>> from tuning.settings import TuningSettings                  # doctest: +SKIP
 >>> run = run_seeds("reports/abc_seeds", TuningSettings(), seeds=parse_seeds("0-4"))
 """
 
