@@ -40,19 +40,18 @@ from model.parameters import UNCERTAINTY_RANGE
 from model.roads.profiles import TRAINING_FREQUENCY, training_step
 from model.workbench.validation import require_int, require_positive, require_range
 
-from tuning.costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
-from tuning.optimisers.colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
 from tuning.checkpoint import CHECKPOINT_NAME, CheckpointRefused
-from tuning.job import check_training_memory, job_wall_time, run_into_folder, summary_text
-from tuning.results import MANIFEST_NAME, RESULT_NAME
+from tuning.costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
+from tuning.job import check_training_memory, run_into_folder
 from tuning.lqr_loop import LQRTuningSettings
+from tuning.optimisers.colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_MODES, check_limit
 from tuning.optimisers.lockstep import OPTIMISERS
-from tuning.online import TRAINING_MODES
-from tuning.tune import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES, STATUS_OK,
-                         STRUCTURES, TuningSettings)
+from tuning.outcome import job_wall_time, summary_text
+from tuning.results import MANIFEST_NAME, RESULT_NAME
+from tuning.settings import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES,
+                             STATUS_OK, STRUCTURES, TRAINING_MODES, TuningSettings)
 
-__all__ = ["main", "build_parser", "settings_from_args", "CHECKPOINT_NAME",
-           "EXIT_NO_FINITE_COST"]
+__all__ = ["main", "build_parser", "settings_from_args", "EXIT_NO_FINITE_COST"]
 
 EXIT_NO_FINITE_COST = 3
 """Exit code of a run in which a colony never received a finite cost (its result says so)."""
@@ -63,8 +62,13 @@ EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m tuning.abc``.
 
-    Defaults and choices come from :class:`tuning.tune.TuningSettings`,
+    Defaults and choices come from :class:`tuning.settings.TuningSettings`,
     :class:`model.controllers.abcf.ClosedLoopSettings` and the modules' constants.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser, with its defaults from the settings.
     """
     d, main_job, cl = TuningSettings(), TuningSettings.main_job(), ClosedLoopSettings()
     p = argparse.ArgumentParser(
@@ -207,6 +211,16 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
     between settings are :class:`TuningSettings`'s, refused in its words.
     Without ``--structure``, ``--symmetric`` and ``--literal``: the settings of
     :meth:`TuningSettings.main_job` (ABCF) or :meth:`TuningSettings.literal` (LQR).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Arguments parsed by :func:`build_parser`.
+
+    Returns
+    -------
+    TuningSettings
+        The run's settings, checked.
     """
     d = TuningSettings()
     n_food = d.n_food
@@ -297,7 +311,19 @@ def _progress_bar(total: int, quiet: bool, settings: TuningSettings | None = Non
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code."""
+    """Entry point; returns the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, :data:`EXIT_NO_FINITE_COST` when a colony found no finite cost,
+        :data:`EXIT_INTERRUPTED` or :data:`EXIT_TERMINATED` after Ctrl-C or SIGTERM.
+    """
     args = build_parser().parse_args(argv)
     t0 = time.perf_counter()
     settings = settings_from_args(args)

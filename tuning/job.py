@@ -10,9 +10,9 @@ are made from.
 
 Examples
 --------
->>> from tuning.job import run_job, summary_text                  # doctest: +SKIP
->>> job = run_job(TuningSettings(cycles=5))                        # doctest: +SKIP
->>> print(summary_text(job))                                       # doctest: +SKIP
+>>> import tuning                                                  # doctest: +SKIP
+>>> job = tuning.run_job(tuning.TuningSettings.main_job(cycles=5))  # doctest: +SKIP
+>>> print(tuning.summary_text(job))                                # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -39,11 +39,11 @@ from tuning.online import tune_online
 from tuning.optimisers.state import ABCState
 from tuning.outcome import TuningJob, job_wall_time, summary_text
 from tuning.results import write_result_files
-from tuning.settings import check_training
-from tuning.tune import STATUS_OK, TuningSettings, evaluate_centres, make_loop, tune
+from tuning.settings import STATUS_OK, TuningSettings, check_training
+from tuning.tune import evaluate_centres, make_loop, tune
 
-__all__ = ["TuningJob", "run_job", "run_into_folder", "check_job", "job_wall_time",
-           "summary_text", "training_memory", "check_training_memory", "MAX_TRAINING_MEMORY"]
+__all__ = ["run_job", "run_into_folder", "check_job", "training_memory", "check_training_memory",
+           "MAX_TRAINING_MEMORY"]
 
 MAX_TRAINING_MEMORY = 2 * 1024 ** 3
 """Largest memory [bytes] a tuning job may need by :func:`training_memory` (2 GiB):
@@ -54,7 +54,20 @@ trajectories at once (states and outputs, about 1 kB each) for the evaluation an
 
 
 def training_memory(periods: float, steps_per_period: int = TRAINING_STEPS_PER_PERIOD) -> float:
-    """Estimated peak memory [bytes] of a tuning job with this horizon [periods]."""
+    """Estimated peak memory [bytes] of a tuning job with this horizon [periods].
+
+    Parameters
+    ----------
+    periods : float
+        Training horizon [periods of the square road].
+    steps_per_period : int
+        Integration steps per period of the road.
+
+    Returns
+    -------
+    float
+        The estimated peak memory [bytes].
+    """
     return float(periods) * steps_per_period * _BYTES_PER_STEP
 
 
@@ -100,6 +113,7 @@ def check_job(settings: TuningSettings, training: str = "offline", *,
     settings : TuningSettings
         Already checked on their own when made (:class:`TuningSettings`).
     training : {"offline", "online"}
+        Every candidate on a fresh run, or the paper's online training (eq. 19).
     resume : bool
         Whether the run continues from a checkpoint.
 
@@ -125,7 +139,9 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
     Parameters
     ----------
     settings : TuningSettings, optional
+        The run's settings (default :class:`TuningSettings`'s defaults).
     parameters : Parameters, optional
+        Plant parameters of the training runs (default the paper's).
     workers : int
         Threads for batches of closed-loop simulations.
     checkpoint, resume, progress
@@ -232,6 +248,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     Parameters
     ----------
     out : path
+        The output folder (made if missing).
     settings, parameters, workers, resume, progress, start, loop, compile, training
         As for :func:`run_job`.
     command : str

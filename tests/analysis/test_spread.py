@@ -12,7 +12,7 @@ from analysis.comparison import (compare, comparison_pages, default_contenders, 
                                  seed_count, seeds_spread, spread_table, summary_text)
 from model.workbench.figures import overflowing_text
 from tuning.seeds.run import run_seeds
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SEEDS = (1, 4)
 

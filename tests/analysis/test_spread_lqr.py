@@ -16,7 +16,7 @@ from analysis.comparison import (LQR_GROUP, compare, comparison_pages, default_c
 from model.workbench.figures import overflowing_text
 from tuning.results import read_lqr_result
 from tuning.seeds.run import run_seeds
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 ABCF_SEEDS = (1, 4)
 LQR_SEEDS = (0, 2)

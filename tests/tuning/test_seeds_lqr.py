@@ -12,10 +12,10 @@ from model.controllers.abcf import ClosedLoopSettings
 from model.workbench.outputs import write_file_set
 from tuning.abc import main
 from tuning.results import AbcResult, LqrResult, read_lqr_result
-from tuning.seeds.run import run_seeds
 from tuning.seeds.report import seeds_report_pages, seeds_summary_text
+from tuning.seeds.run import run_seeds
 from tuning.seeds.summary import read_seeds, seeds_controller
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
 SMALL = TuningSettings(controller="lqr", mode="joint", n_food=2, cycles=1, periods=0.5)
 SEEDS = (0, 2)
@@ -163,7 +163,7 @@ def test_seeds_report_shows_the_weights(lqr_seeds):
 
 
 def test_cli_lqr_seeds_writes_the_summary(tmp_path, capsys):
-    """The command of the issue that used to stop at the summary step."""
+    """``--controller lqr --seeds`` runs through the summary step and writes the summary."""
     out = tmp_path / "x"
     assert main(["--controller", "lqr", "--seeds", "0-1", "--cycles", "1", "--food-sources",
                  "2", "--horizon", "1.5", "--out", str(out), "--quiet", "--no-pdf"]) == 0

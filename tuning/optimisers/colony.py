@@ -33,21 +33,9 @@ from model.workbench.validation import require_choice, require_int, require_real
 
 from tuning.optimisers.state import ABCResult, ABCState, plain_copy, readonly_copy
 
-__all__ = [
-    "ABCResult",
-    "ABCState",
-    "abc_fitness",
-    "minimize_abc",
-    "onlooker_probabilities",
-    "ONLOOKER_SCHEMES",
-    "UPDATE_MODES",
-    "FITNESS_NAMES",
-    "DEFAULT_FOOD_SOURCES",
-    "DEFAULT_CYCLES",
-    "MIN_FOOD_SOURCES",
-    "MIN_COLONIES",
-    "check_limit",
-]
+__all__ = ["abc_fitness", "minimize_abc", "onlooker_probabilities", "ONLOOKER_SCHEMES",
+           "UPDATE_MODES", "FITNESS_NAMES", "DEFAULT_FOOD_SOURCES", "DEFAULT_CYCLES",
+           "MIN_FOOD_SOURCES", "MIN_COLONIES", "check_limit"]
 
 #: Valid values of ``onlooker``: eq. (16) roulette, or the reference code's rule.
 ONLOOKER_SCHEMES: tuple[str, ...] = ("roulette", "karaboga")
@@ -182,6 +170,18 @@ def check_limit(limit: Any, name: str = "limit") -> Any:
 
     Returns ``limit`` unchanged; raises :class:`ValueError` naming ``name``
     otherwise.
+
+    Parameters
+    ----------
+    limit : float
+        The abandonment limit [trials].
+    name : str
+        Its name in the error message.
+
+    Returns
+    -------
+    float
+        ``limit`` unchanged.
     """
     v = require_real(name, limit)
     if math.isnan(v) or v <= 0:

@@ -14,13 +14,14 @@ from pathlib import Path
 from typing import Sequence
 
 from model.workbench import cli as _cli
+from model.workbench.cli import parse_seeds
 from model.compute.kernel_option import kernel_compile_options
 from model.parameters import Parameters
 
-from tuning.seeds.run import parse_seeds, run_seeds
-from tuning.seeds.summary import SEEDS_MANIFEST_NAME
+from tuning.seeds.run import run_seeds
 from tuning.seeds.report import seeds_summary_text
-from tuning.tune import TuningSettings
+from tuning.seeds.summary import SEEDS_MANIFEST_NAME
+from tuning.settings import TuningSettings
 
 __all__ = ["run_seeds_command"]
 
@@ -47,6 +48,22 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
     one simulation thread each); with ``--scheduler`` each seed is a task of
     that Dask cluster and the bar counts seeds. A run in which a seed found no finite cost
     writes everything and returns 3, as a single run does.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``python -m tuning.abc``.
+    settings : TuningSettings
+        The settings of every seed's run (their ``seed`` replaced).
+    params : Parameters
+        Plant parameters of the training runs.
+    argv : sequence of str, optional
+        The command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, 3 when a seed found no finite cost, or that of an interruption.
     """
     if args.seed != TuningSettings().seed:
         raise ValueError("give --seed or --seeds, not both")

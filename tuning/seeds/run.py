@@ -20,7 +20,9 @@ at its last checkpoint; ``--resume`` then continues.
 
 Examples
 --------
->>> from tuning.seeds import parse_seeds, run_seeds              # doctest: +SKIP
+>>> from model.workbench.cli import parse_seeds                 # doctest: +SKIP
+>>> from tuning.seeds import run_seeds                          # doctest: +SKIP
+>>> from tuning.settings import TuningSettings                  # doctest: +SKIP
 >>> run = run_seeds("reports/abc_seeds", TuningSettings(), seeds=parse_seeds("0-4"))
 """
 
@@ -38,7 +40,6 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from model.compute.batch import DEFAULT_WORKERS
-from model.workbench.cli import MAX_SEEDS, parse_seeds
 from model.compute.compiled import CompileOptions
 from model.workbench.files import jsonable
 from model.workbench.outputs import FolderLock, verify_file_set, write_file_set
@@ -47,9 +48,9 @@ from model.parameters import Parameters
 from tuning.results import MANIFEST_NAME, RESULT_NAME, STATUS_OK, read_tuned_result
 from tuning.seeds.summary import (SEEDS_MANIFEST_NAME, SEEDS_SET, SeedsResult, seed_folder_name,
                                   seeds_record, summary_files, read_seeds)
-from tuning.tune import TuningSettings
+from tuning.settings import TuningSettings
 
-__all__ = ["parse_seeds", "run_seeds", "SeedsRun", "seed_status", "MAX_SEEDS"]
+__all__ = ["run_seeds", "SeedsRun", "seed_status"]
 
 @dataclass(frozen=True)
 class SeedsRun:
@@ -58,7 +59,9 @@ class SeedsRun:
     Attributes
     ----------
     out : Path
+        The seeds run's folder.
     seeds : tuple of int
+        Every seed of the run, in the order given.
     ran, kept : tuple of int
         Seeds run (or continued) now, and finished seeds kept (``resume``).
     result : SeedsResult
@@ -91,6 +94,22 @@ def seed_status(folder: str | Path, settings: TuningSettings, parameters: Parame
     these settings with this seed and these parameters, with or without a
     finite cost. ``"checkpoint"``: anything else with a checkpoint (the
     resumed run accepts or refuses it). ``"empty"``: nothing to continue.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The seed's folder.
+    settings : TuningSettings
+        The settings of the seeds run (their ``seed`` replaced).
+    parameters : Parameters
+        Plant parameters of the training runs.
+    seed : int
+        The seed.
+
+    Returns
+    -------
+    str
+        ``"finished"``, ``"checkpoint"`` or ``"empty"``.
     """
     folder = Path(folder)
     if (folder / MANIFEST_NAME).is_file() and (folder / RESULT_NAME).is_file():
@@ -175,8 +194,9 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
     settings : TuningSettings, optional
         Every setting but the seed, which each run replaces.
     parameters : Parameters, optional
+        Plant parameters of the training runs (default the paper's).
     seeds : sequence of int
-        Non-negative, distinct (:func:`parse_seeds`).
+        Non-negative, distinct (:func:`model.workbench.cli.parse_seeds`).
     processes : int
         Seeds run at the same time (worker processes, one simulation thread
         each); at most the number of seeds to run.
