@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from model.dynamics import output_units
 from model.workbench.figures import new_figure
 from model.roads.profiles import RoadProfile
 from model.simulation import SimulationResult
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["plot_responses", "RESPONSE_OUTPUTS"]
 

@@ -23,17 +23,27 @@ One module per job; dependencies point down this list, never up:
 * :mod:`~analysis.comparison.files`: the result set.
 """
 
-from analysis.comparison import budget, figures, files, lineup, pages, run, seeds, spread, tables
-from analysis.comparison.budget import *  # noqa: F401,F403
-from analysis.comparison.seeds import *  # noqa: F401,F403
-from analysis.comparison.lineup import *  # noqa: F401,F403
-from analysis.comparison.spread import *  # noqa: F401,F403
-from analysis.comparison.run import *  # noqa: F401,F403
-from analysis.comparison.tables import *  # noqa: F401,F403
-from analysis.comparison.figures import *  # noqa: F401,F403
-from analysis.comparison.pages import *  # noqa: F401,F403
-from analysis.comparison.files import *  # noqa: F401,F403
+from model.workbench import lazy_exports
 
-__all__ = [*budget.__all__, *seeds.__all__, *lineup.__all__, *spread.__all__, *run.__all__,
-           *tables.__all__, *figures.__all__, *pages.__all__, *files.__all__]
-"""The public API: each module's own ``__all__``, from the bottom up."""
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "analysis.comparison.budget": ("comparison_memory",),
+    "analysis.comparison.seeds": (
+        "SeedsGroup", "ABCF_SEEDS", "LQR_SEEDS", "ABCF_GROUP", "LQR_GROUP", "GROUPS",
+        "GROUP_COLOURS", "find_group", "is_seeds", "seed_count", "check_seeds_or_files",
+        "seeds_contenders", "lqr_seeds_contenders", "group_of", "seed_contender_names",
+        "seeds_groups", "has_seeds"),
+    "analysis.comparison.lineup": ("PAPER_CENTRES_NOTE", "default_contenders"),
+    "analysis.comparison.spread": (
+        "STATISTICS", "seeds_spread", "group_spreads", "spread_entry", "spread_rows"),
+    "analysis.comparison.run": ("SKIP_GROUPS", "ComparisonResult", "compare"),
+    "analysis.comparison.tables": (
+        "HEADLINE", "measure_label", "format_table", "spread_table", "case_table",
+        "headline_tables", "run_description", "summary_text"),
+    "analysis.comparison.figures": (
+        "BAR_FLOOR", "REDUCTION_MEASURES", "RIDE_OUTPUTS", "reduction_figure",
+        "spread_reduction_figure", "plotted_span"),
+    "analysis.comparison.pages": (
+        "PDF_TITLE", "TABLE_FONTSIZE", "TABLE_ROWS", "SUMMARY_LINES", "table_pages", "case_pages",
+        "comparison_pages", "write_pdf"),
+    "analysis.comparison.files": ("OUTPUT_NAMES", "MANIFEST", "csv_bytes", "write_comparison"),
+})

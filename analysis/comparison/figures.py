@@ -9,10 +9,9 @@ range (:func:`spread_reduction_figure`). Figures are built on
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from model.roads.profiles import RoadProfile
 from model.workbench.figures import A4_PORTRAIT, new_figure
@@ -20,6 +19,9 @@ from model.workbench.figures import A4_PORTRAIT, new_figure
 from analysis.comparison.run import ComparisonResult
 from analysis.comparison.seeds import GROUP_COLOURS, has_seeds, seed_contender_names, seeds_groups
 from analysis.comparison.spread import group_spreads
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["BAR_FLOOR", "REDUCTION_MEASURES", "RIDE_OUTPUTS", "reduction_figure",
            "spread_reduction_figure", "plotted_span"]

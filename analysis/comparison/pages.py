@@ -9,8 +9,7 @@ with seeds groups every seed's trace is drawn.
 from __future__ import annotations
 
 from pathlib import Path
-
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING
 
 from model.plots import RESPONSE_OUTPUTS, plot_responses
 from model.workbench.figures import text_page, text_pages
@@ -21,6 +20,9 @@ from analysis.comparison.run import ComparisonResult
 from analysis.comparison.seeds import seeds_groups
 from analysis.comparison.spread import group_spreads
 from analysis.comparison.tables import case_table, summary_text
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["PDF_TITLE", "TABLE_FONTSIZE", "TABLE_ROWS", "SUMMARY_LINES", "table_pages",
            "case_pages", "comparison_pages", "write_pdf"]

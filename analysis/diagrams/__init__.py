@@ -5,8 +5,9 @@
 not part of this namespace).
 """
 
-from analysis.diagrams import figures
-from analysis.diagrams.figures import *  # noqa: F401,F403
+from model.workbench import lazy_exports
 
-__all__ = [*figures.__all__]
-"""The public API: the figures' ``__all__``."""
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "analysis.diagrams.figures": (
+        "vehicle_figure", "fuzzy_figure", "loop_figure", "diagram_figures"),
+})

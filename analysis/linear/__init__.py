@@ -13,11 +13,13 @@ points), :mod:`~analysis.linear.system` (the state-space model),
 (the files and the result set).
 """
 
-from analysis.linear import files, modes, point, system
-from analysis.linear.point import *  # noqa: F401,F403
-from analysis.linear.system import *  # noqa: F401,F403
-from analysis.linear.modes import *  # noqa: F401,F403
-from analysis.linear.files import *  # noqa: F401,F403
+from model.workbench import lazy_exports
 
-__all__ = [*point.__all__, *system.__all__, *modes.__all__, *files.__all__]
-"""The public API: each module's own ``__all__``, from the bottom up."""
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "analysis.linear.point": ("OperatingPoint", "operating_point", "load_operating_point"),
+    "analysis.linear.system": ("INPUT_SETS", "linear_model_matrices", "linear_system"),
+    "analysis.linear.modes": ("modal_table", "format_modal_table"),
+    "analysis.linear.files": (
+        "FORMATS", "FILE_STEM", "MANIFEST", "write_linear_system", "linear_system_bytes",
+        "read_linear_system", "export_linear_system"),
+})

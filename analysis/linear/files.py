@@ -11,9 +11,8 @@ from __future__ import annotations
 import io
 import json
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
-import control
 import numpy as np
 
 from model.dynamics import Plant
@@ -24,6 +23,9 @@ from model.workbench.validation import require_choice
 
 from analysis.linear.point import OperatingPoint, operating_point
 from analysis.linear.system import INPUT_SETS, linear_system
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["FORMATS", "FILE_STEM", "MANIFEST", "write_linear_system", "linear_system_bytes",
            "read_linear_system", "export_linear_system"]
@@ -156,6 +158,8 @@ def read_linear_system(path: str | Path) -> control.StateSpace:
     A, B, C, D = mats
     A, B = A.reshape(nx, nx), B.reshape(nx, nu)
     C, D = C.reshape(ny, nx), D.reshape(ny, nu)
+    import control
+
     return control.ss(A, B, C, D, states=list(names[0]), inputs=list(names[1]),
                       outputs=list(names[2]), name=name)
 

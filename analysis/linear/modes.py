@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
-import control
 import numpy as np
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["modal_table", "format_modal_table"]
 
@@ -62,6 +64,8 @@ def modal_table(sys_or_A: control.StateSpace | np.ndarray,
     (or ``z_<x>`` and ``v_<x>``) are counted together; other states (pressures, valve openings) count on
     their own, so a force-loop mode is dominated by its pressure state.
     """
+    import control
+
     if isinstance(sys_or_A, control.StateSpace):
         A = np.asarray(sys_or_A.A, dtype=float)
         names = list(state_names or sys_or_A.state_labels)

@@ -16,14 +16,16 @@ followed by the disturbances ``u_r1..4`` [m], ``du_r1..4`` [m/s], ``T_x``,
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import control
 import numpy as np
 
 from model.dynamics import Plant
 from model.linear import LinearModel, linearize
 from model.parameters import Parameters
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["INPUT_SETS", "linear_model_matrices", "linear_system"]
 
@@ -113,5 +115,7 @@ def linear_system(plant: Plant, parameters: Parameters | None = None,
     if name is None:
         name = "passive" if not plant.active else f"active_{plant.actuator}" + (
             "_lag" if plant.valve_lag else "")
+    import control
+
     return control.ss(A, B, C, D, states=list(lin.state_names), inputs=list(input_names),
                       outputs=list(lin.output_names), name=name)

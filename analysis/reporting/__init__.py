@@ -10,10 +10,15 @@ pages), :mod:`~analysis.reporting.collect` (what the report shows),
 :mod:`~analysis.reporting.build` (the pages and the file).
 """
 
-from analysis.reporting import build, collect, texts
-from analysis.reporting.texts import *  # noqa: F401,F403
-from analysis.reporting.collect import *  # noqa: F401,F403
-from analysis.reporting.build import *  # noqa: F401,F403
+from model.workbench import lazy_exports
 
-__all__ = [*texts.__all__, *collect.__all__, *build.__all__]
-"""The public API: each module's own ``__all__``, from the bottom up."""
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "analysis.reporting.texts": (
+        "parameter_table", "title_text", "modal_text", "abc_summary", "seeds_summary_text",
+        "comparison_text"),
+    "analysis.reporting.collect": (
+        "QUICK_PERIODS", "QUICK_CASE_DURATION", "ReportData", "collect_report"),
+    "analysis.reporting.build": (
+        "REPORT_NAME", "MANIFEST", "REPORT_TITLE", "PAPER_TITLE", "FIG11_OUTPUTS", "FIG12_OUTPUTS",
+        "Report", "report_pages", "build_report"),
+})

@@ -27,9 +27,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
-
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING, Any, Sequence
 
 from model.compute.batch import DEFAULT_WORKERS
 from model.controllers import lqr as lqr_module
@@ -49,6 +47,9 @@ from analysis.options import CONTENDER_KINDS, DEFAULT_FORCE_BOUND
 from analysis.reporting.collect import ReportData, collect_report
 from analysis.reporting.texts import (abc_summary, comparison_text, parameter_table,
                                       seeds_summary_text, title_text)
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["REPORT_NAME", "MANIFEST", "REPORT_TITLE", "PAPER_TITLE", "FIG11_OUTPUTS",
            "FIG12_OUTPUTS", "Report", "report_pages", "build_report"]

@@ -11,7 +11,10 @@ jobs), :mod:`.distributed` (the jobs on a Dask cluster), :mod:`.plots` (the
 PDF pages), :mod:`.files` (the result set), :mod:`.cli`.
 """
 
-from analysis.sensitivity.run import run_jobs
-from analysis.sensitivity.study import PARAMETERS, Job, Outcome, Summary, plan_jobs, summarise
+from model.workbench import lazy_exports
 
-__all__ = ["PARAMETERS", "Job", "Outcome", "Summary", "plan_jobs", "run_jobs", "summarise"]
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "analysis.sensitivity.study": ("PARAMETERS", "Job", "Outcome", "Summary", "plan_jobs",
+                                   "summarise"),
+    "analysis.sensitivity.run": ("run_jobs",),
+})

@@ -49,22 +49,36 @@ One module per job; dependencies point down this list, never up:
   part of this namespace: ``from analysis.sweeps.cli import main``).
 """
 
-from analysis.sweeps import (budget, cache, contenders, distributed, evaluate, files, plots, rest,
-                             results, run, spec, stats)
-from analysis.sweeps.budget import *  # noqa: F401,F403
-from analysis.sweeps.cache import *  # noqa: F401,F403
-from analysis.sweeps.contenders import *  # noqa: F401,F403
-from analysis.sweeps.distributed import *  # noqa: F401,F403
-from analysis.sweeps.evaluate import *  # noqa: F401,F403
-from analysis.sweeps.files import *  # noqa: F401,F403
-from analysis.sweeps.plots import *  # noqa: F401,F403
-from analysis.sweeps.rest import *  # noqa: F401,F403
-from analysis.sweeps.results import *  # noqa: F401,F403
-from analysis.sweeps.run import *  # noqa: F401,F403
-from analysis.sweeps.spec import *  # noqa: F401,F403
-from analysis.sweeps.stats import *  # noqa: F401,F403
+from model.workbench import lazy_exports
 
-__all__ = [*budget.__all__, *spec.__all__, *contenders.__all__, *stats.__all__, *results.__all__,
-           *rest.__all__, *evaluate.__all__, *cache.__all__, *distributed.__all__, *run.__all__,
-           *plots.__all__, *files.__all__]
-"""The public API: each module's own ``__all__``, from the bottom up."""
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "analysis.sweeps.budget": (
+        "POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE", "BLOCK_BYTES_PER_SAMPLE",
+        "POINT_BYTES", "batch_bytes", "check_memory"),
+    "analysis.sweeps.spec": (
+        "SIGNALS", "POINT5_SIGNALS", "FIG13_SWEEPS", "UNCERTAINTY_SWEEPS", "CAPACITY_SWEEPS",
+        "MONTE_CARLO", "SWEEP_NAMES", "SWEEP_GROUPS", "DISTRIBUTIONS", "QUICK",
+        "UNCERTAIN_PARAMETERS", "RoadSpec", "SweepPoint", "SweepSpec", "SweepSettings",
+        "check_point5", "select_sweeps", "define_sweeps", "sweep_memory", "parameter_overrides"),
+    "analysis.sweeps.contenders": (
+        "ContenderSpec", "contender_specs", "seed_specs", "is_seeds_folder"),
+    "analysis.sweeps.stats": (
+        "PERCENTILES", "SPREAD_STATISTICS", "monte_carlo_stats", "seed_groups", "seeds_spread",
+        "format_summary"),
+    "analysis.sweeps.results": ("SweepCosts", "SweepsResult"),
+    "analysis.sweeps.rest": ("REST_METHOD", "rest_key", "rest_states"),
+    "analysis.sweeps.evaluate": ("evaluate_sweep",),
+    "analysis.sweeps.cache": (
+        "CACHE_VERSION", "CacheWarning", "code_fingerprint", "cache_key", "cache_path",
+        "load_cached", "store"),
+    "analysis.sweeps.distributed": (
+        "SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
+        "probe_scheduler", "worker_runner", "evaluate_points", "evaluate_on_cluster"),
+    "analysis.sweeps.run": ("run_sweeps",),
+    "analysis.sweeps.plots": (
+        "STYLE", "REJECTED", "plot_fig13", "plot_fig13_relative", "plot_uncertainty",
+        "plot_monte_carlo", "plot_capacity", "sweep_figures"),
+    "analysis.sweeps.files": (
+        "CSV_COLUMNS", "SPREAD_COLUMNS", "SPREAD_CSV", "PDF_METADATA", "OUTPUT_NAMES", "MANIFEST",
+        "csv_bytes", "spread_csv_bytes", "write_outputs", "read_outputs"),
+})

@@ -4,7 +4,8 @@ Every figure of the project is a :class:`matplotlib.figure.Figure` built
 without pyplot, so no module selects a backend as an import side effect and
 figures are freed by the garbage collector like any object. Reports are
 written atomically: the whole PDF is rendered in memory and renamed into
-place (:func:`model.workbench.files.atomic_write_bytes`).
+place (:func:`model.workbench.files.atomic_write_bytes`). matplotlib is imported by the
+functions that draw, so that importing this module for its page sizes costs nothing.
 """
 
 from __future__ import annotations
@@ -12,12 +13,12 @@ from __future__ import annotations
 import io
 import textwrap
 from pathlib import Path
-from typing import Callable, Iterable, Mapping, Union
-
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING, Callable, Iterable, Mapping, Union
 
 from model.workbench.files import atomic_write_bytes
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["A4_PORTRAIT", "A4_LANDSCAPE", "new_figure", "text_page", "text_pages",
            "write_pdf", "pdf_bytes", "overflowing_text", "LINES_PER_PAGE", "CHARS_PER_LINE"]
@@ -50,6 +51,9 @@ def new_figure(figsize: tuple[float, float] = A4_PORTRAIT, **kwargs) -> Figure:
     Figure
         The empty figure.
     """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=figsize, **kwargs)
     FigureCanvasAgg(fig)
     return fig
@@ -133,7 +137,7 @@ def text_pages(title: str, text: str, lines_per_page: int = LINES_PER_PAGE
     return out
 
 
-PageSource = Union[Figure, Callable[[], Figure]]
+PageSource = Union["Figure", Callable[[], "Figure"]]
 
 
 def pdf_bytes(pages: Iterable[PageSource], metadata: Mapping[str, str] | None = None) -> bytes:
@@ -152,6 +156,7 @@ def pdf_bytes(pages: Iterable[PageSource], metadata: Mapping[str, str] | None = 
         The PDF file.
     """
     from matplotlib.backends.backend_pdf import PdfPages
+    from matplotlib.figure import Figure
 
     buf = io.BytesIO()
     with PdfPages(buf, metadata=dict(metadata or {})) as pdf:
@@ -203,6 +208,7 @@ def overflowing_text(fig: Figure, tolerance: float = 1.0) -> list[str]:
         One ``"'text...' extends past the left/right/bottom/top edge by N px"``
         per offending artist; empty when everything fits.
     """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.text import Text
 
     if fig.canvas is None or not hasattr(fig.canvas, "get_renderer"):
