@@ -28,9 +28,12 @@ from model.workbench.cli import (add_output_argument, add_quiet_argument, non_ne
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.signals import Terminated
 
-from analysis.comparison import (MANIFEST, OUTPUT_NAMES, check_seeds_or_files, compare,
-                                 comparison_memory, default_contenders, summary_text,
-                                 write_comparison)
+from analysis.comparison.budget import comparison_memory
+from analysis.comparison.files import MANIFEST, OUTPUT_NAMES, write_comparison
+from analysis.comparison.lineup import default_contenders
+from analysis.comparison.run import compare
+from analysis.comparison.seeds import check_seeds_or_files
+from analysis.comparison.tables import summary_text
 from analysis.contenders import Contender
 from analysis.options import (add_abc_also_argument, add_abc_argument, add_force_bound_argument,
                               add_lqr_argument, check_abc_file, check_config_file, command_parser,

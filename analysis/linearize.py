@@ -18,8 +18,10 @@ from model.options import add_parameter_arguments, add_plant_arguments, paramete
 from model.workbench.cli import add_output_argument, run_main
 from model.workbench.outputs import FolderLock, check_output_folder
 
-from analysis.linear import (FILE_STEM, FORMATS, INPUT_SETS, MANIFEST, export_linear_system,
-                             format_modal_table, load_operating_point, modal_table)
+from analysis.linear.files import FILE_STEM, FORMATS, MANIFEST, export_linear_system
+from analysis.linear.modes import format_modal_table, modal_table
+from analysis.linear.point import load_operating_point
+from analysis.linear.system import INPUT_SETS
 from analysis.options import check_config_file, command_parser, require_not_empty
 
 __all__ = ["PLANTS", "build_parser", "main"]

@@ -27,7 +27,7 @@ from analysis.options import (add_abc_argument, add_cache_arguments, add_contend
                               add_force_bound_argument, add_lqr_argument, check_config_file,
                               command_parser, force_bound_from_args, parse_contenders,
                               read_abc_file, read_lqr_file, require_not_empty)
-from analysis.reporting import MANIFEST, REPORT_NAME, build_report
+from analysis.reporting.build import MANIFEST, REPORT_NAME, build_report
 
 __all__ = ["build_parser", "main"]
 

@@ -13,18 +13,34 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 LAZY_PACKAGES = ("model", "model.workbench", "model.compute", "model.roads", "model.evaluation",
-                 "model.controllers")
+                 "model.controllers", "analysis", "analysis.comparison", "analysis.linear",
+                 "analysis.reporting", "analysis.diagrams", "analysis.sweeps",
+                 "analysis.sensitivity")
 """Packages whose names load on first access (:func:`model.workbench.lazy_exports`)."""
 PACKAGES = LAZY_PACKAGES + ("fuzzy",)
 
-CURATED = ("model", "fuzzy")
+CURATED = ("model", "fuzzy", "analysis", "analysis.sensitivity")
 """Packages exporting a chosen selection; every other package exports each of its modules'
-``__all__`` whole."""
+``__all__`` whole, but for its command line (:func:`_is_command_line`)."""
 NOT_EXPORTED = {"model.compute": {"kernel_source"}}
 """Names of a module's ``__all__`` that its package leaves out, because they are also the
 name of a submodule (the import system would replace the package attribute by the module)."""
 EXTRA = {"model.workbench": {"lazy_exports"}}
 """Names a package defines itself rather than taking from a module."""
+OWN_NAMESPACE = {
+    "MANIFEST": {"analysis.comparison", "analysis.linear", "analysis.reporting",
+                 "analysis.sweeps"},
+    "OUTPUT_NAMES": {"analysis.comparison", "analysis.sweeps"},
+    "csv_bytes": {"model.workbench", "analysis.comparison", "analysis.sweeps"},
+    "write_pdf": {"model.workbench", "analysis.comparison"},
+    "check_memory": {"model.workbench", "analysis.sweeps"},
+    "probe_scheduler": {"model.workbench", "analysis.sweeps"},
+    "seeds_spread": {"analysis.comparison", "analysis.sweeps"},
+}
+"""Names that several packages export as different objects, each read through its own
+package (``analysis.comparison.MANIFEST`` is ``comparison.manifest.json``,
+``analysis.sweeps.MANIFEST`` the sweeps' manifest): a name listed here may differ between
+the packages listed with it, and between no others."""
 
 
 def _module_all(path: Path) -> list[str]:
@@ -32,6 +48,13 @@ def _module_all(path: Path) -> list[str]:
         if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", None) == "__all__":
             return list(ast.literal_eval(node.value))
     raise AssertionError(f"{path.relative_to(ROOT)} has no literal __all__")
+
+
+def _is_command_line(path: Path) -> bool:
+    """A package's ``__main__`` or a module with a top-level ``main``: its command line, not
+    part of its namespace (as ``tests/test_architecture.py`` tells them apart)."""
+    return path.stem == "__main__" or any(isinstance(n, ast.FunctionDef) and n.name == "main"
+                                          for n in ast.parse(path.read_text()).body)
 
 
 def _directory(package: str) -> Path:
@@ -67,7 +90,7 @@ def test_no_exported_name_is_also_a_submodule(package):
 def test_a_package_exports_its_modules_all(package):
     expected = set()
     for path in sorted(_directory(package).glob("*.py")):
-        if path.stem != "__init__":
+        if path.stem != "__init__" and not _is_command_line(path):
             expected.update(_module_all(path))
     expected -= NOT_EXPORTED.get(package, set())
     expected |= EXTRA.get(package, set())
@@ -81,7 +104,8 @@ def test_no_name_is_exported_by_two_packages_as_different_objects():
         pkg = importlib.import_module(package)
         for name in pkg.__all__:
             value = getattr(pkg, name)
-            if name in seen and seen[name][1] is not value:
+            if name in seen and seen[name][1] is not value \
+                    and not {seen[name][0], package} <= OWN_NAMESPACE.get(name, set()):
                 clashes.append(f"{name}: {seen[name][0]} and {package}")
             seen.setdefault(name, (package, value))
     assert not clashes, clashes
@@ -91,8 +115,8 @@ def test_importing_the_packages_loads_no_casadi_and_no_module():
     code = ("import sys; import " + ", ".join(LAZY_PACKAGES) + "; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in "
             "('casadi', 'numpy', 'scipy', 'matplotlib', 'control'))); "
-            "print(sorted(m for m in sys.modules if m.startswith('model.') and m not in "
-            + repr(LAZY_PACKAGES) + "))")
+            "print(sorted(m for m in sys.modules if m.startswith(('model.', 'analysis.')) "
+            "and m not in " + repr(LAZY_PACKAGES) + "))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
                          check=True)
     assert out.stdout.split("\n")[:2] == ["[]", "[]"]
@@ -112,7 +136,7 @@ def test_lazy_exports_refuses_a_name_from_two_modules():
         lazy_exports("model.workbench", {"a": ("x",), "b": ("x",)})
 
 
-LIBRARIES = ("model", "fuzzy")
+LIBRARIES = ("model", "fuzzy", "analysis")
 """Packages whose modules are held to importing from modules, never from a package's
 namespace (so that no import cycle goes through an ``__init__``)."""
 

@@ -21,9 +21,9 @@ def test_the_page_has_snippets_and_a_tuning_section():
     assert "\n## Tuning and analysis\n" in text
 
 
-def test_the_snippets_import_only_the_two_packages():
+def test_the_snippets_import_only_the_public_packages():
     imported = {m for block in python_blocks(PAGE.read_text()) for m in IMPORTS.findall(block)}
-    assert imported == {"model", "fuzzy"}
+    assert imported == {"model", "fuzzy", "analysis"}
 
 
 def test_the_snippets_run(capsys):
@@ -33,3 +33,5 @@ def test_the_snippets_run(capsys):
     out = capsys.readouterr().out
     assert "ABCF with Table 3" in out
     assert namespace["closed"].t.size == namespace["road"].t.size
+    assert namespace["passive_linear"].nstates == 16
+    assert "body modes [Hz]" in out
