@@ -40,6 +40,18 @@ def command_parser(module: str, description: str) -> argparse.ArgumentParser:
     Negative numbers in any notation (``-1e6``) are read as values, and a bad
     option is one line ``error: argument --x: ... (see python -m <module> --help)``
     with exit status 2.
+
+    Parameters
+    ----------
+    module : str
+        The module run by ``python -m`` (the program name shown).
+    description : str
+        The text of ``--help`` above the options.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser, without options yet.
     """
     return _OneLineParser(prog=f"python -m {module}", description=description,
                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -47,6 +59,13 @@ def command_parser(module: str, description: str) -> argparse.ArgumentParser:
 
 def require_not_empty(args: argparse.Namespace, *options: str) -> None:
     """Refuse an option given as an empty string (``--out ''`` would mean the working folder).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+    *options : str
+        The options to check, as spelled on the command line (``--out``).
 
     Raises
     ------
@@ -65,6 +84,11 @@ def check_config_file(path: str | None) -> None:
     :func:`model.parameters.load_toml` caps what it reads and names the file
     for a folder, a missing, large or non-UTF-8 file, but opening a FIFO
     waits for a writer for ever; this refuses it at once, as the sweeps do.
+
+    Parameters
+    ----------
+    path : str or None
+        The ``--config`` value; None: nothing to check.
 
     Raises
     ------
@@ -95,6 +119,7 @@ def check_abc_file(path: str | Path | None, option: str = "--abc") -> Path | Non
     Parameters
     ----------
     path : path or None
+        The file given; None: no file.
     option : str
         The option named in the messages (``--abc``, ``--lqr``).
 
@@ -127,13 +152,27 @@ def check_abc_file(path: str | Path | None, option: str = "--abc") -> Path | Non
 def add_abc_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
                      help: str = "abc_result.json of python -m tuning.abc (default: the paper's "
                                  "Table 3)") -> None:
-    """Add ``--abc FILE``: the tuned ABCF centres (:func:`tuning.results.read_result`)."""
+    """Add ``--abc FILE``: the tuned ABCF centres (:func:`tuning.results.read_result`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option is added.
+    help : str
+        The option's ``--help`` text.
+    """
     parser.add_argument("--abc", metavar="FILE", help=help)
 
 
 def add_abc_also_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
     """Add ``--abc-also FILE`` (repeatable): more tuned ABCF results beside ``--abc``, each a
-    contender named after its folder (e.g. a composite-cost tuning, docs/tuning.md)."""
+    contender named after its folder (e.g. a composite-cost tuning, docs/tuning.md).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option is added.
+    """
     parser.add_argument("--abc-also", metavar="FILE", action="append", default=[],
                         help="another abc_result.json compared beside --abc (repeatable), "
                              "e.g. a tuning with --cost/--roads; named 'ABCF (<its folder>)'")
@@ -144,6 +183,11 @@ def add_lqr_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) 
 
     With it the ``LQR`` contender uses the tuned weights and the hand-set
     Bryson LQR is shown beside it as ``LQR-Bryson``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option is added.
     """
     parser.add_argument("--lqr", metavar="FILE",
                         help="abc_result.json of python -m tuning.abc --controller lqr: the LQR "
@@ -152,7 +196,13 @@ def add_lqr_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) 
 
 
 def add_force_bound_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
-    """Add ``--force-bound N`` (equal authority) and ``--no-force-bound``."""
+    """Add ``--force-bound N`` (equal authority) and ``--no-force-bound``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option is added.
+    """
     parser.add_argument("--force-bound", type=float, default=DEFAULT_FORCE_BOUND, metavar="N",
                         help="every controller's commanded forces are clipped to +-N [N] "
                              "(equal authority; default the ABCF centre bound)")
@@ -163,6 +213,17 @@ def add_force_bound_argument(parser: argparse.ArgumentParser | argparse._Argumen
 
 def force_bound_from_args(args: argparse.Namespace) -> float | None:
     """The checked ``--force-bound`` [N], or None with ``--no-force-bound``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments with ``force_bound`` [N] and, optionally,
+        ``no_force_bound``.
+
+    Returns
+    -------
+    float or None
+        The bound [N]; None with ``--no-force-bound``.
 
     Raises
     ------
@@ -178,19 +239,46 @@ def force_bound_from_args(args: argparse.Namespace) -> float | None:
 
 
 def add_contenders_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
-    """Add ``--contenders LIST``: comma-separated vehicles among :data:`CONTENDER_KINDS`."""
+    """Add ``--contenders LIST``: comma-separated vehicles among :data:`CONTENDER_KINDS`.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option is added.
+    """
     parser.add_argument("--contenders", default=",".join(CONTENDER_KINDS),
                         help="comma-separated: " + ", ".join(CONTENDER_KINDS))
 
 
 def parse_contenders(value: str) -> list[str]:
-    """The kinds of a ``--contenders`` value: stripped, empty entries dropped."""
+    """The kinds of a ``--contenders`` value: stripped, empty entries dropped.
+
+    Parameters
+    ----------
+    value : str
+        The ``--contenders`` value, e.g. ``"passive,abcf"``.
+
+    Returns
+    -------
+    list of str
+        The kinds, in the order given (not checked here).
+    """
     return [c.strip() for c in value.split(",") if c.strip()]
 
 
 def add_cache_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup,
                         default_help: str, no_cache_help: str = "recompute every sweep") -> None:
-    """Add ``--cache DIR`` and ``--no-cache`` (the sweep cache)."""
+    """Add ``--cache DIR`` and ``--no-cache`` (the sweep cache).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option is added.
+    default_help : str
+        The ``--help`` text of ``--cache``.
+    no_cache_help : str
+        The ``--help`` text of ``--no-cache``.
+    """
     parser.add_argument("--cache", metavar="DIR", help=default_help)
     parser.add_argument("--no-cache", action="store_true", help=no_cache_help)
 
@@ -201,6 +289,11 @@ def read_abc_file(path: str | Path) -> "AbcResult":
     :func:`check_abc_file` first; then the errors of the reader that are not
     already a ``ValueError`` naming the file (a JSON value of the wrong type,
     bytes that are not UTF-8) are turned into one, as the sweeps do.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``--abc`` file.
 
     Returns
     -------
@@ -231,6 +324,16 @@ def read_lqr_file(path: str | Path) -> "LqrResult":
     """:func:`tuning.results.read_lqr_result` of an ``--lqr`` file, every error one line.
 
     The checks of :func:`check_abc_file` (naming ``--lqr``) first.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``--lqr`` file.
+
+    Returns
+    -------
+    tuning.results.LqrResult
+        What :func:`tuning.results.read_lqr_result` reads from the file.
 
     Raises
     ------
