@@ -55,6 +55,7 @@ class Contender:
     name : str
         Label in tables and legends ("passive", "ABCF", "LQR").
     active : bool
+        Whether the plant has the hydraulic actuators (False: the passive vehicle).
     controller : Controller or None
         Feedback law on the measurements with its parameters as the default
         ``theta`` (None: passive, or open loop).
@@ -73,14 +74,47 @@ class Contender:
     info: dict = field(default_factory=dict)
 
     def simulator(self, compile: CompileOptions | None = None, outputs: bool = True) -> Simulator:
-        """Compiled simulator of this contender (trajectories)."""
+        """Compiled simulator of this contender (trajectories).
+
+        Parameters
+        ----------
+        compile : CompileOptions, optional
+            Compiler, cache, kernel and arithmetic (default :class:`CompileOptions`);
+            ``CompileOptions(enabled=False)`` runs on CasADi's virtual machine.
+        outputs : bool
+            Record the named outputs at every step (default); ``False`` records
+            only the states (:class:`model.simulation.Simulator`).
+
+        Returns
+        -------
+        Simulator
+            The plant of this contender with its controller.
+        """
         return Simulator(self.active, self.actuator, self.valve_lag, self.compensation,
                          self.controller, compile, outputs=outputs)
 
     def cost_runner(self, signals: tuple[str, ...] = CONTROLLED_POINTS,
                     workers: int = DEFAULT_WORKERS,
                     compile: CompileOptions | None = None) -> BatchCostRunner:
-        """Batched cost runs integrating the squares of named measurements."""
+        """Batched cost runs integrating the squares of named measurements.
+
+        Parameters
+        ----------
+        signals : tuple of str
+            Measurements whose squares are integrated (default the five
+            controlled points, :data:`model.feedback.CONTROLLED_POINTS`).
+        workers : int
+            Threads for a batch.
+        compile : CompileOptions, optional
+            Compiler, cache, kernel and arithmetic (default :class:`CompileOptions`);
+            ``CompileOptions(enabled=False)`` runs on CasADi's virtual machine.
+
+        Returns
+        -------
+        BatchCostRunner
+            Runs of this contender's plant and controller, one cost per
+            signal.
+        """
         plant = build_plant(self.active, self.actuator, self.valve_lag, self.compensation)
         m = ca.SX.sym("m", len(plant.measurement_names))
         s = ca.vertcat(*[m[plant.measurement_index(n)] for n in signals])
@@ -110,6 +144,7 @@ def bounded(controller: Controller, bound: float | None) -> Controller:
     Parameters
     ----------
     controller : Controller
+        The feedback law to bound.
     bound : float or None
         Largest commanded force [N].
 
@@ -141,6 +176,7 @@ def abcf(centres: np.ndarray | None = None, settings: ClosedLoopSettings | None 
     centres : ndarray, shape (5, 7), optional
         Output centres [N], controller by controller.
     settings : ClosedLoopSettings, optional
+        Actuator, input gains and fuzzy settings (default :class:`ClosedLoopSettings`).
     source : str
         Where the centres come from, for result files.
     force_bound : float, optional
@@ -214,7 +250,9 @@ def rest_state(contender: Contender, parameters: Any = None, dt: float = 1e-3,
     Parameters
     ----------
     contender : Contender
+        The vehicle to settle.
     parameters : Parameters, optional
+        Plant parameters (default: the paper's).
     dt : float
         Step [s] (an equilibrium of the plant is one of the RK4 map for every step).
     simulator : Simulator, optional
