@@ -89,8 +89,12 @@ def linear_system_bytes(sys: control.StateSpace, format: str,
     Parameters
     ----------
     sys : control.StateSpace
+        Usually from :func:`linear_system`.
     format : {"npz", "mat", "json"}
+        The file format.
     metadata : mapping, optional
+        JSON-serialisable provenance, as for
+        :func:`write_linear_system`.
 
     Returns
     -------
@@ -178,12 +182,15 @@ def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
     plant : Plant
         Passive or active plant (:func:`model.dynamics.build_plant`).
     parameters : Parameters
+        Plant parameters.
     out : str or Path
         Output folder.
     format : {"npz", "mat", "json"}
+        The file format (:data:`FORMATS`).
     point : OperatingPoint, optional
         Where to linearise (default: at rest, :func:`operating_point`).
     inputs : {"all", "control", "disturbance"}
+        Which inputs the model has (:func:`linear_system`).
 
     Returns
     -------

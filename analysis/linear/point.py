@@ -41,7 +41,13 @@ class OperatingPoint:
     d: np.ndarray
 
     def to_dict(self) -> dict[str, list[float]]:
-        """JSON-serialisable ``{"x": [...], "u": [...], "d": [...]}``."""
+        """JSON-serialisable ``{"x": [...], "u": [...], "d": [...]}``.
+
+        Returns
+        -------
+        dict of str to list of float
+            The state (pressures in MPa), input and disturbance.
+        """
         return {"x": self.x.tolist(), "u": self.u.tolist(), "d": self.d.tolist()}
 
 
@@ -119,6 +125,7 @@ def load_operating_point(path: str | Path, plant: Plant) -> OperatingPoint:
     path : str or Path
         JSON file.
     plant : Plant
+        The plant the point is for (its state, input and disturbance sizes and names).
 
     Returns
     -------

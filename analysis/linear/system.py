@@ -44,6 +44,7 @@ def linear_model_matrices(lin: LinearModel, inputs: InputSet = "all"
     Parameters
     ----------
     lin : LinearModel
+        From :func:`model.linear.linearize`.
     inputs : {"all", "control", "disturbance"}
         ``"all"``: plant inputs then disturbances (``B = [B E]``,
         ``D = [D F]``); ``"control"``: plant inputs only; ``"disturbance"``:
