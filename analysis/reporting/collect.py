@@ -47,6 +47,7 @@ class ReportData:
     quick : bool
         Short runs and few points.
     parameters : Parameters
+        The vehicle's parameters of every run.
     abc : AbcResult or None
         The tuning result, or None for the paper's Table 3 centres.
     road : RoadProfile
@@ -58,9 +59,11 @@ class ReportData:
     lqr : LQRDesign or None
         The LQR design, when LQR is a contender.
     sweeps : analysis.sweeps.SweepsResult
+        The robustness and uncertainty sweeps.
     comparison : analysis.comparison.ComparisonResult
         Without time histories.
     notes : tuple of str
+        Remarks the command line prints (the seeds simulated ...).
     seeds : tuning.seeds.summary.SeedsResult, optional
         The seeds folder given as ``--abc`` (then ``abc`` is None).
     """
@@ -93,7 +96,7 @@ def collect_report(out_dir: str | Path = "reports", abc: str | Path | None = Non
     ----------
     out_dir, abc, quick, parameters, cache_dir, use_cache, workers, command, progress, \
 contenders, sweep_settings, lqr, force_bound : see :func:`analysis.reporting.build.build_report`
-        The same arguments.
+        The same arguments (``force_bound`` in newtons).
 
     Returns
     -------

@@ -113,6 +113,7 @@ def modal_text(parameters: Parameters) -> str:
     Parameters
     ----------
     parameters : Parameters
+        The vehicle's parameters.
 
     Returns
     -------
@@ -230,6 +231,7 @@ def comparison_text(result: ComparisonResult) -> str:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.compare`.
 
     Returns
     -------
