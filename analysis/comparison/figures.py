@@ -75,6 +75,7 @@ def reduction_figure(result: ComparisonResult) -> Figure:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------
@@ -182,6 +183,7 @@ def plotted_span(road: RoadProfile) -> tuple[float, float]:
     Parameters
     ----------
     road : RoadProfile
+        The road of the run (its time [s] and heights [m]).
 
     Returns
     -------

@@ -69,6 +69,7 @@ def write_comparison(result: ComparisonResult, out: str | Path, command: str | N
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
     out : str or Path
         Output folder (created).
     command : str, optional

@@ -47,7 +47,9 @@ class ComparisonResult:
     Attributes
     ----------
     cases : tuple of Case
+        The roads and torques run (:class:`model.evaluation.cases.Case`).
     contenders : tuple of Contender
+        The vehicles compared, in the order of the tables.
     parameters : Parameters
         Plant parameters of every run.
     metrics : dict
@@ -91,7 +93,21 @@ class ComparisonResult:
         return tuple(out)
 
     def flat(self, case: str, contender: str) -> dict[str, float]:
-        """Flattened measures of one run (empty for a failed run)."""
+        """Flattened measures of one run (empty for a failed run).
+
+        Parameters
+        ----------
+        case : str
+            Case name.
+        contender : str
+            Contender name.
+
+        Returns
+        -------
+        dict of str to float
+            ``ride_metrics`` of the run flattened to dotted keys (SI units, the unit
+            the suffix of each key); empty for a run that diverged.
+        """
         m = self.metrics[case][contender]
         return {} if "error" in m else flatten(m)
 
@@ -123,13 +139,31 @@ class ComparisonResult:
         return out
 
     def rows(self) -> list[dict[str, Any]]:
-        """One row per case x contender: ``case``, ``contender``, flattened measures."""
+        """One row per case x contender: ``case``, ``contender``, flattened measures.
+
+        Returns
+        -------
+        list of dict
+            The measures' rows of ``comparison.csv``: ``case``, ``contender``, the measures
+            and ``error`` (empty for a run that did not diverge).
+        """
         return [{"case": case.name, "contender": name, **self.flat(case.name, name),
                  "error": self.metrics[case.name][name].get("error", "")}
                 for case in self.cases for name in self.names]
 
     def to_dict(self, command: str | None = None) -> dict[str, Any]:
-        """JSON summary: settings, provenance, measures, reductions, versions."""
+        """JSON summary: settings, provenance, measures, reductions, versions.
+
+        Parameters
+        ----------
+        command : str, optional
+            The command line, recorded as ``command``.
+
+        Returns
+        -------
+        dict
+            The content of ``comparison.json`` (JSON-serialisable).
+        """
         return {
             "command": command,
             "notes": list(self.notes),

@@ -60,7 +60,18 @@ class SeedsGroup:
     option: str
 
     def contender_name(self, seed: int) -> str:
-        """``"<label> s<seed>"``."""
+        """``"<label> s<seed>"``.
+
+        Parameters
+        ----------
+        seed : int
+            The seed.
+
+        Returns
+        -------
+        str
+            The name of that seed's contender.
+        """
         return f"{self.label} s{int(seed)}"
 
 
@@ -321,6 +332,7 @@ def group_of(contender: Contender) -> str | None:
     Parameters
     ----------
     contender : Contender
+        A contender of a comparison.
 
     Returns
     -------
@@ -339,6 +351,7 @@ def seed_contender_names(result: Any, group: SeedsGroup | str | None = None) -> 
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
     group : SeedsGroup or str, optional
         Only this group's (``"ABCF"``, ``"LQR"``); default every group's.
 
@@ -358,6 +371,7 @@ def seeds_groups(result: Any) -> list[SeedsGroup]:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------
@@ -374,6 +388,7 @@ def has_seeds(result: Any) -> bool:
     Parameters
     ----------
     result : analysis.comparison.run.ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------

@@ -75,6 +75,7 @@ def group_spreads(result: Any) -> dict[str, dict[str, dict[str, Any]]]:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------
@@ -91,6 +92,7 @@ def spread_entry(result: Any) -> dict[str, Any]:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------
@@ -111,6 +113,7 @@ def spread_rows(result: Any) -> list[dict[str, Any]]:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------

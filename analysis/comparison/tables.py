@@ -83,6 +83,7 @@ def format_table(result: ComparisonResult, case: str, keys: Sequence[str] | None
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
     case : str
         Case name.
     keys : sequence of str, optional
@@ -155,6 +156,7 @@ def spread_table(result: ComparisonResult, case: str, keys: Sequence[str] | None
     result : ComparisonResult
         With seed contenders (ABCF, LQR or both).
     case : str
+        Case name.
     keys : sequence of str, optional
         Flattened keys (default: every measure).
     spread : dict, optional
@@ -238,6 +240,7 @@ def run_description(result: ComparisonResult) -> list[str]:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------
@@ -263,6 +266,7 @@ def case_table(result: ComparisonResult, case: str, keys: Sequence[str] | None =
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
     case : str
         Case name.
     keys : sequence of str, optional
@@ -287,6 +291,7 @@ def headline_tables(result: ComparisonResult, describe: bool = False) -> str:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
     describe : bool
         Add each case's description to its name.
 
@@ -311,6 +316,7 @@ def summary_text(result: ComparisonResult) -> str:
     Parameters
     ----------
     result : ComparisonResult
+        From :func:`analysis.comparison.run.compare`.
 
     Returns
     -------
