@@ -42,7 +42,19 @@ def _numbers(text: str, option: str) -> tuple[float, ...]:
 
 
 def parse_values(items: Sequence[str]) -> dict[str, tuple[float, ...]]:
-    """``["mu=5,10,40"]`` -> ``{"mu": (5.0, 10.0, 40.0)}`` (SI units; positive)."""
+    """``["mu=5,10,40"]`` -> ``{"mu": (5.0, 10.0, 40.0)}`` (SI units; positive).
+
+    Parameters
+    ----------
+    items : sequence of str
+        The ``--values`` entries, ``NAME=V1,V2,...`` with ``NAME`` a key of
+        :data:`~analysis.sensitivity.study.PARAMETERS`.
+
+    Returns
+    -------
+    dict of str to tuple of float
+        The values of each setting named [SI units].
+    """
     out = {}
     for item in items:
         name, sep, rest = item.partition("=")
@@ -55,7 +67,12 @@ def parse_values(items: Sequence[str]) -> dict[str, tuple[float, ...]]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m analysis.sensitivity``."""
+    """The argument parser of ``python -m analysis.sensitivity``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     p = command_parser(PROG, "Re-tune ABCF and the LQR (python -m tuning.abc) at several "
                              "values of each setting the paper does not give, over seeds, "
                              "and show how the ISE reduction and the ABCF-vs-LQR verdict move.")
@@ -92,6 +109,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.sensitivity``: parse, check, run the jobs, write the files.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments (default ``sys.argv[1:]``).
 
     Returns
     -------

@@ -58,6 +58,7 @@ def job_task(job: Job, checkpoints: Mapping[str, bytes], kernel: str = "auto") -
     Parameters
     ----------
     job : Job
+        The tuning run.
     checkpoints : mapping of file name to bytes
         The client's ``checkpoint*.json`` of the job folder (resume).
     kernel : str
@@ -90,6 +91,13 @@ def write_job_folder(folder: Path, files: Mapping[str, bytes]) -> None:
     the run promoted or replaced them), then the other files, the result
     set's manifest last; each atomically, with the folder locked (as a local
     run locks it).
+
+    Parameters
+    ----------
+    folder : Path
+        The job folder (``cache_dir / job.key``).
+    files : mapping of str to bytes
+        ``files`` of :func:`job_task`: file name to content.
     """
     folder.mkdir(parents=True, exist_ok=True)
     checkpoints = {n: d for n, d in files.items()
@@ -123,7 +131,9 @@ def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
     jobs : sequence of Job
         The jobs to run (not yet finished in ``cache_dir``).
     cache_dir : Path
+        Holds one folder per job key.
     scheduler : str or distributed.Client
+        The scheduler's address, or a client connected to it.
     kernel : str
         ``--kernel`` of every run.
     timeout : float, optional
@@ -131,6 +141,8 @@ def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
         :data:`model.workbench.dask.SCHEDULER_TIMEOUT`).
     done, total : int
         Jobs already finished and all jobs, for ``progress(done, total)``.
+    progress : callable, optional
+        ``progress(done, total)`` after each job.
 
     Returns
     -------

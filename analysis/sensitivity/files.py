@@ -35,7 +35,18 @@ _STATS = ("mean", "std", "min", "max")
 
 def summary_columns(summary: Summary) -> dict[str, list]:
     """Flat columns, one row per (parameter, value, controller): ``objective_mean`` ...
-    and ``<point>_mean`` ... [%], ``n_ok`` (seeds with a result)."""
+    and ``<point>_mean`` ... [%], ``n_ok`` (seeds with a result).
+
+    Parameters
+    ----------
+    summary : Summary
+        From :func:`analysis.sensitivity.study.summarise`.
+
+    Returns
+    -------
+    dict of str to list
+        Column name to its values, rows in the order of ``summary.rows``.
+    """
     points = sorted({k for r in summary.rows for k in r
                      if k not in ("parameter", "value", "controller", "seeds", "failed",
                                   "objective")})
@@ -69,7 +80,31 @@ def _csv(cols: Mapping[str, list]) -> bytes:
 def write_outputs(out: str | Path, summary: Summary, jobs: Sequence[Job],
                   outcomes: Mapping[str, Outcome], settings: Mapping[str, Any], command: str,
                   pdf: bool = True) -> dict[str, Path]:
-    """Write the study's result set into ``out``; returns the paths by kind."""
+    """Write the study's result set into ``out``; returns the paths by kind.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output folder.
+    summary : Summary
+        From :func:`analysis.sensitivity.study.summarise`.
+    jobs : sequence of Job
+        Every job of the study, listed in the JSON with its status.
+    outcomes : mapping of str to Outcome
+        Outcome by job key.
+    settings : mapping
+        The study's settings, recorded in the JSON.
+    command : str
+        The command line, recorded in the JSON and the manifest.
+    pdf : bool
+        Also write ``sensitivity.pdf``.
+
+    Returns
+    -------
+    dict of str to Path
+        The files written by kind (``json``, ``csv``, ``mat``, ``pdf``);
+        the manifest, :data:`MANIFEST`, is written last.
+    """
     out = Path(out)
     doc = {"schema": "abcf-suspension/sensitivity", "schema_version": 1, "command": command,
            "settings": dict(settings), "rows": summary.rows, "verdicts": summary.verdicts,

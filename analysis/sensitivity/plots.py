@@ -44,7 +44,20 @@ def _errorbars(ax: Any, rows: Sequence[dict], key: str, scale: float, style: dic
 
 
 def parameter_figure(summary: Summary, parameter: str) -> "Figure":
-    """The objective's and each point's ISE reduction against one setting."""
+    """The objective's and each point's ISE reduction against one setting.
+
+    Parameters
+    ----------
+    summary : Summary
+        From :func:`analysis.sensitivity.study.summarise`.
+    parameter : str
+        The setting (a key of :data:`~analysis.sensitivity.study.PARAMETERS`).
+
+    Returns
+    -------
+    Figure
+        An A4 landscape page.
+    """
     setting = PARAMETERS[parameter]
     controllers = [c for c in STYLE if _rows(summary, parameter, c)]
     points = sorted({k for r in summary.rows if r["parameter"] == parameter for k in r
@@ -77,7 +90,18 @@ def parameter_figure(summary: Summary, parameter: str) -> "Figure":
 
 def verdict_text(summary: Summary) -> str:
     """The table: at each value, each controller's objective reduction (mean +- std over
-    seeds) and, with both controllers, which one's is larger."""
+    seeds) and, with both controllers, which one's is larger.
+
+    Parameters
+    ----------
+    summary : Summary
+        From :func:`analysis.sensitivity.study.summarise`.
+
+    Returns
+    -------
+    str
+        Monospace text.
+    """
     lines = [f"{'setting':<9} {'value':>12}  {'ABCF [%]':>18}  {'LQR [%]':>18}  "
              f"{'ABCF-LQR':>9}  verdict"]
     rows = {(r["parameter"], r["value"], r["controller"]): r for r in summary.rows}
@@ -110,7 +134,19 @@ def verdict_text(summary: Summary) -> str:
 
 
 def sensitivity_pages(summary: Summary) -> list:
-    """Every page: the verdict table, then one figure per setting."""
+    """Every page: the verdict table, then one figure per setting.
+
+    Parameters
+    ----------
+    summary : Summary
+        From :func:`analysis.sensitivity.study.summarise`.
+
+    Returns
+    -------
+    list of Figure or callable
+        The pages of ``sensitivity.pdf``, in order: the verdict pages, then for each
+        setting a callable that draws its figure (:func:`model.workbench.figures.pdf_bytes`).
+    """
     pages: list = [fig for _, fig in text_pages("Sensitivity: ABCF against the tuned LQR",
                                                 verdict_text(summary))]
     for parameter in dict.fromkeys(r["parameter"] for r in summary.rows):

@@ -31,6 +31,7 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
     Parameters
     ----------
     jobs : iterable of Job
+        The jobs of the study (:func:`~analysis.sensitivity.study.plan_jobs`).
     cache_dir : Path
         Holds one folder per job key.
     workers : int

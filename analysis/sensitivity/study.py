@@ -84,12 +84,37 @@ class Setting:
     lqr: Callable[[float], tuple[str, ...]] | None = None
 
     def values(self, factors: Sequence[float] = DEFAULT_FACTORS) -> tuple[float, ...]:
-        """The study's values: ``factors`` times the nominal value."""
+        """The study's values: ``factors`` times the nominal value.
+
+        Parameters
+        ----------
+        factors : sequence of float
+            Multiples of the nominal value [-].
+
+        Returns
+        -------
+        tuple of float
+            The values, in the units of the setting.
+        """
         return tuple(float(f) * self.nominal for f in factors)
 
     def arguments(self, controller: str, value: float) -> tuple[str, ...]:
         """The ``tuning.abc`` arguments that set ``value`` for ``controller``
-        (none at the nominal value, or when the setting does not apply)."""
+        (none at the nominal value, or when the setting does not apply).
+
+        Parameters
+        ----------
+        controller : str
+            ``"abcf"`` or ``"lqr"``.
+        value : float
+            The setting's value, in its units.
+
+        Returns
+        -------
+        tuple of str
+            The arguments; empty at the nominal value or when the setting
+            does not apply to ``controller``.
+        """
         if math.isclose(value, self.nominal, rel_tol=1e-12, abs_tol=0.0):
             return ()
         make = self.abcf if controller == "abcf" else self.lqr
@@ -138,7 +163,22 @@ def code_fingerprint() -> str:
 
 
 def job_key(arguments: Sequence[str], code: str, versions: Mapping[str, str]) -> str:
-    """Name of a job's folder: a hash of its arguments, the code and the package versions."""
+    """Name of a job's folder: a hash of its arguments, the code and the package versions.
+
+    Parameters
+    ----------
+    arguments : sequence of str
+        The ``tuning.abc`` arguments of the job.
+    code : str
+        The code's fingerprint (:func:`code_fingerprint`).
+    versions : mapping of str to str
+        Package versions.
+
+    Returns
+    -------
+    str
+        20 hexadecimal digits of the SHA-256 of the three.
+    """
     text = repr((tuple(arguments), code, sorted(versions.items())))
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -156,6 +196,7 @@ class Job:
     value : float
         Its value [SI units].
     seed : int
+        The tuning's seed.
     arguments : tuple of str
         The ``tuning.abc`` arguments, without ``--out``.
     key : str
@@ -183,9 +224,17 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
     values : mapping
         Values of each parameter [SI units].
     seeds : sequence of int
+        The tuning seeds of every (controller, parameter, value).
     controllers : sequence of str
+        Among :data:`CONTROLLERS`.
     extra : sequence of str
         Arguments given to every run (the budget, ``--cycles 5`` ...).
+    code : str, optional
+        The code's fingerprint in the keys (default
+        :func:`code_fingerprint`).
+    versions : mapping, optional
+        Package versions in the keys (default
+        :func:`model.workbench.files.package_versions`).
 
     Returns
     -------
@@ -235,7 +284,19 @@ class Outcome:
 
 
 def read_outcome(folder: Path) -> Outcome | None:
-    """The outcome of a finished job folder, or None when it holds no finished run."""
+    """The outcome of a finished job folder, or None when it holds no finished run.
+
+    Parameters
+    ----------
+    folder : Path
+        A job folder.
+
+    Returns
+    -------
+    Outcome or None
+        From its ``abc_result.json``: the ISE reductions [%], or the
+        run's status and message when it found no result.
+    """
     import json
 
     from tuning.results import read_lqr_result, read_result
@@ -257,7 +318,13 @@ def read_outcome(folder: Path) -> Outcome | None:
 
 
 def environment() -> dict[str, str]:
-    """This process's environment with the repository first on ``PYTHONPATH``."""
+    """This process's environment with the repository first on ``PYTHONPATH``.
+
+    Returns
+    -------
+    dict of str to str
+        The environment of a job's process.
+    """
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(_ROOT), *filter(None, [env.get("PYTHONPATH")])])
     return env
@@ -269,6 +336,20 @@ def job_command(job: Job, resume: bool, kernel: str = "auto") -> list[str]:
     ``--out`` is the job's key, relative, so that the command a run records
     is the same wherever it runs (here or on a Dask worker); ``--kernel``
     is not part of the key (every kernel gives the same results to the last bit).
+
+    Parameters
+    ----------
+    job : Job
+        The tuning run.
+    resume : bool
+        Add ``--resume`` (continue from the job folder's checkpoint).
+    kernel : str
+        ``--kernel`` of the run.
+
+    Returns
+    -------
+    list of str
+        The command, ``sys.executable`` first.
     """
     return [sys.executable, "-m", "tuning.abc", *job.arguments, "--workers", "1",
             "--no-pdf", "--quiet", "--kernel", str(kernel), "--out", job.key,
@@ -276,7 +357,24 @@ def job_command(job: Job, resume: bool, kernel: str = "auto") -> list[str]:
 
 
 def job_outcome(folder: Path, returncode: int, stderr: str) -> Outcome:
-    """The outcome of a job whose process ended with ``returncode`` and ``stderr``."""
+    """The outcome of a job whose process ended with ``returncode`` and ``stderr``.
+
+    Parameters
+    ----------
+    folder : Path
+        The job folder.
+    returncode : int
+        The process's exit code.
+    stderr : str
+        Its standard error.
+
+    Returns
+    -------
+    Outcome
+        The folder's outcome (:func:`read_outcome`) after exit code 0 or
+        :data:`EXIT_NO_FINITE_COST`; otherwise ``"failed"`` with the last line of
+        ``stderr`` (or the exit code).
+    """
     if returncode in (0, EXIT_NO_FINITE_COST):
         got = read_outcome(folder)
         if got is not None:
@@ -317,7 +415,20 @@ def _spread(values: Sequence[float]) -> dict[str, float]:
 
 
 def summarise(jobs: Sequence[Job], outcomes: Mapping[str, Outcome]) -> Summary:
-    """Group the outcomes by (parameter, value, controller) over the seeds."""
+    """Group the outcomes by (parameter, value, controller) over the seeds.
+
+    Parameters
+    ----------
+    jobs : sequence of Job
+        Every job of the study.
+    outcomes : mapping of str to Outcome
+        Outcome by job key.
+
+    Returns
+    -------
+    Summary
+        The rows and verdicts.
+    """
     groups: dict[tuple[str, float, str], list[Job]] = {}
     for job in jobs:
         groups.setdefault((job.parameter, job.value, job.controller), []).append(job)
