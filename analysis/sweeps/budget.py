@@ -54,6 +54,11 @@ def batch_bytes(n_samples: float, n_points: int, own_road: bool, own_block: bool
     own_block : bool
         Each point has its own disturbance block (its own road or torque;
         else one block is shared).
+
+    Returns
+    -------
+    float
+        The estimate [bytes].
     """
     per_call = min(int(n_points), POINTS_PER_CALL)
     roads = (per_call if own_road else 1) + ROADS_KEPT

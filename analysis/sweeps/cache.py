@@ -55,7 +55,27 @@ def code_fingerprint() -> str:
 
 def cache_key(spec: SweepSpec, contender: ContenderSpec, versions: Mapping[str, str] | None = None,
               code: str | None = None) -> str:
-    """Hash of a sweep's settings, a contender's provenance, package versions and code."""
+    """Hash of a sweep's settings, a contender's provenance, package versions and code.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+    contender : ContenderSpec
+        The contender (:func:`analysis.sweeps.contenders.contender_specs`).
+    versions : mapping, optional
+        Package versions (default
+        :func:`model.workbench.files.package_versions`).
+    code : str, optional
+        The code's fingerprint (default :func:`code_fingerprint`).
+
+    Returns
+    -------
+    str
+        20 hexadecimal digits of the SHA-256 of :data:`CACHE_VERSION`, the signals,
+        the sweep, the contender, the start (:func:`analysis.sweeps.rest.rest_key`), the
+        versions and the code.
+    """
     material = {"cache_version": CACHE_VERSION, "signals": SIGNALS, "sweep": spec.to_dict(),
                 "contender": contender.key_material(), "start": rest_key(),
                 "versions": dict(versions if versions is not None else package_versions()),
@@ -65,7 +85,24 @@ def cache_key(spec: SweepSpec, contender: ContenderSpec, versions: Mapping[str, 
 
 
 def cache_path(cache_dir: Path, spec: SweepSpec, contender: ContenderSpec, key: str) -> Path:
-    """``CACHE/<sweep>_<kind>_<key>.json``."""
+    """``CACHE/<sweep>_<kind>_<key>.json``.
+
+    Parameters
+    ----------
+    cache_dir : Path
+        The cache folder.
+    spec : SweepSpec
+        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+    contender : ContenderSpec
+        The contender (:func:`analysis.sweeps.contenders.contender_specs`).
+    key : str
+        From :func:`cache_key`.
+
+    Returns
+    -------
+    Path
+        The cache file of this sweep, contender and key.
+    """
     return cache_dir / f"{spec.name}_{contender.kind}_{key}.json"
 
 
@@ -85,6 +122,20 @@ def load_cached(path: Path, spec: SweepSpec, key: str) -> SweepCosts | None:
     JSON, does not match its content digest (edited by hand or damaged), or
     holds another key or another number of points is a miss with a
     :class:`CacheWarning` naming the file.
+
+    Parameters
+    ----------
+    path : Path
+        From :func:`cache_path`.
+    spec : SweepSpec
+        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+    key : str
+        From :func:`cache_key`: the file must hold this key.
+
+    Returns
+    -------
+    SweepCosts or None
+        The costs (``cached`` True), or None for a miss.
     """
     try:
         text = path.read_text()
@@ -111,7 +162,30 @@ def load_cached(path: Path, spec: SweepSpec, key: str) -> SweepCosts | None:
 
 def store(path: Path, key: str, spec: SweepSpec, contender: ContenderSpec, costs: SweepCosts,
           versions: Mapping[str, Any], code: str) -> Path:
-    """Write one sealed cache file atomically (what :func:`load_cached` reads back)."""
+    """Write one sealed cache file atomically (what :func:`load_cached` reads back).
+
+    Parameters
+    ----------
+    path : Path
+        From :func:`cache_path`.
+    key : str
+        From :func:`cache_key`.
+    spec : SweepSpec
+        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+    contender : ContenderSpec
+        The contender (:func:`analysis.sweeps.contenders.contender_specs`).
+    costs : SweepCosts
+        The costs to keep.
+    versions : mapping
+        Package versions, recorded in the file.
+    code : str
+        The code's fingerprint, recorded in the file.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
     return write_json(path, seal({"key": key, "sweep": spec.to_dict(),
                                   "contender": contender.provenance(),
                                   "versions": dict(versions), "code": code,

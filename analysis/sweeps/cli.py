@@ -71,7 +71,12 @@ has no option: ``--quick`` always sets it)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m analysis.sweeps``."""
+    """The argument parser of ``python -m analysis.sweeps``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     d = SweepSettings()
     p = _Parser(
         prog=PROG,
@@ -136,7 +141,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def settings_from_args(args: argparse.Namespace, argv: Sequence[str]) -> SweepSettings:
-    """:class:`SweepSettings` from parsed arguments (``--quick`` then explicit options)."""
+    """:class:`SweepSettings` from parsed arguments (``--quick`` then explicit options).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From :func:`build_parser`.
+    argv : sequence of str
+        The arguments given: with ``--quick``, an option given
+        explicitly wins over the quick value.
+
+    Returns
+    -------
+    SweepSettings
+        Validated settings.
+    """
     given = {a.split("=")[0] for a in argv if a.startswith("--")}
     values = dict(points=args.points, uncertainty_points=args.uncertainty_points,
                   monte_carlo=args.monte_carlo, seed=args.seed, distribution=args.distribution,
@@ -253,6 +272,11 @@ def _seed_notes(contenders: Sequence, sources: Sequence[tuple[str, str | None]]
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.sweeps``: parse, check, run the sweeps, write the files.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Arguments (default ``sys.argv[1:]``).
 
     Returns
     -------

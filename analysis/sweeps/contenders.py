@@ -103,7 +103,12 @@ class ContenderSpec:
     def build(self) -> "Contender":
         """The :class:`analysis.contenders.Contender` (builds CasADi functions); a seed's
         is named by its label and has ``info["seed"]`` (as
-        :mod:`analysis.comparison.seeds` reads it)."""
+        :mod:`analysis.comparison.seeds` reads it).
+
+        Returns
+        -------
+        analysis.contenders.Contender
+        """
         c = self._build()
         if self.seed is None:
             return c
@@ -127,11 +132,29 @@ class ContenderSpec:
 
     def cost_runner(self, workers: int = DEFAULT_WORKERS,
                     compile: CompileOptions | None = None) -> BatchCostRunner:
-        """Compiled batch runner of this contender integrating :data:`SIGNALS`."""
+        """Compiled batch runner of this contender integrating :data:`SIGNALS`.
+
+        Parameters
+        ----------
+        workers : int
+            Threads of one batch.
+        compile : CompileOptions, optional
+            How the runner is compiled (default :class:`model.compute.compiled.CompileOptions`).
+
+        Returns
+        -------
+        BatchCostRunner
+        """
         return self.build().cost_runner(SIGNALS, workers, compile)
 
     def key_material(self) -> dict[str, Any]:
-        """What identifies the contender's numbers (provenance without labels)."""
+        """What identifies the contender's numbers (provenance without labels).
+
+        Returns
+        -------
+        dict
+            JSON-able; part of the cache key (:func:`analysis.sweeps.cache.cache_key`).
+        """
         cl = None if self.closed_loop is None else dataclasses.asdict(self.closed_loop)
         out = {"kind": self.kind, "centres": self.centres, "closed_loop": cl,
                "lqr_weights": None if self.lqr_weights is None else dict(self.lqr_weights),
@@ -142,7 +165,12 @@ class ContenderSpec:
         return out
 
     def provenance(self) -> dict[str, Any]:
-        """JSON-able provenance for result files."""
+        """JSON-able provenance for result files.
+
+        Returns
+        -------
+        dict
+        """
         out = self.key_material()
         out["name"] = self.name
         out["source"] = self.source or _SOURCES[self.kind]
@@ -153,7 +181,17 @@ class ContenderSpec:
 
 
 def is_seeds_folder(path: str | Path | None) -> bool:
-    """Whether ``path`` names a seeds folder (:func:`tuning.results.result_kind`)."""
+    """Whether ``path`` names a seeds folder (:func:`tuning.results.result_kind`).
+
+    Parameters
+    ----------
+    path : str or Path or None
+        An ``--abc`` or ``--lqr`` value; None or empty: not a folder.
+
+    Returns
+    -------
+    bool
+    """
     if path is None or not str(path).strip():
         return False
     from tuning.results import result_kind
@@ -171,7 +209,10 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
         ``--controller lqr --seeds`` (LQR, when :func:`tuning.seeds.summary.read_seeds`
         reads it: each seed's result then has ``weights``).
     kind : {"abcf", "lqr"}
+        Which controller the folder holds.
     force_bound : float, optional
+        Clip every seed's commanded forces to ``+-force_bound`` [N]
+        (None: no common bound).
     design_overrides : tuple of (str, float)
         Parameters the LQR is designed for.
 
@@ -268,6 +309,12 @@ def contender_specs(kinds: str | Sequence[str] = CONTENDER_KINDS, abc: str | Pat
     force_bound : float or None
         Equal authority: every controller's forces within ``+-force_bound`` [N]
         (default :data:`analysis.options.DEFAULT_FORCE_BOUND`).
+
+    Returns
+    -------
+    tuple of ContenderSpec
+        In the order of ``kinds`` (a kind given twice counts once); a seeds folder
+        gives one per seed, a tuned LQR is followed by the Bryson LQR.
 
     Raises
     ------

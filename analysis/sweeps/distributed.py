@@ -48,7 +48,20 @@ _BUILD_LOCK = threading.Lock()
 
 @lru_cache(maxsize=16)
 def probe_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT) -> str:
-    """:func:`model.workbench.dask.probe_scheduler`, remembered per address and timeout."""
+    """:func:`model.workbench.dask.probe_scheduler`, remembered per address and timeout.
+
+    Parameters
+    ----------
+    address : str
+        The scheduler's address.
+    timeout : float
+        Seconds to wait for an answer [s].
+
+    Returns
+    -------
+    str
+        The address as ``tcp://HOST:PORT``.
+    """
     return _probe_scheduler(address, timeout)
 
 
@@ -62,10 +75,16 @@ def worker_runner(spec: ContenderSpec, workers: int, compile: Any = None) -> Any
     Parameters
     ----------
     spec : ContenderSpec
+        The contender.
     workers : int
         Threads of one batch.
     compile : CompileOptions, optional
         How the runner is compiled (the batch kernel); part of the cache key.
+
+    Returns
+    -------
+    BatchCostRunner
+        The same object for the same arguments within one process.
     """
     with _BUILD_LOCK:  # two tasks of one worker must not build the same runner twice
         return _cached_runner(spec, workers, compile)
@@ -74,6 +93,19 @@ def worker_runner(spec: ContenderSpec, workers: int, compile: Any = None) -> Any
 def evaluate_points(sweep: SweepSpec, contender: ContenderSpec, indices: Sequence[int],
                     workers: int, compile: Any = None) -> dict[str, Any]:
     """A task: some points of a sweep, on the worker that runs it.
+
+    Parameters
+    ----------
+    sweep : SweepSpec
+        The sweep.
+    contender : ContenderSpec
+        The contender.
+    indices : sequence of int
+        The points to run.
+    workers : int
+        Threads of one batch on the worker.
+    compile : CompileOptions, optional
+        How the runner is compiled (default :class:`model.compute.compiled.CompileOptions`).
 
     Returns
     -------
@@ -107,6 +139,7 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
     Parameters
     ----------
     tasks : sequence of (SweepSpec, ContenderSpec)
+        The sweeps to evaluate, each for one contender.
     scheduler : str or distributed.Client
         Scheduler address (``tcp://host:8786``) or a connected client.
     workers : int
@@ -120,8 +153,10 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
         Called as ``done(k, costs)`` as soon as every point of ``tasks[k]``
         is back (the caller caches it, so an interrupted run keeps it).
     timeout : float
-        Seconds to wait for the scheduler to accept and to answer
+        Seconds to wait for the scheduler to accept and to answer [s]
         (:func:`probe_scheduler`, then the client's connection).
+    compile : CompileOptions, optional
+        How the runner is compiled (default :class:`model.compute.compiled.CompileOptions`).
 
     Returns
     -------

@@ -38,6 +38,7 @@ def evaluate_sweep(spec: SweepSpec, runner: "BatchCostRunner", contender: str = 
     Parameters
     ----------
     spec : SweepSpec
+        The sweep.
     runner : BatchCostRunner
         Integrating :data:`analysis.sweeps.spec.SIGNALS`
         (:meth:`analysis.sweeps.ContenderSpec.cost_runner`).

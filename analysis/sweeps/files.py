@@ -57,7 +57,17 @@ PDF_METADATA = {"Title": "Robustness sweeps (Fig. 13 analogue)"}
 
 
 def csv_bytes(result: SweepsResult) -> bytes:
-    """The content of ``sweeps.csv`` (:data:`CSV_COLUMNS`)."""
+    """The content of ``sweeps.csv`` (:data:`CSV_COLUMNS`).
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+
+    Returns
+    -------
+    bytes
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(CSV_COLUMNS)
@@ -80,7 +90,17 @@ def csv_bytes(result: SweepsResult) -> bytes:
 
 
 def spread_csv_bytes(result: SweepsResult) -> bytes:
-    """The content of :data:`SPREAD_CSV` (:data:`SPREAD_COLUMNS`)."""
+    """The content of :data:`SPREAD_CSV` (:data:`SPREAD_COLUMNS`).
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+
+    Returns
+    -------
+    bytes
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(SPREAD_COLUMNS)
@@ -106,7 +126,9 @@ def write_outputs(result: SweepsResult, out_dir: str | Path,
     Parameters
     ----------
     result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
     out_dir : path
+        Output folder.
     command : str, optional
         Command line recorded in the JSON.
 
@@ -136,6 +158,16 @@ def write_outputs(result: SweepsResult, out_dir: str | Path,
 
 def read_outputs(out_dir: str | Path) -> dict[str, Any]:
     """The content of ``sweeps.json`` of a complete result set.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The folder of a result set.
+
+    Returns
+    -------
+    dict
+        The parsed JSON.
 
     Raises
     ------

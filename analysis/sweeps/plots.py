@@ -140,20 +140,55 @@ def _grid_figure(result: "SweepsResult", names: Sequence[str], title: str,
 
 
 def plot_fig13(result: "SweepsResult") -> "Figure":
-    """The paper's Fig. 13 a-d: J against amplitude and torque, all contenders."""
+    """The paper's Fig. 13 a-d: J against amplitude and torque, all contenders.
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+
+    Returns
+    -------
+    Figure
+        An A4 landscape page.
+    """
     return _grid_figure(result, FIG13_SWEEPS,
                         "Fig. 13 analogue: cost J of eq. (20) against the disturbance")
 
 
 def plot_fig13_relative(result: "SweepsResult") -> "Figure":
-    """Fig. 13 a-d as ratios of each active contender's J to the passive J."""
+    """Fig. 13 a-d as ratios of each active contender's J to the passive J.
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+
+    Returns
+    -------
+    Figure
+        An A4 landscape page.
+    """
     return _grid_figure(result, FIG13_SWEEPS,
                         "Fig. 13 analogue relative to the passive vehicle", relative=True)
 
 
 def plot_uncertainty(result: "SweepsResult", relative: bool = False) -> "Figure":
     """J against the spring, damper and actuator factors and the friction mu
-    (logarithmic J axis: the contenders differ by orders of magnitude)."""
+    (logarithmic J axis: the contenders differ by orders of magnitude).
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+    relative : bool
+        Plot each contender's J divided by the passive J [-] instead of J.
+
+    Returns
+    -------
+    Figure
+        An A4 landscape page.
+    """
     what = "relative to passive" if relative else "cost J (log scale)"
     return _grid_figure(result, UNCERTAINTY_SWEEPS,
                         f"Parametric uncertainty on the training square road: {what}", relative,
@@ -162,7 +197,20 @@ def plot_uncertainty(result: "SweepsResult", relative: bool = False) -> "Figure"
 
 def plot_capacity(result: "SweepsResult", relative: bool = False) -> "Figure":
     """J against the valve limit ``x_v_max`` and the supply pressure ``P_s`` on the
-    large square road (docs/sweeps.md, valve capacity)."""
+    large square road (docs/sweeps.md, valve capacity).
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+    relative : bool
+        Plot each contender's J divided by the passive J [-] instead of J.
+
+    Returns
+    -------
+    Figure
+        An A4 landscape page.
+    """
     what = "relative to passive" if relative else "cost J"
     return _grid_figure(result, CAPACITY_SWEEPS, f"Valve capacity: {what}", relative)
 
@@ -212,7 +260,18 @@ def _monte_carlo_ratios(ax: Any, result: "SweepsResult") -> None:
 
 
 def plot_monte_carlo(result: "SweepsResult") -> "Figure":
-    """Spread of J over the Monte Carlo draws: box plots and paired ratios."""
+    """Spread of J over the Monte Carlo draws: box plots and paired ratios.
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+
+    Returns
+    -------
+    Figure
+        An A4 landscape page.
+    """
     fig = new_figure(A4_LANDSCAPE, layout="constrained")
     a1, a2 = fig.subplots(1, 2)
     _monte_carlo_boxes(a1, result)
@@ -222,7 +281,17 @@ def plot_monte_carlo(result: "SweepsResult") -> "Figure":
 
 
 def sweep_figures(result: "SweepsResult") -> list[tuple[str, "Figure"]]:
-    """(page title, figure) of every plot the result supports, in report order."""
+    """(page title, figure) of every plot the result supports, in report order.
+
+    Parameters
+    ----------
+    result : SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
+
+    Returns
+    -------
+    list of (str, Figure)
+    """
     names = {s.name for s in result.specs}
     compared = "passive" in result.contenders and len(result.contenders) > 1
     figs: list[tuple[str, Any]] = []

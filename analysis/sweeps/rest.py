@@ -37,7 +37,14 @@ REST_METHOD = "flat road from zero, one chunk at a time, until no state moves by
 
 
 def rest_key() -> dict[str, object]:
-    """What defines the start of every sweep run (in the cache key)."""
+    """What defines the start of every sweep run (in the cache key).
+
+    Returns
+    -------
+    dict
+        The start (``"rest"``), :data:`REST_METHOD`, the tolerance and the
+        longest settling time [s].
+    """
     return {"start": "rest", "method": REST_METHOD, "tolerance": REST_TOLERANCE,
             "max_time_s": MAX_REST_TIME}
 

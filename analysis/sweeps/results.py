@@ -33,6 +33,7 @@ class SweepCosts:
     Attributes
     ----------
     sweep, contender : str
+        The sweep's and the contender's names.
     h : float
         Step of the runs [s].
     ise : ndarray, shape (n, 6)
@@ -91,14 +92,30 @@ class SweepCosts:
 
     def J(self, point5: str = "seat") -> np.ndarray:
         r"""Eq. (20) summed over the samples, :func:`model.evaluation.metrics.eq20_cost` [m^2];
-        ``inf`` for a rejected run."""
+        ``inf`` for a rejected run.
+
+        Parameters
+        ----------
+        point5 : {"seat", "body"}
+            The fifth point: the seat ``z_us5`` or the body under it ``z_s5``.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            J of each point [m^2].
+        """
         check_point5(point5)
         cols = [SIGNALS.index(n) for n in SIGNALS[:4] + (POINT5_SIGNALS[point5],)]
         J = eq20_cost(self.ise[:, cols], self.h)
         return np.where(self.rejected | ~np.isfinite(J), np.inf, J)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able arrays (``inf`` as the string "inf", by :func:`model.workbench.files.jsonable`)."""
+        """JSON-able arrays (``inf`` as the string "inf", by :func:`model.workbench.files.jsonable`).
+
+        Returns
+        -------
+        dict
+        """
         return {"sweep": self.sweep, "contender": self.contender, "h": self.h,
                 "ise": self.ise, "peak": self.peak, "pressure_ratio": self.pressure_ratio,
                 "saturated_fraction": self.saturated_fraction,
@@ -109,7 +126,19 @@ class SweepCosts:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], cached: bool = True) -> "SweepCosts":
-        """Inverse of :meth:`to_dict` (reads the string "inf" back as ``inf``)."""
+        """Inverse of :meth:`to_dict` (reads the string "inf" back as ``inf``).
+
+        Parameters
+        ----------
+        data : mapping
+            From :meth:`to_dict`.
+        cached : bool
+            Mark the costs as read from the cache.
+
+        Returns
+        -------
+        SweepCosts
+        """
         def f(k: str) -> np.ndarray:
             return np.array(data[k], dtype=float)  # NumPy parses "inf"
         return cls(sweep=data["sweep"], contender=data["contender"], h=float(data["h"]),
@@ -125,7 +154,18 @@ class SweepCosts:
 
     @classmethod
     def concatenate(cls, parts: Sequence["SweepCosts"]) -> "SweepCosts":
-        """Join the costs of consecutive point ranges of one sweep."""
+        """Join the costs of consecutive point ranges of one sweep.
+
+        Parameters
+        ----------
+        parts : sequence of SweepCosts
+            The ranges, in point order.
+
+        Returns
+        -------
+        SweepCosts
+            Every point; ``wall_time`` is the sum of the parts'.
+        """
         first = parts[0]
 
         def cat(k: str) -> np.ndarray:
@@ -144,6 +184,7 @@ class SweepsResult:
     Attributes
     ----------
     specs : tuple of SweepSpec
+        The sweeps run (:func:`analysis.sweeps.spec.define_sweeps`).
     contenders : tuple of str
         Contender names, in legend order.
     provenance : dict
@@ -173,7 +214,17 @@ class SweepsResult:
     point5: str = "seat"
 
     def spec(self, name: str) -> SweepSpec:
-        """The specification of a sweep."""
+        """The specification of a sweep.
+
+        Parameters
+        ----------
+        name : str
+            The sweep's name.
+
+        Returns
+        -------
+        SweepSpec
+        """
         for s in self.specs:
             if s.name == name:
                 return s
@@ -181,11 +232,29 @@ class SweepsResult:
                          + ", ".join(s.name for s in self.specs))
 
     def J(self, sweep: str, contender: str) -> np.ndarray:
-        """Cost of eq. (20) of one contender along one sweep [m^2] (inf: rejected)."""
+        """Cost of eq. (20) of one contender along one sweep [m^2] (inf: rejected).
+
+        Parameters
+        ----------
+        sweep : str
+            The sweep's name.
+        contender : str
+            The contender's name.
+
+        Returns
+        -------
+        ndarray
+            J of each point [m^2], with the result's :attr:`point5`.
+        """
         return self.costs[sweep][contender].J(self.point5)
 
     def to_dict(self) -> dict[str, Any]:
-        """Everything in ``sweeps.json``."""
+        """Everything in ``sweeps.json``.
+
+        Returns
+        -------
+        dict
+        """
         sweeps = {}
         for s in self.specs:
             costs = self.costs[s.name]

@@ -62,6 +62,7 @@ def run_sweeps(specs: Sequence[SweepSpec], contenders: Sequence[ContenderSpec], 
     progress : bool
         Show a tqdm bar of the points.
     point5 : {"seat", "body"}
+        The fifth point of eq. (20): the seat or the body under it.
     settings : SweepSettings, optional
         Recorded in the result.
     notes : sequence of str

@@ -85,12 +85,32 @@ Items = tuple[tuple[str, Any], ...]
 
 
 def as_items(mapping: Mapping[str, Any] | None) -> Items:
-    """A mapping as a sorted tuple of (key, value) pairs (hashable, picklable)."""
+    """A mapping as a sorted tuple of (key, value) pairs (hashable, picklable).
+
+    Parameters
+    ----------
+    mapping : mapping or None
+        The mapping (None: empty).
+
+    Returns
+    -------
+    tuple of (str, object)
+    """
     return tuple(sorted((str(k), v) for k, v in (mapping or {}).items()))
 
 
 def check_point5(point5: Any) -> str:
     """``point5`` if it is a reading of eq. (20)'s fifth point ("seat" or "body").
+
+    Parameters
+    ----------
+    point5 : object
+        The value to check.
+
+    Returns
+    -------
+    str
+        ``point5``.
 
     Raises
     ------
@@ -136,11 +156,25 @@ class RoadSpec:
 
         Profiles are immutable (read-only arrays), so the last few built in
         this process are kept and shared (a random road takes 0.3 s).
+
+        Parameters
+        ----------
+        extra : tuple of (str, object)
+            Keywords of the road maker that override the specification's.
+
+        Returns
+        -------
+        RoadProfile
         """
         return _build_road(self, tuple(extra))
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able description."""
+        """JSON-able description.
+
+        Returns
+        -------
+        dict
+        """
         return {"name": self.name, "duration_s": self.duration, "dt_s": self.dt,
                 "kwargs": dict(self.kwargs)}
 
@@ -217,13 +251,29 @@ class SweepSpec:
         return len(self.points)
 
     def parameters(self, index: int) -> Parameters:
-        """Plant parameters of point ``index``."""
+        """Plant parameters of point ``index``.
+
+        Parameters
+        ----------
+        index : int
+            The point.
+
+        Returns
+        -------
+        Parameters
+            The defaults with the sweep's overrides and the point's own.
+        """
         over = dict(self.base_overrides)
         over.update(dict(self.points[index].overrides))
         return Parameters().with_overrides(over)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able description (the cache key is a hash of it)."""
+        """JSON-able description (the cache key is a hash of it).
+
+        Returns
+        -------
+        dict
+        """
         return {"name": self.name, "title": self.title, "axis": self.axis, "unit": self.unit,
                 "values": list(self.values), "road": self.road.to_dict(),
                 "points": [{"road": dict(p.road), "torque_x": p.torque_x,
@@ -345,13 +395,28 @@ class SweepSettings:
     @classmethod
     def quick(cls, **changes: Any) -> "SweepSettings":
         """Short runs and few points (reports and tests): :data:`QUICK` (3 points,
-        10 s, 1 training period, 4 samples), then ``changes``."""
+        10 s, 1 training period, 4 samples), then ``changes``.
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`SweepSettings` set after :data:`QUICK`.
+
+        Returns
+        -------
+        SweepSettings
+        """
         base = dict(QUICK)
         base.update(changes)
         return cls(**base)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able copy."""
+        """JSON-able copy.
+
+        Returns
+        -------
+        dict
+        """
         return dataclasses.asdict(self)
 
 
@@ -390,7 +455,18 @@ def select_sweeps(names: str | Iterable[str]) -> tuple[str, ...]:
 
 
 def parameter_overrides(parameters: Parameters | None) -> dict[str, float]:
-    """Flat parameters of ``parameters`` that differ from the defaults."""
+    """Flat parameters of ``parameters`` that differ from the defaults.
+
+    Parameters
+    ----------
+    parameters : Parameters or None
+        The parameters (None: no override).
+
+    Returns
+    -------
+    dict of str to float
+        Flat name to value (SI units).
+    """
     if parameters is None:
         return {}
     default = Parameters().to_flat()
@@ -494,7 +570,20 @@ def _samples(duration: float, dt: float) -> float:
 def sweep_memory(names: str | Sequence[str],
                  settings: SweepSettings | None = None) -> list[tuple[str, float]]:
     """Estimated peak memory of each named sweep's batch [bytes], computed from the
-    settings alone (nothing is allocated; :mod:`analysis.sweeps.budget`)."""
+    settings alone (nothing is allocated; :mod:`analysis.sweeps.budget`).
+
+    Parameters
+    ----------
+    names : str or sequence of str
+        Sweep names (see :func:`select_sweeps`).
+    settings : SweepSettings, optional
+        Default :class:`SweepSettings`.
+
+    Returns
+    -------
+    list of (str, float)
+        Sweep name and its estimate [bytes].
+    """
     s = settings or SweepSettings()
     fig13 = _samples(s.duration, s.dt)
     training = _training_road_spec(s.training_periods)
@@ -524,6 +613,7 @@ def define_sweeps(names: str | Sequence[str], settings: SweepSettings | None = N
     names : str or sequence of str
         Sweep names (see :func:`select_sweeps`).
     settings : SweepSettings, optional
+        Ranges, durations and points (default :class:`SweepSettings`).
     overrides : mapping, optional
         Parameter overrides (flat names, SI units) of every point; a sweep's
         own parameter (e.g. ``spring_factor``) wins over them.

@@ -41,6 +41,7 @@ def monte_carlo_stats(result: Any, sweep: str = MONTE_CARLO) -> dict[str, Any]:
     Parameters
     ----------
     result : analysis.sweeps.results.SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
     sweep : str
         The Monte Carlo sweep's name.
 
@@ -73,6 +74,7 @@ def seed_groups(result: Any) -> dict[str, list[str]]:
     Parameters
     ----------
     result : analysis.sweeps.results.SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
 
     Returns
     -------
@@ -115,6 +117,7 @@ def seeds_spread(result: Any) -> dict[str, dict[str, Any]]:
     Parameters
     ----------
     result : analysis.sweeps.results.SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
 
     Returns
     -------
@@ -231,6 +234,7 @@ def format_summary(result: Any) -> str:
     Parameters
     ----------
     result : analysis.sweeps.results.SweepsResult
+        From :func:`analysis.sweeps.run.run_sweeps`.
 
     Returns
     -------
