@@ -30,9 +30,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
-PACKAGES = ("model", "fuzzy")
+PACKAGES = ("model", "fuzzy", "analysis")
 """The packages held to these rules."""
-PACKAGES_TO_ADD = ("tuning", "analysis")
+PACKAGES_TO_ADD = ("tuning",)
 """The packages that join :data:`PACKAGES` once their docstrings pass."""
 
 UNIT_PARAMETERS = frozenset({
