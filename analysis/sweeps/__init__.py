@@ -32,7 +32,9 @@ One module per job; dependencies point down this list, never up:
 
 * :mod:`~analysis.sweeps.budget`: the memory a run needs, checked before it starts;
 * :mod:`~analysis.sweeps.spec`: what a sweep is (roads, points, settings,
-  the named sweeps);
+  the names of the sweeps);
+* :mod:`~analysis.sweeps.define`: the named sweeps built from the settings
+  (:func:`define_sweeps`) and the memory each needs;
 * :mod:`~analysis.sweeps.contenders`: the vehicles compared, as picklable
   specifications;
 * :mod:`~analysis.sweeps.stats`: Monte Carlo statistics, the spread over
@@ -59,7 +61,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "SIGNALS", "POINT5_SIGNALS", "FIG13_SWEEPS", "UNCERTAINTY_SWEEPS", "CAPACITY_SWEEPS",
         "MONTE_CARLO", "SWEEP_NAMES", "SWEEP_GROUPS", "DISTRIBUTIONS", "QUICK",
         "UNCERTAIN_PARAMETERS", "RoadSpec", "SweepPoint", "SweepSpec", "SweepSettings",
-        "check_point5", "select_sweeps", "define_sweeps", "sweep_memory", "parameter_overrides"),
+        "check_point5", "select_sweeps", "parameter_overrides"),
+    "analysis.sweeps.define": ("define_sweeps", "sweep_memory"),
     "analysis.sweeps.contenders": (
         "ContenderSpec", "contender_specs", "seed_specs", "is_seeds_folder"),
     "analysis.sweeps.stats": (

@@ -60,7 +60,7 @@ def cache_key(spec: SweepSpec, contender: ContenderSpec, versions: Mapping[str, 
     Parameters
     ----------
     spec : SweepSpec
-        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+        The sweep (:func:`analysis.sweeps.define.define_sweeps`).
     contender : ContenderSpec
         The contender (:func:`analysis.sweeps.contenders.contender_specs`).
     versions : mapping, optional
@@ -92,7 +92,7 @@ def cache_path(cache_dir: Path, spec: SweepSpec, contender: ContenderSpec, key: 
     cache_dir : Path
         The cache folder.
     spec : SweepSpec
-        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+        The sweep (:func:`analysis.sweeps.define.define_sweeps`).
     contender : ContenderSpec
         The contender (:func:`analysis.sweeps.contenders.contender_specs`).
     key : str
@@ -128,7 +128,7 @@ def load_cached(path: Path, spec: SweepSpec, key: str) -> SweepCosts | None:
     path : Path
         From :func:`cache_path`.
     spec : SweepSpec
-        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+        The sweep (:func:`analysis.sweeps.define.define_sweeps`).
     key : str
         From :func:`cache_key`: the file must hold this key.
 
@@ -171,7 +171,7 @@ def store(path: Path, key: str, spec: SweepSpec, contender: ContenderSpec, costs
     key : str
         From :func:`cache_key`.
     spec : SweepSpec
-        The sweep (:func:`analysis.sweeps.spec.define_sweeps`).
+        The sweep (:func:`analysis.sweeps.define.define_sweeps`).
     contender : ContenderSpec
         The contender (:func:`analysis.sweeps.contenders.contender_specs`).
     costs : SweepCosts

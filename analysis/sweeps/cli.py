@@ -37,8 +37,9 @@ from analysis.sweeps.contenders import contender_specs, is_seeds_folder, seed_sp
 from analysis.sweeps.distributed import SCHEDULER_TIMEOUT
 from analysis.sweeps.files import MANIFEST, OUTPUT_NAMES, write_outputs
 from analysis.sweeps.run import run_sweeps
+from analysis.sweeps.define import define_sweeps
 from analysis.sweeps.spec import (DISTRIBUTIONS, POINT5_SIGNALS, QUICK, SWEEP_GROUPS, SWEEP_NAMES,
-                                  SweepSettings, define_sweeps, parameter_overrides, select_sweeps)
+                                  SweepSettings, parameter_overrides, select_sweeps)
 from analysis.sweeps.stats import format_summary
 
 __all__ = ["CONFIG_MAX_BYTES", "build_parser", "settings_from_args", "main"]

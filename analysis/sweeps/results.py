@@ -184,7 +184,7 @@ class SweepsResult:
     Attributes
     ----------
     specs : tuple of SweepSpec
-        The sweeps run (:func:`analysis.sweeps.spec.define_sweeps`).
+        The sweeps run (:func:`analysis.sweeps.define.define_sweeps`).
     contenders : tuple of str
         Contender names, in legend order.
     provenance : dict

@@ -9,7 +9,7 @@ import analysis.sweeps
 
 PACKAGE = Path(analysis.sweeps.__file__).parent
 
-ORDER = ("budget", "spec", "contenders", "rest", "stats", "results", "evaluate", "cache",
+ORDER = ("budget", "spec", "define", "contenders", "rest", "stats", "results", "evaluate", "cache",
          "distributed",
          "run", "plots", "files", "cli", "__init__", "__main__")
 """The modules from the bottom up: each imports only modules before it."""
