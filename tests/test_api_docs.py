@@ -24,7 +24,7 @@ def test_the_page_has_snippets_and_a_tuning_section():
 
 def test_the_snippets_import_only_the_package_namespaces():
     imported = {m for block in python_blocks(PAGE.read_text()) for m in IMPORTS.findall(block)}
-    assert imported - sys.stdlib_module_names == {"model", "fuzzy", "tuning"}
+    assert imported - sys.stdlib_module_names == {"model", "fuzzy", "tuning", "analysis"}
 
 
 def test_the_snippets_run(capsys):
@@ -35,3 +35,5 @@ def test_the_snippets_run(capsys):
     assert "ABCF with Table 3" in out
     assert namespace["closed"].t.size == namespace["road"].t.size
     assert "ISE" in out and namespace["result"].centres.shape == (5, 7)
+    assert namespace["passive_linear"].nstates == 16
+    assert "body modes [Hz]" in out

@@ -11,9 +11,8 @@ from __future__ import annotations
 import io
 import json
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
-import control
 import numpy as np
 
 from model.dynamics import Plant
@@ -24,6 +23,9 @@ from model.workbench.validation import require_choice
 
 from analysis.linear.point import OperatingPoint, operating_point
 from analysis.linear.system import INPUT_SETS, linear_system
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["FORMATS", "FILE_STEM", "MANIFEST", "write_linear_system", "linear_system_bytes",
            "read_linear_system", "export_linear_system"]
@@ -87,8 +89,12 @@ def linear_system_bytes(sys: control.StateSpace, format: str,
     Parameters
     ----------
     sys : control.StateSpace
+        Usually from :func:`linear_system`.
     format : {"npz", "mat", "json"}
+        The file format.
     metadata : mapping, optional
+        JSON-serialisable provenance, as for
+        :func:`write_linear_system`.
 
     Returns
     -------
@@ -156,6 +162,8 @@ def read_linear_system(path: str | Path) -> control.StateSpace:
     A, B, C, D = mats
     A, B = A.reshape(nx, nx), B.reshape(nx, nu)
     C, D = C.reshape(ny, nx), D.reshape(ny, nu)
+    import control
+
     return control.ss(A, B, C, D, states=list(names[0]), inputs=list(names[1]),
                       outputs=list(names[2]), name=name)
 
@@ -174,12 +182,15 @@ def export_linear_system(plant: Plant, parameters: Parameters, out: str | Path,
     plant : Plant
         Passive or active plant (:func:`model.dynamics.build_plant`).
     parameters : Parameters
+        Plant parameters.
     out : str or Path
         Output folder.
     format : {"npz", "mat", "json"}
+        The file format (:data:`FORMATS`).
     point : OperatingPoint, optional
         Where to linearise (default: at rest, :func:`operating_point`).
     inputs : {"all", "control", "disturbance"}
+        Which inputs the model has (:func:`linear_system`).
 
     Returns
     -------
