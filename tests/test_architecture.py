@@ -140,6 +140,22 @@ def test_every_import_points_down_the_layers():
     assert not bad, f"imports of a higher layer: {bad}"
 
 
+TUNING_READERS = ("tuning.results", "tuning.seeds.summary")
+"""The modules through which analysis reads tuning results (``abc_result.json``, seeds
+folders); none of them imports the tuning machinery."""
+
+
+def test_analysis_reads_tuning_results_only_through_their_readers():
+    known = _all_modules()
+    bad = {name: sorted(m for m in _imported(path) if m.split(".")[0] == "tuning"
+                        and m not in TUNING_READERS)
+           for name, path in known.items() if name.split(".")[0] == "analysis"}
+    assert not {k: v for k, v in bad.items() if v}
+    heavy = {"tuning.tune", "tuning.job", "tuning.closed_loop", "tuning.lqr_loop", "tuning.online"}
+    for reader in TUNING_READERS:
+        assert not _imported(known[reader]) & heavy, reader
+
+
 def test_the_vehicle_imports_nothing_of_the_fuzzy_core():
     vehicle = LAYERS.index(("vehicle", ("model",)))
     bad = {name: sorted(m for m in _imported(path) if m.split(".")[0] == "fuzzy")

@@ -56,12 +56,11 @@ def test_imports_point_one_way():
         assert not later, f"{name} imports {later}"
 
 
-def test_no_pyplot_and_only_tuning_results():
+def test_no_pyplot():
     for p in PACKAGE.glob("*.py"):
         _, absolute = _imports(p)
         text = p.read_text()
         assert "matplotlib.pyplot" not in absolute and "matplotlib.use(" not in text, p.name
-        assert {m for m in absolute if m.split(".")[0] == "tuning"} <= {"tuning.results"}, p.name
 
 
 def test_public_api_is_importable():
