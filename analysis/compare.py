@@ -26,6 +26,7 @@ from model.parameters import Parameters
 from model.workbench.cli import (add_output_argument, add_quiet_argument, non_negative_int,
                                  positive_float, run_main)
 from model.workbench.outputs import FolderLock, check_output_folder
+from model.workbench.progress import progress_bar
 from model.workbench.signals import Terminated
 
 from analysis.comparison import (MANIFEST, OUTPUT_NAMES, check_seeds_or_files, compare,
@@ -78,12 +79,6 @@ def build_parser() -> argparse.ArgumentParser:
     add_quiet_argument(p)
     add_parameter_arguments(p)
     return p
-
-
-def _progress_bar(total: int, quiet: bool):
-    from tqdm import tqdm
-    return tqdm(total=total, desc="compare", unit="run", file=sys.stderr, disable=quiet,
-                dynamic_ncols=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,7 +151,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = "python -m analysis.compare " + " ".join(shlex.quote(a) for a in argv)
     with FolderLock(plan.out, "--out"):
         try:
-            with _progress_bar(len(plan.contenders) * (1 + len(plan.cases)), args.quiet) as bar:
+            with progress_bar(len(plan.contenders) * (1 + len(plan.cases)), "compare", "run",
+                              quiet=args.quiet) as bar:
                 def progress(done: int, total: int, label: str) -> None:
                     bar.set_postfix_str(label)
                     bar.update(done - bar.n)

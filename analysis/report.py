@@ -21,6 +21,7 @@ from model.workbench.cli import add_output_argument, add_quiet_argument, run_mai
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.signals import Terminated
 from model.workbench.validation import require_int
+from tuning.results import is_seeds_folder
 
 from analysis import sweeps as sw
 from analysis.options import (add_abc_argument, add_cache_arguments, add_contenders_argument,
@@ -76,12 +77,12 @@ def _check(args: argparse.Namespace) -> tuple[Parameters, list[str], Path, Path 
     """
     require_not_empty(args, "--out", "--cache", "--config")
     require_int("--workers", args.workers, 1)
-    if args.abc is not None and not sw.is_seeds_folder(args.abc):
+    if args.abc is not None and not is_seeds_folder(args.abc):
         read_abc_file(args.abc)  # a bad --abc file: one line naming it
     check_config_file(args.config)
     parameters = parameters_from_args(args)
     kinds = parse_contenders(args.contenders)
-    if args.lqr is not None and not sw.is_seeds_folder(args.lqr):
+    if args.lqr is not None and not is_seeds_folder(args.lqr):
         read_lqr_file(args.lqr)  # a bad --lqr file: one line naming it
     force_bound_from_args(args)
     sw.contender_specs(kinds, args.abc, parameters, lqr=args.lqr)  # unknown kinds

@@ -38,6 +38,7 @@ from model.compute.kernel_option import add_kernel_argument, kernel_compile_opti
 from model.dynamics import ACTUATORS
 from model.parameters import UNCERTAINTY_RANGE
 from model.roads.profiles import TRAINING_FREQUENCY, training_step
+from model.workbench.progress import progress_bar
 from model.workbench.validation import require_int, require_positive, require_range
 
 from tuning.costs import ROBUST_STATS, TRAINING_CASES, CostWeights, TrainingSet, cost_help
@@ -281,9 +282,7 @@ def _cost_from_args(args: argparse.Namespace) -> tuple[CostWeights, TrainingSet]
 def _progress_bar(total: int, quiet: bool, settings: TuningSettings | None = None):
     if quiet:
         return None, None
-    from tqdm import tqdm
-    bar = tqdm(total=total, desc="ABC cycles", unit="cycle", file=sys.stderr,
-               dynamic_ncols=True)
+    bar = progress_bar(total, "ABC cycles", "cycle")
     per = settings.training.size if settings is not None else 1
     what = "cost" if settings is not None and settings.composite else "ISE/passive"
 

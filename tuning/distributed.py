@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from model.compute.compiled import CompileOptions, CompilerWarning
-from model.workbench.dask import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
+from model.workbench.dask import SCHEDULER_TIMEOUT, connect, run_tasks, wait_for_a_worker
 from model.workbench.files import atomic_write_bytes
 from model.workbench.outputs import LOCK_NAME, FolderLock, unseal, write_file_set
 from model.parameters import Parameters
@@ -50,7 +50,7 @@ from tuning.results import MANIFEST_NAME, RESULT_SET
 from tuning.tune import TuningSettings, make_loop
 
 __all__ = ["SCHEDULER_TIMEOUT", "TASK_RETRIES", "worker_loop", "check_worker", "seed_task",
-           "write_seed_folder", "prepare_cluster", "gather_tasks", "run_on_cluster"]
+           "write_seed_folder", "prepare_cluster", "run_on_cluster"]
 
 TASK_RETRIES = 1
 """Times a seed's task is submitted again after it failed (a worker died ...)."""
@@ -223,50 +223,6 @@ def prepare_cluster(scheduler: Any, settings: TuningSettings, parameters: Parame
     return client, own
 
 
-def gather_tasks(client: Any, futures: Mapping[Any, Any], what: Callable[[Any], str],
-                 on_result: Callable[[Any, Any], None],
-                 kept: str = "finished runs are kept: continue with --resume") -> None:
-    """Wait for ``futures`` (future -> label) and call ``on_result(label, value)`` as each ends.
-
-    Parameters
-    ----------
-    client : distributed.Client
-    futures : mapping of future to label
-    what : callable
-        ``what(label)``: how an error names the task (``"seed 3"``).
-    on_result : callable
-        Called in the order the tasks finish.
-    kept : str
-        The end of the error of a failed task: what is kept and what to do.
-
-    Raises
-    ------
-    ValueError
-        A task raising ValueError, or failing otherwise (a worker that died
-        again after the retries): one line naming the task; the results
-        already handed to ``on_result`` are kept.
-    KeyboardInterrupt
-        The unfinished tasks are cancelled.
-    """
-    distributed = require_distributed()
-    try:
-        for fut in distributed.as_completed(list(futures)):
-            label = futures[fut]
-            try:
-                got = fut.result()
-            except ValueError as exc:
-                raise ValueError(f"{what(label)}: {exc}") from None
-            except KeyboardInterrupt:
-                raise
-            except Exception as exc:  # KilledWorker, a worker out of memory ...
-                first = (str(exc).splitlines() or [""])[0]
-                raise ValueError(f"{what(label)}: the run on the Dask cluster failed "
-                                 f"({type(exc).__name__}: {first}); {kept}") from None
-            on_result(label, got)
-    finally:
-        client.cancel([f for f in futures if not f.done()])
-
-
 def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters: Parameters,
                    todo: Sequence[int], checkpoints: Mapping[int, Mapping[str, bytes]],
                    resume: Mapping[int, bool], pdf: bool, command: str,
@@ -285,15 +241,14 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
     """
     from dataclasses import replace
 
-    futures = {client.submit(seed_task, replace(settings, seed=s), parameters,
-                             dict(checkpoints.get(s, {})), bool(resume.get(s, False)), pdf,
-                             f"{command} [seed {s}]".strip(), compile, pure=False,
-                             retries=TASK_RETRIES): s for s in todo}
+    tasks = [(s, seed_task, (replace(settings, seed=s), parameters, dict(checkpoints.get(s, {})),
+                             bool(resume.get(s, False)), pdf, f"{command} [seed {s}]".strip(),
+                             compile)) for s in todo]
 
     def write(s: int, got: dict[str, Any]) -> None:
         write_seed_folder(out / folder_name(s), got["files"])
         if on_seed is not None:
             on_seed(s, got["status"])
 
-    gather_tasks(client, futures, lambda s: f"seed {s}", write,
-                 kept="finished seeds are kept: continue with --resume")
+    run_tasks(client, tasks, write, what=lambda s: f"seed {s}",
+              kept="finished seeds are kept: continue with --resume", retries=TASK_RETRIES)

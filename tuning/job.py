@@ -30,6 +30,7 @@ from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
 from model.parameters import Parameters
 from model.roads.profiles import TRAINING_FREQUENCY, TRAINING_STEPS_PER_PERIOD
+from model.workbench.memory import check_bytes, memory_limit
 from model.workbench.outputs import FolderLock
 from model.simulation import SimulationError
 
@@ -47,7 +48,9 @@ __all__ = ["TuningJob", "run_job", "run_into_folder", "check_job", "job_wall_tim
 
 MAX_TRAINING_MEMORY = 2 * 1024 ** 3
 """Largest memory [bytes] a tuning job may need by :func:`training_memory` (2 GiB):
-about a 340 s horizon. A longer ``--horizon`` is refused before anything is allocated."""
+about a 340 s horizon, unless ``$ABCF_MEMORY_LIMIT_GIB`` sets another limit
+(:func:`model.workbench.memory.memory_limit`). A longer ``--horizon`` is refused
+before anything is allocated."""
 _BYTES_PER_STEP = 6 * 1000 + 72
 """Memory per road step [bytes]: the road (9 doubles) and up to six full closed-loop
 trajectories at once (states and outputs, about 1 kB each) for the evaluation and report."""
@@ -58,17 +61,12 @@ def training_memory(periods: float, steps_per_period: int = TRAINING_STEPS_PER_P
     return float(periods) * steps_per_period * _BYTES_PER_STEP
 
 
-def _size(n: float) -> str:
-    for unit in ("bytes", "KiB", "MiB", "GiB", "TiB", "PiB"):
-        if n < 1024 or unit == "PiB":
-            return f"{n:.0f} {unit}" if unit == "bytes" else f"{n:.1f} {unit}"
-        n /= 1024
-    return f"{n:.1f} PiB"
-
-
 def check_training_memory(periods: float, option: str = "training horizon",
                           frequency: float = TRAINING_FREQUENCY) -> None:
-    """Refuse a horizon whose job would need more than :data:`MAX_TRAINING_MEMORY`.
+    """Refuse a horizon whose job would need more than the memory limit.
+
+    The limit is ``$ABCF_MEMORY_LIMIT_GIB`` GiB when that is set, else
+    :data:`MAX_TRAINING_MEMORY` (:func:`model.workbench.memory.memory_limit`).
 
     Parameters
     ----------
@@ -83,12 +81,10 @@ def check_training_memory(periods: float, option: str = "training horizon",
     ------
     ValueError
     """
-    need = training_memory(periods)
-    if need > MAX_TRAINING_MEMORY:
-        longest = MAX_TRAINING_MEMORY / training_memory(1.0) / frequency
-        raise ValueError(f"{option} {periods / frequency:g} s would need about {_size(need)} "
-                         f"of memory (limit {_size(MAX_TRAINING_MEMORY)}: a horizon up to "
-                         f"{longest:.0f} s)")
+    limit = memory_limit(MAX_TRAINING_MEMORY)
+    longest = limit / training_memory(1.0) / frequency
+    check_bytes(f"{option} {periods / frequency:g} s", training_memory(periods),
+                f"a horizon up to {longest:.0f} s", limit)
 
 
 def check_job(settings: TuningSettings, training: str = "offline", *,
@@ -106,7 +102,7 @@ def check_job(settings: TuningSettings, training: str = "offline", *,
     Raises
     ------
     ValueError
-        A horizon needing more than :data:`MAX_TRAINING_MEMORY`, or what
+        A horizon needing more than the memory limit (:func:`check_training_memory`), or what
         :func:`tuning.settings.check_training` refuses.
     """
     check_training_memory(settings.periods)

@@ -588,8 +588,13 @@ def result_kind(path: str | Path) -> str:
     return "seeds" if is_seeds_folder(path) else "result"
 
 
-def is_seeds_folder(path: str | Path) -> bool:
-    """Whether ``path`` is a folder holding a ``seeds_summary.json`` (a seeds run's ``--out``)."""
+def is_seeds_folder(path: str | Path | None) -> bool:
+    """Whether ``path`` is a folder holding a ``seeds_summary.json`` (a seeds run's ``--out``).
+
+    None and a blank string (an ``--abc`` or ``--lqr`` not given) are not.
+    """
+    if path is None or not str(path).strip():
+        return False
     p = Path(path)
     return p.is_dir() and (p / SEEDS_SUMMARY_NAME).exists()
 

@@ -17,8 +17,9 @@ from typing import Any, Mapping, Sequence
 
 from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.parameters import Parameters
+from tuning.results import is_seeds_folder
 
-from analysis.comparison.seeds import is_seeds, lqr_seeds_contenders, seeds_contenders
+from analysis.comparison.seeds import lqr_seeds_contenders, seeds_contenders
 from analysis.contenders import Contender, abcf, passive, tuned_lqr
 from analysis.contenders import lqr as lqr_contender
 from analysis.options import read_abc_file, read_lqr_file
@@ -105,7 +106,7 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
         :func:`tuning.results.read_result`).
     """
     parameters = parameters or Parameters()
-    if abc is not None and is_seeds(abc):
+    if abc is not None and is_seeds_folder(abc):
         abcf_cs = seeds_contenders(abc, parameters, force_bound)
     elif abc is not None:
         abcf_cs = [_abc_contender(abc, parameters, force_bound)]
@@ -119,7 +120,7 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
     if len({c.name for c in out}) != len(out):
         raise ValueError("--abc-also: two ABCF results from folders of the same name; "
                          "give each its own folder name")
-    if lqr and lqr_file is not None and is_seeds(lqr_file):
+    if lqr and lqr_file is not None and is_seeds_folder(lqr_file):
         out.extend(lqr_seeds_contenders(lqr_file, parameters, force_bound))
         out.append(lqr_contender(parameters=parameters, force_bound=force_bound,
                                  name="LQR-Bryson"))

@@ -24,6 +24,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from model.parameters import Parameters
+from tuning.results import is_seeds_folder
 
 from analysis.contenders import Contender, abcf, tuned_lqr
 from analysis.options import check_abc_file
@@ -102,21 +103,8 @@ def find_group(group: SeedsGroup | str) -> SeedsGroup:
     raise ValueError(f"unknown seeds group {group!r}; valid: {', '.join(g.label for g in GROUPS)}")
 
 
-def is_seeds(abc: str | Path | None) -> bool:
-    """Whether an ``--abc`` or ``--lqr`` value is a seeds folder.
-
-    Parameters
-    ----------
-    abc : str or Path or None
-        The option's value.
-
-    Returns
-    -------
-    bool
-        True for a folder :func:`tuning.results.result_kind` calls ``"seeds"``.
-    """
-    from tuning.results import result_kind
-    return abc is not None and bool(str(abc).strip()) and result_kind(abc) == "seeds"
+is_seeds = is_seeds_folder
+"""Whether an ``--abc`` or ``--lqr`` value is a seeds folder: :func:`tuning.results.is_seeds_folder`."""
 
 
 def seed_count(abc: str | Path | None) -> int:
@@ -136,7 +124,7 @@ def seed_count(abc: str | Path | None) -> int:
         0 when ``abc`` is not a seeds folder; else the seeds with a result,
         at least 1 (1 when the summary cannot be read: the loader says why later).
     """
-    if not is_seeds(abc):
+    if not is_seeds_folder(abc):
         return 0
     import json
 

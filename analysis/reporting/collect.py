@@ -18,7 +18,7 @@ from model.evaluation.cases import default_cases
 from model.parameters import Parameters
 from model.roads.profiles import TRAINING_PERIODS, RoadProfile, training_road
 from model.simulation import SimulationError, SimulationResult
-from tuning.results import AbcResult, read_result
+from tuning.results import AbcResult, is_seeds_folder, read_result
 
 from analysis import sweeps as sw
 from analysis.comparison.run import compare
@@ -105,7 +105,7 @@ contenders, sweep_settings, lqr, force_bound : see :func:`analysis.reporting.bui
     kinds = [k.strip().lower() for k in contenders if k.strip()]
     specs_c = sw.contender_specs(kinds, abc, parameters, lqr=lqr,
                                  force_bound=force_bound)  # checks the --abc file first
-    seeded = sw.is_seeds_folder(abc)
+    seeded = is_seeds_folder(abc)
     result = read_result(abc) if abc is not None and not seeded else None
     seeds = None
     if seeded:

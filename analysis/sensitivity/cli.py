@@ -21,6 +21,7 @@ from model.workbench.cli import add_output_argument, add_quiet_argument, parse_s
 from model.workbench.dask import add_scheduler_arguments
 from model.compute.kernel_option import add_kernel_argument
 from model.workbench.outputs import FolderLock, check_output_folder
+from model.workbench.progress import progress_bar
 
 from analysis.options import command_parser
 from analysis.sensitivity.files import MANIFEST, write_outputs
@@ -151,10 +152,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run(jobs, cache, workers, quiet, **options):
-    from tqdm import tqdm
-
-    with tqdm(total=len({j.key for j in jobs}), disable=quiet, unit="run",
-              desc="tuning runs", file=sys.stderr) as bar:
+    with progress_bar(len({j.key for j in jobs}), "tuning runs", "run", quiet=quiet) as bar:
         def progress(done: int, total: int) -> None:
             bar.update(done - bar.n)
         return run_jobs(jobs, cache, workers, progress, **options)

@@ -31,7 +31,8 @@ import tempfile
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
-from model.workbench.dask import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
+from model.workbench.dask import (SCHEDULER_TIMEOUT, connect, run_tasks, task_failure,
+                                  wait_for_a_worker)
 from model.workbench.files import atomic_write_bytes
 from model.workbench.outputs import FolderLock
 from tuning.results import MANIFEST_NAME
@@ -145,35 +146,26 @@ def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
     """
     timeout = SCHEDULER_TIMEOUT if timeout is None else float(timeout)
     total = len(jobs) + done if total is None else total
-    distributed = require_distributed()
     client, own = connect(scheduler, timeout)
     outcomes: dict[str, Outcome] = {}
-    futures: dict[Any, Job] = {}
+
+    def write(job: Job, got: dict[str, Any]) -> None:
+        folder = cache_dir / job.key
+        write_job_folder(folder, got["files"])
+        outcomes[job.key] = job_outcome(folder, got["returncode"], got["stderr"])
+
+    def failed(job: Job, exc: Exception) -> None:
+        outcomes[job.key] = Outcome("failed", error=task_failure(exc))
+
     try:
         wait_for_a_worker(client, timeout)
         if progress:
             progress(done, total)
-        futures = {client.submit(job_task, job, _checkpoints(cache_dir / job.key), kernel,
-                                 pure=False, retries=TASK_RETRIES): job for job in jobs}
-        for fut in distributed.as_completed(list(futures)):
-            job = futures[fut]
-            folder = cache_dir / job.key
-            try:
-                got = fut.result()
-            except KeyboardInterrupt:
-                raise
-            except Exception as exc:  # KilledWorker, a worker out of memory ...
-                first = (str(exc).splitlines() or [""])[0]
-                outcomes[job.key] = Outcome("failed", error=(
-                    f"the run on the Dask cluster failed ({type(exc).__name__}: {first})"))
-            else:
-                write_job_folder(folder, got["files"])
-                outcomes[job.key] = job_outcome(folder, got["returncode"], got["stderr"])
-            done += 1
-            if progress:
-                progress(done, total)
+        run_tasks(client, [(job, job_task, (job, _checkpoints(cache_dir / job.key), kernel))
+                           for job in jobs],
+                  write, on_error=failed, retries=TASK_RETRIES,
+                  progress=None if not progress else lambda n, _: progress(done + n, total))
     finally:
-        client.cancel([f for f in futures if not f.done()])
         if own:
             client.close()
     return outcomes

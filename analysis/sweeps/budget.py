@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from model.workbench.memory import MEMORY_LIMIT_ENV, format_bytes, memory_limit
+from model.workbench.memory import check_bytes
 
 __all__ = ["POINTS_PER_CALL", "ROADS_KEPT", "ROAD_BYTES_PER_SAMPLE",
            "BLOCK_BYTES_PER_SAMPLE", "POINT_BYTES", "batch_bytes", "check_memory"]
@@ -82,17 +82,13 @@ def check_memory(needs: Iterable[tuple[str, float]], limit: float | None = None)
     Raises
     ------
     ValueError
-        Naming the sweep, what it needs and the limit.
+        Naming the sweep, what it needs and the limit
+        (:func:`model.workbench.memory.check_bytes`).
     """
-    limit = memory_limit() if limit is None else float(limit)
     worst_name, worst = "", 0.0
     for name, n in needs:
         if n > worst:
             worst_name, worst = name, float(n)
-    if worst > limit:
-        raise ValueError(f"sweep {worst_name} would need about {format_bytes(worst)} of memory, "
-                         f"more than the limit of {format_bytes(limit)} "
-                         f"(model.workbench.memory.memory_limit, ${MEMORY_LIMIT_ENV} GiB to change it): "
-                         f"use a shorter --duration, "
-                         f"fewer --points/--uncertainty-points/--monte-carlo, or fewer sweeps")
-    return worst
+    return check_bytes(f"sweep {worst_name}", worst,
+                       "use a shorter --duration, fewer --points/--uncertainty-points/"
+                       "--monte-carlo, or fewer sweeps", limit)

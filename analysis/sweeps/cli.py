@@ -29,11 +29,12 @@ from model.options import add_parameter_arguments, add_workers_argument, paramet
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.validation import require_int, require_positive
+from tuning.results import is_seeds_folder
 
 from analysis.options import (add_abc_argument, add_cache_arguments, add_contenders_argument,
                               add_force_bound_argument, add_lqr_argument, force_bound_from_args)
 from analysis.sweeps.cache import CacheWarning
-from analysis.sweeps.contenders import contender_specs, is_seeds_folder, seed_specs
+from analysis.sweeps.contenders import contender_specs, seed_specs
 from analysis.sweeps.distributed import SCHEDULER_TIMEOUT
 from analysis.sweeps.files import MANIFEST, OUTPUT_NAMES, write_outputs
 from analysis.sweeps.run import run_sweeps

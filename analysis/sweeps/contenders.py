@@ -23,6 +23,7 @@ import numpy as np
 from model.controllers.abcf import TABLE3, ClosedLoopSettings
 from model.compute.batch import DEFAULT_WORKERS
 from model.parameters import Parameters
+from tuning.results import is_seeds_folder
 
 from analysis.options import CONTENDER_KINDS, DEFAULT_FORCE_BOUND
 from analysis.sweeps.spec import SIGNALS, Items, as_items, parameter_overrides
@@ -150,14 +151,6 @@ class ContenderSpec:
             out["group"] = self.group
             out["seed"] = self.seed
         return out
-
-
-def is_seeds_folder(path: str | Path | None) -> bool:
-    """Whether ``path`` names a seeds folder (:func:`tuning.results.result_kind`)."""
-    if path is None or not str(path).strip():
-        return False
-    from tuning.results import result_kind
-    return result_kind(path) == "seeds"
 
 
 def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None = None,

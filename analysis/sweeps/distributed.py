@@ -30,7 +30,7 @@ from typing import Any, Callable, Sequence
 
 from model.compute.batch import DEFAULT_WORKERS
 from model.workbench.dask import (DEFAULT_PORT, SCHEDULER_TIMEOUT, parse_address,
-                                  require_distributed, wait_for_a_worker)
+                                  require_distributed, run_tasks, wait_for_a_worker)
 from model.workbench.dask import probe_scheduler as _probe_scheduler
 from model.workbench.files import package_versions
 
@@ -132,8 +132,9 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
     ------
     ValueError
         When ``distributed`` is missing, no Dask scheduler answers at the
-        address (:func:`probe_scheduler`), or the scheduler has no worker
-        within ``timeout``.
+        address (:func:`probe_scheduler`), the scheduler has no worker
+        within ``timeout``, or a task fails (one line naming its sweep,
+        contender and points; the unfinished tasks are cancelled).
     """
     distributed = require_distributed()
     own = not isinstance(scheduler, distributed.Client)
@@ -148,24 +149,31 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
     try:
         # tasks would wait for a worker forever: wait for one, or say there is none
         n_workers = max(1, len(wait_for_a_worker(client, timeout)))
-        futures, where = [], []
+        parts_of, where = [], []
         for k, (sweep, contender) in enumerate(tasks):
             size = points_per_task or math.ceil(sweep.n / n_workers)
             for idx in _chunks(sweep.n, max(1, int(size))):
-                futures.append(client.submit(evaluate_points, sweep, contender, idx, workers,
-                                             compile, pure=False))
+                parts_of.append((len(where), evaluate_points,
+                                 (sweep, contender, idx, workers, compile)))
                 where.append(k)
-        index = {f.key: i for i, f in enumerate(futures)}
         parts: dict[int, dict] = {}
         missing = [where.count(k) for k in range(len(tasks))]
-        for fut in distributed.as_completed(futures):
-            i = index[fut.key]
-            parts[i] = fut.result()
+
+        def part_done(i: int, got: dict) -> None:
+            parts[i] = got
             if progress is not None:
-                progress(parts[i]["costs"].ise.shape[0])
+                progress(got["costs"].ise.shape[0])
             missing[where[i]] -= 1
             if done is not None and missing[where[i]] == 0:
                 done(where[i], _joined(parts, where, where[i]))
+
+        def what(i: int) -> str:
+            sweep, contender = tasks[where[i]]
+            idx = parts_of[i][2][2]
+            return f"sweep {sweep.name}, {contender.name}, points {idx[0]}..{idx[-1]}"
+
+        run_tasks(client, parts_of, part_done, what=what,
+                  kept="the sweeps finished before are kept in the cache, when one is used")
     finally:
         if own:
             client.close()

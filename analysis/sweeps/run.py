@@ -12,7 +12,6 @@ it never stops a sweep.
 
 from __future__ import annotations
 
-import sys
 import time
 import warnings
 from pathlib import Path
@@ -21,6 +20,7 @@ from typing import Any, Callable, Sequence
 from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
 from model.workbench.files import package_versions
+from model.workbench.progress import progress_bar
 from model.workbench.validation import require_int
 
 from analysis.sweeps.cache import (CacheWarning, cache_key, cache_path, code_fingerprint,
@@ -131,9 +131,7 @@ def _evaluate(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], workers: int, sc
               progress: bool, done: Done, timeout: float, compile: Any = None) -> None:
     """Evaluate tasks with a progress bar, on Dask when a scheduler is given;
     ``done(k, costs)`` is called as each task finishes."""
-    from tqdm.auto import tqdm
-    bar = tqdm(total=sum(s.n for s, _ in tasks), unit="run", desc="sweeps",
-               disable=not progress, file=sys.stderr)
+    bar = progress_bar(sum(s.n for s, _ in tasks), "sweeps", "run", quiet=not progress)
     try:
         if scheduler is not None:
             evaluate_on_cluster(tasks, scheduler, workers=workers, progress=bar.update,

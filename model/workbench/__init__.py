@@ -70,7 +70,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "positive_float", "positive_int", "run_main"),
     "model.workbench.dask": (
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
-        "parse_address", "probe_scheduler", "require_distributed", "wait_for_a_worker"),
+        "parse_address", "probe_scheduler", "require_distributed", "run_tasks", "task_failure",
+        "wait_for_a_worker"),
     "model.workbench.errors": ("RunError",),
     "model.workbench.fingerprint": ("source_fingerprint",),
     "model.workbench.figures": (
@@ -81,10 +82,12 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),
     "model.workbench.memory": (
         "FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "MEMORY_LIMIT_ENV", "ROAD_COLUMNS",
-        "array_bytes", "check_memory", "default_memory_limit", "format_bytes", "memory_limit"),
+        "array_bytes", "check_bytes", "check_memory", "default_memory_limit", "format_bytes",
+        "memory_limit"),
     "model.workbench.outputs": (
         "DIGEST_KEY", "LOCK_NAME", "FolderLock", "check_output_folder", "content_digest", "seal",
         "unseal", "verify_file_set", "write_file_set"),
+    "model.workbench.progress": ("progress_bar",),
     "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised"),
     "model.workbench.validation": (
         "format_value", "format_values", "require_choice", "require_finite", "require_int",

@@ -5,10 +5,11 @@ with a one-line error when it is missing (:func:`require_distributed`),
 reading an address (:func:`parse_address`), checking that a Dask scheduler
 answers there within a timeout before a client connects
 (:func:`probe_scheduler`), and a connected client with at least one worker
-(:func:`connect`, :func:`wait_for_a_worker`). :mod:`tuning.distributed`
-uses them; the functions of the same name in
-:mod:`analysis.sweeps.distributed` are the same code (written first there;
-that module can import them from here, since analysis may import model).
+(:func:`connect`, :func:`wait_for_a_worker`), and running tasks on it with
+each result handed over as its task ends (:func:`run_tasks`).
+:mod:`tuning.distributed`, :mod:`tuning.pareto.distributed`,
+:mod:`tuning.studies.optimisers`, :mod:`analysis.sweeps.distributed` and
+:mod:`analysis.sensitivity.distributed` use them.
 
 Examples
 --------
@@ -23,10 +24,11 @@ import math
 import socket
 import struct
 import time
-from typing import Any
+from typing import Any, Callable, Iterable, Sequence
 
 __all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
-           "probe_scheduler", "connect", "wait_for_a_worker", "add_scheduler_arguments"]
+           "probe_scheduler", "connect", "wait_for_a_worker", "add_scheduler_arguments",
+           "task_failure", "run_tasks"]
 
 SCHEDULER_TIMEOUT = 5.0
 """Seconds to wait for a Dask scheduler to accept and to answer (``--scheduler-timeout``)."""
@@ -244,6 +246,99 @@ def wait_for_a_worker(client: Any, timeout: float = SCHEDULER_TIMEOUT) -> list[s
                              f"dask worker ADDRESS --nthreads 1") from None
         workers = sorted(client.scheduler_info().get("workers", {}))
     return workers
+
+
+def task_failure(exc: BaseException) -> str:
+    """The one line saying that a task failed on the cluster (a worker died, ran out of memory ...).
+
+    Parameters
+    ----------
+    exc : BaseException
+        What the task's future raised (``KilledWorker`` ...).
+
+    Returns
+    -------
+    str
+        ``the run on the Dask cluster failed (TYPE: first line of the message)``.
+    """
+    first = (str(exc).splitlines() or [""])[0]
+    return f"the run on the Dask cluster failed ({type(exc).__name__}: {first})"
+
+
+def run_tasks(client: Any, tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any]]],
+              on_result: Callable[[Any, Any], None], *,
+              what: Callable[[Any], str] = str,
+              kept: str = "finished runs are kept: continue with --resume",
+              on_error: Callable[[Any, Exception], None] | None = None,
+              progress: Callable[[int, int], None] | None = None,
+              retries: int = 0) -> None:
+    """Submit ``tasks`` to ``client``'s cluster and hand over each result as its task ends.
+
+    Each task is submitted as ``function(*args)`` (``pure=False``: every task
+    runs, even with equal arguments), then the results are taken in the order
+    the tasks finish (``distributed.as_completed``). Whatever ends the wait
+    early (an error, ``KeyboardInterrupt``, SIGTERM as
+    :class:`model.workbench.signals.Terminated`) cancels the tasks not yet
+    finished; the results already handed over are the caller's to keep.
+
+    Parameters
+    ----------
+    client : distributed.Client
+        A connected client (:func:`connect`) with a worker (:func:`wait_for_a_worker`).
+    tasks : iterable of (label, function, args)
+        What each task runs, and the label that names it (a seed, a job, a part
+        of a sweep).
+    on_result : callable
+        ``on_result(label, value)``, in the order the tasks finish.
+    what : callable
+        ``what(label)``: how an error names the task (``"seed 3"``).
+    kept : str
+        The end of the error of a task that failed on the cluster: what is
+        kept and what to do (``"finished seeds are kept: continue with --resume"``).
+    on_error : callable, optional
+        ``on_error(label, exc)`` for a task that raised (any ``Exception``);
+        the other tasks go on. Without it the first failing task stops the
+        run (see Raises).
+    progress : callable, optional
+        ``progress(finished, total)`` after each task's ``on_result`` or
+        ``on_error``, counting this call's tasks.
+    retries : int
+        Times a failed task is submitted again (a worker died ...).
+
+    Raises
+    ------
+    ValueError
+        Without ``on_error``: a task raising ValueError (``what(label): message``)
+        or failing otherwise (``what(label): the run on the Dask cluster failed
+        (TYPE: message); kept``), one line.
+    KeyboardInterrupt
+        The unfinished tasks are cancelled.
+    """
+    distributed = require_distributed()
+    futures: dict[Any, Any] = {}
+    try:
+        for label, function, args in tasks:
+            futures[client.submit(function, *args, pure=False, retries=retries)] = label
+        total = len(futures)
+        for finished, fut in enumerate(distributed.as_completed(list(futures)), 1):
+            label = futures[fut]
+            try:
+                got = fut.result()
+            except KeyboardInterrupt:
+                raise
+            except Exception as exc:  # KilledWorker, a worker out of memory ...
+                if on_error is not None:
+                    on_error(label, exc)
+                elif isinstance(exc, ValueError):
+                    raise ValueError(f"{what(label)}: {exc}") from None
+                else:
+                    raise ValueError(f"{what(label)}: {task_failure(exc)}; {kept}") from None
+            else:
+                on_result(label, got)
+            if progress is not None:
+                progress(finished, total)
+    finally:
+        client.cancel([f for f in futures if not f.done()])
 
 
 def _timeout(text: str) -> float:

@@ -6,7 +6,8 @@ disturbances). :func:`check_memory` refuses, with a line saying how much was
 asked for, a run whose arrays would exceed :func:`memory_limit` (half the
 machine's physical memory, or ``$ABCF_MEMORY_LIMIT_GIB``) instead of
 letting it allocate until the machine runs out (``--duration 1e9``,
-``--dt 1e-12``).
+``--dt 1e-12``). :func:`check_bytes` is the same guard for an estimate made
+otherwise (a sweep's batches, a tuning job's horizon).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import os
 
 __all__ = ["FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "default_memory_limit", "MEMORY_LIMIT_ENV",
            "ROAD_COLUMNS", "memory_limit",
-           "array_bytes", "format_bytes", "check_memory"]
+           "array_bytes", "format_bytes", "check_bytes", "check_memory"]
 
 FALLBACK_MEMORY_LIMIT = 4 * 2**30
 """The limit [bytes] when the machine's memory is unknown (4 GiB)."""
@@ -44,13 +45,19 @@ def default_memory_limit() -> int:
     return int(total * MEMORY_FRACTION) if total > 0 else FALLBACK_MEMORY_LIMIT
 
 
-def memory_limit() -> int:
+def memory_limit(default: int | None = None) -> int:
     """The memory limit of a run.
+
+    Parameters
+    ----------
+    default : int, optional
+        The limit when the variable is not set [bytes] (default
+        :func:`default_memory_limit`).
 
     Returns
     -------
     int
-        ``$ABCF_MEMORY_LIMIT_GIB`` GiB, or :func:`default_memory_limit` [bytes].
+        ``$ABCF_MEMORY_LIMIT_GIB`` GiB, or ``default`` [bytes].
 
     Raises
     ------
@@ -59,7 +66,7 @@ def memory_limit() -> int:
     """
     text = os.environ.get(MEMORY_LIMIT_ENV, "").strip()
     if not text:
-        return default_memory_limit()
+        return default_memory_limit() if default is None else int(default)
     try:
         value = float(text)
     except ValueError:
@@ -111,6 +118,44 @@ def _count(n: int) -> str:
     return f"{n:,}" if n < 10**15 else f"{float(n):.3g}"
 
 
+def check_bytes(what: str, need: float, hint: str = "", limit: float | None = None,
+                detail: str = "") -> float:
+    """Refuse a run whose estimate ``need`` exceeds the memory limit.
+
+    Parameters
+    ----------
+    what : str
+        What is estimated, for the message (``"this run"``, ``"sweep fig13a"``).
+    need : float
+        The estimate [bytes].
+    hint : str, optional
+        What to change, appended to the message.
+    limit : float, optional
+        The limit [bytes] (default :func:`memory_limit`).
+    detail : str, optional
+        How the estimate is made, in brackets after it (``"10 samples x 9 values x 8 bytes"``).
+
+    Returns
+    -------
+    float
+        ``need`` [bytes].
+
+    Raises
+    ------
+    ValueError
+        ``WHAT needs about N GiB (DETAIL), above the limit of L GiB; HINT (or
+        raise the limit with ABCF_MEMORY_LIMIT_GIB)``.
+    """
+    limit = memory_limit() if limit is None else float(limit)
+    if need > limit:
+        raise ValueError(
+            f"{what} needs about {format_bytes(need)}" + (f" ({detail})" if detail else "")
+            + f", above the limit of {format_bytes(limit)}"
+            + (f"; {hint}" if hint else "")
+            + f" (or raise the limit with {MEMORY_LIMIT_ENV})")
+    return need
+
+
 def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
     """Refuse a run whose arrays would exceed :func:`memory_limit`.
 
@@ -133,14 +178,9 @@ def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
     Raises
     ------
     ValueError
-        Saying how much was asked for and the limit.
+        Saying how much was asked for and the limit (:func:`check_bytes`).
     """
     need = array_bytes(samples, columns)
-    limit = memory_limit()
-    if need > limit:
-        raise ValueError(
-            f"{what} needs about {format_bytes(need)} ({_count(samples)} samples x {columns} "
-            f"values x {_BYTES_PER_VALUE} bytes), above the limit of {format_bytes(limit)}"
-            + (f"; {hint}" if hint else "")
-            + f" (or raise the limit with {MEMORY_LIMIT_ENV})")
+    check_bytes(what, need, hint,
+                detail=f"{_count(samples)} samples x {columns} values x {_BYTES_PER_VALUE} bytes")
     return need

@@ -85,14 +85,33 @@ def test_settings_rules_between_controller_and_its_settings():
     assert TuningSettings.literal() == TuningSettings()
 
 
-def test_memory_of_a_long_horizon_is_refused_in_seconds():
+def test_memory_of_a_long_horizon_is_refused_in_seconds(monkeypatch):
+    monkeypatch.delenv("ABCF_MEMORY_LIMIT_GIB", raising=False)
     assert training_memory(2.0) == 2 * training_memory(1.0)
     check_training_memory(3.0)
     longest = MAX_TRAINING_MEMORY / training_memory(1.0)  # periods
-    with pytest.raises(ValueError, match=r"^training horizon 3000 s would need about"):
+    with pytest.raises(ValueError, match=r"^training horizon 3000 s needs about .*, above the "
+                                         r"limit of 2 GiB; a horizon up to 354 s"):
         check_training_memory(3000 * TRAINING_FREQUENCY)
     with pytest.raises(ValueError, match="training horizon"):
         check_job(TuningSettings(periods=2 * longest))
+
+
+def test_the_memory_limit_of_a_job_honours_the_variable(monkeypatch):
+    """``$ABCF_MEMORY_LIMIT_GIB`` raises and lowers the job's bound, as every command's."""
+    longest = MAX_TRAINING_MEMORY / training_memory(1.0)  # periods at 2 GiB
+    monkeypatch.setenv("ABCF_MEMORY_LIMIT_GIB", "4")
+    check_job(TuningSettings(periods=1.5 * longest))
+    with pytest.raises(ValueError, match=r"above the limit of 4 GiB; a horizon up to 707 s "
+                                         r"\(or raise the limit with ABCF_MEMORY_LIMIT_GIB\)"):
+        check_job(TuningSettings(periods=2.5 * longest))
+    monkeypatch.setenv("ABCF_MEMORY_LIMIT_GIB", "0.5")
+    with pytest.raises(ValueError, match="above the limit of 512 MiB"):
+        check_training_memory(0.5 * longest)
+    check_training_memory(0.2 * longest)
+    monkeypatch.setenv("ABCF_MEMORY_LIMIT_GIB", "-1")
+    with pytest.raises(ValueError, match="ABCF_MEMORY_LIMIT_GIB must be a positive number"):
+        check_training_memory(3.0)
 
 
 def test_run_into_folder_writes_one_result_set(short_loop, tmp_path):

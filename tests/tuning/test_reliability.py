@@ -396,7 +396,7 @@ def test_damaged_result_file_is_one_line_naming_the_file(tmp_path, content, mess
 # item 12 and option faults
 # --------------------------------------------------------------------------
 @pytest.mark.parametrize("args,message", [
-    (["--horizon", "1e7"], "--horizon 1e+07 s would need about"),
+    (["--horizon", "1e7"], "--horizon 1e+07 s needs about"),
     (["--horizon", "inf"], "--horizon must be finite"),
     (["--horizon", "nan"], "--horizon must be finite"),
     (["--horizon", "1e-9"], "--horizon must be at least two steps"),

@@ -22,6 +22,7 @@ from model.options import add_workers_argument
 from model.workbench.dask import add_scheduler_arguments
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.workbench.outputs import FolderLock, check_output_folder, write_file_set
+from model.workbench.progress import progress_bar
 from model.roads.profiles import TRAINING_FREQUENCY
 from model.workbench.validation import require_int, require_positive
 
@@ -102,10 +103,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     settings, seeds, names = settings_from_args(args)
     out = check_output_folder(Path(args.out))
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-        bar = tqdm(total=len(seeds) * len(names), desc="runs", unit="run", file=sys.stderr)
+    bar = None if args.quiet else progress_bar(len(seeds) * len(names), "runs", "run")
     with FolderLock(out):
         try:
             study = run_study(settings, seeds, names, workers=args.workers,

@@ -27,6 +27,7 @@ from model.workbench.cli import ArgumentParser, add_output_argument, add_quiet_a
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.workbench.outputs import FolderLock
+from model.workbench.progress import progress_bar
 from model.roads.profiles import TRAINING_FREQUENCY, training_step
 from model.workbench.validation import require_positive
 
@@ -188,18 +189,12 @@ def summary_text(result: ParetoResult) -> str:
     return "\n".join(lines)
 
 
-def _bar(total: int, quiet: bool, initial: str, unit: str = "sim"):
-    if quiet:
-        return None
-    from tqdm import tqdm
-    return tqdm(total=total, desc=initial, unit=unit, file=sys.stderr, dynamic_ncols=True)
-
-
 def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
             command: str) -> tuple[ParetoResult | None, int]:
     """Run one front into ``out`` with a progress bar; (result, exit code)."""
     params = parameters_from_args(args)
-    bar = _bar(settings.budget, args.quiet, f"NSGA-II seed {settings.seed}")
+    bar = None if args.quiet else progress_bar(settings.budget, f"NSGA-II seed {settings.seed}",
+                                               "sim")
     done = {"generation": None}
 
     def progress(p: ParetoProgress) -> None:
@@ -271,7 +266,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     all_settings = [settings_from_args(args, s) for s in seeds]
     if args.scheduler is not None:
         from tuning.pareto.distributed import run_seeds_distributed
-        bar = _bar(len(seeds), args.quiet, "seeds on the Dask cluster", "seed")
+        bar = None if args.quiet else progress_bar(len(seeds), "seeds on the Dask cluster",
+                                                   "seed")
         try:
             run_seeds_distributed(args.scheduler, all_settings, out, parameters_from_args(args),
                                   resume=args.resume, compile=kernel_compile_options(args),

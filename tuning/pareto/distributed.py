@@ -18,11 +18,11 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from model.compute.compiled import CompileOptions
-from model.workbench.dask import SCHEDULER_TIMEOUT, connect, require_distributed, wait_for_a_worker
+from model.workbench.dask import (SCHEDULER_TIMEOUT, connect, require_distributed, run_tasks,
+                                  wait_for_a_worker)
 from model.workbench.files import atomic_write_bytes
 from model.parameters import Parameters
 
-from tuning.distributed import gather_tasks
 from tuning.pareto.run import CHECKPOINT_NAME, ParetoResult, ParetoSettings, run_pareto
 from tuning.pareto.files import write_pareto
 
@@ -88,12 +88,11 @@ def run_seeds_distributed(scheduler: Any, runs: Sequence[ParetoSettings], out: s
     client, owned = connect(scheduler, timeout)
     try:
         wait_for_a_worker(client, timeout)
-        futures = {}
+        tasks = []
         for r in runs:
             ck = out / f"seed_{r.seed}" / CHECKPOINT_NAME
             data = ck.read_bytes() if resume and ck.is_file() else None
-            futures[client.submit(seed_task, r, parameters, compile, data, pure=False,
-                                  retries=TASK_RETRIES)] = r.seed
+            tasks.append((r.seed, seed_task, (r, parameters, compile, data)))
         done: dict[int, ParetoResult] = {}
 
         def write(s: int, got: dict) -> None:
@@ -104,8 +103,8 @@ def run_seeds_distributed(scheduler: Any, runs: Sequence[ParetoSettings], out: s
             if on_seed is not None:
                 on_seed(got["result"])
 
-        gather_tasks(client, futures, lambda s: f"seed {s}", write,
-                     kept="finished seeds are kept")
+        run_tasks(client, tasks, write, what=lambda s: f"seed {s}",
+                  kept="finished seeds are kept", retries=TASK_RETRIES)
         return [done[s] for s in seeds]
     finally:
         if owned:

@@ -16,6 +16,7 @@ from typing import Sequence
 from model.workbench import cli as _cli
 from model.compute.kernel_option import kernel_compile_options
 from model.parameters import Parameters
+from model.workbench.progress import progress_bar
 
 from tuning.seeds.run import parse_seeds, run_seeds
 from tuning.seeds.summary import SEEDS_MANIFEST_NAME
@@ -26,14 +27,6 @@ __all__ = ["run_seeds_command"]
 
 EXIT_NO_FINITE_COST, EXIT_INTERRUPTED, EXIT_TERMINATED = 3, 130, 143
 """Exit codes, as those of :mod:`tuning.abc`."""
-
-
-def _bar(total: int, quiet: bool, unit: str = "cycle"):
-    if quiet:
-        return None
-    from tqdm import tqdm
-    desc = "ABC cycles over seeds" if unit == "cycle" else "seeds on the Dask cluster"
-    return tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, dynamic_ncols=True)
 
 
 def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params: Parameters,
@@ -55,8 +48,9 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
     out = Path(args.out)
     scheduler = getattr(args, "scheduler", None)
     per_seed = scheduler is not None  # a cluster's tasks report when they end, not per cycle
-    bar = _bar(len(seeds) if per_seed else len(seeds) * settings.cycles, args.quiet,
-               "seed" if per_seed else "cycle")
+    bar = None if args.quiet else (
+        progress_bar(len(seeds), "seeds on the Dask cluster", "seed") if per_seed
+        else progress_bar(len(seeds) * settings.cycles, "ABC cycles over seeds", "cycle"))
     lock = threading.Lock()
     reached: dict[int, int] = {}
     finished: list[int] = []

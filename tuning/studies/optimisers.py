@@ -171,13 +171,13 @@ def _run_on_cluster(settings: TuningSettings, pairs: Sequence[tuple[str, int]],
                     progress: Callable[[str, int], None] | None,
                     compile: CompileOptions | None, scheduler: Any,
                     timeout: float) -> list[StudyRun]:
-    from tuning.distributed import TASK_RETRIES, gather_tasks, prepare_cluster
+    from model.workbench.dask import run_tasks
+    from tuning.distributed import TASK_RETRIES, prepare_cluster
     params = parameters if parameters is not None else Parameters()
     client, own = prepare_cluster(scheduler, settings, params, compile, timeout)
     try:
-        futures = {client.submit(run_task, replace(settings, optimiser=n, seed=s), parameters,
-                                 compile, pure=False, retries=TASK_RETRIES): (n, s)
-                   for n, s in pairs}
+        tasks = [((n, s), run_task, (replace(settings, optimiser=n, seed=s), parameters, compile))
+                 for n, s in pairs]
         got: dict[tuple[str, int], StudyRun] = {}
 
         def keep(pair: tuple[str, int], run: StudyRun) -> None:
@@ -185,8 +185,8 @@ def _run_on_cluster(settings: TuningSettings, pairs: Sequence[tuple[str, int]],
             if progress is not None:
                 progress(*pair)
 
-        gather_tasks(client, futures, lambda p: f"{p[0]} seed {p[1]}", keep,
-                     kept="nothing was written: rerun")
+        run_tasks(client, tasks, keep, what=lambda p: f"{p[0]} seed {p[1]}",
+                  kept="nothing was written: rerun", retries=TASK_RETRIES)
     finally:
         if own:
             client.close()

@@ -292,7 +292,7 @@ def test_runs_too_large_for_memory_are_refused_before_allocating(argv, sweep, ca
     finally:
         tracemalloc.stop()
     line = one_error_line(capsys)
-    assert f"sweep {sweep} would need about" in line and "more than the limit of 4 GiB" in line
+    assert f"sweep {sweep} needs about" in line and "above the limit of 4 GiB" in line
     assert peak < 200 * 2**20 and time.monotonic() - t0 < 30.0
 
 
@@ -312,7 +312,7 @@ def test_the_estimate_bounds_what_a_batch_allocates(passive_runner):
         finally:
             tracemalloc.stop()
         assert estimate[1] > peak > 0.2 * estimate[1] / 10, (name, peak, estimate)
-    with pytest.raises(ValueError, match="would need about"):
+    with pytest.raises(ValueError, match="needs about"):
         define_sweeps(["fig13a"], settings, memory_limit=1e5)
     assert batch_bytes(20001, 10, True, True) < FALLBACK_MEMORY_LIMIT
 
