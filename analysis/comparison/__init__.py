@@ -29,7 +29,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "analysis.comparison.budget": ("comparison_memory",),
     "analysis.comparison.seeds": (
         "SeedsGroup", "ABCF_SEEDS", "LQR_SEEDS", "ABCF_GROUP", "LQR_GROUP", "GROUPS",
-        "GROUP_COLOURS", "find_group", "is_seeds", "seed_count", "check_seeds_or_files",
+        "GROUP_COLOURS", "find_group", "seed_count", "check_seeds_or_files",
         "seeds_contenders", "lqr_seeds_contenders", "group_of", "seed_contender_names",
         "seeds_groups", "has_seeds"),
     "analysis.comparison.lineup": ("PAPER_CENTRES_NOTE", "default_contenders"),

@@ -24,12 +24,13 @@ from typing import Any, Mapping
 import numpy as np
 
 from model.parameters import Parameters
+from tuning.results import is_seeds_folder
 
 from analysis.contenders import Contender, abcf, tuned_lqr
 from analysis.options import check_abc_file
 
 __all__ = ["SeedsGroup", "ABCF_SEEDS", "LQR_SEEDS", "ABCF_GROUP", "LQR_GROUP", "GROUPS",
-           "GROUP_COLOURS", "find_group", "is_seeds", "seed_count", "check_seeds_or_files",
+           "GROUP_COLOURS", "find_group", "seed_count", "check_seeds_or_files",
            "seeds_contenders", "lqr_seeds_contenders", "group_of", "seed_contender_names",
            "seeds_groups", "has_seeds"]
 
@@ -113,23 +114,6 @@ def find_group(group: SeedsGroup | str) -> SeedsGroup:
     raise ValueError(f"unknown seeds group {group!r}; valid: {', '.join(g.label for g in GROUPS)}")
 
 
-def is_seeds(abc: str | Path | None) -> bool:
-    """Whether an ``--abc`` or ``--lqr`` value is a seeds folder.
-
-    Parameters
-    ----------
-    abc : str or Path or None
-        The option's value.
-
-    Returns
-    -------
-    bool
-        True for a folder :func:`tuning.results.result_kind` calls ``"seeds"``.
-    """
-    from tuning.results import result_kind
-    return abc is not None and bool(str(abc).strip()) and result_kind(abc) == "seeds"
-
-
 def seed_count(abc: str | Path | None) -> int:
     """Seeds with a result in a seeds folder's summary.
 
@@ -147,7 +131,7 @@ def seed_count(abc: str | Path | None) -> int:
         0 when ``abc`` is not a seeds folder; else the seeds with a result,
         at least 1 (1 when the summary cannot be read: the loader says why later).
     """
-    if not is_seeds(abc):
+    if not is_seeds_folder(abc):
         return 0
     import json
 

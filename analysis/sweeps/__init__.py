@@ -64,7 +64,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "check_point5", "select_sweeps", "parameter_overrides"),
     "analysis.sweeps.define": ("define_sweeps", "sweep_memory"),
     "analysis.sweeps.contenders": (
-        "ContenderSpec", "contender_specs", "seed_specs", "is_seeds_folder"),
+        "ContenderSpec", "contender_specs", "seed_specs"),
     "analysis.sweeps.stats": (
         "PERCENTILES", "SPREAD_STATISTICS", "monte_carlo_stats", "seed_groups", "seeds_spread",
         "format_summary"),

@@ -23,6 +23,7 @@ import numpy as np
 from model.controllers.abcf import TABLE3, ClosedLoopSettings
 from model.compute.batch import DEFAULT_WORKERS
 from model.parameters import Parameters
+from tuning.results import is_seeds_folder
 
 from analysis.options import CONTENDER_KINDS, DEFAULT_FORCE_BOUND
 from analysis.sweeps.spec import SIGNALS, Items, as_items, parameter_overrides
@@ -33,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from analysis.contenders import Contender
 
-__all__ = ["ContenderSpec", "contender_specs", "seed_specs", "is_seeds_folder"]
+__all__ = ["ContenderSpec", "contender_specs", "seed_specs"]
 
 _NAMES = {"passive": "passive", "abcf": "ABCF", "lqr": "LQR"}
 _SOURCES = {"passive": "passive plant", "abcf": "paper Table 3", "lqr": "model.controllers.lqr defaults"}
@@ -178,24 +179,6 @@ class ContenderSpec:
             out["group"] = self.group
             out["seed"] = self.seed
         return out
-
-
-def is_seeds_folder(path: str | Path | None) -> bool:
-    """Whether ``path`` names a seeds folder (:func:`tuning.results.result_kind`).
-
-    Parameters
-    ----------
-    path : str or Path or None
-        An ``--abc`` or ``--lqr`` value; None or empty: not a folder.
-
-    Returns
-    -------
-    bool
-    """
-    if path is None or not str(path).strip():
-        return False
-    from tuning.results import result_kind
-    return result_kind(path) == "seeds"
 
 
 def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None = None,

@@ -8,9 +8,10 @@ import pytest
 
 from model.evaluation.cases import default_cases
 from analysis.compare import main
-from analysis.comparison import (compare, comparison_pages, default_contenders, is_seeds,
+from analysis.comparison import (compare, comparison_pages, default_contenders,
                                  seed_count, seeds_spread, spread_table, summary_text)
 from model.workbench.figures import overflowing_text
+from tuning.results import is_seeds_folder
 from tuning.seeds.run import run_seeds
 from tuning.settings import TuningSettings
 
@@ -46,8 +47,8 @@ def test_a_seed_without_a_rest_state_is_left_out_and_named(seeds_folder):
 
 def test_one_abcf_contender_per_seed(seeds_folder, comparison):
     assert comparison.names == ("passive", "ABCF s1", "ABCF s4", "LQR")
-    assert is_seeds(seeds_folder) and seed_count(seeds_folder) == 2
-    assert not is_seeds(seeds_folder / "seed_1" / "abc_result.json") and seed_count(None) == 0
+    assert is_seeds_folder(seeds_folder) and seed_count(seeds_folder) == 2
+    assert not is_seeds_folder(seeds_folder / "seed_1" / "abc_result.json") and seed_count(None) == 0
     from tuning.results import read_result
     for c in comparison.contenders[1:3]:
         r = read_result(seeds_folder / f"seed_{c.info['seed']}" / "abc_result.json")
