@@ -70,6 +70,11 @@ def interrupts_raised() -> Iterator[None]:
         raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
     def on_alarm(signum: int, frame: FrameType | None) -> None:
+        if deferred and _in_wrapper(frame):
+            # still inside a wrapper: the exception raised from here would land
+            # there and be dropped as well
+            signal.setitimer(signal.ITIMER_REAL, RETRY_S)
+            return
         if deferred:
             # through the handler installed now (a section that defers signals
             # itself, such as a checkpoint, keeps doing so)

@@ -6,7 +6,7 @@ import time
 import casadi as ca
 import pytest
 
-from model.workbench.signals import Terminated, interrupts_raised
+from model.workbench.signals import RETRY_S, Terminated, interrupts_raised
 
 # Code that runs with a CasADi module's globals, the way SWIG calls back into
 # casadi.py, and drops any exception, the way SWIG's overload resolution does.
@@ -26,6 +26,39 @@ def _wrapper_function():
     scope = {"__name__": "casadi.casadi", "signal": signal}
     exec(WRAPPER, scope)
     return scope["busy"]
+
+
+# The same, busy long enough for the retry timer to fire while it still runs.
+LONG_WRAPPER = compile("""
+def busy(sig):
+    try:
+        signal.raise_signal(sig)
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 50 * RETRY_S:
+            pass
+        return "finished"
+    except BaseException:
+        return "dropped"
+""", "<casadi wrapper>", "exec")
+
+
+def _long_wrapper_function():
+    scope = {"__name__": "casadi.casadi", "signal": signal, "time": time, "RETRY_S": RETRY_S}
+    exec(LONG_WRAPPER, scope)
+    return scope["busy"]
+
+
+@pytest.mark.parametrize("sig, kind", [(signal.SIGTERM, Terminated),
+                                       (signal.SIGINT, KeyboardInterrupt)])
+def test_a_signal_still_inside_a_wrapper_at_the_retry_waits_again(sig, kind):
+    """The retry, when it too lands inside a wrapper, is deferred again, not dropped there."""
+    busy = _long_wrapper_function()
+    with pytest.raises(kind):
+        with interrupts_raised():
+            assert busy(sig) == "finished"
+            t0 = time.monotonic()
+            while time.monotonic() - t0 < 5:
+                time.sleep(0.001)
 
 
 @pytest.mark.parametrize("sig, kind", [(signal.SIGTERM, Terminated),
