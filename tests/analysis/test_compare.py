@@ -167,7 +167,9 @@ def test_bad_input_is_one_clear_line(tmp_path, capsys, args, message):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_cli_process_exit_code_and_no_traceback(tmp_path):
+    """Smoke test of ``python -m analysis.compare``."""
     wrong = tmp_path / "abc.json"
     wrong.write_text("[1, 2]")
     res = subprocess.run([sys.executable, "-m", "analysis.compare", "--abc", str(wrong),

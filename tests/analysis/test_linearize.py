@@ -1,13 +1,16 @@
-"""analysis.linearize: named python-control models, modes, files and the command line."""
+"""analysis.linearize: named python-control models, modes, files and the command line
+(bad operating-point files refused in one line naming them, a result set written)."""
 
 from __future__ import annotations
 
 import importlib
 import inspect
 import json
+import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import control
 import numpy as np
@@ -22,6 +25,10 @@ from model.dynamics import DISTURBANCE_NAMES, POSITION_NAMES, build_plant
 from model.parameters import Parameters
 from model.roads.profiles import bump_road, time_grid
 from model.simulation import Simulator
+from model.workbench.outputs import verify_file_set
+from tests.cli import run_in_process
+
+ROOT = Path(__file__).resolve().parents[2]
 
 P = Parameters()
 
@@ -332,14 +339,22 @@ def test_cli_bad_operating_point(tmp_path, capsys, content, message):
     assert not (tmp_path / "never").exists()
 
 
-def test_cli_errors_in_a_subprocess(tmp_path):
+def test_cli_errors_are_one_line(tmp_path, capsys):
     def run(*args):
-        return subprocess.run([sys.executable, "-m", "analysis.linearize", *args,
-                               "--out", str(tmp_path / "x")], capture_output=True, text=True,
-                              timeout=120)
+        return run_in_process(main, [*args, "--out", str(tmp_path / "x")], capsys)
     res = run("--format", "xls")
     assert res.returncode == 2 and "invalid choice: 'xls'" in res.stderr
     res = run("--set", "M_s=-3")
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert "sprung mass M_s must be positive, got -3.0 kg" in res.stderr
+
+
+@pytest.mark.slow
+def test_python_m_analysis_linearize_refuses_a_bad_option(tmp_path):
+    """Smoke test of the entry point."""
+    res = subprocess.run([sys.executable, "-m", "analysis.linearize", "--set", "M_s=-3",
+                          "--out", str(tmp_path / "x")], capture_output=True, text=True,
+                         timeout=120, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert "sprung mass M_s must be positive, got -3.0 kg" in res.stderr
 
@@ -367,3 +382,63 @@ def test_public_functions_document_their_parameters(module):
             assert "Returns" in doc, f"{module}.{name} has no Returns section"
             missing = set(inspect.signature(obj).parameters) - _documented(doc)
             assert not missing, f"{module}.{name}: undocumented {sorted(missing)}"
+
+
+# ---------------------------------------------------------------- faults of the command line
+
+def one_error_line(capsys) -> str:
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    assert "Traceback" not in err and "np.float64" not in err, err
+    return lines[0]
+
+
+@pytest.fixture
+def no_work(monkeypatch):
+    """Fail the test if anything is linearised."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("work was done before the input was checked")
+    monkeypatch.setattr(L, "export_linear_system", refuse)
+
+
+@pytest.mark.parametrize("at, text", [
+    ("{folder}", "operating-point file {folder} is a folder"),
+    ("/dev/zero", "operating-point file /dev/zero is not a regular file"),
+    ("{bad}", "operating-point file {bad} is not JSON"),
+    ("{latin}", "operating-point file {latin} is not UTF-8 text"),
+    ("{deep}", "operating-point file {deep} is not an operating point: nested too deeply"),
+    ("", "--at must not be empty"),
+])
+def test_linearize_bad_operating_point_file_names_it(at, text, tmp_path, capsys, no_work):
+    files = {"folder": tmp_path / "d", "bad": tmp_path / "bad.json",
+             "latin": tmp_path / "latin.json", "deep": tmp_path / "deep.json"}
+    files["folder"].mkdir()
+    files["bad"].write_text('{"x": [1, 2')
+    files["latin"].write_bytes(b'{"z_c": "\xe9"}')
+    files["deep"].write_text("[" * 100_000 + "]" * 100_000)
+    assert run_main(main, ["--at", at.format(**files), "--out", str(tmp_path / "o")]) == 2
+    assert text.format(**files) in one_error_line(capsys)
+
+
+def test_linearize_a_non_finite_model_is_one_line(tmp_path, capsys):
+    at = tmp_path / "far.json"
+    at.write_text(json.dumps({"z_c": 1e300}))
+    assert run_main(main, ["--at", str(at), "--out", str(tmp_path / "o")]) == 2
+    assert "the linearised model is not finite at this operating point" in one_error_line(capsys)
+
+
+def test_linearize_writes_a_result_set(tmp_path):
+    out = tmp_path / "out"
+    assert main(["--format", "json", "--out", str(out)]) == 0
+    doc = verify_file_set(out, L.MANIFEST)
+    assert list(doc["files"]) == ["linear_model.json"]
+    sys_ = L.read_linear_system(out / "linear_model.json")
+    assert sys_.nstates == 16
+
+
+def test_linearize_in_another_format_replaces_the_earlier_model_file(tmp_path):
+    assert main(["--format", "npz", "--out", str(tmp_path)]) == 0
+    assert main(["--format", "mat", "--out", str(tmp_path)]) == 0
+    assert not (tmp_path / "linear_model.npz").exists()
+    assert list(verify_file_set(tmp_path, L.MANIFEST)["files"]) == ["linear_model.mat"]

@@ -1,4 +1,6 @@
-"""Tests of analysis.report: a short (--quick) report and its pages."""
+"""analysis.report: a short (--quick) report and its pages; its command line refuses
+bad options in one line before any work, writes the PDF with a manifest, and writes
+nothing when interrupted (SIGINT, SIGTERM)."""
 
 from __future__ import annotations
 
@@ -11,7 +13,11 @@ import pytest
 from analysis import report as rp
 from analysis.sweeps import SweepSettings
 from model.controllers.abcf import TABLE3, format_centres_table
-from model.workbench.figures import overflowing_text
+from model.workbench.cli import run_main
+from model.workbench.figures import overflowing_text, text_page
+from model.workbench.outputs import verify_file_set
+from model.workbench.signals import Terminated
+from tests.cli import message_lines, signal_once_working
 from tuning.results import read_result
 
 QUICK = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
@@ -161,3 +167,95 @@ def test_report_cli_accepts_a_seeds_folder(seeds_report, capsys):
     assert code == 0
     assert (out / rp.REPORT_NAME).read_bytes()[:4] == b"%PDF"
     assert f"ABCF over seeds {list(SEEDS)}" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- the command line
+
+QUICK_REPORT = ["--quick", "--quiet"]
+
+
+def one_error_line(capsys) -> str:
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    assert "Traceback" not in err and "np.float64" not in err, err
+    return lines[0]
+
+
+def exit_code(main, argv) -> int:
+    """:func:`model.workbench.cli.run_main`'s exit code, or argparse's for an option it refuses."""
+    try:
+        return run_main(main, argv)
+    except SystemExit as exc:
+        return exc.code
+
+
+@pytest.fixture
+def no_work(monkeypatch):
+    """Fail the test if the report is built."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("work was done before the input was checked")
+    monkeypatch.setattr(rp, "build_report", refuse)
+
+
+def test_report_cache_that_is_a_file_is_refused(tmp_path, capsys, no_work):
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    for argv, text in ((["--cache", str(a_file)], f"--cache {a_file} is a file, not a folder"),
+                       (["--cache", ""], "--cache must not be empty")):
+        assert run_main(rp.main, [*QUICK_REPORT, "--out", str(tmp_path / "o"), *argv]) == 2
+        assert text in one_error_line(capsys)
+
+
+def test_report_writes_the_pdf_and_its_manifest(tmp_path, monkeypatch):
+    """The report's pages are replaced by one page: the test is about the files."""
+    data = object()
+    monkeypatch.setattr(rp, "collect_report", lambda *a, **k: _FakeData())
+    monkeypatch.setattr(rp, "report_pages", lambda d: [("t", text_page("t", "x"))])
+    assert rp.main([*QUICK_REPORT, "--out", str(tmp_path)]) == 0
+    doc = verify_file_set(tmp_path, rp.MANIFEST)
+    assert list(doc["files"]) == [rp.REPORT_NAME] and data
+
+
+class _FakeData:
+    command = "python -m analysis.report --quick"
+    notes = ()
+    sweeps = None
+
+
+@pytest.mark.parametrize("argv, text", [
+    (["--workers", "0"], "argument --workers: must be an integer >= 1, got '0'"),
+    (["--contenders", "passive,bogus"], "unknown contender 'bogus'"),
+    (["--contenders", ","], "no contender selected"),
+])
+def test_every_bad_report_option_is_one_line_naming_it(argv, text, tmp_path, capsys, no_work):
+    assert exit_code(rp.main, [*QUICK_REPORT, *argv, "--out", str(tmp_path / "o")]) == 2
+    assert text in one_error_line(capsys)
+
+
+@pytest.mark.parametrize("exc, code, name", [(KeyboardInterrupt, 130, "SIGINT"),
+                                             (Terminated, 143, "SIGTERM")])
+def test_an_interrupted_report_is_one_line_and_writes_nothing(exc, code, name, tmp_path,
+                                                              capsys, monkeypatch):
+    (tmp_path / rp.REPORT_NAME).write_bytes(b"%PDF earlier")
+
+    def interrupted(*args, **kwargs):
+        raise exc()
+    monkeypatch.setattr(rp, "collect_report", interrupted)
+    assert run_main(rp.main, [*QUICK_REPORT, "--out", str(tmp_path)]) == code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"interrupted ({name}): the report was not "
+                                               "written"), err
+    assert (tmp_path / rp.REPORT_NAME).read_bytes() == b"%PDF earlier"
+
+
+@pytest.mark.slow
+def test_sigterm_to_a_running_report_is_one_line_and_writes_no_report(tmp_path):
+    out = tmp_path / "out"
+    rc, err = signal_once_working("analysis.report",
+                                  ["--quick", "--no-cache", "--out", str(out)])
+    assert rc == 143, err
+    lines = message_lines(err)
+    assert len(lines) == 1 and lines[0].startswith("interrupted (SIGTERM): the report was not "
+                                                   "written"), lines
+    assert not (out / rp.REPORT_NAME).exists() and not (out / rp.MANIFEST).exists()

@@ -1,10 +1,6 @@
 """analysis.sensitivity: the jobs, their statistics, the files, the command line."""
 
 import json
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,8 +10,8 @@ from model.workbench.cli import parse_seeds
 from analysis.sensitivity.study import (PARAMETERS, Job, Outcome, job_key, plan_jobs, run_jobs,
                                         summarise)
 from model.workbench.outputs import verify_file_set
+from tests.cli import run_in_process
 
-ROOT = Path(__file__).resolve().parents[2]
 TINY = ["--cycles", "1", "--food-sources", "2", "--quiet"]
 
 
@@ -88,16 +84,18 @@ def test_a_job_that_fails_is_an_outcome_and_the_others_run(tmp_path):
     assert again[good.key] == out[good.key]
 
 
-def _cli(*args, cwd):
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "analysis.sensitivity", *args], cwd=cwd,
-                          env=env, capture_output=True, text=True, timeout=600)
+@pytest.fixture
+def cli(capsys, monkeypatch, tmp_path):
+    """``cli(*args)``: ``python -m analysis.sensitivity ARGS`` in this process, in ``tmp_path``."""
+    from analysis.sensitivity.cli import main
+    monkeypatch.chdir(tmp_path)
+    return lambda *args: run_in_process(main, args, capsys)
 
 
-def test_the_command_writes_a_result_set_and_resumes_from_its_jobs(tmp_path):
+def test_the_command_writes_a_result_set_and_resumes_from_its_jobs(cli, tmp_path):
     args = ["--parameters", "mu", "--factors", "0.5,1", "--seeds", "0", "--controllers", "abcf",
             *TINY, "--out", str(tmp_path / "out")]
-    res = _cli(*args, cwd=tmp_path)
+    res = cli(*args)
     assert res.returncode == 0, res.stderr
     manifest = verify_file_set(tmp_path / "out", "sensitivity.manifest.json")
     assert set(manifest["files"]) == {"sensitivity.json", "sensitivity.csv", "sensitivity.mat",
@@ -107,7 +105,7 @@ def test_the_command_writes_a_result_set_and_resumes_from_its_jobs(tmp_path):
     assert all(j["status"] == "ok" for j in data["jobs"])
     jobs = sorted((tmp_path / "out" / "jobs").iterdir())
     stamps = [p.joinpath("abc_result.json").stat().st_mtime_ns for p in jobs]
-    assert _cli(*args, cwd=tmp_path).returncode == 0
+    assert cli(*args).returncode == 0
     assert [p.joinpath("abc_result.json").stat().st_mtime_ns for p in jobs] == stamps
 
 
@@ -118,7 +116,22 @@ def test_the_command_writes_a_result_set_and_resumes_from_its_jobs(tmp_path):
     (["--seeds", "x"], "--seeds"),
     (["--bogus"], "unrecognized"),
 ])
-def test_bad_options_are_one_line(tmp_path, args, words):
-    res = _cli(*args, "--out", str(tmp_path / "o"), cwd=tmp_path)
+def test_bad_options_are_one_line(cli, tmp_path, args, words):
+    res = cli(*args, "--out", str(tmp_path / "o"))
     assert res.returncode == 2 and words in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_python_m_analysis_sensitivity_refuses_a_bad_option(tmp_path):
+    """Smoke test of the entry point."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2]
+    res = subprocess.run([sys.executable, "-m", "analysis.sensitivity", "--bogus", "--out",
+                          str(tmp_path / "o")], cwd=root, capture_output=True, text=True,
+                         timeout=120, env={**os.environ, "PYTHONPATH": str(root)})
+    assert res.returncode == 2 and "unrecognized arguments: --bogus" in res.stderr
+    assert "Traceback" not in res.stderr

@@ -98,3 +98,29 @@ def test_toml_overrides(tmp_path):
         load_toml(f)
     with pytest.raises(ValueError, match="does not exist"):
         load_toml(tmp_path / "missing.toml")
+
+
+def test_config_with_byte_order_mark_is_read(tmp_path):
+    from model.parameters import load_toml
+    path = tmp_path / "p.toml"
+    path.write_bytes("\ufeffk_s1 = 21000\n".encode())
+    assert load_toml(path) == {"k_s1": 21000.0}
+
+
+def test_config_read_is_capped(tmp_path):
+    from model.parameters import MAX_CONFIG_BYTES, read_text_file
+    path = tmp_path / "big.toml"
+    path.write_bytes(b"#" * (MAX_CONFIG_BYTES + 1))
+    with pytest.raises(ValueError, match="larger than"):
+        read_text_file(path, "config file")
+    path.write_bytes(b"#" * MAX_CONFIG_BYTES)
+    assert len(read_text_file(path, "config file")) == MAX_CONFIG_BYTES
+
+
+def test_a_config_that_is_a_pipe_is_refused_without_waiting(tmp_path):
+    import os
+
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="is a pipe or a socket, not a file"):
+        load_toml(fifo)  # open() would block until a writer came

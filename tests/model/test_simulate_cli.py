@@ -1,19 +1,28 @@
-"""The python -m model.simulate command: files written, clear errors."""
+"""model.simulate (``python -m model.simulate``): the files written, every bad input
+refused in one line naming the option or file before anything is simulated, the
+output folder checked, locked and written as a result set with a manifest last."""
 
 import json
+import os
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.io import loadmat
 
 from model.simulate import main
+from tests.cli import run_in_process
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "model.simulate", *args],
-                          capture_output=True, text=True, timeout=300)
+@pytest.fixture
+def run(capsys):
+    """``run(*args)``: ``python -m model.simulate ARGS`` in this process (exit code, streams)."""
+    return lambda *args: run_in_process(main, args, capsys)
 
 
 def test_writes_result_files(tmp_path, capsys):
@@ -48,22 +57,22 @@ def test_random_road_with_torque(tmp_path):
     (["--iso-class", "Z", "--road", "random"], "class"),
     (["--duration", "-1"], "argument --duration: must be positive"),
 ])
-def test_bad_input_is_one_clear_line(args, message):
-    res = run_cli(*args, "--out", "/tmp/never-written")
+def test_bad_input_is_one_clear_line(run, tmp_path, args, message):
+    res = run(*args, "--out", str(tmp_path / "never-written"))
     assert res.returncode == 2
     assert message in res.stderr
     assert "Traceback" not in res.stderr
 
 
-def test_unknown_road_and_option():
-    res = run_cli("--road", "cobbles")
+def test_unknown_road_and_option(run):
+    res = run("--road", "cobbles")
     assert res.returncode == 2 and "invalid choice: 'cobbles'" in res.stderr
-    res = run_cli("--bogus")
+    res = run("--bogus")
     assert res.returncode == 2 and "unrecognized arguments: --bogus" in res.stderr
 
 
-def test_help_lists_parameter_names():
-    res = run_cli("--help")
+def test_help_lists_parameter_names(run):
+    res = run("--help")
     assert res.returncode == 0 and "k_s1" in res.stdout and "--iso-class" in res.stdout
 
 
@@ -84,3 +93,142 @@ def test_experiment_road_defaults_come_from_the_library():
     assert experiment_road("bump").dt == DEFAULT_STEP
     with pytest.raises(ValueError, match="--frequency must be positive"):
         experiment_road("sine", frequency=-1.0)
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--plant", "active", "--controller", "pd", "--gains", "nan", "1"],
+     "argument --gains: must be a finite number"),
+    (["--plant", "active", "--controller", "pd", "--gains", "1", "inf"],
+     "argument --gains: must be a finite number"),
+    (["--plant", "active", "--controller", "pd", "--gains", "-1e6", "1"],
+     "argument --gains: must be non-negative, got '-1e6'"),
+    (["--seed", "-1", "--road", "random"], "argument --seed: must be an integer >= 0"),
+    (["--duration", "nan"], "argument --duration: must be a finite number"),
+    (["--dt", "0"], "argument --dt: must be positive"),
+    (["--dt", "-1e-3"], "argument --dt: must be positive"),
+    (["--frequency", "inf"], "argument --frequency: must be a finite number"),
+    (["--speed", "-5", "--road", "random"], "argument --speed: must be positive"),
+    (["--tx", "nan"], "argument --tx: must be a finite number"),
+    (["--ty", "-inf"], "argument --ty: must be a finite number"),
+    (["--amplitude", "1e999"], "argument --amplitude: must be a finite number"),
+    (["--iso-class", "Z"], "argument --iso-class: ISO 8608 class must be one of"),
+    (["--frequency", "1e-300"], "above the limit of"),
+    (["--set", "mu=nan"], "must be finite"),
+    (["--set", "k_s1=inf"], "must be finite"),
+    (["--set", "spring_factor=-1"], "spring_factor must be positive"),
+    (["--set", "=1"], "--set expects NAME=VALUE"),
+    (["--set", "k_s1=abc"], "--set k_s1: 'abc' is not a number"),
+])
+def test_bad_numbers_are_refused_naming_the_option(run, tmp_path, args, message):
+    res = run(*args, "--out", str(tmp_path / "o"))
+    assert res.returncode == 2, res.stderr
+    assert message in res.stderr
+    assert "Traceback" not in res.stderr and "np.float64" not in res.stderr
+    assert not (tmp_path / "o" / "result.json").exists()
+
+
+def _assert_refused_before_simulating(res, message):
+    assert res.returncode == 2, res.stderr
+    assert message in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr
+    assert res.stdout == ""  # nothing was simulated
+
+
+@pytest.mark.parametrize("kind", ["file", "under-file", "proc"])
+def test_bad_out_refused_before_simulating(run, tmp_path, kind):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    out, message = {"file": (afile, "is a file, not a folder"),
+                    "under-file": (afile / "sub", "which is a file"),
+                    "proc": (Path("/proc/nope/out"), "cannot be created")}[kind]
+    res = run("--plant", "passive", "--out", str(out))
+    _assert_refused_before_simulating(res, f"error: --out {out}")
+    assert message in res.stderr
+
+
+def test_empty_out_is_refused_not_the_current_folder(run, tmp_path):
+    res = run("--plant", "passive", "--out", "")
+    _assert_refused_before_simulating(res, "error: --out is empty")
+    assert not (ROOT / "result.json").exists()
+
+
+def test_out_in_use_by_another_run_is_refused(tmp_path):
+    from model.workbench.outputs import FolderLock
+    from model.simulate import main
+    with FolderLock(tmp_path / "o"):
+        with pytest.raises(ValueError, match="is in use by another run"):
+            main(["--plant", "passive", "--duration", "0.2", "--out", str(tmp_path / "o")])
+    assert not (tmp_path / "o" / "result.json").exists()
+
+
+def test_result_set_written_with_manifest_last(tmp_path):
+    from model.experiment import MANIFEST
+    from model.workbench.outputs import verify_file_set
+    from model.simulate import main
+    out = tmp_path / "o"
+    assert main(["--plant", "passive", "--duration", "0.5", "--out", str(out), "--plot"]) == 0
+    doc = verify_file_set(out, MANIFEST)
+    assert set(doc["files"]) == {"result.json", "timeseries.csv", "timeseries.mat",
+                                 "responses.png"}
+    assert doc["command"].startswith("python -m model.simulate")
+    # a file of another run in the folder is detected
+    (out / "timeseries.csv").write_text("t,z\n0,0\n")
+    with pytest.raises(ValueError, match="timeseries.csv does not belong"):
+        verify_file_set(out, MANIFEST)
+
+
+def test_result_files_unchanged_for_good_input(tmp_path):
+    """The same bytes as the individual writers produce (good input unchanged)."""
+    from model.workbench.files import write_csv, write_json
+    from model.simulate import main
+    out = tmp_path / "o"
+    assert main(["--plant", "passive", "--duration", "0.3", "--out", str(out)]) == 0
+    data = json.loads((out / "result.json").read_text())
+    write_json(tmp_path / "again.json", data)
+    assert (tmp_path / "again.json").read_bytes() == (out / "result.json").read_bytes()
+    rows = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    write_csv(tmp_path / "again.csv", dict(zip(header, rows.T)))
+    assert (tmp_path / "again.csv").read_bytes() == (out / "timeseries.csv").read_bytes()
+
+
+@pytest.mark.parametrize("kind,message", [
+    ("folder", "is a folder, not a file"),
+    ("zero", "larger than 1024 KiB"),
+    ("latin1", "is not UTF-8 text"),
+    ("corrupt", "is not valid TOML"),
+    ("unknown", "unknown parameter 'k_s9'"),
+    ("string", "k_s1 must be a number"),
+])
+def test_bad_config_file_is_one_line_naming_it(run, tmp_path, kind, message):
+    path = {"folder": tmp_path, "zero": Path("/dev/zero")}.get(kind, tmp_path / "p.toml")
+    content = {"latin1": b"k_s1 = 1 # \xe9\n", "corrupt": b"k_s1 = [\n", "unknown": b"k_s9 = 1\n",
+               "string": b'k_s1 = "x"\n'}.get(kind)
+    if content is not None:
+        path.write_bytes(content)
+    res = run("--plant", "passive", "--config", str(path), "--out", str(tmp_path / "o"))
+    _assert_refused_before_simulating(res, f"error: config file {path}")
+    assert message in res.stderr
+
+
+@pytest.mark.parametrize("args", [["--duration", "1e9"], ["--dt", "1e-12"],
+                                  ["--duration", "1e300", "--dt", "1e-300"]])
+def test_huge_runs_refused_before_allocating(run, tmp_path, args):
+    t0 = time.perf_counter()
+    res = run("--plant", "both", *args, "--out", str(tmp_path / "o"))
+    assert time.perf_counter() - t0 < 30
+    _assert_refused_before_simulating(res, "error: ")
+    assert "needs about" in res.stderr or "too many steps" in res.stderr
+
+
+@pytest.mark.slow
+def test_python_m_model_simulate_warns_once_in_one_line(tmp_path):
+    """Smoke test of the entry point: with a failing compiler, one ``warning:`` line."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT), ABCF_CACHE_DIR=str(tmp_path / "c"), CC="false")
+    res = subprocess.run([sys.executable, "-m", "model.simulate", "--plant", "passive",
+                          "--duration", "0.5", "--out", str(tmp_path / "o")], cwd=ROOT,
+                         capture_output=True, text=True, timeout=300, env=env)
+    assert res.returncode == 0, res.stderr
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("warning: compiling generated code failed")
+    assert (tmp_path / "o" / "result.json").is_file()

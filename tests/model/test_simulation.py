@@ -186,3 +186,19 @@ def test_bad_inputs_are_rejected(passive_sim, active_sim):
         h = np.zeros((road.t.size, 4))
         h[50, 1] = np.nan
         RoadProfile(road.t, h, np.zeros_like(h), "bad")
+
+
+def test_simulator_refuses_non_finite_controller_parameters(closed_loop_sim):
+    from model.roads.profiles import square_road, time_grid
+    road = square_road(time_grid(0.1, 1e-3))
+    with pytest.raises(ValueError, match=r"theta\[0\] must be finite, got nan"):
+        closed_loop_sim.run(road, theta=[float("nan"), 1.0])
+
+
+def test_simulator_checks_memory_before_allocating(monkeypatch, passive_sim):
+    from model.workbench.memory import MEMORY_LIMIT_ENV
+    from model.roads.profiles import square_road, time_grid
+    road = square_road(time_grid(10.0, 1e-3))
+    monkeypatch.setenv(MEMORY_LIMIT_ENV, "0.001")
+    with pytest.raises(ValueError, match="this simulation needs about"):
+        passive_sim.run(road)

@@ -1,14 +1,49 @@
-"""python -m tuning.abc: output files, PDF pages, clear errors."""
+"""tuning.abc (``python -m tuning.abc``): output files, PDF pages; every bad input,
+output folder, checkpoint or resume refused in one line before any work; a run
+without a finite cost keeps the folder's checkpoint; SIGINT, SIGTERM and kill -9
+leave a checkpoint that resumes bit for bit."""
 
 import json
+import os
 import re
+import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
+import numpy as np
 import pytest
 from scipy.io import loadmat
 
+from model.workbench.outputs import FolderLock
+from tests.cli import run_in_process
 from tuning.abc import main
+from tuning.checkpoint import CHECKPOINT_NAME
+from tuning.results import RESULT_NAME, read_result
+from tuning.tune import TuningSettings
+
+ROOT = Path(__file__).resolve().parents[2]
+CLI_SMALL = ["--food-sources", "2", "--cycles", "2", "--horizon", "1.5", "--quiet", "--no-pdf"]
+
+
+@pytest.fixture
+def run(capsys):
+    """``run(*args)``: ``python -m tuning.abc ARGS`` in this process (exit code, streams)."""
+    return lambda *args: run_in_process(main, args, capsys)
+
+
+def _lines(stderr):
+    """The lines of stderr, without compiler-cache warnings (model.compute.compiled's ``warning:``)."""
+    return [ln for ln in stderr.splitlines() if ln.strip() and not ln.startswith("warning:")]
+
+
+def one_line_error(res, code=2):
+    assert res.returncode == code, (res.returncode, res.stderr)
+    assert "Traceback" not in res.stderr
+    lines = _lines(res.stderr)
+    assert len(lines) == 1, res.stderr
+    return lines[0]
 
 
 def test_small_run_writes_everything(tmp_path, capsys):
@@ -37,11 +72,6 @@ def test_small_run_writes_everything(tmp_path, capsys):
     assert "Controller 1" in printed and "ISE red." in printed
 
 
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "tuning.abc", *args], capture_output=True,
-                          text=True, timeout=300)
-
-
 @pytest.mark.parametrize("args,message", [
     (["--colony", "41"], "--colony must be an even number"),
     (["--colony", "40", "--food-sources", "10"], "means 20 food sources"),
@@ -56,8 +86,8 @@ def run_cli(*args):
     (["--gain-e", "0"], "gain_e must be positive"),
     (["--resume", "--out", "/tmp/definitely-no-checkpoint-here"], "no checkpoint"),
 ])
-def test_bad_input_is_one_clear_line(args, message):
-    res = run_cli(*args, "--quiet")
+def test_bad_input_is_one_clear_line(run, args, message):
+    res = run(*args, "--quiet")
     assert res.returncode == 2, res.stderr
     assert message in res.stderr and "Traceback" not in res.stderr
 
@@ -100,8 +130,190 @@ def test_structure_options_that_contradict_are_refused(argv, words):
         settings_from_args(build_parser().parse_args(argv))
 
 
-def test_unknown_mode_and_help():
-    res = run_cli("--mode", "swarm")
+def test_unknown_mode_and_help(run):
+    res = run("--mode", "swarm")
     assert res.returncode == 2 and "invalid choice: 'swarm'" in res.stderr
-    res = run_cli("--help")
+    res = run("--help")
     assert res.returncode == 0 and "--resume" in res.stdout and "--fix-c4" in res.stdout
+
+
+@pytest.mark.slow
+def test_python_m_tuning_abc_help():
+    """Smoke test of the entry point."""
+    res = subprocess.run([sys.executable, "-m", "tuning.abc", "--help"], capture_output=True,
+                         text=True, timeout=120, cwd=ROOT,
+                         env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert res.returncode == 0 and "--resume" in res.stdout
+
+
+def test_resume_with_other_vehicle_parameters_is_refused_naming_them(run, tmp_path):
+    out = tmp_path / "x"
+    assert run(*CLI_SMALL, "--out", str(out)).returncode == 0
+    line = one_line_error(run(*CLI_SMALL, "--out", str(out), "--resume",
+                                  "--set", "k_s1=40000"))
+    assert "--resume refused: k_s1 is 40000.0 here but 19960.0 in the checkpoint" in line
+    assert str(out / CHECKPOINT_NAME) in line
+    config = tmp_path / "p.toml"
+    config.write_text("M_s = 1500.0\n")
+    line = one_line_error(run(*CLI_SMALL, "--out", str(out), "--resume",
+                                  "--config", str(config)))
+    assert "M_s is 1500.0 here but" in line
+
+
+def test_checkpoint_that_is_a_folder_cli(run, tmp_path):
+    out = tmp_path / "run"
+    (out / CHECKPOINT_NAME).mkdir(parents=True)
+    line = one_line_error(run(*CLI_SMALL, "--out", str(out), "--resume"))
+    assert f"checkpoint {out / CHECKPOINT_NAME} is a folder" in line
+    (out / CHECKPOINT_NAME).rmdir()
+    (out / CHECKPOINT_NAME).write_text("[]")
+    line = one_line_error(run(*CLI_SMALL, "--out", str(out), "--resume"))
+    assert "expected a JSON object, got list" in line and str(out) in line
+
+
+def test_second_run_into_a_locked_folder_is_refused(run, tmp_path):
+    out = tmp_path / "busy"
+    with FolderLock(out):
+        line = one_line_error(run(*CLI_SMALL, "--out", str(out)))
+    assert "is in use by another run" in line and str(os.getpid()) in line
+    assert not (out / RESULT_NAME).exists() and not (out / CHECKPOINT_NAME).exists()
+
+
+def test_run_without_a_finite_cost_says_so_and_keeps_the_earlier_run(run, tmp_path):
+    out = tmp_path / "x"
+    assert run(*CLI_SMALL, "--out", str(out)).returncode == 0
+    before = (out / CHECKPOINT_NAME).read_bytes()
+    res = run(*CLI_SMALL, "--set", "sigma=1e16", "--out", str(out))
+    line = one_line_error(res, code=3)
+    assert "no finite cost" in line and "Traceback" not in res.stdout
+    data = json.loads((out / RESULT_NAME).read_text())
+    assert data["status"] == "no finite cost" and data["centres_table3_layout"] is None
+    assert data["stats"]["diverged"] == data["stats"]["closed_loop_simulations"] == 10
+    assert not (out / "centres.csv").exists()  # no stale centres beside the new result
+    with pytest.raises(ValueError, match="no tuned centres"):
+        read_result(out / RESULT_NAME)
+    assert (out / CHECKPOINT_NAME).read_bytes() == before  # the earlier run can resume
+    assert run(*CLI_SMALL, "--out", str(out), "--resume").returncode == 0
+    assert read_result(out / RESULT_NAME).centres.shape == (5, 7)
+
+
+def test_bad_output_folders_are_one_line(run, tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    assert "is a file, not a folder" in one_line_error(run(*CLI_SMALL, "--out", str(f)))
+    assert "which is a file" in one_line_error(run(*CLI_SMALL, "--out", str(f / "sub")))
+    assert "cannot be created" in one_line_error(run(*CLI_SMALL, "--out", "/proc/nope/x"))
+    assert "--out must name a folder" in one_line_error(run(*CLI_SMALL, "--out", ""))
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--horizon", "1e7"], "--horizon 1e+07 s would need about"),
+    (["--horizon", "inf"], "--horizon must be finite"),
+    (["--horizon", "nan"], "--horizon must be finite"),
+    (["--horizon", "1e-9"], "--horizon must be at least two steps"),
+    (["--cycles", "100000000000"], "--cycles must be an integer in [0, 10000]"),
+    (["--food-sources", "1000000000"], "--food-sources must be an integer in [2, 10000]"),
+    (["--colony", "3"], "--colony must be an integer in [4, 20000], got 3"),
+    (["--limit", "nan"], "--limit must be positive"),
+    (["--limit", "-1"], "--limit must be positive"),
+    (["--bounds", "nan", "1"], "--bounds low must be finite"),
+    (["--bounds", "0", "inf"], "--bounds high must be finite"),
+    (["--gain-e", "nan"], "gain_e must be finite"),
+    (["--gain-de", "inf"], "gain_de must be finite"),
+    (["--valve-gain", "-1"], "valve_gain must be positive"),
+    (["--seed", "-1"], "--seed must be an integer >= 0, got -1"),
+    (["--set", "k_s1=nan"], "k_s1 must be finite"),
+    (["--out", ""], "--out must name a folder"),
+])
+def test_bad_numbers_are_refused_before_any_work(tmp_path, args, message):
+    argv = ["--out", str(tmp_path / "o"), *args]
+    with pytest.raises(ValueError) as info:
+        main(argv)
+    assert message in str(info.value) and "np.float64" not in str(info.value)
+    assert not (tmp_path / "o").exists()  # nothing made
+
+
+def test_lock_file_that_is_a_folder_is_one_line(run, tmp_path):
+    out = tmp_path / "o"
+    (out / ".lock").mkdir(parents=True)
+    line = one_line_error(run(*CLI_SMALL, "--out", str(out)))
+    assert f"--out {out} cannot be locked: Is a directory" in line
+
+
+def test_bounds_whose_width_overflows_are_refused(tmp_path):
+    from tuning.abc import build_parser, settings_from_args
+    from tuning.optimisers.colony import minimize_abc
+    with pytest.raises(ValueError, match="bounds too wide"):
+        TuningSettings(bounds=(-1e308, 1e308))
+    with pytest.raises(ValueError, match="bounds too wide: upper - lower"):
+        minimize_abc(_sphere, [(-1e308, 1e308)], max_cycles=1, n_food=3)
+    args = build_parser().parse_args(["--out", str(tmp_path)])
+    args.bounds = [-1e308, 1e308]  # argparse takes -1e308 once model.workbench.cli reads it as a number
+    with pytest.raises(ValueError, match="--bounds too wide"):
+        settings_from_args(args)
+
+
+
+INTERRUPTED = ["--food-sources", "2", "--cycles", "60", "--horizon", "3", "--quiet", "--no-pdf",
+               "--seed", "2"]
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    """The result of the run that the interrupt tests interrupt, run whole."""
+    out = tmp_path_factory.mktemp("whole")
+    assert main([*INTERRUPTED, "--out", str(out)]) == 0
+    return json.loads((out / RESULT_NAME).read_text())
+
+
+def _interrupt(out, sig):
+    """Start ``python -m tuning.abc`` into ``out`` and send ``sig`` as soon as it has written
+    its first checkpoint; its exit code and standard error."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen([sys.executable, "-m", "tuning.abc", *INTERRUPTED, "--out", str(out)],
+                            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    try:
+        ck = out / CHECKPOINT_NAME
+        deadline = time.monotonic() + 240
+        while not ck.exists():
+            assert proc.poll() is None, ("the run ended before its first checkpoint",
+                                         proc.communicate())
+            assert time.monotonic() < deadline, "no checkpoint written within 240 s"
+            time.sleep(0.01)
+        proc.send_signal(sig)  # at once: the run is at cycle 0 or 1 of 60
+        _, err = proc.communicate(timeout=240)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143),
+                                      (signal.SIGKILL, -9)])
+def test_interrupt_checkpoints_says_one_line_and_resumes_bit_for_bit(run, uninterrupted,
+                                                                     tmp_path, sig, code):
+    """A signal at the first checkpoint stops the run (the message names the cycle, none
+    after kill -9); ``--resume`` then gives the uninterrupted run's result."""
+    out = tmp_path / "run"
+    rc, err = _interrupt(out, sig)
+    assert rc == code, err
+    cycle = json.loads((out / CHECKPOINT_NAME).read_text())["abc_state"]["cycle"]
+    assert cycle < 60, err
+    if sig != signal.SIGKILL:
+        lines = _lines(err)
+        assert lines == [f"interrupted at cycle {cycle}; continue with --resume"], err
+    assert not (out / RESULT_NAME).exists()
+    assert run(*INTERRUPTED, "--out", str(out), "--resume").returncode == 0
+    resumed = json.loads((out / RESULT_NAME).read_text())
+    assert resumed["processes"] == 2
+    assert resumed["wall_time_s"]["total"] > resumed["wall_time_s"]["this_process"]
+    assert resumed["centres_table3_layout"] == uninterrupted["centres_table3_layout"]
+    assert resumed["history_best_cost"] == uninterrupted["history_best_cost"]
+    assert resumed["stats"] == uninterrupted["stats"]
+
+
+def _sphere(x):
+    return (np.asarray(x) ** 2).sum(axis=-1)

@@ -510,3 +510,26 @@ def test_vectorized_flag_changes_only_the_call_count(update):
     np.testing.assert_array_equal(a.state.population, b.state.population)
     np.testing.assert_array_equal(a.history, b.history)
     assert a.nfev == b.nfev and a.n_calls == a.nfev > b.n_calls
+
+
+def _sphere(x):
+    return (np.asarray(x) ** 2).sum(axis=-1)
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda d: d.pop("config"), "entry 'config' is missing"),
+    (lambda d: d.update(population="x"), "not an ABC state"),
+    (lambda d: d.update(rng_state=[]), "is not a bit generator of numpy.random"),
+    (lambda d: d["rng_state"].update(bit_generator="Generator"), "is not a bit generator"),
+    (lambda d: d["rng_state"].update(bit_generator="__name__"), "is not a bit generator"),
+    (lambda d: d["rng_state"].update(state=None), "is not a valid PCG64 state"),
+])
+def test_damaged_state_given_to_minimize_abc_is_a_value_error(edit, message):
+    from tuning.optimisers.colony import minimize_abc
+    first = minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=1, n_food=3)
+    d = json.loads(json.dumps(first.state.to_dict()))
+    edit(d)
+    with pytest.raises(ValueError, match=message):
+        minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=d)
+    with pytest.raises(ValueError, match="expected a mapping, got list"):
+        minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=[])

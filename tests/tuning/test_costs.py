@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -20,6 +18,7 @@ from tuning.checkpoint import run_fingerprint
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet, cost_help, term_values
 from tuning.lqr_loop import LQRTrainingLoop
 from tuning.tune import TuningSettings, final_costs, tune
+from tests.cli import run_in_process
 
 ROW = {n: k for k, n in enumerate(TERM_NAMES)}
 
@@ -176,9 +175,11 @@ def test_a_composite_run_counts_its_simulations_and_is_fingerprinted(short_loop)
         TuningSettings(objective="raw", training=TrainingSet(("bump",)))
 
 
-def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "tuning.abc", *args, "--quiet"],
-                          capture_output=True, text=True, timeout=300)
+@pytest.fixture
+def cli(capsys):
+    """``cli(*args)``: ``python -m tuning.abc ARGS --quiet`` in this process."""
+    from tuning.abc import main
+    return lambda *args: run_in_process(main, [*args, "--quiet"], capsys)
 
 
 @pytest.mark.parametrize("args,message", [
@@ -188,16 +189,16 @@ def _cli(*args):
     (["--cost", "ise=1,tyre=1", "--objective", "raw"], "drop --objective raw"),
     (["--roads", "bump", "--training", "online"], "work offline only"),
 ])
-def test_bad_cost_options_are_one_clear_line(args, message, tmp_path):
-    res = _cli(*args, "--out", str(tmp_path / "x"))
+def test_bad_cost_options_are_one_clear_line(cli, args, message, tmp_path):
+    res = cli(*args, "--out", str(tmp_path / "x"))
     assert res.returncode == 2, res.stderr
     assert message in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
 
 
-def test_cli_writes_the_composite_cost_into_the_result(tmp_path):
+def test_cli_writes_the_composite_cost_into_the_result(cli, tmp_path):
     out = tmp_path / "c"
-    res = _cli("--cost", "ise=1,tyre=0.5", "--roads", "square,bump", "--food-sources", "2",
+    res = cli("--cost", "ise=1,tyre=0.5", "--roads", "square,bump", "--food-sources", "2",
                "--cycles", "0", "--horizon", "1.5", "--out", str(out), "--no-pdf")
     assert res.returncode == 0, res.stderr
     data = json.loads((out / "abc_result.json").read_text())

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from dataclasses import replace
 
 import numpy as np
@@ -12,6 +10,7 @@ import pytest
 
 from model.compute.compiled import CompileOptions
 from model.workbench.outputs import verify_file_set
+from tests.cli import run_in_process
 from tuning.studies.optimisers import run_study, study_files
 from tuning.optimisers.cli import main as study_main
 from tuning.tune import TuningSettings
@@ -91,12 +90,12 @@ def test_the_kernel_reaches_the_loop(monkeypatch):
     assert got == [CompileOptions(kernel="scalar")]
 
 
-def test_no_scheduler_is_one_line(tmp_path):
+def test_no_scheduler_is_one_line(tmp_path, capsys):
+    from tuning.optimisers.cli import main
     port = free_port()
-    res = subprocess.run([sys.executable, "-m", "tuning.optimisers", "--quick", "--quiet",
-                          "--scheduler", f"tcp://127.0.0.1:{port}", "--scheduler-timeout", "1",
-                          "--out", str(tmp_path / "o")],
-                         capture_output=True, text=True, timeout=120)
+    res = run_in_process(main, ["--quick", "--quiet", "--scheduler", f"tcp://127.0.0.1:{port}",
+                                "--scheduler-timeout", "1", "--out", str(tmp_path / "o")],
+                         capsys)
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert f"no Dask scheduler at tcp://127.0.0.1:{port}: connection refused" in res.stderr
     assert not (tmp_path / "o" / "optimisers.json").exists()

@@ -1,9 +1,8 @@
 """Other optimisers at equal budget: tuning.optimisers.lockstep, tune(optimiser=...), tuning.optimisers."""
 
 import csv
+import importlib
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -13,6 +12,7 @@ from model.workbench.outputs import verify_file_set
 from tuning.optimisers.lockstep import PENALTY, minimize_lockstep
 from tuning.optimisers.cli import main as study_main
 from tuning.tune import TuningSettings, tune
+from tests.cli import run_in_process
 
 OTHERS = ("pso", "de", "cmaes", "random")
 K, D = 3, 4
@@ -168,9 +168,9 @@ def test_abc_cli_optimiser_option(tmp_path):
     ("tuning.optimisers", ["--seeds", "3-1"], "error: --seeds"),
     ("tuning.abc", ["--optimiser", "ga"], "invalid choice: 'ga'"),
 ])
-def test_bad_input_is_one_line(module, args, message):
-    res = subprocess.run([sys.executable, "-m", module, *args, "--quiet"], capture_output=True,
-                         text=True, timeout=300)
+def test_bad_input_is_one_line(module, args, message, capsys):
+    main = importlib.import_module(module + (".cli" if module == "tuning.optimisers" else "")).main
+    res = run_in_process(main, [*args, "--quiet"], capsys)
     assert res.returncode != 0 and message in res.stderr and "Traceback" not in res.stderr
 
 
@@ -179,3 +179,18 @@ def test_trace_memory_is_bounded():
     f = SimulationTrace(Recorder(), K, max_rows=10)
     out = f(np.zeros((25, K, D)))
     assert out.shape == (25, K) and f.trace().shape == (10, K)
+
+
+@pytest.mark.slow
+def test_python_m_tuning_optimisers_refuses_a_bad_option():
+    """Smoke test of the entry point."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2]
+    res = subprocess.run([sys.executable, "-m", "tuning.optimisers", "--optimisers", "abc,ga",
+                          "--quiet"], cwd=root, capture_output=True, text=True, timeout=120,
+                         env={**os.environ, "PYTHONPATH": str(root)})
+    assert res.returncode == 2 and "error: --optimisers 'abc,ga'" in res.stderr
+    assert "Traceback" not in res.stderr

@@ -1,14 +1,20 @@
 """python -m tuning.pareto: one-line errors, --help, reproducibility by seed, overlay and plot."""
 
 import json
+import os
+import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
 
 from model.workbench.cli import run_main
 from tuning.costs import TERM_NAMES
 from tuning.pareto.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
 
 SMALL = ["--budget", "16", "--pop-size", "8", "--horizon", "1.5", "--quiet", "--workers", "2"]
 
@@ -31,9 +37,12 @@ def test_bad_input_is_one_line_and_exit_2(args, match, capsys, tmp_path):
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_help_lists_objectives_and_their_definitions():
+    """Also the smoke test of ``python -m tuning.pareto``."""
     text = subprocess.run([sys.executable, "-m", "tuning.pareto", "--help"], capture_output=True,
-                          text=True, check=True).stdout
+                          text=True, check=True, cwd=ROOT, timeout=120,
+                          env={**os.environ, "PYTHONPATH": str(ROOT)}).stdout
     text = " ".join(text.split())  # argparse wraps lines
     for name in TERM_NAMES:
         assert f"{name} = " in text
@@ -121,29 +130,32 @@ def test_a_damaged_checkpoint_is_refused_in_one_line(damage, match, tmp_path, ca
     assert (out / "pareto.json").read_bytes() == before  # the finished run's files untouched
 
 
+@pytest.mark.slow
 def test_sigterm_leaves_a_checkpoint_and_the_resume_equals_an_uninterrupted_run(tmp_path):
-    import os
-    import signal
-    import time
-
+    """SIGTERM is sent as soon as the first checkpoint is written."""
     from tuning.pareto.run import CHECKPOINT_NAME
-    args = [sys.executable, "-m", "tuning.pareto", "--budget", "480", "--pop-size", "8",
-            "--horizon", "1.5", "--quiet", "--workers", "1"]
+    args = ["--budget", "480", "--pop-size", "8", "--horizon", "1.5", "--quiet",
+            "--workers", "1"]
     cut, whole = tmp_path / "cut", tmp_path / "whole"
-    proc = subprocess.Popen(args + ["--out", str(cut)], stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while not (cut / CHECKPOINT_NAME).exists() and proc.poll() is None \
-            and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.2)
-    os.kill(proc.pid, signal.SIGTERM)
-    _, err = proc.communicate(timeout=120)
-    if proc.returncode == 0:
-        pytest.skip("the run finished before the signal arrived")
+    proc = subprocess.Popen([sys.executable, "-m", "tuning.pareto", *args, "--out", str(cut)],
+                            cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (cut / CHECKPOINT_NAME).exists():
+            assert proc.poll() is None, ("the run ended before the signal", proc.communicate())
+            assert time.monotonic() < deadline, "no checkpoint written within 120 s"
+            time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     assert proc.returncode == 143, err
     assert "interrupted at generation" in err and "--resume" in err and "Traceback" not in err
-    subprocess.run(args + ["--out", str(cut), "--resume"], check=True, timeout=300)
-    subprocess.run(args + ["--out", str(whole)], check=True, timeout=300)
+    assert main([*args, "--out", str(cut), "--resume"]) == 0
+    assert main([*args, "--out", str(whole)]) == 0
     assert (cut / "pareto.csv").read_bytes() == (whole / "pareto.csv").read_bytes()
 
 

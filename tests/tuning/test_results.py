@@ -1,13 +1,18 @@
-"""abc_result.json: the one writer and the one reader, with a schema version."""
+"""tuning.results: abc_result.json, its one writer and its one reader with a schema
+version; the result set with its manifest (a run killed between its writes, a file
+changed afterwards, damaged or mistyped files refused in one line naming the file)."""
 
 import json
+import os
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from model.controllers.abcf import TABLE3
 from tuning.job import run_job, summary_text
-from tuning.results import SCHEMA, SCHEMA_VERSION, read_result, result_record, write_result_files
+from tuning.results import (MANIFEST_NAME, RESULT_NAME, SCHEMA, SCHEMA_VERSION, read_result,
+                            result_record, write_result_files)
 from tuning.tune import TuningSettings
 
 
@@ -71,3 +76,104 @@ def test_summary_text_names_the_outputs(job):
     assert "Controller 5" in text and "(paper)" in text
     for name in ("z_s1", "z_us5", "z_c", "pitch", "roll"):
         assert f"\n{name}" in text
+
+
+def test_result_set_has_a_manifest_and_reads_back(finished):
+    out, job = finished
+    manifest = json.loads((out / MANIFEST_NAME).read_text())
+    assert manifest["complete"] is True
+    assert set(manifest["files"]) == {"abc_result.json", "centres.csv", "abc_result.mat"}
+    np.testing.assert_array_equal(read_result(out / RESULT_NAME).centres, job.result.centres)
+
+
+def test_run_killed_between_its_writes_is_refused_by_the_reader(finished, tmp_path,
+                                                                monkeypatch):
+    out = tmp_path / "set"
+    out.mkdir()
+    for f in finished[0].iterdir():
+        if f.is_file():
+            (out / f.name).write_bytes(f.read_bytes())
+    assert read_result(out / RESULT_NAME).centres.shape == (5, 7)  # the old set: fine
+
+    calls = []
+    real = os.replace
+
+    def die_after_first(src, dst):
+        calls.append(Path(dst).name)
+        if len(calls) == 3:  # the pending manifest, abc_result.json renamed, then killed
+            raise KeyboardInterrupt
+        return real(src, dst)
+
+    monkeypatch.setattr("os.replace", die_after_first)
+    with pytest.raises(KeyboardInterrupt):
+        write_result_files(out, finished[1], "newer run")
+    monkeypatch.undo()
+    assert calls == [MANIFEST_NAME, RESULT_NAME, "centres.csv"]
+    assert not [f for f in out.iterdir() if f.name.endswith(".tmp")]  # staged files removed
+    with pytest.raises(ValueError, match="interrupted") as info:
+        read_result(out / RESULT_NAME)
+    assert str(out / RESULT_NAME) in str(info.value)
+
+
+def test_file_changed_after_the_run_is_refused_and_a_lone_copy_reads(finished, tmp_path):
+    out = tmp_path / "set"
+    out.mkdir()
+    for f in finished[0].iterdir():
+        if f.is_file():
+            (out / f.name).write_bytes(f.read_bytes())
+    (out / "centres.csv").write_text("centre,controller_1\n1,0.0\n")
+    with pytest.raises(ValueError, match="centres.csv does not belong to the result set"):
+        read_result(out / RESULT_NAME)
+    lone = tmp_path / "elsewhere" / RESULT_NAME
+    lone.parent.mkdir()
+    lone.write_bytes((out / RESULT_NAME).read_bytes())
+    assert read_result(lone).centres.shape == (5, 7)
+
+
+def _result(tmp_path, **entries):
+    data = {"centres_table3_layout": TABLE3.T.tolist(), **entries}
+    path = tmp_path / RESULT_NAME
+    path.write_text(json.dumps(data))
+    return path
+
+
+@pytest.mark.parametrize("entries,message", [
+    (dict(settings=None), "'settings' must be an object, got null"),
+    (dict(settings=[1]), "'settings' must be an object, got list"),
+    (dict(settings={"closed_loop": "x"}), "'settings.closed_loop' must be an object"),
+    (dict(settings={"closed_loop": {"fuzzy": [1]}}), "'settings.closed_loop.fuzzy' must be"),
+    (dict(settings={"closed_loop": {"nope": 1}}), "unexpected closed-loop settings"),
+    (dict(settings={"closed_loop": {"valve_lag": "yes"}}), "valve_lag must be true or false"),
+    (dict(settings={"closed_loop": {"compensation": 2}}), "compensation must be true or false"),
+    (dict(settings={"closed_loop": {"gain_e": "abc"}}), "gain_e must be a real number"),
+    (dict(settings={"closed_loop": {"fuzzy": {"defuzz": None}}}), "defuzz must be one of"),
+    (dict(command=5), "'command' must be a string, got int"),
+    (dict(stats=[1]), "'stats' must be an object, got list"),
+    (dict(improvement_over_passive=None), "'improvement_over_passive' must be an object"),
+    (dict(centres_table3_layout=None), "'centres_table3_layout' must be 7 rows of 5"),
+    (dict(centres_table3_layout=[["1"] * 5] * 7), "'centres_table3_layout' must be 7 rows"),
+    (dict(centres_table3_layout=[[True] * 5] * 7), "'centres_table3_layout' must be 7 rows"),
+    (dict(centres_table3_layout=[[1.0] * 5] * 6), "'centres_table3_layout' must be 7 rows"),
+    (dict(status="no finite cost"), "no tuned centres"),
+    (dict(schema_version=None), "schema_version must be"),
+])
+def test_result_file_with_wrong_types_is_one_line_naming_the_file(tmp_path, entries, message):
+    path = _result(tmp_path, **entries)
+    with pytest.raises(ValueError, match=message.replace("[", r"\[")) as info:
+        read_result(path)
+    assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize("content,message", [
+    (b"null", "expected a JSON object, got null"),
+    (b"[]", "expected a JSON object, got list"),
+    (b"\xff\xfe\x00\x01", "is not a UTF-8 text file"),
+    (b"{", "is not JSON"),
+    (b"[" * 100000 + b"]" * 100000, "nested too deeply|is not JSON"),
+])
+def test_damaged_result_file_is_one_line_naming_the_file(tmp_path, content, message):
+    path = tmp_path / RESULT_NAME
+    path.write_bytes(content)
+    with pytest.raises(ValueError, match=message) as info:
+        read_result(path)
+    assert str(path) in str(info.value)

@@ -2,9 +2,13 @@
 
 import json
 import shutil
+import os
+import signal
 import statistics as pystats
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +21,9 @@ from tuning.results import load_seeds, read_result, result_kind
 from tuning.seeds.run import parse_seeds, run_seeds, seed_status
 from tuning.seeds.report import seeds_report_pages
 from tuning.tune import TuningSettings
+from tests.cli import run_in_process
+
+ROOT = Path(__file__).resolve().parents[2]
 
 SMALL = TuningSettings(n_food=2, cycles=1, periods=0.5)
 SEEDS = (0, 2, 3)
@@ -45,9 +52,9 @@ def test_parse_seeds_refuses_bad_text(text, message):
     (["--seeds", "0-x"], "error: --seeds '0-x': bad entry '0-x'"),
     (["--seeds", "0-2", "--seed", "3"], "error: give --seed or --seeds, not both"),
 ])
-def test_cli_bad_seeds_is_one_line(args, message):
-    res = subprocess.run([sys.executable, "-m", "tuning.abc", *args, "--quiet"],
-                         capture_output=True, text=True, timeout=300)
+def test_cli_bad_seeds_is_one_line(args, message, capsys):
+    from tuning.abc import main
+    res = run_in_process(main, [*args, "--quiet"], capsys)
     assert res.returncode == 2 and message in res.stderr and "Traceback" not in res.stderr
 
 
@@ -200,26 +207,32 @@ def test_seeds_report_pages_fit(seeds_run):
         assert overflowing_text(fig) == []
 
 
-def test_sigterm_stops_every_seed_at_a_checkpoint_and_resume_finishes(tmp_path):
-    import os
-    import signal
-    import time
+@pytest.mark.slow
+def test_sigterm_stops_every_seed_at_a_checkpoint_and_resume_finishes(tmp_path, capsys):
+    """SIGTERM is sent as soon as the first seed has written a checkpoint."""
+    from tuning.abc import main
     out = tmp_path / "killed"
-    args = [sys.executable, "-m", "tuning.abc", "--seeds", "0-2", "--workers", "2",
-            "--food-sources", "6", "--cycles", "40", "--no-pdf", "--quiet", "--out", str(out)]
-    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while not (out / "seed_0" / "checkpoint.json").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.3)
-    os.kill(proc.pid, signal.SIGTERM)
-    _, err = proc.communicate(timeout=120)
-    if proc.returncode == 0:
-        pytest.skip("the run finished before SIGTERM arrived")
+    args = ["--seeds", "0-2", "--workers", "2", "--food-sources", "6", "--cycles", "40",
+            "--no-pdf", "--quiet", "--out", str(out)]
+    proc = subprocess.Popen([sys.executable, "-m", "tuning.abc", *args], cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)},
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "seed_0" / "checkpoint.json").exists():
+            assert proc.poll() is None, ("the run ended before the signal", proc.communicate())
+            assert time.monotonic() < deadline, "no checkpoint written within 120 s"
+            time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
     assert proc.returncode == 143, err
     assert "continue with --resume" in err and "Traceback" not in err
     assert not (out / "seeds_summary.json").exists()
-    res = subprocess.run(args + ["--resume"], capture_output=True, text=True, timeout=300)
+    res = run_in_process(main, [*args, "--resume"], capsys)
     assert res.returncode == 0, res.stderr
     loaded = load_seeds(out)
     assert loaded.seeds == (0, 1, 2)

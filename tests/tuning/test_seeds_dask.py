@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -17,7 +15,9 @@ from tuning.results import MANIFEST_NAME, RESULT_NAME, read_result
 from tuning.seeds.run import run_seeds, seed_status
 from tuning.seeds.summary import SEEDS_MANIFEST_NAME, read_seeds
 from tuning.tune import TuningSettings
+from tests.cli import run_in_process
 from tests.loopback import free_port, local_cluster
+from tuning.abc import main
 
 distributed = pytest.importorskip("distributed")
 
@@ -112,22 +112,20 @@ def test_an_unreachable_scheduler_is_one_error_naming_it_and_writes_nothing(tmp_
     assert not (tmp_path / "out").exists()
 
 
-def test_the_cli_with_an_unreachable_scheduler_exits_2_in_one_line(tmp_path):
+def test_the_cli_with_an_unreachable_scheduler_exits_2_in_one_line(tmp_path, capsys):
     port = free_port()
-    res = subprocess.run([sys.executable, "-m", "tuning.abc", "--seeds", "0-1", "--scheduler",
-                          f"tcp://127.0.0.1:{port}", "--scheduler-timeout", "1", "--quiet",
-                          "--out", str(tmp_path / "out")],
-                         capture_output=True, text=True, timeout=300)
+    res = run_in_process(main, ["--seeds", "0-1", "--scheduler", f"tcp://127.0.0.1:{port}",
+                                "--scheduler-timeout", "1", "--quiet",
+                                "--out", str(tmp_path / "out")], capsys)
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert res.stderr.strip() == (f"error: no Dask scheduler at tcp://127.0.0.1:{port}: "
                                   "connection refused")
     assert not (tmp_path / "out").exists()
 
 
-def test_scheduler_without_seeds_is_refused(tmp_path):
-    res = subprocess.run([sys.executable, "-m", "tuning.abc", "--scheduler", "127.0.0.1:1",
-                          "--quiet", "--out", str(tmp_path / "out")],
-                         capture_output=True, text=True, timeout=300)
+def test_scheduler_without_seeds_is_refused(tmp_path, capsys):
+    res = run_in_process(main, ["--scheduler", "127.0.0.1:1", "--quiet",
+                                "--out", str(tmp_path / "out")], capsys)
     assert res.returncode == 2 and "give --seeds too" in res.stderr
     assert "Traceback" not in res.stderr and not (tmp_path / "out").exists()
 
@@ -161,7 +159,7 @@ def test_a_failed_task_is_one_line_naming_the_seed_and_keeps_finished_ones(clust
     assert not (tmp_path / "out" / "seed_1").exists()
 
 
-def test_the_cli_runs_seeds_on_a_scheduler_on_loopback(cluster, runs, tmp_path):
+def test_the_cli_runs_seeds_on_a_scheduler_on_loopback(cluster, runs, tmp_path, capsys):
     from dataclasses import replace
 
     from tuning.abc import build_parser, settings_from_args
@@ -170,8 +168,7 @@ def test_the_cli_runs_seeds_on_a_scheduler_on_loopback(cluster, runs, tmp_path):
     out = tmp_path / "cli"
     options = ["--food-sources", "2", "--cycles", "1", "--horizon", "0.5", "--no-pdf",
                "--quiet", "--out", str(out)]
-    res = subprocess.run([sys.executable, "-m", "tuning.abc", "--seeds", "0,2", "--scheduler",
-                          address, *options], capture_output=True, text=True, timeout=600)
+    res = run_in_process(main, ["--seeds", "0,2", "--scheduler", address, *options], capsys)
     assert res.returncode == 0, res.stderr
     settings = settings_from_args(build_parser().parse_args(options))
     for s in SEEDS:

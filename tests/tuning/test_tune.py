@@ -1,10 +1,14 @@
 """Tuning runs: budgets, determinism, modes, checkpoint and resume."""
 
 import json
+import os
+import signal
+import time
 
 import numpy as np
 import pytest
 
+from tuning.checkpoint import CHECKPOINT_NAME
 from tuning.tune import TuningSettings, tune
 
 SMALL = dict(n_food=4, cycles=2, periods=0.5)
@@ -145,3 +149,35 @@ def test_symmetric_roll_stays_small_with_symmetric_centres(short_loop):
     asym[1] *= 0.5  # break the symmetry on purpose
     assert (np.abs(sym.output("roll")).max()
             < np.abs(short_loop.simulate(asym).output("roll")).max())
+
+
+TINY = dict(n_food=2, cycles=2, periods=0.5)
+
+
+def test_wall_time_accumulates_over_processes(short_loop, tmp_path):
+    ck = tmp_path / CHECKPOINT_NAME
+    settings = TuningSettings(**TINY)
+
+    def stop(state, best):
+        if state.cycle == 1:
+            time.sleep(0.3)
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        tune(settings, loop=short_loop, checkpoint=ck, progress=stop)
+    elapsed = json.loads(ck.read_text())["elapsed"]
+    resumed = tune(settings, loop=short_loop, checkpoint=ck, resume=True)
+    assert resumed.processes == 2 and resumed.wall_time > elapsed > 0.0
+
+
+def test_a_signal_between_checkpoint_and_progress_is_delivered_after_both():
+    """The message about the last checkpoint must be true: Ctrl-C waits for the pair."""
+    from tuning.tune import _signals_deferred
+    reached = []
+    with pytest.raises(KeyboardInterrupt):
+        with _signals_deferred():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+            reached.append("checkpoint")
+            reached.append("progress")
+    assert reached == ["checkpoint", "progress"]

@@ -3,21 +3,18 @@
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from analysis.sensitivity.study import Job, job_command, plan_jobs, run_jobs
 from model.workbench.outputs import verify_file_set
+from tests.cli import run_in_process
 from tuning.results import MANIFEST_NAME
 from tests.loopback import free_port, local_cluster
 
 distributed = pytest.importorskip("distributed")
 
-ROOT = Path(__file__).resolve().parents[3]
 TINY = ("--cycles", "1", "--food-sources", "2", "--horizon", "1.5")
 
 
@@ -77,19 +74,20 @@ def test_the_kernel_is_in_the_command_not_in_the_key():
                      versions={})[0].key == jobs[0].key
 
 
-def _cli(*args, cwd):
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "analysis.sensitivity", *args], cwd=cwd,
-                          env=env, capture_output=True, text=True, timeout=300)
+@pytest.fixture
+def cli(capsys, monkeypatch, tmp_path):
+    """``cli(*args)``: ``python -m analysis.sensitivity ARGS`` in this process, in ``tmp_path``."""
+    from analysis.sensitivity.cli import main
+    monkeypatch.chdir(tmp_path)
+    return lambda *args: run_in_process(main, args, capsys)
 
 
-def test_the_command_on_the_cluster(cluster, tmp_path):
+def test_the_command_on_the_cluster(cli, cluster, tmp_path):
     address = cluster[0].scheduler_address
     assert address.startswith("tcp://127.0.0.1:")
-    res = _cli("--parameters", "mu", "--factors", "0.5", "--seeds", "0", "--controllers",
+    res = cli("--parameters", "mu", "--factors", "0.5", "--seeds", "0", "--controllers",
                "abcf", "--cycles", "1", "--food-sources", "2", "--quiet", "--no-pdf",
-               "--kernel", "scalar", "--scheduler", address, "--out", str(tmp_path / "out"),
-               cwd=tmp_path)
+               "--kernel", "scalar", "--scheduler", address, "--out", str(tmp_path / "out"))
     assert res.returncode == 0, res.stderr
     data = json.loads((tmp_path / "out" / "sensitivity.json").read_text())
     assert [j["status"] for j in data["jobs"]] == ["ok"]
@@ -98,10 +96,10 @@ def test_the_command_on_the_cluster(cluster, tmp_path):
     assert "--kernel scalar" in command and f"--out {job.name}" in command
 
 
-def test_no_scheduler_is_one_line(tmp_path):
+def test_no_scheduler_is_one_line(cli, tmp_path):
     port = free_port()
-    res = _cli("--quick", "--quiet", "--scheduler", f"tcp://127.0.0.1:{port}",
-               "--scheduler-timeout", "1", "--out", str(tmp_path / "o"), cwd=tmp_path)
+    res = cli("--quick", "--quiet", "--scheduler", f"tcp://127.0.0.1:{port}",
+               "--scheduler-timeout", "1", "--out", str(tmp_path / "o"))
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert res.stderr.strip() == \
         f"error: no Dask scheduler at tcp://127.0.0.1:{port}: connection refused"

@@ -1,6 +1,10 @@
-"""Tests of analysis.sweeps.cache and run_sweeps' use of it."""
+"""analysis.sweeps.cache and run_sweeps' use of it: hits, keys, and edited, damaged or
+unwritable cache files (a warning and a recomputation, never a failure)."""
 
 from __future__ import annotations
+
+import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -96,3 +100,54 @@ def test_a_stale_or_broken_cache_file_is_a_miss(tmp_path):
     (longer,) = define_sweeps(["fig13a"], SweepSettings(points=3))
     with pytest.warns(cache.CacheWarning, match="holds 2 points, not 3"):
         assert cache.load_cached(path, longer, key) is None  # another number of points
+
+
+QUICK = ["--quick", "--sweeps", "fig13a", "--contenders", "passive", "--duration", "1",
+         "--quiet"]
+
+
+def _only_cache_file(out: Path) -> Path:
+    (path,) = (out / "cache").glob("*.json")
+    return path
+
+
+def test_an_edited_or_damaged_cache_file_is_recomputed_with_a_warning(tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = QUICK + ["--out", str(out)]
+    assert sw.main(argv) == 0
+    first = sw.read_outputs(out)
+    capsys.readouterr()
+    path = _only_cache_file(out)
+    data = json.loads(path.read_text())
+    data["costs"]["ise"][0][0] *= 2.0  # valid JSON, one number changed
+    path.write_text(json.dumps(data))
+    assert sw.main(argv) == 0
+    err = capsys.readouterr()
+    assert f"warning: cache file {path} was edited or damaged" in err.err
+    assert "0 of 1 sweep runs from the cache" in err.out
+    again = sw.read_outputs(out)
+    assert again["sweeps"]["fig13a"]["J"] == first["sweeps"]["fig13a"]["J"]
+    assert again["sweeps"]["fig13a"]["cached"] == {"passive": False}
+    # the rewritten file is sealed again: a hit
+    assert sw.main(argv) == 0
+    assert "1 of 1 sweep runs from the cache" in capsys.readouterr().out
+    # damaged (truncated): a warned miss too
+    path.write_bytes(path.read_bytes()[:100])
+    assert sw.main(argv) == 0
+    err = capsys.readouterr()
+    assert f"warning: cache file {path} is not JSON" in err.err
+    assert sw.read_outputs(out)["sweeps"]["fig13a"]["J"] == first["sweeps"]["fig13a"]["J"]
+
+
+def test_a_cache_file_that_cannot_be_written_is_a_warning_not_a_failure(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    path = _only_cache_file(out)
+    path.unlink()
+    path.mkdir()  # a folder where the cache file goes: it cannot be read or written
+    capsys.readouterr()
+    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert f"warning: cache file {path} cannot be read" in err
+    assert f"warning: cache file {path} cannot be written" in err
+    assert sw.read_outputs(out)["sweeps"]["fig13a"]["cached"] == {"passive": False}

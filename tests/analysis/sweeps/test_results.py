@@ -1,4 +1,5 @@
-"""Tests of the costs (eq. 20 per sample), one batch, the statistics and the files."""
+"""The costs (eq. 20 per sample), one batch, the statistics and the files (a result set
+with a manifest written last)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ from analysis.sweeps import SweepSettings, define_sweeps, evaluate_sweep, monte_
 from model.simulation import Simulator
 
 FIVE = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")
+QUICK = ["--quick", "--sweeps", "fig13a", "--contenders", "passive", "--duration", "1",
+         "--quiet"]
 
 
 def test_passive_J_equals_direct_simulation(passive_runner):
@@ -119,3 +122,20 @@ def test_monte_carlo_is_summarised(passive_runner, abcf_runner):
     text = sw.format_summary(result)
     assert a.title in text and "beats pas." in text
     assert result.to_dict()["monte_carlo"] == st
+
+
+def test_outputs_are_a_result_set_with_a_manifest_written_last(tmp_path):
+    out = tmp_path / "out"
+    assert sw.main(QUICK + ["--out", str(out)]) == 0
+    manifest = json.loads((out / sw.MANIFEST).read_text())
+    assert set(manifest["files"]) == {"sweeps.json", "sweeps.csv", "sweeps.pdf"}
+    assert manifest["command"].startswith("python -m analysis.sweeps --quick")
+    assert sw.read_outputs(out)["point5"] == "seat"
+    # a run killed between two writes leaves a file of another run: detected
+    csv = out / "sweeps.csv"
+    csv.write_text(csv.read_text().replace("passive", "ABCF", 1))
+    with pytest.raises(ValueError, match="sweeps.csv does not belong to the result set"):
+        sw.read_outputs(out)
+    (out / sw.MANIFEST).unlink()
+    with pytest.raises(ValueError, match="holds no complete result set"):
+        sw.read_outputs(out)

@@ -1,0 +1,91 @@
+"""Run a command's ``main(argv)`` in the test's process, as ``python -m`` would, and
+signal a command running in its own process once it has started working.
+
+:func:`model.workbench.cli.run_main` gives the exit code and the one-line
+``error: ...`` of expected errors; argparse's own refusals (``SystemExit``)
+give their code too. Standard output and error are read from ``capsys``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Sequence
+
+from model.workbench.cli import run_main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@dataclass(frozen=True)
+class Run:
+    """Exit code and captured streams of one in-process run."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def run_in_process(main: Callable[[Sequence[str] | None], int], argv: Sequence[str],
+                   capsys) -> Run:
+    """``main(argv)`` through ``run_main``, with its exit code (argparse's included) and the
+    text it wrote (read and cleared from ``capsys``)."""
+    capsys.readouterr()  # what came before is not this run's
+    try:
+        code = run_main(main, list(argv))
+    except SystemExit as exc:  # argparse refused an option
+        code = exc.code if isinstance(exc.code, int) else 2
+    captured = capsys.readouterr()
+    return Run(code, captured.out, captured.err)
+
+
+PROGRESS_BAR = re.compile(r"^[^\r\n]*?\d+%\|[^\]]*\]")
+"""A tqdm progress bar drawn at the start of a line (``desc:  40%|####  | 4/10 [...]``)."""
+
+
+def message_lines(stderr: str) -> list[str]:
+    """The lines of ``stderr`` without the progress bars drawn on them."""
+    lines = (PROGRESS_BAR.sub("", ln) for ln in re.split(r"[\r\n]+", stderr))
+    return [ln for ln in lines if ln.strip()]
+
+
+def signal_once_working(module: str, args: Sequence[str],
+                        sig: int = signal.SIGTERM) -> tuple[int, str]:
+    """Run ``python -m MODULE ARGS`` and send ``sig`` as soon as it writes to standard
+    error (a progress bar, drawn once the work has started: the commands write nothing
+    there before, but errors); its exit code and standard error. Fails, never skips, if
+    the run ends before the signal."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-m", module, *args], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    chunks: list[bytes] = []
+    started = threading.Event()
+
+    def read() -> None:
+        while True:
+            chunk = proc.stderr.read1(4096)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            started.set()
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    try:
+        assert started.wait(120), f"{module} wrote nothing within 120 s"
+        assert proc.poll() is None, (f"{module} ended before the signal",
+                                     b"".join(chunks).decode(errors="replace"))
+        proc.send_signal(sig)
+        proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        reader.join(10)
+    return proc.returncode, b"".join(chunks).decode(errors="replace")

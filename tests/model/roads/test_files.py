@@ -1,0 +1,49 @@
+"""model.roads.files: road CSV files read with a byte order mark, refused in one message
+naming the file when damaged."""
+
+import numpy as np
+import pytest
+
+
+def test_road_csv_with_huge_header_field_names_the_file(tmp_path):
+    from model.roads.profiles import load_road_csv
+    path = tmp_path / "road.csv"
+    path.write_text("t," + "z" * 140_000 + "\n0,0\n")
+    with pytest.raises(ValueError, match=r"road CSV '.*road.csv' is not a readable CSV file"):
+        load_road_csv(path)
+
+
+def test_road_csv_with_byte_order_mark_is_read(tmp_path):
+    from model.roads.profiles import load_road_csv, save_road_csv, square_road, time_grid
+    road = square_road(time_grid(1.0, 1e-2))
+    path = save_road_csv(road, tmp_path / "road.csv")
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())
+    got = load_road_csv(bom)
+    np.testing.assert_array_equal(got.height, road.height)
+    # and without the comment lines (the BOM before the header itself)
+    lines = path.read_text().splitlines()[2:]
+    bom.write_bytes(b"\xef\xbb\xbf" + ("\n".join(lines) + "\n").encode())
+    np.testing.assert_array_equal(load_road_csv(bom).t, road.t)
+
+
+@pytest.mark.parametrize("kind,message", [
+    ("latin1", "is not UTF-8 text"),
+    ("folder", "is a folder, not a file"),
+    ("empty", "expected 5 columns"),
+])
+def test_bad_road_csv_names_the_file(tmp_path, kind, message):
+    from model.roads.profiles import load_road_csv
+    path = tmp_path / "road.csv"
+    if kind == "folder":
+        path.mkdir()
+    elif kind == "latin1":
+        path.write_bytes(b"t,z1,z2,z3,z4\n0,0,0,0,0\n1,0,0,0,\xe9\n")
+    else:
+        path.write_bytes(b"")
+    try:
+        load_road_csv(path)
+    except ValueError as exc:
+        assert str(path) in str(exc) and message in str(exc)
+    else:
+        pytest.fail("accepted")
