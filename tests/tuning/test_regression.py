@@ -1,7 +1,7 @@
 """Regression pin: the default tuning run gives the published centres bit for bit.
 
 ``data/abc_seed0_centres.json`` holds the centres of the default
-``python -m tuning.abc`` (seed 0) as recorded before the issue-7 refactor.
+``python -m tuning.abc`` (seed 0), recorded once.
 Any change to the optimiser, the closed loop, the training road or the
 defaults that moves a single bit of them fails here: if the change is meant,
 re-record the file and say so in docs/results.md.

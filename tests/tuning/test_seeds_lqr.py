@@ -163,7 +163,7 @@ def test_seeds_report_shows_the_weights(lqr_seeds):
 
 
 def test_cli_lqr_seeds_writes_the_summary(tmp_path, capsys):
-    """The command of the issue that used to stop at the summary step."""
+    """``--controller lqr --seeds`` runs every seed and writes the seeds' summary."""
     out = tmp_path / "x"
     assert main(["--controller", "lqr", "--seeds", "0-1", "--cycles", "1", "--food-sources",
                  "2", "--horizon", "1.5", "--out", str(out), "--quiet", "--no-pdf"]) == 0
