@@ -24,7 +24,6 @@ from model.workbench.cli import run_main
 from model.dynamics import DISTURBANCE_NAMES, POSITION_NAMES, build_plant
 from model.parameters import Parameters
 from model.roads.profiles import bump_road, time_grid
-from model.simulation import Simulator
 from model.workbench.outputs import verify_file_set
 from tests.cli import run_in_process
 
@@ -134,7 +133,7 @@ def _bump_difference(sim, sys, amplitude):
     return (res.states[:, idx] - x_lin) / amplitude, x_lin / amplitude
 
 
-def test_linear_and_nonlinear_agree_at_small_amplitude(passive_sys):
+def test_linear_and_nonlinear_agree_at_small_amplitude(passive_sys, passive_sim):
     """A 1 mm bump under the left wheels (heave, pitch and roll all move).
 
     The difference is the damper's ``zeta c v |v|`` term, so relative to the
@@ -145,7 +144,7 @@ def test_linear_and_nonlinear_agree_at_small_amplitude(passive_sys):
     2.6e-7 of docs/model.md). Asserted: 3e-3 at 1 mm, the halving within 10 %,
     and 1e-5 for the remainder.
     """
-    sim = Simulator(active=False)
+    sim = passive_sim
     e1, x1 = _bump_difference(sim, passive_sys, 1e-3)
     e2, _ = _bump_difference(sim, passive_sys, 5e-4)
     peak = np.max(np.abs(x1), axis=0)

@@ -28,12 +28,12 @@ def design():
 
 
 @pytest.fixture(scope="module")
-def runs(design):
+def runs(design, passive_sim):
     """Passive and LQR on the training square road (3 periods, h = 0.9998 ms)."""
     road = training_road()
     ctrl = lqr_controller(design)
     sim = Simulator(active=True, controller=ctrl)
-    return {"passive": Simulator(active=False).run(road), "lqr": sim.run(road),
+    return {"passive": passive_sim.run(road), "lqr": sim.run(road),
             "sim": sim, "road": road}
 
 

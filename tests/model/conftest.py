@@ -1,20 +1,11 @@
-"""Shared fixtures: compiled simulators are built once per test session."""
+"""Shared fixtures of the model tests (built once per test session); the passive and
+active simulators are in tests/conftest.py."""
 
 import numpy as np
 import pytest
 
 from model.feedback import corner_feedback
 from model.simulation import Simulator
-
-
-@pytest.fixture(scope="session")
-def passive_sim():
-    return Simulator(active=False)
-
-
-@pytest.fixture(scope="session")
-def active_sim():
-    return Simulator(active=True)
 
 
 @pytest.fixture(scope="session")

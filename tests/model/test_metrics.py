@@ -106,11 +106,10 @@ def test_travel_used_time_on_stops_and_airborne_time():
     assert metric_unit("actuator.all.relief_peak_flow_m3_s") == "m^3/s"
 
 
-def test_real_run_over_a_large_step_reports_the_limits():
+def test_real_run_over_a_large_step_reports_the_limits(active_sim):
     from model.roads.profiles import square_road, time_grid
-    from model.simulation import Simulator
     road = square_road(time_grid(12.0, DT), amplitude=0.1, frequency=0.1)
-    r = Simulator(active=True).run(road, PARAMS)
+    r = active_sim.run(road, PARAMS)
     m = ride_metrics(r, PARAMS)
     flags = r.flags()
     travel = m["suspension_travel"]
@@ -194,10 +193,9 @@ def test_flatten_is_json_and_units_are_in_the_keys():
     assert all(metric_unit(k) for k in leaves), [k for k in leaves if not metric_unit(k)]
 
 
-def test_real_passive_run():
+def test_real_passive_run(passive_sim):
     from model.roads.profiles import bump_road, time_grid
-    from model.simulation import Simulator
-    r = Simulator(active=False).run(bump_road(time_grid(1.5, DT)), PARAMS)
+    r = passive_sim.run(bump_road(time_grid(1.5, DT)), PARAMS)
     m = ride_metrics(r, PARAMS)
     assert "actuator" not in m and m["plant"] == "passive"
     ref = r.metrics(["z_us5", "defl1"])

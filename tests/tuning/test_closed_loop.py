@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from model.roads.profiles import RoadProfile, time_grid
-from model.simulation import Simulator
 from model.controllers.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, pack_theta
 from model.roads.profiles import training_road
 from tuning.closed_loop import TrainingLoop
@@ -38,16 +37,16 @@ def test_cost_ise_equals_simulated_ise(short_loop):
     assert cost.pressure_ratio[0] == pytest.approx(p_max / P_s, rel=1e-12)
 
 
-def test_zero_centres_equal_open_loop_zero_force(short_loop):
+def test_zero_centres_equal_open_loop_zero_force(short_loop, active_sim):
     """All centres 0 -> u = 0 -> the active plant with a zero force command."""
     cost = short_loop.costs(np.zeros((5, 7)))
-    res = Simulator(active=True).run(short_loop.road)
+    res = active_sim.run(short_loop.road)
     expected = [res.metrics([n])[n]["ise"] for n in CONTROLLED_POINTS]
     np.testing.assert_allclose(cost.ise[0], expected, rtol=1e-12)
 
 
-def test_passive_ise_is_the_passive_vehicles(short_loop):
-    res = Simulator(active=False).run(short_loop.road)
+def test_passive_ise_is_the_passive_vehicles(short_loop, passive_sim):
+    res = passive_sim.run(short_loop.road)
     np.testing.assert_allclose(short_loop.passive_ise(),
                                [res.metrics([n])[n]["ise"] for n in CONTROLLED_POINTS], rtol=1e-14)
 

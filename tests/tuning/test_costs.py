@@ -13,7 +13,6 @@ from model.evaluation.cases import bump_case
 from model.evaluation.comfort import weighted_rms
 from model.feedback import CONTROLLED_POINTS
 from model.parameters import UNCERTAINTY_RANGE, Parameters
-from model.simulation import Simulator
 from tuning.checkpoint import run_fingerprint
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet, cost_help, term_values
 from tuning.lqr_loop import LQRTrainingLoop
@@ -90,11 +89,11 @@ def test_lqr_candidates_score_the_same_way(monkeypatch):
     assert b2.simulations == 1 and b2.rejected.tolist() == [[False], [True]]
 
 
-def test_passive_references_and_force():
+def test_passive_references_and_force(passive_sim):
     """A passive car scored against itself gives 1 for every passive-normalised term."""
     p = Parameters()
     case = bump_case(duration=1.0)
-    res = Simulator(active=False).run(case.road, p)
+    res = passive_sim.run(case.road, p)
     v = term_values(res, p)
     assert np.all(v[ROW["force"]] == 0) and np.all(v[[ROW[n] for n in TERM_NAMES
                                                        if n != "force"]] > 0)

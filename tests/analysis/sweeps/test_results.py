@@ -11,18 +11,17 @@ import pytest
 from analysis import sweeps as sw
 from model.evaluation.metrics import eq20_cost
 from analysis.sweeps import SweepSettings, define_sweeps, evaluate_sweep, monte_carlo_stats
-from model.simulation import Simulator
 
 FIVE = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")
 QUICK = ["--quick", "--sweeps", "fig13a", "--contenders", "passive", "--duration", "1",
          "--quiet"]
 
 
-def test_passive_J_equals_direct_simulation(passive_runner):
+def test_passive_J_equals_direct_simulation(passive_runner, passive_sim):
     """J of a sweep point = 0.5 sum_k sum_i z_i^2 of a Simulator run (eq. 20 per sample)."""
     s = SweepSettings(points=2, duration=3.0)
     spec_a, spec_c = define_sweeps(["fig13a", "fig13c"], s)
-    sim = Simulator(active=False)
+    sim = passive_sim
     for spec, i in ((spec_a, 1), (spec_c, 0)):
         costs = evaluate_sweep(spec, passive_runner, "passive")
         p = spec.points[i]
