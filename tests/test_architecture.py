@@ -147,6 +147,7 @@ def test_the_vehicle_imports_nothing_of_the_fuzzy_core():
     assert not {k: v for k, v in bad.items() if v}
 
 
+@pytest.mark.slow
 def test_fuzzy_core_is_independent_of_the_plant():
     bad = {}
     for p in _modules("fuzzy"):

@@ -43,6 +43,7 @@ def test_parameters_documented(module):
         assert not missing, f"{module}.{name}: undocumented parameters {sorted(missing)}"
 
 
+@pytest.mark.slow
 def test_import_writes_no_files(tmp_path):
     root = Path(__file__).resolve().parents[2]
     code = "import " + ", ".join(MODULES)

@@ -3,7 +3,10 @@
 import subprocess
 import sys
 
+import pytest
 
+
+@pytest.mark.slow
 def test_import_fuzzy_loads_no_vehicle_model():
     code = ("import sys, fuzzy, fuzzy.reference; "
             "loaded = sorted(m for m in sys.modules if m == 'model' or m.startswith('model.')); "
@@ -13,6 +16,7 @@ def test_import_fuzzy_loads_no_vehicle_model():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
+@pytest.mark.slow
 def test_model_validation_imports_only_the_standard_library():
     code = ("import sys; before = set(sys.modules); import model.workbench.validation; "
             "new = {m.split('.')[0] for m in set(sys.modules) - before}; "

@@ -32,6 +32,7 @@ def test_unwritable_output_folder_is_refused(tmp_path):
         check_output_folder(d)
 
 
+@pytest.mark.slow
 def test_second_lock_on_a_folder_is_refused_and_released_on_exit(tmp_path):
     with FolderLock(tmp_path):
         # another process cannot take it
@@ -50,6 +51,7 @@ def test_second_lock_on_a_folder_is_refused_and_released_on_exit(tmp_path):
         pass
 
 
+@pytest.mark.slow
 def test_lock_of_a_killed_process_does_not_block(tmp_path):
     code = textwrap.dedent(f"""
         import os, signal

@@ -53,6 +53,7 @@ def test_report_pdf_has_every_page(job, tmp_path):
     assert len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes())) == 6
 
 
+@pytest.mark.slow
 def test_report_module_does_not_import_pyplot():
     import subprocess
     code = ("import sys, tuning.report, tuning.abc, fuzzy.plots; "
