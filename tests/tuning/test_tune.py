@@ -171,13 +171,19 @@ def test_wall_time_accumulates_over_processes(short_loop, tmp_path):
 
 
 def test_a_signal_between_checkpoint_and_progress_is_delivered_after_both():
-    """The message about the last checkpoint must be true: Ctrl-C waits for the pair."""
+    """The message about the last checkpoint must be true: Ctrl-C waits for the pair and is
+    then raised by the usual handler (installed here: the test does not rely on the
+    handler that the test process happens to have)."""
     from tuning.tune import _signals_deferred
     reached = []
-    with pytest.raises(KeyboardInterrupt):
-        with _signals_deferred():
-            os.kill(os.getpid(), signal.SIGINT)
-            time.sleep(0.05)
-            reached.append("checkpoint")
-            reached.append("progress")
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with _signals_deferred():
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.05)
+                reached.append("checkpoint")
+                reached.append("progress")
+    finally:
+        signal.signal(signal.SIGINT, before)
     assert reached == ["checkpoint", "progress"]
