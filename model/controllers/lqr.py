@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from typing import Any, Literal, Mapping
+from typing import TYPE_CHECKING, Any, Literal, Mapping
 
 import casadi as ca
 import numpy as np
@@ -51,6 +51,9 @@ from model.workbench.files import jsonable
 from model.linear import LinearModel, linearize
 from model.parameters import Parameters
 from model.workbench.validation import require_real
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = [
     "LQRWeights",
