@@ -45,6 +45,16 @@ def run_in_process(main: Callable[[Sequence[str] | None], int], argv: Sequence[s
     return Run(code, captured.out, captured.err)
 
 
+def one_error_line(capsys) -> str:
+    """The one line ``error: ...`` a refused command wrote to standard error, checked to be
+    alone and free of a traceback or a NumPy repr."""
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    assert "Traceback" not in err and "np.float64" not in err, err
+    return lines[0]
+
+
 PROGRESS_BAR = re.compile(r"^[^\r\n]*?\d+%\|[^\]]*\]")
 """A tqdm progress bar drawn at the start of a line (``desc:  40%|####  | 4/10 [...]``)."""
 

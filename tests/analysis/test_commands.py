@@ -18,17 +18,10 @@ from analysis.contenders import Contender
 from model.controllers.abcf import TABLE3
 from model.workbench.cli import run_main
 from model.workbench.outputs import FolderLock
+from tests.cli import one_error_line
 
 SMALL = ["--case", "square", "--duration", "0.5", "--no-lqr", "--no-pdf", "--quiet"]
 QUICK_REPORT = ["--quick", "--quiet"]
-
-
-def one_error_line(capsys) -> str:
-    err = capsys.readouterr().err
-    lines = [line for line in err.splitlines() if line.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: "), err
-    assert "Traceback" not in err and "np.float64" not in err, err
-    return lines[0]
 
 
 @pytest.fixture

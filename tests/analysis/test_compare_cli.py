@@ -15,7 +15,7 @@ from analysis.contenders import Contender
 from model.workbench.cli import run_main
 from model.workbench.outputs import verify_file_set
 from model.workbench.signals import Terminated
-from tests.cli import message_lines, signal_once_working
+from tests.cli import message_lines, one_error_line, signal_once_working
 
 SMALL = ["--case", "square", "--duration", "0.5", "--no-lqr", "--no-pdf", "--quiet"]
 
@@ -26,14 +26,6 @@ def exit_code(main, argv) -> int:
         return run_main(main, argv)
     except SystemExit as exc:
         return exc.code
-
-
-def one_error_line(capsys) -> str:
-    err = capsys.readouterr().err
-    lines = [line for line in err.splitlines() if line.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: "), err
-    assert "Traceback" not in err and "np.float64" not in err, err
-    return lines[0]
 
 
 @pytest.fixture

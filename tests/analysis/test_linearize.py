@@ -26,7 +26,7 @@ from model.dynamics import DISTURBANCE_NAMES, POSITION_NAMES, build_plant
 from model.parameters import Parameters
 from model.roads.profiles import bump_road, time_grid
 from model.workbench.outputs import verify_file_set
-from tests.cli import run_in_process
+from tests.cli import one_error_line, run_in_process
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -391,14 +391,6 @@ def test_public_functions_document_their_parameters(module):
 
 
 # ---------------------------------------------------------------- faults of the command line
-
-def one_error_line(capsys) -> str:
-    err = capsys.readouterr().err
-    lines = [line for line in err.splitlines() if line.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: "), err
-    assert "Traceback" not in err and "np.float64" not in err, err
-    return lines[0]
-
 
 @pytest.fixture
 def no_work(monkeypatch):

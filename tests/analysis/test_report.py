@@ -18,7 +18,7 @@ from model.workbench.cli import run_main
 from model.workbench.figures import overflowing_text, text_page
 from model.workbench.outputs import verify_file_set
 from model.workbench.signals import Terminated
-from tests.cli import message_lines, signal_once_working
+from tests.cli import message_lines, one_error_line, signal_once_working
 from tuning.results import read_result
 
 QUICK = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
@@ -173,14 +173,6 @@ def test_report_cli_accepts_a_seeds_folder(seeds_report, capsys):
 # ---------------------------------------------------------------- the command line
 
 QUICK_REPORT = ["--quick", "--quiet"]
-
-
-def one_error_line(capsys) -> str:
-    err = capsys.readouterr().err
-    lines = [line for line in err.splitlines() if line.strip()]
-    assert len(lines) == 1 and lines[0].startswith("error: "), err
-    assert "Traceback" not in err and "np.float64" not in err, err
-    return lines[0]
 
 
 def exit_code(main, argv) -> int:

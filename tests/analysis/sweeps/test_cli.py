@@ -22,6 +22,7 @@ from analysis.sweeps import cli
 from analysis.sweeps import ContenderSpec, SweepSettings
 from model.workbench.cli import run_main
 from model.workbench.outputs import FolderLock
+from tests.cli import one_error_line
 
 ROOT = Path(__file__).resolve().parents[3]
 
@@ -88,13 +89,6 @@ def test_kernel_option_gives_the_same_sweep_to_the_bit(tmp_path):
 
 QUICK = ["--quick", "--sweeps", "fig13a", "--contenders", "passive", "--duration", "1",
          "--quiet"]
-
-
-def one_error_line(capsys) -> str:
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("error: "), err
-    assert "Traceback" not in err[0] and "np.float64" not in err[0], err
-    return err[0]
 
 
 @pytest.fixture

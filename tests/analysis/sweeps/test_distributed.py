@@ -17,6 +17,7 @@ from analysis import sweeps as sw
 from analysis.sweeps import SweepSettings, contender_specs, define_sweeps, run_sweeps
 from model.workbench.cli import run_main
 from analysis.sweeps import cli
+from tests.cli import one_error_line
 
 QUICK = ["--quick", "--sweeps", "fig13a", "--contenders", "passive", "--duration", "1",
          "--quiet"]
@@ -119,13 +120,6 @@ def closed_port() -> int:
     port = s.getsockname()[1]
     s.close()
     return port
-
-
-def one_error_line(capsys) -> str:
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("error: "), err
-    assert "Traceback" not in err[0] and "np.float64" not in err[0], err
-    return err[0]
 
 
 @pytest.mark.parametrize("behaviour, text", [
