@@ -2,7 +2,7 @@
 
 :func:`run_job` compiles the training loop, tunes the centres
 (:func:`tuning.tune.tune`) and evaluates, in the same loop, the tuned centres
-and the paper's Table 3 (:func:`tuning.tune.evaluate_centres`). The
+and the paper's Table 3 (:func:`tuning.evaluation.evaluate_centres`). The
 :class:`TuningJob` it returns is what the result files
 (:func:`tuning.results.write_result_files`), the summary text
 (:func:`summary_text`) and the PDF report (:func:`tuning.report.report_pages`)
@@ -41,7 +41,8 @@ from tuning.optimisers.state import ABCState
 from tuning.outcome import TuningJob, job_wall_time, summary_text
 from tuning.results import write_result_files
 from tuning.settings import STATUS_OK, TuningSettings, check_training
-from tuning.tune import evaluate_centres, make_loop, tune
+from tuning.evaluation import evaluate_centres
+from tuning.tune import make_loop, tune
 
 __all__ = ["run_job", "run_into_folder", "check_job", "training_memory", "check_training_memory",
            "MAX_TRAINING_MEMORY"]

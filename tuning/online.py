@@ -18,8 +18,8 @@ start at zero, as the paper's do.
 
 :func:`active_centres` (the rules active over a period) and :func:`eq19` are
 the two pieces of the paper; :class:`OnlineObjective` is the offline
-objective (:class:`tuning.tune.TuningObjective`) with its scoring
-(:meth:`~tuning.tune.TuningObjective.score`) replaced by the continuing
+objective (:class:`tuning.objective.TuningObjective`) with its scoring
+(:meth:`~tuning.objective.TuningObjective.score`) replaced by the continuing
 simulation; :func:`tune_online` runs it through the offline driver,
 :func:`tuning.tune.search_colonies` (checkpoint after every cycle, resume bit
 for bit). :func:`tuning.settings.check_training` says which settings the
@@ -47,8 +47,8 @@ from tuning.checkpoint import Checkpoint, run_fingerprint
 from tuning.closed_loop import TrainingLoop
 from tuning.optimisers.state import ABCState
 from tuning.settings import STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings, check_training
-from tuning.tune import (TuningObjective, TuningResult, controller_history, make_loop,
-                         search_colonies, search_stats)
+from tuning.objective import TuningObjective
+from tuning.tune import TuningResult, controller_history, make_loop, search_colonies, search_stats
 
 __all__ = ["FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS", "PASSIVE_PERIODS", "OnlineRecord",
            "active_centres", "eq19", "OnlineObjective", "tune_online"]

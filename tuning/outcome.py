@@ -35,7 +35,7 @@ class TuningJob:
     result : TuningResult
         The tuned centres, history and statistics.
     tuned, table3 : dict
-        :func:`tuning.tune.evaluate_centres` of the tuned centres and of the
+        :func:`tuning.evaluation.evaluate_centres` of the tuned centres and of the
         paper's Table 3 in the same closed loop (an LQR run: of the tuned
         weights and of the Bryson weights of docs/lqr.md).
     loop : TrainingLoop

@@ -19,7 +19,8 @@ from model.plots import plot_responses
 from model.roads.profiles import TRAINING_FREQUENCY
 
 from tuning.outcome import TuningJob, summary_text
-from tuning.tune import cost_label, final_costs
+from tuning.evaluation import cost_label
+from tuning.tune import final_costs
 
 __all__ = ["report_pages", "write_report", "plot_convergence", "plot_weights_history",
            "lqr_report_pages", "plot_training_periods", "plot_period_costs", "online_pages"]

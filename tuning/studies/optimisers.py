@@ -37,7 +37,8 @@ from model.parameters import Parameters
 
 from tuning.optimisers.lockstep import OPTIMISERS
 from tuning.settings import TuningSettings
-from tuning.tune import cost_label, final_costs, make_loop, tune
+from tuning.evaluation import cost_label
+from tuning.tune import final_costs, make_loop, tune
 
 __all__ = ["StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files",
            "TARGET_FACTOR", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST", "STUDY_MEMBERS"]
