@@ -10,7 +10,9 @@ import re
 import numpy as np
 import pytest
 
+from analysis import report as rep
 from analysis import reporting as rp
+from analysis.reporting import build as report_build
 from analysis.report import main
 from analysis.sweeps import SweepSettings
 from model.controllers.abcf import TABLE3, format_centres_table
@@ -188,7 +190,7 @@ def no_work(monkeypatch):
     """Fail the test if the report is built."""
     def refuse(*args, **kwargs):
         raise AssertionError("work was done before the input was checked")
-    monkeypatch.setattr(rp, "build_report", refuse)
+    monkeypatch.setattr(rep, "build_report", refuse)
 
 
 def test_report_cache_that_is_a_file_is_refused(tmp_path, capsys, no_work):
@@ -196,16 +198,16 @@ def test_report_cache_that_is_a_file_is_refused(tmp_path, capsys, no_work):
     a_file.write_text("x")
     for argv, text in ((["--cache", str(a_file)], f"--cache {a_file} is a file, not a folder"),
                        (["--cache", ""], "--cache must not be empty")):
-        assert run_main(rp.main, [*QUICK_REPORT, "--out", str(tmp_path / "o"), *argv]) == 2
+        assert run_main(rep.main, [*QUICK_REPORT, "--out", str(tmp_path / "o"), *argv]) == 2
         assert text in one_error_line(capsys)
 
 
 def test_report_writes_the_pdf_and_its_manifest(tmp_path, monkeypatch):
     """The report's pages are replaced by one page: the test is about the files."""
     data = object()
-    monkeypatch.setattr(rp, "collect_report", lambda *a, **k: _FakeData())
-    monkeypatch.setattr(rp, "report_pages", lambda d: [("t", text_page("t", "x"))])
-    assert rp.main([*QUICK_REPORT, "--out", str(tmp_path)]) == 0
+    monkeypatch.setattr(report_build, "collect_report", lambda *a, **k: _FakeData())
+    monkeypatch.setattr(report_build, "report_pages", lambda d: [("t", text_page("t", "x"))])
+    assert rep.main([*QUICK_REPORT, "--out", str(tmp_path)]) == 0
     doc = verify_file_set(tmp_path, rp.MANIFEST)
     assert list(doc["files"]) == [rp.REPORT_NAME] and data
 
@@ -222,7 +224,7 @@ class _FakeData:
     (["--contenders", ","], "no contender selected"),
 ])
 def test_every_bad_report_option_is_one_line_naming_it(argv, text, tmp_path, capsys, no_work):
-    assert exit_code(rp.main, [*QUICK_REPORT, *argv, "--out", str(tmp_path / "o")]) == 2
+    assert exit_code(rep.main, [*QUICK_REPORT, *argv, "--out", str(tmp_path / "o")]) == 2
     assert text in one_error_line(capsys)
 
 
@@ -234,8 +236,8 @@ def test_an_interrupted_report_is_one_line_and_writes_nothing(exc, code, name, t
 
     def interrupted(*args, **kwargs):
         raise exc()
-    monkeypatch.setattr(rp, "collect_report", interrupted)
-    assert run_main(rp.main, [*QUICK_REPORT, "--out", str(tmp_path)]) == code
+    monkeypatch.setattr(report_build, "collect_report", interrupted)
+    assert run_main(rep.main, [*QUICK_REPORT, "--out", str(tmp_path)]) == code
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"interrupted ({name}): the report was not "
                                                "written"), err
