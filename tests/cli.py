@@ -45,6 +45,14 @@ def run_in_process(main: Callable[[Sequence[str] | None], int], argv: Sequence[s
     return Run(code, captured.out, captured.err)
 
 
+def exit_code(main: Callable[[Sequence[str] | None], int], argv: Sequence[str]) -> int:
+    """:func:`model.workbench.cli.run_main`'s exit code, or argparse's for an option it refuses."""
+    try:
+        return run_main(main, list(argv))
+    except SystemExit as exc:
+        return exc.code if isinstance(exc.code, int) else 2
+
+
 def one_error_line(capsys) -> str:
     """The one line ``error: ...`` a refused command wrote to standard error, checked to be
     alone and free of a traceback or a NumPy repr."""

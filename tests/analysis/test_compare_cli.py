@@ -15,17 +15,9 @@ from analysis.contenders import Contender
 from model.workbench.cli import run_main
 from model.workbench.outputs import verify_file_set
 from model.workbench.signals import Terminated
-from tests.cli import message_lines, one_error_line, signal_once_working
+from tests.cli import exit_code, message_lines, one_error_line, signal_once_working
 
 SMALL = ["--case", "square", "--duration", "0.5", "--no-lqr", "--no-pdf", "--quiet"]
-
-
-def exit_code(main, argv) -> int:
-    """:func:`model.workbench.cli.run_main`'s exit code, or argparse's for an option it refuses."""
-    try:
-        return run_main(main, argv)
-    except SystemExit as exc:
-        return exc.code
 
 
 @pytest.fixture

@@ -20,7 +20,7 @@ from model.workbench.cli import run_main
 from model.workbench.figures import overflowing_text, text_page
 from model.workbench.outputs import verify_file_set
 from model.workbench.signals import Terminated
-from tests.cli import message_lines, one_error_line, signal_once_working
+from tests.cli import exit_code, message_lines, one_error_line, signal_once_working
 from tuning.results import read_result
 
 QUICK = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
@@ -175,14 +175,6 @@ def test_report_cli_accepts_a_seeds_folder(seeds_report, capsys):
 # ---------------------------------------------------------------- the command line
 
 QUICK_REPORT = ["--quick", "--quiet"]
-
-
-def exit_code(main, argv) -> int:
-    """:func:`model.workbench.cli.run_main`'s exit code, or argparse's for an option it refuses."""
-    try:
-        return run_main(main, argv)
-    except SystemExit as exc:
-        return exc.code
 
 
 @pytest.fixture
