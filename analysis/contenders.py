@@ -273,7 +273,7 @@ def rest_state(contender: Contender, parameters: Any = None, dt: float = 1e-3,
         When the contender does not settle within ``max_time`` (a limit cycle
         or a drift), naming it.
     """
-    from model.roads.profiles import RoadProfile, time_grid
+    from model.roads.profile import RoadProfile, time_grid
 
     sim = simulator if simulator is not None else contender.simulator(outputs=False)
     t = time_grid(1.0, dt)

@@ -32,7 +32,8 @@ from model.actuator import (FRICTION_SMOOTHING_RATE, FRICTION_SMOOTHING_SPAN, PR
 from model.compute.compiled import CompileOptions
 from model.dynamics import N_POSITIONS
 from model.parameters import Parameters
-from model.roads.profiles import square_road, time_grid, training_step
+from model.roads.profiles import square_road, training_step
+from model.roads.profile import time_grid
 from model.simulation import Simulator
 
 def numpy_fuzzy_forces(centres: np.ndarray, gains: tuple[float, float]):

@@ -20,7 +20,8 @@ from model.dynamics import N_POSITIONS, PRESSURE_SCALE, build_plant
 from model.linear import linearize
 from model.parameters import Parameters
 from model.reference import reference_states
-from model.roads.profiles import TRAINING_FREQUENCY, square_road, time_grid
+from model.roads.profiles import TRAINING_FREQUENCY, square_road
+from model.roads.profile import time_grid
 from model.simulation import Simulator
 from model.feedback import corner_feedback
 

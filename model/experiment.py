@@ -28,8 +28,9 @@ from model.integrator import DEFAULT_STEP
 from model.workbench.memory import ROAD_COLUMNS, check_memory
 from model.parameters import Parameters
 from model.roads.profile import DEFAULT_WHEELBASE
-from model.roads.profiles import (TRAINING_PERIODS, RoadProfile, aligned_step, bump_road, make_road,
-                                  sine_road, square_road, time_grid)
+from model.roads.profiles import (TRAINING_PERIODS, aligned_step, bump_road, make_road, sine_road,
+                                  square_road)
+from model.roads.profile import RoadProfile, time_grid
 from model.simulation import SimulationResult, Simulator
 from model.workbench.validation import require_non_negative
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from model.dynamics import output_units
 from model.workbench.figures import new_figure
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 from model.simulation import SimulationResult
 
 if TYPE_CHECKING:

@@ -18,7 +18,7 @@ import numpy as np
 from model.dynamics import Plant
 from model.integrator import Controller
 from model.parameters import Parameters
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 from model.simulation import disturbance_matrix
 
 __all__ = ["reference_states"]

@@ -28,7 +28,8 @@ from model.experiment import (CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAIN
 from model.integrator import DEFAULT_STEP
 from model.roads.iso8608 import iso8608_psd
 from model.workbench.outputs import FolderLock, check_output_folder
-from model.roads.profiles import ROAD_NAMES, TRAINING_PERIODS, RoadProfile
+from model.roads.profiles import ROAD_NAMES, TRAINING_PERIODS
+from model.roads.profile import RoadProfile
 
 __all__ = ["main", "build_parser", "road_from_args"]
 

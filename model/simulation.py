@@ -21,7 +21,7 @@ from model.dynamics import N_DISTURBANCES, POSITION_NAMES, Actuator, Plant, buil
 from model.integrator import CHUNK_STEPS, Controller, make_stepper
 from model.workbench.memory import check_memory
 from model.parameters import N_WHEELS, Parameters
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 from model.workbench.errors import RunError
 
 __all__ = ["SimulationError", "SimulationResult", "Simulator", "simulate", "DIVERGENCE_LIMITS",

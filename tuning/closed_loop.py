@@ -23,7 +23,8 @@ from model.compute.compiled import CompileOptions
 from model.feedback import controlled_signals
 from model.integrator import CHUNK_STEPS
 from model.parameters import Parameters
-from model.roads.profiles import RoadProfile, training_road
+from model.roads.profile import RoadProfile
+from model.roads.profiles import training_road
 from model.simulation import SimulationResult, Simulator
 
 __all__ = ["PassiveReference", "TrainingLoop"]

@@ -37,7 +37,7 @@ from model.compute.batch import DEFAULT_WORKERS
 from model.feedback import CONTROLLED_POINTS, N_CONTROLLED
 from model.evaluation.metrics import N_TYRES, ride_metrics
 from model.parameters import UNCERTAINTY_RANGE, Parameters
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 from model.simulation import SimulationError, SimulationResult, Simulator
 from model.workbench.validation import require_choice, require_int
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from model.controllers.abcf import CONTROLLED_POINTS
 from model.workbench.files import jsonable
-from model.roads.profiles import RoadProfile, time_grid
+from model.roads.profile import RoadProfile, time_grid
 
 from tuning.closed_loop import TrainingLoop
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights

@@ -35,7 +35,8 @@ from model.integrator import CHUNK_STEPS
 from model.controllers.lqr import (DEFAULT_FORCE_BOUND, DESIGN_MODELS, LQRDesign, LQRDesigner,
                                    LQRWeights, is_stable, lqr_controller)
 from model.parameters import Parameters
-from model.roads.profiles import RoadProfile, training_road
+from model.roads.profile import RoadProfile
+from model.roads.profiles import training_road
 from model.simulation import SimulationResult, Simulator
 from model.workbench.validation import require_choice, require_real
 

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 from model.workbench.figures import A4_PORTRAIT, new_figure
 
 from analysis.comparison.run import ComparisonResult

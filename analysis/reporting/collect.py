@@ -16,7 +16,8 @@ from model.compute.batch import DEFAULT_WORKERS
 from model.controllers import lqr as lqr_module
 from model.evaluation.cases import default_cases
 from model.parameters import Parameters
-from model.roads.profiles import TRAINING_PERIODS, RoadProfile, training_road
+from model.roads.profiles import TRAINING_PERIODS, training_road
+from model.roads.profile import RoadProfile
 from model.simulation import SimulationError, SimulationResult
 from tuning.results import AbcResult, is_seeds_folder, read_result
 

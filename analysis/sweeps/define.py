@@ -123,7 +123,7 @@ def _capacity_sweep(name: str, s: SweepSettings, base: Items) -> SweepSpec:
 
 
 def _samples(duration: float, dt: float) -> float:
-    """Samples of a run (as :func:`model.roads.profiles.time_grid` makes them), as a float."""
+    """Samples of a run (as :func:`model.roads.profile.time_grid` makes them), as a float."""
     return float(round(duration / dt)) + 1.0
 
 

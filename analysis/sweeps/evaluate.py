@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 
 from analysis.sweeps.budget import POINTS_PER_CALL
 from analysis.sweeps.rest import rest_states

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 
 from model.parameters import Parameters
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 
 from analysis.contenders import MAX_REST_TIME, REST_TOLERANCE
 

@@ -14,7 +14,9 @@ from functools import lru_cache
 from typing import Any, Iterable, Mapping
 
 from model.parameters import UNCERTAINTY_RANGE, Parameters
-from model.roads.profiles import ISO8608_GD_N0, TRAINING_PERIODS, RoadProfile, make_road, time_grid
+from model.roads.iso8608 import ISO8608_GD_N0
+from model.roads.profiles import TRAINING_PERIODS, make_road
+from model.roads.profile import RoadProfile, time_grid
 from model.workbench.validation import (format_value, require_choice, require_int,
                                         require_non_negative, require_positive, require_range)
 
@@ -295,7 +297,7 @@ class SweepSettings:
         Torques of Fig. 13c/d [N m].
     iso_class, speed, road_seed, fade_in
         The random road of Fig. 13c/d: ISO 8608 class, speed [m/s], seed and
-        raised-cosine fade-in [s] (:func:`model.roads.profiles.iso8608_road`).
+        raised-cosine fade-in [s] (:func:`model.roads.iso8608.iso8608_road`).
     factor_range : (float, float)
         Range of the spring, damper and actuator factors [-].
     mu_range : (float, float)

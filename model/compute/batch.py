@@ -37,7 +37,7 @@ from model.compute.cpu import VectorISA, best_isa, vector_isas
 from model.dynamics import Plant
 from model.integrator import ACCUMULATOR_FLAGS, CHUNK_STEPS, Controller, make_cost_stepper
 from model.parameters import Parameters
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 from model.compute.simd import (NARROW_COST, KernelUnavailable, LaneKernel, aligned_zeros,
                                 arithmetic_of, plan_groups, prebuild)
 from model.simulation import disturbance_matrix, divergence_bounds

@@ -15,8 +15,9 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from model.roads.profiles import (TRAINING_AMPLITUDE, TRAINING_FREQUENCY, TRAINING_PERIODS,
-                                  RoadProfile, bump_road, iso8608_road, step_road, time_grid,
-                                  training_road)
+                                  bump_road, step_road, training_road)
+from model.roads.profile import RoadProfile, time_grid
+from model.roads.iso8608 import iso8608_road
 from model.workbench.validation import require_finite, require_positive, require_settle_time
 
 __all__ = ["Case", "CASE_NAMES", "DEFAULT_DT", "DEFAULT_SEED", "DEFAULT_TORQUE",
@@ -202,7 +203,7 @@ def bump_case(duration: float | None = None, amplitude: float = 0.05, length: fl
 
 def random_case(duration: float | None = None, iso_class: str = "C", speed: float = 20.0,
                 seed: int = DEFAULT_SEED, dt: float = DEFAULT_DT) -> Case:
-    """An ISO 8608 random road (:func:`model.roads.profiles.iso8608_road`).
+    """An ISO 8608 random road (:func:`model.roads.iso8608.iso8608_road`).
 
     Parameters
     ----------

@@ -35,29 +35,18 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from model.roads.iso8608 import ISO8608_BAND, ISO8608_GD_N0, ISO8608_N0, iso8608_psd, iso8608_road
-from model.roads.files import load_road_csv, save_road_csv
+from model.roads.iso8608 import iso8608_road
 from model.roads.profile import DEFAULT_WHEELBASE, RoadProfile, check_time_grid, time_grid
 from model.workbench.validation import (format_value, require_choice, require_finite,
                                         require_non_negative, require_positive)
 
 __all__ = [
-    "RoadProfile",
-    "time_grid",
     "square_road",
     "sine_road",
     "step_road",
     "bump_road",
-    "iso8608_road",
-    "iso8608_psd",
-    "load_road_csv",
-    "save_road_csv",
     "make_road",
     "ROAD_NAMES",
-    "ISO8608_GD_N0",
-    "ISO8608_N0",
-    "ISO8608_BAND",
-    "DEFAULT_WHEELBASE",
     "TRAINING_FREQUENCY",
     "TRAINING_AMPLITUDE",
     "TRAINING_STEPS_PER_PERIOD",

@@ -12,7 +12,7 @@ from model.controllers.lqr import LQRWeights, design_lqr
 from analysis.sweeps.contenders import contender_specs
 from model.controllers.abcf import TABLE3
 from model.dynamics import build_plant
-from model.roads.profiles import RoadProfile, time_grid
+from model.roads.profile import RoadProfile, time_grid
 
 
 @pytest.fixture(scope="module")

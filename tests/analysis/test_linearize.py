@@ -24,7 +24,8 @@ from analysis.linearize import main
 from model.workbench.cli import run_main
 from model.dynamics import DISTURBANCE_NAMES, POSITION_NAMES, build_plant
 from model.parameters import Parameters
-from model.roads.profiles import bump_road, time_grid
+from model.roads.profiles import bump_road
+from model.roads.profile import time_grid
 from model.workbench.outputs import verify_file_set
 from tests.cli import one_error_line, run_in_process
 

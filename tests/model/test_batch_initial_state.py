@@ -11,7 +11,8 @@ from model.compute.batch import BatchCostRunner
 from model.compute.cpu import best_isa
 from model.dynamics import build_plant
 from model.feedback import controlled_signals, corner_feedback
-from model.roads.profiles import RoadProfile, sine_road
+from model.roads.profile import RoadProfile
+from model.roads.profiles import sine_road
 from model.simulation import Simulator
 
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")

@@ -7,7 +7,8 @@ from model.dynamics import PRESSURE_SCALE, build_plant
 from model.linear import linearize
 from model.parameters import GRAVITY, LIMIT_SWITCHES, Limits, Parameters
 from model.reference import reference_states
-from model.roads.profiles import RoadProfile, sine_road, square_road, time_grid
+from model.roads.profile import RoadProfile, time_grid
+from model.roads.profiles import sine_road, square_road
 from model.simulation import Simulator
 
 P = Parameters()

@@ -107,7 +107,8 @@ def test_travel_used_time_on_stops_and_airborne_time():
 
 
 def test_real_run_over_a_large_step_reports_the_limits(active_sim):
-    from model.roads.profiles import square_road, time_grid
+    from model.roads.profiles import square_road
+    from model.roads.profile import time_grid
     road = square_road(time_grid(12.0, DT), amplitude=0.1, frequency=0.1)
     r = active_sim.run(road, PARAMS)
     m = ride_metrics(r, PARAMS)
@@ -194,7 +195,8 @@ def test_flatten_is_json_and_units_are_in_the_keys():
 
 
 def test_real_passive_run(passive_sim):
-    from model.roads.profiles import bump_road, time_grid
+    from model.roads.profiles import bump_road
+    from model.roads.profile import time_grid
     r = passive_sim.run(bump_road(time_grid(1.5, DT)), PARAMS)
     m = ride_metrics(r, PARAMS)
     assert "actuator" not in m and m["plant"] == "passive"

@@ -12,9 +12,10 @@ import pytest
 from scipy.signal import welch
 
 from model.roads import iso8608, profiles as roads
-from model.roads.profiles import (DEFAULT_WHEELBASE, ISO8608_GD_N0, ROAD_NAMES, RoadProfile,
-                                  bump_road, iso8608_psd, iso8608_road, load_road_csv, make_road,
-                                  save_road_csv, sine_road, square_road, step_road, time_grid)
+from model.roads.profile import DEFAULT_WHEELBASE, RoadProfile, time_grid
+from model.roads.iso8608 import ISO8608_GD_N0, iso8608_psd, iso8608_road
+from model.roads.profiles import ROAD_NAMES, bump_road, make_road, sine_road, square_road, step_road
+from model.roads.files import load_road_csv, save_road_csv
 
 
 def _central_difference(make, t, h=1e-6):
@@ -459,12 +460,16 @@ def test_default_wheelbase_is_the_vehicle_one():
 
 
 def test_every_road_module_is_reachable_from_model_roads():
-    """The split modules' public names are all importable from model.roads."""
+    """The road modules' public names are all in the model.roads namespace, each from the one
+    module that defines it."""
+    import model.roads as namespace
     from model.roads import files as road_files, profile as road_profile
-    for module in (iso8608, road_files, road_profile):
+    homes = {}
+    for module in (roads, iso8608, road_files, road_profile):
         for name in module.__all__:
-            if name != "check_time_grid":
-                assert name in roads.__all__ and getattr(roads, name) is getattr(module, name)
+            assert name not in homes, f"{name} in {homes.get(name)} and {module.__name__}"
+            homes[name] = module.__name__
+            assert name in namespace.__all__ and getattr(namespace, name) is getattr(module, name)
 
 
 @pytest.mark.parametrize("module", ["profiles", "iso8608", "files", "profile"])

@@ -9,7 +9,8 @@ from model.dynamics import PRESSURE_SCALE, build_plant
 from model.linear import linearize
 from model.parameters import Parameters
 from model.reference import reference_states
-from model.roads.profiles import RoadProfile, sine_road, square_road, time_grid
+from model.roads.profile import RoadProfile, time_grid
+from model.roads.profiles import sine_road, square_road
 from model.simulation import SimulationError, Simulator
 
 P = Parameters()
@@ -189,7 +190,8 @@ def test_bad_inputs_are_rejected(passive_sim, active_sim):
 
 
 def test_simulator_refuses_non_finite_controller_parameters(closed_loop_sim):
-    from model.roads.profiles import square_road, time_grid
+    from model.roads.profiles import square_road
+    from model.roads.profile import time_grid
     road = square_road(time_grid(0.1, 1e-3))
     with pytest.raises(ValueError, match=r"theta\[0\] must be finite, got nan"):
         closed_loop_sim.run(road, theta=[float("nan"), 1.0])
@@ -197,7 +199,8 @@ def test_simulator_refuses_non_finite_controller_parameters(closed_loop_sim):
 
 def test_simulator_checks_memory_before_allocating(monkeypatch, passive_sim):
     from model.workbench.memory import MEMORY_LIMIT_ENV
-    from model.roads.profiles import square_road, time_grid
+    from model.roads.profiles import square_road
+    from model.roads.profile import time_grid
     road = square_road(time_grid(10.0, 1e-3))
     monkeypatch.setenv(MEMORY_LIMIT_ENV, "0.001")
     with pytest.raises(ValueError, match="this simulation needs about"):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from model.roads.profiles import RoadProfile, time_grid
+from model.roads.profile import RoadProfile, time_grid
 from model.controllers.abcf import CONTROLLED_POINTS, TABLE3, ClosedLoopSettings, pack_theta
 from model.roads.profiles import training_road
 from tuning.closed_loop import TrainingLoop

@@ -10,7 +10,7 @@ from analysis.sweeps import (ContenderSpec, SweepSettings, cache_key, define_swe
                              rest_key, rest_states)
 from model.controllers.abcf import TABLE3
 from model.parameters import Parameters
-from model.roads.profiles import RoadProfile
+from model.roads.profile import RoadProfile
 
 DT = 1e-3
 

@@ -6,7 +6,7 @@ import pytest
 
 
 def test_road_csv_with_huge_header_field_names_the_file(tmp_path):
-    from model.roads.profiles import load_road_csv
+    from model.roads.files import load_road_csv
     path = tmp_path / "road.csv"
     path.write_text("t," + "z" * 140_000 + "\n0,0\n")
     with pytest.raises(ValueError, match=r"road CSV '.*road.csv' is not a readable CSV file"):
@@ -14,7 +14,9 @@ def test_road_csv_with_huge_header_field_names_the_file(tmp_path):
 
 
 def test_road_csv_with_byte_order_mark_is_read(tmp_path):
-    from model.roads.profiles import load_road_csv, save_road_csv, square_road, time_grid
+    from model.roads.files import load_road_csv, save_road_csv
+    from model.roads.profiles import square_road
+    from model.roads.profile import time_grid
     road = square_road(time_grid(1.0, 1e-2))
     path = save_road_csv(road, tmp_path / "road.csv")
     bom = tmp_path / "bom.csv"
@@ -33,7 +35,7 @@ def test_road_csv_with_byte_order_mark_is_read(tmp_path):
     ("empty", "expected 5 columns"),
 ])
 def test_bad_road_csv_names_the_file(tmp_path, kind, message):
-    from model.roads.profiles import load_road_csv
+    from model.roads.files import load_road_csv
     path = tmp_path / "road.csv"
     if kind == "folder":
         path.mkdir()
