@@ -81,7 +81,7 @@ def require_not_empty(args: argparse.Namespace, *options: str) -> None:
 def check_config_file(path: str | None) -> None:
     """Refuse a ``--config`` that is a device or a pipe before it is opened.
 
-    :func:`model.parameters.load_toml` caps what it reads and names the file
+    :func:`model.overrides.load_toml` caps what it reads and names the file
     for a folder, a missing, large or non-UTF-8 file, but opening a FIFO
     waits for a writer for ever; this refuses it at once, as the sweeps do.
 

@@ -21,7 +21,7 @@ from model.workbench.cli import add_output_argument, add_quiet_argument, run_mai
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.signals import Terminated
 from model.workbench.validation import require_int
-from tuning.results import is_seeds_folder
+from tuning.result_kinds import is_seeds_folder
 
 from analysis import sweeps as sw
 from analysis.options import (add_abc_argument, add_cache_arguments, add_contenders_argument,

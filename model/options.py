@@ -11,7 +11,8 @@ from __future__ import annotations
 import argparse
 
 from model.compute.batch import DEFAULT_WORKERS
-from model.parameters import Parameters, flat_names, load_toml, parse_assignments
+from model.parameters import Parameters, flat_names
+from model.overrides import load_toml, parse_assignments
 from model.workbench.cli import Parser, accept_negative_numbers, positive_int
 
 __all__ = ["add_workers_argument", "add_plant_arguments", "add_parameter_arguments",

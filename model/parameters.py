@@ -12,10 +12,7 @@ run-time parameter vector of the compiled simulation.
 
 from __future__ import annotations
 
-import stat
-import tomllib
 from dataclasses import dataclass, field, fields, replace
-from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
@@ -37,10 +34,6 @@ __all__ = [
     "LIMIT_SWITCHES",
     "UNCERTAINTY_RANGE",
     "flat_names",
-    "parse_assignments",
-    "load_toml",
-    "MAX_CONFIG_BYTES",
-    "read_text_file",
 ]
 
 GRAVITY = 9.81
@@ -558,150 +551,3 @@ def flat_names() -> tuple[str, ...]:
         ``("M_s", "J_x", ..., "k_s1", ...)``: a tuple field ``k_s`` gives ``k_s1..k_s5``.
     """
     return tuple(_flat_index())
-
-
-def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, float]:
-    """Parse ``["k_s1=21000", "mu=50"]`` into ``{"k_s1": 21000.0, "mu": 50.0}``.
-
-    Parameters
-    ----------
-    items : list or tuple of str
-        ``NAME=NUMBER`` items, each name a flat name (:func:`flat_names`), values in SI units.
-
-    Returns
-    -------
-    dict of str to float
-        The overrides, for :meth:`Parameters.with_overrides`.
-
-    Raises
-    ------
-    ValueError
-        When an item is not ``NAME=NUMBER`` or the name is unknown.
-    """
-    valid = set(flat_names())
-    out: dict[str, float] = {}
-    for item in items:
-        name, sep, text = item.partition("=")
-        name = name.strip()
-        if not sep or not name:
-            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
-        if name not in valid:
-            raise ValueError(
-                f"unknown parameter {name!r}; valid names are: {', '.join(flat_names())}"
-            )
-        try:
-            out[name] = float(text)
-        except ValueError:
-            raise ValueError(f"--set {name}: {text!r} is not a number") from None
-    return out
-
-
-MAX_CONFIG_BYTES = 2**20
-"""Largest configuration file read (1 MiB): a parameter file is a few hundred bytes,
-and ``--config /dev/zero`` must not fill the memory."""
-
-
-def read_text_file(path: str | Path, what: str, limit: int = MAX_CONFIG_BYTES) -> str:
-    """The UTF-8 text of a small file, or a one-line error naming it.
-
-    At most ``limit`` bytes are read (a larger file, or an endless one such
-    as ``/dev/zero``, is refused); a UTF-8 byte-order mark is dropped.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The file.
-    what : str
-        What the file is, for the messages (``"config file"``).
-    limit : int
-        Largest size read [bytes] (default :data:`MAX_CONFIG_BYTES`).
-
-    Returns
-    -------
-    str
-        The file's text.
-
-    Raises
-    ------
-    ValueError
-        If the file is missing, a folder, a pipe or a socket, unreadable, larger
-        than ``limit`` or not UTF-8 text; the message names ``what`` and the path.
-    """
-    path = Path(path)
-    try:
-        mode = path.stat().st_mode
-    except OSError:
-        mode = 0  # missing or unreadable: open() below says which
-    if stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode):
-        raise ValueError(f"{what} {path} is a pipe or a socket, not a file (reading it could "
-                         f"wait for ever)")
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read(limit + 1)
-    except FileNotFoundError:
-        raise ValueError(f"{what} {path} does not exist") from None
-    except IsADirectoryError:
-        raise ValueError(f"{what} {path} is a folder, not a file") from None
-    except OSError as exc:
-        raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
-    if len(data) > limit:
-        raise ValueError(f"{what} {path} is larger than {limit // 1024} KiB: too large for "
-                         f"{what} (only the first {limit // 1024} KiB are read)")
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{what} {path} is not UTF-8 text (byte {exc.start}: "
-                         f"{data[exc.start:exc.start + 1]!r})") from None
-    return text[1:] if text.startswith("\ufeff") else text
-
-
-def load_toml(path: str | Path) -> dict[str, float]:
-    """Read flat parameter overrides from a TOML file.
-
-    Keys may sit at the top level or inside any table (``[vehicle]``,
-    ``[hydraulics]``...); tables are only for the reader's convenience, the
-    key itself must be a flat name such as ``k_s1``.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The TOML file.
-
-    Returns
-    -------
-    dict of str to float
-        The overrides, for :meth:`Parameters.with_overrides`.
-
-    Raises
-    ------
-    ValueError
-        For a missing, unreadable, too large (over :data:`MAX_CONFIG_BYTES`)
-        or malformed file, an unknown name or a non-number; the message
-        names the file.
-    """
-    path = Path(path)
-    text = read_text_file(path, "config file")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"config file {path} is not valid TOML: {exc}") from None
-
-    flat: dict[str, Any] = {}
-
-    def walk(table: Mapping[str, Any]) -> None:
-        for key, value in table.items():
-            if isinstance(value, Mapping):
-                walk(value)
-            else:
-                flat[key] = value
-
-    walk(data)
-    items = []
-    for key, value in flat.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f"config file {path}: {key} must be a number, got {value!r}")
-        items.append(f"{key}={value!r}")
-    try:
-        return parse_assignments(items)
-    except ValueError as exc:
-        raise ValueError(f"config file {path}: {exc}") from None

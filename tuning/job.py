@@ -205,7 +205,7 @@ def run_job(settings: TuningSettings | None = None, parameters: Parameters | Non
 
 def _bryson():
     """The hand-set Bryson weights of docs/lqr.md: the LQR run's reference."""
-    from model.controllers.lqr import LQRWeights
+    from model.controllers.lqr_weights import LQRWeights
     return LQRWeights()
 
 

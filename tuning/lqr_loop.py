@@ -3,7 +3,7 @@
 ``python -m tuning.abc --controller lqr`` tunes the LQR of :mod:`model.controllers.lqr`
 with the same ABC, objective and budget as the ABCF (docs/tuning.md, "Tuning
 the LQR"). A candidate is a vector of ``log10`` largest acceptable values
-(Bryson's rule, :class:`model.controllers.lqr.LQRWeights`) of the signals in
+(Bryson's rule, :class:`model.controllers.lqr_weights.LQRWeights`) of the signals in
 :data:`LQR_TUNED_WEIGHTS`; :class:`LQRTrainingLoop` designs each candidate's
 gain on the linearised plant (:class:`model.controllers.lqr.LQRDesigner`, one Riccati
 solution, no new linearisation), passes it as the run-time parameter
@@ -33,7 +33,8 @@ from model.dynamics import build_plant
 from model.feedback import CONTROLLED_POINTS, controlled_signals
 from model.integrator import CHUNK_STEPS
 from model.controllers.lqr import (DEFAULT_FORCE_BOUND, DESIGN_MODELS, LQRDesign, LQRDesigner,
-                                   LQRWeights, is_stable, lqr_controller)
+                                   is_stable, lqr_controller)
+from model.controllers.lqr_weights import LQRWeights
 from model.parameters import Parameters
 from model.roads.profile import RoadProfile
 from model.roads.profiles import training_road
@@ -47,7 +48,7 @@ __all__ = ["LQR_TUNED_WEIGHTS", "DEFAULT_LOG_BOUNDS", "LQRTuningSettings", "LQRT
 
 LQR_TUNED_WEIGHTS = ("heave", "pitch", "roll", "seat", "acc_body", "seat_acc", "travel", "tyre",
                      "force")
-"""Fields of :class:`model.controllers.lqr.LQRWeights` that ABC tunes (the others keep their defaults)."""
+"""Fields of :class:`model.controllers.lqr_weights.LQRWeights` that ABC tunes (the others keep their defaults)."""
 
 DEFAULT_LOG_BOUNDS = (
     ("heave", -4.0, 0.0),      # 0.1 mm .. 1 m
@@ -80,7 +81,7 @@ class LQRTuningSettings:
     log_bounds : tuple of (str, float, float)
         ``(weight, lo, hi)`` bounds of ``log10`` of each tuned largest
         acceptable value; the names are fields of
-        :class:`model.controllers.lqr.LQRWeights`, in the order of the decision vector.
+        :class:`model.controllers.lqr_weights.LQRWeights`, in the order of the decision vector.
     """
 
     force_bound: float = DEFAULT_FORCE_BOUND
@@ -122,7 +123,7 @@ class LQRTuningSettings:
         return np.array([[r[1], r[2]] for r in self.log_bounds], float)
 
     def weights(self, x: np.ndarray) -> LQRWeights:
-        """The :class:`model.controllers.lqr.LQRWeights` of a decision vector ``x`` (log10 values).
+        """The :class:`model.controllers.lqr_weights.LQRWeights` of a decision vector ``x`` (log10 values).
 
         Parameters
         ----------

@@ -190,7 +190,7 @@ def _composite_text(job: TuningJob) -> list[str]:
 
 def _lqr_weights_text(job: TuningJob) -> list[str]:
     """The tuned LQR weights beside the Bryson ones, and the run's force bound."""
-    from model.controllers.lqr import LQRWeights
+    from model.controllers.lqr_weights import LQRWeights
     st = job.settings.lqr
     tuned, ref = job.result.weights, LQRWeights()
     lines = [f"Tuned LQR largest acceptable values (Bryson's rule; force bound "

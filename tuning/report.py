@@ -313,7 +313,7 @@ def lqr_report_pages(job: "TuningJob", summary: str) -> list[Figure]:
     list of matplotlib.figure.Figure
         The pages, in order.
     """
-    from model.controllers.lqr import LQRWeights
+    from model.controllers.lqr_weights import LQRWeights
 
     result, loop = job.result, job.loop
     passive = loop.passive_response()

@@ -28,7 +28,7 @@ MAT or PDF); :func:`read_result` refuses it with that reason.
 Version 2 adds ``"controller"``: ``"abcf"`` (files of versions 0 and 1 are
 such runs) or ``"lqr"`` (``python -m tuning.abc --controller lqr``). An LQR
 result has ``centres`` null and holds ``lqr_weights`` (the tuned
-:class:`model.controllers.lqr.LQRWeights`), ``lqr_log10_weights``, ``lqr_gain``,
+:class:`model.controllers.lqr_weights.LQRWeights`), ``lqr_log10_weights``, ``lqr_gain``,
 ``lqr_state_names``, ``force_bound_N`` and ``lqr_design_model``, with
 ``bryson_in_this_loop`` (the hand-set weights) in place of
 ``paper_table3_in_this_loop``; :func:`read_lqr_result` reads it, and
@@ -56,9 +56,7 @@ if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning
 __all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
            "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
            "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
-           "LqrResult", "read_lqr_result", "result_controller",
-           "result_kind", "is_seeds_folder", "RESULT_KINDS", "SEEDS_SUMMARY_NAME",
-           "read_tuned_result", "tuned_controller", "write_point_result"]
+           "LqrResult", "read_lqr_result", "result_controller", "read_tuned_result", "tuned_controller", "write_point_result"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -538,7 +536,7 @@ class LqrResult:
     Attributes
     ----------
     weights : dict
-        The tuned largest acceptable values, as :meth:`model.controllers.lqr.LQRWeights.to_dict`
+        The tuned largest acceptable values, as :meth:`model.controllers.lqr_weights.LQRWeights.to_dict`
         (``LQRWeights(**weights)`` rebuilds them).
     force_bound : float
         Saturation of the commanded forces in the training runs [N].
@@ -594,7 +592,8 @@ def read_lqr_result(path: str | Path) -> LqrResult:
         incomplete set, no finite cost), an ABCF result (use ``--abc``), or
         an entry of a wrong type or value, naming the file and the entry.
     """
-    from model.controllers.lqr import DESIGN_MODELS, LQRWeights
+    from model.controllers.lqr import DESIGN_MODELS
+    from model.controllers.lqr_weights import LQRWeights
 
     path = Path(path)
     data = _load(path)
@@ -632,54 +631,6 @@ def read_lqr_result(path: str | Path) -> LqrResult:
                      schema_version=int(data.get("schema_version", 0)))
 
 
-# --------------------------------------------------------------------------
-# seeds runs (python -m tuning.abc --seeds): the per-seed results and their summary
-# --------------------------------------------------------------------------
-SEEDS_SUMMARY_NAME = "seeds_summary.json"
-"""File name of the summary of a seeds run in its ``--out`` (:mod:`tuning.seeds.summary`)."""
-RESULT_KINDS = ("result", "seeds")
-"""What :func:`result_kind` tells apart: one ``abc_result.json``, or a seeds run's folder."""
-
-
-def result_kind(path: str | Path) -> str:
-    """Whether ``path`` is a single result file (``"result"``) or a seeds folder (``"seeds"``).
-
-    A folder holding ``seeds_summary.json`` (the ``--out`` of
-    ``python -m tuning.abc --seeds``) is ``"seeds"``; anything else is
-    ``"result"``, left to :func:`read_result` to accept or refuse (a
-    folder without a summary is refused there, saying so). A seeds folder is
-    read by :func:`tuning.seeds.summary.read_seeds`.
-
-    Parameters
-    ----------
-    path : str or Path
-        A result file or a folder.
-
-    Returns
-    -------
-    str
-        ``"seeds"`` or ``"result"``.
-    """
-    return "seeds" if is_seeds_folder(path) else "result"
-
-
-def is_seeds_folder(path: str | Path | None) -> bool:
-    """Whether ``path`` is a folder holding a ``seeds_summary.json`` (a seeds run's ``--out``).
-
-    Parameters
-    ----------
-    path : str or Path or None
-        Any path; None and a blank string (an ``--abc`` or ``--lqr`` not given) are not.
-
-    Returns
-    -------
-    bool
-        True for a seeds folder.
-    """
-    if path is None or not str(path).strip():
-        return False
-    p = Path(path)
-    return p.is_dir() and (p / SEEDS_SUMMARY_NAME).exists()
 
 
 def tuned_controller(result: "AbcResult | LqrResult") -> str:

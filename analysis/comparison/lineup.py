@@ -17,7 +17,7 @@ from typing import Any, Mapping, Sequence
 
 from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.parameters import Parameters
-from tuning.results import is_seeds_folder
+from tuning.result_kinds import is_seeds_folder
 
 from analysis.comparison.seeds import lqr_seeds_contenders, seeds_contenders
 from analysis.contenders import Contender, abcf, passive, tuned_lqr

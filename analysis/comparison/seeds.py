@@ -24,7 +24,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from model.parameters import Parameters
-from tuning.results import is_seeds_folder
+from tuning.result_kinds import is_seeds_folder
 
 from analysis.contenders import Contender, abcf, tuned_lqr
 from analysis.options import check_abc_file
@@ -135,7 +135,7 @@ def seed_count(abc: str | Path | None) -> int:
         return 0
     import json
 
-    from tuning.results import SEEDS_SUMMARY_NAME
+    from tuning.result_kinds import SEEDS_SUMMARY_NAME
     try:
         data = json.loads((Path(abc) / SEEDS_SUMMARY_NAME).read_text(encoding="utf-8"))
         return max(1, len(data.get("seeds_with_result") or []))

@@ -16,7 +16,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from model.dynamics import Plant
-from model.parameters import read_text_file
+from model.workbench.files import read_text_file
 from model.workbench.validation import require_finite
 
 __all__ = ["OperatingPoint", "operating_point", "load_operating_point"]

@@ -19,7 +19,8 @@ from model.parameters import Parameters
 from model.roads.profiles import TRAINING_PERIODS, training_road
 from model.roads.profile import RoadProfile
 from model.simulation import SimulationError, SimulationResult
-from tuning.results import AbcResult, is_seeds_folder, read_result
+from tuning.results import AbcResult, read_result
+from tuning.result_kinds import is_seeds_folder
 
 from analysis import sweeps as sw
 from analysis.comparison.run import compare

@@ -29,7 +29,7 @@ from model.options import add_parameter_arguments, add_workers_argument, paramet
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.validation import require_int, require_positive
-from tuning.results import is_seeds_folder
+from tuning.result_kinds import is_seeds_folder
 
 from analysis.options import (add_abc_argument, add_cache_arguments, add_contenders_argument,
                               add_force_bound_argument, add_lqr_argument, force_bound_from_args)
@@ -187,7 +187,7 @@ def _name_option(message: str) -> str:
 
 def _check_config(path: str | None) -> None:
     """Refuse a ``--config`` that is not a regular file of at most :data:`CONFIG_MAX_BYTES`
-    (a folder, ``/dev/zero``, a FIFO) before :func:`model.parameters.load_toml` reads it."""
+    (a folder, ``/dev/zero``, a FIFO) before :func:`model.overrides.load_toml` reads it."""
     if path is None:
         return
     p = Path(path)

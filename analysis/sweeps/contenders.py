@@ -23,7 +23,7 @@ import numpy as np
 from model.controllers.abcf import TABLE3, ClosedLoopSettings
 from model.compute.batch import DEFAULT_WORKERS
 from model.parameters import Parameters
-from tuning.results import is_seeds_folder
+from tuning.result_kinds import is_seeds_folder
 
 from analysis.options import CONTENDER_KINDS, DEFAULT_FORCE_BOUND
 from analysis.sweeps.spec import SIGNALS, Items, as_items, parameter_overrides

@@ -79,7 +79,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "overflowing_text", "pdf_bytes", "text_page", "text_pages", "write_pdf"),
     "model.workbench.files": (
         "atomic_write_bytes", "csv_bytes", "file_digest", "json_bytes", "jsonable", "mat_bytes",
-        "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),
+        "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat",
+        "MAX_CONFIG_BYTES", "read_text_file"),
     "model.workbench.memory": (
         "FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "MEMORY_LIMIT_ENV", "ROAD_COLUMNS",
         "array_bytes", "check_bytes", "check_memory", "default_memory_limit", "format_bytes",

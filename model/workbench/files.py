@@ -13,6 +13,7 @@ import json
 import math
 import os
 import platform
+import stat
 import tempfile
 from importlib import metadata
 from json.encoder import encode_basestring_ascii as _encode_string
@@ -22,7 +23,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 __all__ = ["atomic_write_bytes", "stage_bytes", "file_digest", "write_json", "write_csv", "write_mat", "package_versions",
-           "jsonable", "json_bytes", "csv_bytes", "mat_bytes"]
+           "jsonable", "json_bytes", "csv_bytes", "mat_bytes", "MAX_CONFIG_BYTES", "read_text_file"]
 
 
 def _umask() -> int:
@@ -397,3 +398,62 @@ def package_versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[name] = "not installed"
     return out
+
+
+MAX_CONFIG_BYTES = 2**20
+"""Largest configuration file read (1 MiB): a parameter file is a few hundred bytes,
+and ``--config /dev/zero`` must not fill the memory."""
+
+
+def read_text_file(path: str | Path, what: str, limit: int = MAX_CONFIG_BYTES) -> str:
+    """The UTF-8 text of a small file, or a one-line error naming it.
+
+    At most ``limit`` bytes are read (a larger file, or an endless one such
+    as ``/dev/zero``, is refused); a UTF-8 byte-order mark is dropped.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    what : str
+        What the file is, for the messages (``"config file"``).
+    limit : int
+        Largest size read [bytes] (default :data:`MAX_CONFIG_BYTES`).
+
+    Returns
+    -------
+    str
+        The file's text.
+
+    Raises
+    ------
+    ValueError
+        If the file is missing, a folder, a pipe or a socket, unreadable, larger
+        than ``limit`` or not UTF-8 text; the message names ``what`` and the path.
+    """
+    path = Path(path)
+    try:
+        mode = path.stat().st_mode
+    except OSError:
+        mode = 0  # missing or unreadable: open() below says which
+    if stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode):
+        raise ValueError(f"{what} {path} is a pipe or a socket, not a file (reading it could "
+                         f"wait for ever)")
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(limit + 1)
+    except FileNotFoundError:
+        raise ValueError(f"{what} {path} does not exist") from None
+    except IsADirectoryError:
+        raise ValueError(f"{what} {path} is a folder, not a file") from None
+    except OSError as exc:
+        raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
+    if len(data) > limit:
+        raise ValueError(f"{what} {path} is larger than {limit // 1024} KiB: too large for "
+                         f"{what} (only the first {limit // 1024} KiB are read)")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{what} {path} is not UTF-8 text (byte {exc.start}: "
+                         f"{data[exc.start:exc.start + 1]!r})") from None
+    return text[1:] if text.startswith("\ufeff") else text

@@ -8,7 +8,8 @@ from model.evaluation.cases import Case, torque_case
 from analysis.compare import main as compare_main
 from analysis.comparison import compare, default_contenders
 from analysis.contenders import abcf, bounded, lqr, rest_state
-from model.controllers.lqr import LQRWeights, design_lqr
+from model.controllers.lqr_weights import LQRWeights
+from model.controllers.lqr import design_lqr
 from analysis.sweeps.contenders import contender_specs
 from model.controllers.abcf import TABLE3
 from model.dynamics import build_plant

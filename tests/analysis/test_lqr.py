@@ -10,8 +10,9 @@ import control
 import numpy as np
 import pytest
 
-from model.controllers.lqr import (LQRWeights, closed_loop_poles, design_lqr, design_model,
-                                   design_summary, lqr_controller, weight_matrices)
+from model.controllers.lqr_weights import LQRWeights
+from model.controllers.lqr import (closed_loop_poles, design_lqr, design_model, design_summary,
+                                   lqr_controller, weight_matrices)
 from model.dynamics import PRESSURE_SCALE, build_plant
 from model.parameters import Parameters
 from model.simulation import Simulator

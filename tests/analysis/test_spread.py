@@ -11,7 +11,7 @@ from analysis.compare import main
 from analysis.comparison import (compare, comparison_pages, default_contenders,
                                  seed_count, seeds_spread, spread_table, summary_text)
 from model.workbench.figures import overflowing_text
-from tuning.results import is_seeds_folder
+from tuning.result_kinds import is_seeds_folder
 from tuning.seeds.run import run_seeds
 from tuning.settings import TuningSettings
 

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from model.parameters import (Hydraulics, Parameters, Uncertainty, Vehicle, flat_names, load_toml,
-                              parse_assignments)
+from model.parameters import Hydraulics, Parameters, Uncertainty, Vehicle, flat_names
+from model.overrides import load_toml, parse_assignments
 
 
 def test_defaults_are_the_papers_appendix():
@@ -101,14 +101,14 @@ def test_toml_overrides(tmp_path):
 
 
 def test_config_with_byte_order_mark_is_read(tmp_path):
-    from model.parameters import load_toml
+    from model.overrides import load_toml
     path = tmp_path / "p.toml"
     path.write_bytes("\ufeffk_s1 = 21000\n".encode())
     assert load_toml(path) == {"k_s1": 21000.0}
 
 
 def test_config_read_is_capped(tmp_path):
-    from model.parameters import MAX_CONFIG_BYTES, read_text_file
+    from model.workbench.files import MAX_CONFIG_BYTES, read_text_file
     path = tmp_path / "big.toml"
     path.write_bytes(b"#" * (MAX_CONFIG_BYTES + 1))
     with pytest.raises(ValueError, match="larger than"):

@@ -5,7 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from model.controllers.lqr import LQRWeights, closed_loop_poles, design_lqr
+from model.controllers.lqr_weights import LQRWeights
+from model.controllers.lqr import closed_loop_poles, design_lqr
 from model.roads.profiles import training_road
 from tuning.abc import main
 from tuning.lqr_loop import LQRTrainingLoop, LQRTuningSettings

@@ -17,7 +17,8 @@ from scipy.io import loadmat
 from model.workbench.outputs import FolderLock
 from model.parameters import Parameters
 from tuning.job import run_into_folder
-from tuning.results import read_result, result_kind
+from tuning.results import read_result
+from tuning.result_kinds import result_kind
 from tuning.seeds.run import run_seeds, seed_status
 from tuning.seeds.summary import read_seeds
 from model.workbench.cli import parse_seeds

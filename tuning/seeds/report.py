@@ -199,7 +199,7 @@ def plot_centre_spread(record: Mapping[str, Any]) -> Figure:
 def plot_weight_spread(record: Mapping[str, Any]) -> Figure:
     """The tuned LQR's log10 weights over the seeds: mean, std bars, range, each seed's search bounds.
 
-    The Bryson values (:class:`model.controllers.lqr.LQRWeights` defaults) are a cross.
+    The Bryson values (:class:`model.controllers.lqr_weights.LQRWeights` defaults) are a cross.
 
     Parameters
     ----------
@@ -211,7 +211,7 @@ def plot_weight_spread(record: Mapping[str, Any]) -> Figure:
     matplotlib.figure.Figure
         The figure.
     """
-    from model.controllers.lqr import LQRWeights
+    from model.controllers.lqr_weights import LQRWeights
 
     w = record["lqr_log10_weights"]
     names = list(w)

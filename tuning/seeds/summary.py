@@ -20,7 +20,7 @@ knows the layout of what it adds in ``OUT``:
     paper's Table 3 in the same loop (identical for every seed) from the
     first seed. For the LQR, in their place: of the tuned weights' log10
     values (``lqr_log10_weights``, weight name -> statistics; the values are
-    log10 of the largest acceptable values of :class:`model.controllers.lqr.LQRWeights`),
+    log10 of the largest acceptable values of :class:`model.controllers.lqr_weights.LQRWeights`),
     with ``centres`` and ``centres_table3_layout`` null, the hand-set Bryson
     weights in the same loop (``bryson_in_this_loop``) in place of Table 3,
     ``force_bound_N`` and ``lqr_design_model``. Then the settings (the seed
@@ -62,8 +62,9 @@ import numpy as np
 from model.workbench.files import jsonable, mat_bytes, package_versions
 from model.workbench.outputs import verify_file_set
 
-from tuning.results import (RESULT_NAME, SEEDS_SUMMARY_NAME, STATUS_OK, AbcResult, LqrResult,
-                            read_tuned_result, tuned_controller)
+from tuning.results import (RESULT_NAME, STATUS_OK, AbcResult, LqrResult, read_tuned_result,
+                            tuned_controller)
+from tuning.result_kinds import SEEDS_SUMMARY_NAME
 from tuning.settings import CONTROLLERS
 
 __all__ = ["SEEDS_CSV_NAME", "SEEDS_MAT_NAME", "SEEDS_REPORT_NAME", "SEEDS_MANIFEST_NAME",
