@@ -144,11 +144,16 @@ TUNING_READERS = ("tuning.results", "tuning.result_kinds", "tuning.seeds.summary
 """The modules through which analysis reads tuning results (``abc_result.json``, seeds
 folders); none of them imports the tuning machinery."""
 
+TUNING_CALLERS = {"analysis.published.summaries": ("tuning.settings", "tuning.tune",
+                                                   "tuning.evaluation")}
+"""Analysis modules that run the tuning library itself, and what they may import: the
+published bound study simulates the untuned bound-corner controller in the main job's loop."""
+
 
 def test_analysis_reads_tuning_results_only_through_their_readers():
     known = _all_modules()
     bad = {name: sorted(m for m in _imported(path) if m.split(".")[0] == "tuning"
-                        and m not in TUNING_READERS)
+                        and m not in TUNING_READERS + TUNING_CALLERS.get(name, ()))
            for name, path in known.items() if name.split(".")[0] == "analysis"}
     assert not {k: v for k, v in bad.items() if v}
     heavy = {"tuning.tune", "tuning.job", "tuning.closed_loop", "tuning.lqr_loop", "tuning.online"}

@@ -1,0 +1,273 @@
+"""The experiments whose numbers README.md and ``docs/`` quote: what each runs, and its key.
+
+An :class:`Experiment` is a list of the workbench's own commands (``python -m
+tuning.abc ...``, ``python -m analysis.compare ...``), the experiments whose
+output folders they read, and the summariser (:mod:`analysis.published.summaries`)
+that turns their output files into a small JSON summary. The commands are the
+ones a reader would type; the published numbers are read from what they write.
+
+Each experiment has a full form (five seeds, the paper's budget) and a quick
+form (``--quick``: one seed, three ABC cycles) that runs the same commands at a
+fraction of the cost, to show the whole chain works; only the full form is
+published.
+
+The key of an experiment (:func:`experiment_key`) hashes its expanded
+commands, the keys of the experiments it reads, the package versions and the
+source that shapes the numbers (:func:`code_fingerprint`); a cached output
+folder with the same key is read back, never rerun.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping, Sequence
+
+from model.workbench.files import package_versions
+from model.workbench.fingerprint import source_fingerprint
+
+__all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES",
+           "QUICK_WORDS", "MIXED_ROADS", "MIXED_COST", "CENTRE_BOUNDS", "code_fingerprint", "expand",
+           "experiment_key", "find_experiment", "in_order", "ROOT"]
+
+ROOT = Path(__file__).resolve().parents[2]
+"""The repository root: the commands run here."""
+
+SEEDS = "0-4"
+"""The seeds of every published multi-seed experiment."""
+
+QUICK_SEEDS = "0"
+"""The seeds of ``--quick``."""
+
+QUICK_CYCLES = 3
+"""ABC cycles of ``--quick`` (the paper's Table 2 has 30)."""
+
+MIXED_ROADS = "square,iso-c,bump"
+"""The mixed training set on which both controllers are tuned alike."""
+
+MIXED_COST = "ise=1,seat_wk=0.5,travel=0.1,tyre=0.1"
+"""The composite cost of the mixed-road tunings (docs/tuning.md, "Composite costs")."""
+
+CENTRE_BOUNDS = (125.0, 250.0, 500.0, 1000.0)
+"""Centre bounds [N] of the bound study: the "95 %" against the assumed +-500 N."""
+
+QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CYCLES)),
+                                          "{points}": ("--points", "3")}
+"""Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points."""
+
+_SOURCE_FOLDERS = ("model", "fuzzy", "tuning")
+_ANALYSIS_LIBRARIES = ("analysis/comparison", "analysis/linear", "analysis/reporting",
+                       "analysis/sweeps", "analysis/sensitivity", "analysis/diagrams")
+_ANALYSIS_FILES = ("analysis/compare.py", "analysis/contenders.py", "analysis/options.py")
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One experiment: the commands that run it and how its summary is read.
+
+    Attributes
+    ----------
+    name : str
+        Its name: the file ``docs/data/<name>.json`` and the cache folder.
+    title : str
+        One line saying what it measures.
+    commands : tuple of tuple of str
+        Each command's words after ``python -m``. ``{out}`` is this
+        experiment's output folder, ``{NAME}`` the output folder of the
+        experiment ``NAME`` (which must be in ``needs``), ``{seeds}`` the seeds
+        (:data:`SEEDS`, or :data:`QUICK_SEEDS` with ``--quick``); the words of
+        :data:`QUICK_WORDS` expand to nothing, or to their ``--quick`` options.
+    summariser : str
+        Name of the function of :mod:`analysis.published.summaries` that
+        reads the output folder.
+    needs : tuple of str
+        Experiments whose output folders the commands read.
+    """
+
+    name: str
+    title: str
+    commands: tuple[tuple[str, ...], ...]
+    summariser: str
+    needs: tuple[str, ...] = ()
+
+
+def _tuning(*words: str) -> tuple[str, ...]:
+    return ("tuning.abc", *words, "{budget}", "--no-pdf", "--quiet", "--out")
+
+
+def _seeds(*words: str) -> tuple[tuple[str, ...], ...]:
+    return ((*_tuning("--seeds", "{seeds}", *words), "{out}"),)
+
+
+def _compare(abc: str, lqr: str) -> tuple[tuple[str, ...], ...]:
+    return (("analysis.compare", "--abc", "{" + abc + "}", "--lqr", "{" + lqr + "}",
+             "--no-pdf", "--quiet", "--out", "{out}"),)
+
+
+def _bound_folder(bound: float) -> str:
+    return f"{{out}}/bound_{bound:g}"
+
+
+EXPERIMENTS: tuple[Experiment, ...] = (
+    Experiment("main_job", "the main job, seed 0 (python -m tuning.abc)",
+               ((*_tuning(), "{out}"),), "tuning_run"),
+    Experiment("main_seeds", "the main job over five seeds", _seeds(), "seeds_run"),
+    Experiment("literal_seeds", "the paper read literally (--literal), five seeds",
+               _seeds("--literal"), "seeds_run"),
+    Experiment("lqr_seeds", "the LQR's weights tuned by the same ABC, five seeds",
+               _seeds("--controller", "lqr"), "seeds_run"),
+    Experiment("compare_main", "the main job's ABCF, the tuned LQR and the Bryson LQR on "
+               "every comparison case", _compare("main_seeds", "lqr_seeds"), "comparison",
+               ("main_seeds", "lqr_seeds")),
+    Experiment("compare_literal", "the literal ABCF against the same LQRs",
+               _compare("literal_seeds", "lqr_seeds"), "comparison",
+               ("literal_seeds", "lqr_seeds")),
+    Experiment("abc_mixed_seeds", "ABCF tuned by the composite cost on the mixed road set",
+               _seeds("--cost", MIXED_COST, "--roads", MIXED_ROADS), "seeds_run"),
+    Experiment("lqr_mixed_seeds", "the LQR tuned alike: the same cost, roads, ABC and budget",
+               _seeds("--controller", "lqr", "--cost", MIXED_COST, "--roads", MIXED_ROADS),
+               "seeds_run"),
+    Experiment("compare_mixed", "both tuned alike on the mixed road set, on every case",
+               _compare("abc_mixed_seeds", "lqr_mixed_seeds"), "comparison",
+               ("abc_mixed_seeds", "lqr_mixed_seeds")),
+    Experiment("fig13b_mixed", "Fig. 13b (square road, 1 to 10 cm) with the mixed-road "
+               "tunings: the load pressures and the relief valve",
+               (("analysis.sweeps", "--abc", "{abc_mixed_seeds}", "--lqr", "{lqr_mixed_seeds}",
+                 "--sweeps", "fig13b", "{points}", "--quiet", "--out", "{out}"),),
+               "sweep_pressures", ("abc_mixed_seeds", "lqr_mixed_seeds")),
+    Experiment("centre_bound", "the main job at four centre bounds, and the untuned "
+               "controller with every outer centre on the bound",
+               tuple((*_tuning("--seeds", "{seeds}", "--bounds", f"{-b:g}", f"{b:g}"),
+                      _bound_folder(b)) for b in CENTRE_BOUNDS), "centre_bound"),
+)
+"""Every published experiment, in an order that runs each after those it reads."""
+
+
+def find_experiment(name: str) -> Experiment:
+    """The experiment called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of the names of :data:`EXPERIMENTS`.
+
+    Returns
+    -------
+    Experiment
+        It.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, listing the known ones.
+    """
+    for experiment in EXPERIMENTS:
+        if experiment.name == name:
+            return experiment
+    raise ValueError(f"unknown experiment {name!r}; the experiments are "
+                     f"{', '.join(e.name for e in EXPERIMENTS)}")
+
+
+def in_order(names: Sequence[str] | None = None) -> list[Experiment]:
+    """The experiments ``names`` and every one they read, each after what it reads.
+
+    Parameters
+    ----------
+    names : sequence of str, optional
+        Experiment names (default all).
+
+    Returns
+    -------
+    list of Experiment
+        In the order of :data:`EXPERIMENTS`, which lists each after its needs.
+    """
+    wanted = {e.name for e in EXPERIMENTS} if names is None else set()
+    stack = list(names or ())
+    while stack:
+        name = stack.pop()
+        if name not in wanted:
+            wanted.add(name)
+            stack.extend(find_experiment(name).needs)
+    return [e for e in EXPERIMENTS if e.name in wanted]
+
+
+def expand(experiment: Experiment, out: str, folders: Mapping[str, str], quick: bool
+           ) -> list[list[str]]:
+    """The experiment's commands with their placeholders filled in.
+
+    Parameters
+    ----------
+    experiment : Experiment
+        The experiment.
+    out : str
+        Its output folder.
+    folders : mapping of str to str
+        Output folder of each experiment it needs.
+    quick : bool
+        The ``--quick`` form (one seed, three cycles).
+
+    Returns
+    -------
+    list of list of str
+        Each command's words after ``python -m``.
+    """
+    values = {"out": out, "seeds": QUICK_SEEDS if quick else SEEDS,
+              **{name: folders[name] for name in experiment.needs}}
+    commands = []
+    for command in experiment.commands:
+        words: list[str] = []
+        for word in command:
+            if word in QUICK_WORDS:
+                words += list(QUICK_WORDS[word]) if quick else []
+            else:
+                words.append(word.format(**values))
+        commands.append(words)
+    return commands
+
+
+def code_fingerprint() -> str:
+    """Hash of the source that shapes the numbers of the experiments.
+
+    Returns
+    -------
+    str
+        16 hexadecimal digits of :func:`model.workbench.fingerprint.source_fingerprint`
+        over ``model/``, ``fuzzy/``, ``tuning/`` and the analysis libraries the
+        commands run (not :mod:`analysis.published` itself: how the numbers are
+        summarised and rendered does not change them).
+    """
+    return source_fingerprint(ROOT, (*_SOURCE_FOLDERS, *_ANALYSIS_LIBRARIES), _ANALYSIS_FILES)
+
+
+def experiment_key(experiment: Experiment, quick: bool, needs: Mapping[str, str],
+                   code: str | None = None, versions: Mapping[str, str] | None = None) -> str:
+    """Hash of what an experiment's numbers depend on.
+
+    Parameters
+    ----------
+    experiment : Experiment
+        The experiment.
+    quick : bool
+        Its ``--quick`` form.
+    needs : mapping of str to str
+        The key of each experiment it reads.
+    code : str, optional
+        The code's fingerprint (default :func:`code_fingerprint`).
+    versions : mapping, optional
+        Package versions (default :func:`model.workbench.files.package_versions`).
+
+    Returns
+    -------
+    str
+        16 hexadecimal digits of the SHA-256 of the commands (with symbolic
+        folders), the needs' keys, the code and the versions.
+    """
+    material = {"commands": expand(experiment, "{out}", {n: "{" + n + "}" for n in needs}, quick),
+                "needs": {n: needs[n] for n in sorted(needs)},
+                "code": code if code is not None else code_fingerprint(),
+                "versions": dict(versions if versions is not None else package_versions())}
+    material["versions"].pop("platform", None)
+    text = json.dumps(material, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]

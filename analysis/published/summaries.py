@@ -1,0 +1,302 @@
+"""Small summaries of the experiments' output folders: the numbers the pages quote.
+
+Each summariser reads the files the experiment's commands wrote, through the
+readers of the package that wrote them (:func:`tuning.results.read_result`,
+:func:`tuning.seeds.summary.read_seeds`, ``comparison.json`` checked against its
+manifest), and keeps only what a table or sentence of README.md and ``docs/``
+quotes, as plain JSON (a few kB). Fractions are kept as fractions (0.973, not
+97.3 %) with every digit, so that a rerun can be compared bit for bit; the
+pages round them. Wall times go to ``machine``, which no test compares.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from model.workbench.outputs import verify_file_set
+
+__all__ = ["SUMMARISERS", "COMPARISON_MEASURES", "summarise", "tuning_run", "seeds_run",
+           "comparison", "sweep_pressures", "centre_bound", "bound_corner_centres"]
+
+COMPARISON_MEASURES: dict[str, str] = {
+    "J": "cost.J_eq20_m2",
+    "z_s1 peak": "displacement.z_s1.peak_m",
+    "roll peak": "displacement.roll.peak_rad",
+    "body Wk": "acceleration.body.wk_rms_m_s2",
+    "seat Wk": "acceleration.seat.wk_rms_m_s2",
+    "travel 1 peak": "suspension_travel.defl1.peak_m",
+    "travel 1 RMS": "suspension_travel.defl1.rms_m",
+    "travel 5 RMS": "suspension_travel.defl5.rms_m",
+    "tyre 1 RMS": "tyre_load.tyre_load1.rms_ratio",
+}
+"""Measures of a comparison whose reduction against passive a page quotes: label -> key
+of ``comparison.json``."""
+
+_COMPARISON_VALUES: dict[str, str] = {
+    "force peak [N]": "authority.force.peak_N",
+    "force RMS [N]": "authority.force.rms_N",
+    "valve peak / x_v,max": "authority.valve.peak_ratio",
+    "|P_L| peak / P_s": "actuator.all.pressure_peak_ratio",
+    "relief open": "actuator.all.relief_active_fraction",
+}
+"""Absolute measures of a comparison a page quotes: label -> key."""
+
+_GROUPS = {"abcf_over_seeds": "ABCF", "lqr_over_seeds": "LQR"}
+
+
+def _outputs(improvement: Mapping[str, Any]) -> dict[str, dict[str, float]]:
+    return {name: {"ise_reduction": o["ise_reduction"], "peak_reduction": o["peak_reduction"]}
+            for name, o in improvement["outputs"].items()}
+
+
+def _run_summary(data: Mapping[str, Any]) -> dict[str, Any]:
+    stats = dict(data.get("stats", {}))
+    return {"controller": data.get("controller", "abcf"),
+            "outputs": _outputs(data["improvement_over_passive"]),
+            "centres_table3_layout": data.get("centres_table3_layout"),
+            "final_cost": (data.get("history_best_cost") or [None])[-1],
+            "stats": {k: v for k, v in stats.items() if not isinstance(v, (dict, list))
+                      or k in ("final_cost_terms", "scouts")}}
+
+
+def tuning_run(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of one ``python -m tuning.abc`` run.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out``.
+    quick : bool
+        Unused (the run's own settings say how it ran).
+
+    Returns
+    -------
+    dict
+        ``results``: the controller, the reductions of every output (ISE and
+        peak, fractions), the centres in Table 3's layout [N], the final cost
+        and the run's counters (``stats``: simulations, rejected, unstable ...);
+        ``machine``: the wall time [s].
+    """
+    from tuning.results import read_result
+
+    data = read_result(folder / "abc_result.json").data
+    return {"results": _run_summary(data), "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
+def seeds_run(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m tuning.abc --seeds`` run.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``seeds_summary.json`` and ``seed_N/``).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: the seeds, the statistics over them of every output's
+        ISE and peak reduction (``mean``, ``std``, ``min``, ``max``), of the
+        centres in Table 3's layout, the paper's Table 3 in the same loop, and
+        per seed its final cost and counters; ``machine``: wall times [s].
+    """
+    from tuning.seeds.summary import read_seeds
+
+    seeds = read_seeds(folder)
+    summary = seeds.summary
+    per_seed = {str(seed): _run_summary(result.data) for seed, result in
+                sorted(seeds.results.items())}
+    for entry in per_seed.values():
+        entry.pop("outputs")
+    results = {"controller": seeds.controller, "seeds": list(seeds.seeds),
+               "failed_seeds": list(seeds.failed_seeds),
+               "outputs": {name: {k: o[k] for k in ("ise_reduction", "peak_reduction")}
+                           for name, o in summary["outputs"].items()},
+               "centres_table3_layout": summary.get("centres_table3_layout"),
+               "table3_in_this_loop": summary.get("paper_table3_in_this_loop"),
+               "per_seed": per_seed}
+    wall = {str(seed): r.data.get("wall_time_s") for seed, r in sorted(seeds.results.items())}
+    return {"results": results, "machine": {"wall_time_s": wall}}
+
+
+def _pick(stats: Mapping[str, Any], keys: Mapping[str, str]) -> dict[str, Any]:
+    return {label: stats[key] for label, key in keys.items() if key in stats}
+
+
+def comparison(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m analysis.compare`` run over seeds folders.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``comparison.json`` with its manifest).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["cases"][case][contender]``: ``reduction`` (against passive,
+        fractions) of :data:`COMPARISON_MEASURES` and ``values`` (forces [N],
+        valve and pressure ratios, relief-open fraction), each a statistics dict
+        over the seeds for a seeds group (``"ABCF"``, ``"LQR"``) and a number
+        for a single contender (``"LQR-Bryson"``); ``results["relief"]``: the
+        relief valve's switch and gain [m^3/(s Pa)] the runs used; ``machine``:
+        the wall time [s].
+    """
+    verify_file_set(folder, "comparison.manifest.json")
+    data = json.loads((folder / "comparison.json").read_text())
+    cases: dict[str, dict[str, Any]] = {}
+    for case, single in data["reduction_vs_passive"].items():
+        rows: dict[str, Any] = {}
+        for json_key, label in _GROUPS.items():
+            group = data.get(json_key, {}).get(case)
+            if group:
+                rows[label] = {"seeds": group["seeds"], "diverged": group["diverged"],
+                               "reduction": _pick(group["reduction_vs_passive"],
+                                                  COMPARISON_MEASURES),
+                               "values": _pick(group["values"], _COMPARISON_VALUES)}
+        for name, reduction in single.items():
+            if " s" in name:            # a seed member: its group holds it
+                continue
+            flat = _flatten(data["metrics"][case][name])
+            rows[name] = {"reduction": _pick(reduction, COMPARISON_MEASURES),
+                          "values": _pick(flat, _COMPARISON_VALUES)}
+        cases[case] = rows
+    parameters = data["settings"]["parameters"]
+    relief = {k: parameters[k] for k in ("relief_on", "relief_gain") if k in parameters}
+    return {"results": {"cases": cases, "relief": relief},
+            "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
+def sweep_pressures(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m analysis.sweeps`` run: load pressures and the relief valve.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``sweeps.json`` with its manifest).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["sweeps"][sweep]``: the swept ``values`` and, per contender
+        (the seeds of a group pooled: ``"ABCF"``, ``"LQR"``), the largest
+        ``|P_L| / P_s`` at each value over its seeds, and the largest fraction of
+        the run with a relief valve open.
+    """
+    verify_file_set(folder, "sweeps.manifest.json")
+    data = json.loads((folder / "sweeps.json").read_text())
+    sweeps: dict[str, Any] = {}
+    for name, sweep in data["sweeps"].items():
+        groups: dict[str, dict[str, list[float]]] = {}
+        for contender, run in sweep["runs"].items():
+            label = contender.split(" s")[0]
+            entry = groups.setdefault(label, {"pressure_peak": [], "relief_open": []})
+            for key, column in (("pressure_peak", "pressure_ratio"),
+                                ("relief_open", "relief_fraction")):
+                values = [float(v) for v in run[column]]
+                entry[key] = ([max(a, b) for a, b in zip(entry[key], values)]
+                              if entry[key] else values)
+        sweeps[name] = {"values": sweep["values"], "unit": sweep["unit"], "contenders": groups}
+    return {"results": {"sweeps": sweeps}, "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
+def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        if isinstance(value, Mapping):
+            out.update(_flatten(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+def bound_corner_centres(bound: float) -> list[list[float]]:
+    """The untuned controller on the bound: every outer centre at +-``bound``.
+
+    Parameters
+    ----------
+    bound : float
+        The centre bound [N].
+
+    Returns
+    -------
+    list of list of float, shape (5, 7)
+        Each controller's centres ``(-B, -B, -B, 0, B, B, B)`` [N]: the
+        corner of the search box the main job's tuning drives to.
+    """
+    b = float(bound)
+    return [[-b, -b, -b, 0.0, b, b, b] for _ in range(5)]
+
+
+def centre_bound(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of the bound study: tuned at each bound, and the untuned corner.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``bound_<B>/``, a seeds run of the main job at ``--bounds -B B``.
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["bounds"][B]``: ``tuned`` (statistics over the seeds of
+        each output's ISE reduction) and ``corner`` (each output's ISE
+        reduction with :func:`bound_corner_centres`, simulated here in the
+        main job's closed loop).
+    """
+    import numpy as np
+
+    from tuning.evaluation import evaluate_centres
+    from tuning.settings import TuningSettings
+    from tuning.tune import make_loop
+    from tuning.seeds.summary import read_seeds
+
+    loop = make_loop(TuningSettings.main_job(), workers=1)
+    bounds: dict[str, Any] = {}
+    wall: dict[str, Any] = {}
+    for sub in sorted(folder.glob("bound_*"), key=lambda p: float(p.name[6:])):
+        bound = float(sub.name[6:])
+        seeds = read_seeds(sub)
+        corner = evaluate_centres(loop, np.asarray(bound_corner_centres(bound)))
+        bounds[f"{bound:g}"] = {
+            "tuned": {name: o["ise_reduction"] for name, o in seeds.summary["outputs"].items()},
+            "corner": {name: o["ise_reduction"] for name, o in corner["outputs"].items()},
+            "seeds": list(seeds.seeds)}
+        wall[f"{bound:g}"] = {str(s): r.data.get("wall_time_s") for s, r in seeds.results.items()}
+    return {"results": {"bounds": bounds}, "machine": {"wall_time_s": wall}}
+
+
+SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
+    "tuning_run": tuning_run, "seeds_run": seeds_run, "comparison": comparison,
+    "sweep_pressures": sweep_pressures,
+    "centre_bound": centre_bound}
+"""Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
+
+
+def summarise(name: str, folder: Path, quick: bool) -> dict[str, Any]:
+    """Run the summariser ``name`` on ``folder``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SUMMARISERS`.
+    folder : Path
+        The experiment's output folder.
+    quick : bool
+        Whether it ran in its ``--quick`` form.
+
+    Returns
+    -------
+    dict
+        ``results`` (compared bit for bit by the tests) and ``machine``.
+    """
+    return SUMMARISERS[name](folder, quick)
