@@ -261,10 +261,11 @@ def experiment_key(experiment: Experiment, quick: bool, needs: Mapping[str, str]
     Returns
     -------
     str
-        16 hexadecimal digits of the SHA-256 of the commands (with symbolic
-        folders), the needs' keys, the code and the versions.
+        16 hexadecimal digits of the SHA-256 of the form, the commands (with
+        symbolic folders), the needs' keys, the code and the versions (without
+        the platform).
     """
-    material = {"commands": expand(experiment, "{out}", {n: "{" + n + "}" for n in needs}, quick),
+    material = {"quick": bool(quick), "commands": expand(experiment, "{out}", {n: "{" + n + "}" for n in needs}, quick),
                 "needs": {n: needs[n] for n in sorted(needs)},
                 "code": code if code is not None else code_fingerprint(),
                 "versions": dict(versions if versions is not None else package_versions())}

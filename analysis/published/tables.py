@@ -191,13 +191,13 @@ def _compare_literal(summaries: Summaries) -> str:
 def _authority_table(summaries: Summaries, name: str) -> str:
     forces = _comparison_table(summaries, name, _THREE, ("force peak [N]", "force RMS [N]"),
                                "values", 1.0, 0)
-    valve = _comparison_table(summaries, name, _THREE, ("valve peak / x_v,max",
-                                                        "|P_L| peak / P_s"), "values", 1.0, 2)
-    f_rows, v_rows = forces.splitlines(), valve.splitlines()
-    header = "| case | force peak [N] | force RMS [N] | valve peak / x_v,max | |P_L| peak / P_s |"
-    header = header.replace("|P_L|", "\\|P_L\\|")
-    rows = [header, "|---|---|---|---|---|"]
-    rows += [f + v.split("|", 2)[2] for f, v in zip(f_rows[2:], v_rows[2:])]
+    valve = _comparison_table(summaries, name, _THREE, ("valve peak / x_v,max",), "values",
+                              1.0, 2)
+    rows = forces.splitlines()[:2]
+    rows[0] = rows[0] + " valve peak / x_v,max |"
+    rows[1] = rows[1] + "---|"
+    rows += [f + v.split("|", 2)[2].lstrip("|") for f, v in zip(forces.splitlines()[2:],
+                                                              valve.splitlines()[2:])]
     return "\n".join(rows)
 
 
