@@ -37,9 +37,10 @@ Controllers leaving the workbench
 Studies
     Pareto fronts: :class:`ParetoSettings`, :func:`run_pareto`, :func:`load_pareto`
     (:mod:`tuning.pareto`); several seeds: :func:`run_seeds`, :func:`read_seeds`
-    (:mod:`tuning.seeds`); the optimisers: :func:`minimize_abc` (:class:`ABCState`,
-    :class:`ABCResult`), :func:`minimize_lockstep` over :data:`OPTIMISERS`
-    (:mod:`tuning.optimisers`), and their comparison :func:`run_study` (:mod:`tuning.studies`).
+    (:mod:`tuning.seeds`); the optimisers: :func:`minimize` over :data:`OPTIMISERS` (ABC and,
+    at its budget, PSO, DE, CMA-ES, random search), returning an :class:`OptimiserResult`
+    (ABC's resumable state: :class:`ABCState`; :mod:`tuning.optimisers`), and their
+    comparison :func:`run_study` (:mod:`tuning.studies`).
 
 Subpackages, each with its own namespace: :mod:`tuning.optimisers`, :mod:`tuning.pareto`,
 :mod:`tuning.seeds`, :mod:`tuning.studies`.
@@ -67,8 +68,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "tuning.pareto.files": ("load_pareto",),
     "tuning.seeds.run": ("run_seeds",),
     "tuning.seeds.summary": ("read_seeds",),
-    "tuning.optimisers.colony": ("minimize_abc",),
-    "tuning.optimisers.state": ("ABCResult", "ABCState"),
-    "tuning.optimisers.lockstep": ("OPTIMISERS", "minimize_lockstep"),
+    "tuning.optimisers.driver": ("OptimiserResult", "minimize"),
+    "tuning.optimisers.state": ("ABCState",),
+    "tuning.optimisers.lockstep": ("OPTIMISERS",),
     "tuning.studies.optimisers": ("run_study",),
 })

@@ -1,8 +1,8 @@
 """The paper's online training (eq. 19): one continuing simulation, period by period.
 
 ``python -m tuning.abc --training online`` (docs/tuning.md, "Online training").
-The same colony as the offline mode (:func:`tuning.optimisers.colony.minimize_abc`, the
-same settings, budget and seed) proposes centres; but every ABC evaluation is
+The same colony as the offline mode (the ABC of :func:`tuning.optimisers.driver.minimize`,
+the same settings, budget and seed) proposes centres; but every ABC evaluation is
 one *training period* (one period, 3 000 steps, of the 0.3334 Hz square road)
 of a single simulation that continues from the state where the previous
 period ended. Before period ``k`` the colony's candidate ``x`` is turned into

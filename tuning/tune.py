@@ -1,6 +1,7 @@
 """ABC tuning of the output centres of the five fuzzy controllers (docs/tuning.md).
 
-:func:`tune` runs the canonical ABC of :mod:`tuning.optimisers.colony` on the compiled
+:func:`tune` runs the canonical ABC of :mod:`tuning.optimisers.colony` (or, at its budget,
+another optimiser; both through :func:`tuning.optimisers.driver.minimize`) on the compiled
 closed loop of :mod:`tuning.closed_loop` in one of three modes:
 
 ``lockstep`` (default)
@@ -47,9 +48,9 @@ from model.roads.profiles import training_road
 
 from tuning.closed_loop import TrainingLoop
 from tuning.lqr_loop import LQRTrainingLoop
-from tuning.optimisers.colony import minimize_abc
 from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
-from tuning.optimisers.lockstep import SimulationTrace, minimize_lockstep
+from tuning.optimisers.driver import OptimiserResult, minimize
+from tuning.optimisers.lockstep import SimulationTrace
 from tuning.optimisers.state import ABCState
 from tuning.evaluation import composite_summary
 from tuning.objective import TuningObjective
@@ -154,9 +155,9 @@ class TuningResult:
 def cycle_callback(obj: TuningObjective, ck: Path | None, fingerprint: Any,
                    best_per_cycle: list, elapsed_before: float, t_start: float,
                    processes: int, progress: Callable | None, K: int
-                   ) -> Callable[[ABCState], bool]:
-    """The ABC callback of a tuning run (offline and online): after each cycle, record its
-    best centres, write the checkpoint and report progress.
+                   ) -> Callable[[Any], bool]:
+    """The optimiser's callback of a tuning run (offline and online): after each cycle, record
+    its best centres, write the checkpoint and report progress.
 
     The checkpoint and the progress report of a cycle go together: a Ctrl-C or SIGTERM
     arriving in between is delivered after both, so what the command says about the last
@@ -167,7 +168,7 @@ def cycle_callback(obj: TuningObjective, ck: Path | None, fingerprint: Any,
     obj : TuningObjective
         The run's objective (its counters and state go into the checkpoint).
     ck : Path or None
-        The checkpoint file written after each cycle (none: not written).
+        The checkpoint file written after each cycle (none: not written; ABC states only).
     fingerprint : dict
         :func:`tuning.checkpoint.run_fingerprint` of the run.
     best_per_cycle : list
@@ -188,7 +189,7 @@ def cycle_callback(obj: TuningObjective, ck: Path | None, fingerprint: Any,
     callable
         ``callback(state) -> False`` (the run never stops through it).
     """
-    def callback(st: ABCState) -> bool:
+    def callback(st: Any) -> bool:
         best_per_cycle.append(obj.best_centres(st))
         with _signals_deferred():
             if ck is not None:
@@ -275,15 +276,9 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     obj = TuningObjective(loop, s, workers)
     fun, bounds, K = obj.search_space()
     trace = SimulationTrace(fun, K)
-    if s.optimiser != "abc":
-        res = _minimize_other(s, trace, bounds, K, progress)
-        per_cycle = [obj.best_centres(b) for b in res.best_per_cycle]
-        # no checkpoint is written: the path names the file that tuning.job may promote (absent)
-        search = ColonySearch(res, per_cycle, 0.0, 1, Path(checkpoint) if checkpoint else None)
-    else:
-        search = search_colonies(obj, trace, bounds, K, checkpoint=checkpoint, resume=resume,
-                                 resume_from=resume_from, fingerprint=fingerprint,
-                                 progress=progress, t_start=t_start)
+    search = search_colonies(obj, trace, bounds, K, checkpoint=checkpoint, resume=resume,
+                             resume_from=resume_from, fingerprint=fingerprint,
+                             progress=progress, t_start=t_start)
     return _result(s, obj, loop, search, trace, t_start)
 
 
@@ -293,9 +288,8 @@ class ColonySearch:
 
     Attributes
     ----------
-    result : ABCResult
-        Of :func:`tuning.optimisers.colony.minimize_abc` (or a result of another
-        optimiser with the same fields).
+    result : OptimiserResult
+        Of :func:`tuning.optimisers.driver.minimize`.
     best_per_cycle : list of ndarray
         :meth:`TuningObjective.best_centres` after initialisation and after each
         cycle, those of a resumed checkpoint first.
@@ -304,10 +298,11 @@ class ColonySearch:
     processes : int
         Processes that ran the run, this one included.
     checkpoint : Path or None
-        The checkpoint file written after each cycle.
+        The checkpoint file written after each cycle (ABC), or the file that
+        :mod:`tuning.job` may promote, not written (the other optimisers).
     """
 
-    result: Any
+    result: OptimiserResult
     best_per_cycle: list
     elapsed_before: float
     processes: int
@@ -320,17 +315,19 @@ def search_colonies(obj: TuningObjective, fun: Callable[[np.ndarray], np.ndarray
                     resume_from: Checkpoint | None = None, fingerprint: dict | None = None,
                     progress: Callable[[ABCState, np.ndarray], None] | None = None,
                     t_start: float | None = None) -> ColonySearch:
-    """Run the ABC colonies of a tuning run, checkpointed after every cycle and resumable.
+    """Run the optimiser's colonies of a tuning run; ABC's are checkpointed after every cycle
+    and resumable.
 
-    The driver of both trainings: :func:`tune` (every candidate on a fresh
-    run) and :func:`tuning.online.tune_online` (each candidate on the next
-    training period) differ only in ``obj`` and ``fun``.
+    The one search of both trainings and of every optimiser: :func:`tune` (every candidate
+    on a fresh run) and :func:`tuning.online.tune_online` (each candidate on the next
+    training period, ABC only) differ only in ``obj`` and ``fun``.
 
     Parameters
     ----------
     obj : TuningObjective
-        Its settings give ABC's (seed, food sources, cycles, limit, onlooker,
-        update); restored from the checkpoint when the run is resumed.
+        Its settings give the optimiser's (optimiser, seed, food sources = population,
+        cycles; ABC's limit, onlooker, update); restored from the checkpoint when the run
+        is resumed.
     fun, bounds, n_colonies
         :meth:`TuningObjective.search_space` (``fun`` possibly wrapped, e.g. by
         :class:`tuning.optimisers.lockstep.SimulationTrace`).
@@ -365,11 +362,13 @@ def search_colonies(obj: TuningObjective, fun: Callable[[np.ndarray], np.ndarray
         obj.restore(resume_from.objective)
         best_per_cycle = [np.array(b) for b in resume_from.best_per_cycle]
         elapsed_before, processes = resume_from.elapsed, resume_from.processes + 1
-    callback = cycle_callback(obj, ck, fingerprint, best_per_cycle, elapsed_before, t_start,
-                              processes, progress, n_colonies)
-    res = minimize_abc(fun, bounds, seed=s.seed, n_food=s.n_food, max_cycles=s.cycles,
-                       limit=s.limit, onlooker=s.onlooker, update=s.update, vectorized=True,
-                       n_colonies=n_colonies, callback=callback, state=state)
+    abc = s.optimiser == "abc"
+    callback = cycle_callback(obj, ck if abc else None, fingerprint, best_per_cycle,
+                              elapsed_before, t_start, processes, progress, n_colonies)
+    options = {"limit": s.limit, "onlooker": s.onlooker, "update": s.update} if abc else None
+    res = minimize(fun, bounds, s.optimiser, seed=s.seed, pop_size=s.n_food,
+                   iterations=s.cycles, n_colonies=n_colonies, vectorized=True,
+                   callback=callback, state=state, options=options)
     return ColonySearch(res, best_per_cycle, elapsed_before, processes, ck)
 
 
@@ -404,8 +403,8 @@ def search_stats(obj: TuningObjective, res: Any, final: Any,
     ----------
     obj : TuningObjective
         Its simulation, rejection, divergence and over-pressure counts.
-    res : ABCResult
-        Evaluations, objective calls, scouts and non-finite costs per colony,
+    res : OptimiserResult
+        Evaluations, objective calls, ABC's scouts and non-finite costs per colony,
         and the best costs (which colonies found none finite).
     final : BatchCosts
         The reported result's run: its pressure ratio and saturated and
@@ -417,20 +416,22 @@ def search_stats(obj: TuningObjective, res: Any, final: Any,
     -------
     dict
     """
+    best_f = np.asarray(res.state.best_f)
+    scouts = res.state.n_scouts if res.optimiser == "abc" else np.zeros(best_f.size, int)
     stats = {"abc_evaluations": int(res.nfev), "objective_calls": int(res.n_calls),
              "closed_loop_simulations": obj.counts["simulations"]}
     if training_periods is not None:
         stats["training_periods"] = int(training_periods)
     stats.update({"rejected": obj.counts["rejected"], "diverged": obj.counts["diverged"],
                   "overpressure": obj.counts["overpressure"],
-                  "scouts": np.atleast_1d(res.n_scouts).tolist(),
+                  "scouts": scouts.tolist(),
                   "nonfinite_costs": np.atleast_1d(res.n_nonfinite).tolist(),
                   "final_pressure_ratio": float(final.pressure_ratio[0]),
                   "final_saturated_steps": int(final.saturated_steps[0]),
                   "final_clamped_steps": int(final.clamped_steps[0])})
-    if not np.all(np.isfinite(res.state.best_f)):
+    if not np.all(np.isfinite(best_f)):
         stats["colonies_without_finite_cost"] = [
-            int(k) + 1 for k in np.flatnonzero(~np.isfinite(res.state.best_f))]
+            int(k) + 1 for k in np.flatnonzero(~np.isfinite(best_f))]
     return stats
 
 
@@ -460,7 +461,7 @@ def _result(s: TuningSettings, obj: TuningObjective, loop: Any, search: ColonySe
             stats["table3_cost_terms"] = ref["final_cost_terms"]
     if s.optimiser != "abc":
         stats["optimiser"] = s.optimiser
-        stats["restarts"] = np.atleast_1d(res.restarts).tolist()
+        stats["restarts"] = res.state.restarts.tolist()
     if without is not None:
         stats["colonies_without_finite_cost"] = without
     return TuningResult(centres=None if s.controller == "lqr" else centres, ise=final.ise[0],
@@ -471,55 +472,6 @@ def _result(s: TuningSettings, obj: TuningObjective, loop: Any, search: ColonySe
                         processes=search.processes, checkpoint=search.checkpoint,
                         controller=s.controller, weights=weights, gain=gain,
                         trace=trace.trace())
-
-
-@dataclass(frozen=True)
-class _OtherRun:
-    """A finished run of :func:`tuning.optimisers.lockstep.minimize_lockstep` in the form
-    :func:`_result` reads from an ABC result."""
-
-    state: Any
-    history: np.ndarray
-    best_per_cycle: list
-    nfev: int
-    n_calls: int
-    n_scouts: np.ndarray
-    n_nonfinite: np.ndarray
-    message: str
-    restarts: np.ndarray
-
-
-@dataclass(frozen=True)
-class _Best:
-    """Best candidates and costs (the fields of :class:`ABCState` that :func:`_result` reads),
-    with the cycle reached for the progress report."""
-
-    best_x: np.ndarray
-    best_f: np.ndarray
-    cycle: int = 0
-
-
-def _minimize_other(s: TuningSettings, fun: Callable, bounds: np.ndarray, K: int,
-                    progress: Callable | None) -> _OtherRun:
-    """Run ``s.optimiser`` on the lock-step objective at the budget ``s.budget``; the history
-    and per-cycle bests are read at the simulation counts at which ABC ends its cycles."""
-    b = np.asarray(bounds, float)
-    lo, hi = np.broadcast_to(b[..., 0], (K, b.shape[-2])), np.broadcast_to(b[..., 1], (K, b.shape[-2]))
-    call = fun if K > 1 else (lambda X: fun(X[:, 0]))  # one colony: fun takes (S, D)
-    marks = tuple(s.n_food * (1 + 2 * c) for c in range(s.cycles + 1))
-    def report(used: int, best_f: np.ndarray) -> None:
-        cycle = sum(m <= used for m in marks) - 1
-        progress(_Best(best_x=np.empty(0), best_f=best_f, cycle=max(cycle, 0)),
-                 np.broadcast_to(best_f, (K,)))
-    res = minimize_lockstep(s.optimiser, call, lo, hi, budget=s.budget, seed=s.seed,
-                            pop_size=s.n_food, at=marks,
-                            progress=report if progress is not None else None)
-    best = _Best(best_x=res.best_x, best_f=res.best_f)
-    per_cycle = [_Best(best_x=x, best_f=f) for x, f in res.checkpoints]
-    return _OtherRun(state=best, history=np.array([f for _, f in res.checkpoints]),
-                     best_per_cycle=per_cycle, nfev=res.nfev, n_calls=res.n_calls,
-                     n_scouts=np.zeros(K, int), n_nonfinite=res.n_nonfinite,
-                     message=res.message, restarts=res.restarts)
 
 
 def final_costs(result: TuningResult) -> np.ndarray:

@@ -244,11 +244,11 @@ def test_lock_file_that_is_a_folder_is_one_line(run, tmp_path):
 
 def test_bounds_whose_width_overflows_are_refused(tmp_path):
     from tuning.abc import build_parser, settings_from_args
-    from tuning.optimisers.colony import minimize_abc
+    from tuning.optimisers.driver import minimize
     with pytest.raises(ValueError, match="bounds too wide"):
         TuningSettings(bounds=(-1e308, 1e308))
     with pytest.raises(ValueError, match="bounds too wide: upper - lower"):
-        minimize_abc(_sphere, [(-1e308, 1e308)], max_cycles=1, n_food=3)
+        minimize(_sphere, [(-1e308, 1e308)], iterations=1, pop_size=3)
     args = build_parser().parse_args(["--out", str(tmp_path)])
     args.bounds = [-1e308, 1e308]  # argparse takes -1e308 once model.workbench.cli reads it as a number
     with pytest.raises(ValueError, match="--bounds too wide"):

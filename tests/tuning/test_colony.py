@@ -1,4 +1,4 @@
-"""Tests of the canonical ABC optimiser (tuning.optimisers.colony)."""
+"""Tests of the canonical ABC optimiser (tuning.optimisers.colony), through the driver."""
 
 from __future__ import annotations
 
@@ -10,8 +10,17 @@ import pytest
 
 from tuning.optimisers.benchmarks import (ackley, griewank, rastrigin, rosenbrock, shifted_sphere,
                                           sphere)
-from tuning.optimisers.colony import abc_fitness, minimize_abc, onlooker_probabilities
-from tuning.optimisers.state import ABCResult, ABCState
+from tuning.optimisers.colony import abc_fitness, onlooker_probabilities
+from tuning.optimisers.driver import OptimiserResult, minimize
+from tuning.optimisers.state import ABCState
+
+
+def run_abc(fun, bounds, *, n_food=20, max_cycles=30, limit=None, onlooker="roulette",
+            update="sequential", fitness="standard", **kw) -> OptimiserResult:
+    """``minimize(..., "abc")`` with the ABC's own names: FS food sources, MCN cycles and
+    its options as keywords."""
+    return minimize(fun, bounds, "abc", pop_size=n_food, iterations=max_cycles, **kw,
+                    options=dict(limit=limit, onlooker=onlooker, update=update, fitness=fitness))
 
 
 class Recorder:
@@ -66,7 +75,7 @@ def test_onlooker_probabilities():
     ids=["sphere", "rosenbrock", "rastrigin", "griewank", "ackley"],
 )
 def test_benchmarks_reach_tolerance(fun, dim, half_width, cycles, tol, x_opt):
-    res = minimize_abc(fun, [(-half_width, half_width)] * dim, seed=0, max_cycles=cycles)
+    res = run_abc(fun, [(-half_width, half_width)] * dim, seed=0, max_cycles=cycles)
     assert res.success
     assert res.fun < tol
     assert res.fun == pytest.approx(fun(res.x), abs=0.0)
@@ -77,7 +86,7 @@ def test_benchmarks_reach_tolerance(fun, dim, half_width, cycles, tol, x_opt):
 
 
 def test_batch_update_converges_vectorised():
-    res = minimize_abc(
+    res = run_abc(
         sphere, [(-100.0, 100.0)] * 5, seed=0, max_cycles=150, update="batch", vectorized=True
     )
     assert res.fun < 1e-6  # worst of 40 seeds 1.8e-8
@@ -91,36 +100,36 @@ def test_batch_update_converges_vectorised():
 @pytest.mark.parametrize("limit", [math.inf, 10**9])
 def test_budget_1220_without_scouts(update, limit):
     rec = Recorder(sphere)
-    res = minimize_abc(rec, [(-5.0, 5.0)] * 7, seed=3, n_food=20, max_cycles=30, limit=limit, update=update)
-    assert res.nfev == res.n_evaluations == rec.calls == 20 + 30 * 40 == 1220
+    res = run_abc(rec, [(-5.0, 5.0)] * 7, seed=3, n_food=20, max_cycles=30, limit=limit, update=update)
+    assert res.nfev == res.state.n_evaluations == rec.calls == 20 + 30 * 40 == 1220
     assert res.n_calls == 1220
-    assert res.n_scouts == 0
-    assert res.n_cycles == 30
+    assert res.state.n_scouts == 0
+    assert res.nit == 30
     assert res.history.shape == (31,)
 
 
 def test_budget_vectorised_call_counts():
     rec = Recorder(sphere)
-    res = minimize_abc(rec, [(-5.0, 5.0)] * 7, seed=3, max_cycles=30, limit=math.inf, update="batch", vectorized=True)
+    res = run_abc(rec, [(-5.0, 5.0)] * 7, seed=3, max_cycles=30, limit=math.inf, update="batch", vectorized=True)
     assert res.nfev == sum(len(p) for p in rec.points) == 1220
     assert res.n_calls == rec.calls == 1 + 60
     assert [len(p) for p in rec.points] == [20] * 61
     rec = Recorder(sphere)
-    res = minimize_abc(rec, [(-5.0, 5.0)] * 7, seed=3, max_cycles=30, limit=math.inf, vectorized=True)
+    res = run_abc(rec, [(-5.0, 5.0)] * 7, seed=3, max_cycles=30, limit=math.inf, vectorized=True)
     assert res.nfev == 1220 and res.n_calls == rec.calls == 1 + 1200
 
 
 @pytest.mark.parametrize("update", ["sequential", "batch"])
 def test_budget_with_scouts(update):
     rec = Recorder(rastrigin)
-    res = minimize_abc(rec, [(-5.12, 5.12)] * 7, seed=4, max_cycles=30, limit=5, update=update)
-    assert 0 < res.n_scouts <= 30  # at most one per cycle
-    assert res.nfev == res.n_evaluations == rec.calls == 1220 + res.n_scouts
+    res = run_abc(rec, [(-5.12, 5.12)] * 7, seed=4, max_cycles=30, limit=5, update=update)
+    assert 0 < res.state.n_scouts <= 30  # at most one per cycle
+    assert res.nfev == res.state.n_evaluations == rec.calls == 1220 + res.state.n_scouts
 
 
 def test_scout_fires_every_cycle_with_limit_one():
-    res = minimize_abc(sphere, [(-5.0, 5.0)] * 4, seed=5, max_cycles=25, limit=1)
-    assert res.n_scouts == 25
+    res = run_abc(sphere, [(-5.0, 5.0)] * 4, seed=5, max_cycles=25, limit=1)
+    assert res.state.n_scouts == 25
     assert res.nfev == 20 + 25 * 40 + 25
 
 
@@ -128,16 +137,16 @@ def test_scout_fires_when_counter_reaches_limit():
     # constant cost, FS = 2: cycle 1 makes 2 employed + 2 onlooker failures, so the largest
     # counter is 2 or 3; the reference code abandons when counter >= limit
     for seed in range(10):
-        res = minimize_abc(lambda x: 1.0, [(-1.0, 1.0)], seed=seed, n_food=2, max_cycles=1, limit=2)
-        assert res.n_scouts == 1
-        res = minimize_abc(lambda x: 1.0, [(-1.0, 1.0)], seed=seed, n_food=2, max_cycles=1, limit=4)
-        assert res.n_scouts == 0
+        res = run_abc(lambda x: 1.0, [(-1.0, 1.0)], seed=seed, n_food=2, max_cycles=1, limit=2)
+        assert res.state.n_scouts == 1
+        res = run_abc(lambda x: 1.0, [(-1.0, 1.0)], seed=seed, n_food=2, max_cycles=1, limit=4)
+        assert res.state.n_scouts == 0
 
 
 def test_best_so_far_is_minimum_of_everything_evaluated():
     # limit = 1: one scout per cycle, so cycle c ends after 20 + 41 c evaluations
     rec = Recorder(rastrigin)
-    res = minimize_abc(rec, [(-5.12, 5.12)] * 3, seed=8, max_cycles=40, limit=1)
+    res = run_abc(rec, [(-5.12, 5.12)] * 3, seed=8, max_cycles=40, limit=1)
     costs = np.array(rec.costs)
     assert res.fun == costs.min()
     np.testing.assert_array_equal(res.x, rec.points[int(np.argmin(costs))])
@@ -156,15 +165,15 @@ def test_scout_point_is_memorised_in_its_own_cycle():
         c, pos = divmod(n - FS, 2 * FS + 1)
         return 1.0 / (c + 2) if n >= FS and pos == 2 * FS else 10.0
 
-    res = minimize_abc(fun, [(-1.0, 1.0)] * 2, seed=0, n_food=FS, max_cycles=5, limit=1)
-    assert res.n_scouts == 5
+    res = run_abc(fun, [(-1.0, 1.0)] * 2, seed=0, n_food=FS, max_cycles=5, limit=1)
+    assert res.state.n_scouts == 5
     np.testing.assert_array_equal(res.history, [10.0, 1 / 2, 1 / 3, 1 / 4, 1 / 5, 1 / 6])
 
 
 def test_default_limit_is_onlookers_times_dim_and_rarely_fires():
-    res = minimize_abc(sphere, [(-100.0, 100.0)] * 7, seed=0)
+    res = run_abc(sphere, [(-100.0, 100.0)] * 7, seed=0)
     assert res.state.config["limit"] == 20 * 7
-    assert res.n_scouts == 0 and res.nfev == 1220
+    assert res.state.n_scouts == 0 and res.nfev == 1220
 
 
 # --------------------------------------------------------------------------
@@ -175,7 +184,7 @@ def test_first_cycle_follows_documented_draw_order(onlooker):
     """Replay cycle 1 from the documented draws and compare every evaluated point."""
     seed, FS, D, lo, hi = 11, 6, 3, -1.0, 2.0
     rec = Recorder(rastrigin)
-    minimize_abc(rec, [(lo, hi)] * D, seed=seed, n_food=FS, max_cycles=1, limit=math.inf, onlooker=onlooker)
+    run_abc(rec, [(lo, hi)] * D, seed=seed, n_food=FS, max_cycles=1, limit=math.inf, onlooker=onlooker)
     assert rec.calls == FS + 2 * FS
     rng = np.random.default_rng(seed)
     pop = lo + rng.random((1, FS, D))[0] * (hi - lo)
@@ -207,7 +216,7 @@ def test_first_cycle_follows_documented_draw_order(onlooker):
 
 def test_candidates_stay_in_bounds_and_clip():
     rec = Recorder(lambda x: float(np.sum((x - 3.0) ** 2)))  # optimum outside the box
-    res = minimize_abc(rec, [(-1.0, 1.0)] * 3, seed=2, max_cycles=40)
+    res = run_abc(rec, [(-1.0, 1.0)] * 3, seed=2, max_cycles=40)
     pts = np.array(rec.points)
     assert pts.min() >= -1.0 and pts.max() <= 1.0
     assert np.any(pts == 1.0)  # clipped onto the bound
@@ -220,9 +229,9 @@ def test_candidates_stay_in_bounds_and_clip():
 @pytest.mark.parametrize("update", ["sequential", "batch"])
 def test_same_seed_identical_different_seed_different(update):
     kw = dict(max_cycles=20, update=update, limit=8)
-    a = minimize_abc(rastrigin, [(-5.12, 5.12)] * 4, seed=42, **kw)
-    b = minimize_abc(rastrigin, [(-5.12, 5.12)] * 4, seed=42, **kw)
-    c = minimize_abc(rastrigin, [(-5.12, 5.12)] * 4, seed=43, **kw)
+    a = run_abc(rastrigin, [(-5.12, 5.12)] * 4, seed=42, **kw)
+    b = run_abc(rastrigin, [(-5.12, 5.12)] * 4, seed=42, **kw)
+    c = run_abc(rastrigin, [(-5.12, 5.12)] * 4, seed=43, **kw)
     _assert_same(a, b)
     assert not np.array_equal(a.state.population, c.state.population)
     assert not np.array_equal(a.history, c.history)
@@ -231,15 +240,15 @@ def test_same_seed_identical_different_seed_different(update):
 def test_generator_as_seed_and_no_global_state():
     np.random.seed(0)
     before = np.random.get_state()[1].copy()
-    a = minimize_abc(sphere, [(-1.0, 1.0)] * 2, seed=np.random.default_rng(9), max_cycles=5)
-    b = minimize_abc(sphere, [(-1.0, 1.0)] * 2, seed=9, max_cycles=5)
+    a = run_abc(sphere, [(-1.0, 1.0)] * 2, seed=np.random.default_rng(9), max_cycles=5)
+    b = run_abc(sphere, [(-1.0, 1.0)] * 2, seed=9, max_cycles=5)
     _assert_same(a, b)
     np.testing.assert_array_equal(np.random.get_state()[1], before)
 
 
 def test_sequential_and_batch_differ():
-    a = minimize_abc(sphere, [(-5.0, 5.0)] * 3, seed=1, max_cycles=5, update="sequential")
-    b = minimize_abc(sphere, [(-5.0, 5.0)] * 3, seed=1, max_cycles=5, update="batch")
+    a = run_abc(sphere, [(-5.0, 5.0)] * 3, seed=1, max_cycles=5, update="sequential")
+    b = run_abc(sphere, [(-5.0, 5.0)] * 3, seed=1, max_cycles=5, update="batch")
     np.testing.assert_array_equal(a.history[0], b.history[0])  # same initial population
     assert not np.array_equal(a.state.population, b.state.population)
 
@@ -252,14 +261,14 @@ CENTRES = np.array([[1.0, -2.0, 0.5], [-3.0, 2.5, 4.0], [0.0, 0.0, -4.5]])
 
 def test_lockstep_each_colony_sees_only_its_cost():
     rec = Recorder(lambda X: shifted_sphere(X, CENTRES))
-    res = minimize_abc(rec, [(-5.0, 5.0)] * 3, seed=0, n_colonies=3, max_cycles=100)
+    res = run_abc(rec, [(-5.0, 5.0)] * 3, seed=0, n_colonies=3, max_cycles=100)
     assert all(p.shape == (3, 3) for p in rec.points)
     assert res.x.shape == (3, 3) and res.fun.shape == (3,) and res.history.shape == (101, 3)
     np.testing.assert_allclose(res.x, CENTRES, atol=1e-3)
     assert np.all(res.fun < 1e-6)
     assert res.nfev == rec.calls
-    assert 4020 + res.n_scouts.max() <= res.nfev <= 4020 + res.n_scouts.sum()  # scouts share calls
-    np.testing.assert_array_equal(res.n_evaluations, 4020 + res.n_scouts)
+    assert 4020 + res.state.n_scouts.max() <= res.nfev <= 4020 + res.state.n_scouts.sum()  # scouts share calls
+    np.testing.assert_array_equal(res.state.n_evaluations, 4020 + res.state.n_scouts)
 
 
 def test_lockstep_colony_ignores_other_colonies_costs():
@@ -268,7 +277,7 @@ def test_lockstep_colony_ignores_other_colonies_costs():
     def fun(X):
         return np.array([sphere(X[0]), 1.0])
 
-    res = minimize_abc(fun, [(-5.0, 5.0)] * 2, seed=1, n_colonies=2, max_cycles=60, limit=math.inf)
+    res = run_abc(fun, [(-5.0, 5.0)] * 2, seed=1, n_colonies=2, max_cycles=60, limit=math.inf)
     assert res.fun[0] < 1e-6
     assert res.fun[1] == 1.0
     assert res.state.trials[1].sum() == 60 * 40  # every one of its 2400 moves failed
@@ -277,7 +286,7 @@ def test_lockstep_colony_ignores_other_colonies_costs():
 def test_lockstep_per_colony_bounds_and_batch_shapes():
     bounds = np.array([[[0.0, 1.0]] * 4, [[-10.0, -5.0]] * 4, [[100.0, 101.0]] * 4])
     rec = Recorder(lambda Xs: np.sum(Xs**2, axis=-1))
-    res = minimize_abc(
+    res = run_abc(
         rec, bounds, seed=0, n_colonies=3, max_cycles=10, update="batch", vectorized=True, limit=math.inf
     )
     assert [p.shape for p in rec.points] == [(20, 3, 4)] * 21
@@ -285,15 +294,15 @@ def test_lockstep_per_colony_bounds_and_batch_shapes():
     for k in range(3):
         assert pts[:, k].min() >= bounds[k, 0, 0] and pts[:, k].max() <= bounds[k, 0, 1]
     assert res.nfev == 20 + 10 * 40 and res.n_calls == 21
-    np.testing.assert_array_equal(res.n_evaluations, [420, 420, 420])
+    np.testing.assert_array_equal(res.state.n_evaluations, [420, 420, 420])
 
 
 def test_lockstep_scouts_share_one_evaluation():
     rec = Recorder(lambda X: np.sum(X**2, axis=-1))
-    res = minimize_abc(rec, [(-5.0, 5.0)] * 3, seed=0, n_colonies=3, max_cycles=30, limit=1)
-    np.testing.assert_array_equal(res.n_scouts, [30, 30, 30])
+    res = run_abc(rec, [(-5.0, 5.0)] * 3, seed=0, n_colonies=3, max_cycles=30, limit=1)
+    np.testing.assert_array_equal(res.state.n_scouts, [30, 30, 30])
     assert res.nfev == rec.calls == 1220 + 30  # one shared evaluation per scout cycle
-    np.testing.assert_array_equal(res.n_evaluations, [1250] * 3)
+    np.testing.assert_array_equal(res.state.n_evaluations, [1250] * 3)
 
 
 # --------------------------------------------------------------------------
@@ -308,7 +317,7 @@ def test_nonfinite_costs_counted_not_fatal():
         return sphere(x)
 
     rec = Recorder(fun)
-    res = minimize_abc(rec, [(-5.0, 5.0)] * 3, seed=0, max_cycles=50)
+    res = run_abc(rec, [(-5.0, 5.0)] * 3, seed=0, max_cycles=50)
     expected = sum(not np.isfinite(c) for c in rec.costs)
     assert expected > 0 and res.n_nonfinite == expected
     assert np.isfinite(res.fun) and res.fun < 1e-3 and res.success
@@ -318,9 +327,9 @@ def test_nonfinite_costs_counted_not_fatal():
 @pytest.mark.parametrize("onlooker", ["roulette", "karaboga"])
 @pytest.mark.parametrize("update", ["sequential", "batch"])
 def test_all_nonfinite_does_not_crash(onlooker, update):
-    res = minimize_abc(lambda x: math.nan, [(-1.0, 1.0)] * 2, seed=0, max_cycles=5, onlooker=onlooker, update=update)
+    res = run_abc(lambda x: math.nan, [(-1.0, 1.0)] * 2, seed=0, max_cycles=5, onlooker=onlooker, update=update)
     assert res.fun == math.inf and not res.success
-    assert res.n_nonfinite == res.nfev == 20 + 5 * 40 + res.n_scouts
+    assert res.n_nonfinite == res.nfev == 20 + 5 * 40 + res.state.n_scouts
     assert "No finite cost" in res.message
     text = json.dumps(res.state.to_dict(), allow_nan=False)  # strict JSON
     assert "Infinity" not in text and "null" not in text
@@ -331,7 +340,7 @@ def test_all_nonfinite_does_not_crash(onlooker, update):
 
 def test_state_of_earlier_layout_with_none_for_inf_is_read():
     """Checkpoints written before the "inf" encoding stored +inf as null."""
-    res = minimize_abc(lambda x: math.nan, [(-1.0, 1.0)] * 2, seed=0, max_cycles=1, limit=math.inf)
+    res = run_abc(lambda x: math.nan, [(-1.0, 1.0)] * 2, seed=0, max_cycles=1, limit=math.inf)
     data = json.loads(json.dumps(res.state.to_dict()).replace('"inf"', "null"))
     assert data["config"]["limit"] is None and data["best_f"] == [None]
     old = ABCState.from_dict(data)
@@ -339,7 +348,7 @@ def test_state_of_earlier_layout_with_none_for_inf_is_read():
 
 
 def test_negative_costs_use_fitness_one_plus_abs():
-    res = minimize_abc(lambda x: -10.0 + sphere(x), [(-3.0, 3.0)] * 2, seed=0, max_cycles=60)
+    res = run_abc(lambda x: -10.0 + sphere(x), [(-3.0, 3.0)] * 2, seed=0, max_cycles=60)
     assert res.fun == pytest.approx(-10.0, abs=1e-5)
 
 
@@ -356,13 +365,13 @@ def _objective(K):
     return lambda X: one(np.asarray(X) - CENTRES[:K, :1] * 0.1)
 
 
-def _assert_same(a: ABCResult, b: ABCResult):
+def _assert_same(a: OptimiserResult, b: OptimiserResult):
     np.testing.assert_array_equal(a.x, b.x)
     np.testing.assert_array_equal(a.fun, b.fun)
     np.testing.assert_array_equal(a.history, b.history)
-    for name in ("nfev", "n_calls", "n_cycles", "success", "message"):
+    for name in ("optimiser", "nfev", "n_calls", "nit", "success", "message"):
         assert getattr(a, name) == getattr(b, name), name
-    for name in ("n_evaluations", "n_scouts", "n_nonfinite"):
+    for name in ("n_nonfinite",):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
     sa, sb = a.state, b.state
     for name in ("population", "costs", "trials", "best_x", "best_f", "history", "n_evaluations", "n_scouts", "n_nonfinite"):
@@ -376,8 +385,8 @@ def _assert_same(a: ABCResult, b: ABCResult):
 def test_resume_from_json_checkpoint_equals_uninterrupted(update, K):
     kw = dict(n_colonies=K, max_cycles=15, update=update, limit=6)  # small limit: scouts happen
     bounds = [(-5.12, 5.12)] * 4
-    full = minimize_abc(_objective(K), bounds, seed=7, **kw)
-    assert np.sum(full.n_scouts) > 0 and np.sum(full.n_nonfinite) > 0
+    full = run_abc(_objective(K), bounds, seed=7, **kw)
+    assert np.sum(full.state.n_scouts) > 0 and np.sum(full.n_nonfinite) > 0
 
     saved: list[str] = []
 
@@ -385,35 +394,35 @@ def test_resume_from_json_checkpoint_equals_uninterrupted(update, K):
         saved.append(json.dumps(state.to_dict()))  # checkpoint every cycle
         return state.cycle == 7
 
-    part = minimize_abc(_objective(K), bounds, seed=7, callback=stop_at_7, **kw)
-    assert part.n_cycles == 7 and not part.success and "callback" in part.message
+    part = run_abc(_objective(K), bounds, seed=7, callback=stop_at_7, **kw)
+    assert part.nit == 7 and not part.success and "callback" in part.message
     assert len(saved) == 8  # after initialisation and after cycles 1..7
     assert part.history.shape[0] == 8
 
     state = ABCState.from_dict(json.loads(saved[-1]))
-    resumed = minimize_abc(_objective(K), bounds, seed=12345, state=state, **kw)  # seed ignored
+    resumed = run_abc(_objective(K), bounds, seed=12345, state=state, **kw)  # seed ignored
     _assert_same(full, resumed)
     # a plain dict is accepted as well
-    _assert_same(full, minimize_abc(_objective(K), bounds, state=json.loads(saved[-1]), **kw))
+    _assert_same(full, run_abc(_objective(K), bounds, state=json.loads(saved[-1]), **kw))
 
 
 def test_result_state_extends_run():
     kw = dict(limit=5)
-    long = minimize_abc(rastrigin, [(-5.12, 5.12)] * 3, seed=3, max_cycles=12, **kw)
-    short = minimize_abc(rastrigin, [(-5.12, 5.12)] * 3, seed=3, max_cycles=5, **kw)
-    assert short.success and short.n_cycles == 5
-    _assert_same(long, minimize_abc(rastrigin, [(-5.12, 5.12)] * 3, state=short.state, max_cycles=12, **kw))
+    long = run_abc(rastrigin, [(-5.12, 5.12)] * 3, seed=3, max_cycles=12, **kw)
+    short = run_abc(rastrigin, [(-5.12, 5.12)] * 3, seed=3, max_cycles=5, **kw)
+    assert short.success and short.nit == 5
+    _assert_same(long, run_abc(rastrigin, [(-5.12, 5.12)] * 3, state=short.state, max_cycles=12, **kw))
 
 
 def test_callback_sees_cycle_zero_and_can_stop_there():
     seen = []
-    res = minimize_abc(sphere, [(-1.0, 1.0)] * 2, seed=0, callback=lambda s: seen.append(s.cycle) or True)
-    assert seen == [0] and res.n_cycles == 0 and res.nfev == 20
+    res = run_abc(sphere, [(-1.0, 1.0)] * 2, seed=0, callback=lambda s: seen.append(s.cycle) or True)
+    assert seen == [0] and res.nit == 0 and res.nfev == 20
     assert res.message == "Stopped by the callback after cycle 0."
 
 
 def test_state_is_a_read_only_snapshot():
-    res = minimize_abc(sphere, [(-1.0, 1.0)] * 2, seed=0, max_cycles=2)
+    res = run_abc(sphere, [(-1.0, 1.0)] * 2, seed=0, max_cycles=2)
     with pytest.raises(ValueError):
         res.state.population[0, 0, 0] = 1.0
     with pytest.raises(AttributeError):
@@ -421,11 +430,11 @@ def test_state_is_a_read_only_snapshot():
 
 
 def test_resume_rejects_other_settings():
-    res = minimize_abc(sphere, [(-1.0, 1.0)] * 2, seed=0, max_cycles=2)
+    res = run_abc(sphere, [(-1.0, 1.0)] * 2, seed=0, max_cycles=2)
     with pytest.raises(ValueError, match="onlooker"):
-        minimize_abc(sphere, [(-1.0, 1.0)] * 2, state=res.state, onlooker="karaboga")
+        run_abc(sphere, [(-1.0, 1.0)] * 2, state=res.state, onlooker="karaboga")
     with pytest.raises(ValueError, match="bounds"):
-        minimize_abc(sphere, [(-1.0, 2.0)] * 2, state=res.state)
+        run_abc(sphere, [(-1.0, 2.0)] * 2, state=res.state)
     with pytest.raises(ValueError, match="format"):
         ABCState.from_dict({"format": "something else"})
 
@@ -446,7 +455,7 @@ def test_resume_rejects_other_settings():
 )
 def test_bad_bounds_rejected(bounds, message):
     with pytest.raises(ValueError, match=message):
-        minimize_abc(sphere, bounds)
+        run_abc(sphere, bounds)
 
 
 @pytest.mark.parametrize(
@@ -465,39 +474,39 @@ def test_bad_bounds_rejected(bounds, message):
 )
 def test_bad_settings_rejected(kwargs, message):
     with pytest.raises(ValueError, match=message):
-        minimize_abc(sphere, [(-1.0, 1.0)] * 2, **kwargs)
+        run_abc(sphere, [(-1.0, 1.0)] * 2, **kwargs)
 
 
 def test_bounds_shape_must_match_colonies_and_colony_named():
     with pytest.raises(ValueError, match=r"\(2, D, 2\)"):
-        minimize_abc(lambda X: X.sum(-1), np.zeros((3, 2, 2)) + [0.0, 1.0], n_colonies=2)
+        run_abc(lambda X: X.sum(-1), np.zeros((3, 2, 2)) + [0.0, 1.0], n_colonies=2)
     b = np.array([[[0.0, 1.0]], [[1.0, 0.0]]])
     with pytest.raises(ValueError, match="colony 1, dimension 0"):
-        minimize_abc(lambda X: X.sum(-1), b, n_colonies=2)
+        run_abc(lambda X: X.sum(-1), b, n_colonies=2)
 
 
 def test_objective_with_wrong_output_shape_rejected():
     with pytest.raises(ValueError, match=r"must return 3 costs"):
-        minimize_abc(lambda X: 1.0, [(-1.0, 1.0)] * 2, n_colonies=3, max_cycles=1)
+        run_abc(lambda X: 1.0, [(-1.0, 1.0)] * 2, n_colonies=3, max_cycles=1)
     with pytest.raises(ValueError, match=r"vectorised objective must return shape \(20,\)"):
-        minimize_abc(lambda X: np.zeros(3), [(-1.0, 1.0)] * 2, vectorized=True, max_cycles=1)
+        run_abc(lambda X: np.zeros(3), [(-1.0, 1.0)] * 2, vectorized=True, max_cycles=1)
     with pytest.raises(ValueError, match=r"must return a scalar"):
-        minimize_abc(lambda x: np.zeros(2), [(-1.0, 1.0)] * 2, max_cycles=1)
+        run_abc(lambda x: np.zeros(2), [(-1.0, 1.0)] * 2, max_cycles=1)
 
 
 def test_every_parameter_documented():
     import inspect
 
-    doc = minimize_abc.__doc__
+    doc = minimize.__doc__
     params = doc[doc.index("Parameters") : doc.index("Returns")]
-    for name in inspect.signature(minimize_abc).parameters:
+    for name in inspect.signature(minimize).parameters:
         assert f"\n    {name} :" in params, name
 
 
 def test_scipy_bounds_object_accepted():
     scipy_optimize = pytest.importorskip("scipy.optimize")
     b = scipy_optimize.Bounds([-1.0, -2.0], [1.0, 2.0])
-    res = minimize_abc(sphere, b, seed=0, max_cycles=3)
+    res = run_abc(sphere, b, seed=0, max_cycles=3)
     assert res.x.shape == (2,) and isinstance(res.fun, float) and isinstance(res.nfev, int)
 
 
@@ -505,8 +514,8 @@ def test_scipy_bounds_object_accepted():
 def test_vectorized_flag_changes_only_the_call_count(update):
     kw = dict(seed=6, max_cycles=10, update=update, limit=4, n_colonies=2)
     fun = lambda X: np.sum(np.asarray(X) ** 2, axis=-1)  # noqa: E731  (K,D)->(K,), (S,K,D)->(S,K)
-    a = minimize_abc(fun, [(-2.0, 2.0)] * 3, vectorized=False, **kw)
-    b = minimize_abc(fun, [(-2.0, 2.0)] * 3, vectorized=True, **kw)
+    a = run_abc(fun, [(-2.0, 2.0)] * 3, vectorized=False, **kw)
+    b = run_abc(fun, [(-2.0, 2.0)] * 3, vectorized=True, **kw)
     np.testing.assert_array_equal(a.state.population, b.state.population)
     np.testing.assert_array_equal(a.history, b.history)
     assert a.nfev == b.nfev and a.n_calls == a.nfev > b.n_calls
@@ -524,12 +533,11 @@ def _sphere(x):
     (lambda d: d["rng_state"].update(bit_generator="__name__"), "is not a bit generator"),
     (lambda d: d["rng_state"].update(state=None), "is not a valid PCG64 state"),
 ])
-def test_damaged_state_given_to_minimize_abc_is_a_value_error(edit, message):
-    from tuning.optimisers.colony import minimize_abc
-    first = minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=1, n_food=3)
+def test_damaged_state_given_to_minimize_is_a_value_error(edit, message):
+    first = run_abc(_sphere, [(-1, 1)] * 2, max_cycles=1, n_food=3)
     d = json.loads(json.dumps(first.state.to_dict()))
     edit(d)
     with pytest.raises(ValueError, match=message):
-        minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=d)
+        run_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=d)
     with pytest.raises(ValueError, match="expected a mapping, got list"):
-        minimize_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=[])
+        run_abc(_sphere, [(-1, 1)] * 2, max_cycles=2, n_food=3, state=[])

@@ -1,4 +1,5 @@
-"""Other optimisers at equal budget: tuning.optimisers.lockstep, tune(optimiser=...), tuning.optimisers."""
+"""Other optimisers at equal budget: tuning.optimisers.lockstep (through the driver),
+tune(optimiser=...), tuning.optimisers."""
 
 import csv
 import importlib
@@ -10,7 +11,8 @@ from scipy import stats
 
 from model.workbench.outputs import verify_file_set
 from tuning.optimisers.cli import main as study_main
-from tuning.optimisers.lockstep import PENALTY, minimize_lockstep
+from tuning.optimisers.driver import minimize
+from tuning.optimisers.lockstep import PENALTY
 from tuning.settings import TuningSettings
 from tuning.tune import tune
 from tests.cli import run_in_process
@@ -20,6 +22,12 @@ K, D = 3, 4
 LO = np.tile([-2.0, -1.0, 0.0, -5.0], (K, 1))
 HI = np.tile([1.0, 3.0, 0.5, 5.0], (K, 1))
 OPT = np.array([[0.3, -0.5, 0.25, 1.0], [-1.0, 2.0, 0.1, -4.0], [0.9, 0.0, 0.4, 0.0]])
+
+
+def run_lockstep(name, fun, lower, upper, **kw):
+    """``minimize`` of the K lock-step colonies of :data:`LO`, :data:`HI` by ``name``."""
+    return minimize(fun, np.stack([lower, upper], -1), name, n_colonies=K, vectorized=True,
+                    **kw)
 
 
 class Recorder:
@@ -44,47 +52,50 @@ class Recorder:
 @pytest.mark.parametrize("budget", [1, 37, 300])
 def test_budget_exact_and_bounds_respected(name, budget):
     f = Recorder()
-    res = minimize_lockstep(name, f, LO, HI, budget=budget, seed=5, pop_size=8, at=(1, 20, 1000))
+    res = run_lockstep(name, f, LO, HI, budget=budget, seed=5, pop_size=8)
     assert res.nfev == budget and len(f.rows) == budget
     rows = np.array(f.rows)
     assert np.all(rows >= LO) and np.all(rows <= HI)
-    assert np.all(res.best_x >= LO) and np.all(res.best_x <= HI)
-    # best_f is the true minimum over what was evaluated, and best_x achieves it
+    assert np.all(res.x >= LO) and np.all(res.x <= HI)
+    # fun is the true minimum over what was evaluated, and x achieves it
     cost = ((rows - OPT) ** 2).sum(axis=2) + 0.01 * rows[:, ::-1, 0] ** 2
-    np.testing.assert_array_equal(res.best_f, cost.min(axis=0))
-    assert len(res.checkpoints) == 3
+    np.testing.assert_array_equal(res.fun, cost.min(axis=0))
+    # iterations end after 8, 24, 40, ... simulations (ABC's cycles), the last at the budget
+    ends = [n for n in range(8, budget, 16)] + [budget]
+    assert res.history.shape == (len(ends), K) and res.nit == len(ends) - 1
+    np.testing.assert_array_equal(res.history, [cost[:n].min(axis=0) for n in ends])
 
 
 @pytest.mark.parametrize("name", OTHERS)
 def test_same_seed_same_result_other_seed_differs(name):
-    a = minimize_lockstep(name, Recorder(), LO, HI, budget=150, seed=3, pop_size=10)
-    b = minimize_lockstep(name, Recorder(), LO, HI, budget=150, seed=3, pop_size=10)
-    c = minimize_lockstep(name, Recorder(), LO, HI, budget=150, seed=4, pop_size=10)
-    np.testing.assert_array_equal(a.best_x, b.best_x)
-    np.testing.assert_array_equal(a.best_f, b.best_f)
-    assert not np.array_equal(a.best_x, c.best_x)
+    a = run_lockstep(name, Recorder(), LO, HI, budget=150, seed=3, pop_size=10)
+    b = run_lockstep(name, Recorder(), LO, HI, budget=150, seed=3, pop_size=10)
+    c = run_lockstep(name, Recorder(), LO, HI, budget=150, seed=4, pop_size=10)
+    np.testing.assert_array_equal(a.x, b.x)
+    np.testing.assert_array_equal(a.fun, b.fun)
+    assert not np.array_equal(a.x, c.x)
 
 
 @pytest.mark.parametrize("name", ("pso", "de", "cmaes"))
 def test_pymoo_optimisers_beat_random_search_on_a_sphere(name):
     """At 800 evaluations per colony each real optimiser gets far below random search."""
-    r = minimize_lockstep("random", Recorder(), LO, HI, budget=800, seed=0, pop_size=20)
-    o = minimize_lockstep(name, Recorder(), LO, HI, budget=800, seed=0, pop_size=20)
-    assert np.all(o.best_f < 0.1 * r.best_f)
+    r = run_lockstep("random", Recorder(), LO, HI, budget=800, seed=0, pop_size=20)
+    o = run_lockstep(name, Recorder(), LO, HI, budget=800, seed=0, pop_size=20)
+    assert np.all(o.fun < 0.1 * r.fun)
     # the minimiser of colony k's own term (coupling 0.01 x0^2 of another colony aside)
-    np.testing.assert_allclose(o.best_x, OPT, atol=0.05)
+    np.testing.assert_allclose(o.x, OPT, atol=0.05)
 
 
 def test_rejected_runs_are_penalised_not_kept():
     f = Recorder(nan_every=3)
-    res = minimize_lockstep("de", f, LO, HI, budget=200, seed=1, pop_size=10)
-    assert np.all(np.isfinite(res.best_f)) and np.all(res.n_nonfinite == np.ceil(200 / 3))
-    assert np.all(res.best_f < PENALTY)
+    res = run_lockstep("de", f, LO, HI, budget=200, seed=1, pop_size=10)
+    assert np.all(np.isfinite(res.fun)) and np.all(res.n_nonfinite == np.ceil(200 / 3))
+    assert np.all(res.fun < PENALTY)
 
 
 def test_random_search_is_uniform_within_bounds():
     f = Recorder()
-    minimize_lockstep("random", f, LO, HI, budget=4000, seed=11, pop_size=64)
+    run_lockstep("random", f, LO, HI, budget=4000, seed=11, pop_size=64)
     rows = np.array(f.rows)
     for k in range(K):
         for j in range(D):

@@ -1,19 +1,25 @@
-"""The optimisers: the Artificial Bee Colony and the pymoo ones (PSO, DE, CMA-ES) at equal budget.
+"""The optimisers behind one driver: the Artificial Bee Colony and, at its budget, pymoo's PSO,
+DE and CMA-ES, and random search.
 
 Every name of :data:`__all__` is loaded from its module on first access
 (:func:`model.workbench.lazy_exports`)::
 
     from tuning import optimisers
-    result = optimisers.minimize_abc(optimisers.sphere, [(-5.0, 5.0)] * 2, n_food=5,
-                                     max_cycles=20, seed=0)
+    result = optimisers.minimize(optimisers.sphere, [(-5.0, 5.0)] * 2, "abc", pop_size=5,
+                                 iterations=20, seed=0)
 
+The driver
+    :func:`minimize` runs any of :data:`OPTIMISERS` and returns an :class:`OptimiserResult`
+    (:mod:`tuning.optimisers.driver`); the objective and bounds it hands the solvers are a
+    :class:`Problem` (:func:`check_bounds`).
 The ABC
-    :func:`minimize_abc` (eqs 13-18) with its fitness :func:`abc_fitness` and onlooker
-    probabilities :func:`onlooker_probabilities`; its state and result, :class:`ABCState` and
-    :class:`ABCResult` (:mod:`tuning.optimisers.state`).
+    :class:`ABCSolver` (eqs 13-18) with its fitness :func:`abc_fitness` and onlooker
+    probabilities :func:`onlooker_probabilities`; its resumable state :class:`ABCState`
+    (:mod:`tuning.optimisers.state`).
 Other optimisers
-    :func:`minimize_lockstep` runs pymoo's PSO, DE, CMA-ES or random search (:data:`OPTIMISERS`)
-    in lock-step over colonies at a budget of simulations (:class:`LockstepResult`).
+    :class:`LockstepSolver` runs pymoo's PSO, DE, CMA-ES or random search in lock-step over
+    colonies at a budget of simulations (:class:`LockstepState`); :class:`SimulationTrace`
+    records the best cost after every simulation.
 Test functions
     :func:`sphere`, :func:`shifted_sphere`, :func:`rosenbrock`, :func:`rastrigin`,
     :func:`griewank`, :func:`ackley`.
@@ -25,15 +31,17 @@ comparison of :mod:`tuning.studies.optimisers`.
 from model.workbench import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "tuning.optimisers.driver": ("OptimiserResult", "minimize", "ABC_OPTIONS"),
+    "tuning.optimisers.problem": ("Problem", "check_bounds"),
     "tuning.optimisers.colony": (
-        "abc_fitness", "minimize_abc", "onlooker_probabilities", "ONLOOKER_SCHEMES",
+        "ABCSolver", "abc_fitness", "onlooker_probabilities", "ONLOOKER_SCHEMES",
         "UPDATE_MODES", "FITNESS_NAMES", "DEFAULT_FOOD_SOURCES", "DEFAULT_CYCLES",
         "MIN_FOOD_SOURCES", "MIN_COLONIES", "check_limit"),
     "tuning.optimisers.state": (
-        "ABCState", "ABCResult", "STATE_FORMAT", "INF_TEXT", "readonly_copy", "plain_copy"),
+        "ABCState", "STATE_FORMAT", "INF_TEXT", "readonly_copy", "plain_copy"),
     "tuning.optimisers.lockstep": (
-        "MAX_TRACE_ROWS", "OPTIMISERS", "PYMOO_OPTIMISERS", "PENALTY", "LockstepResult",
-        "SimulationTrace", "minimize_lockstep", "clip_to_bounds"),
+        "MAX_TRACE_ROWS", "OPTIMISERS", "PYMOO_OPTIMISERS", "PENALTY", "LockstepSolver",
+        "LockstepState", "SimulationTrace", "clip_to_bounds", "iteration_ends"),
     "tuning.optimisers.benchmarks": (
         "sphere", "shifted_sphere", "rosenbrock", "rastrigin", "griewank", "ackley"),
 })

@@ -1,24 +1,22 @@
-"""Canonical Artificial Bee Colony (ABC) optimiser, for one or several colonies.
+"""The canonical Artificial Bee Colony (ABC), for one or several lock-step colonies.
 
-One public function, :func:`minimize_abc`, in the style of
-``scipy.optimize.differential_evolution``: bounds in, an :class:`ABCResult`
-out, randomness from one :class:`numpy.random.Generator` made from ``seed``.
-The algorithm is Karaboga's basic ABC as in his reference C code (the
-reading recorded in docs/abc.md): FS food sources, FS employed bees, FS onlookers, at most one scout
-per cycle.  ``docs/abc.md`` describes it with the equations and the order of
-the random draws.
+:class:`ABCSolver` is the ABC back end of :func:`tuning.optimisers.driver.minimize`
+(``optimiser="abc"``), in the manner of scipy's ``DifferentialEvolutionSolver``: it owns the
+colonies' state, advances them a cycle at a time (:meth:`ABCSolver.step`), and takes all its
+randomness from one :class:`numpy.random.Generator`. The algorithm is Karaboga's basic ABC as
+in his reference C code (the reading recorded in docs/abc.md): FS food sources, FS employed
+bees, FS onlookers, at most one scout per cycle; docs/abc.md describes it with the equations
+and the order of the random draws.
 
 Two extensions serve the suspension tuning:
 
-* **lock-step colonies** (``n_colonies=K``): K independent colonies advance
+* **lock-step colonies** (K colonies): K independent colonies advance
   together and share every objective call; at each bee index the K
   candidates (one per colony) go to the objective together, which returns K
   costs, and colony k judges its candidate by cost k only;
 * **resumable state**: the complete optimiser state, generator included, is
   an :class:`ABCState` (:mod:`tuning.optimisers.state`) with ``to_dict()`` /
-  ``from_dict()`` (plain JSON), the
-  callback receives it after every cycle, and ``minimize_abc(..., state=s)``
-  continues a run bit for bit.
+  ``from_dict()`` (plain JSON); :meth:`ABCSolver.restore` continues a run bit for bit.
 """
 
 from __future__ import annotations
@@ -31,9 +29,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from model.workbench.validation import require_choice, require_int, require_real
 
-from tuning.optimisers.state import ABCResult, ABCState, plain_copy, readonly_copy
+from tuning.optimisers.problem import Problem
+from tuning.optimisers.state import ABCState, plain_copy, readonly_copy
 
-__all__ = ["abc_fitness", "minimize_abc", "onlooker_probabilities", "ONLOOKER_SCHEMES",
+__all__ = ["ABCSolver", "abc_fitness", "onlooker_probabilities", "ONLOOKER_SCHEMES",
            "UPDATE_MODES", "FITNESS_NAMES", "DEFAULT_FOOD_SOURCES", "DEFAULT_CYCLES",
            "MIN_FOOD_SOURCES", "MIN_COLONIES", "check_limit"]
 
@@ -115,56 +114,6 @@ def onlooker_probabilities(fitness: ArrayLike, scheme: str = "roulette") -> NDAr
     return np.where(ok, 0.9 * fit / np.where(ok, top, 1.0) + 0.1, 1.0)
 
 
-# --------------------------------------------------------------------------
-# validation
-# --------------------------------------------------------------------------
-def _as_bounds(bounds: Any, n_colonies: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Lower and upper bounds, each of shape (K, D)."""
-    if hasattr(bounds, "lb") and hasattr(bounds, "ub"):  # scipy.optimize.Bounds
-        b = np.stack(np.broadcast_arrays(np.asarray(bounds.lb, float), np.asarray(bounds.ub, float)), -1)
-    else:
-        try:
-            b = np.asarray(bounds, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"bounds must be an array of (lower, upper) pairs: {exc}") from None
-    if b.ndim == 2 and b.shape[1] == 2 and b.shape[0] >= 1:
-        b = np.broadcast_to(b, (n_colonies, *b.shape))
-    elif not (b.ndim == 3 and b.shape[0] == n_colonies and b.shape[2] == 2 and b.shape[1] >= 1):
-        raise ValueError(
-            f"bounds must have shape (D, 2) or (n_colonies, D, 2) = ({n_colonies}, D, 2), "
-            f"got {b.shape}"
-        )
-    lo, hi = b[..., 0], b[..., 1]
-    bad = ~(np.isfinite(lo) & np.isfinite(hi))
-    if bad.any():
-        idx = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise ValueError(
-            f"bounds must be finite, got ({lo[idx]}, {hi[idx]}) for "
-            f"{_where(idx, n_colonies)}"
-        )
-    bad = lo >= hi
-    if bad.any():
-        idx = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise ValueError(
-            f"bounds need lower < upper, got lower = {lo[idx]} >= upper = {hi[idx]} for "
-            f"{_where(idx, n_colonies)}"
-        )
-    with np.errstate(over="ignore"):
-        bad = ~np.isfinite(hi - lo)
-    if bad.any():
-        idx = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise ValueError(
-            f"bounds too wide: upper - lower = {hi[idx]} - ({lo[idx]}) overflows for "
-            f"{_where(idx, n_colonies)}"
-        )
-    return np.array(lo, dtype=float), np.array(hi, dtype=float)
-
-
-def _where(idx: tuple[int, int], n_colonies: int) -> str:
-    k, j = idx
-    return f"dimension {j}" if n_colonies == 1 else f"colony {k}, dimension {j}"
-
-
 def check_limit(limit: Any, name: str = "limit") -> Any:
     """An abandonment limit: a number > 0, ``math.inf`` allowed (no scouts).
 
@@ -192,288 +141,24 @@ def check_limit(limit: Any, name: str = "limit") -> Any:
 # --------------------------------------------------------------------------
 # the optimiser
 # --------------------------------------------------------------------------
-class _Colonies:
-    """Mutable working state of K lock-step colonies (private)."""
+class ABCSolver:
+    r"""The canonical ABC over the K lock-step colonies of a :class:`Problem`.
 
-    def __init__(
-        self,
-        fun: Callable[..., Any],
-        args: tuple[Any, ...],
-        lower: NDArray[np.float64],
-        upper: NDArray[np.float64],
-        n_food: int,
-        limit: float,
-        onlooker: str,
-        update: str,
-        vectorized: bool,
-        fitness: FitnessFunction,
-        config: dict[str, Any],
-    ) -> None:
-        self.fun, self.args = fun, args
-        self.lo, self.hi = lower, upper
-        self.K, self.D = lower.shape
-        self.FS = n_food
-        self.limit, self.onlooker, self.update = limit, onlooker, update
-        self.vectorized, self.fitness, self.config = vectorized, fitness, config
-        self.cols = np.arange(self.K)
-
-    # ---------------------------------------------------------- set-up
-    def start(self, rng: np.random.Generator) -> None:
-        K, FS, D = self.K, self.FS, self.D
-        self.rng = rng
-        self.nfev = self.n_calls = 0
-        self.n_evaluations = np.zeros(K, np.int64)
-        self.n_scouts = np.zeros(K, np.int64)
-        self.n_nonfinite = np.zeros(K, np.int64)
-        # eq. (17), draw 1: one rng.random((K, FS, D)) for all initial sources
-        span = self.hi - self.lo
-        self.pop = self.lo[:, None, :] + rng.random((K, FS, D)) * span[:, None, :]
-        cost, bad = self.evaluate(self.pop.transpose(1, 0, 2))  # (FS, K)
-        self.costs = np.ascontiguousarray(cost.T)
-        self.fit = self.fitness(self.costs)
-        self.n_nonfinite += bad.sum(axis=0)
-        self.n_evaluations += FS
-        self.trials = np.zeros((K, FS), np.int64)
-        self.best_f = np.full(K, math.inf)
-        self.best_x = self.pop[:, 0, :].copy()
-        self.memorise()
-        self.cycle = 0
-        self.history = [self.best_f.copy()]
-
-    def restore(self, s: ABCState) -> None:
-        self.pop = np.array(s.population, dtype=float)
-        self.costs = np.array(s.costs, dtype=float)
-        self.fit = self.fitness(self.costs)
-        self.trials = np.array(s.trials, dtype=np.int64)
-        self.best_x = np.array(s.best_x, dtype=float)
-        self.best_f = np.array(s.best_f, dtype=float)
-        self.cycle, self.nfev, self.n_calls = int(s.cycle), int(s.nfev), int(s.n_calls)
-        self.n_evaluations = np.array(s.n_evaluations, dtype=np.int64)
-        self.n_scouts = np.array(s.n_scouts, dtype=np.int64)
-        self.n_nonfinite = np.array(s.n_nonfinite, dtype=np.int64)
-        self.history = [np.array(h, dtype=float) for h in s.history]
-        name = s.rng_state.get("bit_generator") if isinstance(s.rng_state, Mapping) else None
-        bitgen_cls = getattr(np.random, name, None) if isinstance(name, str) else None
-        if bitgen_cls is None or not (isinstance(bitgen_cls, type)
-                                      and issubclass(bitgen_cls, np.random.BitGenerator)):
-            raise ValueError(f"state's bit generator {name!r} is not a bit generator of "
-                             "numpy.random")
-        bitgen = bitgen_cls()
-        try:
-            bitgen.state = plain_copy(s.rng_state)
-        except (TypeError, ValueError, KeyError, OverflowError) as exc:
-            raise ValueError(f"state's generator state is not a valid {name} state ({exc})"
-                             ) from None
-        self.rng = np.random.Generator(bitgen)
-
-    def snapshot(self) -> ABCState:
-        return ABCState(
-            population=readonly_copy(self.pop),
-            costs=readonly_copy(self.costs),
-            trials=readonly_copy(self.trials),
-            best_x=readonly_copy(self.best_x),
-            best_f=readonly_copy(self.best_f),
-            cycle=self.cycle,
-            nfev=self.nfev,
-            n_calls=self.n_calls,
-            n_evaluations=readonly_copy(self.n_evaluations),
-            n_scouts=readonly_copy(self.n_scouts),
-            n_nonfinite=readonly_copy(self.n_nonfinite),
-            history=readonly_copy(np.array(self.history, dtype=float).reshape(-1, self.K)),
-            rng_state=plain_copy(self.rng.bit_generator.state),
-            config=self.config,
-        )
-
-    # ---------------------------------------------------------- objective
-    def evaluate(self, V: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-        """Costs of S candidate sets ``V`` (S, K, D) -> (S, K); non-finite -> +inf."""
-        S, K = V.shape[0], self.K
-        if self.vectorized:
-            arg = V.copy() if K > 1 else V[:, 0, :].copy()
-            out = np.asarray(self.fun(arg, *self.args), dtype=float)
-            want = (S, K) if K > 1 else (S,)
-            if out.shape != want and not (K == 1 and out.shape == (S, 1)):
-                raise ValueError(
-                    f"vectorised objective must return shape {want} for input of shape "
-                    f"{arg.shape}, got {out.shape}"
-                )
-            out = out.reshape(S, K)
-            self.n_calls += 1
-        else:
-            out = np.empty((S, K))
-            for s in range(S):
-                arg = V[s].copy() if K > 1 else V[s, 0].copy()
-                val = np.asarray(self.fun(arg, *self.args), dtype=float)
-                if K > 1 and val.shape != (K,):
-                    raise ValueError(
-                        f"objective must return {K} costs (shape ({K},)) for input of shape "
-                        f"{arg.shape}, got shape {val.shape}"
-                    )
-                if K == 1 and val.size != 1:
-                    raise ValueError(
-                        f"objective must return a scalar for input of shape {arg.shape}, "
-                        f"got shape {val.shape}"
-                    )
-                out[s] = val.reshape(K)
-            self.n_calls += S
-        self.nfev += S
-        bad = ~np.isfinite(out)
-        out[bad] = math.inf
-        return out, bad
-
-    # ---------------------------------------------------------- one cycle
-    def draw_moves(self, src: NDArray[np.int64]) -> tuple[NDArray[Any], NDArray[Any], NDArray[Any]]:
-        """Dimension j, neighbour k != i and phi for each (bee, colony)."""
-        shape = src.shape  # (FS, K)
-        j = self.rng.integers(0, self.D, size=shape)
-        m = self.rng.integers(0, self.FS - 1, size=shape)
-        nb = m + (m >= src)  # uniform over the FS - 1 other sources
-        phi = self.rng.uniform(-1.0, 1.0, size=shape)
-        return j, nb, phi
-
-    def sweep(self, p: NDArray[np.float64]) -> NDArray[np.int64]:
-        """Sources chosen by the reference code's onlooker loop (FS of them, in order)."""
-        chosen: list[NDArray[np.int64]] = []
-        placed = 0
-        while placed < self.FS:
-            hit = np.flatnonzero(self.rng.random(self.FS) < p)
-            chosen.append(hit)
-            placed += hit.size
-        return np.concatenate(chosen)[: self.FS]
-
-    def phase(self, src: NDArray[np.int64], j: NDArray[Any], nb: NDArray[Any], phi: NDArray[Any]) -> None:
-        """Employed or onlooker phase: FS moves per colony, eq. (15), greedy selection."""
-        cols = self.cols
-        if self.update == "sequential":
-            for t in range(self.FS):
-                i, jj = src[t], j[t]
-                V = self.pop[cols, i, :]  # fancy index: a copy, (K, D)
-                xij = V[cols, jj]
-                v = xij + phi[t] * (xij - self.pop[cols, nb[t], jj])
-                V[cols, jj] = np.clip(v, self.lo[cols, jj], self.hi[cols, jj])
-                cost, bad = self.evaluate(V[None])
-                self.greedy(i, V, cost[0], bad[0])
-        else:
-            P0 = self.pop.copy()
-            c2 = cols[None, :]
-            V = P0[c2, src, :]  # (FS, K, D)
-            xij = P0[c2, src, j]
-            v = xij + phi * (xij - P0[c2, nb, j])
-            V[np.arange(self.FS)[:, None], c2, j] = np.clip(v, self.lo[c2, j], self.hi[c2, j])
-            cost, bad = self.evaluate(V)
-            for t in range(self.FS):
-                self.greedy(src[t], V[t], cost[t], bad[t])
-
-    def greedy(self, i: NDArray[Any], V: NDArray[Any], cost: NDArray[Any], bad: NDArray[Any]) -> None:
-        cols = self.cols
-        new_fit = self.fitness(cost)
-        win = new_fit > self.fit[cols, i]  # ties keep the old
-        kw, iw = cols[win], i[win]
-        self.pop[kw, iw] = V[win]
-        self.costs[kw, iw] = cost[win]
-        self.fit[kw, iw] = new_fit[win]
-        self.trials[kw, iw] = 0
-        self.trials[cols[~win], i[~win]] += 1
-        self.n_nonfinite += bad
-        self.n_evaluations += 1
-
-    def memorise(self) -> None:
-        i = np.argmin(self.costs, axis=1)  # first of equal minima, as the reference code
-        f = self.costs[self.cols, i]
-        better = f < self.best_f
-        self.best_f[better] = f[better]
-        self.best_x[better] = self.pop[self.cols[better], i[better]]
-
-    def scouts(self) -> None:
-        """At most one scout per colony: the largest counter, if >= limit, eq. (17)."""
-        cols = self.cols
-        i = np.argmax(self.trials, axis=1)  # first of equal maxima
-        scouting = self.trials[cols, i] >= self.limit
-        if not scouting.any():
-            return
-        ks = cols[scouting]
-        V = self.best_x.copy()  # colonies without a scout ride along with their best
-        V[ks] = self.lo[ks] + self.rng.random((ks.size, self.D)) * (self.hi[ks] - self.lo[ks])
-        cost, bad = self.evaluate(V[None])
-        self.pop[ks, i[ks]] = V[ks]
-        self.costs[ks, i[ks]] = cost[0, ks]
-        self.fit[ks, i[ks]] = self.fitness(cost[0, ks])
-        self.trials[ks, i[ks]] = 0
-        self.n_scouts[ks] += 1
-        self.n_evaluations[ks] += 1
-        self.n_nonfinite[ks] += bad[0, ks]
-
-    def step(self) -> None:
-        FS, K = self.FS, self.K
-        # employed bees: bee t works on source t
-        src = np.broadcast_to(np.arange(FS)[:, None], (FS, K))
-        self.phase(src, *self.draw_moves(src))
-        # onlooker bees: probabilities from the sources after the employed phase
-        p = onlooker_probabilities(self.fit, self.onlooker)
-        src = np.stack([self.sweep(p[k]) for k in range(K)], axis=1)
-        self.phase(src, *self.draw_moves(src))
-        self.memorise()
-        self.scouts()
-        self.memorise()
-        self.cycle += 1
-        self.history.append(self.best_f.copy())
-
-
-def minimize_abc(
-    fun: Callable[..., Any],
-    bounds: Any,
-    *,
-    args: tuple[Any, ...] = (),
-    seed: int | np.random.Generator | np.random.SeedSequence | None = None,
-    n_food: int = DEFAULT_FOOD_SOURCES,
-    max_cycles: int = DEFAULT_CYCLES,
-    limit: float | None = None,
-    onlooker: str = "roulette",
-    update: str = "sequential",
-    vectorized: bool = False,
-    n_colonies: int = 1,
-    callback: Callable[[ABCState], bool | None] | None = None,
-    fitness: str | FitnessFunction = "standard",
-    state: ABCState | Mapping[str, Any] | None = None,
-) -> ABCResult:
-    r"""Minimise ``fun`` within box bounds by the canonical Artificial Bee Colony.
+    Made by :func:`tuning.optimisers.driver.minimize` (``optimiser="abc"``), which starts or
+    restores it and calls :meth:`step` until :meth:`has_next` is False.
 
     Parameters
     ----------
-    fun : callable
-        Objective.  Its form depends on ``n_colonies`` (K) and ``vectorized``:
-
-        ==============  ===================  ==========================
-        ``vectorized``  K = 1                K > 1
-        ==============  ===================  ==========================
-        False           ``f(x) -> float``,   ``f(X) -> (K,)``,
-                        x of shape (D,)      X of shape (K, D)
-        True            ``f(X) -> (S,)``,    ``f(X) -> (S, K)``,
-                        X of shape (S, D)    X of shape (S, K, D)
-        ==============  ===================  ==========================
-
-        With K > 1, row k of X is colony k's candidate and cost k is the only
-        one colony k sees.  NaN and +-inf costs are taken as +inf (fitness 0)
-        and counted.  ``fun`` receives copies and must be deterministic for
-        resumed runs to repeat uninterrupted ones.
-    bounds : array_like or scipy.optimize.Bounds
-        ``(D, 2)`` pairs ``(lower, upper)`` shared by all colonies, or
-        ``(K, D, 2)``; finite, lower < upper.
-    args : tuple, optional
-        Extra arguments passed to ``fun``.
-    seed : int, SeedSequence, Generator or None, optional
-        Passed to :func:`numpy.random.default_rng`; the one source of
-        randomness (a Generator passed in is used, and advanced, as is).
-        Ignored when ``state`` is given.
-    n_food : int, optional
+    problem : Problem
+        The objective and the bounds of the K colonies, D dimensions each.
+    n_food : int
         FS, the number of food sources = employed bees = onlookers (>= 2).
-        Default 20 (colony size 40, Table 2).
-    max_cycles : int, optional
-        MCN, the number of cycles (>= 0).  Default 30 (Table 2).
+    max_cycles : int
+        MCN, the number of cycles (>= 0).
     limit : float, optional
-        Abandonment limit: a source whose counter reaches ``limit`` may be
-        scouted.  Default ``n_food * D`` (eq. 18: onlookers x D).  Use
-        ``math.inf`` to disable scouts.
+        Abandonment limit [trials]: a source whose counter reaches ``limit`` may be
+        scouted.  Default ``n_food * D`` (eq. 18: onlookers x D).  ``math.inf``
+        disables scouts.
     onlooker : {"roulette", "karaboga"}, optional
         Onlooker probabilities: eq. (16) or the reference code's
         ``0.9 fit / max(fit) + 0.1``; see :func:`onlooker_probabilities`.
@@ -482,36 +167,19 @@ def minimize_abc(
         greedily accepted before the next bee moves.  ``"batch"``: the FS
         candidates of a phase are built from the population as it was at the
         start of the phase and evaluated together, then accepted in bee order.
-    vectorized : bool, optional
-        If True, ``fun`` takes a stack of S candidate sets (see ``fun``):
-        the initial population and, with ``update="batch"``, each phase go in
-        one call of S = FS; sequential moves and scouts go as S = 1.  Results
-        do not depend on this flag, only ``n_calls`` does.
-    n_colonies : int, optional
-        K, colonies advanced in lock-step (>= 1).  Default 1.
-    callback : callable, optional
-        ``callback(state) -> bool``, called with an :class:`ABCState` after
-        initialisation (cycle 0) and after every cycle of a fresh run, after
-        every new cycle of a resumed one.  Returning True stops the run.
+        With a vectorised objective the initial population and, with ``"batch"``,
+        each phase go in one call of FS candidate sets; sequential moves and scouts
+        go one set a call.  Results do not depend on the vectorisation, only
+        ``n_calls`` does.
     fitness : "standard" or callable, optional
         Cost-to-fitness map: ``"standard"`` is eq. (13) (:func:`abc_fitness`);
         a callable must map an array of costs (+inf included) elementwise to
         non-negative fitness, larger is better.
-    state : ABCState or dict, optional
-        Resume from this state (from a callback or ``result.state``, or its
-        ``to_dict()``).  The other settings must match those it was made with,
-        except ``max_cycles``, ``vectorized`` and ``callback``.
-
-    Returns
-    -------
-    ABCResult
-        Best point and cost per colony, history, counters, final state.
 
     Raises
     ------
     ValueError
-        For invalid bounds, settings or state, or an objective returning the
-        wrong shape.
+        For an invalid setting.
 
     Notes
     -----
@@ -574,94 +242,265 @@ def minimize_abc(
        doi:10.1007/s10898-007-9149-x.
     .. [3] D. Karaboga and B. Basturk Akay, ABC reference implementation in C
        (abc.c), Erciyes University, 2009.
-
-    Examples
-    --------
-    >>> from tuning.optimisers.benchmarks import sphere
-    >>> res = minimize_abc(sphere, [(-5.0, 5.0)] * 3, seed=1, max_cycles=200)
-    >>> res.nfev == 20 + 200 * 40 + res.n_scouts
-    True
-    >>> bool(res.fun < 1e-6)
-    True
     """
-    K = require_int("n_colonies", n_colonies, MIN_COLONIES)
-    FS = require_int("n_food", n_food, MIN_FOOD_SOURCES)
-    MCN = require_int("max_cycles", max_cycles, 0)
-    require_choice("onlooker", onlooker, ONLOOKER_SCHEMES)
-    require_choice("update", update, UPDATE_MODES)
-    if not callable(fun):
-        raise ValueError(f"fun must be callable, got {type(fun).__name__}")
-    if callable(fitness):
-        fit_fun, fit_name = fitness, "custom"
-    elif fitness in FITNESS_NAMES:
-        fit_fun, fit_name = abc_fitness, str(fitness)
-    else:
-        raise ValueError(f"fitness must be one of {FITNESS_NAMES} or a callable, got {fitness!r}")
-    lo, hi = _as_bounds(bounds, K)
-    D = lo.shape[1]
-    if limit is None:
-        lim: float = FS * D
-    else:
-        limit = check_limit(limit)
-        lim = limit if math.isinf(limit) else (int(limit) if float(limit).is_integer() else float(limit))
 
-    config = {
-        "n_food": FS,
-        "n_colonies": K,
-        "dim": D,
-        "lower": readonly_copy(lo),
-        "upper": readonly_copy(hi),
-        "limit": lim,
-        "onlooker": onlooker,
-        "update": update,
-        "fitness": fit_name,
-    }
-    solver = _Colonies(fun, tuple(args), lo, hi, FS, lim, onlooker, update, bool(vectorized), fit_fun, config)
+    def __init__(self, problem: Problem, *, n_food: int = DEFAULT_FOOD_SOURCES,
+                 max_cycles: int = DEFAULT_CYCLES, limit: float | None = None,
+                 onlooker: str = "roulette", update: str = "sequential",
+                 fitness: str | FitnessFunction = "standard") -> None:
+        FS = require_int("n_food", n_food, MIN_FOOD_SOURCES)
+        self.max_cycles = require_int("max_cycles", max_cycles, 0)
+        require_choice("onlooker", onlooker, ONLOOKER_SCHEMES)
+        require_choice("update", update, UPDATE_MODES)
+        if callable(fitness):
+            fit_fun, fit_name = fitness, "custom"
+        elif fitness in FITNESS_NAMES:
+            fit_fun, fit_name = abc_fitness, str(fitness)
+        else:
+            raise ValueError(f"fitness must be one of {FITNESS_NAMES} or a callable, got {fitness!r}")
+        self.problem = problem
+        self.lo, self.hi = problem.lower, problem.upper
+        self.K, self.D = self.lo.shape
+        if limit is None:
+            lim: float = FS * self.D
+        else:
+            limit = check_limit(limit)
+            lim = limit if math.isinf(limit) else (int(limit) if float(limit).is_integer() else float(limit))
+        self.FS = FS
+        self.limit, self.onlooker, self.update, self.fitness = lim, onlooker, update, fit_fun
+        self.config = {"n_food": FS, "n_colonies": self.K, "dim": self.D,
+                       "lower": readonly_copy(self.lo), "upper": readonly_copy(self.hi),
+                       "limit": lim, "onlooker": onlooker, "update": update, "fitness": fit_name}
+        self.cols = np.arange(self.K)
 
-    stopped = False
-    if state is None:
-        solver.start(np.random.default_rng(seed))
-        if callback is not None and callback(solver.snapshot()):
-            stopped = True
-    else:
-        if not isinstance(state, ABCState):
-            state = ABCState.from_dict(state)
-        _check_config(state.config, config)
-        solver.restore(state)
+    # ---------------------------------------------------------- set-up
+    def start(self, seed: int | np.random.Generator | np.random.SeedSequence | None) -> None:
+        """Draw and evaluate the initial food sources (eq. 17): cycle 0.
 
-    while not stopped and solver.cycle < MCN:
-        solver.step()
-        if callback is not None and callback(solver.snapshot()):
-            stopped = True
+        Parameters
+        ----------
+        seed : int, SeedSequence, Generator or None
+            Passed to :func:`numpy.random.default_rng`; the one source of randomness (a
+            Generator passed in is used, and advanced, as is).
+        """
+        K, FS, D = self.K, self.FS, self.D
+        self.rng = rng = np.random.default_rng(seed)
+        self.problem.nfev = self.problem.n_calls = 0
+        self.n_evaluations = np.zeros(K, np.int64)
+        self.n_scouts = np.zeros(K, np.int64)
+        self.n_nonfinite = np.zeros(K, np.int64)
+        # eq. (17), draw 1: one rng.random((K, FS, D)) for all initial sources
+        span = self.hi - self.lo
+        self.pop = self.lo[:, None, :] + rng.random((K, FS, D)) * span[:, None, :]
+        cost, bad = self.problem.evaluate(self.pop.transpose(1, 0, 2))  # (FS, K)
+        self.costs = np.ascontiguousarray(cost.T)
+        self.fit = self.fitness(self.costs)
+        self.n_nonfinite += bad.sum(axis=0)
+        self.n_evaluations += FS
+        self.trials = np.zeros((K, FS), np.int64)
+        self.best_f = np.full(K, math.inf)
+        self.best_x = self.pop[:, 0, :].copy()
+        self._memorise()
+        self.cycle = 0
+        self.history = [self.best_f.copy()]
 
-    final = solver.snapshot()
-    finite = bool(np.all(np.isfinite(solver.best_f)))
-    if stopped:
-        message = f"Stopped by the callback after cycle {solver.cycle}."
-    elif solver.cycle > MCN:
-        message = f"State was already at cycle {solver.cycle} > max_cycles = {MCN}; nothing done."
-    else:
-        message = f"Maximum number of cycles reached ({MCN})."
-    if not finite:
-        message += " No finite cost found" + ("." if K == 1 else " by some colony.")
+    def restore(self, state: ABCState | Mapping[str, Any]) -> None:
+        """Continue from a state of a run with the same settings (its cycle and generator).
 
-    def per(a: NDArray[Any]) -> Any:
-        return a[0].item() if K == 1 else a.copy()
+        Parameters
+        ----------
+        state : ABCState or dict
+            From :meth:`snapshot` (a callback's or a result's), or its ``to_dict()``.
 
-    return ABCResult(
-        x=solver.best_x[0].copy() if K == 1 else solver.best_x.copy(),
-        fun=per(solver.best_f),
-        history=final.history[:, 0].copy() if K == 1 else np.array(final.history),
-        nfev=solver.nfev,
-        n_calls=solver.n_calls,
-        n_evaluations=per(solver.n_evaluations),
-        n_scouts=per(solver.n_scouts),
-        n_nonfinite=per(solver.n_nonfinite),
-        n_cycles=solver.cycle,
-        success=(not stopped) and finite and solver.cycle >= MCN,
-        message=message,
-        state=final,
-    )
+        Raises
+        ------
+        ValueError
+            If the state is damaged or was made with other settings (``max_cycles`` aside).
+        """
+        s = state if isinstance(state, ABCState) else ABCState.from_dict(state)
+        _check_config(s.config, self.config)
+        self.pop = np.array(s.population, dtype=float)
+        self.costs = np.array(s.costs, dtype=float)
+        self.fit = self.fitness(self.costs)
+        self.trials = np.array(s.trials, dtype=np.int64)
+        self.best_x = np.array(s.best_x, dtype=float)
+        self.best_f = np.array(s.best_f, dtype=float)
+        self.cycle = int(s.cycle)
+        self.problem.nfev, self.problem.n_calls = int(s.nfev), int(s.n_calls)
+        self.n_evaluations = np.array(s.n_evaluations, dtype=np.int64)
+        self.n_scouts = np.array(s.n_scouts, dtype=np.int64)
+        self.n_nonfinite = np.array(s.n_nonfinite, dtype=np.int64)
+        self.history = [np.array(h, dtype=float) for h in s.history]
+        name = s.rng_state.get("bit_generator") if isinstance(s.rng_state, Mapping) else None
+        bitgen_cls = getattr(np.random, name, None) if isinstance(name, str) else None
+        if bitgen_cls is None or not (isinstance(bitgen_cls, type)
+                                      and issubclass(bitgen_cls, np.random.BitGenerator)):
+            raise ValueError(f"state's bit generator {name!r} is not a bit generator of "
+                             "numpy.random")
+        bitgen = bitgen_cls()
+        try:
+            bitgen.state = plain_copy(s.rng_state)
+        except (TypeError, ValueError, KeyError, OverflowError) as exc:
+            raise ValueError(f"state's generator state is not a valid {name} state ({exc})"
+                             ) from None
+        self.rng = np.random.Generator(bitgen)
+
+    def snapshot(self) -> ABCState:
+        """The complete state after the last cycle, a read-only copy.
+
+        Returns
+        -------
+        ABCState
+            What :meth:`restore` continues from.
+        """
+        return ABCState(
+            population=readonly_copy(self.pop),
+            costs=readonly_copy(self.costs),
+            trials=readonly_copy(self.trials),
+            best_x=readonly_copy(self.best_x),
+            best_f=readonly_copy(self.best_f),
+            cycle=self.cycle,
+            nfev=self.problem.nfev,
+            n_calls=self.problem.n_calls,
+            n_evaluations=readonly_copy(self.n_evaluations),
+            n_scouts=readonly_copy(self.n_scouts),
+            n_nonfinite=readonly_copy(self.n_nonfinite),
+            history=readonly_copy(np.array(self.history, dtype=float).reshape(-1, self.K)),
+            rng_state=plain_copy(self.rng.bit_generator.state),
+            config=self.config,
+        )
+
+    # ---------------------------------------------------------- one cycle
+    def _draw_moves(self, src: NDArray[np.int64]) -> tuple[NDArray[Any], NDArray[Any], NDArray[Any]]:
+        """Dimension j, neighbour k != i and phi for each (bee, colony)."""
+        shape = src.shape  # (FS, K)
+        j = self.rng.integers(0, self.D, size=shape)
+        m = self.rng.integers(0, self.FS - 1, size=shape)
+        nb = m + (m >= src)  # uniform over the FS - 1 other sources
+        phi = self.rng.uniform(-1.0, 1.0, size=shape)
+        return j, nb, phi
+
+    def _sweep(self, p: NDArray[np.float64]) -> NDArray[np.int64]:
+        """Sources chosen by the reference code's onlooker loop (FS of them, in order)."""
+        chosen: list[NDArray[np.int64]] = []
+        placed = 0
+        while placed < self.FS:
+            hit = np.flatnonzero(self.rng.random(self.FS) < p)
+            chosen.append(hit)
+            placed += hit.size
+        return np.concatenate(chosen)[: self.FS]
+
+    def _phase(self, src: NDArray[np.int64], j: NDArray[Any], nb: NDArray[Any], phi: NDArray[Any]) -> None:
+        """Employed or onlooker phase: FS moves per colony, eq. (15), greedy selection."""
+        cols = self.cols
+        if self.update == "sequential":
+            for t in range(self.FS):
+                i, jj = src[t], j[t]
+                V = self.pop[cols, i, :]  # fancy index: a copy, (K, D)
+                xij = V[cols, jj]
+                v = xij + phi[t] * (xij - self.pop[cols, nb[t], jj])
+                V[cols, jj] = np.clip(v, self.lo[cols, jj], self.hi[cols, jj])
+                cost, bad = self.problem.evaluate(V[None])
+                self._greedy(i, V, cost[0], bad[0])
+        else:
+            P0 = self.pop.copy()
+            c2 = cols[None, :]
+            V = P0[c2, src, :]  # (FS, K, D)
+            xij = P0[c2, src, j]
+            v = xij + phi * (xij - P0[c2, nb, j])
+            V[np.arange(self.FS)[:, None], c2, j] = np.clip(v, self.lo[c2, j], self.hi[c2, j])
+            cost, bad = self.problem.evaluate(V)
+            for t in range(self.FS):
+                self._greedy(src[t], V[t], cost[t], bad[t])
+
+    def _greedy(self, i: NDArray[Any], V: NDArray[Any], cost: NDArray[Any], bad: NDArray[Any]) -> None:
+        cols = self.cols
+        new_fit = self.fitness(cost)
+        win = new_fit > self.fit[cols, i]  # ties keep the old
+        kw, iw = cols[win], i[win]
+        self.pop[kw, iw] = V[win]
+        self.costs[kw, iw] = cost[win]
+        self.fit[kw, iw] = new_fit[win]
+        self.trials[kw, iw] = 0
+        self.trials[cols[~win], i[~win]] += 1
+        self.n_nonfinite += bad
+        self.n_evaluations += 1
+
+    def _memorise(self) -> None:
+        i = np.argmin(self.costs, axis=1)  # first of equal minima, as the reference code
+        f = self.costs[self.cols, i]
+        better = f < self.best_f
+        self.best_f[better] = f[better]
+        self.best_x[better] = self.pop[self.cols[better], i[better]]
+
+    def _scouts(self) -> None:
+        """At most one scout per colony: the largest counter, if >= limit, eq. (17)."""
+        cols = self.cols
+        i = np.argmax(self.trials, axis=1)  # first of equal maxima
+        scouting = self.trials[cols, i] >= self.limit
+        if not scouting.any():
+            return
+        ks = cols[scouting]
+        V = self.best_x.copy()  # colonies without a scout ride along with their best
+        V[ks] = self.lo[ks] + self.rng.random((ks.size, self.D)) * (self.hi[ks] - self.lo[ks])
+        cost, bad = self.problem.evaluate(V[None])
+        self.pop[ks, i[ks]] = V[ks]
+        self.costs[ks, i[ks]] = cost[0, ks]
+        self.fit[ks, i[ks]] = self.fitness(cost[0, ks])
+        self.trials[ks, i[ks]] = 0
+        self.n_scouts[ks] += 1
+        self.n_evaluations[ks] += 1
+        self.n_nonfinite[ks] += bad[0, ks]
+
+    def has_next(self) -> bool:
+        """Whether a cycle is left (fewer than ``max_cycles`` done).
+
+        Returns
+        -------
+        bool
+            True while :meth:`step` has a cycle to run.
+        """
+        return self.cycle < self.max_cycles
+
+    def step(self) -> None:
+        """One cycle: employed bees, onlookers, memorising, at most one scout per colony."""
+        FS, K = self.FS, self.K
+        # employed bees: bee t works on source t
+        src = np.broadcast_to(np.arange(FS)[:, None], (FS, K))
+        self._phase(src, *self._draw_moves(src))
+        # onlooker bees: probabilities from the sources after the employed phase
+        p = onlooker_probabilities(self.fit, self.onlooker)
+        src = np.stack([self._sweep(p[k]) for k in range(K)], axis=1)
+        self._phase(src, *self._draw_moves(src))
+        self._memorise()
+        self._scouts()
+        self._memorise()
+        self.cycle += 1
+        self.history.append(self.best_f.copy())
+
+    def message(self, stopped: bool) -> str:
+        """Why the run ended.
+
+        Parameters
+        ----------
+        stopped : bool
+            Whether the callback stopped it.
+
+        Returns
+        -------
+        str
+            The message, saying too whether some colony found no finite cost.
+        """
+        if stopped:
+            message = f"Stopped by the callback after cycle {self.cycle}."
+        elif self.cycle > self.max_cycles:
+            message = (f"State was already at cycle {self.cycle} > max_cycles = "
+                       f"{self.max_cycles}; nothing done.")
+        else:
+            message = f"Maximum number of cycles reached ({self.max_cycles})."
+        if not np.all(np.isfinite(self.best_f)):
+            message += " No finite cost found" + ("." if self.K == 1 else " by some colony.")
+        return message
 
 
 def _check_config(have: Mapping[str, Any], want: Mapping[str, Any]) -> None:

@@ -1,17 +1,20 @@
-"""Other optimisers than ABC, driven in lock-step over colonies at a budget of simulations.
+"""Other optimisers than ABC at ABC's budget of simulations, in lock-step over colonies.
 
-:func:`minimize_lockstep` runs one population per colony (K colonies, each a
-D-dimensional box) of pymoo's particle swarm (``pso``), differential
-evolution (``de``) or CMA-ES (``cmaes``), or uniform random search
-(``random``), through the same vectorised lock-step objective as
-:func:`tuning.optimisers.colony.minimize_abc`: ``fun(X)`` with X of shape (S, K, D)
-returns (S, K) costs, row s being one closed-loop simulation in which colony
-k's candidate is ``X[s, k]`` and cost k the only one colony k sees.
+:class:`LockstepSolver` is the back end of :func:`tuning.optimisers.driver.minimize` for
+pymoo's particle swarm (``pso``), differential evolution (``de``) and CMA-ES (``cmaes``),
+and uniform random search (``random``): one population per colony (K colonies, each a
+D-dimensional box), through the same lock-step :class:`tuning.optimisers.problem.Problem`
+as the ABC (:class:`tuning.optimisers.colony.ABCSolver`): each stack of candidate sets is
+one closed-loop simulation per row, colony k's candidate being ``X[s, k]`` and cost k the
+only one colony k sees.
 
 The budget is counted in rows (simulations) and met exactly: the last batch
 is cut to the rows that are left (those costs enter the best so far; the
-cut population is not told to its algorithm, the run ends). Candidates are
-clipped to the bounds before they are evaluated (pymoo's PSO and CMA-ES may
+cut population is not told to its algorithm, the run ends). An iteration is
+the budget of an ABC cycle: the first ends after ``pop_size`` simulations (ABC's initial
+food sources), each next one ``2 pop_size`` later (its employed bees and onlookers), the
+last at the budget; the best so far is recorded at exactly these simulation counts.
+Candidates are clipped to the bounds before they are evaluated (pymoo's PSO and CMA-ES may
 step outside), so nothing outside the box is ever simulated. A non-finite
 cost (a rejected run) is told to the algorithm as :data:`PENALTY` and kept
 as ``inf`` in the best so far. A population whose algorithm stops by its
@@ -30,11 +33,14 @@ import numpy as np
 
 from model.workbench.validation import require_choice, require_int
 
-__all__ = ["MAX_TRACE_ROWS", "OPTIMISERS", "PYMOO_OPTIMISERS", "PENALTY", "LockstepResult", "SimulationTrace",
-           "minimize_lockstep", "clip_to_bounds"]
+from tuning.optimisers.problem import Problem
+
+__all__ = ["MAX_TRACE_ROWS", "OPTIMISERS", "PYMOO_OPTIMISERS", "PENALTY", "LockstepSolver",
+           "LockstepState", "SimulationTrace", "clip_to_bounds", "iteration_ends"]
 
 OPTIMISERS = ("abc", "pso", "de", "cmaes", "random")
-"""Optimisers of ``python -m tuning.abc --optimiser`` (``abc``: :mod:`tuning.optimisers.colony`)."""
+"""Optimisers of :func:`tuning.optimisers.driver.minimize` and ``python -m tuning.abc
+--optimiser`` (``abc``: :mod:`tuning.optimisers.colony`)."""
 PYMOO_OPTIMISERS = ("pso", "de", "cmaes")
 """Those taken from pymoo (:func:`make_algorithm`)."""
 PENALTY = 1.0e6
@@ -61,7 +67,7 @@ class SimulationTrace:
         passed through unrecorded, so a very long run keeps bounded memory.
 
     The objective may take (S, D) and return (S,) when K = 1, as
-    :func:`tuning.optimisers.colony.minimize_abc` calls a one-colony objective.
+    :class:`tuning.optimisers.problem.Problem` calls a one-colony vectorised objective.
     """
 
     def __init__(self, fun: Callable[[np.ndarray], np.ndarray], n_colonies: int,
@@ -93,9 +99,9 @@ class SimulationTrace:
         return np.array(self.rows, float).reshape(-1, self.K)
 
 
-@dataclass(frozen=True)
-class LockstepResult:
-    """Outcome of :func:`minimize_lockstep`.
+@dataclass(frozen=True, eq=False)
+class LockstepState:
+    """The best so far of a :class:`LockstepSolver` at the end of an iteration.
 
     Attributes
     ----------
@@ -103,28 +109,29 @@ class LockstepResult:
         Each colony's best candidate (within the bounds).
     best_f : ndarray, shape (K,)
         Its cost (``inf`` if the colony never had a finite cost).
+    cycle : int
+        Iterations completed (0: the first ``pop_size`` simulations), each the budget of an
+        ABC cycle.
     nfev : int
-        Simulations (rows) evaluated: the budget.
+        Simulations (rows) evaluated so far.
     n_calls : int
-        Objective calls.
-    n_nonfinite : ndarray, shape (K,)
-        Non-finite costs per colony.
-    restarts : ndarray, shape (K,)
+        Objective calls so far.
+    n_nonfinite : ndarray of int, shape (K,)
+        Non-finite costs per colony so far.
+    history : ndarray, shape (cycle + 1, K)
+        Best cost at the end of each iteration.
+    restarts : ndarray of int, shape (K,)
         Restarts of each colony's algorithm (stopped by its own criteria).
-    checkpoints : tuple of (ndarray (K, D), ndarray (K,))
-        Best candidates and costs after each simulation count in ``at``.
-    message : str
-        Why the run stopped.
     """
 
     best_x: np.ndarray
     best_f: np.ndarray
+    cycle: int
     nfev: int
     n_calls: int
     n_nonfinite: np.ndarray
+    history: np.ndarray
     restarts: np.ndarray
-    checkpoints: tuple
-    message: str
 
 
 def clip_to_bounds(X: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -213,85 +220,161 @@ class _Population:
         self.alg.tell(infills=self.pop)
 
 
-def minimize_lockstep(name: str, fun: Callable[[np.ndarray], np.ndarray], lower: np.ndarray,
-                      upper: np.ndarray, *, budget: int, seed: int, pop_size: int,
-                      at: tuple[int, ...] = (),
-                      progress: Callable[[int, np.ndarray], None] | None = None
-                      ) -> LockstepResult:
-    """Minimise K lock-step colonies with ``name`` at exactly ``budget`` simulations.
+def iteration_ends(pop_size: int, budget: int) -> tuple[int, ...]:
+    """Simulation counts at which the iterations of a :class:`LockstepSolver` end.
+
+    Parameters
+    ----------
+    pop_size : int
+        Simulations of the first iteration; each next one has twice as many.
+    budget : int
+        Simulations of the run; the last iteration ends there.
+
+    Returns
+    -------
+    tuple of int
+        ``pop_size (1 + 2 i)`` below ``budget``, then ``budget``.
+    """
+    ends = tuple(range(pop_size, budget, 2 * pop_size))
+    return ends + (budget,)
+
+
+class LockstepSolver:
+    """K lock-step colonies of a pymoo optimiser, or random search, at a budget of simulations.
+
+    Made by :func:`tuning.optimisers.driver.minimize` (``optimiser`` one of ``"pso"``,
+    ``"de"``, ``"cmaes"``, ``"random"``), which starts it and calls :meth:`step` until
+    :meth:`has_next` is False.
 
     Parameters
     ----------
     name : {"pso", "de", "cmaes", "random"}
-        The optimiser: pymoo's PSO, DE, CMA-ES, or uniform random search.
-    fun : callable
-        ``fun(X) -> (S, K)`` for X of shape (S, K, D).
-    lower, upper : ndarray, shape (K, D)
-        Bounds (finite, lower < upper).
+        The optimiser: pymoo's PSO, DE, CMA-ES (:func:`make_algorithm`), or uniform random
+        search.
+    problem : Problem
+        The objective and the bounds of the K colonies.
     budget : int
-        Simulations (rows of X) to spend, >= 1.
-    seed : int
-        Seed of every random choice (one child per colony and restart).
+        Simulations (rows of candidate sets) to spend, >= 1.
     pop_size : int
-        Population of PSO and DE, and batch of random search (CMA-ES: its own).
-    at : tuple of int
-        Simulation counts after which the best so far is recorded
-        (``checkpoints``; counts beyond the budget are recorded at the end).
-    progress : callable, optional
-        ``progress(simulations, best_f)`` after each batch.
+        Population of PSO and DE, batch of random search (CMA-ES: its own), and the
+        simulations of the first iteration (:func:`iteration_ends`).
 
-    Returns
-    -------
-    LockstepResult
+    Raises
+    ------
+    ValueError
+        For an invalid setting.
     """
-    require_choice("optimiser", name, PYMOO_OPTIMISERS + ("random",))
-    require_int("budget", budget, 1)
-    require_int("seed", seed, 0)
-    require_int("pop_size", pop_size, 1)
-    lo, hi = np.asarray(lower, float), np.asarray(upper, float)
-    K, D = lo.shape
-    root = np.random.SeedSequence(seed)
-    if name == "random":
-        rng = np.random.default_rng(root)
-        pops = None
-    else:
-        pops = [_Population(name, pop_size, lo[k], hi[k], child)
-                for k, child in enumerate(root.spawn(K))]
-    best_x, best_f = lo.copy(), np.full(K, np.inf)
-    nonfinite = np.zeros(K, int)
-    marks = sorted(set(int(a) for a in at))
-    checkpoints: list[tuple[np.ndarray, np.ndarray]] = []
-    used = calls = 0
-    while used < budget:
-        if pops is None:
-            X = lo + (hi - lo) * rng.random((min(pop_size, budget - used), K, D))
+
+    def __init__(self, name: str, problem: Problem, *, budget: int, pop_size: int) -> None:
+        require_choice("optimiser", name, PYMOO_OPTIMISERS + ("random",))
+        self.name = name
+        self.budget = require_int("budget", budget, 1)
+        self.pop_size = require_int("pop_size", pop_size, 1)
+        self.problem = problem
+        self.lo, self.hi = problem.lower, problem.upper
+        self.K, self.D = self.lo.shape
+        self.ends = iteration_ends(self.pop_size, self.budget)
+
+    def start(self, seed: int | np.random.SeedSequence | None) -> None:
+        """Seed the populations and run the first iteration.
+
+        Parameters
+        ----------
+        seed : int, SeedSequence or None
+            Root of every random choice (one :class:`numpy.random.SeedSequence` child per
+            colony and restart); an int must be >= 0, None draws fresh entropy.
+        """
+        if isinstance(seed, np.random.Generator):
+            raise ValueError(f"seed of optimiser {self.name!r} must be an int, a "
+                             "SeedSequence or None, got a Generator")
+        if seed is not None and not isinstance(seed, np.random.SeedSequence):
+            require_int("seed", seed, 0)
+        root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+        K = self.K
+        if self.name == "random":
+            self.rng = np.random.default_rng(root)
+            self.pops = None
         else:
-            asked = [p.ask() for p in pops]
+            self.pops = [_Population(self.name, self.pop_size, self.lo[k], self.hi[k], child)
+                         for k, child in enumerate(root.spawn(K))]
+        self.best_x, self.best_f = self.lo.copy(), np.full(K, np.inf)
+        self.n_nonfinite = np.zeros(K, int)
+        self.records: list[tuple[np.ndarray, np.ndarray]] = []
+        self.used = 0
+        self.problem.nfev = self.problem.n_calls = 0
+        self.cycle = -1
+        self.step()
+
+    def has_next(self) -> bool:
+        """Whether an iteration is left (the budget is not spent).
+
+        Returns
+        -------
+        bool
+            True while :meth:`step` has an iteration to run.
+        """
+        return self.cycle + 1 < len(self.ends)
+
+    def step(self) -> None:
+        """Run batches until the next iteration ends (a batch may end several)."""
+        while len(self.records) <= self.cycle + 1:
+            self._batch()
+        self.cycle += 1
+
+    def _batch(self) -> None:
+        K, D, lo, hi, left = self.K, self.D, self.lo, self.hi, self.budget - self.used
+        if self.pops is None:
+            X = lo + (hi - lo) * self.rng.random((min(self.pop_size, left), K, D))
+        else:
+            asked = [p.ask() for p in self.pops]
             S = max(len(a) for a in asked)
             # a colony with fewer candidates repeats its last one (its extra costs unused)
             X = np.stack([np.concatenate([a, np.repeat(a[-1:], S - len(a), axis=0)])
-                          for a in asked], axis=1)[:budget - used]
-        cost = np.asarray(fun(X), float).reshape(X.shape[0], K)
-        calls += 1
+                          for a in asked], axis=1)[:left]
+        cost, bad = self.problem.evaluate(X)
         for s in range(X.shape[0]):
-            ok = np.isfinite(cost[s])
-            nonfinite += ~ok
-            better = ok & (cost[s] < best_f)
-            best_f = np.where(better, cost[s], best_f)
-            best_x[better] = X[s, better]
-            used += 1
-            while marks and marks[0] <= used:
-                marks.pop(0)
-                checkpoints.append((best_x.copy(), best_f.copy()))
-        if pops is not None and used < budget:  # a cut last batch is not told
-            for k, p in enumerate(pops):
+            self.n_nonfinite += bad[s]
+            better = ~bad[s] & (cost[s] < self.best_f)
+            self.best_f = np.where(better, cost[s], self.best_f)
+            self.best_x[better] = X[s, better]
+            self.used += 1
+            if len(self.records) < len(self.ends) and self.ends[len(self.records)] == self.used:
+                self.records.append((self.best_x.copy(), self.best_f.copy()))
+        if self.pops is not None and self.used < self.budget:  # a cut last batch is not told
+            for k, p in enumerate(self.pops):
                 p.tell(cost[:len(asked[k]), k])
-        if progress is not None:
-            progress(used, best_f)
-    for _ in marks:  # marks beyond the budget: the final best
-        checkpoints.append((best_x.copy(), best_f.copy()))
-    restarts = np.zeros(K, int) if pops is None else np.array([p.restarts for p in pops])
-    return LockstepResult(best_x=best_x, best_f=best_f, nfev=used, n_calls=calls,
-                          n_nonfinite=nonfinite, restarts=restarts,
-                          checkpoints=tuple(checkpoints),
-                          message=f"Budget of {budget} simulations spent ({name}).")
+
+    def snapshot(self) -> LockstepState:
+        """The best so far at the end of the last iteration.
+
+        Returns
+        -------
+        LockstepState
+            A copy.
+        """
+        x, f = self.records[self.cycle]
+        restarts = (np.zeros(self.K, int) if self.pops is None
+                    else np.array([p.restarts for p in self.pops]))
+        return LockstepState(best_x=x.copy(), best_f=f.copy(), cycle=self.cycle,
+                             nfev=self.problem.nfev, n_calls=self.problem.n_calls,
+                             n_nonfinite=self.n_nonfinite.copy(),
+                             history=np.array([r[1] for r in self.records[:self.cycle + 1]]),
+                             restarts=restarts)
+
+    def message(self, stopped: bool) -> str:
+        """Why the run ended.
+
+        Parameters
+        ----------
+        stopped : bool
+            Whether the callback stopped it.
+
+        Returns
+        -------
+        str
+            The message.
+        """
+        if stopped:
+            return (f"Stopped by the callback after iteration {self.cycle} ({self.used} of "
+                    f"{self.budget} simulations, {self.name}).")
+        return f"Budget of {self.budget} simulations spent ({self.name})."

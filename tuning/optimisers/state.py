@@ -1,11 +1,10 @@
-"""The state and the result of the ABC optimiser (:func:`tuning.optimisers.colony.minimize_abc`).
+"""The state of the ABC optimiser (:class:`tuning.optimisers.colony.ABCSolver`).
 
 :class:`ABCState` is the complete, resumable state of a run after a cycle
-(generator included) with a plain-JSON form (``to_dict`` / ``from_dict``);
-:class:`ABCResult` is what a run returns, in the manner of
-``scipy.optimize.OptimizeResult``. In JSON, +inf (a rejected candidate's cost,
-or the limit of a run without scouts) is the string ``"inf"``, the project's
-one encoding (:func:`model.workbench.files.jsonable`); states written with ``None``
+(generator included) with a plain-JSON form (``to_dict`` / ``from_dict``); a run's
+result (:class:`tuning.optimisers.driver.OptimiserResult`) carries its final one. In JSON,
++inf (a rejected candidate's cost, or the limit of a run without scouts) is the string
+``"inf"``, the project's one encoding (:func:`model.workbench.files.jsonable`); states written with ``None``
 for +inf, as earlier versions did, are still read.
 """
 
@@ -18,7 +17,7 @@ from typing import Any, Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ABCState", "ABCResult", "STATE_FORMAT", "INF_TEXT", "readonly_copy", "plain_copy"]
+__all__ = ["ABCState", "STATE_FORMAT", "INF_TEXT", "readonly_copy", "plain_copy"]
 
 STATE_FORMAT = "abc-state/1"
 """Tag written into :meth:`ABCState.to_dict`; :meth:`ABCState.from_dict` checks it."""
@@ -271,55 +270,3 @@ def plain_copy(obj: Any) -> Any:
     if isinstance(obj, np.floating):
         return float(obj)
     return obj
-
-
-@dataclass(frozen=True, eq=False)
-class ABCResult:
-    """Outcome of :func:`minimize_abc` (in the manner of ``scipy.optimize.OptimizeResult``).
-
-    For one colony the per-colony fields are scalars and ``x`` has shape (D,);
-    for K colonies they carry the colony axis.
-
-    Attributes
-    ----------
-    x : ndarray, shape (D,) or (K, D)
-        Best point found (per colony).
-    fun : float or ndarray, shape (K,)
-        Its cost.  ``inf`` if the colony never received a finite cost.
-    history : ndarray, shape (n_cycles + 1,) or (n_cycles + 1, K)
-        Best cost so far after initialisation (row 0) and after each cycle.
-    nfev : int
-        Objective evaluations: candidate sets (one candidate per colony)
-        evaluated, however they were batched into calls.
-    n_calls : int
-        Python calls of the objective.
-    n_evaluations : int or ndarray, shape (K,)
-        Evaluations used by each colony: ``FS + 2 FS n_cycles + n_scouts``.
-    n_scouts : int or ndarray, shape (K,)
-        Scouts sent (food sources abandoned and re-initialised).
-    n_nonfinite : int or ndarray, shape (K,)
-        Non-finite costs received (treated as +inf).
-    n_cycles : int
-        Cycles completed.
-    success : bool
-        True when ``max_cycles`` cycles were completed and every colony found
-        a finite cost.
-    message : str
-        Why the run ended.
-    state : ABCState
-        Final state; pass it as ``state=`` (with a larger ``max_cycles``) to
-        continue.
-    """
-
-    x: NDArray[np.float64]
-    fun: float | NDArray[np.float64]
-    history: NDArray[np.float64]
-    nfev: int
-    n_calls: int
-    n_evaluations: int | NDArray[np.int64]
-    n_scouts: int | NDArray[np.int64]
-    n_nonfinite: int | NDArray[np.int64]
-    n_cycles: int
-    success: bool
-    message: str
-    state: ABCState
