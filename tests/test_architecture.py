@@ -140,9 +140,10 @@ def test_every_import_points_down_the_layers():
     assert not bad, f"imports of a higher layer: {bad}"
 
 
-TUNING_READERS = ("tuning.results", "tuning.result_kinds", "tuning.seeds.summary")
+TUNING_READERS = ("tuning.results", "tuning.result_kinds", "tuning.seeds.summary",
+                  "tuning.pareto.files")
 """The modules through which analysis reads tuning results (``abc_result.json``, seeds
-folders); none of them imports the tuning machinery."""
+folders, ``pareto.json``); none of them imports the tuning machinery."""
 
 TUNING_CALLERS = {"analysis.published.summaries": ("tuning.settings", "tuning.tune",
                                                    "tuning.evaluation")}

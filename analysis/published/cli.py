@@ -77,13 +77,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         bar.n = done
         bar.refresh()
 
+    pages_out = cache / "quick" / "pages" if args.quick else ROOT
     try:
-        regenerate(args.only, quick=args.quick, cache=cache, data=data,
+        regenerate(args.only, quick=args.quick, cache=cache, data=data, figures=pages_out,
                    scheduler=args.scheduler, scheduler_timeout=args.scheduler_timeout,
                    progress=progress)
     finally:
         bar.close()
-    pages_out = cache / "quick" / "pages" if args.quick else ROOT
     written = write_pages(render_pages(read_summaries(data)), pages_out)
     print(f"summaries in {data}; rendered {', '.join(str(w) for w in written)} "
           f"({time.perf_counter() - start:.0f} s)")

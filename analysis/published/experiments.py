@@ -54,7 +54,9 @@ CENTRE_BOUNDS = (125.0, 250.0, 500.0, 1000.0)
 """Centre bounds [N] of the bound study: the "95 %" against the assumed +-500 N."""
 
 QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CYCLES)),
-                                          "{points}": ("--points", "3")}
+                                          "{points}": ("--points", "3"),
+                                          "{front_budget}": ("--budget", "100", "--pop-size",
+                                                             "10")}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points."""
 
 _SOURCE_FOLDERS = ("model", "fuzzy", "tuning")
@@ -84,6 +86,9 @@ class Experiment:
         reads the output folder.
     needs : tuple of str
         Experiments whose output folders the commands read.
+    figures : tuple of (str, str)
+        Figures the commands draw: (file in the output folder, path below the
+        repository root it is published as, e.g. ``docs/figures/x.png``).
     """
 
     name: str
@@ -91,6 +96,7 @@ class Experiment:
     commands: tuple[tuple[str, ...], ...]
     summariser: str
     needs: tuple[str, ...] = ()
+    figures: tuple[tuple[str, str], ...] = ()
 
 
 def _tuning(*words: str) -> tuple[str, ...]:
@@ -104,6 +110,13 @@ def _seeds(*words: str) -> tuple[tuple[str, ...], ...]:
 def _compare(abc: str, lqr: str) -> tuple[tuple[str, ...], ...]:
     return (("analysis.compare", "--abc", "{" + abc + "}", "--lqr", "{" + lqr + "}",
              "--no-pdf", "--quiet", "--out", "{out}"),)
+
+
+def _fronts(figure: str, *words: str) -> tuple[tuple[str, ...], ...]:
+    return tuple(("tuning.pareto", "--controller", c, *words, "{front_budget}", "--quiet",
+                  "--out", f"{{out}}/{c}") for c in ("abcf", "lqr")) + (
+        ("tuning.pareto", "plot", "{out}/abcf", "{out}/lqr", "--log", "--out",
+         f"{{out}}/{figure}"),)
 
 
 def _bound_folder(bound: float) -> str:
@@ -137,6 +150,12 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                (("analysis.sweeps", "--abc", "{abc_mixed_seeds}", "--lqr", "{lqr_mixed_seeds}",
                  "--sweeps", "fig13b", "{points}", "--quiet", "--out", "{out}"),),
                "sweep_pressures", ("abc_mixed_seeds", "lqr_mixed_seeds")),
+    Experiment("pareto_square", "NSGA-II fronts of ABCF and the LQR (ISE against seat "
+               "comfort) on the square road", _fronts("pareto_square.png"), "pareto_fronts",
+               figures=(("pareto_square.png", "docs/figures/pareto_square.png"),)),
+    Experiment("pareto_iso_c", "the same fronts on the ISO 8608 class C road",
+               _fronts("pareto_iso_c.png", "--roads", "iso-c"), "pareto_fronts",
+               figures=(("pareto_iso_c.png", "docs/figures/pareto_iso_c.png"),)),
     Experiment("centre_bound", "the main job at four centre bounds, and the untuned "
                "controller with every outer centre on the bound",
                tuple((*_tuning("--seeds", "{seeds}", "--bounds", f"{-b:g}", f"{b:g}"),

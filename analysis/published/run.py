@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from model.workbench.errors import RunError
-from model.workbench.files import package_versions, write_json
+from model.workbench.files import atomic_write_bytes, package_versions, write_json
 
 from analysis.published.experiments import (ROOT, Experiment, code_fingerprint, expand,
                                             experiment_key, in_order)
@@ -126,7 +126,8 @@ def _finished(folder: Path, key: str) -> dict[str, Any] | None:
 
 def regenerate(names: Sequence[str] | None = None, *, quick: bool = False,
                cache: Path | str | None = None, data: Path | str | None = None,
-               scheduler: Any = None, scheduler_timeout: float | None = None,
+               figures: Path | str | None = None, scheduler: Any = None,
+               scheduler_timeout: float | None = None,
                progress: Callable[[int, int], None] | None = None) -> dict[str, dict[str, Any]]:
     """Run (or read back) the experiments and write their summaries.
 
@@ -143,6 +144,9 @@ def regenerate(names: Sequence[str] | None = None, *, quick: bool = False,
     data : Path or str, optional
         Where the summaries are written, one ``<name>.json`` each; None writes
         none.
+    figures : Path or str, optional
+        The folder the experiments' figure paths (``docs/figures/...``) are
+        relative to (the repository root to publish them); None copies none.
     scheduler : str or distributed.Client, optional
         Run each experiment as one task on this Dask cluster.
     scheduler_timeout : float, optional
@@ -208,6 +212,8 @@ def regenerate(names: Sequence[str] | None = None, *, quick: bool = False,
                         "experiment_wall_time_s": walls.get(e.name, done.get("wall_time_s"))}}
         if data is not None:
             write_json(Path(data) / f"{e.name}.json", out[e.name])
+        for source, target in e.figures if figures is not None else ():
+            atomic_write_bytes(Path(figures) / target, (folders[e.name] / source).read_bytes())
     return out
 
 

@@ -18,7 +18,8 @@ from typing import Any, Callable, Mapping
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["SUMMARISERS", "COMPARISON_MEASURES", "summarise", "tuning_run", "seeds_run",
-           "comparison", "sweep_pressures", "centre_bound", "bound_corner_centres"]
+           "comparison", "sweep_pressures", "pareto_fronts",
+           "centre_bound", "bound_corner_centres"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",
@@ -217,6 +218,57 @@ def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
+def _dominated(points: list[list[float]], by: list[list[float]]) -> int:
+    """How many of ``points`` some point of ``by`` dominates (no worse in every objective,
+    better in one; all minimised)."""
+    return sum(any(all(b <= p for b, p in zip(q, point)) and any(b < p for b, p in zip(q, point))
+                   for q in by) for point in points)
+
+
+def pareto_fronts(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of the ABCF and LQR fronts of ``python -m tuning.pareto``.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``abcf/`` and ``lqr/``, each the ``--out`` of one front.
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["fronts"][controller]``: the objectives, the number of points,
+        the range ``[min, max]`` of every term over the front (each over the
+        passive vehicle's), the counts (candidates, simulations, rejected,
+        unstable); ``results["paper"]``: the terms of Table 3's centres;
+        ``results["dominated"]``: how many points of each front the other
+        front dominates in the objectives.
+    """
+    from tuning.pareto.files import load_pareto
+
+    fronts, objectives, paper = {}, {}, {}
+    wall = {}
+    for controller in ("abcf", "lqr"):
+        doc = load_pareto(folder / controller).record
+        points = doc["front"]
+        terms = doc["terms"]
+        objectives[controller] = [[p["objectives"][o] for o in doc["objectives"]] for p in points]
+        fronts[controller] = {
+            "objectives": list(doc["objectives"]), "points": len(points),
+            "terms": {t: [min(p["terms"][t] for p in points), max(p["terms"][t] for p in points)]
+                      for t in terms},
+            "counts": {k: doc["counts"][k] for k in ("candidates", "simulations", "rejected",
+                                                     "unstable") if k in doc["counts"]},
+            "roads": doc["settings"]["pareto"]["training"]["roads"]}
+        paper = doc["paper"]["terms"]
+        wall[controller] = doc.get("wall_time_s")
+    dominated = {"abcf_by_lqr": _dominated(objectives["abcf"], objectives["lqr"]),
+                 "lqr_by_abcf": _dominated(objectives["lqr"], objectives["abcf"])}
+    return {"results": {"fronts": fronts, "paper": paper, "dominated": dominated},
+            "machine": {"wall_time_s": wall}}
+
+
 def bound_corner_centres(bound: float) -> list[list[float]]:
     """The untuned controller on the bound: every outer centre at +-``bound``.
 
@@ -277,7 +329,7 @@ def centre_bound(folder: Path, quick: bool) -> dict[str, Any]:
 
 SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "tuning_run": tuning_run, "seeds_run": seeds_run, "comparison": comparison,
-    "sweep_pressures": sweep_pressures,
+    "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
     "centre_bound": centre_bound}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 

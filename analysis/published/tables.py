@@ -235,6 +235,38 @@ def _centre_bound(summaries: Summaries) -> str:
     return "\n".join(rows)
 
 
+_TERMS = (("ise", "ISE / passive", 3), ("seat_wk", "seat Wk / passive", 3),
+          ("travel", "travel RMS / passive", 2), ("tyre", "tyre RMS / passive", 2),
+          ("force", "RMS force / A_p P_s", 3))
+
+
+def _pareto(summaries: Summaries) -> str:
+    rows = ["| front (seed 0) | points | " + " | ".join(t[1] for t in _TERMS)
+            + " | rejected or unstable |", "|---" * (len(_TERMS) + 3) + "|"]
+    paper = []
+    for name, road in (("pareto_square", "square road"), ("pareto_iso_c", "ISO C")):
+        got = summaries[name]["results"]
+        for controller, label in (("abcf", "ABCF"), ("lqr", "LQR")):
+            front = got["fronts"][controller]
+            cells = [f"{front['terms'][t][0]:.{d}g} .. {front['terms'][t][1]:.{d}g}"
+                     for t, _, d in _TERMS]
+            counts = front["counts"]
+            bad = counts.get("rejected", 0) + counts.get("unstable", 0)
+            rows.append(f"| {label}, {road} | {front['points']} | " + " | ".join(cells)
+                        + f" | {bad} |")
+        paper.append(got["paper"])
+    rows.append("| paper's Table 3, square / ISO C | - | " + " | ".join(
+        " / ".join(f"{p[t]:.{d}g}" for p in paper) for t, _, d in _TERMS) + " | - |")
+    lines = ["\n".join(rows), ""]
+    for name, road in (("pareto_square", "square road"), ("pareto_iso_c", "ISO C road")):
+        got = summaries[name]["results"]
+        lines.append(f"- {road}: the LQR front dominates {got['dominated']['abcf_by_lqr']} of "
+                     f"the {got['fronts']['abcf']['points']} ABCF points; the ABCF front "
+                     f"dominates {got['dominated']['lqr_by_abcf']} of the "
+                     f"{got['fronts']['lqr']['points']} LQR points.")
+    return "\n".join(lines)
+
+
 def _findings(summaries: Summaries) -> str:
     mixed = summaries["compare_mixed"]["results"]
     lqr_j, abcf_j = _wins(summaries, "compare_mixed", "J")
@@ -299,6 +331,7 @@ BLOCKS: tuple[Block, ...] = (
     Block("compare_main_tables", ("compare_main",), _compare_main),
     Block("compare_literal_table", ("compare_literal",), _compare_literal),
     Block("compare_mixed_tables", ("compare_mixed",), _compare_mixed),
+    Block("pareto_table", ("pareto_square", "pareto_iso_c"), _pareto),
     Block("centre_bound_table", ("centre_bound",), _centre_bound),
     Block("readme_findings", ("compare_mixed", "centre_bound", "fig13b_mixed"), _findings),
 )
