@@ -36,8 +36,9 @@ DEFAULT_CACHE = Path("reports") / "published"
 """Where the experiments' output folders are kept (below the repository root)."""
 
 
-class ExperimentFailed(RunError):
-    """A command of an experiment ended with an error (the message names both)."""
+class ExperimentFailed(RunError, ValueError):
+    """A command of an experiment ended with an error (the message names both); a
+    ValueError too, so that a task on a Dask cluster reports it as it is."""
 
 
 def display_folder(name: str) -> str:

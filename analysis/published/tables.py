@@ -235,9 +235,10 @@ def _centre_bound(summaries: Summaries) -> str:
     return "\n".join(rows)
 
 
-_TERMS = (("ise", "ISE / passive", 3), ("seat_wk", "seat Wk / passive", 3),
-          ("travel", "travel RMS / passive", 2), ("tyre", "tyre RMS / passive", 2),
-          ("force", "RMS force / A_p P_s", 3))
+_TERMS = (("ise", "ISE / passive", ".2g"), ("seat_wk", "seat Wk / passive", ".2g"),
+          ("travel", "travel RMS / passive", ".2f"), ("tyre", "tyre RMS / passive", ".2f"),
+          ("force", "RMS force / A_p P_s", ".3f"))
+"""The terms of the Pareto table: name, column label, number format."""
 
 
 def _pareto(summaries: Summaries) -> str:
@@ -248,15 +249,15 @@ def _pareto(summaries: Summaries) -> str:
         got = summaries[name]["results"]
         for controller, label in (("abcf", "ABCF"), ("lqr", "LQR")):
             front = got["fronts"][controller]
-            cells = [f"{front['terms'][t][0]:.{d}g} .. {front['terms'][t][1]:.{d}g}"
-                     for t, _, d in _TERMS]
+            cells = [f"{front['terms'][t][0]:{f}} .. {front['terms'][t][1]:{f}}"
+                     for t, _, f in _TERMS]
             counts = front["counts"]
             bad = counts.get("rejected", 0) + counts.get("unstable", 0)
             rows.append(f"| {label}, {road} | {front['points']} | " + " | ".join(cells)
                         + f" | {bad} |")
         paper.append(got["paper"])
     rows.append("| paper's Table 3, square / ISO C | - | " + " | ".join(
-        " / ".join(f"{p[t]:.{d}g}" for p in paper) for t, _, d in _TERMS) + " | - |")
+        " / ".join(f"{p[t]:{f}}" for p in paper) for t, _, f in _TERMS) + " | - |")
     lines = ["\n".join(rows), ""]
     for name, road in (("pareto_square", "square road"), ("pareto_iso_c", "ISO C road")):
         got = summaries[name]["results"]
