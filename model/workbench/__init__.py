@@ -1,5 +1,5 @@
 """The workbench's infrastructure: validation, files and result sets, figures and PDF pages,
-command-line helpers, signals, the memory guard and the Dask client.
+command-line helpers, signals, the memory guard, worker processes and the Dask client.
 
 Every name of :data:`__all__` is loaded from its module on first access
 (:func:`lazy_exports`), so importing a package of this repository loads none of its modules.
@@ -88,6 +88,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.outputs": (
         "DIGEST_KEY", "LOCK_NAME", "FolderLock", "check_output_folder", "content_digest", "seal",
         "unseal", "verify_file_set", "write_file_set"),
+    "model.workbench.processes": ("run_in_processes", "send_message"),
     "model.workbench.progress": ("progress_bar",),
     "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised"),
     "model.workbench.validation": (

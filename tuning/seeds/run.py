@@ -5,8 +5,8 @@ each into ``OUT/seed_N/`` exactly as ``--seed N --out OUT/seed_N`` would
 (the ABCF centres, or with ``controller="lqr"`` the LQR's weights)
 (:func:`tuning.job.run_into_folder`; the same centres, costs and evaluation
 to the last bit, since the tuning never depends on the number of threads),
-``processes`` at a time in a :class:`concurrent.futures.ProcessPoolExecutor`
-with one simulation thread each, and then writes the summary set in ``OUT``
+``processes`` at a time in worker processes with one simulation thread each
+(:func:`model.workbench.processes.run_in_processes`), and then writes the summary set in ``OUT``
 (:mod:`tuning.seeds.summary`: ``seeds_summary.json``, ``.csv``, ``.mat``,
 ``seeds_report.pdf``, then ``seeds_manifest.json``). ``OUT`` is locked for
 the whole run (:class:`model.workbench.outputs.FolderLock`) and each seed's folder by
@@ -30,11 +30,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-import multiprocessing
-import queue as queue_module
-import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -43,6 +39,7 @@ from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
 from model.workbench.files import jsonable
 from model.workbench.outputs import FolderLock, verify_file_set, write_file_set
+from model.workbench.processes import run_in_processes
 from model.parameters import Parameters
 
 from tuning.results import MANIFEST_NAME, RESULT_NAME, STATUS_OK, read_tuned_result
@@ -128,54 +125,21 @@ def seed_status(folder: str | Path, settings: TuningSettings, parameters: Parame
     return "empty"
 
 
-# --------------------------------------------------------------------------
-# the worker (a separate process)
-# --------------------------------------------------------------------------
-_PROGRESS: list = []  # the worker process's progress queue (set by _init_worker)
-
-
-def _init_worker(progress_queue: Any) -> None:
-    _PROGRESS[:] = [progress_queue]
-
-
 def _run_seed(out: str, settings: TuningSettings, parameters: Parameters, resume: bool,
-              pdf: bool, command: str, compile: CompileOptions | None) -> tuple[int, str]:
-    """Run one seed into ``out`` (in a worker process); returns (seed, status)."""
-    from model.workbench.signals import interrupts_raised
+              pdf: bool, command: str, compile: CompileOptions | None) -> str:
+    """Run one seed into ``out`` (a task of a worker process); returns its status."""
+    from model.workbench.processes import send_message
 
     from tuning.job import run_into_folder
 
-    q = _PROGRESS[0] if _PROGRESS else None
     seed = settings.seed
 
     def progress(state, best):
-        if q is not None:
-            q.put((seed, int(state.cycle)))
+        send_message((seed, int(state.cycle)))
 
-    with interrupts_raised():
-        job, _ = run_into_folder(out, settings, parameters, command=command, workers=1,
-                                 resume=resume, progress=progress, pdf=pdf, compile=compile)
-    return seed, job.result.status
-
-
-def _pump(q: Any, on_cycle: Callable[[int, int], None] | None, stop: threading.Event) -> None:
-    while not stop.is_set():
-        try:
-            seed, cycle = q.get(timeout=0.1)
-        except queue_module.Empty:
-            continue
-        except (EOFError, OSError):
-            return
-        if on_cycle is not None:
-            on_cycle(seed, cycle)
-
-
-def _stop_workers(pool: ProcessPoolExecutor) -> None:
-    """SIGTERM to this pool's worker processes (they stop at their last checkpoint)."""
-    for p in list(getattr(pool, "_processes", {}).values()):
-        if p.is_alive():
-            p.terminate()
-    pool.shutdown(wait=True, cancel_futures=True)
+    job, _ = run_into_folder(out, settings, parameters, command=command, workers=1,
+                             resume=resume, progress=progress, pdf=pdf, compile=compile)
+    return job.result.status
 
 
 def run_seeds(out: str | Path, settings: TuningSettings | None = None,
@@ -300,43 +264,17 @@ def _run_on_cluster(client, out, settings, parameters, todo, status, pdf, comman
 
 def _run_parallel(out, settings, parameters, todo, status, n_proc, pdf, command, compile,
                   on_cycle, on_seed) -> None:
-    ctx = multiprocessing.get_context("spawn")  # no inherited threads, locks or CasADi state
-    q = ctx.Queue()
-    stop = threading.Event()
-    pump = threading.Thread(target=_pump, args=(q, on_cycle, stop), daemon=True)
-    pump.start()
-    pool = ProcessPoolExecutor(max_workers=n_proc, mp_context=ctx, initializer=_init_worker,
-                               initargs=(q,))
-    try:
-        futures = {pool.submit(_run_seed, str(out / seed_folder_name(s)),
-                               replace(settings, seed=s), parameters,
-                               status[s] == "checkpoint", pdf,
-                               f"{command} [seed {s}]".strip(), compile): s for s in todo}
-        pending = set(futures)
-        while pending:
-            done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
-            for f in done:
-                s = futures[f]
-                try:
-                    _, st = f.result()
-                except ValueError as exc:
-                    raise ValueError(f"seed {s}: {exc}") from None
-                except KeyboardInterrupt:
-                    raise
-                except Exception as exc:  # a worker killed, out of memory ...
-                    raise ValueError(f"seed {s}: the run failed ({type(exc).__name__}: "
-                                     f"{exc}); finished seeds are kept: continue with "
-                                     "--resume") from None
-                if on_seed is not None:
-                    on_seed(s, "ran" if st == STATUS_OK else st)
-    except BaseException:
-        _stop_workers(pool)
-        raise
-    finally:
-        pool.shutdown(wait=True)
-        stop.set()
-        pump.join(timeout=2.0)
-        q.close()
+    def done(s: int, st: str) -> None:
+        if on_seed is not None:
+            on_seed(s, "ran" if st == STATUS_OK else st)
+
+    run_in_processes([(s, _run_seed, (str(out / seed_folder_name(s)), replace(settings, seed=s),
+                                      parameters, status[s] == "checkpoint", pdf,
+                                      f"{command} [seed {s}]".strip(), compile))
+                      for s in todo],
+                     done, processes=n_proc, what=lambda s: f"seed {s}",
+                     kept="finished seeds are kept: continue with --resume",
+                     on_message=None if on_cycle is None else lambda m: on_cycle(*m))
 
 
 def _write_summary(out: Path, seeds: Sequence[int], command: str, pdf: bool) -> list[Path]:
