@@ -144,16 +144,33 @@ TUNING_READERS = ("tuning.results", "tuning.result_kinds", "tuning.seeds.summary
 """The modules through which analysis reads tuning results (``abc_result.json``, seeds
 folders); none of them imports the tuning machinery."""
 
+RETUNING = {"analysis.sensitivity": ("tuning.job", "tuning.settings")}
+"""The analysis packages that re-tune, and the tuning library's job entry point they may call
+beyond :data:`TUNING_READERS`: the sensitivity study runs tuning jobs (``docs/sensitivity.md``)."""
+
+
+def _allowed_tuning(module: str) -> tuple[str, ...]:
+    extra = [m for package, ms in RETUNING.items()
+             if module == package or module.startswith(package + ".") for m in ms]
+    return TUNING_READERS + tuple(extra)
+
 
 def test_analysis_reads_tuning_results_only_through_their_readers():
     known = _all_modules()
     bad = {name: sorted(m for m in _imported(path) if m.split(".")[0] == "tuning"
-                        and m not in TUNING_READERS)
+                        and m not in _allowed_tuning(name))
            for name, path in known.items() if name.split(".")[0] == "analysis"}
     assert not {k: v for k, v in bad.items() if v}
     heavy = {"tuning.tune", "tuning.job", "tuning.closed_loop", "tuning.lqr_loop", "tuning.online"}
     for reader in TUNING_READERS:
         assert not _imported(known[reader]) & heavy, reader
+    # the re-tuning packages do import the job entry point (else the exception is stale)
+    for package, modules in RETUNING.items():
+        imported = set().union(*(_imported(p) for n, p in known.items()
+                                 if n == package or n.startswith(package + ".")))
+        assert set(modules) <= imported, (package, sorted(set(modules) - imported))
+    assert _allowed_tuning("analysis.comparison.run") == TUNING_READERS
+    assert "tuning.job" in _allowed_tuning("analysis.sensitivity.study")
 
 
 def test_the_vehicle_imports_nothing_of_the_fuzzy_core():

@@ -1,20 +1,22 @@
 """Sensitivity of the tuned controllers to the settings the paper does not give.
 
-``python -m analysis.sensitivity`` re-tunes ABCF and the LQR with
-``python -m tuning.abc`` at several values of the fuzzy input gains, the
-centre (force) bound, the valve opening limit, the friction and the
-force-loop time constant, over seeds, and writes the ISE reduction and the
-ABCF-against-LQR verdict at each value (``docs/sensitivity.md``).
+``python -m analysis.sensitivity`` re-tunes ABCF and the LQR (the tuning
+library's job, :func:`tuning.job.run_into_folder`) at several values of the
+fuzzy input gains, the centre (force) bound, the valve opening limit, the
+friction and the force-loop time constant, over seeds, and writes the ISE
+reduction and the ABCF-against-LQR verdict at each value
+(``docs/sensitivity.md``).
 
-Modules: :mod:`.study` (the jobs and the summary), :mod:`.run` (running the
-jobs), :mod:`.distributed` (the jobs on a Dask cluster), :mod:`.plots` (the
-PDF pages), :mod:`.files` (the result set), :mod:`.cli`.
+Modules: :mod:`.study` (the jobs, running one, and the summary), :mod:`.run`
+(running the jobs in worker processes), :mod:`.distributed` (the jobs on a
+Dask cluster), :mod:`.plots` (the PDF pages), :mod:`.files` (the result
+set), :mod:`.cli`.
 """
 
 from model.workbench import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
-    "analysis.sensitivity.study": ("PARAMETERS", "Job", "Outcome", "Summary", "plan_jobs",
-                                   "summarise"),
+    "analysis.sensitivity.study": ("PARAMETERS", "Budget", "Job", "Outcome", "Summary",
+                                   "plan_jobs", "run_study_job", "summarise"),
     "analysis.sensitivity.run": ("run_jobs",),
 })

@@ -26,8 +26,8 @@ from model.workbench.progress import progress_bar
 from analysis.options import command_parser
 from analysis.sensitivity.files import MANIFEST, write_outputs
 from analysis.sensitivity.run import run_jobs
-from analysis.sensitivity.study import (CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, plan_jobs,
-                                        summarise)
+from analysis.sensitivity.study import (CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, Budget,
+                                        plan_jobs, summarise)
 
 __all__ = ["build_parser", "parse_values", "main"]
 
@@ -102,7 +102,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=positive_int, default=2,
                    help="tuning processes at once (local runs)")
     add_kernel_argument(p, arithmetic=False)
-    add_scheduler_arguments(p, what="each tuning run (the same tuning.abc command)")
+    add_scheduler_arguments(p, what="each tuning job (the same job as a local run)")
     p.add_argument("--no-pdf", action="store_true", help="skip sensitivity.pdf")
     add_quiet_argument(p)
     return p
@@ -139,16 +139,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     explicit = parse_values(args.values)
     values = {p: explicit.get(p, PARAMETERS[p].values(factors)) for p in parameters}
     cycles = args.cycles if args.cycles is not None else (QUICK["cycles"] if quick else None)
-    extra: list[str] = []
-    if cycles is not None:
-        extra += ["--cycles", str(cycles)]
-    if args.food_sources is not None:
-        extra += ["--food-sources", str(args.food_sources)]
+    budget = Budget(cycles=cycles, food_sources=args.food_sources)
     out = check_output_folder(args.out, "--out")
     cache = check_output_folder(args.cache, "--cache") if args.cache else out / "jobs"
-    jobs = plan_jobs(parameters, values, seeds, controllers, extra)
+    jobs = plan_jobs(parameters, values, seeds, controllers, budget)
     settings = {"parameters": parameters, "values": values, "seeds": list(seeds),
-                "controllers": controllers, "tuning_arguments": extra, "cache": str(cache)}
+                "controllers": controllers, "tuning_arguments": list(budget.arguments()),
+                "cache": str(cache)}
     command = f"python -m {PROG} " + shlex.join(argv)
     with FolderLock(out, "--out"):
         try:

@@ -1,32 +1,29 @@
 """The sensitivity study's tuning jobs on a Dask ``distributed`` cluster (``--scheduler``).
 
 Each job is one task (:func:`job_task`) that runs, on the worker that takes
-it, the same ``python -m tuning.abc`` command as a local run
-(:func:`analysis.sensitivity.study.job_command`, ``--out`` the job's key
-relative to the working folder) in a temporary folder, and returns that
-job folder's files as bytes. The client (:func:`run_on_cluster`) writes
-them into ``CACHE/<key>/`` as each task ends (checkpoints first, the
-result set's manifest last, each file atomically) and reads the outcome
-back with :func:`analysis.sensitivity.study.read_outcome`, so a job's files
-equal those of a local run but for the recorded wall times.
+it, the same job as a local run (:func:`analysis.sensitivity.study.run_study_job`,
+the tuning library's :func:`tuning.job.run_into_folder`) in a temporary
+folder named by the job's key, and returns that job folder's files as bytes
+with the outcome. The client (:func:`run_on_cluster`, through
+:func:`model.workbench.dask.run_tasks`) writes them into ``CACHE/<key>/`` as
+each task ends (checkpoints first, the result set's manifest last, each file
+atomically), so a job's files equal those of a local run but for the
+recorded wall times.
 
 The client sends the job folder's ``checkpoint*.json`` with the task, so a
-stopped job resumes on the worker as it would locally. Only arguments and
-bytes travel; the worker runs the command with its own interpreter and its
-own copy of the workbench. The connection and the worker check are those of
-:mod:`model.workbench.dask` (analysis imports nothing of ``tuning`` but
-:mod:`tuning.results`).
+stopped job resumes on the worker as it would locally. The job (its settings)
+and bytes travel; the worker runs it with its own copy of the workbench. The
+connection and the worker check are those of :mod:`model.workbench.dask`.
 
 A task that fails on the cluster (its worker died twice ...) is the job's
 outcome ``"failed"`` with a one-line error, as a failing local run is; the
 other jobs go on. On SIGINT / SIGTERM the tasks not yet started are
-cancelled; the commands already running on workers finish there, but their
+cancelled; the jobs already running on workers finish there, but their
 files are not written (a rerun runs or resumes them).
 """
 
 from __future__ import annotations
 
-import subprocess
 import tempfile
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
@@ -37,7 +34,7 @@ from model.workbench.files import atomic_write_bytes
 from model.workbench.outputs import FolderLock
 from tuning.results import MANIFEST_NAME
 
-from analysis.sensitivity.study import Job, Outcome, environment, job_command, job_outcome
+from analysis.sensitivity.study import Job, Outcome, run_study_job
 
 __all__ = ["TASK_RETRIES", "job_task", "write_job_folder", "run_on_cluster"]
 
@@ -54,21 +51,21 @@ def _where() -> str:
 
 
 def job_task(job: Job, checkpoints: Mapping[str, bytes], kernel: str = "auto") -> dict[str, Any]:
-    """A task: run ``job``'s command on this worker in a temporary folder.
+    """A task: run ``job`` on this worker in a temporary folder.
 
     Parameters
     ----------
     job : Job
-        The tuning run.
+        The tuning job.
     checkpoints : mapping of file name to bytes
         The client's ``checkpoint*.json`` of the job folder (resume).
     kernel : str
-        ``--kernel`` of the run.
+        The batch kernel of the run.
 
     Returns
     -------
     dict
-        ``returncode``, ``stderr`` (the run's standard error), ``files``
+        ``outcome`` (:func:`~analysis.sensitivity.study.run_study_job`'s), ``files``
         (every file of the job folder: name to bytes) and ``where``.
     """
     with tempfile.TemporaryDirectory(prefix="abcf-sensitivity-") as tmp:
@@ -76,13 +73,10 @@ def job_task(job: Job, checkpoints: Mapping[str, bytes], kernel: str = "auto") -
         folder.mkdir()
         for name, data in checkpoints.items():
             (folder / Path(name).name).write_bytes(data)
-        proc = subprocess.run(job_command(job, bool(checkpoints), kernel), cwd=tmp,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                              env=environment())
+        outcome = run_study_job(job, folder, kernel)
         files = {p.name: p.read_bytes() for p in sorted(folder.iterdir())
                  if p.is_file() and not p.name.startswith(".")}
-    return {"returncode": proc.returncode, "stderr": proc.stderr, "files": files,
-            "where": _where()}
+    return {"outcome": outcome, "files": files, "where": _where()}
 
 
 def write_job_folder(folder: Path, files: Mapping[str, bytes]) -> None:
@@ -136,7 +130,7 @@ def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
     scheduler : str or distributed.Client
         The scheduler's address, or a client connected to it.
     kernel : str
-        ``--kernel`` of every run.
+        The batch kernel of every job (not part of the job key).
     timeout : float, optional
         [s] for the scheduler to answer and for a worker to join (default
         :data:`model.workbench.dask.SCHEDULER_TIMEOUT`).
@@ -164,7 +158,7 @@ def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
     def write(job: Job, got: dict[str, Any]) -> None:
         folder = cache_dir / job.key
         write_job_folder(folder, got["files"])
-        outcomes[job.key] = job_outcome(folder, got["returncode"], got["stderr"])
+        outcomes[job.key] = got["outcome"]
 
     def failed(job: Job, exc: Exception) -> None:
         outcomes[job.key] = Outcome("failed", error=task_failure(exc))

@@ -1,23 +1,23 @@
-"""Running the sensitivity study's tuning jobs: here, several processes at once, or on Dask.
+"""Running the sensitivity study's tuning jobs: in worker processes, or on Dask.
 
 :func:`run_jobs` reads back every job already finished in the cache folder,
-then runs the others, each as ``python -m tuning.abc`` in its own process
-(:func:`analysis.sensitivity.study.job_command`), or as one task each on a
+then runs the others, each by the tuning library's job function
+(:func:`analysis.sensitivity.study.run_study_job`, which calls
+:func:`tuning.job.run_into_folder`), several at
+once in worker processes with one simulation thread each
+(:func:`model.workbench.processes.run_in_processes`), or as one task each on a
 Dask cluster (:mod:`analysis.sensitivity.distributed`).
 """
 
 from __future__ import annotations
 
-import signal
-import subprocess
-import threading
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
+from model.workbench.processes import run_in_processes
+
 from analysis.sensitivity.distributed import run_on_cluster
-from analysis.sensitivity.study import (Job, Outcome, environment, job_command, job_outcome,
-                                        read_outcome)
+from analysis.sensitivity.study import Job, Outcome, one_line, read_outcome, run_study_job
 
 __all__ = ["run_jobs"]
 
@@ -35,11 +35,11 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
     cache_dir : Path
         Holds one folder per job key.
     workers : int
-        Tuning processes at once (each with one thread).
+        Worker processes at once (each with one simulation thread).
     progress : callable, optional
         ``progress(done, total)`` after each job.
     kernel : {"auto", "simd", "scalar"}
-        ``--kernel`` of every run (not part of the job key).
+        The batch kernel of every job (not part of the job key).
     scheduler : str or distributed.Client, optional
         Run each job as one task on this Dask cluster
         (:mod:`analysis.sensitivity.distributed`); ``workers`` is then unused.
@@ -52,11 +52,11 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
         Outcome by job key. A job that fails is an outcome ``"failed"``
         with its message; the others go on.
 
-    Notes
-    -----
-    On SIGINT / SIGTERM (``KeyboardInterrupt`` in the main thread) the
-    running jobs get SIGTERM, so each writes its checkpoint, and the
-    interrupt is raised again once they have stopped.
+    Raises
+    ------
+    KeyboardInterrupt
+        SIGINT / SIGTERM: every worker process got SIGTERM and stopped, each
+        running job at its last checkpoint (the next call resumes them).
     """
     unique = {j.key: j for j in jobs}
     outcomes: dict[str, Outcome] = {}
@@ -75,42 +75,14 @@ def run_jobs(jobs: Iterable[Job], cache_dir: Path, workers: int = 1,
         return outcomes
     if progress:
         progress(count, total)
-    running: set[subprocess.Popen] = set()
-    lock = threading.Lock()
-    stopping = threading.Event()
 
-    def run(job: Job) -> Outcome:
-        folder = cache_dir / job.key
-        folder.mkdir(parents=True, exist_ok=True)
-        cmd = job_command(job, any(folder.glob("checkpoint*.json")), kernel)
-        with lock:
-            if stopping.is_set():
-                return Outcome("failed", error="stopped")
-            proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                    text=True, env=environment(), start_new_session=True,
-                                    cwd=cache_dir)
-            running.add(proc)
-        try:
-            _, err = proc.communicate()
-        finally:
-            with lock:
-                running.discard(proc)
-        return job_outcome(folder, proc.returncode, err)
+    def finished(job: Job, outcome: Outcome) -> None:
+        outcomes[job.key] = outcome
 
-    pool = ThreadPoolExecutor(max_workers=max(1, int(workers)))
-    try:
-        futures = {pool.submit(run, job): job for job in todo}
-        for future in as_completed(futures):
-            outcomes[futures[future].key] = future.result()
-            count += 1
-            if progress:
-                progress(count, total)
-    except KeyboardInterrupt:
-        stopping.set()
-        with lock:
-            for proc in running:
-                proc.send_signal(signal.SIGTERM)
-        raise
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+    def failed(job: Job, exc: Exception) -> None:  # the worker died (out of memory ...)
+        outcomes[job.key] = Outcome("failed", error=f"the run failed ({one_line(exc)})")
+
+    run_in_processes([(job, run_study_job, (job, cache_dir / job.key, kernel)) for job in todo],
+                     finished, processes=max(1, int(workers)), on_error=failed,
+                     progress=None if not progress else lambda n, _: progress(count + n, total))
     return outcomes

@@ -1,19 +1,20 @@
 """The sensitivity study: which tuning jobs to run, and what they say.
 
-The jobs are run by :func:`analysis.sensitivity.run.run_jobs`.
+One job is run by :func:`run_study_job` (the tuning library's
+:func:`tuning.job.run_into_folder`), the study's jobs by
+:func:`analysis.sensitivity.run.run_jobs`.
 
-Each point of the study is one tuning run, ``python -m tuning.abc`` with one
-setting the paper does not give changed (:data:`PARAMETERS`), for one seed
-and one controller. The runs are separate processes writing their own result
-sets (:mod:`tuning.results`) into a job folder named by a hash of their
-arguments and of the source that shapes the numbers (:func:`job_key`), so
+Each point of the study is one tuning job, the job of ``python -m tuning.abc``
+with one setting the paper does not give changed (:data:`PARAMETERS`), for one
+seed and one controller: its :class:`tuning.settings.TuningSettings` and the
+plant parameters it overrides (``--set NAME=VALUE``). Each job writes its own
+result set (:mod:`tuning.results`) into a job folder named by a hash of its
+settings, its parameter overrides and the source that shapes the numbers
+(:func:`job_key`), so a finished job is read back, never rerun (the study
+resumes from its job folders, and a job stopped half-way resumes from its own
+checkpoint).
 
-- a finished job is read back, never rerun (the study resumes from its job
-  folders, and a job stopped half-way resumes from its own checkpoint);
-- analysis keeps to its one import from the tuning package,
-  :mod:`tuning.results` (``docs/architecture.md``).
-
-The setting's nominal value gives the same arguments as no setting, so the
+The setting's nominal value gives the same settings as no setting, so the
 nominal runs are shared by every parameter. A parameter that does not apply
 to a controller (the fuzzy input gains for the LQR) gives that controller's
 nominal run at every value.
@@ -22,29 +23,28 @@ nominal run at every value.
 from __future__ import annotations
 
 import hashlib
+import json
 import math
-import os
-import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from model.compute.compiled import CompileOptions
 from model.controllers.abcf import ClosedLoopSettings
-from model.workbench.files import package_versions
 from model.parameters import Parameters
+from model.roads.profiles import TRAINING_FREQUENCY
+from model.workbench.files import jsonable, package_versions
 from model.workbench.fingerprint import source_fingerprint
 
-__all__ = ["Setting", "PARAMETERS", "CONTROLLERS", "DEFAULT_FACTORS", "QUICK", "Job",
-           "Outcome", "plan_jobs", "job_key", "job_command", "job_outcome",
-           "read_outcome", "Summary", "summarise", "code_fingerprint", "EXIT_NO_FINITE_COST",
-           "environment"]
+from tuning.settings import DEFAULT_BOUNDS, TuningSettings
+
+__all__ = ["Setting", "PARAMETERS", "CONTROLLERS", "DEFAULT_FACTORS", "QUICK", "Budget", "Job",
+           "Outcome", "base_settings", "plan_jobs", "job_key", "read_outcome", "run_study_job",
+           "one_line", "Summary", "summarise", "code_fingerprint"]
 
 _ROOT = Path(__file__).resolve().parents[2]
-
-EXIT_NO_FINITE_COST = 3
-"""Exit code of ``python -m tuning.abc`` when no candidate had a finite cost."""
 
 CONTROLLERS = ("abcf", "lqr")
 """Controllers re-tuned at every point (``python -m tuning.abc --controller``)."""
@@ -54,6 +54,11 @@ DEFAULT_FACTORS = (0.25, 0.5, 1.0, 2.0, 4.0)
 
 QUICK = {"factors": (0.5, 1.0, 2.0), "seeds": (0,), "cycles": 5}
 """``--quick``: three values per setting, one seed, 5 ABC cycles."""
+
+Variation = Callable[[TuningSettings, float], tuple[TuningSettings, dict[str, float],
+                                                    tuple[str, ...]]]
+"""A setting's value applied to a job: ``(settings, value) -> (settings, parameter
+overrides, the equivalent python -m tuning.abc arguments)``."""
 
 
 @dataclass(frozen=True)
@@ -71,17 +76,19 @@ class Setting:
     scale : float
         Factor from SI to the unit of ``label`` (e.g. 1000 for mm).
     abcf : callable
-        Value -> the ``tuning.abc`` arguments for the ABCF run.
+        ``(settings, value) -> (settings, overrides, arguments)`` of the ABCF
+        job: its tuning settings, its plant parameter overrides (flat names)
+        and the equivalent ``tuning.abc`` arguments.
     lqr : callable or None
-        Value -> the arguments for the LQR run; None: not an LQR setting.
+        The same for the LQR job; None: not an LQR setting.
     """
 
     name: str
     label: str
     nominal: float
     scale: float
-    abcf: Callable[[float], tuple[str, ...]]
-    lqr: Callable[[float], tuple[str, ...]] | None = None
+    abcf: Variation
+    lqr: Variation | None = None
 
     def values(self, factors: Sequence[float] = DEFAULT_FACTORS) -> tuple[float, ...]:
         """The study's values: ``factors`` times the nominal value.
@@ -98,9 +105,10 @@ class Setting:
         """
         return tuple(float(f) * self.nominal for f in factors)
 
-    def arguments(self, controller: str, value: float) -> tuple[str, ...]:
-        """The ``tuning.abc`` arguments that set ``value`` for ``controller``
-        (none at the nominal value, or when the setting does not apply).
+    def vary(self, controller: str, value: float, settings: TuningSettings
+             ) -> tuple[TuningSettings, dict[str, float], tuple[str, ...]]:
+        """``settings`` with ``value`` set for ``controller`` (unchanged at the nominal
+        value, or when the setting does not apply).
 
         Parameters
         ----------
@@ -108,35 +116,55 @@ class Setting:
             ``"abcf"`` or ``"lqr"``.
         value : float
             The setting's value, in its units.
+        settings : TuningSettings
+            The job's settings without this setting (:func:`base_settings`).
 
         Returns
         -------
-        tuple of str
-            The arguments; empty at the nominal value or when the setting
-            does not apply to ``controller``.
+        settings : TuningSettings
+            The job's settings.
+        overrides : dict of str to float
+            Plant parameters set (flat names of :class:`model.parameters.Parameters`).
+        arguments : tuple of str
+            The equivalent ``tuning.abc`` arguments; empty, as ``overrides``, at the
+            nominal value or when the setting does not apply to ``controller``.
         """
         if math.isclose(value, self.nominal, rel_tol=1e-12, abs_tol=0.0):
-            return ()
+            return settings, {}, ()
         make = self.abcf if controller == "abcf" else self.lqr
-        return () if make is None else make(value)
+        return (settings, {}, ()) if make is None else make(settings, float(value))
 
 
-def _set(name: str) -> Callable[[float], tuple[str, ...]]:
-    return lambda v: ("--set", f"{name}={v!r}")
+def _gain(name: str, option: str) -> Variation:
+    """An input gain of the fuzzy controllers (a field of ClosedLoopSettings)."""
+    return lambda s, v: (replace(s, closed_loop=replace(s.closed_loop, **{name: v})), {},
+                         (option, repr(v)))
+
+
+def _centre_bound(s: TuningSettings, v: float):
+    return replace(s, bounds=(-v, v)), {}, ("--bounds", repr(-v), repr(v))
+
+
+def _force_bound(s: TuningSettings, v: float):
+    return replace(s, lqr=replace(s.lqr, force_bound=v)), {}, ("--force-bound", repr(v))
+
+
+def _set(name: str) -> Variation:
+    """A plant parameter (``--set NAME=VALUE``)."""
+    return lambda s, v: (s, {name: v}, ("--set", f"{name}={v!r}"))
 
 
 def _settings() -> dict[str, Setting]:
     h = Parameters().hydraulics
     cl = ClosedLoopSettings()
-    bound = 500.0   # the centre bound of python -m tuning.abc (--bounds)
+    bound = max(abs(b) for b in DEFAULT_BOUNDS)   # the centre bound of python -m tuning.abc
     return {s.name: s for s in (
         Setting("g_e", "error gain g_e [1/m]", float(cl.gain_e), 1.0,
-                lambda v: ("--gain-e", repr(v))),
+                _gain("gain_e", "--gain-e")),
         Setting("g_de", "error-rate gain g_de [s/m]", float(cl.gain_de), 1.0,
-                lambda v: ("--gain-de", repr(v))),
-        Setting("bound", "centre bound = force bound [N]", bound, 1.0,
-                lambda v: ("--bounds", repr(-v), repr(v)),
-                lambda v: ("--force-bound", repr(v))),
+                _gain("gain_de", "--gain-de")),
+        Setting("bound", "centre bound = force bound [N]", bound, 1.0, _centre_bound,
+                _force_bound),
         Setting("x_v_max", "valve opening limit x_v,max [mm]", h.x_v_max, 1e3,
                 _set("x_v_max"), _set("x_v_max")),
         Setting("mu", "friction mu [N]", h.mu, 1.0, _set("mu"), _set("mu")),
@@ -147,6 +175,88 @@ def _settings() -> dict[str, Setting]:
 
 PARAMETERS: Mapping[str, Setting] = _settings()
 """The settings varied, by name (``docs/sensitivity.md``)."""
+
+
+@dataclass(frozen=True)
+class Budget:
+    """What every job of the study changes in the defaults of ``python -m tuning.abc``.
+
+    Attributes
+    ----------
+    cycles : int or None
+        ABC cycles (``--cycles``); None: the default, 30.
+    food_sources : int or None
+        Food sources (``--food-sources``); None: the default, 20.
+    horizon : float or None
+        Training horizon [s] (``--horizon``); None: the default, three periods.
+    """
+
+    cycles: int | None = None
+    food_sources: int | None = None
+    horizon: float | None = None
+
+    def changes(self) -> dict[str, Any]:
+        """The :class:`tuning.settings.TuningSettings` keywords of the budget.
+
+        Returns
+        -------
+        dict
+            ``cycles``, ``n_food`` and ``periods`` [periods of the training road], those set.
+        """
+        out: dict[str, Any] = {}
+        if self.cycles is not None:
+            out["cycles"] = self.cycles
+        if self.food_sources is not None:
+            out["n_food"] = self.food_sources
+        if self.horizon is not None:
+            out["periods"] = self.horizon * TRAINING_FREQUENCY   # as tuning.abc --horizon
+        return out
+
+    def arguments(self) -> tuple[str, ...]:
+        """The equivalent ``tuning.abc`` arguments.
+
+        Returns
+        -------
+        tuple of str
+            ``--cycles N``, ``--food-sources N``, ``--horizon S``, those set.
+        """
+        out: tuple[str, ...] = ()
+        if self.cycles is not None:
+            out += ("--cycles", str(self.cycles))
+        if self.food_sources is not None:
+            out += ("--food-sources", str(self.food_sources))
+        if self.horizon is not None:
+            out += ("--horizon", repr(float(self.horizon)))
+        return out
+
+
+def base_settings(controller: str, seed: int, budget: Budget = Budget()) -> TuningSettings:
+    """The settings of ``python -m tuning.abc [--controller lqr] --seed SEED`` with ``budget``.
+
+    Parameters
+    ----------
+    controller : str
+        ``"abcf"`` (:meth:`TuningSettings.main_job`) or ``"lqr"``
+        (:meth:`TuningSettings.literal`, tuned jointly, force bound the largest
+        centre bound).
+    seed : int
+        The tuning's seed.
+    budget : Budget
+        The cycles, food sources and horizon.
+
+    Returns
+    -------
+    TuningSettings
+        The job's settings before the setting the study varies.
+    """
+    if controller == "abcf":
+        return TuningSettings.main_job(seed=int(seed), **budget.changes())
+    if controller == "lqr":
+        d = TuningSettings()
+        force = max(abs(float(b)) for b in d.bounds)
+        return TuningSettings.literal(controller="lqr", mode="joint", seed=int(seed),
+                                      lqr=replace(d.lqr, force_bound=force), **budget.changes())
+    raise ValueError(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLERS)}")
 
 
 def code_fingerprint() -> str:
@@ -162,13 +272,18 @@ def code_fingerprint() -> str:
     return source_fingerprint(_ROOT, ("model", "fuzzy", "tuning"))
 
 
-def job_key(arguments: Sequence[str], code: str, versions: Mapping[str, str]) -> str:
-    """Name of a job's folder: a hash of its arguments, the code and the package versions.
+def job_key(settings: TuningSettings, overrides: Mapping[str, float], code: str,
+            versions: Mapping[str, str]) -> str:
+    """Name of a job's folder: a hash of its settings, its parameter overrides, the code and
+    the package versions.
 
     Parameters
     ----------
-    arguments : sequence of str
-        The ``tuning.abc`` arguments of the job.
+    settings : TuningSettings
+        The job's settings, hashed in their canonical form
+        (:meth:`TuningSettings.to_dict`, as ``abc_result.json`` records them).
+    overrides : mapping of str to float
+        Plant parameters the job sets (flat names).
     code : str
         The code's fingerprint (:func:`code_fingerprint`).
     versions : mapping of str to str
@@ -177,15 +292,18 @@ def job_key(arguments: Sequence[str], code: str, versions: Mapping[str, str]) ->
     Returns
     -------
     str
-        20 hexadecimal digits of the SHA-256 of the three.
+        20 hexadecimal digits of the SHA-256 of the four.
     """
-    text = repr((tuple(arguments), code, sorted(versions.items())))
+    text = json.dumps(jsonable({"settings": settings.to_dict(),
+                                "overrides": {k: float(v) for k, v in overrides.items()},
+                                "code": code, "versions": dict(versions)}),
+                      sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 @dataclass(frozen=True)
 class Job:
-    """One tuning run of the study.
+    """One tuning job of the study.
 
     Attributes
     ----------
@@ -197,8 +315,14 @@ class Job:
         Its value [SI units].
     seed : int
         The tuning's seed.
+    settings : TuningSettings
+        The job's tuning settings.
+    overrides : tuple of (str, float)
+        Plant parameters it sets (flat names of :class:`model.parameters.Parameters`,
+        sorted), on the paper's.
     arguments : tuple of str
-        The ``tuning.abc`` arguments, without ``--out``.
+        The equivalent ``python -m tuning.abc`` arguments, without ``--out``
+        (recorded in ``sensitivity.json`` and in the job's ``abc_result.json``).
     key : str
         The job folder's name (:func:`job_key`).
     """
@@ -207,13 +331,53 @@ class Job:
     parameter: str
     value: float
     seed: int
+    settings: TuningSettings
+    overrides: tuple[tuple[str, float], ...]
     arguments: tuple[str, ...]
     key: str
+
+    def parameters(self) -> Parameters:
+        """The plant parameters of the job's training runs.
+
+        Returns
+        -------
+        Parameters
+            The paper's, with :attr:`overrides`.
+
+        Raises
+        ------
+        ValueError
+            For a non-physical value.
+        """
+        return Parameters().with_overrides(dict(self.overrides))
+
+    def command(self, resume: bool = False, kernel: str = "auto") -> str:
+        """The ``python -m tuning.abc`` command equivalent to the job, as its result records it.
+
+        ``--out`` is the job's key, relative, so that the command is the same
+        wherever the job runs (here or on a Dask worker); ``--kernel`` is not
+        part of the key (every kernel gives the same results to the last bit).
+
+        Parameters
+        ----------
+        resume : bool
+            The job continues from its folder's checkpoint (``--resume``).
+        kernel : str
+            The batch kernel (``--kernel``).
+
+        Returns
+        -------
+        str
+            The command line.
+        """
+        return " ".join(["python -m tuning.abc", *self.arguments, "--workers", "1", "--no-pdf",
+                         "--quiet", "--kernel", str(kernel), "--out", self.key,
+                         *(("--resume",) if resume else ())])
 
 
 def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
               seeds: Sequence[int], controllers: Sequence[str] = CONTROLLERS,
-              extra: Sequence[str] = (), code: str | None = None,
+              budget: Budget = Budget(), code: str | None = None,
               versions: Mapping[str, str] | None = None) -> list[Job]:
     """Every (controller, parameter, value, seed) of the study.
 
@@ -227,8 +391,8 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
         The tuning seeds of every (controller, parameter, value).
     controllers : sequence of str
         Among :data:`CONTROLLERS`.
-    extra : sequence of str
-        Arguments given to every run (the budget, ``--cycles 5`` ...).
+    budget : Budget
+        What every job changes in the defaults (``--cycles 5`` ...).
     code : str, optional
         The code's fingerprint in the keys (default
         :func:`code_fingerprint`).
@@ -239,7 +403,12 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
     Returns
     -------
     list of Job
-        Jobs with equal arguments share one key (and one run).
+        Jobs with equal settings and overrides share one key (and one run).
+
+    Raises
+    ------
+    ValueError
+        An unknown controller, or a value the tuning settings refuse.
     """
     code = code if code is not None else code_fingerprint()
     versions = versions if versions is not None else package_versions()
@@ -247,15 +416,18 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
     for controller in controllers:
         if controller not in CONTROLLERS:
             raise ValueError(f"unknown controller {controller!r}; valid: {', '.join(CONTROLLERS)}")
+        kind = () if controller == "abcf" else ("--controller", controller)
         for name in parameters:
             setting = PARAMETERS[name]
             for value in values[name]:
                 for seed in seeds:
-                    kind = () if controller == "abcf" else ("--controller", controller)
-                    args = (*kind, "--seed", str(int(seed)),
-                            *setting.arguments(controller, value), *extra)
-                    jobs.append(Job(controller, name, float(value), int(seed), args,
-                                    job_key(args, code, versions)))
+                    settings, overrides, args = setting.vary(
+                        controller, value, base_settings(controller, seed, budget))
+                    jobs.append(Job(controller, name, float(value), int(seed), settings,
+                                    tuple(sorted(overrides.items())),
+                                    (*kind, "--seed", str(int(seed)), *args,
+                                     *budget.arguments()),
+                                    job_key(settings, overrides, code, versions)))
     return jobs
 
 
@@ -274,7 +446,7 @@ class Outcome:
         Reduction of the mean normalised ISE (the tuning objective) [%];
         NaN unless ``ok``.
     error : str
-        Why a run failed (its last line of standard error).
+        Why a run failed (one line), or the message of a run without a finite cost.
     """
 
     status: str
@@ -294,93 +466,94 @@ def read_outcome(folder: Path) -> Outcome | None:
     Returns
     -------
     Outcome or None
-        From its ``abc_result.json``: the ISE reductions [%], or the
-        run's status and message when it found no result.
+        From its ``abc_result.json`` (its result set's manifest checked): the ISE
+        reductions [%], or the status ``"no finite cost"`` with its one line.
     """
-    import json
-
-    from tuning.results import read_lqr_result, read_result
+    from model.workbench.outputs import verify_file_set
+    from tuning.results import MANIFEST_NAME, STATUS_OK, read_lqr_result, read_result
 
     path = folder / "abc_result.json"
     if not path.is_file():
         return None
     try:
-        lqr = json.loads(path.read_text(encoding="utf-8")).get("controller") == "lqr"
+        raw = json.loads(path.read_text(encoding="utf-8"))
+        status = raw.get("status", STATUS_OK)
+        if status != STATUS_OK:   # a finished run without a finite cost: its set, checked
+            verify_file_set(folder, MANIFEST_NAME)
+            colony = (raw.get("stats") or {}).get("colonies_without_finite_cost")
+            return Outcome(str(status), error=f"no finite cost: every candidate of colony "
+                                              f"{colony if colony is not None else '?'} was "
+                                              "rejected (diverged or |P_L| > P_s)")
+        lqr = raw.get("controller") == "lqr"
         data = (read_lqr_result(path) if lqr else read_result(path)).data
     except (OSError, ValueError, AttributeError):
         return None   # not a finished, complete result set: run (or resume) the job
-    if data.get("status", "ok") != "ok":
-        return Outcome(str(data.get("status")), error=str(data.get("message", "")))
     passive, tuned = data["passive_ise"], data["tuned_ise"]
     ratio = {k: float(tuned[k]) / float(passive[k]) for k in passive}
     return Outcome("ok", {k: 100.0 * (1.0 - r) for k, r in ratio.items()},
                    100.0 * (1.0 - float(np.mean(list(ratio.values())))))
 
 
-def environment() -> dict[str, str]:
-    """This process's environment with the repository first on ``PYTHONPATH``.
+def one_line(exc: BaseException) -> str:
+    """The one line an outcome ``"failed"`` gives for ``exc``.
+
+    Parameters
+    ----------
+    exc : BaseException
+        What the job raised.
 
     Returns
     -------
-    dict of str to str
-        The environment of a job's process.
+    str
+        The first line of a ValueError's message (the refusals of the library),
+        else ``TYPE: first line``.
     """
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(_ROOT), *filter(None, [env.get("PYTHONPATH")])])
-    return env
+    first = (str(exc).splitlines() or [""])[0]
+    return first if isinstance(exc, ValueError) else f"{type(exc).__name__}: {first}"
 
 
-def job_command(job: Job, resume: bool, kernel: str = "auto") -> list[str]:
-    """The ``tuning.abc`` command of ``job``, run in the folder holding its job folder.
+def run_study_job(job: Job, folder: str | Path, kernel: str = "auto") -> Outcome:
+    """Run ``job`` into ``folder`` in this process, or continue it from the folder's checkpoint.
 
-    ``--out`` is the job's key, relative, so that the command a run records
-    is the same wherever it runs (here or on a Dask worker); ``--kernel``
-    is not part of the key (every kernel gives the same results to the last bit).
+    The job runs as ``python -m tuning.abc`` would run :meth:`Job.command`
+    (:func:`tuning.job.run_into_folder`: one simulation thread, no PDF; the
+    command recorded is that one).
 
     Parameters
     ----------
     job : Job
-        The tuning run.
-    resume : bool
-        Add ``--resume`` (continue from the job folder's checkpoint).
-    kernel : str
-        ``--kernel`` of the run.
-
-    Returns
-    -------
-    list of str
-        The command, ``sys.executable`` first.
-    """
-    return [sys.executable, "-m", "tuning.abc", *job.arguments, "--workers", "1",
-            "--no-pdf", "--quiet", "--kernel", str(kernel), "--out", job.key,
-            *(("--resume",) if resume else ())]
-
-
-def job_outcome(folder: Path, returncode: int, stderr: str) -> Outcome:
-    """The outcome of a job whose process ended with ``returncode`` and ``stderr``.
-
-    Parameters
-    ----------
-    folder : Path
-        The job folder.
-    returncode : int
-        The process's exit code.
-    stderr : str
-        Its standard error.
+        The tuning job.
+    folder : str or Path
+        Its job folder (made if missing); a ``checkpoint*.json`` there is resumed.
+    kernel : {"auto", "simd", "scalar"}
+        The batch kernel (not part of the job's key: the same results to the last bit).
 
     Returns
     -------
     Outcome
-        The folder's outcome (:func:`read_outcome`) after exit code 0 or
-        :data:`EXIT_NO_FINITE_COST`; otherwise ``"failed"`` with the last line of
-        ``stderr`` (or the exit code).
+        The folder's outcome (:func:`~analysis.sensitivity.study.read_outcome`), also
+        for a run without a finite cost; ``"failed"`` with a one-line error for a
+        job that raised (a non-physical value ...).
+
+    Raises
+    ------
+    KeyboardInterrupt
+        SIGINT, or SIGTERM as :class:`model.workbench.signals.Terminated`: the
+        job's checkpoint of its last cycle is kept.
     """
-    if returncode in (0, EXIT_NO_FINITE_COST):
-        got = read_outcome(folder)
-        if got is not None:
-            return got
-    lines = [ln for ln in stderr.splitlines() if ln.strip()]
-    return Outcome("failed", error=(lines[-1] if lines else f"exit code {returncode}"))
+    from tuning.job import run_into_folder
+
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        resume = any(folder.glob("checkpoint*.json"))
+        run_into_folder(folder, job.settings, job.parameters(),
+                        command=job.command(resume, kernel), workers=1, resume=resume,
+                        pdf=False, compile=CompileOptions(kernel=kernel))
+    except Exception as exc:  # a value refused, a run that failed: this job's outcome
+        return Outcome("failed", error=one_line(exc))
+    got = read_outcome(folder)
+    return got if got is not None else Outcome("failed", error=f"no result in {folder}")
 
 
 @dataclass(frozen=True)

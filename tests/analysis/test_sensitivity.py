@@ -1,6 +1,12 @@
 """analysis.sensitivity: the jobs, their statistics, the files, the command line."""
 
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -8,11 +14,15 @@ import pytest
 from analysis.sensitivity.cli import parse_values
 from model.workbench.cli import parse_seeds
 from analysis.sensitivity.run import run_jobs
-from analysis.sensitivity.study import PARAMETERS, Job, Outcome, job_key, plan_jobs, summarise
+from analysis.sensitivity.study import (PARAMETERS, Budget, Job, Outcome, job_key, plan_jobs,
+                                        run_study_job, summarise)
 from model.workbench.outputs import verify_file_set
-from tests.cli import run_in_process
+from tests.cli import ROOT, run_in_process
+from tuning.results import MANIFEST_NAME
+from tuning.settings import TuningSettings
 
 TINY = ["--cycles", "1", "--food-sources", "2", "--quiet"]
+SMALL = Budget(cycles=1, food_sources=2)
 
 
 def test_seeds_are_ranges_and_lists():
@@ -40,7 +50,34 @@ def test_the_nominal_run_is_shared_and_lqr_ignores_the_fuzzy_gains():
     lqr_ge = {j.key for j in jobs if j.controller == "lqr" and j.parameter == "g_e"}
     assert len(lqr_ge) == 1                                    # g_e does not apply to the LQR
     assert len({j.key for j in jobs}) == 5                     # abcf: 3, lqr: nominal + mu/2
-    assert job_key(("--seed", "0"), "c", {}) != job_key(("--seed", "0"), "d", {})
+    s = TuningSettings.main_job()
+    keys = {job_key(s, {}, "c", {}), job_key(s, {}, "d", {}), job_key(s, {"mu": 10.0}, "c", {}),
+            job_key(replace(s, seed=1), {}, "c", {}), job_key(s, {}, "c", {"numpy": "2"})}
+    assert len(keys) == 5                      # settings, overrides, code and versions all count
+    assert job_key(s, {}, "c", {}) == job_key(TuningSettings.main_job(), {}, "c", {})
+
+
+def test_each_job_has_the_settings_of_the_tuning_abc_command_it_records():
+    """The job's settings and parameters are those python -m tuning.abc makes of its
+    arguments, so the study tunes what the subprocesses it replaced tuned, to the last bit."""
+    from model.options import parameters_from_args
+    from tuning.abc import build_parser, settings_from_args
+    values = {p: PARAMETERS[p].values((0.5, 1.0, 4.0)) for p in PARAMETERS}
+    jobs = plan_jobs(list(PARAMETERS), values, [0, 3], budget=Budget(5, 3, 1.5), code="c",
+                     versions={})
+    assert len({j.key for j in jobs}) == 2 * ((1 + 6 * 2) + (1 + 4 * 2))   # nominals shared
+    parser = build_parser()
+    for job in jobs:
+        args = parser.parse_args([*job.arguments, "--out", "x"])
+        settings = settings_from_args(args)
+        assert settings == job.settings, job.arguments
+        assert json.dumps(settings.to_dict()) == json.dumps(job.settings.to_dict())
+        assert parameters_from_args(args).to_flat() == job.parameters().to_flat()
+    bound = next(j for j in jobs if j.parameter == "bound" and j.value == 2000.0
+                 and j.controller == "lqr")
+    assert bound.settings.lqr.force_bound == 2000.0 and bound.overrides == ()
+    mu = next(j for j in jobs if j.parameter == "mu" and j.value == 10.0)
+    assert mu.overrides == (("mu", 10.0),) and mu.parameters().hydraulics.mu == 10.0
 
 
 def _outcome(objective, z1):
@@ -48,7 +85,8 @@ def _outcome(objective, z1):
 
 
 def test_summary_statistics_are_those_of_the_seeds():
-    jobs = [Job(c, "mu", 10.0, s, (), f"{c}{s}") for c in ("abcf", "lqr") for s in (0, 1, 2)]
+    jobs = [Job(c, "mu", 10.0, s, TuningSettings(), (), (), f"{c}{s}")
+            for c in ("abcf", "lqr") for s in (0, 1, 2)]
     a, b = [10.0, 20.0, 60.0], [30.0, 31.0, 32.0]
     outcomes = {f"abcf{s}": _outcome(a[s], 2 * a[s]) for s in range(3)}
     outcomes.update({f"lqr{s}": _outcome(b[s], b[s]) for s in range(3)})
@@ -68,20 +106,56 @@ def test_summary_statistics_are_those_of_the_seeds():
     assert summary.verdicts[0]["winner"] == "lqr"              # 15 against 31, std 7 and 1
 
 
+def _bad_job(good: Job) -> Job:
+    return replace(good, value=-5.0, overrides=(("mu", -5.0),), key="bad")
+
+
+def test_one_job_runs_in_this_process_and_a_bad_value_is_its_outcome(tmp_path):
+    (good,) = plan_jobs(["mu"], {"mu": (10.0,)}, [0], ["abcf"], SMALL)
+    got = run_study_job(good, tmp_path / good.key)
+    assert got.status == "ok" and np.isfinite(got.objective)
+    verify_file_set(tmp_path / good.key, MANIFEST_NAME)
+    record = json.loads((tmp_path / good.key / "abc_result.json").read_text())
+    assert record["command"] == good.command() and record["parameters"]["mu"] == 10.0
+    assert record["settings"] == json.loads(json.dumps(good.settings.to_dict()))
+    assert not (tmp_path / good.key / "abc_report.pdf").exists()
+    bad = run_study_job(_bad_job(good), tmp_path / "bad")
+    assert bad.status == "failed" and "mu" in bad.error and "\n" not in bad.error
+
+
 def test_a_job_that_fails_is_an_outcome_and_the_others_run(tmp_path):
-    good, lqr = plan_jobs(["mu"], {"mu": (20.0,)}, [0], ["abcf", "lqr"],
-                          ["--cycles", "1", "--food-sources", "2"])
-    bad = Job("abcf", "mu", 1.0, 0, ("--set", "mu=-5"), "bad")
+    good, lqr = plan_jobs(["mu"], {"mu": (20.0,)}, [0], ["abcf", "lqr"], SMALL)
     seen = []
-    out = run_jobs([good, bad, lqr], tmp_path, workers=2,
+    out = run_jobs([good, _bad_job(good), lqr], tmp_path, workers=2,
                    progress=lambda d, t: seen.append((d, t)))
     assert out["bad"].status == "failed" and "mu" in out["bad"].error
     for job in (good, lqr):                                   # the LQR result is read too
         assert out[job.key].status == "ok" and np.isfinite(out[job.key].objective)
         assert set(out[job.key].reduction) == {"z_s1", "z_s2", "z_s3", "z_s4", "z_us5"}
-    assert seen[-1] == (3, 3)
+    assert seen[0] == (0, 3) and seen[-1] == (3, 3)
     again = run_jobs([good], tmp_path)                          # read back, not rerun
     assert again[good.key] == out[good.key]
+
+
+def test_a_run_without_a_finite_cost_is_its_own_outcome(tmp_path, monkeypatch):
+    """A job whose colony never got a finite cost writes its result set saying so; the
+    study reads it back as that outcome, not as a failure (and never reruns it)."""
+    from tuning import job as tuning_job
+    from tuning.settings import STATUS_NO_FINITE_COST
+    (good,) = plan_jobs(["mu"], {"mu": (10.0,)}, [0], ["abcf"], SMALL)
+    real = tuning_job.tune
+
+    def hopeless(*args, **kwargs):
+        return replace(real(*args, **kwargs), status=STATUS_NO_FINITE_COST)
+    monkeypatch.setattr(tuning_job, "tune", hopeless)
+    got = run_study_job(good, tmp_path / good.key)
+    assert got.status == STATUS_NO_FINITE_COST and got.error.startswith("no finite cost: ")
+    monkeypatch.undo()
+    stamp = (tmp_path / good.key / "abc_result.json").stat().st_mtime_ns
+    assert run_jobs([good], tmp_path)[good.key] == got
+    assert (tmp_path / good.key / "abc_result.json").stat().st_mtime_ns == stamp
+    summary = summarise([good], {good.key: got})
+    assert summary.rows[0]["failed"] == {"0": got.error}
 
 
 @pytest.fixture
@@ -107,6 +181,42 @@ def test_the_command_writes_a_result_set_and_resumes_from_its_jobs(cli, tmp_path
     stamps = [p.joinpath("abc_result.json").stat().st_mtime_ns for p in jobs]
     assert cli(*args).returncode == 0
     assert [p.joinpath("abc_result.json").stat().st_mtime_ns for p in jobs] == stamps
+
+
+@pytest.mark.slow
+def test_sigterm_checkpoints_the_running_jobs_and_the_same_command_resumes(cli, tmp_path):
+    """SIGTERM once a job has written a checkpoint: the study stops (143) with the job's
+    checkpoint kept and no result; the same command resumes it (a second process)."""
+    out = tmp_path / "out"
+    args = ["--parameters", "mu", "--factors", "1", "--seeds", "0", "--controllers", "abcf",
+            "--cycles", "40", "--food-sources", "6", "--workers", "1", "--no-pdf", "--quiet",
+            "--out", str(out)]
+    proc = subprocess.Popen([sys.executable, "-m", "analysis.sensitivity", *args], cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)},
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not list((out / "jobs").glob("*/checkpoint.json")):
+            assert proc.poll() is None, ("the study ended before the signal", proc.communicate())
+            assert time.monotonic() < deadline, "no checkpoint written within 120 s"
+            time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 143, err
+    assert "interrupted (SIGTERM)" in err and "resume" in err and "Traceback" not in err
+    (job,) = (out / "jobs").iterdir()
+    assert (job / "checkpoint.json").is_file() and not (job / "abc_result.json").exists()
+    assert not (out / "sensitivity.json").exists()
+    res = cli(*args)
+    assert res.returncode == 0, res.stderr
+    record = json.loads((job / "abc_result.json").read_text())
+    assert record["processes"] == 2 and record["command"].endswith(" --resume")
+    assert [j["status"] for j in json.loads((out / "sensitivity.json").read_text())["jobs"]] \
+        == ["ok"]
 
 
 @pytest.mark.parametrize("args, words", [

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 from analysis.sensitivity.run import run_jobs
-from analysis.sensitivity.study import Job, job_command, plan_jobs
+from analysis.sensitivity.study import Budget, plan_jobs
 from model.workbench.outputs import verify_file_set
 from tests.cli import run_in_process
 from tuning.results import MANIFEST_NAME
@@ -16,7 +17,7 @@ from tests.loopback import free_port, local_cluster
 
 distributed = pytest.importorskip("distributed")
 
-TINY = ("--cycles", "1", "--food-sources", "2", "--horizon", "1.5")
+TINY = Budget(cycles=1, food_sources=2, horizon=1.5)
 
 
 @pytest.fixture(scope="module")
@@ -33,13 +34,15 @@ def _without_wall_time(path: Path) -> dict:
 
 def test_the_jobs_on_the_cluster_equal_the_local_runs(cluster, tmp_path):
     jobs = plan_jobs(["mu"], {"mu": (10.0, 20.0)}, [1], ["abcf", "lqr"], TINY)
-    bad = Job("abcf", "mu", 1.0, 0, ("--set", "mu=-5", *TINY), "bad")
+    bad = replace(jobs[0], value=-5.0, overrides=(("mu", -5.0),), key="bad")
     jobs.append(bad)
     seen = []
     remote = run_jobs(jobs, tmp_path / "remote", scheduler=cluster[1], kernel="scalar",
                       progress=lambda d, t: seen.append((d, t)))
     local = run_jobs(jobs, tmp_path / "local", workers=2)
-    assert remote == local and len(remote) == 5       # mu = 20 is the nominal: 4 + the bad one
+    # (repr: a failed outcome's NaN objective, unpickled from a worker, is not == itself)
+    assert repr(sorted(remote.items())) == repr(sorted(local.items()))
+    assert len(remote) == 5                           # mu = 20 is the nominal: 4 + the bad one
     assert remote["bad"].status == "failed" and "mu" in remote["bad"].error
     assert sum(o.status == "ok" for o in remote.values()) == 4
     assert seen[0] == (0, 5) and seen[-1] == (5, 5)
@@ -63,12 +66,12 @@ def test_the_jobs_on_the_cluster_equal_the_local_runs(cluster, tmp_path):
     stamps = {p: p.stat().st_mtime_ns for p in (tmp_path / "remote").glob("*/abc_result.json")}
     again = run_jobs(jobs[:-1], tmp_path / "remote", scheduler=cluster[1])
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
-    assert all(again[k] == remote[k] for k in again)
+    assert all(repr(again[k]) == repr(remote[k]) for k in again)
 
 
 def test_the_kernel_is_in_the_command_not_in_the_key():
     jobs = plan_jobs(["mu"], {"mu": (10.0,)}, [0], ["abcf"], TINY, code="c", versions={})
-    cmd = job_command(jobs[0], resume=True, kernel="simd")
+    cmd = jobs[0].command(resume=True, kernel="simd").split()
     assert cmd[cmd.index("--kernel") + 1] == "simd" and cmd[-1] == "--resume"
     assert cmd[cmd.index("--out") + 1] == jobs[0].key       # relative: the same everywhere
     assert plan_jobs(["mu"], {"mu": (10.0,)}, [0], ["abcf"], TINY, code="c",
