@@ -23,8 +23,8 @@ from model.evaluation.cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MI
                                     default_cases)
 from model.options import add_parameter_arguments, parameters_from_args
 from model.parameters import Parameters
-from model.workbench.cli import (add_output_argument, add_quiet_argument, non_negative_int,
-                                 positive_float, run_main)
+from model.workbench.cli import (add_output_argument, add_quiet_argument, flags_in_errors,
+                                 non_negative_int, positive_float, run_main)
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.progress import progress_bar
 from model.workbench.signals import Terminated
@@ -126,6 +126,8 @@ def _plan(args: argparse.Namespace) -> _Plan:
     return _Plan(params, cases, contenders, out)
 
 
+@flags_in_errors(build_parser, words={"names": "--case", "keep_results=False": "add --no-pdf",
+                                     "lqr_file": "--lqr", "also": "--abc-also"})
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m analysis.compare``: parse, check, call the library, write.
 

@@ -15,7 +15,7 @@ from typing import Sequence
 
 from model.dynamics import build_plant
 from model.options import add_parameter_arguments, add_plant_arguments, parameters_from_args
-from model.workbench.cli import add_output_argument, run_main
+from model.workbench.cli import add_output_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, check_output_folder
 
 from analysis.linear.files import FILE_STEM, FORMATS, MANIFEST, export_linear_system
@@ -56,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+@flags_in_errors(build_parser)
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m analysis.linearize``: parse, export, print the modes.
 

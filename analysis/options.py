@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from model.workbench.cli import ArgumentParser
+from model.workbench.errors import SettingError, prefixed
 from model.controllers.lqr import DEFAULT_FORCE_BOUND
 
 if TYPE_CHECKING:
@@ -107,7 +108,7 @@ ABC_MAX_BYTES = 64 << 20
 """Largest ``--abc`` file read [bytes] (64 MiB; a result is a few hundred KiB)."""
 
 
-def check_abc_file(path: str | Path | None, option: str = "--abc") -> Path | None:
+def check_abc_file(path: str | Path | None, option: str = "abc") -> Path | None:
     """Refuse an ``--abc`` that cannot be an ``abc_result.json``, before it is read.
 
     The same checks and messages as the sweeps
@@ -121,7 +122,9 @@ def check_abc_file(path: str | Path | None, option: str = "--abc") -> Path | Non
     path : path or None
         The file given; None: no file.
     option : str
-        The option named in the messages (``--abc``, ``--lqr``).
+        The setting named in the messages (``abc``, ``lqr_file`` of
+        :func:`analysis.comparison.lineup.default_contenders`; a command names
+        its flag, ``--abc``, ``--lqr``: :func:`model.workbench.cli.flags_in_errors`).
 
     Returns
     -------
@@ -137,15 +140,16 @@ def check_abc_file(path: str | Path | None, option: str = "--abc") -> Path | Non
         return None
     p = Path(path)
     if not str(path).strip():
-        raise ValueError(f"{option} must not be empty")
+        raise SettingError(f"{option} must not be empty", option)
     if p.is_dir():
-        raise ValueError(f"{option} {path} is a folder; expected an abc_result.json file")
+        raise SettingError(f"{option} {path} is a folder; expected an abc_result.json file",
+                           option)
     if p.exists() and not p.is_file():
-        raise ValueError(f"{option} {path} is not a regular file (a device or a pipe?); "
-                         "expected an abc_result.json file")
+        raise SettingError(f"{option} {path} is not a regular file (a device or a pipe?); "
+                           "expected an abc_result.json file", option)
     if p.exists() and p.stat().st_size > ABC_MAX_BYTES:
-        raise ValueError(f"{option} {path} is {p.stat().st_size} bytes; an abc_result.json "
-                         f"is at most {ABC_MAX_BYTES} bytes")
+        raise SettingError(f"{option} {path} is {p.stat().st_size} bytes; an abc_result.json "
+                           f"is at most {ABC_MAX_BYTES} bytes", option)
     return p
 
 
@@ -283,8 +287,8 @@ def add_cache_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGrou
     parser.add_argument("--no-cache", action="store_true", help=no_cache_help)
 
 
-def read_abc_file(path: str | Path) -> "AbcResult":
-    """:func:`tuning.results.read_result` of an ``--abc`` file, every error one line naming it.
+def read_abc_file(path: str | Path, option: str = "abc") -> "AbcResult":
+    """:func:`tuning.results.read_result` of an ``abc`` file, every error one line naming it.
 
     :func:`check_abc_file` first; then the errors of the reader that are not
     already a ``ValueError`` naming the file (a JSON value of the wrong type,
@@ -293,7 +297,9 @@ def read_abc_file(path: str | Path) -> "AbcResult":
     Parameters
     ----------
     path : str or Path
-        The ``--abc`` file.
+        The ``abc_result.json`` of the tuned ABCF centres.
+    option : str
+        The setting named in the messages (:func:`check_abc_file`).
 
     Returns
     -------
@@ -302,33 +308,30 @@ def read_abc_file(path: str | Path) -> "AbcResult":
     Raises
     ------
     ValueError
-        ``--abc FILE cannot be read as an abc_result.json: ...`` and the
-        reader's own messages (which name the file).
+        ``abc FILE cannot be read as an abc_result.json: ...``, a tuned LQR
+        result (``pass it with lqr_file``) and the reader's own messages
+        (which name the file).
     """
-    from tuning.results import read_result
+    from tuning.results import tuned_controller
 
-    check_abc_file(path)
-    try:
-        return read_result(path)
-    except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError,
-            IndexError) as exc:
-        why = getattr(exc, "strerror", None) or f"{type(exc).__name__}: {exc}"
-        raise ValueError(f"--abc {path} cannot be read as an abc_result.json: {why}") from None
-    except ValueError as exc:
-        if str(path) in str(exc):
-            raise
-        raise ValueError(f"--abc {path}: {exc}") from None
+    result = _read_tuned(path, option)
+    if tuned_controller(result) != "abcf":
+        raise SettingError(f"{path} is a tuned LQR result (\"controller\": \"lqr\"), not ABCF "
+                           "centres: pass it with lqr_file", "lqr_file")
+    return result
 
 
-def read_lqr_file(path: str | Path) -> "LqrResult":
-    """:func:`tuning.results.read_lqr_result` of an ``--lqr`` file, every error one line.
+def read_lqr_file(path: str | Path, option: str = "lqr_file") -> "LqrResult":
+    """:func:`tuning.results.read_lqr_result` of an ``lqr_file``, every error one line.
 
-    The checks of :func:`check_abc_file` (naming ``--lqr``) first.
+    The checks of :func:`check_abc_file` (naming ``option``) first.
 
     Parameters
     ----------
     path : str or Path
-        The ``--lqr`` file.
+        The ``abc_result.json`` of a tuned LQR.
+    option : str
+        The setting named in the messages (:func:`check_abc_file`).
 
     Returns
     -------
@@ -338,17 +341,31 @@ def read_lqr_file(path: str | Path) -> "LqrResult":
     Raises
     ------
     ValueError
+        As :func:`read_abc_file`; an ABCF result (``pass it with abc``).
     """
-    from tuning.results import read_lqr_result
+    from tuning.results import tuned_controller
 
-    check_abc_file(path, "--lqr")
+    result = _read_tuned(path, option)
+    if tuned_controller(result) != "lqr":
+        raise SettingError(f"{path} holds ABCF centres, not a tuned LQR (no \"controller\": "
+                           "\"lqr\"): pass it with abc, or tune the LQR (python -m tuning.abc "
+                           "--controller lqr)", "abc")
+    return result
+
+
+def _read_tuned(path: str | Path, option: str) -> "AbcResult | LqrResult":
+    """:func:`tuning.results.read_tuned_result`, every error one line naming ``option``."""
+    from tuning.results import read_tuned_result
+
+    check_abc_file(path, option)
     try:
-        return read_lqr_result(path)
+        return read_tuned_result(path)
     except (OSError, UnicodeDecodeError, TypeError, AttributeError, KeyError,
             IndexError) as exc:
         why = getattr(exc, "strerror", None) or f"{type(exc).__name__}: {exc}"
-        raise ValueError(f"--lqr {path} cannot be read as an abc_result.json: {why}") from None
+        raise SettingError(f"{option} {path} cannot be read as an abc_result.json: {why}",
+                           option) from None
     except ValueError as exc:
         if str(path) in str(exc):
             raise
-        raise ValueError(f"--lqr {path}: {exc}") from None
+        raise prefixed(exc, f"{option} {path}: ", option) from None

@@ -17,7 +17,7 @@ from typing import Sequence
 
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.parameters import Parameters
-from model.workbench.cli import add_output_argument, add_quiet_argument, run_main
+from model.workbench.cli import add_output_argument, add_quiet_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.signals import Terminated
 from model.workbench.validation import require_int
@@ -97,6 +97,7 @@ def _check(args: argparse.Namespace) -> tuple[Parameters, list[str], Path, Path 
     return parameters, kinds, out, cache
 
 
+@flags_in_errors(build_parser, words={"lqr_file": "--lqr"})
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.report``: parse, check and call the library.
 

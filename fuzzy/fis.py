@@ -163,12 +163,12 @@ def check_exportable(settings: FuzzySettings) -> None:
         raise ValueError(
             f"a .fis file cannot hold this controller exactly: defuzz {settings.defuzz!r} "
             "(eq. 12 over individual rules) is not the toolbox's mom of the aggregated set; "
-            "only product implication with COG is exact (use --format json or c)")
+            "only product implication with COG is exact (export it as JSON or C)")
     if settings.implication != "prod":
         raise ValueError(
             f"a .fis file cannot hold this controller exactly: implication "
             f"{settings.implication!r} clips the output triangles between the toolbox's "
-            "samples; only product implication with COG is exact (use --format json or c)")
+            "samples; only product implication with COG is exact (export it as JSON or C)")
 
 
 def _nice_ceil(x: float) -> float:

@@ -22,6 +22,7 @@ import numpy as np
 from model.compute.compiled import CompileOptions
 from model.dynamics import N_DISTURBANCES, Actuator, build_plant
 from model.feedback import corner_feedback
+from model.workbench.errors import SettingError
 from model.workbench.files import csv_bytes, json_bytes, mat_bytes, package_versions
 from model.workbench.outputs import FolderLock, write_file_set
 from model.integrator import DEFAULT_STEP
@@ -149,7 +150,7 @@ def experiment_road(road: str = "square", *, amplitude: float | None = None,
         if speed is not None:
             kw["speed"] = speed
     if freq is not None and name in ("square", "sine") and not (np.isfinite(freq) and freq > 0):
-        raise ValueError(f"--frequency must be positive and finite, got {freq}")
+        raise SettingError(f"frequency must be positive and finite, got {freq}", "frequency")
     if duration is None:
         duration = TRAINING_PERIODS / freq if name == "square" else DEFAULT_DURATION
     if dt is None:
@@ -200,8 +201,8 @@ def experiment_memory(samples: int, plants: Sequence[str], *, actuator: Actuator
         columns += plant.nx + len(plant.output_names) + 2 * (N_DISTURBANCES + plant.nu)
         csv_columns += len(plant.output_names)
     columns += CSV_TEXT_VALUES * csv_columns
-    return check_memory("this run", samples, columns,
-                        "shorten --duration or enlarge --dt")
+    return check_memory("this run", samples, columns, "shorten duration or enlarge dt",
+                        ("duration", "dt"))
 
 
 def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str], *,
@@ -254,7 +255,8 @@ def run_plants(road: RoadProfile, parameters: Parameters, plants: Sequence[str],
         if active and controller == "pd":
             gains = _check_gains(gains)
             if actuator != "force":
-                raise ValueError("--controller pd commands forces: use --actuator force")
+                raise SettingError("controller='pd' commands forces: use actuator='force'",
+                                   "controller", "actuator")
             law = corner_feedback(build_plant(True, actuator, valve_lag, compensation),
                                   gains=tuple(gains))
         t0 = time.perf_counter()
@@ -269,9 +271,13 @@ def _check_gains(gains: Sequence[float]) -> tuple[float, float]:
     try:
         kp, kd = gains
     except (TypeError, ValueError):
-        raise ValueError(f"--gains expects two numbers KP KD, got {gains!r}") from None
-    return (require_non_negative("--gains KP", kp, "N/m"),
-            require_non_negative("--gains KD", kd, "N s/m"))
+        raise SettingError(f"gains expects two numbers (k_p, k_d), got {gains!r}",
+                           "gains") from None
+    try:
+        return (require_non_negative("gains k_p", kp, "N/m"),
+                require_non_negative("gains k_d", kd, "N s/m"))
+    except ValueError as exc:
+        raise SettingError(str(exc), "gains") from None
 
 
 def experiment_summary(command: str, road: RoadProfile, results: dict[str, SimulationResult],

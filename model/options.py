@@ -93,5 +93,5 @@ def parameters_from_args(args: argparse.Namespace) -> Parameters:
     overrides: dict[str, float] = {}
     if args.config:
         overrides.update(load_toml(args.config))
-    overrides.update(parse_assignments(args.set))
+    overrides.update(parse_assignments(args.set, "--set"))
     return Parameters().with_overrides(overrides)

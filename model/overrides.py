@@ -13,13 +13,16 @@ from model.workbench.files import read_text_file
 __all__ = ["parse_assignments", "load_toml"]
 
 
-def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, float]:
+def parse_assignments(items: list[str] | tuple[str, ...], option: str = "override"
+                      ) -> dict[str, float]:
     """Parse ``["k_s1=21000", "mu=50"]`` into ``{"k_s1": 21000.0, "mu": 50.0}``.
 
     Parameters
     ----------
     items : list or tuple of str
         ``NAME=NUMBER`` items, each name a flat name (:func:`flat_names`), values in SI units.
+    option : str
+        What the messages call an item (a command's ``--set``).
 
     Returns
     -------
@@ -37,7 +40,7 @@ def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, float]:
         name, sep, text = item.partition("=")
         name = name.strip()
         if not sep or not name:
-            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+            raise ValueError(f"{option} expects NAME=VALUE, got {item!r}")
         if name not in valid:
             raise ValueError(
                 f"unknown parameter {name!r}; valid names are: {', '.join(flat_names())}"
@@ -45,7 +48,7 @@ def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, float]:
         try:
             out[name] = float(text)
         except ValueError:
-            raise ValueError(f"--set {name}: {text!r} is not a number") from None
+            raise ValueError(f"{option} {name}: {text!r} is not a number") from None
     return out
 
 

@@ -18,7 +18,7 @@ import argparse
 import sys
 from typing import Sequence
 
-from model.workbench.cli import (ArgumentParser, add_output_argument, finite_float,
+from model.workbench.cli import (ArgumentParser, add_output_argument, finite_float, flags_in_errors,
                                  non_negative_float, non_negative_int, positive_float, run_main)
 from model.options import add_parameter_arguments, add_plant_arguments, parameters_from_args
 from model.compute.compiled import CompileOptions
@@ -118,6 +118,7 @@ def road_from_args(args: argparse.Namespace, wheelbase: float) -> RoadProfile:
                            iso_class=args.iso_class, seed=args.seed, wheelbase=wheelbase)
 
 
+@flags_in_errors(build_parser)
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point: simulate, print the summary and write the result set.
 

@@ -32,7 +32,7 @@ from typing import Sequence
 from model.controllers.abcf import ClosedLoopSettings
 from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings
 from model.workbench import cli as _cli
-from model.workbench.cli import add_output_argument, add_quiet_argument, run_main
+from model.workbench.cli import add_output_argument, add_quiet_argument, flags_in_errors, run_main
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.dynamics import ACTUATORS
@@ -309,6 +309,7 @@ def _progress_bar(total: int, quiet: bool, settings: TuningSettings | None = Non
     return bar, update
 
 
+@flags_in_errors(build_parser)
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code.
 

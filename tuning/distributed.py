@@ -40,6 +40,7 @@ import warnings
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
+from model.workbench.errors import SettingError
 from model.compute.compiled import CompileOptions, CompilerWarning
 from model.workbench.dask import SCHEDULER_TIMEOUT, connect, run_tasks, wait_for_a_worker
 from model.workbench.files import atomic_write_bytes
@@ -216,8 +217,9 @@ def write_seed_folder(folder: str | Path, files: Mapping[str, bytes]) -> list[Pa
     for name, entry in entries.items():
         data = members.get(name)
         if data is None or hashlib.sha256(data).hexdigest() != entry.get("sha256"):
-            raise ValueError(f"{folder}: the worker's {name} does not match its manifest; "
-                             "nothing of this seed was written: rerun with --resume")
+            raise SettingError(f"{folder}: the worker's {name} does not match its manifest; "
+                               "nothing of this seed was written: rerun with resume=True",
+                               "resume")
     with FolderLock(folder):
         for name, data in files.items():
             if name.startswith("checkpoint") and name.endswith(".json"):
@@ -329,4 +331,4 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
             on_seed(s, got["status"])
 
     run_tasks(client, tasks, write, what=lambda s: f"seed {s}",
-              kept="finished seeds are kept: continue with --resume", retries=TASK_RETRIES)
+              kept="finished seeds are kept: continue with resume=True", retries=TASK_RETRIES)

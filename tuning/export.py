@@ -38,7 +38,7 @@ from model.controllers.abcf import (N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
                                     format_centres_table)
 from fuzzy.controller import mamdani_bank
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, check_exportable, fis_text, read_fis
-from model.workbench.cli import add_output_argument, run_main
+from model.workbench.cli import add_output_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, write_file_set
 from model.workbench.validation import require_choice
 
@@ -400,6 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+@flags_in_errors(build_parser)
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``python -m tuning.export`` (see :func:`build_parser`).
 

@@ -474,7 +474,7 @@ def read_result(path: str | Path) -> AbcResult:
     data = _load(path)
     if result_controller(path, data) != "abcf":
         raise _fail(path, "is a tuned LQR result (\"controller\": \"lqr\"), not ABCF centres: "
-                          "pass it with --lqr (tuning.results.read_lqr_result)")
+                          "read it with tuning.results.read_lqr_result")
     if "centres_table3_layout" not in data:
         raise ValueError(f"{path} is not an abc_result.json: no 'centres_table3_layout' entry")
     if not _number_table(data["centres_table3_layout"]):
@@ -589,7 +589,7 @@ def read_lqr_result(path: str | Path) -> LqrResult:
     ------
     ValueError
         The errors of :func:`read_result` (missing, not JSON, newer schema,
-        incomplete set, no finite cost), an ABCF result (use ``--abc``), or
+        incomplete set, no finite cost), an ABCF result (:func:`read_result`), or
         an entry of a wrong type or value, naming the file and the entry.
     """
     from model.controllers.lqr import DESIGN_MODELS
@@ -599,8 +599,8 @@ def read_lqr_result(path: str | Path) -> LqrResult:
     data = _load(path)
     if result_controller(path, data) != "lqr":
         raise _fail(path, "holds ABCF centres, not a tuned LQR (no \"controller\": \"lqr\"): "
-                          "pass it with --abc, or tune the LQR with python -m tuning.abc "
-                          "--controller lqr")
+                          "read it with tuning.results.read_result, or tune the LQR "
+                          "(python -m tuning.abc --controller lqr)")
     w = data.get("lqr_weights")
     if not isinstance(w, dict):
         raise _fail(path, f"'lqr_weights' must be an object, got {_kind(w)}")

@@ -56,4 +56,5 @@ def comparison_memory(duration: float | None, names: Sequence[str] = CASE_NAMES,
     runs = [_plant_columns(False)] + [_plant_columns(True)] * (int(abcf_runs) + int(lqr))
     columns = ROAD_COLUMNS + 2 + (sum(runs) if keep_results else max(runs))
     return check_memory("this comparison", sum(samples), columns,
-                        "shorten --duration, run fewer cases (--case) or add --no-pdf")
+                        "shorten duration, run fewer cases (names) or keep_results=False",
+                        ("duration", "names", "keep_results"))

@@ -17,6 +17,7 @@ from typing import Any, Mapping, Sequence
 
 from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.parameters import Parameters
+from model.workbench.errors import SettingError
 from tuning.result_kinds import is_seeds_folder
 
 from analysis.comparison.seeds import lqr_seeds_contenders, seeds_contenders
@@ -31,9 +32,9 @@ PAPER_CENTRES_NOTE = ("ABCF uses the paper's Table 3 centres, NOT a tuned result
 
 
 def _abc_contender(path: str | Path, parameters: Any,
-                   force_bound: float | None = None) -> Contender:
+                   force_bound: float | None = None, option: str = "abc") -> Contender:
     path = Path(path)
-    result = read_abc_file(path)
+    result = read_abc_file(path, option)
     info: dict[str, Any] = {"abc_file": str(path),
                             "abc_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
     tuned_with = result.data.get("parameters")
@@ -115,11 +116,11 @@ def default_contenders(parameters: Any = None, abc: str | Path | None = None,
         abcf_cs = [replace(c, info={**c.info, "note": PAPER_CENTRES_NOTE})]
     out = [passive(), *abcf_cs]
     for path in also:
-        c = _abc_contender(path, parameters, force_bound)
+        c = _abc_contender(path, parameters, force_bound, "also")
         out.append(replace(c, name=f"ABCF ({Path(path).resolve().parent.name})"))
     if len({c.name for c in out}) != len(out):
-        raise ValueError("--abc-also: two ABCF results from folders of the same name; "
-                         "give each its own folder name")
+        raise SettingError("also: two ABCF results from folders of the same name; give "
+                           "each its own folder name", "also")
     if lqr and lqr_file is not None and is_seeds_folder(lqr_file):
         out.extend(lqr_seeds_contenders(lqr_file, parameters, force_bound))
         out.append(lqr_contender(parameters=parameters, force_bound=force_bound,

@@ -24,6 +24,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from model.parameters import Parameters
+from model.workbench.errors import SettingError, prefixed
 from tuning.result_kinds import is_seeds_folder
 
 from analysis.contenders import Contender, abcf, tuned_lqr
@@ -173,7 +174,7 @@ def check_seeds_or_files(abc: str | Path | None, lqr: str | Path | None) -> tupl
         check_abc_file(abc)
     n_lqr = seed_count(lqr)
     if not n_lqr:
-        check_abc_file(lqr, "--lqr")
+        check_abc_file(lqr, "lqr_file")
     return max(1, n_abcf), n_lqr or int(lqr is not None)
 
 
@@ -202,7 +203,7 @@ def seeds_contenders(folder: str | Path, parameters: Parameters | None = None,
     Raises
     ------
     ValueError
-        The loader's one-line messages, prefixed by ``--abc FOLDER``.
+        The loader's one-line messages, prefixed by ``abc FOLDER``.
     """
     from tuning.seeds.summary import read_seeds as load_seeds
 
@@ -210,13 +211,14 @@ def seeds_contenders(folder: str | Path, parameters: Parameters | None = None,
     try:
         seeds = load_seeds(folder)
     except ValueError as exc:
-        raise ValueError(f"--abc {folder}: {exc}") from None
+        raise prefixed(exc, f"abc {folder}: ", "abc") from None
     if seeds.controller != "abcf":
-        raise ValueError(f"--abc {folder}: holds tuned LQR seeds (\"controller\": "
-                         f"\"{seeds.controller}\"), not ABCF centres: pass it with --lqr")
+        raise SettingError(f"abc {folder}: holds tuned LQR seeds (\"controller\": "
+                           f"\"{seeds.controller}\"), not ABCF centres: pass it with lqr_file",
+                           "abc", "lqr_file")
     if not seeds.seeds:
-        raise ValueError(f"--abc {folder}: no seed of this run has tuned centres "
-                         f"(seeds {list(seeds.failed_seeds)} found no finite cost)")
+        raise SettingError(f"abc {folder}: no seed of this run has tuned centres "
+                           f"(seeds {list(seeds.failed_seeds)} found no finite cost)", "abc")
     now = (parameters or Parameters()).to_flat()
     out = []
     for s in seeds.seeds:
@@ -271,7 +273,7 @@ def lqr_seeds_contenders(folder: str | Path, parameters: Parameters | None = Non
     Raises
     ------
     ValueError
-        The loader's one-line messages, prefixed by ``--lqr FOLDER``; an
+        The loader's one-line messages, prefixed by ``lqr_file FOLDER``; an
         ABCF seeds folder.
     """
     from tuning.seeds.summary import read_seeds as load_seeds
@@ -280,14 +282,15 @@ def lqr_seeds_contenders(folder: str | Path, parameters: Parameters | None = Non
     try:
         seeds = load_seeds(folder)
     except ValueError as exc:
-        raise ValueError(f"--lqr {folder}: {exc}") from None
+        raise prefixed(exc, f"lqr_file {folder}: ", "lqr_file") from None
     if seeds.controller != "lqr":
-        raise ValueError(f"--lqr {folder}: holds ABCF seeds, not a tuned LQR: pass it with "
-                         "--abc, or tune the LQR with python -m tuning.abc --controller lqr "
-                         "--seeds")
+        raise SettingError(f"lqr_file {folder}: holds ABCF seeds, not a tuned LQR: pass it with "
+                           "abc, or tune the LQR with python -m tuning.abc --controller lqr "
+                           "--seeds", "lqr_file", "abc")
     if not seeds.seeds:
-        raise ValueError(f"--lqr {folder}: no seed of this run has tuned weights "
-                         f"(seeds {list(seeds.failed_seeds)} found no finite cost)")
+        raise SettingError(f"lqr_file {folder}: no seed of this run has tuned weights "
+                           f"(seeds {list(seeds.failed_seeds)} found no finite cost)",
+                           "lqr_file")
     parameters = parameters or Parameters()
     now = parameters.to_flat()
     out = []

@@ -17,7 +17,8 @@ import sys
 from typing import Sequence
 
 from model.workbench.signals import Terminated
-from model.workbench.cli import add_output_argument, add_quiet_argument, parse_seeds, positive_int
+from model.workbench.cli import (add_output_argument, add_quiet_argument, flags_in_errors,
+                                 parse_seeds, positive_int)
 from model.workbench.dask import add_scheduler_arguments
 from model.compute.kernel_option import add_kernel_argument
 from model.workbench.outputs import FolderLock, check_output_folder
@@ -108,6 +109,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+@flags_in_errors(build_parser)
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.sensitivity``: parse, check, run the jobs, write the files.
 

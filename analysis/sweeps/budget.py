@@ -95,5 +95,6 @@ def check_memory(needs: Iterable[tuple[str, float]], limit: float | None = None)
         if n > worst:
             worst_name, worst = name, float(n)
     return check_bytes(f"sweep {worst_name}", worst,
-                       "use a shorter --duration, fewer --points/--uncertainty-points/"
-                       "--monte-carlo, or fewer sweeps", limit)
+                       "use a shorter duration, fewer points, uncertainty_points or "
+                       "monte_carlo, or fewer sweeps", limit,
+                       settings=("duration", "points", "uncertainty_points", "monte_carlo"))

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import NoReturn, Sequence
 
 from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
-                                 one_line_warnings)
+                                 flags_in_errors, one_line_warnings)
 from model.workbench.signals import Terminated
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
@@ -272,6 +272,7 @@ def _seed_notes(contenders: Sequence, sources: Sequence[tuple[str, str | None]]
     return tuple(notes)
 
 
+@flags_in_errors(build_parser, words={"names": "--sweeps"})
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m analysis.sweeps``: parse, check, run the sweeps, write the files.
 

@@ -23,6 +23,7 @@ import numpy as np
 from model.controllers.abcf import TABLE3, ClosedLoopSettings
 from model.compute.batch import DEFAULT_WORKERS
 from model.parameters import Parameters
+from model.workbench.errors import SettingError, prefixed
 from tuning.result_kinds import is_seeds_folder
 
 from analysis.options import CONTENDER_KINDS, DEFAULT_FORCE_BOUND
@@ -209,18 +210,18 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
     Raises
     ------
     ValueError
-        The loader's one-line messages, prefixed by the option.
+        The loader's one-line messages, prefixed by the setting (``abc``, ``lqr``).
     """
     from tuning.seeds.summary import read_seeds as load_seeds
 
-    option, group = ("--abc", "ABCF") if kind == "abcf" else ("--lqr", "LQR")
+    option, group = ("abc", "ABCF") if kind == "abcf" else ("lqr", "LQR")
     try:
         seeds = load_seeds(folder)
     except ValueError as exc:
-        raise ValueError(f"{option} {folder}: {exc}") from None
+        raise prefixed(exc, f"{option} {folder}: ", option) from None
     if not seeds.seeds:
-        raise ValueError(f"{option} {folder}: no seed of this run has a tuned result "
-                         f"(seeds {list(seeds.failed_seeds)} found no finite cost)")
+        raise SettingError(f"{option} {folder}: no seed of this run has a tuned result "
+                           f"(seeds {list(seeds.failed_seeds)} found no finite cost)", option)
     out = []
     for s in seeds.seeds:
         r = seeds.results[s]
@@ -229,7 +230,8 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
         if kind == "abcf":
             centres = getattr(r, "centres", None)
             if centres is None:
-                raise ValueError(f"{option} {folder}: seed {s} holds no ABCF centres")
+                raise SettingError(f"{option} {folder}: seed {s} holds no ABCF centres",
+                                   option)
             out.append(ContenderSpec("abcf", tuple(map(tuple, np.asarray(centres, float)
                                                        .tolist())),
                                      r.closed_loop, source, force_bound=force_bound,
@@ -238,15 +240,16 @@ def seed_specs(folder: str | Path, kind: str = "abcf", force_bound: float | None
         else:
             weights = getattr(r, "weights", None)
             if not isinstance(weights, Mapping):
-                raise ValueError(f"{option} {folder}: seed {s} holds no tuned LQR weights")
+                raise SettingError(f"{option} {folder}: seed {s} holds no tuned LQR weights",
+                                   option)
             out.append(ContenderSpec("lqr", lqr_weights=as_items(
                 {n: v for n, v in weights.items() if n != "outputs"}),
                 design_overrides=design_overrides, force_bound=force_bound,
                 source=f"tuned weights of {source}",
                 lqr_model=getattr(r, "design_model", "reduced"), label=label, seed=int(s),
                 group=group, seeds_folder=str(folder)))
-    note = (f"{option} {folder}: seeds {list(seeds.failed_seeds)} found no finite cost and "
-            "are left out") if seeds.failed_seeds else None
+    note = (f"{group} seeds folder {folder}: seeds {list(seeds.failed_seeds)} found no finite "
+            "cost and are left out") if seeds.failed_seeds else None
     return tuple(out), note
 
 
@@ -325,7 +328,7 @@ def contender_specs(kinds: str | Sequence[str] = CONTENDER_KINDS, abc: str | Pat
                                          force_bound=force_bound, label="LQR-Bryson"))
             elif lqr is not None:
                 from analysis.options import read_lqr_file
-                tuned = read_lqr_file(lqr)
+                tuned = read_lqr_file(lqr, "lqr")
                 out.append(ContenderSpec("lqr", lqr_weights=as_items(
                     {n: v for n, v in tuned.weights.items() if n != "outputs"}),
                                          design_overrides=design, force_bound=force_bound,

@@ -13,6 +13,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from model.parameters import Parameters
+from model.workbench.errors import SettingError
 from model.roads.profiles import TRAINING_AMPLITUDE, TRAINING_FREQUENCY, training_step
 
 from analysis.sweeps.budget import batch_bytes, check_memory
@@ -93,8 +94,9 @@ def _uncertainty_sweep(name: str, s: SweepSettings, base: Items) -> SweepSpec:
 def _monte_carlo_sweep(s: SweepSettings, base: Items) -> SweepSpec:
     """All uncertain parameters drawn together (seeded) on the training road."""
     if s.monte_carlo < 1:
-        raise ValueError("montecarlo: empty range: needs at least one sample "
-                         "(--monte-carlo N with N >= 1, or leave montecarlo out of --sweeps)")
+        raise SettingError("montecarlo: empty range: needs at least one sample "
+                           "(monte_carlo=N with N >= 1, or leave montecarlo out of names)",
+                           "monte_carlo", "names")
     draws = _monte_carlo_draws(s)
     return SweepSpec(
         MONTE_CARLO,

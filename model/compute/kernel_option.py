@@ -14,6 +14,7 @@ import argparse
 import dataclasses
 
 from model.compute.compiled import KERNELS, CompileOptions
+from model.workbench.errors import SettingError
 
 __all__ = ["add_kernel_argument", "kernel_compile_options", "ARITHMETICS"]
 
@@ -72,8 +73,8 @@ def kernel_compile_options(args: argparse.Namespace,
     arithmetic = getattr(args, "arithmetic", None)
     if arithmetic is not None:
         if arithmetic not in ARITHMETICS:
-            raise ValueError(f"--arithmetic must be one of {', '.join(ARITHMETICS)}, "
-                             f"got {arithmetic!r}")
+            raise SettingError(f"arithmetic must be one of {', '.join(ARITHMETICS)}, "
+                               f"got {arithmetic!r}", "arithmetic")
         fast = arithmetic == "fast"
         changes["sine"] = "polynomial" if fast else "libm"
         changes["reciprocals"] = fast

@@ -372,7 +372,7 @@ class LQRDesigner:
         if np.min(np.linalg.eigvalsh(R)) <= 1e-12 * max(1.0, np.max(np.abs(R))):
             raise ValueError("the LQR input weight R is not positive definite with these "
                              "parameters and weights: give the force a finite largest "
-                             "acceptable value, or check the parameters (--set/--config)")
+                             "acceptable value, or check the parameters")
         try:
             K, S, E = control.lqr(dm.A, dm.B, Q, R, N, method="scipy")
         except (np.linalg.LinAlgError, ValueError) as exc:

@@ -66,13 +66,13 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.cli": (
         "ArgumentParser", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "MAX_SEEDS",
         "accept_negative_numbers", "add_output_argument", "add_quiet_argument", "finite_float",
-        "non_negative_float", "non_negative_int", "one_line_warnings", "parse_seeds",
+        "flag_words", "flags_in_errors", "non_negative_float", "non_negative_int", "one_line_warnings", "parse_seeds",
         "positive_float", "positive_int", "run_main"),
     "model.workbench.dask": (
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
         "parse_address", "probe_scheduler", "require_distributed", "run_tasks", "task_failure",
         "wait_for_a_worker"),
-    "model.workbench.errors": ("RunError",),
+    "model.workbench.errors": ("RunError", "SettingError", "prefixed"),
     "model.workbench.fingerprint": ("source_fingerprint",),
     "model.workbench.figures": (
         "A4_LANDSCAPE", "A4_PORTRAIT", "CHARS_PER_LINE", "LINES_PER_PAGE", "new_figure",

@@ -25,20 +25,22 @@ Signals and errors (:func:`run_main`)
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import re
 import sys
 import warnings
 from contextlib import contextmanager
-from typing import Any, Callable, Iterator, Sequence, Union
+from typing import Any, Callable, Iterator, Mapping, Sequence, Union
 
-from model.workbench.errors import RunError
+from model.workbench.errors import RunError, SettingError
 from model.workbench.signals import Terminated, interrupts_raised
 
 __all__ = ["add_output_argument", "add_quiet_argument", "run_main", "ArgumentParser",
            "accept_negative_numbers", "parse_seeds", "MAX_SEEDS", "EXIT_ERROR", "EXIT_INTERRUPTED",
            "EXIT_TERMINATED", "finite_float", "positive_float", "non_negative_float",
-           "non_negative_int", "positive_int", "one_line_warnings"]
+           "non_negative_int", "positive_int", "one_line_warnings", "flag_words",
+           "flags_in_errors"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
@@ -334,6 +336,80 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def flag_words(*parsers: argparse.ArgumentParser) -> dict[str, str]:
+    """The flag of each setting a parser's options set, for :meth:`SettingError.reworded`.
+
+    An option's ``dest`` is taken for the library's name of the setting it
+    sets: ``{"index": "--index"}``; a ``store_true`` option ``--resume`` also
+    gives ``{"resume=True": "--resume"}``, a ``store_false`` one
+    ``{"dest=False": ...}``, and ``--no-pdf`` (``dest`` ``no_pdf``) ``{"pdf=False":
+    "--no-pdf"}``.
+
+    Parameters
+    ----------
+    *parsers : argparse.ArgumentParser
+        The command's parsers (a later one wins for a ``dest`` that two share).
+
+    Returns
+    -------
+    dict of str to str
+        The words of each setting.
+    """
+    words: dict[str, str] = {}
+    for parser in parsers:
+        for action in parser._actions:
+            longs = [o for o in action.option_strings if o.startswith("--")]
+            if not longs or argparse.SUPPRESS in (action.dest, action.default):
+                continue
+            flag, dest = longs[0], action.dest
+            words[dest] = flag
+            if isinstance(action, argparse._StoreTrueAction):
+                words[f"{dest}=True"] = flag
+                if dest.startswith("no_"):
+                    words[f"{dest[3:]}=False"] = flag
+            elif isinstance(action, argparse._StoreFalseAction):
+                words[f"{dest}=False"] = flag
+    return words
+
+
+def flags_in_errors(*parsers: Callable[[], argparse.ArgumentParser],
+                    words: Mapping[str, str] | None = None
+                    ) -> Callable[[Callable[..., int]], Callable[..., int]]:
+    """Decorate a command's ``main``: its :class:`~model.workbench.errors.SettingError` s
+    name flags.
+
+    A library message names the settings a Python caller passes
+    (``index must be an integer in 0..4``); under a command the same error
+    names the flags that set them (``--index must be an integer in 0..4``).
+    The flags come from the command's parsers (:func:`flag_words`), with
+    ``words`` for the settings whose name is not an option's ``dest``.
+
+    Parameters
+    ----------
+    *parsers : callable
+        Functions building the command's parsers (called only on an error).
+    words : mapping of str to str, optional
+        More words of settings, for those whose name is not an option's
+        ``dest`` (``{"names": "--case", "keep_results=False": "add --no-pdf"}``).
+
+    Returns
+    -------
+    callable
+        A decorator of ``main(argv) -> int``, which raises a ``ValueError``
+        with the reworded message in place of a ``SettingError``.
+    """
+    def decorate(main: Callable[..., int]) -> Callable[..., int]:
+        @functools.wraps(main)
+        def command(*args: Any, **kwargs: Any) -> int:
+            try:
+                return main(*args, **kwargs)
+            except SettingError as exc:
+                flags = {**flag_words(*(build() for build in parsers)), **(words or {})}
+                raise ValueError(exc.reworded(flags)) from None
+        return command
+    return decorate
 
 
 MAX_SEEDS = 10_000

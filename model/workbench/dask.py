@@ -26,6 +26,8 @@ import struct
 import time
 from typing import Any, Callable, Iterable, Sequence
 
+from model.workbench.errors import SettingError, prefixed
+
 __all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
            "probe_scheduler", "connect", "wait_for_a_worker", "add_scheduler_arguments",
            "task_failure", "run_tasks"]
@@ -57,8 +59,9 @@ def require_distributed() -> Any:
     try:
         import distributed
     except ImportError:
-        raise ValueError("--scheduler needs Dask's distributed package, which is not installed: "
-                         "pip install 'abcf-suspension[dask]' (or 'dask[distributed]')") from None
+        raise SettingError("scheduler needs Dask's distributed package, which is not "
+                           "installed: pip install 'abcf-suspension[dask]' (or "
+                           "'dask[distributed]')", "scheduler") from None
     return distributed
 
 
@@ -86,7 +89,8 @@ def parse_address(address: str) -> tuple[str, int]:
     text = str(address).strip()
     rest = text[len("tcp://"):] if text.startswith("tcp://") else text
     if "://" in rest:
-        raise ValueError(f"--scheduler {text!r}: only tcp://HOST:PORT addresses are supported")
+        raise SettingError(f"scheduler {text!r}: only tcp://HOST:PORT addresses are "
+                           "supported", "scheduler")
     if rest.startswith("["):  # [IPv6]:port
         host, _, tail = rest[1:].partition("]")
         port_text = tail[1:] if tail.startswith(":") else ""
@@ -96,14 +100,17 @@ def parse_address(address: str) -> tuple[str, int]:
             host, port_text = rest, ""
     bracketed = rest.startswith("[")
     if not host or any(c in host for c in "/ []@?#") or (":" in host and not bracketed):
-        raise ValueError(f"--scheduler {text!r} is not an address of the form tcp://HOST:PORT "
-                         f"(an IPv6 host in brackets: tcp://[::1]:8786)")
+        raise SettingError(f"scheduler {text!r} is not an address of the form "
+                           f"tcp://HOST:PORT (an IPv6 host in brackets: tcp://[::1]:8786)",
+                           "scheduler")
     try:
         port = int(port_text) if port_text else DEFAULT_PORT
     except ValueError:
-        raise ValueError(f"--scheduler {text!r}: the port {port_text!r} is not a number") from None
+        raise SettingError(f"scheduler {text!r}: the port {port_text!r} is not a number",
+                           "scheduler") from None
     if not 1 <= port <= 65535:
-        raise ValueError(f"--scheduler {text!r}: the port must be in 1..65535, got {port}")
+        raise SettingError(f"scheduler {text!r}: the port must be in 1..65535, got {port}",
+                           "scheduler")
     return host, port
 
 
@@ -268,7 +275,7 @@ def task_failure(exc: BaseException) -> str:
 def run_tasks(client: Any, tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any]]],
               on_result: Callable[[Any, Any], None], *,
               what: Callable[[Any], str] = str,
-              kept: str = "finished runs are kept: continue with --resume",
+              kept: str = "finished runs are kept: continue with resume=True",
               on_error: Callable[[Any, Exception], None] | None = None,
               progress: Callable[[int, int], None] | None = None,
               retries: int = 0) -> None:
@@ -294,7 +301,8 @@ def run_tasks(client: Any, tasks: Iterable[tuple[Any, Callable[..., Any], Sequen
         ``what(label)``: how an error names the task (``"seed 3"``).
     kept : str
         The end of the error of a task that failed on the cluster: what is
-        kept and what to do (``"finished seeds are kept: continue with --resume"``).
+        kept and what to do (``"finished seeds are kept: continue with resume=True"``; a
+        command names ``--resume``, :func:`model.workbench.cli.flags_in_errors`).
     on_error : callable, optional
         ``on_error(label, exc)`` for a task that raised (any ``Exception``);
         the other tasks go on. Without it the first failing task stops the
@@ -330,9 +338,10 @@ def run_tasks(client: Any, tasks: Iterable[tuple[Any, Callable[..., Any], Sequen
                 if on_error is not None:
                     on_error(label, exc)
                 elif isinstance(exc, ValueError):
-                    raise ValueError(f"{what(label)}: {exc}") from None
+                    raise prefixed(exc, f"{what(label)}: ") from None
                 else:
-                    raise ValueError(f"{what(label)}: {task_failure(exc)}; {kept}") from None
+                    raise SettingError(f"{what(label)}: {task_failure(exc)}; {kept}",
+                                       "resume") from None
             else:
                 on_result(label, got)
             if progress is not None:

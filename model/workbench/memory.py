@@ -13,6 +13,9 @@ otherwise (a sweep's batches, a tuning job's horizon).
 from __future__ import annotations
 
 import os
+from typing import Sequence
+
+from model.workbench.errors import SettingError
 
 __all__ = ["FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "default_memory_limit", "MEMORY_LIMIT_ENV",
            "ROAD_COLUMNS", "memory_limit",
@@ -119,7 +122,7 @@ def _count(n: int) -> str:
 
 
 def check_bytes(what: str, need: float, hint: str = "", limit: float | None = None,
-                detail: str = "") -> float:
+                detail: str = "", settings: Sequence[str] = ()) -> float:
     """Refuse a run whose estimate ``need`` exceeds the memory limit.
 
     Parameters
@@ -134,6 +137,10 @@ def check_bytes(what: str, need: float, hint: str = "", limit: float | None = No
         The limit [bytes] (default :func:`memory_limit`).
     detail : str, optional
         How the estimate is made, in brackets after it (``"10 samples x 9 values x 8 bytes"``).
+    settings : sequence of str
+        The settings ``hint`` names (``"duration"``, ``"dt"``): the error is then
+        a :class:`model.workbench.errors.SettingError`, which a command words in
+        its flags.
 
     Returns
     -------
@@ -148,15 +155,16 @@ def check_bytes(what: str, need: float, hint: str = "", limit: float | None = No
     """
     limit = memory_limit() if limit is None else float(limit)
     if need > limit:
-        raise ValueError(
+        raise SettingError(
             f"{what} needs about {format_bytes(need)}" + (f" ({detail})" if detail else "")
             + f", above the limit of {format_bytes(limit)}"
             + (f"; {hint}" if hint else "")
-            + f" (or raise the limit with {MEMORY_LIMIT_ENV})")
+            + f" (or raise the limit with {MEMORY_LIMIT_ENV})", *settings)
     return need
 
 
-def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
+def check_memory(what: str, samples: int, columns: int, hint: str = "",
+                 settings: Sequence[str] = ()) -> int:
     """Refuse a run whose arrays would exceed :func:`memory_limit`.
 
     Parameters
@@ -169,6 +177,8 @@ def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
         Float64 values per sample.
     hint : str, optional
         What to change, appended to the message.
+    settings : sequence of str
+        The settings ``hint`` names (:func:`check_bytes`).
 
     Returns
     -------
@@ -182,5 +192,6 @@ def check_memory(what: str, samples: int, columns: int, hint: str = "") -> int:
     """
     need = array_bytes(samples, columns)
     check_bytes(what, need, hint,
-                detail=f"{_count(samples)} samples x {columns} values x {_BYTES_PER_VALUE} bytes")
+                detail=f"{_count(samples)} samples x {columns} values x {_BYTES_PER_VALUE} bytes",
+                settings=settings)
     return need

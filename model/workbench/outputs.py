@@ -25,6 +25,7 @@ import os
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
+from model.workbench.errors import SettingError
 from model.workbench.files import atomic_write_bytes, file_digest, jsonable, stage_bytes
 
 __all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_digest",
@@ -36,7 +37,7 @@ DIGEST_KEY = "sha256"
 """Key of the content digest in a sealed JSON document."""
 
 
-def check_output_folder(path: str | Path, option: str = "--out") -> Path:
+def check_output_folder(path: str | Path, option: str = "out") -> Path:
     """The output folder, created if needed, or a clear error.
 
     Parameters
@@ -44,7 +45,9 @@ def check_output_folder(path: str | Path, option: str = "--out") -> Path:
     path : str or pathlib.Path
         The folder.
     option : str
-        The option that named it, for the messages (default ``"--out"``).
+        The setting that named it, for the messages (default ``"out"``, the
+        argument of the library functions that write a folder; a command words
+        it as its flag, :func:`model.workbench.cli.flags_in_errors`).
 
     Returns
     -------
@@ -59,21 +62,23 @@ def check_output_folder(path: str | Path, option: str = "--out") -> Path:
         the reason).
     """
     if not str(path).strip():
-        raise ValueError(f"{option} is empty: give a folder")
+        raise SettingError(f"{option} is empty: give a folder", option)
     path = Path(path)
     if path.exists() and not path.is_dir():
-        raise ValueError(f"{option} {path} is a file, not a folder")
+        raise SettingError(f"{option} {path} is a file, not a folder", option)
     for parent in path.parents:
         if parent.exists():
             if not parent.is_dir():
-                raise ValueError(f"{option} {path} lies under {parent}, which is a file")
+                raise SettingError(f"{option} {path} lies under {parent}, which is a file",
+                                   option)
             break
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ValueError(f"{option} {path} cannot be created: {exc.strerror or exc}") from None
+        raise SettingError(f"{option} {path} cannot be created: {exc.strerror or exc}",
+                           option) from None
     if not os.access(path, os.W_OK | os.X_OK):
-        raise ValueError(f"{option} {path} is not writable")
+        raise SettingError(f"{option} {path} is not writable", option)
     return path
 
 
@@ -89,7 +94,8 @@ class FolderLock:
     folder : str or Path
         The output folder (created if needed).
     option : str
-        Name of the command-line option, for messages.
+        The setting that named the folder, for messages (as in
+        :func:`check_output_folder`).
 
     Examples
     --------
@@ -97,7 +103,7 @@ class FolderLock:
     ...     write_results()
     """
 
-    def __init__(self, folder: str | Path, option: str = "--out") -> None:
+    def __init__(self, folder: str | Path, option: str = "out") -> None:
         self.folder = check_output_folder(folder, option)
         self.option = option
         self._fh = None
@@ -109,8 +115,8 @@ class FolderLock:
         try:
             fh = open(path, "a+")
         except OSError as exc:
-            raise ValueError(f"{self.option} {self.folder} cannot be locked: "
-                             f"{exc.strerror or exc}") from None
+            raise SettingError(f"{self.option} {self.folder} cannot be locked: "
+                               f"{exc.strerror or exc}", self.option) from None
         try:
             fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
@@ -118,11 +124,11 @@ class FolderLock:
             holder = fh.read().strip() or "unknown"
             fh.close()
             if exc.errno in (errno.EAGAIN, errno.EACCES):
-                raise ValueError(f"{self.option} {self.folder} is in use by another run "
-                                 f"(pid {holder}); wait for it to finish or choose another "
-                                 f"{self.option}") from None
-            raise ValueError(f"{self.option} {self.folder} cannot be locked: "
-                             f"{exc.strerror or exc}") from None
+                raise SettingError(f"{self.option} {self.folder} is in use by another run "
+                                   f"(pid {holder}); wait for it to finish or choose another "
+                                   f"{self.option}", self.option) from None
+            raise SettingError(f"{self.option} {self.folder} cannot be locked: "
+                               f"{exc.strerror or exc}", self.option) from None
         fh.seek(0)
         fh.truncate()
         fh.write(str(os.getpid()))

@@ -52,8 +52,9 @@ def test_tuned_lqr_result_loads_in_compare(lqr_file):
 
 
 def test_lqr_file_given_as_abc_is_refused(lqr_file):
-    with pytest.raises(ValueError, match="pass it with --lqr"):
+    with pytest.raises(ValueError, match="pass it with lqr_file$") as info:
         default_contenders(abc=lqr_file)
+    assert "--" not in str(info.value)
 
 
 def test_equal_force_bound_clips_both_controllers():

@@ -7,9 +7,9 @@ def test_gains_checked_by_the_library(tmp_path):
     from model.experiment import experiment_road, run_plants
     from model.parameters import Parameters
     road = experiment_road("square", duration=0.1)
-    with pytest.raises(ValueError, match="--gains KP must be finite"):
+    with pytest.raises(ValueError, match="^gains k_p must be finite"):
         run_plants(road, Parameters(), ("active",), controller="pd", gains=(float("nan"), 1.0))
-    with pytest.raises(ValueError, match="--gains KD must be non-negative"):
+    with pytest.raises(ValueError, match="^gains k_d must be non-negative"):
         run_plants(road, Parameters(), ("active",), controller="pd", gains=(1.0, -1.0))
 
 

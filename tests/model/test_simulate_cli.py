@@ -91,7 +91,7 @@ def test_experiment_road_defaults_come_from_the_library():
     half = 0.5 / TRAINING_FREQUENCY
     assert half / road.dt == pytest.approx(round(half / road.dt), abs=1e-9)
     assert experiment_road("bump").dt == DEFAULT_STEP
-    with pytest.raises(ValueError, match="--frequency must be positive"):
+    with pytest.raises(ValueError, match="^frequency must be positive"):
         experiment_road("sine", frequency=-1.0)
 
 

@@ -157,7 +157,7 @@ def test_cli_end_to_end_tiny_budget(tmp_path, capsys):
     w = LQRWeights(**r.weights)
     assert np.log10(w.heave) == pytest.approx(r.data["lqr_log10_weights"]["heave"], rel=1e-12)
     assert (out / "abc_report.pdf").stat().st_size > 10_000
-    with pytest.raises(ValueError, match="pass it with --lqr"):
+    with pytest.raises(ValueError, match="read it with tuning.results.read_lqr_result"):
         read_result(out / "abc_result.json")
     # resume of the finished run: the same result
     assert main(["--controller", "lqr", "--food-sources", "2", "--cycles", "1",

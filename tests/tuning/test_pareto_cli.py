@@ -189,6 +189,11 @@ def test_pick_writes_a_point_the_comparison_takes(tmp_path, capsys):
     assert run_main(main, ["pick", str(a), "--index", "9999", "--out", str(tmp_path / "px")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--index must be an integer in 0.." in err[0], err
+    from tuning.pareto.files import write_pick  # the library names its argument
+    with pytest.raises(ValueError, match=r"^index must be an integer in 0\.\."):
+        write_pick(a, tmp_path / "py", index=9999)
+    with pytest.raises(ValueError, match="^give index or minimum"):
+        write_pick(a, tmp_path / "py")
     for args, msg in ((["--index", "0", "--min", "ise"], "not allowed with argument"),
                       ([], "one of the arguments --index --min is required")):
         with pytest.raises(SystemExit) as exc:  # argparse: usage and one error line, exit 2

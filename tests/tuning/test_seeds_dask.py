@@ -153,7 +153,7 @@ def test_a_failed_task_is_one_line_naming_the_seed_and_keeps_finished_ones(clust
     monkeypatch.setattr(td, "seed_task", dies_on_seed_1)
     with pytest.raises(ValueError, match=r"^seed 1: the run on the Dask cluster failed "
                                          r"\(RuntimeError: worker tcp://127.0.0.1:1 died\); "
-                                         r"finished seeds are kept: continue with --resume$"):
+                                         r"finished seeds are kept: continue with resume=True$"):
         run_seeds(tmp_path / "out", SMALL, seeds=(0, 1), scheduler=cluster[1], pdf=False)
     assert not (tmp_path / "out" / SEEDS_MANIFEST_NAME).exists()
     assert not (tmp_path / "out" / "seed_1").exists()

@@ -17,7 +17,8 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from model.workbench.cli import add_output_argument, add_quiet_argument, parse_seeds, run_main
+from model.workbench.cli import (add_output_argument, add_quiet_argument, flags_in_errors,
+                                 parse_seeds, run_main)
 from model.options import add_workers_argument
 from model.workbench.dask import add_scheduler_arguments
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
@@ -119,6 +120,7 @@ def settings_from_args(args: argparse.Namespace) -> tuple[TuningSettings, tuple[
     return s, seeds, tuple(dict.fromkeys(names))
 
 
+@flags_in_errors(build_parser)
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code.
 

@@ -23,7 +23,8 @@ from pathlib import Path
 from typing import Sequence
 
 from model.workbench import cli as _cli
-from model.workbench.cli import ArgumentParser, add_output_argument, add_quiet_argument, parse_seeds
+from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
+                                 flags_in_errors, parse_seeds)
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.workbench.outputs import FolderLock
@@ -157,6 +158,7 @@ def build_pick_parser() -> argparse.ArgumentParser:
     return p
 
 
+@flags_in_errors(build_pick_parser)
 def pick_main(argv: Sequence[str]) -> int:
     """``python -m tuning.pareto pick``.
 
@@ -303,6 +305,7 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
     return result, 0
 
 
+@flags_in_errors(build_plot_parser)
 def plot_main(argv: Sequence[str]) -> int:
     """``python -m tuning.pareto plot``.
 
@@ -326,6 +329,7 @@ def plot_main(argv: Sequence[str]) -> int:
     return 0
 
 
+@flags_in_errors(build_parser)
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code.
 

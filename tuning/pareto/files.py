@@ -24,6 +24,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
+from model.workbench.errors import SettingError
 from model.workbench.files import package_versions, write_csv, write_json
 
 from tuning.checkpoint import read_limited, run_id
@@ -277,14 +278,15 @@ def write_pick(path: str | Path, out: str | Path, index: int | None = None,
     pf = load_pareto(path)
     front = pf.record["front"]
     if (index is None) == (minimum is None):
-        raise ValueError("give --index K or --min TERM (one of them)")
+        raise SettingError("give index or minimum (one of them)", "index", "minimum")
     if minimum is not None:
         if minimum not in TERM_NAMES:
-            raise ValueError(f"--min must be one of {', '.join(TERM_NAMES)}, got {minimum!r}")
+            raise SettingError(f"minimum must be one of {', '.join(TERM_NAMES)}, got "
+                               f"{minimum!r}", "minimum")
         index = int(np.argmin(pf.column(minimum)))
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(front):
-        raise ValueError(f"--index must be an integer in 0..{len(front) - 1} (the rows of "
-                         f"{pf.path.name}'s front), got {index!r}")
+        raise SettingError(f"index must be an integer in 0..{len(front) - 1} (the rows of "
+                           f"{pf.path.name}'s front), got {index!r}", "index")
     point = front[index]
     tuning = pf.record["settings"]["tuning"]
     source = {"kind": "Pareto point", "pareto": str(pf.path), "index": index,

@@ -43,6 +43,7 @@ import numpy as np
 
 from model.controllers.abcf import TABLE3
 from model.compute.batch import DEFAULT_WORKERS
+from model.workbench.errors import SettingError
 from model.workbench.files import jsonable, write_json
 from model.workbench.outputs import seal, unseal
 from model.parameters import Parameters
@@ -155,7 +156,7 @@ class ParetoSettings:
             raise ValueError(f"each objective may be given once, got {', '.join(names)}")
         if len(names) < 2:
             raise ValueError(f"a Pareto front needs at least two objectives, got "
-                             f"{', '.join(names) or 'none'} (e.g. --objectives ise,seat_wk)")
+                             f"{', '.join(names) or 'none'} (e.g. ise and seat_wk)")
         object.__setattr__(self, "objectives", names)
         require_int("pop_size", self.pop_size, MIN_POP_SIZE)
         require_int("seed", self.seed, 0)
@@ -166,9 +167,9 @@ class ParetoSettings:
                              f"candidates of {size} simulations each (roads x plants); give "
                              f"a multiple of {size}")
         if self.budget // size < self.pop_size:
-            raise ValueError(f"budget {self.budget} simulations is {self.budget // size} "
-                             f"candidates, less than one generation of {self.pop_size} "
-                             f"(--pop-size)")
+            raise SettingError(f"budget {self.budget} simulations is {self.budget // size} "
+                               f"candidates, less than one generation of {self.pop_size} "
+                               f"(pop_size)", "pop_size")
         tuning = self.tuning if self.tuning is not None else default_tuning(self.controller)
         if tuning.controller != self.controller:
             raise ValueError(f"tuning settings are for {tuning.controller!r}, not "

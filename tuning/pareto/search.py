@@ -33,6 +33,7 @@ from typing import Callable, Iterator, Sequence
 
 import numpy as np
 
+from model.workbench.errors import SettingError
 from model.workbench.validation import require_int
 
 from tuning.optimisers.lockstep import PENALTY, clip_to_bounds
@@ -249,9 +250,9 @@ def minimize_nsga2(evaluate: Callable[[np.ndarray], np.ndarray], lower: np.ndarr
         replaying = g < old.generations
         if replaying:
             if not np.array_equal(old.X[g], X):
-                raise ValueError(f"resume: generation {g} asks for other candidates than the "
-                                 f"checkpoint holds (another pymoo or NumPy?); rerun without "
-                                 f"--resume")
+                raise SettingError(f"resume: generation {g} asks for other candidates than "
+                                   f"the checkpoint holds (another pymoo or NumPy?); rerun "
+                                   f"with resume=False", "resume")
             V = np.asarray(old.values[g], float)
         else:
             V = np.asarray(evaluate(X), float)

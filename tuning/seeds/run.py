@@ -39,6 +39,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+from model.workbench.errors import SettingError, prefixed
 from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
 from model.workbench.files import jsonable
@@ -320,13 +321,13 @@ def _run_parallel(out, settings, parameters, todo, status, n_proc, pdf, command,
                 try:
                     _, st = f.result()
                 except ValueError as exc:
-                    raise ValueError(f"seed {s}: {exc}") from None
+                    raise prefixed(exc, f"seed {s}: ") from None
                 except KeyboardInterrupt:
                     raise
                 except Exception as exc:  # a worker killed, out of memory ...
-                    raise ValueError(f"seed {s}: the run failed ({type(exc).__name__}: "
-                                     f"{exc}); finished seeds are kept: continue with "
-                                     "--resume") from None
+                    raise SettingError(f"seed {s}: the run failed ({type(exc).__name__}: "
+                                       f"{exc}); finished seeds are kept: continue with "
+                                       "resume=True", "resume") from None
                 if on_seed is not None:
                     on_seed(s, "ran" if st == STATUS_OK else st)
     except BaseException:

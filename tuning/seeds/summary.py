@@ -515,7 +515,8 @@ def read_seeds(folder: str | Path) -> SeedsResult:
         sha = _sha256(f)
         if sha != m.get("abc_result_sha256"):
             raise ValueError(f"{f} is not the file {path} was made from (its digest differs): "
-                             "the seed was rerun or edited; rerun the seeds with --resume")
+                             "the seed was rerun or edited; resume the seeds run to rewrite "
+                             "the summary")
         results[seed] = read_tuned_result(f)
         digests[seed] = sha
     if seeds_controller(results) != controller and results:
@@ -529,6 +530,7 @@ def read_seeds(folder: str | Path) -> SeedsResult:
     for key in keys:
         if not _same(again.get(key), data.get(key)):
             raise ValueError(f"{path}: '{key}' does not match the per-seed files (the summary "
-                             "was edited, or its seeds changed); rerun the seeds with --resume")
+                             "was edited, or its seeds changed); resume the seeds run to "
+                             "rewrite the summary")
     return SeedsResult(folder=folder, seeds=tuple(sorted(results)), results=results,
                        failed_seeds=tuple(sorted(failed)), summary=data, controller=controller)
