@@ -29,6 +29,8 @@ import threading
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Callable, Iterable, Sequence
 
+from model.workbench.errors import SettingError, prefixed
+
 __all__ = ["run_in_processes", "send_message"]
 
 _WAIT_S = 0.2
@@ -89,7 +91,7 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
 def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any]]],
                      on_result: Callable[[Any, Any], None], *, processes: int,
                      what: Callable[[Any], str] = str,
-                     kept: str = "finished runs are kept: continue with --resume",
+                     kept: str = "finished runs are kept: continue with resume=True",
                      on_error: Callable[[Any, Exception], None] | None = None,
                      on_message: Callable[[Any], None] | None = None,
                      progress: Callable[[int, int], None] | None = None) -> None:
@@ -158,10 +160,11 @@ def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any
                     if on_error is not None:
                         on_error(label, exc)
                     elif isinstance(exc, ValueError):
-                        raise ValueError(f"{what(label)}: {exc}") from None
+                        raise prefixed(exc, f"{what(label)}: ") from None
                     else:
-                        raise ValueError(f"{what(label)}: the run failed ({type(exc).__name__}:"
-                                         f" {exc}); {kept}") from None
+                        raise SettingError(f"{what(label)}: the run failed "
+                                           f"({type(exc).__name__}: {exc}); {kept}",
+                                           "resume") from None
                 else:
                     on_result(label, got)
                 finished += 1

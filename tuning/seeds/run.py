@@ -273,7 +273,7 @@ def _run_parallel(out, settings, parameters, todo, status, n_proc, pdf, command,
                                       f"{command} [seed {s}]".strip(), compile))
                       for s in todo],
                      done, processes=n_proc, what=lambda s: f"seed {s}",
-                     kept="finished seeds are kept: continue with --resume",
+                     kept="finished seeds are kept: continue with resume=True",
                      on_message=None if on_cycle is None else lambda m: on_cycle(*m))
 
 
