@@ -49,8 +49,8 @@ from tuning.optimisers.colony import MIN_FOOD_SOURCES, ONLOOKER_SCHEMES, UPDATE_
 from tuning.optimisers.lockstep import OPTIMISERS
 from tuning.outcome import job_wall_time, summary_text
 from tuning.results import MANIFEST_NAME, RESULT_NAME
-from tuning.settings import (CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES, OBJECTIVES,
-                             STATUS_OK, STRUCTURES, TRAINING_MODES, TuningSettings)
+from tuning.settings import (ACTIVE_SETS, CONTROLLERS, MAX_CYCLES, MAX_FOOD_SOURCES, MODES,
+                             OBJECTIVES, STATUS_OK, STRUCTURES, TRAINING_MODES, TuningSettings)
 
 __all__ = ["main", "build_parser", "settings_from_args", "EXIT_NO_FINITE_COST"]
 
@@ -171,6 +171,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="offline: every candidate on a fresh run from rest; online: the "
                         "paper's eq. 19, one continuing simulation, each candidate scored on "
                         "the next period of the road (docs/tuning.md, online training)")
+    r.add_argument("--active-set", choices=ACTIVE_SETS, default=d.active_set,
+                   help="with --training online, the rules active at kT - T whose centres eq. "
+                        "19 moves: period = those that fired at some sample of the previous "
+                        "training period (T = the 3 s road period); sample = those that fired "
+                        "at its last sample, one 1 ms step before the update (T = the sample "
+                        "time, the paper's wording taken literally; docs/tuning.md)")
     r.add_argument("--horizon", type=float, default=None,
                    help=f"training horizon [s] (default {d.periods:g} periods of the square "
                         f"road, {d.periods / TRAINING_FREQUENCY:.1f} s)")
@@ -272,7 +278,8 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
                           bounds=tuple(args.bounds), fix_c4=args.fix_c4, objective=args.objective,
                           periods=periods, symmetric=symmetric, closed_loop=cl,
                           structure=structure, optimiser=getattr(args, "optimiser", "abc"),
-                          cost=cost, training=training)
+                          cost=cost, training=training,
+                          active_set=getattr(args, "active_set", d.active_set))
 
 
 def _cost_from_args(args: argparse.Namespace) -> tuple[CostWeights, TrainingSet]:

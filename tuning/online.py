@@ -8,7 +8,10 @@ of a single simulation that continues from the state where the previous
 period ended. Before period ``k`` the colony's candidate ``x`` is turned into
 the adaptation ``p(kT) = x - c(kT - T)`` on the output centres whose sets are
 the consequents of rules that fired (strength > 0) at some sample of period
-``k - 1``, and 0 on the others; the controller's centres become, by eq. (19),
+``k - 1`` (``active_set="period"``, the default) or at its last sample, one
+integration step before the update (``active_set="sample"``, the paper's
+``kT - T`` with ``T`` the sample time; :func:`active_samples`), and 0 on the
+others; the controller's centres become, by eq. (19),
 
     c_m(kT) = c_m(kT - T) + p_m(kT),
 
@@ -16,7 +19,7 @@ the period is simulated with them, and its ISE per controller (divided by the
 passive vehicle's ISE over the same period) scores the candidate. The centres
 start at zero, as the paper's do.
 
-:func:`active_centres` (the rules active over a period) and :func:`eq19` are
+:func:`active_centres` (the rules active over some samples) and :func:`eq19` are
 the two pieces of the paper; :class:`OnlineObjective` is the offline
 objective (:class:`tuning.objective.TuningObjective`) with its scoring
 (:meth:`~tuning.objective.TuningObjective.score`) replaced by the continuing
@@ -46,12 +49,14 @@ from model.simulation import SimulationError, SimulationResult
 from tuning.checkpoint import Checkpoint, run_fingerprint
 from tuning.closed_loop import TrainingLoop
 from tuning.optimisers.state import ABCState
-from tuning.settings import STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings, check_training
+from tuning.settings import (ACTIVE_SETS, STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings,
+                             check_training)
 from tuning.objective import TuningObjective
 from tuning.tune import TuningResult, controller_history, make_loop, search_colonies, search_stats
 
 __all__ = ["FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS", "PASSIVE_PERIODS", "OnlineRecord",
-           "active_centres", "eq19", "OnlineObjective", "tune_online"]
+           "active_centres", "active_samples", "active_count_stats", "eq19", "OnlineObjective",
+           "tune_online"]
 
 FIGURE_PERIODS = 7
 """Training periods shown at each end of the training (the paper's Figs 5-10)."""
@@ -106,6 +111,60 @@ def active_centres(errors: np.ndarray, rates: np.ndarray, gains: np.ndarray) -> 
     return out
 
 
+def active_samples(steps: int, active_set: str) -> slice:
+    """The samples of a training period whose fired rules make the active set of eq. (19).
+
+    Parameters
+    ----------
+    steps : int
+        Samples of the period (its steps; the next period starts after the last).
+    active_set : {"period", "sample"}
+        Every sample of the period (``period``: ``T`` = the training period),
+        or the last one, one integration step before the update (``sample``:
+        ``T`` = the sample time).
+
+    Returns
+    -------
+    slice
+        The samples (of ``0 .. steps - 1``) passed to :func:`active_centres`.
+
+    Raises
+    ------
+    ValueError
+        An ``active_set`` not in :data:`tuning.settings.ACTIVE_SETS`, or no samples.
+    """
+    if active_set not in ACTIVE_SETS:
+        raise ValueError(f"active_set must be one of {', '.join(map(repr, ACTIVE_SETS))}, "
+                         f"got {active_set!r}")
+    if int(steps) < 1:
+        raise ValueError(f"a training period has at least one sample, got {steps}")
+    return slice(0, int(steps)) if active_set == "period" else slice(int(steps) - 1, int(steps))
+
+
+def active_count_stats(counts: np.ndarray, active_set: str) -> dict[str, Any]:
+    """The centres eq. (19) moved per update, over a run (``stats["active_centres"]``).
+
+    Parameters
+    ----------
+    counts : ndarray of int, shape (updates,)
+        Centres (of 35) moved before each training period
+        (:attr:`OnlineRecord.active_count`).
+    active_set : {"period", "sample"}
+        The reading of the active set the run used.
+
+    Returns
+    -------
+    dict
+        ``active_set``, ``updates``, and the ``mean``, ``min`` and ``max`` count
+        (``None`` when no period ran).
+    """
+    c = np.asarray(counts, int)
+    if c.size == 0:
+        return {"active_set": active_set, "updates": 0, "mean": None, "min": None, "max": None}
+    return {"active_set": active_set, "updates": int(c.size), "mean": float(c.mean()),
+            "min": int(c.min()), "max": int(c.max())}
+
+
 def eq19(centres: np.ndarray, target: np.ndarray, active: np.ndarray
          ) -> tuple[np.ndarray, np.ndarray]:
     """Eq. (19): ``c(kT) = c(kT - T) + p(kT)`` with ``p`` nonzero only on active centres.
@@ -117,7 +176,7 @@ def eq19(centres: np.ndarray, target: np.ndarray, active: np.ndarray
     target : ndarray, shape (5, 7)
         The colony's candidate [N]: ``p = target - c`` on the active centres.
     active : ndarray of bool, shape (5, 7)
-        :func:`active_centres` of the previous period.
+        :func:`active_centres` of the previous period (its samples :func:`active_samples`).
 
     Returns
     -------
@@ -139,7 +198,8 @@ class OnlineRecord:
     period_cost : ndarray, shape (periods, 5)
         Each period's cost per controller (ISE / passive ISE of the period, or raw).
     active_count : ndarray, shape (periods,)
-        Output centres (of 35) moved by eq. (19) before each period.
+        Output centres (of 35) moved by eq. (19) before each period (the
+        settings' ``active_set``).
     first, last : list of (int, ndarray of shape (n, 6))
         Period index and the displacements :data:`TRACE_OUTPUTS` [m] of the
         first and the last :data:`FIGURE_PERIODS` periods, every
@@ -195,7 +255,9 @@ class OnlineObjective(TuningObjective):
     The candidates of one call are simulated one after another, each period
     starting from the state where the previous one ended, with centres moved
     by :func:`eq19`. A period that diverges costs inf and is rolled back (the
-    next period starts again from its initial state and centres).
+    next period starts again from its initial state and centres). The active
+    set of the next update is that of the samples :func:`active_samples` of the
+    period (``settings.active_set``).
 
     Parameters
     ----------
@@ -325,7 +387,9 @@ class OnlineObjective(TuningObjective):
         cost = ise / scale
         self.x = res.states[-1].copy()
         self.c = c_new
-        self.active = active_centres(-z, -v, self.loop.settings.gains())  # the controller's e, de
+        fired = active_samples(self.n, self.s.active_set)
+        self.active = active_centres(-z[fired], -v[fired],  # the controller's e, de
+                                     self.loop.settings.gains())
         self._record(cost, self._traces(res))
         return cost
 
@@ -420,6 +484,8 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
     evaluations a cycle), each evaluation one training period. The result's
     centres are the colony's best applied by eq. (19) to the centres active
     in the last period (``record.final_centres_applied`` are those before it).
+    ``stats["active_centres"]`` summarises the centres moved per update
+    (:func:`active_count_stats`).
 
     Parameters
     ----------
@@ -471,6 +537,7 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
     status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
     final = loop.costs(centres)
     stats = search_stats(obj, res, final, training_periods=obj.k)
+    stats["active_centres"] = active_count_stats(np.array(obj.active_count, int), s.active_set)
     result = TuningResult(centres=centres, ise=final.ise[0], passive_ise=obj.passive,
                           history=controller_history(res.history, s),
                           best_per_cycle=np.array(search.best_per_cycle), stats=stats,

@@ -31,7 +31,7 @@ from tuning.optimisers.lockstep import OPTIMISERS
 __all__ = ["TuningSettings", "expand_centres", "check_training", "STATUS_OK",
            "STATUS_NO_FINITE_COST", "MAX_FOOD_SOURCES", "MAX_CYCLES", "CONTROLLERS", "MODES",
            "OBJECTIVES", "DEFAULT_BOUNDS", "SYMMETRIC_GROUPS", "ZE_CENTRE", "STRUCTURES",
-           "EVALUATED_OUTPUTS", "SETTLE_TIME", "TRAINING_MODES"]
+           "EVALUATED_OUTPUTS", "SETTLE_TIME", "TRAINING_MODES", "ACTIVE_SETS"]
 
 STATUS_OK = "ok"
 """:attr:`TuningResult.status` of a run whose every colony found a finite cost."""
@@ -62,6 +62,11 @@ ZE_CENTRE = SET_NAMES.index("ZE")
 STRUCTURES = ("free", "antisymmetric")
 """Structure of each controller's seven centres: all free, or odd about ZE
 (``c_{8-k} = -c_k``, ``c4 = 0``: c1..c3 free)."""
+ACTIVE_SETS = ("period", "sample")
+"""The rules whose output centres the online training's eq. (19) moves before period ``k``:
+those that fired at some sample of period ``k - 1`` (``period``: ``T`` read as the training
+period), or those that fired at its last sample, one integration step before the update
+(``sample``: ``T`` read as the sample time; docs/tuning.md, "Online training")."""
 EVALUATED_OUTPUTS = CONTROLLED_POINTS + ("z_c", "pitch", "roll")
 """Outputs whose ISE and peak :func:`evaluate_centres` reports."""
 SETTLE_TIME = 5.0
@@ -144,6 +149,12 @@ class TuningSettings:
     training : TrainingSet
         The roads and plants every candidate is scored on (default the square
         road, nominal plant); a candidate costs ``training.size`` simulations.
+    active_set : {"period", "sample"}
+        The online training only (:mod:`tuning.online`): eq. (19) moves the
+        centres of the rules active at ``kT - T``, read as the rules that fired
+        at some sample of the previous training period (``period``, ``T`` = the
+        3 s road period) or at the last sample before the update (``sample``,
+        ``T`` = the 1 ms sample time; docs/tuning.md, "Online training").
     """
 
     mode: str = "lockstep"
@@ -165,6 +176,7 @@ class TuningSettings:
     optimiser: str = "abc"
     cost: CostWeights = field(default_factory=CostWeights)
     training: TrainingSet = field(default_factory=TrainingSet)
+    active_set: str = "period"
 
     def __post_init__(self) -> None:
         if not isinstance(self.cost, CostWeights) or not isinstance(self.training, TrainingSet):
@@ -178,6 +190,7 @@ class TuningSettings:
         require_choice("mode", self.mode, MODES)
         require_choice("controller", self.controller, CONTROLLERS)
         require_choice("structure", self.structure, STRUCTURES)
+        require_choice("active_set", self.active_set, ACTIVE_SETS)
         if self.controller == "lqr":
             if self.mode != "joint":
                 raise ValueError(f"the LQR is tuned as one colony on the mean normalised ISE "
@@ -190,6 +203,9 @@ class TuningSettings:
             if self.structure != "free":
                 raise ValueError(f"structure is an ABCF setting (of the output centres); the "
                                  f"LQR has none, got structure {self.structure!r}")
+            if self.active_set != "period":
+                raise ValueError(f"active_set is a setting of the ABCF's online training (eq. "
+                                 f"19); the LQR has none, got active_set {self.active_set!r}")
         elif self.lqr != LQRTuningSettings():
             raise ValueError("the lqr settings (force bound, design model, weight bounds) apply "
                              "to controller 'lqr'; the ABCF's force is bounded by its centres "
@@ -302,6 +318,8 @@ class TuningSettings:
             del d["lqr"]
         if self.optimiser == "abc":  # ABC runs keep the fingerprints of earlier versions
             del d["optimiser"]
+        if self.active_set == "period":  # so do the runs of the default active set
+            del d["active_set"]
         del d["cost"], d["training"]
         if self.cost != CostWeights():
             d["cost"] = self.cost.text
@@ -364,7 +382,8 @@ def check_training(settings: TuningSettings, training: str = "offline", *,
     ABCF centres by the bee colony and scores each candidate on the next
     period of one continuing run of the square road: it takes neither another
     optimiser, nor a composite cost or training set, nor the LQR. Only ABC
-    runs are checkpointed, so only they can be resumed.
+    runs are checkpointed, so only they can be resumed. The offline training
+    moves every centre, so its ``active_set`` is the default ``"period"``.
 
     Parameters
     ----------
@@ -385,6 +404,10 @@ def check_training(settings: TuningSettings, training: str = "offline", *,
         raise ValueError(f"cannot resume: only ABC runs are checkpointed; optimiser "
                          f"{settings.optimiser!r} keeps no state to continue from (rerun)")
     if training != "online":
+        if settings.active_set != "period":
+            raise ValueError(f"active_set {settings.active_set!r} is a setting of the online "
+                             f"training (eq. 19); the {training} training moves every centre "
+                             f"(keep active_set 'period' or train online)")
         return
     if settings.controller != "abcf":
         raise ValueError(f"the online training (eq. 19) adapts the ABCF centres; controller "

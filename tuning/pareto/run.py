@@ -55,7 +55,7 @@ from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from tuning.lqr_loop import LQRTuningSettings
 from tuning.optimisers.lockstep import PENALTY
 from tuning.pareto.search import MIN_POP_SIZE, Archive, minimize_nsga2
-from tuning.settings import CONTROLLERS, TuningSettings, expand_centres
+from tuning.settings import CONTROLLERS, TuningSettings, check_training, expand_centres
 from tuning.tune import make_loop
 
 __all__ = ["ParetoSettings", "ParetoProgress", "ParetoResult", "run_pareto", "default_tuning",
@@ -173,6 +173,7 @@ class ParetoSettings:
         if tuning.controller != self.controller:
             raise ValueError(f"tuning settings are for {tuning.controller!r}, not "
                              f"{self.controller!r}")
+        check_training(tuning, "offline")  # each candidate on fresh runs from rest
         object.__setattr__(self, "tuning", tuning)
 
     @property
