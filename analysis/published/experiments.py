@@ -79,7 +79,8 @@ class Experiment:
         Each command's words after ``python -m``. ``{out}`` is this
         experiment's output folder, ``{NAME}`` the output folder of the
         experiment ``NAME`` (which must be in ``needs``), ``{seeds}`` the seeds
-        (:data:`SEEDS`, or :data:`QUICK_SEEDS` with ``--quick``); the words of
+        (:data:`SEEDS`, or :data:`QUICK_SEEDS` with ``--quick``); a command
+        with ``{seed}`` is repeated for each of those seeds; the words of
         :data:`QUICK_WORDS` expand to nothing, or to their ``--quick`` options.
     summariser : str
         Name of the function of :mod:`analysis.published.summaries` that
@@ -150,6 +151,15 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                (("analysis.sweeps", "--abc", "{abc_mixed_seeds}", "--lqr", "{lqr_mixed_seeds}",
                  "--sweeps", "fig13b", "{points}", "--quiet", "--out", "{out}"),),
                "sweep_pressures", ("abc_mixed_seeds", "lqr_mixed_seeds")),
+    Experiment("online_period", "online training (eq. 19), the active set of the previous "
+               "training period (our reading), five seeds",
+               (("tuning.abc", "--training", "online", "--seed", "{seed}", "{budget}", "--no-pdf",
+                 "--quiet", "--out", "{out}/seed_{seed}"),), "online_runs"),
+    Experiment("online_sample", "online training (eq. 19), the active set of the last sample "
+               "before the update (the literal reading, --active-set sample), five seeds",
+               (("tuning.abc", "--training", "online", "--active-set", "sample", "--seed",
+                 "{seed}", "{budget}", "--no-pdf", "--quiet", "--out", "{out}/seed_{seed}"),),
+               "online_runs"),
     Experiment("pareto_square", "NSGA-II fronts of ABCF and the LQR (ISE against seat "
                "comfort) on the square road", _fronts("pareto_square.png"), "pareto_fronts",
                figures=(("pareto_square.png", "docs/figures/pareto_square.png"),)),
@@ -232,18 +242,25 @@ def expand(experiment: Experiment, out: str, folders: Mapping[str, str], quick: 
     list of list of str
         Each command's words after ``python -m``.
     """
-    values = {"out": out, "seeds": QUICK_SEEDS if quick else SEEDS,
-              **{name: folders[name] for name in experiment.needs}}
+    seeds = QUICK_SEEDS if quick else SEEDS
+    values = {"out": out, "seeds": seeds, **{name: folders[name] for name in experiment.needs}}
     commands = []
     for command in experiment.commands:
-        words: list[str] = []
-        for word in command:
-            if word in QUICK_WORDS:
-                words += list(QUICK_WORDS[word]) if quick else []
-            else:
-                words.append(word.format(**values))
-        commands.append(words)
+        each = _seed_list(seeds) if any("{seed}" in word for word in command) else [None]
+        for seed in each:
+            words: list[str] = []
+            for word in command:
+                if word in QUICK_WORDS:
+                    words += list(QUICK_WORDS[word]) if quick else []
+                else:
+                    words.append(word.format(**values, seed=seed))
+            commands.append(words)
     return commands
+
+
+def _seed_list(text: str) -> list[int]:
+    low, _, high = text.partition("-")
+    return list(range(int(low), int(high or low) + 1))
 
 
 def code_fingerprint() -> str:

@@ -18,7 +18,7 @@ from typing import Any, Callable, Mapping
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["SUMMARISERS", "COMPARISON_MEASURES", "summarise", "tuning_run", "seeds_run",
-           "comparison", "sweep_pressures", "pareto_fronts",
+           "comparison", "online_runs", "sweep_pressures", "pareto_fronts",
            "centre_bound", "bound_corner_centres"]
 
 COMPARISON_MEASURES: dict[str, str] = {
@@ -171,6 +171,43 @@ def comparison(folder: Path, quick: bool) -> dict[str, Any]:
     relief = {k: parameters[k] for k in ("relief_on", "relief_gain") if k in parameters}
     return {"results": {"cases": cases, "relief": relief},
             "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
+def online_runs(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of online tunings, one ``seed_N/`` folder each.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``seed_N/``, the ``--out`` of ``python -m tuning.abc --training
+        online --seed N``.
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: the seeds, the statistics over them of every output's ISE
+        and peak reduction, and of the mean number of centres eq. 19 moved per
+        update (``active_centres``); ``machine``: wall times [s].
+    """
+    from tuning.results import read_result
+    from tuning.seeds.summary import statistics
+
+    runs = {int(p.name[5:]): read_result(p / "abc_result.json").data
+            for p in folder.glob("seed_*")}
+    seeds = sorted(runs)
+    outputs = {name: {key: statistics([runs[s]["improvement_over_passive"]["outputs"][name][key]
+                                       for s in seeds])
+                      for key in ("ise_reduction", "peak_reduction")}
+               for name in runs[seeds[0]]["improvement_over_passive"]["outputs"]}
+    active = [runs[s]["stats"]["active_centres"] for s in seeds]
+    results = {"seeds": seeds, "outputs": outputs, "active_set": active[0]["active_set"],
+               "active_centres": statistics([a["mean"] for a in active]),
+               "active_centres_range": [min(a["min"] for a in active),
+                                        max(a["max"] for a in active)]}
+    return {"results": results,
+            "machine": {"wall_time_s": {str(s): runs[s].get("wall_time_s") for s in seeds}}}
 
 
 def sweep_pressures(folder: Path, quick: bool) -> dict[str, Any]:
@@ -330,6 +367,7 @@ def centre_bound(folder: Path, quick: bool) -> dict[str, Any]:
 SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "tuning_run": tuning_run, "seeds_run": seeds_run, "comparison": comparison,
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
+    "online_runs": online_runs,
     "centre_bound": centre_bound}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 

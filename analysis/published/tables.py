@@ -268,6 +268,21 @@ def _pareto(summaries: Summaries) -> str:
     return "\n".join(lines)
 
 
+def _online(summaries: Summaries) -> str:
+    period, sample = (summaries[n]["results"] for n in ("online_period", "online_sample"))
+    offline = summaries["main_seeds"]["results"]["outputs"]
+    rows = ["| output | offline (main job) | online, previous period's active set | online, "
+            "last sample's active set (`--active-set sample`) |", "|---|---|---|---|"]
+    for name, label in OUTPUT_LABELS.items():
+        rows.append(f"| {label} | " + " | ".join(
+            mean_std(r[name]["ise_reduction"]) for r in (offline, period["outputs"],
+                                                         sample["outputs"])) + " |")
+    moved = [(r["active_centres"], r["active_centres_range"]) for r in (period, sample)]
+    rows.append("| centres moved per update, mean (range), of 35 | - | "
+                + " | ".join(f"{m['mean']:.1f} ({lo}-{hi})" for m, (lo, hi) in moved) + " |")
+    return "\n".join(rows)
+
+
 def _findings(summaries: Summaries) -> str:
     mixed = summaries["compare_mixed"]["results"]
     lqr_j, abcf_j = _wins(summaries, "compare_mixed", "J")
@@ -332,6 +347,7 @@ BLOCKS: tuple[Block, ...] = (
     Block("compare_main_tables", ("compare_main",), _compare_main),
     Block("compare_literal_table", ("compare_literal",), _compare_literal),
     Block("compare_mixed_tables", ("compare_mixed",), _compare_mixed),
+    Block("online_table", ("main_seeds", "online_period", "online_sample"), _online),
     Block("pareto_table", ("pareto_square", "pareto_iso_c"), _pareto),
     Block("centre_bound_table", ("centre_bound",), _centre_bound),
     Block("readme_findings", ("compare_mixed", "centre_bound", "fig13b_mixed"), _findings),
