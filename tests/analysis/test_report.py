@@ -78,7 +78,7 @@ def test_report_reuses_cached_sweeps(quick_report, monkeypatch):
 
 def test_every_page_fits(quick_report):
     """No text of the report's own pages extends past the page (the sweep figures are
-    checked by tests/analysis/test_sweeps.py)."""
+    checked by tests/analysis/sweeps/test_plots.py)."""
     out = quick_report.path.parent
     data = rp.collect_report(out, None, quick=True, sweep_settings=QUICK)
     from analysis import sweeps as sw

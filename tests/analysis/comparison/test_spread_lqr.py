@@ -35,7 +35,7 @@ def folders(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def both(folders):
-    # from the zero state, as tests/analysis/test_spread.py (the one-cycle ABCF centres)
+    # from the zero state, as tests/analysis/comparison/test_spread.py (the one-cycle ABCF centres)
     abcf, lqr = folders
     return compare(default_contenders(abc=abcf, lqr_file=lqr),
                    default_cases(1.0, names=("square", "pitch_torque")), start_at_rest=False)

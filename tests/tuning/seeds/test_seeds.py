@@ -26,7 +26,7 @@ from tuning.seeds.report import seeds_report_pages
 from tuning.settings import TuningSettings
 from tests.cli import run_in_process
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 SMALL = TuningSettings(n_food=2, cycles=1, periods=0.5)
 SEEDS = (0, 2, 3)

@@ -271,7 +271,7 @@ def test_fast_arithmetic_keeps_the_seed0_centres():
     from tuning.closed_loop import TrainingLoop
     from tuning.settings import TuningSettings
     from tuning.tune import tune
-    pin = Path(__file__).parents[1] / "tuning" / "data" / "abc_seed0_centres.json"
+    pin = Path(__file__).parents[2] / "tuning" / "data" / "abc_seed0_centres.json"
     pinned = np.array(json.loads(pin.read_text())["centres_table3_layout"])
     loop = TrainingLoop(compile=CompileOptions(sine="polynomial", reciprocals=True))
     result = tune(TuningSettings(), loop=loop)

@@ -14,7 +14,7 @@ from model.workbench.cli import run_main
 from tuning.costs import TERM_NAMES
 from tuning.pareto.cli import main
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 SMALL = ["--budget", "16", "--pop-size", "8", "--horizon", "1.5", "--quiet", "--workers", "2"]
 

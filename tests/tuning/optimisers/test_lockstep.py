@@ -189,7 +189,7 @@ def test_python_m_tuning_optimisers_refuses_a_bad_option():
     import subprocess
     import sys
     from pathlib import Path
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     res = subprocess.run([sys.executable, "-m", "tuning.optimisers", "--optimisers", "abc,ga",
                           "--quiet"], cwd=root, capture_output=True, text=True, timeout=120,
                          env={**os.environ, "PYTHONPATH": str(root)})

@@ -129,7 +129,7 @@ def test_python_m_analysis_sensitivity_refuses_a_bad_option(tmp_path):
     import subprocess
     import sys
     from pathlib import Path
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     res = subprocess.run([sys.executable, "-m", "analysis.sensitivity", "--bogus", "--out",
                           str(tmp_path / "o")], cwd=root, capture_output=True, text=True,
                          timeout=120, env={**os.environ, "PYTHONPATH": str(root)})

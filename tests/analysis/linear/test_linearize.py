@@ -29,7 +29,7 @@ from model.roads.profile import time_grid
 from model.workbench.outputs import verify_file_set
 from tests.cli import one_error_line, run_in_process
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 P = Parameters()
 
