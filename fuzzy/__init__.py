@@ -15,8 +15,11 @@ plots
     Membership functions and control surface (import it explicitly; it
     loads matplotlib).
 fis
-    MATLAB Fuzzy Logic Toolbox ``.fis`` files of one controller: writer and
-    reader (import it explicitly).
+    MATLAB Fuzzy Logic Toolbox ``.fis`` files of one controller: the layout and
+    the writer (import it explicitly).
+fis_reader
+    The reader of ``.fis`` files: one back as our controller, or refused
+    (import it explicitly).
 
 The package imports nothing of the vehicle model (only the plain-Python
 checks of :mod:`model.workbench.validation`). The ABCF controller, the five

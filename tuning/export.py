@@ -37,7 +37,8 @@ import numpy as np
 from model.controllers.abcf import (N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
                                     format_centres_table)
 from fuzzy.controller import mamdani_bank
-from fuzzy.fis import END_SETS, FIS_NUM_POINTS, check_exportable, fis_text, read_fis
+from fuzzy.fis import END_SETS, FIS_NUM_POINTS, check_exportable, fis_text
+from fuzzy.fis_reader import read_fis
 from model.workbench.cli import add_output_argument, run_main
 from model.workbench.outputs import FolderLock, write_file_set
 from model.workbench.validation import require_choice
@@ -307,7 +308,7 @@ def import_fis(paths: Sequence[str | Path],
     Parameters
     ----------
     paths : sequence of str or Path
-        One or five ``.fis`` files (:func:`fuzzy.fis.read_fis`).
+        One or five ``.fis`` files (:func:`fuzzy.fis_reader.read_fis`).
     closed_loop : ClosedLoopSettings, optional
         Actuator settings (default ones); the inference settings and gains
         come from the files.

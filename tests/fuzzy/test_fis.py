@@ -27,8 +27,8 @@ import pytest
 
 from fuzzy import FuzzySettings, mamdani_function
 from model.controllers.abcf import TABLE3
-from fuzzy.fis import (FIS_NUM_POINTS, FisWarning, check_exportable, fis_text, output_layout,
-                       parse_fis, read_fis)
+from fuzzy.fis import FIS_NUM_POINTS, check_exportable, fis_text, output_layout
+from fuzzy.fis_reader import FisWarning, parse_fis, read_fis
 from fuzzy.rules import RULE_TABLE
 
 CENTRES = TABLE3[2]  # controller 3: the widest range of Table 3
