@@ -57,7 +57,7 @@ def parts() -> None:
     from tuning.job import run_job
     from tuning.outcome import job_wall_time
     from tuning.report import report_pages
-    from tuning.results import write_result_files
+    from tuning.result_writer import write_result_files
     from tuning.settings import TuningSettings
     job = run_job(TuningSettings.main_job())  # the settings of python -m tuning.abc
     t3 = time.perf_counter()

@@ -4,13 +4,13 @@ A checkpoint (``checkpoint.json`` in the run's ``--out``) holds the complete
 ABC state after a cycle, so ``--resume`` continues a killed or interrupted
 run to the same result bit for bit. Three things guard it:
 
-* the **fingerprint** of the run (:func:`run_fingerprint`): every tuning and
-  closed-loop setting, every vehicle parameter, the training road (length,
-  step and a digest of its samples), a digest of the compiled closed loop
-  (the CasADi function's serialisation: the code that computes the costs)
-  and the CasADi and NumPy versions. A resume whose fingerprint differs is
-  refused with the first setting that differs named
-  (:func:`fingerprint_difference`);
+* the **fingerprint** of the run (:func:`tuning.fingerprint.run_fingerprint`):
+  every tuning and closed-loop setting, every vehicle parameter, the training
+  road (length, step and a digest of its samples), a digest of the compiled
+  closed loop (the CasADi function's serialisation: the code that computes
+  the costs) and the CasADi and NumPy versions. A resume whose fingerprint
+  differs is refused with the first setting that differs named
+  (:func:`tuning.fingerprint.fingerprint_difference`, :class:`CheckpointRefused`);
 * a **content digest** (:func:`model.workbench.outputs.seal`): a hand-edited or damaged
   file is refused;
 * **validation** on load (:func:`read_checkpoint`): structure, shapes,
@@ -39,14 +39,14 @@ from typing import Any, Mapping
 import numpy as np
 
 from model.workbench.files import jsonable, write_json
-from model.workbench.outputs import content_digest, seal, unseal
+from model.workbench.outputs import seal, unseal
 
+from tuning.fingerprint import fingerprint_difference, run_id
 from tuning.optimisers.state import ABCState, STATE_FORMAT
 
-__all__ = ["CHECKPOINT_NAME", "CHECKPOINT_FORMAT", "Checkpoint", "run_fingerprint",
-           "fingerprint_difference", "write_checkpoint", "read_checkpoint", "plan_checkpoint",
-           "promote_checkpoint", "run_id", "read_limited", "read_checkpoint_json",
-           "MAX_CHECKPOINT_BYTES", "CheckpointRefused"]
+__all__ = ["CHECKPOINT_NAME", "CHECKPOINT_FORMAT", "Checkpoint", "write_checkpoint",
+           "read_checkpoint", "plan_checkpoint", "promote_checkpoint", "read_limited",
+           "read_checkpoint_json", "MAX_CHECKPOINT_BYTES", "CheckpointRefused"]
 
 CHECKPOINT_NAME = "checkpoint.json"
 """File name of the checkpoint of the folder's latest finished (or first) run."""
@@ -57,120 +57,6 @@ MAX_CHECKPOINT_BYTES = 256 * 1024 ** 2
 _BIT_GENERATOR = "PCG64"
 """The bit generator of :func:`numpy.random.default_rng`, the only one a run uses."""
 _COUNTS = ("simulations", "rejected", "diverged", "overpressure")
-_LABELS = {"road.steps": "training road length (steps)", "road.dt": "training road step",
-           "road.sha256": "training road (digest of its samples)",
-           "loop_code_sha256": "compiled closed-loop code (digest of the CasADi function)",
-           "versions.casadi": "CasADi version", "versions.numpy": "NumPy version"}
-
-
-# --------------------------------------------------------------------------
-# fingerprint
-# --------------------------------------------------------------------------
-def run_fingerprint(settings: Any, loop: Any, training: str = "offline") -> dict[str, Any]:
-    """Everything that changes the result of a tuning run, as plain JSON.
-
-    Parameters
-    ----------
-    settings : TuningSettings
-        The run's settings.
-    loop : TrainingLoop
-        The compiled loop of the run: its plant parameters, road and code.
-    training : {"offline", "online"}
-        The training mode (:mod:`tuning.online`); recorded as
-        ``settings.training`` only when ``"online"``, so the offline
-        fingerprints of earlier versions stay valid.
-
-    Returns
-    -------
-    dict
-        ``settings`` (:meth:`TuningSettings.to_dict`; its ``structure``
-        only when not ``"free"``, so the fingerprints, run ids and checkpoints
-        of the free runs of earlier versions stay valid), ``parameters`` (flat
-        names, SI units), ``road`` (``steps``, ``dt`` [s], ``sha256``),
-        ``loop_code_sha256``, ``arithmetic`` (the compiled kernels' sine and
-        reciprocal options, which move costs in their last digits; the batch
-        kernel itself, scalar or SIMD, gives identical results and is not
-        recorded) and ``versions`` (``casadi``, ``numpy``).
-    """
-    from model.compute.compiled import CompileOptions
-    import hashlib
-
-    import casadi as ca
-
-    road = loop.road
-    h = hashlib.sha256()
-    for name in ("t", "height", "rate"):
-        a = getattr(road, name, None)
-        if isinstance(a, np.ndarray):
-            h.update(np.ascontiguousarray(a, dtype=float).tobytes())
-    code = hashlib.sha256(loop.runner.stepper.chunk.serialize().encode()).hexdigest()
-    t = np.asarray(road.t, float)
-    options = getattr(loop, "compile_options", None) or CompileOptions()
-    recorded = settings.to_dict()
-    if recorded.get("structure", _FREE) == _FREE:  # the earlier versions' only structure
-        recorded.pop("structure", None)
-    if training != "offline":
-        recorded["training"] = training
-    return jsonable({
-        "settings": recorded,
-        "parameters": dict(loop.parameters.to_flat()),
-        "road": {"steps": int(t.size), "dt": float(t[1] - t[0]) if t.size > 1 else 0.0,
-                 "sha256": h.hexdigest()},
-        "loop_code_sha256": code,
-        "arithmetic": {"sine": str(getattr(options, "sine", "libm")),
-                       "reciprocals": bool(getattr(options, "reciprocals", False))},
-        "versions": {"casadi": ca.__version__, "numpy": np.__version__},
-    })
-
-
-def run_id(fingerprint: Mapping[str, Any]) -> str:
-    """Short id of a run's fingerprint (12 hex digits of its SHA-256).
-
-    Parameters
-    ----------
-    fingerprint : mapping
-        A :func:`run_fingerprint`.
-
-    Returns
-    -------
-    str
-        12 hexadecimal digits.
-    """
-    return content_digest(fingerprint)[:12]
-
-
-def _flatten(d: Any, prefix: str = "") -> dict[str, Any]:
-    if isinstance(d, Mapping):
-        out: dict[str, Any] = {}
-        for k, v in d.items():
-            out.update(_flatten(v, f"{prefix}{k}."))
-        return out
-    return {prefix[:-1]: d}
-
-
-def _label(key: str) -> str:
-    if key in _LABELS:
-        return _LABELS[key]
-    for head in ("settings.closed_loop.fuzzy.", "settings.closed_loop.", "settings.",
-                 "parameters."):
-        if key.startswith(head):
-            return key[len(head):]
-    return key
-
-
-def _show(v: Any) -> str:
-    if v is _ABSENT:
-        return "absent"
-    if isinstance(v, str) and len(v) > 20 and all(c in "0123456789abcdef" for c in v):
-        return v[:12] + "..."
-    return repr(v) if isinstance(v, str) else str(v)
-
-
-_ABSENT = object()
-_FREE = "free"
-"""The centre structure of every run of earlier versions; absent from a fingerprint."""
-_IMPLIED = {"settings.structure": _FREE, "settings.training": "offline"}
-"""Fingerprint entries whose absence means a value (shown so in a refusal)."""
 
 
 class CheckpointRefused(ValueError):
@@ -179,7 +65,7 @@ class CheckpointRefused(ValueError):
     Parameters
     ----------
     difference : str
-        The first setting that differs (:func:`fingerprint_difference`), e.g.
+        The first setting that differs (:func:`tuning.fingerprint.fingerprint_difference`), e.g.
         ``"seed is 1 here but 0 in the checkpoint"``.
     path : path
         The checkpoint file.
@@ -192,31 +78,6 @@ class CheckpointRefused(ValueError):
 
     def __reduce__(self) -> tuple:  # picklable from a worker process
         return (type(self), (self.difference, self.path))
-
-
-def fingerprint_difference(here: Mapping[str, Any], there: Mapping[str, Any]) -> str | None:
-    """The first setting in which two fingerprints differ, as a phrase, or None.
-
-    Example: ``"k_s1 is 40000.0 here but 19960.0 in the checkpoint"``.
-
-    Parameters
-    ----------
-    here : mapping
-        This run's fingerprint.
-    there : mapping
-        The checkpoint's fingerprint.
-
-    Returns
-    -------
-    str or None
-        The phrase, or None when the fingerprints are equal.
-    """
-    a, b = _flatten(here), _flatten(there)
-    for key in list(a) + [k for k in b if k not in a]:
-        va, vb = a.get(key, _IMPLIED.get(key, _ABSENT)), b.get(key, _IMPLIED.get(key, _ABSENT))
-        if va is _ABSENT or vb is _ABSENT or va != vb:
-            return f"{_label(key)} is {_show(va)} here but {_show(vb)} in the checkpoint"
-    return None
 
 
 # --------------------------------------------------------------------------
@@ -298,7 +159,7 @@ class Checkpoint:
     path : Path
         The file it was read from.
     fingerprint : dict
-        :func:`run_fingerprint` of the run that wrote it.
+        :func:`tuning.fingerprint.run_fingerprint` of the run that wrote it.
     state : ABCState
         The colony state at the end of the last completed cycle.
     objective : dict
@@ -330,7 +191,7 @@ def write_checkpoint(path: str | Path, fingerprint: Mapping[str, Any], state: AB
     path : str or Path
         The checkpoint file.
     fingerprint : mapping
-        The run's :func:`run_fingerprint`.
+        The run's :func:`tuning.fingerprint.run_fingerprint`.
     state : ABCState
         The colony state at the end of a cycle.
     objective : mapping
@@ -541,7 +402,7 @@ def read_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | None = No
     path : str or Path
         The checkpoint file.
     fingerprint : dict, optional
-        The resuming run's :func:`run_fingerprint`: a checkpoint made with a
+        The resuming run's :func:`tuning.fingerprint.run_fingerprint`: a checkpoint made with a
         different one is refused, naming the first setting that differs.
     max_cycles : int, optional
         The run's cycles; a checkpoint further on is refused.
@@ -595,7 +456,7 @@ def plan_checkpoint(folder: str | Path, fingerprint: Mapping[str, Any], resume: 
     folder : str or Path
         The run's output folder.
     fingerprint : mapping
-        The run's :func:`run_fingerprint`.
+        The run's :func:`tuning.fingerprint.run_fingerprint`.
     resume : bool
         Whether the run continues from a checkpoint.
     max_cycles : int, optional

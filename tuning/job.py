@@ -4,7 +4,7 @@
 (:func:`tuning.tune.tune`) and evaluates, in the same loop, the tuned centres
 and the paper's Table 3 (:func:`tuning.evaluation.evaluate_centres`). The
 :class:`TuningJob` it returns is what the result files
-(:func:`tuning.results.write_result_files`), the summary text
+(:func:`tuning.result_writer.write_result_files`), the summary text
 (:func:`summary_text`) and the PDF report (:func:`tuning.report.report_pages`)
 are made from.
 
@@ -34,12 +34,13 @@ from model.workbench.memory import check_bytes, memory_limit
 from model.workbench.outputs import FolderLock
 from model.simulation import SimulationError
 
-from tuning.checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint, run_fingerprint
+from tuning.checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint
+from tuning.fingerprint import run_fingerprint
 from tuning.closed_loop import TrainingLoop
 from tuning.online import tune_online
 from tuning.optimisers.state import ABCState
 from tuning.outcome import TuningJob, job_wall_time, summary_text
-from tuning.results import write_result_files
+from tuning.result_writer import write_result_files
 from tuning.settings import STATUS_OK, TuningSettings, check_training
 from tuning.evaluation import evaluate_centres
 from tuning.tune import make_loop, tune
@@ -236,7 +237,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     (:class:`model.workbench.outputs.FolderLock`: a second run is refused); the
     checkpoint is chosen there (:func:`tuning.checkpoint.plan_checkpoint`);
     the result set is written with its manifest
-    (:func:`tuning.results.write_result_files`), with the PDF report when
+    (:func:`tuning.result_writer.write_result_files`), with the PDF report when
     ``pdf`` and the run found finite costs; then, for such a run, its
     checkpoint becomes the folder's ``checkpoint.json``. A run in which a
     colony found no finite cost writes its set (``"status": "no finite

@@ -43,7 +43,8 @@ from model.parameters import Parameters
 from model.roads.profiles import training_road
 from model.simulation import SimulationError, SimulationResult
 
-from tuning.checkpoint import Checkpoint, run_fingerprint
+from tuning.checkpoint import Checkpoint
+from tuning.fingerprint import run_fingerprint
 from tuning.closed_loop import TrainingLoop
 from tuning.optimisers.state import ABCState
 from tuning.settings import STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings, check_training
@@ -436,7 +437,7 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
     loop : TrainingLoop, optional
         An already compiled loop of these settings.
     fingerprint : dict, optional
-        :func:`tuning.checkpoint.run_fingerprint` of this run (default computed,
+        :func:`tuning.fingerprint.run_fingerprint` of this run (default computed,
         ``training="online"``).
     resume_from : Checkpoint, optional
         An already read and checked checkpoint to continue from.

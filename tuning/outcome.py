@@ -1,7 +1,7 @@
 """A finished tuning job: :class:`TuningJob`, its wall time and its text summary.
 
 What :func:`tuning.job.run_job` returns and what its readers take: the result
-files (:func:`tuning.results.write_result_files`), the PDF report
+files (:func:`tuning.result_writer.write_result_files`), the PDF report
 (:func:`tuning.report.report_pages`) and the command's summary
 (:func:`summary_text`). This module runs nothing.
 """

@@ -1,9 +1,10 @@
-"""The result files of ``python -m tuning.abc``: the schema, writer and reader of ``abc_result.json``.
+"""The result files of ``python -m tuning.abc``: the schema and the reader of ``abc_result.json``.
 
-This module is the one place that knows the layout of the file; the tuning
-run writes it through :func:`write_result_files` (with ``centres.csv`` and
-``abc_result.mat``) and every reader (the analysis commands, notebooks) goes
-through :func:`read_result`. docs/tuning.md lists the entries.
+This module holds the layout of the file (its names, schema, version and
+status) and reads it: every reader (the analysis commands, notebooks) goes
+through :func:`read_result`. The tuning run writes it with these names
+through :func:`tuning.result_writer.write_result_files` (with ``centres.csv``
+and ``abc_result.mat``) from a finished job. docs/tuning.md lists the entries.
 
 The file carries ``"schema": "abcf-suspension/abc_result"`` and
 ``"schema_version"`` (:data:`SCHEMA_VERSION`). A file without them is of the
@@ -13,7 +14,7 @@ Non-finite numbers are written as the strings ``"inf"``, ``"-inf"`` and
 ``"nan"`` (:func:`model.workbench.files.jsonable`), as everywhere in the project.
 
 The files of a run are one **result set** (:data:`RESULT_SET`): written by
-:func:`write_result_files` each atomically, then the manifest
+:func:`tuning.result_writer.write_result_files` each atomically, then the manifest
 ``abc_manifest.json`` (size and SHA-256 of every file, sealed) last
 (:func:`model.workbench.outputs.write_file_set`); a manifest marked incomplete is
 written first. :func:`read_result` checks the set when the file's folder has
@@ -41,22 +42,18 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from model.controllers.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
+from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
-from model.workbench.files import csv_bytes, jsonable, mat_bytes, package_versions
-from model.workbench.outputs import verify_file_set, write_file_set
+from model.workbench.outputs import verify_file_set
 
-if TYPE_CHECKING:  # the writer takes a job; the reader stays free of the tuning machinery
-    from tuning.outcome import TuningJob
-
-__all__ = ["AbcResult", "read_result", "load_abc_result", "result_record",
-           "write_result_files", "RESULT_NAME", "CENTRES_CSV_NAME", "RESULT_MAT_NAME", "SCHEMA",
-           "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME", "RESULT_SET", "STATUS_OK",
-           "LqrResult", "read_lqr_result", "result_controller", "read_tuned_result", "tuned_controller", "write_point_result"]
+__all__ = ["AbcResult", "read_result", "load_abc_result", "RESULT_NAME", "CENTRES_CSV_NAME",
+           "RESULT_MAT_NAME", "SCHEMA", "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME",
+           "RESULT_SET", "STATUS_OK", "LqrResult", "read_lqr_result", "result_controller",
+           "read_tuned_result", "tuned_controller"]
 
 RESULT_NAME = "abc_result.json"
 """File name of the result in a run's output folder."""
@@ -124,230 +121,6 @@ def _is_table3_layout(value: Any) -> bool:
     except (TypeError, ValueError):
         return False
     return arr.shape == (N_CENTRES, N_CONTROLLERS)
-
-
-def result_record(job: "TuningJob", command: str = "",
-                  wall_time: dict[str, float] | None = None) -> dict[str, Any]:
-    """The content of ``abc_result.json`` for a finished job.
-
-    Parameters
-    ----------
-    job : TuningJob
-        From :func:`tuning.job.run_job`.
-    command : str
-        The command line that ran the job.
-    wall_time : dict, optional
-        ``{"build": s, "tuning_total": s, "total": s}`` [s]; default the
-        job's build and tuning times.
-
-    Returns
-    -------
-    dict
-        The entries in the order written: ``schema``, ``schema_version``, ``status``,
-        ``command``, ``centres`` (by controller and centre name),
-        ``centres_table3_layout`` (7 rows of 5), ``history_best_cost``,
-        ``objective``, ``passive_ise``, ``tuned_ise``,
-        ``improvement_over_passive``, ``paper_table3_in_this_loop``,
-        ``stats``, ``message``, ``settings``, ``parameters``, ``seed``,
-        ``versions``, ``wall_time_s``; an online training (:mod:`tuning.online`)
-        adds ``settings.training = "online"`` and ``online`` (the periods'
-        costs and the displacement traces of the first and last periods).
-    """
-    result, settings = job.result, job.settings
-    if wall_time is None:
-        wall_time = {"build": job.build_time, "tuning_total": job.tuning_time}
-    status = getattr(result, "status", STATUS_OK)
-    controller = getattr(settings, "controller", "abcf")
-    ok = status == STATUS_OK
-    abcf = ok and controller == "abcf"
-    record = {
-        "schema": SCHEMA,
-        "schema_version": SCHEMA_VERSION,
-        "status": status,
-        "command": command,
-        "centres": _centres_by_controller(result.centres) if abcf else None,
-        "centres_table3_layout": result.centres.T.tolist() if abcf else None,
-        "history_best_cost": result.history.tolist(),
-        "objective": settings.objective,
-        "passive_ise": dict(zip(CONTROLLED_POINTS, result.passive_ise.tolist())),
-        "tuned_ise": dict(zip(CONTROLLED_POINTS, result.ise.tolist())),
-        "improvement_over_passive": job.tuned,
-        ("bryson_in_this_loop" if controller == "lqr" else "paper_table3_in_this_loop"):
-            job.table3,
-        "stats": result.stats,
-        "message": result.message,
-        "settings": settings.to_dict(),
-        "parameters": job.parameters.to_flat(),
-        "seed": settings.seed,
-        "versions": package_versions(),
-        "wall_time_s": dict(wall_time),
-        "processes": int(getattr(result, "processes", 1)),
-        "controller": controller,
-    }
-    if controller == "lqr":
-        record.update(_lqr_entries(job, ok))
-    online = getattr(job, "online", None)
-    if online is not None:  # the online training (eq. 19): its mode, periods and traces
-        record["settings"]["training"] = "online"
-        record["online"] = online.to_dict()
-    return record
-
-
-def _lqr_entries(job: "TuningJob", ok: bool) -> dict[str, Any]:
-    """The LQR entries of a result (weights, their log10 values, gain, force bound)."""
-    result, st = job.result, job.settings.lqr
-    gain = result.gain if ok else None
-    return {
-        "lqr_weights": result.weights.to_dict() if ok and result.weights is not None else None,
-        "lqr_log10_weights": (dict(zip(st.names, np.asarray(result.best_per_cycle[-1],
-                                                            float).tolist())) if ok else None),
-        "lqr_gain": None if gain is None else np.asarray(gain).tolist(),
-        "lqr_state_names": list(job.loop.designer.state_names),
-        "lqr_design_model": st.model,
-        "force_bound_N": st.force_bound,
-    }
-
-
-def _centres_by_controller(centres: np.ndarray) -> dict[str, dict[str, float]]:
-    """(5, 7) centres [N] as ``{"controller_i": {"ck": value}}``."""
-    return {f"controller_{i + 1}": {f"c{k + 1}": float(centres[i, k]) for k in range(N_CENTRES)}
-            for i in range(N_CONTROLLERS)}
-
-
-def _centres_csv(centres: np.ndarray) -> bytes:
-    """``centres.csv``: one row per centre, one column per controller."""
-    cols: dict[str, Any] = {"centre": np.arange(1, N_CENTRES + 1)}
-    cols.update({f"controller_{i + 1}": centres[i] for i in range(N_CONTROLLERS)})
-    return csv_bytes(cols)
-
-
-def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
-                       wall_time: dict[str, float] | None = None,
-                       report: bytes | None = None) -> list[Path]:
-    """Write the result set into ``out``: ``abc_result.json``, ``centres.csv``,
-    ``abc_result.mat``, ``abc_report.pdf`` (when ``report`` is given), then
-    the manifest.
-
-    Written by :func:`model.workbench.outputs.write_file_set`: every new file under a
-    temporary name first (a full disk or any error stops there, the earlier
-    set intact), a manifest marked incomplete, the renames, members of
-    :data:`RESULT_SET` not written this time removed (the PDF without
-    ``report``; CSV, MAT and PDF of a run without a finite cost), and the
-    complete manifest last. A reader therefore sees the whole earlier set,
-    the whole new one, or (killed during the renames) is told the set is
-    incomplete. The arguments are those of :func:`result_record`;
-    ``report`` is the PDF's content.
-
-    Parameters
-    ----------
-    out : str or Path
-        The output folder (made if missing).
-    job : TuningJob
-        A finished job (:func:`tuning.job.run_job`).
-    command : str
-        The command line that ran the job.
-    wall_time : dict, optional
-        Wall times [s], as for :func:`result_record`.
-    report : bytes, optional
-        The content of ``abc_report.pdf``.
-
-    Returns
-    -------
-    list of Path
-        The files written, in the order above (manifest excluded).
-    """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    result = job.result
-    record = result_record(job, command, wall_time)
-    files: dict[str, bytes] = {
-        RESULT_NAME: (json.dumps(jsonable(record), indent=2, allow_nan=False) + "\n").encode()}
-    if record["status"] == STATUS_OK and record["controller"] == "lqr":
-        files[RESULT_MAT_NAME] = mat_bytes({"K": np.asarray(result.gain, float),
-                                             "log10_weights": result.best_per_cycle[-1],
-                                             "history": result.history,
-                                             "best_per_cycle": result.best_per_cycle,
-                                             "passive_ise": result.passive_ise,
-                                             "tuned_ise": result.ise})
-        if report is not None:
-            files[REPORT_NAME] = report
-    elif record["status"] == STATUS_OK:
-        files[CENTRES_CSV_NAME] = _centres_csv(result.centres)
-        files[RESULT_MAT_NAME] = mat_bytes({"centres": result.centres.T,
-                                             "history": result.history,
-                                             "passive_ise": result.passive_ise,
-                                             "tuned_ise": result.ise})
-        if report is not None:
-            files[REPORT_NAME] = report
-    info = {"command": command, "seed": job.settings.seed, "status": record["status"],
-            "controller": record["controller"]}
-    write_file_set(out, files, MANIFEST_NAME, info, members=RESULT_SET)
-    return [out / name for name in files]
-
-
-def write_point_result(out: str | Path, controller: str, settings: dict[str, Any],
-                       source: dict[str, Any], centres: np.ndarray | None = None,
-                       lqr: dict[str, Any] | None = None, command: str = "") -> list[Path]:
-    """Write one chosen design (e.g. a Pareto point) as a result set the readers take.
-
-    The ``abc_result.json`` holds what :func:`read_result` (ABCF) or
-    :func:`read_lqr_result` (LQR) read: the centres, or the LQR weights, force
-    bound and design model, the tuning settings, and ``source`` (where the
-    design comes from, e.g. the Pareto file, the point's index and its terms);
-    no history or training statistics, since no tuning run made it. Written as
-    :func:`write_result_files` writes a run's set (with ``centres.csv`` for
-    ABCF), the manifest last.
-
-    Parameters
-    ----------
-    out : str or Path
-        The output folder (made if missing).
-    controller : {"abcf", "lqr"}
-        What the design is: ABCF centres or LQR weights.
-    settings : dict
-        The tuning settings of the design (``TuningSettings.to_dict()``).
-    source : dict
-        JSON-ready description of the design's origin.
-    centres : ndarray, shape (5, 7), optional
-        ABCF output centres [N].
-    lqr : dict, optional
-        ``{"weights": {name: value}, "force_bound_N": float, "design_model": str}``.
-    command : str
-        The command line, recorded in the result.
-
-    Returns
-    -------
-    list of Path
-        The files written (manifest excluded).
-    """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    record: dict[str, Any] = {"schema": SCHEMA, "schema_version": SCHEMA_VERSION,
-                              "status": STATUS_OK, "command": command,
-                              "controller": controller, "source": source,
-                              "message": f"a chosen design ({source.get('kind', 'design')}), "
-                                         f"not a tuning run", "settings": settings,
-                              "seed": settings.get("seed"), "versions": package_versions()}
-    files: dict[str, bytes] = {}
-    if controller == "abcf":
-        c = np.asarray(centres, float)
-        if c.shape != (N_CONTROLLERS, N_CENTRES) or not np.all(np.isfinite(c)):
-            raise ValueError(f"centres must be finite, shape ({N_CONTROLLERS}, {N_CENTRES})")
-        record["centres"] = _centres_by_controller(c)
-        record["centres_table3_layout"] = c.T.tolist()
-        files[CENTRES_CSV_NAME] = _centres_csv(c)
-    elif controller == "lqr" and lqr is not None:
-        record.update({"lqr_weights": dict(lqr["weights"]),
-                       "force_bound_N": float(lqr["force_bound_N"]),
-                       "lqr_design_model": lqr.get("design_model", "reduced")})
-    else:
-        raise ValueError(f"controller must be 'abcf' (with centres) or 'lqr' (with lqr), "
-                         f"got {controller!r}")
-    files[RESULT_NAME] = (json.dumps(jsonable(record), indent=2, allow_nan=False)
-                          + "\n").encode()
-    write_file_set(out, files, MANIFEST_NAME, {"command": command, "status": STATUS_OK,
-                                               "controller": controller}, members=RESULT_SET)
-    return [out / name for name in files]
 
 
 def _check_schema(path: Path, data: dict) -> None:

@@ -48,7 +48,8 @@ from model.roads.profiles import training_road
 from tuning.closed_loop import TrainingLoop
 from tuning.lqr_loop import LQRTrainingLoop
 from tuning.optimisers.colony import minimize_abc
-from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
+from tuning.checkpoint import Checkpoint, read_checkpoint, write_checkpoint
+from tuning.fingerprint import run_fingerprint
 from tuning.optimisers.lockstep import SimulationTrace, minimize_lockstep
 from tuning.optimisers.state import ABCState
 from tuning.evaluation import composite_summary

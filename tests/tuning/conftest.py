@@ -17,7 +17,7 @@ def finished(short_loop, tmp_path_factory):
     """A finished small run (2 food sources, 2 cycles, seed 3) written into a folder as a
     result set: ``(folder, job)``. Tests copy the folder before changing anything."""
     from tuning.job import run_job
-    from tuning.results import write_result_files
+    from tuning.result_writer import write_result_files
     from tuning.settings import TuningSettings
     out = tmp_path_factory.mktemp("finished")
     job = run_job(TuningSettings(n_food=2, cycles=2, periods=0.5, seed=3), loop=short_loop,

@@ -11,9 +11,9 @@ from model.compute.compiled import CompileOptions
 from model.parameters import Parameters
 from model.roads.profiles import training_road
 from model.workbench.outputs import seal
-from tuning.checkpoint import (CHECKPOINT_NAME, CheckpointRefused, fingerprint_difference,
-                               plan_checkpoint, promote_checkpoint, read_checkpoint, run_fingerprint,
-                               run_id)
+from tuning.checkpoint import (CHECKPOINT_NAME, CheckpointRefused, plan_checkpoint,
+                               promote_checkpoint, read_checkpoint)
+from tuning.fingerprint import fingerprint_difference, run_fingerprint, run_id
 from tuning.closed_loop import TrainingLoop
 from tuning.results import RESULT_NAME, read_result
 from tuning.settings import TuningSettings
@@ -118,7 +118,7 @@ def test_fingerprint_covers_road_code_and_versions(short_loop):
                        "versions"}
     assert fp["parameters"]["k_s1"] == 19960.0 and fp["road"]["steps"] == short_loop.road.t.size
     assert set(fp["versions"]) == {"casadi", "numpy"} and len(fp["loop_code_sha256"]) == 64
-    from tuning.checkpoint import fingerprint_difference
+    from tuning.fingerprint import fingerprint_difference
     other = json.loads(json.dumps(fp))
     other["loop_code_sha256"] = "0" * 64
     assert fingerprint_difference(fp, other).startswith("compiled closed-loop code")
@@ -143,7 +143,7 @@ def test_resume_refuses_another_arithmetic_of_the_compiled_loop():
     from types import SimpleNamespace
 
     from model.compute.compiled import CompileOptions
-    from tuning.checkpoint import run_fingerprint
+    from tuning.fingerprint import run_fingerprint
 
     class Loop(SimpleNamespace):
         pass

@@ -13,7 +13,7 @@ from model.evaluation.cases import bump_case
 from model.evaluation.comfort import weighted_rms
 from model.feedback import CONTROLLED_POINTS
 from model.parameters import UNCERTAINTY_RANGE, Parameters
-from tuning.checkpoint import run_fingerprint
+from tuning.fingerprint import run_fingerprint
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet, cost_help, term_values
 from tuning.lqr_loop import LQRTrainingLoop
 from tuning.settings import TuningSettings

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from model.roads.profiles import TRAINING_FREQUENCY
-from tuning.checkpoint import CHECKPOINT_NAME, run_fingerprint, run_id
+from tuning.checkpoint import CHECKPOINT_NAME
+from tuning.fingerprint import run_fingerprint, run_id
 from tuning.costs import CostWeights, TrainingSet
 from tuning.job import (MAX_TRAINING_MEMORY, check_job, check_training_memory, run_into_folder,
                         run_job, training_memory)

@@ -126,7 +126,8 @@ def test_resume_after_interruption_equals_uninterrupted(tmp_path, lqr_loop):
     assert resumed.stats == full.stats
     # an ABCF run cannot resume an LQR checkpoint
     with pytest.raises(ValueError, match="controller is 'abcf' here but 'lqr'"):
-        from tuning.checkpoint import read_checkpoint, run_fingerprint
+        from tuning.checkpoint import read_checkpoint
+        from tuning.fingerprint import run_fingerprint
         read_checkpoint(ck, run_fingerprint(TuningSettings(**{**SMALL, "cycles": 4,
                                                                "controller": "abcf", "seed": 11}),
                                          lqr_loop))

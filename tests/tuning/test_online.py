@@ -9,7 +9,7 @@ from model.controllers.abcf import TABLE3
 from fuzzy.reference import rule_strengths
 from model.workbench.figures import overflowing_text
 from model.roads.profiles import training_road
-from tuning.checkpoint import run_fingerprint
+from tuning.fingerprint import run_fingerprint
 from tuning.online import OnlineObjective, active_centres, eq19, tune_online
 from tuning.settings import TuningSettings
 

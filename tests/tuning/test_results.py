@@ -11,8 +11,8 @@ import pytest
 
 from model.controllers.abcf import TABLE3
 from tuning.job import run_job
-from tuning.results import (MANIFEST_NAME, RESULT_NAME, SCHEMA, SCHEMA_VERSION, read_result,
-                            result_record, write_result_files)
+from tuning.result_writer import result_record, write_result_files
+from tuning.results import MANIFEST_NAME, RESULT_NAME, SCHEMA, SCHEMA_VERSION, read_result
 from tuning.settings import TuningSettings
 
 

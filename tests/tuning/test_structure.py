@@ -5,7 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from tuning.checkpoint import CHECKPOINT_NAME, run_fingerprint
+from tuning.checkpoint import CHECKPOINT_NAME
+from tuning.fingerprint import run_fingerprint
 from tuning.settings import TuningSettings
 from tuning.tune import tune
 

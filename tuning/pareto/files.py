@@ -26,7 +26,8 @@ import numpy as np
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
 from model.workbench.files import package_versions, write_csv, write_json
 
-from tuning.checkpoint import read_limited, run_id
+from tuning.checkpoint import read_limited
+from tuning.fingerprint import run_id
 from tuning.costs import COST_TERMS, TERM_NAMES
 from tuning.pareto.run import ParetoResult, candidates_of
 
@@ -259,7 +260,7 @@ def write_pick(path: str | Path, out: str | Path, index: int | None = None,
     path : str or Path
         A ``pareto.json`` (or its folder).
     out : str or Path
-        Folder of the result set (:func:`tuning.results.write_point_result`).
+        Folder of the result set (:func:`tuning.result_writer.write_point_result`).
     index : int, optional
         The point's row in ``pareto.json``'s ``front`` (and in ``pareto.csv``), from 0.
     minimum : str, optional
@@ -272,7 +273,7 @@ def write_pick(path: str | Path, out: str | Path, index: int | None = None,
     (int, list of Path)
         The index picked and the files written.
     """
-    from tuning.results import write_point_result
+    from tuning.result_writer import write_point_result
 
     pf = load_pareto(path)
     front = pf.record["front"]

@@ -49,8 +49,8 @@ from model.parameters import Parameters
 from model.roads.profiles import TRAINING_PERIODS
 from model.workbench.validation import require_choice, require_int
 
-from tuning.checkpoint import (CheckpointRefused, fingerprint_difference, read_checkpoint_json,
-                               run_fingerprint)
+from tuning.checkpoint import CheckpointRefused, read_checkpoint_json
+from tuning.fingerprint import fingerprint_difference, run_fingerprint
 from tuning.costs import TERM_NAMES, CompositeCost, CostWeights, TrainingSet
 from tuning.lqr_loop import LQRTuningSettings
 from tuning.optimisers.lockstep import PENALTY
