@@ -48,7 +48,8 @@ from model.roads.profiles import training_road
 
 from tuning.closed_loop import TrainingLoop
 from tuning.lqr_loop import LQRTrainingLoop
-from tuning.checkpoint import Checkpoint, read_checkpoint, run_fingerprint, write_checkpoint
+from tuning.checkpoint import Checkpoint, read_checkpoint, write_checkpoint
+from tuning.fingerprint import run_fingerprint
 from tuning.optimisers.driver import OptimiserResult, minimize
 from tuning.optimisers.lockstep import SimulationTrace
 from tuning.optimisers.state import ABCState
@@ -170,7 +171,7 @@ def cycle_callback(obj: TuningObjective, ck: Path | None, fingerprint: Any,
     ck : Path or None
         The checkpoint file written after each cycle (none: not written; ABC states only).
     fingerprint : dict
-        :func:`tuning.checkpoint.run_fingerprint` of the run.
+        :func:`tuning.fingerprint.run_fingerprint` of the run.
     best_per_cycle : list
         Appended to: :meth:`TuningObjective.best_centres` after each cycle.
     elapsed_before : float
@@ -256,7 +257,7 @@ def tune(settings: TuningSettings | None = None, parameters: Parameters | None =
     loop : TrainingLoop, optional
         Reuse an already compiled closed loop (its settings must match).
     fingerprint : dict, optional
-        :func:`tuning.checkpoint.run_fingerprint` of this run (default:
+        :func:`tuning.fingerprint.run_fingerprint` of this run (default:
         computed from ``settings``, ``parameters`` and ``loop``).
     resume_from : Checkpoint, optional
         An already read and checked checkpoint to continue from (instead of
