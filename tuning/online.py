@@ -48,7 +48,8 @@ from tuning.closed_loop import TrainingLoop
 from tuning.optimisers.state import ABCState
 from tuning.settings import STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings, check_training
 from tuning.objective import TuningObjective
-from tuning.tune import TuningResult, controller_history, make_loop, search_colonies, search_stats
+from tuning.tune import (TuningResult, controller_history, make_loop, search_colonies,
+                         search_stats, seen_and_reported)
 
 __all__ = ["FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS", "PASSIVE_PERIODS", "OnlineRecord",
            "active_centres", "eq19", "OnlineObjective", "tune_online"]
@@ -471,6 +472,10 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
     status = STATUS_OK if np.all(np.isfinite(res.state.best_f)) else STATUS_NO_FINITE_COST
     final = loop.costs(centres)
     stats = search_stats(obj, res, final, training_periods=obj.k)
+    without = stats.pop("colonies_without_finite_cost", None)  # written last
+    stats.update(seen_and_reported(s, res.state.best_f, final.ise[0], obj.passive, stats))
+    if without is not None:
+        stats["colonies_without_finite_cost"] = without
     result = TuningResult(centres=centres, ise=final.ise[0], passive_ise=obj.passive,
                           history=controller_history(res.history, s),
                           best_per_cycle=np.array(search.best_per_cycle), stats=stats,

@@ -21,6 +21,13 @@ a manifest, so a file of a run killed between its writes, or a file changed
 afterwards, is refused; a lone ``abc_result.json`` (no manifest in its
 folder, e.g. a copy elsewhere) is read on its own.
 
+``stats`` holds entries a reader may use but never requires: the counts,
+``best_seen_cost`` and ``reported_cost`` (the mean over colonies of each
+colony's best cost seen, and of the bests simulated together,
+:func:`tuning.tune.seen_and_reported`), and those of an optimiser other than
+ABC, a composite cost or an LQR run. Adding such an entry leaves
+:data:`SCHEMA_VERSION` as it is; files without it are read as before.
+
 A run in which a colony found no finite cost writes ``"status": "no finite
 cost"`` with ``centres`` and ``centres_table3_layout`` null (and no CSV,
 MAT or PDF); :func:`read_result` refuses it with that reason.

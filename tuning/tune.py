@@ -57,7 +57,8 @@ from tuning.objective import TuningObjective
 from tuning.settings import STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings, check_training
 
 __all__ = ["TuningResult", "tune", "final_costs", "make_loop", "ColonySearch", "search_colonies",
-           "cycle_callback", "controller_history", "search_stats"]
+           "cycle_callback", "controller_history", "search_stats", "colony_columns",
+           "together_costs", "seen_and_reported"]
 
 
 def make_loop(settings: "TuningSettings", parameters: Parameters | None = None,
@@ -459,6 +460,7 @@ def _result(s: TuningSettings, obj: TuningObjective, loop: Any, search: ColonySe
             ref = composite_summary(obj.composite, np.asarray(TABLE3, float))
             stats["table3_composite_cost"] = ref["final_composite_cost"]
             stats["table3_cost_terms"] = ref["final_cost_terms"]
+    stats.update(seen_and_reported(s, res.state.best_f, final.ise[0], obj.passive, stats))
     if s.optimiser != "abc":
         stats["optimiser"] = s.optimiser
         stats["restarts"] = res.state.restarts.tolist()
@@ -472,6 +474,34 @@ def _result(s: TuningSettings, obj: TuningObjective, loop: Any, search: ColonySe
                         processes=search.processes, checkpoint=search.checkpoint,
                         controller=s.controller, weights=weights, gain=gain,
                         trace=trace.trace())
+
+
+def colony_columns(settings: TuningSettings) -> list[int]:
+    """One controller (0-based) of each colony: the columns of a per-controller cost, in the
+    layout of ``history`` and :func:`final_costs`, that hold the colonies' costs.
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        A run's settings (``joint`` and the LQR: one colony).
+
+    Returns
+    -------
+    list of int
+        The first controller of each colony, colony by colony.
+    """
+    if settings.mode == "joint" or settings.controller == "lqr":
+        return [0]
+    return [members[0] for members in settings.groups]
+
+
+def _per_controller(cost: np.ndarray, settings: TuningSettings) -> np.ndarray:
+    """(..., 5) costs per controller -> (..., 5) their mean over each colony's controllers."""
+    groups = (tuple(range(N_CONTROLLERS)),) if settings.mode == "joint" else settings.groups
+    out = np.empty(np.shape(cost))
+    for members in groups:
+        out[..., list(members)] = cost[..., list(members)].mean(axis=-1, keepdims=True)
+    return out
 
 
 def final_costs(result: TuningResult) -> np.ndarray:
@@ -493,13 +523,73 @@ def final_costs(result: TuningResult) -> np.ndarray:
     ndarray, shape (5,)
         The costs, one per controller.
     """
-    s = result.settings
-    if "final_composite_cost" in result.stats:  # a composite cost (tuning.costs)
-        cost = np.array(result.stats["final_composite_cost"], float)
+    return _reported_costs(result.settings, result.ise, result.passive_ise, result.stats)
+
+
+def _reported_costs(s: TuningSettings, ise: np.ndarray, passive: np.ndarray,
+                    stats: dict) -> np.ndarray:
+    """:func:`final_costs` from the final run's ISE [m^2 s], the passive ISE and the stats."""
+    if "final_composite_cost" in stats:  # a composite cost (tuning.costs)
+        cost = np.array(stats["final_composite_cost"], float)
     else:
-        cost = result.ise / (result.passive_ise if s.objective == "normalised" else 1.0)
-    groups = (tuple(range(N_CONTROLLERS)),) if s.mode == "joint" else s.groups
-    out = np.empty(N_CONTROLLERS)
-    for members in groups:
-        out[list(members)] = cost[list(members)].mean()
-    return out
+        cost = np.asarray(ise, float) / (passive if s.objective == "normalised" else 1.0)
+    return _per_controller(cost, s)
+
+
+def together_costs(obj: TuningObjective, candidates: np.ndarray) -> np.ndarray:
+    """Costs of S sets of centres, each set's five controllers simulated together in one
+    run, in the layout of :func:`final_costs` (counted by ``obj``).
+
+    The last of :attr:`TuningResult.best_per_cycle` costs what :func:`final_costs` gives;
+    the earlier ones are the reported result the run would have had, had it stopped at
+    that cycle.
+
+    Parameters
+    ----------
+    obj : TuningObjective
+        The objective of the run's settings (a fresh one: its counts grow by S simulations).
+    candidates : ndarray, shape (S, 5, 7) or, LQR, (S, D)
+        Centres [N] (:attr:`TuningResult.best_per_cycle`), or LQR decision vectors.
+
+    Returns
+    -------
+    ndarray, shape (S, 5)
+        Each controller's cost, the mean over its colony's controllers (``inf``: a rejected
+        run).
+    """
+    candidates = np.asarray(candidates, float)
+    if obj.s.controller == "lqr":
+        return np.repeat(obj.lqr(candidates)[:, None], N_CONTROLLERS, axis=1)
+    return _per_controller(obj.score(candidates), obj.s)
+
+
+def seen_and_reported(settings: TuningSettings, best_f: Any, ise: np.ndarray,
+                      passive: np.ndarray, stats: dict) -> dict[str, float]:
+    """The two costs of a run, for its stats: ``best_seen_cost``, the mean over colonies of
+    each colony's best cost seen during the search (in lock-step, its candidate scored with
+    the other colonies' candidates of the same run), and ``reported_cost``, the mean over
+    colonies of the bests simulated together (:func:`final_costs`).
+
+    Parameters
+    ----------
+    settings : TuningSettings
+        The run's settings.
+    best_f : array_like, shape (colonies,)
+        Each colony's best cost seen (the optimiser's ``state.best_f``).
+    ise : ndarray, shape (5,)
+        ISE of each controller's error in the final run, the bests together [m^2 s].
+    passive : ndarray, shape (5,)
+        The passive vehicle's ISE of each controlled output [m^2 s].
+    stats : dict
+        The run's stats so far (a composite cost's ``final_composite_cost`` is its
+        reported cost).
+
+    Returns
+    -------
+    dict
+        ``{"best_seen_cost": float, "reported_cost": float}`` (``inf`` when a colony has no
+        finite cost).
+    """
+    reported = _reported_costs(settings, ise, passive, stats)
+    return {"best_seen_cost": float(np.mean(np.asarray(best_f, float))),
+            "reported_cost": float(np.mean(reported[colony_columns(settings)]))}
