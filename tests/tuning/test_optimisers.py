@@ -3,7 +3,9 @@ tune(optimiser=...), tuning.optimisers."""
 
 import csv
 import importlib
+import io
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -162,7 +164,9 @@ def test_study_cli_end_to_end(tmp_path, capsys):
     assert float(rows[1]["final_best_mean"]) == pytest.approx(
         summ["optimisers"]["random"]["final_best"]["mean"])
     assert (out / "convergence.png").read_bytes()[:4] == b"\x89PNG"
-    assert "sims to target" in capsys.readouterr().out
+    text = capsys.readouterr().out
+    assert "sims to target seen" in text and "sims to target together" in text
+    assert "together: the colony bests simulated together" in text
 
 
 def test_abc_cli_optimiser_option(tmp_path):
@@ -173,6 +177,16 @@ def test_abc_cli_optimiser_option(tmp_path):
     data = json.loads((out / "abc_result.json").read_text())
     assert data["stats"]["closed_loop_simulations"] == 9
     assert data["stats"]["optimiser"] == "pso" and data["settings"]["optimiser"] == "pso"
+    # both costs, tied to the entries they summarise: the best seen is the history's last
+    # row (one column per colony), the reported one the tuned ISEs over the passive ones
+    groups = TuningSettings.main_job().groups
+    seen = np.array(data["history_best_cost"][-1])
+    assert data["stats"]["best_seen_cost"] == pytest.approx(
+        np.mean([seen[m[0]] for m in groups]), rel=1e-12)
+    norm = {k: data["tuned_ise"][k] / data["passive_ise"][k] for k in data["tuned_ise"]}
+    cost = np.array(list(norm.values()))
+    assert data["stats"]["reported_cost"] == pytest.approx(
+        np.mean([cost[list(m)].mean() for m in groups]), rel=1e-12)
 
 
 @pytest.mark.parametrize("module,args,message", [
@@ -206,3 +220,73 @@ def test_python_m_tuning_optimisers_refuses_a_bad_option():
                          env={**os.environ, "PYTHONPATH": str(root)})
     assert res.returncode == 2 and "error: --optimisers 'abc,ga'" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+LITERAL_SMALL = TuningSettings(n_food=3, cycles=2, periods=0.5)
+"""The literal setting (five free colonies in lock-step) at a budget of 3 + 2 x 3 x 2 = 15."""
+
+
+@pytest.mark.parametrize("name", ["abc", "pso", "random"])
+def test_literal_run_records_best_seen_and_reported_costs(short_loop, name):
+    """What holds by construction (the best seen may be above or below the reported cost):
+    each colony's best seen is the minimum of its trace, and the reported cost is a fresh
+    simulation of the final centres together."""
+    from tuning.objective import TuningObjective
+    from tuning.tune import colony_columns, final_costs, together_costs
+    s = replace(LITERAL_SMALL, optimiser=name, seed=1)
+    assert s.groups == tuple((k,) for k in range(5)) and s.mode == "lockstep"
+    r = tune(s, loop=short_loop, workers=1)
+    finite = np.where(np.isfinite(r.trace), r.trace, np.inf)
+    np.testing.assert_array_equal(r.history[-1], finite.min(axis=0))
+    assert r.stats["best_seen_cost"] == pytest.approx(float(finite.min(axis=0).mean()),
+                                                      rel=1e-12)
+    obj = TuningObjective(short_loop, s, workers=1)
+    fresh = together_costs(obj, r.centres[None])[0]
+    assert obj.counts["simulations"] == 1
+    np.testing.assert_array_equal(fresh, final_costs(r))
+    np.testing.assert_array_equal(fresh, r.ise / r.passive_ise)
+    assert r.stats["reported_cost"] == float(fresh[colony_columns(s)].mean())
+    # the last cycle's bests are the final centres
+    np.testing.assert_array_equal(together_costs(obj, r.best_per_cycle)[-1], fresh)
+
+
+def test_study_reports_both_costs_and_both_convergence_measures(short_loop):
+    from tuning.studies.optimisers import (STUDY_CSV, STUDY_NAME, TARGET_CURVES, Study,
+                                           run_one, study_files)
+    runs = tuple(run_one(replace(LITERAL_SMALL, optimiser=n, seed=k), None, short_loop, 1)
+                 for n in ("abc", "random") for k in (0, 1))
+    study = Study(settings=LITERAL_SMALL, runs=runs, budget=LITERAL_SMALL.budget, wall_time=0.0)
+    files, summ = study_files(study)
+    ends = [3, 9, 15]
+    assert summ["iteration_ends"] == ends and summ["target_curves"] == TARGET_CURVES
+    for r in runs:
+        assert r.together_curve.shape == (3,) and r.curve.shape == (15,)
+        assert r.together_curve[-1] == r.final_together  # the final centres, simulated again
+    abc = [r for r in runs if r.optimiser == "abc"]
+    assert summ["target"] == pytest.approx(1.05 * np.mean([r.curve[-1] for r in abc]))
+    assert summ["target_together"] == pytest.approx(1.05 * np.mean([r.final_together
+                                                                    for r in abc]))
+    for n, o in summ["optimisers"].items():
+        mine = [r for r in runs if r.optimiser == n]
+        seen = np.array([r.curve[-1] for r in mine])
+        together = np.array([r.final_together for r in mine])
+        assert o["final_best"]["mean"] == pytest.approx(seen.mean())
+        assert o["final_together"]["mean"] == pytest.approx(together.mean())
+        assert o["together_over_best"] == pytest.approx(together.mean() / seen.mean())
+        assert o["together_over_best_per_seed"]["max"] == pytest.approx(
+            max(together / seen))
+        for k, r in zip(o["simulations_to_target_together_per_seed"], mine):
+            first = next((e for e, c in zip(ends, r.together_curve)
+                          if c <= summ["target_together"]), None)
+            assert k == first
+        for k, r in zip(o["simulations_to_target_per_seed"], mine):
+            hit = np.flatnonzero(r.curve <= summ["target"])
+            assert k == (int(hit[0]) + 1 if hit.size else None)
+    doc = json.loads(files[STUDY_NAME])
+    assert [r["together_curve"][-1] for r in doc["runs"]] == [r.final_together for r in runs]
+    rows = list(csv.DictReader(io.StringIO(files[STUDY_CSV].decode())))
+    for row in rows:
+        o = summ["optimisers"][row["optimiser"]]
+        assert float(row["together_over_best"]) == o["together_over_best"]
+        assert float(row["final_together_mean"]) == o["final_together"]["mean"]
+        assert int(row["seeds_reaching_target_together"]) == o["seeds_reaching_target_together"]

@@ -151,15 +151,30 @@ def main(argv: Sequence[str] | None = None) -> int:
             argv if argv is not None else sys.argv[1:])
         write_file_set(out, files, STUDY_MANIFEST, info={"command": command},
                        members=STUDY_MEMBERS)
-    print(f"budget {study.budget} simulations per run, seeds {','.join(map(str, seeds))}; "
-          f"target {summary['target']:.4f} (1.05 x {summary['target_reference']} final mean)")
-    print(f"{'optimiser':<9} {'final mean':>10} {'std':>8} {'min':>8} {'max':>8} "
-          f"{'together':>9} {'sims to target':>15} {'reached':>8}")
+    print(f"budget {study.budget} simulations per run, seeds {','.join(map(str, seeds))}")
+    print("seen: mean over colonies of each colony's best cost seen in the lock-step runs it "
+          "took part in;")
+    print("together: the colony bests simulated together in one run (the reported result); "
+          "ratio = together / seen (means)")
+    tt = summary["target_together"]
+    print(f"sims to target, seen: the best-seen curve (after every simulation) down to "
+          f"{summary['target']:.4f} (1.05 x {summary['target_reference']} final mean seen)")
+    if tt is not None:
+        print(f"sims to target, together: the bests of each iteration simulated together "
+              f"(every 2 FS simulations) down to {tt:.4f} (1.05 x "
+              f"{summary['target_reference']} final mean together)")
+    print(f"{'optimiser':<9} {'seen mean':>10} {'std':>8} {'min':>8} {'max':>8} "
+          f"{'together':>9} {'std':>8} {'ratio':>6} {'sims to target seen':>20} {'reached':>8} "
+          f"{'sims to target together':>23} {'reached':>8}")
     for n, o in summary["optimisers"].items():
-        fb = o["final_best"]
+        fb, ft = o["final_best"], o["final_together"]
         hit = o["simulations_to_target_mean_curve"]
+        hit_t = o["simulations_to_target_together_mean_curve"]
         print(f"{n:<9} {fb['mean']:>10.4f} {fb['std']:>8.4f} {fb['min']:>8.4f} {fb['max']:>8.4f} "
-              f"{o['final_together']['mean']:>9.4f} {'-' if hit is None else hit:>15} "
-              f"{o['seeds_reaching_target']:>4}/{len(o['seeds'])}")
+              f"{ft['mean']:>9.4f} {ft['std']:>8.4f} {o['together_over_best']:>6.2f} "
+              f"{'-' if hit is None else hit:>20} "
+              f"{o['seeds_reaching_target']:>4}/{len(o['seeds']):<3} "
+              f"{'-' if hit_t is None else hit_t:>23} "
+              f"{o['seeds_reaching_target_together']:>4}/{len(o['seeds'])}")
     print(f"wall time {study.wall_time:.1f} s; wrote {out}/{', '.join(files)} and {STUDY_MANIFEST}")
     return 0
