@@ -11,6 +11,6 @@ from model.workbench import lazy_exports
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "tuning.studies.optimisers": (
         "StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files",
-        "TARGET_FACTOR", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST",
+        "TARGET_FACTOR", "TARGET_CURVES", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST",
         "STUDY_MEMBERS"),
 })

@@ -51,7 +51,8 @@ from tuning.evaluation import cost_label
 from tuning.tune import colony_columns, final_costs, make_loop, together_costs, tune
 
 __all__ = ["StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files",
-           "TARGET_FACTOR", "TARGET_CURVES", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST", "STUDY_MEMBERS"]
+           "TARGET_FACTOR", "TARGET_CURVES", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT",
+           "STUDY_MANIFEST", "STUDY_MEMBERS"]
 
 TARGET_FACTOR = 1.05
 """Target of the "simulations to target" entries: this factor times ABC's final mean cost
