@@ -53,7 +53,8 @@ from tuning.optimisers.state import ABCState
 from tuning.settings import (ACTIVE_SETS, STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings,
                              check_training)
 from tuning.objective import TuningObjective
-from tuning.tune import TuningResult, controller_history, make_loop, search_colonies, search_stats
+from tuning.tune import (TuningResult, controller_history, make_loop, search_colonies,
+                         search_stats, seen_and_reported)
 
 __all__ = ["FIGURE_PERIODS", "TRACE_STRIDE", "TRACE_OUTPUTS", "PASSIVE_PERIODS", "OnlineRecord",
            "active_centres", "active_samples", "active_count_stats", "eq19", "OnlineObjective",
@@ -539,6 +540,10 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
     final = loop.costs(centres)
     stats = search_stats(obj, res, final, training_periods=obj.k)
     stats["active_centres"] = active_count_stats(np.array(obj.active_count, int), s.active_set)
+    without = stats.pop("colonies_without_finite_cost", None)  # written last
+    stats.update(seen_and_reported(s, res.state.best_f, final.ise[0], obj.passive, stats))
+    if without is not None:
+        stats["colonies_without_finite_cost"] = without
     result = TuningResult(centres=centres, ise=final.ise[0], passive_ise=obj.passive,
                           history=controller_history(res.history, s),
                           best_per_cycle=np.array(search.best_per_cycle), stats=stats,

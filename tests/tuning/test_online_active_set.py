@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from model.controllers.abcf import TABLE3
-from tuning.checkpoint import CheckpointRefused, run_fingerprint
+from tuning.checkpoint import CheckpointRefused
+from tuning.fingerprint import run_fingerprint
 from tuning.online import (OnlineObjective, active_centres, active_count_stats, active_samples,
                            tune_online)
 from tuning.settings import ACTIVE_SETS, TuningSettings, check_training
