@@ -160,6 +160,15 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                (("tuning.abc", "--training", "online", "--active-set", "sample", "--seed",
                  "{seed}", "{budget}", "--no-pdf", "--quiet", "--out", "{out}/seed_{seed}"),),
                "online_runs"),
+    Experiment("optimisers_main", "ABC against PSO, DE, CMA-ES and random search at the same "
+               "budget, the main job's setting, five seeds",
+               (("tuning.optimisers", "--seeds", "{seeds}", "{budget}", "--quiet", "--out",
+                 "{out}"),), "optimiser_study",
+               figures=(("convergence.png", "docs/figures/optimisers_convergence.png"),)),
+    Experiment("optimisers_literal", "the same comparison in the literal setting (five "
+               "independent controllers, 35 free centres)",
+               (("tuning.optimisers", "--literal", "--seeds", "{seeds}", "{budget}", "--quiet",
+                 "--out", "{out}"),), "optimiser_study"),
     Experiment("pareto_square", "NSGA-II fronts of ABCF and the LQR (ISE against seat "
                "comfort) on the square road", _fronts("pareto_square.png"), "pareto_fronts",
                figures=(("pareto_square.png", "docs/figures/pareto_square.png"),)),

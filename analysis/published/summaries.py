@@ -18,7 +18,7 @@ from typing import Any, Callable, Mapping
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["SUMMARISERS", "COMPARISON_MEASURES", "summarise", "tuning_run", "seeds_run",
-           "comparison", "online_runs", "sweep_pressures", "pareto_fronts",
+           "comparison", "online_runs", "optimiser_study", "sweep_pressures", "pareto_fronts",
            "centre_bound", "bound_corner_centres"]
 
 COMPARISON_MEASURES: dict[str, str] = {
@@ -52,14 +52,19 @@ def _outputs(improvement: Mapping[str, Any]) -> dict[str, dict[str, float]]:
             for name, o in improvement["outputs"].items()}
 
 
+RUN_STATS = ("abc_evaluations", "closed_loop_simulations", "rejected", "diverged",
+             "overpressure", "unstable_designs", "scouts", "final_composite_cost",
+             "final_cost_terms", "best_seen_cost", "reported_cost")
+"""The counters and costs of a run's ``stats`` a summary keeps (those a run has)."""
+
+
 def _run_summary(data: Mapping[str, Any]) -> dict[str, Any]:
-    stats = dict(data.get("stats", {}))
+    stats = data.get("stats", {})
     return {"controller": data.get("controller", "abcf"),
             "outputs": _outputs(data["improvement_over_passive"]),
             "centres_table3_layout": data.get("centres_table3_layout"),
             "final_cost": (data.get("history_best_cost") or [None])[-1],
-            "stats": {k: v for k, v in stats.items() if not isinstance(v, (dict, list))
-                      or k in ("final_cost_terms", "scouts")}}
+            "stats": {k: stats[k] for k in RUN_STATS if k in stats}}
 
 
 def tuning_run(folder: Path, quick: bool) -> dict[str, Any]:
@@ -208,6 +213,40 @@ def online_runs(folder: Path, quick: bool) -> dict[str, Any]:
                                         max(a["max"] for a in active)]}
     return {"results": results,
             "machine": {"wall_time_s": {str(s): runs[s].get("wall_time_s") for s in seeds}}}
+
+
+def optimiser_study(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of ``python -m tuning.optimisers``: each optimiser's costs and speed.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``optimisers.json`` with its manifest).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: the budget, the targets (best seen and simulated together)
+        and, per optimiser, the statistics over the seeds of its final best-seen
+        cost (``final_best``) and of its bests simulated together
+        (``final_together``), their ratio, and the simulations the mean curve of
+        each needs to reach its target (None: never) with the seeds that reach it;
+        ``machine``: wall times [s].
+    """
+    verify_file_set(folder, "optimisers_manifest.json")
+    data = json.loads((folder / "optimisers.json").read_text())
+    summary = data["summary"]
+    keep = ("seeds", "final_best", "final_together", "together_over_best",
+            "simulations_to_target_mean_curve", "seeds_reaching_target",
+            "simulations_to_target_together_mean_curve", "seeds_reaching_target_together")
+    optimisers = {name: {k: o.get(k) for k in keep} for name, o in summary["optimisers"].items()}
+    results = {"budget": data["budget_simulations"], "target": summary["target"],
+               "target_together": summary.get("target_together"),
+               "target_reference": summary.get("target_reference"), "optimisers": optimisers}
+    wall = {name: o.get("wall_time_s") for name, o in summary["optimisers"].items()}
+    return {"results": results, "machine": {"wall_time_s": wall}}
 
 
 def sweep_pressures(folder: Path, quick: bool) -> dict[str, Any]:
@@ -367,7 +406,7 @@ def centre_bound(folder: Path, quick: bool) -> dict[str, Any]:
 SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "tuning_run": tuning_run, "seeds_run": seeds_run, "comparison": comparison,
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
-    "online_runs": online_runs,
+    "online_runs": online_runs, "optimiser_study": optimiser_study,
     "centre_bound": centre_bound}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 

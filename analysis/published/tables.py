@@ -283,6 +283,40 @@ def _online(summaries: Summaries) -> str:
     return "\n".join(rows)
 
 
+_OPTIMISER_NAMES = {"abc": "ABC", "pso": "PSO", "de": "DE", "cmaes": "CMA-ES",
+                    "random": "random search"}
+
+
+def _optimisers(summaries: Summaries) -> str:
+    parts = []
+    for name, setting in (("optimisers_main", "the main job's setting"),
+                          ("optimisers_literal", "the literal setting (`--literal`)")):
+        got = summaries[name]["results"]
+        rows = [f"{setting[0].upper()}{setting[1:]}, {got['budget']} simulations per run, "
+                f"targets 1.05 x ABC's final mean: best seen {got['target']:.4g}, simulated "
+                f"together {got['target_together']:.4g}.", "",
+                "| optimiser | best seen, mean ± std | simulated together, mean ± std | "
+                "together / seen | simulations to the target, best seen (seeds reaching it) | "
+                "simulations to the target, together (seeds reaching it) |",
+                "|---|---|---|---|---|---|"]
+        for key, o in got["optimisers"].items():
+            n = len(o["seeds"])
+            seen, together = o["simulations_to_target_mean_curve"], \
+                o["simulations_to_target_together_mean_curve"]
+            rows.append(
+                f"| {_OPTIMISER_NAMES.get(key, key)} | {_cost(o['final_best'])} | "
+                f"{_cost(o['final_together'])} | {o['together_over_best']:.2f} | "
+                f"{seen if seen is not None else 'never'} ({o['seeds_reaching_target']}/{n}) | "
+                f"{together if together is not None else 'never'} "
+                f"({o['seeds_reaching_target_together']}/{n}) |")
+        parts.append("\n".join(rows))
+    return "\n\n".join(parts)
+
+
+def _cost(stats: Mapping[str, float]) -> str:
+    return f"{stats['mean']:.5f} ± {stats['std']:.5f}"
+
+
 def _findings(summaries: Summaries) -> str:
     mixed = summaries["compare_mixed"]["results"]
     lqr_j, abcf_j = _wins(summaries, "compare_mixed", "J")
@@ -348,6 +382,7 @@ BLOCKS: tuple[Block, ...] = (
     Block("compare_literal_table", ("compare_literal",), _compare_literal),
     Block("compare_mixed_tables", ("compare_mixed",), _compare_mixed),
     Block("online_table", ("main_seeds", "online_period", "online_sample"), _online),
+    Block("optimisers_table", ("optimisers_main", "optimisers_literal"), _optimisers),
     Block("pareto_table", ("pareto_square", "pareto_iso_c"), _pareto),
     Block("centre_bound_table", ("centre_bound",), _centre_bound),
     Block("readme_findings", ("compare_mixed", "centre_bound", "fig13b_mixed"), _findings),
