@@ -1,6 +1,6 @@
 """Pages with rendered blocks: README.md and ``docs/*.md`` between markers.
 
-A page quotes a block of :data:`analysis.published.tables.BLOCKS` between two
+A page quotes a block of :data:`analysis.published.blocks.BLOCKS` between two
 HTML comments, which Markdown does not show::
 
     <!-- published: main_seeds_table -->
@@ -23,7 +23,8 @@ from typing import Any, Mapping
 from model.workbench.files import atomic_write_bytes
 
 from analysis.published.experiments import ROOT
-from analysis.published.tables import find_block, provenance
+from analysis.published.blocks import find_block
+from analysis.published.format import provenance
 
 __all__ = ["PAGES", "DATA_FOLDER", "MARKER", "blocks_of", "render_page", "read_summaries",
            "render_pages", "stale_pages", "write_pages"]

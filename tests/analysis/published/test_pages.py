@@ -9,7 +9,7 @@ import pytest
 from analysis.published.experiments import EXPERIMENTS, ROOT
 from analysis.published.pages import (DATA_FOLDER, PAGES, blocks_of, read_summaries,
                                       render_page, stale_pages)
-from analysis.published.tables import BLOCKS
+from analysis.published.blocks import BLOCKS
 
 
 def test_every_page_equals_its_rendering_from_the_committed_summaries():

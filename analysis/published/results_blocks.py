@@ -1,141 +1,19 @@
-"""The Markdown blocks the pages quote, rendered from the experiments' summaries.
-
-Each block of :data:`BLOCKS` names the experiments it reads and renders a
-Markdown table (or a few sentences whose numbers come from the summaries),
-ending with a line that says which command made the numbers, at which commit
-and on which date. Fractions are shown as percentages with one decimal, or
-rounded to whole percent in the wide comparison tables, as the pages always
-showed them.
-"""
+"""The blocks of README.md and docs/results.md: the main job, the bound, the literal reading,
+the LQR, the comparisons, the online training, the optimisers, the Pareto fronts and the
+README's findings, each rendered from the summaries of its experiments."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any, Callable, Mapping, Sequence
+from typing import Mapping, Sequence
 
-__all__ = ["Block", "BLOCKS", "find_block", "percent", "mean_std", "min_max", "provenance",
-           "OUTPUT_LABELS", "CASES", "REAL_RELIEF_GAIN"]
+from analysis.published.format import (CASES, OUTPUT_LABELS, Block, Summaries, comparison_table,
+                                       mean_std, min_max, percent)
 
-Summaries = Mapping[str, Mapping[str, Any]]
-
-OUTPUT_LABELS = {"z_s1": "z_s1", "z_s2": "z_s2", "z_s3": "z_s3", "z_s4": "z_s4",
-                 "z_us5": "seat z_us5", "z_c": "centre z_c", "pitch": "pitch", "roll": "roll"}
-"""Column label of each evaluated output."""
+__all__ = ["RESULTS_BLOCKS", "REAL_RELIEF_GAIN"]
 
 REAL_RELIEF_GAIN = 3e-10
 """Flow gain of a real cross-port relief valve [m^3/(s Pa)] (docs/model.md, "Physical limits")."""
-
-CASES = ("square", "bump", "iso_c", "roll_torque", "pitch_torque")
-"""The comparison cases, in the order of the tables."""
-
-
-@dataclass(frozen=True)
-class Block:
-    """A rendered block of a page.
-
-    Attributes
-    ----------
-    name : str
-        Its name in the page's markers (``<!-- published: NAME -->``).
-    needs : tuple of str
-        The experiments whose summaries it reads.
-    render : callable
-        ``render(summaries) -> str``: the Markdown, without the provenance line.
-    """
-
-    name: str
-    needs: tuple[str, ...]
-    render: Callable[[Summaries], str]
-
-
-def percent(x: float, digits: int = 1) -> str:
-    """A fraction as a percentage: ``0.9731`` -> ``"97.3"``.
-
-    Parameters
-    ----------
-    x : float
-        The fraction [-].
-    digits : int
-        Decimals shown.
-
-    Returns
-    -------
-    str
-        The percentage, ``"-"`` for a missing or non-finite value; a value that
-        rounds to zero is shown without a sign.
-    """
-    if x is None or not math.isfinite(x):
-        return "-"
-    text = f"{100.0 * x:.{digits}f}"
-    return text[1:] if text.startswith("-") and float(text) == 0.0 else text
-
-
-def mean_std(stats: Mapping[str, float], digits: int = 1, scale: float = 100.0) -> str:
-    """``"mean ± std"`` of a statistics dict, as percentages by default.
-
-    Parameters
-    ----------
-    stats : mapping
-        With ``mean`` and ``std``.
-    digits : int
-        Decimals shown.
-    scale : float
-        100 for fractions shown as %, 1 for values shown in their unit.
-
-    Returns
-    -------
-    str
-        For example ``"97.3 ± 0.0"``.
-    """
-    if scale == 100.0:
-        return f"{percent(stats['mean'], digits)} ± {percent(stats['std'], digits)}"
-    return f"{stats['mean']:.{digits}f} ± {stats['std']:.{digits}f}"
-
-
-def min_max(stats: Mapping[str, float], digits: int = 1) -> str:
-    """``"min .. max"`` of a statistics dict of fractions, as percentages.
-
-    Parameters
-    ----------
-    stats : mapping
-        With ``min`` and ``max``.
-    digits : int
-        Decimals shown.
-
-    Returns
-    -------
-    str
-        For example ``"97.2 .. 97.3"``.
-    """
-    return f"{percent(stats['min'], digits)} .. {percent(stats['max'], digits)}"
-
-
-def provenance(summaries: Summaries, names: Sequence[str]) -> str:
-    """The line under a block: which commands made its numbers, where and when.
-
-    Parameters
-    ----------
-    summaries : mapping
-        Summary by experiment name.
-    names : sequence of str
-        The experiments the block read.
-
-    Returns
-    -------
-    str
-        One Markdown line.
-    """
-    parts = []
-    for name in names:
-        s = summaries[name]
-        quick = " (--quick)" if s.get("quick") else ""
-        parts.append(f"`docs/data/{name}.json`{quick}: "
-                     + "; ".join(f"`{c}`" for c in s["commands"]))
-    first = summaries[names[0]]
-    return (f"<sub>Rendered by `python -m analysis.published` from {'; '.join(parts)} "
-            f"(commit {first['commit']}, {first['date']}).</sub>")
-
 
 def _seeds_table(summaries: Summaries, name: str) -> str:
     outputs = summaries[name]["results"]["outputs"]
@@ -148,30 +26,6 @@ def _seeds_table(summaries: Summaries, name: str) -> str:
     return "\n".join(rows)
 
 
-def _cell(entry: Mapping[str, Any] | None, label: str, part: str = "reduction",
-          scale: float = 100.0, digits: int = 0) -> str:
-    if entry is None or label not in entry[part]:
-        return "-"
-    value = entry[part][label]
-    if isinstance(value, Mapping):
-        return mean_std(value, digits, scale)
-    return percent(value, digits) if scale == 100.0 else f"{value:.{digits}f}"
-
-
-def _comparison_table(summaries: Summaries, name: str, contenders: Sequence[str],
-                      measures: Sequence[str], part: str = "reduction", scale: float = 100.0,
-                      digits: int = 0) -> str:
-    cases = summaries[name]["results"]["cases"]
-    rows = ["| case | " + " | ".join(measures) + " |", "|---" * (len(measures) + 1) + "|"]
-    for case in CASES:
-        if case not in cases:
-            continue
-        cells = [" / ".join(_cell(cases[case].get(c), m, part, scale, digits)
-                            for c in contenders) for m in measures]
-        rows.append(f"| {case} | " + " | ".join(cells) + " |")
-    return "\n".join(rows)
-
-
 _MAIN_MEASURES = ("J", "z_s1 peak", "roll peak", "body Wk", "seat Wk", "travel 1 peak",
                   "tyre 1 RMS")
 _MIXED_MEASURES = ("J", "z_s1 peak", "roll peak", "body Wk", "seat Wk", "travel 1 RMS",
@@ -180,18 +34,18 @@ _THREE = ("ABCF", "LQR", "LQR-Bryson")
 
 
 def _compare_main(summaries: Summaries) -> str:
-    return (_comparison_table(summaries, "compare_main", _THREE, _MAIN_MEASURES) + "\n\n"
+    return (comparison_table(summaries, "compare_main", _THREE, _MAIN_MEASURES) + "\n\n"
             + _authority_table(summaries, "compare_main"))
 
 
 def _compare_literal(summaries: Summaries) -> str:
-    return _comparison_table(summaries, "compare_literal", _THREE, _MAIN_MEASURES)
+    return comparison_table(summaries, "compare_literal", _THREE, _MAIN_MEASURES)
 
 
 def _authority_table(summaries: Summaries, name: str) -> str:
-    forces = _comparison_table(summaries, name, _THREE, ("force peak [N]", "force RMS [N]"),
+    forces = comparison_table(summaries, name, _THREE, ("force peak [N]", "force RMS [N]"),
                                "values", 1.0, 0)
-    valve = _comparison_table(summaries, name, _THREE, ("valve peak / x_v,max",), "values",
+    valve = comparison_table(summaries, name, _THREE, ("valve peak / x_v,max",), "values",
                               1.0, 2)
     rows = forces.splitlines()[:2]
     rows[0] = rows[0] + " valve peak / x_v,max |"
@@ -202,7 +56,7 @@ def _authority_table(summaries: Summaries, name: str) -> str:
 
 
 def _compare_mixed(summaries: Summaries) -> str:
-    return (_comparison_table(summaries, "compare_mixed", _THREE, _MIXED_MEASURES) + "\n\n"
+    return (comparison_table(summaries, "compare_mixed", _THREE, _MIXED_MEASURES) + "\n\n"
             + _authority_table(summaries, "compare_mixed"))
 
 
@@ -323,7 +177,7 @@ def _findings(summaries: Summaries) -> str:
     lqr_seat, abcf_seat = _wins(summaries, "compare_mixed", "seat Wk")
     cases = mixed["cases"]
     n = len(cases)
-    table = _comparison_table(summaries, "compare_mixed", ("ABCF", "LQR"),
+    table = comparison_table(summaries, "compare_mixed", ("ABCF", "LQR"),
                               ("J", "seat Wk", "travel 5 RMS"))
     bounds = summaries["centre_bound"]["results"]["bounds"]
     at = {b: list(e["corner"].values()) for b, e in bounds.items()}
@@ -374,7 +228,7 @@ def _findings(summaries: Summaries) -> str:
     return "\n".join(lines)
 
 
-BLOCKS: tuple[Block, ...] = (
+RESULTS_BLOCKS: tuple[Block, ...] = (
     Block("main_seeds_table", ("main_seeds",), lambda s: _seeds_table(s, "main_seeds")),
     Block("literal_seeds_table", ("literal_seeds",), lambda s: _seeds_table(s, "literal_seeds")),
     Block("lqr_seeds_table", ("lqr_seeds",), lambda s: _seeds_table(s, "lqr_seeds")),
@@ -387,29 +241,4 @@ BLOCKS: tuple[Block, ...] = (
     Block("centre_bound_table", ("centre_bound",), _centre_bound),
     Block("readme_findings", ("compare_mixed", "centre_bound", "fig13b_mixed"), _findings),
 )
-"""Every block a page may quote."""
-
-
-def find_block(name: str) -> Block:
-    """The block called ``name``.
-
-    Parameters
-    ----------
-    name : str
-        A name of :data:`BLOCKS`.
-
-    Returns
-    -------
-    Block
-        It.
-
-    Raises
-    ------
-    ValueError
-        For an unknown name.
-    """
-    for block in BLOCKS:
-        if block.name == name:
-            return block
-    raise ValueError(f"unknown block {name!r}; the blocks are "
-                     f"{', '.join(b.name for b in BLOCKS)}")
+"""The blocks of README.md and docs/results.md."""

@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from analysis.published.tables import find_block, mean_std, min_max, percent
+from analysis.published.blocks import find_block
+from analysis.published.format import mean_std, min_max, percent
 
 
 @pytest.mark.parametrize("x, digits, text", [(0.97312, 1, "97.3"), (-0.0001, 1, "0.0"),

@@ -1,0 +1,40 @@
+"""Every block a page may quote, by name (:data:`BLOCKS`, :func:`find_block`).
+
+Each page's blocks live in a module of their own (:mod:`.results_blocks` for
+README.md and docs/results.md); this module only gathers them.
+"""
+
+from __future__ import annotations
+
+from analysis.published.format import Block
+from analysis.published.results_blocks import RESULTS_BLOCKS
+
+__all__ = ["BLOCKS", "find_block"]
+
+BLOCKS: tuple[Block, ...] = RESULTS_BLOCKS
+"""Every block a page may quote."""
+
+
+def find_block(name: str) -> Block:
+    """The block called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`BLOCKS`.
+
+    Returns
+    -------
+    Block
+        It.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name.
+    """
+    for block in BLOCKS:
+        if block.name == name:
+            return block
+    raise ValueError(f"unknown block {name!r}; the blocks are "
+                     f"{', '.join(b.name for b in BLOCKS)}")
