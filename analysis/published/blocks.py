@@ -1,17 +1,20 @@
 """Every block a page may quote, by name (:data:`BLOCKS`, :func:`find_block`).
 
 Each page's blocks live in a module of their own (:mod:`.results_blocks` for
-README.md and docs/results.md); this module only gathers them.
+README.md and docs/results.md, :mod:`.lqr_blocks` for docs/lqr.md,
+:mod:`.comparison_blocks` for docs/comparison.md); this module only gathers them.
 """
 
 from __future__ import annotations
 
+from analysis.published.comparison_blocks import COMPARISON_BLOCKS
 from analysis.published.format import Block
+from analysis.published.lqr_blocks import LQR_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
-BLOCKS: tuple[Block, ...] = RESULTS_BLOCKS
+BLOCKS: tuple[Block, ...] = RESULTS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
 """Every block a page may quote."""
 
 

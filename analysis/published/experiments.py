@@ -29,7 +29,7 @@ from model.workbench.files import package_versions
 from model.workbench.fingerprint import source_fingerprint
 
 __all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES",
-           "QUICK_WORDS", "MIXED_ROADS", "MIXED_COST", "CENTRE_BOUNDS", "code_fingerprint", "expand",
+           "QUICK_WORDS", "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "CENTRE_BOUNDS", "code_fingerprint", "expand",
            "experiment_key", "find_experiment", "in_order", "ROOT"]
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -58,6 +58,13 @@ QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CY
                                           "{front_budget}": ("--budget", "100", "--pop-size",
                                                              "10")}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points."""
+
+LINEAR_PLANTS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("passive", ("passive",)),
+    ("active_force", ("active", "--actuator", "force")),
+    ("active_valve", ("active", "--actuator", "valve")),
+    ("active_force_lag", ("active", "--actuator", "force", "--valve-lag")))
+"""The linearised vehicles of docs/lqr.md: output subfolder and ``--plant`` options."""
 
 _SOURCE_FOLDERS = ("model", "fuzzy", "tuning")
 _ANALYSIS_LIBRARIES = ("analysis/comparison", "analysis/linear", "analysis/reporting",
@@ -179,6 +186,14 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "controller with every outer centre on the bound",
                tuple((*_tuning("--seeds", "{seeds}", "--bounds", f"{-b:g}", f"{b:g}"),
                       _bound_folder(b)) for b in CENTRE_BOUNDS), "centre_bound"),
+    Experiment("linear_plants", "the passive and active vehicles linearised at rest, their "
+               "sizes and modes (python -m analysis.linearize)",
+               tuple(("analysis.linearize", "--plant", *words, "--format", "json", "--out",
+                      f"{{out}}/{folder}") for folder, words in LINEAR_PLANTS), "linear_plants"),
+    Experiment("lqr_training_road", "the Bryson LQR against the passive vehicle on the training "
+               "square road, commands up to A_p P_s (--no-force-bound)",
+               (("analysis.compare", "--case", "square", "--no-force-bound", "--no-pdf",
+                 "--quiet", "--out", "{out}"),), "single_comparison"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

@@ -19,7 +19,8 @@ from model.workbench.outputs import verify_file_set
 
 __all__ = ["SUMMARISERS", "COMPARISON_MEASURES", "summarise", "tuning_run", "seeds_run",
            "comparison", "online_runs", "optimiser_study", "sweep_pressures", "pareto_fronts",
-           "centre_bound", "bound_corner_centres"]
+           "centre_bound", "bound_corner_centres",
+           "linear_plants", "single_comparison", "SINGLE_COMPARISON_MEASURES"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",
@@ -403,11 +404,99 @@ def centre_bound(folder: Path, quick: bool) -> dict[str, Any]:
     return {"results": {"bounds": bounds}, "machine": {"wall_time_s": wall}}
 
 
+def linear_plants(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of ``python -m analysis.linearize`` runs: each plant's size and modes.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds one ``--out`` per plant (:data:`analysis.published.experiments.LINEAR_PLANTS`),
+        each ``linear_model.json`` with its manifest.
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["plants"][plant]``: ``states``, ``inputs``, ``outputs`` (counts)
+        and ``modes``, the rows of :func:`analysis.linear.modes.modal_table` of
+        the model the command wrote (``eigenvalue`` ``[real, imag]`` [1/s],
+        ``frequency_hz``, ``damping``, ``dominant``, ``share``), the modal table
+        the command prints.
+    """
+    from analysis.linear.files import FILE_STEM, MANIFEST, read_linear_system
+    from analysis.linear.modes import modal_table
+
+    plants: dict[str, Any] = {}
+    for sub in sorted(p for p in folder.iterdir() if (p / MANIFEST).is_file()):
+        verify_file_set(sub, MANIFEST)
+        sys = read_linear_system(sub / f"{FILE_STEM}.json")
+        modes = [{k: row[k] for k in ("eigenvalue", "frequency_hz", "damping", "dominant",
+                                      "share")} for row in modal_table(sys)]
+        plants[sub.name] = {"states": int(sys.nstates), "inputs": int(sys.ninputs),
+                            "outputs": int(sys.noutputs), "modes": modes}
+    return {"results": {"plants": plants}}
+
+
+SINGLE_COMPARISON_MEASURES: dict[str, str] = {
+    **{f"{o} ISE [m^2 s]": f"displacement.{o}.ise_m2s" for o in
+       ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")},
+    **{f"{o} peak [m]": f"displacement.{o}.peak_m" for o in
+       ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")},
+    "J": "cost.J_eq20_m2",
+    "body acc RMS": "acceleration.body.rms_m_s2",
+    "body acc Wk RMS": "acceleration.body.wk_rms_m_s2",
+    "seat acc RMS": "acceleration.seat.rms_m_s2",
+    "seat acc Wk RMS": "acceleration.seat.wk_rms_m_s2",
+    **{f"travel {i} peak [m]": f"suspension_travel.defl{i}.peak_m" for i in range(1, 5)},
+    **{f"tyre {i} peak ratio": f"tyre_load.tyre_load{i}.peak_ratio" for i in range(1, 5)},
+    **{f"F{i} peak [N]": f"actuator.F{i}.peak_N" for i in range(1, 6)},
+    **{f"F{i} peak / A_p P_s": f"actuator.F{i}.peak_ratio" for i in range(1, 6)},
+    "valve saturated": "actuator.all.valve_saturated_fraction",
+    "sqrt floor": "actuator.all.sqrt_clamped_fraction",
+    "relief open": "actuator.all.relief_active_fraction",
+}
+"""Measures of one comparison run (single contenders, no seeds) a page quotes: label -> key
+of ``comparison.json``'s metrics."""
+
+
+def single_comparison(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m analysis.compare`` run of single contenders.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``comparison.json`` with its manifest).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["cases"][case][contender]``: the values of
+        :data:`SINGLE_COMPARISON_MEASURES` (SI units, fractions as fractions;
+        the actuator's only for an active contender); ``results["lqr"]``: the
+        LQR contender's weights, design model and force limit as the run
+        recorded them; ``machine``: the wall time [s].
+    """
+    verify_file_set(folder, "comparison.manifest.json")
+    data = json.loads((folder / "comparison.json").read_text())
+    cases = {case: {name: _pick(_flatten(metrics), SINGLE_COMPARISON_MEASURES)
+                    for name, metrics in rows.items() if "error" not in metrics}
+             for case, rows in data["metrics"].items()}
+    lqr = next((c["info"] for c in data["contenders"] if c["name"] == "LQR"), {})
+    return {"results": {"cases": cases,
+                        "lqr": {"weights": lqr.get("weights"),
+                                "force_bound_N": lqr.get("force_bound_N")}},
+            "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
 SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "tuning_run": tuning_run, "seeds_run": seeds_run, "comparison": comparison,
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
     "online_runs": online_runs, "optimiser_study": optimiser_study,
-    "centre_bound": centre_bound}
+    "centre_bound": centre_bound, "linear_plants": linear_plants,
+    "single_comparison": single_comparison}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 
