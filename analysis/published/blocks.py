@@ -1,17 +1,19 @@
 """Every block a page may quote, by name (:data:`BLOCKS`, :func:`find_block`).
 
 Each page's blocks live in a module of their own (:mod:`.results_blocks` for
-README.md and docs/results.md); this module only gathers them.
+README.md and docs/results.md, :mod:`.sweeps_blocks` for docs/sweeps.md and
+docs/results.md's Fig. 13 section); this module only gathers them.
 """
 
 from __future__ import annotations
 
 from analysis.published.format import Block
 from analysis.published.results_blocks import RESULTS_BLOCKS
+from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
-BLOCKS: tuple[Block, ...] = RESULTS_BLOCKS
+BLOCKS: tuple[Block, ...] = RESULTS_BLOCKS + SWEEPS_BLOCKS
 """Every block a page may quote."""
 
 

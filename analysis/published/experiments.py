@@ -56,8 +56,11 @@ CENTRE_BOUNDS = (125.0, 250.0, 500.0, 1000.0)
 QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CYCLES)),
                                           "{points}": ("--points", "3"),
                                           "{front_budget}": ("--budget", "100", "--pop-size",
-                                                             "10")}
-"""Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points."""
+                                                             "10"),
+                                          "{draws}": ("--uncertainty-points", "3",
+                                                      "--monte-carlo", "4")}
+"""Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points,
+fewer uncertainty points and Monte Carlo draws."""
 
 _SOURCE_FOLDERS = ("model", "fuzzy", "tuning")
 _ANALYSIS_LIBRARIES = ("analysis/comparison", "analysis/linear", "analysis/reporting",
@@ -151,6 +154,12 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                (("analysis.sweeps", "--abc", "{abc_mixed_seeds}", "--lqr", "{lqr_mixed_seeds}",
                  "--sweeps", "fig13b", "{points}", "--quiet", "--out", "{out}"),),
                "sweep_pressures", ("abc_mixed_seeds", "lqr_mixed_seeds")),
+    Experiment("sweeps_main", "every sweep (Fig. 13, parametric uncertainty, Monte Carlo, valve "
+               "capacity) with the main job's ABCF, the tuned LQR and the Bryson LQR, five "
+               "seeds each",
+               (("analysis.sweeps", "--abc", "{main_seeds}", "--lqr", "{lqr_seeds}", "{points}",
+                 "{draws}", "--quiet", "--out", "{out}"),),
+               "sweeps_over_seeds", ("main_seeds", "lqr_seeds")),
     Experiment("online_period", "online training (eq. 19), the active set of the previous "
                "training period (our reading), five seeds",
                (("tuning.abc", "--training", "online", "--seed", "{seed}", "{budget}", "--no-pdf",

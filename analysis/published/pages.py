@@ -29,7 +29,7 @@ from analysis.published.format import provenance
 __all__ = ["PAGES", "DATA_FOLDER", "MARKER", "blocks_of", "render_page", "read_summaries",
            "render_pages", "stale_pages", "write_pages"]
 
-PAGES = ("README.md", "docs/results.md")
+PAGES = ("README.md", "docs/results.md", "docs/sweeps.md")
 """The pages with rendered blocks, relative to the repository root."""
 
 DATA_FOLDER = Path("docs") / "data"

@@ -12,13 +12,15 @@ pages round them. Wall times go to ``machine``, which no test compares.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["SUMMARISERS", "COMPARISON_MEASURES", "summarise", "tuning_run", "seeds_run",
-           "comparison", "online_runs", "optimiser_study", "sweep_pressures", "pareto_fronts",
+           "comparison", "online_runs", "optimiser_study", "sweep_pressures", "sweeps_over_seeds",
+           "pareto_fronts",
            "centre_bound", "bound_corner_centres"]
 
 COMPARISON_MEASURES: dict[str, str] = {
@@ -284,6 +286,141 @@ def sweep_pressures(folder: Path, quick: bool) -> dict[str, Any]:
     return {"results": {"sweeps": sweeps}, "machine": {"wall_time_s": data.get("wall_time_s")}}
 
 
+def _number(value: Any) -> float | None:
+    """A float of ``sweeps.json`` (``"inf"``, ``"nan"`` as strings), None when not finite."""
+    x = float(value)
+    return x if math.isfinite(x) else None
+
+
+_SPREAD_KEPT = {"ABCF": ("mean", "std", "min", "max"), "LQR": ("mean", "std")}
+"""Statistics over the seeds a summary keeps per point, by group (those the pages quote)."""
+
+
+def _point5_range(sweep: Mapping[str, Any], names: Sequence[str]) -> list[float] | None:
+    """[min, max] of J with the body point z_s5 over J with the seat z_us5, over ``names``
+    and the points (finite runs only)."""
+    ratios = [float(b) / float(s) for n in names
+              for b, s in zip(sweep["J_body_point5"][n], sweep["J_seat_point5"][n])
+              if math.isfinite(float(b)) and math.isfinite(float(s)) and float(s) > 0]
+    return [min(ratios), max(ratios)] if ratios else None
+
+
+def _nominal_objective(provenance: Mapping[str, Any], h: float) -> float | None:
+    """The tuning run's own cost at nominal, ``0.5 * sum(tuned_ise) / h`` [m^2], of the
+    ``seed_N/abc_result.json`` a seed contender was read from (its provenance's
+    ``source`` is ``"seed N of FOLDER"``; None when it cannot be read)."""
+    from tuning.results import read_result
+
+    prefix = f"seed {provenance.get('seed')} of "
+    source = str(provenance.get("source") or "")
+    path = Path(source[len(prefix):]) / f"seed_{provenance.get('seed')}" / "abc_result.json"
+    if not source.startswith(prefix) or not path.is_file():
+        return None
+    data = read_result(path).data
+    return 0.5 * sum(data["tuned_ise"].values()) / h
+
+
+def sweeps_over_seeds(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of ``python -m analysis.sweeps --abc SEEDS --lqr LQR_SEEDS``: every sweep.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``sweeps.json`` with its manifest).
+    quick : bool
+        Unused (the run's settings say how many points it has).
+
+    Returns
+    -------
+    dict
+        ``results``: the contenders, the seed groups and their seeds, the
+        number of sweep x contender batches and of rejected runs; per sweep
+        (``sweeps[name]``) its title, axis, unit, ``values``, the passive
+        ``J`` [m^2] at each, ``ratio[label]`` (J / J_passive [-]: per point
+        ``mean``, ``std`` and, for ABCF, ``min`` and ``max`` over the seeds of
+        a group; a list for a single contender), ``left_out`` (runs of a group
+        not counted), ``rejected`` per label, ``point5`` ([min, max] of J with
+        the body point over J with the seat, per label), the largest
+        ``pressure_peak`` (``|P_L| / P_s``) and ``relief_open`` fraction per
+        label, the largest fraction of the run with a wheel in the air
+        (``airborne``) per label, and on the uncertainty sweeps the index of the
+        nominal point;
+        ``monte_carlo``: the draws and per contender the paired ratio's
+        ``mean``, ``p5``, ``p50``, ``p95``, ``beats_passive`` and ``rejected``;
+        ``nominal``: per seed of ABCF its J at the nominal point of the
+        uncertainty sweeps and its tuning run's own cost; ``machine``: the wall
+        time [s].
+    """
+    verify_file_set(folder, "sweeps.manifest.json")
+    data = json.loads((folder / "sweeps.json").read_text())
+    groups: dict[str, list[str]] = data.get("seed_groups", {})
+    member = {n: g for g, names in groups.items() for n in names}
+    singles = [n for n in data["contenders"] if n != "passive" and n not in member]
+    labels = {**{g: names for g, names in groups.items()}, **{n: [n] for n in singles}}
+    spread = data.get("seeds_spread", {})
+    sweeps: dict[str, Any] = {}
+    rejected_runs = 0
+    for name, sweep in data["sweeps"].items():
+        rejected_runs += sum(bool(r) for flags in sweep["rejected"].values() for r in flags)
+        if name == "montecarlo":
+            continue
+        passive = [float(v) for v in sweep["J"]["passive"]]
+        ratio: dict[str, Any] = {}
+        left_out: dict[str, int] = {}
+        for group in groups:
+            entry = spread[name][group]
+            ratio[group] = {k: [_number(v) for v in entry["ratio_to_passive"][k]]
+                            for k in _SPREAD_KEPT.get(group, ("mean", "std"))}
+            left_out[group] = sum(len(seeds) for seeds in entry["left_out"])
+        for single in singles:
+            ratio[single] = [_number(float(j) / p) for j, p in zip(sweep["J"][single], passive)]
+        runs = sweep["runs"]
+        entry = {"title": sweep["title"], "axis": sweep["axis"], "unit": sweep["unit"],
+                 "values": sweep["values"], "passive_J": passive, "ratio": ratio,
+                 "left_out": left_out,
+                 "rejected": {label: sum(bool(r) for n in names for r in sweep["rejected"][n])
+                              for label, names in {"passive": ["passive"], **labels}.items()},
+                 "point5": {label: _point5_range(sweep, names)
+                            for label, names in {"passive": ["passive"], **labels}.items()},
+                 "pressure_peak": {label: max(float(v) for n in names
+                                              for v in runs[n]["pressure_ratio"])
+                                   for label, names in labels.items()},
+                 "relief_open": {label: max(float(v) for n in names
+                                            for v in runs[n]["relief_fraction"])
+                                 for label, names in labels.items()},
+                 "airborne": {label: max(float(v) for n in names
+                                         for v in runs[n]["airborne_fraction"])
+                              for label, names in {"passive": ["passive"], **labels}.items()}}
+        if 1.0 in sweep["values"] and name in ("spring", "damper", "actuator"):
+            entry["nominal_index"] = sweep["values"].index(1.0)
+        sweeps[name] = entry
+    results: dict[str, Any] = {
+        "contenders": list(data["contenders"]),
+        "groups": {g: [data["provenance"][n].get("seed") for n in names]
+                   for g, names in groups.items()},
+        "singles": singles, "batches": sum(len(s["J"]) for s in data["sweeps"].values()),
+        "rejected_runs": rejected_runs, "sweeps": sweeps}
+    if "monte_carlo" in data:
+        mc = data["monte_carlo"]
+        results["monte_carlo"] = {
+            "draws": mc["passive"]["J"]["n"] + mc["passive"]["rejected"],
+            "passive_J_mean": mc["passive"]["J"]["mean"],
+            "contenders": {n: {**{k: e["ratio_to_passive"][k] for k in ("mean", "p5", "p50", "p95")},
+                               "beats_passive": e["beats_passive"], "rejected": e["rejected"]}
+                           for n, e in mc.items() if n != "passive"}}
+    if "spring" in sweeps and "nominal_index" in sweeps["spring"]:
+        i = sweeps["spring"]["nominal_index"]
+        spring = data["sweeps"]["spring"]["J"]
+        results["nominal"] = {
+            "passive_J": float(spring["passive"][i]),
+            "seeds": {n: {"J": float(spring[n][i]),
+                          "tuning_cost": _nominal_objective(
+                              data["provenance"][n],
+                              float(data["sweeps"]["spring"]["runs"][n]["h"]))}
+                      for n in groups.get("ABCF", [])}}
+    return {"results": results, "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
 def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in tree.items():
@@ -407,7 +544,7 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "tuning_run": tuning_run, "seeds_run": seeds_run, "comparison": comparison,
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
     "online_runs": online_runs, "optimiser_study": optimiser_study,
-    "centre_bound": centre_bound}
+    "centre_bound": centre_bound, "sweeps_over_seeds": sweeps_over_seeds}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 

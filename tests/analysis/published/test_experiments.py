@@ -59,3 +59,14 @@ def test_the_bound_corner_controller():
     centres = bound_corner_centres(250.0)
     assert len(centres) == 5
     assert all(c == [-250.0, -250.0, -250.0, 0.0, 250.0, 250.0, 250.0] for c in centres)
+
+
+def test_the_sweeps_read_both_seeds_folders_and_quick_thins_every_grid():
+    e = find_experiment("sweeps_main")
+    assert e.needs == ("main_seeds", "lqr_seeds")
+    full = expand(e, "OUT", {"main_seeds": "A", "lqr_seeds": "L"}, quick=False)
+    assert full == [["analysis.sweeps", "--abc", "A", "--lqr", "L", "--quiet", "--out", "OUT"]]
+    quick = expand(e, "OUT", {"main_seeds": "A", "lqr_seeds": "L"}, quick=True)[0]
+    for option, value in (("--points", "3"), ("--uncertainty-points", "3"),
+                          ("--monte-carlo", "4")):
+        assert quick[quick.index(option) + 1] == value
