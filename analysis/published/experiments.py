@@ -30,7 +30,8 @@ from model.workbench.fingerprint import source_fingerprint
 
 __all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES",
            "QUICK_WORDS", "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "CENTRE_BOUNDS", "code_fingerprint", "expand",
-           "experiment_key", "find_experiment", "in_order", "ROOT"]
+           "experiment_key", "find_experiment", "in_order", "ROOT", "FINGERPRINT_FOLDERS",
+           "FINGERPRINT_FILES"]
 
 ROOT = Path(__file__).resolve().parents[2]
 """The repository root: the commands run here."""
@@ -69,10 +70,15 @@ LINEAR_PLANTS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("active_force_lag", ("active", "--actuator", "force", "--valve-lag")))
 """The linearised vehicles of docs/lqr.md: output subfolder and ``--plant`` options."""
 
-_SOURCE_FOLDERS = ("model", "fuzzy", "tuning")
-_ANALYSIS_LIBRARIES = ("analysis/comparison", "analysis/linear", "analysis/reporting",
-                       "analysis/sweeps", "analysis/sensitivity", "analysis/diagrams")
-_ANALYSIS_FILES = ("analysis/compare.py", "analysis/contenders.py", "analysis/options.py")
+FINGERPRINT_FOLDERS = ("model", "fuzzy", "tuning", "analysis/comparison", "analysis/linear",
+                       "analysis/reporting", "analysis/sweeps", "analysis/sensitivity",
+                       "analysis/diagrams")
+"""Folders whose Python sources shape the experiments' numbers (every analysis package but
+this one)."""
+
+FINGERPRINT_FILES = ("analysis/compare.py", "analysis/contenders.py", "analysis/linearize.py",
+                     "analysis/options.py", "analysis/report.py")
+"""The top-level analysis modules that do."""
 
 
 @dataclass(frozen=True)
@@ -307,7 +313,7 @@ def code_fingerprint() -> str:
         commands run (not :mod:`analysis.published` itself: how the numbers are
         summarised and rendered does not change them).
     """
-    return source_fingerprint(ROOT, (*_SOURCE_FOLDERS, *_ANALYSIS_LIBRARIES), _ANALYSIS_FILES)
+    return source_fingerprint(ROOT, FINGERPRINT_FOLDERS, FINGERPRINT_FILES)
 
 
 def experiment_key(experiment: Experiment, quick: bool, needs: Mapping[str, str],

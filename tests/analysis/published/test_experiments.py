@@ -70,3 +70,15 @@ def test_the_sweeps_read_both_seeds_folders_and_quick_thins_every_grid():
     for option, value in (("--points", "3"), ("--uncertainty-points", "3"),
                           ("--monte-carlo", "4")):
         assert quick[quick.index(option) + 1] == value
+
+
+def test_the_fingerprint_covers_every_analysis_module_but_this_package():
+    from analysis.published.experiments import FINGERPRINT_FILES, FINGERPRINT_FOLDERS, ROOT
+
+    analysis = ROOT / "analysis"
+    packages = {f"analysis/{p.name}" for p in analysis.iterdir()
+                if (p / "__init__.py").exists() and p.name != "published"}
+    modules = {f"analysis/{p.name}" for p in analysis.glob("*.py") if p.name != "__init__.py"}
+    assert packages <= set(FINGERPRINT_FOLDERS)
+    assert modules == set(FINGERPRINT_FILES)
+    assert {"model", "fuzzy", "tuning"} <= set(FINGERPRINT_FOLDERS)
