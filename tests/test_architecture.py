@@ -146,8 +146,8 @@ TUNING_READERS = ("tuning.results", "tuning.result_kinds", "tuning.seeds.summary
 folders, ``pareto.json``); none of them imports the tuning machinery."""
 
 RETUNING = {"analysis.sensitivity": ("tuning.job", "tuning.settings"),
-            "analysis.published.summaries": ("tuning.settings", "tuning.tune",
-                                             "tuning.evaluation")}
+            "analysis.published.tuning_summaries": ("tuning.settings", "tuning.tune",
+                                                    "tuning.evaluation")}
 """The analysis packages (or modules) that run the tuning library, and what of it they may
 call beyond :data:`TUNING_READERS`: the sensitivity study runs tuning jobs
 (``docs/sensitivity.md``); the published bound study simulates the untuned bound-corner

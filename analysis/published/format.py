@@ -177,7 +177,7 @@ def comparison_table(summaries: Summaries, name: str, contenders: Sequence[str],
     contenders : sequence of str
         The contenders shown in each cell, in order.
     measures : sequence of str
-        The columns (labels of :data:`analysis.published.summaries.COMPARISON_MEASURES`
+        The columns (labels of :data:`analysis.published.analysis_summaries.COMPARISON_MEASURES`
         or of the absolute values).
     part, scale, digits
         As for :func:`cell`.

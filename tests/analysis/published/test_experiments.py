@@ -6,7 +6,8 @@ import pytest
 
 from analysis.published.experiments import (EXPERIMENTS, QUICK_CYCLES, SEEDS, expand,
                                             experiment_key, find_experiment, in_order)
-from analysis.published.summaries import SUMMARISERS, bound_corner_centres
+from analysis.published.summaries import SUMMARISERS
+from analysis.published.tuning_summaries import bound_corner_centres
 
 
 def test_every_experiment_comes_after_those_it_reads_and_has_a_summariser():

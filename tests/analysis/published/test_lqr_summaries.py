@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from analysis.published.summaries import linear_plants, single_comparison
+from analysis.published.analysis_summaries import linear_plants, single_comparison
 from model.workbench.outputs import write_file_set
 
 
