@@ -28,10 +28,10 @@ from typing import Mapping, Sequence
 from model.workbench.files import package_versions
 from model.workbench.fingerprint import source_fingerprint
 
-__all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES",
-           "QUICK_WORDS", "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "CENTRE_BOUNDS", "code_fingerprint", "expand",
-           "experiment_key", "find_experiment", "in_order", "ROOT", "FINGERPRINT_FOLDERS",
-           "FINGERPRINT_FILES"]
+__all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES", "QUICK_WORDS",
+           "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "CENTRE_BOUNDS", "code_fingerprint",
+           "expand", "experiment_key", "find_experiment", "in_order", "ROOT",
+           "FINGERPRINT_FOLDERS", "FINGERPRINT_FILES"]
 
 ROOT = Path(__file__).resolve().parents[2]
 """The repository root: the commands run here."""
