@@ -13,7 +13,8 @@ from typing import Any, Mapping, Sequence
 
 from model.workbench.outputs import verify_file_set
 
-__all__ = ["COMPARISON_MEASURES", "comparison", "sweep_pressures", "sweeps_over_seeds", "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison"]
+__all__ = ["COMPARISON_MEASURES", "comparison", "sweep_pressures", "sweeps_over_seeds",
+           "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",

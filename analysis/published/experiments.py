@@ -340,7 +340,8 @@ def experiment_key(experiment: Experiment, quick: bool, needs: Mapping[str, str]
         symbolic folders), the needs' keys, the code and the versions (without
         the platform).
     """
-    material = {"quick": bool(quick), "commands": expand(experiment, "{out}", {n: "{" + n + "}" for n in needs}, quick),
+    symbolic = {n: "{" + n + "}" for n in needs}
+    material = {"quick": bool(quick), "commands": expand(experiment, "{out}", symbolic, quick),
                 "needs": {n: needs[n] for n in sorted(needs)},
                 "code": code if code is not None else code_fingerprint(),
                 "versions": dict(versions if versions is not None else package_versions())}

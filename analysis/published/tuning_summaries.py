@@ -15,7 +15,8 @@ from typing import Any, Mapping
 
 from model.workbench.outputs import verify_file_set
 
-__all__ = ["RUN_STATS", "tuning_run", "seeds_run", "online_runs", "optimiser_study", "pareto_fronts", "bound_corner_centres", "centre_bound"]
+__all__ = ["RUN_STATS", "tuning_run", "seeds_run", "online_runs", "optimiser_study",
+           "pareto_fronts", "bound_corner_centres", "centre_bound"]
 
 def _outputs(improvement: Mapping[str, Any]) -> dict[str, dict[str, float]]:
     return {name: {"ise_reduction": o["ise_reduction"], "peak_reduction": o["peak_reduction"]}
