@@ -29,7 +29,8 @@ from model.workbench.files import package_versions
 from model.workbench.fingerprint import source_fingerprint
 
 __all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES", "QUICK_WORDS",
-           "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "CENTRE_BOUNDS", "code_fingerprint",
+           "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "COMFORT_COST", "READINGS",
+           "CENTRE_BOUNDS", "code_fingerprint",
            "expand", "experiment_key", "find_experiment", "in_order", "ROOT",
            "FINGERPRINT_FOLDERS", "FINGERPRINT_FILES"]
 
@@ -50,6 +51,22 @@ MIXED_ROADS = "square,iso-c,bump"
 
 MIXED_COST = "ise=1,seat_wk=0.5,travel=0.1,tyre=0.1"
 """The composite cost of the mixed-road tunings (docs/tuning.md, "Composite costs")."""
+
+COMFORT_COST = "ise=1,seat_wk=2"
+"""The comfort-first cost: seat comfort weighted four times as much, no travel or tyre term."""
+
+READINGS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("main", ()),
+    ("limits_off", ("--set", "relief_on=0", "--set", "stops_on=0", "--set", "lift_off_on=0")),
+    ("literal", ("--literal",)),
+    ("literal_sequential", ("--literal", "--update", "sequential")),
+    ("literal_cooperative", ("--literal", "--mode", "cooperative")),
+    ("literal_joint", ("--literal", "--mode", "joint")),
+    ("literal_raw", ("--literal", "--objective", "raw")),
+    ("literal_fix_c4", ("--literal", "--fix-c4")),
+    ("literal_valve", ("--literal", "--actuator", "valve")))
+"""The seed-0 runs of docs/results.md's "Modes, update rules and other readings": output
+subfolder and the options of ``python -m tuning.abc``."""
 
 CENTRE_BOUNDS = (125.0, 250.0, 500.0, 1000.0)
 """Centre bounds [N] of the bound study: the "95 %" against the assumed +-500 N."""
@@ -209,6 +226,21 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "square road, commands up to A_p P_s (--no-force-bound)",
                (("analysis.compare", "--case", "square", "--no-force-bound", "--no-pdf",
                  "--quiet", "--out", "{out}"),), "single_comparison"),
+    Experiment("readings_seed0", "the main job, the limits off and the literal reading's modes, "
+               "update rules, objective, fixed c4 and valve actuator, seed 0, one run each",
+               tuple(("tuning.abc", "--seed", "0", *words, "{budget}", "--no-pdf", "--quiet",
+                      "--out", f"{{out}}/{folder}") for folder, words in READINGS), "readings"),
+    Experiment("compare_mixed_vs_lqr", "the composite-cost ABCF against the tuned LQR (paper "
+               "cost) and the Bryson LQR on every case",
+               _compare("abc_mixed_seeds", "lqr_seeds"), "comparison",
+               ("abc_mixed_seeds", "lqr_seeds")),
+    Experiment("abc_comfort_seeds", "ABCF tuned comfort-first (seat Wk weighted 2, no travel or "
+               "tyre term) on the mixed road set",
+               _seeds("--cost", COMFORT_COST, "--roads", MIXED_ROADS), "cost_seeds_run"),
+    Experiment("compare_comfort", "the comfort-first ABCF against the LQR tuned by the "
+               "composite cost on every case",
+               _compare("abc_comfort_seeds", "lqr_mixed_seeds"), "comparison",
+               ("abc_comfort_seeds", "lqr_mixed_seeds")),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

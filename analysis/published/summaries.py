@@ -16,14 +16,16 @@ from typing import Any, Callable
 
 from analysis.published.analysis_summaries import (comparison, linear_plants, single_comparison,
                                                    sweep_pressures, sweeps_over_seeds)
-from analysis.published.tuning_summaries import (centre_bound, online_runs, optimiser_study,
-                                                 pareto_fronts, seeds_run, tuning_run)
+from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
+                                                 optimiser_study, pareto_fronts, readings,
+                                                 seeds_run, tuning_run)
 
 __all__ = ["SUMMARISERS", "summarise"]
 
 
 SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
-    "tuning_run": tuning_run, "seeds_run": seeds_run, "comparison": comparison,
+    "tuning_run": tuning_run, "seeds_run": seeds_run, "cost_seeds_run": cost_seeds_run,
+    "readings": readings, "comparison": comparison,
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
     "online_runs": online_runs, "optimiser_study": optimiser_study,
     "centre_bound": centre_bound, "linear_plants": linear_plants,

@@ -1,5 +1,6 @@
-"""Summaries of the tuning runs' output folders: single runs, seeds runs, online runs, the
-optimiser study, the bound study and Pareto fronts.
+"""Summaries of the tuning runs' output folders: single runs, seeds runs (with a composite
+cost's terms), the seed-0 readings, online runs, the optimiser study, the bound study and
+Pareto fronts.
 
 Each summariser reads the files the commands wrote through the tuning package's readers
 (:func:`tuning.results.read_result`, :func:`tuning.seeds.summary.read_seeds`,
@@ -15,8 +16,9 @@ from typing import Any, Mapping
 
 from model.workbench.outputs import verify_file_set
 
-__all__ = ["RUN_STATS", "tuning_run", "seeds_run", "online_runs", "optimiser_study",
-           "pareto_fronts", "bound_corner_centres", "centre_bound"]
+__all__ = ["RUN_STATS", "READING_STATS", "tuning_run", "seeds_run", "cost_seeds_run",
+           "readings", "online_runs", "optimiser_study", "pareto_fronts", "bound_corner_centres",
+           "centre_bound"]
 
 def _outputs(improvement: Mapping[str, Any]) -> dict[str, dict[str, float]]:
     return {name: {"ise_reduction": o["ise_reduction"], "peak_reduction": o["peak_reduction"]}
@@ -97,6 +99,72 @@ def seeds_run(folder: Path, quick: bool) -> dict[str, Any]:
                "per_seed": per_seed}
     wall = {str(seed): r.data.get("wall_time_s") for seed, r in sorted(seeds.results.items())}
     return {"results": results, "machine": {"wall_time_s": wall}}
+
+
+def cost_seeds_run(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m tuning.abc --seeds --cost ...`` run, with Table 3's terms.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``seeds_summary.json`` and ``seed_N/``).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        That of :func:`seeds_run`, and ``results["table3_cost_terms"]``: the
+        cost's terms (each over the passive vehicle's [-]) of the paper's
+        Table 3 centres on the same training set, as the run of the first seed
+        recorded them (None for a run without a composite cost).
+    """
+    from tuning.seeds.summary import read_seeds
+
+    summary = seeds_run(folder, quick)
+    seeds = read_seeds(folder)
+    first = seeds.results[min(seeds.results)].data if seeds.results else {}
+    summary["results"]["table3_cost_terms"] = first.get("stats", {}).get("table3_cost_terms")
+    return summary
+
+
+READING_STATS = ("abc_evaluations", "closed_loop_simulations", "rejected", "diverged",
+                 "overpressure", "unstable_designs", "final_pressure_ratio",
+                 "final_saturated_steps", "final_clamped_steps")
+"""The counters of a run's ``stats`` the summary of the readings keeps (those a run has)."""
+
+
+def readings(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of single ``python -m tuning.abc`` runs, one subfolder each.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds one ``--out`` per run (the folders of
+        :data:`analysis.published.experiments.READINGS`), each with its
+        ``abc_result.json``.
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["runs"][folder]``: every output's ISE and peak reduction
+        against passive (fractions) and the counters of :data:`READING_STATS`
+        (simulations, rejected ...; ``final_pressure_ratio`` is the final run's
+        largest ``|P_L| / P_s``); ``machine``: each run's wall time [s].
+    """
+    from tuning.results import read_result
+
+    runs: dict[str, Any] = {}
+    wall: dict[str, Any] = {}
+    for sub in sorted(p for p in folder.iterdir() if (p / "abc_result.json").is_file()):
+        data = read_result(sub / "abc_result.json").data
+        stats = data.get("stats", {})
+        runs[sub.name] = {"outputs": _outputs(data["improvement_over_passive"]),
+                          "stats": {k: stats[k] for k in READING_STATS if k in stats}}
+        wall[sub.name] = data.get("wall_time_s")
+    return {"results": {"runs": runs}, "machine": {"wall_time_s": wall}}
 
 
 def online_runs(folder: Path, quick: bool) -> dict[str, Any]:
