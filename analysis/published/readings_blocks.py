@@ -110,7 +110,7 @@ def _readings_notes(summaries: Summaries) -> str:
         pressure = main["stats"].get("final_pressure_ratio")
         lines.append(
             f"- With the limits off (relief valve, end stops, tyre lift-off) the main job's ISE "
-            f"reductions move by at most {100.0 * moved:.1f} points"
+            f"reductions move by at most {100.0 * moved:.2f} points"
             + (f"; with them on, its final run's load pressure peaks at {pressure:.2f} `P_s`"
                if pressure is not None else "") + ".")
     literal = {f: runs[f] for f, _ in READINGS if f.startswith("literal") and f in runs}

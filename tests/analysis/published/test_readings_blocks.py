@@ -57,7 +57,7 @@ def test_the_readings_table_has_a_row_per_run_in_the_page_order():
 
 def test_the_readings_notes_are_drawn_from_the_runs():
     text = find_block("readings_notes").render(_readings())
-    assert "the main job's ISE reductions move by at most 0.1 points" in text
+    assert "the main job's ISE reductions move by at most 0.10 points" in text
     assert "its final run's load pressure peaks at 0.14 `P_s`" in text
     assert "`--literal --mode cooperative` has the best mean ISE reduction of the four " \
            "corners (95.0 %)" in text
