@@ -126,8 +126,11 @@ def provenance(summaries: Summaries, names: Sequence[str]) -> str:
     for name in names:
         s = summaries[name]
         quick = " (--quick)" if s.get("quick") else ""
-        parts.append(f"`docs/data/{name}.json`{quick}: "
-                     + "; ".join(f"`{c}`" for c in s["commands"]))
+        commands = list(s["commands"])
+        shown = "; ".join(f"`{c}`" for c in commands[:2])
+        if len(commands) > 2:
+            shown += f" and {len(commands) - 2} more commands of the same kind (listed in the file)"
+        parts.append(f"`docs/data/{name}.json`{quick}: {shown}")
     first = summaries[names[0]]
     return (f"<sub>Rendered by `python -m analysis.published` from {'; '.join(parts)} "
             f"(commit {first['commit']}, {first['date']}).</sub>")
