@@ -157,7 +157,7 @@ def test_relief_caps_the_pressure_of_a_locked_valve_with_the_piston_driven(valve
     v = -0.2                                   # compression [m/s] raises P_L1
     x = np.zeros(plant.nx)
     x[11] = -v                                 # wheel 1 moves up: deflection rate v
-    h, n = 1e-4, 20000                         # 2 s of pressure dynamics
+    h, n = 1e-3, 2000                          # 2 s of pressure dynamics at the model's step
 
     def pressure_history(params):
         p = params.to_vector()
