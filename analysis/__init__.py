@@ -45,7 +45,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "analysis.sweeps.spec": ("SweepSettings", "select_sweeps"),
     "analysis.sweeps.define": ("define_sweeps",),
     "analysis.sweeps.run": ("run_sweeps",),
-    "analysis.sensitivity.study": ("plan_jobs", "summarise"),
+    "analysis.sensitivity.study": ("plan_jobs",),
+    "analysis.sensitivity.summary": ("summarise",),
     "analysis.sensitivity.run": ("run_jobs",),
     "analysis.reporting.build": ("build_report",),
 })

@@ -16,7 +16,8 @@ set), :mod:`.cli`.
 from model.workbench import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
-    "analysis.sensitivity.study": ("PARAMETERS", "Budget", "Job", "Outcome", "Summary",
-                                   "plan_jobs", "run_study_job", "summarise"),
+    "analysis.sensitivity.study": ("PARAMETERS", "Budget", "Job", "plan_jobs"),
+    "analysis.sensitivity.outcomes": ("Outcome", "run_study_job"),
+    "analysis.sensitivity.summary": ("Summary", "summarise"),
     "analysis.sensitivity.run": ("run_jobs",),
 })

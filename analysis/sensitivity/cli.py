@@ -28,7 +28,8 @@ from analysis.options import command_parser
 from analysis.sensitivity.files import MANIFEST, write_outputs
 from analysis.sensitivity.run import run_jobs
 from analysis.sensitivity.study import (CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, Budget,
-                                        plan_jobs, summarise)
+                                        plan_jobs)
+from analysis.sensitivity.summary import summarise
 
 __all__ = ["build_parser", "parse_values", "main"]
 

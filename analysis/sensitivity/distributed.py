@@ -1,7 +1,7 @@
 """The sensitivity study's tuning jobs on a Dask ``distributed`` cluster (``--scheduler``).
 
 Each job is one task (:func:`job_task`) that runs, on the worker that takes
-it, the same job as a local run (:func:`analysis.sensitivity.study.run_study_job`,
+it, the same job as a local run (:func:`analysis.sensitivity.outcomes.run_study_job`,
 the tuning library's :func:`tuning.job.run_into_folder`) in a temporary
 folder named by the job's key, and returns that job folder's files as bytes
 with the outcome. The client (:func:`run_on_cluster`, through
@@ -34,7 +34,8 @@ from model.workbench.files import atomic_write_bytes
 from model.workbench.outputs import FolderLock
 from tuning.results import MANIFEST_NAME
 
-from analysis.sensitivity.study import Job, Outcome, run_study_job
+from analysis.sensitivity.outcomes import Outcome, run_study_job
+from analysis.sensitivity.study import Job
 
 __all__ = ["TASK_RETRIES", "job_task", "write_job_folder", "run_on_cluster"]
 
@@ -65,7 +66,7 @@ def job_task(job: Job, checkpoints: Mapping[str, bytes], kernel: str = "auto") -
     Returns
     -------
     dict
-        ``outcome`` (:func:`~analysis.sensitivity.study.run_study_job`'s), ``files``
+        ``outcome`` (:func:`~analysis.sensitivity.outcomes.run_study_job`'s), ``files``
         (every file of the job folder: name to bytes) and ``where``.
     """
     with tempfile.TemporaryDirectory(prefix="abcf-sensitivity-") as tmp:

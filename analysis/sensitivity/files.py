@@ -19,7 +19,9 @@ from model.workbench.files import json_bytes, jsonable, mat_bytes
 from model.workbench.outputs import write_file_set
 
 from analysis.sensitivity.plots import sensitivity_pages
-from analysis.sensitivity.study import Job, Outcome, Summary
+from analysis.sensitivity.outcomes import Outcome
+from analysis.sensitivity.study import Job
+from analysis.sensitivity.summary import Summary
 
 __all__ = ["OUTPUT_NAMES", "MANIFEST", "summary_columns", "write_outputs"]
 
@@ -40,7 +42,7 @@ def summary_columns(summary: Summary) -> dict[str, list]:
     Parameters
     ----------
     summary : Summary
-        From :func:`analysis.sensitivity.study.summarise`.
+        From :func:`analysis.sensitivity.summary.summarise`.
 
     Returns
     -------
@@ -87,7 +89,7 @@ def write_outputs(out: str | Path, summary: Summary, jobs: Sequence[Job],
     out : str or Path
         Output folder.
     summary : Summary
-        From :func:`analysis.sensitivity.study.summarise`.
+        From :func:`analysis.sensitivity.summary.summarise`.
     jobs : sequence of Job
         Every job of the study, listed in the JSON with its status.
     outcomes : mapping of str to Outcome

@@ -14,7 +14,8 @@ import numpy as np
 
 from model.workbench.figures import A4_LANDSCAPE, new_figure, text_pages
 
-from analysis.sensitivity.study import PARAMETERS, Summary
+from analysis.sensitivity.study import PARAMETERS
+from analysis.sensitivity.summary import Summary
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -49,7 +50,7 @@ def parameter_figure(summary: Summary, parameter: str) -> "Figure":
     Parameters
     ----------
     summary : Summary
-        From :func:`analysis.sensitivity.study.summarise`.
+        From :func:`analysis.sensitivity.summary.summarise`.
     parameter : str
         The setting (a key of :data:`~analysis.sensitivity.study.PARAMETERS`).
 
@@ -95,7 +96,7 @@ def verdict_text(summary: Summary) -> str:
     Parameters
     ----------
     summary : Summary
-        From :func:`analysis.sensitivity.study.summarise`.
+        From :func:`analysis.sensitivity.summary.summarise`.
 
     Returns
     -------
@@ -139,7 +140,7 @@ def sensitivity_pages(summary: Summary) -> list:
     Parameters
     ----------
     summary : Summary
-        From :func:`analysis.sensitivity.study.summarise`.
+        From :func:`analysis.sensitivity.summary.summarise`.
 
     Returns
     -------

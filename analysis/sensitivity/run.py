@@ -2,7 +2,7 @@
 
 :func:`run_jobs` reads back every job already finished in the cache folder,
 then runs the others, each by the tuning library's job function
-(:func:`analysis.sensitivity.study.run_study_job`, which calls
+(:func:`analysis.sensitivity.outcomes.run_study_job`, which calls
 :func:`tuning.job.run_into_folder`), several at
 once in worker processes with one simulation thread each
 (:func:`model.workbench.processes.run_in_processes`), or as one task each on a
@@ -17,7 +17,8 @@ from typing import Any, Callable, Iterable
 from model.workbench.processes import run_in_processes
 
 from analysis.sensitivity.distributed import run_on_cluster
-from analysis.sensitivity.study import Job, Outcome, one_line, read_outcome, run_study_job
+from analysis.sensitivity.outcomes import Outcome, one_line, read_outcome, run_study_job
+from analysis.sensitivity.study import Job
 
 __all__ = ["run_jobs"]
 

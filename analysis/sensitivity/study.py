@@ -1,8 +1,9 @@
 """The sensitivity study: which tuning jobs to run, and what they say.
 
-One job is run by :func:`run_study_job` (the tuning library's
-:func:`tuning.job.run_into_folder`), the study's jobs by
-:func:`analysis.sensitivity.run.run_jobs`.
+One job is run by :func:`analysis.sensitivity.outcomes.run_study_job` (the tuning
+library's :func:`tuning.job.run_into_folder`), the study's jobs by
+:func:`analysis.sensitivity.run.run_jobs`; :mod:`analysis.sensitivity.summary`
+says what they found.
 
 Each point of the study is one tuning job, the job of ``python -m tuning.abc``
 with one setting the paper does not give changed (:data:`PARAMETERS`), for one
@@ -25,13 +26,11 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
-import numpy as np
 
-from model.compute.compiled import CompileOptions
 from model.controllers.abcf import ClosedLoopSettings
 from model.parameters import Parameters
 from model.roads.profiles import TRAINING_FREQUENCY
@@ -41,8 +40,7 @@ from model.workbench.fingerprint import source_fingerprint
 from tuning.settings import DEFAULT_BOUNDS, TuningSettings
 
 __all__ = ["Setting", "PARAMETERS", "CONTROLLERS", "DEFAULT_FACTORS", "QUICK", "Budget", "Job",
-           "Outcome", "base_settings", "plan_jobs", "job_key", "read_outcome", "run_study_job",
-           "one_line", "Summary", "summarise", "code_fingerprint"]
+           "base_settings", "plan_jobs", "job_key", "code_fingerprint"]
 
 _ROOT = Path(__file__).resolve().parents[2]
 
@@ -429,209 +427,3 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
                                      *budget.arguments()),
                                     job_key(settings, overrides, code, versions)))
     return jobs
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """What one tuning run gave.
-
-    Attributes
-    ----------
-    status : str
-        ``"ok"``, ``"no finite cost"`` or ``"failed"``.
-    reduction : dict of str to float
-        ISE reduction over passive of each controlled point [%]; empty
-        unless ``ok``.
-    objective : float
-        Reduction of the mean normalised ISE (the tuning objective) [%];
-        NaN unless ``ok``.
-    error : str
-        Why a run failed (one line), or the message of a run without a finite cost.
-    """
-
-    status: str
-    reduction: dict[str, float] = field(default_factory=dict)
-    objective: float = math.nan
-    error: str = ""
-
-
-def read_outcome(folder: Path) -> Outcome | None:
-    """The outcome of a finished job folder, or None when it holds no finished run.
-
-    Parameters
-    ----------
-    folder : Path
-        A job folder.
-
-    Returns
-    -------
-    Outcome or None
-        From its ``abc_result.json`` (its result set's manifest checked): the ISE
-        reductions [%], or the status ``"no finite cost"`` with its one line.
-    """
-    from model.workbench.outputs import verify_file_set
-    from tuning.results import MANIFEST_NAME, STATUS_OK, read_lqr_result, read_result
-
-    path = folder / "abc_result.json"
-    if not path.is_file():
-        return None
-    try:
-        raw = json.loads(path.read_text(encoding="utf-8"))
-        status = raw.get("status", STATUS_OK)
-        if status != STATUS_OK:   # a finished run without a finite cost: its set, checked
-            verify_file_set(folder, MANIFEST_NAME)
-            colony = (raw.get("stats") or {}).get("colonies_without_finite_cost")
-            return Outcome(str(status), error=f"no finite cost: every candidate of colony "
-                                              f"{colony if colony is not None else '?'} was "
-                                              "rejected (diverged or |P_L| > P_s)")
-        lqr = raw.get("controller") == "lqr"
-        data = (read_lqr_result(path) if lqr else read_result(path)).data
-    except (OSError, ValueError, AttributeError):
-        return None   # not a finished, complete result set: run (or resume) the job
-    passive, tuned = data["passive_ise"], data["tuned_ise"]
-    ratio = {k: float(tuned[k]) / float(passive[k]) for k in passive}
-    return Outcome("ok", {k: 100.0 * (1.0 - r) for k, r in ratio.items()},
-                   100.0 * (1.0 - float(np.mean(list(ratio.values())))))
-
-
-def one_line(exc: BaseException) -> str:
-    """The one line an outcome ``"failed"`` gives for ``exc``.
-
-    Parameters
-    ----------
-    exc : BaseException
-        What the job raised.
-
-    Returns
-    -------
-    str
-        The first line of a ValueError's message (the refusals of the library),
-        else ``TYPE: first line``.
-    """
-    first = (str(exc).splitlines() or [""])[0]
-    return first if isinstance(exc, ValueError) else f"{type(exc).__name__}: {first}"
-
-
-def run_study_job(job: Job, folder: str | Path, kernel: str = "auto") -> Outcome:
-    """Run ``job`` into ``folder`` in this process, or continue it from the folder's checkpoint.
-
-    The job runs as ``python -m tuning.abc`` would run :meth:`Job.command`
-    (:func:`tuning.job.run_into_folder`: one simulation thread, no PDF; the
-    command recorded is that one).
-
-    Parameters
-    ----------
-    job : Job
-        The tuning job.
-    folder : str or Path
-        Its job folder (made if missing); a ``checkpoint*.json`` there is resumed.
-    kernel : {"auto", "simd", "scalar"}
-        The batch kernel (not part of the job's key: the same results to the last bit).
-
-    Returns
-    -------
-    Outcome
-        The folder's outcome (:func:`~analysis.sensitivity.study.read_outcome`), also
-        for a run without a finite cost; ``"failed"`` with a one-line error for a
-        job that raised (a non-physical value ...).
-
-    Raises
-    ------
-    KeyboardInterrupt
-        SIGINT, or SIGTERM as :class:`model.workbench.signals.Terminated`: the
-        job's checkpoint of its last cycle is kept.
-    """
-    from tuning.job import run_into_folder
-
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        resume = any(folder.glob("checkpoint*.json"))
-        run_into_folder(folder, job.settings, job.parameters(),
-                        command=job.command(resume, kernel), workers=1, resume=resume,
-                        pdf=False, compile=CompileOptions(kernel=kernel))
-    except Exception as exc:  # a value refused, a run that failed: this job's outcome
-        return Outcome("failed", error=one_line(exc))
-    got = read_outcome(folder)
-    return got if got is not None else Outcome("failed", error=f"no result in {folder}")
-
-
-@dataclass(frozen=True)
-class Summary:
-    """The study's numbers: for each parameter, value and controller, the
-    spread over seeds of the objective's and each point's ISE reduction.
-
-    Attributes
-    ----------
-    rows : list of dict
-        One per (parameter, value, controller): ``parameter``, ``value``,
-        ``controller``, ``seeds``, ``failed`` (seeds without a result, and
-        why), and for ``objective`` and each point ``mean``, ``std``,
-        ``min``, ``max`` [%].
-    verdicts : list of dict
-        One per (parameter, value) with both controllers: ``winner``
-        (``"abcf"``, ``"lqr"`` or ``"tie"``: the means differ by less than
-        the larger standard deviation) and ``difference`` (ABCF minus LQR,
-        percentage points).
-    """
-
-    rows: list[dict[str, Any]]
-    verdicts: list[dict[str, Any]]
-
-
-def _spread(values: Sequence[float]) -> dict[str, float]:
-    a = np.asarray([v for v in values if math.isfinite(v)], float)
-    if a.size == 0:
-        return {"mean": math.nan, "std": math.nan, "min": math.nan, "max": math.nan}
-    return {"mean": float(a.mean()), "std": float(a.std(ddof=1)) if a.size > 1 else 0.0,
-            "min": float(a.min()), "max": float(a.max())}
-
-
-def summarise(jobs: Sequence[Job], outcomes: Mapping[str, Outcome]) -> Summary:
-    """Group the outcomes by (parameter, value, controller) over the seeds.
-
-    Parameters
-    ----------
-    jobs : sequence of Job
-        Every job of the study.
-    outcomes : mapping of str to Outcome
-        Outcome by job key.
-
-    Returns
-    -------
-    Summary
-        The rows and verdicts.
-    """
-    groups: dict[tuple[str, float, str], list[Job]] = {}
-    for job in jobs:
-        groups.setdefault((job.parameter, job.value, job.controller), []).append(job)
-    rows = []
-    for (parameter, value, controller), members in groups.items():
-        got = [outcomes[j.key] for j in members]
-        ok = [o for o in got if o.status == "ok"]
-        points = sorted({p for o in ok for p in o.reduction})
-        row: dict[str, Any] = {
-            "parameter": parameter, "value": value, "controller": controller,
-            "seeds": [j.seed for j in members],
-            "failed": {str(j.seed): (o.error or o.status) for j, o in zip(members, got)
-                       if o.status != "ok"},
-            "objective": _spread([o.objective for o in ok])}
-        row.update({p: _spread([o.reduction[p] for o in ok]) for p in points})
-        rows.append(row)
-    verdicts = []
-    by_point = {(r["parameter"], r["value"], r["controller"]): r for r in rows}
-    for (parameter, value, controller), row in by_point.items():
-        other = by_point.get((parameter, value, "lqr"))
-        if controller != "abcf" or other is None:
-            continue
-        a, b = row["objective"], other["objective"]
-        diff = a["mean"] - b["mean"]
-        if not math.isfinite(diff):
-            winner = "none"
-        elif abs(diff) < max(a["std"], b["std"]):
-            winner = "tie"
-        else:
-            winner = "abcf" if diff > 0 else "lqr"
-        verdicts.append({"parameter": parameter, "value": value, "winner": winner,
-                         "difference": diff})
-    return Summary(rows, verdicts)

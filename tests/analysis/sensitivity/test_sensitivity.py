@@ -14,8 +14,9 @@ import pytest
 from analysis.sensitivity.cli import parse_values
 from model.workbench.cli import parse_seeds
 from analysis.sensitivity.run import run_jobs
-from analysis.sensitivity.study import (PARAMETERS, Budget, Job, Outcome, job_key, plan_jobs,
-                                        run_study_job, summarise)
+from analysis.sensitivity.outcomes import Outcome, run_study_job
+from analysis.sensitivity.study import PARAMETERS, Budget, Job, job_key, plan_jobs
+from analysis.sensitivity.summary import summarise
 from model.workbench.outputs import verify_file_set
 from tests.cli import ROOT, run_in_process
 from tuning.results import MANIFEST_NAME
