@@ -13,7 +13,7 @@ from typing import Any, Mapping, Sequence
 
 from model.workbench.outputs import verify_file_set
 
-__all__ = ["COMPARISON_MEASURES", "comparison", "sweep_pressures", "sweeps_over_seeds",
+__all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",
            "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison"]
 
 COMPARISON_MEASURES: dict[str, str] = {
@@ -272,6 +272,26 @@ def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
         else:
             out[f"{prefix}{key}"] = value
     return out
+
+
+def figures_only(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a command that only draws figures: the PNG files it wrote.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out``.
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["figures"]``: the names of the PNG files (their pixels depend on the
+        fonts and the matplotlib version, so they are published, not compared).
+    """
+    return {"results": {"figures": sorted(p.name for p in folder.glob("*.png"))},
+            "machine": {}}
 
 
 def linear_plants(folder: Path, quick: bool) -> dict[str, Any]:

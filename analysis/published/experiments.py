@@ -208,6 +208,11 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "independent controllers, 35 free centres)",
                (("tuning.optimisers", "--literal", "--seeds", "{seeds}", "{budget}", "--quiet",
                  "--out", "{out}"),), "optimiser_study"),
+    Experiment("diagrams", "the paper's Figs 1-3 drawn by code (vehicle to scale, one fuzzy "
+               "controller, the ABCF loop)",
+               (("analysis.diagrams", "--out", "{out}"),), "figures_only",
+               figures=tuple((f"{n}.png", f"docs/figures/{n}.png")
+                             for n in ("fig1_vehicle", "fig2_fuzzy", "fig3_abcf_loop"))),
     Experiment("pareto_square", "NSGA-II fronts of ABCF and the LQR (ISE against seat "
                "comfort) on the square road", _fronts("pareto_square.png"), "pareto_fronts",
                figures=(("pareto_square.png", "docs/figures/pareto_square.png"),)),

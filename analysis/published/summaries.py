@@ -14,8 +14,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Callable
 
-from analysis.published.analysis_summaries import (comparison, linear_plants, single_comparison,
-                                                   sweep_pressures, sweeps_over_seeds)
+from analysis.published.analysis_summaries import (comparison, figures_only, linear_plants,
+                                                   single_comparison, sweep_pressures,
+                                                   sweeps_over_seeds)
 from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
                                                  optimiser_study, pareto_fronts, readings,
                                                  seeds_run, tuning_run)
@@ -24,7 +25,7 @@ __all__ = ["SUMMARISERS", "summarise"]
 
 
 SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
-    "tuning_run": tuning_run, "seeds_run": seeds_run, "cost_seeds_run": cost_seeds_run,
+    "figures_only": figures_only, "tuning_run": tuning_run, "seeds_run": seeds_run, "cost_seeds_run": cost_seeds_run,
     "readings": readings, "comparison": comparison,
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
     "online_runs": online_runs, "optimiser_study": optimiser_study,
