@@ -193,7 +193,9 @@ def _findings(summaries: Summaries) -> str:
         f"**What it finds.** Both controllers tuned alike: the same ABC, budget and composite "
         f"cost on the mixed road set (square, ISO 8608 class C, bump), {seeds_text}, "
         f"commanded forces within the same ±500 N. Reduction against the passive vehicle "
-        f"[%], mean ± std over the seeds, **ABCF / LQR**:",
+        f"[%], mean ± std over the seeds, **ABCF / LQR** (J: eq. 20's displacement cost; "
+        f"seat Wk: ISO 2631 weighted seat acceleration; travel 5: the seat suspension's RMS "
+        f"stroke, negative when it moves more than the passive seat):",
         "", table, "",
         f"- **The LQR has the larger J reduction on {len(lqr_j)} cases of {n}** "
         f"({', '.join(lqr_j) or 'none'}; ABCF on {', '.join(abcf_j) or 'none'}) "
