@@ -4,8 +4,9 @@ Each page's blocks live in a module of their own (:mod:`.results_blocks` for
 README.md and docs/results.md, :mod:`.sweeps_blocks` for docs/sweeps.md and
 docs/results.md's Fig. 13 section, :mod:`.lqr_blocks` for docs/lqr.md,
 :mod:`.comparison_blocks` for docs/comparison.md, :mod:`.readings_blocks` for
-docs/results.md's other readings, composite-cost and comfort-first sections); this
-module only gathers them.
+docs/results.md's other readings, composite-cost and comfort-first sections,
+:mod:`.pareto_blocks` for its Pareto fronts over seeds, on the mixed road set and with
+travel as a third objective); this module only gathers them.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 from analysis.published.comparison_blocks import COMPARISON_BLOCKS
 from analysis.published.format import Block
 from analysis.published.lqr_blocks import LQR_BLOCKS
+from analysis.published.pareto_blocks import PARETO_BLOCKS
 from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
 from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
@@ -20,7 +22,7 @@ from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
-                             + READINGS_BLOCKS)
+                             + READINGS_BLOCKS + PARETO_BLOCKS)
 """Every block a page may quote."""
 
 

@@ -30,7 +30,8 @@ from model.workbench.fingerprint import source_fingerprint
 
 __all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES", "QUICK_WORDS",
            "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "COMFORT_COST", "READINGS",
-           "CENTRE_BOUNDS", "code_fingerprint",
+           "CENTRE_BOUNDS", "MIXED_FRONT_BUDGET", "LONG_FRONT_BUDGET", "THREE_OBJECTIVES",
+           "code_fingerprint",
            "expand", "experiment_key", "find_experiment", "in_order", "ROOT",
            "FINGERPRINT_FOLDERS", "FINGERPRINT_FILES"]
 
@@ -75,10 +76,24 @@ QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CY
                                           "{points}": ("--points", "3"),
                                           "{front_budget}": ("--budget", "100", "--pop-size",
                                                              "10"),
+                                          "{mixed_front_budget}": ("--budget", "300",
+                                                                   "--pop-size", "10"),
+                                          "{long_front_budget}": ("--budget", "900",
+                                                                  "--pop-size", "10"),
                                           "{draws}": ("--uncertainty-points", "3",
                                                       "--monte-carlo", "4")}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points,
-fewer uncertainty points and Monte Carlo draws."""
+smaller Pareto budgets (a later ``--budget`` overrides the full one), fewer uncertainty
+points and Monte Carlo draws."""
+
+MIXED_FRONT_BUDGET = 3660
+"""Simulations of a Pareto front on the mixed road set: 1 220 candidates, each on three roads."""
+
+LONG_FRONT_BUDGET = 3 * MIXED_FRONT_BUDGET
+"""Simulations of the LQR front on the mixed road set at three times that budget."""
+
+THREE_OBJECTIVES = "ise,seat_wk,travel"
+"""The objectives of the three-objective fronts: suspension travel beside ISE and seat Wk."""
 
 LINEAR_PLANTS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("passive", ("passive",)),
@@ -146,11 +161,26 @@ def _compare(abc: str, lqr: str) -> tuple[tuple[str, ...], ...]:
              "--no-pdf", "--quiet", "--out", "{out}"),)
 
 
-def _fronts(figure: str, *words: str) -> tuple[tuple[str, ...], ...]:
-    return tuple(("tuning.pareto", "--controller", c, *words, "{front_budget}", "--quiet",
+def _fronts(figure: str, *words: str, budget: str = "{front_budget}",
+            plot: tuple[str, ...] = ()) -> tuple[tuple[str, ...], ...]:
+    return tuple(("tuning.pareto", "--controller", c, *words, budget, "--quiet",
                   "--out", f"{{out}}/{c}") for c in ("abcf", "lqr")) + (
-        ("tuning.pareto", "plot", "{out}/abcf", "{out}/lqr", "--log", "--out",
+        ("tuning.pareto", "plot", "{out}/abcf", "{out}/lqr", *plot, "--log", "--out",
          f"{{out}}/{figure}"),)
+
+
+def _seed_fronts() -> tuple[tuple[str, ...], ...]:
+    return tuple(("tuning.pareto", "--controller", c, "--seeds", "{seeds}", "{front_budget}",
+                  "--quiet", "--out", f"{{out}}/{c}") for c in ("abcf", "lqr"))
+
+
+def _mixed_fronts() -> tuple[tuple[str, ...], ...]:
+    roads = ("--roads", MIXED_ROADS)
+    return tuple(("tuning.pareto", "--controller", c, *roads, "--budget",
+                  str(MIXED_FRONT_BUDGET), "{mixed_front_budget}", "--quiet", "--out",
+                  f"{{out}}/{c}") for c in ("abcf", "lqr")) + (
+        ("tuning.pareto", "--controller", "lqr", *roads, "--budget", str(LONG_FRONT_BUDGET),
+         "{long_front_budget}", "--quiet", "--out", "{out}/lqr_long"),)
 
 
 def _bound_folder(bound: float) -> str:
@@ -219,6 +249,15 @@ EXPERIMENTS: tuple[Experiment, ...] = (
     Experiment("pareto_iso_c", "the same fronts on the ISO 8608 class C road",
                _fronts("pareto_iso_c.png", "--roads", "iso-c"), "pareto_fronts",
                figures=(("pareto_iso_c.png", "docs/figures/pareto_iso_c.png"),)),
+    Experiment("pareto_seeds", "the fronts of ABCF and the LQR on the square road over five "
+               "seeds (python -m tuning.pareto --seeds)", _seed_fronts(), "pareto_seed_fronts"),
+    Experiment("pareto_mixed", "the fronts on the mixed road set (square, ISO C, bump), and "
+               "the LQR's at three times the budget", _mixed_fronts(), "pareto_mixed_fronts"),
+    Experiment("pareto3", "the fronts with suspension travel as a third objective, on the "
+               "square road", _fronts("pareto3_ise_travel.png", "--objectives",
+                                      THREE_OBJECTIVES, plot=("--objectives", "ise,travel")),
+               "pareto_three_fronts",
+               figures=(("pareto3_ise_travel.png", "docs/figures/pareto3_ise_travel.png"),)),
     Experiment("centre_bound", "the main job at four centre bounds, and the untuned "
                "controller with every outer centre on the bound",
                tuple((*_tuning("--seeds", "{seeds}", "--bounds", f"{-b:g}", f"{b:g}"),

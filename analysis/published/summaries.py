@@ -18,8 +18,10 @@ from analysis.published.analysis_summaries import (comparison, figures_only, lin
                                                    single_comparison, sweep_pressures,
                                                    sweeps_over_seeds)
 from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
-                                                 optimiser_study, pareto_fronts, readings,
-                                                 seeds_run, tuning_run)
+                                                 optimiser_study, pareto_fronts,
+                                                 pareto_mixed_fronts, pareto_seed_fronts,
+                                                 pareto_three_fronts, readings, seeds_run,
+                                                 tuning_run)
 
 __all__ = ["SUMMARISERS", "summarise"]
 
@@ -28,6 +30,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "figures_only": figures_only, "tuning_run": tuning_run, "seeds_run": seeds_run, "cost_seeds_run": cost_seeds_run,
     "readings": readings, "comparison": comparison,
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
+    "pareto_seed_fronts": pareto_seed_fronts, "pareto_mixed_fronts": pareto_mixed_fronts,
+    "pareto_three_fronts": pareto_three_fronts,
     "online_runs": online_runs, "optimiser_study": optimiser_study,
     "centre_bound": centre_bound, "linear_plants": linear_plants,
     "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds}

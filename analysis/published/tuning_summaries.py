@@ -1,6 +1,6 @@
 """Summaries of the tuning runs' output folders: single runs, seeds runs (with a composite
 cost's terms), the seed-0 readings, online runs, the optimiser study, the bound study and
-Pareto fronts.
+Pareto fronts (one seed, over seeds, on the mixed road set, with a third objective).
 
 Each summariser reads the files the commands wrote through the tuning package's readers
 (:func:`tuning.results.read_result`, :func:`tuning.seeds.summary.read_seeds`,
@@ -17,8 +17,9 @@ from typing import Any, Mapping
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["RUN_STATS", "READING_STATS", "tuning_run", "seeds_run", "cost_seeds_run",
-           "readings", "online_runs", "optimiser_study", "pareto_fronts", "bound_corner_centres",
-           "centre_bound"]
+           "readings", "online_runs", "optimiser_study", "pareto_fronts",
+           "pareto_seed_fronts", "pareto_mixed_fronts", "pareto_three_fronts",
+           "bound_corner_centres", "centre_bound"]
 
 def _outputs(improvement: Mapping[str, Any]) -> dict[str, dict[str, float]]:
     return {name: {"ise_reduction": o["ise_reduction"], "peak_reduction": o["peak_reduction"]}
@@ -245,6 +246,19 @@ def _dominated(points: list[list[float]], by: list[list[float]]) -> int:
                    for q in by) for point in points)
 
 
+def _front(doc: Mapping[str, Any]) -> tuple[dict[str, Any], list[list[float]]]:
+    """The summary of one ``pareto.json`` document and its points' objectives."""
+    points = doc["front"]
+    summary = {
+        "objectives": list(doc["objectives"]), "points": len(points),
+        "terms": {t: [min(p["terms"][t] for p in points), max(p["terms"][t] for p in points)]
+                  for t in doc["terms"]},
+        "counts": {k: doc["counts"][k] for k in ("candidates", "simulations", "rejected",
+                                                 "unstable") if k in doc["counts"]},
+        "roads": doc["settings"]["pareto"]["training"]["roads"]}
+    return summary, [[p["objectives"][o] for o in doc["objectives"]] for p in points]
+
+
 def pareto_fronts(folder: Path, quick: bool) -> dict[str, Any]:
     """Summary of the ABCF and LQR fronts of ``python -m tuning.pareto``.
 
@@ -271,22 +285,153 @@ def pareto_fronts(folder: Path, quick: bool) -> dict[str, Any]:
     wall = {}
     for controller in ("abcf", "lqr"):
         doc = load_pareto(folder / controller).record
-        points = doc["front"]
-        terms = doc["terms"]
-        objectives[controller] = [[p["objectives"][o] for o in doc["objectives"]] for p in points]
-        fronts[controller] = {
-            "objectives": list(doc["objectives"]), "points": len(points),
-            "terms": {t: [min(p["terms"][t] for p in points), max(p["terms"][t] for p in points)]
-                      for t in terms},
-            "counts": {k: doc["counts"][k] for k in ("candidates", "simulations", "rejected",
-                                                     "unstable") if k in doc["counts"]},
-            "roads": doc["settings"]["pareto"]["training"]["roads"]}
+        fronts[controller], objectives[controller] = _front(doc)
         paper = doc["paper"]["terms"]
         wall[controller] = doc.get("wall_time_s")
     dominated = {"abcf_by_lqr": _dominated(objectives["abcf"], objectives["lqr"]),
                  "lqr_by_abcf": _dominated(objectives["lqr"], objectives["abcf"])}
     return {"results": {"fronts": fronts, "paper": paper, "dominated": dominated},
             "machine": {"wall_time_s": wall}}
+
+
+def pareto_seed_fronts(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of the fronts of ``python -m tuning.pareto --seeds``, ABCF and the LQR.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``abcf/`` and ``lqr/``, each the ``--out`` of a ``--seeds`` run
+        (``seed_N/pareto.json``).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["seeds"][controller][N]``: the front of seed N as
+        :func:`pareto_fronts` summarises one; ``results["dominated"]``:
+        ``abcf_points`` (ABCF points over every seed), ``abcf_by_every_lqr``
+        (those that the front of every LQR seed dominates),
+        ``lqr_points`` and ``lqr_by_any_abcf`` (LQR points over every seed that
+        some ABCF seed's front dominates), and ``abcf_by_lqr[N][M]`` (points of
+        ABCF seed N that LQR seed M's front dominates); ``machine``: wall times
+        [s].
+    """
+    from tuning.pareto.files import load_pareto
+
+    seeds: dict[str, dict[str, Any]] = {}
+    objectives: dict[str, dict[str, list[list[float]]]] = {}
+    wall: dict[str, dict[str, Any]] = {}
+    for controller in ("abcf", "lqr"):
+        seeds[controller], objectives[controller], wall[controller] = {}, {}, {}
+        for sub in sorted((folder / controller).glob("seed_*"), key=lambda p: int(p.name[5:])):
+            doc = load_pareto(sub).record
+            seeds[controller][sub.name[5:]], objectives[controller][sub.name[5:]] = _front(doc)
+            wall[controller][sub.name[5:]] = doc.get("wall_time_s")
+    abcf, lqr = objectives["abcf"], objectives["lqr"]
+    dominated = {
+        "abcf_points": sum(len(p) for p in abcf.values()),
+        "abcf_by_every_lqr": sum(all(_dominated([point], by) for by in lqr.values())
+                                 for points in abcf.values() for point in points),
+        "lqr_points": sum(len(p) for p in lqr.values()),
+        "lqr_by_any_abcf": sum(any(_dominated([point], by) for by in abcf.values())
+                               for points in lqr.values() for point in points),
+        "abcf_by_lqr": {n: {m: _dominated(points, by) for m, by in lqr.items()}
+                        for n, points in abcf.items()}}
+    return {"results": {"seeds": seeds, "dominated": dominated},
+            "machine": {"wall_time_s": wall}}
+
+
+def pareto_mixed_fronts(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of the fronts on the mixed road set, and of the LQR's at a larger budget.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``abcf/`` and ``lqr/`` (the fronts at the same budget) and
+        ``lqr_long/`` (the LQR's front at a larger budget).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        That of :func:`pareto_fronts` for ``abcf/`` and ``lqr/``, with
+        ``results["budgets"]`` (each front's budget [simulations]),
+        ``results["long"]`` (the ``lqr_long/`` front summarised alike) and
+        ``results["long_dominates"]``: how many points of the LQR front at the
+        smaller budget the larger budget's front dominates (``lqr``), and the
+        reverse (``long_by_lqr``); ``results["lqr_points"]``: the objectives of
+        every point of both LQR fronts (``lqr``, ``lqr_long``), in the fronts'
+        order of objectives.
+    """
+    from tuning.pareto.files import load_pareto
+
+    summary = pareto_fronts(folder, quick)
+    docs = {c: load_pareto(folder / c).record for c in ("abcf", "lqr", "lqr_long")}
+    long, long_points = _front(docs["lqr_long"])
+    _, lqr_points = _front(docs["lqr"])
+    results = summary["results"]
+    results["budgets"] = {c: int(d["budget"]) for c, d in docs.items()}
+    results["long"] = long
+    results["long_dominates"] = {"lqr": _dominated(lqr_points, long_points),
+                                 "long_by_lqr": _dominated(long_points, lqr_points)}
+    results["lqr_points"] = {"lqr": lqr_points, "lqr_long": long_points}
+    summary["machine"]["wall_time_s"]["lqr_long"] = docs["lqr_long"].get("wall_time_s")
+    return summary
+
+
+def _dominates_point(points: list[list[float]], target: list[float]) -> int:
+    return sum(all(p <= t for p, t in zip(point, target))
+               and any(p < t for p, t in zip(point, target)) for point in points)
+
+
+def pareto_three_fronts(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of the fronts with suspension travel as a third objective.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``abcf/`` and ``lqr/``, each the ``--out`` of a front of
+        ``ise,seat_wk,travel``.
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        That of :func:`pareto_fronts`, with ``results["undominated_abcf"]``
+        (the ABCF points no LQR point dominates: how many, and the range of
+        every objective over them, None when there are none),
+        ``results["within_passive_travel"][controller]`` (over the points with
+        travel at most the passive vehicle's: how many, and the lowest of
+        every objective, None when there are none) and
+        ``results["dominate_paper"][controller]`` (how many points of the front
+        dominate the paper's Table 3 point in the objectives).
+    """
+    from tuning.pareto.files import load_pareto
+
+    summary = pareto_fronts(folder, quick)
+    results = summary["results"]
+    docs = {c: load_pareto(folder / c).record for c in ("abcf", "lqr")}
+    objectives = docs["abcf"]["objectives"]
+    points = {c: _front(d)[1] for c, d in docs.items()}
+    free = [p for p in points["abcf"] if not _dominated([p], points["lqr"])]
+    results["undominated_abcf"] = {
+        "points": len(free),
+        "ranges": {o: [min(p[i] for p in free), max(p[i] for p in free)] if free else None
+                   for i, o in enumerate(objectives)}}
+    travel = objectives.index("travel")
+    results["within_passive_travel"] = {}
+    for c, pts in points.items():
+        inside = [p for p in pts if p[travel] <= 1.0]
+        results["within_passive_travel"][c] = {
+            "points": len(inside),
+            "best": {o: min(p[i] for p in inside) if inside else None
+                     for i, o in enumerate(objectives)}}
+    paper = [results["paper"][o] for o in objectives]
+    results["dominate_paper"] = {c: _dominates_point(pts, paper) for c, pts in points.items()}
+    return summary
 
 
 def bound_corner_centres(bound: float) -> list[list[float]]:
