@@ -68,13 +68,13 @@ def term_range(low: float, high: float, term: str, joint: str = " .. ") -> str:
 
 def _bad(front: Mapping[str, Any]) -> int:
     counts = front["counts"]
-    return counts.get("rejected", 0) + counts.get("unstable", 0)
+    return max(counts.get("rejected", 0), counts.get("unstable", 0))
 
 
 def _front_table(rows: Sequence[tuple[str, Mapping[str, Any]]], paper: Mapping[str, float],
                  budget: bool = False) -> str:
     head = ("| front (seed 0) | points | " + ("simulations | " if budget else "")
-            + " | ".join(t[1] for t in TERMS) + " | rejected or unstable |")
+            + " | ".join(t[1] for t in TERMS) + " | rejected (unstable designs included) |")
     lines = [head, "|---" * (len(TERMS) + 3 + budget) + "|"]
     for label, front in rows:
         cells = [term_range(*front["terms"][t], t) for t, _, _ in TERMS]
@@ -102,7 +102,7 @@ def _over_seeds(summaries: Summaries) -> str:
     got = summaries["pareto_seeds"]["results"]
     rows = ["| fronts (square road) | seeds | points per front | ISE / passive, lowest | "
             "ISE / passive, highest | seat Wk / passive, lowest | seat Wk / passive, highest "
-            "| rejected or unstable per seed |", "|---|---|---|---|---|---|---|---|"]
+            "| rejected per seed (unstable designs included) |", "|---|---|---|---|---|---|---|---|"]
     for controller, label in _CONTROLLERS:
         fronts = got["seeds"][controller]
         points = [f["points"] for f in fronts.values()]

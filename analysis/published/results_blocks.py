@@ -97,7 +97,7 @@ _TERMS = (("ise", "ISE / passive", ".2g"), ("seat_wk", "seat Wk / passive", ".2g
 
 def _pareto(summaries: Summaries) -> str:
     rows = ["| front (seed 0) | points | " + " | ".join(t[1] for t in _TERMS)
-            + " | rejected or unstable |", "|---" * (len(_TERMS) + 3) + "|"]
+            + " | rejected (unstable designs included) |", "|---" * (len(_TERMS) + 3) + "|"]
     paper = []
     for name, road in (("pareto_square", "square road"), ("pareto_iso_c", "ISO C")):
         got = summaries[name]["results"]
@@ -106,7 +106,7 @@ def _pareto(summaries: Summaries) -> str:
             cells = [f"{front['terms'][t][0]:{f}} .. {front['terms'][t][1]:{f}}"
                      for t, _, f in _TERMS]
             counts = front["counts"]
-            bad = counts.get("rejected", 0) + counts.get("unstable", 0)
+            bad = max(counts.get("rejected", 0), counts.get("unstable", 0))
             rows.append(f"| {label}, {road} | {front['points']} | " + " | ".join(cells)
                         + f" | {bad} |")
         paper.append(got["paper"])

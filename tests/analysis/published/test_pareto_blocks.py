@@ -59,7 +59,7 @@ def test_the_fronts_over_seeds_span_each_end_and_count_the_dominated_points():
     assert ("| ABCF | 0-4 | 60 .. 64 | 0.031 .. 0.035 | 0.34 .. 0.46 | 0.109 .. 0.109 | "
             "0.174 .. 0.174 | 0 .. 0 |") in text
     assert "| LQR | 0-4 | 50 .. 50 | 0.0044 .. 0.0044 | 0.0087 .. 0.0247 |" in text
-    assert "| 120 .. 128 |" in text                       # rejected + unstable per seed
+    assert "| 60 .. 64 |" in text           # rejected per seed, the unstable designs among them
     assert ("**Every point of every ABCF front (310 points, seeds 0-4) is dominated by the "
             "front of every LQR seed** (seeds 0-4); no point of any LQR front is dominated by "
             "an ABCF front.") in text
@@ -107,7 +107,7 @@ def test_the_mixed_set_block_places_the_tuned_lqr_and_the_larger_budget():
     rows = text.splitlines()
     assert rows[2].startswith("| ABCF | 40 | 3660 | 0.084 .. 0.11 | 0.22 .. 0.26 |")
     assert rows[3].startswith("| LQR | 2 | 3660 | 0.036 .. 0.059 |") and rows[3].endswith(
-        "| 200 |")
+        "| 100 |")                      # rejected, the unstable designs among them
     assert rows[4].startswith("| LQR, 3 x the budget | 2 | 10980 | 0.031 .. 0.048 |")
     assert rows[5].startswith("| paper's Table 3 | - | - | 0.54 | 1.1 | 0.96 |")
     assert ("On the set (square, iso_c, bump; each term averaged over the roads), at the same "
