@@ -1,4 +1,5 @@
-"""Summaries of the analysis commands' output folders: comparisons, sweeps and linear plants.
+"""Summaries of the analysis commands' output folders: comparisons, sweeps, linear plants and
+the sensitivity study.
 
 Each summariser checks the result set against its manifest and keeps only what a page quotes
 (:mod:`analysis.published.summaries`).
@@ -14,7 +15,7 @@ from typing import Any, Mapping, Sequence
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",
-           "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison"]
+           "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison", "sensitivity"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",
@@ -379,3 +380,82 @@ def single_comparison(folder: Path, quick: bool) -> dict[str, Any]:
                         "lqr": {"weights": lqr.get("weights"),
                                 "force_bound_N": lqr.get("force_bound_N")}},
             "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
+def _job_stats(folder: Path) -> dict[str, int]:
+    from tuning.results import MANIFEST_NAME
+
+    verify_file_set(folder, MANIFEST_NAME)
+    stats = json.loads((folder / "abc_result.json").read_text())["stats"]
+    return {"simulations": int(stats["closed_loop_simulations"]),
+            "diverged": int(stats["diverged"]),
+            "unstable": int(stats.get("unstable_designs", 0))}
+
+
+def sensitivity(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m analysis.sensitivity`` run.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``sensitivity.json`` with its manifest, and the jobs' result
+        sets in ``jobs/<key>/``, each checked against its manifest).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results["settings"]``: the settings varied, their values [SI units], the
+        seeds, the controllers and per setting its axis ``label`` (with its unit),
+        ``nominal`` value [SI units], ``scale`` (SI to the label's unit) and whether
+        it applies to the ``lqr``; ``results["rows"]``: per (setting, value,
+        controller) the seeds, the seeds without a result (seed -> why), the
+        statistics over seeds (``mean``, ``std`` ddof 1, ``min``, ``max``) of the
+        reduction of the tuning objective over passive [%], and ``runs``: lists
+        over the seeds with a result (``seed``) of their run's closed-loop
+        ``simulations``, ``diverged`` candidates and ``unstable`` LQR designs
+        (counted among the diverged);
+        ``results["verdicts"]``: per (setting, value) the ``winner`` (``abcf``,
+        ``lqr`` or ``tie``) and the ``difference`` ABCF - LQR of the mean
+        reductions [percentage points]; ``results["jobs"]``: the number of
+        distinct tuning runs and of those that gave no result; ``machine``: each
+        distinct run's tuning wall time [s], summed.
+    """
+    from analysis.sensitivity.study import PARAMETERS
+
+    verify_file_set(folder, "sensitivity.manifest.json")
+    data = json.loads((folder / "sensitivity.json").read_text())
+    stats: dict[str, dict[str, int]] = {}
+    for job in data["jobs"]:
+        if job["status"] == "ok" and job["key"] not in stats:
+            stats[job["key"]] = _job_stats(folder / "jobs" / job["key"])
+    runs: dict[tuple, list[dict[str, int]]] = {}
+    for job in data["jobs"]:
+        if job["key"] in stats:
+            runs.setdefault((job["parameter"], job["value"], job["controller"]), []).append(
+                {"seed": job["seed"], **stats[job["key"]]})
+    rows = []
+    for r in data["rows"]:
+        done = sorted(runs.get((r["parameter"], r["value"], r["controller"]), []),
+                      key=lambda run: run["seed"])
+        rows.append({"parameter": r["parameter"], "value": r["value"],
+                     "controller": r["controller"], "seeds": r["seeds"], "failed": r["failed"],
+                     "objective": r["objective"],
+                     "runs": {k: [run[k] for run in done]
+                              for k in ("seed", "simulations", "diverged", "unstable")}})
+    keys = {job["key"]: job["status"] for job in data["jobs"]}
+    settings = {k: data["settings"][k] for k in ("parameters", "values", "seeds", "controllers")}
+    settings["settings"] = {name: {"label": PARAMETERS[name].label,
+                                   "nominal": PARAMETERS[name].nominal,
+                                   "scale": PARAMETERS[name].scale,
+                                   "lqr": PARAMETERS[name].lqr is not None}
+                            for name in settings["parameters"]}
+    wall = 0.0
+    for key in stats:
+        times = json.loads((folder / "jobs" / key / "abc_result.json").read_text())["wall_time_s"]
+        wall += float(times.get("total", 0.0)) if isinstance(times, Mapping) else 0.0
+    return {"results": {"settings": settings, "rows": rows, "verdicts": data["verdicts"],
+                        "jobs": {"distinct": len(keys),
+                                 "without_result": sum(1 for v in keys.values() if v != "ok")}},
+            "machine": {"tuning_wall_time_s": wall}}

@@ -4,8 +4,8 @@ Each page's blocks live in a module of their own (:mod:`.results_blocks` for
 README.md and docs/results.md, :mod:`.sweeps_blocks` for docs/sweeps.md and
 docs/results.md's Fig. 13 section, :mod:`.lqr_blocks` for docs/lqr.md,
 :mod:`.comparison_blocks` for docs/comparison.md, :mod:`.readings_blocks` for
-docs/results.md's other readings, composite-cost and comfort-first sections); this
-module only gathers them.
+docs/results.md's other readings, composite-cost and comfort-first sections,
+:mod:`.sensitivity_blocks` for docs/sensitivity.md); this module only gathers them.
 """
 
 from __future__ import annotations
@@ -15,12 +15,13 @@ from analysis.published.format import Block
 from analysis.published.lqr_blocks import LQR_BLOCKS
 from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
+from analysis.published.sensitivity_blocks import SENSITIVITY_BLOCKS
 from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
-                             + READINGS_BLOCKS)
+                             + READINGS_BLOCKS + SENSITIVITY_BLOCKS)
 """Every block a page may quote."""
 
 

@@ -76,9 +76,11 @@ QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CY
                                           "{front_budget}": ("--budget", "100", "--pop-size",
                                                              "10"),
                                           "{draws}": ("--uncertainty-points", "3",
-                                                      "--monte-carlo", "4")}
+                                                      "--monte-carlo", "4"),
+                                          "{sensitivity_quick}": ("--quick",)}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points,
-fewer uncertainty points and Monte Carlo draws."""
+fewer uncertainty points and Monte Carlo draws, the sensitivity study's own ``--quick``
+(three values, seed 0, five cycles)."""
 
 LINEAR_PLANTS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("passive", ("passive",)),
@@ -246,6 +248,10 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "composite cost on every case",
                _compare("abc_comfort_seeds", "lqr_mixed_seeds"), "comparison",
                ("abc_comfort_seeds", "lqr_mixed_seeds")),
+    Experiment("sensitivity", "ABCF and the tuned LQR re-tuned at five values of each setting "
+               "the paper does not give, three seeds each (python -m analysis.sensitivity)",
+               (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
+                 "{out}"),), "sensitivity"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

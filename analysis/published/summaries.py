@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 from analysis.published.analysis_summaries import (comparison, figures_only, linear_plants,
-                                                   single_comparison, sweep_pressures,
-                                                   sweeps_over_seeds)
+                                                   sensitivity, single_comparison,
+                                                   sweep_pressures, sweeps_over_seeds)
 from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
                                                  optimiser_study, pareto_fronts, readings,
                                                  seeds_run, tuning_run)
@@ -30,7 +30,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "sweep_pressures": sweep_pressures, "pareto_fronts": pareto_fronts,
     "online_runs": online_runs, "optimiser_study": optimiser_study,
     "centre_bound": centre_bound, "linear_plants": linear_plants,
-    "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds}
+    "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds,
+    "sensitivity": sensitivity}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 

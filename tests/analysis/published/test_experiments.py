@@ -83,3 +83,13 @@ def test_the_fingerprint_covers_every_analysis_module_but_this_package():
     assert packages <= set(FINGERPRINT_FOLDERS)
     assert modules == set(FINGERPRINT_FILES)
     assert {"model", "fuzzy", "tuning"} <= set(FINGERPRINT_FOLDERS)
+
+
+def test_the_sensitivity_study_runs_its_defaults_and_its_own_quick_form():
+    e = find_experiment("sensitivity")
+    assert e.summariser == "sensitivity" and e.needs == ()
+    full = expand(e, "OUT", {}, quick=False)
+    assert full == [["analysis.sensitivity", "--no-pdf", "--quiet", "--out", "OUT"]]
+    quick = expand(e, "OUT", {}, quick=True)
+    assert quick == [["analysis.sensitivity", "--quick", "--no-pdf", "--quiet", "--out", "OUT"]]
+    assert experiment_key(e, False, {}, "code", {}) != experiment_key(e, True, {}, "code", {})
