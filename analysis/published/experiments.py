@@ -81,10 +81,12 @@ QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CY
                                           "{long_front_budget}": ("--budget", "900",
                                                                   "--pop-size", "10"),
                                           "{draws}": ("--uncertainty-points", "3",
-                                                      "--monte-carlo", "4")}
+                                                      "--monte-carlo", "4"),
+                                          "{sensitivity_quick}": ("--quick",)}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points,
 smaller Pareto budgets (a later ``--budget`` overrides the full one), fewer uncertainty
-points and Monte Carlo draws."""
+points and Monte Carlo draws, the sensitivity study's own ``--quick`` (three values, seed 0,
+five cycles)."""
 
 MIXED_FRONT_BUDGET = 3660
 """Simulations of a Pareto front on the mixed road set: 1 220 candidates, each on three roads."""
@@ -285,6 +287,10 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "composite cost on every case",
                _compare("abc_comfort_seeds", "lqr_mixed_seeds"), "comparison",
                ("abc_comfort_seeds", "lqr_mixed_seeds")),
+    Experiment("sensitivity", "ABCF and the tuned LQR re-tuned at five values of each setting "
+               "the paper does not give, three seeds each (python -m analysis.sensitivity)",
+               (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
+                 "{out}"),), "sensitivity"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 
