@@ -212,8 +212,8 @@ def _tune(*words):
 
     from analysis.published.experiments import ROOT
 
-    subprocess.run([sys.executable, "-m", "tuning.abc", "--cycles", "1", "--no-pdf", "--quiet",
-                    *words], cwd=ROOT, check=True, capture_output=True)
+    subprocess.run([sys.executable, "-m", "tuning.abc", "--colony", "4", "--cycles", "1",
+                    "--no-pdf", "--quiet", *words], cwd=ROOT, check=True, capture_output=True)
 
 
 @pytest.mark.slow
