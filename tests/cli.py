@@ -14,6 +14,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Sequence
@@ -107,3 +108,26 @@ def signal_once_working(module: str, args: Sequence[str],
             proc.wait()
         reader.join(10)
     return proc.returncode, b"".join(chunks).decode(errors="replace")
+
+
+def signal_when(module: str, args: Sequence[str], ready: Callable[[], bool],
+                sig: int = signal.SIGTERM, timeout: float = 120.0) -> tuple[int, str]:
+    """Run ``python -m MODULE ARGS`` and send ``sig`` as soon as ``ready()`` holds (a
+    checkpoint on disk ...); its exit code and standard error. Fails, never skips, if the run
+    ends before the signal or ``ready()`` never holds within ``timeout`` [s]."""
+    proc = subprocess.Popen([sys.executable, "-m", module, *args], cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)},
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + timeout
+        while not ready():
+            assert proc.poll() is None, ("the run ended before the signal", proc.communicate())
+            assert time.monotonic() < deadline, f"not ready to signal within {timeout:g} s"
+            time.sleep(0.02)
+        os.kill(proc.pid, sig)
+        _, err = proc.communicate(timeout=timeout)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, err

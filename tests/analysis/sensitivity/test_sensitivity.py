@@ -1,11 +1,6 @@
 """analysis.sensitivity: the jobs, their statistics, the files, the command line."""
 
 import json
-import os
-import signal
-import subprocess
-import sys
-import time
 from dataclasses import replace
 
 import numpy as np
@@ -18,7 +13,7 @@ from analysis.sensitivity.outcomes import Outcome, run_study_job
 from analysis.sensitivity.study import PARAMETERS, Budget, Job, job_key, plan_jobs
 from analysis.sensitivity.summary import summarise
 from model.workbench.outputs import verify_file_set
-from tests.cli import ROOT, run_in_process
+from tests.cli import run_in_process, signal_when
 from tuning.results import MANIFEST_NAME
 from tuning.settings import TuningSettings
 
@@ -192,22 +187,9 @@ def test_sigterm_checkpoints_the_running_jobs_and_the_same_command_resumes(cli, 
     args = ["--parameters", "mu", "--factors", "1", "--seeds", "0", "--controllers", "abcf",
             "--cycles", "40", "--food-sources", "6", "--workers", "1", "--no-pdf", "--quiet",
             "--out", str(out)]
-    proc = subprocess.Popen([sys.executable, "-m", "analysis.sensitivity", *args], cwd=ROOT,
-                            env={**os.environ, "PYTHONPATH": str(ROOT)},
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 120
-        while not list((out / "jobs").glob("*/checkpoint.json")):
-            assert proc.poll() is None, ("the study ended before the signal", proc.communicate())
-            assert time.monotonic() < deadline, "no checkpoint written within 120 s"
-            time.sleep(0.02)
-        os.kill(proc.pid, signal.SIGTERM)
-        _, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 143, err
+    code, err = signal_when("analysis.sensitivity", [*args],
+                            lambda: list((out / "jobs").glob("*/checkpoint.json")))
+    assert code == 143, err
     assert "interrupted (SIGTERM)" in err and "resume" in err and "Traceback" not in err
     (job,) = (out / "jobs").iterdir()
     assert (job / "checkpoint.json").is_file() and not (job / "abc_result.json").exists()

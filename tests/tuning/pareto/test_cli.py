@@ -2,10 +2,8 @@
 
 import json
 import os
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -13,6 +11,7 @@ import pytest
 from model.workbench.cli import run_main
 from tuning.costs import TERM_NAMES
 from tuning.pareto.cli import main
+from tests.cli import signal_when
 
 ROOT = Path(__file__).resolve().parents[3]
 
@@ -137,22 +136,9 @@ def test_sigterm_leaves_a_checkpoint_and_the_resume_equals_an_uninterrupted_run(
     args = ["--budget", "480", "--pop-size", "8", "--horizon", "1.5", "--quiet",
             "--workers", "1"]
     cut, whole = tmp_path / "cut", tmp_path / "whole"
-    proc = subprocess.Popen([sys.executable, "-m", "tuning.pareto", *args, "--out", str(cut)],
-                            cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
-                            stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 120
-        while not (cut / CHECKPOINT_NAME).exists():
-            assert proc.poll() is None, ("the run ended before the signal", proc.communicate())
-            assert time.monotonic() < deadline, "no checkpoint written within 120 s"
-            time.sleep(0.02)
-        os.kill(proc.pid, signal.SIGTERM)
-        _, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 143, err
+    code, err = signal_when("tuning.pareto", [*args, "--out", str(cut)],
+                            lambda: (cut / CHECKPOINT_NAME).exists())
+    assert code == 143, err
     assert "interrupted at generation" in err and "--resume" in err and "Traceback" not in err
     assert main([*args, "--out", str(cut), "--resume"]) == 0
     assert main([*args, "--out", str(whole)]) == 0

@@ -2,12 +2,7 @@
 
 import json
 import shutil
-import os
-import signal
 import statistics as pystats
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +19,7 @@ from tuning.seeds.summary import read_seeds
 from model.workbench.cli import parse_seeds
 from tuning.seeds.report import seeds_report_pages
 from tuning.settings import TuningSettings
-from tests.cli import run_in_process
+from tests.cli import run_in_process, signal_when
 
 ROOT = Path(__file__).resolve().parents[3]
 
@@ -217,22 +212,9 @@ def test_sigterm_stops_every_seed_at_a_checkpoint_and_resume_finishes(tmp_path, 
     out = tmp_path / "killed"
     args = ["--seeds", "0-2", "--workers", "2", "--food-sources", "6", "--cycles", "40",
             "--no-pdf", "--quiet", "--out", str(out)]
-    proc = subprocess.Popen([sys.executable, "-m", "tuning.abc", *args], cwd=ROOT,
-                            env={**os.environ, "PYTHONPATH": str(ROOT)},
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 120
-        while not (out / "seed_0" / "checkpoint.json").exists():
-            assert proc.poll() is None, ("the run ended before the signal", proc.communicate())
-            assert time.monotonic() < deadline, "no checkpoint written within 120 s"
-            time.sleep(0.02)
-        os.kill(proc.pid, signal.SIGTERM)
-        _, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 143, err
+    code, err = signal_when("tuning.abc", [*args],
+                            lambda: (out / "seed_0" / "checkpoint.json").exists())
+    assert code == 143, err
     assert "continue with --resume" in err and "Traceback" not in err
     assert not (out / "seeds_summary.json").exists()
     res = run_in_process(main, [*args, "--resume"], capsys)
