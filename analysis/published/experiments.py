@@ -111,7 +111,7 @@ FINGERPRINT_FOLDERS = ("model", "fuzzy", "tuning", "analysis/comparison", "analy
 this one)."""
 
 FINGERPRINT_FILES = ("analysis/compare.py", "analysis/contenders.py", "analysis/linearize.py",
-                     "analysis/options.py", "analysis/report.py")
+                     "analysis/options.py", "analysis/report.py", "analysis/crosscheck.py")
 """The top-level analysis modules that do."""
 
 
@@ -291,6 +291,18 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "the paper does not give, three seeds each (python -m analysis.sensitivity)",
                (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
                  "{out}"),), "sensitivity"),
+    Experiment("crosscheck", "the fuzzy core against scikit-fuzzy, its .fis files read by "
+               "fuzzylab, and how far Table 3 is from antisymmetric (python -m analysis.crosscheck)",
+               (("analysis.crosscheck", "--out", "{out}"),), "crosscheck"),
+    Experiment("limits_off", "the main job's ABCF (seed 0) and the Bryson LQR without the "
+               "relief valve, the stops, lift-off and the force bound on Fig. 13b, 13c and the "
+               "spring sweep, and the literal valve-actuator tuning without the relief valve",
+               ((*_tuning("--seed", "0"), "{out}/main"),
+                ("analysis.sweeps", "--abc", "{out}/main/abc_result.json", "--sweeps",
+                 "fig13b,fig13c,spring", "{points}", "{draws}", "--no-force-bound",
+                 *dict(READINGS)["limits_off"], "--quiet", "--out", "{out}/sweeps"),
+                (*_tuning("--seed", "0", "--literal", "--actuator", "valve", "--set",
+                          "relief_on=0"), "{out}/literal_valve")), "limits_off"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

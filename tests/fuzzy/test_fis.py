@@ -5,7 +5,8 @@
   strengths, output sampling (``linspace(range, 101)``) and centroid.
   fuzzylab 0.13 implements only ``min`` implication and ``max``
   aggregation (a ``prod`` implication is silently not applied, ``sum``
-  aggregation fails), so the test supplies exactly those two branches, as
+  aggregation fails), so ``fuzzy.crosscheck.fuzzylab_octave_semantics`` supplies exactly
+  those two branches, as
   Octave's toolkit writes them (``fuzzy_out *= degree``; ``sum``), and
   turns its one-element membership arrays into scalars (numpy 2.4 no longer
   does that on assignment).
@@ -27,6 +28,7 @@ import pytest
 
 from fuzzy import FuzzySettings, mamdani_function
 from model.controllers.abcf import TABLE3
+from fuzzy.crosscheck import fuzzylab_octave_semantics
 from fuzzy.fis import FIS_NUM_POINTS, check_exportable, fis_text, output_layout
 from fuzzy.fis_reader import FisWarning, parse_fis, read_fis
 from fuzzy.rules import RULE_TABLE
@@ -49,38 +51,11 @@ def _ours(centres, gains, points, settings=None):
 
 
 @pytest.fixture
-def fuzzylab_evalfis(monkeypatch):
+def fuzzylab_evalfis():
     """fuzzylab's evalfis with Octave's prod implication and sum aggregation."""
     pytest.importorskip("fuzzylab")
-    ev = importlib.import_module("fuzzylab.evalfis")
-    original = ev.eval_rules_mamdani
-
-    def eval_rules(fis, firing_strength, num_points):
-        method = fis.ImplicationMethod
-        fis.ImplicationMethod = "none"  # fuzzylab then leaves the sets unscaled
-        try:
-            out = original(fis, firing_strength, num_points)
-        finally:
-            fis.ImplicationMethod = method
-        if method == "prod":
-            return out * np.asarray(firing_strength)[None, :]
-        assert method == "min"
-        return np.minimum(out, np.asarray(firing_strength)[None, :])
-
-    def aggregate(fis, rule_output):
-        assert fis.AggregationMethod == "sum"
-        return rule_output.sum(axis=1, keepdims=True)
-
-    evalmf = ev.evalmf
-
-    def scalar_evalmf(mf, x):  # numpy >= 2.4 refuses fuzzylab's 1-element array as a scalar
-        y = evalmf(mf, x)
-        return float(y[0]) if np.ndim(x) == 0 else y
-
-    monkeypatch.setattr(ev, "evalmf", scalar_evalmf)
-    monkeypatch.setattr(ev, "eval_rules_mamdani", eval_rules)
-    monkeypatch.setattr(ev, "aggregate_output_mamdani", aggregate)
-    return ev.evalfis, importlib.import_module("fuzzylab.readfis").readfis
+    with fuzzylab_octave_semantics() as functions:
+        yield functions
 
 
 @pytest.mark.parametrize("and_op", ["prod", "min"])
