@@ -20,6 +20,10 @@ fis
 fis_reader
     The reader of ``.fis`` files: one back as our controller, or refused
     (import it explicitly).
+crosscheck
+    The controller against scikit-fuzzy and fuzzylab reading its ``.fis``
+    files, and the antisymmetry of a table of centres (import it explicitly;
+    it needs the ``test`` extra).
 
 The package imports nothing of the vehicle model (only the plain-Python
 checks of :mod:`model.workbench.validation`). The ABCF controller, the five

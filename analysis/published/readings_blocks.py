@@ -153,10 +153,8 @@ def _readings_notes(summaries: Summaries) -> str:
             pressure = stats.get("final_pressure_ratio")
             lines.append(
                 f"- `--actuator valve` (the controller output times 1e-5 m/N is the valve "
-                f"opening) was rejected in every candidate before the relief valve existed "
-                f"(measured by hand at an earlier commit, quoted by docs/results.md at dfeb1bd: "
-                f"the load pressure reached 4.8 `P_s`). "
-                f"With the relief valve the runs are kept ({stats.get('rejected', 0)} of "
+                f"opening): with the relief valve the runs are kept "
+                f"({stats.get('rejected', 0)} of "
                 f"{_count(stats.get('closed_loop_simulations', 0))} simulations rejected, "
                 f"{_count(stats.get('overpressure', 0))} with the load pressure above `P_s`)"
                 + (f"; the final run's load pressure peaks at {pressure:.2f} `P_s`"

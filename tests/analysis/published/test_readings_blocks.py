@@ -69,7 +69,7 @@ def test_the_readings_notes_are_drawn_from_the_runs():
            "corners' mean (80.0 against 85.0 %)" in text
     assert "z_s1 85.0 against 90.0 %, z_s2 95.0 against 90.0 %, seat z_us5 85.0 against " \
            "90.0 %; better on z_s2." in text
-    assert "measured by hand at an earlier commit" in text
+    assert "measured by hand" not in text
     assert "(0 of 1 220 simulations rejected, 1 220 with the load pressure above `P_s`); the " \
            "final run's load pressure peaks at 1.95 `P_s`; the centres ABC finds reduce the " \
            "displacement ISE by 82.0 to 100.0 % while its roll ISE is 47.8 times passive's; " \
