@@ -16,7 +16,7 @@ LAZY_PACKAGES = ("model", "model.workbench", "model.compute", "model.roads", "mo
                  "model.controllers", "tuning", "tuning.optimisers", "tuning.pareto",
                  "tuning.seeds", "tuning.studies", "analysis", "analysis.comparison",
                  "analysis.linear", "analysis.reporting", "analysis.diagrams", "analysis.sweeps",
-                 "analysis.sensitivity")
+                 "analysis.sensitivity", "model.verification")
 """Packages whose names load on first access (:func:`model.workbench.lazy_exports`)."""
 PACKAGES = LAZY_PACKAGES + ("fuzzy",)
 

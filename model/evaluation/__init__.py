@@ -12,7 +12,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.evaluation.comfort": (
         "WEIGHTINGS", "WeightingParameters", "comfort_label", "discrete_weighting_response",
         "total_value", "vdv", "weight_signal", "weighted_rms", "weighting_parameters",
-        "weighting_response", "weighting_tf"),
+        "weighting_response", "weighting_sections", "weighting_tf"),
     "model.evaluation.cases": (
         "CASE_NAMES", "DEFAULT_DT", "DEFAULT_DURATIONS", "DEFAULT_SEED", "DEFAULT_TORQUE",
         "MIN_DURATION", "Case", "bump_case", "case_samples", "default_cases", "random_case",

@@ -38,6 +38,7 @@ __all__ = [
     "WeightingParameters",
     "weighting_parameters",
     "weighting_tf",
+    "weighting_sections",
     "weighting_response",
     "discrete_weighting_response",
     "weight_signal",
@@ -156,6 +157,25 @@ def _analog_sections(name: str) -> list[tuple[np.ndarray, np.ndarray]]:
             (np.array([1.0, w5 / p.q5, w5**2]), np.array([1.0, w6 / p.q6, w6**2]))
         )
     return sections
+
+
+def weighting_sections(name: str) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The second-order factors of a weighting, each as polynomials in ``s``.
+
+    Parameters
+    ----------
+    name : str
+        Weighting name, ``"Wk"`` or ``"Wd"``.
+
+    Returns
+    -------
+    list of (numpy.ndarray, numpy.ndarray)
+        ``(num, den)`` of the band-limiting high-pass (corner ``f1``), the low-pass
+        (``f2``), the a-v transition (poles at ``f4``) and, for ``Wk``, the upward step
+        (poles at ``f6``), in descending powers of ``s`` [rad/s]; their product is
+        :func:`weighting_tf`.
+    """
+    return [(b.copy(), a.copy()) for b, a in _analog_sections(name)]
 
 
 def weighting_tf(name: str) -> tuple[np.ndarray, np.ndarray]:

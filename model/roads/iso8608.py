@@ -16,7 +16,7 @@ from model.roads.profile import DEFAULT_WHEELBASE, RoadProfile, check_time_grid
 from model.workbench.validation import (format_values, require_choice, require_int,
                                         require_non_negative, require_positive)
 
-__all__ = ["iso8608_road", "iso8608_psd", "ISO8608_GD_N0", "ISO8608_N0", "ISO8608_BAND"]
+__all__ = ["iso8608_road", "iso8608_psd", "iso8608_waves", "ISO8608_GD_N0", "ISO8608_N0", "ISO8608_BAND"]
 
 ISO8608_N0 = 0.1
 """Reference spatial frequency ``n0`` of ISO 8608 [cycle/m]."""
@@ -64,6 +64,62 @@ def iso8608_psd(n: Any, iso_class: str = "C", waviness: float = 2.0) -> np.ndarr
     if np.any(~np.isfinite(n)) or np.any(n <= 0.0):
         raise ValueError("spatial frequency n must be positive and finite [cycle/m]")
     return gd0 * (n / ISO8608_N0) ** (-waviness)
+
+
+def _waves(iso_class: str, lo: float, hi: float, n_waves: int, spacing: str,
+           waviness: float) -> tuple[np.ndarray, np.ndarray]:
+    """Frequencies ``n_k`` [cycle/m] and amplitudes ``a_k`` [m] of checked settings."""
+    if spacing == "linear":
+        edges = np.linspace(lo, hi, n_waves + 1)
+        n_k = 0.5 * (edges[:-1] + edges[1:])
+    else:
+        edges = np.geomspace(lo, hi, n_waves + 1)
+        n_k = np.sqrt(edges[:-1] * edges[1:])
+    dn = np.diff(edges)
+    return n_k, np.sqrt(2.0 * iso8608_psd(n_k, iso_class, waviness) * dn)
+
+
+def _check_band(band: Sequence[float]) -> tuple[float, float]:
+    try:
+        lo, hi = band
+    except (TypeError, ValueError):
+        raise ValueError(f"band must be a pair (n_min, n_max) in cycle/m, "
+                         f"got {format_values(band)}") from None
+    lo = require_positive("band lower limit n_min", lo, "cycle/m")
+    hi = require_positive("band upper limit n_max", hi, "cycle/m")
+    if not lo < hi:
+        raise ValueError(f"band must be increasing (n_min < n_max), got ({lo}, {hi}) cycle/m")
+    return lo, hi
+
+
+def iso8608_waves(iso_class: str = "C", band: Sequence[float] = ISO8608_BAND,
+                  n_waves: int = 2000, *, spacing: str = "log", waviness: float = 2.0
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """The cosines of :func:`iso8608_road`: their spatial frequencies and amplitudes.
+
+    Parameters
+    ----------
+    iso_class : str
+        ISO 8608 class letter A..H (case-insensitive).
+    band : (float, float)
+        Spatial-frequency band ``(n_min, n_max)`` [cycle/m], positive and increasing.
+    n_waves : int
+        Number ``K`` of cosines per track.
+    spacing : {"log", "linear"}
+        Frequency bins, as for :func:`iso8608_road`.
+    waviness : float
+        PSD exponent ``w`` [-] (ISO 8608: 2).
+
+    Returns
+    -------
+    n_k, a_k : numpy.ndarray
+        Spatial frequency of each cosine [cycle/m] and its amplitude
+        ``a_k = sqrt(2 G_d(n_k) dn_k)`` [m]; each carries the variance ``a_k^2 / 2`` [m^2].
+    """
+    lo, hi = _check_band(band)
+    return _waves(_iso_class(iso_class), lo, hi, require_int("n_waves", n_waves, 1),
+                  require_choice("spacing", spacing, ("linear", "log"), case_sensitive=False),
+                  require_positive("waviness", waviness))
 
 
 def _cosine_sum(t0: float, dt: float, n: int, omega: np.ndarray, coef: np.ndarray) -> np.ndarray:
@@ -178,15 +234,7 @@ def iso8608_road(t: Any, iso_class: str = "C", speed: float = 20.0, seed: int = 
     speed = require_positive("speed", speed, "m/s")
     seed = require_int("seed", seed, 0)
     wb = None if wheelbase is None else require_non_negative("wheelbase", wheelbase, "m")
-    try:
-        lo, hi = band
-    except (TypeError, ValueError):
-        raise ValueError(f"band must be a pair (n_min, n_max) in cycle/m, "
-                         f"got {format_values(band)}") from None
-    lo = require_positive("band lower limit n_min", lo, "cycle/m")
-    hi = require_positive("band upper limit n_max", hi, "cycle/m")
-    if not lo < hi:
-        raise ValueError(f"band must be increasing (n_min < n_max), got ({lo}, {hi}) cycle/m")
+    lo, hi = _check_band(band)
     n_waves = require_int("n_waves", n_waves, 1)
     spacing = require_choice("spacing", spacing, ("linear", "log"), case_sensitive=False)
     waviness = require_positive("waviness", waviness)
@@ -199,14 +247,7 @@ def iso8608_road(t: Any, iso_class: str = "C", speed: float = 20.0, seed: int = 
                       f"(dt = {dt:.4g} s): the sampled road is aliased", RuntimeWarning,
                       stacklevel=2)
 
-    if spacing == "linear":
-        edges = np.linspace(lo, hi, n_waves + 1)
-        n_k = 0.5 * (edges[:-1] + edges[1:])
-    else:
-        edges = np.geomspace(lo, hi, n_waves + 1)
-        n_k = np.sqrt(edges[:-1] * edges[1:])
-    dn = np.diff(edges)
-    amp = np.sqrt(2.0 * iso8608_psd(n_k, iso_class, waviness) * dn)          # [m]
+    n_k, amp = _waves(iso_class, lo, hi, n_waves, spacing, waviness)
 
     rng = np.random.default_rng(seed)
     phases = rng.uniform(0.0, 2.0 * math.pi, size=(2, n_waves))

@@ -14,22 +14,18 @@ from model.evaluation import comfort
 from model.evaluation.comfort import (comfort_label, discrete_weighting_response, total_value, vdv,
                                       weight_signal, weighted_rms, weighting_parameters,
                                       weighting_response, weighting_tf)
+from model.verification.comfort import ISO2631_FREQUENCIES, ISO2631_TABLE3
 
-# ISO 2631-1:1997 Table 3, principal frequency weightings in one-third
-# octaves (factor x 1000 in the standard, printed to 3 significant figures).
-# Reference values for the test only; the module computes the filters.
-TABLE3_FREQ = np.array([0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3,
-                        8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0])
-TABLE3_WK = np.array([418, 459, 477, 482, 484, 494, 531, 631, 804, 967, 1039, 1054,
-                      1036, 988, 902, 768, 636, 513, 405, 314, 246, 186, 132]) / 1000
-TABLE3_WD = np.array([853, 944, 992, 1011, 1008, 968, 890, 776, 642, 512, 409, 323,
-                      253, 212, 161, 125, 100, 80.0, 63.2, 49.4, 38.8, 29.5, 21.1]) / 1000
+# ISO 2631-1:1997 Table 3 (the check's reference values; the module computes the filters).
+TABLE3_FREQ = np.array(ISO2631_FREQUENCIES)
+TABLE3_WK = np.array(ISO2631_TABLE3["Wk"])
+TABLE3_WD = np.array(ISO2631_TABLE3["Wd"])
 
 # Table values are rounded to 3 significant figures (up to 0.5 % for 0.100);
-# 1 % leaves room for that rounding. Measured worst case: 0.28 % (Wk, 80 Hz).
+# 1 % leaves room for that rounding (the measured agreement: docs/comfort.md).
 TABLE_RTOL = 0.01
-# Discrete filter against the analog magnitude at dt = 1 ms, 0.5-80 Hz:
-# measured worst case 0.022 % (Wk) / 0.018 % (Wd); asserted with margin.
+# Discrete filter against the analog magnitude at dt = 1 ms, 0.5-80 Hz, on sines
+# (the measured errors: docs/comfort.md); asserted with margin.
 DISCRETE_RTOL = 1e-3
 DT = 1e-3
 

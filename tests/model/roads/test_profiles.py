@@ -9,13 +9,13 @@ import re
 
 import numpy as np
 import pytest
-from scipy.signal import welch
 
 from model.roads import iso8608, profiles as roads
 from model.roads.profile import DEFAULT_WHEELBASE, RoadProfile, time_grid
 from model.roads.iso8608 import ISO8608_GD_N0, iso8608_psd, iso8608_road
 from model.roads.profiles import ROAD_NAMES, bump_road, make_road, sine_road, square_road, step_road
 from model.roads.files import load_road_csv, save_road_csv
+from model.verification.roads import height_correlations, naive_switch_misses, psd_ratios
 
 
 def _central_difference(make, t, h=1e-6):
@@ -124,10 +124,7 @@ def test_square_switches_exactly_on_aligned_grid(frequency, per_period):
 def test_naive_floor_would_miss_switches():
     """Why the tolerance exists: without it some grid points at switches keep
     the old value (so the test above can fail)."""
-    f, m = 0.7, 3000
-    t = time_grid(10 / f, 1 / f / m)
-    naive = np.floor(2 * f * t).astype(int)
-    assert np.any(naive != np.arange(t.size) // (m // 2))
+    assert naive_switch_misses(0.7, 10, 3000) > 0
 
 
 def test_square_before_start_is_zero():
@@ -249,22 +246,18 @@ def test_iso8608_psd_matches_class_level(long_roads, iso_class, spacing):
     """Welch PSD of the time signal, converted to spatial frequency (n = f/v,
     G_d = v G_t): over 0.05..1.6 cycle/m the mean ratio to the class level is
     within 10 %, each octave's mean within 25 %, every Welch bin within a
-    factor 1.5. Measured (4 wheels): mean ratios 0.99-1.01, octave means
-    0.96-1.07, single bins 0.68-1.32."""
-    road = long_roads[(iso_class, spacing)]
-    fs = 1.0 / road.dt
-    for wheel in range(4):
-        f, p_t = welch(road.height[:, wheel], fs=fs, nperseg=1000)
-        n, g = f[1:] / SPEED, p_t[1:] * SPEED
-        ratio = g / iso8608_psd(n, iso_class)
-        inside = (n >= 0.05) & (n < 1.6)
-        assert abs(ratio[inside].mean() - 1.0) < 0.10
-        for lo in 0.05 * 2.0 ** np.arange(5):
-            octave = ratio[(n >= lo) & (n < 2 * lo)]
-            assert abs(octave.mean() - 1.0) < 0.25, (lo, octave.mean())
-        assert np.all((ratio[inside] > 1 / 1.5) & (ratio[inside] < 1.5))
+    factor 1.5 (the measured values: docs/roads.md, from
+    ``python -m model.verification roads``)."""
+    wheels = psd_ratios(long_roads[(iso_class, spacing)], SPEED)
+    assert len(wheels) == 4
+    for w in wheels:
+        assert abs(w["mean"] - 1.0) < 0.10
+        assert len(w["octaves"]) == 5
+        for octave in w["octaves"]:
+            assert abs(octave - 1.0) < 0.25, w["octaves"]
+        assert 1 / 1.5 < w["min"] <= w["max"] < 1.5
     # outside the band there is (almost) nothing
-    assert ratio[n > 3.5].mean() < 1e-3
+    assert wheels[-1]["outside"] < 1e-3
 
 
 def test_iso8608_variance_matches_integral(long_roads):
@@ -289,10 +282,9 @@ def test_iso8608_left_right_uncorrelated(long_roads):
         assert abs(np.corrcoef(road.rate[:, 0], road.rate[:, 1])[0, 1]) < 0.1
         assert abs(np.corrcoef(road.height[:, 0], road.height[:, 1])[0, 1]) < 0.3
     # heights are dominated by the longest waves, so judge them over seeds
+    corr = height_correlations(seeds=20, length=1000.0, n_waves=300)
+    assert len(corr) == 20 and abs(np.mean(corr)) < 0.1
     t = time_grid(1000 / SPEED, DX / SPEED)
-    corr = [np.corrcoef(*iso8608_road(t, "C", seed=s, n_waves=300).height[:, :2].T)[0, 1]
-            for s in range(20)]
-    assert abs(np.mean(corr)) < 0.1
     same = iso8608_road(t, "C", seed=3, n_waves=300, tracks="identical")
     np.testing.assert_array_equal(same.height[:, 0], same.height[:, 1])
 
