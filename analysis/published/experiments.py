@@ -291,6 +291,14 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "the paper does not give, three seeds each (python -m analysis.sensitivity)",
                (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
                  "{out}"),), "sensitivity"),
+    Experiment("road_checks", "the ISO 8608 road against its PSD, its tracks' correlation, "
+               "its RMS per class and the square wave's switch points "
+               "(python -m model.verification roads)",
+               (("model.verification", "roads", "--out", "{out}"),), "road_checks"),
+    Experiment("comfort_checks", "the ISO 2631-1 weightings against Table 3, the "
+               "discretisations compared and the error against the step "
+               "(python -m model.verification comfort)",
+               (("model.verification", "comfort", "--out", "{out}"),), "comfort_checks"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

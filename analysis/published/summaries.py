@@ -2,7 +2,8 @@
 
 Each summariser reads the files the experiment's commands wrote, through the
 readers of the package that wrote them (:mod:`.tuning_summaries` for the tuning
-runs, :mod:`.analysis_summaries` for comparisons, sweeps and linear plants), and
+runs, :mod:`.analysis_summaries` for comparisons, sweeps and linear plants,
+:mod:`.verification_summaries` for the checks of the roads and comfort weightings), and
 keeps only what a table or sentence of README.md and ``docs/`` quotes, as plain
 JSON (a few kB). Fractions are kept as fractions (0.973, not 97.3 %) with every
 digit, so that a rerun can be compared bit for bit; the pages round them. Wall
@@ -22,6 +23,7 @@ from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, o
                                                  pareto_mixed_fronts, pareto_seed_fronts,
                                                  pareto_three_fronts, readings, seeds_run,
                                                  tuning_run)
+from analysis.published.verification_summaries import comfort_checks, road_checks
 
 __all__ = ["SUMMARISERS", "summarise"]
 
@@ -35,7 +37,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "online_runs": online_runs, "optimiser_study": optimiser_study,
     "centre_bound": centre_bound, "linear_plants": linear_plants,
     "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds,
-    "sensitivity": sensitivity}
+    "sensitivity": sensitivity,
+    "road_checks": road_checks, "comfort_checks": comfort_checks}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 
