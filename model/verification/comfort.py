@@ -131,13 +131,23 @@ def discretised_response(name: str, method: str, f: Any, dt: float) -> np.ndarra
     numpy.ndarray
         ``H(exp(j 2 pi f dt))`` [-], complex.
     """
+    import warnings
+
     from scipy import signal
 
     f = np.asarray(f, dtype=float)
     dt = require_positive("dt", dt, "s")
-    fs = 1.0 / dt
     if method == "impulse_invariance":
         return discrete_weighting_response(name, f, dt)
+    with warnings.catch_warnings():
+        # scipy's note on the expanded polynomials of tf2ss / tf2zpk; the errors are
+        # evaluated from poles and zeros (or per section), which keep their digits
+        warnings.simplefilter("ignore", signal.BadCoefficients)
+        return _discretised(signal, name, method, f, dt)
+
+
+def _discretised(signal: Any, name: str, method: str, f: np.ndarray, dt: float) -> np.ndarray:
+    fs = 1.0 / dt
     num, den = weighting_tf(name)
     if method == "bilinear":
         z, p, k = signal.bilinear_zpk(*signal.tf2zpk(num, den), fs)
@@ -203,11 +213,7 @@ def discretisation_errors(dt: float = 1e-3) -> dict[str, dict[str, dict[str, flo
     dict
         ``[method][name]`` -> :func:`worst_error`.
     """
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")            # scipy's note on the expanded polynomials
-        return {m: {n: worst_error(n, m, dt) for n in WEIGHTINGS} for m in DISCRETISATIONS}
+    return {m: {n: worst_error(n, m, dt) for n in WEIGHTINGS} for m in DISCRETISATIONS}
 
 
 def errors_against_dt(steps: Sequence[float] = ERROR_STEPS,
