@@ -8,8 +8,9 @@ docs/results.md's other readings, composite-cost and comfort-first sections,
 :mod:`.pareto_blocks` for its Pareto fronts over seeds, on the mixed road set and with
 travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md,
 :mod:`.crosscheck_blocks` for docs/fuzzy.md and docs/export.md, :mod:`.limits_blocks` for the
-runs without the physical limits in docs/results.md and docs/sweeps.md); this module only
-gathers them.
+runs without the physical limits in docs/results.md and docs/sweeps.md,
+:mod:`.roads_blocks` for docs/roads.md, :mod:`.comfort_blocks` for docs/comfort.md); this
+module only gathers them.
 """
 
 from __future__ import annotations
@@ -24,12 +25,15 @@ from analysis.published.sensitivity_blocks import SENSITIVITY_BLOCKS
 from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
 from analysis.published.crosscheck_blocks import CROSSCHECK_BLOCKS
 from analysis.published.limits_blocks import LIMITS_BLOCKS
+from analysis.published.roads_blocks import ROADS_BLOCKS
+from analysis.published.comfort_blocks import COMFORT_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
                              + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
-                             + CROSSCHECK_BLOCKS + LIMITS_BLOCKS)
+                             + CROSSCHECK_BLOCKS + LIMITS_BLOCKS + ROADS_BLOCKS
+                             + COMFORT_BLOCKS)
 """Every block a page may quote."""
 
 
