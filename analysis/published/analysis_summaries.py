@@ -15,7 +15,8 @@ from typing import Any, Mapping, Sequence
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",
-           "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison", "sensitivity"]
+           "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison", "sensitivity",
+           "lqr_facts"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",
@@ -459,3 +460,39 @@ def sensitivity(folder: Path, quick: bool) -> dict[str, Any]:
                         "jobs": {"distinct": len(keys),
                                  "without_result": sum(1 for v in keys.values() if v != "ok")}},
             "machine": {"tuning_wall_time_s": wall}}
+
+
+_FIRST_ROW_STATES = ("z_c", "pitch", "roll", "dz_c", "dpitch")
+"""The states whose ``F_d1`` coefficients docs/lqr.md writes out."""
+
+
+def lqr_facts(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of ``python -m analysis.lqr_facts``: the linearisation check and design facts.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``lqr_facts.json``, :mod:`analysis.linear.facts`).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: ``bump``, ``stability``, ``passive_seat_hz`` and ``variants`` as
+        the file holds them; ``gain`` without the whole matrix, its first row reduced
+        to ``first_row`` (the ``F_d1`` coefficients of the body states, by name);
+        ``closed_loop_modes`` (``eigenvalue``, ``frequency_hz``, ``damping``,
+        ``dominant``, ``share`` of each mode).
+    """
+    from analysis.linear.facts import read_design_facts
+
+    facts = read_design_facts(folder)
+    gain = dict(facts["gain"])
+    names, rows = gain.pop("state_names"), gain.pop("coefficients")
+    gain["first_row"] = {n: rows[0][names.index(n)] for n in _FIRST_ROW_STATES}
+    modes = [{k: m[k] for k in ("eigenvalue", "frequency_hz", "damping", "dominant", "share")}
+             for m in facts["closed_loop_modes"]]
+    return {"results": {"bump": facts["bump"], "stability": facts["stability"], "gain": gain,
+                        "closed_loop_modes": modes, "passive_seat_hz": facts["passive_seat_hz"],
+                        "variants": facts["variants"]}}

@@ -111,7 +111,8 @@ FINGERPRINT_FOLDERS = ("model", "fuzzy", "tuning", "analysis/comparison", "analy
 this one)."""
 
 FINGERPRINT_FILES = ("analysis/compare.py", "analysis/contenders.py", "analysis/linearize.py",
-                     "analysis/options.py", "analysis/report.py")
+                     "analysis/options.py", "analysis/report.py",
+                     "analysis/lqr_facts.py")
 """The top-level analysis modules that do."""
 
 
@@ -291,6 +292,10 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "the paper does not give, three seeds each (python -m analysis.sensitivity)",
                (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
                  "{out}"),), "sensitivity"),
+    Experiment("lqr_facts", "the linearisation check and the facts of the Bryson LQR design: "
+               "stability, gain, closed-loop modes, design variants on the training road "
+               "(python -m analysis.lqr_facts)",
+               (("analysis.lqr_facts", "--quiet", "--out", "{out}"),), "lqr_facts"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 
