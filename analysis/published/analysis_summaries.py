@@ -16,7 +16,7 @@ from model.workbench.outputs import verify_file_set
 
 __all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",
            "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison", "sensitivity",
-           "lqr_facts"]
+           "lqr_facts", "rest_start"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",
@@ -496,3 +496,59 @@ def lqr_facts(folder: Path, quick: bool) -> dict[str, Any]:
     return {"results": {"bump": facts["bump"], "stability": facts["stability"], "gain": gain,
                         "closed_loop_modes": modes, "passive_seat_hz": facts["passive_seat_hz"],
                         "variants": facts["variants"]}}
+
+
+_REST_POINTS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")
+"""The controlled points whose rest offset docs/comparison.md quotes."""
+
+
+def _abcf_start(folder: Path) -> dict[str, Any]:
+    from analysis.comparison.files import MANIFEST
+
+    verify_file_set(folder, MANIFEST)
+    data = json.loads((folder / "comparison.json").read_text())
+    cases = list(data["metrics"].values())
+    row = cases[0]["ABCF"]
+    return {"peak_m": {o: row["displacement"][o]["peak_m"] for o in _REST_POINTS},
+            "force_peak_N": row["authority"]["force"]["peak_N"],
+            "seat_acc_peak_m_s2": row["acceleration"]["seat"]["peak_m_s2"],
+            "duration_s": data["settings"]["cases"][0]["duration_s"]}
+
+
+def rest_start(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of the rest_start experiment: rest offset, start-up and the sweeps' start.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``abcf_free`` (``python -m tuning.abc``), ``compare_rest`` and
+        ``compare_zero`` (``python -m analysis.compare`` of the roll-torque case up to its
+        torque step, from rest and from zero) and ``start_effect``
+        (``python -m analysis.start_effect``).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: ``c4`` (the ZE centre of each of the five controllers [N]);
+        ``rest`` and ``zero`` (per start: the controlled points' peak ``|z|`` [m], which at
+        rest is the rest offset, the largest actuator force [N], the peak seat acceleration
+        [m/s^2] and the duration [s]); ``sweeps`` (per sweep of ``start_effect.json``: the
+        smallest and largest ``J_rest / J_zero - 1``, the number of points and whether
+        every point settled).
+    """
+    from analysis.sweeps.start import read_start_effect
+    from tuning.results import read_result
+
+    result = read_result(folder / "abcf_free" / "abc_result.json")
+    centres = [list(map(float, c)) for c in result.centres]
+    effect = read_start_effect(folder / "start_effect")
+    sweeps = {}
+    for name, s in effect["sweeps"].items():
+        rel = [float(r) for r in s["relative"]]
+        sweeps[name] = {"min": min(rel), "max": max(rel), "points": len(rel),
+                        "all_at_rest": all(s["at_rest"])}
+    return {"results": {"c4": [c[3] for c in centres],
+                        "rest": _abcf_start(folder / "compare_rest"),
+                        "zero": _abcf_start(folder / "compare_zero"), "sweeps": sweeps}}

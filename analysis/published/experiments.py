@@ -31,7 +31,7 @@ from model.workbench.fingerprint import source_fingerprint
 __all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES", "QUICK_WORDS",
            "MIXED_ROADS", "LINEAR_PLANTS", "MIXED_COST", "COMFORT_COST", "READINGS",
            "CENTRE_BOUNDS", "MIXED_FRONT_BUDGET", "LONG_FRONT_BUDGET", "THREE_OBJECTIVES",
-           "code_fingerprint",
+           "REST_START_DURATION", "code_fingerprint",
            "expand", "experiment_key", "find_experiment", "in_order", "ROOT",
            "FINGERPRINT_FOLDERS", "FINGERPRINT_FILES"]
 
@@ -104,6 +104,10 @@ LINEAR_PLANTS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("active_force_lag", ("active", "--actuator", "force", "--valve-lag")))
 """The linearised vehicles of docs/lqr.md: output subfolder and ``--plant`` options."""
 
+REST_START_DURATION = "0.5"
+"""Length [s] of the roll-torque case in the rest_start experiment: up to the torque step,
+so its measures are those of the start alone."""
+
 FINGERPRINT_FOLDERS = ("model", "fuzzy", "tuning", "analysis/comparison", "analysis/linear",
                        "analysis/reporting", "analysis/sweeps", "analysis/sensitivity",
                        "analysis/diagrams")
@@ -112,7 +116,7 @@ this one)."""
 
 FINGERPRINT_FILES = ("analysis/compare.py", "analysis/contenders.py", "analysis/linearize.py",
                      "analysis/options.py", "analysis/report.py",
-                     "analysis/lqr_facts.py")
+                     "analysis/lqr_facts.py", "analysis/start_effect.py")
 """The top-level analysis modules that do."""
 
 
@@ -296,6 +300,16 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "stability, gain, closed-loop modes, design variants on the training road "
                "(python -m analysis.lqr_facts)",
                (("analysis.lqr_facts", "--quiet", "--out", "{out}"),), "lqr_facts"),
+    Experiment("rest_start", "an ABCF whose ZE centres are not 0 (seed 0, --structure free): its "
+               "rest offset, its start-up from the zero state before the torque step, and the "
+               "sweeps' J from its rest against J from zero (python -m analysis.start_effect)",
+               ((*_tuning("--structure", "free", "--seed", "0"), "{out}/abcf_free"),
+                *(("analysis.compare", "--abc", "{out}/abcf_free/abc_result.json", "--case",
+                   "roll_torque", "--duration", REST_START_DURATION, "--start", start,
+                   "--no-lqr", "--no-pdf", "--quiet", "--out", f"{{out}}/compare_{start}")
+                  for start in ("rest", "zero")),
+                ("analysis.start_effect", "--abc", "{out}/abcf_free/abc_result.json",
+                 "{points}", "--quiet", "--out", "{out}/start_effect")), "rest_start"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

@@ -17,7 +17,7 @@ from typing import Any, Callable
 from analysis.published.analysis_summaries import (comparison, figures_only, linear_plants,
                                                    sensitivity, single_comparison,
                                                    sweep_pressures, sweeps_over_seeds)
-from analysis.published.analysis_summaries import lqr_facts
+from analysis.published.analysis_summaries import lqr_facts, rest_start
 from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
                                                  optimiser_study, pareto_fronts,
                                                  pareto_mixed_fronts, pareto_seed_fronts,
@@ -37,7 +37,7 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "centre_bound": centre_bound, "linear_plants": linear_plants,
     "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds,
     "sensitivity": sensitivity,
-    "lqr_facts": lqr_facts}
+    "lqr_facts": lqr_facts, "rest_start": rest_start}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 

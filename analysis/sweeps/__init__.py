@@ -71,6 +71,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "analysis.sweeps.results": ("SweepCosts", "SweepsResult"),
     "analysis.sweeps.rest": ("REST_METHOD", "rest_key", "rest_states"),
     "analysis.sweeps.evaluate": ("evaluate_sweep",),
+    "analysis.sweeps.start": ("START_SWEEPS", "START_FILE", "START_SCHEMA_VERSION",
+                              "start_effect", "write_start_effect", "read_start_effect"),
     "analysis.sweeps.cache": (
         "CACHE_VERSION", "CacheWarning", "code_fingerprint", "cache_key", "cache_path",
         "load_cached", "store"),

@@ -7,7 +7,8 @@ numbers. The points go to the runner
 run is independent, so the numbers do not depend on it): a SIGINT or SIGTERM
 stops a long sweep within one call, and a call holds the disturbance blocks
 of at most that many points. Every run starts at the contender's rest state
-for its parameters (:func:`analysis.sweeps.rest.rest_states`).
+for its parameters (:func:`analysis.sweeps.rest.rest_states`), or, on request, from the
+zero state (:mod:`analysis.sweeps.start` compares the two).
 """
 
 from __future__ import annotations
@@ -32,7 +33,8 @@ __all__ = ["evaluate_sweep"]
 
 
 def evaluate_sweep(spec: SweepSpec, runner: "BatchCostRunner", contender: str = "",
-                   indices: Sequence[int] | None = None) -> SweepCosts:
+                   indices: Sequence[int] | None = None, start_at_rest: bool = True
+                   ) -> SweepCosts:
     """Run the points of a sweep (or some of them) in one batch.
 
     Parameters
@@ -46,6 +48,9 @@ def evaluate_sweep(spec: SweepSpec, runner: "BatchCostRunner", contender: str = 
         Label stored in the result.
     indices : sequence of int, optional
         Points to run (default: all), in this order.
+    start_at_rest : bool
+        Start every run at the contender's rest state for its parameters (default);
+        False starts it from the zero state (every run then counts as at rest).
 
     Returns
     -------
@@ -56,14 +61,14 @@ def evaluate_sweep(spec: SweepSpec, runner: "BatchCostRunner", contender: str = 
     if not idx:
         raise ValueError(f"sweep {spec.name}: no point to evaluate")
     t0 = time.perf_counter()
-    parts = [_evaluate_call(spec, runner, contender, idx[a:a + POINTS_PER_CALL])
+    parts = [_evaluate_call(spec, runner, contender, idx[a:a + POINTS_PER_CALL], start_at_rest)
              for a in range(0, len(idx), POINTS_PER_CALL)]
     out = parts[0] if len(parts) == 1 else SweepCosts.concatenate(parts)
     return dataclasses.replace(out, wall_time=time.perf_counter() - t0)
 
 
 def _evaluate_call(spec: SweepSpec, runner: "BatchCostRunner", contender: str,
-                   idx: Sequence[int]) -> SweepCosts:
+                   idx: Sequence[int], start_at_rest: bool = True) -> SweepCosts:
     """One runner call: the points ``idx`` of a sweep."""
     roads: dict[Items, RoadProfile] = {}
     for i in idx:
@@ -74,7 +79,10 @@ def _evaluate_call(spec: SweepSpec, runner: "BatchCostRunner", contender: str,
     params = [spec.parameters(i) for i in idx]
     tx = [spec.points[i].torque_x for i in idx]
     ty = [spec.points[i].torque_y for i in idx]
-    x0, settled = rest_states(runner, params, road_list[0].dt)
+    if start_at_rest:
+        x0, settled = rest_states(runner, params, road_list[0].dt)
+    else:
+        x0, settled = None, np.ones(len(idx), bool)
     batch = runner.run(road_list, params, None, tx, ty, x0=x0)
     n_samples = road_list[0].t.size
     return SweepCosts(
