@@ -509,7 +509,9 @@ def _abcf_start(folder: Path) -> dict[str, Any]:
     data = json.loads((folder / "comparison.json").read_text())
     cases = list(data["metrics"].values())
     row = cases[0]["ABCF"]
-    return {"peak_m": {o: row["displacement"][o]["peak_m"] for o in _REST_POINTS},
+    info = next(c["info"] for c in data["contenders"] if c["name"] == "ABCF")
+    return {"c4": [float(c[3]) for c in info["centres"]],
+            "peak_m": {o: row["displacement"][o]["peak_m"] for o in _REST_POINTS},
             "force_peak_N": row["authority"]["force"]["peak_N"],
             "seat_acc_peak_m_s2": row["acceleration"]["seat"]["peak_m_s2"],
             "duration_s": data["settings"]["cases"][0]["duration_s"]}
@@ -531,24 +533,21 @@ def rest_start(folder: Path, quick: bool) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``results``: ``c4`` (the ZE centre of each of the five controllers [N]);
-        ``rest`` and ``zero`` (per start: the controlled points' peak ``|z|`` [m], which at
-        rest is the rest offset, the largest actuator force [N], the peak seat acceleration
-        [m/s^2] and the duration [s]); ``sweeps`` (per sweep of ``start_effect.json``: the
+        ``results``: ``c4`` (the ZE centre of each of the five controllers [N], as the
+        comparison ran them); ``rest`` and ``zero`` (per start: the controlled points' peak
+        ``|z|`` [m], which at rest is the rest offset, the largest actuator force [N], the
+        peak seat acceleration [m/s^2] and the duration [s]); ``sweeps`` (per sweep of ``start_effect.json``: the
         smallest and largest ``J_rest / J_zero - 1``, the number of points and whether
         every point settled).
     """
     from analysis.sweeps.start import read_start_effect
-    from tuning.results import read_result
 
-    result = read_result(folder / "abcf_free" / "abc_result.json")
-    centres = [list(map(float, c)) for c in result.centres]
+    rest, zero = _abcf_start(folder / "compare_rest"), _abcf_start(folder / "compare_zero")
     effect = read_start_effect(folder / "start_effect")
     sweeps = {}
     for name, s in effect["sweeps"].items():
         rel = [float(r) for r in s["relative"]]
         sweeps[name] = {"min": min(rel), "max": max(rel), "points": len(rel),
                         "all_at_rest": all(s["at_rest"])}
-    return {"results": {"c4": [c[3] for c in centres],
-                        "rest": _abcf_start(folder / "compare_rest"),
-                        "zero": _abcf_start(folder / "compare_zero"), "sweeps": sweeps}}
+    return {"results": {"c4": rest.pop("c4"), "rest": rest, "zero": {
+        k: v for k, v in zero.items() if k != "c4"}, "sweeps": sweeps}}

@@ -6,8 +6,9 @@ docs/results.md's Fig. 13 section, :mod:`.lqr_blocks` for docs/lqr.md,
 :mod:`.comparison_blocks` for docs/comparison.md, :mod:`.readings_blocks` for
 docs/results.md's other readings, composite-cost and comfort-first sections,
 :mod:`.pareto_blocks` for its Pareto fronts over seeds, on the mixed road set and with
-travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md); this
-module only gathers them.
+travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md,
+:mod:`.rest_blocks` for the "Start at rest" sections of docs/comparison.md and
+docs/sweeps.md); this module only gathers them.
 """
 
 from __future__ import annotations
@@ -20,11 +21,13 @@ from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
 from analysis.published.sensitivity_blocks import SENSITIVITY_BLOCKS
 from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
+from analysis.published.rest_blocks import REST_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
-                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS)
+                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
+                             + REST_BLOCKS)
 """Every block a page may quote."""
 
 
