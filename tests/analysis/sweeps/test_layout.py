@@ -9,8 +9,8 @@ import analysis.sweeps
 
 PACKAGE = Path(analysis.sweeps.__file__).parent
 
-ORDER = ("budget", "spec", "define", "contenders", "rest", "stats", "results", "evaluate", "cache",
-         "distributed",
+ORDER = ("budget", "spec", "define", "contenders", "rest", "stats", "results", "evaluate", "start",
+         "cache", "distributed",
          "run", "plots", "files", "cli", "__init__", "__main__")
 """The modules from the bottom up: each imports only modules before it."""
 
