@@ -536,8 +536,8 @@ def rest_start(folder: Path, quick: bool) -> dict[str, Any]:
         ``results``: ``c4`` (the ZE centre of each of the five controllers [N], as the
         comparison ran them); ``rest`` and ``zero`` (per start: the controlled points' peak
         ``|z|`` [m], which at rest is the rest offset, the largest actuator force [N], the
-        peak seat acceleration [m/s^2] and the duration [s]); ``sweeps`` (per sweep of ``start_effect.json``: the
-        smallest and largest ``J_rest / J_zero - 1``, the number of points and whether
+        peak seat acceleration [m/s^2] and the duration [s]); ``sweeps`` (per sweep of
+        ``start_effect.json``: the smallest and largest ``J_rest / J_zero - 1``, the number of points and whether
         every point settled).
     """
     from analysis.sweeps.start import read_start_effect

@@ -164,8 +164,8 @@ def _bump_check(summaries: Summaries) -> str:
             f"the nonlinear simulator and on the ZOH-discretised linear model within "
             f"{sci(rel['z_c'])} and {sci(rel['pitch'])} of the peak; at half the height the "
             f"difference is smaller by a factor {halving['z_c']:.3f} (`z_c`) and "
-            f"{halving['pitch']:.3f} (pitch), and extrapolated to zero amplitude the remainder is {sci(rest['z_c'])} / "
-            f"{sci(rest['pitch'])} of the peak.")
+            f"{halving['pitch']:.3f} (pitch), and extrapolated to zero amplitude the remainder "
+            f"is {sci(rest['z_c'])} / {sci(rest['pitch'])} of the peak.")
 
 
 def _design_stability(summaries: Summaries) -> str:
