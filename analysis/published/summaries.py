@@ -19,6 +19,7 @@ from analysis.published.analysis_summaries import (comparison, figures_only, lin
                                                    sensitivity, single_comparison,
                                                    sweep_pressures, sweeps_over_seeds)
 from analysis.published.checks_summaries import crosscheck, limits_off
+from analysis.published.analysis_summaries import lqr_facts, rest_start
 from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
                                                  optimiser_study, pareto_fronts,
                                                  pareto_mixed_fronts, pareto_seed_fronts,
@@ -40,7 +41,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds,
     "sensitivity": sensitivity,
     "crosscheck": crosscheck, "limits_off": limits_off,
-    "road_checks": road_checks, "comfort_checks": comfort_checks}
+    "road_checks": road_checks, "comfort_checks": comfort_checks,
+    "lqr_facts": lqr_facts, "rest_start": rest_start}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 
