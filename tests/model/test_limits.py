@@ -6,10 +6,10 @@ import pytest
 from model.dynamics import PRESSURE_SCALE, build_plant
 from model.linear import linearize
 from model.parameters import GRAVITY, LIMIT_SWITCHES, Limits, Parameters
-from model.reference import reference_states
 from model.roads.profile import RoadProfile, time_grid
 from model.roads.profiles import sine_road, square_road
 from model.simulation import Simulator
+from model.verification import hard_run_agreement
 
 P = Parameters()
 OFF = Parameters.without_limits()
@@ -199,19 +199,17 @@ def test_relief_limits_a_locked_actuator_on_a_road_step(valve_sim):
     assert peak_free > 2.0 and peak < 0.6 * peak_free
 
 
-def test_compiled_run_hitting_every_limit_agrees_with_cvodes(active_sim):
+def test_compiled_run_hitting_every_limit_agrees_with_cvodes():
     """A 10 cm square road with the actuators commanded to zero force: valves saturate,
-    reliefs open, stops engage and wheels leave the road; RK4 at 1 ms against CVODES."""
-    road = square_road(time_grid(1.2, 1e-3), amplitude=0.1, frequency=1.0)
-    r = active_sim.run(road, P)
-    flags = r.flags()
+    reliefs open, stops engage and wheels leave the road; RK4 at 1 ms against CVODES
+    (:func:`model.verification.hard_run_agreement`, the figures of docs/model.md)."""
+    a = hard_run_agreement(P, rtol=1e-10, atol=1e-12)
+    flags = a["flags"]
     assert min(flags["relief_active"], flags["on_stop"], flags["airborne"],
                flags["valve_saturated"]) > 0
-    X = reference_states(active_sim.plant, road, P, rtol=1e-10, atol=1e-12)
-    err = np.abs(r.states - X)
-    assert err[:, :8].max() < 1e-4            # positions [m, rad] (peaks 0.1-0.7)
-    assert err[:, 8:16].max() < 1e-2          # rates [m/s] (peaks about 5)
-    assert err[:, 16:].max() / np.abs(X[:, 16:]).max() < 1e-2  # pressures [MPa]
+    assert a["position_error"] < 1e-4         # positions [m, rad] (peaks 0.1-0.7)
+    assert a["rate_error"] < 1e-2             # rates [m/s] (peaks about 5)
+    assert a["pressure_error_ratio"] < 1e-2   # pressures, over their peak
 
 
 @pytest.mark.parametrize("active", [False, True])
