@@ -15,7 +15,8 @@ from typing import Any, Mapping, Sequence
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",
-           "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison", "sensitivity"]
+           "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison", "sensitivity",
+           "model_verification"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",
@@ -459,3 +460,24 @@ def sensitivity(folder: Path, quick: bool) -> dict[str, Any]:
                         "jobs": {"distinct": len(keys),
                                  "without_result": sum(1 for v in keys.values() if v != "ok")}},
             "machine": {"tuning_wall_time_s": wall}}
+
+
+def model_verification(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m model.verify`` run: the figures docs/model.md quotes.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``verification.json``).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: the figures of :func:`model.verification.verification_figures`,
+        every part, as the command wrote them (fractions and SI units); ``machine``: empty.
+    """
+    from model.verification import read_verification
+
+    return {"results": read_verification(folder)["figures"], "machine": {}}

@@ -6,7 +6,8 @@ docs/results.md's Fig. 13 section, :mod:`.lqr_blocks` for docs/lqr.md,
 :mod:`.comparison_blocks` for docs/comparison.md, :mod:`.readings_blocks` for
 docs/results.md's other readings, composite-cost and comfort-first sections,
 :mod:`.pareto_blocks` for its Pareto fronts over seeds, on the mixed road set and with
-travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md); this
+travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md,
+:mod:`.model_blocks` for docs/model.md); this
 module only gathers them.
 """
 
@@ -15,6 +16,7 @@ from __future__ import annotations
 from analysis.published.comparison_blocks import COMPARISON_BLOCKS
 from analysis.published.format import Block
 from analysis.published.lqr_blocks import LQR_BLOCKS
+from analysis.published.model_blocks import MODEL_BLOCKS
 from analysis.published.pareto_blocks import PARETO_BLOCKS
 from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
@@ -24,7 +26,8 @@ from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
-                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS)
+                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
+                             + MODEL_BLOCKS)
 """Every block a page may quote."""
 
 

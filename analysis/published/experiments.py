@@ -291,6 +291,9 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "the paper does not give, three seeds each (python -m analysis.sensitivity)",
                (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
                  "{out}"),), "sensitivity"),
+    Experiment("model_verification", "the model's verification figures: stiffness at rest and "
+               "RK4's limits, RK4 against CVODES, the physical limits (python -m model.verify)",
+               (("model.verify", "--quiet", "--out", "{out}"),), "model_verification"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 
