@@ -13,7 +13,8 @@ from the model's current settings (:class:`model.parameters.Parameters`) instead
   tyres leave the road;
 * :func:`relief_figures`, :func:`stop_figures`, :func:`static_loads`: the relief valve's
   eigenvalue and cap, the stiffness the stops reach, the static tyre loads;
-* :func:`memory_example`: the memory of the widest ``python -m model.simulate`` run.
+* :func:`memory_example`: the memory of the widest ``python -m model.simulate`` run;
+* :func:`generated_sizes`: the size of the C source of the active chunk.
 
 :func:`verification_figures` gathers them; :func:`write_verification` and
 :func:`read_verification` are the writer and reader of ``verification.json``
@@ -48,7 +49,8 @@ __all__ = ["RK4_STABILITY_LIMIT", "STIFFNESS_PLANTS", "STUDY_STEPS_PER_PERIOD", 
            "VERIFICATION_VERSION",
            "stiffness_at_rest", "step_errors", "hard_run_road", "hard_run_agreement",
            "airborne_episodes", "training_road_limits", "relief_figures", "stop_figures",
-           "static_loads", "memory_example", "verification_figures", "write_verification",
+           "static_loads", "memory_example", "CHUNK_SIZES", "generated_sizes",
+           "verification_figures", "write_verification",
            "read_verification"]
 
 RK4_STABILITY_LIMIT = 2.785
@@ -91,6 +93,9 @@ STOP_DEPTHS = (0.02, 0.03)
 
 MEMORY_EXAMPLE_LIMIT_GIB = 11.8
 """The memory limit [GiB] of docs/model.md's example (half of a 23 GiB machine)."""
+
+CHUNK_SIZES = (100, 1000, 10000)
+"""Steps per chunk at which :func:`generated_sizes` measures the generated C."""
 
 VERIFICATION_FILE = "verification.json"
 """The file :func:`write_verification` writes."""
@@ -472,9 +477,34 @@ def memory_example(limit_gib: float = MEMORY_EXAMPLE_LIMIT_GIB, step: float = DE
             "longest_duration_s": (samples - 1) * step}
 
 
+def generated_sizes(steps: Sequence[int] = CHUNK_SIZES) -> dict[str, Any]:
+    """The size of the C source CasADi generates for the active plant's chunk.
+
+    The chunk is a ``mapaccum`` of the RK4 step, generated as a loop: its size grows
+    slowly with the steps it holds.
+
+    Parameters
+    ----------
+    steps : sequence of int
+        Steps per chunk.
+
+    Returns
+    -------
+    dict
+        ``steps`` and ``bytes`` (the length of each source [characters]).
+    """
+    from model.compute.compiled import generate_source
+    from model.integrator import make_stepper
+
+    plant = build_plant(active=True)
+    sizes = [len(generate_source(make_stepper(plant, n_steps=int(n)).chunk)) for n in steps]
+    return {"steps": [int(n) for n in steps], "bytes": sizes}
+
+
 PARTS: dict[str, Callable[[Parameters], dict[str, Any]]] = {
     "stiffness": stiffness_at_rest, "relief": relief_figures, "static": static_loads,
-    "memory": lambda parameters: memory_example(), "stops": stop_figures,
+    "memory": lambda parameters: memory_example(),
+    "codegen": lambda parameters: generated_sizes(), "stops": stop_figures,
     "training_road": training_road_limits, "hard_run": hard_run_agreement,
     "step_errors": step_errors}
 """Each part of :func:`verification_figures`, cheapest first."""

@@ -114,3 +114,10 @@ def test_the_reader_refuses_another_version(tmp_path):
         read_verification(tmp_path)
     with pytest.raises(ValueError, match="unknown part"):
         verification_figures(parts=["nope"])
+
+
+def test_the_generated_chunk_is_a_loop_not_unrolled():
+    g = verification_figures(parts=["codegen"])["codegen"]
+    assert g["steps"] == [100, 1000, 10000]
+    small, _, large = g["bytes"]
+    assert small < large < 1.5 * small
