@@ -131,13 +131,12 @@ def _contact(summaries: Summaries) -> str:
 def _hard_run(summaries: Summaries) -> str:
     h = _figures(summaries, "hard_run")
     road, f = h["road"], h["flags"]
-    return (f"Measured against CVODES (tolerance {h['rtol']:g}) on a run that hits every limit "
-            f"({road['amplitude'] * 1e2:g} cm, {road['frequency']:g} Hz square road, "
-            f"{road['duration']:g} s at {road['step_s'] * 1e3:g} ms, zero force commands: valves "
-            f"saturated {percent(f['valve_saturated'], 0)} %, reliefs open "
+    return (f"The run: a {road['amplitude'] * 1e2:g} cm, {road['frequency']:g} Hz square road "
+            f"for {road['duration']:g} s at {road['step_s'] * 1e3:g} ms with zero force commands; "
+            f"valves saturated {percent(f['valve_saturated'], 0)} % of the time, reliefs open "
             f"{percent(f['relief_active'], 0)} %, stops {percent(f['on_stop'], 0)} %, a wheel "
-            f"airborne {percent(f['airborne'], 0)} % of the time), the RK4 positions agree to "
-            f"{scientific(h['position_error'], 1)} m and the rates to "
+            f"airborne {percent(f['airborne'], 0)} %. Against CVODES (tolerance {h['rtol']:g}) "
+            f"the RK4 positions agree to {scientific(h['position_error'], 1)} m and the rates to "
             f"{scientific(h['rate_error'], 1)} m/s (peaks {h['position_peak']:.2f} m and "
             f"{h['rate_peak']:.1f} m/s), the pressures to {percent(h['pressure_error_ratio'])} % "
             f"of their peak.")
@@ -224,9 +223,16 @@ def _step_errors(summaries: Summaries) -> str:
             f"displacement error is {scientific(worst, 1)} of the response.")
 
 
+def _codegen(summaries: Summaries) -> str:
+    g = _figures(summaries, "codegen")
+    sizes = [f"{b / 1e3:.0f} kB for {grouped(n)} steps" for n, b in zip(g["steps"], g["bytes"])]
+    return ("The C source of the active chunk is " + ", ".join(sizes[:-1])
+            + f" and {sizes[-1]}: the loop is not unrolled.")
+
+
 def _memory(summaries: Summaries) -> str:
     m = _figures(summaries, "memory")
-    return (f"With a limit of {m['limit_gib']:g} GiB, `--plant both` "
+    return (f"Within the limit of that message, {m['limit_gib']:g} GiB, `--plant both` "
             f"({m['values_per_sample']} values a sample) can last "
             f"{grouped(math.floor(m['longest_duration_s']))} s at {m['step_s'] * 1e3:g} ms.")
 
@@ -241,6 +247,7 @@ MODEL_BLOCKS: tuple[Block, ...] = (
     Block("model_seed0_limits", ("readings_seed0",), _seed0),
     Block("model_stiffness", (_SOURCE,), _stiffness),
     Block("model_step_errors", (_SOURCE,), _step_errors),
+    Block("model_codegen", (_SOURCE,), _codegen),
     Block("model_memory", (_SOURCE,), _memory),
 )
 """The blocks of docs/model.md."""
