@@ -21,6 +21,10 @@ STIFFNESS_LABELS = {
     "active_force_lag": ("active, force loop + valve lag", "")}
 """Row label and the origin of the largest eigenvalue of each plant of the stiffness table."""
 
+_STIFFEST = {"passive": "the passive plant", "active_force": "the active plant's force loop",
+             "active_valve": "the active plant with the valve closed",
+             "active_force_lag": "the active plant's force loop with the valve lag"}
+
 _CORNERS = ("z_s1", "z_s2", "z_s3", "z_s4", "z_us5")
 
 
@@ -150,14 +154,21 @@ def _episodes(wheels: Mapping[str, Any]) -> str:
 
 def _training_road(summaries: Summaries) -> str:
     t = _figures(summaries, "training_road")
-    parts = []
-    for name, label in (("passive", "passive"), ("active", "active with zero force commands")):
+    texts = {}
+    for name in ("passive", "active"):
         r = t["runs"][name]
         touched = [k for k in ("relief_active", "on_stop") if r[k] > 0]
         air = [i for i, w in r["wheels"].items() if w["fraction"] > 0]
-        parts.append(f"{label}: {'no stop or relief is touched' if not touched else 'a limit is touched'}"
-                     f", wheels {', '.join(air)} leave the road for {_episodes(r['wheels'])} "
-                     f"after each drop, {percent(r['airborne'])} % of the time")
+        texts[name] = (("no stop or relief is touched" if not touched else
+                        "a stop or a relief is touched")
+                       + f", wheels {' and '.join(air)} leave the road for "
+                       f"{_episodes(r['wheels'])} after each drop, {percent(r['airborne'])} % of "
+                       f"the time")
+    if texts["passive"] == texts["active"]:
+        parts = [f"passive and active with zero force commands alike: {texts['passive']}"]
+    else:
+        parts = [f"passive: {texts['passive']}",
+                 f"active with zero force commands: {texts['active']}"]
     contact = t["static_contact_N"][2:]
     kick = t["drop_tyre_force_N"][2]
     change = t["passive_cost_change"]
@@ -195,10 +206,9 @@ def _stiffness(summaries: Summaries) -> str:
         limit = p["rk4_step_limit_s"] * 1e3
         rows.append(f"| {label} | {value} 1/s{f' ({origin})' if origin else ''} | "
                     f"{limit:.3g} ms |")
-    label = STIFFNESS_LABELS[s["stiffest"]][0]
     return ("\n".join(rows) + f"\n\nThe step of the training road, "
             f"{s['step_s'] * 1e3:.4f} ms, is {percent(s['step_fraction_of_limit'], 0)} % of the "
-            f"stability limit of the stiffest plant ({label}).")
+            f"stability limit of the stiffest mode, {_STIFFEST[s['stiffest']]}.")
 
 
 def _step_errors(summaries: Summaries) -> str:

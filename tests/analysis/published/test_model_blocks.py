@@ -50,7 +50,7 @@ FIGURES = {
               "hydraulic_stiffness": 5.067e6, "hydraulic_omega_h": 0.3778},
     "training_road": {"step_s": 0.0009998,
                       "runs": {"passive": _run((0.006, 0.007), (0.009, 0.009)),
-                               "active": _run((0.006, 0.006), (0.009, 0.009))},
+                               "active": _run((0.006, 0.006), (0.008, 0.008))},
                       "drop_m": 0.02, "drop_tyre_force_N": [3510.0] * 4,
                       "static_contact_N": [5390.1, 5118.5, 3245.9, 3030.4],
                       "passive_cost_change": -3.01e-5},
@@ -92,7 +92,8 @@ def test_the_stiffness_table_and_the_step_against_the_limit():
     assert rows[3] == ("| active, force loop (`tau_F` = 1 ms) | 1 001 1/s (the force loop, "
                        "`1/tau_F + beta`) | 2.78 ms |")
     assert rows[5] == "| active, force loop + valve lag | 446 1/s | 6.25 ms |"
-    assert "0.9998 ms, is 36 % of the stability limit of the stiffest plant (active, force" in rows[-1]
+    assert rows[-1] == ("The step of the training road, 0.9998 ms, is 36 % of the stability limit "
+                        "of the stiffest mode, the active plant's force loop.")
 
 
 def test_the_step_table_marks_the_diverged_runs():
@@ -113,8 +114,14 @@ def test_the_hard_run_sentence_quotes_the_flags_and_errors():
 
 def test_the_training_road_sentence():
     text = _render("model_training_road")
-    assert ("passive: no stop or relief is touched, wheels 3, 4 leave the road for 6 to 9 ms "
-            "after each drop, 0.3 % of the time") in text
+    assert ("passive: no stop or relief is touched, wheels 3 and 4 leave the road for 6 to 9 ms "
+            "after each drop, 0.3 % of the time; active with zero force commands: no stop or "
+            "relief is touched, wheels 3 and 4 leave the road for 6 to 8 ms") in text
+    same = {**FIGURES["training_road"], "runs": {"passive": _run((0.006, 0.009), (0.009, 0.009)),
+                                                 "active": _run((0.006, 0.009), (0.009, 0.009))}}
+    alike = _render("model_training_road", {"model_verification": {
+        **_META, "results": {**FIGURES, "training_road": same}}})
+    assert "passive and active with zero force commands alike: no stop or relief" in alike
     assert "`k_t` x 2 cm = 3.5 kN against 3.0-3.2 kN of static load at the rear" in text
     assert "changes by -3.0e-5 (relative)" in text
 
