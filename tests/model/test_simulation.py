@@ -30,7 +30,8 @@ def test_compiled_path_is_compiled(passive_sim, active_sim):
 def test_compiled_agrees_with_cvodes(sim_name, request):
     """RK4 at h = period/3000 against CVODES (rtol 1e-10) on the training square road.
 
-    Bound: 2e-4 of the largest displacement; measured 1e-7 (passive) to ~1e-5.
+    Bound: 2e-4 of the largest displacement (the measured errors: docs/model.md, integrator,
+    from ``python -m model.verify``).
     """
     sim = request.getfixturevalue(sim_name)
     road = square_road(time_grid(PERIOD, PERIOD / 3000))
