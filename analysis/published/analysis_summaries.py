@@ -16,7 +16,7 @@ from model.workbench.outputs import verify_file_set
 
 __all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",
            "linear_plants", "SINGLE_COMPARISON_MEASURES", "single_comparison", "sensitivity",
-           "lqr_facts", "rest_start"]
+           "lqr_facts", "rest_start", "model_verification"]
 
 COMPARISON_MEASURES: dict[str, str] = {
     "J": "cost.J_eq20_m2",
@@ -551,3 +551,24 @@ def rest_start(folder: Path, quick: bool) -> dict[str, Any]:
                         "all_at_rest": all(s["at_rest"])}
     return {"results": {"c4": rest.pop("c4"), "rest": rest, "zero": {
         k: v for k, v in zero.items() if k != "c4"}, "sweeps": sweeps}}
+
+
+def model_verification(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of a ``python -m model.verification plant`` run: the figures docs/model.md quotes.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``verification.json``).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: the figures of :func:`model.verification.plant.verification_figures`,
+        every part, as the command wrote them (fractions and SI units); ``machine``: empty.
+    """
+    from model.verification.plant import read_verification
+
+    return {"results": read_verification(folder)["figures"], "machine": {}}

@@ -11,7 +11,8 @@ travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md,
 runs without the physical limits in docs/results.md and docs/sweeps.md,
 :mod:`.roads_blocks` for docs/roads.md, :mod:`.comfort_blocks` for docs/comfort.md,
 :mod:`.rest_blocks` for the "Start at rest" sections of docs/comparison.md and
-docs/sweeps.md); this module only gathers them.
+docs/sweeps.md, :mod:`.model_blocks` for docs/model.md); this module only gathers
+them.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from __future__ import annotations
 from analysis.published.comparison_blocks import COMPARISON_BLOCKS
 from analysis.published.format import Block
 from analysis.published.lqr_blocks import LQR_BLOCKS
+from analysis.published.model_blocks import MODEL_BLOCKS
 from analysis.published.pareto_blocks import PARETO_BLOCKS
 from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
@@ -35,7 +37,7 @@ __all__ = ["BLOCKS", "find_block"]
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
                              + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
                              + CROSSCHECK_BLOCKS + LIMITS_BLOCKS + ROADS_BLOCKS
-                             + COMFORT_BLOCKS + REST_BLOCKS)
+                             + COMFORT_BLOCKS + REST_BLOCKS + MODEL_BLOCKS)
 """Every block a page may quote."""
 
 

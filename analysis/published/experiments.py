@@ -330,6 +330,9 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                   for start in ("rest", "zero")),
                 ("analysis.start_effect", "--abc", "{out}/abcf_free/abc_result.json",
                  "{points}", "--quiet", "--out", "{out}/start_effect")), "rest_start"),
+    Experiment("model_verification", "the model's verification figures: stiffness at rest and "
+               "RK4's limits, RK4 against CVODES, the physical limits (python -m model.verification plant)",
+               (("model.verification", "plant", "--quiet", "--out", "{out}"),), "model_verification"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

@@ -8,7 +8,7 @@ import json
 import pytest
 
 from model.verification.checks import SCHEMA_VERSION, SUBJECTS, checks_file, read_checks
-from model.verification.cli import SUBJECT_NAMES, main
+from model.verification.cli import CHECK_SUBJECTS, main
 
 
 def test_the_command_writes_the_comfort_checks_and_the_reader_reads_them(tmp_path, capsys):
@@ -24,7 +24,7 @@ def test_the_command_writes_the_comfort_checks_and_the_reader_reads_them(tmp_pat
 
 
 def test_the_subjects_and_their_files():
-    assert tuple(SUBJECTS) == SUBJECT_NAMES
+    assert tuple(SUBJECTS) == CHECK_SUBJECTS
     assert checks_file("roads") == "roads_checks.json"
     with pytest.raises(ValueError, match="subject"):
         checks_file("tyres")
