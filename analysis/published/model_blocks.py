@@ -172,7 +172,7 @@ def _training_road(summaries: Summaries) -> str:
     contact = t["static_contact_N"][2:]
     kick = t["drop_tyre_force_N"][2]
     change = t["passive_cost_change"]
-    return (f"Training road (1 cm square, 0.3334 Hz, three periods): " + "; ".join(parts)
+    return ("Training road (1 cm square, 0.3334 Hz, three periods): " + "; ".join(parts)
             + f". A {t['drop_m'] * 1e2:g} cm drop unloads a tyre by `k_t` x "
             f"{t['drop_m'] * 1e2:g} cm = {kick / 1e3:.1f} kN against "
             f"{min(contact) / 1e3:.1f}-{max(contact) / 1e3:.1f} kN of static load at the rear. "
