@@ -141,9 +141,9 @@ def test_every_import_points_down_the_layers():
 
 
 TUNING_READERS = ("tuning.results", "tuning.result_kinds", "tuning.seeds.summary",
-                  "tuning.pareto.files")
+                  "tuning.pareto.files", "tuning.optimisers.benchmark_files")
 """The modules through which analysis reads tuning results (``abc_result.json``, seeds
-folders, ``pareto.json``); none of them imports the tuning machinery."""
+folders, ``pareto.json``, ``abc_benchmarks.json``); none of them imports the tuning machinery."""
 
 RETUNING = {"analysis.sensitivity": ("tuning.job", "tuning.settings"),
             "analysis.published.tuning_summaries": ("tuning.settings", "tuning.tune",

@@ -22,7 +22,10 @@ Other optimisers
     records the best cost after every simulation.
 Test functions
     :func:`sphere`, :func:`shifted_sphere`, :func:`rosenbrock`, :func:`rastrigin`,
-    :func:`griewank`, :func:`ackley`.
+    :func:`griewank`, :func:`ackley`; the ABC's accuracy on them over seeds and how often its
+    scout fires (:func:`run_benchmarks`: :mod:`tuning.optimisers.benchmark_study`, ``python -m
+    tuning.optimisers.benchmark_cli``), written as ``abc_benchmarks.json``
+    (:func:`write_benchmarks`, :func:`read_benchmarks`: :mod:`tuning.optimisers.benchmark_files`).
 
 The command ``python -m tuning.optimisers`` (:mod:`tuning.optimisers.cli`) runs the optimiser
 comparison of :mod:`tuning.studies.optimisers`.
@@ -44,4 +47,11 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "LockstepState", "SimulationTrace", "clip_to_bounds", "iteration_ends"),
     "tuning.optimisers.benchmarks": (
         "sphere", "shifted_sphere", "rosenbrock", "rastrigin", "griewank", "ackley"),
+    "tuning.optimisers.benchmark_study": (
+        "BenchmarkCase", "BenchmarkSettings", "ACCURACY_CASES", "LONG_CASES", "SCOUT_CASES",
+        "SCOUT_DIMENSION", "SCOUT_CYCLES", "BENCHMARK_FOOD_SOURCES", "ise_like",
+        "final_costs", "scout_counts", "run_benchmarks"),
+    "tuning.optimisers.benchmark_files": (
+        "BENCHMARKS_FILE", "BENCHMARKS_SCHEMA", "BENCHMARKS_VERSION", "write_benchmarks",
+        "read_benchmarks"),
 })

@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from tuning.optimisers.benchmarks import (ackley, griewank, rastrigin, rosenbrock, shifted_sphere,
-                                          sphere)
+from tuning.optimisers.benchmark_study import ACCURACY_CASES
+from tuning.optimisers.benchmarks import rastrigin, shifted_sphere, sphere
 from tuning.optimisers.colony import abc_fitness, onlooker_probabilities
 from tuning.optimisers.driver import OptimiserResult, minimize
 from tuning.optimisers.state import ABCState
@@ -60,27 +60,24 @@ def test_onlooker_probabilities():
 
 
 # --------------------------------------------------------------------------
-# test functions: tolerances from 40 seeds (worst seed x 20-50), asserted for seed 0
+# test functions: the cases and tolerances of docs/abc.md's accuracy table (a few to a few
+# tens of times the worst of its seeds), asserted for seed 0
 # --------------------------------------------------------------------------
-@pytest.mark.parametrize(
-    "fun, dim, half_width, cycles, tol, x_opt",
-    [
-        # worst of 40 seeds: 3.9e-9, 2.5e-2, 4.6e-5, 2.1e-2, 4.7e-7
-        (sphere, 5, 100.0, 150, 1e-7, 0.0),
-        (rosenbrock, 2, 5.0, 200, 0.1, 1.0),
-        (rastrigin, 5, 5.12, 150, 1e-3, 0.0),
-        (griewank, 5, 600.0, 200, 0.05, None),  # local minima 7.4e-3 from 0 trap some runs
-        (ackley, 5, 32.768, 200, 1e-5, 0.0),
-    ],
-    ids=["sphere", "rosenbrock", "rastrigin", "griewank", "ackley"],
-)
-def test_benchmarks_reach_tolerance(fun, dim, half_width, cycles, tol, x_opt):
-    res = run_abc(fun, [(-half_width, half_width)] * dim, seed=0, max_cycles=cycles)
+X_OPT = {"sphere": 0.0, "rosenbrock": 1.0, "rastrigin": 0.0,
+         "griewank": None,  # local minima next to 0 trap some runs
+         "ackley": 0.0}
+
+
+@pytest.mark.parametrize("case", ACCURACY_CASES, ids=[c.name for c in ACCURACY_CASES])
+def test_benchmarks_reach_tolerance(case):
+    fun = case.function
+    res = run_abc(fun, [(-case.half_width, case.half_width)] * case.dimension, seed=0,
+                  max_cycles=case.cycles)
     assert res.success
-    assert res.fun < tol
+    assert res.fun < case.tolerance
     assert res.fun == pytest.approx(fun(res.x), abs=0.0)
-    if x_opt is not None:
-        np.testing.assert_allclose(res.x, x_opt, atol=0.35)
+    if X_OPT[case.name] is not None:
+        np.testing.assert_allclose(res.x, X_OPT[case.name], atol=0.35)
     # best-so-far never gets worse
     assert np.all(np.diff(res.history) <= 0.0)
 
@@ -89,7 +86,7 @@ def test_batch_update_converges_vectorised():
     res = run_abc(
         sphere, [(-100.0, 100.0)] * 5, seed=0, max_cycles=150, update="batch", vectorized=True
     )
-    assert res.fun < 1e-6  # worst of 40 seeds 1.8e-8
+    assert res.fun < 1e-6  # docs/abc.md: a few tens of times the worst batch run
     assert res.n_calls == 1 + 2 * 150  # initial population + one call per phase (no scouts here)
 
 
