@@ -6,7 +6,8 @@ docs/results.md's Fig. 13 section, :mod:`.lqr_blocks` for docs/lqr.md,
 :mod:`.comparison_blocks` for docs/comparison.md, :mod:`.readings_blocks` for
 docs/results.md's other readings, composite-cost and comfort-first sections,
 :mod:`.pareto_blocks` for its Pareto fronts over seeds, on the mixed road set and with
-travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md); this
+travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md,
+:mod:`.abc_blocks` for docs/abc.md, :mod:`.tuning_blocks` for docs/tuning.md); this
 module only gathers them.
 """
 
@@ -20,11 +21,14 @@ from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
 from analysis.published.sensitivity_blocks import SENSITIVITY_BLOCKS
 from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
+from analysis.published.abc_blocks import ABC_BLOCKS
+from analysis.published.tuning_blocks import TUNING_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
-                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS)
+                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
+                             + ABC_BLOCKS + TUNING_BLOCKS)
 """Every block a page may quote."""
 
 

@@ -82,11 +82,12 @@ QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CY
                                                                   "--pop-size", "10"),
                                           "{draws}": ("--uncertainty-points", "3",
                                                       "--monte-carlo", "4"),
-                                          "{sensitivity_quick}": ("--quick",)}
+                                          "{sensitivity_quick}": ("--quick",),
+                                          "{benchmark_quick}": ("--quick",)}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points,
 smaller Pareto budgets (a later ``--budget`` overrides the full one), fewer uncertainty
 points and Monte Carlo draws, the sensitivity study's own ``--quick`` (three values, seed 0,
-five cycles)."""
+five cycles), the ABC benchmarks' own ``--quick`` (one seed of each part)."""
 
 MIXED_FRONT_BUDGET = 3660
 """Simulations of a Pareto front on the mixed road set: 1 220 candidates, each on three roads."""
@@ -291,6 +292,15 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "the paper does not give, three seeds each (python -m analysis.sensitivity)",
                (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
                  "{out}"),), "sensitivity"),
+    Experiment("abc_benchmarks", "the ABC on the sphere, Rosenbrock, Rastrigin, Griewank and "
+               "Ackley functions over seeds, and how often its scout fires at the paper's setting "
+               "(python -m tuning.optimisers.benchmark_cli)",
+               (("tuning.optimisers.benchmark_cli", "{benchmark_quick}", "--quiet", "--out",
+                 "{out}"),), "abc_benchmarks"),
+    Experiment("training_road_ranges", "the passive vehicle and the main job's ABCF on the "
+               "training road: the peaks of the controlled points and of their rates",
+               (("model.simulate", "--plant", "passive", "--out", "{out}/passive"),
+                (*_tuning(), "{out}/main_job")), "training_road_ranges"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

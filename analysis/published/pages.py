@@ -30,7 +30,8 @@ __all__ = ["PAGES", "DATA_FOLDER", "MARKER", "blocks_of", "render_page", "read_s
            "render_pages", "stale_pages", "write_pages"]
 
 PAGES = ("README.md", "docs/results.md", "docs/sweeps.md", "docs/lqr.md",
-         "docs/comparison.md", "docs/sensitivity.md")
+         "docs/comparison.md", "docs/sensitivity.md",
+         "docs/abc.md", "docs/tuning.md")
 """The pages with rendered blocks, relative to the repository root."""
 
 DATA_FOLDER = Path("docs") / "data"

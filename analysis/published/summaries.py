@@ -22,6 +22,7 @@ from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, o
                                                  pareto_mixed_fronts, pareto_seed_fronts,
                                                  pareto_three_fronts, readings, seeds_run,
                                                  tuning_run)
+from analysis.published.tuning_summaries import abc_benchmarks, training_road_ranges
 
 __all__ = ["SUMMARISERS", "summarise"]
 
@@ -35,7 +36,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "online_runs": online_runs, "optimiser_study": optimiser_study,
     "centre_bound": centre_bound, "linear_plants": linear_plants,
     "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds,
-    "sensitivity": sensitivity}
+    "sensitivity": sensitivity,
+    "training_road_ranges": training_road_ranges, "abc_benchmarks": abc_benchmarks}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 

@@ -1,11 +1,12 @@
 """Summaries of the tuning runs' output folders: single runs, seeds runs (with a composite
-cost's terms), the seed-0 readings, online runs, the optimiser study, the bound study and
-Pareto fronts (one seed, over seeds, on the mixed road set, with a third objective).
+cost's terms), the seed-0 readings, online runs, the optimiser study, the bound study,
+Pareto fronts (one seed, over seeds, on the mixed road set, with a third objective), the
+controlled points' ranges on the training road and the ABC on the test functions.
 
 Each summariser reads the files the commands wrote through the tuning package's readers
 (:func:`tuning.results.read_result`, :func:`tuning.seeds.summary.read_seeds`,
-:func:`tuning.pareto.files.load_pareto`, or a result set checked against its manifest) and
-keeps only what a page quotes (:mod:`analysis.published.summaries`).
+:func:`tuning.pareto.files.load_pareto`, :func:`tuning.optimisers.benchmark_files.read_benchmarks`,
+or a result set checked against its manifest) and keeps only what a page quotes (:mod:`analysis.published.summaries`).
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from model.workbench.outputs import verify_file_set
 __all__ = ["RUN_STATS", "READING_STATS", "tuning_run", "seeds_run", "cost_seeds_run",
            "readings", "online_runs", "optimiser_study", "pareto_fronts",
            "pareto_seed_fronts", "pareto_mixed_fronts", "pareto_three_fronts",
-           "bound_corner_centres", "centre_bound"]
+           "bound_corner_centres", "centre_bound",
+           "BODY_POINTS", "CONTROLLED_RATES", "training_road_ranges", "abc_benchmarks"]
 
 def _outputs(improvement: Mapping[str, Any]) -> dict[str, dict[str, float]]:
     return {name: {"ise_reduction": o["ise_reduction"], "peak_reduction": o["peak_reduction"]}
@@ -490,3 +492,94 @@ def centre_bound(folder: Path, quick: bool) -> dict[str, Any]:
             "seeds": list(seeds.seeds)}
         wall[f"{bound:g}"] = {str(s): r.data.get("wall_time_s") for s, r in seeds.results.items()}
     return {"results": {"bounds": bounds}, "machine": {"wall_time_s": wall}}
+
+
+BODY_POINTS = ("z_s1", "z_s2", "z_s3", "z_s4")
+"""The body points the corner controllers hold (the seat's is ``z_us5``)."""
+
+CONTROLLED_RATES = {"z_s1": "v_s1", "z_s2": "v_s2", "z_s3": "v_s3", "z_s4": "v_s4",
+                    "z_us5": "v_us5"}
+"""The rate of each controlled point, as ``python -m model.simulate`` names its outputs."""
+
+
+def training_road_ranges(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of the passive vehicle and the main job's ABCF on the training road.
+
+    Parameters
+    ----------
+    folder : Path
+        Holds ``passive/result.json`` (``python -m model.simulate --plant passive``)
+        and ``main_job/abc_result.json`` (``python -m tuning.abc``).
+    quick : bool
+        Unused.
+
+    Returns
+    -------
+    dict
+        ``results``: ``passive``, by controlled point, its peak [m], its rate's
+        peak [m/s] and its ISE [m^2 s]; ``tuned``, by controlled point, its peak
+        [m] with the tuned centres; ``machine``: the tuning run's wall time [s].
+    """
+    from tuning.results import read_result
+
+    simulated = json.loads((folder / "passive" / "result.json").read_text())
+    metrics = simulated["results"]["passive"]["metrics"]
+    passive = {point: {"peak_m": metrics[point]["peak"], "ise_m2s": metrics[point]["ise"],
+                       "rate_peak_m_s": metrics[rate]["peak"]}
+               for point, rate in CONTROLLED_RATES.items()}
+    data = read_result(folder / "main_job" / "abc_result.json").data
+    outputs = data["improvement_over_passive"]["outputs"]
+    tuned = {point: {"peak_m": outputs[point]["peak"]} for point in CONTROLLED_RATES}
+    return {"results": {"passive": passive, "tuned": tuned},
+            "machine": {"wall_time_s": data.get("wall_time_s")}}
+
+
+def abc_benchmarks(folder: Path, quick: bool) -> dict[str, Any]:
+    """Summary of ``python -m tuning.optimisers.benchmark_cli``: the ABC on the test functions.
+
+    Parameters
+    ----------
+    folder : Path
+        Its ``--out`` (``abc_benchmarks.json``).
+    quick : bool
+        Unused (the file says how many seeds it ran).
+
+    Returns
+    -------
+    dict
+        ``results``: ``settings`` (the seeds of each part, FS, the scout runs' D
+        and cycles); ``accuracy`` by update rule and function: its D, box, cycles,
+        evaluations, the test's tolerance and the ``median`` and ``worst`` final
+        cost over the seeds; ``long_runs`` by function: cycles, ``median`` and
+        ``best``; ``scouts`` by onlooker scheme and function: the box, the
+        ``runs``, the fraction ``with_scout`` and the ``peak_median`` and
+        ``peak_max`` trial counter; ``rare_scouts``: ``runs``, ``with_scout``
+        (a count) and ``most_scouts`` of one run; ``machine``: the wall time [s].
+    """
+    import numpy as np
+
+    from tuning.optimisers.benchmark_files import read_benchmarks
+
+    data = read_benchmarks(folder)
+    kept = ("dimension", "half_width", "cycles", "evaluations", "tolerance")
+    accuracy = {update: {name: {**{k: case[k] for k in kept},
+                                "median": float(np.median(case["costs"])),
+                                "worst": float(np.max(case["costs"]))}
+                         for name, case in cases.items()}
+                for update, cases in data["accuracy"].items()}
+    long_runs = {name: {"cycles": case["cycles"], "median": float(np.median(case["costs"])),
+                        "best": float(np.min(case["costs"]))}
+                 for name, case in data["long_runs"].items()}
+    scouts = {onlooker: {name: {"half_width": case["half_width"], "runs": len(case["scouts"]),
+                                "with_scout": float(np.mean(np.asarray(case["scouts"]) > 0)),
+                                "peak_median": float(np.median(case["peak"])),
+                                "peak_max": int(np.max(case["peak"]))}
+                         for name, case in cases.items()}
+              for onlooker, cases in data["scouts"].items()}
+    rare = data["rare_scouts"]["scouts"]
+    return {"results": {"settings": data["settings"], "accuracy": accuracy,
+                        "long_runs": long_runs, "scouts": scouts,
+                        "rare_scouts": {"runs": len(rare),
+                                        "with_scout": int(sum(1 for n in rare if n > 0)),
+                                        "most_scouts": int(max(rare))}},
+            "machine": {"wall_time_s": data["wall_time_s"]}}
