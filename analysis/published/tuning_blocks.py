@@ -49,7 +49,7 @@ def _seeds_wall_time(summaries: Summaries) -> str:
     wall = s["machine"]["experiment_wall_time_s"]
     seeds = s["results"]["seeds"]
     return (f"Measured on the published run of the main job over seeds {seeds[0]}-{seeds[-1]} "
-            f"(default budget and workers, `{s['commands'][0]}`): {wall:.0f} s for the whole "
+            f"(default budget and workers): {wall:.0f} s for the whole "
             f"command (wall time, machine-dependent: {s['versions']['platform']}, "
             f"{s['date']}).")
 
