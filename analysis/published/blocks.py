@@ -11,8 +11,9 @@ travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md,
 runs without the physical limits in docs/results.md and docs/sweeps.md,
 :mod:`.roads_blocks` for docs/roads.md, :mod:`.comfort_blocks` for docs/comfort.md,
 :mod:`.rest_blocks` for the "Start at rest" sections of docs/comparison.md and
-docs/sweeps.md, :mod:`.model_blocks` for docs/model.md); this module only gathers
-them.
+docs/sweeps.md, :mod:`.model_blocks` for docs/model.md,
+:mod:`.abc_blocks` for docs/abc.md, :mod:`.tuning_blocks` for docs/tuning.md); this
+module only gathers them.
 """
 
 from __future__ import annotations
@@ -31,13 +32,16 @@ from analysis.published.limits_blocks import LIMITS_BLOCKS
 from analysis.published.roads_blocks import ROADS_BLOCKS
 from analysis.published.comfort_blocks import COMFORT_BLOCKS
 from analysis.published.rest_blocks import REST_BLOCKS
+from analysis.published.abc_blocks import ABC_BLOCKS
+from analysis.published.tuning_blocks import TUNING_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
                              + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
                              + CROSSCHECK_BLOCKS + LIMITS_BLOCKS + ROADS_BLOCKS
-                             + COMFORT_BLOCKS + REST_BLOCKS + MODEL_BLOCKS)
+                             + COMFORT_BLOCKS + REST_BLOCKS + MODEL_BLOCKS
+                             + ABC_BLOCKS + TUNING_BLOCKS)
 """Every block a page may quote."""
 
 

@@ -82,11 +82,12 @@ QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CY
                                                                   "--pop-size", "10"),
                                           "{draws}": ("--uncertainty-points", "3",
                                                       "--monte-carlo", "4"),
-                                          "{sensitivity_quick}": ("--quick",)}
+                                          "{sensitivity_quick}": ("--quick",),
+                                          "{benchmark_quick}": ("--quick",)}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points,
 smaller Pareto budgets (a later ``--budget`` overrides the full one), fewer uncertainty
 points and Monte Carlo draws, the sensitivity study's own ``--quick`` (three values, seed 0,
-five cycles)."""
+five cycles), the ABC benchmarks' own ``--quick`` (one seed of each part)."""
 
 MIXED_FRONT_BUDGET = 3660
 """Simulations of a Pareto front on the mixed road set: 1 220 candidates, each on three roads."""
@@ -333,6 +334,15 @@ EXPERIMENTS: tuple[Experiment, ...] = (
     Experiment("model_verification", "the model's verification figures: stiffness at rest and "
                "RK4's limits, RK4 against CVODES, the physical limits (python -m model.verification plant)",
                (("model.verification", "plant", "--quiet", "--out", "{out}"),), "model_verification"),
+    Experiment("abc_benchmarks", "the ABC on the sphere, Rosenbrock, Rastrigin, Griewank and "
+               "Ackley functions over seeds, and how often its scout fires at the paper's setting "
+               "(python -m tuning.optimisers.benchmark_cli)",
+               (("tuning.optimisers.benchmark_cli", "{benchmark_quick}", "--quiet", "--out",
+                 "{out}"),), "abc_benchmarks"),
+    Experiment("training_road_ranges", "the passive vehicle and the main job's ABCF on the "
+               "training road: the peaks of the controlled points and of their rates",
+               (("model.simulate", "--plant", "passive", "--out", "{out}/passive"),
+                (*_tuning(), "{out}/main_job")), "training_road_ranges"),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

@@ -32,7 +32,7 @@ __all__ = ["PAGES", "DATA_FOLDER", "MARKER", "blocks_of", "render_page", "read_s
 PAGES = ("README.md", "docs/results.md", "docs/sweeps.md", "docs/lqr.md",
          "docs/comparison.md", "docs/sensitivity.md",
          "docs/fuzzy.md", "docs/export.md", "docs/roads.md", "docs/comfort.md",
-         "docs/model.md")
+         "docs/model.md", "docs/abc.md", "docs/tuning.md")
 """The pages with rendered blocks, relative to the repository root."""
 
 DATA_FOLDER = Path("docs") / "data"

@@ -20,11 +20,11 @@ from analysis.published.analysis_summaries import (comparison, figures_only, lin
                                                    sweep_pressures, sweeps_over_seeds)
 from analysis.published.checks_summaries import crosscheck, limits_off
 from analysis.published.analysis_summaries import lqr_facts, model_verification, rest_start
-from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
-                                                 optimiser_study, pareto_fronts,
+from analysis.published.tuning_summaries import (abc_benchmarks, centre_bound, cost_seeds_run,
+                                                 online_runs, optimiser_study, pareto_fronts,
                                                  pareto_mixed_fronts, pareto_seed_fronts,
                                                  pareto_three_fronts, readings, seeds_run,
-                                                 tuning_run)
+                                                 training_road_ranges, tuning_run)
 from analysis.published.verification_summaries import comfort_checks, road_checks
 
 __all__ = ["SUMMARISERS", "summarise"]
@@ -43,7 +43,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "crosscheck": crosscheck, "limits_off": limits_off,
     "road_checks": road_checks, "comfort_checks": comfort_checks,
     "lqr_facts": lqr_facts, "rest_start": rest_start,
-    "model_verification": model_verification}
+    "model_verification": model_verification,
+    "training_road_ranges": training_road_ranges, "abc_benchmarks": abc_benchmarks}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 
