@@ -2,8 +2,9 @@
 
 Run from the work tree::
 
-    /work/venv/bin/python bench/bench_fuzzy.py            # full run
-    /work/venv/bin/python bench/bench_fuzzy.py --quick    # a few seconds
+    python -m bench.bench_fuzzy            # full run
+    python -m bench.bench_fuzzy --quick    # a few seconds
+    python -m bench.bench_fuzzy --json bench_fuzzy.json   # also write the numbers
 
 For every combination of AND, implication and defuzzifier it prints the SX
 operation count of the fast and the naive formulation and the time per
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import platform
+import sys
 import time
 import warnings
 from pathlib import Path
@@ -30,7 +32,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from _timing import median_time
+from bench._timing import Record, median_time
 from model.controllers.abcf import TABLE3
 from fuzzy.controller import count_operations, mamdani_function
 from fuzzy.reference import reference_output, skfuzzy_simulation
@@ -143,7 +145,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="small batches, few repeats")
     parser.add_argument("--cache", type=Path, default=ROOT / ".cache" / "fuzzy",
                         help="directory of compiled libraries")
+    parser.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
     args = parser.parse_args(argv)
+    record = Record("python -m bench.bench_fuzzy " + " ".join(sys.argv[1:] if argv is None
+                                                             else argv))
     n, repeats = (20_000, 3) if args.quick else (args.n, args.repeats)
     n_vm = max(n // 10, 1000)
     n_np, n_sk, n_sk_array = (200, 5, 500) if args.quick else (2000, 30, 5000)
@@ -158,6 +163,10 @@ def main(argv: list[str] | None = None) -> int:
     print("-" * len(header))
     compiled: dict[str, float] = {}
     vm: dict[str, float] = {}
+    results: dict = {"batch": n, "batch_vm": n_vm, "numpy_points": n_np,
+                     "skfuzzy_points": n_sk, "skfuzzy_array_points": n_sk_array,
+                     "operations": {}}
+    timings: dict = {"combinations": {}, "flags": {}, "against": {}}
     for s in all_settings():
         row = {}
         for formulation in ("fast", "naive"):
@@ -168,6 +177,12 @@ def main(argv: list[str] | None = None) -> int:
                 compiled_batch_time(f, n, repeats, args.cache),
                 batch_time(f, n_vm, repeats),
             )
+        results["operations"][s.label] = {"fast": int(row["fast"][0]),
+                                          "naive": int(row["naive"][0])}
+        timings["combinations"][s.label] = {"c_fast_s": row["fast"][1],
+                                            "c_naive_s": row["naive"][1],
+                                            "vm_fast_s": row["fast"][2],
+                                            "vm_naive_s": row["naive"][2]}
         compiled[s.label] = row["fast"][1]
         vm[s.label] = row["fast"][2]
         print(f"{s.label:16s} {row['fast'][0]:8d} {row['naive'][0]:9d} "
@@ -175,6 +190,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{_ns(row['fast'][2])} {_ns(row['naive'][2])}")
 
     t_over = compiled_batch_time(overhead_function(), n, repeats, args.cache)
+    timings["map_overhead_s"] = t_over
     print(f"{'(map overhead)':16s} {'':8s} {'':9s} {_ns(t_over)}   "
           "<- a mapped function that only copies its input")
 
@@ -186,6 +202,8 @@ def main(argv: list[str] | None = None) -> int:
         f = mamdani_function(settings=s, name=f"fz_{label.replace('-', '_')}_flags")
         t_libm = compiled_batch_time(f, n, repeats, args.cache, libm)
         t_plt = compiled_batch_time(f, n, repeats, args.cache, no_nosi)
+        timings["flags"][label] = {"c99_s": t_libm, "gnu89_s": t_plt,
+                                   "gnu89_no_semantic_interposition_s": compiled[label]}
         print(f"  {label:14s} c99 (libm fmin/fmax) {_ns(t_libm)}   gnu89 {_ns(t_plt)}   "
               f"gnu89 -fno-semantic-interposition {_ns(compiled[label])}")
 
@@ -195,6 +213,7 @@ def main(argv: list[str] | None = None) -> int:
         s = FuzzySettings(*label.split("-"))
         t_np = numpy_time(s, n_np, repeats)
         t_c, t_vm = compiled[label], vm[label]
+        timings["against"][label] = {"compiled_s": t_c, "vm_s": t_vm, "numpy_s": t_np}
         line = (f"  {label}: compiled {t_c * 1e9:.1f} ns, VM {t_vm * 1e9:.1f} ns, "
                 f"NumPy reference {t_np * 1e6:.1f} us  "
                 f"(compiled is {t_vm / t_c:.1f}x VM, {t_np / t_c:,.0f}x NumPy)")
@@ -204,6 +223,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"    scikit-fuzzy (min-min-centroid): scalar {t_sks * 1e3:.2f} ms, "
                   f"array {t_ska * 1e6:.1f} us per evaluation; compiled is "
                   f"{t_sks / t_c:,.0f}x faster than scalar, {t_ska / t_c:,.0f}x than array")
+    if sk is not None:
+        timings["skfuzzy"] = {"scalar_s": sk[0], "array_s": sk[1]}
     if sk is None:
         print("  scikit-fuzzy not available (needs scikit-fuzzy and networkx)")
 
@@ -212,6 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\nbudget: 5 controllers x 10 000 steps x 1 220 runs = {evaluations:,} "
           f"evaluations = {evaluations * t:.2f} s of one core at {t * 1e9:.1f} ns "
           f"(x4 if evaluated at every RK4 stage)")
+    results["budget_evaluations"] = evaluations
+    record.write(args.json, results, timings, {"every": repeats})
     return 0
 
 

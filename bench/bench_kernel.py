@@ -13,18 +13,19 @@ repeats:
   default, bit-identical across kernels) and the fast one (polynomial sine,
   reciprocals of run constants);
 - the same on two threads, and the parallel efficiency;
-- the default tuning run (1 220 simulations) per kernel, and the wall time
+- the default tuning run (1 220 simulations; 3 cycles with ``--quick``) per kernel, and the
+  wall time
   of the main job ``python -m tuning.abc`` with a warm cache;
 - SciPy ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-9, the NumPy right-hand side
-  of bench/bench_model.py) on one Table 3 training run against the time per
+  of bench.bench_model) on one Table 3 training run against the time per
   simulation in a batch of 20 Table 3 runs.
 
 - what the exact AVX-512 kernel's time is made of: the same source compiled
   with its divisions made multiplications, without square roots, without
   sines, without all three (wrong numbers, timing only).
 
-Run: python bench/bench_kernel.py [--repeats 7] [--tuning-repeats 1] [--skip-tuning]
-     [--skip-scipy] [--skip-breakdown]
+Run: python -m bench.bench_kernel [--repeats 7] [--tuning-repeats 1] [--skip-tuning]
+     [--skip-scipy] [--skip-breakdown] [--quick] [--json FILE]
 """
 
 from __future__ import annotations
@@ -35,10 +36,11 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
-from _timing import median_time
+from bench._timing import Record, median_time
 
 from model.controllers.abcf import TABLE3
 from model.compute.compiled import CompileOptions
@@ -73,10 +75,12 @@ def _loop(kernel: str, isa: str | None, workers: int, fast: bool,
     return loop
 
 
-def interleaved(fns: dict[str, callable], repeats: int) -> dict[str, float]:
-    """Median wall time [s] of each function, the functions called in turn each repeat."""
+def interleaved(fns: dict[str, callable], repeats: int, warmup: bool = True
+                ) -> dict[str, float]:
+    """Median wall time [s] of each function, the functions called in turn each repeat,
+    after one untimed call of each when ``warmup`` is true."""
     times: dict[str, list[float]] = {k: [] for k in fns}
-    for f in fns.values():
+    for f in fns.values() if warmup else ():
         f()  # warm-up: pages, caches
     for _ in range(repeats):
         for k, f in fns.items():
@@ -86,14 +90,34 @@ def interleaved(fns: dict[str, callable], repeats: int) -> dict[str, float]:
     return {k: float(np.median(v)) for k, v in times.items()}
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark, print its tables and, with ``--json``, write them.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (``sys.argv[1:]`` when omitted).
+
+    Returns
+    -------
+    int
+        Exit status, 0.
+    """
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--tuning-repeats", type=int, default=1)
     ap.add_argument("--skip-tuning", action="store_true")
     ap.add_argument("--skip-scipy", action="store_true")
     ap.add_argument("--skip-breakdown", action="store_true")
-    args = ap.parse_args()
+    ap.add_argument("--quick", action="store_true",
+                    help="one repeat of everything, a tuning of 3 cycles")
+    ap.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
+    args = ap.parse_args(argv)
+    record = Record("python -m bench.bench_kernel " + " ".join(sys.argv[1:] if argv is None
+                                                              else argv))
+    settings = TuningSettings(cycles=3) if args.quick else TuningSettings()
+    if args.quick:
+        args.repeats, args.tuning_repeats = 1, 1
     isas = [i.name for i in reversed(vector_isas())]  # avx2 first
     print(f"CPU vector sets: {', '.join(isas) or 'none'}; {os.cpu_count()} cores; "
           f"medians over {args.repeats} interleaved repeats")
@@ -119,6 +143,11 @@ def main() -> None:
     t = interleaved({k: (lambda lp=lp: lp.costs(batch)) for k, lp in configs.items()},
                     args.repeats)
     base = t["scalar exact 1T"]
+    results: dict = {"batch": BATCH, "steps": int(steps),
+                     "step_instructions": int(step.n_instructions()),
+                     "configurations": list(t)}
+    timings: dict = {"batch_s": dict(t)}
+    repeats = {"batch": args.repeats}
     print(f"\n{'kernel':22s} {'batch [ms]':>10s} {'sims/s':>8s} {'sims/s/core':>11s} "
           f"{'x scalar exact 1T':>17s} {'parallel eff.':>13s} {'ns/step/sim':>11s}")
     for k, v in t.items():
@@ -130,7 +159,7 @@ def main() -> None:
               f"{base / v:17.2f} {eff:>13s} {v / BATCH / steps * workers * 1e9:11.0f}")
 
     if not args.skip_tuning:
-        print(f"\ndefault tuning run, 1 220 simulations (tune(), 2 threads, compile cached), "
+        print(f"\ntuning run, {settings.cycles} cycles (tune(), 2 threads, compile cached), "
               f"median of {args.tuning_repeats}:")
         best = ("avx512+2" if "avx2" in isas else "avx512") if "avx512" in isas else (
             isas[-1] if isas else None)
@@ -138,27 +167,46 @@ def main() -> None:
         if best:
             runs[f"{best} exact"] = configs[f"{best} exact 2T"]
             runs[f"{best} fast"] = configs[f"{best} fast 2T"]
-        tt = interleaved({k: (lambda lp=lp: tune(TuningSettings(), loop=lp))
-                          for k, lp in runs.items()}, args.tuning_repeats)
+        counts: dict[str, int] = {}
+
+        def tuning(loop: TrainingLoop, key: str) -> None:
+            counts[key] = int(tune(settings, loop=loop).stats["closed_loop_simulations"])
+
+        tt = interleaved({k: (lambda lp=lp, k=k: tuning(lp, k)) for k, lp in runs.items()},
+                         args.tuning_repeats, warmup=not args.quick)
+        n_sims = counts[next(iter(counts))]
         for k, v in tt.items():
-            print(f"  {k:14s} {v:6.2f} s  ({v / 1220 * 1e3:.2f} ms per simulation)")
+            print(f"  {k:14s} {v:6.2f} s  ({v / n_sims * 1e3:.2f} ms per simulation)")
+        timings["tuning_s"] = dict(tt)
+        results.update(tuning_cycles=settings.cycles, tuning_simulations=n_sims)
         with tempfile.TemporaryDirectory() as out:
             cmd = [sys.executable, "-m", "tuning.abc", "--out", out]
-            subprocess.run(cmd, check=True, capture_output=True)  # warm the cache
+            if not args.quick:  # the loops above have compiled the default kernel already
+                subprocess.run(cmd, check=True, capture_output=True)  # warm the cache
             wall = median_time(lambda: subprocess.run(cmd, check=True, capture_output=True),
                                args.tuning_repeats)
         print(f"  main job `python -m tuning.abc` (kernel auto = "
               f"{configs['scalar exact 1T'].runner.kernel if not best else best}, exact), "
               f"warm cache: {wall:.2f} s wall")
+        timings["main_job_s"] = wall
+        repeats.update(tuning=args.tuning_repeats, main_job=args.tuning_repeats)
 
     if not args.skip_scipy:
-        scipy_ratio(configs, isas, args.repeats)
+        calls, timings["scipy"] = scipy_ratio(configs, isas, args.repeats)
+        results["scipy_rhs_calls"] = calls
+        repeats.update(scipy=1, scipy_batch=args.repeats)
     if not args.skip_breakdown and isas:
-        breakdown(configs["scalar exact 1T"], isas[-1], args.repeats)
+        results["breakdown_lanes"] = isa_by_name(isas[-1]).lanes
+        timings["breakdown_s"], results["breakdown_divisions"] = breakdown(
+            configs["scalar exact 1T"], isas[-1], args.repeats)
+        repeats.update(breakdown=args.repeats)
+    record.write(args.json, results, timings, repeats)
+    return 0
 
 
-def breakdown(loop: TrainingLoop, isa_name: str, repeats: int) -> None:
-    """Time of the exact kernel's source with its costly operations removed (timing only)."""
+def breakdown(loop: TrainingLoop, isa_name: str, repeats: int) -> tuple[dict[str, float], int]:
+    """Time of the exact kernel's source with its costly operations removed (timing only):
+    seconds per call of 1 000 steps, by variant, and the divisions of one step."""
     import ctypes
     import re
     from pathlib import Path
@@ -171,7 +219,7 @@ def breakdown(loop: TrainingLoop, isa_name: str, repeats: int) -> None:
     step = loop.runner.stepper.step
     src = kernel_source(step, isa.lanes)
     sqrt = re.search(r"return \(casadi_real\)_mm\d+_sqrt_pd\(\(__m\d+d\)x\);", src)[0]
-    no_div = re.sub(r"\((v\d+|K\[\d+\])/", r"(\1*", src)
+    no_div, divisions = re.subn(r"\((v\d+|K\[\d+\])/", r"(\1*", src)
     def no_sin(text: str) -> str:
         return text.replace("r[k] = casadi_vsin(x[k], m + 2*k);", "r[k] = x[k];")
 
@@ -203,17 +251,20 @@ def breakdown(loop: TrainingLoop, isa_name: str, repeats: int) -> None:
             calls[k] = (lambda fn=fn: fn(*[a.ctypes.data_as(p) for a in ptrs], D.shape[0], 1))
         t = interleaved(calls, repeats)
     print(f"\nwhat the exact {isa_name} kernel's step is made of ({L} lanes, 1 000 steps; "
-          f"117 divisions, 40 square roots, 20 sines per step):")
+          f"{divisions} divisions per step):")
     for k, v in t.items():
         print(f"  {k:30s} {v / 1000 * 1e9:6.0f} ns per {L}-lane step "
               f"({v / t['exact'] * 100:3.0f} %)")
+    return dict(t), divisions
 
 
-def scipy_ratio(configs: dict[str, TrainingLoop], isas: list[str], repeats: int) -> None:
-    """SciPy RK45 on one Table 3 training run against a batch of 20 Table 3 runs."""
+def scipy_ratio(configs: dict[str, TrainingLoop], isas: list[str], repeats: int
+                ) -> tuple[int, dict]:
+    """SciPy RK45 on one Table 3 training run against a batch of 20 Table 3 runs: SciPy's
+    right-hand sides, and the wall times (``solve_ivp_s``, ``batch_s`` by configuration)."""
     from scipy.integrate import solve_ivp
 
-    from bench_model import numpy_fuzzy_forces, numpy_rhs
+    from bench.bench_model import numpy_fuzzy_forces, numpy_rhs
     from model.controllers.abcf import ClosedLoopSettings
     loop = configs["scalar exact 1T"]
     road, cl = loop.road, ClosedLoopSettings()
@@ -239,7 +290,8 @@ def scipy_ratio(configs: dict[str, TrainingLoop], isas: list[str], repeats: int)
     for k in keys:
         per = t[k] / BATCH
         print(f"  {k:18s} {per * 1e3:7.3f} ms per simulation   SciPy / this {t_scipy / per:7.0f}x")
+    return int(sol.nfev), {"solve_ivp_s": t_scipy, "batch_s": dict(t)}
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -16,8 +16,8 @@ one run. The compile cache is warmed by one untimed job per tree first.
 
 With ``--no-pdf`` the last tree's job also runs without its PDF report.
 
-Run: python bench/bench_main_job.py [--repeats 5] [--tree BEFORE --tree .] [--no-pdf]
-[--parts]
+Run: python -m bench.bench_main_job [--repeats 5] [--tree BEFORE --tree .] [--no-pdf]
+[--parts] [--quick] [--json FILE]
 """
 
 from __future__ import annotations
@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from bench._timing import Record
+
 
 def job_wall(tree: Path, out: Path, pdf: bool = True) -> float:
     """Wall time [s] of one ``python -m tuning.abc --quiet`` from ``tree``."""
@@ -43,8 +45,9 @@ def job_wall(tree: Path, out: Path, pdf: bool = True) -> float:
     return time.perf_counter() - t0
 
 
-def parts() -> None:
-    """Time the parts of the job in this process (the current tree)."""
+def parts() -> dict[str, object]:
+    """Time the parts of the job in this process (the current tree): wall times [s] by part
+    (``pages_s`` one per PDF page) and the PDF's size (``pdf_bytes``)."""
     import io
     t0 = time.perf_counter()
     import tuning.abc  # noqa: F401
@@ -81,9 +84,26 @@ def parts() -> None:
     print(f"  report figures {t4 - t3:.2f} s, PDF rendering {t5 - t4:.2f} s (pages "
           + ", ".join(f"{p:.2f}" for p in page_times) + f"), {len(buf.getvalue()) / 1024:.0f} KiB")
     print(f"  result files {t6 - t5:.2f} s")
+    return {"import_job_s": t1 - t0, "import_report_s": t2 - t1, "run_job_s": t3 - t2,
+            "build_s": job.build_time, "tuning_s": job.tuning_time - job.build_time,
+            "evaluation_s": t3 - t2 - job.tuning_time, "figures_s": t4 - t3,
+            "pdf_s": t5 - t4, "pages_s": page_times, "result_files_s": t6 - t5,
+            "pdf_bytes": len(buf.getvalue())}
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark, print its figures and, with ``--json``, write them.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (``sys.argv[1:]`` when omitted).
+
+    Returns
+    -------
+    int
+        Exit status, 0.
+    """
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--tree", action="append", type=Path,
@@ -91,7 +111,13 @@ def main() -> None:
     ap.add_argument("--no-pdf", action="store_true",
                     help="also run the last tree's job with --no-pdf (the job without its report)")
     ap.add_argument("--parts", action="store_true", help="also time the parts in-process")
-    args = ap.parse_args()
+    ap.add_argument("--quick", action="store_true", help="one repeat")
+    ap.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
+    args = ap.parse_args(argv)
+    record = Record("python -m bench.bench_main_job " + " ".join(sys.argv[1:] if argv is None
+                                                                else argv))
+    if args.quick:
+        args.repeats = 1
     trees = [t.resolve() for t in (args.tree or [Path(__file__).resolve().parents[1]])]
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}, "
           f"{os.cpu_count()} CPUs")
@@ -109,10 +135,18 @@ def main() -> None:
         print(f"{name}: median {np.median(ts):.2f} s, min {min(ts):.2f} s over {len(ts)} runs ("
               + ", ".join(f"{t:.2f}" for t in ts) + ")")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    timings: dict = {"jobs": [{"tree": str(tree), "this_tree": tree == trees[-1], "pdf": pdf,
+                               "times_s": times[name], "median_s": float(np.median(times[name]))}
+                              for name, tree, pdf in variants]}
+    repeats = {"jobs": args.repeats}
     if args.parts:
         print("parts, this tree, in-process:")
-        parts()
+        timings["parts"] = parts()
+        repeats["parts"] = 1
+    record.write(args.json, {"variants": len(variants), "parts": bool(args.parts)}, timings,
+                 repeats)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -10,12 +10,13 @@ process, one after the other, and the script prints medians over repeats
 and the ratios measured side by side. Compile time is measured cold (empty
 cache folder) and warm (library already cached).
 
-Run: python bench/bench_model.py [--repeats 5] [--scipy-repeats 1]
+Run: python -m bench.bench_model [--repeats 7] [--scipy-repeats 3] [--quick] [--json FILE]
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -23,8 +24,7 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import solve_ivp
 
-
-from _timing import median_time
+from bench._timing import Record, median_time
 
 from fuzzy.rules import N_SETS
 from model.actuator import (FRICTION_SMOOTHING_RATE, FRICTION_SMOOTHING_SPAN, PRESSURE_SCALE,
@@ -98,11 +98,30 @@ def numpy_rhs(params: Parameters, active: bool, road_fn, force_law=None):
     return rhs
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark, print its table and, with ``--json``, write it.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (``sys.argv[1:]`` when omitted).
+
+    Returns
+    -------
+    int
+        Exit status, 0.
+    """
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--scipy-repeats", type=int, default=3)
-    args = ap.parse_args()
+    ap.add_argument("--quick", action="store_true", help="one repeat of everything")
+    ap.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
+    args = ap.parse_args(argv)
+    record = Record("python -m bench.bench_model " + " ".join(sys.argv[1:] if argv is None
+                                                             else argv))
+    repeats = 1 if args.quick else args.repeats
+    scipy_repeats = 1 if args.quick else args.scipy_repeats
+    vm_repeats = 1 if args.quick else max(3, repeats // 2)
     h = training_step()
     road = square_road(time_grid(10.0, h))
     params = Parameters()
@@ -112,16 +131,18 @@ def main() -> None:
         return road.height[k], road.rate[k]
 
     print(f"one 10 s run, h = {h * 1e3:.4f} ms ({road.t.size} steps), square road; "
-          f"medians over {args.repeats} repeats (SciPy: {args.scipy_repeats})")
+          f"medians over {repeats} repeats (SciPy: {scipy_repeats})")
     from analysis.contenders import abcf
     from model.controllers.abcf import TABLE3, ClosedLoopSettings
     cl = ClosedLoopSettings()
     contender = abcf(TABLE3, cl)
+    results: dict = {"steps": int(road.t.size), "step_ms": h * 1e3, "cases": {}}
+    timings: dict = {}
     cases = [("passive", False, None, None),
              ("active, zero force command", True, None, None),
              ("active + ABCF controllers (Table 3)", True, contender.controller,
               numpy_fuzzy_forces(TABLE3, (cl.gain_e, cl.gain_de)))]
-    for label, active, controller, law in cases:
+    for (label, active, controller, law), key in zip(cases, ("passive", "active", "closed_loop")):
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             compiled = Simulator(active=active, controller=controller,
@@ -133,9 +154,9 @@ def main() -> None:
         vm = Simulator(active=active, controller=controller, compile=CompileOptions(enabled=False))
         states_only = Simulator(active=active, controller=controller, outputs=False)
         ops = compiled.stepper.step.n_instructions()
-        t_c = median_time(lambda: compiled.run(road, params), args.repeats)
-        t_vm = median_time(lambda: vm.run(road, params), max(3, args.repeats // 2))
-        t_x = median_time(lambda: states_only.run(road, params), args.repeats)
+        t_c = median_time(lambda: compiled.run(road, params), repeats)
+        t_vm = median_time(lambda: vm.run(road, params), vm_repeats)
+        t_x = median_time(lambda: states_only.run(road, params), repeats)
         rhs = numpy_rhs(params, active, road_fn, law)
         x0 = np.zeros(compiled.plant.nx)
         # the hand-written RHS must be the same model (and law) as the CasADi one
@@ -153,7 +174,7 @@ def main() -> None:
         def run_scipy():
             sol["r"] = solve_ivp(rhs, (0, road.t[-1]), x0, method="RK45", rtol=1e-6,
                                  atol=1e-9, t_eval=road.t)
-        t_s = median_time(run_scipy, args.scipy_repeats)
+        t_s = median_time(run_scipy, scipy_repeats)
         res = compiled.run(road, params)
         diff = np.abs(sol["r"].y.T[:, 0] - res.states[:, 0]).max()
         print(f"\n[{label}]  ops per RK4 step: {ops}")
@@ -165,7 +186,17 @@ def main() -> None:
         print(f"  SciPy RK45 + NumPy   {t_s * 1e3:9.1f} ms   ratio SciPy/compiled {t_s / t_c:8.1f}x"
               f"   ({sol['r'].nfev} RHS calls; max |z_c| difference {diff:.2e} m)")
         print(f"  {'':20s} {'':9s}      ratio SciPy/compiled states-only {t_s / t_x:8.1f}x")
+        results["cases"][key] = {"label": label, "operations": int(ops),
+                                 "outputs": len(res.output_names),
+                                 "scipy_rhs_calls": int(sol["r"].nfev),
+                                 "scipy_max_z_c_difference_m": float(diff)}
+        timings[key] = {"compile_cold_s": cold, "compile_warm_s": warm, "compiled_s": t_c,
+                        "states_only_s": t_x, "vm_s": t_vm, "scipy_s": t_s}
+    record.write(args.json, results, timings,
+                 {"compiled": repeats, "states_only": repeats, "vm": vm_repeats,
+                  "scipy": scipy_repeats, "compile": 1})
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

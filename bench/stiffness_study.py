@@ -6,7 +6,7 @@ of compiled RK4 against CVODES (rtol 1e-10) on the training square road for
 several steps, open and closed loop (a linear corner feedback making the
 pressures move).
 
-Run: python bench/stiffness_study.py
+Run: python -m bench.stiffness_study
 """
 
 from __future__ import annotations
