@@ -6,7 +6,9 @@ docs/results.md's Fig. 13 section, :mod:`.lqr_blocks` for docs/lqr.md,
 :mod:`.comparison_blocks` for docs/comparison.md, :mod:`.readings_blocks` for
 docs/results.md's other readings, composite-cost and comfort-first sections,
 :mod:`.pareto_blocks` for its Pareto fronts over seeds, on the mixed road set and with
-travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md); this
+travel as a third objective, :mod:`.sensitivity_blocks` for docs/sensitivity.md,
+:mod:`.performance_blocks` for docs/performance.md, docs/fuzzy.md's benchmark and README.md's
+job time); this
 module only gathers them.
 """
 
@@ -16,6 +18,7 @@ from analysis.published.comparison_blocks import COMPARISON_BLOCKS
 from analysis.published.format import Block
 from analysis.published.lqr_blocks import LQR_BLOCKS
 from analysis.published.pareto_blocks import PARETO_BLOCKS
+from analysis.published.performance_blocks import PERFORMANCE_BLOCKS
 from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
 from analysis.published.sensitivity_blocks import SENSITIVITY_BLOCKS
@@ -24,7 +27,8 @@ from analysis.published.sweeps_blocks import SWEEPS_BLOCKS
 __all__ = ["BLOCKS", "find_block"]
 
 BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPARISON_BLOCKS
-                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS)
+                             + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
+                             + PERFORMANCE_BLOCKS)
 """Every block a page may quote."""
 
 

@@ -33,7 +33,7 @@ __all__ = ["Experiment", "EXPERIMENTS", "SEEDS", "QUICK_SEEDS", "QUICK_CYCLES", 
            "CENTRE_BOUNDS", "MIXED_FRONT_BUDGET", "LONG_FRONT_BUDGET", "THREE_OBJECTIVES",
            "code_fingerprint",
            "expand", "experiment_key", "find_experiment", "in_order", "ROOT",
-           "FINGERPRINT_FOLDERS", "FINGERPRINT_FILES"]
+           "FINGERPRINT_FOLDERS", "FINGERPRINT_FILES", "BENCHMARKS"]
 
 ROOT = Path(__file__).resolve().parents[2]
 """The repository root: the commands run here."""
@@ -82,11 +82,12 @@ QUICK_WORDS: dict[str, tuple[str, ...]] = {"{budget}": ("--cycles", str(QUICK_CY
                                                                   "--pop-size", "10"),
                                           "{draws}": ("--uncertainty-points", "3",
                                                       "--monte-carlo", "4"),
-                                          "{sensitivity_quick}": ("--quick",)}
+                                          "{sensitivity_quick}": ("--quick",),
+                                          "{bench_quick}": ("--quick",)}
 """Words of a command that only ``--quick`` fills: fewer ABC cycles, fewer sweep points,
 smaller Pareto budgets (a later ``--budget`` overrides the full one), fewer uncertainty
 points and Monte Carlo draws, the sensitivity study's own ``--quick`` (three values, seed 0,
-five cycles)."""
+five cycles), the benchmarks' own ``--quick`` (one repeat, smaller batches)."""
 
 MIXED_FRONT_BUDGET = 3660
 """Simulations of a Pareto front on the mixed road set: 1 220 candidates, each on three roads."""
@@ -103,6 +104,23 @@ LINEAR_PLANTS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("active_valve", ("active", "--actuator", "valve")),
     ("active_force_lag", ("active", "--actuator", "force", "--valve-lag")))
 """The linearised vehicles of docs/lqr.md: output subfolder and ``--plant`` options."""
+
+BENCHMARKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
+    ("bench_model", "one 10 s simulation: compiled C, states only, CasADi VM, SciPy RK45 "
+     "(docs/performance.md)", ()),
+    ("bench_fuzzy", "one Mamdani controller: compiled C, CasADi VM, NumPy, scikit-fuzzy "
+     "(docs/fuzzy.md)", ()),
+    ("bench_tuning", "the closed loop and the default tuning run, compiled and on the VM, "
+     "1 and 2 threads", ()),
+    ("bench_kernel", "the batch kernels (scalar, AVX2, AVX-512; exact and fast arithmetic) "
+     "on 1 and 2 threads, whole tunings, SciPy, the exact kernel's breakdown",
+     ("--repeats", "9", "--tuning-repeats", "3")),
+    ("bench_main_job", "the main job python -m tuning.abc, warm cache, with and without its "
+     "PDF report, and its parts", ("--repeats", "5", "--no-pdf", "--parts")))
+"""The benchmarks of ``bench/`` (``python -m bench.<name>``), published as experiments: name,
+title and the options of the full form (each median over the repeats docs/performance.md
+quotes). Their summaries keep every wall time in ``machine``; a full run on a quiet machine
+is what the pages should quote."""
 
 FINGERPRINT_FOLDERS = ("model", "fuzzy", "tuning", "analysis/comparison", "analysis/linear",
                        "analysis/reporting", "analysis/sweeps", "analysis/sensitivity",
@@ -291,6 +309,9 @@ EXPERIMENTS: tuple[Experiment, ...] = (
                "the paper does not give, three seeds each (python -m analysis.sensitivity)",
                (("analysis.sensitivity", "{sensitivity_quick}", "--no-pdf", "--quiet", "--out",
                  "{out}"),), "sensitivity"),
+    *(Experiment(name, title, (("bench." + name, *words, "{bench_quick}", "--json",
+                                "{out}/bench.json"),), "benchmark")
+      for name, title, words in BENCHMARKS),
 )
 """Every published experiment, in an order that runs each after those it reads."""
 

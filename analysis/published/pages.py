@@ -30,7 +30,7 @@ __all__ = ["PAGES", "DATA_FOLDER", "MARKER", "blocks_of", "render_page", "read_s
            "render_pages", "stale_pages", "write_pages"]
 
 PAGES = ("README.md", "docs/results.md", "docs/sweeps.md", "docs/lqr.md",
-         "docs/comparison.md", "docs/sensitivity.md")
+         "docs/comparison.md", "docs/sensitivity.md", "docs/performance.md", "docs/fuzzy.md")
 """The pages with rendered blocks, relative to the repository root."""
 
 DATA_FOLDER = Path("docs") / "data"

@@ -17,6 +17,7 @@ from typing import Any, Callable
 from analysis.published.analysis_summaries import (comparison, figures_only, linear_plants,
                                                    sensitivity, single_comparison,
                                                    sweep_pressures, sweeps_over_seeds)
+from analysis.published.bench_summaries import benchmark
 from analysis.published.tuning_summaries import (centre_bound, cost_seeds_run, online_runs,
                                                  optimiser_study, pareto_fronts,
                                                  pareto_mixed_fronts, pareto_seed_fronts,
@@ -35,7 +36,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "online_runs": online_runs, "optimiser_study": optimiser_study,
     "centre_bound": centre_bound, "linear_plants": linear_plants,
     "single_comparison": single_comparison, "sweeps_over_seeds": sweeps_over_seeds,
-    "sensitivity": sensitivity}
+    "sensitivity": sensitivity,
+    "benchmark": benchmark}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 
