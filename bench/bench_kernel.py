@@ -13,8 +13,8 @@ repeats:
   default, bit-identical across kernels) and the fast one (polynomial sine,
   reciprocals of run constants);
 - the same on two threads, and the parallel efficiency;
-- the default tuning run (1 220 simulations; 3 cycles with ``--quick``) per kernel, and the
-  wall time
+- the default tuning run (1 220 simulations; 3 cycles with ``--quick``) per kernel, and (not
+  with ``--quick``) the wall time
   of the main job ``python -m tuning.abc`` with a warm cache;
 - SciPy ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-9, the NumPy right-hand side
   of bench.bench_model) on one Table 3 training run against the time per
@@ -22,7 +22,7 @@ repeats:
 
 - what the exact AVX-512 kernel's time is made of: the same source compiled
   with its divisions made multiplications, without square roots, without
-  sines, without all three (wrong numbers, timing only).
+  sines, without all three (wrong numbers, timing only; not with ``--quick``).
 
 Run: python -m bench.bench_kernel [--repeats 7] [--tuning-repeats 1] [--skip-tuning]
      [--skip-scipy] [--skip-breakdown] [--quick] [--json FILE]
@@ -110,14 +110,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--skip-scipy", action="store_true")
     ap.add_argument("--skip-breakdown", action="store_true")
     ap.add_argument("--quick", action="store_true",
-                    help="one repeat of everything, a tuning of 3 cycles")
+                    help="one repeat, a tuning of 3 cycles, no main job, no breakdown")
     ap.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
     args = ap.parse_args(argv)
     record = Record("python -m bench.bench_kernel " + " ".join(sys.argv[1:] if argv is None
                                                               else argv))
     settings = TuningSettings(cycles=3) if args.quick else TuningSettings()
     if args.quick:
-        args.repeats, args.tuning_repeats = 1, 1
+        args.repeats, args.tuning_repeats, args.skip_breakdown = 1, 1, True
     isas = [i.name for i in reversed(vector_isas())]  # avx2 first
     print(f"CPU vector sets: {', '.join(isas) or 'none'}; {os.cpu_count()} cores; "
           f"medians over {args.repeats} interleaved repeats")
@@ -179,17 +179,19 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {k:14s} {v:6.2f} s  ({v / n_sims * 1e3:.2f} ms per simulation)")
         timings["tuning_s"] = dict(tt)
         results.update(tuning_cycles=settings.cycles, tuning_simulations=n_sims)
-        with tempfile.TemporaryDirectory() as out:
-            cmd = [sys.executable, "-m", "tuning.abc", "--out", out]
-            if not args.quick:  # the loops above have compiled the default kernel already
+        repeats.update(tuning=args.tuning_repeats)
+        if not args.quick:  # the main job has a benchmark of its own, bench.bench_main_job
+            with tempfile.TemporaryDirectory() as out:
+                cmd = [sys.executable, "-m", "tuning.abc", "--out", out]
                 subprocess.run(cmd, check=True, capture_output=True)  # warm the cache
-            wall = median_time(lambda: subprocess.run(cmd, check=True, capture_output=True),
-                               args.tuning_repeats)
-        print(f"  main job `python -m tuning.abc` (kernel auto = "
-              f"{configs['scalar exact 1T'].runner.kernel if not best else best}, exact), "
-              f"warm cache: {wall:.2f} s wall")
-        timings["main_job_s"] = wall
-        repeats.update(tuning=args.tuning_repeats, main_job=args.tuning_repeats)
+                wall = median_time(lambda: subprocess.run(cmd, check=True,
+                                                          capture_output=True),
+                                   args.tuning_repeats)
+            print(f"  main job `python -m tuning.abc` (kernel auto = "
+                  f"{configs['scalar exact 1T'].runner.kernel if not best else best}, exact), "
+                  f"warm cache: {wall:.2f} s wall")
+            timings["main_job_s"] = wall
+            repeats.update(main_job=args.tuning_repeats)
 
     if not args.skip_scipy:
         calls, timings["scipy"] = scipy_ratio(configs, isas, args.repeats)
