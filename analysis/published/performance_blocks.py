@@ -298,8 +298,8 @@ def _main_job_time(summaries: Summaries) -> str:
 def _readme_job_time(summaries: Summaries) -> str:
     s = summaries["bench_main_job"]
     job, _ = _jobs(summaries)
-    return (f"On {s['machine']['description']} it took {duration(job['median_s'])} with the "
-            f"compiled code cached (wall time, machine-dependent: the median of "
+    return (f"On {s['machine']['description']}, the main job took {duration(job['median_s'])} "
+            f"with the compiled code cached (wall time, machine-dependent: the median of "
             f"{len(job['times_s'])} run{'s' if len(job['times_s']) != 1 else ''} on "
             f"{s['machine']['date']}, load average "
             f"{s['machine']['load_average_before'][0]:.1f}; docs/performance.md).")

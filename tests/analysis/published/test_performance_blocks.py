@@ -140,7 +140,8 @@ def test_the_main_job_blocks_quote_its_runs(committed):
     text = find_block("perf_main_job_pdf").render(committed)
     assert f"| `python -m tuning.abc --quiet` | {duration(with_pdf['median_s'])} |" in text
     readme = find_block("readme_job_time").render(committed)
-    assert f"it took {duration(with_pdf['median_s'])} with the compiled code cached" in readme
+    assert (f"the main job took {duration(with_pdf['median_s'])} with the compiled code cached"
+            in readme)
     parts = find_block("perf_main_job_parts").render(committed)
     assert f"pages 1 to {len(s['machine']['timings']['parts']['pages_s'])}" in parts
 
