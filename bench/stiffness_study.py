@@ -8,7 +8,7 @@ the training square road for several steps, open and closed loop
 (:func:`model.verification.plant.step_errors`, the figures ``python -m model.verification plant``
 publishes).
 
-Run: python bench/stiffness_study.py
+Run: python -m bench.stiffness_study
 """
 
 from __future__ import annotations

@@ -12,7 +12,9 @@ runs without the physical limits in docs/results.md and docs/sweeps.md,
 :mod:`.roads_blocks` for docs/roads.md, :mod:`.comfort_blocks` for docs/comfort.md,
 :mod:`.rest_blocks` for the "Start at rest" sections of docs/comparison.md and
 docs/sweeps.md, :mod:`.model_blocks` for docs/model.md,
-:mod:`.abc_blocks` for docs/abc.md, :mod:`.tuning_blocks` for docs/tuning.md); this
+:mod:`.abc_blocks` for docs/abc.md, :mod:`.tuning_blocks` for docs/tuning.md,
+:mod:`.performance_blocks` for docs/performance.md, docs/fuzzy.md's benchmark and README.md's
+job time); this
 module only gathers them.
 """
 
@@ -23,6 +25,7 @@ from analysis.published.format import Block
 from analysis.published.lqr_blocks import LQR_BLOCKS
 from analysis.published.model_blocks import MODEL_BLOCKS
 from analysis.published.pareto_blocks import PARETO_BLOCKS
+from analysis.published.performance_blocks import PERFORMANCE_BLOCKS
 from analysis.published.readings_blocks import READINGS_BLOCKS
 from analysis.published.results_blocks import RESULTS_BLOCKS
 from analysis.published.sensitivity_blocks import SENSITIVITY_BLOCKS
@@ -41,7 +44,7 @@ BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPA
                              + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
                              + CROSSCHECK_BLOCKS + LIMITS_BLOCKS + ROADS_BLOCKS
                              + COMFORT_BLOCKS + REST_BLOCKS + MODEL_BLOCKS
-                             + ABC_BLOCKS + TUNING_BLOCKS)
+                             + ABC_BLOCKS + TUNING_BLOCKS + PERFORMANCE_BLOCKS)
 """Every block a page may quote."""
 
 

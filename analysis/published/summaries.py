@@ -16,10 +16,11 @@ from pathlib import Path
 from typing import Any, Callable
 
 from analysis.published.analysis_summaries import (comparison, figures_only, linear_plants,
+                                                   lqr_facts, model_verification, rest_start,
                                                    sensitivity, single_comparison,
                                                    sweep_pressures, sweeps_over_seeds)
+from analysis.published.bench_summaries import benchmark
 from analysis.published.checks_summaries import crosscheck, limits_off
-from analysis.published.analysis_summaries import lqr_facts, model_verification, rest_start
 from analysis.published.tuning_summaries import (abc_benchmarks, centre_bound, cost_seeds_run,
                                                  online_runs, optimiser_study, pareto_fronts,
                                                  pareto_mixed_fronts, pareto_seed_fronts,
@@ -44,7 +45,8 @@ SUMMARISERS: dict[str, Callable[[Path, bool], dict[str, Any]]] = {
     "road_checks": road_checks, "comfort_checks": comfort_checks,
     "lqr_facts": lqr_facts, "rest_start": rest_start,
     "model_verification": model_verification,
-    "training_road_ranges": training_road_ranges, "abc_benchmarks": abc_benchmarks}
+    "training_road_ranges": training_road_ranges, "abc_benchmarks": abc_benchmarks,
+    "benchmark": benchmark}
 """Summariser by name (:attr:`analysis.published.experiments.Experiment.summariser`)."""
 
 
