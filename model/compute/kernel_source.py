@@ -13,6 +13,8 @@ and writes it again for ``casadi_real`` a GCC vector of L doubles (L = 4 or
   signed zeros and NaN; a comparison gives 1.0 or 0.0 as ``(double)(x<y)``;
 - values that depend only on the constants ``c = [p; theta; h]`` are
   computed once per call (hoisting: same operations, same bits);
+- ``exp`` (the relief's stage factor, :func:`model.integrator.phi1`) is libm's
+  on each lane;
 - ``sin`` is libm's on each lane, remembered per call site and lane (an
   argument whose bits repeat, as a saturated friction law's does, reuses
   its sine), the sines of one RK stage in one out-of-line call; or with
@@ -70,7 +72,7 @@ class KernelArithmetic:
 
 _V = r"a\d+"
 _NUM = r"-?(?:\d+\.\d*|\.\d+|\d+)(?:e[-+]?\d+)?"
-_FUNCS1 = {"casadi_fabs", "casadi_sign", "casadi_sq", "sqrt", "sin"}
+_FUNCS1 = {"casadi_fabs", "casadi_sign", "casadi_sq", "sqrt", "sin", "exp"}
 _FUNCS2 = {"casadi_fmin", "casadi_fmax"}
 _BINARY = {"+", "-", "*", "/", "<", "<=", "==", "!="}
 
@@ -145,7 +147,7 @@ def _parse(source: str) -> tuple[list[_Value], list[tuple[int, int, int]]]:
 
 
 _COMPARE = {"<": "casadi_vlt", "<=": "casadi_vle", "==": "casadi_veq", "!=": "casadi_vne"}
-_CALL = {"sqrt": "casadi_vsqrt", "sin": "casadi_vsin"}
+_CALL = {"sqrt": "casadi_vsqrt", "sin": "casadi_vsin", "exp": "casadi_vexp"}
 
 
 def _expr(v: _Value, name, sine: str, site: int = 0) -> str:
@@ -169,6 +171,7 @@ def _expr(v: _Value, name, sine: str, site: int = 0) -> str:
 _SCALAR_TYPES = """typedef double casadi_real;
 static inline casadi_real casadi_vset(double x) { return x; }
 static inline casadi_real casadi_vsqrt(casadi_real x) { return sqrt(x); }
+static inline casadi_real casadi_vexp(casadi_real x) { return exp(x); }
 /* sin, remembered per call site: m = {last argument, its sine} (bits compared) */
 static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
   union { double d; long long i; } a, b;
@@ -201,6 +204,13 @@ static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
   int i;
   for (i=0; i<LANES; ++i) if (a[i] != b[i]) r[i] = sin(x[i]);
   m[0] = x; m[1] = r;
+  return r;
+}
+/* libm's exp lane by lane (the relief's stage factor: rare, so not remembered) */
+static inline casadi_real casadi_vexp(casadi_real x) {
+  casadi_real r = x;
+  int i;
+  for (i=0; i<LANES; ++i) r[i] = exp(x[i]);
   return r;
 }
 /* n of them at once (sites m, m + 2, ...), out of line: the step saves its
