@@ -233,7 +233,8 @@ def test_the_step_is_classical_rk4_to_the_bit_where_the_relief_is_closed(active_
     k2 = plant.ode(x + h / 2 * k1, u, d, p)
     k3 = plant.ode(x + h / 2 * k2, u, d, p)
     k4 = plant.ode(x + h * k3, u, d, p)
-    classical = ca.Function("classical", [x, u, d, p, h], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
+    x_next = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    classical = ca.Function("classical", [x, u, d, p, h], [x_next])
     rng = np.random.default_rng(3)
     c_par = P.to_vector()
     for _ in range(20):
