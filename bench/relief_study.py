@@ -1,8 +1,8 @@
 """Relief-valve integration study behind the default integrator (docs/model.md, relief).
 
 The relief valve adds the eigenvalue ``-sigma dQ_r/dP_L`` (``-sigma K_r`` on its
-linear branch) to each pressure equation: ``sigma K_r h`` = 13.5 at 1 ms for
-the catalogue-class gain ``K_r`` = 3e-10 m^3/(s Pa), beyond the 2.785 that
+linear branch) to each pressure equation: ``sigma K_r h`` = 14.4 at 1 ms for
+the catalogue-class gain ``K_r`` = 3.2e-10 m^3/(s Pa), beyond the 2.785 that
 classical RK4 keeps stable. This script measures the candidate ways of
 integrating it, side by side, on the run of docs/model.md that opens the
 reliefs (Fig. 13b: 0.1 Hz square road, 10 cm, 20 s, from each contender's
@@ -42,10 +42,13 @@ For each: peak ``|P_L|/P_s``, ``J`` (sum of the ISE of the five controlled
 points, the paper's eq. 20) at ``h`` = 1 ms and at ``h/2``, the error of the
 state against CVODES (rtol 1e-10) over the first 6 s (both road jumps,
 +A at 0 s and -2A at 5 s), and the wall time per step, all schemes timed in
-the same run, interleaved, medians of repeats. Writes ``--json``
-(default ``bench/relief_study.json``) with every number, and prints a table.
+the same run, interleaved, medians of repeats; then (block ``timing``) the
+model's step against today's classical RK4 with the former gain, for the
+compiled simulator and the batched lane kernel, 15 interleaved repeats.
+Writes ``--json`` (default ``bench/relief_study.json``) with every number and
+prints each row as it is measured.
 
-Run: python bench/relief_study.py [--quick] [--json PATH]
+Run: python bench/relief_study.py [--quick] [--timing-only] [--json PATH]
 """
 
 from __future__ import annotations

@@ -286,3 +286,29 @@ def test_linearisation_at_rest_is_unchanged(active):
     on, off = linearize(plant, P), linearize(plant, OFF)
     for name in ("A", "B", "E", "C", "D", "F"):
         np.testing.assert_array_equal(getattr(on, name), getattr(off, name), err_msg=name)
+
+
+def test_closed_loop_run_opening_the_reliefs_agrees_with_cvodes():
+    """The LQR at equal authority on a 10 cm step from rest (a Fig. 13b jump): the reliefs
+    open at the catalogue gain, and the model's 1 ms step gives CVODES's J and peak."""
+    from analysis.contenders import lqr
+    from model.controllers.lqr import DEFAULT_FORCE_BOUND
+    from model.feedback import CONTROLLED_POINTS
+    c = lqr(force_bound=DEFAULT_FORCE_BOUND)
+    sim = c.simulator()
+    road = square_road(time_grid(1.0, 1e-3), amplitude=0.1, frequency=0.1)
+    r = sim.run(road, P)
+    assert r.flags()["relief_active"] > 0
+    X = reference_states(sim.plant, road, P, controller=c.controller)
+    from model.simulation import disturbance_matrix
+    m = np.asarray(sim.plant.measurements.map(X.shape[0])(
+        X.T, disturbance_matrix(road, 0.0, 0.0), P.to_vector()))
+    rows = [sim.plant.measurement_index(n) for n in CONTROLLED_POINTS]
+    J_ref = np.sum(m[rows] ** 2) * 1e-3
+    J = sum(np.sum(r.output(n) ** 2) for n in CONTROLLED_POINTS) * 1e-3
+    assert J == pytest.approx(J_ref, rel=2e-3)           # 7e-4 measured
+    peak = np.abs(r.states[:, 16:]).max()
+    peak_ref = np.abs(X[:, 16:]).max()
+    assert peak == pytest.approx(peak_ref, rel=0.01)      # 8e-4 measured
+    assert 1.05 < peak_ref * PRESSURE_SCALE / P.hydraulics.P_s < 1.2
+    assert np.abs(r.states[:, :8] - X[:, :8]).max() < 2e-3 * np.abs(X[:, :8]).max()  # 9e-4
