@@ -45,10 +45,13 @@ state against CVODES (rtol 1e-10) over the first 6 s (both road jumps,
 the same run, interleaved, medians of repeats; then (block ``timing``) the
 model's step against today's classical RK4 with the former gain, for the
 compiled simulator and the batched lane kernel, 15 interleaved repeats.
-Writes ``--json`` (default ``bench/relief_study.json``) with every number and
-prints each row as it is measured.
+Prints each row as it is measured; ``--json FILE`` writes the record of
+:mod:`bench._timing`: peaks, J and the agreements in ``results``, every wall time
+and cost ratio with the machine in ``machine``. ``--quick`` runs the model's step,
+classical RK4 at both gains and the LQR alone on a 2 s road (a check of the
+script, not the study).
 
-Run: python bench/relief_study.py [--quick] [--timing-only] [--json PATH]
+Run: python -m bench.relief_study [--quick] [--json FILE]
 """
 
 from __future__ import annotations
@@ -56,8 +59,8 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import platform
 import statistics
+import sys
 import time
 from pathlib import Path
 from typing import Callable, Iterator
@@ -67,6 +70,7 @@ import numpy as np
 
 import model.integrator as integrator
 from analysis.contenders import abcf, lqr, rest_state
+from bench._timing import Record
 from model.controllers.abcf import ClosedLoopSettings
 from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.dynamics import PRESSURE_SCALE, Plant
@@ -77,8 +81,7 @@ from model.reference import reference_states
 from model.roads.profile import RoadProfile, time_grid
 from model.roads.profiles import square_road
 
-HERE = Path(__file__).parent
-MAIN_JOB = HERE.parent / "tests" / "tuning" / "data" / "main_job_seed0_centres.json"
+MAIN_JOB = Path(__file__).resolve().parent.parent / "tests" / "tuning" / "data" / "main_job_seed0_centres.json"
 REALISTIC_GAIN = Parameters().limits.relief_gain
 """m^3/(s Pa): the model's default, 20 L/min through the relief at a 10 % pressure rise of
 P_s (docs/model.md, limits)."""
@@ -176,8 +179,12 @@ def _classical_rk4(plant, x, u, d, p, h):
 _ORIGINAL_STEP = _classical_rk4
 
 
+QUICK_SCHEMES = ("rk4-small-gain", "rk4", "exp-rk4")
+"""The schemes of ``--quick``."""
+
+
 def schemes(quick: bool) -> dict[str, tuple[Step, dict]]:
-    """Name -> (step, parameter overrides)."""
+    """Name -> (step, parameter overrides); with ``quick`` only :data:`QUICK_SCHEMES`."""
     real = {"relief_gain": REALISTIC_GAIN}
     out = {
         "rk4-small-gain": (_classical_rk4, {"relief_gain": SMALL_GAIN}),
@@ -189,7 +196,7 @@ def schemes(quick: bool) -> dict[str, tuple[Step, dict]]:
         "clamp": (_clamp_step, {"relief_on": 0.0}),
         "rk4/14": (_rk4_substeps(14), real),
     }
-    return out
+    return {k: v for k, v in out.items() if k in QUICK_SCHEMES} if quick else out
 
 
 @contextlib.contextmanager
@@ -203,15 +210,17 @@ def integrated_by(step: Step) -> Iterator[None]:
         integrator.rk4_step = saved
 
 
-def contenders():
+def contenders(quick: bool = False):
+    """The main job's ABCF and the LQR at equal authority (the LQR alone with ``quick``)."""
     data = json.loads(MAIN_JOB.read_text())
     centres = np.array(data["centres_table3_layout"]).T
     cl = data["settings"]["closed_loop"]
     settings = ClosedLoopSettings()
     for key in ("gain_e", "gain_de", "actuator", "compensation", "valve_lag"):
         assert getattr(settings, key) == cl[key], key
-    return [abcf(centres, settings, source="main job seed 0", force_bound=DEFAULT_FORCE_BOUND),
+    both = [abcf(centres, settings, source="main job seed 0", force_bound=DEFAULT_FORCE_BOUND),
             lqr(force_bound=DEFAULT_FORCE_BOUND)]
+    return both[1:] if quick else both
 
 
 def fig13b_road(duration: float, dt: float, amplitude: float = 0.1) -> RoadProfile:
@@ -227,21 +236,25 @@ def peak_ratio(res, P_s: float) -> float:
     return float(np.abs(P).max() / P_s)
 
 
-def run_study(quick: bool) -> dict:
-    duration = 10.0 if quick else 20.0
-    ref_window = 2.0 if quick else 6.0
-    repeats = 3 if quick else 7
+def run_study(quick: bool) -> tuple[dict, dict]:
+    """Each scheme on the Fig. 13b point, at h and h/2, against CVODES, and its cost.
+
+    Returns the results and the wall times (``us_per_step``, ``cost_ratio`` against
+    classical RK4 at the small gain, CVODES's ``wall_s``) of each contender and scheme."""
+    duration = 2.0 if quick else 20.0
+    ref_window = 0.5 if quick else 6.0
+    repeats = 2 if quick else 7
     base = Parameters()
     P_s = base.hydraulics.P_s
-    out: dict = {"about": __doc__.split("\n\n")[0], "machine": platform.platform(),
-                 "road": {"kind": "square", "frequency_Hz": 0.1, "amplitude_m": 0.1,
+    walls: dict = {}
+    out: dict = {"road": {"kind": "square", "frequency_Hz": 0.1, "amplitude_m": 0.1,
                           "duration_s": duration, "h_s": 1e-3},
                  "realistic_gain": REALISTIC_GAIN, "small_gain": SMALL_GAIN,
                  "sigma_K_h": base.hydraulics.sigma * REALISTIC_GAIN * 1e-3,
                  "reference": {"kind": "cvodes", "rtol": 1e-10, "atol": 1e-12,
                                "window_s": ref_window},
-                 "contenders": {}}
-    for c in contenders():
+                 "repeats": repeats, "contenders": {}}
+    for c in contenders(quick):
         x0 = rest_state(c)
         entry: dict = {}
         sims = {}
@@ -276,8 +289,8 @@ def run_study(quick: bool) -> dict:
         Pref = np.abs(X[:, s]).max() * PRESSURE_SCALE / P_s
         zs = _controlled(sims["exp-rk4"][0].plant, X, road, par)
         J_ref = float(np.sum(zs ** 2) * 1e-3)
-        entry["cvodes"] = {"J_window": J_ref, "peak_window": float(Pref),
-                           "wall_s": ref_wall}
+        entry["cvodes"] = {"J_window": J_ref, "peak_window": float(Pref)}
+        wall: dict = {"cvodes_wall_s": ref_wall}
         for name, (sim, _, p_s) in sims.items():
             if name == "rk4-small-gain":
                 continue
@@ -306,24 +319,29 @@ def run_study(quick: bool) -> dict:
                 times[name].append((time.perf_counter() - t0) / road.t.size)
         base_t = statistics.median(times["rk4-small-gain"])
         for name, ts in times.items():
-            entry[name]["us_per_step"] = 1e6 * statistics.median(ts)
-            entry[name]["cost_ratio"] = statistics.median(ts) / base_t
+            wall[name] = {"us_per_step": 1e6 * statistics.median(ts),
+                          "cost_ratio": statistics.median(ts) / base_t}
         out["contenders"][c.name] = entry
-    return out
+        walls[c.name] = wall
+    return out, walls
 
 
-def every_limit_run(quick: bool) -> dict:
-    """Each scheme on the run hitting every limit, against CVODES; and the energy test."""
+def every_limit_run(quick: bool) -> tuple[dict, dict]:
+    """Each scheme on the run hitting every limit, against CVODES; and the energy test.
+
+    Returns the results and CVODES's wall times; with ``quick`` the run lasts 0.6 s at
+    h alone and the energy test 0.5 s."""
     from model.simulation import Simulator
     par = Parameters().with_overrides({"relief_gain": REALISTIC_GAIN})
-    out: dict = {}
+    duration = 0.6 if quick else 1.2
+    out: dict = {"duration_s": duration}
     refs = {}
-    for dt in (1e-3, 5e-4):
-        road = square_road(time_grid(1.2, dt), amplitude=0.1, frequency=1.0)
+    for dt in ((1e-3,) if quick else (1e-3, 5e-4)):
+        road = square_road(time_grid(duration, dt), amplitude=0.1, frequency=1.0)
         t0 = time.perf_counter()
-        refs[dt] = (road, reference_states(Simulator(active=True).plant, road, par), 
+        refs[dt] = (road, reference_states(Simulator(active=True).plant, road, par),
                     time.perf_counter() - t0)
-    out["cvodes_wall_s"] = {f"h{dt * 1e3:g}ms": refs[dt][2] for dt in refs}
+    walls = {f"cvodes_h{dt * 1e3:g}ms_s": refs[dt][2] for dt in refs}
     for name, (step, over) in schemes(quick).items():
         p_s = Parameters().with_overrides(over)
         with integrated_by(step):
@@ -346,19 +364,19 @@ def every_limit_run(quick: bool) -> dict:
                         "pressure_rms_error_over_peak": float(
                             np.sqrt(np.mean(e[:, s_p] ** 2)) / np.abs(X[:, s_p]).max()),
                         "relief_fraction": r.flags()["relief_active"]}
-        row["energy_max_rise_over_E0"] = _energy_rise(valve, p_s)
+        row["energy_max_rise_over_E0"] = _energy_rise(valve, p_s, 0.5 if quick else 3.0)
         out[name] = row
         print("every limit", name, row, flush=True)
-    return out
+    return out, walls
 
 
-def _energy_rise(sim, par: Parameters) -> float | str:
+def _energy_rise(sim, par: Parameters, duration: float) -> float | str:
     plant = sim.plant
     x0 = np.zeros(plant.nx)
     x0[0], x0[3:7], x0[7], x0[8] = 0.05, [0.09, -0.05, 0.06, -0.13], -0.02, -0.5
     P_s = par.hydraulics.P_s
     x0[16:21] = np.array([1.3, -1.2, 0.5, 1.1, -1.4]) * P_s / PRESSURE_SCALE
-    t = time_grid(3.0, 1e-3)
+    t = time_grid(duration, 1e-3)
     road = RoadProfile(t, np.zeros((t.size, 4)), np.zeros((t.size, 4)), "flat")
     try:
         r = sim.run(road, par, x0=x0)
@@ -371,7 +389,7 @@ def _energy_rise(sim, par: Parameters) -> float | str:
     return float(np.diff(E).max() / E[0])
 
 
-def timing(repeats: int) -> dict:
+def timing(repeats: int, quick: bool = False) -> dict:
     """Wall time per step of the model's step against classical RK4 ("today's"), side by
     side in one run, interleaved, medians: the compiled simulator (states only) on one run
     and the batched cost runner of tuning and the sweeps (lane kernel) on 8 runs, for the
@@ -380,8 +398,8 @@ def timing(repeats: int) -> dict:
     par_new = Parameters()
     par_old = Parameters().with_overrides({"relief_gain": SMALL_GAIN})
     out: dict = {"repeats": repeats}
-    road = fig13b_road(20.0, 1e-3)
-    for c in contenders():
+    road = fig13b_road(2.0 if quick else 20.0, 1e-3)
+    for c in contenders(quick):
         x0 = rest_state(c)
         runs = {}
         for name, step, par in (("classical rk4, K_r = 2.2e-11", _classical_rk4, par_old),
@@ -424,25 +442,38 @@ def _controlled(plant: Plant, X: np.ndarray, road: RoadProfile, par: Parameters)
     return M[rows, :].T
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="10 s road, 2 s reference, 3 repeats")
-    ap.add_argument("--json", type=Path, default=HERE / "relief_study.json")
-    ap.add_argument("--timing-only", action="store_true",
-                    help="measure only the cost per step and update that block of --json")
-    args = ap.parse_args()
-    if args.timing_only:
-        data = json.loads(args.json.read_text()) if args.json.exists() else {}
-        data["timing"] = timing(5 if args.quick else 15)
-        args.json.write_text(json.dumps(data, indent=1) + "\n")
-        print(f"wrote {args.json}")
-        return
-    data = run_study(args.quick)
-    data["every_limit"] = every_limit_run(args.quick)
-    data["timing"] = timing(5 if args.quick else 15)
-    args.json.write_text(json.dumps(data, indent=1) + "\n")
-    print(f"wrote {args.json}")
+def main(argv: list[str] | None = None) -> int:
+    """Run the study, print its rows and, with ``--json``, write its record.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (``sys.argv[1:]`` when omitted).
+
+    Returns
+    -------
+    int
+        Exit status, 0.
+    """
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="the model's step and classical RK4, the LQR, a 2 s road")
+    ap.add_argument("--json", type=Path, help="also write the numbers to this JSON file")
+    args = ap.parse_args(argv)
+    record = Record("python -m bench.relief_study " + " ".join(sys.argv[1:] if argv is None
+                                                              else argv))
+    results, walls = run_study(args.quick)
+    results["every_limit"], limit_walls = every_limit_run(args.quick)
+    repeats = 2 if args.quick else 15
+    timed = timing(repeats, args.quick)
+    results["timing"] = {"kernel": {n: e["kernel"] for n, e in timed.items() if n != "repeats"}}
+    record.write(args.json, results,
+                 {"schemes": walls, "every_limit": limit_walls,
+                  "model_against_classical": {n: {k: v for k, v in e.items() if k != "kernel"}
+                                              for n, e in timed.items() if n != "repeats"}},
+                 {"schemes": results["repeats"], "model_against_classical": repeats})
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())
