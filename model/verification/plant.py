@@ -182,7 +182,9 @@ def step_errors(parameters: Parameters | None = None,
         ``steps_s`` (the steps [s]) and ``runs[name]``: one entry per step,
         ``position_error`` (largest position error over the largest displacement
         [-]) and, for an active run, ``force_error_N`` (largest error of ``A_p P_L``
-        [N]); both None when RK4 diverged at that step.
+        [N]) and ``relief_active`` (the fraction of time a relief was open [-]: the
+        training road opens none, so a run that opens one is an unstable one the
+        reliefs hold at their cap); all None when RK4 diverged at that step.
     """
     parameters = parameters or Parameters()
     sims = _simulators()
@@ -196,12 +198,13 @@ def step_errors(parameters: Parameters | None = None,
         for h in steps:
             road = square_road(time_grid(period, h))
             try:
-                states = sim.run(road, parameters).states
+                result = sim.run(road, parameters)
             except SimulationError:
-                states = None
-            if states is None or not np.all(np.isfinite(states)):
+                result = None
+            if result is None or not np.all(np.isfinite(result.states)):
                 rows.append({"position_error": None, "force_error_N": None})
                 continue
+            states = result.states
             ref = reference_states(sim.plant, road, parameters, controller=sim.controller)
             q = slice(0, N_POSITIONS)
             row = {"position_error": float(np.abs(states[:, q] - ref[:, q]).max()
@@ -210,6 +213,7 @@ def step_errors(parameters: Parameters | None = None,
                 p_L = _pressure_columns(sim.plant)
                 row["force_error_N"] = float(np.abs(states[:, p_L] - ref[:, p_L]).max()
                                              * PRESSURE_SCALE * A_p)
+                row["relief_active"] = result.flags()["relief_active"]
             rows.append(row)
         out[name] = rows
     return {"steps_s": steps, "runs": out}

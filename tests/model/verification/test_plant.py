@@ -77,12 +77,16 @@ def test_the_training_road_lifts_only_the_rear_tyres_and_touches_no_other_limit(
     assert 0 < abs(t["passive_cost_change"]) < 1e-3
 
 
-def test_rk4_errors_grow_with_the_step_and_the_active_plant_diverges_at_4_ms():
+def test_rk4_errors_grow_with_the_step_and_the_active_plant_runs_away_at_4_ms():
+    """At 4 ms the force loop is beyond RK4's stability: its pressures run away until the
+    reliefs open and hold them at their cap (the exponential stages stay stable there), so
+    the run ends with an error the size of the response instead of diverging."""
     e = step_errors(steps_per_period=(3000, 750), runs=("active",))
     fine, coarse = e["runs"]["active"]
     assert 0 < fine["position_error"] < 2e-4
     assert fine["force_error_N"] < 1e-6           # zero force commands: the pressures stay 0
-    assert coarse == {"position_error": None, "force_error_N": None}
+    assert fine["relief_active"] == 0.0
+    assert coarse["relief_active"] > 0 and coarse["position_error"] > 0.5
 
 
 def test_stops_stiffen_with_penetration_and_stay_below_the_hydraulic_spring():
