@@ -28,7 +28,7 @@ import casadi as ca
 __all__ = ["PRESSURE_SCALE", "SQRT_FLOOR", "FRICTION_SMOOTHING_RATE", "FRICTION_SMOOTHING_SPAN",
            "ACTUATORS", "signed_sqrt_flow", "hydraulic_force", "friction_force",
            "load_pressure_rate", "force_tracking_opening", "saturate_opening",
-           "valve_lag_rate", "relief_flow", "relief_slope"]
+           "valve_lag_rate", "relief_flow"]
 
 PRESSURE_SCALE = 1e6
 """Load pressures are states in MPa: ``P_L [Pa] = PRESSURE_SCALE * p_L``."""
@@ -190,44 +190,6 @@ def relief_flow(P_L: ca.SX, P_s: ca.SX, *, crack: ca.SX, band: ca.SX, gain: ca.S
     e1 = ca.fmin(e, w)
     Q = on * gain * ca.sign(P_L) * (e1 * e1 / (2 * w) + (e - e1))
     return Q, on * (e > 0)
-
-
-def relief_slope(P_L: ca.SX, P_s: ca.SX, *, crack: ca.SX, band: ca.SX, gain: ca.SX,
-                 on: ca.SX) -> ca.SX:
-    r"""Slope ``dQ_r/dP_L`` of the relief flow of :func:`relief_flow`.
-
-    .. math::
-
-        \frac{dQ_r}{dP_L} = \mathrm{on}\, K_r \frac{\min(e, w)}{w} \ge 0
-
-    exactly zero below the cracking pressure, rising over the onset band to
-    ``K_r`` on the linear branch. In eq. 6 the relief adds ``-sigma dQ_r/dP_L``
-    to the pressure's own rate: the stiff eigenvalue that the integrator treats
-    linearly implicitly (:func:`model.integrator.rk4_step`).
-
-    Parameters
-    ----------
-    P_L : casadi.SX
-        Load pressure [Pa].
-    P_s : casadi.SX
-        Supply pressure [Pa].
-    crack : casadi.SX
-        Cracking pressure over the supply pressure ``r_c`` [-].
-    band : casadi.SX
-        Width of the quadratic onset over the supply pressure [-].
-    gain : casadi.SX
-        Flow gain ``K_r`` of the open relief [m^3/(s Pa)].
-    on : casadi.SX
-        1 with the relief valve, 0 without.
-
-    Returns
-    -------
-    casadi.SX
-        The slope [m^3/(s Pa)].
-    """
-    w = band * P_s
-    e = ca.fmax(ca.fabs(P_L) - crack * P_s, 0)
-    return on * gain * ca.fmin(e, w) / w
 
 
 def force_tracking_opening(F_d: ca.SX, F_h: ca.SX, P_L: ca.SX, v: ca.SX, *, A_p: ca.SX,

@@ -104,14 +104,6 @@ class Plant:
         is not included.
     state_names, input_names, disturbance_names, output_names, measurement_names : tuple of str
         Names of the entries of ``x``, ``u``, ``d``, ``y`` and ``m``, in order.
-    stiff_states : tuple of int
-        Indices of the states with a stiff diagonal rate (the load pressures
-        of the active plant; none for the passive one).
-    stiff_rate : casadi.Function or None
-        ``(x, p) -> lambda``: the stiff part of each of those states' own rate
-        ``d(dx_i/dt)/dx_i`` [1/s], ``-sigma dQ_r/dP_L`` of the relief valve
-        (:func:`model.actuator.relief_slope`; 0 where the relief is closed),
-        which :func:`model.integrator.rk4_step` treats linearly implicitly.
     """
 
     active: bool
@@ -127,8 +119,6 @@ class Plant:
     disturbance_names: tuple[str, ...]
     output_names: tuple[str, ...]
     measurement_names: tuple[str, ...]
-    stiff_states: tuple[int, ...] = ()
-    stiff_rate: ca.Function | None = None
 
     @property
     def nx(self) -> int:
@@ -258,10 +248,6 @@ class _ActiveSuspension:
                                             on=P.relief_on)
         dP_L = hydraulic.load_pressure_rate(P.beta, P.sigma, P.A_p, gamma, P_L, v_d, x_v, root,
                                             Q_r)
-        # the relief's own rate d(dP_L/dt)/dP_L [1/s]: the stiff eigenvalue -sigma dQ_r/dP_L
-        self.relief_rate = -P.sigma * hydraulic.relief_slope(
-            P_L, P.P_s, crack=P.relief_crack, band=P.relief_band, gain=P.relief_gain,
-            on=P.relief_on)
         F_f = hydraulic.friction_force(P.mu, v_d)
         self.force = F_h - F_f  # F_i = F_h,i - F_f,i [N] (eq. 4), pushing the body up
         self.xdot = [dP_L / PRESSURE_SCALE]
@@ -398,8 +384,6 @@ def build_plant(
     extra_outputs: list[tuple[str, ca.SX]] = []
     extra_meas: list[tuple[str, ca.SX]] = []
     xdot_extra: list[ca.SX] = []
-    stiff_states: tuple[int, ...] = ()
-    stiff_rate = None
 
     if active:
         act = _ActiveSuspension(P, actuator, valve_lag, compensation, v_d)
@@ -409,8 +393,6 @@ def build_plant(
         xdot_extra += act.xdot
         extra_outputs += act.outputs
         extra_meas += act.measurements
-        stiff_states = tuple(range(2 * N_POSITIONS, 2 * N_POSITIONS + N_ACTUATORS))
-        stiff_rate = act.relief_rate
     else:
         u = ca.SX.sym("u", 0)
         input_names = []
@@ -467,9 +449,6 @@ def build_plant(
                  + P.stops_on * (stop_energy(e_bump, k_stop, P.stop_progression)
                                  + stop_energy(e_reb, k_stop, P.stop_progression)))
 
-    if stiff_rate is not None:
-        stiff_rate = ca.Function("vehicle_stiff_rate", [x, p], [stiff_rate], ["x", "p"],
-                                 ["lambda"])
     y = ca.vertcat(*[ca.SX(e) for _, e in outputs])
     m = ca.vertcat(*[ca.SX(e) for _, e in measurements])
     return Plant(
@@ -487,8 +466,6 @@ def build_plant(
         disturbance_names=DISTURBANCE_NAMES,
         output_names=tuple(n for n, _ in outputs),
         measurement_names=tuple(n for n, _ in measurements),
-        stiff_states=stiff_states,
-        stiff_rate=stiff_rate,
     )
 
 

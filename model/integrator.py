@@ -19,9 +19,8 @@ import casadi as ca
 
 from model.dynamics import Plant
 
-__all__ = ["Controller", "Stepper", "CostStepper", "rk4_step", "phi1", "make_stepper",
-           "make_cost_stepper", "plant_parameter_index", "DEFAULT_STEP", "CHUNK_STEPS",
-           "ACCUMULATOR_FLAGS", "PHI_SERIES_BOUND"]
+__all__ = ["Controller", "Stepper", "CostStepper", "rk4_step", "make_stepper", "make_cost_stepper",
+           "plant_parameter_index", "DEFAULT_STEP", "CHUNK_STEPS", "ACCUMULATOR_FLAGS"]
 
 DEFAULT_STEP = 1e-3
 """The one default integration step, 1 ms [s] (the integrator study in docs/model.md);
@@ -101,57 +100,8 @@ class Stepper:
         return int(self.step.size1_in(3))
 
 
-PHI_SERIES_BOUND = 1e-3
-"""Below this ``|h lambda|`` the stage factor ``phi_1`` is its series
-``1 + z/2 + z^2/6 + z^3/24`` (error below ``z^4/120`` = 1e-14), above it
-``(e^z - 1)/z`` (relative error about 1e-16/|z|, 1e-13 at the bound)."""
-
-
-def phi1(z: ca.SX) -> ca.SX:
-    """``phi_1(z) = (e^z - 1)/z`` for ``z <= 0``, exactly 1.0 at ``z = 0``, branch-free.
-
-    Parameters
-    ----------
-    z : casadi.SX
-        ``h lambda`` [-], ``<= 0``.
-
-    Returns
-    -------
-    casadi.SX
-        ``phi_1(z)`` in ``(0, 1]`` [-]: the series ``1 + z/2 + z^2/6 + z^3/24`` for
-        ``|z| <`` :data:`PHI_SERIES_BOUND`, else ``(e^z - 1)/z``, chosen by a
-        comparison (1.0 or 0.0) so that the lane kernels compute it as CasADi does.
-    """
-    far = z < -PHI_SERIES_BOUND
-    zs = ca.fmin(z, -PHI_SERIES_BOUND)
-    return far * ((ca.exp(zs) - 1) / zs) + (1 - far) * (1 + z / 2 + z * z / 6 + z * z * z / 24)
-
-
 def rk4_step(plant: Plant, x: ca.SX, u: ca.SX, d: ca.SX, p: ca.SX, h: ca.SX) -> ca.SX:
-    r"""One Runge-Kutta step of the plant with ``u`` and ``d`` held over it.
-
-    Classical RK4, with the stage rates of the plant's stiff states (the load
-    pressures, :attr:`model.dynamics.Plant.stiff_states`) multiplied by
-    ``phi_1(h lambda) = (e^{h lambda} - 1)/(h lambda)`` at the stage,
-    ``lambda <= 0`` their stiff diagonal rate
-    (:attr:`model.dynamics.Plant.stiff_rate`, the relief valve's
-    ``-sigma dQ_r/dP_L``):
-
-    .. math::
-
-        k_j = \varphi_1(h \lambda(x_j))\, f(x_j) \ \text{(stiff states)}, \quad
-        x_j = x_n + c_j h k_{j-1}, \qquad
-        x_{n+1} = x_n + \frac{h}{6} (k_1 + 2 k_2 + 2 k_3 + k_4)
-
-    Each stage takes the increment of the exact flow of its own linearised
-    stiff part (an exponential-Euler stage): on ``x' = lambda x`` a stage sees
-    ``w = e^z - 1`` instead of ``z = h lambda``, ``w`` lies in ``(-1, 0]`` for
-    every ``z <= 0``, inside RK4's stability interval ``[-2.785, 0]``, so the
-    step is stable for any relief gain, and a stage never carries a pressure
-    across its equilibrium. The equilibria are those of the plant (``k_j = 0``
-    where ``f = 0``). Where the relief is closed ``lambda`` is exactly 0,
-    ``phi_1`` is exactly 1.0 and the step is classical RK4 to the last bit
-    (docs/model.md, integrator).
+    """One classical Runge-Kutta step of the plant with ``u`` and ``d`` held over it.
 
     Parameters
     ----------
@@ -174,18 +124,10 @@ def rk4_step(plant: Plant, x: ca.SX, u: ca.SX, d: ca.SX, p: ca.SX, h: ca.SX) -> 
     casadi.SX
         The state after the step.
     """
-    def rate(s: ca.SX) -> ca.SX:
-        f = plant.ode(s, u, d, p)
-        if not plant.stiff_states:
-            return f
-        a, b = plant.stiff_states[0], plant.stiff_states[-1] + 1
-        stiff = f[a:b] * phi1(h * plant.stiff_rate(s, p))
-        return ca.vertcat(f[:a], stiff, f[b:])
-
-    k1 = rate(x)
-    k2 = rate(x + h / 2 * k1)
-    k3 = rate(x + h / 2 * k2)
-    k4 = rate(x + h * k3)
+    k1 = plant.ode(x, u, d, p)
+    k2 = plant.ode(x + h / 2 * k1, u, d, p)
+    k3 = plant.ode(x + h / 2 * k2, u, d, p)
+    k4 = plant.ode(x + h * k3, u, d, p)
     return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 

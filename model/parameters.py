@@ -357,12 +357,8 @@ class Limits:
         grows as ``e^2 / (2 w)`` for the first ``w = relief_band P_s`` past
         cracking, then linearly.
     relief_gain : float
-        Flow gain ``K_r`` of the open relief [m^3/(s Pa)]: a direct-acting
-        relief that passes the servo-valve's 20 L/min with a pressure rise of
-        10 % of ``P_s``, the most a type-tested relief may rise at its rated
-        flow (docs/model.md, limits); ``sigma K_r h`` = 14.5 at 1 ms, which the
-        integrator's linearly implicit pressures keep stable
-        (:func:`model.integrator.rk4_step`).
+        Flow gain ``K_r`` of the open relief [m^3/(s Pa)]: the largest the RK4
+        step of 1 ms integrates stably and accurately (``sigma K_r h`` = 1).
     stops_on : float
         Bump and rebound stops (1) or free travel without end (0).
     travel_bump, travel_rebound : tuple of 5 float
@@ -385,7 +381,7 @@ class Limits:
     relief_on: float = 1.0
     relief_crack: float = 1.0
     relief_band: float = 0.05
-    relief_gain: float = 3.2e-10
+    relief_gain: float = 2.2e-11
     stops_on: float = 1.0
     travel_bump: tuple[float, ...] = (0.08,) * N_WHEELS + (0.05,)
     travel_rebound: tuple[float, ...] = (0.10,) * N_WHEELS + (0.05,)

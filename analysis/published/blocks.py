@@ -14,7 +14,7 @@ runs without the physical limits in docs/results.md and docs/sweeps.md,
 docs/sweeps.md, :mod:`.model_blocks` for docs/model.md,
 :mod:`.abc_blocks` for docs/abc.md, :mod:`.tuning_blocks` for docs/tuning.md,
 :mod:`.performance_blocks` for docs/performance.md, docs/fuzzy.md's benchmark and README.md's
-job time), :mod:`.relief_blocks` for docs/model.md's open relief; this
+job time); this
 module only gathers them.
 """
 
@@ -37,7 +37,6 @@ from analysis.published.comfort_blocks import COMFORT_BLOCKS
 from analysis.published.rest_blocks import REST_BLOCKS
 from analysis.published.abc_blocks import ABC_BLOCKS
 from analysis.published.tuning_blocks import TUNING_BLOCKS
-from analysis.published.relief_blocks import RELIEF_BLOCKS
 
 __all__ = ["BLOCKS", "find_block"]
 
@@ -45,8 +44,7 @@ BLOCKS: tuple[Block, ...] = (RESULTS_BLOCKS + SWEEPS_BLOCKS + LQR_BLOCKS + COMPA
                              + READINGS_BLOCKS + PARETO_BLOCKS + SENSITIVITY_BLOCKS
                              + CROSSCHECK_BLOCKS + LIMITS_BLOCKS + ROADS_BLOCKS
                              + COMFORT_BLOCKS + REST_BLOCKS + MODEL_BLOCKS
-                             + ABC_BLOCKS + TUNING_BLOCKS + PERFORMANCE_BLOCKS
-                             + RELIEF_BLOCKS)
+                             + ABC_BLOCKS + TUNING_BLOCKS + PERFORMANCE_BLOCKS)
 """Every block a page may quote."""
 
 

@@ -121,10 +121,7 @@ BENCHMARKS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
      "on 1 and 2 threads, whole tunings, SciPy, the exact kernel's breakdown",
      ("--repeats", "9", "--tuning-repeats", "3")),
     ("bench_main_job", "the main job python -m tuning.abc, warm cache, with and without its "
-     "PDF report, and its parts", ("--repeats", "5", "--no-pdf", "--parts")),
-    ("relief_study", "the integrations of the open relief valve side by side: peaks, J at h "
-     "and h/2, CVODES, the every-limit run, the energy test, cost per step (docs/model.md)",
-     ()))
+     "PDF report, and its parts", ("--repeats", "5", "--no-pdf", "--parts")))
 """The benchmarks of ``bench/`` (``python -m bench.<name>``), published as experiments: name,
 title and the options of the full form (each median over the repeats docs/performance.md
 quotes). Their summaries keep every wall time in ``machine``; a full run on a quiet machine

@@ -85,28 +85,18 @@ def _derived(summaries: Summaries) -> str:
 
 def _relief(summaries: Summaries) -> str:
     r = _figures(summaries, "relief")
-    beyond = r["step_product"] > r["rk4_limit"]
-    caps = " and ".join(f"{c['ratio']:.3f} `P_s` at {c['speed_m_s']:g} m/s "
-                        f"({'in the onset' if c['branch'] == 'onset' else 'on the linear branch'})"
-                        for c in r["caps"])
     return (f"With these settings the onset is `w` = {r['band_Pa'] / 1e6:.2f} MPa wide and "
             f"`K_r` = {scientific(r['gain'], 1)} m^3/(s Pa) passes "
-            f"{r['gain_l_min_per_MPa']:.1f} L/min per MPa; a relief passing the valve's "
+            f"{r['gain_l_min_per_MPa']:.1f} L/min per MPa. The relief adds the eigenvalue "
+            f"`-sigma K_r` = -{r['eigenvalue_abs']:.0f} 1/s to the pressure equation: "
+            f"`sigma K_r h` = {r['step_product']:.2f} at `h` = {r['step_s'] * 1e3:g} ms, where "
+            f"RK4 needs less than {r['rk4_limit']:g}. A cross-port relief passing the valve's "
             f"full flow ({r['valve_flow_m3_s'] * 6e4:.1f} L/min at `P_s`) with a "
-            f"{percent(r['override'], 0)} % override has {scientific(r['catalogue_gain'], 1)} "
-            f"m^3/(s Pa), {r['catalogue_ratio']:.2f} times `K_r`. The relief adds the "
-            f"eigenvalue `-sigma K_r` = -{grouped(r['eigenvalue_abs'])} 1/s to the pressure "
-            f"equation (time constant {r['time_constant_s'] * 1e3:.2f} ms): `sigma K_r h` = "
-            f"{r['step_product']:.2f} at `h` = {r['step_s'] * 1e3:g} ms, "
-            + (f"{r['step_product'] / r['rk4_limit']:.1f} times the {r['rk4_limit']:g} classical "
-               f"RK4 keeps stable (the integrator's exponential pressure stages, section "
-               f"Integrator)." if beyond else
-               f"within the {r['rk4_limit']:g} classical RK4 keeps stable.")
-            + f" A piston driven against a shut valve settles where the relief flow and the "
-            f"leakage take the piston flow: {caps}; on the linear branch (`|v|` above "
-            f"{r['linear_from_speed_m_s']:.2f} m/s) the cap rises by "
-            f"{r['cap_per_speed_Pa'] / 1e6:.3f} MPa per {r['piston_speed_m_s']:g} m/s "
-            f"(`A_p |v| / K_r`).")
+            f"{percent(r['override'], 0)} % override would have "
+            f"{scientific(r['catalogue_gain'], 1)} m^3/(s Pa), {r['catalogue_ratio']:.1f} times "
+            f"more, which RK4 at {r['step_s'] * 1e3:g} ms cannot integrate. A piston driven at "
+            f"{r['piston_speed_m_s']:g} m/s against a shut valve is capped "
+            f"{r['cap_per_speed_Pa'] / 1e6:.2f} MPa above `P_cr + w/2` (`A_p |v| / K_r`).")
 
 
 def _stops(summaries: Summaries) -> str:
@@ -145,29 +135,15 @@ def _contact(summaries: Summaries) -> str:
 def _hard_run(summaries: Summaries) -> str:
     h = _figures(summaries, "hard_run")
     road, f = h["road"], h["flags"]
-    text = (f"The run: a {road['amplitude'] * 1e2:g} cm, {road['frequency']:g} Hz square road "
+    return (f"The run: a {road['amplitude'] * 1e2:g} cm, {road['frequency']:g} Hz square road "
             f"for {road['duration']:g} s at {road['step_s'] * 1e3:g} ms with zero force commands; "
             f"valves saturated {percent(f['valve_saturated'], 0)} % of the time, reliefs open "
             f"{percent(f['relief_active'], 0)} %, stops {percent(f['on_stop'], 0)} %, a wheel "
-            f"airborne {percent(f['airborne'], 0)} %")
-    if "reference_peak_ratio" in h:
-        text += f", peak `|P_L|` {h['reference_peak_ratio']:.2f} `P_s` (CVODES)"
-    text += (f". Against CVODES (tolerance {h['rtol']:g}) the RK4 positions agree to "
-             f"{scientific(h['position_error'], 1)} m and the rates to "
-             f"{scientific(h['rate_error'], 1)} m/s (peaks {h['position_peak']:.2f} m and "
-             f"{h['rate_peak']:.1f} m/s), the pressures to "
-             f"{percent(h['pressure_error_ratio'])} % of their peak")
-    if "pressure_rms_error_ratio" in h:
-        text += (f" at the worst sample and to {percent(h['pressure_rms_error_ratio'])} % in RMS; "
-                 f"{percent(h['pressure_outlier_fraction'])} % of the samples differ by more "
-                 f"than {percent(h['outlier_threshold'], 0)} % of the peak")
-    half = h.get("half_step")
-    if half:
-        text += (f". At {half['step_s'] * 1e3:g} ms: {scientific(half['position_error'], 1)} m, "
-                 f"{scientific(half['rate_error'], 1)} m/s, "
-                 f"{percent(half['pressure_error_ratio'])} % (worst sample) and "
-                 f"{percent(half['pressure_rms_error_ratio'])} % (RMS)")
-    return text + "."
+            f"airborne {percent(f['airborne'], 0)} %. Against CVODES (tolerance {h['rtol']:g}) "
+            f"the RK4 positions agree to {scientific(h['position_error'], 1)} m and the rates to "
+            f"{scientific(h['rate_error'], 1)} m/s (peaks {h['position_peak']:.2f} m and "
+            f"{h['rate_peak']:.1f} m/s), the pressures to {percent(h['pressure_error_ratio'])} % "
+            f"of their peak.")
 
 
 def _episodes(wheels: Mapping[str, Any]) -> str:
@@ -243,8 +219,6 @@ def _step_errors(summaries: Summaries) -> str:
         value = row.get(key)
         if value is None:
             return "unstable" if key == "position_error" else "-"
-        if row.get("relief_active"):
-            return "unstable (held at the reliefs' cap)" if key == "position_error" else "-"
         return f"{value:.2g} N" if key == "force_error_N" else scientific(value, 1)
 
     rows = ["| h [ms] | passive | active, zero force command | active + linear corner "
@@ -254,8 +228,7 @@ def _step_errors(summaries: Summaries) -> str:
                     f"| {cell(runs['feedback'][i])} | {cell(runs['feedback'][i], 'force_error_N')} |")
     at = min(range(len(e["steps_s"])), key=lambda i: abs(e["steps_s"][i] - 1e-3))
     worst = max(runs[n][at]["position_error"] for n in runs
-                if runs[n][at]["position_error"] is not None
-                and not runs[n][at].get("relief_active"))
+                if runs[n][at]["position_error"] is not None)
     return ("\n".join(rows) + f"\n\nAt h = {e['steps_s'][at] * 1e3:.4f} ms the largest "
             f"displacement error is {scientific(worst, 1)} of the response.")
 

@@ -13,9 +13,6 @@ and writes it again for ``casadi_real`` a GCC vector of L doubles (L = 4 or
   signed zeros and NaN; a comparison gives 1.0 or 0.0 as ``(double)(x<y)``;
 - values that depend only on the constants ``c = [p; theta; h]`` are
   computed once per call (hoisting: same operations, same bits);
-- ``exp`` (the relief's stage factor, :func:`model.integrator.phi1`) is libm's
-  on each lane, remembered per call site and lane as ``sin`` (its argument
-  repeats while the relief is closed);
 - ``sin`` is libm's on each lane, remembered per call site and lane (an
   argument whose bits repeat, as a saturated friction law's does, reuses
   its sine), the sines of one RK stage in one out-of-line call; or with
@@ -73,7 +70,7 @@ class KernelArithmetic:
 
 _V = r"a\d+"
 _NUM = r"-?(?:\d+\.\d*|\.\d+|\d+)(?:e[-+]?\d+)?"
-_FUNCS1 = {"casadi_fabs", "casadi_sign", "casadi_sq", "sqrt", "sin", "exp"}
+_FUNCS1 = {"casadi_fabs", "casadi_sign", "casadi_sq", "sqrt", "sin"}
 _FUNCS2 = {"casadi_fmin", "casadi_fmax"}
 _BINARY = {"+", "-", "*", "/", "<", "<=", "==", "!="}
 
@@ -148,7 +145,7 @@ def _parse(source: str) -> tuple[list[_Value], list[tuple[int, int, int]]]:
 
 
 _COMPARE = {"<": "casadi_vlt", "<=": "casadi_vle", "==": "casadi_veq", "!=": "casadi_vne"}
-_CALL = {"sqrt": "casadi_vsqrt", "sin": "casadi_vsin", "exp": "casadi_vexp"}
+_CALL = {"sqrt": "casadi_vsqrt", "sin": "casadi_vsin"}
 
 
 def _expr(v: _Value, name, sine: str, site: int = 0) -> str:
@@ -166,8 +163,6 @@ def _expr(v: _Value, name, sine: str, site: int = 0) -> str:
         return f"casadi_sinpoly({name(v.args[0])})"
     if v.op == "sin":
         return f"casadi_vsin({name(v.args[0])}, memo + {2 * site})"
-    if v.op == "exp":
-        return f"casadi_vexp({name(v.args[0])}, memo + {2 * site})"
     return f"{_CALL.get(v.op, v.op)}({', '.join(name(a) for a in v.args)})"
 
 
@@ -179,14 +174,6 @@ static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
   union { double d; long long i; } a, b;
   a.d = x; b.d = m[0];
   if (a.i != b.i) { m[0] = x; m[1] = sin(x); }
-  return m[1];
-}
-/* exp, remembered per call site as sin (the relief's stage factor repeats its
-   argument while the relief is closed) */
-static inline casadi_real casadi_vexp(casadi_real x, casadi_real* m) {
-  union { double d; long long i; } a, b;
-  a.d = x; b.d = m[0];
-  if (a.i != b.i) { m[0] = x; m[1] = exp(x); }
   return m[1];
 }
 /* n of them at once (sites m, m + 2, ...) */
@@ -213,16 +200,6 @@ static inline casadi_real casadi_vsin(casadi_real x, casadi_real* m) {
   casadi_real r = m[1];
   int i;
   for (i=0; i<LANES; ++i) if (a[i] != b[i]) r[i] = sin(x[i]);
-  m[0] = x; m[1] = r;
-  return r;
-}
-/* libm's exp lane by lane, remembered per call site and lane as sin: the relief's
-   stage factor repeats its argument while the relief is closed */
-static inline casadi_real casadi_vexp(casadi_real x, casadi_real* m) {
-  casadi_vmask a = (casadi_vmask)x, b = (casadi_vmask)m[0];
-  casadi_real r = m[1];
-  int i;
-  for (i=0; i<LANES; ++i) if (a[i] != b[i]) r[i] = exp(x[i]);
   m[0] = x; m[1] = r;
   return r;
 }
@@ -384,12 +361,7 @@ def kernel_source(step: ca.Function, lanes: int,
     sites = {i: len(step_sines) + j
              for j, i in enumerate(i for i, v in enumerate(values) if v.op == "sin" and v.const)}
     n_sines = len(step_sines) + len(sites)
-    # then the exps (the relief's stage factor, model.integrator.phi1)
-    exp_sites = {i: n_sines + j
-                 for j, i in enumerate(i for i, v in enumerate(values) if v.op == "exp")}
-    n_memo = n_sines + len(exp_sites)
-    pre = [f"  casadi_real k{i} = "
-           f"{_expr(values[i], pre_name, arithmetic.sine, sites.get(i, exp_sites.get(i, 0)))};"
+    pre = [f"  casadi_real k{i} = {_expr(values[i], pre_name, arithmetic.sine, sites.get(i, 0))};"
            for i in range(len(values)) if i in live]
     pre += [f"  K[{slot[v]}] = k{v};" for v in used_by_step]
 
@@ -400,7 +372,7 @@ def kernel_source(step: ca.Function, lanes: int,
             return f"K[{slot[i]}]"
         return f"v{i}"
 
-    body = _step_lines(values, step_name, arithmetic.sine, exp_sites)
+    body = _step_lines(values, step_name, arithmetic.sine)
     body += [f"  res{r}[{k}] = {step_name(v)};" for r, k, v in outputs]
     nx, na, nd, nc = n_in
     nk = max(1, len(used_by_step))
@@ -420,14 +392,14 @@ static void casadi_step(const casadi_real* arg0, const casadi_real* arg1,
 int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const double* D,
                  const casadi_real* c, casadi_real* x, casadi_real* a, casadi_int n_steps,
                  int shared) {{
-  casadi_real xa[{nx}], xb[{nx}], aa[{na}], ab[{na}], K[{nk}], memo[{2 * max(1, n_memo)}];
+  casadi_real xa[{nx}], xb[{nx}], aa[{na}], ab[{na}], K[{nk}], memo[{2 * max(1, n_sines)}];
   casadi_real dv[{nd}];
   casadi_real *xi = xa, *xo = xb, *ai = aa, *ao = ab, *t;
   casadi_int j;
   int i;
   for (i=0; i<{nx}; ++i) xa[i] = x0[i];
   for (i=0; i<{na}; ++i) aa[i] = a0[i];
-  for (i=0; i<{2 * max(1, n_memo)}; ++i) memo[i] = casadi_vset(NAN);
+  for (i=0; i<{2 * max(1, n_sines)}; ++i) memo[i] = casadi_vset(NAN);
   casadi_pre(c, K, memo);
   for (j=0; j<n_steps; ++j) {{
     const casadi_real* d;
@@ -448,8 +420,7 @@ int {name}_lanes(const casadi_real* x0, const casadi_real* a0, const double* D,
 """
 
 
-def _step_lines(values: list[_Value], name, sine: str,
-                exp_sites: dict[int, int]) -> list[str]:
+def _step_lines(values: list[_Value], name, sine: str) -> list[str]:
     """C lines of the varying values; libm sines batched until one is needed.
 
     The sines whose arguments are ready (the five actuators' of one RK
@@ -486,8 +457,7 @@ def _step_lines(values: list[_Value], name, sine: str,
                 pending.append(i)
                 waiting.add(i)
             else:
-                text = _expr(v, name, sine, exp_sites.get(i, 0))
-                lines.append(f"  const casadi_real v{i} = {text};")
+                lines.append(f"  const casadi_real v{i} = {_expr(v, name, sine)};")
         flush()
         todo = later
     return lines

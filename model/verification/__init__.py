@@ -17,11 +17,11 @@ from model.workbench import lazy_exports
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.verification.plant": (
         "RK4_STABILITY_LIMIT", "STIFFNESS_PLANTS", "STUDY_STEPS_PER_PERIOD",
-        "STUDY_RUNS", "HARD_RUN", "HARDEST_SWEEP_ROAD", "RELIEF_OVERRIDE", "PRESSURE_OUTLIER",
-        "PISTON_SPEED", "ONSET_SPEEDS", "STOP_DEPTHS", "MEMORY_EXAMPLE_LIMIT_GIB", "PARTS",
+        "STUDY_RUNS", "HARD_RUN", "HARDEST_SWEEP_ROAD", "RELIEF_OVERRIDE",
+        "PISTON_SPEED", "STOP_DEPTHS", "MEMORY_EXAMPLE_LIMIT_GIB", "PARTS",
         "VERIFICATION_FILE", "VERIFICATION_VERSION", "stiffness_at_rest", "step_errors",
         "hard_run_road", "hard_run_agreement", "airborne_episodes",
-        "training_road_limits", "relief_cap", "relief_figures", "stop_figures", "static_loads",
+        "training_road_limits", "relief_figures", "stop_figures", "static_loads",
         "memory_example", "CHUNK_SIZES", "generated_sizes", "verification_figures",
         "write_verification", "read_verification"),
     "model.verification.checks": ("SCHEMA_VERSION", "SUBJECTS", "checks_file", "run_checks",

@@ -44,13 +44,12 @@ from model.simulation import SimulationError, SimulationResult, Simulator
 from model.workbench.files import write_json
 
 __all__ = ["RK4_STABILITY_LIMIT", "STIFFNESS_PLANTS", "STUDY_STEPS_PER_PERIOD", "STUDY_RUNS",
-           "HARD_RUN", "HARDEST_SWEEP_ROAD", "RELIEF_OVERRIDE", "PRESSURE_OUTLIER",
-           "PISTON_SPEED", "ONSET_SPEEDS",
+           "HARD_RUN", "HARDEST_SWEEP_ROAD", "RELIEF_OVERRIDE", "PISTON_SPEED",
            "STOP_DEPTHS", "MEMORY_EXAMPLE_LIMIT_GIB", "PARTS", "VERIFICATION_FILE",
            "VERIFICATION_VERSION",
            "stiffness_at_rest", "step_errors", "hard_run_road", "hard_run_agreement",
            "airborne_episodes", "training_road_limits", "relief_figures", "stop_figures",
-           "relief_cap", "static_loads", "memory_example", "CHUNK_SIZES", "generated_sizes",
+           "static_loads", "memory_example", "CHUNK_SIZES", "generated_sizes",
            "verification_figures", "write_verification",
            "read_verification"]
 
@@ -86,15 +85,8 @@ RELIEF_OVERRIDE = 0.1
 """Pressure override [-, of ``P_s``] at which a catalogue-class relief passes the valve's
 full flow: the comparison gain of :func:`relief_figures`."""
 
-PRESSURE_OUTLIER = 0.05
-"""Pressure error [-, of the peak pressure] above which :func:`hard_run_agreement` counts a
-sample as an outlier (a relief closing one step early or late)."""
-
 PISTON_SPEED = 0.1
 """Piston speed [m/s] at which :func:`relief_figures` states the relief's cap."""
-
-ONSET_SPEEDS = (0.1, 0.5)
-"""Piston speeds [m/s] at which :func:`relief_figures` states the relief's steady cap."""
 
 STOP_DEPTHS = (0.02, 0.03)
 """Penetrations [m] at which :func:`stop_figures` states the corner stops' force."""
@@ -182,9 +174,7 @@ def step_errors(parameters: Parameters | None = None,
         ``steps_s`` (the steps [s]) and ``runs[name]``: one entry per step,
         ``position_error`` (largest position error over the largest displacement
         [-]) and, for an active run, ``force_error_N`` (largest error of ``A_p P_L``
-        [N]) and ``relief_active`` (the fraction of time a relief was open [-]: the
-        training road opens none, so a run that opens one is an unstable one the
-        reliefs hold at their cap); all None when RK4 diverged at that step.
+        [N]); both None when RK4 diverged at that step.
     """
     parameters = parameters or Parameters()
     sims = _simulators()
@@ -198,13 +188,12 @@ def step_errors(parameters: Parameters | None = None,
         for h in steps:
             road = square_road(time_grid(period, h))
             try:
-                result = sim.run(road, parameters)
+                states = sim.run(road, parameters).states
             except SimulationError:
-                result = None
-            if result is None or not np.all(np.isfinite(result.states)):
+                states = None
+            if states is None or not np.all(np.isfinite(states)):
                 rows.append({"position_error": None, "force_error_N": None})
                 continue
-            states = result.states
             ref = reference_states(sim.plant, road, parameters, controller=sim.controller)
             q = slice(0, N_POSITIONS)
             row = {"position_error": float(np.abs(states[:, q] - ref[:, q]).max()
@@ -213,26 +202,20 @@ def step_errors(parameters: Parameters | None = None,
                 p_L = _pressure_columns(sim.plant)
                 row["force_error_N"] = float(np.abs(states[:, p_L] - ref[:, p_L]).max()
                                              * PRESSURE_SCALE * A_p)
-                row["relief_active"] = result.flags()["relief_active"]
             rows.append(row)
         out[name] = rows
     return {"steps_s": steps, "runs": out}
 
 
-def hard_run_road(step: float = DEFAULT_STEP) -> RoadProfile:
-    """The road of :data:`HARD_RUN` on the grid of ``step``.
-
-    Parameters
-    ----------
-    step : float
-        The step [s] (default :data:`model.integrator.DEFAULT_STEP`).
+def hard_run_road() -> RoadProfile:
+    """The road of :data:`HARD_RUN` on the grid of :data:`model.integrator.DEFAULT_STEP`.
 
     Returns
     -------
     RoadProfile
         A 10 cm, 1 Hz square road of 1.2 s.
     """
-    return square_road(time_grid(HARD_RUN["duration"], step),
+    return square_road(time_grid(HARD_RUN["duration"], DEFAULT_STEP),
                        amplitude=HARD_RUN["amplitude"], frequency=HARD_RUN["frequency"])
 
 
@@ -242,25 +225,9 @@ def _limit_flags(result: SimulationResult) -> dict[str, float]:
                                   "pressure_peak_ratio")}
 
 
-def _agreement(result: SimulationResult, ref: np.ndarray, plant: Any, P_s: float
-               ) -> dict[str, float]:
-    err = np.abs(result.states - ref)
-    q, v = slice(0, N_POSITIONS), slice(N_POSITIONS, 2 * N_POSITIONS)
-    p_L = _pressure_columns(plant)
-    peak = np.abs(ref[:, p_L]).max()
-    e_p = err[:, p_L]
-    return {"position_error": float(err[:, q].max()), "position_peak": float(np.abs(ref[:, q]).max()),
-            "rate_error": float(err[:, v].max()), "rate_peak": float(np.abs(ref[:, v]).max()),
-            "pressure_error_ratio": float(e_p.max() / peak),
-            "pressure_rms_error_ratio": float(np.sqrt(np.mean(e_p ** 2)) / peak),
-            "pressure_outlier_fraction": float(np.mean(e_p.max(axis=1)
-                                                       > PRESSURE_OUTLIER * peak)),
-            "reference_peak_ratio": float(peak * PRESSURE_SCALE / P_s)}
-
-
 def hard_run_agreement(parameters: Parameters | None = None, rtol: float = 1e-10,
-                       atol: float = 1e-12, half_step: bool = True) -> dict[str, Any]:
-    """Compiled RK4 at 1 ms (and at half of it) against CVODES on the run of :data:`HARD_RUN`.
+                       atol: float = 1e-12) -> dict[str, Any]:
+    """Compiled RK4 at 1 ms against CVODES on the run of :data:`HARD_RUN`.
 
     Parameters
     ----------
@@ -268,8 +235,6 @@ def hard_run_agreement(parameters: Parameters | None = None, rtol: float = 1e-10
         Plant parameters (default: the paper's, every limit on).
     rtol, atol : float
         CVODES tolerances.
-    half_step : bool
-        Also compare the run at half the step (``half_step`` entry).
 
     Returns
     -------
@@ -278,31 +243,22 @@ def hard_run_agreement(parameters: Parameters | None = None, rtol: float = 1e-10
         fractions of time [-] a valve saturated, a relief was open, a suspension was on
         a stop, a wheel was in the air, and the peak ``|P_L| / P_s``; the largest errors
         and peaks of the positions [m, rad] (``position_error``, ``position_peak``),
-        the rates [m/s, rad/s] (``rate_error``, ``rate_peak``), the pressures' largest
-        error over their largest value (``pressure_error_ratio`` [-]), their RMS error
-        over it (``pressure_rms_error_ratio``), the fraction of samples with a pressure
-        error above :data:`PRESSURE_OUTLIER` of it (``pressure_outlier_fraction``,
-        ``outlier_threshold``) and CVODES's peak ``|P_L| / P_s``
-        (``reference_peak_ratio``); with ``half_step``, ``half_step``: ``step_s``, the
-        ``flags`` and the same errors at half the step.
+        the rates [m/s, rad/s] (``rate_error``, ``rate_peak``) and
+        ``pressure_error_ratio`` (largest pressure error over the largest pressure [-]).
     """
     parameters = parameters or Parameters()
     sim = Simulator(active=True)
-    P_s = parameters.hydraulics.P_s
     road = hard_run_road()
     result = sim.run(road, parameters)
     ref = reference_states(sim.plant, road, parameters, rtol=rtol, atol=atol)
-    out: dict[str, Any] = {"road": {**HARD_RUN, "step_s": DEFAULT_STEP}, "rtol": rtol,
-                           "atol": atol, "outlier_threshold": PRESSURE_OUTLIER,
-                           "flags": _limit_flags(result),
-                           **_agreement(result, ref, sim.plant, P_s)}
-    if half_step:
-        half = hard_run_road(DEFAULT_STEP / 2)
-        result = sim.run(half, parameters)
-        ref = reference_states(sim.plant, half, parameters, rtol=rtol, atol=atol)
-        out["half_step"] = {"step_s": DEFAULT_STEP / 2, "flags": _limit_flags(result),
-                            **_agreement(result, ref, sim.plant, P_s)}
-    return out
+    err = np.abs(result.states - ref)
+    q, v = slice(0, N_POSITIONS), slice(N_POSITIONS, 2 * N_POSITIONS)
+    p_L = _pressure_columns(sim.plant)
+    return {"road": {**HARD_RUN, "step_s": DEFAULT_STEP}, "rtol": rtol, "atol": atol,
+            "flags": _limit_flags(result),
+            "position_error": float(err[:, q].max()), "position_peak": float(np.abs(ref[:, q]).max()),
+            "rate_error": float(err[:, v].max()), "rate_peak": float(np.abs(ref[:, v]).max()),
+            "pressure_error_ratio": float(err[:, p_L].max() / np.abs(ref[:, p_L]).max())}
 
 
 def airborne_episodes(airborne: np.ndarray) -> list[int]:
@@ -370,40 +326,6 @@ def training_road_limits(parameters: Parameters | None = None) -> dict[str, Any]
             "passive_cost_change": cost(parameters) / cost(glued) - 1.0}
 
 
-def relief_cap(parameters: Parameters, speed: float) -> dict[str, Any]:
-    """The steady pressure of a piston driven at ``speed`` against a shut valve.
-
-    The relief flow and the leakage take the piston flow,
-    ``Q_r(P) + beta P / sigma = A_p |v|``: in the quadratic onset
-    (``K_r e^2 / (2 w)``, ``e < w``) or on the linear branch (``K_r (e - w/2)``).
-
-    Parameters
-    ----------
-    parameters : Parameters
-        Plant parameters.
-    speed : float
-        Piston speed ``|v|`` [m/s].
-
-    Returns
-    -------
-    dict
-        ``speed_m_s``, ``pressure_Pa`` (``P_cr + e``), ``ratio`` (over ``P_s``) and
-        ``branch`` (``"onset"`` or ``"linear"``).
-    """
-    hy, lim = parameters.hydraulics, parameters.limits
-    K, w, b = lim.relief_gain, lim.relief_band * hy.P_s, hy.beta / hy.sigma
-    P_cr = lim.relief_crack * hy.P_s
-    q = hy.A_p * abs(speed)
-    e = (q - b * P_cr + K * w / 2) / (K + b)
-    branch = "linear"
-    if e < w:
-        a, c = K / (2 * w), b * P_cr - q
-        e = (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)
-        branch = "onset"
-    return {"speed_m_s": float(speed), "pressure_Pa": float(P_cr + e),
-            "ratio": float((P_cr + e) / hy.P_s), "branch": branch}
-
-
 def relief_figures(parameters: Parameters | None = None, step: float = DEFAULT_STEP
                    ) -> dict[str, Any]:
     """The relief valve's figures under the current settings (docs/model.md, limits).
@@ -421,33 +343,26 @@ def relief_figures(parameters: Parameters | None = None, step: float = DEFAULT_S
         ``band_Pa`` (the onset width ``w``), ``gain`` ``K_r`` [m^3/(s Pa)] and
         ``gain_l_min_per_MPa``; ``eigenvalue_abs`` ``sigma K_r`` [1/s],
         ``step_s`` and ``step_product`` ``sigma K_r h`` [-] beside
-        ``rk4_limit``; ``time_constant_s`` ``1/(sigma K_r)``; ``valve_flow_m3_s`` (the
-        valve's flow at full opening and ``P_L = 0``, ``gamma x_v,max sqrt(P_s) /
-        sigma``), ``catalogue_gain`` (the gain that passes it at :data:`RELIEF_OVERRIDE`
-        of ``P_s`` above cracking) and ``catalogue_ratio`` (that gain over ``K_r``);
-        ``cap_per_speed_Pa`` (the rise of the steady cap on the linear branch per
-        :data:`PISTON_SPEED` of a piston against a shut valve, ``A_p v / K_r``) with
-        ``piston_speed_m_s``; ``linear_from_speed_m_s`` (the piston speed above which
-        the cap lies on the linear branch) and ``caps`` (:func:`relief_cap` at each of
-        :data:`ONSET_SPEEDS`).
+        ``rk4_limit``; ``valve_flow_m3_s`` (the valve's flow at full opening and
+        ``P_L = 0``, ``gamma x_v,max sqrt(P_s) / sigma``), ``catalogue_gain`` (the
+        gain that passes it at :data:`RELIEF_OVERRIDE` of ``P_s`` above cracking)
+        and ``catalogue_ratio`` (that gain over ``K_r``); ``cap_per_speed_Pa`` (the
+        steady cap above ``P_cr + w/2`` of a piston driven at :data:`PISTON_SPEED`
+        against a shut valve, ``A_p v / K_r``, the leakage neglected) with
+        ``piston_speed_m_s``.
     """
     parameters = parameters or Parameters()
     hy, lim = parameters.hydraulics, parameters.limits
     K_r = lim.relief_gain
-    w = lim.relief_band * hy.P_s
     valve_flow = hy.gamma * hy.x_v_max * np.sqrt(hy.P_s) / hy.sigma
     catalogue = valve_flow / (RELIEF_OVERRIDE * hy.P_s)
-    linear_from = (K_r * w / 2 + hy.beta * (lim.relief_crack * hy.P_s + w) / hy.sigma) / hy.A_p
-    return {"band_Pa": w, "gain": K_r,
+    return {"band_Pa": lim.relief_band * hy.P_s, "gain": K_r,
             "gain_l_min_per_MPa": K_r * 60e3 * 1e6,
             "eigenvalue_abs": hy.sigma * K_r, "step_s": step,
             "step_product": hy.sigma * K_r * step, "rk4_limit": RK4_STABILITY_LIMIT,
-            "time_constant_s": 1.0 / (hy.sigma * K_r),
             "valve_flow_m3_s": float(valve_flow), "override": RELIEF_OVERRIDE,
             "catalogue_gain": float(catalogue), "catalogue_ratio": float(catalogue / K_r),
-            "piston_speed_m_s": PISTON_SPEED, "cap_per_speed_Pa": hy.A_p * PISTON_SPEED / K_r,
-            "linear_from_speed_m_s": float(linear_from),
-            "caps": [relief_cap(parameters, v) for v in ONSET_SPEEDS]}
+            "piston_speed_m_s": PISTON_SPEED, "cap_per_speed_Pa": hy.A_p * PISTON_SPEED / K_r}
 
 
 def _stop_penetration(result: SimulationResult, parameters: Parameters) -> np.ndarray:

@@ -8,7 +8,6 @@ from model.linear import linearize
 from model.parameters import GRAVITY, LIMIT_SWITCHES, Limits, Parameters
 from model.roads.profile import RoadProfile, time_grid
 from model.roads.profiles import sine_road, square_road
-from model.reference import reference_states
 from model.simulation import Simulator
 from model.verification.plant import hard_run_agreement
 
@@ -150,104 +149,44 @@ def test_wheel_dropped_from_a_height_leaves_the_ground_and_lands(passive_sim):
     assert np.all(np.array([glued.output(f"contact{i}")[0] for i in range(1, 5)]) < 0)
 
 
-HEAVY = {**{name: 1e12 for name in ("M_s", "J_x", "J_y", "M_us1", "M_us2", "M_us3", "M_us4",
-                                     "M_us5")}, "lift_off_on": 0.0, "stops_on": 0.0}
-"""Masses and inertias that no force moves: the motion is a kinematic drive (tyres glued
-to the road, or their preload, the weight of those masses, would pull them; no stops, or
-a travel of 1 m would compress them into a force that even these masses feel)."""
-
-
-def _driven_pressure(sim, params, v, duration=0.5):
-    """Pressure 1 [Pa] of a shut valve with wheel 1 driven at a constant deflection rate
-    ``v`` (every mass 1e12 kg: the motion is held), stepped by the compiled model at 1 ms."""
-    x0 = np.zeros(sim.plant.nx)
-    x0[11] = -v                                # wheel 1 moves: deflection rate v
-    return sim.run(_flat_road(duration), params.with_overrides(HEAVY), x0=x0).output("P_L1")
-
-
-@pytest.mark.parametrize("v", [-0.5, -0.1])
-def test_relief_caps_the_pressure_of_a_locked_valve_with_the_piston_driven(valve_sim, v):
-    """Piston driven at a constant rate ``v`` [m/s] (compression raises P_L1), valve shut:
-    without relief the pressure grows as sigma A_p v t; with it, it settles where the
-    relief flow takes the piston flow, at the analytic pressure of the catalogue-class
-    gain (on the linear branch at 0.5 m/s, in the quadratic onset at 0.1 m/s), stepped
-    by the compiled model at 1 ms."""
-    h_par, lim = P.hydraulics, P.limits
-    free = _driven_pressure(valve_sim, OFF, v)
-    capped = _driven_pressure(valve_sim, P, v)
-    assert free[-1] > 5 * h_par.P_s
-    P_cr, w = lim.relief_crack * h_par.P_s, lim.relief_band * h_par.P_s
-    K, sigma, beta = lim.relief_gain, h_par.sigma, h_par.beta
-    assert sigma * K * 1e-3 > 2.785            # beyond classical RK4's stability at 1 ms
-    q = -h_par.A_p * v                         # piston flow [m^3/s]
-    # steady state: beta P / sigma + Q_r(P) = q, Q_r = K (e - w/2) or K e^2 / (2 w)
-    e_lin = (q - beta * P_cr / sigma + K * w / 2) / (K + beta / sigma)
-    a, b, c = K / (2 * w), beta / sigma, beta * P_cr / sigma - q
-    e_quad = (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)
-    e = e_lin if e_lin >= w else e_quad
-    assert (e_lin >= w) == (v == -0.5) and (e_quad < w) == (v == -0.1)
-    expected = P_cr + e
-    # (1e-8: the springs still slow the 1e12 kg masses by a few 1e-9 of their rate)
-    assert capped[-1] == pytest.approx(expected, rel=1e-8)
-    # the step in which the relief cracks starts with it closed: the pressure overshoots
-    # the cap by at most 1 % (0.9 % at 0.1 m/s), then settles on it by a factor 0.375 a
-    # step (classical RK4's amplification at w = e^z - 1 = -1, docs/model.md, integrator)
-    assert capped.max() <= 1.01 * expected
-    assert np.abs(capped[40:] / expected - 1).max() < 1e-8
-    assert expected < 1.1 * h_par.P_s          # the catalogue relief holds P_L near P_s
-
-
-def test_classical_rk4_cannot_step_the_catalogue_relief_at_1_ms(valve_sim):
-    """The same drive stepped by classical RK4 (written here) at 1 ms: the open relief's
-    eigenvalue ``-sigma K_r`` (h lambda = -14.4) throws the pressure away from the cap,
-    while the model's step settles on it."""
+def test_relief_caps_the_pressure_of_a_locked_valve_with_the_piston_driven(valve_sim):
+    """Piston driven at a constant rate, valve shut: without relief the pressure grows
+    as sigma A_p v t; with it, it settles where the relief flow takes the piston flow."""
     plant = valve_sim.plant
-    p = P.with_overrides(HEAVY).to_vector()
+    h_par, lim = P.hydraulics, P.limits
+    v = -0.2                                   # compression [m/s] raises P_L1
     x = np.zeros(plant.nx)
-    x[11] = 0.2
-    h = 1e-3
-    trace = []
-    for _ in range(200):
-        k1 = np.array(plant.ode(x, np.zeros(5), np.zeros(10), p)).ravel()
-        k2 = np.array(plant.ode(x + h / 2 * k1, np.zeros(5), np.zeros(10), p)).ravel()
-        k3 = np.array(plant.ode(x + h / 2 * k2, np.zeros(5), np.zeros(10), p)).ravel()
-        k4 = np.array(plant.ode(x + h * k3, np.zeros(5), np.zeros(10), p)).ravel()
-        x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        trace.append(x[16] * PRESSURE_SCALE)
-    classical = np.array(trace)
-    model = _driven_pressure(valve_sim, P, -0.2, duration=0.2)
-    cap = model[-1]
-    assert np.abs(np.diff(model[-50:])).max() < 1e-9 * cap
-    assert np.abs(classical[-50:] - cap).max() > 0.1 * cap
+    x[11] = -v                                 # wheel 1 moves up: deflection rate v
+    h, n = 1e-3, 2000                          # 2 s of pressure dynamics at the model's step
 
+    def pressure_history(params):
+        p = params.to_vector()
+        state = x.copy()
+        out = np.empty(n)
+        for k in range(n):  # RK4 on the pressure only, the motion held (a kinematic drive)
+            def f(s):
+                return np.array(plant.ode(s, np.zeros(5), np.zeros(10), p)).ravel()[16]
+            s0 = state[16]
+            k1 = f(state)
+            state[16] = s0 + h / 2 * k1
+            k2 = f(state)
+            state[16] = s0 + h / 2 * k2
+            k3 = f(state)
+            state[16] = s0 + h * k3
+            k4 = f(state)
+            state[16] = s0 + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            out[k] = state[16] * PRESSURE_SCALE
+        return out
 
-def test_the_step_is_classical_rk4_to_the_bit_where_the_relief_is_closed(active_sim):
-    """Below the cracking pressure the stiff rate is exactly 0 and the step equals a
-    classical RK4 step written here, bit for bit (the training road never opens a relief)."""
-    import casadi as ca
-    from model.integrator import make_stepper
-    plant = active_sim.plant
-    step = make_stepper(plant, n_steps=1).step
-    x, u, d = ca.SX.sym("x", plant.nx), ca.SX.sym("u", plant.nu), ca.SX.sym("d", 10)
-    p, h = ca.SX.sym("p", P.to_vector().size), ca.SX.sym("h")
-    k1 = plant.ode(x, u, d, p)
-    k2 = plant.ode(x + h / 2 * k1, u, d, p)
-    k3 = plant.ode(x + h / 2 * k2, u, d, p)
-    k4 = plant.ode(x + h * k3, u, d, p)
-    x_next = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    classical = ca.Function("classical", [x, u, d, p, h], [x_next])
-    rng = np.random.default_rng(3)
-    c_par = P.to_vector()
-    for _ in range(20):
-        x0 = np.concatenate([rng.normal(0, 0.02, 16), rng.uniform(-0.9, 0.9, 5) * 10.3425])
-        u0, d0 = rng.normal(0, 500, 5), rng.normal(0, 0.01, 10)
-        mine = np.array(step(x0, u0, d0, np.append(c_par, 1e-3))[0]).ravel()
-        ref = np.array(classical(x0, u0, d0, c_par, 1e-3)).ravel()
-        assert np.array_equal(mine, ref)
-    # with a relief open (|P_L| above P_s) the steps differ in the pressures
-    x0[16] = 1.1 * 10.3425
-    mine = np.array(step(x0, u0, d0, np.append(c_par, 1e-3))[0]).ravel()
-    assert mine[16] != np.array(classical(x0, u0, d0, c_par, 1e-3)).ravel()[16]
+    free = pressure_history(OFF)
+    capped = pressure_history(P)
+    assert free[-1] > 5 * h_par.P_s
+    # steady state: -beta P - sigma A_p v - sigma K_r (P - P_cr - w/2) = 0 (linear branch)
+    P_cr, w = lim.relief_crack * h_par.P_s, lim.relief_band * h_par.P_s
+    sK = h_par.sigma * lim.relief_gain
+    expected = (-h_par.sigma * h_par.A_p * v + sK * (P_cr + w / 2)) / (h_par.beta + sK)
+    assert capped[-1] == pytest.approx(expected, rel=1e-9)
+    assert np.all(np.diff(capped) >= 0) and capped.max() <= expected * (1 + 1e-9)
 
 
 def test_relief_limits_a_locked_actuator_on_a_road_step(valve_sim):
@@ -257,25 +196,20 @@ def test_relief_limits_a_locked_actuator_on_a_road_step(valve_sim):
     peak_free = free.flags()["pressure_peak_ratio"]
     peak = capped.flags()["pressure_peak_ratio"]
     assert capped.flags()["relief_active"] > 0 and free.flags()["relief_active"] == 0
-    assert peak_free > 2.0 and peak < 0.6 * peak_free and peak < 1.2
+    assert peak_free > 2.0 and peak < 0.6 * peak_free
 
 
 def test_compiled_run_hitting_every_limit_agrees_with_cvodes():
     """A 10 cm square road with the actuators commanded to zero force: valves saturate,
     reliefs open, stops engage and wheels leave the road; RK4 at 1 ms against CVODES
     (:func:`model.verification.plant.hard_run_agreement`, the figures of docs/model.md)."""
-    a = hard_run_agreement(P, rtol=1e-10, atol=1e-12, half_step=False)
+    a = hard_run_agreement(P, rtol=1e-10, atol=1e-12)
     flags = a["flags"]
     assert min(flags["relief_active"], flags["on_stop"], flags["airborne"],
                flags["valve_saturated"]) > 0
-    assert 1.3 < a["reference_peak_ratio"] < 1.5    # the reliefs work hard
-    assert a["position_error"] < 5e-4         # positions [m, rad] (peaks 0.1-0.7)
-    assert a["rate_error"] < 0.15             # rates [m/s] (peaks about 5)
-    # pressures: a relief that closes within a step closes one step early or late, so
-    # single samples differ by up to a third of the peak; their RMS error stays small
-    assert a["pressure_rms_error_ratio"] < 0.01
-    assert a["pressure_error_ratio"] < 0.4
-    assert a["pressure_outlier_fraction"] < 0.02
+    assert a["position_error"] < 1e-4         # positions [m, rad] (peaks 0.1-0.7)
+    assert a["rate_error"] < 1e-2             # rates [m/s] (peaks about 5)
+    assert a["pressure_error_ratio"] < 1e-2   # pressures, over their peak
 
 
 @pytest.mark.parametrize("active", [False, True])
@@ -284,29 +218,3 @@ def test_linearisation_at_rest_is_unchanged(active):
     on, off = linearize(plant, P), linearize(plant, OFF)
     for name in ("A", "B", "E", "C", "D", "F"):
         np.testing.assert_array_equal(getattr(on, name), getattr(off, name), err_msg=name)
-
-
-def test_closed_loop_run_opening_the_reliefs_agrees_with_cvodes():
-    """The LQR at equal authority on a 10 cm step from rest (a Fig. 13b jump): the reliefs
-    open at the catalogue gain, and the model's 1 ms step gives CVODES's J and peak."""
-    from analysis.contenders import lqr
-    from model.controllers.lqr import DEFAULT_FORCE_BOUND
-    from model.feedback import CONTROLLED_POINTS
-    c = lqr(force_bound=DEFAULT_FORCE_BOUND)
-    sim = c.simulator()
-    road = square_road(time_grid(1.0, 1e-3), amplitude=0.1, frequency=0.1)
-    r = sim.run(road, P)
-    assert r.flags()["relief_active"] > 0
-    X = reference_states(sim.plant, road, P, controller=c.controller)
-    from model.simulation import disturbance_matrix
-    m = np.asarray(sim.plant.measurements.map(X.shape[0])(
-        X.T, disturbance_matrix(road, 0.0, 0.0), P.to_vector()))
-    rows = [sim.plant.measurement_index(n) for n in CONTROLLED_POINTS]
-    J_ref = np.sum(m[rows] ** 2) * 1e-3
-    J = sum(np.sum(r.output(n) ** 2) for n in CONTROLLED_POINTS) * 1e-3
-    assert J == pytest.approx(J_ref, rel=2e-3)           # 7e-4 measured
-    peak = np.abs(r.states[:, 16:]).max()
-    peak_ref = np.abs(X[:, 16:]).max()
-    assert peak == pytest.approx(peak_ref, rel=0.01)      # 8e-4 measured
-    assert 1.05 < peak_ref * PRESSURE_SCALE / P.hydraulics.P_s < 1.2
-    assert np.abs(r.states[:, :8] - X[:, :8]).max() < 2e-3 * np.abs(X[:, :8]).max()  # 9e-4

@@ -169,12 +169,10 @@ def test_parameters_change_without_recompiling(passive_sim):
 
 
 def test_divergence_raises_with_time_and_state(closed_loop_sim):
-    """RK4 at h = 10 ms is unstable for the 1000 1/s force loop: a clear error, no garbage.
-    (Without the relief valve: with it, the integrator's stiff pressure stages hold the
-    runaway pressures at the relief's cap.)"""
+    """RK4 at h = 10 ms is unstable for the 1000 1/s force loop: a clear error, no garbage."""
     road = square_road(time_grid(5.0, 1e-2))
     with pytest.raises(SimulationError, match=r"diverged at t = \d+\.\d+ s: state \w+") as exc:
-        closed_loop_sim.run(road, P.with_overrides({"relief_on": 0.0}))
+        closed_loop_sim.run(road)
     assert 0 < exc.value.time <= 5.0
 
 

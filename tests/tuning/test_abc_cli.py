@@ -185,9 +185,7 @@ def test_run_without_a_finite_cost_says_so_and_keeps_the_earlier_run(run, tmp_pa
     out = tmp_path / "x"
     assert run(*CLI_SMALL, "--out", str(out)).returncode == 0
     before = (out / CHECKPOINT_NAME).read_bytes()
-    # a hydraulic stiffness RK4 at 1 ms cannot integrate, without the relief valve (which
-    # would hold the runaway pressures at its cap)
-    res = run(*CLI_SMALL, "--set", "sigma=1e16", "--set", "relief_on=0", "--out", str(out))
+    res = run(*CLI_SMALL, "--set", "sigma=1e16", "--out", str(out))
     line = one_line_error(res, code=3)
     assert "no finite cost" in line and "Traceback" not in res.stdout
     data = json.loads((out / RESULT_NAME).read_text())

@@ -79,12 +79,10 @@ def test_positive_output_pushes_its_mass_up(short_loop, controller, output, sign
 
 
 def test_diverging_candidate_costs_inf_and_is_flagged():
-    """RK4 at h = 10 ms is unstable for the force loop: flagged, never a crash (without the
-    relief valve, which would hold the runaway pressures at its cap)."""
-    from model.parameters import Parameters
+    """RK4 at h = 10 ms is unstable for the force loop: flagged, never a crash."""
     from model.roads.profiles import square_road
     road = square_road(time_grid(3.0, 1e-2))
-    loop = TrainingLoop(road=road, parameters=Parameters().with_overrides({"relief_on": 0.0}))
+    loop = TrainingLoop(road=road)
     cost = loop.costs(np.stack([TABLE3, TABLE3]))
     assert cost.diverged.all() and np.all(np.isinf(cost.ise))
 

@@ -32,16 +32,11 @@ FIGURES = {
         "active_valve": {"largest_eigenvalue_abs": 410.5, "rk4_step_limit_s": 0.006784},
         "active_force_lag": {"largest_eigenvalue_abs": 445.7, "rk4_step_limit_s": 0.006249}},
         "stiffest": "active_force", "step_s": 0.0009998, "step_fraction_of_limit": 0.3594},
-    "relief": {"band_Pa": 517125.0, "gain": 3.2e-10, "gain_l_min_per_MPa": 19.2,
-               "eigenvalue_abs": 14448.0, "step_s": 0.001, "step_product": 14.448,
-               "rk4_limit": 2.785, "time_constant_s": 6.92e-5, "valve_flow_m3_s": 3.3015e-4,
-               "override": 0.1, "catalogue_gain": 3.192e-10, "catalogue_ratio": 0.9975,
-               "piston_speed_m_s": 0.1, "cap_per_speed_Pa": 104687.5,
-               "linear_from_speed_m_s": 0.2477,
-               "caps": [{"speed_m_s": 0.1, "pressure_Pa": 1.067e7, "ratio": 1.0317,
-                         "branch": "onset"},
-                        {"speed_m_s": 0.5, "pressure_Pa": 1.112e7, "ratio": 1.07554,
-                         "branch": "linear"}]},
+    "relief": {"band_Pa": 517125.0, "gain": 2.2e-11, "gain_l_min_per_MPa": 1.32,
+               "eigenvalue_abs": 993.3, "step_s": 0.001, "step_product": 0.9933,
+               "rk4_limit": 2.785, "valve_flow_m3_s": 3.3015e-4, "override": 0.1,
+               "catalogue_gain": 3.192e-10, "catalogue_ratio": 14.51, "piston_speed_m_s": 0.1,
+               "cap_per_speed_Pa": 1522727.0},
     "static": {"max_force_N": 3464.74, "slew_rate_N_s_per_m": 1.6645e9,
                "hydraulic_stiffness": 5.067e6, "tyre_loads_N": [4980.8, 2921.1],
                "contact_N": [5390.1, 5118.5, 3245.9, 3030.4], "gravity": 9.81},
@@ -64,20 +59,14 @@ FIGURES = {
                  "flags": {"valve_saturated": 0.4147, "relief_active": 0.0733, "on_stop": 0.3247,
                            "airborne": 0.2648, "pressure_peak_ratio": 3.96},
                  "position_error": 1.297e-5, "position_peak": 0.4093, "rate_error": 3.371e-3,
-                 "rate_peak": 5.097, "pressure_error_ratio": 0.3126,
-                 "pressure_rms_error_ratio": 0.00998, "pressure_outlier_fraction": 0.0092,
-                 "outlier_threshold": 0.05, "reference_peak_ratio": 1.393,
-                 "half_step": {"step_s": 0.0005, "flags": {}, "position_error": 7.31e-5,
-                               "rate_error": 0.0213, "pressure_error_ratio": 0.05,
-                               "pressure_rms_error_ratio": 0.0025}},
+                 "rate_peak": 5.097, "pressure_error_ratio": 0.004168},
     "step_errors": {"steps_s": [0.0004999, 0.0009998, 0.0019996, 0.0039992],
                     "runs": {"passive": [{"position_error": e}
                                          for e in (2.29e-6, 4.08e-5, 5.26e-5, 2.48e-4)],
                              "active": [{"position_error": 1.5e-5, "force_error_N": 3e-13},
                                         {"position_error": 7.82e-5, "force_error_N": 1e-12},
                                         {"position_error": 1.53e-4, "force_error_N": 9e-13},
-                                        {"position_error": 1.12, "force_error_N": 4468.6,
-                                         "relief_active": 0.2}],
+                                        {"position_error": None, "force_error_N": None}],
                              "feedback": [{"position_error": 1.19e-5, "force_error_N": 0.01933},
                                           {"position_error": 8.0e-5, "force_error_N": 0.3425},
                                           {"position_error": 1.2e-4, "force_error_N": 12.76},
@@ -111,7 +100,7 @@ def test_the_step_table_marks_the_diverged_runs():
     rows = _render("model_step_errors").splitlines()
     assert rows[2] == "| 0.50 | 2.3e-6 | 1.5e-5 | 1.2e-5 | 0.019 N |"
     assert rows[3] == "| 1.00 | 4.1e-5 | 7.8e-5 | 8.0e-5 | 0.34 N |"
-    assert rows[5] == ("| 4.00 | 2.5e-4 | unstable (held at the reliefs' cap) | unstable | - |")
+    assert rows[5] == "| 4.00 | 2.5e-4 | unstable | unstable | - |"
     assert rows[-1] == "At h = 0.9998 ms the largest displacement error is 8.0e-5 of the response."
 
 
@@ -120,10 +109,7 @@ def test_the_hard_run_sentence_quotes_the_flags_and_errors():
     assert text.startswith("The run: a 10 cm, 1 Hz square road for 1.2 s at 1 ms")
     assert "saturated 41 % of the time, reliefs open 7 %, stops 32 %, a wheel airborne 26 %" in text
     assert "positions agree to 1.3e-5 m and the rates to 3.4e-3 m/s (peaks 0.41 m and 5.1 m/s)" in text
-    assert "reliefs open 7 %, stops 32 %, a wheel airborne 26 %, peak `|P_L|` 1.39 `P_s`" in text
-    assert ("the pressures to 31.3 % of their peak at the worst sample and to 1.0 % in RMS; "
-            "0.9 % of the samples differ by more than 5 % of the peak") in text
-    assert text.endswith("At 0.5 ms: 7.3e-5 m, 2.1e-2 m/s, 5.0 % (worst sample) and 0.2 % (RMS).")
+    assert "the pressures to 0.4 % of their peak" in text
 
 
 def test_the_training_road_sentence():
@@ -142,17 +128,10 @@ def test_the_training_road_sentence():
 
 def test_the_relief_stops_contact_derived_memory_and_code_sentences():
     relief = _render("model_relief")
-    assert "`w` = 0.52 MPa wide and `K_r` = 3.2e-10 m^3/(s Pa) passes 19.2 L/min per MPa" in relief
-    assert "(19.8 L/min at `P_s`) with a 10 % override has 3.2e-10 m^3/(s Pa), 1.00 times" in relief
-    assert "`-sigma K_r` = -14 448 1/s to the pressure equation (time constant 0.07 ms)" in relief
-    assert "`sigma K_r h` = 14.45 at `h` = 1 ms, 5.2 times the 2.785 classical RK4" in relief
-    assert ("1.032 `P_s` at 0.1 m/s (in the onset) and 1.076 `P_s` at 0.5 m/s (on the linear "
-            "branch); on the linear branch (`|v|` above 0.25 m/s) the cap rises by 0.105 MPa "
-            "per 0.1 m/s") in relief
-    small = dict(FIGURES["relief"], step_product=0.99)
-    within = _render("model_relief", {"model_verification": {
-        **_META, "results": {**FIGURES, "relief": small}}})
-    assert "`sigma K_r h` = 0.99 at `h` = 1 ms, within the 2.785 classical RK4" in within
+    assert "`w` = 0.52 MPa wide and `K_r` = 2.2e-11 m^3/(s Pa) passes 1.3 L/min per MPa" in relief
+    assert "`-sigma K_r` = -993 1/s" in relief and "`sigma K_r h` = 0.99 at `h` = 1 ms" in relief
+    assert "(19.8 L/min at `P_s`) with a 10 % override would have 3.2e-10 m^3/(s Pa), 14.5 times" in relief
+    assert "capped 1.52 MPa above" in relief
     stops = _render("model_stops")
     assert "8.0 kN at 2 cm and 19.5 kN at 3 cm" in stops
     assert "by 4.6 cm (suspension 1, tangent stiffness 3.4e6 N/m, wheel mode `omega h` = 0.29)" in stops

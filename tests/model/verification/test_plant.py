@@ -9,7 +9,7 @@ import pytest
 from model.experiment import experiment_memory
 from model.parameters import GRAVITY, Parameters
 from model.verification.plant import (RK4_STABILITY_LIMIT, VERIFICATION_FILE, airborne_episodes,
-                                memory_example, read_verification, relief_cap, relief_figures,
+                                memory_example, read_verification, relief_figures,
                                 static_loads, step_errors, stiffness_at_rest, stop_figures,
                                 training_road_limits, verification_figures, write_verification)
 from model.verification.cli import PLANT_PARTS, main
@@ -77,39 +77,12 @@ def test_the_training_road_lifts_only_the_rear_tyres_and_touches_no_other_limit(
     assert 0 < abs(t["passive_cost_change"]) < 1e-3
 
 
-def test_the_relief_caps_balance_the_piston_flow_on_their_branch():
-    """The steady cap of :func:`relief_cap`: the model's relief flow plus the leakage equal
-    the piston flow, in the onset below ``linear_from_speed_m_s`` and on the line above it."""
-    import casadi as ca
-
-    from model.actuator import relief_flow
-    hy, lim = P.hydraulics, P.limits
-    r = relief_figures()
-    assert [c["branch"] for c in r["caps"]] == ["onset", "linear"]
-    for v in (0.05, 0.1, r["linear_from_speed_m_s"] * 0.99, r["linear_from_speed_m_s"] * 1.01,
-              0.5, 2.0):
-        cap = relief_cap(P, v)
-        q, _ = relief_flow(ca.DM(cap["pressure_Pa"]), hy.P_s, crack=lim.relief_crack,
-                           band=lim.relief_band, gain=lim.relief_gain, on=1.0)
-        assert float(q) + hy.beta * cap["pressure_Pa"] / hy.sigma == pytest.approx(
-            hy.A_p * v, rel=1e-9)
-        assert cap["branch"] == ("linear" if v > r["linear_from_speed_m_s"] else "onset")
-        assert cap["ratio"] == pytest.approx(cap["pressure_Pa"] / hy.P_s)
-    low, high = (relief_cap(P, v)["pressure_Pa"] for v in (1.0, 1.1))
-    assert high - low == pytest.approx(r["cap_per_speed_Pa"] / (1 + hy.beta / (
-        hy.sigma * lim.relief_gain)), rel=1e-9)
-
-
-def test_rk4_errors_grow_with_the_step_and_the_active_plant_runs_away_at_4_ms():
-    """At 4 ms the force loop is beyond RK4's stability: its pressures run away until the
-    reliefs open and hold them at their cap (the exponential stages stay stable there), so
-    the run ends with an error the size of the response instead of diverging."""
+def test_rk4_errors_grow_with_the_step_and_the_active_plant_diverges_at_4_ms():
     e = step_errors(steps_per_period=(3000, 750), runs=("active",))
     fine, coarse = e["runs"]["active"]
     assert 0 < fine["position_error"] < 2e-4
     assert fine["force_error_N"] < 1e-6           # zero force commands: the pressures stay 0
-    assert fine["relief_active"] == 0.0
-    assert coarse["relief_active"] > 0 and coarse["position_error"] > 0.5
+    assert coarse == {"position_error": None, "force_error_N": None}
 
 
 def test_stops_stiffen_with_penetration_and_stay_below_the_hydraulic_spring():
