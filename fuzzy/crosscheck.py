@@ -326,13 +326,21 @@ def fuzzylab_agreement(centres: ArrayLike, gains: Sequence[float] = FUZZYLAB_GAI
     return float(np.max(np.abs(theirs - ours)))
 
 
-def cross_checks(table: ArrayLike) -> dict[str, Any]:
+def cross_checks(table: ArrayLike, *, skfuzzy_points: int = SKFUZZY_POINTS,
+                 fuzzylab_points: int = FUZZYLAB_POINTS,
+                 layout_points: int = LAYOUT_POINTS) -> dict[str, Any]:
     """Every cross-check of docs/fuzzy.md and docs/export.md, as plain JSON.
 
     Parameters
     ----------
     table : array_like, shape (n, 7)
         A table of output centres [N], one row per controller (the paper's Table 3).
+    skfuzzy_points : int, optional
+        Points per input of the scikit-fuzzy grid (default :data:`SKFUZZY_POINTS`).
+    fuzzylab_points : int, optional
+        Points per input of the fuzzylab grid (default :data:`FUZZYLAB_POINTS`).
+    layout_points : int, optional
+        Points per input of the check of the output layout (default :data:`LAYOUT_POINTS`).
 
     Returns
     -------
@@ -352,14 +360,15 @@ def cross_checks(table: ArrayLike) -> dict[str, Any]:
     centres = rows[widest]
     lay = output_layout(centres)
     radius = lay.range[1]
-    sk = skfuzzy_agreement()
+    sk = skfuzzy_agreement(points=skfuzzy_points)
     cases = {"table": centres, "unsorted": np.array(UNSORTED_CENTRES), "zero": np.zeros(N_SETS)}
-    fuzzylab = {and_op: {name: fuzzylab_agreement(c, settings=FuzzySettings(and_op=and_op))
+    fuzzylab = {and_op: {name: fuzzylab_agreement(c, settings=FuzzySettings(and_op=and_op),
+                                                  points=fuzzylab_points)
                          for name, c in cases.items()} for and_op in ("prod", "min")}
     layout_check = {"layout_exact": fuzzylab_agreement(centres, LAYOUT_GAINS,
-                                                       points=LAYOUT_POINTS, reach=LAYOUT_REACH),
+                                                       points=layout_points, reach=LAYOUT_REACH),
                     "layout_inexact": fuzzylab_agreement(centres, LAYOUT_GAINS,
-                                                         points=LAYOUT_POINTS, reach=LAYOUT_REACH,
+                                                         points=layout_points, reach=LAYOUT_REACH,
                                                          num_points=INEXACT_SAMPLES)}
     return {
         "table": {"antisymmetry_defect_N": antisymmetry_defect(rows),
@@ -368,11 +377,11 @@ def cross_checks(table: ArrayLike) -> dict[str, Any]:
                    "fraction": 1.0 - lay.half_width / radius, "radius_N": float(radius),
                    "half_width_N": float(lay.half_width), "num_points": FIS_NUM_POINTS},
         "skfuzzy": {"centres_N": list(SKFUZZY_CENTRES), "half_width_N": SKFUZZY_HALF_WIDTH,
-                    "grid_points": SKFUZZY_POINTS, "reach": SKFUZZY_REACH,
+                    "grid_points": skfuzzy_points, "reach": SKFUZZY_REACH,
                     **{k: getattr(sk, k) for k in SkfuzzyAgreement.__dataclass_fields__}},
-        "fuzzylab": {"grid_points": FUZZYLAB_POINTS, "reach": FUZZYLAB_REACH,
+        "fuzzylab": {"grid_points": fuzzylab_points, "reach": FUZZYLAB_REACH,
                      "gains": list(FUZZYLAB_GAINS), "errors_N": fuzzylab,
-                     "layout_grid_points": LAYOUT_POINTS, "layout_reach": LAYOUT_REACH,
+                     "layout_grid_points": layout_points, "layout_reach": LAYOUT_REACH,
                      "inexact_samples": INEXACT_SAMPLES,
                      **{f"{k}_N": v for k, v in layout_check.items()}},
     }

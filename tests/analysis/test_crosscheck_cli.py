@@ -2,20 +2,30 @@
 
 from __future__ import annotations
 
+import functools
 import json
 
 import pytest
 
 from analysis.crosscheck import OUTPUT_NAME, main
+from fuzzy.crosscheck import cross_checks
 from model.controllers.abcf import TABLE3
 from model.workbench.cli import run_main
 
 
-def test_it_writes_every_check_for_table3(tmp_path, capsys):
+def test_it_writes_every_check_for_table3(tmp_path, capsys, monkeypatch):
+    """On small grids (the bounds on the published grids: tests/fuzzy/test_crosscheck.py)."""
     pytest.importorskip("skfuzzy.control")
     pytest.importorskip("fuzzylab")
+    import analysis.crosscheck
+
+    small = functools.partial(cross_checks, skfuzzy_points=7, fuzzylab_points=5,
+                              layout_points=5)
+    monkeypatch.setattr(analysis.crosscheck, "cross_checks", small)
     assert main(["--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / OUTPUT_NAME).read_text())
+    assert data["skfuzzy"]["points"] == 7 ** 2 and data["skfuzzy"]["distinct_share"] > 0.1
+    assert data["fuzzylab"]["grid_points"] == data["fuzzylab"]["layout_grid_points"] == 5
     assert set(data) == {"table", "layout", "skfuzzy", "fuzzylab"}
     assert len(data["table"]["per_controller_N"]) == len(TABLE3)
     assert 0 < data["table"]["antisymmetry_defect_N"] < 0.5

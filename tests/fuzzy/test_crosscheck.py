@@ -61,8 +61,9 @@ def test_scikit_fuzzy_agrees_where_no_conclusion_is_shared():
 
 def test_fuzzylab_agrees_with_the_exported_file_and_needs_the_layout():
     pytest.importorskip("fuzzylab")
-    for and_op in ("prod", "min"):
-        assert fuzzylab_agreement(TABLE3[3], settings=FuzzySettings(and_op=and_op)) <= TOLERANCE
+    for and_op in ("prod", "min"):  # 7 x 7 inputs over the check's range, saturation included
+        assert fuzzylab_agreement(TABLE3[3], settings=FuzzySettings(and_op=and_op),
+                                  points=7) <= TOLERANCE
     assert fuzzylab_agreement(TABLE3[3], (50.0, 5.0), points=7, reach=0.9) <= TOLERANCE
     assert fuzzylab_agreement(TABLE3[3], (50.0, 5.0), points=7, reach=0.9,
                               num_points=100) > 1e-3
