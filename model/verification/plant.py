@@ -145,16 +145,24 @@ def _pressure_columns(plant: Any) -> list[int]:
     return [i for i, n in enumerate(plant.state_names) if n.startswith("p_L")]
 
 
-def _simulators() -> dict[str, Simulator]:
-    active = Simulator(active=True)
-    return {"passive": Simulator(active=False), "active": active,
-            "feedback": Simulator(active=True, controller=corner_feedback(active.plant))}
+def _simulators(names: Sequence[str]) -> dict[str, Simulator]:
+    """The simulators of those of :data:`STUDY_RUNS` named, each built once."""
+    sims: dict[str, Simulator] = {}
+    if "passive" in names:
+        sims["passive"] = Simulator(active=False)
+    if "active" in names or "feedback" in names:
+        active = Simulator(active=True)
+        if "active" in names:
+            sims["active"] = active
+        if "feedback" in names:
+            sims["feedback"] = Simulator(active=True, controller=corner_feedback(active.plant))
+    return sims
 
 
 def step_errors(parameters: Parameters | None = None,
                 steps_per_period: Sequence[int] = STUDY_STEPS_PER_PERIOD,
-                runs: Sequence[str] = STUDY_RUNS) -> dict[str, Any]:
-    """Compiled RK4 against CVODES on one period of the training road, at several steps.
+                runs: Sequence[str] = STUDY_RUNS, periods: float = 1.0) -> dict[str, Any]:
+    """Compiled RK4 against CVODES on the training road, at several steps.
 
     CVODES (BDF, rtol 1e-10, atol 1e-12) restarts at every step, so the held inputs are
     resolved exactly (:func:`model.reference.reference_states`).
@@ -167,6 +175,8 @@ def step_errors(parameters: Parameters | None = None,
         Steps per period of the 0.3334 Hz square road.
     runs : sequence of str
         Names of :data:`STUDY_RUNS`.
+    periods : float, optional
+        Length of the road [periods of the square road] (default one period).
 
     Returns
     -------
@@ -177,7 +187,7 @@ def step_errors(parameters: Parameters | None = None,
         [N]); both None when RK4 diverged at that step.
     """
     parameters = parameters or Parameters()
-    sims = _simulators()
+    sims = _simulators(runs)
     period = 1.0 / TRAINING_FREQUENCY
     steps = [period / n for n in steps_per_period]
     out: dict[str, list[dict[str, Any]]] = {}
@@ -186,7 +196,7 @@ def step_errors(parameters: Parameters | None = None,
         sim = sims[name]
         rows = []
         for h in steps:
-            road = square_road(time_grid(period, h))
+            road = square_road(time_grid(periods * period, h))
             try:
                 states = sim.run(road, parameters).states
             except SimulationError:

@@ -8,10 +8,14 @@ import pytest
 
 from model.experiment import experiment_memory
 from model.parameters import GRAVITY, Parameters
-from model.verification.plant import (RK4_STABILITY_LIMIT, VERIFICATION_FILE, airborne_episodes,
-                                memory_example, read_verification, relief_figures,
-                                static_loads, step_errors, stiffness_at_rest, stop_figures,
-                                training_road_limits, verification_figures, write_verification)
+from model.roads.profiles import TRAINING_FREQUENCY
+from model.verification import plant
+from model.verification.plant import (CHUNK_SIZES, RK4_STABILITY_LIMIT, VERIFICATION_FILE,
+                                      airborne_episodes, generated_sizes, memory_example,
+                                      read_verification, relief_figures, static_loads,
+                                      step_errors, stiffness_at_rest, stop_figures,
+                                      training_road_limits, verification_figures,
+                                      write_verification)
 from model.verification.cli import PLANT_PARTS, main
 
 P = Parameters()
@@ -78,7 +82,10 @@ def test_the_training_road_lifts_only_the_rear_tyres_and_touches_no_other_limit(
 
 
 def test_rk4_errors_grow_with_the_step_and_the_active_plant_diverges_at_4_ms():
-    e = step_errors(steps_per_period=(3000, 750), runs=("active",))
+    """On the first half period, the first jump (the whole period against CVODES:
+    tests/model/test_simulation.py::test_compiled_agrees_with_cvodes)."""
+    e = step_errors(steps_per_period=(3000, 750), runs=("active",), periods=0.5)
+    assert e["steps_s"] == pytest.approx([1 / TRAINING_FREQUENCY / n for n in (3000, 750)])
     fine, coarse = e["runs"]["active"]
     assert 0 < fine["position_error"] < 2e-4
     assert fine["force_error_N"] < 1e-6           # zero force commands: the pressures stay 0
@@ -117,11 +124,15 @@ def test_the_reader_refuses_another_version(tmp_path):
         verification_figures(parts=["nope"])
 
 
-def test_the_generated_chunk_is_a_loop_not_unrolled():
-    g = verification_figures(parts=["codegen"])["codegen"]
-    assert g["steps"] == [100, 1000, 10000]
-    small, _, large = g["bytes"]
-    assert small < large < 1.5 * small
+def test_the_generated_chunk_is_a_loop_not_unrolled(monkeypatch):
+    g = generated_sizes(steps=(10, 1000))
+    assert g["steps"] == [10, 1000]
+    small, large = g["bytes"]
+    assert small < large < 1.5 * small  # 100 times the steps
+    # the part measures at CHUNK_SIZES (building the 10 000-step chunk takes seconds)
+    assert CHUNK_SIZES == (100, 1000, 10000)
+    monkeypatch.setattr(plant, "generated_sizes", lambda: {"steps": list(CHUNK_SIZES)})
+    assert verification_figures(parts=["codegen"]) == {"codegen": {"steps": [100, 1000, 10000]}}
 
 
 def test_the_command_offers_every_part():
