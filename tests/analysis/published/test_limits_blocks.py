@@ -3,13 +3,8 @@ synthetic summary, and the summary of what the ``limits_off`` experiment's comma
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
-import pytest
-
 from analysis.published.blocks import find_block
-from analysis.published.experiments import ROOT, expand, find_experiment
+from analysis.published.experiments import expand, find_experiment
 from analysis.published.limits_blocks import centimetres, first_above
 from analysis.published.summaries import SUMMARISERS
 
@@ -78,20 +73,21 @@ def test_the_commands_switch_the_limits_off():
     assert commands[2][-1] == "OUT/literal_valve" and "relief_on=0" in commands[2]
 
 
-@pytest.mark.slow
-def test_the_summary_reads_what_the_commands_write(tmp_path):
-    def run(*words):
-        subprocess.run([sys.executable, "-m", *words], cwd=ROOT, check=True,
-                       capture_output=True)
+def test_the_summary_reads_what_the_commands_write(tmp_path, monkeypatch):
+    from analysis.sweeps import files
+    from analysis.sweeps.cli import main as sweeps_main
+    from tuning.abc import main as abc_main
 
-    run("tuning.abc", "--colony", "4", "--cycles", "1", "--no-pdf", "--quiet", "--out",
-        str(tmp_path / "main"))
-    run("analysis.sweeps", "--abc", str(tmp_path / "main" / "abc_result.json"), "--sweeps",
-        "fig13b,fig13c,spring", "--points", "2", "--uncertainty-points", "2", "--duration",
-        "1", "--no-force-bound", "--set", "relief_on=0", "--no-cache", "--quiet", "--out",
-        str(tmp_path / "sweeps"))
-    run("tuning.abc", "--colony", "4", "--cycles", "1", "--literal", "--actuator", "valve",
-        "--set", "relief_on=0", "--no-pdf", "--quiet", "--out", str(tmp_path / "literal_valve"))
+    # sweeps.pdf is not read by the summary (its pages: tests/analysis/sweeps)
+    monkeypatch.setattr(files, "sweep_figures", lambda result: [])
+    tune = ("--colony", "4", "--cycles", "1", "--horizon", "1.5", "--no-pdf", "--quiet")
+    assert abc_main([*tune, "--out", str(tmp_path / "main")]) == 0
+    assert sweeps_main(["--abc", str(tmp_path / "main" / "abc_result.json"), "--sweeps",
+                        "fig13b,fig13c,spring", "--points", "2", "--uncertainty-points", "2",
+                        "--duration", "1", "--no-force-bound", "--set", "relief_on=0",
+                        "--no-cache", "--quiet", "--out", str(tmp_path / "sweeps")]) == 0
+    assert abc_main([*tune, "--literal", "--actuator", "valve", "--set", "relief_on=0", "--out",
+                     str(tmp_path / "literal_valve")]) == 0
     got = SUMMARISERS["limits_off"](tmp_path, False)["results"]
     b = got["sweeps"]["fig13b"]
     assert b["values"] == [0.01, 0.1] and set(b["contenders"]) == {"passive", "ABCF", "LQR"}

@@ -207,16 +207,12 @@ def test_the_new_experiments_commands():
 
 
 def _tune(*words):
-    import subprocess
-    import sys
+    from tuning.abc import main
 
-    from analysis.published.experiments import ROOT
-
-    subprocess.run([sys.executable, "-m", "tuning.abc", "--colony", "4", "--cycles", "1",
-                    "--no-pdf", "--quiet", *words], cwd=ROOT, check=True, capture_output=True)
+    assert main(["--colony", "4", "--cycles", "1", "--horizon", "1.5", "--no-pdf", "--quiet",
+                 *words]) == 0
 
 
-@pytest.mark.slow
 def test_the_summaries_read_what_tuning_abc_writes(tmp_path):
     from analysis.published.summaries import cost_seeds_run, readings
 

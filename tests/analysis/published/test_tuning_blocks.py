@@ -3,13 +3,9 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
-
-import pytest
 
 from analysis.published.blocks import find_block
-from analysis.published.experiments import ROOT, expand, find_experiment
+from analysis.published.experiments import expand, find_experiment
 from analysis.published.summaries import training_road_ranges
 
 _META = {"commands": ["python -m x"], "commit": "c", "date": "d", "quick": False}
@@ -51,13 +47,14 @@ def test_the_experiment_simulates_the_passive_vehicle_and_tunes_the_main_job():
                         ["tuning.abc", "--no-pdf", "--quiet", "--out", "OUT/main_job"]]
 
 
-@pytest.mark.slow
 def test_the_summary_reads_what_the_commands_write(tmp_path):
-    run = lambda *words: subprocess.run([sys.executable, "-m", *words], cwd=ROOT, check=True,
-                                        capture_output=True)
-    run("model.simulate", "--plant", "passive", "--out", str(tmp_path / "passive"))
-    run("tuning.abc", "--colony", "4", "--cycles", "1", "--no-pdf", "--quiet", "--out",
-        str(tmp_path / "main_job"))
+    from model.simulate import main as simulate_main
+    from tuning.abc import main as abc_main
+
+    assert simulate_main(["--plant", "passive", "--duration", "1", "--out",
+                          str(tmp_path / "passive")]) == 0
+    assert abc_main(["--colony", "4", "--cycles", "1", "--horizon", "1.5", "--no-pdf", "--quiet",
+                     "--out", str(tmp_path / "main_job")]) == 0
     got = training_road_ranges(tmp_path, False)["results"]
     metrics = json.loads((tmp_path / "passive" / "result.json").read_text())
     metrics = metrics["results"]["passive"]["metrics"]
