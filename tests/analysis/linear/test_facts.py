@@ -89,11 +89,21 @@ def test_file_round_trip_and_errors(facts, tmp_path):
         read_design_facts(tmp_path / "text.json")
 
 
-def test_cli_writes_the_facts(tmp_path, capsys):
-    run = run_in_process(main, ["--quiet", "--out", str(tmp_path / "f")], capsys)
+def test_cli_writes_the_facts(facts, tmp_path, capsys, monkeypatch):
+    """The command writes what design_facts gives for its parameters (computed once, by the
+    module's fixture)."""
+    import analysis.lqr_facts
+
+    asked = []
+    monkeypatch.setattr(analysis.lqr_facts, "design_facts",
+                        lambda parameters: asked.append(parameters) or facts)
+    run = run_in_process(main, ["--quiet", "--set", "k_s5=21000", "--out", str(tmp_path / "f")],
+                         capsys)
     assert run.returncode == 0 and run.stdout == ""
-    facts = read_design_facts(tmp_path / "f")
-    assert facts["variants"]["default"]["ise"] > 0
+    assert [p.vehicle.k_s[4] for p in asked] == [21000.0]
+    written = read_design_facts(tmp_path / "f")
+    assert written == json.loads(json.dumps(facts))
+    assert written["variants"]["default"]["ise"] > 0
 
 
 def test_cli_refuses_an_output_under_a_file(tmp_path, capsys):
