@@ -3,6 +3,7 @@ state against J from the zero state."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -25,7 +26,7 @@ def _biased() -> ContenderSpec:
 
 @pytest.fixture(scope="module")
 def fig13b():
-    return define_sweeps(["fig13b"], SweepSettings.quick(points=2))
+    return define_sweeps(["fig13b"], SweepSettings.quick(points=2, duration=2.0))
 
 
 @pytest.fixture(scope="module")
@@ -64,10 +65,20 @@ def test_file_round_trip_and_errors(effect, tmp_path):
         start_effect((), _biased())
 
 
-def test_cli_writes_the_file_and_refuses_a_bad_sweep(tmp_path, capsys):
+def test_cli_writes_the_file_and_refuses_a_bad_sweep(tmp_path, capsys, monkeypatch):
+    import analysis.start_effect
+
+    asked = []
+
+    def short(names, settings):  # the command's settings, run for 2 s instead of 20 s
+        asked.append((list(names), settings))
+        return define_sweeps(names, dataclasses.replace(settings, duration=2.0))
+
+    monkeypatch.setattr(analysis.start_effect, "define_sweeps", short)
     run = run_in_process(main, ["--sweeps", "fig13c", "--points", "2", "--quiet", "--out",
                                 str(tmp_path / "s")], capsys)
     assert run.returncode == 0, run.stderr
+    assert asked == [(["fig13c"], SweepSettings(points=2))]
     data = read_start_effect(tmp_path / "s")
     assert list(data["sweeps"]) == ["fig13c"] and len(data["sweeps"]["fig13c"]["J_rest"]) == 2
     bad = run_in_process(main, ["--sweeps", "nope", "--out", str(tmp_path / "t")], capsys)
