@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING
 
 from model.workbench.cli import ArgumentParser
 from model.workbench.errors import SettingError, prefixed
@@ -28,19 +28,12 @@ CONTENDER_KINDS = ("passive", "abcf", "lqr")
 """The vehicles an analysis can compare, in the order they are listed."""
 
 
-class _OneLineParser(ArgumentParser):
-    """:class:`model.workbench.cli.ArgumentParser` (``-1e6`` is a value) whose errors are one line."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"error: {message} (see {self.prog} --help)\n")
-
-
 def command_parser(module: str, description: str) -> argparse.ArgumentParser:
     """The parser of ``python -m <module>``, showing every option's default in ``--help``.
 
-    Negative numbers in any notation (``-1e6``) are read as values, and a bad
-    option is one line ``error: argument --x: ... (see python -m <module> --help)``
-    with exit status 2.
+    A :class:`model.workbench.cli.ArgumentParser`: negative numbers in any
+    notation (``-1e6``) are read as values, and a bad option is one line
+    ``error: --x: ... (expected ...)`` with exit status 2.
 
     Parameters
     ----------
@@ -54,7 +47,7 @@ def command_parser(module: str, description: str) -> argparse.ArgumentParser:
     argparse.ArgumentParser
         The parser, without options yet.
     """
-    return _OneLineParser(prog=f"python -m {module}", description=description,
+    return ArgumentParser(prog=f"python -m {module}", description=description,
                           formatter_class=argparse.ArgumentDefaultsHelpFormatter)
 
 

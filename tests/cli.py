@@ -64,6 +64,19 @@ def one_error_line(capsys) -> str:
     return lines[0]
 
 
+def option_error(main: Callable[[Sequence[str] | None], int], argv: Sequence[str],
+                 capsys) -> str:
+    """The one line ``error: --option: ...`` of a command refusing an option in ``argv``,
+    checked: exit status 2, no usage block, nothing on standard output, the line at most
+    a few hundred characters."""
+    run = run_in_process(main, argv, capsys)
+    lines = [line for line in run.stderr.splitlines() if line.strip()]
+    assert run.returncode == 2 and len(lines) == 1 and lines[0].startswith("error: "), run
+    assert "usage:" not in run.stderr and "Traceback" not in run.stderr and not run.stdout, run
+    assert len(lines[0]) < 600, lines[0]
+    return lines[0]
+
+
 PROGRESS_BAR = re.compile(r"^[^\r\n]*?\d+%\|[^\]]*\]")
 """A tqdm progress bar drawn at the start of a line (``desc:  40%|####  | 4/10 [...]``)."""
 

@@ -72,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
         The parser, with its defaults from the settings.
     """
     d, main_job, cl = TuningSettings(), TuningSettings.main_job(), ClosedLoopSettings()
-    p = argparse.ArgumentParser(
+    p = _cli.ArgumentParser(
         prog="python -m tuning.abc",
         description="Tune the output centres of the five fuzzy controllers (4 corners + seat) "
                     "by the Artificial Bee Colony algorithm on the paper's training road.",

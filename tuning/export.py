@@ -39,7 +39,7 @@ from model.controllers.abcf import (N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.controller import mamdani_bank
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, check_exportable, fis_text
 from fuzzy.fis_reader import read_fis
-from model.workbench.cli import add_output_argument, flags_in_errors, run_main
+from model.workbench.cli import ArgumentParser, add_output_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, write_file_set
 from model.workbench.validation import require_choice
 
@@ -379,7 +379,7 @@ def build_parser() -> argparse.ArgumentParser:
     argparse.ArgumentParser
         The parser.
     """
-    p = argparse.ArgumentParser(
+    p = ArgumentParser(
         prog="python -m tuning.export",
         description="Export the five fuzzy controllers as MATLAB .fis files, C code or JSON, "
                     "or import .fis files (a controller designed in MATLAB) into the neutral "

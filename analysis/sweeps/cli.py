@@ -20,7 +20,7 @@ import sys
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NoReturn, Sequence
+from typing import Sequence
 
 from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
                                  flags_in_errors, one_line_warnings)
@@ -59,14 +59,6 @@ _OPTIONS = {"points": "--points", "uncertainty_points": "--uncertainty-points",
             "supply_range": "--supply-range", "capacity_amplitude": "--capacity-amplitude"}
 """The option of each :class:`SweepSettings` field, for messages."""
 
-class _Parser(ArgumentParser):
-    """The shared parser (negative numbers in any notation are values) with
-    one-line errors."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"error: {message} (see {self.prog} --help)\n")
-
-
 _QUICK_FLAGS = {k: "--" + k.replace("_", "-") for k in QUICK}
 """Options that override ``--quick`` when given explicitly (``training_periods``
 has no option: ``--quick`` always sets it)."""
@@ -80,7 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
     argparse.ArgumentParser
     """
     d = SweepSettings()
-    p = _Parser(
+    p = ArgumentParser(
         prog=PROG,
         description="Robustness sweeps of the paper's Fig. 13 (sine and square road amplitude, "
                     "roll and pitch torque), parametric uncertainty (spring, damper, "

@@ -67,7 +67,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "ArgumentParser", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "MAX_SEEDS",
         "accept_negative_numbers", "add_output_argument", "add_quiet_argument", "finite_float",
         "flag_words", "flags_in_errors", "non_negative_float", "non_negative_int", "one_line_warnings", "parse_seeds",
-        "positive_float", "positive_int", "run_main"),
+        "positive_float", "positive_int", "run_main", "OptionValueError", "shorten", "MAX_ECHO"),
     "model.workbench.dask": (
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
         "parse_address", "probe_scheduler", "require_distributed", "run_tasks", "task_failure",

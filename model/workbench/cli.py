@@ -3,6 +3,15 @@
 They only parse arguments and report errors; the work is done by library
 functions that a notebook user can call directly.
 
+One-line option errors
+    :class:`ArgumentParser`, the parser of every command and of its
+    sub-commands, prints a bad option as one line ``error: --option: <what is
+    wrong> (expected <form>)`` and exits with status 2, without argparse's
+    usage block (``--help`` prints it). The ``type`` functions here
+    (:func:`positive_int`, :func:`finite_float` ...) raise
+    :class:`OptionValueError`, which carries the form expected; a value a
+    message repeats is cut at :data:`MAX_ECHO` characters (:func:`shorten`).
+
 Negative numbers as option values
     argparse takes ``-1`` and ``-1.5`` for values but ``-1e6`` for an option
     (``--bounds -1e6 1e6`` is "expected 2 arguments"). :class:`ArgumentParser`
@@ -31,7 +40,7 @@ import re
 import sys
 import warnings
 from contextlib import contextmanager
-from typing import Any, Callable, Iterator, Mapping, Sequence, Union
+from typing import Any, Callable, Iterator, Mapping, NoReturn, Sequence, Union
 
 from model.workbench.errors import RunError, SettingError
 from model.workbench.signals import Terminated, interrupts_raised
@@ -40,7 +49,7 @@ __all__ = ["add_output_argument", "add_quiet_argument", "run_main", "ArgumentPar
            "accept_negative_numbers", "parse_seeds", "MAX_SEEDS", "EXIT_ERROR", "EXIT_INTERRUPTED",
            "EXIT_TERMINATED", "finite_float", "positive_float", "non_negative_float",
            "non_negative_int", "positive_int", "one_line_warnings", "flag_words",
-           "flags_in_errors"]
+           "flags_in_errors", "OptionValueError", "shorten", "MAX_ECHO"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
@@ -80,8 +89,77 @@ def accept_negative_numbers(parser: argparse.ArgumentParser) -> argparse.Argumen
     return parser
 
 
+MAX_ECHO = 200
+"""Most characters of a user's value that an error message repeats (longer ones are cut
+and end in ``...``)."""
+
+
+def shorten(text: str, limit: int = MAX_ECHO) -> str:
+    """``text`` cut to ``limit`` characters, ending in ``...`` when cut.
+
+    Parameters
+    ----------
+    text : str
+        Text to show in a message (an option's value, a line of a file).
+    limit : int
+        Most characters kept, ``...`` included.
+
+    Returns
+    -------
+    str
+        ``text``, or its first ``limit - 3`` characters and ``...``.
+    """
+    text = str(text)
+    return text if len(text) <= limit else text[:max(limit - 3, 0)] + "..."
+
+
+def _shown(value: Any) -> str:
+    return shorten(repr(value))
+
+
+class OptionValueError(argparse.ArgumentTypeError):
+    """An option's value refused by its ``type``: what is wrong and the form expected.
+
+    :class:`ArgumentParser` prints it as ``error: --option: <problem> (expected <form>)``.
+
+    Parameters
+    ----------
+    problem : str
+        What is wrong with the value (``"'0' is below 1"``).
+    expected : str
+        The form the option takes (``"an integer >= 1"``).
+    """
+
+    def __init__(self, problem: str, expected: str) -> None:
+        super().__init__(problem)
+        self.problem = problem
+        self.expected = expected
+
+
+_BUILTIN_FORMS = {int: "an integer, such as 12", float: "a number, such as 0.5 or 1e-3"}
+"""The form expected by an option of ``type=int`` or ``type=float``."""
+
+_BUILTIN_PROBLEMS = {int: "is not an integer", float: "is not a number"}
+
+_NARGS_PROBLEMS = {
+    "expected one argument": "no value given (expected one value)",
+    "expected at most one argument": "more than one value given (expected at most one value)",
+    "expected at least one argument": "no value given (expected one or more values)",
+}
+
+_ARGUMENT_ERROR = re.compile(r"argument (\S+): (.*)", re.DOTALL)
+_NARGS_COUNT = re.compile(r"expected (\d+) arguments?")
+
+
 class ArgumentParser(argparse.ArgumentParser):
-    """``argparse.ArgumentParser`` that reads ``-1e6`` and ``-inf`` as values.
+    """``argparse.ArgumentParser`` with one-line errors, reading ``-1e6`` and ``-inf`` as values.
+
+    A bad option is one line ``error: --option: <what is wrong> (expected
+    <form>)`` on standard error and exit status 2, without the usage block
+    (``--help`` prints it); an error that has no form to expect (an unknown
+    option, a required one missing) ends in ``(see PROG --help)``. A value
+    repeated in a message is cut at :data:`MAX_ECHO` characters. Sub-parsers
+    (``add_subparsers``) are of the same class.
 
     Parameters
     ----------
@@ -94,12 +172,64 @@ class ArgumentParser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
         accept_negative_numbers(self)
 
+    def _get_value(self, action: argparse.Action, arg_string: str) -> Any:
+        type_func = self._registry_get("type", action.type, action.type)
+        if not callable(type_func):
+            return super()._get_value(action, arg_string)
+        try:
+            return type_func(arg_string)
+        except OptionValueError as exc:
+            raise argparse.ArgumentError(action, f"{exc.problem} (expected {exc.expected})"
+                                         ) from None
+        except argparse.ArgumentTypeError as exc:
+            raise argparse.ArgumentError(action, shorten(str(exc), 2 * MAX_ECHO)) from None
+        except (TypeError, ValueError):
+            if type_func in _BUILTIN_FORMS:
+                raise argparse.ArgumentError(
+                    action, f"{_shown(arg_string)} {_BUILTIN_PROBLEMS[type_func]} "
+                            f"(expected {_BUILTIN_FORMS[type_func]})") from None
+            name = getattr(type_func, "__name__", repr(type_func))
+            raise argparse.ArgumentError(action, f"invalid {name} value: {_shown(arg_string)}"
+                                         ) from None
+
+    def _check_value(self, action: argparse.Action, value: Any) -> None:
+        if action.choices is not None and value not in action.choices:
+            choices = ", ".join(map(str, action.choices))
+            raise argparse.ArgumentError(action, f"invalid choice: {_shown(value)} "
+                                                 f"(expected one of {choices})")
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``error: <option>: <what is wrong> (expected <form>)`` and exit with status 2.
+
+        Parameters
+        ----------
+        message : str
+            argparse's message (``argument --x: ...``, ``unrecognized arguments: ...``).
+        """
+        found = _ARGUMENT_ERROR.fullmatch(message)
+        if found:
+            names, problem = found.groups()
+            count = _NARGS_COUNT.fullmatch(problem)
+            if count:
+                problem = f"wrong number of values (expected {count.group(1)} values)"
+            line = f"{names.split('/')[-1]}: {_NARGS_PROBLEMS.get(problem, problem)}"
+        elif message.startswith("unrecognized arguments: "):
+            line = f"unrecognized arguments: {shorten(message.split(': ', 1)[1])}"
+        elif message.startswith("the following arguments are required: "):
+            line = f"{message.split(': ', 1)[1]}: not given (required)"
+        else:
+            line = message
+        if "(expected " not in line:
+            line += f" (see {self.prog} --help)"
+        self.exit(EXIT_ERROR, f"error: {line}\n")
+
 
 def _number(text: str) -> float:
     try:
         return float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        raise OptionValueError(f"{_shown(text)} is not a number",
+                               "a number, such as 0.5 or 1e-3") from None
 
 
 def finite_float(text: str) -> float:
@@ -117,12 +247,12 @@ def finite_float(text: str) -> float:
 
     Raises
     ------
-    argparse.ArgumentTypeError
+    OptionValueError
         For text that is not a finite number.
     """
     value = _number(text)
     if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        raise OptionValueError(f"{_shown(text)} is not a finite number", "a finite number")
     return value
 
 
@@ -141,12 +271,13 @@ def positive_float(text: str) -> float:
 
     Raises
     ------
-    argparse.ArgumentTypeError
+    OptionValueError
         For text that is not a finite number above 0.
     """
-    value = finite_float(text)
-    if value <= 0.0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    value = _number(text)
+    if not (math.isfinite(value) and value > 0.0):
+        raise OptionValueError(f"{_shown(text)} is not a positive finite number",
+                               "a finite number > 0")
     return value
 
 
@@ -165,12 +296,13 @@ def non_negative_float(text: str) -> float:
 
     Raises
     ------
-    argparse.ArgumentTypeError
+    OptionValueError
         For text that is not a finite number, or a negative one.
     """
-    value = finite_float(text)
-    if value < 0.0:
-        raise argparse.ArgumentTypeError(f"must be non-negative, got {text!r}")
+    value = _number(text)
+    if not (math.isfinite(value) and value >= 0.0):
+        raise OptionValueError(f"{_shown(text)} is not a non-negative finite number",
+                               "a finite number >= 0")
     return value
 
 
@@ -178,9 +310,10 @@ def _int_at_least(text: str, low: int) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        raise OptionValueError(f"{_shown(text)} is not an integer", f"an integer >= {low}"
+                               ) from None
     if value < low:
-        raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {text!r}")
+        raise OptionValueError(f"{_shown(text)} is below {low}", f"an integer >= {low}")
     return value
 
 
@@ -199,7 +332,7 @@ def non_negative_int(text: str) -> int:
 
     Raises
     ------
-    argparse.ArgumentTypeError
+    OptionValueError
         For text that is not an integer >= 0.
     """
     return _int_at_least(text, 0)
@@ -220,7 +353,7 @@ def positive_int(text: str) -> int:
 
     Raises
     ------
-    argparse.ArgumentTypeError
+    OptionValueError
         For text that is not an integer >= 1.
     """
     return _int_at_least(text, 1)

@@ -26,6 +26,7 @@ import struct
 import time
 from typing import Any, Callable, Iterable, Sequence
 
+from model.workbench.cli import OptionValueError, shorten
 from model.workbench.errors import SettingError, prefixed
 
 __all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",
@@ -354,9 +355,11 @@ def _timeout(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+        raise OptionValueError(f"{shorten(repr(text))} is not a number",
+                               "a positive number of seconds") from None
     if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+        raise OptionValueError(f"{shorten(repr(text))} is not a positive finite number",
+                               "a positive number of seconds")
     return value
 
 

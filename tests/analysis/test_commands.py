@@ -125,3 +125,30 @@ def test_a_config_or_input_that_is_a_pipe_is_refused_not_waited_on(command, tmp_
         assert run_main(main, [*base, *option, "--out", str(tmp_path / "o")]) == 2, option
         line = one_error_line(capsys)
         assert "is not a regular file (a device or a pipe?)" in line and str(fifo) in line
+
+
+@pytest.mark.parametrize("module,argv,line", [
+    ("analysis.compare", ["--duration", "nan"], "error: --duration: 'nan' is not a positive "
+                                                "finite number (expected a finite number > 0)"),
+    ("analysis.compare", ["--seed", "1.5"], "error: --seed: '1.5' is not an integer"),
+    ("analysis.compare", ["--case", "nope"], "error: --case: invalid choice: 'nope'"),
+    ("analysis.report", ["--workers", "0"], "error: --workers: '0' is below 1"),
+    ("analysis.linearize", ["--plant", "nosuch"], "error: --plant: invalid choice: 'nosuch'"),
+    ("analysis.start_effect", ["--points", "0"], "error: --points: '0' is below 1"),
+    ("analysis.crosscheck", ["--nosuch"], "error: unrecognized arguments: --nosuch "
+                                          "(see python -m analysis.crosscheck --help)"),
+    ("analysis.lqr_facts", ["--out"], "error: --out: no value given (expected one value)"),
+    ("analysis.sensitivity.cli", ["--cycles", "nan"], "error: --cycles: 'nan' is not an "
+                                                      "integer (expected an integer >= 1)"),
+    ("analysis.sensitivity.cli", ["--scheduler-timeout", "nan"],
+     "error: --scheduler-timeout: 'nan' is not a positive finite number"),
+    ("analysis.sweeps.cli", ["--points", "1e3"], "error: --points: '1e3' is not an integer"),
+    ("analysis.sweeps.cli", ["--distribution", "cauchy"], "error: --distribution: invalid "
+                                                          "choice: 'cauchy'"),
+    ("analysis.diagrams.cli", ["--dpi", "1.5"], "error: --dpi: '1.5' is not an integer"),
+    ("analysis.published.cli", ["--only"], "error: --only: no value given"),
+])
+def test_option_errors_are_one_line_without_usage(capsys, module, argv, line):
+    import importlib
+    from tests.cli import option_error
+    assert option_error(importlib.import_module(module).main, argv, capsys).startswith(line)

@@ -66,15 +66,15 @@ def test_the_estimate_bounds_the_arrays_a_comparison_holds():
 
 
 @pytest.mark.parametrize("argv, text", [
-    (["--duration", "nan"], "argument --duration: must be a finite number, got 'nan'"),
-    (["--duration", "inf"], "argument --duration: must be a finite number"),
-    (["--duration", "-1"], "argument --duration: must be positive, got '-1'"),
+    (["--duration", "nan"], "--duration: 'nan' is not a positive finite number (expected a finite number > 0)"),
+    (["--duration", "inf"], "--duration: 'inf' is not a positive finite number"),
+    (["--duration", "-1"], "--duration: '-1' is not a positive finite number"),
     (["--duration", "0.01"], "--duration must be at least 0.1 s, got 0.01 s"),
-    (["--torque", "inf"], "argument --torque: must be a finite number"),
-    (["--torque", "-5e3"], "argument --torque: must be positive, got '-5e3'"),
-    (["--seed", "-1"], "argument --seed: must be an integer >= 0, got '-1'"),
-    (["--seed", "1.5"], "argument --seed: expected an integer, got '1.5'"),
-    (["--case", "nope"], "argument --case: invalid choice: 'nope'"),
+    (["--torque", "inf"], "--torque: 'inf' is not a positive finite number"),
+    (["--torque", "-5e3"], "--torque: '-5e3' is not a positive finite number"),
+    (["--seed", "-1"], "--seed: '-1' is below 0 (expected an integer >= 0)"),
+    (["--seed", "1.5"], "--seed: '1.5' is not an integer (expected an integer >= 0)"),
+    (["--case", "nope"], "--case: invalid choice: 'nope' (expected one of square, bump,"),
     (["--config", ""], "--config must not be empty"),
     (["--bogus"], "unrecognized arguments: --bogus"),
 ])

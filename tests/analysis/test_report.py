@@ -211,7 +211,7 @@ class _FakeData:
 
 
 @pytest.mark.parametrize("argv, text", [
-    (["--workers", "0"], "argument --workers: must be an integer >= 1, got '0'"),
+    (["--workers", "0"], "--workers: '0' is below 1 (expected an integer >= 1)"),
     (["--contenders", "passive,bogus"], "unknown contender 'bogus'"),
     (["--contenders", ","], "no contender selected"),
 ])

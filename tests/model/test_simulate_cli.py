@@ -53,9 +53,9 @@ def test_random_road_with_torque(tmp_path):
 @pytest.mark.parametrize("args,message", [
     (["--set", "k_s9=1"], "unknown parameter 'k_s9'; valid names are"),
     (["--set", "M_s=-3"], "sprung mass M_s must be positive, got -3.0 kg"),
-    (["--amplitude", "nan"], "argument --amplitude: must be a finite number"),
+    (["--amplitude", "nan"], "--amplitude: 'nan' is not a finite number (expected a finite number)"),
     (["--iso-class", "Z", "--road", "random"], "class"),
-    (["--duration", "-1"], "argument --duration: must be positive"),
+    (["--duration", "-1"], "--duration: '-1' is not a positive finite number"),
 ])
 def test_bad_input_is_one_clear_line(run, tmp_path, args, message):
     res = run(*args, "--out", str(tmp_path / "never-written"))
@@ -97,21 +97,21 @@ def test_experiment_road_defaults_come_from_the_library():
 
 @pytest.mark.parametrize("args,message", [
     (["--plant", "active", "--controller", "pd", "--gains", "nan", "1"],
-     "argument --gains: must be a finite number"),
+     "--gains: 'nan' is not a non-negative finite number (expected a finite number >= 0)"),
     (["--plant", "active", "--controller", "pd", "--gains", "1", "inf"],
-     "argument --gains: must be a finite number"),
+     "--gains: 'inf' is not a non-negative finite number"),
     (["--plant", "active", "--controller", "pd", "--gains", "-1e6", "1"],
-     "argument --gains: must be non-negative, got '-1e6'"),
-    (["--seed", "-1", "--road", "random"], "argument --seed: must be an integer >= 0"),
-    (["--duration", "nan"], "argument --duration: must be a finite number"),
-    (["--dt", "0"], "argument --dt: must be positive"),
-    (["--dt", "-1e-3"], "argument --dt: must be positive"),
-    (["--frequency", "inf"], "argument --frequency: must be a finite number"),
-    (["--speed", "-5", "--road", "random"], "argument --speed: must be positive"),
-    (["--tx", "nan"], "argument --tx: must be a finite number"),
-    (["--ty", "-inf"], "argument --ty: must be a finite number"),
-    (["--amplitude", "1e999"], "argument --amplitude: must be a finite number"),
-    (["--iso-class", "Z"], "argument --iso-class: ISO 8608 class must be one of"),
+     "--gains: '-1e6' is not a non-negative finite number"),
+    (["--seed", "-1", "--road", "random"], "--seed: '-1' is below 0 (expected an integer >= 0)"),
+    (["--duration", "nan"], "--duration: 'nan' is not a positive finite number"),
+    (["--dt", "0"], "--dt: '0' is not a positive finite number (expected a finite number > 0)"),
+    (["--dt", "-1e-3"], "--dt: '-1e-3' is not a positive finite number"),
+    (["--frequency", "inf"], "--frequency: 'inf' is not a positive finite number"),
+    (["--speed", "-5", "--road", "random"], "--speed: '-5' is not a positive finite number"),
+    (["--tx", "nan"], "--tx: 'nan' is not a finite number"),
+    (["--ty", "-inf"], "--ty: '-inf' is not a finite number"),
+    (["--amplitude", "1e999"], "--amplitude: '1e999' is not a finite number"),
+    (["--iso-class", "Z"], "--iso-class: 'Z' is not an ISO 8608 class (expected one of the letters A..H"),
     (["--frequency", "1e-300"], "above the limit of"),
     (["--set", "mu=nan"], "must be finite"),
     (["--set", "k_s1=inf"], "must be finite"),
@@ -232,3 +232,31 @@ def test_python_m_model_simulate_warns_once_in_one_line(tmp_path):
     lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and lines[0].startswith("warning: compiling generated code failed")
     assert (tmp_path / "o" / "result.json").is_file()
+
+
+@pytest.mark.parametrize("argv,line", [
+    (["--duration", "nan"], "error: --duration: 'nan' is not a positive finite number "
+                            "(expected a finite number > 0)"),
+    (["--plant", "nosuch"], "error: --plant: invalid choice: 'nosuch' "
+                            "(expected one of passive, active, both)"),
+    (["--seed", "1.5"], "error: --seed: '1.5' is not an integer (expected an integer >= 0)"),
+    (["--dt"], "error: --dt: no value given (expected one value)"),
+    (["--tx", "1", "--nosuch"], "error: unrecognized arguments: --nosuch "
+                                "(see python -m model.simulate --help)"),
+])
+def test_option_errors_are_one_line_without_usage(capsys, argv, line):
+    from tests.cli import option_error
+    assert option_error(main, argv, capsys) == line
+
+
+@pytest.mark.parametrize("argv,line", [
+    (["nosuch"], "error: SUBJECT: invalid choice: 'nosuch' (expected one of roads, comfort, "
+                 "plant)"),
+    ([], "error: SUBJECT: not given (required) (see python -m model.verification --help)"),
+    (["plant", "--part", "nosuch"], "error: --part: invalid choice: 'nosuch' (expected one of "),
+    (["roads", "--out"], "error: --out: no value given (expected one value)"),
+])
+def test_verification_option_errors_are_one_line(capsys, argv, line):
+    from model.verification.cli import main as verification
+    from tests.cli import option_error
+    assert option_error(verification, argv, capsys).startswith(line)

@@ -80,7 +80,7 @@ def test_small_run_writes_everything(tmp_path, capsys):
     (["--cycles", "-1"], "--cycles must be an integer in [0, 10000], got -1"),
     (["--limit", "0"], "--limit must be positive"),
     (["--seed", "-1"], "--seed must be an integer >= 0, got -1"),
-    (["--workers", "0"], "argument --workers: must be an integer >= 1, got '0'"),
+    (["--workers", "0"], "--workers: '0' is below 1 (expected an integer >= 1)"),
     (["--horizon", "-2"], "--horizon must be positive"),
     (["--set", "nope=1"], "unknown parameter 'nope'"),
     (["--gain-e", "0"], "gain_e must be positive"),
@@ -319,3 +319,39 @@ def test_interrupt_checkpoints_says_one_line_and_resumes_bit_for_bit(run, uninte
 
 def _sphere(x):
     return (np.asarray(x) ** 2).sum(axis=-1)
+
+
+@pytest.mark.parametrize("argv,line", [
+    (["--colony", "nan"], "error: --colony: 'nan' is not an integer (expected an integer, "
+                          "such as 12)"),
+    (["--cycles", "1e11"], "error: --cycles: '1e11' is not an integer"),
+    (["--seed", "1.5"], "error: --seed: '1.5' is not an integer"),
+    (["--workers", "0"], "error: --workers: '0' is below 1 (expected an integer >= 1)"),
+    (["--controller", "pid"], "error: --controller: invalid choice: 'pid' "
+                              "(expected one of abcf, lqr)"),
+    (["--bounds", "1"], "error: --bounds: wrong number of values (expected 2 values)"),
+    (["--scheduler-timeout", "nan"], "error: --scheduler-timeout: 'nan' is not a positive "
+                                     "finite number"),
+    (["--out"], "error: --out: no value given (expected one value)"),
+])
+def test_option_errors_are_one_line_without_usage(capsys, argv, line):
+    from tests.cli import option_error
+    assert option_error(main, argv, capsys).startswith(line)
+
+
+@pytest.mark.parametrize("module,argv,line", [
+    ("tuning.export", ["--format", "xls"], "error: --format: invalid choice: 'xls' "
+                                           "(expected one of fis, c, json)"),
+    ("tuning.export", ["--num-points", "1.5"], "error: --num-points: '1.5' is not an integer"),
+    ("tuning.optimisers.cli", ["--cycles", "nan"], "error: --cycles: 'nan' is not an integer"),
+    ("tuning.optimisers.cli", ["--workers", "0"], "error: --workers: '0' is below 1"),
+    ("tuning.optimisers.cli", ["--scheduler-timeout", "0"],
+     "error: --scheduler-timeout: '0' is not a positive finite number (expected a positive "
+     "number of seconds)"),
+    ("tuning.optimisers.benchmark_cli", ["--seeds", "x"], "error: --seeds: 'x' is not an "
+                                                         "integer"),
+])
+def test_other_tuning_commands_option_errors_are_one_line(capsys, module, argv, line):
+    import importlib
+    from tests.cli import option_error
+    assert option_error(importlib.import_module(module).main, argv, capsys).startswith(line)

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from model.workbench.cli import (add_output_argument, add_quiet_argument, flags_in_errors,
+from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument, flags_in_errors,
                                  parse_seeds, run_main)
 from model.options import add_workers_argument
 from model.workbench.dask import add_scheduler_arguments
@@ -47,7 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
         The parser, with its defaults from the settings.
     """
     d = TuningSettings.main_job()
-    p = argparse.ArgumentParser(
+    p = ArgumentParser(
         prog="python -m tuning.optimisers",
         description="Tune the ABCF centres with ABC, PSO, DE, CMA-ES and uniform random search "
                     "at the same budget of closed-loop simulations, over seeds; write the "

@@ -151,8 +151,8 @@ def test_cli_paper_centres_note_and_no_pdf(tmp_path, capsys):
     (["--abc", "{wrong}"], "is not an abc_result.json"),
     (["--set", "M_s=-3"], "sprung mass M_s must be positive"),
     (["--set", "nope=1"], "unknown parameter 'nope'"),
-    (["--duration", "0"], "argument --duration: must be positive"),
-    (["--torque", "nan"], "argument --torque: must be a finite number"),
+    (["--duration", "0"], "--duration: '0' is not a positive finite number"),
+    (["--torque", "nan"], "--torque: 'nan' is not a positive finite number"),
 ])
 def test_bad_input_is_one_clear_line(tmp_path, capsys, args, message):
     wrong = tmp_path / "wrong.json"

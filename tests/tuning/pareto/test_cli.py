@@ -185,3 +185,21 @@ def test_pick_writes_a_point_the_comparison_takes(tmp_path, capsys):
         with pytest.raises(SystemExit) as exc:  # argparse: usage and one error line, exit 2
             main(["pick", str(a)] + args + ["--out", str(tmp_path / "px")])
         assert exc.value.code == 2 and msg in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv,line", [
+    (["--budget", "0"], "error: --budget: '0' is below 1 (expected an integer >= 1)"),
+    (["--seed", "1.5"], "error: --seed: '1.5' is not an integer (expected an integer >= 0)"),
+    (["--horizon", "x"], "error: --horizon: 'x' is not a number"),
+    (["--robust-stat", "median"], "error: --robust-stat: invalid choice: 'median' "
+                                  "(expected one of mean, max)"),
+    (["plot", "a.json"], "error: --out: not given (required) "
+                         "(see python -m tuning.pareto plot --help)"),
+    (["pick", "a.json", "--index", "1.5", "--out", "x"],
+     "error: --index: '1.5' is not an integer (expected an integer, such as 12)"),
+    (["pick", "a.json", "--min", "nosuch", "--out", "x"], "error: --min: invalid choice: "
+                                                          "'nosuch' (expected one of "),
+])
+def test_option_errors_are_one_line_without_usage(capsys, argv, line):
+    from tests.cli import option_error
+    assert option_error(main, argv, capsys).startswith(line)
