@@ -20,7 +20,8 @@ from typing import Sequence
 
 from model.workbench.cli import (ArgumentParser, OptionValueError, add_output_argument, finite_float,
                                  flags_in_errors, non_negative_float, non_negative_int,
-                                 positive_float, run_main, shorten)
+                                 positive_float, run_main)
+from model.workbench.validation import shorten
 from model.options import add_parameter_arguments, add_plant_arguments, parameters_from_args
 from model.compute.compiled import CompileOptions
 from model.experiment import (CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAINS, PLANT_CHOICES,
@@ -41,7 +42,7 @@ def _iso_class(text: str) -> str:
     """argparse ``type`` of ``--iso-class``: the library's check, naming the option."""
     try:
         iso8608_psd(0.1, text)
-    except ValueError as exc:
+    except ValueError:
         raise OptionValueError(f"{shorten(repr(text))} is not an ISO 8608 class",
                                "one of the letters A..H, case-insensitive") from None
     return text

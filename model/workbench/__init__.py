@@ -67,7 +67,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "ArgumentParser", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "MAX_SEEDS",
         "accept_negative_numbers", "add_output_argument", "add_quiet_argument", "finite_float",
         "flag_words", "flags_in_errors", "non_negative_float", "non_negative_int", "one_line_warnings", "parse_seeds",
-        "positive_float", "positive_int", "run_main", "OptionValueError", "shorten", "MAX_ECHO"),
+        "positive_float", "positive_int", "run_main", "OptionValueError"),
     "model.workbench.dask": (
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
         "parse_address", "probe_scheduler", "require_distributed", "run_tasks", "task_failure",
@@ -80,7 +80,9 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.files": (
         "atomic_write_bytes", "csv_bytes", "file_digest", "json_bytes", "jsonable", "mat_bytes",
         "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat",
-        "MAX_CONFIG_BYTES", "read_text_file"),
+        "MAX_CONFIG_BYTES", "MAX_NESTING", "read_file_bytes", "read_text_file", "decode_text",
+        "read_json_file", "parse_json", "parse_toml", "nesting_depth", "check_nesting",
+        "require_field", "json_kind"),
     "model.workbench.memory": (
         "FALLBACK_MEMORY_LIMIT", "MEMORY_FRACTION", "MEMORY_LIMIT_ENV", "ROAD_COLUMNS",
         "array_bytes", "check_bytes", "check_memory", "default_memory_limit", "format_bytes",
@@ -94,6 +96,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.validation": (
         "format_value", "format_values", "require_choice", "require_finite", "require_int",
         "require_non_negative", "require_positive", "require_range", "require_real",
-        "require_settle_time"),
+        "require_settle_time", "shorten", "MAX_ECHO"),
 })
 __all__.append("lazy_exports")

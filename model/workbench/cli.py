@@ -44,12 +44,13 @@ from typing import Any, Callable, Iterator, Mapping, NoReturn, Sequence, Union
 
 from model.workbench.errors import RunError, SettingError
 from model.workbench.signals import Terminated, interrupts_raised
+from model.workbench.validation import MAX_ECHO, shorten
 
 __all__ = ["add_output_argument", "add_quiet_argument", "run_main", "ArgumentParser",
            "accept_negative_numbers", "parse_seeds", "MAX_SEEDS", "EXIT_ERROR", "EXIT_INTERRUPTED",
            "EXIT_TERMINATED", "finite_float", "positive_float", "non_negative_float",
            "non_negative_int", "positive_int", "one_line_warnings", "flag_words",
-           "flags_in_errors", "OptionValueError", "shorten", "MAX_ECHO"]
+           "flags_in_errors", "OptionValueError"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
@@ -87,30 +88,6 @@ def accept_negative_numbers(parser: argparse.ArgumentParser) -> argparse.Argumen
     if isinstance(parser, argparse.ArgumentParser) and not parser._has_negative_number_optionals:
         parser._negative_number_matcher = NEGATIVE_NUMBER
     return parser
-
-
-MAX_ECHO = 200
-"""Most characters of a user's value that an error message repeats (longer ones are cut
-and end in ``...``)."""
-
-
-def shorten(text: str, limit: int = MAX_ECHO) -> str:
-    """``text`` cut to ``limit`` characters, ending in ``...`` when cut.
-
-    Parameters
-    ----------
-    text : str
-        Text to show in a message (an option's value, a line of a file).
-    limit : int
-        Most characters kept, ``...`` included.
-
-    Returns
-    -------
-    str
-        ``text``, or its first ``limit - 3`` characters and ``...``.
-    """
-    text = str(text)
-    return text if len(text) <= limit else text[:max(limit - 3, 0)] + "..."
 
 
 def _shown(value: Any) -> str:

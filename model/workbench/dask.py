@@ -26,7 +26,8 @@ import struct
 import time
 from typing import Any, Callable, Iterable, Sequence
 
-from model.workbench.cli import OptionValueError, shorten
+from model.workbench.cli import OptionValueError
+from model.workbench.validation import shorten
 from model.workbench.errors import SettingError, prefixed
 
 __all__ = ["SCHEDULER_TIMEOUT", "DEFAULT_PORT", "require_distributed", "parse_address",

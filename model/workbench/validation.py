@@ -15,7 +15,32 @@ from typing import Any, Sequence
 
 __all__ = ["require_real", "require_finite", "require_positive", "require_non_negative",
            "require_int", "require_choice", "require_range", "require_settle_time",
-           "format_value", "format_values"]
+           "format_value", "format_values", "shorten", "MAX_ECHO"]
+
+
+MAX_ECHO = 200
+"""Most characters of a user's value that an error message repeats (longer ones are cut
+and end in ``...``)."""
+
+
+def shorten(text: str, limit: int = MAX_ECHO) -> str:
+    """``text`` cut to ``limit`` characters, ending in ``...`` when cut.
+
+    Parameters
+    ----------
+    text : str
+        Text to show in a message (an option's value, a line of a file).
+    limit : int
+        Most characters kept, ``...`` included.
+
+    Returns
+    -------
+    str
+        ``text``, or its first ``limit - 3`` characters and ``...``.
+    """
+    text = str(text)
+    return text if len(text) <= limit else text[:max(limit - 3, 0)] + "..."
+
 
 
 def _unit(unit: str) -> str:

@@ -135,7 +135,7 @@ def test_help_still_prints_the_usage(capsys):
 
 
 def test_a_long_value_is_cut_in_the_message(capsys):
-    from model.workbench.cli import MAX_ECHO, shorten
+    from model.workbench.validation import MAX_ECHO, shorten
     line = _error_of(_parser(), ["--out", "x", "--count", "9" * 10**6], capsys)
     assert len(line) < MAX_ECHO + 100 and "..." in line and line.startswith("error: --count: '999")
     line = _error_of(_parser(), ["--out", "x", "--plant", "p" * 10**6], capsys)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -93,3 +94,104 @@ def test_json_bytes_still_refuses_what_json_refuses():
     with pytest.raises(TypeError):
         json_bytes({"x": Odd()})
     assert json_bytes({1: 2.0}) == b'{\n  "1": 2.0\n}\n'   # keys made strings by jsonable
+
+
+# --------------------------------------------------------------------------
+# The bounded reader: regular files only, size and nesting limits
+
+
+def test_reader_refuses_a_fifo_at_once(tmp_path):
+    import os
+    from model.workbench.files import read_file_bytes, read_json_file
+    from tests.guards import within
+    fifo = tmp_path / "fifo.json"
+    os.mkfifo(fifo)
+    for read in (read_file_bytes, read_json_file):
+        with pytest.raises(ValueError, match=rf"^checkpoint {fifo} is not a regular file \(a pipe\)"):
+            within(10, lambda: read(fifo, "checkpoint"))
+    with pytest.raises(ValueError, match="is not a regular file"):  # missing_ok: still refused
+        within(10, lambda: read_file_bytes(fifo, "cache file", missing_ok=True))
+
+
+@pytest.mark.parametrize("kind,message", [
+    ("device", "is not a regular file (a device)"),
+    ("folder", "is a folder, not a file"),
+    ("loop", "is a loop of symbolic links, not a file"),
+    ("missing", "does not exist"),
+    ("large", "is 2049 bytes, larger than 2 KiB: too large for a record"),
+])
+def test_reader_refuses_what_is_not_a_small_regular_file(tmp_path, kind, message):
+    from model.workbench.files import read_file_bytes
+    from tests.guards import within
+    path = {"device": Path("/dev/zero"), "folder": tmp_path}.get(kind, tmp_path / "f")
+    if kind == "loop":
+        (tmp_path / "g").symlink_to(path)
+        path.symlink_to(tmp_path / "g")
+    elif kind == "large":
+        path.write_bytes(b"x" * 2049)
+    with pytest.raises(ValueError, match="^record " + re.escape(f"{path} {message}")):
+        within(10, lambda: read_file_bytes(path, "record", 2048))
+
+
+def test_reader_reads_a_regular_file_and_a_missing_one_is_none_when_allowed(tmp_path):
+    from model.workbench.files import read_file_bytes, read_text_file
+    path = tmp_path / "a.json"
+    path.write_bytes(b"\xef\xbb\xbf{}")
+    assert read_file_bytes(path, "record", 5) == b"\xef\xbb\xbf{}"
+    assert read_text_file(path, "record") == "{}"  # byte-order mark dropped
+    (tmp_path / "link").symlink_to(path)  # a link to a regular file is read
+    assert read_text_file(tmp_path / "link", "record") == "{}"
+    assert read_file_bytes(tmp_path / "none", "record", missing_ok=True) is None
+    with pytest.raises(ValueError, match="^no record at x$"):
+        read_file_bytes(tmp_path / "none", "record", missing="no record at x")
+
+
+@pytest.mark.parametrize("text,depth", [
+    ('{}', 1), ('[]', 1), ('1', 0), ('{"a": [1, {"b": [2]}]}', 4),
+    ('{"a": "[[[[[[[["}', 1), (r'["\"[[[["]', 1), ('', 0),
+])
+def test_nesting_depth_counts_brackets_outside_strings(text, depth):
+    from model.workbench.files import nesting_depth
+    assert nesting_depth(text) == depth
+
+
+def test_deeply_nested_json_and_toml_are_one_line_naming_the_file(tmp_path):
+    import sys
+    from model.workbench.files import MAX_NESTING, parse_json, parse_toml, read_json_file
+    deep = "[" * 100_000 + "]" * 100_000
+    assert 100_000 > sys.getrecursionlimit()
+    for data in (deep, deep.encode(), '{"a": ' * 5000 + "1" + "}" * 5000):
+        with pytest.raises(ValueError, match=r"^checkpoint c\.json is nested \d+ levels deep, "
+                                             rf"more than the {MAX_NESTING}"):
+            parse_json(data, "checkpoint", "c.json")
+    ok = "[" * MAX_NESTING + "]" * MAX_NESTING
+    assert parse_json(ok, "checkpoint", "c.json") is not None
+    path = tmp_path / "deep.json"
+    path.write_text(deep)
+    with pytest.raises(ValueError, match=f"^Pareto file {path} is nested"):
+        read_json_file(path, "Pareto file")
+    for toml in ("a = " + "[" * 5000 + "]" * 5000, "a = " + "{b = " * 2000 + "1" + "}" * 2000):
+        with pytest.raises(ValueError, match=r"^config file p\.toml is nested \d+ levels deep"):
+            parse_toml(toml, "config file", "p.toml")
+    assert parse_toml("a = '[[[[' # [[[[\nb = [[1], [2]]\n", "config file", "p.toml") == \
+        {"a": "[[[[", "b": [[1], [2]]}
+    with pytest.raises(ValueError, match=r"^config file p\.toml is not valid TOML"):
+        parse_toml("a = = 1", "config file", "p.toml")
+    with pytest.raises(ValueError, match=r"^checkpoint c\.json is not JSON"):
+        parse_json("{", "checkpoint", "c.json")
+
+
+@pytest.mark.parametrize("data,key,kinds,kw,message", [
+    ({"seed": None}, "seed", int, {}, "field 'seed' must be an integer, got null"),
+    ({"seed": True}, "seed", int, {}, "field 'seed' must be an integer, got true or false"),
+    ({"budget": [1]}, "budget", int, {}, "field 'budget' must be an integer, got a list"),
+    ({}, "settings", dict, {}, "field 'settings' is missing"),
+    ([], "settings", dict, {}, "expected a JSON object, got a list"),
+    ({"x": "a"}, "x", (int, float), {}, "field 'x' must be an integer or a number, got a string"),
+])
+def test_require_field_names_the_file_and_the_field(data, key, kinds, kw, message):
+    from model.workbench.files import require_field
+    with pytest.raises(ValueError, match="^Pareto file p.json: " + re.escape(message)):
+        require_field(data, key, kinds, "Pareto file", "p.json", **kw)
+    assert require_field({"s": None}, "s", dict, "f", "p", allow_none=True) is None
+    assert require_field({"s": 2}, "s", int, "f", "p") == 2
