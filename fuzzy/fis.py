@@ -52,6 +52,7 @@ from fuzzy.settings import FuzzySettings
 
 __all__ = [
     "FIS_NUM_POINTS",
+    "MAX_FIS_CENTRE",
     "SHOULDER_REACH",
     "END_SETS",
     "OutputLayout",
@@ -69,6 +70,10 @@ SHOULDER_REACH: float = 1e300
 END_SETS: tuple[str, ...] = ("trapmf", "trimf")
 """Shapes of NB and PB: saturating shoulders (exact everywhere) or triangles."""
 _HALF = (N_SETS - 1) // 2
+
+MAX_FIS_CENTRE = 1e300
+"""Largest output centre a ``.fis`` file takes [N] in magnitude: its output range, rounded
+up with room for the triangles, must stay a finite double."""
 
 
 @dataclass(frozen=True)
@@ -157,6 +162,10 @@ def output_layout(centres: Sequence[float], num_points: int = FIS_NUM_POINTS) ->
     k = max(1, (n - 1) // 20)
     fraction = 2.0 * k / (n - 1)  # w / R
     top = max(abs(v) for v in c)
+    if top > MAX_FIS_CENTRE:
+        k_top = max(range(len(c)), key=lambda j: abs(c[j]))
+        raise ValueError(f"centre c{k_top + 1} = {c[k_top]!r} N is too large for a .fis output "
+                         f"range (at most {MAX_FIS_CENTRE:g} N in magnitude)")
     radius = 1.0 if top == 0.0 else _nice_ceil(top / (1.0 - fraction))
     while top + radius * fraction > radius:  # rounding in the division above
         radius = _nice_ceil(radius * (1.0 + 1e-9))

@@ -20,6 +20,8 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
+from model.workbench.validation import MAX_ECHO, shorten
+
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, fis_vector
 from fuzzy.rules import N_SETS, RULE_TABLE, SET_NAMES
 from fuzzy.settings import AND_OPS, FuzzySettings
@@ -80,7 +82,8 @@ _RULE_LINE = re.compile(r"^([-\d\s]+),\s*([-\d\s]+)\(\s*([-+\d.eE]+)\s*\)\s*:\s*
 
 
 def _fail(source: str, what: str) -> ValueError:
-    return ValueError(f"{source}: {what}")
+    """The error naming the file; what it quotes of the file is cut at ``2 * MAX_ECHO``."""
+    return ValueError(f"{source}: {shorten(what, 2 * MAX_ECHO)}")
 
 
 def _numbers(text: str, source: str, what: str) -> list[float]:

@@ -3,12 +3,11 @@ files (``--config``), checked against :func:`model.parameters.flat_names`."""
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 from typing import Any, Mapping
 
 from model.parameters import flat_names
-from model.workbench.files import read_text_file
+from model.workbench.files import parse_toml, read_text_file
 
 __all__ = ["parse_assignments", "load_toml"]
 
@@ -77,11 +76,7 @@ def load_toml(path: str | Path) -> dict[str, float]:
         names the file.
     """
     path = Path(path)
-    text = read_text_file(path, "config file")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"config file {path} is not valid TOML: {exc}") from None
+    data = parse_toml(read_text_file(path, "config file"), "config file", path)
 
     flat: dict[str, Any] = {}
 

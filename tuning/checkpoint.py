@@ -29,7 +29,6 @@ with the same fingerprint (the further one if both are).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass
@@ -38,7 +37,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from model.workbench.files import jsonable, write_json
+from model.workbench.files import jsonable, parse_json, read_file_bytes, write_json
 from model.workbench.outputs import seal, unseal
 
 from tuning.fingerprint import fingerprint_difference, run_id
@@ -86,8 +85,9 @@ class CheckpointRefused(ValueError):
 def read_limited(path: Path, limit: int, what: str) -> bytes:
     """The bytes of a regular file of at most ``limit`` bytes, or a one-line ValueError.
 
-    A folder, a device, a FIFO (which would block) or a larger file is refused
-    before reading; a missing file is "no <what> at <path>".
+    :func:`model.workbench.files.read_file_bytes`: a folder, a device, a FIFO
+    (which would block), a link loop or a larger file is refused before
+    reading; a missing file is "no <what> at <path>".
 
     Parameters
     ----------
@@ -103,28 +103,7 @@ def read_limited(path: Path, limit: int, what: str) -> bytes:
     bytes
         The file's content.
     """
-    import stat
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise ValueError(f"no {what} at {path}") from None
-    except OSError as exc:
-        raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise ValueError(f"{what} {path} is a folder, not a file")
-    if not stat.S_ISREG(st.st_mode):
-        raise ValueError(f"{what} {path} is not a regular file")
-    if st.st_size > limit:
-        raise ValueError(f"{what} {path} is {st.st_size} bytes, more than a {what} can be "
-                         f"({limit} bytes)")
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read(limit + 1)
-    except OSError as exc:
-        raise ValueError(f"{what} {path} cannot be read: {exc.strerror or exc}") from None
-    if len(raw) > limit:
-        raise ValueError(f"{what} {path} is more than {limit} bytes")
-    return raw
+    return read_file_bytes(path, what, limit, missing=f"no {what} at {path}")
 
 
 def read_checkpoint_json(path: Path, limit: int | None = None) -> Any:
@@ -144,10 +123,7 @@ def read_checkpoint_json(path: Path, limit: int | None = None) -> Any:
         The parsed JSON document.
     """
     raw = read_limited(path, MAX_CHECKPOINT_BYTES if limit is None else limit, "checkpoint")
-    try:
-        return json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"checkpoint {path} is not JSON (damaged?): {exc}") from None
+    return parse_json(raw, "checkpoint", path)
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ from fuzzy.reference import INPUT_CENTRES, INPUT_HALF_WIDTH
 from fuzzy.rules import RULE_TABLE, SET_NAMES
 from fuzzy.settings import FuzzySettings
 from model.feedback import CONTROLLED_RATES
-from model.workbench.files import jsonable
+from model.workbench.files import json_kind, jsonable, read_json_file
 from model.integrator import Controller
 
 from tuning.results import read_result
@@ -263,9 +263,13 @@ def parse_controllers(data: Any, source: str = "controllers.json") -> Controller
     if _require(data, "rule_table", list, source) != [list(r) for r in RULE_TABLE]:
         raise _fail(source, "rule_table is not Table 1: not a controller this program builds")
     sets = _require(data, "sets", dict, source)
+    apexes = sets.get("input_apexes")
+    if not (isinstance(apexes, list) and all(type(a) in (int, float) for a in apexes)):
+        raise _fail(source, f"sets: 'input_apexes' must be a list of {len(INPUT_CENTRES)} "
+                            f"numbers, got {json_kind(apexes)}")
     if (sets.get("names") != list(SET_NAMES)
-            or not np.allclose(sets.get("input_apexes", []) if len(sets.get("input_apexes", []))
-                               == len(INPUT_CENTRES) else [np.nan], INPUT_CENTRES, atol=1e-12)
+            or len(apexes) != len(INPUT_CENTRES)
+            or not np.allclose(apexes, INPUT_CENTRES, atol=1e-12)
             or sets.get("input_saturation") != [-1.0, 1.0]):
         raise _fail(source, "sets are not the seven evenly spaced, saturating sets NB..PB")
     fz = _require(data, "fuzzy", dict, source)
@@ -301,12 +305,5 @@ def read_controllers_json(path: str | Path) -> ControllerSet:
     ControllerSet
     """
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{path} does not exist or is not a file")
-    if path.stat().st_size > MAX_JSON_BYTES:
-        raise ValueError(f"{path} is too large for a controllers.json")
-    try:
-        data = json.loads(path.read_bytes().decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path} is not JSON: {exc}") from None
+    data = read_json_file(path, "controllers file", MAX_JSON_BYTES)
     return parse_controllers(data, str(path))

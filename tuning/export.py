@@ -37,9 +37,10 @@ import numpy as np
 from model.controllers.abcf import (N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
                                     format_centres_table)
 from fuzzy.controller import mamdani_bank
-from fuzzy.fis import END_SETS, FIS_NUM_POINTS, check_exportable, fis_text
-from fuzzy.fis_reader import read_fis
+from fuzzy.fis import END_SETS, FIS_NUM_POINTS, MAX_FIS_CENTRE, check_exportable, fis_text
+from fuzzy.fis_reader import MAX_FIS_BYTES, parse_fis
 from model.workbench.cli import ArgumentParser, add_output_argument, flags_in_errors, run_main
+from model.workbench.files import read_text_file
 from model.workbench.outputs import FolderLock, write_file_set
 from model.workbench.validation import require_choice
 
@@ -116,6 +117,12 @@ def fis_files(cs: ControllerSet, num_points: int = FIS_NUM_POINTS,
         For settings a ``.fis`` file cannot hold exactly (min implication, MOM).
     """
     check_exportable(cs.fuzzy)
+    for i, row in enumerate(np.asarray(cs.centres, float)):
+        k = int(np.argmax(np.abs(row)))
+        if not abs(row[k]) <= MAX_FIS_CENTRE:
+            raise ValueError(f"{cs.source}: controller {i + 1}: centre c{k + 1} = {float(row[k])!r} N "
+                             f"cannot be written to a .fis file (at most {MAX_FIS_CENTRE:g} N "
+                             f"in magnitude)")
     return {name: fis_text(cs.centres[i], cs.gains[:, i], cs.fuzzy, name=f"abcf_controller_{i + 1}",
                            num_points=num_points, end_sets=end_sets).encode()
             for i, name in enumerate(fis_names())}
@@ -308,7 +315,7 @@ def import_fis(paths: Sequence[str | Path],
     Parameters
     ----------
     paths : sequence of str or Path
-        One or five ``.fis`` files (:func:`fuzzy.fis_reader.read_fis`).
+        One or five ``.fis`` files (read bounded, :func:`model.workbench.files.read_text_file`, and parsed by :func:`fuzzy.fis_reader.parse_fis`).
     closed_loop : ClosedLoopSettings, optional
         Actuator settings (default ones); the inference settings and gains
         come from the files.
@@ -327,7 +334,8 @@ def import_fis(paths: Sequence[str | Path],
     if len(paths) not in (1, N_CONTROLLERS):
         raise ValueError(f"give 1 .fis file (used for all {N_CONTROLLERS} controllers) or "
                          f"{N_CONTROLLERS} (controller 1..{N_CONTROLLERS}), got {len(paths)}")
-    read = [read_fis(p) for p in paths] * (N_CONTROLLERS if len(paths) == 1 else 1)
+    read = [parse_fis(read_text_file(p, ".fis file", MAX_FIS_BYTES), str(p))
+            for p in paths] * (N_CONTROLLERS if len(paths) == 1 else 1)
     if len({r.settings for r in read}) != 1:
         raise ValueError("the .fis files use different AndMethods; the five controllers share "
                          "one inference setting")

@@ -46,7 +46,6 @@ to use.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -55,6 +54,7 @@ import numpy as np
 
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
+from model.workbench.files import parse_json
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "RESULT_NAME", "CENTRES_CSV_NAME",
@@ -201,16 +201,7 @@ def _load(path: Path) -> dict:
     if not path.exists():
         raise ValueError(f"{path} does not exist (make one with python -m tuning.abc)")
     from tuning.checkpoint import read_limited
-    raw = read_limited(path, MAX_RESULT_BYTES, "result file")
-    try:
-        data = json.loads(raw.decode("utf-8"))
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{path} is not a UTF-8 text file: {exc.reason} at byte "
-                         f"{exc.start}") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path} is not JSON: {exc}") from None
-    except RecursionError:
-        raise ValueError(f"{path} is not an abc_result.json: nested too deeply") from None
+    data = parse_json(read_limited(path, MAX_RESULT_BYTES, "result file"), "result file", path)
     if not isinstance(data, dict):
         raise ValueError(f"{path} is not an abc_result.json: expected a JSON object, got "
                          f"{_kind(data)}")

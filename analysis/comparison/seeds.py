@@ -134,11 +134,10 @@ def seed_count(abc: str | Path | None) -> int:
     """
     if not is_seeds_folder(abc):
         return 0
-    import json
-
+    from model.workbench.files import read_json_file
     from tuning.result_kinds import SEEDS_SUMMARY_NAME
     try:
-        data = json.loads((Path(abc) / SEEDS_SUMMARY_NAME).read_text(encoding="utf-8"))
+        data = read_json_file(Path(abc) / SEEDS_SUMMARY_NAME, "seeds summary", 2**26)
         return max(1, len(data.get("seeds_with_result") or []))
     except (OSError, ValueError, AttributeError):
         return 1  # the loader says what is wrong

@@ -17,7 +17,7 @@ import numpy as np
 
 from model.dynamics import Plant
 from model.parameters import Parameters
-from model.workbench.files import atomic_write_bytes, json_bytes, mat_bytes
+from model.workbench.files import atomic_write_bytes, json_bytes, mat_bytes, read_json_file
 from model.workbench.outputs import write_file_set
 from model.workbench.validation import require_choice
 
@@ -141,7 +141,7 @@ def read_linear_system(path: str | Path) -> control.StateSpace:
     if not path.exists():
         raise ValueError(f"{path} does not exist")
     if fmt == "json":
-        d = json.loads(path.read_text())
+        d = read_json_file(path, "linear model file", 2**28)
         mats = [np.array(d[k], dtype=float) for k in "ABCD"]
         names = d["state_names"], d["input_names"], d["output_names"]
         name = d.get("name")

@@ -8,7 +8,6 @@ disturbances ``u_r1..4`` [m], ``du_r1..4`` [m/s], ``T_x``, ``T_y`` [N m].
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -16,7 +15,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from model.dynamics import Plant
-from model.workbench.files import read_text_file
+from model.workbench.files import read_json_file
 from model.workbench.validation import require_finite
 
 __all__ = ["OperatingPoint", "operating_point", "load_operating_point"]
@@ -137,17 +136,7 @@ def load_operating_point(path: str | Path, plant: Plant) -> OperatingPoint:
         When the file is missing, is not JSON, or the point is invalid.
     """
     path = Path(path)
-    if path.exists() and not path.is_dir() and not path.is_file():
-        raise ValueError(f"operating-point file {path} is not a regular file (a device or a "
-                         "pipe?); expected a JSON file")
-    text = read_text_file(path, "operating-point file")  # missing, folder, large, not UTF-8
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"operating-point file {path} is not JSON: {exc}") from None
-    except RecursionError:
-        raise ValueError(f"operating-point file {path} is not an operating point: nested "
-                         "too deeply") from None
+    data = read_json_file(path, "operating-point file")  # not a file, large, deep, not JSON
     try:
         return operating_point(plant, data)
     except ValueError as exc:

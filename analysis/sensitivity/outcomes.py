@@ -7,7 +7,6 @@ process through the tuning library (:func:`tuning.job.run_into_folder`);
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -61,13 +60,15 @@ def read_outcome(folder: Path) -> Outcome | None:
         reductions [%], or the status ``"no finite cost"`` with its one line.
     """
     from model.workbench.outputs import verify_file_set
-    from tuning.results import MANIFEST_NAME, STATUS_OK, read_lqr_result, read_result
+    from model.workbench.files import read_json_file
+    from tuning.results import (MANIFEST_NAME, MAX_RESULT_BYTES, STATUS_OK, read_lqr_result,
+                                read_result)
 
     path = folder / "abc_result.json"
     if not path.is_file():
         return None
     try:
-        raw = json.loads(path.read_text(encoding="utf-8"))
+        raw = read_json_file(path, "result file", MAX_RESULT_BYTES)
         status = raw.get("status", STATUS_OK)
         if status != STATUS_OK:   # a finished run without a finite cost: its set, checked
             verify_file_set(folder, MANIFEST_NAME)

@@ -18,7 +18,7 @@ import warnings
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.workbench.files import package_versions, write_json
+from model.workbench.files import package_versions, parse_json, read_file_bytes, write_json
 from model.workbench.outputs import seal, unseal
 from model.workbench.fingerprint import source_fingerprint
 
@@ -29,6 +29,9 @@ from analysis.sweeps.spec import SIGNALS, SweepSpec
 
 __all__ = ["CACHE_VERSION", "CacheWarning", "code_fingerprint", "cache_key", "cache_path",
            "load_cached", "store"]
+
+MAX_CACHE_BYTES = 2**28
+"""Largest cache file read (256 MiB; a sweep's costs are a few hundred KiB)."""
 
 CACHE_VERSION = 4
 """Bumped whenever the meaning of a cached result changes (2: sealed files; 4: runs
@@ -118,8 +121,10 @@ def _refuse(path: Path, why: str) -> None:
 def load_cached(path: Path, spec: SweepSpec, key: str) -> SweepCosts | None:
     """The cached costs in ``path``, or None (a miss).
 
-    A missing file is a silent miss. A file that cannot be read, is not
-    JSON, does not match its content digest (edited by hand or damaged), or
+    A missing file is a silent miss. A file that cannot be read (a pipe,
+    device or link loop in its place is refused at once, never waited on;
+    :func:`model.workbench.files.read_file_bytes`), is not JSON, is nested
+    too deeply, does not match its content digest (edited by hand or damaged), or
     holds another key or another number of points is a miss with a
     :class:`CacheWarning` naming the file.
 
@@ -138,15 +143,18 @@ def load_cached(path: Path, spec: SweepSpec, key: str) -> SweepCosts | None:
         The costs (``cached`` True), or None for a miss.
     """
     try:
-        text = path.read_text()
-    except FileNotFoundError:
+        raw = read_file_bytes(path, "cache file", MAX_CACHE_BYTES, missing_ok=True)
+    except ValueError as exc:
+        why = str(exc).split(f"{path} ", 1)[-1]
+        return _refuse(path, why if why.startswith("cannot be read") else f"cannot be read: it {why}")
+    if raw is None:
         return None
-    except (OSError, UnicodeDecodeError) as exc:
-        return _refuse(path, f"cannot be read ({getattr(exc, 'strerror', None) or exc})")
     try:
-        data = unseal(json.loads(text), path)
-    except json.JSONDecodeError:
-        return _refuse(path, "is not JSON (damaged)")
+        doc = parse_json(raw, "cache file", path)
+    except ValueError as exc:
+        return _refuse(path, str(exc).split(f"{path} ", 1)[-1])
+    try:
+        data = unseal(doc, path)
     except ValueError as exc:
         return _refuse(path, "was edited or damaged: " + str(exc).split(": ", 1)[-1])
     if data.get("key") != key:

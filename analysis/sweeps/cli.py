@@ -27,6 +27,7 @@ from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_
 from model.workbench.signals import Terminated
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
+from model.workbench.files import read_text_file
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.validation import require_int, require_positive
 from tuning.result_kinds import is_seeds_folder
@@ -182,24 +183,7 @@ def _check_config(path: str | None) -> None:
     (a folder, ``/dev/zero``, a FIFO) before :func:`model.overrides.load_toml` reads it."""
     if path is None:
         return
-    p = Path(path)
-    if not p.exists():
-        raise ValueError(f"--config {path} does not exist")
-    if p.is_dir():
-        raise ValueError(f"--config {path} is a folder; expected a TOML file")
-    if not p.is_file():
-        raise ValueError(f"--config {path} is not a regular file (a device or a pipe?); "
-                         "expected a TOML file")
-    size = p.stat().st_size
-    if size > CONFIG_MAX_BYTES:
-        raise ValueError(f"--config {path} is {size} bytes; a parameter file is at most "
-                         f"{CONFIG_MAX_BYTES} bytes")
-    try:
-        p.read_bytes().decode("utf-8")
-    except OSError as exc:
-        raise ValueError(f"--config {path} cannot be read: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"--config {path} is not UTF-8 text (byte {exc.start})") from None
+    read_text_file(path, "--config", CONFIG_MAX_BYTES)  # not a file, large, not UTF-8
 
 
 @dataclass(frozen=True)

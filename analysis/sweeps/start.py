@@ -11,14 +11,13 @@ analysis.start_effect`` is the command line.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from model.compute.batch import DEFAULT_WORKERS
-from model.workbench.files import write_json
+from model.workbench.files import read_json_file, write_json
 
 from analysis.sweeps.contenders import ContenderSpec
 from analysis.sweeps.evaluate import evaluate_sweep
@@ -120,10 +119,7 @@ def read_start_effect(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     if path.is_dir():
         path = path / START_FILE
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path} is not JSON text ({exc})") from None
+    data = read_json_file(path, "start-effect file", 2**28)
     if not isinstance(data, dict) or data.get("schema_version") != START_SCHEMA_VERSION:
         raise ValueError(f"{path} is not a start-effect file of schema version "
                          f"{START_SCHEMA_VERSION}")

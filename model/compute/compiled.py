@@ -28,7 +28,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from model.workbench.files import file_digest
+from model.workbench.files import file_digest, parse_json, read_file_bytes
 
 __all__ = ["CompileOptions", "compile_function", "library_path", "generate_source", "cache_dir",
            "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS", "record_path", "library_problem",
@@ -300,11 +300,18 @@ def record_path(lib: Path) -> Path:
     return lib.with_name(lib.name + RECORD_SUFFIX)
 
 
+MAX_RECORD_BYTES = 4096
+"""Largest record of a compiled library read (a few dozen bytes of JSON)."""
+
+
 def library_problem(lib: Path) -> str | None:
     """Why the cached library ``lib`` must not be loaded, or ``None`` if it is sound.
 
     The library is sound when it exists and its size and SHA-256 equal those
-    recorded beside it at build time (:func:`record_path`). A truncated,
+    recorded beside it at build time (:func:`record_path`). The record is read
+    by :func:`model.workbench.files.read_file_bytes`: a pipe, device, link
+    loop, oversized or deeply nested file in its place is a damaged record
+    (the library is rebuilt), never waited on. A truncated,
     emptied or swapped library would otherwise crash the process on load (a
     bus error) or load the wrong code.
 
@@ -321,11 +328,15 @@ def library_problem(lib: Path) -> str | None:
     if not lib.is_file():
         return "missing"
     try:
-        record = json.loads(record_path(lib).read_text())
-        size, digest = int(record["bytes"]), str(record["sha256"])
-    except FileNotFoundError:
-        return "no record of its size and digest, built by an older version or damaged"
-    except (OSError, ValueError, TypeError, KeyError):
+        raw = read_file_bytes(record_path(lib), "compile-cache record", MAX_RECORD_BYTES,
+                              missing_ok=True)
+        if raw is None:
+            return "no record of its size and digest, built by an older version or damaged"
+        record = parse_json(raw, "compile-cache record", record_path(lib))
+        size, digest = record["bytes"], record["sha256"]
+        if type(size) is not int or not isinstance(digest, str):
+            raise TypeError("bytes must be an integer and sha256 a string")
+    except (ValueError, TypeError, KeyError):
         return "its record of size and digest is damaged"
     actual = lib.stat().st_size
     if actual != size:

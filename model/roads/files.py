@@ -10,10 +10,13 @@ from typing import Any
 
 import numpy as np
 
-from model.workbench.files import atomic_write_bytes
+from model.workbench.files import atomic_write_bytes, check_nesting, read_text_file
 from model.roads.profile import RoadProfile, check_time_grid
 
 __all__ = ["load_road_csv", "save_road_csv"]
+
+_MAX_BYTES = 2**30
+"""Largest road CSV file read (1 GiB: a road of an hour at 1 kHz with its rates)."""
 
 _CSV_HEIGHTS = ("z1", "z2", "z3", "z4")
 _CSV_RATES = ("dz1", "dz2", "dz3", "dz4")
@@ -86,12 +89,9 @@ def load_road_csv(path: str | Path) -> RoadProfile:
         column, the line and the time), or if the time grid is not uniform.
     """
     path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"road CSV file {str(path)!r} is a folder, not a file")
-    if not path.is_file():
-        raise ValueError(f"road CSV file {str(path)!r} does not exist")
+    text = read_text_file(path, "road CSV file", _MAX_BYTES)
     try:
-        return _read_road_csv(path)
+        return _read_road_csv(path, text)
     except csv.Error as exc:
         raise ValueError(f"road CSV {str(path)!r} is not a readable CSV file: {exc}") from None
     except UnicodeDecodeError as exc:
@@ -101,12 +101,12 @@ def load_road_csv(path: str | Path) -> RoadProfile:
         raise ValueError(f"road CSV {str(path)!r} cannot be read: {exc.strerror or exc}") from None
 
 
-def _read_road_csv(path: Path) -> RoadProfile:
+def _read_road_csv(path: Path, text: str) -> RoadProfile:
     meta: dict[str, Any] = {}
     rows: list[tuple[int, list[str]]] = []
     header: list[str] | None = None
-    # utf-8-sig: a byte-order mark (spreadsheet exports) is not part of the first column's name
-    with path.open(newline="", encoding="utf-8-sig") as fh:
+    # read_text_file drops a byte-order mark (spreadsheet exports)
+    with io.StringIO(text, newline="") as fh:
         for lineno, row in enumerate(csv.reader(fh), 1):
             if not row or not "".join(row).strip():
                 continue
@@ -117,6 +117,7 @@ def _read_road_csv(path: Path) -> RoadProfile:
                 if key.strip() == "name":
                     meta["source_name"] = value.strip()
                 elif key.strip() == "settings":
+                    check_nesting(value, "road CSV file", path)  # deeper: one line, no crash
                     try:
                         meta["source_settings"] = json.loads(value)
                     except ValueError:

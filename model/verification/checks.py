@@ -8,11 +8,10 @@ writer and :func:`read_checks` its one reader.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
-from model.workbench.files import write_json
+from model.workbench.files import read_json_file, write_json
 from model.workbench.validation import require_choice
 
 __all__ = ["SCHEMA_VERSION", "SUBJECTS", "checks_file", "run_checks", "write_checks",
@@ -115,7 +114,7 @@ def read_checks(path: Path | str, subject: str) -> dict[str, Any]:
     path = Path(path)
     if path.is_dir():
         path = path / checks_file(subject)
-    data = json.loads(path.read_text())
+    data = read_json_file(path, "checks file", 2**28)
     if not isinstance(data, dict) or data.get("schema") != SCHEMA_VERSION \
             or data.get("subject") != subject:
         raise ValueError(f"{path} is not a {subject} checks file of schema {SCHEMA_VERSION} "

@@ -23,7 +23,6 @@ from the model's current settings (:class:`model.parameters.Parameters`) instead
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -41,7 +40,7 @@ from model.roads.profile import RoadProfile, time_grid
 from model.roads.profiles import (TRAINING_AMPLITUDE, TRAINING_FREQUENCY, aligned_step,
                                   square_road, training_road, training_step)
 from model.simulation import SimulationError, SimulationResult, Simulator
-from model.workbench.files import write_json
+from model.workbench.files import read_json_file, write_json
 
 __all__ = ["RK4_STABILITY_LIMIT", "STIFFNESS_PLANTS", "STUDY_STEPS_PER_PERIOD", "STUDY_RUNS",
            "HARD_RUN", "HARDEST_SWEEP_ROAD", "RELIEF_OVERRIDE", "PISTON_SPEED",
@@ -593,7 +592,7 @@ def read_verification(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     if path.is_dir():
         path = path / VERIFICATION_FILE
-    data = json.loads(path.read_text())
+    data = read_json_file(path, "verification file", 2**28)
     if not isinstance(data, dict) or data.get("version") != VERIFICATION_VERSION:
         raise ValueError(f"{path} is not a verification.json of version {VERIFICATION_VERSION}")
     return data

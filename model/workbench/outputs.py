@@ -26,7 +26,8 @@ from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 from model.workbench.errors import SettingError
-from model.workbench.files import atomic_write_bytes, file_digest, jsonable, stage_bytes
+from model.workbench.files import (atomic_write_bytes, file_digest, jsonable, parse_json,
+                                   read_file_bytes, stage_bytes)
 
 __all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_digest",
            "write_file_set", "verify_file_set", "LOCK_NAME", "DIGEST_KEY"]
@@ -34,6 +35,9 @@ __all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_diges
 LOCK_NAME = ".lock"
 """Name of the lock file a run holds in its output folder."""
 DIGEST_KEY = "sha256"
+
+_MAX_MANIFEST_BYTES = 2**24
+"""Largest manifest of a result set read (16 MiB; one is a few KiB)."""
 """Key of the content digest in a sealed JSON document."""
 
 
@@ -295,12 +299,9 @@ def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:
     """
     folder = Path(folder)
     path = folder / manifest
-    try:
-        doc = unseal(json.loads(path.read_text()), path)
-    except FileNotFoundError:
-        raise ValueError(f"{path} is missing: {folder} holds no complete result set") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path} is not JSON: {exc}") from None
+    raw = read_file_bytes(path, "manifest", _MAX_MANIFEST_BYTES,
+                          missing=f"{path} is missing: {folder} holds no complete result set")
+    doc = unseal(parse_json(raw, "manifest", path), path)
     if doc.get("complete") is False:
         raise ValueError(f"{folder}: the result set is incomplete: a run is writing it now, "
                          f"or was interrupted while writing it (then rerun it)")

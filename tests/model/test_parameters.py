@@ -122,5 +122,14 @@ def test_a_config_that_is_a_pipe_is_refused_without_waiting(tmp_path):
 
     fifo = tmp_path / "fifo"
     os.mkfifo(fifo)
-    with pytest.raises(ValueError, match="is a pipe or a socket, not a file"):
+    with pytest.raises(ValueError, match="is not a regular file \\(a pipe\\)"):
         load_toml(fifo)  # open() would block until a writer came
+
+
+@pytest.mark.parametrize("text", ["a = " + "[" * 5000 + "]" * 5000,
+                                  "[v]\nM_s = " + "{a = " * 2000 + "1" + "}" * 2000])
+def test_a_deeply_nested_config_is_one_line_naming_the_file(tmp_path, text):
+    f = tmp_path / "deep.toml"
+    f.write_text(text)
+    with pytest.raises(ValueError, match=f"^config file {f} is nested \\d+ levels deep"):
+        load_toml(f)

@@ -194,7 +194,7 @@ def test_result_files_unchanged_for_good_input(tmp_path):
 
 @pytest.mark.parametrize("kind,message", [
     ("folder", "is a folder, not a file"),
-    ("zero", "larger than 1024 KiB"),
+    ("zero", "is not a regular file (a device)"),
     ("latin1", "is not UTF-8 text"),
     ("corrupt", "is not valid TOML"),
     ("unknown", "unknown parameter 'k_s9'"),

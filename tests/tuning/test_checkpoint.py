@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import pickle
 from types import SimpleNamespace
 
@@ -244,7 +245,7 @@ def test_resealed_better_cost_than_the_population_is_refused(checkpoint_doc, tmp
     ("[1, 2]", "expected a JSON object, got list"),
     ('{"format": 1}', "no content digest"),
     ("{not json", "is not JSON"),
-    (b"\xff\xfe\x00garbage", "is not JSON"),
+    (b"\xff\xfe\x00garbage", "is not UTF-8 text"),
     ("", "is not JSON"),
 ])
 def test_structurally_damaged_checkpoint_one_line_naming_the_file(tmp_path, content, message):
@@ -278,5 +279,22 @@ def test_oversized_checkpoint_is_refused_before_reading(tmp_path, monkeypatch):
     monkeypatch.setattr("tuning.checkpoint.MAX_CHECKPOINT_BYTES", 10)
     ck = tmp_path / CHECKPOINT_NAME
     ck.write_text("{" + " " * 100 + "}")
-    with pytest.raises(ValueError, match="is 102 bytes, more than a checkpoint can be"):
+    with pytest.raises(ValueError, match="is 102 bytes, larger than 10 bytes: too large for a checkpoint"):
+        read_checkpoint(ck)
+
+
+@pytest.mark.parametrize("kind,message", [
+    ("deep", "is nested 100000 levels deep, more than the 64 a checkpoint can be"),
+    ("deep-object", "is nested 5000 levels deep"),
+    ("loop", "is a loop of symbolic links, not a file"),
+])
+def test_a_deeply_nested_checkpoint_or_a_link_loop_is_one_line(tmp_path, kind, message):
+    ck = tmp_path / CHECKPOINT_NAME
+    if kind == "deep":
+        ck.write_text("[" * 100_000 + "]" * 100_000)
+    elif kind == "deep-object":
+        ck.write_text('{"a": ' * 5000 + "1" + "}" * 5000)
+    else:
+        ck.symlink_to(ck)
+    with pytest.raises(ValueError, match=f"^checkpoint {re.escape(str(ck))} {message}"):
         read_checkpoint(ck)

@@ -183,3 +183,52 @@ def test_cli_errors_are_one_line(tmp_path, capsys, args, message):
 def test_cli_refuses_abc_and_import_together(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["--abc", "x.json", "--import", "y.fis"])
+
+
+@pytest.mark.parametrize("apexes", [3, None, "NB..PB", [0.0, "x"]])
+def test_import_of_a_controllers_json_with_mistyped_apexes_is_one_line(tmp_path, capsys, apexes):
+    data = json.loads(json.dumps(controllers_record(table3_set())))
+    data["sets"]["input_apexes"] = apexes
+    path = tmp_path / "controllers.json"
+    path.write_text(json.dumps(data))
+    code, out, err = _cli(["--import", str(path), "--out", str(tmp_path / "o")], capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"error: {path}: sets: 'input_apexes' must be a list of 7 numbers")
+
+
+def test_import_of_a_deeply_nested_or_fifo_controllers_json_is_one_line(tmp_path, capsys):
+    import os
+    from tests.guards import within
+    deep, fifo = tmp_path / "deep.json", tmp_path / "fifo.json"
+    deep.write_text('{"sets": ' * 3000 + "1" + "}" * 3000)
+    os.mkfifo(fifo)
+    for path, message in ((deep, "is nested 3000 levels deep"),
+                          (fifo, "is not a regular file (a pipe)")):
+        code, out, err = within(30, lambda: _cli(["--import", str(path), "--out",
+                                                  str(tmp_path / "o")], capsys))
+        assert code == 2 and err.count("\n") == 1, err
+        assert err.startswith(f"error: controllers file {path} {message}")
+
+
+def test_fis_export_of_centres_near_the_largest_double_is_one_line(tmp_path):
+    centres = np.array(CENTRES, float)
+    centres[2, 6] = 1.7e308
+    cs = ControllerSet(centres, GAINS, ClosedLoopSettings(fuzzy=FuzzySettings(and_op="min")),
+                       "big.json")
+    with pytest.raises(ValueError, match=r"^big\.json: controller 3: centre c7 = 1\.7e\+308 N "
+                                         r"cannot be written to a \.fis file"):
+        write_export(tmp_path / "o", cs, "fis")
+    assert not (tmp_path / "o").exists()
+    from fuzzy.fis import output_layout  # the layout itself refuses it too
+    with pytest.raises(ValueError, match="too large for a .fis output range"):
+        output_layout([0.0, 1.7e308])
+
+
+def test_a_fis_file_with_a_huge_line_gives_a_short_message(tmp_path, capsys):
+    write_export(tmp_path / "fis", table3_set(), "fis")
+    path = tmp_path / "fis" / fis_names()[0]
+    text = path.read_text().replace("[System]", "[System]\n" + "x" * 500_000, 1)
+    path.write_text(text)
+    code, out, err = _cli(["--import", str(path), "--out", str(tmp_path / "o")], capsys)
+    assert code == 2 and err.count("\n") == 1 and len(err) < 700, err[:1000]
+    assert err.startswith(f"error: {path}: ") and err.rstrip().endswith("...")

@@ -160,9 +160,9 @@ def test_result_file_with_wrong_types_is_one_line_naming_the_file(tmp_path, entr
 @pytest.mark.parametrize("content,message", [
     (b"null", "expected a JSON object, got null"),
     (b"[]", "expected a JSON object, got list"),
-    (b"\xff\xfe\x00\x01", "is not a UTF-8 text file"),
+    (b"\xff\xfe\x00\x01", "is not UTF-8 text"),
     (b"{", "is not JSON"),
-    (b"[" * 100000 + b"]" * 100000, "nested too deeply|is not JSON"),
+    (b"[" * 100000 + b"]" * 100000, "is nested 100000 levels deep"),
 ])
 def test_damaged_result_file_is_one_line_naming_the_file(tmp_path, content, message):
     path = tmp_path / RESULT_NAME

@@ -6,11 +6,10 @@ reader needs nothing of the optimiser (it is what :mod:`analysis.published` read
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.workbench.files import write_json
+from model.workbench.files import read_json_file, write_json
 
 __all__ = ["BENCHMARKS_FILE", "BENCHMARKS_SCHEMA", "BENCHMARKS_VERSION", "write_benchmarks",
            "read_benchmarks"]
@@ -64,7 +63,7 @@ def read_benchmarks(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     if path.is_dir():
         path = path / BENCHMARKS_FILE
-    data = json.loads(path.read_text())
+    data = read_json_file(path, "benchmarks file", 2**28)
     if not isinstance(data, dict) or data.get("schema") != BENCHMARKS_SCHEMA:
         raise ValueError(f"{path} is not an {BENCHMARKS_SCHEMA} file")
     if data.get("schema_version") != BENCHMARKS_VERSION:

@@ -14,7 +14,6 @@ atomically (:mod:`model.workbench.files`); :func:`load_pareto` reads the JSON ba
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from importlib import metadata
@@ -25,7 +24,8 @@ import numpy as np
 
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
 from model.workbench.errors import SettingError
-from model.workbench.files import package_versions, write_csv, write_json
+from model.workbench.validation import shorten
+from model.workbench.files import package_versions, parse_json, require_field, write_csv, write_json
 
 from tuning.checkpoint import read_limited
 from tuning.fingerprint import run_id
@@ -222,16 +222,30 @@ def load_pareto(path: str | Path) -> ParetoFile:
     path = Path(path)
     if path.is_dir():
         path = path / JSON_NAME
-    raw = read_limited(path, MAX_BYTES, "Pareto file")
-    try:
-        doc = json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"Pareto file {path} is not JSON: {exc}") from None
+    doc = parse_json(read_limited(path, MAX_BYTES, "Pareto file"), "Pareto file", path)
     if not isinstance(doc, dict) or doc.get("format") != PARETO_FORMAT:
         raise ValueError(f"{path} is not a pareto.json (format {PARETO_FORMAT!r})")
     if doc.get("schema_version") != SCHEMA_VERSION:
         raise ValueError(f"{path}: schema_version {doc.get('schema_version')!r}, this version "
                          f"reads {SCHEMA_VERSION}")
+    what = "Pareto file"
+    controller = require_field(doc, "controller", str, what, path)
+    if controller not in ("abcf", "lqr"):
+        raise ValueError(f"{what} {path}: field 'controller' must be 'abcf' or 'lqr', got "
+                         f"{shorten(repr(controller))}")
+    seed = require_field(doc, "seed", int, what, path) if "seed" in doc else 0
+    budget = require_field(doc, "budget", int, what, path) if "budget" in doc else 0
+    settings = require_field(doc, "settings", dict, what, path)
+    require_field(settings, "tuning", dict, what, f"{path} settings")
+    pareto = require_field(settings, "pareto", dict, what, f"{path} settings") \
+        if "pareto" in settings else {}
+    training = require_field(pareto, "training", dict, what, f"{path} settings.pareto") \
+        if "training" in pareto else {}
+    roads = require_field(training, "roads", list, what, f"{path} settings.pareto.training") \
+        if "roads" in training else []
+    if not all(isinstance(r, str) for r in roads):
+        raise ValueError(f"{what} {path} settings.pareto.training: field 'roads' must be a "
+                         f"list of names")
     objectives = doc.get("objectives")
     if not (isinstance(objectives, list) and len(objectives) >= 2
             and all(o in TERM_NAMES for o in objectives)):
@@ -244,9 +258,8 @@ def load_pareto(path: str | Path) -> ParetoFile:
     paper = doc.get("paper")
     ref = None if paper is None else _term_row(paper.get("terms") if isinstance(paper, dict)
                                                else None, f"{path}: paper")
-    return ParetoFile(path=path, controller=str(doc.get("controller")),
-                      objectives=tuple(objectives), seed=int(doc.get("seed", 0)),
-                      budget=int(doc.get("budget", 0)),
+    return ParetoFile(path=path, controller=controller,
+                      objectives=tuple(objectives), seed=seed, budget=budget,
                       front=np.array(rows, float).reshape(-1, len(TERM_NAMES)), paper=ref,
                       record=doc)
 

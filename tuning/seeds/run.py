@@ -29,7 +29,6 @@ Examples
 from __future__ import annotations
 
 import hashlib
-import json
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -37,12 +36,12 @@ from typing import Any, Callable, Sequence
 
 from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
-from model.workbench.files import jsonable
+from model.workbench.files import jsonable, read_json_file
 from model.workbench.outputs import FolderLock, verify_file_set, write_file_set
 from model.workbench.processes import run_in_processes
 from model.parameters import Parameters
 
-from tuning.results import MANIFEST_NAME, RESULT_NAME, STATUS_OK, read_tuned_result
+from tuning.results import MANIFEST_NAME, MAX_RESULT_BYTES, RESULT_NAME, STATUS_OK, read_tuned_result
 from tuning.seeds.summary import (SEEDS_MANIFEST_NAME, SEEDS_SET, SeedsResult, seed_folder_name,
                                   seeds_record, summary_files, read_seeds)
 from tuning.settings import TuningSettings
@@ -112,8 +111,8 @@ def seed_status(folder: str | Path, settings: TuningSettings, parameters: Parame
     if (folder / MANIFEST_NAME).is_file() and (folder / RESULT_NAME).is_file():
         try:
             verify_file_set(folder, MANIFEST_NAME)
-            data = json.loads((folder / RESULT_NAME).read_text(encoding="utf-8"))
-        except (ValueError, OSError, UnicodeDecodeError):
+            data = read_json_file(folder / RESULT_NAME, "result file", MAX_RESULT_BYTES)
+        except (ValueError, OSError):
             data = None
         if isinstance(data, dict):
             got = jsonable({"settings": data.get("settings"),
@@ -282,7 +281,7 @@ def _write_summary(out: Path, seeds: Sequence[int], command: str, pdf: bool) -> 
     results, failed, digests, controllers = {}, [], {}, set()
     for s in seeds:
         folder = out / seed_folder_name(s)
-        data = json.loads((folder / RESULT_NAME).read_text(encoding="utf-8"))
+        data = read_json_file(folder / RESULT_NAME, "result file", MAX_RESULT_BYTES)
         controllers.add(data.get("controller", "abcf") if isinstance(data, dict) else "abcf")
         if data.get("status", STATUS_OK) != STATUS_OK:
             verify_file_set(folder, MANIFEST_NAME)

@@ -59,7 +59,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from model.workbench.files import jsonable, mat_bytes, package_versions
+from model.workbench.files import jsonable, mat_bytes, package_versions, read_json_file
 from model.workbench.outputs import verify_file_set
 
 from tuning.results import (RESULT_NAME, STATUS_OK, AbcResult, LqrResult, read_tuned_result,
@@ -471,12 +471,7 @@ def read_seeds(folder: str | Path) -> SeedsResult:
         verify_file_set(folder, SEEDS_MANIFEST_NAME)
     except ValueError as exc:
         raise ValueError(f"{path} is refused: {exc}") from None
-    if path.stat().st_size > _MAX_SUMMARY_BYTES:
-        raise ValueError(f"{path} is larger than a seeds summary can be")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"{path} is not JSON: {exc}") from None
+    data = read_json_file(path, "seeds summary", _MAX_SUMMARY_BYTES)
     if not isinstance(data, dict) or data.get("schema") != SEEDS_SCHEMA:
         raise ValueError(f"{path} is not a seeds summary (schema "
                          f"{data.get('schema') if isinstance(data, dict) else None!r}, "

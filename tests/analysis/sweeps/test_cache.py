@@ -4,6 +4,7 @@ unwritable cache files (a warning and a recomputation, never a failure)."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -106,6 +107,36 @@ def test_a_stale_or_broken_cache_file_is_a_miss(tmp_path):
     (longer,) = define_sweeps(["fig13a"], SweepSettings(points=3))
     with pytest.warns(cache.CacheWarning, match="holds 2 points, not 3"):
         assert cache.load_cached(path, longer, key) is None  # another number of points
+
+
+@pytest.mark.parametrize("entry,message", [
+    ("fifo", "cannot be read: it is not a regular file (a pipe)"),
+    ("loop", "cannot be read: it is a loop of symbolic links"),
+    ("deep", "is nested 100000 levels deep"),
+])
+def test_a_cache_entry_that_is_no_file_or_too_deep_is_a_miss_at_once(tmp_path, entry, message):
+    import os
+    from analysis.sweeps import cache
+    from tests.guards import within
+    (spec,) = define_sweeps(["fig13a"], SweepSettings(points=2))
+    c = ContenderSpec("passive")
+    key = sw.cache_key(spec, c, {}, "x")
+    path = cache.cache_path(tmp_path, spec, c, key)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if entry == "fifo":
+        os.mkfifo(path)
+    elif entry == "loop":
+        path.symlink_to(path)
+    else:
+        path.write_text("[" * 100_000 + "]" * 100_000)
+    with pytest.warns(cache.CacheWarning, match=re.escape(f"cache file {path} {message}")):
+        assert within(10, lambda: cache.load_cached(path, spec, key)) is None
+    ise = np.full((2, 6), 1e-4)
+    z = np.zeros(2)
+    costs = sw.SweepCosts("fig13a", "passive", 1e-3, ise, ise, z, z, z, z > 0)
+    cache.store(path, key, spec, c, costs, {}, "x")  # rebuilt: replaces what was there
+    back = cache.load_cached(path, spec, key)
+    assert back is not None and back.cached and np.array_equal(back.ise, ise)
 
 
 QUICK = ["--quick", "--sweeps", "fig13a", "--contenders", "passive", "--duration", "1",

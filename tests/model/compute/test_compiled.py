@@ -144,6 +144,29 @@ def test_damaged_cached_library_is_rebuilt_with_one_warning(tmp_path, damage):
 
 
 @needs_gcc
+@pytest.mark.parametrize("record", ["fifo", "deep", "loop", "types"])
+def test_a_record_that_is_no_file_or_damaged_is_a_rebuild_never_a_hang(tmp_path, record):
+    """A FIFO, a link loop, deeply nested JSON or mistyped fields in place of a library's
+    record: the library is rebuilt with one warning, at once."""
+    from tests.guards import within
+    lib, _ = build(tmp_path)
+    rec = record_path(lib)
+    rec.unlink()
+    if record == "fifo":
+        os.mkfifo(rec)
+    elif record == "deep":
+        rec.write_text("[" * 100_000 + "]" * 100_000)
+    elif record == "loop":
+        rec.symlink_to(rec)
+    else:
+        rec.write_text('{"bytes": "12", "sha256": 5}')
+    assert within(30, lambda: library_problem(lib)) == "its record of size and digest is damaged"
+    again, caught = within(120, lambda: build(tmp_path))
+    assert again == lib and len(caught) == 1 and "rebuilding" in caught[0], caught
+    assert rec.is_file() and not rec.is_symlink() and library_problem(lib) is None
+
+
+@needs_gcc
 def test_library_problem_reports_size_and_digest(tmp_path):
     lib, _ = build(tmp_path)
     assert library_problem(lib) is None

@@ -1,8 +1,12 @@
 """model.roads.files: road CSV files read with a byte order mark, refused in one message
 naming the file when damaged."""
 
+import os
+
 import numpy as np
 import pytest
+
+from tests.guards import within
 
 
 def test_road_csv_with_huge_header_field_names_the_file(tmp_path):
@@ -33,18 +37,27 @@ def test_road_csv_with_byte_order_mark_is_read(tmp_path):
     ("latin1", "is not UTF-8 text"),
     ("folder", "is a folder, not a file"),
     ("empty", "expected 5 columns"),
+    ("fifo", "is not a regular file (a pipe)"),
+    ("loop", "is a loop of symbolic links"),
+    ("deep", "is nested 60000 levels deep"),
 ])
 def test_bad_road_csv_names_the_file(tmp_path, kind, message):
     from model.roads.files import load_road_csv
     path = tmp_path / "road.csv"
     if kind == "folder":
         path.mkdir()
+    elif kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "loop":
+        path.symlink_to(path)
+    elif kind == "deep":  # the settings comment save_road_csv writes, nested too deeply
+        path.write_text("# settings: " + "[" * 60_000 + "]" * 60_000 + "\nt,z1,z2,z3,z4\n0,0,0,0,0\n")
     elif kind == "latin1":
         path.write_bytes(b"t,z1,z2,z3,z4\n0,0,0,0,0\n1,0,0,0,\xe9\n")
     else:
         path.write_bytes(b"")
     try:
-        load_road_csv(path)
+        within(10, lambda: load_road_csv(path))
     except ValueError as exc:
         assert str(path) in str(exc) and message in str(exc)
     else:

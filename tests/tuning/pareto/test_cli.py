@@ -203,3 +203,58 @@ def test_pick_writes_a_point_the_comparison_takes(tmp_path, capsys):
 def test_option_errors_are_one_line_without_usage(capsys, argv, line):
     from tests.cli import option_error
     assert option_error(main, argv, capsys).startswith(line)
+
+
+@pytest.fixture(scope="module")
+def one_front(tmp_path_factory):
+    """The pareto.json of one small run (read, edited and written back by each test)."""
+    out = tmp_path_factory.mktemp("front") / "run"
+    assert run_main(main, SMALL + ["--out", str(out)]) == 0
+    return json.loads((out / "pareto.json").read_text())
+
+
+def _edit(doc, edit):
+    doc = json.loads(json.dumps(doc))
+    edit(doc)
+    return doc
+
+
+@pytest.mark.parametrize("edit,message", [
+    (lambda d: d.update(settings=None), "field 'settings' must be an object, got null"),
+    (lambda d: d.pop("settings"), "field 'settings' is missing"),
+    (lambda d: d.update(seed=None), "field 'seed' must be an integer, got null"),
+    (lambda d: d.update(budget=[16]), "field 'budget' must be an integer, got a list"),
+    (lambda d: d["settings"].update(tuning=[1]), "settings: field 'tuning' must be an object, "
+                                                 "got a list"),
+    (lambda d: d["settings"]["pareto"].update(training="square"),
+     "settings.pareto: field 'training' must be an object, got a string"),
+    (lambda d: d.update(controller=7), "field 'controller' must be a string, got an integer"),
+    (lambda d: d.update(front="x" * 10**6), "front must be a list of points"),
+])
+def test_pick_and_plot_of_a_mistyped_front_are_one_line_naming_the_field(
+        one_front, tmp_path, capsys, edit, message):
+    path = tmp_path / "pareto.json"
+    path.write_text(json.dumps(_edit(one_front, edit)))
+    for argv in (["pick", str(path), "--index", "0", "--out", str(tmp_path / "p")],
+                 ["plot", str(path), "--out", str(tmp_path / "f.png")]):
+        capsys.readouterr()
+        assert run_main(main, argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("error: ") and message in err[0], err
+        assert str(path) in err[0] and len(err[0]) < 600
+    assert not (tmp_path / "p" / "abc_result.json").exists() and not (tmp_path / "f.png").exists()
+
+
+def test_a_deeply_nested_or_fifo_front_is_one_line(tmp_path, capsys):
+    from tests.guards import within
+    deep = tmp_path / "deep.json"
+    deep.write_text('{"a": ' + "[" * 50_000 + "]" * 50_000 + "}")
+    fifo = tmp_path / "fifo.json"
+    os.mkfifo(fifo)
+    for path, message in ((deep, "is nested 50001 levels deep"),
+                          (fifo, "is not a regular file (a pipe)")):
+        capsys.readouterr()
+        assert within(30, lambda: run_main(main, ["pick", str(path), "--index", "0", "--out",
+                                                  str(tmp_path / "p")])) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert err == [f"error: Pareto file {path} {message}" + err[0].split(message, 1)[1]]
