@@ -27,7 +27,7 @@ from model.feedback import CONTROLLED_POINTS
 from model.parameters import Parameters
 from model.roads.profiles import training_road
 from model.simulation import Simulator
-from model.workbench.files import write_json
+from model.workbench.files import read_json_file, write_json
 
 from analysis.linear.checks import bump_agreement
 from analysis.linear.modes import modal_table
@@ -296,15 +296,10 @@ def read_design_facts(path: str | Path) -> dict[str, Any]:
     ValueError
         When it is not JSON of :data:`FACTS_SCHEMA_VERSION`.
     """
-    import json
-
     path = Path(path)
     if path.is_dir():
         path = path / FACTS_FILE
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path} is not JSON text ({exc})") from None
+    data = read_json_file(path, "LQR facts file", 2**28)
     if not isinstance(data, dict) or data.get("schema_version") != FACTS_SCHEMA_VERSION:
         raise ValueError(f"{path} is not an LQR facts file of schema version "
                          f"{FACTS_SCHEMA_VERSION}")

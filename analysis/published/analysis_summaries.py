@@ -7,11 +7,11 @@ Each summariser checks the result set against its manifest and keeps only what a
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+from model.workbench.files import read_json_file
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",
@@ -72,7 +72,7 @@ def comparison(folder: Path, quick: bool) -> dict[str, Any]:
         the wall time [s].
     """
     verify_file_set(folder, "comparison.manifest.json")
-    data = json.loads((folder / "comparison.json").read_text())
+    data = read_json_file(folder / "comparison.json", "result file", 2**28)
     cases: dict[str, dict[str, Any]] = {}
     for case, single in data["reduction_vs_passive"].items():
         rows: dict[str, Any] = {}
@@ -115,7 +115,7 @@ def sweep_pressures(folder: Path, quick: bool) -> dict[str, Any]:
         the run with a relief valve open.
     """
     verify_file_set(folder, "sweeps.manifest.json")
-    data = json.loads((folder / "sweeps.json").read_text())
+    data = read_json_file(folder / "sweeps.json", "result file", 2**28)
     sweeps: dict[str, Any] = {}
     for name, sweep in data["sweeps"].items():
         groups: dict[str, dict[str, list[float]]] = {}
@@ -197,7 +197,7 @@ def sweeps_over_seeds(folder: Path, quick: bool) -> dict[str, Any]:
         time [s].
     """
     verify_file_set(folder, "sweeps.manifest.json")
-    data = json.loads((folder / "sweeps.json").read_text())
+    data = read_json_file(folder / "sweeps.json", "result file", 2**28)
     groups: dict[str, list[str]] = data.get("seed_groups", {})
     member = {n: g for g, names in groups.items() for n in names}
     singles = [n for n in data["contenders"] if n != "passive" and n not in member]
@@ -372,7 +372,7 @@ def single_comparison(folder: Path, quick: bool) -> dict[str, Any]:
         recorded them; ``machine``: the wall time [s].
     """
     verify_file_set(folder, "comparison.manifest.json")
-    data = json.loads((folder / "comparison.json").read_text())
+    data = read_json_file(folder / "comparison.json", "result file", 2**28)
     cases = {case: {name: _pick(_flatten(metrics), SINGLE_COMPARISON_MEASURES)
                     for name, metrics in rows.items() if "error" not in metrics}
              for case, rows in data["metrics"].items()}
@@ -387,7 +387,7 @@ def _job_stats(folder: Path) -> dict[str, int]:
     from tuning.results import MANIFEST_NAME
 
     verify_file_set(folder, MANIFEST_NAME)
-    stats = json.loads((folder / "abc_result.json").read_text())["stats"]
+    stats = read_json_file(folder / "abc_result.json", "result file", 2**28)["stats"]
     return {"simulations": int(stats["closed_loop_simulations"]),
             "diverged": int(stats["diverged"]),
             "unstable": int(stats.get("unstable_designs", 0))}
@@ -426,7 +426,7 @@ def sensitivity(folder: Path, quick: bool) -> dict[str, Any]:
     from analysis.sensitivity.study import PARAMETERS
 
     verify_file_set(folder, "sensitivity.manifest.json")
-    data = json.loads((folder / "sensitivity.json").read_text())
+    data = read_json_file(folder / "sensitivity.json", "result file", 2**28)
     stats: dict[str, dict[str, int]] = {}
     for job in data["jobs"]:
         if job["status"] == "ok" and job["key"] not in stats:
@@ -454,7 +454,8 @@ def sensitivity(folder: Path, quick: bool) -> dict[str, Any]:
                             for name in settings["parameters"]}
     wall = 0.0
     for key in stats:
-        times = json.loads((folder / "jobs" / key / "abc_result.json").read_text())["wall_time_s"]
+        times = read_json_file(folder / "jobs" / key / "abc_result.json", "result file",
+                               2**28)["wall_time_s"]
         wall += float(times.get("total", 0.0)) if isinstance(times, Mapping) else 0.0
     return {"results": {"settings": settings, "rows": rows, "verdicts": data["verdicts"],
                         "jobs": {"distinct": len(keys),
@@ -506,7 +507,7 @@ def _abcf_start(folder: Path) -> dict[str, Any]:
     from analysis.comparison.files import MANIFEST
 
     verify_file_set(folder, MANIFEST)
-    data = json.loads((folder / "comparison.json").read_text())
+    data = read_json_file(folder / "comparison.json", "result file", 2**28)
     cases = list(data["metrics"].values())
     row = cases[0]["ABCF"]
     info = next(c["info"] for c in data["contenders"] if c["name"] == "ABCF")

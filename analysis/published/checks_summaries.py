@@ -4,10 +4,10 @@ docs/results.md and docs/sweeps.md quote of them (:mod:`analysis.published.summa
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
+from model.workbench.files import read_json_file
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["CROSSCHECK_FILE", "LIMITS_OFF_SWEEPS", "crosscheck", "limits_off"]
@@ -35,7 +35,7 @@ def crosscheck(folder: Path, quick: bool) -> dict[str, Any]:
         ``results``: the largest differences [N] and shares [-] of
         :func:`fuzzy.crosscheck.cross_checks`; no ``machine`` part.
     """
-    return {"results": json.loads((folder / CROSSCHECK_FILE).read_text())}
+    return {"results": read_json_file(folder / CROSSCHECK_FILE, "result file", 2**28)}
 
 
 def limits_off(folder: Path, quick: bool) -> dict[str, Any]:
@@ -64,7 +64,7 @@ def limits_off(folder: Path, quick: bool) -> dict[str, Any]:
 
     sweeps_folder = folder / "sweeps"
     verify_file_set(sweeps_folder, "sweeps.manifest.json")
-    data = json.loads((sweeps_folder / "sweeps.json").read_text())
+    data = read_json_file(sweeps_folder / "sweeps.json", "result file", 2**28)
     sweeps: dict[str, Any] = {}
     for name, columns in LIMITS_OFF_SWEEPS.items():
         sweep = data["sweeps"][name]

@@ -15,12 +15,11 @@ every page equals its rendering from the committed summaries.
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.workbench.files import atomic_write_bytes
+from model.workbench.files import atomic_write_bytes, read_json_file
 
 from analysis.published.experiments import ROOT
 from analysis.published.blocks import find_block
@@ -98,7 +97,8 @@ def read_summaries(folder: Path | str) -> dict[str, dict[str, Any]]:
     dict
         Summary by experiment name.
     """
-    return {p.stem: json.loads(p.read_text()) for p in sorted(Path(folder).glob("*.json"))}
+    return {p.stem: read_json_file(p, "summary", 2**28)
+            for p in sorted(Path(folder).glob("*.json"))}
 
 
 def render_pages(summaries: Mapping[str, Mapping[str, Any]], root: Path = ROOT

@@ -116,10 +116,10 @@ def source_commit(root: Path = ROOT) -> str:
 
 
 def _finished(folder: Path, key: str) -> dict[str, Any] | None:
-    import json
+    from model.workbench.files import read_json_file
 
     try:
-        done = json.loads((folder / DONE_NAME).read_text())
+        done = read_json_file(folder / DONE_NAME, "record", 2**28)
     except (OSError, ValueError):
         return None
     return done if isinstance(done, dict) and done.get("key") == key else None

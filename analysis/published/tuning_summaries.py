@@ -11,10 +11,10 @@ or a result set checked against its manifest) and keeps only what a page quotes 
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any, Mapping
 
+from model.workbench.files import read_json_file
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["RUN_STATS", "READING_STATS", "tuning_run", "seeds_run", "cost_seeds_run",
@@ -228,7 +228,7 @@ def optimiser_study(folder: Path, quick: bool) -> dict[str, Any]:
         ``machine``: wall times [s].
     """
     verify_file_set(folder, "optimisers_manifest.json")
-    data = json.loads((folder / "optimisers.json").read_text())
+    data = read_json_file(folder / "optimisers.json", "result file", 2**28)
     summary = data["summary"]
     keep = ("seeds", "final_best", "final_together", "together_over_best",
             "simulations_to_target_mean_curve", "seeds_reaching_target",
@@ -522,7 +522,7 @@ def training_road_ranges(folder: Path, quick: bool) -> dict[str, Any]:
     """
     from tuning.results import read_result
 
-    simulated = json.loads((folder / "passive" / "result.json").read_text())
+    simulated = read_json_file(folder / "passive" / "result.json", "result file", 2**28)
     metrics = simulated["results"]["passive"]["metrics"]
     passive = {point: {"peak_m": metrics[point]["peak"], "ise_m2s": metrics[point]["ise"],
                        "rate_peak_m_s": metrics[rate]["peak"]}

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from model.workbench.figures import pdf_bytes
-from model.workbench.files import jsonable
+from model.workbench.files import jsonable, read_json_file
 from model.workbench.outputs import verify_file_set, write_file_set
 
 from analysis.sweeps.plots import sweep_figures
@@ -177,4 +177,4 @@ def read_outputs(out_dir: str | Path) -> dict[str, Any]:
     """
     out = Path(out_dir)
     verify_file_set(out, MANIFEST)
-    return json.loads((out / OUTPUT_NAMES["json"]).read_text())
+    return read_json_file(out / OUTPUT_NAMES["json"], "sweeps file", 2**28)

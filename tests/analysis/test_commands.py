@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -124,7 +125,8 @@ def test_a_config_or_input_that_is_a_pipe_is_refused_not_waited_on(command, tmp_
     for option in options:
         assert run_main(main, [*base, *option, "--out", str(tmp_path / "o")]) == 2, option
         line = one_error_line(capsys)
-        assert "is not a regular file (a device or a pipe?)" in line and str(fifo) in line
+        assert re.search(r"is not a regular file \(a (device or a )?pipe\??\)", line), line
+        assert str(fifo) in line
 
 
 @pytest.mark.parametrize("module,argv,line", [

@@ -236,7 +236,8 @@ def load_pareto(path: str | Path) -> ParetoFile:
     seed = require_field(doc, "seed", int, what, path) if "seed" in doc else 0
     budget = require_field(doc, "budget", int, what, path) if "budget" in doc else 0
     settings = require_field(doc, "settings", dict, what, path)
-    require_field(settings, "tuning", dict, what, f"{path} settings")
+    if "tuning" in settings:  # needed by write_pick only
+        require_field(settings, "tuning", dict, what, f"{path} settings")
     pareto = require_field(settings, "pareto", dict, what, f"{path} settings") \
         if "pareto" in settings else {}
     training = require_field(pareto, "training", dict, what, f"{path} settings.pareto") \
@@ -302,7 +303,8 @@ def write_pick(path: str | Path, out: str | Path, index: int | None = None,
         raise SettingError(f"index must be an integer in 0..{len(front) - 1} (the rows of "
                            f"{pf.path.name}'s front), got {index!r}", "index")
     point = front[index]
-    tuning = pf.record["settings"]["tuning"]
+    tuning = require_field(pf.record["settings"], "tuning", dict, "Pareto file",
+                           f"{pf.path} settings")
     source = {"kind": "Pareto point", "pareto": str(pf.path), "index": index,
               "run_id": pf.record.get("run_id"), "x": point.get("x"),
               "objectives": point.get("objectives"), "terms": point.get("terms"),

@@ -406,7 +406,7 @@ def no_work(monkeypatch):
     ("/dev/zero", "operating-point file /dev/zero is not a regular file"),
     ("{bad}", "operating-point file {bad} is not JSON"),
     ("{latin}", "operating-point file {latin} is not UTF-8 text"),
-    ("{deep}", "operating-point file {deep} is not an operating point: nested too deeply"),
+    ("{deep}", "operating-point file {deep} is nested 100000 levels deep"),
     ("", "--at must not be empty"),
 ])
 def test_linearize_bad_operating_point_file_names_it(at, text, tmp_path, capsys, no_work):

@@ -258,3 +258,13 @@ def test_a_deeply_nested_or_fifo_front_is_one_line(tmp_path, capsys):
                                                   str(tmp_path / "p")])) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert err == [f"error: Pareto file {path} {message}" + err[0].split(message, 1)[1]]
+
+
+def test_pick_of_a_front_without_its_tuning_settings_is_one_line(one_front, tmp_path, capsys):
+    """plot needs no settings.tuning (the published summaries read such fronts); pick does."""
+    path = tmp_path / "pareto.json"
+    path.write_text(json.dumps(_edit(one_front, lambda d: d["settings"].pop("tuning"))))
+    assert run_main(main, ["plot", str(path), "--out", str(tmp_path / "f.png")]) == 0
+    capsys.readouterr()
+    assert run_main(main, ["pick", str(path), "--index", "0", "--out", str(tmp_path / "p")]) == 2
+    assert capsys.readouterr().err == f"error: Pareto file {path} settings: field 'tuning' is missing\n"
