@@ -32,7 +32,6 @@ from model.dynamics import build_plant
 from model.compute.batch import DEFAULT_WORKERS
 from model.feedback import CONTROLLED_POINTS
 from model.integrator import Controller
-from model.controllers.lqr import DEFAULT_FORCE_BOUND
 from model.simulation import Simulator
 from model.controllers.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 

@@ -34,7 +34,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from model.controllers.abcf import (N_CENTRES, N_CONTROLLERS, ClosedLoopSettings,
+from model.controllers.abcf import (N_CONTROLLERS, ClosedLoopSettings,
                                     format_centres_table)
 from fuzzy.controller import mamdani_bank
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, MAX_FIS_CENTRE, check_exportable, fis_text
