@@ -230,7 +230,7 @@ def fuzzylab_octave_semantics() -> Iterator[tuple[Callable[..., Any], Callable[[
 
     fuzzylab 0.13 implements only ``min`` implication and ``max`` aggregation (a ``prod``
     implication is silently not applied, ``sum`` aggregation fails), and under numpy 2.4
-    its one-element membership arrays are no longer accepted as scalars. Inside the
+    its one-element membership arrays are not accepted as scalars. Inside the
     ``with`` block its module ``fuzzylab.evalfis`` has exactly these two branches as
     Octave's toolkit writes them (``fuzzy_out *= degree``; ``sum``) and the scalar
     conversion; they are restored on leaving it.

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from model.parameters import flat_names
-from model.workbench.files import parse_toml, read_text_file
+from model.workbench.reading import parse_toml, read_text_file
 
 __all__ = ["parse_assignments", "load_toml"]
 

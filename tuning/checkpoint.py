@@ -37,7 +37,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from model.workbench.files import jsonable, parse_json, read_file_bytes, write_json
+from model.workbench.files import jsonable, write_json
+from model.workbench.reading import parse_json, read_file_bytes
 from model.workbench.outputs import seal, unseal
 
 from tuning.fingerprint import fingerprint_difference, run_id
@@ -85,7 +86,7 @@ class CheckpointRefused(ValueError):
 def read_limited(path: Path, limit: int, what: str) -> bytes:
     """The bytes of a regular file of at most ``limit`` bytes, or a one-line ValueError.
 
-    :func:`model.workbench.files.read_file_bytes`: a folder, a device, a FIFO
+    :func:`model.workbench.reading.read_file_bytes`: a folder, a device, a FIFO
     (which would block), a link loop or a larger file is refused before
     reading; a missing file is "no <what> at <path>".
 

@@ -28,7 +28,8 @@ from fuzzy.reference import INPUT_CENTRES, INPUT_HALF_WIDTH
 from fuzzy.rules import RULE_TABLE, SET_NAMES
 from fuzzy.settings import FuzzySettings
 from model.feedback import CONTROLLED_RATES
-from model.workbench.files import json_kind, jsonable, read_json_file
+from model.workbench.files import jsonable
+from model.workbench.reading import json_kind, read_json_file
 from model.integrator import Controller
 
 from tuning.results import read_result

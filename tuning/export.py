@@ -40,7 +40,7 @@ from fuzzy.controller import mamdani_bank
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, MAX_FIS_CENTRE, check_exportable, fis_text
 from fuzzy.fis_reader import MAX_FIS_BYTES, parse_fis
 from model.workbench.cli import ArgumentParser, add_output_argument, flags_in_errors, run_main
-from model.workbench.files import read_text_file
+from model.workbench.reading import read_text_file
 from model.workbench.outputs import FolderLock, write_file_set
 from model.workbench.validation import require_choice
 
@@ -315,7 +315,7 @@ def import_fis(paths: Sequence[str | Path],
     Parameters
     ----------
     paths : sequence of str or Path
-        One or five ``.fis`` files (read bounded, :func:`model.workbench.files.read_text_file`, and parsed by :func:`fuzzy.fis_reader.parse_fis`).
+        One or five ``.fis`` files (read bounded, :func:`model.workbench.reading.read_text_file`, and parsed by :func:`fuzzy.fis_reader.parse_fis`).
     closed_loop : ClosedLoopSettings, optional
         Actuator settings (default ones); the inference settings and gains
         come from the files.

@@ -54,7 +54,7 @@ import numpy as np
 
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
-from model.workbench.files import parse_json
+from model.workbench.reading import parse_json
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "RESULT_NAME", "CENTRES_CSV_NAME",

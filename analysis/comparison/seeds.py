@@ -134,7 +134,7 @@ def seed_count(abc: str | Path | None) -> int:
     """
     if not is_seeds_folder(abc):
         return 0
-    from model.workbench.files import read_json_file
+    from model.workbench.reading import read_json_file
     from tuning.result_kinds import SEEDS_SUMMARY_NAME
     try:
         data = read_json_file(Path(abc) / SEEDS_SUMMARY_NAME, "seeds summary", 2**26)

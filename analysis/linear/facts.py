@@ -27,7 +27,8 @@ from model.feedback import CONTROLLED_POINTS
 from model.parameters import Parameters
 from model.roads.profiles import training_road
 from model.simulation import Simulator
-from model.workbench.files import read_json_file, write_json
+from model.workbench.files import write_json
+from model.workbench.reading import read_json_file
 
 from analysis.linear.checks import bump_agreement
 from analysis.linear.modes import modal_table

@@ -17,7 +17,8 @@ import numpy as np
 
 from model.dynamics import Plant
 from model.parameters import Parameters
-from model.workbench.files import atomic_write_bytes, json_bytes, mat_bytes, read_json_file
+from model.workbench.files import atomic_write_bytes, json_bytes, mat_bytes
+from model.workbench.reading import read_json_file
 from model.workbench.outputs import write_file_set
 from model.workbench.validation import require_choice
 

@@ -15,7 +15,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from model.dynamics import Plant
-from model.workbench.files import read_json_file
+from model.workbench.reading import read_json_file
 from model.workbench.validation import require_finite
 
 __all__ = ["OperatingPoint", "operating_point", "load_operating_point"]

@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from model.workbench.files import read_json_file
+from model.workbench.reading import read_json_file
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["COMPARISON_MEASURES", "comparison", "figures_only", "sweep_pressures", "sweeps_over_seeds",

@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from model.workbench.files import read_json_file
+from model.workbench.reading import read_json_file
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["CROSSCHECK_FILE", "LIMITS_OFF_SWEEPS", "crosscheck", "limits_off"]

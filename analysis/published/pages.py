@@ -19,7 +19,8 @@ import re
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.workbench.files import atomic_write_bytes, read_json_file
+from model.workbench.files import atomic_write_bytes
+from model.workbench.reading import read_json_file
 
 from analysis.published.experiments import ROOT
 from analysis.published.blocks import find_block

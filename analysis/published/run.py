@@ -116,7 +116,7 @@ def source_commit(root: Path = ROOT) -> str:
 
 
 def _finished(folder: Path, key: str) -> dict[str, Any] | None:
-    from model.workbench.files import read_json_file
+    from model.workbench.reading import read_json_file
 
     try:
         done = read_json_file(folder / DONE_NAME, "record", 2**28)

@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.workbench.files import read_json_file
+from model.workbench.reading import read_json_file
 from model.workbench.outputs import verify_file_set
 
 __all__ = ["RUN_STATS", "READING_STATS", "tuning_run", "seeds_run", "cost_seeds_run",

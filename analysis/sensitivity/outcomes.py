@@ -60,7 +60,7 @@ def read_outcome(folder: Path) -> Outcome | None:
         reductions [%], or the status ``"no finite cost"`` with its one line.
     """
     from model.workbench.outputs import verify_file_set
-    from model.workbench.files import read_json_file
+    from model.workbench.reading import read_json_file
     from tuning.results import (MANIFEST_NAME, MAX_RESULT_BYTES, STATUS_OK, read_lqr_result,
                                 read_result)
 

@@ -18,7 +18,8 @@ import warnings
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.workbench.files import package_versions, parse_json, read_file_bytes, write_json
+from model.workbench.files import package_versions, write_json
+from model.workbench.reading import parse_json, read_file_bytes
 from model.workbench.outputs import seal, unseal
 from model.workbench.fingerprint import source_fingerprint
 
@@ -123,7 +124,7 @@ def load_cached(path: Path, spec: SweepSpec, key: str) -> SweepCosts | None:
 
     A missing file is a silent miss. A file that cannot be read (a pipe,
     device or link loop in its place is refused at once, never waited on;
-    :func:`model.workbench.files.read_file_bytes`), is not JSON, is nested
+    :func:`model.workbench.reading.read_file_bytes`), is not JSON, is nested
     too deeply, does not match its content digest (edited by hand or damaged), or
     holds another key or another number of points is a miss with a
     :class:`CacheWarning` naming the file.

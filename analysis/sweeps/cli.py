@@ -27,7 +27,7 @@ from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_
 from model.workbench.signals import Terminated
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
-from model.workbench.files import read_text_file
+from model.workbench.reading import read_text_file
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.validation import require_int, require_positive
 from tuning.result_kinds import is_seeds_folder

@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from model.workbench.figures import pdf_bytes
-from model.workbench.files import jsonable, read_json_file
+from model.workbench.files import jsonable
+from model.workbench.reading import read_json_file
 from model.workbench.outputs import verify_file_set, write_file_set
 
 from analysis.sweeps.plots import sweep_figures

@@ -17,7 +17,8 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from model.compute.batch import DEFAULT_WORKERS
-from model.workbench.files import read_json_file, write_json
+from model.workbench.files import write_json
+from model.workbench.reading import read_json_file
 
 from analysis.sweeps.contenders import ContenderSpec
 from analysis.sweeps.evaluate import evaluate_sweep

@@ -28,7 +28,8 @@ from pathlib import Path
 
 import casadi as ca
 
-from model.workbench.files import file_digest, parse_json, read_file_bytes
+from model.workbench.files import file_digest
+from model.workbench.reading import parse_json, read_file_bytes
 
 __all__ = ["CompileOptions", "compile_function", "library_path", "generate_source", "cache_dir",
            "CompilerWarning", "DEFAULT_FLAGS", "STRICT_FLAGS", "record_path", "library_problem",
@@ -309,7 +310,7 @@ def library_problem(lib: Path) -> str | None:
 
     The library is sound when it exists and its size and SHA-256 equal those
     recorded beside it at build time (:func:`record_path`). The record is read
-    by :func:`model.workbench.files.read_file_bytes`: a pipe, device, link
+    by :func:`model.workbench.reading.read_file_bytes`: a pipe, device, link
     loop, oversized or deeply nested file in its place is a damaged record
     (the library is rebuilt), never waited on. A truncated,
     emptied or swapped library would otherwise crash the process on load (a

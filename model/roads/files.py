@@ -10,7 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from model.workbench.files import atomic_write_bytes, check_nesting, read_text_file
+from model.workbench.files import atomic_write_bytes
+from model.workbench.reading import check_nesting, read_text_file
 from model.roads.profile import RoadProfile, check_time_grid
 
 __all__ = ["load_road_csv", "save_road_csv"]

@@ -11,7 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
-from model.workbench.files import read_json_file, write_json
+from model.workbench.files import write_json
+from model.workbench.reading import read_json_file
 from model.workbench.validation import require_choice
 
 __all__ = ["SCHEMA_VERSION", "SUBJECTS", "checks_file", "run_checks", "write_checks",

@@ -40,7 +40,8 @@ from model.roads.profile import RoadProfile, time_grid
 from model.roads.profiles import (TRAINING_AMPLITUDE, TRAINING_FREQUENCY, aligned_step,
                                   square_road, training_road, training_step)
 from model.simulation import SimulationError, SimulationResult, Simulator
-from model.workbench.files import read_json_file, write_json
+from model.workbench.files import write_json
+from model.workbench.reading import read_json_file
 
 __all__ = ["RK4_STABILITY_LIMIT", "STIFFNESS_PLANTS", "STUDY_STEPS_PER_PERIOD", "STUDY_RUNS",
            "HARD_RUN", "HARDEST_SWEEP_ROAD", "RELIEF_OVERRIDE", "PISTON_SPEED",

@@ -79,7 +79,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "overflowing_text", "pdf_bytes", "text_page", "text_pages", "write_pdf"),
     "model.workbench.files": (
         "atomic_write_bytes", "csv_bytes", "file_digest", "json_bytes", "jsonable", "mat_bytes",
-        "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat",
+        "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),
+    "model.workbench.reading": (
         "MAX_CONFIG_BYTES", "MAX_NESTING", "read_file_bytes", "read_text_file", "decode_text",
         "read_json_file", "parse_json", "parse_toml", "nesting_depth", "check_nesting",
         "require_field", "json_kind"),

@@ -26,8 +26,8 @@ from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 from model.workbench.errors import SettingError
-from model.workbench.files import (atomic_write_bytes, file_digest, jsonable, parse_json,
-                                   read_file_bytes, stage_bytes)
+from model.workbench.files import atomic_write_bytes, file_digest, jsonable, stage_bytes
+from model.workbench.reading import parse_json, read_file_bytes
 
 __all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_digest",
            "write_file_set", "verify_file_set", "LOCK_NAME", "DIGEST_KEY"]

@@ -108,7 +108,7 @@ def test_config_with_byte_order_mark_is_read(tmp_path):
 
 
 def test_config_read_is_capped(tmp_path):
-    from model.workbench.files import MAX_CONFIG_BYTES, read_text_file
+    from model.workbench.reading import MAX_CONFIG_BYTES, read_text_file
     path = tmp_path / "big.toml"
     path.write_bytes(b"#" * (MAX_CONFIG_BYTES + 1))
     with pytest.raises(ValueError, match="larger than"):

@@ -9,7 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Mapping
 
-from model.workbench.files import read_json_file, write_json
+from model.workbench.files import write_json
+from model.workbench.reading import read_json_file
 
 __all__ = ["BENCHMARKS_FILE", "BENCHMARKS_SCHEMA", "BENCHMARKS_VERSION", "write_benchmarks",
            "read_benchmarks"]

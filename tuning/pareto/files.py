@@ -25,7 +25,8 @@ import numpy as np
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
 from model.workbench.errors import SettingError
 from model.workbench.validation import shorten
-from model.workbench.files import package_versions, parse_json, require_field, write_csv, write_json
+from model.workbench.files import package_versions, write_csv, write_json
+from model.workbench.reading import parse_json, require_field
 
 from tuning.checkpoint import read_limited
 from tuning.fingerprint import run_id

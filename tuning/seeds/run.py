@@ -36,7 +36,8 @@ from typing import Any, Callable, Sequence
 
 from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
-from model.workbench.files import jsonable, read_json_file
+from model.workbench.files import jsonable
+from model.workbench.reading import read_json_file
 from model.workbench.outputs import FolderLock, verify_file_set, write_file_set
 from model.workbench.processes import run_in_processes
 from model.parameters import Parameters

@@ -59,7 +59,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from model.workbench.files import jsonable, mat_bytes, package_versions, read_json_file
+from model.workbench.files import jsonable, mat_bytes, package_versions
+from model.workbench.reading import read_json_file
 from model.workbench.outputs import verify_file_set
 
 from tuning.results import (RESULT_NAME, STATUS_OK, AbcResult, LqrResult, read_tuned_result,

@@ -102,7 +102,7 @@ def test_json_bytes_still_refuses_what_json_refuses():
 
 def test_reader_refuses_a_fifo_at_once(tmp_path):
     import os
-    from model.workbench.files import read_file_bytes, read_json_file
+    from model.workbench.reading import read_file_bytes, read_json_file
     from tests.guards import within
     fifo = tmp_path / "fifo.json"
     os.mkfifo(fifo)
@@ -121,7 +121,7 @@ def test_reader_refuses_a_fifo_at_once(tmp_path):
     ("large", "is 2049 bytes, larger than 2 KiB: too large for a record"),
 ])
 def test_reader_refuses_what_is_not_a_small_regular_file(tmp_path, kind, message):
-    from model.workbench.files import read_file_bytes
+    from model.workbench.reading import read_file_bytes
     from tests.guards import within
     path = {"device": Path("/dev/zero"), "folder": tmp_path}.get(kind, tmp_path / "f")
     if kind == "loop":
@@ -134,7 +134,7 @@ def test_reader_refuses_what_is_not_a_small_regular_file(tmp_path, kind, message
 
 
 def test_reader_reads_a_regular_file_and_a_missing_one_is_none_when_allowed(tmp_path):
-    from model.workbench.files import read_file_bytes, read_text_file
+    from model.workbench.reading import read_file_bytes, read_text_file
     path = tmp_path / "a.json"
     path.write_bytes(b"\xef\xbb\xbf{}")
     assert read_file_bytes(path, "record", 5) == b"\xef\xbb\xbf{}"
@@ -151,13 +151,13 @@ def test_reader_reads_a_regular_file_and_a_missing_one_is_none_when_allowed(tmp_
     ('{"a": "[[[[[[[["}', 1), (r'["\"[[[["]', 1), ('', 0),
 ])
 def test_nesting_depth_counts_brackets_outside_strings(text, depth):
-    from model.workbench.files import nesting_depth
+    from model.workbench.reading import nesting_depth
     assert nesting_depth(text) == depth
 
 
 def test_deeply_nested_json_and_toml_are_one_line_naming_the_file(tmp_path):
     import sys
-    from model.workbench.files import MAX_NESTING, parse_json, parse_toml, read_json_file
+    from model.workbench.reading import MAX_NESTING, parse_json, parse_toml, read_json_file
     deep = "[" * 100_000 + "]" * 100_000
     assert 100_000 > sys.getrecursionlimit()
     for data in (deep, deep.encode(), '{"a": ' * 5000 + "1" + "}" * 5000):
@@ -190,7 +190,7 @@ def test_deeply_nested_json_and_toml_are_one_line_naming_the_file(tmp_path):
     ({"x": "a"}, "x", (int, float), {}, "field 'x' must be an integer or a number, got a string"),
 ])
 def test_require_field_names_the_file_and_the_field(data, key, kinds, kw, message):
-    from model.workbench.files import require_field
+    from model.workbench.reading import require_field
     with pytest.raises(ValueError, match="^Pareto file p.json: " + re.escape(message)):
         require_field(data, key, kinds, "Pareto file", "p.json", **kw)
     assert require_field({"s": None}, "s", dict, "f", "p", allow_none=True) is None
