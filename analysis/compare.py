@@ -23,6 +23,7 @@ from model.evaluation.cases import (CASE_NAMES, DEFAULT_SEED, DEFAULT_TORQUE, MI
                                     default_cases)
 from model.options import add_parameter_arguments, parameters_from_args
 from model.parameters import Parameters
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import (add_output_argument, add_quiet_argument, flags_in_errors,
                                  non_negative_int, positive_float, run_main)
 from model.workbench.outputs import FolderLock, check_output_folder
@@ -62,6 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
                              "tuning.abc --seeds (ABCF as mean and spread over the seeds) "
                              "(default: the paper's Table 3 centres, not a tuned result)")
     add_output_argument(p, "reports/compare")
+    add_overwrite_argument(p)
     p.add_argument("--duration", type=positive_float, default=None,
                    help="simulated time of every case [s] (default: square 9, bump 3, "
                         "random 10, torques 5)")
@@ -154,7 +156,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     plan = _plan(args)
     command = "python -m analysis.compare " + " ".join(shlex.quote(a) for a in argv)
-    with FolderLock(plan.out, "--out"):
+    with FolderLock(plan.out, "--out",
+                    output_claim("analysis.compare", argv, MANIFEST, args.overwrite)):
         try:
             with progress_bar(len(plan.contenders) * (1 + len(plan.cases)), "compare", "run",
                               quiet=args.quiet) as bar:

@@ -16,9 +16,10 @@ from typing import Sequence
 
 from fuzzy.crosscheck import cross_checks
 from model.controllers.abcf import TABLE3
-from model.workbench.cli import add_output_argument, flags_in_errors, run_main
+from model.workbench.cli import (add_output_argument, add_overwrite_argument, flags_in_errors,
+                                 output_claim, run_main)
 from model.workbench.files import write_json
-from model.workbench.outputs import check_output_folder
+from model.workbench.outputs import FolderLock, check_output_folder
 
 from analysis.options import command_parser, require_not_empty
 
@@ -40,6 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
         "Compare the fuzzy controller with scikit-fuzzy and its .fis files read by fuzzylab, "
         "and measure how far Table 3 is from antisymmetric; write crosscheck.json.")
     add_output_argument(p, "reports/crosscheck")
+    add_overwrite_argument(p)
     return p
 
 
@@ -60,12 +62,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     require_not_empty(args, "--out")
     out = check_output_folder(args.out, "--out")
-    try:
-        checks = cross_checks(TABLE3)
-    except ImportError as exc:
-        raise ValueError(f"{exc}; install the test extra (scikit-fuzzy, networkx, "
-                         f"fuzzylab)") from exc
-    path = write_json(out / OUTPUT_NAME, checks)
+    with FolderLock(out, "--out",
+                    output_claim("analysis.crosscheck", argv, OUTPUT_NAME, args.overwrite)):
+        try:
+            checks = cross_checks(TABLE3)
+        except ImportError as exc:
+            raise ValueError(f"{exc}; install the test extra (scikit-fuzzy, networkx, "
+                             f"fuzzylab)") from exc
+        path = write_json(out / OUTPUT_NAME, checks)
     print(f"Table 3 antisymmetric to within {checks['table']['antisymmetry_defect_N']:.3g} N; "
           f"scikit-fuzzy agrees to {checks['skfuzzy']['distinct_error']:.1e} N; "
           f"-> {path}")

@@ -15,6 +15,7 @@ from typing import Sequence
 
 from model.dynamics import build_plant
 from model.options import add_parameter_arguments, add_plant_arguments, parameters_from_args
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import add_output_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, check_output_folder
 
@@ -53,6 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=FORMATS, default=FORMATS[0], help="file format")
     add_parameter_arguments(p)
     add_output_argument(p, "reports/linearize")
+    add_overwrite_argument(p)
     return p
 
 
@@ -82,7 +84,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if (out / name).is_dir():
             raise ValueError(f"--out {out}: {name} there is a folder; remove it or choose "
                              f"another --out")
-    with FolderLock(out, "--out"):
+    with FolderLock(out, "--out",
+                    output_claim("analysis.linearize", argv, MANIFEST, args.overwrite)):
         sys, path = export_linear_system(plant, parameters, out, args.format, point,
                                          args.inputs)
     print(f"{sys.name}: {sys.nstates} states, {sys.ninputs} inputs, {sys.noutputs} outputs "

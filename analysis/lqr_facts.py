@@ -17,6 +17,7 @@ import argparse
 from typing import Sequence
 
 from model.options import add_parameter_arguments, parameters_from_args
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import add_output_argument, add_quiet_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, check_output_folder
 
@@ -41,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_parameter_arguments(p)
     add_quiet_argument(p)
     add_output_argument(p, "reports/lqr_facts")
+    add_overwrite_argument(p)
     return p
 
 
@@ -63,7 +65,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     check_config_file(args.config)
     parameters = parameters_from_args(args)
     out = check_output_folder(args.out, "--out")
-    with FolderLock(out, "--out"):
+    with FolderLock(out, "--out",
+                    output_claim("analysis.lqr_facts", argv, "lqr_facts.json", args.overwrite)):
         path = write_design_facts(design_facts(parameters), out)
     if not args.quiet:
         print(f"LQR design facts -> {path}")

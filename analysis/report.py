@@ -17,6 +17,7 @@ from typing import Sequence
 
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.parameters import Parameters
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import add_output_argument, add_quiet_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.signals import Terminated
@@ -49,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
                              "of python -m tuning.abc --seeds (every seed, shown as mean and "
                              "spread) (default: paper's Table 3)")
     add_output_argument(p, "reports")
+    add_overwrite_argument(p)
     p.add_argument("--quick", action="store_true", help="short runs and few points")
     add_contenders_argument(p)
     add_lqr_argument(p)
@@ -120,7 +122,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
     parameters, kinds, out, cache = _check(args)
-    with FolderLock(out, "--out"):
+    with FolderLock(out, "--out",
+                    output_claim("analysis.report", argv, MANIFEST, args.overwrite)):
         try:
             report = build_report(out, args.abc, quick=args.quick, parameters=parameters,
                                   cache_dir=cache, use_cache=not args.no_cache,

@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 from typing import Sequence
 
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import (add_output_argument, add_quiet_argument, flags_in_errors,
                                  positive_int, run_main)
 from model.workbench.outputs import FolderLock, check_output_folder
@@ -46,6 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="points per Fig. 13 sweep (default: the sweeps' own)")
     add_quiet_argument(p)
     add_output_argument(p, "reports/start_effect")
+    add_overwrite_argument(p)
     return p
 
 
@@ -71,7 +73,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = check_output_folder(args.out, "--out")
     specs = define_sweeps(names, settings)
     contender = contender_specs("abcf", abc=abc)[0]
-    with FolderLock(out, "--out"):
+    with FolderLock(out, "--out",
+                    output_claim("analysis.start_effect", argv, "start_effect.json", args.overwrite)):
         path = write_start_effect(start_effect(specs, contender), out)
     if not args.quiet:
         print(f"J from rest and from zero, {', '.join(names)} -> {path}")

@@ -18,13 +18,15 @@ import argparse
 import sys
 from typing import Sequence
 
-from model.workbench.cli import (ArgumentParser, OptionValueError, add_output_argument, finite_float,
+from model.workbench.cli import (ArgumentParser, OptionValueError, add_output_argument,
+                                 add_overwrite_argument, output_claim, finite_float,
                                  flags_in_errors, non_negative_float, non_negative_int,
                                  positive_float, run_main)
 from model.workbench.validation import shorten
 from model.options import add_parameter_arguments, add_plant_arguments, parameters_from_args
 from model.compute.compiled import CompileOptions
-from model.experiment import (CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAINS, PLANT_CHOICES,
+from model.experiment import (MANIFEST, CONTROLLER_CHOICES, DEFAULT_DURATION, DEFAULT_GAINS,
+                              PLANT_CHOICES,
                               default_amplitude, default_frequency, experiment_road,
                               experiment_summary, run_plants, summary_lines, write_experiment)
 from model.integrator import DEFAULT_STEP
@@ -97,6 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="run on CasADi's virtual machine instead of compiled C")
     add_parameter_arguments(p)
     add_output_argument(p, "reports/simulate")
+    add_overwrite_argument(p)
     p.add_argument("--plot", action="store_true", help="also write responses.png")
     return p
 
@@ -139,7 +142,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     params = parameters_from_args(args)
     check_output_folder(args.out)  # before any work: a bad --out costs nothing
     road = road_from_args(args, params.vehicle.wheelbase)
-    with FolderLock(args.out):
+    with FolderLock(args.out, claim=output_claim("model.simulate", argv, MANIFEST, args.overwrite)):
         return _run(args, argv, params, road)
 
 

@@ -32,7 +32,8 @@ from typing import Sequence
 from model.controllers.abcf import ClosedLoopSettings
 from fuzzy.settings import AND_OPS, DEFUZZIFIERS, IMPLICATIONS, FuzzySettings
 from model.workbench import cli as _cli
-from model.workbench.cli import add_output_argument, add_quiet_argument, flags_in_errors, run_main
+from model.workbench.cli import (add_output_argument, add_overwrite_argument, add_quiet_argument,
+                                 flags_in_errors, output_claim, run_main)
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.dynamics import ACTUATORS
@@ -188,6 +189,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"continue the run of these settings from its checkpoint in --out "
                         f"({CHECKPOINT_NAME}, or checkpoint-<run id>.json when the folder "
                         "holds another run's); any other setting is refused, naming it")
+    add_overwrite_argument(p)
     p.add_argument("--no-pdf", action="store_true", help="skip the PDF report")
     add_quiet_argument(p)
     return p
@@ -358,6 +360,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
     try:
         job, files = run_into_folder(out, settings, params, command=command,
+                                     claim=output_claim("tuning.abc", argv, MANIFEST_NAME,
+                                                        args.overwrite),
                                      workers=args.workers, resume=args.resume, progress=track,
                                      start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar),
                                      compile=kernel_compile_options(args),
@@ -381,10 +385,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             bar.close()
     print(summary_text(job))
     if job.result.status != STATUS_OK:
+        wrote = (f"wrote {out}/{RESULT_NAME} with \"status\": \"{job.result.status}\" and no "
+                 "centres" if files else f"wrote nothing: the earlier result set in {out}, "
+                 "with finite costs, is kept")
         print(f"error: no finite cost: every candidate of colony "
               f"{job.result.stats.get('colonies_without_finite_cost')} was rejected (diverged "
-              f"or |P_L| > P_s); wrote {out}/{RESULT_NAME} with \"status\": "
-              f"\"{job.result.status}\" and no centres", file=sys.stderr)
+              f"or |P_L| > P_s); {wrote}", file=sys.stderr)
         return EXIT_NO_FINITE_COST
     wall = job_wall_time(job)
     print(f"\nwall time {wall['total']:.1f} s (compile/build {job.build_time:.1f} s); "

@@ -48,7 +48,8 @@ from model.workbench.outputs import LOCK_NAME, FolderLock, unseal, write_file_se
 from model.parameters import Parameters
 
 from tuning.results import MANIFEST_NAME, RESULT_SET
-from tuning.settings import TuningSettings
+from tuning.job import holds_good_result
+from tuning.settings import STATUS_OK, TuningSettings
 from tuning.tune import make_loop
 
 __all__ = ["TASK_RETRIES", "worker_loop", "check_worker", "seed_task", "write_seed_folder",
@@ -228,6 +229,8 @@ def write_seed_folder(folder: str | Path, files: Mapping[str, bytes]) -> list[Pa
             if old.name not in files:
                 old.unlink()
         info = {k: v for k, v in manifest.items() if k not in _MANIFEST_KEYS}
+        if info.get("status", STATUS_OK) != STATUS_OK and holds_good_result(folder):
+            return []  # a failed run never replaces a result with finite costs
         write_file_set(folder, members, MANIFEST_NAME, info, members=RESULT_SET)
     return [folder / n for n in members]
 

@@ -39,9 +39,10 @@ from model.controllers.abcf import (N_CONTROLLERS, ClosedLoopSettings,
 from fuzzy.controller import mamdani_bank
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, MAX_FIS_CENTRE, check_exportable, fis_text
 from fuzzy.fis_reader import MAX_FIS_BYTES, parse_fis
-from model.workbench.cli import ArgumentParser, add_output_argument, flags_in_errors, run_main
+from model.workbench.cli import (ArgumentParser, add_output_argument, add_overwrite_argument,
+                                 flags_in_errors, output_claim, run_main)
 from model.workbench.reading import read_text_file
-from model.workbench.outputs import FolderLock, write_file_set
+from model.workbench.outputs import Claim, FolderLock, write_file_set
 from model.workbench.validation import require_choice
 
 from tuning.controllers import (COMMAND_SIGNS, JSON_NAME, ControllerSet, controllers_json_bytes,
@@ -277,7 +278,8 @@ def export_files(cs: ControllerSet, fmt: str, *, num_points: int = FIS_NUM_POINT
 
 
 def write_export(out: str | Path, cs: ControllerSet, fmt: str, *, command: str = "",
-                 num_points: int = FIS_NUM_POINTS, end_sets: str = "trapmf") -> list[Path]:
+                 num_points: int = FIS_NUM_POINTS, end_sets: str = "trapmf",
+                 claim: Claim | None = None) -> list[Path]:
     """Write one format's files into ``out`` as a result set, the manifest last.
 
     Parameters
@@ -292,6 +294,9 @@ def write_export(out: str | Path, cs: ControllerSet, fmt: str, *, command: str =
         Command line recorded in the manifest.
     num_points, end_sets
         ``fis`` only, see :func:`export_files`.
+    claim : Claim, optional
+        The claim on ``out`` (:class:`model.workbench.outputs.Claim`): an export of other
+        settings there is refused unless ``claim.overwrite``.
 
     Returns
     -------
@@ -303,7 +308,7 @@ def write_export(out: str | Path, cs: ControllerSet, fmt: str, *, command: str =
             "fuzzy": vars(cs.fuzzy).copy(), "actuator": cs.closed_loop.actuator}
     if fmt == "fis":
         info["fis"] = {"num_points": num_points, "end_sets": end_sets}
-    with FolderLock(out) as lock:
+    with FolderLock(out, claim=claim) as lock:
         write_file_set(lock.folder, files, manifest_name(fmt), info, members=_members(fmt))
     return [Path(out) / name for name in files]
 
@@ -406,6 +411,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="fis: NB and PB as saturating trapmf shoulders (exact for every input) "
                         "or trimf (exact inside the input range only)")
     add_output_argument(p, "reports/export")
+    add_overwrite_argument(p)
     return p
 
 
@@ -427,7 +433,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     cs = load_controllers(args.imports, args.abc)
     command = "python -m tuning.export " + " ".join(sys.argv[1:] if argv is None else argv)
     written = write_export(args.out, cs, args.format, command=command,
-                           num_points=args.num_points, end_sets=args.end_sets)
+                           num_points=args.num_points, end_sets=args.end_sets,
+                           claim=output_claim("tuning.export", argv, manifest_name(args.format),
+                                              args.overwrite))
     print(f"controllers from {cs.source} ({cs.fuzzy.label}):")
     print(format_centres_table(cs.centres))
     print("gains g_e [1/m]: " + " ".join(f"{v:g}" for v in cs.gains[0])

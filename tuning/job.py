@@ -31,7 +31,7 @@ from model.compute.compiled import CompileOptions
 from model.parameters import Parameters
 from model.roads.profiles import TRAINING_FREQUENCY, TRAINING_STEPS_PER_PERIOD
 from model.workbench.memory import check_bytes, memory_limit
-from model.workbench.outputs import FolderLock
+from model.workbench.outputs import Claim, FolderLock, verify_file_set
 from model.simulation import SimulationError
 
 from tuning.checkpoint import CHECKPOINT_NAME, plan_checkpoint, promote_checkpoint
@@ -41,12 +41,13 @@ from tuning.online import tune_online
 from tuning.optimisers.state import ABCState
 from tuning.outcome import TuningJob, job_wall_time, summary_text
 from tuning.result_writer import write_result_files
+from tuning.results import MANIFEST_NAME
 from tuning.settings import STATUS_OK, TuningSettings, check_training
 from tuning.evaluation import evaluate_centres
 from tuning.tune import make_loop, tune
 
-__all__ = ["run_job", "run_into_folder", "check_job", "training_memory", "check_training_memory",
-           "MAX_TRAINING_MEMORY"]
+__all__ = ["run_job", "run_into_folder", "holds_good_result", "check_job", "training_memory",
+           "check_training_memory", "MAX_TRAINING_MEMORY"]
 
 MAX_TRAINING_MEMORY = 2 * 1024 ** 3
 """Largest memory [bytes] a tuning job may need by :func:`training_memory` (2 GiB):
@@ -222,6 +223,27 @@ def _report_bytes(out: Path, job: TuningJob) -> bytes:
             os.unlink(tmp)
 
 
+def holds_good_result(folder: str | Path) -> bool:
+    """Whether a folder holds a complete result set of a run that found finite costs.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder.
+
+    Returns
+    -------
+    bool
+        True when its manifest checks (:func:`model.workbench.outputs.verify_file_set`)
+        and records ``"status": "ok"``.
+    """
+    try:
+        doc = verify_file_set(folder, MANIFEST_NAME)
+    except (ValueError, OSError):
+        return False
+    return doc.get("status", STATUS_OK) == STATUS_OK
+
+
 def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
                     parameters: Parameters | None = None, *, command: str = "",
                     workers: int = DEFAULT_WORKERS, resume: bool = False,
@@ -230,7 +252,8 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
                     on_tuned: Callable[[], None] | None = None,
                     loop: TrainingLoop | None = None,
                     compile: CompileOptions | None = None,
-                    training: str = "offline") -> tuple[TuningJob, list[Path]]:
+                    training: str = "offline",
+                    claim: Claim | None = None) -> tuple[TuningJob, list[Path]]:
     """Run a job into an output folder as ``python -m tuning.abc`` does.
 
     ``out`` is checked and locked for the whole run
@@ -241,7 +264,9 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     ``pdf`` and the run found finite costs; then, for such a run, its
     checkpoint becomes the folder's ``checkpoint.json``. A run in which a
     colony found no finite cost writes its set (``"status": "no finite
-    cost"``) and leaves ``checkpoint.json`` as it was.
+    cost"``) only where the folder holds no complete result set with finite
+    costs (a failed run never replaces a good one: it then writes nothing and
+    returns no files), and leaves ``checkpoint.json`` as it was.
 
     Parameters
     ----------
@@ -256,6 +281,9 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     on_tuned : callable, optional
         Called once the tuning and evaluation are done (e.g. to close a
         progress bar).
+    claim : Claim, optional
+        The run's claim on the folder's result (:class:`model.workbench.outputs.Claim`):
+        a result set of other settings there is refused unless ``claim.overwrite``.
 
     Returns
     -------
@@ -279,7 +307,7 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
         raise ValueError(f"cannot resume: no checkpoint at {out / CHECKPOINT_NAME}"
                          + (f" ({out} is not a folder)" if out.exists() else ""))
     t0 = time.perf_counter() if start is None else start
-    with FolderLock(out):  # checks out: a file, under a file, not creatable, not writable
+    with FolderLock(out, claim=claim):  # checks out: a file, under a file, not writable ...
         return _run_locked(out, settings, parameters, workers=workers, resume=resume,
                            progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
                            on_tuned=on_tuned, compile=compile, training=training)
@@ -296,6 +324,8 @@ def _run_locked(out, settings, parameters, *, workers, resume, progress, start, 
         if on_tuned is not None:
             on_tuned()
         ok = job.result.status == STATUS_OK
+        if not ok and holds_good_result(out):
+            return job, []  # the folder's result with finite costs is kept
         report = _report_bytes(out, job) if pdf and ok else None
         files = write_result_files(out, job, command, job_wall_time(job), report=report)
         if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was

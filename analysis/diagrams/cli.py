@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import io
 import sys
-from pathlib import Path
 from typing import Sequence
 
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.figures import pdf_bytes
 from model.workbench.files import atomic_write_bytes
+from model.workbench.outputs import FolderLock, check_output_folder
 
 from analysis.diagrams.figures import diagram_figures
 from analysis.options import command_parser
@@ -37,17 +38,19 @@ def main(argv: Sequence[str] | None = None) -> int:
                                             "controller, ABCF loop) as PNG files and one PDF.")
     p.add_argument("--out", default="reports/diagrams", help="output folder")
     p.add_argument("--dpi", type=int, default=110, help="resolution of the PNG files")
+    add_overwrite_argument(p)
     args = p.parse_args(sys.argv[1:] if argv is None else argv)
     if not 20 <= args.dpi <= 600:
         raise ValueError(f"--dpi must be between 20 and 600, got {args.dpi}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    figures = diagram_figures()
-    for name, fig in figures:
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=args.dpi)
-        atomic_write_bytes(out / f"{name}.png", buf.getvalue())
-    atomic_write_bytes(out / "diagrams.pdf", pdf_bytes([f for _, f in figures],
-                                                      {"Title": "Figs 1-3 analogues"}))
+    out = check_output_folder(args.out, "--out")
+    with FolderLock(out, "--out",
+                    output_claim("analysis.diagrams", argv, "diagrams.pdf", args.overwrite)):
+        figures = diagram_figures()
+        for name, fig in figures:
+            buf = io.BytesIO()
+            fig.savefig(buf, format="png", dpi=args.dpi)
+            atomic_write_bytes(out / f"{name}.png", buf.getvalue())
+        atomic_write_bytes(out / "diagrams.pdf", pdf_bytes([f for _, f in figures],
+                                                          {"Title": "Figs 1-3 analogues"}))
     print(f"wrote {', '.join(n + '.png' for n, _ in figures)} and diagrams.pdf in {out}")
     return 0

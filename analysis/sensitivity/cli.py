@@ -17,6 +17,7 @@ import sys
 from typing import Sequence
 
 from model.workbench.signals import Terminated
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import (add_output_argument, add_quiet_argument, flags_in_errors,
                                  parse_seeds, positive_int)
 from model.workbench.dask import add_scheduler_arguments
@@ -98,6 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"factors {','.join(f'{f:g}' for f in QUICK['factors'])}, seed "
                         f"{QUICK['seeds'][0]}, {QUICK['cycles']} cycles (explicit options win)")
     add_output_argument(p, "reports/sensitivity")
+    add_overwrite_argument(p)
     p.add_argument("--cache", metavar="DIR",
                    help="folder of the tuning jobs (default OUT/jobs); finished jobs are "
                         "reused, stopped ones resumed")
@@ -150,7 +152,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "controllers": controllers, "tuning_arguments": list(budget.arguments()),
                 "cache": str(cache)}
     command = f"python -m {PROG} " + shlex.join(argv)
-    with FolderLock(out, "--out"):
+    with FolderLock(out, "--out",
+                    output_claim("analysis.sensitivity", argv, MANIFEST, args.overwrite)):
         try:
             outcomes = _run(jobs, cache, args.workers, args.quiet, kernel=args.kernel,
                             scheduler=args.scheduler, scheduler_timeout=args.scheduler_timeout)

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
                                  flags_in_errors, one_line_warnings)
 from model.workbench.signals import Terminated
@@ -122,6 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"{QUICK['points']} points, {QUICK['duration']:g} s runs, "
                         f"{QUICK['monte_carlo']} Monte Carlo samples (explicit options win)")
     add_output_argument(p, "reports/sweeps")
+    add_overwrite_argument(p)
     add_cache_arguments(p, "cache folder (default OUT/cache)")
     add_workers_argument(p)
     add_kernel_argument(p, arithmetic=False)
@@ -268,7 +270,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     plan = _plan(args, argv)
     for note in plan.notes:
         print("note: " + note, file=sys.stderr)
-    with FolderLock(plan.out, "--out"):
+    with FolderLock(plan.out, "--out",
+                    output_claim("analysis.sweeps", argv, MANIFEST, args.overwrite)):
         if not args.cache:
             check_output_folder(plan.cache_dir, "--out")
         try:

@@ -22,9 +22,9 @@ import sys
 from typing import Sequence
 
 from model.options import add_parameter_arguments, parameters_from_args
-from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
-                                 flags_in_errors)
-from model.workbench.outputs import FolderLock, check_output_folder
+from model.workbench.cli import (ArgumentParser, add_output_argument, add_overwrite_argument,
+                                 add_quiet_argument, flags_in_errors, output_claim)
+from model.workbench.outputs import Claim, FolderLock, check_output_folder
 
 __all__ = ["build_parser", "main"]
 
@@ -61,6 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
                            f"{name}_checks.json.",
                            formatter_class=argparse.ArgumentDefaultsHelpFormatter)
         add_output_argument(s, DEFAULT_OUT)
+        add_overwrite_argument(s)
     s = sub.add_parser("plant", help="the model's stiffness, RK4 limits and error, agreement "
                        "with CVODES, physical limits, static loads (docs/model.md)",
                        description="Compute the model's verification figures (stiffness and "
@@ -72,11 +73,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="compute only this part (repeatable; default: every part)")
     add_parameter_arguments(s)
     add_output_argument(s, DEFAULT_OUT)
+    add_overwrite_argument(s)
     add_quiet_argument(s, "print nothing while computing")
     return p
 
 
-def _plant(args: argparse.Namespace) -> int:
+def _plant(args: argparse.Namespace, claim: Claim) -> int:
     from model.verification.plant import verification_figures, write_verification
 
     parameters = parameters_from_args(args)
@@ -86,7 +88,7 @@ def _plant(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"computing {part}", file=sys.stderr, flush=True)
 
-    with FolderLock(out, "--out"):
+    with FolderLock(out, "--out", claim):
         figures = verification_figures(parameters, args.part, progress)
         path = write_verification(out, figures, parameters)
     print(f"wrote {path}")
@@ -107,10 +109,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         0.
     """
-    args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args(argv)
+    kind = "verification.json" if args.subject == "plant" else f"{args.subject}_checks.json"
+    claim = output_claim("model.verification", argv, kind, args.overwrite)
     if args.subject == "plant":
-        return _plant(args)
+        return _plant(args, claim)
     from model.verification.checks import write_checks
 
-    print(f"wrote {write_checks(args.subject, args.out)}")
+    with FolderLock(check_output_folder(args.out, "--out"), "--out", claim):
+        path = write_checks(args.subject, args.out)
+    print(f"wrote {path}")
     return 0

@@ -67,7 +67,9 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "ArgumentParser", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "MAX_SEEDS",
         "accept_negative_numbers", "add_output_argument", "add_quiet_argument", "finite_float",
         "flag_words", "flags_in_errors", "non_negative_float", "non_negative_int", "one_line_warnings", "parse_seeds",
-        "positive_float", "positive_int", "run_main", "OptionValueError"),
+        "positive_float", "positive_int", "run_main", "OptionValueError",
+        "add_overwrite_argument", "output_claim", "OUTPUT_ONLY_OPTIONS", "output_file",
+        "REPORTS_FOLDER"),
     "model.workbench.dask": (
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
         "parse_address", "probe_scheduler", "require_distributed", "run_tasks", "task_failure",
@@ -89,8 +91,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "array_bytes", "check_bytes", "check_memory", "default_memory_limit", "format_bytes",
         "memory_limit"),
     "model.workbench.outputs": (
-        "DIGEST_KEY", "LOCK_NAME", "FolderLock", "check_output_folder", "content_digest", "seal",
-        "unseal", "verify_file_set", "write_file_set"),
+        "DIGEST_KEY", "LOCK_NAME", "FolderLock", "Claim", "check_output_folder", "content_digest",
+        "seal", "unseal", "verify_file_set", "write_file_set"),
     "model.workbench.processes": ("run_in_processes", "send_message"),
     "model.workbench.progress": ("progress_bar",),
     "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised"),

@@ -20,6 +20,15 @@ Negative numbers as option values
     :func:`model.options.add_parameter_arguments` and :func:`add_output_argument` apply it
     to the parser they are given, so every command that uses them gets it.
 
+Results kept (:func:`add_overwrite_argument`, :func:`output_claim`)
+    Every command that writes a result into ``--out`` claims it
+    (:class:`model.workbench.outputs.Claim`): a result of the same kind made
+    with other settings is refused in one line naming ``--overwrite``. The
+    settings are the command and its words, without the options that only say
+    where and how it runs (:data:`OUTPUT_ONLY_OPTIONS`). A bare file name given
+    as an output file goes under ``reports/`` (:func:`output_file`), never into
+    the current folder.
+
 Signals and errors (:func:`run_main`)
     Expected errors become one line ``error: ...`` and exit code 2. Ctrl-C
     (SIGINT) prints ``interrupted`` and exits 130. SIGTERM (``kill PID``)
@@ -42,7 +51,10 @@ import warnings
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, Mapping, NoReturn, Sequence, Union
 
+from pathlib import Path
+
 from model.workbench.errors import RunError, SettingError
+from model.workbench.outputs import Claim
 from model.workbench.signals import Terminated, interrupts_raised
 from model.workbench.validation import MAX_ECHO, shorten
 
@@ -50,7 +62,8 @@ __all__ = ["add_output_argument", "add_quiet_argument", "run_main", "ArgumentPar
            "accept_negative_numbers", "parse_seeds", "MAX_SEEDS", "EXIT_ERROR", "EXIT_INTERRUPTED",
            "EXIT_TERMINATED", "finite_float", "positive_float", "non_negative_float",
            "non_negative_int", "positive_int", "one_line_warnings", "flag_words",
-           "flags_in_errors", "OptionValueError"]
+           "flags_in_errors", "OptionValueError", "add_overwrite_argument", "output_claim",
+           "OUTPUT_ONLY_OPTIONS", "output_file", "REPORTS_FOLDER"]
 
 Parser = Union[argparse.ArgumentParser, "argparse._ArgumentGroup"]
 
@@ -363,6 +376,98 @@ def add_quiet_argument(parser: Parser, help: str = "no progress bar") -> None:
         The option's help text.
     """
     parser.add_argument("--quiet", action="store_true", help=help)
+
+
+def add_overwrite_argument(parser: Parser) -> None:
+    """Add ``--overwrite``: replace a result of other settings in ``--out``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser or argument group
+        Where the option goes.
+    """
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace a result of other settings in --out (refused without it)")
+
+
+OUTPUT_ONLY_OPTIONS: dict[str, int] = {
+    "--out": 1, "--quiet": 0, "--workers": 1, "--overwrite": 0, "--resume": 0, "--no-pdf": 0,
+    "--scheduler": 1, "--scheduler-timeout": 1, "--cache": 1, "--no-cache": 0}
+"""Options that say where and how a command runs, not what it computes, and the number of
+values each takes: left out of the settings a result is claimed with."""
+
+
+def output_claim(prog: str, argv: Sequence[str] | None, kind: str, overwrite: bool,
+                 present: Sequence[str] = ()) -> Claim:
+    """The claim of a command's run on its kind of result in ``--out``.
+
+    Parameters
+    ----------
+    prog : str
+        The command (``"tuning.abc"``, ``"tuning.pareto pick"``).
+    argv : sequence of str, optional
+        Its arguments (default ``sys.argv[1:]``); the options of
+        :data:`OUTPUT_ONLY_OPTIONS` (also as ``--option=VALUE``) are left out.
+    kind : str
+        The file the result is known by (as for :class:`~model.workbench.outputs.Claim`).
+    overwrite : bool
+        ``--overwrite`` was given.
+    present : sequence of str
+        Glob patterns of the files that mean a result of this kind is there
+        (default ``kind``).
+
+    Returns
+    -------
+    Claim
+        The claim, worded for a command (``--overwrite``).
+
+    Examples
+    --------
+    >>> output_claim("tuning.abc", ["--cycles", "3", "--out", "x", "--quiet"],
+    ...              "abc_manifest.json", False).settings
+    ('tuning.abc', '--cycles', '3')
+    """
+    words = list(sys.argv[1:] if argv is None else argv)
+    kept, i = [prog], 0
+    while i < len(words):
+        word = str(words[i])
+        name = word.split("=", 1)[0]
+        if name in OUTPUT_ONLY_OPTIONS:
+            i += 1 + (0 if "=" in word else OUTPUT_ONLY_OPTIONS[name])
+            continue
+        kept.append(word)
+        i += 1
+    return Claim(kind, tuple(kept), overwrite=bool(overwrite), present=tuple(present),
+                 flag="--overwrite")
+
+
+REPORTS_FOLDER = Path("reports")
+"""Where an output file given by a bare name goes (generated output, ignored by git)."""
+
+
+def output_file(name: str | Path) -> Path:
+    """Where an output file named on a command line is written.
+
+    Parameters
+    ----------
+    name : str or pathlib.Path
+        The file as given (``fronts.png``, ``reports/x/fronts.png``, an absolute path).
+
+    Returns
+    -------
+    pathlib.Path
+        ``reports/<name>`` for a bare file name (no folder in it), so that no
+        command writes into the current folder by accident; any other path as given.
+
+    Examples
+    --------
+    >>> output_file("fronts.png").as_posix(), output_file("out/fronts.png").as_posix()
+    ('reports/fronts.png', 'out/fronts.png')
+    """
+    path = Path(name)
+    if not path.is_absolute() and len(path.parts) == 1:
+        return REPORTS_FOLDER / path
+    return path
 
 
 def _one_line_warning(message: Any, category: type, filename: str, lineno: int,

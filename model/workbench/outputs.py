@@ -4,7 +4,9 @@
   folder that is a file, lies under a file, or cannot be written.
 * :class:`FolderLock` gives one process at a time the right to write into a
   folder; a second run into the same folder is refused with the first run's
-  process id.
+  process id. With a :class:`Claim` it also keeps, in the lock file, the
+  settings of each kind of result written there, and refuses to replace a
+  result of other settings unless told to (``overwrite``).
 * :func:`seal` and :func:`unseal` add and check a SHA-256 digest of a JSON
   document's content (checkpoints), so a hand-edited or damaged file is
   refused instead of producing a different result.
@@ -22,6 +24,7 @@ import errno
 import hashlib
 import json
 import os
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
@@ -29,16 +32,19 @@ from model.workbench.errors import SettingError
 from model.workbench.files import atomic_write_bytes, file_digest, jsonable, stage_bytes
 from model.workbench.reading import parse_json, read_file_bytes
 
-__all__ = ["check_output_folder", "FolderLock", "seal", "unseal", "content_digest",
+__all__ = ["check_output_folder", "FolderLock", "Claim", "seal", "unseal", "content_digest",
            "write_file_set", "verify_file_set", "LOCK_NAME", "DIGEST_KEY"]
 
 LOCK_NAME = ".lock"
 """Name of the lock file a run holds in its output folder."""
 DIGEST_KEY = "sha256"
 
+"""Key of the content digest in a sealed JSON document."""
+
 _MAX_MANIFEST_BYTES = 2**24
 """Largest manifest of a result set read (16 MiB; one is a few KiB)."""
-"""Key of the content digest in a sealed JSON document."""
+_MAX_LOCK_BYTES = 2**20
+"""Largest lock file read (1 MiB; one holds a process id and a few command lines)."""
 
 
 def check_output_folder(path: str | Path, option: str = "out") -> Path:
@@ -86,12 +92,93 @@ def check_output_folder(path: str | Path, option: str = "out") -> Path:
     return path
 
 
+@dataclass(frozen=True)
+class Claim:
+    """A run's claim on one kind of result in its output folder.
+
+    :class:`FolderLock` keeps, in the folder's lock file, the ``settings`` of
+    the last run of each ``kind`` that held the folder. A run whose ``kind``
+    of result is present (a file matching one of ``present``) and was made with
+    other settings, or by a run that left no record of them, is refused
+    unless ``overwrite``: a result is never replaced by one of other settings
+    without being told.
+
+    Parameters
+    ----------
+    kind : str
+        The file a result of this kind is known by (its manifest, or its one
+        file), relative to the folder: the key of its record.
+    settings : tuple of str
+        What shapes the result: the command and the words of its options that
+        change it (:func:`model.workbench.cli.output_claim`).
+    overwrite : bool
+        Replace a result of other settings.
+    present : tuple of str
+        Glob patterns, relative to the folder, of the files whose presence
+        means a result of this kind is there (default: ``kind`` alone).
+    flag : str
+        How the caller says ``overwrite``, for the message (default
+        ``"overwrite=True"``; a command gives ``"--overwrite"``).
+    """
+
+    kind: str
+    settings: tuple[str, ...]
+    overwrite: bool = False
+    present: tuple[str, ...] = ()
+    flag: str = "overwrite=True"
+
+    def __post_init__(self) -> None:
+        if not self.kind:
+            raise ValueError("a claim needs the kind of result it is for")
+        object.__setattr__(self, "settings", tuple(str(w) for w in self.settings))
+
+    def held(self, folder: Path) -> bool:
+        """Whether ``folder`` holds a result of this kind.
+
+        Parameters
+        ----------
+        folder : pathlib.Path
+            The output folder.
+
+        Returns
+        -------
+        bool
+            True when a file matches one of the patterns.
+        """
+        return any(any(folder.glob(pattern)) for pattern in (self.present or (self.kind,)))
+
+
+def _lock_record(fh: Any, path: Path) -> dict[str, Any]:
+    """The record kept in an open lock file: ``pid`` and ``results`` (settings by kind)."""
+    fh.seek(0)
+    try:
+        text = fh.read(_MAX_LOCK_BYTES)
+    except (UnicodeDecodeError, OSError):
+        text = ""
+    try:
+        doc = parse_json(text, "lock file", path)
+    except ValueError:
+        doc = None
+    if not isinstance(doc, dict):  # a bare process id, or damaged: no record of settings
+        return {"pid": text.strip()[:40] or "unknown", "results": {}}
+    results = doc.get("results")
+    doc["results"] = ({k: v for k, v in results.items() if isinstance(v, list)}
+                      if isinstance(results, dict) else {})
+    return doc
+
+
+def _shown_settings(words: Any) -> str:
+    text = " ".join(str(w) for w in words)
+    return text if len(text) <= 160 else text[:157] + "..."
+
+
 class FolderLock:
     """Exclusive right to write into an output folder (``fcntl.flock`` on ``.lock``).
 
     The lock is advisory and held by an open file, so the system releases it
     when the process ends, even on ``kill -9``: a stale lock never blocks a
-    later run.
+    later run. The lock file holds the holder's process id and the settings
+    of each kind of result written into the folder (:class:`Claim`).
 
     Parameters
     ----------
@@ -100,6 +187,10 @@ class FolderLock:
     option : str
         The setting that named the folder, for messages (as in
         :func:`check_output_folder`).
+    claim : Claim, optional
+        The kind of result this run writes and its settings: a result of that
+        kind and of other settings already in the folder is refused unless
+        ``claim.overwrite``; the claim is recorded once the lock is taken.
 
     Examples
     --------
@@ -107,9 +198,11 @@ class FolderLock:
     ...     write_results()
     """
 
-    def __init__(self, folder: str | Path, option: str = "out") -> None:
+    def __init__(self, folder: str | Path, option: str = "out",
+                 claim: Claim | None = None) -> None:
         self.folder = check_output_folder(folder, option)
         self.option = option
+        self.claim = claim
         self._fh = None
 
     def __enter__(self) -> "FolderLock":
@@ -124,8 +217,7 @@ class FolderLock:
         try:
             fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
-            fh.seek(0)
-            holder = fh.read().strip() or "unknown"
+            holder = _lock_record(fh, path)["pid"]
             fh.close()
             if exc.errno in (errno.EAGAIN, errno.EACCES):
                 raise SettingError(f"{self.option} {self.folder} is in use by another run "
@@ -133,9 +225,24 @@ class FolderLock:
                                    f"{self.option}", self.option) from None
             raise SettingError(f"{self.option} {self.folder} cannot be locked: "
                                f"{exc.strerror or exc}", self.option) from None
+        record = _lock_record(fh, path)
+        claim = self.claim
+        if claim is not None:
+            before = record["results"].get(claim.kind)
+            if (not claim.overwrite and before != list(claim.settings)
+                    and claim.held(self.folder)):
+                fh.close()
+                made = (f"made by: {_shown_settings(before)}" if before is not None
+                        else "made without a record of its settings")
+                raise SettingError(f"{self.option} {self.folder} holds a result of other "
+                                   f"settings ({claim.kind}, {made}); give {claim.flag} to "
+                                   f"replace it, or choose another {self.option}",
+                                   self.option) from None
+            record["results"][claim.kind] = list(claim.settings)
+        record["pid"] = os.getpid()
         fh.seek(0)
         fh.truncate()
-        fh.write(str(os.getpid()))
+        fh.write(json.dumps(record, sort_keys=True) + "\n")
         fh.flush()
         self._fh = fh
         return self

@@ -12,13 +12,14 @@ from __future__ import annotations
 import sys
 from typing import Sequence
 
-from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
-                                 run_main)
+from model.workbench.cli import (ArgumentParser, add_output_argument, add_overwrite_argument,
+                                 add_quiet_argument, output_claim, run_main)
+from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.progress import progress_bar
 
 from tuning.optimisers.benchmark_study import (ACCURACY_CASES, LONG_CASES, SCOUT_CASES,
                                                BenchmarkSettings, run_benchmarks)
-from tuning.optimisers.benchmark_files import write_benchmarks
+from tuning.optimisers.benchmark_files import BENCHMARKS_FILE, write_benchmarks
 
 __all__ = ["main", "build_parser"]
 
@@ -48,6 +49,7 @@ def build_parser() -> ArgumentParser:
     p.add_argument("--quick", action="store_true",
                    help="one seed of each part (overrides the seed counts)")
     add_output_argument(p, "reports/abc_benchmarks")
+    add_overwrite_argument(p)
     add_quiet_argument(p)
     return p
 
@@ -71,9 +73,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                                   scout_seeds=args.scout_seeds,
                                   rare_scout_seeds=args.rare_scout_seeds))
     groups = 2 * len(ACCURACY_CASES) + len(LONG_CASES) + 2 * len(SCOUT_CASES) + 1
-    with progress_bar(groups, "benchmark groups", "group", quiet=args.quiet) as bar:
-        data = run_benchmarks(settings, progress=lambda label: bar.update(1))
-    path = write_benchmarks(args.out, data)
+    check_output_folder(args.out, "--out")  # before any work
+    claim = output_claim("tuning.optimisers.benchmark_cli", argv, BENCHMARKS_FILE, args.overwrite)
+    with FolderLock(args.out, "--out", claim):
+        with progress_bar(groups, "benchmark groups", "group", quiet=args.quiet) as bar:
+            data = run_benchmarks(settings, progress=lambda label: bar.update(1))
+        path = write_benchmarks(args.out, data)
     print(f"wrote {path} ({data['wall_time_s']:.0f} s)")
     return 0
 

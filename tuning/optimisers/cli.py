@@ -17,7 +17,8 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument, flags_in_errors,
+from model.workbench.cli import (ArgumentParser, add_output_argument, add_overwrite_argument,
+                                 add_quiet_argument, output_claim, flags_in_errors,
                                  parse_seeds, run_main)
 from model.options import add_workers_argument
 from model.workbench.dask import add_scheduler_arguments
@@ -73,6 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_kernel_argument(p, arithmetic=False)
     add_scheduler_arguments(p, what="each (optimiser, seed) run")
     add_output_argument(p, "reports/optimisers")
+    add_overwrite_argument(p)
     add_quiet_argument(p)
     return p
 
@@ -138,7 +140,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     settings, seeds, names = settings_from_args(args)
     out = check_output_folder(Path(args.out))
     bar = None if args.quiet else progress_bar(len(seeds) * len(names), "runs", "run")
-    with FolderLock(out):
+    with FolderLock(out, claim=output_claim("tuning.optimisers", argv, STUDY_MANIFEST,
+                                            args.overwrite)):
         try:
             study = run_study(settings, seeds, names, workers=args.workers,
                               progress=None if bar is None else

@@ -27,7 +27,7 @@ from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_
                                  flags_in_errors, parse_seeds)
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
-from model.workbench.outputs import FolderLock
+from model.workbench.outputs import Claim, FolderLock
 from model.workbench.progress import progress_bar
 from model.roads.profiles import TRAINING_FREQUENCY, training_step
 from model.workbench.validation import require_positive
@@ -39,6 +39,7 @@ from tuning.pareto.run import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, ParetoProgre
                                ParetoSettings, default_tuning, run_pareto)
 from tuning.pareto.files import JSON_NAME, load_pareto, write_pareto, write_pick
 from tuning.pareto.plot import FIGURE_FORMATS, pareto_figure, write_figure
+from tuning.results import MANIFEST_NAME
 from tuning.settings import CONTROLLERS
 
 __all__ = ["main", "build_parser", "build_plot_parser", "settings_from_args", "summary_text"]
@@ -105,6 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_kernel_argument(r, arithmetic=False)
     add_parameter_arguments(p)
     add_output_argument(p, OUT_PATTERN)
+    _cli.add_overwrite_argument(p)
     p.add_argument("--resume", action="store_true",
                    help=f"continue from --out/{CHECKPOINT_NAME} (other settings are refused)")
     p.add_argument("--overlay", action="append", default=[], metavar="PARETO_JSON",
@@ -128,7 +130,9 @@ def build_plot_parser() -> argparse.ArgumentParser:
                        description="Overlay the fronts of existing pareto.json files.")
     p.add_argument("files", nargs="+", metavar="PARETO_JSON",
                    help="pareto.json files (or their folders)")
-    p.add_argument("--out", required=True, help="plot file (.png or .pdf)")
+    p.add_argument("--out", required=True,
+                   help="plot file (.png or .pdf); a bare file name goes under reports/")
+    _cli.add_overwrite_argument(p)
     p.add_argument("--objectives", default=None,
                    help="the two terms on the axes (default the first file's first two)")
     p.add_argument("--labels", default=None,
@@ -155,6 +159,7 @@ def build_pick_parser() -> argparse.ArgumentParser:
     g.add_argument("--min", dest="minimum", choices=TERM_NAMES,
                    help="the point with the smallest value of this term")
     p.add_argument("--out", required=True, help="folder of the result set")
+    _cli.add_overwrite_argument(p)
     return p
 
 
@@ -173,7 +178,8 @@ def pick_main(argv: Sequence[str]) -> int:
         The exit code, 0.
     """
     args = build_pick_parser().parse_args(argv)
-    with FolderLock(args.out, "--out"):
+    claim = _cli.output_claim("tuning.pareto pick", argv, MANIFEST_NAME, args.overwrite)
+    with FolderLock(args.out, "--out", claim):
         index, files = write_pick(args.file, args.out, args.index, args.minimum,
                                   "python -m tuning.pareto pick " + " ".join(argv))
     print(f"point {index} of {args.file}: wrote {', '.join(str(f) for f in files)}")
@@ -246,7 +252,7 @@ def summary_text(result: ParetoResult) -> str:
 
 
 def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
-            command: str) -> tuple[ParetoResult | None, int]:
+            command: str, claim: Claim | None = None) -> tuple[ParetoResult | None, int]:
     """Run one front into ``out`` with a progress bar; (result, exit code).
 
     Parameters
@@ -259,6 +265,9 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
         The output folder (locked while the front runs).
     command : str
         The command line, recorded in ``pareto.json``.
+    claim : Claim, optional
+        The run's claim on ``out`` (a front of other settings there is refused
+        without ``--overwrite``).
 
     Returns
     -------
@@ -280,11 +289,16 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
                                 f"rejected {p.rejected}" + (" (replay)" if p.replaying else ""))
 
     try:
-        with FolderLock(out, "--out"):  # a second run into the same folder is refused
+        with FolderLock(out, "--out", claim):  # a second run into the same folder is refused
             result = run_pareto(settings, params, out=out, workers=args.workers,
                                 compile=kernel_compile_options(args), resume=args.resume,
                                 callback=progress)
             files = write_pareto(out, result, command)
+            if bar is not None:
+                bar.close()
+            fronts = [load_pareto(files[0])] + [load_pareto(o) for o in args.overlay]
+            files.append(write_figure(pareto_figure(fronts, log=args.log),
+                                      out / f"pareto.{args.plot_format}"))
     except CheckpointRefused as exc:
         raise ValueError(f"--resume refused: {exc.difference} ({exc.path}); rerun with the "
                          "same settings or without --resume") from None
@@ -295,11 +309,6 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
                  if done["generation"] is not None else "before the first checkpoint; rerun")
         print(f"interrupted {where}", file=sys.stderr)
         return None, (EXIT_TERMINATED if isinstance(exc, _cli.Terminated) else EXIT_INTERRUPTED)
-    if bar is not None:
-        bar.close()
-    fronts = [load_pareto(files[0])] + [load_pareto(o) for o in args.overlay]
-    files.append(write_figure(pareto_figure(fronts, log=args.log),
-                              out / f"pareto.{args.plot_format}"))
     print(summary_text(result))
     print(f"wrote {', '.join(str(f) for f in files)}")
     return result, 0
@@ -324,7 +333,10 @@ def plot_main(argv: Sequence[str]) -> int:
     objectives = None if args.objectives is None else \
         [o.strip() for o in args.objectives.split(",")]
     labels = None if args.labels is None else [s.strip() for s in args.labels.split(",")]
-    path = write_figure(pareto_figure(fronts, objectives, labels, args.log), args.out)
+    target = _cli.output_file(args.out)  # a bare file name goes under reports/
+    claim = _cli.output_claim("tuning.pareto plot", argv, target.name, args.overwrite)
+    with FolderLock(target.parent, "--out", claim):
+        path = write_figure(pareto_figure(fronts, objectives, labels, args.log), target)
     print(f"wrote {path}")
     return 0
 
@@ -357,12 +369,29 @@ def main(argv: Sequence[str] | None = None) -> int:
     for o in args.overlay:
         load_pareto(o)  # a bad overlay is refused before the run, not after it
     command = "python -m tuning.pareto " + " ".join(argv)
+    claim = _cli.output_claim("tuning.pareto", argv, JSON_NAME, args.overwrite)
     if args.seeds is None:
-        return run_one(args, settings_from_args(args), out, command)[1]
+        return run_one(args, settings_from_args(args), out, command, claim)[1]
     if args.seed != ParetoSettings().seed:
         raise ValueError("give --seed or --seeds, not both")
     seeds = parse_seeds(args.seeds)
     all_settings = [settings_from_args(args, s) for s in seeds]
+    figure = f"pareto_seeds.{args.plot_format}"
+    with FolderLock(out, "--out", _cli.output_claim("tuning.pareto", argv, figure, args.overwrite,
+                                                    present=(figure, f"seed_*/{JSON_NAME}"))):
+        code = _run_seeds(args, seeds, all_settings, out, command, claim)
+        if code:
+            return code
+        fronts = [load_pareto(out / f"seed_{s}" / JSON_NAME) for s in seeds]
+        path = write_figure(pareto_figure(fronts, log=args.log), out / figure)
+    print(f"wrote {path}")
+    return 0
+
+
+def _run_seeds(args: argparse.Namespace, seeds: Sequence[int],
+               all_settings: Sequence[ParetoSettings], out: Path, command: str,
+               claim: Claim) -> int:
+    """The fronts of ``--seeds`` into ``out/seed_N``, here or on Dask; the exit code."""
     if args.scheduler is not None:
         from tuning.pareto.distributed import run_seeds_distributed
         bar = None if args.quiet else progress_bar(len(seeds), "seeds on the Dask cluster",
@@ -382,11 +411,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                          folder / f"pareto.{args.plot_format}")
     else:
         for s in all_settings:
-            _, code = run_one(args, s, out / f"seed_{s.seed}", command)
+            _, code = run_one(args, s, out / f"seed_{s.seed}", command, claim)
             if code:
                 return code
-    fronts = [load_pareto(out / f"seed_{s}" / JSON_NAME) for s in seeds]
-    path = write_figure(pareto_figure(fronts, log=args.log),
-                        out / f"pareto_seeds.{args.plot_format}")
-    print(f"wrote {path}")
     return 0

@@ -14,11 +14,12 @@ from pathlib import Path
 from typing import Sequence
 
 from model.workbench import cli as _cli
-from model.workbench.cli import parse_seeds
+from model.workbench.cli import output_claim, parse_seeds
 from model.compute.kernel_option import kernel_compile_options
 from model.parameters import Parameters
 from model.workbench.progress import progress_bar
 
+from tuning.results import MANIFEST_NAME
 from tuning.seeds.run import run_seeds
 from tuning.seeds.report import seeds_summary_text
 from tuning.seeds.summary import SEEDS_MANIFEST_NAME
@@ -90,7 +91,9 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
                 bar.set_postfix_str(f"seeds done {len(finished)}/{len(seeds)}")
 
     try:
-        run = run_seeds(out, settings, params, seeds, processes=args.workers,
+        claim = output_claim("tuning.abc", argv, SEEDS_MANIFEST_NAME, args.overwrite,
+                             present=(SEEDS_MANIFEST_NAME, f"seed_*/{MANIFEST_NAME}"))
+        run = run_seeds(out, settings, params, seeds, processes=args.workers, claim=claim,
                         resume=args.resume, pdf=not args.no_pdf, command=command,
                         compile=kernel_compile_options(args), on_cycle=on_cycle,
                         on_seed=on_seed, scheduler=scheduler,

@@ -38,7 +38,7 @@ from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
 from model.workbench.files import jsonable
 from model.workbench.reading import read_json_file
-from model.workbench.outputs import FolderLock, verify_file_set, write_file_set
+from model.workbench.outputs import Claim, FolderLock, verify_file_set, write_file_set
 from model.workbench.processes import run_in_processes
 from model.parameters import Parameters
 
@@ -148,7 +148,8 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
               command: str = "", compile: CompileOptions | None = None,
               on_cycle: Callable[[int, int], None] | None = None,
               on_seed: Callable[[int, str], None] | None = None,
-              scheduler: Any = None, scheduler_timeout: float = 5.0) -> SeedsRun:
+              scheduler: Any = None, scheduler_timeout: float = 5.0,
+              claim: Claim | None = None) -> SeedsRun:
     """Tune ``settings`` with each seed into ``out/seed_N/`` and write the summary in ``out``.
 
     Parameters
@@ -185,6 +186,9 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
         checked before anything is written.
     scheduler_timeout : float
         [s] for the scheduler to answer and for a worker to join.
+    claim : Claim, optional
+        The run's claim on ``out`` (:class:`model.workbench.outputs.Claim`): a seeds
+        run of other settings there is refused unless ``claim.overwrite``.
 
     Returns
     -------
@@ -217,15 +221,15 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
     try:
         return _run_seeds_locked(out, settings, parameters, seeds, int(processes), resume, pdf,
                                  command, compile, on_cycle, on_seed,
-                                 cluster[0] if cluster else None, t0)
+                                 cluster[0] if cluster else None, t0, claim)
     finally:
         if cluster is not None and cluster[1]:
             cluster[0].close()
 
 
 def _run_seeds_locked(out, settings, parameters, seeds, processes, resume, pdf, command, compile,
-                      on_cycle, on_seed, client, t0) -> SeedsRun:
-    with FolderLock(out):
+                      on_cycle, on_seed, client, t0, claim=None) -> SeedsRun:
+    with FolderLock(out, claim=claim):
         status = {s: (seed_status(out / seed_folder_name(s), settings, parameters, s)
                       if resume else "empty") for s in seeds}
         kept = tuple(s for s in seeds if status[s] == "finished")
@@ -233,13 +237,21 @@ def _run_seeds_locked(out, settings, parameters, seeds, processes, resume, pdf, 
         for s in kept:
             if on_seed is not None:
                 on_seed(s, "kept")
+        failed_now: set[int] = set()  # seeds of this run without a finite cost
+
+        def seed_done(s: int, how: str) -> None:
+            if how not in ("ran", "kept"):
+                failed_now.add(s)
+            if on_seed is not None:
+                on_seed(s, how)
+
         if todo and client is not None:
             _run_on_cluster(client, out, settings, parameters, todo, status, pdf, command,
-                            compile, on_seed)
+                            compile, seed_done)
         elif todo:
             _run_parallel(out, settings, parameters, todo, status, min(int(processes), len(todo)),
-                          pdf, command, compile, on_cycle, on_seed)
-        files = _write_summary(out, seeds, command, pdf)
+                          pdf, command, compile, on_cycle, seed_done)
+        files = _write_summary(out, seeds, command, pdf, failed_now)
     return SeedsRun(out=out, seeds=seeds, ran=tuple(todo), kept=kept, result=read_seeds(out),
                     files=files, wall_time=time.perf_counter() - t0)
 
@@ -277,13 +289,21 @@ def _run_parallel(out, settings, parameters, todo, status, n_proc, pdf, command,
                      on_message=None if on_cycle is None else lambda m: on_cycle(*m))
 
 
-def _write_summary(out: Path, seeds: Sequence[int], command: str, pdf: bool) -> list[Path]:
-    """Read each seed's result and write the summary set in ``out``."""
+def _write_summary(out: Path, seeds: Sequence[int], command: str, pdf: bool,
+                   failed_now: set[int] = frozenset()) -> list[Path]:
+    """Read each seed's result and write the summary set in ``out``.
+
+    A seed in ``failed_now`` found no finite cost in this run: it is failed, whatever
+    its folder kept (an earlier result with finite costs is never replaced by a failed run).
+    """
     results, failed, digests, controllers = {}, [], {}, set()
     for s in seeds:
         folder = out / seed_folder_name(s)
         data = read_json_file(folder / RESULT_NAME, "result file", MAX_RESULT_BYTES)
         controllers.add(data.get("controller", "abcf") if isinstance(data, dict) else "abcf")
+        if s in failed_now:
+            failed.append(s)
+            continue
         if data.get("status", STATUS_OK) != STATUS_OK:
             verify_file_set(folder, MANIFEST_NAME)
             failed.append(s)
