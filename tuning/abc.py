@@ -358,10 +358,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             progress(state, best)
 
     command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
+    # a resume is held to its checkpoint instead: other settings are refused, naming the first
     try:
         job, files = run_into_folder(out, settings, params, command=command,
                                      claim=output_claim("tuning.abc", argv, MANIFEST_NAME,
-                                                        args.overwrite),
+                                                        args.overwrite or args.resume),
                                      workers=args.workers, resume=args.resume, progress=track,
                                      start=t0, pdf=not args.no_pdf, on_tuned=_bar_closer(bar),
                                      compile=kernel_compile_options(args),

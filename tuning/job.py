@@ -307,14 +307,14 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
         raise ValueError(f"cannot resume: no checkpoint at {out / CHECKPOINT_NAME}"
                          + (f" ({out} is not a folder)" if out.exists() else ""))
     t0 = time.perf_counter() if start is None else start
-    with FolderLock(out, claim=claim):  # checks out: a file, under a file, not writable ...
+    with FolderLock(out, claim=claim) as lock:  # checks out: a file, under a file ...
         return _run_locked(out, settings, parameters, workers=workers, resume=resume,
                            progress=progress, start=t0, loop=loop, command=command, pdf=pdf,
-                           on_tuned=on_tuned, compile=compile, training=training)
+                           on_tuned=on_tuned, compile=compile, training=training, lock=lock)
 
 
 def _run_locked(out, settings, parameters, *, workers, resume, progress, start, loop, command,
-                pdf, on_tuned, compile, training="offline"):
+                pdf, on_tuned, compile, training="offline", lock=None):
     """The body of :func:`run_into_folder`, with ``out`` checked and locked."""
     t0 = start
     try:
@@ -325,6 +325,8 @@ def _run_locked(out, settings, parameters, *, workers, resume, progress, start, 
             on_tuned()
         ok = job.result.status == STATUS_OK
         if not ok and holds_good_result(out):
+            if lock is not None:
+                lock.keep_previous()
             return job, []  # the folder's result with finite costs is kept
         report = _report_bytes(out, job) if pdf and ok else None
         files = write_result_files(out, job, command, job_wall_time(job), report=report)

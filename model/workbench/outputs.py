@@ -204,6 +204,8 @@ class FolderLock:
         self.option = option
         self.claim = claim
         self._fh = None
+        self._record: dict[str, Any] = {}
+        self._before: Any = None
 
     def __enter__(self) -> "FolderLock":
         import fcntl
@@ -238,14 +240,32 @@ class FolderLock:
                                    f"settings ({claim.kind}, {made}); give {claim.flag} to "
                                    f"replace it, or choose another {self.option}",
                                    self.option) from None
+            self._before = before
             record["results"][claim.kind] = list(claim.settings)
         record["pid"] = os.getpid()
+        self._fh, self._record = fh, record
+        self._write_record()
+        return self
+
+    def _write_record(self) -> None:
+        fh = self._fh
         fh.seek(0)
         fh.truncate()
-        fh.write(json.dumps(record, sort_keys=True) + "\n")
+        fh.write(json.dumps(self._record, sort_keys=True) + "\n")
         fh.flush()
-        self._fh = fh
-        return self
+
+    def keep_previous(self) -> None:
+        """Give the claimed kind of result its earlier record back: the run wrote nothing of
+        that kind (a failed run that kept the folder's good result), so the folder still holds
+        the earlier run's."""
+        if self._fh is None or self.claim is None:
+            return
+        results = self._record["results"]
+        if self._before is None:
+            results.pop(self.claim.kind, None)
+        else:
+            results[self.claim.kind] = self._before
+        self._write_record()
 
     def __exit__(self, *exc: Any) -> None:
         if self._fh is not None:

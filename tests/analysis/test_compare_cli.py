@@ -97,7 +97,8 @@ def test_an_interrupted_comparison_leaves_the_previous_result_set_whole(exc, cod
     def interrupted(*args, **kwargs):
         raise exc()
     monkeypatch.setattr(cmp, "compare", interrupted)
-    assert run_main(cmp.main, [*SMALL, "--duration", "0.7", "--out", str(out)]) == code
+    assert run_main(cmp.main, [*SMALL, "--duration", "0.7", "--overwrite",
+                               "--out", str(out)]) == code
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"interrupted ({name}): nothing was written"), err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
@@ -110,7 +111,8 @@ def test_sigterm_to_a_running_comparison_is_one_line_and_exit_143(tmp_path):
     assert cmp.main([*SMALL, "--out", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir() if p.name != ".lock"}
     rc, err = signal_once_working("analysis.compare",
-                                  ["--duration", "120", "--no-pdf", "--out", str(out)])
+                                  ["--duration", "120", "--no-pdf", "--overwrite", "--out",
+                                   str(out)])
     assert rc == 143, err
     lines = message_lines(err)
     assert len(lines) == 1 and lines[0].startswith("interrupted (SIGTERM)"), lines

@@ -184,19 +184,26 @@ def test_second_run_into_a_locked_folder_is_refused(run, tmp_path):
 def test_run_without_a_finite_cost_says_so_and_keeps_the_earlier_run(run, tmp_path):
     out = tmp_path / "x"
     assert run(*CLI_SMALL, "--out", str(out)).returncode == 0
-    before = (out / CHECKPOINT_NAME).read_bytes()
-    res = run(*CLI_SMALL, "--set", "sigma=1e16", "--out", str(out))
+    before = {f.name: f.read_bytes() for f in out.iterdir() if f.name != ".lock"}
+    line = one_line_error(run(*CLI_SMALL, "--set", "sigma=1e16", "--out", str(out)))
+    assert "holds a result of other settings" in line and "--overwrite" in line
+    res = run(*CLI_SMALL, "--set", "sigma=1e16", "--overwrite", "--out", str(out))
     line = one_line_error(res, code=3)
-    assert "no finite cost" in line and "Traceback" not in res.stdout
-    data = json.loads((out / RESULT_NAME).read_text())
-    assert data["status"] == "no finite cost" and data["centres_table3_layout"] is None
-    assert data["stats"]["diverged"] == data["stats"]["closed_loop_simulations"] == 10
-    assert not (out / "centres.csv").exists()  # no stale centres beside the new result
-    with pytest.raises(ValueError, match="no tuned centres"):
-        read_result(out / RESULT_NAME)
-    assert (out / CHECKPOINT_NAME).read_bytes() == before  # the earlier run can resume
+    assert "no finite cost" in line and "is kept" in line and "Traceback" not in res.stdout
+    # the good centres, .mat, result and checkpoint are kept, and the earlier run can resume
+    assert {f.name: f.read_bytes() for f in out.iterdir() if f.name != ".lock"
+            and not f.name.startswith("checkpoint-")} == before
     assert run(*CLI_SMALL, "--out", str(out), "--resume").returncode == 0
     assert read_result(out / RESULT_NAME).centres.shape == (5, 7)
+    fresh = tmp_path / "fresh"  # where there is no good set, the failed one is written
+    line = one_line_error(run(*CLI_SMALL, "--set", "sigma=1e16", "--out", str(fresh)), code=3)
+    assert f"wrote {fresh}/{RESULT_NAME}" in line
+    data = json.loads((fresh / RESULT_NAME).read_text())
+    assert data["status"] == "no finite cost" and data["centres_table3_layout"] is None
+    assert data["stats"]["diverged"] == data["stats"]["closed_loop_simulations"] == 10
+    assert not (fresh / "centres.csv").exists()
+    with pytest.raises(ValueError, match="no tuned centres"):
+        read_result(fresh / RESULT_NAME)
 
 
 def test_bad_output_folders_are_one_line(run, tmp_path):

@@ -232,3 +232,22 @@ def test_a_fis_file_with_a_huge_line_gives_a_short_message(tmp_path, capsys):
     code, out, err = _cli(["--import", str(path), "--out", str(tmp_path / "o")], capsys)
     assert code == 2 and err.count("\n") == 1 and len(err) < 700, err[:1000]
     assert err.startswith(f"error: {path}: ") and err.rstrip().endswith("...")
+
+
+def test_cli_honours_the_lock_and_keeps_an_export_of_other_settings(tmp_path, capsys):
+    from model.workbench.outputs import FolderLock
+    out = tmp_path / "fis"
+    with FolderLock(out):
+        assert run_main(main, ["--format", "fis", "--out", str(out)]) == 2
+    assert "is in use by another run" in capsys.readouterr().err
+    assert run_main(main, ["--format", "fis", "--out", str(out)]) == 0
+    before = (out / "controller_1.fis").read_bytes()
+    assert run_main(main, ["--format", "fis", "--out", str(out)]) == 0  # the same: replaced
+    capsys.readouterr()
+    assert run_main(main, ["--format", "fis", "--num-points", "201", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "holds a result of other settings" in err[0] and "--overwrite" in err[0]
+    assert (out / "controller_1.fis").read_bytes() == before
+    assert run_main(main, ["--format", "fis", "--num-points", "201", "--overwrite",
+                           "--out", str(out)]) == 0
+    assert verify_file_set(out, "export_fis_manifest.json")["fis"]["num_points"] == 201

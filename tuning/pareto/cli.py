@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
@@ -370,7 +371,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         load_pareto(o)  # a bad overlay is refused before the run, not after it
     command = "python -m tuning.pareto " + " ".join(argv)
     claim = _cli.output_claim("tuning.pareto", argv, JSON_NAME, args.overwrite)
-    if args.seeds is None:
+    if args.seeds is None:  # a resume is held to its checkpoint (other settings are refused)
+        claim = replace(claim, overwrite=args.overwrite or args.resume)
         return run_one(args, settings_from_args(args), out, command, claim)[1]
     if args.seed != ParetoSettings().seed:
         raise ValueError("give --seed or --seeds, not both")

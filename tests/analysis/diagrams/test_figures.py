@@ -25,8 +25,18 @@ def test_the_vehicle_is_drawn_from_its_parameters():
 
 def test_cli_writes_png_and_pdf(tmp_path, capsys):
     assert main(["--out", str(tmp_path), "--dpi", "30"]) == 0
-    names = {p.name for p in tmp_path.iterdir()}
+    names = {p.name for p in tmp_path.iterdir() if p.name != ".lock"}
     assert names == {"fig1_vehicle.png", "fig2_fuzzy.png", "fig3_abcf_loop.png", "diagrams.pdf"}
     assert (tmp_path / "fig1_vehicle.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with pytest.raises(ValueError, match="--dpi"):
         main(["--out", str(tmp_path), "--dpi", "5"])
+
+
+def test_a_folder_another_run_holds_is_refused_before_drawing(tmp_path, capsys):
+    from model.workbench.cli import run_main
+    from model.workbench.outputs import FolderLock
+    with FolderLock(tmp_path):
+        assert run_main(main, ["--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is in use by another run" in err[0]
+    assert not (tmp_path / "diagrams.pdf").exists()

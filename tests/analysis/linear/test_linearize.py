@@ -313,13 +313,13 @@ def test_cli_writes_files_and_prints_modes(tmp_path, capsys):
     at = tmp_path / "at.json"
     at.write_text(json.dumps({"x": {"p_L1": 1.0}, "u": [100, 0, 0, 0, 0]}))
     assert main(["--plant", "active", "--valve-lag", "--at", str(at), "--format", "json",
-                 "--set", "mu=50", "--out", str(out)]) == 0
+                 "--set", "mu=50", "--overwrite", "--out", str(out)]) == 0
     data = json.loads((out / "linear_model.json").read_text())
     assert len(data["state_names"]) == 26 and data["input_names"][0] == "F_d1"
     assert data["metadata"]["operating_point"]["x"][16] == 1.0
     assert data["metadata"]["parameters"]["mu"] == 50.0
     assert main(["--plant", "active", "--actuator", "valve", "--inputs", "control",
-                 "--format", "npz", "--out", str(out)]) == 0
+                 "--format", "npz", "--overwrite", "--out", str(out)]) == 0
     assert read_linear_system(out / "linear_model.npz").input_labels[0] == "x_v1"
 
 
@@ -438,6 +438,9 @@ def test_linearize_writes_a_result_set(tmp_path):
 
 def test_linearize_in_another_format_replaces_the_earlier_model_file(tmp_path):
     assert main(["--format", "npz", "--out", str(tmp_path)]) == 0
-    assert main(["--format", "mat", "--out", str(tmp_path)]) == 0
+    with pytest.raises(ValueError, match="holds a result of other settings .* --overwrite"):
+        main(["--format", "mat", "--out", str(tmp_path)])
+    assert (tmp_path / "linear_model.npz").exists()
+    assert main(["--format", "mat", "--overwrite", "--out", str(tmp_path)]) == 0
     assert not (tmp_path / "linear_model.npz").exists()
     assert list(verify_file_set(tmp_path, L.MANIFEST)["files"]) == ["linear_model.mat"]

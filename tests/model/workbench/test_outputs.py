@@ -10,8 +10,9 @@ import textwrap
 
 import pytest
 
-from model.workbench.outputs import (FolderLock, check_output_folder, seal, unseal, verify_file_set,
-                                     write_file_set)
+from model.workbench.cli import output_claim, output_file
+from model.workbench.outputs import (LOCK_NAME, Claim, FolderLock, check_output_folder, seal,
+                                     unseal, verify_file_set, write_file_set)
 
 
 def test_output_folder_that_is_a_file_or_under_a_file_is_refused(tmp_path):
@@ -49,6 +50,56 @@ def test_second_lock_on_a_folder_is_refused_and_released_on_exit(tmp_path):
         assert "in use by another run" in out and f"pid {os.getpid()}" in out
     with FolderLock(tmp_path):  # released: can be taken again
         pass
+
+
+def test_a_result_of_other_settings_is_refused_without_overwrite(tmp_path):
+    mine, other = Claim("r.json", ("cmd", "--a", "1")), Claim("r.json", ("cmd", "--a", "2"))
+    with FolderLock(tmp_path, claim=other):  # an empty folder: any settings
+        pass
+    with FolderLock(tmp_path, claim=mine):  # no result of that kind yet: claimed anew
+        (tmp_path / "r.json").write_text("{}")
+    with FolderLock(tmp_path, claim=mine):  # the same settings replace their own result
+        pass
+    with FolderLock(tmp_path):  # a lock without a claim keeps the record
+        pass
+    with pytest.raises(ValueError) as info:
+        with FolderLock(tmp_path, "--out", Claim("r.json", other.settings, flag="--overwrite")):
+            pass
+    line = str(info.value)
+    assert line == (f"--out {tmp_path} holds a result of other settings (r.json, made by: cmd "
+                    "--a 1); give --overwrite to replace it, or choose another --out")
+    with FolderLock(tmp_path, claim=Claim("s.json", other.settings)):  # another kind: free
+        (tmp_path / "s.json").write_text("{}")
+    with FolderLock(tmp_path, claim=Claim("r.json", other.settings, overwrite=True)) as lock:
+        lock.keep_previous()  # wrote nothing: the folder still holds the first result
+    with FolderLock(tmp_path, claim=mine):
+        pass
+    with FolderLock(tmp_path, claim=Claim("r.json", other.settings, overwrite=True)):
+        pass
+    with pytest.raises(ValueError, match="made by: cmd --a 2"):
+        with FolderLock(tmp_path, claim=mine):
+            pass
+    (tmp_path / LOCK_NAME).write_bytes(b"\xff\x00 12")  # damaged or older: no record
+    with pytest.raises(ValueError, match="made without a record of its settings"):
+        with FolderLock(tmp_path, claim=mine):
+            pass
+    glob = Claim("k.json", ("a",), present=("seed_*/r.json",))
+    (tmp_path / "seed_0").mkdir()
+    (tmp_path / "seed_0" / "r.json").write_text("{}")
+    with pytest.raises(ValueError, match="k.json, made without a record"):
+        with FolderLock(tmp_path, claim=glob):
+            pass
+
+
+def test_the_settings_of_a_claim_leave_out_where_and_how_it_runs():
+    words = ["--cycles", "3", "--out=x", "--workers", "2", "--quiet", "--resume", "--no-pdf",
+             "--scheduler", "tcp://h:1", "--scheduler-timeout", "3", "--overwrite", "--seed", "1"]
+    claim = output_claim("tuning.abc", words, "abc_manifest.json", True)
+    assert claim.settings == ("tuning.abc", "--cycles", "3", "--seed", "1")
+    assert claim.overwrite and claim.flag == "--overwrite" and claim.kind == "abc_manifest.json"
+    assert output_file("fronts.png").as_posix() == "reports/fronts.png"
+    assert output_file("a/fronts.png").as_posix() == "a/fronts.png"
+    assert output_file("/tmp/fronts.png").as_posix() == "/tmp/fronts.png"
 
 
 @pytest.mark.slow

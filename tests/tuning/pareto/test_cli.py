@@ -245,6 +245,32 @@ def test_pick_and_plot_of_a_mistyped_front_are_one_line_naming_the_field(
     assert not (tmp_path / "p" / "abc_result.json").exists() and not (tmp_path / "f.png").exists()
 
 
+def test_pick_and_plot_honour_the_lock_and_keep_results_of_other_settings(
+        one_front, tmp_path, capsys, monkeypatch):
+    from model.workbench.outputs import FolderLock
+    path = tmp_path / "pareto.json"
+    path.write_text(json.dumps(one_front))
+    held = tmp_path / "held"
+    with FolderLock(held):  # a running tuning's folder
+        assert run_main(main, ["pick", str(path), "--index", "0", "--out", str(held)]) == 2
+        assert run_main(main, ["plot", str(path), "--out", str(held / "f.png")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and all("is in use by another run" in e for e in err)
+    assert list(held.iterdir()) == [held / ".lock"]
+    out = tmp_path / "p"
+    assert run_main(main, ["pick", str(path), "--index", "0", "--out", str(out)]) == 0
+    before = (out / "abc_result.json").read_bytes()
+    capsys.readouterr()
+    assert run_main(main, ["pick", str(path), "--min", "ise", "--out", str(out)]) == 2
+    assert "--overwrite" in capsys.readouterr().err
+    assert (out / "abc_result.json").read_bytes() == before
+    assert run_main(main, ["pick", str(path), "--min", "ise", "--overwrite", "--out",
+                           str(out)]) == 0
+    monkeypatch.chdir(tmp_path)  # a bare file name goes under reports/, not the current folder
+    assert run_main(main, ["plot", str(path), "--out", "fronts.png"]) == 0
+    assert (tmp_path / "reports" / "fronts.png").is_file() and not (tmp_path / "fronts.png").exists()
+
+
 def test_a_deeply_nested_or_fifo_front_is_one_line(tmp_path, capsys):
     from tests.guards import within
     deep = tmp_path / "deep.json"
