@@ -157,7 +157,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     plan = _plan(args)
     command = "python -m analysis.compare " + " ".join(shlex.quote(a) for a in argv)
     with FolderLock(plan.out, "--out",
-                    output_claim("analysis.compare", argv, MANIFEST, args.overwrite)):
+                    output_claim("analysis.compare", argv, MANIFEST, args.overwrite)) as lock:
         try:
             with progress_bar(len(plan.contenders) * (1 + len(plan.cases)), "compare", "run",
                               quiet=args.quiet) as bar:
@@ -169,6 +169,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                  start_at_rest=args.start == "rest")
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            lock.keep_previous()  # nothing of this run's result was written
             print(f"interrupted ({name}): nothing was written; the result set in --out "
                   f"{plan.out}, if any, is unchanged", file=sys.stderr)
             return code

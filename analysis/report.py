@@ -123,7 +123,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     parameters, kinds, out, cache = _check(args)
     with FolderLock(out, "--out",
-                    output_claim("analysis.report", argv, MANIFEST, args.overwrite)):
+                    output_claim("analysis.report", argv, MANIFEST, args.overwrite)) as lock:
         try:
             report = build_report(out, args.abc, quick=args.quick, parameters=parameters,
                                   cache_dir=cache, use_cache=not args.no_cache,
@@ -133,6 +133,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                   force_bound=force_bound_from_args(args))
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            lock.keep_previous()  # nothing of this run's result was written
             print(f"interrupted ({name}): the report was not written (the one in --out {out}, "
                   f"if any, is unchanged); the sweeps finished so far are kept in the cache, "
                   f"so the same command resumes from there", file=sys.stderr)

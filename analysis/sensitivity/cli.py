@@ -153,12 +153,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "cache": str(cache)}
     command = f"python -m {PROG} " + shlex.join(argv)
     with FolderLock(out, "--out",
-                    output_claim("analysis.sensitivity", argv, MANIFEST, args.overwrite)):
+                    output_claim("analysis.sensitivity", argv, MANIFEST, args.overwrite)) as lock:
         try:
             outcomes = _run(jobs, cache, args.workers, args.quiet, kernel=args.kernel,
                             scheduler=args.scheduler, scheduler_timeout=args.scheduler_timeout)
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            lock.keep_previous()  # nothing of this run's result was written
             running = ("the running ones checkpointed" if args.scheduler is None else
                        "the tasks not started cancelled (running ones finish on their workers, "
                        "unwritten)")

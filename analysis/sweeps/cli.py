@@ -271,7 +271,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     for note in plan.notes:
         print("note: " + note, file=sys.stderr)
     with FolderLock(plan.out, "--out",
-                    output_claim("analysis.sweeps", argv, MANIFEST, args.overwrite)):
+                    output_claim("analysis.sweeps", argv, MANIFEST, args.overwrite)) as lock:
         if not args.cache:
             check_output_folder(plan.cache_dir, "--out")
         try:
@@ -291,6 +291,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                      f"{plan.cache_dir}: rerun to write them)") from None
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            lock.keep_previous()  # nothing of this run's result was written
             print(f"interrupted ({name}): the sweeps finished so far are kept in the cache "
                   f"{plan.cache_dir}; run the same command again to resume", file=sys.stderr)
             return code

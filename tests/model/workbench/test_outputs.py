@@ -74,6 +74,11 @@ def test_a_result_of_other_settings_is_refused_without_overwrite(tmp_path):
         lock.keep_previous()  # wrote nothing: the folder still holds the first result
     with FolderLock(tmp_path, claim=mine):
         pass
+    with pytest.raises(KeyboardInterrupt):  # a run that ends in an error keeps the record
+        with FolderLock(tmp_path, claim=Claim("r.json", other.settings, overwrite=True)):
+            raise KeyboardInterrupt
+    with FolderLock(tmp_path, claim=mine):
+        pass
     with FolderLock(tmp_path, claim=Claim("r.json", other.settings, overwrite=True)):
         pass
     with pytest.raises(ValueError, match="made by: cmd --a 2"):
