@@ -190,9 +190,10 @@ class FolderLock:
     claim : Claim, optional
         The kind of result this run writes and its settings: a result of that
         kind and of other settings already in the folder is refused unless
-        ``claim.overwrite``; the claim is recorded once the lock is taken, and
-        the earlier record is put back when the run ends in an error or calls
-        :meth:`keep_previous` (a run killed by ``kill -9`` leaves its own).
+        ``claim.overwrite``; the claim is recorded once the lock is taken (a run
+        stopped part-way, whose finished parts are of its settings, keeps it and
+        resumes), and the earlier record is put back by :meth:`keep_previous` (a
+        run that wrote nothing of its result).
 
     Examples
     --------
@@ -269,10 +270,8 @@ class FolderLock:
             results[self.claim.kind] = self._before
         self._write_record()
 
-    def __exit__(self, kind: Any, *exc: Any) -> None:
+    def __exit__(self, *exc: Any) -> None:
         if self._fh is not None:
-            if kind is not None:  # the run ended in an error: the folder holds what it held
-                self.keep_previous()
             self._fh.close()
             self._fh = None
 

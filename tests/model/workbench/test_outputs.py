@@ -74,10 +74,12 @@ def test_a_result_of_other_settings_is_refused_without_overwrite(tmp_path):
         lock.keep_previous()  # wrote nothing: the folder still holds the first result
     with FolderLock(tmp_path, claim=mine):
         pass
-    with pytest.raises(KeyboardInterrupt):  # a run that ends in an error keeps the record
+    with pytest.raises(KeyboardInterrupt):  # stopped part-way: its claim stays, to resume
         with FolderLock(tmp_path, claim=Claim("r.json", other.settings, overwrite=True)):
             raise KeyboardInterrupt
-    with FolderLock(tmp_path, claim=mine):
+    with FolderLock(tmp_path, claim=other):
+        pass
+    with FolderLock(tmp_path, claim=Claim("r.json", mine.settings, overwrite=True)):
         pass
     with FolderLock(tmp_path, claim=Claim("r.json", other.settings, overwrite=True)):
         pass
