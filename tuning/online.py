@@ -548,7 +548,7 @@ def tune_online(settings: TuningSettings | None = None, parameters: Parameters |
                           history=controller_history(res.history, s),
                           best_per_cycle=np.array(search.best_per_cycle), stats=stats,
                           wall_time=search.elapsed_before + time.perf_counter() - t_start,
-                          settings=s, message=res.message + " (online training, eq. 19)",
+                          settings=s, message=res.reason + " (online training, eq. 19)",
                           status=status, processes=search.processes,
                           checkpoint=search.checkpoint, controller="abcf")
     return result, obj.record(applied)

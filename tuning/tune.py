@@ -37,7 +37,7 @@ import time
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 import numpy as np
 
@@ -50,12 +50,15 @@ from tuning.closed_loop import TrainingLoop
 from tuning.lqr_loop import LQRTrainingLoop
 from tuning.checkpoint import Checkpoint, read_checkpoint, write_checkpoint
 from tuning.fingerprint import run_fingerprint
-from tuning.optimisers.driver import OptimiserResult, minimize
+from tuning.optimisers.driver import minimize
 from tuning.optimisers.lockstep import SimulationTrace
 from tuning.optimisers.state import ABCState
 from tuning.evaluation import composite_summary
 from tuning.objective import TuningObjective
 from tuning.settings import STATUS_NO_FINITE_COST, STATUS_OK, TuningSettings, check_training
+
+if TYPE_CHECKING:
+    from tuning.optimisers.result import OptimiserResult
 
 __all__ = ["TuningResult", "tune", "final_costs", "make_loop", "ColonySearch", "search_colonies",
            "cycle_callback", "controller_history", "search_stats", "colony_columns",
@@ -471,7 +474,7 @@ def _result(s: TuningSettings, obj: TuningObjective, loop: Any, search: ColonySe
                         passive_ise=obj.passive, history=controller_history(res.history, s),
                         best_per_cycle=np.array(search.best_per_cycle), stats=stats,
                         wall_time=search.elapsed_before + time.perf_counter() - t_start,
-                        settings=s, message=res.message, status=status,
+                        settings=s, message=res.reason, status=status,
                         processes=search.processes, checkpoint=search.checkpoint,
                         controller=s.controller, weights=weights, gain=gain,
                         trace=trace.trace())

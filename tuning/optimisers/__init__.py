@@ -9,8 +9,10 @@ Every name of :data:`__all__` is loaded from its module on first access
                                  iterations=20, seed=0)
 
 The driver
-    :func:`minimize` runs any of :data:`OPTIMISERS` and returns an :class:`OptimiserResult`
-    (:mod:`tuning.optimisers.driver`); the objective and bounds it hands the solvers are a
+    :func:`minimize` runs any of :data:`OPTIMISERS` and returns an :class:`OptimiserResult`,
+    a ``scipy.optimize.OptimizeResult`` (:mod:`tuning.optimisers.driver`,
+    :mod:`tuning.optimisers.result`) whose ``success`` is convergence by a
+    :class:`Convergence` test (:mod:`tuning.optimisers.convergence`); the objective and bounds it hands the solvers are a
     :class:`Problem` (:func:`check_bounds`).
 The ABC
     :class:`ABCSolver` (eqs 13-18) with its fitness :func:`abc_fitness` and onlooker
@@ -34,7 +36,11 @@ comparison of :mod:`tuning.studies.optimisers`.
 from model.workbench import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
-    "tuning.optimisers.driver": ("OptimiserResult", "minimize", "ABC_OPTIONS"),
+    "tuning.optimisers.driver": ("minimize", "ABC_OPTIONS"),
+    "tuning.optimisers.result": (
+        "OptimiserResult", "CONVERGED", "NOT_CONVERGED", "STOPPED_BY_CALLBACK",
+        "NO_FINITE_COST"),
+    "tuning.optimisers.convergence": ("Convergence", "converged", "verdict"),
     "tuning.optimisers.problem": ("Problem", "check_bounds"),
     "tuning.optimisers.colony": (
         "ABCSolver", "abc_fitness", "onlooker_probabilities", "ONLOOKER_SCHEMES",

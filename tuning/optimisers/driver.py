@@ -3,11 +3,12 @@
 :func:`minimize` runs the ABC (:class:`tuning.optimisers.colony.ABCSolver`) or one of the
 other optimisers (:class:`tuning.optimisers.lockstep.LockstepSolver`: pymoo's PSO, DE and
 CMA-ES, and random search) over K lock-step colonies of a box-bounded objective
-(:class:`tuning.optimisers.problem.Problem`) and returns an :class:`OptimiserResult`, in the
-manner of pymoo's ``minimize(problem, algorithm, termination)`` and scipy.optimize's
-``OptimizeResult``: the solver owns its state and its one random generator; the driver
+(:class:`tuning.optimisers.problem.Problem`) and returns a
+:class:`tuning.optimisers.result.OptimiserResult`, a ``scipy.optimize.OptimizeResult``, in the
+manner of pymoo's ``minimize(problem, algorithm, termination)``: the solver owns its state and its one random generator; the driver
 starts it (or restores an ABC state), steps it an iteration at a time, calls the callback
-after each, and reads the result off the final state.
+after each, and reads the result off the final state.  ``success`` means convergence by a
+stated test (:mod:`tuning.optimisers.convergence`), never merely that the iterations ran out.
 
 An iteration is an ABC cycle; for the other optimisers it is the budget of one (docs/tuning.md,
 "Other optimisers"), so that every optimiser records its best at the same simulation counts.
@@ -15,76 +16,27 @@ An iteration is an ABC cycle; for the other optimisers it is the budget of one (
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Callable, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Mapping
 
 import numpy as np
 from numpy.typing import NDArray
 
 from model.workbench.validation import require_choice, require_int
 
+from tuning.optimisers.convergence import Convergence, converged, verdict
 from tuning.optimisers.colony import DEFAULT_CYCLES, DEFAULT_FOOD_SOURCES, MIN_COLONIES, ABCSolver
 from tuning.optimisers.lockstep import OPTIMISERS, LockstepSolver, LockstepState
 from tuning.optimisers.problem import Problem, check_bounds
 from tuning.optimisers.state import ABCState
 
-__all__ = ["OptimiserResult", "minimize", "ABC_OPTIONS"]
+if TYPE_CHECKING:
+    from tuning.optimisers.result import OptimiserResult
+
+__all__ = ["minimize", "ABC_OPTIONS"]
 
 ABC_OPTIONS: tuple[str, ...] = ("limit", "onlooker", "update", "fitness")
 """The ``options`` of ``optimiser="abc"`` (:class:`tuning.optimisers.colony.ABCSolver`); the
 other optimisers take none."""
-
-
-@dataclass(frozen=True, eq=False)
-class OptimiserResult:
-    """Outcome of :func:`minimize`, whichever the optimiser (as scipy's ``OptimizeResult``).
-
-    For one colony the per-colony fields are scalars and ``x`` has shape (D,); for K
-    colonies they carry the colony axis.
-
-    Attributes
-    ----------
-    optimiser : str
-        The optimiser that ran (one of :data:`tuning.optimisers.lockstep.OPTIMISERS`).
-    x : ndarray, shape (D,) or (K, D)
-        Best point found (per colony), in the objective's units.
-    fun : float or ndarray, shape (K,)
-        Its cost.  ``inf`` if the colony never received a finite cost.
-    history : ndarray, shape (nit + 1,) or (nit + 1, K)
-        Best cost so far at the end of iteration 0 (ABC: the initial food sources) and of
-        each next iteration.
-    nfev : int
-        Objective evaluations: candidate sets (one candidate per colony) evaluated, however
-        they were batched into calls (ABC: ``pop_size + 2 pop_size nit`` plus one per cycle
-        in which a colony scouts; the others: the budget).
-    n_calls : int
-        Python calls of the objective.
-    nit : int
-        Iterations completed after iteration 0 (ABC: cycles).
-    n_nonfinite : int or ndarray, shape (K,)
-        Non-finite costs received (taken as +inf).
-    success : bool
-        True when every iteration ran (no callback stop) and every colony found a finite
-        cost.
-    message : str
-        Why the run ended.
-    state : ABCState or LockstepState
-        The final state: for ABC the complete, resumable one (pass it to :func:`minimize` as
-        ``state=``, with more ``iterations``, to continue; also its scouts and evaluations per
-        colony), for the others the best so far with the restarts of each colony's algorithm.
-    """
-
-    optimiser: str
-    x: NDArray[np.float64]
-    fun: float | NDArray[np.float64]
-    history: NDArray[np.float64]
-    nfev: int
-    n_calls: int
-    nit: int
-    n_nonfinite: int | NDArray[np.int64]
-    success: bool
-    message: str
-    state: ABCState | LockstepState
 
 
 def minimize(
@@ -102,6 +54,7 @@ def minimize(
     callback: Callable[[Any], bool | None] | None = None,
     state: ABCState | Mapping[str, Any] | None = None,
     options: Mapping[str, Any] | None = None,
+    convergence: Convergence | None = None,
 ) -> OptimiserResult:
     r"""Minimise ``fun`` within box bounds by the ABC or another optimiser.
 
@@ -168,11 +121,20 @@ def minimize(
         ``pop_size * D``, eq. 18; ``math.inf``: no scouts); ``onlooker``
         (``"roulette"``, eq. 16, or ``"karaboga"``); ``update`` (``"sequential"`` or
         ``"batch"``); ``fitness`` (``"standard"``, eq. 13, or a callable).
+    convergence : Convergence, optional
+        What ``success`` means (:mod:`tuning.optimisers.convergence`): by default a colony
+        has converged when its best cost fell by at most ``ftol = 1e-8`` (relative) over
+        the last ``period = 20`` iterations; ``Convergence(target=...)`` asks for a cost
+        at most the target instead, ``Convergence(stop=True)`` ends the run once every
+        colony has converged (default: every iteration runs, and the test only judges).
 
     Returns
     -------
     OptimiserResult
-        Best point and cost per colony, history, counters, message, final state.
+        A :class:`scipy.optimize.OptimizeResult`: best point and cost per colony, history,
+        counters, ``success`` (converged by ``convergence``; running out of iterations is
+        no success), ``status``, ``message`` (why it ended and whether it converged),
+        final state.
 
     Raises
     ------
@@ -185,8 +147,11 @@ def minimize(
     >>> res = minimize(sphere, [(-5.0, 5.0)] * 3, seed=1, iterations=200)
     >>> res.nfev == 20 + 200 * 40 + int(res.state.n_scouts[0])
     True
-    >>> bool(res.fun < 1e-6)
-    True
+    >>> bool(res.fun < 1e-6), res.success
+    (True, True)
+    >>> short = minimize(sphere, [(-5.0, 5.0)] * 3, seed=1, iterations=5)
+    >>> short.success, short.message.split(".")[0]
+    (False, 'Maximum number of cycles reached (5)')
     >>> minimize(sphere, [(-5.0, 5.0)] * 3, "de", seed=1, iterations=200).nfev
     8020
     """
@@ -218,18 +183,49 @@ def minimize(
         solver = LockstepSolver(optimiser, problem, pop_size=P,
                                 budget=P * (1 + 2 * n) if budget is None else budget)
 
-    stopped = False
+    test = Convergence() if convergence is None else convergence
+    if not isinstance(test, Convergence):
+        raise ValueError(f"convergence must be a tuning.optimisers.convergence.Convergence, "
+                         f"got {type(test).__name__}")
+
+    def done(snapshot: Any) -> bool:
+        return test.stop and bool(np.all(converged(snapshot.history, test)))
+
+    stopped = early = False
     if state is None:
         solver.start(seed)
-        stopped = callback is not None and bool(callback(solver.snapshot()))
+        first = solver.snapshot()
+        stopped = callback is not None and bool(callback(first))
+        early = not stopped and done(first)
     else:
         solver.restore(state)
-    while not stopped and solver.has_next():
+    while not (stopped or early) and solver.has_next():
         solver.step()
-        stopped = callback is not None and bool(callback(solver.snapshot()))
+        snapshot = solver.snapshot()
+        stopped = callback is not None and bool(callback(snapshot))
+        early = not stopped and done(snapshot)
+    return _result(optimiser, solver, K, test, stopped, early)
+
+
+def _result(optimiser: str, solver: ABCSolver | LockstepSolver, K: int, test: Convergence,
+            stopped: bool, early: bool) -> OptimiserResult:
+    """The result of a finished run, read off the solver's final state."""
+    from tuning.optimisers.result import (CONVERGED, NO_FINITE_COST, NOT_CONVERGED,
+                                          STOPPED_BY_CALLBACK, OptimiserResult)
 
     final = solver.snapshot()
     finite = bool(np.all(np.isfinite(final.best_f)))
+    ok = converged(final.history, test)
+    unit = "cycles" if optimiser == "abc" else "iterations"
+    if early:
+        reason = (f"Stopped after {unit[:-1]} {final.cycle}, once "
+                  f"{'every colony' if K > 1 else 'the colony'} had converged.")
+    else:
+        reason = solver.message(stopped)
+    message = reason if stopped else f"{reason} {verdict(final.history, test, unit)}"
+    success = (not stopped) and finite and bool(ok.all())
+    status = (STOPPED_BY_CALLBACK if stopped else NO_FINITE_COST if not finite
+              else CONVERGED if success else NOT_CONVERGED)
 
     def per(a: NDArray[Any]) -> Any:
         return a[0].item() if K == 1 else a.copy()
@@ -243,7 +239,10 @@ def minimize(
         n_calls=int(final.n_calls),
         nit=int(final.cycle),
         n_nonfinite=per(np.asarray(final.n_nonfinite)),
-        success=(not stopped) and finite and not solver.has_next(),
-        message=solver.message(stopped),
+        success=success,
+        converged=bool(ok[0]) if K == 1 else ok,
+        status=status,
+        message=message,
+        reason=reason,
         state=final,
     )

@@ -2,7 +2,7 @@
 
 :class:`ABCState` is the complete, resumable state of a run after a cycle
 (generator included) with a plain-JSON form (``to_dict`` / ``from_dict``); a run's
-result (:class:`tuning.optimisers.driver.OptimiserResult`) carries its final one. In JSON,
+result (:class:`tuning.optimisers.result.OptimiserResult`) carries its final one. In JSON,
 +inf (a rejected candidate's cost, or the limit of a run without scouts) is the string
 ``"inf"``, the project's one encoding (:func:`model.workbench.files.jsonable`); states written with ``None``
 for +inf, as earlier versions did, are still read.

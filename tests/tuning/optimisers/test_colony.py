@@ -11,7 +11,9 @@ import pytest
 from tuning.optimisers.benchmark_study import ACCURACY_CASES
 from tuning.optimisers.benchmarks import rastrigin, shifted_sphere, sphere
 from tuning.optimisers.colony import abc_fitness, onlooker_probabilities
-from tuning.optimisers.driver import OptimiserResult, minimize
+from tuning.optimisers.driver import minimize
+from tuning.optimisers.convergence import Convergence
+from tuning.optimisers.result import CONVERGED, NOT_CONVERGED, OptimiserResult
 from tuning.optimisers.state import ABCState
 
 
@@ -72,8 +74,8 @@ X_OPT = {"sphere": 0.0, "rosenbrock": 1.0, "rastrigin": 0.0,
 def test_benchmarks_reach_tolerance(case):
     fun = case.function
     res = run_abc(fun, [(-case.half_width, case.half_width)] * case.dimension, seed=0,
-                  max_cycles=case.cycles)
-    assert res.success
+                  max_cycles=case.cycles, convergence=Convergence(target=case.tolerance))
+    assert res.success and res.status == CONVERGED and "<= target" in res.message
     assert res.fun < case.tolerance
     assert res.fun == pytest.approx(fun(res.x), abs=0.0)
     if X_OPT[case.name] is not None:
@@ -317,7 +319,7 @@ def test_nonfinite_costs_counted_not_fatal():
     res = run_abc(rec, [(-5.0, 5.0)] * 3, seed=0, max_cycles=50)
     expected = sum(not np.isfinite(c) for c in rec.costs)
     assert expected > 0 and res.n_nonfinite == expected
-    assert np.isfinite(res.fun) and res.fun < 1e-3 and res.success
+    assert np.isfinite(res.fun) and res.fun < 1e-3 and res.status == NOT_CONVERGED
     assert np.all(np.isfinite(res.history[1:]))
 
 
@@ -407,7 +409,8 @@ def test_result_state_extends_run():
     kw = dict(limit=5)
     long = run_abc(rastrigin, [(-5.12, 5.12)] * 3, seed=3, max_cycles=12, **kw)
     short = run_abc(rastrigin, [(-5.12, 5.12)] * 3, seed=3, max_cycles=5, **kw)
-    assert short.success and short.nit == 5
+    assert not short.success and short.status == NOT_CONVERGED and short.nit == 5
+    assert "Maximum number of cycles reached (5). Not converged: 5 cycles run" in short.message
     _assert_same(long, run_abc(rastrigin, [(-5.12, 5.12)] * 3, state=short.state, max_cycles=12, **kw))
 
 

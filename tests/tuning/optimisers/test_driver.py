@@ -6,10 +6,14 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import OptimizeResult
 
 from tuning.optimisers.benchmarks import rosenbrock, sphere
 from tuning.optimisers.colony import ABCSolver
-from tuning.optimisers.driver import OptimiserResult, minimize
+from tuning.optimisers.driver import minimize
+from tuning.optimisers.convergence import Convergence, converged, verdict
+from tuning.optimisers.result import (CONVERGED, NO_FINITE_COST, NOT_CONVERGED,
+                                      STOPPED_BY_CALLBACK, OptimiserResult)
 from tuning.optimisers.lockstep import OPTIMISERS, LockstepSolver, LockstepState, iteration_ends
 from tuning.optimisers.problem import Problem, check_bounds
 from tuning.optimisers.state import ABCState
@@ -35,7 +39,9 @@ def test_every_optimiser_returns_the_one_result_type(optimiser, K):
                    n_colonies=K, vectorized=True)
     assert type(res) is OptimiserResult and res.optimiser == optimiser
     assert isinstance(res.state, ABCState if optimiser == "abc" else LockstepState)
-    assert res.nit == 3 and res.success and res.message
+    assert res.nit == 3 and not res.success and res.status == NOT_CONVERGED
+    assert isinstance(res, OptimizeResult) and res["nfev"] == res.nfev
+    assert res.message.startswith(res.reason) and "Not converged: 3" in res.message
     if K == 1:
         assert res.x.shape == (4,) and isinstance(res.fun, float)
         assert res.history.shape == (4,) and isinstance(res.n_nonfinite, int)
@@ -170,3 +176,80 @@ def test_the_solvers_see_the_objective_through_one_problem():
     assert (problem.nfev, problem.n_calls) == (4, 1)
     assert isinstance(ABCSolver(problem, n_food=3, max_cycles=1), ABCSolver)
     assert LockstepSolver("random", problem, budget=5, pop_size=2).ends == (2, 5)
+
+
+# --------------------------------------------------------------------------
+# success: convergence by a stated test (tuning.optimisers.convergence), never running out
+# --------------------------------------------------------------------------
+def test_rosenbrock_on_a_small_budget_is_no_success():
+    res = minimize(rosenbrock, [(-2.0, 2.0)] * 3, seed=0, iterations=30)
+    assert res.fun > 1e-2 and res.nit == 30 and res.nfev >= 20 + 30 * 40
+    assert not res.success and res.status == NOT_CONVERGED and res.converged is False
+    assert res.reason == "Maximum number of cycles reached (30)."
+    assert res.message.startswith("Maximum number of cycles reached (30). Not converged: the "
+                                  "best cost fell by ")
+    assert "over the last 20 cycles, more than ftol = 1e-08." in res.message
+
+
+def test_stop_on_convergence_ends_the_run_early():
+    test = Convergence(ftol=1e-8, period=5, stop=True)
+    kw = dict(seed=1, pop_size=6, iterations=150, vectorized=True)
+    full = minimize(sphere, [(-5.0, 5.0)] * 2, **kw)
+    res = minimize(sphere, [(-5.0, 5.0)] * 2, convergence=test, **kw)
+    assert res.success and res.status == CONVERGED and res.nit < 150 and res.nfev < full.nfev
+    h = res.history
+    assert (h[-6] - h[-1]) / max(abs(h[-6]), abs(h[-1]), 1.0) <= 1e-8  # the stated test
+    assert res.message.startswith(f"Stopped after cycle {res.nit}, once the colony had "
+                                  f"converged. Converged: the best cost fell by at most ")
+    # the iterations before the stop are those of the full run, which converged too
+    np.testing.assert_array_equal(full.history[:res.nit + 1], res.history)
+    assert full.success and full.message.startswith("Maximum number of cycles reached (150). "
+                                                    "Converged: ")
+
+
+def test_a_target_is_success_when_reached_and_every_colony_counts():
+    test = Convergence(target=1e-4, stop=True)
+    res = minimize(sphere, [(-5.0, 5.0)] * 2, seed=2, pop_size=6, iterations=300,
+                   n_colonies=2, vectorized=True, convergence=test)
+    assert res.success and np.all(res.fun <= 1e-4) and res.nit < 300
+    assert res.message.endswith("<= target 0.0001.")
+    short = minimize(sphere, [(-5.0, 5.0)] * 2, seed=2, iterations=1, n_colonies=2,
+                     vectorized=True, convergence=Convergence(target=1e-12))
+    assert not short.success and list(short.converged) == [False, False]
+    assert "Not converged: best cost" in short.message and "> target 1e-12" in short.message
+
+
+def test_callback_and_no_finite_cost_have_their_status():
+    stopped = minimize(sphere, [(-1.0, 1.0)] * 2, seed=0, iterations=5, callback=lambda s: True)
+    assert stopped.status == STOPPED_BY_CALLBACK and not stopped.success
+    assert stopped.message == stopped.reason == "Stopped by the callback after cycle 0."
+    nan = minimize(lambda x: math.nan, [(-1.0, 1.0)] * 2, seed=0, iterations=25)
+    assert nan.status == NO_FINITE_COST and not nan.success
+    assert "No finite cost found. Not converged: no finite cost." in nan.message
+
+
+def test_the_convergence_test_on_given_histories():
+    test = Convergence(ftol=1e-3, period=2)
+    assert converged([5.0, 4.0, 4.0, 4.0], test).tolist() == [True]
+    assert converged([5.0, 4.0, 3.0], test).tolist() == [False]
+    assert converged([4.0, 4.0], test).tolist() == [False]  # fewer iterations than the period
+    h = np.array([[math.inf, 9.0], [math.inf, 2.0], [1.0, 2.0], [1.0, 2.0]])
+    assert converged(h, test).tolist() == [False, True]  # inf two iterations back; 2 -> 2
+    assert converged(h[:3], test).tolist() == [False, False]  # 9 -> 2
+    assert verdict(h, test) == "Not converged: no finite cost 2 cycles before the last for colony 1 of 2."
+    assert verdict(h[:3], test).startswith("Not converged: the best cost fell by 7 (relative 0.778)")
+    assert converged([0.5, 0.5 - 1e-4, 0.5 - 2e-4], test).tolist() == [True]  # scale max(|f|, 1)
+    assert converged([3.0, 0.2], Convergence(target=0.25)).tolist() == [True]
+
+
+@pytest.mark.parametrize("kw,message", [
+    ({"ftol": -1.0}, "ftol must be non-negative"),
+    ({"period": 0}, "period must be"),
+    ({"target": math.nan}, "target must be finite"),
+    ({"stop": 1}, "stop must be True or False"),
+])
+def test_a_convergence_test_is_checked(kw, message):
+    with pytest.raises(ValueError, match=message):
+        Convergence(**kw)
+    with pytest.raises(ValueError, match="convergence must be"):
+        minimize(sphere, [(-1.0, 1.0)], convergence={"ftol": 1e-3})
