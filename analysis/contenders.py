@@ -32,6 +32,7 @@ from model.dynamics import build_plant
 from model.compute.batch import DEFAULT_WORKERS
 from model.feedback import CONTROLLED_POINTS
 from model.integrator import Controller
+from model.laws import as_controller
 from model.simulation import Simulator
 from model.controllers.abcf import TABLE3, ClosedLoopSettings, abcf_controller, pack_theta
 
@@ -57,7 +58,9 @@ class Contender:
         Whether the plant has the hydraulic actuators (False: the passive vehicle).
     controller : Controller or None
         Feedback law on the measurements with its parameters as the default
-        ``theta`` (None: passive, or open loop).
+        ``theta`` (None: passive, or open loop); a law of another form (a
+        ``casadi.Function``, a static python-control system, a Python function) is
+        wrapped by :func:`model.laws.as_controller` for the contender's plant.
     actuator, valve_lag, compensation
         Plant options (see :func:`model.dynamics.build_plant`).
     info : dict
@@ -71,6 +74,11 @@ class Contender:
     valve_lag: bool = False
     compensation: bool = True
     info: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.controller is not None and not isinstance(self.controller, Controller):
+            plant = build_plant(self.active, self.actuator, self.valve_lag, self.compensation)
+            object.__setattr__(self, "controller", as_controller(self.controller, plant))
 
     def simulator(self, compile: CompileOptions | None = None, outputs: bool = True) -> Simulator:
         """Compiled simulator of this contender (trajectories).

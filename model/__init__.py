@@ -25,7 +25,9 @@ Roads
     :func:`step_road`, :func:`bump_road`, :func:`iso8608_road`, :func:`make_road` by name
     (:data:`ROAD_NAMES`), :func:`load_road_csv`, :func:`save_road_csv`, :class:`RoadProfile`.
 Controllers
-    :class:`Controller`; the ABCF controller :func:`abcf_controller` with
+    :class:`Controller`, and :func:`as_controller`, which makes one of a ``casadi.Function``,
+    a static python-control system or a Python function (:mod:`model.laws`; the simulators
+    take any of these); the ABCF controller :func:`abcf_controller` with
     :class:`ClosedLoopSettings`, :func:`pack_theta` and the paper's :data:`TABLE3`; the LQR
     :func:`design_lqr`, :class:`LQRWeights`, :class:`LQRDesign`, :func:`lqr_controller`; the
     linear corner feedback :func:`corner_feedback`.
@@ -53,6 +55,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.roads.iso8608": ("iso8608_road",),
     "model.roads.files": ("load_road_csv", "save_road_csv"),
     "model.integrator": ("Controller",),
+    "model.laws": ("as_controller",),
     "model.feedback": ("corner_feedback",),
     "model.controllers.abcf": ("TABLE3", "ClosedLoopSettings", "abcf_controller", "pack_theta"),
     "model.controllers.lqr": ("LQRDesign", "design_lqr", "lqr_controller"),

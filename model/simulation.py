@@ -19,6 +19,7 @@ import numpy as np
 from model.compute.compiled import CompileOptions, compile_function
 from model.dynamics import N_DISTURBANCES, POSITION_NAMES, Actuator, Plant, build_plant
 from model.integrator import CHUNK_STEPS, Controller, make_stepper
+from model.laws import as_controller
 from model.workbench.memory import check_memory
 from model.parameters import N_WHEELS, Parameters
 from model.roads.profile import RoadProfile
@@ -254,8 +255,11 @@ class Simulator:
         Input meaning of the active plant (see :func:`model.dynamics.build_plant`).
     valve_lag, compensation : bool
         Options of :func:`model.dynamics.build_plant`.
-    controller : Controller, optional
-        Feedback law; without it the inputs are open-loop commands.
+    controller : Controller, casadi.Function, control.LTI or callable, optional
+        Feedback law on the measurements (another form than a :class:`Controller` is
+        wrapped by :func:`model.laws.as_controller`: a Function of ``(m)`` or ``(m,
+        theta)``, a static python-control system, a Python function of CasADi
+        arithmetic); without it the inputs are open-loop commands.
     compile : CompileOptions, optional
         ``CompileOptions(enabled=False)`` runs on CasADi's virtual machine.
     n_steps : int
@@ -267,11 +271,13 @@ class Simulator:
 
     def __init__(self, active: bool = True, actuator: Actuator = "force",
                  valve_lag: bool = False, compensation: bool = True,
-                 controller: Controller | None = None,
+                 controller: Any = None,
                  compile: CompileOptions | None = None, n_steps: int = CHUNK_STEPS,
                  outputs: bool = True) -> None:
         self.plant: Plant = build_plant(active, actuator, valve_lag, compensation)
-        self.controller = controller
+        if controller is not None:
+            controller = as_controller(controller, self.plant)
+        self.controller: Controller | None = controller
         tag = ("act" if active else "pas") + ("_cl" if controller else "") + ("" if outputs else "_x")
         self.stepper = make_stepper(self.plant, controller, n_steps=n_steps, name=f"veh_{tag}",
                                     outputs=outputs)
@@ -406,7 +412,7 @@ class Simulator:
 
 def simulate(road: RoadProfile, *, active: bool = True, parameters: Parameters | None = None,
              actuator: Actuator = "force", valve_lag: bool = False, compensation: bool = True,
-             controller: Controller | None = None, compile: CompileOptions | None = None,
+             controller: Any = None, compile: CompileOptions | None = None,
              **run_kwargs: Any) -> SimulationResult:
     """Build a :class:`Simulator` and run it once.
 
@@ -422,8 +428,9 @@ def simulate(road: RoadProfile, *, active: bool = True, parameters: Parameters |
         Input meaning of the active plant (see :func:`model.dynamics.build_plant`).
     valve_lag, compensation : bool
         Options of :func:`model.dynamics.build_plant`.
-    controller : Controller, optional
-        Feedback law; without it the inputs are open-loop commands.
+    controller : Controller, casadi.Function, control.LTI or callable, optional
+        Feedback law (as for :class:`Simulator`); without it the inputs are open-loop
+        commands.
     compile : CompileOptions, optional
         ``CompileOptions(enabled=False)`` runs on CasADi's virtual machine.
     **run_kwargs

@@ -27,7 +27,7 @@ import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Sequence
+from typing import Any, Sequence
 
 import casadi as ca
 import numpy as np
@@ -36,6 +36,7 @@ from model.compute.compiled import KERNELS, CompileOptions, CompilerWarning, com
 from model.compute.cpu import VectorISA, best_isa, vector_isas
 from model.dynamics import Plant
 from model.integrator import ACCUMULATOR_FLAGS, CHUNK_STEPS, Controller, make_cost_stepper
+from model.laws import as_controller
 from model.parameters import Parameters
 from model.roads.profile import RoadProfile
 from model.compute.simd import (NARROW_COST, KernelUnavailable, LaneKernel, aligned_zeros,
@@ -124,8 +125,9 @@ class BatchCostRunner:
         The plant (:func:`model.dynamics.build_plant`).
     signals : casadi.Function
         ``(m) -> s``: the signals whose squares are integrated.
-    controller : Controller, optional
-        Feedback law on the measurements; without it the inputs are zero.
+    controller : Controller, casadi.Function, control.LTI or callable, optional
+        Feedback law on the measurements (other forms than a :class:`Controller` through
+        :func:`model.laws.as_controller`); without it the inputs are zero.
     workers : int
         Threads for a batch.
     compile : CompileOptions, optional
@@ -154,14 +156,16 @@ class BatchCostRunner:
         Runs per kernel call (1 for the scalar kernel).
     """
 
-    def __init__(self, plant: Plant, signals: ca.Function, controller: Controller | None = None,
+    def __init__(self, plant: Plant, signals: ca.Function, controller: Any = None,
                  workers: int = DEFAULT_WORKERS, compile: CompileOptions | None = None,
                  chunk_steps: int = CHUNK_STEPS, name: str = "batch_cost",
                  kernel: str | None = None, isa: VectorISA | None = None,
                  narrow: bool = True) -> None:
         workers = require_int("workers", workers, 1)
         self.plant = plant
-        self.controller = controller
+        if controller is not None:
+            controller = as_controller(controller, plant)
+        self.controller: Controller | None = controller
         self.workers = workers
         self._compile = compile or CompileOptions()
         kernel = self._compile.kernel if kernel is None else kernel
