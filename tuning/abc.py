@@ -124,6 +124,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"each controller's seven centres free, or antisymmetric (c7 = -c1, "
                         f"c6 = -c2, c5 = -c3, c4 = 0: three free centres, the structure of "
                         f"Table 3) (default {main_job.structure} for ABCF; docs/results.md)")
+    g.add_argument("--monotone", action="store_true",
+                   help="keep each controller's output centres ordered, c1 <= ... <= c7 "
+                        "(candidates sorted before they are simulated), so the tuned sets read "
+                        "as fuzzy rules in a set editor; off by default (docs/tuning.md)")
     g.add_argument("--literal", action="store_true",
                    help="the paper's setting taken literally: five independent controllers "
                         "with seven free centres each (= --structure free --no-symmetric)")
@@ -279,7 +283,8 @@ def settings_from_args(args: argparse.Namespace) -> TuningSettings:
                           periods=periods, symmetric=symmetric, closed_loop=cl,
                           structure=structure, optimiser=getattr(args, "optimiser", "abc"),
                           cost=cost, training=training,
-                          active_set=getattr(args, "active_set", d.active_set))
+                          active_set=getattr(args, "active_set", d.active_set),
+                          monotone=getattr(args, "monotone", d.monotone))
 
 
 def _cost_from_args(args: argparse.Namespace) -> tuple[CostWeights, TrainingSet]:

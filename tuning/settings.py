@@ -155,6 +155,14 @@ class TuningSettings:
         at some sample of the previous training period (``period``, ``T`` = the
         3 s road period) or at the last sample before the update (``sample``,
         ``T`` = the 1 ms sample time; docs/tuning.md, "Online training").
+    monotone : bool
+        Keep each controller's output centres in the order of their sets, c1 <= c2 <= ...
+        <= c7 (NB .. PB), so that a tuned controller reads as fuzzy rules in a set editor:
+        every candidate's centres are sorted before it is simulated (a repair, so the
+        search space stays the box of ``bounds``; with ``structure="antisymmetric"`` the
+        sorted centres stay antisymmetric).  Off by default (the paper's search, every
+        published result); not with ``fix_c4`` (a sort would move the pinned 0) nor the
+        LQR (docs/tuning.md, "Monotone centres").
     """
 
     mode: str = "lockstep"
@@ -177,6 +185,7 @@ class TuningSettings:
     cost: CostWeights = field(default_factory=CostWeights)
     training: TrainingSet = field(default_factory=TrainingSet)
     active_set: str = "period"
+    monotone: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.cost, CostWeights) or not isinstance(self.training, TrainingSet):
@@ -191,6 +200,12 @@ class TuningSettings:
         require_choice("controller", self.controller, CONTROLLERS)
         require_choice("structure", self.structure, STRUCTURES)
         require_choice("active_set", self.active_set, ACTIVE_SETS)
+        if not isinstance(self.monotone, bool):
+            raise ValueError(f"monotone must be True or False, got {self.monotone!r}")
+        if self.monotone and (self.fix_c4 or self.controller == "lqr"):
+            raise ValueError("monotone sorts each controller's seven output centres: not with "
+                             "fix_c4 (the sort would move the pinned c4 = 0) nor with the LQR, "
+                             "which has no centres")
         if self.controller == "lqr":
             if self.mode != "joint":
                 raise ValueError(f"the LQR is tuned as one colony on the mean normalised ISE "
@@ -320,6 +335,8 @@ class TuningSettings:
             del d["optimiser"]
         if self.active_set == "period":  # so do the runs of the default active set
             del d["active_set"]
+        if not self.monotone:  # and the runs without the monotone repair
+            del d["monotone"]
         del d["cost"], d["training"]
         if self.cost != CostWeights():
             d["cost"] = self.cost.text
@@ -355,7 +372,8 @@ def expand_centres(settings: TuningSettings, free: np.ndarray) -> np.ndarray:
     -------
     ndarray, shape (S, 5, 7)
         Centres of the free ones; the others 0 (``fix_c4``) or mirrored
-        (``antisymmetric``: ``c_{8-k} = -c_k``, ``c4 = 0``).
+        (``antisymmetric``: ``c_{8-k} = -c_k``, ``c4 = 0``); with ``monotone``, each
+        controller's seven sorted ascending (c1 <= ... <= c7).
     """
     groups, idx, mirror = settings.groups, settings.free_centres, settings.mirrored_centres
     free = np.asarray(free, float).reshape(-1, len(groups), len(idx))
@@ -365,6 +383,8 @@ def expand_centres(settings: TuningSettings, free: np.ndarray) -> np.ndarray:
             out[:, k, idx] = free[:, g]
             if mirror.size:
                 out[:, k, mirror] = -free[:, g]
+    if settings.monotone:
+        out.sort(axis=-1)
     return out
 
 
@@ -412,6 +432,9 @@ def check_training(settings: TuningSettings, training: str = "offline", *,
     if settings.controller != "abcf":
         raise ValueError(f"the online training (eq. 19) adapts the ABCF centres; controller "
                          f"{settings.controller!r} is trained offline only")
+    if settings.monotone:
+        raise ValueError("monotone centres work offline only: eq. 19 moves only the active "
+                         "rules' centres, which keeps no order between them")
     if settings.optimiser != "abc":
         raise ValueError(f"the online training (eq. 19) moves the centres by the bee colony; "
                          f"optimiser {settings.optimiser!r} works offline only")

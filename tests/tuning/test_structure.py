@@ -7,7 +7,7 @@ import pytest
 
 from tuning.checkpoint import CHECKPOINT_NAME
 from tuning.fingerprint import run_fingerprint
-from tuning.settings import TuningSettings
+from tuning.settings import TuningSettings, check_training, expand_centres
 from tuning.tune import tune
 
 SMALL = dict(n_food=4, cycles=2, periods=0.5)
@@ -112,3 +112,57 @@ def test_cli_writes_structure_in_the_result(tmp_path):
     data = json.loads((out / "abc_result.json").read_text())
     assert data["settings"]["structure"] == "antisymmetric" and data["settings"]["symmetric"]
     _check_antisymmetric(np.array(data["centres_table3_layout"]).T)
+
+
+# --------------------------------------------------------------------------
+# monotone centres (c1 <= ... <= c7): a sort of every candidate, off by default
+# --------------------------------------------------------------------------
+def test_monotone_sorts_every_candidate_and_keeps_antisymmetry():
+    rng = np.random.default_rng(0)
+    for structure in ("free", "antisymmetric"):
+        plain = TuningSettings(structure=structure, symmetric=True)
+        mono = TuningSettings(structure=structure, symmetric=True, monotone=True)
+        free = rng.uniform(-500.0, 500.0, (6, len(plain.groups), len(plain.free_centres)))
+        unsorted, ordered = expand_centres(plain, free), expand_centres(mono, free)
+        assert np.any(np.diff(unsorted, axis=-1) < 0)  # the free search is not ordered
+        assert np.all(np.diff(ordered, axis=-1) >= 0)
+        np.testing.assert_array_equal(ordered, np.sort(unsorted, axis=-1))
+        if structure == "antisymmetric":
+            for c in ordered:
+                _check_antisymmetric(c)
+
+
+def test_monotone_is_off_by_default_and_absent_from_the_fingerprint(short_loop):
+    assert not TuningSettings().monotone and not TuningSettings.main_job().monotone
+    assert "monotone" not in run_fingerprint(TuningSettings(**SMALL), short_loop)["settings"]
+    on = run_fingerprint(TuningSettings(**SMALL, monotone=True), short_loop)
+    assert on["settings"]["monotone"] is True
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    (dict(monotone=True, fix_c4=True), "not with fix_c4"),
+    (dict(monotone=True, controller="lqr", mode="joint"), "nor with the LQR"),
+    (dict(monotone=1), "monotone must be True or False"),
+])
+def test_bad_monotone_settings_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        TuningSettings(**kwargs)
+
+
+def test_monotone_works_offline_only():
+    with pytest.raises(ValueError, match="monotone centres work offline only"):
+        check_training(TuningSettings(monotone=True), "online")
+    check_training(TuningSettings(monotone=True), "offline")
+
+
+def test_a_monotone_run_gives_ordered_centres(short_loop):
+    from tuning.abc import build_parser, settings_from_args
+    parse = build_parser().parse_args
+    assert not settings_from_args(parse([])).monotone
+    assert settings_from_args(parse(["--monotone", "--literal"])).monotone
+    res = tune(TuningSettings(n_food=2, cycles=1, periods=0.5, seed=1, monotone=True),
+               loop=short_loop)
+    for centres in [res.centres, *res.best_per_cycle]:
+        assert np.all(np.diff(centres, axis=1) >= 0)
+    assert len(np.unique(res.centres)) > 5  # they moved
+    np.testing.assert_array_equal(res.ise, short_loop.costs(res.centres).ise[0])
