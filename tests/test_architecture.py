@@ -247,14 +247,15 @@ def test_figures_never_go_through_pyplot(package):
     assert not bad, f"pyplot or matplotlib.use in {bad}: build on matplotlib.figure.Figure"
 
 
-@pytest.mark.parametrize("package", PACKAGES + ("bench", "tests"))
+@pytest.mark.parametrize("package", PACKAGES + ("bench", "tests", "examples"))
 def test_sources_cite_the_paper_and_docs_not_the_spec(package):
     bad = [str(p.relative_to(ROOT)) for p in sorted((ROOT / package).rglob("*.py"))
            if p.resolve() != Path(__file__).resolve() and re.search(r"\bSPEC\b", p.read_text())]
     assert not bad, f"'SPEC' cited in {bad}: cite the paper's equation and the docs/ page"
 
 
-def test_bench_scripts_do_not_edit_sys_path():
-    bad = [p.name for p in sorted((ROOT / "bench").glob("*.py"))
+@pytest.mark.parametrize("folder", ["bench", "examples"])
+def test_scripts_do_not_edit_sys_path(folder):
+    bad = [p.name for p in sorted((ROOT / folder).glob("*.py"))
            if "sys.path" in p.read_text()]
     assert not bad

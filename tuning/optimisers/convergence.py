@@ -122,7 +122,9 @@ def verdict(history: ArrayLike, test: Convergence, unit: str = "cycles") -> str:
     if ok.all():
         return f"Converged: the best cost fell by at most {rule}."
     if n < test.period:
-        return f"Not converged: {n} {unit} run, fewer than the {test.period} of the test ({rule})."
+        return (f"Not converged: {n} {unit if n != 1 else unit[:-1]} run, fewer than the "
+                f"{test.period} over which the "
+                f"test takes the fall of the best cost (ftol = {test.ftol:.3g}).")
     if not np.all(np.isfinite(last)):
         return f"Not converged: no finite cost{_which(np.isfinite(last))}."
     before = h[-1 - test.period]
