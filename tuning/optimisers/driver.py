@@ -172,6 +172,10 @@ def minimize(
         raise ValueError(f"only ABC resumes from a state, not optimiser {optimiser!r}")
     if not callable(fun):
         raise ValueError(f"fun must be callable, got {type(fun).__name__}")
+    test = Convergence() if convergence is None else convergence
+    if not isinstance(test, Convergence):
+        raise ValueError(f"convergence must be a tuning.optimisers.convergence.Convergence, "
+                         f"got {type(test).__name__}")
     lo, hi = check_bounds(bounds, K)
     problem = Problem(fun, lo, hi, args=args, vectorized=vectorized)
     solver: ABCSolver | LockstepSolver
@@ -182,11 +186,6 @@ def minimize(
         n = require_int("iterations", iterations, 0)
         solver = LockstepSolver(optimiser, problem, pop_size=P,
                                 budget=P * (1 + 2 * n) if budget is None else budget)
-
-    test = Convergence() if convergence is None else convergence
-    if not isinstance(test, Convergence):
-        raise ValueError(f"convergence must be a tuning.optimisers.convergence.Convergence, "
-                         f"got {type(test).__name__}")
 
     def done(snapshot: Any) -> bool:
         return test.stop and bool(np.all(converged(snapshot.history, test)))
@@ -199,6 +198,7 @@ def minimize(
         early = not stopped and done(first)
     else:
         solver.restore(state)
+        early = done(solver.snapshot())
     while not (stopped or early) and solver.has_next():
         solver.step()
         snapshot = solver.snapshot()

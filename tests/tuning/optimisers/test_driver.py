@@ -205,6 +205,9 @@ def test_stop_on_convergence_ends_the_run_early():
     np.testing.assert_array_equal(full.history[:res.nit + 1], res.history)
     assert full.success and full.message.startswith("Maximum number of cycles reached (150). "
                                                     "Converged: ")
+    # a resumed run that has already converged stops before any new evaluation
+    again = minimize(sphere, [(-5.0, 5.0)] * 2, convergence=test, state=res.state, **kw)
+    assert again.success and (again.nit, again.nfev) == (res.nit, res.nfev)
 
 
 def test_a_target_is_success_when_reached_and_every_colony_counts():
