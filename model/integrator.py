@@ -100,6 +100,15 @@ class Stepper:
         return int(self.step.size1_in(3))
 
 
+def _check_controller(controller: object) -> None:
+    """Refuse a law that is not a :class:`Controller`, saying how to make one."""
+    if controller is not None and not isinstance(controller, Controller):
+        raise TypeError(f"controller must be a model.integrator.Controller, got "
+                        f"{type(controller).__name__}: wrap a casadi.Function, a static "
+                        f"python-control system or a Python function with "
+                        f"model.as_controller(law, plant)")
+
+
 def rk4_step(plant: Plant, x: ca.SX, u: ca.SX, d: ca.SX, p: ca.SX, h: ca.SX) -> ca.SX:
     """One classical Runge-Kutta step of the plant with ``u`` and ``d`` held over it.
 
@@ -160,6 +169,7 @@ def make_stepper(plant: Plant, controller: Controller | None = None,
     nx, nu = plant.nx, plant.nu
     nd = len(plant.disturbance_names)
     n_p = int(plant.ode.size1_in(3))
+    _check_controller(controller)
     n_th = controller.n_theta if controller else 0
     if controller is not None and int(controller.law.size1_out(0)) != nu:
         raise ValueError(f"controller returns {controller.law.size1_out(0)} inputs, plant has {nu}")
@@ -268,6 +278,7 @@ def make_cost_stepper(plant: Plant, signals: ca.Function, controller: Controller
     nx = plant.nx
     nd = len(plant.disturbance_names)
     n_p = int(plant.ode.size1_in(3))
+    _check_controller(controller)
     n_th = controller.n_theta if controller else 0
     k = int(signals.size1_out(0))
     x = ca.SX.sym("x", nx)

@@ -12,7 +12,7 @@ import pytest
 from analysis.contenders import Contender
 from model.compute.compiled import CompileOptions
 from model.dynamics import build_plant
-from model.integrator import Controller
+from model.integrator import Controller, make_stepper
 from model.laws import as_controller
 from model.roads.profiles import training_road
 from model.simulation import Simulator
@@ -88,14 +88,13 @@ def test_a_parametrised_callable_and_function_take_theta():
     np.testing.assert_allclose(_apply(ctrl, m), [2 * m[0], -4.0, 0, 0, 0])
 
 
-def test_a_wrapped_law_closes_the_loop_of_a_simulator_and_a_contender():
-    road = training_road(periods=0.05)
+def test_a_wrapped_law_closes_the_loop_of_a_simulator_and_a_contender(active_sim):
+    road = training_road(periods=0.03)
     vm = CompileOptions(enabled=False)
     a = Simulator(active=True, controller=_by_lti(), compile=vm).run(road)
     b = Simulator(active=True, controller=_by_callable, compile=vm).run(road)
     np.testing.assert_array_equal(a.states, b.states)
-    open_loop = Simulator(active=True, compile=vm).run(road)
-    assert not np.array_equal(a.states, open_loop.states)
+    assert np.max(np.abs(a.states - active_sim.run(road).states)) > 1e-6  # the law acts
     c = Contender("mine", active=True, controller=_by_callable)
     assert isinstance(c.controller, Controller) and c.controller.n_theta == 0
 
@@ -125,3 +124,8 @@ def test_parameters_are_given_when_the_law_takes_them():
         as_controller(fun, PLANT, theta=[1.0])
     with pytest.raises(ValueError, match="parameters are its gain"):
         as_controller(_by_lti(), PLANT, theta=[1.0])
+
+
+def test_the_stepper_itself_asks_for_a_wrapped_law():
+    with pytest.raises(TypeError, match=r"wrap .* with model.as_controller\(law, plant\)"):
+        make_stepper(PLANT, _by_lti())
