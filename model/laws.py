@@ -24,6 +24,7 @@ state for it.
 from __future__ import annotations
 
 import re
+import sys
 from typing import Any, Callable, Sequence
 
 import casadi as ca
@@ -224,13 +225,10 @@ def controller_from_lti(system: Any, plant: Plant, *, name: str | None = None) -
 
 
 def _is_lti(obj: Any) -> bool:
-    """A python-control LTI system, recognised without importing python-control first."""
-    module = type(obj).__module__ or ""
-    if not module.startswith("control"):
-        return False
-    import control  # noqa: PLC0415
-
-    return isinstance(obj, control.LTI)
+    """A python-control LTI system (python-control is loaded if one exists), without
+    importing python-control for any other law."""
+    control = sys.modules.get("control")
+    return control is not None and isinstance(obj, control.LTI)
 
 
 def _pick(labels: list[str], names: Sequence[str], side: str, what: str,
