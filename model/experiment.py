@@ -29,7 +29,8 @@ from model.integrator import DEFAULT_STEP
 from model.workbench.memory import ROAD_COLUMNS, check_memory
 from model.parameters import Parameters
 from model.roads.profile import DEFAULT_WHEELBASE
-from model.roads.profiles import (TRAINING_PERIODS, aligned_step, bump_road, make_road, sine_road,
+from model.roads.profiles import (TRAINING_PERIODS, aligned_step, bump_road, check_road_frequency,
+                                  make_road, sine_road,
                                   square_road)
 from model.roads.profile import RoadProfile, time_grid
 from model.simulation import SimulationResult, Simulator
@@ -110,7 +111,8 @@ def experiment_road(road: str = "square", *, amplitude: float | None = None,
     amplitude : float, optional
         Road amplitude [m] (default: the generator's).
     frequency : float, optional
-        Square or sine frequency [Hz] (default: :func:`default_frequency`).
+        Square or sine frequency [Hz] (default: :func:`default_frequency`), at most
+        :func:`model.roads.profiles.check_road_frequency` allows for ``dt`` (or the default step).
     duration : float, optional
         Simulated time [s] (default: :data:`model.roads.profiles.TRAINING_PERIODS`
         periods of the square road, else :data:`DEFAULT_DURATION`).
@@ -149,8 +151,14 @@ def experiment_road(road: str = "square", *, amplitude: float | None = None,
         kw.update(iso_class=iso_class, seed=seed, wheelbase=wheelbase)
         if speed is not None:
             kw["speed"] = speed
-    if freq is not None and name in ("square", "sine") and not (np.isfinite(freq) and freq > 0):
-        raise SettingError(f"frequency must be positive and finite, got {freq}", "frequency")
+    if freq is not None and name in ("square", "sine"):
+        if not (np.isfinite(freq) and freq > 0):
+            raise SettingError(f"frequency must be positive and finite, got {freq}", "frequency")
+        step = dt if dt is not None and np.isfinite(dt) and dt > 0 else DEFAULT_STEP
+        try:
+            check_road_frequency(freq, step)
+        except ValueError as exc:
+            raise SettingError(str(exc), "frequency", "dt") from None
     if duration is None:
         duration = TRAINING_PERIODS / freq if name == "square" else DEFAULT_DURATION
     if dt is None:

@@ -88,10 +88,14 @@ def parameters_from_args(args: argparse.Namespace) -> Parameters:
     Raises
     ------
     ValueError
-        For an unreadable configuration file, an unknown name or a non-physical value.
+        For an empty ``--config``, an unreadable configuration file, an unknown name or a
+        non-physical value.
     """
     overrides: dict[str, float] = {}
-    if args.config:
+    if args.config is not None:
+        if not str(args.config).strip():
+            raise ValueError("--config must not be empty (give a TOML file, or leave the "
+                             "option out)")
         overrides.update(load_toml(args.config))
     overrides.update(parse_assignments(args.set, "--set"))
     return Parameters().with_overrides(overrides)

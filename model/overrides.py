@@ -56,7 +56,8 @@ def load_toml(path: str | Path) -> dict[str, float]:
 
     Keys may sit at the top level or inside any table (``[vehicle]``,
     ``[hydraulics]``...); tables are only for the reader's convenience, the
-    key itself must be a flat name such as ``k_s1``.
+    key itself must be a flat name such as ``k_s1``, given once in the whole
+    file (the same name in two tables is refused, naming both).
 
     Parameters
     ----------
@@ -72,22 +73,27 @@ def load_toml(path: str | Path) -> dict[str, float]:
     ------
     ValueError
         For a missing, unreadable, too large (over :data:`MAX_CONFIG_BYTES`)
-        or malformed file, an unknown name or a non-number; the message
-        names the file.
+        or malformed file, an unknown name, a name given twice or a
+        non-number; the message names the file.
     """
     path = Path(path)
     data = parse_toml(read_text_file(path, "config file"), "config file", path)
 
     flat: dict[str, Any] = {}
+    where: dict[str, str] = {}
 
-    def walk(table: Mapping[str, Any]) -> None:
+    def walk(table: Mapping[str, Any], prefix: str) -> None:
         for key, value in table.items():
             if isinstance(value, Mapping):
-                walk(value)
+                walk(value, f"{prefix}.{key}" if prefix else key)
+            elif key in flat:
+                first, second = (f"[{w}]" if w else "the top level" for w in (where[key], prefix))
+                raise ValueError(f"config file {path}: {key} is given twice ({first} and "
+                                 f"{second}); give each parameter once")
             else:
-                flat[key] = value
+                flat[key], where[key] = value, prefix
 
-    walk(data)
+    walk(data, "")
     items = []
     for key, value in flat.items():
         if isinstance(value, bool) or not isinstance(value, (int, float)):

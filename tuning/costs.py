@@ -154,7 +154,7 @@ class CostWeights:
 
     @classmethod
     def parse(cls, text: str) -> "CostWeights":
-        """From ``"ise=1,seat_wk=0.5"`` (a term without ``=`` has weight 1).
+        """From ``"ise=1,seat_wk=0.5"``; every term carries its weight (``ise`` or ``ise=`` alone is refused).
 
         Parameters
         ----------
@@ -172,7 +172,10 @@ class CostWeights:
             if not part:
                 raise ValueError(f"empty term in cost {text!r}; write e.g. ise=1,seat_wk=0.5")
             name, _, value = part.partition("=")
-            pairs.append((name.strip(), value.strip() if value.strip() else "1"))
+            if not value.strip():
+                raise ValueError(f"cost term {name.strip()!r} has no weight; write it with "
+                                 f"one, e.g. {name.strip()}=1")
+            pairs.append((name.strip(), value.strip()))
         return cls(tuple(pairs))
 
     @property

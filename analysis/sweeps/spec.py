@@ -15,7 +15,7 @@ from typing import Any, Iterable, Mapping
 
 from model.parameters import UNCERTAINTY_RANGE, Parameters
 from model.roads.iso8608 import ISO8608_GD_N0
-from model.roads.profiles import TRAINING_PERIODS, make_road
+from model.roads.profiles import TRAINING_PERIODS, check_road_frequency, make_road
 from model.roads.profile import RoadProfile, time_grid
 from model.workbench.validation import (format_value, require_choice, require_int,
                                         require_non_negative, require_positive, require_range)
@@ -290,7 +290,8 @@ class SweepSettings:
     dt : float
         Step of the Fig. 13 runs [s] (default 1 ms).
     frequency : float
-        Frequency of the sine and square roads of Fig. 13a/b [Hz].
+        Frequency of the sine and square roads of Fig. 13a/b [Hz] (within
+        :func:`model.roads.profiles.check_road_frequency` for ``dt``).
     amplitude_range : (float, float)
         Road amplitude of Fig. 13a/b [m].
     torque_range : (float, float)
@@ -353,6 +354,7 @@ class SweepSettings:
         for name, unit in (("duration", "s"), ("dt", "s"), ("frequency", "Hz"),
                            ("speed", "m/s"), ("training_periods", "")):
             require_positive(name, getattr(self, name), unit)
+        check_road_frequency(self.frequency, self.dt)
         if self.duration < self.dt:
             raise ValueError(f"duration must be at least the step dt = {self.dt:g} s, got "
                              f"{self.duration:g} s")

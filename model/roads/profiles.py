@@ -54,6 +54,9 @@ __all__ = [
     "training_road",
     "training_step",
     "aligned_step",
+    "MAX_FREQUENCY_FRACTION",
+    "MAX_ROAD_PERIOD",
+    "check_road_frequency",
 ]
 
 TRAINING_FREQUENCY = 0.3334
@@ -65,6 +68,59 @@ TRAINING_STEPS_PER_PERIOD = 3000
 points (the integrator study in docs/model.md)."""
 TRAINING_PERIODS = 3.0
 """Default training horizon in periods (about 9 s: a 1 cm first step and five 2 cm steps)."""
+
+
+MAX_FREQUENCY_FRACTION = 0.2
+"""Highest square or sine frequency a time step ``h`` represents, as a fraction of its
+Nyquist limit ``1 / (2 h)``: 0.2, ten steps per period (100 Hz at the 1 ms step)."""
+MAX_ROAD_PERIOD = 1e6
+"""Longest period of a square or sine road [s] (about 11.6 days; frequencies below
+1e-6 Hz are refused)."""
+
+
+def check_road_frequency(frequency: Any, step: float) -> float:
+    """Refuse a square or sine frequency that a time step cannot represent.
+
+    A frequency above :data:`MAX_FREQUENCY_FRACTION` of the Nyquist limit
+    ``1 / (2 step)`` (fewer than ten steps per period: the wave aliases on the
+    grid, and a square road's aligned step would shrink without bound), or
+    with a period longer than :data:`MAX_ROAD_PERIOD`, is refused.
+
+    Parameters
+    ----------
+    frequency : float
+        The road's frequency [Hz].
+    step : float
+        The time step of the grid it is sampled on [s].
+
+    Returns
+    -------
+    float
+        ``frequency``, checked.
+
+    Raises
+    ------
+    ValueError
+        One line naming both limits that apply.
+
+    Examples
+    --------
+    >>> check_road_frequency(0.3334, 1e-3)
+    0.3334
+    """
+    frequency = require_positive("frequency", frequency, "Hz")
+    step = require_positive("step", step, "s")
+    highest = MAX_FREQUENCY_FRACTION / (2.0 * step)
+    if frequency > highest:
+        raise ValueError(
+            f"frequency {frequency:g} Hz is above {highest:g} Hz, the most a time step of "
+            f"{step:g} s represents ({MAX_FREQUENCY_FRACTION:g} of its Nyquist limit "
+            f"1/(2 h) = {1.0 / (2.0 * step):g} Hz, {2.0 / MAX_FREQUENCY_FRACTION:g} "
+            "steps per period at least); lower it or the step dt")
+    if frequency < 1.0 / MAX_ROAD_PERIOD:
+        raise ValueError(f"frequency {frequency:g} Hz is below {1.0 / MAX_ROAD_PERIOD:g} Hz "
+                         f"(a period longer than {MAX_ROAD_PERIOD:g} s)")
+    return frequency
 
 
 _SWITCH_TOL = 1e-6
@@ -156,7 +212,7 @@ def square_road(t: Any, amplitude: float = TRAINING_AMPLITUDE,
     """
     tt, dt = check_time_grid(t)
     amplitude = require_finite("amplitude", amplitude, "m")
-    frequency = require_positive("frequency", frequency, "Hz")
+    frequency = check_road_frequency(frequency, dt)
     delay, extra = _delay(wheelbase, speed)
     tol = _SWITCH_TOL * 2.0 * frequency * dt
 
@@ -274,7 +330,7 @@ def sine_road(t: Any, amplitude: float = 0.01, frequency: float = 0.1, *,
     """
     tt, dt = check_time_grid(t)
     amplitude = require_finite("amplitude", amplitude, "m")
-    frequency = require_positive("frequency", frequency, "Hz")
+    frequency = check_road_frequency(frequency, dt)
     delay, extra = _delay(wheelbase, speed)
     omega = 2.0 * math.pi * frequency
     tol = _SWITCH_TOL * dt

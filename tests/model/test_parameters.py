@@ -133,3 +133,17 @@ def test_a_deeply_nested_config_is_one_line_naming_the_file(tmp_path, text):
     f.write_text(text)
     with pytest.raises(ValueError, match=f"^config file {f} is nested \\d+ levels deep"):
         load_toml(f)
+
+
+@pytest.mark.parametrize("text,where", [
+    ("[vehicle]\nk_s1 = 21000\n[springs]\nk_s1 = 30000\n", r"\(\[vehicle\] and \[springs\]\)"),
+    ("k_s1 = 21000\n[a.b]\nk_s1 = 30000\n", r"\(the top level and \[a\.b\]\)"),
+])
+def test_a_parameter_given_in_two_tables_is_refused_naming_both(tmp_path, text, where):
+    f = tmp_path / "twice.toml"
+    f.write_text(text)
+    with pytest.raises(ValueError, match=f"^config file {f}: k_s1 is given twice {where}; "
+                                         "give each parameter once$"):
+        load_toml(f)
+    f.write_text("[vehicle]\nk_s1 = 21000\n[springs]\nk_s2 = 30000\n")
+    assert load_toml(f) == {"k_s1": 21000.0, "k_s2": 30000.0}

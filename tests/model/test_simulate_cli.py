@@ -56,6 +56,12 @@ def test_random_road_with_torque(tmp_path):
     (["--amplitude", "nan"], "--amplitude: 'nan' is not a finite number (expected a finite number)"),
     (["--iso-class", "Z", "--road", "random"], "class"),
     (["--duration", "-1"], "--duration: '-1' is not a positive finite number"),
+    (["--frequency", "1e6"], "error: --frequency 1e+06 Hz is above 100 Hz, the most a time step "
+                             "of 0.001 s represents (0.2 of its Nyquist limit 1/(2 h) = 500 Hz"),
+    (["--road", "sine", "--frequency", "30", "--dt", "0.01"],
+     "--frequency 30 Hz is above 10 Hz, the most a time step of 0.01 s represents"),
+    (["--frequency", "1e-300", "--duration", "0.01"],
+     "error: --frequency 1e-300 Hz is below 1e-06 Hz (a period longer than 1e+06 s)"),
 ])
 def test_bad_input_is_one_clear_line(run, tmp_path, args, message):
     res = run(*args, "--out", str(tmp_path / "never-written"))
@@ -112,7 +118,7 @@ def test_experiment_road_defaults_come_from_the_library():
     (["--ty", "-inf"], "--ty: '-inf' is not a finite number"),
     (["--amplitude", "1e999"], "--amplitude: '1e999' is not a finite number"),
     (["--iso-class", "Z"], "--iso-class: 'Z' is not an ISO 8608 class (expected one of the letters A..H"),
-    (["--frequency", "1e-300"], "above the limit of"),
+    (["--frequency", "1e-300"], "--frequency 1e-300 Hz is below 1e-06 Hz"),
     (["--set", "mu=nan"], "must be finite"),
     (["--set", "k_s1=inf"], "must be finite"),
     (["--set", "spring_factor=-1"], "spring_factor must be positive"),
@@ -209,6 +215,11 @@ def test_bad_config_file_is_one_line_naming_it(run, tmp_path, kind, message):
     res = run("--plant", "passive", "--config", str(path), "--out", str(tmp_path / "o"))
     _assert_refused_before_simulating(res, f"error: config file {path}")
     assert message in res.stderr
+
+
+def test_empty_config_is_refused_not_ignored(run, tmp_path):
+    res = run("--plant", "passive", "--config", "", "--out", str(tmp_path / "o"))
+    _assert_refused_before_simulating(res, "error: --config must not be empty")
 
 
 @pytest.mark.parametrize("args", [["--duration", "1e9"], ["--dt", "1e-12"],

@@ -120,13 +120,14 @@ def test_composite_cost_is_the_weighted_sum_and_the_set_aggregates(short_loop):
 
 
 def test_cost_weights_parse_and_refuse():
-    w = CostWeights.parse(" ise=1, seat_wk=0.5,tyre")
+    w = CostWeights.parse(" ise=1, seat_wk=0.5,tyre=1")
     assert w.text == "ise=1,seat_wk=0.5,tyre=1"
     assert w.vector[ROW["seat_wk"]] == 0.5 and w.vector[ROW["force"]] == 0
     assert CostWeights() == CostWeights.parse("ise=1") and w != CostWeights()
     for bad, msg in [("ise=1,nope=2", "cost term must be one of"), ("ise=-1", ">= 0"),
                      ("ise=nan", "finite"), ("ise=0", "positive weight"), ("ise=1,ise=2", "once"),
-                     ("ise=x", "a number"), ("ise=1,,", "empty term")]:
+                     ("ise=x", "a number"), ("ise=1,,", "empty term"),
+                     ("ise", "'ise' has no weight"), ("ise=1,tyre=", "'tyre' has no weight")]:
         with pytest.raises(ValueError, match=msg):
             CostWeights.parse(bad)
     assert all(n in cost_help() for n in TERM_NAMES)
@@ -184,6 +185,7 @@ def cli(capsys):
 
 @pytest.mark.parametrize("args,message", [
     (["--cost", "ise=1,comfort=2"], "--cost: cost term must be one of"),
+    (["--cost", "ise"], "--cost: cost term 'ise' has no weight; write it with one, e.g. ise=1"),
     (["--roads", "square,moon"], "--roads/--robust: training road must be one of"),
     (["--robust", "-2"], "--roads/--robust: robust must be an integer"),
     (["--cost", "ise=1,tyre=1", "--objective", "raw"], "needs objective 'normalised'"),

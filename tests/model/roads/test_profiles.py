@@ -446,6 +446,21 @@ def test_bad_arguments_rejected_with_clear_message(call, match):
         call(time_grid(1.0, 0.01))
 
 
+@pytest.mark.parametrize("road", [square_road, sine_road])
+def test_frequencies_the_step_grid_cannot_represent_are_refused(road):
+    from model.roads.profiles import check_road_frequency
+    t = time_grid(1.0, 0.001)
+    assert road(t, frequency=100.0).settings["frequency"] == 100.0  # ten steps per period
+    with pytest.raises(ValueError, match=r"^frequency 100\.1 Hz is above 100 Hz, the most a time "
+                                         r"step of 0\.001 s represents \(0\.2 of its Nyquist "
+                                         r"limit 1/\(2 h\) = 500 Hz, 10 steps per period"):
+        road(t, frequency=100.1)
+    with pytest.raises(ValueError, match=r"^frequency 1e-300 Hz is below 1e-06 Hz \(a period "
+                                         r"longer than 1e\+06 s\)$"):
+        road(t, frequency=1e-300)
+    assert check_road_frequency(1e-6, 1e-3) == 1e-6 and check_road_frequency(1e4, 1e-5) == 1e4
+
+
 def test_default_wheelbase_is_the_vehicle_one():
     from model.parameters import Vehicle
     assert DEFAULT_WHEELBASE == Vehicle().wheelbase == pytest.approx(2.814, abs=1e-12)
