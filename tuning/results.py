@@ -81,6 +81,9 @@ RESULT_SET = (RESULT_NAME, CENTRES_CSV_NAME, RESULT_MAT_NAME, REPORT_NAME)
 """The files of a run's result set; those a run does not write this time are removed."""
 MAX_RESULT_BYTES = 256 * 1024 ** 2
 """Largest ``abc_result.json`` read (256 MiB; a run of 10 000 cycles writes about 2 MB)."""
+BOUNDS_SLACK = 1e-9
+"""Centres may pass the tuning's bounds by this fraction of the largest bound (rounding in
+the structure's mapping and the online training: a few 1e-16 measured); further is refused."""
 STATUS_OK = "ok"
 """``"status"`` of a run with tuned centres (files without the entry are such runs)."""
 
@@ -173,6 +176,25 @@ def _number_table(value: Any) -> bool:
                     for r in value))
 
 
+def _check_bounds(path: Path, centres: np.ndarray, bounds: Any) -> None:
+    """Refuse centres outside the tuning's bounds (``settings.bounds``; absent: the default)."""
+    from tuning.settings import DEFAULT_BOUNDS
+    if bounds is None:
+        bounds = DEFAULT_BOUNDS
+    if not (isinstance(bounds, (list, tuple)) and len(bounds) == 2
+            and all(isinstance(b, (int, float)) and not isinstance(b, bool) for b in bounds)
+            and bounds[0] < bounds[1]):
+        raise _fail(path, f"'settings.bounds' must be two increasing numbers [N], got {bounds!r}")
+    lo, hi = float(bounds[0]), float(bounds[1])
+    slack = BOUNDS_SLACK * max(abs(lo), abs(hi))
+    out = np.argwhere((centres < lo - slack) | (centres > hi + slack))
+    if out.size:
+        i, k = (int(v) for v in out[0])
+        raise _fail(path, f"centre c{k + 1} of controller {i + 1} is {centres[i, k]:g} N, outside "
+                          f"the tuning's bounds {lo:g} .. {hi:g} N ({len(out)} centres outside): "
+                          "the file was edited or damaged")
+
+
 def result_controller(path: Path, data: dict) -> str:
     """``"abcf"`` or ``"lqr"``: what a result file's run tuned (absent: ``"abcf"``).
 
@@ -238,8 +260,10 @@ def read_result(path: str | Path) -> AbcResult:
         When the file is missing, a folder, unreadable, not UTF-8 JSON, not an
         abc_result of this project, of a newer schema version than this
         reader, part of an incomplete or mixed result set, of a run without a
-        finite cost, or has an entry of a wrong type or value (the message
-        names the file and the entry).
+        finite cost, has centres that are NaN, infinite or outside the run's
+        bounds (``settings.bounds``, the default +-500 N when absent), or has
+        an entry of a wrong type or value (the message names the file and the
+        entry).
     """
     path = Path(path)
     data = _load(path)
@@ -260,6 +284,7 @@ def read_result(path: str | Path) -> AbcResult:
                            ("paper_table3_in_this_loop", dict, "an object")):
         if key in data and not isinstance(data[key], typ):
             raise _fail(path, f"'{key}' must be {name}, got {_kind(data[key])}")
+    _check_bounds(path, centres, data.get("settings", {}).get("bounds"))
     cl = data.get("settings", {}).get("closed_loop", {})
     if not isinstance(cl, dict):
         raise _fail(path, f"'settings.closed_loop' must be an object, got {_kind(cl)}")

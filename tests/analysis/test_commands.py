@@ -87,7 +87,13 @@ def abc_files(tmp_path) -> dict[str, Path]:
                           ("settings_null", json.dumps({**good, "settings": None})),
                           ("a_list", "[1, 2]"),
                           ("truncated", json.dumps(good)[:40]),
-                          ("centres_null", json.dumps({**good, "centres_table3_layout": None}))):
+                          ("centres_null", json.dumps({**good, "centres_table3_layout": None})),
+                          ("centres_nan", json.dumps({**good, "centres_table3_layout":
+                                                      [[float("nan")] * 5] * 7})),
+                          ("out_of_bounds", json.dumps({**good, "centres_table3_layout":
+                                                        [[1e9] * 5] * 7})),
+                          ("lqr", json.dumps({"controller": "lqr", "lqr_weights": {},
+                                              "force_bound_N": 500.0}))):
         files[name] = tmp_path / f"{name}.json"
         files[name].write_text(content)
     files["latin1"] = tmp_path / "latin1.json"
@@ -101,7 +107,7 @@ def abc_files(tmp_path) -> dict[str, Path]:
 
 @pytest.mark.parametrize("command", ["compare", "report"])
 @pytest.mark.parametrize("name", ["settings_list", "settings_null", "a_list", "truncated",
-                                  "centres_null",
+                                  "centres_null", "centres_nan", "out_of_bounds", "lqr",
                                   "latin1", "folder", "device", "empty"])
 def test_a_bad_abc_file_is_one_line_naming_it(command, name, abc_files, tmp_path, capsys,
                                               no_work):
@@ -111,6 +117,9 @@ def test_a_bad_abc_file_is_one_line_naming_it(command, name, abc_files, tmp_path
     assert run_main(main, [*base, "--abc", arg, "--out", str(tmp_path / "o")]) == 2
     line = one_error_line(capsys)
     assert (arg in line) if arg else "--abc must not be empty" in line
+    assert {"centres_nan": "centres contain NaN or inf", "lqr": "is a tuned LQR result",
+            "out_of_bounds": "is 1e+09 N, outside the tuning's bounds -500 .. 500 N"
+            }.get(name, "") in line
     assert not (tmp_path / "o").exists()
 
 

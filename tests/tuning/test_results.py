@@ -149,12 +149,28 @@ def _result(tmp_path, **entries):
     (dict(centres_table3_layout=[[1.0] * 5] * 6), "'centres_table3_layout' must be 7 rows"),
     (dict(status="no finite cost"), "no tuned centres"),
     (dict(schema_version=None), "schema_version must be"),
+    (dict(centres_table3_layout=[["nan"] * 5] * 7), "'centres_table3_layout' must be 7 rows"),
+    (dict(centres_table3_layout=[[1e9] + [0.0] * 4] + [[0.0] * 5] * 6),
+     "centre c1 of controller 1 is 1e\\+09 N, outside the tuning's bounds -500 .. 500 N "
+     "\\(1 centres outside\\): the file was edited or damaged"),
+    (dict(settings={"bounds": [-100.0, 100.0]}),
+     "centre c3 of controller 1 is -220.601 N, outside the tuning's bounds -100 .. 100 N "
+     "\\(10 centres outside\\)"),
+    (dict(settings={"bounds": [1, "x"]}), "'settings.bounds' must be two increasing numbers"),
+    (dict(controller="lqr"), "is a tuned LQR result .*not ABCF centres"),
 ])
 def test_result_file_with_wrong_types_is_one_line_naming_the_file(tmp_path, entries, message):
     path = _result(tmp_path, **entries)
     with pytest.raises(ValueError, match=message.replace("[", r"\[")) as info:
         read_result(path)
     assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+def test_centres_a_rounding_beyond_the_bounds_are_read(tmp_path):
+    centres = TABLE3.T.copy()
+    centres[0, 0] = -500.00000000000006  # measured in online-training results
+    assert read_result(_result(tmp_path, centres_table3_layout=centres.tolist())).centres[0, 0] \
+        == -500.00000000000006
 
 
 @pytest.mark.parametrize("content,message", [

@@ -227,7 +227,11 @@ def abc_files(tmp_path):
              "gain_nan.json": json.dumps({"centres_table3_layout": good, "settings": {
                  "closed_loop": {"gain_e": float("nan")}}}).encode(),
              "stats_list.json": json.dumps({"centres_table3_layout": good,
-                                            "stats": [1, 2]}).encode()}
+                                            "stats": [1, 2]}).encode(),
+             "lqr.json": json.dumps({"controller": "lqr", "lqr_weights": {},
+                                     "force_bound_N": 500.0}).encode(),
+             "out_of_bounds.json": json.dumps({"centres_table3_layout": [[1e9] * 5] * 7,
+                                               "settings": {"bounds": [-500, 500]}}).encode()}
     for name, data in files.items():
         (tmp_path / name).write_bytes(data)
     return tmp_path
@@ -235,11 +239,16 @@ def abc_files(tmp_path):
 
 @pytest.mark.parametrize("name", ["truncated.json", "binary.json", "list.json",
                                   "closed_loop_int.json", "nan.json", "gain_nan.json",
-                                  "stats_list.json"])
+                                  "stats_list.json", "lqr.json", "out_of_bounds.json"])
 def test_a_corrupt_abc_file_is_one_line_naming_the_file(name, abc_files, capsys, no_simulation):
     path = abc_files / name
     assert run_main(cli.main, ["--abc", str(path), "--out", str(abc_files / "o")]) == 2
-    assert str(path) in one_error_line(capsys)
+    line = one_error_line(capsys)
+    assert str(path) in line
+    assert {"nan.json": "centres contain NaN or inf",
+            "lqr.json": "is a tuned LQR result",
+            "out_of_bounds.json": "centre c1 of controller 1 is 1e+09 N, outside the tuning's "
+                                  "bounds -500 .. 500 N"}.get(name, "") in line
 
 
 @pytest.mark.parametrize("kind", ["dev_zero", "fifo", "huge"])
