@@ -7,9 +7,18 @@ cost, or null) and every non-dominated point with its decision vector, its
 5 x 7 centres (ABCF) or its LQR weights, its objectives and every term of
 :data:`tuning.costs.TERM_NAMES`. ``pareto.csv`` holds the same points, one
 row each: decision variables, centres (``centre_<controller>_<k>``, [N]) or
-weights (``weight_<name>``, SI units), then the terms. Both are written
-atomically (:mod:`model.workbench.files`); :func:`load_pareto` reads the JSON back
-(for overlays and ``python -m tuning.pareto plot``).
+weights (``weight_<name>``, SI units), then the terms.
+
+The two are one result set, as a tuning run's files
+(:func:`model.workbench.outputs.write_file_set`): each written atomically, then
+:data:`MANIFEST_NAME` with the size and SHA-256 of both, sealed, last.
+:func:`load_pareto` reads the JSON back (for overlays, ``python -m tuning.pareto
+plot`` and ``pick``) and, when its folder holds the manifest, checks the set
+first: a front edited or damaged after its run (a centre, a term) or left half
+written is refused in one line. A ``pareto.json`` without a manifest in its
+folder (written before the manifest existed, or a copy elsewhere) is read on its
+own, as a lone ``abc_result.json`` is; :func:`write_pick` still refuses a point
+whose centres or weights lie outside the run's bounds.
 """
 
 from __future__ import annotations
@@ -25,7 +34,8 @@ import numpy as np
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
 from model.workbench.errors import SettingError
 from model.workbench.validation import shorten
-from model.workbench.files import package_versions, write_csv, write_json
+from model.workbench.files import csv_bytes, json_bytes, package_versions
+from model.workbench.outputs import verify_file_set, write_file_set
 from model.workbench.reading import parse_json, require_field
 
 from tuning.checkpoint import read_limited
@@ -33,7 +43,8 @@ from tuning.fingerprint import run_id
 from tuning.costs import COST_TERMS, TERM_NAMES
 from tuning.pareto.run import ParetoResult, candidates_of
 
-__all__ = ["PARETO_FORMAT", "SCHEMA_VERSION", "JSON_NAME", "CSV_NAME", "ParetoFile",
+__all__ = ["PARETO_FORMAT", "SCHEMA_VERSION", "JSON_NAME", "CSV_NAME", "MANIFEST_NAME",
+           "PARETO_SET", "ParetoFile",
            "pareto_record", "write_pareto", "load_pareto", "write_pick"]
 
 PARETO_FORMAT = "abcf-suspension/pareto"
@@ -41,6 +52,10 @@ PARETO_FORMAT = "abcf-suspension/pareto"
 SCHEMA_VERSION = 1
 """Version of the layout of ``pareto.json``."""
 JSON_NAME, CSV_NAME = "pareto.json", "pareto.csv"
+MANIFEST_NAME = "pareto_manifest.json"
+"""File name of the manifest of a front's result set, written last."""
+PARETO_SET = (JSON_NAME, CSV_NAME)
+"""The files of a front's result set."""
 MAX_BYTES = 64 * 1024 ** 2
 """Largest ``pareto.json`` read [bytes]."""
 
@@ -120,7 +135,10 @@ def _csv_columns(result: ParetoResult) -> dict[str, list[float]]:
 
 def write_pareto(folder: str | Path, result: ParetoResult,
                  command: str | None = None) -> list[Path]:
-    """Write ``pareto.json`` and ``pareto.csv`` into ``folder`` (atomically); their paths.
+    """Write ``pareto.json`` and ``pareto.csv`` into ``folder`` as one result set; their paths.
+
+    Each file is written atomically, then :data:`MANIFEST_NAME` (their sizes and
+    SHA-256, sealed) last (:func:`model.workbench.outputs.write_file_set`).
 
     Parameters
     ----------
@@ -137,8 +155,12 @@ def write_pareto(folder: str | Path, result: ParetoResult,
         ``pareto.json`` and ``pareto.csv``.
     """
     folder = Path(folder)
-    return [write_json(folder / JSON_NAME, pareto_record(result, command)),
-            write_csv(folder / CSV_NAME, _csv_columns(result))]
+    record = pareto_record(result, command)
+    write_file_set(folder, {JSON_NAME: json_bytes(record),
+                            CSV_NAME: csv_bytes(_csv_columns(result))}, MANIFEST_NAME,
+                   info={"kind": "Pareto front", "run_id": record["run_id"],
+                         "seed": record["seed"], "command": command}, members=PARETO_SET)
+    return [folder / JSON_NAME, folder / CSV_NAME]
 
 
 @dataclass(frozen=True)
@@ -202,6 +224,20 @@ def _term_row(d: Any, where: str) -> np.ndarray:
     return np.array(row)
 
 
+def _check_set(path: Path) -> None:
+    """Refuse a ``pareto.json`` whose folder's result set is incomplete, mixed or edited."""
+    folder = path.parent
+    if not (folder / MANIFEST_NAME).exists():
+        return  # a lone file: written before the manifest existed, or a copy
+    try:
+        doc = verify_file_set(folder, MANIFEST_NAME)
+    except ValueError as exc:
+        raise ValueError(f"Pareto file {path} is refused: {exc}") from None
+    if path.name in PARETO_SET and path.name not in (doc.get("files") or {}):
+        raise ValueError(f"Pareto file {path} is refused: it is not part of the result set "
+                         f"recorded in {folder / MANIFEST_NAME}")
+
+
 def load_pareto(path: str | Path) -> ParetoFile:
     """Read and check a ``pareto.json`` (a folder means its ``pareto.json``).
 
@@ -218,11 +254,14 @@ def load_pareto(path: str | Path) -> ParetoFile:
     Raises
     ------
     ValueError
-        One line naming the file and what is wrong.
+        One line naming the file and what is wrong: among others, a file that
+        differs from its folder's manifest (:data:`MANIFEST_NAME`: edited or
+        damaged after its run, or a run interrupted while writing it).
     """
     path = Path(path)
     if path.is_dir():
         path = path / JSON_NAME
+    _check_set(path)
     doc = parse_json(read_limited(path, MAX_BYTES, "Pareto file"), "Pareto file", path)
     if not isinstance(doc, dict) or doc.get("format") != PARETO_FORMAT:
         raise ValueError(f"{path} is not a pareto.json (format {PARETO_FORMAT!r})")
@@ -266,6 +305,45 @@ def load_pareto(path: str | Path) -> ParetoFile:
                       record=doc)
 
 
+def _check_point_centres(path: Path, index: int, centres: np.ndarray, bounds: Any) -> None:
+    """Refuse a point's centres that are not finite or lie outside the run's bounds."""
+    from tuning.results import BOUNDS_SLACK
+    if not np.all(np.isfinite(centres)):
+        raise ValueError(f"Pareto file {path}: point {index} has centres that are NaN or "
+                         "infinite: the file was edited or damaged")
+    if not (isinstance(bounds, list) and len(bounds) == 2
+            and all(isinstance(b, (int, float)) and not isinstance(b, bool) for b in bounds)):
+        raise ValueError(f"Pareto file {path} settings.tuning: field 'bounds' must be two "
+                         f"numbers [N], got {shorten(repr(bounds))}")
+    lo, hi = float(bounds[0]), float(bounds[1])
+    slack = BOUNDS_SLACK * max(abs(lo), abs(hi))
+    out = np.argwhere((centres < lo - slack) | (centres > hi + slack))
+    if out.size:
+        i, k = (int(v) for v in out[0])
+        raise ValueError(f"Pareto file {path}: point {index} has centre c{k + 1} of controller "
+                         f"{i + 1} = {centres[i, k]:g} N, outside the run's bounds {lo:g} .. "
+                         f"{hi:g} N: the file was edited or damaged")
+
+
+def _check_point_weights(path: Path, index: int, weights: Mapping, lqr: Any) -> None:
+    """Refuse a point's LQR weights that are not positive numbers within the run's bounds."""
+    rows = lqr.get("log_bounds") if isinstance(lqr, Mapping) else None
+    bounds = {r[0]: (r[1], r[2]) for r in rows or ()
+              if isinstance(r, list) and len(r) == 3 and isinstance(r[0], str)
+              and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in r[1:])}
+    for name, w in weights.items():
+        if isinstance(w, bool) or not isinstance(w, (int, float)) or not (math.isfinite(w)
+                                                                          and w > 0):
+            raise ValueError(f"Pareto file {path}: point {index} has LQR weight {name} = "
+                             f"{shorten(repr(w))}, not a positive number: the file was edited "
+                             "or damaged")
+        lo, hi = bounds.get(name, (-math.inf, math.inf))
+        if not lo - 1e-9 <= math.log10(w) <= hi + 1e-9:
+            raise ValueError(f"Pareto file {path}: point {index} has LQR weight {name} = "
+                             f"{w:g}, outside the run's bounds {10.0 ** lo:g} .. "
+                             f"{10.0 ** hi:g}: the file was edited or damaged")
+
+
 def write_pick(path: str | Path, out: str | Path, index: int | None = None,
                minimum: str | None = None, command: str = "") -> tuple[int, list[Path]]:
     """Write one point of a front as a result set (``abc_result.json``) that
@@ -295,6 +373,9 @@ def write_pick(path: str | Path, out: str | Path, index: int | None = None,
     front = pf.record["front"]
     if (index is None) == (minimum is None):
         raise SettingError("give index or minimum (one of them)", "index", "minimum")
+    if not front:
+        raise ValueError(f"Pareto file {pf.path}: the front holds no point (every candidate "
+                         "was rejected); there is nothing to pick")
     if minimum is not None:
         if minimum not in TERM_NAMES:
             raise SettingError(f"minimum must be one of {', '.join(TERM_NAMES)}, got "
@@ -311,14 +392,19 @@ def write_pick(path: str | Path, out: str | Path, index: int | None = None,
               "objectives": point.get("objectives"), "terms": point.get("terms"),
               "pareto_settings": pf.record["settings"].get("pareto")}
     if pf.controller == "abcf":
-        c = np.asarray(point.get("centres"), float)
+        try:
+            c = np.asarray(point.get("centres"), float)
+        except (TypeError, ValueError):
+            c = np.zeros(0)
         if c.shape != (N_CONTROLLERS, N_CENTRES):
             raise ValueError(f"{pf.path}: point {index} has no 5 x 7 'centres'")
+        _check_point_centres(pf.path, index, c, tuning.get("bounds"))
         files = write_point_result(out, "abcf", tuning, source, centres=c, command=command)
     else:
         weights, lqr = point.get("weights"), tuning.get("lqr") or {}
         if not isinstance(weights, Mapping):
             raise ValueError(f"{pf.path}: point {index} has no LQR 'weights'")
+        _check_point_weights(pf.path, index, weights, lqr)
         files = write_point_result(out, "lqr", tuning, source, lqr={
             "weights": dict(weights), "force_bound_N": lqr.get("force_bound"),
             "design_model": lqr.get("model", "reduced")}, command=command)

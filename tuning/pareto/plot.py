@@ -67,7 +67,7 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
     Parameters
     ----------
     fronts : sequence of ParetoFile
-        At least one; the first names the default axes.
+        At least one, each with at least one point; the first names the default axes.
     objectives : (str, str), optional
         The terms on the x and y axes (default the first file's first two objectives).
     labels : sequence of str, optional
@@ -81,6 +81,10 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
     """
     if not fronts:
         raise ValueError("a Pareto plot needs at least one pareto.json")
+    for f in fronts:
+        if len(f.front) == 0:
+            raise ValueError(f"Pareto file {f.path}: the front holds no point (every candidate "
+                             "was rejected); there is nothing to plot")
     names = list(objectives) if objectives is not None else list(fronts[0].objectives[:2])
     if len(names) != 2 or any(n not in TERM_NAMES for n in names) or names[0] == names[1]:
         raise ValueError(f"the plot takes two different terms of {', '.join(TERM_NAMES)}, "

@@ -163,6 +163,16 @@ def test_pick_writes_a_point_the_comparison_takes(tmp_path, capsys):
                            str(tmp_path / "pl")]) == 0
     lq = read_lqr_result(tmp_path / "pl" / "abc_result.json")
     assert lq.weights == fc["front"][0]["weights"] and lq.force_bound == 500.0
+    lone = tmp_path / "lone" / "pareto.json"  # no manifest: the bounds still hold
+    lone.parent.mkdir()
+    name = next(iter(fc["front"][0]["weights"]))
+    fc["front"][0]["weights"][name] = 1e30
+    lone.write_text(json.dumps(fc))
+    capsys.readouterr()
+    assert run_main(main, ["pick", str(lone), "--index", "0", "--out", str(tmp_path / "pz")]) == 2
+    assert capsys.readouterr().err.startswith(
+        f"error: Pareto file {lone}: point 0 has LQR weight {name} = 1e+30, outside the run's "
+        "bounds ")
     capsys.readouterr()
     # the comparison takes both: the picked ABCF beside the Table 3 one, the picked LQR
     out = tmp_path / "cmp"
@@ -206,11 +216,17 @@ def test_option_errors_are_one_line_without_usage(capsys, argv, line):
 
 
 @pytest.fixture(scope="module")
-def one_front(tmp_path_factory):
-    """The pareto.json of one small run (read, edited and written back by each test)."""
+def one_run(tmp_path_factory):
+    """The folder of one small run (copied, never changed, by each test)."""
     out = tmp_path_factory.mktemp("front") / "run"
     assert run_main(main, SMALL + ["--out", str(out)]) == 0
-    return json.loads((out / "pareto.json").read_text())
+    return out
+
+
+@pytest.fixture(scope="module")
+def one_front(one_run):
+    """The pareto.json of one small run (read, edited and written back by each test)."""
+    return json.loads((one_run / "pareto.json").read_text())
 
 
 def _edit(doc, edit):
@@ -268,3 +284,67 @@ def test_pick_of_a_front_without_its_tuning_settings_is_one_line(one_front, tmp_
     capsys.readouterr()
     assert run_main(main, ["pick", str(path), "--index", "0", "--out", str(tmp_path / "p")]) == 2
     assert capsys.readouterr().err == f"error: Pareto file {path} settings: field 'tuning' is missing\n"
+
+
+def _refused(argv, capsys):
+    capsys.readouterr()
+    assert run_main(main, argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: ") and "Traceback" not in err[0], err
+    return err[0]
+
+
+@pytest.mark.parametrize("edit", [
+    lambda d: d["front"][0]["centres"][0].__setitem__(1, 1e9),
+    lambda d: d["front"][0]["terms"].update(ise=0.001),
+])
+def test_a_front_edited_after_its_run_is_refused_by_its_manifest(one_run, tmp_path, capsys, edit):
+    import shutil
+
+    from tuning.pareto.files import MANIFEST_NAME
+    manifest = json.loads((one_run / MANIFEST_NAME).read_text())
+    assert manifest["complete"] and set(manifest["files"]) == {"pareto.json", "pareto.csv"}
+    run = tmp_path / "run"
+    shutil.copytree(one_run, run)
+    doc = json.loads((run / "pareto.json").read_text())
+    (run / "pareto.json").write_text(json.dumps(_edit(doc, edit)))
+    for argv in (["pick", str(run), "--index", "0", "--out", str(tmp_path / "p")],
+                 ["plot", str(run / "pareto.json"), "--out", str(tmp_path / "f.png")]):
+        line = _refused(argv, capsys)
+        assert line == (f"error: Pareto file {run / 'pareto.json'} is refused: {run}: pareto.json "
+                        f"does not belong to the result set recorded in {MANIFEST_NAME} (a run "
+                        "was interrupted while writing, or the file was changed); rerun or "
+                        "restore the folder")
+    assert not (tmp_path / "p" / "abc_result.json").exists() and not (tmp_path / "f.png").exists()
+
+
+def test_a_lone_front_without_a_manifest_is_read_but_centres_out_of_bounds_are_refused(
+        one_front, tmp_path, capsys):
+    """A pareto.json without a manifest beside it (written before the manifest, or a copy) is
+    read on its own; pick still checks the point's centres against the run's bounds."""
+    path = tmp_path / "pareto.json"
+    path.write_text(json.dumps(_edit(one_front, lambda d: d["front"][0]["terms"].update(ise=0.5))))
+    assert run_main(main, ["pick", str(path), "--index", "0", "--out", str(tmp_path / "p")]) == 0
+    path.write_text(json.dumps(_edit(one_front,
+                                     lambda d: d["front"][0]["centres"][2].__setitem__(4, 1e9))))
+    assert _refused(["pick", str(path), "--index", "0", "--out", str(tmp_path / "q")], capsys) \
+        == (f"error: Pareto file {path}: point 0 has centre c5 of controller 3 = 1e+09 N, outside "
+            "the run's bounds -500 .. 500 N: the file was edited or damaged")
+    path.write_text(json.dumps(_edit(one_front,
+                                     lambda d: d["front"][0]["centres"][0].__setitem__(0, "nan"))))
+    assert "point 0 has centres that are NaN or infinite" in _refused(
+        ["pick", str(path), "--index", "0", "--out", str(tmp_path / "q")], capsys)
+    assert not (tmp_path / "q" / "abc_result.json").exists()
+
+
+def test_an_empty_front_is_neither_plotted_nor_picked(one_front, tmp_path, capsys):
+    path = tmp_path / "pareto.json"
+    path.write_text(json.dumps(_edit(one_front, lambda d: d.update(front=[]))))
+    assert _refused(["plot", str(path), "--out", str(tmp_path / "f.png")], capsys) == (
+        f"error: Pareto file {path}: the front holds no point (every candidate was rejected); "
+        "there is nothing to plot")
+    for how in (["--index", "0"], ["--min", "ise"]):
+        assert _refused(["pick", str(path), *how, "--out", str(tmp_path / "p")], capsys) == (
+            f"error: Pareto file {path}: the front holds no point (every candidate was "
+            "rejected); there is nothing to pick")
+    assert not (tmp_path / "f.png").exists() and not (tmp_path / "p" / "abc_result.json").exists()
