@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import io
 import sys
-from pathlib import Path
 from typing import Sequence
 
 from model.workbench.figures import pdf_bytes
 from model.workbench.files import atomic_write_bytes
+from model.workbench.outputs import check_output_folder
 
 from analysis.diagrams.figures import diagram_figures
 from analysis.options import command_parser
@@ -40,8 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = p.parse_args(sys.argv[1:] if argv is None else argv)
     if not 20 <= args.dpi <= 600:
         raise ValueError(f"--dpi must be between 20 and 600, got {args.dpi}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_output_folder(args.out, "--out")
     figures = diagram_figures()
     for name, fig in figures:
         buf = io.BytesIO()

@@ -34,7 +34,9 @@ from typing import Any, Callable, Mapping, Sequence
 from model.controllers.abcf import ClosedLoopSettings
 from model.parameters import Parameters
 from model.roads.profiles import TRAINING_FREQUENCY
+from model.workbench.errors import SettingError
 from model.workbench.files import jsonable, package_versions
+from model.workbench.validation import require_distinct, require_int, require_positive
 from model.workbench.fingerprint import source_fingerprint
 
 from tuning.settings import DEFAULT_BOUNDS, TuningSettings
@@ -100,7 +102,16 @@ class Setting:
         -------
         tuple of float
             The values, in the units of the setting.
+
+        Raises
+        ------
+        SettingError
+            A factor given twice (the same jobs twice), naming ``factors``.
         """
+        try:
+            require_distinct("factors", tuple(float(f) for f in factors))
+        except ValueError as exc:
+            raise SettingError(str(exc), "factors") from None
         return tuple(float(f) * self.nominal for f in factors)
 
     def vary(self, controller: str, value: float, settings: TuningSettings
@@ -177,7 +188,8 @@ PARAMETERS: Mapping[str, Setting] = _settings()
 
 @dataclass(frozen=True)
 class Budget:
-    """What every job of the study changes in the defaults of ``python -m tuning.abc``.
+    """What every job of the study changes in the defaults of ``python -m tuning.abc``, checked
+    against the tuning's limits when made (food sources at least 2, ...).
 
     Attributes
     ----------
@@ -192,6 +204,19 @@ class Budget:
     cycles: int | None = None
     food_sources: int | None = None
     horizon: float | None = None
+
+    def __post_init__(self) -> None:
+        from tuning.optimisers.colony import MIN_FOOD_SOURCES
+        from tuning.settings import MAX_CYCLES, MAX_FOOD_SOURCES
+        for name, check in (("cycles", lambda v: require_int(name, v, 0, MAX_CYCLES)),
+                            ("food_sources", lambda v: require_int(name, v, MIN_FOOD_SOURCES,
+                                                                   MAX_FOOD_SOURCES)),
+                            ("horizon", lambda v: require_positive(name, v, "s"))):
+            if getattr(self, name) is not None:
+                try:
+                    check(getattr(self, name))
+                except ValueError as exc:
+                    raise SettingError(str(exc), name) from None
 
     def changes(self) -> dict[str, Any]:
         """The :class:`tuning.settings.TuningSettings` keywords of the budget.
@@ -406,8 +431,14 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
     Raises
     ------
     ValueError
-        An unknown controller, or a value the tuning settings refuse.
+        An unknown controller, a value given twice for a setting, or a value the
+        tuning settings refuse.
     """
+    for name in parameters:
+        try:
+            require_distinct(f"values {name}", tuple(float(v) for v in values[name]))
+        except ValueError as exc:
+            raise SettingError(str(exc), "values") from None
     code = code if code is not None else code_fingerprint()
     versions = versions if versions is not None else package_versions()
     jobs = []

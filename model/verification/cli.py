@@ -112,5 +112,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _plant(args)
     from model.verification.checks import write_checks
 
+    check_output_folder(args.out, "--out")  # before the checks run
     print(f"wrote {write_checks(args.subject, args.out)}")
     return 0

@@ -15,6 +15,7 @@ from typing import Any, Sequence
 
 __all__ = ["require_real", "require_finite", "require_positive", "require_non_negative",
            "require_int", "require_choice", "require_range", "require_settle_time",
+           "require_distinct",
            "format_value", "format_values", "shorten", "MAX_ECHO"]
 
 
@@ -340,3 +341,40 @@ def require_settle_time(name: str, value: Any, duration: float) -> float:
     if not 0.0 <= v < duration:
         raise ValueError(f"{name} must be in [0, {duration:g}) s, got {v} s")
     return v
+
+
+def require_distinct(name: str, values: Sequence[Any], unit: str = "") -> tuple:
+    """``values`` as a tuple, each given once (a list of optimisers, seeds, factors).
+
+    Parameters
+    ----------
+    name : str
+        The quantity, for the message (``"optimisers"``).
+    values : sequence
+        The entries, in the order given; equal entries (``1`` and ``1.0`` too) are refused.
+    unit : str
+        The entries' unit, for the message.
+
+    Returns
+    -------
+    tuple
+        ``values``, unchanged.
+
+    Raises
+    ------
+    ValueError
+        ``optimisers gives 'abc' twice; give each once, got ('abc', 'abc')``.
+
+    Examples
+    --------
+    >>> require_distinct("factors", (0.5, 1.0, 2.0))
+    (0.5, 1.0, 2.0)
+    """
+    values = tuple(values)
+    seen: list[Any] = []
+    for v in values:
+        if v in seen:
+            raise ValueError(f"{name} gives {format_value(v)}{_unit(unit)} twice; give each "
+                             f"once, got {shorten(format_values(values))}")
+        seen.append(v)
+    return values

@@ -157,6 +157,15 @@ def test_a_config_or_input_that_is_a_pipe_is_refused_not_waited_on(command, tmp_
     ("analysis.sweeps.cli", ["--distribution", "cauchy"], "error: --distribution: invalid "
                                                           "choice: 'cauchy'"),
     ("analysis.diagrams.cli", ["--dpi", "1.5"], "error: --dpi: '1.5' is not an integer"),
+    ("analysis.diagrams.cli", ["--out", ""], "error: --out is empty: give a folder"),
+    ("analysis.sensitivity.cli", ["--factors", "1,1"],
+     "error: --factors gives 1.0 twice; give each once, got (1.0, 1.0)"),
+    ("analysis.sensitivity.cli", ["--quick", "--factors", "0.5,1,0.5"], "error: --factors gives "
+                                                                        "0.5 twice"),
+    ("analysis.sensitivity.cli", ["--parameters", "mu", "--values", "mu=5,10,5"],
+     "error: --values mu gives 5.0 twice; give each once, got (5.0, 10.0, 5.0)"),
+    ("analysis.sensitivity.cli", ["--food-sources", "1"],
+     "error: --food-sources must be an integer in [2, 10000], got 1"),
     ("analysis.published.cli", ["--only"], "error: --only: no value given"),
 ])
 def test_option_errors_are_one_line_without_usage(capsys, module, argv, line):

@@ -266,6 +266,8 @@ def test_option_errors_are_one_line_without_usage(capsys, argv, line):
     ([], "error: SUBJECT: not given (required) (see python -m model.verification --help)"),
     (["plant", "--part", "nosuch"], "error: --part: invalid choice: 'nosuch' (expected one of "),
     (["roads", "--out"], "error: --out: no value given (expected one value)"),
+    (["roads", "--out", ""], "error: --out is empty: give a folder"),
+    (["comfort", "--out", ""], "error: --out is empty: give a folder"),
 ])
 def test_verification_option_errors_are_one_line(capsys, argv, line):
     from model.verification.cli import main as verification

@@ -350,6 +350,11 @@ def test_option_errors_are_one_line_without_usage(capsys, argv, line):
      "number of seconds)"),
     ("tuning.optimisers.benchmark_cli", ["--seeds", "x"], "error: --seeds: 'x' is not an "
                                                          "integer"),
+    ("tuning.optimisers.cli", ["--optimisers", "abc,pso,abc"],
+     "error: --optimisers gives 'abc' twice; give each once, got ('abc', 'pso', 'abc')"),
+    ("tuning.optimisers.cli", ["--out", ""], "error: --out is empty: give a folder"),
+    ("tuning.optimisers.benchmark_cli", ["--quick", "--out", ""],
+     "error: --out is empty: give a folder"),
 ])
 def test_other_tuning_commands_option_errors_are_one_line(capsys, module, argv, line):
     import importlib

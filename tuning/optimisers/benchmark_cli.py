@@ -14,6 +14,7 @@ from typing import Sequence
 
 from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument,
                                  run_main)
+from model.workbench.outputs import check_output_folder
 from model.workbench.progress import progress_bar
 
 from tuning.optimisers.benchmark_study import (ACCURACY_CASES, LONG_CASES, SCOUT_CASES,
@@ -66,6 +67,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         0.
     """
     args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    check_output_folder(args.out, "--out")  # before the benchmarks run
     settings = (BenchmarkSettings.quick() if args.quick else
                 BenchmarkSettings(seeds=args.seeds, long_seeds=args.long_seeds,
                                   scout_seeds=args.scout_seeds,

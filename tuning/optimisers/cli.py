@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import Sequence
 
 from model.workbench.cli import (ArgumentParser, add_output_argument, add_quiet_argument, flags_in_errors,
@@ -30,7 +29,8 @@ from model.workbench.validation import require_int, require_positive
 from tuning.optimisers.colony import MIN_FOOD_SOURCES
 from tuning.optimisers.lockstep import OPTIMISERS
 from tuning.settings import MAX_CYCLES, MAX_FOOD_SOURCES, TuningSettings
-from tuning.studies.optimisers import STUDY_MANIFEST, STUDY_MEMBERS, run_study, study_files
+from tuning.studies.optimisers import (STUDY_MANIFEST, STUDY_MEMBERS, check_study, run_study,
+                                       study_files)
 
 __all__ = ["main", "build_parser", "settings_from_args", "QUICK"]
 
@@ -95,7 +95,7 @@ def settings_from_args(args: argparse.Namespace) -> tuple[TuningSettings, tuple[
     seeds : tuple of int
         The seeds, each run by every optimiser.
     optimisers : tuple of str
-        The optimisers, in the order given, each once.
+        The optimisers, in the order given (each once: one given twice is refused).
     """
     d = TuningSettings.main_job()
     seeds = parse_seeds(args.seeds if args.seeds is not None
@@ -117,7 +117,8 @@ def settings_from_args(args: argparse.Namespace) -> tuple[TuningSettings, tuple[
         periods = require_positive("--horizon", args.horizon, "s") * TRAINING_FREQUENCY
     setting = TuningSettings.literal if args.literal else TuningSettings.main_job
     s = setting(n_food=n_food, cycles=cycles, periods=periods)
-    return s, seeds, tuple(dict.fromkeys(names))
+    check_study(names, seeds)
+    return s, seeds, names
 
 
 @flags_in_errors(build_parser)
@@ -136,7 +137,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     args = build_parser().parse_args(argv)
     settings, seeds, names = settings_from_args(args)
-    out = check_output_folder(Path(args.out))
+    out = check_output_folder(args.out, "--out")
     bar = None if args.quiet else progress_bar(len(seeds) * len(names), "runs", "run")
     with FolderLock(out):
         try:

@@ -320,6 +320,8 @@ def plot_main(argv: Sequence[str]) -> int:
         The exit code, 0.
     """
     args = build_plot_parser().parse_args(argv)
+    if not str(args.out).strip():
+        raise ValueError("--out must not be empty: give a .png or .pdf file")
     fronts = [load_pareto(f) for f in args.files]
     objectives = None if args.objectives is None else \
         [o.strip() for o in args.objectives.split(",")]

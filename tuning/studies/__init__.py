@@ -12,5 +12,5 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "tuning.studies.optimisers": (
         "StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files",
         "TARGET_FACTOR", "TARGET_CURVES", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT", "STUDY_MANIFEST",
-        "STUDY_MEMBERS"),
+        "STUDY_MEMBERS", "check_study"),
 })

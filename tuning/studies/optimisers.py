@@ -41,7 +41,9 @@ import numpy as np
 from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
 from model.workbench.dask import SCHEDULER_TIMEOUT
+from model.workbench.errors import SettingError
 from model.workbench.files import jsonable
+from model.workbench.validation import require_choice, require_distinct
 from model.parameters import Parameters
 
 from tuning.optimisers.lockstep import OPTIMISERS, iteration_ends
@@ -52,7 +54,7 @@ from tuning.tune import colony_columns, final_costs, make_loop, together_costs, 
 
 __all__ = ["StudyRun", "Study", "run_one", "run_task", "run_study", "summarise", "study_files",
            "TARGET_FACTOR", "TARGET_CURVES", "STUDY_NAME", "STUDY_CSV", "STUDY_PLOT",
-           "STUDY_MANIFEST", "STUDY_MEMBERS"]
+           "STUDY_MANIFEST", "STUDY_MEMBERS", "check_study"]
 
 TARGET_FACTOR = 1.05
 """Target of the "simulations to target" entries: this factor times ABC's final mean cost
@@ -188,6 +190,37 @@ def run_task(settings: TuningSettings, parameters: Parameters | None,
     return run_one(settings, parameters, worker_loop(settings, params, compile), workers=1)
 
 
+def check_study(optimisers: Sequence[str], seeds: Sequence[int]) -> None:
+    """Refuse a study's optimisers or seeds that are unknown, missing or given twice.
+
+    An optimiser or seed given twice would run the same runs twice and count
+    them twice in the means.
+
+    Parameters
+    ----------
+    optimisers : sequence of str
+        Of :data:`tuning.optimisers.lockstep.OPTIMISERS`, each once.
+    seeds : sequence of int
+        Each once.
+
+    Raises
+    ------
+    SettingError
+        One line naming ``optimisers`` or ``seeds``.
+    """
+    try:
+        if not optimisers:
+            raise ValueError("optimisers is empty; give at least one of " + ", ".join(OPTIMISERS))
+        for name in require_distinct("optimisers", optimisers):
+            require_choice("optimisers", name, OPTIMISERS)
+    except ValueError as exc:
+        raise SettingError(str(exc), "optimisers") from None
+    try:
+        require_distinct("seeds", seeds)
+    except ValueError as exc:
+        raise SettingError(str(exc), "seeds") from None
+
+
 def run_study(settings: TuningSettings | None, seeds: Sequence[int],
               optimisers: Sequence[str] = OPTIMISERS, parameters: Parameters | None = None, *,
               workers: int = DEFAULT_WORKERS,
@@ -204,7 +237,7 @@ def run_study(settings: TuningSettings | None, seeds: Sequence[int],
     seeds : sequence of int
         The seeds, each run by every optimiser.
     optimisers : sequence of str
-        Of :data:`tuning.optimisers.lockstep.OPTIMISERS`.
+        Of :data:`tuning.optimisers.lockstep.OPTIMISERS`, each once (:func:`check_study`).
     parameters : Parameters, optional
         Plant parameters of the training runs (default the paper's).
     workers : int
@@ -225,6 +258,7 @@ def run_study(settings: TuningSettings | None, seeds: Sequence[int],
     Study
         Runs in the order optimiser, then seed, wherever they ran.
     """
+    check_study(optimisers, seeds)
     t0 = time.perf_counter()
     settings = TuningSettings.main_job() if settings is None else settings
     pairs = [(name, int(seed)) for name in optimisers for seed in seeds]

@@ -228,3 +228,15 @@ def test_python_m_analysis_sensitivity_refuses_a_bad_option(tmp_path):
                          timeout=120, env={**os.environ, "PYTHONPATH": str(root)})
     assert res.returncode == 2 and "unrecognized arguments: --bogus" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+def test_a_budget_or_factors_the_tuning_refuses_are_refused_when_made():
+    for kwargs, message in (({"food_sources": 1}, r"^food_sources must be an integer in \[2, "),
+                            ({"cycles": -1}, "^cycles must be an integer"),
+                            ({"horizon": 0.0}, "^horizon must be positive")):
+        with pytest.raises(ValueError, match=message):
+            Budget(**kwargs)
+    with pytest.raises(ValueError, match=r"^factors gives 1\.0 twice"):
+        PARAMETERS["mu"].values((1.0, 2.0, 1))
+    with pytest.raises(ValueError, match=r"^values mu gives 10\.0 twice"):
+        plan_jobs(["mu"], {"mu": (10.0, 10.0)}, (0,), ("abcf",), SMALL, code="x", versions={})

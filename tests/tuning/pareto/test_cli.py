@@ -209,6 +209,8 @@ def test_pick_writes_a_point_the_comparison_takes(tmp_path, capsys):
      "error: --index: '1.5' is not an integer (expected an integer, such as 12)"),
     (["pick", "a.json", "--min", "nosuch", "--out", "x"], "error: --min: invalid choice: "
                                                           "'nosuch' (expected one of "),
+    (["plot", "a.json", "--out", ""], "error: --out must not be empty: give a .png or .pdf file"),
+    (["pick", "a.json", "--index", "0", "--out", ""], "error: --out is empty: give a folder"),
 ])
 def test_option_errors_are_one_line_without_usage(capsys, argv, line):
     from tests.cli import option_error

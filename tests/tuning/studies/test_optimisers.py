@@ -113,3 +113,15 @@ def test_worker_processes_give_the_local_study():
     fa, _ = study_files(remote)
     fb, _ = study_files(local)
     assert _without_wall_times(fa) == _without_wall_times(fb)
+
+
+def test_a_study_of_an_optimiser_or_seed_given_twice_is_refused_before_any_run():
+    from tuning.studies.optimisers import check_study
+    check_study(("abc", "pso"), (0, 1))
+    for optimisers, seeds, message in (
+            (("abc", "abc"), (0,), "^optimisers gives 'abc' twice; give each once"),
+            (("abc", "nope"), (0,), "^optimisers must be one of"),
+            ((), (0,), "^optimisers is empty"),
+            (("abc",), (3, 3), "^seeds gives 3 twice")):
+        with pytest.raises(ValueError, match=message):
+            run_study(None, seeds, optimisers)  # refused before the loop is built
