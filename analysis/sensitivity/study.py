@@ -36,7 +36,7 @@ from model.parameters import Parameters
 from model.roads.profiles import TRAINING_FREQUENCY
 from model.workbench.errors import SettingError
 from model.workbench.files import jsonable, package_versions
-from model.workbench.validation import require_distinct, require_int, require_positive
+from model.workbench.validation import require_distinct, require_positive
 from model.workbench.fingerprint import source_fingerprint
 
 from tuning.settings import DEFAULT_BOUNDS, TuningSettings
@@ -206,17 +206,17 @@ class Budget:
     horizon: float | None = None
 
     def __post_init__(self) -> None:
-        from tuning.optimisers.colony import MIN_FOOD_SOURCES
-        from tuning.settings import MAX_CYCLES, MAX_FOOD_SOURCES
-        for name, check in (("cycles", lambda v: require_int(name, v, 0, MAX_CYCLES)),
-                            ("food_sources", lambda v: require_int(name, v, MIN_FOOD_SOURCES,
-                                                                   MAX_FOOD_SOURCES)),
-                            ("horizon", lambda v: require_positive(name, v, "s"))):
+        if self.horizon is not None:
+            try:
+                require_positive("horizon", self.horizon, "s")
+            except ValueError as exc:
+                raise SettingError(str(exc), "horizon") from None
+        for name, keyword in (("cycles", "cycles"), ("food_sources", "n_food")):
             if getattr(self, name) is not None:
-                try:
-                    check(getattr(self, name))
+                try:  # the tuning's own rules (tuning.settings), in the budget's words
+                    TuningSettings(**{keyword: getattr(self, name)})
                 except ValueError as exc:
-                    raise SettingError(str(exc), name) from None
+                    raise SettingError(str(exc).replace(keyword, name, 1), name) from None
 
     def changes(self) -> dict[str, Any]:
         """The :class:`tuning.settings.TuningSettings` keywords of the budget.

@@ -97,6 +97,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.validation": (
         "format_value", "format_values", "require_choice", "require_finite", "require_int",
         "require_non_negative", "require_positive", "require_range", "require_real",
-        "require_settle_time", "shorten", "MAX_ECHO"),
+        "require_settle_time", "shorten", "MAX_ECHO", "require_distinct"),
 })
 __all__.append("lazy_exports")

@@ -180,6 +180,17 @@ def test_cli_errors_are_one_line(tmp_path, capsys, args, message):
     assert err.startswith("error: ") and message in err and err.count("\n") == 1
 
 
+def test_cli_refuses_an_abc_result_with_centres_outside_its_bounds(tmp_path, capsys):
+    centres = np.array(CENTRES, float)
+    centres[1, 2] = 1e9
+    abc = _abc_file(tmp_path / "run", centres=centres)
+    code, out, err = _cli(["--abc", str(abc), "--format", "json", "--out", str(tmp_path / "o")],
+                          capsys)
+    assert code == 2 and err.count("\n") == 1 and not (tmp_path / "o" / "controllers.json").exists()
+    assert err == (f"error: {abc}: centre c3 of controller 2 is 1e+09 N, outside the tuning's "
+                   "bounds -500 .. 500 N (1 centres outside): the file was edited or damaged\n")
+
+
 def test_cli_refuses_abc_and_import_together(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["--abc", "x.json", "--import", "y.fis"])

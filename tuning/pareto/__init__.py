@@ -30,7 +30,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "MIN_POP_SIZE", "Archive", "SearchResult", "minimize_nsga2", "non_dominated"),
     "tuning.pareto.files": (
         "PARETO_FORMAT", "SCHEMA_VERSION", "JSON_NAME", "CSV_NAME", "ParetoFile",
-        "pareto_record", "write_pareto", "load_pareto", "write_pick"),
+        "pareto_record", "write_pareto", "load_pareto", "write_pick", "MANIFEST_NAME", "PARETO_SET"),
     "tuning.pareto.plot": ("pareto_figure", "write_figure", "FIGURE_FORMATS", "axis_label"),
     "tuning.pareto.distributed": ("seed_task", "run_seeds_distributed", "TASK_RETRIES"),
 })
