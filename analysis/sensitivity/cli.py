@@ -143,9 +143,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     values = {p: explicit.get(p, PARAMETERS[p].values(factors)) for p in parameters}
     cycles = args.cycles if args.cycles is not None else (QUICK["cycles"] if quick else None)
     budget = Budget(cycles=cycles, food_sources=args.food_sources)
+    jobs = plan_jobs(parameters, values, seeds, controllers, budget)
     out = check_output_folder(args.out, "--out")
     cache = check_output_folder(args.cache, "--cache") if args.cache else out / "jobs"
-    jobs = plan_jobs(parameters, values, seeds, controllers, budget)
     settings = {"parameters": parameters, "values": values, "seeds": list(seeds),
                 "controllers": controllers, "tuning_arguments": list(budget.arguments()),
                 "cache": str(cache)}

@@ -431,9 +431,15 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
     Raises
     ------
     ValueError
-        An unknown controller, a value given twice for a setting, or a value the
-        tuning settings refuse.
+        An unknown controller, a parameter, controller, seed or value given twice,
+        or a value the tuning settings refuse.
     """
+    for setting, entries in (("parameters", parameters), ("controllers", controllers),
+                             ("seeds", seeds)):
+        try:
+            require_distinct(setting, entries)
+        except ValueError as exc:
+            raise SettingError(str(exc), setting) from None
     for name in parameters:
         try:
             require_distinct(f"values {name}", tuple(float(v) for v in values[name]))

@@ -240,3 +240,8 @@ def test_a_budget_or_factors_the_tuning_refuses_are_refused_when_made():
         PARAMETERS["mu"].values((1.0, 2.0, 1))
     with pytest.raises(ValueError, match=r"^values mu gives 10\.0 twice"):
         plan_jobs(["mu"], {"mu": (10.0, 10.0)}, (0,), ("abcf",), SMALL, code="x", versions={})
+    for args, message in (((["mu", "mu"], {"mu": (10.0,)}, (0,), ("abcf",)), "^parameters gives"),
+                          ((["mu"], {"mu": (10.0,)}, (0,), ("abcf", "abcf")), "^controllers gives"),
+                          ((["mu"], {"mu": (10.0,)}, (1, 1), ("abcf",)), "^seeds gives 1 twice")):
+        with pytest.raises(ValueError, match=message):
+            plan_jobs(*args, SMALL, code="x", versions={})
