@@ -66,6 +66,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         written = write_pages(render_pages(read_summaries(ROOT / DATA_FOLDER)), ROOT)
         print(f"rendered {', '.join(str(w.relative_to(ROOT)) for w in written)}")
         return 0
+    if not str(args.cache).strip():
+        raise ValueError("--cache must not be empty: give a folder (default "
+                         f"{DEFAULT_CACHE})")
     cache = ROOT / args.cache
     data = cache / "quick" / "data" if args.quick else ROOT / DATA_FOLDER
     start = time.perf_counter()

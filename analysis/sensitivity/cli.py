@@ -24,7 +24,7 @@ from model.compute.kernel_option import add_kernel_argument
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.progress import progress_bar
 
-from analysis.options import command_parser
+from analysis.options import command_parser, require_not_empty
 from analysis.sensitivity.files import MANIFEST, write_outputs
 from analysis.sensitivity.run import run_jobs
 from analysis.sensitivity.study import (CONTROLLERS, DEFAULT_FACTORS, PARAMETERS, QUICK, Budget,
@@ -126,6 +126,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
+    require_not_empty(args, "--out", "--cache")
     given = {a.split("=")[0] for a in argv if a.startswith("--")}
     parameters = [p.strip() for p in args.parameters.split(",") if p.strip()]
     unknown = [p for p in parameters if p not in PARAMETERS]

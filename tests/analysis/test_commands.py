@@ -166,6 +166,7 @@ def test_a_config_or_input_that_is_a_pipe_is_refused_not_waited_on(command, tmp_
      "error: --values mu gives 5.0 twice; give each once, got (5.0, 10.0, 5.0)"),
     ("analysis.sensitivity.cli", ["--parameters", "mu,mu"],
      "error: --parameters gives 'mu' twice; give each once, got ('mu', 'mu')"),
+    ("analysis.sensitivity.cli", ["--cache", ""], "error: --cache must not be empty"),
     ("analysis.sensitivity.cli", ["--food-sources", "1"],
      "error: --food-sources must be an integer in [2, 10000], got 1"),
     ("analysis.published.cli", ["--only"], "error: --only: no value given"),
