@@ -34,7 +34,9 @@ from typing import Any, Callable, Mapping, Sequence
 from model.controllers.abcf import ClosedLoopSettings
 from model.parameters import Parameters
 from model.roads.profiles import TRAINING_FREQUENCY
+from model.workbench.errors import SettingError
 from model.workbench.files import jsonable, package_versions
+from model.workbench.validation import require_distinct, require_positive
 from model.workbench.fingerprint import source_fingerprint
 
 from tuning.settings import DEFAULT_BOUNDS, TuningSettings
@@ -100,7 +102,16 @@ class Setting:
         -------
         tuple of float
             The values, in the units of the setting.
+
+        Raises
+        ------
+        SettingError
+            A factor given twice (the same jobs twice), naming ``factors``.
         """
+        try:
+            require_distinct("factors", tuple(float(f) for f in factors))
+        except ValueError as exc:
+            raise SettingError(str(exc), "factors") from None
         return tuple(float(f) * self.nominal for f in factors)
 
     def vary(self, controller: str, value: float, settings: TuningSettings
@@ -177,7 +188,8 @@ PARAMETERS: Mapping[str, Setting] = _settings()
 
 @dataclass(frozen=True)
 class Budget:
-    """What every job of the study changes in the defaults of ``python -m tuning.abc``.
+    """What every job of the study changes in the defaults of ``python -m tuning.abc``, checked
+    against the tuning's limits when made (food sources at least 2, ...).
 
     Attributes
     ----------
@@ -192,6 +204,19 @@ class Budget:
     cycles: int | None = None
     food_sources: int | None = None
     horizon: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.horizon is not None:
+            try:
+                require_positive("horizon", self.horizon, "s")
+            except ValueError as exc:
+                raise SettingError(str(exc), "horizon") from None
+        for name, keyword in (("cycles", "cycles"), ("food_sources", "n_food")):
+            if getattr(self, name) is not None:
+                try:  # the tuning's own rules (tuning.settings), in the budget's words
+                    TuningSettings(**{keyword: getattr(self, name)})
+                except ValueError as exc:
+                    raise SettingError(str(exc).replace(keyword, name, 1), name) from None
 
     def changes(self) -> dict[str, Any]:
         """The :class:`tuning.settings.TuningSettings` keywords of the budget.
@@ -406,8 +431,20 @@ def plan_jobs(parameters: Sequence[str], values: Mapping[str, Sequence[float]],
     Raises
     ------
     ValueError
-        An unknown controller, or a value the tuning settings refuse.
+        An unknown controller, a parameter, controller, seed or value given twice,
+        or a value the tuning settings refuse.
     """
+    for setting, entries in (("parameters", parameters), ("controllers", controllers),
+                             ("seeds", seeds)):
+        try:
+            require_distinct(setting, entries)
+        except ValueError as exc:
+            raise SettingError(str(exc), setting) from None
+    for name in parameters:
+        try:
+            require_distinct(f"values {name}", tuple(float(v) for v in values[name]))
+        except ValueError as exc:
+            raise SettingError(str(exc), "values") from None
     code = code if code is not None else code_fingerprint()
     versions = versions if versions is not None else package_versions()
     jobs = []
