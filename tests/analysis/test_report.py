@@ -21,6 +21,7 @@ from model.workbench.figures import overflowing_text, text_page
 from model.workbench.outputs import verify_file_set
 from model.workbench.signals import Terminated
 from tests.cli import exit_code, message_lines, one_error_line, signal_once_working
+from tests.workers import tasks_in_this_process
 from tuning.results import read_result
 
 QUICK = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
@@ -128,8 +129,9 @@ def seeds_report(tmp_path_factory):
     from tuning.seeds.run import run_seeds
     from tuning.settings import TuningSettings
     folder = tmp_path_factory.mktemp("report_seeds") / "run"
-    run_seeds(folder, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS,
-              processes=2, pdf=False)
+    with tasks_in_this_process():
+        run_seeds(folder, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS,
+                  processes=2, pdf=False)
     out = tmp_path_factory.mktemp("report_seeds_out")
     settings = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=2)
     data = rp.collect_report(out, folder, quick=True, sweep_settings=settings,

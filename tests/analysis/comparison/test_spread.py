@@ -11,6 +11,7 @@ from analysis.compare import main
 from analysis.comparison import (compare, comparison_pages, default_contenders,
                                  seed_count, seeds_spread, spread_table, summary_text)
 from model.workbench.figures import overflowing_text
+from tests.workers import tasks_in_this_process
 from tuning.result_kinds import is_seeds_folder
 from tuning.seeds.run import run_seeds
 from tuning.settings import TuningSettings
@@ -21,8 +22,9 @@ SEEDS = (1, 4)
 @pytest.fixture(scope="module")
 def seeds_folder(tmp_path_factory):
     out = tmp_path_factory.mktemp("seeds") / "run"
-    run_seeds(out, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS, processes=2,
-              pdf=False)
+    with tasks_in_this_process():
+        run_seeds(out, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS,
+                  processes=2, pdf=False)
     return out
 
 

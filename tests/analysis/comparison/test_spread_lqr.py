@@ -14,6 +14,7 @@ from analysis.comparison import (LQR_GROUP, compare, comparison_pages, default_c
                                  seed_contender_names, seeds_groups, seeds_spread,
                                  spread_reduction_figure, spread_table, summary_text)
 from model.workbench.figures import overflowing_text
+from tests.workers import tasks_in_this_process
 from tuning.results import read_lqr_result
 from tuning.seeds.run import run_seeds
 from tuning.settings import TuningSettings
@@ -26,10 +27,12 @@ KEYS = ("cost.J_eq20_m2", "acceleration.seat.wk_rms_m_s2", "displacement.z_s1.pe
 @pytest.fixture(scope="module")
 def folders(tmp_path_factory):
     root = tmp_path_factory.mktemp("seeds")
-    run_seeds(root / "abcf", TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=ABCF_SEEDS,
-              processes=2, pdf=False)
-    run_seeds(root / "lqr", TuningSettings(controller="lqr", mode="joint", n_food=2, cycles=1,
-                                           periods=0.5), seeds=LQR_SEEDS, processes=2, pdf=False)
+    with tasks_in_this_process():
+        run_seeds(root / "abcf", TuningSettings(n_food=2, cycles=1, periods=0.5),
+                  seeds=ABCF_SEEDS, processes=2, pdf=False)
+        run_seeds(root / "lqr", TuningSettings(controller="lqr", mode="joint", n_food=2,
+                                               cycles=1, periods=0.5), seeds=LQR_SEEDS,
+                  processes=2, pdf=False)
     return root / "abcf", root / "lqr"
 
 

@@ -14,6 +14,7 @@ import analysis.sweeps as sw
 from analysis.sweeps import cli
 from analysis.sweeps import (SweepCosts, SweepSettings, SweepsResult, contender_specs,
                              define_sweeps, run_sweeps, seed_groups, seeds_spread)
+from tests.workers import tasks_in_this_process
 from tuning.results import read_result
 from tuning.seeds.run import run_seeds
 from tuning.settings import TuningSettings
@@ -24,8 +25,9 @@ SEEDS = (1, 3, 4)  # with this tiny tuning seed 1 has no rest state (a limit cyc
 @pytest.fixture(scope="module")
 def seeds_folder(tmp_path_factory):
     out = tmp_path_factory.mktemp("sweep_seeds") / "run"
-    run_seeds(out, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS, processes=2,
-              pdf=False)
+    with tasks_in_this_process():
+        run_seeds(out, TuningSettings(n_food=2, cycles=1, periods=0.5), seeds=SEEDS,
+                  processes=2, pdf=False)
     return out
 
 

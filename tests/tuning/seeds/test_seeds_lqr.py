@@ -10,6 +10,7 @@ from scipy.io import loadmat
 
 from model.controllers.abcf import ClosedLoopSettings
 from model.workbench.outputs import write_file_set
+from tests.workers import tasks_in_this_process
 from tuning.abc import main
 from tuning.results import AbcResult, LqrResult, read_lqr_result
 from tuning.seeds.report import seeds_report_pages, seeds_summary_text
@@ -24,7 +25,8 @@ SEEDS = (0, 2)
 @pytest.fixture(scope="module")
 def lqr_seeds(tmp_path_factory):
     out = tmp_path_factory.mktemp("lqr_seeds") / "run"
-    run = run_seeds(out, SMALL, seeds=SEEDS, processes=2, command="test")
+    with tasks_in_this_process():
+        run = run_seeds(out, SMALL, seeds=SEEDS, processes=2, command="test")
     return out, run
 
 
@@ -139,8 +141,9 @@ def test_resume_keeps_finished_lqr_seeds_and_runs_the_others(lqr_seeds, tmp_path
     for name in ("abc_result.json", "abc_manifest.json", "abc_result.mat", "abc_report.pdf"):
         (copy / "seed_2" / name).unlink()  # seed 2 as if killed before its result set
     seen = []
-    again = run_seeds(copy, SMALL, seeds=SEEDS, processes=2, resume=True, command="test",
-                      on_seed=lambda s, how: seen.append((s, how)))
+    with tasks_in_this_process():
+        again = run_seeds(copy, SMALL, seeds=SEEDS, processes=2, resume=True, command="test",
+                          on_seed=lambda s, how: seen.append((s, how)))
     assert again.kept == (0,) and again.ran == (2,)
     assert sorted(seen) == [(0, "kept"), (2, "ran")]
     assert (copy / "seed_0" / "abc_result.json").read_bytes() == kept
@@ -165,8 +168,9 @@ def test_seeds_report_shows_the_weights(lqr_seeds):
 def test_cli_lqr_seeds_writes_the_summary(tmp_path, capsys):
     """``--controller lqr --seeds`` runs every seed and writes the seeds' summary."""
     out = tmp_path / "x"
-    assert main(["--controller", "lqr", "--seeds", "0-1", "--cycles", "1", "--food-sources",
-                 "2", "--horizon", "1.5", "--out", str(out), "--quiet", "--no-pdf"]) == 0
+    with tasks_in_this_process():
+        assert main(["--controller", "lqr", "--seeds", "0-1", "--cycles", "1", "--food-sources",
+                     "2", "--horizon", "1.5", "--out", str(out), "--quiet", "--no-pdf"]) == 0
     printed = capsys.readouterr().out
     assert "Tuned LQR weights" in printed and "Seeds with a result: 0, 1" in printed
     assert read_seeds(out).controller == "lqr"
