@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -52,6 +53,7 @@ from fuzzy.settings import FuzzySettings
 
 __all__ = [
     "FIS_NUM_POINTS",
+    "COMMENT_WIDTH",
     "MAX_FIS_CENTRE",
     "SHOULDER_REACH",
     "END_SETS",
@@ -70,6 +72,10 @@ SHOULDER_REACH: float = 1e300
 END_SETS: tuple[str, ...] = ("trapmf", "trimf")
 """Shapes of NB and PB: saturating shoulders (exact everywhere) or triangles."""
 _HALF = (N_SETS - 1) // 2
+
+COMMENT_WIDTH: int = 100
+"""Longest comment line written (characters): MATLAB's stand-alone C reader of ``.fis`` files
+reads lines into 500-character buffers."""
 
 MAX_FIS_CENTRE = 1e300
 """Largest output centre a ``.fis`` file takes [N] in magnitude: its output range, rounded
@@ -221,6 +227,8 @@ def fis_text(
     name: str = "controller",
     num_points: int = FIS_NUM_POINTS,
     end_sets: str = "trapmf",
+    variable_names: Sequence[str] = ("e", "de", "u"),
+    description: Sequence[str] = (),
 ) -> str:
     """The ``.fis`` file (MATLAB's format, version 2.0) of one controller.
 
@@ -241,6 +249,16 @@ def fis_text(
     end_sets : {"trapmf", "trimf"}
         Shape of NB and PB: saturating shoulders (exact for every input) or
         triangles (exact inside the input range only).
+    variable_names : sequence of 3 str
+        ``Name`` of Input1 (the error), Input2 (its rate) and Output1
+        (letters, digits and ``_``, starting with a letter; ``e``, ``de``,
+        ``u`` by default).
+    description : sequence of str
+        Lines written as ``%`` comments before ``[System]`` (units, sign
+        convention ...), each wrapped at :data:`COMMENT_WIDTH` characters
+        (a word longer than that stays whole): every reader of the format skips them (MATLAB's
+        ``readfis`` lines starting with ``%``, Octave's toolkit and fuzzylab
+        ``%`` and ``#``, :func:`fuzzy.fis_reader.parse_fis`).
 
     Returns
     -------
@@ -251,13 +269,22 @@ def fis_text(
     ------
     ValueError
         For settings the toolbox cannot compute exactly, a wrong number of
-        centres, non-finite centres, non-positive gains or a bad name.
+        centres, non-finite centres, non-positive gains, a bad name or a
+        description line that holds a line break.
     """
     s = settings if settings is not None else FuzzySettings()
     check_exportable(s)
     require_choice("end_sets", end_sets, END_SETS)
-    if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]{0,62}", name):
-        raise ValueError(f"FIS name must be a letter then letters, digits or _, got {name!r}")
+    names = [str(v) for v in variable_names]
+    if len(names) != 3:
+        raise ValueError(f"need 3 variable names (error, rate, output), got {len(names)}")
+    for label, value in zip(("FIS name", "input 1 name", "input 2 name", "output name"),
+                            [name, *names]):
+        if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]{0,62}", value):
+            raise ValueError(f"{label} must be a letter then letters, digits or _, got {value!r}")
+    comments = [str(line) for line in description]
+    if any("\n" in line or "\r" in line for line in comments):
+        raise ValueError("a description line must not hold a line break")
     c = [float(v) for v in centres]
     if len(c) != N_SETS:
         raise ValueError(f"need {N_SETS} centres, got {len(c)}")
@@ -269,13 +296,17 @@ def fis_text(
             raise ValueError(f"{label} must be finite and above {10 / SHOULDER_REACH:g}, got {value}")
     layout = output_layout(c, num_points)
     w = layout.half_width
-    lines = ["[System]", f"Name='{name}'", "Type='mamdani'", "Version=2.0", "NumInputs=2",
+    lines = [f"% {part}" for line in comments
+             for part in (textwrap.wrap(line, COMMENT_WIDTH - 2, break_long_words=False,
+                                        break_on_hyphens=False) or [""])]
+    lines = [line.rstrip() for line in lines] + (["%"] if comments else [])
+    lines += ["[System]", f"Name='{name}'", "Type='mamdani'", "Version=2.0", "NumInputs=2",
              "NumOutputs=1", f"NumRules={N_SETS * N_SETS}", f"AndMethod='{s.and_op}'",
              "OrMethod='max'", "ImpMethod='prod'", "AggMethod='sum'", "DefuzzMethod='centroid'",
              ""]
-    lines += _input_section(1, "e", g[0], end_sets) + [""]
-    lines += _input_section(2, "de", g[1], end_sets) + [""]
-    lines += ["[Output1]", "Name='u'", f"Range={fis_vector(layout.range)}", f"NumMFs={N_SETS}"]
+    lines += _input_section(1, names[0], g[0], end_sets) + [""]
+    lines += _input_section(2, names[1], g[1], end_sets) + [""]
+    lines += ["[Output1]", f"Name='{names[2]}'", f"Range={fis_vector(layout.range)}", f"NumMFs={N_SETS}"]
     lines += [f"MF{k + 1}='{SET_NAMES[k]}':'trimf',{fis_vector([b - w, b, b + w])}"
               for k, b in enumerate(c)]
     lines += ["", "[Rules]"]

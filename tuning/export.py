@@ -34,20 +34,22 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from model.controllers.abcf import (N_CONTROLLERS, ClosedLoopSettings,
+from model.controllers.abcf import (CONTROLLED_POINTS, N_CONTROLLERS, ClosedLoopSettings,
                                     format_centres_table)
+from model.feedback import CONTROLLED_RATES
 from fuzzy.controller import mamdani_bank
 from fuzzy.fis import END_SETS, FIS_NUM_POINTS, MAX_FIS_CENTRE, check_exportable, fis_text
 from fuzzy.fis_reader import MAX_FIS_BYTES, parse_fis
 from model.workbench.cli import ArgumentParser, add_output_argument, flags_in_errors, run_main
 from model.workbench.reading import read_text_file
 from model.workbench.outputs import FolderLock, write_file_set
-from model.workbench.validation import require_choice
+from model.workbench.validation import require_choice, require_int
 
 from tuning.controllers import (COMMAND_SIGNS, JSON_NAME, ControllerSet, controllers_json_bytes,
                                 from_abc_result, read_controllers_json, table3_set)
 
-__all__ = ["FORMATS", "C_NAME", "fis_names", "manifest_name", "fis_files", "c_function",
+__all__ = ["FORMATS", "C_NAME", "README_NAME", "FIS_VARIABLE_NAMES", "fis_names",
+           "fis_description", "readme_text", "manifest_name", "fis_files", "c_function",
            "c_files", "json_files", "export_files", "write_export", "import_fis",
            "load_controllers", "main", "build_parser"]
 
@@ -55,7 +57,17 @@ FORMATS: tuple[str, ...] = ("fis", "c", "json")
 """Export formats."""
 C_NAME = "abcf_controllers"
 """Name of the generated C function and of its source and header files."""
+README_NAME = "README.txt"
+"""The text written beside every format's files (units, signs, ranges, saturation)."""
+FIS_VARIABLE_NAMES: tuple[str, str, str] = ("e_m", "de_m_per_s", "u_N")
+"""``Name`` of a ``.fis`` file's two inputs and output, each with its unit."""
 _MAIN_C = "main.c"
+_QUIET_UNUSED = b"""/* CasADi's generated functions share one signature (arg, res, iw, w, mem): some leave
+ * iw, w or mem unused, so -Wextra's unused-parameter warning is silenced in this file. */
+#if defined(__GNUC__) || defined(__clang__)
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#endif
+"""
 
 
 def fis_names() -> tuple[str, ...]:
@@ -87,10 +99,10 @@ def manifest_name(fmt: str) -> str:
 
 def _members(fmt: str) -> tuple[str, ...]:
     if fmt == "fis":
-        return fis_names()
+        return fis_names() + (README_NAME,)
     if fmt == "c":
-        return (f"{C_NAME}.c", f"{C_NAME}.h", _MAIN_C)
-    return (JSON_NAME,)
+        return (f"{C_NAME}.c", f"{C_NAME}.h", _MAIN_C, README_NAME)
+    return (JSON_NAME, README_NAME)
 
 
 def fis_files(cs: ControllerSet, num_points: int = FIS_NUM_POINTS,
@@ -124,8 +136,140 @@ def fis_files(cs: ControllerSet, num_points: int = FIS_NUM_POINTS,
                              f"cannot be written to a .fis file (at most {MAX_FIS_CENTRE:g} N "
                              f"in magnitude)")
     return {name: fis_text(cs.centres[i], cs.gains[:, i], cs.fuzzy, name=f"abcf_controller_{i + 1}",
-                           num_points=num_points, end_sets=end_sets).encode()
+                           num_points=num_points, end_sets=end_sets,
+                           variable_names=FIS_VARIABLE_NAMES,
+                           description=fis_description(cs, i, num_points, end_sets)).encode()
             for i, name in enumerate(fis_names())}
+
+
+def _command_text(cs: ControllerSet, i: int) -> str:
+    """How controller ``i``'s output reaches its actuator, e.g. ``F_d5 = -u5 [N]``."""
+    sign = "-" if COMMAND_SIGNS[i] < 0 else ""
+    force = f"F_d{i + 1} = {sign}u{i + 1} [N]"
+    if cs.closed_loop.actuator == "valve":
+        return (f"{force}, the valve opening x_v{i + 1} = {cs.closed_loop.valve_gain!r} m/N "
+                f"* F_d{i + 1} [m]")
+    return force
+
+
+def fis_description(cs: ControllerSet, i: int, num_points: int = FIS_NUM_POINTS,
+                    end_sets: str = "trapmf") -> tuple[str, ...]:
+    """The comment lines at the head of controller ``i``'s ``.fis`` file.
+
+    Units, the error's definition, the input ranges (where the inputs
+    saturate), the sign with which the output reaches the actuator and how
+    to evaluate the file so that it computes our controller.
+
+    Parameters
+    ----------
+    cs : ControllerSet
+        The controllers.
+    i : int
+        The controller, 0-based (0..3 the corners above P1..P4, 4 the seat).
+    num_points : int
+        The toolbox's output samples the file is exact for.
+    end_sets : {"trapmf", "trimf"}
+        NB and PB as saturating shoulders or as triangles.
+
+    Returns
+    -------
+    tuple of str
+        One line per entry, without the ``%``.
+    """
+    n = require_int("controller index", i, 0, N_CONTROLLERS - 1)
+    e_name, de_name, u_name = FIS_VARIABLE_NAMES
+    edge_e, edge_de = 1.0 / float(cs.gains[0, n]), 1.0 / float(cs.gains[1, n])
+    where = "the seat, point P5" if n == N_CONTROLLERS - 1 else f"the body above corner P{n + 1}"
+    beyond = ("the same result as the raw input (NB and PB are trapmf shoulders, flat to 1e300)"
+              if end_sets == "trapmf" else
+              "needed: NB and PB are triangles that fall to 0 beyond the Range")
+    return (
+        f"ABCF fuzzy controller {n + 1} of {N_CONTROLLERS} ({where}), "
+        f"from {cs.source or 'python -m tuning.export'}. SI units.",
+        f"Input1 {e_name} = e{n + 1} = 0 - {CONTROLLED_POINTS[n]} [m] (error of the "
+        f"displacement, up positive); Range [{-edge_e!r} {edge_e!r}] m = +-1/g_e, "
+        f"g_e = {float(cs.gains[0, n])!r} 1/m.",
+        f"Input2 {de_name} = de{n + 1} = 0 - {CONTROLLED_RATES[n]} [m/s] (its rate); "
+        f"Range [{-edge_de!r} {edge_de!r}] m/s = +-1/g_de, g_de = {float(cs.gains[1, n])!r} s/m.",
+        f"Output1 {u_name} = u{n + 1} [N]. Sign convention: the actuator command is "
+        f"{_command_text(cs, n)}" + (" (the seat's actuator pushes the seat up for -u5)."
+                                     if COMMAND_SIGNS[n] < 0 else "."),
+        "Input saturation: our controller clips e and de to their Range (NB and PB stay at 1 "
+        "beyond). Clip the inputs to the Range before evalfis (Simulink: a Saturation block); "
+        f"clipping gives {beyond}. MATLAB's evalfis warns beyond the Range "
+        "(evalfisOptions('OutOfRangeInputValueMessage','none') silences it); Octave's "
+        "evalfis refuses such inputs.",
+        f"Exact with {num_points} output samples (evalfisOptions('NumSamplePoints',"
+        f"{num_points})): AndMethod {cs.fuzzy.and_op}, product implication, sum "
+        "aggregation, centroid (eq. 11). README.txt beside this file says more.",
+    )
+
+
+def readme_text(cs: ControllerSet) -> str:
+    """``README.txt``, written beside every format's files: units, signs, ranges, saturation.
+
+    The text depends on the controllers only (not on the format), so the
+    formats of one controller set can share a folder.
+
+    Parameters
+    ----------
+    cs : ControllerSet
+        The controllers.
+
+    Returns
+    -------
+    str
+        The text, lines ending in ``\\n``.
+    """
+    cl = cs.closed_loop
+    rows = []
+    for i in range(N_CONTROLLERS):
+        rows.append(f"  {i + 1}  e{i + 1} = 0 - {CONTROLLED_POINTS[i]:<6} [m]  "
+                    f"+-{1.0 / float(cs.gains[0, i])!r} m, +-{1.0 / float(cs.gains[1, i])!r} m/s"
+                    f"  (g_e {float(cs.gains[0, i])!r} 1/m, g_de {float(cs.gains[1, i])!r} s/m)"
+                    f"  command {_command_text(cs, i)}")
+    centres = "\n".join("  " + f"{i + 1}  " + " ".join(repr(float(v)) for v in cs.centres[i])
+                         for i in range(N_CONTROLLERS))
+    lines = [
+        "ABCF controllers of the full-vehicle active suspension (abcf-suspension)",
+        "=" * 72,
+        f"Source: {cs.source or 'python -m tuning.export'}",
+        f"Inference: AND {cs.fuzzy.and_op}, implication {cs.fuzzy.implication}, defuzzification "
+        f"{cs.fuzzy.defuzz}; actuator reading {cl.actuator!r}"
+        + (f" (valve_gain {cl.valve_gain!r} m/N)" if cl.actuator == "valve" else "") + ".",
+        "",
+        "Units: SI throughout. Inputs e [m] and de [m/s], output u [N], centres c1..c7 [N],",
+        "gains g_e [1/m] and g_de [s/m].",
+        "",
+        "Controller i, its error (up positive), input ranges (where the inputs saturate),",
+        "gains and actuator command:",
+        *rows,
+        "",
+        "Sign convention: e_i = 0 - z_i and de_i = 0 - dz_i/dt; the corner actuators get",
+        "F_d,i = u_i, the seat's F_d,5 = -u_5 (a positive output pushes the controlled mass",
+        "up). The .fis files give u; the C function gives u and command.",
+        "",
+        "Input saturation: each controller clips its inputs to +-1/g (the sets NB and PB",
+        "stay at 1 beyond). In MATLAB/Simulink put a Saturation block (or min/max) on e and",
+        "de with the limits above before the Fuzzy Logic Controller block or evalfis; with",
+        "the default trapmf end sets the result is the same with or without the clip, but",
+        "MATLAB's evalfis warns beyond the range (evalfisOptions(",
+        "'OutOfRangeInputValueMessage','none')) and Octave's evalfis refuses such inputs.",
+        "",
+        "Output centres c1..c7 [N] (NB..PB), controller by controller:",
+        centres,
+        "",
+        "Files (each format has its own manifest export_<format>_manifest.json):",
+        "  controller_1.fis .. controller_5.fis  MATLAB Fuzzy Logic Toolbox files (v2.0):",
+        "      fis = readfis('controller_5.fis'); u5 = evalfis(fis, [e5 de5]);",
+        "      exact for evalfis's 101 output samples (NumSamplePoints).",
+        "  abcf_controllers.c/.h, main.c  C89: abcf_controllers(e[5], de[5]) -> u[5], command[5];",
+        "      gcc -O2 -std=gnu89 -Wall -Wextra -Werror -o abcf main.c abcf_controllers.c -lm",
+        "  controllers.json  every setting needed to rebuild the controllers.",
+        "More (the exactness argument, the independent checks): docs/export.md of",
+        "abcf-suspension.",
+    ]
+    return "\n".join(lines) + "\n"
 
 
 def c_function(cs: ControllerSet) -> ca.Function:
@@ -161,7 +305,7 @@ def _main_source(cs: ControllerSet) -> str:
     unit = "m (valve opening)" if cs.closed_loop.actuator == "valve" else "N (desired force)"
     n = N_CONTROLLERS
     return f"""/* Example use of {C_NAME}.c: the five ABCF fuzzy controllers.
- * Build: gcc -O2 -std=gnu89 -o abcf main.c {C_NAME}.c
+ * Build: gcc -O2 -std=gnu89 -Wall -Wextra -Werror -o abcf main.c {C_NAME}.c -lm
  * Run:   ./abcf                      (an example point)
  *        ./abcf e1 .. e{n} de1 .. de{n}  (errors [m] and rates [m/s])
  * Prints u[i] [N] and command[i] [{unit}], one controller per line.
@@ -229,6 +373,7 @@ def c_files(cs: ControllerSet) -> dict[str, bytes]:
         cg.generate(tmp + "/")
         files = {name: (Path(tmp) / name).read_bytes() for name in (f"{C_NAME}.c",
                                                                       f"{C_NAME}.h")}
+    files[f"{C_NAME}.c"] = _QUIET_UNUSED + files[f"{C_NAME}.c"]
     files[_MAIN_C] = _main_source(cs).encode()
     return files
 
@@ -270,10 +415,12 @@ def export_files(cs: ControllerSet, fmt: str, *, num_points: int = FIS_NUM_POINT
     """
     require_choice("format", fmt, FORMATS)
     if fmt == "fis":
-        return fis_files(cs, num_points, end_sets)
-    if fmt == "c":
-        return c_files(cs)
-    return json_files(cs)
+        files = fis_files(cs, num_points, end_sets)
+    elif fmt == "c":
+        files = c_files(cs)
+    else:
+        files = json_files(cs)
+    return {**files, README_NAME: readme_text(cs).encode()}
 
 
 def write_export(out: str | Path, cs: ControllerSet, fmt: str, *, command: str = "",

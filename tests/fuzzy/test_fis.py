@@ -252,7 +252,9 @@ def test_octave_toolkit_evaluates_the_file_as_our_controller(tmp_path):
     called for those, the same computation without the range check."""
     private = _octave_toolkit()
     gains = (50.0, 5.0)
-    (tmp_path / "c.fis").write_text(fis_text(CENTRES, gains, name="c"))
+    (tmp_path / "c.fis").write_text(fis_text(  # as exported: % comments, units in the names
+        CENTRES, gains, name="c", variable_names=("e_m", "de_m_per_s", "u_N"),
+        description=["units: e [m], de [m/s], u [N]; F_d = u"]))
     points = _grid(gains, n=7, reach=1.5)
     np.savetxt(tmp_path / "in.txt", points, fmt="%.17g")
     script = (f"pkg load fuzzy-logic-toolkit; fis = readfis('c.fis'); x = load('in.txt'); "

@@ -17,8 +17,9 @@ from model.workbench.cli import run_main
 from model.workbench.outputs import verify_file_set
 from tuning.controllers import (COMMAND_SIGNS, ControllerSet, controllers_record, parse_controllers,
                                 read_controllers_json, table3_set)
-from tuning.export import (C_NAME, c_function, fis_names, import_fis, load_controllers, main,
-                           manifest_name, write_export)
+from fuzzy.fis import COMMENT_WIDTH, fis_text
+from tuning.export import (C_NAME, FIS_VARIABLE_NAMES, README_NAME, c_function, fis_names,
+                           import_fis, load_controllers, main, manifest_name, write_export)
 
 RNG = np.random.default_rng(7)
 CENTRES = TABLE3 + RNG.normal(0.0, 20.0, TABLE3.shape)  # unsymmetric, unsorted in places
@@ -51,9 +52,10 @@ def test_generated_c_compiles_and_matches_python(tmp_path, fuzzy):
     cs = ControllerSet(CENTRES, GAINS, ClosedLoopSettings(fuzzy=fuzzy), "test")
     write_export(tmp_path, cs, "c")
     exe = tmp_path / "abcf"
-    subprocess.run(["gcc", "-O2", "-std=gnu89", "-Wall", "-Werror", "-Wno-unused-but-set-variable",
-                    "-o", str(exe), "main.c", f"{C_NAME}.c", "-lm"], cwd=tmp_path, check=True,
-                   capture_output=True)
+    build = subprocess.run(["gcc", "-O2", "-std=gnu89", "-Wall", "-Wextra", "-Werror", "-o",
+                            str(exe), "main.c", f"{C_NAME}.c", "-lm"], cwd=tmp_path,
+                           capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
     out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout
     assert len(out.splitlines()) == 5  # the built-in example point
     f = c_function(cs)
@@ -125,6 +127,36 @@ def test_fis_export_and_import_round_trip(tmp_path):
     verify_file_set(tmp_path, manifest_name("fis"))
     with pytest.raises(ValueError, match="give 1 .fis file"):
         import_fis([tmp_path / n for n in fis_names()[:2]])
+
+
+def test_fis_files_carry_units_signs_ranges_and_a_readme(tmp_path):
+    """Comments and names an Octave-style reader (fuzzylab's port of Octave's readfis) and ours
+    both take; the grammar below the comments is the plain one; README.txt is in each set."""
+    fuzzylab = pytest.importorskip("fuzzylab")
+    cs = table3_set()
+    write_export(tmp_path, cs, "fis")
+    for i, name in enumerate(fis_names()):
+        text = (tmp_path / name).read_text()
+        head = text[:text.index("[System]")].splitlines()
+        assert head and all(line.startswith("%") and len(line) <= COMMENT_WIDTH for line in head)
+        words = " ".join(line.lstrip("% ") for line in head)
+        assert f"F_d{i + 1} = {'-' if i == 4 else ''}u{i + 1} [N]" in words
+        assert "Range [-0.02 0.02] m" in words and "Range [-0.2 0.2] m/s" in words
+        assert "Clip the inputs to the Range" in words
+        fis = fuzzylab.readfis(str(tmp_path / name))
+        assert [v.Name for v in fis.Inputs + fis.Outputs] == list(FIS_VARIABLE_NAMES)
+        assert [list(v.Range) for v in fis.Inputs] == [[-0.02, 0.02], [-0.2, 0.2]]
+        assert text[text.index("[System]"):] == fis_text(  # comments added, nothing else moved
+            cs.centres[i], cs.gains[:, i], cs.fuzzy, name=f"abcf_controller_{i + 1}",
+            variable_names=FIS_VARIABLE_NAMES)
+    back = import_fis([tmp_path / n for n in fis_names()])
+    assert np.array_equal(back.centres, cs.centres)
+    readme = (tmp_path / README_NAME).read_text()
+    assert "F_d,5 = -u_5" in readme and "+-0.02 m, +-0.2 m/s" in readme and "Saturation" in readme
+    verify_file_set(tmp_path, manifest_name("fis"))
+    write_export(tmp_path, cs, "json")  # formats sharing a folder write the same README
+    assert (tmp_path / README_NAME).read_text() == readme
+    verify_file_set(tmp_path, manifest_name("fis"))
 
 
 def test_imported_controller_drives_the_closed_loop(tmp_path):
