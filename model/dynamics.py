@@ -58,6 +58,7 @@ __all__ = [
     "SQRT_FLOOR",
     "ACTUATORS",
     "output_units",
+    "signal_units",
 ]
 
 POSITION_NAMES = ("z_c", "roll", "pitch") + tuple(f"z_us{i}" for i in range(1, N_SUSPENSIONS + 1))
@@ -491,6 +492,35 @@ def output_units(name: str) -> str:
         if name.startswith(prefix):
             return unit
     return ""
+
+
+def signal_units(name: str) -> str:
+    """Unit of a named state, input, disturbance, output or measurement, for files.
+
+    States carry the load pressures in MPa (``p_L1`` .. ``p_L5``, scaled by
+    :data:`PRESSURE_SCALE`); the outputs ``P_L1`` .. ``P_L5`` are in Pa; the
+    torques ``T_x``, ``T_y`` in N m; the rest as :func:`output_units`.
+
+    Parameters
+    ----------
+    name : str
+        A state (``"dz_us3"``, ``"p_L2"``), input (``"F_d1"``), disturbance
+        (``"u_r1"``, ``"T_x"``) or output name.
+
+    Returns
+    -------
+    str
+        Its unit (``"MPa"``, ``"N m"``, ``"m/s"``, ...), ``""`` for an unknown name.
+    """
+    if name.startswith("p_L"):
+        return "MPa"
+    if name in ("T_x", "T_y"):
+        return "N m"
+    if name.startswith("du_r"):
+        return "m/s"
+    if name.startswith("u_r"):
+        return "m"
+    return output_units(name)
 
 
 _UNITS = (

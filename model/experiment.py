@@ -20,7 +20,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from model.compute.compiled import CompileOptions
-from model.dynamics import N_DISTURBANCES, Actuator, build_plant
+from model.dynamics import N_DISTURBANCES, Actuator, build_plant, signal_units
 from model.feedback import corner_feedback
 from model.workbench.errors import SettingError
 from model.workbench.files import csv_bytes, json_bytes, mat_bytes, package_versions
@@ -329,15 +329,41 @@ def _columns(results: dict[str, SimulationResult]) -> dict[str, np.ndarray]:
     return cols
 
 
+def _mat_variables(cols: dict[str, np.ndarray], results: dict[str, SimulationResult],
+                   road: RoadProfile | None) -> dict[str, Any]:
+    """``timeseries.mat``: the CSV's columns, the road and the unit of every variable."""
+    variables: dict[str, Any] = {k.replace(".", "_"): v for k, v in cols.items()}
+    names = {n for res in results.values() for n in res.output_names}
+    units = {"t": "s"}
+    for key in cols:
+        if key == "t":
+            continue
+        base = next((n for n in sorted(names, key=len, reverse=True)
+                     if key == n or key.endswith("_" + n)), key)
+        units[key.replace(".", "_")] = signal_units(base) or "-"
+    if road is not None:
+        variables["road_t"] = np.asarray(road.t, float)
+        units["road_t"] = "s"
+        for i in range(road.height.shape[1]):
+            variables[f"road_u_r{i + 1}"] = np.asarray(road.height[:, i], float)
+            variables[f"road_du_r{i + 1}"] = np.asarray(road.rate[:, i], float)
+            units[f"road_u_r{i + 1}"], units[f"road_du_r{i + 1}"] = "m", "m/s"
+    variables["units"] = units
+    return variables
+
+
 def write_experiment(out: str | Path, summary: dict[str, Any],
                      results: dict[str, SimulationResult], plot_title: str | None = None,
-                     lock: bool = True) -> Path:
+                     lock: bool = True, road: RoadProfile | None = None) -> Path:
     """Write an experiment's files into one result set.
 
     ``result.json``, ``timeseries.csv``, ``timeseries.mat`` and, with a
     ``plot_title``, ``responses.png`` go into the folder ``out``, each file
     atomically, then :data:`MANIFEST` (their sizes and digests) last, so a
-    reader never takes a mixture of two runs for one.
+    reader never takes a mixture of two runs for one. ``timeseries.mat`` holds
+    the columns of the CSV (``.`` in a name becomes ``_``), a struct ``units``
+    (the unit of every variable, SI) and, with a ``road``, ``road_t`` [s],
+    ``road_u_r1`` .. ``road_u_r4`` [m] and ``road_du_r1`` .. ``road_du_r4`` [m/s].
 
     Parameters
     ----------
@@ -352,6 +378,8 @@ def write_experiment(out: str | Path, summary: dict[str, Any],
     lock : bool
         Lock the folder while writing (:class:`model.workbench.outputs.FolderLock`,
         default); pass ``False`` when the caller holds the lock.
+    road : RoadProfile, optional
+        The road of the runs, added to ``timeseries.mat``.
 
     Returns
     -------
@@ -366,11 +394,12 @@ def write_experiment(out: str | Path, summary: dict[str, Any],
     """
     if lock:
         with FolderLock(out):
-            return write_experiment(out, summary, results, plot_title, lock=False)
+            return write_experiment(out, summary, results, plot_title, lock=False,
+                                    road=road)
     out = Path(out)
     cols = _columns(results)
     files = {"result.json": json_bytes(summary), "timeseries.csv": csv_bytes(cols),
-             "timeseries.mat": mat_bytes({k.replace(".", "_"): v for k, v in cols.items()})}
+             "timeseries.mat": mat_bytes(_mat_variables(cols, results, road))}
     if plot_title is not None:
         from model.plots import plot_responses
         fig = plot_responses(results, title=plot_title)

@@ -157,7 +157,7 @@ def _run(args: argparse.Namespace, argv: Sequence[str] | None, params, road: Roa
                 if args.controller == "none" else f"active = linear corner feedback {args.gains}")
         title = (f"{road.name} road: " + " vs ".join(results)
                  + (f"\n{what}" if "active" in results else ""))
-    out = write_experiment(args.out, summary, results, title, lock=False)
+    out = write_experiment(args.out, summary, results, title, lock=False, road=road)
     for line in summary_lines(road, results, timings):
         print(line)
     print(f"wrote {out}/result.json, timeseries.csv, timeseries.mat"

@@ -35,7 +35,8 @@ from model.integrator import Controller
 from tuning.results import read_result
 
 __all__ = ["ControllerSet", "from_abc_result", "table3_set", "controllers_record",
-           "controllers_json_bytes", "parse_controllers", "read_controllers_json",
+           "controllers_json_bytes", "controllers_mat_variables", "parse_controllers",
+           "read_controllers_json", "SIGN_CONVENTION",
            "SCHEMA", "SCHEMA_VERSION", "JSON_NAME", "COMMAND_SIGNS"]
 
 SCHEMA = "abcf-suspension/controllers"
@@ -46,6 +47,12 @@ JSON_NAME = "controllers.json"
 """File name of the neutral form."""
 COMMAND_SIGNS = (1, 1, 1, 1, -1)
 """Actuator command per controller: ``F_d = sign * u`` (the seat's pushes it up, model/controllers/abcf.py)."""
+SIGN_CONVENTION = ("e_i = 0 - z_i [m] and de_i = 0 - dz_i/dt [m/s], z_i up positive (z_s1..z_s4 "
+                   "the body above corners P1..P4, z_us5 the seat); each input saturates at +-1/g; "
+                   "the actuator command is F_d,i = command_sign_i * u_i [N]: F_d,i = u_i at the "
+                   "corners, F_d,5 = -u_5 at the seat (with actuator 'valve' times valve_gain "
+                   "[m/N], the valve opening)")
+"""The sign convention of the five controllers, as the ``.mat`` files state it."""
 MAX_JSON_BYTES = 16 * 1024 ** 2
 """Largest ``controllers.json`` read (ours are about 4 kB)."""
 
@@ -196,6 +203,52 @@ def controllers_record(cs: ControllerSet) -> dict[str, Any]:
              "gain_e": float(cs.gains[0, i]), "gain_de": float(cs.gains[1, i]),
              "command_sign": COMMAND_SIGNS[i]}
             for i in range(N_CONTROLLERS)],
+    }
+
+
+def controllers_mat_variables(cs: ControllerSet) -> dict[str, Any]:
+    """The variables of a ``.mat`` file that rebuild the controllers without another file.
+
+    For :func:`model.workbench.files.mat_bytes` (``abc_result.mat``): every value
+    in SI units, each unit in ``units``.
+
+    Parameters
+    ----------
+    cs : ControllerSet
+        The controllers.
+
+    Returns
+    -------
+    dict
+        ``gains`` (2 x 5: ``g_e`` [1/m], ``g_de`` [s/m]), ``gain_e``, ``gain_de`` (5),
+        ``input_range`` (2 x 5: the saturation limits ``1/g`` [m; m/s]),
+        ``command_sign`` (5), ``controlled_point``, ``controlled_rate`` (cells),
+        ``settings`` (a struct: ``and_op``, ``implication``, ``defuzz``, ``tie_tol``,
+        ``actuator``, ``valve_gain`` [m/N], ``compensation``, ``valve_lag``),
+        ``set_names`` (NB..PB), ``rule_table`` (Table 1, 1-based set indices, rows
+        ``e``, columns ``de``), ``sign_convention`` and ``units`` (a struct).
+    """
+    cl = cs.closed_loop
+    cell = lambda names: np.array(list(names), dtype=object).reshape(-1, 1)  # noqa: E731
+    gains = np.asarray(cs.gains, float)
+    return {
+        "gains": gains, "gain_e": gains[0], "gain_de": gains[1],
+        "input_range": 1.0 / gains,
+        "command_sign": np.asarray(COMMAND_SIGNS, float),
+        "controlled_point": cell(CONTROLLED_POINTS), "controlled_rate": cell(CONTROLLED_RATES),
+        "settings": {"and_op": cl.fuzzy.and_op, "implication": cl.fuzzy.implication,
+                     "defuzz": cl.fuzzy.defuzz, "tie_tol": float(cl.fuzzy.tie_tol),
+                     "actuator": cl.actuator, "valve_gain": float(cl.valve_gain),
+                     "compensation": float(cl.compensation), "valve_lag": float(cl.valve_lag)},
+        "set_names": cell(SET_NAMES),
+        "rule_table": np.asarray(RULE_TABLE, float) + 1.0,
+        "sign_convention": SIGN_CONVENTION,
+        "units": {"centres": "N (rows c1..c7, columns controllers 1..5)",
+                  "gains": "1/m (row 1, g_e); s/m (row 2, g_de)", "gain_e": "1/m",
+                  "gain_de": "s/m", "input_range": "m (row 1, e); m/s (row 2, de)",
+                  "e": "m", "de": "m/s", "u": "N", "valve_gain": "m/N",
+                  "passive_ise": "m^2 s (integral of z_i^2)", "tuned_ise": "m^2 s",
+                  "history": "the objective's cost (column 1), per cycle"},
     }
 
 

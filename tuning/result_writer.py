@@ -17,9 +17,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from model.controllers.abcf import CONTROLLED_POINTS, N_CENTRES, N_CONTROLLERS
+from model.controllers.lqr import PLANT_STATE_NAMES, gain_on_plant_states
+from model.dynamics import signal_units
 from model.workbench.files import csv_bytes, jsonable, mat_bytes, package_versions
 from model.workbench.outputs import write_file_set
 
+from tuning.controllers import ControllerSet, controllers_mat_variables
 from tuning.results import (CENTRES_CSV_NAME, MANIFEST_NAME, REPORT_NAME, RESULT_MAT_NAME,
                             RESULT_NAME, RESULT_SET, SCHEMA, SCHEMA_VERSION, STATUS_OK)
 
@@ -111,6 +114,40 @@ def _lqr_entries(job: "TuningJob", ok: bool) -> dict[str, Any]:
     }
 
 
+def _settings_json(record: dict[str, Any]) -> str:
+    """The run's settings as the JSON text of ``abc_result.json``'s ``settings``."""
+    return json.dumps(jsonable(record["settings"]), allow_nan=False)
+
+
+def _lqr_mat(job: "TuningJob", record: dict[str, Any]) -> dict[str, Any]:
+    """The LQR's ``.mat`` variables beside ``K``: state names and units, the gain in the linear
+    model's state order, the force bound, the law and the settings."""
+    cell = lambda names: np.array(list(names), dtype=object).reshape(-1, 1)  # noqa: E731
+    names = list(record["lqr_state_names"])
+    bound = float(record["force_bound_N"])
+    max_force = float(job.parameters.hydraulics.max_force)
+    return {
+        "K_state_names": cell(names),
+        "K_state_units": cell(signal_units(n) for n in names),
+        "K_input_names": cell(f"F_d{i + 1}" for i in range(N_CONTROLLERS)),
+        "K_linear": gain_on_plant_states(np.asarray(job.result.gain, float), names),
+        "linear_state_names": cell(PLANT_STATE_NAMES),
+        "linear_state_units": cell(signal_units(n) for n in PLANT_STATE_NAMES),
+        "force_bound_N": bound, "max_force_N": max_force,
+        "law": ("F_d = min(max(-K x, -F_max), F_max) [N], F_max = min(force_bound_N, "
+                "max_force_N), x the states K_state_names (units K_state_units; tyre_defl_i = "
+                "z_us_i - u_r_i, v_us_i = dz_us_i; pressures p_L in MPa); on a flat road "
+                "F_d = -K_linear x_lin with x_lin the linear model's states "
+                "(linear_state_names, python -m analysis.linearize), so the closed loop is "
+                "A - B*K_linear"),
+        "sign_convention": ("F_d,i is the desired force of actuator i [N]; a positive force "
+                            "pushes the body up and the wheel (or the seat) down "
+                            "(docs/model.md); the LQR commands all five directly, with no "
+                            "sign flip at the seat"),
+        "settings_json": _settings_json(record),
+    }
+
+
 def _centres_by_controller(centres: np.ndarray) -> dict[str, dict[str, float]]:
     """(5, 7) centres [N] as ``{"controller_i": {"ck": value}}``."""
     return {f"controller_{i + 1}": {f"c{k + 1}": float(centres[i, k]) for k in range(N_CENTRES)}
@@ -171,15 +208,20 @@ def write_result_files(out: str | Path, job: "TuningJob", command: str = "",
                                              "history": result.history,
                                              "best_per_cycle": result.best_per_cycle,
                                              "passive_ise": result.passive_ise,
-                                             "tuned_ise": result.ise})
+                                             "tuned_ise": result.ise,
+                                             **_lqr_mat(job, record)})
         if report is not None:
             files[REPORT_NAME] = report
     elif record["status"] == STATUS_OK:
         files[CENTRES_CSV_NAME] = _centres_csv(result.centres)
+        cs = ControllerSet(result.centres, job.settings.closed_loop.gains(),
+                           job.settings.closed_loop)
         files[RESULT_MAT_NAME] = mat_bytes({"centres": result.centres.T,
                                              "history": result.history,
                                              "passive_ise": result.passive_ise,
-                                             "tuned_ise": result.ise})
+                                             "tuned_ise": result.ise,
+                                             **controllers_mat_variables(cs),
+                                             "settings_json": _settings_json(record)})
         if report is not None:
             files[REPORT_NAME] = report
     info = {"command": command, "seed": job.settings.seed, "status": record["status"],

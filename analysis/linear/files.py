@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
-from model.dynamics import Plant
+from model.dynamics import Plant, signal_units
 from model.parameters import Parameters
 from model.workbench.files import atomic_write_bytes, json_bytes, mat_bytes
 from model.workbench.reading import read_json_file
@@ -76,7 +76,10 @@ def write_linear_system(sys: control.StateSpace, path: str | Path, format: str |
     ``.mat`` holds plain double matrices ``A, B, C, D`` and column cell
     arrays of char ``StateName``, ``InputName``, ``OutputName``, so that in
     MATLAB ``ss(A, B, C, D, 'StateName', StateName, 'InputName', InputName,
-    'OutputName', OutputName)`` takes them as they are.
+    'OutputName', OutputName)`` takes them as they are, and the units of each
+    signal in ``StateUnit``, ``InputUnit``, ``OutputUnit`` (``ss`` takes them as
+    ``'StateUnit', StateUnit, ...``): SI, except the load pressures, MPa as
+    states ``p_L`` and Pa as outputs ``P_L`` (:func:`model.dynamics.signal_units`).
     """
     path = Path(path)
     return atomic_write_bytes(path, linear_system_bytes(sys, format or path.suffix.lstrip("."),
@@ -113,6 +116,9 @@ def linear_system_bytes(sys: control.StateSpace, format: str,
                           "StateName": cell(data["state_names"]),
                           "InputName": cell(data["input_names"]),
                           "OutputName": cell(data["output_names"]),
+                          "StateUnit": cell(signal_units(n) for n in data["state_names"]),
+                          "InputUnit": cell(signal_units(n) for n in data["input_names"]),
+                          "OutputUnit": cell(signal_units(n) for n in data["output_names"]),
                           "Name": data["name"], "metadata": meta})
     buf = io.BytesIO()
     np.savez(buf, A=data["A"], B=data["B"], C=data["C"], D=data["D"],

@@ -11,8 +11,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "CONTROLLED_POINTS", "N_CENTRES", "N_CONTROLLERS", "N_THETA", "TABLE3",
         "ClosedLoopSettings", "abcf_controller", "format_centres_table", "pack_theta"),
     "model.controllers.lqr": (
-        "DEFAULT_FORCE_BOUND", "DESIGN_MODELS", "LQRDesign", "LQRDesigner",
+        "DEFAULT_FORCE_BOUND", "DESIGN_MODELS", "LQRDesign", "LQRDesigner", "PLANT_STATE_NAMES",
         "closed_loop_poles", "design_lqr", "design_model", "design_summary",
-        "is_stable", "lqr_controller", "weight_matrices"),
+        "gain_on_plant_states", "is_stable", "lqr_controller", "weight_matrices"),
     "model.controllers.lqr_weights": ("INF", "LQRWeights", "N_CORNERS"),
 })

@@ -44,7 +44,7 @@ from typing import TYPE_CHECKING, Any, Literal, Mapping
 import casadi as ca
 import numpy as np
 
-from model.dynamics import PRESSURE_SCALE, build_plant
+from model.dynamics import POSITION_NAMES, PRESSURE_SCALE, build_plant
 from model.feedback import N_CONTROLLED
 from model.integrator import Controller
 from model.linear import LinearModel, linearize
@@ -67,6 +67,8 @@ __all__ = [
     "LQRDesigner",
     "is_stable",
     "DEFAULT_FORCE_BOUND",
+    "PLANT_STATE_NAMES",
+    "gain_on_plant_states",
 ]
 
 DESIGN_MODELS = ("reduced", "full")
@@ -77,6 +79,10 @@ _MECH_MEAS = ("z_c", "roll", "pitch", "tyre_defl1", "tyre_defl2", "tyre_defl3", 
               "z_us5", "dz_c", "droll", "dpitch", "v_us1", "v_us2", "v_us3", "v_us4", "v_us5")
 """Measurements that give the 16 mechanical LQR states, in plant-state order."""
 _PRESSURE = tuple(f"p_L{i}" for i in range(1, N_CONTROLLED + 1))
+PLANT_STATE_NAMES = (POSITION_NAMES + tuple("d" + n for n in POSITION_NAMES) + _PRESSURE)
+"""States of the force plant ``build_plant(True, "force")`` in its order, as its linear models
+name them (``python -m analysis.linearize``): the LQR's states are these, in this order, read
+under other names (:func:`gain_on_plant_states`)."""
 DEFAULT_FORCE_BOUND = 500.0
 """Largest commanded force [N] of a controller in the comparisons and of the tuned LQR: the
 ABCF's output-centre bound (docs/tuning.md; ``tuning.settings.DEFAULT_BOUNDS`` is built from it),
@@ -480,6 +486,48 @@ def lqr_controller(design: LQRDesign, name: str = "lqr",
     u = ca.fmin(ca.fmax(u, -F_max), F_max)
     return Controller(ca.Function(name, [m, th], [u], ["m", "theta"], ["F_d"]),
                       theta=tuple(float(v) for v in design.K.ravel()), name=name)
+
+
+def gain_on_plant_states(K: np.ndarray, state_names: tuple[str, ...] | list[str]
+                         ) -> np.ndarray:
+    """An LQR gain on the force plant's states, in :data:`PLANT_STATE_NAMES` order.
+
+    The LQR reads its states from the plant's measurements (module notes):
+    ``tyre_defl_i = z_us,i - u_r,i`` stands for the wheel heave ``z_us,i``
+    and ``v_us,i`` for ``dz_us,i``; the other names are the plant's. On a
+    flat road (``u_r = 0``) the law is ``F_d = -K_plant x`` with ``x`` the
+    plant's state, so ``A - B K_plant`` of the plant's linear model (same
+    state order) is the closed loop whose poles :func:`closed_loop_poles`
+    reports. States the gain does not use (the pressures of a reduced
+    design) get zero columns.
+
+    Parameters
+    ----------
+    K : ndarray, shape (5, n)
+        The gain [N per state unit] on ``state_names``.
+    state_names : sequence of str
+        Its states (:attr:`LQRDesign.state_names`).
+
+    Returns
+    -------
+    ndarray, shape (5, 21)
+        ``K_plant`` [N per state unit: m, rad, m/s, rad/s, MPa].
+
+    Raises
+    ------
+    ValueError
+        For a state name that is not one of the LQR's.
+    """
+    K = np.asarray(K, float)
+    names = list(state_names)
+    lqr_names = _MECH_MEAS + _PRESSURE
+    unknown = [s for s in names if s not in lqr_names]
+    if unknown or K.ndim != 2 or K.shape[1] != len(names):
+        raise ValueError(f"gain of shape {K.shape} on states {names}: expected one column per "
+                         f"state of {', '.join(lqr_names)}")
+    out = np.zeros((K.shape[0], len(PLANT_STATE_NAMES)))
+    out[:, [lqr_names.index(s) for s in names]] = K
+    return out
 
 
 def closed_loop_poles(design: LQRDesign, parameters: Parameters | None = None,

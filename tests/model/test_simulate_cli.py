@@ -37,6 +37,14 @@ def test_writes_result_files(tmp_path, capsys):
     assert header[0] == "t" and "passive_z_s1" in header and "active_F1" in header
     mat = loadmat(out / "timeseries.mat")
     assert mat["passive_z_s1"].shape[0] == len((out / "timeseries.csv").read_text().splitlines()) - 1
+    # the road beside the responses, and the unit of every variable (SI: P_L in Pa)
+    assert np.array_equal(mat["road_t"].ravel(), mat["t"].ravel())
+    assert mat["road_u_r1"].shape == mat["t"].shape and np.max(np.abs(mat["road_u_r1"])) > 0.005
+    units = {k: str(mat["units"][k][0, 0][0]) for k in mat["units"].dtype.names}
+    assert set(units) >= {k for k in mat if not k.startswith("__") and k != "units"}
+    assert (units["t"], units["passive_z_s1"], units["active_F1"], units["road_du_r2"]) == (
+        "s", "m", "N", "m/s")
+    assert units["active_P_L1"] == "Pa" and units["passive_acc_roll"] == "rad/s^2"
     assert (out / "responses.png").stat().st_size > 10_000
     assert "z_s1" in capsys.readouterr().out
 

@@ -158,6 +158,7 @@ def test_cli_end_to_end_tiny_budget(tmp_path, capsys):
     w = LQRWeights(**r.weights)
     assert np.log10(w.heave) == pytest.approx(r.data["lqr_log10_weights"]["heave"], rel=1e-12)
     assert (out / "abc_report.pdf").stat().st_size > 10_000
+    _check_lqr_mat(out / "abc_result.mat", r, tmp_path / "linear")
     with pytest.raises(ValueError, match="read it with tuning.results.read_lqr_result"):
         read_result(out / "abc_result.json")
     # resume of the finished run: the same result
@@ -165,6 +166,37 @@ def test_cli_end_to_end_tiny_budget(tmp_path, capsys):
                  "--horizon", "1.5", "--out", str(out), "--quiet", "--force-bound", "400",
                  "--resume", "--no-pdf"]) == 0
     assert read_lqr_result(out / "abc_result.json").weights == r.weights
+
+
+def _cells(a) -> list[str]:
+    return [str(v[0]) for v in np.asarray(a).ravel()]
+
+
+def _check_lqr_mat(path, r, linear_dir):
+    """abc_result.mat alone with the linear model's .mat gives A - B K: its eigenvalues are the
+    closed loop the LQR code reports (model.controllers.lqr.closed_loop_poles)."""
+    from scipy.io import loadmat
+    from analysis.linear.files import export_linear_system
+    from model.dynamics import build_plant
+    from model.parameters import Parameters
+    mat = loadmat(path)
+    assert _cells(mat["K_state_names"]) == list(r.data["lqr_state_names"])
+    assert _cells(mat["K_state_units"])[:4] == ["m", "rad", "rad", "m"]
+    assert float(mat["force_bound_N"][0, 0]) == 400.0 and "A - B*K_linear" in str(mat["law"][0])
+    assert np.array_equal(mat["K"], np.asarray(r.gain, float))
+    _, lin_path = export_linear_system(build_plant(True, "force"), Parameters(), linear_dir, "mat")
+    lin = loadmat(lin_path)
+    assert _cells(lin["StateName"]) == _cells(mat["linear_state_names"])
+    assert _cells(lin["StateUnit"])[-1] == "MPa" and "Pa" in _cells(lin["OutputUnit"])
+    inputs = _cells(lin["InputName"])
+    B = lin["B"][:, [inputs.index(f"F_d{i}") for i in range(1, 6)]]
+    poles = np.linalg.eigvals(lin["A"] - B @ mat["K_linear"])
+    design = design_lqr(weights=LQRWeights(**r.weights), model=r.design_model)
+    np.testing.assert_allclose(design.K, mat["K"], rtol=1e-12, atol=0)
+    expected = closed_loop_poles(design)
+    got = poles[np.lexsort((poles.imag, np.abs(poles)))]
+    assert np.all(expected.real < 0)
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9)
 
 
 def test_cli_refuses_abcf_options_with_lqr(tmp_path):

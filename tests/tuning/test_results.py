@@ -33,6 +33,36 @@ def test_written_file_reads_back(job, tmp_path):
     assert r.table3["outputs"]["z_s1"]["ise"] == job.table3["outputs"]["z_s1"]["ise"]
 
 
+def test_mat_file_rebuilds_the_controllers_alone(job, tmp_path):
+    """abc_result.mat holds centres, gains, input ranges, settings and the sign convention:
+    the closed loop's parameter vector is rebuilt from it alone (scipy.io.loadmat)."""
+    from scipy.io import loadmat
+    from fuzzy import FuzzySettings
+    from model.controllers.abcf import ClosedLoopSettings, pack_theta
+    write_result_files(tmp_path, job, "test")
+    mat = loadmat(tmp_path / "abc_result.mat")
+    assert mat["centres"].shape == (7, 5) and mat["gains"].shape == (2, 5)
+    np.testing.assert_array_equal(mat["input_range"], [[0.02] * 5, [0.2] * 5])
+    assert mat["command_sign"].ravel().tolist() == [1, 1, 1, 1, -1]
+    assert [str(v[0]) for v in mat["controlled_point"].ravel()] == ["z_s1", "z_s2", "z_s3",
+                                                                    "z_s4", "z_us5"]
+    assert "F_d,5 = -u_5" in str(mat["sign_convention"][0])
+    st = {k: mat["settings"][k][0, 0].ravel()[0] for k in mat["settings"].dtype.names}
+    settings = ClosedLoopSettings(
+        fuzzy=FuzzySettings(str(st["and_op"]), str(st["implication"]), str(st["defuzz"]),
+                            float(st["tie_tol"])),
+        actuator=str(st["actuator"]), gain_e=float(mat["gain_e"][0, 0]),
+        gain_de=float(mat["gain_de"][0, 0]), valve_gain=float(st["valve_gain"]),
+        compensation=bool(st["compensation"]), valve_lag=bool(st["valve_lag"]))
+    assert settings == job.settings.closed_loop
+    np.testing.assert_array_equal(pack_theta(mat["centres"].T, mat["gains"]),
+                                  pack_theta(job.result.centres, settings.gains()))
+    written = json.loads((tmp_path / "abc_result.json").read_text())
+    assert json.loads(str(mat["settings_json"][0])) == written["settings"]
+    units = {k: str(mat["units"][k][0, 0][0]) for k in mat["units"].dtype.names}
+    assert units["gain_e"] == "1/m" and units["centres"].startswith("N")
+
+
 def test_record_keeps_every_entry_of_the_earlier_layout(job):
     record = result_record(job)
     earlier = ["command", "centres", "centres_table3_layout", "history_best_cost", "objective",
