@@ -281,7 +281,8 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
                    resume: Mapping[int, bool], pdf: bool, command: str,
                    compile: CompileOptions | None,
                    folder_name: Callable[[int], str],
-                   on_seed: Callable[[int, str], None] | None = None) -> None:
+                   on_seed: Callable[[int, str], None] | None = None,
+                   timeout: float = SCHEDULER_TIMEOUT) -> None:
     """Run the seeds ``todo`` on ``client``'s cluster, writing each seed's folder as it ends.
 
     Parameters
@@ -310,6 +311,8 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
         ``folder_name(seed)``: the seed's folder in ``out``.
     on_seed : callable, optional
         ``on_seed(seed, status)``, called as each seed's folder is written.
+    timeout : float
+        Longest time the cluster may be without a worker [s] (:func:`model.workbench.dask.run_tasks`).
 
     Raises
     ------
@@ -331,4 +334,5 @@ def run_on_cluster(client: Any, out: Path, settings: TuningSettings, parameters:
             on_seed(s, got["status"])
 
     run_tasks(client, tasks, write, what=lambda s: f"seed {s}",
-              kept="finished seeds are kept: continue with resume=True", retries=TASK_RETRIES)
+              kept="finished seeds are kept: continue with resume=True", retries=TASK_RETRIES,
+              timeout=timeout)

@@ -232,7 +232,8 @@ def _run_on_cluster(todo: Sequence[Experiment], commands: Callable[[Experiment],
             ready = [e for e in left if not any(n in {x.name for x in left} for n in e.needs)]
             run_tasks(client, [(e, run_commands, (commands(e), str(ROOT))) for e in ready],
                       lambda e, wall: finish(e, wall), what=lambda e: f"experiment {e.name}",
-                      kept="finished experiments are kept and read back when run again")
+                      kept="finished experiments are kept and read back when run again",
+                      timeout=wait)
             left = [e for e in left if e not in ready]
     finally:
         if owned:

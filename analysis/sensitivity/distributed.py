@@ -170,7 +170,7 @@ def run_on_cluster(jobs: Sequence[Job], cache_dir: Path, scheduler: Any, *,
             progress(done, total)
         run_tasks(client, [(job, job_task, (job, _checkpoints(cache_dir / job.key), kernel))
                            for job in jobs],
-                  write, on_error=failed, retries=TASK_RETRIES,
+                  write, on_error=failed, retries=TASK_RETRIES, timeout=timeout,
                   progress=None if not progress else lambda n, _: progress(done + n, total))
     finally:
         if own:

@@ -208,7 +208,8 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
             return f"sweep {sweep.name}, {contender.name}, points {idx[0]}..{idx[-1]}"
 
         run_tasks(client, parts_of, part_done, what=what,
-                  kept="the sweeps finished before are kept in the cache, when one is used")
+                  kept="the sweeps finished before are kept in the cache, when one is used",
+                  timeout=timeout)
     finally:
         if own:
             client.close()

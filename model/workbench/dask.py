@@ -23,6 +23,7 @@ import argparse
 import math
 import socket
 import struct
+import sys
 import time
 from typing import Any, Callable, Iterable, Sequence
 
@@ -274,21 +275,45 @@ def task_failure(exc: BaseException) -> str:
     return f"the run on the Dask cluster failed ({type(exc).__name__}: {first})"
 
 
+_POLL = 0.5
+"""Seconds between two looks at the cluster's workers while tasks run [s]."""
+
+
+def _report_to_stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def _workers(client: Any) -> set[str] | None:
+    """The addresses of the cluster's workers, ``None`` when the scheduler cannot be asked."""
+    try:
+        return set(client.nthreads())
+    except Exception:  # the scheduler gone, a client without the call: nothing to watch
+        return None
+
+
 def run_tasks(client: Any, tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any]]],
               on_result: Callable[[Any, Any], None], *,
               what: Callable[[Any], str] = str,
               kept: str = "finished runs are kept: continue with resume=True",
               on_error: Callable[[Any, Exception], None] | None = None,
               progress: Callable[[int, int], None] | None = None,
-              retries: int = 0) -> None:
+              retries: int = 0, timeout: float = SCHEDULER_TIMEOUT,
+              report: Callable[[str], None] | None = None) -> None:
     """Submit ``tasks`` to ``client``'s cluster and hand over each result as its task ends.
 
     Each task is submitted as ``function(*args)`` (``pure=False``: every task
-    runs, even with equal arguments), then the results are taken in the order
-    the tasks finish (``distributed.as_completed``). Whatever ends the wait
-    early (an error, ``KeyboardInterrupt``, SIGTERM as
-    :class:`model.workbench.signals.Terminated`) cancels the tasks not yet
-    finished; the results already handed over are the caller's to keep.
+    runs, even with equal arguments), then the results are taken as the tasks
+    finish (those found finished together in the order of ``tasks``). Whatever
+    ends the wait early (an error, ``KeyboardInterrupt``, SIGTERM as
+    :class:`model.workbench.signals.Terminated`, every worker gone) cancels the
+    tasks not yet finished; the results already handed over are the caller's
+    to keep.
+
+    While tasks run, the cluster's workers are looked at every
+    :data:`_POLL` seconds: a worker that leaves is reported in one line (the
+    scheduler runs its tasks again on the others), and when none is left and
+    none joins within ``timeout`` seconds the run stops with a one-line error
+    saying how many tasks finished (instead of waiting for ever).
 
     Parameters
     ----------
@@ -314,40 +339,86 @@ def run_tasks(client: Any, tasks: Iterable[tuple[Any, Callable[..., Any], Sequen
         ``on_error``, counting this call's tasks.
     retries : int
         Times a failed task is submitted again (a worker died ...).
+    timeout : float
+        Longest time the cluster may be without a worker while tasks remain [s]
+        (``--scheduler-timeout``, the wait for a first worker of :func:`wait_for_a_worker`).
+    report : callable, optional
+        ``report(line)`` for a worker that leaves or joins (default: the line
+        on standard error).
 
     Raises
     ------
     ValueError
         Without ``on_error``: a task raising ValueError (``what(label): message``)
         or failing otherwise (``what(label): the run on the Dask cluster failed
-        (TYPE: message); kept``), one line.
+        (TYPE: message); kept``), one line. With or without it: every worker
+        gone for ``timeout`` seconds (``every Dask worker left ...: N of M tasks
+        finished; kept``).
     KeyboardInterrupt
         The unfinished tasks are cancelled.
     """
     distributed = require_distributed()
+    say = report or _report_to_stderr
     futures: dict[Any, Any] = {}
     try:
         for label, function, args in tasks:
             futures[client.submit(function, *args, pure=False, retries=retries)] = label
-        total = len(futures)
-        for finished, fut in enumerate(distributed.as_completed(list(futures)), 1):
-            label = futures[fut]
+        order = {fut: k for k, fut in enumerate(futures)}
+        total, finished = len(futures), 0
+        pending = set(futures)
+        known = _workers(client)
+        alone_since: float | None = None
+        looked = time.monotonic()
+        while pending:
             try:
-                got = fut.result()
-            except KeyboardInterrupt:
-                raise
-            except Exception as exc:  # KilledWorker, a worker out of memory ...
-                if on_error is not None:
-                    on_error(label, exc)
-                elif isinstance(exc, ValueError):
-                    raise prefixed(exc, f"{what(label)}: ") from None
+                done, pending = distributed.wait(list(pending), timeout=_POLL,
+                                                 return_when="FIRST_COMPLETED")
+                pending = set(pending)
+            except TimeoutError:
+                done = set()
+            for fut in sorted(done, key=order.__getitem__):
+                label = futures[fut]
+                try:
+                    got = fut.result()
+                except KeyboardInterrupt:
+                    raise
+                except Exception as exc:  # KilledWorker, a worker out of memory ...
+                    if on_error is not None:
+                        on_error(label, exc)
+                    elif isinstance(exc, ValueError):
+                        raise prefixed(exc, f"{what(label)}: ") from None
+                    else:
+                        raise SettingError(f"{what(label)}: {task_failure(exc)}; {kept}",
+                                           "resume") from None
                 else:
-                    raise SettingError(f"{what(label)}: {task_failure(exc)}; {kept}",
-                                       "resume") from None
-            else:
-                on_result(label, got)
-            if progress is not None:
-                progress(finished, total)
+                    on_result(label, got)
+                finished += 1
+                if progress is not None:
+                    progress(finished, total)
+            if not pending or known is None or time.monotonic() - looked < _POLL:
+                continue
+            looked = time.monotonic()
+            now = _workers(client)
+            if now is None:
+                continue
+            left = len(now)
+            for worker in sorted(known - now):
+                say(f"Dask worker {worker} left the cluster ({left} left); its unfinished "
+                    f"tasks run again on the others" if left else
+                    f"Dask worker {worker} left the cluster, the last one")
+            for worker in sorted(now - known):
+                say(f"Dask worker {worker} joined the cluster ({left} now)")
+            known = now
+            if now:
+                alone_since = None
+            elif alone_since is None:
+                alone_since = looked
+                say(f"no Dask worker is left: waiting up to {timeout:g} s for one to join "
+                    f"({finished} of {total} tasks finished)")
+            elif looked - alone_since >= timeout:
+                raise SettingError(f"every Dask worker left the cluster and none joined within "
+                                   f"{timeout:g} s: {finished} of {total} tasks finished; {kept}",
+                                   "resume")
     finally:
         client.cancel([f for f in futures if not f.done()])
 

@@ -127,7 +127,7 @@ def run_seeds_distributed(scheduler: Any, runs: Sequence[ParetoSettings], out: s
                 on_seed(got["result"])
 
         run_tasks(client, tasks, write, what=lambda s: f"seed {s}",
-                  kept="finished seeds are kept", retries=TASK_RETRIES)
+                  kept="finished seeds are kept", retries=TASK_RETRIES, timeout=timeout)
         return [done[s] for s in seeds]
     finally:
         if owned:

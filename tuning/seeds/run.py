@@ -217,14 +217,14 @@ def run_seeds(out: str | Path, settings: TuningSettings | None = None,
     try:
         return _run_seeds_locked(out, settings, parameters, seeds, int(processes), resume, pdf,
                                  command, compile, on_cycle, on_seed,
-                                 cluster[0] if cluster else None, t0)
+                                 cluster[0] if cluster else None, t0, scheduler_timeout)
     finally:
         if cluster is not None and cluster[1]:
             cluster[0].close()
 
 
 def _run_seeds_locked(out, settings, parameters, seeds, processes, resume, pdf, command, compile,
-                      on_cycle, on_seed, client, t0) -> SeedsRun:
+                      on_cycle, on_seed, client, t0, timeout=None) -> SeedsRun:
     with FolderLock(out):
         status = {s: (seed_status(out / seed_folder_name(s), settings, parameters, s)
                       if resume else "empty") for s in seeds}
@@ -235,7 +235,7 @@ def _run_seeds_locked(out, settings, parameters, seeds, processes, resume, pdf, 
                 on_seed(s, "kept")
         if todo and client is not None:
             _run_on_cluster(client, out, settings, parameters, todo, status, pdf, command,
-                            compile, on_seed)
+                            compile, on_seed, timeout)
         elif todo:
             _run_parallel(out, settings, parameters, todo, status, min(int(processes), len(todo)),
                           pdf, command, compile, on_cycle, on_seed)
@@ -245,7 +245,7 @@ def _run_seeds_locked(out, settings, parameters, seeds, processes, resume, pdf, 
 
 
 def _run_on_cluster(client, out, settings, parameters, todo, status, pdf, command, compile,
-                    on_seed) -> None:
+                    on_seed, timeout=None) -> None:
     from tuning.distributed import run_on_cluster
 
     checkpoints = {s: {p.name: p.read_bytes()
@@ -259,7 +259,8 @@ def _run_on_cluster(client, out, settings, parameters, todo, status, pdf, comman
 
     run_on_cluster(client, out, settings, parameters, todo, checkpoints,
                    {s: status[s] == "checkpoint" for s in todo}, pdf, command, compile,
-                   seed_folder_name, done)
+                   seed_folder_name, done,
+                   **({} if timeout is None else {"timeout": float(timeout)}))
 
 
 def _run_parallel(out, settings, parameters, todo, status, n_proc, pdf, command, compile,

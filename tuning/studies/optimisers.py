@@ -263,7 +263,7 @@ def _run_on_cluster(settings: TuningSettings, pairs: Sequence[tuple[str, int]],
                 progress(*pair)
 
         run_tasks(client, tasks, keep, what=lambda p: f"{p[0]} seed {p[1]}",
-                  kept="nothing was written: rerun", retries=TASK_RETRIES)
+                  kept="nothing was written: rerun", retries=TASK_RETRIES, timeout=timeout)
     finally:
         if own:
             client.close()

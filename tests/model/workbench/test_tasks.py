@@ -4,8 +4,10 @@
 from __future__ import annotations
 
 import io
+import re
 import sys
 import threading
+import time
 
 import pytest
 
@@ -93,6 +95,46 @@ def test_the_unfinished_tasks_are_cancelled_when_the_wait_ends_early(client):
         assert [f.status for f in submitted[1:]] == ["cancelled"] * 3
     finally:
         _RELEASE.set()
+
+
+def _slow(x: int) -> int:
+    time.sleep(0.2)
+    return x
+
+
+def test_lost_workers_are_reported_and_losing_all_fails_within_the_timeout():
+    """A worker that leaves is one line and its tasks run on the other; when the last one
+    leaves, the run stops within the timeout (plus a look at the cluster), one line saying how
+    many tasks finished, and the finished results were handed over."""
+    pytest.importorskip("distributed")
+    lines, got = [], {}
+    with local_cluster(n_workers=2) as (cluster, client):
+        first, second = sorted(client.nthreads())
+
+        def lose_workers():
+            time.sleep(0.3)
+            cluster.scale(1)
+            while len(client.nthreads()) > 1:
+                time.sleep(0.05)
+            time.sleep(0.6)
+            cluster.scale(0)
+
+        threading.Thread(target=lose_workers, daemon=True).start()
+        start = time.monotonic()
+        with pytest.raises(ValueError, match=r"^every Dask worker left the cluster and none "
+                                             r"joined within 0.5 s: \d+ of 40 tasks finished; "
+                                             r"finished seeds are kept$") as err:
+            run_tasks(client, [(k, _slow, (k,)) for k in range(40)], got.__setitem__,
+                      kept="finished seeds are kept", timeout=0.5, report=lines.append)
+        waited = time.monotonic() - start
+    assert got and all(got[k] == k for k in got) and f"{len(got)} of 40" in str(err.value)
+    assert re.fullmatch(r"Dask worker tcp://127\.0\.0\.1:\d+ left the cluster \(1 left\); its "
+                        r"unfinished tasks run again on the others", lines[0])
+    assert re.fullmatch(r"Dask worker tcp://127\.0\.0\.1:\d+ left the cluster, the last one",
+                        lines[1])
+    assert lines[2].startswith("no Dask worker is left: waiting up to 0.5 s") and len(lines) == 3
+    assert {lines[0].split()[2], lines[1].split()[2]} == {first, second}
+    assert waited < 0.3 + 0.6 + 0.5 + 2.5  # the losses, the timeout, two looks and slack
 
 
 def test_the_progress_bar_goes_to_stderr_and_is_silent_when_quiet(monkeypatch):
