@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import os
+import platform
 import socket
 import threading
 import warnings
@@ -112,11 +113,13 @@ def evaluate_points(sweep: SweepSpec, contender: ContenderSpec, indices: Sequenc
     dict
         ``costs`` (:class:`analysis.sweeps.SweepCosts`), ``versions``,
         ``code`` (the worker's :func:`analysis.sweeps.cache.code_fingerprint`),
+        ``libc`` (its C library, whose ``sin``/``exp`` the compiled code calls),
         ``host`` and ``pid``.
     """
     runner = worker_runner(contender, workers, compile)
     return {"costs": evaluate_sweep(sweep, runner, contender.name, indices),
             "versions": package_versions(), "code": code_fingerprint(),
+            "libc": " ".join(platform.libc_ver()),
             "host": socket.gethostname(), "pid": os.getpid()}
 
 
@@ -154,7 +157,9 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
         is back (the caller caches it, so an interrupted run keeps it).
     timeout : float
         Seconds to wait for the scheduler to accept and to answer [s]
-        (:func:`probe_scheduler`, then the client's connection).
+        (:func:`probe_scheduler`, then the client's connection), for a first
+        worker, and longest time without a worker while tasks remain
+        (:func:`model.workbench.dask.run_tasks`).
     compile : CompileOptions, optional
         How the runner is compiled (default :class:`model.compute.compiled.CompileOptions`).
 
@@ -214,11 +219,17 @@ def evaluate_on_cluster(tasks: Sequence[tuple[SweepSpec, ContenderSpec]], schedu
         if own:
             client.close()
     local_code, local_versions = code_fingerprint(), _comparable(package_versions())
+    local_libc = " ".join(platform.libc_ver())
     for p in parts.values():
         if p["code"] != local_code or _comparable(p["versions"]) != local_versions:
             warnings.warn(f"Dask worker {p['host']} (pid {p['pid']}) runs other source or "
                           "package versions than this client; the cache is keyed by the "
                           "client's", stacklevel=2)
+            break
+        if p.get("libc", local_libc) != local_libc:
+            warnings.warn(f"Dask worker {p['host']} (pid {p['pid']}) runs another C library "
+                          f"({p['libc']}, here {local_libc}): its sin and exp may differ in "
+                          "the last bit, and so may the costs (docs/sweeps.md)", stacklevel=2)
             break
     return [_joined(parts, where, k) for k in range(len(tasks))]
 
