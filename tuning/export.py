@@ -309,7 +309,9 @@ def _main_source(cs: ControllerSet) -> str:
  * Run:   ./abcf                      (an example point)
  *        ./abcf e1 .. e{n} de1 .. de{n}  (errors [m] and rates [m/s])
  * Prints u[i] [N] and command[i] [{unit}], one controller per line.
- * Controller i sees e_i = 0 - z_i (z_s1..z_s4 at the corners, z_us5 at the seat). */
+ * Controller i sees e_i = 0 - z_i (z_s1..z_s4 at the corners, z_us5 at the seat) and
+ * de_i = 0 - dz_i/dt; each input saturates at +-1/g (README.txt); command is
+ * F_d,i = u_i at the corners and F_d,5 = -u_5 at the seat. */
 #include <stdio.h>
 #include <stdlib.h>
 #include "{C_NAME}.h"
