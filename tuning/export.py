@@ -185,7 +185,7 @@ def fis_description(cs: ControllerSet, i: int, num_points: int = FIS_NUM_POINTS,
               "needed: NB and PB are triangles that fall to 0 beyond the Range")
     return (
         f"ABCF fuzzy controller {n + 1} of {N_CONTROLLERS} ({where}), "
-        f"from {cs.source or 'python -m tuning.export'}. SI units.",
+        f"from {' '.join((cs.source or 'python -m tuning.export').split())}. SI units.",
         f"Input1 {e_name} = e{n + 1} = 0 - {CONTROLLED_POINTS[n]} [m] (error of the "
         f"displacement, up positive); Range [{-edge_e!r} {edge_e!r}] m = +-1/g_e, "
         f"g_e = {float(cs.gains[0, n])!r} 1/m.",
