@@ -43,7 +43,15 @@ class Terminated(KeyboardInterrupt):
 
 
 def _in_wrapper(frame: FrameType | None) -> bool:
-    """Whether ``frame`` is in a package whose C code may drop exceptions."""
+    """Whether ``frame`` is in a package whose C code may drop exceptions.
+
+    The frames of this module's own handlers are looked through: a retry timer
+    that fires while a handler still runs (a loaded machine can hold a handler
+    past :data:`RETRY_S`) would otherwise raise from the handler's frame into
+    the wrapper it interrupted.
+    """
+    while frame is not None and frame.f_globals.get("__name__") == __name__:
+        frame = frame.f_back
     if frame is None:
         return False
     module = frame.f_globals.get("__name__", "")

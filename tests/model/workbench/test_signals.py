@@ -61,6 +61,42 @@ def test_a_signal_still_inside_a_wrapper_at_the_retry_waits_again(sig, kind):
                 time.sleep(0.001)
 
 
+# A wrapper during which a handler of model.workbench.signals is itself interrupted by
+# the retry timer: the alarm's frame is the handler's, called from the wrapper.
+NESTED_WRAPPER = compile("""
+def busy(sig, alarm_inside_a_handler):
+    try:
+        signal.raise_signal(sig)
+        alarm_inside_a_handler()
+        return "finished"
+    except BaseException:
+        return "dropped"
+""", "<casadi wrapper>", "exec")
+
+IN_A_HANDLER = compile("""
+def alarm_inside_a_handler():
+    signal.getsignal(signal.SIGALRM)(signal.SIGALRM, sys._getframe())
+""", "<handler>", "exec")
+
+
+@pytest.mark.parametrize("sig, kind", [(signal.SIGTERM, Terminated),
+                                       (signal.SIGINT, KeyboardInterrupt)])
+def test_a_retry_that_fires_inside_a_handler_looks_through_it_to_the_wrapper(sig, kind):
+    """On a loaded machine the retry timer can fire while a handler still runs; the
+    handler's frame is looked through, so the wrapper it interrupted still defers."""
+    import sys
+    wrapper = {"__name__": "casadi.casadi", "signal": signal}
+    exec(NESTED_WRAPPER, wrapper)
+    handler = {"__name__": "model.workbench.signals", "signal": signal, "sys": sys}
+    exec(IN_A_HANDLER, handler)
+    with pytest.raises(kind):
+        with interrupts_raised():
+            assert wrapper["busy"](sig, handler["alarm_inside_a_handler"]) == "finished"
+            t0 = time.monotonic()
+            while time.monotonic() - t0 < 5:
+                time.sleep(0.001)
+
+
 @pytest.mark.parametrize("sig, kind", [(signal.SIGTERM, Terminated),
                                        (signal.SIGINT, KeyboardInterrupt)])
 def test_a_signal_inside_a_wrapper_is_raised_after_it(sig, kind):
