@@ -14,6 +14,7 @@ from model.workbench.outputs import verify_file_set
 from tests.cli import run_in_process
 from tuning.results import MANIFEST_NAME
 from tests.loopback import free_port, local_cluster
+from tests.workers import tasks_in_this_process
 
 distributed = pytest.importorskip("distributed")
 
@@ -39,7 +40,8 @@ def test_the_jobs_on_the_cluster_equal_the_local_runs(cluster, tmp_path):
     seen = []
     remote = run_jobs(jobs, tmp_path / "remote", scheduler=cluster[1], kernel="scalar",
                       progress=lambda d, t: seen.append((d, t)))
-    local = run_jobs(jobs, tmp_path / "local", workers=2)
+    with tasks_in_this_process():        # local runs equal across processes: test_sensitivity.py
+        local = run_jobs(jobs, tmp_path / "local", workers=2)
     # (repr: a failed outcome's NaN objective, unpickled from a worker, is not == itself)
     assert repr(sorted(remote.items())) == repr(sorted(local.items()))
     assert len(remote) == 5                           # mu = 20 is the nominal: 4 + the bad one

@@ -17,6 +17,7 @@ from tuning.seeds.summary import SEEDS_MANIFEST_NAME, read_seeds
 from tuning.settings import TuningSettings
 from tests.cli import run_in_process
 from tests.loopback import free_port, local_cluster
+from tests.workers import tasks_in_this_process
 from tuning.abc import main
 
 distributed = pytest.importorskip("distributed")
@@ -43,7 +44,9 @@ def runs(cluster, tmp_path_factory):
     seen = []
     remote = run_seeds(base / "remote", SMALL, seeds=SEEDS, scheduler=cluster[1], command="t",
                        pdf=False, on_seed=lambda s, how: seen.append((s, how)))
-    local = run_seeds(base / "local", SMALL, seeds=SEEDS, processes=2, command="t", pdf=False)
+    with tasks_in_this_process():        # seeds in workers equal single runs: test_seeds.py
+        local = run_seeds(base / "local", SMALL, seeds=SEEDS, processes=2, command="t",
+                          pdf=False)
     return base, remote, local, seen
 
 
