@@ -30,6 +30,7 @@ from model.compute.batch import DEFAULT_WORKERS
 from model.compute.compiled import CompileOptions
 from model.parameters import Parameters
 from model.roads.profiles import TRAINING_FREQUENCY, TRAINING_STEPS_PER_PERIOD
+from model.workbench.errors import DiskFullError
 from model.workbench.memory import check_bytes, memory_limit
 from model.workbench.outputs import FolderLock
 from model.simulation import SimulationError
@@ -266,7 +267,10 @@ def run_into_folder(out: str | Path, settings: TuningSettings | None = None,
     ------
     ValueError
         Bad ``out``, a folder in use, a refused checkpoint, or an OSError
-        while running (disk full, folder removed ...), in one line.
+        while running (folder removed ...), in one line.
+    model.workbench.errors.DiskFullError
+        A file that did not fit on the disk, in one line naming it (every
+        file is written atomically: none is partial).
     KeyboardInterrupt
         Ctrl-C (or SIGTERM turned into it): the checkpoint of the last cycle
         is kept; nothing of the folder's earlier set was replaced.
@@ -300,7 +304,10 @@ def _run_locked(out, settings, parameters, *, workers, resume, progress, start, 
         files = write_result_files(out, job, command, job_wall_time(job), report=report)
         if ok:  # a run without a finite cost leaves the folder's checkpoint.json as it was
             promote_checkpoint(job.result.checkpoint)
-    except OSError as exc:  # disk full, folder removed or made read-only meanwhile ...
+    except DiskFullError as exc:  # named by the writer; seeds and studies stop on it
+        raise exc.prefixed(f"the run into {out} failed: ", "; free some space and rerun, or "
+                           "resume the run") from None
+    except OSError as exc:  # folder removed or made read-only meanwhile ...
         where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
         raise ValueError(f"the run into {out} failed: {exc.strerror or exc}{where}; every file "
                          "is written atomically, so none is partial: fix the cause and rerun, "

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from model.workbench.errors import DiskFullError
 from model.compute.compiled import CompileOptions
 
 
@@ -132,6 +133,8 @@ def run_study_job(job: Job, folder: str | Path, kernel: str = "auto") -> Outcome
     KeyboardInterrupt
         SIGINT, or SIGTERM as :class:`model.workbench.signals.Terminated`: the
         job's checkpoint of its last cycle is kept.
+    model.workbench.errors.DiskFullError
+        A file did not fit on the disk (the study stops: every job would meet it).
     """
     from tuning.job import run_into_folder
 
@@ -142,6 +145,8 @@ def run_study_job(job: Job, folder: str | Path, kernel: str = "auto") -> Outcome
         run_into_folder(folder, job.settings, job.parameters(),
                         command=job.command(resume, kernel), workers=1, resume=resume,
                         pdf=False, compile=CompileOptions(kernel=kernel))
+    except DiskFullError:  # not this job's outcome: every job would meet the same disk
+        raise
     except Exception as exc:  # a value refused, a run that failed: this job's outcome
         return Outcome("failed", error=one_line(exc))
     got = read_outcome(folder)

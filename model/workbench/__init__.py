@@ -72,14 +72,14 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
         "parse_address", "probe_scheduler", "require_distributed", "run_tasks", "task_failure",
         "wait_for_a_worker"),
-    "model.workbench.errors": ("RunError", "SettingError", "prefixed"),
+    "model.workbench.errors": ("RunError", "SettingError", "DiskFullError", "prefixed"),
     "model.workbench.fingerprint": ("source_fingerprint",),
     "model.workbench.figures": (
         "A4_LANDSCAPE", "A4_PORTRAIT", "CHARS_PER_LINE", "LINES_PER_PAGE", "new_figure",
         "overflowing_text", "pdf_bytes", "text_page", "text_pages", "write_pdf"),
     "model.workbench.files": (
-        "atomic_write_bytes", "csv_bytes", "file_digest", "json_bytes", "jsonable", "mat_bytes",
-        "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),
+        "atomic_write_bytes", "csv_bytes", "file_digest", "free_space", "json_bytes", "jsonable",
+        "mat_bytes", "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),
     "model.workbench.reading": (
         "MAX_CONFIG_BYTES", "MAX_NESTING", "read_file_bytes", "read_text_file", "decode_text",
         "read_json_file", "parse_json", "parse_toml", "nesting_depth", "check_nesting",
@@ -91,7 +91,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.outputs": (
         "DIGEST_KEY", "LOCK_NAME", "FolderLock", "check_output_folder", "content_digest", "seal",
         "unseal", "verify_file_set", "write_file_set"),
-    "model.workbench.processes": ("run_in_processes", "send_message"),
+    "model.workbench.processes": ("run_in_processes", "send_message", "die_with_parent"),
     "model.workbench.progress": ("progress_bar",),
     "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised"),
     "model.workbench.validation": (

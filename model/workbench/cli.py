@@ -42,7 +42,7 @@ import warnings
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, Mapping, NoReturn, Sequence, Union
 
-from model.workbench.errors import RunError, SettingError
+from model.workbench.errors import DiskFullError, RunError, SettingError
 from model.workbench.signals import Terminated, interrupts_raised
 from model.workbench.validation import MAX_ECHO, shorten
 
@@ -402,7 +402,9 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
 
     ``ValueError``, :class:`model.workbench.errors.RunError` (such as
     :class:`model.simulation.SimulationError`),
-    ``FileNotFoundError``, other ``OSError`` and ``MemoryError`` print
+    ``FileNotFoundError``, other ``OSError`` (a disk full:
+    :class:`model.workbench.errors.DiskFullError`, naming the file) and
+    ``MemoryError`` print
     ``error: ...`` and return :data:`EXIT_ERROR` (2). Ctrl-C prints
     ``interrupted`` and returns :data:`EXIT_INTERRUPTED` (130). While ``main``
     runs in the main thread, SIGTERM raises :class:`Terminated` (a
@@ -430,6 +432,9 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
         with interrupts_raised(), one_line_warnings():
             return main(argv)
     except (ValueError, RunError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except DiskFullError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_ERROR
     except OSError as exc:

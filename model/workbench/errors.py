@@ -5,21 +5,75 @@ caller passed that is refused. A library message speaks of the settings a
 Python caller passes (``index must be an integer in 0..4``, ``resume=True
 continues it``); a command line says the same in its flags
 (:func:`model.workbench.cli.flags_in_errors`: ``--index must be an integer in
-0..4``, ``--resume continues it``).
+0..4``, ``--resume continues it``). :class:`DiskFullError` is a file that
+could not be written for want of space (the file it would have replaced is
+intact).
 """
 
 from __future__ import annotations
 
+import errno
 import re
 from typing import Mapping
 
-__all__ = ["RunError", "SettingError", "prefixed"]
+__all__ = ["RunError", "SettingError", "DiskFullError", "prefixed"]
 
 
 class RunError(RuntimeError):
     """A run that cannot go on for a reason its user can act on (a simulation that
     diverged, ...): command lines print it as one line ``error: ...`` and exit 2
     (:func:`model.workbench.cli.run_main`)."""
+
+
+class DiskFullError(OSError):
+    """A file not written for want of space on its file system (``ENOSPC``, ``EDQUOT``).
+
+    Raised by :func:`model.workbench.files.stage_bytes` (every writer of the
+    workbench) before writing when the file system reports less free space
+    than the file needs, or when the write itself fails for want of space;
+    the temporary file is removed and the file it would have replaced is
+    untouched. ``strerror`` is the whole one-line message and names the file
+    (:func:`model.workbench.cli.run_main` prints it as it is); ``filename`` is
+    the file. Seeds and studies in worker processes stop at the first one
+    (:func:`model.workbench.processes.run_in_processes`).
+
+    Parameters
+    ----------
+    code : int
+        ``errno.ENOSPC`` or ``errno.EDQUOT``.
+    message : str
+        The one-line message, naming the file.
+    filename : str
+        The file that was not written.
+    """
+
+    def __init__(self, code: int = errno.ENOSPC, message: str = "no space left on device",
+                 filename: str | None = None) -> None:
+        super().__init__(code, message, filename)
+
+    def __reduce__(self) -> tuple:  # picklable from a worker process
+        return (type(self), (self.errno, self.strerror, self.filename))
+
+    def __str__(self) -> str:
+        return str(self.strerror)
+
+    def prefixed(self, prefix: str, suffix: str = "") -> "DiskFullError":
+        """The same error with ``prefix`` before its message (``"seed 3: "``) and
+        ``suffix`` after it.
+
+        Parameters
+        ----------
+        prefix : str
+            The words put first.
+        suffix : str
+            The words put last (what to do).
+
+        Returns
+        -------
+        DiskFullError
+            A new error of the same code and file.
+        """
+        return DiskFullError(self.errno, f"{prefix}{self.strerror}{suffix}", self.filename)
 
 
 class SettingError(ValueError):

@@ -2,12 +2,18 @@
 
 Every writer writes to a temporary file in the target folder and renames it
 into place, so a reader (or a run killed half-way) never sees a partial file.
-Files are read through :mod:`model.workbench.reading`.
+Before writing, the free space of the folder's file system is checked against
+the file's size; a file that does not fit, or whose write fails for want of
+space, raises :class:`model.workbench.errors.DiskFullError` (one line naming
+the file, the size and the space free), with the temporary file removed and
+the file it would have replaced untouched. Files are read through
+:mod:`model.workbench.reading`.
 """
 
 from __future__ import annotations
 
 import csv
+import errno
 import hashlib
 import io
 import json
@@ -22,7 +28,10 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-__all__ = ["atomic_write_bytes", "stage_bytes", "file_digest", "write_json", "write_csv",
+from model.workbench.errors import DiskFullError
+from model.workbench.memory import format_bytes
+
+__all__ = ["atomic_write_bytes", "stage_bytes", "free_space", "file_digest", "write_json", "write_csv",
            "write_mat", "package_versions", "jsonable", "json_bytes", "csv_bytes", "mat_bytes"]
 
 
@@ -41,12 +50,64 @@ def _umask() -> int:
     return 0o022
 
 
+_NO_SPACE = (errno.ENOSPC, errno.EDQUOT)
+"""The errors of a write that found its file system full (or its quota used up)."""
+
+
+def _statvfs(folder: str | Path) -> tuple[int, int] | None:
+    """(free bytes for an unprivileged writer, block size) of ``folder``'s file system, or
+    None where it does not say (no ``statvfs``, an error, zero blocks as pseudo file
+    systems report)."""
+    try:
+        st = os.statvfs(folder)
+    except (OSError, AttributeError):
+        return None
+    if st.f_blocks <= 0 or st.f_frsize <= 0:
+        return None
+    return int(st.f_bavail) * int(st.f_frsize), int(st.f_frsize)
+
+
+def free_space(folder: str | Path) -> int | None:
+    """Bytes an unprivileged writer may still use on the file system of ``folder``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        An existing folder.
+
+    Returns
+    -------
+    int or None
+        ``f_bavail * f_frsize`` of ``os.statvfs`` [bytes]; None where the file
+        system does not say (no ``statvfs``, an error, or a size of zero
+        blocks, as pseudo file systems report).
+    """
+    got = _statvfs(folder)
+    return None if got is None else got[0]
+
+
+def _disk_full(path: Path, size: int, free: int | None, code: int = errno.ENOSPC) -> DiskFullError:
+    room = "" if free is None else f", {format_bytes(free)} free"
+    return DiskFullError(code, f"no space left on device for {path} ({format_bytes(size)} to "
+                               f"write{room}): nothing was written or replaced", str(path))
+
+
+def _check_space(path: Path, size: int) -> None:
+    """Refuse a file of ``size`` bytes that its folder's file system has no room for: its
+    blocks and one more (the folder's entry) must be free."""
+    got = _statvfs(path.parent)
+    if got is not None and (-(-size // got[1]) + 1) * got[1] > got[0]:
+        raise _disk_full(path, size, got[0])
+
+
 def stage_bytes(path: str | Path, data: bytes) -> Path:
     """Write ``data`` to a temporary file beside ``path`` (synced, ordinary file mode).
 
     The caller renames it onto ``path`` (``os.replace``) or removes it; this
     is the first half of :func:`atomic_write_bytes`, for writers that must
-    have several files ready before replacing any (a result set).
+    have several files ready before replacing any (a result set). The free
+    space is checked first; for want of space nothing is left behind
+    (see Raises).
 
     Parameters
     ----------
@@ -59,19 +120,39 @@ def stage_bytes(path: str | Path, data: bytes) -> Path:
     -------
     pathlib.Path
         The temporary file, ``.{name}.*.tmp`` in the folder of ``path``.
+
+    Raises
+    ------
+    model.workbench.errors.DiskFullError
+        The file system has less free space than ``data`` needs, or the write
+        failed for want of space (``ENOSPC``, ``EDQUOT``): one line naming
+        ``path``; the temporary file is removed, ``path`` untouched.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        if exc.errno in _NO_SPACE:
+            raise _disk_full(path, len(data), None, exc.errno) from None
+        raise
+    _check_space(path, len(data))
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        if exc.errno in _NO_SPACE:
+            raise _disk_full(path, len(data), free_space(path.parent), exc.errno) from None
+        raise
     try:
         os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; results are ordinary files
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.errno in _NO_SPACE:
+            raise _disk_full(path, len(data), free_space(path.parent), exc.errno) from None
         raise
     return Path(tmp)
 

@@ -213,9 +213,13 @@ def unseal(data: Any, source: str | Path) -> dict[str, Any]:
     return body
 
 
+def _manifest_bytes(doc: Mapping[str, Any]) -> bytes:
+    return (json.dumps(jsonable(seal(jsonable(dict(doc)))), indent=2, allow_nan=False)
+            + "\n").encode()
+
+
 def _write_manifest(path: Path, doc: Mapping[str, Any]) -> Path:
-    text = json.dumps(jsonable(seal(jsonable(dict(doc)))), indent=2, allow_nan=False) + "\n"
-    return atomic_write_bytes(path, text.encode())
+    return atomic_write_bytes(path, _manifest_bytes(doc))
 
 
 def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str,
@@ -228,8 +232,9 @@ def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str
     3. The files are renamed into place; ``members`` of the set not written
        this time are removed (no stale file of another run stays beside the
        new ones).
-    4. The complete manifest is written last: the size and SHA-256 of every
-       file, sealed (:func:`seal`).
+    4. The complete manifest is renamed into place last: the size and
+       SHA-256 of every file, sealed (:func:`seal`); it is staged in step 1
+       with the files, so a disk too full for it stops the write there.
 
     :func:`verify_file_set` accepts the set only after step 4.
 
@@ -255,9 +260,14 @@ def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str
     folder.mkdir(parents=True, exist_ok=True)
     info = dict(info or {})
     staged: dict[str, Path] = {}
+    entries = {name: {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+               for name, data in files.items()}
+    final = None
     try:
         for name, data in files.items():
             staged[name] = stage_bytes(folder / name, data)
+        final = stage_bytes(folder / manifest,
+                            _manifest_bytes({**info, "complete": True, "files": entries}))
         _write_manifest(folder / manifest, {**info, "complete": False, "files": {}})
         for name, tmp in staged.items():
             os.replace(tmp, folder / name)
@@ -265,13 +275,12 @@ def write_file_set(folder: str | Path, files: Mapping[str, bytes], manifest: str
         for name in members:
             if name not in files and (folder / name).is_file():
                 (folder / name).unlink()
+        os.replace(final, folder / manifest)
     finally:
-        for tmp in staged.values():
-            if tmp.exists():
+        for tmp in [*staged.values(), final]:
+            if tmp is not None and tmp.exists():
                 tmp.unlink()
-    entries = {name: {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
-               for name, data in files.items()}
-    return _write_manifest(folder / manifest, {**info, "complete": True, "files": entries})
+    return folder / manifest
 
 
 def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:

@@ -10,7 +10,10 @@ inherited threads, locks or CasADi state), under
 in the task, where a checkpointing run keeps its last checkpoint. The results
 are handed over as the tasks end. Whatever ends the wait early (an error,
 Ctrl-C, SIGTERM) sends SIGTERM to the workers, waits for them to stop and
-cancels the tasks not started. A task may send messages to the calling
+cancels the tasks not started. A worker dies with the calling process: on
+Linux the kernel sends it SIGKILL when its parent ends (``prctl(PR_SET_PDEATHSIG)``,
+set as the worker starts), so even a ``kill -9`` of the caller leaves no
+worker running. A task may send messages to the calling
 process while it runs (:func:`send_message`; ``on_message``), e.g. its progress.
 :mod:`tuning.seeds.run` and :mod:`analysis.sensitivity.run` use it.
 
@@ -24,14 +27,17 @@ Examples
 from __future__ import annotations
 
 import multiprocessing
+import os
 import queue as queue_module
+import signal
+import sys
 import threading
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Callable, Iterable, Sequence
 
-from model.workbench.errors import SettingError, prefixed
+from model.workbench.errors import DiskFullError, SettingError, prefixed
 
-__all__ = ["run_in_processes", "send_message"]
+__all__ = ["run_in_processes", "send_message", "die_with_parent"]
 
 _WAIT_S = 0.2
 """Longest wait [s] for a task to end before the calling thread looks again (and can
@@ -39,8 +45,44 @@ take a KeyboardInterrupt)."""
 
 _MESSAGES: list = []  # the worker process's message queue (set by _init_worker)
 
+_PR_SET_PDEATHSIG = 1
+"""``prctl`` option: the signal this process gets when its parent ends (linux/prctl.h)."""
 
-def _init_worker(messages: Any) -> None:
+
+def die_with_parent(parent: int, sig: int = signal.SIGKILL) -> bool:
+    """Have the kernel send ``sig`` to this process when its parent ends (Linux).
+
+    If the parent has already ended (the process was adopted meanwhile), the
+    process ends at once.
+
+    Parameters
+    ----------
+    parent : int
+        The process id of the parent, taken before this process started.
+    sig : int
+        The signal (default SIGKILL: nothing in the worker can delay it).
+
+    Returns
+    -------
+    bool
+        Whether the kernel took the request (False off Linux or without ``prctl``).
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0) != 0:
+            return False
+    except (OSError, AttributeError):
+        return False
+    if os.getppid() != parent:  # the parent ended before the request
+        os._exit(1)
+    return True
+
+
+def _init_worker(messages: Any, parent: int) -> None:
+    die_with_parent(parent)
     _MESSAGES[:] = [messages]
 
 
@@ -114,7 +156,7 @@ def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any
     on_error : callable, optional
         ``on_error(label, exc)`` for a task that raised an ``Exception``; the
         other tasks go on. Without it the first failing task stops the run
-        (see Raises).
+        (see Raises); a full disk stops it in any case.
     on_message : callable, optional
         ``on_message(message)`` for each :func:`send_message` of a task (called from
         a thread of this process).
@@ -128,6 +170,9 @@ def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any
         Without ``on_error``: a task raising ValueError (``what(label): message``)
         or failing otherwise (``what(label): the run failed (TYPE: message); kept``),
         one line.
+    model.workbench.errors.DiskFullError
+        A task found the disk full (``what(label): message``), with or without
+        ``on_error``: every worker was stopped.
     KeyboardInterrupt
         Ctrl-C or SIGTERM (:class:`~model.workbench.signals.Terminated`), here or
         in a task: every worker got SIGTERM and has stopped.
@@ -143,7 +188,7 @@ def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any
     pump = threading.Thread(target=_pump, args=(messages, on_message, stop), daemon=True)
     pump.start()
     pool = ProcessPoolExecutor(max_workers=min(int(processes), len(tasks)), mp_context=ctx,
-                               initializer=_init_worker, initargs=(messages,))
+                               initializer=_init_worker, initargs=(messages, os.getpid()))
     try:
         futures = {pool.submit(_call, function, tuple(args)): label
                    for label, function, args in tasks}
@@ -156,6 +201,8 @@ def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any
                     got = future.result()
                 except KeyboardInterrupt:
                     raise
+                except DiskFullError as exc:  # every other task would meet the same disk
+                    raise exc.prefixed(f"{what(label)}: ") from None
                 except Exception as exc:  # a ValueError, a worker killed, out of memory ...
                     if on_error is not None:
                         on_error(label, exc)

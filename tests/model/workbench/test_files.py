@@ -195,3 +195,105 @@ def test_require_field_names_the_file_and_the_field(data, key, kinds, kw, messag
         require_field(data, key, kinds, "Pareto file", "p.json", **kw)
     assert require_field({"s": None}, "s", dict, "f", "p", allow_none=True) is None
     assert require_field({"s": 2}, "s", int, "f", "p") == 2
+
+
+# --- writers on a full disk ------------------------------------------------------------------
+
+class _FullDisk:
+    """``os.statvfs`` of a file system with ``free`` bytes left in 4 KiB blocks."""
+
+    def __init__(self, free: int) -> None:
+        self.free = free
+
+    def __call__(self, path):
+        import os
+        return os.statvfs_result((4096, 4096, 1000, self.free // 4096, self.free // 4096,
+                                  100, 10, 10, 0, 255))
+
+
+def _no_temporary(folder: Path) -> bool:
+    return not [p for p in folder.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_a_file_larger_than_the_free_space_is_refused_before_writing(tmp_path, monkeypatch):
+    from model.workbench.errors import DiskFullError
+    from model.workbench.files import write_json
+    target = tmp_path / "result.json"
+    write_json(target, {"old": 1})
+    before = target.read_bytes()
+    monkeypatch.setattr("model.workbench.files.os.statvfs", _FullDisk(8192))
+    with pytest.raises(DiskFullError) as info:
+        write_json(target, {"new": list(range(5000))})
+    message = str(info.value)
+    assert message.startswith(f"no space left on device for {target} (") and "\n" not in message
+    assert "KiB to write, 8 KiB free" in message and info.value.filename == str(target)
+    assert target.read_bytes() == before and _no_temporary(tmp_path)
+    write_json(target, {"new": 2})  # a file that fits is written
+    assert json.loads(target.read_text()) == {"new": 2}
+
+
+@pytest.mark.parametrize("where", ["write", "fsync"])
+def test_a_write_that_meets_a_full_disk_leaves_the_old_file(where, tmp_path, monkeypatch):
+    """ENOSPC (or a quota's EDQUOT) while the bytes go to the disk: one line naming the file,
+    the temporary file removed, the file it would have replaced intact."""
+    import errno
+    import os
+
+    from model.workbench.errors import DiskFullError
+    from model.workbench.files import write_csv
+    target = tmp_path / "centres.csv"
+    write_csv(target, {"a": [1.0, 2.0]})
+    before = target.read_bytes()
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC if where == "write" else errno.EDQUOT, "No space left")
+
+    if where == "fsync":
+        monkeypatch.setattr("model.workbench.files.os.fsync", full)
+    else:
+        monkeypatch.setattr("model.workbench.files.os.fdopen",
+                            lambda fd, mode: type("F", (), {
+                                "__enter__": lambda self: self, "__exit__":
+                                lambda self, *a: os.close(fd), "write": full,
+                                "flush": lambda self: None, "fileno": lambda self: fd})())
+    with pytest.raises(DiskFullError, match=f"^no space left on device for {re.escape(str(target))}"):
+        write_csv(target, {"a": [3.0, 4.0]})
+    monkeypatch.undo()
+    assert target.read_bytes() == before and _no_temporary(tmp_path)
+
+
+def test_a_result_set_whose_manifest_does_not_fit_leaves_the_earlier_set_whole(tmp_path,
+                                                                                monkeypatch):
+    """The disk fills up at the set's last file, its manifest: the earlier set is still
+    the one a reader sees, whole."""
+    import errno
+    import os
+
+    from model.workbench.errors import DiskFullError
+    from model.workbench.outputs import verify_file_set, write_file_set
+    write_file_set(tmp_path, {"a.json": b"1\n", "b.csv": b"x\n1\n"}, "manifest.json")
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    real = os.fsync
+
+    def fsync(fd):
+        if '"complete": true' in os.pread(fd, 1 << 16, 0).decode(errors="replace") and \
+                "manifest" in os.readlink(f"/proc/self/fd/{fd}"):
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real(fd)
+
+    monkeypatch.setattr("model.workbench.files.os.fsync", fsync)
+    with pytest.raises(DiskFullError, match="manifest.json"):
+        write_file_set(tmp_path, {"a.json": b"2\n", "b.csv": b"x\n2\n"}, "manifest.json")
+    monkeypatch.undo()
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+    assert set(verify_file_set(tmp_path, "manifest.json")["files"]) == {"a.json", "b.csv"}
+
+
+def test_a_command_on_a_full_disk_says_one_line_and_exits_2(tmp_path, monkeypatch, capsys):
+    from model.workbench.cli import run_main
+    from model.workbench.files import write_json
+    monkeypatch.setattr("model.workbench.files.os.statvfs", _FullDisk(0))
+    assert run_main(lambda argv: write_json(tmp_path / "x.json", [1]) and 0, []) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: no space left on device for {tmp_path / 'x.json'} (") \
+        and err.count("\n") == 1 and "0 B free" in err, err
