@@ -11,6 +11,11 @@ Needs scikit-fuzzy, networkx and fuzzylab (the ``test`` extra).
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import argparse
 from typing import Sequence
 

@@ -10,6 +10,11 @@ Parses the options, checks them, and calls
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import argparse
 from typing import Sequence
 

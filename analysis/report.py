@@ -9,6 +9,11 @@ calls :func:`analysis.reporting.build_report` (the library,
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import argparse
 import shlex
 import sys

@@ -14,6 +14,11 @@ Reliability). The work is done by :mod:`model.experiment`.
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import argparse
 import sys
 from typing import Sequence

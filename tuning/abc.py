@@ -22,6 +22,11 @@ exits with :data:`EXIT_NO_FINITE_COST`.
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import argparse
 import math
 import sys

@@ -24,6 +24,11 @@ format's files are one result set with its manifest
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import argparse
 import sys
 import tempfile

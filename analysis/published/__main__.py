@@ -1,5 +1,9 @@
 """``python -m analysis.published`` (see :mod:`analysis.published.cli`)."""
 
+from model.workbench.signals import hold_signals
+
+hold_signals()  # SIGINT / SIGTERM held, never lost, while the imports below load
+
 import sys
 
 from model.workbench.cli import run_main

@@ -93,7 +93,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "unseal", "verify_file_set", "write_file_set"),
     "model.workbench.processes": ("run_in_processes", "send_message", "die_with_parent"),
     "model.workbench.progress": ("progress_bar",),
-    "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised"),
+    "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised", "hold_signals",
+                                "HeldSignals"),
     "model.workbench.validation": (
         "format_value", "format_values", "require_choice", "require_finite", "require_int",
         "require_non_negative", "require_positive", "require_range", "require_real",

@@ -43,7 +43,7 @@ from contextlib import contextmanager
 from typing import Any, Callable, Iterator, Mapping, NoReturn, Sequence, Union
 
 from model.workbench.errors import DiskFullError, RunError, SettingError
-from model.workbench.signals import Terminated, interrupts_raised
+from model.workbench.signals import HeldSignals, Terminated, interrupts_raised
 from model.workbench.validation import MAX_ECHO, shorten
 
 __all__ = ["add_output_argument", "add_quiet_argument", "run_main", "ArgumentParser",
@@ -412,7 +412,10 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     then ``terminated`` is printed and :data:`EXIT_TERMINATED` (143) returned.
     Neither signal is raised inside CasADi's wrappers, which would drop it
     (:func:`model.workbench.signals.interrupts_raised`); the previous handlers are
-    restored afterwards. Compiler warnings
+    restored afterwards. A signal that arrived before, while the command's
+    module was loading (:func:`model.workbench.signals.hold_signals`), is
+    raised before ``main`` runs: ``interrupted before the command started;
+    rerun`` (or ``terminated ...``), exit 130 or 143. Compiler warnings
     and other ``UserWarning`` s (cache notices, ...) are printed as one line
     ``warning: ...``; library-internal warnings keep Python's format.
 
@@ -445,6 +448,10 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
         print("error: out of memory (ask for a shorter run or a larger time step)",
               file=sys.stderr)
         return EXIT_ERROR
+    except HeldSignals as exc:
+        print(f"{'terminated' if exc.terminated else 'interrupted'} before the command "
+              "started; rerun", file=sys.stderr)
+        return EXIT_TERMINATED if exc.terminated else EXIT_INTERRUPTED
     except Terminated:
         print("terminated", file=sys.stderr)
         return EXIT_TERMINATED

@@ -9,6 +9,11 @@ parses the arguments.
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import sys
 from typing import Sequence
 

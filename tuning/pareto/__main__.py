@@ -1,5 +1,9 @@
 """``python -m tuning.pareto`` (see :mod:`tuning.pareto.cli`)."""
 
+from model.workbench.signals import hold_signals
+
+hold_signals()  # SIGINT / SIGTERM held, never lost, while the imports below load
+
 import sys
 
 from model.workbench.cli import run_main

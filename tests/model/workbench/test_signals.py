@@ -1,12 +1,21 @@
-"""model.workbench.signals: SIGINT / SIGTERM are raised, and never inside CasADi's wrappers."""
+"""model.workbench.signals: SIGINT / SIGTERM are raised, and never inside CasADi's wrappers;
+held from the first statement of every command until ``run_main`` raises them."""
 
+import ast
+import os
 import signal
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import casadi as ca
 import pytest
 
-from model.workbench.signals import RETRY_S, Terminated, interrupts_raised
+from model.workbench.cli import run_main
+from model.workbench.signals import (RETRY_S, HeldSignals, Terminated, hold_signals,
+                                     interrupts_raised)
+from tests.test_startup import ROOT, command_lines
 
 # Code that runs with a CasADi module's globals, the way SWIG calls back into
 # casadi.py, and drops any exception, the way SWIG's overload resolution does.
@@ -108,3 +117,116 @@ def test_handlers_and_timer_are_restored():
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, before[signal.SIGALRM])
+
+
+@pytest.mark.parametrize("sig, code, line", [
+    (signal.SIGTERM, 143, "terminated before the command started; rerun"),
+    (signal.SIGINT, 130, "interrupted before the command started; rerun")])
+def test_a_signal_held_while_loading_ends_the_command_before_main(sig, code, line, capsys):
+    """What arrives between a command's first statement and ``run_main`` is neither lost nor
+    fatal without a word: ``main`` does not run, the line says to rerun; the handlers of
+    before the hold come back."""
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    called = []
+    try:
+        hold_signals()
+        signal.raise_signal(sig)   # held: nothing happens here
+        signal.raise_signal(signal.SIGINT if sig == signal.SIGTERM else signal.SIGTERM)
+        assert run_main(lambda argv: called.append(argv) or 0, []) == code
+    finally:
+        after = {s: signal.getsignal(s) for s in before}
+        for s_, h in before.items():
+            signal.signal(s_, h)
+    assert called == [] and capsys.readouterr().err == line + "\n"
+    assert after == before
+
+
+def test_without_a_held_signal_the_hold_changes_nothing(capsys):
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        hold_signals()
+        assert run_main(lambda argv: 0, []) == 0
+        with pytest.raises(Terminated) as info:
+            with interrupts_raised():      # a signal after the hold's end is raised as ever
+                signal.raise_signal(signal.SIGTERM)
+                for _ in range(100):
+                    pass
+        assert not isinstance(info.value, HeldSignals)
+    finally:
+        for s_, h in before.items():
+            signal.signal(s_, h)
+
+
+def _first_statements(path: Path) -> list[ast.stmt]:
+    body = ast.parse(path.read_text()).body
+    return [n for n in body if not (isinstance(n, ast.Expr) and isinstance(n.value, ast.Constant))
+            and not (isinstance(n, ast.ImportFrom) and n.module == "__future__")]
+
+
+@pytest.mark.parametrize("module", command_lines())
+def test_every_command_holds_signals_before_its_imports(module):
+    """The first statements of a command's module import and call ``hold_signals`` (under
+    ``if __name__ == "__main__"`` in a module that is also a library's import)."""
+    parts = module.split(".")
+    path = ROOT.joinpath(*parts, "__main__.py")
+    if not path.exists():
+        path = ROOT.joinpath(*parts[:-1], parts[-1] + ".py")
+    first, second = _first_statements(path)[:2]
+    assert isinstance(first, ast.ImportFrom) and first.module == "model.workbench.signals"
+    call = second.body[0] if isinstance(second, ast.If) else second
+    if isinstance(second, ast.If):
+        assert ast.unparse(second.test) == "__name__ == '__main__'"
+    assert ast.unparse(call) == "hold_signals()"
+
+
+def _catches(pid: int, sig: int) -> bool:
+    """Whether process ``pid`` has a handler of its own for ``sig`` (``/proc``'s SigCgt)."""
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("SigCgt:"):
+                return bool(int(line.split()[1], 16) >> (sig - 1) & 1)
+    except OSError:
+        pass
+    return False
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # as a shell's background job starts
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads /proc")
+def test_a_signal_while_a_command_loads_gives_its_exit_code_and_a_rerun_line(tmp_path):
+    """SIGTERM, and SIGINT into a process that inherited it ignored, sent as soon as the
+    command's first statement has run (its imports still loading): exit 143 / 130 and one
+    line saying to rerun, nothing written. Three commands at once, to keep it short."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    small = {"tuning.abc": ["--food-sources", "2", "--cycles", "1", "--horizon", "0.5"],
+             "tuning.pareto": ["--budget", "16", "--pop-size", "8", "--horizon", "0.5"]}
+    cases = [("tuning.abc", signal.SIGTERM, 143), ("tuning.abc", signal.SIGINT, 130),
+             ("tuning.pareto", signal.SIGTERM, 143)]
+    procs = []
+    for n, (module, sig, _) in enumerate(cases):
+        procs.append(subprocess.Popen(
+            [sys.executable, "-m", module, *small[module], "--quiet",
+             "--out", str(tmp_path / str(n))],
+            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+            preexec_fn=_ignore_sigint if sig == signal.SIGINT else None))
+    try:
+        for proc, (module, sig, _) in zip(procs, cases):
+            deadline = time.monotonic() + 60
+            while not _catches(proc.pid, signal.SIGTERM):
+                assert proc.poll() is None and time.monotonic() < deadline, module
+                time.sleep(0.002)
+            proc.send_signal(sig)
+        ends = [proc.communicate(timeout=120) for proc in procs]
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                proc.kill()
+    for proc, (module, sig, code), (_, err), n in zip(procs, cases, ends, range(3)):
+        lines = [ln for ln in err.splitlines() if ln.strip()]
+        assert proc.returncode == code and len(lines) == 1, (module, sig, err)
+        assert lines[0].endswith("before the command started; rerun"), (module, err)
+        assert "Traceback" not in err
+        assert not (tmp_path / str(n)).exists()
