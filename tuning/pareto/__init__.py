@@ -25,7 +25,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "tuning.pareto.run": (
         "ParetoSettings", "ParetoProgress", "ParetoResult", "run_pareto", "default_tuning",
         "decision_bounds", "decision_names", "candidates_of", "paper_terms", "CHECKPOINT_NAME",
-        "CHECKPOINT_FORMAT", "DEFAULT_OBJECTIVES", "GROUP_NAMES", "read_pareto_checkpoint"),
+        "CHECKPOINT_FORMAT", "DEFAULT_OBJECTIVES", "GROUP_NAMES", "read_pareto_checkpoint",
+        "has_checkpoint"),
     "tuning.pareto.search": (
         "MIN_POP_SIZE", "Archive", "SearchResult", "minimize_nsga2", "non_dominated"),
     "tuning.pareto.files": (

@@ -36,7 +36,7 @@ from tuning.checkpoint import CheckpointRefused
 from tuning.costs import ROBUST_STATS, TERM_NAMES, TRAINING_CASES, TrainingSet, cost_help
 from tuning.optimisers.lockstep import PENALTY
 from tuning.pareto.run import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, ParetoProgress, ParetoResult,
-                               ParetoSettings, default_tuning, run_pareto)
+                               ParetoSettings, default_tuning, has_checkpoint, run_pareto)
 from tuning.pareto.files import JSON_NAME, load_pareto, write_pareto, write_pick
 from tuning.pareto.plot import FIGURE_FORMATS, pareto_figure, write_figure
 from tuning.settings import CONTROLLERS
@@ -246,7 +246,7 @@ def summary_text(result: ParetoResult) -> str:
 
 
 def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
-            command: str) -> tuple[ParetoResult | None, int]:
+            command: str, resume: bool | None = None) -> tuple[ParetoResult | None, int]:
     """Run one front into ``out`` with a progress bar; (result, exit code).
 
     Parameters
@@ -259,6 +259,8 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
         The output folder (locked while the front runs).
     command : str
         The command line, recorded in ``pareto.json``.
+    resume : bool, optional
+        Continue from the checkpoint in ``out`` (default ``args.resume``).
 
     Returns
     -------
@@ -268,6 +270,7 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
         The exit code: 0, or that of Ctrl-C or SIGTERM.
     """
     params = parameters_from_args(args)
+    resume = args.resume if resume is None else resume
     bar = None if args.quiet else progress_bar(settings.budget, f"NSGA-II seed {settings.seed}",
                                                "sim")
     done = {"generation": None}
@@ -282,7 +285,7 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
     try:
         with FolderLock(out, "--out"):  # a second run into the same folder is refused
             result = run_pareto(settings, params, out=out, workers=args.workers,
-                                compile=kernel_compile_options(args), resume=args.resume,
+                                compile=kernel_compile_options(args), resume=resume,
                                 callback=progress)
             files = write_pareto(out, result, command)
     except CheckpointRefused as exc:
@@ -381,8 +384,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                                                                args.overlay], log=args.log),
                          folder / f"pareto.{args.plot_format}")
     else:
-        for s in all_settings:
-            _, code = run_one(args, s, out / f"seed_{s.seed}", command)
+        for s in all_settings:  # on --resume, a seed without a checkpoint starts afresh
+            folder = out / f"seed_{s.seed}"
+            _, code = run_one(args, s, folder, command, args.resume and has_checkpoint(folder))
             if code:
                 return code
     fronts = [load_pareto(out / f"seed_{s}" / JSON_NAME) for s in seeds]

@@ -34,6 +34,7 @@ first setting that differs.
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -61,7 +62,8 @@ from tuning.tune import make_loop
 
 __all__ = ["ParetoSettings", "ParetoProgress", "ParetoResult", "run_pareto", "default_tuning",
            "decision_bounds", "decision_names", "candidates_of", "paper_terms", "CHECKPOINT_NAME",
-           "CHECKPOINT_FORMAT", "DEFAULT_OBJECTIVES", "GROUP_NAMES", "read_pareto_checkpoint"]
+           "CHECKPOINT_FORMAT", "DEFAULT_OBJECTIVES", "GROUP_NAMES", "read_pareto_checkpoint",
+           "has_checkpoint"]
 
 CHECKPOINT_NAME = "pareto_checkpoint.json"
 """File name of the checkpoint in ``--out``."""
@@ -400,6 +402,27 @@ def _floats(rows: Any, where: str, shape1: int) -> np.ndarray:
                                              for r in rows):
         raise ValueError(f"{where} must be a list of rows of {shape1} numbers")
     return np.array([[leaf(v) for v in r] for r in rows], float).reshape(-1, shape1)
+
+
+def has_checkpoint(folder: str | Path) -> bool:
+    """Whether ``folder`` holds something at :data:`CHECKPOINT_NAME` for a resume to read.
+
+    A seed of a seeds run with nothing there (killed before its first
+    generation, or never started) starts afresh on ``resume``; anything there,
+    even damaged or not a file, is left to :func:`read_pareto_checkpoint`,
+    which refuses it in one line.
+
+    Parameters
+    ----------
+    folder : str or Path
+        A front's folder.
+
+    Returns
+    -------
+    bool
+        True when a file, link or folder is at the checkpoint's name.
+    """
+    return os.path.lexists(Path(folder) / CHECKPOINT_NAME)
 
 
 def read_pareto_checkpoint(path: str | Path, fingerprint: Mapping[str, Any] | None,

@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -97,6 +98,13 @@ def test_seeds_run_into_seed_folders_with_an_overlay_of_all(tmp_path):
     docs = [json.loads((out / f"seed_{s}" / "pareto.json").read_text()) for s in (0, 1)]
     assert [d["seed"] for d in docs] == [0, 1] and docs[0]["front"] != docs[1]["front"]
     assert (out / "pareto_seeds.png").read_bytes()[:4] == b"\x89PNG"
+    # killed (kill -9) while seed 1 had no checkpoint yet: --resume replays seed 0 and runs
+    # seed 1 afresh, to the same front
+    shutil.rmtree(out / "seed_1")
+    assert run_main(main, SMALL + ["--seeds", "0,1", "--out", str(out), "--resume"]) == 0
+    again = [json.loads((out / f"seed_{s}" / "pareto.json").read_text()) for s in (0, 1)]
+    assert [d["front"] for d in again] == [d["front"] for d in docs]
+    assert [d["counts"]["processes"] for d in again] == [2, 1]
 
 
 def test_a_second_run_into_a_locked_folder_is_refused(tmp_path, capsys):

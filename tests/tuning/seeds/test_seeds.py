@@ -169,6 +169,7 @@ def test_resume_keeps_finished_seeds_and_runs_the_others(seeds_run, tmp_path):
     for name in ("abc_result.json", "abc_manifest.json", "centres.csv", "abc_result.mat",
                  "abc_report.pdf"):
         (copy / "seed_3" / name).unlink()  # seed 3 as if killed before its result set
+    shutil.rmtree(copy / "seed_2")  # seed 2 as if killed before its first checkpoint
     assert seed_status(copy / "seed_3", SMALL, Parameters(), 3) == "checkpoint"
     assert seed_status(copy / "seed_0", SMALL, Parameters(), 0) == "finished"
     assert seed_status(copy / "seed_0", SMALL, Parameters(), 1) == "checkpoint"  # another seed
@@ -176,8 +177,8 @@ def test_resume_keeps_finished_seeds_and_runs_the_others(seeds_run, tmp_path):
     seen = []
     again = run_seeds(copy, SMALL, seeds=SEEDS, processes=2, resume=True, command="test",
                       on_seed=lambda s, how: seen.append((s, how)))
-    assert again.kept == (0, 2) and again.ran == (3,)
-    assert sorted(seen) == [(0, "kept"), (2, "kept"), (3, "ran")]
+    assert again.kept == (0,) and again.ran == (2, 3)
+    assert sorted(seen) == [(0, "kept"), (2, "ran"), (3, "ran")]
     assert (copy / "seed_0" / "abc_result.json").read_bytes() == kept
     a = json.loads((out / "seeds_summary.json").read_text())
     b = json.loads((copy / "seeds_summary.json").read_text())
