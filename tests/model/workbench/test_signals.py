@@ -15,6 +15,7 @@ import pytest
 from model.workbench.cli import run_main
 from model.workbench.signals import (RETRY_S, HeldSignals, Terminated, hold_signals,
                                      interrupts_raised)
+from tests.cli import message_lines
 from tests.test_startup import ROOT, command_lines
 
 # Code that runs with a CasADi module's globals, the way SWIG calls back into
@@ -196,37 +197,50 @@ def _ignore_sigint() -> None:
 
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads /proc")
-def test_a_signal_while_a_command_loads_gives_its_exit_code_and_a_rerun_line(tmp_path):
-    """SIGTERM, and SIGINT into a process that inherited it ignored, sent as soon as the
-    command's first statement has run (its imports still loading): exit 143 / 130 and one
-    line saying to rerun, nothing written. Three commands at once, to keep it short."""
+def test_a_signal_before_the_first_checkpoint_gives_its_exit_code_and_a_rerun_line(tmp_path):
+    """Two moments before the first checkpoint: as soon as the command's first statement has
+    run (its imports still loading: SIGTERM, and SIGINT into a process that inherited it
+    ignored, as a shell's background job does), and once the tuning has started (its
+    progress bar drawn, the first cycle not finished). Exit 143 / 130 and one line saying to
+    rerun; nothing written but the folder's lock. Four runs at once, to keep it short (the
+    moment after the first checkpoint: tests/tuning/test_abc_cli.py, pareto/test_cli.py)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     small = {"tuning.abc": ["--food-sources", "2", "--cycles", "1", "--horizon", "0.5"],
-             "tuning.pareto": ["--budget", "16", "--pop-size", "8", "--horizon", "0.5"]}
-    cases = [("tuning.abc", signal.SIGTERM, 143), ("tuning.abc", signal.SIGINT, 130),
-             ("tuning.pareto", signal.SIGTERM, 143)]
+             "tuning.pareto": ["--budget", "16", "--pop-size", "8", "--horizon", "0.5"],
+             "working": ["--food-sources", "12", "--cycles", "3", "--horizon", "3", "--no-pdf"]}
+    started = "before the command started; rerun"
+    cases = [("tuning.abc", signal.SIGTERM, 143, "terminated " + started),
+             ("tuning.abc", signal.SIGINT, 130, "interrupted " + started),
+             ("tuning.pareto", signal.SIGTERM, 143, "terminated " + started),
+             ("working", signal.SIGINT, 130, "interrupted before the first checkpoint; rerun")]
     procs = []
-    for n, (module, sig, _) in enumerate(cases):
+    for n, (module, sig, _, _) in enumerate(cases):
+        quiet = [] if module == "working" else ["--quiet"]
         procs.append(subprocess.Popen(
-            [sys.executable, "-m", module, *small[module], "--quiet",
-             "--out", str(tmp_path / str(n))],
-            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+            [sys.executable, "-m", module.replace("working", "tuning.abc"), *small[module],
+             *quiet, "--out", str(tmp_path / str(n))],
+            cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
             preexec_fn=_ignore_sigint if sig == signal.SIGINT else None))
+    first = {}
     try:
-        for proc, (module, sig, _) in zip(procs, cases):
+        for n, (proc, (module, sig, _, _)) in enumerate(zip(procs, cases)):
             deadline = time.monotonic() + 60
             while not _catches(proc.pid, signal.SIGTERM):
                 assert proc.poll() is None and time.monotonic() < deadline, module
                 time.sleep(0.002)
+            if module == "working":  # the progress bar is drawn once the tuning has started
+                first[n] = os.read(proc.stderr.fileno(), 4096)
+                assert not (tmp_path / str(n) / "checkpoint.json").exists()
             proc.send_signal(sig)
-        ends = [proc.communicate(timeout=120) for proc in procs]
+        ends = [first.get(n, b"") + proc.communicate(timeout=120)[1]
+                for n, proc in enumerate(procs)]
     finally:
         for proc in procs:
             if proc.poll() is None:
                 proc.kill()
-    for proc, (module, sig, code), (_, err), n in zip(procs, cases, ends, range(3)):
-        lines = [ln for ln in err.splitlines() if ln.strip()]
-        assert proc.returncode == code and len(lines) == 1, (module, sig, err)
-        assert lines[0].endswith("before the command started; rerun"), (module, err)
+    for n, (proc, (module, sig, code, line), err) in enumerate(zip(procs, cases, ends)):
+        err = err.decode(errors="replace")
+        assert proc.returncode == code and message_lines(err) == [line], (module, sig, err)
         assert "Traceback" not in err
-        assert not (tmp_path / str(n)).exists()
+        left = sorted(p.name for p in (tmp_path / str(n)).glob("*"))
+        assert left == ([".lock"] if module == "working" else []), (module, left)
