@@ -5,7 +5,7 @@ into place, so a reader (or a run killed half-way) never sees a partial file.
 Before writing, the free space of the folder's file system is checked against
 the file's size; a file that does not fit, or whose write fails for want of
 space, raises :class:`model.workbench.errors.DiskFullError` (one line naming
-the file, the size and the space free), with the temporary file removed and
+the file, the space it needs and the space free), with the temporary file removed and
 the file it would have replaced untouched. Files are read through
 :mod:`model.workbench.reading`.
 """
@@ -86,18 +86,20 @@ def free_space(folder: str | Path) -> int | None:
     return None if got is None else got[0]
 
 
-def _disk_full(path: Path, size: int, free: int | None, code: int = errno.ENOSPC) -> DiskFullError:
+def _disk_full(path: Path, need: int, free: int | None, code: int = errno.ENOSPC) -> DiskFullError:
     room = "" if free is None else f", {format_bytes(free)} free"
-    return DiskFullError(code, f"no space left on device for {path} ({format_bytes(size)} to "
-                               f"write{room}): nothing was written or replaced", str(path))
+    return DiskFullError(code, f"no space left on device for {path} (needs {format_bytes(need)}"
+                               f"{room}): nothing was written or replaced", str(path))
 
 
 def _check_space(path: Path, size: int) -> None:
     """Refuse a file of ``size`` bytes that its folder's file system has no room for: its
     blocks and one more (the folder's entry) must be free."""
     got = _statvfs(path.parent)
-    if got is not None and (-(-size // got[1]) + 1) * got[1] > got[0]:
-        raise _disk_full(path, size, got[0])
+    if got is not None:
+        need = (-(-size // got[1]) + 1) * got[1]
+        if need > got[0]:
+            raise _disk_full(path, need, got[0])
 
 
 def stage_bytes(path: str | Path, data: bytes) -> Path:

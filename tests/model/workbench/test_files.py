@@ -226,7 +226,8 @@ def test_a_file_larger_than_the_free_space_is_refused_before_writing(tmp_path, m
         write_json(target, {"new": list(range(5000))})
     message = str(info.value)
     assert message.startswith(f"no space left on device for {target} (") and "\n" not in message
-    assert "KiB to write, 8 KiB free" in message and info.value.filename == str(target)
+    assert re.search(r"\(needs \d+ KiB, 8 KiB free\): nothing was written or replaced$", message)
+    assert info.value.filename == str(target)
     assert target.read_bytes() == before and _no_temporary(tmp_path)
     write_json(target, {"new": 2})  # a file that fits is written
     assert json.loads(target.read_text()) == {"new": 2}
