@@ -24,6 +24,7 @@ from model.workbench.dask import add_scheduler_arguments
 from model.compute.kernel_option import add_kernel_argument, kernel_compile_options
 from model.workbench.outputs import FolderLock, check_output_folder, write_file_set
 from model.workbench.progress import progress_bar
+from model.workbench.signals import Terminated
 from model.roads.profiles import TRAINING_FREQUENCY
 from model.workbench.validation import require_int, require_positive
 
@@ -145,6 +146,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                               (lambda n, s: (bar.set_postfix_str(f"{n} seed {s}"), bar.update())),
                               compile=kernel_compile_options(args), scheduler=args.scheduler,
                               scheduler_timeout=args.scheduler_timeout)
+        except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.signals.Terminated
+            name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            if bar is not None:
+                bar.close()
+            print(f"interrupted ({name}): nothing was written (the runs keep no checkpoint); "
+                  f"the result set in --out {out}, if any, is unchanged; rerun", file=sys.stderr)
+            return code
         finally:
             if bar is not None:
                 bar.close()

@@ -10,6 +10,7 @@ import pytest
 
 from model.compute.compiled import CompileOptions
 from model.workbench.outputs import verify_file_set
+from model.workbench.signals import Terminated
 from tests.cli import run_in_process
 from tuning.studies.optimisers import run_study, study_files
 from tuning.optimisers.cli import main as study_main
@@ -100,6 +101,21 @@ def test_no_scheduler_is_one_line(tmp_path, capsys):
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert f"no Dask scheduler at tcp://127.0.0.1:{port}: connection refused" in res.stderr
     assert not (tmp_path / "o" / "optimisers.json").exists()
+
+
+@pytest.mark.parametrize("exc, code, name", [(KeyboardInterrupt, 130, "SIGINT"),
+                                             (Terminated, 143, "SIGTERM")])
+def test_an_interrupted_study_says_to_rerun_and_writes_nothing(exc, code, name, tmp_path,
+                                                                capsys, monkeypatch):
+    def interrupted(*args, **kwargs):
+        raise exc()
+    monkeypatch.setattr("tuning.optimisers.cli.run_study", interrupted)
+    res = run_in_process(study_main, ["--quick", "--quiet", "--out", str(tmp_path / "o")], capsys)
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    assert res.returncode == code and len(lines) == 1, res
+    assert lines[0].startswith(f"interrupted ({name}): nothing was written") and \
+        lines[0].endswith("; rerun"), lines
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [".lock"]
 
 
 def test_worker_processes_give_the_local_study():
