@@ -21,6 +21,7 @@ from typing import Any, Callable, Sequence
 
 from model.workbench.errors import RunError
 from model.workbench.files import atomic_write_bytes, package_versions, write_json
+from model.workbench.processes import parent_death_signal
 
 from analysis.published.experiments import (ROOT, Experiment, code_fingerprint, expand,
                                             experiment_key, in_order)
@@ -82,7 +83,8 @@ def run_commands(commands: Sequence[Sequence[str]], cwd: str) -> float:
     start = time.perf_counter()
     for words in commands:
         proc = subprocess.run([sys.executable, "-m", *words], cwd=cwd, text=True,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                              preexec_fn=parent_death_signal())  # no orphan on kill -9
         if proc.returncode != 0:
             lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
             raise ExperimentFailed(f"python -m {' '.join(words)} failed (exit code "

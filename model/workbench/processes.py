@@ -13,7 +13,8 @@ Ctrl-C, SIGTERM) sends SIGTERM to the workers, waits for them to stop and
 cancels the tasks not started. A worker dies with the calling process: on
 Linux the kernel sends it SIGKILL when its parent ends (``prctl(PR_SET_PDEATHSIG)``,
 set as the worker starts), so even a ``kill -9`` of the caller leaves no
-worker running. A task may send messages to the calling
+worker running (:func:`parent_death_signal` does the same for a child command started
+by :mod:`subprocess`). A task may send messages to the calling
 process while it runs (:func:`send_message`; ``on_message``), e.g. its progress.
 :mod:`tuning.seeds.run` and :mod:`analysis.sensitivity.run` use it.
 
@@ -37,7 +38,7 @@ from typing import Any, Callable, Iterable, Sequence
 
 from model.workbench.errors import DiskFullError, SettingError, prefixed
 
-__all__ = ["run_in_processes", "send_message", "die_with_parent"]
+__all__ = ["run_in_processes", "send_message", "die_with_parent", "parent_death_signal"]
 
 _WAIT_S = 0.2
 """Longest wait [s] for a task to end before the calling thread looks again (and can
@@ -47,6 +48,17 @@ _MESSAGES: list = []  # the worker process's message queue (set by _init_worker)
 
 _PR_SET_PDEATHSIG = 1
 """``prctl`` option: the signal this process gets when its parent ends (linux/prctl.h)."""
+
+
+def _prctl() -> Callable[..., int] | None:
+    """libc's ``prctl`` (Linux), or None."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        import ctypes
+        return ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
 
 
 def die_with_parent(parent: int, sig: int = signal.SIGKILL) -> bool:
@@ -67,18 +79,42 @@ def die_with_parent(parent: int, sig: int = signal.SIGKILL) -> bool:
     bool
         Whether the kernel took the request (False off Linux or without ``prctl``).
     """
-    if not sys.platform.startswith("linux"):
-        return False
-    try:
-        import ctypes
-        libc = ctypes.CDLL(None, use_errno=True)
-        if libc.prctl(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0) != 0:
-            return False
-    except (OSError, AttributeError):
+    prctl = _prctl()
+    if prctl is None or prctl(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0) != 0:
         return False
     if os.getppid() != parent:  # the parent ended before the request
         os._exit(1)
     return True
+
+
+def parent_death_signal(sig: int = signal.SIGTERM) -> Callable[[], None] | None:
+    """A ``preexec_fn`` for :mod:`subprocess`: the child command gets ``sig`` when the
+    calling process ends, even by ``kill -9`` (Linux; the request survives ``exec``).
+
+    SIGTERM by default: a command of the workbench stops at its last checkpoint
+    (and its own workers die with it).
+
+    Parameters
+    ----------
+    sig : int
+        The signal the child gets.
+
+    Returns
+    -------
+    callable or None
+        The function to pass as ``preexec_fn`` (None off Linux or without ``prctl``).
+    """
+    prctl = _prctl()  # loaded here: the child, between fork and exec, only calls it
+    if prctl is None:
+        return None
+    parent = os.getpid()
+
+    def arm() -> None:
+        prctl(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0)
+        if os.getppid() != parent:
+            os._exit(1)
+
+    return arm
 
 
 def _init_worker(messages: Any, parent: int) -> None:

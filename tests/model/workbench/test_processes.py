@@ -1,5 +1,5 @@
-"""model.workbench.processes: a full disk in one task stops them all; workers die with their
-parent, even when it is killed with SIGKILL."""
+"""model.workbench.processes: a full disk in one task stops them all; workers and child
+commands die with their parent, even when it is killed with SIGKILL."""
 
 from __future__ import annotations
 
@@ -72,20 +72,22 @@ def test_a_full_disk_in_one_task_stops_every_worker_even_with_on_error():
 
 
 _PARENT = """
-import time
-from model.workbench.processes import run_in_processes
+import subprocess, sys, time
+from model.workbench.processes import parent_death_signal, run_in_processes
+child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"],
+                         preexec_fn=parent_death_signal())
 run_in_processes([(n, time.sleep, (120,)) for n in range(2)], lambda *a: None, processes=2)
 """
 
 
 @pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
-def test_kill_9_of_the_parent_leaves_no_worker():
+def test_kill_9_of_the_parent_leaves_no_worker_and_no_child_command():
     proc = subprocess.Popen([sys.executable, "-c", _PARENT], cwd=ROOT,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
     try:
         deadline = time.monotonic() + 60
-        while len(workers := _alive(_children(proc.pid))) < 3:  # two workers, the tracker
+        while len(workers := _alive(_children(proc.pid))) < 4:  # workers, tracker, command
             assert proc.poll() is None and time.monotonic() < deadline, workers
             time.sleep(0.05)
         time.sleep(0.3)  # the workers past their initializer
