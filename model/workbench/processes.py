@@ -137,11 +137,25 @@ def send_message(message: Any) -> None:
         _MESSAGES[0].put(message)
 
 
+_STOPPED: list = []  # in a worker: a signal has stopped one of its tasks
+
+
 def _call(function: Callable[..., Any], args: Sequence[Any]) -> Any:
-    """``function(*args)`` in a worker, SIGINT and SIGTERM raised as exceptions."""
+    """``function(*args)`` in a worker, SIGINT and SIGTERM raised as exceptions.
+
+    Once a signal has stopped a task of this worker, the tasks already queued
+    to it do not start (the pool's queue holds one or two beyond the running
+    task; without this they would run to their end while the caller waits).
+    """
     from model.workbench.signals import interrupts_raised
-    with interrupts_raised():
-        return function(*args)
+    if _STOPPED:
+        raise KeyboardInterrupt("not started: the run was stopped")
+    try:
+        with interrupts_raised():
+            return function(*args)
+    except KeyboardInterrupt:
+        _STOPPED.append(True)
+        raise
 
 
 def _pump(messages: Any, on_message: Callable[[Any], None] | None,

@@ -58,12 +58,13 @@ def _alive(pids: set[int]) -> set[int]:
 
 def test_a_full_disk_in_one_task_ends_the_call_even_with_on_error():
     """A task that found the disk full ends the call at once, naming the task, instead of
-    handing the next tasks the same disk (``on_error`` is for a task's own failure)."""
+    handing the next tasks the same disk (``on_error`` is for a task's own failure); the
+    tasks already queued to the stopped worker do not run either."""
     failed, before = [], _alive(_children(os.getpid()))
     t0 = time.monotonic()
     with pytest.raises(DiskFullError, match=r"^seed 1: no space left on device for /x/a\.json$"):
-        run_in_processes([(1, _full, ("/x/a.json",)), (2, time.sleep, (60,)),
-                          (3, time.sleep, (60,))], lambda *a: None, processes=1,
+        run_in_processes([(1, _full, ("/x/a.json",)), *[(n, time.sleep, (60,)) for n in (2, 3, 4)]],
+                         lambda *a: None, processes=1,
                          what=lambda s: f"seed {s}", on_error=lambda s, e: failed.append(s))
     assert time.monotonic() - t0 < 30 and failed == []
     started = _alive(_children(os.getpid())) - before
