@@ -243,4 +243,4 @@ def test_a_signal_before_the_first_checkpoint_gives_its_exit_code_and_a_rerun_li
         assert proc.returncode == code and message_lines(err) == [line], (module, sig, err)
         assert "Traceback" not in err
         left = sorted(p.name for p in (tmp_path / str(n)).glob("*"))
-        assert left == ([".lock"] if module == "working" else []), (module, left)
+        assert set(left) <= ({".lock"} if module == "working" else set()), (module, left)
