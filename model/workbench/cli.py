@@ -42,8 +42,8 @@ import warnings
 from contextlib import contextmanager
 from typing import Any, Callable, Iterator, Mapping, NoReturn, Sequence, Union
 
-from model.workbench.errors import RunError, SettingError
-from model.workbench.signals import Terminated, interrupts_raised
+from model.workbench.errors import DiskFullError, RunError, SettingError
+from model.workbench.signals import HeldSignals, Terminated, interrupts_raised
 from model.workbench.validation import MAX_ECHO, shorten
 
 __all__ = ["add_output_argument", "add_quiet_argument", "run_main", "ArgumentParser",
@@ -402,7 +402,9 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
 
     ``ValueError``, :class:`model.workbench.errors.RunError` (such as
     :class:`model.simulation.SimulationError`),
-    ``FileNotFoundError``, other ``OSError`` and ``MemoryError`` print
+    ``FileNotFoundError``, other ``OSError`` (a disk full:
+    :class:`model.workbench.errors.DiskFullError`, naming the file) and
+    ``MemoryError`` print
     ``error: ...`` and return :data:`EXIT_ERROR` (2). Ctrl-C prints
     ``interrupted`` and returns :data:`EXIT_INTERRUPTED` (130). While ``main``
     runs in the main thread, SIGTERM raises :class:`Terminated` (a
@@ -410,7 +412,10 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     then ``terminated`` is printed and :data:`EXIT_TERMINATED` (143) returned.
     Neither signal is raised inside CasADi's wrappers, which would drop it
     (:func:`model.workbench.signals.interrupts_raised`); the previous handlers are
-    restored afterwards. Compiler warnings
+    restored afterwards. A signal that arrived before, while the command's
+    module was loading (:func:`model.workbench.signals.hold_signals`), is
+    raised before ``main`` runs: ``interrupted before the command started;
+    rerun`` (or ``terminated ...``), exit 130 or 143. Compiler warnings
     and other ``UserWarning`` s (cache notices, ...) are printed as one line
     ``warning: ...``; library-internal warnings keep Python's format.
 
@@ -432,6 +437,9 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
     except (ValueError, RunError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_ERROR
+    except DiskFullError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
     except OSError as exc:
         where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
         print(f"error: {exc.strerror or exc}{where}", file=sys.stderr)
@@ -440,6 +448,10 @@ def run_main(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | 
         print("error: out of memory (ask for a shorter run or a larger time step)",
               file=sys.stderr)
         return EXIT_ERROR
+    except HeldSignals as exc:
+        print(f"{'terminated' if exc.terminated else 'interrupted'} before the command "
+              "started; rerun", file=sys.stderr)
+        return EXIT_TERMINATED if exc.terminated else EXIT_INTERRUPTED
     except Terminated:
         print("terminated", file=sys.stderr)
         return EXIT_TERMINATED
