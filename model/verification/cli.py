@@ -117,7 +117,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _plant(args, claim)
     from model.verification.checks import write_checks
 
-    with FolderLock(check_output_folder(args.out, "--out"), "--out", claim):
+    with FolderLock(check_output_folder(args.out, "--out"), "--out", claim):  # before the checks
         path = write_checks(args.subject, args.out)
     print(f"wrote {path}")
     return 0

@@ -9,6 +9,11 @@ parses the arguments.
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import sys
 from typing import Sequence
 
@@ -68,6 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         0.
     """
     args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    check_output_folder(args.out, "--out")  # before the benchmarks run
     settings = (BenchmarkSettings.quick() if args.quick else
                 BenchmarkSettings(seeds=args.seeds, long_seeds=args.long_seeds,
                                   scout_seeds=args.scout_seeds,

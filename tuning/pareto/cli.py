@@ -37,7 +37,7 @@ from tuning.checkpoint import CheckpointRefused
 from tuning.costs import ROBUST_STATS, TERM_NAMES, TRAINING_CASES, TrainingSet, cost_help
 from tuning.optimisers.lockstep import PENALTY
 from tuning.pareto.run import (CHECKPOINT_NAME, DEFAULT_OBJECTIVES, ParetoProgress, ParetoResult,
-                               ParetoSettings, default_tuning, run_pareto)
+                               ParetoSettings, default_tuning, has_checkpoint, run_pareto)
 from tuning.pareto.files import JSON_NAME, load_pareto, write_pareto, write_pick
 from tuning.pareto.plot import FIGURE_FORMATS, pareto_figure, write_figure
 from tuning.results import MANIFEST_NAME
@@ -253,7 +253,8 @@ def summary_text(result: ParetoResult) -> str:
 
 
 def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
-            command: str, claim: Claim | None = None) -> tuple[ParetoResult | None, int]:
+            command: str, claim: Claim | None = None,
+            resume: bool | None = None) -> tuple[ParetoResult | None, int]:
     """Run one front into ``out`` with a progress bar; (result, exit code).
 
     Parameters
@@ -269,6 +270,8 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
     claim : Claim, optional
         The run's claim on ``out`` (a front of other settings there is refused
         without ``--overwrite``).
+    resume : bool, optional
+        Continue from the checkpoint in ``out`` (default ``args.resume``).
 
     Returns
     -------
@@ -278,6 +281,7 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
         The exit code: 0, or that of Ctrl-C or SIGTERM.
     """
     params = parameters_from_args(args)
+    resume = args.resume if resume is None else resume
     bar = None if args.quiet else progress_bar(settings.budget, f"NSGA-II seed {settings.seed}",
                                                "sim")
     done = {"generation": None}
@@ -292,7 +296,7 @@ def run_one(args: argparse.Namespace, settings: ParetoSettings, out: Path,
     try:
         with FolderLock(out, "--out", claim):  # a second run into the same folder is refused
             result = run_pareto(settings, params, out=out, workers=args.workers,
-                                compile=kernel_compile_options(args), resume=args.resume,
+                                compile=kernel_compile_options(args), resume=resume,
                                 callback=progress)
             files = write_pareto(out, result, command)
             if bar is not None:
@@ -330,6 +334,8 @@ def plot_main(argv: Sequence[str]) -> int:
         The exit code, 0.
     """
     args = build_plot_parser().parse_args(argv)
+    if not str(args.out).strip():
+        raise ValueError("--out must not be empty: give a .png or .pdf file")
     fronts = [load_pareto(f) for f in args.files]
     objectives = None if args.objectives is None else \
         [o.strip() for o in args.objectives.split(",")]
@@ -412,8 +418,10 @@ def _run_seeds(args: argparse.Namespace, seeds: Sequence[int],
                                                                args.overlay], log=args.log),
                          folder / f"pareto.{args.plot_format}")
     else:
-        for s in all_settings:
-            _, code = run_one(args, s, out / f"seed_{s.seed}", command, claim)
+        for s in all_settings:  # on --resume, a seed without a checkpoint starts afresh
+            folder = out / f"seed_{s.seed}"
+            _, code = run_one(args, s, folder, command, claim,
+                              args.resume and has_checkpoint(folder))
             if code:
                 return code
     return 0
