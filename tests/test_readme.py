@@ -138,6 +138,18 @@ def test_readme_commands_are_found():
                    "reports/c"]) == ["reports/a/abc_result.json"]
 
 
+NO_OUT = {("tuning.abc",), ("analysis.published",), ("analysis.published", "--quick"),
+          ("bench.bench_model",)}
+"""README commands that name no ``--out``: the main job (``reports/abc``, which the analysis
+examples read), the published chain (``reports/published/``) and a benchmark that only prints."""
+
+
+def test_every_readme_example_names_its_own_out():
+    for words in readme_commands(README.read_text(encoding="utf-8")):
+        if "--help" not in words and tuple(words) not in NO_OUT:
+            assert "--out" in words, f"python -m {shlex.join(words)} names no --out"
+
+
 def test_every_readme_command_works_as_written(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     write_point_result(tmp_path / DEFAULT_OUT["tuning.abc"], "abcf",
