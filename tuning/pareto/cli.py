@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from dataclasses import replace
 from pathlib import Path
 from typing import Sequence
 
@@ -376,16 +375,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     for o in args.overlay:
         load_pareto(o)  # a bad overlay is refused before the run, not after it
     command = "python -m tuning.pareto " + " ".join(argv)
-    claim = _cli.output_claim("tuning.pareto", argv, JSON_NAME, args.overwrite)
-    if args.seeds is None:  # a resume is held to its checkpoint (other settings are refused)
-        claim = replace(claim, overwrite=args.overwrite or args.resume)
+    # a resume is held to its checkpoints instead (other settings are refused, named)
+    replacing = args.overwrite or args.resume
+    claim = _cli.output_claim("tuning.pareto", argv, JSON_NAME, replacing)
+    if args.seeds is None:
         return run_one(args, settings_from_args(args), out, command, claim)[1]
     if args.seed != ParetoSettings().seed:
         raise ValueError("give --seed or --seeds, not both")
     seeds = parse_seeds(args.seeds)
     all_settings = [settings_from_args(args, s) for s in seeds]
     figure = f"pareto_seeds.{args.plot_format}"
-    with FolderLock(out, "--out", _cli.output_claim("tuning.pareto", argv, figure, args.overwrite,
+    with FolderLock(out, "--out", _cli.output_claim("tuning.pareto", argv, figure, replacing,
                                                     present=(figure, f"seed_*/{JSON_NAME}"))):
         code = _run_seeds(args, seeds, all_settings, out, command, claim)
         if code:

@@ -91,7 +91,8 @@ def run_seeds_command(args: argparse.Namespace, settings: TuningSettings, params
                 bar.set_postfix_str(f"seeds done {len(finished)}/{len(seeds)}")
 
     try:
-        claim = output_claim("tuning.abc", argv, SEEDS_MANIFEST_NAME, args.overwrite,
+        # a resume is held to each seed's checkpoint and settings instead
+        claim = output_claim("tuning.abc", argv, SEEDS_MANIFEST_NAME, args.overwrite or args.resume,
                              present=(SEEDS_MANIFEST_NAME, f"seed_*/{MANIFEST_NAME}"))
         run = run_seeds(out, settings, params, seeds, processes=args.workers, claim=claim,
                         resume=args.resume, pdf=not args.no_pdf, command=command,
