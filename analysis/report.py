@@ -22,6 +22,7 @@ from typing import Sequence
 
 from model.options import add_parameter_arguments, add_workers_argument, parameters_from_args
 from model.parameters import Parameters
+from model.workbench.cli import add_overwrite_argument, output_claim
 from model.workbench.cli import add_output_argument, add_quiet_argument, flags_in_errors, run_main
 from model.workbench.outputs import FolderLock, check_output_folder
 from model.workbench.signals import Terminated
@@ -54,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
                              "of python -m tuning.abc --seeds (every seed, shown as mean and "
                              "spread) (default: paper's Table 3)")
     add_output_argument(p, "reports")
+    add_overwrite_argument(p)
     p.add_argument("--quick", action="store_true", help="short runs and few points")
     add_contenders_argument(p)
     add_lqr_argument(p)
@@ -125,7 +127,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
     parameters, kinds, out, cache = _check(args)
-    with FolderLock(out, "--out"):
+    with FolderLock(out, "--out",
+                    output_claim("analysis.report", argv, MANIFEST, args.overwrite)) as lock:
         try:
             report = build_report(out, args.abc, quick=args.quick, parameters=parameters,
                                   cache_dir=cache, use_cache=not args.no_cache,
@@ -135,6 +138,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                   force_bound=force_bound_from_args(args))
         except KeyboardInterrupt as exc:  # SIGTERM arrives as model.workbench.cli.Terminated (run_main)
             name, code = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("SIGINT", 130)
+            lock.keep_previous()  # nothing of this run's result was written
             print(f"interrupted ({name}): the report was not written (the one in --out {out}, "
                   f"if any, is unchanged); the sweeps finished so far are kept in the cache, "
                   f"so the same command resumes from there", file=sys.stderr)
