@@ -42,6 +42,9 @@ def _finish(fig: Figure, path: str | os.PathLike[str] | None, dpi: int) -> Figur
     return fig
 
 
+_ROW = 0.8  # height of membership 1 in a row of the output-set panel [row]
+
+
 def output_display_half_width(centres: ArrayLike) -> float:
     """Half-width used to *draw* the output triangles [N].
 
@@ -98,7 +101,9 @@ def plot_memberships(
     -------
     matplotlib.figure.Figure
         Two panels: inputs on the normalised universe (``g_e e`` or
-        ``g_de de``), outputs at the centres.
+        ``g_de de``), outputs at the centres, one row per set (NB at the
+        bottom, each row labelled with its set and centre), so sets whose
+        centres cross or coincide stay apart.
     """
     c = (np.linspace(-1.0, 1.0, N_SETS) if centres is None
          else np.asarray(centres, dtype=float).reshape(-1))
@@ -108,15 +113,15 @@ def plot_memberships(
     if w <= 0:
         raise ValueError(f"display_half_width must be positive, got {w}")
 
-    fig = _new_figure((8.0, 5.5))
-    ax_in, ax_out = fig.subplots(2, 1)
+    fig = _new_figure((8.0, 7.0))
+    ax_in, ax_out = fig.subplots(2, 1, height_ratios=(1.0, 1.45))
     x = np.linspace(-extent, extent, 1001)
     xs = np.clip(x, -1.0, 1.0)
     half = 2.0 / (N_SETS - 1)
     for k, name in enumerate(SET_NAMES):
         apex = -1.0 + k * half
         mu = np.maximum(0.0, 1.0 - np.abs(xs - apex) / half)
-        ax_in.plot(x, mu, label=name)
+        ax_in.plot(x, mu, label=name, color=f"C{k}")
     ax_in.axvspan(-extent, -1.0, color="0.9")
     ax_in.axvspan(1.0, extent, color="0.9")
     ax_in.set_xlim(-extent, extent)
@@ -124,17 +129,25 @@ def plot_memberships(
     ax_in.set_xlabel(r"normalised input $g_e\,e$ or $g_{de}\,\dot e$ (saturated in grey)")
     ax_in.set_ylabel("membership")
     ax_in.set_title("Input sets (triangles, half-width 1/3)")
-    ax_in.legend(ncol=N_SETS, fontsize="small", loc="upper center")
+    ax_in.legend(ncol=N_SETS, fontsize=8, loc="upper center")
 
+    # one row per output set (NB at the bottom): tuned centres may cross or coincide,
+    # and a set drawn over another would hide it
     for k, name in enumerate(SET_NAMES):
-        ax_out.plot([c[k] - w, c[k], c[k] + w], [0.0, 1.0, 0.0], label=f"{name} ({c[k]:.4g})")
-    ax_out.set_ylim(-0.05, 1.35)
+        ax_out.fill([c[k] - w, c[k], c[k] + w], [k, k + _ROW, k], color=f"C{k}", alpha=0.25,
+                    lw=0)
+        ax_out.plot([c[k] - w, c[k], c[k] + w], [k, k + _ROW, k], color=f"C{k}",
+                    label=f"{name} ({c[k]:.4g})")
+        ax_out.plot([c[k]], [k + _ROW], ls="none", marker="o", ms=3, color=f"C{k}")
+    ax_out.set_yticks(np.arange(N_SETS) + _ROW / 2,
+                      [f"{name} ({c[k]:.4g} N)" for k, name in enumerate(SET_NAMES)],
+                      fontsize=8)
+    ax_out.set_ylim(-0.2, N_SETS - 1 + _ROW + 0.2)
+    ax_out.grid(True, axis="x", alpha=0.3)
     ax_out.set_xlabel("controller output u [N]")
-    ax_out.set_ylabel("membership")
-    ax_out.set_title(f"Output sets (display half-width {w:.3g} N; it cancels in COG)")
-    # one row above the apexes (at 1), like the input sets: it never covers a triangle
-    ax_out.legend(ncol=N_SETS, fontsize="x-small", loc="upper center", columnspacing=1.0,
-                  handlelength=1.5)
+    ax_out.set_ylabel("output set (row: membership 0 to 1)")
+    ax_out.set_title(f"Output sets at their centres, one row each\n(display half-width "
+                     f"{w:.3g} N; it cancels in COG)", fontsize=11)
     return _finish(fig, path, dpi)
 
 

@@ -20,7 +20,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from model.compute.compiled import CompileOptions
-from model.dynamics import N_DISTURBANCES, Actuator, build_plant
+from model.dynamics import N_DISTURBANCES, Actuator, build_plant, output_units
 from model.feedback import corner_feedback
 from model.workbench.errors import SettingError
 from model.workbench.files import csv_bytes, json_bytes, mat_bytes, package_versions
@@ -397,15 +397,16 @@ def summary_lines(road: RoadProfile, results: dict[str, SimulationResult],
     Returns
     -------
     list of str
-        The road, peak and RMS of :data:`SUMMARY_OUTPUTS`, valve and limit warnings
+        The road, peak and RMS of :data:`SUMMARY_OUTPUTS` (each row with its SI
+        unit, :func:`model.dynamics.output_units`), valve and limit warnings
         and timings per plant.
     """
     lines = [f"road {road.name} {json.dumps(road.settings)}, {road.duration:.3f} s at "
              f"h = {road.dt * 1e3:.4f} ms"]
-    lines.append(f"{'output':10s}" + "".join(f" {lab + ' peak':>14s} {lab + ' rms':>14s}"
-                                             for lab in results))
+    lines.append(f"{'output [unit]':18s}" + "".join(f" {lab + ' peak':>14s} {lab + ' rms':>14s}"
+                                                    for lab in results))
     for name in SUMMARY_OUTPUTS:
-        row = f"{name:10s}"
+        row = f"{name + ' [' + output_units(name) + ']':18s}"
         for r in results.values():
             m = r.metrics([name])[name]
             row += f" {m['peak']:14.5g} {m['rms']:14.5g}"

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Mapping, Sequence
 import numpy as np
 
 from model.dynamics import output_units
-from model.workbench.figures import new_figure
+from model.workbench.figures import contender_colours, new_figure
 from model.roads.profile import RoadProfile
 from model.simulation import SimulationResult
 
@@ -54,7 +54,8 @@ def plot_responses(results: Mapping[str, SimulationResult],
     ----------
     results : mapping of label to SimulationResult
         E.g. ``{"passive": r1, "ABCF": r2}``; one colour per label in every
-        panel, whatever outputs a result lacks.
+        panel, whatever outputs a result lacks
+        (:func:`model.workbench.figures.contender_colours`).
     outputs : sequence of str
         Output names, one panel each.
     title : str
@@ -80,13 +81,14 @@ def plot_responses(results: Mapping[str, SimulationResult],
     nrow = -(-n // ncol)
     fig = new_figure((11, 2.3 * nrow + 1.2), layout="constrained")
     axes = fig.subplots(nrow, ncol, sharex=True, squeeze=False)
+    colours = contender_colours(list(results))
     for ax, name in zip(axes.flat, outputs):
         scale, shown = _scale(output_units(name))
-        for j, (label, res) in enumerate(results.items()):
+        for label, res in results.items():
             if name in res.output_names:
                 keep = _in_range(res.t, t_range)
                 ax.plot(res.t[keep], res.output(name)[keep] * scale, label=label, lw=1.1,
-                        color=f"C{j}")
+                        color=colours[label])
         if road is not None and shown == "mm" and name in _ROAD_TRACK:
             keep = _in_range(road.t, t_range)
             ax.plot(road.t[keep], road.height[keep, _ROAD_TRACK[name]] * 1e3, color="0.5",

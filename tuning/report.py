@@ -47,7 +47,9 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
         (:func:`tuning.tune.final_costs`): a second panel sets it beside the
         last row of ``history``, and a caption explains the difference.
     labels : tuple of str, optional
-        Legend label of each column (default ``controller i (Pi)``).
+        Legend label of each column (default ``controller i (Pi)``); a column
+        equal to an earlier one (left and right controllers of a symmetric
+        run) is drawn dashed over it and labelled ``"... = k"``.
 
     Returns
     -------
@@ -62,8 +64,13 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
     cycles = np.arange(history.shape[0])
     n = history.shape[1]
     for i in range(n):
-        ax.plot(cycles, history[:, i], marker="o", ms=3, color=f"C{i}",
-                label=labels[i] if labels else f"controller {i + 1} (P{i + 1})")
+        label = labels[i] if labels else f"controller {i + 1} (P{i + 1})"
+        same = [j for j in range(i) if np.array_equal(history[:, j], history[:, i])]
+        if same:  # drawn dashed over the equal curve, which stays visible between the dashes
+            ax.plot(cycles, history[:, i], marker="o", ms=3, color=f"C{i}", ls=(0, (4, 4)),
+                    label=f"{label} = {same[0] + 1}")
+        else:
+            ax.plot(cycles, history[:, i], marker="o", ms=3, color=f"C{i}", label=label)
     ax.set_xlabel("cycle (0 = initial population)")
     ax.set_ylabel(ylabel)
     ax.set_title("ABC convergence: best cost so far per colony")
@@ -86,7 +93,7 @@ def plot_convergence(history: np.ndarray, ylabel: str, final: np.ndarray | None 
         side.set_xlabel("controller")
         side.set_title("after the last cycle", fontsize=10)
         side.grid(True, alpha=0.3)
-    fig.legend(loc="outside lower center", ncol=4, fontsize=8)
+    fig.legend(loc="outside lower center", ncol=3, fontsize=8)
     if final is not None:  # the caption, above the panels (constrained layout keeps it clear)
         fig.suptitle(_CONVERGENCE_CAPTION, x=0.02, ha="left", fontsize=7.5)
     return fig

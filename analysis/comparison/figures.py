@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from model.roads.profile import RoadProfile
-from model.workbench.figures import A4_PORTRAIT, new_figure
+from model.workbench.figures import A4_PORTRAIT, contender_colours, new_figure
 
 from analysis.comparison.run import ComparisonResult
 from analysis.comparison.seeds import GROUP_COLOURS, has_seeds, seed_contender_names, seeds_groups
@@ -91,13 +91,15 @@ def reduction_figure(result: ComparisonResult) -> Figure:
     fig = new_figure((A4_PORTRAIT[0], 2.0 * len(result.cases) + 1.4), layout="constrained")
     axes = fig.subplots(len(result.cases), 1, squeeze=False)
     width = 0.8 / max(1, len(others))
+    colours = contender_colours(others)
     x = np.arange(len(REDUCTION_MEASURES))
     for ax, case in zip(axes[:, 0], result.cases):
         for j, name in enumerate(others):
             vals = np.array([100 * red.get(case.name, {}).get(name, {}).get(k, np.nan)
                              for _, k in REDUCTION_MEASURES])
             xs = x + (j - (len(others) - 1) / 2) * width
-            ax.bar(xs, np.clip(vals, -BAR_FLOOR, 100.0), width, label=name, color=f"C{j}")
+            ax.bar(xs, np.clip(vals, -BAR_FLOOR, 100.0), width, label=name,
+                   color=colours[name])
             _annotate_clipped(ax, xs, vals, BAR_FLOOR)
         _style_panel(ax, x, case.description)
     axes[-1, 0].set_xlabel("measure")
@@ -135,6 +137,7 @@ def spread_reduction_figure(result: ComparisonResult) -> Figure:
     fig = new_figure((A4_PORTRAIT[0], 2.0 * len(result.cases) + 1.6), layout="constrained")
     axes = fig.subplots(len(result.cases), 1, squeeze=False)
     width = 0.8 / len(bars)
+    colours = contender_colours(bars)
     x = np.arange(len(REDUCTION_MEASURES))
     for ax, case in zip(axes[:, 0], result.cases):
         for j, name in enumerate(bars):
@@ -148,19 +151,19 @@ def spread_reduction_figure(result: ComparisonResult) -> Figure:
                 hi = np.array([100 * s["max"] if s else np.nan for s in st])
                 shown = np.clip(mean, -BAR_FLOOR, 100.0)
                 first = name == groups[0]
-                ax.bar(xs, shown, width, color=GROUP_COLOURS.get(name, f"C{j}"),
+                ax.bar(xs, shown, width, color=GROUP_COLOURS.get(name, colours[name]),
                        label=f"{name}, mean over {len(sp['seeds'])} seeds")
                 ax.errorbar(xs, shown, yerr=np.where(mean < -BAR_FLOOR, 0.0, std), fmt="none",
                             ecolor="k", capsize=3, lw=0.9, label="+- std" if first else None)
                 ax.vlines(xs + width * 0.3, np.clip(lo, -BAR_FLOOR, 100.0),
-                          np.clip(hi, -BAR_FLOOR, 100.0), color="C3", lw=1.6,
+                          np.clip(hi, -BAR_FLOOR, 100.0), color="0.45", lw=1.6,
                           label="min .. max" if first else None)
                 vals = mean
             else:
                 vals = np.array([100 * red.get(case.name, {}).get(name, {}).get(k, np.nan)
                                  for _, k in REDUCTION_MEASURES])
                 ax.bar(xs, np.clip(vals, -BAR_FLOOR, 100.0), width, label=name,
-                       color=f"C{j + 2}")
+                       color=colours[name])
             _annotate_clipped(ax, xs, vals, BAR_FLOOR)
         _style_panel(ax, x, case.description)
     handles, labels = axes[0, 0].get_legend_handles_labels()

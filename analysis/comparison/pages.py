@@ -8,11 +8,12 @@ with seeds groups every seed's trace is drawn.
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from model.plots import RESPONSE_OUTPUTS, plot_responses
-from model.workbench.figures import text_page, text_pages
+from model.workbench.figures import CHARS_PER_LINE, TITLE_WIDTH, text_page, text_pages
 from model.workbench.figures import write_pdf as write_pages
 
 from analysis.comparison.figures import RIDE_OUTPUTS, plotted_span, reduction_figure
@@ -55,21 +56,33 @@ def table_pages(title: str, table: str, rows_per_page: int = TABLE_ROWS,
     table : str
         Monospace table, one line a row.
     rows_per_page : int
-        Lines of the body a page (after the head).
+        Lines of the body a page (after the head), three fewer when the title
+        takes two lines.
     header : int
         Lines of the table's head, repeated on every page.
 
     Returns
     -------
     list of Figure
-        At least one page, in the font of :data:`TABLE_FONTSIZE` [pt].
+        At least one page, in the font of :data:`TABLE_FONTSIZE` [pt], smaller
+        when the widest line would not fit the page otherwise (a row is never
+        wrapped).
     """
     lines = table.splitlines()
     head, body = lines[:header], lines[header:]
+    # a title on two lines takes the place of three rows (the page's title is 13 pt)
+    rows_per_page -= 3 * (len(textwrap.wrap(f"{title} (9/9)", TITLE_WIDTH)) - 1)
     chunks = [body[i:i + rows_per_page] for i in range(0, len(body), rows_per_page)] or [[]]
     return [text_page(title if len(chunks) == 1 else f"{title} ({k}/{len(chunks)})",
-                      "\n".join(head + chunk), fontsize=TABLE_FONTSIZE)
+                      "\n".join(head + chunk), fontsize=_table_fontsize(lines))
             for k, chunk in enumerate(chunks, 1)]
+
+
+def _table_fontsize(lines: list[str]) -> float:
+    """The font size [pt] at which the widest of ``lines`` fits an A4 text page:
+    :data:`TABLE_FONTSIZE` or less."""
+    widest = max((len(line) for line in lines), default=0)
+    return min(TABLE_FONTSIZE, 7.0 * CHARS_PER_LINE / max(widest, 1))
 
 
 def case_pages(result: ComparisonResult) -> list[Figure]:
@@ -133,8 +146,10 @@ def comparison_pages(result: ComparisonResult) -> list[Figure]:
     groups = seeds_groups(result)
     if groups:
         over = " and ".join(g.label for g in groups)
-        pages = table_pages(f"Passive vs ABCF vs LQR ({over} over seeds): summary",
-                            summary_text(result), rows_per_page=SUMMARY_LINES, header=0)
+        text = summary_text(result)
+        pages = [fig for _, fig in text_pages(
+            f"Passive vs ABCF vs LQR ({over} over seeds): summary", text,
+            lines_per_page=SUMMARY_LINES, fontsize=_table_fontsize(text.splitlines()))]
     else:
         pages = [fig for _, fig in text_pages("Passive vs ABCF vs LQR: summary",
                                               summary_text(result))]

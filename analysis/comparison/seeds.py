@@ -25,6 +25,7 @@ import numpy as np
 
 from model.parameters import Parameters
 from model.workbench.errors import SettingError, prefixed
+from model.workbench.figures import CONTENDER_COLOURS
 from tuning.result_kinds import is_seeds_folder
 
 from analysis.contenders import Contender, abcf, tuned_lqr
@@ -86,8 +87,9 @@ LQR_GROUP = SeedsGroup(LQR_SEEDS, "lqr_over_seeds", "--lqr")
 GROUPS = (ABCF_GROUP, LQR_GROUP)
 """Every seeds group, in the order shown."""
 
-GROUP_COLOURS = {ABCF_SEEDS: "C0", LQR_SEEDS: "C1"}
-"""Bar colour of each group's label in the reduction chart (matplotlib colour names)."""
+GROUP_COLOURS = {ABCF_SEEDS: CONTENDER_COLOURS["ABCF"], LQR_SEEDS: CONTENDER_COLOURS["LQR"]}
+"""Bar colour of each group's label in the reduction chart (matplotlib colour names): the
+contender's colour in every figure (:data:`model.workbench.figures.CONTENDER_COLOURS`)."""
 
 
 def find_group(group: SeedsGroup | str) -> SeedsGroup:

@@ -67,7 +67,7 @@ def measure_label(key: str) -> tuple[str, float, str]:
     parts = key.split(".")
     unit = metric_unit(key)
     leaf = parts[-1]
-    for suffix in ("_m2s", "_rad2s", "_m_s2", "_m2", "_rad", "_N", "_m"):
+    for suffix in ("_m3_s", "_m2s", "_rad2s", "_m_s2", "_m2", "_rad", "_N", "_Pa", "_m", "_s"):
         if leaf.endswith(suffix):
             leaf = leaf[: -len(suffix)]
             break
@@ -103,14 +103,16 @@ def format_table(result: ComparisonResult, case: str, keys: Sequence[str] | None
         keys = list(dict.fromkeys(k for f in flats.values() for k in f
                                   if not k.startswith(SKIP_GROUPS)))
     red = result.reductions().get(case, {})
-    w = {n: max(11, len(n) + 1) for n in result.names}  # a long name widens its column
-    header = f"{'measure':34s}" + "".join(
+    w = {n: max(11, len(n) + 2) for n in result.names}  # a long name widens its column
+    rows = {key: "{} [{}]".format(*(measure_label(key)[::2])) for key in keys}
+    lw = max([34, *(len(r) + 2 for r in rows.values())])
+    header = f"{'measure':{lw}s}" + "".join(
         f"{n:>{w[n]}s}" + ("" if n == result.reference or result.reference is None
                            else f"{'red.':>9s}") for n in result.names)
     lines = [header, "-" * len(header)]
     for key in keys:
-        label, scale, shown = measure_label(key)
-        row = f"{(label + ' [' + shown + ']')[:34]:34s}"
+        scale = measure_label(key)[1]
+        row = f"{rows[key]:{lw}s}"
         for n in result.names:
             v = flats[n].get(key)
             row += f"{v * scale:{w[n]}.4g}" if v is not None else f"{'-':>{w[n]}s}"
@@ -143,8 +145,13 @@ def _red_fmt(st: Mapping[str, float] | None) -> str:
     return ".0f" if big else ".1f"
 
 
+_GAP = 3
+"""Spaces at least between two columns of a seeds table (a cell ``a +- b`` has spaces of
+its own)."""
+
+
 def _pm(st: Mapping[str, float] | None, scale: float, width: int, fmt: str = ".4g") -> str:
-    return " " + _pm_text(st, scale, fmt).rjust(width - 1)
+    return " " * _GAP + _pm_text(st, scale, fmt).rjust(width - _GAP)
 
 
 def spread_table(result: ComparisonResult, case: str, keys: Sequence[str] | None = None,
@@ -194,13 +201,16 @@ def spread_table(result: ComparisonResult, case: str, keys: Sequence[str] | None
         values = [_pm_text(sp["values"].get(k), labels[k][1], ".3g") for k in keys]
         reds = [_pm_text(sp["reduction_vs_passive"].get(k), 100.0, _red_fmt(
             sp["reduction_vs_passive"].get(k))) for k in keys]
-        widths[g.label] = (1 + max(len(t) for t in [f"{g.label} mean +- std", *values]),
-                           1 + max(len(t) for t in [_RED_HEAD, *reds]))
+        widths[g.label] = (_GAP + max(len(t) for t in [f"{g.label} mean +- std", *values]),
+                           _GAP + max(len(t) for t in [_RED_HEAD, *reds]))
     group_head = "".join(f"{g.label + ' mean +- std':>{widths[g.label][0]}s}"
                          f"{_RED_HEAD:>{widths[g.label][1]}s}" for g in groups)
-    head = f"{'measure':30s}"
+    rows = {key: f"{labels[key][0]} [{labels[key][2]}]" for key in keys}
+    lw = max([30, *(len(r) + _GAP for r in rows.values())])
+    w = {n: max(11, len(n) + _GAP) for n in others}  # a long name widens its column
+    head = f"{'measure':{lw}s}"
     for n in others:
-        head += f"{n:>11s}" + ("" if n == ref or ref is None else f"{'red.':>8s}")
+        head += f"{n:>{w[n]}s}" + ("" if n == ref or ref is None else f"{'red.':>9s}")
         if n == ref or (ref is None and n == others[0]):
             head += group_head
     if ref not in others:
@@ -212,8 +222,8 @@ def spread_table(result: ComparisonResult, case: str, keys: Sequence[str] | None
              + ": mean +- std; red. = % reduction vs reference", head,
              "-" * len(head)]
     for key in keys:
-        label, scale, shown = labels[key]
-        row = f"{(label + ' [' + shown + ']')[:30]:30s}"
+        scale = labels[key][1]
+        row = f"{rows[key]:{lw}s}"
         group_cells = "".join(_pm(sps[g.label]["values"].get(key), scale, widths[g.label][0],
                                   ".3g")
                               + _pm(sps[g.label]["reduction_vs_passive"].get(key), 100.0,
@@ -222,10 +232,10 @@ def spread_table(result: ComparisonResult, case: str, keys: Sequence[str] | None
                               for g in groups)
         for n in others:
             v = flats[n].get(key)
-            row += f"{v * scale:11.4g}" if v is not None else f"{'-':>11s}"
+            row += f"{v * scale:{w[n]}.4g}" if v is not None else f"{'-':>{w[n]}s}"
             if n != ref and ref is not None:
                 r = red.get(n, {}).get(key)
-                row += f"{100 * r:7.1f}%" if r is not None else f"{'-':>8s}"
+                row += f"{100 * r:8.1f}%" if r is not None else f"{'-':>9s}"
             if n == ref or (ref is None and n == others[0]):
                 row += group_cells
         if ref not in others:
@@ -310,6 +320,11 @@ def headline_tables(result: ComparisonResult, describe: bool = False) -> str:
     return "\n".join(lines)
 
 
+def _bound_text(bound: float) -> str:
+    """What the equal force bound ``bound`` [N] bounds: the commanded forces."""
+    return f"commanded forces within +-{bound:g} N"
+
+
 def summary_text(result: ComparisonResult) -> str:
     """The contenders, notes, cases and the headline table of every case, as text.
 
@@ -332,14 +347,14 @@ def summary_text(result: ComparisonResult) -> str:
         if c.name not in seeds:
             bound = c.info.get("force_bound_N")
             lines.append(f"  {c.name:10s} {c.info.get('source', '')}"
-                         + (f"; forces within +-{bound:g} N" if bound is not None else ""))
+                         + (f"; {_bound_text(bound)}" if bound is not None else ""))
     for g in groups:
         members = [c for c in result.contenders if c.name in seed_contender_names(result, g)]
         bound = members[0].info.get("force_bound_N")
         lines.append(f"  {g.label:10s} {len(members)} seed(s) of "
                      f"{members[0].info.get('seeds_folder')}: "
                      + ", ".join(str(c.info["seed"]) for c in members)
-                     + (f"; forces within +-{bound:g} N" if bound is not None else ""))
+                     + (f"; {_bound_text(bound)}" if bound is not None else ""))
     lines += run_description(result)
     over = (f"; {' and '.join(g.label for g in groups)}: mean +- sample std over the seeds"
             if groups else "")

@@ -109,7 +109,7 @@ def _view(ax: "Axes", left: float, right: float, seat: float, labels: tuple[str,
     ax.text(0.03 * span, y_body + 0.13, "CG, z_c, " + angle, fontsize=8)
     for x, i, lab in ((left, corners[0], labels[0]), (right, corners[1], labels[1])):
         _corner(ax, x, y_body, y_wheel, y_road, i, w)
-        ax.text(x, y_body + 0.25, lab, ha="center", fontsize=7.5)
+        ax.text(x, y_body + 0.25, lab, ha="center", fontsize=7.5)  # two lines: clear of the seat
     # the seat on its own suspension above the body
     y_seat = y_body + 0.62
     _spring(ax, seat - 1.2 * w, y_body + 0.22, y_seat - 0.08, 0.4 * w)
@@ -122,8 +122,8 @@ def _view(ax: "Axes", left: float, right: float, seat: float, labels: tuple[str,
     ax.text(seat + 2.4 * w, y_body + 0.4, seat_label, fontsize=7, va="center")
     # arms, to scale
     y_dim = -0.28
-    for x0, x1, lab in ((left, 0.0, labels[0].split(":")[-1]), (0.0, right,
-                                                               labels[1].split(":")[-1])):
+    for x0, x1, lab in ((left, 0.0, labels[0].split("\n")[-1]), (0.0, right,
+                                                               labels[1].split("\n")[-1])):
         ax.annotate("", xy=(x1, y_dim), xytext=(x0, y_dim),
                     arrowprops=dict(arrowstyle="<->", lw=0.8))
         ax.text((x0 + x1) / 2, y_dim - 0.03, lab.strip(), ha="center", va="top", fontsize=7.5)
@@ -152,12 +152,12 @@ def vehicle_figure(parameters: Parameters | None = None) -> "Figure":
     fig = new_figure(A4_LANDSCAPE, layout="constrained")
     side, front = fig.subplots(1, 2, width_ratios=[1.35, 1.0])
     _view(side, -p["l1"], p["l2"], p["l_s"],
-          (f"front (P1, P2): l1 = {p['l1']:g} m", f"rear (P3, P4): l2 = {p['l2']:g} m"),
+          (f"front (P1, P2)\nl1 = {p['l1']:g} m", f"rear (P3, P4)\nl2 = {p['l2']:g} m"),
           "pitch eta", f"seat: l_s = {p['l_s']:g} m behind the CG", (1, 3),
           0.045 * (p["l1"] + p["l2"]))
     side.set_title("side view, front to the left (pitch)", fontsize=10)
     _view(front, -p["b"] / 2, p["b"] / 2, -p["b_s"],
-          (f"left (P1, P3): b/2 = {p['b'] / 2:g} m", f"right (P2, P4): b/2 = {p['b'] / 2:g} m"),
+          (f"left (P1, P3)\nb/2 = {p['b'] / 2:g} m", f"right (P2, P4)\nb/2 = {p['b'] / 2:g} m"),
           "roll alpha", f"seat: b_s = {p['b_s']:g} m left", (1, 2), 0.06 * p["b"])
     front.set_title("rear view, left to the left (roll)", fontsize=10)
     fig.suptitle("Fig. 1 analogue: full-vehicle model with passenger seat, 8 DOF (z_c, alpha, "

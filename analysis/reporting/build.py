@@ -132,7 +132,8 @@ def report_pages(data: ReportData) -> list[tuple[str, Figure]]:
     else:
         pages += texts("ABCF tuning summary", abc_summary(data.abc, data.responses))
     if data.lqr is not None:
-        pages += texts("LQR design summary", lqr_module.design_summary(data.lqr))
+        pages += texts("LQR design summary",
+                       lqr_module.design_summary(data.lqr, force_bound=data.force_bound))
     if data.responses:
         span = f"{data.road.duration:.1f} s"
         shown = plotted_span(data.road)

@@ -68,6 +68,8 @@ class ReportData:
         Remarks the command line prints (the seeds simulated ...).
     seeds : tuning.seeds.summary.SeedsResult, optional
         The seeds folder given as ``--abc`` (then ``abc`` is None).
+    force_bound : float, optional
+        The equal bound of every controller's commanded forces [N] (None: none).
     """
 
     command: str
@@ -82,6 +84,7 @@ class ReportData:
     comparison: Any
     notes: tuple[str, ...]
     seeds: Any = None
+    force_bound: float | None = None
 
 
 def collect_report(out_dir: str | Path = "reports", abc: str | Path | None = None, *,
@@ -152,4 +155,5 @@ contenders, sweep_settings, lqr, force_bound : see :func:`analysis.reporting.bui
         model=lqr_spec.lqr_model)
     return ReportData(command=cmd, quick=quick, parameters=parameters, abc=result, road=road,
                       responses=responses, modal=modal_text(parameters), lqr=design,
-                      sweeps=sweeps, comparison=comparison, notes=tuple(notes), seeds=seeds)
+                      sweeps=sweeps, comparison=comparison, notes=tuple(notes), seeds=seeds,
+                      force_bound=force_bound)

@@ -10,7 +10,7 @@ import inspect
 import json
 import re
 from dataclasses import fields
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -136,6 +136,22 @@ def _percent(value: Any) -> float:
     return 100 * (np.nan if value is None else value)
 
 
+def _stats_lines(stats: Mapping[str, Any]) -> list[str]:
+    """The statistics of a tuning run, one ``name  value`` line each (numbers to 6
+    significant digits, lists and nested values in JSON)."""
+    width = max((len(str(k)) for k in stats), default=0) + 2
+    out = []
+    for key, value in stats.items():
+        if isinstance(value, float):
+            shown = f"{value:.6g}"
+        elif isinstance(value, (str, int)):
+            shown = str(value)
+        else:
+            shown = json.dumps(value)
+        out.append(f"  {str(key):{width}s}{shown}")
+    return out or ["  (none)"]
+
+
 def abc_summary(abc: AbcResult | None, responses: dict[str, SimulationResult]) -> str:
     """The ABCF tuning summary: centres, the tuning run's improvement, this report's runs.
 
@@ -158,7 +174,7 @@ def abc_summary(abc: AbcResult | None, responses: dict[str, SimulationResult]) -
                   format_centres_table(TABLE3)]
     else:
         lines += [f"ABC result: {abc.path}", f"command: {abc.command or '?'}",
-                  f"message: {abc.message}", f"stats: {json.dumps(abc.stats)}", "",
+                  f"message: {abc.message}", "", "Run statistics:", *_stats_lines(abc.stats), "",
                   "Output centres [N] in the layout of Table 3 ('(paper)' = Table 3):",
                   format_centres_table(abc.centres, TABLE3), "",
                   "Improvement over passive on the training road (from the ABC run):",

@@ -18,7 +18,8 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from model.workbench.figures import A4_LANDSCAPE, new_figure
+from model.workbench.figures import (A4_LANDSCAPE, CONTENDER_COLOURS, contender_colours,
+                                     new_figure)
 
 from analysis.sweeps.spec import CAPACITY_SWEEPS, FIG13_SWEEPS, MONTE_CARLO, UNCERTAINTY_SWEEPS
 from analysis.sweeps.stats import seed_groups, seeds_spread
@@ -31,10 +32,12 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["STYLE", "REJECTED", "plot_fig13", "plot_fig13_relative", "plot_uncertainty",
            "plot_monte_carlo", "plot_capacity", "sweep_figures"]
 
-STYLE = {"passive": dict(color="0.35", marker="o", ls="-"),
-         "ABCF": dict(color="tab:red", marker="s", ls="-"),
-         "LQR": dict(color="tab:blue", marker="^", ls="-")}
-"""Line style of each contender in every sweep figure."""
+STYLE = {"passive": dict(color=CONTENDER_COLOURS["passive"], marker="o", ls="-"),
+         "ABCF": dict(color=CONTENDER_COLOURS["ABCF"], marker="s", ls="-"),
+         "LQR": dict(color=CONTENDER_COLOURS["LQR"], marker="^", ls="-")}
+"""Line style of each contender in every sweep figure (the colours of
+:data:`model.workbench.figures.CONTENDER_COLOURS`; another contender, such as ``LQR-Bryson``, in a
+shade of its family, :func:`model.workbench.figures.contender_colours`)."""
 
 REJECTED = "diverged"
 """Why a run is rejected, as the legends say it."""
@@ -73,7 +76,8 @@ def _series(result: "SweepsResult", name: str, relative: bool
 
 
 def _style(label: str) -> dict:
-    return STYLE.get(label.split(" (")[0], {})
+    base = label.split(" (")[0]
+    return STYLE.get(base) or dict(color=contender_colours([base])[base], marker="D", ls="-")
 
 
 def _panel(fig: "Figure", cell: Any, result: "SweepsResult", name: str, relative: bool,
@@ -123,7 +127,16 @@ def _panel(fig: "Figure", cell: Any, result: "SweepsResult", name: str, relative
         ax.tick_params(labelbottom=False)
         bottom = strip
     bottom.set_xlabel(f"{s.axis} [{s.unit}]")
-    ax.legend(handles, labels, fontsize=7, loc="best")
+    _outside_legend(ax, handles, labels)
+
+
+def _outside_legend(ax: Any, handles: list | None = None, labels: list | None = None) -> None:
+    """The panel's legend right of the panel, never over a point (constrained layout
+    narrows the panel to make room)."""
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    ax.legend(handles, labels, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              borderaxespad=0.0)
 
 
 def _grid_figure(result: "SweepsResult", names: Sequence[str], title: str,
@@ -221,7 +234,7 @@ def _label(ax: Any, xlabel: str, ylabel: str, title: str) -> None:
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
+    _outside_legend(ax)
 
 
 def _monte_carlo_boxes(ax: Any, result: "SweepsResult") -> None:
@@ -233,7 +246,7 @@ def _monte_carlo_boxes(ax: Any, result: "SweepsResult") -> None:
         ok = np.isfinite(d)
         jitter = np.linspace(-0.12, 0.12, max(ok.sum(), 1))[:ok.sum()]
         ax.plot(k + jitter, d[ok], ls="none", marker=".", ms=4, alpha=0.6,
-                color=STYLE.get(n, {}).get("color"),
+                color=_style(n)["color"],
                 label=f"{n} ({ok.sum()} of {d.size}; {d.size - ok.sum()} rejected)")
     ax.set_yscale("log")
     _label(ax, "contender", "J [m^2] (log scale)",
@@ -252,7 +265,7 @@ def _monte_carlo_ratios(ax: Any, result: "SweepsResult") -> None:
         for n, r in ratios.items():
             if r.size:
                 ax.hist(r, bins=bins, alpha=0.6, label=f"{n} ({r.size} finite)",
-                        color=STYLE.get(n, {}).get("color"))
+                        color=_style(n)["color"])
         ax.axvline(1.0, color="0.35", ls="--", label="passive")
         ax.set_xscale("log")
     _label(ax, "J / J_passive on the same draw [-] (log scale)", "number of draws [-]",

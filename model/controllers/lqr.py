@@ -523,13 +523,16 @@ def _poles(full: LinearModel, design: LQRDesign, sample_time: float | None) -> n
     return E[np.lexsort((E.imag, np.abs(E)))]
 
 
-def design_summary(design: LQRDesign) -> str:
+def design_summary(design: LQRDesign, force_bound: float | None = None) -> str:
     """Plain-text report of a design: weights, gain, closed-loop poles and damping.
 
     Parameters
     ----------
     design : LQRDesign
         The design (:func:`design_lqr`).
+    force_bound : float, optional
+        The bound [N] the runs shown beside the report clip the commanded
+        forces to (equal authority), said beside the design's own saturation.
 
     Returns
     -------
@@ -537,13 +540,17 @@ def design_summary(design: LQRDesign) -> str:
         The report, several lines.
     """
     lines = [f"LQR design on the {design.model} model ({len(design.state_names)} states, "
-             f"friction {'linearised' if design.friction else 'left out'}), "
-             f"saturation +-{design.max_force:.0f} N"]
+             f"friction {'linearised' if design.friction else 'left out'}); the law "
+             f"saturates at A_p P_s = +-{design.max_force:.0f} N"]
+    if force_bound is not None:
+        lines.append(f"in the runs shown, every controller's commanded forces are clipped "
+                     f"to +-{force_bound:g} N (equal authority)")
     lines.append("largest acceptable values: " + ", ".join(
         f"{k}={'-' if v == INF else f'{v:g}'}" for k, v in design.weights.to_dict().items()
         if k != "outputs") + "".join(f", {n}={v}" for n, v in design.weights.to_dict()["outputs"]))
     lines.append("")
-    lines.append("gain K [N per state unit] (rows F_d1..F_d5):")
+    lines.append(f"gain K [N per state unit], F_d = -K x: a row per state, a column per "
+                 f"commanded force {design.input_names[0]}..{design.input_names[-1]}:")
     lines.append(f"{'state':>11}" + "".join(f"{n:>11}" for n in design.input_names))
     for j, s in enumerate(design.state_names):
         lines.append(f"{s:>11}" + "".join(f"{design.K[i, j]:>11.4g}"

@@ -76,7 +76,10 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.fingerprint": ("source_fingerprint",),
     "model.workbench.figures": (
         "A4_LANDSCAPE", "A4_PORTRAIT", "CHARS_PER_LINE", "LINES_PER_PAGE", "new_figure",
-        "overflowing_text", "pdf_bytes", "text_page", "text_pages", "write_pdf"),
+        "overflowing_text", "pdf_bytes", "text_page", "text_pages", "write_pdf",
+        "overlapping_text", "repeated_units", "page_problems", "paginate", "table_head",
+        "continued_without_head", "page_body", "page_title", "KEEP_TOGETHER", "CONTINUED",
+        "CONTENDER_COLOURS", "contender_colours", "TITLE_WIDTH"),
     "model.workbench.files": (
         "atomic_write_bytes", "csv_bytes", "file_digest", "json_bytes", "jsonable", "mat_bytes",
         "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),

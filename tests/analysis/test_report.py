@@ -106,7 +106,8 @@ def test_abc_summary_reads_the_result_file(tmp_path):
         "paper_table3_in_this_loop": {"outputs": outputs}}))
     text = rp.abc_summary(read_result(path), {})
     assert "command: python -m tuning.abc" in text and "message: done" in text
-    assert '"simulations": 12' in text and "x" * 300 in text      # not cut short
+    assert re.search(r"^  simulations +12$", text, re.M)       # a row per statistic
+    assert "x" * 300 in text and '"simulations"' not in text    # not cut short, no JSON
     assert format_centres_table(2 * TABLE3, TABLE3) in text
     assert "z_s1 50.0% 25.0% 50.0% 25.0%" in " ".join(text.split())
     np.testing.assert_array_equal(read_result(path).centres, 2 * TABLE3)

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
+from model.workbench.figures import contender_colours
 from model.workbench.files import atomic_write_bytes
 
 from tuning.costs import COST_TERMS, TERM_NAMES
@@ -29,7 +30,6 @@ __all__ = ["pareto_figure", "write_figure", "FIGURE_FORMATS", "axis_label"]
 
 FIGURE_FORMATS = ("png", "pdf")
 """File types :func:`write_figure` writes (from the file's suffix)."""
-_COLOURS = ("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown")
 _SHORT = {"ise": "ISE", "seat_wk": "seat Wk RMS", "body_wk": "body Wk RMS",
           "travel": "suspension travel RMS", "tyre": "dynamic tyre load RMS",
           "force": "actuator force RMS"}
@@ -58,6 +58,19 @@ def _label(f: ParetoFile) -> str:
                      .get("roads", []) or ["?"])
     return (f"{f.controller.upper()} front ({len(f.front)} points; seed {f.seed}, "
             f"{f.budget} sims, {roads})")
+
+
+def _colour_names(fronts: Sequence[ParetoFile]) -> list[str]:
+    """A name per front for :func:`model.workbench.figures.contender_colours`: the first
+    front of a controller is that contender (its colour in every figure), a second one a
+    variant of it."""
+    seen: dict[str, int] = {}
+    names = []
+    for k, f in enumerate(fronts):
+        name = {"abcf": "ABCF", "lqr": "LQR"}.get(f.controller, f.controller)
+        seen[name] = seen.get(name, 0) + 1
+        names.append(name if seen[name] == 1 else f"{name} front {k + 1}")
+    return names
 
 
 def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None = None,
@@ -92,8 +105,9 @@ def pareto_figure(fronts: Sequence[ParetoFile], objectives: Sequence[str] | None
 
     fig = Figure(figsize=(7.0, 6.0), layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
+    colours = list(contender_colours(_colour_names(fronts)).values())
     for k, f in enumerate(fronts):
-        colour = _COLOURS[k % len(_COLOURS)]
+        colour = colours[k]
         pts = f.front[:, [ix, iy]]
         pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]
         label = labels[k] if labels is not None else _label(f)
