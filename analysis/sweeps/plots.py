@@ -104,7 +104,7 @@ def _panel(fig: "Figure", cell: Any, result: "SweepsResult", name: str, relative
         ax.errorbar(x[ok], y[ok], yerr=st["std"][ok], label=c + " +- std", ms=4, lw=1.3,
                     capsize=2, elinewidth=0.8, **style)
     if relative:
-        ax.axhline(1.0, color="0.35", lw=1, ls="--", label="passive")
+        ax.axhline(1.0, color=CONTENDER_COLOURS["passive"], lw=1, ls="--", label="passive")
     ax.set_ylabel("J / J_passive [-]" if relative else "J [m^2]")
     ax.set_title(s.title, fontsize=9)
     ax.grid(True, alpha=0.3)
@@ -266,7 +266,7 @@ def _monte_carlo_ratios(ax: Any, result: "SweepsResult") -> None:
             if r.size:
                 ax.hist(r, bins=bins, alpha=0.6, label=f"{n} ({r.size} finite)",
                         color=_style(n)["color"])
-        ax.axvline(1.0, color="0.35", ls="--", label="passive")
+        ax.axvline(1.0, color=CONTENDER_COLOURS["passive"], ls="--", label="passive")
         ax.set_xscale("log")
     _label(ax, "J / J_passive on the same draw [-] (log scale)", "number of draws [-]",
            "Paired ratio to the passive vehicle")

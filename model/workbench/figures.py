@@ -450,8 +450,30 @@ def _laid_out(fig: Figure):
 
     if fig.canvas is None or not hasattr(fig.canvas, "get_renderer"):
         FigureCanvasAgg(fig)
-    fig.draw_without_rendering()
+    if fig.axes or fig.get_layout_engine() is not None:  # a text page has nothing to lay out
+        fig.draw_without_rendering()
     return fig.canvas.get_renderer()
+
+
+def _extent(artist, renderer):
+    """The window extent of a text; a long monospace text (a text page's body) measured
+    line by line through the characters each line holds (the same height: a line's
+    ascent and descent are its glyphs'), its longest line whole (the same width), which
+    costs a tenth of measuring every line."""
+    from matplotlib.text import Text
+
+    lines = artist.get_text().split("\n")
+    if len(lines) < 20 or "monospace" not in artist.get_fontfamily():
+        return artist.get_window_extent(renderer)
+    widest = max(range(len(lines)), key=lambda k: len(lines[k]))
+    proxy = Text()
+    proxy.update_from(artist)
+    proxy.set_text("\n".join(line if k == widest else "".join(sorted(set(line)))
+                             for k, line in enumerate(lines)))
+    proxy.set_position(artist.get_position())
+    proxy.set_transform(artist.get_transform())
+    proxy.set_figure(artist.get_figure())
+    return proxy.get_window_extent(renderer)
 
 
 def _shown_texts(fig: Figure, renderer) -> list[tuple[str, object, bool]]:
@@ -482,7 +504,7 @@ def _shown_texts(fig: Figure, renderer) -> list[tuple[str, object, bool]]:
         if (id(artist) in hidden or not artist.get_visible() or not text
                 or not ticks.get(id(artist), True)):
             continue
-        out.append((repr(text.splitlines()[0][:40]), artist.get_window_extent(renderer),
+        out.append((repr(text.splitlines()[0][:40]), _extent(artist, renderer),
                     id(artist) in ticks))
     return out
 

@@ -17,7 +17,8 @@ from analysis.report import main
 from analysis.sweeps import SweepSettings
 from model.controllers.abcf import TABLE3, format_centres_table
 from model.workbench.cli import run_main
-from model.workbench.figures import overflowing_text, text_page
+from model.workbench.figures import (continued_without_head, overflowing_text, page_body,
+                                     page_problems, text_page)
 from model.workbench.outputs import verify_file_set
 from model.workbench.signals import Terminated
 from tests.cli import exit_code, message_lines, one_error_line, signal_once_working
@@ -27,10 +28,27 @@ QUICK = SweepSettings.quick(points=2, uncertainty_points=2, monte_carlo=3)
 
 
 @pytest.fixture(scope="module")
-def quick_report(tmp_path_factory):
+def built(tmp_path_factory):
+    """The quick report, and the data and pages it was drawn from (kept as
+    :func:`analysis.reporting.build.build_report` makes them: nothing built twice)."""
     out = tmp_path_factory.mktemp("report")
-    return rp.build_report(out, None, quick=True, sweep_settings=QUICK,
-                           command="pytest quick report")
+    kept = {}
+    real = report_build.report_pages
+
+    def keep(data):
+        kept["data"], kept["pages"] = data, real(data)
+        return kept["pages"]
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(report_build, "report_pages", keep)
+        report = rp.build_report(out, None, quick=True, sweep_settings=QUICK,
+                                 command="pytest quick report")
+    return report, kept["data"], kept["pages"]
+
+
+@pytest.fixture(scope="module")
+def quick_report(built):
+    return built[0]
 
 
 def test_report_pages_and_titles(quick_report):
@@ -76,24 +94,36 @@ def test_report_reuses_cached_sweeps(quick_report, monkeypatch):
     assert all(k.cached for d in result.costs.values() for k in d.values())
 
 
-def test_every_page_fits(quick_report):
-    """No text of the report's own pages extends past the page (the sweep figures are
-    checked by tests/analysis/sweeps/test_plots.py)."""
-    out = quick_report.path.parent
-    data = rp.collect_report(out, None, quick=True, sweep_settings=QUICK)
+def test_every_page_fits(built):
+    """No text of the report's own pages runs off the page or over another text, gives a
+    unit twice or hides a point under a legend, and a table cut over a page break
+    continues under its head (the sweep figures are checked by
+    tests/analysis/sweeps/test_plots.py); the pages are those the PDF was drawn from."""
+    report, data, pages = built
     from analysis import sweeps as sw
     sweep_titles = {t for t, _ in sw.sweep_figures(data.sweeps)}
-    pages = rp.report_pages(data)
-    assert [t for t, _ in pages] == list(quick_report.pages)
+    assert [t for t, _ in pages] == list(report.pages)
+    assert continued_without_head([fig for _, fig in pages]) == []
     for title, fig in pages:
         if title not in sweep_titles:
-            assert overflowing_text(fig) == [], title
+            assert page_problems(fig) == [], title
     # the Fig. 11 and 12 analogues carry a time axis under every column
     for title, fig in pages:
         if "analogue" in title and "Time responses" in title:
             bottoms = [ax for ax in fig.axes if ax.get_visible() and ax.get_xlabel()]
             assert len(bottoms) == 2, title
             assert all(t.get_text() for ax in bottoms for t in ax.get_xticklabels()), title
+
+
+def test_the_lqr_page_names_its_rows_and_both_force_limits(built):
+    """The gain's rows are states and its columns the commanded forces; the design's own
+    saturation is said beside the bound the report's runs clip the commands to."""
+    _, data, pages = built
+    body = "\n".join(page_body(dict(pages)["LQR design summary"]))
+    assert "a row per state, a column per commanded force F_d1..F_d5" in body
+    assert f"saturates at A_p P_s = +-{data.lqr.max_force:.0f} N" in body
+    assert f"commanded forces are clipped to +-{data.force_bound:g} N" in body
+    assert data.force_bound == 500.0
 
 
 def test_abc_summary_reads_the_result_file(tmp_path):
@@ -159,7 +189,7 @@ def test_report_accepts_a_seeds_folder_and_shows_the_spread(seeds_report):
     assert not any(t.startswith("Comparison tables") for t in titles)
     for title, fig in pages:
         if title.startswith(("ABCF tuning summary", "Comparison over")):
-            assert overflowing_text(fig) == [], title
+            assert page_problems(fig) == [], title
     text = rp.seeds_summary_text(data.seeds)
     assert f"seeds with a result: {list(SEEDS)}" in text and "+-" in text
 

@@ -13,7 +13,8 @@ TABLE_3 = [0.0, -30.1142, -220.6008, -0.0382, 220.4156, 29.7895, 0.0]
 def test_memberships_figure(tmp_path):
     fig = plot_memberships(TABLE_3)
     assert isinstance(fig, Figure) and len(fig.axes) == 2
-    assert len(fig.axes[0].lines) == 7 and len(fig.axes[1].lines) == 7
+    assert len(fig.axes[0].lines) == 7
+    assert len([ln for ln in fig.axes[1].lines if len(ln.get_xdata()) == 3]) == 7
     path = tmp_path / "mf.png"
     plot_memberships(path=path)
     assert path.stat().st_size > 0
@@ -42,11 +43,18 @@ def test_display_width():
     assert output_display_half_width(np.zeros(7)) == 1.0
 
 
-def test_legends_sit_above_the_apexes():
-    """No legend covers a triangle: each lies wholly above membership 1."""
-    fig = plot_memberships(TABLE_3)
-    fig.canvas.draw()
-    for ax in fig.axes:
-        box = ax.get_legend().get_window_extent()
-        apex = ax.transData.transform((0.0, 1.0))[1]
-        assert box.y0 > apex
+def test_no_legend_covers_a_set_and_output_sets_never_overlap():
+    """The input legend lies wholly above membership 1; the output sets are one row each,
+    so sets whose centres cross or coincide (tuned centres) stay apart, and the row's
+    label names the set and its centre."""
+    crossing = [-329.3, -500.0, -459.0, 0.0, 459.0, 500.0, 329.3]
+    fig = plot_memberships(crossing)
+    fig.draw_without_rendering()
+    ax_in, ax_out = fig.axes
+    box = ax_in.get_legend().get_window_extent()
+    assert box.y0 > ax_in.transData.transform((0.0, 1.0))[1]
+    tops = [max(ln.get_ydata()) for ln in ax_out.get_lines() if len(ln.get_ydata()) == 3]
+    bottoms = [min(ln.get_ydata()) for ln in ax_out.get_lines() if len(ln.get_ydata()) == 3]
+    assert all(t < b for t, b in zip(tops, bottoms[1:]))      # a row ends below the next
+    assert [t.get_text() for t in ax_out.get_yticklabels()][:2] == ["NB (-329.3 N)",
+                                                                    "NM (-500 N)"]

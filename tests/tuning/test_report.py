@@ -5,7 +5,7 @@ import sys
 import numpy as np
 import pytest
 
-from model.workbench.figures import overflowing_text
+from model.workbench.figures import overflowing_text, page_problems
 from tuning.job import run_job
 from tuning.report import plot_convergence, report_pages, write_report
 from tuning.settings import TuningSettings
@@ -17,11 +17,33 @@ def job(short_loop):
     return run_job(TuningSettings(n_food=2, cycles=1, periods=0.5), loop=short_loop)
 
 
-def test_every_page_fits(job):
-    pages = report_pages(job)
+@pytest.fixture(scope="module")
+def pages(job):
+    return report_pages(job)
+
+
+def test_every_page_fits(pages):
     assert len(pages) == 6
     for k, fig in enumerate(pages, 1):
-        assert overflowing_text(fig) == [], f"page {k}"
+        assert page_problems(fig) == [], f"page {k}"
+
+
+def test_equal_colonies_stay_visible_and_output_sets_apart(job, pages):
+    """A colony whose curve equals an earlier one's (left and right of the main job) is
+    drawn dashed over it and says so; the output sets are drawn one row each."""
+    history = np.repeat(job.result.history, [2, 0, 2, 0, 1], axis=1)   # 1 = 2, 3 = 4
+    fig = plot_convergence(history, "ISE / passive ISE", history[-1])
+    lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    assert [lines[f"controller {i} (P{i})"].get_linestyle() for i in (1, 3, 5)] == ["-"] * 3
+    assert [lines[f"controller {i} (P{i}) = {i - 1}"].get_linestyle() for i in (2, 4)] == [
+        "--"] * 2
+    assert page_problems(fig) == []
+    out = pages[4].axes[1]
+    rows = [ln.get_ydata() for ln in out.get_lines() if len(ln.get_ydata()) == 3]
+    assert [r[0] for r in rows] == list(range(7))        # each set on its own baseline
+    assert out.get_legend() is None
+    assert [t.get_text().split()[0] for t in out.get_yticklabels()] == [
+        "NB", "NM", "NS", "ZE", "PS", "PM", "PB"]
 
 
 def test_long_status_line_is_wrapped_not_clipped(job):
@@ -42,8 +64,8 @@ def test_convergence_shows_the_reported_result(job):
     assert "reported: the five bests simulated together" in labels
 
 
-def test_responses_page_has_passive_and_road(job):
-    fig = report_pages(job)[2]
+def test_responses_page_has_passive_and_road(pages):
+    fig = pages[2]
     labels = {t.get_text() for t in fig.legends[0].get_texts()}
     assert {"passive", "road height", "best after last cycle"} <= labels
 

@@ -18,7 +18,8 @@ from analysis.comparison import (BAR_FLOOR, PAPER_CENTRES_NOTE, RIDE_OUTPUTS, co
                                  plotted_span, reduction_figure)
 from analysis.contenders import passive
 from model.workbench.cli import run_main
-from model.workbench.figures import overflowing_text
+from model.workbench.figures import (CONTENDER_COLOURS, continued_without_head, overflowing_text,
+                                     page_body, page_problems)
 from model.parameters import Parameters
 from model.simulation import Simulator
 from model.controllers.abcf import TABLE3
@@ -183,27 +184,79 @@ def test_cli_process_exit_code_and_no_traceback(tmp_path):
     assert "is not an abc_result.json" in res.stderr and "Traceback" not in res.stderr
 
 
-def test_pdf_panels_keep_one_colour_per_contender(comparison):
-    """Passive has no actuator force; ABCF and LQR keep their colours in that panel."""
+@pytest.fixture(scope="module")
+def pages(comparison):
+    """The pages of comparison.pdf, built once for every check of this module."""
+    return comparison_pages(comparison)
+
+
+def _response_pages(pages, description):
+    return [fig for fig in pages if fig.get_suptitle().startswith(description)]
+
+
+def test_pdf_panels_keep_one_colour_per_contender(comparison, pages):
+    """Passive has no actuator force; ABCF and LQR keep their colours in that panel, in
+    every response figure and in the reduction chart: the colours of every figure."""
     from matplotlib.colors import to_hex
 
-    from model.plots import plot_responses
-    runs = comparison.results["bump"]
-    assert list(runs) == list(NAMES)
-    fig = plot_responses(runs, RIDE_OUTPUTS)
-    panels = [ax for ax in fig.axes if ax.get_visible()]
-    colour = lambda ax: {ln.get_label(): to_hex(ln.get_color()) for ln in ax.get_lines()}  # noqa: E731
-    full, force = colour(panels[0]), colour(panels[RIDE_OUTPUTS.index("F1")])
-    assert "passive" not in force
-    assert all(force[n] == full[n] for n in force)
+    assert list(comparison.results["bump"]) == list(NAMES)
+    fixed = {n: to_hex(c) for n, c in CONTENDER_COLOURS.items()}
+
+    def colour(ax):
+        return {ln.get_label(): to_hex(ln.get_color()) for ln in ax.get_lines()
+                if ln.get_label() in NAMES}
+
+    figures = [fig for fig in pages if fig.axes and fig.get_suptitle().endswith(
+        ("displacements", "forces"))]
+    assert len(figures) == 2 * len(CASE_NAMES)
+    for fig in figures:
+        for ax in fig.axes:
+            if ax.get_visible():
+                assert colour(ax) == {n: fixed[n] for n in colour(ax)}, fig.get_suptitle()
+    ride = _response_pages(pages, comparison.cases[1].description)[1]
+    panels = [ax for ax in ride.axes if ax.get_visible()]
+    assert set(colour(panels[0])) == set(NAMES)
+    assert set(colour(panels[RIDE_OUTPUTS.index("F1")])) == {"ABCF", "LQR"}
+    chart = pages[2]
+    handles, labels = chart.axes[0].get_legend_handles_labels()
+    assert {lab: to_hex(h.patches[0].get_facecolor()) for h, lab in zip(handles, labels)} == {
+        "ABCF": fixed["ABCF"], "LQR": fixed["LQR"]}
 
 
-def test_every_page_fits(comparison):
-    """No title, label or table line of comparison.pdf extends past its page."""
-    pages = comparison_pages(comparison)
-    assert len(pages) >= 2 + 3 * len(CASE_NAMES)
-    for k, fig in enumerate(pages):
-        assert overflowing_text(fig) == [], f"page {k + 1}"
+def test_every_page_fits(comparison, pages):
+    """No text of comparison.pdf runs off its page or over another text, no label gives its
+    unit twice, no legend covers a point, and a table cut over a page break continues under
+    its head (:func:`model.workbench.figures.page_problems`, one layout a page, no pixel
+    drawn): every text page, the reduction chart, and the two response figures of a case
+    whose start is not measured (the most legend entries; every case's figures come from
+    the same code: the other cases' titles, the one text that changes, are measured on
+    their own)."""
+    from matplotlib.text import Text
+
+    assert len(pages) == 3 + 4 * len(CASE_NAMES)
+    assert continued_without_head(pages) == []
+    shaded = next(c for c in comparison.cases if c.settle_time > 0)
+    drawn = {id(f) for f in _response_pages(pages, shaded.description)}
+    assert len(drawn) == 2
+    for k, fig in enumerate(pages, 1):
+        if page_body(fig) is not None or k == 3 or id(fig) in drawn:
+            assert page_problems(fig) == [], f"page {k}"
+            continue
+        title = next(t for t in fig.findobj(Text) if t.get_text() == fig.get_suptitle())
+        box = title.get_window_extent(fig.canvas.get_renderer())
+        assert 0 <= box.x0 and box.x1 <= fig.bbox.x1, f"page {k}"
+
+
+def test_case_tables_are_never_wrapped_and_name_each_unit_once(comparison, pages):
+    """A row too wide for the page is set in a smaller font, never wrapped; the label
+    column is as wide as its widest label (units are never cut)."""
+    tables = [page_body(fig) for fig in pages if page_body(fig) is not None][2:]
+    assert len(tables) == 2 * len(CASE_NAMES)
+    for body in tables:
+        assert body[1].startswith("---") and all(not line.startswith(" ") for line in body)
+    rows = [line for body in tables for line in body[2:]]
+    assert any(line.startswith("all relief_peak_flow [m^3/s] ") for line in rows)
+    assert all(re.match(r"^[^\[]+ \[[^\]]+\] ", line) for line in rows)
 
 
 def test_clipped_bars_carry_a_horizontal_value(comparison, monkeypatch):

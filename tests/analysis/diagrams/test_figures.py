@@ -1,10 +1,11 @@
 """analysis.diagrams: the paper's Figs 1-3 drawn by code."""
 
+import numpy as np
 import pytest
 
 from analysis.diagrams import diagram_figures, vehicle_figure
 from analysis.diagrams.cli import main
-from model.workbench.figures import overflowing_text
+from model.workbench.figures import page_problems
 from model.parameters import Parameters
 
 
@@ -12,7 +13,32 @@ def test_three_figures_whose_text_fits_the_page():
     figures = diagram_figures()
     assert [n for n, _ in figures] == ["fig1_vehicle", "fig2_fuzzy", "fig3_abcf_loop"]
     for name, fig in figures:
-        assert overflowing_text(fig) == [], name
+        assert page_problems(fig) == [], name
+
+
+def _crosses(box, xy):
+    """Whether the polyline ``xy`` (display coordinates) enters ``box``."""
+    for (x0, y0), (x1, y1) in zip(xy[:-1], xy[1:]):
+        for t in np.linspace(0.0, 1.0, 50):
+            if box.contains(x0 + t * (x1 - x0), y0 + t * (y1 - y0)):
+                return True
+    return False
+
+
+def test_no_line_of_the_vehicle_crosses_a_corner_label():
+    """The seat's spring, damper and actuator stand clear of the corner labels."""
+    fig = vehicle_figure()
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        labels = [t for t in ax.texts if t.get_text().startswith(("front", "rear", "left",
+                                                                   "right"))]
+        assert len(labels) == 2
+        for label in labels:
+            box = label.get_window_extent(renderer)
+            for line in ax.get_lines():
+                xy = line.get_transform().transform(line.get_xydata())
+                assert not _crosses(box, xy), label.get_text()
 
 
 def test_the_vehicle_is_drawn_from_its_parameters():

@@ -7,7 +7,7 @@ import pytest
 
 from analysis import sweeps as sw
 from analysis.sweeps import SweepSettings, define_sweeps
-from model.workbench.figures import overflowing_text
+from model.workbench.figures import CONTENDER_COLOURS, page_problems
 
 NAMES = ("passive", "ABCF", "LQR")
 
@@ -42,7 +42,23 @@ def test_every_page_of_sweeps_pdf_fits(pages):
         "Monte Carlo over combined uncertainty", "Valve capacity sweeps",
         "Valve capacity relative to passive"]
     for title, fig in pages:
-        assert overflowing_text(fig) == [], title
+        assert page_problems(fig) == [], title
+
+
+def test_legends_sit_beside_their_panels_in_the_contenders_colours(pages):
+    """No panel's legend lies over the panel (it could cover a point), and every contender
+    has the colour it has in every figure of the workbench."""
+    from matplotlib.colors import to_hex
+    for title, fig in pages:
+        renderer = fig.canvas.get_renderer()
+        for ax in fig.axes:
+            legend = ax.get_legend()
+            if legend is not None:
+                assert not legend.get_window_extent(renderer).overlaps(ax.bbox), title
+            for line in ax.get_lines():
+                if line.get_label() in NAMES:
+                    assert to_hex(line.get_color()) == to_hex(
+                        CONTENDER_COLOURS[line.get_label()]), title
 
 
 def _panel(fig, title):

@@ -75,6 +75,16 @@ def test_same_seed_same_front_overlay_and_plot_command(tmp_path, capsys):
     fronts = [load_pareto(a / "pareto.json"), load_pareto(c / "pareto.json")]
     for objectives, log in ((None, False), (("ise", "travel"), True)):
         assert overflowing_text(pareto_figure(fronts, objectives, log=log)) == []
+    # each controller's front in its colour of every figure, in whatever order
+    from matplotlib.colors import to_hex
+    from model.workbench.figures import CONTENDER_COLOURS
+
+    def colours(fig):
+        return {ln.get_label().split()[0]: to_hex(ln.get_color())
+                for ln in fig.axes[0].get_lines() if "front" in ln.get_label()}
+
+    expected = {"ABCF": to_hex(CONTENDER_COLOURS["ABCF"]), "LQR": to_hex(CONTENDER_COLOURS["LQR"])}
+    assert colours(pareto_figure(fronts)) == colours(pareto_figure(fronts[::-1])) == expected
 
 
 def test_resume_by_command_line_after_an_interrupted_run(tmp_path, capsys):
