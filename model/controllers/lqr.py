@@ -551,9 +551,9 @@ def design_summary(design: LQRDesign, force_bound: float | None = None) -> str:
     lines.append("")
     lines.append(f"gain K [N per state unit], F_d = -K x: a row per state, a column per "
                  f"commanded force {design.input_names[0]}..{design.input_names[-1]}:")
-    lines.append(f"{'state':>11}" + "".join(f"{n:>11}" for n in design.input_names))
+    lines.append(f"{'state':>11}" + "".join(f"{n:>12}" for n in design.input_names))
     for j, s in enumerate(design.state_names):
-        lines.append(f"{s:>11}" + "".join(f"{design.K[i, j]:>11.4g}"
+        lines.append(f"{s:>11}" + "".join(f"{design.K[i, j]:>12.4g}"
                                           for i in range(design.K.shape[0])))
     lines.append("")
     lines.append("closed-loop poles of the design model:")
