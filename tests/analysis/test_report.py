@@ -17,8 +17,7 @@ from analysis.report import main
 from analysis.sweeps import SweepSettings
 from model.controllers.abcf import TABLE3, format_centres_table
 from model.workbench.cli import run_main
-from model.workbench.figures import (continued_without_head, overflowing_text, page_body,
-                                     page_problems, text_page)
+from model.workbench.figures import continued_without_head, page_body, page_problems, text_page
 from model.workbench.outputs import verify_file_set
 from model.workbench.signals import Terminated
 from tests.cli import exit_code, message_lines, one_error_line, signal_once_working
