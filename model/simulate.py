@@ -14,6 +14,11 @@ Reliability). The work is done by :mod:`model.experiment`.
 
 from __future__ import annotations
 
+from model.workbench.signals import hold_signals
+
+if __name__ == "__main__":  # SIGINT / SIGTERM held, never lost, while the imports below load
+    hold_signals()
+
 import argparse
 import sys
 from typing import Sequence
@@ -157,7 +162,7 @@ def _run(args: argparse.Namespace, argv: Sequence[str] | None, params, road: Roa
                 if args.controller == "none" else f"active = linear corner feedback {args.gains}")
         title = (f"{road.name} road: " + " vs ".join(results)
                  + (f"\n{what}" if "active" in results else ""))
-    out = write_experiment(args.out, summary, results, title, lock=False)
+    out = write_experiment(args.out, summary, results, title, lock=False, road=road)
     for line in summary_lines(road, results, timings):
         print(line)
     print(f"wrote {out}/result.json, timeseries.csv, timeseries.mat"

@@ -72,7 +72,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "DEFAULT_PORT", "SCHEDULER_TIMEOUT", "add_scheduler_arguments", "connect",
         "parse_address", "probe_scheduler", "require_distributed", "run_tasks", "task_failure",
         "wait_for_a_worker"),
-    "model.workbench.errors": ("RunError", "SettingError", "prefixed"),
+    "model.workbench.errors": ("RunError", "SettingError", "DiskFullError", "prefixed"),
     "model.workbench.fingerprint": ("source_fingerprint",),
     "model.workbench.figures": (
         "A4_LANDSCAPE", "A4_PORTRAIT", "CHARS_PER_LINE", "LINES_PER_PAGE", "new_figure",
@@ -81,8 +81,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "continued_without_head", "page_body", "page_title", "KEEP_TOGETHER", "CONTINUED",
         "CONTENDER_COLOURS", "contender_colours", "TITLE_WIDTH"),
     "model.workbench.files": (
-        "atomic_write_bytes", "csv_bytes", "file_digest", "json_bytes", "jsonable", "mat_bytes",
-        "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),
+        "atomic_write_bytes", "csv_bytes", "file_digest", "free_space", "json_bytes", "jsonable",
+        "mat_bytes", "package_versions", "stage_bytes", "write_csv", "write_json", "write_mat"),
     "model.workbench.reading": (
         "MAX_CONFIG_BYTES", "MAX_NESTING", "read_file_bytes", "read_text_file", "decode_text",
         "read_json_file", "parse_json", "parse_toml", "nesting_depth", "check_nesting",
@@ -94,12 +94,14 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.outputs": (
         "DIGEST_KEY", "LOCK_NAME", "FolderLock", "check_output_folder", "content_digest", "seal",
         "unseal", "verify_file_set", "write_file_set"),
-    "model.workbench.processes": ("run_in_processes", "send_message"),
+    "model.workbench.processes": ("run_in_processes", "send_message", "die_with_parent",
+                                  "parent_death_signal"),
     "model.workbench.progress": ("progress_bar",),
-    "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised"),
+    "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised", "hold_signals",
+                                "HeldSignals"),
     "model.workbench.validation": (
         "format_value", "format_values", "require_choice", "require_finite", "require_int",
         "require_non_negative", "require_positive", "require_range", "require_real",
-        "require_settle_time", "shorten", "MAX_ECHO"),
+        "require_settle_time", "shorten", "MAX_ECHO", "require_distinct"),
 })
 __all__.append("lazy_exports")

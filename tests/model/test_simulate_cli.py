@@ -37,6 +37,14 @@ def test_writes_result_files(tmp_path, capsys):
     assert header[0] == "t" and "passive_z_s1" in header and "active_F1" in header
     mat = loadmat(out / "timeseries.mat")
     assert mat["passive_z_s1"].shape[0] == len((out / "timeseries.csv").read_text().splitlines()) - 1
+    # the road beside the responses, and the unit of every variable (SI: P_L in Pa)
+    assert np.array_equal(mat["road_t"].ravel(), mat["t"].ravel())
+    assert mat["road_u_r1"].shape == mat["t"].shape and np.max(np.abs(mat["road_u_r1"])) > 0.005
+    units = {k: str(mat["units"][k][0, 0][0]) for k in mat["units"].dtype.names}
+    assert set(units) >= {k for k in mat if not k.startswith("__") and k != "units"}
+    assert (units["t"], units["passive_z_s1"], units["active_F1"], units["road_du_r2"]) == (
+        "s", "m", "N", "m/s")
+    assert units["active_P_L1"] == "Pa" and units["passive_acc_roll"] == "rad/s^2"
     assert (out / "responses.png").stat().st_size > 10_000
     assert "z_s1" in capsys.readouterr().out
 
@@ -56,6 +64,12 @@ def test_random_road_with_torque(tmp_path):
     (["--amplitude", "nan"], "--amplitude: 'nan' is not a finite number (expected a finite number)"),
     (["--iso-class", "Z", "--road", "random"], "class"),
     (["--duration", "-1"], "--duration: '-1' is not a positive finite number"),
+    (["--frequency", "1e6"], "error: --frequency 1e+06 Hz is above 100 Hz, the most a time step "
+                             "of 0.001 s represents (0.2 of its Nyquist limit 1/(2 h) = 500 Hz"),
+    (["--road", "sine", "--frequency", "30", "--dt", "0.01"],
+     "--frequency 30 Hz is above 10 Hz, the most a time step of 0.01 s represents"),
+    (["--frequency", "1e-300", "--duration", "0.01"],
+     "error: --frequency 1e-300 Hz is below 1e-06 Hz (a period longer than 1e+06 s)"),
 ])
 def test_bad_input_is_one_clear_line(run, tmp_path, args, message):
     res = run(*args, "--out", str(tmp_path / "never-written"))
@@ -112,7 +126,7 @@ def test_experiment_road_defaults_come_from_the_library():
     (["--ty", "-inf"], "--ty: '-inf' is not a finite number"),
     (["--amplitude", "1e999"], "--amplitude: '1e999' is not a finite number"),
     (["--iso-class", "Z"], "--iso-class: 'Z' is not an ISO 8608 class (expected one of the letters A..H"),
-    (["--frequency", "1e-300"], "above the limit of"),
+    (["--frequency", "1e-300"], "--frequency 1e-300 Hz is below 1e-06 Hz"),
     (["--set", "mu=nan"], "must be finite"),
     (["--set", "k_s1=inf"], "must be finite"),
     (["--set", "spring_factor=-1"], "spring_factor must be positive"),
@@ -211,6 +225,11 @@ def test_bad_config_file_is_one_line_naming_it(run, tmp_path, kind, message):
     assert message in res.stderr
 
 
+def test_empty_config_is_refused_not_ignored(run, tmp_path):
+    res = run("--plant", "passive", "--config", "", "--out", str(tmp_path / "o"))
+    _assert_refused_before_simulating(res, "error: --config must not be empty")
+
+
 @pytest.mark.parametrize("args", [["--duration", "1e9"], ["--dt", "1e-12"],
                                   ["--duration", "1e300", "--dt", "1e-300"]])
 def test_huge_runs_refused_before_allocating(run, tmp_path, args):
@@ -255,6 +274,8 @@ def test_option_errors_are_one_line_without_usage(capsys, argv, line):
     ([], "error: SUBJECT: not given (required) (see python -m model.verification --help)"),
     (["plant", "--part", "nosuch"], "error: --part: invalid choice: 'nosuch' (expected one of "),
     (["roads", "--out"], "error: --out: no value given (expected one value)"),
+    (["roads", "--out", ""], "error: --out is empty: give a folder"),
+    (["comfort", "--out", ""], "error: --out is empty: give a folder"),
 ])
 def test_verification_option_errors_are_one_line(capsys, argv, line):
     from model.verification.cli import main as verification

@@ -33,6 +33,36 @@ def test_written_file_reads_back(job, tmp_path):
     assert r.table3["outputs"]["z_s1"]["ise"] == job.table3["outputs"]["z_s1"]["ise"]
 
 
+def test_mat_file_rebuilds_the_controllers_alone(job, tmp_path):
+    """abc_result.mat holds centres, gains, input ranges, settings and the sign convention:
+    the closed loop's parameter vector is rebuilt from it alone (scipy.io.loadmat)."""
+    from scipy.io import loadmat
+    from fuzzy import FuzzySettings
+    from model.controllers.abcf import ClosedLoopSettings, pack_theta
+    write_result_files(tmp_path, job, "test")
+    mat = loadmat(tmp_path / "abc_result.mat")
+    assert mat["centres"].shape == (7, 5) and mat["gains"].shape == (2, 5)
+    np.testing.assert_array_equal(mat["input_range"], [[0.02] * 5, [0.2] * 5])
+    assert mat["command_sign"].ravel().tolist() == [1, 1, 1, 1, -1]
+    assert [str(v[0]) for v in mat["controlled_point"].ravel()] == ["z_s1", "z_s2", "z_s3",
+                                                                    "z_s4", "z_us5"]
+    assert "F_d,5 = -u_5" in str(mat["sign_convention"][0])
+    st = {k: mat["settings"][k][0, 0].ravel()[0] for k in mat["settings"].dtype.names}
+    settings = ClosedLoopSettings(
+        fuzzy=FuzzySettings(str(st["and_op"]), str(st["implication"]), str(st["defuzz"]),
+                            float(st["tie_tol"])),
+        actuator=str(st["actuator"]), gain_e=float(mat["gain_e"][0, 0]),
+        gain_de=float(mat["gain_de"][0, 0]), valve_gain=float(st["valve_gain"]),
+        compensation=bool(st["compensation"]), valve_lag=bool(st["valve_lag"]))
+    assert settings == job.settings.closed_loop
+    np.testing.assert_array_equal(pack_theta(mat["centres"].T, mat["gains"]),
+                                  pack_theta(job.result.centres, settings.gains()))
+    written = json.loads((tmp_path / "abc_result.json").read_text())
+    assert json.loads(str(mat["settings_json"][0])) == written["settings"]
+    units = {k: str(mat["units"][k][0, 0][0]) for k in mat["units"].dtype.names}
+    assert units["gain_e"] == "1/m" and units["centres"].startswith("N")
+
+
 def test_record_keeps_every_entry_of_the_earlier_layout(job):
     record = result_record(job)
     earlier = ["command", "centres", "centres_table3_layout", "history_best_cost", "objective",
@@ -149,12 +179,28 @@ def _result(tmp_path, **entries):
     (dict(centres_table3_layout=[[1.0] * 5] * 6), "'centres_table3_layout' must be 7 rows"),
     (dict(status="no finite cost"), "no tuned centres"),
     (dict(schema_version=None), "schema_version must be"),
+    (dict(centres_table3_layout=[["nan"] * 5] * 7), "'centres_table3_layout' must be 7 rows"),
+    (dict(centres_table3_layout=[[1e9] + [0.0] * 4] + [[0.0] * 5] * 6),
+     "centre c1 of controller 1 is 1e\\+09 N, outside the tuning's bounds -500 .. 500 N "
+     "\\(1 centres outside\\): the file was edited or damaged"),
+    (dict(settings={"bounds": [-100.0, 100.0]}),
+     "centre c3 of controller 1 is -220.601 N, outside the tuning's bounds -100 .. 100 N "
+     "\\(10 centres outside\\)"),
+    (dict(settings={"bounds": [1, "x"]}), "'settings.bounds' must be two increasing numbers"),
+    (dict(controller="lqr"), "is a tuned LQR result .*not ABCF centres"),
 ])
 def test_result_file_with_wrong_types_is_one_line_naming_the_file(tmp_path, entries, message):
     path = _result(tmp_path, **entries)
     with pytest.raises(ValueError, match=message.replace("[", r"\[")) as info:
         read_result(path)
     assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+def test_centres_a_rounding_beyond_the_bounds_are_read(tmp_path):
+    centres = TABLE3.T.copy()
+    centres[0, 0] = -500.00000000000006  # measured in online-training results
+    assert read_result(_result(tmp_path, centres_table3_layout=centres.tolist())).centres[0, 0] \
+        == -500.00000000000006
 
 
 @pytest.mark.parametrize("content,message", [

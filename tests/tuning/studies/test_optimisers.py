@@ -10,6 +10,7 @@ import pytest
 
 from model.compute.compiled import CompileOptions
 from model.workbench.outputs import verify_file_set
+from model.workbench.signals import Terminated
 from tests.cli import run_in_process
 from tuning.studies.optimisers import run_study, study_files
 from tuning.optimisers.cli import main as study_main
@@ -102,6 +103,21 @@ def test_no_scheduler_is_one_line(tmp_path, capsys):
     assert not (tmp_path / "o" / "optimisers.json").exists()
 
 
+@pytest.mark.parametrize("exc, code, name", [(KeyboardInterrupt, 130, "SIGINT"),
+                                             (Terminated, 143, "SIGTERM")])
+def test_an_interrupted_study_says_to_rerun_and_writes_nothing(exc, code, name, tmp_path,
+                                                                capsys, monkeypatch):
+    def interrupted(*args, **kwargs):
+        raise exc()
+    monkeypatch.setattr("tuning.optimisers.cli.run_study", interrupted)
+    res = run_in_process(study_main, ["--quick", "--quiet", "--out", str(tmp_path / "o")], capsys)
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    assert res.returncode == code and len(lines) == 1, res
+    assert lines[0].startswith(f"interrupted ({name}): nothing was written") and \
+        lines[0].endswith("; rerun"), lines
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [".lock"]
+
+
 def test_worker_processes_give_the_local_study():
     """Across processes (settings, parameters and runs pickled), one worker."""
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
@@ -113,3 +129,15 @@ def test_worker_processes_give_the_local_study():
     fa, _ = study_files(remote)
     fb, _ = study_files(local)
     assert _without_wall_times(fa) == _without_wall_times(fb)
+
+
+def test_a_study_of_an_optimiser_or_seed_given_twice_is_refused_before_any_run():
+    from tuning.studies.optimisers import check_study
+    check_study(("abc", "pso"), (0, 1))
+    for optimisers, seeds, message in (
+            (("abc", "abc"), (0,), "^optimisers gives 'abc' twice; give each once"),
+            (("abc", "nope"), (0,), "^optimisers must be one of"),
+            ((), (0,), "^optimisers is empty"),
+            (("abc",), (3, 3), "^seeds gives 3 twice")):
+        with pytest.raises(ValueError, match=message):
+            run_study(None, seeds, optimisers)  # refused before the loop is built
