@@ -360,16 +360,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         from tuning.seeds.cli import run_seeds_command
         return run_seeds_command(args, settings, params, argv)
     done = {"cycle": None}
-    bar, progress = _progress_bar(settings.cycles, args.quiet, settings)
-
-    def track(state, best):
-        done["cycle"] = state.cycle
-        if progress is not None:
-            progress(state, best)
-
     command = "python -m tuning.abc " + " ".join(argv if argv is not None else sys.argv[1:])
+    bar = None
     # a resume is held to its checkpoint instead: other settings are refused, naming the first
-    try:
+    try:  # from the bar's first drawing on, an interrupt is reported where the run stands
+        bar, progress = _progress_bar(settings.cycles, args.quiet, settings)
+
+        def track(state, best):
+            done["cycle"] = state.cycle
+            if progress is not None:
+                progress(state, best)
+
         job, files = run_into_folder(out, settings, params, command=command,
                                      claim=output_claim("tuning.abc", argv, MANIFEST_NAME,
                                                         args.overwrite or args.resume),
