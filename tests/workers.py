@@ -17,7 +17,7 @@ from typing import Any, Callable, Iterable, Iterator, Sequence
 
 import pytest
 
-from model.workbench.errors import DiskFullError, SettingError, prefixed
+from model.workbench.processes import task_failed
 
 USERS = ("tuning.seeds.run", "analysis.sensitivity.run")
 """Modules that import ``run_in_processes`` by name (each is patched)."""
@@ -32,10 +32,9 @@ def run_here(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any]]],
              progress: Callable[[int, int], None] | None = None, **_: Any) -> None:
     """:func:`~model.workbench.processes.run_in_processes` with the tasks run in turn here.
 
-    Same arguments, same hand-over of results and errors (a full disk ends the
-    call, a ValueError is prefixed with ``what(label)``, another exception is a
-    one-line SettingError); the
-    tasks' messages are not sent (``send_message`` does nothing outside a worker).
+    Same arguments, same hand-over of results and of failures
+    (:func:`~model.workbench.processes.task_failed`); the tasks' messages are
+    not sent (``send_message`` does nothing outside a worker).
     """
     tasks = list(tasks)
     if int(processes) < 1:
@@ -43,16 +42,8 @@ def run_here(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any]]],
     for finished, (label, function, args) in enumerate(tasks, start=1):
         try:
             got = function(*args)
-        except DiskFullError as exc:  # every other task would meet the same disk
-            raise exc.prefixed(f"{what(label)}: ") from None
         except Exception as exc:
-            if on_error is not None:
-                on_error(label, exc)
-            elif isinstance(exc, ValueError):
-                raise prefixed(exc, f"{what(label)}: ") from None
-            else:
-                raise SettingError(f"{what(label)}: the run failed "
-                                   f"({type(exc).__name__}: {exc}); {kept}", "resume") from None
+            task_failed(label, exc, what=what, kept=kept, on_error=on_error)
         else:
             on_result(label, got)
         if progress is not None:

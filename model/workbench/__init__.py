@@ -96,8 +96,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "model.workbench.outputs": (
         "DIGEST_KEY", "LOCK_NAME", "FolderLock", "Claim", "check_output_folder", "content_digest",
         "seal", "unseal", "verify_file_set", "write_file_set"),
-    "model.workbench.processes": ("run_in_processes", "send_message", "die_with_parent",
-                                  "parent_death_signal"),
+    "model.workbench.processes": ("run_in_processes", "send_message", "task_failed",
+                                  "die_with_parent", "parent_death_signal"),
     "model.workbench.progress": ("progress_bar",),
     "model.workbench.signals": ("RETRY_S", "Terminated", "interrupts_raised", "hold_signals",
                                 "HeldSignals"),

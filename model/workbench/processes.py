@@ -38,7 +38,8 @@ from typing import Any, Callable, Iterable, Sequence
 
 from model.workbench.errors import DiskFullError, SettingError, prefixed
 
-__all__ = ["run_in_processes", "send_message", "die_with_parent", "parent_death_signal"]
+__all__ = ["run_in_processes", "send_message", "task_failed", "die_with_parent",
+           "parent_death_signal"]
 
 _WAIT_S = 0.2
 """Longest wait [s] for a task to end before the calling thread looks again (and can
@@ -180,6 +181,40 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
     pool.shutdown(wait=True, cancel_futures=True)
 
 
+def task_failed(label: Any, exc: Exception, *, what: Callable[[Any], str],
+                kept: str, on_error: Callable[[Any, Exception], None] | None) -> None:
+    """Hand over the failure of one task of :func:`run_in_processes`.
+
+    Parameters
+    ----------
+    label : any
+        The task's label.
+    exc : Exception
+        What the task raised.
+    what, kept, on_error
+        As for :func:`run_in_processes`.
+
+    Raises
+    ------
+    model.workbench.errors.DiskFullError
+        A full disk (``what(label): message``), with or without ``on_error``:
+        every other task would meet the same disk.
+    ValueError
+        Without ``on_error``: the task's ValueError (``what(label): message``),
+        or another exception as one line (``what(label): the run failed (TYPE:
+        message); kept``).
+    """
+    if isinstance(exc, DiskFullError):
+        raise exc.prefixed(f"{what(label)}: ") from None
+    if on_error is not None:
+        on_error(label, exc)
+    elif isinstance(exc, ValueError):
+        raise prefixed(exc, f"{what(label)}: ") from None
+    else:
+        raise SettingError(f"{what(label)}: the run failed ({type(exc).__name__}: {exc}); "
+                           f"{kept}", "resume") from None
+
+
 def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any]]],
                      on_result: Callable[[Any, Any], None], *, processes: int,
                      what: Callable[[Any], str] = str,
@@ -251,17 +286,8 @@ def run_in_processes(tasks: Iterable[tuple[Any, Callable[..., Any], Sequence[Any
                     got = future.result()
                 except KeyboardInterrupt:
                     raise
-                except DiskFullError as exc:  # every other task would meet the same disk
-                    raise exc.prefixed(f"{what(label)}: ") from None
                 except Exception as exc:  # a ValueError, a worker killed, out of memory ...
-                    if on_error is not None:
-                        on_error(label, exc)
-                    elif isinstance(exc, ValueError):
-                        raise prefixed(exc, f"{what(label)}: ") from None
-                    else:
-                        raise SettingError(f"{what(label)}: the run failed "
-                                           f"({type(exc).__name__}: {exc}); {kept}",
-                                           "resume") from None
+                    task_failed(label, exc, what=what, kept=kept, on_error=on_error)
                 else:
                     on_result(label, got)
                 finished += 1
