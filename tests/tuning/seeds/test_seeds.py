@@ -60,7 +60,9 @@ def test_cli_bad_seeds_is_one_line(args, message, capsys):
 def seeds_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("seeds") / "run"
     seen = []
-    run = run_seeds(out, SMALL, seeds=SEEDS, processes=2, command="test",
+    # without PDFs (5 s of CPU each): the LQR seeds test writes them
+    # (tests/tuning/seeds/test_seeds_lqr.py); the pages are checked below
+    run = run_seeds(out, SMALL, seeds=SEEDS, processes=2, command="test", pdf=False,
                     on_seed=lambda s, how: seen.append((s, how)))
     return out, run, seen
 
@@ -120,7 +122,7 @@ def test_summary_statistics_equal_those_of_the_per_seed_files(seeds_run):
     mat = loadmat(out / "seeds_summary.mat")
     assert mat["centres"].shape == (3, 7, 5) and mat["ise_reduction"].shape == (3, len(names))
     np.testing.assert_array_equal(mat["centres"], centres)
-    assert (out / "seeds_manifest.json").is_file() and (out / "seeds_report.pdf").is_file()
+    assert (out / "seeds_manifest.json").is_file() and not (out / "seeds_report.pdf").exists()
 
 
 def test_result_kind_tells_a_seeds_folder_from_a_file(seeds_run, tmp_path):
@@ -168,7 +170,7 @@ def test_resume_keeps_finished_seeds_and_runs_the_others(seeds_run, tmp_path):
     kept = (copy / "seed_0" / "abc_result.json").read_bytes()
     for name in ("abc_result.json", "abc_manifest.json", "centres.csv", "abc_result.mat",
                  "abc_report.pdf"):
-        (copy / "seed_3" / name).unlink()  # seed 3 as if killed before its result set
+        (copy / "seed_3" / name).unlink(missing_ok=True)  # as if killed before its result set
     shutil.rmtree(copy / "seed_2")  # seed 2 as if killed before its first checkpoint
     assert seed_status(copy / "seed_3", SMALL, Parameters(), 3) == "checkpoint"
     assert seed_status(copy / "seed_0", SMALL, Parameters(), 0) == "finished"
@@ -176,7 +178,7 @@ def test_resume_keeps_finished_seeds_and_runs_the_others(seeds_run, tmp_path):
     assert seed_status(tmp_path / "nothing", SMALL, Parameters(), 0) == "empty"
     seen = []
     again = run_seeds(copy, SMALL, seeds=SEEDS, processes=2, resume=True, command="test",
-                      on_seed=lambda s, how: seen.append((s, how)))
+                      pdf=False, on_seed=lambda s, how: seen.append((s, how)))
     assert again.kept == (0,) and again.ran == (2, 3)
     assert sorted(seen) == [(0, "kept"), (2, "ran"), (3, "ran")]
     assert (copy / "seed_0" / "abc_result.json").read_bytes() == kept
