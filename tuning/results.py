@@ -55,7 +55,7 @@ import numpy as np
 from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, ClosedLoopSettings
 from fuzzy.settings import FuzzySettings
 from model.workbench.reading import parse_json
-from model.workbench.outputs import verify_file_set
+from model.workbench.outputs import check_set_member
 
 __all__ = ["AbcResult", "read_result", "load_abc_result", "RESULT_NAME", "CENTRES_CSV_NAME",
            "RESULT_MAT_NAME", "SCHEMA", "SCHEMA_VERSION", "MANIFEST_NAME", "REPORT_NAME",
@@ -155,20 +155,6 @@ def _kind(v: Any) -> str:
     return "null" if v is None else type(v).__name__
 
 
-def _check_set(path: Path) -> None:
-    """Refuse a file whose folder's result set is incomplete or mixed."""
-    folder = path.parent
-    if not (folder / MANIFEST_NAME).exists():
-        return  # a lone file: an older version's, or a copy
-    try:
-        doc = verify_file_set(folder, MANIFEST_NAME)
-    except ValueError as exc:
-        raise ValueError(f"{path} is refused: {exc}") from None
-    if path.name in RESULT_SET and path.name not in (doc.get("files") or {}):
-        raise ValueError(f"{path} is refused: it is not part of the result set recorded in "
-                         f"{folder / MANIFEST_NAME} (left over from another run)")
-
-
 def _number_table(value: Any) -> bool:
     return (isinstance(value, list) and len(value) == N_CENTRES
             and all(isinstance(r, list) and len(r) == N_CONTROLLERS
@@ -228,7 +214,7 @@ def _load(path: Path) -> dict:
         raise ValueError(f"{path} is not an abc_result.json: expected a JSON object, got "
                          f"{_kind(data)}")
     _check_schema(path, data)
-    _check_set(path)
+    check_set_member(path, MANIFEST_NAME, RESULT_SET)
     status = data.get("status", STATUS_OK)
     if status != STATUS_OK:
         raise _fail(path, f"the run has no tuned centres (status {status!r}): every candidate "

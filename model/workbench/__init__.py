@@ -95,7 +95,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
         "memory_limit"),
     "model.workbench.outputs": (
         "DIGEST_KEY", "LOCK_NAME", "FolderLock", "Claim", "check_output_folder", "content_digest",
-        "seal", "unseal", "verify_file_set", "write_file_set"),
+        "seal", "unseal", "verify_file_set", "write_file_set", "check_set_member"),
     "model.workbench.processes": ("run_in_processes", "send_message", "task_failed",
                                   "die_with_parent", "parent_death_signal"),
     "model.workbench.progress": ("progress_bar",),

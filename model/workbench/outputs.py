@@ -26,14 +26,14 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Collection, Iterable, Mapping
 
 from model.workbench.errors import SettingError
 from model.workbench.files import atomic_write_bytes, file_digest, jsonable, stage_bytes
 from model.workbench.reading import parse_json, read_file_bytes
 
 __all__ = ["check_output_folder", "FolderLock", "Claim", "seal", "unseal", "content_digest",
-           "write_file_set", "verify_file_set", "LOCK_NAME", "DIGEST_KEY"]
+           "write_file_set", "verify_file_set", "check_set_member", "LOCK_NAME", "DIGEST_KEY"]
 
 LOCK_NAME = ".lock"
 """Name of the lock file a run holds in its output folder."""
@@ -456,3 +456,40 @@ def verify_file_set(folder: str | Path, manifest: str) -> dict[str, Any]:
                              f"{manifest} (a run was interrupted while writing, or the file "
                              f"was changed); rerun or restore the folder")
     return doc
+
+
+def check_set_member(path: str | Path, manifest: str, members: Collection[str],
+                     what: str | None = None) -> None:
+    """Refuse a file whose folder's result set is incomplete, mixed or edited.
+
+    A file without a manifest beside it (written before manifests existed, or a
+    copy) is accepted as it is; beside one, the set must verify
+    (:func:`verify_file_set`) and, if the file is one of ``members``, hold it.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file read.
+    manifest : str
+        Name of the set's manifest in the file's folder.
+    members : collection of str
+        Every file name that can belong to this kind of set.
+    what : str, optional
+        How the messages name the file (default its path).
+
+    Raises
+    ------
+    ValueError
+        One line ``{what} is refused: ...``.
+    """
+    path = Path(path)
+    folder, what = path.parent, what or str(path)
+    if not (folder / manifest).exists():
+        return
+    try:
+        doc = verify_file_set(folder, manifest)
+    except ValueError as exc:
+        raise ValueError(f"{what} is refused: {exc}") from None
+    if path.name in members and path.name not in (doc.get("files") or {}):
+        raise ValueError(f"{what} is refused: it is not part of the result set recorded in "
+                         f"{folder / manifest} (left over from another run)")

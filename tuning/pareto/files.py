@@ -35,7 +35,7 @@ from model.controllers.abcf import N_CENTRES, N_CONTROLLERS, TABLE3
 from model.workbench.errors import SettingError
 from model.workbench.validation import shorten
 from model.workbench.files import csv_bytes, json_bytes, package_versions
-from model.workbench.outputs import verify_file_set, write_file_set
+from model.workbench.outputs import check_set_member, write_file_set
 from model.workbench.reading import parse_json, require_field
 
 from tuning.checkpoint import read_limited
@@ -224,20 +224,6 @@ def _term_row(d: Any, where: str) -> np.ndarray:
     return np.array(row)
 
 
-def _check_set(path: Path) -> None:
-    """Refuse a ``pareto.json`` whose folder's result set is incomplete, mixed or edited."""
-    folder = path.parent
-    if not (folder / MANIFEST_NAME).exists():
-        return  # a lone file: written before the manifest existed, or a copy
-    try:
-        doc = verify_file_set(folder, MANIFEST_NAME)
-    except ValueError as exc:
-        raise ValueError(f"Pareto file {path} is refused: {exc}") from None
-    if path.name in PARETO_SET and path.name not in (doc.get("files") or {}):
-        raise ValueError(f"Pareto file {path} is refused: it is not part of the result set "
-                         f"recorded in {folder / MANIFEST_NAME}")
-
-
 def load_pareto(path: str | Path) -> ParetoFile:
     """Read and check a ``pareto.json`` (a folder means its ``pareto.json``).
 
@@ -261,7 +247,7 @@ def load_pareto(path: str | Path) -> ParetoFile:
     path = Path(path)
     if path.is_dir():
         path = path / JSON_NAME
-    _check_set(path)
+    check_set_member(path, MANIFEST_NAME, PARETO_SET, f"Pareto file {path}")
     doc = parse_json(read_limited(path, MAX_BYTES, "Pareto file"), "Pareto file", path)
     if not isinstance(doc, dict) or doc.get("format") != PARETO_FORMAT:
         raise ValueError(f"{path} is not a pareto.json (format {PARETO_FORMAT!r})")
